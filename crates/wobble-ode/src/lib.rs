@@ -1,0 +1,1 @@
+//! wobble-ode (being built).

@@ -1,0 +1,1 @@
+//! wobble-plot (being built).

@@ -1,0 +1,1 @@
+//! wobble-spectrum (being built).

@@ -1,0 +1,1 @@
+//! wobble (being built).
