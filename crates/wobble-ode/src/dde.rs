@@ -1,0 +1,130 @@
+//! Neutral delay differential equations with one constant delay, by the method of steps.
+
+use crate::rk::{drive, StageRhs};
+use crate::{Error, Event, Options, RhsError, Solution};
+
+/// A neutral delay equation `x′(t) = f(t, x(t), x(t−τ), x′(t−τ))` with constant `τ > 0`.
+///
+/// A retarded equation simply ignores `dx_tau`.
+pub trait NeutralDdeSystem {
+    /// Dimension of the state.
+    fn dim(&self) -> usize;
+    /// The delay τ (> 0, finite).
+    fn delay(&self) -> f64;
+    /// Write `f(t, x, x_tau, dx_tau)` into `dxdt`.
+    fn rhs(
+        &self,
+        t: f64,
+        x: &[f64],
+        x_tau: &[f64],
+        dx_tau: &[f64],
+        dxdt: &mut [f64],
+    ) -> Result<(), RhsError>;
+}
+
+/// The initial history on `[t0 − τ, t0]`: `x(t)` and `x′(t)`.
+///
+/// Implemented for closures `Fn(t, &mut x, &mut dx)`. At `t0` it gives the left limits; the
+/// state `x(t0)` passed to the solver may differ from the history's value there.
+pub trait History {
+    /// Write `x(t)` and `x′(t)` for `t ∈ [t0 − τ, t0]`.
+    fn history(&self, t: f64, x: &mut [f64], dxdt: &mut [f64]);
+}
+
+impl<F: Fn(f64, &mut [f64], &mut [f64])> History for F {
+    fn history(&self, t: f64, x: &mut [f64], dxdt: &mut [f64]) {
+        self(t, x, dxdt)
+    }
+}
+
+struct NeutralRhs<'a, S: ?Sized, H: ?Sized> {
+    system: &'a S,
+    history: &'a H,
+    t0: f64,
+    tau: f64,
+    x_tau: Vec<f64>,
+    dx_tau: Vec<f64>,
+}
+
+impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> StageRhs for NeutralRhs<'_, S, H> {
+    #[inline]
+    fn eval(
+        &mut self,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+    ) -> Result<(), Error> {
+        let tl = t - self.tau;
+        if interval == 0 {
+            let tl = tl.min(self.t0);
+            self.history.history(tl, &mut self.x_tau, &mut self.dx_tau);
+            let bad = self
+                .x_tau
+                .iter()
+                .chain(self.dx_tau.iter())
+                .position(|v| !v.is_finite());
+            if let Some(p) = bad {
+                return Err(Error::NonFiniteHistory {
+                    t: tl,
+                    component: p % self.x_tau.len(),
+                });
+            }
+        } else {
+            // The lag of a step in breakpoint interval k lies in interval k − 1: only its
+            // steps are searched, so no interpolant is used across a breakpoint.
+            let lo = hist.interval_start[interval - 1];
+            let hi = hist.interval_start[interval];
+            let i = hist.locate(tl, lo, hi);
+            hist.eval_step(i, tl, Some(&mut self.x_tau), Some(&mut self.dx_tau));
+        }
+        self.system
+            .rhs(t, x, &self.x_tau, &self.dx_tau, dx)
+            .map_err(|e| Error::Rhs {
+                t,
+                message: e.message,
+            })
+    }
+}
+
+/// Integrate the neutral delay equation from `t0` to `t_end > t0` with initial state
+/// `x(t0) = x0` and initial history `history` on `[t0 − τ, t0]`.
+///
+/// See the crate documentation (“Neutral DDE solver”) for the method. Steps end on every
+/// breakpoint `t0 + kτ` and never exceed τ.
+pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
+    system: &S,
+    history: &H,
+    t0: f64,
+    x0: &[f64],
+    t_end: f64,
+    opts: &Options,
+    events: &[Event<'_>],
+) -> Result<Solution, Error> {
+    let tau = system.delay();
+    if !(tau.is_finite() && tau > 0.0) {
+        return Err(Error::InvalidOption {
+            field: "delay",
+            value: format!("{tau:?}"),
+            allowed: "the delay τ must be > 0 and finite",
+        });
+    }
+    if !(t_end > t0) {
+        return Err(Error::InvalidOption {
+            field: "t_end",
+            value: format!("{t_end:?}"),
+            allowed: "delay equations integrate forward: t_end > t0, both finite",
+        });
+    }
+    let dim = system.dim();
+    let mut rhs = NeutralRhs {
+        system,
+        history,
+        t0,
+        tau,
+        x_tau: vec![0.0; dim],
+        dx_tau: vec![0.0; dim],
+    };
+    drive(&mut rhs, dim, t0, x0, t_end, opts, events, Some(tau))
+}

@@ -1,0 +1,109 @@
+//! Typed errors. Nothing in this crate panics on user input: every failure is one of these.
+
+use thiserror::Error;
+
+/// Failure reported by a right-hand side (for instance a model that is singular at a state).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("{message}")]
+pub struct RhsError {
+    /// What went wrong, in the model's words.
+    pub message: String,
+}
+
+impl RhsError {
+    /// An error with the given message.
+    pub fn new(message: impl Into<String>) -> Self {
+        Self {
+            message: message.into(),
+        }
+    }
+}
+
+/// Every way an integration can fail.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum Error {
+    /// An option or argument is outside its allowed range; `field` names it.
+    #[error("invalid `{field}` = {value}: {allowed}")]
+    InvalidOption {
+        /// Name of the option or argument.
+        field: &'static str,
+        /// The offending value, formatted.
+        value: String,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// The step size fell below the resolution of `t` (a singularity, or a stiff problem).
+    #[error("step size underflow at t = {t}: h = {h:e}")]
+    StepSizeUnderflow {
+        /// Time reached.
+        t: f64,
+        /// The step size that could not be taken.
+        h: f64,
+    },
+    /// A stage or solution value became NaN or infinite.
+    #[error("non-finite state component {component} at t = {t}")]
+    NonFiniteState {
+        /// Time at which it was produced.
+        t: f64,
+        /// Component index.
+        component: usize,
+    },
+    /// The right-hand side returned NaN or infinity.
+    #[error("non-finite derivative component {component} at t = {t}")]
+    NonFiniteDerivative {
+        /// Time of the evaluation.
+        t: f64,
+        /// Component index.
+        component: usize,
+    },
+    /// The initial history of a delay equation returned NaN or infinity.
+    #[error("non-finite initial history (component {component}) at t = {t}")]
+    NonFiniteHistory {
+        /// Time at which the history was evaluated.
+        t: f64,
+        /// Component index (of `x` or of `x′`).
+        component: usize,
+    },
+    /// An event function returned NaN or infinity.
+    #[error("event function {index} is not finite at t = {t}")]
+    NonFiniteEvent {
+        /// Time of the evaluation.
+        t: f64,
+        /// Index of the event in the slice passed in.
+        index: usize,
+    },
+    /// More than `max_steps` steps (accepted + rejected) were needed.
+    #[error("maximum number of steps ({max_steps}) exceeded at t = {t}")]
+    MaxStepsExceeded {
+        /// Time reached.
+        t: f64,
+        /// The limit.
+        max_steps: usize,
+    },
+    /// The stored output reached `max_stored_steps`.
+    #[error("stored output limit ({limit} steps) reached at t = {t}")]
+    OutputLimit {
+        /// Time reached.
+        t: f64,
+        /// The limit.
+        limit: usize,
+    },
+    /// The right-hand side reported a failure.
+    #[error("right-hand side failed at t = {t}: {message}")]
+    Rhs {
+        /// Time of the failing evaluation.
+        t: f64,
+        /// The system's message.
+        message: String,
+    },
+    /// `Solution::eval` was asked for a time outside the integrated range.
+    #[error("t = {t} is outside the solution range [{t_min}, {t_max}]")]
+    OutOfRange {
+        /// Requested time.
+        t: f64,
+        /// Lower end of the range.
+        t_min: f64,
+        /// Upper end of the range.
+        t_max: f64,
+    },
+}

@@ -1,0 +1,56 @@
+//! Ordinary differential equations x′ = f(t, x).
+
+use crate::rk::{drive, StageRhs};
+use crate::{Error, Event, Options, RhsError, Solution};
+
+/// A right-hand side `x′ = f(t, x)` that may fail at some states.
+pub trait OdeSystem {
+    /// Dimension of the state.
+    fn dim(&self) -> usize;
+    /// Write `f(t, x)` into `dxdt` (length `dim`).
+    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError>;
+}
+
+impl<S: OdeSystem + ?Sized> OdeSystem for &S {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
+        (**self).rhs(t, x, dxdt)
+    }
+}
+
+struct OdeRhs<'a, S: ?Sized>(&'a S);
+
+impl<S: OdeSystem + ?Sized> StageRhs for OdeRhs<'_, S> {
+    #[inline]
+    fn eval(
+        &mut self,
+        _hist: &Solution,
+        _interval: usize,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+    ) -> Result<(), Error> {
+        self.0.rhs(t, x, dx).map_err(|e| Error::Rhs {
+            t,
+            message: e.message,
+        })
+    }
+}
+
+/// Integrate `x′ = f(t, x)`, `x(t0) = x0`, from `t0` to `t_end` (either direction) with the
+/// method and tolerances of `opts`, locating `events` on the dense output.
+///
+/// Returns the accepted steps with their dense output, or the first error met.
+pub fn solve_ode<S: OdeSystem + ?Sized>(
+    system: &S,
+    t0: f64,
+    x0: &[f64],
+    t_end: f64,
+    opts: &Options,
+    events: &[Event<'_>],
+) -> Result<Solution, Error> {
+    let mut rhs = OdeRhs(system);
+    drive(&mut rhs, system.dim(), t0, x0, t_end, opts, events, None)
+}

@@ -1,0 +1,232 @@
+//! Integration options and their validation.
+
+use crate::tableau::{Tableau, DOP853, DOPRI5};
+use crate::Error;
+
+/// The Runge–Kutta pair used for stepping.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Dormand–Prince 5(4) with Shampine's 4th-order dense output (Hairer's `dopri5`).
+    Dopri5,
+    /// Dormand–Prince 8(5,3) with the 7th-order dense output (Hairer's `dop853`).
+    #[default]
+    Dop853,
+}
+
+impl Method {
+    /// The coefficients of the method (for inspection and for the order-condition tests).
+    pub fn tableau(self) -> &'static Tableau {
+        match self {
+            Method::Dopri5 => &DOPRI5,
+            Method::Dop853 => &DOP853,
+        }
+    }
+}
+
+/// A tolerance: one value for all components, or one per component.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Tolerance {
+    /// Same tolerance for every component.
+    Scalar(f64),
+    /// One tolerance per component (length must equal the system dimension).
+    PerComponent(Vec<f64>),
+}
+
+impl From<f64> for Tolerance {
+    fn from(v: f64) -> Self {
+        Tolerance::Scalar(v)
+    }
+}
+
+impl From<Vec<f64>> for Tolerance {
+    fn from(v: Vec<f64>) -> Self {
+        Tolerance::PerComponent(v)
+    }
+}
+
+impl Tolerance {
+    pub(crate) fn expand(&self, dim: usize) -> Vec<f64> {
+        match self {
+            Tolerance::Scalar(v) => vec![*v; dim],
+            Tolerance::PerComponent(v) => v.clone(),
+        }
+    }
+}
+
+/// Options of [`solve_ode`](crate::solve_ode) and [`solve_neutral`](crate::solve_neutral).
+///
+/// The error of a step is measured as in Hairer's codes: component `i` is scaled by
+/// `atol_i + rtol_i · max(|x_i(t)|, |x_i(t+h)|)`, and a step is accepted when the RMS norm of
+/// the scaled estimate is ≤ 1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Runge–Kutta pair. Default [`Method::Dop853`].
+    pub method: Method,
+    /// Relative tolerance, > 0 and finite. Default 1e-8.
+    pub rtol: Tolerance,
+    /// Absolute tolerance, ≥ 0 and finite. Default 1e-10.
+    pub atol: Tolerance,
+    /// First step size (magnitude); `None` selects it with Hairer's algorithm.
+    pub h_init: Option<f64>,
+    /// Largest step size (magnitude), > 0. Default unbounded. For delay equations the step
+    /// never exceeds τ whatever this says (steps end on the breakpoints t0 + kτ).
+    pub h_max: f64,
+    /// Constant step size without error control (the last step before a stop is shortened).
+    /// Meant for convergence studies; `None` (default) means adaptive steps.
+    pub fixed_step: Option<f64>,
+    /// Limit on attempted steps (accepted + rejected), ≥ 1. Default 100 000.
+    pub max_steps: usize,
+    /// Limit on stored accepted steps, ≥ 1, so that a diverging run stops with
+    /// [`Error::OutputLimit`] instead of exhausting memory. Default 1 000 000.
+    pub max_stored_steps: usize,
+    /// PI-controller stabilisation β (Hairer's `beta`), in [0, 0.2]. Default 0.04.
+    pub beta: f64,
+    /// Safety factor of the step-size controller, in (0, 1). Default 0.9.
+    pub safety: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            method: Method::Dop853,
+            rtol: Tolerance::Scalar(1e-8),
+            atol: Tolerance::Scalar(1e-10),
+            h_init: None,
+            h_max: f64::INFINITY,
+            fixed_step: None,
+            max_steps: 100_000,
+            max_stored_steps: 1_000_000,
+            beta: 0.04,
+            safety: 0.9,
+        }
+    }
+}
+
+impl Options {
+    /// Default options with the given method and scalar tolerances.
+    pub fn new(method: Method, rtol: f64, atol: f64) -> Self {
+        Self {
+            method,
+            rtol: rtol.into(),
+            atol: atol.into(),
+            ..Self::default()
+        }
+    }
+
+    /// Default options with the given method and a constant step (no error control).
+    pub fn fixed(method: Method, h: f64) -> Self {
+        Self {
+            method,
+            fixed_step: Some(h),
+            ..Self::default()
+        }
+    }
+}
+
+fn invalid(field: &'static str, value: impl std::fmt::Debug, allowed: &'static str) -> Error {
+    Error::InvalidOption {
+        field,
+        value: format!("{value:?}"),
+        allowed,
+    }
+}
+
+/// Options checked once, expanded to per-component vectors.
+pub(crate) struct Checked {
+    pub rtol: Vec<f64>,
+    pub atol: Vec<f64>,
+}
+
+pub(crate) fn validate(
+    opts: &Options,
+    dim: usize,
+    t0: f64,
+    x0: &[f64],
+    t_end: f64,
+) -> Result<Checked, Error> {
+    if dim == 0 {
+        return Err(invalid("dim", dim, "the system dimension must be ≥ 1"));
+    }
+    if x0.len() != dim {
+        return Err(invalid(
+            "x0.len()",
+            x0.len(),
+            "must equal the system dimension dim()",
+        ));
+    }
+    if let Some(i) = x0.iter().position(|v| !v.is_finite()) {
+        return Err(invalid("x0", x0[i], "every component must be finite"));
+    }
+    if !t0.is_finite() {
+        return Err(invalid("t0", t0, "must be finite"));
+    }
+    if !t_end.is_finite() || t_end == t0 {
+        return Err(invalid("t_end", t_end, "must be finite and differ from t0"));
+    }
+    let check_tol = |tol: &Tolerance, field: &'static str, ok: fn(f64) -> bool, allowed| {
+        if let Tolerance::PerComponent(v) = tol {
+            if v.len() != dim {
+                return Err(invalid(
+                    field,
+                    format!("vector of length {}", v.len()),
+                    "per-component tolerance must have one entry per component",
+                ));
+            }
+        }
+        let v = tol.expand(dim);
+        match v.iter().find(|&&x| !ok(x)) {
+            Some(bad) => Err(invalid(field, *bad, allowed)),
+            None => Ok(v),
+        }
+    };
+    let rtol = check_tol(
+        &opts.rtol,
+        "rtol",
+        |x| x.is_finite() && x > 0.0,
+        "must be > 0 and finite",
+    )?;
+    let atol = check_tol(
+        &opts.atol,
+        "atol",
+        |x| x.is_finite() && x >= 0.0,
+        "must be ≥ 0 and finite",
+    )?;
+    if let Some(h) = opts.h_init {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(invalid("h_init", h, "must be > 0 and finite (a magnitude)"));
+        }
+    }
+    if !(opts.h_max > 0.0) || opts.h_max.is_nan() {
+        return Err(invalid(
+            "h_max",
+            opts.h_max,
+            "must be > 0 (may be infinite)",
+        ));
+    }
+    if let Some(h) = opts.fixed_step {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(invalid(
+                "fixed_step",
+                h,
+                "must be > 0 and finite (a magnitude)",
+            ));
+        }
+    }
+    if opts.max_steps == 0 {
+        return Err(invalid("max_steps", opts.max_steps, "must be ≥ 1"));
+    }
+    if opts.max_stored_steps == 0 {
+        return Err(invalid(
+            "max_stored_steps",
+            opts.max_stored_steps,
+            "must be ≥ 1",
+        ));
+    }
+    if !(0.0..=0.2).contains(&opts.beta) {
+        return Err(invalid("beta", opts.beta, "must lie in [0, 0.2]"));
+    }
+    if !(opts.safety > 0.0 && opts.safety < 1.0) {
+        return Err(invalid("safety", opts.safety, "must lie in (0, 1)"));
+    }
+    Ok(Checked { rtol, atol })
+}

@@ -1,0 +1,540 @@
+//! The explicit Runge–Kutta stepper (one step with error estimate, FSAL, dense coefficients)
+//! and the adaptive driver shared by the ODE and the delay solvers.
+
+use crate::event::{locate_root, Direction, Event};
+use crate::options::{validate, Options};
+use crate::solution::{EventHit, Solution};
+use crate::tableau::{Tableau, DP5_D, DP8_D};
+use crate::{Error, Method};
+
+/// A right-hand side as the stepper sees it: it may look at the solution built so far
+/// (delay equations do) and knows the breakpoint interval of the current step.
+pub(crate) trait StageRhs {
+    fn eval(
+        &mut self,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+    ) -> Result<(), Error>;
+}
+
+/// Preallocated workspace of one method for one dimension.
+pub(crate) struct Stepper {
+    method: Method,
+    tab: &'static Tableau,
+    dim: usize,
+    n_method: usize,
+    fsal: usize,
+    fsal_in_error: bool,
+    /// Stage derivatives, `c.len()` rows of `dim`.
+    k: Vec<f64>,
+    ytmp: Vec<f64>,
+    pub ynew: Vec<f64>,
+    /// Dense coefficients of the last accepted step, `(dense_order+1) × dim`.
+    pub dense: Vec<f64>,
+    rtol: Vec<f64>,
+    atol: Vec<f64>,
+    pub nfev: usize,
+}
+
+fn check_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
+    match dx.iter().position(|v| !v.is_finite()) {
+        Some(component) => Err(Error::NonFiniteDerivative { t, component }),
+        None => Ok(()),
+    }
+}
+
+impl Stepper {
+    pub fn new(method: Method, dim: usize, rtol: Vec<f64>, atol: Vec<f64>) -> Self {
+        let tab = method.tableau();
+        let n_method = tab.b.len();
+        let fsal = n_method;
+        let fsal_in_error = tab.errors.iter().any(|(_, e)| e[fsal] != 0.0);
+        Self {
+            method,
+            tab,
+            dim,
+            n_method,
+            fsal,
+            fsal_in_error,
+            k: vec![0.0; tab.c.len() * dim],
+            ytmp: vec![0.0; dim],
+            ynew: vec![0.0; dim],
+            dense: vec![0.0; (tab.dense_order + 1) * dim],
+            rtol,
+            atol,
+            nfev: 0,
+        }
+    }
+
+    /// Evaluate `f(t, x)` into stage row `row`.
+    fn eval_row<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        row: usize,
+        t: f64,
+        use_ynew: bool,
+    ) -> Result<(), Error> {
+        let d = self.dim;
+        let y = if use_ynew { &self.ynew } else { &self.ytmp };
+        let out = &mut self.k[row * d..(row + 1) * d];
+        self.nfev += 1;
+        rhs.eval(hist, interval, t, y, out)?;
+        check_finite_dx(t, out)
+    }
+
+    /// `f(t, x)` into the first stage (start of a step, or after a breakpoint).
+    pub fn eval_k0<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), Error> {
+        self.ytmp.copy_from_slice(x);
+        self.eval_row(rhs, hist, interval, 0, t, false)
+    }
+
+    /// `ytmp = x + h Σ_j a_ij k_j`.
+    fn stage_state(&mut self, x: &[f64], h: f64, i: usize) {
+        let d = self.dim;
+        self.ytmp.copy_from_slice(x);
+        for (j, &a) in self.tab.a[i].iter().enumerate() {
+            if a != 0.0 {
+                let ha = h * a;
+                let kj = &self.k[j * d..(j + 1) * d];
+                for (y, k) in self.ytmp.iter_mut().zip(kj) {
+                    *y += ha * k;
+                }
+            }
+        }
+    }
+
+    /// Attempt one step of size `h` (signed) from `(t, x)` with `k0 = f(t, x)` already in
+    /// place. Leaves the new state in `ynew` and returns the scaled error norm.
+    pub fn step<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<f64, Error> {
+        let d = self.dim;
+        for i in 1..self.n_method {
+            self.stage_state(x, h, i);
+            self.eval_row(rhs, hist, interval, i, t + self.tab.c[i] * h, false)?;
+        }
+        self.stage_state(x, h, self.fsal);
+        self.ynew.copy_from_slice(&self.ytmp);
+        if let Some(component) = self.ynew.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFiniteState {
+                t: t + h,
+                component,
+            });
+        }
+        if self.fsal_in_error {
+            self.eval_row(rhs, hist, interval, self.fsal, t + h, true)?;
+        }
+        // Error norm (Hairer's dopri5 / dop853 formulas).
+        let errs = self.tab.errors;
+        let mut sums = [0.0_f64; 2];
+        for comp in 0..d {
+            let sc = self.atol[comp] + self.rtol[comp] * x[comp].abs().max(self.ynew[comp].abs());
+            for (slot, (_, e)) in errs.iter().enumerate() {
+                let mut s = 0.0;
+                for (j, &ej) in e.iter().enumerate() {
+                    if ej != 0.0 {
+                        s += ej * self.k[j * d + comp];
+                    }
+                }
+                if sc > 0.0 {
+                    sums[slot] += (s / sc) * (s / sc);
+                } else if s != 0.0 {
+                    sums[slot] = f64::INFINITY;
+                }
+            }
+        }
+        let n = d as f64;
+        let err = if errs.len() == 1 {
+            h.abs() * (sums[0] / n).sqrt()
+        } else {
+            let mut deno = sums[0] + 0.01 * sums[1];
+            if deno <= 0.0 {
+                deno = 1.0;
+            }
+            h.abs() * sums[0] * (1.0 / (n * deno)).sqrt()
+        };
+        Ok(if err.is_nan() { f64::INFINITY } else { err })
+    }
+
+    /// After acceptance: FSAL stage (if not yet done), dense-output stages and the
+    /// polynomial coefficients of the continuous extension in `dense`.
+    pub fn finish<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), Error> {
+        let d = self.dim;
+        if !self.fsal_in_error {
+            self.eval_row(rhs, hist, interval, self.fsal, t + h, true)?;
+        }
+        for i in self.fsal + 1..self.tab.c.len() {
+            self.stage_state(x, h, i);
+            self.eval_row(rhs, hist, interval, i, t + self.tab.c[i] * h, false)?;
+        }
+        let m = self.tab.dense_order + 1;
+        let k = &self.k;
+        let kf = self.fsal * d;
+        for comp in 0..d {
+            // Hairer's nested form x(θ) = r1 + θ(r2 + (1−θ)(r3 + θ(r4 + (1−θ)(r5 + …)))).
+            let mut r = [0.0_f64; 8];
+            r[0] = x[comp];
+            r[1] = self.ynew[comp] - x[comp];
+            r[2] = h * k[comp] - r[1];
+            r[3] = r[1] - h * k[kf + comp] - r[2];
+            match self.method {
+                Method::Dopri5 => {
+                    let mut s = 0.0;
+                    for (j, &dj) in DP5_D.iter().enumerate() {
+                        s += dj * k[j * d + comp];
+                    }
+                    r[4] = h * s;
+                }
+                Method::Dop853 => {
+                    for (row, drow) in DP8_D.iter().enumerate() {
+                        let mut s = 0.0;
+                        for (j, &dj) in drow.iter().enumerate() {
+                            if dj != 0.0 {
+                                s += dj * k[j * d + comp];
+                            }
+                        }
+                        r[4 + row] = h * s;
+                    }
+                }
+            }
+            // Expand into monomials p_0 + p_1 θ + … (θ ∈ [0, 1]).
+            let mut p = [0.0_f64; 8];
+            p[0] = r[m - 1];
+            let mut deg = 0;
+            for j in (0..m - 1).rev() {
+                // multiply p by θ (j even) or by 1 − θ (j odd)
+                let mut q = [0.0_f64; 8];
+                for e in 0..=deg {
+                    q[e + 1] += p[e];
+                    if j % 2 == 1 {
+                        q[e] += p[e];
+                        q[e + 1] -= p[e];
+                    }
+                }
+                deg += 1;
+                q[0] += r[j];
+                p = q;
+            }
+            for (e, pe) in p.iter().enumerate().take(m) {
+                self.dense[e * d + comp] = *pe;
+            }
+        }
+        // The new k0 is the FSAL stage.
+        let (head, tail) = self.k.split_at_mut(kf);
+        head[..d].copy_from_slice(&tail[..d]);
+        Ok(())
+    }
+
+    /// Hairer's initial step size (`hinit` of dopri5.f / dop853.f), capped by `h_cap`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn initial_step<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        t: f64,
+        x: &[f64],
+        dir: f64,
+        h_cap: f64,
+        iord: i32,
+    ) -> Result<f64, Error> {
+        let d = self.dim;
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for i in 0..d {
+            let sk = self.atol[i] + self.rtol[i] * x[i].abs();
+            if sk > 0.0 {
+                dnf += (self.k[i] / sk).powi(2);
+                dny += (x[i] / sk).powi(2);
+            }
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(h_cap);
+        // Explicit Euler step, derivative there into the last stage row (scratch).
+        let last = self.tab.c.len() - 1;
+        for i in 0..d {
+            self.ytmp[i] = x[i] + dir * h * self.k[i];
+        }
+        self.eval_row(rhs, hist, 0, last, t + dir * h, false)?;
+        let mut der2 = 0.0;
+        for i in 0..d {
+            let sk = self.atol[i] + self.rtol[i] * x[i].abs();
+            if sk > 0.0 {
+                der2 += ((self.k[last * d + i] - self.k[i]) / sk).powi(2);
+            }
+        }
+        let der2 = der2.sqrt() / h;
+        let der12 = der2.abs().max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / iord as f64)
+        };
+        Ok((100.0 * h).min(h1).min(h_cap))
+    }
+}
+
+/// Controller constants of Hairer's codes.
+struct Control {
+    expo1: f64,
+    facc1: f64,
+    facc2: f64,
+    iord: i32,
+}
+
+fn control(method: Method, beta: f64) -> Control {
+    match method {
+        // dopri5.f: fac1 = 0.2, fac2 = 10, expo1 = 0.2 − 0.75 β.
+        Method::Dopri5 => Control {
+            expo1: 0.2 - 0.75 * beta,
+            facc1: 5.0,
+            facc2: 0.1,
+            iord: 5,
+        },
+        // dop853.f: fac1 = 0.333, fac2 = 6, expo1 = 1/8 − 0.2 β.
+        Method::Dop853 => Control {
+            expo1: 0.125 - 0.2 * beta,
+            facc1: 1.0 / 0.333,
+            facc2: 1.0 / 6.0,
+            iord: 8,
+        },
+    }
+}
+
+/// The adaptive (or fixed-step) integration loop. With `tau = Some(τ)` the steps end on
+/// every breakpoint `t0 + kτ` and `f` is re-evaluated there (right limit of `x′`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn drive<R: StageRhs>(
+    rhs: &mut R,
+    dim: usize,
+    t0: f64,
+    x0: &[f64],
+    t_end: f64,
+    opts: &Options,
+    events: &[Event<'_>],
+    tau: Option<f64>,
+) -> Result<Solution, Error> {
+    let checked = validate(opts, dim, t0, x0, t_end)?;
+    let method = opts.method;
+    let dir = if t_end > t0 { 1.0 } else { -1.0 };
+    let mut st = Stepper::new(method, dim, checked.rtol, checked.atol);
+    let mut sol = Solution::new(method, dim, dir, t0, x0);
+    let ctl = control(method, opts.beta);
+    let result = run(
+        rhs, &mut st, &mut sol, &ctl, t0, x0, t_end, dir, opts, events, tau,
+    );
+    sol.stats.rhs_evals = st.nfev;
+    result.map(|()| sol)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run<R: StageRhs>(
+    rhs: &mut R,
+    st: &mut Stepper,
+    sol: &mut Solution,
+    ctl: &Control,
+    t0: f64,
+    x0: &[f64],
+    t_end: f64,
+    dir: f64,
+    opts: &Options,
+    events: &[Event<'_>],
+    tau: Option<f64>,
+) -> Result<(), Error> {
+    let dim = x0.len();
+    let mut interval = 0usize;
+    let stop_of = |k: usize| match tau {
+        Some(tau) => {
+            let bp = t0 + (k + 1) as f64 * tau;
+            if bp < t_end {
+                bp
+            } else {
+                t_end
+            }
+        }
+        None => t_end,
+    };
+    let mut next_stop = stop_of(0);
+    let mut t = t0;
+    let mut x = x0.to_vec();
+    st.eval_k0(rhs, sol, interval, t, &x)?;
+    let h_max = opts.h_max;
+    let mut h = match (opts.fixed_step, opts.h_init) {
+        (Some(hf), _) => hf,
+        (None, Some(hi)) => hi,
+        (None, None) => {
+            let cap = h_max.min((next_stop - t).abs());
+            st.initial_step(rhs, sol, t, &x, dir, cap, ctl.iord)?
+        }
+    }
+    .min(h_max);
+    let mut g_prev = Vec::with_capacity(events.len());
+    for (index, ev) in events.iter().enumerate() {
+        let g = (ev.g)(t, &x);
+        if !g.is_finite() {
+            return Err(Error::NonFiniteEvent { t, index });
+        }
+        g_prev.push(g);
+    }
+    let mut xbuf = vec![0.0; dim];
+    let mut hits: Vec<(f64, usize)> = Vec::new();
+    let mut facold: f64 = 1e-4;
+    let mut last_rejected = false;
+    let mut attempts = 0usize;
+    loop {
+        if attempts >= opts.max_steps {
+            return Err(Error::MaxStepsExceeded {
+                t,
+                max_steps: opts.max_steps,
+            });
+        }
+        let remaining = (next_stop - t).abs();
+        let reaches = 1.01 * h >= remaining;
+        if reaches {
+            h = remaining;
+        }
+        if h <= 4.0 * f64::EPSILON * t.abs() || h < f64::MIN_POSITIVE || t + dir * h == t {
+            return Err(Error::StepSizeUnderflow { t, h: dir * h });
+        }
+        attempts += 1;
+        let hs = dir * h;
+        let err = st.step(rhs, sol, interval, t, &x, hs)?;
+        if opts.fixed_step.is_some() || err <= 1.0 {
+            if sol.n_steps() >= opts.max_stored_steps {
+                return Err(Error::OutputLimit {
+                    t,
+                    limit: opts.max_stored_steps,
+                });
+            }
+            st.finish(rhs, sol, interval, t, &x, hs)?;
+            sol.stats.accepted += 1;
+            let t_new = if reaches { next_stop } else { t + hs };
+            sol.push_step(hs, &st.dense, t_new, &st.ynew);
+            // Events on the dense output of this step.
+            hits.clear();
+            let seg = sol.n_steps() - 1;
+            for (index, ev) in events.iter().enumerate() {
+                let g_new = (ev.g)(t_new, &st.ynew);
+                if !g_new.is_finite() {
+                    return Err(Error::NonFiniteEvent { t: t_new, index });
+                }
+                let gp = g_prev[index];
+                let rising = gp < 0.0 && g_new >= 0.0;
+                let falling = gp > 0.0 && g_new <= 0.0;
+                let crossed = match ev.direction {
+                    Direction::Rising => rising,
+                    Direction::Falling => falling,
+                    Direction::Both => rising || falling,
+                };
+                if crossed {
+                    let mut bad = None;
+                    let root = locate_root(
+                        |s| {
+                            sol.eval_step(seg, s, Some(&mut xbuf), None);
+                            let g = (ev.g)(s, &xbuf);
+                            if !g.is_finite() && bad.is_none() {
+                                bad = Some(s);
+                            }
+                            g
+                        },
+                        t,
+                        gp,
+                        t_new,
+                        g_new,
+                    );
+                    if let Some(tb) = bad {
+                        return Err(Error::NonFiniteEvent { t: tb, index });
+                    }
+                    hits.push((root, index));
+                }
+                g_prev[index] = g_new;
+            }
+            let mut terminal_at = None;
+            if !hits.is_empty() {
+                hits.sort_by(|a, b| (dir * a.0).total_cmp(&(dir * b.0)));
+                for &(te, index) in hits.iter() {
+                    let terminal = events[index].terminal;
+                    if let Some(tt) = terminal_at {
+                        if dir * te > dir * tt {
+                            break;
+                        }
+                    }
+                    sol.eval_step(seg, te, Some(&mut xbuf), None);
+                    sol.events.push(EventHit {
+                        index,
+                        t: te,
+                        x: xbuf.clone(),
+                        terminal,
+                    });
+                    if terminal && terminal_at.is_none() {
+                        terminal_at = Some(te);
+                    }
+                }
+            }
+            if let Some(te) = terminal_at {
+                sol.eval_step(seg, te, Some(&mut xbuf), None);
+                sol.truncate_last(te, &xbuf);
+                return Ok(());
+            }
+            t = t_new;
+            x.copy_from_slice(&st.ynew);
+            if reaches {
+                if next_stop == t_end {
+                    return Ok(());
+                }
+                // Breakpoint: x′ may jump, so f is evaluated again with right limits.
+                interval += 1;
+                sol.interval_start.push(sol.n_steps());
+                next_stop = stop_of(interval);
+                st.eval_k0(rhs, sol, interval, t, &x)?;
+            }
+            if let Some(hf) = opts.fixed_step {
+                h = hf;
+            } else {
+                let fac11 = err.powf(ctl.expo1);
+                let fac = fac11 / facold.powf(opts.beta);
+                let fac = ctl.facc2.max(ctl.facc1.min(fac / opts.safety));
+                let mut h_new = h / fac;
+                facold = err.max(1e-4);
+                if last_rejected {
+                    h_new = h_new.min(h);
+                }
+                last_rejected = false;
+                h = h_new.min(h_max);
+            }
+        } else {
+            sol.stats.rejected += 1;
+            let fac11 = err.powf(ctl.expo1);
+            h /= ctl.facc1.min(fac11 / opts.safety);
+            last_rejected = true;
+        }
+    }
+}

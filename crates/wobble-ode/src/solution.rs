@@ -1,0 +1,245 @@
+//! The result of an integration: accepted steps, their dense output, events and statistics.
+
+use crate::{Error, Method};
+
+/// Counters of an integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps.
+    pub accepted: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+    /// Right-hand side evaluations (including dense-output stages and initial-step selection).
+    pub rhs_evals: usize,
+}
+
+/// An event that was located during the integration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventHit {
+    /// Index of the event in the slice passed to the solver.
+    pub index: usize,
+    /// Time of the root.
+    pub t: f64,
+    /// State at the root (from the dense output).
+    pub x: Vec<f64>,
+    /// Whether the event stopped the integration.
+    pub terminal: bool,
+}
+
+/// Accepted steps with their continuous extension.
+///
+/// Step `i` covers `[t[i], t[i+1]]` and stores the coefficients of its dense-output
+/// polynomial, so [`eval`](Solution::eval) is of the method's dense order everywhere in range.
+/// After a terminal event the last time is the event time.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    method: Method,
+    dim: usize,
+    ncoef: usize,
+    dir: f64,
+    t: Vec<f64>,
+    x: Vec<f64>,
+    seg_h: Vec<f64>,
+    coef: Vec<f64>,
+    /// For delay equations: index of the first step of each breakpoint interval.
+    pub(crate) interval_start: Vec<usize>,
+    pub(crate) events: Vec<EventHit>,
+    pub(crate) stats: Stats,
+}
+
+impl Solution {
+    pub(crate) fn new(method: Method, dim: usize, dir: f64, t0: f64, x0: &[f64]) -> Self {
+        Self {
+            method,
+            dim,
+            ncoef: method.tableau().dense_order + 1,
+            dir,
+            t: vec![t0],
+            x: x0.to_vec(),
+            seg_h: Vec::new(),
+            coef: Vec::new(),
+            interval_start: vec![0],
+            events: Vec::new(),
+            stats: Stats::default(),
+        }
+    }
+
+    pub(crate) fn push_step(&mut self, h: f64, coef: &[f64], t_new: f64, x_new: &[f64]) {
+        self.seg_h.push(h);
+        self.coef.extend_from_slice(coef);
+        self.t.push(t_new);
+        self.x.extend_from_slice(x_new);
+    }
+
+    /// Replace the last point (used when a terminal event ends the last step early).
+    pub(crate) fn truncate_last(&mut self, t: f64, x: &[f64]) {
+        let n = self.t.len();
+        self.t[n - 1] = t;
+        self.x[(n - 1) * self.dim..].copy_from_slice(x);
+    }
+
+    /// Number of accepted steps stored.
+    pub(crate) fn n_steps(&self) -> usize {
+        self.seg_h.len()
+    }
+
+    /// The method that produced this solution.
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    /// Dimension of the state.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Times of the initial point and of every accepted step (the last may be an event time).
+    pub fn t(&self) -> &[f64] {
+        &self.t
+    }
+
+    /// State at `t()[i]`, or `None` if `i` is out of range.
+    pub fn state(&self, i: usize) -> Option<&[f64]> {
+        (i < self.t.len()).then(|| &self.x[i * self.dim..(i + 1) * self.dim])
+    }
+
+    /// Final time reached.
+    pub fn t_final(&self) -> f64 {
+        self.t[self.t.len() - 1]
+    }
+
+    /// Final state.
+    pub fn x_final(&self) -> &[f64] {
+        &self.x[(self.t.len() - 1) * self.dim..]
+    }
+
+    /// Events located, in order of time (non-terminal ones, and the terminal one if any).
+    pub fn events(&self) -> &[EventHit] {
+        &self.events
+    }
+
+    /// The terminal event that stopped the integration, if any.
+    pub fn terminal_event(&self) -> Option<&EventHit> {
+        self.events.last().filter(|e| e.terminal)
+    }
+
+    /// Step and evaluation counters.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    fn check_range(&self, t: f64, out: &[f64]) -> Result<(), Error> {
+        if out.len() != self.dim {
+            return Err(Error::InvalidOption {
+                field: "out.len()",
+                value: format!("{}", out.len()),
+                allowed: "must equal the solution dimension",
+            });
+        }
+        let (a, b) = (self.t[0], self.t_final());
+        let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+        if !(t >= lo && t <= hi) || self.seg_h.is_empty() {
+            return Err(Error::OutOfRange {
+                t,
+                t_min: lo,
+                t_max: hi,
+            });
+        }
+        Ok(())
+    }
+
+    /// Index of the step containing `t` among steps `lo..hi` (the one starting at `t` when
+    /// `t` is a step boundary, so derivatives are right limits).
+    pub(crate) fn locate(&self, t: f64, lo: usize, hi: usize) -> usize {
+        let key = t * self.dir;
+        // Largest i in [lo, hi) with dir*t[i] <= key.
+        let (mut a, mut b) = (lo, hi);
+        while b - a > 1 {
+            let m = (a + b) / 2;
+            if self.t[m] * self.dir <= key {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        a
+    }
+
+    /// Dense output of step `i` at `t` (value and/or derivative).
+    #[inline]
+    pub(crate) fn eval_step(
+        &self,
+        i: usize,
+        t: f64,
+        x: Option<&mut [f64]>,
+        dx: Option<&mut [f64]>,
+    ) {
+        let (d, m) = (self.dim, self.ncoef);
+        let h = self.seg_h[i];
+        let th = (t - self.t[i]) / h;
+        let c = &self.coef[i * m * d..(i + 1) * m * d];
+        if let Some(x) = x {
+            for (comp, xc) in x.iter_mut().enumerate() {
+                let mut v = c[(m - 1) * d + comp];
+                for j in (0..m - 1).rev() {
+                    v = v * th + c[j * d + comp];
+                }
+                *xc = v;
+            }
+        }
+        if let Some(dx) = dx {
+            for (comp, dc) in dx.iter_mut().enumerate() {
+                let mut v = (m - 1) as f64 * c[(m - 1) * d + comp];
+                for j in (1..m - 1).rev() {
+                    v = v * th + j as f64 * c[j * d + comp];
+                }
+                *dc = v / h;
+            }
+        }
+    }
+
+    /// Evaluate the dense output at `t` into `out` (length `dim`).
+    pub fn eval(&self, t: f64, out: &mut [f64]) -> Result<(), Error> {
+        self.check_range(t, out)?;
+        let i = self.locate(t, 0, self.n_steps());
+        self.eval_step(i, t, Some(out), None);
+        Ok(())
+    }
+
+    /// Evaluate the derivative of the dense output at `t` into `out`. At a step boundary this
+    /// is the right limit (for delay equations x′ may jump at breakpoints t0 + kτ), except at
+    /// the final time, where it is the left limit.
+    pub fn eval_derivative(&self, t: f64, out: &mut [f64]) -> Result<(), Error> {
+        self.check_range(t, out)?;
+        let i = self.locate(t, 0, self.n_steps());
+        self.eval_step(i, t, None, Some(out));
+        Ok(())
+    }
+
+    /// Sample the dense output on `n ≥ 2` uniformly spaced times from the first to the final
+    /// time (both included). Returns the times and the states.
+    pub fn sample(&self, n: usize) -> Result<(Vec<f64>, Vec<Vec<f64>>), Error> {
+        if n < 2 {
+            return Err(Error::InvalidOption {
+                field: "n",
+                value: format!("{n}"),
+                allowed: "at least 2 sample points",
+            });
+        }
+        let (a, b) = (self.t[0], self.t_final());
+        let mut ts = Vec::with_capacity(n);
+        let mut xs = Vec::with_capacity(n);
+        for k in 0..n {
+            let t = if k == n - 1 {
+                b
+            } else {
+                a + (b - a) * (k as f64 / (n - 1) as f64)
+            };
+            let mut x = vec![0.0; self.dim];
+            self.eval(t, &mut x)?;
+            ts.push(t);
+            xs.push(x);
+        }
+        Ok((ts, xs))
+    }
+}
