@@ -1,1 +1,35 @@
-//! wobble-spectrum (being built).
+//! Domain-agnostic numerics for the stability of linear (neutral) delay equations.
+//!
+//! * [`Poly`]: real polynomials — Horner evaluation, roots, Hurwitz determinants,
+//!   [`Poly::routh_hurwitz`].
+//! * [`NeutralDde`]: `x′ = A x + B x(t−τ) + C x′(t−τ)`, its characteristic matrix and
+//!   function; [`QuasiPolynomial`]: the scalar form `P(λ) + Q(λ)e^{−λτ}`.
+//! * [`Pseudospectral`]: rightmost characteristic roots by Chebyshev collocation of the
+//!   infinitesimal generator plus Newton refinement on the exact characteristic function.
+//! * [`rightmost_root`]: certified rightmost root of a scalar quasi-polynomial, fast
+//!   (count-bracketed Newton, no eigen-solver), with warm starts for sweeps.
+//! * [`count_unstable`]: the number of roots in the open right half-plane from the
+//!   argument principle on the imaginary axis — independent of every eigen-solver.
+//! * [`NeutralChain`]: the essential spectrum of the difference operator.
+//!
+//! No I/O, no printing; every fallible function returns [`SpectrumError`].
+
+mod chain;
+mod count;
+mod dense;
+mod error;
+mod neutral;
+mod poly;
+mod pseudospectral;
+mod quasi;
+mod rightmost;
+
+pub use chain::{chain_root, NeutralChain};
+pub use count::{count_right_of, count_unstable, crossing_frequencies, RootCount, MARGINAL_TOL};
+pub use error::{Result, SpectrumError};
+pub use neutral::NeutralDde;
+pub use num_complex::Complex64;
+pub use poly::{Poly, RouthHurwitz};
+pub use pseudospectral::{Pseudospectral, PseudospectralOptions, Root, Spectrum};
+pub use quasi::QuasiPolynomial;
+pub use rightmost::{rightmost_root, Rightmost};

@@ -1,0 +1,335 @@
+//! Real polynomials: evaluation, roots, Hurwitz determinants and the Routh–Hurwitz test.
+
+use crate::dense;
+use crate::error::{check_finite, Result, SpectrumError};
+use faer::Mat;
+use num_complex::Complex64;
+
+/// A real polynomial `c[0] + c[1] x + … + c[n] xⁿ`, stored with ascending coefficients and
+/// trailing (highest-order) zeros removed. The zero polynomial has no coefficients.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Poly {
+    c: Vec<f64>,
+}
+
+impl Poly {
+    /// Builds a polynomial from ascending coefficients `c[0] + c[1] x + …`.
+    ///
+    /// ## Requirements
+    /// All coefficients finite ([`SpectrumError::NonFinite`] otherwise).
+    pub fn new(ascending: impl Into<Vec<f64>>) -> Result<Self> {
+        let mut c = ascending.into();
+        check_finite("polynomial coefficient", &c)?;
+        while c.last() == Some(&0.0) {
+            c.pop();
+        }
+        Ok(Self { c })
+    }
+
+    /// The zero polynomial.
+    pub fn zero() -> Self {
+        Self { c: Vec::new() }
+    }
+
+    /// Builds the monic-times-`lead` polynomial `lead · Π (x − rᵢ)` from its roots. Complex
+    /// roots must come in conjugate pairs; the (rounding-level) imaginary parts of the
+    /// product are dropped.
+    pub fn from_roots(lead: f64, roots: &[Complex64]) -> Result<Self> {
+        check_finite("leading coefficient", &[lead])?;
+        for r in roots {
+            check_finite("root", &[r.re, r.im])?;
+        }
+        let mut c = vec![Complex64::new(lead, 0.0)];
+        for &r in roots {
+            c.push(Complex64::new(0.0, 0.0));
+            for k in (1..c.len()).rev() {
+                let prev = c[k - 1];
+                c[k] = prev - r * c[k];
+            }
+            c[0] = -r * c[0];
+        }
+        // c now holds ascending coefficients.
+        Self::new(c.iter().map(|z| z.re).collect::<Vec<_>>())
+    }
+
+    /// Ascending coefficients (empty for the zero polynomial).
+    pub fn coeffs(&self) -> &[f64] {
+        &self.c
+    }
+
+    /// Degree; the zero polynomial and nonzero constants both report 0.
+    pub fn degree(&self) -> usize {
+        self.c.len().saturating_sub(1)
+    }
+
+    /// True for the zero polynomial.
+    pub fn is_zero(&self) -> bool {
+        self.c.is_empty()
+    }
+
+    /// Leading coefficient (0 for the zero polynomial).
+    pub fn leading(&self) -> f64 {
+        self.c.last().copied().unwrap_or(0.0)
+    }
+
+    /// Coefficient of `x^k` (0 beyond the degree).
+    pub fn coeff(&self, k: usize) -> f64 {
+        self.c.get(k).copied().unwrap_or(0.0)
+    }
+
+    /// Value at a real point, by Horner's rule.
+    pub fn eval(&self, x: f64) -> f64 {
+        self.c.iter().rev().fold(0.0, |acc, &a| acc * x + a)
+    }
+
+    /// Value at a complex point, by Horner's rule.
+    pub fn eval_complex(&self, z: Complex64) -> Complex64 {
+        horner(&self.c, z)
+    }
+
+    /// Value and first derivative at a complex point, by Horner's rule (one pass).
+    pub fn eval_with_derivative(&self, z: Complex64) -> (Complex64, Complex64) {
+        horner_d(&self.c, z)
+    }
+
+    /// `Σ |c_k| |z|^k`, the natural scale for the rounding error of [`Poly::eval_complex`].
+    pub fn abs_scale(&self, r: f64) -> f64 {
+        self.c.iter().rev().fold(0.0, |acc, &a| acc * r + a.abs())
+    }
+
+    /// The derivative polynomial.
+    pub fn derivative(&self) -> Poly {
+        Poly {
+            c: self
+                .c
+                .iter()
+                .enumerate()
+                .skip(1)
+                .map(|(k, &a)| k as f64 * a)
+                .collect(),
+        }
+    }
+
+    /// The shifted polynomial `x ↦ p(x + s)` (Taylor shift by repeated synthetic division).
+    pub fn shifted(&self, s: f64) -> Poly {
+        let mut c = self.c.clone();
+        taylor_shift(&mut c, s);
+        Poly { c }
+    }
+
+    /// `p(x) · q(x)`.
+    pub fn mul(&self, other: &Poly) -> Poly {
+        if self.is_zero() || other.is_zero() {
+            return Poly::zero();
+        }
+        let mut c = vec![0.0; self.c.len() + other.c.len() - 1];
+        for (i, &a) in self.c.iter().enumerate() {
+            for (j, &b) in other.c.iter().enumerate() {
+                c[i + j] += a * b;
+            }
+        }
+        Poly { c }
+    }
+
+    /// All complex roots, with multiplicity.
+    ///
+    /// # Method
+    /// Exact zero roots are split off; degrees 1 and 2 use the closed forms (the quadratic
+    /// in its cancellation-free form). Higher degrees take the eigenvalues of the balanced
+    /// companion matrix (faer's real Schur/QR algorithm), then polish each root with up to
+    /// three Newton steps on the original coefficients, a step kept only if it lowers `|p|`.
+    ///
+    /// ## Requirements
+    /// A nonzero polynomial ([`SpectrumError::ZeroPolynomial`] otherwise). Complex roots are
+    /// returned in conjugate pairs (as the eigen-solver delivers them); order is unspecified.
+    ///
+    /// ## Reference
+    /// A. Edelman, H. Murakami, *Polynomial roots from companion matrix eigenvalues*,
+    /// Math. Comp. 64 (1995) 763–776.
+    pub fn roots(&self) -> Result<Vec<Complex64>> {
+        if self.is_zero() {
+            return Err(SpectrumError::ZeroPolynomial(
+                "roots of the zero polynomial",
+            ));
+        }
+        let zeros = self.c.iter().take_while(|&&a| a == 0.0).count();
+        let c = &self.c[zeros..];
+        let mut out = vec![Complex64::new(0.0, 0.0); zeros];
+        let n = c.len() - 1;
+        match n {
+            0 => {}
+            1 => out.push(Complex64::new(-c[0] / c[1], 0.0)),
+            2 => {
+                let (r1, r2) = quadratic_roots(c[2], c[1], c[0]);
+                out.push(r1);
+                out.push(r2);
+            }
+            _ => {
+                let lead = c[n];
+                let mut m = vec![0.0; n * n];
+                for i in 1..n {
+                    m[i * n + (i - 1)] = 1.0;
+                }
+                for (i, &ci) in c.iter().enumerate().take(n) {
+                    m[i * n + (n - 1)] = -ci / lead;
+                }
+                let ev = dense::eigenvalues(&mut m, n)?;
+                for mut r in ev {
+                    let mut f = horner(c, r).norm();
+                    for _ in 0..3 {
+                        let (p, dp) = horner_d(c, r);
+                        if dp == Complex64::new(0.0, 0.0) {
+                            break;
+                        }
+                        let cand = r - p / dp;
+                        let fc = horner(c, cand).norm();
+                        if fc.is_finite() && fc < f {
+                            r = cand;
+                            f = fc;
+                        } else {
+                            break;
+                        }
+                    }
+                    out.push(r);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The `n×n` Hurwitz matrix of `p(s) = a₀sⁿ + a₁sⁿ⁻¹ + … + aₙ` (descending
+    /// notation: `a₀` is the leading coefficient): entry `(i, j)` (1-based) is `a_{2j−i}`,
+    /// zero outside `0..=n`.
+    ///
+    /// The zero polynomial and constants give a 0×0 matrix.
+    pub fn hurwitz_matrix(&self) -> Mat<f64> {
+        let n = self.degree();
+        let a = |k: isize| -> f64 {
+            if k < 0 || k as usize > n {
+                0.0
+            } else {
+                self.coeff(n - k as usize)
+            }
+        };
+        Mat::from_fn(n, n, |i, j| a(2 * (j as isize + 1) - (i as isize + 1)))
+    }
+
+    /// The Hurwitz determinants `Δ₁, …, Δₙ` (leading principal minors of
+    /// [`Poly::hurwitz_matrix`]), each by LU with partial pivoting.
+    pub fn hurwitz_determinants(&self) -> Vec<f64> {
+        let h = self.hurwitz_matrix();
+        let n = h.nrows();
+        (1..=n)
+            .map(|k| {
+                let mut m: Vec<f64> = (0..k * k).map(|t| h[(t / k, t % k)]).collect();
+                dense::det_real(&mut m, k)
+            })
+            .collect()
+    }
+
+    /// Routh–Hurwitz verdict: are all roots in the open left half-plane?
+    ///
+    /// # Method
+    /// The polynomial is first normalised to a positive leading coefficient (negating all
+    /// coefficients does not move the roots). Then all roots satisfy `Re λ < 0` iff every
+    /// Hurwitz determinant `Δ₁ … Δₙ` is positive. No tolerance is applied: a determinant
+    /// that is zero in floating point is not positive.
+    ///
+    /// ## Requirements
+    /// A nonzero polynomial ([`SpectrumError::ZeroPolynomial`] otherwise). A nonzero constant
+    /// has no roots and is reported stable.
+    ///
+    /// ## Reference
+    /// A. Hurwitz, *Über die Bedingungen, unter welchen eine Gleichung nur Wurzeln mit
+    /// negativen reellen Theilen besitzt*, Math. Ann. 46 (1895) 273–284; F. R. Gantmacher,
+    /// *The Theory of Matrices*, vol. 2, ch. XV.
+    pub fn routh_hurwitz(&self) -> Result<RouthHurwitz> {
+        if self.is_zero() {
+            return Err(SpectrumError::ZeroPolynomial(
+                "Routh-Hurwitz of the zero polynomial",
+            ));
+        }
+        let p = if self.leading() < 0.0 {
+            Poly {
+                c: self.c.iter().map(|a| -a).collect(),
+            }
+        } else {
+            self.clone()
+        };
+        let determinants = p.hurwitz_determinants();
+        let stable = determinants.iter().all(|&d| d > 0.0);
+        Ok(RouthHurwitz {
+            determinants,
+            stable,
+        })
+    }
+}
+
+/// Result of [`Poly::routh_hurwitz`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RouthHurwitz {
+    /// `Δ₁ … Δₙ` of the sign-normalised polynomial (leading coefficient > 0).
+    pub determinants: Vec<f64>,
+    /// True iff all `Δᵢ > 0`, i.e. all roots in the open left half-plane.
+    pub stable: bool,
+}
+
+pub(crate) fn horner(c: &[f64], z: Complex64) -> Complex64 {
+    let mut acc = Complex64::new(0.0, 0.0);
+    for &a in c.iter().rev() {
+        acc = acc * z + a;
+    }
+    acc
+}
+
+pub(crate) fn horner_d(c: &[f64], z: Complex64) -> (Complex64, Complex64) {
+    let mut p = Complex64::new(0.0, 0.0);
+    let mut dp = Complex64::new(0.0, 0.0);
+    for &a in c.iter().rev() {
+        dp = dp * z + p;
+        p = p * z + a;
+    }
+    (p, dp)
+}
+
+pub(crate) fn taylor_shift(c: &mut [f64], s: f64) {
+    let n = c.len();
+    if s == 0.0 {
+        return;
+    }
+    for k in 0..n {
+        for j in (k..n - 1).rev() {
+            c[j] += s * c[j + 1];
+        }
+    }
+}
+
+/// Roots of `a x² + b x + c` with `a ≠ 0`, without cancellation.
+pub(crate) fn quadratic_roots(a: f64, b: f64, c: f64) -> (Complex64, Complex64) {
+    let disc = b * b - 4.0 * a * c;
+    if disc >= 0.0 {
+        let q = -0.5 * (b + b.signum_nonzero() * disc.sqrt());
+        if q == 0.0 {
+            return (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+        }
+        (Complex64::new(q / a, 0.0), Complex64::new(c / q, 0.0))
+    } else {
+        let re = -b / (2.0 * a);
+        let im = (-disc).sqrt() / (2.0 * a.abs());
+        (Complex64::new(re, im), Complex64::new(re, -im))
+    }
+}
+
+trait SignumNonzero {
+    fn signum_nonzero(self) -> f64;
+}
+
+impl SignumNonzero for f64 {
+    fn signum_nonzero(self) -> f64 {
+        if self < 0.0 {
+            -1.0
+        } else {
+            1.0
+        }
+    }
+}
