@@ -1,0 +1,195 @@
+//! Rendering to SVG / PNG bytes and atomic file output.
+
+use crate::canvas::{Area, Canvas};
+use crate::figure::Figure;
+use crate::render::{draw_figure, validate};
+use crate::PlotError;
+use plotters::prelude::*;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Output format for [`save`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Scalable vector graphics (text kept as text, font family "DejaVu Sans").
+    Svg,
+    /// Bitmap at the figure's pixel size, anti-aliased by 2× supersampling, tagged 300 dpi.
+    Png,
+    /// Both, side by side (`name.svg` and `name.png`).
+    Both,
+}
+
+/// Supersampling factor of the PNG renderer.
+const SS: u32 = 2;
+
+/// Render the figure as an SVG document.
+pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
+    validate(fig).map_err(PlotError::Figure)?;
+    let _ = crate::text::font();
+    let mut out = String::new();
+    {
+        let backend = SVGBackend::with_string(&mut out, (fig.width, fig.height));
+        let area = backend.into_drawing_area();
+        let mut surf = Area {
+            area: &area,
+            raster: false,
+        };
+        let mut cv = Canvas {
+            surf: &mut surf,
+            scale: 1.0,
+            clip: None,
+        };
+        draw_figure(fig, &mut cv).map_err(PlotError::Render)?;
+        area.present()
+            .map_err(|e| PlotError::Render(e.to_string()))?;
+    }
+    Ok(out)
+}
+
+/// Render the figure as PNG bytes (`width × height` pixels).
+pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
+    validate(fig).map_err(PlotError::Figure)?;
+    let _ = crate::text::font();
+    let (w, h) = (fig.width, fig.height);
+    let (bw, bh) = (w * SS, h * SS);
+    let mut buf = vec![255u8; (bw as usize) * (bh as usize) * 3];
+    {
+        let backend = BitMapBackend::with_buffer(&mut buf, (bw, bh));
+        let area = backend.into_drawing_area();
+        let mut surf = Area {
+            area: &area,
+            raster: true,
+        };
+        let mut cv = Canvas {
+            surf: &mut surf,
+            scale: SS as f64,
+            clip: None,
+        };
+        draw_figure(fig, &mut cv).map_err(PlotError::Render)?;
+        area.present()
+            .map_err(|e| PlotError::Render(e.to_string()))?;
+    }
+    // Box-filter down to the output size.
+    let (w, h) = (w as usize, h as usize);
+    let (bw, ss) = (bw as usize, SS as usize);
+    let mut small = vec![0u8; w * h * 3];
+    let n = (ss * ss) as u32;
+    for y in 0..h {
+        for x in 0..w {
+            for c in 0..3 {
+                let mut s = 0u32;
+                for dy in 0..ss {
+                    for dx in 0..ss {
+                        s += buf[((y * ss + dy) * bw + x * ss + dx) * 3 + c] as u32;
+                    }
+                }
+                small[(y * w + x) * 3 + c] = ((s + n / 2) / n) as u8;
+            }
+        }
+    }
+    let mut png_bytes = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut png_bytes, w as u32, h as u32);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_pixel_dims(Some(png::PixelDimensions {
+            xppu: 11811,
+            yppu: 11811,
+            unit: png::Unit::Meter,
+        }));
+        let mut wr = enc
+            .write_header()
+            .map_err(|e| PlotError::Render(format!("PNG encoding: {e}")))?;
+        wr.write_image_data(&small)
+            .map_err(|e| PlotError::Render(format!("PNG encoding: {e}")))?;
+    }
+    Ok(png_bytes)
+}
+
+/// Write `bytes` to `path` atomically: a temporary file in the same directory
+/// is written, flushed to disk and renamed over `path`. On failure the
+/// temporary file is removed and the error names `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let io = |source| PlotError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let name = path.file_name().ok_or_else(|| {
+        io(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "path has no file name",
+        ))
+    })?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}-{}",
+        name.to_string_lossy(),
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let result = (|| -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io(e));
+    }
+    Ok(())
+}
+
+fn with_ext(base: &Path, ext: &str) -> PathBuf {
+    let mut s = base.as_os_str().to_owned();
+    s.push(".");
+    s.push(ext);
+    PathBuf::from(s)
+}
+
+/// Render and save `fig`. `path` may carry the extension (`fig.svg`) or not
+/// (`fig`); for [`Format::Both`] a `.svg`/`.png` extension is replaced by both.
+/// Returns the paths written.
+pub fn save(
+    fig: &Figure,
+    path: impl AsRef<Path>,
+    format: Format,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let path = path.as_ref();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let base = match ext.as_deref() {
+        Some("svg") | Some("png") => path.with_extension(""),
+        _ => path.to_path_buf(),
+    };
+    let mut written = Vec::new();
+    if matches!(format, Format::Svg | Format::Both) {
+        let p = if format == Format::Svg && ext.as_deref() == Some("svg") {
+            path.to_path_buf()
+        } else {
+            with_ext(&base, "svg")
+        };
+        let svg = render_svg(fig)?;
+        write_atomic(&p, svg.as_bytes())?;
+        written.push(p);
+    }
+    if matches!(format, Format::Png | Format::Both) {
+        let p = if format == Format::Png && ext.as_deref() == Some("png") {
+            path.to_path_buf()
+        } else {
+            with_ext(&base, "png")
+        };
+        let png = render_png(fig)?;
+        write_atomic(&p, &png)?;
+        written.push(p);
+    }
+    Ok(written)
+}

@@ -1,0 +1,401 @@
+//! The embedded font, a tiny label markup, text layout and glyph rendering.
+//!
+//! # Markup
+//! Labels are plain Unicode (Greek letters, `×`, `−`, `≤` … all come from the
+//! embedded DejaVu Sans) plus:
+//! * `_x` / `_{xyz}` — subscript (`s_t`, `M_c`, `E_{err}`, `α_V`);
+//! * `^x` / `^{xyz}` — superscript (`p̃^2`, `10^{−3}`);
+//! * combining accents after a letter: U+0303 tilde (`p̃`, `d̃`, `τ̃`),
+//!   U+0307 dot (`φ̇`), U+0308 diaeresis (`φ̈`), U+0302 hat, U+0304 bar.
+//!   In PNGs the accent is placed over the letter's ink by this crate (the
+//!   glyph rasteriser does no mark positioning); in SVGs the combining
+//!   character is kept, so the viewer composes it and the text stays searchable;
+//! * `\_`, `\^`, `\{`, `\}`, `\\` — literal characters.
+
+use crate::canvas::{Canvas, DrawResult};
+use crate::color::Color;
+use ab_glyph::{point, Font, FontRef, PxScale, ScaleFont};
+use std::sync::OnceLock;
+
+/// DejaVu Sans (Bitstream Vera licence, see `fonts/LICENSE-DejaVu.txt`).
+pub(crate) static FONT_BYTES: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+/// Family name used for registration with plotters and in SVG output.
+pub(crate) const FONT_FAMILY: &str = "DejaVu Sans";
+
+/// The embedded font, parsed once. Also registers it with plotters.
+pub(crate) fn font() -> &'static FontRef<'static> {
+    static FONT: OnceLock<FontRef<'static>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        let _ = plotters::style::register_font(
+            FONT_FAMILY,
+            plotters::style::FontStyle::Normal,
+            FONT_BYTES,
+        );
+        // The bytes are compiled in and checked by the tests: parsing cannot fail.
+        FontRef::try_from_slice(FONT_BYTES).expect("embedded DejaVu Sans parses")
+    })
+}
+
+/// ab_glyph scale for an em size in pixels (CSS-like font size).
+fn px_scale(em: f64) -> PxScale {
+    let f = font();
+    let upem = f.units_per_em().unwrap_or(2048.0) as f64;
+    let h = f.height_unscaled() as f64;
+    PxScale::from((em * h / upem) as f32)
+}
+
+/// Cap height as a fraction of the em (DejaVu Sans: 1493/2048).
+pub(crate) const CAP: f64 = 0.729;
+/// Descender depth as a fraction of the em.
+pub(crate) const DESC: f64 = 0.236;
+
+const SCRIPT: f64 = 0.72;
+const SUB_DROP: f64 = 0.20;
+const SUP_RISE: f64 = 0.42;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Level {
+    Normal,
+    Sub,
+    Sup,
+}
+
+fn is_combining(c: char) -> bool {
+    ('\u{0300}'..='\u{036F}').contains(&c)
+}
+
+/// Split markup into (level, text) segments.
+fn parse(s: &str) -> Vec<(Level, String)> {
+    let chars: Vec<char> = s.chars().collect();
+    let mut out: Vec<(Level, String)> = Vec::new();
+    let push = |lvl: Level, c: char, out: &mut Vec<(Level, String)>| match out.last_mut() {
+        Some((l, t)) if *l == lvl => t.push(c),
+        _ => out.push((lvl, c.to_string())),
+    };
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c == '\\' && i + 1 < chars.len() && "_^{}\\".contains(chars[i + 1]) {
+            push(Level::Normal, chars[i + 1], &mut out);
+            i += 2;
+            continue;
+        }
+        if (c == '_' || c == '^') && i + 1 < chars.len() {
+            let lvl = if c == '_' { Level::Sub } else { Level::Sup };
+            i += 1;
+            if chars[i] == '{' {
+                let mut j = i + 1;
+                while j < chars.len() && chars[j] != '}' {
+                    if chars[j] == '\\' && j + 1 < chars.len() {
+                        j += 1;
+                    }
+                    push(lvl, chars[j], &mut out);
+                    j += 1;
+                }
+                i = j + 1;
+            } else {
+                push(lvl, chars[i], &mut out);
+                i += 1;
+                while i < chars.len() && is_combining(chars[i]) {
+                    push(lvl, chars[i], &mut out);
+                    i += 1;
+                }
+            }
+            continue;
+        }
+        push(Level::Normal, c, &mut out);
+        i += 1;
+    }
+    out
+}
+
+/// The visible text of a label with the markup removed (for tests and SVG checks).
+pub fn plain_text(markup: &str) -> String {
+    parse(markup).into_iter().map(|(_, t)| t).collect()
+}
+
+#[derive(Debug, Clone)]
+struct PlacedGlyph {
+    ch: char,
+    x: f64,
+    dy: f64,
+    size: f64,
+    accents: Vec<char>,
+}
+
+#[derive(Debug, Clone)]
+struct Run {
+    text: String,
+    x: f64,
+    dy: f64,
+    size: f64,
+}
+
+/// A laid-out label: glyph positions relative to the start of the baseline.
+#[derive(Debug, Clone)]
+pub(crate) struct TextLayout {
+    glyphs: Vec<PlacedGlyph>,
+    runs: Vec<Run>,
+    /// Advance width in pixels.
+    pub width: f64,
+    /// Whether any superscript rises above the cap height.
+    pub has_sup: bool,
+}
+
+/// Lay out `markup` at em size `size` (pixels).
+pub(crate) fn layout(markup: &str, size: f64) -> TextLayout {
+    let f = font();
+    let mut x = 0.0;
+    let mut glyphs: Vec<PlacedGlyph> = Vec::new();
+    let mut runs = Vec::new();
+    let mut has_sup = false;
+    for (lvl, text) in parse(markup) {
+        let (sz, dy) = match lvl {
+            Level::Normal => (size, 0.0),
+            Level::Sub => (size * SCRIPT, size * SUB_DROP),
+            Level::Sup => {
+                has_sup = true;
+                (size * SCRIPT, -size * SUP_RISE)
+            }
+        };
+        let sf = f.as_scaled(px_scale(sz));
+        let run_x = x;
+        let mut prev = None;
+        let mut first_in_run = true;
+        for c in text.chars() {
+            if is_combining(c) {
+                if let Some(g) = glyphs.last_mut() {
+                    if !first_in_run || lvl == Level::Normal {
+                        g.accents.push(c);
+                    }
+                }
+                continue;
+            }
+            let id = sf.glyph_id(c);
+            if let Some(p) = prev {
+                x += sf.kern(p, id) as f64;
+            }
+            glyphs.push(PlacedGlyph {
+                ch: c,
+                x,
+                dy,
+                size: sz,
+                accents: Vec::new(),
+            });
+            x += sf.h_advance(id) as f64;
+            prev = Some(id);
+            first_in_run = false;
+        }
+        // A little air after a subscript/superscript.
+        if lvl != Level::Normal {
+            x += 0.05 * size;
+        }
+        runs.push(Run {
+            text,
+            x: run_x,
+            dy,
+            size: sz,
+        });
+    }
+    TextLayout {
+        glyphs,
+        runs,
+        width: x,
+        has_sup,
+    }
+}
+
+/// Measured width of a label in pixels.
+pub(crate) fn text_width(markup: &str, size: f64) -> f64 {
+    layout(markup, size).width
+}
+
+/// Horizontal anchor of a label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum HAlign {
+    /// The point is the left end.
+    #[default]
+    Left,
+    /// The point is the middle.
+    Center,
+    /// The point is the right end.
+    Right,
+}
+
+/// Vertical anchor of a label (measured on capital letters / digits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum VAlign {
+    /// The point is at the top of the capitals.
+    Top,
+    /// The point is halfway up the capitals.
+    #[default]
+    Center,
+    /// The point is on the baseline.
+    Baseline,
+}
+
+fn accent_glyph(c: char) -> Option<char> {
+    Some(match c {
+        '\u{0303}' => '\u{02DC}',
+        '\u{0302}' => '\u{02C6}',
+        '\u{0304}' => '\u{00AF}',
+        '\u{0305}' => '\u{00AF}',
+        '\u{0307}' => '\u{02D9}',
+        '\u{0308}' => '\u{00A8}',
+        '\u{0301}' => '\u{00B4}',
+        '\u{0300}' => '`',
+        '\u{030C}' => '\u{02C7}',
+        _ => return None,
+    })
+}
+
+/// Draw a label. `(x, y)` is the anchor point in logical pixels; with
+/// `rot270` the text reads bottom-to-top and the anchors refer to the
+/// rotated text box.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn draw_text(
+    cv: &mut Canvas<'_>,
+    markup: &str,
+    x: f64,
+    y: f64,
+    size: f64,
+    color: Color,
+    h: HAlign,
+    v: VAlign,
+    rot270: bool,
+) -> DrawResult {
+    if markup.is_empty() || !x.is_finite() || !y.is_finite() {
+        return Ok(());
+    }
+    let lay = layout(markup, size);
+    // Local frame: u along the text, v downwards; baseline at v = 0.
+    let u0 = match h {
+        HAlign::Left => 0.0,
+        HAlign::Center => -0.5 * lay.width,
+        HAlign::Right => -lay.width,
+    };
+    let v0 = match v {
+        VAlign::Top => CAP * size,
+        VAlign::Center => 0.5 * CAP * size,
+        VAlign::Baseline => 0.0,
+    };
+    // Local (u, v) relative to the baseline start → logical point.
+    let map = |u: f64, vv: f64| -> (f64, f64) {
+        let (lu, lv) = (u0 + u, v0 + vv);
+        if rot270 {
+            (x + lv, y - lu)
+        } else {
+            (x + lu, y + lv)
+        }
+    };
+    if !cv.is_raster() {
+        for r in &lay.runs {
+            // SVG: top of the em box is 0.76 em above the baseline (plotters' dy).
+            let p = map(r.x, r.dy - 0.76 * r.size);
+            cv.text_run(&r.text, p, r.size, color, rot270)?;
+        }
+        return Ok(());
+    }
+    let s = cv.scale;
+    let f = font();
+    // Device-space origin of the local frame (integer, so 90° rotation maps
+    // pixel grids exactly).
+    let (ox, oy) = map(0.0, 0.0);
+    let (ox, oy) = ((ox * s).round() as i32, (oy * s).round() as i32);
+    let lu0 = u0 * s;
+    let lv0 = v0 * s;
+    let plot = |cv: &mut Canvas<'_>, lx: i32, ly: i32, cov: f32| -> DrawResult {
+        if cov <= 0.0 {
+            return Ok(());
+        }
+        let p = if rot270 {
+            (ox + ly, oy - lx)
+        } else {
+            (ox + lx, oy + ly)
+        };
+        let a = (cov.min(1.0) as f64) * color.a;
+        cv.pixel_dev(p, color.with_alpha(a))
+    };
+    for g in &lay.glyphs {
+        let scale = px_scale(g.size * s);
+        let pos = point((lu0 + g.x * s) as f32, (lv0 + g.dy * s) as f32);
+        let glyph = f.glyph_id(g.ch).with_scale_and_position(scale, pos);
+        let Some(og) = f.outline_glyph(glyph) else {
+            continue;
+        };
+        let b = og.px_bounds();
+        let mut buf = Vec::new();
+        og.draw(|gx, gy, c| buf.push((gx as i32, gy as i32, c)));
+        for (gx, gy, c) in buf {
+            plot(cv, b.min.x as i32 + gx, b.min.y as i32 + gy, c)?;
+        }
+        // Accents stacked over the ink of the base glyph.
+        let mut top = b.min.y as f64;
+        let cx = 0.5 * (b.min.x + b.max.x) as f64;
+        for a in &g.accents {
+            let Some(ac) = accent_glyph(*a) else { continue };
+            let probe = f
+                .glyph_id(ac)
+                .with_scale_and_position(scale, point(0.0, 0.0));
+            let Some(po) = f.outline_glyph(probe) else {
+                continue;
+            };
+            let pb = po.px_bounds();
+            let gap = 0.07 * g.size * s;
+            let dx = cx - 0.5 * (pb.min.x + pb.max.x) as f64;
+            let dy = top - gap - pb.max.y as f64;
+            let glyph = f
+                .glyph_id(ac)
+                .with_scale_and_position(scale, point(dx as f32, dy as f32));
+            let Some(ao) = f.outline_glyph(glyph) else {
+                continue;
+            };
+            let ab = ao.px_bounds();
+            let mut buf = Vec::new();
+            ao.draw(|gx, gy, c| buf.push((gx as i32, gy as i32, c)));
+            for (gx, gy, c) in buf {
+                plot(cv, ab.min.x as i32 + gx, ab.min.y as i32 + gy, c)?;
+            }
+            top = ab.min.y as f64;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn markup_parses() {
+        assert_eq!(
+            parse("s_t"),
+            vec![(Level::Normal, "s".into()), (Level::Sub, "t".into())]
+        );
+        assert_eq!(
+            parse("E_{err} (J)"),
+            vec![
+                (Level::Normal, "E".into()),
+                (Level::Sub, "err".into()),
+                (Level::Normal, " (J)".into())
+            ]
+        );
+        assert_eq!(plain_text("a\\_b^2"), "a_b2");
+        assert_eq!(plain_text("τ\u{303}_c"), "τ\u{303}c");
+    }
+
+    #[test]
+    fn font_has_thesis_glyphs() {
+        let f = font();
+        for c in "φψστωκζθαβΔΩλμ×−≤≥±°·˜˙¨₀₁₂ᵗ⁻¹²³".chars()
+        {
+            assert_ne!(f.glyph_id(c).0, 0, "missing glyph for {c:?}");
+        }
+    }
+
+    #[test]
+    fn widths_grow() {
+        assert!(text_width("φ(t) (rad)", 20.0) > text_width("φ", 20.0));
+        assert!(text_width("", 20.0) == 0.0);
+    }
+}
