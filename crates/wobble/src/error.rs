@@ -1,0 +1,93 @@
+//! Typed errors of the library. Every message names the field, the value and what is
+//! allowed, so a command-line front end can print it on one line.
+
+use thiserror::Error;
+
+/// An invalid parameter, parameter file or parameter override.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ParamError {
+    /// A number that must be finite is NaN or infinite.
+    #[error("{field} = {value}: must be a finite number")]
+    NotFinite { field: String, value: f64 },
+    /// A number outside its allowed range.
+    #[error("{field} = {value}: {allowed}")]
+    OutOfRange {
+        field: String,
+        value: f64,
+        allowed: String,
+    },
+    /// A key that is not a parameter.
+    #[error("unknown key `{key}`{}{}", at_line(*line), suggestion_text(suggestion))]
+    UnknownKey {
+        key: String,
+        suggestion: Option<String>,
+        line: Option<usize>,
+    },
+    /// A value of the wrong type (e.g. a string where a number is needed).
+    #[error("{field}: expected {expected}, found {found}{}", at_line(*line))]
+    WrongType {
+        field: String,
+        expected: String,
+        found: String,
+        line: Option<usize>,
+    },
+    /// A TOML syntax error.
+    #[error("TOML syntax error at line {line}, column {column}: {message}")]
+    Syntax {
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    /// A `--set` argument that is not `KEY=VALUE`.
+    #[error("--set {arg}: expected KEY=VALUE, e.g. --set V=3.5")]
+    BadOverride { arg: String },
+    /// A case name that is not a built-in preset.
+    #[error("unknown case `{name}`; the built-in cases are: {valid}")]
+    UnknownCase { name: String, valid: String },
+    /// A model name that is not known.
+    #[error("unknown model `{name}`; the models are: {valid}")]
+    UnknownModel { name: String, valid: String },
+}
+
+fn at_line(line: Option<usize>) -> String {
+    match line {
+        Some(l) => format!(" (line {l})"),
+        None => String::new(),
+    }
+}
+
+fn suggestion_text(s: &Option<String>) -> String {
+    match s {
+        Some(k) => format!("; did you mean `{k}`?"),
+        None => String::new(),
+    }
+}
+
+/// A right-hand side that cannot be evaluated at the given state.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ModelError {
+    /// The implicit equation of the PD skater (3.3.5a) is singular: B(φ, σ) of (3.3.6) is zero,
+    /// so σ̇ is not determined.
+    #[error(
+        "the PD model is singular at φ = {phi}, σ = {sigma}: B(φ, σ) of (3.3.6) = {b:e} \
+         (1 + d̃·cos φ/(1 + m_c²) must not vanish; d̃ = {d_tilde})"
+    )]
+    SingularPd {
+        phi: f64,
+        sigma: f64,
+        b: f64,
+        d_tilde: f64,
+    },
+    /// The self-balancing model's mass matrix B(φ) of (2.1.37b) vanishes.
+    #[error("the self-balancing model is singular at φ = {phi}: B(φ) of (2.1.37b) = {b:e}")]
+    SingularSelfBalancing { phi: f64, b: f64 },
+    /// A delayed model was evaluated without the state at t − τ.
+    #[error("the delayed model needs the state and its derivative at t − τ")]
+    MissingLag,
+    /// A model that needs a positive spring stiffness got another.
+    #[error("s_t = {s_t}: the controlled models need s_t > 0 (m_c = M_c/s_t, eq. 3.1.14)")]
+    NeedsSpring { s_t: f64 },
+    /// A state or control value that is not finite.
+    #[error("{what} is not finite at t = {t}")]
+    NotFinite { what: String, t: f64 },
+}

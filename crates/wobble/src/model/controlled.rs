@@ -1,0 +1,273 @@
+//! The nearly self-balancing board (§2.2) and the controlled board (§3.1–3.4).
+
+use super::{Coeffs, EquationsOfMotion, Lag, ModelKind, Outputs};
+use crate::error::ModelError;
+use crate::params::Params;
+use std::sync::Arc;
+
+/// Planar kinematics shared by the constant-speed models: Ẋ, Ẏ, ψ̇ of (2.2.9c–e) and
+/// (3.1.18c–e), with the board tilt β (= φ in §2.2). The erratum of (2.2.9d)/(3.2.3d),
+/// `Ẏ/h = α_V(sin ψ − θ_a sin β cos ψ)`, is applied.
+#[inline]
+fn planar(c: &Coeffs, beta: f64, psi: f64, dx: &mut [f64]) {
+    let sb = beta.sin();
+    let (sp, cp) = psi.sin_cos();
+    dx[2] = c.V * (cp + c.theta_a * sb * sp);
+    dx[3] = c.V * (sp - c.theta_a * sb * cp);
+    dx[4] = -c.alpha_V * c.theta_h * sb;
+}
+
+/// The nearly self-balancing board (2.2.9): constant longitudinal speed V, no control.
+/// State (σ, φ, X, Y, ψ).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConstantSpeed {
+    pub(crate) c: Coeffs,
+}
+
+impl ConstantSpeed {
+    /// The model at validated parameters.
+    pub fn new(params: &Params) -> Self {
+        ConstantSpeed {
+            c: Coeffs::new(params),
+        }
+    }
+
+    /// σ̇ of (2.2.9a).
+    #[inline]
+    pub fn sigma_dot(&self, phi: f64, sigma: f64) -> f64 {
+        let c = &self.c;
+        let (s, co) = phi.sin_cos();
+        c.alpha_g2 * s - c.alpha_st2 * c.spring.torque(phi)
+            + 0.5 * c.alpha_V * c.alpha_V * c.theta_h * (c.theta_h * s * s - 1.0) * 2.0 * s * co
+            - c.alpha_V * c.theta_a * co * co * sigma
+    }
+}
+
+impl EquationsOfMotion for ConstantSpeed {
+    fn kind(&self) -> ModelKind {
+        ModelKind::ConstantSpeed
+    }
+
+    #[inline]
+    fn rhs(
+        &self,
+        _t: f64,
+        x: &[f64],
+        _lag: Option<Lag<'_>>,
+        dx: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let (sigma, phi, psi) = (x[0], x[1], x[4]);
+        dx[0] = self.sigma_dot(phi, sigma);
+        dx[1] = sigma;
+        planar(&self.c, phi, psi, dx);
+        Ok(())
+    }
+
+    fn outputs(&self, _t: f64, x: &[f64], _lag: Option<Lag<'_>>) -> Outputs {
+        Outputs {
+            beta: x[1],
+            m_c: self.c.s_t * self.c.spring.torque(x[1]),
+        }
+    }
+
+    fn initial_state(&self, p: &Params) -> Vec<f64> {
+        let i = &p.initial;
+        vec![i.sigma, i.phi, i.X, i.Y, i.psi]
+    }
+}
+
+/// A prescribed control torque: t ↦ (M_c(t) [N m], Ṁ_c(t) [N m/s]).
+pub type TorqueFn = Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync>;
+
+/// How the skater produces the control torque M_c between himself and the board.
+#[derive(Clone)]
+pub enum Controller {
+    /// Rigid connection β = φ, m_c = S(φ) (3.2.1)–(3.2.2): reproduces (2.2.9).
+    Rigid,
+    /// PD control M_c = P φ + D φ̇ (3.3.1).
+    Pd,
+    /// Delayed PD control M_c = P φ(t − τ) + D φ̇(t − τ) (3.4.1).
+    DelayedPd,
+    /// Any M_c(t), given with its derivative.
+    Prescribed(TorqueFn),
+}
+
+impl std::fmt::Debug for Controller {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Controller::Rigid => "Rigid",
+            Controller::Pd => "Pd",
+            Controller::DelayedPd => "DelayedPd",
+            Controller::Prescribed(_) => "Prescribed(..)",
+        })
+    }
+}
+
+/// The controlled board (3.1.18) with a skater torque given by a [`Controller`].
+/// State (σ, φ, X, Y, ψ).
+///
+/// All controllers share the form σ̇ = F₀(φ, β, m_c) + F₁(φ, β) ν of (3.1.18a), where
+/// β = S⁻¹(m_c) is the board tilt (3.1.16), ν = β̇ (3.1.17),
+/// F₀ = −α_V² θ_h cos φ sin β + ½ α_V² θ_h² sin 2φ sin² β + α_g² sin φ − α_st² m_c and
+/// F₁ = −α_V θ_a cos φ cos β. For the PD skater ν contains σ̇ itself, and (3.3.5)–(3.3.7)
+/// is this linear equation solved for σ̇; for the delayed skater ν contains σ̇(t − τ),
+/// which makes (3.4.3) a neutral equation.
+#[derive(Debug, Clone)]
+pub struct Controlled {
+    pub(crate) c: Coeffs,
+    /// p = P/s_t (3.3.3).
+    pub(crate) p: f64,
+    /// d = D/s_t (3.3.3).
+    pub(crate) d: f64,
+    pub(crate) tau: f64,
+    pub(crate) controller: Controller,
+}
+
+impl Controlled {
+    /// The controlled board at validated parameters; needs s_t > 0 (m_c = M_c/s_t).
+    pub fn new(params: &Params, controller: Controller) -> Result<Self, ModelError> {
+        if params.s_t <= 0.0 {
+            return Err(ModelError::NeedsSpring { s_t: params.s_t });
+        }
+        Ok(Controlled {
+            c: Coeffs::new(params),
+            p: params.P / params.s_t,
+            d: params.D / params.s_t,
+            tau: params.tau,
+            controller,
+        })
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    /// F₀ and F₁ of σ̇ = F₀ + F₁ ν (3.1.18a) at skater tilt φ and control m_c.
+    #[inline]
+    fn f0_f1(&self, phi: f64, m_c: f64) -> (f64, f64, f64) {
+        let c = &self.c;
+        let beta = c.spring.tilt(m_c);
+        let (sb, cb) = beta.sin_cos();
+        let (s, co) = phi.sin_cos();
+        let av2 = c.alpha_V * c.alpha_V;
+        let f0 = -av2 * c.theta_h * co * sb
+            + 0.5 * av2 * c.theta_h * c.theta_h * 2.0 * s * co * sb * sb
+            + c.alpha_g2 * s
+            - c.alpha_st2 * m_c;
+        let f1 = -c.alpha_V * c.theta_a * co * cb;
+        (f0, f1, beta)
+    }
+
+    /// The dimensionless control torque m_c = M_c/s_t (3.1.14) and its rate (3.1.17)'s
+    /// ṁ_c, for the explicit controllers; `None` for the PD controller, whose ṁ_c needs σ̇.
+    fn m_c(
+        &self,
+        t: f64,
+        x: &[f64],
+        lag: Option<Lag<'_>>,
+    ) -> Result<(f64, Option<f64>), ModelError> {
+        let (sigma, phi) = (x[0], x[1]);
+        Ok(match &self.controller {
+            Controller::Rigid => {
+                let m = self.c.spring.torque(phi);
+                // ν = σ exactly; ṁ_c = S′(φ) σ
+                let dm = match self.c.spring {
+                    crate::params::SpringLaw::Sinh => phi.cosh() * sigma,
+                    crate::params::SpringLaw::Linear => sigma,
+                };
+                (m, Some(dm))
+            }
+            Controller::Pd => (self.p * phi + self.d * sigma, None),
+            Controller::DelayedPd => {
+                let lag = lag.ok_or(ModelError::MissingLag)?;
+                let (sig_t, phi_t, dsig_t) = (lag.x[0], lag.x[1], lag.dx[0]);
+                (
+                    self.p * phi_t + self.d * sig_t,
+                    Some(self.p * sig_t + self.d * dsig_t),
+                )
+            }
+            Controller::Prescribed(f) => {
+                let (mc, dmc) = f(t);
+                if !mc.is_finite() || !dmc.is_finite() {
+                    return Err(ModelError::NotFinite {
+                        what: "the prescribed control torque".into(),
+                        t,
+                    });
+                }
+                (mc / self.c.s_t, Some(dmc / self.c.s_t))
+            }
+        })
+    }
+
+    /// B(φ, σ) of (3.3.6), the coefficient of σ̇ in the PD skater's implicit equation.
+    pub fn pd_b(&self, phi: f64, sigma: f64) -> f64 {
+        let m = self.p * phi + self.d * sigma;
+        let (_, f1, _) = self.f0_f1(phi, m);
+        1.0 - f1 * self.c.spring.tilt_derivative(m) * self.d
+    }
+}
+
+impl EquationsOfMotion for Controlled {
+    fn kind(&self) -> ModelKind {
+        match self.controller {
+            Controller::Rigid | Controller::Prescribed(_) => ModelKind::Rigid,
+            Controller::Pd => ModelKind::Pd,
+            Controller::DelayedPd => ModelKind::DelayedPd,
+        }
+    }
+
+    fn delay(&self) -> f64 {
+        match self.controller {
+            Controller::DelayedPd => self.tau,
+            _ => 0.0,
+        }
+    }
+
+    #[inline]
+    fn rhs(
+        &self,
+        t: f64,
+        x: &[f64],
+        lag: Option<Lag<'_>>,
+        dx: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let (sigma, phi, psi) = (x[0], x[1], x[4]);
+        let (m, dm) = self.m_c(t, x, lag)?;
+        let (f0, f1, beta) = self.f0_f1(phi, m);
+        let dtilt = self.c.spring.tilt_derivative(m);
+        dx[0] = match dm {
+            // ν = dβ/dm · ṁ_c
+            Some(dm) => f0 + f1 * dtilt * dm,
+            // PD (3.3.5a): σ̇ = A_σ/B with ν = dβ/dm (p σ + d σ̇)
+            None => {
+                let b = 1.0 - f1 * dtilt * self.d;
+                if b.abs() < 1e-12 {
+                    return Err(ModelError::SingularPd {
+                        phi,
+                        sigma,
+                        b,
+                        d_tilde: self.c.alpha_V * self.c.theta_a * self.d,
+                    });
+                }
+                (f0 + f1 * dtilt * self.p * sigma) / b
+            }
+        };
+        dx[1] = sigma;
+        planar(&self.c, beta, psi, dx);
+        Ok(())
+    }
+
+    fn outputs(&self, t: f64, x: &[f64], lag: Option<Lag<'_>>) -> Outputs {
+        let m = self.m_c(t, x, lag).map(|(m, _)| m).unwrap_or(f64::NAN);
+        Outputs {
+            beta: self.c.spring.tilt(m),
+            m_c: self.c.s_t * m,
+        }
+    }
+
+    fn initial_state(&self, p: &Params) -> Vec<f64> {
+        let i = &p.initial;
+        vec![i.sigma, i.phi, i.X, i.Y, i.psi]
+    }
+}

@@ -1,0 +1,232 @@
+//! The equations of motion of every model of the thesis, behind one trait.
+//!
+//! | model | equations | state |
+//! |---|---|---|
+//! | [`SelfBalancing`] (`self-balancing`) | (2.1.38) with (2.1.37), errata applied | (ρ̃, σ, φ, X, Y, ψ) |
+//! | [`ConstantSpeed`] (`constant-speed`) | (2.2.9), errata applied | (σ, φ, X, Y, ψ) |
+//! | [`Controlled`] with [`Controller::Rigid`] (`rigid`) | (3.1.18) with m_c = S(φ) (3.2.2) | (σ, φ, X, Y, ψ) |
+//! | [`Controlled`] with [`Controller::Pd`] (`pd`) | (3.3.5)–(3.3.7) | (σ, φ, X, Y, ψ) |
+//! | [`Controlled`] with [`Controller::DelayedPd`] (`delayed-pd`) | (3.4.3), neutral | (σ, φ, X, Y, ψ) |
+//! | [`Controlled`] with [`Controller::Prescribed`] | (3.1.18) with any M_c(t) | (σ, φ, X, Y, ψ) |
+//!
+//! Every closed form here is checked against a first-principles Appell–Gibbs derivation
+//! in [`crate::mechanics`] (tests in `tests/equations_of_motion.rs`).
+
+mod controlled;
+mod self_balancing;
+
+pub use controlled::{ConstantSpeed, Controlled, Controller, TorqueFn};
+pub use self_balancing::SelfBalancing;
+
+use crate::error::{ModelError, ParamError};
+use crate::groups::Groups;
+use crate::params::{Params, SpringLaw};
+use serde::{Deserialize, Serialize};
+
+/// The models of the thesis, by their command-line names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelKind {
+    /// The totally self-balancing board, §2.1.
+    SelfBalancing,
+    /// The nearly self-balancing board (constant speed), §2.2.
+    ConstantSpeed,
+    /// The controlled board with a rigid skater–board connection, §3.2.
+    Rigid,
+    /// The PD-controlled board, §3.3.
+    Pd,
+    /// The PD-controlled board with reflex delay τ, §3.4.
+    DelayedPd,
+}
+
+impl ModelKind {
+    /// All models, in the order of the thesis.
+    pub const ALL: [ModelKind; 5] = [
+        ModelKind::SelfBalancing,
+        ModelKind::ConstantSpeed,
+        ModelKind::Rigid,
+        ModelKind::Pd,
+        ModelKind::DelayedPd,
+    ];
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::SelfBalancing => "self-balancing",
+            ModelKind::ConstantSpeed => "constant-speed",
+            ModelKind::Rigid => "rigid",
+            ModelKind::Pd => "pd",
+            ModelKind::DelayedPd => "delayed-pd",
+        }
+    }
+
+    /// Parse a command-line name.
+    pub fn parse(name: &str) -> Result<Self, ParamError> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == name)
+            .ok_or_else(|| ParamError::UnknownModel {
+                name: name.to_string(),
+                valid: Self::ALL.map(|k| k.name()).join(", "),
+            })
+    }
+
+    /// Names of the state components, in order.
+    pub fn state_names(self) -> &'static [&'static str] {
+        match self {
+            ModelKind::SelfBalancing => &["rho_tilde", "sigma", "phi", "X", "Y", "psi"],
+            _ => &["sigma", "phi", "X", "Y", "psi"],
+        }
+    }
+
+    /// Whether the model has a delay (a neutral DDE).
+    pub fn is_delayed(self) -> bool {
+        self == ModelKind::DelayedPd
+    }
+
+    /// Build the model for validated parameters.
+    pub fn build(self, params: &Params) -> Result<AnyModel, ModelError> {
+        Ok(match self {
+            ModelKind::SelfBalancing => AnyModel::SelfBalancing(SelfBalancing::new(params)),
+            ModelKind::ConstantSpeed => AnyModel::ConstantSpeed(ConstantSpeed::new(params)),
+            ModelKind::Rigid => AnyModel::Controlled(Controlled::new(params, Controller::Rigid)?),
+            ModelKind::Pd => AnyModel::Controlled(Controlled::new(params, Controller::Pd)?),
+            ModelKind::DelayedPd => {
+                AnyModel::Controlled(Controlled::new(params, Controller::DelayedPd)?)
+            }
+        })
+    }
+}
+
+impl std::fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The state and its time derivative at t − τ, for delayed models.
+#[derive(Debug, Clone, Copy)]
+pub struct Lag<'a> {
+    /// x(t − τ).
+    pub x: &'a [f64],
+    /// x′(t − τ).
+    pub dx: &'a [f64],
+}
+
+/// Quantities the thesis plots besides the state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outputs {
+    /// Board tilt β [rad] (3.1.16); equal to φ in the self-balancing models.
+    pub beta: f64,
+    /// Control torque M_c [N m] (3.1.9); for the self-balancing models the spring torque
+    /// s_t S(φ) that a rigid connection transmits (3.2.2).
+    pub m_c: f64,
+}
+
+/// Right-hand sides of the equations of motion.
+pub trait EquationsOfMotion {
+    /// Which model this is.
+    fn kind(&self) -> ModelKind;
+    /// Dimension of the state.
+    fn dim(&self) -> usize {
+        self.kind().state_names().len()
+    }
+    /// Delay τ [s]; 0 for models without delay.
+    fn delay(&self) -> f64 {
+        0.0
+    }
+    /// dx/dt at time t. Delayed models need `lag`; the others ignore it.
+    fn rhs(
+        &self,
+        t: f64,
+        x: &[f64],
+        lag: Option<Lag<'_>>,
+        dx: &mut [f64],
+    ) -> Result<(), ModelError>;
+    /// Board tilt and control torque at time t.
+    fn outputs(&self, t: f64, x: &[f64], lag: Option<Lag<'_>>) -> Outputs;
+    /// The initial state from the parameters' initial conditions.
+    fn initial_state(&self, params: &Params) -> Vec<f64>;
+}
+
+/// Coefficients shared by all models, precomputed from the parameters.
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Coeffs {
+    pub h: f64,
+    pub V: f64,
+    pub s_t: f64,
+    pub alpha_g2: f64,
+    pub alpha_st2: f64,
+    pub alpha_V: f64,
+    pub theta_h: f64,
+    pub theta_a: f64,
+    pub spring: SpringLaw,
+}
+
+impl Coeffs {
+    pub fn new(p: &Params) -> Self {
+        let g = Groups::new(p);
+        Coeffs {
+            h: p.h,
+            V: p.V,
+            s_t: p.s_t,
+            alpha_g2: g.alpha_g * g.alpha_g,
+            alpha_st2: g.alpha_st * g.alpha_st,
+            alpha_V: g.alpha_V,
+            theta_h: g.theta_h,
+            theta_a: g.theta_a,
+            spring: p.spring,
+        }
+    }
+}
+
+/// Any of the thesis's models, for code that picks the model at run time.
+#[derive(Debug, Clone)]
+pub enum AnyModel {
+    /// §2.1.
+    SelfBalancing(SelfBalancing),
+    /// §2.2.
+    ConstantSpeed(ConstantSpeed),
+    /// §3.1–3.4.
+    Controlled(Controlled),
+}
+
+impl AnyModel {
+    fn inner(&self) -> &dyn EquationsOfMotion {
+        match self {
+            AnyModel::SelfBalancing(m) => m,
+            AnyModel::ConstantSpeed(m) => m,
+            AnyModel::Controlled(m) => m,
+        }
+    }
+}
+
+impl EquationsOfMotion for AnyModel {
+    fn kind(&self) -> ModelKind {
+        self.inner().kind()
+    }
+    fn delay(&self) -> f64 {
+        self.inner().delay()
+    }
+    #[inline]
+    fn rhs(
+        &self,
+        t: f64,
+        x: &[f64],
+        lag: Option<Lag<'_>>,
+        dx: &mut [f64],
+    ) -> Result<(), ModelError> {
+        match self {
+            AnyModel::SelfBalancing(m) => m.rhs(t, x, lag, dx),
+            AnyModel::ConstantSpeed(m) => m.rhs(t, x, lag, dx),
+            AnyModel::Controlled(m) => m.rhs(t, x, lag, dx),
+        }
+    }
+    fn outputs(&self, t: f64, x: &[f64], lag: Option<Lag<'_>>) -> Outputs {
+        self.inner().outputs(t, x, lag)
+    }
+    fn initial_state(&self, params: &Params) -> Vec<f64> {
+        self.inner().initial_state(params)
+    }
+}

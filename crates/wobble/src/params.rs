@@ -1,0 +1,570 @@
+//! Parameters of the skater and the board, their sources and their validation.
+//!
+//! One [`Params`] holds every symbol of the thesis (Table 2.1 and the appendix tables):
+//! `h, m, g, l, kappa_deg, a, s_t, V, P, D, tau`, the spring law, and the initial
+//! conditions `rho, sigma, phi, X, Y, psi`. Parameters are validated once, here, at the
+//! edge; every later stage trusts them.
+//!
+//! Sources are applied in this order, each overriding the one before: the built-in
+//! defaults, a case (`--case NAME`, see [`crate::cases`]), a TOML file (`--params FILE`,
+//! [`Params::apply_toml`]), and `KEY=VALUE` overrides (`--set`, [`Params::apply_override`]).
+#![allow(non_snake_case)]
+
+use crate::error::ParamError;
+use serde::{Deserialize, Serialize};
+
+/// The constitutive law of the torsion spring that models the rubber bushings.
+///
+/// The thesis transcription uses `s_t sinh(tilt)` throughout (2.1.30), with `arcsinh` in
+/// (3.1.16) and `cosh` in the energies; the linear law `s_t · tilt` is offered as an
+/// alternative. Both have the same linearisation, so no linear result depends on the choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SpringLaw {
+    /// Torque `s_t sinh β` (as transcribed).
+    #[default]
+    Sinh,
+    /// Torque `s_t β`.
+    Linear,
+}
+
+impl SpringLaw {
+    /// Spring torque per unit stiffness, S(β).
+    #[inline]
+    pub fn torque(self, beta: f64) -> f64 {
+        match self {
+            SpringLaw::Sinh => beta.sinh(),
+            SpringLaw::Linear => beta,
+        }
+    }
+    /// Inverse of [`SpringLaw::torque`]: the tilt β with S(β) = m_c (3.1.16).
+    #[inline]
+    pub fn tilt(self, m_c: f64) -> f64 {
+        match self {
+            SpringLaw::Sinh => m_c.asinh(),
+            SpringLaw::Linear => m_c,
+        }
+    }
+    /// dβ/dm_c, the derivative of [`SpringLaw::tilt`] (3.1.17).
+    #[inline]
+    pub fn tilt_derivative(self, m_c: f64) -> f64 {
+        match self {
+            SpringLaw::Sinh => 1.0 / (1.0 + m_c * m_c).sqrt(),
+            SpringLaw::Linear => 1.0,
+        }
+    }
+    /// Spring potential per unit stiffness, with ∂/∂β = S(β): `cosh β` as in (2.2.16), or
+    /// `1 + β²/2` for the linear law (the same value and curvature at β = 0).
+    #[inline]
+    pub fn potential(self, beta: f64) -> f64 {
+        match self {
+            SpringLaw::Sinh => beta.cosh(),
+            SpringLaw::Linear => 1.0 + 0.5 * beta * beta,
+        }
+    }
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpringLaw::Sinh => "sinh",
+            SpringLaw::Linear => "linear",
+        }
+    }
+}
+
+/// Initial conditions, as in the appendix tables (A.1–E.4).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Initial {
+    /// ρ(0), longitudinal speed of S [m/s] (self-balancing model only). `None`: equal to `V`.
+    pub rho: Option<f64>,
+    /// σ(0) = φ̇(0), angular velocity of the skater [rad/s].
+    pub sigma: f64,
+    /// φ(0), tilt of the skater [rad].
+    pub phi: f64,
+    /// X(0), position of S [m].
+    pub X: f64,
+    /// Y(0), position of S [m].
+    pub Y: f64,
+    /// ψ(0), heading of the board [rad].
+    pub psi: f64,
+}
+
+impl Default for Initial {
+    fn default() -> Self {
+        Initial {
+            rho: None,
+            sigma: 0.1,
+            phi: 0.0,
+            X: 0.0,
+            Y: 0.0,
+            psi: 0.0,
+        }
+    }
+}
+
+/// Every parameter of the skater, the board and the control, in SI units.
+///
+/// Defaults: Table 2.1 (h = 0.85 m, m = 75 kg, g = 9.81 m/s², l = 0.3937 m, κ = 63°);
+/// s_t, a and τ of Table 3.2 (100 N m, 0.05 m, 0.294 s); V, P and D of Table E.1
+/// (2 m/s, 50 N m, 20 N m s); the initial conditions σ(0) = 0.1 rad/s, the rest zero.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    /// Half height of the skater: distance of the mass point C from S [m].
+    pub h: f64,
+    /// Mass of the skater [kg].
+    pub m: f64,
+    /// Gravitational acceleration [m/s²].
+    pub g: f64,
+    /// Half length of the board [m].
+    pub l: f64,
+    /// Kingpin angle κ of the trucks [degrees].
+    pub kappa_deg: f64,
+    /// Eccentricity of the skater: S lies `a` ahead of the board's centre [m].
+    pub a: f64,
+    /// Torsional stiffness of the suspension [N m/rad].
+    pub s_t: f64,
+    /// Longitudinal speed [m/s].
+    pub V: f64,
+    /// Proportional gain of the skater [N m/rad] (3.3.1).
+    pub P: f64,
+    /// Derivative gain of the skater [N m s/rad] (3.3.1).
+    pub D: f64,
+    /// Reflex delay of the skater [s] (3.4.1).
+    pub tau: f64,
+    /// Spring law.
+    pub spring: SpringLaw,
+    /// Initial conditions.
+    pub initial: Initial,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            h: 0.85,
+            m: 75.0,
+            g: 9.81,
+            l: 0.3937,
+            kappa_deg: 63.0,
+            a: 0.05,
+            s_t: 100.0,
+            V: 2.0,
+            P: 50.0,
+            D: 20.0,
+            tau: 0.294,
+            spring: SpringLaw::Sinh,
+            initial: Initial::default(),
+        }
+    }
+}
+
+/// The top-level numeric keys, in the order of the thesis's tables.
+pub const KEYS: [&str; 11] = [
+    "h",
+    "m",
+    "g",
+    "l",
+    "kappa_deg",
+    "a",
+    "s_t",
+    "V",
+    "P",
+    "D",
+    "tau",
+];
+/// The keys of the `[initial]` table.
+pub const INITIAL_KEYS: [&str; 6] = ["rho", "sigma", "phi", "X", "Y", "psi"];
+
+impl Params {
+    /// tan κ.
+    #[inline]
+    pub fn tan_kappa(&self) -> f64 {
+        self.kappa_deg.to_radians().tan()
+    }
+
+    /// The initial longitudinal speed ρ(0): `initial.rho`, or `V` when not given.
+    pub fn rho0(&self) -> f64 {
+        self.initial.rho.unwrap_or(self.V)
+    }
+
+    /// A mutable reference to the numeric field of a key (`V`, `initial.sigma`, …).
+    fn field_mut(&mut self, key: &str) -> Option<&mut f64> {
+        Some(match key {
+            "h" => &mut self.h,
+            "m" => &mut self.m,
+            "g" => &mut self.g,
+            "l" => &mut self.l,
+            "kappa_deg" => &mut self.kappa_deg,
+            "a" => &mut self.a,
+            "s_t" => &mut self.s_t,
+            "V" => &mut self.V,
+            "P" => &mut self.P,
+            "D" => &mut self.D,
+            "tau" => &mut self.tau,
+            "initial.sigma" | "sigma" => &mut self.initial.sigma,
+            "initial.phi" | "phi" => &mut self.initial.phi,
+            "initial.X" | "X" => &mut self.initial.X,
+            "initial.Y" | "Y" => &mut self.initial.Y,
+            "initial.psi" | "psi" => &mut self.initial.psi,
+            _ => return None,
+        })
+    }
+
+    /// The value of a numeric key, as accepted by [`Params::set`].
+    pub fn get(&self, key: &str) -> Option<f64> {
+        if matches!(key, "initial.rho" | "rho") {
+            return Some(self.rho0());
+        }
+        let mut copy = *self;
+        copy.field_mut(key).map(|v| *v)
+    }
+
+    /// Set a numeric key (`h`, …, `tau`, `initial.sigma` or plain `sigma`, …) without
+    /// validating; call [`Params::validate`] after all sources are applied.
+    pub fn set(&mut self, key: &str, value: f64) -> Result<(), ParamError> {
+        if matches!(key, "initial.rho" | "rho") {
+            self.initial.rho = Some(value);
+            return Ok(());
+        }
+        match self.field_mut(key) {
+            Some(f) => {
+                *f = value;
+                Ok(())
+            }
+            None => Err(ParamError::UnknownKey {
+                key: key.to_string(),
+                suggestion: nearest_key(key),
+                line: None,
+            }),
+        }
+    }
+
+    /// Every key that [`Params::set`] accepts, for error messages and sweeps.
+    pub fn settable_keys() -> Vec<String> {
+        let mut keys: Vec<String> = KEYS.iter().map(|s| s.to_string()).collect();
+        keys.extend(INITIAL_KEYS.iter().map(|k| format!("initial.{k}")));
+        keys
+    }
+
+    /// Apply one `KEY=VALUE` override (`--set`). Values are numbers, except `spring`,
+    /// which is `sinh` or `linear`. Angles φ, ψ may be written with `pi`, e.g. `psi=pi/3`.
+    pub fn apply_override(&mut self, arg: &str) -> Result<(), ParamError> {
+        let Some((key, value)) = arg.split_once('=') else {
+            return Err(ParamError::BadOverride {
+                arg: arg.to_string(),
+            });
+        };
+        let (key, value) = (key.trim(), value.trim());
+        if key.is_empty() || value.is_empty() {
+            return Err(ParamError::BadOverride {
+                arg: arg.to_string(),
+            });
+        }
+        if key == "spring" {
+            self.spring = parse_spring(value, None)?;
+            return Ok(());
+        }
+        if self.get(key).is_none() {
+            return Err(ParamError::UnknownKey {
+                key: key.to_string(),
+                suggestion: nearest_key(key),
+                line: None,
+            });
+        }
+        let v = parse_number(value).ok_or_else(|| ParamError::WrongType {
+            field: key.to_string(),
+            expected: "a number".into(),
+            found: format!("`{value}`"),
+            line: None,
+        })?;
+        self.set(key, v)
+    }
+
+    /// Apply a TOML document: top-level keys from [`KEYS`] and `spring`, initial
+    /// conditions in an `[initial]` table. Errors name the key and its line.
+    pub fn apply_toml(&mut self, text: &str) -> Result<(), ParamError> {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((1, 1));
+            ParamError::Syntax {
+                line,
+                column,
+                message: e.message().split_whitespace().collect::<Vec<_>>().join(" "),
+            }
+        })?;
+        for (key, value) in &table {
+            let line = find_key_line(text, key, None);
+            match key.as_str() {
+                "spring" => {
+                    let s = value.as_str().ok_or_else(|| ParamError::WrongType {
+                        field: "spring".into(),
+                        expected: "\"sinh\" or \"linear\"".into(),
+                        found: value.type_str().into(),
+                        line,
+                    })?;
+                    self.spring = parse_spring(s, line)?;
+                }
+                "initial" => {
+                    let inner = value.as_table().ok_or_else(|| ParamError::WrongType {
+                        field: "initial".into(),
+                        expected: "a table ([initial])".into(),
+                        found: value.type_str().into(),
+                        line,
+                    })?;
+                    for (k, v) in inner {
+                        let line = find_key_line(text, k, Some("initial"));
+                        if !INITIAL_KEYS.contains(&k.as_str()) {
+                            return Err(ParamError::UnknownKey {
+                                key: format!("initial.{k}"),
+                                suggestion: nearest_in(k, &INITIAL_KEYS)
+                                    .map(|s| format!("initial.{s}")),
+                                line,
+                            });
+                        }
+                        let x = toml_number(&format!("initial.{k}"), v, line)?;
+                        self.set(&format!("initial.{k}"), x)?;
+                    }
+                }
+                k if KEYS.contains(&k) => {
+                    let x = toml_number(k, value, line)?;
+                    self.set(k, x)?;
+                }
+                k => {
+                    return Err(ParamError::UnknownKey {
+                        key: k.to_string(),
+                        suggestion: nearest_key(k),
+                        line,
+                    })
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Check every field: finite numbers; h, m, g, l > 0; 0 < κ < 90°; |a| ≤ l (S stands
+    /// on the board, between the trucks); s_t ≥ 0; τ ≥ 0.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for key in KEYS {
+            let v = self.get(key).expect("known key");
+            if !v.is_finite() {
+                return Err(ParamError::NotFinite {
+                    field: key.into(),
+                    value: v,
+                });
+            }
+        }
+        for key in INITIAL_KEYS {
+            let v = self.get(key).expect("known key");
+            if !v.is_finite() {
+                return Err(ParamError::NotFinite {
+                    field: format!("initial.{key}"),
+                    value: v,
+                });
+            }
+        }
+        let positive = |field: &str, v: f64, what: &str| {
+            if v > 0.0 {
+                Ok(())
+            } else {
+                Err(ParamError::OutOfRange {
+                    field: field.into(),
+                    value: v,
+                    allowed: format!("{what} must be > 0"),
+                })
+            }
+        };
+        positive("h", self.h, "the half height of the skater")?;
+        positive("m", self.m, "the mass of the skater")?;
+        positive("g", self.g, "gravity")?;
+        positive("l", self.l, "the half length of the board")?;
+        if !(self.kappa_deg > 0.0 && self.kappa_deg < 90.0) {
+            return Err(ParamError::OutOfRange {
+                field: "kappa_deg".into(),
+                value: self.kappa_deg,
+                allowed: "the kingpin angle must lie in 0 < κ < 90 degrees".into(),
+            });
+        }
+        if self.a.abs() > self.l {
+            return Err(ParamError::OutOfRange {
+                field: "a".into(),
+                value: self.a,
+                allowed: format!(
+                    "the skater must stand between the trucks, |a| ≤ l = {}",
+                    self.l
+                ),
+            });
+        }
+        if self.s_t < 0.0 {
+            return Err(ParamError::OutOfRange {
+                field: "s_t".into(),
+                value: self.s_t,
+                allowed: "the spring stiffness must be ≥ 0".into(),
+            });
+        }
+        if self.tau < 0.0 {
+            return Err(ParamError::OutOfRange {
+                field: "tau".into(),
+                value: self.tau,
+                allowed: "the reflex delay must be ≥ 0".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The parameters as a flat TOML document that [`Params::apply_toml`] reads back.
+    pub fn to_toml(&self) -> String {
+        let mut s = String::new();
+        for key in KEYS {
+            s.push_str(&format!("{key} = {:?}\n", self.get(key).unwrap()));
+        }
+        s.push_str(&format!(
+            "spring = \"{}\"\n\n[initial]\n",
+            self.spring.name()
+        ));
+        for key in INITIAL_KEYS {
+            if key == "rho" && self.initial.rho.is_none() {
+                continue;
+            }
+            s.push_str(&format!("{key} = {:?}\n", self.get(key).unwrap()));
+        }
+        s
+    }
+}
+
+fn toml_number(field: &str, v: &toml::Value, line: Option<usize>) -> Result<f64, ParamError> {
+    match v {
+        toml::Value::Float(x) => Ok(*x),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        toml::Value::String(s) => parse_number(s).ok_or_else(|| ParamError::WrongType {
+            field: field.into(),
+            expected: "a number".into(),
+            found: format!("string \"{s}\""),
+            line,
+        }),
+        other => Err(ParamError::WrongType {
+            field: field.into(),
+            expected: "a number".into(),
+            found: other.type_str().into(),
+            line,
+        }),
+    }
+}
+
+fn parse_spring(s: &str, line: Option<usize>) -> Result<SpringLaw, ParamError> {
+    match s {
+        "sinh" => Ok(SpringLaw::Sinh),
+        "linear" => Ok(SpringLaw::Linear),
+        other => Err(ParamError::WrongType {
+            field: "spring".into(),
+            expected: "\"sinh\" or \"linear\"".into(),
+            found: format!("\"{other}\""),
+            line,
+        }),
+    }
+}
+
+/// Parse a number, also accepting `pi`, `pi/3`, `2*pi`, `-pi/2` for angles.
+pub fn parse_number(s: &str) -> Option<f64> {
+    let s = s.trim();
+    if let Ok(v) = s.parse::<f64>() {
+        return Some(v);
+    }
+    let (neg, body) = match s.strip_prefix('-') {
+        Some(b) => (true, b.trim()),
+        None => (false, s),
+    };
+    let (num, den) = match body.split_once('/') {
+        Some((n, d)) => (n.trim(), Some(d.trim().parse::<f64>().ok()?)),
+        None => (body, None),
+    };
+    let coeff = if num == "pi" {
+        1.0
+    } else if let Some(c) = num.strip_suffix("*pi") {
+        c.trim().parse::<f64>().ok()?
+    } else {
+        return None;
+    };
+    let v = coeff * std::f64::consts::PI / den.unwrap_or(1.0);
+    Some(if neg { -v } else { v })
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// The 1-based line where `key = …` is written (inside `[section]` if given).
+fn find_key_line(text: &str, key: &str, section: Option<&str>) -> Option<usize> {
+    let mut current: Option<String> = None;
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if line.starts_with('[') {
+            current = Some(
+                line.trim_matches(|c| c == '[' || c == ']')
+                    .trim()
+                    .to_string(),
+            );
+            continue;
+        }
+        let in_section = match section {
+            None => current.is_none(),
+            Some(s) => current.as_deref() == Some(s),
+        };
+        if let Some((k, _)) = line.split_once('=') {
+            let k = k.trim().trim_matches('"');
+            if k == key && in_section {
+                return Some(i + 1);
+            }
+            if section.is_some() && k == format!("{}.{}", section.unwrap(), key) {
+                return Some(i + 1);
+            }
+        }
+        if section.is_none() && line == format!("[{key}]") {
+            return Some(i + 1);
+        }
+    }
+    None
+}
+
+/// Levenshtein distance, for "did you mean" suggestions.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for i in 1..=a.len() {
+        let mut cur = vec![i; b.len() + 1];
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            cur[j] = (prev[j] + 1).min(cur[j - 1] + 1).min(prev[j - 1] + cost);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+fn nearest_in(key: &str, candidates: &[&str]) -> Option<String> {
+    let lower = key.to_lowercase();
+    candidates
+        .iter()
+        .map(|c| {
+            let d = edit_distance(key, c).min(edit_distance(&lower, &c.to_lowercase()));
+            (d, *c)
+        })
+        .filter(|(d, c)| *d <= 2.max(c.len() / 2))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c.to_string())
+}
+
+/// The valid key nearest to a misspelt one, if any is close.
+pub fn nearest_key(key: &str) -> Option<String> {
+    let mut all: Vec<String> = KEYS.iter().map(|s| s.to_string()).collect();
+    all.push("spring".into());
+    all.extend(INITIAL_KEYS.iter().map(|k| format!("initial.{k}")));
+    let refs: Vec<&str> = all.iter().map(|s| s.as_str()).collect();
+    // plain initial-condition names (`sigma`) are accepted by --set too
+    if let Some(k) = nearest_in(key, &INITIAL_KEYS) {
+        if nearest_in(key, &KEYS).is_none() {
+            return Some(format!("initial.{k}"));
+        }
+    }
+    nearest_in(key, &refs)
+}

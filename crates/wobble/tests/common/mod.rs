@@ -1,0 +1,50 @@
+//! Shared helpers for the integration tests: random parameter sets and states.
+#![allow(dead_code)]
+
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use wobble::{Params, SpringLaw};
+
+pub fn rng(seed: u64) -> StdRng {
+    StdRng::seed_from_u64(seed)
+}
+
+/// A random valid parameter set, far wider than any thesis case.
+pub fn random_params(r: &mut StdRng) -> Params {
+    let l = r.gen_range(0.1..0.6);
+    Params {
+        h: r.gen_range(0.3..1.5),
+        m: r.gen_range(20.0..150.0),
+        g: r.gen_range(1.0..25.0),
+        l,
+        kappa_deg: r.gen_range(5.0..85.0),
+        a: r.gen_range(-l..l),
+        s_t: r.gen_range(1.0..800.0),
+        V: r.gen_range(-10.0..10.0),
+        P: r.gen_range(-1000.0..1000.0),
+        D: r.gen_range(-300.0..300.0),
+        tau: r.gen_range(0.0..1.0),
+        spring: if r.gen_bool(0.5) {
+            SpringLaw::Sinh
+        } else {
+            SpringLaw::Linear
+        },
+        ..Params::default()
+    }
+}
+
+/// A random state (σ, φ, X, Y, ψ) of the constant-speed and controlled models.
+pub fn random_state5(r: &mut StdRng) -> [f64; 5] {
+    [
+        r.gen_range(-5.0..5.0),
+        r.gen_range(-1.5..1.5),
+        r.gen_range(-10.0..10.0),
+        r.gen_range(-10.0..10.0),
+        r.gen_range(-std::f64::consts::PI..std::f64::consts::PI),
+    ]
+}
+
+/// Relative difference with a floor of 1 on the scale.
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1.0)
+}

@@ -1,0 +1,234 @@
+//! Parameters: defaults (Table 2.1), sources and precedence, validation, and one test per
+//! class of invalid input.
+
+use wobble::{cases, Groups, ModelKind, ParamError, Params, SpringLaw};
+
+#[test]
+fn defaults_are_table_2_1() {
+    let p = Params::default();
+    assert_eq!(
+        (p.h, p.m, p.g, p.l, p.kappa_deg),
+        (0.85, 75.0, 9.81, 0.3937, 63.0)
+    );
+    p.validate().unwrap();
+}
+
+/// θ_h = 4.23728 for Table 2.1, as printed after (2.2.24).
+#[test]
+fn theta_h_of_table_2_1() {
+    let g = Groups::new(&Params::default());
+    assert!((g.theta_h - 4.23728).abs() < 5e-6, "θ_h = {}", g.theta_h);
+}
+
+/// Each group against its defining formula, computed independently from the raw symbols.
+#[test]
+fn groups_follow_their_definitions() {
+    let p = cases::get("E.1").unwrap().params;
+    let g = Groups::new(&p);
+    let tk = (63.0f64).to_radians().tan();
+    let (h, m, grav, l): (f64, f64, f64, f64) = (0.85, 75.0, 9.81, 0.3937);
+    let (s_t, a, v, pp, dd, tau) = (100.0, 0.05, 2.0, 50.0, 20.0, 0.294);
+    let close = |x: f64, y: f64| assert!((x - y).abs() <= 1e-14 * y.abs().max(1.0), "{x} vs {y}");
+    close(g.theta_h, h / l * tk);
+    close(g.theta_a, a / l * tk);
+    close(g.alpha_g, (grav / h).sqrt());
+    close(g.alpha_st, (s_t / (m * h * h)).sqrt());
+    close(g.alpha_V, v / h);
+    close(g.zeta_g.unwrap(), m * grav * h / s_t);
+    close(g.zeta_V.unwrap(), m * v * v / s_t);
+    close(g.p.unwrap(), pp / s_t);
+    close(g.d.unwrap(), dd / s_t);
+    let stiff = s_t / (m * h * h) + (v / h) * (v / h) * h / l * tk;
+    close(g.p_tilde.unwrap(), pp / s_t * stiff / (grav / h));
+    close(g.d_tilde.unwrap(), dd / s_t * (v / h) * a / l * tk);
+    close(
+        g.r.unwrap(),
+        stiff / (grav / h).sqrt() / ((v / h) * a / l * tk),
+    );
+    close(g.tau_tilde, tau * (grav / h).sqrt());
+}
+
+#[test]
+fn undefined_groups_are_absent_not_nan() {
+    let p = Params {
+        s_t: 0.0,
+        a: 0.0,
+        ..Params::default()
+    };
+    let g = Groups::new(&p);
+    assert!(g.p.is_none() && g.d.is_none() && g.p_tilde.is_none() && g.zeta_g.is_none());
+    assert!(g.r.is_none(), "r needs α_V θ_a ≠ 0");
+}
+
+#[test]
+fn toml_and_overrides_apply_in_order() {
+    let mut p = cases::get("E.1").unwrap().params;
+    p.apply_toml("V = 3.5\nP = 70\nspring = \"linear\"\n[initial]\nsigma = 0.2\npsi = \"pi/3\"\n")
+        .unwrap();
+    assert_eq!(
+        (p.V, p.P, p.spring, p.initial.sigma),
+        (3.5, 70.0, SpringLaw::Linear, 0.2)
+    );
+    assert!((p.initial.psi - std::f64::consts::FRAC_PI_3).abs() < 1e-15);
+    p.apply_override("V=4").unwrap();
+    p.apply_override("initial.phi=0.05").unwrap();
+    p.apply_override("sigma=-0.1").unwrap();
+    assert_eq!((p.V, p.initial.phi, p.initial.sigma), (4.0, 0.05, -0.1));
+    assert_eq!(p.tau, 0.294, "untouched keys keep the case's value");
+    p.validate().unwrap();
+    // round trip through TOML
+    let mut q = Params::default();
+    q.apply_toml(&p.to_toml()).unwrap();
+    assert_eq!(p, q);
+}
+
+#[test]
+fn bad_input_nan_and_infinite() {
+    for v in ["nan", "inf", "-inf"] {
+        let mut p = Params::default();
+        p.apply_override(&format!("V={v}")).unwrap();
+        let e = p.validate().unwrap_err();
+        assert!(
+            matches!(e, ParamError::NotFinite { ref field, .. } if field == "V"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("finite"));
+    }
+}
+
+#[test]
+fn bad_input_negative_mass() {
+    let mut p = Params::default();
+    p.apply_override("m=-75").unwrap();
+    let e = p.validate().unwrap_err().to_string();
+    assert!(e.contains("m = -75") && e.contains("> 0"), "{e}");
+}
+
+#[test]
+fn bad_input_kappa_90_degrees() {
+    let mut p = Params::default();
+    p.apply_override("kappa_deg=90").unwrap();
+    let e = p.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("kappa_deg = 90") && e.contains("0 < κ < 90"),
+        "{e}"
+    );
+}
+
+#[test]
+fn bad_input_zero_length_and_impossible_geometry() {
+    let mut p = Params::default();
+    p.apply_override("l=0").unwrap();
+    assert!(p.validate().unwrap_err().to_string().contains("l = 0"));
+    let mut p = Params::default();
+    p.apply_override("a=0.5").unwrap();
+    let e = p.validate().unwrap_err().to_string();
+    assert!(e.contains("between the trucks"), "{e}");
+    let mut p = Params::default();
+    p.apply_override("tau=-0.1").unwrap();
+    assert!(p.validate().unwrap_err().to_string().contains("tau = -0.1"));
+}
+
+#[test]
+fn bad_input_toml_syntax_error_names_the_line() {
+    let mut p = Params::default();
+    let e = p.apply_toml("h = 0.85\nm = = 75\n").unwrap_err();
+    assert!(matches!(e, ParamError::Syntax { line: 2, .. }), "{e}");
+    assert!(!e.to_string().contains('\n'), "one line: {e}");
+}
+
+#[test]
+fn bad_input_unknown_key_suggests_the_nearest() {
+    let mut p = Params::default();
+    let e = p.apply_toml("h = 0.85\nkapa_deg = 60\n").unwrap_err();
+    let s = e.to_string();
+    assert!(
+        s.contains("kapa_deg") && s.contains("kappa_deg") && s.contains("line 2"),
+        "{s}"
+    );
+    let e = p
+        .apply_toml("[initial]\nsgma = 0.1\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("initial.sigma") && e.contains("line 2"), "{e}");
+    let e = p.apply_override("v=3").unwrap_err().to_string();
+    assert!(e.contains("did you mean `V`"), "{e}");
+}
+
+#[test]
+fn bad_input_wrong_type() {
+    let mut p = Params::default();
+    let e = p
+        .apply_toml("h = 0.85\nV = \"fast\"\n")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("V: expected a number") && e.contains("line 2"),
+        "{e}"
+    );
+    let e = p.apply_toml("m = true\n").unwrap_err().to_string();
+    assert!(e.contains("m: expected a number, found boolean"), "{e}");
+    let e = p.apply_override("P=abc").unwrap_err().to_string();
+    assert!(e.contains("P: expected a number"), "{e}");
+    assert!(matches!(
+        p.apply_override("P"),
+        Err(ParamError::BadOverride { .. })
+    ));
+}
+
+#[test]
+fn bad_input_unknown_case_lists_the_valid_ones() {
+    let e = cases::get("F.1").unwrap_err().to_string();
+    assert!(
+        e.contains("F.1") && e.contains("A.1") && e.contains("E.4") && e.contains("table-3.2"),
+        "{e}"
+    );
+    let e = ModelKind::parse("pid").unwrap_err().to_string();
+    assert!(e.contains("delayed-pd"), "{e}");
+}
+
+/// Every preset validates, builds its model, and matches its table.
+#[test]
+fn every_case_is_valid_and_builds() {
+    let all = cases::all();
+    let names: Vec<_> = all.iter().map(|c| c.name).collect();
+    for n in [
+        "A.1",
+        "A.2",
+        "A.3",
+        "A.4",
+        "C.1",
+        "C.2",
+        "C.3",
+        "C.4",
+        "D.1",
+        "D.2",
+        "D.3",
+        "D.4",
+        "D.5",
+        "E.1",
+        "E.2",
+        "E.3",
+        "E.4",
+        "table-3.2",
+    ] {
+        assert!(names.contains(&n), "missing case {n}");
+    }
+    for c in &all {
+        c.params.validate().unwrap();
+        c.model.build(&c.params).unwrap();
+    }
+    let e3 = cases::get("e.3").unwrap().params;
+    assert_eq!(
+        (e3.P, e3.D, e3.tau, e3.s_t, e3.a, e3.V),
+        (600.0, 220.0, 0.294, 100.0, 0.05, 0.105)
+    );
+    let d2 = cases::get("D.2").unwrap().params;
+    assert_eq!(
+        (d2.P, d2.D, d2.s_t, d2.a, d2.V),
+        (200.0, -300.0, 50.0, 0.1, 0.5)
+    );
+    let a4 = cases::get("A.4").unwrap().params;
+    assert_eq!((a4.rho0(), a4.initial.sigma), (0.5, 0.0));
+    assert!((a4.initial.psi - std::f64::consts::PI / 3.0).abs() < 1e-15);
+}
