@@ -231,10 +231,11 @@ impl Stepper {
                 // multiply p by θ (j even) or by 1 − θ (j odd)
                 let mut q = [0.0_f64; 8];
                 for e in 0..=deg {
-                    q[e + 1] += p[e];
                     if j % 2 == 1 {
                         q[e] += p[e];
                         q[e + 1] -= p[e];
+                    } else {
+                        q[e + 1] += p[e];
                     }
                 }
                 deg += 1;
