@@ -1,1 +1,45 @@
-fn main() {}
+//! `wobble`: dynamics and stability of a skateboard under human control.
+//!
+//! The binary parses arguments, calls the library, and renders or writes the results;
+//! no numerics live here.
+
+mod commands;
+mod input;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Dynamics and stability of a skateboard under human control — the models of
+/// B. Várszegi, "The effect of time delay in skateboard balancing" (BME, 2013).
+#[derive(Debug, Parser)]
+#[command(name = "wobble", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print the resolved parameters and every dimensionless group.
+    Params(commands::params::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Params(a) => commands::params::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            // one line: the chain of causes joined
+            let msg = e
+                .chain()
+                .map(|c| c.to_string())
+                .collect::<Vec<_>>()
+                .join(": ");
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,96 @@
+//! `wobble params`: the resolved parameters and every dimensionless group.
+
+use crate::input::ParamArgs;
+use anyhow::Result;
+use serde_json::{Map, Value};
+use wobble::params::{INITIAL_KEYS, KEYS};
+use wobble::Groups;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub input: ParamArgs,
+    /// Print one flat JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn num(v: Option<f64>) -> Value {
+    v.and_then(serde_json::Number::from_f64)
+        .map_or(Value::Null, Value::Number)
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let r = args.input.resolve()?;
+    let p = &r.params;
+    let groups = Groups::new(p);
+    if args.json {
+        let mut obj = Map::new();
+        obj.insert("case".into(), r.case.as_ref().map_or(Value::Null, |c| c.name.into()));
+        obj.insert("model".into(), r.model.name().into());
+        for k in KEYS {
+            obj.insert(k.into(), num(p.get(k)));
+        }
+        obj.insert("spring".into(), p.spring.name().into());
+        for k in INITIAL_KEYS {
+            obj.insert(k.into(), num(p.get(k)));
+        }
+        for (k, v) in groups.entries() {
+            obj.insert(k.into(), num(v));
+        }
+        println!("{}", serde_json::to_string_pretty(&Value::Object(obj))?);
+        return Ok(());
+    }
+    if let Some(c) = &r.case {
+        println!("case {}: {} ({})", c.name, c.caption, c.model);
+    }
+    println!("model: {}   spring law: {}", r.model, p.spring.name());
+    let units = [
+        ("h", "m", "half height of the skater"),
+        ("m", "kg", "mass of the skater"),
+        ("g", "m/s²", "gravitational acceleration"),
+        ("l", "m", "half length of the board"),
+        ("kappa_deg", "°", "kingpin angle κ"),
+        ("a", "m", "eccentricity of the skater"),
+        ("s_t", "N m", "spring stiffness"),
+        ("V", "m/s", "longitudinal speed"),
+        ("P", "N m", "proportional gain"),
+        ("D", "N m s", "derivative gain"),
+        ("tau", "s", "reflex delay τ"),
+    ];
+    println!("\nparameters");
+    for (k, u, what) in units {
+        println!("  {k:<10} = {:>12} {u:<6} {what}", fmt(p.get(k)));
+    }
+    println!("\ninitial conditions");
+    for (k, u) in [("rho", "m/s"), ("sigma", "rad/s"), ("phi", "rad"), ("X", "m"), ("Y", "m"), ("psi", "rad")] {
+        println!("  {k:<10} = {:>12} {u}", fmt(p.get(k)));
+    }
+    println!("\ndimensionless groups");
+    let eq = [
+        ("theta_h", "(2.1.35)", "1"),
+        ("theta_a", "(2.1.35)", "1"),
+        ("alpha_g", "(2.1.35)", "1/s"),
+        ("alpha_st", "(2.1.35)", "1/s"),
+        ("alpha_V", "(2.1.39)", "1/s"),
+        ("zeta_g", "(2.2.25)", "1"),
+        ("zeta_V", "(2.2.25)", "1"),
+        ("p", "(3.3.3)", "1"),
+        ("d", "(3.3.3)", "s"),
+        ("p_tilde", "(3.4.14)", "1"),
+        ("d_tilde", "(3.4.14)", "1"),
+        ("r", "(3.4.14)", "1"),
+        ("tau_tilde", "(3.4.14)", "1"),
+    ];
+    for ((k, v), (_, e, u)) in groups.entries().into_iter().zip(eq) {
+        println!("  {k:<10} = {:>12} {u:<4} {e}", fmt(v));
+    }
+    Ok(())
+}
+
+fn fmt(v: Option<f64>) -> String {
+    match v {
+        Some(x) => format!("{x:.6}"),
+        None => "undefined".into(),
+    }
+}

@@ -1,0 +1,66 @@
+//! Parameter sources shared by every command: `--case`, `--params FILE.toml`, `--set K=V`,
+//! `--model M`, applied in that order (each later source overrides the earlier).
+
+use anyhow::{Context, Result};
+use clap::Args;
+use std::path::PathBuf;
+use wobble::cases::{self, Case};
+use wobble::{ModelKind, Params};
+
+/// Where the parameters come from.
+#[derive(Debug, Clone, Args)]
+pub struct ParamArgs {
+    /// A built-in case: a table of the thesis (A.1–A.4, C.1–C.4, D.1–D.5, E.1–E.4, table-3.2).
+    #[arg(long, value_name = "NAME")]
+    pub case: Option<String>,
+    /// A TOML file with parameters (keys h, m, g, l, kappa_deg, a, s_t, V, P, D, tau,
+    /// spring; initial conditions under [initial]: rho, sigma, phi, X, Y, psi).
+    #[arg(long = "params", value_name = "FILE")]
+    pub params_file: Option<PathBuf>,
+    /// Override one parameter, e.g. --set V=3.5 --set initial.sigma=0.2 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// The model: self-balancing, constant-speed, rigid, pd, delayed-pd (default: the
+    /// case's model, else delayed-pd).
+    #[arg(long, value_name = "MODEL")]
+    pub model: Option<String>,
+}
+
+/// Validated parameters with the model and the case they came from.
+#[derive(Debug, Clone)]
+pub struct Resolved {
+    pub params: Params,
+    pub model: ModelKind,
+    pub case: Option<Case>,
+}
+
+impl ParamArgs {
+    /// Apply the sources in order and validate once.
+    pub fn resolve(&self) -> Result<Resolved> {
+        let case = match &self.case {
+            Some(name) => Some(cases::get(name)?),
+            None => None,
+        };
+        let mut params = case.as_ref().map(|c| c.params).unwrap_or_default();
+        if let Some(path) = &self.params_file {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read parameter file {}", path.display()))?;
+            params
+                .apply_toml(&text)
+                .with_context(|| format!("{}", path.display()))?;
+        }
+        for s in &self.set {
+            params.apply_override(s)?;
+        }
+        params.validate()?;
+        let model = match &self.model {
+            Some(m) => ModelKind::parse(m)?,
+            None => case.as_ref().map_or(ModelKind::DelayedPd, |c| c.model),
+        };
+        Ok(Resolved {
+            params,
+            model,
+            case,
+        })
+    }
+}
