@@ -95,7 +95,7 @@ fn stability_chart() -> Figure {
                 Region::from_bool(&grid, Color::STABLE_GREY, Some("stable"))
                     .boundary(Color::BLACK, 2.5),
             )
-            .ref_line(RefLine::horizontal(200.0).text("s_{t,c}(∞)"))
+            .ref_line(RefLine::horizontal(200.0).label("s_{t,c} (V → ∞)"))
             .annotate(Annotation::new(6.0, 2200.0, "stable"))
             .annotate(Annotation::new(1.2, 700.0, "unstable")),
     )
@@ -118,7 +118,7 @@ fn graded_chart() -> Figure {
             .x_label("p̃ (1)")
             .y_label("d̃ (1)")
             .grid(false)
-            .legend(LegendPos::TopLeft)
+            .legend(LegendPos::Outside)
             .region(Region::graded(
                 grid,
                 Color::STABLE_GREY,

@@ -315,8 +315,8 @@ impl Canvas<'_> {
         if b.0 <= a.0 || b.1 <= a.1 {
             return Ok(());
         }
-        // plotters' filled rectangles include the far edge pixel.
-        self.surf.rect(a, (b.0 - 1, b.1 - 1), c)
+        // Both backends fill [a, b) — adjacent cells share their edge exactly.
+        self.surf.rect(a, b, c)
     }
 
     /// Filled polygon (clipped).

@@ -90,6 +90,9 @@ pub enum LegendPos {
     BottomRight,
     /// Inside, bottom left.
     BottomLeft,
+    /// Outside the axes, to the right of the plot (top-aligned); the plot
+    /// shrinks to make room. Best for filled charts.
+    Outside,
     /// No legend.
     None,
 }
@@ -253,8 +256,8 @@ impl Region {
         Self::new(grid.map(|b| *b as u32)).category(1, Some(color), label)
     }
     /// Graded colours for counts 0..=max (e.g. the number of unstable roots):
-    /// 0 gets `zero` (e.g. grey for stable), 1..=max run from light to dark
-    /// through `ramp`, each labelled `"{n} {what}"`.
+    /// 0 gets `zero` (e.g. grey for stable), 1..=max take evenly spaced colours
+    /// of `ramp` between positions 0.15 and 0.85, each labelled `"{n} {what}"`.
     pub fn graded(grid: Grid<u32>, zero: Color, ramp: Colormap, what: &str) -> Self {
         let max = grid.values.iter().copied().max().unwrap_or(0);
         let mut r = Self::new(grid).category(0, Some(zero), Some(&format!("0 {what}")));

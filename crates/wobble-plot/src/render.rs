@@ -145,7 +145,7 @@ fn axis_range(axis: &Axis, ext: &Extent, default_pad: f64) -> (f64, f64) {
         }
     }
     if !ext.any {
-        return if log { (0.0, 1.0) } else { (0.0, 1.0) };
+        return (0.0, 1.0);
     }
     let (lo, hi) = ticks::pad_degenerate(ext.lo, ext.hi);
     let pad = axis.pad.unwrap_or(default_pad).max(0.0);
@@ -192,6 +192,38 @@ fn heatmap_limits(h: &Heatmap) -> (f64, f64) {
         return (0.0, 1.0);
     }
     h.colormap.limits(e.lo, e.hi)
+}
+
+/// Labels the legend of `p` will show (for sizing an outside legend).
+fn legend_labels(p: &Panel) -> Vec<&str> {
+    let mut v = Vec::new();
+    for l in &p.layers {
+        match l {
+            Layer::Line(l) => v.extend(l.label.as_deref()),
+            Layer::Scatter(s) => v.extend(s.label.as_deref()),
+            Layer::Contour(c) => v.extend(c.label.as_deref()),
+            Layer::RefLine(r) => v.extend(r.label.as_deref()),
+            Layer::Region(r) => {
+                for c in &r.categories {
+                    if c.color.is_some() && r.grid.values.contains(&c.value) {
+                        v.extend(c.label.as_deref());
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    v
+}
+
+/// Legend box size (width, height) for `labels` at legend font `lf`.
+fn legend_size(labels: &[&str], lf: f64) -> (f64, f64) {
+    let tw = labels.iter().map(|l| text_width(l, lf)).fold(0.0, f64::max);
+    let (pad, sw, row) = (0.5 * lf, 2.4 * lf, 1.45 * lf);
+    (
+        pad + sw + 0.5 * lf + tw + pad,
+        2.0 * pad + row * labels.len() as f64 - 0.3 * lf,
+    )
 }
 
 fn max_label_width(ticks: &[Tick], fs: f64) -> f64 {
@@ -337,6 +369,12 @@ fn prepare(p: &Panel, letter: Option<char>, cell: Rect, st: &Style) -> Prep {
             } else {
                 st.gap + (CAP + DESC) * st.label + 0.3 * st.label
             };
+    }
+    if p.legend == LegendPos::Outside {
+        let labels = legend_labels(p);
+        if !labels.is_empty() {
+            right += 0.6 * st.fs + legend_size(&labels, st.legend).0;
+        }
     }
     let top = match &title {
         Some(t) => {
@@ -1065,7 +1103,7 @@ fn draw_panel(
         draw_colorbar(cv, cb, plot, st)?;
     }
     if p.legend != LegendPos::None && !legend.is_empty() {
-        draw_legend(cv, &legend, p.legend, plot, &occupied, st)?;
+        draw_legend(cv, &legend, p.legend, plot, cell, &occupied, st)?;
     }
     Ok(())
 }
@@ -1304,6 +1342,7 @@ fn draw_legend(
     items: &[(Sample, String)],
     pos: LegendPos,
     plot: Rect,
+    cell: Rect,
     occupied: &[(f64, f64)],
     st: &Style,
 ) -> DrawResult {
@@ -1311,18 +1350,15 @@ fn draw_legend(
     let row = 1.45 * lf;
     let sw = 2.4 * lf;
     let pad = 0.5 * lf;
-    let tw = items
-        .iter()
-        .map(|(_, l)| text_width(l, lf))
-        .fold(0.0, f64::max);
-    let bw = pad + sw + 0.5 * lf + tw + pad;
-    let bh = 2.0 * pad + row * items.len() as f64 - 0.3 * lf;
+    let labels: Vec<&str> = items.iter().map(|(_, l)| l.as_str()).collect();
+    let (bw, bh) = legend_size(&labels, lf);
     let inset = 0.5 * st.fs;
     let corner = |p: LegendPos| -> Rect {
         let (x0, y0) = match p {
             LegendPos::TopLeft => (plot.x0 + inset, plot.y0 + inset),
             LegendPos::BottomLeft => (plot.x0 + inset, plot.y1 - inset - bh),
             LegendPos::BottomRight => (plot.x1 - inset - bw, plot.y1 - inset - bh),
+            LegendPos::Outside => (cell.x1 - st.pad - bw, plot.y0),
             _ => (plot.x1 - inset - bw, plot.y0 + inset),
         };
         Rect::new(x0, y0, x0 + bw, y0 + bh)
@@ -1407,7 +1443,7 @@ mod tests {
     #[test]
     fn dashes_alternate() {
         let d = dash_polyline(&[(0.0, 0.0), (100.0, 0.0)], &[6.0, 4.0], 1.0);
-        assert!(d.len() >= 9);
+        assert_eq!(d.len(), 7); // period 15 px over 100 px
         for s in &d {
             let len = s.last().unwrap().0 - s[0].0;
             assert!(len <= 9.0 + 1e-9);

@@ -300,8 +300,7 @@ pub(crate) fn draw_text(
     let f = font();
     // Device-space origin of the local frame (integer, so 90° rotation maps
     // pixel grids exactly).
-    let (ox, oy) = map(0.0, 0.0);
-    let (ox, oy) = ((ox * s).round() as i32, (oy * s).round() as i32);
+    let (ox, oy) = ((x * s).round() as i32, (y * s).round() as i32);
     let lu0 = u0 * s;
     let lv0 = v0 * s;
     let plot = |cv: &mut Canvas<'_>, lx: i32, ly: i32, cov: f32| -> DrawResult {

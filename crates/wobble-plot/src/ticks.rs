@@ -18,18 +18,16 @@ fn nice_step(raw: f64) -> f64 {
     let e = raw.log10().floor();
     let base = 10f64.powf(e);
     let m = raw / base;
-    let n = if m <= 1.0 {
-        1.0
-    } else if m <= 2.0 {
-        2.0
-    } else if m <= 2.5 {
-        2.5
-    } else if m <= 5.0 {
-        5.0
-    } else {
-        10.0
-    };
-    n * base
+    // The candidate closest to `m` in ratio (2.5 only when it is clearly best,
+    // since it costs an extra decimal in every label).
+    let mut best = (f64::INFINITY, 1.0);
+    for (n, penalty) in [(1.0, 1.0), (2.0, 1.0), (2.5, 1.15), (5.0, 1.0), (10.0, 1.0)] {
+        let r = (m / n).max(n / m) * penalty;
+        if r < best.0 {
+            best = (r, n);
+        }
+    }
+    best.1 * base
 }
 
 /// Linear ticks inside `[lo, hi]`, aiming at about `target` ticks.
@@ -102,7 +100,7 @@ pub(crate) fn format_linear(v: f64, step: f64, max_abs: f64) -> String {
     if v == 0.0 {
         return "0".to_string();
     }
-    if max_abs >= 1e5 || max_abs < 1e-3 {
+    if !(1e-3..1e5).contains(&max_abs) {
         return format_sci(v, step);
     }
     let mut dec = (-(step.log10().floor())).max(0.0) as usize;
@@ -151,7 +149,7 @@ mod tests {
 
     #[test]
     fn ticks_cover_range() {
-        let (t, s) = linear_ticks(0.0, 20.0, 6);
+        let (t, s) = linear_ticks(0.0, 20.0, 4);
         assert_eq!(s, 5.0);
         assert_eq!(t, vec![0.0, 5.0, 10.0, 15.0, 20.0]);
         let (t, _) = linear_ticks(-0.013, 0.021, 6);

@@ -1,0 +1,435 @@
+//! Builds each kind of figure from synthetic data and checks the files.
+
+use std::f64::consts::PI;
+use std::path::Path;
+use wobble_plot::*;
+
+fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| a + (b - a) * k as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// Width and height from a PNG's IHDR chunk, after checking the signature.
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    (w, h)
+}
+
+/// Decode a PNG to RGB bytes.
+fn decode(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
+    let dec = png::Decoder::new(bytes);
+    let mut r = dec.read_info().unwrap();
+    let mut buf = vec![0; r.output_buffer_size()];
+    let info = r.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+fn dark_pixels(rgb: &[u8]) -> usize {
+    rgb.chunks(3)
+        .filter(|p| (p[0] as u32 + p[1] as u32 + p[2] as u32) < 300)
+        .count()
+}
+
+fn no_temp_files(dir: &Path) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().to_string();
+        assert!(!name.contains(".tmp"), "temporary file left behind: {name}");
+    }
+}
+
+fn sim_figure() -> Figure {
+    let t = linspace(0.0, 10.0, 500);
+    let s: Vec<f64> = t.iter().map(|t| t.sin()).collect();
+    let c: Vec<f64> = t.iter().map(|t| t.cos()).collect();
+    let e: Vec<f64> = t.iter().map(|t| 1e-9 * (1.0 + t)).collect();
+    Figure::new(2, 2)
+        .size(1600, 1200)
+        .title("Synthetic simulation")
+        .panel(
+            Panel::new()
+                .x_label("t (s)")
+                .y_label("φ (rad)")
+                .line(Line::new(t.clone(), s.clone()).label("sin t"))
+                .line(
+                    Line::new(t.clone(), c.clone())
+                        .dash(Dash::Dashed)
+                        .label("cos t"),
+                ),
+        )
+        .panel(
+            Panel::new()
+                .x_label("t (s)")
+                .y_label("ψ (rad)")
+                .line(Line::new(t.clone(), c.clone()).dash(Dash::DashDot)),
+        )
+        .panel(
+            Panel::new()
+                .x_label("X (m)")
+                .y_label("Y (m)")
+                .equal_aspect(true)
+                .line(Line::new(s, c).arrows(3)),
+        )
+        .panel(
+            Panel::new()
+                .x_label("t (s)")
+                .y_label("|E_{err}| (J)")
+                .y_log()
+                .line(Line::new(t, e)),
+        )
+}
+
+#[test]
+fn line_figure_writes_svg_and_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let paths = save(&sim_figure(), dir.path().join("sim"), Format::Both).unwrap();
+    assert_eq!(paths.len(), 2);
+    let svg = std::fs::read_to_string(dir.path().join("sim.svg")).unwrap();
+    assert!(svg.starts_with("<svg"));
+    for label in [
+        "φ (rad)",
+        "ψ (rad)",
+        "t (s)",
+        "Synthetic simulation",
+        "sin t",
+    ] {
+        assert!(svg.contains(label), "SVG lacks {label:?}");
+    }
+    // Markup: the subscript is its own run, the rest stays readable.
+    assert!(svg.contains(">err") || svg.contains("err\n"));
+    assert!(svg.contains("DejaVu Sans"));
+    let png = std::fs::read(dir.path().join("sim.png")).unwrap();
+    assert_eq!(png_size(&png), (1600, 1200));
+    no_temp_files(dir.path());
+}
+
+#[test]
+fn explicit_extension_is_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("one.png");
+    let fig = Figure::single(Panel::new().line(Line::new(vec![0.0, 1.0], vec![0.0, 1.0])));
+    assert_eq!(save(&fig, &p, Format::Png).unwrap(), vec![p.clone()]);
+    assert!(p.exists());
+    let s = dir.path().join("two.svg");
+    assert_eq!(save(&fig, &s, Format::Svg).unwrap(), vec![s.clone()]);
+    let both = save(&fig, dir.path().join("three.svg"), Format::Both).unwrap();
+    assert_eq!(
+        both,
+        vec![dir.path().join("three.svg"), dir.path().join("three.png")]
+    );
+    no_temp_files(dir.path());
+}
+
+#[test]
+fn stability_region_circle() {
+    let g = Grid::from_fn((-2.0, 2.0), (-2.0, 2.0), 101, 101, |x, y| {
+        x * x + y * y < 1.0
+    });
+    let fig = Figure::single(
+        Panel::new()
+            .x_label("p̃ (1)")
+            .y_label("d̃ (1)")
+            .grid(false)
+            .region(
+                Region::from_bool(&g, Color::STABLE_GREY, Some("stable"))
+                    .boundary(Color::BLACK, 2.0),
+            )
+            .ref_line(RefLine::vertical(1.0).text("p̃ = 1")),
+    );
+    let png = render_png(&fig).unwrap();
+    let (w, h, rgb) = decode(&png);
+    assert_eq!((w, h), (800, 600));
+    // Some pixels are the stable grey.
+    let grey = rgb
+        .chunks(3)
+        .filter(|p| p[0] == 0xbe && p[1] == 0xbe && p[2] == 0xbe)
+        .count();
+    assert!(grey > 10_000, "grey pixels: {grey}");
+    let svg = render_svg(&fig).unwrap();
+    assert!(svg.contains("p\u{303} (1)"));
+}
+
+#[test]
+fn graded_region_and_outside_legend() {
+    let g = Grid::from_fn((0.0, 3.0), (0.0, 2.0), 61, 41, |x, y| (x + y) as u32);
+    let fig = Figure::single(
+        Panel::new()
+            .legend(LegendPos::Outside)
+            .region(Region::graded(
+                g,
+                Color::STABLE_GREY,
+                Colormap::Viridis,
+                "unstable",
+            )),
+    )
+    .size(1000, 600);
+    let svg = render_svg(&fig).unwrap();
+    for n in 0..=5 {
+        assert!(svg.contains(&format!("{n} unstable")));
+    }
+    render_png(&fig).unwrap();
+}
+
+#[test]
+fn heatmap_with_colorbar_and_contour() {
+    let g = Grid::from_fn((-1.0, 1.0), (-1.0, 1.0), 80, 60, |x, y| x * x - y * y);
+    let fig = Figure::single(
+        Panel::new()
+            .x_label("P (1)")
+            .y_label("D (1)")
+            .heatmap(Heatmap::new(g.clone()).colorbar("max Re λ (1/s)"))
+            .contour(Contour::new(g, vec![0.0]).color(Color::BLACK).label("zero")),
+    );
+    let svg = render_svg(&fig).unwrap();
+    assert!(svg.contains("max Re λ (1/s)"));
+    let (_, _, rgb) = decode(&render_png(&fig).unwrap());
+    assert!(dark_pixels(&rgb) > 1000);
+}
+
+#[test]
+fn contour_of_paraboloid_is_unit_circle() {
+    let g = Grid::from_fn((-1.5, 1.5), (-1.5, 1.5), 121, 121, |x, y| x * x + y * y);
+    let lines = contour_lines(&g, 1.0);
+    assert_eq!(lines.len(), 1, "one closed curve");
+    let c = &lines[0];
+    assert!(c.len() > 100);
+    assert_eq!(c.first(), c.last(), "closed");
+    for (x, y) in c {
+        let r = (x * x + y * y).sqrt();
+        assert!((r - 1.0).abs() < 1e-2, "point ({x}, {y}) at radius {r}");
+    }
+    // Going once around.
+    let angle: f64 = c
+        .windows(2)
+        .map(|w| {
+            let a0 = w[0].1.atan2(w[0].0);
+            let a1 = w[1].1.atan2(w[1].0);
+            let mut d = a1 - a0;
+            if d > PI {
+                d -= 2.0 * PI;
+            }
+            if d < -PI {
+                d += 2.0 * PI;
+            }
+            d
+        })
+        .sum();
+    assert!((angle.abs() - 2.0 * PI).abs() < 1e-6);
+}
+
+#[test]
+fn saddle_zero_level_is_the_diagonals() {
+    // f = x² − y²: the zero level is |x| = |y|. Node spacing 0.02, so the
+    // linear interpolation along an edge is off by at most O(h) near the origin.
+    let g = Grid::from_fn((-1.0, 1.0), (-1.0, 1.0), 101, 101, |x, y| x * x - y * y);
+    let lines = contour_lines(&g, 0.0);
+    let n: usize = lines.iter().map(Vec::len).sum();
+    assert!(n > 200);
+    for l in &lines {
+        for (x, y) in l {
+            assert!((x.abs() - y.abs()).abs() < 0.02, "({x}, {y})");
+        }
+    }
+    // Level curves off the saddle: x² − y² = 0.25 is two hyperbola branches.
+    let branches = contour_lines(&g, 0.25);
+    assert_eq!(branches.len(), 2);
+}
+
+#[test]
+fn contour_skips_nan_cells() {
+    let g = Grid::from_fn((-1.0, 1.0), (-1.0, 1.0), 41, 41, |x, y| {
+        if x > 0.5 {
+            f64::NAN
+        } else {
+            x * x + y * y
+        }
+    });
+    let lines = contour_lines(&g, 0.25);
+    assert!(!lines.is_empty());
+    for l in &lines {
+        for (x, _) in l {
+            assert!(*x <= 0.5 + 1e-12);
+        }
+    }
+}
+
+#[test]
+fn phase_portrait_scatter_arrows_annotations() {
+    let g = Grid::from_fn((-3.0, 3.0), (-2.0, 2.0), 121, 81, |p, w| {
+        0.5 * w * w - p.cos()
+    });
+    let orbit: Vec<(f64, f64)> = linspace(0.0, 2.0 * PI, 200)
+        .iter()
+        .map(|s| (0.8 * s.cos(), -0.8 * s.sin()))
+        .collect();
+    let fig = Figure::single(
+        Panel::new()
+            .x_label("φ (rad)")
+            .y_label("φ̇ (rad/s)")
+            .contour(Contour::new(g, linspace(-0.8, 1.5, 8)).color(Color::GREY))
+            .line(Line::from_points(&orbit).arrows(4).label("orbit"))
+            .scatter(
+                Scatter::new(vec![(0.0, 0.0)])
+                    .marker(Marker::FilledCircle)
+                    .label("centre"),
+            )
+            .scatter(
+                Scatter::new(vec![(PI, 0.0), (-PI, 0.0)])
+                    .marker(Marker::Cross)
+                    .label("saddle"),
+            )
+            .scatter(
+                Scatter::new(vec![(1.0, 1.0)])
+                    .marker(Marker::OpenCircle)
+                    .label("unstable"),
+            )
+            .scatter(
+                Scatter::new(vec![
+                    (-1.0, 1.0),
+                    (-1.5, 1.0),
+                    (-2.0, 1.0),
+                    (-2.5, 1.0),
+                    (1.5, -1.0),
+                ])
+                .marker(Marker::Square)
+                .point_labels(["A", "B", "C", "D", "E"]),
+            )
+            .arrow(Arrow::new((-2.0, -1.5), (-1.0, -1.5)))
+            .annotate(
+                Annotation::new(2.0, 1.5, "E = const").anchor(HAlign::Left, VAlign::Baseline),
+            ),
+    );
+    let svg = render_svg(&fig).unwrap();
+    for t in ["centre", "saddle", "unstable", "E = const", "orbit"] {
+        assert!(svg.contains(t), "{t}");
+    }
+    render_png(&fig).unwrap();
+}
+
+#[test]
+fn non_finite_empty_and_degenerate_data_do_not_panic() {
+    let bad = vec![
+        0.0,
+        f64::NAN,
+        2.0,
+        f64::INFINITY,
+        4.0,
+        f64::NEG_INFINITY,
+        6.0,
+    ];
+    let fig = Figure::new(2, 3)
+        .panel(Panel::new().line(Line::new(linspace(0.0, 6.0, 7), bad.clone())))
+        .panel(Panel::new().line(Line::new(Vec::<f64>::new(), Vec::<f64>::new())))
+        .panel(Panel::new().line(Line::new(vec![1.0, 1.0, 1.0], vec![2.0, 2.0, 2.0])))
+        .panel(Panel::new().y_log().line(Line::new(
+            linspace(0.0, 6.0, 7),
+            vec![-1.0, 0.0, 1e-3, 1e-2, f64::NAN, 1.0, 10.0],
+        )))
+        .panel(
+            Panel::new()
+                .x_range(f64::NAN, 3.0)
+                .y_range(5.0, 5.0)
+                .scatter(Scatter::new(vec![(f64::NAN, 1.0), (1.0, f64::INFINITY)]))
+                .heatmap(Heatmap::new(Grid::from_fn(
+                    (0.0, 1.0),
+                    (0.0, 1.0),
+                    3,
+                    3,
+                    |_, _| f64::NAN,
+                )))
+                .contour(Contour::new(
+                    Grid::from_fn((0.0, 1.0), (0.0, 1.0), 1, 1, |_, _| 1.0),
+                    vec![f64::NAN, 0.5],
+                ))
+                .arrow(Arrow::new((0.0, 0.0), (0.0, 0.0)))
+                .annotate(Annotation::new(f64::NAN, 0.0, "nowhere")),
+        )
+        .panel(
+            Panel::new()
+                .ref_line(RefLine::vertical(f64::INFINITY))
+                .line(Line::new(vec![1e300, -1e300], vec![1e-300, 2e-300])),
+        );
+    render_svg(&fig).unwrap();
+    let png = render_png(&fig).unwrap();
+    assert_eq!(png_size(&png), (2400, 1200));
+    // A figure with no panels is a blank page, not an error.
+    render_png(&Figure::new(1, 1)).unwrap();
+}
+
+#[test]
+fn unwritable_path_is_an_error_naming_it() {
+    let fig = Figure::single(Panel::new().line(Line::new(vec![0.0, 1.0], vec![1.0, 0.0])));
+    let p = Path::new("/nonexistent-wobble-dir/sub/fig");
+    match save(&fig, p, Format::Both) {
+        Err(PlotError::Io { path, .. }) => assert!(path.starts_with("/nonexistent-wobble-dir/sub")),
+        other => panic!("expected an I/O error, got {other:?}"),
+    }
+    // A directory standing where the file should go.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("taken.png")).unwrap();
+    let err = save(&fig, dir.path().join("taken.png"), Format::Png).unwrap_err();
+    assert!(err.to_string().contains("taken.png"), "{err}");
+    no_temp_files(dir.path());
+}
+
+#[test]
+fn invalid_figures_and_grids_are_errors() {
+    let p = Panel::new();
+    let too_many = Figure::new(1, 1).panel(p.clone()).panel(p.clone());
+    assert!(matches!(render_png(&too_many), Err(PlotError::Figure(_))));
+    let tiny = Figure::single(p.clone()).size(0, 10);
+    assert!(matches!(render_svg(&tiny), Err(PlotError::Figure(_))));
+    let font = Figure::single(p).font_size(f64::NAN);
+    assert!(matches!(render_svg(&font), Err(PlotError::Figure(_))));
+    assert!(matches!(
+        Grid::new((0.0, 1.0), (0.0, 1.0), 2, 2, vec![1.0; 3]),
+        Err(PlotError::Grid(_))
+    ));
+    assert!(matches!(
+        Grid::new((0.0, f64::NAN), (0.0, 1.0), 1, 1, vec![1.0]),
+        Err(PlotError::Grid(_))
+    ));
+    assert!(Grid::new((0.0, 1.0), (0.0, 1.0), 2, 2, vec![1.0; 4]).is_ok());
+}
+
+#[test]
+fn tilde_is_drawn_over_the_letter() {
+    let fig = |t: &str| {
+        Figure::single(
+            Panel::new()
+                .grid(false)
+                .x_range(0.0, 1.0)
+                .y_range(0.0, 1.0)
+                .annotate(Annotation::new(0.5, 0.5, t).size(4.0)),
+        )
+        .size(400, 300)
+    };
+    let (_, _, plain) = decode(&render_png(&fig("p")).unwrap());
+    let (_, _, tilde) = decode(&render_png(&fig("p\u{303}")).unwrap());
+    let extra = dark_pixels(&tilde) as i64 - dark_pixels(&plain) as i64;
+    assert!(extra > 30, "tilde added only {extra} dark pixels");
+    // Greek letters render with ink (a missing glyph would still draw a box,
+    // which the unit test on glyph ids rules out).
+    let (_, _, empty) = decode(&render_png(&fig("")).unwrap());
+    let (_, _, greek) = decode(&render_png(&fig("φψστωκζθαβ")).unwrap());
+    let ink = |v: &[u8]| dark_pixels(v) as i64 - dark_pixels(&empty) as i64;
+    assert!(ink(&plain) > 100, "p has ink {}", ink(&plain));
+    assert!(
+        ink(&greek) > 3 * ink(&plain),
+        "greek ink {} vs p {}",
+        ink(&greek),
+        ink(&plain)
+    );
+}
+
+#[test]
+fn markup_plain_text() {
+    assert_eq!(plain_text("s_t"), "st");
+    assert_eq!(plain_text("E_{err} (J)"), "Eerr (J)");
+    assert_eq!(plain_text("τ\u{303}_c = 2"), "τ\u{303}c = 2");
+    assert_eq!(plain_text("a\\_b"), "a_b");
+}
