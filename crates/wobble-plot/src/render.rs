@@ -882,6 +882,16 @@ fn draw_panel(
                 } else {
                     1.0
                 };
+                let (ax, ay) = (px + a.offset.0, py + a.offset.1);
+                let tw = text_width(&a.text, size * fs);
+                let x0 = match a.h {
+                    HAlign::Left => ax,
+                    HAlign::Center => ax - 0.5 * tw,
+                    HAlign::Right => ax - tw,
+                };
+                for k in 0..=8 {
+                    occupied.push((x0 + tw * k as f64 / 8.0, ay));
+                }
                 draw_text(
                     cv,
                     &a.text,

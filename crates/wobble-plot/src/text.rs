@@ -210,6 +210,57 @@ pub(crate) fn text_width(markup: &str, size: f64) -> f64 {
     layout(markup, size).width
 }
 
+/// Advance width of plain text (no markup) at em size `size`.
+fn plain_width(text: &str, size: f64) -> f64 {
+    let f = font();
+    let sf = f.as_scaled(px_scale(size));
+    let mut x = 0.0;
+    let mut prev = None;
+    for c in text.chars().filter(|c| !is_combining(*c)) {
+        let id = sf.glyph_id(c);
+        if let Some(p) = prev {
+            x += sf.kern(p, id) as f64;
+        }
+        x += sf.h_advance(id) as f64;
+        prev = Some(id);
+    }
+    x
+}
+
+/// Split a run for SVG, where a viewer collapses leading, trailing and
+/// repeated spaces: pieces between such spaces, each with its x offset.
+fn svg_pieces(text: &str, size: f64) -> Vec<(f64, &str)> {
+    let idx: Vec<(usize, char)> = text.char_indices().collect();
+    let mut out = Vec::new();
+    let mut k = 0;
+    let mut start: Option<usize> = None;
+    while k < idx.len() {
+        let (b, c) = idx[k];
+        if c == ' ' {
+            let mut e = k;
+            while e < idx.len() && idx[e].1 == ' ' {
+                e += 1;
+            }
+            let inner_single = start.is_some() && e < idx.len() && e - k == 1;
+            if !inner_single {
+                if let Some(s0) = start.take() {
+                    out.push((plain_width(&text[..s0], size), &text[s0..b]));
+                }
+            }
+            k = e;
+            continue;
+        }
+        if start.is_none() {
+            start = Some(b);
+        }
+        k += 1;
+    }
+    if let Some(s0) = start {
+        out.push((plain_width(&text[..s0], size), &text[s0..]));
+    }
+    out
+}
+
 /// Horizontal anchor of a label.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum HAlign {
@@ -290,9 +341,11 @@ pub(crate) fn draw_text(
     };
     if !cv.is_raster() {
         for r in &lay.runs {
-            // SVG: top of the em box is 0.76 em above the baseline (plotters' dy).
-            let p = map(r.x, r.dy - 0.76 * r.size);
-            cv.text_run(&r.text, p, r.size, color, rot270)?;
+            for (off, piece) in svg_pieces(&r.text, r.size) {
+                // SVG: top of the em box is 0.76 em above the baseline (plotters' dy).
+                let p = map(r.x + off, r.dy - 0.76 * r.size);
+                cv.text_run(piece, p, r.size, color, rot270)?;
+            }
         }
         return Ok(());
     }
@@ -390,6 +443,18 @@ mod tests {
         {
             assert_ne!(f.glyph_id(c).0, 0, "missing glyph for {c:?}");
         }
+    }
+
+    #[test]
+    fn svg_pieces_avoid_collapsible_spaces() {
+        let p: Vec<&str> = svg_pieces("  a b  c ", 10.0)
+            .into_iter()
+            .map(|(_, t)| t)
+            .collect();
+        assert_eq!(p, vec!["a b", "c"]);
+        let offs = svg_pieces(" x", 10.0);
+        assert!(offs[0].0 > 0.0);
+        assert!(svg_pieces("   ", 10.0).is_empty());
     }
 
     #[test]

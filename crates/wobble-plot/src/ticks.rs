@@ -21,7 +21,7 @@ fn nice_step(raw: f64) -> f64 {
     // The candidate closest to `m` in ratio (2.5 only when it is clearly best,
     // since it costs an extra decimal in every label).
     let mut best = (f64::INFINITY, 1.0);
-    for (n, penalty) in [(1.0, 1.0), (2.0, 1.0), (2.5, 1.15), (5.0, 1.0), (10.0, 1.0)] {
+    for (n, penalty) in [(1.0, 1.0), (2.0, 1.0), (2.5, 1.3), (5.0, 1.0), (10.0, 1.0)] {
         let r = (m / n).max(n / m) * penalty;
         if r < best.0 {
             best = (r, n);

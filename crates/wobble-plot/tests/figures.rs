@@ -35,6 +35,16 @@ fn dark_pixels(rgb: &[u8]) -> usize {
         .count()
 }
 
+/// When `WOBBLE_PLOT_OUT` names a folder, also save the figure there so a
+/// person can look at what the tests draw.
+fn keep(name: &str, fig: &Figure) {
+    if let Some(dir) = std::env::var_os("WOBBLE_PLOT_OUT") {
+        let dir = std::path::PathBuf::from(dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        save(fig, dir.join(name), Format::Both).unwrap();
+    }
+}
+
 fn no_temp_files(dir: &Path) {
     for e in std::fs::read_dir(dir).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().to_string();
@@ -86,6 +96,7 @@ fn sim_figure() -> Figure {
 #[test]
 fn line_figure_writes_svg_and_png() {
     let dir = tempfile::tempdir().unwrap();
+    keep("sim", &sim_figure());
     let paths = save(&sim_figure(), dir.path().join("sim"), Format::Both).unwrap();
     assert_eq!(paths.len(), 2);
     let svg = std::fs::read_to_string(dir.path().join("sim.svg")).unwrap();
@@ -140,6 +151,7 @@ fn stability_region_circle() {
             )
             .ref_line(RefLine::vertical(1.0).text("p̃ = 1")),
     );
+    keep("region_circle", &fig);
     let png = render_png(&fig).unwrap();
     let (w, h, rgb) = decode(&png);
     assert_eq!((w, h), (800, 600));
@@ -167,6 +179,7 @@ fn graded_region_and_outside_legend() {
             )),
     )
     .size(1000, 600);
+    keep("graded", &fig);
     let svg = render_svg(&fig).unwrap();
     for n in 0..=5 {
         assert!(svg.contains(&format!("{n} unstable")));
@@ -184,6 +197,7 @@ fn heatmap_with_colorbar_and_contour() {
             .heatmap(Heatmap::new(g.clone()).colorbar("max Re λ (1/s)"))
             .contour(Contour::new(g, vec![0.0]).color(Color::BLACK).label("zero")),
     );
+    keep("heatmap", &fig);
     let svg = render_svg(&fig).unwrap();
     assert!(svg.contains("max Re λ (1/s)"));
     let (_, _, rgb) = decode(&render_png(&fig).unwrap());
@@ -303,6 +317,7 @@ fn phase_portrait_scatter_arrows_annotations() {
                 Annotation::new(2.0, 1.5, "E = const").anchor(HAlign::Left, VAlign::Baseline),
             ),
     );
+    keep("phase", &fig);
     let svg = render_svg(&fig).unwrap();
     for t in ["centre", "saddle", "unstable", "E = const", "orbit"] {
         assert!(svg.contains(t), "{t}");
@@ -353,6 +368,7 @@ fn non_finite_empty_and_degenerate_data_do_not_panic() {
                 .ref_line(RefLine::vertical(f64::INFINITY))
                 .line(Line::new(vec![1e300, -1e300], vec![1e-300, 2e-300])),
         );
+    keep("nonfinite", &fig);
     render_svg(&fig).unwrap();
     let png = render_png(&fig).unwrap();
     assert_eq!(png_size(&png), (2400, 1200));
