@@ -28,7 +28,7 @@ pub(crate) struct Stepper {
     n_method: usize,
     fsal: usize,
     fsal_in_error: bool,
-    /// Stage derivatives, `c.len()` rows of `dim`.
+    /// Stage derivatives, `c.len()` rows of `dim`, plus one scratch row.
     k: Vec<f64>,
     ytmp: Vec<f64>,
     pub ynew: Vec<f64>,
@@ -59,7 +59,7 @@ impl Stepper {
             n_method,
             fsal,
             fsal_in_error,
-            k: vec![0.0; tab.c.len() * dim],
+            k: vec![0.0; (tab.c.len() + 1) * dim],
             ytmp: vec![0.0; dim],
             ynew: vec![0.0; dim],
             dense: vec![0.0; (tab.dense_order + 1) * dim],
@@ -246,10 +246,64 @@ impl Stepper {
                 self.dense[e * d + comp] = *pe;
             }
         }
-        // The new k0 is the FSAL stage.
-        let (head, tail) = self.k.split_at_mut(kf);
-        head[..d].copy_from_slice(&tail[..d]);
         Ok(())
+    }
+
+    /// Make the FSAL stage of the accepted step the first stage of the next one.
+    pub fn advance(&mut self) {
+        let d = self.dim;
+        let (head, tail) = self.k.split_at_mut(self.fsal * d);
+        head[..d].copy_from_slice(&tail[..d]);
+    }
+
+    /// Scaled defect `|h| · ‖u′(θ) − f(t + θh, u(θ))‖` of the continuous extension `u` of the
+    /// last accepted step, maximised over the method's sample points θ. Used by the delay
+    /// solver, where `u′` is the stored derivative history.
+    #[allow(clippy::too_many_arguments)]
+    pub fn defect<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<f64, Error> {
+        let d = self.dim;
+        let m = self.tab.dense_order + 1;
+        let thetas: &[f64] = match self.method {
+            Method::Dopri5 => &[0.15, 0.65],
+            Method::Dop853 => &[0.7, 0.95],
+        };
+        let scratch = self.tab.c.len();
+        let mut worst: f64 = 0.0;
+        for &th in thetas {
+            for comp in 0..d {
+                let mut v = self.dense[(m - 1) * d + comp];
+                for j in (0..m - 1).rev() {
+                    v = v * th + self.dense[j * d + comp];
+                }
+                self.ytmp[comp] = v;
+            }
+            self.eval_row(rhs, hist, interval, scratch, t + th * h, false)?;
+            let mut sum = 0.0;
+            for comp in 0..d {
+                let mut du = (m - 1) as f64 * self.dense[(m - 1) * d + comp];
+                for j in (1..m - 1).rev() {
+                    du = du * th + j as f64 * self.dense[j * d + comp];
+                }
+                let defect = du / h - self.k[scratch * d + comp];
+                let sc =
+                    self.atol[comp] + self.rtol[comp] * x[comp].abs().max(self.ynew[comp].abs());
+                if sc > 0.0 {
+                    sum += (defect / sc).powi(2);
+                } else if defect != 0.0 {
+                    sum = f64::INFINITY;
+                }
+            }
+            worst = worst.max(h.abs() * (sum / d as f64).sqrt());
+        }
+        Ok(if worst.is_nan() { f64::INFINITY } else { worst })
     }
 
     /// Hairer's initial step size (`hinit` of dopri5.f / dop853.f), capped by `h_cap`.
@@ -280,7 +334,7 @@ impl Stepper {
         };
         h = h.min(h_cap);
         // Explicit Euler step, derivative there into the last stage row (scratch).
-        let last = self.tab.c.len() - 1;
+        let last = self.tab.c.len();
         for i in 0..d {
             self.ytmp[i] = x[i] + dir * h * self.k[i];
         }
@@ -427,15 +481,26 @@ fn run<R: StageRhs>(
         }
         attempts += 1;
         let hs = dir * h;
-        let err = st.step(rhs, sol, interval, t, &x, hs)?;
-        if opts.fixed_step.is_some() || err <= 1.0 {
+        let mut err = st.step(rhs, sol, interval, t, &x, hs)?;
+        let fixed = opts.fixed_step.is_some();
+        let mut finished = false;
+        if tau.is_some() && !fixed && err <= 1.0 {
+            // Delay equations: the derivative of the continuous extension is the stored x′
+            // history, so its defect is controlled too (residual control).
+            st.finish(rhs, sol, interval, t, &x, hs)?;
+            finished = true;
+            err = err.max(st.defect(rhs, sol, interval, t, &x, hs)?);
+        }
+        if fixed || err <= 1.0 {
             if sol.n_steps() >= opts.max_stored_steps {
                 return Err(Error::OutputLimit {
                     t,
                     limit: opts.max_stored_steps,
                 });
             }
-            st.finish(rhs, sol, interval, t, &x, hs)?;
+            if !finished {
+                st.finish(rhs, sol, interval, t, &x, hs)?;
+            }
             sol.stats.accepted += 1;
             let t_new = if reaches { next_stop } else { t + hs };
             sol.push_step(hs, &st.dense, t_new, &st.ynew);
@@ -507,6 +572,7 @@ fn run<R: StageRhs>(
             }
             t = t_new;
             x.copy_from_slice(&st.ynew);
+            st.advance();
             if reaches {
                 if next_stop == t_end {
                     return Ok(());

@@ -1,0 +1,314 @@
+//! The neutral solver against exact solutions derived here.
+//!
+//! Test equation (from the brief): x′(t) = −2x(t) + 0.5x′(t−1) + x(t−1), x ≡ 1 on [−1, 0].
+//!
+//! Derivation. On [k, k+1] write x(k+s) = a_k(s) + b_k(s)e^{λs} (λ = −2) with polynomials
+//! a_k, b_k. With the forcing F = p x′_{k−1} + q x_{k−1} = A(s) + B(s)e^{λs},
+//! A = p a′ + q a, B = p(b′ + λb) + q b, the equation y′ − λy = F is solved by
+//! a_k = −Σ_m A^{(m)}/λ^{m+1} (a polynomial), b_k = C + ∫₀^s B, with C fixed by continuity
+//! x_k(0) = x_{k−1}(1) (or x(0) = x0 for k = 0). For p = 0.5, q = 1 the e^{λs} part of the
+//! forcing vanishes (p λ + q = 0), every a_k, b_k is constant, and
+//! x(k+1) = 2^{−(k+1)}(1 − e^{−2}) + e^{−2} x(k), which gives x(20) = 1.1306393171215404e−6.
+//! The f64 recursion is checked by its residual in the equation (≤ 1e−15) and by this
+//! independent scalar recursion.
+
+mod common;
+use common::{fmt_e, slope};
+use wobble_ode::{solve_neutral, Direction, Event, Method, NeutralDdeSystem, Options, RhsError};
+
+/// x′ = λx + p x′(t−1) + q x(t−1).
+struct Neutral {
+    lam: f64,
+    p: f64,
+    q: f64,
+}
+impl NeutralDdeSystem for Neutral {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delay(&self) -> f64 {
+        1.0
+    }
+    fn rhs(
+        &self,
+        _t: f64,
+        x: &[f64],
+        xl: &[f64],
+        dxl: &[f64],
+        d: &mut [f64],
+    ) -> Result<(), RhsError> {
+        d[0] = self.lam * x[0] + self.p * dxl[0] + self.q * xl[0];
+        Ok(())
+    }
+}
+
+fn peval(c: &[f64], s: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, &v| acc * s + v)
+}
+fn pder(c: &[f64]) -> Vec<f64> {
+    c.iter()
+        .enumerate()
+        .skip(1)
+        .map(|(i, &v)| i as f64 * v)
+        .collect()
+}
+fn padd(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let n = a.len().max(b.len());
+    (0..n)
+        .map(|i| a.get(i).unwrap_or(&0.0) + b.get(i).unwrap_or(&0.0))
+        .collect()
+}
+fn pscale(a: &[f64], s: f64) -> Vec<f64> {
+    a.iter().map(|v| v * s).collect()
+}
+
+/// Exact piecewise solution x(k+s) = a_k(s) + b_k(s) e^{λs}, history ≡ h0, x(0) = x0.
+struct Exact {
+    lam: f64,
+    a: Vec<Vec<f64>>,
+    b: Vec<Vec<f64>>,
+}
+impl Exact {
+    fn new(sys: &Neutral, h0: f64, x0: f64, n: usize) -> Self {
+        let lam = sys.lam;
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let (mut ap, mut bp) = (vec![h0], vec![0.0]);
+        let mut start = x0;
+        for _ in 0..n {
+            let big_a = padd(&pscale(&pder(&ap), sys.p), &pscale(&ap, sys.q));
+            let big_b = padd(
+                &pscale(&padd(&pder(&bp), &pscale(&bp, lam)), sys.p),
+                &pscale(&bp, sys.q),
+            );
+            let mut alpha = vec![0.0; big_a.len()];
+            let mut dm = big_a.clone();
+            let mut lp = lam;
+            while !dm.is_empty() {
+                alpha = padd(&alpha, &pscale(&dm, -1.0 / lp));
+                dm = pder(&dm);
+                lp *= lam;
+            }
+            let mut beta = vec![0.0];
+            beta.extend(big_b.iter().enumerate().map(|(i, v)| v / (i + 1) as f64));
+            beta[0] = start - peval(&alpha, 0.0);
+            start = peval(&alpha, 1.0) + peval(&beta, 1.0) * lam.exp();
+            a.push(alpha.clone());
+            b.push(beta.clone());
+            ap = alpha;
+            bp = beta;
+        }
+        Self { lam, a, b }
+    }
+    fn k_s(&self, t: f64) -> (usize, f64) {
+        let k = (t.floor() as usize).min(self.a.len() - 1);
+        (k, t - k as f64)
+    }
+    fn x(&self, t: f64) -> f64 {
+        let (k, s) = self.k_s(t);
+        peval(&self.a[k], s) + peval(&self.b[k], s) * (self.lam * s).exp()
+    }
+    fn dx(&self, t: f64) -> f64 {
+        let (k, s) = self.k_s(t);
+        let b = &self.b[k];
+        peval(&pder(&self.a[k]), s)
+            + (peval(&pder(b), s) + self.lam * peval(b, s)) * (self.lam * s).exp()
+    }
+}
+
+const TEST_EQ: Neutral = Neutral {
+    lam: -2.0,
+    p: 0.5,
+    q: 1.0,
+};
+/// A second equation whose solution has growing polynomial degrees (p λ + q ≠ 0).
+const GENERAL_EQ: Neutral = Neutral {
+    lam: -2.0,
+    p: 0.5,
+    q: 0.3,
+};
+const X20: f64 = 1.130_639_317_121_540_4e-6;
+
+fn ones(_t: f64, x: &mut [f64], d: &mut [f64]) {
+    x[0] = 1.0;
+    d[0] = 0.0;
+}
+
+#[test]
+fn exact_solution_is_accurate() {
+    for (sys, n) in [(TEST_EQ, 20), (GENERAL_EQ, 20)] {
+        let ex = Exact::new(&sys, 1.0, 1.0, n);
+        let mut worst: f64 = 0.0;
+        for k in 1..n {
+            // continuity at k and residual at interior points
+            let c = ex.x(k as f64 - 1e-300_f64.max(0.0));
+            let left = peval(&ex.a[k - 1], 1.0) + peval(&ex.b[k - 1], 1.0) * sys.lam.exp();
+            worst = worst.max((c - left).abs() / left.abs());
+            for j in 1..8 {
+                let t = k as f64 + j as f64 / 8.0;
+                let terms = [
+                    ex.dx(t),
+                    sys.lam * ex.x(t),
+                    sys.p * ex.dx(t - 1.0),
+                    sys.q * ex.x(t - 1.0),
+                ];
+                let r = terms[0] - terms[1] - terms[2] - terms[3];
+                let scale = terms.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                worst = worst.max(r.abs() / scale);
+            }
+        }
+        println!(
+            "exact recursion (q = {}): worst relative residual {worst:e}",
+            sys.q
+        );
+        // f64 rounding only: 2e-16 for the test equation (constant a_k, b_k); for q = 0.3
+        // the degree of b_k grows to 21 and the residual stays below 1e-12.
+        assert!(worst < if sys.q == 1.0 { 1e-15 } else { 1e-12 });
+    }
+    // Independent scalar recursion for the test equation.
+    let e2 = (-2.0f64).exp();
+    let mut v = 1.0;
+    for k in 0..20 {
+        v = 0.5f64.powi(k + 1) * (1.0 - e2) + e2 * v;
+    }
+    let ex = Exact::new(&TEST_EQ, 1.0, 1.0, 21);
+    assert!((ex.x(20.0) - v).abs() / v < 1e-14);
+    assert!((v - X20).abs() / X20 < 1e-14, "{v:e}");
+    // Degrees really are 0 for the test equation and grow for the general one.
+    assert!(ex.b.iter().all(|b| b[1..].iter().all(|&c| c == 0.0)));
+    let g = Exact::new(&GENERAL_EQ, 1.0, 1.0, 5);
+    assert!(g.b[4].len() >= 5);
+}
+
+#[test]
+fn reaches_x20_to_1e9() {
+    for (method, rtol) in [(Method::Dop853, 1e-9), (Method::Dopri5, 1e-10)] {
+        let opts = Options::new(method, rtol, 1e-20);
+        let sol = solve_neutral(&TEST_EQ, &ones, 0.0, &[1.0], 20.0, &opts, &[]).unwrap();
+        let rel = (sol.x_final()[0] - X20).abs() / X20;
+        let s = sol.stats();
+        println!(
+            "{method:?}: x(20) rel err {rel:.2e}, {} acc {} rej {} f",
+            s.accepted, s.rejected, s.rhs_evals
+        );
+        assert!(rel < 1e-9, "{method:?}: {rel:e}");
+        // Every breakpoint 1..20 is a step end, exactly.
+        for k in 1..=20 {
+            assert!(sol.t().contains(&(k as f64)), "breakpoint {k} missing");
+        }
+    }
+}
+
+#[test]
+fn derivative_jumps_at_breakpoints_are_kept() {
+    // x′(0+) = −2 + 1 = −1, x′(0−) = 0, so x′ jumps by p·(−1) = −0.5 at t = 1, by p²·(−1) at 2.
+    let opts = Options::new(Method::Dop853, 1e-12, 1e-14);
+    let sol = solve_neutral(&TEST_EQ, &ones, 0.0, &[1.0], 3.0, &opts, &[]).unwrap();
+    let ex = Exact::new(&TEST_EQ, 1.0, 1.0, 3);
+    let mut r = [0.0];
+    let mut l = [0.0];
+    for (k, jump) in [(1.0, -0.5), (2.0, -0.25)] {
+        sol.eval_derivative(k, &mut r).unwrap();
+        sol.eval_derivative(k - 1e-9, &mut l).unwrap();
+        assert!(
+            (r[0] - l[0] - jump).abs() < 1e-7,
+            "jump at {k}: {}",
+            r[0] - l[0]
+        );
+        assert!((r[0] - ex.dx(k)).abs() < 1e-10);
+    }
+}
+
+/// Max errors of x and x′ over interior sample points with constant steps 1/n on [0, T].
+fn fixed_errors(sys: &Neutral, method: Method, n: usize, t_end: f64) -> (f64, f64) {
+    let ex = Exact::new(sys, 1.0, 1.0, t_end as usize + 1);
+    let opts = Options::fixed(method, 1.0 / n as f64);
+    let sol = solve_neutral(sys, &ones, 0.0, &[1.0], t_end, &opts, &[]).unwrap();
+    let (mut ex_max, mut edx_max) = (0.0f64, 0.0f64);
+    let mut x = [0.0];
+    let mut d = [0.0];
+    for i in 0..(t_end as usize * 40) {
+        let t = (i as f64 + 0.37) / 40.0;
+        sol.eval(t, &mut x).unwrap();
+        sol.eval_derivative(t, &mut d).unwrap();
+        ex_max = ex_max.max((x[0] - ex.x(t)).abs());
+        edx_max = edx_max.max((d[0] - ex.dx(t)).abs());
+    }
+    (ex_max, edx_max)
+}
+
+fn neutral_orders(sys: &Neutral, method: Method, ns: &[usize]) -> (f64, f64) {
+    let hs: Vec<f64> = ns.iter().map(|&n| 1.0 / n as f64).collect();
+    let (ex, edx): (Vec<f64>, Vec<f64>) = ns
+        .iter()
+        .map(|&n| fixed_errors(sys, method, n, 5.0))
+        .unzip();
+    let (px, pdx) = (slope(&hs, &ex), slope(&hs, &edx));
+    println!(
+        "{method:?}: x errors {} (order {px:.2}); x′ errors {} (order {pdx:.2})",
+        fmt_e(&ex),
+        fmt_e(&edx)
+    );
+    (px, pdx)
+}
+
+#[test]
+fn neutral_convergence_order_dop853() {
+    // Dense output of order 7; its derivative (the x′ history) has local error O(h^7).
+    for sys in [TEST_EQ, GENERAL_EQ] {
+        let (px, pdx) = neutral_orders(&sys, Method::Dop853, &[2, 3, 4, 6]);
+        assert!(px > 6.7, "x order {px}");
+        assert!(pdx > 6.7, "x′ order {pdx}");
+    }
+}
+
+#[test]
+fn neutral_convergence_order_dopri5() {
+    // Dense output of order 4; its derivative has local error O(h^4).
+    for sys in [TEST_EQ, GENERAL_EQ] {
+        let (px, pdx) = neutral_orders(&sys, Method::Dopri5, &[4, 8, 16, 32]);
+        assert!(px > 3.8, "x order {px}");
+        assert!(pdx > 3.8, "x′ order {pdx}");
+    }
+}
+
+#[test]
+fn state_at_t0_may_differ_from_history() {
+    // Zero history, x(0) = 0.1: the same derivation with h0 = 0, x0 = 0.1.
+    let zeros = |_t: f64, x: &mut [f64], d: &mut [f64]| {
+        x[0] = 0.0;
+        d[0] = 0.0;
+    };
+    for sys in [TEST_EQ, GENERAL_EQ] {
+        let ex = Exact::new(&sys, 0.0, 0.1, 11);
+        let opts = Options::new(Method::Dop853, 1e-12, 1e-16);
+        let sol = solve_neutral(&sys, &zeros, 0.0, &[0.1], 10.0, &opts, &[]).unwrap();
+        let mut x = [0.0];
+        for t in [0.5, 1.0, 1.5, 4.25, 10.0] {
+            sol.eval(t, &mut x).unwrap();
+            // Relative to the initial size: for q = 1 the solution is 0.1 e^{−2t}, which decays
+            // faster than the neutral modes 2^{−t}, so pointwise relative error must grow.
+            let err = (x[0] - ex.x(t)).abs() / 0.1;
+            println!(
+                "q = {}, t = {t}: x = {:e}, err/0.1 {err:.2e}",
+                sys.q,
+                ex.x(t)
+            );
+            assert!(err < 1e-11, "t = {t}: err {err:e}");
+        }
+    }
+}
+
+#[test]
+fn terminal_event_in_a_delay_equation() {
+    // On [1, 2]: x = 1/4 + C e^{−2s}, C = x(1) − 1/4 = 1/4 + e^{−2}/2; x = 1/2 at s = −ln(1/(4C))/2.
+    let c = 0.25 + 0.5 * (-2.0f64).exp();
+    let t_exact = 1.0 - 0.5 * (0.25 / c).ln();
+    let opts = Options::new(Method::Dop853, 1e-10, 1e-14);
+    let events = [Event::new(|_t, x: &[f64]| x[0] - 0.5)
+        .direction(Direction::Falling)
+        .terminal()];
+    let sol = solve_neutral(&TEST_EQ, &ones, 0.0, &[1.0], 20.0, &opts, &events).unwrap();
+    let e = sol.terminal_event().unwrap();
+    assert!((e.t - t_exact).abs() < 1e-10, "{}", e.t - t_exact);
+    assert_eq!(sol.t_final(), e.t);
+}
