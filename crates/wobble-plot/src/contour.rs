@@ -5,13 +5,14 @@ use std::collections::HashMap;
 
 /// Level curves of `grid` at `level`, as polylines in data coordinates.
 ///
+/// An inconsistent grid (see [`Grid::is_consistent`]) gives no curves.
 /// Cells with a non-finite corner are skipped (the curve breaks there).
 /// Saddle cells are resolved with the cell-centre average. Segments are joined
 /// exactly through shared cell edges, so a closed curve comes back as one
 /// polyline whose last point equals its first.
 pub fn contour_lines(grid: &Grid<f64>, level: f64) -> Vec<Vec<(f64, f64)>> {
     let (nx, ny) = (grid.nx, grid.ny);
-    if nx < 2 || ny < 2 || !level.is_finite() {
+    if nx < 2 || ny < 2 || !level.is_finite() || !grid.is_consistent() {
         return Vec::new();
     }
     let g = grid.geom();

@@ -110,6 +110,17 @@ impl<T: Clone> Grid<T> {
         }
     }
 
+    /// Whether the public fields agree (`values.len() == nx * ny`, both ≥ 1,
+    /// finite ranges). Drawing skips inconsistent grids instead of panicking.
+    pub fn is_consistent(&self) -> bool {
+        self.nx >= 1
+            && self.ny >= 1
+            && self.nx.checked_mul(self.ny) == Some(self.values.len())
+            && [self.x.0, self.x.1, self.y.0, self.y.1]
+                .iter()
+                .all(|v| v.is_finite())
+    }
+
     pub(crate) fn geom(&self) -> GridGeom {
         GridGeom {
             x: self.x,

@@ -1168,6 +1168,9 @@ fn cell_px(xm: &AxisMap, ym: &AxisMap, xs: (f64, f64), ys: (f64, f64)) -> Option
 }
 
 fn draw_region(cv: &mut Canvas<'_>, r: &Region, xm: &AxisMap, ym: &AxisMap) -> DrawResult {
+    if !r.grid.is_consistent() {
+        return Ok(());
+    }
     let g = r.grid.geom();
     let color_of = |v: u32| {
         r.categories
@@ -1206,6 +1209,9 @@ fn draw_region_boundary(
     c: Color,
     w: f64,
 ) -> DrawResult {
+    if !r.grid.is_consistent() {
+        return Ok(());
+    }
     let g = r.grid.geom();
     let v = |i: usize, j: usize| r.grid.values[j * g.nx + i];
     // Vertical edges, merged along y.
@@ -1253,6 +1259,9 @@ fn draw_region_boundary(
 }
 
 fn draw_heatmap(cv: &mut Canvas<'_>, h: &Heatmap, xm: &AxisMap, ym: &AxisMap) -> DrawResult {
+    if !h.grid.is_consistent() {
+        return Ok(());
+    }
     let g = h.grid.geom();
     let (lo, hi) = heatmap_limits(h);
     let q = |v: f64| -> Option<u16> {

@@ -20,8 +20,15 @@ pub enum Format {
     Both,
 }
 
-/// Supersampling factor of the PNG renderer.
-const SS: u32 = 2;
+/// Supersampling factor of the PNG renderer: 2 (anti-aliased lines) up to
+/// 4096×4096 output pixels, 1 above that to bound memory.
+fn supersampling(w: u32, h: u32) -> u32 {
+    if (w as u64) * (h as u64) <= 4096 * 4096 {
+        2
+    } else {
+        1
+    }
+}
 
 /// Render the figure as an SVG document.
 pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
@@ -52,7 +59,8 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     validate(fig).map_err(PlotError::Figure)?;
     let _ = crate::text::font();
     let (w, h) = (fig.width, fig.height);
-    let (bw, bh) = (w * SS, h * SS);
+    let ss = supersampling(w, h);
+    let (bw, bh) = (w * ss, h * ss);
     let mut buf = vec![255u8; (bw as usize) * (bh as usize) * 3];
     {
         let backend = BitMapBackend::with_buffer(&mut buf, (bw, bh));
@@ -63,7 +71,7 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
         };
         let mut cv = Canvas {
             surf: &mut surf,
-            scale: SS as f64,
+            scale: ss as f64,
             clip: None,
         };
         draw_figure(fig, &mut cv).map_err(PlotError::Render)?;
@@ -72,7 +80,7 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     }
     // Box-filter down to the output size.
     let (w, h) = (w as usize, h as usize);
-    let (bw, ss) = (bw as usize, SS as usize);
+    let (bw, ss) = (bw as usize, ss as usize);
     let mut small = vec![0u8; w * h * 3];
     let n = (ss * ss) as u32;
     for y in 0..h {

@@ -372,6 +372,38 @@ fn non_finite_empty_and_degenerate_data_do_not_panic() {
     render_svg(&fig).unwrap();
     let png = render_png(&fig).unwrap();
     assert_eq!(png_size(&png), (2400, 1200));
+    // Extreme magnitudes, and grids whose public fields disagree.
+    let broken = Grid {
+        x: (0.0, 1.0),
+        y: (0.0, 1.0),
+        nx: 5,
+        ny: 5,
+        values: vec![1.0; 3],
+    };
+    let broken_u = Grid {
+        x: (0.0, 1.0),
+        y: (0.0, 1.0),
+        nx: 5,
+        ny: 5,
+        values: vec![1u32; 3],
+    };
+    let extreme = Figure::single(
+        Panel::new()
+            .line(Line::new(
+                vec![-f64::MAX, f64::MAX],
+                vec![f64::MIN_POSITIVE, f64::MAX],
+            ))
+            .heatmap(Heatmap::new(broken.clone()))
+            .contour(Contour::new(broken.clone(), vec![0.5]))
+            .region(
+                Region::new(broken_u)
+                    .category(1, Some(Color::GREY), Some("x"))
+                    .boundary(Color::BLACK, 1.0),
+            ),
+    );
+    render_svg(&extreme).unwrap();
+    render_png(&extreme).unwrap();
+    assert!(contour_lines(&broken, 0.5).is_empty());
     // A figure with no panels is a blank page, not an error.
     render_png(&Figure::new(1, 1)).unwrap();
 }
