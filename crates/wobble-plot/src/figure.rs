@@ -192,6 +192,10 @@ impl Scatter {
             point_labels: Vec::new(),
         }
     }
+    /// Markers at `(x[k], y[k])` (the shorter slice sets the count).
+    pub fn xy(x: &[f64], y: &[f64]) -> Self {
+        Self::new(x.iter().copied().zip(y.iter().copied()).collect::<Vec<_>>())
+    }
     /// Set the marker shape.
     pub fn marker(mut self, m: Marker) -> Self {
         self.marker = m;
@@ -638,6 +642,16 @@ impl Panel {
     /// Fix the y range.
     pub fn y_range(mut self, lo: f64, hi: f64) -> Self {
         self.y.range = Some((lo, hi));
+        self
+    }
+    /// Fractional padding of an automatic x range (e.g. 0.05 = 5 % each side).
+    pub fn x_pad(mut self, f: f64) -> Self {
+        self.x.pad = Some(f);
+        self
+    }
+    /// Fractional padding of an automatic y range.
+    pub fn y_pad(mut self, f: f64) -> Self {
+        self.y.pad = Some(f);
         self
     }
     /// Logarithmic y axis.
