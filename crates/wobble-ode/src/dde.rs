@@ -110,7 +110,7 @@ pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
             allowed: "the delay τ must be > 0 and finite",
         });
     }
-    if !(t_end > t0) {
+    if t_end.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) {
         return Err(Error::InvalidOption {
             field: "t_end",
             value: format!("{t_end:?}"),

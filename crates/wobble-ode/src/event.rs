@@ -12,6 +12,8 @@ pub enum Direction {
     Both,
 }
 
+type EventFn<'a> = Box<dyn Fn(f64, &[f64]) -> f64 + 'a>;
+
 /// An event function `g(t, x)`, located where it changes sign.
 ///
 /// Sign changes are detected between the ends of each accepted step (two roots inside one
@@ -20,7 +22,7 @@ pub enum Direction {
 /// A root at the initial time is not reported. A terminal event stops the integration at the
 /// root with the dense-output state there.
 pub struct Event<'a> {
-    pub(crate) g: Box<dyn Fn(f64, &[f64]) -> f64 + 'a>,
+    pub(crate) g: EventFn<'a>,
     pub(crate) direction: Direction,
     pub(crate) terminal: bool,
 }

@@ -196,7 +196,7 @@ pub(crate) fn validate(
             return Err(invalid("h_init", h, "must be > 0 and finite (a magnitude)"));
         }
     }
-    if !(opts.h_max > 0.0) || opts.h_max.is_nan() {
+    if opts.h_max.is_nan() || opts.h_max <= 0.0 {
         return Err(invalid(
             "h_max",
             opts.h_max,

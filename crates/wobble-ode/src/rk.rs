@@ -1,6 +1,9 @@
 //! The explicit Runge–Kutta stepper (one step with error estimate, FSAL, dense coefficients)
 //! and the adaptive driver shared by the ODE and the delay solvers.
 
+// Component loops index several parallel arrays; iterators would hide the formulas.
+#![allow(clippy::needless_range_loop)]
+
 use crate::event::{locate_root, Direction, Event};
 use crate::options::{validate, Options};
 use crate::solution::{EventHit, Solution};
@@ -226,8 +229,7 @@ impl Stepper {
             // Expand into monomials p_0 + p_1 θ + … (θ ∈ [0, 1]).
             let mut p = [0.0_f64; 8];
             p[0] = r[m - 1];
-            let mut deg = 0;
-            for j in (0..m - 1).rev() {
+            for (deg, j) in (0..m - 1).rev().enumerate() {
                 // multiply p by θ (j even) or by 1 − θ (j odd)
                 let mut q = [0.0_f64; 8];
                 for e in 0..=deg {
@@ -238,7 +240,6 @@ impl Stepper {
                         q[e + 1] += p[e];
                     }
                 }
-                deg += 1;
                 q[0] += r[j];
                 p = q;
             }

@@ -3,12 +3,16 @@
 //! numerically in `tests/tableau.rs` (all rooted trees up to the method's order), so a
 //! transcription slip cannot hide.
 
+// The digits are kept as published (30 significant figures).
+#![allow(clippy::excessive_precision)]
+
 /// A read-only view of an explicit Runge–Kutta tableau with its embedded error estimators.
 ///
 /// Stage `i` is evaluated at `t + c[i] h` with state `x + h Σ_j a[i][j] k_j` (`a[i]` has
 /// length `i`). The first `b.len()` stages form the method; the stage after them is the FSAL
 /// stage (`c = 1`, `a` row equal to `b`), and any further stages exist only for the dense
 /// output.
+
 #[derive(Debug, Clone, Copy)]
 pub struct Tableau {
     /// Classical order of the propagating solution.

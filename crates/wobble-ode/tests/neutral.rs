@@ -312,3 +312,74 @@ fn terminal_event_in_a_delay_equation() {
     assert!((e.t - t_exact).abs() < 1e-10, "{}", e.t - t_exact);
     assert_eq!(sol.t_final(), e.t);
 }
+
+/// Two decoupled copies of the test equation (exercises dim > 1 and per-component history).
+struct Pair;
+impl NeutralDdeSystem for Pair {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn delay(&self) -> f64 {
+        1.0
+    }
+    fn rhs(
+        &self,
+        _t: f64,
+        x: &[f64],
+        xl: &[f64],
+        dxl: &[f64],
+        d: &mut [f64],
+    ) -> Result<(), RhsError> {
+        for i in 0..2 {
+            d[i] = -2.0 * x[i] + 0.5 * dxl[i] + xl[i];
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn two_components_zero_history_with_a_jump_in_one() {
+    // Component 0: history 0, x(0) = 0.1; component 1: history 1, x(0) = 1.
+    let hist = |_t: f64, x: &mut [f64], d: &mut [f64]| {
+        x.copy_from_slice(&[0.0, 1.0]);
+        d.fill(0.0);
+    };
+    let e0 = Exact::new(&TEST_EQ, 0.0, 0.1, 8);
+    let e1 = Exact::new(&TEST_EQ, 1.0, 1.0, 8);
+    for method in [Method::Dop853, Method::Dopri5] {
+        let sol = solve_neutral(
+            &Pair,
+            &hist,
+            0.0,
+            &[0.1, 1.0],
+            7.5,
+            &Options::new(method, 1e-11, 1e-14),
+            &[],
+        )
+        .unwrap();
+        let mut x = [0.0; 2];
+        for t in [0.3, 1.0, 2.7, 7.5] {
+            sol.eval(t, &mut x).unwrap();
+            assert!((x[0] - e0.x(t)).abs() < 1e-12, "{method:?} t = {t}");
+            assert!(
+                (x[1] - e1.x(t)).abs() / e1.x(t) < 1e-9,
+                "{method:?} t = {t}"
+            );
+        }
+    }
+}
+
+#[test]
+fn retarded_convergence_orders() {
+    // p = 0: x′ = −2x + x(t − 1). Only x(t − τ) (dense order q ≥ p − 1) enters, so the global
+    // order is the method's: 8 and 5.
+    let sys = Neutral {
+        lam: -2.0,
+        p: 0.0,
+        q: 1.0,
+    };
+    let (px, _) = neutral_orders(&sys, Method::Dop853, &[2, 3, 4, 6]);
+    assert!((px - 8.0).abs() < 0.5, "{px}");
+    let (px, _) = neutral_orders(&sys, Method::Dopri5, &[4, 8, 16, 32]);
+    assert!((px - 5.0).abs() < 0.4, "{px}");
+}

@@ -1,4 +1,5 @@
 //! Shared helpers for the integration tests.
+#![allow(clippy::excessive_precision)]
 #![allow(dead_code)]
 
 use wobble_ode::{OdeSystem, RhsError};
