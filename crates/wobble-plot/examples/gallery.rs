@@ -132,6 +132,7 @@ fn graded_chart() -> Figure {
                     .text("p̃ = 1"),
             ),
     )
+    .size(1150, 600)
 }
 
 /// Spectral abscissa as a heatmap with its zero contour.

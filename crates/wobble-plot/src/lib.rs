@@ -13,6 +13,19 @@
 //! * [`save`] writes SVG, PNG or both, atomically; [`render_svg`] and
 //!   [`render_png`] return the bytes.
 //!
+//! # At a glance
+//! | item | what it is |
+//! | --- | --- |
+//! | [`Figure::new`]`(rows, cols)` | 800×600 px per panel, `.title()`, `.size()`, `.font_size()`, `.panel()` |
+//! | [`Panel::new`] | axes with `.x_label()`, `.y_range()`, `.y_log()`, `.legend()`, `.equal_aspect()`, `.grid()` |
+//! | [`Line`] | curve with colour, width, [`Dash`], label, direction `.arrows(n)` |
+//! | [`Scatter`] | markers ([`Marker`]: filled = stable, open = unstable, cross = saddle) |
+//! | [`Region`] | categorical [`Grid`] fill: `from_bool` (grey stable / white unstable), `graded` (root counts) |
+//! | [`Heatmap`] | scalar [`Grid`] fill with a colour bar ([`Colormap::Diverging`] centred at 0) |
+//! | [`Contour`] / [`contour_lines`] | marching-squares level curves, joined into polylines |
+//! | [`Annotation`], [`Arrow`], [`RefLine`] | text at a point, arrows, `x = c` / `y = c` lines |
+//! | [`save`], [`render_svg`], [`render_png`], [`write_atomic`] | output |
+//!
 //! Labels use a small markup (see [`plain_text`]): `s_t`, `E_{err}`, `p̃^2`,
 //! Greek letters typed directly (`φ ψ σ τ ω κ ζ θ α β`) and combining accents
 //! (`p̃`, `τ̃_c`, `φ̇`).
