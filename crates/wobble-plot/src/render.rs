@@ -936,7 +936,16 @@ fn draw_panel(
                                 r.width,
                                 r.dash,
                             )?;
+                            for k in 0..=16 {
+                                occupied.push((x, plot.y0 + plot.h() * k as f64 / 16.0));
+                            }
                             if let Some(t) = &r.text {
+                                let tw = text_width(t, 0.9 * fs);
+                                for k in 0..=6 {
+                                    let px = x + 0.3 * fs + tw * k as f64 / 6.0;
+                                    occupied.push((px, plot.y0 + 0.5 * fs));
+                                    occupied.push((px, plot.y0 + 1.2 * fs));
+                                }
                                 draw_text(
                                     cv,
                                     t,
@@ -960,7 +969,16 @@ fn draw_panel(
                                 r.width,
                                 r.dash,
                             )?;
+                            for k in 0..=16 {
+                                occupied.push((plot.x0 + plot.w() * k as f64 / 16.0, y));
+                            }
                             if let Some(t) = &r.text {
+                                let tw = text_width(t, 0.9 * fs);
+                                for k in 0..=6 {
+                                    let px = plot.x1 - 0.5 * fs - tw * k as f64 / 6.0;
+                                    occupied.push((px, y - 0.35 * fs));
+                                    occupied.push((px, y - 1.0 * fs));
+                                }
                                 draw_text(
                                     cv,
                                     t,

@@ -402,6 +402,19 @@ fn non_finite_empty_and_degenerate_data_do_not_panic() {
             ),
     );
     render_svg(&extreme).unwrap();
+    let loglog = Figure::single(
+        Panel::new()
+            .x_log()
+            .y_log()
+            .x_label("ω (rad/s)")
+            .y_label("|G|")
+            .line(Line::new(
+                vec![0.0, 0.01, 0.1, 1.0, 10.0, 100.0],
+                vec![1.0, 1.0, 0.99, 0.5, 0.01, 1e-4],
+            )),
+    );
+    keep("loglog", &loglog);
+    assert!(render_svg(&loglog).unwrap().contains("ω (rad/s)"));
     render_png(&extreme).unwrap();
     assert!(contour_lines(&broken, 0.5).is_empty());
     // A figure with no panels is a blank page, not an error.
