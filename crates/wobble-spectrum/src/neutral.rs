@@ -156,7 +156,8 @@ impl NeutralDde {
                     })
                     .sum::<f64>()
             })
-            .product()
+            .product::<f64>()
+            .max(f64::MIN_POSITIVE)
     }
 
     /// The `τ = 0` limit `(I − C)⁻¹ (A + B)` (row-major), if `I − C` is invertible.

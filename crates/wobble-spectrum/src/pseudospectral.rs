@@ -277,6 +277,27 @@ where
     }
 }
 
+/// A root with a tiny imaginary part that is really real (Newton stopped once the residual
+/// was small enough): re-run Newton from its real part, which stays on the real axis, and
+/// keep the real root if it lands nearby. Otherwise a simple real root would be reported
+/// as a conjugate pair.
+pub(crate) fn snap_real<F>(r: Root, tol: f64, max_iter: usize, f: &F) -> Root
+where
+    F: Fn(Complex64) -> (f64, Option<Complex64>),
+{
+    let size = 1.0 + r.value.norm();
+    if r.value.im == 0.0 || r.value.im.abs() > 1e-6 * size {
+        return r;
+    }
+    match newton(Complex64::new(r.value.re, 0.0), tol, max_iter, f) {
+        Some(mut real) if (real.value - r.value).norm() <= 1e-6 * size => {
+            real.value.im = 0.0;
+            real
+        }
+        _ => r,
+    }
+}
+
 fn refine_all<F>(cands: &[Complex64], opts: PseudospectralOptions, f: F) -> Vec<Root>
 where
     F: Fn(Complex64) -> (f64, Option<Complex64>),
@@ -287,9 +308,7 @@ where
         .filter(|c| c.im >= 0.0 && c.re.is_finite() && c.im.is_finite())
     {
         if let Some(mut r) = newton(c, opts.newton_tol, opts.max_newton_iter, &f) {
-            if r.value.im.abs() <= 1e-12 * (1.0 + r.value.norm()) {
-                r.value.im = 0.0;
-            }
+            r = snap_real(r, opts.newton_tol, opts.max_newton_iter, &f);
             if r.value.im < 0.0 {
                 r.value = r.value.conj();
             }

@@ -81,10 +81,12 @@ impl QuasiPolynomial {
     }
 
     /// `Σ|p_j||λ|^j + e^{−τ Re λ} Σ|q_j||λ|^j`: the size of the terms of `D(λ)`, against which
-    /// residuals are measured (`|D(λ)| ≤ tol · scale(λ)`).
+    /// residuals are measured (`|D(λ)| ≤ tol · scale(λ)`). Never below the smallest
+    /// positive normal number, so `|D|/scale` is always defined.
     pub fn scale(&self, lambda: Complex64) -> f64 {
         let r = lambda.norm();
-        self.p.abs_scale(r) + (-lambda.re * self.tau).exp() * self.q.abs_scale(r)
+        (self.p.abs_scale(r) + (-lambda.re * self.tau).exp() * self.q.abs_scale(r))
+            .max(f64::MIN_POSITIVE)
     }
 
     /// The quasi-polynomial of the shifted variable, `μ ↦ D(σ + μ)`, again of the form

@@ -4,7 +4,7 @@ use crate::chain::NeutralChain;
 use crate::count::{count_detail, count_unstable, RootCount};
 use crate::error::{Result, SpectrumError};
 use crate::poly::Poly;
-use crate::pseudospectral::{newton, Root};
+use crate::pseudospectral::{newton, snap_real, Root};
 use crate::quasi::QuasiPolynomial;
 use num_complex::Complex64;
 
@@ -37,12 +37,10 @@ fn newton_d(d: &QuasiPolynomial, l0: Complex64) -> Option<Root> {
         };
         (v.norm() / d.scale(l), step)
     };
-    newton(l0, NEWTON_TOL, NEWTON_ITER, &f).map(|mut r| {
+    newton(l0, NEWTON_TOL, NEWTON_ITER, &f).map(|r| {
+        let mut r = snap_real(r, NEWTON_TOL, NEWTON_ITER, &f);
         if r.value.im < 0.0 {
             r.value = r.value.conj();
-        }
-        if r.value.im.abs() <= 1e-12 * (1.0 + r.value.norm()) {
-            r.value.im = 0.0;
         }
         r
     })
@@ -132,11 +130,20 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
         return Ok(done(best));
     }
 
+    let floor = if ratio > 0.0 {
+        chain.asymptote + 1e-4 * (chain.asymptote.abs() + 1.0 / tau)
+    } else {
+        f64::NEG_INFINITY
+    };
     let delta = |l: Complex64| 1e-7 * (1.0 + l.norm());
     let count = |sigma: f64| count_detail(&d.shifted(sigma)?);
     // Certificate: nothing right of Re λ* + δ.
     let certify = |r: Root| -> Result<Option<f64>> {
         let s = r.value.re + delta(r.value);
+        if s <= floor {
+            // Left of the chain's resolution limit: not certifiable here.
+            return Ok(Some(floor));
+        }
         match count(s)?.0 {
             RootCount::Exact(0) => Ok(None),
             _ => Ok(Some(s)),
@@ -151,11 +158,6 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
         }
     }
 
-    let floor = if ratio > 0.0 {
-        chain.asymptote + 1e-4 * (chain.asymptote.abs() + 1.0 / tau)
-    } else {
-        f64::NEG_INFINITY
-    };
     let big = modulus_bound(d).max(1e-6);
     let positive = |c: &RootCount| !matches!(c, RootCount::Exact(0));
 
