@@ -17,6 +17,7 @@ pub mod cases;
 pub mod energy;
 pub mod error;
 pub mod groups;
+pub mod linear;
 pub mod mechanics;
 pub mod model;
 pub mod params;

@@ -1,0 +1,484 @@
+//! Linear stability of straight-line motion: Jacobians, characteristic equations,
+//! Routh–Hurwitz, characteristic roots of the delayed skater, critical values, verdicts.
+//!
+//! - [`jacobian`]: (2.1.41), (2.2.19), (3.3.10), (3.4.5)–(3.4.6), and a numerical
+//!   `linearise` for any model;
+//! - [`critical`]: the closed forms (2.1.47), (3.3.14), (3.4.11), (3.4.19), (3.4.24)–(3.4.32);
+//! - [`stability`]: a [`Stability`] report with a [`Verdict`] for any model and parameters.
+
+pub mod critical;
+pub mod jacobian;
+
+use crate::groups::Groups;
+use crate::model::ModelKind;
+use crate::params::Params;
+use critical::Critical;
+use jacobian::Matrix;
+use num_complex::Complex64;
+use serde::Serialize;
+use wobble_spectrum::{
+    count_unstable, rightmost_root, NeutralChain, Poly, Pseudospectral, PseudospectralOptions,
+    QuasiPolynomial, RootCount, SpectrumError,
+};
+
+/// The verdict on straight-line motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Verdict {
+    /// Every characteristic root in the open left half-plane (and, for the neutral
+    /// skater, a stable difference operator): small perturbations decay.
+    AsymptoticallyStable,
+    /// No root to the right, but one on the imaginary axis: a zero root (the totally
+    /// self-balancing board's cyclic speed, §2.1.5) or a centre (a = 0, §2.2.5).
+    MarginallyStable,
+    /// A real root in the right half-plane: monotone departure (saddle-node side).
+    StaticallyUnstable,
+    /// A complex pair in the right half-plane (and no real one): growing oscillation.
+    DynamicallyUnstable,
+    /// The neutral difference operator 1 + d̃ e^{−λτ} is unstable (|d̃| ≥ 1): no decay
+    /// is possible whatever the finite roots do.
+    EssentiallyUnstable,
+}
+
+impl Verdict {
+    /// The kebab-case name used in output.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::AsymptoticallyStable => "asymptotically-stable",
+            Verdict::MarginallyStable => "marginally-stable",
+            Verdict::StaticallyUnstable => "statically-unstable",
+            Verdict::DynamicallyUnstable => "dynamically-unstable",
+            Verdict::EssentiallyUnstable => "essentially-unstable",
+        }
+    }
+    /// Whether perturbations stay bounded (asymptotically or marginally stable).
+    pub fn is_stable(self) -> bool {
+        matches!(
+            self,
+            Verdict::AsymptoticallyStable | Verdict::MarginallyStable
+        )
+    }
+}
+
+/// A failure of the linear analysis (never of the input, which is validated before).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StabilityError {
+    /// The PD skater's implicit equation is singular at the origin: 1 + α_V θ_a d = 0.
+    #[error("the PD model is singular at straight-line motion: 1 + α_V θ_a d = 0 (d̃ = {d_tilde})")]
+    SingularPd { d_tilde: f64 },
+    /// The controlled models need a spring.
+    #[error("s_t = {s_t}: the controlled models need s_t > 0")]
+    NeedsSpring { s_t: f64 },
+    /// The root finder failed.
+    #[error("characteristic roots: {0}")]
+    Spectrum(#[from] SpectrumError),
+}
+
+/// The characteristic equation of the linearised model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Characteristic {
+    /// det(λI − J) = Σ cₖ λᵏ (coefficients ascending).
+    Polynomial { coefficients: Vec<f64> },
+    /// (3.4.8): D(λ) = (1 + c e^{−λτ})λ² + b e^{−λτ}λ + k e^{−λτ} − g.
+    QuasiPolynomial {
+        c: f64,
+        b: f64,
+        k: f64,
+        g: f64,
+        tau: f64,
+    },
+}
+
+/// One critical value with the parameter it bounds and the distance to it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalValue {
+    /// JSON key (`tau_c`, `P_c`, …).
+    pub key: &'static str,
+    /// What it is, with its equation number.
+    pub meaning: &'static str,
+    /// The value, or why it is absent.
+    #[serde(serialize_with = "ser_critical")]
+    pub value: Critical,
+    /// The parameter this value is compared with, and parameter − value.
+    pub distance: Option<(&'static str, f64)>,
+}
+
+fn ser_critical<S: serde::Serializer>(v: &Critical, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Ok(x) => s.serialize_f64(*x),
+        Err(a) => s.serialize_str(&format!("absent: {a}")),
+    }
+}
+
+/// The linear stability of straight-line motion at one parameter point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stability {
+    /// The model analysed.
+    pub model: ModelKind,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// Characteristic roots, rightmost first (conjugates listed; at most 8).
+    pub rightmost_roots: Vec<Complex64>,
+    /// Number of roots with Re λ > 0 counted independently of the roots above (argument
+    /// principle for the delayed skater); `None` when a root lies on the imaginary axis.
+    pub unstable_root_count: Option<usize>,
+    /// Hurwitz determinants H₁ … H_n of the characteristic polynomial (ODE models).
+    pub hurwitz: Option<Vec<f64>>,
+    /// The characteristic equation.
+    pub characteristic: Characteristic,
+    /// The neutral chain (delayed skater): asymptote ln|d̃|/τ.
+    pub chain: Option<NeutralChain>,
+    /// Every closed-form critical value of the thesis at these parameters.
+    pub critical: Vec<CriticalValue>,
+}
+
+/// Roots whose real part is within this (relative) distance of the axis are on it.
+const AXIS_TOL: f64 = 1e-10;
+
+fn on_axis(z: Complex64) -> bool {
+    z.re.abs() <= AXIS_TOL * (1.0 + z.norm())
+}
+
+fn classify(roots: &[Complex64]) -> Verdict {
+    let unstable: Vec<_> = roots
+        .iter()
+        .filter(|z| z.re > 0.0 && !on_axis(**z))
+        .collect();
+    if unstable
+        .iter()
+        .any(|z| z.im.abs() <= AXIS_TOL * (1.0 + z.norm()))
+    {
+        Verdict::StaticallyUnstable
+    } else if !unstable.is_empty() {
+        Verdict::DynamicallyUnstable
+    } else if roots.iter().any(|z| on_axis(*z)) {
+        Verdict::MarginallyStable
+    } else {
+        Verdict::AsymptoticallyStable
+    }
+}
+
+/// det(λI − A) by Faddeev–LeVerrier, coefficients ascending, monic.
+pub fn characteristic_polynomial(a: &Matrix) -> Vec<f64> {
+    let n = a.n;
+    let mut c = vec![0.0; n + 1];
+    c[n] = 1.0;
+    let mut m = Matrix::zeros(n); // M_0 = 0
+    for k in 1..=n {
+        // M_k = A M_{k−1} + c_{n−k+1} I
+        let mut next = Matrix::zeros(n);
+        for i in 0..n {
+            for j in 0..n {
+                let mut s = 0.0;
+                for l in 0..n {
+                    s += a.at(i, l) * m.at(l, j);
+                }
+                next.a[i * n + j] = s + if i == j { c[n - k + 1] } else { 0.0 };
+            }
+        }
+        // c_{n−k} = −tr(A M_k)/k
+        let mut tr = 0.0;
+        for i in 0..n {
+            for l in 0..n {
+                tr += a.at(i, l) * next.at(l, i);
+            }
+        }
+        c[n - k] = -tr / k as f64;
+        m = next;
+    }
+    c
+}
+
+fn sort_roots(roots: &mut [Complex64]) {
+    roots.sort_by(|x, y| {
+        y.re.partial_cmp(&x.re)
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(y.im.partial_cmp(&x.im).unwrap_or(std::cmp::Ordering::Equal))
+    });
+}
+
+/// The coefficients (c, b, k, g) of the delayed skater's characteristic function (3.4.8).
+pub fn delayed_coefficients(p: &Params) -> Option<(f64, f64, f64, f64)> {
+    let g = Groups::new(p);
+    let (pp, d) = (g.p?, g.d?);
+    let s = g.stiffness();
+    let avta = g.alpha_V * g.theta_a;
+    Some((avta * d, s * d + avta * pp, s * pp, g.alpha_g * g.alpha_g))
+}
+
+/// The characteristic quasi-polynomial (3.4.8) of the delayed skater.
+pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, StabilityError> {
+    let (c, b, k, g) = delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
+    Ok(QuasiPolynomial::second_order(c, b, k, g, p.tau)?)
+}
+
+/// The linear stability of straight-line motion of `model` at `p` (validated).
+pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityError> {
+    let critical = critical_values(model, p);
+    if model == ModelKind::DelayedPd {
+        return delayed_stability(p, critical);
+    }
+    let (coeffs, roots, hurwitz) = ode_roots(model, p)?;
+    let verdict = classify(&roots);
+    let unstable =
+        (!roots.iter().any(|z| on_axis(*z))).then(|| roots.iter().filter(|z| z.re > 0.0).count());
+    Ok(Stability {
+        model,
+        verdict,
+        rightmost_roots: roots,
+        unstable_root_count: unstable,
+        hurwitz: Some(hurwitz),
+        characteristic: Characteristic::Polynomial {
+            coefficients: coeffs,
+        },
+        chain: None,
+        critical,
+    })
+}
+
+/// Characteristic polynomial (ascending), its roots (rightmost first) and Hurwitz
+/// determinants for the models without delay (the delayed skater at τ = 0 is the PD one).
+fn ode_roots(
+    model: ModelKind,
+    p: &Params,
+) -> Result<(Vec<f64>, Vec<Complex64>, Vec<f64>), StabilityError> {
+    let j = match model {
+        ModelKind::SelfBalancing => jacobian::jacobian_self_balancing(p),
+        ModelKind::ConstantSpeed | ModelKind::Rigid => jacobian::jacobian_constant_speed(p),
+        ModelKind::Pd | ModelKind::DelayedPd => {
+            if p.s_t <= 0.0 {
+                return Err(StabilityError::NeedsSpring { s_t: p.s_t });
+            }
+            jacobian::jacobian_pd(p).ok_or(StabilityError::SingularPd {
+                d_tilde: Groups::new(p).d_tilde.unwrap_or(f64::NAN),
+            })?
+        }
+    };
+    let coeffs = characteristic_polynomial(&j);
+    let poly = Poly::new(coeffs.clone())?;
+    let mut roots = poly.roots()?;
+    sort_roots(&mut roots);
+    let hurwitz = poly.hurwitz_determinants();
+    Ok((coeffs, roots, hurwitz))
+}
+
+fn delayed_stability(
+    p: &Params,
+    critical: Vec<CriticalValue>,
+) -> Result<Stability, StabilityError> {
+    let (c, b, k, g) = delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
+    let d = QuasiPolynomial::second_order(c, b, k, g, p.tau)?;
+    let chain = NeutralChain::scalar(c, p.tau);
+    let characteristic = Characteristic::QuasiPolynomial {
+        c,
+        b,
+        k,
+        g,
+        tau: p.tau,
+    };
+    // finite roots by the pseudospectral method; the rightmost one certified separately
+    let mut ps = Pseudospectral::new(PseudospectralOptions::default())?;
+    let spectrum = ps.spectrum_quasi(&d);
+    let mut roots: Vec<Complex64> = match &spectrum {
+        Ok(s) => s.roots.iter().map(|r| r.value).collect(),
+        Err(_) => Vec::new(),
+    };
+    if !chain.difference_operator_stable {
+        sort_roots(&mut roots);
+        roots.truncate(8);
+        return Ok(Stability {
+            model: ModelKind::DelayedPd,
+            verdict: Verdict::EssentiallyUnstable,
+            rightmost_roots: roots,
+            unstable_root_count: None,
+            hurwitz: None,
+            characteristic,
+            chain: Some(chain),
+            critical,
+        });
+    }
+    spectrum?;
+    let best = rightmost_root(&d, None)?;
+    if let Some(r) = best.root {
+        // make sure the certified rightmost root (and its conjugate) lead the list
+        for z in [r.value, r.value.conj()] {
+            if !roots
+                .iter()
+                .any(|w| (w - z).norm() <= 1e-8 * (1.0 + z.norm()))
+            {
+                roots.push(z);
+            }
+        }
+    }
+    sort_roots(&mut roots);
+    roots.truncate(8);
+    let count = count_unstable(&d)?;
+    let verdict = match count {
+        RootCount::Marginal { .. } => {
+            if roots.iter().any(|z| z.re > 0.0 && !on_axis(*z)) {
+                classify(&roots)
+            } else {
+                Verdict::MarginallyStable
+            }
+        }
+        RootCount::Exact(0) => Verdict::AsymptoticallyStable,
+        RootCount::Exact(_) => {
+            let v = classify(&roots);
+            if v.is_stable() {
+                // the count says unstable but the list missed it: trust the count and
+                // the certified root's type
+                match best.root {
+                    Some(r) if r.value.im.abs() > AXIS_TOL * (1.0 + r.value.norm()) => {
+                        Verdict::DynamicallyUnstable
+                    }
+                    _ => Verdict::StaticallyUnstable,
+                }
+            } else {
+                v
+            }
+        }
+    };
+    Ok(Stability {
+        model: ModelKind::DelayedPd,
+        verdict,
+        rightmost_roots: roots,
+        unstable_root_count: count.unstable(),
+        hurwitz: None,
+        characteristic,
+        chain: Some(chain),
+        critical,
+    })
+}
+
+/// Every closed-form critical value at these parameters, with the distance of the
+/// corresponding parameter to it.
+pub fn critical_values(model: ModelKind, p: &Params) -> Vec<CriticalValue> {
+    use critical::*;
+    let g = Groups::new(p);
+    let cv = |key, meaning, value: Critical, param: Option<(&'static str, f64)>| CriticalValue {
+        key,
+        meaning,
+        distance: match (&value, param) {
+            (Ok(v), Some((name, x))) => Some((name, x - v)),
+            _ => None,
+        },
+        value,
+    };
+    let mut out = vec![
+        cv(
+            "s_t_c",
+            "critical spring stiffness s_t,c at V (2.1.47a) [N m]",
+            Ok(s_t_c(p)),
+            Some(("s_t", p.s_t)),
+        ),
+        cv(
+            "V_c",
+            "critical speed V_c (2.1.47b) [m/s]",
+            v_c(p),
+            Some(("V", p.V.abs())),
+        ),
+        cv(
+            "P_c",
+            "critical proportional gain P_c (3.3.14) [N m]",
+            P_c(p),
+            Some(("P", p.P)),
+        ),
+        cv(
+            "p_sn",
+            "saddle-node gain p_SN (3.4.11)",
+            p_sn(p),
+            g.p.map(|x| ("p", x)),
+        ),
+        cv(
+            "P_sn",
+            "saddle-node gain P_SN = s_t p_SN (3.4.11) [N m]",
+            P_c(p),
+            Some(("P", p.P)),
+        ),
+        cv(
+            "V_star",
+            "speed V* of the smallest r (3.4.32, corrected) [m/s]",
+            Ok(v_star(p)),
+            Some(("V", p.V)),
+        ),
+        cv(
+            "tau_c",
+            "critical reflex delay τ_c = 2/α_g (3.4.29) [s]",
+            Ok(tau_c(p)),
+            Some(("tau", p.tau)),
+        ),
+        cv(
+            "s_t_tilde_c",
+            "spring stiffness s̃_t,c for r_min > 1 (3.4.31) [N m]",
+            Ok(s_t_tilde_c(p)),
+            Some(("s_t", p.s_t)),
+        ),
+        cv(
+            "r",
+            "r of (3.4.14)",
+            g.r.ok_or_else(|| Absent("r needs α_V θ_a ≠ 0 (V ≠ 0 and a ≠ 0)".into())),
+            None,
+        ),
+        cv(
+            "r_min",
+            "smallest r over all speeds (3.4.30)",
+            r_min(p),
+            g.r.map(|r| ("r", r.abs())),
+        ),
+    ];
+    if let Some(r) = g.r {
+        out.push(cv(
+            "existence_margin",
+            "2 − 2/r² + 2τ̃/r − τ̃² of (3.4.28): a stable domain exists iff > 0",
+            Ok(existence_margin(r, g.tau_tilde)),
+            None,
+        ));
+        out.push(cv(
+            "tau_max",
+            "largest τ with a stable p̃–d̃ domain at this r, from (3.4.28) [s]",
+            tau_tilde_max(r).map(|t| t / g.alpha_g),
+            Some(("tau", p.tau)),
+        ));
+    }
+    if matches!(model, ModelKind::DelayedPd | ModelKind::Pd) {
+        out.push(cv(
+            "delay_margin",
+            "smallest delay at which a root crosses the imaginary axis (D-subdivision in τ) [s]",
+            delay_margin(p),
+            Some(("tau", p.tau)),
+        ));
+    }
+    out
+}
+
+/// The delay margin of the PD skater: the smallest τ at which a characteristic root of
+/// (3.4.8) reaches the imaginary axis, starting from the undelayed PD skater. Absent when
+/// the PD skater is unstable without delay, when no root ever crosses (stable for every
+/// delay), or when |d̃| ≥ 1.
+pub fn delay_margin(p: &Params) -> Critical {
+    let g = Groups::new(p);
+    let Some(dt) = g.d_tilde else {
+        return Err(critical::Absent("the delayed skater needs s_t > 0".into()));
+    };
+    if dt.abs() >= 1.0 {
+        return Err(critical::Absent(format!(
+            "|d̃| = {} ≥ 1: the neutral difference operator is unstable for every τ > 0",
+            dt.abs()
+        )));
+    }
+    match ode_roots(ModelKind::Pd, p).map(|(_, roots, _)| classify(&roots)) {
+        Ok(Verdict::AsymptoticallyStable) => {}
+        Ok(v) => {
+            return Err(critical::Absent(format!(
+                "the PD skater is already {} without delay",
+                v.name()
+            )))
+        }
+        Err(e) => return Err(critical::Absent(e.to_string())),
+    }
+    let crossings = critical::delay_crossings(p)?;
+    crossings.first().map(|c| c.tau).ok_or_else(|| {
+        critical::Absent("no root crosses the imaginary axis: stable for every delay".into())
+    })
+}
