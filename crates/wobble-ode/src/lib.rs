@@ -1,5 +1,157 @@
-//! wobble-ode: adaptive explicit Runge–Kutta integrators with dense output and events, and a
-//! neutral delay differential equation solver built on them. Domain-agnostic, no I/O.
+//! # wobble-ode
+//!
+//! Adaptive explicit Runge–Kutta integrators with dense output and event location, and a
+//! solver for neutral delay differential equations with one constant delay built on them.
+//! Domain-agnostic: no I/O, no printing, no panics on user input (every failure is an
+//! [`Error`]).
+//!
+//! | what | entry point |
+//! |---|---|
+//! | `x′ = f(t, x)` | [`solve_ode`] with an [`OdeSystem`] |
+//! | `x′ = f(t, x(t), x(t−τ), x′(t−τ))` | [`solve_neutral`] with a [`NeutralDdeSystem`] and a [`History`] |
+//! | method, tolerances, limits | [`Options`], [`Method`], [`Tolerance`] |
+//! | events `g(t, x) = 0` | [`Event`], [`Direction`] → [`EventHit`] |
+//! | result | [`Solution`]: step times, states, [`Solution::eval`] anywhere, [`Solution::sample`], [`Stats`] |
+//!
+//! ```
+//! use wobble_ode::{solve_ode, Direction, Event, Method, OdeSystem, Options, RhsError};
+//!
+//! /// A ball in free fall: y″ = −g.
+//! struct Ball;
+//! impl OdeSystem for Ball {
+//!     fn dim(&self) -> usize { 2 }
+//!     fn rhs(&self, _t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
+//!         dxdt[0] = x[1];
+//!         dxdt[1] = -9.81;
+//!         Ok(())
+//!     }
+//! }
+//!
+//! let ground = Event::new(|_t, x: &[f64]| x[0]).direction(Direction::Falling).terminal();
+//! let sol = solve_ode(&Ball, 0.0, &[10.0, 0.0], 100.0, &Options::new(Method::Dop853, 1e-10, 1e-12), &[ground])?;
+//! assert!((sol.t_final() - (20.0f64 / 9.81).sqrt()).abs() < 1e-10);
+//! let mut x = [0.0; 2];
+//! sol.eval(1.0, &mut x)?; // dense output of the method's own order
+//! assert!((x[0] - (10.0 - 9.81 / 2.0)).abs() < 1e-10);
+//! # Ok::<(), wobble_ode::Error>(())
+//! ```
+//!
+//! ## Error control (both methods)
+//!
+//! Component `i` of the local error estimate is scaled by
+//! `sc_i = atol_i + rtol_i · max(|x_i(t)|, |x_i(t+h)|)`; a step is accepted when the RMS of the
+//! scaled estimate is ≤ 1 (DOP853 combines its 5th- and 3rd-order estimators as Hairer's
+//! code does). The next step is `h · min(facc1, max(facc2, err^α / errold^β / safety))⁻¹`:
+//! Hairer's PI controller with β = [`Options::beta`] (default 0.04). The first step is chosen
+//! by Hairer's `hinit` (HNW I, §II.4) unless [`Options::h_init`] is given. A step size below
+//! the resolution of `t` is [`Error::StepSizeUnderflow`]; [`Options::max_steps`] and
+//! [`Options::max_stored_steps`] bound the work and the memory.
+//! [`Options::fixed_step`] switches error control off (for convergence studies).
+//!
+//! # DOPRI5
+//!
+//! ## Method
+//! The 7-stage Dormand–Prince pair of orders 5(4), first same as last (FSAL: 6 evaluations
+//! per step), with Shampine's continuous extension of order 4: on a step,
+//! `u(θ) = r1 + θ(r2 + (1−θ)(r3 + θ(r4 + (1−θ) r5)))` with `r1 = x_n`, `r2 = x_{n+1} − x_n`,
+//! `r3 = h k1 − r2`, `r4 = r2 − h k7 − r3`, `r5 = h Σ d_j k_j`; it interpolates `x` and `x′` at
+//! both ends. Coefficients of Hairer's `dopri5.f`.
+//!
+//! ## Requirements
+//! A non-stiff problem with `f` smooth (C⁵) on each integration interval; discontinuities in
+//! `f` should be stops of separate integrations (or, for delay equations, breakpoints).
+//!
+//! ## Reference
+//! E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*,
+//! 2nd ed., Springer 1993, §II.4 (step-size control, `hinit`), §II.5 (the pair),
+//! §II.6 (dense output); J. R. Dormand, P. J. Prince, J. Comput. Appl. Math. 6
+//! (1980) 19–26; L. F. Shampine, Math. Comp. 46 (1986) 135–150.
+//!
+//! # DOP853
+//!
+//! ## Method
+//! The 12-stage explicit Runge–Kutta method of order 8 by Dormand and Prince with Hairer's
+//! error estimator built from embedded formulas of orders 5 and 3, FSAL (12 evaluations per
+//! step), and a continuous extension of order 7 that costs 3 more evaluations per accepted
+//! step (always computed, since [`Solution::eval`] must work everywhere). Coefficients of
+//! Hairer's `dop853.f`; `tests/tableau.rs` checks all 200 order conditions up to order 8 and
+//! both estimators.
+//!
+//! ## Requirements
+//! A non-stiff problem with `f` smooth (C⁸) on each integration interval; pays off for
+//! tolerances ≲ 1e-7.
+//!
+//! ## Reference
+//! HNW I, §II.5 ("DOP853") and §II.6 (dense output of order 7); Hairer's `dop853.f`.
+//!
+//! # Events
+//!
+//! ## Method
+//! After each accepted step every `g(t, x)` is evaluated at the step end; a sign change in
+//! the requested [`Direction`] is located on the step's dense output with Brent's method to
+//! about 1e-13 in `t`. Events are reported in time order; the first terminal one ends the
+//! integration at the event time with the dense-output state there.
+//!
+//! ## Requirements
+//! `g` continuous along the solution. Two roots within one step cancel and are missed;
+//! bound [`Options::h_max`] if that matters. A root exactly at `t0` is not reported.
+//!
+//! ## Reference
+//! L. F. Shampine, I. Gladwell, S. Thompson, *Solving ODEs with MATLAB*, CUP 2003
+//! (event location on the continuous extension); R. P. Brent, *Algorithms for Minimization
+//! without Derivatives*, 1973, ch. 4.
+//!
+//! # Neutral DDE solver
+//!
+//! ## Method
+//! `x′(t) = f(t, x(t), x(t−τ), x′(t−τ))` for `t ≥ t0`, with `x, x′` given on `[t0−τ, t0]` by
+//! a [`History`] and `x(t0) = x0` (which may differ from the history's end value), is solved
+//! by the method of steps on DOPRI5 or DOP853:
+//!
+//! * **Breakpoints.** Steps end exactly on every `t0 + kτ` (they are stops of the step-size
+//!   logic, assigned, not accumulated), so **every step satisfies h ≤ τ**: all lagged
+//!   arguments lie in already computed steps and no iteration is needed. Longer steps are not
+//!   offered. In a neutral equation the jump of `x′` at `t0` propagates to every `t0 + kτ`, so
+//!   at each breakpoint `f` is evaluated again for the right limit (the left limit is the FSAL
+//!   stage of the step that ends there), and a step in `[t0+kτ, t0+(k+1)τ]` looks up its lags
+//!   only among the steps of `[t0+(k−1)τ, t0+kτ]`: no interpolant is ever evaluated across a
+//!   breakpoint.
+//! * **History.** Every accepted step is stored with `(t, x)` and the coefficients of its
+//!   continuous extension `u(θ) = Σ_j p_j θ^j`. Lags in `[t0−τ, t0]` call the user's history.
+//! * **Derivative history.** `x′(t−τ)` is `u′(θ) = h⁻¹ Σ_j j p_j θ^{j−1}`, the exact derivative
+//!   of the continuous extension. Since `u` is a fixed linear combination of `x_n`, `x_{n+1}`
+//!   and the stage derivatives `h k_i`, this is a continuous extension of the derivative
+//!   *built from the stored stage derivatives* — no finite differences of `x` are taken — and
+//!   it interpolates the stored derivatives `x′(t_n⁺) = k_1` and `x′(t_{n+1}⁻) = f(t_{n+1},
+//!   x_{n+1}, …)` exactly. Its local error is `O(h^q)` (q = 7 for DOP853, 4 for DOPRI5), one
+//!   power less than `u` itself; a Hermite interpolant of the nodal derivatives alone would be
+//!   of order 3 and one of higher order would need extra evaluations per step. Measured
+//!   (`tests/neutral.rs`, constant steps): DOP853 gives x′ errors of order 7.3–7.5 and x errors
+//!   of order 8.2–8.5, DOPRI5 4.2–4.3 and 5.3.
+//! * **Defect control.** Because `u′` *is* the stored `x′`, its accuracy matters as much as
+//!   that of `x` (the neutral term feeds it back undamped but for the factor ∂f/∂x′_τ), while
+//!   the embedded estimate only measures `x`. Each accepted step is therefore also checked by
+//!   the scaled defect `|h| · ‖u′(θ) − f(t+θh, u(θ), …)‖` at two θ (0.7, 0.95 for DOP853;
+//!   0.15, 0.65 for DOPRI5, where the derivative error of each extension peaks), and rejected
+//!   if it exceeds 1; the controller uses the larger of the two measures. This costs 2
+//!   evaluations per step and makes the error tolerance-proportional (without it DOP853 at
+//!   rtol 1e-11 missed the test equation's x(20) by 3e-8 relative; with it rtol 1e-9 gives
+//!   5e-10).
+//! * **Events and errors** work as for ODEs; non-finite history values are
+//!   [`Error::NonFiniteHistory`] with the lag time.
+//!
+//! ## Requirements
+//! One constant delay τ > 0; a neutral term that is a contraction (`‖∂f/∂x′_τ‖ < 1`, else the
+//! problem itself is ill-posed); `t_end > t0`; history values finite on `[t0−τ, t0]`.
+//! [`Options::fixed_step`] steps are shortened to hit breakpoints; with `τ/h` an integer the
+//! steps align with their lags.
+//!
+//! ## Reference
+//! A. Bellen, M. Zennaro, *Numerical Methods for Delay Differential Equations*, OUP 2003
+//! (method of steps, propagation of breakpoints, continuous extensions, neutral equations); L. F. Shampine, S. Thompson, *Solving DDEs in MATLAB*, Appl. Numer. Math. 37
+//! (2001) 441–458 (dde23: breakpoints, residual control); W. H. Enright, H. Hayashi, *A delay
+//! differential equation solver based on a continuous Runge–Kutta method with defect
+//! control*, Numer. Algorithms 16 (1997) 349–364; HNW I, §II.17.
 
 mod dde;
 mod error;

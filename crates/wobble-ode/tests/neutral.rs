@@ -383,3 +383,28 @@ fn retarded_convergence_orders() {
     let (px, _) = neutral_orders(&sys, Method::Dopri5, &[4, 8, 16, 32]);
     assert!((px - 5.0).abs() < 0.4, "{px}");
 }
+
+#[test]
+fn neutral_error_is_tolerance_proportional() {
+    // Defect control keeps the x′ history at the tolerance, so x(20) follows rtol.
+    for (method, factor) in [(Method::Dop853, 5.0), (Method::Dopri5, 10.0)] {
+        for rtol in [1e-8, 1e-9, 1e-10, 1e-11, 1e-12] {
+            let sol = solve_neutral(
+                &TEST_EQ,
+                &ones,
+                0.0,
+                &[1.0],
+                20.0,
+                &Options::new(method, rtol, 1e-20),
+                &[],
+            )
+            .unwrap();
+            let rel = (sol.x_final()[0] - X20).abs() / X20;
+            println!(
+                "{method:?} rtol {rtol:e}: rel err {rel:.2e}, {} rhs evals",
+                sol.stats().rhs_evals
+            );
+            assert!(rel < factor * rtol, "{method:?} rtol {rtol}: {rel}");
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! Neutral test equation x′ = −2x + 0.5x′(t−1) + x(t−1), x ≡ 1 on [−1, 0], to t = 20.
+//! Exact x(20) = 1.1306393171215404e−6 (derived in tests/neutral.rs). Target: < 1 ms at
+//! relative error ≤ 1e−9.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use wobble_ode::{solve_neutral, Method, NeutralDdeSystem, Options, RhsError};
+
+struct TestEq;
+impl NeutralDdeSystem for TestEq {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delay(&self) -> f64 {
+        1.0
+    }
+    fn rhs(
+        &self,
+        _t: f64,
+        x: &[f64],
+        xl: &[f64],
+        dxl: &[f64],
+        d: &mut [f64],
+    ) -> Result<(), RhsError> {
+        d[0] = -2.0 * x[0] + 0.5 * dxl[0] + xl[0];
+        Ok(())
+    }
+}
+
+fn ones(_t: f64, x: &mut [f64], d: &mut [f64]) {
+    x[0] = 1.0;
+    d[0] = 0.0;
+}
+
+const X20: f64 = 1.130_639_317_121_540_4e-6;
+
+fn bench(c: &mut Criterion) {
+    let cases = [
+        (
+            "neutral_t20_dop853_rtol1e-9",
+            Options::new(Method::Dop853, 1e-9, 1e-20),
+        ),
+        (
+            "neutral_t20_dopri5_rtol1e-10",
+            Options::new(Method::Dopri5, 1e-10, 1e-20),
+        ),
+        (
+            "neutral_t20_dop853_fixed_h1/8",
+            Options::fixed(Method::Dop853, 0.125),
+        ),
+    ];
+    for (name, opts) in cases {
+        let sol = solve_neutral(&TestEq, &ones, 0.0, &[1.0], 20.0, &opts, &[]).unwrap();
+        let rel = (sol.x_final()[0] - X20).abs() / X20;
+        let s = sol.stats();
+        println!(
+            "{name}: rel err {rel:.2e}, {} steps, {} rejected, {} rhs evals",
+            s.accepted, s.rejected, s.rhs_evals
+        );
+        assert!(rel <= 1e-9);
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                solve_neutral(&TestEq, &ones, 0.0, black_box(&[1.0]), 20.0, &opts, &[]).unwrap()
+            })
+        });
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
