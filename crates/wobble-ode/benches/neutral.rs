@@ -65,5 +65,53 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+/// x′ = −2x + x(t−1), x ≡ 1 on [−1, 0]: the peer problem of benches/peers/retarded_jitcdde.py.
+struct Retarded;
+impl NeutralDdeSystem for Retarded {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delay(&self) -> f64 {
+        1.0
+    }
+    fn rhs(
+        &self,
+        _t: f64,
+        x: &[f64],
+        xl: &[f64],
+        _dxl: &[f64],
+        d: &mut [f64],
+    ) -> Result<(), RhsError> {
+        d[0] = -2.0 * x[0] + xl[0];
+        Ok(())
+    }
+}
+
+/// Exact x(10) of `Retarded` (checked in tests/neutral.rs).
+const X10_RETARDED: f64 = 1.053_637_060_218_836_1e-2;
+
+fn bench_retarded(c: &mut Criterion) {
+    for (name, method, tol) in [
+        ("retarded_t10_dop853_tol1e-6", Method::Dop853, 1e-6),
+        ("retarded_t10_dop853_tol1e-8", Method::Dop853, 1e-8),
+        ("retarded_t10_dop853_tol1e-10", Method::Dop853, 1e-10),
+        ("retarded_t10_dopri5_tol1e-8", Method::Dopri5, 1e-8),
+    ] {
+        let opts = Options::new(method, tol, tol);
+        let sol = solve_neutral(&Retarded, &ones, 0.0, &[1.0], 10.0, &opts, &[]).unwrap();
+        let err = (sol.x_final()[0] - X10_RETARDED).abs();
+        let s = sol.stats();
+        println!(
+            "{name}: x(10) error {err:.2e}, {} steps, {} rhs evals",
+            s.accepted, s.rhs_evals
+        );
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                solve_neutral(&Retarded, &ones, 0.0, black_box(&[1.0]), 10.0, &opts, &[]).unwrap()
+            })
+        });
+    }
+}
+
+criterion_group!(benches, bench, bench_retarded);
 criterion_main!(benches);

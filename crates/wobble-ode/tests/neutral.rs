@@ -378,6 +378,9 @@ fn retarded_convergence_orders() {
         p: 0.0,
         q: 1.0,
     };
+    // Reference value used by benches/neutral.rs and benches/peers/retarded_jitcdde.py.
+    let ex = Exact::new(&sys, 1.0, 1.0, 11);
+    assert!((ex.x(10.0) - 1.053_637_060_218_836_1e-2).abs() < 1e-16);
     let (px, _) = neutral_orders(&sys, Method::Dop853, &[2, 3, 4, 6]);
     assert!((px - 8.0).abs() < 0.5, "{px}");
     let (px, _) = neutral_orders(&sys, Method::Dopri5, &[4, 8, 16, 32]);
