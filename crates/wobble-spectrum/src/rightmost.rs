@@ -237,7 +237,11 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
             .chain(hi_f.as_slice().iter().copied());
         for om in cands {
             if let Some(r) = newton_d(d, Complex64::new(mid, om)) {
-                if r.value.re >= lo - slack && best.map_or(true, |b| r.value.re > b.value.re) {
+                let better = match best {
+                    None => true,
+                    Some(b) => r.value.re > b.value.re,
+                };
+                if r.value.re >= lo - slack && better {
                     best = Some(r);
                 }
             }

@@ -38,6 +38,9 @@ fn lambert_w_helper_solves_its_equation() {
             let w = lambert_w(k, Complex64::new(z, 0.0));
             let res = (w * w.exp() - z).norm();
             assert!(res < 1e-13, "branch {k} at {z}: residual {res:e}");
+            if k == 0 && z < -1.0 / std::f64::consts::E {
+                assert!(w.im > 0.0 && w.im < std::f64::consts::PI, "W0({z}) = {w}");
+            }
         }
     }
 }

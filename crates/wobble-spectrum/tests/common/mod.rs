@@ -8,13 +8,13 @@ use wobble_spectrum::QuasiPolynomial;
 /// `w ≈ L1 − ln L1`, `L1 = ln z + 2πik` (Corless et al., Adv. Comput. Math. 5 (1996) 329).
 pub fn lambert_w(k: i64, z: Complex64) -> Complex64 {
     let l1 = z.ln() + Complex64::new(0.0, 2.0 * std::f64::consts::PI * k as f64);
-    let mut w = if k == 0 && z.norm() < 2.0 {
-        // Near the origin the principal branch is w ≈ z − z² + 1.5 z³ (series).
-        let s = z - z * z + 1.5 * z * z * z;
-        if (z - Complex64::new(-1.0, 0.0)).norm() < 0.6 {
-            Complex64::new(-0.318, 1.337) // near the known W0(-1)
+    let mut w = if k == 0 {
+        if z.norm() < 0.3 {
+            // Near the origin the principal branch is w ≈ z − z² + 1.5 z³ (series).
+            z - z * z + 1.5 * z * z * z
         } else {
-            s
+            // For the real z < −1/e used here W0 lies in the upper half strip 0 < Im w < π.
+            Complex64::new(0.0, 1.0)
         }
     } else {
         l1 - l1.ln()

@@ -1,0 +1,101 @@
+//! Criterion benchmarks: polynomial roots, Hurwitz, rightmost root and root count of the
+//! thesis's neutral second-order quasi-polynomial (3.4.8) at its realistic point.
+
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use wobble_spectrum::{
+    count_unstable, rightmost_root, Complex64, Poly, Pseudospectral, PseudospectralOptions,
+    QuasiPolynomial,
+};
+
+/// Thesis Chapter 3.4 point: α_g² = 9.81/0.85, α_st² = 100/(75·0.85²),
+/// θ_h = (0.85/0.3937) tan 63°, θ_a = (0.05/0.3937) tan 63°, α_V = 2/0.85, p = 0.5,
+/// d = 0.2, τ = 0.294.
+fn thesis(p: f64, d: f64) -> QuasiPolynomial {
+    let ag2 = 9.81 / 0.85;
+    let ast2 = 100.0 / (75.0 * 0.85 * 0.85);
+    let tan63 = 63f64.to_radians().tan();
+    let th_h = (0.85 / 0.3937) * tan63;
+    let th_a = (0.05 / 0.3937) * tan63;
+    let av = 2.0 / 0.85;
+    let c = av * th_a * d;
+    let b = (ast2 + av * av * th_h) * d + av * th_a * p;
+    let k = (ast2 + av * av * th_h) * p;
+    QuasiPolynomial::second_order(c, b, k, ag2, 0.294).unwrap()
+}
+
+fn poly_roots(c: &mut Criterion) {
+    let mut g = c.benchmark_group("poly_roots");
+    for deg in 2..=8usize {
+        // Deterministic, well-scaled coefficients.
+        let coeffs: Vec<f64> = (0..=deg)
+            .map(|k| 1.0 + 0.37 * ((k * 7 % 5) as f64) - 0.2 * k as f64)
+            .collect();
+        let p = Poly::new(coeffs).unwrap();
+        g.bench_with_input(BenchmarkId::from_parameter(deg), &p, |b, p| {
+            b.iter(|| black_box(p).roots().unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn hurwitz(c: &mut Criterion) {
+    let mut g = c.benchmark_group("routh_hurwitz");
+    for deg in [2usize, 4, 8] {
+        let roots: Vec<Complex64> = (0..deg)
+            .map(|k| Complex64::new(-1.0 - 0.1 * k as f64, 0.0))
+            .collect();
+        let p = Poly::from_roots(1.0, &roots).unwrap();
+        g.bench_with_input(BenchmarkId::from_parameter(deg), &p, |b, p| {
+            b.iter(|| black_box(p).routh_hurwitz().unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn rightmost(c: &mut Criterion) {
+    let d = thesis(0.5, 0.2);
+    let root = rightmost_root(&d, None).unwrap().root.unwrap().value;
+    // A sweep neighbour: the previous grid point (Δd = 0.005) supplies the warm start.
+    let prev = rightmost_root(&thesis(0.5, 0.195), None)
+        .unwrap()
+        .root
+        .unwrap()
+        .value;
+    let mut g = c.benchmark_group("rightmost_root_thesis");
+    g.bench_function("cold", |b| {
+        b.iter(|| rightmost_root(black_box(&d), None).unwrap())
+    });
+    g.bench_function("warm_from_sweep_neighbour", |b| {
+        b.iter(|| rightmost_root(black_box(&d), Some(prev)).unwrap())
+    });
+    g.bench_function("warm_exact", |b| {
+        b.iter(|| rightmost_root(black_box(&d), Some(root)).unwrap())
+    });
+    for n in [8usize, 16, 24] {
+        let mut ps = Pseudospectral::new(PseudospectralOptions {
+            nodes: n,
+            ..Default::default()
+        })
+        .unwrap();
+        g.bench_function(BenchmarkId::new("pseudospectral_all_roots", n), |b| {
+            b.iter(|| ps.spectrum_quasi(black_box(&d)).unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn count(c: &mut Criterion) {
+    let stable = thesis(0.5, 0.2);
+    let unstable = thesis(1.0, 0.05);
+    let mut g = c.benchmark_group("count_unstable_thesis");
+    g.bench_function("stable_point", |b| {
+        b.iter(|| count_unstable(black_box(&stable)).unwrap())
+    });
+    g.bench_function("unstable_point", |b| {
+        b.iter(|| count_unstable(black_box(&unstable)).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, poly_roots, hurwitz, rightmost, count);
+criterion_main!(benches);
