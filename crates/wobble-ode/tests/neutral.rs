@@ -411,3 +411,49 @@ fn neutral_error_is_tolerance_proportional() {
         }
     }
 }
+
+#[test]
+fn steps_never_exceed_the_delay() {
+    // Asking for steps of 5τ (fixed) or an initial step of 3τ: every step is still ≤ τ and ends
+    // on the breakpoints.
+    let tau = 0.5;
+    let sys = Half;
+    let mut adaptive = Options::new(Method::Dop853, 1e-6, 1e-9);
+    adaptive.h_init = Some(3.0 * tau);
+    for opts in [Options::fixed(Method::Dopri5, 5.0 * tau), adaptive] {
+        let sol = solve_neutral(&sys, &ones, 0.0, &[1.0], 4.0, &opts, &[]).unwrap();
+        let ts = sol.t();
+        assert!(ts.windows(2).all(|w| w[1] - w[0] <= tau), "{ts:?}");
+        for k in 1..=8 {
+            assert!(
+                ts.contains(&(k as f64 * tau)),
+                "breakpoint {} missing",
+                k as f64 * tau
+            );
+        }
+        assert_eq!(sol.state(ts.len() - 1).unwrap(), sol.x_final());
+        assert!(sol.state(ts.len()).is_none());
+    }
+}
+
+/// The test equation with τ = 0.5.
+struct Half;
+impl NeutralDdeSystem for Half {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delay(&self) -> f64 {
+        0.5
+    }
+    fn rhs(
+        &self,
+        _t: f64,
+        x: &[f64],
+        xl: &[f64],
+        dxl: &[f64],
+        d: &mut [f64],
+    ) -> Result<(), RhsError> {
+        d[0] = -2.0 * x[0] + 0.5 * dxl[0] + xl[0];
+        Ok(())
+    }
+}
