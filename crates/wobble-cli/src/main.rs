@@ -22,12 +22,15 @@ struct Cli {
 enum Command {
     /// Print the resolved parameters and every dimensionless group.
     Params(commands::params::Args),
+    /// Linear stability of straight-line motion: verdict, rightmost roots, critical values.
+    Stability(commands::stability::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Params(a) => commands::params::run(a),
+        Command::Stability(a) => commands::stability::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

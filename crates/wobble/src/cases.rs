@@ -54,6 +54,8 @@ pub struct Case {
     pub caption: &'static str,
     /// The figure that shows the simulation, if any.
     pub figure: Option<&'static str>,
+    /// What we found where our analysis and the thesis's caption differ.
+    pub note: Option<&'static str>,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -87,6 +89,7 @@ fn sb(
         stated: Some(stated),
         caption,
         figure: Some(figure),
+        note: None,
     }
 }
 
@@ -121,6 +124,7 @@ fn ctl(
         stated: Some(stated),
         caption,
         figure: Some(figure),
+        note: None,
     }
 }
 
@@ -359,8 +363,31 @@ pub fn all() -> Vec<Case> {
             caption:
                 "parameters for the stability charts (Figs 3.10, 3.11); V, P, D as in Table E.1",
             figure: None,
+            note: None,
         },
     ]
+    .into_iter()
+    .map(|mut c| {
+        c.note = note(c.name);
+        c
+    })
+    .collect()
+}
+
+/// Our findings where the thesis's caption and the analysis differ.
+fn note(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "A.4" | "C.4" => {
+            "with φ(0) = σ(0) = 0 the state starts on the straight-line equilibrium, heading ψ(0) = π/3: nothing moves but the heading; the perturbation the caption speaks of is not in the printed table"
+        }
+        "D.1" => {
+            "the thesis's own criterion disagrees with its caption: (3.3.13a–c) have signs (−, +, −), not all equal, and the Jacobian (3.3.10) has det < 0 — a saddle, statically unstable"
+        }
+        "E.2" => {
+            "P = 46 N m lies 0.9 % above P_SN = 45.61 N m (3.4.11), on the stable side: the real root is −0.052 1/s, a slow monotone creep back that is easily read as a static departure"
+        }
+        _ => return None,
+    })
 }
 
 /// The names of all cases.

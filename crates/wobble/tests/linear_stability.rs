@@ -311,6 +311,18 @@ fn existence_condition_is_not_necessary_below_r_1() {
     );
 }
 
+/// Negative r (the left half of Fig. 3.8): stable domains exist only for r < −1 and
+/// τ̃ < 1/r + √(2 − 1/r²); root counting agrees.
+#[test]
+fn existence_for_negative_r() {
+    assert!(tau_tilde_max(-0.8).is_err());
+    let t = tau_tilde_max(-2.0).unwrap();
+    assert!((t - (-0.5 + 1.75f64.sqrt())).abs() < 1e-15);
+    assert!(stable_point_exists(-2.0, t - 0.05));
+    assert!(!stable_point_exists(-2.0, t + 0.05));
+    assert!(!stable_point_exists(-0.8, 0.2));
+}
+
 /// The verdict of every thesis case. The totally self-balancing board's "stable" case
 /// is marginally stable: its zero root (the cyclic speed ρ̃, §2.1.5) never leaves.
 ///

@@ -112,15 +112,19 @@ pub fn existence_margin(r: f64, tau_tilde: f64) -> f64 {
 }
 
 /// The largest τ̃ for which (3.4.28) holds at a given r: τ̃ = 1/r + √(2 − 1/r²);
-/// it is at most τ̃_c = 2 (at r = 1). Absent when r < 1/√2 (no τ̃ at all).
+/// it is at most τ̃_c = 2 (at r = 1). Negative r (a skater behind the centre, or V < 0,
+/// the left half of Fig. 3.8) needs r < −1. Root counting confirms this bound for
+/// r ≥ 0.75 and r ≤ −1.2 (tests/linear_stability.rs); for 0 < r < 1 the lower root of
+/// (3.4.28) is not a bound: stable domains exist at small τ̃ there too.
 pub fn tau_tilde_max(r: f64) -> Critical {
     let q = 2.0 - 1.0 / (r * r);
-    if !(r > 0.0) || q < 0.0 {
+    let t = if q >= 0.0 { 1.0 / r + q.sqrt() } else { f64::NAN };
+    if !(t > 0.0) {
         return absent(format!(
-            "no delay admits a stable domain at r = {r} (needs r ≥ 1/√2)"
+            "no delay admits a stable domain at r = {r:.6} (needs r ≥ 1/√2 or r < −1, (3.4.28))"
         ));
     }
-    Ok(1.0 / r + q.sqrt())
+    Ok(t)
 }
 
 /// The Hopf (D-) curve (3.4.24) of the delayed skater at frequency ω̃ > 0:

@@ -187,7 +187,8 @@ pub fn characteristic_polynomial(a: &Matrix) -> Vec<f64> {
         c[n - k] = -tr / k as f64;
         m = next;
     }
-    c
+    // + 0.0 turns a −0.0 from the trace into 0.0
+    c.into_iter().map(|x| x + 0.0).collect()
 }
 
 fn sort_roots(roots: &mut [Complex64]) {
@@ -480,5 +481,18 @@ pub fn delay_margin(p: &Params) -> Critical {
     let crossings = critical::delay_crossings(p)?;
     crossings.first().map(|c| c.tau).ok_or_else(|| {
         critical::Absent("no root crosses the imaginary axis: stable for every delay".into())
+    })
+}
+
+/// Whether a verdict agrees with what the thesis states for a case; `None` when the
+/// thesis states no linear outcome (a large-perturbation run).
+pub fn agrees(stated: crate::cases::Stated, v: Verdict) -> Option<bool> {
+    use crate::cases::Stated::*;
+    Some(match stated {
+        Stable => v.is_stable(),
+        StaticallyUnstable => v == Verdict::StaticallyUnstable,
+        DynamicallyUnstable => v == Verdict::DynamicallyUnstable,
+        Unstable => !v.is_stable(),
+        LargePerturbation => return None,
     })
 }
