@@ -35,7 +35,7 @@ pub(crate) struct Stepper {
     k: Vec<f64>,
     ytmp: Vec<f64>,
     pub ynew: Vec<f64>,
-    /// Dense coefficients of the last accepted step, `(dense_order+1) × dim`.
+    /// Dense coefficients of the last accepted step, `dim × (dense_order+1)` (monomials in θ).
     pub dense: Vec<f64>,
     rtol: Vec<f64>,
     atol: Vec<f64>,
@@ -244,7 +244,7 @@ impl Stepper {
                 p = q;
             }
             for (e, pe) in p.iter().enumerate().take(m) {
-                self.dense[e * d + comp] = *pe;
+                self.dense[comp * m + e] = *pe;
             }
         }
         Ok(())
@@ -280,18 +280,18 @@ impl Stepper {
         let mut worst: f64 = 0.0;
         for &th in thetas {
             for comp in 0..d {
-                let mut v = self.dense[(m - 1) * d + comp];
+                let mut v = self.dense[comp * m + m - 1];
                 for j in (0..m - 1).rev() {
-                    v = v * th + self.dense[j * d + comp];
+                    v = v * th + self.dense[comp * m + j];
                 }
                 self.ytmp[comp] = v;
             }
             self.eval_row(rhs, hist, interval, scratch, t + th * h, false)?;
             let mut sum = 0.0;
             for comp in 0..d {
-                let mut du = (m - 1) as f64 * self.dense[(m - 1) * d + comp];
+                let mut du = (m - 1) as f64 * self.dense[comp * m + m - 1];
                 for j in (1..m - 1).rev() {
-                    du = du * th + j as f64 * self.dense[j * d + comp];
+                    du = du * th + j as f64 * self.dense[comp * m + j];
                 }
                 let defect = du / h - self.k[scratch * d + comp];
                 let sc =

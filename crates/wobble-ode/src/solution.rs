@@ -179,21 +179,19 @@ impl Solution {
         let th = (t - self.t[i]) / h;
         let c = &self.coef[i * m * d..(i + 1) * m * d];
         if let Some(x) = x {
-            for (comp, xc) in x.iter_mut().enumerate() {
-                let mut v = c[(m - 1) * d + comp];
-                for j in (0..m - 1).rev() {
-                    v = v * th + c[j * d + comp];
-                }
-                *xc = v;
+            for (xc, cc) in x.iter_mut().zip(c.chunks_exact(m)) {
+                *xc = cc.iter().rev().fold(0.0, |v, &p| v * th + p);
             }
         }
         if let Some(dx) = dx {
-            for (comp, dc) in dx.iter_mut().enumerate() {
-                let mut v = (m - 1) as f64 * c[(m - 1) * d + comp];
-                for j in (1..m - 1).rev() {
-                    v = v * th + j as f64 * c[j * d + comp];
-                }
-                *dc = v / h;
+            let inv_h = 1.0 / h;
+            for (dc, cc) in dx.iter_mut().zip(c.chunks_exact(m)) {
+                let v = cc[1..]
+                    .iter()
+                    .enumerate()
+                    .rev()
+                    .fold(0.0, |v, (j, &p)| v * th + (j + 1) as f64 * p);
+                *dc = v * inv_h;
             }
         }
     }
