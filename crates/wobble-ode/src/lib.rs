@@ -132,11 +132,12 @@
 //!   that of `x` (the neutral term feeds it back undamped but for the factor ∂f/∂x′_τ), while
 //!   the embedded estimate only measures `x`. Each accepted step is therefore also checked by
 //!   the scaled defect `|h| · ‖u′(θ) − f(t+θh, u(θ), …)‖` at two θ (0.7, 0.95 for DOP853;
-//!   0.15, 0.65 for DOPRI5, where the derivative error of each extension peaks), and rejected
+//!   0.15, 0.65 for DOPRI5, where the derivative error of each extension peaks on linear
+//!   test problems), and rejected
 //!   if it exceeds 1; the controller uses the larger of the two measures. This costs 2
 //!   evaluations per step and makes the error tolerance-proportional (without it DOP853 at
-//!   rtol 1e-11 missed the test equation's x(20) by 3e-8 relative; with it rtol 1e-9 gives
-//!   5e-10).
+//!   rtol 1e-11 missed the test equation's x(20) by 3e-8 relative; with it the relative
+//!   error stays below 5·rtol for rtol = 1e-8 … 1e-12, see `tests/neutral.rs`).
 //! * **Events and errors** work as for ODEs; non-finite history values are
 //!   [`Error::NonFiniteHistory`] with the lag time.
 //!
