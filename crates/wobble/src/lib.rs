@@ -21,6 +21,7 @@ pub mod linear;
 pub mod mechanics;
 pub mod model;
 pub mod params;
+pub mod simulate;
 
 pub use error::{ModelError, ParamError};
 pub use groups::Groups;

@@ -1,0 +1,398 @@
+//! Simulation of every model: adaptive Runge–Kutta for the ODE models, the neutral DDE
+//! solver for the delayed skater, with the fall event |φ| = π/2, the board tilt β, the
+//! control torque M_c and the energy error (A.0.1) as outputs.
+
+use crate::energy;
+use crate::error::ModelError;
+use crate::groups::Groups;
+use crate::model::{AnyModel, EquationsOfMotion, Lag, ModelKind};
+use crate::params::Params;
+use std::f64::consts::FRAC_PI_2;
+use wobble_ode::{
+    solve_neutral, solve_ode, Direction, Event, Method, NeutralDdeSystem, OdeSystem, Options,
+    RhsError, Solution, Stats,
+};
+
+/// Settings of a simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOptions {
+    /// End time [s], > 0.
+    pub t_end: f64,
+    /// Relative tolerance, > 0.
+    pub rtol: f64,
+    /// Absolute tolerance, ≥ 0.
+    pub atol: f64,
+    /// Runge–Kutta pair (DOP853 by default; DOPRI5 for loose tolerances).
+    pub method: Method,
+    /// Stop when the skater falls, |φ| = π/2 (the thesis: "the simulation is unrealistic
+    /// if |φ| > π/2").
+    pub stop_at_fall: bool,
+    /// Limit on stored steps, so a diverging run stops instead of filling memory.
+    pub max_stored_steps: usize,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            t_end: 20.0,
+            rtol: 1e-8,
+            atol: 1e-10,
+            method: Method::Dop853,
+            stop_at_fall: true,
+            max_stored_steps: 2_000_000,
+        }
+    }
+}
+
+/// Why a simulation could not run or finish.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// A setting out of range.
+    #[error("{field} = {value}: {allowed}")]
+    InvalidOption {
+        field: &'static str,
+        value: f64,
+        allowed: &'static str,
+    },
+    /// The model cannot be built (e.g. s_t = 0 for a controlled model).
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The integrator failed (singular right-hand side, step-size underflow, limits…).
+    #[error("integration failed: {0}")]
+    Solver(#[from] wobble_ode::Error),
+}
+
+/// The initial history of the delayed skater on [−τ, 0].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum HistoryKind {
+    /// Straight-line motion before t = 0 (Appendix E, (E.0.1)): σ = φ = 0, X(t) = X(0) + V t,
+    /// Y = Y(0), ψ = ψ(0), while the state at t = 0 is the initial condition.
+    #[default]
+    StraightLine,
+    /// The initial state held constant (zero derivative) on [−τ, 0].
+    Constant,
+}
+
+struct OdeAdapter<'a>(&'a AnyModel);
+
+impl OdeSystem for OdeAdapter<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    #[inline]
+    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
+        self.0
+            .rhs(t, x, None, dxdt)
+            .map_err(|e| RhsError::new(e.to_string()))
+    }
+}
+
+struct DdeAdapter<'a>(&'a AnyModel);
+
+impl NeutralDdeSystem for DdeAdapter<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn delay(&self) -> f64 {
+        self.0.delay()
+    }
+    #[inline]
+    fn rhs(
+        &self,
+        t: f64,
+        x: &[f64],
+        x_tau: &[f64],
+        dx_tau: &[f64],
+        dxdt: &mut [f64],
+    ) -> Result<(), RhsError> {
+        self.0
+            .rhs(t, x, Some(Lag { x: x_tau, dx: dx_tau }), dxdt)
+            .map_err(|e| RhsError::new(e.to_string()))
+    }
+}
+
+/// A finished simulation: the dense solution and what the thesis plots.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    /// The model simulated.
+    pub kind: ModelKind,
+    /// Its parameters.
+    pub params: Params,
+    /// The integrator's solution (dense output anywhere in [0, t_final]).
+    pub solution: Solution,
+    /// The history used on [−τ, 0] (delayed skater).
+    pub history: HistoryKind,
+    /// The time of the fall |φ| = π/2, if it happened.
+    pub fell_at: Option<f64>,
+    /// Warnings (e.g. an unstable neutral difference operator).
+    pub warnings: Vec<String>,
+    model: AnyModel,
+    /// E_t(0) (or c₂(0)) for the energy error.
+    energy0: Option<f64>,
+}
+
+/// Index of φ and σ in the state of a model.
+fn phi_sigma_idx(kind: ModelKind) -> (usize, usize) {
+    match kind {
+        ModelKind::SelfBalancing => (2, 1),
+        _ => (1, 0),
+    }
+}
+
+/// Simulate `kind` at validated parameters `p` from their initial conditions.
+pub fn simulate(
+    kind: ModelKind,
+    p: &Params,
+    opts: &SimOptions,
+    history: HistoryKind,
+) -> Result<Simulation, SimError> {
+    if !(opts.t_end.is_finite() && opts.t_end > 0.0) {
+        return Err(SimError::InvalidOption {
+            field: "t_end",
+            value: opts.t_end,
+            allowed: "the end time must be a finite number > 0 s",
+        });
+    }
+    if !(opts.rtol.is_finite() && opts.rtol > 0.0) {
+        return Err(SimError::InvalidOption {
+            field: "rtol",
+            value: opts.rtol,
+            allowed: "the relative tolerance must be > 0",
+        });
+    }
+    if !(opts.atol.is_finite() && opts.atol >= 0.0) {
+        return Err(SimError::InvalidOption {
+            field: "atol",
+            value: opts.atol,
+            allowed: "the absolute tolerance must be ≥ 0",
+        });
+    }
+    let model = kind.build(p)?;
+    let x0 = model.initial_state(p);
+    let mut ode_opts = Options::new(opts.method, opts.rtol, opts.atol);
+    ode_opts.max_stored_steps = opts.max_stored_steps;
+    ode_opts.max_steps = opts.max_stored_steps.saturating_mul(4);
+    let (iphi, _) = phi_sigma_idx(kind);
+    let events = if opts.stop_at_fall {
+        vec![
+            Event::new(move |_t, x: &[f64]| x[iphi] - FRAC_PI_2)
+                .direction(Direction::Rising)
+                .terminal(),
+            Event::new(move |_t, x: &[f64]| x[iphi] + FRAC_PI_2)
+                .direction(Direction::Falling)
+                .terminal(),
+        ]
+    } else {
+        Vec::new()
+    };
+    let mut warnings = Vec::new();
+    let solution = if kind.is_delayed() && p.tau > 0.0 {
+        let g = Groups::new(p);
+        if let Some(dt) = g.d_tilde {
+            if dt.abs() >= 1.0 {
+                warnings.push(format!(
+                    "|d̃| = |α_V θ_a d| = {:.4} ≥ 1: the neutral difference operator \
+                     1 + d̃ e^(−λτ) is unstable, so no decay in this run can be trusted",
+                    dt.abs()
+                ));
+            }
+        }
+        let x0c = x0.clone();
+        let v = p.V;
+        let hist = move |t: f64, x: &mut [f64], dx: &mut [f64]| match history {
+            HistoryKind::StraightLine => {
+                x.copy_from_slice(&[0.0, 0.0, x0c[2] + v * t, x0c[3], x0c[4]]);
+                dx.copy_from_slice(&[0.0, 0.0, v, 0.0, 0.0]);
+            }
+            HistoryKind::Constant => {
+                x.copy_from_slice(&x0c);
+                dx.iter_mut().for_each(|d| *d = 0.0);
+            }
+        };
+        solve_neutral(&DdeAdapter(&model), &hist, 0.0, &x0, opts.t_end, &ode_opts, &events)?
+    } else {
+        // the delayed skater at τ = 0 is the PD skater (§3.4 → §3.3)
+        let m = if kind.is_delayed() {
+            ModelKind::Pd.build(p)?
+        } else {
+            model.clone()
+        };
+        solve_ode(&OdeAdapter(&m), 0.0, &x0, opts.t_end, &ode_opts, &events)?
+    };
+    let fell_at = solution.terminal_event().map(|e| e.t);
+    let energy0 = energy_of(kind, p, &x0);
+    Ok(Simulation {
+        kind,
+        params: *p,
+        solution,
+        history,
+        fell_at,
+        warnings,
+        model,
+        energy0,
+    })
+}
+
+/// The energy the thesis plots the error of: E_t (2.2.13)–(2.2.17) for the self-balancing
+/// models (exactly conserved in §2.1, not in §2.2 unless a = 0, where c₂ (2.2.18) is the
+/// conserved one); `None` for the controlled models.
+fn energy_of(kind: ModelKind, p: &Params, x: &[f64]) -> Option<f64> {
+    match kind {
+        ModelKind::SelfBalancing => Some(energy::total_energy(p, x[0], x[1], x[2])),
+        ModelKind::ConstantSpeed => Some(energy::total_energy(p, p.V / p.h, x[0], x[1])),
+        _ => None,
+    }
+}
+
+/// Uniform samples of a simulation, the columns of `trajectory.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Samples {
+    /// t [s].
+    pub t: Vec<f64>,
+    /// φ [rad].
+    pub phi: Vec<f64>,
+    /// σ [rad/s].
+    pub sigma: Vec<f64>,
+    /// ψ [rad].
+    pub psi: Vec<f64>,
+    /// X [m].
+    pub x: Vec<f64>,
+    /// Y [m].
+    pub y: Vec<f64>,
+    /// β [rad].
+    pub beta: Vec<f64>,
+    /// M_c [N m].
+    pub m_c: Vec<f64>,
+    /// ρ [m/s] (self-balancing board only).
+    pub rho: Option<Vec<f64>>,
+    /// (E_t(t) − E_t(0))/E_t(0) (A.0.1), for the self-balancing models.
+    pub energy_error: Option<Vec<f64>>,
+}
+
+impl Simulation {
+    /// The state at time t (dense output), t ∈ [0, t_final].
+    pub fn state(&self, t: f64) -> Result<Vec<f64>, SimError> {
+        let mut x = vec![0.0; self.solution.dim()];
+        self.solution.eval(t, &mut x)?;
+        Ok(x)
+    }
+
+    /// The time the run ended (t_end, or the fall).
+    pub fn t_final(&self) -> f64 {
+        self.solution.t_final()
+    }
+
+    /// Accepted/rejected steps and right-hand-side evaluations.
+    pub fn stats(&self) -> Stats {
+        self.solution.stats()
+    }
+
+    /// The state and its derivative at t − τ for the outputs of the delayed skater.
+    fn lag_at(&self, t: f64) -> Result<(Vec<f64>, Vec<f64>), SimError> {
+        let n = self.solution.dim();
+        let tl = t - self.params.tau;
+        let (mut x, mut dx) = (vec![0.0; n], vec![0.0; n]);
+        if tl >= 0.0 {
+            self.solution.eval(tl, &mut x)?;
+            self.solution.eval_derivative(tl, &mut dx)?;
+        } else if self.history == HistoryKind::Constant {
+            self.solution.eval(0.0, &mut x)?;
+        }
+        // straight-line history: σ = φ = 0 (only they enter M_c)
+        Ok((x, dx))
+    }
+
+    /// `n ≥ 2` uniform samples on [0, t_final] with the thesis's outputs.
+    pub fn sample(&self, n: usize) -> Result<Samples, SimError> {
+        let n = n.max(2);
+        let tf = self.t_final();
+        let (iphi, isig) = phi_sigma_idx(self.kind);
+        let off = if self.kind == ModelKind::SelfBalancing { 1 } else { 0 };
+        let mut s = Samples {
+            t: Vec::with_capacity(n),
+            phi: Vec::with_capacity(n),
+            sigma: Vec::with_capacity(n),
+            psi: Vec::with_capacity(n),
+            x: Vec::with_capacity(n),
+            y: Vec::with_capacity(n),
+            beta: Vec::with_capacity(n),
+            m_c: Vec::with_capacity(n),
+            rho: (self.kind == ModelKind::SelfBalancing).then(|| Vec::with_capacity(n)),
+            energy_error: self.energy0.map(|_| Vec::with_capacity(n)),
+        };
+        let mut x = vec![0.0; self.solution.dim()];
+        for i in 0..n {
+            let t = tf * i as f64 / (n - 1) as f64;
+            self.solution.eval(t, &mut x)?;
+            let lag = if self.kind.is_delayed() && self.params.tau > 0.0 {
+                Some(self.lag_at(t)?)
+            } else {
+                None
+            };
+            let out = self.model.outputs(
+                t,
+                &x,
+                lag.as_ref().map(|(a, b)| Lag { x: a, dx: b }),
+            );
+            s.t.push(t);
+            s.phi.push(x[iphi]);
+            s.sigma.push(x[isig]);
+            s.x.push(x[2 + off]);
+            s.y.push(x[3 + off]);
+            s.psi.push(x[4 + off]);
+            s.beta.push(out.beta);
+            s.m_c.push(out.m_c);
+            if let Some(r) = s.rho.as_mut() {
+                r.push(x[0] * self.params.h);
+            }
+            if let (Some(e), Some(e0)) = (s.energy_error.as_mut(), self.energy0) {
+                let et = energy_of(self.kind, &self.params, &x).unwrap_or(f64::NAN);
+                e.push((et - e0) / e0);
+            }
+        }
+        Ok(s)
+    }
+
+    /// The largest |φ| over the accepted steps and a fine dense sampling.
+    pub fn max_abs_phi(&self) -> f64 {
+        let (iphi, _) = phi_sigma_idx(self.kind);
+        let mut m: f64 = 0.0;
+        for i in 0..self.solution.t().len() {
+            if let Some(x) = self.solution.state(i) {
+                m = m.max(x[iphi].abs());
+            }
+        }
+        if let Ok(s) = self.sample(4001) {
+            m = s.phi.iter().fold(m, |a, v| a.max(v.abs()));
+        }
+        m
+    }
+
+    /// The largest relative energy error (A.0.1) over the run, if the model has one.
+    pub fn max_energy_error(&self) -> Option<f64> {
+        let e0 = self.energy0?;
+        let mut m: f64 = 0.0;
+        for i in 0..self.solution.t().len() {
+            let x = self.solution.state(i)?;
+            let e = energy_of(self.kind, &self.params, x)?;
+            m = m.max(((e - e0) / e0).abs());
+        }
+        Some(m)
+    }
+
+    /// The conserved quantity's relative drift (c₂ of (2.2.18)) over the accepted steps,
+    /// for the constant-speed board.
+    pub fn max_c2_error(&self) -> Option<f64> {
+        if self.kind != ModelKind::ConstantSpeed {
+            return None;
+        }
+        let x0 = self.solution.state(0)?;
+        let c0 = energy::conserved_c2(&self.params, x0[0], x0[1]);
+        let mut m: f64 = 0.0;
+        for i in 0..self.solution.t().len() {
+            let x = self.solution.state(i)?;
+            m = m.max(((energy::conserved_c2(&self.params, x[0], x[1]) - c0) / c0).abs());
+        }
+        Some(m)
+    }
+}
