@@ -82,6 +82,31 @@ fn rightmost(c: &mut Criterion) {
         });
     }
     g.finish();
+
+    // A 10×10 sweep of the (p, d) plane around the point, one call per grid point: cold, and
+    // warm-started from the previous point's root (how a stability chart is computed).
+    let grid: Vec<QuasiPolynomial> = (0..10)
+        .flat_map(|i| (0..10).map(move |j| thesis(0.45 + 0.02 * i as f64, 0.1 + 0.02 * j as f64)))
+        .collect();
+    let mut g = c.benchmark_group("rightmost_root_sweep_100_points");
+    g.bench_function("cold", |b| {
+        b.iter(|| {
+            for d in &grid {
+                black_box(rightmost_root(d, None).unwrap());
+            }
+        })
+    });
+    g.bench_function("warm_chained", |b| {
+        b.iter(|| {
+            let mut prev = None;
+            for d in &grid {
+                let r = rightmost_root(d, prev).unwrap();
+                prev = r.root.map(|r| r.value);
+                black_box(r);
+            }
+        })
+    });
+    g.finish();
 }
 
 fn count(c: &mut Criterion) {

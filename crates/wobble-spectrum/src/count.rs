@@ -262,7 +262,20 @@ pub fn count_right_of(d: &QuasiPolynomial, sigma: f64) -> Result<RootCount> {
 }
 
 /// The crossing frequencies `ω > 0` at which `|P(iω)| = |Q(iω)|`, ascending: the only
-/// frequencies at which a root can sit on the imaginary axis (thesis (3.4.16)–(3.4.19)).
+/// frequencies at which a root can sit on the imaginary axis.
+///
+/// # Method
+/// `W(ω²) = P(iω)P(−iω) − Q(iω)Q(−iω)` is a real polynomial in `s = ω²` of degree
+/// `deg P`; its positive real roots are returned as `√s`. Degree ≤ 2 (the skateboard form:
+/// the quadratic of thesis (3.4.16)–(3.4.19)) in closed form, higher degrees through
+/// [`Poly::roots`] keeping roots with `|Im s| ≤ 10⁻⁷|s|`.
+///
+/// ## Requirements
+/// None beyond a valid [`QuasiPolynomial`].
+///
+/// ## Reference
+/// K. Walton, J. E. Marshall, *Direct method for TDS stability analysis*, IEE Proc. D 134
+/// (1987) 101–107; thesis §3.4.2.
 pub fn crossing_frequencies(d: &QuasiPolynomial) -> Result<Vec<f64>> {
     let p = d.p().coeffs();
     let q = d.q().coeffs();

@@ -13,6 +13,18 @@
 //! * [`NeutralChain`]: the essential spectrum of the difference operator.
 //!
 //! No I/O, no printing; every fallible function returns [`SpectrumError`].
+//!
+//! ```
+//! use wobble_spectrum::{count_unstable, rightmost_root, QuasiPolynomial, RootCount};
+//! // D(λ) = (1 + c e^{−λτ})λ² + b e^{−λτ}λ + k e^{−λτ} − g   (thesis eq. 3.4.8)
+//! let d = QuasiPolynomial::second_order(0.117, 5.354, 12.652, 11.541, 0.294)?;
+//! assert_eq!(count_unstable(&d)?, RootCount::Exact(0));
+//! let r = rightmost_root(&d, None)?;
+//! let root = r.root.expect("a finite rightmost root");
+//! assert!(root.value.re < 0.0 && root.residual <= 1e-12);
+//! assert!(r.chain.difference_operator_stable); // |c| < 1
+//! # Ok::<(), wobble_spectrum::SpectrumError>(())
+//! ```
 
 mod chain;
 mod count;

@@ -108,14 +108,38 @@ impl NeutralDde {
     }
 
     /// The characteristic function `det Δ(λ)`.
+    ///
+    /// # Method
+    /// Complex LU with partial pivoting of `Δ(λ)`; the determinant is the signed product of
+    /// the pivots.
+    ///
+    /// ## Requirements
+    /// None (any complex `λ`; `e^{−λτ}` may overflow for `Re λ ≪ −700/τ`).
+    ///
+    /// ## Reference
+    /// J. K. Hale, S. M. Verduyn Lunel, *Introduction to Functional Differential
+    /// Equations*, Springer 1993, §1.7 and §9.1 (characteristic equation of neutral systems).
     pub fn characteristic_function(&self, lambda: Complex64) -> Complex64 {
         let mut d = self.delta(lambda);
         let mut piv = vec![0; self.n];
         dense::lu_complex(&mut d, &mut piv, self.n)
     }
 
-    /// `det Δ(λ)` and the Newton correction `det Δ / (det Δ)′ = 1 / tr(Δ⁻¹ Δ′)` (Jacobi's
-    /// formula). The correction is `None` where `Δ` is exactly singular (λ is a root).
+    /// `det Δ(λ)` and the Newton correction `det Δ / (det Δ)′`.
+    ///
+    /// # Method
+    /// Jacobi's formula `(det Δ)′ = det Δ · tr(Δ⁻¹ Δ′)` with the analytic
+    /// `Δ′(λ) = I − C e^{−λτ} + τ e^{−λτ}(λ C + B)`; `Δ⁻¹Δ′` from the LU factors, so the
+    /// correction `1/tr(Δ⁻¹Δ′)` never forms the (possibly under/overflowing) determinant
+    /// ratio.
+    ///
+    /// ## Requirements
+    /// The correction is `None` where `Δ` is exactly singular (λ is a root) or the trace
+    /// vanishes (a critical point of `det Δ`).
+    ///
+    /// ## Reference
+    /// J. R. Magnus, H. Neudecker, *Matrix Differential Calculus*, Wiley 1999, ch. 8
+    /// (Jacobi's formula).
     pub fn newton_step(&self, lambda: Complex64) -> (Complex64, Option<Complex64>) {
         let n = self.n;
         let mut lu = self.delta(lambda);

@@ -87,7 +87,16 @@ impl Poly {
         horner(&self.c, z)
     }
 
-    /// Value and first derivative at a complex point, by Horner's rule (one pass).
+    /// Value and first derivative at a complex point.
+    ///
+    /// # Method
+    /// Horner's rule run twice in one pass: `p ← p z + a`, `p′ ← p′ z + p`.
+    ///
+    /// ## Requirements
+    /// None.
+    ///
+    /// ## Reference
+    /// D. E. Knuth, *The Art of Computer Programming*, vol. 2, §4.6.4.
     pub fn eval_with_derivative(&self, z: Complex64) -> (Complex64, Complex64) {
         horner_d(&self.c, z)
     }
@@ -215,7 +224,19 @@ impl Poly {
     }
 
     /// The Hurwitz determinants `Δ₁, …, Δₙ` (leading principal minors of
-    /// [`Poly::hurwitz_matrix`]), each by LU with partial pivoting.
+    /// [`Poly::hurwitz_matrix`]), for any degree.
+    ///
+    /// # Method
+    /// Each `k×k` leading minor is factorised separately by LU with partial pivoting
+    /// (`O(n⁴)` in total, negligible for the degrees met in practice, and immune to the
+    /// zero pivots that break the one-pass Routh table).
+    ///
+    /// ## Requirements
+    /// None; the zero polynomial and constants give an empty list. Coefficients are used as
+    /// stored (no sign normalisation; [`Poly::routh_hurwitz`] normalises).
+    ///
+    /// ## Reference
+    /// F. R. Gantmacher, *The Theory of Matrices*, vol. 2, ch. XV §6.
     pub fn hurwitz_determinants(&self) -> Vec<f64> {
         let h = self.hurwitz_matrix();
         let n = h.nrows();
