@@ -3,8 +3,8 @@
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use wobble_spectrum::{
-    count_unstable, rightmost_root, Complex64, Poly, Pseudospectral, PseudospectralOptions,
-    QuasiPolynomial,
+    count_unstable, count_unstable_sampled, rightmost_root, Complex64, Poly, Pseudospectral,
+    PseudospectralOptions, QuasiPolynomial,
 };
 
 /// Thesis Chapter 3.4 point: α_g² = 9.81/0.85, α_st² = 100/(75·0.85²),

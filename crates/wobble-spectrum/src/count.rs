@@ -352,3 +352,100 @@ pub(crate) fn count_detail(d: &QuasiPolynomial) -> Result<(RootCount, SmallBuf<f
     }
     Ok((RootCount::Exact(nr as usize), freqs))
 }
+
+/// Number of roots with `Re λ > 0` by certified sampling of the argument along the axis:
+/// a second, root-free implementation of the same argument principle.
+///
+/// # Method
+/// With `R` the bound beyond which `(|p_n| − |q_n|)ωⁿ > Σ_{j<n}(|p_j| + |q_j|)ω^j`, for every
+/// `ω ≥ Ω = 1.01 R` both `P(iω)/(p_n(iω)ⁿ)` and `1 + (Q/P)e^{−iωτ}` stay in the open right
+/// half-plane, so the anchored argument is
+/// `φ(Ω) = nπ/2 + Arg(P(iΩ)/(p_n(iΩ)ⁿ)) + Arg(1 + (Q/P)(iΩ)e^{−iΩτ})` (principal values).
+/// From `Ω` down to `0`, `φ` is unwrapped in steps `h = |D(iω)|/(2L(ω))`, where
+/// `L(ω) = Σ j(|p_j| + |q_j|)ω^{j−1} + τ Σ|q_j|ω^j` bounds `|d D(iω)/dω|` on `[0, ω]`: within a
+/// step `D` moves by less than half its modulus, so the argument changes by less than `π/6`
+/// and the principal difference is the true change. Then `N = φ(0)/π`. No polynomial roots,
+/// no eigenvalues; cost grows like `Ωτ|c|/(1 − |c|)` steps.
+///
+/// ## Requirements
+/// As [`count_unstable`]. A point where `|D(iω)| ≤` [`MARGINAL_TOL`]`·scale` stops the walk
+/// with [`RootCount::Marginal`]; more than 10⁷ steps gives [`SpectrumError::CountFailed`].
+///
+/// ## Reference
+/// G. Stépán, *Retarded Dynamical Systems*, Longman 1989, ch. 2; P. Henrici, *Applied and
+/// Computational Complex Analysis*, vol. 1, Wiley 1974, §4.6 (certified argument tracking).
+pub fn count_unstable_sampled(d: &QuasiPolynomial) -> Result<RootCount> {
+    let p = d.p().coeffs();
+    let q = d.q().coeffs();
+    let tau = d.tau();
+    let n = p.len() - 1;
+    let ratio = d.neutral_ratio().abs();
+    if ratio >= 1.0 {
+        return Err(SpectrumError::UnstableDifferenceOperator { ratio });
+    }
+    let pn = p[n];
+    let qn = q.get(n).copied().unwrap_or(0.0);
+    let lead = pn.abs() - qn.abs();
+    let mut r: f64 = 0.0;
+    for j in 0..n {
+        let b = (p[j].abs() + q.get(j).map_or(0.0, |v| v.abs())) / lead;
+        r = r.max(b.powf(1.0 / (n - j) as f64));
+    }
+    let omega_max = 1.01 * 2.0 * r + f64::MIN_POSITIVE;
+    let at = |w: f64| {
+        let iw = Complex64::new(0.0, w);
+        (
+            horner(p, iw),
+            horner(q, iw),
+            Complex64::from_polar(1.0, -w * tau),
+        )
+    };
+    let lipschitz = |w: f64| -> f64 {
+        let mut s = 0.0;
+        for (j, &a) in p.iter().enumerate().skip(1) {
+            s += j as f64 * a.abs() * w.powi(j as i32 - 1);
+        }
+        for (j, &a) in q.iter().enumerate() {
+            if j > 0 {
+                s += j as f64 * a.abs() * w.powi(j as i32 - 1);
+            }
+            s += tau * a.abs() * w.powi(j as i32);
+        }
+        s
+    };
+    let (pv, qv, e) = at(omega_max);
+    let iwn = Complex64::new(0.0, omega_max).powu(n as u32);
+    let mut phi = n as f64 * PI / 2.0
+        + (pv / (iwn * pn)).arg()
+        + (Complex64::new(1.0, 0.0) + qv / pv * e).arg();
+    let mut w = omega_max;
+    let mut dv = pv + qv * e;
+    let mut steps = 0usize;
+    while w > 0.0 {
+        let l = Complex64::new(0.0, w);
+        if dv.norm() <= MARGINAL_TOL * d.scale(l) {
+            return Ok(RootCount::Marginal { omega: w });
+        }
+        let lw = lipschitz(w);
+        let h = if lw > 0.0 { 0.5 * dv.norm() / lw } else { w };
+        let next = (w - h).max(0.0);
+        let (pv, qv, e) = at(next);
+        let dn = pv + qv * e;
+        phi += (dn / dv).arg();
+        dv = dn;
+        w = next;
+        steps += 1;
+        if steps > 10_000_000 {
+            return Err(SpectrumError::CountFailed { winding: phi / PI });
+        }
+    }
+    if dv.norm() <= MARGINAL_TOL * d.scale(Complex64::new(0.0, 0.0)) {
+        return Ok(RootCount::Marginal { omega: 0.0 });
+    }
+    let winding = phi / PI;
+    let nr = winding.round();
+    if (winding - nr).abs() > 1e-6 || nr < -0.5 {
+        return Err(SpectrumError::CountFailed { winding });
+    }
+    Ok(RootCount::Exact(nr as usize))
+}

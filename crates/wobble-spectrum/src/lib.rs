@@ -37,7 +37,10 @@ mod quasi;
 mod rightmost;
 
 pub use chain::{chain_root, NeutralChain};
-pub use count::{count_right_of, count_unstable, crossing_frequencies, RootCount, MARGINAL_TOL};
+pub use count::{
+    count_right_of, count_unstable, count_unstable_sampled, crossing_frequencies, RootCount,
+    MARGINAL_TOL,
+};
 pub use error::{Result, SpectrumError};
 pub use neutral::NeutralDde;
 pub use num_complex::Complex64;

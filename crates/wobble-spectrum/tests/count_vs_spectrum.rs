@@ -6,8 +6,8 @@ mod common;
 use num_complex::Complex64;
 use proptest::prelude::*;
 use wobble_spectrum::{
-    count_right_of, count_unstable, crossing_frequencies, rightmost_root, Poly, Pseudospectral,
-    PseudospectralOptions, QuasiPolynomial, RootCount, Spectrum,
+    count_right_of, count_unstable, count_unstable_sampled, crossing_frequencies, rightmost_root,
+    Poly, Pseudospectral, PseudospectralOptions, QuasiPolynomial, RootCount, Spectrum,
 };
 
 /// Pseudospectral spectrum with enough nodes to resolve every root right of the axis:
@@ -37,6 +37,11 @@ fn check_point(d: &QuasiPolynomial) -> Result<Option<usize>, TestCaseError> {
         .iter()
         .any(|r| r.value.re.abs() < 1e-6 * (1.0 + r.value.norm()));
     let count = count_unstable(d).unwrap();
+    // The root-free sampled implementation agrees with the closed-form one.
+    let sampled = count_unstable_sampled(d).unwrap();
+    if !near_axis {
+        prop_assert_eq!(sampled, count, "{:?}", d);
+    }
     if near_axis {
         return Ok(None);
     }
@@ -145,6 +150,25 @@ proptest! {
     #[test]
     fn general_degree_count_matches_spectrum(d in general()) {
         check_point(&d)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(10_000))]
+
+    /// The two eigen-free counts (closed-form dominance split vs certified sampling) agree
+    /// on many more points than the spectrum can afford, including c near ±1.
+    #[test]
+    fn closed_form_and_sampled_counts_agree(
+        c in -0.97f64..0.97, b in -5.0f64..20.0, k in -5.0f64..40.0, g in -5.0f64..20.0,
+        tau in 0.01f64..3.0,
+    ) {
+        let d = QuasiPolynomial::second_order(c, b, k, g, tau).unwrap();
+        let a = count_unstable(&d).unwrap();
+        let s = count_unstable_sampled(&d).unwrap();
+        if let (RootCount::Exact(_), RootCount::Exact(_)) = (a, s) {
+            prop_assert_eq!(a, s, "{:?}", d);
+        }
     }
 }
 

@@ -6,8 +6,9 @@ use common::lambert_w;
 use faer::Mat;
 use num_complex::Complex64;
 use wobble_spectrum::{
-    chain_root, count_right_of, count_unstable, rightmost_root, NeutralChain, NeutralDde, Poly,
-    Pseudospectral, PseudospectralOptions, QuasiPolynomial, RootCount, SpectrumError,
+    chain_root, count_right_of, count_unstable, count_unstable_sampled, rightmost_root,
+    NeutralChain, NeutralDde, Poly, Pseudospectral, PseudospectralOptions, QuasiPolynomial,
+    RootCount, SpectrumError,
 };
 
 fn ps(nodes: usize) -> Pseudospectral {
