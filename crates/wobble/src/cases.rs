@@ -384,7 +384,10 @@ fn note(name: &str) -> Option<&'static str> {
             "the thesis's own criterion disagrees with its caption: (3.3.13a–c) have signs (−, +, −), not all equal, and the Jacobian (3.3.10) has det < 0 — a saddle, statically unstable"
         }
         "E.2" => {
-            "P = 46 N m lies 0.9 % above P_SN = 45.61 N m (3.4.11), on the stable side: the real root is −0.052 1/s, a slow monotone creep back that is easily read as a static departure"
+            "linearly the case is (barely) stable: P = 46 N m lies 0.9 % above P_SN = 45.61 N m \
+             (3.4.11) and the rightmost root is real, −0.052 1/s. The fall in the simulation is \
+             nonlinear: near the saddle-node the basin of straight motion is small, and \
+             σ(0) = 0.1 rad/s lies outside it (σ(0) = 0.05 decays)"
         }
         _ => return None,
     })

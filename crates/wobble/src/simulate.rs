@@ -62,6 +62,18 @@ pub enum SimError {
     Solver(#[from] wobble_ode::Error),
 }
 
+/// How a simulation ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Ending {
+    /// It reached t_end.
+    Completed,
+    /// The skater fell: |φ| = π/2 at time t.
+    Fell { t: f64 },
+    /// The PD skater's implicit equation (3.3.5a) became singular: the trajectory reached
+    /// the surface B(φ, σ) = 0 of (3.3.6), where σ̇ is not determined, at time t.
+    Singular { t: f64 },
+}
+
 /// The initial history of the delayed skater on [−τ, 0].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum HistoryKind {
@@ -106,7 +118,15 @@ impl NeutralDdeSystem for DdeAdapter<'_> {
         dxdt: &mut [f64],
     ) -> Result<(), RhsError> {
         self.0
-            .rhs(t, x, Some(Lag { x: x_tau, dx: dx_tau }), dxdt)
+            .rhs(
+                t,
+                x,
+                Some(Lag {
+                    x: x_tau,
+                    dx: dx_tau,
+                }),
+                dxdt,
+            )
             .map_err(|e| RhsError::new(e.to_string()))
     }
 }
@@ -122,14 +142,17 @@ pub struct Simulation {
     pub solution: Solution,
     /// The history used on [−τ, 0] (delayed skater).
     pub history: HistoryKind,
-    /// The time of the fall |φ| = π/2, if it happened.
-    pub fell_at: Option<f64>,
+    /// How the run ended.
+    pub ending: Ending,
     /// Warnings (e.g. an unstable neutral difference operator).
     pub warnings: Vec<String>,
     model: AnyModel,
     /// E_t(0) (or c₂(0)) for the energy error.
     energy0: Option<f64>,
 }
+
+/// |B(φ, σ)| of (3.3.6) below which the PD skater's implicit equation counts as singular.
+const SINGULAR_LEVEL: f64 = 1e-6;
 
 /// Index of φ and σ in the state of a model.
 fn phi_sigma_idx(kind: ModelKind) -> (usize, usize) {
@@ -172,8 +195,16 @@ pub fn simulate(
     let mut ode_opts = Options::new(opts.method, opts.rtol, opts.atol);
     ode_opts.max_stored_steps = opts.max_stored_steps;
     ode_opts.max_steps = opts.max_stored_steps.saturating_mul(4);
+    // The PD skater (also the delayed one at τ = 0) stops just before the singular
+    // surface B(φ, σ) = 0 of (3.3.6), where σ̇ → ∞ and no integrator can continue.
+    let pd = match kind {
+        ModelKind::Pd | ModelKind::DelayedPd if p.tau == 0.0 || kind == ModelKind::Pd => Some(
+            crate::model::Controlled::new(p, crate::model::Controller::Pd)?,
+        ),
+        _ => None,
+    };
     let (iphi, _) = phi_sigma_idx(kind);
-    let events = if opts.stop_at_fall {
+    let mut events = if opts.stop_at_fall {
         vec![
             Event::new(move |_t, x: &[f64]| x[iphi] - FRAC_PI_2)
                 .direction(Direction::Rising)
@@ -185,6 +216,24 @@ pub fn simulate(
     } else {
         Vec::new()
     };
+    let b0 = pd.as_ref().map(|m| m.pd_b(x0[1], x0[0]));
+    let singular_index = events.len();
+    if let (Some(m), Some(b0)) = (pd.as_ref(), b0) {
+        if b0.abs() < SINGULAR_LEVEL {
+            return Err(SimError::Model(ModelError::SingularPd {
+                phi: x0[1],
+                sigma: x0[0],
+                b: b0,
+                d_tilde: Groups::new(p).d_tilde.unwrap_or(f64::NAN),
+            }));
+        }
+        let sign = b0.signum();
+        events.push(
+            Event::new(move |_t, x: &[f64]| sign * m.pd_b(x[1], x[0]) - SINGULAR_LEVEL)
+                .direction(Direction::Falling)
+                .terminal(),
+        );
+    }
     let mut warnings = Vec::new();
     let solution = if kind.is_delayed() && p.tau > 0.0 {
         let g = Groups::new(p);
@@ -209,7 +258,15 @@ pub fn simulate(
                 dx.iter_mut().for_each(|d| *d = 0.0);
             }
         };
-        solve_neutral(&DdeAdapter(&model), &hist, 0.0, &x0, opts.t_end, &ode_opts, &events)?
+        solve_neutral(
+            &DdeAdapter(&model),
+            &hist,
+            0.0,
+            &x0,
+            opts.t_end,
+            &ode_opts,
+            &events,
+        )?
     } else {
         // the delayed skater at τ = 0 is the PD skater (§3.4 → §3.3)
         let m = if kind.is_delayed() {
@@ -219,14 +276,18 @@ pub fn simulate(
         };
         solve_ode(&OdeAdapter(&m), 0.0, &x0, opts.t_end, &ode_opts, &events)?
     };
-    let fell_at = solution.terminal_event().map(|e| e.t);
+    let ending = match solution.terminal_event() {
+        None => Ending::Completed,
+        Some(e) if pd.is_some() && e.index == singular_index => Ending::Singular { t: e.t },
+        Some(e) => Ending::Fell { t: e.t },
+    };
     let energy0 = energy_of(kind, p, &x0);
     Ok(Simulation {
         kind,
         params: *p,
         solution,
         history,
-        fell_at,
+        ending,
         warnings,
         model,
         energy0,
@@ -277,6 +338,14 @@ impl Simulation {
         Ok(x)
     }
 
+    /// The time of the fall |φ| = π/2, if it happened.
+    pub fn fell_at(&self) -> Option<f64> {
+        match self.ending {
+            Ending::Fell { t } => Some(t),
+            _ => None,
+        }
+    }
+
     /// The time the run ended (t_end, or the fall).
     pub fn t_final(&self) -> f64 {
         self.solution.t_final()
@@ -307,7 +376,11 @@ impl Simulation {
         let n = n.max(2);
         let tf = self.t_final();
         let (iphi, isig) = phi_sigma_idx(self.kind);
-        let off = if self.kind == ModelKind::SelfBalancing { 1 } else { 0 };
+        let off = if self.kind == ModelKind::SelfBalancing {
+            1
+        } else {
+            0
+        };
         let mut s = Samples {
             t: Vec::with_capacity(n),
             phi: Vec::with_capacity(n),
@@ -329,11 +402,9 @@ impl Simulation {
             } else {
                 None
             };
-            let out = self.model.outputs(
-                t,
-                &x,
-                lag.as_ref().map(|(a, b)| Lag { x: a, dx: b }),
-            );
+            let out = self
+                .model
+                .outputs(t, &x, lag.as_ref().map(|(a, b)| Lag { x: a, dx: b }));
             s.t.push(t);
             s.phi.push(x[iphi]);
             s.sigma.push(x[isig]);

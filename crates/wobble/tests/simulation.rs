@@ -1,0 +1,263 @@
+//! Simulation of every thesis case against its linear verdict, conservation laws, and the
+//! growth rate of the rightmost characteristic root.
+
+use wobble::cases;
+use wobble::linear::{stability, Verdict};
+use wobble::simulate::{simulate, Ending, HistoryKind, SimError, SimOptions};
+use wobble::{ModelKind, Params};
+
+fn run(p: &Params, kind: ModelKind, t_end: f64, rtol: f64) -> wobble::simulate::Simulation {
+    let opts = SimOptions {
+        t_end,
+        rtol,
+        atol: rtol * 1e-2,
+        ..Default::default()
+    };
+    simulate(kind, p, &opts, HistoryKind::StraightLine).unwrap()
+}
+
+/// Sign changes of φ after the first tenth of the run.
+fn zero_crossings(phi: &[f64]) -> usize {
+    let start = phi.len() / 10;
+    phi[start..]
+        .windows(2)
+        .filter(|w| w[0] * w[1] < 0.0)
+        .count()
+}
+
+/// (A.0.1): the total energy of the conservative self-balancing board is conserved to
+/// < 1e-8 at tight tolerance (it is an exact integral of (2.1.38), see tests/energy.rs).
+#[test]
+fn energy_error_of_the_self_balancing_board() {
+    for name in ["A.1", "A.3"] {
+        let c = cases::get(name).unwrap();
+        let s = run(&c.params, c.model, 60.0, 1e-11);
+        let e = s.max_energy_error().unwrap();
+        assert!(e < 1e-8, "{name}: max |E_err| = {e:e}");
+    }
+}
+
+/// c₂ of (2.2.18) is conserved by the constant-speed board when a = 0.
+#[test]
+fn conserved_quantity_with_a_zero() {
+    let mut p = cases::get("C.1").unwrap().params;
+    p.a = 0.0;
+    let s = run(&p, ModelKind::ConstantSpeed, 60.0, 1e-11);
+    let e = s.max_c2_error().unwrap();
+    assert!(e < 1e-8, "max c₂ drift {e:e}");
+    // and with a ≠ 0 it is not (dc₂/dt = −α_V θ_a cos²φ σ² < 0)
+    let s = run(
+        &cases::get("C.1").unwrap().params,
+        ModelKind::ConstantSpeed,
+        60.0,
+        1e-11,
+    );
+    assert!(s.max_c2_error().unwrap() > 1e-4);
+}
+
+/// Every thesis case's simulated outcome against the linear verdict: decay when stable,
+/// monotone departure when statically unstable, growing oscillation when dynamically
+/// unstable.
+#[test]
+fn every_case_behaves_as_its_linear_verdict() {
+    for c in cases::all() {
+        if c.name == "table-3.2" || c.name == "A.4" || c.name == "C.4" || c.name == "E.2" {
+            continue; // no perturbation, chart parameters, or nonlinear: tested below
+        }
+        let v = stability(c.model, &c.params).unwrap().verdict;
+        let s = run(&c.params, c.model, 60.0, 1e-10);
+        let smp = s.sample(6001).unwrap();
+        let n = smp.phi.len();
+        let peak = smp.phi.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let tail = smp.phi[n - n / 10..]
+            .iter()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        match v {
+            Verdict::AsymptoticallyStable | Verdict::MarginallyStable => {
+                assert_eq!(s.ending, Ending::Completed, "{}", c.name);
+                assert!(
+                    tail < 0.05 * peak,
+                    "{}: did not decay ({tail} vs {peak})",
+                    c.name
+                );
+            }
+            Verdict::StaticallyUnstable => {
+                // departs to a fall, a singularity, or an outer equilibrium, without oscillating
+                let singular = matches!(s.ending, Ending::Singular { .. });
+                assert!(
+                    peak > 0.3 || singular,
+                    "{}: no departure, peak {peak}",
+                    c.name
+                );
+                assert!(zero_crossings(&smp.phi) <= 1, "{}: oscillates", c.name);
+            }
+            Verdict::DynamicallyUnstable => {
+                assert!(zero_crossings(&smp.phi) >= 4, "{}: no oscillation", c.name);
+                // the envelope grows: the first swing is smaller than the largest
+                let first = smp.phi[..n / 100]
+                    .iter()
+                    .fold(0.0f64, |m, x| m.max(x.abs()));
+                assert!(
+                    peak > 2.0 * first,
+                    "{}: no growth ({first} → {peak})",
+                    c.name
+                );
+            }
+            Verdict::EssentiallyUnstable => unreachable!(),
+        }
+    }
+}
+
+/// E.2: linearly stable (P just above P_SN), but σ(0) = 0.1 lies outside the basin of
+/// straight motion, so the thesis's simulation falls while a smaller push decays.
+#[test]
+fn case_e2_is_linearly_stable_but_falls_after_the_printed_push() {
+    let c = cases::get("E.2").unwrap();
+    assert_eq!(
+        stability(c.model, &c.params).unwrap().verdict,
+        Verdict::AsymptoticallyStable
+    );
+    let s = run(&c.params, c.model, 60.0, 1e-10);
+    assert!(
+        matches!(s.ending, Ending::Fell { t } if t > 20.0),
+        "{:?}",
+        s.ending
+    );
+    let mut p = c.params;
+    p.initial.sigma = 0.02;
+    let s = run(&p, c.model, 120.0, 1e-10);
+    let x = s.state(120.0).unwrap();
+    assert!(x[1].abs() < 1e-3, "φ(120) = {}", x[1]);
+}
+
+/// A.4 and C.4 start on the equilibrium: only the heading differs, and the board rolls
+/// straight along it.
+#[test]
+fn large_perturbation_cases_start_on_the_equilibrium() {
+    for name in ["A.4", "C.4"] {
+        let c = cases::get(name).unwrap();
+        let s = run(&c.params, c.model, 10.0, 1e-10);
+        let smp = s.sample(101).unwrap();
+        assert!(smp.phi.iter().all(|&x| x == 0.0));
+        let psi = std::f64::consts::FRAC_PI_3;
+        assert!(smp.psi.iter().all(|&x| (x - psi).abs() < 1e-15));
+        let k = smp.t.len() - 1;
+        assert!(
+            (smp.y[k] / smp.x[k] - psi.tan()).abs() < 1e-9,
+            "straight along ψ(0)"
+        );
+    }
+}
+
+/// The decay or growth rate of a small perturbation equals Re λ of the rightmost root,
+/// for the delayed skater (E.1 stable, E.4 unstable) and the PD skater (D.3).
+#[test]
+fn small_perturbations_grow_at_the_rightmost_root_rate() {
+    for name in ["E.1", "E.4", "C.1", "C.2"] {
+        let c = cases::get(name).unwrap();
+        let lam = stability(c.model, &c.params).unwrap().rightmost_roots[0];
+        let mut p = c.params;
+        // small: the nonlinear terms are O(φ²) relative; growing cases start smaller
+        p.initial.sigma = if lam.re > 0.0 { 1e-8 } else { 1e-4 };
+        let opts = SimOptions {
+            t_end: 45.0,
+            rtol: 1e-12,
+            atol: 1e-24,
+            ..Default::default()
+        };
+        let s = simulate(c.model, &p, &opts, HistoryKind::StraightLine).unwrap();
+        // envelope max|φ| over one period-long window at two times
+        let period = 2.0 * std::f64::consts::PI / lam.im;
+        let env = |t0: f64| {
+            (0..400)
+                .map(|i| s.state(t0 + period * i as f64 / 400.0).unwrap()[1].abs())
+                .fold(0.0f64, f64::max)
+        };
+        // late enough that slower-decaying or nearby modes (E.1 has a real root at −0.676)
+        // have faded relative to the rightmost pair
+        let (t1, t2) = if lam.re > 0.0 {
+            (10.0, 25.0)
+        } else {
+            (20.0, 40.0)
+        };
+        let rate = (env(t2) / env(t1)).ln() / (t2 - t1);
+        assert!(
+            (rate - lam.re).abs() < 0.02 * lam.re.abs() + 2e-3,
+            "{name}: rate {rate} vs Re λ {}",
+            lam.re
+        );
+    }
+}
+
+/// The delayed skater at τ = 0 is the PD skater.
+#[test]
+fn delayed_at_zero_delay_is_pd() {
+    let mut p = cases::get("E.1").unwrap().params;
+    p.tau = 0.0;
+    let a = run(&p, ModelKind::DelayedPd, 10.0, 1e-11);
+    let b = run(&p, ModelKind::Pd, 10.0, 1e-11);
+    let (xa, xb) = (a.state(10.0).unwrap(), b.state(10.0).unwrap());
+    for i in 0..5 {
+        assert!((xa[i] - xb[i]).abs() < 1e-12 * (1.0 + xb[i].abs()));
+    }
+}
+
+/// D.5 runs into the singular surface B(φ, σ) = 0 of the PD skater (3.3.6): the run stops
+/// there and says so, instead of failing with a step-size underflow.
+#[test]
+fn pd_singularity_stops_the_run() {
+    let c = cases::get("D.5").unwrap();
+    let s = run(&c.params, c.model, 10.0, 1e-10);
+    assert!(
+        matches!(s.ending, Ending::Singular { t } if t > 0.0 && t < 1.0),
+        "{:?}",
+        s.ending
+    );
+}
+
+#[test]
+fn bad_options_are_errors() {
+    let p = Params::default();
+    for (t_end, rtol, field) in [
+        (0.0, 1e-8, "t_end"),
+        (-1.0, 1e-8, "t_end"),
+        (f64::NAN, 1e-8, "t_end"),
+        (10.0, 0.0, "rtol"),
+        (10.0, -1e-3, "rtol"),
+    ] {
+        let opts = SimOptions {
+            t_end,
+            rtol,
+            ..Default::default()
+        };
+        let e = simulate(ModelKind::DelayedPd, &p, &opts, HistoryKind::StraightLine).unwrap_err();
+        assert!(
+            matches!(e, SimError::InvalidOption { field: f, .. } if f == field),
+            "{e}"
+        );
+    }
+    // a controlled model without a spring
+    let p = Params {
+        s_t: 0.0,
+        ..Params::default()
+    };
+    let e = simulate(
+        ModelKind::Pd,
+        &p,
+        &SimOptions::default(),
+        HistoryKind::StraightLine,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("s_t"), "{e}");
+}
+
+/// A diverging run stops at the fall event, with a bounded amount of output.
+#[test]
+fn diverging_runs_stop_at_the_fall() {
+    let c = cases::get("C.3").unwrap();
+    let s = run(&c.params, c.model, 1e6, 1e-8);
+    assert!(matches!(s.ending, Ending::Fell { .. }));
+    assert!(s.solution.t().len() < 10_000);
+    let x = s.solution.x_final();
+    assert!((x[1].abs() - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+}
