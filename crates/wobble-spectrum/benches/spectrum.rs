@@ -119,6 +119,12 @@ fn count(c: &mut Criterion) {
     g.bench_function("unstable_point", |b| {
         b.iter(|| count_unstable(black_box(&unstable)).unwrap())
     });
+    g.bench_function("sampled_stable_point", |b| {
+        b.iter(|| count_unstable_sampled(black_box(&stable)).unwrap())
+    });
+    g.bench_function("sampled_unstable_point", |b| {
+        b.iter(|| count_unstable_sampled(black_box(&unstable)).unwrap())
+    });
     g.finish();
 }
 

@@ -368,8 +368,9 @@ pub(crate) fn count_detail(d: &QuasiPolynomial) -> Result<(RootCount, SmallBuf<f
 /// no eigenvalues; cost grows like `Ωτ|c|/(1 − |c|)` steps.
 ///
 /// ## Requirements
-/// As [`count_unstable`]. A point where `|D(iω)| ≤` [`MARGINAL_TOL`]`·scale` stops the walk
-/// with [`RootCount::Marginal`]; more than 10⁷ steps gives [`SpectrumError::CountFailed`].
+/// As [`count_unstable`]. A point where `|D(iω)| ≤` [`MARGINAL_TOL`]`·scale`, or where the
+/// certified step falls below `10⁻¹³ Ω`, stops the walk with [`RootCount::Marginal`]; more
+/// than 10⁷ steps gives [`SpectrumError::CountFailed`].
 ///
 /// ## Reference
 /// G. Stépán, *Retarded Dynamical Systems*, Longman 1989, ch. 2; P. Henrici, *Applied and
@@ -384,14 +385,7 @@ pub fn count_unstable_sampled(d: &QuasiPolynomial) -> Result<RootCount> {
         return Err(SpectrumError::UnstableDifferenceOperator { ratio });
     }
     let pn = p[n];
-    let qn = q.get(n).copied().unwrap_or(0.0);
-    let lead = pn.abs() - qn.abs();
-    let mut r: f64 = 0.0;
-    for j in 0..n {
-        let b = (p[j].abs() + q.get(j).map_or(0.0, |v| v.abs())) / lead;
-        r = r.max(b.powf(1.0 / (n - j) as f64));
-    }
-    let omega_max = 1.01 * 2.0 * r + f64::MIN_POSITIVE;
+    let omega_max = 1.01 * modulus_bound(d) + f64::MIN_POSITIVE;
     let at = |w: f64| {
         let iw = Complex64::new(0.0, w);
         (
@@ -413,6 +407,10 @@ pub fn count_unstable_sampled(d: &QuasiPolynomial) -> Result<RootCount> {
         }
         s
     };
+    let zero = Complex64::new(0.0, 0.0);
+    if d.eval(zero).norm() <= MARGINAL_TOL * d.scale(zero) {
+        return Ok(RootCount::Marginal { omega: 0.0 });
+    }
     let (pv, qv, e) = at(omega_max);
     let iwn = Complex64::new(0.0, omega_max).powu(n as u32);
     let mut phi = n as f64 * PI / 2.0
@@ -428,6 +426,10 @@ pub fn count_unstable_sampled(d: &QuasiPolynomial) -> Result<RootCount> {
         }
         let lw = lipschitz(w);
         let h = if lw > 0.0 { 0.5 * dv.norm() / lw } else { w };
+        if h < 1e-13 * omega_max {
+            // A root within ~h of the axis: steps would stall (Zeno), call it marginal.
+            return Ok(RootCount::Marginal { omega: w });
+        }
         let next = (w - h).max(0.0);
         let (pv, qv, e) = at(next);
         let dn = pv + qv * e;
@@ -448,4 +450,18 @@ pub fn count_unstable_sampled(d: &QuasiPolynomial) -> Result<RootCount> {
         return Err(SpectrumError::CountFailed { winding });
     }
     Ok(RootCount::Exact(nr as usize))
+}
+
+/// Fujiwara-type bound `R = 2 max_j ((|p_j| + |q_j|)/(|p_n| − |q_n|))^{1/(n−j)}`: for
+/// `|λ| ≥ R` with `Re λ ≥ 0`, `|P(λ)| > |Q(λ)e^{−λτ}|`, so every root with `Re λ ≥ 0` has
+/// `|λ| < R` and `|P(iω)| > |Q(iω)|` for `ω ≥ R`.
+pub(crate) fn modulus_bound(d: &QuasiPolynomial) -> f64 {
+    let p = d.p();
+    let q = d.q();
+    let n = p.degree();
+    let lead = p.leading().abs() - q.coeff(n).abs();
+    let r = (0..n)
+        .map(|j| ((p.coeff(j).abs() + q.coeff(j).abs()) / lead).powf(1.0 / (n - j) as f64))
+        .fold(0.0, f64::max);
+    2.0 * r
 }

@@ -1,7 +1,7 @@
 //! Certified rightmost root of a scalar quasi-polynomial, without an eigen-solver.
 
 use crate::chain::NeutralChain;
-use crate::count::{count_detail, count_unstable, RootCount};
+use crate::count::{count_detail, count_unstable, modulus_bound, RootCount};
 use crate::error::{Result, SpectrumError};
 use crate::poly::Poly;
 use crate::pseudospectral::{newton, snap_real, Root};
@@ -44,20 +44,6 @@ fn newton_d(d: &QuasiPolynomial, l0: Complex64) -> Option<Root> {
         }
         r
     })
-}
-
-/// Fujiwara-type bound: every root with `Re λ ≥ 0` has `|λ| ≤ R`.
-fn modulus_bound(d: &QuasiPolynomial) -> f64 {
-    let p = d.p();
-    let q = d.q();
-    let n = p.degree();
-    let lead = p.leading().abs() - q.coeff(n).abs();
-    let mut r: f64 = 0.0;
-    for j in 0..n {
-        let b = (p.coeff(j).abs() + q.coeff(j).abs()) / lead;
-        r = r.max(b.powf(1.0 / (n - j) as f64));
-    }
-    2.0 * r
 }
 
 /// The rightmost characteristic root of `D(λ) = P(λ) + Q(λ)e^{−λτ}`.

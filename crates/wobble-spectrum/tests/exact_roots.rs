@@ -85,6 +85,10 @@ fn retarded_scalar_roots_are_lambert_w() {
             RootCount::Exact(expect),
             "a={a} tau={tau}"
         );
+        assert_eq!(
+            count_unstable_sampled(&d).unwrap(),
+            RootCount::Exact(expect)
+        );
         assert_eq!(w0.re < 0.0, expect == 0);
     }
 }
@@ -133,6 +137,10 @@ fn pure_neutral_chain_roots_are_exact() {
         // λ = 0 is on the axis: the count reports it.
         assert_eq!(
             count_unstable(&d).unwrap(),
+            RootCount::Marginal { omega: 0.0 }
+        );
+        assert_eq!(
+            count_unstable_sampled(&d).unwrap(),
             RootCount::Marginal { omega: 0.0 }
         );
         // Right of the asymptote but left of 0 only λ = 0 remains.
