@@ -32,6 +32,25 @@ pub struct Resolved {
     pub params: Params,
     pub model: ModelKind,
     pub case: Option<Case>,
+    /// The keys the user gave explicitly (in the file or with --set).
+    pub explicit: Vec<String>,
+}
+
+impl Resolved {
+    /// A delay given explicitly to a model without one is an error, not silently ignored.
+    pub fn reject_delay_without_model(&self) -> Result<()> {
+        if !self.model.is_delayed()
+            && self.params.tau != 0.0
+            && self.explicit.iter().any(|k| k == "tau")
+        {
+            anyhow::bail!(
+                "tau = {}: the model `{}` has no delay; use --model delayed-pd, or leave tau out",
+                self.params.tau,
+                self.model
+            );
+        }
+        Ok(())
+    }
 }
 
 impl ParamArgs {
@@ -42,15 +61,19 @@ impl ParamArgs {
             None => None,
         };
         let mut params = case.as_ref().map(|c| c.params).unwrap_or_default();
+        let mut explicit = Vec::new();
         if let Some(path) = &self.params_file {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read parameter file {}", path.display()))?;
-            params
-                .apply_toml(&text)
-                .with_context(|| format!("{}", path.display()))?;
+            explicit.extend(
+                params
+                    .apply_toml(&text)
+                    .with_context(|| format!("{}", path.display()))?,
+            );
         }
         for s in &self.set {
             params.apply_override(s)?;
+            explicit.extend(s.split_once('=').map(|(k, _)| k.trim().to_string()));
         }
         params.validate()?;
         let model = match &self.model {
@@ -61,6 +84,7 @@ impl ParamArgs {
             params,
             model,
             case,
+            explicit,
         })
     }
 }

@@ -4,7 +4,9 @@
 //! no numerics live here.
 
 mod commands;
+mod figures;
 mod input;
+mod output;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -24,6 +26,8 @@ enum Command {
     Params(commands::params::Args),
     /// Linear stability of straight-line motion: verdict, rightmost roots, critical values.
     Stability(commands::stability::Args),
+    /// Integrate a model (ODE or neutral DDE) and write the trajectory and the panels.
+    Simulate(commands::simulate::Args),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +35,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Params(a) => commands::params::run(a),
         Command::Stability(a) => commands::stability::run(a),
+        Command::Simulate(a) => commands::simulate::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

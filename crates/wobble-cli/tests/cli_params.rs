@@ -21,9 +21,36 @@ fn params_case_e1_json_prints_every_group() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     for k in [
-        "theta_h", "theta_a", "alpha_g", "alpha_st", "alpha_V", "zeta_g", "zeta_V", "p", "d",
-        "p_tilde", "d_tilde", "r", "tau_tilde", "h", "m", "g", "l", "kappa_deg", "a", "s_t",
-        "V", "P", "D", "tau", "rho", "sigma", "phi", "X", "Y", "psi",
+        "theta_h",
+        "theta_a",
+        "alpha_g",
+        "alpha_st",
+        "alpha_V",
+        "zeta_g",
+        "zeta_V",
+        "p",
+        "d",
+        "p_tilde",
+        "d_tilde",
+        "r",
+        "tau_tilde",
+        "h",
+        "m",
+        "g",
+        "l",
+        "kappa_deg",
+        "a",
+        "s_t",
+        "V",
+        "P",
+        "D",
+        "tau",
+        "rho",
+        "sigma",
+        "phi",
+        "X",
+        "Y",
+        "psi",
     ] {
         assert!(v[k].is_number(), "{k} missing or not a number: {}", v[k]);
     }
@@ -37,7 +64,11 @@ fn params_case_e1_json_prints_every_group() {
 fn assert_one_line_error(args: &[&str], needle: &str) {
     let (code, _, err) = wobble(args);
     assert_ne!(code, 0, "{args:?} should fail");
-    assert_eq!(err.trim_end().lines().count(), 1, "one line expected: {err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "one line expected: {err}"
+    );
     assert!(err.contains(needle), "{args:?}: {err}");
 }
 
@@ -57,8 +88,17 @@ fn bad_input_classes_through_the_binary() {
     std::fs::write(&bad, "h = 0.85\nm = = 75\n").unwrap();
     assert_one_line_error(&["params", "--params", bad.to_str().unwrap()], "line 2");
     std::fs::write(&bad, "h = 0.85\nV = \"fast\"\n").unwrap();
-    assert_one_line_error(&["params", "--params", bad.to_str().unwrap()], "V: expected a number");
+    assert_one_line_error(
+        &["params", "--params", bad.to_str().unwrap()],
+        "V: expected a number",
+    );
     std::fs::write(&bad, "[initial]\nsgma = 1\n").unwrap();
-    assert_one_line_error(&["params", "--params", bad.to_str().unwrap()], "initial.sigma");
-    assert_one_line_error(&["params", "--params", "/nonexistent/p.toml"], "cannot read");
+    assert_one_line_error(
+        &["params", "--params", bad.to_str().unwrap()],
+        "initial.sigma",
+    );
+    assert_one_line_error(
+        &["params", "--params", "/nonexistent/p.toml"],
+        "cannot read",
+    );
 }

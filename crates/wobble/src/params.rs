@@ -279,8 +279,10 @@ impl Params {
     }
 
     /// Apply a TOML document: top-level keys from [`KEYS`] and `spring`, initial
-    /// conditions in an `[initial]` table. Errors name the key and its line.
-    pub fn apply_toml(&mut self, text: &str) -> Result<(), ParamError> {
+    /// conditions in an `[initial]` table. Errors name the key and its line. Returns the
+    /// keys that were set (initial conditions as `initial.KEY`).
+    pub fn apply_toml(&mut self, text: &str) -> Result<Vec<String>, ParamError> {
+        let mut set = Vec::new();
         let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
             let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((1, 1));
             ParamError::Syntax {
@@ -300,6 +302,7 @@ impl Params {
                         line,
                     })?;
                     self.spring = parse_spring(s, line)?;
+                    set.push("spring".into());
                 }
                 "initial" => {
                     let inner = value.as_table().ok_or_else(|| ParamError::WrongType {
@@ -320,11 +323,13 @@ impl Params {
                         }
                         let x = toml_number(&format!("initial.{k}"), v, line)?;
                         self.set(&format!("initial.{k}"), x)?;
+                        set.push(format!("initial.{k}"));
                     }
                 }
                 k if KEYS.contains(&k) => {
                     let x = toml_number(k, value, line)?;
                     self.set(k, x)?;
+                    set.push(k.to_string());
                 }
                 k => {
                     return Err(ParamError::UnknownKey {
@@ -335,7 +340,7 @@ impl Params {
                 }
             }
         }
-        Ok(())
+        Ok(set)
     }
 
     /// Check every field: finite numbers; h, m, g, l > 0; 0 < κ < 90°; |a| ≤ l (S stands

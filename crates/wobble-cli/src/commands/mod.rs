@@ -1,4 +1,5 @@
 //! One module per subcommand.
 
 pub mod params;
+pub mod simulate;
 pub mod stability;

@@ -26,7 +26,10 @@ pub fn run(args: Args) -> Result<()> {
     let groups = Groups::new(p);
     if args.json {
         let mut obj = Map::new();
-        obj.insert("case".into(), r.case.as_ref().map_or(Value::Null, |c| c.name.into()));
+        obj.insert(
+            "case".into(),
+            r.case.as_ref().map_or(Value::Null, |c| c.name.into()),
+        );
         obj.insert("model".into(), r.model.name().into());
         for k in KEYS {
             obj.insert(k.into(), num(p.get(k)));
@@ -63,7 +66,14 @@ pub fn run(args: Args) -> Result<()> {
         println!("  {k:<10} = {:>12} {u:<6} {what}", fmt(p.get(k)));
     }
     println!("\ninitial conditions");
-    for (k, u) in [("rho", "m/s"), ("sigma", "rad/s"), ("phi", "rad"), ("X", "m"), ("Y", "m"), ("psi", "rad")] {
+    for (k, u) in [
+        ("rho", "m/s"),
+        ("sigma", "rad/s"),
+        ("phi", "rad"),
+        ("X", "m"),
+        ("Y", "m"),
+        ("psi", "rad"),
+    ] {
         println!("  {k:<10} = {:>12} {u}", fmt(p.get(k)));
     }
     println!("\ndimensionless groups");

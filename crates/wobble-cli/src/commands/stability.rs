@@ -40,7 +40,10 @@ pub fn to_json(s: &Stability, case: Option<&wobble::cases::Case>) -> Value {
             }
         }
         if let Some((param, d)) = c.distance {
-            distance.insert(c.key.into(), json!({"parameter": param, "difference": num(d)}));
+            distance.insert(
+                c.key.into(),
+                json!({"parameter": param, "difference": num(d)}),
+            );
         }
     }
     let mut obj = Map::new();
@@ -57,7 +60,10 @@ pub fn to_json(s: &Stability, case: Option<&wobble::cases::Case>) -> Value {
             .as_ref()
             .map_or(Value::Null, |h| h.iter().map(|x| num(*x)).collect()),
     );
-    obj.insert("characteristic".into(), serde_json::to_value(&s.characteristic).unwrap_or(Value::Null));
+    obj.insert(
+        "characteristic".into(),
+        serde_json::to_value(&s.characteristic).unwrap_or(Value::Null),
+    );
     if let Some(ch) = &s.chain {
         obj.insert(
             "neutral_chain".into(),
@@ -83,7 +89,10 @@ pub fn run(args: Args) -> Result<()> {
     let r = args.input.resolve()?;
     let s = linear::stability(r.model, &r.params)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&s, r.case.as_ref()))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&to_json(&s, r.case.as_ref()))?
+        );
         return Ok(());
     }
     match &r.case {
@@ -131,7 +140,11 @@ pub fn run(args: Args) -> Result<()> {
             "neutral chain: |d̃| = {:.6}, asymptote ln|d̃|/τ = {:.6} 1/s{}",
             ch.ratio,
             ch.asymptote,
-            if ch.difference_operator_stable { "" } else { "  (difference operator UNSTABLE)" }
+            if ch.difference_operator_stable {
+                ""
+            } else {
+                "  (difference operator UNSTABLE)"
+            }
         );
     }
     println!("rightmost roots:");
@@ -139,12 +152,19 @@ pub fn run(args: Args) -> Result<()> {
         println!("  {:>14.8} {:+14.8} i", z.re, z.im);
     }
     if let Some(h) = &s.hurwitz {
-        let hs: Vec<String> = h.iter().enumerate().map(|(i, x)| format!("H{} = {x:.6}", i + 1)).collect();
+        let hs: Vec<String> = h
+            .iter()
+            .enumerate()
+            .map(|(i, x)| format!("H{} = {x:.6}", i + 1))
+            .collect();
         println!("Hurwitz determinants: {}", hs.join(", "));
     }
     println!("critical values:");
     for c in &s.critical {
-        let dist = c.distance.map(|(p, d)| format!("   ({p} − this = {d:+.6})")).unwrap_or_default();
+        let dist = c
+            .distance
+            .map(|(p, d)| format!("   ({p} − this = {d:+.6})"))
+            .unwrap_or_default();
         match &c.value {
             Ok(v) => println!("  {:<16} = {v:>14.6}  {}{dist}", c.key, c.meaning),
             Err(why) => println!("  {:<16}   absent: {why}", c.key),

@@ -1,0 +1,184 @@
+//! `wobble simulate`: integrate a model from its initial conditions and write the
+//! trajectory and the thesis's panels.
+
+use crate::figures::{panel, panels_for, simulation_figure};
+use crate::input::ParamArgs;
+use crate::output::{csv_bytes, prepare_dir, write_file};
+use anyhow::{bail, Context, Result};
+use serde_json::{json, Value};
+use std::path::PathBuf;
+use wobble::simulate::{simulate, Ending, HistoryKind, SimOptions, Simulation};
+use wobble_ode::Method;
+use wobble_plot::{save, Figure, Format};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub input: ParamArgs,
+    /// End time [s].
+    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
+    pub t_end: f64,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
+    pub atol: f64,
+    /// Runge–Kutta pair: dop853 (8th order, default) or dopri5.
+    #[arg(long, default_value = "dop853", value_parser = ["dop853", "dopri5"])]
+    pub method: String,
+    /// History of the delayed skater on [−τ, 0]: straight-line (Appendix E) or constant.
+    #[arg(long, default_value = "straight-line", value_parser = ["straight-line", "constant"])]
+    pub history: String,
+    /// Keep integrating after a fall (|φ| = π/2); the thesis calls such runs unrealistic.
+    #[arg(long)]
+    pub no_fall_stop: bool,
+    /// Number of uniform samples written to trajectory.csv and drawn.
+    #[arg(long, default_value_t = 2001)]
+    pub samples: usize,
+    /// Write trajectory.csv and the figures (SVG and PNG) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print a JSON summary instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Run a simulation with the CLI's settings.
+pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
+    let r = args.input.resolve()?;
+    r.reject_delay_without_model()?;
+    if args.samples < 2 || args.samples > 10_000_000 {
+        bail!("--samples {}: must be between 2 and 10000000", args.samples);
+    }
+    let opts = SimOptions {
+        t_end: args.t_end,
+        rtol: args.rtol,
+        atol: args.atol,
+        method: if args.method == "dopri5" {
+            Method::Dopri5
+        } else {
+            Method::Dop853
+        },
+        stop_at_fall: !args.no_fall_stop,
+        ..SimOptions::default()
+    };
+    let history = if args.history == "constant" {
+        HistoryKind::Constant
+    } else {
+        HistoryKind::StraightLine
+    };
+    let sim = simulate(r.model, &r.params, &opts, history)?;
+    Ok((r, sim))
+}
+
+/// The JSON summary of a run.
+pub fn summary(sim: &Simulation) -> Value {
+    let st = sim.stats();
+    let (ending, t_end_reason) = match sim.ending {
+        Ending::Completed => ("completed", None),
+        Ending::Fell { t } => ("fell", Some(t)),
+        Ending::Singular { t } => ("singular", Some(t)),
+    };
+    let names = sim.kind.state_names();
+    let fin: serde_json::Map<String, Value> = names
+        .iter()
+        .zip(sim.solution.x_final())
+        .map(|(n, v)| (n.to_string(), json!(v)))
+        .collect();
+    json!({
+        "model": sim.kind.name(),
+        "t_final": sim.t_final(),
+        "ending": ending,
+        "fell": matches!(sim.ending, Ending::Fell { .. }),
+        "fall_time": sim.fell_at(),
+        "singular_time": if let Ending::Singular { t } = sim.ending { Some(t) } else { None },
+        "end_time_of_event": t_end_reason,
+        "final_state": fin,
+        "max_abs_phi": sim.max_abs_phi(),
+        "max_abs_energy_error": sim.max_energy_error(),
+        "max_abs_c2_error": sim.max_c2_error(),
+        "accepted_steps": st.accepted,
+        "rejected_steps": st.rejected,
+        "rhs_evaluations": st.rhs_evals,
+        "warnings": sim.warnings,
+    })
+}
+
+/// Write trajectory.csv, the 2×2 figure and each panel into `dir`.
+pub fn write_outputs(
+    sim: &Simulation,
+    samples: usize,
+    dir: &std::path::Path,
+    title: &str,
+) -> Result<Vec<PathBuf>> {
+    let dir = prepare_dir(dir)?;
+    let s = sim.sample(samples)?;
+    let mut header = vec!["t", "phi", "sigma", "psi", "X", "Y", "beta", "M_c"];
+    let mut cols: Vec<&[f64]> = vec![&s.t, &s.phi, &s.sigma, &s.psi, &s.x, &s.y, &s.beta, &s.m_c];
+    if let Some(r) = &s.rho {
+        header.push("rho");
+        cols.push(r);
+    }
+    if let Some(e) = &s.energy_error {
+        header.push("energy_error");
+        cols.push(e);
+    }
+    let mut written = Vec::new();
+    let csv = dir.join("trajectory.csv");
+    write_file(&csv, &csv_bytes(&header, &cols)?)?;
+    written.push(csv);
+    let fig = simulation_figure(&s, sim.kind, title);
+    written.extend(save(&fig, dir.join("simulation"), Format::Both).context("figure")?);
+    for p in panels_for(sim.kind) {
+        let f = Figure::single(panel(&s, p));
+        written.extend(save(&f, dir.join(p.stem()), Format::Both).context("figure")?);
+    }
+    Ok(written)
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let (r, sim) = run_sim(&args)?;
+    for w in &sim.warnings {
+        eprintln!("warning: {w}");
+    }
+    let title = match &r.case {
+        Some(c) => format!("Case {}: {}", c.name, c.caption),
+        None => format!("{} model", r.model),
+    };
+    let written = match &args.out {
+        Some(dir) => write_outputs(&sim, args.samples, dir, &title)?,
+        None => Vec::new(),
+    };
+    let sum = summary(&sim);
+    if args.json {
+        let mut v = sum;
+        v["files"] = json!(written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>());
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!("{title}");
+    match sim.ending {
+        Ending::Completed => println!("ran to t = {} s", sim.t_final()),
+        Ending::Fell { t } => println!("FELL at t = {t:.6} s (|φ| = π/2)"),
+        Ending::Singular { t } => println!(
+            "stopped at t = {t:.6} s: the PD skater's implicit equation (3.3.5a) is singular there (B(φ, σ) = 0 of (3.3.6))"
+        ),
+    }
+    println!("max |φ| = {:.6e} rad", sim.max_abs_phi());
+    if let Some(e) = sim.max_energy_error() {
+        println!("max |energy error (A.0.1)| = {e:.3e}");
+    }
+    let st = sim.stats();
+    println!(
+        "steps: {} accepted, {} rejected; {} right-hand-side evaluations",
+        st.accepted, st.rejected, st.rhs_evals
+    );
+    for f in &written {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
