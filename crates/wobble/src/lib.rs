@@ -22,6 +22,7 @@ pub mod mechanics;
 pub mod model;
 pub mod params;
 pub mod simulate;
+pub mod sweep;
 
 pub use error::{ModelError, ParamError};
 pub use groups::Groups;

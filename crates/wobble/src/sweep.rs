@@ -1,0 +1,780 @@
+//! Two-parameter stability sweeps: any two parameters by key, any model, per grid point the
+//! verdict, the spectral abscissa and the number of unstable characteristic roots.
+//!
+//! ```
+//! use wobble::sweep::{sweep, SweepAxis, SweepSpec};
+//! use wobble::{ModelKind, Params};
+//! let spec = SweepSpec::new(
+//!     ModelKind::DelayedPd,
+//!     Params::default(),
+//!     SweepAxis::parse("P:0:400:40")?,
+//!     SweepAxis::parse("D:-20:80:30")?,
+//! )?;
+//! let grid = sweep(&spec, &|_done, _total| {})?;
+//! assert_eq!(grid.cells.len(), 40 * 30);
+//! assert!(grid.cells.iter().any(|c| c.is_stable()));
+//! # Ok::<(), wobble::sweep::SweepError>(())
+//! ```
+//!
+//! # Method
+//! Rows (fixed y) are independent work items; inside a row the points are evaluated in
+//! order of increasing x, so that the delayed skater's rightmost root at one point is the
+//! Newton warm start at the next. Results are written into the row's own slice of the
+//! result array, so the output is the same, bit for bit, whatever the number of threads
+//! (feature `parallel`, rayon) and whatever order the rows finish in.
+//!
+//! Per point:
+//! - delayed PD skater (τ > 0): the quasi-polynomial (3.4.8); the number of roots in the
+//!   open right half-plane from the argument principle
+//!   ([`wobble_spectrum::count_unstable`], returned by `rightmost_root` as `unstable`), the
+//!   spectral abscissa from [`wobble_spectrum::rightmost_root`] (certified by the count),
+//!   warm-started from the previous point of the row. |d̃| ≥ 1 (unstable difference
+//!   operator) is essentially unstable with abscissa ln|d̃|/τ. At τ = 0 the PD skater.
+//! - every other model: the characteristic polynomial of its Jacobian
+//!   ([`crate::linear::jacobian`], Faddeev–LeVerrier) and its roots ([`wobble_spectrum::Poly`]).
+//!
+//! The verdicts follow the rules of [`crate::linear::stability`] (a test compares the
+//! two at random points); this module skips the critical values and the pseudospectral
+//! root list that `stability` also reports, which makes it 10²–10⁴ times faster per point.
+//!
+//! Memory: the result array (`size_of::<Cell>()` = 24 bytes a point) and O(nx) scratch
+//! per thread. A grid above [`SweepSpec::max_bytes`] is refused before anything is
+//! allocated.
+//!
+//! ## Requirements
+//! Every grid point must be valid parameters ([`Params::validate`]) and, for the controlled
+//! models, have s_t > 0; otherwise [`SweepError::InvalidPoint`] names the first bad point
+//! in row-major order.
+//!
+//! ## Reference
+//! G. Stépán, *Retarded Dynamical Systems*, Longman 1989 (D-subdivision and root counting);
+//! B. Várszegi, MSc thesis, BME 2013, §2.1.5, §3.3.2, §3.4.2.
+
+use crate::error::ParamError;
+use crate::linear::{self, critical, jacobian, StabilityError, Verdict};
+use crate::model::ModelKind;
+use crate::params::Params;
+use num_complex::Complex64;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use wobble_spectrum::{rightmost_root, Poly, QuasiPolynomial, RootCount};
+
+/// The version of the `wobble` crate, for output metadata.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Default memory limit for the result array: 2 GiB (≈ 89 million points).
+pub const DEFAULT_MAX_BYTES: usize = 2 << 30;
+
+/// Roots whose real part is within this (relative) distance of the imaginary axis are on
+/// it (the same tolerance as [`crate::linear::stability`]).
+const AXIS_TOL: f64 = 1e-10;
+
+/// What went wrong in a sweep.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SweepError {
+    /// A range specification that is not `KEY:MIN:MAX:POINTS`.
+    #[error("range `{spec}`: expected KEY:MIN:MAX:POINTS, e.g. P:0:800:1000 ({why})")]
+    BadRange { spec: String, why: String },
+    /// A key that is not a numeric parameter.
+    #[error("unknown parameter `{key}`; the parameters that can be swept are: {valid}")]
+    UnknownKey { key: String, valid: String },
+    /// min ≥ max, or a bound that is not finite.
+    #[error("range of {key}: min = {min}, max = {max}: {why}")]
+    BadBounds {
+        key: String,
+        min: f64,
+        max: f64,
+        why: String,
+    },
+    /// Zero points along an axis.
+    #[error("range of {key}: {points} points; need at least 1")]
+    NoPoints { key: String, points: usize },
+    /// Both axes name the same parameter.
+    #[error("both axes sweep `{key}`; choose two different parameters")]
+    SameKey { key: String },
+    /// The result array would not fit the memory limit.
+    #[error(
+        "a {nx} × {ny} grid ({points} points) needs {} for its results, more than the limit of {}; \
+         use fewer points",
+        human_bytes(*bytes), human_bytes(*limit as u128)
+    )]
+    TooLarge {
+        nx: usize,
+        ny: usize,
+        points: u128,
+        bytes: u128,
+        limit: usize,
+    },
+    /// The parameters at a grid point are invalid.
+    #[error("grid point (i = {i}, j = {j}) at {x_key} = {x}, {y_key} = {y}: {reason}")]
+    InvalidPoint {
+        i: usize,
+        j: usize,
+        x_key: String,
+        x: f64,
+        y_key: String,
+        y: f64,
+        reason: String,
+    },
+}
+
+/// `1536` → `1.5 KiB`.
+pub fn human_bytes(b: u128) -> String {
+    let b = b as f64;
+    let units = ["B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
+    let mut v = b;
+    let mut u = 0;
+    while v >= 1024.0 && u + 1 < units.len() {
+        v /= 1024.0;
+        u += 1;
+    }
+    if u == 0 {
+        format!("{b} B")
+    } else {
+        format!("{v:.1} {}", units[u])
+    }
+}
+
+/// One axis of a sweep: `points` equally spaced values of parameter `key` from `min` to
+/// `max` (both included; a single point sits at `min`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SweepAxis {
+    /// The parameter key, as accepted by [`Params::set`].
+    pub key: String,
+    /// First value.
+    pub min: f64,
+    /// Last value.
+    pub max: f64,
+    /// Number of values.
+    pub points: usize,
+}
+
+impl SweepAxis {
+    /// A checked axis: known key, finite bounds, min < max, at least one point.
+    pub fn new(key: &str, min: f64, max: f64, points: usize) -> Result<Self, SweepError> {
+        let valid = Params::settable_keys();
+        if !valid.iter().any(|k| k == key) && Params::default().get(key).is_none() {
+            return Err(SweepError::UnknownKey {
+                key: key.to_string(),
+                valid: valid.join(", "),
+            });
+        }
+        let bad = |why: &str| SweepError::BadBounds {
+            key: key.to_string(),
+            min,
+            max,
+            why: why.to_string(),
+        };
+        if !min.is_finite() || !max.is_finite() {
+            return Err(bad("both bounds must be finite numbers"));
+        }
+        if min >= max {
+            return Err(bad("min must be smaller than max"));
+        }
+        if points == 0 {
+            return Err(SweepError::NoPoints {
+                key: key.to_string(),
+                points,
+            });
+        }
+        Ok(Self {
+            key: key.to_string(),
+            min,
+            max,
+            points,
+        })
+    }
+
+    /// Parse `KEY:MIN:MAX:POINTS` (`P:0:800:1000`, `D:-100:300:800`).
+    pub fn parse(spec: &str) -> Result<Self, SweepError> {
+        let bad = |why: &str| SweepError::BadRange {
+            spec: spec.to_string(),
+            why: why.to_string(),
+        };
+        let parts: Vec<&str> = spec.split(':').map(str::trim).collect();
+        if parts.len() != 4 {
+            return Err(bad(&format!("found {} field(s), need 4", parts.len())));
+        }
+        let num = |s: &str, what: &str| -> Result<f64, SweepError> {
+            s.parse::<f64>()
+                .map_err(|_| bad(&format!("{what} `{s}` is not a number")))
+        };
+        let min = num(parts[1], "MIN")?;
+        let max = num(parts[2], "MAX")?;
+        let points = parts[3]
+            .parse::<usize>()
+            .map_err(|_| bad(&format!("POINTS `{}` is not a whole number ≥ 0", parts[3])))?;
+        Self::new(parts[0], min, max, points)
+    }
+
+    /// The value at index `i` (`min + i (max − min)/(points − 1)`, exact at both ends).
+    #[inline]
+    pub fn value(&self, i: usize) -> f64 {
+        if self.points <= 1 {
+            return self.min;
+        }
+        if i + 1 == self.points {
+            return self.max;
+        }
+        let t = i as f64 / (self.points - 1) as f64;
+        self.min + t * (self.max - self.min)
+    }
+
+    /// All values.
+    pub fn values(&self) -> Vec<f64> {
+        (0..self.points).map(|i| self.value(i)).collect()
+    }
+
+    /// Spacing between neighbouring values (0 for a single point).
+    pub fn step(&self) -> f64 {
+        if self.points <= 1 {
+            0.0
+        } else {
+            (self.max - self.min) / (self.points - 1) as f64
+        }
+    }
+}
+
+/// What to sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    /// The model analysed at every point.
+    pub model: ModelKind,
+    /// The parameters that are not swept.
+    pub base: Params,
+    /// Horizontal axis (fastest-varying index `i`).
+    pub x: SweepAxis,
+    /// Vertical axis (index `j`).
+    pub y: SweepAxis,
+    /// Largest result array allowed, in bytes ([`DEFAULT_MAX_BYTES`]).
+    pub max_bytes: usize,
+}
+
+impl SweepSpec {
+    /// A sweep with the default memory limit; the axes must name different parameters.
+    pub fn new(
+        model: ModelKind,
+        base: Params,
+        x: SweepAxis,
+        y: SweepAxis,
+    ) -> Result<Self, SweepError> {
+        if canonical(&x.key) == canonical(&y.key) {
+            return Err(SweepError::SameKey { key: x.key });
+        }
+        Ok(Self {
+            model,
+            base,
+            x,
+            y,
+            max_bytes: DEFAULT_MAX_BYTES,
+        })
+    }
+
+    /// Set the memory limit of the result array.
+    pub fn max_bytes(mut self, bytes: usize) -> Self {
+        self.max_bytes = bytes;
+        self
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.x.points * self.y.points
+    }
+
+    /// Whether the grid is empty (never, for checked axes).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Bytes the result array needs (u128: never overflows).
+    pub fn result_bytes(&self) -> u128 {
+        self.x.points as u128 * self.y.points as u128 * std::mem::size_of::<Cell>() as u128
+    }
+
+    /// The parameters at grid point (i, j), validated.
+    pub fn params_at(&self, i: usize, j: usize) -> Result<Params, SweepError> {
+        let mut p = self.base;
+        let (x, y) = (self.x.value(i), self.y.value(j));
+        let invalid = |reason: String| SweepError::InvalidPoint {
+            i,
+            j,
+            x_key: self.x.key.clone(),
+            x,
+            y_key: self.y.key.clone(),
+            y,
+            reason,
+        };
+        p.set(&self.y.key, y).map_err(|e| invalid(e.to_string()))?;
+        p.set(&self.x.key, x).map_err(|e| invalid(e.to_string()))?;
+        p.validate()
+            .map_err(|e: ParamError| invalid(e.to_string()))?;
+        Ok(p)
+    }
+}
+
+fn canonical(key: &str) -> &str {
+    key.strip_prefix("initial.").unwrap_or(key)
+}
+
+/// The outcome at one grid point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    /// The verdict; `None` when it cannot be decided here: the PD skater's implicit
+    /// equation is singular (1 + α_V θ_a d = 0, on the curve (3.3.16)) or the root finder
+    /// failed.
+    pub verdict: Option<Verdict>,
+    /// Spectral abscissa sup Re λ [1/s] (NaN when undecided).
+    pub abscissa: f64,
+    /// Number of characteristic roots with Re λ > 0 (with multiplicity). `None` when
+    /// undefined: a root on the imaginary axis (delayed skater), infinitely many
+    /// (essentially unstable), or undecided. For the polynomial models roots on the axis
+    /// are not counted (the self-balancing board always has one at λ = 0).
+    pub unstable: Option<u32>,
+}
+
+impl Cell {
+    const UNDECIDED: Cell = Cell {
+        verdict: None,
+        abscissa: f64::NAN,
+        unstable: None,
+    };
+
+    /// Whether the verdict is (asymptotically or marginally) stable.
+    pub fn is_stable(&self) -> bool {
+        self.verdict.is_some_and(Verdict::is_stable)
+    }
+
+    /// The verdict's name, or `undecided`.
+    pub fn verdict_name(&self) -> &'static str {
+        self.verdict.map_or("undecided", Verdict::name)
+    }
+}
+
+/// The result of a sweep: cells row-major (x fastest), `cells[j * nx + i]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepGrid {
+    /// What was swept.
+    pub spec: SweepSpec,
+    /// One cell per point.
+    pub cells: Vec<Cell>,
+}
+
+impl SweepGrid {
+    /// Points along x.
+    pub fn nx(&self) -> usize {
+        self.spec.x.points
+    }
+    /// Points along y.
+    pub fn ny(&self) -> usize {
+        self.spec.y.points
+    }
+    /// The cell at (i, j).
+    pub fn cell(&self, i: usize, j: usize) -> &Cell {
+        &self.cells[j * self.nx() + i]
+    }
+    /// Stable or not, row-major.
+    pub fn stable_mask(&self) -> Vec<bool> {
+        self.cells.iter().map(Cell::is_stable).collect()
+    }
+    /// How many cells have each verdict (name → count, in a fixed order; `undecided` last).
+    pub fn verdict_counts(&self) -> Vec<(&'static str, usize)> {
+        let names = [
+            Verdict::AsymptoticallyStable,
+            Verdict::MarginallyStable,
+            Verdict::StaticallyUnstable,
+            Verdict::DynamicallyUnstable,
+            Verdict::EssentiallyUnstable,
+        ];
+        let mut out: Vec<(&'static str, usize)> = names
+            .iter()
+            .map(|v| {
+                (
+                    v.name(),
+                    self.cells.iter().filter(|c| c.verdict == Some(*v)).count(),
+                )
+            })
+            .collect();
+        out.push((
+            "undecided",
+            self.cells.iter().filter(|c| c.verdict.is_none()).count(),
+        ));
+        out
+    }
+}
+
+/// Progress callback: `(points done, points in total)`, called after every row from
+/// whichever thread finished it.
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
+/// Run a sweep. See the [module documentation](self) for the method.
+pub fn sweep(spec: &SweepSpec, progress: Progress<'_>) -> Result<SweepGrid, SweepError> {
+    let (nx, ny) = (spec.x.points, spec.y.points);
+    let bytes = spec.result_bytes();
+    if bytes > spec.max_bytes as u128 {
+        return Err(SweepError::TooLarge {
+            nx,
+            ny,
+            points: nx as u128 * ny as u128,
+            bytes,
+            limit: spec.max_bytes,
+        });
+    }
+    let n = nx * ny;
+    let mut cells: Vec<Cell> = Vec::new();
+    cells
+        .try_reserve_exact(n)
+        .map_err(|_| SweepError::TooLarge {
+            nx,
+            ny,
+            points: n as u128,
+            bytes,
+            limit: spec.max_bytes,
+        })?;
+    cells.resize(n, Cell::UNDECIDED);
+
+    // The first failing row (and its error), so the reported point is the first bad one in
+    // row-major order whatever the scheduling; rows after it are skipped.
+    let first_bad = AtomicUsize::new(usize::MAX);
+    let error: Mutex<Option<(usize, SweepError)>> = Mutex::new(None);
+    let done = AtomicUsize::new(0);
+    let do_row = |j: usize, row: &mut [Cell]| {
+        if j > first_bad.load(Ordering::Relaxed) {
+            return;
+        }
+        if let Err(e) = sweep_row(spec, j, row) {
+            let mut slot = error.lock().unwrap_or_else(|p| p.into_inner());
+            let earlier = match slot.as_ref() {
+                Some((k, _)) => j < *k,
+                None => true,
+            };
+            if earlier {
+                *slot = Some((j, e));
+                first_bad.fetch_min(j, Ordering::Relaxed);
+            }
+            return;
+        }
+        let d = done.fetch_add(nx, Ordering::Relaxed) + nx;
+        progress(d, n);
+    };
+
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        cells
+            .par_chunks_mut(nx)
+            .enumerate()
+            .for_each(|(j, row)| do_row(j, row));
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        for (j, row) in cells.chunks_mut(nx).enumerate() {
+            do_row(j, row);
+        }
+    }
+
+    if let Some((_, e)) = error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e);
+    }
+    Ok(SweepGrid {
+        spec: spec.clone(),
+        cells,
+    })
+}
+
+fn sweep_row(spec: &SweepSpec, j: usize, row: &mut [Cell]) -> Result<(), SweepError> {
+    let mut warm: Option<Complex64> = None;
+    for (i, out) in row.iter_mut().enumerate() {
+        let p = spec.params_at(i, j)?;
+        match evaluate(spec.model, &p, warm) {
+            Ok((cell, root)) => {
+                *out = cell;
+                warm = root;
+            }
+            Err(StabilityError::NeedsSpring { s_t }) => {
+                return Err(SweepError::InvalidPoint {
+                    i,
+                    j,
+                    x_key: spec.x.key.clone(),
+                    x: spec.x.value(i),
+                    y_key: spec.y.key.clone(),
+                    y: spec.y.value(j),
+                    reason: format!("s_t = {s_t}: the controlled models need s_t > 0"),
+                });
+            }
+            Err(_) => {
+                *out = Cell::UNDECIDED;
+                warm = None;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The cell at one parameter point (validated), and the rightmost root to warm-start the
+/// next point with (delayed skater only).
+///
+/// `warm` is a guess of the rightmost root (e.g. from a neighbouring grid point); it only
+/// changes the cost, never the certified answer beyond the root finder's tolerance.
+pub fn evaluate(
+    model: ModelKind,
+    p: &Params,
+    warm: Option<Complex64>,
+) -> Result<(Cell, Option<Complex64>), StabilityError> {
+    if model == ModelKind::DelayedPd && p.tau > 0.0 {
+        delayed(p, warm)
+    } else {
+        let kind = if model == ModelKind::DelayedPd {
+            ModelKind::Pd
+        } else {
+            model
+        };
+        Ok((polynomial(kind, p)?, None))
+    }
+}
+
+fn on_axis(z: Complex64) -> bool {
+    z.re.abs() <= AXIS_TOL * (1.0 + z.norm())
+}
+
+fn is_real(z: Complex64) -> bool {
+    z.im.abs() <= AXIS_TOL * (1.0 + z.norm())
+}
+
+/// The models without delay: roots of det(λI − J).
+fn polynomial(model: ModelKind, p: &Params) -> Result<Cell, StabilityError> {
+    let j = match model {
+        ModelKind::SelfBalancing => jacobian::jacobian_self_balancing(p),
+        ModelKind::ConstantSpeed | ModelKind::Rigid => jacobian::jacobian_constant_speed(p),
+        ModelKind::Pd | ModelKind::DelayedPd => {
+            if p.s_t <= 0.0 {
+                return Err(StabilityError::NeedsSpring { s_t: p.s_t });
+            }
+            match jacobian::jacobian_pd(p) {
+                Some(j) => j,
+                None => return Ok(Cell::UNDECIDED),
+            }
+        }
+    };
+    let coeffs = linear::characteristic_polynomial(&j);
+    let roots = Poly::new(coeffs)?.roots()?;
+    let mut abscissa = f64::NEG_INFINITY;
+    let (mut unstable, mut real_unstable, mut axis) = (0u32, false, false);
+    for z in &roots {
+        abscissa = abscissa.max(z.re);
+        if on_axis(*z) {
+            axis = true;
+        } else if z.re > 0.0 {
+            unstable += 1;
+            real_unstable |= is_real(*z);
+        }
+    }
+    let verdict = if real_unstable {
+        Verdict::StaticallyUnstable
+    } else if unstable > 0 {
+        Verdict::DynamicallyUnstable
+    } else if axis {
+        Verdict::MarginallyStable
+    } else {
+        Verdict::AsymptoticallyStable
+    };
+    Ok(Cell {
+        verdict: Some(verdict),
+        abscissa,
+        unstable: Some(unstable),
+    })
+}
+
+/// The delayed skater (τ > 0): count and certified rightmost root of (3.4.8).
+fn delayed(
+    p: &Params,
+    warm: Option<Complex64>,
+) -> Result<(Cell, Option<Complex64>), StabilityError> {
+    let (c, b, k, g) =
+        linear::delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
+    classify_quasi(c, b, k, g, p.tau, warm)
+}
+
+/// Verdict, abscissa and count of D(λ) = (1 + c e^{−λτ})λ² + b e^{−λτ}λ + k e^{−λτ} − g,
+/// τ > 0, with the rightmost root for the next warm start.
+pub fn classify_quasi(
+    c: f64,
+    b: f64,
+    k: f64,
+    g: f64,
+    tau: f64,
+    warm: Option<Complex64>,
+) -> Result<(Cell, Option<Complex64>), StabilityError> {
+    if c.abs() >= 1.0 {
+        // the chain of 1 + c e^{−λτ} lies on Re λ = ln|c|/τ ≥ 0
+        return Ok((
+            Cell {
+                verdict: Some(Verdict::EssentiallyUnstable),
+                abscissa: c.abs().ln() / tau,
+                unstable: None,
+            },
+            None,
+        ));
+    }
+    let d = QuasiPolynomial::second_order(c, b, k, g, tau)?;
+    let r = rightmost_root(&d, warm)?;
+    let root = r.root.map(|x| x.value);
+    let verdict = match r.unstable {
+        RootCount::Exact(0) => Verdict::AsymptoticallyStable,
+        RootCount::Exact(_) => unstable_kind(k - g, root),
+        RootCount::Marginal { .. } => match root {
+            Some(z) if z.re > 0.0 && !on_axis(z) => unstable_kind(k - g, root),
+            _ => Verdict::MarginallyStable,
+        },
+    };
+    Ok((
+        Cell {
+            verdict: Some(verdict),
+            abscissa: r.abscissa,
+            unstable: r.unstable.unstable().map(|n| n as u32),
+        },
+        root,
+    ))
+}
+
+/// Static if a real root is unstable: D(0) = k − g < 0 (D(x) → +∞ as x → +∞, so a positive
+/// real root exists) or the rightmost root is real; dynamic otherwise.
+fn unstable_kind(d0: f64, root: Option<Complex64>) -> Verdict {
+    if d0 < 0.0 || root.is_some_and(is_real) {
+        Verdict::StaticallyUnstable
+    } else {
+        Verdict::DynamicallyUnstable
+    }
+}
+
+/// The dimensionless characteristic function of the delayed skater, (3.4.8) with
+/// λ = α_g λ̃ and divided by α_g²:
+/// D̃(λ̃) = (1 + d̃ e^{−λ̃τ̃})λ̃² + (r d̃ + p̃/r) e^{−λ̃τ̃} λ̃ + p̃ e^{−λ̃τ̃} − 1,
+/// in the groups (3.4.14). Its Hopf curves are (3.4.24), its saddle-node line p̃ = 1.
+pub fn dimensionless_coefficients(p_tilde: f64, d_tilde: f64, r: f64) -> (f64, f64, f64, f64) {
+    (d_tilde, r * d_tilde + p_tilde / r, p_tilde, 1.0)
+}
+
+/// The dimensionless cell at (p̃, d̃) for given r ≠ 0 and τ̃ > 0 (abscissa in units of α_g).
+pub fn evaluate_dimensionless(
+    p_tilde: f64,
+    d_tilde: f64,
+    r: f64,
+    tau_tilde: f64,
+    warm: Option<Complex64>,
+) -> Result<(Cell, Option<Complex64>), StabilityError> {
+    let (c, b, k, g) = dimensionless_coefficients(p_tilde, d_tilde, r);
+    classify_quasi(c, b, k, g, tau_tilde, warm)
+}
+
+/// Whether root counting finds stable gains (p̃, d̃) at this r ≠ 0 and τ̃ > 0, and one
+/// such point.
+///
+/// # Method
+/// A stable domain is bounded on the left by the saddle-node line p̃ = 1 and lies inside
+/// the strip |d̃| < 1 (the difference operator), so candidates are sampled there:
+/// `n × n` points of p̃ ∈ (1, 1 + 4 max(1, |r|)] (geometric spacing from the line) and
+/// d̃ ∈ (−1, 1), plus a fan of points close to the Hopf curve's start (3.4.25), where a
+/// domain that is about to vanish shrinks to. Each candidate is decided by
+/// [`wobble_spectrum::count_unstable`] (exactly zero roots in the closed right half-plane).
+/// A domain smaller than the sampling is missed: the answer is a lower bound of the set
+/// where stable gains exist; the grid refines with `n`.
+pub fn stable_gains_exist(r: f64, tau_tilde: f64, n: usize) -> Option<(f64, f64)> {
+    use wobble_spectrum::count_unstable;
+    if r == 0.0 || tau_tilde.is_nan() || tau_tilde <= 0.0 || !r.is_finite() {
+        return None;
+    }
+    let stable = |pt: f64, dt: f64| -> bool {
+        if dt.abs() >= 1.0 {
+            return false;
+        }
+        let (c, b, k, g) = dimensionless_coefficients(pt, dt, r);
+        match QuasiPolynomial::second_order(c, b, k, g, tau_tilde) {
+            Ok(d) => matches!(count_unstable(&d), Ok(RootCount::Exact(0))),
+            Err(_) => false,
+        }
+    };
+    // near the start of the Hopf curve
+    let (_, d0) = critical::hopf_start(r, tau_tilde);
+    for &eps in &[1e-3, 1e-2, 3e-2, 0.1, 0.3] {
+        for m in -6i32..=6 {
+            let dt = d0 + eps * m as f64 / 2.0;
+            let pt = 1.0 + eps;
+            if stable(pt, dt) {
+                return Some((pt, dt));
+            }
+        }
+    }
+    let n = n.max(2);
+    let p_span = 4.0 * r.abs().max(1.0);
+    for a in 0..n {
+        // geometric from 1e-3 to p_span beyond the line
+        let t = a as f64 / (n - 1) as f64;
+        let pt = 1.0 + 1e-3 * (p_span / 1e-3).powf(t);
+        for bidx in 0..n {
+            let dt = -1.0 + 2.0 * (bidx as f64 + 0.5) / n as f64;
+            if stable(pt, dt) {
+                return Some((pt, dt));
+            }
+        }
+    }
+    None
+}
+
+/// Evaluate `f(i, j)` on an `nx × ny` grid, row-major (x fastest), in parallel by rows
+/// (feature `parallel`) and deterministic: `f` is called once per point, results are
+/// placed by index. For closed-form charts that are not parameter sweeps.
+pub fn map_grid<T, F>(nx: usize, ny: usize, f: F, progress: Progress<'_>) -> Vec<T>
+where
+    T: Send + Clone + Default,
+    F: Fn(usize, usize) -> T + Sync,
+{
+    let n = nx * ny;
+    let mut out = vec![T::default(); n];
+    if n == 0 {
+        return out;
+    }
+    let done = AtomicUsize::new(0);
+    let do_row = |j: usize, row: &mut [T]| {
+        for (i, v) in row.iter_mut().enumerate() {
+            *v = f(i, j);
+        }
+        progress(done.fetch_add(nx, Ordering::Relaxed) + nx, n);
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(nx)
+            .enumerate()
+            .for_each(|(j, row)| do_row(j, row));
+    }
+    #[cfg(not(feature = "parallel"))]
+    for (j, row) in out.chunks_mut(nx).enumerate() {
+        do_row(j, row);
+    }
+    out
+}
+
+/// Where the verdict changes along each row: for row `j`, the x-midpoints between
+/// neighbouring cells whose stability differs. The sweep's estimate of the boundary.
+pub fn row_transitions(grid: &SweepGrid, j: usize) -> Vec<f64> {
+    let nx = grid.nx();
+    let mut out = Vec::new();
+    for i in 1..nx {
+        if grid.cell(i - 1, j).is_stable() != grid.cell(i, j).is_stable() {
+            out.push(0.5 * (grid.spec.x.value(i - 1) + grid.spec.x.value(i)));
+        }
+    }
+    out
+}
+
+/// Where the verdict changes along each column `i` (y-midpoints).
+pub fn column_transitions(grid: &SweepGrid, i: usize) -> Vec<f64> {
+    let ny = grid.ny();
+    let mut out = Vec::new();
+    for j in 1..ny {
+        if grid.cell(i, j - 1).is_stable() != grid.cell(i, j).is_stable() {
+            out.push(0.5 * (grid.spec.y.value(j - 1) + grid.spec.y.value(j)));
+        }
+    }
+    out
+}
