@@ -52,6 +52,10 @@ fn retarded_scalar_roots_are_lambert_w() {
     for (a, tau) in [(1.0, 1.0), (2.0, 1.0), (0.5, 0.5), (3.0, 0.7)] {
         let d = retarded_scalar(a, tau);
         let s = ps(32).spectrum_quasi(&d).unwrap();
+        // Every returned root is Newton-refined: |D(λ)| ≤ 1e−12 · scale(λ), recomputed here.
+        for r in &s.roots {
+            assert!(d.eval(r.value).norm() <= 1e-12 * d.scale(r.value));
+        }
         let roots: Vec<Complex64> = s.roots.iter().map(|r| r.value).collect();
         for k in -3..=3 {
             let exact = lambert_w(k, Complex64::new(-a * tau, 0.0)) / tau;
