@@ -245,7 +245,8 @@ impl Pseudospectral {
 }
 
 /// Newton iteration `λ ← λ − step(λ)` until the relative residual is below `tol/10`,
-/// the step stalls, or `max_iter`. Returns the root if its residual is `≤ tol`.
+/// the step stalls, or `max_iter`, then one polishing step. Returns the root if its
+/// residual is `≤ tol`.
 pub(crate) fn newton<F>(l0: Complex64, tol: f64, max_iter: usize, f: &F) -> Option<Root>
 where
     F: Fn(Complex64) -> (f64, Option<Complex64>),
@@ -265,6 +266,16 @@ where
         (res, step) = f(l);
         if s.norm() <= 4.0 * f64::EPSILON * l.norm() {
             break;
+        }
+    }
+    // One polishing step past the tolerance (quadratic convergence makes it nearly free),
+    // kept only if it does not increase the residual.
+    if let Some(s) = step.filter(|_| res.is_finite() && res <= tol && res > 0.0) {
+        let next = l - s;
+        let (r2, _) = f(next);
+        if r2 <= res {
+            l = next;
+            res = r2;
         }
     }
     if res.is_finite() && res <= tol {
