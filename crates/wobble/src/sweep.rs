@@ -778,3 +778,24 @@ pub fn column_transitions(grid: &SweepGrid, i: usize) -> Vec<f64> {
     }
     out
 }
+
+/// The dimensionless gains (3.4.14) of the dimensional gains (P, D) at the other
+/// parameters of `p` (s_t > 0): p̃ = (P/s_t)(α_st² + α_V² θ_h)/α_g², d̃ = (D/s_t) α_V θ_a.
+#[allow(non_snake_case)]
+pub fn gains_to_dimensionless(p: &Params, P: f64, D: f64) -> (f64, f64) {
+    let g = crate::Groups::new(p);
+    (
+        P / p.s_t * g.stiffness() / (g.alpha_g * g.alpha_g),
+        D / p.s_t * g.alpha_V * g.theta_a,
+    )
+}
+
+/// The inverse of [`gains_to_dimensionless`]: (P, D) of (p̃, d̃). D is infinite (or NaN)
+/// when α_V θ_a = 0.
+pub fn gains_to_dimensional(p: &Params, p_tilde: f64, d_tilde: f64) -> (f64, f64) {
+    let g = crate::Groups::new(p);
+    (
+        p_tilde * p.s_t * g.alpha_g * g.alpha_g / g.stiffness(),
+        d_tilde * p.s_t / (g.alpha_V * g.theta_a),
+    )
+}
