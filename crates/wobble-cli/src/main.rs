@@ -7,6 +7,7 @@ mod commands;
 mod figures;
 mod input;
 mod output;
+mod reproduce;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -28,6 +29,9 @@ enum Command {
     Stability(commands::stability::Args),
     /// Integrate a model (ODE or neutral DDE) and write the trajectory and the panels.
     Simulate(commands::simulate::Args),
+    /// Regenerate every table and figure of the thesis with our numbers beside the printed
+    /// ones, into an HTML report (default folder `report/`).
+    Reproduce(reproduce::Args),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +40,7 @@ fn main() -> ExitCode {
         Command::Params(a) => commands::params::run(a),
         Command::Stability(a) => commands::stability::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -41,3 +41,172 @@ pub fn csv_bytes(header: &[&str], columns: &[&[f64]]) -> Result<Vec<u8>> {
     }
     Ok(w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))?)
 }
+
+/// The marker file that identifies a folder written by `wobble reproduce`.
+pub const REPORT_MARKER: &str = ".wobble-report";
+
+/// Folders of a source tree that a report must never replace or live in.
+const SOURCE_DIRS: [&str; 9] = [
+    "crates", "docs", "src", "tests", "benches", "examples", ".git", ".ci", "target",
+];
+
+/// A report folder written whole or not at all: everything goes into a temporary sibling
+/// folder, which replaces the old one only when [`AtomicDir::commit`] is called. Dropped
+/// without commit, the temporary folder is removed and the old report is untouched.
+pub struct AtomicDir {
+    final_path: PathBuf,
+    tmp: PathBuf,
+    committed: bool,
+}
+
+impl AtomicDir {
+    /// Check `path` and open a temporary folder beside it.
+    pub fn begin(path: &Path) -> Result<Self> {
+        if path.exists() && !path.is_dir() {
+            bail!("output path {} is a file, not a folder", path.display());
+        }
+        if path.is_dir() {
+            let mut entries = std::fs::read_dir(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            let non_empty = entries.next().is_some();
+            if non_empty && !path.join(REPORT_MARKER).exists() {
+                bail!(
+                    "refusing to replace {}: it is not empty and not a wobble report (no {REPORT_MARKER} marker); choose another --out",
+                    path.display()
+                );
+            }
+        }
+        let abs = absolute(path)?;
+        if let Some(root) = source_root(&abs) {
+            let rel = abs.strip_prefix(&root).unwrap_or(&abs);
+            let first = rel
+                .components()
+                .next()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned());
+            match first {
+                None => bail!(
+                    "output path {} is the source tree itself; choose e.g. {}/report",
+                    path.display(),
+                    root.display()
+                ),
+                Some(f) if SOURCE_DIRS.contains(&f.as_str()) => bail!(
+                    "output path {} is inside the source tree ({}/{f}); choose e.g. {}/report",
+                    path.display(),
+                    root.display(),
+                    root.display()
+                ),
+                _ => {}
+            }
+        }
+        let parent = abs
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
+        std::fs::create_dir_all(&parent)
+            .with_context(|| format!("cannot create {}", parent.display()))?;
+        let name = abs
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "report".into());
+        let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
+        if tmp.exists() {
+            let _ = std::fs::remove_dir_all(&tmp);
+        }
+        std::fs::create_dir(&tmp)
+            .with_context(|| format!("cannot write into {} (is it writable?)", parent.display()))?;
+        std::fs::write(tmp.join(REPORT_MARKER), b"written by wobble reproduce\n")?;
+        Ok(AtomicDir {
+            final_path: abs,
+            tmp,
+            committed: false,
+        })
+    }
+
+    /// The temporary folder to write into.
+    pub fn path(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// Move the finished report into place (replacing the old report).
+    pub fn commit(mut self) -> Result<PathBuf> {
+        let old = self.final_path.with_file_name(format!(
+            ".{}.old-{}",
+            self.final_path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            std::process::id()
+        ));
+        let had_old = self.final_path.exists();
+        if had_old {
+            std::fs::rename(&self.final_path, &old).with_context(|| {
+                format!(
+                    "cannot move the old report {} aside",
+                    self.final_path.display()
+                )
+            })?;
+        }
+        if let Err(e) = std::fs::rename(&self.tmp, &self.final_path) {
+            if had_old {
+                let _ = std::fs::rename(&old, &self.final_path);
+            }
+            return Err(e).with_context(|| {
+                format!("cannot move the report into {}", self.final_path.display())
+            });
+        }
+        if had_old {
+            let _ = std::fs::remove_dir_all(&old);
+        }
+        self.committed = true;
+        Ok(self.final_path.clone())
+    }
+}
+
+impl Drop for AtomicDir {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+        }
+    }
+}
+
+fn absolute(p: &Path) -> Result<PathBuf> {
+    let abs = if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        std::env::current_dir()?.join(p)
+    };
+    // canonicalise the deepest existing ancestor, keep the rest
+    let mut existing = abs.clone();
+    let mut tail = Vec::new();
+    while !existing.exists() {
+        match (existing.file_name(), existing.parent()) {
+            (Some(n), Some(parent)) => {
+                tail.push(n.to_os_string());
+                existing = parent.to_path_buf();
+            }
+            _ => break,
+        }
+    }
+    let mut out = existing.canonicalize().unwrap_or(existing);
+    for n in tail.into_iter().rev() {
+        out.push(n);
+    }
+    Ok(out)
+}
+
+/// The root of the source tree containing `p`: the nearest ancestor with a workspace
+/// Cargo.toml or a .git folder.
+fn source_root(p: &Path) -> Option<PathBuf> {
+    let mut cur = Some(p);
+    while let Some(d) = cur {
+        if d.join(".git").exists()
+            || std::fs::read_to_string(d.join("Cargo.toml"))
+                .is_ok_and(|s| s.contains("[workspace]"))
+        {
+            return Some(d.to_path_buf());
+        }
+        cur = d.parent();
+    }
+    None
+}

@@ -467,3 +467,117 @@ impl Simulation {
         Some(m)
     }
 }
+
+/// What a run did, in the thesis's terms, read off the trajectory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Outcome {
+    /// φ stayed exactly 0: the run started on the equilibrium.
+    Rest,
+    /// The perturbation decayed (the last tenth is below 5 % of the peak).
+    Decays,
+    /// φ left monotonically and the skater fell at t.
+    FallsMonotonically { t: f64 },
+    /// φ oscillated with growing amplitude until the fall at t.
+    FallsOscillating { t: f64 },
+    /// φ left monotonically and settled at another equilibrium φ*.
+    DepartsToEquilibrium { phi: f64 },
+    /// φ oscillates without decaying: a limit cycle of amplitude max|φ| (last tenth).
+    LimitCycle { amplitude: f64 },
+    /// The PD skater's implicit equation became singular at t.
+    Singular { t: f64 },
+    /// None of the above within the run (e.g. a slow creep).
+    Undecided,
+}
+
+impl Outcome {
+    /// A short description.
+    pub fn describe(self) -> String {
+        match self {
+            Outcome::Rest => "stays on the equilibrium".into(),
+            Outcome::Decays => "decays".into(),
+            Outcome::FallsMonotonically { t } => format!("falls monotonically at t = {t:.2} s"),
+            Outcome::FallsOscillating { t } => {
+                format!("growing oscillation, falls at t = {t:.2} s")
+            }
+            Outcome::DepartsToEquilibrium { phi } => {
+                format!("departs monotonically to the equilibrium φ* = {phi:.3} rad")
+            }
+            Outcome::LimitCycle { amplitude } => {
+                format!("growing oscillation onto a limit cycle, amplitude {amplitude:.3} rad")
+            }
+            Outcome::Singular { t } => format!(
+                "departs and reaches the PD model's singular surface (3.3.6) at t = {t:.3} s"
+            ),
+            Outcome::Undecided => "undecided within the run".into(),
+        }
+    }
+
+    /// Whether the outcome matches a stated one of the thesis.
+    pub fn matches(self, stated: crate::cases::Stated) -> Option<bool> {
+        use crate::cases::Stated::*;
+        Some(match stated {
+            Stable => matches!(self, Outcome::Decays),
+            StaticallyUnstable => matches!(
+                self,
+                Outcome::FallsMonotonically { .. }
+                    | Outcome::DepartsToEquilibrium { .. }
+                    | Outcome::Singular { .. }
+            ),
+            DynamicallyUnstable => matches!(
+                self,
+                Outcome::FallsOscillating { .. } | Outcome::LimitCycle { .. }
+            ),
+            Unstable => !matches!(self, Outcome::Decays | Outcome::Rest),
+            LargePerturbation => return None,
+        })
+    }
+}
+
+impl Simulation {
+    /// Classify the run (from 4001 uniform samples).
+    pub fn outcome(&self) -> Outcome {
+        let Ok(s) = self.sample(4001) else {
+            return Outcome::Undecided;
+        };
+        let n = s.phi.len();
+        let peak = s.phi.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if peak == 0.0 {
+            return Outcome::Rest;
+        }
+        let start = n / 10;
+        let crossings = s.phi[start..]
+            .windows(2)
+            .filter(|w| w[0] * w[1] < 0.0)
+            .count();
+        match self.ending {
+            Ending::Fell { t } => {
+                return if crossings >= 3 {
+                    Outcome::FallsOscillating { t }
+                } else {
+                    Outcome::FallsMonotonically { t }
+                }
+            }
+            Ending::Singular { t } => return Outcome::Singular { t },
+            Ending::Completed => {}
+        }
+        let tail = &s.phi[n - n / 10..];
+        let tail_max = tail.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let tail_sigma = s.sigma[n - n / 10..]
+            .iter()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let end = s.phi[n - 1].abs();
+        let shrinking = tail.windows(2).all(|w| w[1].abs() <= w[0].abs());
+        if tail_max < 0.05 * peak || (shrinking && end < 0.5 * peak && crossings <= 1) {
+            // decayed, or still creeping back to φ = 0 along a slow real root
+            Outcome::Decays
+        } else if crossings <= 1 && tail_sigma < 1e-3 * (1.0 + peak) {
+            Outcome::DepartsToEquilibrium { phi: s.phi[n - 1] }
+        } else if crossings >= 6 {
+            Outcome::LimitCycle {
+                amplitude: tail_max,
+            }
+        } else {
+            Outcome::Undecided
+        }
+    }
+}

@@ -1,0 +1,142 @@
+//! `wobble reproduce` at reduced resolution: the report is complete, its agreement marks
+//! are the expected ones, and bad output paths lose nothing.
+
+use std::process::Command;
+
+fn wobble(args: &[&str], cwd: &std::path::Path) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_wobble"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn reproduce_quick_report_and_agreement_marks() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("report");
+    let (code, stdout, err) = wobble(
+        &["reproduce", "--quick", "--out", out.to_str().unwrap()],
+        dir.path(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("agree"), "{stdout}");
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    let items = s["items"].as_array().unwrap();
+    let get = |id: &str| {
+        items
+            .iter()
+            .find(|i| i["id"] == id)
+            .unwrap_or_else(|| panic!("no item {id}"))
+    };
+    // the printed numbers
+    for id in ["theta_h", "tau_c", "s_t_tilde_c_max"] {
+        assert_eq!(get(id)["agree"], true, "{id}: {}", get(id));
+    }
+    assert!((get("tau_c")["ours"].as_f64().unwrap() - 0.588715).abs() < 1e-6);
+    // the disagreements are exactly the explained ones: D.1 (both), E.2 (linear)
+    let mut disagree: Vec<&str> = items
+        .iter()
+        .filter(|i| i["agree"] == false)
+        .map(|i| i["id"].as_str().unwrap())
+        .collect();
+    disagree.sort();
+    assert_eq!(
+        disagree,
+        [
+            "D.1_linear_verdict",
+            "D.1_simulated_outcome",
+            "E.2_linear_verdict"
+        ]
+    );
+    for i in items.iter().filter(|i| i["agree"] == false) {
+        assert!(
+            i["why"].as_str().is_some_and(|w| w.len() > 20),
+            "unexplained: {i}"
+        );
+    }
+    // every case figure and its data exist, and the page links them
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    for c in ["A.1", "C.4", "D.5", "E.4"] {
+        assert!(out.join(format!("cases/{c}/simulation.png")).exists());
+        assert!(out.join(format!("cases/{c}/trajectory.csv")).exists());
+        assert!(html.contains(&format!("cases/{c}/simulation.png")));
+    }
+    // a second run replaces the report in place
+    let (code, _, err) = wobble(
+        &["reproduce", "--quick", "--out", out.to_str().unwrap()],
+        dir.path(),
+    );
+    assert_eq!(code, 0, "{err}");
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(leftovers.len(), 1, "temporary folders left: {leftovers:?}");
+}
+
+#[test]
+fn reproduce_refuses_bad_output_paths_and_loses_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    // a file
+    let file = dir.path().join("notes.txt");
+    std::fs::write(&file, "keep me").unwrap();
+    let (code, _, err) = wobble(
+        &["reproduce", "--quick", "--out", file.to_str().unwrap()],
+        dir.path(),
+    );
+    assert_ne!(code, 0);
+    assert!(err.contains("is a file"), "{err}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep me");
+    // a folder with other things in it
+    let other = dir.path().join("thesis-work");
+    std::fs::create_dir(&other).unwrap();
+    std::fs::write(other.join("draft.tex"), "keep").unwrap();
+    let (code, _, err) = wobble(
+        &["reproduce", "--quick", "--out", other.to_str().unwrap()],
+        dir.path(),
+    );
+    assert_ne!(code, 0);
+    assert!(err.contains("not a wobble report"), "{err}");
+    assert!(other.join("draft.tex").exists());
+    // inside a source tree
+    let src = dir.path().join("proj");
+    std::fs::create_dir_all(src.join("crates/x")).unwrap();
+    std::fs::write(src.join("Cargo.toml"), "[workspace]\n").unwrap();
+    let (code, _, err) = wobble(
+        &[
+            "reproduce",
+            "--quick",
+            "--out",
+            src.join("crates/x/report").to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_ne!(code, 0);
+    assert!(err.contains("inside the source tree"), "{err}");
+    // unwritable parent (skip when running as root, where permissions do not bind)
+    let ro = dir.path().join("ro");
+    std::fs::create_dir(&ro).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o555)).unwrap();
+    if std::fs::write(ro.join("probe"), "x").is_err() {
+        let (code, _, err) = wobble(
+            &[
+                "reproduce",
+                "--quick",
+                "--out",
+                ro.join("r").to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        assert_ne!(code, 0);
+        assert!(err.contains("writable") || err.contains("cannot"), "{err}");
+    }
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o755)).unwrap();
+}
