@@ -1,7 +1,7 @@
 //! Certified rightmost root of a scalar quasi-polynomial, without an eigen-solver.
 
 use crate::chain::NeutralChain;
-use crate::count::{count_detail, count_unstable, modulus_bound, RootCount};
+use crate::count::{count_detail, modulus_bound, RootCount};
 use crate::error::{Result, SpectrumError};
 use crate::poly::Poly;
 use crate::pseudospectral::{newton, snap_real, Root};
@@ -83,7 +83,7 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
     }
     let tau = d.tau();
     let chain = NeutralChain::scalar(ratio, tau);
-    let unstable = count_unstable(d)?;
+    let (unstable, freqs0) = count_detail(d)?;
     let done = |root: Root| Rightmost {
         root: Some(root),
         abscissa: root.value.re.max(chain.asymptote),
@@ -151,7 +151,7 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
     let (mut lo_f, mut hi_f);
     if positive(&unstable) {
         lo = 0.0;
-        lo_f = count(0.0)?.1;
+        lo_f = freqs0.clone();
         hi = big;
         loop {
             let (c, f) = count(hi)?;
@@ -170,7 +170,7 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
         }
     } else {
         hi = 0.0;
-        hi_f = count(0.0)?.1;
+        hi_f = freqs0.clone();
         let mut h = 0.25 * big.max(1.0 / tau);
         let mut steps = 0;
         loop {
@@ -217,26 +217,26 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
         }
         let mid = 0.5 * (lo + hi);
         let slack = (hi - lo) + 1e-9 * (1.0 + scale);
-        let mut best: Option<Root> = None;
-        let cands = std::iter::once(0.0)
-            .chain(lo_f.as_slice().iter().copied())
-            .chain(hi_f.as_slice().iter().copied());
+        // Candidates: the crossing frequencies of both bracket lines, then ω = 0. The first
+        // converged root inside the bracket that passes the certificate is the answer.
+        let cands: Vec<f64> = lo_f
+            .as_slice()
+            .iter()
+            .chain(hi_f.as_slice())
+            .copied()
+            .chain(std::iter::once(0.0))
+            .collect();
         for om in cands {
-            if let Some(r) = newton_d(d, Complex64::new(mid, om)) {
-                let better = match best {
-                    None => true,
-                    Some(b) => r.value.re > b.value.re,
-                };
-                if r.value.re >= lo - slack && better {
-                    best = Some(r);
-                }
+            let Some(r) = newton_d(d, Complex64::new(mid, om)) else {
+                continue;
+            };
+            if r.value.re < lo - slack {
+                continue;
             }
-        }
-        if let Some(r) = best {
             match certify(r)? {
                 None => return Ok(done(r)),
                 Some(s) => {
-                    if s > lo {
+                    if s > lo && s < hi {
                         lo = s;
                         lo_f = count(s)?.1;
                     }
