@@ -26,6 +26,8 @@
 //! # Ok::<(), wobble_spectrum::SpectrumError>(())
 //! ```
 
+#![warn(missing_docs)]
+
 mod chain;
 mod count;
 mod dense;
