@@ -13,6 +13,8 @@
 //! - [`mechanics`]: a first-principles Appell–Gibbs derivation that checks the closed forms;
 //! - [`energy`]: total energy (A.0.1) and the conserved quantity (2.2.18).
 
+pub mod amplitude;
+pub mod basin;
 pub mod cases;
 pub mod energy;
 pub mod error;

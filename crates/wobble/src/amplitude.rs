@@ -1,0 +1,782 @@
+//! The steady oscillation of φ against a parameter, by brute-force simulation, in forward and
+//! backward sweeps: the cross-check of the periodic orbits, and where hysteresis shows.
+//!
+//! ```no_run
+//! use wobble::amplitude::{amplitude_sweep, AmplitudeSpec};
+//! use wobble::sweep::SweepAxis;
+//! use wobble::{cases, ModelKind};
+//! let spec = AmplitudeSpec::new(
+//!     ModelKind::DelayedPd,
+//!     cases::get("E.4")?.params,
+//!     SweepAxis::new("V", 0.5, 8.0, 60)?,
+//! )?;
+//! let s = amplitude_sweep(&spec, &|_, _| {})?;
+//! for (f, b) in s.forward.iter().zip(s.backward.iter().rev()) {
+//!     println!("V = {}: forward {:?}, backward {:?}", f.value, f.steady, b.steady);
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! # Method
+//! At each value of the parameter the model is integrated in windows of
+//! [`SettleOptions::window`] seconds; the amplitude of a window is max |φ| over it (dense
+//! output, 2000 samples a window). Integration stops
+//! - with [`Steady::Oscillating`] once the time is at least [`SettleOptions::min_time`] and
+//!   two successive windows' amplitudes differ by less than [`SettleOptions::rel_change`];
+//! - with [`Steady::Decayed`] once (after `min_time`) the amplitude is below
+//!   [`SettleOptions::decay_level`] and not growing;
+//! - with [`Steady::Fell`] at the fall |φ| = π/2 (terminal event: a diverging run stops);
+//! - with [`Steady::Transient`] at [`SettleOptions::max_time`] otherwise (still growing or
+//!   decaying slowly — typical right next to a bifurcation).
+//!
+//! **Continuation.** The *forward* sweep visits the values in increasing order, the
+//! *backward* sweep in decreasing order. Each run starts from the previous run's final state
+//! with the previous run's last τ seconds as its initial history (the dense output of the
+//! last window, at the previous parameter value): the rider keeps moving as the parameter
+//! changes. If the carried motion has decayed (amplitude below `decay_level`), a kick
+//! [`SettleOptions::kick`] is added to σ so that an equilibrium that has lost stability is
+//! left; the kick is small against any limit cycle, so a coexisting large cycle is not
+//! reached from it — which is what makes hysteresis visible. The first run of each sweep,
+//! and the run after a fall, start from the base parameters' initial conditions with the
+//! straight-line history of Appendix E.
+//!
+//! The linear stability changes along the axis ([`linear_crossings`]) are located by
+//! sampling the verdict of [`crate::sweep::evaluate`] and bisecting each change.
+//!
+//! ## Requirements
+//! A controlled model (`pd` or `delayed-pd`); every value of the axis valid parameters.
+//!
+//! ## Reference
+//! B. Várszegi, MSc thesis, BME 2013, §3.4, Appendix E (case E.4's limit cycle).
+
+use crate::basin::{method_str, BasinError, Progress};
+use crate::linear::Verdict;
+use crate::model::{AnyModel, EquationsOfMotion, Lag, ModelKind};
+use crate::params::Params;
+use crate::sweep::{self, SweepAxis};
+use crate::Groups;
+use serde::Serialize;
+use std::f64::consts::FRAC_PI_2;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use wobble_ode::{
+    solve_neutral, solve_ode, Direction, Event, Method, NeutralDdeSystem, OdeSystem, Options,
+    RhsError, Solution,
+};
+
+/// How long to integrate and when an oscillation counts as steady.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SettleOptions {
+    /// Length of one measuring window [s] (default 10; at least τ).
+    pub window: f64,
+    /// Shortest integration per value before a verdict [s] (default 40).
+    pub min_time: f64,
+    /// Longest integration per value [s] (default 300).
+    pub max_time: f64,
+    /// Two windows agree when their amplitudes differ by less than this fraction (0.01).
+    pub rel_change: f64,
+    /// An amplitude below this is "decayed to 0" [rad] (default 1e-4).
+    pub decay_level: f64,
+    /// Added to σ [rad/s] at the start of a run whose carried motion has decayed (1e-3).
+    pub kick: f64,
+    /// Relative tolerance (1e-8).
+    pub rtol: f64,
+    /// Absolute tolerance (1e-10).
+    pub atol: f64,
+    /// Runge–Kutta pair (DOP853).
+    #[serde(serialize_with = "ser_method")]
+    pub method: Method,
+}
+
+fn ser_method<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(method_str(*m))
+}
+
+impl Default for SettleOptions {
+    fn default() -> Self {
+        SettleOptions {
+            window: 10.0,
+            min_time: 40.0,
+            max_time: 300.0,
+            rel_change: 0.01,
+            decay_level: 1e-4,
+            kick: 1e-3,
+            rtol: 1e-8,
+            atol: 1e-10,
+            method: Method::Dop853,
+        }
+    }
+}
+
+impl SettleOptions {
+    /// Check the settings against the delay τ.
+    pub fn check(&self, tau: f64) -> Result<(), BasinError> {
+        let bad = |field: &'static str, v: f64, allowed: String| {
+            Err(BasinError::BadOption {
+                field,
+                value: v.to_string(),
+                allowed,
+            })
+        };
+        if !(self.window.is_finite() && self.window > 0.0 && self.window >= tau) {
+            return bad(
+                "window",
+                self.window,
+                format!("the window must be finite, > 0 and at least τ = {tau} s"),
+            );
+        }
+        if !(self.min_time.is_finite() && self.min_time >= 0.0) {
+            return bad("min_time", self.min_time, "must be ≥ 0 s".into());
+        }
+        if !(self.max_time.is_finite()
+            && self.max_time >= self.window
+            && self.max_time >= self.min_time
+            && self.max_time <= 1e5)
+        {
+            return bad(
+                "max_time",
+                self.max_time,
+                "must be at least the window and min_time, and at most 100000 s".into(),
+            );
+        }
+        if !(self.rel_change.is_finite() && self.rel_change > 0.0) {
+            return bad("rel_change", self.rel_change, "must be > 0".into());
+        }
+        if !(self.decay_level.is_finite() && self.decay_level > 0.0) {
+            return bad("decay_level", self.decay_level, "must be > 0 rad".into());
+        }
+        if !(self.kick.is_finite() && self.kick >= 0.0) {
+            return bad("kick", self.kick, "must be ≥ 0 rad/s".into());
+        }
+        if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol < 1.0) {
+            return bad("rtol", self.rtol, "0 < rtol < 1".into());
+        }
+        if !(self.atol.is_finite() && self.atol >= 0.0) {
+            return bad("atol", self.atol, "atol ≥ 0".into());
+        }
+        Ok(())
+    }
+}
+
+/// What the motion settled to at one value.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "state", rename_all = "kebab-case")]
+pub enum Steady {
+    /// Back to straight-line motion: amplitude below the decay level.
+    Decayed,
+    /// A steady oscillation (limit cycle) of amplitude max |φ| = `amplitude`.
+    Oscillating { amplitude: f64 },
+    /// Neither by the end: the last window's amplitude and its ratio to the window before.
+    Transient { amplitude: f64, ratio: f64 },
+    /// |φ| = π/2 at time `t` of this run.
+    Fell { t: f64 },
+    /// The integrator gave up at time `t` (message in the warnings).
+    Failed { t: f64 },
+}
+
+impl Steady {
+    /// `decayed`, `oscillating`, `transient`, `fell` or `failed`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Steady::Decayed => "decayed",
+            Steady::Oscillating { .. } => "oscillating",
+            Steady::Transient { .. } => "transient",
+            Steady::Fell { .. } => "fell",
+            Steady::Failed { .. } => "failed",
+        }
+    }
+    /// The amplitude: 0 when decayed, the last window's when oscillating or transient,
+    /// NaN after a fall or failure.
+    pub fn amplitude(&self) -> f64 {
+        match *self {
+            Steady::Decayed => 0.0,
+            Steady::Oscillating { amplitude } | Steady::Transient { amplitude, .. } => amplitude,
+            Steady::Fell { .. } | Steady::Failed { .. } => f64::NAN,
+        }
+    }
+}
+
+/// Sweep direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SweepDirection {
+    /// Increasing parameter.
+    Forward,
+    /// Decreasing parameter.
+    Backward,
+}
+
+impl SweepDirection {
+    /// `forward` or `backward`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SweepDirection::Forward => "forward",
+            SweepDirection::Backward => "backward",
+        }
+    }
+}
+
+/// One value of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AmplitudePoint {
+    /// Index along the axis.
+    pub index: usize,
+    /// The parameter value.
+    pub value: f64,
+    /// What the motion settled to.
+    pub steady: Steady,
+    /// The previous window's amplitude (NaN if there was none).
+    pub previous: f64,
+    /// Period of the oscillation from the upward zero crossings of φ in the last window
+    /// [s] (NaN when fewer than two).
+    pub period: f64,
+    /// Time integrated at this value [s].
+    pub time: f64,
+    /// Whether the run started from the previous run's state (false: fresh start).
+    pub continued: bool,
+    /// Whether the kick was added at the start.
+    pub kicked: bool,
+    /// The linear verdict of straight-line motion at this value.
+    pub verdict: Option<Verdict>,
+    /// d̃ = α_V θ_a D/s_t (3.4.14).
+    pub d_tilde: f64,
+}
+
+/// What to sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AmplitudeSpec {
+    /// The model (pd or delayed-pd).
+    pub model: ModelKind,
+    /// Parameters and the initial conditions of fresh starts.
+    pub base: Params,
+    /// The parameter and its values.
+    pub axis: SweepAxis,
+    /// Integration and steadiness settings.
+    pub settle: SettleOptions,
+}
+
+impl AmplitudeSpec {
+    /// A sweep with the default settings.
+    pub fn new(model: ModelKind, base: Params, axis: SweepAxis) -> Result<Self, BasinError> {
+        match model {
+            ModelKind::Pd | ModelKind::DelayedPd => {}
+            m => {
+                return Err(BasinError::Model {
+                    model: m.name().to_string(),
+                })
+            }
+        }
+        Ok(AmplitudeSpec {
+            model,
+            base,
+            axis,
+            settle: SettleOptions::default(),
+        })
+    }
+
+    /// Validated parameters at index i.
+    pub fn params_at(&self, i: usize) -> Result<Params, BasinError> {
+        let mut p = self.base;
+        let v = self.axis.value(i);
+        let bad = |reason: String| BasinError::BadOption {
+            field: "axis",
+            value: format!("{} = {v}", self.axis.key),
+            allowed: reason,
+        };
+        if self.axis.key.starts_with("initial.") || Params::default().get(&self.axis.key).is_none()
+        {
+            return Err(bad(format!(
+                "the swept key must be a parameter, one of {}",
+                crate::params::KEYS.join(", ")
+            )));
+        }
+        p.set(&self.axis.key, v).map_err(|e| bad(e.to_string()))?;
+        p.validate().map_err(|e| bad(e.to_string()))?;
+        Ok(p)
+    }
+
+    /// Check options and every value before simulating.
+    pub fn check(&self) -> Result<(), BasinError> {
+        if self.axis.points > 100_000 {
+            return Err(BasinError::TooLarge {
+                nx: self.axis.points,
+                ny: 1,
+                points: self.axis.points as u128,
+                limit: 100_000,
+            });
+        }
+        for i in 0..self.axis.points {
+            let p = self.params_at(i)?;
+            self.settle.check(p.tau)?;
+        }
+        Ok(())
+    }
+}
+
+/// Kind of a change of linear stability along the axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum CrossingKind {
+    /// A real root crosses (λ = 0): the saddle-node line p̃ = 1 (3.4.11).
+    SaddleNode,
+    /// A complex pair crosses at ±iω [rad/s] (ω NaN when not known, τ = 0).
+    Hopf { omega: f64 },
+    /// |d̃| crosses 1: the neutral chain of roots crosses.
+    Neutral,
+}
+
+/// A change of linear stability between two values of the axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LinearCrossing {
+    /// Where (bisected to 1e-10 of the range).
+    pub value: f64,
+    /// What crosses.
+    pub kind: CrossingKind,
+    /// Whether straight motion is stable just above `value`.
+    pub stable_above: bool,
+}
+
+/// A finished forward/backward sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AmplitudeSweep {
+    /// What was swept.
+    pub spec: AmplitudeSpec,
+    /// In increasing order of the parameter.
+    pub forward: Vec<AmplitudePoint>,
+    /// In decreasing order of the parameter (the order it was run).
+    pub backward: Vec<AmplitudePoint>,
+    /// The linear stability changes inside the range.
+    pub crossings: Vec<LinearCrossing>,
+    /// Warnings (|d̃| ≥ 1, failures, values that did not settle).
+    pub warnings: Vec<String>,
+}
+
+impl AmplitudeSweep {
+    /// Values where forward and backward disagree: one settled to straight motion or fell
+    /// where the other oscillates, or both oscillate with amplitudes differing by more than
+    /// 10 %. `(value, forward, backward)`.
+    pub fn hysteresis(&self) -> Vec<(f64, Steady, Steady)> {
+        let mut out = Vec::new();
+        for f in &self.forward {
+            let Some(b) = self.backward.iter().find(|b| b.index == f.index) else {
+                continue;
+            };
+            let (a, c) = (f.steady.amplitude(), b.steady.amplitude());
+            let differ = match (f.steady, b.steady) {
+                (Steady::Transient { .. }, _) | (_, Steady::Transient { .. }) => false,
+                (Steady::Failed { .. }, _) | (_, Steady::Failed { .. }) => false,
+                (x, y) if x.name() != y.name() => true,
+                (Steady::Oscillating { .. }, Steady::Oscillating { .. }) => {
+                    (a - c).abs() > 0.1 * a.max(c)
+                }
+                _ => false,
+            };
+            if differ {
+                out.push((f.value, f.steady, b.steady));
+            }
+        }
+        out
+    }
+}
+
+struct Dde<'a>(&'a AnyModel);
+
+impl NeutralDdeSystem for Dde<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn delay(&self) -> f64 {
+        self.0.delay()
+    }
+    #[inline]
+    fn rhs(
+        &self,
+        t: f64,
+        x: &[f64],
+        x_tau: &[f64],
+        dx_tau: &[f64],
+        dxdt: &mut [f64],
+    ) -> Result<(), RhsError> {
+        self.0
+            .rhs(
+                t,
+                x,
+                Some(Lag {
+                    x: x_tau,
+                    dx: dx_tau,
+                }),
+                dxdt,
+            )
+            .map_err(|e| RhsError::new(e.to_string()))
+    }
+}
+
+struct Ode<'a>(&'a AnyModel);
+
+impl OdeSystem for Ode<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    #[inline]
+    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
+        self.0
+            .rhs(t, x, None, dxdt)
+            .map_err(|e| RhsError::new(e.to_string()))
+    }
+}
+
+/// Where a window starts from.
+enum Start<'a> {
+    /// The parameters' initial conditions, the straight-line history.
+    Fresh,
+    /// The end of a previous window (state and last τ seconds).
+    Continue(&'a Solution),
+}
+
+/// Integrate one window of `len` seconds from `x0`.
+fn window(
+    model: &AnyModel,
+    delayed: bool,
+    start: &Start<'_>,
+    x0: &[f64],
+    v: f64,
+    len: f64,
+    opts: &Options,
+) -> Result<Solution, wobble_ode::Error> {
+    let events = [
+        Event::new(|_t, x: &[f64]| x[1] - FRAC_PI_2)
+            .direction(Direction::Rising)
+            .terminal(),
+        Event::new(|_t, x: &[f64]| x[1] + FRAC_PI_2)
+            .direction(Direction::Falling)
+            .terminal(),
+    ];
+    if !delayed {
+        return solve_ode(&Ode(model), 0.0, x0, len, opts, &events);
+    }
+    let x_start = x0.to_vec();
+    match start {
+        Start::Fresh => {
+            let hist = move |t: f64, x: &mut [f64], dx: &mut [f64]| {
+                // Appendix E: straight-line motion before t = 0 (HistoryKind::StraightLine)
+                x.copy_from_slice(&[0.0, 0.0, x_start[2] + v * t, x_start[3], x_start[4]]);
+                dx.copy_from_slice(&[0.0, 0.0, v, 0.0, 0.0]);
+            };
+            solve_neutral(&Dde(model), &hist, 0.0, x0, len, opts, &events)
+        }
+        Start::Continue(prev) => {
+            let tf = prev.t_final();
+            let hist = move |t: f64, x: &mut [f64], dx: &mut [f64]| {
+                let s = (tf + t).max(0.0);
+                if prev.eval(s, x).is_err() || prev.eval_derivative(s, dx).is_err() {
+                    x.iter_mut().for_each(|v| *v = f64::NAN);
+                }
+            };
+            solve_neutral(&Dde(model), &hist, 0.0, x0, len, opts, &events)
+        }
+    }
+}
+
+/// max |φ| of a window on 2000 dense samples and the accepted steps, and the period from
+/// upward zero crossings of φ.
+fn measure(sol: &Solution) -> (f64, f64) {
+    let n = 2000;
+    let tf = sol.t_final();
+    let mut x = vec![0.0; sol.dim()];
+    let mut m: f64 = 0.0;
+    for i in 0..sol.t().len() {
+        if let Some(s) = sol.state(i) {
+            m = m.max(s[1].abs());
+        }
+    }
+    let mut ups: Vec<f64> = Vec::new();
+    let mut prev: Option<(f64, f64)> = None;
+    for k in 0..=n {
+        let t = tf * k as f64 / n as f64;
+        if sol.eval(t, &mut x).is_err() {
+            continue;
+        }
+        m = m.max(x[1].abs());
+        if let Some((t0, p0)) = prev {
+            if p0 < 0.0 && x[1] >= 0.0 {
+                ups.push(t0 + (t - t0) * (-p0) / (x[1] - p0));
+            }
+        }
+        prev = Some((t, x[1]));
+    }
+    let period = if ups.len() >= 2 {
+        (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64
+    } else {
+        f64::NAN
+    };
+    (m, period)
+}
+
+/// The state carried between runs: the last window.
+struct Carried {
+    last: Solution,
+    decayed: bool,
+}
+
+/// Settle at one value. Returns the point and the last window (None after a fall).
+fn settle_at(
+    spec: &AmplitudeSpec,
+    index: usize,
+    carried: Option<&Carried>,
+    warnings: &mut Vec<String>,
+) -> Result<(AmplitudePoint, Option<Carried>), BasinError> {
+    let p = spec.params_at(index)?;
+    let so = &spec.settle;
+    let delayed = spec.model == ModelKind::DelayedPd && p.tau > 0.0;
+    let model = if delayed {
+        ModelKind::DelayedPd.build(&p)
+    } else {
+        ModelKind::Pd.build(&p)
+    }
+    .map_err(crate::simulate::SimError::from)?;
+    let mut opts = Options::new(so.method, so.rtol, so.atol);
+    opts.max_stored_steps = 500_000;
+    opts.max_steps = 2_000_000;
+    let (verdict, _) = match sweep::evaluate(spec.model, &p, None) {
+        Ok((c, r)) => (c.verdict, r),
+        Err(_) => (None, None),
+    };
+    let d_tilde = Groups::new(&p).d_tilde.unwrap_or(f64::NAN);
+    let (mut x0, continued, kicked) = match carried {
+        Some(c) => {
+            let mut x = c.last.x_final().to_vec();
+            let kick = c.decayed && so.kick > 0.0;
+            if kick {
+                x[0] += so.kick;
+            }
+            (x, true, kick)
+        }
+        None => (model.initial_state(&p), false, false),
+    };
+    let mut time = 0.0;
+    let mut prev_amp = f64::NAN;
+    let mut cur: Option<Solution> = None;
+    let mut first = true;
+    let point = |steady, previous, period, time| AmplitudePoint {
+        index,
+        value: spec.axis.value(index),
+        steady,
+        previous,
+        period,
+        time,
+        continued,
+        kicked,
+        verdict,
+        d_tilde,
+    };
+    loop {
+        let start = match (&cur, first, carried) {
+            (Some(s), _, _) => Start::Continue(s),
+            (None, true, Some(c)) => Start::Continue(&c.last),
+            _ => Start::Fresh,
+        };
+        let sol = match window(&model, delayed, &start, &x0, p.V, so.window, &opts) {
+            Ok(s) => s,
+            Err(e) => {
+                warnings.push(format!(
+                    "{} = {}: integration failed after {time:.3} s: {e}",
+                    spec.axis.key,
+                    spec.axis.value(index)
+                ));
+                let t = time;
+                return Ok((point(Steady::Failed { t }, prev_amp, f64::NAN, time), None));
+            }
+        };
+        first = false;
+        if let Some(ev) = sol.terminal_event() {
+            let t = time + ev.t;
+            return Ok((point(Steady::Fell { t }, prev_amp, f64::NAN, t), None));
+        }
+        time += sol.t_final();
+        let (amp, period) = measure(&sol);
+        let steady = if time + 1e-9 >= so.min_time {
+            if amp < so.decay_level && !(amp > prev_amp) {
+                Some(Steady::Decayed)
+            } else if amp >= so.decay_level && (amp - prev_amp).abs() <= so.rel_change * amp {
+                Some(Steady::Oscillating { amplitude: amp })
+            } else if time + so.window > so.max_time + 1e-9 {
+                Some(Steady::Transient {
+                    amplitude: amp,
+                    ratio: amp / prev_amp,
+                })
+            } else {
+                None
+            }
+        } else {
+            None
+        };
+        if let Some(st) = steady {
+            let decayed = matches!(st, Steady::Decayed)
+                || (matches!(st, Steady::Transient { .. }) && amp < so.decay_level);
+            let period = if matches!(st, Steady::Decayed) {
+                f64::NAN
+            } else {
+                period
+            };
+            return Ok((
+                point(st, prev_amp, period, time),
+                Some(Carried { last: sol, decayed }),
+            ));
+        }
+        prev_amp = amp;
+        x0 = sol.x_final().to_vec();
+        cur = Some(sol);
+    }
+}
+
+/// Run one direction.
+fn run_direction(
+    spec: &AmplitudeSpec,
+    dir: SweepDirection,
+    tick: &(dyn Fn() + Sync),
+) -> Result<(Vec<AmplitudePoint>, Vec<String>), BasinError> {
+    let n = spec.axis.points;
+    let order: Vec<usize> = match dir {
+        SweepDirection::Forward => (0..n).collect(),
+        SweepDirection::Backward => (0..n).rev().collect(),
+    };
+    let mut out = Vec::with_capacity(n);
+    let mut warnings = Vec::new();
+    let mut carried: Option<Carried> = None;
+    for i in order {
+        let (pt, c) = settle_at(spec, i, carried.as_ref(), &mut warnings)?;
+        out.push(pt);
+        carried = c;
+        tick();
+    }
+    Ok((out, warnings))
+}
+
+/// Run the forward and the backward sweep (in parallel with each other when the feature
+/// is on). Progress counts values done out of 2 × points.
+pub fn amplitude_sweep(
+    spec: &AmplitudeSpec,
+    progress: Progress<'_>,
+) -> Result<AmplitudeSweep, BasinError> {
+    spec.check()?;
+    let total = 2 * spec.axis.points;
+    let done = AtomicUsize::new(0);
+    let tick = || {
+        progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+    };
+    let fwd = || run_direction(spec, SweepDirection::Forward, &tick);
+    let bwd = || run_direction(spec, SweepDirection::Backward, &tick);
+    #[cfg(feature = "parallel")]
+    let (f, b) = rayon::join(fwd, bwd);
+    #[cfg(not(feature = "parallel"))]
+    let (f, b) = (fwd(), bwd());
+    let (forward, mut warnings) = f?;
+    let (backward, wb) = b?;
+    warnings.extend(wb);
+    let crossings = linear_crossings(
+        spec.model,
+        &spec.base,
+        &spec.axis.key,
+        spec.axis.min,
+        spec.axis.max,
+        (20 * spec.axis.points).max(400),
+    )?;
+    let neutral = forward.iter().filter(|p| p.d_tilde.abs() >= 1.0).count();
+    if neutral > 0 {
+        warnings.insert(
+            0,
+            format!(
+                "{neutral} of {} values have |d̃| ≥ 1: the neutral difference operator is \
+                 unstable there (essentially unstable; marked in the output)",
+                forward.len()
+            ),
+        );
+    }
+    let transient = forward
+        .iter()
+        .chain(backward.iter())
+        .filter(|p| matches!(p.steady, Steady::Transient { .. }))
+        .count();
+    if transient > 0 {
+        warnings.push(format!(
+            "{transient} runs did not settle within {} s (state `transient`: still growing \
+             or decaying, usually next to a bifurcation)",
+            spec.settle.max_time
+        ));
+    }
+    Ok(AmplitudeSweep {
+        spec: spec.clone(),
+        forward,
+        backward,
+        crossings,
+        warnings,
+    })
+}
+
+/// Where the linear stability of straight motion changes as `key` runs from `min` to
+/// `max` (other parameters from `base`): `samples` equally spaced verdicts, each change
+/// bisected to 1e-10 of the range and classified by the verdict on its unstable side.
+pub fn linear_crossings(
+    model: ModelKind,
+    base: &Params,
+    key: &str,
+    min: f64,
+    max: f64,
+    samples: usize,
+) -> Result<Vec<LinearCrossing>, BasinError> {
+    let axis = SweepAxis::new(key, min, max, samples.max(2))?;
+    let at = |v: f64| -> Result<(bool, Option<Verdict>, Option<f64>), BasinError> {
+        let mut p = *base;
+        p.set(key, v).map_err(|e| BasinError::BadOption {
+            field: "axis",
+            value: key.to_string(),
+            allowed: e.to_string(),
+        })?;
+        p.validate().map_err(|e| BasinError::BadOption {
+            field: "axis",
+            value: format!("{key} = {v}"),
+            allowed: e.to_string(),
+        })?;
+        Ok(match sweep::evaluate(model, &p, None) {
+            Ok((c, root)) => (
+                c.verdict == Some(Verdict::AsymptoticallyStable),
+                c.verdict,
+                root.map(|z| z.im.abs()),
+            ),
+            Err(_) => (false, None, None),
+        })
+    };
+    let mut out = Vec::new();
+    let mut prev = at(axis.value(0))?;
+    for k in 1..axis.points {
+        let (a, b) = (axis.value(k - 1), axis.value(k));
+        let cur = at(b)?;
+        if cur.0 != prev.0 {
+            let (mut lo, mut hi) = (a, b);
+            let s_lo = prev.0;
+            while hi - lo > 1e-10 * (max - min) {
+                let mid = 0.5 * (lo + hi);
+                if at(mid)?.0 == s_lo {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let unstable_side = if s_lo { hi } else { lo };
+            let (_, verdict, im) = at(unstable_side)?;
+            let kind = match verdict {
+                Some(Verdict::EssentiallyUnstable) => CrossingKind::Neutral,
+                Some(Verdict::StaticallyUnstable) => CrossingKind::SaddleNode,
+                _ => CrossingKind::Hopf {
+                    omega: im.unwrap_or(f64::NAN),
+                },
+            };
+            out.push(LinearCrossing {
+                value: 0.5 * (lo + hi),
+                kind,
+                stable_above: !s_lo,
+            });
+        }
+        prev = cur;
+    }
+    Ok(out)
+}

@@ -1,0 +1,809 @@
+//! Safe-perturbation maps: the largest push the delayed skater survives.
+//!
+//! At each point of a grid over two parameters (by key, as in [`crate::sweep`]), the largest
+//! initial angular velocity σ(0) (or tilt φ(0)) from which the nonlinear model (3.4.3) does
+//! not fall, |φ| = π/2, within a horizon (default 20 s). Points whose straight-line motion
+//! is not asymptotically stable (linear verdict of [`crate::sweep::evaluate`]) get 0
+//! without simulation: an arbitrarily small push leaves them.
+//!
+//! ```
+//! use wobble::basin::{safe_push, PushOptions};
+//! use wobble::{cases, ModelKind};
+//! let e1 = cases::get("E.1")?.params;
+//! let r = safe_push(ModelKind::DelayedPd, &e1, &PushOptions::default())?;
+//! assert!(r.safe > 0.1 && r.safe < 0.5, "E.1 survives σ(0) = 0.1, falls at 0.5");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! # Method
+//! A push `s` is the initial condition σ(0) = s, φ(0) = 0 (or φ(0) = s, σ(0) = 0) with the
+//! straight-line history of Appendix E (σ = φ = 0 on [−τ, 0]); the equations are odd in
+//! (φ, σ), so −s behaves as s. One push is one simulation ([`crate::simulate::simulate`],
+//! DOPRI5 at rtol 1e-6 by default; the fall event |φ| = π/2 is terminal, so a diverging
+//! run stops there).
+//!
+//! Per point, with cap `S` = [`PushOptions::max_push`], `K` = [`PushOptions::coarse`] and
+//! `B` = [`PushOptions::refine`]:
+//! 1. **Scan upwards** through the coarse pushes `S k/K`, k = 1…K, until the first that
+//!    falls. None falls: the safe push is at least `S` ([`PushStatus::AboveCap`]).
+//! 2. **Bisect** `B` times between the last coarse push that survived (or 0) and the first
+//!    that fell. The result is a bracket: `safe` survived, `fall` fell, `fall − safe =
+//!    S/(K 2^B)` (2/(4·256) ≈ 0.002 rad/s by default). Typically `K_fall + B` ≈ 12
+//!    simulations.
+//! 3. **Check monotonicity above**: the remaining coarse pushes above the first fall are
+//!    simulated too (big pushes fall fast, so this is cheap). If one of them survives, the
+//!    point is flagged [`SafePush::survivor_above`]: a larger push can be survived where a
+//!    smaller one fell. The reported safe push is always the one below the *first* fall in
+//!    the upward scan: "every push up to `safe` was survived" holds on the scanned pushes.
+//!
+//! Bisection assumes that survival is monotone inside the one coarse interval it refines;
+//! a fall window narrower than that interval and below the first coarse fall would be
+//! missed (refine with a larger `K`).
+//!
+//! Parallel over points (feature `parallel`); each point is a pure function of its
+//! parameters, written into its own slot, so the map is the same, bit for bit, whatever the
+//! number of threads ([`BasinSpec::threads`]).
+//!
+//! ## Requirements
+//! A controlled model (`pd`, `delayed-pd`); every grid point valid ([`Params::validate`]).
+//! Points with |d̃| ≥ 1 (unstable difference operator of the neutral equation) are
+//! essentially unstable, get 0 and are flagged ([`BasinCell::neutral_unstable`]).
+//!
+//! ## Reference
+//! B. Várszegi, MSc thesis, BME 2013, §3.4 and Appendix E (cases E.1–E.4).
+
+use crate::linear::Verdict;
+use crate::model::ModelKind;
+use crate::params::Params;
+use crate::simulate::{simulate, Ending, HistoryKind, SimError, SimOptions};
+use crate::sweep::{self, SweepAxis, SweepError};
+use crate::Groups;
+use serde::Serialize;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use wobble_ode::Method;
+
+/// The default limit on the number of grid points of a map (about 9 minutes per million
+/// points per core at the default settings is the cost to expect).
+pub const DEFAULT_MAX_POINTS: usize = 4_000_000;
+
+/// What is pushed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Perturbation {
+    /// The initial angular velocity σ(0) = φ̇(0) [rad/s], with φ(0) = 0.
+    #[default]
+    Sigma,
+    /// The initial tilt φ(0) [rad], with σ(0) = 0.
+    Phi,
+}
+
+impl Perturbation {
+    /// Parse `sigma` or `phi`.
+    pub fn parse(s: &str) -> Result<Self, BasinError> {
+        match s.trim() {
+            "sigma" | "initial.sigma" => Ok(Perturbation::Sigma),
+            "phi" | "initial.phi" => Ok(Perturbation::Phi),
+            _ => Err(BasinError::BadOption {
+                field: "perturb",
+                value: s.to_string(),
+                allowed: "sigma (initial angular velocity) or phi (initial tilt)".into(),
+            }),
+        }
+    }
+    /// `sigma` or `phi`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Perturbation::Sigma => "sigma",
+            Perturbation::Phi => "phi",
+        }
+    }
+    /// The symbol with its unit, for labels: `σ(0) [rad/s]`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Perturbation::Sigma => "σ(0) [rad/s]",
+            Perturbation::Phi => "φ(0) [rad]",
+        }
+    }
+    /// The default cap of the search: 2 rad/s for σ(0), 1 rad for φ(0).
+    pub fn default_cap(self) -> f64 {
+        match self {
+            Perturbation::Sigma => 2.0,
+            Perturbation::Phi => 1.0,
+        }
+    }
+    /// The parameters with this push as the only perturbation.
+    pub fn apply(self, p: &Params, size: f64) -> Params {
+        let mut q = *p;
+        match self {
+            Perturbation::Sigma => {
+                q.initial.sigma = size;
+                q.initial.phi = 0.0;
+            }
+            Perturbation::Phi => {
+                q.initial.sigma = 0.0;
+                q.initial.phi = size;
+            }
+        }
+        q
+    }
+}
+
+/// What went wrong in a basin map or an amplitude sweep.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BasinError {
+    /// An option out of range.
+    #[error("{field} = {value}: {allowed}")]
+    BadOption {
+        field: &'static str,
+        value: String,
+        allowed: String,
+    },
+    /// A range or key problem of an axis.
+    #[error(transparent)]
+    Axis(#[from] SweepError),
+    /// The grid has more points than allowed.
+    #[error(
+        "a {nx} × {ny} grid has {points} points, more than the limit of {limit}; at about \
+         12 simulations a point that is {} of simulations — use fewer points",
+        (*points as u128) * 12
+    )]
+    TooLarge {
+        nx: usize,
+        ny: usize,
+        points: u128,
+        limit: usize,
+    },
+    /// The model has no skater control to push against.
+    #[error(
+        "model `{model}`: safe pushes and amplitudes need a controlled model (pd or delayed-pd)"
+    )]
+    Model { model: String },
+    /// A simulation could not be set up (not a solver failure during the run).
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
+
+/// Settings of the search for the safe push at one point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PushOptions {
+    /// σ(0) or φ(0).
+    pub perturbation: Perturbation,
+    /// A push is survived if there is no fall within this time [s] (default 20).
+    pub horizon: f64,
+    /// The largest push tried (the cap S); `None`: [`Perturbation::default_cap`].
+    pub max_push: Option<f64>,
+    /// Coarse pushes S k/K scanned upwards, K ≥ 1 (default 4).
+    pub coarse: usize,
+    /// Bisection steps inside the first falling coarse interval (default 8).
+    pub refine: usize,
+    /// Relative tolerance (default 1e-6).
+    pub rtol: f64,
+    /// Absolute tolerance (default 1e-9).
+    pub atol: f64,
+    /// Runge–Kutta pair (default DOPRI5).
+    #[serde(serialize_with = "method_name")]
+    pub method: Method,
+    /// History on [−τ, 0] (default straight line, Appendix E).
+    #[serde(serialize_with = "history_name")]
+    pub history: HistoryKind,
+}
+
+fn method_name<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(method_str(*m))
+}
+
+/// `dopri5` or `dop853`.
+pub fn method_str(m: Method) -> &'static str {
+    match m {
+        Method::Dop853 => "dop853",
+        Method::Dopri5 => "dopri5",
+    }
+}
+
+fn history_name<S: serde::Serializer>(h: &HistoryKind, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(match h {
+        HistoryKind::StraightLine => "straight-line",
+        HistoryKind::Constant => "constant",
+    })
+}
+
+impl Default for PushOptions {
+    fn default() -> Self {
+        PushOptions {
+            perturbation: Perturbation::Sigma,
+            horizon: 20.0,
+            max_push: None,
+            coarse: 4,
+            refine: 8,
+            rtol: 1e-6,
+            atol: 1e-9,
+            method: Method::Dopri5,
+            history: HistoryKind::StraightLine,
+        }
+    }
+}
+
+impl PushOptions {
+    /// The cap S in use.
+    pub fn cap(&self) -> f64 {
+        self.max_push
+            .unwrap_or_else(|| self.perturbation.default_cap())
+    }
+
+    /// Check the settings.
+    pub fn check(&self) -> Result<(), BasinError> {
+        let bad = |field: &'static str, value: String, allowed: &str| {
+            Err(BasinError::BadOption {
+                field,
+                value,
+                allowed: allowed.to_string(),
+            })
+        };
+        if !(self.horizon.is_finite() && self.horizon > 0.0 && self.horizon <= 1e5) {
+            return bad(
+                "horizon",
+                self.horizon.to_string(),
+                "the horizon must be > 0 s and at most 100000 s",
+            );
+        }
+        let cap = self.cap();
+        if !(cap.is_finite() && cap > 0.0) {
+            return bad("max_push", cap.to_string(), "the largest push must be > 0");
+        }
+        if self.perturbation == Perturbation::Phi && cap >= std::f64::consts::FRAC_PI_2 {
+            return bad(
+                "max_push",
+                cap.to_string(),
+                "a tilt push must be < π/2 rad (φ = π/2 is the fall itself)",
+            );
+        }
+        if self.coarse == 0 || self.coarse > 1000 {
+            return bad(
+                "coarse",
+                self.coarse.to_string(),
+                "the coarse scan needs 1 to 1000 pushes",
+            );
+        }
+        if self.refine > 60 {
+            return bad(
+                "refine",
+                self.refine.to_string(),
+                "at most 60 bisection steps (beyond that the bracket is below rounding)",
+            );
+        }
+        if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol < 1.0) {
+            return bad("rtol", self.rtol.to_string(), "0 < rtol < 1");
+        }
+        if !(self.atol.is_finite() && self.atol >= 0.0) {
+            return bad("atol", self.atol.to_string(), "atol ≥ 0");
+        }
+        Ok(())
+    }
+
+    /// The simulation settings of one push.
+    pub fn sim_options(&self) -> SimOptions {
+        SimOptions {
+            t_end: self.horizon,
+            rtol: self.rtol,
+            atol: self.atol,
+            method: self.method,
+            stop_at_fall: true,
+            // 20 s needs a few hundred steps; a run that needs millions is not a skater
+            max_stored_steps: 200_000,
+        }
+    }
+}
+
+/// The result of one push.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "outcome", rename_all = "kebab-case")]
+pub enum PushOutcome {
+    /// No fall within the horizon.
+    Survived {
+        /// max |φ| over the run [rad].
+        max_abs_phi: f64,
+    },
+    /// |φ| reached π/2 at time `t`.
+    Fell { t: f64 },
+    /// The integrator gave up (e.g. step-size underflow) or the PD skater's implicit
+    /// equation became singular; counted as a fall, and counted in [`SafePush::failures`].
+    Failed { t: f64 },
+}
+
+impl PushOutcome {
+    /// Whether the push counts as unsafe.
+    pub fn is_fall(&self) -> bool {
+        !matches!(self, PushOutcome::Survived { .. })
+    }
+}
+
+fn check_model(kind: ModelKind) -> Result<(), BasinError> {
+    match kind {
+        ModelKind::Pd | ModelKind::DelayedPd => Ok(()),
+        m => Err(BasinError::Model {
+            model: m.name().to_string(),
+        }),
+    }
+}
+
+/// Simulate one push of size `size` at parameters `p` (validated).
+pub fn push(
+    kind: ModelKind,
+    p: &Params,
+    opts: &PushOptions,
+    size: f64,
+) -> Result<PushOutcome, BasinError> {
+    check_model(kind)?;
+    let q = opts.perturbation.apply(p, size);
+    match simulate(kind, &q, &opts.sim_options(), opts.history) {
+        Ok(sim) => Ok(match sim.ending {
+            Ending::Completed => PushOutcome::Survived {
+                max_abs_phi: max_abs_phi_steps(&sim),
+            },
+            Ending::Fell { t } => PushOutcome::Fell { t },
+            Ending::Singular { t } => PushOutcome::Failed { t },
+        }),
+        Err(SimError::Solver(_)) => Ok(PushOutcome::Failed { t: f64::NAN }),
+        Err(e) => Err(e.into()),
+    }
+}
+
+/// max |φ| over the accepted steps (cheap; the dense maximum is within the step error).
+fn max_abs_phi_steps(sim: &crate::simulate::Simulation) -> f64 {
+    let mut m: f64 = 0.0;
+    for i in 0..sim.solution.t().len() {
+        if let Some(x) = sim.solution.state(i) {
+            m = m.max(x[1].abs());
+        }
+    }
+    m
+}
+
+/// How the safe push at a point was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PushStatus {
+    /// Straight-line motion not asymptotically stable: safe push 0, no simulation.
+    LinearlyUnstable,
+    /// Bracketed by bisection: `safe` survived, `fall` fell.
+    Bracketed,
+    /// Even the cap was survived: the safe push is at least `safe` = cap.
+    AboveCap,
+}
+
+impl PushStatus {
+    /// The name used in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            PushStatus::LinearlyUnstable => "linearly-unstable",
+            PushStatus::Bracketed => "bracketed",
+            PushStatus::AboveCap => "above-cap",
+        }
+    }
+}
+
+/// The largest safe push at one point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SafePush {
+    /// How it was found.
+    pub status: PushStatus,
+    /// The largest push that was survived, with every scanned push below it (0 when
+    /// linearly unstable; the cap when [`PushStatus::AboveCap`]).
+    pub safe: f64,
+    /// The smallest push that fell (the upper end of the bracket); NaN when none fell.
+    pub fall: f64,
+    /// The fall time of the push `fall` [s]; NaN when none fell.
+    pub fall_time: f64,
+    /// A push above the first fall that was survived (non-monotone survival), if any.
+    pub survivor_above: Option<f64>,
+    /// Simulations run.
+    pub simulations: u32,
+    /// Runs the integrator gave up on (counted as falls).
+    pub failures: u32,
+}
+
+impl SafePush {
+    fn unstable() -> Self {
+        SafePush {
+            status: PushStatus::LinearlyUnstable,
+            safe: 0.0,
+            fall: f64::NAN,
+            fall_time: f64::NAN,
+            survivor_above: None,
+            simulations: 0,
+            failures: 0,
+        }
+    }
+}
+
+/// The largest safe push at parameters `p` (validated), by scan, bisection and a
+/// monotonicity check (see the [module documentation](self)). Linearly unstable points
+/// return [`PushStatus::LinearlyUnstable`] without simulation.
+pub fn safe_push(kind: ModelKind, p: &Params, opts: &PushOptions) -> Result<SafePush, BasinError> {
+    check_model(kind)?;
+    opts.check()?;
+    let stable = match sweep::evaluate(kind, p, None) {
+        Ok((cell, _)) => cell.verdict == Some(Verdict::AsymptoticallyStable),
+        Err(_) => false,
+    };
+    if !stable {
+        return Ok(SafePush::unstable());
+    }
+    safe_push_simulated(kind, p, opts)
+}
+
+/// [`safe_push`] without the linear pre-check (every point is simulated).
+pub fn safe_push_simulated(
+    kind: ModelKind,
+    p: &Params,
+    opts: &PushOptions,
+) -> Result<SafePush, BasinError> {
+    check_model(kind)?;
+    opts.check()?;
+    let cap = opts.cap();
+    let k_max = opts.coarse;
+    let coarse = |k: usize| cap * k as f64 / k_max as f64;
+    let mut sims = 0u32;
+    let mut failures = 0u32;
+    let mut run = |s: f64| -> Result<PushOutcome, BasinError> {
+        let o = push(kind, p, opts, s)?;
+        sims += 1;
+        if matches!(o, PushOutcome::Failed { .. }) {
+            failures += 1;
+        }
+        Ok(o)
+    };
+    // 1. upward scan
+    let mut lo = 0.0;
+    let mut first_fall: Option<(usize, f64)> = None;
+    for k in 1..=k_max {
+        let s = coarse(k);
+        let o = run(s)?;
+        if let PushOutcome::Fell { t } | PushOutcome::Failed { t } = o {
+            first_fall = Some((k, t));
+            break;
+        }
+        lo = s;
+    }
+    let Some((k_fall, t_fall)) = first_fall else {
+        return Ok(SafePush {
+            status: PushStatus::AboveCap,
+            safe: cap,
+            fall: f64::NAN,
+            fall_time: f64::NAN,
+            survivor_above: None,
+            simulations: sims,
+            failures,
+        });
+    };
+    // 2. bisection in (lo, hi]
+    let mut hi = coarse(k_fall);
+    let mut hi_t = t_fall;
+    for _ in 0..opts.refine {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        match run(mid)? {
+            PushOutcome::Survived { .. } => lo = mid,
+            PushOutcome::Fell { t } | PushOutcome::Failed { t } => {
+                hi = mid;
+                hi_t = t;
+            }
+        }
+    }
+    // 3. monotonicity above the first fall
+    let mut survivor_above = None;
+    for k in k_fall + 1..=k_max {
+        let s = coarse(k);
+        if !run(s)?.is_fall() {
+            survivor_above = Some(s);
+            break;
+        }
+    }
+    Ok(SafePush {
+        status: PushStatus::Bracketed,
+        safe: lo,
+        fall: hi,
+        fall_time: hi_t,
+        survivor_above,
+        simulations: sims,
+        failures,
+    })
+}
+
+/// What to map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BasinSpec {
+    /// The model (pd or delayed-pd).
+    pub model: ModelKind,
+    /// The parameters that are not varied.
+    pub base: Params,
+    /// Horizontal axis (index i, fastest).
+    pub x: SweepAxis,
+    /// Vertical axis (index j).
+    pub y: SweepAxis,
+    /// The search at each point.
+    pub push: PushOptions,
+    /// Largest number of points allowed ([`DEFAULT_MAX_POINTS`]).
+    pub max_points: usize,
+    /// Worker threads; `None`: rayon's global pool (all cores, or `RAYON_NUM_THREADS`).
+    /// The result does not depend on it.
+    pub threads: Option<usize>,
+}
+
+impl BasinSpec {
+    /// A map with the default search and limits; the axes must differ.
+    pub fn new(
+        model: ModelKind,
+        base: Params,
+        x: SweepAxis,
+        y: SweepAxis,
+    ) -> Result<Self, BasinError> {
+        check_model(model)?;
+        if x.key.trim_start_matches("initial.") == y.key.trim_start_matches("initial.") {
+            return Err(SweepError::SameKey { key: x.key }.into());
+        }
+        Ok(BasinSpec {
+            model,
+            base,
+            x,
+            y,
+            push: PushOptions::default(),
+            max_points: DEFAULT_MAX_POINTS,
+            threads: None,
+        })
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.x.points.saturating_mul(self.y.points)
+    }
+
+    /// Never true for checked axes.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Validated parameters at (i, j).
+    pub fn params_at(&self, i: usize, j: usize) -> Result<Params, BasinError> {
+        let s = sweep::SweepSpec {
+            model: self.model,
+            base: self.base,
+            x: self.x.clone(),
+            y: self.y.clone(),
+            max_bytes: usize::MAX,
+        };
+        Ok(s.params_at(i, j)?)
+    }
+
+    /// Check everything that can be checked before any simulation: the options, the size,
+    /// the keys (an initial condition cannot be an axis: the push sets it) and every
+    /// grid point's parameters.
+    pub fn check(&self) -> Result<(), BasinError> {
+        self.push.check()?;
+        let points = self.x.points as u128 * self.y.points as u128;
+        if points > self.max_points as u128 {
+            return Err(BasinError::TooLarge {
+                nx: self.x.points,
+                ny: self.y.points,
+                points,
+                limit: self.max_points,
+            });
+        }
+        for a in [&self.x, &self.y] {
+            if a.key.starts_with("initial.") || Params::default().get(&a.key).is_none() {
+                return Err(BasinError::BadOption {
+                    field: "axis",
+                    value: a.key.clone(),
+                    allowed: format!(
+                        "an axis must be a parameter, not an initial condition (the push sets \
+                         those); one of {}",
+                        crate::params::KEYS.join(", ")
+                    ),
+                });
+            }
+        }
+        for j in 0..self.y.points {
+            for i in 0..self.x.points {
+                self.params_at(i, j)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One point of a map.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BasinCell {
+    /// The safe push.
+    pub push: SafePush,
+    /// Linear verdict of straight-line motion (`None`: undecided).
+    pub verdict: Option<Verdict>,
+    /// Spectral abscissa [1/s] (NaN when undecided).
+    pub abscissa: f64,
+    /// The neutral coefficient d̃ = α_V θ_a D/s_t (3.4.14).
+    pub d_tilde: f64,
+    /// |d̃| ≥ 1: the difference operator is unstable (essentially unstable point).
+    pub neutral_unstable: bool,
+}
+
+/// A finished map: cells row-major, `cells[j * nx + i]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BasinMap {
+    /// What was mapped.
+    pub spec: BasinSpec,
+    /// One cell per point.
+    pub cells: Vec<BasinCell>,
+    /// Warnings (|d̃| ≥ 1 inside the ranges, non-monotone points, solver failures, caps).
+    pub warnings: Vec<String>,
+}
+
+impl BasinMap {
+    /// The cell at (i, j).
+    pub fn cell(&self, i: usize, j: usize) -> &BasinCell {
+        &self.cells[j * self.spec.x.points + i]
+    }
+    /// Simulations run in total.
+    pub fn simulations(&self) -> u64 {
+        self.cells.iter().map(|c| c.push.simulations as u64).sum()
+    }
+    /// Points of each status, in the order linearly-unstable, bracketed, above-cap.
+    pub fn status_counts(&self) -> [(PushStatus, usize); 3] {
+        let n = |s| self.cells.iter().filter(|c| c.push.status == s).count();
+        [
+            (
+                PushStatus::LinearlyUnstable,
+                n(PushStatus::LinearlyUnstable),
+            ),
+            (PushStatus::Bracketed, n(PushStatus::Bracketed)),
+            (PushStatus::AboveCap, n(PushStatus::AboveCap)),
+        ]
+    }
+}
+
+/// Progress callback: `(points done, points in total)`, called after each point from the
+/// thread that finished it.
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
+fn cell_at(spec: &BasinSpec, i: usize, j: usize) -> Result<BasinCell, BasinError> {
+    let p = spec.params_at(i, j)?;
+    let (verdict, abscissa) = match sweep::evaluate(spec.model, &p, None) {
+        Ok((c, _)) => (c.verdict, c.abscissa),
+        Err(_) => (None, f64::NAN),
+    };
+    let d_tilde = Groups::new(&p).d_tilde.unwrap_or(f64::NAN);
+    let push = if verdict == Some(Verdict::AsymptoticallyStable) {
+        safe_push_simulated(spec.model, &p, &spec.push)?
+    } else {
+        SafePush::unstable()
+    };
+    Ok(BasinCell {
+        push,
+        verdict,
+        abscissa,
+        d_tilde,
+        neutral_unstable: d_tilde.abs() >= 1.0,
+    })
+}
+
+/// Compute a safe-perturbation map. See the [module documentation](self).
+pub fn basin_map(spec: &BasinSpec, progress: Progress<'_>) -> Result<BasinMap, BasinError> {
+    check_model(spec.model)?;
+    spec.check()?;
+    let n = spec.len();
+    let nx = spec.x.points;
+    let done = AtomicUsize::new(0);
+    let work = |idx: usize| -> Result<BasinCell, BasinError> {
+        let c = cell_at(spec, idx % nx, idx / nx);
+        progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
+        c
+    };
+    let results: Vec<Result<BasinCell, BasinError>> = run_indexed(n, spec.threads, &work)?;
+    let mut cells = Vec::with_capacity(n);
+    for r in results {
+        cells.push(r?);
+    }
+    let warnings = map_warnings(spec, &cells);
+    Ok(BasinMap {
+        spec: spec.clone(),
+        cells,
+        warnings,
+    })
+}
+
+/// `f(0..n)` in order, in parallel when the feature is on (on a pool of `threads` if
+/// given). Results are placed by index, so the order of completion does not matter.
+fn run_indexed<T: Send>(
+    n: usize,
+    threads: Option<usize>,
+    f: &(dyn Fn(usize) -> T + Sync),
+) -> Result<Vec<T>, BasinError> {
+    if threads == Some(0) {
+        return Err(BasinError::BadOption {
+            field: "threads",
+            value: "0".into(),
+            allowed: "at least 1 thread".into(),
+        });
+    }
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        let go = || (0..n).into_par_iter().with_max_len(1).map(f).collect();
+        match threads {
+            None => Ok(go()),
+            Some(t) => {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(t)
+                    .build()
+                    .map_err(|e| BasinError::BadOption {
+                        field: "threads",
+                        value: t.to_string(),
+                        allowed: format!("cannot start the thread pool: {e}"),
+                    })?;
+                Ok(pool.install(go))
+            }
+        }
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        let _ = threads;
+        Ok((0..n).map(f).collect())
+    }
+}
+
+fn map_warnings(spec: &BasinSpec, cells: &[BasinCell]) -> Vec<String> {
+    let mut w = Vec::new();
+    let neutral = cells.iter().filter(|c| c.neutral_unstable).count();
+    if neutral > 0 {
+        w.push(format!(
+            "{neutral} of {} points have |d̃| ≥ 1 (the neutral difference operator is \
+             unstable; marked neutral_unstable, safe push 0)",
+            cells.len()
+        ));
+    }
+    let nonmono: Vec<usize> = (0..cells.len())
+        .filter(|&k| cells[k].push.survivor_above.is_some())
+        .collect();
+    if let Some(&k) = nonmono.first() {
+        let (i, j) = (k % spec.x.points, k / spec.x.points);
+        w.push(format!(
+            "{} points are not monotone: a push above the first fall was survived (first at \
+             {} = {}, {} = {}: fell at {:.4}, survived {:.4}); their safe push is the one \
+             below the first fall",
+            nonmono.len(),
+            spec.x.key,
+            spec.x.value(i),
+            spec.y.key,
+            spec.y.value(j),
+            cells[k].push.fall,
+            cells[k].push.survivor_above.unwrap_or(f64::NAN)
+        ));
+    }
+    let failures: u32 = cells.iter().map(|c| c.push.failures).sum();
+    if failures > 0 {
+        w.push(format!(
+            "{failures} simulations were stopped by the integrator (counted as falls)"
+        ));
+    }
+    let capped = cells
+        .iter()
+        .filter(|c| c.push.status == PushStatus::AboveCap)
+        .count();
+    if capped > 0 {
+        w.push(format!(
+            "{capped} points survived the largest push tried ({} = {}): their safe push is at \
+             least that (status above-cap)",
+            spec.push.perturbation.name(),
+            spec.push.cap()
+        ));
+    }
+    let undecided = cells.iter().filter(|c| c.verdict.is_none()).count();
+    if undecided > 0 {
+        w.push(format!(
+            "{undecided} points have no linear verdict (root finder failed or singular); \
+             they were given safe push 0"
+        ));
+    }
+    w
+}
