@@ -242,3 +242,46 @@ fn crossing_frequencies_match_thesis_formula() {
     // b = r·d̃ + p̃/r in dimensionless form times α_g (check of the mapping itself).
     assert!((b / ag - (r * d_t + p_t / r)).abs() < 1e-12);
 }
+
+/// Wide parameter ranges (|c| up to 0.99, τ up to 10): the certified rightmost root is never
+/// left of any root the eigenvalue spectrum finds, and "no finite root" only happens when
+/// the spectrum's rightmost root hugs the chain asymptote.
+#[test]
+fn wide_range_rightmost_never_misses() {
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut rnd = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut ps = Pseudospectral::new(PseudospectralOptions {
+        nodes: 64,
+        ..Default::default()
+    })
+    .unwrap();
+    for _ in 0..150 {
+        let c = -0.99 + 1.98 * rnd();
+        let b = -5.0 + 30.0 * rnd();
+        let k = -10.0 + 60.0 * rnd();
+        let g = -5.0 + 25.0 * rnd();
+        let tau = 0.001 + 10.0 * rnd() * rnd();
+        let d = QuasiPolynomial::second_order(c, b, k, g, tau).unwrap();
+        let s = ps.spectrum_quasi(&d).unwrap();
+        let top = s.rightmost().unwrap().value;
+        let fast = rightmost_root(&d, None).unwrap();
+        let tol = 1e-8 * (1.0 + top.norm());
+        match fast.root {
+            Some(r) => assert!(
+                r.value.re >= top.re - tol,
+                "{d:?}: {} left of {top}",
+                r.value
+            ),
+            None => {
+                let floor = s.chain.asymptote + 1e-4 * (s.chain.asymptote.abs() + 1.0 / tau);
+                assert!(top.re <= floor + tol, "{d:?}: none, but spectrum has {top}");
+            }
+        }
+        assert!(fast.abscissa >= top.re - tol);
+    }
+}

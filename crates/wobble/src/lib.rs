@@ -22,6 +22,7 @@ pub mod groups;
 pub mod linear;
 pub mod mechanics;
 pub mod model;
+pub mod orbits;
 pub mod nonlinear;
 pub mod params;
 pub mod simulate;
