@@ -174,7 +174,11 @@ pub(crate) fn monodromy(
         }
     }
     let mut mu = eigenvalues(&mjj, nj).ok_or(FloquetFailure::Eigen)?;
-    mu.sort_by(|x, y| y.norm().partial_cmp(&x.norm()).unwrap_or(std::cmp::Ordering::Equal));
+    mu.sort_by(|x, y| {
+        y.norm()
+            .partial_cmp(&x.norm())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
     Ok(RawFloquet {
         multipliers: mu,
         neutral_max,

@@ -131,7 +131,9 @@ mod tests {
             assert!((r - [1.0, 2.0, 3.0][i]).abs() < 1e-14);
         }
         let ev = eigenvalues(&[0.0, -1.0, 1.0, 0.0], 2).unwrap();
-        assert!(ev.iter().all(|z| (z.norm() - 1.0).abs() < 1e-14 && z.re.abs() < 1e-14));
+        assert!(ev
+            .iter()
+            .all(|z| (z.norm() - 1.0).abs() < 1e-14 && z.re.abs() < 1e-14));
         assert!(Lu::new(vec![1.0, 2.0, 2.0, 4.0], 2).is_none());
     }
 }

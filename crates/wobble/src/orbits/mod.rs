@@ -127,8 +127,10 @@ pub enum OrbitError {
         detail: String,
     },
     /// Newton's method did not converge for a single orbit.
-    #[error("the orbit did not converge: {detail} after {iterations} Newton iterations \
-             (collocation residual {residual:e})")]
+    #[error(
+        "the orbit did not converge: {detail} after {iterations} Newton iterations \
+             (collocation residual {residual:e})"
+    )]
     NoConvergence {
         detail: String,
         iterations: usize,
@@ -243,7 +245,11 @@ impl Default for OrbitOptions {
     }
 }
 
-fn invalid(field: &'static str, value: impl std::fmt::Display, allowed: &'static str) -> OrbitError {
+fn invalid(
+    field: &'static str,
+    value: impl std::fmt::Display,
+    allowed: &'static str,
+) -> OrbitError {
     OrbitError::InvalidOption {
         field,
         value: value.to_string(),
@@ -255,16 +261,28 @@ impl OrbitOptions {
     /// Check every setting.
     pub fn validate(&self) -> Result<(), OrbitError> {
         if !(15..=1025).contains(&self.nodes) || self.nodes % 2 == 0 {
-            return Err(invalid("nodes", self.nodes, "an odd number of nodes in 15..=1025"));
+            return Err(invalid(
+                "nodes",
+                self.nodes,
+                "an odd number of nodes in 15..=1025",
+            ));
         }
         if !(4..=400).contains(&self.floquet_intervals) {
-            return Err(invalid("floquet_intervals", self.floquet_intervals, "4..=400"));
+            return Err(invalid(
+                "floquet_intervals",
+                self.floquet_intervals,
+                "4..=400",
+            ));
         }
         if !(2..=8).contains(&self.floquet_degree) {
             return Err(invalid("floquet_degree", self.floquet_degree, "2..=8"));
         }
         if !(self.newton_tol >= 1e-14 && self.newton_tol <= 1e-4) {
-            return Err(invalid("newton_tol", self.newton_tol, "a tolerance in [1e-14, 1e-4]"));
+            return Err(invalid(
+                "newton_tol",
+                self.newton_tol,
+                "a tolerance in [1e-14, 1e-4]",
+            ));
         }
         if !(1..=100).contains(&self.max_newton) {
             return Err(invalid("max_newton", self.max_newton, "1..=100"));
@@ -496,7 +514,15 @@ impl Orbit {
                 dxdt: &mut [f64],
             ) -> Result<(), RhsError> {
                 self.0
-                    .rhs(t, x, Some(Lag { x: x_tau, dx: dx_tau }), dxdt)
+                    .rhs(
+                        t,
+                        x,
+                        Some(Lag {
+                            x: x_tau,
+                            dx: dx_tau,
+                        }),
+                        dxdt,
+                    )
                     .map_err(|e| RhsError::new(e.to_string()))
             }
         }
@@ -692,7 +718,11 @@ pub fn solve_orbit(
         source,
     })?;
     if guess.len() < 4 || guess.iter().any(|v| !v.is_finite()) {
-        return Err(invalid("guess", guess.len(), "at least 4 finite samples of φ over a period"));
+        return Err(invalid(
+            "guess",
+            guess.len(),
+            "at least 4 finite samples of φ over a period",
+        ));
     }
     if !(period.is_finite() && period > params.tau) {
         return Err(invalid("period", period, "a finite period guess > τ"));
@@ -862,7 +892,11 @@ fn neutral_ranges(base: &Params, param: ContinuationParam, lo: f64, hi: f64) -> 
         d_tilde_of(&p)
     };
     if param == ContinuationParam::P {
-        return if at(lo).abs() >= 1.0 { vec![(lo, hi)] } else { vec![] };
+        return if at(lo).abs() >= 1.0 {
+            vec![(lo, hi)]
+        } else {
+            vec![]
+        };
     }
     // d̃ = k v: |d̃| ≥ 1 ⇔ |v| ≥ 1/|k|
     let k = at(1.0);
@@ -890,7 +924,11 @@ pub fn hopf_points(
     scan: usize,
 ) -> Result<HopfScan, OrbitError> {
     if !(from.is_finite() && to.is_finite() && from != to) {
-        return Err(invalid("from/to", format!("{from}..{to}"), "two different finite values"));
+        return Err(invalid(
+            "from/to",
+            format!("{from}..{to}"),
+            "two different finite values",
+        ));
     }
     if !(3..=10_000).contains(&scan) {
         return Err(invalid("scan", scan, "3..=10000 samples"));
@@ -1124,7 +1162,11 @@ impl ContinuationOptions {
             return Err(invalid("max_points", self.max_points, "1..=100000"));
         }
         if !(self.max_period_factor.is_finite() && self.max_period_factor > 1.0) {
-            return Err(invalid("max_period_factor", self.max_period_factor, "a factor > 1"));
+            return Err(invalid(
+                "max_period_factor",
+                self.max_period_factor,
+                "a factor > 1",
+            ));
         }
         Ok(())
     }
@@ -1169,7 +1211,11 @@ pub enum Stop {
     /// max |φ| reached π/2: the orbit passes through a fall.
     Fall { value: f64, amplitude: f64 },
     /// Newton failed even at the smallest step.
-    NewtonFailed { value: f64, step: f64, detail: String },
+    NewtonFailed {
+        value: f64,
+        step: f64,
+        detail: String,
+    },
     /// The multipliers could not be computed.
     MultipliersFailed { value: f64, detail: String },
     /// |d̃| ≥ 1 reached: the neutral difference operator is unstable beyond.
@@ -1184,7 +1230,10 @@ impl std::fmt::Display for Stop {
             Stop::LeftRange { value } => write!(f, "left the requested range after {value:.6}"),
             Stop::MaxPoints { value } => write!(f, "point limit reached at {value:.6}"),
             Stop::PeriodBlowUp { value, period } => {
-                write!(f, "period blows up (T = {period:.4} s) at {value:.6}: orbit lost")
+                write!(
+                    f,
+                    "period blows up (T = {period:.4} s) at {value:.6}: orbit lost"
+                )
             }
             Stop::Fall { value, amplitude } => write!(
                 f,
@@ -1208,7 +1257,10 @@ impl std::fmt::Display for Stop {
                 d_tilde.abs()
             ),
             Stop::BackToEquilibrium { value } => {
-                write!(f, "amplitude back to zero at {value:.6} (another Hopf point)")
+                write!(
+                    f,
+                    "amplitude back to zero at {value:.6} (another Hopf point)"
+                )
             }
         }
     }
