@@ -1,5 +1,6 @@
 //! Linear neutral delay equations `x′(t) = A x(t) + B x(t−τ) + C x′(t−τ)`.
 
+use crate::chain::NeutralChain;
 use crate::dense;
 use crate::error::{check_delay, check_finite, Result, SpectrumError};
 use faer::Mat;
@@ -63,6 +64,12 @@ impl NeutralDde {
     /// Delay `τ`.
     pub fn tau(&self) -> f64 {
         self.tau
+    }
+
+    /// The neutral chain of `det(I − C e^{−λτ})`: asymptote `ln ρ(C)/τ` and the
+    /// stability flag `ρ(C) < 1` of the difference operator.
+    pub fn chain(&self) -> NeutralChain {
+        NeutralChain::matrix(&self.c, self.n, self.tau)
     }
 
     /// `A` (row-major).

@@ -212,7 +212,7 @@ impl Pseudospectral {
             let (det, step) = dde.newton_step(l);
             (det.norm() / dde.scale(l), step)
         });
-        Ok(self.finish(roots, NeutralChain::matrix(dde.c(), dde.dim(), dde.tau())))
+        Ok(self.finish(roots, dde.chain()))
     }
 
     /// Characteristic roots of a scalar quasi-polynomial, via its companion-form system,
@@ -230,7 +230,7 @@ impl Pseudospectral {
             };
             (v.norm() / d.scale(l), step)
         });
-        Ok(self.finish(roots, NeutralChain::scalar(d.neutral_ratio(), d.tau())))
+        Ok(self.finish(roots, d.chain()))
     }
 
     fn finish(&self, roots: Vec<Root>, chain: NeutralChain) -> Spectrum {

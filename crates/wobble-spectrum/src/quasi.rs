@@ -1,5 +1,6 @@
 //! Scalar quasi-polynomials `D(λ) = P(λ) + Q(λ) e^{−λτ}` with real polynomials, deg Q ≤ deg P.
 
+use crate::chain::NeutralChain;
 use crate::error::{check_delay, check_finite, Result, SpectrumError};
 use crate::neutral::NeutralDde;
 use crate::poly::{horner, horner_d, Poly};
@@ -64,6 +65,11 @@ impl QuasiPolynomial {
     /// The difference operator is `1 + (q_n/p_n) e^{−λτ}`.
     pub fn neutral_ratio(&self) -> f64 {
         self.q.coeff(self.p.degree()) / self.p.leading()
+    }
+
+    /// The neutral chain of the difference operator `1 + (q_n/p_n) e^{−λτ}`.
+    pub fn chain(&self) -> NeutralChain {
+        NeutralChain::scalar(self.neutral_ratio(), self.tau)
     }
 
     /// `D(λ)`.

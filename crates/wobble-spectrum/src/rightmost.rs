@@ -82,7 +82,7 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
         return Err(SpectrumError::UnstableDifferenceOperator { ratio });
     }
     let tau = d.tau();
-    let chain = NeutralChain::scalar(ratio, tau);
+    let chain = d.chain();
     let (unstable, freqs0) = count_detail(d)?;
     let done = |root: Root| Rightmost {
         root: Some(root),

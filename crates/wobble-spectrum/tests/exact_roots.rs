@@ -172,10 +172,12 @@ fn unstable_difference_operator_is_flagged() {
         Err(SpectrumError::UnstableDifferenceOperator { .. })
     ));
     assert!(rightmost_root(&d, None).is_err());
+    assert!(!d.chain().difference_operator_stable && (d.chain().ratio - 1.2).abs() < 1e-15);
     // Matrix C with spectral radius 1.25 (eigenvalues 1.25, −0.5).
     let c = Mat::from_fn(2, 2, |i, j| [[0.25, 0.75], [1.0, 0.5]][i][j]);
     let z = Mat::<f64>::zeros(2, 2);
     let dde = NeutralDde::new(z.clone(), z, c, 2.0).unwrap();
+    assert_eq!(dde.chain().ratio, ps(8).spectrum(&dde).unwrap().chain.ratio);
     let s = ps(8).spectrum(&dde).unwrap();
     assert!((s.chain.ratio - 1.25).abs() < 1e-13);
     assert!((s.chain.asymptote - 1.25f64.ln() / 2.0).abs() < 1e-13);
