@@ -1,7 +1,7 @@
 //! Tables and figures A.1–E.4: every case simulated, with the stated outcome beside our
 //! linear verdict and our simulated outcome.
 
-use super::report::{fmt_num, Comparison, Section, Table};
+use super::report::{fmt_num, fmt_param, Comparison, Section, Table};
 use super::Ctx;
 use crate::commands::simulate::write_outputs;
 use anyhow::Result;
@@ -24,7 +24,7 @@ fn param_table(c: &Case) -> Table {
     let mut row: Vec<String> = Vec::new();
     let mut push = |h: &str, v: f64| {
         header.push(h.into());
-        row.push(fmt_num(v));
+        row.push(fmt_param(v));
     };
     if matches!(c.model, ModelKind::Pd | ModelKind::DelayedPd) {
         push("P [N m]", p.P);

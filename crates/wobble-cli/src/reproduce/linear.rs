@@ -1,6 +1,6 @@
 //! Parameter tables and the closed-form critical values the thesis prints.
 
-use super::report::{fmt_num, Comparison, Section, Table};
+use super::report::{fmt_num, fmt_param, Comparison, Section, Table};
 use super::Ctx;
 use anyhow::Result;
 use wobble::cases;
@@ -23,11 +23,11 @@ pub fn parameter_tables(_ctx: &Ctx) -> Result<Vec<Section>> {
                 "κ [°]".into(),
             ],
             rows: vec![vec![
-                fmt_num(p.h),
-                fmt_num(p.m),
-                fmt_num(p.g),
-                fmt_num(p.l),
-                fmt_num(p.kappa_deg),
+                fmt_param(p.h),
+                fmt_param(p.m),
+                fmt_param(p.g),
+                fmt_param(p.l),
+                fmt_param(p.kappa_deg),
             ]],
         }),
         comparisons: vec![Comparison::number(
@@ -56,7 +56,7 @@ pub fn parameter_tables(_ctx: &Ctx) -> Result<Vec<Section>> {
         ],
         table: Some(Table {
             header: vec!["s_t [N m]".into(), "a [m]".into(), "τ [s]".into()],
-            rows: vec![vec![fmt_num(c.params.s_t), fmt_num(c.params.a), fmt_num(c.params.tau)]],
+            rows: vec![vec![fmt_param(c.params.s_t), fmt_param(c.params.a), fmt_param(c.params.tau)]],
         }),
         ..Default::default()
     };

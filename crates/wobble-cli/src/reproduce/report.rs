@@ -25,6 +25,11 @@ impl Val {
     }
 }
 
+/// A parameter as the thesis prints it: the shortest decimal that round-trips.
+pub fn fmt_param(x: f64) -> String {
+    format!("{x}")
+}
+
 /// Six significant digits, like the thesis's printed values.
 pub fn fmt_num(x: f64) -> String {
     if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
@@ -248,7 +253,7 @@ impl Report {
 
 const CSS: &str = "body{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\
 h1{font-size:1.6em}h2{border-bottom:2px solid #0072B2;padding-bottom:.2em;margin-top:2em}h3{font-size:1.1em}\
-.meta{color:#555}nav ul{columns:3;font-size:.9em}nav ul ul{columns:1}\
+.meta{color:#555}nav p{font-size:.9em;margin:.3em 0}\
 table{border-collapse:collapse;margin:.8em 0;font-size:.9em}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left}\
 th{background:#f2f2f2}.ok{color:#007a4d;font-weight:bold}.no{color:#c0392b;font-weight:bold}\
 figure{margin:1em 0}figure img{max-width:100%;border:1px solid #eee}.data-links{font-size:.85em;color:#555}";
