@@ -3,6 +3,7 @@
 //! The binary parses arguments, calls the library, and renders or writes the results;
 //! no numerics live here.
 
+mod charts;
 mod commands;
 mod figures;
 mod input;
@@ -29,6 +30,8 @@ enum Command {
     Stability(commands::stability::Args),
     /// Integrate a model (ODE or neutral DDE) and write the trajectory and the panels.
     Simulate(commands::simulate::Args),
+    /// Stability charts: every chart of the thesis by name, or any two-parameter sweep.
+    Chart(commands::chart::Args),
     /// Regenerate every table and figure of the thesis with our numbers beside the printed
     /// ones, into an HTML report (default folder `report/`).
     Reproduce(reproduce::Args),
@@ -40,6 +43,7 @@ fn main() -> ExitCode {
         Command::Params(a) => commands::params::run(a),
         Command::Stability(a) => commands::stability::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
+        Command::Chart(a) => commands::chart::run(a),
         Command::Reproduce(a) => reproduce::run(a),
     };
     match result {

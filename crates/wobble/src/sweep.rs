@@ -799,3 +799,13 @@ pub fn gains_to_dimensional(p: &Params, p_tilde: f64, d_tilde: f64) -> (f64, f64
         d_tilde * p.s_t / (g.alpha_V * g.theta_a),
     )
 }
+
+/// The number of crossing frequencies ω̃ > 0 of the dimensionless characteristic function
+/// at (p̃, d̃, r): the positive solutions of |P(iω̃)| = |Q(iω̃)| found by
+/// [`wobble_spectrum::crossing_frequencies`], independently of the sign table 3.1 and
+/// (3.4.19). `None` if the polynomial solve fails.
+pub fn crossing_count(p_tilde: f64, d_tilde: f64, r: f64) -> Option<usize> {
+    let (c, b, k, g) = dimensionless_coefficients(p_tilde, d_tilde, r);
+    let d = QuasiPolynomial::second_order(c, b, k, g, 1.0).ok()?;
+    wobble_spectrum::crossing_frequencies(&d).ok().map(|w| w.len())
+}

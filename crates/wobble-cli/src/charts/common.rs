@@ -1,0 +1,412 @@
+//! Types and helpers shared by the figure builders.
+#![allow(non_snake_case)]
+
+use anyhow::{Context, Result};
+use wobble::linear::critical::{hopf_curve, s_t_c_at};
+use wobble::sweep::{self, gains_to_dimensional, SweepGrid, SweepSpec};
+use wobble::{Groups, ModelKind, Params};
+use wobble_plot::{Color, Dash, Figure, Grid, LegendPos, Line, Panel, RefLine, Region};
+
+/// Progress of a chart: (stage, points done, points in the stage).
+pub type ChartProgress<'a> = &'a (dyn Fn(&str, usize, usize) + Sync);
+
+/// A sweep grid with the file stem it is written under.
+#[derive(Debug, Clone)]
+pub struct NamedGrid {
+    /// File stem (`fig3.11_V1`): written as `STEM.csv` and `STEM.json`.
+    pub name: String,
+    /// What the grid is.
+    pub caption: String,
+    /// The grid.
+    pub grid: SweepGrid,
+}
+
+/// A table of numbers (closed-form curves, closed-form maps), written as CSV.
+#[derive(Debug, Clone, Default)]
+pub struct Table {
+    /// File stem.
+    pub name: String,
+    /// Column names.
+    pub header: Vec<String>,
+    /// Rows.
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// One number of ours next to the thesis's (or the closed form's).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Compared {
+    /// What is compared, with the equation or figure.
+    pub quantity: String,
+    /// Our value (from the sweep or the closed form).
+    pub ours: f64,
+    /// The reference: the thesis's printed number or the closed form.
+    pub reference: f64,
+    /// Where the reference comes from (`thesis (3.4.29)`, `closed form (2.1.47b)`).
+    pub source: String,
+}
+
+impl Compared {
+    pub fn new(q: impl Into<String>, ours: f64, reference: f64, source: impl Into<String>) -> Self {
+        Self {
+            quantity: q.into(),
+            ours,
+            reference,
+            source: source.into(),
+        }
+    }
+}
+
+/// Everything a figure builder produces.
+#[derive(Debug, Clone)]
+pub struct ChartOutput {
+    /// File stem of the figure (`fig3.11`).
+    pub name: String,
+    /// One-line description.
+    pub caption: String,
+    /// The figure.
+    pub figure: Figure,
+    /// Sweeps behind the shaded domains.
+    pub grids: Vec<NamedGrid>,
+    /// Closed-form curves and maps.
+    pub tables: Vec<Table>,
+    /// Numbers to compare with the thesis.
+    pub compared: Vec<Compared>,
+}
+
+/// Axis label of a parameter key, in the thesis's symbols and units.
+pub fn axis_label(key: &str) -> String {
+    match key {
+        "h" => "h (m)".into(),
+        "m" => "m (kg)".into(),
+        "g" => "g (m/s^2)".into(),
+        "l" => "l (m)".into(),
+        "kappa_deg" => "κ (°)".into(),
+        "a" => "a (m)".into(),
+        "s_t" => "s_t (N m)".into(),
+        "V" => "V (m/s)".into(),
+        "P" => "P (N m)".into(),
+        "D" => "D (N m s)".into(),
+        "tau" => "τ (s)".into(),
+        "sigma" | "initial.sigma" => "σ(0) (rad/s)".into(),
+        "phi" | "initial.phi" => "φ(0) (rad)".into(),
+        "psi" | "initial.psi" => "ψ(0) (rad)".into(),
+        "rho" | "initial.rho" => "ρ(0) (m/s)".into(),
+        "X" | "initial.X" => "X(0) (m)".into(),
+        "Y" | "initial.Y" => "Y(0) (m)".into(),
+        other => other.to_string(),
+    }
+}
+
+/// Grey for the stable domain.
+pub const STABLE: Color = Color::STABLE_GREY;
+/// Red of (3.3.13a).
+pub const RED: Color = Color::hex(0xC0392B);
+/// Blue of (3.3.13b).
+pub const BLUE: Color = Color::BLUE;
+
+/// Run one sweep, reporting progress under `stage`.
+pub fn run(stage: &str, spec: &SweepSpec, progress: ChartProgress<'_>) -> Result<SweepGrid> {
+    sweep::sweep(spec, &|d, t| progress(stage, d, t)).with_context(|| stage.to_string())
+}
+
+/// The stable cells of a sweep as a plot grid, with the node range mapped to `x`, `y`
+/// (for dimensionless axes; the maps are linear).
+pub fn stable_grid(g: &SweepGrid, x: (f64, f64), y: (f64, f64)) -> Grid<bool> {
+    Grid {
+        x,
+        y,
+        nx: g.nx(),
+        ny: g.ny(),
+        values: g.stable_mask(),
+    }
+}
+
+/// The stable cells on the sweep's own axes.
+pub fn stable_grid_own(g: &SweepGrid) -> Grid<bool> {
+    stable_grid(
+        g,
+        (g.spec.x.min, g.spec.x.max),
+        (g.spec.y.min, g.spec.y.max),
+    )
+}
+
+/// The grey stable region with its legend label.
+pub fn stable_region(grid: &Grid<bool>, label: &str) -> Region {
+    Region::from_bool(grid, STABLE, Some(label))
+}
+
+/// A polyline split where it leaves a box (with a margin), so that nothing is drawn far
+/// off the chart and the line breaks cleanly at the border.
+pub fn clip_polyline(
+    pts: &[(f64, f64)],
+    x: (f64, f64),
+    y: (f64, f64),
+    margin: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let (mx, my) = (margin * (x.1 - x.0), margin * (y.1 - y.0));
+    let inside =
+        |p: &(f64, f64)| p.0 >= x.0 - mx && p.0 <= x.1 + mx && p.1 >= y.0 - my && p.1 <= y.1 + my;
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    let mut last_in = false;
+    for (k, p) in pts.iter().enumerate() {
+        let now_in = inside(p);
+        let prev_in = k > 0 && inside(&pts[k - 1]);
+        let next_in = k + 1 < pts.len() && inside(&pts[k + 1]);
+        if now_in || prev_in || next_in {
+            if !last_in && !xs.is_empty() {
+                xs.push(f64::NAN);
+                ys.push(f64::NAN);
+            }
+            xs.push(p.0);
+            ys.push(p.1);
+            last_in = true;
+        } else {
+            last_in = false;
+        }
+    }
+    (xs, ys)
+}
+
+/// The Hopf curve (3.4.24) in the p̃–d̃ plane for ω̃τ̃ ∈ [kπ, (k+1)π) (branch k), sampled
+/// finely, with the end points of the branch.
+pub fn hopf_branch(r: f64, tau_tilde: f64, k: usize, samples: usize) -> Vec<(f64, f64)> {
+    let (w0, w1) = (
+        k as f64 * std::f64::consts::PI / tau_tilde,
+        (k + 1) as f64 * std::f64::consts::PI / tau_tilde,
+    );
+    (0..=samples)
+        .map(|s| {
+            let t = s as f64 / samples as f64;
+            let w = (w0 + t * (w1 - w0)).max(1e-6);
+            hopf_curve(r, tau_tilde, w)
+        })
+        .collect()
+}
+
+/// The same branch in the P–D plane of `p`.
+pub fn hopf_branch_dimensional(p: &Params, k: usize, samples: usize) -> Vec<(f64, f64)> {
+    let g = Groups::new(p);
+    let r = g.r.unwrap_or(f64::NAN);
+    hopf_branch(r, g.tau_tilde, k, samples)
+        .into_iter()
+        .map(|(pt, dt)| gains_to_dimensional(p, pt, dt))
+        .collect()
+}
+
+/// Colours of Hopf branches k = 0, 1, 2, ….
+pub fn branch_color(k: usize) -> Color {
+    [
+        Color::VERMILLION,
+        Color::BLUE,
+        Color::GREEN,
+        Color::PURPLE,
+        Color::ORANGE,
+        Color::SKY_BLUE,
+    ][k % 6]
+}
+
+/// For row `j` of a sweep, the extent [first, last] of stable x values, if any.
+pub fn stable_extent_in_row(g: &SweepGrid, j: usize) -> Option<(f64, f64)> {
+    let xs: Vec<f64> = (0..g.nx())
+        .filter(|&i| g.cell(i, j).is_stable())
+        .map(|i| g.spec.x.value(i))
+        .collect();
+    Some((*xs.first()?, *xs.last()?))
+}
+
+/// The row of a sweep with the most stable cells.
+pub fn widest_stable_row(g: &SweepGrid) -> Option<usize> {
+    (0..g.ny())
+        .map(|j| (j, (0..g.nx()).filter(|&i| g.cell(i, j).is_stable()).count()))
+        .filter(|(_, n)| *n > 0)
+        .max_by_key(|(j, n)| (*n, usize::MAX - *j))
+        .map(|(j, _)| j)
+}
+
+/// The x at which the Hopf branch 0 (in the P–D plane) crosses the horizontal line
+/// D = `d` farthest to the right; NaN if it does not.
+pub fn hopf_p_at_d(p: &Params, d: f64) -> f64 {
+    let pts = hopf_branch_dimensional(p, 0, 20_000);
+    let mut best = f64::NAN;
+    for w in pts.windows(2) {
+        let ((p0, d0), (p1, d1)) = (w[0], w[1]);
+        if (d0 - d) * (d1 - d) <= 0.0 && d0 != d1 {
+            let x = p0 + (d - d0) / (d1 - d0) * (p1 - p0);
+            if best.is_nan() || x > best {
+                best = x;
+            }
+        }
+    }
+    best
+}
+
+/// Generic chart of any sweep.
+pub fn sweep_chart(spec: SweepSpec, progress: ChartProgress<'_>) -> Result<ChartOutput> {
+    let g = run("sweep", &spec, progress)?;
+    let (xk, yk) = (spec.x.key.as_str(), spec.y.key.as_str());
+    let region = count_region(&g);
+    let xr = (spec.x.min, spec.x.max);
+    let yr = (spec.y.min, spec.y.max);
+    let mut panel = Panel::new()
+        .x_label(axis_label(xk))
+        .y_label(axis_label(yk))
+        .x_range(xr.0, xr.1)
+        .y_range(yr.0, yr.1)
+        .legend(LegendPos::Outside)
+        .region(region);
+    let mut compared = Vec::new();
+    let p = spec.base;
+    // overlays for the planes the thesis charts
+    match (spec.model, xk, yk) {
+        (ModelKind::SelfBalancing | ModelKind::ConstantSpeed | ModelKind::Rigid, "V", "s_t") => {
+            let v: Vec<f64> = (0..=400)
+                .map(|k| xr.0 + (xr.1 - xr.0) * k as f64 / 400.0)
+                .collect();
+            let s: Vec<f64> = v.iter().map(|&v| s_t_c_at(&p, v)).collect();
+            let (xs, ys) = clip_polyline(&v.into_iter().zip(s).collect::<Vec<_>>(), xr, yr, 0.02);
+            panel = panel.line(
+                Line::new(xs, ys)
+                    .color(Color::BLACK)
+                    .width(2.5)
+                    .label("s_t,c(V) (2.1.47a)"),
+            );
+        }
+        (ModelKind::DelayedPd, "P", "D") | (ModelKind::DelayedPd, "D", "P") => {
+            let swap = xk == "D";
+            let (psn, d1) = gains_to_dimensional(&p, 1.0, 1.0);
+            if psn.is_finite() && d1.is_finite() {
+                let sn = if swap {
+                    RefLine::horizontal(psn)
+                } else {
+                    RefLine::vertical(psn)
+                };
+                panel = panel.ref_line(
+                    sn.color(Color::BLACK)
+                        .dash(Dash::Solid)
+                        .label("SN: P = P_SN (3.4.11)"),
+                );
+                for (k, dd) in [d1, -d1].into_iter().enumerate() {
+                    let l = if swap {
+                        RefLine::vertical(dd)
+                    } else {
+                        RefLine::horizontal(dd)
+                    };
+                    let l = l.color(Color::GREY).dash(Dash::Dotted);
+                    panel = panel.ref_line(if k == 0 { l.label("|d̃| = 1") } else { l });
+                }
+                for k in 0..4 {
+                    let pts: Vec<(f64, f64)> = hopf_branch_dimensional(&p, k, 4000)
+                        .into_iter()
+                        .map(|(a, b)| if swap { (b, a) } else { (a, b) })
+                        .collect();
+                    let (xs, ys) = clip_polyline(&pts, xr, yr, 0.02);
+                    if xs.is_empty() {
+                        continue;
+                    }
+                    panel = panel.line(
+                        Line::new(xs, ys)
+                            .color(branch_color(k))
+                            .width(2.0)
+                            .label(format!("Hopf (3.4.24), k = {k}")),
+                    );
+                }
+                compared.push(Compared::new(
+                    "P_SN (3.4.11) [N m]",
+                    psn,
+                    wobble::linear::critical::P_c(&p).unwrap_or(f64::NAN),
+                    "closed form (3.3.14)",
+                ));
+            }
+        }
+        _ => {}
+    }
+    let fig = Figure::single(panel).size(1300, 800).title(format!(
+        "{} model: stability in the {}–{} plane",
+        spec.model.name(),
+        xk,
+        yk
+    ));
+    let name = format!("sweep_{}_{}_{}", spec.model.name(), xk, yk);
+    Ok(ChartOutput {
+        caption: format!(
+            "sweep of the {} model over {xk} and {yk}",
+            spec.model.name()
+        ),
+        figure: fig,
+        grids: vec![NamedGrid {
+            name: name.clone(),
+            caption: "the sweep".into(),
+            grid: g,
+        }],
+        tables: Vec::new(),
+        compared,
+        name,
+    })
+}
+
+/// Stable cells grey, unstable ones by their number of unstable roots (light to dark),
+/// essentially unstable or undecided cells hatched-light; only categories that occur.
+pub fn count_region(g: &SweepGrid) -> Region {
+    let grid = g.map_counts();
+    let used: std::collections::BTreeSet<u32> = grid.values.iter().copied().collect();
+    let max = used
+        .iter()
+        .copied()
+        .filter(|&n| n != u32::MAX)
+        .max()
+        .unwrap_or(0);
+    let mut r = Region::new(grid);
+    if used.contains(&0) {
+        r = r.category(0, Some(STABLE), Some("stable (root count)"));
+    }
+    for n in 1..=max {
+        if used.contains(&n) {
+            let t = if max <= 1 {
+                0.5
+            } else {
+                (n - 1) as f64 / (max - 1) as f64
+            };
+            let c = Color::hex(0xFCE4D6).lerp(Color::hex(0xD9822B), t);
+            let label = format!("{n} unstable root{}", if n == 1 { "" } else { "s" });
+            r = r.category(n, Some(c), Some(&label));
+        }
+    }
+    if used.contains(&u32::MAX) {
+        r = r.category(
+            u32::MAX,
+            Some(Color::hex(0xD6E4F0)),
+            Some("|d̃| ≥ 1 (essentially unstable) or undecided"),
+        );
+    }
+    r
+}
+
+/// Counts of unstable roots as a plot grid (u32::MAX: undefined).
+pub trait CountGrid {
+    fn map_counts(&self) -> Grid<u32>;
+}
+
+impl CountGrid for SweepGrid {
+    fn map_counts(&self) -> Grid<u32> {
+        Grid {
+            x: (self.spec.x.min, self.spec.x.max),
+            y: (self.spec.y.min, self.spec.y.max),
+            nx: self.nx(),
+            ny: self.ny(),
+            values: self
+                .cells
+                .iter()
+                .map(|c| {
+                    if c.is_stable() {
+                        0
+                    } else {
+                        match c.unstable {
+                            Some(0) | None => u32::MAX,
+                            Some(n) => n,
+                        }
+                    }
+                })
+                .collect(),
+        }
+    }
+}

@@ -1,0 +1,910 @@
+//! Figs. 3.6–3.11: the PD skater with reflex delay.
+#![allow(non_snake_case)]
+
+use super::common::*;
+use anyhow::Result;
+use wobble::linear::critical::{
+    existence_margin, hopf_start, omega_squared, s_t_tilde_c, tau_c, v_star, TAU_TILDE_C,
+};
+use wobble::sweep::{
+    crossing_count, gains_to_dimensional, gains_to_dimensionless, map_grid, stable_gains_exist,
+    SweepAxis, SweepGrid, SweepSpec,
+};
+use wobble::{cases, Groups, ModelKind, Params};
+use wobble_plot::{
+    Annotation, Color, Contour, Dash, Figure, Grid, HAlign, LegendPos, Line, Marker, Panel,
+    RefLine, Region, Scatter, VAlign,
+};
+
+fn table_3_2() -> Result<Params> {
+    Ok(cases::get("table-3.2")?.params)
+}
+
+fn lin(a: f64, b: f64, k: usize, n: usize) -> f64 {
+    a + (b - a) * k as f64 / (n - 1).max(1) as f64
+}
+
+/// Fig. 3.6: the number of positive ω̃² of (3.4.17)–(3.4.19) in the p̃²–d̃² plane.
+pub fn fig3_6(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
+    let n = n.clamp(50, 600);
+    let (x0, x1, y0, y1) = (0.0, 2.0, 0.0, 2.0);
+    let mut fig = Figure::new(1, 3)
+        .size(2400, 850)
+        .title("Fig. 3.6: number of positive solutions ω̃² of (3.4.17) (Table 3.1)");
+    let mut compared = Vec::new();
+    let mut tables = Vec::new();
+    for (idx, r2) in [0.1f64, 0.25, 5.0].into_iter().enumerate() {
+        let r = r2.sqrt();
+        let stage = format!("fig3.6 r² = {r2}");
+        let vals = map_grid(
+            n,
+            n,
+            |i, j| {
+                let (pt, dt) = (lin(x0, x1, i, n).sqrt(), lin(y0, y1, j, n).sqrt());
+                let table = omega_squared(pt, dt, r).positive.len() as u32;
+                let counted = crossing_count(pt, dt, r).map_or(u32::MAX, |c| c as u32);
+                (table, counted)
+            },
+            &|d, t| progress(&stage, d, t),
+        );
+        let agree = vals.iter().filter(|(a, b)| a == b).count() as f64 / vals.len() as f64;
+        compared.push(Compared::new(
+            format!("r² = {r2}: fraction of cells where Table 3.1/(3.4.19) and |P(iω)| = |Q(iω)| (crossing_frequencies) give the same count"),
+            agree,
+            1.0,
+            "independent count",
+        ));
+        let counts: Vec<u32> = vals.iter().map(|v| v.0).collect();
+        let grid = Grid::new((x0, x1), (y0, y1), n, n, counts.clone())?;
+        let region = Region::new(grid)
+            .category(0, None, Some("0 solutions"))
+            .category(1, Some(Color::hex(0xC6DBEF)), Some("1 solution"))
+            .category(2, Some(Color::hex(0x6BAED6)), Some("2 solutions"));
+        // discriminant o₁² − 4 o₀ o₂
+        let disc = Grid::from_fn((x0, x1), (y0, y1), n, n, |x, y| {
+            omega_squared(x.sqrt(), y.sqrt(), r).discriminant
+        });
+        let o1: Vec<(f64, f64)> = (0..=200)
+            .map(|k| {
+                let x = lin(x0, x1, k, 201);
+                (x, (2.0 - x / r2) / r2)
+            })
+            .collect();
+        let (ox, oy) = clip_polyline(&o1, (x0, x1), (y0, y1), 0.0);
+        let mut panel = Panel::new()
+            .x_label("p̃^2")
+            .y_label("d̃^2")
+            .x_range(x0, x1)
+            .y_range(y0, y1)
+            .legend(if idx == 0 {
+                LegendPos::TopRight
+            } else {
+                LegendPos::None
+            })
+            .title(format!("r^2 = {r2}"))
+            .region(region)
+            .ref_line(
+                RefLine::vertical(1.0)
+                    .color(Color::BLACK)
+                    .dash(Dash::Solid)
+                    .width(2.0)
+                    .label("o_0 = 0 (p̃^2 = 1)"),
+            )
+            .ref_line(
+                RefLine::horizontal(1.0)
+                    .color(Color::BLACK)
+                    .dash(Dash::Dashed)
+                    .width(2.0)
+                    .label("o_2 = 0 (d̃^2 = 1)"),
+            )
+            .line(
+                Line::new(ox, oy)
+                    .color(Color::VERMILLION)
+                    .dash(Dash::DashDot)
+                    .width(2.0)
+                    .label("o_1 = 0"),
+            )
+            .contour(
+                Contour::new(disc, vec![0.0])
+                    .color(Color::PURPLE)
+                    .width(2.5)
+                    .label("o_1^2 − 4 o_0 o_2 = 0"),
+            );
+        // domain numerals of Table 3.1
+        let mut label_at = |dom: u8, txt: &str| {
+            let (mut sx, mut sy, mut c) = (0.0, 0.0, 0usize);
+            for j in 0..n {
+                for i in 0..n {
+                    let (x, y) = (lin(x0, x1, i, n), lin(y0, y1, j, n));
+                    let o = omega_squared(x.sqrt(), y.sqrt(), r);
+                    if o.table_3_1_domain == Some(dom) && counts[j * n + i] > 0 {
+                        sx += x;
+                        sy += y;
+                        c += 1;
+                    }
+                }
+            }
+            if c > 0 {
+                panel = std::mem::take(&mut panel).annotate(
+                    Annotation::new(sx / c as f64, sy / c as f64, txt)
+                        .size(1.4)
+                        .color(Color::BLACK),
+                );
+            }
+        };
+        label_at(1, "I");
+        label_at(2, "II");
+        label_at(3, "III");
+        fig = fig.panel(panel);
+        tables.push(Table {
+            name: format!("fig3.6_r2_{r2}"),
+            header: vec![
+                "p_tilde_sq".into(),
+                "d_tilde_sq".into(),
+                "solutions".into(),
+                "crossing_frequencies".into(),
+            ],
+            rows: (0..n * n)
+                .step_by(1)
+                .map(|k| {
+                    let (i, j) = (k % n, k / n);
+                    vec![
+                        lin(x0, x1, i, n),
+                        lin(y0, y1, j, n),
+                        vals[k].0 as f64,
+                        vals[k].1 as f64,
+                    ]
+                })
+                .collect(),
+        });
+    }
+    Ok(ChartOutput {
+        name: "fig3.6".into(),
+        caption: super::FIGURES[4].1.into(),
+        figure: fig,
+        grids: Vec::new(),
+        tables,
+        compared,
+    })
+}
+
+/// A P–D sweep of the delayed skater over a box given in dimensionless gains.
+fn delayed_sweep(
+    p: &Params,
+    pt: (f64, f64),
+    dt: (f64, f64),
+    n: usize,
+    stage: &str,
+    progress: ChartProgress<'_>,
+) -> Result<SweepGrid> {
+    let (P0, D0) = gains_to_dimensional(p, pt.0, dt.0);
+    let (P1, D1) = gains_to_dimensional(p, pt.1, dt.1);
+    let spec = SweepSpec::new(
+        ModelKind::DelayedPd,
+        *p,
+        SweepAxis::new("P", P0.min(P1), P0.max(P1), n)?,
+        SweepAxis::new("D", D0.min(D1), D0.max(D1), n)?,
+    )?;
+    run(stage, &spec, progress)
+}
+
+/// The sweep's grid in dimensionless axes.
+fn dimensionless_grid(p: &Params, g: &SweepGrid) -> Grid<bool> {
+    let (a, b) = gains_to_dimensionless(p, g.spec.x.min, g.spec.y.min);
+    let (c, d) = gains_to_dimensionless(p, g.spec.x.max, g.spec.y.max);
+    stable_grid(g, (a, c), (b, d))
+}
+
+/// Fig. 3.7: the structure of the delayed chart for r = 2, τ̃ = 1.
+pub fn fig3_7(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
+    // Table 3.2 at V = V* with a chosen so that r = r_min = 2, and τ so that τ̃ = 1
+    let mut p = table_3_2()?;
+    p.V = v_star(&p);
+    let r0 = Groups::new(&p).r.unwrap_or(f64::NAN);
+    p.a *= r0 / 2.0;
+    p.tau = 1.0 / Groups::new(&p).alpha_g;
+    let g0 = Groups::new(&p);
+    let (r, tt) = (g0.r.unwrap_or(f64::NAN), g0.tau_tilde);
+    let (x0, x1, y0, y1) = (-8.0, 12.0, -1.6, 1.6);
+    let g = delayed_sweep(&p, (x0, x1), (y0, y1), n, "fig3.7", progress)?;
+    let mut panel = Panel::new()
+        .x_label("p̃")
+        .y_label("d̃")
+        .x_range(x0, x1)
+        .y_range(y0, y1)
+        .legend(LegendPos::Outside)
+        .region(stable_region(
+            &dimensionless_grid(&p, &g),
+            "stable (root counting)",
+        ))
+        .ref_line(
+            RefLine::vertical(1.0)
+                .color(Color::BLACK)
+                .dash(Dash::Solid)
+                .width(2.5)
+                .label("SN: p̃ = 1 (3.4.11)"),
+        )
+        .ref_line(
+            RefLine::horizontal(1.0)
+                .color(Color::GREY)
+                .dash(Dash::Dotted)
+                .width(1.5)
+                .label("|d̃| = 1 (difference operator)"),
+        )
+        .ref_line(
+            RefLine::horizontal(-1.0)
+                .color(Color::GREY)
+                .dash(Dash::Dotted)
+                .width(1.5),
+        );
+    let mut rows = Vec::new();
+    for k in 0..6 {
+        let pts = hopf_branch(r, tt, k, 3000);
+        for (a, b) in &pts {
+            rows.push(vec![k as f64, *a, *b]);
+        }
+        let (xs, ys) = clip_polyline(&pts, (x0, x1), (y0, y1), 0.01);
+        if xs.is_empty() {
+            continue;
+        }
+        panel = panel.line(
+            Line::new(xs, ys)
+                .color(branch_color(k))
+                .width(2.2)
+                .label(format!("Hopf (3.4.24), ω̃τ̃ ∈ [{k}π, {}π)", k + 1)),
+        );
+    }
+    // the asymptote (3.4.26) p̃ = r ω̃ sin ω̃τ̃, d̃ = −cos ω̃τ̃ (on the ellipse (3.4.27))
+    let asym: Vec<(f64, f64)> = (1..=6000)
+        .map(|s| {
+            let w = 6.0 * std::f64::consts::PI / tt * s as f64 / 6000.0;
+            (r * w * (w * tt).sin(), -(w * tt).cos())
+        })
+        .collect();
+    let (ax, ay) = clip_polyline(&asym, (x0, x1), (y0, y1), 0.01);
+    panel = panel.line(
+        Line::new(ax, ay)
+            .color(Color::BLACK)
+            .dash(Dash::Dashed)
+            .width(1.2)
+            .label("asymptote: p̃^2/(r^2ω̃^2) + d̃^2 = 1 (3.4.27)"),
+    );
+    let (_, d_h0) = hopf_start(r, tt);
+    panel = panel.scatter(
+        Scatter::new(vec![(1.0, d_h0)])
+            .marker(Marker::FilledCircle)
+            .size(9.0)
+            .color(Color::BLACK)
+            .label("start (1, (rτ̃ − 1)/r^2) (3.4.25)"),
+    );
+    // sweep vs closed form: the stable cells next to the SN line
+    let mut compared = vec![
+        Compared::new("r", r, 2.0, "chosen"),
+        Compared::new("τ̃", tt, 1.0, "chosen"),
+    ];
+    let i_first = (0..g.nx()).find(|&i| (0..g.ny()).any(|j| g.cell(i, j).is_stable()));
+    if let Some(i) = i_first {
+        let (pt, _) = gains_to_dimensionless(&p, g.spec.x.value(i), 0.0);
+        compared.push(Compared::new(
+            "leftmost stable p̃ in the sweep",
+            pt,
+            1.0,
+            "SN line (3.4.11)",
+        ));
+        let ds: Vec<f64> = (0..g.ny())
+            .filter(|&j| g.cell(i, j).is_stable())
+            .map(|j| gains_to_dimensionless(&p, 0.0, g.spec.y.value(j)).1)
+            .collect();
+        let mid = 0.5 * (ds[0] + ds[ds.len() - 1]);
+        compared.push(Compared::new(
+            format!("mid d̃ of the stable cells at p̃ = {pt:.4} (sweep)"),
+            mid,
+            d_h0,
+            "Hopf start d̃_H,0 (3.4.25)",
+        ));
+    }
+    let fig = Figure::single(panel.title(format!("r = {r:.3}, τ̃ = {tt:.3}")))
+        .size(1700, 900)
+        .title("Fig. 3.7: structure of the stability chart of the delayed PD skater");
+    Ok(ChartOutput {
+        name: "fig3.7".into(),
+        caption: super::FIGURES[5].1.into(),
+        figure: fig,
+        grids: vec![NamedGrid {
+            name: "fig3.7_grid".into(),
+            caption: format!("delayed PD model over P and D, r = {r:.4}, τ̃ = {tt:.4}"),
+            grid: g,
+        }],
+        tables: vec![Table {
+            name: "fig3.7_hopf".into(),
+            header: vec!["branch".into(), "p_tilde".into(), "d_tilde".into()],
+            rows,
+        }],
+        compared,
+    })
+}
+
+/// Fig. 3.8: (a) where (3.4.28) holds in the (r, τ̃) plane against where root counting
+/// finds stable gains; (b) r against α_V for α_st = 0.2, α_g = 3, θ_a = ±0.5, θ_h = 3.
+pub fn fig3_8(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
+    let nr = (n / 2).clamp(40, 400) & !1; // even: r = 0 is not a node
+    let nt = (n / 3).clamp(30, 300);
+    let (r0, r1, t0, t1) = (-4.0, 4.0, 0.02, 2.6);
+    let vals = map_grid(
+        nr,
+        nt,
+        |i, j| {
+            let (r, tt) = (lin(r0, r1, i, nr), lin(t0, t1, j, nt));
+            let formula = existence_margin(r, tt) > 0.0;
+            let counted = stable_gains_exist(r, tt, 24).is_some();
+            (formula as u32) | ((counted as u32) << 1)
+        },
+        &|d, t| progress("fig3.8 (r, τ̃) plane", d, t),
+    );
+    let grid = Grid::new((r0, r1), (t0, t1), nr, nt, vals.clone())?;
+    let region = Region::new(grid)
+        .category(
+            3,
+            Some(STABLE),
+            Some("(3.4.28) holds, root counting finds stable gains"),
+        )
+        .category(
+            1,
+            Some(Color::hex(0xF4A582)),
+            Some("(3.4.28) holds, no stable gains found"),
+        )
+        .category(
+            2,
+            Some(Color::hex(0x92C5DE)),
+            Some("root counting finds stable gains, (3.4.28) fails"),
+        );
+    // the zero set of (3.4.28): τ̃ = 1/r ± √(2 − 1/r²)
+    let mut up = Vec::new();
+    let mut lo = Vec::new();
+    for k in 0..=4000 {
+        let r = lin(r0, r1, k, 4001);
+        let q = 2.0 - 1.0 / (r * r);
+        if q >= 0.0 && r != 0.0 {
+            up.push((r, 1.0 / r + q.sqrt()));
+            lo.push((r, 1.0 / r - q.sqrt()));
+        } else {
+            up.push((f64::NAN, f64::NAN));
+            lo.push((f64::NAN, f64::NAN));
+        }
+    }
+    let (ux, uy) = clip_polyline(&up, (r0, r1), (t0, t1), 0.0);
+    let (lx, ly) = clip_polyline(&lo, (r0, r1), (t0, t1), 0.0);
+    let pa = Panel::new()
+        .x_label("r")
+        .y_label("τ̃")
+        .x_range(r0, r1)
+        .y_range(t0, t1)
+        .legend(LegendPos::Outside)
+        .title("(a) existence of a stable p̃–d̃ domain")
+        .region(region)
+        .line(
+            Line::new(ux, uy)
+                .color(Color::BLACK)
+                .width(2.2)
+                .label("(3.4.28) = 0"),
+        )
+        .line(Line::new(lx, ly).color(Color::BLACK).width(2.2))
+        .ref_line(
+            RefLine::horizontal(TAU_TILDE_C)
+                .color(Color::VERMILLION)
+                .dash(Dash::Dashed)
+                .width(2.0)
+                .label("τ̃_c = 2 (3.4.29)"),
+        )
+        .ref_line(
+            RefLine::vertical(1.0)
+                .color(Color::GREY)
+                .dash(Dash::Dotted)
+                .width(1.5)
+                .label("r = ±1"),
+        )
+        .ref_line(
+            RefLine::vertical(-1.0)
+                .color(Color::GREY)
+                .dash(Dash::Dotted)
+                .width(1.5),
+        );
+    // (b) r(α_V)
+    let (ast, ag, th) = (0.2f64, 3.0f64, 3.0f64);
+    let r_of = |av: f64, ta: f64| (ast * ast + av * av * th) / (ag * av * ta);
+    let (v0, v1) = (0.0, 2.0);
+    let mut pb = Panel::new()
+        .x_label("r")
+        .y_label("α_V (1/s)")
+        .x_range(r0, r1)
+        .y_range(v0, v1)
+        .legend(LegendPos::Outside)
+        .title("(b) r against α_V: α_st = 0.2 1/s, α_g = 3 1/s, θ_h = 3")
+        .ref_line(
+            RefLine::vertical(1.0)
+                .color(Color::GREY)
+                .dash(Dash::Dotted)
+                .width(1.5),
+        )
+        .ref_line(
+            RefLine::vertical(-1.0)
+                .color(Color::GREY)
+                .dash(Dash::Dotted)
+                .width(1.5),
+        );
+    let mut rmin_num = f64::INFINITY;
+    for (ta, col) in [(0.5, Color::BLUE), (-0.5, Color::VERMILLION)] {
+        let pts: Vec<(f64, f64)> = (1..=4000)
+            .map(|k| {
+                let av = v1 * k as f64 / 4000.0;
+                (r_of(av, ta), av)
+            })
+            .collect();
+        if ta > 0.0 {
+            rmin_num = pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        }
+        let (xs, ys) = clip_polyline(&pts, (r0, r1), (v0, v1), 0.0);
+        pb = pb.line(
+            Line::new(xs, ys)
+                .color(col)
+                .width(2.5)
+                .label(format!("θ_a = {ta}")),
+        );
+    }
+    let r_min = 2.0 * ast / ag * th.sqrt() / 0.5;
+    let av_star = ast / th.sqrt();
+    pb = pb
+        .scatter(
+            Scatter::new(vec![(r_min, av_star), (-r_min, av_star)])
+                .marker(Marker::FilledCircle)
+                .size(8.0)
+                .color(Color::BLACK)
+                .label("±r_min (3.4.30) at α_V* (3.4.32)"),
+        )
+        .annotate(
+            Annotation::new(r_min, av_star, format!("r_min = {r_min:.3}"))
+                .anchor(HAlign::Left, VAlign::Baseline)
+                .offset(10.0, -4.0)
+                .size(0.8),
+        );
+    // comparisons
+    let max_tt_counted = (0..nt)
+        .rev()
+        .find(|&j| (0..nr).any(|i| vals[j * nr + i] & 2 != 0))
+        .map_or(f64::NAN, |j| lin(t0, t1, j, nt));
+    let (mut agree, mut total, mut extra) = (0usize, 0usize, 0usize);
+    for j in 0..nt {
+        for i in 0..nr {
+            let (r, tt) = (lin(r0, r1, i, nr), lin(t0, t1, j, nt));
+            let v = vals[j * nr + i];
+            if r.abs() >= 1.0 && existence_margin(r, tt).abs() > 0.1 {
+                total += 1;
+                agree += ((v & 1 != 0) == (v & 2 != 0)) as usize;
+            }
+            if r > 0.0 && r < 1.0 && v == 2 {
+                extra += 1;
+            }
+        }
+    }
+    let t2 = table_3_2()?;
+    let compared = vec![
+        Compared::new("τ_c = 2/α_g, Table 2.1 [s]", tau_c(&t2), 0.588715, "thesis (3.4.29)"),
+        Compared::new("largest τ̃ on the grid where root counting finds stable gains", max_tt_counted, TAU_TILDE_C, "τ̃_c (3.4.29)"),
+        Compared::new("fraction of cells with |r| ≥ 1 (away from (3.4.28) = 0) where (3.4.28) and root counting agree", agree as f64 / total.max(1) as f64, 1.0, "(3.4.28)"),
+        Compared::new("cells with 0 < r < 1 where root counting finds stable gains though (3.4.28) fails", extra as f64, 0.0, "thesis: none (docs/ERRATA.md: there are)"),
+        Compared::new("r_min of panel (b), numerical minimum over α_V", rmin_num, r_min, "closed form (3.4.30)"),
+    ];
+    let fig = Figure::new(2, 1)
+        .panel(pa)
+        .panel(pb)
+        .size(1700, 1500)
+        .title("Fig. 3.8: critical time delay");
+    Ok(ChartOutput {
+        name: "fig3.8".into(),
+        caption: super::FIGURES[6].1.into(),
+        figure: fig,
+        grids: Vec::new(),
+        tables: vec![Table {
+            name: "fig3.8_r_tau".into(),
+            header: vec![
+                "r".into(),
+                "tau_tilde".into(),
+                "condition_3_4_28".into(),
+                "root_counting_stable_gains".into(),
+            ],
+            rows: (0..nr * nt)
+                .map(|k| {
+                    let (i, j) = (k % nr, k / nr);
+                    vec![
+                        lin(r0, r1, i, nr),
+                        lin(t0, t1, j, nt),
+                        (vals[k] & 1) as f64,
+                        ((vals[k] >> 1) & 1) as f64,
+                    ]
+                })
+                .collect(),
+        }],
+        compared,
+    })
+}
+
+/// The smallest r over all speeds, by golden-section search on ln α_V (independent of
+/// the closed form (3.4.30)).
+fn r_min_numeric(p: &Params) -> f64 {
+    let g = Groups::new(p);
+    let ta = g.theta_a;
+    if ta == 0.0 {
+        return f64::INFINITY;
+    }
+    let r = |lav: f64| {
+        let av = lav.exp();
+        (g.alpha_st.powi(2) + av * av * g.theta_h) / (g.alpha_g * av * ta.abs())
+    };
+    let (mut a, mut b) = ((1e-6f64).ln(), (1e4f64).ln());
+    let phi = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..200 {
+        let c = b - phi * (b - a);
+        let d = a + phi * (b - a);
+        if r(c) < r(d) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    r(0.5 * (a + b))
+}
+
+/// Fig. 3.9: s̃_t,c(a) of (3.4.31), against r_min > 1 found by minimising r over V.
+pub fn fig3_9(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
+    let base = table_3_2()?;
+    let l = base.l;
+    let n = n.clamp(50, 500);
+    let (a0, a1, s0, s1) = (0.0, l, 0.0, 200.0);
+    let vals = map_grid(
+        n,
+        n,
+        |i, j| {
+            let mut p = base;
+            p.a = lin(a0, a1, i, n);
+            p.s_t = lin(s0, s1, j, n);
+            p.s_t > 0.0 && r_min_numeric(&p) > 1.0
+        },
+        &|d, t| progress("fig3.9", d, t),
+    );
+    let grid = Grid::new((a0, a1), (s0, s1), n, n, vals.clone())?;
+    let curve: Vec<(f64, f64)> = (0..=400)
+        .map(|k| {
+            let mut p = base;
+            p.a = lin(a0, a1, k, 401);
+            (p.a, s_t_tilde_c(&p))
+        })
+        .collect();
+    let mut pl = base;
+    pl.a = l;
+    let max = s_t_tilde_c(&pl);
+    // the sweep's boundary in the last column (a = l)
+    let j = (0..n).find(|&j| vals[j * n + n - 1]).unwrap_or(n);
+    let s_boundary = if j > 0 && j < n {
+        0.5 * (lin(s0, s1, j - 1, n) + lin(s0, s1, j, n))
+    } else {
+        f64::NAN
+    };
+    let (cx, cy): (Vec<f64>, Vec<f64>) = curve.iter().copied().unzip();
+    let panel = Panel::new()
+        .x_label("a (m)")
+        .y_label("s_t (N m)")
+        .x_range(a0, a1)
+        .y_range(s0, s1)
+        .legend(LegendPos::TopLeft)
+        .region(stable_region(
+            &grid,
+            "r_min > 1 (r minimised over V numerically)",
+        ))
+        .line(
+            Line::new(cx, cy)
+                .color(Color::BLACK)
+                .width(3.0)
+                .label("s̃_t,c(a) = m g a^2 tan κ/(4 l) (3.4.31)"),
+        )
+        .scatter(
+            Scatter::new(vec![(l, max)])
+                .marker(Marker::FilledCircle)
+                .size(9.0)
+                .color(Color::VERMILLION)
+                .label("maximum at a = l"),
+        )
+        .annotate(
+            Annotation::new(l, max, format!("{max:.3} N m"))
+                .anchor(HAlign::Right, VAlign::Baseline)
+                .offset(-10.0, -8.0)
+                .size(0.9),
+        )
+        .scatter(
+            Scatter::new(vec![(base.a, base.s_t)])
+                .marker(Marker::Diamond)
+                .size(10.0)
+                .color(Color::BLUE)
+                .label("Table 3.2 (a = 0.05 m, s_t = 100 N m)"),
+        );
+    let fig = Figure::single(panel)
+        .size(1100, 800)
+        .title("Fig. 3.9: critical spring stiffness for a stable domain (Table 2.1)");
+    Ok(ChartOutput {
+        name: "fig3.9".into(),
+        caption: super::FIGURES[7].1.into(),
+        figure: fig,
+        grids: Vec::new(),
+        tables: vec![Table {
+            name: "fig3.9_s_t_tilde_c".into(),
+            header: vec!["a".into(), "s_t_tilde_c".into()],
+            rows: curve.iter().map(|(a, s)| vec![*a, *s]).collect(),
+        }],
+        compared: vec![
+            Compared::new("max s̃_t,c at a = l [N m]", max, 142.125, "thesis §3.4.2"),
+            Compared::new(
+                "s_t where r_min = 1 at a = l, from the grid [N m]",
+                s_boundary,
+                max,
+                "closed form (3.4.31)",
+            ),
+            Compared::new(
+                "s̃_t,c at a = 0.05 m (Table 3.2) [N m]",
+                s_t_tilde_c(&base),
+                base.m * base.g * base.a * base.a * base.tan_kappa() / (4.0 * base.l),
+                "closed form (3.4.31)",
+            ),
+        ],
+    })
+}
+
+/// The part of Hopf branch 0 right of the SN line (p̃ ≥ 1): the curved side of the
+/// D-shaped stable domain; and its p̃ and d̃ extents.
+type DShape = (Vec<(f64, f64)>, (f64, f64), (f64, f64));
+
+fn d_shape(r: f64, tt: f64) -> DShape {
+    let pts: Vec<(f64, f64)> = hopf_branch(r, tt, 0, 4000)
+        .into_iter()
+        .take_while(|(p, _)| *p >= 1.0 - 1e-9)
+        .collect();
+    let px = pts.iter().map(|p| p.0).fold(1.0, f64::max);
+    let dmin = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let dmax = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    (pts, (1.0, px), (dmin, dmax))
+}
+
+/// Figs. 3.10 (dimensionless p̃–d̃) and 3.11 (dimensional P–D) for several V.
+pub fn fig3_10_or_11(
+    dimensional: bool,
+    n: usize,
+    progress: ChartProgress<'_>,
+) -> Result<ChartOutput> {
+    let name = if dimensional { "fig3.11" } else { "fig3.10" };
+    let base = table_3_2()?;
+    let vstar = v_star(&base);
+    let speeds: Vec<f64> = if dimensional {
+        vec![0.5, 1.0, 1.5, 2.0, 3.0]
+    } else {
+        vec![0.25, vstar, 1.0, 2.0, 4.0]
+    };
+    let vname = |v: f64| {
+        if (v - vstar).abs() < 1e-12 {
+            format!("V* = {v:.3} m/s")
+        } else {
+            format!("V = {v} m/s")
+        }
+    };
+    let n = n.clamp(10, 1000);
+    // common dimensionless box (Fig. 3.10)
+    let mut common = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    let mut shapes = Vec::new();
+    for &v in &speeds {
+        let mut p = base;
+        p.V = v;
+        let g = Groups::new(&p);
+        let (r, tt) = (g.r.unwrap_or(f64::NAN), g.tau_tilde);
+        let (pts, (p0, p1), (d0, d1)) = d_shape(r, tt);
+        common = (
+            common.0.min(p0),
+            common.1.max(p1),
+            common.2.min(d0),
+            common.3.max(d1),
+        );
+        shapes.push((p, r, tt, pts, (p0, p1), (d0, d1)));
+    }
+    let pad = |lo: f64, hi: f64, f: f64| (lo - f * (hi - lo), hi + f * (hi - lo));
+    let (cx0, cx1) = pad(common.0, common.1, 0.12);
+    let (cy0, cy1) = pad(common.2.min(0.0), common.3, 0.08);
+    let mut panels = Vec::new();
+    let mut grids = Vec::new();
+    let mut compared = Vec::new();
+    let mut overlay = Panel::new().legend(LegendPos::TopRight);
+    let mut overlay_box = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (k, (p, r, tt, pts, (p0, p1), (d0, d1))) in shapes.iter().enumerate() {
+        let col = branch_color(k);
+        let stage = format!("{name} {}", vname(p.V));
+        // the sweep box in dimensionless gains
+        let (bx, by) = if dimensional {
+            (pad(*p0, *p1, 0.15), pad(*d0, *d1, 0.15))
+        } else {
+            ((cx0, cx1), (cy0, cy1))
+        };
+        let g = delayed_sweep(p, bx, by, n, &stage, progress)?;
+        let to_axes = |pt: f64, dt: f64| {
+            if dimensional {
+                gains_to_dimensional(p, pt, dt)
+            } else {
+                (pt, dt)
+            }
+        };
+        let (ax0, ay0) = to_axes(bx.0, by.0);
+        let (ax1, ay1) = to_axes(bx.1, by.1);
+        let sg = if dimensional {
+            stable_grid_own(&g)
+        } else {
+            dimensionless_grid(p, &g)
+        };
+        let curve: Vec<(f64, f64)> = pts.iter().map(|(a, b)| to_axes(*a, *b)).collect();
+        let (psn, _) = to_axes(1.0, 0.0);
+        let start = to_axes(1.0, hopf_start(*r, *tt).1);
+        let close = curve.last().copied().unwrap_or(start);
+        let (hx, hy) = clip_polyline(&curve, (ax0, ax1), (ay0, ay1), 0.0);
+        let panel = Panel::new()
+            .x_label(if dimensional { "P (N m)" } else { "p̃" })
+            .y_label(if dimensional { "D (N m s)" } else { "d̃" })
+            .x_range(ax0, ax1)
+            .y_range(ay0, ay1)
+            .legend(LegendPos::None)
+            .title(format!("{} (r = {r:.2}, τ̃ = {tt:.3})", vname(p.V)))
+            .region(stable_region(&sg, "stable (root counting)"))
+            .ref_line(
+                RefLine::vertical(psn)
+                    .color(Color::BLACK)
+                    .dash(Dash::Solid)
+                    .width(2.0),
+            )
+            .line(Line::new(hx, hy).color(col).width(2.5))
+            .scatter(
+                Scatter::new(vec![start])
+                    .marker(Marker::FilledCircle)
+                    .size(7.0)
+                    .color(Color::BLACK),
+            );
+        panels.push(panel);
+        // overlay: the D-shapes (SN segment + Hopf branch) of every speed
+        let mut outline = vec![close, start];
+        outline.extend(curve.iter().copied());
+        let (ox, oy): (Vec<f64>, Vec<f64>) = outline.iter().copied().unzip();
+        overlay_box = (
+            overlay_box.0.min(ax0),
+            overlay_box.1.max(ax1),
+            overlay_box.2.min(ay0),
+            overlay_box.3.max(ay1),
+        );
+        let shade = if dimensional {
+            true
+        } else {
+            (p.V - vstar).abs() < 1e-12
+        };
+        if shade {
+            let label = if dimensional {
+                "stable (root counting), every V"
+            } else {
+                "stable at V* (root counting)"
+            };
+            overlay = overlay.region(Region::from_bool(
+                &sg,
+                STABLE,
+                if k == 0 || !dimensional {
+                    Some(label)
+                } else {
+                    None
+                },
+            ));
+        }
+        overlay = overlay.line(
+            Line::new(ox, oy)
+                .color(col)
+                .width(2.5)
+                .label(format!("{}: SN + Hopf (3.4.24)", vname(p.V))),
+        );
+        // sweep against closed forms on the widest stable row
+        if let Some(j) = widest_stable_row(&g) {
+            let d_row = g.spec.y.value(j);
+            let (l, rgt) = stable_extent_in_row(&g, j).unwrap_or((f64::NAN, f64::NAN));
+            let psn_dim = gains_to_dimensional(p, 1.0, 0.0).0;
+            let hopf_right = hopf_p_at_d(p, d_row);
+            let unit = if dimensional { " [N m]" } else { "" };
+            let conv = |x: f64| if dimensional { x } else { x / psn_dim };
+            compared.push(Compared::new(
+                format!(
+                    "{}: left edge of the stable row D = {d_row:.3} N m s, {}{unit}",
+                    vname(p.V),
+                    if dimensional { "P" } else { "p̃" }
+                ),
+                conv(l),
+                conv(psn_dim),
+                "SN line (3.4.11)",
+            ));
+            compared.push(Compared::new(
+                format!(
+                    "{}: right edge of the stable row D = {d_row:.3} N m s, {}{unit}",
+                    vname(p.V),
+                    if dimensional { "P" } else { "p̃" }
+                ),
+                conv(rgt),
+                conv(hopf_right),
+                "Hopf curve (3.4.24)",
+            ));
+        }
+        grids.push(NamedGrid {
+            name: format!("{name}_V{:.3}", p.V),
+            caption: format!(
+                "delayed PD model over P and D at {} (Tables 2.1, 3.2)",
+                vname(p.V)
+            ),
+            grid: g,
+        });
+    }
+    let overlay = if dimensional {
+        overlay
+            .x_label("P (N m)")
+            .y_label("D (N m s)")
+            .x_range(0.0, overlay_box.1)
+            .y_range(0.0, overlay_box.3)
+            .title("all speeds (each domain bounded by its SN line and Hopf curve)")
+    } else {
+        overlay
+            .x_label("p̃")
+            .y_label("d̃")
+            .x_range(cx0, cx1)
+            .y_range(cy0, cy1)
+            .ref_line(
+                RefLine::vertical(1.0)
+                    .color(Color::BLACK)
+                    .dash(Dash::Solid)
+                    .width(2.0)
+                    .label("SN: p̃ = 1"),
+            )
+            .title("all speeds")
+    };
+    let mut fig = Figure::new(2, 3).size(2400, 1500).title(if dimensional {
+        "Fig. 3.11: stability charts of the delayed PD skater (Tables 2.1, 3.2: s_t = 100 N m, a = 0.05 m, τ = 0.294 s)"
+    } else {
+        "Fig. 3.10: dimensionless stability charts of the delayed PD skater (Tables 2.1, 3.2)"
+    });
+    fig = fig.panel(overlay);
+    for p in panels {
+        fig = fig.panel(p);
+    }
+    let t = table_3_2()?;
+    compared.push(Compared::new(
+        "τ_c = 2/α_g [s]",
+        tau_c(&t),
+        0.588715,
+        "thesis (3.4.29)",
+    ));
+    compared.push(Compared::new(
+        "V* [m/s]",
+        vstar,
+        (t.s_t * t.l / (t.m * t.h * t.tan_kappa())).sqrt(),
+        "(3.4.32) corrected = (3.3.15)",
+    ));
+    Ok(ChartOutput {
+        name: name.into(),
+        caption: super::FIGURES[if dimensional { 9 } else { 8 }].1.into(),
+        figure: fig,
+        grids,
+        tables: Vec::new(),
+        compared,
+    })
+}

@@ -1,0 +1,71 @@
+//! Figure builders for every stability chart of the thesis (Figs. 2.4, 3.3–3.11) and for
+//! any two-parameter sweep, with the data behind them and the numbers to compare with the
+//! thesis.
+//!
+//! [`build`] is the one entry point (also for `wobble reproduce`); [`write`] saves a
+//! [`ChartOutput`] (SVG, PNG, CSV grids with JSON metadata, curve tables, comparisons),
+//! every file atomically.
+//!
+//! In the delayed charts the stable (grey) domains come from root counting
+//! ([`wobble::sweep`]); the saddle-node line and the Hopf (D-) curves are only overlaid.
+
+mod common;
+mod delayed;
+mod output;
+mod pd;
+mod selfbal;
+
+#[allow(unused_imports)]
+pub use common::{axis_label, ChartOutput, ChartProgress, Compared, NamedGrid, Table};
+#[allow(unused_imports)]
+pub use output::{write, write_grid};
+
+use anyhow::{bail, Result};
+use wobble::sweep::SweepSpec;
+
+/// Every figure by name, with what it shows.
+pub const FIGURES: [(&str, &str); 10] = [
+    ("fig2.4", "stability chart of the totally self-balancing board: s_t–V plane with s_t,c(V) (2.1.47a)"),
+    ("fig3.3", "PD skater, all of (3.3.13) negative: P_c(V) for several s_t (3.3.14) and the a–D plane with the signs of (3.3.13)"),
+    ("fig3.4", "PD skater, all of (3.3.13) positive: P_c(V) for several s_t and the a–D plane"),
+    ("fig3.5", "PD skater: a–D charts over a 3 × 3 grid of P and V"),
+    ("fig3.6", "number of positive ω̃² solutions (Table 3.1) in the p̃²–d̃² plane, r² = 0.1, 0.25, 5"),
+    ("fig3.7", "structure of the delayed chart: SN line, Hopf curves (3.4.24) by branch, their start (3.4.25), asymptotic ellipse (3.4.27)"),
+    ("fig3.8", "where (3.4.28) holds in the (r, τ̃) plane against root counting; τ̃_c = 2; r against α_V"),
+    ("fig3.9", "critical spring stiffness s̃_t,c(a) (3.4.31), max 142.125 N m at a = l"),
+    ("fig3.10", "dimensionless p̃–d̃ stability charts of the delayed skater for several V (Tables 2.1, 3.2)"),
+    ("fig3.11", "dimensional P–D stability charts of the delayed skater for several V (Tables 2.1, 3.2)"),
+];
+
+/// Default points per axis of a chart's sweeps.
+pub const DEFAULT_RESOLUTION: usize = 300;
+
+/// Build the figure `name` (see [`FIGURES`]) with `resolution` points per sweep axis.
+pub fn build(name: &str, resolution: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
+    if resolution < 10 {
+        bail!("--resolution {resolution}: need at least 10 points per axis");
+    }
+    let n = resolution;
+    match name.to_ascii_lowercase().as_str() {
+        "fig2.4" => selfbal::fig2_4(n, progress),
+        "fig3.3" => pd::fig3_3_or_4(false, n, progress),
+        "fig3.4" => pd::fig3_3_or_4(true, n, progress),
+        "fig3.5" => pd::fig3_5(n, progress),
+        "fig3.6" => delayed::fig3_6(n, progress),
+        "fig3.7" => delayed::fig3_7(n, progress),
+        "fig3.8" => delayed::fig3_8(n, progress),
+        "fig3.9" => delayed::fig3_9(n, progress),
+        "fig3.10" => delayed::fig3_10_or_11(false, n, progress),
+        "fig3.11" => delayed::fig3_10_or_11(true, n, progress),
+        _ => bail!(
+            "unknown figure `{name}`; the figures are: {}",
+            FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
+        ),
+    }
+}
+
+/// A chart of any sweep: stable cells grey, other cells by their number of unstable roots,
+/// with the closed-form boundaries overlaid where the axes are ones the thesis charts.
+pub fn sweep_chart(spec: SweepSpec, progress: ChartProgress<'_>) -> Result<ChartOutput> {
+    common::sweep_chart(spec, progress)
+}

@@ -1,0 +1,222 @@
+//! Writing charts: figures, sweep grids (CSV + JSON metadata), tables and comparisons.
+//! Every file is written to a temporary file in the same folder and renamed into place,
+//! so a reader never sees a half-written file and a failure leaves none behind.
+//!
+//! Grids are CSV, streamed row by row (memory stays flat): one line per point,
+//! `x,y,verdict,abscissa,unstable`, x fastest. A 1000 × 1000 grid is ≈ 50 MB and takes
+//! well under a second to write; CSV is read by every tool (numpy, pandas, gnuplot, a
+//! spreadsheet) without a schema, which a binary format would need. Floats are written
+//! in Rust's shortest round-trip form, so the bytes are the same for the same grid.
+
+use super::common::{axis_label, ChartOutput, NamedGrid, Table};
+use anyhow::{Context, Result};
+use serde_json::{json, Value};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use wobble::sweep::{SweepGrid, VERSION};
+use wobble_plot::{save, Format};
+
+/// Write `path` through `fill` into a temporary file in the same folder, then rename.
+pub fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
+) -> Result<()> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = dir.join(format!(
+        ".{name}.tmp-{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let result = (|| -> std::io::Result<()> {
+        let f = File::create(&tmp)?;
+        let mut w = BufWriter::with_capacity(1 << 16, f);
+        fill(&mut w)?;
+        let f = w.into_inner().map_err(|e| e.into_error())?;
+        f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e).with_context(|| format!("cannot write {}", path.display()));
+    }
+    Ok(())
+}
+
+fn num(x: f64) -> Value {
+    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
+}
+
+fn fmt(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else if x.is_nan() {
+        String::new()
+    } else if x > 0.0 {
+        "inf".into()
+    } else {
+        "-inf".into()
+    }
+}
+
+/// Make the folder (and parents) and check that files can be created in it.
+pub fn prepare_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
+    let probe = dir.join(format!(".wobble-write-test-{}", std::process::id()));
+    File::create(&probe)
+        .with_context(|| format!("the output folder {} is not writable", dir.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// The CSV of a grid: header `X,Y,verdict,abscissa,unstable` with the parameter keys as
+/// `X`, `Y`; one line per point, x fastest.
+pub fn write_grid_csv(w: &mut impl Write, g: &SweepGrid) -> std::io::Result<()> {
+    writeln!(
+        w,
+        "{},{},verdict,abscissa,unstable",
+        g.spec.x.key, g.spec.y.key
+    )?;
+    let xs = g.spec.x.values();
+    for j in 0..g.ny() {
+        let y = fmt(g.spec.y.value(j));
+        for (i, x) in xs.iter().enumerate() {
+            let c = g.cell(i, j);
+            let n = c.unstable.map_or(String::new(), |n| n.to_string());
+            writeln!(
+                w,
+                "{},{y},{},{},{n}",
+                fmt(*x),
+                c.verdict_name(),
+                fmt(c.abscissa)
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The JSON metadata of a grid.
+pub fn grid_metadata(g: &SweepGrid, csv_name: &str, caption: &str) -> Value {
+    let axis = |a: &wobble::sweep::SweepAxis| {
+        json!({"key": a.key, "label": axis_label(&a.key), "min": num(a.min), "max": num(a.max),
+               "points": a.points, "step": num(a.step())})
+    };
+    let counts: serde_json::Map<String, Value> = g
+        .verdict_counts()
+        .into_iter()
+        .map(|(k, n)| (k.to_string(), n.into()))
+        .collect();
+    let method = if g.spec.model == wobble::ModelKind::DelayedPd {
+        "quasi-polynomial (3.4.8): unstable roots by the argument principle (count_unstable), \
+         spectral abscissa by the certified rightmost root (rightmost_root, warm-started along \
+         each row); |d̃| ≥ 1 essentially unstable with abscissa ln|d̃|/τ; τ = 0 as the PD model"
+    } else {
+        "roots of the characteristic polynomial det(λI − J) of the model's Jacobian"
+    };
+    json!({
+        "wobble_version": VERSION,
+        "caption": caption,
+        "csv": csv_name,
+        "model": g.spec.model.name(),
+        "x": axis(&g.spec.x),
+        "y": axis(&g.spec.y),
+        "points": g.cells.len(),
+        "order": "row-major: x varies fastest; line 2 + j·nx + i holds node (i, j)",
+        "columns": {
+            g.spec.x.key.clone(): "x value",
+            g.spec.y.key.clone(): "y value",
+            "verdict": "asymptotically-stable | marginally-stable | statically-unstable | dynamically-unstable | essentially-unstable | undecided",
+            "abscissa": "spectral abscissa sup Re λ [1/s] (empty when undecided)",
+            "unstable": "number of roots with Re λ > 0 (empty: a root on the imaginary axis, infinitely many, or undecided)"
+        },
+        "parameters": serde_json::to_value(g.spec.base).unwrap_or(Value::Null),
+        "swept": [g.spec.x.key, g.spec.y.key],
+        "verdict_counts": counts,
+        "method": method,
+    })
+}
+
+/// Write one grid as `DIR/STEM.csv` and `DIR/STEM.json`.
+pub fn write_grid(dir: &Path, ng: &NamedGrid) -> Result<Vec<PathBuf>> {
+    let csv = dir.join(format!("{}.csv", ng.name));
+    write_atomic_with(&csv, |w| write_grid_csv(w, &ng.grid))?;
+    let meta = grid_metadata(&ng.grid, &format!("{}.csv", ng.name), &ng.caption);
+    let js = dir.join(format!("{}.json", ng.name));
+    write_atomic_with(&js, |w| {
+        serde_json::to_writer_pretty(&mut *w, &meta)?;
+        writeln!(w)
+    })?;
+    Ok(vec![csv, js])
+}
+
+fn write_table(dir: &Path, t: &Table) -> Result<PathBuf> {
+    let path = dir.join(format!("{}.csv", t.name));
+    write_atomic_with(&path, |w| {
+        writeln!(w, "{}", t.header.join(","))?;
+        for row in &t.rows {
+            let cells: Vec<String> = row.iter().map(|x| fmt(*x)).collect();
+            writeln!(w, "{}", cells.join(","))?;
+        }
+        Ok(())
+    })?;
+    Ok(path)
+}
+
+/// Write everything of a chart into `dir`: `NAME.svg`, `NAME.png`, the grids, the tables
+/// and `NAME.json` (caption, files, comparisons). Returns the files written.
+pub fn write(out: &ChartOutput, dir: &Path) -> Result<Vec<PathBuf>> {
+    prepare_dir(dir)?;
+    let mut files = Vec::new();
+    for g in &out.grids {
+        files.extend(write_grid(dir, g)?);
+    }
+    for t in &out.tables {
+        files.push(write_table(dir, t)?);
+    }
+    files.extend(
+        save(&out.figure, dir.join(&out.name), Format::Both)
+            .with_context(|| format!("cannot save the figure {}", out.name))?,
+    );
+    let compared: Vec<Value> = out
+        .compared
+        .iter()
+        .map(|c| {
+            let rel = if c.reference != 0.0 {
+                (c.ours - c.reference) / c.reference.abs()
+            } else {
+                f64::NAN
+            };
+            json!({"quantity": c.quantity, "ours": num(c.ours), "reference": num(c.reference),
+                   "source": c.source, "relative_difference": num(rel)})
+        })
+        .collect();
+    let summary = dir.join(format!("{}.json", out.name));
+    let names: Vec<String> = files
+        .iter()
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    let doc = json!({
+        "figure": out.name,
+        "caption": out.caption,
+        "wobble_version": VERSION,
+        "files": names,
+        "compared": compared,
+    });
+    write_atomic_with(&summary, |w| {
+        serde_json::to_writer_pretty(&mut *w, &doc)?;
+        writeln!(w)
+    })?;
+    files.push(summary);
+    Ok(files)
+}

@@ -1,0 +1,152 @@
+//! `wobble chart`: every stability chart of the thesis by name (`wobble chart fig3.11`),
+//! or any two-parameter sweep (`wobble chart --model pd --x a:-0.39:0.39:400 --y D:-100:100:400`).
+//! Writes the figure (SVG + PNG), the grids (CSV + JSON metadata), the curve tables and a
+//! summary with the numbers to compare with the thesis, every file atomically.
+
+use crate::charts::{self, ChartOutput, DEFAULT_RESOLUTION, FIGURES};
+use crate::input::ParamArgs;
+use anyhow::{bail, Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use wobble::sweep::{SweepAxis, SweepSpec, DEFAULT_MAX_BYTES};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// A figure of the thesis: fig2.4, fig3.3, …, fig3.11 (see --list). Omit it and give
+    /// --x and --y for a sweep of your own.
+    pub name: Option<String>,
+    #[command(flatten)]
+    pub input: ParamArgs,
+    /// Horizontal axis of a custom sweep: KEY:MIN:MAX:POINTS, e.g. P:0:800:1000.
+    #[arg(long, value_name = "KEY:MIN:MAX:POINTS", allow_hyphen_values = true)]
+    pub x: Option<String>,
+    /// Vertical axis of a custom sweep: KEY:MIN:MAX:POINTS, e.g. D:-100:300:800.
+    #[arg(long, value_name = "KEY:MIN:MAX:POINTS", allow_hyphen_values = true)]
+    pub y: Option<String>,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    pub out: PathBuf,
+    /// Points per axis of a figure's sweeps (speed against detail).
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
+    pub resolution: usize,
+    /// List the figures and exit.
+    #[arg(long)]
+    pub list: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Half the available memory (from /proc/meminfo), at most the library's default limit.
+fn memory_limit() -> usize {
+    let avail = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
+        s.lines()
+            .find(|l| l.starts_with("MemAvailable:"))
+            .and_then(|l| l.split_whitespace().nth(1)?.parse::<usize>().ok())
+            .map(|kib| kib.saturating_mul(1024) / 2)
+    });
+    avail.map_or(DEFAULT_MAX_BYTES, |a| a.min(DEFAULT_MAX_BYTES))
+}
+
+struct Bar {
+    bar: ProgressBar,
+    stage: Mutex<String>,
+}
+
+impl Bar {
+    fn new(quiet: bool) -> Self {
+        let bar = if quiet || !std::io::stderr().is_terminal() {
+            ProgressBar::hidden()
+        } else {
+            let b = ProgressBar::new(1);
+            b.set_style(
+                ProgressStyle::with_template(
+                    "{msg:28} [{bar:40}] {pos}/{len} points ({per_sec}, eta {eta})",
+                )
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+            );
+            b
+        };
+        Self {
+            bar,
+            stage: Mutex::new(String::new()),
+        }
+    }
+    fn update(&self, stage: &str, done: usize, total: usize) {
+        let mut s = self.stage.lock().unwrap_or_else(|p| p.into_inner());
+        if *s != stage {
+            *s = stage.to_string();
+            self.bar.set_message(stage.to_string());
+            self.bar.set_length(total as u64);
+            self.bar.set_position(0);
+        }
+        if done as u64 > self.bar.position() {
+            self.bar.set_position(done as u64);
+        }
+    }
+}
+
+fn print_summary(out: &ChartOutput, files: &[PathBuf]) {
+    println!("{}: {}", out.name, out.caption);
+    for f in files {
+        println!("  wrote {}", f.display());
+    }
+    if !out.compared.is_empty() {
+        println!("  compared (ours vs reference):");
+        for c in &out.compared {
+            println!(
+                "    {}: {:.6} vs {:.6} ({})",
+                c.quantity, c.ours, c.reference, c.source
+            );
+        }
+    }
+}
+
+pub fn run(a: Args) -> Result<()> {
+    if a.list {
+        for (name, what) in FIGURES {
+            println!("{name:8} {what}");
+        }
+        return Ok(());
+    }
+    let bar = Bar::new(a.quiet);
+    let progress = |stage: &str, done: usize, total: usize| bar.update(stage, done, total);
+    let out = match (&a.name, &a.x, &a.y) {
+        (Some(name), None, None) => {
+            if a.input.case.is_some()
+                || a.input.params_file.is_some()
+                || !a.input.set.is_empty()
+                || a.input.model.is_some()
+            {
+                bail!(
+                    "the figures of the thesis use the thesis's parameters; --case/--params/--set/--model \
+                     apply only to a custom sweep with --x and --y"
+                );
+            }
+            charts::build(name, a.resolution, &progress)?
+        }
+        (Some(_), _, _) => bail!("give either a figure name or --x and --y, not both"),
+        (None, Some(x), Some(y)) => {
+            let r = a.input.resolve()?;
+            let spec = SweepSpec::new(
+                r.model,
+                r.params,
+                SweepAxis::parse(x).context("--x")?,
+                SweepAxis::parse(y).context("--y")?,
+            )?
+            .max_bytes(memory_limit());
+            charts::sweep_chart(spec, &progress)?
+        }
+        (None, _, _) => bail!(
+            "give a figure name ({}) or both --x and --y (KEY:MIN:MAX:POINTS)",
+            FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
+        ),
+    };
+    bar.bar.finish_and_clear();
+    let files = charts::write(&out, &a.out)?;
+    print_summary(&out, &files);
+    Ok(())
+}
