@@ -144,17 +144,25 @@ impl Poly {
     ///
     /// # Method
     /// Exact zero roots are split off; degrees 1 and 2 use the closed forms (the quadratic
-    /// in its cancellation-free form). Higher degrees take the eigenvalues of the balanced
-    /// companion matrix (faer's real Schur/QR algorithm), then polish each root with up to
-    /// three Newton steps on the original coefficients, a step kept only if it lowers `|p|`.
+    /// in its cancellation-free form). Higher degrees run the Aberth–Ehrlich simultaneous
+    /// iteration (Gauss–Seidel sweeps, start on a circle of the coefficients' geometric-mean
+    /// radius) until every correction or residual is at rounding level; the result is then
+    /// made conjugate-symmetric (roots with `|Im| ≤ 10⁻⁸(1 + |z|)` taken real). If the
+    /// iteration does not converge within 80 sweeps or the roots do not pair up, the
+    /// eigenvalues of the balanced companion matrix (faer's real Schur/QR algorithm) are used
+    /// instead, each polished by up to three Newton steps kept only if they lower `|p|`.
     ///
     /// ## Requirements
     /// A nonzero polynomial ([`SpectrumError::ZeroPolynomial`] otherwise). Complex roots are
-    /// returned in conjugate pairs (as the eigen-solver delivers them); order is unspecified.
+    /// returned in conjugate pairs; order is unspecified. Multiple roots are accurate to the
+    /// usual `ε^{1/m}` of an `m`-fold root.
     ///
     /// ## Reference
-    /// A. Edelman, H. Murakami, *Polynomial roots from companion matrix eigenvalues*,
-    /// Math. Comp. 64 (1995) 763–776.
+    /// O. Aberth, *Iteration methods for finding all zeros of a polynomial simultaneously*,
+    /// Math. Comp. 27 (1973) 339–344; D. A. Bini, *Numerical computation of polynomial zeros
+    /// by means of Aberth's method*, Numer. Algorithms 13 (1996) 179–200; A. Edelman,
+    /// H. Murakami, *Polynomial roots from companion matrix eigenvalues*, Math. Comp. 64
+    /// (1995) 763–776.
     pub fn roots(&self) -> Result<Vec<Complex64>> {
         if self.is_zero() {
             return Err(SpectrumError::ZeroPolynomial(
@@ -174,6 +182,10 @@ impl Poly {
                 out.push(r2);
             }
             _ => {
+                if let Some(r) = aberth(c) {
+                    out.extend(r);
+                    return Ok(out);
+                }
                 let lead = c[n];
                 let mut m = vec![0.0; n * n];
                 for i in 1..n {
@@ -295,6 +307,71 @@ pub struct RouthHurwitz {
     pub stable: bool,
 }
 
+/// Aberth–Ehrlich iteration for ascending `c` with `c[0] ≠ 0`, `c[n] ≠ 0`, `n ≥ 3`.
+/// `None` if it does not converge or the roots do not form conjugate pairs.
+fn aberth(c: &[f64]) -> Option<Vec<Complex64>> {
+    let n = c.len() - 1;
+    let r = (c[0].abs() / c[n].abs()).powf(1.0 / n as f64);
+    if !(r.is_finite() && r > 0.0) {
+        return None;
+    }
+    let mut z: Vec<Complex64> = (0..n)
+        .map(|k| Complex64::from_polar(r, 2.0 * std::f64::consts::PI * k as f64 / n as f64 + 0.4))
+        .collect();
+    let mut done = vec![false; n];
+    let eps = f64::EPSILON;
+    for _ in 0..80 {
+        let mut all = true;
+        for k in 0..n {
+            if done[k] {
+                continue;
+            }
+            let (p, dp) = horner_d(c, z[k]);
+            let rk = z[k].norm();
+            let bound = 4.0 * eps * c.iter().rev().fold(0.0, |acc, &a| acc * rk + a.abs());
+            if p.norm() <= bound {
+                done[k] = true;
+                continue;
+            }
+            let w = p / dp;
+            let mut sum = Complex64::new(0.0, 0.0);
+            for (j, &zj) in z.iter().enumerate() {
+                if j != k {
+                    sum += (z[k] - zj).inv();
+                }
+            }
+            let corr = w / (Complex64::new(1.0, 0.0) - w * sum);
+            if !(corr.re.is_finite() && corr.im.is_finite()) {
+                return None;
+            }
+            z[k] -= corr;
+            if corr.norm() <= 2.0 * eps * z[k].norm() {
+                done[k] = true;
+            } else {
+                all = false;
+            }
+        }
+        if all {
+            // Conjugate symmetry: real roots, and upper-half roots with their mirror images.
+            let mut out = Vec::with_capacity(n);
+            let mut lower = 0;
+            for &w in &z {
+                if w.im.abs() <= 1e-8 * (1.0 + w.norm()) {
+                    out.push(Complex64::new(w.re, 0.0));
+                } else if w.im > 0.0 {
+                    out.push(w);
+                    out.push(w.conj());
+                } else {
+                    lower += 1;
+                }
+            }
+            // Pairs are complete iff as many roots sit below the axis as above it.
+            return (out.len() == n && lower <= n / 2).then_some(out);
+        }
+    }
+    None
+}
+
 pub(crate) fn horner(c: &[f64], z: Complex64) -> Complex64 {
     let mut acc = Complex64::new(0.0, 0.0);
     for &a in c.iter().rev() {
@@ -352,5 +429,44 @@ impl SignumNonzero for f64 {
         } else {
             1.0
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Aberth path (not the companion fallback) handles typical polynomials: random
+    /// coefficients in [−1, 1], degrees 3–8, from a fixed xorshift stream.
+    #[test]
+    fn aberth_converges_on_typical_polynomials() {
+        let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut ok = 0;
+        let total = 600;
+        for t in 0..total {
+            let n = 3 + t % 6;
+            let mut c: Vec<f64> = (0..=n).map(|_| rnd()).collect();
+            c[n] = if c[n] >= 0.0 { c[n] + 0.2 } else { c[n] - 0.2 };
+            c[0] = if c[0] >= 0.0 {
+                c[0] + 0.01
+            } else {
+                c[0] - 0.01
+            };
+            if let Some(r) = aberth(&c) {
+                ok += 1;
+                for z in r {
+                    let (p, _) = horner_d(&c, z);
+                    let scale = c.iter().rev().fold(0.0, |acc, &a| acc * z.norm() + a.abs());
+                    assert!(p.norm() <= 1e-9 * scale, "residual {:e}", p.norm() / scale);
+                }
+            }
+        }
+        assert!(ok >= total * 95 / 100, "Aberth converged on {ok}/{total}");
     }
 }
