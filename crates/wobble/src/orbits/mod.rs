@@ -227,7 +227,7 @@ pub struct OrbitOptions {
     pub floquet_intervals: usize,
     /// Polynomial degree m of the monodromy collocation (2..=8). Default 5.
     pub floquet_degree: usize,
-    /// Newton step tolerance (relative), in [1e-14, 1e-4]. Default 1e-11.
+    /// Newton step tolerance (relative), in [1e-14, 1e-4]. Default 1e-10.
     pub newton_tol: f64,
     /// Newton iteration limit (1..=100). Default 20.
     pub max_newton: usize,
@@ -239,7 +239,7 @@ impl Default for OrbitOptions {
             nodes: 65,
             floquet_intervals: 40,
             floquet_degree: 5,
-            newton_tol: 1e-11,
+            newton_tol: 1e-10,
             max_newton: 20,
         }
     }
@@ -668,9 +668,16 @@ impl Corrector<'_> {
             }
             let dphi = max_abs(&rhs[..n]);
             let scale = 1e-3f64.max(max_abs(&u.phi));
-            let small = dphi <= self.tol * scale
-                && rhs[n].abs() <= self.tol * u.period
-                && (!free || rhs[n + 1].abs() <= self.tol * u.value.abs().max(1.0));
+            // at round-off level (residual ≲ 1e-11) an ill-conditioned Newton matrix can keep
+            // steps above the tolerance: accept a step that is still small there
+            let floor = last_res <= 1e-11
+                && dphi <= 1e-8 * scale
+                && rhs[n].abs() <= 1e-8 * u.period
+                && (!free || rhs[n + 1].abs() <= 1e-8 * u.value.abs().max(1.0));
+            let small = floor
+                || dphi <= self.tol * scale
+                    && rhs[n].abs() <= self.tol * u.period
+                    && (!free || rhs[n + 1].abs() <= self.tol * u.value.abs().max(1.0));
             if small {
                 let f = self.field(u.value).map_err(Failure::Error)?;
                 let res = max_abs(&fourier::residual(&f, &u.phi, u.period));
@@ -954,63 +961,88 @@ pub fn hopf_points(
         samples.push((v, z));
     }
     let mut points = Vec::new();
-    for w in samples.windows(2) {
-        let ((va, Some(za)), (vb, Some(zb))) = (w[0], w[1]) else {
-            continue;
-        };
-        let complex = za.im.abs() > 1e-8 && zb.im.abs() > 1e-8;
-        if !(complex && za.re * zb.re <= 0.0 && za.re != zb.re) {
+    // consecutive samples with a root (a sample exactly on a crossing may have none),
+    // never across a range with |d̃| ≥ 1
+    let usable: Vec<(f64, Complex64)> = samples
+        .iter()
+        .filter_map(|(v, z)| z.map(|z| (*v, z)))
+        .collect();
+    for w in usable.windows(2) {
+        let ((va, za), (vb, zb)) = (w[0], w[1]);
+        if neutral
+            .iter()
+            .any(|(a, b)| *b >= va.min(vb) && *a <= va.max(vb))
+        {
             continue;
         }
-        // track the crossing root between the samples and bracket Re λ = 0 (Illinois)
-        let guess = |v: f64| za + (zb - za) * ((v - va) / (vb - va));
+        let complex = za.im.abs() > 1e-8 && zb.im.abs() > 1e-8;
+        // zero counts as positive, so a crossing on a sample lies in exactly one window
+        let pos = |x: f64| x >= 0.0;
+        let near0 = |z: Complex64| z.re.abs() <= 1e-12 * (1.0 + z.norm());
+        if !(complex && (pos(za.re) != pos(zb.re) || near0(za) || near0(zb))) {
+            continue;
+        }
+        // track the crossing root inside the window and bracket Re λ = 0: secant steps
+        // kept 5 % inside the bracket, so the bracket shrinks every step
         let track = |v: f64, z0: Complex64| -> Result<Option<Complex64>, OrbitError> {
             Ok(newton_root(&quasi(v)?, z0))
         };
-        let (mut a, mut b) = (va, vb);
-        let (Some(mut fa), Some(mut fb)) = (track(a, za)?, track(b, zb)?) else {
+        let (Some(fa), Some(fb)) = (track(va, za)?, track(vb, zb)?) else {
             continue;
         };
-        let (mut ga, mut gb) = (fa.re, fb.re);
-        let mut side = 0;
-        let mut zc = fa;
+        let (mut a, mut b, mut ga, mut gb) = (va, vb, fa.re, fb.re);
+        let (mut za_t, mut zb_t) = (fa, fb);
+        // a crossing on a sample: take the sample itself
+        let on_sample = if near0(fa) {
+            Some(va)
+        } else if near0(fb) {
+            Some(vb)
+        } else {
+            None
+        };
+        if on_sample.is_none() && pos(ga) == pos(gb) {
+            continue;
+        }
+        if let Some(v) = on_sample {
+            (a, b) = (v, v);
+            let z = if v == va { fa } else { fb };
+            (ga, gb, za_t, zb_t) = (z.re, z.re, z, z);
+        }
         for _ in 0..200 {
-            if (b - a).abs() <= 1e-13 * (1.0 + a.abs()) {
+            let wdt = b - a;
+            if wdt.abs() <= 1e-13 * (1.0 + a.abs()) {
                 break;
             }
-            let c = (a * gb - b * ga) / (gb - ga);
-            let c = if c.is_finite() && c > a.min(b) && c < a.max(b) {
-                c
+            let sec = (a * gb - b * ga) / (gb - ga);
+            let (lo_c, hi_c) = (a + 0.05 * wdt, b - 0.05 * wdt);
+            let inside = sec.is_finite() && sec >= lo_c.min(hi_c) && sec <= lo_c.max(hi_c);
+            let c = if inside { sec } else { 0.5 * (a + b) };
+            let warm = if (c - a).abs() < (c - b).abs() {
+                za_t
             } else {
-                0.5 * (a + b)
+                zb_t
             };
-            let Some(z) = track(c, guess(c))? else { break };
-            zc = z;
-            let gc = z.re;
-            if gc == 0.0 {
+            let Some(z) = track(c, warm)? else { break };
+            if z.re == 0.0 {
                 a = c;
                 b = c;
+                ga = 0.0;
+                gb = 0.0;
+                za_t = z;
+                zb_t = z;
                 break;
             }
-            if gc * gb < 0.0 {
-                a = b;
-                ga = gb;
-                fa = fb;
-                b = c;
-                gb = gc;
-                fb = z;
-                side = 0;
+            if pos(z.re) == pos(ga) {
+                a = c;
+                ga = z.re;
+                za_t = z;
             } else {
                 b = c;
-                gb = gc;
-                fb = z;
-                if side == -1 {
-                    ga *= 0.5;
-                }
-                side = -1;
+                gb = z.re;
+                zb_t = z;
             }
-            let _ = fa;
         }
+        let zc = if ga.abs() < gb.abs() { za_t } else { zb_t };
         let v = if ga.abs() < gb.abs() { a } else { b };
         let Some(z) = track(v, zc)? else { continue };
         let h = 1e-6 * v.abs().max(1e-3);
@@ -1018,6 +1050,12 @@ pub fn hopf_points(
             continue;
         };
         let omega = z.im.abs();
+        let dup = points
+            .last()
+            .is_some_and(|h: &HopfPoint| (h.value - v).abs() <= 1e-9 * (1.0 + v.abs()));
+        if dup {
+            continue;
+        }
         points.push(HopfPoint {
             param,
             value: v,
@@ -1123,6 +1161,12 @@ pub struct ContinuationOptions {
     pub max_period_factor: f64,
     /// Compute Floquet multipliers at every point. Default true.
     pub multipliers: bool,
+    /// Stop when the trivial multiplier is further than this from 1 (the monodromy mesh
+    /// no longer resolves the orbit), in (0, 1). Default 1e-4.
+    pub max_trivial_error: f64,
+    /// Stop when the Fourier tail of an orbit (see [`Orbit::tail`]) exceeds this, in
+    /// (0, 1). Default 1e-8.
+    pub max_tail: f64,
 }
 
 impl Default for ContinuationOptions {
@@ -1136,6 +1180,8 @@ impl Default for ContinuationOptions {
             max_points: 200,
             max_period_factor: 20.0,
             multipliers: true,
+            max_trivial_error: 1e-4,
+            max_tail: 1e-8,
         }
     }
 }
@@ -1160,6 +1206,14 @@ impl ContinuationOptions {
         }
         if !(1..=100_000).contains(&self.max_points) {
             return Err(invalid("max_points", self.max_points, "1..=100000"));
+        }
+        for (field, v) in [
+            ("max_trivial_error", self.max_trivial_error),
+            ("max_tail", self.max_tail),
+        ] {
+            if !(v > 0.0 && v < 1.0) {
+                return Err(invalid(field, v, "a tolerance in (0, 1)"));
+            }
         }
         if !(self.max_period_factor.is_finite() && self.max_period_factor > 1.0) {
             return Err(invalid(
@@ -1222,6 +1276,9 @@ pub enum Stop {
     NeutralUnstable { value: f64, d_tilde: f64 },
     /// The amplitude returned to zero (the branch ends on another Hopf point).
     BackToEquilibrium { value: f64 },
+    /// The orbit is no longer resolved by the meshes (Fourier tail or trivial multiplier
+    /// beyond their limits): more nodes/intervals are needed to go on.
+    Unresolved { value: f64, detail: String },
 }
 
 impl std::fmt::Display for Stop {
@@ -1261,6 +1318,9 @@ impl std::fmt::Display for Stop {
                     f,
                     "amplitude back to zero at {value:.6} (another Hopf point)"
                 )
+            }
+            Stop::Unresolved { value, detail } => {
+                write!(f, "orbit no longer resolved at {value:.6}: {detail}")
             }
         }
     }
@@ -1396,8 +1456,37 @@ pub fn continue_branch(
                     stop = Stop::BackToEquilibrium { value: u.value };
                     break;
                 }
+                if orbit.tail > opts.max_tail {
+                    stop = Stop::Unresolved {
+                        value: u.value,
+                        detail: format!(
+                            "Fourier tail {:.1e} > {:.0e} with {} nodes (T = {:.4} s)",
+                            orbit.tail, opts.max_tail, n, u.period
+                        ),
+                    };
+                    break;
+                }
+                // the monodromy mesh grows with the period, so that h stays about T_H/L
+                let mut fo = opts.orbit.clone();
+                fo.floquet_intervals = ((fo.floquet_intervals as f64 * u.period / hopf.period)
+                    .ceil() as usize)
+                    .clamp(fo.floquet_intervals, 400);
                 let floquet = if opts.multipliers {
-                    match orbit.floquet(&opts.orbit) {
+                    match orbit.floquet(&fo) {
+                        Ok(f) if f.trivial_error > opts.max_trivial_error => {
+                            stop = Stop::Unresolved {
+                                value: u.value,
+                                detail: format!(
+                                    "trivial multiplier off 1 by {:.1e} > {:.0e} \
+                                     (T = {:.4} s, {} intervals)",
+                                    f.trivial_error,
+                                    opts.max_trivial_error,
+                                    u.period,
+                                    fo.floquet_intervals
+                                ),
+                            };
+                            break;
+                        }
                         Ok(f) => Some(f),
                         Err(e) => {
                             stop = Stop::MultipliersFailed {
