@@ -35,6 +35,10 @@ enum Command {
     /// Regenerate every table and figure of the thesis with our numbers beside the printed
     /// ones, into an HTML report (default folder `report/`).
     Reproduce(reproduce::Args),
+    /// Safe-perturbation map: the largest push σ(0) or φ(0) survived, over two parameters.
+    Basin(commands::basin::Args),
+    /// Amplitude of the steady oscillation of φ against a parameter, forward and backward.
+    Amplitude(commands::amplitude::Args),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +49,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Chart(a) => commands::chart::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Basin(a) => commands::basin::run(a),
+        Command::Amplitude(a) => commands::amplitude::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -761,13 +761,17 @@ pub fn linear_crossings(
                     hi = mid;
                 }
             }
-            let unstable_side = if s_lo { hi } else { lo };
-            let (_, verdict, im) = at(unstable_side)?;
-            let kind = match verdict {
-                Some(Verdict::EssentiallyUnstable) => CrossingKind::Neutral,
-                Some(Verdict::StaticallyUnstable) => CrossingKind::SaddleNode,
-                _ => CrossingKind::Hopf {
-                    omega: im.unwrap_or(f64::NAN),
+            // classify just beyond the crossing on its unstable side (1e-6 of the range,
+            // far enough that the crossing roots are off the axis)
+            let eps = 1e-6 * (max - min);
+            let unstable_side = if s_lo { hi + eps } else { lo - eps };
+            let (_, verdict, im) = at(unstable_side.clamp(min, max))?;
+            let kind = match (verdict, im) {
+                (Some(Verdict::EssentiallyUnstable), _) => CrossingKind::Neutral,
+                (Some(Verdict::StaticallyUnstable), _) => CrossingKind::SaddleNode,
+                (_, Some(w)) if w <= 1e-6 => CrossingKind::SaddleNode,
+                (_, w) => CrossingKind::Hopf {
+                    omega: w.unwrap_or(f64::NAN),
                 },
             };
             out.push(LinearCrossing {

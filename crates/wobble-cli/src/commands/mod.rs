@@ -1,5 +1,7 @@
 //! One module per subcommand.
 
+pub mod amplitude;
+pub mod basin;
 pub mod chart;
 pub mod params;
 pub mod simulate;

@@ -1,0 +1,398 @@
+//! `wobble amplitude`: the amplitude of the steady oscillation of φ against one parameter,
+//! by simulation, in a forward and a backward sweep (each run continuing from the previous
+//! run's state and last τ seconds), with the linear saddle-node/Hopf values drawn as
+//! vertical lines. Writes `amplitude.csv`, `amplitude.json` and `amplitude.svg`/`.png`.
+
+use crate::charts::axis_label;
+use crate::input::ParamArgs;
+use crate::output::{prepare_dir, write_file};
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::json;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use wobble::amplitude::{
+    amplitude_sweep, AmplitudePoint, AmplitudeSpec, AmplitudeSweep, CrossingKind, SettleOptions,
+    Steady, SweepDirection,
+};
+use wobble::sweep::SweepAxis;
+use wobble_ode::Method;
+use wobble_plot::{
+    save, Color, Dash, Figure, Format, LegendPos, Line, Marker, Panel, RefLine, Scatter,
+};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub input: ParamArgs,
+    /// The parameter to vary (V, P, D, tau, a, s_t, …).
+    #[arg(long, value_name = "KEY")]
+    pub vary: String,
+    /// First value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: f64,
+    /// Last value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: f64,
+    /// Number of values.
+    #[arg(long, default_value_t = 60)]
+    pub points: usize,
+    /// Measuring window [s]: the amplitude is max |φ| over one window.
+    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
+    pub window: f64,
+    /// Shortest integration per value [s].
+    #[arg(long, default_value_t = 40.0, allow_hyphen_values = true)]
+    pub min_time: f64,
+    /// Longest integration per value [s].
+    #[arg(long, default_value_t = 300.0, allow_hyphen_values = true)]
+    pub max_time: f64,
+    /// Relative change between two windows below which the oscillation is steady.
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
+    pub rel_change: f64,
+    /// Amplitude below which the motion has decayed to straight running [rad].
+    #[arg(long, default_value_t = 1e-4, allow_hyphen_values = true)]
+    pub decay_level: f64,
+    /// Kick added to σ [rad/s] when the carried motion has decayed.
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
+    pub kick: f64,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
+    pub atol: f64,
+    /// Runge–Kutta pair: dop853 (default) or dopri5.
+    #[arg(long, default_value = "dop853", value_parser = ["dop853", "dopri5"])]
+    pub method: String,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The sweep's specification from the arguments (checked before any work).
+pub fn spec_from(a: &Args) -> Result<(AmplitudeSpec, crate::input::Resolved)> {
+    let r = a.input.resolve()?;
+    let axis =
+        SweepAxis::new(&a.vary, a.from, a.to, a.points).context("--vary/--from/--to/--points")?;
+    let mut spec = AmplitudeSpec::new(r.model, r.params, axis)?;
+    spec.settle = SettleOptions {
+        window: a.window,
+        min_time: a.min_time,
+        max_time: a.max_time,
+        rel_change: a.rel_change,
+        decay_level: a.decay_level,
+        kick: a.kick,
+        rtol: a.rtol,
+        atol: a.atol,
+        method: if a.method == "dopri5" {
+            Method::Dopri5
+        } else {
+            Method::Dop853
+        },
+    };
+    spec.check()?;
+    Ok((spec, r))
+}
+
+/// amplitude.csv: one row per run, forward first (increasing), then backward (in the
+/// order run, decreasing).
+pub fn csv(s: &AmplitudeSweep) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "direction",
+        "index",
+        s.spec.axis.key.as_str(),
+        "state",
+        "amplitude",
+        "previous_window",
+        "period",
+        "fall_time",
+        "time",
+        "continued",
+        "kicked",
+        "verdict",
+        "d_tilde",
+        "neutral_unstable",
+    ])?;
+    let num = |v: f64| {
+        if v.is_finite() {
+            format!("{v:.9e}")
+        } else {
+            String::new()
+        }
+    };
+    for (dir, pts) in [
+        (SweepDirection::Forward, &s.forward),
+        (SweepDirection::Backward, &s.backward),
+    ] {
+        for p in pts.iter() {
+            let fall = match p.steady {
+                Steady::Fell { t } => t,
+                _ => f64::NAN,
+            };
+            w.write_record([
+                dir.name().to_string(),
+                p.index.to_string(),
+                num(p.value),
+                p.steady.name().to_string(),
+                num(p.steady.amplitude()),
+                num(p.previous),
+                num(p.period),
+                num(fall),
+                num(p.time),
+                (p.continued as u8).to_string(),
+                (p.kicked as u8).to_string(),
+                p.verdict.map_or("undecided", |v| v.name()).to_string(),
+                num(p.d_tilde),
+                ((p.d_tilde.abs() >= 1.0) as u8).to_string(),
+            ])?;
+        }
+    }
+    Ok(w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))?)
+}
+
+fn crossing_text(k: &CrossingKind) -> String {
+    match k {
+        CrossingKind::SaddleNode => "SN".into(),
+        CrossingKind::Hopf { omega } if omega.is_finite() => {
+            format!("Hopf, 2π/ω = {:.2} s", 2.0 * std::f64::consts::PI / omega)
+        }
+        CrossingKind::Hopf { .. } => "Hopf".into(),
+        CrossingKind::Neutral => "|d̃| = 1".into(),
+    }
+}
+
+/// Amplitude against the parameter: forward filled, backward open; falls as crosses on a
+/// line above the largest amplitude; the linear crossings as vertical lines.
+pub fn figure(s: &AmplitudeSweep, title: &str) -> Figure {
+    let key = &s.spec.axis.key;
+    let all = s.forward.iter().chain(s.backward.iter());
+    let top = all
+        .clone()
+        .map(|p| p.steady.amplitude())
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, f64::max);
+    let top = if top > 0.0 { top } else { 0.1 };
+    let fall_y = 1.12 * top;
+    let mut panel = Panel::new()
+        .title(title)
+        .x_label(axis_label(key))
+        .y_label("amplitude max |φ| (rad)")
+        .x_range(s.spec.axis.min, s.spec.axis.max)
+        .y_range(0.0, 1.25 * top)
+        .legend(LegendPos::Outside);
+    let series = |pts: &[AmplitudePoint], fell: bool| -> (Vec<f64>, Vec<f64>) {
+        let mut v: Vec<&AmplitudePoint> = pts
+            .iter()
+            .filter(|p| matches!(p.steady, Steady::Fell { .. } | Steady::Failed { .. }) == fell)
+            .collect();
+        v.sort_by(|a, b| a.value.total_cmp(&b.value));
+        let x = v.iter().map(|p| p.value).collect();
+        let y = v
+            .iter()
+            .map(|p| if fell { fall_y } else { p.steady.amplitude() })
+            .collect();
+        (x, y)
+    };
+    let (fx, fy) = series(&s.forward, false);
+    let (bx, by) = series(&s.backward, false);
+    panel = panel
+        .line(
+            Line::new(fx.clone(), fy.clone())
+                .color(Color::BLUE)
+                .width(1.5),
+        )
+        .line(
+            Line::new(bx.clone(), by.clone())
+                .color(Color::VERMILLION)
+                .width(1.5)
+                .dash(Dash::Dashed),
+        )
+        .scatter(
+            Scatter::xy(&bx, &by)
+                .marker(Marker::OpenCircle)
+                .size(7.0)
+                .color(Color::VERMILLION)
+                .label("backward (decreasing)"),
+        )
+        .scatter(
+            Scatter::xy(&fx, &fy)
+                .marker(Marker::FilledCircle)
+                .size(3.5)
+                .color(Color::BLUE)
+                .label("forward (increasing)"),
+        );
+    let (ffx, ffy) = series(&s.forward, true);
+    let (bfx, bfy) = series(&s.backward, true);
+    if !ffx.is_empty() || !bfx.is_empty() {
+        panel = panel
+            .ref_line(
+                RefLine::horizontal(fall_y)
+                    .color(Color::GREY)
+                    .dash(Dash::Dotted)
+                    .width(1.0)
+                    .text("fell (|φ| = π/2)"),
+            )
+            .scatter(
+                Scatter::xy(&bfx, &bfy)
+                    .marker(Marker::OpenSquare)
+                    .size(7.0)
+                    .color(Color::VERMILLION)
+                    .label("fell, backward"),
+            )
+            .scatter(
+                Scatter::xy(&ffx, &ffy)
+                    .marker(Marker::Cross)
+                    .size(5.0)
+                    .color(Color::BLUE)
+                    .label("fell, forward"),
+            );
+    }
+    let transient: Vec<(f64, f64)> = s
+        .forward
+        .iter()
+        .chain(s.backward.iter())
+        .filter(|p| matches!(p.steady, Steady::Transient { .. }))
+        .map(|p| (p.value, p.steady.amplitude()))
+        .collect();
+    if !transient.is_empty() {
+        panel = panel.scatter(
+            Scatter::new(transient)
+                .marker(Marker::Triangle)
+                .size(6.0)
+                .color(Color::GREEN)
+                .label("not settled by max-time"),
+        );
+    }
+    for c in &s.crossings {
+        let color = match c.kind {
+            CrossingKind::SaddleNode => Color::BLACK,
+            CrossingKind::Hopf { .. } => Color::PURPLE,
+            CrossingKind::Neutral => Color::ORANGE,
+        };
+        panel = panel.ref_line(
+            RefLine::vertical(c.value)
+                .color(color)
+                .dash(Dash::DashDot)
+                .width(1.5)
+                .text(format!("{} {key} = {:.3}", crossing_text(&c.kind), c.value)),
+        );
+    }
+    Figure::single(panel).size(1100, 650)
+}
+
+/// The metadata of a sweep.
+pub fn metadata(s: &AmplitudeSweep, r: &crate::input::Resolved, seconds: f64) -> serde_json::Value {
+    let hyst: Vec<serde_json::Value> = s
+        .hysteresis()
+        .iter()
+        .map(|(v, f, b)| {
+            json!({
+                "value": v,
+                "forward": f.name(),
+                "forward_amplitude": f.amplitude(),
+                "backward": b.name(),
+                "backward_amplitude": b.amplitude(),
+            })
+        })
+        .collect();
+    json!({
+        "command": "amplitude",
+        "wobble_version": wobble::sweep::VERSION,
+        "model": s.spec.model.name(),
+        "case": r.case.as_ref().map(|c| c.name),
+        "base_params": s.spec.base,
+        "axis": s.spec.axis,
+        "settle": s.spec.settle,
+        "history": "each run continues from the previous run's final state, with the previous run's last τ seconds (dense output) as its history; the first run and the run after a fall start from the base initial conditions with the straight-line history of Appendix E",
+        "linear_crossings": s.crossings,
+        "forward_backward_differ": hyst,
+        "elapsed_seconds": seconds,
+        "warnings": s.warnings,
+    })
+}
+
+/// Write the outputs; returns the files.
+pub fn write_outputs(
+    s: &AmplitudeSweep,
+    dir: &Path,
+    title: &str,
+    meta: serde_json::Value,
+) -> Result<Vec<PathBuf>> {
+    let dir = prepare_dir(dir)?;
+    let mut files = Vec::new();
+    let c = dir.join("amplitude.csv");
+    write_file(&c, &csv(s)?)?;
+    files.push(c);
+    files.extend(save(&figure(s, title), dir.join("amplitude"), Format::Both).context("figure")?);
+    let j = dir.join("amplitude.json");
+    let mut meta = meta;
+    meta["files"] = json!(files
+        .iter()
+        .map(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
+        .collect::<Vec<_>>());
+    write_file(&j, serde_json::to_string_pretty(&meta)?.as_bytes())?;
+    files.push(j);
+    Ok(files)
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let (spec, r) = spec_from(&a)?;
+    let pb = if a.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new(2 * spec.axis.points as u64);
+        b.set_style(
+            ProgressStyle::with_template("amplitude [{bar:40}] {pos}/{len} runs (eta {eta})")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        b
+    };
+    let t0 = Instant::now();
+    let s = amplitude_sweep(&spec, &|d, _| pb.set_position(d as u64))?;
+    pb.finish_and_clear();
+    let secs = t0.elapsed().as_secs_f64();
+    for w in &s.warnings {
+        eprintln!("warning: {w}");
+    }
+    let title = match &r.case {
+        Some(c) => format!(
+            "steady oscillation of φ against {} (case {} otherwise)",
+            spec.axis.key, c.name
+        ),
+        None => format!("steady oscillation of φ against {}", spec.axis.key),
+    };
+    let files = write_outputs(&s, &a.out, &title, metadata(&s, &r, secs))?;
+    println!(
+        "{} values of {} from {} to {}, forward and backward, in {:.1} s",
+        spec.axis.points, spec.axis.key, spec.axis.min, spec.axis.max, secs
+    );
+    for c in &s.crossings {
+        println!(
+            "linear: {} at {} = {:.6} (stable {})",
+            crossing_text(&c.kind),
+            spec.axis.key,
+            c.value,
+            if c.stable_above { "above" } else { "below" }
+        );
+    }
+    for (v, f, b) in s.hysteresis() {
+        println!(
+            "forward and backward differ at {} = {v:.4}: forward {} {:.4}, backward {} {:.4}",
+            spec.axis.key,
+            f.name(),
+            f.amplitude(),
+            b.name(),
+            b.amplitude()
+        );
+    }
+    for f in files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
