@@ -55,12 +55,13 @@ fn newton_d(d: &QuasiPolynomial, l0: Complex64) -> Option<Root> {
 /// second-order skateboard form a handful of square roots and `atan2`s, no eigen-solver).
 /// The spectral abscissa is the `σ` where `N` drops to zero. It is bracketed
 /// (`N(σ_lo) ≥ 1`, `N(σ_hi) = 0`, starting from `σ = 0` and a Fujiwara bound, or stepping
-/// left towards the neutral chain) and bisected to a relative width of `10⁻³`. Newton on the
-/// exact `D` with the analytic `D′` then starts from `σ + iω` at the crossing frequencies
-/// `ω` of both bracket lines and at `ω = 0`. A converged root `λ*` is accepted only if the
-/// count certifies it: `N(Re λ* + δ) = 0`, `δ = 10⁻⁷(1 + |λ*|)`. Otherwise the bracket is
-/// narrowed and the step repeated. A warm start (e.g. the previous point of a sweep) is
-/// tried first and costs one Newton run plus one certifying count.
+/// left towards the neutral chain). Newton on the exact `D` with the analytic `D′` then starts
+/// from `σ_mid + iω` at the crossing frequencies `ω` of both bracket lines and at `ω = 0`.
+/// A converged root `λ*` inside the bracket is accepted only if the count certifies it:
+/// `N(Re λ* + δ) = 0`, `δ = 10⁻⁷(1 + |λ*|)`; a failed certificate moves `σ_lo` to
+/// `Re λ* + δ`. If no candidate is certified the bracket is bisected to relative widths
+/// `3·10⁻², 10⁻³, 10⁻⁶, …` and Newton retried. A warm start (e.g. the previous point of a
+/// sweep) is tried first and costs one Newton run plus one certifying count.
 ///
 /// So the returned root can never be "a root but not the rightmost" by more than `δ`: the
 /// certificate is the independent count, not the Newton iteration.
@@ -200,8 +201,10 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
     }
 
     let scale = big.max(1e-3 / tau);
-    let mut width_tol = 1e-3;
-    for _round in 0..8 {
+    // Newton is tried first on the initial bracket (cheap when it works: the certificate
+    // catches a wrong root, and a failed certificate still moves `lo` right), then after
+    // bisecting to ever smaller relative widths.
+    for width_tol in [f64::INFINITY, 3e-2, 1e-3, 1e-6, 1e-9, 1e-12, 1e-14, 0.0] {
         let mut guard = 0;
         while hi - lo > width_tol * (scale + lo.abs() + hi.abs()) && guard < 200 {
             guard += 1;
@@ -243,7 +246,6 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
                 }
             }
         }
-        width_tol *= 1e-3;
     }
     Err(SpectrumError::RootSearchFailed(
         "bracketed Newton did not produce a certified rightmost root",
