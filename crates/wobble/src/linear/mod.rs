@@ -239,11 +239,12 @@ pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityErr
 }
 
 /// Characteristic polynomial (ascending), its roots (rightmost first) and Hurwitz
-/// determinants for the models without delay (the delayed skater at τ = 0 is the PD one).
-fn ode_roots(
-    model: ModelKind,
-    p: &Params,
-) -> Result<(Vec<f64>, Vec<Complex64>, Vec<f64>), StabilityError> {
+/// determinants.
+type PolynomialAnalysis = (Vec<f64>, Vec<Complex64>, Vec<f64>);
+
+/// The [`PolynomialAnalysis`] of the models without delay (the delayed skater at τ = 0 is
+/// the PD one).
+fn ode_roots(model: ModelKind, p: &Params) -> Result<PolynomialAnalysis, StabilityError> {
     let j = match model {
         ModelKind::SelfBalancing => jacobian::jacobian_self_balancing(p),
         ModelKind::ConstantSpeed | ModelKind::Rigid => jacobian::jacobian_constant_speed(p),
