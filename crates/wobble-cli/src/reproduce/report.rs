@@ -229,7 +229,7 @@ impl Report {
                 for f in &s.figures {
                     let svg = f.trim_end_matches(".png").to_string() + ".svg";
                     h.push_str(&format!(
-                        "<figure><a href=\"{svg}\"><img src=\"{f}\" alt=\"{}\" loading=\"lazy\"></a></figure>\n",
+                        "<figure><a href=\"{svg}\"><img src=\"{f}\" alt=\"{}\"></a></figure>\n",
                         esc(&s.id)
                     ));
                 }
