@@ -8,6 +8,7 @@ mod commands;
 mod figures;
 mod input;
 mod output;
+mod portraits;
 mod reproduce;
 
 use clap::{Parser, Subcommand};
@@ -39,6 +40,10 @@ enum Command {
     Basin(commands::basin::Args),
     /// Amplitude of the steady oscillation of φ against a parameter, forward and backward.
     Amplitude(commands::amplitude::Args),
+    /// Equilibria of the self-balancing boards with types, eigenvalues and the Table 2.2 domain.
+    Equilibria(commands::equilibria::Args),
+    /// Phase portraits and the nonlinear figures (Figs 2.6, 2.7, 2.8, B.1, B.2).
+    Portrait(commands::portrait::Args),
 }
 
 fn main() -> ExitCode {
@@ -49,6 +54,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Chart(a) => commands::chart::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Equilibria(a) => commands::equilibria::run(a),
+        Command::Portrait(a) => commands::portrait::run(a),
         Command::Basin(a) => commands::basin::run(a),
         Command::Amplitude(a) => commands::amplitude::run(a),
     };

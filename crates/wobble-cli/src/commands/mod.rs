@@ -3,6 +3,8 @@
 pub mod amplitude;
 pub mod basin;
 pub mod chart;
+pub mod equilibria;
 pub mod params;
+pub mod portrait;
 pub mod simulate;
 pub mod stability;

@@ -1,0 +1,84 @@
+//! `wobble portrait`: the nonlinear figures of the thesis by name (`wobble portrait fig2.8
+//! --out DIR`: Figs 2.6, 2.7, 2.8, B.1, B.2), or a phase portrait of the constant-speed
+//! model at any parameters (`wobble portrait --case C --set a=0 --out DIR`). Writes SVG,
+//! PNG and the CSV data behind each figure, every file atomically.
+
+use crate::input::ParamArgs;
+use crate::portraits::{self, PortraitOutput, DEFAULT_RESOLUTION, FIGURES};
+use anyhow::{bail, Result};
+use std::path::PathBuf;
+use wobble::ModelKind;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// A figure of the thesis: fig2.6, fig2.7, fig2.8, figB.1, figB.2 (see --list). Omit it
+    /// for a phase portrait at the parameters of --case/--params/--set.
+    pub name: Option<String>,
+    #[command(flatten)]
+    pub input: ParamArgs,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    pub out: PathBuf,
+    /// Nodes per axis of the domain map (Fig 2.7) and of the c₂ grid (phase portraits).
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
+    pub resolution: usize,
+    /// List the figures and exit.
+    #[arg(long)]
+    pub list: bool,
+}
+
+fn print_summary(out: &PortraitOutput, dir: &std::path::Path) {
+    println!("{}: {}", out.name, out.caption);
+    for f in out.all_files() {
+        println!("  wrote {}", dir.join(f).display());
+    }
+    if !out.compared.is_empty() {
+        println!("  compared (ours vs thesis):");
+        for c in &out.compared {
+            println!(
+                "    {}: {}: {} vs {} ({})",
+                c.id,
+                c.quantity,
+                c.ours,
+                c.thesis,
+                if c.agree { "agrees" } else { "DISAGREES" }
+            );
+        }
+    }
+}
+
+pub fn run(a: Args) -> Result<()> {
+    if a.list {
+        for (name, what) in FIGURES {
+            println!("{name:8} {what}");
+        }
+        return Ok(());
+    }
+    let given = a.input.case.is_some()
+        || a.input.params_file.is_some()
+        || !a.input.set.is_empty()
+        || a.input.model.is_some();
+    let out = match &a.name {
+        Some(name) => {
+            let name = portraits::figure_name(name)?;
+            if given {
+                bail!(
+                    "the figure {name} uses its own representative parameters (see its caption); --case/--params/--set/--model apply only to a portrait without a figure name"
+                );
+            }
+            portraits::build_with(name, a.resolution, &a.out)?
+        }
+        None => {
+            let r = a.input.resolve()?;
+            if a.input.model.is_some() && r.model != ModelKind::ConstantSpeed {
+                bail!(
+                    "--model {}: phase portraits are of the planar constant-speed model (2.2.9); use --model constant-speed or leave --model out",
+                    r.model
+                );
+            }
+            portraits::custom(&r.params, a.resolution, &a.out)?
+        }
+    };
+    print_summary(&out, &a.out);
+    Ok(())
+}

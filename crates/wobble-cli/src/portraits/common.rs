@@ -1,0 +1,330 @@
+//! Types and helpers shared by the portrait builders: the output record, the comparison
+//! with the thesis, the representative parameter points, equilibrium markers, trajectories
+//! of the planar constant-speed model and CSV tables with text columns.
+
+use crate::output::write_file;
+use anyhow::{Context, Result};
+use serde::Serialize;
+use std::f64::consts::FRAC_PI_2;
+use std::path::{Path, PathBuf};
+use wobble::model::ConstantSpeed;
+use wobble::nonlinear::{ConstantSpeedEquilibrium, Domain, EquilibriumType};
+use wobble::Params;
+use wobble_ode::{solve_ode, Direction, Event, Method, OdeSystem, Options, RhsError};
+use wobble_plot::{save, Color, Figure, Format, Marker, Scatter};
+
+/// One quantity of ours next to the thesis's, with whether they agree.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Compared {
+    /// Where it is in the thesis (`Table 2.2 / I`).
+    pub id: String,
+    /// What is compared.
+    pub quantity: String,
+    /// Our value, as text.
+    pub ours: String,
+    /// The thesis's value, as printed.
+    pub thesis: String,
+    /// Whether they agree.
+    pub agree: bool,
+}
+
+/// Everything a portrait builder wrote.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PortraitOutput {
+    /// File stem of the figure (`fig2.8`).
+    pub name: String,
+    /// Caption: what is shown and at which parameters.
+    pub caption: String,
+    /// The PNG files, relative to the output folder.
+    pub files: Vec<PathBuf>,
+    /// The SVG files, relative to the output folder.
+    pub svg: Vec<PathBuf>,
+    /// The CSV files (the data behind the figure), relative to the output folder.
+    pub csv: Vec<PathBuf>,
+    /// Comparisons with the thesis (Table 2.2 for Figs 2.7 and 2.8).
+    pub compared: Vec<Compared>,
+}
+
+impl PortraitOutput {
+    pub(crate) fn new(name: &str, caption: String) -> Self {
+        Self {
+            name: name.into(),
+            caption,
+            files: Vec::new(),
+            svg: Vec::new(),
+            csv: Vec::new(),
+            compared: Vec::new(),
+        }
+    }
+
+    /// Save `fig` as `DIR/STEM.svg` and `DIR/STEM.png` (atomically).
+    pub(crate) fn save_figure(&mut self, dir: &Path, stem: &str, fig: &Figure) -> Result<()> {
+        let written = save(fig, dir.join(stem), Format::Both)
+            .with_context(|| format!("cannot draw {stem}"))?;
+        for p in written {
+            let rel = p.strip_prefix(dir).map(Path::to_path_buf).unwrap_or(p);
+            if rel.extension().is_some_and(|e| e == "png") {
+                self.files.push(rel);
+            } else {
+                self.svg.push(rel);
+            }
+        }
+        Ok(())
+    }
+
+    /// Write a CSV table as `DIR/NAME` (atomically).
+    pub(crate) fn save_csv(&mut self, dir: &Path, name: &str, table: &CsvTable) -> Result<()> {
+        write_file(&dir.join(name), &table.bytes()?)?;
+        self.csv.push(PathBuf::from(name));
+        Ok(())
+    }
+
+    /// Every file written, relative to the output folder.
+    pub fn all_files(&self) -> Vec<PathBuf> {
+        self.svg
+            .iter()
+            .chain(&self.files)
+            .chain(&self.csv)
+            .cloned()
+            .collect()
+    }
+}
+
+/// A CSV table whose cells are text or numbers.
+#[derive(Debug, Clone, Default)]
+pub struct CsvTable {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+/// A number as a CSV cell: shortest round-trip form, empty when not finite.
+pub fn cell(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        String::new()
+    }
+}
+
+impl CsvTable {
+    pub fn new(header: &[&str]) -> Self {
+        Self {
+            header: header.iter().map(|s| s.to_string()).collect(),
+            rows: Vec::new(),
+        }
+    }
+    pub fn push(&mut self, row: Vec<String>) {
+        self.rows.push(row);
+    }
+    pub fn bytes(&self) -> Result<Vec<u8>> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(&self.header)?;
+        for r in &self.rows {
+            w.write_record(r)?;
+        }
+        w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
+    }
+}
+
+/// A representative point of one domain of Fig 2.7 / Table 2.2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Representative {
+    /// The domain it stands for.
+    pub domain: Domain,
+    /// ζ_g = m g h/s_t.
+    pub zeta_g: f64,
+    /// ζ_V = m V²/s_t.
+    pub zeta_v: f64,
+}
+
+/// One point per domain, well inside it (read off our Fig 2.7; the thesis does not print
+/// the parameters of Fig 2.8). Chosen so that every equilibrium lies clearly inside
+/// |φ| < π/2 and apart from its neighbours.
+pub const REPRESENTATIVES: [Representative; 5] = [
+    Representative {
+        domain: Domain::I,
+        zeta_g: 0.5,
+        zeta_v: 0.02,
+    },
+    Representative {
+        domain: Domain::II,
+        zeta_g: 1.6,
+        zeta_v: 0.05,
+    },
+    Representative {
+        domain: Domain::III,
+        zeta_g: 2.6,
+        zeta_v: 0.1,
+    },
+    Representative {
+        domain: Domain::IV,
+        zeta_g: 2.6,
+        zeta_v: 0.6,
+    },
+    Representative {
+        domain: Domain::V,
+        zeta_g: 1.0,
+        zeta_v: 0.3,
+    },
+];
+
+/// Table 2.1 board with θ_h = 4 exactly (l = h tan κ / 4, the simplification of (2.2.24))
+/// at the energy ratios (ζ_g, ζ_V) (s_t = m g h/ζ_g, V = √(ζ_V s_t/m)) and eccentricity `a`.
+pub fn params_at(zeta_g: f64, zeta_v: f64, a: f64) -> Params {
+    let mut p = Params::default();
+    p.l = p.h * p.tan_kappa() / 4.0;
+    p.s_t = p.m * p.g * p.h / zeta_g;
+    p.V = (zeta_v * p.s_t / p.m).sqrt();
+    p.a = a;
+    p
+}
+
+/// Marker of an equilibrium type: filled = stable (centre, stable focus/node), open =
+/// unstable focus/node, cross = saddle, diamond = degenerate.
+pub fn marker_of(kind: EquilibriumType) -> Marker {
+    match kind {
+        EquilibriumType::Centre | EquilibriumType::StableFocus | EquilibriumType::StableNode => {
+            Marker::FilledCircle
+        }
+        EquilibriumType::UnstableFocus | EquilibriumType::UnstableNode => Marker::OpenCircle,
+        EquilibriumType::Saddle => Marker::Cross,
+        EquilibriumType::Degenerate | EquilibriumType::Singular => Marker::Diamond,
+    }
+}
+
+/// Legend word of an equilibrium type.
+pub fn type_words(kind: EquilibriumType) -> &'static str {
+    match kind {
+        EquilibriumType::Centre => "centre",
+        EquilibriumType::Saddle => "saddle",
+        EquilibriumType::StableFocus => "stable focus",
+        EquilibriumType::UnstableFocus => "unstable focus",
+        EquilibriumType::StableNode => "stable node",
+        EquilibriumType::UnstableNode => "unstable node",
+        EquilibriumType::Degenerate => "degenerate",
+        EquilibriumType::Singular => "singular",
+    }
+}
+
+/// Scatter layers of the equilibria in the φ–σ plane, one per type (labelled when
+/// `legend`).
+pub fn equilibrium_markers(eqs: &[ConstantSpeedEquilibrium], legend: bool) -> Vec<Scatter> {
+    let mut kinds: Vec<EquilibriumType> = Vec::new();
+    for e in eqs {
+        if !kinds.contains(&e.kind) {
+            kinds.push(e.kind);
+        }
+    }
+    kinds
+        .into_iter()
+        .map(|k| {
+            let pts: Vec<(f64, f64)> = eqs
+                .iter()
+                .filter(|e| e.kind == k)
+                .map(|e| (e.phi, 0.0))
+                .collect();
+            let color = match k {
+                EquilibriumType::Saddle => Color::VERMILLION,
+                _ => Color::BLACK,
+            };
+            let size = if k == EquilibriumType::Saddle {
+                11.0
+            } else {
+                9.0
+            };
+            let s = Scatter::new(pts)
+                .marker(marker_of(k))
+                .color(color)
+                .size(size);
+            if legend {
+                s.label(type_words(k))
+            } else {
+                s
+            }
+        })
+        .collect()
+}
+
+/// The planar constant-speed model (2.2.9a–b) in the state (σ, φ).
+pub struct Planar {
+    model: ConstantSpeed,
+}
+
+impl Planar {
+    pub fn new(p: &Params) -> Self {
+        Self {
+            model: ConstantSpeed::new(p),
+        }
+    }
+}
+
+impl OdeSystem for Planar {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
+        dx[0] = self.model.sigma_dot(x[1], x[0]);
+        dx[1] = x[0];
+        Ok(())
+    }
+}
+
+/// Where a trajectory stops: the edge |φ| = π/2 (the skater falls), |σ| beyond the window,
+/// or arriving within `radius` (in (σ/σ_scale, φ)) of one of `targets`.
+pub struct Stops<'a> {
+    pub sigma_max: f64,
+    pub sigma_scale: f64,
+    pub targets: &'a [f64],
+    pub radius: f64,
+}
+
+/// Integrate from `x0 = (σ, φ)` for the signed time `t_end` (negative: backward) and return
+/// the curve as (φ, σ) points, densely sampled from the dense output.
+pub fn trajectory(sys: &Planar, x0: [f64; 2], t_end: f64, stops: &Stops<'_>) -> Vec<(f64, f64)> {
+    let opts = Options {
+        max_steps: 200_000,
+        ..Options::new(Method::Dop853, 1e-10, 1e-12)
+    };
+    let sm = stops.sigma_max;
+    let mut events = vec![
+        Event::new(|_, x: &[f64]| FRAC_PI_2 - x[1]).terminal(),
+        Event::new(|_, x: &[f64]| x[1] + FRAC_PI_2).terminal(),
+        Event::new(move |_, x: &[f64]| sm - x[0]).terminal(),
+        Event::new(move |_, x: &[f64]| x[0] + sm).terminal(),
+    ];
+    let (ss, r) = (stops.sigma_scale, stops.radius);
+    for &phi_e in stops.targets {
+        events.push(
+            Event::new(move |_, x: &[f64]| {
+                let (ds, dp) = (x[0] / ss, x[1] - phi_e);
+                ds * ds + dp * dp - r * r
+            })
+            .direction(Direction::Falling)
+            .terminal(),
+        );
+    }
+    let Ok(sol) = solve_ode(sys, 0.0, &x0, t_end, &opts, &events) else {
+        return Vec::new();
+    };
+    let ts = sol.t();
+    let mut out = Vec::with_capacity(ts.len() * 8);
+    let mut x = [0.0; 2];
+    out.push((x0[1], x0[0]));
+    for w in ts.windows(2) {
+        for k in 1..=8 {
+            let t = w[0] + (w[1] - w[0]) * k as f64 / 8.0;
+            if sol.eval(t, &mut x).is_ok() {
+                out.push((x[1], x[0]));
+            }
+        }
+    }
+    out
+}
+
+/// Split a polyline into x and y vectors.
+pub fn unzip(pts: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>) {
+    (
+        pts.iter().map(|p| p.0).collect(),
+        pts.iter().map(|p| p.1).collect(),
+    )
+}
