@@ -668,9 +668,13 @@ impl Corrector<'_> {
             }
             let dphi = max_abs(&rhs[..n]);
             let scale = 1e-3f64.max(max_abs(&u.phi));
-            // at round-off level (residual ≲ 1e-11) an ill-conditioned Newton matrix can keep
+            // at round-off level an ill-conditioned Newton matrix can keep
             // steps above the tolerance: accept a step that is still small there
-            let floor = last_res <= 1e-11
+            // round-off of the residual grows with N and with the size of φ̈
+            let k_now = fourier::Kernels::new(n, u.period, 0.0);
+            let acc = max_abs(&fourier::apply(&k_now.d2, &u.phi));
+            let res_floor = 1e-13 * n as f64 * acc.max(1.0);
+            let floor = last_res <= res_floor
                 && dphi <= 1e-8 * scale
                 && rhs[n].abs() <= 1e-8 * u.period
                 && (!free || rhs[n + 1].abs() <= 1e-8 * u.value.abs().max(1.0));
