@@ -40,6 +40,9 @@ enum Command {
     Basin(commands::basin::Args),
     /// Amplitude of the steady oscillation of φ against a parameter, forward and backward.
     Amplitude(commands::amplitude::Args),
+    /// Periodic orbits of the delayed skater continued from the Hopf points: branch,
+    /// Floquet multipliers, sub-/supercritical verdict, bifurcation diagram.
+    Orbits(commands::orbits::Args),
     /// Equilibria of the self-balancing boards with types, eigenvalues and the Table 2.2 domain.
     Equilibria(commands::equilibria::Args),
     /// Phase portraits and the nonlinear figures (Figs 2.6, 2.7, 2.8, B.1, B.2).
@@ -58,6 +61,7 @@ fn main() -> ExitCode {
         Command::Portrait(a) => commands::portrait::run(a),
         Command::Basin(a) => commands::basin::run(a),
         Command::Amplitude(a) => commands::amplitude::run(a),
+        Command::Orbits(a) => commands::orbits::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

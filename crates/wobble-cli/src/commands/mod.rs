@@ -4,6 +4,7 @@ pub mod amplitude;
 pub mod basin;
 pub mod chart;
 pub mod equilibria;
+pub mod orbits;
 pub mod params;
 pub mod portrait;
 pub mod simulate;

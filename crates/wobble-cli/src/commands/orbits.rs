@@ -1,0 +1,473 @@
+//! `wobble orbits`: periodic orbits of the delayed skater continued in P, D or V from the
+//! Hopf points in a range — the branch as CSV, a bifurcation diagram and orbit profiles.
+
+use crate::input::ParamArgs;
+use crate::output::{csv_bytes, prepare_dir, write_file};
+use anyhow::{bail, Context, Result};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use wobble::orbits::{
+    continue_orbits, Branch, Continuation, ContinuationOptions, ContinuationParam, Criticality,
+    OrbitOptions,
+};
+use wobble::ModelKind;
+use wobble_plot::{
+    save, Color, Dash, Figure, Format, LegendPos, Line, Marker, Panel, RefLine, Scatter,
+};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub input: ParamArgs,
+    /// The parameter to continue in: P [N m], D [N m s] or V [m/s].
+    #[arg(long = "continue", value_name = "P|D|V")]
+    pub param: String,
+    /// One end of the range (searched for Hopf points; branches stay inside).
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: f64,
+    /// The other end of the range.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: f64,
+    /// Fourier collocation nodes per period (odd, 15–1025).
+    #[arg(long, default_value_t = 65)]
+    pub nodes: usize,
+    /// Intervals of the monodromy collocation (4–400; grows with the period).
+    #[arg(long, default_value_t = 40)]
+    pub intervals: usize,
+    /// Polynomial degree of the monodromy collocation (2–8).
+    #[arg(long, default_value_t = 5)]
+    pub degree: usize,
+    /// Samples of the Hopf-point scan over the range (3–10000).
+    #[arg(long, default_value_t = 41)]
+    pub scan: usize,
+    /// Limit on orbits per branch.
+    #[arg(long, default_value_t = 200)]
+    pub max_points: usize,
+    /// Largest continuation step (rms φ [rad] ⊕ T/T_H ⊕ Δparam/|param_H|), ≤ 1.
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+    pub max_step: f64,
+    /// Write branch.csv, hopf.csv, profiles.csv and the figures (SVG and PNG) here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print a JSON summary instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn criticality_name(c: Criticality) -> &'static str {
+    match c {
+        Criticality::Supercritical => "supercritical",
+        Criticality::Subcritical => "subcritical",
+        Criticality::Undetermined => "undetermined",
+    }
+}
+
+fn branch_json(b: &Branch) -> Value {
+    let stable: Vec<bool> = b.points.iter().filter_map(|p| p.stable()).collect();
+    let amp = b.points.iter().map(|p| p.amplitude()).fold(0.0, f64::max);
+    json!({
+        "hopf": b.hopf,
+        "criticality": criticality_name(b.verdict.criticality),
+        "verdict": b.verdict,
+        "points": b.points.len(),
+        "stable_points": stable.iter().filter(|s| **s).count(),
+        "max_amplitude": amp,
+        "range_of_parameter": b.points.first().map(|_| [
+            b.points.iter().map(|p| p.value).fold(f64::INFINITY, f64::min),
+            b.points.iter().map(|p| p.value).fold(f64::NEG_INFINITY, f64::max),
+        ]),
+        "max_trivial_multiplier_error": b.points.iter()
+            .filter_map(|p| p.floquet.as_ref().map(|f| f.trivial_error))
+            .fold(0.0, f64::max),
+        "max_collocation_residual": b.points.iter().map(|p| p.orbit.residual).fold(0.0, f64::max),
+        "stop": b.stop,
+        "stop_message": b.stop.to_string(),
+    })
+}
+
+/// Runs of equal stability, for solid/dashed drawing.
+fn runs(b: &Branch) -> Vec<(bool, Vec<(f64, f64)>)> {
+    let mut out: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
+    // the branch starts on the Hopf point, at zero amplitude
+    let mut prev = (b.hopf.value, 0.0);
+    for p in &b.points {
+        let s = p.stable().unwrap_or(false);
+        let xy = (p.value, p.amplitude());
+        match out.last_mut() {
+            Some((st, pts)) if *st == s => pts.push(xy),
+            _ => out.push((s, vec![prev, xy])),
+        }
+        prev = xy;
+    }
+    out
+}
+
+fn bifurcation_figure(
+    c: &Continuation,
+    param: ContinuationParam,
+    base_value: f64,
+    title: &str,
+) -> Figure {
+    let mut panel = Panel::new()
+        .title("branches of periodic orbits")
+        .x_label(format!("{} [{}]", param.key(), param.unit()))
+        .y_label("amplitude max |φ| [rad]")
+        .legend(LegendPos::Best);
+    // the equilibrium φ = 0, stable solid / unstable dashed, from the scan's roots
+    let mut eq_runs: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
+    for (v, z) in &c.scan.samples {
+        let Some(z) = z else { continue };
+        let s = z.re < 0.0;
+        match eq_runs.last_mut() {
+            Some((st, pts)) if *st == s => pts.push((*v, 0.0)),
+            _ => {
+                let start = eq_runs.last().and_then(|(_, p)| p.last().copied());
+                let mut pts: Vec<(f64, f64)> = start.into_iter().collect();
+                pts.push((*v, 0.0));
+                eq_runs.push((s, pts));
+            }
+        }
+    }
+    let (mut eq_s, mut eq_u, mut br_s, mut br_u) = (false, false, false, false);
+    for (s, pts) in eq_runs {
+        let mut l = Line::from_points(&pts).color(Color::BLACK).width(2.5);
+        if s {
+            if !eq_s {
+                l = l.label("equilibrium, stable");
+                eq_s = true;
+            }
+        } else {
+            l = l.dash(Dash::Dashed);
+            if !eq_u {
+                l = l.label("equilibrium, unstable");
+                eq_u = true;
+            }
+        }
+        panel = panel.line(l);
+    }
+    for b in &c.branches {
+        for (s, pts) in runs(b) {
+            let mut l = Line::from_points(&pts).color(Color::BLUE).width(3.0);
+            if s {
+                if !br_s {
+                    l = l.label("orbit, stable");
+                    br_s = true;
+                }
+            } else {
+                l = l.color(Color::VERMILLION).dash(Dash::Dashed);
+                if !br_u {
+                    l = l.label("orbit, unstable");
+                    br_u = true;
+                }
+            }
+            panel = panel.line(l);
+        }
+    }
+    let hopf: Vec<(f64, f64)> = c.branches.iter().map(|b| (b.hopf.value, 0.0)).collect();
+    if !hopf.is_empty() {
+        panel = panel.scatter(
+            Scatter::new(hopf)
+                .marker(Marker::Diamond)
+                .size(14.0)
+                .color(Color::GREEN)
+                .label("Hopf point"),
+        );
+    }
+    panel = panel.ref_line(
+        RefLine::vertical(base_value)
+            .color(Color::GREY)
+            .dash(Dash::Dotted)
+            .label(format!("{} = {}", param.key(), base_value)),
+    );
+    for (a, b) in &c.scan.neutral_unstable {
+        panel = panel.ref_line(
+            RefLine::vertical(*a)
+                .color(Color::PURPLE)
+                .dash(Dash::DashDot)
+                .label(format!("|d̃| ≥ 1 from {a:.4} to {b:.4}")),
+        );
+    }
+    Figure::single(panel).title(title)
+}
+
+fn profile_figure(
+    c: &Continuation,
+    param: ContinuationParam,
+    base_value: f64,
+    title: &str,
+) -> Option<Figure> {
+    let pts: Vec<_> = c.branches.iter().flat_map(|b| b.points.iter()).collect();
+    if pts.is_empty() {
+        return None;
+    }
+    // the orbit nearest the given parameter value, bold; a few others along the branch
+    let near = pts
+        .iter()
+        .min_by(|a, b| {
+            (a.value - base_value)
+                .abs()
+                .partial_cmp(&(b.value - base_value).abs())
+                .unwrap()
+        })
+        .copied()?;
+    let mut panel = Panel::new()
+        .title("orbit profiles over one period")
+        .x_label("t [s]")
+        .y_label("φ [rad]")
+        .legend(LegendPos::Outside)
+        .ref_line(RefLine::horizontal(0.0));
+    let k = pts.len();
+    let others: Vec<_> = [k / 4, k / 2, (3 * k) / 4, k - 1]
+        .into_iter()
+        .filter(|&i| i < k && !std::ptr::eq(pts[i], near))
+        .collect();
+    let mut seen = Vec::new();
+    for (j, i) in others.into_iter().enumerate() {
+        if seen.contains(&i) {
+            continue;
+        }
+        seen.push(i);
+        let p = pts[i];
+        let s = p.orbit.sample(400);
+        let col = [Color::SKY_BLUE, Color::ORANGE, Color::GREEN, Color::PURPLE][j % 4];
+        let mut l = Line::new(
+            s.iter().map(|q| q.0).collect::<Vec<_>>(),
+            s.iter().map(|q| q.1).collect::<Vec<_>>(),
+        )
+        .color(col)
+        .width(2.0)
+        .label(format!(
+            "{} = {:.3}, T = {:.3} s",
+            param.key(),
+            p.value,
+            p.period()
+        ));
+        if p.stable() == Some(false) {
+            l = l.dash(Dash::Dashed);
+        }
+        panel = panel.line(l);
+    }
+    let s = near.orbit.sample(400);
+    panel = panel.line(
+        Line::new(
+            s.iter().map(|q| q.0).collect::<Vec<_>>(),
+            s.iter().map(|q| q.1).collect::<Vec<_>>(),
+        )
+        .color(Color::BLUE)
+        .width(3.5)
+        .label(format!(
+            "{} = {:.3}, T = {:.3} s (nearest {})",
+            param.key(),
+            near.value,
+            near.period(),
+            base_value
+        )),
+    );
+    Some(Figure::single(panel).title(title).size(1300, 600))
+}
+
+fn write_outputs(
+    c: &Continuation,
+    param: ContinuationParam,
+    base_value: f64,
+    dir: &Path,
+    title: &str,
+) -> Result<Vec<PathBuf>> {
+    let dir = prepare_dir(dir)?;
+    let mut written = Vec::new();
+    let (mut bi, mut val, mut amp, mut per, mut mu, mut st, mut triv, mut res) = (
+        vec![],
+        vec![],
+        vec![],
+        vec![],
+        vec![],
+        vec![],
+        vec![],
+        vec![],
+    );
+    for (i, b) in c.branches.iter().enumerate() {
+        for p in &b.points {
+            bi.push(i as f64);
+            val.push(p.value);
+            amp.push(p.amplitude());
+            per.push(p.period());
+            mu.push(p.floquet.as_ref().map_or(f64::NAN, |f| f.max_nontrivial));
+            st.push(p.stable().map_or(f64::NAN, |s| if s { 1.0 } else { 0.0 }));
+            triv.push(p.floquet.as_ref().map_or(f64::NAN, |f| f.trivial_error));
+            res.push(p.orbit.residual);
+        }
+    }
+    let key = param.key();
+    let csv = dir.join("branch.csv");
+    write_file(
+        &csv,
+        &csv_bytes(
+            &[
+                "branch",
+                key,
+                "amplitude",
+                "period",
+                "max_abs_multiplier",
+                "stable",
+                "trivial_multiplier_error",
+                "residual",
+            ],
+            &[&bi, &val, &amp, &per, &mu, &st, &triv, &res],
+        )?,
+    )?;
+    written.push(csv);
+    let h = &c.branches;
+    let col = |f: &dyn Fn(&Branch) -> f64| h.iter().map(f).collect::<Vec<f64>>();
+    let hcsv = dir.join("hopf.csv");
+    write_file(
+        &hcsv,
+        &csv_bytes(
+            &[
+                "branch",
+                key,
+                "omega",
+                "period",
+                "crossing_speed",
+                "d_tilde",
+                "supercritical",
+            ],
+            &[
+                &(0..h.len()).map(|i| i as f64).collect::<Vec<_>>(),
+                &col(&|b| b.hopf.value),
+                &col(&|b| b.hopf.omega),
+                &col(&|b| b.hopf.period),
+                &col(&|b| b.hopf.crossing_speed),
+                &col(&|b| b.hopf.d_tilde),
+                &col(&|b| match b.verdict.criticality {
+                    Criticality::Supercritical => 1.0,
+                    Criticality::Subcritical => 0.0,
+                    Criticality::Undetermined => f64::NAN,
+                }),
+            ],
+        )?,
+    )?;
+    written.push(hcsv);
+    // the profile of every orbit: t and φ over one period, 101 samples each
+    let (mut pb, mut pv, mut pt, mut pp) = (vec![], vec![], vec![], vec![]);
+    for (i, b) in c.branches.iter().enumerate() {
+        for p in &b.points {
+            for (t, phi, _) in p.orbit.sample(101) {
+                pb.push(i as f64);
+                pv.push(p.value);
+                pt.push(t);
+                pp.push(phi);
+            }
+        }
+    }
+    let pcsv = dir.join("profiles.csv");
+    write_file(
+        &pcsv,
+        &csv_bytes(&["branch", key, "t", "phi"], &[&pb, &pv, &pt, &pp])?,
+    )?;
+    written.push(pcsv);
+    let fig = bifurcation_figure(c, param, base_value, title);
+    written.extend(save(&fig, dir.join("bifurcation"), Format::Both).context("figure")?);
+    if let Some(fig) = profile_figure(c, param, base_value, title) {
+        written.extend(save(&fig, dir.join("profile"), Format::Both).context("figure")?);
+    }
+    Ok(written)
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let r = args.input.resolve()?;
+    if r.model != ModelKind::DelayedPd {
+        bail!(
+            "--model {}: periodic orbits are computed for the delayed PD skater only (delayed-pd)",
+            r.model
+        );
+    }
+    let param = ContinuationParam::parse(&args.param)?;
+    let opts = ContinuationOptions {
+        orbit: OrbitOptions {
+            nodes: args.nodes,
+            floquet_intervals: args.intervals,
+            floquet_degree: args.degree,
+            ..OrbitOptions::default()
+        },
+        scan: args.scan,
+        max_points: args.max_points,
+        max_step: args.max_step,
+        initial_step: ContinuationOptions::default()
+            .initial_step
+            .min(args.max_step),
+        min_step: ContinuationOptions::default().min_step.min(args.max_step),
+        ..ContinuationOptions::default()
+    };
+    let t0 = Instant::now();
+    let c = continue_orbits(&r.params, param, args.from, args.to, &opts)?;
+    let elapsed = t0.elapsed().as_secs_f64();
+    let base_value = param.get(&r.params);
+    let who = match &r.case {
+        Some(c) => format!("case {}", c.name),
+        None => "delayed PD skater".to_string(),
+    };
+    let title = format!("Periodic orbits of the {who}, continued in {}", param.key());
+    let written = match &args.out {
+        Some(dir) => write_outputs(&c, param, base_value, dir, &title)?,
+        None => Vec::new(),
+    };
+    let n_orbits: usize = c.branches.iter().map(|b| b.points.len()).sum();
+    if args.json {
+        let v = json!({
+            "parameter": param.key(),
+            "from": args.from,
+            "to": args.to,
+            "hopf_points": c.scan.points,
+            "neutral_unstable_ranges": c.scan.neutral_unstable,
+            "branches": c.branches.iter().map(branch_json).collect::<Vec<_>>(),
+            "orbits": n_orbits,
+            "seconds": elapsed,
+            "files": written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!("{title}");
+    for (a, b) in &c.scan.neutral_unstable {
+        println!(
+            "warning: |d̃| ≥ 1 for {} in [{a:.6}, {b:.6}]: the neutral difference operator is \
+             unstable there; skipped",
+            param.key()
+        );
+    }
+    for (i, b) in c.branches.iter().enumerate() {
+        println!(
+            "branch {i}: Hopf point at {} = {:.6} {} (ω = {:.6} rad/s, 2π/ω = {:.6} s, \
+             dRe λ/d{} = {:+.4e}): {}",
+            param.key(),
+            b.hopf.value,
+            param.unit(),
+            b.hopf.omega,
+            b.hopf.period,
+            param.key(),
+            b.hopf.crossing_speed,
+            criticality_name(b.verdict.criticality),
+        );
+        if let (Some(f), Some(l)) = (b.points.first(), b.points.last()) {
+            println!(
+                "  {} orbits, {} from {:.6} to {:.6}, amplitude up to {:.6} rad, period {:.4}–{:.4} s, \
+                 {} stable",
+                b.points.len(),
+                param.key(),
+                f.value,
+                l.value,
+                b.points.iter().map(|p| p.amplitude()).fold(0.0, f64::max),
+                f.period(),
+                l.period(),
+                b.points.iter().filter(|p| p.stable() == Some(true)).count()
+            );
+        }
+        println!("  stop: {}", b.stop);
+    }
+    println!("{n_orbits} orbits in {elapsed:.2} s");
+    for f in &written {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
