@@ -425,15 +425,15 @@ impl OdeSystem for Ode<'_> {
 }
 
 /// Where a window starts from.
-enum Start<'a> {
+pub(crate) enum Start<'a> {
     /// The parameters' initial conditions, the straight-line history.
     Fresh,
     /// The end of a previous window (state and last τ seconds).
     Continue(&'a Solution),
 }
 
-/// Integrate one window of `len` seconds from `x0`.
-fn window(
+/// Integrate one window of `len` seconds from `x0` (fall events terminal).
+pub(crate) fn window(
     model: &AnyModel,
     delayed: bool,
     start: &Start<'_>,

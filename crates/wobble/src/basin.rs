@@ -19,7 +19,8 @@
 //! A push `s` is the initial condition σ(0) = s, φ(0) = 0 (or φ(0) = s, σ(0) = 0) with the
 //! straight-line history of Appendix E (σ = φ = 0 on [−τ, 0]); the equations are odd in
 //! (φ, σ), so −s behaves as s. One push is one simulation ([`crate::simulate::simulate`],
-//! DOPRI5 at rtol 1e-6 by default; the fall event |φ| = π/2 is terminal, so a diverging
+//! DOPRI5 at rtol 1e-5 by default, in chunks of 2 s with an early stop once the motion has
+//! died out, see [`PushOptions::capture`]; the fall event |φ| = π/2 is terminal, so a diverging
 //! run stops there).
 //!
 //! Per point, with cap `S` = [`PushOptions::max_push`], `K` = [`PushOptions::coarse`] and
@@ -53,7 +54,7 @@
 //! B. Várszegi, MSc thesis, BME 2013, §3.4 and Appendix E (cases E.1–E.4).
 
 use crate::linear::Verdict;
-use crate::model::ModelKind;
+use crate::model::{EquationsOfMotion, Lag, ModelKind};
 use crate::params::Params;
 use crate::simulate::{simulate, Ending, HistoryKind, SimError, SimOptions};
 use crate::sweep::{self, SweepAxis, SweepError};
@@ -176,7 +177,8 @@ pub struct PushOptions {
     pub coarse: usize,
     /// Bisection steps inside the first falling coarse interval (default 8).
     pub refine: usize,
-    /// Relative tolerance (default 1e-6).
+    /// Relative tolerance (default 1e-5: on a 60 × 60 map every verdict agreed with
+    /// DOP853 at 1e-9).
     pub rtol: f64,
     /// Absolute tolerance (default 1e-9).
     pub atol: f64,
@@ -186,7 +188,16 @@ pub struct PushOptions {
     /// History on [−τ, 0] (default straight line, Appendix E).
     #[serde(serialize_with = "history_name")]
     pub history: HistoryKind,
+    /// Early stop of a survived run: the run counts as survived as soon as, over one
+    /// chunk of [`CHUNK`] seconds, max(|φ|, |σ|/α_g) stays below `capture · φ*`, where φ*
+    /// is the smallest tilt of a nontrivial equilibrium ([`equilibrium_tilt`], 1 rad if
+    /// there is none). Default 1e-2; 0 runs every survivor to the horizon. Only for the
+    /// delayed skater with the straight-line history.
+    pub capture: f64,
 }
+
+/// Chunk length of a run with early capture [s].
+pub const CHUNK: f64 = 2.0;
 
 fn method_name<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(method_str(*m))
@@ -215,10 +226,11 @@ impl Default for PushOptions {
             max_push: None,
             coarse: 4,
             refine: 8,
-            rtol: 1e-6,
+            rtol: 1e-5,
             atol: 1e-9,
             method: Method::Dopri5,
             history: HistoryKind::StraightLine,
+            capture: 1e-2,
         }
     }
 }
@@ -277,6 +289,13 @@ impl PushOptions {
         if !(self.atol.is_finite() && self.atol >= 0.0) {
             return bad("atol", self.atol.to_string(), "atol ≥ 0");
         }
+        if !(self.capture.is_finite() && (0.0..0.5).contains(&self.capture)) {
+            return bad(
+                "capture",
+                self.capture.to_string(),
+                "0 ≤ capture < 0.5 (0: no early stop)",
+            );
+        }
         Ok(())
     }
 
@@ -334,7 +353,29 @@ pub fn push(
     size: f64,
 ) -> Result<PushOutcome, BasinError> {
     check_model(kind)?;
+    let scale = capture_scale(kind, p, opts);
+    push_scaled(kind, p, opts, size, scale)
+}
+
+/// The capture level `capture · φ*` of a point, or `None` when runs go to the horizon.
+fn capture_scale(kind: ModelKind, p: &Params, opts: &PushOptions) -> Option<f64> {
+    let chunked =
+        kind == ModelKind::DelayedPd && p.tau > 0.0 && opts.history == HistoryKind::StraightLine;
+    (chunked && opts.capture > 0.0)
+        .then(|| opts.capture * equilibrium_tilt(kind, p).unwrap_or(1.0).min(1.0))
+}
+
+fn push_scaled(
+    kind: ModelKind,
+    p: &Params,
+    opts: &PushOptions,
+    size: f64,
+    capture: Option<f64>,
+) -> Result<PushOutcome, BasinError> {
     let q = opts.perturbation.apply(p, size);
+    if let Some(level) = capture {
+        return push_chunked(&q, opts, level);
+    }
     match simulate(kind, &q, &opts.sim_options(), opts.history) {
         Ok(sim) => Ok(match sim.ending {
             Ending::Completed => PushOutcome::Survived {
@@ -346,6 +387,113 @@ pub fn push(
         Err(SimError::Solver(_)) => Ok(PushOutcome::Failed { t: f64::NAN }),
         Err(e) => Err(e.into()),
     }
+}
+
+/// The delayed skater in chunks of [`CHUNK`] seconds, each continuing from the last, with
+/// the early stop once the motion stays below `level` for a whole chunk.
+fn push_chunked(q: &Params, opts: &PushOptions, level: f64) -> Result<PushOutcome, BasinError> {
+    use crate::amplitude::{window, Start};
+    let model = ModelKind::DelayedPd
+        .build(q)
+        .map_err(crate::simulate::SimError::from)?;
+    let alpha_g = Groups::new(q).alpha_g;
+    let mut o = wobble_ode::Options::new(opts.method, opts.rtol, opts.atol);
+    o.max_stored_steps = 200_000;
+    o.max_steps = 800_000;
+    let mut x0 = model.initial_state(q);
+    let mut prev: Option<wobble_ode::Solution> = None;
+    let mut t = 0.0;
+    let mut max_phi: f64 = 0.0;
+    let mut xs = vec![0.0; 5];
+    while t < opts.horizon {
+        let len = CHUNK.min(opts.horizon - t).max(q.tau.min(opts.horizon - t));
+        let start = match &prev {
+            Some(s) => Start::Continue(s),
+            None => Start::Fresh,
+        };
+        let sol = match window(&model, true, &start, &x0, q.V, len, &o) {
+            Ok(s) => s,
+            Err(_) => return Ok(PushOutcome::Failed { t }),
+        };
+        if let Some(ev) = sol.terminal_event() {
+            return Ok(PushOutcome::Fell { t: t + ev.t });
+        }
+        let mut chunk_max: f64 = 0.0;
+        for i in 0..sol.t().len() {
+            if let Some(x) = sol.state(i) {
+                chunk_max = chunk_max.max(x[1].abs()).max(x[0].abs() / alpha_g);
+                max_phi = max_phi.max(x[1].abs());
+            }
+        }
+        let n = 32;
+        for k in 0..=n {
+            if sol
+                .eval(sol.t_final() * k as f64 / n as f64, &mut xs)
+                .is_ok()
+            {
+                chunk_max = chunk_max.max(xs[1].abs()).max(xs[0].abs() / alpha_g);
+                max_phi = max_phi.max(xs[1].abs());
+            }
+        }
+        t += sol.t_final();
+        if chunk_max < level && sol.t_final() >= q.tau {
+            break;
+        }
+        x0 = sol.x_final().to_vec();
+        prev = Some(sol);
+    }
+    Ok(PushOutcome::Survived {
+        max_abs_phi: max_phi,
+    })
+}
+
+/// The smallest tilt φ* ∈ (0, π/2) of a nontrivial equilibrium (σ = 0, φ = φ* constant,
+/// so m_c = p φ*), the scale at which the nonlinearity bends the restoring torque back: the
+/// saddles that bound the basin near the saddle-node P_SN (3.4.11). `None` if the
+/// restoring torque keeps its sign up to π/2 (sampled at 2000 tilts, then bisected).
+pub fn equilibrium_tilt(kind: ModelKind, p: &Params) -> Option<f64> {
+    let model = match kind {
+        ModelKind::DelayedPd if p.tau > 0.0 => ModelKind::DelayedPd.build(p).ok()?,
+        ModelKind::DelayedPd | ModelKind::Pd => ModelKind::Pd.build(p).ok()?,
+        _ => return None,
+    };
+    let delayed = kind == ModelKind::DelayedPd && p.tau > 0.0;
+    let accel = |phi: f64| -> f64 {
+        let x = [0.0, phi, 0.0, 0.0, 0.0];
+        let z = [0.0; 5];
+        let mut dx = [0.0; 5];
+        let lag = delayed.then_some(Lag { x: &x, dx: &z });
+        match model.rhs(0.0, &x, lag, &mut dx) {
+            Ok(()) => dx[0],
+            Err(_) => f64::NAN,
+        }
+    };
+    let n = 2000;
+    let top = std::f64::consts::FRAC_PI_2 * (1.0 - 1e-9);
+    let mut a = 1e-6;
+    let mut fa = accel(a);
+    for k in 1..=n {
+        let b = top * k as f64 / n as f64;
+        if b <= a {
+            continue;
+        }
+        let fb = accel(b);
+        if fa.is_finite() && fb.is_finite() && (fa < 0.0) != (fb < 0.0) {
+            let (mut lo, mut hi, flo) = (a, b, fa);
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if (accel(m) < 0.0) == (flo < 0.0) {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            return Some(0.5 * (lo + hi));
+        }
+        a = b;
+        fa = fb;
+    }
+    None
 }
 
 /// max |φ| over the accepted steps (cheap; the dense maximum is within the step error).
@@ -445,8 +593,9 @@ pub fn safe_push_simulated(
     let coarse = |k: usize| cap * k as f64 / k_max as f64;
     let mut sims = 0u32;
     let mut failures = 0u32;
+    let scale = capture_scale(kind, p, opts);
     let mut run = |s: f64| -> Result<PushOutcome, BasinError> {
-        let o = push(kind, p, opts, s)?;
+        let o = push_scaled(kind, p, opts, s, scale)?;
         sims += 1;
         if matches!(o, PushOutcome::Failed { .. }) {
             failures += 1;

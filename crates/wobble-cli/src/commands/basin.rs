@@ -47,7 +47,7 @@ pub struct Args {
     #[arg(long, default_value_t = 8)]
     pub refine: usize,
     /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
     pub rtol: f64,
     /// Absolute tolerance of the integrator.
     #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
@@ -55,6 +55,11 @@ pub struct Args {
     /// Runge–Kutta pair: dopri5 (default, fast) or dop853.
     #[arg(long, default_value = "dopri5", value_parser = ["dop853", "dopri5"])]
     pub method: String,
+    /// Early stop of a survived run once max(|φ|, |σ|/α_g) stays below CAPTURE · φ* for a
+    /// 2 s chunk (φ*: smallest nontrivial equilibrium tilt); 0 runs every survivor to the
+    /// horizon.
+    #[arg(long, default_value_t = 1e-2, allow_hyphen_values = true)]
+    pub capture: f64,
     /// Worker threads (default: all cores). The map does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -88,6 +93,7 @@ pub fn spec_from(a: &Args) -> Result<(BasinSpec, crate::input::Resolved)> {
         } else {
             Method::Dopri5
         },
+        capture: a.capture,
         ..PushOptions::default()
     };
     spec.max_points = a.max_points;
@@ -221,7 +227,7 @@ pub fn figure(map: &BasinMap, title: &str) -> Result<Figure> {
             panel = panel.region(Region::from_bool(
                 &ug,
                 Color::hex(0xD9D9D9),
-                Some("unstable straight motion (0)"),
+                Some("straight motion unstable (push 0)"),
             ));
         }
         let ab: Vec<f64> = map.cells.iter().map(|c| c.abscissa).collect();
@@ -353,16 +359,10 @@ pub fn run(a: Args) -> Result<()> {
     }
     let title = match &r.case {
         Some(c) => format!(
-            "largest safe push {} within {} s (case {} otherwise)",
-            spec.push.perturbation.label(),
-            spec.push.horizon,
-            c.name
+            "safe push, no fall within {} s (case {})",
+            spec.push.horizon, c.name
         ),
-        None => format!(
-            "largest safe push {} within {} s",
-            spec.push.perturbation.label(),
-            spec.push.horizon
-        ),
+        None => format!("safe push, no fall within {} s", spec.push.horizon),
     };
     let meta = metadata(&map, &r, secs);
     let files = write_outputs(&map, &a.out, &title, meta)?;
