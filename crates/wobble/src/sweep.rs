@@ -57,7 +57,9 @@ use crate::params::Params;
 use num_complex::Complex64;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-use wobble_spectrum::{rightmost_root, Poly, QuasiPolynomial, RootCount};
+use wobble_spectrum::{
+    rightmost_root, Poly, Pseudospectral, PseudospectralOptions, QuasiPolynomial, RootCount,
+};
 
 /// The version of the `wobble` crate, for output metadata.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -616,9 +618,11 @@ pub fn classify_quasi(
         ));
     }
     let d = QuasiPolynomial::second_order(c, b, k, g, tau)?;
-    let r = rightmost_root(&d, warm)?;
-    let root = r.root.map(|x| x.value);
-    let verdict = match r.unstable {
+    let (unstable, abscissa, root) = match rightmost_root(&d, warm) {
+        Ok(r) => (r.unstable, r.abscissa, r.root.map(|x| x.value)),
+        Err(_) => rightmost_fallback(&d, c, tau)?,
+    };
+    let verdict = match unstable {
         RootCount::Exact(0) => Verdict::AsymptoticallyStable,
         RootCount::Exact(_) => unstable_kind(k - g, root),
         RootCount::Marginal { .. } => match root {
@@ -629,11 +633,40 @@ pub fn classify_quasi(
     Ok((
         Cell {
             verdict: Some(verdict),
-            abscissa: r.abscissa,
-            unstable: r.unstable.unstable().map(|n| n as u32),
+            abscissa,
+            unstable: unstable.unstable().map(|n| n as u32),
         },
         root,
     ))
+}
+
+/// When the count-bracketed Newton of `rightmost_root` does not certify a root (it happens
+/// at a few points next to the saddle-node line, where a real root sits near λ = 0): the
+/// count from the argument principle and the rightmost root from the pseudospectral
+/// method, which is slower (≈ 1 ms) but has no such failure.
+fn rightmost_fallback(
+    d: &QuasiPolynomial,
+    c: f64,
+    tau: f64,
+) -> Result<(RootCount, f64, Option<Complex64>), StabilityError> {
+    let count = wobble_spectrum::count_unstable(d)?;
+    let mut ps = Pseudospectral::new(PseudospectralOptions::default())?;
+    let spectrum = ps.spectrum_quasi(d)?;
+    let root = spectrum.rightmost().map(|r| {
+        let z = r.value;
+        if z.im < 0.0 {
+            z.conj()
+        } else {
+            z
+        }
+    });
+    let chain = if c == 0.0 {
+        f64::NEG_INFINITY
+    } else {
+        c.abs().ln() / tau
+    };
+    let abscissa = root.map_or(chain, |z| z.re.max(chain));
+    Ok((count, abscissa, root))
 }
 
 /// Static if a real root is unstable: D(0) = k − g < 0 (D(x) → +∞ as x → +∞, so a positive
@@ -673,8 +706,8 @@ pub fn evaluate_dimensionless(
 /// A stable domain is bounded on the left by the saddle-node line p̃ = 1 and lies inside
 /// the strip |d̃| < 1 (the difference operator), so candidates are sampled there:
 /// `n × n` points of p̃ ∈ (1, 1 + 4 max(1, |r|)] (geometric spacing from the line) and
-/// d̃ ∈ (−1, 1), plus a fan of points close to the Hopf curve's start (3.4.25), where a
-/// domain that is about to vanish shrinks to. Each candidate is decided by
+/// d̃ ∈ (−1, 1), plus points inside the wedge between the SN line and the Hopf curve at
+/// the curve's start (3.4.25), where a domain that is about to vanish shrinks to. Each candidate is decided by
 /// [`wobble_spectrum::count_unstable`] (exactly zero roots in the closed right half-plane).
 /// A domain smaller than the sampling is missed: the answer is a lower bound of the set
 /// where stable gains exist; the grid refines with `n`.
@@ -693,8 +726,26 @@ pub fn stable_gains_exist(r: f64, tau_tilde: f64, n: usize) -> Option<(f64, f64)
             Err(_) => false,
         }
     };
-    // near the start of the Hopf curve
+    // Near the start of the Hopf curve the curve leaves (1, d̃_H,0) along a ray (p̃, d̃ are
+    // even in ω̃, so the displacement is O(ω̃²) along (p̃'', d̃'')); a domain that is about
+    // to vanish is the thin wedge between that ray and the SN line. Sample inside it.
     let (_, d0) = critical::hopf_start(r, tau_tilde);
+    let w = 1e-3;
+    let (pw, dw) = critical::hopf_curve(r, tau_tilde, w);
+    let (ux, uy) = (pw - 1.0, dw - d0);
+    let norm = (ux * ux + uy * uy).sqrt();
+    if norm > 0.0 && ux > 0.0 {
+        let (ux, uy) = (ux / norm, uy / norm);
+        let sy = if uy >= 0.0 { 1.0 } else { -1.0 };
+        for &t in &[1e-4, 1e-3, 1e-2, 3e-2, 0.1, 0.3] {
+            for &a in &[0.1, 0.3, 0.5, 0.7, 0.9] {
+                let (vx, vy) = (a * ux, a * uy + (1.0 - a) * sy);
+                if stable(1.0 + t * vx, d0 + t * vy) {
+                    return Some((1.0 + t * vx, d0 + t * vy));
+                }
+            }
+        }
+    }
     for &eps in &[1e-3, 1e-2, 3e-2, 0.1, 0.3] {
         for m in -6i32..=6 {
             let dt = d0 + eps * m as f64 / 2.0;
@@ -807,5 +858,7 @@ pub fn gains_to_dimensional(p: &Params, p_tilde: f64, d_tilde: f64) -> (f64, f64
 pub fn crossing_count(p_tilde: f64, d_tilde: f64, r: f64) -> Option<usize> {
     let (c, b, k, g) = dimensionless_coefficients(p_tilde, d_tilde, r);
     let d = QuasiPolynomial::second_order(c, b, k, g, 1.0).ok()?;
-    wobble_spectrum::crossing_frequencies(&d).ok().map(|w| w.len())
+    wobble_spectrum::crossing_frequencies(&d)
+        .ok()
+        .map(|w| w.len())
 }

@@ -498,3 +498,38 @@ fn existence_condition_against_root_counting() {
     assert!(existence_margin(0.8, 0.5) < 0.0);
     assert!(stable_gains_exist(0.8, 0.5, 30).is_some());
 }
+
+/// Points next to the saddle-node line where the count-bracketed Newton of `rightmost_root`
+/// gives up are still decided (pseudospectral fallback), and a dense sweep of the stable
+/// D-shaped domain has no undecided cell.
+#[test]
+fn no_undecided_cells_next_to_the_saddle_node_line() {
+    let mut p = table_3_2();
+    p.V = 2.0;
+    for (P, D) in [
+        (45.762634264378114, 13.465442006272559),
+        (46.20084624402341, 14.378996402141981),
+    ] {
+        p.P = P;
+        p.D = D;
+        let (c, _) = evaluate(ModelKind::DelayedPd, &p, None).unwrap();
+        assert_eq!(
+            c.verdict,
+            Some(Verdict::AsymptoticallyStable),
+            "P = {P}, D = {D}"
+        );
+        // `linear::stability` fails here too (it calls `rightmost_root`): compare with the
+        // pseudospectral roots directly
+        let d = linear::delayed_quasi_polynomial(&p).unwrap();
+        let mut ps = wobble_spectrum::Pseudospectral::new(Default::default()).unwrap();
+        let a = ps.spectrum_quasi(&d).unwrap().roots[0].value.re;
+        assert!(
+            (c.abscissa - a).abs() < 1e-8 * (1.0 + a.abs()),
+            "{} vs {a}",
+            c.abscissa
+        );
+    }
+    let g = run(ModelKind::DelayedPd, p, "P:44:57:300", "D:10:27:300");
+    let undecided = g.cells.iter().filter(|c| c.verdict.is_none()).count();
+    assert_eq!(undecided, 0);
+}

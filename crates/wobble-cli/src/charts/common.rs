@@ -268,7 +268,7 @@ pub fn sweep_chart(spec: SweepSpec, progress: ChartProgress<'_>) -> Result<Chart
                 Line::new(xs, ys)
                     .color(Color::BLACK)
                     .width(2.5)
-                    .label("s_t,c(V) (2.1.47a)"),
+                    .label("s_{t,c}(V) (2.1.47a)"),
             );
         }
         (ModelKind::DelayedPd, "P", "D") | (ModelKind::DelayedPd, "D", "P") => {
@@ -334,7 +334,7 @@ pub fn sweep_chart(spec: SweepSpec, progress: ChartProgress<'_>) -> Result<Chart
         ),
         figure: fig,
         grids: vec![NamedGrid {
-            name: name.clone(),
+            name: format!("{name}_grid"),
             caption: "the sweep".into(),
             grid: g,
         }],

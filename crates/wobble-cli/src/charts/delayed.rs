@@ -30,7 +30,7 @@ pub fn fig3_6(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     let (x0, x1, y0, y1) = (0.0, 2.0, 0.0, 2.0);
     let mut fig = Figure::new(1, 3)
         .size(2400, 850)
-        .title("Fig. 3.6: number of positive solutions ω̃² of (3.4.17) (Table 3.1)");
+        .title("Fig. 3.6: number of positive solutions ω̃^2 of (3.4.17), domains I–III of Table 3.1 (white: none)");
     let mut compared = Vec::new();
     let mut tables = Vec::new();
     for (idx, r2) in [0.1f64, 0.25, 5.0].into_iter().enumerate() {
@@ -76,7 +76,7 @@ pub fn fig3_6(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             .y_label("d̃^2")
             .x_range(x0, x1)
             .y_range(y0, y1)
-            .legend(if idx == 0 {
+            .legend(if idx == 1 {
                 LegendPos::TopRight
             } else {
                 LegendPos::None
@@ -251,13 +251,13 @@ pub fn fig3_7(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             Line::new(xs, ys)
                 .color(branch_color(k))
                 .width(2.2)
-                .label(format!("Hopf (3.4.24), ω̃τ̃ ∈ [{k}π, {}π)", k + 1)),
+                .label(format!("Hopf (3.4.24), ω̃τ̃ ∈ {}", branch_interval(k))),
         );
     }
     // the asymptote (3.4.26) p̃ = r ω̃ sin ω̃τ̃, d̃ = −cos ω̃τ̃ (on the ellipse (3.4.27))
-    let asym: Vec<(f64, f64)> = (1..=6000)
+    let asym: Vec<(f64, f64)> = (0..=6000)
         .map(|s| {
-            let w = 6.0 * std::f64::consts::PI / tt * s as f64 / 6000.0;
+            let w = std::f64::consts::PI / tt * (1.0 + 5.0 * s as f64 / 6000.0);
             (r * w * (w * tt).sin(), -(w * tt).cos())
         })
         .collect();
@@ -295,13 +295,21 @@ pub fn fig3_7(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             .filter(|&j| g.cell(i, j).is_stable())
             .map(|j| gains_to_dimensionless(&p, 0.0, g.spec.y.value(j)).1)
             .collect();
-        let mid = 0.5 * (ds[0] + ds[ds.len() - 1]);
         compared.push(Compared::new(
-            format!("mid d̃ of the stable cells at p̃ = {pt:.4} (sweep)"),
-            mid,
+            format!("lowest stable d̃ at p̃ = {pt:.4} (sweep)"),
+            ds[0],
             d_h0,
             "Hopf start d̃_H,0 (3.4.25)",
         ));
+        let (shape, _, _) = d_shape(r, tt);
+        if let Some(close) = shape.last() {
+            compared.push(Compared::new(
+                format!("highest stable d̃ at p̃ = {pt:.4} (sweep)"),
+                ds[ds.len() - 1],
+                close.1,
+                "Hopf branch 0 (3.4.24) back on p̃ = 1",
+            ));
+        }
     }
     let fig = Figure::single(panel.title(format!("r = {r:.3}, τ̃ = {tt:.3}")))
         .size(1700, 900)
@@ -322,6 +330,15 @@ pub fn fig3_7(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
         }],
         compared,
     })
+}
+
+fn branch_interval(k: usize) -> String {
+    let m = |j: usize| match j {
+        0 => "0".to_string(),
+        1 => "π".to_string(),
+        j => format!("{j}π"),
+    };
+    format!("[{}, {})", m(k), m(k + 1))
 }
 
 /// Fig. 3.8: (a) where (3.4.28) holds in the (r, τ̃) plane against where root counting
@@ -380,7 +397,7 @@ pub fn fig3_8(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
         .x_range(r0, r1)
         .y_range(t0, t1)
         .legend(LegendPos::Outside)
-        .title("(a) existence of a stable p̃–d̃ domain")
+        .title("existence of a stable p̃–d̃ domain")
         .region(region)
         .line(
             Line::new(ux, uy)
@@ -419,7 +436,7 @@ pub fn fig3_8(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
         .x_range(r0, r1)
         .y_range(v0, v1)
         .legend(LegendPos::Outside)
-        .title("(b) r against α_V: α_st = 0.2 1/s, α_g = 3 1/s, θ_h = 3")
+        .title("r against α_V: α_{st} = 0.2 1/s, α_g = 3 1/s, θ_h = 3")
         .ref_line(
             RefLine::vertical(1.0)
                 .color(Color::GREY)
@@ -459,10 +476,10 @@ pub fn fig3_8(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
                 .marker(Marker::FilledCircle)
                 .size(8.0)
                 .color(Color::BLACK)
-                .label("±r_min (3.4.30) at α_V* (3.4.32)"),
+                .label("±r_{min} (3.4.30) at α_V* (3.4.32)"),
         )
         .annotate(
-            Annotation::new(r_min, av_star, format!("r_min = {r_min:.3}"))
+            Annotation::new(r_min, av_star, format!("r_{{min}} = {r_min:.3}"))
                 .anchor(HAlign::Left, VAlign::Baseline)
                 .offset(10.0, -4.0)
                 .size(0.8),
@@ -593,18 +610,25 @@ pub fn fig3_9(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     let panel = Panel::new()
         .x_label("a (m)")
         .y_label("s_t (N m)")
-        .x_range(a0, a1)
+        .x_range(a0, 0.41)
         .y_range(s0, s1)
         .legend(LegendPos::TopLeft)
+        .ref_line(
+            RefLine::vertical(l)
+                .color(Color::GREY)
+                .dash(Dash::Dashed)
+                .width(1.5)
+                .text("a = l"),
+        )
         .region(stable_region(
             &grid,
-            "r_min > 1 (r minimised over V numerically)",
+            "r_{min} > 1 (r minimised over V numerically)",
         ))
         .line(
             Line::new(cx, cy)
                 .color(Color::BLACK)
                 .width(3.0)
-                .label("s̃_t,c(a) = m g a^2 tan κ/(4 l) (3.4.31)"),
+                .label("s̃_{t,c}(a) = m g a^2 tan κ/(4 l) (3.4.31)"),
         )
         .scatter(
             Scatter::new(vec![(l, max)])
@@ -628,7 +652,7 @@ pub fn fig3_9(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
         );
     let fig = Figure::single(panel)
         .size(1100, 800)
-        .title("Fig. 3.9: critical spring stiffness for a stable domain (Table 2.1)");
+        .title("Fig. 3.9: critical spring stiffness (Table 2.1)");
     Ok(ChartOutput {
         name: "fig3.9".into(),
         caption: super::FIGURES[7].1.into(),
@@ -722,7 +746,11 @@ pub fn fig3_10_or_11(
     let mut panels = Vec::new();
     let mut grids = Vec::new();
     let mut compared = Vec::new();
-    let mut overlay = Panel::new().legend(LegendPos::TopRight);
+    let mut overlay = Panel::new().legend(if dimensional {
+        LegendPos::TopLeft
+    } else {
+        LegendPos::BottomRight
+    });
     let mut overlay_box = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -797,7 +825,7 @@ pub fn fig3_10_or_11(
         };
         if shade {
             let label = if dimensional {
-                "stable (root counting), every V"
+                "stable (root counting)"
             } else {
                 "stable at V* (root counting)"
             };
@@ -811,12 +839,7 @@ pub fn fig3_10_or_11(
                 },
             ));
         }
-        overlay = overlay.line(
-            Line::new(ox, oy)
-                .color(col)
-                .width(2.5)
-                .label(format!("{}: SN + Hopf (3.4.24)", vname(p.V))),
-        );
+        overlay = overlay.line(Line::new(ox, oy).color(col).width(2.5).label(vname(p.V)));
         // sweep against closed forms on the widest stable row
         if let Some(j) = widest_stable_row(&g) {
             let d_row = g.spec.y.value(j);
@@ -861,13 +884,13 @@ pub fn fig3_10_or_11(
             .y_label("D (N m s)")
             .x_range(0.0, overlay_box.1)
             .y_range(0.0, overlay_box.3)
-            .title("all speeds (each domain bounded by its SN line and Hopf curve)")
+            .title("all speeds")
     } else {
         overlay
             .x_label("p̃")
             .y_label("d̃")
             .x_range(cx0, cx1)
-            .y_range(cy0, cy1)
+            .y_range(cy0 - 1.1 * (cy1 - cy0), cy1)
             .ref_line(
                 RefLine::vertical(1.0)
                     .color(Color::BLACK)

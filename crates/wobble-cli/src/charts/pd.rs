@@ -127,8 +127,8 @@ fn a_d_panel(
             for (k, (val, col)) in s.iter().zip([RED, BLUE, Color::BLACK]).enumerate() {
                 panel = panel.annotate(
                     Annotation::new(a, d, sign_char(*val))
-                        .offset(-18.0 + 18.0 * k as f64, 0.0)
-                        .size(1.1)
+                        .offset(-30.0 + 30.0 * k as f64, 0.0)
+                        .size(1.3)
                         .color(col),
                 );
             }
@@ -198,19 +198,16 @@ pub fn fig3_3_or_4(positive: bool, n: usize, progress: ChartProgress<'_>) -> Res
         for (v, pcv) in vs.iter().zip(&pcs) {
             rows.push(vec![s_t, *v, *pcv]);
         }
-        let dash = [
-            Dash::Solid,
-            Dash::Dashed,
-            Dash::Solid,
-            Dash::Dotted,
-            Dash::Dashed,
-        ][k];
-        let width = if s_t == 100.0 { 3.0 } else { 1.8 };
+        let width = if s_t == 100.0 { 3.5 } else { 2.0 };
+        let color = if s_t == 100.0 {
+            Color::BLACK
+        } else {
+            Color::hex(0x9ECAE1).lerp(Color::hex(0x08306B), k as f64 / 4.0)
+        };
         pa = pa.line(
             Line::new(vs.clone(), pcs)
-                .color(Color::BLACK)
+                .color(color)
                 .width(width)
-                .dash(dash)
                 .label(format!("P_c, s_t = {s_t} N m")),
         );
     }
@@ -236,7 +233,7 @@ pub fn fig3_3_or_4(positive: bool, n: usize, progress: ChartProgress<'_>) -> Res
             )
             .color(Color::ORANGE)
             .width(2.5)
-            .label("P = s_t,c(V) (2.1.47a)"),
+            .label("P = s_{t,c}(V) (2.1.47a)"),
         )
         .title(format!(
             "P_c(V) (3.3.14); grey: {}",
@@ -245,8 +242,8 @@ pub fn fig3_3_or_4(positive: bool, n: usize, progress: ChartProgress<'_>) -> Res
     // (b): the a–D plane
     let (pb, g, agree) = a_d_panel(&base, n, &format!("{name} (b)"), true, progress)?;
     let pb = pb.title(format!(
-        "a–D plane, P = {} N m, V = {} m/s, s_t = {} N m (P_c = {pc:.1} N m)",
-        base.P, base.V, base.s_t
+        "P = {} N m, V = {} m/s (P_c = {pc:.1} N m)",
+        base.P, base.V
     ));
     // sweep-estimated boundary vs closed form along a row (D = 60 and D = −60)
     let mut compared = vec![
@@ -344,10 +341,7 @@ pub fn fig3_5(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             let stage = format!("fig3.5 V = {V}, P = {P}");
             let (panel, g, agree) = a_d_panel(&p, n, &stage, false, progress)?;
             let pc = P_c(&p).unwrap_or(f64::NAN);
-            fig = fig.panel(panel.title(format!(
-                "V = {V} m/s, P = {P} N m ({} P_c = {pc:.0})",
-                if P > pc { ">" } else { "<" }
-            )));
+            fig = fig.panel(panel.title(format!("V = {V} m/s, P = {P} N m (P_c = {pc:.0} N m)")));
             compared.push(Compared::new(
                 format!("fraction of cells agreeing with (3.3.13), V = {V}, P = {P}"),
                 agree,

@@ -45,6 +45,9 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
         .first()
         .copied()
         .unwrap_or(f64::NAN);
+    let mut prow = base;
+    prow.s_t = spec.y.value(j100);
+    let vc_row = v_c(&prow).unwrap_or(f64::NAN);
     let st0_sweep = column_transitions(&g, 1)
         .first()
         .copied()
@@ -57,8 +60,8 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
                 spec.y.value(j100)
             ),
             vc_sweep,
-            vc,
-            "closed form (2.1.47b)",
+            vc_row,
+            "closed form (2.1.47b) at the row's s_t",
         ),
         Compared::new(
             format!(
@@ -74,6 +77,12 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             s_t_c_at(&base, 0.0),
             mgh,
             "Table 2.1",
+        ),
+        Compared::new(
+            "V_c at s_t = 100 N m [m/s]",
+            vc,
+            ((base.g - 100.0 / (base.m * base.h)) * base.l / base.tan_kappa()).sqrt(),
+            "(2.1.47b) evaluated directly",
         ),
     ];
     for v in [0.5, 1.0] {
@@ -106,7 +115,7 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             Line::new(lx, ly)
                 .color(Color::BLACK)
                 .width(3.0)
-                .label("s_t,c(V) (2.1.47a)"),
+                .label("s_{t,c}(V) (2.1.47a)"),
         )
         .ref_line(
             RefLine::horizontal(mgh)
