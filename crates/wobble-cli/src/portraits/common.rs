@@ -223,12 +223,9 @@ pub fn equilibrium_markers(eqs: &[ConstantSpeedEquilibrium], legend: bool) -> Ve
                 .filter(|e| e.kind == k)
                 .map(|e| (e.phi, 0.0))
                 .collect();
-            let color = match k {
-                EquilibriumType::Saddle => Color::VERMILLION,
-                _ => Color::BLACK,
-            };
+            let color = Color::BLACK;
             let size = if k == EquilibriumType::Saddle {
-                11.0
+                12.0
             } else {
                 9.0
             };
@@ -310,11 +307,22 @@ pub fn trajectory(sys: &Planar, x0: [f64; 2], t_end: f64, stops: &Stops<'_>) -> 
     let mut out = Vec::with_capacity(ts.len() * 8);
     let mut x = [0.0; 2];
     out.push((x0[1], x0[0]));
-    for w in ts.windows(2) {
+    // keep points about 0.2 % of the window apart (the curve stays smooth, the CSV small)
+    let min_step = 2e-3 * FRAC_PI_2;
+    let far = |a: (f64, f64), b: (f64, f64)| {
+        let (dp, ds) = (a.0 - b.0, (a.1 - b.1) / ss);
+        dp * dp + ds * ds >= min_step * min_step
+    };
+    let n_steps = ts.len().saturating_sub(1);
+    for (i, w) in ts.windows(2).enumerate() {
         for k in 1..=8 {
             let t = w[0] + (w[1] - w[0]) * k as f64 / 8.0;
             if sol.eval(t, &mut x).is_ok() {
-                out.push((x[1], x[0]));
+                let q = (x[1], x[0]);
+                let last = i + 1 == n_steps && k == 8;
+                if last || out.last().is_none_or(|&l| far(l, q)) {
+                    out.push(q);
+                }
             }
         }
     }

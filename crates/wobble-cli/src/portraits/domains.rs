@@ -119,7 +119,7 @@ pub fn fig2_7_panel(n: usize, points: bool, compact: bool) -> Result<(Panel, Dom
         tang = tang.label("(2.2.30) tangency f = g, f′ = g′");
     }
     panel = panel.line(stab).ref_line(edge).line(tang);
-    for d in Domain::ALL {
+    for d in Domain::ALL.into_iter().filter(|_| !(compact && points)) {
         let (x, y) = label_position(d);
         panel = panel.annotate(
             Annotation::new(x, y, d.name())

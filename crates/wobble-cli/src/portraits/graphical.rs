@@ -5,7 +5,7 @@ use super::common::{cell, marker_of, CsvTable};
 use anyhow::Result;
 use wobble::nonlinear::{graphical_solution, Balance, GraphicalSolution};
 use wobble::SpringLaw;
-use wobble_plot::{Color, LegendPos, Line, Panel, RefLine, Scatter};
+use wobble_plot::{Annotation, Color, HAlign, LegendPos, Line, Panel, RefLine, Scatter, VAlign};
 
 /// The panel of f and g at (ζ_g, ζ_V, θ_h), with the crossings marked by the type they have
 /// for a = 0 (filled: centre, cross: saddle) and labelled with φ*.
@@ -56,7 +56,7 @@ pub fn graphical_panel(
         };
         let saddle = dfp > 0.0;
         let y = spring.torque(c);
-        let lab = format!("{c:.3}");
+        let lab = format!("φ* = {c:.3}").replace('-', "−");
         match kinds.iter_mut().find(|k| k.0 == saddle) {
             Some(k) => {
                 k.1.push((c, y));
@@ -66,6 +66,19 @@ pub fn graphical_panel(
         }
     }
     for (saddle, pts, labels) in kinds {
+        for (&(x, y), lab) in pts.iter().zip(&labels) {
+            // negative crossings labelled above-left, positive below-right, clear of g
+            let a = if x < 0.0 {
+                Annotation::new(x, y, lab.as_str())
+                    .anchor(HAlign::Right, VAlign::Baseline)
+                    .offset(-12.0, -10.0)
+            } else {
+                Annotation::new(x, y, lab.as_str())
+                    .anchor(HAlign::Left, VAlign::Top)
+                    .offset(12.0, 10.0)
+            };
+            panel = panel.annotate(a.size(0.9));
+        }
         let kind = if saddle {
             wobble::nonlinear::EquilibriumType::Saddle
         } else {
@@ -76,7 +89,6 @@ pub fn graphical_panel(
                 .marker(marker_of(kind))
                 .color(Color::BLACK)
                 .size(if saddle { 11.0 } else { 9.0 })
-                .point_labels(labels)
                 .label(if saddle {
                     "crossing φ*: saddle (a = 0)"
                 } else {

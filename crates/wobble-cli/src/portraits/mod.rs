@@ -180,9 +180,18 @@ fn phase_figure(name: &str, a: f64, resolution: usize, dir: &Path) -> Result<Por
         "V",
         "sigma_window",
     ]);
+    // every type in the figure, for the legend in panel (a)
+    let mut kinds = Vec::new();
+    for r in REPRESENTATIVES {
+        for e in wobble::nonlinear::constant_speed_equilibria(&params_at(r.zeta_g, r.zeta_v, a))? {
+            if !kinds.contains(&e.kind) {
+                kinds.push(e.kind);
+            }
+        }
+    }
     for (k, r) in REPRESENTATIVES.iter().enumerate() {
         let p = params_at(r.zeta_g, r.zeta_v, a);
-        let (panel, data) = phase_panel(&p, res, k == 0)?;
+        let (panel, data) = phase_panel(&p, res, (k == 0).then_some(&kinds[..]))?;
         let d = r.domain;
         let panel = panel.title(format!(
             "{}: ζ_g = {}, ζ_V = {} ({} origin, {} EP)",
@@ -260,7 +269,7 @@ pub fn custom(params: &Params, resolution: usize, dir: &Path) -> Result<Portrait
     check_resolution(resolution)?;
     crate::output::prepare_dir(dir)?;
     let g = Groups::new(params);
-    let (panel, data) = phase_panel(params, PhaseResolution::from_n(resolution), true)?;
+    let (panel, data) = phase_panel(params, PhaseResolution::from_n(resolution), Some(&[]))?;
     let zetas = match (g.zeta_g, g.zeta_V) {
         (Some(zg), Some(zv)) if zg.is_finite() && zv.is_finite() => Some((zg, zv)),
         _ => None,

@@ -9,6 +9,7 @@ use std::f64::consts::FRAC_PI_2;
 use wobble::energy::conserved_c2;
 use wobble::nonlinear::{
     constant_speed_equilibria, separatrix_seeds, ConstantSpeedEquilibrium, EquilibriumType,
+    Stability,
 };
 use wobble::{Groups, Params};
 use wobble_plot::{contour_lines, Color, Grid, LegendPos, Line, Panel};
@@ -88,7 +89,7 @@ fn orient(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 pub struct PhaseResolution {
     /// Nodes per axis of the c₂ grid (a = 0).
     pub grid: usize,
-    /// Starts per row of the trajectory grid (a ≠ 0); 2/3 as many rows.
+    /// Starts on each of the top and bottom edges of the window (a ≠ 0).
     pub starts: usize,
 }
 
@@ -96,7 +97,7 @@ impl PhaseResolution {
     pub fn from_n(n: usize) -> Self {
         Self {
             grid: n.clamp(40, 2000),
-            starts: (n / 25).clamp(4, 12),
+            starts: (n / 40).clamp(4, 10),
         }
     }
 }
@@ -107,11 +108,17 @@ impl PhaseResolution {
 ///   closed orbit inside the strip fits;
 /// - a = 0: level curves of c₂ (2.2.18) at U_min + s²/2 for s evenly spaced up to the window
 ///   (arrowheads show the direction of the flow);
-/// - a ≠ 0: trajectories forward in time from a grid of starts, with arrowheads;
+/// - a ≠ 0: trajectories through starts on the top and bottom edges of the window (forward
+///   and backward for about one period), and one spiral into or out of each focus, with
+///   arrowheads;
 /// - separatrices: from each saddle displaced by 10⁻⁶ along both eigenvectors, forward
 ///   (unstable manifold) or backward (stable manifold) in time until the edge |φ| = π/2, the
 ///   edge of the window, or arrival at another equilibrium.
-pub fn phase_panel(p: &Params, res: PhaseResolution, legend: bool) -> Result<(Panel, PhaseData)> {
+pub fn phase_panel(
+    p: &Params,
+    res: PhaseResolution,
+    legend: Option<&[EquilibriumType]>,
+) -> Result<(Panel, PhaseData)> {
     let eqs = constant_speed_equilibria(p)?;
     let g = Groups::new(p);
     let hamiltonian = g.alpha_V * g.theta_a == 0.0;
@@ -147,13 +154,19 @@ pub fn phase_panel(p: &Params, res: PhaseResolution, legend: bool) -> Result<(Pa
         .x_range(-FRAC_PI_2, FRAC_PI_2)
         .y_range(-sm, sm)
         .grid(false)
-        .legend(if legend {
+        .legend(if legend.is_some() {
             LegendPos::BottomRight
         } else {
             LegendPos::None
         });
     let mut curves: Vec<(&'static str, String, Vec<(f64, f64)>)> = Vec::new();
     // the time scale of the small oscillations, for how long to integrate
+    let w_origin = eqs
+        .iter()
+        .find(|e| e.phi == 0.0)
+        .and_then(|e| e.eigenvalues.first().map(|z| z.norm()))
+        .unwrap_or(1.0)
+        .max(0.3);
     let w0 = eqs
         .iter()
         .flat_map(|e| e.eigenvalues.iter().map(|z| z.norm()))
@@ -165,50 +178,89 @@ pub fn phase_panel(p: &Params, res: PhaseResolution, legend: bool) -> Result<(Pa
             conserved_c2(p, s, phi)
         });
         let nl = 9;
-        let mut first = true;
         for k in 1..=nl {
             let s = sm * k as f64 / nl as f64;
             let level = umin + 0.5 * s * s;
             for (m, pts) in contour_lines(&grid, level).into_iter().enumerate() {
                 let pts = orient(pts);
                 let (x, y) = unzip(&pts);
-                let mut l = Line::new(x, y).color(LEVEL).width(1.6).arrows(2);
-                if first && legend {
-                    l = l.label("level curve of c_2 (2.2.18)");
-                    first = false;
-                }
-                panel = panel.line(l);
+                panel = panel.line(Line::new(x, y).color(LEVEL).width(1.6).arrows(2));
                 curves.push(("level", format!("c2={level:.6e}#{m}"), pts));
             }
         }
     } else {
-        let (nx, ny) = (res.starts, (2 * res.starts / 3).max(3));
-        let t_end = 6.0 * std::f64::consts::TAU / w0.max(1e-3);
-        let t_end = t_end.clamp(2.0, 60.0);
-        let mut first = true;
-        for j in 0..ny {
-            for i in 0..nx {
-                let phi0 = -FRAC_PI_2 + std::f64::consts::PI * (i as f64 + 0.5) / nx as f64;
-                let s0 = sm * (-1.0 + 2.0 * (j as f64 + 0.5) / ny as f64) * 0.9;
-                let pts = trajectory(&sys, [s0, phi0], t_end, &stops);
+        // (1) the flow across the window: curves through starts on its top and bottom
+        // edges, integrated forward and backward for about one period of the origin
+        let period = std::f64::consts::TAU / w_origin;
+        let t_cap = (1.2 * period).clamp(0.5, 20.0);
+        for s0 in [0.97 * sm, -0.97 * sm] {
+            for i in 0..res.starts {
+                let phi0 = -FRAC_PI_2 + std::f64::consts::PI * (i as f64 + 0.5) / res.starts as f64;
+                let fwd = trajectory(&sys, [s0, phi0], t_cap, &stops);
+                let mut pts = trajectory(&sys, [s0, phi0], -t_cap, &stops);
+                pts.reverse();
+                pts.pop();
+                pts.extend(fwd);
                 if pts.len() < 2 {
                     continue;
                 }
                 let (x, y) = unzip(&pts);
-                let mut l = Line::new(x, y).color(TRAJ).width(1.6).arrows(2);
-                if first && legend {
-                    l = l.label("trajectory (forward in time)");
-                    first = false;
-                }
-                panel = panel.line(l);
-                curves.push(("trajectory", format!("start({phi0:.4},{s0:.4})"), pts));
+                panel = panel.line(Line::new(x, y).color(TRAJ).width(1.6).arrows(2));
+                curves.push(("trajectory", format!("through({phi0:.4},{s0:.4})"), pts));
             }
+        }
+        // (2) one spiral through each focus or node: from a start halfway to its nearest
+        // neighbour (another equilibrium or the edge), forward and backward, so it shows
+        // both where the spiral comes from and where it goes
+        for e in eqs.iter().filter(|e| {
+            matches!(
+                e.kind,
+                EquilibriumType::StableFocus
+                    | EquilibriumType::UnstableFocus
+                    | EquilibriumType::StableNode
+                    | EquilibriumType::UnstableNode
+            )
+        }) {
+            let w = e.eigenvalues.iter().map(|z| z.im.abs()).fold(0.0, f64::max);
+            // long enough for the amplitude to change fourfold (at least a period); a
+            // weakly damped focus gets one period each way instead of a solid ring
+            let decay = e.eigenvalues.first().map_or(0.0, |z| z.re.abs());
+            let t = if w > 0.0 {
+                let period = std::f64::consts::TAU / w;
+                let t4 = 4f64.ln() / decay.max(1e-12);
+                if t4 > 8.0 * period {
+                    // nearly closed loops: one turn each way shows the orbit without a blot
+                    period
+                } else {
+                    t4.max(period).min(60.0)
+                }
+            } else {
+                20.0
+            };
+            let gap = eqs
+                .iter()
+                .filter(|o| o.phi != e.phi)
+                .map(|o| (o.phi - e.phi).abs())
+                .chain([FRAC_PI_2 - e.phi.abs()])
+                .fold(f64::INFINITY, f64::min);
+            let toward = if e.phi > 0.0 { -1.0 } else { 1.0 };
+            let start = [0.0, e.phi + toward * 0.5 * gap];
+            let fwd = trajectory(&sys, start, t, &stops);
+            let mut pts = trajectory(&sys, start, -t, &stops);
+            pts.reverse();
+            pts.pop();
+            pts.extend(fwd);
+            if pts.len() < 2 {
+                continue;
+            }
+            let (x, y) = unzip(&pts);
+            panel = panel.line(Line::new(x, y).color(TRAJ).width(1.6).arrows(4));
+            curves.push(("trajectory", format!("spiral at φ*={:.6}", e.phi), pts));
         }
     }
     // separatrices
     let seeds = separatrix_seeds(&eqs, 1e-6)?;
     let t_sep = (40.0 * std::f64::consts::TAU / w0).clamp(5.0, 200.0);
-    let mut first = true;
     for (k, s) in seeds.iter().enumerate() {
         let dir = if s.eigenvalue > 0.0 { t_sep } else { -t_sep };
         let mut pts = trajectory(&sys, s.start, dir, &stops);
@@ -222,12 +274,7 @@ pub fn phase_panel(p: &Params, res: PhaseResolution, legend: bool) -> Result<(Pa
             pts.reverse();
         }
         let (x, y) = unzip(&pts);
-        let mut l = Line::new(x, y).color(SEPARATRIX).width(2.6).arrows(1);
-        if first && legend {
-            l = l.label("separatrix");
-            first = false;
-        }
-        panel = panel.line(l);
+        panel = panel.line(Line::new(x, y).color(SEPARATRIX).width(2.6).arrows(1));
         let which = if s.eigenvalue > 0.0 {
             "unstable"
         } else {
@@ -239,8 +286,57 @@ pub fn phase_panel(p: &Params, res: PhaseResolution, legend: bool) -> Result<(Pa
             pts,
         ));
     }
-    for sc in equilibrium_markers(&eqs, legend) {
+    for sc in equilibrium_markers(&eqs, false) {
         panel = panel.scatter(sc);
+    }
+    if let Some(kinds) = legend {
+        // a legend for the whole figure: empty series carry the entries
+        let own: Vec<EquilibriumType> = eqs.iter().map(|e| e.kind).collect();
+        let kinds = if kinds.is_empty() { &own[..] } else { kinds };
+        let curve = if hamiltonian {
+            Line::new(Vec::new(), Vec::new())
+                .color(LEVEL)
+                .width(1.6)
+                .label("level curve of c_2 (2.2.18)")
+        } else {
+            Line::new(Vec::new(), Vec::new())
+                .color(TRAJ)
+                .width(1.6)
+                .label("trajectory")
+        };
+        panel = panel.line(curve);
+        if kinds.contains(&EquilibriumType::Saddle) {
+            panel = panel.line(
+                Line::new(Vec::new(), Vec::new())
+                    .color(SEPARATRIX)
+                    .width(2.6)
+                    .label("separatrix"),
+            );
+        }
+        let mut seen: Vec<EquilibriumType> = Vec::new();
+        for &k in kinds {
+            if seen.contains(&k) {
+                continue;
+            }
+            seen.push(k);
+            let mut sc = equilibrium_markers(
+                &[ConstantSpeedEquilibrium {
+                    phi: f64::NAN,
+                    multiplicity: 1,
+                    kind: k,
+                    stability: Stability::Undetermined,
+                    jacobian: [[0.0; 2]; 2],
+                    eigenvalues: Vec::new(),
+                }],
+                true,
+            );
+            for s in sc.iter_mut() {
+                s.points.clear();
+            }
+            for s in sc {
+                panel = panel.scatter(s);
+            }
+        }
     }
     Ok((
         panel,
