@@ -40,11 +40,22 @@ fn reproduce_quick_report_and_agreement_marks() {
         assert_eq!(get(id)["agree"], true, "{id}: {}", get(id));
     }
     assert!((get("tau_c")["ours"].as_f64().unwrap() - 0.588715).abs() < 1e-6);
-    // the disagreements are exactly the explained ones: D.1 (both), E.2 (linear)
+    // the disagreements are exactly the explained ones: D.1 (both), E.2 (linear), and
+    // Fig. 3.8's cells where (3.4.28) fails for 0 < r < 1 though stable gains exist
     let mut disagree: Vec<&str> = items
         .iter()
         .filter(|i| i["agree"] == false)
-        .map(|i| i["id"].as_str().unwrap())
+        .map(|i| {
+            if i["id"].as_str().unwrap().starts_with("fig3.8") {
+                assert!(
+                    i["quantity"].as_str().unwrap().contains("(3.4.28) fails"),
+                    "{i}"
+                );
+                "fig3.8 (3.4.28)"
+            } else {
+                i["id"].as_str().unwrap()
+            }
+        })
         .collect();
     disagree.sort();
     assert_eq!(
@@ -52,9 +63,19 @@ fn reproduce_quick_report_and_agreement_marks() {
         [
             "D.1_linear_verdict",
             "D.1_simulated_outcome",
-            "E.2_linear_verdict"
+            "E.2_linear_verdict",
+            "fig3.8 (3.4.28)"
         ]
     );
+    // every chart of the thesis is there
+    for f in [
+        "2.4", "3.3", "3.4", "3.5", "3.6", "3.7", "3.8", "3.9", "3.10", "3.11",
+    ] {
+        assert!(
+            out.join(format!("charts/fig{f}/fig{f}.png")).exists(),
+            "fig{f}"
+        );
+    }
     for i in items.iter().filter(|i| i["agree"] == false) {
         assert!(
             i["why"].as_str().is_some_and(|w| w.len() > 20),

@@ -295,19 +295,27 @@ pub fn fig3_7(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             .filter(|&j| g.cell(i, j).is_stable())
             .map(|j| gains_to_dimensionless(&p, 0.0, g.spec.y.value(j)).1)
             .collect();
-        compared.push(Compared::new(
-            format!("lowest stable d̃ at p̃ = {pt:.4} (sweep)"),
-            ds[0],
-            d_h0,
-            "Hopf start d̃_H,0 (3.4.25)",
-        ));
+        // the Hopf curve (3.4.24) crosses the column p̃ = pt at the lower and upper edge
+        // of the D-shaped domain: compare the sweep's edges there
         let (shape, _, _) = d_shape(r, tt);
-        if let Some(close) = shape.last() {
+        let mut edges: Vec<f64> = shape
+            .windows(2)
+            .filter(|w| (w[0].0 - pt) * (w[1].0 - pt) <= 0.0 && w[0].0 != w[1].0)
+            .map(|w| w[0].1 + (pt - w[0].0) / (w[1].0 - w[0].0) * (w[1].1 - w[0].1))
+            .collect();
+        edges.sort_by(|a, b| a.total_cmp(b));
+        if let (Some(lo), Some(hi)) = (edges.first(), edges.last()) {
+            compared.push(Compared::new(
+                format!("lowest stable d̃ at p̃ = {pt:.4} (sweep)"),
+                ds[0],
+                *lo,
+                "Hopf curve (3.4.24) at the same p̃",
+            ));
             compared.push(Compared::new(
                 format!("highest stable d̃ at p̃ = {pt:.4} (sweep)"),
                 ds[ds.len() - 1],
-                close.1,
-                "Hopf branch 0 (3.4.24) back on p̃ = 1",
+                *hi,
+                "Hopf curve (3.4.24) at the same p̃",
             ));
         }
     }
@@ -618,7 +626,7 @@ pub fn fig3_9(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
                 .color(Color::GREY)
                 .dash(Dash::Dashed)
                 .width(1.5)
-                .text("a = l"),
+                .label("a = l = 0.3937 m"),
         )
         .region(stable_region(
             &grid,
@@ -839,7 +847,12 @@ pub fn fig3_10_or_11(
                 },
             ));
         }
-        overlay = overlay.line(Line::new(ox, oy).color(col).width(2.5).label(vname(p.V)));
+        overlay = overlay.line(
+            Line::new(ox, oy)
+                .color(col)
+                .width(2.5)
+                .label(format!("Hopf, {}", vname(p.V))),
+        );
         // sweep against closed forms on the widest stable row
         if let Some(j) = widest_stable_row(&g) {
             let d_row = g.spec.y.value(j);
@@ -878,6 +891,21 @@ pub fn fig3_10_or_11(
             grid: g,
         });
     }
+    // legend keys for the single-speed panels
+    let overlay = overlay
+        .line(
+            Line::new(Vec::<f64>::new(), Vec::<f64>::new())
+                .color(Color::BLACK)
+                .width(2.0)
+                .label("SN line (3.4.11)"),
+        )
+        .scatter(
+            Scatter::new(Vec::<(f64, f64)>::new())
+                .marker(Marker::FilledCircle)
+                .size(7.0)
+                .color(Color::BLACK)
+                .label("Hopf start (3.4.25)"),
+        );
     let overlay = if dimensional {
         overlay
             .x_label("P (N m)")
@@ -895,8 +923,7 @@ pub fn fig3_10_or_11(
                 RefLine::vertical(1.0)
                     .color(Color::BLACK)
                     .dash(Dash::Solid)
-                    .width(2.0)
-                    .label("SN: p̃ = 1"),
+                    .width(2.0),
             )
             .title("all speeds")
     };

@@ -3,6 +3,7 @@
 //! atomically (`index.html`, `summary.json`, the figures and the CSV behind each).
 
 mod cases;
+mod charts;
 mod linear;
 pub mod report;
 
@@ -49,6 +50,11 @@ fn jobs() -> Vec<Job> {
             "Linear stability",
             "critical values and Table 3.1",
             linear::critical_numbers,
+        ),
+        (
+            "Stability charts",
+            "sweeping the stability charts",
+            charts::all_charts,
         ),
         (
             "Simulations (Appendices A, C, D, E)",
