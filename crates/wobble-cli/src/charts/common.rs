@@ -283,9 +283,14 @@ pub fn sweep_chart(spec: SweepSpec, progress: ChartProgress<'_>) -> Result<Chart
                 panel = panel.ref_line(
                     sn.color(Color::BLACK)
                         .dash(Dash::Solid)
-                        .label("SN: P = P_SN (3.4.11)"),
+                        .label("SN: P = P_{SN} (3.4.11)"),
                 );
-                for (k, dd) in [d1, -d1].into_iter().enumerate() {
+                let (lo, hi) = if swap { xr } else { yr };
+                let inside: Vec<f64> = [d1, -d1]
+                    .into_iter()
+                    .filter(|d| *d > lo && *d < hi)
+                    .collect();
+                for (k, dd) in inside.into_iter().enumerate() {
                     let l = if swap {
                         RefLine::vertical(dd)
                     } else {
@@ -347,36 +352,30 @@ pub fn sweep_chart(spec: SweepSpec, progress: ChartProgress<'_>) -> Result<Chart
 /// Stable cells grey, unstable ones by their number of unstable roots (light to dark),
 /// essentially unstable or undecided cells hatched-light; only categories that occur.
 pub fn count_region(g: &SweepGrid) -> Region {
-    let grid = g.map_counts();
-    let used: std::collections::BTreeSet<u32> = grid.values.iter().copied().collect();
-    let max = used
-        .iter()
-        .copied()
-        .filter(|&n| n != u32::MAX)
-        .max()
-        .unwrap_or(0);
-    let mut r = Region::new(grid);
-    if used.contains(&0) {
-        r = r.category(0, Some(STABLE), Some("stable (root count)"));
-    }
-    for n in 1..=max {
-        if used.contains(&n) {
-            let t = if max <= 1 {
-                0.5
-            } else {
-                (n - 1) as f64 / (max - 1) as f64
-            };
-            let c = Color::hex(0xFCE4D6).lerp(Color::hex(0xD9822B), t);
-            let label = format!("{n} unstable root{}", if n == 1 { "" } else { "s" });
-            r = r.category(n, Some(c), Some(&label));
+    let mut grid = g.map_counts();
+    // 1, 2 and ≥ 3 unstable roots (near |d̃| = 1 the count grows without bound)
+    for v in grid.values.iter_mut() {
+        if *v != u32::MAX && *v > 3 {
+            *v = 3;
         }
     }
-    if used.contains(&u32::MAX) {
-        r = r.category(
+    let used: std::collections::BTreeSet<u32> = grid.values.iter().copied().collect();
+    let mut r = Region::new(grid);
+    let styles = [
+        (0, STABLE, "stable (root count)"),
+        (1, Color::hex(0xFDE0C5), "1 unstable root"),
+        (2, Color::hex(0xF6B88A), "2 unstable roots"),
+        (3, Color::hex(0xE08A4B), "≥ 3 unstable roots"),
+        (
             u32::MAX,
-            Some(Color::hex(0xD6E4F0)),
-            Some("|d̃| ≥ 1 (essentially unstable) or undecided"),
-        );
+            Color::hex(0xD6E4F0),
+            "|d̃| ≥ 1 (essentially unstable) or undecided",
+        ),
+    ];
+    for (v, c, label) in styles {
+        if used.contains(&v) {
+            r = r.category(v, Some(c), Some(label));
+        }
     }
     r
 }

@@ -122,7 +122,7 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
                 .color(Color::GREY)
                 .dash(Dash::Dashed)
                 .width(1.5)
-                .text("m g h"),
+                .label("m g h = s_{t,c}(0)"),
         )
         .ref_line(
             RefLine::horizontal(100.0)
@@ -148,8 +148,8 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
                 .color(Color::BLACK),
         );
     let fig = Figure::single(panel)
-        .size(1100, 800)
-        .title("Fig. 2.4: totally self-balancing board (Table 2.1, a = 0.05 m)");
+        .size(1200, 800)
+        .title("Fig. 2.4: totally self-balancing board (Table 2.1, a = 5 cm)");
     let table = Table {
         name: "fig2.4_s_t_c".into(),
         header: vec!["V".into(), "s_t_c".into()],
