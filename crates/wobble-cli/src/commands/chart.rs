@@ -63,7 +63,7 @@ impl Bar {
             let b = ProgressBar::new(1);
             b.set_style(
                 ProgressStyle::with_template(
-                    "{msg:28} [{bar:40}] {pos}/{len} points ({per_sec}, eta {eta})",
+                    "{msg:28} [{bar:40}] {pos}/{len} points, eta {eta}",
                 )
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
                 .progress_chars("=> "),
