@@ -415,3 +415,29 @@ fn bad_input_gives_typed_errors() {
         Err(OrbitError::InvalidOption { field: "step", .. })
     ));
 }
+
+#[test]
+fn e4_branch_in_v_loses_stability_through_a_multiplier_plus_one() {
+    // continued in V the E.4 cycle grows until a real multiplier passes +1 at V ≈ 2.105 m/s
+    // with no fold: the symmetric orbit loses stability (symmetry-breaking pitchfork)
+    let c = continue_orbits(
+        &e4(),
+        ContinuationParam::V,
+        1.5,
+        2.3,
+        &ContinuationOptions::default(),
+    )
+    .unwrap();
+    let b = &c.branches[0];
+    assert!((b.hopf.value - 1.9171).abs() < 1e-3, "{:?}", b.hopf);
+    assert_eq!(b.verdict.criticality, Criticality::Supercritical);
+    assert_eq!(b.events.len(), 1, "{:?}", b.events);
+    let e = &b.events[0];
+    assert_eq!(e.kind, EventKind::MultiplierPlusOne);
+    assert!(!e.becomes_stable && (e.value - 2.105).abs() < 0.01, "{e:?}");
+    assert!(b
+        .points
+        .iter()
+        .filter(|p| p.value > e.value + 0.01)
+        .all(|p| p.stable() == Some(false)));
+}

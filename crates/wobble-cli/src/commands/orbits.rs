@@ -8,8 +8,8 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wobble::orbits::{
-    continue_orbits, Branch, Continuation, ContinuationOptions, ContinuationParam, Criticality,
-    OrbitOptions,
+    continue_orbits, solve_orbit, Branch, Continuation, ContinuationOptions, ContinuationParam,
+    Criticality, Floquet, Orbit, OrbitOptions,
 };
 use wobble::ModelKind;
 use wobble_plot::{
@@ -81,6 +81,13 @@ fn branch_json(b: &Branch) -> Value {
             .filter_map(|p| p.floquet.as_ref().map(|f| f.trivial_error))
             .fold(0.0, f64::max),
         "max_collocation_residual": b.points.iter().map(|p| p.orbit.residual).fold(0.0, f64::max),
+        "events": b.events.iter().map(|e| json!({
+            "kind": e.kind,
+            "description": e.kind.words(),
+            "value": e.value,
+            "amplitude": e.amplitude,
+            "becomes_stable": e.becomes_stable,
+        })).collect::<Vec<_>>(),
         "stop": b.stop,
         "stop_message": b.stop.to_string(),
     })
@@ -164,6 +171,20 @@ fn bifurcation_figure(
             panel = panel.line(l);
         }
     }
+    let ev: Vec<(f64, f64)> = c
+        .branches
+        .iter()
+        .flat_map(|b| b.events.iter().map(|e| (e.value, e.amplitude)))
+        .collect();
+    if !ev.is_empty() {
+        panel = panel.scatter(
+            Scatter::new(ev)
+                .marker(Marker::OpenSquare)
+                .size(14.0)
+                .color(Color::BLACK)
+                .label("fold / multiplier on the unit circle"),
+        );
+    }
     let hopf: Vec<(f64, f64)> = c.branches.iter().map(|b| (b.hopf.value, 0.0)).collect();
     if !hopf.is_empty() {
         panel = panel.scatter(
@@ -178,7 +199,7 @@ fn bifurcation_figure(
         RefLine::vertical(base_value)
             .color(Color::GREY)
             .dash(Dash::Dotted)
-            .label(format!("{} = {}", param.key(), base_value)),
+            .label(format!("{} = {} (given)", param.key(), base_value)),
     );
     for (a, b) in &c.scan.neutral_unstable {
         panel = panel.ref_line(
@@ -188,89 +209,95 @@ fn bifurcation_figure(
                 .label(format!("|d̃| ≥ 1 from {a:.4} to {b:.4}")),
         );
     }
-    Figure::single(panel).title(title)
+    Figure::single(panel).title(title).size(1100, 750)
+}
+
+fn profile_line(o: &Orbit, color: Color, width: f64, label: String, stable: Option<bool>) -> Line {
+    let s = o.sample(400);
+    let mut l = Line::new(
+        s.iter().map(|q| q.0).collect::<Vec<_>>(),
+        s.iter().map(|q| q.1).collect::<Vec<_>>(),
+    )
+    .color(color)
+    .width(width)
+    .label(label);
+    if stable == Some(false) {
+        l = l.dash(Dash::Dashed);
+    }
+    l
 }
 
 fn profile_figure(
     c: &Continuation,
     param: ContinuationParam,
     base_value: f64,
+    at_base: Option<&(Orbit, Option<Floquet>)>,
     title: &str,
 ) -> Option<Figure> {
     let pts: Vec<_> = c.branches.iter().flat_map(|b| b.points.iter()).collect();
     if pts.is_empty() {
         return None;
     }
-    // the orbit nearest the given parameter value, bold; a few others along the branch
-    let near = pts
-        .iter()
-        .min_by(|a, b| {
-            (a.value - base_value)
-                .abs()
-                .partial_cmp(&(b.value - base_value).abs())
-                .unwrap()
-        })
-        .copied()?;
     let mut panel = Panel::new()
-        .title("orbit profiles over one period")
+        .title("orbit profiles φ(t) over one period (dashed: unstable)")
         .x_label("t [s]")
         .y_label("φ [rad]")
         .legend(LegendPos::Outside)
-        .ref_line(RefLine::horizontal(0.0));
-    let k = pts.len();
-    let others: Vec<_> = [k / 4, k / 2, (3 * k) / 4, k - 1]
-        .into_iter()
-        .filter(|&i| i < k && !std::ptr::eq(pts[i], near))
-        .collect();
-    let mut seen = Vec::new();
-    for (j, i) in others.into_iter().enumerate() {
-        if seen.contains(&i) {
-            continue;
+        .ref_line(RefLine::horizontal(0.0).color(Color::GREY));
+    // up to four orbits spread over the amplitudes of the branch
+    let a_max = pts.iter().map(|p| p.amplitude()).fold(0.0, f64::max);
+    let a_base = at_base.map(|(o, _)| o.amplitude);
+    let mut chosen: Vec<usize> = Vec::new();
+    for frac in [0.25, 0.5, 0.75, 1.0] {
+        let target = frac * a_max;
+        let i = (0..pts.len())
+            .min_by(|&i, &j| {
+                (pts[i].amplitude() - target)
+                    .abs()
+                    .partial_cmp(&(pts[j].amplitude() - target).abs())
+                    .unwrap()
+            })
+            .unwrap_or(0);
+        let clash = a_base.is_some_and(|a| (pts[i].amplitude() - a).abs() < 0.1 * a_max);
+        if !chosen.contains(&i) && !clash {
+            chosen.push(i);
         }
-        seen.push(i);
-        let p = pts[i];
-        let s = p.orbit.sample(400);
-        let col = [Color::SKY_BLUE, Color::ORANGE, Color::GREEN, Color::PURPLE][j % 4];
-        let mut l = Line::new(
-            s.iter().map(|q| q.0).collect::<Vec<_>>(),
-            s.iter().map(|q| q.1).collect::<Vec<_>>(),
-        )
-        .color(col)
-        .width(2.0)
-        .label(format!(
-            "{} = {:.3}, T = {:.3} s",
-            param.key(),
-            p.value,
-            p.period()
-        ));
-        if p.stable() == Some(false) {
-            l = l.dash(Dash::Dashed);
-        }
-        panel = panel.line(l);
     }
-    let s = near.orbit.sample(400);
-    panel = panel.line(
-        Line::new(
-            s.iter().map(|q| q.0).collect::<Vec<_>>(),
-            s.iter().map(|q| q.1).collect::<Vec<_>>(),
-        )
-        .color(Color::BLUE)
-        .width(3.5)
-        .label(format!(
-            "{} = {:.3}, T = {:.3} s (nearest {})",
+    let colors = [Color::SKY_BLUE, Color::ORANGE, Color::GREEN, Color::PURPLE];
+    for (j, &i) in chosen.iter().enumerate() {
+        let p = pts[i];
+        let label = format!("{} = {:.3}, T = {:.3} s", param.key(), p.value, p.period());
+        panel = panel.line(profile_line(
+            &p.orbit,
+            colors[j % 4],
+            2.0,
+            label,
+            p.stable(),
+        ));
+    }
+    if let Some((o, f)) = at_base {
+        let label = format!(
+            "{} = {} (given), T = {:.3} s",
             param.key(),
-            near.value,
-            near.period(),
-            base_value
-        )),
-    );
-    Some(Figure::single(panel).title(title).size(1300, 600))
+            base_value,
+            o.period
+        );
+        panel = panel.line(profile_line(
+            o,
+            Color::BLUE,
+            3.5,
+            label,
+            f.as_ref().map(|f| f.stable),
+        ));
+    }
+    Some(Figure::single(panel).title(title).size(1500, 700))
 }
 
 fn write_outputs(
     c: &Continuation,
     param: ContinuationParam,
     base_value: f64,
+    at_base: Option<&(Orbit, Option<Floquet>)>,
     dir: &Path,
     title: &str,
 ) -> Result<Vec<PathBuf>> {
@@ -368,10 +395,42 @@ fn write_outputs(
     written.push(pcsv);
     let fig = bifurcation_figure(c, param, base_value, title);
     written.extend(save(&fig, dir.join("bifurcation"), Format::Both).context("figure")?);
-    if let Some(fig) = profile_figure(c, param, base_value, title) {
+    if let Some(fig) = profile_figure(c, param, base_value, at_base, title) {
         written.extend(save(&fig, dir.join("profile"), Format::Both).context("figure")?);
     }
     Ok(written)
+}
+
+/// Solve for the orbit at `params` itself (fixed parameter) from the branch point nearest
+/// to its value, if a branch covers that value.
+fn orbit_at(
+    c: &Continuation,
+    params: &wobble::Params,
+    value: f64,
+    opts: &OrbitOptions,
+) -> Option<(Orbit, Option<Floquet>)> {
+    let b = c.branches.iter().find(|b| {
+        let lo = b
+            .points
+            .iter()
+            .map(|p| p.value)
+            .fold(f64::INFINITY, f64::min);
+        let hi = b
+            .points
+            .iter()
+            .map(|p| p.value)
+            .fold(f64::NEG_INFINITY, f64::max);
+        value >= lo.min(b.hopf.value) && value <= hi.max(b.hopf.value)
+    })?;
+    let near = b.points.iter().min_by(|x, y| {
+        (x.value - value)
+            .abs()
+            .partial_cmp(&(y.value - value).abs())
+            .unwrap()
+    })?;
+    let o = solve_orbit(params, &near.orbit.phi, near.period(), opts).ok()?;
+    let f = o.floquet(opts).ok();
+    Some((o, f))
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -404,12 +463,14 @@ pub fn run(args: Args) -> Result<()> {
     let elapsed = t0.elapsed().as_secs_f64();
     let base_value = param.get(&r.params);
     let who = match &r.case {
-        Some(c) => format!("case {}", c.name),
-        None => "delayed PD skater".to_string(),
+        Some(c) => format!("Case {}", c.name),
+        None => "Delayed PD skater".to_string(),
     };
-    let title = format!("Periodic orbits of the {who}, continued in {}", param.key());
+    let title = format!("{who}: periodic orbits continued in {}", param.key());
+    // the orbit at the given parameter value itself, when a branch passes it
+    let at_base = orbit_at(&c, &r.params, base_value, &opts.orbit);
     let written = match &args.out {
-        Some(dir) => write_outputs(&c, param, base_value, dir, &title)?,
+        Some(dir) => write_outputs(&c, param, base_value, at_base.as_ref(), dir, &title)?,
         None => Vec::new(),
     };
     let n_orbits: usize = c.branches.iter().map(|b| b.points.len()).sum();
@@ -422,6 +483,13 @@ pub fn run(args: Args) -> Result<()> {
             "neutral_unstable_ranges": c.scan.neutral_unstable,
             "branches": c.branches.iter().map(branch_json).collect::<Vec<_>>(),
             "orbits": n_orbits,
+            "orbit_at_given_value": at_base.as_ref().map(|(o, f)| json!({
+                "value": base_value,
+                "amplitude": o.amplitude,
+                "period": o.period,
+                "residual": o.residual,
+                "floquet": f,
+            })),
             "seconds": elapsed,
             "files": written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         });
@@ -463,7 +531,39 @@ pub fn run(args: Args) -> Result<()> {
                 b.points.iter().filter(|p| p.stable() == Some(true)).count()
             );
         }
+        for e in &b.events {
+            println!(
+                "  at {} ≈ {:.5} (amplitude {:.4} rad): {}; the orbits {} beyond",
+                param.key(),
+                e.value,
+                e.amplitude,
+                e.kind.words(),
+                if e.becomes_stable {
+                    "gain stability"
+                } else {
+                    "lose stability"
+                }
+            );
+        }
         println!("  stop: {}", b.stop);
+    }
+    if let Some((o, f)) = &at_base {
+        print!(
+            "orbit at the given {} = {}: amplitude {:.6} rad, period {:.6} s",
+            param.key(),
+            base_value,
+            o.amplitude,
+            o.period
+        );
+        match f {
+            Some(f) => println!(
+                ", {} (largest non-trivial |μ| = {:.4}, trivial μ off 1 by {:.1e})",
+                if f.stable { "stable" } else { "unstable" },
+                f.max_nontrivial,
+                f.trivial_error
+            ),
+            None => println!(),
+        }
     }
     println!("{n_orbits} orbits in {elapsed:.2} s");
     for f in &written {

@@ -2,10 +2,11 @@
 //! collocation of the variational (linearised) neutral equation over one period, which
 //! gives a matrix approximation of the monodromy operator (Engelborghs, Luzyanina, in 't
 //! Hout & Roose 2000, as in DDE-BIFTOOL's `psol` stability).
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 use super::field::Field;
 use super::fourier;
-use super::linalg::{eigenvalues, Lu};
+use super::linalg::{eigenvalues, solve_many};
 use num_complex::Complex64;
 
 /// Gauss–Legendre nodes of degree m on (0, 1).
@@ -160,18 +161,17 @@ pub(crate) fn monodromy(
     let cols: Vec<usize> = (0..n)
         .filter(|&j| (0..n).any(|i| b[i * n + j] != 0.0))
         .collect();
-    let lu = Lu::new(a, n).ok_or(FloquetFailure::Singular)?;
     let nj = cols.len();
+    let mut rhs = vec![0.0; n * nj];
+    for i in 0..n {
+        for (jj, &j) in cols.iter().enumerate() {
+            rhs[i * nj + jj] = -b[i * n + j];
+        }
+    }
+    let x = solve_many(&a, n, &rhs, nj).ok_or(FloquetFailure::Singular)?;
     let mut mjj = vec![0.0; nj * nj];
-    let mut rhs = vec![0.0; n];
-    for (jj, &j) in cols.iter().enumerate() {
-        for i in 0..n {
-            rhs[i] = -b[i * n + j];
-        }
-        lu.solve(&mut rhs);
-        for (ii, &i) in cols.iter().enumerate() {
-            mjj[ii * nj + jj] = rhs[i];
-        }
+    for (ii, &i) in cols.iter().enumerate() {
+        mjj[ii * nj..(ii + 1) * nj].copy_from_slice(&x[i * nj..(i + 1) * nj]);
     }
     let mut mu = eigenvalues(&mjj, nj).ok_or(FloquetFailure::Eigen)?;
     mu.sort_by(|x, y| {

@@ -1,5 +1,6 @@
 //! Dense real LU with partial pivoting and real eigenvalues (faer), for the small systems
 //! of the orbit solver.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -80,6 +81,27 @@ impl Lu {
         }
         b.copy_from_slice(&x);
     }
+}
+
+/// Solve `A X = B` for a row-major `n×n` A and a row-major `n×k` B by faer's LU with
+/// partial pivoting; `None` if the result is not finite (a singular A).
+pub(crate) fn solve_many(a: &[f64], n: usize, b: &[f64], k: usize) -> Option<Vec<f64>> {
+    use faer::linalg::solvers::Solve;
+    let am = Mat::<f64>::from_fn(n, n, |i, j| a[i * n + j]);
+    let mut bm = Mat::<f64>::from_fn(n, k, |i, j| b[i * k + j]);
+    let lu = am.partial_piv_lu();
+    lu.solve_in_place(bm.as_mut());
+    let mut out = vec![0.0; n * k];
+    for i in 0..n {
+        for j in 0..k {
+            let v = bm[(i, j)];
+            if !v.is_finite() {
+                return None;
+            }
+            out[i * k + j] = v;
+        }
+    }
+    Some(out)
 }
 
 /// Eigenvalues of a row-major real `n×n` matrix; `None` if the QR iteration fails.

@@ -75,6 +75,10 @@
 //! - G. Stépán, *Retarded Dynamical Systems: Stability and Characteristic Functions*,
 //!   Longman, 1989 (characteristic roots, Hopf bifurcation in delayed systems).
 
+// `!(x > 0.0)` is deliberate throughout: it rejects NaN too; index loops mirror the
+// formulas' subscripts.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 mod field;
 mod floquet;
 mod fourier;
@@ -260,7 +264,7 @@ fn invalid(
 impl OrbitOptions {
     /// Check every setting.
     pub fn validate(&self) -> Result<(), OrbitError> {
-        if !(15..=1025).contains(&self.nodes) || self.nodes % 2 == 0 {
+        if !(15..=1025).contains(&self.nodes) || self.nodes.is_multiple_of(2) {
             return Err(invalid(
                 "nodes",
                 self.nodes,
@@ -317,6 +321,9 @@ pub struct Floquet {
     pub trivial_error: f64,
     /// Largest modulus of the others.
     pub max_nontrivial: f64,
+    /// The non-trivial multiplier of largest modulus.
+    #[serde(serialize_with = "ser_one_complex")]
+    pub dominant: Complex64,
     /// max over the orbit of |C(t)|, the coefficient of δσ̇(t − τ) in the linearisation
     /// (|d̃| at the equilibrium): the neutral part contracts iff it is < 1.
     pub neutral_max: f64,
@@ -472,16 +479,23 @@ impl Orbit {
             })
             .map(|(i, z)| (i, *z))
             .ok_or_else(|| OrbitError::Floquet("no multipliers".into()))?;
-        let max_nontrivial = mu
+        let dominant = mu
             .iter()
             .enumerate()
             .filter(|(i, _)| *i != it)
-            .map(|(_, z)| z.norm())
-            .fold(0.0, f64::max);
+            .map(|(_, z)| *z)
+            .max_by(|a, b| {
+                a.norm()
+                    .partial_cmp(&b.norm())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
+            .unwrap_or(Complex64::new(0.0, 0.0));
+        let max_nontrivial = dominant.norm();
         Ok(Floquet {
             trivial,
             trivial_error: (trivial - 1.0).norm(),
             max_nontrivial,
+            dominant,
             neutral_max: raw.neutral_max,
             stable: max_nontrivial < 1.0 && raw.neutral_max < 1.0,
             multipliers: mu,
@@ -740,7 +754,7 @@ pub fn solve_orbit(
     }
     // the guess on the solver's nodes (trigonometric interpolation of the samples)
     let mut samples = guess.to_vec();
-    if samples.len() % 2 == 0 {
+    if samples.len().is_multiple_of(2) {
         // an odd count keeps the interpolant real and unambiguous: drop nothing, resample
         let c = fourier::coefficients(&samples);
         samples = fourier::resample(&c[..c.len() - 1], period, samples.len() + 1);
@@ -1199,7 +1213,8 @@ impl ContinuationOptions {
         }
         let ok = |x: f64| x.is_finite() && x > 0.0;
         if !(ok(self.min_step) && ok(self.initial_step) && ok(self.max_step))
-            || !(self.min_step <= self.initial_step && self.initial_step <= self.max_step)
+            || self.min_step > self.initial_step
+            || self.initial_step > self.max_step
             || self.max_step > 1.0
         {
             return Err(invalid(
@@ -1356,6 +1371,100 @@ pub struct HopfVerdict {
     pub first_orbit_stable: Option<bool>,
 }
 
+/// What happens to an orbit along a branch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EventKind {
+    /// The branch turns back in the parameter (a multiplier passes +1 there).
+    Fold,
+    /// A real multiplier passes +1 while the branch goes on: for this φ → −φ symmetric
+    /// system, a symmetry-breaking pitchfork of orbits.
+    MultiplierPlusOne,
+    /// A real multiplier passes −1: period doubling.
+    PeriodDoubling,
+    /// A complex pair leaves the unit circle: a torus (Neimark–Sacker) bifurcation.
+    Torus,
+}
+
+impl EventKind {
+    /// A short description.
+    pub fn words(self) -> &'static str {
+        match self {
+            EventKind::Fold => "fold of orbits",
+            EventKind::MultiplierPlusOne => {
+                "multiplier through +1 (symmetry-breaking pitchfork of orbits)"
+            }
+            EventKind::PeriodDoubling => "multiplier through −1 (period doubling)",
+            EventKind::Torus => "complex multipliers leave the unit circle (torus bifurcation)",
+        }
+    }
+}
+
+/// A change along the branch located between two computed orbits (linear interpolation).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BranchEvent {
+    /// What happens.
+    pub kind: EventKind,
+    /// Parameter value (interpolated).
+    pub value: f64,
+    /// max |φ| there (interpolated).
+    pub amplitude: f64,
+    /// Whether the orbits become stable (true) or unstable (false) beyond it.
+    pub becomes_stable: bool,
+}
+
+fn events(points: &[BranchPoint]) -> Vec<BranchEvent> {
+    let mut out = Vec::new();
+    for k in 1..points.len() {
+        let (a, b) = (&points[k - 1], &points[k]);
+        // folds: the parameter turns
+        if k + 1 < points.len() {
+            let c = &points[k + 1];
+            if (b.value - a.value) * (c.value - b.value) < 0.0 {
+                out.push(BranchEvent {
+                    kind: EventKind::Fold,
+                    value: b.value,
+                    amplitude: b.amplitude(),
+                    becomes_stable: c.stable().unwrap_or(false),
+                });
+            }
+        }
+        let (Some(fa), Some(fb)) = (&a.floquet, &b.floquet) else {
+            continue;
+        };
+        let (ma, mb) = (fa.max_nontrivial, fb.max_nontrivial);
+        if (ma < 1.0) == (mb < 1.0) {
+            continue;
+        }
+        let s = (1.0 - ma) / (mb - ma);
+        let value = a.value + s * (b.value - a.value);
+        let amplitude = a.amplitude() + s * (b.amplitude() - a.amplitude());
+        let z = if mb > ma { fb.dominant } else { fa.dominant };
+        let kind = if z.im.abs() > 1e-6 * z.norm().max(1e-300) {
+            EventKind::Torus
+        } else if z.re < 0.0 {
+            EventKind::PeriodDoubling
+        } else {
+            EventKind::MultiplierPlusOne
+        };
+        // a +1 crossing at a turning point is the fold itself
+        let at_fold = kind == EventKind::MultiplierPlusOne
+            && out.iter().any(|e: &BranchEvent| {
+                e.kind == EventKind::Fold
+                    && (e.value - value).abs() <= (b.value - a.value).abs() * 2.0 + 1e-12
+            });
+        if !at_fold {
+            out.push(BranchEvent {
+                kind,
+                value,
+                amplitude,
+                becomes_stable: mb < 1.0,
+            });
+        }
+    }
+    out
+}
+
 /// A branch of periodic orbits from one Hopf point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Branch {
@@ -1367,6 +1476,8 @@ pub struct Branch {
     pub stop: Stop,
     /// Sub-/supercritical.
     pub verdict: HopfVerdict,
+    /// Folds and multiplier crossings along the branch.
+    pub events: Vec<BranchEvent>,
 }
 
 /// Continue the branch of periodic orbits born at `hopf`, within [lo, hi].
@@ -1560,6 +1671,7 @@ pub fn continue_branch(
     }
     let verdict = verdict(hopf, &points);
     Ok(Branch {
+        events: events(&points),
         hopf: hopf.clone(),
         points,
         stop,
@@ -1650,6 +1762,7 @@ pub fn continue_orbits(
 mod tests {
     use super::*;
     use crate::model::EquationsOfMotion;
+    use field::FieldValue;
 
     #[test]
     fn field_matches_the_model_rhs_and_its_partials() {
