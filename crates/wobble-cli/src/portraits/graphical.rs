@@ -5,10 +5,10 @@ use super::common::{cell, marker_of, CsvTable};
 use anyhow::Result;
 use wobble::nonlinear::{graphical_solution, Balance, GraphicalSolution};
 use wobble::SpringLaw;
-use wobble_plot::{Annotation, Color, HAlign, LegendPos, Line, Panel, RefLine, Scatter, VAlign};
+use wobble_plot::{Color, LegendPos, Line, Panel, RefLine, Scatter};
 
 /// The panel of f and g at (ζ_g, ζ_V, θ_h), with the crossings marked by the type they have
-/// for a = 0 (filled: centre, cross: saddle) and labelled with φ*.
+/// for a = 0 (filled: centre, cross: saddle) with the values of φ* in the legend.
 pub fn graphical_panel(
     zeta_g: f64,
     zeta_v: f64,
@@ -47,7 +47,7 @@ pub fn graphical_panel(
                 .label(g_label),
         );
     // classify each crossing for a = 0: F′ = g′ − f′ < 0 centre, > 0 saddle
-    let mut kinds: Vec<(bool, Vec<(f64, f64)>, Vec<String>)> = Vec::new();
+    let mut kinds: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
     for &c in &gs.crossings {
         let dfp = if c == 0.0 {
             bal.slope_at_origin()
@@ -56,44 +56,31 @@ pub fn graphical_panel(
         };
         let saddle = dfp > 0.0;
         let y = spring.torque(c);
-        let lab = format!("φ* = {c:.3}").replace('-', "−");
         match kinds.iter_mut().find(|k| k.0 == saddle) {
-            Some(k) => {
-                k.1.push((c, y));
-                k.2.push(lab);
-            }
-            None => kinds.push((saddle, vec![(c, y)], vec![lab])),
+            Some(k) => k.1.push((c, y)),
+            None => kinds.push((saddle, vec![(c, y)])),
         }
     }
-    for (saddle, pts, labels) in kinds {
-        for (&(x, y), lab) in pts.iter().zip(&labels) {
-            // negative crossings labelled above-left, positive below-right, clear of g
-            let a = if x < 0.0 {
-                Annotation::new(x, y, lab.as_str())
-                    .anchor(HAlign::Right, VAlign::Baseline)
-                    .offset(-12.0, -10.0)
-            } else {
-                Annotation::new(x, y, lab.as_str())
-                    .anchor(HAlign::Left, VAlign::Top)
-                    .offset(12.0, 10.0)
-            };
-            panel = panel.annotate(a.size(0.9));
-        }
+    for (saddle, pts) in kinds {
         let kind = if saddle {
             wobble::nonlinear::EquilibriumType::Saddle
         } else {
             wobble::nonlinear::EquilibriumType::Centre
         };
         panel = panel.scatter(
-            Scatter::new(pts)
+            Scatter::new(pts.clone())
                 .marker(marker_of(kind))
                 .color(Color::BLACK)
                 .size(if saddle { 11.0 } else { 9.0 })
-                .label(if saddle {
-                    "crossing φ*: saddle (a = 0)"
-                } else {
-                    "crossing φ*: centre (a = 0)"
-                }),
+                .label(format!(
+                    "{}: φ* = {}",
+                    if saddle {
+                        "crossing, saddle for a = 0"
+                    } else {
+                        "crossing, centre for a = 0"
+                    },
+                    symmetric_list(&pts)
+                )),
         );
     }
     Ok((panel, gs))
@@ -110,4 +97,24 @@ pub fn csv(gs: &GraphicalSolution) -> (CsvTable, CsvTable) {
         c.push(vec![cell(x)]);
     }
     (t, c)
+}
+
+/// The crossings as `0, ±0.554, ±1.326` (the set is symmetric: F is odd).
+fn symmetric_list(pts: &[(f64, f64)]) -> String {
+    let mut out: Vec<String> = Vec::new();
+    for &(x, _) in pts.iter().filter(|p| p.0 >= 0.0) {
+        if x == 0.0 {
+            out.push("0".into());
+        } else if pts.iter().any(|q| (q.0 + x).abs() < 1e-12) {
+            out.push(format!("±{x:.3}"));
+        } else {
+            out.push(format!("{x:.3}"));
+        }
+    }
+    for &(x, _) in pts.iter().filter(|p| p.0 < 0.0) {
+        if !pts.iter().any(|q| (q.0 + x).abs() < 1e-12) {
+            out.push(format!("−{:.3}", -x));
+        }
+    }
+    out.join(", ")
 }

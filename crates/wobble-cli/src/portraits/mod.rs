@@ -193,16 +193,16 @@ fn phase_figure(name: &str, a: f64, resolution: usize, dir: &Path) -> Result<Por
         let p = params_at(r.zeta_g, r.zeta_v, a);
         let (panel, data) = phase_panel(&p, res, (k == 0).then_some(&kinds[..]))?;
         let d = r.domain;
+        let origin = data
+            .equilibria
+            .iter()
+            .find(|e| e.phi == 0.0)
+            .map_or("?", |e| common::type_words(e.kind));
         let panel = panel.title(format!(
-            "{}: ζ_g = {}, ζ_V = {} ({} origin, {} EP)",
+            "{}: ζ_g = {}, ζ_V = {} (origin: {origin}, {} EP)",
             d.name(),
             r.zeta_g,
             r.zeta_v,
-            if d.origin_stable() {
-                "stab."
-            } else {
-                "unstab."
-            },
             data.equilibria.len()
         ));
         fig = fig.panel(panel);

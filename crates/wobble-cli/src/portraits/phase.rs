@@ -21,6 +21,10 @@ const TRAJ: Color = Color::hex(0x3b7dbf);
 /// Red of the separatrices.
 const SEPARATRIX: Color = Color::hex(0xC0392B);
 
+/// One drawn curve: (kind, id, points (φ, σ)); kind is `separatrix`, `level` or
+/// `trajectory`.
+pub type Curve = (&'static str, String, Vec<(f64, f64)>);
+
 /// What a phase-portrait panel was drawn from.
 #[derive(Debug, Clone)]
 pub struct PhaseData {
@@ -30,7 +34,7 @@ pub struct PhaseData {
     pub sigma_max: f64,
     /// Every curve drawn: (kind, id, points (φ, σ)); kind is `separatrix`, `level` or
     /// `trajectory`.
-    pub curves: Vec<(&'static str, String, Vec<(f64, f64)>)>,
+    pub curves: Vec<Curve>,
 }
 
 impl PhaseData {
@@ -159,7 +163,7 @@ pub fn phase_panel(
         } else {
             LegendPos::None
         });
-    let mut curves: Vec<(&'static str, String, Vec<(f64, f64)>)> = Vec::new();
+    let mut curves: Vec<Curve> = Vec::new();
     // the time scale of the small oscillations, for how long to integrate
     let w_origin = eqs
         .iter()
