@@ -493,3 +493,20 @@ fn absent_values_are_explained() {
         .contains("without delay"));
     let _ = jacobian::reduced_indices(ModelKind::Pd);
 }
+
+/// Next to the saddle-node line the certified rightmost-root search can fail to certify;
+/// the verdict must still come (from the count and the pseudospectral roots). The point is
+/// one the sweep engine met (table-3.2 parameters, V = 2 m/s).
+#[test]
+fn stability_near_the_saddle_node_line() {
+    let mut p = cases::get("table-3.2").unwrap().params;
+    p.V = 2.0;
+    p.P = 45.762634264378114;
+    p.D = 13.465442006272559;
+    let s = stability(ModelKind::DelayedPd, &p).unwrap();
+    assert_eq!(s.unstable_root_count, Some(0));
+    assert_eq!(s.verdict, Verdict::AsymptoticallyStable);
+    let z = s.rightmost_roots[0];
+    let d = linear::delayed_quasi_polynomial(&p).unwrap();
+    assert!(z.re < 0.0 && d.eval(z).norm() / d.scale(z) < 1e-10, "{z}");
+}

@@ -301,8 +301,11 @@ fn delayed_stability(
         });
     }
     spectrum?;
-    let best = rightmost_root(&d, None)?;
-    if let Some(r) = best.root {
+    // The certified rightmost root; next to the saddle-node line its bracketed Newton can
+    // fail to certify, and then the pseudospectral roots (already refined on the exact D)
+    // stand alone, while the count below stays independent of both.
+    let best = rightmost_root(&d, None).ok();
+    if let Some(r) = best.as_ref().and_then(|b| b.root) {
         // make sure the certified rightmost root (and its conjugate) lead the list
         for z in [r.value, r.value.conj()] {
             if !roots
@@ -330,7 +333,7 @@ fn delayed_stability(
             if v.is_stable() {
                 // the count says unstable but the list missed it: trust the count and
                 // the certified root's type
-                match best.root {
+                match best.and_then(|b| b.root) {
                     Some(r) if r.value.im.abs() > AXIS_TOL * (1.0 + r.value.norm()) => {
                         Verdict::DynamicallyUnstable
                     }
