@@ -25,7 +25,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("continuation");
     g.sample_size(10);
     g.bench_function(
-        "E.4 in P from 50 to 65 (about 50 orbits with multipliers)",
+        "E.4 in P from 50 to 65 (max step 0.01: 54 orbits with multipliers)",
         |b| {
             b.iter(|| {
                 let r = continue_orbits(
@@ -33,10 +33,14 @@ fn bench(c: &mut Criterion) {
                     ContinuationParam::P,
                     50.0,
                     65.0,
-                    &ContinuationOptions::default(),
+                    &ContinuationOptions {
+                        max_step: 0.01,
+                        ..ContinuationOptions::default()
+                    },
                 )
                 .unwrap();
-                assert!(r.branches[0].points.len() > 40);
+                let n = r.branches[0].points.len();
+                assert!(n >= 45, "{n} orbits, stop {}", r.branches[0].stop);
                 r
             })
         },
