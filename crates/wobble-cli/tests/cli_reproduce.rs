@@ -67,6 +67,13 @@ fn reproduce_quick_report_and_agreement_marks() {
             "fig3.8 (3.4.28)"
         ]
     );
+    // Table 2.2 by direct equilibrium counting: all five domains agree
+    let t22: Vec<_> = items.iter().filter(|i| i["id"].as_str().unwrap().starts_with("table_2_2")).collect();
+    assert_eq!(t22.len(), 15);
+    assert!(t22.iter().all(|i| i["agree"] == true));
+    for f in ["2.6", "2.7", "2.8", "B.1", "B.2"] {
+        assert!(out.join(format!("portraits/fig{f}/fig{f}.png")).exists(), "fig{f}");
+    }
     // every chart of the thesis is there
     for f in [
         "2.4", "3.3", "3.4", "3.5", "3.6", "3.7", "3.8", "3.9", "3.10", "3.11",

@@ -5,6 +5,7 @@
 mod cases;
 mod charts;
 mod linear;
+mod portraits;
 pub mod report;
 
 use crate::output::AtomicDir;
@@ -50,6 +51,11 @@ fn jobs() -> Vec<Job> {
             "Linear stability",
             "critical values and Table 3.1",
             linear::critical_numbers,
+        ),
+        (
+            "Equilibria and phase portraits",
+            "equilibria, domains and phase portraits",
+            portraits::all_portraits,
         ),
         (
             "Stability charts",

@@ -1,0 +1,59 @@
+//! Figures 2.6, 2.7, 2.8, B.1, B.2 and Table 2.2: equilibria, domains and phase portraits
+//! of the nearly self-balancing board.
+
+use super::report::{Comparison, Section, Table};
+use super::Ctx;
+use crate::portraits::{self, FIGURES};
+use anyhow::Result;
+
+pub fn all_portraits(ctx: &Ctx) -> Result<Vec<Section>> {
+    let mut out = Vec::new();
+    let mut table22: Vec<Comparison> = Vec::new();
+    let mut rows = Vec::new();
+    for (name, caption) in FIGURES {
+        let dir = ctx.sub(&format!("portraits/{name}"))?;
+        let po = portraits::build(name, ctx.quick, &dir)?;
+        let rel = |p: &std::path::Path| format!("portraits/{name}/{}", p.display());
+        if name == "fig2.8" {
+            for (k, c) in po.compared.iter().enumerate() {
+                rows.push(vec![
+                    c.id.clone(),
+                    c.quantity.clone(),
+                    c.ours.clone(),
+                    c.thesis.clone(),
+                ]);
+                table22.push(Comparison::words(
+                    &format!("table_2_2_{}_{k}", c.id.rsplit(' ').next().unwrap_or("")),
+                    &format!("{} — {}", c.id, c.quantity),
+                    &c.ours,
+                    &c.thesis,
+                    c.agree,
+                ));
+            }
+        }
+        out.push(Section {
+            id: format!("Figure {}", name.trim_start_matches("fig")),
+            title: caption.to_string(),
+            text: vec![po.caption.clone()],
+            figures: po.files.iter().map(|p| rel(p)).collect(),
+            data: po.csv.iter().map(|p| rel(p)).collect(),
+            table: None,
+            comparisons: Vec::new(),
+        });
+    }
+    out.insert(
+        0,
+        Section {
+            id: "Table 2.2".into(),
+            title: "structure of the phase space (θ_h = 4, a = 0)".into(),
+            text: vec!["At one representative point of each domain of Fig. 2.7 (the points of Fig. 2.8), the stability of the origin and the number of equilibria are found by solving for the equilibria directly, and the domain by the classifier of the boundaries (2.2.28), (2.2.30), (2.2.31).".into()],
+            table: Some(Table {
+                header: vec!["item".into(), "quantity".into(), "ours".into(), "thesis".into()],
+                rows,
+            }),
+            comparisons: table22,
+            ..Default::default()
+        },
+    );
+    Ok(out)
+}
