@@ -118,7 +118,11 @@ pub fn existence_margin(r: f64, tau_tilde: f64) -> f64 {
 /// (3.4.28) is not a bound: stable domains exist at small τ̃ there too.
 pub fn tau_tilde_max(r: f64) -> Critical {
     let q = 2.0 - 1.0 / (r * r);
-    let t = if q >= 0.0 { 1.0 / r + q.sqrt() } else { f64::NAN };
+    let t = if q >= 0.0 {
+        1.0 / r + q.sqrt()
+    } else {
+        f64::NAN
+    };
     if t.is_nan() || t <= 0.0 {
         return absent(format!(
             "no delay admits a stable domain at r = {r:.6} (needs r ≥ 1/√2 or r < −1, (3.4.28))"
