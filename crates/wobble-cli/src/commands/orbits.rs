@@ -96,9 +96,24 @@ fn branch_json(b: &Branch) -> Value {
 /// Runs of equal stability, for solid/dashed drawing.
 fn runs(b: &Branch) -> Vec<(bool, Vec<(f64, f64)>)> {
     let mut out: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
-    // the branch starts on the Hopf point, at zero amplitude
+    // the branch starts on the Hopf point, at zero amplitude; between it and the first
+    // orbit the drawing follows the square-root law A ∝ √|Δparam| (tests/orbits.rs)
     let mut prev = (b.hopf.value, 0.0);
-    for p in &b.points {
+    if let Some(p1) = b.points.first() {
+        let s = p1.stable().unwrap_or(false);
+        let pts: Vec<(f64, f64)> = (0..=12)
+            .map(|i| {
+                let f = (i as f64 / 12.0).powi(2);
+                (
+                    b.hopf.value + f * (p1.value - b.hopf.value),
+                    p1.amplitude() * f.sqrt(),
+                )
+            })
+            .collect();
+        prev = *pts.last().unwrap_or(&prev);
+        out.push((s, pts));
+    }
+    for p in b.points.iter().skip(1) {
         let s = p.stable().unwrap_or(false);
         let xy = (p.value, p.amplitude());
         match out.last_mut() {
@@ -120,7 +135,7 @@ fn bifurcation_figure(
         .title("branches of periodic orbits")
         .x_label(format!("{} [{}]", param.key(), param.unit()))
         .y_label("amplitude max |φ| [rad]")
-        .legend(LegendPos::Best);
+        .legend(LegendPos::Outside);
     // the equilibrium φ = 0, stable solid / unstable dashed, from the scan's roots
     let mut eq_runs: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
     for (v, z) in &c.scan.samples {
@@ -185,6 +200,30 @@ fn bifurcation_figure(
                 .label("fold / multiplier on the unit circle"),
         );
     }
+    // static losses of stability (a real root crosses 0, the saddle-node line P = P_SN of
+    // (3.4.11)), located between scan samples by linear interpolation of Re λ
+    let sn: Vec<(f64, f64)> = c
+        .scan
+        .samples
+        .windows(2)
+        .filter_map(|w| {
+            let ((va, Some(za)), (vb, Some(zb))) = (w[0], w[1]) else {
+                return None;
+            };
+            let real = |im: f64| im.abs() < 1e-8;
+            ((za.re < 0.0) != (zb.re < 0.0) && (real(za.im) || real(zb.im)))
+                .then(|| (va + (vb - va) * za.re / (za.re - zb.re), 0.0))
+        })
+        .collect();
+    if !sn.is_empty() {
+        panel = panel.scatter(
+            Scatter::new(sn)
+                .marker(Marker::Triangle)
+                .size(14.0)
+                .color(Color::ORANGE)
+                .label("static loss (real root, P = P_{SN})"),
+        );
+    }
     let hopf: Vec<(f64, f64)> = c.branches.iter().map(|b| (b.hopf.value, 0.0)).collect();
     if !hopf.is_empty() {
         panel = panel.scatter(
@@ -209,7 +248,7 @@ fn bifurcation_figure(
                 .label(format!("|d̃| ≥ 1 from {a:.4} to {b:.4}")),
         );
     }
-    Figure::single(panel).title(title).size(1100, 750)
+    Figure::single(panel).title(title).size(1500, 750)
 }
 
 fn profile_line(o: &Orbit, color: Color, width: f64, label: String, stable: Option<bool>) -> Line {
