@@ -330,6 +330,7 @@ pub struct LinearCrossing {
     /// Where (bisected to 1e-10 of the range).
     pub value: f64,
     /// What crosses.
+    #[serde(flatten)]
     pub kind: CrossingKind,
     /// Whether straight motion is stable just above `value`.
     pub stable_above: bool,
@@ -594,7 +595,7 @@ fn settle_at(
         time += sol.t_final();
         let (amp, period) = measure(&sol);
         let steady = if time + 1e-9 >= so.min_time {
-            if amp < so.decay_level && !(amp > prev_amp) {
+            if amp < so.decay_level && (prev_amp.is_nan() || amp <= prev_amp) {
                 Some(Steady::Decayed)
             } else if amp >= so.decay_level && (amp - prev_amp).abs() <= so.rel_change * amp {
                 Some(Steady::Oscillating { amplitude: amp })

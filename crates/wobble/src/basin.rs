@@ -146,7 +146,7 @@ pub enum BasinError {
     #[error(
         "a {nx} × {ny} grid has {points} points, more than the limit of {limit}; at about \
          12 simulations a point that is {} of simulations — use fewer points",
-        (*points as u128) * 12
+        *points * 12
     )]
     TooLarge {
         nx: usize,
