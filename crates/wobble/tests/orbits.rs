@@ -69,6 +69,11 @@ fn e4_limit_cycle_of_the_simulation_is_a_stable_periodic_orbit() {
         "neutral coefficient {}",
         f.neutral_max
     );
+    println!(
+        "E.4: amplitude {:.6} rad (simulation {:.6}), T = {:.6} s, residual {:.1e}, \
+         tail {:.1e}, |trivial μ − 1| = {:.1e}, dominant μ = {:?}, neutral max {:.4}",
+        o.amplitude, sim, o.period, o.residual, o.tail, f.trivial_error, f.dominant, f.neutral_max
+    );
 }
 
 #[test]
@@ -80,6 +85,7 @@ fn orbit_is_a_solution_of_the_neutral_dde() {
         dev.iter().all(|d| *d < 1e-8),
         "deviation per period {dev:?}"
     );
+    println!("E.4 orbit vs neutral-DDE simulation, max |Δφ| per period: {dev:?}");
 }
 
 #[test]
@@ -196,6 +202,10 @@ fn amplitude_grows_as_sqrt_of_the_distance_and_period_tends_to_two_pi_over_omega
         .map(|(x, y)| (x - mx) * (y - my))
         .sum::<f64>()
         / xs.iter().map(|x| (x - mx) * (x - mx)).sum::<f64>();
+    println!(
+        "sqrt law: exponent {slope:.5}; |T − 2π/ω| = {dt:?} (2π/ω = {:.6} s)",
+        h.period
+    );
     assert!((slope - 0.5).abs() < 0.05, "exponent {slope}");
     assert!(
         (slope - 0.5).abs() < 0.01,
@@ -440,4 +450,42 @@ fn e4_branch_in_v_loses_stability_through_a_multiplier_plus_one() {
         .iter()
         .filter(|p| p.value > e.value + 0.01)
         .all(|p| p.stable() == Some(false)));
+}
+
+#[test]
+fn unstable_orbit_repels_at_the_rate_of_its_multiplier() {
+    // beyond V ≈ 2.105 m/s the E.4 cycle is unstable: a simulation started on it leaves it,
+    // the deviation growing per period by the dominant multiplier μ
+    let c = continue_orbits(
+        &e4(),
+        ContinuationParam::V,
+        1.5,
+        2.25,
+        &ContinuationOptions::default(),
+    )
+    .unwrap();
+    let p = c.branches[0]
+        .points
+        .iter()
+        .rev()
+        .find(|p| p.value < 2.2)
+        .unwrap();
+    let f = p.floquet.as_ref().unwrap();
+    assert!(
+        !f.stable && f.dominant.im == 0.0 && f.dominant.re > 2.0,
+        "{:?}",
+        f.dominant
+    );
+    let dev = p.orbit.deviation_by_simulation(10).unwrap();
+    let rate = (dev[9] / dev[6]).powf(1.0 / 3.0);
+    assert!(
+        (rate / f.dominant.re - 1.0).abs() < 0.2,
+        "growth {rate} vs μ = {:?}, {dev:?}",
+        f.dominant
+    );
+    assert!(dev[9] > 100.0 * dev[0], "{dev:?}");
+    println!(
+        "V = {}: μ = {:?}, growth per period {rate}, deviations {dev:?}",
+        p.value, f.dominant
+    );
 }
