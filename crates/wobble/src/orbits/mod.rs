@@ -116,6 +116,9 @@ pub enum OrbitError {
         value: f64,
         source: ParamError,
     },
+    /// The parameters given are not valid.
+    #[error(transparent)]
+    Params(#[from] ParamError),
     /// The model cannot be built.
     #[error(transparent)]
     Model(#[from] ModelError),
@@ -737,11 +740,7 @@ pub fn solve_orbit(
     opts: &OrbitOptions,
 ) -> Result<Orbit, OrbitError> {
     opts.validate()?;
-    params.validate().map_err(|source| OrbitError::Param {
-        param: "params",
-        value: f64::NAN,
-        source,
-    })?;
+    params.validate()?;
     if guess.len() < 4 || guess.iter().any(|v| !v.is_finite()) {
         return Err(invalid(
             "guess",
@@ -844,12 +843,15 @@ pub fn orbit_from_simulation(
     let k = ups.len();
     let period = ups[k - 1] - ups[k - 2];
     let start = ups[k - 2];
-    let guess: Vec<f64> = (0..opts.nodes)
+    let guess = (0..opts.nodes)
         .map(|j| {
             let t = start + j as f64 * period / opts.nodes as f64;
-            sim.solution.eval(t, &mut x).map(|_| x[1]).unwrap_or(0.0)
+            sim.solution
+                .eval(t, &mut x)
+                .map(|_| x[1])
+                .map_err(|e| OrbitError::Simulation(e.to_string()))
         })
-        .collect();
+        .collect::<Result<Vec<f64>, _>>()?;
     solve_orbit(params, &guess, period, opts)
 }
 
