@@ -332,7 +332,7 @@ fn profile_figure(
     Some(Figure::single(panel).title(title).size(1500, 700))
 }
 
-fn write_outputs(
+pub(crate) fn write_outputs(
     c: &Continuation,
     param: ContinuationParam,
     base_value: f64,
@@ -442,7 +442,7 @@ fn write_outputs(
 
 /// Solve for the orbit at `params` itself (fixed parameter) from the branch point nearest
 /// to its value, if a branch covers that value.
-fn orbit_at(
+pub(crate) fn orbit_at(
     c: &Continuation,
     params: &wobble::Params,
     value: f64,

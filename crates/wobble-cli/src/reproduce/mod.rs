@@ -2,6 +2,7 @@
 //! parameters, with our numbers beside the printed ones, into one folder written
 //! atomically (`index.html`, `summary.json`, the figures and the CSV behind each).
 
+mod beyond;
 mod cases;
 mod charts;
 mod linear;
@@ -66,6 +67,11 @@ fn jobs() -> Vec<Job> {
             "Simulations (Appendices A, C, D, E)",
             "simulating every case",
             cases::all_cases,
+        ),
+        (
+            "Beyond the thesis: the nonlinear speed wobble",
+            "continuing periodic orbits",
+            beyond::orbits,
         ),
     ]
 }
