@@ -78,7 +78,10 @@ fn amplitude_finds_the_e4_limit_cycle() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(stdout.contains("linear: SN at P = 45.6"), "{stdout}");
+    assert!(
+        stdout.contains("linear: saddle-node at P = 45.6"),
+        "{stdout}"
+    );
     assert!(stdout.contains("linear: Hopf"), "{stdout}");
     let csv = std::fs::read_to_string(out.join("amplitude.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv

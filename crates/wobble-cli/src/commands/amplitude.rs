@@ -157,9 +157,9 @@ pub fn csv(s: &AmplitudeSweep) -> Result<Vec<u8>> {
 
 fn crossing_text(k: &CrossingKind) -> String {
     match k {
-        CrossingKind::SaddleNode => "SN".into(),
+        CrossingKind::SaddleNode => "saddle-node".into(),
         CrossingKind::Hopf { omega } if omega.is_finite() => {
-            format!("Hopf, 2π/ω = {:.2} s", 2.0 * std::f64::consts::PI / omega)
+            format!("Hopf (2π/ω = {:.2} s)", 2.0 * std::f64::consts::PI / omega)
         }
         CrossingKind::Hopf { .. } => "Hopf".into(),
         CrossingKind::Neutral => "|d̃| = 1".into(),
@@ -183,7 +183,7 @@ pub fn figure(s: &AmplitudeSweep, title: &str) -> Figure {
         .x_label(axis_label(key))
         .y_label("amplitude max |φ| (rad)")
         .x_range(s.spec.axis.min, s.spec.axis.max)
-        .y_range(0.0, 1.25 * top)
+        .y_range(0.0, 1.2 * top)
         .legend(LegendPos::Outside);
     let series = |pts: &[AmplitudePoint], fell: bool| -> (Vec<f64>, Vec<f64>) {
         let mut v: Vec<&AmplitudePoint> = pts
@@ -230,26 +230,19 @@ pub fn figure(s: &AmplitudeSweep, title: &str) -> Figure {
     let (bfx, bfy) = series(&s.backward, true);
     if !ffx.is_empty() || !bfx.is_empty() {
         panel = panel
-            .ref_line(
-                RefLine::horizontal(fall_y)
-                    .color(Color::GREY)
-                    .dash(Dash::Dotted)
-                    .width(1.0)
-                    .text("fell (|φ| = π/2)"),
-            )
             .scatter(
                 Scatter::xy(&bfx, &bfy)
                     .marker(Marker::OpenSquare)
                     .size(7.0)
                     .color(Color::VERMILLION)
-                    .label("fell, backward"),
+                    .label("fell, backward (drawn on top)"),
             )
             .scatter(
                 Scatter::xy(&ffx, &ffy)
                     .marker(Marker::Cross)
                     .size(5.0)
                     .color(Color::BLUE)
-                    .label("fell, forward"),
+                    .label("fell, forward (drawn on top)"),
             );
     }
     let transient: Vec<(f64, f64)> = s
@@ -279,10 +272,14 @@ pub fn figure(s: &AmplitudeSweep, title: &str) -> Figure {
                 .color(color)
                 .dash(Dash::DashDot)
                 .width(1.5)
-                .text(format!("{} {key} = {:.3}", crossing_text(&c.kind), c.value)),
+                .label(format!(
+                    "linear {}: {key} = {:.3}",
+                    crossing_text(&c.kind),
+                    c.value
+                )),
         );
     }
-    Figure::single(panel).size(1100, 650)
+    Figure::single(panel).size(1450, 650)
 }
 
 /// The metadata of a sweep.
@@ -360,13 +357,10 @@ pub fn run(a: Args) -> Result<()> {
     for w in &s.warnings {
         eprintln!("warning: {w}");
     }
-    let title = match &r.case {
-        Some(c) => format!(
-            "steady oscillation of φ against {} (case {} otherwise)",
-            spec.axis.key, c.name
-        ),
-        None => format!("steady oscillation of φ against {}", spec.axis.key),
-    };
+    let title = format!(
+        "wobble amplitude; {}",
+        crate::commands::basin::fixed_text(&spec.base, &[&spec.axis.key])
+    );
     let files = write_outputs(&s, &a.out, &title, metadata(&s, &r, secs))?;
     println!(
         "{} values of {} from {} to {}, forward and backward, in {:.1} s",

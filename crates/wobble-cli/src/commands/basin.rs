@@ -199,6 +199,10 @@ pub fn figure(map: &BasinMap, title: &str) -> Result<Figure> {
         .filter(|v| v.is_finite())
         .fold(0.0_f64, f64::max);
     let hi = if hi > 0.0 { hi } else { cap };
+    let capped = map
+        .cells
+        .iter()
+        .any(|c| c.push.status == PushStatus::AboveCap);
     let unit = match s.push.perturbation {
         Perturbation::Sigma => "rad/s",
         Perturbation::Phi => "rad",
@@ -215,21 +219,27 @@ pub fn figure(map: &BasinMap, title: &str) -> Result<Figure> {
         .y_range(yr.0, yr.1)
         .legend(LegendPos::TopRight);
     if nx >= 2 && ny >= 2 {
+        if unstable.iter().any(|b| *b) {
+            // grey underneath everything: the unstable cells are NaN in the heatmap, so no
+            // anti-aliased seam between a grey and a coloured cell can show white
+            let all = Grid::new(xr, yr, nx, ny, vec![true; nx * ny])?;
+            panel = panel.region(Region::from_bool(
+                &all,
+                Color::hex(0xD9D9D9),
+                Some("straight motion unstable (push 0)"),
+            ));
+        }
         let g = Grid::new(xr, yr, nx, ny, safe)?;
         panel = panel.heatmap(
             Heatmap::new(g)
                 .colormap(Colormap::Viridis)
                 .limits(0.0, hi)
-                .colorbar(format!("largest safe push {sym} ({unit})")),
+                .colorbar(if capped {
+                    format!("safe push {sym} ({unit}), top: ≥ cap")
+                } else {
+                    format!("safe push {sym} ({unit})")
+                }),
         );
-        let ug = Grid::new(xr, yr, nx, ny, unstable)?;
-        if ug.values.iter().any(|b| *b) {
-            panel = panel.region(Region::from_bool(
-                &ug,
-                Color::hex(0xD9D9D9),
-                Some("straight motion unstable (push 0)"),
-            ));
-        }
         let ab: Vec<f64> = map.cells.iter().map(|c| c.abscissa).collect();
         let ag = Grid::new(xr, yr, nx, ny, ab)?;
         panel = panel.contour(
@@ -263,7 +273,22 @@ pub fn figure(map: &BasinMap, title: &str) -> Result<Figure> {
                 .label("non-monotone (a larger push survived)"),
         );
     }
-    Ok(Figure::single(panel).size(1000, 750))
+    Ok(Figure::single(panel).size(1100, 780))
+}
+
+/// `P = 50 N m, D = 20 N m s, τ = 0.294 s, V = 2 m/s` without the keys in `skip`.
+pub fn fixed_text(p: &wobble::Params, skip: &[&str]) -> String {
+    [
+        ("V", p.V, "V = {} m/s"),
+        ("P", p.P, "P = {} N m"),
+        ("D", p.D, "D = {} N m s"),
+        ("tau", p.tau, "τ = {} s"),
+    ]
+    .iter()
+    .filter(|(k, _, _)| !skip.contains(k))
+    .map(|(_, v, f)| f.replace("{}", &format!("{}", (v * 1e6).round() / 1e6)))
+    .collect::<Vec<_>>()
+    .join(", ")
 }
 
 /// Write the three outputs; returns the files.
@@ -357,13 +382,11 @@ pub fn run(a: Args) -> Result<()> {
     for w in &map.warnings {
         eprintln!("warning: {w}");
     }
-    let title = match &r.case {
-        Some(c) => format!(
-            "safe push, no fall within {} s (case {})",
-            spec.push.horizon, c.name
-        ),
-        None => format!("safe push, no fall within {} s", spec.push.horizon),
-    };
+    let title = format!(
+        "safe push, {} s horizon; {}",
+        spec.push.horizon,
+        fixed_text(&spec.base, &[&spec.x.key, &spec.y.key])
+    );
     let meta = metadata(&map, &r, secs);
     let files = write_outputs(&map, &a.out, &title, meta)?;
     let counts = map.status_counts();
