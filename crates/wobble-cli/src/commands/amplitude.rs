@@ -152,7 +152,7 @@ pub fn csv(s: &AmplitudeSweep) -> Result<Vec<u8>> {
             ])?;
         }
     }
-    Ok(w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))?)
+    w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
 }
 
 fn crossing_text(k: &CrossingKind) -> String {

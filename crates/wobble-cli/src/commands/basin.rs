@@ -170,7 +170,7 @@ pub fn csv(map: &BasinMap) -> Result<Vec<u8>> {
             ])?;
         }
     }
-    Ok(w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))?)
+    w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
 }
 
 /// The heatmap of the safe push with the linear stability boundary (spectral abscissa = 0)
