@@ -145,7 +145,7 @@ pub enum BasinError {
     /// The grid has more points than allowed.
     #[error(
         "a {nx} × {ny} grid has {points} points, more than the limit of {limit}; at about \
-         12 simulations a point that is {} of simulations — use fewer points",
+         12 simulations a point that would be {} simulations; use fewer points or raise the limit",
         *points * 12
     )]
     TooLarge {
