@@ -68,11 +68,17 @@ fn reproduce_quick_report_and_agreement_marks() {
         ]
     );
     // Table 2.2 by direct equilibrium counting: all five domains agree
-    let t22: Vec<_> = items.iter().filter(|i| i["id"].as_str().unwrap().starts_with("table_2_2")).collect();
+    let t22: Vec<_> = items
+        .iter()
+        .filter(|i| i["id"].as_str().unwrap().starts_with("table_2_2"))
+        .collect();
     assert_eq!(t22.len(), 15);
     assert!(t22.iter().all(|i| i["agree"] == true));
     for f in ["2.6", "2.7", "2.8", "B.1", "B.2"] {
-        assert!(out.join(format!("portraits/fig{f}/fig{f}.png")).exists(), "fig{f}");
+        assert!(
+            out.join(format!("portraits/fig{f}/fig{f}.png")).exists(),
+            "fig{f}"
+        );
     }
     // every chart of the thesis is there
     for f in [

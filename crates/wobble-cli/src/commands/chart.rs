@@ -62,11 +62,9 @@ impl Bar {
         } else {
             let b = ProgressBar::new(1);
             b.set_style(
-                ProgressStyle::with_template(
-                    "{msg:28} [{bar:40}] {pos}/{len} points, eta {eta}",
-                )
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> "),
+                ProgressStyle::with_template("{msg:28} [{bar:40}] {pos}/{len} points, eta {eta}")
+                    .unwrap_or_else(|_| ProgressStyle::default_bar())
+                    .progress_chars("=> "),
             );
             b
         };
