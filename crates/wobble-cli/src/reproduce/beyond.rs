@@ -109,3 +109,84 @@ pub fn orbits(ctx: &Ctx) -> Result<Vec<Section>> {
     }
     Ok(out)
 }
+
+/// Safe-perturbation map over speed and reflex time, and the wobble amplitude of E.4
+/// against V in forward and backward sweeps (brute-force simulation).
+pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
+    use crate::commands::{amplitude, basin};
+    use wobble::amplitude::{amplitude_sweep, AmplitudeSpec};
+    use wobble::basin::{basin_map, BasinSpec};
+    use wobble::sweep::SweepAxis;
+    let quiet = |_: usize, _: usize| {};
+    let rel = |p: &std::path::Path| {
+        p.strip_prefix(ctx.dir)
+            .map(|r| r.display().to_string())
+            .unwrap_or_default()
+    };
+    let mut out = Vec::new();
+    // safe push over (V, τ), case E.1's gains
+    let e1 = cases::get("E.1")?;
+    let (nx, ny) = if ctx.quick { (16, 12) } else { (80, 64) };
+    let mut spec = BasinSpec::new(
+        e1.model,
+        e1.params,
+        SweepAxis::new("V", 0.5, 8.0, nx)?,
+        SweepAxis::new("tau", 0.02, 0.34, ny)?,
+    )?;
+    spec.push.max_push = Some(6.0);
+    let t0 = std::time::Instant::now();
+    let map = basin_map(&spec, &quiet)?;
+    let resolved = crate::input::Resolved {
+        params: e1.params,
+        model: e1.model,
+        case: Some(e1.clone()),
+        explicit: Vec::new(),
+    };
+    let meta = basin::metadata(&map, &resolved, t0.elapsed().as_secs_f64());
+    let dir = ctx.sub("beyond/basin_v_tau")?;
+    let files = basin::write_outputs(
+        &map,
+        &dir,
+        "safe push σ(0) over speed and reflex time (gains of case E.1)",
+        meta,
+    )?;
+    out.push(Section {
+        id: "Beyond: safe push".into(),
+        title: "the largest push σ(0) a rider survives for 20 s, over speed V and reflex time τ".into(),
+        text: vec![format!(
+            "{nx} × {ny} points, each a scan and bisection of simulations of the neutral DDE (3.4.3) to 20 s; grey where straight running is linearly unstable, the black line where the spectral abscissa of (3.4.8) vanishes. The safe push shrinks with τ; at a fixed τ it grows with V from the saddle-node edge and drops to zero at the Hopf edge — the speed wobble (docs/speed-wobble.md)."
+        )],
+        figures: files.iter().filter(|p| p.extension().is_some_and(|e| e == "png")).map(|p| rel(p)).collect(),
+        data: files.iter().filter(|p| p.extension().is_some_and(|e| e == "csv")).map(|p| rel(p)).collect(),
+        ..Default::default()
+    });
+    // wobble amplitude of E.4 against V, forward and backward
+    let e4 = cases::get("E.4")?;
+    let n = if ctx.quick { 12 } else { 40 };
+    let aspec = AmplitudeSpec::new(e4.model, e4.params, SweepAxis::new("V", 1.5, 3.0, n)?)?;
+    let t0 = std::time::Instant::now();
+    let sweep = amplitude_sweep(&aspec, &quiet)?;
+    let resolved = crate::input::Resolved {
+        params: e4.params,
+        model: e4.model,
+        case: Some(e4.clone()),
+        explicit: Vec::new(),
+    };
+    let meta = amplitude::metadata(&sweep, &resolved, t0.elapsed().as_secs_f64());
+    let dir = ctx.sub("beyond/amplitude_v")?;
+    let files = amplitude::write_outputs(
+        &sweep,
+        &dir,
+        "wobble amplitude of case E.4 against V (forward and backward)",
+        meta,
+    )?;
+    out.push(Section {
+        id: "Beyond: wobble amplitude".into(),
+        title: "the steady oscillation of φ against V by simulation, forward and backward sweeps".into(),
+        text: vec!["Each run continues from the previous run's final state (its last τ seconds as history), so hysteresis would show as a gap between the sweeps. The onset at the Hopf speed is soft (amplitude ∝ √distance, as the orbit continuation finds), the end is hard: a little beyond, the wobble becomes a fall.".into()],
+        figures: files.iter().filter(|p| p.extension().is_some_and(|e| e == "png")).map(|p| rel(p)).collect(),
+        data: files.iter().filter(|p| p.extension().is_some_and(|e| e == "csv")).map(|p| rel(p)).collect(),
+        ..Default::default()
+    });
+    Ok(out)
+}

@@ -73,6 +73,11 @@ fn jobs() -> Vec<Job> {
             "continuing periodic orbits",
             beyond::orbits,
         ),
+        (
+            "Beyond the thesis: the nonlinear speed wobble",
+            "safe pushes and wobble amplitudes",
+            beyond::basins,
+        ),
     ]
 }
 
