@@ -17,7 +17,7 @@ use std::process::ExitCode;
 /// Dynamics and stability of a skateboard under human control — the models of
 /// B. Várszegi, "The effect of time delay in skateboard balancing" (BME, 2013).
 #[derive(Debug, Parser)]
-#[command(name = "wobble", version, about, long_about = None)]
+#[command(name = "wobble", version)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
