@@ -47,6 +47,8 @@ enum Command {
     Equilibria(commands::equilibria::Args),
     /// Phase portraits and the nonlinear figures (Figs 2.6, 2.7, 2.8, B.1, B.2).
     Portrait(commands::portrait::Args),
+    /// Equilibrium bifurcation diagram φ* against V, s_t or ζ_V: branches, folds, pitchforks.
+    Bifurcation(commands::bifurcation::Args),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Command::Basin(a) => commands::basin::run(a),
         Command::Amplitude(a) => commands::amplitude::run(a),
         Command::Orbits(a) => commands::orbits::run(a),
+        Command::Bifurcation(a) => commands::bifurcation::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

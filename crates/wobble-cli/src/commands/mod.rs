@@ -2,6 +2,7 @@
 
 pub mod amplitude;
 pub mod basin;
+pub mod bifurcation;
 pub mod chart;
 pub mod equilibria;
 pub mod orbits;
