@@ -36,7 +36,7 @@ fn reproduce_quick_report_and_agreement_marks() {
             .unwrap_or_else(|| panic!("no item {id}"))
     };
     // the printed numbers
-    for id in ["theta_h", "tau_c", "s_t_tilde_c_max"] {
+    for id in ["theta_h", "tau_c", "s_t_tilde_c_max", "pitchfork_V"] {
         assert_eq!(get(id)["agree"], true, "{id}: {}", get(id));
     }
     assert!((get("tau_c")["ours"].as_f64().unwrap() - 0.588715).abs() < 1e-6);

@@ -59,6 +59,11 @@ fn jobs() -> Vec<Job> {
             portraits::all_portraits,
         ),
         (
+            "Equilibria and phase portraits",
+            "the equilibrium bifurcation diagram",
+            portraits::bifurcation,
+        ),
+        (
             "Stability charts",
             "sweeping the stability charts",
             charts::all_charts,

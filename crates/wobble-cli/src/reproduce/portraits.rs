@@ -57,3 +57,48 @@ pub fn all_portraits(ctx: &Ctx) -> Result<Vec<Section>> {
     );
     Ok(out)
 }
+
+/// The equilibrium bifurcation diagram of §2.1.6 / §2.2.5 in V (Table 2.1, s_t = 100 N m,
+/// a = 0.05 m): the pitchfork at V_c of (2.1.47b), with the thesis's formula beside it.
+pub fn bifurcation(ctx: &Ctx) -> Result<Vec<Section>> {
+    use crate::commands::bifurcation::write_outputs;
+    use wobble::nonlinear::{bifurcation_diagram, ContinuationParameter, ContinuationSettings};
+    let p = wobble::Params::default();
+    let d = bifurcation_diagram(
+        &p,
+        ContinuationParameter::V,
+        (0.0, 6.0),
+        &ContinuationSettings::default(),
+    )?;
+    let dir = ctx.sub("portraits/bifurcation_V")?;
+    let files = write_outputs(
+        &d,
+        &dir,
+        "equilibrium tilt φ* against V (Table 2.1, s_t = 100 N m, a = 0.05 m)",
+    )?;
+    let vc = wobble::linear::critical::v_c(&p).map_err(|a| anyhow::anyhow!("{a}"))?;
+    let mut cmps = Vec::new();
+    if let Some(pf) = d.pitchforks.iter().find(|s| s.lambda > 0.0) {
+        cmps.push(Comparison::number(
+            "pitchfork_V",
+            "pitchfork of the straight motion in V [m/s] — reference: V_c of (2.1.47b)",
+            pf.lambda,
+            vc,
+            1e-6,
+        ));
+    }
+    let rel = |p: &std::path::Path| {
+        p.strip_prefix(ctx.dir)
+            .map(|r| r.display().to_string())
+            .unwrap_or_default()
+    };
+    Ok(vec![Section {
+        id: "Bifurcation diagram (§2.1.6)".into(),
+        title: "equilibria of the nearly self-balancing board against the speed".into(),
+        text: vec!["Pseudo-arclength continuation of the equilibria (2.2.23) with fold and branch-point detection; stable branches solid, unstable dashed. The straight motion gains stability at V_c in a pitchfork (the thesis's text calls it saddle-node; docs/ERRATA.md).".into()],
+        figures: files.iter().filter(|p| p.extension().is_some_and(|e| e == "png")).map(|p| rel(p)).collect(),
+        data: files.iter().filter(|p| p.extension().is_some_and(|e| e == "csv")).map(|p| rel(p)).collect(),
+        comparisons: cmps,
+        ..Default::default()
+    }])
+}
