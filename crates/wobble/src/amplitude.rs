@@ -51,17 +51,15 @@
 
 use crate::basin::{method_str, BasinError, Progress};
 use crate::linear::Verdict;
-use crate::model::{AnyModel, EquationsOfMotion, Lag, ModelKind};
+use crate::model::{AnyModel, EquationsOfMotion, ModelKind};
 use crate::params::Params;
+use crate::simulate::{DdeAdapter, OdeAdapter};
 use crate::sweep::{self, SweepAxis};
 use crate::Groups;
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use wobble_ode::{
-    solve_neutral, solve_ode, Direction, Event, Method, NeutralDdeSystem, OdeSystem, Options,
-    RhsError, Solution,
-};
+use wobble_ode::{solve_neutral, solve_ode, Direction, Event, Method, Options, Solution};
 
 /// How long to integrate and when an oscillation counts as steady.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -379,52 +377,6 @@ impl AmplitudeSweep {
     }
 }
 
-struct Dde<'a>(&'a AnyModel);
-
-impl NeutralDdeSystem for Dde<'_> {
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-    fn delay(&self) -> f64 {
-        self.0.delay()
-    }
-    #[inline]
-    fn rhs(
-        &self,
-        t: f64,
-        x: &[f64],
-        x_tau: &[f64],
-        dx_tau: &[f64],
-        dxdt: &mut [f64],
-    ) -> Result<(), RhsError> {
-        self.0
-            .rhs(
-                t,
-                x,
-                Some(Lag {
-                    x: x_tau,
-                    dx: dx_tau,
-                }),
-                dxdt,
-            )
-            .map_err(|e| RhsError::new(e.to_string()))
-    }
-}
-
-struct Ode<'a>(&'a AnyModel);
-
-impl OdeSystem for Ode<'_> {
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-    #[inline]
-    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
-        self.0
-            .rhs(t, x, None, dxdt)
-            .map_err(|e| RhsError::new(e.to_string()))
-    }
-}
-
 /// Where a window starts from.
 pub(crate) enum Start<'a> {
     /// The parameters' initial conditions, the straight-line history.
@@ -452,7 +404,7 @@ pub(crate) fn window(
             .terminal(),
     ];
     if !delayed {
-        return solve_ode(&Ode(model), 0.0, x0, len, opts, &events);
+        return solve_ode(&OdeAdapter(model), 0.0, x0, len, opts, &events);
     }
     let x_start = x0.to_vec();
     match start {
@@ -462,7 +414,7 @@ pub(crate) fn window(
                 x.copy_from_slice(&[0.0, 0.0, x_start[2] + v * t, x_start[3], x_start[4]]);
                 dx.copy_from_slice(&[0.0, 0.0, v, 0.0, 0.0]);
             };
-            solve_neutral(&Dde(model), &hist, 0.0, x0, len, opts, &events)
+            solve_neutral(&DdeAdapter(model), &hist, 0.0, x0, len, opts, &events)
         }
         Start::Continue(prev) => {
             let tf = prev.t_final();
@@ -472,7 +424,7 @@ pub(crate) fn window(
                     x.iter_mut().for_each(|v| *v = f64::NAN);
                 }
             };
-            solve_neutral(&Dde(model), &hist, 0.0, x0, len, opts, &events)
+            solve_neutral(&DdeAdapter(model), &hist, 0.0, x0, len, opts, &events)
         }
     }
 }

@@ -85,7 +85,8 @@ pub enum HistoryKind {
     Constant,
 }
 
-struct OdeAdapter<'a>(&'a AnyModel);
+/// A model as a `wobble_ode` ODE system (its rhs without a lag).
+pub(crate) struct OdeAdapter<'a>(pub(crate) &'a AnyModel);
 
 impl OdeSystem for OdeAdapter<'_> {
     fn dim(&self) -> usize {
@@ -99,7 +100,8 @@ impl OdeSystem for OdeAdapter<'_> {
     }
 }
 
-struct DdeAdapter<'a>(&'a AnyModel);
+/// A model as a `wobble_ode` neutral DDE system (its rhs with the lag).
+pub(crate) struct DdeAdapter<'a>(pub(crate) &'a AnyModel);
 
 impl NeutralDdeSystem for DdeAdapter<'_> {
     fn dim(&self) -> usize {
