@@ -261,3 +261,39 @@ fn diverging_runs_stop_at_the_fall() {
     let x = s.solution.x_final();
     assert!((x[1].abs() - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
 }
+
+/// The two self-balancing models share their equilibria (§2.3) but not the stability of
+/// the tilted ones: at the default parameters φ* = ±0.372 rad is a saddle of the
+/// constant-speed board (2.2.9) but a Lyapunov-stable focus of the totally self-balancing
+/// board (2.1.38), whose free speed ρ̃ lets it settle on a neighbouring equilibrium of the
+/// family. Simulation from φ* + 1e-3 confirms both types.
+#[test]
+fn tilted_equilibria_differ_in_stability_between_the_two_models() {
+    let p0 = Params::default();
+    let sb = wobble::nonlinear::self_balancing_equilibria(&p0).unwrap();
+    let cs = wobble::nonlinear::constant_speed_equilibria(&p0).unwrap();
+    let phi_star = cs.iter().map(|e| e.phi).fold(0.0f64, f64::max);
+    assert!((phi_star - 0.372172).abs() < 1e-6, "φ* = {phi_star}");
+    assert!(
+        sb.iter().any(|e| (e.phi - phi_star).abs() < 1e-9),
+        "same tilts in §2.1"
+    );
+    let mut p = p0;
+    p.initial.phi = phi_star + 1e-3;
+    p.initial.sigma = 0.0;
+    p.initial.rho = Some(p.V);
+    let a = run(&p, ModelKind::SelfBalancing, 60.0, 1e-11);
+    assert_eq!(a.ending, Ending::Completed);
+    let x = a.state(60.0).unwrap();
+    assert!(
+        (x[2] - phi_star).abs() < 0.01,
+        "§2.1 stays near φ*: {}",
+        x[2]
+    );
+    let b = run(&p, ModelKind::ConstantSpeed, 60.0, 1e-11);
+    assert!(
+        matches!(b.ending, Ending::Fell { .. }),
+        "§2.2 leaves the saddle: {:?}",
+        b.ending
+    );
+}
