@@ -59,19 +59,30 @@ impl std::fmt::Debug for Event<'_> {
     }
 }
 
-/// Brent's method (zeroin) on `[a, b]` with `f(a) = fa`, `f(b) = fb` of opposite signs (or
-/// `fb = 0`). Works for `a > b` too.
-pub(crate) fn locate_root(mut f: impl FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
+/// Brent's method (zeroin): a root of `f` in the bracket between `a` and `b`, given
+/// `fa = f(a)` and `fb = f(b)` of opposite signs (or one of them zero). Works for `a > b`
+/// too. The bracket is shrunk until it is below `2ε|x| + xtol/2`; at most 200 iterations.
+///
+/// ## Reference
+/// R. P. Brent, *Algorithms for Minimization without Derivatives*, Prentice-Hall 1973, ch. 4.
+pub fn brent(
+    mut f: impl FnMut(f64) -> f64,
+    (a, fa): (f64, f64),
+    (b, fb): (f64, f64),
+    xtol: f64,
+) -> f64 {
     if fb == 0.0 {
         return b;
     }
-    let xtol = 1e-13 * a.abs().max(b.abs()).max(1.0);
+    if fa == 0.0 {
+        return a;
+    }
     let (mut a, mut fa, mut b, mut fb) = (a, fa, b, fb);
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;
     let mut e = d;
     for _ in 0..200 {
-        if (fb > 0.0) == (fc > 0.0) && fb != 0.0 {
+        if (fb > 0.0) == (fc > 0.0) {
             c = a;
             fc = fa;
             d = b - a;
@@ -124,4 +135,10 @@ pub(crate) fn locate_root(mut f: impl FnMut(f64) -> f64, a: f64, fa: f64, b: f64
         fb = f(b);
     }
     b
+}
+
+/// An event's root on `[a, b]` to 1e-13 relative (Brent).
+pub(crate) fn locate_root(f: impl FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
+    let xtol = 1e-13 * a.abs().max(b.abs()).max(1.0);
+    brent(f, (a, fa), (b, fb), xtol)
 }

@@ -165,7 +165,7 @@ mod tableau;
 
 pub use dde::{solve_neutral, History, NeutralDdeSystem};
 pub use error::{Error, RhsError};
-pub use event::{Direction, Event};
+pub use event::{brent, Direction, Event};
 pub use ode::{solve_ode, OdeSystem};
 pub use options::{Method, Options, Tolerance};
 pub use solution::{EventHit, Solution, Stats};
