@@ -1,18 +1,7 @@
 //! `wobble basin` and `wobble amplitude` through the binary: outputs and bad input.
 
-use std::process::Command;
-
-fn wobble(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wobble"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::wobble;
 
 #[test]
 fn basin_writes_csv_json_and_figure() {

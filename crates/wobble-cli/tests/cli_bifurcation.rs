@@ -2,21 +2,11 @@
 //! written, the pitchfork in V at the critical speed (2.1.47b), the folds in ζ_V on the
 //! θ_h = 4 board, and bad input as one-line errors.
 
+mod common;
+use common::wobble;
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn wobble(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wobble"))
-        .args(args)
-        .output()
-        .expect("run wobble");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn tmp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("wobble-cli-bif-{name}-{}", std::process::id()));

@@ -4,20 +4,10 @@
 //! The parameter points are the Table 2.1 board with θ_h = 4 exactly (l = h tan κ/4) at energy
 //! ratios (ζ_g, ζ_V) well inside each domain of Fig 2.7 (s_t = m g h/ζ_g, V = √(ζ_V s_t/m)).
 
-use serde_json::Value;
-use std::process::Command;
+mod common;
+use common::wobble;
 
-fn wobble(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wobble"))
-        .args(args)
-        .output()
-        .expect("run wobble");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use serde_json::Value;
 
 /// `--set` arguments for the θ_h = 4 board at (ζ_g, ζ_V) with eccentricity `a`.
 fn zeta_args(zeta_g: f64, zeta_v: f64, a: f64) -> Vec<String> {

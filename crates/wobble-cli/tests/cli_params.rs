@@ -1,19 +1,8 @@
 //! `wobble params`: the acceptance check and every class of bad input through the
 //! binary (one line on stderr, non-zero exit).
 
-use std::process::Command;
-
-fn wobble(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wobble"))
-        .args(args)
-        .output()
-        .expect("run wobble");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::wobble;
 
 #[test]
 fn params_case_e1_json_prints_every_group() {

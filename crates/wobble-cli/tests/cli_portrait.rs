@@ -3,22 +3,12 @@
 //! points, equilibrium types per panel, separatrices on the saddle's level of c₂ (2.2.18),
 //! files written whole (no temporary files left), and bad input as one-line errors.
 
+mod common;
+use common::wobble;
+
 use std::path::Path;
-use std::process::Command;
 use wobble::energy::conserved_c2;
 use wobble::Params;
-
-fn wobble(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wobble"))
-        .args(args)
-        .output()
-        .expect("run wobble");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
