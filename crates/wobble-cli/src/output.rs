@@ -210,3 +210,30 @@ fn source_root(p: &Path) -> Option<PathBuf> {
     }
     None
 }
+
+/// Write `STEM.csv`, the figure as `STEM.svg`/`STEM.png` and `STEM.json` (the metadata with
+/// the list of files written) into `dir`, each atomically; returns the files.
+pub fn write_csv_figure_json(
+    dir: &Path,
+    stem: &str,
+    csv: &[u8],
+    fig: &wobble_plot::Figure,
+    mut meta: serde_json::Value,
+) -> Result<Vec<PathBuf>> {
+    let dir = prepare_dir(dir)?;
+    let mut files = Vec::new();
+    let c = dir.join(format!("{stem}.csv"));
+    write_file(&c, csv)?;
+    files.push(c);
+    files.extend(
+        wobble_plot::save(fig, dir.join(stem), wobble_plot::Format::Both).context("figure")?,
+    );
+    let j = dir.join(format!("{stem}.json"));
+    meta["files"] = serde_json::json!(files
+        .iter()
+        .map(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
+        .collect::<Vec<_>>());
+    write_file(&j, serde_json::to_string_pretty(&meta)?.as_bytes())?;
+    files.push(j);
+    Ok(files)
+}

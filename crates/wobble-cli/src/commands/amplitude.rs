@@ -5,7 +5,7 @@
 
 use crate::charts::axis_label;
 use crate::input::ParamArgs;
-use crate::output::{prepare_dir, write_file};
+use crate::output::write_csv_figure_json;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -18,9 +18,7 @@ use wobble::amplitude::{
 };
 use wobble::sweep::SweepAxis;
 use wobble_ode::Method;
-use wobble_plot::{
-    save, Color, Dash, Figure, Format, LegendPos, Line, Marker, Panel, RefLine, Scatter,
-};
+use wobble_plot::{Color, Dash, Figure, LegendPos, Line, Marker, Panel, RefLine, Scatter};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -320,21 +318,7 @@ pub fn write_outputs(
     title: &str,
     meta: serde_json::Value,
 ) -> Result<Vec<PathBuf>> {
-    let dir = prepare_dir(dir)?;
-    let mut files = Vec::new();
-    let c = dir.join("amplitude.csv");
-    write_file(&c, &csv(s)?)?;
-    files.push(c);
-    files.extend(save(&figure(s, title), dir.join("amplitude"), Format::Both).context("figure")?);
-    let j = dir.join("amplitude.json");
-    let mut meta = meta;
-    meta["files"] = json!(files
-        .iter()
-        .map(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
-        .collect::<Vec<_>>());
-    write_file(&j, serde_json::to_string_pretty(&meta)?.as_bytes())?;
-    files.push(j);
-    Ok(files)
+    write_csv_figure_json(dir, "amplitude", &csv(s)?, &figure(s, title), meta)
 }
 
 pub fn run(a: Args) -> Result<()> {

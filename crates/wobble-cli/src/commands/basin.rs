@@ -4,7 +4,7 @@
 
 use crate::charts::axis_label;
 use crate::input::ParamArgs;
-use crate::output::{prepare_dir, write_file};
+use crate::output::write_csv_figure_json;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -17,8 +17,8 @@ use wobble::basin::{
 use wobble::sweep::SweepAxis;
 use wobble_ode::Method;
 use wobble_plot::{
-    save, Color, Colormap, Contour, Dash, Figure, Format, Grid, Heatmap, LegendPos, Marker, Panel,
-    Region, Scatter,
+    Color, Colormap, Contour, Dash, Figure, Grid, Heatmap, LegendPos, Marker, Panel, Region,
+    Scatter,
 };
 
 #[derive(Debug, clap::Args)]
@@ -298,22 +298,7 @@ pub fn write_outputs(
     title: &str,
     meta: serde_json::Value,
 ) -> Result<Vec<PathBuf>> {
-    let dir = prepare_dir(dir)?;
-    let mut files = Vec::new();
-    let c = dir.join("basin.csv");
-    write_file(&c, &csv(map)?)?;
-    files.push(c);
-    let fig = figure(map, title)?;
-    files.extend(save(&fig, dir.join("basin"), Format::Both).context("figure")?);
-    let j = dir.join("basin.json");
-    let mut meta = meta;
-    meta["files"] = json!(files
-        .iter()
-        .map(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
-        .collect::<Vec<_>>());
-    write_file(&j, serde_json::to_string_pretty(&meta)?.as_bytes())?;
-    files.push(j);
-    Ok(files)
+    write_csv_figure_json(dir, "basin", &csv(map)?, &figure(map, title)?, meta)
 }
 
 /// The metadata of a map.
