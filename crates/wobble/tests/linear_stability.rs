@@ -7,7 +7,7 @@ use num_complex::Complex64;
 use rand::Rng;
 use wobble::cases;
 use wobble::linear::critical::{self, *};
-use wobble::linear::jacobian::{self, *};
+use wobble::linear::jacobian::*;
 use wobble::linear::{self, characteristic_polynomial, stability, Verdict};
 use wobble::model::{Controlled, Controller};
 use wobble::{Groups, ModelKind, Params};
@@ -415,9 +415,6 @@ fn rightmost_root_converges_with_the_discretisation() {
         let s = ps.spectrum_quasi(&d).unwrap();
         let raw = s.eigenvalues[0];
         let refined = s.rightmost().unwrap().value;
-        if let Some(prev) = last {
-            let _: Complex64 = prev;
-        }
         last = Some(refined);
         // the raw eigenvalue approaches the refined root
         if n >= 16 {
@@ -491,7 +488,6 @@ fn absent_values_are_explained() {
         .unwrap_err()
         .0
         .contains("without delay"));
-    let _ = jacobian::reduced_indices(ModelKind::Pd);
 }
 
 /// Next to the saddle-node line the certified rightmost-root search can fail to certify;
