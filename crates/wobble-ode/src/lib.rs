@@ -9,6 +9,7 @@
 //! |---|---|
 //! | `x′ = f(t, x)` | [`solve_ode`] with an [`OdeSystem`] |
 //! | `x′ = f(t, x(t), x(t−τ), x′(t−τ))` | [`solve_neutral`] with a [`NeutralDdeSystem`] and a [`History`] |
+//! | `d𝒟(x, x_τ) = f(t, x, x_τ) dt + G dW` (stochastic, fixed step) | [`integrate_sde`] with a [`StochasticSystem`] ([`sde`]) |
 //! | method, tolerances, limits | [`Options`], [`Method`], [`Tolerance`] |
 //! | events `g(t, x) = 0` | [`Event`], [`Direction`] → [`EventHit`] |
 //! | result | [`Solution`]: step times, states, [`Solution::eval`] anywhere, [`Solution::sample`], [`Stats`] |
@@ -160,6 +161,7 @@ mod event;
 mod ode;
 mod options;
 mod rk;
+pub mod sde;
 mod solution;
 mod tableau;
 
@@ -168,5 +170,6 @@ pub use error::{Error, RhsError};
 pub use event::{brent, Direction, Event};
 pub use ode::{solve_ode, OdeSystem};
 pub use options::{Method, Options, Tolerance};
+pub use sde::{integrate_sde, Control, Scheme, SdeRun, StochasticSystem};
 pub use solution::{EventHit, Solution, Stats};
 pub use tableau::Tableau;

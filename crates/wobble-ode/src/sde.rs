@@ -1,0 +1,351 @@
+//! Fixed-step integrators for stochastic (neutral) delay differential equations with
+//! additive noise, written in difference-operator (Hale) form.
+//!
+//! # Problem
+//!
+//! ```text
+//! d[𝒟(t, x(t), x(t−τ))] = f(t, x(t), x(t−τ)) dt + G dW(t),      t ≥ t0,
+//! x(t) = history(t) on [t0 − τ, t0),   x(t0) = x0,
+//! ```
+//!
+//! with `W` an `m`-dimensional standard Wiener process (`E[dW dWᵀ] = I dt`) and a constant
+//! `dim × m` matrix `G` (additive noise). The integrated quantity is `y = 𝒟(t, x, x_τ)`
+//! ([`StochasticSystem::difference`]); `x` is recovered from `y` and the lag by the inverse
+//! map ([`StochasticSystem::recover`]). A neutral equation `x′ = f + c(x) x′(t−τ) + G ξ`
+//! whose neutral term is an exact derivative is brought into this form so that the noise
+//! is never differentiated (only `y` is driven by `dW`). An ODE is the case τ = 0 with
+//! `𝒟 = identity` (the default of both maps).
+//!
+//! # Schemes ([`Scheme`])
+//!
+//! With `ΔW_n = √h Z_n`, `Z_n` standard normal, and `f_n = f(t_n, x_n, x(t_n − τ))`:
+//!
+//! * **Euler–Maruyama**: `y_{n+1} = y_n + h f_n + G ΔW_n`. Strong order 1 and weak order 1
+//!   for additive noise (Milstein's correction vanishes when `G` is constant, so EM *is*
+//!   the Milstein scheme here). Kloeden & Platen (1992) §10.2, §10.3, §14.1.
+//! * **Stochastic Heun** (predictor–corrector, trapezoidal drift):
+//!   `ỹ = y_n + h f_n + G ΔW_n`, `y_{n+1} = y_n + h/2 (f_n + f(t_{n+1}, x̃, x(t_{n+1} − τ))) + G ΔW_n`.
+//!   For additive noise: strong order 1 and weak order 2, and order 2 deterministically
+//!   (q = 0). Kloeden & Platen §11.1 (additive-noise order-1.0 strong scheme), §15.1 (weak
+//!   order 2.0 for additive noise); for delay equations Buckwar, J. Comput. Appl. Math. 125
+//!   (2000) 297–307 (the orders carry over with the lag on the grid).
+//!
+//! Measured in `tests/sde.rs` on a linear SDDE with its exact variance and on an OU process
+//! with a fine-grid reference on the same Brownian path.
+//!
+//! # Delay and history
+//!
+//! The step is `h = τ/k` with `k = ⌈τ/h_requested⌉`, so every lag `t_n − τ = t_{n−k}` is a
+//! grid point and no interpolation is needed; the last `k + 1` states are kept in a ring
+//! buffer. A step `[t_n, t_{n+1}]` takes its lags from `[t_n − τ, t_{n+1} − τ]`: for
+//! `n < k` this lies in `[t0 − τ, t0]` and comes from the history (including its end
+//! value at `t0`, the left limit), for `n ≥ k` from the stored grid (with `x(t0) = x0`,
+//! the right limit) — as in the deterministic neutral solver, no lag is ever taken across
+//! the breakpoint `t0`. At the breakpoint `t0 + τ` the lag jumps from `history(t0)` to
+//! `x0` when the two differ; like the method-of-steps solution of [`crate::solve_neutral`],
+//! which integrates `x′` and keeps `x` continuous, the state is then kept continuous and
+//! `y` is recomputed from it with the new lag (later breakpoints need nothing: the lag is
+//! continuous there). With `history(t0) = x0` this changes nothing.
+//!
+//! # Cost
+//! `k` (or `⌈(t_end − t0)/h⌉`) steps of 1 (EM) or 2 (Heun) drift evaluations and `m`
+//! normal variates each; memory `(k + 1) · dim` numbers per run, independent of `t_end`.
+
+use crate::error::{Error, RhsError};
+
+/// A stochastic (neutral) delay equation with additive noise in difference-operator form
+/// (see the [module documentation](self)).
+pub trait StochasticSystem {
+    /// Dimension of `x` (and of `y`).
+    fn dim(&self) -> usize;
+    /// Number of independent Wiener processes `m` (columns of `G`).
+    fn noise_dim(&self) -> usize {
+        1
+    }
+    /// The constant delay τ ≥ 0 (0: an ordinary SDE; the lag slices are then `x` itself).
+    fn delay(&self) -> f64 {
+        0.0
+    }
+    /// The difference operator `y = 𝒟(t, x, x_τ)`; identity by default.
+    fn difference(&self, _t: f64, x: &[f64], _x_tau: &[f64], y: &mut [f64]) {
+        y.copy_from_slice(x);
+    }
+    /// Its inverse: `x` from `y` and the lag; identity by default.
+    fn recover(&self, _t: f64, y: &[f64], _x_tau: &[f64], x: &mut [f64]) {
+        x.copy_from_slice(y);
+    }
+    /// The drift `f(t, x, x_τ)`, written into `dy`.
+    fn drift(&self, t: f64, x: &[f64], x_tau: &[f64], dy: &mut [f64]) -> Result<(), RhsError>;
+    /// The constant noise matrix `G`, `dim × noise_dim`, row-major into `g`.
+    fn diffusion(&self, g: &mut [f64]);
+}
+
+/// The stochastic integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Scheme {
+    /// Euler–Maruyama: strong order 1, weak order 1 (additive noise).
+    EulerMaruyama,
+    /// Stochastic Heun: strong order 1, weak order 2 (additive noise); 2 drift evaluations.
+    #[default]
+    Heun,
+}
+
+impl Scheme {
+    /// The name used on the command line and in outputs (`euler`, `heun`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::EulerMaruyama => "euler",
+            Scheme::Heun => "heun",
+        }
+    }
+    /// Strong order of convergence for additive noise.
+    pub fn strong_order(self) -> f64 {
+        1.0
+    }
+    /// Weak order of convergence for additive noise.
+    pub fn weak_order(self) -> f64 {
+        match self {
+            Scheme::EulerMaruyama => 1.0,
+            Scheme::Heun => 2.0,
+        }
+    }
+}
+
+/// The step actually taken for a requested step `h` and delay `tau`: `τ/⌈τ/h⌉` when τ > 0
+/// (the lag on the grid), else `h`. `None` for a non-positive or non-finite `h`.
+pub fn grid_step(h: f64, tau: f64) -> Option<(f64, usize)> {
+    if !(h.is_finite() && h > 0.0) || !(tau.is_finite() && tau >= 0.0) {
+        return None;
+    }
+    if tau == 0.0 {
+        return Some((h, 0));
+    }
+    // a tiny slack so that τ/h = 30 exactly in decimal is not rounded up to 31
+    let k = ((tau / h) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+    Some((tau / k as f64, k))
+}
+
+/// What the observer wants after seeing a grid point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Control {
+    /// Go on.
+    Continue,
+    /// End the run here (e.g. an event was reached).
+    Stop,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SdeRun {
+    /// The step taken (`τ/k` for delay equations).
+    pub h: f64,
+    /// Steps taken.
+    pub steps: usize,
+    /// The last grid time.
+    pub t_final: f64,
+    /// Whether the observer stopped the run before `t_end`.
+    pub stopped: bool,
+}
+
+/// Integrate `sys` from `t0` (state `x0`, `history` on `[t0 − τ, t0]`) on a fixed grid of
+/// step ≈ `h` (see [`grid_step`]) for `⌈(t_end − t0)/h⌉` steps, so the last grid time is
+/// the first one ≥ `t_end`. `normals` fills its slice with independent standard normal
+/// variates (one per Wiener process per step); `observe(n, t_n, x_n)` sees every grid
+/// point, from `n = 0`, and may stop the run.
+///
+/// Errors: invalid `h`, `t_end ≤ t0`, a delay < 0, a non-finite history value, a drift
+/// failure or a non-finite state.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_sde<S, H, N, O>(
+    sys: &S,
+    scheme: Scheme,
+    history: &H,
+    t0: f64,
+    x0: &[f64],
+    t_end: f64,
+    h: f64,
+    mut normals: N,
+    mut observe: O,
+) -> Result<SdeRun, Error>
+where
+    S: StochasticSystem + ?Sized,
+    H: Fn(f64, &mut [f64]) + ?Sized,
+    N: FnMut(&mut [f64]),
+    O: FnMut(usize, f64, &[f64]) -> Control,
+{
+    let dim = sys.dim();
+    let m = sys.noise_dim();
+    let tau = sys.delay();
+    if x0.len() != dim {
+        return Err(Error::InvalidOption {
+            field: "x0",
+            value: format!("{} components", x0.len()),
+            allowed: "the initial state must have the system's dimension",
+        });
+    }
+    if !(tau.is_finite() && tau >= 0.0) {
+        return Err(Error::InvalidOption {
+            field: "delay",
+            value: tau.to_string(),
+            allowed: "the delay must be a finite number ≥ 0",
+        });
+    }
+    let (h, k) = grid_step(h, tau).ok_or_else(|| Error::InvalidOption {
+        field: "h",
+        value: h.to_string(),
+        allowed: "the step must be a finite number > 0",
+    })?;
+    if !(t0.is_finite() && t_end.is_finite() && t_end > t0) {
+        return Err(Error::InvalidOption {
+            field: "t_end",
+            value: t_end.to_string(),
+            allowed: "the end time must be finite and after t0",
+        });
+    }
+    let n_steps = (((t_end - t0) / h) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+    if let Some(c) = x0.iter().position(|v| !v.is_finite()) {
+        return Err(Error::NonFiniteState {
+            t: t0,
+            component: c,
+        });
+    }
+
+    let mut g = vec![0.0; dim * m];
+    sys.diffusion(&mut g);
+    let delayed = k > 0;
+    // ring buffer of the last k + 1 states: slot(i) = i mod (k + 1)
+    let slots = k + 1;
+    let mut ring = vec![0.0; slots * dim];
+    ring[..dim].copy_from_slice(x0);
+    let mut hist_a = vec![0.0; dim];
+    let mut hist_b = vec![0.0; dim];
+    let mut y = vec![0.0; dim];
+    let mut x = x0.to_vec();
+    let mut xt = vec![0.0; dim];
+    let mut yt = vec![0.0; dim];
+    let mut f0 = vec![0.0; dim];
+    let mut f1 = vec![0.0; dim];
+    let mut z = vec![0.0; m];
+    let mut dw = vec![0.0; dim];
+    let sqrt_h = h.sqrt();
+
+    let eval_history = |t: f64, out: &mut [f64]| -> Result<(), Error> {
+        history(t, out);
+        match out.iter().position(|v| !v.is_finite()) {
+            Some(c) => Err(Error::NonFiniteHistory { t, component: c }),
+            None => Ok(()),
+        }
+    };
+    let drift = |t: f64, x: &[f64], lag: &[f64], dy: &mut [f64]| -> Result<(), Error> {
+        sys.drift(t, x, lag, dy).map_err(|e| Error::Rhs {
+            t,
+            message: e.message,
+        })?;
+        match dy.iter().position(|v| !v.is_finite()) {
+            Some(c) => Err(Error::NonFiniteDerivative { t, component: c }),
+            None => Ok(()),
+        }
+    };
+
+    if delayed {
+        eval_history(t0 - tau, &mut hist_a)?;
+        sys.difference(t0, x0, &hist_a, &mut y);
+    } else {
+        sys.difference(t0, x0, x0, &mut y);
+    }
+    if observe(0, t0, x0) == Control::Stop {
+        return Ok(SdeRun {
+            h,
+            steps: 0,
+            t_final: t0,
+            stopped: true,
+        });
+    }
+    for n in 0..n_steps {
+        let t = t0 + n as f64 * h;
+        let t1 = t0 + (n + 1) as f64 * h;
+        // lags of the step: x(t_n − τ) and x(t_{n+1} − τ)
+        let (lag0, lag1): (&[f64], &[f64]) = if !delayed {
+            (&[], &[])
+        } else if n < k {
+            eval_history(t - tau, &mut hist_a)?;
+            eval_history(t1 - tau, &mut hist_b)?;
+            (&hist_a, &hist_b)
+        } else {
+            let a = ((n - k) % slots) * dim;
+            let b = ((n + 1 - k) % slots) * dim;
+            (&ring[a..a + dim], &ring[b..b + dim])
+        };
+        let lag0 = if delayed { lag0 } else { &x[..] };
+        drift(t, &x, lag0, &mut f0)?;
+        normals(&mut z);
+        for i in 0..dim {
+            let mut s = 0.0;
+            for j in 0..m {
+                s += g[i * m + j] * z[j];
+            }
+            dw[i] = s * sqrt_h;
+        }
+        match scheme {
+            Scheme::EulerMaruyama => {
+                for i in 0..dim {
+                    y[i] += h * f0[i] + dw[i];
+                }
+            }
+            Scheme::Heun => {
+                for i in 0..dim {
+                    yt[i] = y[i] + h * f0[i] + dw[i];
+                }
+                if delayed {
+                    sys.recover(t1, &yt, lag1, &mut xt);
+                    drift(t1, &xt, lag1, &mut f1)?;
+                } else {
+                    sys.recover(t1, &yt, &yt, &mut xt);
+                    drift(t1, &xt, &xt, &mut f1)?;
+                }
+                for i in 0..dim {
+                    y[i] += 0.5 * h * (f0[i] + f1[i]) + dw[i];
+                }
+            }
+        }
+        if let Some(c) = y.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFiniteState {
+                t: t1,
+                component: c,
+            });
+        }
+        // the state at t_{n+1}, recovered with the lag the next step starts from
+        if !delayed {
+            sys.recover(t1, &y, &y, &mut x);
+        } else if n + 1 < k {
+            sys.recover(t1, &y, &hist_b, &mut x);
+        } else if n + 1 == k {
+            // breakpoint t0 + τ: keep x continuous, re-base y on the new lag x(t0) = x0
+            sys.recover(t1, &y, &hist_b, &mut x);
+            let x0s = &ring[..dim];
+            sys.difference(t1, &x, x0s, &mut yt);
+            y.copy_from_slice(&yt);
+        } else {
+            let a = ((n + 1 - k) % slots) * dim;
+            sys.recover(t1, &y, &ring[a..a + dim], &mut x);
+        }
+        if delayed {
+            let s = ((n + 1) % slots) * dim;
+            ring[s..s + dim].copy_from_slice(&x);
+        }
+        if observe(n + 1, t1, &x) == Control::Stop {
+            return Ok(SdeRun {
+                h,
+                steps: n + 1,
+                t_final: t1,
+                stopped: true,
+            });
+        }
+    }
+    Ok(SdeRun {
+        h,
+        steps: n_steps,
+        t_final: t0 + n_steps as f64 * h,
+        stopped: false,
+    })
+}
