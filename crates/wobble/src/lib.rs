@@ -11,7 +11,8 @@
 //! - [`cases`]: every parameter table of the thesis as a preset;
 //! - [`model`]: the equations of motion of every model behind [`model::EquationsOfMotion`];
 //! - [`mechanics`]: a first-principles Appell–Gibbs derivation that checks the closed forms;
-//! - [`energy`]: total energy (A.0.1) and the conserved quantity (2.2.18).
+//! - [`energy`]: total energy (A.0.1) and the conserved quantity (2.2.18);
+//! - [`noise`]: the skater under random disturbance — ensembles, fall probability, maps.
 
 pub mod amplitude;
 pub mod basin;
@@ -22,6 +23,7 @@ pub mod groups;
 pub mod linear;
 pub mod mechanics;
 pub mod model;
+pub mod noise;
 pub mod nonlinear;
 pub mod orbits;
 pub mod params;

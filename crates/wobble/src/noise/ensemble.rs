@@ -1,0 +1,425 @@
+//! Ensembles of disturbed runs: fall probability within T with a Wilson interval, the
+//! survival curve, and stationary variances of φ and σ.
+//!
+//! Reproducibility: run `r` draws its normals from ChaCha8 seeded with the ensemble seed
+//! on stream `r` (`ChaCha8Rng::seed_from_u64(seed)` then `set_stream(r)`), a counter-based
+//! generator, so each run's path depends on `(seed, r)` only. Runs are placed by index and
+//! every reduction runs over the index order, so the result is the same, bit for bit,
+//! whatever the number of threads or the order in which the runs finish.
+
+use super::{Disturbance, NoiseError, NoisySkater};
+use crate::model::ModelKind;
+use crate::params::Params;
+use crate::simulate::HistoryKind;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::Serialize;
+use std::f64::consts::FRAC_PI_2;
+use wobble_ode::sde::grid_step;
+use wobble_ode::{integrate_sde, Control, Scheme};
+
+/// The default requested step [s] (the delayed skater uses τ/⌈τ/h⌉).
+pub const DEFAULT_STEP: f64 = 0.01;
+
+/// What to run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnsembleSpec {
+    /// The model.
+    pub model: ModelKind,
+    /// Validated parameters (initial conditions included).
+    pub params: Params,
+    /// The disturbance.
+    pub disturbance: Disturbance,
+    /// Number of runs N ≥ 1.
+    pub runs: usize,
+    /// Horizon T [s] > 0: "falls within T".
+    pub t_end: f64,
+    /// Requested step [s] > 0.
+    pub h: f64,
+    /// The integrator.
+    #[serde(serialize_with = "scheme_name")]
+    pub scheme: Scheme,
+    /// Seed of the random streams.
+    pub seed: u64,
+    /// History on [−τ, 0] for the delayed skater.
+    #[serde(skip)]
+    pub history: HistoryKind,
+    /// Points of the survival curve on [0, T] (≥ 2).
+    pub survival_points: usize,
+    /// Worker threads; `None`: rayon's global pool. The result does not depend on it.
+    pub threads: Option<usize>,
+}
+
+fn scheme_name<S: serde::Serializer>(s: &Scheme, ser: S) -> Result<S::Ok, S::Error> {
+    ser.serialize_str(s.name())
+}
+
+impl EnsembleSpec {
+    /// Defaults: 1000 runs, T = 60 s, h = 0.01 s, Heun, seed 1, straight-line history.
+    pub fn new(model: ModelKind, params: Params, disturbance: Disturbance) -> Self {
+        EnsembleSpec {
+            model,
+            params,
+            disturbance,
+            runs: 1000,
+            t_end: 60.0,
+            h: DEFAULT_STEP,
+            scheme: Scheme::Heun,
+            seed: 1,
+            history: HistoryKind::StraightLine,
+            survival_points: 121,
+            threads: None,
+        }
+    }
+
+    /// Check every setting (before any work).
+    pub fn check(&self) -> Result<(), NoiseError> {
+        self.disturbance.check()?;
+        if self.runs == 0 {
+            return Err(NoiseError::bad("runs", 0, "need at least 1 run"));
+        }
+        if !(self.t_end.is_finite() && self.t_end > 0.0) {
+            return Err(NoiseError::bad(
+                "t_end",
+                self.t_end,
+                "the horizon must be a finite number > 0 s",
+            ));
+        }
+        if !(self.h.is_finite() && self.h > 0.0 && self.h <= self.t_end) {
+            return Err(NoiseError::bad(
+                "dt",
+                self.h,
+                "the step must be a finite number > 0 s and at most the horizon",
+            ));
+        }
+        if self.survival_points < 2 {
+            return Err(NoiseError::bad(
+                "survival_points",
+                self.survival_points,
+                "need at least 2 points",
+            ));
+        }
+        if self.threads == Some(0) {
+            return Err(NoiseError::bad("threads", 0, "at least 1 thread"));
+        }
+        Ok(())
+    }
+
+    /// The step actually taken and the number of steps of a run that does not fall.
+    pub fn grid(&self) -> (f64, usize) {
+        let tau = if self.model.is_delayed() {
+            self.params.tau
+        } else {
+            0.0
+        };
+        let (h, _) = grid_step(self.h, tau).unwrap_or((self.h, 0));
+        let n = ((self.t_end / h) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+        (h, n)
+    }
+}
+
+/// One run, reduced to what the ensemble needs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// Fall time (|φ| = π/2, linear interpolation between grid points), if within T.
+    pub fell_at: Option<f64>,
+    /// Time at which the model could not be evaluated (e.g. the PD skater's singular
+    /// surface (3.3.6)), if it happened before a fall.
+    pub failed_at: Option<f64>,
+    /// Grid points with t ≥ T/2 (survivors only).
+    pub n_half: usize,
+    /// Time averages over t ∈ [T/2, T]: ⟨φ⟩, ⟨φ²⟩, ⟨σ⟩, ⟨σ²⟩.
+    pub means: [f64; 4],
+    /// Steps taken.
+    pub steps: usize,
+}
+
+/// Run `index` of the ensemble (deterministic in `(spec.seed, index)`).
+pub fn run_one(
+    sys: &NoisySkater,
+    spec: &EnsembleSpec,
+    index: u64,
+) -> Result<RunSummary, NoiseError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    rng.set_stream(index);
+    let d = spec.disturbance;
+    // the OU disturbance starts in its stationary law N(0, q²/(2τ_n))
+    let eta0 = if d.is_coloured() {
+        let z: f64 = StandardNormal.sample(&mut rng);
+        d.q / (2.0 * d.tau_noise).sqrt() * z
+    } else {
+        0.0
+    };
+    let x0 = sys.initial_state(&spec.params, eta0);
+    let history = sys.history(&spec.params, spec.history);
+    let (iphi, isig) = (sys.phi_index(), sys.sigma_index());
+    let t_half = 0.5 * spec.t_end;
+    let mut fell_at = None;
+    let mut prev = (0.0, x0[iphi]);
+    let mut sums = [0.0; 4];
+    let mut n_half = 0usize;
+    let t_end = spec.t_end;
+    let memo = super::MemoSkater::new(sys);
+    let res = integrate_sde(
+        &memo,
+        spec.scheme,
+        &history,
+        0.0,
+        &x0,
+        t_end,
+        spec.h,
+        |z: &mut [f64]| {
+            z.iter_mut()
+                .for_each(|v| *v = StandardNormal.sample(&mut rng))
+        },
+        |_n, t, x: &[f64]| {
+            let phi = x[iphi];
+            if phi.abs() >= FRAC_PI_2 {
+                let (t0, p0) = prev;
+                let (a0, a1) = (p0.abs(), phi.abs());
+                let tf = if a1 > a0 {
+                    t0 + (t - t0) * (FRAC_PI_2 - a0) / (a1 - a0)
+                } else {
+                    t
+                };
+                fell_at = Some(tf.min(t));
+                return Control::Stop;
+            }
+            prev = (t, phi);
+            if t > t_end {
+                // the grid's last point may lie up to one step past T
+                return Control::Stop;
+            }
+            if t >= t_half {
+                let s = x[isig];
+                sums[0] += phi;
+                sums[1] += phi * phi;
+                sums[2] += s;
+                sums[3] += s * s;
+                n_half += 1;
+            }
+            Control::Continue
+        },
+    );
+    let (failed_at, steps) = match res {
+        Ok(r) => (None, r.steps),
+        Err(wobble_ode::Error::Rhs { t, .. })
+        | Err(wobble_ode::Error::NonFiniteState { t, .. })
+        | Err(wobble_ode::Error::NonFiniteDerivative { t, .. }) => (Some(t), 0),
+        Err(e) => return Err(e.into()),
+    };
+    // a fall after T (on the grid point past T) is not a fall within T
+    let fell_at = fell_at.filter(|t| *t <= t_end);
+    let survived = fell_at.is_none() && failed_at.is_none();
+    let means = if survived && n_half > 0 {
+        sums.map(|s| s / n_half as f64)
+    } else {
+        [f64::NAN; 4]
+    };
+    Ok(RunSummary {
+        fell_at,
+        failed_at: if fell_at.is_some() { None } else { failed_at },
+        n_half: if survived { n_half } else { 0 },
+        means,
+        steps,
+    })
+}
+
+/// A binomial proportion with its Wilson 95 % interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Proportion {
+    /// k/n.
+    pub estimate: f64,
+    /// Lower end of the Wilson score interval.
+    pub ci_low: f64,
+    /// Upper end.
+    pub ci_high: f64,
+}
+
+/// The Wilson score interval for `k` successes in `n` trials at 95 % (z = 1.959964):
+/// (p̂ + z²/2n ± z √(p̂(1−p̂)/n + z²/4n²)) / (1 + z²/n) (E. B. Wilson, JASA 22 (1927) 209).
+pub fn wilson(k: usize, n: usize) -> Proportion {
+    if n == 0 {
+        return Proportion {
+            estimate: f64::NAN,
+            ci_low: 0.0,
+            ci_high: 1.0,
+        };
+    }
+    let z = 1.959_963_984_540_054_f64;
+    let nf = n as f64;
+    let p = k as f64 / nf;
+    let z2n = z * z / nf;
+    let centre = (p + 0.5 * z2n) / (1.0 + z2n);
+    let half = z * (p * (1.0 - p) / nf + z * z / (4.0 * nf * nf)).sqrt() / (1.0 + z2n);
+    Proportion {
+        estimate: p,
+        ci_low: (centre - half).max(0.0),
+        ci_high: (centre + half).min(1.0),
+    }
+}
+
+/// The survival curve S(t) = fraction of runs not fallen by t.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Survival {
+    /// Times on [0, T].
+    pub t: Vec<f64>,
+    /// S(t).
+    #[serde(rename = "S")]
+    pub s: Vec<f64>,
+}
+
+/// Stationary variances over t ∈ [T/2, T] of the surviving runs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Stationary {
+    /// var φ = mean over runs of ⟨φ²⟩ − (mean of ⟨φ⟩)² [rad²].
+    pub var_phi: Option<f64>,
+    /// var σ, the same for σ [rad²/s²].
+    pub var_sigma: Option<f64>,
+    /// Standard error of var φ: the spread across runs of ⟨φ²⟩ − 2M⟨φ⟩ (delta method, M the
+    /// mean of ⟨φ⟩) over √R.
+    pub se_var_phi: Option<f64>,
+    /// Standard error of var σ.
+    pub se_var_sigma: Option<f64>,
+    /// Runs R that entered (the survivors).
+    pub runs: usize,
+}
+
+/// The ensemble's results.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Ensemble {
+    /// Runs N.
+    pub runs: usize,
+    /// Runs that fell within T.
+    pub falls: usize,
+    /// Runs that stopped because the model could not be evaluated (excluded from the
+    /// proportion; see [`RunSummary::failed_at`]).
+    pub failures: usize,
+    /// Step taken [s].
+    pub h: f64,
+    /// Steps taken over all runs.
+    pub steps: u64,
+    /// Fall probability within T: falls/(N − failures) with its Wilson 95 % interval.
+    pub fall_probability: Proportion,
+    /// Survival curve.
+    pub survival: Survival,
+    /// Stationary variances.
+    pub stationary: Stationary,
+    /// Fall times, sorted.
+    pub fall_times: Vec<f64>,
+}
+
+/// Run the ensemble.
+pub fn ensemble(spec: &EnsembleSpec) -> Result<Ensemble, NoiseError> {
+    spec.check()?;
+    let sys = NoisySkater::new(spec.model, &spec.params, spec.disturbance)?;
+    let results = run_indexed(spec.runs, spec.threads, &|r| run_one(&sys, spec, r as u64))?;
+    let runs: Vec<RunSummary> = results.into_iter().collect::<Result<_, _>>()?;
+    Ok(summarize(spec, &runs))
+}
+
+/// Reduce the runs (in index order) to the ensemble's statistics.
+pub fn summarize(spec: &EnsembleSpec, runs: &[RunSummary]) -> Ensemble {
+    let (h, _) = spec.grid();
+    let mut fall_times: Vec<f64> = runs.iter().filter_map(|r| r.fell_at).collect();
+    fall_times.sort_by(f64::total_cmp);
+    let failures = runs.iter().filter(|r| r.failed_at.is_some()).count();
+    let n = runs.len() - failures;
+    let falls = fall_times.len();
+    let m = spec.survival_points;
+    let t: Vec<f64> = (0..m)
+        .map(|i| spec.t_end * i as f64 / (m - 1) as f64)
+        .collect();
+    let s: Vec<f64> = t
+        .iter()
+        .map(|&ti| {
+            let fallen = fall_times.partition_point(|&f| f <= ti);
+            if n == 0 {
+                f64::NAN
+            } else {
+                (n - fallen) as f64 / n as f64
+            }
+        })
+        .collect();
+    let surv: Vec<&RunSummary> = runs.iter().filter(|r| r.n_half > 0).collect();
+    let stationary = variances(&surv);
+    Ensemble {
+        runs: runs.len(),
+        falls,
+        failures,
+        h,
+        steps: runs.iter().map(|r| r.steps as u64).sum(),
+        fall_probability: wilson(falls, n),
+        survival: Survival { t, s },
+        stationary,
+        fall_times,
+    }
+}
+
+fn variances(surv: &[&RunSummary]) -> Stationary {
+    let r = surv.len();
+    let one = |i_mean: usize, i_sq: usize| -> (Option<f64>, Option<f64>) {
+        if r == 0 {
+            return (None, None);
+        }
+        let rf = r as f64;
+        let mean = surv.iter().map(|s| s.means[i_mean]).sum::<f64>() / rf;
+        let sq = surv.iter().map(|s| s.means[i_sq]).sum::<f64>() / rf;
+        let var = sq - mean * mean;
+        if r < 2 {
+            return (Some(var), None);
+        }
+        // delta method: var = E⟨x²⟩ − (E⟨x⟩)², influence ⟨x²⟩ − 2 M ⟨x⟩
+        let inf: Vec<f64> = surv
+            .iter()
+            .map(|s| s.means[i_sq] - 2.0 * mean * s.means[i_mean])
+            .collect();
+        let mi = inf.iter().sum::<f64>() / rf;
+        let sd = (inf.iter().map(|v| (v - mi).powi(2)).sum::<f64>() / (rf - 1.0)).sqrt();
+        (Some(var), Some(sd / rf.sqrt()))
+    };
+    let (var_phi, se_var_phi) = one(0, 1);
+    let (var_sigma, se_var_sigma) = one(2, 3);
+    Stationary {
+        var_phi,
+        var_sigma,
+        se_var_phi,
+        se_var_sigma,
+        runs: r,
+    }
+}
+
+/// `f(0..n)` in order, in parallel when the feature is on (on a pool of `threads` if
+/// given). Results are placed by index, so the order of completion does not matter.
+pub(crate) fn run_indexed<T: Send>(
+    n: usize,
+    threads: Option<usize>,
+    f: &(dyn Fn(usize) -> T + Sync),
+) -> Result<Vec<T>, NoiseError> {
+    if threads == Some(0) {
+        return Err(NoiseError::bad("threads", 0, "at least 1 thread"));
+    }
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        let go = || (0..n).into_par_iter().map(f).collect();
+        match threads {
+            None => Ok(go()),
+            Some(t) => {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(t)
+                    .build()
+                    .map_err(|e| {
+                        NoiseError::bad("threads", t, &format!("cannot start the thread pool: {e}"))
+                    })?;
+                Ok(pool.install(go))
+            }
+        }
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        let _ = threads;
+        Ok((0..n).map(f).collect())
+    }
+}

@@ -1,0 +1,180 @@
+//! The fall-probability map: the fall probability within T over two parameters — the
+//! stochastic counterpart of the safe-push map of [`crate::basin`].
+//!
+//! Cell `k = j · nx + i` holds the ensemble at `(x_i, y_j)`. Every cell uses the same
+//! random streams (seed, run index): common random numbers, so neighbouring cells differ by
+//! the parameters, not by the luck of their draws, and any cell can be computed alone.
+//! [`fall_map_cells`] computes any range of cells — a tile — with results equal, bit for
+//! bit, to the same cells of [`fall_map`]: a distributed layer can hand out tiles and place
+//! the results by index.
+
+use super::ensemble::{run_indexed, run_one, summarize, EnsembleSpec, Proportion, RunSummary};
+use super::{NoiseError, NoisySkater};
+use crate::params::Params;
+use crate::sweep::SweepAxis;
+use serde::Serialize;
+use std::ops::Range;
+
+/// What to map.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FallMapSpec {
+    /// The ensemble at every cell (its parameters are the base, overridden by the axes).
+    pub ensemble: EnsembleSpec,
+    /// Horizontal axis.
+    pub x: SweepAxis,
+    /// Vertical axis.
+    pub y: SweepAxis,
+}
+
+impl FallMapSpec {
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.x.points * self.y.points
+    }
+    /// Whether the map has no cells.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The validated parameters of cell `k`.
+    pub fn params_at(&self, k: usize) -> Result<Params, NoiseError> {
+        let (i, j) = (k % self.x.points, k / self.x.points);
+        let mut p = self.ensemble.params;
+        p.set(&self.x.key, self.x.value(i))?;
+        p.set(&self.y.key, self.y.value(j))?;
+        p.validate()?;
+        Ok(p)
+    }
+    /// Check the settings and the parameters of every cell (before any work).
+    pub fn check(&self) -> Result<(), NoiseError> {
+        self.ensemble.check()?;
+        if self.x.key == self.y.key {
+            return Err(NoiseError::bad(
+                "y",
+                &self.y.key,
+                "the two axes must be different parameters",
+            ));
+        }
+        for k in 0..self.len() {
+            self.params_at(k)?;
+        }
+        Ok(())
+    }
+}
+
+/// One cell of the map.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FallCell {
+    /// Column index.
+    pub i: usize,
+    /// Row index.
+    pub j: usize,
+    /// x value.
+    pub x: f64,
+    /// y value.
+    pub y: f64,
+    /// Fall probability within T with its Wilson 95 % interval.
+    pub fall_probability: Proportion,
+    /// Falls.
+    pub falls: usize,
+    /// Runs whose model could not be evaluated (excluded).
+    pub failures: usize,
+    /// Median fall time of the runs that fell [s].
+    pub median_fall_time: Option<f64>,
+    /// Stationary var φ of the survivors.
+    pub var_phi: Option<f64>,
+    /// Steps taken.
+    pub steps: u64,
+}
+
+/// The map.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FallMap {
+    /// What was mapped.
+    pub spec: FallMapSpec,
+    /// Cells, row-major (`k = j · nx + i`).
+    pub cells: Vec<FallCell>,
+}
+
+/// The cells `range` of the map (a tile), deterministic and independent of the tiling and
+/// of the number of threads. All runs of the tile go through one parallel loop.
+pub fn fall_map_cells(
+    spec: &FallMapSpec,
+    range: Range<usize>,
+) -> Result<Vec<FallCell>, NoiseError> {
+    spec.ensemble.check()?;
+    if range.end > spec.len() || range.start > range.end {
+        return Err(NoiseError::bad(
+            "cells",
+            format!("{}..{}", range.start, range.end),
+            &format!("a range within 0..{}", spec.len()),
+        ));
+    }
+    let cells: Vec<usize> = range.collect();
+    let systems: Vec<(Params, NoisySkater)> = cells
+        .iter()
+        .map(|&k| {
+            let p = spec.params_at(k)?;
+            let s = NoisySkater::new(spec.ensemble.model, &p, spec.ensemble.disturbance)?;
+            Ok((p, s))
+        })
+        .collect::<Result<_, NoiseError>>()?;
+    let n = spec.ensemble.runs;
+    let results = run_indexed(cells.len() * n, spec.ensemble.threads, &|w| {
+        let (c, r) = (w / n, w % n);
+        let (p, sys) = &systems[c];
+        let es = EnsembleSpec {
+            params: *p,
+            ..spec.ensemble.clone()
+        };
+        run_one(sys, &es, r as u64)
+    })?;
+    let runs: Vec<RunSummary> = results.into_iter().collect::<Result<_, _>>()?;
+    Ok(cells
+        .iter()
+        .zip(runs.chunks(n))
+        .map(|(&k, chunk)| {
+            let e = summarize(&spec.ensemble, chunk);
+            let (i, j) = (k % spec.x.points, k / spec.x.points);
+            let median = if e.fall_times.is_empty() {
+                None
+            } else {
+                let m = e.fall_times.len();
+                Some(if m % 2 == 1 {
+                    e.fall_times[m / 2]
+                } else {
+                    0.5 * (e.fall_times[m / 2 - 1] + e.fall_times[m / 2])
+                })
+            };
+            FallCell {
+                i,
+                j,
+                x: spec.x.value(i),
+                y: spec.y.value(j),
+                fall_probability: e.fall_probability,
+                falls: e.falls,
+                failures: e.failures,
+                median_fall_time: median,
+                var_phi: e.stationary.var_phi,
+                steps: e.steps,
+            }
+        })
+        .collect())
+}
+
+/// The whole map, with a progress callback called after each row (rows done, rows).
+pub fn fall_map(
+    spec: &FallMapSpec,
+    progress: &dyn Fn(usize, usize),
+) -> Result<FallMap, NoiseError> {
+    spec.check()?;
+    let nx = spec.x.points;
+    let mut cells = Vec::with_capacity(spec.len());
+    for j in 0..spec.y.points {
+        cells.extend(fall_map_cells(spec, j * nx..(j + 1) * nx)?);
+        progress(j + 1, spec.y.points);
+    }
+    Ok(FallMap {
+        spec: spec.clone(),
+        cells,
+    })
+}

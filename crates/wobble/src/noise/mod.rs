@@ -1,0 +1,483 @@
+//! The skater under random disturbance (issue 17): a torque disturbance on the σ equation,
+//! white or coloured, integrated by the stochastic schemes of [`wobble_ode::sde`].
+//!
+//! # Model
+//!
+//! Every model's σ equation gets an additive disturbance,
+//! `σ′ = f(…) + q ξ(t)` with ξ unit white noise (E[ξ(t)ξ(s)] = δ(t − s)) and intensity
+//! `q` [rad s^-3/2], or `σ′ = f(…) + η(t)` with η an Ornstein–Uhlenbeck process of
+//! correlation time τ_n, `τ_n η′ = −η + q ξ` (spectrum q²/(1 + ω²τ_n²): white of intensity q
+//! as τ_n → 0; stationary variance q²/(2τ_n), from which η(0) is drawn).
+//!
+//! # The delayed skater in difference-operator form
+//!
+//! In (3.4.3) the skater's torque enters σ′ through ν = β̇ (3.1.17), and with the delayed
+//! PD law (3.4.1) β = S⁻¹(m_c), m_c = p φ(t−τ) + d σ(t−τ), so ν contains σ′(t−τ): a neutral
+//! equation. With F₁ = −α_V θ_a cos φ cos β of (3.1.18a),
+//!
+//! ```text
+//! F₁ β̇ = −α_V θ_a cos φ (sin β)′ = −α_V θ_a [ (cos φ sin β)′ + σ sin φ sin β ],
+//! ```
+//!
+//! so the neutral term is an exact derivative, and with the difference operator
+//!
+//! ```text
+//! z = 𝒟(x(t), x(t−τ)) = σ + α_V θ_a cos φ sin β,   β = S⁻¹(p φ(t−τ) + d σ(t−τ)),
+//! z′ = F₀(φ, β, m_c) − α_V θ_a σ sin φ sin β + q ξ,       φ′ = σ,
+//! ```
+//!
+//! (X, Y, ψ unchanged) — no derivative of anything at t − τ is left, and the noise drives
+//! z, never σ′(t−τ). Linearised, z = σ + d̃ σ(t−τ) + α_V θ_a p φ(t−τ), d̃ = α_V θ_a d (3.4.14):
+//! the familiar operator 1 + d̃ e^{−λτ}. The drift is computed from the model's own
+//! right-hand side ([`crate::model::EquationsOfMotion::rhs`]) with σ′(t−τ) set to 0, plus
+//! the term `α_V θ_a cos φ cos β S⁻¹′(m_c) p σ(t−τ)` that cancels the rest of F₁β̇, so the
+//! drift uses the very closed forms the deterministic simulation uses.
+//!
+//! # Linear response
+//!
+//! Linearised about straight-line motion, (3.4.3) with the disturbance reads
+//! D(d/dt) φ = q ξ with D(λ) = λ² − α_g² + (c λ² + b λ + k) e^{−λτ} the characteristic
+//! function (3.4.8) ([`crate::linear::delayed_coefficients`]): the transfer function from
+//! the σ′ forcing to φ is H(iω) = 1/D(iω), to σ it is iω/D(iω), and the stationary
+//! variances are `var φ = q²/2π ∫ |H(iω)|² S(ω) dω` with S = 1 (white) or 1/(1 + ω²τ_n²)
+//! (coloured) — [`linear_variance`], by Gauss–Legendre quadrature.
+
+mod ensemble;
+mod map;
+
+pub use ensemble::{
+    ensemble, run_one, wilson, Ensemble, EnsembleSpec, Proportion, RunSummary, Stationary,
+    Survival, DEFAULT_STEP,
+};
+pub use map::{fall_map, fall_map_cells, FallCell, FallMap, FallMapSpec};
+
+use crate::error::ModelError;
+use crate::groups::Groups;
+use crate::model::{AnyModel, EquationsOfMotion, Lag, ModelKind};
+use crate::params::{Params, SpringLaw};
+use crate::simulate::HistoryKind;
+use num_complex::Complex64;
+use serde::Serialize;
+use wobble_ode::{RhsError, StochasticSystem};
+
+/// The disturbance torque on the σ equation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Disturbance {
+    /// Intensity q [rad s^-3/2], ≥ 0.
+    pub q: f64,
+    /// Correlation time τ_n [s] of the Ornstein–Uhlenbeck disturbance; 0: white noise.
+    pub tau_noise: f64,
+}
+
+impl Disturbance {
+    /// White noise of intensity `q`.
+    pub fn white(q: f64) -> Self {
+        Disturbance { q, tau_noise: 0.0 }
+    }
+    /// Check the ranges.
+    pub fn check(&self) -> Result<(), NoiseError> {
+        if !(self.q.is_finite() && self.q >= 0.0) {
+            return Err(NoiseError::bad(
+                "noise",
+                self.q,
+                "the intensity q must be a finite number ≥ 0 rad s^-3/2",
+            ));
+        }
+        if !(self.tau_noise.is_finite() && self.tau_noise >= 0.0) {
+            return Err(NoiseError::bad(
+                "noise_tau",
+                self.tau_noise,
+                "the correlation time must be a finite number ≥ 0 s (0: white noise)",
+            ));
+        }
+        Ok(())
+    }
+    /// Whether the noise is coloured (an OU state is added).
+    pub fn is_coloured(&self) -> bool {
+        self.tau_noise > 0.0
+    }
+}
+
+/// Why an ensemble or a map could not run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoiseError {
+    /// A setting out of range.
+    #[error("{field} = {value}: {allowed}")]
+    InvalidOption {
+        /// The setting.
+        field: &'static str,
+        /// Its value, formatted.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+    /// The parameters at a map point are invalid.
+    #[error(transparent)]
+    Param(#[from] crate::error::ParamError),
+    /// The model cannot be built.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The integrator refused the problem.
+    #[error("integration failed: {0}")]
+    Solver(#[from] wobble_ode::Error),
+    /// A map axis is not usable.
+    #[error(transparent)]
+    Axis(#[from] crate::sweep::SweepError),
+}
+
+impl NoiseError {
+    pub(crate) fn bad(field: &'static str, value: impl ToString, allowed: &str) -> Self {
+        NoiseError::InvalidOption {
+            field,
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
+    }
+}
+
+/// The neutral part of the delayed skater: what the difference operator needs.
+#[derive(Debug, Clone, Copy)]
+struct NeutralPart {
+    /// α_V θ_a.
+    av_ta: f64,
+    /// p = P/s_t (3.3.3).
+    p: f64,
+    /// s_t, to turn M_c back into m_c.
+    s_t: f64,
+    spring: SpringLaw,
+}
+
+/// A model of the thesis with the disturbance, as a [`StochasticSystem`]: state
+/// (model state…, η) with η present only for coloured noise. For the delayed skater
+/// (τ > 0) the integrated quantity is z of the module documentation instead of σ; the
+/// delayed skater at τ = 0 is the PD skater, as in [`crate::simulate`].
+#[derive(Debug, Clone)]
+pub struct NoisySkater {
+    model: AnyModel,
+    kind: ModelKind,
+    n_model: usize,
+    isig: usize,
+    iphi: usize,
+    neutral: Option<NeutralPart>,
+    disturbance: Disturbance,
+    tau: f64,
+}
+
+const ZERO_LAG_DX: [f64; 6] = [0.0; 6];
+
+impl NoisySkater {
+    /// The model `kind` at validated parameters with the disturbance.
+    pub fn new(kind: ModelKind, p: &Params, disturbance: Disturbance) -> Result<Self, NoiseError> {
+        disturbance.check()?;
+        let delayed = kind.is_delayed() && p.tau > 0.0;
+        let model = if kind.is_delayed() && !delayed {
+            ModelKind::Pd.build(p)?
+        } else {
+            kind.build(p)?
+        };
+        let (iphi, isig) = match kind {
+            ModelKind::SelfBalancing => (2, 1),
+            _ => (1, 0),
+        };
+        let neutral = delayed.then(|| {
+            let g = Groups::new(p);
+            NeutralPart {
+                av_ta: g.alpha_V * g.theta_a,
+                p: p.P / p.s_t,
+                s_t: p.s_t,
+                spring: p.spring,
+            }
+        });
+        Ok(NoisySkater {
+            n_model: model.dim(),
+            model,
+            kind,
+            isig,
+            iphi,
+            neutral,
+            disturbance,
+            tau: if delayed { p.tau } else { 0.0 },
+        })
+    }
+
+    /// The model.
+    pub fn kind(&self) -> ModelKind {
+        self.kind
+    }
+    /// Index of φ in the state.
+    pub fn phi_index(&self) -> usize {
+        self.iphi
+    }
+    /// Index of σ in the state.
+    pub fn sigma_index(&self) -> usize {
+        self.isig
+    }
+    /// Index of the OU disturbance η, for coloured noise.
+    pub fn eta_index(&self) -> Option<usize> {
+        self.disturbance.is_coloured().then_some(self.n_model)
+    }
+
+    /// The initial state: the parameters' initial conditions, and η(0) = `eta0`.
+    pub fn initial_state(&self, p: &Params, eta0: f64) -> Vec<f64> {
+        let mut x = self.model.initial_state(p);
+        if self.disturbance.is_coloured() {
+            x.push(eta0);
+        }
+        x
+    }
+
+    /// The history on [−τ, 0] (delayed skater), as [`crate::simulate::simulate`] uses it.
+    pub fn history(&self, p: &Params, kind: HistoryKind) -> impl Fn(f64, &mut [f64]) + Sync {
+        let x0 = self.initial_state(p, 0.0);
+        let v = p.V;
+        move |t: f64, x: &mut [f64]| match kind {
+            HistoryKind::StraightLine => {
+                x.iter_mut().for_each(|c| *c = 0.0);
+                if x.len() >= 5 {
+                    x[2] = x0[2] + v * t;
+                    x[3] = x0[3];
+                    x[4] = x0[4];
+                }
+            }
+            HistoryKind::Constant => x.copy_from_slice(&x0),
+        }
+    }
+
+    /// sin β and (for the drift) cos β · S⁻¹′(m_c) · p with β the board tilt at the lag.
+    #[inline]
+    fn tilt_at_lag(&self, np: &NeutralPart, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
+        let n = self.n_model;
+        let lag = Lag {
+            x: &x_tau[..n],
+            dx: &ZERO_LAG_DX[..n],
+        };
+        let out = self.model.outputs(0.0, &x[..n], Some(lag));
+        let (sb, cb) = out.beta.sin_cos();
+        (sb, cb * np.spring.tilt_derivative(out.m_c / np.s_t) * np.p)
+    }
+}
+
+impl NoisySkater {
+    fn difference_with(&self, x: &[f64], lag: impl Fn() -> (f64, f64), y: &mut [f64]) {
+        y.copy_from_slice(x);
+        if let Some(np) = &self.neutral {
+            let (sb, _) = lag();
+            y[0] = x[0] + np.av_ta * x[1].cos() * sb;
+        }
+    }
+
+    fn recover_with(&self, y: &[f64], lag: impl Fn() -> (f64, f64), x: &mut [f64]) {
+        x.copy_from_slice(y);
+        if let Some(np) = &self.neutral {
+            // β depends on the lag only, so σ is explicit in z and φ
+            let (sb, _) = lag();
+            x[0] = y[0] - np.av_ta * y[1].cos() * sb;
+        }
+    }
+
+    #[inline]
+    fn drift_with(
+        &self,
+        t: f64,
+        x: &[f64],
+        x_tau: &[f64],
+        lag: impl Fn() -> (f64, f64),
+        dy: &mut [f64],
+    ) -> Result<(), RhsError> {
+        let n = self.n_model;
+        match &self.neutral {
+            Some(np) => {
+                let l = Lag {
+                    x: &x_tau[..n],
+                    dx: &ZERO_LAG_DX[..n],
+                };
+                self.model
+                    .rhs(t, &x[..n], Some(l), &mut dy[..n])
+                    .map_err(|e| RhsError::new(e.to_string()))?;
+                // rhs gave F₀ + F₁ S⁻¹′(m_c) p σ(t−τ); z′ = F₀ − α_V θ_a σ sin φ sin β
+                let (sb, cb_dt_p) = lag();
+                let (sp, cp) = x[1].sin_cos();
+                dy[0] += np.av_ta * (cp * cb_dt_p * x_tau[0] - x[0] * sp * sb);
+            }
+            None => self
+                .model
+                .rhs(t, &x[..n], None, &mut dy[..n])
+                .map_err(|e| RhsError::new(e.to_string()))?,
+        }
+        if self.disturbance.is_coloured() {
+            let eta = x[n];
+            dy[self.isig] += eta;
+            dy[n] = -eta / self.disturbance.tau_noise;
+        }
+        Ok(())
+    }
+
+    fn lag_terms(&self, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
+        match &self.neutral {
+            Some(np) => self.tilt_at_lag(np, x, x_tau),
+            None => (0.0, 0.0),
+        }
+    }
+}
+
+impl StochasticSystem for NoisySkater {
+    fn dim(&self) -> usize {
+        self.n_model + self.disturbance.is_coloured() as usize
+    }
+
+    fn delay(&self) -> f64 {
+        self.tau
+    }
+
+    fn difference(&self, _t: f64, x: &[f64], x_tau: &[f64], y: &mut [f64]) {
+        self.difference_with(x, || self.lag_terms(x, x_tau), y);
+    }
+
+    fn recover(&self, _t: f64, y: &[f64], x_tau: &[f64], x: &mut [f64]) {
+        self.recover_with(y, || self.lag_terms(y, x_tau), x);
+    }
+
+    #[inline]
+    fn drift(&self, t: f64, x: &[f64], x_tau: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        self.drift_with(t, x, x_tau, || self.lag_terms(x, x_tau), dy)
+    }
+
+    fn diffusion(&self, g: &mut [f64]) {
+        g.iter_mut().for_each(|v| *v = 0.0);
+        if self.disturbance.is_coloured() {
+            g[self.n_model] = self.disturbance.q / self.disturbance.tau_noise;
+        } else {
+            g[self.isig] = self.disturbance.q;
+        }
+    }
+}
+
+/// A [`NoisySkater`] for one run, remembering the lag terms (sin β, cos β S⁻¹′ p) of the
+/// last lag it saw: a Heun step uses the lags x(t_n − τ) and x(t_{n+1} − τ) four times and
+/// the next step starts from the second, so one of five evaluations is computed (the
+/// values are the same bit for bit; only the work changes).
+pub(crate) struct MemoSkater<'a> {
+    sys: &'a NoisySkater,
+    memo: std::cell::Cell<([u64; 2], (f64, f64))>,
+}
+
+impl<'a> MemoSkater<'a> {
+    pub(crate) fn new(sys: &'a NoisySkater) -> Self {
+        MemoSkater {
+            sys,
+            memo: std::cell::Cell::new(([u64::MAX; 2], (f64::NAN, f64::NAN))),
+        }
+    }
+
+    #[inline]
+    fn lag_terms(&self, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
+        if self.sys.neutral.is_none() {
+            return (0.0, 0.0);
+        }
+        let key = [x_tau[0].to_bits(), x_tau[1].to_bits()];
+        let (k, v) = self.memo.get();
+        if k == key {
+            return v;
+        }
+        let v = self.sys.lag_terms(x, x_tau);
+        self.memo.set((key, v));
+        v
+    }
+}
+
+impl StochasticSystem for MemoSkater<'_> {
+    fn dim(&self) -> usize {
+        self.sys.dim()
+    }
+    fn delay(&self) -> f64 {
+        self.sys.delay()
+    }
+    fn difference(&self, _t: f64, x: &[f64], x_tau: &[f64], y: &mut [f64]) {
+        self.sys.difference_with(x, || self.lag_terms(x, x_tau), y);
+    }
+    fn recover(&self, _t: f64, y: &[f64], x_tau: &[f64], x: &mut [f64]) {
+        self.sys.recover_with(y, || self.lag_terms(y, x_tau), x);
+    }
+    #[inline]
+    fn drift(&self, t: f64, x: &[f64], x_tau: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        self.sys
+            .drift_with(t, x, x_tau, || self.lag_terms(x, x_tau), dy)
+    }
+    fn diffusion(&self, g: &mut [f64]) {
+        self.sys.diffusion(g)
+    }
+}
+
+/// Stationary variances of the linearised delayed skater under the disturbance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LinearVariance {
+    /// var φ = q²/2π ∫ |1/D(iω)|² S(ω) dω [rad²].
+    pub var_phi: f64,
+    /// var σ = q²/2π ∫ ω² |1/D(iω)|² S(ω) dω [rad²/s²].
+    pub var_sigma: f64,
+}
+
+/// Gauss–Legendre, 8 nodes on [−1, 1].
+const GL8: [(f64, f64); 8] = [
+    (-0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+    (-0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
+    (-0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (-0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+];
+
+/// The stationary variances of φ and σ of the linearised delayed skater (3.4.8) driven by
+/// `disturbance` on σ′ (module documentation), `None` when straight-line motion is not
+/// asymptotically stable (no stationary state) or the model has no spring (s_t = 0).
+///
+/// Quadrature: composite 8-point Gauss–Legendre on [0, Ω] in panels of width
+/// 0.01 ω clamped to [0.05 α_g, π/(8τ)] (resolving the resonances and e^{−iωτ}); the tail beyond Ω = 400 (α_g + 1/τ) is added from the asymptote
+/// |D(iω)|² → ω⁴ |1 + d̃ e^{−iωτ}|², whose mean over a period is ω⁴ (1 − d̃²), i.e.
+/// ∫_Ω^∞ |H|² ≈ 1/(3(1 − d̃²)Ω³) and ∫_Ω^∞ ω²|H|² ≈ 1/((1 − d̃²)Ω) (white noise).
+pub fn linear_variance(p: &Params, disturbance: Disturbance) -> Option<LinearVariance> {
+    let qp = crate::linear::delayed_quasi_polynomial(p).ok()?;
+    let st = crate::linear::stability(ModelKind::DelayedPd, p).ok()?;
+    if !st.verdict.is_stable() {
+        return None;
+    }
+    let g = Groups::new(p);
+    let dt = g.d_tilde?;
+    let tau = p.tau.max(1e-9);
+    let omega = 400.0 * (g.alpha_g + 1.0 / tau);
+    let w_min = 0.05 * g.alpha_g;
+    let w_max = (std::f64::consts::PI / (8.0 * tau)).max(w_min);
+    let tn = disturbance.tau_noise;
+    let (mut s_phi, mut s_sig) = (0.0, 0.0);
+    let mut a = 0.0;
+    while a < omega {
+        let w = (0.01 * a).clamp(w_min, w_max).min(omega - a);
+        let (mut p1, mut p2) = (0.0, 0.0);
+        for (x, wt) in GL8 {
+            let om = a + 0.5 * w * (1.0 + x);
+            let d = qp.eval(Complex64::new(0.0, om));
+            let h2 = 1.0 / d.norm_sqr() / (1.0 + om * om * tn * tn);
+            p1 += wt * h2;
+            p2 += wt * om * om * h2;
+        }
+        s_phi += 0.5 * w * p1;
+        s_sig += 0.5 * w * p2;
+        a += w;
+    }
+    let c = 1.0 - dt * dt;
+    if tn == 0.0 {
+        s_phi += 1.0 / (3.0 * c * omega.powi(3));
+        s_sig += 1.0 / (c * omega);
+    } else {
+        // the extra 1/(ω²τ_n²) makes both tails one order smaller
+        s_phi += 1.0 / (5.0 * c * tn * tn * omega.powi(5));
+        s_sig += 1.0 / (3.0 * c * tn * tn * omega.powi(3));
+    }
+    let q2 = disturbance.q * disturbance.q / std::f64::consts::PI;
+    Some(LinearVariance {
+        var_phi: q2 * s_phi,
+        var_sigma: q2 * s_sig,
+    })
+}

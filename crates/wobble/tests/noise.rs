@@ -1,0 +1,356 @@
+//! The skater under random disturbance (`wobble::noise`), verified against the
+//! deterministic simulation (q = 0), the linear response (3.4.8) and itself
+//! (reproducibility).
+
+use wobble::model::ModelKind;
+use wobble::noise::{
+    ensemble, fall_map, fall_map_cells, linear_variance, wilson, Disturbance, EnsembleSpec,
+    FallMapSpec, NoisySkater,
+};
+use wobble::simulate::{simulate, HistoryKind, SimOptions};
+use wobble::sweep::SweepAxis;
+use wobble::Params;
+use wobble_ode::sde::grid_step;
+use wobble_ode::{integrate_sde, Control, Scheme, StochasticSystem};
+
+/// φ and σ at t_end of a noise-free run of the difference-operator form.
+fn noiseless_end(
+    kind: ModelKind,
+    p: &Params,
+    h: f64,
+    t_end: f64,
+    history: HistoryKind,
+) -> (f64, f64) {
+    let sys = NoisySkater::new(kind, p, Disturbance::white(0.0)).expect("model");
+    let x0 = sys.initial_state(p, 0.0);
+    let hist = sys.history(p, history);
+    let mut last = (f64::NAN, f64::NAN, f64::NAN);
+    integrate_sde(
+        &sys,
+        Scheme::Heun,
+        &hist,
+        0.0,
+        &x0,
+        t_end,
+        h,
+        |z: &mut [f64]| z.iter_mut().for_each(|v| *v = 0.0),
+        |_n, t, x: &[f64]| {
+            last = (t, x[1], x[0]);
+            Control::Continue
+        },
+    )
+    .expect("run");
+    assert!(
+        (last.0 - t_end).abs() < 1e-9,
+        "grid ends at {} not {t_end}",
+        last.0
+    );
+    (last.1, last.2)
+}
+
+#[test]
+fn without_noise_the_difference_form_reproduces_the_neutral_solver_at_order_2() {
+    // Table E.1 defaults: V = 2, P = 50, D = 20, τ = 0.294, σ(0) = 0.1 with the
+    // straight-line history (σ = 0 on [−τ, 0)): the lag jumps at t = τ, the breakpoint
+    // case. And the constant history with φ(0) = 0.1, σ(0) = 0, a continuous one.
+    // (The constant history with σ(0) ≠ 0 is not a comparison: there φ′ = 0 ≠ σ on
+    // [−τ, 0], and the neutral solver's ṁ_c = p σ(t−τ) + d σ′(t−τ) then differs from the
+    // derivative of m_c(t) = p φ(t−τ) + d σ(t−τ) that the difference form integrates.)
+    let t_end = 10.0 * Params::default().tau;
+    let mut resting_tilted = Params::default();
+    resting_tilted.initial.sigma = 0.0;
+    resting_tilted.initial.phi = 0.1;
+    for (history, p) in [
+        (HistoryKind::StraightLine, Params::default()),
+        (HistoryKind::Constant, resting_tilted),
+    ] {
+        let opts = SimOptions {
+            t_end,
+            rtol: 1e-12,
+            atol: 1e-14,
+            ..SimOptions::default()
+        };
+        let sim = simulate(ModelKind::DelayedPd, &p, &opts, history).expect("sim");
+        let x = sim.state(t_end).expect("state");
+        let (phi_ref, sig_ref) = (x[1], x[0]);
+        let ks = [15usize, 30, 60, 120];
+        let errs: Vec<f64> = ks
+            .iter()
+            .map(|&k| {
+                let (phi, sig) =
+                    noiseless_end(ModelKind::DelayedPd, &p, p.tau / k as f64, t_end, history);
+                (phi - phi_ref).abs().max((sig - sig_ref).abs() / 5.0)
+            })
+            .collect();
+        let hs: Vec<f64> = ks.iter().map(|&k| p.tau / k as f64).collect();
+        let n = hs.len() as f64;
+        let lx: Vec<f64> = hs.iter().map(|v| v.ln()).collect();
+        let ly: Vec<f64> = errs.iter().map(|v| v.ln()).collect();
+        let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+        let slope = lx
+            .iter()
+            .zip(&ly)
+            .map(|(a, b)| (a - mx) * (b - my))
+            .sum::<f64>()
+            / lx.iter().map(|a| (a - mx).powi(2)).sum::<f64>();
+        eprintln!("{history:?}: order {slope:.3}, errors {errs:?}");
+        assert!(
+            (slope - 2.0).abs() < 0.25,
+            "{history:?}: order {slope:.3}, errors {errs:?} (φ_ref {phi_ref})"
+        );
+        // Heun's error at h = τ/120 ≈ 2.5 ms: C h² with the C of the coarser grids
+        let c = errs[0] / hs[0].powi(2);
+        assert!(errs[3] < 1.5 * c * hs[3].powi(2), "{errs:?}");
+        assert!(
+            errs[3] < 1e-5,
+            "{history:?}: error {:e} at h = τ/120",
+            errs[3]
+        );
+    }
+}
+
+#[test]
+fn the_difference_operator_and_its_inverse_round_trip() {
+    let p = Params::default();
+    for coloured in [0.0, 0.3] {
+        let sys = NoisySkater::new(
+            ModelKind::DelayedPd,
+            &p,
+            Disturbance {
+                q: 0.1,
+                tau_noise: coloured,
+            },
+        )
+        .expect("model");
+        let n = sys.dim();
+        let x: Vec<f64> = (0..n).map(|i| 0.3 - 0.17 * i as f64).collect();
+        let lag: Vec<f64> = (0..n).map(|i| -0.2 + 0.11 * i as f64).collect();
+        let (mut y, mut back) = (vec![0.0; n], vec![0.0; n]);
+        sys.difference(0.0, &x, &lag, &mut y);
+        sys.recover(0.0, &y, &lag, &mut back);
+        for i in 0..n {
+            assert!(
+                (back[i] - x[i]).abs() < 1e-15,
+                "{i}: {} vs {}",
+                back[i],
+                x[i]
+            );
+        }
+        // the linearised operator: z − σ = α_V θ_a cos φ sin β ≈ d̃ σ(t−τ) + α_V θ_a p φ(t−τ)
+        let g = wobble::Groups::new(&p);
+        let e = 1e-6;
+        let small: Vec<f64> = vec![e, 2.0 * e, 0.0, 0.0, 0.0, 0.0][..n].to_vec();
+        let xs = vec![0.0; n];
+        sys.difference(0.0, &xs, &small, &mut y);
+        let lin = g.d_tilde.unwrap() * e + g.alpha_V * g.theta_a * g.p.unwrap() * 2.0 * e;
+        assert!((y[0] / lin - 1.0).abs() < 1e-9, "{} vs {lin}", y[0]);
+    }
+}
+
+fn base_at_rest() -> Params {
+    let mut p = Params::default();
+    p.initial.sigma = 0.0;
+    p
+}
+
+#[test]
+fn small_noise_variance_of_the_delayed_skater_agrees_with_the_linear_response() {
+    // Table E.1 (stable: τ = 0.294 < τ_c), at rest. q small: the effective stiffness
+    // k − α_g² of (3.4.8) is a small difference (1.1 of 11.5 s⁻²), so the cubic terms of
+    // F₀ matter early — measured: var φ is 4 % above the linear value at q = 0.05 and the
+    // excess scales with q², i.e. ≈ 0.2 % at q = 0.01.
+    let p = base_at_rest();
+    for tau_noise in [0.0, 0.25] {
+        let d = Disturbance { q: 0.01, tau_noise };
+        let lin = linear_variance(&p, d).expect("stable");
+        let mut spec = EnsembleSpec::new(ModelKind::DelayedPd, p, d);
+        spec.runs = 200;
+        spec.t_end = 60.0;
+        spec.seed = 5;
+        let e = ensemble(&spec).expect("ensemble");
+        assert_eq!(e.falls, 0);
+        let st = e.stationary;
+        let (v, se) = (st.var_phi.unwrap(), st.se_var_phi.unwrap());
+        let (vs, ses) = (st.var_sigma.unwrap(), st.se_var_sigma.unwrap());
+        eprintln!("τ_n = {tau_noise}: var φ {v:.5e} ± {se:.2e} (linear {:.5e}), var σ {vs:.5e} ± {ses:.2e} (linear {:.5e})", lin.var_phi, lin.var_sigma);
+        // bias: Heun O(h²) (≈ (ω h)² ≈ 1e-3) and the nonlinearity (≈ 2e-3)
+        assert!(
+            (v - lin.var_phi).abs() < 3.0 * se + 3e-3 * lin.var_phi,
+            "τ_n = {tau_noise}: var φ {v} ± {se} vs linear {}",
+            lin.var_phi
+        );
+        assert!(
+            (vs - lin.var_sigma).abs() < 3.0 * ses + 3e-3 * lin.var_sigma,
+            "τ_n = {tau_noise}: var σ {vs} ± {ses} vs linear {}",
+            lin.var_sigma
+        );
+        assert!(
+            se / v < 0.05,
+            "confidence interval too wide to test: {se} of {v}"
+        );
+    }
+}
+
+#[test]
+fn linear_variance_of_a_pd_like_limit_matches_the_closed_form() {
+    // τ → 0 with d̃ = 0 (a = 0): D(λ) = (1 + c)λ² + bλ + (k − g), a damped oscillator
+    // m x″ + b x′ + κ x = q ξ with var x = q²/(2 b κ) (m = 1 + c) — the closed form
+    // checks the quadrature and its tail.
+    let mut p = base_at_rest();
+    p.a = 0.0;
+    p.tau = 1e-4;
+    let (c, b, k, g) = wobble::linear::delayed_coefficients(&p).unwrap();
+    assert_eq!(c, 0.0);
+    let q = 0.3;
+    let lin = linear_variance(&p, Disturbance::white(q)).expect("stable");
+    // e^{−λτ} ≈ 1 − λτ: the effective damping is b − kτ, the mass 1 − bτ
+    let (mass, damp, stiff) = (1.0 - b * p.tau, b - k * p.tau, k - g);
+    let exact = q * q / (2.0 * damp * stiff);
+    assert!(
+        (lin.var_phi / exact - 1.0).abs() < 1e-3,
+        "{} vs {exact}",
+        lin.var_phi
+    );
+    let exact_sigma = q * q / (2.0 * damp * mass);
+    assert!(
+        (lin.var_sigma / exact_sigma - 1.0).abs() < 1e-3,
+        "{} vs {exact_sigma}",
+        lin.var_sigma
+    );
+}
+
+#[test]
+fn without_noise_every_model_falls_or_survives_as_the_simulation_does() {
+    let t_end = 12.0;
+    let mut cases = vec![(ModelKind::DelayedPd, Params::default())];
+    let mut late = Params::default();
+    late.tau = 0.7; // beyond τ_c ≈ 0.589: the oscillation grows until the fall
+    cases.push((ModelKind::DelayedPd, late));
+    for kind in [
+        ModelKind::SelfBalancing,
+        ModelKind::ConstantSpeed,
+        ModelKind::Rigid,
+        ModelKind::Pd,
+    ] {
+        let mut p = Params::default();
+        p.tau = 0.0;
+        cases.push((kind, p));
+    }
+    let mut seen_fall = false;
+    for (kind, p) in cases {
+        let sim = simulate(
+            kind,
+            &p,
+            &SimOptions {
+                t_end,
+                ..SimOptions::default()
+            },
+            HistoryKind::StraightLine,
+        )
+        .expect("sim");
+        let mut spec = EnsembleSpec::new(kind, p, Disturbance::white(0.0));
+        spec.runs = 3;
+        spec.t_end = t_end;
+        spec.h = 0.002;
+        let e = ensemble(&spec).expect("ensemble");
+        match sim.ending {
+            wobble::simulate::Ending::Fell { t } => {
+                seen_fall = true;
+                assert_eq!(e.falls, 3, "{kind}: the simulation falls at {t}");
+                for f in &e.fall_times {
+                    assert!((f - t).abs() < 0.01, "{kind}: fall at {f} vs {t}");
+                }
+            }
+            wobble::simulate::Ending::Completed => assert_eq!(e.falls, 0, "{kind}"),
+            wobble::simulate::Ending::Singular { .. } => assert_eq!(e.failures, 3, "{kind}"),
+        }
+    }
+    assert!(seen_fall, "the cases must include a fall");
+}
+
+#[test]
+fn same_seed_same_bytes_whatever_the_thread_count() {
+    // q = 0.1 at Table E.1: about a quarter of the runs fall within 20 s
+    let p = base_at_rest();
+    let mut spec = EnsembleSpec::new(ModelKind::DelayedPd, p, Disturbance::white(0.1));
+    spec.runs = 64;
+    spec.t_end = 20.0;
+    spec.seed = 42;
+    let bytes = |threads: Option<usize>| {
+        let mut s = spec.clone();
+        s.threads = threads;
+        serde_json::to_vec(&ensemble(&s).expect("ensemble")).expect("json")
+    };
+    let one = bytes(Some(1));
+    assert_eq!(one, bytes(Some(2)), "1 vs 2 threads");
+    assert_eq!(one, bytes(Some(1)), "same seed twice");
+    let e: serde_json::Value = serde_json::from_slice(&one).unwrap();
+    let falls = e["falls"].as_u64().unwrap();
+    assert!(
+        falls > 0 && falls < 64,
+        "the case should be undecided: {falls} falls"
+    );
+    spec.seed = 43;
+    assert_ne!(one, serde_json::to_vec(&ensemble(&spec).unwrap()).unwrap());
+}
+
+#[test]
+fn a_tile_of_the_map_equals_the_same_cells_of_the_whole_map() {
+    let mut p = base_at_rest();
+    p.tau = 0.4;
+    let mut e = EnsembleSpec::new(ModelKind::DelayedPd, p, Disturbance::white(0.5));
+    e.runs = 16;
+    e.t_end = 10.0;
+    let spec = FallMapSpec {
+        ensemble: e,
+        x: SweepAxis::new("V", 1.5, 3.0, 3).unwrap(),
+        y: SweepAxis::new("tau", 0.3, 0.5, 2).unwrap(),
+    };
+    let map = fall_map(&spec, &|_, _| {}).expect("map");
+    assert_eq!(map.cells.len(), 6);
+    let tile = fall_map_cells(&spec, 2..5).expect("tile");
+    assert_eq!(tile, map.cells[2..5].to_vec());
+    assert_eq!((tile[0].i, tile[0].j), (2, 0));
+    assert_eq!((tile[1].i, tile[1].j), (0, 1));
+    assert!(fall_map_cells(&spec, 4..9).is_err());
+}
+
+#[test]
+fn wilson_interval_known_values() {
+    // Wilson (1927) / Newcombe, Stat. Med. 17 (1998) 857, Table I: 5/10 → 0.2366–0.7634,
+    // 0/10 → 0–0.2775, 81/263 → 0.2553–0.3662
+    let w = wilson(5, 10);
+    assert!(
+        (w.ci_low - 0.2366).abs() < 1e-4 && (w.ci_high - 0.7634).abs() < 1e-4,
+        "{w:?}"
+    );
+    let w = wilson(0, 10);
+    assert!(
+        w.ci_low == 0.0 && (w.ci_high - 0.2775).abs() < 1e-4,
+        "{w:?}"
+    );
+    let w = wilson(81, 263);
+    assert!(
+        (w.ci_low - 0.2553).abs() < 1e-4 && (w.ci_high - 0.3662).abs() < 1e-4,
+        "{w:?}"
+    );
+}
+
+#[test]
+fn bad_settings_are_one_line_errors() {
+    let p = Params::default();
+    let mk = |f: &dyn Fn(&mut EnsembleSpec)| {
+        let mut s = EnsembleSpec::new(ModelKind::DelayedPd, p, Disturbance::white(0.1));
+        f(&mut s);
+        ensemble(&s).expect_err("must fail").to_string()
+    };
+    assert!(mk(&|s| s.runs = 0).contains("runs = 0"));
+    assert!(mk(&|s| s.disturbance.q = -1.0).contains("noise = -1"));
+    assert!(mk(&|s| s.disturbance.tau_noise = f64::NAN).contains("noise_tau"));
+    assert!(mk(&|s| s.t_end = 0.0).contains("t_end"));
+    assert!(mk(&|s| s.h = 0.0).contains("dt"));
+    assert!(mk(&|s| s.threads = Some(0)).contains("threads"));
+    let (h, k) = grid_step(0.01, p.tau).unwrap();
+    assert_eq!(k, 30);
+    assert!((h - 0.0098).abs() < 1e-12);
+}
