@@ -49,6 +49,9 @@ enum Command {
     Portrait(commands::portrait::Args),
     /// Equilibrium bifurcation diagram φ* against V, s_t or ζ_V: branches, folds, pitchforks.
     Bifurcation(commands::bifurcation::Args),
+    /// The skater under a random disturbance torque: fall probability within T (Wilson
+    /// interval), survival curve, stationary variances; with --x/--y a fall-probability map.
+    Ensemble(commands::ensemble::Args),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Command::Amplitude(a) => commands::amplitude::run(a),
         Command::Orbits(a) => commands::orbits::run(a),
         Command::Bifurcation(a) => commands::bifurcation::run(a),
+        Command::Ensemble(a) => commands::ensemble::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
