@@ -114,7 +114,7 @@ impl Scheme {
 /// The step actually taken for a requested step `h` and delay `tau`: `τ/⌈τ/h⌉` when τ > 0
 /// (the lag on the grid), else `h`. `None` for a non-positive or non-finite `h`.
 pub fn grid_step(h: f64, tau: f64) -> Option<(f64, usize)> {
-    if !(h.is_finite() && h > 0.0) || !(tau.is_finite() && tau >= 0.0) {
+    if !(h.is_finite() && h > 0.0 && tau.is_finite() && tau >= 0.0) {
         return None;
     }
     if tau == 0.0 {

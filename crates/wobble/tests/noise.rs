@@ -157,8 +157,9 @@ fn base_at_rest() -> Params {
 fn small_noise_variance_of_the_delayed_skater_agrees_with_the_linear_response() {
     // Table E.1 (stable: τ = 0.294 < τ_c), at rest. q small: the effective stiffness
     // k − α_g² of (3.4.8) is a small difference (1.1 of 11.5 s⁻²), so the cubic terms of
-    // F₀ matter early — measured: var φ is 4 % above the linear value at q = 0.05 and the
-    // excess scales with q², i.e. ≈ 0.2 % at q = 0.01.
+    // F₀ matter early — measured (3000 runs): var φ +4 % / var σ −10 % against the linear
+    // values at q = 0.05, +1.2 % / −1.2 % at q = 0.02 (the same at h = τ/30, τ/60, τ/120),
+    // i.e. ∝ q², ≈ 0.3 % at q = 0.01.
     let p = base_at_rest();
     for tau_noise in [0.0, 0.25] {
         let d = Disturbance { q: 0.01, tau_noise };
@@ -173,14 +174,14 @@ fn small_noise_variance_of_the_delayed_skater_agrees_with_the_linear_response() 
         let (v, se) = (st.var_phi.unwrap(), st.se_var_phi.unwrap());
         let (vs, ses) = (st.var_sigma.unwrap(), st.se_var_sigma.unwrap());
         eprintln!("τ_n = {tau_noise}: var φ {v:.5e} ± {se:.2e} (linear {:.5e}), var σ {vs:.5e} ± {ses:.2e} (linear {:.5e})", lin.var_phi, lin.var_sigma);
-        // bias: Heun O(h²) (≈ (ω h)² ≈ 1e-3) and the nonlinearity (≈ 2e-3)
+        // bias: Heun O(h²) (not measurable above) and the nonlinearity (≈ 3e-3)
         assert!(
-            (v - lin.var_phi).abs() < 3.0 * se + 3e-3 * lin.var_phi,
+            (v - lin.var_phi).abs() < 3.0 * se + 5e-3 * lin.var_phi,
             "τ_n = {tau_noise}: var φ {v} ± {se} vs linear {}",
             lin.var_phi
         );
         assert!(
-            (vs - lin.var_sigma).abs() < 3.0 * ses + 3e-3 * lin.var_sigma,
+            (vs - lin.var_sigma).abs() < 3.0 * ses + 5e-3 * lin.var_sigma,
             "τ_n = {tau_noise}: var σ {vs} ± {ses} vs linear {}",
             lin.var_sigma
         );
@@ -223,8 +224,11 @@ fn linear_variance_of_a_pd_like_limit_matches_the_closed_form() {
 fn without_noise_every_model_falls_or_survives_as_the_simulation_does() {
     let t_end = 12.0;
     let mut cases = vec![(ModelKind::DelayedPd, Params::default())];
-    let mut late = Params::default();
-    late.tau = 0.7; // beyond τ_c ≈ 0.589: the oscillation grows until the fall
+    // beyond τ_c ≈ 0.589: the oscillation grows until the fall
+    let late = Params {
+        tau: 0.7,
+        ..Params::default()
+    };
     cases.push((ModelKind::DelayedPd, late));
     for kind in [
         ModelKind::SelfBalancing,
@@ -232,8 +236,10 @@ fn without_noise_every_model_falls_or_survives_as_the_simulation_does() {
         ModelKind::Rigid,
         ModelKind::Pd,
     ] {
-        let mut p = Params::default();
-        p.tau = 0.0;
+        let p = Params {
+            tau: 0.0,
+            ..Params::default()
+        };
         cases.push((kind, p));
     }
     let mut seen_fall = false;
