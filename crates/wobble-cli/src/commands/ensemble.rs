@@ -18,7 +18,7 @@ use wobble::noise::{
 use wobble::sweep::SweepAxis;
 use wobble::ModelKind;
 use wobble_ode::Scheme;
-use wobble_plot::{Color, Colormap, Contour, Figure, Grid, Heatmap, LegendPos, Line, Panel};
+use wobble_plot::{Color, Colormap, Contour, Dash, Figure, Grid, Heatmap, LegendPos, Line, Panel};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -175,6 +175,7 @@ fn map_csv(map: &FallMap) -> Result<Vec<u8>> {
         col(&|c| c.failures as f64),
         col(&|c| c.median_fall_time.unwrap_or(f64::NAN)),
         col(&|c| c.var_phi.unwrap_or(f64::NAN)),
+        col(&|c| c.abscissa),
     ];
     let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
     csv_bytes(
@@ -190,6 +191,7 @@ fn map_csv(map: &FallMap) -> Result<Vec<u8>> {
             "failures",
             "median_fall_time",
             "var_phi",
+            "abscissa",
         ],
         &refs,
     )
@@ -216,6 +218,8 @@ fn map_figure(map: &FallMap) -> Result<Figure> {
             .map(|c| c.fall_probability.estimate)
             .collect();
         let g = Grid::new((s.x.min, s.x.max), (s.y.min, s.y.max), nx, ny, v)?;
+        let ab: Vec<f64> = map.cells.iter().map(|c| c.abscissa).collect();
+        let ag = Grid::new((s.x.min, s.x.max), (s.y.min, s.y.max), nx, ny, ab)?;
         panel = panel
             .heatmap(
                 Heatmap::new(g.clone())
@@ -228,6 +232,13 @@ fn map_figure(map: &FallMap) -> Result<Figure> {
                     .color(Color::BLACK)
                     .width(2.0)
                     .label("P = 0.5"),
+            )
+            .contour(
+                Contour::new(ag, vec![0.0])
+                    .color(Color::VERMILLION)
+                    .dash(Dash::Dashed)
+                    .width(2.0)
+                    .label("linear stability boundary"),
             );
     }
     Ok(Figure::single(panel).size(1100, 780))

@@ -82,6 +82,9 @@ pub struct FallCell {
     pub median_fall_time: Option<f64>,
     /// Stationary var φ of the survivors.
     pub var_phi: Option<f64>,
+    /// Spectral abscissa of the linearisation [1/s] ([`crate::sweep::evaluate`]; NaN when
+    /// undecided): where it is > 0 straight running is linearly unstable.
+    pub abscissa: f64,
     /// Steps taken.
     pub steps: u64,
 }
@@ -135,6 +138,11 @@ pub fn fall_map_cells(
         .map(|(&k, chunk)| {
             let e = summarize(&spec.ensemble, chunk);
             let (i, j) = (k % spec.x.points, k / spec.x.points);
+            let abscissa = spec
+                .params_at(k)
+                .ok()
+                .and_then(|p| crate::sweep::evaluate(spec.ensemble.model, &p, None).ok())
+                .map_or(f64::NAN, |(c, _)| c.abscissa);
             let median = if e.fall_times.is_empty() {
                 None
             } else {
@@ -155,6 +163,7 @@ pub fn fall_map_cells(
                 failures: e.failures,
                 median_fall_time: median,
                 var_phi: e.stationary.var_phi,
+                abscissa,
                 steps: e.steps,
             }
         })
