@@ -125,6 +125,9 @@ pub fn grid_step(h: f64, tau: f64) -> Option<(f64, usize)> {
     Some((tau / k as f64, k))
 }
 
+/// The largest τ/h accepted (the ring buffer holds τ/h + 1 states).
+pub const MAX_LAG_SLOTS: usize = 100_000_000;
+
 /// What the observer wants after seeing a grid point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Control {
@@ -195,6 +198,13 @@ where
         value: h.to_string(),
         allowed: "the step must be a finite number > 0",
     })?;
+    if k > MAX_LAG_SLOTS {
+        return Err(Error::InvalidOption {
+            field: "h",
+            value: h.to_string(),
+            allowed: "the step is too small for the delay: τ/h must be ≤ 10⁸ (the lag buffer)",
+        });
+    }
     if !(t0.is_finite() && t_end.is_finite() && t_end > t0) {
         return Err(Error::InvalidOption {
             field: "t_end",

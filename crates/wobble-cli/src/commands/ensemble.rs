@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 use wobble::noise::{
     ensemble, fall_map, linear_variance, Disturbance, Ensemble, EnsembleSpec, FallMap, FallMapSpec,
-    DEFAULT_STEP,
+    DEFAULT_MAX_STEPS, DEFAULT_STEP,
 };
 use wobble::sweep::SweepAxis;
 use wobble::ModelKind;
@@ -59,6 +59,9 @@ pub struct Args {
     /// Worker threads (default: all cores). The results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Refuse work of more than this many integration steps (runs × t_end/dt × points).
+    #[arg(long, default_value_t = DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -89,6 +92,7 @@ pub fn spec_from(a: &Args) -> Result<(EnsembleSpec, crate::input::Resolved)> {
         Scheme::Heun
     };
     spec.threads = a.threads;
+    spec.max_steps = a.max_steps;
     spec.check()?;
     Ok((spec, r))
 }

@@ -49,7 +49,13 @@ pub struct EnsembleSpec {
     pub survival_points: usize,
     /// Worker threads; `None`: rayon's global pool. The result does not depend on it.
     pub threads: Option<usize>,
+    /// Refuse work of more than this many steps (runs × ⌈T/h⌉, times the cells of a map),
+    /// so a mistyped setting is an error rather than a run of days.
+    pub max_steps: u64,
 }
+
+/// Default of [`EnsembleSpec::max_steps`]: 2·10¹⁰ steps, about 80 min of one core.
+pub const DEFAULT_MAX_STEPS: u64 = 20_000_000_000;
 
 fn scheme_name<S: serde::Serializer>(s: &Scheme, ser: S) -> Result<S::Ok, S::Error> {
     ser.serialize_str(s.name())
@@ -70,6 +76,7 @@ impl EnsembleSpec {
             history: HistoryKind::StraightLine,
             survival_points: 121,
             threads: None,
+            max_steps: DEFAULT_MAX_STEPS,
         }
     }
 
@@ -102,6 +109,24 @@ impl EnsembleSpec {
         }
         if self.threads == Some(0) {
             return Err(NoiseError::bad("threads", 0, "at least 1 thread"));
+        }
+        self.check_work(1)
+    }
+
+    /// Check that `cells` ensembles stay within [`EnsembleSpec::max_steps`].
+    pub fn check_work(&self, cells: usize) -> Result<(), NoiseError> {
+        let (_, n) = self.grid();
+        let work = (self.runs as f64) * (n as f64) * (cells as f64);
+        if work > self.max_steps as f64 {
+            return Err(NoiseError::InvalidOption {
+                field: "runs",
+                value: self.runs.to_string(),
+                allowed: format!(
+                    "{work:.3e} steps (runs × t_end/dt{}) exceed the limit of {:.1e}; use fewer runs, a shorter t_end or a larger dt, or raise --max-steps",
+                    if cells > 1 { " × points" } else { "" },
+                    self.max_steps as f64
+                ),
+            });
         }
         Ok(())
     }

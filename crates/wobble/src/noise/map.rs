@@ -47,6 +47,7 @@ impl FallMapSpec {
     /// Check the settings and the parameters of every cell (before any work).
     pub fn check(&self) -> Result<(), NoiseError> {
         self.ensemble.check()?;
+        self.ensemble.check_work(self.len())?;
         if self.x.key == self.y.key {
             return Err(NoiseError::bad(
                 "y",

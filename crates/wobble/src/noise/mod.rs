@@ -47,7 +47,7 @@ mod map;
 
 pub use ensemble::{
     ensemble, run_one, wilson, Ensemble, EnsembleSpec, Proportion, RunSummary, Stationary,
-    Survival, DEFAULT_STEP,
+    Survival, DEFAULT_MAX_STEPS, DEFAULT_STEP,
 };
 pub use map::{fall_map, fall_map_cells, FallCell, FallMap, FallMapSpec};
 
