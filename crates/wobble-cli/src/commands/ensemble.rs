@@ -35,7 +35,8 @@ pub struct Args {
         allow_hyphen_values = true
     )]
     pub noise_tau: f64,
-    /// Number of runs N.
+    /// Number of runs N, each from the parameters' initial conditions (σ(0) = 0.1 rad/s by
+    /// default; --set sigma=0 starts upright at rest) and the straight-line history.
     #[arg(long, default_value_t = 1000)]
     pub runs: usize,
     /// Horizon T [s]: the probability of a fall (|φ| = π/2) within T.
