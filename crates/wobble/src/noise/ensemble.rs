@@ -184,6 +184,7 @@ pub fn run_one(
     let mut prev = (0.0, x0[iphi]);
     let mut sums = [0.0; 4];
     let mut n_half = 0usize;
+    let mut last_n = 0usize;
     let t_end = spec.t_end;
     let memo = super::MemoSkater::new(sys);
     let res = integrate_sde(
@@ -198,7 +199,8 @@ pub fn run_one(
             z.iter_mut()
                 .for_each(|v| *v = StandardNormal.sample(&mut rng))
         },
-        |_n, t, x: &[f64]| {
+        |n, t, x: &[f64]| {
+            last_n = n;
             let phi = x[iphi];
             if phi.abs() >= FRAC_PI_2 {
                 let (t0, p0) = prev;
@@ -231,7 +233,7 @@ pub fn run_one(
         Ok(r) => (None, r.steps),
         Err(wobble_ode::Error::Rhs { t, .. })
         | Err(wobble_ode::Error::NonFiniteState { t, .. })
-        | Err(wobble_ode::Error::NonFiniteDerivative { t, .. }) => (Some(t), 0),
+        | Err(wobble_ode::Error::NonFiniteDerivative { t, .. }) => (Some(t), last_n),
         Err(e) => return Err(e.into()),
     };
     // a fall after T (on the grid point past T) is not a fall within T
