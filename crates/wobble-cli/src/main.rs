@@ -49,6 +49,8 @@ enum Command {
     Portrait(commands::portrait::Args),
     /// Equilibrium bifurcation diagram φ* against V, s_t or ζ_V: branches, folds, pitchforks.
     Bifurcation(commands::bifurcation::Args),
+    /// Interactive stability explorer in the browser: a local web server (127.0.0.1).
+    Explore(commands::explore::Args),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +67,7 @@ fn main() -> ExitCode {
         Command::Amplitude(a) => commands::amplitude::run(a),
         Command::Orbits(a) => commands::orbits::run(a),
         Command::Bifurcation(a) => commands::bifurcation::run(a),
+        Command::Explore(a) => commands::explore::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

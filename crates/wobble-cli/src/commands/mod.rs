@@ -5,6 +5,7 @@ pub mod basin;
 pub mod bifurcation;
 pub mod chart;
 pub mod equilibria;
+pub mod explore;
 pub mod orbits;
 pub mod params;
 pub mod portrait;

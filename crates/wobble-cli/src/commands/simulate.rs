@@ -72,37 +72,9 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
     Ok((r, sim))
 }
 
-/// The JSON summary of a run.
+/// The JSON summary of a run (shared with `GET /api/simulate` of `wobble explore`).
 pub fn summary(sim: &Simulation) -> Value {
-    let st = sim.stats();
-    let (ending, t_end_reason) = match sim.ending {
-        Ending::Completed => ("completed", None),
-        Ending::Fell { t } => ("fell", Some(t)),
-        Ending::Singular { t } => ("singular", Some(t)),
-    };
-    let names = sim.kind.state_names();
-    let fin: serde_json::Map<String, Value> = names
-        .iter()
-        .zip(sim.solution.x_final())
-        .map(|(n, v)| (n.to_string(), json!(v)))
-        .collect();
-    json!({
-        "model": sim.kind.name(),
-        "t_final": sim.t_final(),
-        "ending": ending,
-        "fell": matches!(sim.ending, Ending::Fell { .. }),
-        "fall_time": sim.fell_at(),
-        "singular_time": if let Ending::Singular { t } = sim.ending { Some(t) } else { None },
-        "end_time_of_event": t_end_reason,
-        "final_state": fin,
-        "max_abs_phi": sim.max_abs_phi(),
-        "max_abs_energy_error": sim.max_energy_error(),
-        "max_abs_c2_error": sim.max_c2_error(),
-        "accepted_steps": st.accepted,
-        "rejected_steps": st.rejected,
-        "rhs_evaluations": st.rhs_evals,
-        "warnings": sim.warnings,
-    })
+    wobble_explore::json::simulation_summary(sim)
 }
 
 /// Write trajectory.csv, the 2×2 figure and each panel into `dir`.

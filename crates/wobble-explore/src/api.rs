@@ -1,0 +1,328 @@
+//! The handlers of the JSON API (documented in `docs/explore.md`).
+
+use crate::chart::{chart, chart_json};
+use crate::error::ApiError;
+use crate::json::{num, simulation_summary, stability_json};
+use crate::query::{pairs, resolve, Resolved};
+use crate::AppState;
+use axum::extract::{RawQuery, State};
+use axum::http::{header, HeaderValue};
+use axum::response::{IntoResponse, Response};
+use serde_json::{json, Value};
+use std::sync::Arc;
+use std::time::Instant;
+use wobble::simulate::{simulate, HistoryKind, SimOptions};
+use wobble::sweep::{SweepAxis, SweepSpec};
+use wobble::{cases, ModelKind, Params};
+
+/// A JSON response with a `Server-Timing` header for the computation.
+fn json_response(v: &Value, compute_ms: Option<f64>) -> Response {
+    let mut r = (
+        [(header::CONTENT_TYPE, "application/json")],
+        v.to_string(),
+    )
+        .into_response();
+    if let Some(ms) = compute_ms {
+        if let Ok(h) = HeaderValue::from_str(&format!("compute;dur={ms:.3}")) {
+            r.headers_mut().insert("server-timing", h);
+        }
+    }
+    r
+}
+
+/// Parse the query and check its length.
+fn parsed(
+    state: &AppState,
+    raw: &Option<String>,
+    extra: &[&str],
+) -> Result<Resolved, ApiError> {
+    let len = raw.as_deref().map_or(0, str::len);
+    if len > state.limits.max_query_bytes {
+        return Err(ApiError::TooLarge(format!(
+            "query string of {len} bytes; the limit is {} bytes",
+            state.limits.max_query_bytes
+        )));
+    }
+    resolve(&pairs(raw.as_deref())?, extra)
+}
+
+/// Run a heavy computation on the blocking pool once the limiter admits it.
+async fn heavy<T, F>(state: &AppState, f: F) -> Result<(T, f64), ApiError>
+where
+    T: Send + 'static,
+    F: FnOnce() -> Result<T, ApiError> + Send + 'static,
+{
+    let permit = state.limiter.acquire().await?;
+    let out = tokio::task::spawn_blocking(move || {
+        let _permit = permit;
+        let t0 = Instant::now();
+        f().map(|v| (v, t0.elapsed().as_secs_f64() * 1e3))
+    })
+    .await
+    .map_err(|e| ApiError::Internal(format!("the computation failed: {e}")))?;
+    out
+}
+
+/// `GET /api/stability?…`: the document of `wobble stability --json`.
+pub async fn stability(
+    State(state): State<Arc<AppState>>,
+    RawQuery(q): RawQuery,
+) -> Result<Response, ApiError> {
+    let r = parsed(&state, &q, &[])?;
+    let (v, ms) = heavy(&state, move || {
+        let s = wobble::linear::stability(r.model, &r.params)
+            .map_err(|e| ApiError::Unprocessable(e.to_string()))?;
+        Ok(stability_json(&s, r.case.as_ref()))
+    })
+    .await?;
+    Ok(json_response(&v, Some(ms)))
+}
+
+/// The two axes of a chart request (`x=P:0:100:200`, `y=D:0:40:200`), within the limits.
+fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepSpec, ApiError> {
+    let axis = |key: &str, default: &str| -> Result<SweepAxis, ApiError> {
+        let s = r.options.get(key).map_or(default, String::as_str);
+        SweepAxis::parse(s).map_err(|e| ApiError::BadRequest(format!("{key}: {e}")))
+    };
+    let (x, y) = (axis("x", "P:0:150:200")?, axis("y", "D:-20:60:200")?);
+    let lim = &state.limits;
+    for a in [&x, &y] {
+        if a.points > lim.max_axis_points {
+            return Err(ApiError::TooLarge(format!(
+                "{} axis: {} points; the limit is {} points per axis",
+                a.key, a.points, lim.max_axis_points
+            )));
+        }
+    }
+    let n = x.points * y.points;
+    if n > lim.max_grid_points {
+        return Err(ApiError::TooLarge(format!(
+            "a {} × {} grid has {n} points; the limit is {} points",
+            x.points, y.points, lim.max_grid_points
+        )));
+    }
+    SweepSpec::new(r.model, r.params, x, y).map_err(|e| ApiError::BadRequest(e.to_string()))
+}
+
+/// `GET /api/chart?model=…&x=KEY:MIN:MAX:N&y=KEY:MIN:MAX:N&…`: a stability chart.
+pub async fn chart_handler(
+    State(state): State<Arc<AppState>>,
+    RawQuery(q): RawQuery,
+) -> Result<Response, ApiError> {
+    let r = parsed(&state, &q, &["x", "y"])?;
+    let spec = chart_spec(&state, &r)?;
+    let (v, ms) = heavy(&state, move || {
+        let c = chart(&spec).map_err(|e| ApiError::BadRequest(e.to_string()))?;
+        Ok(chart_json(&c))
+    })
+    .await?;
+    Ok(json_response(&v, Some(ms)))
+}
+
+/// The simulation settings of a request: `t_end` [s], `samples`, `history`.
+fn sim_settings(
+    state: &AppState,
+    r: &Resolved,
+) -> Result<(SimOptions, usize, HistoryKind), ApiError> {
+    let lim = &state.limits;
+    let t_end = r.number("t_end", 20.0)?;
+    if !(t_end > 0.0) {
+        return Err(ApiError::BadRequest(format!(
+            "t_end = {t_end}: the end time must be > 0 s"
+        )));
+    }
+    if t_end > lim.max_t_end {
+        return Err(ApiError::TooLarge(format!(
+            "t_end = {t_end} s; the limit is {} s",
+            lim.max_t_end
+        )));
+    }
+    let samples = r.count("samples", 1001)?;
+    if samples < 2 {
+        return Err(ApiError::BadRequest(format!(
+            "samples = {samples}: need at least 2"
+        )));
+    }
+    if samples > lim.max_samples {
+        return Err(ApiError::TooLarge(format!(
+            "samples = {samples}; the limit is {} samples",
+            lim.max_samples
+        )));
+    }
+    let history = match r.options.get("history").map(String::as_str) {
+        None | Some("straight-line") => HistoryKind::StraightLine,
+        Some("constant") => HistoryKind::Constant,
+        Some(other) => {
+            return Err(ApiError::BadRequest(format!(
+                "history = `{other}`: expected straight-line or constant"
+            )))
+        }
+    };
+    let opts = SimOptions {
+        t_end,
+        max_stored_steps: lim.max_stored_steps,
+        ..SimOptions::default()
+    };
+    Ok((opts, samples, history))
+}
+
+/// `GET /api/simulate?…&t_end=20&samples=1001`: a run from the initial conditions with
+/// uniform samples of φ, σ, ψ, X, Y, β and M_c, and the summary of `wobble simulate --json`.
+pub async fn simulate_handler(
+    State(state): State<Arc<AppState>>,
+    RawQuery(q): RawQuery,
+) -> Result<Response, ApiError> {
+    let r = parsed(&state, &q, &["t_end", "samples", "history"])?;
+    r.reject_delay_without_model()?;
+    let (opts, n, history) = sim_settings(&state, &r)?;
+    let (v, ms) = heavy(&state, move || {
+        let sim = simulate(r.model, &r.params, &opts, history)
+            .map_err(|e| ApiError::Unprocessable(e.to_string()))?;
+        let s = sim
+            .sample(n)
+            .map_err(|e| ApiError::Unprocessable(e.to_string()))?;
+        let col = |v: &[f64]| -> Value { v.iter().map(|x| num(*x)).collect() };
+        let p = &r.params;
+        Ok(json!({
+            "model": r.model.name(),
+            "summary": simulation_summary(&sim),
+            "samples": {
+                "t": col(&s.t), "phi": col(&s.phi), "sigma": col(&s.sigma), "psi": col(&s.psi),
+                "X": col(&s.x), "Y": col(&s.y), "beta": col(&s.beta), "M_c": col(&s.m_c),
+            },
+            "geometry": {"h": p.h, "l": p.l, "a": p.a, "kappa_deg": p.kappa_deg},
+        }))
+    })
+    .await?;
+    Ok(json_response(&v, Some(ms)))
+}
+
+/// `GET /api/params.toml?…`: the resolved parameters as a TOML file for `--params`.
+pub async fn params_toml(
+    State(state): State<Arc<AppState>>,
+    RawQuery(q): RawQuery,
+) -> Result<Response, ApiError> {
+    let r = parsed(&state, &q, &[])?;
+    let mut text = format!(
+        "# wobble parameters (model: {m}; use with --params FILE --model {m})\n",
+        m = r.model.name()
+    );
+    if let Some(c) = &r.case {
+        text.push_str(&format!("# starting from case {}\n", c.name));
+    }
+    text.push_str(&r.params.to_toml());
+    Ok((
+        [
+            (header::CONTENT_TYPE, "application/toml; charset=utf-8"),
+            (
+                header::CONTENT_DISPOSITION,
+                "attachment; filename=\"wobble-params.toml\"",
+            ),
+        ],
+        text,
+    )
+        .into_response())
+}
+
+/// One parameter of the page: symbol, unit, slider range and the validation rule.
+struct ParamMeta {
+    key: &'static str,
+    symbol: &'static str,
+    unit: &'static str,
+    min: f64,
+    max: f64,
+    step: f64,
+    allowed: &'static str,
+    meaning: &'static str,
+}
+
+const fn pm(
+    key: &'static str,
+    symbol: &'static str,
+    unit: &'static str,
+    (min, max, step): (f64, f64, f64),
+    allowed: &'static str,
+    meaning: &'static str,
+) -> ParamMeta {
+    ParamMeta {
+        key,
+        symbol,
+        unit,
+        min,
+        max,
+        step,
+        allowed,
+        meaning,
+    }
+}
+
+/// The sliders' ranges span the thesis's tables (Table 2.1, 3.2, A–E); the number
+/// fields accept anything that [`Params::validate`] accepts.
+const PARAMS: [ParamMeta; 16] = [
+    pm("V", "V", "m/s", (-4.0, 10.0, 0.01), "any", "speed"),
+    pm("P", "P", "N m/rad", (-100.0, 1000.0, 0.5), "any", "proportional gain (3.3.1)"),
+    pm("D", "D", "N m s/rad", (-100.0, 300.0, 0.1), "any", "derivative gain (3.3.1)"),
+    pm("tau", "τ", "s", (0.0, 1.0, 0.001), "τ ≥ 0", "reflex delay (3.4.1)"),
+    pm("s_t", "s_t", "N m/rad", (0.0, 1000.0, 1.0), "s_t ≥ 0 (> 0 for the controlled models)", "torsional stiffness of the suspension"),
+    pm("a", "a", "m", (-0.39, 0.39, 0.001), "|a| ≤ l", "eccentricity of the skater"),
+    pm("h", "h", "m", (0.3, 1.2, 0.01), "h > 0", "half height of the skater"),
+    pm("m", "m", "kg", (20.0, 150.0, 0.5), "m > 0", "mass of the skater"),
+    pm("g", "g", "m/s²", (1.0, 20.0, 0.01), "g > 0", "gravitational acceleration"),
+    pm("l", "l", "m", (0.2, 0.6, 0.001), "l > 0", "half length of the board"),
+    pm("kappa_deg", "κ", "°", (1.0, 89.0, 0.5), "0 < κ < 90°", "kingpin angle"),
+    pm("initial.sigma", "σ(0)", "rad/s", (-2.0, 2.0, 0.01), "any", "initial angular velocity of the skater"),
+    pm("initial.phi", "φ(0)", "rad", (-1.5, 1.5, 0.01), "any", "initial tilt of the skater"),
+    pm("initial.psi", "ψ(0)", "rad", (-3.1416, 3.1416, 0.01), "any", "initial heading of the board"),
+    pm("initial.X", "X(0)", "m", (-10.0, 10.0, 0.1), "any", "initial position of S"),
+    pm("initial.Y", "Y(0)", "m", (-10.0, 10.0, 0.1), "any", "initial position of S"),
+];
+
+fn params_object(p: &Params) -> Value {
+    let mut m = serde_json::Map::new();
+    for k in PARAMS.iter().map(|x| x.key) {
+        m.insert(k.into(), p.get(k).map_or(Value::Null, num));
+    }
+    m.insert("spring".into(), p.spring.name().into());
+    Value::Object(m)
+}
+
+/// `GET /api/meta`: what the page needs to build itself: the parameters with symbols,
+/// units and ranges, the models, the cases with their parameters, and the limits.
+pub async fn meta(State(state): State<Arc<AppState>>) -> Response {
+    let params: Vec<Value> = PARAMS
+        .iter()
+        .map(|m| {
+            json!({"key": m.key, "symbol": m.symbol, "unit": m.unit, "min": m.min,
+                   "max": m.max, "step": m.step, "allowed": m.allowed, "meaning": m.meaning,
+                   "default": Params::default().get(m.key).map_or(Value::Null, num)})
+        })
+        .collect();
+    let cases: Vec<Value> = cases::all()
+        .iter()
+        .map(|c| {
+            json!({"name": c.name, "caption": c.caption, "model": c.model.name(),
+                   "stated": c.stated.map(|s| s.words()), "params": params_object(&c.params)})
+        })
+        .collect();
+    let models: Vec<&str> = ModelKind::ALL.iter().map(|m| m.name()).collect();
+    let l = &state.limits;
+    let v = json!({
+        "params": params,
+        "defaults": params_object(&Params::default()),
+        "models": models,
+        "cases": cases,
+        "verdict_codes": crate::chart::VERDICT_CODES,
+        "limits": {"max_axis_points": l.max_axis_points, "max_grid_points": l.max_grid_points,
+                   "max_t_end": l.max_t_end, "max_samples": l.max_samples},
+        "wobble_version": wobble::sweep::VERSION,
+    });
+    json_response(&v, None)
+}
+
+/// Any other path under `/api/`.
+pub async fn not_found() -> ApiError {
+    ApiError::NotFound(
+        "no such endpoint; see docs/explore.md (/api/stability, /api/chart, /api/simulate, /api/meta, /api/params.toml)"
+            .into(),
+    )
+}

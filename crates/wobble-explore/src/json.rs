@@ -1,0 +1,117 @@
+//! The JSON documents shared by the command line and the web API, built in one place so
+//! that `wobble stability --json` and `GET /api/stability` (and `wobble simulate --json`
+//! and the summary of `GET /api/simulate`) cannot drift apart.
+
+use serde_json::{json, Map, Value};
+use wobble::cases::Case;
+use wobble::linear::{self, Stability};
+use wobble::simulate::{Ending, Simulation};
+
+/// A JSON number, or `null` for NaN and ±∞ (JSON has no such numbers).
+pub fn num(x: f64) -> Value {
+    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
+}
+
+/// The JSON document of a stability report: model, verdict, rightmost roots, the
+/// independent count of unstable roots, Hurwitz determinants, the characteristic equation
+/// ((3.4.8) for the delayed skater), the neutral chain, every critical value with its
+/// distance, and — for a built-in case — what the thesis states and whether we agree.
+pub fn stability_json(s: &Stability, case: Option<&Case>) -> Value {
+    let roots: Vec<Value> = s
+        .rightmost_roots
+        .iter()
+        .map(|z| json!({"re": num(z.re), "im": num(z.im)}))
+        .collect();
+    let mut critical = Map::new();
+    let mut absent = Map::new();
+    let mut distance = Map::new();
+    for c in &s.critical {
+        match &c.value {
+            Ok(v) => {
+                critical.insert(c.key.into(), num(*v));
+            }
+            Err(why) => {
+                critical.insert(c.key.into(), Value::Null);
+                absent.insert(c.key.into(), why.0.clone().into());
+            }
+        }
+        if let Some((param, d)) = c.distance {
+            distance.insert(
+                c.key.into(),
+                json!({"parameter": param, "difference": num(d)}),
+            );
+        }
+    }
+    let mut obj = Map::new();
+    obj.insert("model".into(), s.model.name().into());
+    obj.insert("verdict".into(), s.verdict.name().into());
+    obj.insert("rightmost_roots".into(), roots.into());
+    obj.insert(
+        "unstable_root_count".into(),
+        s.unstable_root_count.map_or(Value::Null, |n| n.into()),
+    );
+    obj.insert(
+        "hurwitz_determinants".into(),
+        s.hurwitz
+            .as_ref()
+            .map_or(Value::Null, |h| h.iter().map(|x| num(*x)).collect()),
+    );
+    obj.insert(
+        "characteristic".into(),
+        serde_json::to_value(&s.characteristic).unwrap_or(Value::Null),
+    );
+    if let Some(ch) = &s.chain {
+        obj.insert(
+            "neutral_chain".into(),
+            json!({"ratio": num(ch.ratio), "asymptote": num(ch.asymptote),
+                   "difference_operator_stable": ch.difference_operator_stable}),
+        );
+    }
+    obj.insert("critical".into(), critical.into());
+    obj.insert("critical_absent".into(), absent.into());
+    obj.insert("distance_to_critical".into(), distance.into());
+    if let Some(c) = case {
+        let stated = c.stated.map(|x| x.words());
+        let agree = c.stated.and_then(|st| linear::agrees(st, s.verdict));
+        obj.insert(
+            "thesis".into(),
+            json!({"case": c.name, "stated": stated, "agree": agree, "note": c.note}),
+        );
+    }
+    Value::Object(obj)
+}
+
+/// The JSON summary of a simulation run: how it ended, the final state, max |φ|, the
+/// energy errors (A.0.1)/(2.2.18) where the model has them, the integrator's counts and
+/// the warnings.
+pub fn simulation_summary(sim: &Simulation) -> Value {
+    let st = sim.stats();
+    let (ending, t_end_reason) = match sim.ending {
+        Ending::Completed => ("completed", None),
+        Ending::Fell { t } => ("fell", Some(t)),
+        Ending::Singular { t } => ("singular", Some(t)),
+    };
+    let names = sim.kind.state_names();
+    let fin: Map<String, Value> = names
+        .iter()
+        .zip(sim.solution.x_final())
+        .map(|(n, v)| (n.to_string(), json!(v)))
+        .collect();
+    json!({
+        "model": sim.kind.name(),
+        "t_final": sim.t_final(),
+        "ending": ending,
+        "fell": matches!(sim.ending, Ending::Fell { .. }),
+        "fall_time": sim.fell_at(),
+        "singular_time": if let Ending::Singular { t } = sim.ending { Some(t) } else { None },
+        "end_time_of_event": t_end_reason,
+        "final_state": fin,
+        "max_abs_phi": sim.max_abs_phi(),
+        "max_abs_energy_error": sim.max_energy_error(),
+        "max_abs_c2_error": sim.max_c2_error(),
+        "accepted_steps": st.accepted,
+        "rejected_steps": st.rejected,
+        "rhs_evaluations": st.rhs_evals,
+        "warnings": sim.warnings,
+    })
+}
