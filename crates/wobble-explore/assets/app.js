@@ -7,7 +7,10 @@ const $ = (s) => document.querySelector(s);
 const el = (tag, attrs = {}, ...kids) => {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs)) {
-    if (k === "class") e.className = v; else if (k === "text") e.textContent = v; else e.setAttribute(k, v);
+    if (k === "class") e.className = v;
+    else if (k === "text") e.textContent = v;
+    else if (k === "style") for (const [p, x] of Object.entries(v)) e.style.setProperty(p, x); // CSSOM: allowed by the CSP
+    else e.setAttribute(k, v);
   }
   for (const k of kids) e.append(k);
   return e;
@@ -19,8 +22,8 @@ const S = {
   caseName: "",
   model: "delayed-pd",
   params: {},          // every numeric key → value (the case's or the defaults, overridden)
-  x: "P:0:150:200",
-  y: "D:-20:60:200",
+  x: "P:0:90:200",
+  y: "D:-10:35:200",
   tEnd: 20,
   simulated: false,    // whether a simulation is shown (it follows the parameters then)
   chart: null,         // last chart response
@@ -28,7 +31,24 @@ const S = {
   sim: null,
 };
 // counters the end-to-end test reads
-window.__explore = { requests: { chart: 0, stability: 0, simulate: 0 }, applied: { chart: 0, stability: 0, simulate: 0 }, errors: 0 };
+window.__explore = {
+  requests: { chart: 0, stability: 0, simulate: 0 }, applied: { chart: 0, stability: 0, simulate: 0 }, errors: 0,
+  state: S,
+  busy: () => scheduled || [chartCh, stabCh, simCh].some((c) => c.busy),
+  // the stable cell nearest the centroid of the stable cells, in values and page pixels
+  stableCentre: () => {
+    const c = S.chart; if (!c || !chartPlot) return null;
+    const nx = c.x.points, ax = (a, i) => a.min + ((a.max - a.min) * i) / Math.max(1, a.points - 1);
+    let sx = 0, sy = 0, n = 0;
+    c.verdict.forEach((v, k) => { if (v === 0) { sx += k % nx; sy += Math.floor(k / nx); n++; } });
+    if (!n) return null;
+    let best = -1, bd = Infinity;
+    c.verdict.forEach((v, k) => { if (v !== 0) return; const d = (k % nx - sx / n) ** 2 + (Math.floor(k / nx) - sy / n) ** 2; if (d < bd) { bd = d; best = k; } });
+    const x = ax(c.x, best % nx), y = ax(c.y, Math.floor(best / nx));
+    const r = chartPlot.over.getBoundingClientRect();
+    return { value: [x, y], client: [r.left + chartPlot.valToPos(x, "x"), r.top + chartPlot.valToPos(y, "y")] };
+  },
+};
 
 function baseParams() {
   const c = S.meta.cases.find((c) => c.name === S.caseName);
@@ -65,16 +85,16 @@ function paramQuery(except = []) {
 // one applied is newer than what is shown. `cancel()` aborts the one in flight.
 class Channel {
   constructor(name, apply) { this.name = name; this.apply = apply; this.busy = false; this.next = null; this.ctrl = null; this.shown = null; }
-  request(url) {
+  request(url, ctx) {
     if (!this.busy && url === this.shown) return; // already on screen
-    this.next = url;
+    this.next = url; this.nextCtx = ctx;
     if (!this.busy) this.pump();
   }
   cancel() { this.next = null; if (this.ctrl) this.ctrl.abort(); }
   async pump() {
     this.busy = true;
     while (this.next) {
-      const url = this.next; this.next = null;
+      const url = this.next, ctx = this.nextCtx; this.next = null;
       if (url === this.shown) continue;
       this.ctrl = new AbortController();
       window.__explore.requests[this.name]++;
@@ -88,7 +108,7 @@ class Channel {
         if (e.name === "AbortError") continue;
         body = { error: String(e) };
       }
-      if (ok) { this.shown = url; window.__explore.applied[this.name]++; this.apply(body); clearError(this.name); }
+      if (ok) { this.shown = url; window.__explore.applied[this.name]++; this.apply(body, ctx); clearError(this.name); }
       else { this.shown = null; window.__explore.errors++; showError(this.name, body && body.error ? body.error : `HTTP ${status}`); }
     }
     this.busy = false; this.ctrl = null;
@@ -100,12 +120,13 @@ function showError(channel, msg) { errors[channel] = msg; renderErrors(); }
 function clearError(channel) { delete errors[channel]; renderErrors(); }
 function renderErrors() {
   const box = $("#error");
-  const msgs = Object.entries(errors).map(([c, m]) => `${c}: ${m}`);
+  // the same message from several endpoints is shown once
+  const msgs = [...new Set(Object.values(errors))];
   box.hidden = msgs.length === 0;
   box.textContent = msgs.join(" · ");
 }
 
-const chartCh = new Channel("chart", (b) => { S.chart = b; drawChart(); });
+const chartCh = new Channel("chart", (b, params) => { S.chart = b; S.chartParams = params; drawChart(); });
 const stabCh = new Channel("stability", (b) => { S.stability = b; renderStability(); });
 const simCh = new Channel("simulate", (b) => { S.sim = b; renderSim(); });
 
@@ -126,7 +147,7 @@ function update() {
   // the chart does not depend on the values of its own two axes
   const cq = paramQuery(axisKeys());
   cq.set("x", S.x); cq.set("y", S.y);
-  chartCh.request("/api/chart?" + cq);
+  chartCh.request("/api/chart?" + cq, Object.assign({}, S.params));
   if (S.chart) drawChart(); // move the marker at once
   if (S.simulated) {
     const sq = paramQuery(); sq.set("t_end", String(S.tEnd));
@@ -232,14 +253,15 @@ function syncControls() {
   $("#t_end").value = S.tEnd;
 }
 
-// The delayed skater's P–D plane around the saddle-node line: P from 0 to 4 P_SN, D over
-// both lines |d̃| = 1 when they are near, from the stability report's critical values.
+// The delayed skater's P–D plane around the saddle-node line P_SN (3.4.11) of the
+// stability report: P from 0 to 2 P_SN, D from −P_SN/4 to 3 P_SN/4 (in N m s, the
+// stable domain of Figs 3.10–3.11 starts at P_SN and lies in this box for 1 ≤ V ≤ 4 m/s).
 function pdAroundSn() {
   S.model = "delayed-pd";
   const c = S.stability && S.stability.critical;
-  const psn = c && c.P_SN ? c.P_SN : 100;
-  S.x = `P:0:${fmt(4 * psn, 4)}:200`;
-  S.y = `D:${fmt(-0.5 * psn, 3)}:${fmt(1.5 * psn, 3)}:200`;
+  const psn = c && c.P_sn > 0 ? c.P_sn : 45;
+  S.x = `P:0:${fmt(2 * psn, 4)}:200`;
+  S.y = `D:${fmt(-0.25 * psn, 3)}:${fmt(0.75 * psn, 3)}:200`;
   syncControls(); schedule();
 }
 
@@ -248,7 +270,7 @@ const COLORS = {
   stable0: [199, 233, 192], marginal: [161, 217, 155], u1: [253, 208, 162], u2: [253, 141, 60], u3: [217, 72, 1],
   essential: [188, 189, 220], undecided: [189, 189, 189],
 };
-const OVERLAY_COLORS = { sn: "#000", neutral: "#777", hopf: ["#d55e00", "#0072b2", "#009e73", "#cc79a7"], s_t_c: "#000" };
+const OVERLAY_COLORS = { sn: "#000", neutral: "#777", hopf: ["#0b3d91", "#6a1b9a", "#00695c", "#ad1457"], s_t_c: "#000" };
 
 function cellColor(code, n) {
   if (code === 0) return COLORS.stable0;
@@ -296,7 +318,6 @@ function drawChart() {
       if (o.kind === "hopf") { const k = Number(o.label.split("k = ")[1]) || 0; stroke = OVERLAY_COLORS.hopf[k % 4]; hopfSeen[k] = true; }
       series.push({ label: o.label, stroke, width: o.kind === "neutral" ? 1 : 2, dash: o.kind === "neutral" ? [4, 4] : undefined, paths: uPlot.paths.linear(), points: { show: false }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] });
     }
-    series.push({ label: "current (P, D)", stroke: "#111", fill: "#fff", paths: () => null, points: { show: true, size: 11, width: 2, stroke: "#111", fill: "#ffeb3b" }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] });
     const opts = Object.assign(chartSize(), {
       mode: 2,
       legend: { show: false },
@@ -314,6 +335,11 @@ function drawChart() {
           const ctx = u.ctx; ctx.save(); ctx.imageSmoothingEnabled = false;
           ctx.beginPath(); ctx.rect(u.bbox.left, u.bbox.top, u.bbox.width, u.bbox.height); ctx.clip();
           ctx.drawImage(heat, l, t, r - l, b - t); ctx.restore();
+        }],
+        draw: [(u) => {
+          // the current point of the two axes' parameters
+          const cc = u.__chart, x = S.params[cc.x.key], y = S.params[cc.y.key];
+          dot(u, x, y, 7, "#ffeb3b", "#111");
         }],
       },
     });
@@ -339,21 +365,31 @@ function chartData(c) {
     for (const p of o.points) { xs.push(p ? p[0] : null); ys.push(p ? p[1] : null); }
     data.push([xs, ys]);
   }
-  const cx = S.params[c.x.key], cy = S.params[c.y.key];
-  data.push([[cx], [cy]]);
   return data;
+}
+
+// a marker at (x, y) in plot values, drawn on uPlot's canvas, clipped to the plot area
+function dot(u, x, y, r, fill, stroke) {
+  if (!Number.isFinite(x) || !Number.isFinite(y)) return;
+  const px = u.valToPos(x, "x", true), py = u.valToPos(y, "y", true), d = devicePixelRatio || 1;
+  const b = u.bbox;
+  if (px < b.left - 1 || px > b.left + b.width + 1 || py < b.top - 1 || py > b.top + b.height + 1) return;
+  const ctx = u.ctx; ctx.save();
+  ctx.beginPath(); ctx.arc(px, py, r * d, 0, 2 * Math.PI);
+  ctx.fillStyle = fill; ctx.fill(); ctx.lineWidth = 1.5 * d; ctx.strokeStyle = stroke; ctx.stroke();
+  ctx.restore();
 }
 
 function renderChartLegend(c) {
   const box = $("#chart-legend"); box.textContent = "";
-  const sw = (rgb, text) => el("span", {}, el("span", { class: "sw", style: `background: rgb(${rgb.join(",")})` }), text);
+  const sw = (rgb, text) => el("span", {}, el("span", { class: "sw", style: { background: `rgb(${rgb.join(",")})` } }), text);
   box.append(sw(COLORS.stable0, "stable (0 roots in Re λ > 0)"), sw(COLORS.marginal, "marginally stable"), sw(COLORS.u1, "1 unstable root"), sw(COLORS.u2, "2"), sw(COLORS.u3, "≥ 3"), sw(COLORS.essential, "essentially unstable (|d̃| ≥ 1)"), sw(COLORS.undecided, "undecided"));
   const seen = new Set();
   for (const o of c.overlays) {
     if (seen.has(o.label)) continue; seen.add(o.label);
     let stroke = OVERLAY_COLORS[o.kind];
     if (o.kind === "hopf") stroke = OVERLAY_COLORS.hopf[(Number(o.label.split("k = ")[1]) || 0) % 4];
-    box.append(el("span", {}, el("span", { class: "ln", style: `border-color: ${stroke}` }), o.label));
+    box.append(el("span", {}, el("span", { class: "ln", style: { "border-color": stroke } }), o.label));
   }
 }
 
@@ -369,6 +405,7 @@ function onChartClick() {
 
 // ---------- verdict, critical values, roots ----------
 let rootsPlot = null;
+const rootsRange = { x: [-1, 1], y: [-1, 1] };
 function renderStability() {
   const s = S.stability;
   const v = $("#verdict");
@@ -386,17 +423,17 @@ function renderStability() {
   const re = s.rightmost_roots.map((z) => z.re), im = s.rightmost_roots.map((z) => z.im);
   const ext = (a, pad) => { const lo = Math.min(0, ...a), hi = Math.max(0, ...a); const w = Math.max(hi - lo, 1e-3); return [lo - pad * w, hi + pad * w]; };
   const xr = ext(re, 0.15), yr = ext(im, 0.1);
-  const data = [null, [re, im], [[0, 0], [yr[0], yr[1]]]];
+  rootsRange.x = xr; rootsRange.y = yr;
+  const data = [null, [[0, 0], [yr[0], yr[1]]]];
   if (!rootsPlot) {
     rootsPlot = new uPlot({
       width: 330, height: 240, mode: 2, legend: { show: false }, cursor: { show: false },
-      scales: { x: { time: false, auto: false, range: () => rootsPlot.__xr }, y: { auto: false, range: () => rootsPlot.__yr } },
+      scales: { x: { time: false, auto: false, range: () => rootsRange.x }, y: { auto: false, range: () => rootsRange.y } },
       axes: [{ label: "Re λ [1/s]" }, { label: "Im λ [1/s]" }],
-      series: [{}, { label: "roots", stroke: "#c62828", paths: () => null, points: { show: true, size: 9, fill: "#c62828", stroke: "#c62828" }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] },
-        { label: "Re λ = 0", stroke: "#555", width: 1, paths: uPlot.paths.linear(), points: { show: false }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] }],
+      series: [{}, { label: "Re λ = 0", stroke: "#555", width: 1, paths: uPlot.paths.linear(), points: { show: false }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] }],
+      hooks: { draw: [(u) => { for (const z of S.stability.rightmost_roots) dot(u, z.re, z.im, 5, z.re > 0 ? "#c62828" : "#1565c0", "#222"); }] },
     }, data, $("#roots"));
-    rootsPlot.__xr = xr; rootsPlot.__yr = yr; rootsPlot.setData(data);
-  } else { rootsPlot.__xr = xr; rootsPlot.__yr = yr; rootsPlot.setData(data); }
+  } else rootsPlot.setData(data);
 }
 
 // ---------- simulation ----------

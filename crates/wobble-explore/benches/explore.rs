@@ -28,10 +28,10 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("explore");
     g.sample_size(20);
     g.bench_function("chart delayed-pd P–D 200x200 (table 3.2)", |b| {
-        b.iter(|| call("/api/chart?case=table-3.2&x=P:0:150:200&y=D:-20:60:200"))
+        b.iter(|| call("/api/chart?case=table-3.2&x=P:0:90:200&y=D:-10:35:200"))
     });
     g.bench_function("chart delayed-pd P–D 200x200 (E.1, V = 3)", |b| {
-        b.iter(|| call("/api/chart?case=E.1&V=3&x=P:0:400:200&y=D:-40:120:200"))
+        b.iter(|| call("/api/chart?case=E.1&V=3&x=P:0:45:200&y=D:-5:17:200"))
     });
     g.bench_function("simulate E.1 20 s, 1001 samples", |b| {
         b.iter(|| call("/api/simulate?case=E.1&t_end=20&samples=1001"))

@@ -84,7 +84,7 @@ fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepSpec, ApiError> {
         let s = r.options.get(key).map_or(default, String::as_str);
         SweepAxis::parse(s).map_err(|e| ApiError::BadRequest(format!("{key}: {e}")))
     };
-    let (x, y) = (axis("x", "P:0:150:200")?, axis("y", "D:-20:60:200")?);
+    let (x, y) = (axis("x", "P:0:90:200")?, axis("y", "D:-10:35:200")?);
     let lim = &state.limits;
     for a in [&x, &y] {
         if a.points > lim.max_axis_points {
