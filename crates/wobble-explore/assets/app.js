@@ -75,6 +75,7 @@ function paramQuery(except = []) {
     const v = S.params[p.key];
     if (v !== base[p.key]) q.set(p.key, String(v));
   }
+  if (S.params.spring !== base.spring) q.set("spring", S.params.spring);
   return q;
 }
 
@@ -173,6 +174,7 @@ function readUrl() {
   for (const p of S.meta.params) {
     if (q.has(p.key)) { const v = Number(q.get(p.key)); if (Number.isFinite(v)) S.params[p.key] = v; }
   }
+  if (q.get("spring") === "linear" || q.get("spring") === "sinh") S.params.spring = q.get("spring");
   if (q.get("x")) S.x = q.get("x");
   if (q.get("y")) S.y = q.get("y");
   if (q.get("t_end")) S.tEnd = Number(q.get("t_end")) || 20;
@@ -193,6 +195,9 @@ function buildControls() {
     range.addEventListener("input", () => { setParam(p.key, Number(range.value)); num.value = range.value; });
     num.addEventListener("input", () => { const v = Number(num.value); if (num.value !== "" && Number.isFinite(v)) { setParam(p.key, v); range.value = v; } });
   }
+  const spring = el("select", { id: "spring", "aria-label": "spring law" }, el("option", { value: "sinh", text: "s_t sinh β (2.1.30)" }), el("option", { value: "linear", text: "s_t β (linear)" }));
+  spring.addEventListener("change", () => { S.params.spring = spring.value; schedule(); });
+  box.append(el("div", { class: "param" }, el("label", { text: "spring" }), spring));
   const cs = $("#case");
   for (const c of S.meta.cases) cs.append(el("option", { value: c.name, text: `${c.name} — ${c.caption}`.slice(0, 70) }));
   cs.addEventListener("change", () => {
@@ -243,6 +248,7 @@ function syncControls() {
     const v = S.params[p.key];
     inputs[p.key].range.value = v; inputs[p.key].num.value = v;
   }
+  $("#spring").value = S.params.spring;
   $("#case").value = S.caseName;
   $("#model").value = S.model;
   for (const ax of document.querySelectorAll(".axis")) {

@@ -39,6 +39,21 @@ fn bench(c: &mut Criterion) {
     g.bench_function("simulate E.4 20 s, 1001 samples", |b| {
         b.iter(|| call("/api/simulate?case=E.4&t_end=20&samples=1001"))
     });
+    // the parts of the chart: the sweep alone, the JSON alone
+    let spec = wobble::sweep::SweepSpec::new(
+        wobble::ModelKind::DelayedPd,
+        wobble::cases::get("table-3.2").unwrap().params,
+        wobble::sweep::SweepAxis::parse("P:0:90:200").unwrap(),
+        wobble::sweep::SweepAxis::parse("D:-10:35:200").unwrap(),
+    )
+    .unwrap();
+    g.bench_function("sweep only 200x200 (table 3.2)", |b| {
+        b.iter(|| wobble::sweep::sweep(&spec, &|_, _| {}).unwrap())
+    });
+    let chart = wobble_explore::chart::chart(&spec).unwrap();
+    g.bench_function("chart JSON only 200x200", |b| {
+        b.iter(|| wobble_explore::chart::chart_json(&chart).len())
+    });
     g.bench_function("stability E.1", |b| {
         b.iter(|| call("/api/stability?case=E.1"))
     });

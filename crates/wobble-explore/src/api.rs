@@ -17,11 +17,12 @@ use wobble::{cases, ModelKind, Params};
 
 /// A JSON response with a `Server-Timing` header for the computation.
 fn json_response(v: &Value, compute_ms: Option<f64>) -> Response {
-    let mut r = (
-        [(header::CONTENT_TYPE, "application/json")],
-        v.to_string(),
-    )
-        .into_response();
+    text_json_response(v.to_string(), compute_ms)
+}
+
+/// [`json_response`] of JSON text.
+fn text_json_response(text: String, compute_ms: Option<f64>) -> Response {
+    let mut r = ([(header::CONTENT_TYPE, "application/json")], text).into_response();
     if let Some(ms) = compute_ms {
         if let Ok(h) = HeaderValue::from_str(&format!("compute;dur={ms:.3}")) {
             r.headers_mut().insert("server-timing", h);
@@ -111,12 +112,12 @@ pub async fn chart_handler(
 ) -> Result<Response, ApiError> {
     let r = parsed(&state, &q, &["x", "y"])?;
     let spec = chart_spec(&state, &r)?;
-    let (v, ms) = heavy(&state, move || {
+    let (text, ms) = heavy(&state, move || {
         let c = chart(&spec).map_err(|e| ApiError::BadRequest(e.to_string()))?;
         Ok(chart_json(&c))
     })
     .await?;
-    Ok(json_response(&v, Some(ms)))
+    Ok(text_json_response(text, Some(ms)))
 }
 
 /// The simulation settings of a request: `t_end` [s], `samples`, `history`.

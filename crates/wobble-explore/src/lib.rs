@@ -14,6 +14,8 @@
 //! Data flows one way: query → [`wobble::Params`] → the `wobble` analyses → JSON. The
 //! numerics know nothing of HTTP.
 
+#![warn(missing_docs)]
+
 pub mod api;
 pub mod chart;
 pub mod error;
