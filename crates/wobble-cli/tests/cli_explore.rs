@@ -68,11 +68,20 @@ fn api_answers_as_the_command_line() {
         ("case=A.1", &["--case", "A.1"]),
         (
             "case=table-3.2&tau=0&model=delayed-pd",
-            &["--case", "table-3.2", "--set", "tau=0", "--model", "delayed-pd"],
+            &[
+                "--case",
+                "table-3.2",
+                "--set",
+                "tau=0",
+                "--model",
+                "delayed-pd",
+            ],
         ),
         (
             "model=pd&P=120&D=-30&a=-0.1",
-            &["--model", "pd", "--set", "P=120", "--set", "D=-30", "--set", "a=-0.1"],
+            &[
+                "--model", "pd", "--set", "P=120", "--set", "D=-30", "--set", "a=-0.1",
+            ],
         ),
     ];
     for (q, args) in cases {
@@ -109,7 +118,15 @@ fn api_answers_as_the_command_line() {
 
 #[test]
 fn exposed_host_warns() {
-    let (code, _, err) = common::wobble(&["explore", "--host", "0.0.0.0", "--port", "1", "--workers", "0"]);
+    let (code, _, err) = common::wobble(&[
+        "explore",
+        "--host",
+        "0.0.0.0",
+        "--port",
+        "1",
+        "--workers",
+        "0",
+    ]);
     assert_eq!(code, 2);
     assert!(err.contains("not a loopback address"), "{err}");
     assert!(err.contains("--workers 0"), "{err}");

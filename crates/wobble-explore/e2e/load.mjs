@@ -56,6 +56,7 @@ console.log(`load: ${C} clients, ${wall.toFixed(1)} s, ${n} requests (${(n / wal
 for (const [k, a] of Object.entries(lat)) console.log(`load: ${k.padEnd(9)} n = ${String(a.length).padStart(5)}  p50 = ${q(a, 0.5).toFixed(1)} ms  p99 = ${q(a, 0.99).toFixed(1)} ms  max = ${Math.max(...a).toFixed(1)} ms`);
 const all = Object.values(lat).flat();
 console.log(`load: all       p50 = ${q(all, 0.5).toFixed(1)} ms  p99 = ${q(all, 0.99).toFixed(1)} ms`);
+console.log(`load: server RSS MiB each second: ${mem.map((m) => m.toFixed(0)).join(" ")}`);
 console.log(`load: server RSS MiB: start ${mem[0].toFixed(1)}, after 2 s ${mem[Math.min(2, mem.length - 1)].toFixed(1)}, end ${mem[mem.length - 1].toFixed(1)}, max ${Math.max(...mem).toFixed(1)}`);
 server.p.kill("SIGINT");
 if (errors.length) { console.log(errors.slice(0, 10).join("\n")); process.exit(1); }

@@ -32,11 +32,7 @@ fn text_json_response(text: String, compute_ms: Option<f64>) -> Response {
 }
 
 /// Parse the query and check its length.
-fn parsed(
-    state: &AppState,
-    raw: &Option<String>,
-    extra: &[&str],
-) -> Result<Resolved, ApiError> {
+fn parsed(state: &AppState, raw: &Option<String>, extra: &[&str]) -> Result<Resolved, ApiError> {
     let len = raw.as_deref().map_or(0, str::len);
     if len > state.limits.max_query_bytes {
         return Err(ApiError::TooLarge(format!(
@@ -127,7 +123,7 @@ fn sim_settings(
 ) -> Result<(SimOptions, usize, HistoryKind), ApiError> {
     let lim = &state.limits;
     let t_end = r.number("t_end", 20.0)?;
-    if !(t_end > 0.0) {
+    if t_end <= 0.0 {
         return Err(ApiError::BadRequest(format!(
             "t_end = {t_end}: the end time must be > 0 s"
         )));
@@ -261,21 +257,126 @@ const fn pm(
 /// fields accept anything that [`Params::validate`] accepts.
 const PARAMS: [ParamMeta; 16] = [
     pm("V", "V", "m/s", (-4.0, 10.0, 0.01), "any", "speed"),
-    pm("P", "P", "N m/rad", (-100.0, 1000.0, 0.5), "any", "proportional gain (3.3.1)"),
-    pm("D", "D", "N m s/rad", (-100.0, 300.0, 0.1), "any", "derivative gain (3.3.1)"),
-    pm("tau", "τ", "s", (0.0, 1.0, 0.001), "τ ≥ 0", "reflex delay (3.4.1)"),
-    pm("s_t", "s_t", "N m/rad", (0.0, 1000.0, 1.0), "s_t ≥ 0 (> 0 for the controlled models)", "torsional stiffness of the suspension"),
-    pm("a", "a", "m", (-0.39, 0.39, 0.001), "|a| ≤ l", "eccentricity of the skater"),
-    pm("h", "h", "m", (0.3, 1.2, 0.01), "h > 0", "half height of the skater"),
-    pm("m", "m", "kg", (20.0, 150.0, 0.5), "m > 0", "mass of the skater"),
-    pm("g", "g", "m/s²", (1.0, 20.0, 0.01), "g > 0", "gravitational acceleration"),
-    pm("l", "l", "m", (0.2, 0.6, 0.001), "l > 0", "half length of the board"),
-    pm("kappa_deg", "κ", "°", (1.0, 89.0, 0.5), "0 < κ < 90°", "kingpin angle"),
-    pm("initial.sigma", "σ(0)", "rad/s", (-2.0, 2.0, 0.01), "any", "initial angular velocity of the skater"),
-    pm("initial.phi", "φ(0)", "rad", (-1.5, 1.5, 0.01), "any", "initial tilt of the skater"),
-    pm("initial.psi", "ψ(0)", "rad", (-3.1416, 3.1416, 0.01), "any", "initial heading of the board"),
-    pm("initial.X", "X(0)", "m", (-10.0, 10.0, 0.1), "any", "initial position of S"),
-    pm("initial.Y", "Y(0)", "m", (-10.0, 10.0, 0.1), "any", "initial position of S"),
+    pm(
+        "P",
+        "P",
+        "N m/rad",
+        (-100.0, 1000.0, 0.5),
+        "any",
+        "proportional gain (3.3.1)",
+    ),
+    pm(
+        "D",
+        "D",
+        "N m s/rad",
+        (-100.0, 300.0, 0.1),
+        "any",
+        "derivative gain (3.3.1)",
+    ),
+    pm(
+        "tau",
+        "τ",
+        "s",
+        (0.0, 1.0, 0.001),
+        "τ ≥ 0",
+        "reflex delay (3.4.1)",
+    ),
+    pm(
+        "s_t",
+        "s_t",
+        "N m/rad",
+        (0.0, 1000.0, 1.0),
+        "s_t ≥ 0 (> 0 for the controlled models)",
+        "torsional stiffness of the suspension",
+    ),
+    pm(
+        "a",
+        "a",
+        "m",
+        (-0.39, 0.39, 0.001),
+        "|a| ≤ l",
+        "eccentricity of the skater",
+    ),
+    pm(
+        "h",
+        "h",
+        "m",
+        (0.3, 1.2, 0.01),
+        "h > 0",
+        "half height of the skater",
+    ),
+    pm(
+        "m",
+        "m",
+        "kg",
+        (20.0, 150.0, 0.5),
+        "m > 0",
+        "mass of the skater",
+    ),
+    pm(
+        "g",
+        "g",
+        "m/s²",
+        (1.0, 20.0, 0.01),
+        "g > 0",
+        "gravitational acceleration",
+    ),
+    pm(
+        "l",
+        "l",
+        "m",
+        (0.2, 0.6, 0.001),
+        "l > 0",
+        "half length of the board",
+    ),
+    pm(
+        "kappa_deg",
+        "κ",
+        "°",
+        (1.0, 89.0, 0.5),
+        "0 < κ < 90°",
+        "kingpin angle",
+    ),
+    pm(
+        "initial.sigma",
+        "σ(0)",
+        "rad/s",
+        (-2.0, 2.0, 0.01),
+        "any",
+        "initial angular velocity of the skater",
+    ),
+    pm(
+        "initial.phi",
+        "φ(0)",
+        "rad",
+        (-1.5, 1.5, 0.01),
+        "any",
+        "initial tilt of the skater",
+    ),
+    pm(
+        "initial.psi",
+        "ψ(0)",
+        "rad",
+        (-std::f64::consts::PI, std::f64::consts::PI, 0.01),
+        "any",
+        "initial heading of the board",
+    ),
+    pm(
+        "initial.X",
+        "X(0)",
+        "m",
+        (-10.0, 10.0, 0.1),
+        "any",
+        "initial position of S",
+    ),
+    pm(
+        "initial.Y",
+        "Y(0)",
+        "m",
+        (-10.0, 10.0, 0.1),
+        "any",
+        "initial position of S",
+    ),
 ];
 
 fn params_object(p: &Params) -> Value {

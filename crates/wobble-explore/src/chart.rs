@@ -178,9 +178,7 @@ pub fn chart_json(c: &Chart) -> String {
     use std::fmt::Write;
     let g = &c.grid;
     let spec = &g.spec;
-    let axis = |a: &wobble::sweep::SweepAxis| {
-        json!({"key": a.key, "min": num(a.min), "max": num(a.max), "points": a.points})
-    };
+    let axis = |a: &wobble::sweep::SweepAxis| json!({"key": a.key, "min": num(a.min), "max": num(a.max), "points": a.points});
     let overlays: Vec<Value> = c
         .overlays
         .iter()

@@ -103,7 +103,10 @@ fn asset(content_type: &'static str, body: &'static str) -> Response {
 pub fn router(state: Arc<AppState>) -> Router {
     let body_limit = state.limits.max_body_bytes;
     Router::new()
-        .route("/", get(|| async { asset("text/html; charset=utf-8", INDEX_HTML) }))
+        .route(
+            "/",
+            get(|| async { asset("text/html; charset=utf-8", INDEX_HTML) }),
+        )
         .route(
             "/app.js",
             get(|| async { asset("text/javascript; charset=utf-8", APP_JS) }),
@@ -130,9 +133,7 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/api/simulate", get(api::simulate_handler))
         .route("/api/params.toml", get(api::params_toml))
         .route("/api/{*rest}", get(api::not_found))
-        .fallback(|| async {
-            ApiError::NotFound("no such page; the explorer is at /".into())
-        })
+        .fallback(|| async { ApiError::NotFound("no such page; the explorer is at /".into()) })
         .layer(RequestBodyLimitLayer::new(body_limit))
         .with_state(state)
 }

@@ -110,5 +110,4 @@ impl Limiter {
     pub fn running(&self) -> usize {
         self.workers - self.permits.available_permits()
     }
-
 }

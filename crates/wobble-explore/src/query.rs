@@ -88,7 +88,12 @@ pub fn pairs(raw: Option<&str>) -> Result<Vec<(String, String)>, ApiError> {
 /// (e.g. `x`, `y` for a chart); every other key except `case` and `model` must be a
 /// parameter.
 pub fn resolve(pairs: &[(String, String)], extra: &[&str]) -> Result<Resolved, ApiError> {
-    let get = |key: &str| pairs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    let get = |key: &str| {
+        pairs
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    };
     let bad = |e: &dyn std::fmt::Display| ApiError::BadRequest(e.to_string());
     let case = match get("case") {
         Some(name) => Some(cases::get(name).map_err(|e| bad(&e))?),

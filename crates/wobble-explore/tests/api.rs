@@ -21,8 +21,7 @@ struct Reply {
 
 impl Reply {
     fn json(&self) -> Value {
-        serde_json::from_str(&self.body)
-            .unwrap_or_else(|e| panic!("not JSON ({e}): {}", self.body))
+        serde_json::from_str(&self.body).unwrap_or_else(|e| panic!("not JSON ({e}): {}", self.body))
     }
     fn error(&self) -> String {
         self.json()["error"]
@@ -58,7 +57,11 @@ async fn page_and_assets_are_served_from_the_binary() {
         ("/", "text/html", "wobble explore"),
         ("/app.js", "text/javascript", "class Channel"),
         ("/app.css", "text/css", ".param"),
-        ("/vendor/uplot/uPlot.iife.min.js", "text/javascript", "uPlot"),
+        (
+            "/vendor/uplot/uPlot.iife.min.js",
+            "text/javascript",
+            "uPlot",
+        ),
         ("/vendor/uplot/uPlot.min.css", "text/css", ".uplot"),
         ("/vendor/uplot/LICENSE", "text/plain", "MIT"),
     ] {
@@ -149,7 +152,13 @@ async fn chart_cells_agree_with_the_stability_report_and_carry_the_overlays() {
         p.D = 40.0 * j as f64 / 20.0;
         let s = linear::stability(wobble::ModelKind::DelayedPd, &p).unwrap();
         let code = verdict[k].as_u64().unwrap() as usize;
-        assert_eq!(codes[code], s.verdict.name(), "cell ({i}, {j}) P = {}, D = {}", p.P, p.D);
+        assert_eq!(
+            codes[code],
+            s.verdict.name(),
+            "cell ({i}, {j}) P = {}, D = {}",
+            p.P,
+            p.D
+        );
         stable += usize::from(s.verdict.is_stable());
     }
     assert!(stable > 0, "the box holds a stable domain");
@@ -159,7 +168,10 @@ async fn chart_cells_agree_with_the_stability_report_and_carry_the_overlays() {
     let psn = linear::critical::p_sn(&base).unwrap() * base.s_t;
     for pt in sn["points"].as_array().unwrap() {
         let x = pt[0].as_f64().unwrap();
-        assert!((x - psn).abs() <= 1e-9 * psn, "SN at {x}, closed form {psn}");
+        assert!(
+            (x - psn).abs() <= 1e-9 * psn,
+            "SN at {x}, closed form {psn}"
+        );
     }
     assert!(ov.iter().any(|o| o["kind"] == "hopf"));
     // the current point is the base's (P, D)
@@ -179,7 +191,12 @@ async fn chart_over_any_two_parameters_and_models() {
     let o = &c["overlays"][0];
     assert_eq!(o["kind"], "s_t_c");
     let p = wobble::Params::default();
-    for pt in o["points"].as_array().unwrap().iter().filter(|v| !v.is_null()) {
+    for pt in o["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|v| !v.is_null())
+    {
         let (v, s) = (pt[0].as_f64().unwrap(), pt[1].as_f64().unwrap());
         let want = p.m * p.g * p.h - p.m * v * v * p.h / p.l * p.tan_kappa();
         assert!((s - want).abs() < 1e-9 * want.abs().max(1.0));
@@ -238,7 +255,10 @@ async fn simulation_follows_the_verdict() {
     let early = phi[..50].iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let late = phi[500..].iter().fold(0.0f64, |a, x| a.max(x.abs()));
     // no decay: the oscillation settles on the limit cycle instead
-    assert!(late > early, "E.4 does not decay: early {early}, late {late}");
+    assert!(
+        late > early,
+        "E.4 does not decay: early {early}, late {late}"
+    );
     assert!((late - 0.165).abs() < 0.02, "limit cycle amplitude {late}");
 }
 
@@ -320,12 +340,14 @@ async fn bad_input_gets_400_with_the_cli_message() {
 #[tokio::test]
 async fn unanalysable_parameters_get_422() {
     // s_t = 0 passes validation (s_t ≥ 0) but the controlled models need a spring
-    for uri in [
-        "/api/stability?s_t=0",
-        "/api/simulate?s_t=0&model=pd",
-    ] {
+    for uri in ["/api/stability?s_t=0", "/api/simulate?s_t=0&model=pd"] {
         let r = get(uri).await;
-        assert_eq!(r.status, StatusCode::UNPROCESSABLE_ENTITY, "{uri}: {}", r.body);
+        assert_eq!(
+            r.status,
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "{uri}: {}",
+            r.body
+        );
         assert!(r.error().contains("s_t"), "{uri}: {}", r.error());
     }
 }
@@ -405,10 +427,15 @@ async fn busy_server_answers_503_and_recovers() {
         assert_eq!(r.headers[header::RETRY_AFTER], "1");
         assert!(r.error().contains("busy"), "{}", r.error());
     }
-    assert_eq!(get_with(state.clone(), "/api/meta").await.status, StatusCode::OK);
+    assert_eq!(
+        get_with(state.clone(), "/api/meta").await.status,
+        StatusCode::OK
+    );
     drop(held);
     assert_eq!(
-        get_with(state.clone(), "/api/stability?case=E.1").await.status,
+        get_with(state.clone(), "/api/stability?case=E.1")
+            .await
+            .status,
         StatusCode::OK
     );
 }

@@ -43,7 +43,11 @@ pub fn run(a: Args) -> Result<()> {
         let url = format!("http://{addr}/");
         println!("wobble explore: serving on {url} (Ctrl-C to stop)");
         if open {
-            let opener = if cfg!(target_os = "macos") { "open" } else { "xdg-open" };
+            let opener = if cfg!(target_os = "macos") {
+                "open"
+            } else {
+                "xdg-open"
+            };
             if let Err(e) = std::process::Command::new(opener).arg(&url).spawn() {
                 eprintln!("warning: could not open a browser with {opener}: {e}");
             }
