@@ -209,7 +209,15 @@ function buildControls() {
   });
   const ms = $("#model");
   for (const m of S.meta.models) ms.append(el("option", { value: m, text: m }));
-  ms.addEventListener("change", () => { S.model = ms.value; schedule(); });
+  ms.addEventListener("change", () => {
+    S.model = ms.value;
+    // the gains do nothing without a skater: show the V–s_t plane of Fig. 2.4 instead
+    const [xk, yk] = axisKeys();
+    if (!S.model.includes("pd") && ["P", "D"].includes(xk) && ["P", "D"].includes(yk)) {
+      S.x = "V:0:5:200"; S.y = "s_t:0:800:200"; syncControls();
+    }
+    schedule();
+  });
   for (const ax of document.querySelectorAll(".axis")) {
     const key = ax.querySelector(".key");
     for (const p of S.meta.params) key.append(el("option", { value: p.key, text: p.symbol }));
