@@ -125,6 +125,14 @@ function renderErrors() {
   const msgs = [...new Set(Object.values(errors))];
   box.hidden = msgs.length === 0;
   box.textContent = msgs.join(" · ");
+  // what is on screen belongs to the last valid parameters: fade it, mark the field named
+  document.body.classList.toggle("stale", msgs.length > 0);
+  for (const { row } of Object.values(inputs)) row.classList.remove("invalid");
+  for (const m of msgs) {
+    const key = m.split(" = ")[0].trim();
+    const hit = inputs[key] || inputs["initial." + key];
+    if (hit) hit.row.classList.add("invalid");
+  }
 }
 
 const chartCh = new Channel("chart", (b, params) => { S.chart = b; S.chartParams = params; drawChart(); });
@@ -427,7 +435,11 @@ function renderStability() {
   v.className = "verdict " + (s.verdict.endsWith("stable") && !s.verdict.includes("unstable") ? "stable" : "unstable");
   document.body.dataset.verdict = s.verdict;
   const t = s.thesis;
-  $("#thesis").textContent = t ? `case ${t.case}: the thesis states “${t.stated ?? "—"}” (${t.agree === true ? "agrees" : t.agree === false ? "disagrees" : "no linear claim"})${t.note ? " — " + t.note : ""}` : `unstable roots: ${s.unstable_root_count ?? "undefined"}`;
+  const changed = [...paramQuery().keys()].filter((k) => k !== "case" && k !== "model");
+  const claim = t ? `case ${t.case}: the thesis states “${t.stated ?? "—"}”` : "";
+  $("#thesis").textContent = !t ? `unstable roots: ${s.unstable_root_count ?? "undefined"}`
+    : changed.length ? `${claim} for its own parameters; here ${changed.join(", ")} differ from them`
+      : `${claim} (${t.agree === true ? "agrees" : t.agree === false ? "disagrees" : "no linear claim"})${t.note ? " — " + t.note : ""}`;
   const tb = $("#critical tbody"); tb.textContent = "";
   for (const [k, val] of Object.entries(s.critical)) {
     const d = s.distance_to_critical[k];

@@ -132,6 +132,7 @@ try {
   await page.waitForFunction(() => !document.querySelector("#error").hidden);
   const err = await page.textContent("#error");
   assert.match(err, /\|a\| ≤ l/);
+  assert.ok(await page.locator("#param-a.invalid").count(), "the field named in the message is marked");
   log("bad input message:", err);
   await page.screenshot({ path: join(out, "5-bad-input.png") });
 
