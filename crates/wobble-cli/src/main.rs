@@ -52,6 +52,8 @@ enum Command {
     /// The skater under a random disturbance torque: fall probability within T (Wilson
     /// interval), survival curve, stationary variances; with --x/--y a fall-probability map.
     Ensemble(commands::ensemble::Args),
+    /// Interactive stability explorer in the browser: a local web server (127.0.0.1).
+    Explore(commands::explore::Args),
 }
 
 fn main() -> ExitCode {
@@ -69,6 +71,7 @@ fn main() -> ExitCode {
         Command::Orbits(a) => commands::orbits::run(a),
         Command::Bifurcation(a) => commands::bifurcation::run(a),
         Command::Ensemble(a) => commands::ensemble::run(a),
+        Command::Explore(a) => commands::explore::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

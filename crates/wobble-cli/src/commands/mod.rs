@@ -6,6 +6,7 @@ pub mod bifurcation;
 pub mod chart;
 pub mod ensemble;
 pub mod equilibria;
+pub mod explore;
 pub mod orbits;
 pub mod params;
 pub mod portrait;
