@@ -4,7 +4,13 @@ use crate::tableau::{Tableau, DOP853, DOPRI5};
 use crate::Error;
 
 /// The Runge–Kutta pair used for stepping.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+///
+/// Serialised by its [`name`](Method::name) (`"dopri5"`, `"dop853"`).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum Method {
     /// Dormand–Prince 5(4) with Shampine's 4th-order dense output (Hairer's `dopri5`).
     Dopri5,
@@ -14,6 +20,29 @@ pub enum Method {
 }
 
 impl Method {
+    /// Every method, cheapest first.
+    pub const ALL: [Method; 2] = [Method::Dopri5, Method::Dop853];
+
+    /// The lower-case name (`"dopri5"`, `"dop853"`), as in Hairer's codes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Dopri5 => "dopri5",
+            Method::Dop853 => "dop853",
+        }
+    }
+
+    /// The method of a [`name`](Method::name).
+    pub fn parse(name: &str) -> Result<Self, Error> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == name)
+            .ok_or_else(|| Error::InvalidOption {
+                field: "method",
+                value: name.to_string(),
+                allowed: "one of dopri5, dop853",
+            })
+    }
+
     /// The coefficients of the method (for inspection and for the order-condition tests).
     pub fn tableau(self) -> &'static Tableau {
         match self {
@@ -229,4 +258,10 @@ pub(crate) fn validate(
         return Err(invalid("safety", opts.safety, "must lie in (0, 1)"));
     }
     Ok(Checked { rtol, atol })
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }

@@ -128,6 +128,52 @@ impl Solution {
         self.stats
     }
 
+    /// Continue this solution by `next`, a solution of the same method and dimension, in the
+    /// same direction, that starts where this one ends (`next.t()[0] == self.t_final()` and
+    /// the same state there): the steps, events and counters of `next` are added, so
+    /// [`eval`](Solution::eval) covers both ranges. At the joint, `eval_derivative` gives
+    /// the right limit (the first step of `next`), as at any breakpoint.
+    pub fn append(&mut self, next: &Solution) -> Result<(), Error> {
+        if next.method != self.method || next.dim != self.dim {
+            return Err(Error::InvalidOption {
+                field: "next",
+                value: format!("{:?} of dimension {}", next.method, next.dim),
+                allowed: "a solution of the same method and dimension",
+            });
+        }
+        let (tf, t0) = (self.t_final(), next.t[0]);
+        if t0 != tf || (next.dir != self.dir && !next.seg_h.is_empty() && !self.seg_h.is_empty()) {
+            return Err(Error::InvalidOption {
+                field: "next",
+                value: format!("starting at t = {t0:?}"),
+                allowed: "a solution that starts at this one's final time, in the same direction",
+            });
+        }
+        if next.x[..self.dim] != *self.x_final() {
+            return Err(Error::InvalidOption {
+                field: "next",
+                value: format!("starting at x = {:?}", &next.x[..self.dim]),
+                allowed: "a solution that starts from this one's final state",
+            });
+        }
+        if self.seg_h.is_empty() {
+            self.dir = next.dir;
+        }
+        let offset = self.n_steps();
+        self.interval_start
+            .extend(next.interval_start.iter().map(|i| i + offset));
+        self.interval_start.dedup();
+        self.seg_h.extend_from_slice(&next.seg_h);
+        self.coef.extend_from_slice(&next.coef);
+        self.t.extend_from_slice(&next.t[1..]);
+        self.x.extend_from_slice(&next.x[self.dim..]);
+        self.events.extend(next.events.iter().cloned());
+        self.stats.accepted += next.stats.accepted;
+        self.stats.rejected += next.stats.rejected;
+        self.stats.rhs_evals += next.stats.rhs_evals;
+        Ok(())
+    }
+
     fn check_range(&self, t: f64, out: &[f64]) -> Result<(), Error> {
         if out.len() != self.dim {
             return Err(Error::InvalidOption {
