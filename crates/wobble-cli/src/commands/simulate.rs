@@ -79,6 +79,7 @@ pub fn summary(sim: &Simulation) -> Value {
         Ending::Completed => ("completed", None),
         Ending::Fell { t } => ("fell", Some(t)),
         Ending::Singular { t } => ("singular", Some(t)),
+        Ending::Event { t, .. } => ("event", Some(t)),
     };
     let names = sim.kind.state_names();
     let fin: serde_json::Map<String, Value> = names
@@ -167,6 +168,7 @@ pub fn run(args: Args) -> Result<()> {
         Ending::Singular { t } => println!(
             "stopped at t = {t:.6} s: the PD skater's implicit equation (3.3.5a) is singular there (B(φ, σ) = 0 of (3.3.6))"
         ),
+        Ending::Event { index, t } => println!("stopped at t = {t:.6} s by event {index}"),
     }
     println!("max |φ| = {:.6e} rad", sim.max_abs_phi());
     if let Some(e) = sim.max_energy_error() {

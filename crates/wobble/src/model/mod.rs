@@ -84,6 +84,22 @@ impl ModelKind {
         self == ModelKind::DelayedPd
     }
 
+    /// The model whose equations hold at parameters `p`: the delayed skater at τ = 0 is
+    /// the PD skater (§3.4 → §3.3: (3.4.3) becomes (3.3.5)); every other model is itself.
+    /// The one place this rule is decided; simulation, stability and the nonlinear
+    /// analyses ask it.
+    pub fn effective(self, p: &Params) -> ModelKind {
+        match self {
+            ModelKind::DelayedPd if p.tau == 0.0 => ModelKind::Pd,
+            k => k,
+        }
+    }
+
+    /// Whether the equations at `p` are a neutral DDE (the delayed skater with τ > 0).
+    pub fn has_delay_at(self, p: &Params) -> bool {
+        self.effective(p).is_delayed()
+    }
+
     /// Build the model for validated parameters.
     pub fn build(self, params: &Params) -> Result<AnyModel, ModelError> {
         Ok(match self {

@@ -1,66 +1,13 @@
-//! Simulation of every model: adaptive Runge–Kutta for the ODE models, the neutral DDE
-//! solver for the delayed skater, with the fall event |φ| = π/2, the board tilt β, the
-//! control torque M_c and the energy error (A.0.1) as outputs.
+//! A finished run: its dense output, how it ended, the thesis's outputs (β, M_c, the
+//! energy error (A.0.1)) and the outcome read off the trajectory.
 
+use super::history::{History, Start};
+use super::options::SimError;
+use super::problem::{integrate, SimProblem};
 use crate::energy;
-use crate::error::ModelError;
-use crate::groups::Groups;
-use crate::model::{AnyModel, EquationsOfMotion, Lag, ModelKind};
+use crate::model::{AnyModel, Controller, EquationsOfMotion, Lag, ModelKind};
 use crate::params::Params;
-use std::f64::consts::FRAC_PI_2;
-use wobble_ode::{
-    solve_neutral, solve_ode, Direction, Event, Method, NeutralDdeSystem, OdeSystem, Options,
-    RhsError, Solution, Stats,
-};
-
-/// Settings of a simulation.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SimOptions {
-    /// End time [s], > 0.
-    pub t_end: f64,
-    /// Relative tolerance, > 0.
-    pub rtol: f64,
-    /// Absolute tolerance, ≥ 0.
-    pub atol: f64,
-    /// Runge–Kutta pair (DOP853 by default; DOPRI5 for loose tolerances).
-    pub method: Method,
-    /// Stop when the skater falls, |φ| = π/2 (the thesis: "the simulation is unrealistic
-    /// if |φ| > π/2").
-    pub stop_at_fall: bool,
-    /// Limit on stored steps, so a diverging run stops instead of filling memory.
-    pub max_stored_steps: usize,
-}
-
-impl Default for SimOptions {
-    fn default() -> Self {
-        SimOptions {
-            t_end: 20.0,
-            rtol: 1e-8,
-            atol: 1e-10,
-            method: Method::Dop853,
-            stop_at_fall: true,
-            max_stored_steps: 2_000_000,
-        }
-    }
-}
-
-/// Why a simulation could not run or finish.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SimError {
-    /// A setting out of range.
-    #[error("{field} = {value}: {allowed}")]
-    InvalidOption {
-        field: &'static str,
-        value: f64,
-        allowed: &'static str,
-    },
-    /// The model cannot be built (e.g. s_t = 0 for a controlled model).
-    #[error(transparent)]
-    Model(#[from] ModelError),
-    /// The integrator failed (singular right-hand side, step-size underflow, limits…).
-    #[error("integration failed: {0}")]
-    Solver(#[from] wobble_ode::Error),
-}
+use wobble_ode::{EventHit, Solution, Stats};
 
 /// How a simulation ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,238 +15,58 @@ pub enum Ending {
     /// It reached t_end.
     Completed,
     /// The skater fell: |φ| = π/2 at time t.
-    Fell { t: f64 },
+    Fell {
+        /// The time of the fall.
+        t: f64,
+    },
     /// The PD skater's implicit equation (3.3.5a) became singular: the trajectory reached
     /// the surface B(φ, σ) = 0 of (3.3.6), where σ̇ is not determined, at time t.
-    Singular { t: f64 },
-}
-
-/// The initial history of the delayed skater on [−τ, 0].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum HistoryKind {
-    /// Straight-line motion before t = 0 (Appendix E, (E.0.1)): σ = φ = 0, X(t) = X(0) + V t,
-    /// Y = Y(0), ψ = ψ(0), while the state at t = 0 is the initial condition.
-    #[default]
-    StraightLine,
-    /// The initial state held constant (zero derivative) on [−τ, 0].
-    Constant,
-}
-
-/// A model as a `wobble_ode` ODE system (its rhs without a lag).
-pub(crate) struct OdeAdapter<'a>(pub(crate) &'a AnyModel);
-
-impl OdeSystem for OdeAdapter<'_> {
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-    #[inline]
-    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
-        self.0
-            .rhs(t, x, None, dxdt)
-            .map_err(|e| RhsError::new(e.to_string()))
-    }
-}
-
-/// A model as a `wobble_ode` neutral DDE system (its rhs with the lag).
-pub(crate) struct DdeAdapter<'a>(pub(crate) &'a AnyModel);
-
-impl NeutralDdeSystem for DdeAdapter<'_> {
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-    fn delay(&self) -> f64 {
-        self.0.delay()
-    }
-    #[inline]
-    fn rhs(
-        &self,
+    Singular {
+        /// The time the surface was reached.
         t: f64,
-        x: &[f64],
-        x_tau: &[f64],
-        dx_tau: &[f64],
-        dxdt: &mut [f64],
-    ) -> Result<(), RhsError> {
-        self.0
-            .rhs(
-                t,
-                x,
-                Some(Lag {
-                    x: x_tau,
-                    dx: dx_tau,
-                }),
-                dxdt,
-            )
-            .map_err(|e| RhsError::new(e.to_string()))
-    }
+    },
+    /// A terminal user event ([`super::SimEvent`]) stopped the run.
+    Event {
+        /// Index of the event among those given to the problem, in order.
+        index: usize,
+        /// The time of the event.
+        t: f64,
+    },
 }
 
-/// A finished simulation: the dense solution and what the thesis plots.
+/// A finished simulation: the dense solution and what the thesis plots, however it was
+/// made ([`simulate`](super::simulate), a [`SimProblem`], [`Simulation::continue_to`]).
 #[derive(Debug, Clone)]
 pub struct Simulation {
     /// The model simulated.
     pub kind: ModelKind,
     /// Its parameters.
     pub params: Params,
-    /// The integrator's solution (dense output anywhere in [0, t_final]).
+    /// The integrator's solution (dense output anywhere in [t_start, t_final]).
     pub solution: Solution,
-    /// The history used on [−τ, 0] (delayed skater).
-    pub history: HistoryKind,
     /// How the run ended.
     pub ending: Ending,
     /// Warnings (e.g. an unstable neutral difference operator).
     pub warnings: Vec<String>,
+    problem: SimProblem,
+    /// The equations integrated (the effective model: delayed-pd at τ = 0 is pd).
     model: AnyModel,
     /// E_t(0) (or c₂(0)) for the energy error.
     energy0: Option<f64>,
 }
 
-/// |B(φ, σ)| of (3.3.6) below which the PD skater's implicit equation counts as singular.
-const SINGULAR_LEVEL: f64 = 1e-6;
-
 /// Index of φ and σ in the state of a model.
-fn phi_sigma_idx(kind: ModelKind) -> (usize, usize) {
+pub(crate) fn phi_sigma_idx(kind: ModelKind) -> (usize, usize) {
     match kind {
         ModelKind::SelfBalancing => (2, 1),
         _ => (1, 0),
     }
 }
 
-/// Simulate `kind` at validated parameters `p` from their initial conditions.
-pub fn simulate(
-    kind: ModelKind,
-    p: &Params,
-    opts: &SimOptions,
-    history: HistoryKind,
-) -> Result<Simulation, SimError> {
-    if !(opts.t_end.is_finite() && opts.t_end > 0.0) {
-        return Err(SimError::InvalidOption {
-            field: "t_end",
-            value: opts.t_end,
-            allowed: "the end time must be a finite number > 0 s",
-        });
-    }
-    if !(opts.rtol.is_finite() && opts.rtol > 0.0) {
-        return Err(SimError::InvalidOption {
-            field: "rtol",
-            value: opts.rtol,
-            allowed: "the relative tolerance must be > 0",
-        });
-    }
-    if !(opts.atol.is_finite() && opts.atol >= 0.0) {
-        return Err(SimError::InvalidOption {
-            field: "atol",
-            value: opts.atol,
-            allowed: "the absolute tolerance must be ≥ 0",
-        });
-    }
-    let model = kind.build(p)?;
-    let x0 = model.initial_state(p);
-    let mut ode_opts = Options::new(opts.method, opts.rtol, opts.atol);
-    ode_opts.max_stored_steps = opts.max_stored_steps;
-    ode_opts.max_steps = opts.max_stored_steps.saturating_mul(4);
-    // The PD skater (also the delayed one at τ = 0) stops just before the singular
-    // surface B(φ, σ) = 0 of (3.3.6), where σ̇ → ∞ and no integrator can continue.
-    let pd = match kind {
-        ModelKind::Pd | ModelKind::DelayedPd if p.tau == 0.0 || kind == ModelKind::Pd => Some(
-            crate::model::Controlled::new(p, crate::model::Controller::Pd)?,
-        ),
-        _ => None,
-    };
-    let (iphi, _) = phi_sigma_idx(kind);
-    let mut events = if opts.stop_at_fall {
-        vec![
-            Event::new(move |_t, x: &[f64]| x[iphi] - FRAC_PI_2)
-                .direction(Direction::Rising)
-                .terminal(),
-            Event::new(move |_t, x: &[f64]| x[iphi] + FRAC_PI_2)
-                .direction(Direction::Falling)
-                .terminal(),
-        ]
-    } else {
-        Vec::new()
-    };
-    let b0 = pd.as_ref().map(|m| m.pd_b(x0[1], x0[0]));
-    let singular_index = events.len();
-    if let (Some(m), Some(b0)) = (pd.as_ref(), b0) {
-        if b0.abs() < SINGULAR_LEVEL {
-            return Err(SimError::Model(ModelError::SingularPd {
-                phi: x0[1],
-                sigma: x0[0],
-                b: b0,
-                d_tilde: Groups::new(p).d_tilde.unwrap_or(f64::NAN),
-            }));
-        }
-        let sign = b0.signum();
-        events.push(
-            Event::new(move |_t, x: &[f64]| sign * m.pd_b(x[1], x[0]) - SINGULAR_LEVEL)
-                .direction(Direction::Falling)
-                .terminal(),
-        );
-    }
-    let mut warnings = Vec::new();
-    let solution = if kind.is_delayed() && p.tau > 0.0 {
-        let g = Groups::new(p);
-        if let Some(dt) = g.d_tilde {
-            if dt.abs() >= 1.0 {
-                warnings.push(format!(
-                    "|d̃| = |α_V θ_a d| = {:.4} ≥ 1: the neutral difference operator \
-                     1 + d̃ e^(−λτ) is unstable, so no decay in this run can be trusted",
-                    dt.abs()
-                ));
-            }
-        }
-        let x0c = x0.clone();
-        let v = p.V;
-        let hist = move |t: f64, x: &mut [f64], dx: &mut [f64]| match history {
-            HistoryKind::StraightLine => {
-                x.copy_from_slice(&[0.0, 0.0, x0c[2] + v * t, x0c[3], x0c[4]]);
-                dx.copy_from_slice(&[0.0, 0.0, v, 0.0, 0.0]);
-            }
-            HistoryKind::Constant => {
-                x.copy_from_slice(&x0c);
-                dx.iter_mut().for_each(|d| *d = 0.0);
-            }
-        };
-        solve_neutral(
-            &DdeAdapter(&model),
-            &hist,
-            0.0,
-            &x0,
-            opts.t_end,
-            &ode_opts,
-            &events,
-        )?
-    } else {
-        // the delayed skater at τ = 0 is the PD skater (§3.4 → §3.3)
-        let m = if kind.is_delayed() {
-            ModelKind::Pd.build(p)?
-        } else {
-            model.clone()
-        };
-        solve_ode(&OdeAdapter(&m), 0.0, &x0, opts.t_end, &ode_opts, &events)?
-    };
-    let ending = match solution.terminal_event() {
-        None => Ending::Completed,
-        Some(e) if pd.is_some() && e.index == singular_index => Ending::Singular { t: e.t },
-        Some(e) => Ending::Fell { t: e.t },
-    };
-    let energy0 = energy_of(kind, p, &x0);
-    Ok(Simulation {
-        kind,
-        params: *p,
-        solution,
-        history,
-        ending,
-        warnings,
-        model,
-        energy0,
-    })
-}
-
 /// The energy the thesis plots the error of: E_t (2.2.13)–(2.2.17) for the self-balancing
 /// models (exactly conserved in §2.1, not in §2.2 unless a = 0, where c₂ (2.2.18) is the
 /// conserved one); `None` for the controlled models.
-fn energy_of(kind: ModelKind, p: &Params, x: &[f64]) -> Option<f64> {
+pub(crate) fn energy_of(kind: ModelKind, p: &Params, x: &[f64]) -> Option<f64> {
     match kind {
         ModelKind::SelfBalancing => Some(energy::total_energy(p, x[0], x[1], x[2])),
         ModelKind::ConstantSpeed => Some(energy::total_energy(p, p.V / p.h, x[0], x[1])),
@@ -333,7 +100,134 @@ pub struct Samples {
 }
 
 impl Simulation {
-    /// The state at time t (dense output), t ∈ [0, t_final].
+    pub(crate) fn new(
+        problem: SimProblem,
+        model: AnyModel,
+        solution: Solution,
+        ending: Ending,
+        warnings: Vec<String>,
+        energy0: Option<f64>,
+    ) -> Self {
+        Simulation {
+            kind: problem.kind(),
+            params: *problem.params(),
+            solution,
+            ending,
+            warnings,
+            problem,
+            model,
+            energy0,
+        }
+    }
+
+    /// The problem this run solved (with `t_end` of its last part, if continued).
+    pub fn problem(&self) -> &SimProblem {
+        &self.problem
+    }
+
+    /// The history on [t_start − τ, t_start].
+    pub fn history(&self) -> &History {
+        self.problem.initial_history()
+    }
+
+    /// The equations integrated: the effective model of [`ModelKind::effective`] (the
+    /// delayed skater at τ = 0 is the PD skater).
+    pub fn model(&self) -> &AnyModel {
+        &self.model
+    }
+
+    /// The time the run started (0 for runs from a [`SimProblem`]).
+    pub fn t_start(&self) -> f64 {
+        self.solution.t()[0]
+    }
+
+    /// Events located during the run (user events of the problem only), with the index
+    /// of the event among those given to the problem.
+    pub fn events(&self) -> Vec<EventHit> {
+        let builtin = self.builtin_events();
+        self.solution
+            .events()
+            .iter()
+            .filter(|e| e.index >= builtin)
+            .map(|e| EventHit {
+                index: e.index - builtin,
+                ..e.clone()
+            })
+            .collect()
+    }
+
+    /// Number of events the run adds before the user's (fall, singular surface).
+    fn builtin_events(&self) -> usize {
+        let fall = if self.problem.sim_options().stop_at_fall {
+            2
+        } else {
+            0
+        };
+        let pd = matches!(&self.model, AnyModel::Controlled(m) if matches!(m.controller(), Controller::Pd));
+        fall + usize::from(pd)
+    }
+
+    /// x(t) and x′(t) of the run's past at any t ≤ t_final: the dense output on
+    /// [t_start, t_final], the run's own history before (used to continue it, and as a
+    /// [`History::Previous`]).
+    pub(crate) fn past(&self, t: f64, x: &mut [f64], dx: &mut [f64]) {
+        let t0 = self.t_start();
+        if t >= t0 {
+            let tt = t.min(self.t_final());
+            if self.solution.eval(tt, x).is_err() || self.solution.eval_derivative(tt, dx).is_err()
+            {
+                x.iter_mut().for_each(|v| *v = f64::NAN);
+            }
+        } else {
+            let start = Start {
+                t0,
+                x0: self.solution.state(0).unwrap_or(&[]),
+                v: self.params.V,
+            };
+            self.history().eval(&start, t, x, dx);
+        }
+    }
+
+    /// Continue a run that reached its end time to the later time `t_end`: the state at
+    /// t_final starts the next part and, for a delayed model, the run's own dense output on
+    /// [t_final − τ, t_final] is its history (diffsol's resumable solve). The result covers
+    /// [t_start, t_end] with one dense output. A run stopped by an event cannot continue.
+    pub fn continue_to(&self, t_end: f64) -> Result<Simulation, SimError> {
+        if self.ending != Ending::Completed {
+            return Err(SimError::invalid(
+                "continue_to",
+                self.t_final(),
+                "only a run that reached its end time can be continued (this one stopped at an event)",
+            ));
+        }
+        let tf = self.t_final();
+        if !(t_end.is_finite() && t_end > tf) {
+            return Err(SimError::invalid(
+                "t_end",
+                t_end,
+                "a run continues to a finite time after its final time",
+            ));
+        }
+        let mut problem = self.problem.clone();
+        problem = problem.t_end(t_end);
+        let x0 = self.solution.x_final().to_vec();
+        let hist = |t: f64, x: &mut [f64], dx: &mut [f64]| self.past(t, x, dx);
+        let (next, ending, warnings) = integrate(&problem, &self.model, tf, &x0, &hist)?;
+        let mut solution = self.solution.clone();
+        solution.append(&next)?;
+        let mut all = self.warnings.clone();
+        all.extend(warnings.into_iter().filter(|w| !self.warnings.contains(w)));
+        Ok(Simulation::new(
+            problem,
+            self.model.clone(),
+            solution,
+            ending,
+            all,
+            self.energy0,
+        ))
+    }
+
+    /// The state at time t (dense output), t ∈ [t_start, t_final].
     pub fn state(&self, t: f64) -> Result<Vec<f64>, SimError> {
         let mut x = vec![0.0; self.solution.dim()];
         self.solution.eval(t, &mut x)?;
@@ -361,22 +255,21 @@ impl Simulation {
     /// The state and its derivative at t − τ for the outputs of the delayed skater.
     fn lag_at(&self, t: f64) -> Result<(Vec<f64>, Vec<f64>), SimError> {
         let n = self.solution.dim();
-        let tl = t - self.params.tau;
+        let tl = t - self.model.delay();
         let (mut x, mut dx) = (vec![0.0; n], vec![0.0; n]);
-        if tl >= 0.0 {
+        if tl >= self.t_start() {
             self.solution.eval(tl, &mut x)?;
             self.solution.eval_derivative(tl, &mut dx)?;
-        } else if self.history == HistoryKind::Constant {
-            self.solution.eval(0.0, &mut x)?;
+        } else {
+            self.past(tl, &mut x, &mut dx);
         }
-        // straight-line history: σ = φ = 0 (only they enter M_c)
         Ok((x, dx))
     }
 
-    /// `n ≥ 2` uniform samples on [0, t_final] with the thesis's outputs.
+    /// `n ≥ 2` uniform samples on [t_start, t_final] with the thesis's outputs.
     pub fn sample(&self, n: usize) -> Result<Samples, SimError> {
         let n = n.max(2);
-        let tf = self.t_final();
+        let (t0, tf) = (self.t_start(), self.t_final());
         let (iphi, isig) = phi_sigma_idx(self.kind);
         let off = if self.kind == ModelKind::SelfBalancing {
             1
@@ -397,9 +290,9 @@ impl Simulation {
         };
         let mut x = vec![0.0; self.solution.dim()];
         for i in 0..n {
-            let t = tf * i as f64 / (n - 1) as f64;
+            let t = t0 + (tf - t0) * i as f64 / (n - 1) as f64;
             self.solution.eval(t, &mut x)?;
-            let lag = if self.kind.is_delayed() && self.params.tau > 0.0 {
+            let lag = if self.model.delay() > 0.0 {
                 Some(self.lag_at(t)?)
             } else {
                 None
@@ -560,7 +453,7 @@ impl Simulation {
                 }
             }
             Ending::Singular { t } => return Outcome::Singular { t },
-            Ending::Completed => {}
+            Ending::Event { .. } | Ending::Completed => {}
         }
         let tail = &s.phi[n - n / 10..];
         let tail_max = tail.iter().fold(0.0f64, |m, x| m.max(x.abs()));

@@ -1,0 +1,53 @@
+//! The one adapter from [`EquationsOfMotion`] to the solvers of `wobble_ode`: an ODE system
+//! (the right-hand side without a lag) and a neutral DDE system (with the lag x(t − τ),
+//! x′(t − τ)). Every simulation of the crate integrates through it: [`super::SimProblem`],
+//! the amplitude windows, the chunked basin pushes and the orbit check by simulation.
+
+use crate::model::{EquationsOfMotion, Lag};
+use wobble_ode::{NeutralDdeSystem, OdeSystem, RhsError};
+
+/// A model as a `wobble_ode` system. As an [`OdeSystem`] the lag is `None`; as a
+/// [`NeutralDdeSystem`] the solver's x(t − τ), x′(t − τ) are passed as the [`Lag`].
+pub(crate) struct System<'a, M: EquationsOfMotion + ?Sized>(pub(crate) &'a M);
+
+impl<M: EquationsOfMotion + ?Sized> OdeSystem for System<'_, M> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    #[inline]
+    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
+        self.0
+            .rhs(t, x, None, dxdt)
+            .map_err(|e| RhsError::new(e.to_string()))
+    }
+}
+
+impl<M: EquationsOfMotion + ?Sized> NeutralDdeSystem for System<'_, M> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn delay(&self) -> f64 {
+        self.0.delay()
+    }
+    #[inline]
+    fn rhs(
+        &self,
+        t: f64,
+        x: &[f64],
+        x_tau: &[f64],
+        dx_tau: &[f64],
+        dxdt: &mut [f64],
+    ) -> Result<(), RhsError> {
+        self.0
+            .rhs(
+                t,
+                x,
+                Some(Lag {
+                    x: x_tau,
+                    dx: dx_tau,
+                }),
+                dxdt,
+            )
+            .map_err(|e| RhsError::new(e.to_string()))
+    }
+}
