@@ -49,17 +49,17 @@
 //! ## Reference
 //! B. Várszegi, MSc thesis, BME 2013, §3.4, Appendix E (case E.4's limit cycle).
 
-use crate::basin::{method_str, BasinError, Progress};
+use crate::basin::BasinError;
+use crate::executor::Progress;
 use crate::linear::Verdict;
-use crate::model::{AnyModel, EquationsOfMotion, ModelKind};
+use crate::model::{EquationsOfMotion, ModelKind};
 use crate::params::Params;
-use crate::simulate::{DdeAdapter, OdeAdapter};
+use crate::simulate::window::{window, Start};
 use crate::sweep::{self, SweepAxis};
 use crate::Groups;
 use serde::Serialize;
-use std::f64::consts::FRAC_PI_2;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use wobble_ode::{solve_neutral, solve_ode, Direction, Event, Method, Options, Solution};
+use wobble_ode::{Method, Options, Solution};
 
 /// How long to integrate and when an oscillation counts as steady.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -86,7 +86,7 @@ pub struct SettleOptions {
 }
 
 fn ser_method<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(method_str(*m))
+    s.serialize_str(m.name())
 }
 
 impl Default for SettleOptions {
@@ -109,7 +109,7 @@ impl SettleOptions {
     /// Check the settings against the delay τ.
     pub fn check(&self, tau: f64) -> Result<(), BasinError> {
         let bad = |field: &'static str, v: f64, allowed: String| {
-            Err(BasinError::BadOption {
+            Err(BasinError::InvalidOption {
                 field,
                 value: v.to_string(),
                 allowed,
@@ -275,7 +275,7 @@ impl AmplitudeSpec {
     pub fn params_at(&self, i: usize) -> Result<Params, BasinError> {
         let mut p = self.base;
         let v = self.axis.value(i);
-        let bad = |reason: String| BasinError::BadOption {
+        let bad = |reason: String| BasinError::InvalidOption {
             field: "axis",
             value: format!("{} = {v}", self.axis.key),
             allowed: reason,
@@ -377,58 +377,6 @@ impl AmplitudeSweep {
     }
 }
 
-/// Where a window starts from.
-pub(crate) enum Start<'a> {
-    /// The parameters' initial conditions, the straight-line history.
-    Fresh,
-    /// The end of a previous window (state and last τ seconds).
-    Continue(&'a Solution),
-}
-
-/// Integrate one window of `len` seconds from `x0` (fall events terminal).
-pub(crate) fn window(
-    model: &AnyModel,
-    delayed: bool,
-    start: &Start<'_>,
-    x0: &[f64],
-    v: f64,
-    len: f64,
-    opts: &Options,
-) -> Result<Solution, wobble_ode::Error> {
-    let events = [
-        Event::new(|_t, x: &[f64]| x[1] - FRAC_PI_2)
-            .direction(Direction::Rising)
-            .terminal(),
-        Event::new(|_t, x: &[f64]| x[1] + FRAC_PI_2)
-            .direction(Direction::Falling)
-            .terminal(),
-    ];
-    if !delayed {
-        return solve_ode(&OdeAdapter(model), 0.0, x0, len, opts, &events);
-    }
-    let x_start = x0.to_vec();
-    match start {
-        Start::Fresh => {
-            let hist = move |t: f64, x: &mut [f64], dx: &mut [f64]| {
-                // Appendix E: straight-line motion before t = 0 (HistoryKind::StraightLine)
-                x.copy_from_slice(&[0.0, 0.0, x_start[2] + v * t, x_start[3], x_start[4]]);
-                dx.copy_from_slice(&[0.0, 0.0, v, 0.0, 0.0]);
-            };
-            solve_neutral(&DdeAdapter(model), &hist, 0.0, x0, len, opts, &events)
-        }
-        Start::Continue(prev) => {
-            let tf = prev.t_final();
-            let hist = move |t: f64, x: &mut [f64], dx: &mut [f64]| {
-                let s = (tf + t).max(0.0);
-                if prev.eval(s, x).is_err() || prev.eval_derivative(s, dx).is_err() {
-                    x.iter_mut().for_each(|v| *v = f64::NAN);
-                }
-            };
-            solve_neutral(&DdeAdapter(model), &hist, 0.0, x0, len, opts, &events)
-        }
-    }
-}
-
 /// max |φ| of a window on 2000 dense samples and the accepted steps, and the period from
 /// upward zero crossings of φ.
 fn measure(sol: &Solution) -> (f64, f64) {
@@ -479,13 +427,12 @@ fn settle_at(
 ) -> Result<(AmplitudePoint, Option<Carried>), BasinError> {
     let p = spec.params_at(index)?;
     let so = &spec.settle;
-    let delayed = spec.model == ModelKind::DelayedPd && p.tau > 0.0;
-    let model = if delayed {
-        ModelKind::DelayedPd.build(&p)
-    } else {
-        ModelKind::Pd.build(&p)
-    }
-    .map_err(crate::simulate::SimError::from)?;
+    let delayed = spec.model.has_delay_at(&p);
+    let model = spec
+        .model
+        .effective(&p)
+        .build(&p)
+        .map_err(crate::simulate::SimError::from)?;
     let mut opts = Options::new(so.method, so.rtol, so.atol);
     opts.max_stored_steps = 500_000;
     opts.max_steps = 2_000_000;
@@ -618,10 +565,7 @@ pub fn amplitude_sweep(
     };
     let fwd = || run_direction(spec, SweepDirection::Forward, &tick);
     let bwd = || run_direction(spec, SweepDirection::Backward, &tick);
-    #[cfg(feature = "parallel")]
-    let (f, b) = rayon::join(fwd, bwd);
-    #[cfg(not(feature = "parallel"))]
-    let (f, b) = (fwd(), bwd());
+    let (f, b) = crate::executor::join(fwd, bwd);
     let (forward, mut warnings) = f?;
     let (backward, wb) = b?;
     warnings.extend(wb);
@@ -679,12 +623,12 @@ pub fn linear_crossings(
     let axis = SweepAxis::new(key, min, max, samples.max(2))?;
     let at = |v: f64| -> Result<(bool, Option<Verdict>, Option<f64>), BasinError> {
         let mut p = *base;
-        p.set(key, v).map_err(|e| BasinError::BadOption {
+        p.set(key, v).map_err(|e| BasinError::InvalidOption {
             field: "axis",
             value: key.to_string(),
             allowed: e.to_string(),
         })?;
-        p.validate().map_err(|e| BasinError::BadOption {
+        p.validate().map_err(|e| BasinError::InvalidOption {
             field: "axis",
             value: format!("{key} = {v}"),
             allowed: e.to_string(),

@@ -84,7 +84,7 @@ impl Perturbation {
         match s.trim() {
             "sigma" | "initial.sigma" => Ok(Perturbation::Sigma),
             "phi" | "initial.phi" => Ok(Perturbation::Phi),
-            _ => Err(BasinError::BadOption {
+            _ => Err(BasinError::InvalidOption {
                 field: "perturb",
                 value: s.to_string(),
                 allowed: "sigma (initial angular velocity) or phi (initial tilt)".into(),
@@ -134,9 +134,12 @@ impl Perturbation {
 pub enum BasinError {
     /// An option out of range.
     #[error("{field} = {value}: {allowed}")]
-    BadOption {
+    InvalidOption {
+        /// The option.
         field: &'static str,
+        /// Its value, formatted.
         value: String,
+        /// What is allowed.
         allowed: String,
     },
     /// A range or key problem of an axis.
@@ -203,12 +206,9 @@ fn method_name<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error
     s.serialize_str(method_str(*m))
 }
 
-/// `dopri5` or `dop853`.
+/// `dopri5` or `dop853` (the method's [`Method::name`]).
 pub fn method_str(m: Method) -> &'static str {
-    match m {
-        Method::Dop853 => "dop853",
-        Method::Dopri5 => "dopri5",
-    }
+    m.name()
 }
 
 fn history_name<S: serde::Serializer>(h: &HistoryKind, s: S) -> Result<S::Ok, S::Error> {
@@ -245,7 +245,7 @@ impl PushOptions {
     /// Check the settings.
     pub fn check(&self) -> Result<(), BasinError> {
         let bad = |field: &'static str, value: String, allowed: &str| {
-            Err(BasinError::BadOption {
+            Err(BasinError::InvalidOption {
                 field,
                 value,
                 allowed: allowed.to_string(),
@@ -359,8 +359,7 @@ pub fn push(
 
 /// The capture level `capture · φ*` of a point, or `None` when runs go to the horizon.
 fn capture_scale(kind: ModelKind, p: &Params, opts: &PushOptions) -> Option<f64> {
-    let chunked =
-        kind == ModelKind::DelayedPd && p.tau > 0.0 && opts.history == HistoryKind::StraightLine;
+    let chunked = kind.has_delay_at(p) && opts.history == HistoryKind::StraightLine;
     (chunked && opts.capture > 0.0)
         .then(|| opts.capture * equilibrium_tilt(kind, p).unwrap_or(1.0).min(1.0))
 }
@@ -382,7 +381,7 @@ fn push_scaled(
                 max_abs_phi: max_abs_phi_steps(&sim),
             },
             Ending::Fell { t } => PushOutcome::Fell { t },
-            Ending::Singular { t } => PushOutcome::Failed { t },
+            Ending::Singular { t } | Ending::Event { t, .. } => PushOutcome::Failed { t },
         }),
         Err(SimError::Solver(_)) => Ok(PushOutcome::Failed { t: f64::NAN }),
         Err(e) => Err(e.into()),
@@ -392,7 +391,7 @@ fn push_scaled(
 /// The delayed skater in chunks of [`CHUNK`] seconds, each continuing from the last, with
 /// the early stop once the motion stays below `level` for a whole chunk.
 fn push_chunked(q: &Params, opts: &PushOptions, level: f64) -> Result<PushOutcome, BasinError> {
-    use crate::amplitude::{window, Start};
+    use crate::simulate::window::{window, Start};
     let model = ModelKind::DelayedPd
         .build(q)
         .map_err(crate::simulate::SimError::from)?;
@@ -453,11 +452,10 @@ fn push_chunked(q: &Params, opts: &PushOptions, level: f64) -> Result<PushOutcom
 /// restoring torque keeps its sign up to π/2 (sampled at 2000 tilts, then bisected).
 pub fn equilibrium_tilt(kind: ModelKind, p: &Params) -> Option<f64> {
     let model = match kind {
-        ModelKind::DelayedPd if p.tau > 0.0 => ModelKind::DelayedPd.build(p).ok()?,
-        ModelKind::DelayedPd | ModelKind::Pd => ModelKind::Pd.build(p).ok()?,
+        ModelKind::DelayedPd | ModelKind::Pd => kind.effective(p).build(p).ok()?,
         _ => return None,
     };
-    let delayed = kind == ModelKind::DelayedPd && p.tau > 0.0;
+    let delayed = kind.has_delay_at(p);
     let accel = |phi: f64| -> f64 {
         let x = [0.0, phi, 0.0, 0.0, 0.0];
         let z = [0.0; 5];
@@ -742,7 +740,7 @@ impl BasinSpec {
         }
         for a in [&self.x, &self.y] {
             if a.key.starts_with("initial.") || Params::default().get(&a.key).is_none() {
-                return Err(BasinError::BadOption {
+                return Err(BasinError::InvalidOption {
                     field: "axis",
                     value: a.key.clone(),
                     allowed: format!(
@@ -811,9 +809,7 @@ impl BasinMap {
     }
 }
 
-/// Progress callback: `(points done, points in total)`, called after each point from the
-/// thread that finished it.
-pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+pub use crate::executor::Progress;
 
 fn cell_at(spec: &BasinSpec, i: usize, j: usize) -> Result<BasinCell, BasinError> {
     let p = spec.params_at(i, j)?;
@@ -848,7 +844,21 @@ pub fn basin_map(spec: &BasinSpec, progress: Progress<'_>) -> Result<BasinMap, B
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
         c
     };
-    let results: Vec<Result<BasinCell, BasinError>> = run_indexed(n, spec.threads, &work)?;
+    if spec.threads == Some(0) {
+        return Err(BasinError::InvalidOption {
+            field: "threads",
+            value: "0".into(),
+            allowed: "at least 1 thread".into(),
+        });
+    }
+    let results: Vec<Result<BasinCell, BasinError>> =
+        crate::executor::map_indexed(n, spec.threads, &work).map_err(|e| {
+            BasinError::InvalidOption {
+                field: e.field,
+                value: e.value,
+                allowed: e.allowed,
+            }
+        })?;
     let mut cells = Vec::with_capacity(n);
     for r in results {
         cells.push(r?);
@@ -859,46 +869,6 @@ pub fn basin_map(spec: &BasinSpec, progress: Progress<'_>) -> Result<BasinMap, B
         cells,
         warnings,
     })
-}
-
-/// `f(0..n)` in order, in parallel when the feature is on (on a pool of `threads` if
-/// given). Results are placed by index, so the order of completion does not matter.
-fn run_indexed<T: Send>(
-    n: usize,
-    threads: Option<usize>,
-    f: &(dyn Fn(usize) -> T + Sync),
-) -> Result<Vec<T>, BasinError> {
-    if threads == Some(0) {
-        return Err(BasinError::BadOption {
-            field: "threads",
-            value: "0".into(),
-            allowed: "at least 1 thread".into(),
-        });
-    }
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        let go = || (0..n).into_par_iter().with_max_len(1).map(f).collect();
-        match threads {
-            None => Ok(go()),
-            Some(t) => {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(t)
-                    .build()
-                    .map_err(|e| BasinError::BadOption {
-                        field: "threads",
-                        value: t.to_string(),
-                        allowed: format!("cannot start the thread pool: {e}"),
-                    })?;
-                Ok(pool.install(go))
-            }
-        }
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        let _ = threads;
-        Ok((0..n).map(f).collect())
-    }
 }
 
 fn map_warnings(spec: &BasinSpec, cells: &[BasinCell]) -> Vec<String> {

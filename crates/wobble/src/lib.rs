@@ -18,6 +18,7 @@ pub mod basin;
 pub mod cases;
 pub mod energy;
 pub mod error;
+pub mod executor;
 pub mod groups;
 pub mod linear;
 pub mod mechanics;
@@ -29,6 +30,59 @@ pub mod simulate;
 pub mod sweep;
 
 pub use error::{ModelError, ParamError};
+pub use executor::ExecError;
 pub use groups::Groups;
 pub use model::{AnyModel, EquationsOfMotion, ModelKind};
 pub use params::{Params, SpringLaw};
+
+/// Any error of the library: each module's error, with its typed source kept.
+///
+/// Every module returns its own error type (so a caller of one analysis matches only
+/// what it can get); `?` turns any of them into this one. Options out of range have one
+/// shape in every module: `InvalidOption { field, value, allowed }`.
+///
+/// ```
+/// fn run() -> Result<(), wobble::Error> {
+///     let p = wobble::cases::get("E.1")?.params; // a ParamError
+///     let opts = wobble::simulate::SimOptions { t_end: -1.0, ..Default::default() };
+///     wobble::simulate::simulate(wobble::ModelKind::DelayedPd, &p, &opts, Default::default())?; // a SimError
+///     Ok(())
+/// }
+/// let e = run().unwrap_err();
+/// assert!(matches!(e, wobble::Error::Sim(_)));
+/// assert_eq!(e.to_string(), "t_end = -1: the end time must be a finite number > 0 s");
+/// ```
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// Parameters, parameter files, overrides, case and model names.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// A right-hand side that cannot be evaluated.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// Simulation.
+    #[error(transparent)]
+    Sim(#[from] simulate::SimError),
+    /// Linear stability.
+    #[error(transparent)]
+    Stability(#[from] linear::StabilityError),
+    /// Stability sweeps.
+    #[error(transparent)]
+    Sweep(#[from] sweep::SweepError),
+    /// Equilibria, domains, continuation, Bendixson.
+    #[error(transparent)]
+    Nonlinear(#[from] nonlinear::NonlinearError),
+    /// Periodic orbits.
+    #[error(transparent)]
+    Orbit(#[from] orbits::OrbitError),
+    /// Basin maps and amplitude sweeps.
+    #[error(transparent)]
+    Basin(#[from] basin::BasinError),
+    /// The parallel executor.
+    #[error(transparent)]
+    Exec(#[from] ExecError),
+}
+
+/// `Result` with the library's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

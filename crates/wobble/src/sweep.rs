@@ -67,10 +67,6 @@ pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// Default memory limit for the result array: 2 GiB (≈ 89 million points).
 pub const DEFAULT_MAX_BYTES: usize = 2 << 30;
 
-/// Roots whose real part is within this (relative) distance of the imaginary axis are on
-/// it (the same tolerance as [`crate::linear::stability`]).
-const AXIS_TOL: f64 = 1e-10;
-
 /// What went wrong in a sweep.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SweepError {
@@ -404,9 +400,7 @@ impl SweepGrid {
     }
 }
 
-/// Progress callback: `(points done, points in total)`, called after every row from
-/// whichever thread finished it.
-pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+pub use crate::executor::Progress;
 
 /// Run a sweep. See the [module documentation](self) for the method.
 pub fn sweep(spec: &SweepSpec, progress: Progress<'_>) -> Result<SweepGrid, SweepError> {
@@ -459,20 +453,7 @@ pub fn sweep(spec: &SweepSpec, progress: Progress<'_>) -> Result<SweepGrid, Swee
         progress(d, n);
     };
 
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        cells
-            .par_chunks_mut(nx)
-            .enumerate()
-            .for_each(|(j, row)| do_row(j, row));
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        for (j, row) in cells.chunks_mut(nx).enumerate() {
-            do_row(j, row);
-        }
-    }
+    crate::executor::for_each_chunk(&mut cells, nx, do_row);
 
     if let Some((_, e)) = error.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e);
@@ -522,25 +503,14 @@ pub fn evaluate(
     p: &Params,
     warm: Option<Complex64>,
 ) -> Result<(Cell, Option<Complex64>), StabilityError> {
-    if model == ModelKind::DelayedPd && p.tau > 0.0 {
+    if model.has_delay_at(p) {
         delayed(p, warm)
     } else {
-        let kind = if model == ModelKind::DelayedPd {
-            ModelKind::Pd
-        } else {
-            model
-        };
-        Ok((polynomial(kind, p)?, None))
+        Ok((polynomial(model.effective(p), p)?, None))
     }
 }
 
-fn on_axis(z: Complex64) -> bool {
-    z.re.abs() <= AXIS_TOL * (1.0 + z.norm())
-}
-
-fn is_real(z: Complex64) -> bool {
-    z.im.abs() <= AXIS_TOL * (1.0 + z.norm())
-}
+use crate::linear::{is_real, on_axis};
 
 /// The models without delay: roots of det(λI − J).
 fn polynomial(model: ModelKind, p: &Params) -> Result<Cell, StabilityError> {
@@ -559,26 +529,9 @@ fn polynomial(model: ModelKind, p: &Params) -> Result<Cell, StabilityError> {
     };
     let coeffs = linear::characteristic_polynomial(&j);
     let roots = Poly::new(coeffs)?.roots()?;
-    let mut abscissa = f64::NEG_INFINITY;
-    let (mut unstable, mut real_unstable, mut axis) = (0u32, false, false);
-    for z in &roots {
-        abscissa = abscissa.max(z.re);
-        if on_axis(*z) {
-            axis = true;
-        } else if z.re > 0.0 {
-            unstable += 1;
-            real_unstable |= is_real(*z);
-        }
-    }
-    let verdict = if real_unstable {
-        Verdict::StaticallyUnstable
-    } else if unstable > 0 {
-        Verdict::DynamicallyUnstable
-    } else if axis {
-        Verdict::MarginallyStable
-    } else {
-        Verdict::AsymptoticallyStable
-    };
+    let abscissa = roots.iter().fold(f64::NEG_INFINITY, |a, z| a.max(z.re));
+    let unstable = linear::unstable_roots(&roots).count() as u32;
+    let verdict = linear::classify(&roots);
     Ok(Cell {
         verdict: Some(verdict),
         abscissa,
@@ -791,17 +744,7 @@ where
         }
         progress(done.fetch_add(nx, Ordering::Relaxed) + nx, n);
     };
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        out.par_chunks_mut(nx)
-            .enumerate()
-            .for_each(|(j, row)| do_row(j, row));
-    }
-    #[cfg(not(feature = "parallel"))]
-    for (j, row) in out.chunks_mut(nx).enumerate() {
-        do_row(j, row);
-    }
+    crate::executor::for_each_chunk(&mut out, nx, do_row);
     out
 }
 

@@ -337,7 +337,7 @@ fn bad_input_is_refused_with_clear_errors() {
         },
     ] {
         let e = safe_push(DPD, &p, &o).unwrap_err();
-        assert!(matches!(e, BasinError::BadOption { .. }), "{e}");
+        assert!(matches!(e, BasinError::InvalidOption { .. }), "{e}");
     }
     assert!(Perturbation::parse("psi").is_err());
     // an invalid grid point is named before any simulation

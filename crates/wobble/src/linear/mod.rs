@@ -134,21 +134,38 @@ pub struct Stability {
 }
 
 /// Roots whose real part is within this (relative) distance of the axis are on it.
-const AXIS_TOL: f64 = 1e-10;
+pub(crate) const AXIS_TOL: f64 = 1e-10;
 
-fn on_axis(z: Complex64) -> bool {
+/// Whether a root lies on the imaginary axis (within [`AXIS_TOL`] relative).
+pub(crate) fn on_axis(z: Complex64) -> bool {
     z.re.abs() <= AXIS_TOL * (1.0 + z.norm())
 }
 
-fn classify(roots: &[Complex64]) -> Verdict {
-    let unstable: Vec<_> = roots
-        .iter()
-        .filter(|z| z.re > 0.0 && !on_axis(**z))
-        .collect();
-    if unstable
-        .iter()
-        .any(|z| z.im.abs() <= AXIS_TOL * (1.0 + z.norm()))
-    {
+/// Whether a root is real (within [`AXIS_TOL`] relative).
+pub(crate) fn is_real(z: Complex64) -> bool {
+    z.im.abs() <= AXIS_TOL * (1.0 + z.norm())
+}
+
+/// The roots with Re λ > 0 off the imaginary axis.
+pub(crate) fn unstable_roots(roots: &[Complex64]) -> impl Iterator<Item = &Complex64> {
+    roots.iter().filter(|z| z.re > 0.0 && !on_axis(**z))
+}
+
+/// The verdict of a set of characteristic roots (the crate's one root classifier): a real
+/// root right of the axis makes the motion statically unstable, a complex pair there
+/// dynamically unstable (§1.2); roots on the axis (within [`AXIS_TOL`]) and none right
+/// of it, marginally stable; all left, asymptotically stable.
+///
+/// ```
+/// use num_complex::Complex64 as C;
+/// use wobble::linear::{classify, Verdict};
+/// assert_eq!(classify(&[C::new(-1.0, 2.0), C::new(-1.0, -2.0)]), Verdict::AsymptoticallyStable);
+/// assert_eq!(classify(&[C::new(0.5, 2.0), C::new(0.5, -2.0)]), Verdict::DynamicallyUnstable);
+/// assert_eq!(classify(&[C::new(0.3, 0.0), C::new(-2.0, 0.0)]), Verdict::StaticallyUnstable);
+/// ```
+pub fn classify(roots: &[Complex64]) -> Verdict {
+    let unstable: Vec<_> = unstable_roots(roots).collect();
+    if unstable.iter().any(|z| is_real(**z)) {
         Verdict::StaticallyUnstable
     } else if !unstable.is_empty() {
         Verdict::DynamicallyUnstable

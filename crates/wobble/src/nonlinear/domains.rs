@@ -362,8 +362,8 @@ fn grid(field: &str, lo: f64, hi: f64, n: usize) -> Result<Vec<f64>, NonlinearEr
 /// `n_g × n_v` grid, for any θ_h (e.g. 4 as in Fig 2.7, or the Table 2.1 value 4.23728).
 ///
 /// # Method
-/// [`zeta_structure`] at each node; rows are computed in parallel with rayon when the
-/// `parallel` feature is on. Each node is a pure function of its coordinates, so the result
+/// [`zeta_structure`] at each node; rows are computed by [`crate::executor::map`] (in
+/// parallel when the `parallel` feature is on). Each node is a pure function of its coordinates, so the result
 /// is identical whatever the number of threads.
 pub fn domain_map(
     zeta_g: (f64, f64),
@@ -391,13 +391,7 @@ pub fn domain_map(
             })
             .collect()
     };
-    #[cfg(feature = "parallel")]
-    let rows: Vec<Vec<Structure>> = {
-        use rayon::prelude::*;
-        vs.par_iter().map(|&zv| row(zv)).collect()
-    };
-    #[cfg(not(feature = "parallel"))]
-    let rows: Vec<Vec<Structure>> = vs.iter().map(|&zv| row(zv)).collect();
+    let rows: Vec<Vec<Structure>> = crate::executor::map(vs.len(), &|j| row(vs[j]));
     Ok(DomainMap {
         theta_h,
         spring,

@@ -1,0 +1,78 @@
+//! Why an orbit computation could not start or finish.
+
+use crate::error::{ModelError, ParamError};
+use crate::linear::StabilityError;
+use crate::simulate::SimError;
+
+/// Why an orbit computation could not start or finish.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OrbitError {
+    /// A setting out of range.
+    #[error("{field} = {value}: {allowed}")]
+    InvalidOption {
+        /// The option.
+        field: &'static str,
+        /// Its value, formatted.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+    /// A parameter name that cannot be continued.
+    #[error("cannot continue in `{name}`; allowed: {allowed}")]
+    UnknownParameter { name: String, allowed: &'static str },
+    /// The parameters at a continuation value are not valid.
+    #[error("{param} = {value}: {source}")]
+    Param {
+        param: &'static str,
+        value: f64,
+        source: ParamError,
+    },
+    /// The parameters given are not valid.
+    #[error(transparent)]
+    Params(#[from] ParamError),
+    /// The model cannot be built.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The linear analysis failed.
+    #[error(transparent)]
+    Stability(#[from] StabilityError),
+    /// No Hopf point in the requested range.
+    #[error("no Hopf point for {param} in [{from}, {to}]: {detail}")]
+    NoHopf {
+        param: &'static str,
+        from: f64,
+        to: f64,
+        detail: String,
+    },
+    /// Newton's method did not converge for a single orbit.
+    #[error(
+        "the orbit did not converge: {detail} after {iterations} Newton iterations \
+             (collocation residual {residual:e})"
+    )]
+    NoConvergence {
+        detail: String,
+        iterations: usize,
+        residual: f64,
+    },
+    /// The initial guess or simulation gives no oscillation to start from.
+    #[error("no periodic orbit to start from: {0}")]
+    NoOscillation(String),
+    /// The multipliers could not be computed.
+    #[error("Floquet multipliers failed: {0}")]
+    Floquet(String),
+    /// Simulation (the check of an orbit, or a start from a simulation) failed.
+    #[error("simulation: {0}")]
+    Simulation(#[from] SimError),
+}
+
+pub(super) fn invalid(
+    field: &'static str,
+    value: impl std::fmt::Display,
+    allowed: impl Into<String>,
+) -> OrbitError {
+    OrbitError::InvalidOption {
+        field,
+        value: value.to_string(),
+        allowed: allowed.into(),
+    }
+}

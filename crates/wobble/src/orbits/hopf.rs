@@ -1,0 +1,254 @@
+//! Hopf points: where the rightmost characteristic pair of (3.4.8) crosses the axis.
+
+use super::error::{invalid, OrbitError};
+use super::options::*;
+use super::orbit::field_of;
+use crate::linear::{delayed_quasi_polynomial, StabilityError};
+use crate::params::Params;
+use num_complex::Complex64;
+use serde::Serialize;
+use std::f64::consts::PI;
+use wobble_spectrum::{rightmost_root, QuasiPolynomial};
+
+/// A Hopf point: the rightmost characteristic pair ±iω crosses the axis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HopfPoint {
+    /// The parameter.
+    pub param: ContinuationParam,
+    /// Its value at the crossing.
+    pub value: f64,
+    /// ω [rad/s] of the crossing pair.
+    pub omega: f64,
+    /// 2π/ω [s]: the period the orbits tend to.
+    pub period: f64,
+    /// d Re λ / d(parameter): the equilibrium is unstable on the side of its sign.
+    pub crossing_speed: f64,
+    /// d̃ = α_V θ_a d there.
+    pub d_tilde: f64,
+}
+
+/// Hopf points in a parameter range and the sub-ranges where the neutral difference
+/// operator is unstable (|d̃| ≥ 1), where no orbit (or equilibrium) can be stable.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HopfScan {
+    /// The parameter scanned.
+    pub param: ContinuationParam,
+    /// Hopf points, in scan order.
+    pub points: Vec<HopfPoint>,
+    /// Ranges with |d̃| ≥ 1 inside the scan (flagged, skipped).
+    pub neutral_unstable: Vec<(f64, f64)>,
+    /// (value, rightmost root) at each scan point (`None` where skipped).
+    #[serde(skip)]
+    pub samples: Vec<(f64, Option<Complex64>)>,
+}
+
+pub(super) fn d_tilde_of(p: &Params) -> f64 {
+    let g = crate::groups::Groups::new(p);
+    g.d_tilde.unwrap_or(f64::NAN)
+}
+
+pub(super) fn newton_root(q: &QuasiPolynomial, mut z: Complex64) -> Option<Complex64> {
+    for _ in 0..60 {
+        let (v, dv) = q.eval_with_derivative(z);
+        if dv.norm() == 0.0 || !v.re.is_finite() {
+            return None;
+        }
+        let dz = v / dv;
+        z -= dz;
+        if dz.norm() <= 1e-14 * (1.0 + z.norm()) {
+            return Some(z);
+        }
+    }
+    (q.eval(z).norm() <= 1e-9 * q.scale(z)).then_some(z)
+}
+
+/// Where |d̃| ≥ 1 inside [lo, hi] (d̃ is linear in D and in V, independent of P).
+pub(super) fn neutral_ranges(
+    base: &Params,
+    param: ContinuationParam,
+    lo: f64,
+    hi: f64,
+) -> Vec<(f64, f64)> {
+    let at = |v: f64| {
+        let mut p = *base;
+        match param {
+            ContinuationParam::P => p.P = v,
+            ContinuationParam::D => p.D = v,
+            ContinuationParam::V => p.V = v,
+        }
+        d_tilde_of(&p)
+    };
+    if param == ContinuationParam::P {
+        return if at(lo).abs() >= 1.0 {
+            vec![(lo, hi)]
+        } else {
+            vec![]
+        };
+    }
+    // d̃ = k v: |d̃| ≥ 1 ⇔ |v| ≥ 1/|k|
+    let k = at(1.0);
+    if !(k.is_finite()) || k == 0.0 {
+        return vec![];
+    }
+    let c = 1.0 / k.abs();
+    let mut out = Vec::new();
+    if hi >= c {
+        out.push((lo.max(c), hi));
+    }
+    if lo <= -c {
+        out.push((lo, hi.min(-c)));
+    }
+    out.retain(|(a, b)| a <= b);
+    out
+}
+
+/// Locate the Hopf points for `param` in [from, to] with `scan` samples (≥ 3).
+pub fn hopf_points(
+    base: &Params,
+    param: ContinuationParam,
+    from: f64,
+    to: f64,
+    scan: usize,
+) -> Result<HopfScan, OrbitError> {
+    if !(from.is_finite() && to.is_finite() && from != to) {
+        return Err(invalid(
+            "from/to",
+            format!("{from}..{to}"),
+            "two different finite values",
+        ));
+    }
+    if !(3..=10_000).contains(&scan) {
+        return Err(invalid("scan", scan, "3..=10000 samples"));
+    }
+    field_of(&param.at(base, from)?)?;
+    let (lo, hi) = (from.min(to), from.max(to));
+    let neutral = neutral_ranges(base, param, lo, hi);
+    let in_neutral = |v: f64| neutral.iter().any(|(a, b)| v >= *a && v <= *b);
+    let quasi = |v: f64| -> Result<QuasiPolynomial, OrbitError> {
+        Ok(delayed_quasi_polynomial(&param.at(base, v)?)?)
+    };
+    let mut samples = Vec::with_capacity(scan);
+    let mut warm = None;
+    for i in 0..scan {
+        let v = from + (to - from) * i as f64 / (scan - 1) as f64;
+        if in_neutral(v) {
+            samples.push((v, None));
+            continue;
+        }
+        let r = rightmost_root(&quasi(v)?, warm).map_err(StabilityError::Spectrum)?;
+        let z = r.root.map(|r| r.value);
+        warm = z;
+        samples.push((v, z));
+    }
+    let mut points = Vec::new();
+    // consecutive samples with a root (a sample exactly on a crossing may have none),
+    // never across a range with |d̃| ≥ 1
+    let usable: Vec<(f64, Complex64)> = samples
+        .iter()
+        .filter_map(|(v, z)| z.map(|z| (*v, z)))
+        .collect();
+    for w in usable.windows(2) {
+        let ((va, za), (vb, zb)) = (w[0], w[1]);
+        if neutral
+            .iter()
+            .any(|(a, b)| *b >= va.min(vb) && *a <= va.max(vb))
+        {
+            continue;
+        }
+        let complex = za.im.abs() > 1e-8 && zb.im.abs() > 1e-8;
+        // zero counts as positive, so a crossing on a sample lies in exactly one window
+        let pos = |x: f64| x >= 0.0;
+        let near0 = |z: Complex64| z.re.abs() <= 1e-12 * (1.0 + z.norm());
+        if !(complex && (pos(za.re) != pos(zb.re) || near0(za) || near0(zb))) {
+            continue;
+        }
+        // track the crossing root inside the window and bracket Re λ = 0: secant steps
+        // kept 5 % inside the bracket, so the bracket shrinks every step
+        let track = |v: f64, z0: Complex64| -> Result<Option<Complex64>, OrbitError> {
+            Ok(newton_root(&quasi(v)?, z0))
+        };
+        let (Some(fa), Some(fb)) = (track(va, za)?, track(vb, zb)?) else {
+            continue;
+        };
+        let (mut a, mut b, mut ga, mut gb) = (va, vb, fa.re, fb.re);
+        let (mut za_t, mut zb_t) = (fa, fb);
+        // a crossing on a sample: take the sample itself
+        let on_sample = if near0(fa) {
+            Some(va)
+        } else if near0(fb) {
+            Some(vb)
+        } else {
+            None
+        };
+        if on_sample.is_none() && pos(ga) == pos(gb) {
+            continue;
+        }
+        if let Some(v) = on_sample {
+            (a, b) = (v, v);
+            let z = if v == va { fa } else { fb };
+            (ga, gb, za_t, zb_t) = (z.re, z.re, z, z);
+        }
+        for _ in 0..200 {
+            let wdt = b - a;
+            if wdt.abs() <= 1e-13 * (1.0 + a.abs()) {
+                break;
+            }
+            let sec = (a * gb - b * ga) / (gb - ga);
+            let (lo_c, hi_c) = (a + 0.05 * wdt, b - 0.05 * wdt);
+            let inside = sec.is_finite() && sec >= lo_c.min(hi_c) && sec <= lo_c.max(hi_c);
+            let c = if inside { sec } else { 0.5 * (a + b) };
+            let warm = if (c - a).abs() < (c - b).abs() {
+                za_t
+            } else {
+                zb_t
+            };
+            let Some(z) = track(c, warm)? else { break };
+            if z.re == 0.0 {
+                a = c;
+                b = c;
+                ga = 0.0;
+                gb = 0.0;
+                za_t = z;
+                zb_t = z;
+                break;
+            }
+            if pos(z.re) == pos(ga) {
+                a = c;
+                ga = z.re;
+                za_t = z;
+            } else {
+                b = c;
+                gb = z.re;
+                zb_t = z;
+            }
+        }
+        let zc = if ga.abs() < gb.abs() { za_t } else { zb_t };
+        let v = if ga.abs() < gb.abs() { a } else { b };
+        let Some(z) = track(v, zc)? else { continue };
+        let h = 1e-6 * v.abs().max(1e-3);
+        let (Some(zp), Some(zm)) = (track(v + h, z)?, track(v - h, z)?) else {
+            continue;
+        };
+        let omega = z.im.abs();
+        let dup = points
+            .last()
+            .is_some_and(|h: &HopfPoint| (h.value - v).abs() <= 1e-9 * (1.0 + v.abs()));
+        if dup {
+            continue;
+        }
+        points.push(HopfPoint {
+            param,
+            value: v,
+            omega,
+            period: 2.0 * PI / omega,
+            crossing_speed: (zp.re - zm.re) / (2.0 * h),
+            d_tilde: d_tilde_of(&param.at(base, v)?),
+        });
+    }
+    Ok(HopfScan {
+        param,
+        points,
+        neutral_unstable: neutral,
+        samples,
+    })
+}

@@ -1,0 +1,223 @@
+//! The settings of orbits and continuation, and the parameter a branch is continued in.
+
+use super::error::{invalid, OrbitError};
+use crate::params::Params;
+use serde::Serialize;
+
+/// The parameter an orbit branch is continued in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+pub enum ContinuationParam {
+    /// Proportional gain P [N m].
+    P,
+    /// Derivative gain D [N m s].
+    D,
+    /// Longitudinal speed V [m/s].
+    V,
+}
+
+impl ContinuationParam {
+    /// The parameter key (as in `--set`).
+    pub fn key(self) -> &'static str {
+        match self {
+            ContinuationParam::P => "P",
+            ContinuationParam::D => "D",
+            ContinuationParam::V => "V",
+        }
+    }
+    /// Its unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            ContinuationParam::P => "N m",
+            ContinuationParam::D => "N m s",
+            ContinuationParam::V => "m/s",
+        }
+    }
+    /// Parse `P`, `D` or `V`.
+    pub fn parse(name: &str) -> Result<Self, OrbitError> {
+        match name {
+            "P" => Ok(ContinuationParam::P),
+            "D" => Ok(ContinuationParam::D),
+            "V" => Ok(ContinuationParam::V),
+            _ => Err(OrbitError::UnknownParameter {
+                name: name.to_string(),
+                allowed: "P, D, V",
+            }),
+        }
+    }
+    /// The value in `p`.
+    pub fn get(self, p: &Params) -> f64 {
+        match self {
+            ContinuationParam::P => p.P,
+            ContinuationParam::D => p.D,
+            ContinuationParam::V => p.V,
+        }
+    }
+    /// `base` with this parameter set to `value`, validated.
+    pub fn at(self, base: &Params, value: f64) -> Result<Params, OrbitError> {
+        let mut p = *base;
+        match self {
+            ContinuationParam::P => p.P = value,
+            ContinuationParam::D => p.D = value,
+            ContinuationParam::V => p.V = value,
+        }
+        p.validate().map_err(|source| OrbitError::Param {
+            param: self.key(),
+            value,
+            source,
+        })?;
+        Ok(p)
+    }
+}
+
+impl std::fmt::Display for ContinuationParam {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+/// Discretisation and Newton settings.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OrbitOptions {
+    /// Fourier collocation nodes N per period (odd, 15..=1025). Default 65.
+    pub nodes: usize,
+    /// Intervals L of the monodromy collocation (4..=400). Default 40.
+    pub floquet_intervals: usize,
+    /// Polynomial degree m of the monodromy collocation (2..=8). Default 5.
+    pub floquet_degree: usize,
+    /// Newton step tolerance (relative), in [1e-14, 1e-4]. Default 1e-10.
+    pub newton_tol: f64,
+    /// Newton iteration limit (1..=100). Default 20.
+    pub max_newton: usize,
+}
+
+impl Default for OrbitOptions {
+    fn default() -> Self {
+        OrbitOptions {
+            nodes: 65,
+            floquet_intervals: 40,
+            floquet_degree: 5,
+            newton_tol: 1e-10,
+            max_newton: 20,
+        }
+    }
+}
+
+impl OrbitOptions {
+    /// Check every setting.
+    pub fn validate(&self) -> Result<(), OrbitError> {
+        if !(15..=1025).contains(&self.nodes) || self.nodes.is_multiple_of(2) {
+            return Err(invalid(
+                "nodes",
+                self.nodes,
+                "an odd number of nodes in 15..=1025",
+            ));
+        }
+        if !(4..=400).contains(&self.floquet_intervals) {
+            return Err(invalid(
+                "floquet_intervals",
+                self.floquet_intervals,
+                "4..=400",
+            ));
+        }
+        if !(2..=8).contains(&self.floquet_degree) {
+            return Err(invalid("floquet_degree", self.floquet_degree, "2..=8"));
+        }
+        if !(self.newton_tol >= 1e-14 && self.newton_tol <= 1e-4) {
+            return Err(invalid(
+                "newton_tol",
+                self.newton_tol,
+                "a tolerance in [1e-14, 1e-4]",
+            ));
+        }
+        if !(1..=100).contains(&self.max_newton) {
+            return Err(invalid("max_newton", self.max_newton, "1..=100"));
+        }
+        Ok(())
+    }
+}
+
+/// Settings of a continuation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContinuationOptions {
+    /// Discretisation.
+    pub orbit: OrbitOptions,
+    /// Samples of the Hopf scan over [from, to] (3..=10000). Default 41.
+    pub scan: usize,
+    /// First step (in the continuation norm: rms φ [rad], T/T_H, Δparam/|param_H|).
+    /// Default 0.01.
+    pub initial_step: f64,
+    /// Largest step. Default 0.05.
+    pub max_step: f64,
+    /// Smallest step before giving up. Default 1e-5.
+    pub min_step: f64,
+    /// Limit on the number of orbits per branch (1..=100000). Default 200.
+    pub max_points: usize,
+    /// Stop when T exceeds this multiple of the Hopf period (> 1). Default 20.
+    pub max_period_factor: f64,
+    /// Compute Floquet multipliers at every point. Default true.
+    pub multipliers: bool,
+    /// Stop when the trivial multiplier is further than this from 1 (the monodromy mesh
+    /// no longer resolves the orbit), in (0, 1). Default 1e-4.
+    pub max_trivial_error: f64,
+    /// Stop when the Fourier tail of an orbit (see [`Orbit::tail`]) exceeds this, in
+    /// (0, 1). Default 1e-8.
+    pub max_tail: f64,
+}
+
+impl Default for ContinuationOptions {
+    fn default() -> Self {
+        ContinuationOptions {
+            orbit: OrbitOptions::default(),
+            scan: 41,
+            initial_step: 0.01,
+            max_step: 0.05,
+            min_step: 1e-5,
+            max_points: 200,
+            max_period_factor: 20.0,
+            multipliers: true,
+            max_trivial_error: 1e-4,
+            max_tail: 1e-8,
+        }
+    }
+}
+
+impl ContinuationOptions {
+    /// Check every setting.
+    pub fn validate(&self) -> Result<(), OrbitError> {
+        self.orbit.validate()?;
+        if !(3..=10_000).contains(&self.scan) {
+            return Err(invalid("scan", self.scan, "3..=10000 samples"));
+        }
+        let ok = |x: f64| x.is_finite() && x > 0.0;
+        if !(ok(self.min_step) && ok(self.initial_step) && ok(self.max_step))
+            || self.min_step > self.initial_step
+            || self.initial_step > self.max_step
+            || self.max_step > 1.0
+        {
+            return Err(invalid(
+                "step",
+                format!("{}/{}/{}", self.min_step, self.initial_step, self.max_step),
+                "0 < min_step ≤ initial_step ≤ max_step ≤ 1",
+            ));
+        }
+        if !(1..=100_000).contains(&self.max_points) {
+            return Err(invalid("max_points", self.max_points, "1..=100000"));
+        }
+        for (field, v) in [
+            ("max_trivial_error", self.max_trivial_error),
+            ("max_tail", self.max_tail),
+        ] {
+            if !(v > 0.0 && v < 1.0) {
+                return Err(invalid(field, v, "a tolerance in (0, 1)"));
+            }
+        }
+        if !(self.max_period_factor.is_finite() && self.max_period_factor > 1.0) {
+            return Err(invalid(
+                "max_period_factor",
+                self.max_period_factor,
+                "a factor > 1",
+            ));
+        }
+        Ok(())
+    }
+}
