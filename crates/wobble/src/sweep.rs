@@ -51,7 +51,7 @@
 //! B. Várszegi, MSc thesis, BME 2013, §2.1.5, §3.3.2, §3.4.2.
 
 use crate::error::ParamError;
-use crate::linear::{self, critical, jacobian, StabilityError, Verdict};
+use crate::linear::{self, critical, StabilityError, Verdict};
 use crate::model::ModelKind;
 use crate::params::Params;
 use num_complex::Complex64;
@@ -514,18 +514,10 @@ use crate::linear::{is_real, on_axis};
 
 /// The models without delay: roots of det(λI − J).
 fn polynomial(model: ModelKind, p: &Params) -> Result<Cell, StabilityError> {
-    let j = match model {
-        ModelKind::SelfBalancing => jacobian::jacobian_self_balancing(p),
-        ModelKind::ConstantSpeed | ModelKind::Rigid => jacobian::jacobian_constant_speed(p),
-        ModelKind::Pd | ModelKind::DelayedPd => {
-            if p.s_t <= 0.0 {
-                return Err(StabilityError::NeedsSpring { s_t: p.s_t });
-            }
-            match jacobian::jacobian_pd(p) {
-                Some(j) => j,
-                None => return Ok(Cell::UNDECIDED),
-            }
-        }
+    let j = match linear::ode_jacobian(model, p) {
+        Ok(j) => j,
+        Err(StabilityError::SingularPd { .. }) => return Ok(Cell::UNDECIDED),
+        Err(e) => return Err(e),
     };
     let coeffs = linear::characteristic_polynomial(&j);
     let roots = Poly::new(coeffs)?.roots()?;

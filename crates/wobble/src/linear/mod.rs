@@ -255,14 +255,10 @@ pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityErr
     })
 }
 
-/// Characteristic polynomial (ascending), its roots (rightmost first) and Hurwitz
-/// determinants.
-type PolynomialAnalysis = (Vec<f64>, Vec<Complex64>, Vec<f64>);
-
-/// The [`PolynomialAnalysis`] of the models without delay (the delayed skater at τ = 0 is
-/// the PD one).
-fn ode_roots(model: ModelKind, p: &Params) -> Result<PolynomialAnalysis, StabilityError> {
-    let j = match model {
+/// The Jacobian at straight-line motion of a model without delay (the delayed skater's
+/// is the PD one: at τ = 0 (3.4.3) is (3.3.5)).
+pub(crate) fn ode_jacobian(model: ModelKind, p: &Params) -> Result<Matrix, StabilityError> {
+    Ok(match model {
         ModelKind::SelfBalancing => jacobian::jacobian_self_balancing(p),
         ModelKind::ConstantSpeed | ModelKind::Rigid => jacobian::jacobian_constant_speed(p),
         ModelKind::Pd | ModelKind::DelayedPd => {
@@ -273,7 +269,17 @@ fn ode_roots(model: ModelKind, p: &Params) -> Result<PolynomialAnalysis, Stabili
                 d_tilde: Groups::new(p).d_tilde.unwrap_or(f64::NAN),
             })?
         }
-    };
+    })
+}
+
+/// Characteristic polynomial (ascending), its roots (rightmost first) and Hurwitz
+/// determinants.
+type PolynomialAnalysis = (Vec<f64>, Vec<Complex64>, Vec<f64>);
+
+/// The [`PolynomialAnalysis`] of the models without delay (the delayed skater at τ = 0 is
+/// the PD one).
+fn ode_roots(model: ModelKind, p: &Params) -> Result<PolynomialAnalysis, StabilityError> {
+    let j = ode_jacobian(model, p)?;
     let coeffs = characteristic_polynomial(&j);
     let poly = Poly::new(coeffs.clone())?;
     let mut roots = poly.roots()?;
