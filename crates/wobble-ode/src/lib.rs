@@ -154,6 +154,8 @@
 //! differential equation solver based on a continuous Runge–Kutta method with defect
 //! control*, Numer. Algorithms 16 (1997) 349–364; HNW I, §II.17.
 
+#![warn(missing_docs)]
+
 mod dde;
 mod error;
 mod event;

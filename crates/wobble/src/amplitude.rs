@@ -64,15 +64,15 @@ use wobble_ode::{Method, Options, Solution};
 /// How long to integrate and when an oscillation counts as steady.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SettleOptions {
-    /// Length of one measuring window [s] (default 10; at least τ).
+    /// Length of one measuring window \[s\] (default 10; at least τ).
     pub window: f64,
-    /// Shortest integration per value before a verdict [s] (default 40).
+    /// Shortest integration per value before a verdict \[s\] (default 40).
     pub min_time: f64,
-    /// Longest integration per value [s] (default 300).
+    /// Longest integration per value \[s\] (default 300).
     pub max_time: f64,
     /// Two windows agree when their amplitudes differ by less than this fraction (0.01).
     pub rel_change: f64,
-    /// An amplitude below this is "decayed to 0" [rad] (default 1e-4).
+    /// An amplitude below this is "decayed to 0" \[rad\] (default 1e-4).
     pub decay_level: f64,
     /// Added to σ [rad/s] at the start of a run whose carried motion has decayed (1e-3).
     pub kick: f64,
@@ -162,13 +162,27 @@ pub enum Steady {
     /// Back to straight-line motion: amplitude below the decay level.
     Decayed,
     /// A steady oscillation (limit cycle) of amplitude max |φ| = `amplitude`.
-    Oscillating { amplitude: f64 },
+    Oscillating {
+        /// max |φ| \[rad\].
+        amplitude: f64,
+    },
     /// Neither by the end: the last window's amplitude and its ratio to the window before.
-    Transient { amplitude: f64, ratio: f64 },
+    Transient {
+        /// max |φ| \[rad\].
+        amplitude: f64,
+        /// Its ratio to the amplitude of the window before.
+        ratio: f64,
+    },
     /// |φ| = π/2 at time `t` of this run.
-    Fell { t: f64 },
+    Fell {
+        /// The time of this run \[s\].
+        t: f64,
+    },
     /// The integrator gave up at time `t` (message in the warnings).
-    Failed { t: f64 },
+    Failed {
+        /// The time of this run \[s\].
+        t: f64,
+    },
 }
 
 impl Steady {
@@ -225,9 +239,9 @@ pub struct AmplitudePoint {
     /// The previous window's amplitude (NaN if there was none).
     pub previous: f64,
     /// Period of the oscillation from the upward zero crossings of φ in the last window
-    /// [s] (NaN when fewer than two).
+    /// \[s\] (NaN when fewer than two).
     pub period: f64,
-    /// Time integrated at this value [s].
+    /// Time integrated at this value \[s\].
     pub time: f64,
     /// Whether the run started from the previous run's state (false: fresh start).
     pub continued: bool,
@@ -317,7 +331,10 @@ pub enum CrossingKind {
     /// A real root crosses (λ = 0): the saddle-node line p̃ = 1 (3.4.11).
     SaddleNode,
     /// A complex pair crosses at ±iω [rad/s] (ω NaN when not known, τ = 0).
-    Hopf { omega: f64 },
+    Hopf {
+        /// ω [rad/s].
+        omega: f64,
+    },
     /// |d̃| crosses 1: the neutral chain of roots crosses.
     Neutral,
 }

@@ -74,7 +74,7 @@ pub enum Perturbation {
     /// The initial angular velocity σ(0) = φ̇(0) [rad/s], with φ(0) = 0.
     #[default]
     Sigma,
-    /// The initial tilt φ(0) [rad], with σ(0) = 0.
+    /// The initial tilt φ(0) \[rad\], with σ(0) = 0.
     Phi,
 }
 
@@ -152,16 +152,23 @@ pub enum BasinError {
         *points * 12
     )]
     TooLarge {
+        /// Points along x.
         nx: usize,
+        /// Points along y.
         ny: usize,
+        /// Points in all.
         points: u128,
+        /// The largest number of points allowed.
         limit: usize,
     },
     /// The model has no skater control to push against.
     #[error(
         "model `{model}`: safe pushes and amplitudes need a controlled model (pd or delayed-pd)"
     )]
-    Model { model: String },
+    Model {
+        /// The model named.
+        model: String,
+    },
     /// A simulation could not be set up (not a solver failure during the run).
     #[error(transparent)]
     Sim(#[from] SimError),
@@ -172,7 +179,7 @@ pub enum BasinError {
 pub struct PushOptions {
     /// σ(0) or φ(0).
     pub perturbation: Perturbation,
-    /// A push is survived if there is no fall within this time [s] (default 20).
+    /// A push is survived if there is no fall within this time \[s\] (default 20).
     pub horizon: f64,
     /// The largest push tried (the cap S); `None`: [`Perturbation::default_cap`].
     pub max_push: Option<f64>,
@@ -199,7 +206,7 @@ pub struct PushOptions {
     pub capture: f64,
 }
 
-/// Chunk length of a run with early capture [s].
+/// Chunk length of a run with early capture \[s\].
 pub const CHUNK: f64 = 2.0;
 
 fn method_name<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
@@ -319,14 +326,20 @@ impl PushOptions {
 pub enum PushOutcome {
     /// No fall within the horizon.
     Survived {
-        /// max |φ| over the run [rad].
+        /// max |φ| over the run \[rad\].
         max_abs_phi: f64,
     },
     /// |φ| reached π/2 at time `t`.
-    Fell { t: f64 },
+    Fell {
+        /// The time \[s\].
+        t: f64,
+    },
     /// The integrator gave up (e.g. step-size underflow) or the PD skater's implicit
     /// equation became singular; counted as a fall, and counted in [`SafePush::failures`].
-    Failed { t: f64 },
+    Failed {
+        /// The time \[s\].
+        t: f64,
+    },
 }
 
 impl PushOutcome {
@@ -538,7 +551,7 @@ pub struct SafePush {
     pub safe: f64,
     /// The smallest push that fell (the upper end of the bracket); NaN when none fell.
     pub fall: f64,
-    /// The fall time of the push `fall` [s]; NaN when none fell.
+    /// The fall time of the push `fall` \[s\]; NaN when none fell.
     pub fall_time: f64,
     /// A push above the first fall that was survived (non-monotone survival), if any.
     pub survivor_above: Option<f64>,

@@ -8,45 +8,76 @@ use thiserror::Error;
 pub enum ParamError {
     /// A number that must be finite is NaN or infinite.
     #[error("{field} = {value}: must be a finite number")]
-    NotFinite { field: String, value: f64 },
+    NotFinite {
+        /// The field or argument.
+        field: String,
+        /// Its value.
+        value: f64,
+    },
     /// A number outside its allowed range.
     #[error("{field} = {value}: {allowed}")]
     OutOfRange {
+        /// The field or argument.
         field: String,
+        /// Its value.
         value: f64,
+        /// What is allowed.
         allowed: String,
     },
     /// A key that is not a parameter.
     #[error("unknown key `{key}`{}{}", at_line(*line), suggestion_text(suggestion))]
     UnknownKey {
+        /// The key.
         key: String,
+        /// The nearest valid key, if one is close.
         suggestion: Option<String>,
+        /// Line in the file, if known.
         line: Option<usize>,
     },
     /// A value of the wrong type (e.g. a string where a number is needed).
     #[error("{field}: expected {expected}, found {found}{}", at_line(*line))]
     WrongType {
+        /// The field or argument.
         field: String,
+        /// The type expected.
         expected: String,
+        /// The type found.
         found: String,
+        /// Line in the file, if known.
         line: Option<usize>,
     },
     /// A TOML syntax error.
     #[error("TOML syntax error at line {line}, column {column}: {message}")]
     Syntax {
+        /// Line in the file, if known.
         line: usize,
+        /// Column in the line.
         column: usize,
+        /// What the parser says.
         message: String,
     },
     /// A `--set` argument that is not `KEY=VALUE`.
     #[error("--set {arg}: expected KEY=VALUE, e.g. --set V=3.5")]
-    BadOverride { arg: String },
+    BadOverride {
+        /// The argument as given.
+        arg: String,
+    },
     /// A case name that is not a built-in preset.
     #[error("unknown case `{name}`; the built-in cases are: {valid}")]
-    UnknownCase { name: String, valid: String },
+    UnknownCase {
+        /// The name as given.
+        name: String,
+        /// The valid names.
+        valid: String,
+    },
     /// A model name that is not known.
     #[error("unknown model `{name}`; the models are: {valid}")]
-    UnknownModel { name: String, valid: String },
+    UnknownModel {
+        /// The name as given.
+        name: String,
+        /// The valid names.
+        valid: String,
+    },
 }
 
 fn at_line(line: Option<usize>) -> String {
@@ -73,21 +104,38 @@ pub enum ModelError {
          (1 + d̃·cos φ/(1 + m_c²) must not vanish; d̃ = {d_tilde})"
     )]
     SingularPd {
+        /// φ \[rad\].
         phi: f64,
+        /// σ [rad/s].
         sigma: f64,
+        /// B of the mass matrix there.
         b: f64,
+        /// d̃ = α_V θ_a d (3.4.14).
         d_tilde: f64,
     },
     /// The self-balancing model's mass matrix B(φ) of (2.1.37b) vanishes.
     #[error("the self-balancing model is singular at φ = {phi}: B(φ) of (2.1.37b) = {b:e}")]
-    SingularSelfBalancing { phi: f64, b: f64 },
+    SingularSelfBalancing {
+        /// φ \[rad\].
+        phi: f64,
+        /// B of the mass matrix there.
+        b: f64,
+    },
     /// A delayed model was evaluated without the state at t − τ.
     #[error("the delayed model needs the state and its derivative at t − τ")]
     MissingLag,
     /// A model that needs a positive spring stiffness got another.
     #[error("s_t = {s_t}: the controlled models need s_t > 0 (m_c = M_c/s_t, eq. 3.1.14)")]
-    NeedsSpring { s_t: f64 },
+    NeedsSpring {
+        /// The spring stiffness s_t [N m/rad].
+        s_t: f64,
+    },
     /// A state or control value that is not finite.
     #[error("{what} is not finite at t = {t}")]
-    NotFinite { what: String, t: f64 },
+    NotFinite {
+        /// The quantity.
+        what: String,
+        /// The time \[s\].
+        t: f64,
+    },
 }

@@ -29,7 +29,7 @@ pub struct Groups {
     pub zeta_V: Option<f64>,
     /// p = P/s_t (3.3.3); `None` when s_t = 0.
     pub p: Option<f64>,
-    /// d = D/s_t [s] (3.3.3); `None` when s_t = 0.
+    /// d = D/s_t \[s\] (3.3.3); `None` when s_t = 0.
     pub d: Option<f64>,
     /// p̃ = p (α_st² + α_V² θ_h)/α_g² (3.4.14).
     pub p_tilde: Option<f64>,

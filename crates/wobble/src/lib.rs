@@ -6,12 +6,42 @@
 //! Data flows one way: [`params`] → [`model`] → analysis → results. Nothing in this crate
 //! reads files or prints; the `wobble` binary does.
 //!
-//! - [`params`]: the thesis's symbols, their sources (TOML, overrides) and validation;
-//! - [`groups`]: the dimensionless groups (2.1.35), (2.2.25), (3.3.3), (3.4.14);
-//! - [`cases`]: every parameter table of the thesis as a preset;
-//! - [`model`]: the equations of motion of every model behind [`model::EquationsOfMotion`];
-//! - [`mechanics`]: a first-principles Appell–Gibbs derivation that checks the closed forms;
-//! - [`energy`]: total energy (A.0.1) and the conserved quantity (2.2.18).
+//! | stage | module | entry points |
+//! |---|---|---|
+//! | parameters | [`params`] | [`Params`] (Table 2.1 defaults, TOML, `set`, `validate`) |
+//! | | [`groups`] | [`Groups`]: the dimensionless groups (2.1.35), (2.2.25), (3.3.3), (3.4.14) |
+//! | | [`cases`] | every parameter table of the thesis as a preset, [`cases::get`] |
+//! | models | [`model`] | [`ModelKind`], [`EquationsOfMotion`], [`ModelKind::effective`] |
+//! | | [`mechanics`] | a first-principles Appell–Gibbs derivation that checks the closed forms |
+//! | | [`energy`] | total energy (A.0.1) and the conserved quantity (2.2.18) |
+//! | linear analysis | [`linear`] | [`linear::stability`]: verdict, rightmost roots, critical values |
+//! | | [`sweep`] | [`sweep::sweep`]: two-parameter stability charts |
+//! | simulation | [`simulate`] | [`simulate::simulate`] (thesis cases), [`simulate::SimProblem`] (any history, events, continuation) |
+//! | nonlinear analysis | [`nonlinear`] | equilibria, domains of Table 2.2, continuation, Bendixson |
+//! | | [`orbits`] | periodic orbits, Floquet multipliers, Hopf points, orbit branches |
+//! | | [`basin`] | safe-push maps, [`basin::safe_push`], [`basin::basin_map`] |
+//! | | [`amplitude`] | forward/backward sweeps of the wobble amplitude |
+//! | running many points | [`executor`] | one deterministic parallel map and progress type for every survey |
+//! | errors | [`error`], [`Error`] | each module's error, and one type over all of them |
+//!
+//! ```
+//! use wobble::linear::{stability, Verdict};
+//! use wobble::simulate::{simulate, HistoryKind, SimOptions};
+//! use wobble::{cases, ModelKind};
+//!
+//! let e1 = cases::get("E.1")?;
+//! // the linear verdict of the delayed skater's straight-line motion (3.4.8) …
+//! assert_eq!(stability(ModelKind::DelayedPd, &e1.params)?.verdict, Verdict::AsymptoticallyStable);
+//! // … and the nonlinear run from the thesis's initial push agree: it decays
+//! let sim = simulate(e1.model, &e1.params, &SimOptions::default(), HistoryKind::StraightLine)?;
+//! assert_eq!(sim.outcome().describe(), "decays");
+//! # Ok::<(), wobble::Error>(())
+//! ```
+//!
+//! Examples to start from: `crates/wobble/examples/` (`custom_history`, `rightmost_roots`,
+//! `sweep`, `basin`, `orbit`; `cargo run -p wobble --example NAME`).
+
+#![warn(missing_docs)]
 
 pub mod amplitude;
 pub mod basin;

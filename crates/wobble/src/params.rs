@@ -78,13 +78,13 @@ pub struct Initial {
     pub rho: Option<f64>,
     /// σ(0) = φ̇(0), angular velocity of the skater [rad/s].
     pub sigma: f64,
-    /// φ(0), tilt of the skater [rad].
+    /// φ(0), tilt of the skater \[rad\].
     pub phi: f64,
-    /// X(0), position of S [m].
+    /// X(0), position of S \[m\].
     pub X: f64,
-    /// Y(0), position of S [m].
+    /// Y(0), position of S \[m\].
     pub Y: f64,
-    /// ψ(0), heading of the board [rad].
+    /// ψ(0), heading of the board \[rad\].
     pub psi: f64,
 }
 
@@ -108,17 +108,17 @@ impl Default for Initial {
 /// (2 m/s, 50 N m, 20 N m s); the initial conditions σ(0) = 0.1 rad/s, the rest zero.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Params {
-    /// Half height of the skater: distance of the mass point C from S [m].
+    /// Half height of the skater: distance of the mass point C from S \[m\].
     pub h: f64,
-    /// Mass of the skater [kg].
+    /// Mass of the skater \[kg\].
     pub m: f64,
     /// Gravitational acceleration [m/s²].
     pub g: f64,
-    /// Half length of the board [m].
+    /// Half length of the board \[m\].
     pub l: f64,
-    /// Kingpin angle κ of the trucks [degrees].
+    /// Kingpin angle κ of the trucks \[degrees\].
     pub kappa_deg: f64,
-    /// Eccentricity of the skater: S lies `a` ahead of the board's centre [m].
+    /// Eccentricity of the skater: S lies `a` ahead of the board's centre \[m\].
     pub a: f64,
     /// Torsional stiffness of the suspension [N m/rad].
     pub s_t: f64,
@@ -128,7 +128,7 @@ pub struct Params {
     pub P: f64,
     /// Derivative gain of the skater [N m s/rad] (3.3.1).
     pub D: f64,
-    /// Reflex delay of the skater [s] (3.4.1).
+    /// Reflex delay of the skater \[s\] (3.4.1).
     pub tau: f64,
     /// Spring law.
     pub spring: SpringLaw,

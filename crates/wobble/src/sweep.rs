@@ -72,24 +72,46 @@ pub const DEFAULT_MAX_BYTES: usize = 2 << 30;
 pub enum SweepError {
     /// A range specification that is not `KEY:MIN:MAX:POINTS`.
     #[error("range `{spec}`: expected KEY:MIN:MAX:POINTS, e.g. P:0:800:1000 ({why})")]
-    BadRange { spec: String, why: String },
+    BadRange {
+        /// The range as given.
+        spec: String,
+        /// Why it is refused.
+        why: String,
+    },
     /// A key that is not a numeric parameter.
     #[error("unknown parameter `{key}`; the parameters that can be swept are: {valid}")]
-    UnknownKey { key: String, valid: String },
+    UnknownKey {
+        /// The key.
+        key: String,
+        /// The valid names.
+        valid: String,
+    },
     /// min ≥ max, or a bound that is not finite.
     #[error("range of {key}: min = {min}, max = {max}: {why}")]
     BadBounds {
+        /// The key.
         key: String,
+        /// The lower bound.
         min: f64,
+        /// The upper bound.
         max: f64,
+        /// Why it is refused.
         why: String,
     },
     /// Zero points along an axis.
     #[error("range of {key}: {points} points; need at least 1")]
-    NoPoints { key: String, points: usize },
+    NoPoints {
+        /// The key.
+        key: String,
+        /// Points in all.
+        points: usize,
+    },
     /// Both axes name the same parameter.
     #[error("both axes sweep `{key}`; choose two different parameters")]
-    SameKey { key: String },
+    SameKey {
+        /// The key.
+        key: String,
+    },
     /// The result array would not fit the memory limit.
     #[error(
         "a {nx} × {ny} grid ({points} points) needs {} for its results, more than the limit of {}; \
@@ -97,21 +119,33 @@ pub enum SweepError {
         human_bytes(*bytes), human_bytes(*limit as u128)
     )]
     TooLarge {
+        /// Points along x.
         nx: usize,
+        /// Points along y.
         ny: usize,
+        /// Points in all.
         points: u128,
+        /// Bytes the results would need.
         bytes: u128,
+        /// The memory limit \[bytes\].
         limit: usize,
     },
     /// The parameters at a grid point are invalid.
     #[error("grid point (i = {i}, j = {j}) at {x_key} = {x}, {y_key} = {y}: {reason}")]
     InvalidPoint {
+        /// Index along x.
         i: usize,
+        /// Index along y.
         j: usize,
+        /// The x parameter.
         x_key: String,
+        /// Its value.
         x: f64,
+        /// The y parameter.
         y_key: String,
+        /// Its value.
         y: f64,
+        /// Why the point is invalid.
         reason: String,
     },
 }

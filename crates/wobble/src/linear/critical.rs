@@ -26,7 +26,7 @@ fn absent(why: impl Into<String>) -> Critical {
 }
 
 /// Critical spring stiffness of the self-balancing boards at speed `v` (2.1.47a):
-/// s_t,c = m g h − m V² (h/l) tan κ [N m]. Straight motion needs s_t > s_t,c (with a V > 0).
+/// s_t,c = m g h − m V² (h/l) tan κ \[N m\]. Straight motion needs s_t > s_t,c (with a V > 0).
 pub fn s_t_c_at(p: &Params, v: f64) -> f64 {
     p.m * p.g * p.h - p.m * v * v * p.h / p.l * p.tan_kappa()
 }
@@ -55,7 +55,7 @@ pub fn v_c(p: &Params) -> Critical {
 
 /// Critical proportional gain of the PD skater (3.3.14) — the saddle-node line of the
 /// delayed skater too, P_SN = s_t p_SN (3.4.11):
-/// P_c = m g h / (1 + (h/l)(m V²/s_t) tan κ) [N m]. Absent when s_t = 0.
+/// P_c = m g h / (1 + (h/l)(m V²/s_t) tan κ) \[N m\]. Absent when s_t = 0.
 pub fn P_c(p: &Params) -> Critical {
     if p.s_t <= 0.0 {
         return absent("P_c needs s_t > 0 (the controlled models divide by s_t, eq. 3.1.14)");
@@ -214,7 +214,7 @@ pub fn omega_squared(p_tilde: f64, d_tilde: f64, r: f64) -> OmegaSquared {
 pub struct DelayCrossing {
     /// ω [rad/s].
     pub omega: f64,
-    /// The smallest τ ≥ 0 [s] with a root at iω; further crossings at τ + 2πk/ω.
+    /// The smallest τ ≥ 0 \[s\] with a root at iω; further crossings at τ + 2πk/ω.
     pub tau: f64,
 }
 

@@ -95,7 +95,7 @@ pub struct DelayedLinearisation {
     pub t0: Matrix,
     /// T₁ of (3.4.6).
     pub t1: Matrix,
-    /// τ [s].
+    /// τ \[s\].
     pub tau: f64,
 }
 

@@ -65,10 +65,16 @@ impl Verdict {
 pub enum StabilityError {
     /// The PD skater's implicit equation is singular at the origin: 1 + α_V θ_a d = 0.
     #[error("the PD model is singular at straight-line motion: 1 + α_V θ_a d = 0 (d̃ = {d_tilde})")]
-    SingularPd { d_tilde: f64 },
+    SingularPd {
+        /// d̃ = α_V θ_a d (3.4.14).
+        d_tilde: f64,
+    },
     /// The controlled models need a spring.
     #[error("s_t = {s_t}: the controlled models need s_t > 0")]
-    NeedsSpring { s_t: f64 },
+    NeedsSpring {
+        /// The spring stiffness s_t [N m/rad].
+        s_t: f64,
+    },
     /// The root finder failed.
     #[error("characteristic roots: {0}")]
     Spectrum(#[from] SpectrumError),
@@ -79,13 +85,21 @@ pub enum StabilityError {
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Characteristic {
     /// det(λI − J) = Σ cₖ λᵏ (coefficients ascending).
-    Polynomial { coefficients: Vec<f64> },
+    Polynomial {
+        /// Coefficients, ascending.
+        coefficients: Vec<f64>,
+    },
     /// (3.4.8): D(λ) = (1 + c e^{−λτ})λ² + b e^{−λτ}λ + k e^{−λτ} − g.
     QuasiPolynomial {
+        /// c = d̃ of (3.4.8).
         c: f64,
+        /// The value of B.
         b: f64,
+        /// k of (3.4.8).
         k: f64,
+        /// g of (3.4.8).
         g: f64,
+        /// τ \[s\].
         tau: f64,
     },
 }
@@ -153,7 +167,7 @@ pub(crate) fn unstable_roots(roots: &[Complex64]) -> impl Iterator<Item = &Compl
 
 /// The verdict of a set of characteristic roots (the crate's one root classifier): a real
 /// root right of the axis makes the motion statically unstable, a complex pair there
-/// dynamically unstable (§1.2); roots on the axis (within [`AXIS_TOL`]) and none right
+/// dynamically unstable (§1.2); roots on the axis (within 1e-10 relative) and none right
 /// of it, marginally stable; all left, asymptotically stable.
 ///
 /// ```
@@ -232,6 +246,18 @@ pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, Stability
 }
 
 /// The linear stability of straight-line motion of `model` at `p` (validated).
+///
+/// ```
+/// use wobble::linear::{stability, Verdict};
+/// use wobble::{cases, ModelKind};
+/// // case E.1: the delayed skater at P = 50 N m is stable, at P = 60 N m (E.4) it wobbles
+/// let e1 = stability(ModelKind::DelayedPd, &cases::get("E.1")?.params)?;
+/// assert_eq!(e1.verdict, Verdict::AsymptoticallyStable);
+/// assert!(e1.rightmost_roots[0].re < 0.0);
+/// let e4 = stability(ModelKind::DelayedPd, &cases::get("E.4")?.params)?;
+/// assert_eq!(e4.verdict, Verdict::DynamicallyUnstable);
+/// # Ok::<(), wobble::Error>(())
+/// ```
 pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityError> {
     let critical = critical_values(model, p);
     if model == ModelKind::DelayedPd {

@@ -17,11 +17,17 @@ pub trait Scalar:
     fn cst(v: f64) -> Self;
     /// The real (innermost value) part, for pivoting.
     fn re(self) -> f64;
+    /// sin x.
     fn sin(self) -> Self;
+    /// cos x.
     fn cos(self) -> Self;
+    /// sinh x.
     fn sinh(self) -> Self;
+    /// cosh x.
     fn cosh(self) -> Self;
+    /// √x.
     fn sqrt(self) -> Self;
+    /// arsinh x.
     fn asinh(self) -> Self;
 }
 

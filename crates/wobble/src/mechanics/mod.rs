@@ -200,7 +200,7 @@ pub struct AppellGibbs {
 }
 
 /// Evaluate the Appell–Gibbs pieces at coordinates `q` and pseudo-velocities `pi`, with a
-/// control torque `m_c_torque` [N m] acting between skater and board (controlled board only).
+/// control torque `m_c_torque` \[N m\] acting between skater and board (controlled board only).
 pub fn appell_gibbs(
     var: Variant,
     params: &Params,
@@ -303,7 +303,7 @@ pub fn constant_speed_rhs(params: &Params, x: &[f64]) -> [f64; 5] {
 }
 
 /// The controlled board's Appell–Gibbs equation for σ at coordinates (X, Y, ψ, φ, β),
-/// pseudo-velocities (σ, ν) and control torque M_c [N m]. Returns
+/// pseudo-velocities (σ, ν) and control torque M_c \[N m\]. Returns
 /// (σ̇, Π_ν, |∂a_C/∂ν̇|): the ν equation reads 0·ν̇ = Π_ν, so Π_ν = M_c − s_t S(β) must
 /// vanish (3.1.11), and ∂a_C/∂ν̇ = 0 because the board is massless.
 pub fn controlled_sigma_dot(
@@ -328,12 +328,20 @@ pub enum Control {
     Pd,
     /// M_c = P φ(t−τ) + D φ̇(t−τ), with (σ, φ, σ̇) at t − τ.
     DelayedPd {
+        /// σ(t − τ) [rad/s].
         sigma_lag: f64,
+        /// φ(t − τ) \[rad\].
         phi_lag: f64,
+        /// σ̇(t − τ) [rad/s²].
         sigma_dot_lag: f64,
     },
     /// A given M_c and Ṁ_c at this instant.
-    Prescribed { m_c: f64, m_c_dot: f64 },
+    Prescribed {
+        /// M_c \[N m\].
+        m_c: f64,
+        /// Ṁ_c [N m/s].
+        m_c_dot: f64,
+    },
 }
 
 /// First-principles right-hand side of the controlled board (σ, φ, X, Y, ψ).
@@ -395,7 +403,7 @@ pub fn controlled_rhs(params: &Params, control: Control, x: &[f64]) -> [f64; 5] 
     [sd, ag.qdot[3], ag.qdot[0], ag.qdot[1], ag.qdot[2]]
 }
 
-/// Kinetic energy ½ m |v_C|² [J] of the self-balancing board at state (ρ̃, σ, φ, X, Y, ψ),
+/// Kinetic energy ½ m |v_C|² \[J\] of the self-balancing board at state (ρ̃, σ, φ, X, Y, ψ),
 /// from the first-principles velocity.
 pub fn self_balancing_kinetic_energy(params: &Params, x: &[f64]) -> f64 {
     let q = [x[3], x[4], x[5], x[2]];

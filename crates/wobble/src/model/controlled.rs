@@ -76,7 +76,7 @@ impl EquationsOfMotion for ConstantSpeed {
     }
 }
 
-/// A prescribed control torque: t ↦ (M_c(t) [N m], Ṁ_c(t) [N m/s]).
+/// A prescribed control torque: t ↦ (M_c(t) \[N m\], Ṁ_c(t) [N m/s]).
 pub type TorqueFn = Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync>;
 
 /// How the skater produces the control torque M_c between himself and the board.

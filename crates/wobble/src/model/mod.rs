@@ -132,9 +132,9 @@ pub struct Lag<'a> {
 /// Quantities the thesis plots besides the state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outputs {
-    /// Board tilt β [rad] (3.1.16); equal to φ in the self-balancing models.
+    /// Board tilt β \[rad\] (3.1.16); equal to φ in the self-balancing models.
     pub beta: f64,
-    /// Control torque M_c [N m] (3.1.9); for the self-balancing models the spring torque
+    /// Control torque M_c \[N m\] (3.1.9); for the self-balancing models the spring torque
     /// s_t S(φ) that a rigid connection transmits (3.2.2).
     pub m_c: f64,
 }
@@ -147,7 +147,7 @@ pub trait EquationsOfMotion {
     fn dim(&self) -> usize {
         self.kind().state_names().len()
     }
-    /// Delay τ [s]; 0 for models without delay.
+    /// Delay τ \[s\]; 0 for models without delay.
     fn delay(&self) -> f64 {
         0.0
     }

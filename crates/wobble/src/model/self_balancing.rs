@@ -6,7 +6,7 @@ use crate::params::Params;
 
 /// The totally self-balancing board (2.1.38): a mass point on two massless rods, a torsion
 /// spring, two nonholonomic truck constraints, and no control. State (ρ̃, σ, φ, X, Y, ψ)
-/// with ρ̃ = ρ/h [1/s], X, Y [m].
+/// with ρ̃ = ρ/h [1/s], X, Y \[m\].
 ///
 /// The functions of (2.1.37) are used with the errata: (2.1.37a) has
 /// `3θ_h(1 − θ_h sin²φ)` (the print has `sin φ`) and (2.1.37d) is

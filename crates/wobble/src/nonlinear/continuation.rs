@@ -65,7 +65,7 @@ impl ContinuationParameter {
     }
 }
 
-/// Settings of the continuation. Steps are in the scaled coordinates (φ [rad], μ ∈ [0, 1]).
+/// Settings of the continuation. Steps are in the scaled coordinates (φ \[rad\], μ ∈ [0, 1]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ContinuationSettings {
     /// Initial step Δs.
@@ -161,7 +161,7 @@ pub enum BranchKind {
 pub struct BranchPoint {
     /// Parameter value λ.
     pub lambda: f64,
-    /// Equilibrium tilt φ* [rad].
+    /// Equilibrium tilt φ* \[rad\].
     pub phi: f64,
     /// Type from the Jacobian.
     #[serde(rename = "type")]

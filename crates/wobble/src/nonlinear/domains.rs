@@ -304,7 +304,7 @@ pub struct DomainMap {
     pub zeta_g: Vec<f64>,
     /// ζ_V at the grid rows (ascending, end points included).
     pub zeta_v: Vec<f64>,
-    /// Row-major: `cells[j * zeta_g.len() + i]` is at (zeta_g[i], zeta_v[j]).
+    /// Row-major: `cells[j * zeta_g.len() + i]` is at (`zeta_g[i]`, `zeta_v[j]`).
     pub cells: Vec<Structure>,
 }
 

@@ -87,7 +87,7 @@ impl Stability {
 /// One equilibrium of the constant-speed model (2.2.9): σ = 0, φ = `phi`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ConstantSpeedEquilibrium {
-    /// Tilt φ* [rad], in [−π/2, π/2].
+    /// Tilt φ* \[rad\], in [−π/2, π/2].
     pub phi: f64,
     /// 1, or 2 for a tangency (two equilibria merged, (2.2.29)); 3 for the origin exactly at
     /// a pitchfork.
@@ -123,7 +123,7 @@ impl ConstantSpeedEquilibrium {
 /// One equilibrium of the totally self-balancing model (2.1.38a–c): σ = 0, ρ̃ = α_V, φ.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SelfBalancingEquilibrium {
-    /// Tilt φ* [rad].
+    /// Tilt φ* \[rad\].
     pub phi: f64,
     /// ρ̃ = α_V = V/h [1/s] (2.1.39).
     pub rho_tilde: f64,
@@ -269,6 +269,16 @@ pub(crate) fn constant_speed_at(
 }
 
 /// Every equilibrium of the constant-speed model (2.2.9) in φ ∈ [−π/2, π/2], ascending in φ.
+///
+/// ```
+/// use wobble::nonlinear::constant_speed_equilibria;
+/// use wobble::Params;
+/// let eq = constant_speed_equilibria(&Params::default())?;
+/// // straight-line motion φ* = 0 is always one of them, and they come in ±φ* pairs
+/// assert!(eq.iter().any(|e| e.phi == 0.0));
+/// assert!(eq.iter().all(|e| eq.iter().any(|f| (f.phi + e.phi).abs() < 1e-12)));
+/// # Ok::<(), wobble::nonlinear::NonlinearError>(())
+/// ```
 ///
 /// # Method
 /// σ* = 0 (2.2.22); φ* are the zeros of (2.2.23) for the parameters' θ_h and spring law

@@ -14,7 +14,7 @@
 //! | [`equilibria`] | every equilibrium in φ ∈ [−π/2, π/2], Jacobian, eigenvalues, type | (2.2.22)–(2.2.23), (2.2.19); (2.1.48)–(2.1.51), (2.1.41) |
 //! | [`domains`] | the (ζ_g, ζ_V) plane: boundaries, classifier I–V, domain maps | (2.2.24)–(2.2.31), Fig 2.7, Table 2.2 |
 //! | [`continuation`] | bifurcation diagrams φ* against V, s_t, ζ_V; folds, pitchforks | (2.1.47), (2.2.28), (2.2.29) |
-//! | [`bendixson`] | the Bendixson function | (2.2.32)–(2.2.33) |
+//! | [`bendixson()`] | the Bendixson function | (2.2.32)–(2.2.33) |
 //! | [`portrait`] | data for phase portraits: separatrix seeds, c₂ levels, f and g | Figs 2.6, 2.8, B.1, B.2; (2.2.18), (2.2.26)–(2.2.27) |
 //!
 //! Nothing here panics on user input: invalid parameters give a [`NonlinearError`] naming

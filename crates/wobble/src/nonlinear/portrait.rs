@@ -66,7 +66,7 @@ pub struct C2Grid {
     pub phi: Vec<f64>,
     /// σ at the rows.
     pub sigma: Vec<f64>,
-    /// Row-major: `values[j * phi.len() + i]` = c₂(sigma[j], phi[i]).
+    /// Row-major: `values[j * phi.len() + i]` = c₂(`sigma[j]`, `phi[i]`).
     pub values: Vec<f64>,
     /// c₂ at each saddle: the levels of the separatrices.
     pub saddle_levels: Vec<f64>,

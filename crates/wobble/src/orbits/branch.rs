@@ -90,11 +90,11 @@ pub struct BranchPoint {
 }
 
 impl BranchPoint {
-    /// max |φ| [rad].
+    /// max |φ| \[rad\].
     pub fn amplitude(&self) -> f64 {
         self.orbit.amplitude
     }
-    /// Period [s].
+    /// Period \[s\].
     pub fn period(&self) -> f64 {
         self.orbit.period
     }
@@ -109,28 +109,65 @@ impl BranchPoint {
 #[serde(tag = "reason", rename_all = "kebab-case")]
 pub enum Stop {
     /// The branch left the requested range.
-    LeftRange { value: f64 },
+    LeftRange {
+        /// The parameter value where the branch ended.
+        value: f64,
+    },
     /// The point limit was reached.
-    MaxPoints { value: f64 },
+    MaxPoints {
+        /// The parameter value where the branch ended.
+        value: f64,
+    },
     /// The period grew past the limit (a homoclinic/heteroclinic approach).
-    PeriodBlowUp { value: f64, period: f64 },
+    PeriodBlowUp {
+        /// The parameter value where the branch ended.
+        value: f64,
+        /// The period T \[s\].
+        period: f64,
+    },
     /// max |φ| reached π/2: the orbit passes through a fall.
-    Fall { value: f64, amplitude: f64 },
+    Fall {
+        /// The parameter value where the branch ended.
+        value: f64,
+        /// max |φ| \[rad\].
+        amplitude: f64,
+    },
     /// Newton failed even at the smallest step.
     NewtonFailed {
+        /// The parameter value where the branch ended.
         value: f64,
+        /// The last step size tried.
         step: f64,
+        /// What went wrong.
         detail: String,
     },
     /// The multipliers could not be computed.
-    MultipliersFailed { value: f64, detail: String },
+    MultipliersFailed {
+        /// The parameter value where the branch ended.
+        value: f64,
+        /// What went wrong.
+        detail: String,
+    },
     /// |d̃| ≥ 1 reached: the neutral difference operator is unstable beyond.
-    NeutralUnstable { value: f64, d_tilde: f64 },
+    NeutralUnstable {
+        /// The parameter value where the branch ended.
+        value: f64,
+        /// d̃ = α_V θ_a d (3.4.14).
+        d_tilde: f64,
+    },
     /// The amplitude returned to zero (the branch ends on another Hopf point).
-    BackToEquilibrium { value: f64 },
+    BackToEquilibrium {
+        /// The parameter value where the branch ended.
+        value: f64,
+    },
     /// The orbit is no longer resolved by the meshes (Fourier tail or trivial multiplier
     /// beyond their limits): more nodes/intervals are needed to go on.
-    Unresolved { value: f64, detail: String },
+    Unresolved {
+        /// The parameter value where the branch ended.
+        value: f64,
+        /// What went wrong.
+        detail: String,
+    },
 }
 
 impl std::fmt::Display for Stop {

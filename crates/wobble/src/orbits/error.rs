@@ -19,12 +19,20 @@ pub enum OrbitError {
     },
     /// A parameter name that cannot be continued.
     #[error("cannot continue in `{name}`; allowed: {allowed}")]
-    UnknownParameter { name: String, allowed: &'static str },
+    UnknownParameter {
+        /// The name as given.
+        name: String,
+        /// The parameters that can be continued.
+        allowed: &'static str,
+    },
     /// The parameters at a continuation value are not valid.
     #[error("{param} = {value}: {source}")]
     Param {
+        /// The parameter.
         param: &'static str,
+        /// Its value.
         value: f64,
+        /// Why its value is invalid.
         source: ParamError,
     },
     /// The parameters given are not valid.
@@ -39,9 +47,13 @@ pub enum OrbitError {
     /// No Hopf point in the requested range.
     #[error("no Hopf point for {param} in [{from}, {to}]: {detail}")]
     NoHopf {
+        /// The parameter.
         param: &'static str,
+        /// Start of the range.
         from: f64,
+        /// End of the range.
         to: f64,
+        /// What went wrong.
         detail: String,
     },
     /// Newton's method did not converge for a single orbit.
@@ -50,8 +62,11 @@ pub enum OrbitError {
              (collocation residual {residual:e})"
     )]
     NoConvergence {
+        /// What went wrong.
         detail: String,
+        /// Newton iterations done.
         iterations: usize,
+        /// The last collocation residual.
         residual: f64,
     },
     /// The initial guess or simulation gives no oscillation to start from.

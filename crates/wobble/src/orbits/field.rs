@@ -26,9 +26,9 @@ pub(crate) struct Field {
     spring: SpringLaw,
     /// p = P/s_t.
     pub p: f64,
-    /// d = D/s_t [s].
+    /// d = D/s_t \[s\].
     pub d: f64,
-    /// τ [s].
+    /// τ \[s\].
     pub tau: f64,
 }
 

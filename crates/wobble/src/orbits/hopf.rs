@@ -19,7 +19,7 @@ pub struct HopfPoint {
     pub value: f64,
     /// ω [rad/s] of the crossing pair.
     pub omega: f64,
-    /// 2π/ω [s]: the period the orbits tend to.
+    /// 2π/ω \[s\]: the period the orbits tend to.
     pub period: f64,
     /// d Re λ / d(parameter): the equilibrium is unstable on the side of its sign.
     pub crossing_speed: f64,

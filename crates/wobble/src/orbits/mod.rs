@@ -75,6 +75,20 @@
 //! - G. Stépán, *Retarded Dynamical Systems: Stability and Characteristic Functions*,
 //!   Longman, 1989 (characteristic roots, Hopf bifurcation in delayed systems).
 
+//! ```
+//! use wobble::cases;
+//! use wobble::orbits::{hopf_points, orbit_near_hopf, ContinuationParam, OrbitOptions};
+//! let e4 = cases::get("E.4")?.params;
+//! // the Hopf point in P between E.1 (P = 50, stable) and E.4 (P = 60, wobbling)
+//! let scan = hopf_points(&e4, ContinuationParam::P, 45.0, 65.0, 21)?;
+//! let hopf = &scan.points[0];
+//! assert!(hopf.value > 50.0 && hopf.value < 60.0);
+//! // a small orbit of the branch born there: its period is close to 2π/ω
+//! let (orbit, _p) = orbit_near_hopf(&e4, hopf, 0.01, &OrbitOptions::default())?;
+//! assert!((orbit.period - hopf.period).abs() < 0.01 * hopf.period);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
 // `!(x > 0.0)` is deliberate throughout: it rejects NaN too; index loops mirror the
 // formulas' subscripts.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]

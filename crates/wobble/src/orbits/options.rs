@@ -7,9 +7,9 @@ use serde::Serialize;
 /// The parameter an orbit branch is continued in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum ContinuationParam {
-    /// Proportional gain P [N m].
+    /// Proportional gain P \[N m\].
     P,
-    /// Derivative gain D [N m s].
+    /// Derivative gain D \[N m s\].
     D,
     /// Longitudinal speed V [m/s].
     V,
@@ -143,7 +143,7 @@ pub struct ContinuationOptions {
     pub orbit: OrbitOptions,
     /// Samples of the Hopf scan over [from, to] (3..=10000). Default 41.
     pub scan: usize,
-    /// First step (in the continuation norm: rms φ [rad], T/T_H, Δparam/|param_H|).
+    /// First step (in the continuation norm: rms φ \[rad\], T/T_H, Δparam/|param_H|).
     /// Default 0.01.
     pub initial_step: f64,
     /// Largest step. Default 0.05.
@@ -159,7 +159,7 @@ pub struct ContinuationOptions {
     /// Stop when the trivial multiplier is further than this from 1 (the monodromy mesh
     /// no longer resolves the orbit), in (0, 1). Default 1e-4.
     pub max_trivial_error: f64,
-    /// Stop when the Fourier tail of an orbit (see [`Orbit::tail`]) exceeds this, in
+    /// Stop when the Fourier tail of an orbit (see [`Orbit::tail`](super::Orbit::tail)) exceeds this, in
     /// (0, 1). Default 1e-8.
     pub max_tail: f64,
 }

@@ -65,11 +65,11 @@ fn ser_one_complex<S: serde::Serializer>(z: &Complex64, s: S) -> Result<S::Ok, S
 pub struct Orbit {
     /// The parameters it belongs to.
     pub params: Params,
-    /// Period T [s].
+    /// Period T \[s\].
     pub period: f64,
-    /// φ at the nodes t_j = jT/N [rad].
+    /// φ at the nodes t_j = jT/N \[rad\].
     pub phi: Vec<f64>,
-    /// max |φ(t)| over the orbit [rad].
+    /// max |φ(t)| over the orbit \[rad\].
     pub amplitude: f64,
     /// max |φ̈ − G| at the nodes [1/s²] after the last Newton step.
     pub residual: f64,
@@ -138,7 +138,7 @@ impl Orbit {
         best.0.max(self.phi_at(t).abs())
     }
 
-    /// φ(t) [rad] (t taken modulo T).
+    /// φ(t) \[rad\] (t taken modulo T).
     pub fn phi_at(&self, t: f64) -> f64 {
         fourier::eval(&self.coeffs, self.period, t, 0)
     }

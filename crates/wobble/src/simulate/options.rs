@@ -6,7 +6,7 @@ use wobble_ode::Method;
 /// Options of a simulation: end time, tolerances, method, the fall stop, the memory limit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimOptions {
-    /// End time [s], > 0.
+    /// End time \[s\], > 0.
     pub t_end: f64,
     /// Relative tolerance, > 0.
     pub rtol: f64,

@@ -68,7 +68,7 @@ impl SimProblem {
         self
     }
 
-    /// End time [s].
+    /// End time \[s\].
     pub fn t_end(mut self, t_end: f64) -> Self {
         self.options.t_end = t_end;
         self

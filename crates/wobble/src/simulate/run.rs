@@ -77,21 +77,21 @@ pub(crate) fn energy_of(kind: ModelKind, p: &Params, x: &[f64]) -> Option<f64> {
 /// Uniform samples of a simulation, the columns of `trajectory.csv`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Samples {
-    /// t [s].
+    /// t \[s\].
     pub t: Vec<f64>,
-    /// φ [rad].
+    /// φ \[rad\].
     pub phi: Vec<f64>,
     /// σ [rad/s].
     pub sigma: Vec<f64>,
-    /// ψ [rad].
+    /// ψ \[rad\].
     pub psi: Vec<f64>,
-    /// X [m].
+    /// X \[m\].
     pub x: Vec<f64>,
-    /// Y [m].
+    /// Y \[m\].
     pub y: Vec<f64>,
-    /// β [rad].
+    /// β \[rad\].
     pub beta: Vec<f64>,
-    /// M_c [N m].
+    /// M_c \[N m\].
     pub m_c: Vec<f64>,
     /// ρ [m/s] (self-balancing board only).
     pub rho: Option<Vec<f64>>,
@@ -371,15 +371,30 @@ pub enum Outcome {
     /// The perturbation decayed (the last tenth is below 5 % of the peak).
     Decays,
     /// φ left monotonically and the skater fell at t.
-    FallsMonotonically { t: f64 },
+    FallsMonotonically {
+        /// The time \[s\].
+        t: f64,
+    },
     /// φ oscillated with growing amplitude until the fall at t.
-    FallsOscillating { t: f64 },
+    FallsOscillating {
+        /// The time \[s\].
+        t: f64,
+    },
     /// φ left monotonically and settled at another equilibrium φ*.
-    DepartsToEquilibrium { phi: f64 },
+    DepartsToEquilibrium {
+        /// φ* \[rad\].
+        phi: f64,
+    },
     /// φ oscillates without decaying: a limit cycle of amplitude max|φ| (last tenth).
-    LimitCycle { amplitude: f64 },
+    LimitCycle {
+        /// max |φ| over the last tenth \[rad\].
+        amplitude: f64,
+    },
     /// The PD skater's implicit equation became singular at t.
-    Singular { t: f64 },
+    Singular {
+        /// The time \[s\].
+        t: f64,
+    },
     /// None of the above within the run (e.g. a slow creep).
     Undecided,
 }
