@@ -156,6 +156,82 @@ impl Default for Params {
     }
 }
 
+/// What a parameter is: its key (as in TOML and `--set`), the thesis's symbol, its unit
+/// and a description. One table, [`PARAMETERS`], serves validation messages, sweep axes,
+/// continuation parameters and the command line's `wobble params`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct ParamInfo {
+    /// The key (`V`, `kappa_deg`, `initial.sigma`, …).
+    pub key: &'static str,
+    /// The thesis's symbol (`V`, `κ`, `σ(0)`, …).
+    pub symbol: &'static str,
+    /// The SI unit (`m/s`, `°`, `rad/s`, …; `1` for none).
+    pub unit: &'static str,
+    /// What it is, in a few words.
+    pub description: &'static str,
+}
+
+impl ParamInfo {
+    /// `symbol (unit)`, e.g. `V (m/s)`: an axis label.
+    pub fn label(&self) -> String {
+        format!("{} ({})", self.symbol, self.unit)
+    }
+}
+
+const fn info(
+    key: &'static str,
+    symbol: &'static str,
+    unit: &'static str,
+    description: &'static str,
+) -> ParamInfo {
+    ParamInfo {
+        key,
+        symbol,
+        unit,
+        description,
+    }
+}
+
+/// Every numeric parameter: the [`KEYS`] (Table 2.1, Table 3.2, (3.3.1), (3.4.1)), then the
+/// initial conditions [`INITIAL_KEYS`] (as `initial.KEY`).
+pub const PARAMETERS: [ParamInfo; 17] = [
+    info("h", "h", "m", "half height of the skater"),
+    info("m", "m", "kg", "mass of the skater"),
+    info("g", "g", "m/s²", "gravitational acceleration"),
+    info("l", "l", "m", "half length of the board"),
+    info("kappa_deg", "κ", "°", "kingpin angle κ"),
+    info("a", "a", "m", "eccentricity of the skater"),
+    info("s_t", "s_t", "N m", "spring stiffness"),
+    info("V", "V", "m/s", "longitudinal speed"),
+    info("P", "P", "N m", "proportional gain"),
+    info("D", "D", "N m s", "derivative gain"),
+    info("tau", "τ", "s", "reflex delay τ"),
+    info("initial.rho", "ρ(0)", "m/s", "initial longitudinal speed"),
+    info(
+        "initial.sigma",
+        "σ(0)",
+        "rad/s",
+        "initial angular velocity of the skater",
+    ),
+    info("initial.phi", "φ(0)", "rad", "initial tilt of the skater"),
+    info("initial.X", "X(0)", "m", "initial position of S"),
+    info("initial.Y", "Y(0)", "m", "initial position of S"),
+    info("initial.psi", "ψ(0)", "rad", "initial heading of the board"),
+];
+
+/// The metadata of a key accepted by [`Params::set`] (`sigma` and `initial.sigma` alike).
+///
+/// ```
+/// let v = wobble::params::param_info("V").unwrap();
+/// assert_eq!((v.symbol, v.unit), ("V", "m/s"));
+/// assert_eq!(wobble::params::param_info("sigma").unwrap().label(), "σ(0) (rad/s)");
+/// ```
+pub fn param_info(key: &str) -> Option<&'static ParamInfo> {
+    PARAMETERS
+        .iter()
+        .find(|p| p.key == key || p.key.strip_prefix("initial.") == Some(key))
+}
+
 /// The top-level numeric keys, in the order of the thesis's tables.
 pub const KEYS: [&str; 11] = [
     "h",
@@ -364,21 +440,22 @@ impl Params {
                 });
             }
         }
-        let positive = |field: &str, v: f64, what: &str| {
+        let positive = |field: &str, v: f64| {
             if v > 0.0 {
                 Ok(())
             } else {
+                let what = param_info(field).map_or(field, |p| p.description);
                 Err(ParamError::OutOfRange {
                     field: field.into(),
                     value: v,
-                    allowed: format!("{what} must be > 0"),
+                    allowed: format!("the {what} must be > 0"),
                 })
             }
         };
-        positive("h", self.h, "the half height of the skater")?;
-        positive("m", self.m, "the mass of the skater")?;
-        positive("g", self.g, "gravity")?;
-        positive("l", self.l, "the half length of the board")?;
+        positive("h", self.h)?;
+        positive("m", self.m)?;
+        positive("g", self.g)?;
+        positive("l", self.l)?;
         if !(self.kappa_deg > 0.0 && self.kappa_deg < 90.0) {
             return Err(ParamError::OutOfRange {
                 field: "kappa_deg".into(),

@@ -182,6 +182,12 @@ pub struct SweepAxis {
 }
 
 impl SweepAxis {
+    /// The axis label in the thesis's symbol and unit (from
+    /// [`crate::params::PARAMETERS`]), e.g. `τ (s)`.
+    pub fn label(&self) -> String {
+        crate::params::param_info(&self.key).map_or_else(|| self.key.clone(), |p| p.label())
+    }
+
     /// A checked axis: known key, finite bounds, min < max, at least one point.
     pub fn new(key: &str, min: f64, max: f64, points: usize) -> Result<Self, SweepError> {
         let valid = Params::settable_keys();

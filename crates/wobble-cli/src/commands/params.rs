@@ -3,7 +3,7 @@
 use crate::input::ParamArgs;
 use anyhow::Result;
 use serde_json::{Map, Value};
-use wobble::params::{INITIAL_KEYS, KEYS};
+use wobble::params::{INITIAL_KEYS, KEYS, PARAMETERS};
 use wobble::Groups;
 
 #[derive(Debug, clap::Args)]
@@ -48,33 +48,16 @@ pub fn run(args: Args) -> Result<()> {
         println!("case {}: {} ({})", c.name, c.caption, c.model);
     }
     println!("model: {}   spring law: {}", r.model, p.spring.name());
-    let units = [
-        ("h", "m", "half height of the skater"),
-        ("m", "kg", "mass of the skater"),
-        ("g", "m/s²", "gravitational acceleration"),
-        ("l", "m", "half length of the board"),
-        ("kappa_deg", "°", "kingpin angle κ"),
-        ("a", "m", "eccentricity of the skater"),
-        ("s_t", "N m", "spring stiffness"),
-        ("V", "m/s", "longitudinal speed"),
-        ("P", "N m", "proportional gain"),
-        ("D", "N m s", "derivative gain"),
-        ("tau", "s", "reflex delay τ"),
-    ];
     println!("\nparameters");
-    for (k, u, what) in units {
+    for info in PARAMETERS.iter().filter(|i| !i.key.starts_with("initial.")) {
+        let (k, u, what) = (info.key, info.unit, info.description);
         println!("  {k:<10} = {:>12} {u:<6} {what}", fmt(p.get(k)));
     }
     println!("\ninitial conditions");
-    for (k, u) in [
-        ("rho", "m/s"),
-        ("sigma", "rad/s"),
-        ("phi", "rad"),
-        ("X", "m"),
-        ("Y", "m"),
-        ("psi", "rad"),
-    ] {
-        println!("  {k:<10} = {:>12} {u}", fmt(p.get(k)));
+    for info in &PARAMETERS {
+        if let Some(k) = info.key.strip_prefix("initial.") {
+            println!("  {k:<10} = {:>12} {}", fmt(p.get(k)), info.unit);
+        }
     }
     println!("\ndimensionless groups");
     let eq = [

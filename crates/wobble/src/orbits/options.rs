@@ -24,13 +24,9 @@ impl ContinuationParam {
             ContinuationParam::V => "V",
         }
     }
-    /// Its unit.
+    /// Its unit (from [`crate::params::PARAMETERS`]).
     pub fn unit(self) -> &'static str {
-        match self {
-            ContinuationParam::P => "N m",
-            ContinuationParam::D => "N m s",
-            ContinuationParam::V => "m/s",
-        }
+        crate::params::param_info(self.key()).map_or("", |p| p.unit)
     }
     /// Parse `P`, `D` or `V`.
     pub fn parse(name: &str) -> Result<Self, OrbitError> {
