@@ -42,7 +42,7 @@ fn maps(c: &mut Criterion) {
 
 fn continuation(c: &mut Criterion) {
     let p = Params::default();
-    let s = ContinuationSettings::default();
+    let s = EquilibriumContinuationOptions::default();
     c.bench_function("continuation/V_0_10", |b| {
         b.iter(|| {
             bifurcation_diagram(black_box(&p), ContinuationParameter::V, (0.0, 10.0), &s).unwrap()

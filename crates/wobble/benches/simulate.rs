@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use wobble::cases;
-use wobble::simulate::{simulate, HistoryKind, SimOptions};
+use wobble::simulate::{simulate, History, HistoryKind, SimOptions, SimProblem};
 
 fn bench(c: &mut Criterion) {
     let e1 = cases::get("E.1").unwrap();
@@ -24,6 +24,29 @@ fn bench(c: &mut Criterion) {
             )
             .unwrap()
         })
+    });
+    // the problem object: a history function (the custom_history example's) and a
+    // continued run; compare with the thesis-case call above
+    let v = e1.params.V;
+    let custom = SimProblem::new(e1.model, &e1.params)
+        .options(opts.clone())
+        .history(History::function(move |t, x, dx| {
+            let (s, c) = (3.0 * t).sin_cos();
+            x.copy_from_slice(&[0.15 * c, 0.05 * s, v * t, 0.0, 0.0]);
+            dx.copy_from_slice(&[-0.45 * s, 0.15 * c, v, 0.0, 0.0]);
+        }))
+        .initial_state([0.15, 0.0, 0.0, 0.0, 0.0]);
+    c.bench_function(
+        "SimProblem E.1 from a history function to 60 s, rtol 1e-8",
+        |b| b.iter(|| black_box(&custom).solve().unwrap()),
+    );
+    let half = SimProblem::new(e1.model, &e1.params)
+        .options(opts.clone())
+        .t_end(30.0)
+        .solve()
+        .unwrap();
+    c.bench_function("E.1 continued from 30 s to 60 s, rtol 1e-8", |b| {
+        b.iter(|| black_box(&half).continue_to(60.0).unwrap())
     });
     let a1 = cases::get("A.1").unwrap();
     let opts = SimOptions {

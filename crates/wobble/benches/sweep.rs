@@ -5,12 +5,12 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::Duration;
-use wobble::sweep::{sweep, SweepAxis, SweepSpec};
+use wobble::sweep::{sweep, SweepAxis, SweepOptions};
 use wobble::{cases, ModelKind};
 
-fn spec(model: ModelKind, n: usize) -> SweepSpec {
+fn spec(model: ModelKind, n: usize) -> SweepOptions {
     let base = cases::get("table-3.2").unwrap().params;
-    SweepSpec::new(
+    SweepOptions::new(
         model,
         base,
         SweepAxis::new("P", 0.0, 800.0, n).unwrap(),

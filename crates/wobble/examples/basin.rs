@@ -3,13 +3,13 @@
 //!
 //! `cargo run -p wobble --example basin`
 
-use wobble::basin::{basin_map, BasinSpec};
+use wobble::basin::{basin_map, BasinOptions};
 use wobble::sweep::SweepAxis;
 use wobble::{cases, ModelKind};
 
 pub fn main() -> Result<(), Box<dyn std::error::Error>> {
     let p = cases::get("E.1")?.params;
-    let spec = BasinSpec::new(
+    let spec = BasinOptions::new(
         ModelKind::DelayedPd,
         p,
         SweepAxis::parse("V:1.5:2.5:3")?,

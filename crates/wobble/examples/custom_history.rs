@@ -36,7 +36,7 @@ pub fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sim = run()?;
     println!(
         "case E.1 from φ(t) = 0.05 sin 3t on [−τ, 0]: {} at t = {} s ({} steps)",
-        sim.outcome().describe(),
+        sim.outcome().label(),
         sim.t_final(),
         sim.stats().accepted
     );

@@ -3,13 +3,13 @@
 //!
 //! `cargo run -p wobble --example sweep`
 
-use wobble::sweep::{row_transitions, sweep, SweepAxis, SweepSpec};
+use wobble::sweep::{row_transitions, sweep, SweepAxis, SweepOptions};
 use wobble::{ModelKind, Params};
 
 pub fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut base = Params::default();
     base.set("V", 3.0)?;
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::DelayedPd,
         base,
         SweepAxis::parse("P:0:400:80")?,

@@ -2,10 +2,10 @@
 //! backward sweeps: the cross-check of the periodic orbits, and where hysteresis shows.
 //!
 //! ```no_run
-//! use wobble::amplitude::{amplitude_sweep, AmplitudeSpec};
+//! use wobble::amplitude::{amplitude_sweep, AmplitudeOptions};
 //! use wobble::sweep::SweepAxis;
 //! use wobble::{cases, ModelKind};
-//! let spec = AmplitudeSpec::new(
+//! let spec = AmplitudeOptions::new(
 //!     ModelKind::DelayedPd,
 //!     cases::get("E.4")?.params,
 //!     SweepAxis::new("V", 0.5, 8.0, 60)?,
@@ -61,6 +61,9 @@ use serde::Serialize;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use wobble_ode::{Method, Options, Solution};
 
+/// The former name of [`AmplitudeOptions`], kept while the command line moves to the new one.
+pub type AmplitudeSpec = AmplitudeOptions;
+
 /// How long to integrate and when an oscillation counts as steady.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SettleOptions {
@@ -107,7 +110,7 @@ impl Default for SettleOptions {
 
 impl SettleOptions {
     /// Check the settings against the delay τ.
-    pub fn check(&self, tau: f64) -> Result<(), BasinError> {
+    pub fn validate(&self, tau: f64) -> Result<(), BasinError> {
         let bad = |field: &'static str, v: f64, allowed: String| {
             Err(BasinError::InvalidOption {
                 field,
@@ -255,7 +258,7 @@ pub struct AmplitudePoint {
 
 /// What to sweep.
 #[derive(Debug, Clone, PartialEq)]
-pub struct AmplitudeSpec {
+pub struct AmplitudeOptions {
     /// The model (pd or delayed-pd).
     pub model: ModelKind,
     /// Parameters and the initial conditions of fresh starts.
@@ -266,7 +269,7 @@ pub struct AmplitudeSpec {
     pub settle: SettleOptions,
 }
 
-impl AmplitudeSpec {
+impl AmplitudeOptions {
     /// A sweep with the default settings.
     pub fn new(model: ModelKind, base: Params, axis: SweepAxis) -> Result<Self, BasinError> {
         match model {
@@ -277,7 +280,7 @@ impl AmplitudeSpec {
                 })
             }
         }
-        Ok(AmplitudeSpec {
+        Ok(AmplitudeOptions {
             model,
             base,
             axis,
@@ -307,7 +310,7 @@ impl AmplitudeSpec {
     }
 
     /// Check options and every value before simulating.
-    pub fn check(&self) -> Result<(), BasinError> {
+    pub fn validate(&self) -> Result<(), BasinError> {
         if self.axis.points > 100_000 {
             return Err(BasinError::TooLarge {
                 nx: self.axis.points,
@@ -318,7 +321,7 @@ impl AmplitudeSpec {
         }
         for i in 0..self.axis.points {
             let p = self.params_at(i)?;
-            self.settle.check(p.tau)?;
+            self.settle.validate(p.tau)?;
         }
         Ok(())
     }
@@ -355,7 +358,7 @@ pub struct LinearCrossing {
 #[derive(Debug, Clone, PartialEq)]
 pub struct AmplitudeSweep {
     /// What was swept.
-    pub spec: AmplitudeSpec,
+    pub spec: AmplitudeOptions,
     /// In increasing order of the parameter.
     pub forward: Vec<AmplitudePoint>,
     /// In decreasing order of the parameter (the order it was run).
@@ -437,7 +440,7 @@ struct Carried {
 
 /// Settle at one value. Returns the point and the last window (None after a fall).
 fn settle_at(
-    spec: &AmplitudeSpec,
+    spec: &AmplitudeOptions,
     index: usize,
     carried: Option<&Carried>,
     warnings: &mut Vec<String>,
@@ -547,7 +550,7 @@ fn settle_at(
 
 /// Run one direction.
 fn run_direction(
-    spec: &AmplitudeSpec,
+    spec: &AmplitudeOptions,
     dir: SweepDirection,
     tick: &(dyn Fn() + Sync),
 ) -> Result<(Vec<AmplitudePoint>, Vec<String>), BasinError> {
@@ -571,10 +574,10 @@ fn run_direction(
 /// Run the forward and the backward sweep (in parallel with each other when the feature
 /// is on). Progress counts values done out of 2 × points.
 pub fn amplitude_sweep(
-    spec: &AmplitudeSpec,
+    spec: &AmplitudeOptions,
     progress: Progress<'_>,
 ) -> Result<AmplitudeSweep, BasinError> {
-    spec.check()?;
+    spec.validate()?;
     let total = 2 * spec.axis.points;
     let done = AtomicUsize::new(0);
     let tick = || {

@@ -43,7 +43,7 @@
 //!
 //! Parallel over points (feature `parallel`); each point is a pure function of its
 //! parameters, written into its own slot, so the map is the same, bit for bit, whatever the
-//! number of threads ([`BasinSpec::threads`]).
+//! number of threads ([`BasinOptions::threads`]).
 //!
 //! ## Requirements
 //! A controlled model (`pd`, `delayed-pd`); every grid point valid ([`Params::validate`]).
@@ -131,6 +131,7 @@ impl Perturbation {
 
 /// What went wrong in a basin map or an amplitude sweep.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum BasinError {
     /// An option out of range.
     #[error("{field} = {value}: {allowed}")]
@@ -250,7 +251,7 @@ impl PushOptions {
     }
 
     /// Check the settings.
-    pub fn check(&self) -> Result<(), BasinError> {
+    pub fn validate(&self) -> Result<(), BasinError> {
         let bad = |field: &'static str, value: String, allowed: &str| {
             Err(BasinError::InvalidOption {
                 field,
@@ -580,7 +581,7 @@ impl SafePush {
 /// return [`PushStatus::LinearlyUnstable`] without simulation.
 pub fn safe_push(kind: ModelKind, p: &Params, opts: &PushOptions) -> Result<SafePush, BasinError> {
     check_model(kind)?;
-    opts.check()?;
+    opts.validate()?;
     let stable = match sweep::evaluate(kind, p, None) {
         Ok((cell, _)) => cell.verdict == Some(Verdict::AsymptoticallyStable),
         Err(_) => false,
@@ -598,7 +599,7 @@ pub fn safe_push_simulated(
     opts: &PushOptions,
 ) -> Result<SafePush, BasinError> {
     check_model(kind)?;
-    opts.check()?;
+    opts.validate()?;
     let cap = opts.cap();
     let k_max = opts.coarse;
     let coarse = |k: usize| cap * k as f64 / k_max as f64;
@@ -674,7 +675,7 @@ pub fn safe_push_simulated(
 
 /// What to map.
 #[derive(Debug, Clone, PartialEq)]
-pub struct BasinSpec {
+pub struct BasinOptions {
     /// The model (pd or delayed-pd).
     pub model: ModelKind,
     /// The parameters that are not varied.
@@ -692,7 +693,7 @@ pub struct BasinSpec {
     pub threads: Option<usize>,
 }
 
-impl BasinSpec {
+impl BasinOptions {
     /// A map with the default search and limits; the axes must differ.
     pub fn new(
         model: ModelKind,
@@ -704,7 +705,7 @@ impl BasinSpec {
         if x.key.trim_start_matches("initial.") == y.key.trim_start_matches("initial.") {
             return Err(SweepError::SameKey { key: x.key }.into());
         }
-        Ok(BasinSpec {
+        Ok(BasinOptions {
             model,
             base,
             x,
@@ -727,7 +728,7 @@ impl BasinSpec {
 
     /// Validated parameters at (i, j).
     pub fn params_at(&self, i: usize, j: usize) -> Result<Params, BasinError> {
-        let s = sweep::SweepSpec {
+        let s = sweep::SweepOptions {
             model: self.model,
             base: self.base,
             x: self.x.clone(),
@@ -740,8 +741,8 @@ impl BasinSpec {
     /// Check everything that can be checked before any simulation: the options, the size,
     /// the keys (an initial condition cannot be an axis: the push sets it) and every
     /// grid point's parameters.
-    pub fn check(&self) -> Result<(), BasinError> {
-        self.push.check()?;
+    pub fn validate(&self) -> Result<(), BasinError> {
+        self.push.validate()?;
         let points = self.x.points as u128 * self.y.points as u128;
         if points > self.max_points as u128 {
             return Err(BasinError::TooLarge {
@@ -792,7 +793,7 @@ pub struct BasinCell {
 #[derive(Debug, Clone, PartialEq)]
 pub struct BasinMap {
     /// What was mapped.
-    pub spec: BasinSpec,
+    pub spec: BasinOptions,
     /// One cell per point.
     pub cells: Vec<BasinCell>,
     /// Warnings (|d̃| ≥ 1 inside the ranges, non-monotone points, solver failures, caps).
@@ -824,7 +825,10 @@ impl BasinMap {
 
 pub use crate::executor::Progress;
 
-fn cell_at(spec: &BasinSpec, i: usize, j: usize) -> Result<BasinCell, BasinError> {
+/// The former name of [`BasinOptions`], kept while the command line moves to the new one.
+pub type BasinSpec = BasinOptions;
+
+fn cell_at(spec: &BasinOptions, i: usize, j: usize) -> Result<BasinCell, BasinError> {
     let p = spec.params_at(i, j)?;
     let (verdict, abscissa) = match sweep::evaluate(spec.model, &p, None) {
         Ok((c, _)) => (c.verdict, c.abscissa),
@@ -846,9 +850,9 @@ fn cell_at(spec: &BasinSpec, i: usize, j: usize) -> Result<BasinCell, BasinError
 }
 
 /// Compute a safe-perturbation map. See the [module documentation](self).
-pub fn basin_map(spec: &BasinSpec, progress: Progress<'_>) -> Result<BasinMap, BasinError> {
+pub fn basin_map(spec: &BasinOptions, progress: Progress<'_>) -> Result<BasinMap, BasinError> {
     check_model(spec.model)?;
-    spec.check()?;
+    spec.validate()?;
     let n = spec.len();
     let nx = spec.x.points;
     let done = AtomicUsize::new(0);
@@ -884,7 +888,7 @@ pub fn basin_map(spec: &BasinSpec, progress: Progress<'_>) -> Result<BasinMap, B
     })
 }
 
-fn map_warnings(spec: &BasinSpec, cells: &[BasinCell]) -> Vec<String> {
+fn map_warnings(spec: &BasinOptions, cells: &[BasinCell]) -> Vec<String> {
     let mut w = Vec::new();
     let neutral = cells.iter().filter(|c| c.neutral_unstable).count();
     if neutral > 0 {

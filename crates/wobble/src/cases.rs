@@ -28,7 +28,7 @@ pub enum Stated {
 
 impl Stated {
     /// The wording used in reports.
-    pub fn words(self) -> &'static str {
+    pub fn label(self) -> &'static str {
         match self {
             Stated::Stable => "stable",
             Stated::StaticallyUnstable => "statically unstable",

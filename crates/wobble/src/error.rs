@@ -5,6 +5,7 @@ use thiserror::Error;
 
 /// An invalid parameter, parameter file or parameter override.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum ParamError {
     /// A number that must be finite is NaN or infinite.
     #[error("{field} = {value}: must be a finite number")]
@@ -96,6 +97,7 @@ fn suggestion_text(s: &Option<String>) -> String {
 
 /// A right-hand side that cannot be evaluated at the given state.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum ModelError {
     /// The implicit equation of the PD skater (3.3.5a) is singular: B(φ, σ) of (3.3.6) is zero,
     /// so σ̇ is not determined.

@@ -34,7 +34,7 @@
 //! assert_eq!(stability(ModelKind::DelayedPd, &e1.params)?.verdict, Verdict::AsymptoticallyStable);
 //! // … and the nonlinear run from the thesis's initial push agree: it decays
 //! let sim = simulate(e1.model, &e1.params, &SimOptions::default(), HistoryKind::StraightLine)?;
-//! assert_eq!(sim.outcome().describe(), "decays");
+//! assert_eq!(sim.outcome().label(), "decays");
 //! # Ok::<(), wobble::Error>(())
 //! ```
 //!
@@ -64,6 +64,11 @@ pub use executor::ExecError;
 pub use groups::Groups;
 pub use model::{AnyModel, EquationsOfMotion, ModelKind};
 pub use params::{Params, SpringLaw};
+
+/// The code blocks of README.md ("Using the library") are doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
 
 /// Any error of the library: each module's error, with its typed source kept.
 ///

@@ -2,9 +2,9 @@
 //! verdict, the spectral abscissa and the number of unstable characteristic roots.
 //!
 //! ```
-//! use wobble::sweep::{sweep, SweepAxis, SweepSpec};
+//! use wobble::sweep::{sweep, SweepAxis, SweepOptions};
 //! use wobble::{ModelKind, Params};
-//! let spec = SweepSpec::new(
+//! let spec = SweepOptions::new(
 //!     ModelKind::DelayedPd,
 //!     Params::default(),
 //!     SweepAxis::parse("P:0:400:40")?,
@@ -38,7 +38,7 @@
 //! root list that `stability` also reports, which makes it 10²–10⁴ times faster per point.
 //!
 //! Memory: the result array (`size_of::<Cell>()` = 24 bytes a point) and O(nx) scratch
-//! per thread. A grid above [`SweepSpec::max_bytes`] is refused before anything is
+//! per thread. A grid above [`SweepOptions::max_bytes`] is refused before anything is
 //! allocated.
 //!
 //! ## Requirements
@@ -69,6 +69,7 @@ pub const DEFAULT_MAX_BYTES: usize = 2 << 30;
 
 /// What went wrong in a sweep.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SweepError {
     /// A range specification that is not `KEY:MIN:MAX:POINTS`.
     #[error("range `{spec}`: expected KEY:MIN:MAX:POINTS, e.g. P:0:800:1000 ({why})")]
@@ -275,7 +276,7 @@ impl SweepAxis {
 
 /// What to sweep.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SweepSpec {
+pub struct SweepOptions {
     /// The model analysed at every point.
     pub model: ModelKind,
     /// The parameters that are not swept.
@@ -288,7 +289,7 @@ pub struct SweepSpec {
     pub max_bytes: usize,
 }
 
-impl SweepSpec {
+impl SweepOptions {
     /// A sweep with the default memory limit; the axes must name different parameters.
     pub fn new(
         model: ModelKind,
@@ -392,7 +393,7 @@ impl Cell {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepGrid {
     /// What was swept.
-    pub spec: SweepSpec,
+    pub spec: SweepOptions,
     /// One cell per point.
     pub cells: Vec<Cell>,
 }
@@ -442,8 +443,11 @@ impl SweepGrid {
 
 pub use crate::executor::Progress;
 
+/// The former name of [`SweepOptions`], kept while the command line moves to the new one.
+pub type SweepSpec = SweepOptions;
+
 /// Run a sweep. See the [module documentation](self) for the method.
-pub fn sweep(spec: &SweepSpec, progress: Progress<'_>) -> Result<SweepGrid, SweepError> {
+pub fn sweep(spec: &SweepOptions, progress: Progress<'_>) -> Result<SweepGrid, SweepError> {
     let (nx, ny) = (spec.x.points, spec.y.points);
     let bytes = spec.result_bytes();
     if bytes > spec.max_bytes as u128 {
@@ -504,7 +508,7 @@ pub fn sweep(spec: &SweepSpec, progress: Progress<'_>) -> Result<SweepGrid, Swee
     })
 }
 
-fn sweep_row(spec: &SweepSpec, j: usize, row: &mut [Cell]) -> Result<(), SweepError> {
+fn sweep_row(spec: &SweepOptions, j: usize, row: &mut [Cell]) -> Result<(), SweepError> {
     let mut warm: Option<Complex64> = None;
     for (i, out) in row.iter_mut().enumerate() {
         let p = spec.params_at(i, j)?;

@@ -6,7 +6,7 @@
 //! is linearly stable, σ(0) = 0.05 decays and σ(0) = 0.1 falls (at t ≈ 37.8 s).
 
 use wobble::basin::{
-    basin_map, equilibrium_tilt, push, safe_push, safe_push_simulated, BasinError, BasinSpec,
+    basin_map, equilibrium_tilt, push, safe_push, safe_push_simulated, BasinError, BasinOptions,
     Perturbation, PushOptions, PushOutcome, PushStatus,
 };
 use wobble::cases;
@@ -146,7 +146,7 @@ fn capture_does_not_change_the_map() {
     let mut base = case("E.1");
     base.tau = 0.1;
     let mk = |capture: f64| {
-        let mut s = BasinSpec::new(
+        let mut s = BasinOptions::new(
             DPD,
             base,
             SweepAxis::new("V", 2.2, 4.0, 5).unwrap(),
@@ -172,7 +172,7 @@ fn map_is_deterministic_across_thread_counts() {
     let mut base = case("E.1");
     base.tau = 0.1;
     let run = |threads: usize| {
-        let mut s = BasinSpec::new(
+        let mut s = BasinOptions::new(
             DPD,
             base,
             SweepAxis::new("V", 1.5, 4.0, 6).unwrap(),
@@ -193,7 +193,7 @@ fn map_is_deterministic_across_thread_counts() {
 /// Progress reaches the total, whatever the order of completion.
 #[test]
 fn progress_reaches_the_total() {
-    let s = BasinSpec::new(
+    let s = BasinOptions::new(
         DPD,
         case("E.4"),
         SweepAxis::new("V", 1.0, 3.0, 4).unwrap(),
@@ -257,7 +257,7 @@ fn equilibrium_tilt_shrinks_towards_the_saddle_node() {
 /// |d̃| ≥ 1 inside the ranges is flagged (cells and a warning), and gets 0.
 #[test]
 fn neutral_instability_is_flagged() {
-    let s = BasinSpec::new(
+    let s = BasinOptions::new(
         DPD,
         case("E.1"),
         SweepAxis::new("V", 4.0, 8.0, 3).unwrap(),
@@ -296,20 +296,20 @@ fn bad_input_is_refused_with_clear_errors() {
     );
     let x = SweepAxis::new("V", 0.5, 8.0, 3000).unwrap();
     let y = SweepAxis::new("P", 40.0, 120.0, 3000).unwrap();
-    let s = BasinSpec::new(DPD, case("E.1"), x.clone(), y.clone()).unwrap();
-    let e = s.check().unwrap_err();
+    let s = BasinOptions::new(DPD, case("E.1"), x.clone(), y.clone()).unwrap();
+    let e = s.validate().unwrap_err();
     assert!(matches!(e, BasinError::TooLarge { .. }), "{e}");
     assert!(e.to_string().contains("more than the limit"));
     // same key twice, an initial condition as an axis, a model without a skater
-    assert!(BasinSpec::new(DPD, case("E.1"), x.clone(), x.clone()).is_err());
+    assert!(BasinOptions::new(DPD, case("E.1"), x.clone(), x.clone()).is_err());
     let sig = SweepAxis::new("initial.sigma", 0.0, 1.0, 3).unwrap();
-    let s = BasinSpec::new(DPD, case("E.1"), x.clone(), sig).unwrap();
+    let s = BasinOptions::new(DPD, case("E.1"), x.clone(), sig).unwrap();
     assert!(s
-        .check()
+        .validate()
         .unwrap_err()
         .to_string()
         .contains("not an initial condition"));
-    let e = BasinSpec::new(ModelKind::SelfBalancing, case("E.1"), x, y).unwrap_err();
+    let e = BasinOptions::new(ModelKind::SelfBalancing, case("E.1"), x, y).unwrap_err();
     assert!(e.to_string().contains("controlled model"));
     // options
     let p = case("E.1");
@@ -341,7 +341,7 @@ fn bad_input_is_refused_with_clear_errors() {
     }
     assert!(Perturbation::parse("psi").is_err());
     // an invalid grid point is named before any simulation
-    let s = BasinSpec::new(
+    let s = BasinOptions::new(
         DPD,
         case("E.1"),
         SweepAxis::new("V", 1.0, 2.0, 2).unwrap(),

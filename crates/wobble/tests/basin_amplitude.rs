@@ -2,15 +2,17 @@
 //! simulation issue), E.1's decay, the square-root growth beyond a supercritical Hopf point
 //! with period 2π/ω, the linear crossings (P_SN = 45.61 N m, (3.4.11)), and bad input.
 
-use wobble::amplitude::{amplitude_sweep, linear_crossings, AmplitudeSpec, CrossingKind, Steady};
+use wobble::amplitude::{
+    amplitude_sweep, linear_crossings, AmplitudeOptions, CrossingKind, Steady,
+};
 use wobble::cases;
 use wobble::sweep::SweepAxis;
 use wobble::ModelKind;
 
 const DPD: ModelKind = ModelKind::DelayedPd;
 
-fn spec(case: &str, key: &str, lo: f64, hi: f64, n: usize) -> AmplitudeSpec {
-    AmplitudeSpec::new(
+fn spec(case: &str, key: &str, lo: f64, hi: f64, n: usize) -> AmplitudeOptions {
+    AmplitudeOptions::new(
         DPD,
         cases::get(case).unwrap().params,
         SweepAxis::new(key, lo, hi, n).unwrap(),
@@ -101,8 +103,8 @@ fn bad_input_and_flags() {
         .to_string()
         .contains("at least τ"));
     let sp = spec("E.1", "initial.sigma", 0.0, 1.0, 3);
-    assert!(sp.check().is_err());
-    assert!(AmplitudeSpec::new(
+    assert!(sp.validate().is_err());
+    assert!(AmplitudeOptions::new(
         ModelKind::ConstantSpeed,
         cases::get("E.1").unwrap().params,
         SweepAxis::new("V", 1.0, 2.0, 3).unwrap()
@@ -110,5 +112,5 @@ fn bad_input_and_flags() {
     .is_err());
     let mut sp = spec("E.1", "V", 1.0, 2.0, 3);
     sp.settle.max_time = 5.0;
-    assert!(sp.check().is_err());
+    assert!(sp.validate().is_err());
 }

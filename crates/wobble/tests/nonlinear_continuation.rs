@@ -230,7 +230,7 @@ fn folds_in_zeta_v_lie_on_the_tangency_curve() {
 #[test]
 fn stops_are_typed_and_never_hang() {
     let p = Params::default();
-    let tiny = ContinuationSettings {
+    let tiny = EquilibriumContinuationOptions {
         max_points: 3,
         ..Default::default()
     };
@@ -264,7 +264,7 @@ fn stops_are_typed_and_never_hang() {
 #[test]
 fn bad_input_is_a_typed_error() {
     let p = Params::default();
-    let s = ContinuationSettings::default();
+    let s = EquilibriumContinuationOptions::default();
     let e = bifurcation_diagram(&p, ContinuationParameter::V, (3.0, 1.0), &s).unwrap_err();
     assert!(e.to_string().contains("V upper bound = 1"), "{e}");
     assert!(bifurcation_diagram(&p, ContinuationParameter::V, (f64::NAN, 1.0), &s).is_err());
@@ -277,8 +277,8 @@ fn bad_input_is_a_typed_error() {
     };
     let e = bifurcation_diagram(&q, ContinuationParameter::ZetaV, (0.0, 1.0), &s).unwrap_err();
     assert!(e.to_string().contains("s_t = 0"), "{e}");
-    let bad = ContinuationSettings { ds_min: 0.0, ..s };
+    let bad = EquilibriumContinuationOptions { ds_min: 0.0, ..s };
     assert!(bifurcation_diagram(&p, ContinuationParameter::V, (0.0, 1.0), &bad).is_err());
-    let bad = ContinuationSettings { seeds: 1, ..s };
+    let bad = EquilibriumContinuationOptions { seeds: 1, ..s };
     assert!(bifurcation_diagram(&p, ContinuationParameter::V, (0.0, 1.0), &bad).is_err());
 }

@@ -15,7 +15,7 @@ fn table_3_2() -> Params {
 }
 
 fn run(model: ModelKind, base: Params, x: &str, y: &str) -> SweepGrid {
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         model,
         base,
         SweepAxis::parse(x).unwrap(),
@@ -330,7 +330,7 @@ fn bits(g: &SweepGrid) -> Vec<(Option<Verdict>, u64, Option<u32>)> {
 /// The same bits with one thread and with two.
 #[test]
 fn deterministic_across_thread_counts() {
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::DelayedPd,
         table_3_2(),
         SweepAxis::parse("P:0:800:150").unwrap(),
@@ -356,7 +356,7 @@ fn progress_reaches_the_total() {
     use std::sync::atomic::{AtomicUsize, Ordering};
     let last = AtomicUsize::new(0);
     let calls = AtomicUsize::new(0);
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::Pd,
         table_3_2(),
         SweepAxis::parse("P:0:800:30").unwrap(),
@@ -401,7 +401,7 @@ fn bad_ranges_are_clear_errors() {
     let e = err(SweepAxis::parse("P:0:1:-3"));
     assert!(e.contains("not a whole number"), "{e}");
     let x = SweepAxis::parse("P:0:1:3").unwrap();
-    let e = SweepSpec::new(ModelKind::Pd, Params::default(), x.clone(), x)
+    let e = SweepOptions::new(ModelKind::Pd, Params::default(), x.clone(), x)
         .unwrap_err()
         .to_string();
     assert!(e.contains("both axes sweep `P`"), "{e}");
@@ -409,7 +409,7 @@ fn bad_ranges_are_clear_errors() {
 
 #[test]
 fn a_grid_too_large_is_refused_before_allocating() {
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::Pd,
         Params::default(),
         SweepAxis::parse("P:0:800:10000000").unwrap(),
@@ -424,7 +424,7 @@ fn a_grid_too_large_is_refused_before_allocating() {
         "{msg}"
     );
     // a small limit refuses a small grid too
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::Pd,
         Params::default(),
         SweepAxis::parse("P:0:800:100").unwrap(),
@@ -441,7 +441,7 @@ fn a_grid_too_large_is_refused_before_allocating() {
 #[test]
 fn invalid_points_are_named_not_panics() {
     // s_t < 0 at the first rows
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::DelayedPd,
         Params::default(),
         SweepAxis::parse("P:0:800:10").unwrap(),
@@ -454,7 +454,7 @@ fn invalid_points_are_named_not_panics() {
         "{e}"
     );
     // s_t = 0 is a valid parameter but the controlled models need a spring
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::Pd,
         Params::default(),
         SweepAxis::parse("P:0:800:10").unwrap(),
@@ -467,7 +467,7 @@ fn invalid_points_are_named_not_panics() {
         "{e}"
     );
     // |a| > l in the last column only: the first bad point in row-major order is named
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::Pd,
         Params::default(),
         SweepAxis::parse("a:0:0.5:11").unwrap(),

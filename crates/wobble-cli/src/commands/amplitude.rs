@@ -92,7 +92,7 @@ pub fn spec_from(a: &Args) -> Result<(AmplitudeSpec, crate::input::Resolved)> {
             Method::Dop853
         },
     };
-    spec.check()?;
+    spec.validate()?;
     Ok((spec, r))
 }
 

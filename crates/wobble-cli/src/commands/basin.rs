@@ -101,7 +101,7 @@ pub fn spec_from(a: &Args) -> Result<(BasinSpec, crate::input::Resolved)> {
     if a.threads == Some(0) {
         bail!("--threads 0: need at least 1 thread");
     }
-    spec.check()?;
+    spec.validate()?;
     Ok((spec, r))
 }
 

@@ -83,7 +83,7 @@ fn branch_json(b: &Branch) -> Value {
         "max_collocation_residual": b.points.iter().map(|p| p.orbit.residual).fold(0.0, f64::max),
         "events": b.events.iter().map(|e| json!({
             "kind": e.kind,
-            "description": e.kind.words(),
+            "description": e.kind.label(),
             "value": e.value,
             "amplitude": e.amplitude,
             "becomes_stable": e.becomes_stable,
@@ -576,7 +576,7 @@ pub fn run(args: Args) -> Result<()> {
                 param.key(),
                 e.value,
                 e.amplitude,
-                e.kind.words(),
+                e.kind.label(),
                 if e.becomes_stable {
                     "gain stability"
                 } else {

@@ -75,7 +75,7 @@ pub fn to_json(s: &Stability, case: Option<&wobble::cases::Case>) -> Value {
     obj.insert("critical_absent".into(), absent.into());
     obj.insert("distance_to_critical".into(), distance.into());
     if let Some(c) = case {
-        let stated = c.stated.map(|x| x.words());
+        let stated = c.stated.map(|x| x.label());
         let agree = c.stated.and_then(|st| linear::agrees(st, s.verdict));
         obj.insert(
             "thesis".into(),
@@ -108,7 +108,7 @@ pub fn run(args: Args) -> Result<()> {
                 Some(false) => "DISAGREES",
                 None => "no linear claim",
             };
-            println!("thesis:  {} ({mark})", st.words());
+            println!("thesis:  {} ({mark})", st.label());
         }
         if let Some(n) = c.note {
             println!("note:    {n}");

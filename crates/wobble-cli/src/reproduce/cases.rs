@@ -64,7 +64,7 @@ fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
     let lin = stability(c.model, &c.params)?;
     let outcome = sim.outcome();
     let mut cmps = Vec::new();
-    let stated = c.stated.map(|s| s.words()).unwrap_or("—");
+    let stated = c.stated.map(|s| s.label()).unwrap_or("—");
     if let Some(st) = c.stated {
         if let Some(agree) = linear::agrees(st, lin.verdict) {
             let mut cmp = Comparison::words(
@@ -85,7 +85,7 @@ fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
             let mut cmp = Comparison::words(
                 &format!("{}_simulated_outcome", c.name),
                 &format!("simulated outcome to t = {} s", sim.t_final().min(t_end(c))),
-                &outcome.describe(),
+                &outcome.label(),
                 stated,
                 agree,
             );
@@ -114,7 +114,7 @@ fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
         } else {
             ""
         },
-        outcome.describe()
+        outcome.label()
     )];
     if let Some(e) = sim.max_energy_error() {
         text.push(format!(

@@ -62,6 +62,7 @@ impl Verdict {
 
 /// A failure of the linear analysis (never of the input, which is validated before).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum StabilityError {
     /// The PD skater's implicit equation is singular at the origin: 1 + α_V θ_a d = 0.
     #[error("the PD model is singular at straight-line motion: 1 + α_V θ_a d = 0 (d̃ = {d_tilde})")]

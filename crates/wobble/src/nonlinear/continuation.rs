@@ -14,7 +14,7 @@
 //!   predictor x + Δs t along the unit tangent t ⊥ ∇G, corrector Newton on
 //!   {G(x) = 0, t·(x − x_pred) = 0}; the step halves on failure or a turn of the tangent by
 //!   more than ≈ 14°, and grows by 1.3 after an easy step.
-//! - Seeds: every root at [`ContinuationSettings::seeds`] values of λ across the window
+//! - Seeds: every root at [`EquilibriumContinuationOptions::seeds`] values of λ across the window
 //!   (the robust root scan of [`super::equilibria`]), so isolated branches are found too;
 //!   a seed already crossed by a computed branch is skipped.
 //! - Folds: a sign change of t_μ between two points; located by Newton on the augmented
@@ -65,9 +65,12 @@ impl ContinuationParameter {
     }
 }
 
+/// The former name of [`EquilibriumContinuationOptions`], kept while the command line moves to the new one.
+pub type ContinuationSettings = EquilibriumContinuationOptions;
+
 /// Settings of the continuation. Steps are in the scaled coordinates (φ \[rad\], μ ∈ [0, 1]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ContinuationSettings {
+pub struct EquilibriumContinuationOptions {
     /// Initial step Δs.
     pub ds: f64,
     /// Smallest step before giving up ([`StopReason::StepTooSmall`]).
@@ -82,9 +85,9 @@ pub struct ContinuationSettings {
     pub trivial_points: usize,
 }
 
-impl Default for ContinuationSettings {
+impl Default for EquilibriumContinuationOptions {
     fn default() -> Self {
-        ContinuationSettings {
+        EquilibriumContinuationOptions {
             ds: 0.01,
             ds_min: 1e-10,
             ds_max: 0.03,
@@ -116,7 +119,7 @@ pub enum StopReason {
     },
     /// The branch closed on itself (an isola, or a loop through both symmetric halves).
     ClosedLoop,
-    /// The point limit [`ContinuationSettings::max_points`] was reached.
+    /// The point limit [`EquilibriumContinuationOptions::max_points`] was reached.
     MaxPoints {
         /// The limit.
         points: usize,
@@ -172,7 +175,7 @@ pub struct BranchPoint {
 
 /// A branch of equilibria, ordered along its arclength.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Branch {
+pub struct EquilibriumBranch {
     /// Trivial or not.
     pub kind: BranchKind,
     /// The points.
@@ -233,7 +236,7 @@ pub struct BifurcationDiagram {
     pub lambda_range: (f64, f64),
     /// The trivial branch first, then the non-trivial ones (each symmetric pair either as
     /// one branch through φ = 0 or as two mirror-image branches).
-    pub branches: Vec<Branch>,
+    pub branches: Vec<EquilibriumBranch>,
     /// Folds, ascending in λ then φ.
     pub folds: Vec<SpecialPoint>,
     /// Pitchforks, ascending in λ.
@@ -431,7 +434,7 @@ fn trace(
     pb: &Problem,
     start: [f64; 2],
     t0: [f64; 2],
-    set: &ContinuationSettings,
+    set: &EquilibriumContinuationOptions,
     seeds: &mut [Seed],
 ) -> Half {
     let mut pts = Vec::new();
@@ -641,7 +644,7 @@ fn mark_seeds(pb: &Problem, a: [f64; 2], b: [f64; 2], seeds: &mut [Seed]) {
 ///
 /// # Method
 /// See the module documentation: trivial branch with its pitchforks, then pseudo-arclength
-/// continuation of G = F/sin φ from every root at [`ContinuationSettings::seeds`] values of λ,
+/// continuation of G = F/sin φ from every root at [`EquilibriumContinuationOptions::seeds`] values of λ,
 /// folds by the sign change of the tangent's λ-component, refined by Newton on the augmented
 /// system. The equilibria (hence the diagram) are the same for the self-balancing model
 /// (2.1.51); only the stability labels are those of (2.2.9).
@@ -656,7 +659,7 @@ pub fn bifurcation_diagram(
     params: &Params,
     parameter: ContinuationParameter,
     range: (f64, f64),
-    settings: &ContinuationSettings,
+    settings: &EquilibriumContinuationOptions,
 ) -> Result<BifurcationDiagram, NonlinearError> {
     params.validate()?;
     let (lo, hi) = range;
@@ -802,7 +805,7 @@ pub fn bifurcation_diagram(
     lams.extend(pitchforks.iter().map(|p| p.lambda));
     lams.sort_by(f64::total_cmp);
     lams.dedup();
-    let trivial = Branch {
+    let trivial = EquilibriumBranch {
         kind: BranchKind::Trivial,
         points: lams.iter().map(|&l| pb.point(0.0, l)).collect(),
         start: StopReason::ParameterBound {
@@ -854,7 +857,7 @@ pub fn bifurcation_diagram(
             let (lambda, phi) = (pb.lambda(start[1]), start[0]);
             let p = pb.point(phi, lambda);
             let stop = StopReason::SingularStart { lambda, phi };
-            branches.push(Branch {
+            branches.push(EquilibriumBranch {
                 kind: BranchKind::NonTrivial,
                 points: vec![p],
                 start: stop,
@@ -909,14 +912,14 @@ pub fn bifurcation_diagram(
             }
             StopReason::ClosedLoop => StopReason::ClosedLoop,
         };
-        branches.push(Branch {
+        branches.push(EquilibriumBranch {
             kind: BranchKind::NonTrivial,
             points: to_points(1.0),
             start: bwd_stop,
             end: fwd.stop,
         });
         if !crosses_zero {
-            branches.push(Branch {
+            branches.push(EquilibriumBranch {
                 kind: BranchKind::NonTrivial,
                 points: to_points(-1.0),
                 start: mirror_stop(bwd_stop),

@@ -31,9 +31,9 @@ mod roots;
 pub use balance::Balance;
 pub use bendixson::{bendixson, bendixson_numerical};
 pub use continuation::{
-    bifurcation_diagram, BifurcationDiagram, Branch, BranchKind, BranchPoint,
-    ContinuationParameter, ContinuationSettings, PitchforkDirection, SpecialPoint,
-    SpecialPointKind, StopReason,
+    bifurcation_diagram, BifurcationDiagram, BranchKind, BranchPoint, ContinuationParameter,
+    ContinuationSettings, EquilibriumBranch, EquilibriumContinuationOptions, PitchforkDirection,
+    SpecialPoint, SpecialPointKind, StopReason,
 };
 pub use domains::{
     classify_domain, domain_map, stability_line_zeta_v, tangency_curve, tangency_point,
@@ -54,6 +54,7 @@ use thiserror::Error;
 /// An invalid input to the nonlinear analysis. Every message names the field, the value and
 /// what is allowed.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum NonlinearError {
     /// The parameter set itself is invalid ([`crate::Params::validate`]).
     #[error(transparent)]

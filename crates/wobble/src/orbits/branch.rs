@@ -258,7 +258,7 @@ pub enum EventKind {
 
 impl EventKind {
     /// A short description.
-    pub fn words(self) -> &'static str {
+    pub fn label(self) -> &'static str {
         match self {
             EventKind::Fold => "fold of orbits",
             EventKind::MultiplierPlusOne => {
@@ -337,7 +337,7 @@ fn events(points: &[BranchPoint]) -> Vec<BranchEvent> {
 
 /// A branch of periodic orbits from one Hopf point.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Branch {
+pub struct OrbitBranch {
     /// Where it starts.
     pub hopf: HopfPoint,
     /// The orbits, in continuation order.
@@ -357,7 +357,7 @@ pub fn continue_branch(
     lo: f64,
     hi: f64,
     opts: &ContinuationOptions,
-) -> Result<Branch, OrbitError> {
+) -> Result<OrbitBranch, OrbitError> {
     opts.validate()?;
     let n = opts.orbit.nodes;
     let param = hopf.param;
@@ -540,7 +540,7 @@ pub fn continue_branch(
         }
     }
     let verdict = verdict(hopf, &points);
-    Ok(Branch {
+    Ok(OrbitBranch {
         events: events(&points),
         hopf: hopf.clone(),
         points,
@@ -586,7 +586,7 @@ pub struct Continuation {
     /// The scan.
     pub scan: HopfScan,
     /// One branch per Hopf point.
-    pub branches: Vec<Branch>,
+    pub branches: Vec<OrbitBranch>,
 }
 
 /// Scan [from, to] for Hopf points and continue the orbit branch from each, staying in

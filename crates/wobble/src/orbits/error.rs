@@ -6,6 +6,7 @@ use crate::simulate::SimError;
 
 /// Why an orbit computation could not start or finish.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum OrbitError {
     /// A setting out of range.
     #[error("{field} = {value}: {allowed}")]

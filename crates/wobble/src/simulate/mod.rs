@@ -20,7 +20,7 @@
 //! let case = cases::get("E.1").unwrap();
 //! let sim = simulate(case.model, &case.params, &SimOptions::default(), HistoryKind::StraightLine)?;
 //! assert_eq!(sim.t_final(), 20.0);
-//! println!("{}", sim.outcome().describe());
+//! println!("{}", sim.outcome().label());
 //! # Ok::<(), wobble::simulate::SimError>(())
 //! ```
 

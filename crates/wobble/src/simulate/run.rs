@@ -401,7 +401,7 @@ pub enum Outcome {
 
 impl Outcome {
     /// A short description.
-    pub fn describe(self) -> String {
+    pub fn label(self) -> String {
         match self {
             Outcome::Rest => "stays on the equilibrium".into(),
             Outcome::Decays => "decays".into(),
