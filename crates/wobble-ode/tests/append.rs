@@ -27,13 +27,9 @@ fn appended_parts_evaluate_as_one_solution() {
     assert_eq!(a.t_final(), 2.5);
     assert_eq!(a.stats().accepted, sa.accepted + sb.accepted);
     let mut x = [0.0];
-    for t in [0.3, 1.0, 1.7, 2.5] {
+    for t in [0.3f64, 1.0, 1.7, 2.5] {
         a.eval(t, &mut x).unwrap();
-        assert!(
-            (x[0] - (-t as f64).exp()).abs() < 1e-11,
-            "t = {t}: {}",
-            x[0]
-        );
+        assert!((x[0] - (-t).exp()).abs() < 1e-11, "t = {t}: {}", x[0]);
     }
     // the part after the joint is the second solution's own dense output
     let mut y = [0.0];

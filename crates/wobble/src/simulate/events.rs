@@ -9,6 +9,9 @@ use wobble_ode::{Direction, Event};
 /// |B(φ, σ)| of (3.3.6) below which the PD skater's implicit equation counts as singular.
 pub(crate) const SINGULAR_LEVEL: f64 = 1e-6;
 
+/// An event function g(t, x).
+pub type EventFn = dyn Fn(f64, &[f64]) -> f64 + Send + Sync;
+
 /// A user event g(t, x) = 0 of a run, located on the dense output (see [`wobble_ode::Event`]).
 ///
 /// ```
@@ -19,7 +22,7 @@ pub(crate) const SINGULAR_LEVEL: f64 = 1e-6;
 /// ```
 #[derive(Clone)]
 pub struct SimEvent {
-    g: Arc<dyn Fn(f64, &[f64]) -> f64 + Send + Sync>,
+    g: Arc<EventFn>,
     direction: Direction,
     terminal: bool,
 }

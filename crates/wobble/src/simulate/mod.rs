@@ -33,7 +33,7 @@ mod system;
 pub(crate) mod window;
 
 pub(crate) use events::fall_events;
-pub use events::SimEvent;
+pub use events::{EventFn, SimEvent};
 pub use history::{History, HistoryFn, HistoryKind};
 pub use options::{SimError, SimOptions};
 pub use problem::SimProblem;

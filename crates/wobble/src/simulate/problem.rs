@@ -193,6 +193,9 @@ fn pd_model(model: &AnyModel) -> Option<&Controlled> {
     }
 }
 
+/// x(t), x′(t) before the start of a run (a history, or the run's own past).
+type PastFn<'a> = dyn Fn(f64, &mut [f64], &mut [f64]) + 'a;
+
 /// Integrate `problem` with the effective `model` from (t0, x0) to the problem's t_end,
 /// with `hist` on [t0 − τ, t0] for a delayed model.
 pub(crate) fn integrate(
@@ -200,7 +203,7 @@ pub(crate) fn integrate(
     model: &AnyModel,
     t0: f64,
     x0: &[f64],
-    hist: &dyn Fn(f64, &mut [f64], &mut [f64]),
+    hist: &PastFn<'_>,
 ) -> Result<(Solution, Ending, Vec<String>), SimError> {
     let opts = &problem.options;
     let p = &problem.params;
