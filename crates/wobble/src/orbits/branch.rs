@@ -620,10 +620,12 @@ pub fn continue_orbits(
         });
     }
     let (lo, hi) = (from.min(to), from.max(to));
-    let branches = scan
-        .points
-        .iter()
-        .map(|h| continue_branch(base, h, lo, hi, opts))
-        .collect::<Result<Vec<_>, _>>()?;
+    // one branch per Hopf point, independent of each other: through the executor (in
+    // parallel, results in scan order, the first error in scan order wins)
+    let branches = crate::executor::map(scan.points.len(), &|k| {
+        continue_branch(base, &scan.points[k], lo, hi, opts)
+    })
+    .into_iter()
+    .collect::<Result<Vec<_>, _>>()?;
     Ok(Continuation { scan, branches })
 }
