@@ -159,7 +159,7 @@ fn a_previous_run_as_history_is_the_shifted_continuation() {
     let next = SimProblem::new(ModelKind::DelayedPd, &p)
         .options(opts)
         .t_end(5.0)
-        .history(History::previous(first.clone()))
+        .history(History::from(first.clone()))
         .solve()
         .unwrap();
     assert_eq!(next.solution.t()[0], 0.0);
@@ -251,7 +251,7 @@ fn bad_problems_are_refused() {
     )
     .unwrap();
     let e = SimProblem::new(ModelKind::DelayedPd, &p)
-        .history(History::previous(other))
+        .history(History::from(other))
         .initial_state([0.0; 5])
         .solve()
         .unwrap_err();

@@ -1,9 +1,9 @@
 //! The initial history of a delayed run on [t0 − τ, t0]: what the neutral DDE (3.4.3) needs
 //! besides the state x(t0) (after DelayDiffEq.jl's `HistoryFunction`).
 
-use super::run::Simulation;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
+use wobble_ode::Solution;
 
 /// The closed choice of history of the thesis cases and the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -44,11 +44,11 @@ pub enum History {
     StraightLine,
     /// The initial state x(t0) held constant, zero derivative.
     Constant,
-    /// A previous run, shifted in time so that its final time is the new t0: x(t) =
-    /// x_prev(t_final,prev + t − t0) and likewise x′ (its own history where the shifted time
-    /// falls before its start). Unless an initial state is given, the new run starts from
-    /// the previous run's final state.
-    Previous(Arc<Simulation>),
+    /// A previous run (made by `History::from(simulation)`), shifted in time so that its
+    /// final time is the new t0: x(t) = x_prev(t_final,prev + t − t0) and likewise x′ (its
+    /// own history where the shifted time falls before its start). Unless an initial state
+    /// is given, the new run starts from the previous run's final state.
+    Previous(Arc<Past>),
     /// Any function giving x(t) and x′(t) on [t0 − τ, t0].
     Function(Arc<HistoryFn>),
 }
@@ -57,11 +57,6 @@ impl History {
     /// A history from a function `f(t, x, dx)` writing x(t) and x′(t).
     pub fn function(f: impl Fn(f64, &mut [f64], &mut [f64]) + Send + Sync + 'static) -> Self {
         History::Function(Arc::new(f))
-    }
-
-    /// The history continuing a previous run (see [`History::Previous`]).
-    pub fn previous(sim: Simulation) -> Self {
-        History::Previous(Arc::new(sim))
     }
 
     /// A short name: `straight-line`, `constant`, `previous` or `function`.
@@ -91,9 +86,66 @@ impl History {
                 x.copy_from_slice(at.x0);
                 dx.iter_mut().for_each(|d| *d = 0.0);
             }
-            History::Previous(prev) => prev.past(prev.t_final() + (t - at.t0), x, dx),
+            History::Previous(prev) => prev.eval(prev.t_final() + (t - at.t0), x, dx),
             History::Function(f) => f(t, x, dx),
         }
+    }
+}
+
+/// The past of a finished run, kept as the history of another: its dense output and the
+/// history before it.
+#[derive(Debug, Clone)]
+pub struct Past {
+    pub(crate) solution: Solution,
+    pub(crate) history: History,
+    pub(crate) v: f64,
+}
+
+impl Past {
+    /// The run's final time.
+    pub fn t_final(&self) -> f64 {
+        self.solution.t_final()
+    }
+
+    /// The run's final state.
+    pub fn x_final(&self) -> &[f64] {
+        self.solution.x_final()
+    }
+
+    /// State dimension.
+    pub fn dim(&self) -> usize {
+        self.solution.dim()
+    }
+
+    /// x(t), x′(t) at any t ≤ t_final.
+    pub(crate) fn eval(&self, t: f64, x: &mut [f64], dx: &mut [f64]) {
+        eval_past(&self.solution, &self.history, self.v, t, x, dx)
+    }
+}
+
+/// x(t) and x′(t) of a run's past at any t ≤ t_final: its dense output on
+/// [t_start, t_final], its history before.
+pub(crate) fn eval_past(
+    solution: &Solution,
+    history: &History,
+    v: f64,
+    t: f64,
+    x: &mut [f64],
+    dx: &mut [f64],
+) {
+    let t0 = solution.t()[0];
+    if t >= t0 {
+        let tt = t.min(solution.t_final());
+        if solution.eval(tt, x).is_err() || solution.eval_derivative(tt, dx).is_err() {
+            x.iter_mut().for_each(|v| *v = f64::NAN);
+        }
+    } else {
+        let start = Start {
+            t0,
+            x0: solution.state(0).unwrap_or(&[]),
+            v,
+        };
+        history.eval(&start, t, x, dx);
     }
 }
 
@@ -119,9 +171,8 @@ impl std::fmt::Debug for History {
             History::Previous(s) => f
                 .debug_tuple("Previous")
                 .field(&format_args!(
-                    "{} on [{}, {}]",
-                    s.kind,
-                    s.t_start(),
+                    "a run on [{}, {}]",
+                    s.solution.t()[0],
                     s.t_final()
                 ))
                 .finish(),

@@ -9,6 +9,7 @@
 //! | the history on [−τ, 0] | `history.rs`: [`History`], [`HistoryKind`] |
 //! | events | `events.rs`: fall, the PD skater's singular surface (3.3.6), [`SimEvent`] |
 //! | the adapter to `wobble_ode` | `system.rs` (one for every run of the crate) |
+//! | running it | `solve.rs`: [`SimProblem::solve`], [`Simulation::continue_to`] |
 //! | the result | `run.rs`: [`Simulation`], [`Samples`], [`Ending`], [`Outcome`] |
 //!
 //! The thesis's cases run with [`simulate`]; anything else with a [`SimProblem`]:
@@ -29,12 +30,13 @@ mod history;
 mod options;
 mod problem;
 mod run;
+mod solve;
 mod system;
 pub(crate) mod window;
 
 pub(crate) use events::fall_events;
 pub use events::{EventFn, SimEvent};
-pub use history::{History, HistoryFn, HistoryKind};
+pub use history::{History, HistoryFn, HistoryKind, Past};
 pub use options::{SimError, SimOptions};
 pub use problem::SimProblem;
 pub use run::{Ending, Outcome, Samples, Simulation};

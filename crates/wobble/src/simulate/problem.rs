@@ -2,17 +2,12 @@
 //! model and parameters, options, history, initial state and events, then
 //! [`SimProblem::solve`]; a finished run continues with [`Simulation::continue_to`].
 
-use super::events::{solver_events, Role};
-use super::history::{History, Start};
-use super::options::{SimError, SimOptions};
-use super::run::{energy_of, Ending, Simulation};
-use super::system::System;
-use super::SimEvent;
-use crate::error::ModelError;
-use crate::groups::Groups;
-use crate::model::{AnyModel, Controlled, Controller, EquationsOfMotion, ModelKind};
+use super::events::SimEvent;
+use super::history::History;
+use super::options::SimOptions;
+use crate::model::ModelKind;
 use crate::params::Params;
-use wobble_ode::{solve_neutral, solve_ode, Method, Solution};
+use wobble_ode::Method;
 
 /// A simulation to run: a model at parameters, with options, a history, an initial state
 /// and events. Built with `with`-style setters, run by [`solve`](SimProblem::solve).
@@ -40,12 +35,12 @@ use wobble_ode::{solve_neutral, solve_ode, Method, Solution};
 /// ```
 #[derive(Debug, Clone)]
 pub struct SimProblem {
-    kind: ModelKind,
-    params: Params,
-    options: SimOptions,
-    history: History,
-    x0: Option<Vec<f64>>,
-    events: Vec<SimEvent>,
+    pub(super) kind: ModelKind,
+    pub(super) params: Params,
+    pub(super) options: SimOptions,
+    pub(super) history: History,
+    pub(super) x0: Option<Vec<f64>>,
+    pub(super) events: Vec<SimEvent>,
 }
 
 impl SimProblem {
@@ -106,7 +101,7 @@ impl SimProblem {
         self
     }
 
-    /// Add an event (see [`SimEvent`]); a terminal one ends the run with [`Ending::Event`].
+    /// Add an event (see [`SimEvent`]); a terminal one ends the run with [`super::Ending::Event`].
     pub fn event(mut self, event: SimEvent) -> Self {
         self.events.push(event);
         self
@@ -131,127 +126,4 @@ impl SimProblem {
     pub fn initial_history(&self) -> &History {
         &self.history
     }
-
-    /// Run from t = 0 to `t_end`.
-    pub fn solve(&self) -> Result<Simulation, SimError> {
-        self.options.validate()?;
-        // the one place that decides which equations run (delayed-pd at τ = 0 is pd)
-        let model = self.kind.effective(&self.params).build(&self.params)?;
-        let x0 = match (&self.x0, &self.history) {
-            (Some(x), _) => x.clone(),
-            (None, History::Previous(prev)) => prev.solution.x_final().to_vec(),
-            (None, _) => model.initial_state(&self.params),
-        };
-        if x0.len() != model.dim() {
-            return Err(SimError::invalid(
-                "initial_state",
-                x0.len() as f64,
-                "the initial state must have one value per state component",
-            ));
-        }
-        if let Some(v) = x0.iter().find(|v| !v.is_finite()) {
-            return Err(SimError::invalid(
-                "initial_state",
-                *v,
-                "every component of the initial state must be finite",
-            ));
-        }
-        if let History::Previous(prev) = &self.history {
-            if prev.solution.dim() != model.dim() {
-                return Err(SimError::invalid(
-                    "history",
-                    prev.solution.dim() as f64,
-                    "a previous run used as history must have the model's state dimension",
-                ));
-            }
-        }
-        let start = Start {
-            t0: 0.0,
-            x0: &x0,
-            v: self.params.V,
-        };
-        let hist = |t: f64, x: &mut [f64], dx: &mut [f64]| self.history.eval(&start, t, x, dx);
-        let (solution, ending, warnings) = integrate(self, &model, 0.0, &x0, &hist)?;
-        let energy0 = energy_of(self.kind, &self.params, &x0);
-        Ok(Simulation::new(
-            self.clone(),
-            model,
-            solution,
-            ending,
-            warnings,
-            energy0,
-        ))
-    }
-}
-
-/// The PD model behind the singular-surface event (3.3.6), for the PD skater (and the
-/// delayed one at τ = 0).
-fn pd_model(model: &AnyModel) -> Option<&Controlled> {
-    match model {
-        AnyModel::Controlled(m) if matches!(m.controller(), Controller::Pd) => Some(m),
-        _ => None,
-    }
-}
-
-/// x(t), x′(t) before the start of a run (a history, or the run's own past).
-type PastFn<'a> = dyn Fn(f64, &mut [f64], &mut [f64]) + 'a;
-
-/// Integrate `problem` with the effective `model` from (t0, x0) to the problem's t_end,
-/// with `hist` on [t0 − τ, t0] for a delayed model.
-pub(crate) fn integrate(
-    problem: &SimProblem,
-    model: &AnyModel,
-    t0: f64,
-    x0: &[f64],
-    hist: &PastFn<'_>,
-) -> Result<(Solution, Ending, Vec<String>), SimError> {
-    let opts = &problem.options;
-    let p = &problem.params;
-    // The PD skater stops just before the singular surface B(φ, σ) = 0 of (3.3.6), where
-    // σ̇ → ∞ and no integrator can continue.
-    let pd = pd_model(model);
-    let mut sign = 1.0;
-    if let Some(m) = pd {
-        let b0 = m.pd_b(x0[1], x0[0]);
-        if b0.abs() < super::events::SINGULAR_LEVEL {
-            return Err(SimError::Model(ModelError::SingularPd {
-                phi: x0[1],
-                sigma: x0[0],
-                b: b0,
-                d_tilde: Groups::new(p).d_tilde.unwrap_or(f64::NAN),
-            }));
-        }
-        sign = b0.signum();
-    }
-    let (events, roles) = solver_events(
-        problem.kind,
-        opts.stop_at_fall,
-        pd.map(|m| (m, sign)),
-        &problem.events,
-    );
-    let solver = opts.solver();
-    let mut warnings = Vec::new();
-    let solution = if model.delay() > 0.0 {
-        if let Some(dt) = Groups::new(p).d_tilde {
-            if dt.abs() >= 1.0 {
-                warnings.push(format!(
-                    "|d̃| = |α_V θ_a d| = {:.4} ≥ 1: the neutral difference operator \
-                     1 + d̃ e^(−λτ) is unstable, so no decay in this run can be trusted",
-                    dt.abs()
-                ));
-            }
-        }
-        solve_neutral(&System(model), &hist, t0, x0, opts.t_end, &solver, &events)?
-    } else {
-        solve_ode(&System(model), t0, x0, opts.t_end, &solver, &events)?
-    };
-    let ending = match solution.terminal_event() {
-        None => Ending::Completed,
-        Some(e) => match roles[e.index] {
-            Role::Fall => Ending::Fell { t: e.t },
-            Role::Singular => Ending::Singular { t: e.t },
-            Role::User(index) => Ending::Event { index, t: e.t },
-        },
-    };
-    Ok((solution, ending, warnings))
 }

@@ -1,9 +1,9 @@
 //! A finished run: its dense output, how it ended, the thesis's outputs (β, M_c, the
 //! energy error (A.0.1)) and the outcome read off the trajectory.
 
-use super::history::{History, Start};
+use super::history::{eval_past, History, Past};
 use super::options::SimError;
-use super::problem::{integrate, SimProblem};
+use super::problem::SimProblem;
 use crate::energy;
 use crate::model::{AnyModel, Controller, EquationsOfMotion, Lag, ModelKind};
 use crate::params::Params;
@@ -48,11 +48,11 @@ pub struct Simulation {
     pub ending: Ending,
     /// Warnings (e.g. an unstable neutral difference operator).
     pub warnings: Vec<String>,
-    problem: SimProblem,
+    pub(super) problem: SimProblem,
     /// The equations integrated (the effective model: delayed-pd at τ = 0 is pd).
-    model: AnyModel,
+    pub(super) model: AnyModel,
     /// E_t(0) (or c₂(0)) for the energy error.
-    energy0: Option<f64>,
+    pub(super) energy0: Option<f64>,
 }
 
 /// Index of φ and σ in the state of a model.
@@ -71,6 +71,18 @@ pub(crate) fn energy_of(kind: ModelKind, p: &Params, x: &[f64]) -> Option<f64> {
         ModelKind::SelfBalancing => Some(energy::total_energy(p, x[0], x[1], x[2])),
         ModelKind::ConstantSpeed => Some(energy::total_energy(p, p.V / p.h, x[0], x[1])),
         _ => None,
+    }
+}
+
+impl From<Simulation> for History {
+    /// The run as the history of another ([`History::Previous`]).
+    fn from(sim: Simulation) -> Self {
+        let v = sim.params.V;
+        History::Previous(std::sync::Arc::new(Past {
+            history: sim.problem.initial_history().clone(),
+            solution: sim.solution,
+            v,
+        }))
     }
 }
 
@@ -168,63 +180,9 @@ impl Simulation {
     }
 
     /// x(t) and x′(t) of the run's past at any t ≤ t_final: the dense output on
-    /// [t_start, t_final], the run's own history before (used to continue it, and as a
-    /// [`History::Previous`]).
+    /// [t_start, t_final], the run's own history before (used to continue it).
     pub(crate) fn past(&self, t: f64, x: &mut [f64], dx: &mut [f64]) {
-        let t0 = self.t_start();
-        if t >= t0 {
-            let tt = t.min(self.t_final());
-            if self.solution.eval(tt, x).is_err() || self.solution.eval_derivative(tt, dx).is_err()
-            {
-                x.iter_mut().for_each(|v| *v = f64::NAN);
-            }
-        } else {
-            let start = Start {
-                t0,
-                x0: self.solution.state(0).unwrap_or(&[]),
-                v: self.params.V,
-            };
-            self.history().eval(&start, t, x, dx);
-        }
-    }
-
-    /// Continue a run that reached its end time to the later time `t_end`: the state at
-    /// t_final starts the next part and, for a delayed model, the run's own dense output on
-    /// [t_final − τ, t_final] is its history (diffsol's resumable solve). The result covers
-    /// [t_start, t_end] with one dense output. A run stopped by an event cannot continue.
-    pub fn continue_to(&self, t_end: f64) -> Result<Simulation, SimError> {
-        if self.ending != Ending::Completed {
-            return Err(SimError::invalid(
-                "continue_to",
-                self.t_final(),
-                "only a run that reached its end time can be continued (this one stopped at an event)",
-            ));
-        }
-        let tf = self.t_final();
-        if !(t_end.is_finite() && t_end > tf) {
-            return Err(SimError::invalid(
-                "t_end",
-                t_end,
-                "a run continues to a finite time after its final time",
-            ));
-        }
-        let mut problem = self.problem.clone();
-        problem = problem.t_end(t_end);
-        let x0 = self.solution.x_final().to_vec();
-        let hist = |t: f64, x: &mut [f64], dx: &mut [f64]| self.past(t, x, dx);
-        let (next, ending, warnings) = integrate(&problem, &self.model, tf, &x0, &hist)?;
-        let mut solution = self.solution.clone();
-        solution.append(&next)?;
-        let mut all = self.warnings.clone();
-        all.extend(warnings.into_iter().filter(|w| !self.warnings.contains(w)));
-        Ok(Simulation::new(
-            problem,
-            self.model.clone(),
-            solution,
-            ending,
-            all,
-            self.energy0,
-        ))
+        eval_past(&self.solution, self.history(), self.params.V, t, x, dx)
     }
 
     /// The state at time t (dense output), t ∈ [t_start, t_final].
