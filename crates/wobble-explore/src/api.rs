@@ -403,7 +403,7 @@ pub async fn meta(State(state): State<Arc<AppState>>) -> Response {
         .iter()
         .map(|c| {
             json!({"name": c.name, "caption": c.caption, "model": c.model.name(),
-                   "stated": c.stated.map(|s| s.words()), "params": params_object(&c.params)})
+                   "stated": c.stated.map(|s| s.label()), "params": params_object(&c.params)})
         })
         .collect();
     let models: Vec<&str> = ModelKind::ALL.iter().map(|m| m.name()).collect();

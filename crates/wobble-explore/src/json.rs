@@ -71,7 +71,7 @@ pub fn stability_json(s: &Stability, case: Option<&Case>) -> Value {
     obj.insert("critical_absent".into(), absent.into());
     obj.insert("distance_to_critical".into(), distance.into());
     if let Some(c) = case {
-        let stated = c.stated.map(|x| x.words());
+        let stated = c.stated.map(|x| x.label());
         let agree = c.stated.and_then(|st| linear::agrees(st, s.verdict));
         obj.insert(
             "thesis".into(),
@@ -90,6 +90,7 @@ pub fn simulation_summary(sim: &Simulation) -> Value {
         Ending::Completed => ("completed", None),
         Ending::Fell { t } => ("fell", Some(t)),
         Ending::Singular { t } => ("singular", Some(t)),
+        Ending::Event { t, .. } => ("event", Some(t)),
     };
     let names = sim.kind.state_names();
     let fin: Map<String, Value> = names

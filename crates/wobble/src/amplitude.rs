@@ -2,10 +2,10 @@
 //! backward sweeps: the cross-check of the periodic orbits, and where hysteresis shows.
 //!
 //! ```no_run
-//! use wobble::amplitude::{amplitude_sweep, AmplitudeSpec};
+//! use wobble::amplitude::{amplitude_sweep, AmplitudeOptions};
 //! use wobble::sweep::SweepAxis;
 //! use wobble::{cases, ModelKind};
-//! let spec = AmplitudeSpec::new(
+//! let spec = AmplitudeOptions::new(
 //!     ModelKind::DelayedPd,
 //!     cases::get("E.4")?.params,
 //!     SweepAxis::new("V", 0.5, 8.0, 60)?,
@@ -49,30 +49,33 @@
 //! ## Reference
 //! B. Várszegi, MSc thesis, BME 2013, §3.4, Appendix E (case E.4's limit cycle).
 
-use crate::basin::{method_str, BasinError, Progress};
+use crate::basin::BasinError;
+use crate::executor::Progress;
 use crate::linear::Verdict;
-use crate::model::{AnyModel, EquationsOfMotion, ModelKind};
+use crate::model::{EquationsOfMotion, ModelKind};
 use crate::params::Params;
-use crate::simulate::{DdeAdapter, OdeAdapter};
+use crate::simulate::window::{window, Start};
 use crate::sweep::{self, SweepAxis};
 use crate::Groups;
 use serde::Serialize;
-use std::f64::consts::FRAC_PI_2;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use wobble_ode::{solve_neutral, solve_ode, Direction, Event, Method, Options, Solution};
+use wobble_ode::{Method, Options, Solution};
+
+/// The former name of [`AmplitudeOptions`], kept while the command line moves to the new one.
+pub type AmplitudeSpec = AmplitudeOptions;
 
 /// How long to integrate and when an oscillation counts as steady.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SettleOptions {
-    /// Length of one measuring window [s] (default 10; at least τ).
+    /// Length of one measuring window \[s\] (default 10; at least τ).
     pub window: f64,
-    /// Shortest integration per value before a verdict [s] (default 40).
+    /// Shortest integration per value before a verdict \[s\] (default 40).
     pub min_time: f64,
-    /// Longest integration per value [s] (default 300).
+    /// Longest integration per value \[s\] (default 300).
     pub max_time: f64,
     /// Two windows agree when their amplitudes differ by less than this fraction (0.01).
     pub rel_change: f64,
-    /// An amplitude below this is "decayed to 0" [rad] (default 1e-4).
+    /// An amplitude below this is "decayed to 0" \[rad\] (default 1e-4).
     pub decay_level: f64,
     /// Added to σ [rad/s] at the start of a run whose carried motion has decayed (1e-3).
     pub kick: f64,
@@ -86,7 +89,7 @@ pub struct SettleOptions {
 }
 
 fn ser_method<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(method_str(*m))
+    s.serialize_str(m.name())
 }
 
 impl Default for SettleOptions {
@@ -107,9 +110,9 @@ impl Default for SettleOptions {
 
 impl SettleOptions {
     /// Check the settings against the delay τ.
-    pub fn check(&self, tau: f64) -> Result<(), BasinError> {
+    pub fn validate(&self, tau: f64) -> Result<(), BasinError> {
         let bad = |field: &'static str, v: f64, allowed: String| {
-            Err(BasinError::BadOption {
+            Err(BasinError::InvalidOption {
                 field,
                 value: v.to_string(),
                 allowed,
@@ -162,13 +165,27 @@ pub enum Steady {
     /// Back to straight-line motion: amplitude below the decay level.
     Decayed,
     /// A steady oscillation (limit cycle) of amplitude max |φ| = `amplitude`.
-    Oscillating { amplitude: f64 },
+    Oscillating {
+        /// max |φ| \[rad\].
+        amplitude: f64,
+    },
     /// Neither by the end: the last window's amplitude and its ratio to the window before.
-    Transient { amplitude: f64, ratio: f64 },
+    Transient {
+        /// max |φ| \[rad\].
+        amplitude: f64,
+        /// Its ratio to the amplitude of the window before.
+        ratio: f64,
+    },
     /// |φ| = π/2 at time `t` of this run.
-    Fell { t: f64 },
+    Fell {
+        /// The time of this run \[s\].
+        t: f64,
+    },
     /// The integrator gave up at time `t` (message in the warnings).
-    Failed { t: f64 },
+    Failed {
+        /// The time of this run \[s\].
+        t: f64,
+    },
 }
 
 impl Steady {
@@ -225,9 +242,9 @@ pub struct AmplitudePoint {
     /// The previous window's amplitude (NaN if there was none).
     pub previous: f64,
     /// Period of the oscillation from the upward zero crossings of φ in the last window
-    /// [s] (NaN when fewer than two).
+    /// \[s\] (NaN when fewer than two).
     pub period: f64,
-    /// Time integrated at this value [s].
+    /// Time integrated at this value \[s\].
     pub time: f64,
     /// Whether the run started from the previous run's state (false: fresh start).
     pub continued: bool,
@@ -241,7 +258,7 @@ pub struct AmplitudePoint {
 
 /// What to sweep.
 #[derive(Debug, Clone, PartialEq)]
-pub struct AmplitudeSpec {
+pub struct AmplitudeOptions {
     /// The model (pd or delayed-pd).
     pub model: ModelKind,
     /// Parameters and the initial conditions of fresh starts.
@@ -252,7 +269,7 @@ pub struct AmplitudeSpec {
     pub settle: SettleOptions,
 }
 
-impl AmplitudeSpec {
+impl AmplitudeOptions {
     /// A sweep with the default settings.
     pub fn new(model: ModelKind, base: Params, axis: SweepAxis) -> Result<Self, BasinError> {
         match model {
@@ -263,7 +280,7 @@ impl AmplitudeSpec {
                 })
             }
         }
-        Ok(AmplitudeSpec {
+        Ok(AmplitudeOptions {
             model,
             base,
             axis,
@@ -275,7 +292,7 @@ impl AmplitudeSpec {
     pub fn params_at(&self, i: usize) -> Result<Params, BasinError> {
         let mut p = self.base;
         let v = self.axis.value(i);
-        let bad = |reason: String| BasinError::BadOption {
+        let bad = |reason: String| BasinError::InvalidOption {
             field: "axis",
             value: format!("{} = {v}", self.axis.key),
             allowed: reason,
@@ -293,7 +310,7 @@ impl AmplitudeSpec {
     }
 
     /// Check options and every value before simulating.
-    pub fn check(&self) -> Result<(), BasinError> {
+    pub fn validate(&self) -> Result<(), BasinError> {
         if self.axis.points > 100_000 {
             return Err(BasinError::TooLarge {
                 nx: self.axis.points,
@@ -304,7 +321,7 @@ impl AmplitudeSpec {
         }
         for i in 0..self.axis.points {
             let p = self.params_at(i)?;
-            self.settle.check(p.tau)?;
+            self.settle.validate(p.tau)?;
         }
         Ok(())
     }
@@ -317,7 +334,10 @@ pub enum CrossingKind {
     /// A real root crosses (λ = 0): the saddle-node line p̃ = 1 (3.4.11).
     SaddleNode,
     /// A complex pair crosses at ±iω [rad/s] (ω NaN when not known, τ = 0).
-    Hopf { omega: f64 },
+    Hopf {
+        /// ω [rad/s].
+        omega: f64,
+    },
     /// |d̃| crosses 1: the neutral chain of roots crosses.
     Neutral,
 }
@@ -338,7 +358,7 @@ pub struct LinearCrossing {
 #[derive(Debug, Clone, PartialEq)]
 pub struct AmplitudeSweep {
     /// What was swept.
-    pub spec: AmplitudeSpec,
+    pub spec: AmplitudeOptions,
     /// In increasing order of the parameter.
     pub forward: Vec<AmplitudePoint>,
     /// In decreasing order of the parameter (the order it was run).
@@ -374,58 +394,6 @@ impl AmplitudeSweep {
             }
         }
         out
-    }
-}
-
-/// Where a window starts from.
-pub(crate) enum Start<'a> {
-    /// The parameters' initial conditions, the straight-line history.
-    Fresh,
-    /// The end of a previous window (state and last τ seconds).
-    Continue(&'a Solution),
-}
-
-/// Integrate one window of `len` seconds from `x0` (fall events terminal).
-pub(crate) fn window(
-    model: &AnyModel,
-    delayed: bool,
-    start: &Start<'_>,
-    x0: &[f64],
-    v: f64,
-    len: f64,
-    opts: &Options,
-) -> Result<Solution, wobble_ode::Error> {
-    let events = [
-        Event::new(|_t, x: &[f64]| x[1] - FRAC_PI_2)
-            .direction(Direction::Rising)
-            .terminal(),
-        Event::new(|_t, x: &[f64]| x[1] + FRAC_PI_2)
-            .direction(Direction::Falling)
-            .terminal(),
-    ];
-    if !delayed {
-        return solve_ode(&OdeAdapter(model), 0.0, x0, len, opts, &events);
-    }
-    let x_start = x0.to_vec();
-    match start {
-        Start::Fresh => {
-            let hist = move |t: f64, x: &mut [f64], dx: &mut [f64]| {
-                // Appendix E: straight-line motion before t = 0 (HistoryKind::StraightLine)
-                x.copy_from_slice(&[0.0, 0.0, x_start[2] + v * t, x_start[3], x_start[4]]);
-                dx.copy_from_slice(&[0.0, 0.0, v, 0.0, 0.0]);
-            };
-            solve_neutral(&DdeAdapter(model), &hist, 0.0, x0, len, opts, &events)
-        }
-        Start::Continue(prev) => {
-            let tf = prev.t_final();
-            let hist = move |t: f64, x: &mut [f64], dx: &mut [f64]| {
-                let s = (tf + t).max(0.0);
-                if prev.eval(s, x).is_err() || prev.eval_derivative(s, dx).is_err() {
-                    x.iter_mut().for_each(|v| *v = f64::NAN);
-                }
-            };
-            solve_neutral(&DdeAdapter(model), &hist, 0.0, x0, len, opts, &events)
-        }
     }
 }
 
@@ -472,20 +440,19 @@ struct Carried {
 
 /// Settle at one value. Returns the point and the last window (None after a fall).
 fn settle_at(
-    spec: &AmplitudeSpec,
+    spec: &AmplitudeOptions,
     index: usize,
     carried: Option<&Carried>,
     warnings: &mut Vec<String>,
 ) -> Result<(AmplitudePoint, Option<Carried>), BasinError> {
     let p = spec.params_at(index)?;
     let so = &spec.settle;
-    let delayed = spec.model == ModelKind::DelayedPd && p.tau > 0.0;
-    let model = if delayed {
-        ModelKind::DelayedPd.build(&p)
-    } else {
-        ModelKind::Pd.build(&p)
-    }
-    .map_err(crate::simulate::SimError::from)?;
+    let delayed = spec.model.has_delay_at(&p);
+    let model = spec
+        .model
+        .effective(&p)
+        .build(&p)
+        .map_err(crate::simulate::SimError::from)?;
     let mut opts = Options::new(so.method, so.rtol, so.atol);
     opts.max_stored_steps = 500_000;
     opts.max_steps = 2_000_000;
@@ -583,7 +550,7 @@ fn settle_at(
 
 /// Run one direction.
 fn run_direction(
-    spec: &AmplitudeSpec,
+    spec: &AmplitudeOptions,
     dir: SweepDirection,
     tick: &(dyn Fn() + Sync),
 ) -> Result<(Vec<AmplitudePoint>, Vec<String>), BasinError> {
@@ -607,10 +574,10 @@ fn run_direction(
 /// Run the forward and the backward sweep (in parallel with each other when the feature
 /// is on). Progress counts values done out of 2 × points.
 pub fn amplitude_sweep(
-    spec: &AmplitudeSpec,
+    spec: &AmplitudeOptions,
     progress: Progress<'_>,
 ) -> Result<AmplitudeSweep, BasinError> {
-    spec.check()?;
+    spec.validate()?;
     let total = 2 * spec.axis.points;
     let done = AtomicUsize::new(0);
     let tick = || {
@@ -618,10 +585,7 @@ pub fn amplitude_sweep(
     };
     let fwd = || run_direction(spec, SweepDirection::Forward, &tick);
     let bwd = || run_direction(spec, SweepDirection::Backward, &tick);
-    #[cfg(feature = "parallel")]
-    let (f, b) = rayon::join(fwd, bwd);
-    #[cfg(not(feature = "parallel"))]
-    let (f, b) = (fwd(), bwd());
+    let (f, b) = crate::executor::join(fwd, bwd);
     let (forward, mut warnings) = f?;
     let (backward, wb) = b?;
     warnings.extend(wb);
@@ -679,12 +643,12 @@ pub fn linear_crossings(
     let axis = SweepAxis::new(key, min, max, samples.max(2))?;
     let at = |v: f64| -> Result<(bool, Option<Verdict>, Option<f64>), BasinError> {
         let mut p = *base;
-        p.set(key, v).map_err(|e| BasinError::BadOption {
+        p.set(key, v).map_err(|e| BasinError::InvalidOption {
             field: "axis",
             value: key.to_string(),
             allowed: e.to_string(),
         })?;
-        p.validate().map_err(|e| BasinError::BadOption {
+        p.validate().map_err(|e| BasinError::InvalidOption {
             field: "axis",
             value: format!("{key} = {v}"),
             allowed: e.to_string(),

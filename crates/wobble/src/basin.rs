@@ -43,7 +43,7 @@
 //!
 //! Parallel over points (feature `parallel`); each point is a pure function of its
 //! parameters, written into its own slot, so the map is the same, bit for bit, whatever the
-//! number of threads ([`BasinSpec::threads`]).
+//! number of threads ([`BasinOptions::threads`]).
 //!
 //! ## Requirements
 //! A controlled model (`pd`, `delayed-pd`); every grid point valid ([`Params::validate`]).
@@ -74,7 +74,7 @@ pub enum Perturbation {
     /// The initial angular velocity σ(0) = φ̇(0) [rad/s], with φ(0) = 0.
     #[default]
     Sigma,
-    /// The initial tilt φ(0) [rad], with σ(0) = 0.
+    /// The initial tilt φ(0) \[rad\], with σ(0) = 0.
     Phi,
 }
 
@@ -84,7 +84,7 @@ impl Perturbation {
         match s.trim() {
             "sigma" | "initial.sigma" => Ok(Perturbation::Sigma),
             "phi" | "initial.phi" => Ok(Perturbation::Phi),
-            _ => Err(BasinError::BadOption {
+            _ => Err(BasinError::InvalidOption {
                 field: "perturb",
                 value: s.to_string(),
                 allowed: "sigma (initial angular velocity) or phi (initial tilt)".into(),
@@ -131,12 +131,16 @@ impl Perturbation {
 
 /// What went wrong in a basin map or an amplitude sweep.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum BasinError {
     /// An option out of range.
     #[error("{field} = {value}: {allowed}")]
-    BadOption {
+    InvalidOption {
+        /// The option.
         field: &'static str,
+        /// Its value, formatted.
         value: String,
+        /// What is allowed.
         allowed: String,
     },
     /// A range or key problem of an axis.
@@ -149,16 +153,23 @@ pub enum BasinError {
         *points * 12
     )]
     TooLarge {
+        /// Points along x.
         nx: usize,
+        /// Points along y.
         ny: usize,
+        /// Points in all.
         points: u128,
+        /// The largest number of points allowed.
         limit: usize,
     },
     /// The model has no skater control to push against.
     #[error(
         "model `{model}`: safe pushes and amplitudes need a controlled model (pd or delayed-pd)"
     )]
-    Model { model: String },
+    Model {
+        /// The model named.
+        model: String,
+    },
     /// A simulation could not be set up (not a solver failure during the run).
     #[error(transparent)]
     Sim(#[from] SimError),
@@ -169,7 +180,7 @@ pub enum BasinError {
 pub struct PushOptions {
     /// σ(0) or φ(0).
     pub perturbation: Perturbation,
-    /// A push is survived if there is no fall within this time [s] (default 20).
+    /// A push is survived if there is no fall within this time \[s\] (default 20).
     pub horizon: f64,
     /// The largest push tried (the cap S); `None`: [`Perturbation::default_cap`].
     pub max_push: Option<f64>,
@@ -196,19 +207,16 @@ pub struct PushOptions {
     pub capture: f64,
 }
 
-/// Chunk length of a run with early capture [s].
+/// Chunk length of a run with early capture \[s\].
 pub const CHUNK: f64 = 2.0;
 
 fn method_name<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(method_str(*m))
 }
 
-/// `dopri5` or `dop853`.
+/// `dopri5` or `dop853` (the method's [`Method::name`]).
 pub fn method_str(m: Method) -> &'static str {
-    match m {
-        Method::Dop853 => "dop853",
-        Method::Dopri5 => "dopri5",
-    }
+    m.name()
 }
 
 fn history_name<S: serde::Serializer>(h: &HistoryKind, s: S) -> Result<S::Ok, S::Error> {
@@ -243,9 +251,9 @@ impl PushOptions {
     }
 
     /// Check the settings.
-    pub fn check(&self) -> Result<(), BasinError> {
+    pub fn validate(&self) -> Result<(), BasinError> {
         let bad = |field: &'static str, value: String, allowed: &str| {
-            Err(BasinError::BadOption {
+            Err(BasinError::InvalidOption {
                 field,
                 value,
                 allowed: allowed.to_string(),
@@ -319,14 +327,20 @@ impl PushOptions {
 pub enum PushOutcome {
     /// No fall within the horizon.
     Survived {
-        /// max |φ| over the run [rad].
+        /// max |φ| over the run \[rad\].
         max_abs_phi: f64,
     },
     /// |φ| reached π/2 at time `t`.
-    Fell { t: f64 },
+    Fell {
+        /// The time \[s\].
+        t: f64,
+    },
     /// The integrator gave up (e.g. step-size underflow) or the PD skater's implicit
     /// equation became singular; counted as a fall, and counted in [`SafePush::failures`].
-    Failed { t: f64 },
+    Failed {
+        /// The time \[s\].
+        t: f64,
+    },
 }
 
 impl PushOutcome {
@@ -359,8 +373,7 @@ pub fn push(
 
 /// The capture level `capture · φ*` of a point, or `None` when runs go to the horizon.
 fn capture_scale(kind: ModelKind, p: &Params, opts: &PushOptions) -> Option<f64> {
-    let chunked =
-        kind == ModelKind::DelayedPd && p.tau > 0.0 && opts.history == HistoryKind::StraightLine;
+    let chunked = kind.has_delay_at(p) && opts.history == HistoryKind::StraightLine;
     (chunked && opts.capture > 0.0)
         .then(|| opts.capture * equilibrium_tilt(kind, p).unwrap_or(1.0).min(1.0))
 }
@@ -382,7 +395,7 @@ fn push_scaled(
                 max_abs_phi: max_abs_phi_steps(&sim),
             },
             Ending::Fell { t } => PushOutcome::Fell { t },
-            Ending::Singular { t } => PushOutcome::Failed { t },
+            Ending::Singular { t } | Ending::Event { t, .. } => PushOutcome::Failed { t },
         }),
         Err(SimError::Solver(_)) => Ok(PushOutcome::Failed { t: f64::NAN }),
         Err(e) => Err(e.into()),
@@ -392,7 +405,7 @@ fn push_scaled(
 /// The delayed skater in chunks of [`CHUNK`] seconds, each continuing from the last, with
 /// the early stop once the motion stays below `level` for a whole chunk.
 fn push_chunked(q: &Params, opts: &PushOptions, level: f64) -> Result<PushOutcome, BasinError> {
-    use crate::amplitude::{window, Start};
+    use crate::simulate::window::{window, Start};
     let model = ModelKind::DelayedPd
         .build(q)
         .map_err(crate::simulate::SimError::from)?;
@@ -453,11 +466,10 @@ fn push_chunked(q: &Params, opts: &PushOptions, level: f64) -> Result<PushOutcom
 /// restoring torque keeps its sign up to π/2 (sampled at 2000 tilts, then bisected).
 pub fn equilibrium_tilt(kind: ModelKind, p: &Params) -> Option<f64> {
     let model = match kind {
-        ModelKind::DelayedPd if p.tau > 0.0 => ModelKind::DelayedPd.build(p).ok()?,
-        ModelKind::DelayedPd | ModelKind::Pd => ModelKind::Pd.build(p).ok()?,
+        ModelKind::DelayedPd | ModelKind::Pd => kind.effective(p).build(p).ok()?,
         _ => return None,
     };
-    let delayed = kind == ModelKind::DelayedPd && p.tau > 0.0;
+    let delayed = kind.has_delay_at(p);
     let accel = |phi: f64| -> f64 {
         let x = [0.0, phi, 0.0, 0.0, 0.0];
         let z = [0.0; 5];
@@ -540,7 +552,7 @@ pub struct SafePush {
     pub safe: f64,
     /// The smallest push that fell (the upper end of the bracket); NaN when none fell.
     pub fall: f64,
-    /// The fall time of the push `fall` [s]; NaN when none fell.
+    /// The fall time of the push `fall` \[s\]; NaN when none fell.
     pub fall_time: f64,
     /// A push above the first fall that was survived (non-monotone survival), if any.
     pub survivor_above: Option<f64>,
@@ -569,7 +581,7 @@ impl SafePush {
 /// return [`PushStatus::LinearlyUnstable`] without simulation.
 pub fn safe_push(kind: ModelKind, p: &Params, opts: &PushOptions) -> Result<SafePush, BasinError> {
     check_model(kind)?;
-    opts.check()?;
+    opts.validate()?;
     let stable = match sweep::evaluate(kind, p, None) {
         Ok((cell, _)) => cell.verdict == Some(Verdict::AsymptoticallyStable),
         Err(_) => false,
@@ -587,7 +599,7 @@ pub fn safe_push_simulated(
     opts: &PushOptions,
 ) -> Result<SafePush, BasinError> {
     check_model(kind)?;
-    opts.check()?;
+    opts.validate()?;
     let cap = opts.cap();
     let k_max = opts.coarse;
     let coarse = |k: usize| cap * k as f64 / k_max as f64;
@@ -663,7 +675,7 @@ pub fn safe_push_simulated(
 
 /// What to map.
 #[derive(Debug, Clone, PartialEq)]
-pub struct BasinSpec {
+pub struct BasinOptions {
     /// The model (pd or delayed-pd).
     pub model: ModelKind,
     /// The parameters that are not varied.
@@ -681,7 +693,7 @@ pub struct BasinSpec {
     pub threads: Option<usize>,
 }
 
-impl BasinSpec {
+impl BasinOptions {
     /// A map with the default search and limits; the axes must differ.
     pub fn new(
         model: ModelKind,
@@ -693,7 +705,7 @@ impl BasinSpec {
         if x.key.trim_start_matches("initial.") == y.key.trim_start_matches("initial.") {
             return Err(SweepError::SameKey { key: x.key }.into());
         }
-        Ok(BasinSpec {
+        Ok(BasinOptions {
             model,
             base,
             x,
@@ -716,7 +728,7 @@ impl BasinSpec {
 
     /// Validated parameters at (i, j).
     pub fn params_at(&self, i: usize, j: usize) -> Result<Params, BasinError> {
-        let s = sweep::SweepSpec {
+        let s = sweep::SweepOptions {
             model: self.model,
             base: self.base,
             x: self.x.clone(),
@@ -729,8 +741,8 @@ impl BasinSpec {
     /// Check everything that can be checked before any simulation: the options, the size,
     /// the keys (an initial condition cannot be an axis: the push sets it) and every
     /// grid point's parameters.
-    pub fn check(&self) -> Result<(), BasinError> {
-        self.push.check()?;
+    pub fn validate(&self) -> Result<(), BasinError> {
+        self.push.validate()?;
         let points = self.x.points as u128 * self.y.points as u128;
         if points > self.max_points as u128 {
             return Err(BasinError::TooLarge {
@@ -742,7 +754,7 @@ impl BasinSpec {
         }
         for a in [&self.x, &self.y] {
             if a.key.starts_with("initial.") || Params::default().get(&a.key).is_none() {
-                return Err(BasinError::BadOption {
+                return Err(BasinError::InvalidOption {
                     field: "axis",
                     value: a.key.clone(),
                     allowed: format!(
@@ -781,7 +793,7 @@ pub struct BasinCell {
 #[derive(Debug, Clone, PartialEq)]
 pub struct BasinMap {
     /// What was mapped.
-    pub spec: BasinSpec,
+    pub spec: BasinOptions,
     /// One cell per point.
     pub cells: Vec<BasinCell>,
     /// Warnings (|d̃| ≥ 1 inside the ranges, non-monotone points, solver failures, caps).
@@ -811,11 +823,12 @@ impl BasinMap {
     }
 }
 
-/// Progress callback: `(points done, points in total)`, called after each point from the
-/// thread that finished it.
-pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+pub use crate::executor::Progress;
 
-fn cell_at(spec: &BasinSpec, i: usize, j: usize) -> Result<BasinCell, BasinError> {
+/// The former name of [`BasinOptions`], kept while the command line moves to the new one.
+pub type BasinSpec = BasinOptions;
+
+fn cell_at(spec: &BasinOptions, i: usize, j: usize) -> Result<BasinCell, BasinError> {
     let p = spec.params_at(i, j)?;
     let (verdict, abscissa) = match sweep::evaluate(spec.model, &p, None) {
         Ok((c, _)) => (c.verdict, c.abscissa),
@@ -837,9 +850,9 @@ fn cell_at(spec: &BasinSpec, i: usize, j: usize) -> Result<BasinCell, BasinError
 }
 
 /// Compute a safe-perturbation map. See the [module documentation](self).
-pub fn basin_map(spec: &BasinSpec, progress: Progress<'_>) -> Result<BasinMap, BasinError> {
+pub fn basin_map(spec: &BasinOptions, progress: Progress<'_>) -> Result<BasinMap, BasinError> {
     check_model(spec.model)?;
-    spec.check()?;
+    spec.validate()?;
     let n = spec.len();
     let nx = spec.x.points;
     let done = AtomicUsize::new(0);
@@ -848,7 +861,21 @@ pub fn basin_map(spec: &BasinSpec, progress: Progress<'_>) -> Result<BasinMap, B
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
         c
     };
-    let results: Vec<Result<BasinCell, BasinError>> = run_indexed(n, spec.threads, &work)?;
+    if spec.threads == Some(0) {
+        return Err(BasinError::InvalidOption {
+            field: "threads",
+            value: "0".into(),
+            allowed: "at least 1 thread".into(),
+        });
+    }
+    let results: Vec<Result<BasinCell, BasinError>> =
+        crate::executor::map_indexed(n, spec.threads, &work).map_err(|e| {
+            BasinError::InvalidOption {
+                field: e.field,
+                value: e.value,
+                allowed: e.allowed,
+            }
+        })?;
     let mut cells = Vec::with_capacity(n);
     for r in results {
         cells.push(r?);
@@ -861,47 +888,7 @@ pub fn basin_map(spec: &BasinSpec, progress: Progress<'_>) -> Result<BasinMap, B
     })
 }
 
-/// `f(0..n)` in order, in parallel when the feature is on (on a pool of `threads` if
-/// given). Results are placed by index, so the order of completion does not matter.
-fn run_indexed<T: Send>(
-    n: usize,
-    threads: Option<usize>,
-    f: &(dyn Fn(usize) -> T + Sync),
-) -> Result<Vec<T>, BasinError> {
-    if threads == Some(0) {
-        return Err(BasinError::BadOption {
-            field: "threads",
-            value: "0".into(),
-            allowed: "at least 1 thread".into(),
-        });
-    }
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        let go = || (0..n).into_par_iter().with_max_len(1).map(f).collect();
-        match threads {
-            None => Ok(go()),
-            Some(t) => {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(t)
-                    .build()
-                    .map_err(|e| BasinError::BadOption {
-                        field: "threads",
-                        value: t.to_string(),
-                        allowed: format!("cannot start the thread pool: {e}"),
-                    })?;
-                Ok(pool.install(go))
-            }
-        }
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        let _ = threads;
-        Ok((0..n).map(f).collect())
-    }
-}
-
-fn map_warnings(spec: &BasinSpec, cells: &[BasinCell]) -> Vec<String> {
+fn map_warnings(spec: &BasinOptions, cells: &[BasinCell]) -> Vec<String> {
     let mut w = Vec::new();
     let neutral = cells.iter().filter(|c| c.neutral_unstable).count();
     if neutral > 0 {

@@ -78,13 +78,13 @@ pub struct Initial {
     pub rho: Option<f64>,
     /// σ(0) = φ̇(0), angular velocity of the skater [rad/s].
     pub sigma: f64,
-    /// φ(0), tilt of the skater [rad].
+    /// φ(0), tilt of the skater \[rad\].
     pub phi: f64,
-    /// X(0), position of S [m].
+    /// X(0), position of S \[m\].
     pub X: f64,
-    /// Y(0), position of S [m].
+    /// Y(0), position of S \[m\].
     pub Y: f64,
-    /// ψ(0), heading of the board [rad].
+    /// ψ(0), heading of the board \[rad\].
     pub psi: f64,
 }
 
@@ -108,17 +108,17 @@ impl Default for Initial {
 /// (2 m/s, 50 N m, 20 N m s); the initial conditions σ(0) = 0.1 rad/s, the rest zero.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Params {
-    /// Half height of the skater: distance of the mass point C from S [m].
+    /// Half height of the skater: distance of the mass point C from S \[m\].
     pub h: f64,
-    /// Mass of the skater [kg].
+    /// Mass of the skater \[kg\].
     pub m: f64,
     /// Gravitational acceleration [m/s²].
     pub g: f64,
-    /// Half length of the board [m].
+    /// Half length of the board \[m\].
     pub l: f64,
-    /// Kingpin angle κ of the trucks [degrees].
+    /// Kingpin angle κ of the trucks \[degrees\].
     pub kappa_deg: f64,
-    /// Eccentricity of the skater: S lies `a` ahead of the board's centre [m].
+    /// Eccentricity of the skater: S lies `a` ahead of the board's centre \[m\].
     pub a: f64,
     /// Torsional stiffness of the suspension [N m/rad].
     pub s_t: f64,
@@ -128,7 +128,7 @@ pub struct Params {
     pub P: f64,
     /// Derivative gain of the skater [N m s/rad] (3.3.1).
     pub D: f64,
-    /// Reflex delay of the skater [s] (3.4.1).
+    /// Reflex delay of the skater \[s\] (3.4.1).
     pub tau: f64,
     /// Spring law.
     pub spring: SpringLaw,
@@ -154,6 +154,82 @@ impl Default for Params {
             initial: Initial::default(),
         }
     }
+}
+
+/// What a parameter is: its key (as in TOML and `--set`), the thesis's symbol, its unit
+/// and a description. One table, [`PARAMETERS`], serves validation messages, sweep axes,
+/// continuation parameters and the command line's `wobble params`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct ParamInfo {
+    /// The key (`V`, `kappa_deg`, `initial.sigma`, …).
+    pub key: &'static str,
+    /// The thesis's symbol (`V`, `κ`, `σ(0)`, …).
+    pub symbol: &'static str,
+    /// The SI unit (`m/s`, `°`, `rad/s`, …; `1` for none).
+    pub unit: &'static str,
+    /// What it is, in a few words.
+    pub description: &'static str,
+}
+
+impl ParamInfo {
+    /// `symbol (unit)`, e.g. `V (m/s)`: an axis label.
+    pub fn label(&self) -> String {
+        format!("{} ({})", self.symbol, self.unit)
+    }
+}
+
+const fn info(
+    key: &'static str,
+    symbol: &'static str,
+    unit: &'static str,
+    description: &'static str,
+) -> ParamInfo {
+    ParamInfo {
+        key,
+        symbol,
+        unit,
+        description,
+    }
+}
+
+/// Every numeric parameter: the [`KEYS`] (Table 2.1, Table 3.2, (3.3.1), (3.4.1)), then the
+/// initial conditions [`INITIAL_KEYS`] (as `initial.KEY`).
+pub const PARAMETERS: [ParamInfo; 17] = [
+    info("h", "h", "m", "half height of the skater"),
+    info("m", "m", "kg", "mass of the skater"),
+    info("g", "g", "m/s²", "gravitational acceleration"),
+    info("l", "l", "m", "half length of the board"),
+    info("kappa_deg", "κ", "°", "kingpin angle κ"),
+    info("a", "a", "m", "eccentricity of the skater"),
+    info("s_t", "s_t", "N m", "spring stiffness"),
+    info("V", "V", "m/s", "longitudinal speed"),
+    info("P", "P", "N m", "proportional gain"),
+    info("D", "D", "N m s", "derivative gain"),
+    info("tau", "τ", "s", "reflex delay τ"),
+    info("initial.rho", "ρ(0)", "m/s", "initial longitudinal speed"),
+    info(
+        "initial.sigma",
+        "σ(0)",
+        "rad/s",
+        "initial angular velocity of the skater",
+    ),
+    info("initial.phi", "φ(0)", "rad", "initial tilt of the skater"),
+    info("initial.X", "X(0)", "m", "initial position of S"),
+    info("initial.Y", "Y(0)", "m", "initial position of S"),
+    info("initial.psi", "ψ(0)", "rad", "initial heading of the board"),
+];
+
+/// The metadata of a key accepted by [`Params::set`] (`sigma` and `initial.sigma` alike).
+///
+/// ```
+/// let v = wobble::params::param_info("V").unwrap();
+/// assert_eq!((v.symbol, v.unit), ("V", "m/s"));
+/// assert_eq!(wobble::params::param_info("sigma").unwrap().label(), "σ(0) (rad/s)");
+/// ```
+pub fn param_info(key: &str) -> Option<&'static ParamInfo> {
+    PARAMETERS
+        .iter()
+        .find(|p| p.key == key || p.key.strip_prefix("initial.") == Some(key))
 }
 
 /// The top-level numeric keys, in the order of the thesis's tables.
@@ -364,21 +440,22 @@ impl Params {
                 });
             }
         }
-        let positive = |field: &str, v: f64, what: &str| {
+        let positive = |field: &str, v: f64| {
             if v > 0.0 {
                 Ok(())
             } else {
+                let what = param_info(field).map_or(field, |p| p.description);
                 Err(ParamError::OutOfRange {
                     field: field.into(),
                     value: v,
-                    allowed: format!("{what} must be > 0"),
+                    allowed: format!("the {what} must be > 0"),
                 })
             }
         };
-        positive("h", self.h, "the half height of the skater")?;
-        positive("m", self.m, "the mass of the skater")?;
-        positive("g", self.g, "gravity")?;
-        positive("l", self.l, "the half length of the board")?;
+        positive("h", self.h)?;
+        positive("m", self.m)?;
+        positive("g", self.g)?;
+        positive("l", self.l)?;
         if !(self.kappa_deg > 0.0 && self.kappa_deg < 90.0) {
             return Err(ParamError::OutOfRange {
                 field: "kappa_deg".into(),

@@ -2,9 +2,9 @@
 //! verdict, the spectral abscissa and the number of unstable characteristic roots.
 //!
 //! ```
-//! use wobble::sweep::{sweep, SweepAxis, SweepSpec};
+//! use wobble::sweep::{sweep, SweepAxis, SweepOptions};
 //! use wobble::{ModelKind, Params};
-//! let spec = SweepSpec::new(
+//! let spec = SweepOptions::new(
 //!     ModelKind::DelayedPd,
 //!     Params::default(),
 //!     SweepAxis::parse("P:0:400:40")?,
@@ -38,7 +38,7 @@
 //! root list that `stability` also reports, which makes it 10²–10⁴ times faster per point.
 //!
 //! Memory: the result array (`size_of::<Cell>()` = 24 bytes a point) and O(nx) scratch
-//! per thread. A grid above [`SweepSpec::max_bytes`] is refused before anything is
+//! per thread. A grid above [`SweepOptions::max_bytes`] is refused before anything is
 //! allocated.
 //!
 //! ## Requirements
@@ -51,7 +51,7 @@
 //! B. Várszegi, MSc thesis, BME 2013, §2.1.5, §3.3.2, §3.4.2.
 
 use crate::error::ParamError;
-use crate::linear::{self, critical, jacobian, StabilityError, Verdict};
+use crate::linear::{self, critical, StabilityError, Verdict};
 use crate::model::ModelKind;
 use crate::params::Params;
 use num_complex::Complex64;
@@ -67,33 +67,52 @@ pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// Default memory limit for the result array: 2 GiB (≈ 89 million points).
 pub const DEFAULT_MAX_BYTES: usize = 2 << 30;
 
-/// Roots whose real part is within this (relative) distance of the imaginary axis are on
-/// it (the same tolerance as [`crate::linear::stability`]).
-const AXIS_TOL: f64 = 1e-10;
-
 /// What went wrong in a sweep.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SweepError {
     /// A range specification that is not `KEY:MIN:MAX:POINTS`.
     #[error("range `{spec}`: expected KEY:MIN:MAX:POINTS, e.g. P:0:800:1000 ({why})")]
-    BadRange { spec: String, why: String },
+    BadRange {
+        /// The range as given.
+        spec: String,
+        /// Why it is refused.
+        why: String,
+    },
     /// A key that is not a numeric parameter.
     #[error("unknown parameter `{key}`; the parameters that can be swept are: {valid}")]
-    UnknownKey { key: String, valid: String },
+    UnknownKey {
+        /// The key.
+        key: String,
+        /// The valid names.
+        valid: String,
+    },
     /// min ≥ max, or a bound that is not finite.
     #[error("range of {key}: min = {min}, max = {max}: {why}")]
     BadBounds {
+        /// The key.
         key: String,
+        /// The lower bound.
         min: f64,
+        /// The upper bound.
         max: f64,
+        /// Why it is refused.
         why: String,
     },
     /// Zero points along an axis.
     #[error("range of {key}: {points} points; need at least 1")]
-    NoPoints { key: String, points: usize },
+    NoPoints {
+        /// The key.
+        key: String,
+        /// Points in all.
+        points: usize,
+    },
     /// Both axes name the same parameter.
     #[error("both axes sweep `{key}`; choose two different parameters")]
-    SameKey { key: String },
+    SameKey {
+        /// The key.
+        key: String,
+    },
     /// The result array would not fit the memory limit.
     #[error(
         "a {nx} × {ny} grid ({points} points) needs {} for its results, more than the limit of {}; \
@@ -101,21 +120,33 @@ pub enum SweepError {
         human_bytes(*bytes), human_bytes(*limit as u128)
     )]
     TooLarge {
+        /// Points along x.
         nx: usize,
+        /// Points along y.
         ny: usize,
+        /// Points in all.
         points: u128,
+        /// Bytes the results would need.
         bytes: u128,
+        /// The memory limit \[bytes\].
         limit: usize,
     },
     /// The parameters at a grid point are invalid.
     #[error("grid point (i = {i}, j = {j}) at {x_key} = {x}, {y_key} = {y}: {reason}")]
     InvalidPoint {
+        /// Index along x.
         i: usize,
+        /// Index along y.
         j: usize,
+        /// The x parameter.
         x_key: String,
+        /// Its value.
         x: f64,
+        /// The y parameter.
         y_key: String,
+        /// Its value.
         y: f64,
+        /// Why the point is invalid.
         reason: String,
     },
 }
@@ -152,6 +183,12 @@ pub struct SweepAxis {
 }
 
 impl SweepAxis {
+    /// The axis label in the thesis's symbol and unit (from
+    /// [`crate::params::PARAMETERS`]), e.g. `τ (s)`.
+    pub fn label(&self) -> String {
+        crate::params::param_info(&self.key).map_or_else(|| self.key.clone(), |p| p.label())
+    }
+
     /// A checked axis: known key, finite bounds, min < max, at least one point.
     pub fn new(key: &str, min: f64, max: f64, points: usize) -> Result<Self, SweepError> {
         let valid = Params::settable_keys();
@@ -239,7 +276,7 @@ impl SweepAxis {
 
 /// What to sweep.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SweepSpec {
+pub struct SweepOptions {
     /// The model analysed at every point.
     pub model: ModelKind,
     /// The parameters that are not swept.
@@ -252,7 +289,7 @@ pub struct SweepSpec {
     pub max_bytes: usize,
 }
 
-impl SweepSpec {
+impl SweepOptions {
     /// A sweep with the default memory limit; the axes must name different parameters.
     pub fn new(
         model: ModelKind,
@@ -356,7 +393,7 @@ impl Cell {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepGrid {
     /// What was swept.
-    pub spec: SweepSpec,
+    pub spec: SweepOptions,
     /// One cell per point.
     pub cells: Vec<Cell>,
 }
@@ -404,12 +441,13 @@ impl SweepGrid {
     }
 }
 
-/// Progress callback: `(points done, points in total)`, called after every row from
-/// whichever thread finished it.
-pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+pub use crate::executor::Progress;
+
+/// The former name of [`SweepOptions`], kept while the command line moves to the new one.
+pub type SweepSpec = SweepOptions;
 
 /// Run a sweep. See the [module documentation](self) for the method.
-pub fn sweep(spec: &SweepSpec, progress: Progress<'_>) -> Result<SweepGrid, SweepError> {
+pub fn sweep(spec: &SweepOptions, progress: Progress<'_>) -> Result<SweepGrid, SweepError> {
     let (nx, ny) = (spec.x.points, spec.y.points);
     let bytes = spec.result_bytes();
     if bytes > spec.max_bytes as u128 {
@@ -459,20 +497,7 @@ pub fn sweep(spec: &SweepSpec, progress: Progress<'_>) -> Result<SweepGrid, Swee
         progress(d, n);
     };
 
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        cells
-            .par_chunks_mut(nx)
-            .enumerate()
-            .for_each(|(j, row)| do_row(j, row));
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        for (j, row) in cells.chunks_mut(nx).enumerate() {
-            do_row(j, row);
-        }
-    }
+    crate::executor::for_each_chunk(&mut cells, nx, do_row);
 
     if let Some((_, e)) = error.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e);
@@ -483,7 +508,7 @@ pub fn sweep(spec: &SweepSpec, progress: Progress<'_>) -> Result<SweepGrid, Swee
     })
 }
 
-fn sweep_row(spec: &SweepSpec, j: usize, row: &mut [Cell]) -> Result<(), SweepError> {
+fn sweep_row(spec: &SweepOptions, j: usize, row: &mut [Cell]) -> Result<(), SweepError> {
     let mut warm: Option<Complex64> = None;
     for (i, out) in row.iter_mut().enumerate() {
         let p = spec.params_at(i, j)?;
@@ -522,63 +547,27 @@ pub fn evaluate(
     p: &Params,
     warm: Option<Complex64>,
 ) -> Result<(Cell, Option<Complex64>), StabilityError> {
-    if model == ModelKind::DelayedPd && p.tau > 0.0 {
+    if model.has_delay_at(p) {
         delayed(p, warm)
     } else {
-        let kind = if model == ModelKind::DelayedPd {
-            ModelKind::Pd
-        } else {
-            model
-        };
-        Ok((polynomial(kind, p)?, None))
+        Ok((polynomial(model.effective(p), p)?, None))
     }
 }
 
-fn on_axis(z: Complex64) -> bool {
-    z.re.abs() <= AXIS_TOL * (1.0 + z.norm())
-}
-
-fn is_real(z: Complex64) -> bool {
-    z.im.abs() <= AXIS_TOL * (1.0 + z.norm())
-}
+use crate::linear::{is_real, on_axis};
 
 /// The models without delay: roots of det(λI − J).
 fn polynomial(model: ModelKind, p: &Params) -> Result<Cell, StabilityError> {
-    let j = match model {
-        ModelKind::SelfBalancing => jacobian::jacobian_self_balancing(p),
-        ModelKind::ConstantSpeed | ModelKind::Rigid => jacobian::jacobian_constant_speed(p),
-        ModelKind::Pd | ModelKind::DelayedPd => {
-            if p.s_t <= 0.0 {
-                return Err(StabilityError::NeedsSpring { s_t: p.s_t });
-            }
-            match jacobian::jacobian_pd(p) {
-                Some(j) => j,
-                None => return Ok(Cell::UNDECIDED),
-            }
-        }
+    let j = match linear::ode_jacobian(model, p) {
+        Ok(j) => j,
+        Err(StabilityError::SingularPd { .. }) => return Ok(Cell::UNDECIDED),
+        Err(e) => return Err(e),
     };
     let coeffs = linear::characteristic_polynomial(&j);
     let roots = Poly::new(coeffs)?.roots()?;
-    let mut abscissa = f64::NEG_INFINITY;
-    let (mut unstable, mut real_unstable, mut axis) = (0u32, false, false);
-    for z in &roots {
-        abscissa = abscissa.max(z.re);
-        if on_axis(*z) {
-            axis = true;
-        } else if z.re > 0.0 {
-            unstable += 1;
-            real_unstable |= is_real(*z);
-        }
-    }
-    let verdict = if real_unstable {
-        Verdict::StaticallyUnstable
-    } else if unstable > 0 {
-        Verdict::DynamicallyUnstable
-    } else if axis {
-        Verdict::MarginallyStable
-    } else {
-        Verdict::AsymptoticallyStable
-    };
+    let abscissa = roots.iter().fold(f64::NEG_INFINITY, |a, z| a.max(z.re));
+    let unstable = linear::unstable_roots(&roots).count() as u32;
+    let verdict = linear::classify(&roots);
     Ok(Cell {
         verdict: Some(verdict),
         abscissa,
@@ -791,17 +780,7 @@ where
         }
         progress(done.fetch_add(nx, Ordering::Relaxed) + nx, n);
     };
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        out.par_chunks_mut(nx)
-            .enumerate()
-            .for_each(|(j, row)| do_row(j, row));
-    }
-    #[cfg(not(feature = "parallel"))]
-    for (j, row) in out.chunks_mut(nx).enumerate() {
-        do_row(j, row);
-    }
+    crate::executor::for_each_chunk(&mut out, nx, do_row);
     out
 }
 

@@ -139,6 +139,7 @@ pub fn run(args: Args) -> Result<()> {
         Ending::Singular { t } => println!(
             "stopped at t = {t:.6} s: the PD skater's implicit equation (3.3.5a) is singular there (B(φ, σ) = 0 of (3.3.6))"
         ),
+        Ending::Event { index, t } => println!("stopped at t = {t:.6} s by event {index}"),
     }
     println!("max |φ| = {:.6e} rad", sim.max_abs_phi());
     if let Some(e) = sim.max_energy_error() {

@@ -43,7 +43,7 @@ pub fn run(args: Args) -> Result<()> {
                 Some(false) => "DISAGREES",
                 None => "no linear claim",
             };
-            println!("thesis:  {} ({mark})", st.words());
+            println!("thesis:  {} ({mark})", st.label());
         }
         if let Some(n) = c.note {
             println!("note:    {n}");

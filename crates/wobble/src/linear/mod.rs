@@ -62,13 +62,20 @@ impl Verdict {
 
 /// A failure of the linear analysis (never of the input, which is validated before).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum StabilityError {
     /// The PD skater's implicit equation is singular at the origin: 1 + α_V θ_a d = 0.
     #[error("the PD model is singular at straight-line motion: 1 + α_V θ_a d = 0 (d̃ = {d_tilde})")]
-    SingularPd { d_tilde: f64 },
+    SingularPd {
+        /// d̃ = α_V θ_a d (3.4.14).
+        d_tilde: f64,
+    },
     /// The controlled models need a spring.
     #[error("s_t = {s_t}: the controlled models need s_t > 0")]
-    NeedsSpring { s_t: f64 },
+    NeedsSpring {
+        /// The spring stiffness s_t [N m/rad].
+        s_t: f64,
+    },
     /// The root finder failed.
     #[error("characteristic roots: {0}")]
     Spectrum(#[from] SpectrumError),
@@ -79,13 +86,21 @@ pub enum StabilityError {
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Characteristic {
     /// det(λI − J) = Σ cₖ λᵏ (coefficients ascending).
-    Polynomial { coefficients: Vec<f64> },
+    Polynomial {
+        /// Coefficients, ascending.
+        coefficients: Vec<f64>,
+    },
     /// (3.4.8): D(λ) = (1 + c e^{−λτ})λ² + b e^{−λτ}λ + k e^{−λτ} − g.
     QuasiPolynomial {
+        /// c = d̃ of (3.4.8).
         c: f64,
+        /// The value of B.
         b: f64,
+        /// k of (3.4.8).
         k: f64,
+        /// g of (3.4.8).
         g: f64,
+        /// τ \[s\].
         tau: f64,
     },
 }
@@ -134,21 +149,38 @@ pub struct Stability {
 }
 
 /// Roots whose real part is within this (relative) distance of the axis are on it.
-const AXIS_TOL: f64 = 1e-10;
+pub(crate) const AXIS_TOL: f64 = 1e-10;
 
-fn on_axis(z: Complex64) -> bool {
+/// Whether a root lies on the imaginary axis (within [`AXIS_TOL`] relative).
+pub(crate) fn on_axis(z: Complex64) -> bool {
     z.re.abs() <= AXIS_TOL * (1.0 + z.norm())
 }
 
-fn classify(roots: &[Complex64]) -> Verdict {
-    let unstable: Vec<_> = roots
-        .iter()
-        .filter(|z| z.re > 0.0 && !on_axis(**z))
-        .collect();
-    if unstable
-        .iter()
-        .any(|z| z.im.abs() <= AXIS_TOL * (1.0 + z.norm()))
-    {
+/// Whether a root is real (within [`AXIS_TOL`] relative).
+pub(crate) fn is_real(z: Complex64) -> bool {
+    z.im.abs() <= AXIS_TOL * (1.0 + z.norm())
+}
+
+/// The roots with Re λ > 0 off the imaginary axis.
+pub(crate) fn unstable_roots(roots: &[Complex64]) -> impl Iterator<Item = &Complex64> {
+    roots.iter().filter(|z| z.re > 0.0 && !on_axis(**z))
+}
+
+/// The verdict of a set of characteristic roots (the crate's one root classifier): a real
+/// root right of the axis makes the motion statically unstable, a complex pair there
+/// dynamically unstable (§1.2); roots on the axis (within 1e-10 relative) and none right
+/// of it, marginally stable; all left, asymptotically stable.
+///
+/// ```
+/// use num_complex::Complex64 as C;
+/// use wobble::linear::{classify, Verdict};
+/// assert_eq!(classify(&[C::new(-1.0, 2.0), C::new(-1.0, -2.0)]), Verdict::AsymptoticallyStable);
+/// assert_eq!(classify(&[C::new(0.5, 2.0), C::new(0.5, -2.0)]), Verdict::DynamicallyUnstable);
+/// assert_eq!(classify(&[C::new(0.3, 0.0), C::new(-2.0, 0.0)]), Verdict::StaticallyUnstable);
+/// ```
+pub fn classify(roots: &[Complex64]) -> Verdict {
+    let unstable: Vec<_> = unstable_roots(roots).collect();
+    if unstable.iter().any(|z| is_real(**z)) {
         Verdict::StaticallyUnstable
     } else if !unstable.is_empty() {
         Verdict::DynamicallyUnstable
@@ -215,6 +247,18 @@ pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, Stability
 }
 
 /// The linear stability of straight-line motion of `model` at `p` (validated).
+///
+/// ```
+/// use wobble::linear::{stability, Verdict};
+/// use wobble::{cases, ModelKind};
+/// // case E.1: the delayed skater at P = 50 N m is stable, at P = 60 N m (E.4) it wobbles
+/// let e1 = stability(ModelKind::DelayedPd, &cases::get("E.1")?.params)?;
+/// assert_eq!(e1.verdict, Verdict::AsymptoticallyStable);
+/// assert!(e1.rightmost_roots[0].re < 0.0);
+/// let e4 = stability(ModelKind::DelayedPd, &cases::get("E.4")?.params)?;
+/// assert_eq!(e4.verdict, Verdict::DynamicallyUnstable);
+/// # Ok::<(), wobble::Error>(())
+/// ```
 pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityError> {
     let critical = critical_values(model, p);
     if model == ModelKind::DelayedPd {
@@ -238,14 +282,10 @@ pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityErr
     })
 }
 
-/// Characteristic polynomial (ascending), its roots (rightmost first) and Hurwitz
-/// determinants.
-type PolynomialAnalysis = (Vec<f64>, Vec<Complex64>, Vec<f64>);
-
-/// The [`PolynomialAnalysis`] of the models without delay (the delayed skater at τ = 0 is
-/// the PD one).
-fn ode_roots(model: ModelKind, p: &Params) -> Result<PolynomialAnalysis, StabilityError> {
-    let j = match model {
+/// The Jacobian at straight-line motion of a model without delay (the delayed skater's
+/// is the PD one: at τ = 0 (3.4.3) is (3.3.5)).
+pub(crate) fn ode_jacobian(model: ModelKind, p: &Params) -> Result<Matrix, StabilityError> {
+    Ok(match model {
         ModelKind::SelfBalancing => jacobian::jacobian_self_balancing(p),
         ModelKind::ConstantSpeed | ModelKind::Rigid => jacobian::jacobian_constant_speed(p),
         ModelKind::Pd | ModelKind::DelayedPd => {
@@ -256,7 +296,17 @@ fn ode_roots(model: ModelKind, p: &Params) -> Result<PolynomialAnalysis, Stabili
                 d_tilde: Groups::new(p).d_tilde.unwrap_or(f64::NAN),
             })?
         }
-    };
+    })
+}
+
+/// Characteristic polynomial (ascending), its roots (rightmost first) and Hurwitz
+/// determinants.
+type PolynomialAnalysis = (Vec<f64>, Vec<Complex64>, Vec<f64>);
+
+/// The [`PolynomialAnalysis`] of the models without delay (the delayed skater at τ = 0 is
+/// the PD one).
+fn ode_roots(model: ModelKind, p: &Params) -> Result<PolynomialAnalysis, StabilityError> {
+    let j = ode_jacobian(model, p)?;
     let coeffs = characteristic_polynomial(&j);
     let poly = Poly::new(coeffs.clone())?;
     let mut roots = poly.roots()?;

@@ -84,6 +84,22 @@ impl ModelKind {
         self == ModelKind::DelayedPd
     }
 
+    /// The model whose equations hold at parameters `p`: the delayed skater at τ = 0 is
+    /// the PD skater (§3.4 → §3.3: (3.4.3) becomes (3.3.5)); every other model is itself.
+    /// The one place this rule is decided; simulation, stability and the nonlinear
+    /// analyses ask it.
+    pub fn effective(self, p: &Params) -> ModelKind {
+        match self {
+            ModelKind::DelayedPd if p.tau == 0.0 => ModelKind::Pd,
+            k => k,
+        }
+    }
+
+    /// Whether the equations at `p` are a neutral DDE (the delayed skater with τ > 0).
+    pub fn has_delay_at(self, p: &Params) -> bool {
+        self.effective(p).is_delayed()
+    }
+
     /// Build the model for validated parameters.
     pub fn build(self, params: &Params) -> Result<AnyModel, ModelError> {
         Ok(match self {
@@ -116,9 +132,9 @@ pub struct Lag<'a> {
 /// Quantities the thesis plots besides the state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outputs {
-    /// Board tilt β [rad] (3.1.16); equal to φ in the self-balancing models.
+    /// Board tilt β \[rad\] (3.1.16); equal to φ in the self-balancing models.
     pub beta: f64,
-    /// Control torque M_c [N m] (3.1.9); for the self-balancing models the spring torque
+    /// Control torque M_c \[N m\] (3.1.9); for the self-balancing models the spring torque
     /// s_t S(φ) that a rigid connection transmits (3.2.2).
     pub m_c: f64,
 }
@@ -131,7 +147,7 @@ pub trait EquationsOfMotion {
     fn dim(&self) -> usize {
         self.kind().state_names().len()
     }
-    /// Delay τ [s]; 0 for models without delay.
+    /// Delay τ \[s\]; 0 for models without delay.
     fn delay(&self) -> f64 {
         0.0
     }
