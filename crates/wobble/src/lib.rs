@@ -25,6 +25,7 @@ pub mod model;
 pub mod nonlinear;
 pub mod orbits;
 pub mod params;
+pub mod report_json;
 pub mod simulate;
 pub mod sweep;
 

@@ -541,17 +541,28 @@ impl Simulation {
         let Ok(s) = self.sample(4001) else {
             return Outcome::Undecided;
         };
-        let n = s.phi.len();
-        let peak = s.phi.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        Outcome::classify(&s.phi, &s.sigma, self.ending)
+    }
+}
+
+impl Outcome {
+    /// Classify a run from uniform samples of φ and σ on [t₀, t_final] and how it ended
+    /// (the rule of [`Simulation::outcome`], which uses 4001 samples).
+    pub fn classify(phi: &[f64], sigma: &[f64], ending: Ending) -> Outcome {
+        let n = phi.len();
+        if n < 10 || sigma.len() != n {
+            return Outcome::Undecided;
+        }
+        let peak = phi.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if peak == 0.0 {
             return Outcome::Rest;
         }
         let start = n / 10;
-        let crossings = s.phi[start..]
+        let crossings = phi[start..]
             .windows(2)
             .filter(|w| w[0] * w[1] < 0.0)
             .count();
-        match self.ending {
+        match ending {
             Ending::Fell { t } => {
                 return if crossings >= 3 {
                     Outcome::FallsOscillating { t }
@@ -562,18 +573,18 @@ impl Simulation {
             Ending::Singular { t } => return Outcome::Singular { t },
             Ending::Completed => {}
         }
-        let tail = &s.phi[n - n / 10..];
+        let tail = &phi[n - n / 10..];
         let tail_max = tail.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let tail_sigma = s.sigma[n - n / 10..]
+        let tail_sigma = sigma[n - n / 10..]
             .iter()
             .fold(0.0f64, |m, x| m.max(x.abs()));
-        let end = s.phi[n - 1].abs();
+        let end = phi[n - 1].abs();
         let shrinking = tail.windows(2).all(|w| w[1].abs() <= w[0].abs());
         if tail_max < 0.05 * peak || (shrinking && end < 0.5 * peak && crossings <= 1) {
             // decayed, or still creeping back to φ = 0 along a slow real root
             Outcome::Decays
         } else if crossings <= 1 && tail_sigma < 1e-3 * (1.0 + peak) {
-            Outcome::DepartsToEquilibrium { phi: s.phi[n - 1] }
+            Outcome::DepartsToEquilibrium { phi: phi[n - 1] }
         } else if crossings >= 6 {
             Outcome::LimitCycle {
                 amplitude: tail_max,

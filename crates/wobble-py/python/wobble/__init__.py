@@ -1,0 +1,432 @@
+"""wobble: skateboard dynamics and stability under human control, from Python.
+
+After B. Várszegi, *The effect of time delay in skateboard balancing* (MSc thesis, BME,
+2013). The numbers are those of the ``wobble`` command-line tool (the same Rust code).
+
+>>> import wobble
+>>> p = wobble.Params(case="E.1", V=3.0)
+>>> wobble.stability(p).verdict
+'...'
+
+Units are SI throughout: lengths [m], speed V [m/s], angles [rad] (kappa_deg in degrees),
+gains P [N m/rad] and D [N m s/rad], the delay tau [s], roots and abscissae [1/s].
+
+Errors: :class:`ParamError` (a ``ValueError``) for invalid input, with the CLI's one-line
+message; :class:`SimulationError`, :class:`AnalysisError` for computations that failed;
+:class:`InternalError` for a bug (a Rust panic, caught). Long calls release the GIL, run in
+parallel inside, and stop on Ctrl-C (``KeyboardInterrupt``).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _wobble
+from ._wobble import (
+    AnalysisError,
+    Basin,
+    Grid,
+    InternalError,
+    Orbits,
+    Params,
+    ParamError,
+    SimulationError,
+    Simulation,
+    Stability,
+    WobbleError,
+    CASES,
+    STATUS_NAMES,
+    VERDICT_NAMES,
+)
+
+__version__: str = _wobble.__version__
+
+__all__ = [
+    "Params",
+    "Stability",
+    "Simulation",
+    "Grid",
+    "Basin",
+    "Orbits",
+    "stability",
+    "simulate",
+    "sweep",
+    "basin",
+    "equilibria",
+    "orbits",
+    "WobbleError",
+    "ParamError",
+    "SimulationError",
+    "AnalysisError",
+    "InternalError",
+    "CASES",
+    "VERDICT_NAMES",
+    "STATUS_NAMES",
+    "__version__",
+]
+
+Axis = Union[Tuple[str, float, float, int], str]
+History = Union[str, "Simulation", Callable[[float], Tuple[Sequence[float], Sequence[float]]]]
+ProgressArg = Union[bool, None, Callable[[int, int], Any]]
+
+
+class _TextBar:
+    """A minimal progress bar on stderr, for when tqdm is not installed."""
+
+    def __init__(self, total: int, desc: str) -> None:
+        self.total = max(int(total), 1)
+        self.desc = desc
+        self.start = time.monotonic()
+        self.last = -1
+
+    def __call__(self, done: int, total: int) -> None:
+        pct = int(100 * done / self.total)
+        if pct == self.last:
+            return
+        self.last = pct
+        width = 30
+        fill = width * done // self.total
+        elapsed = time.monotonic() - self.start
+        sys.stderr.write(
+            f"\r{self.desc} [{'=' * fill}{' ' * (width - fill)}] {done}/{self.total} ({elapsed:.1f} s)"
+        )
+        if done >= self.total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.last < 100:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+class _TqdmBar:
+    def __init__(self, total: int, desc: str) -> None:
+        from tqdm.auto import tqdm  # terminal or Jupyter widget
+
+        self.bar = tqdm(total=total, desc=desc, unit="pt")
+        self.n = 0
+
+    def __call__(self, done: int, total: int) -> None:
+        if done > self.n:
+            self.bar.update(done - self.n)
+            self.n = done
+
+    def close(self) -> None:
+        self.bar.close()
+
+
+def _bar(progress: ProgressArg, total: int, desc: str):
+    """A (callback, close) pair for a progress argument: True → tqdm if installed, else a
+    text bar; a callable → called with (done, total); False/None → nothing."""
+    if progress is None or progress is False:
+        return None, lambda: None
+    if progress is True:
+        try:
+            bar = _TqdmBar(total, desc)
+        except ImportError:
+            bar = _TextBar(total, desc)
+        return bar, bar.close
+    if callable(progress):
+        return progress, lambda: None
+    raise ParamError(f"progress = {progress!r}: expected True, False or a callable (done, total)")
+
+
+def _axis_len(a: Axis) -> int:
+    if isinstance(a, str):
+        try:
+            return int(a.rsplit(":", 1)[1])
+        except (IndexError, ValueError):
+            return 1
+    try:
+        return int(a[3])
+    except (TypeError, IndexError, ValueError):
+        return 1
+
+
+def stability(params: Params, model: Optional[str] = None) -> Stability:
+    """The linear stability of straight-line motion.
+
+    Parameters
+    ----------
+    params : Params
+        The parameters (SI units).
+    model : str, optional
+        "self-balancing", "constant-speed", "rigid", "pd" or "delayed-pd"; default
+        ``params.model``.
+
+    Returns
+    -------
+    Stability
+        ``.verdict`` (str, as the CLI prints it), ``.rightmost_roots`` (complex128 array,
+        λ in 1/s, by decreasing real part), ``.unstable_root_count`` (int or None),
+        ``.hurwitz_determinants``, ``.critical`` (dict of critical values, e.g. V_c [m/s],
+        tau_c [s]; None where absent) and ``.to_dict()``, equal to
+        ``wobble stability --json``.
+
+    Raises
+    ------
+    ParamError
+        Invalid input (e.g. an unknown model).
+    AnalysisError
+        The characteristic roots could not be computed.
+    """
+    return _wobble.stability(params, model)
+
+
+def simulate(
+    params: Params,
+    model: Optional[str] = None,
+    t_end: float = 20.0,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    method: str = "dop853",
+    history: History = "straight-line",
+    stop_at_fall: bool = True,
+    max_steps: int = 2_000_000,
+) -> Simulation:
+    """Simulate the nonlinear equations of motion from the initial conditions.
+
+    Parameters
+    ----------
+    params : Params
+        Parameters and initial conditions (sigma [rad/s], phi [rad], X, Y [m], psi [rad]).
+    model : str, optional
+        The model; default ``params.model``.
+    t_end : float
+        End time [s] (default 20, as the CLI). With a previous simulation as ``history``
+        the run continues from that simulation's final time up to ``t_end``.
+    rtol, atol : float
+        Relative and absolute tolerances of the integrator (defaults as the CLI).
+    method : str
+        Runge–Kutta pair with dense output: "dop853" (default) or "dopri5".
+    history : str, Simulation or callable
+        The state on [t0 − τ, t0] of the delayed skater ("delayed-pd" with tau > 0):
+        "straight-line" (default: σ = φ = 0, X = X(0) + V t, (E.0.1)), "constant" (the
+        initial state held), a previous :class:`Simulation` (continue it: start from its
+        final time and state, its trajectory is the history), or a callable
+        ``f(t) -> (x, dx)`` returning the state and its time derivative, each a sequence
+        in ``state_names`` order, for t in [−τ, 0]; the run starts from the initial
+        conditions of ``params``.
+    stop_at_fall : bool
+        Stop when the skater falls, |φ| = π/2.
+    max_steps : int
+        Limit on stored steps, so that a diverging run stops.
+
+    Returns
+    -------
+    Simulation
+        ``.state_names``, ``.t`` (n,), ``.y`` (n, dim), ``.at(t)``, ``.sample(n)``,
+        ``.outcome``, ``.ending``, ``.to_pandas()`` (see :class:`Simulation`).
+
+    Raises
+    ------
+    ParamError
+        Invalid options or history (the history callable's own exceptions propagate).
+    SimulationError
+        The integration failed.
+    KeyboardInterrupt
+        On Ctrl-C: raised within 0.1 s. A run with a user history stops at its next step;
+        one with a built-in history finishes in the background, as the library offers no
+        way to stop it yet.
+    """
+    return _wobble.simulate(
+        params, model, t_end, rtol, atol, method, history, stop_at_fall, max_steps
+    )
+
+
+def sweep(
+    params: Params,
+    x: Axis,
+    y: Axis,
+    model: Optional[str] = None,
+    progress: ProgressArg = False,
+) -> Grid:
+    """A two-parameter stability chart (as ``wobble chart --model M --x ... --y ...``).
+
+    Parameters
+    ----------
+    params : Params
+        The fixed parameters.
+    x, y : tuple or str
+        Axes as ``(KEY, MIN, MAX, POINTS)``, e.g. ``("P", 0, 100, 400)``, or the CLI's
+        ``"P:0:100:400"``; KEY is any numeric symbol (SI units).
+    model : str, optional
+        Default ``params.model``.
+    progress : bool or callable
+        True: a progress bar (tqdm in a terminal or Jupyter if installed, else a text bar
+        on stderr); a callable is called with (points done, points in total).
+
+    Returns
+    -------
+    Grid
+        ``.x``, ``.y`` (1-D axes); ``.verdict`` (int8 codes, see ``.verdict_names``),
+        ``.abscissa`` (float64, spectral abscissa [1/s]), ``.unstable`` (int32, −1 where
+        undefined), ``.stable`` (bool), each of shape (len(y), len(x)); ``.to_xarray()``.
+
+    The GIL is released while the chart is computed in parallel; Ctrl-C raises
+    ``KeyboardInterrupt`` within a second.
+    """
+    cb, close = _bar(progress, _axis_len(x) * _axis_len(y), "sweep")
+    try:
+        return _wobble.sweep(params, x, y, model, cb)
+    finally:
+        close()
+
+
+def basin(
+    params: Params,
+    x: Axis,
+    y: Axis,
+    model: Optional[str] = None,
+    perturb: str = "sigma",
+    horizon: float = 20.0,
+    max_push: Optional[float] = None,
+    coarse: int = 4,
+    refine: int = 8,
+    rtol: float = 1e-5,
+    atol: float = 1e-9,
+    method: str = "dopri5",
+    capture: float = 1e-2,
+    threads: Optional[int] = None,
+    max_points: int = 4_000_000,
+    progress: ProgressArg = False,
+) -> Basin:
+    """A safe-perturbation map (as ``wobble basin``): over a grid of two parameters, the
+    largest push the skater survives for ``horizon`` seconds.
+
+    Parameters
+    ----------
+    params : Params
+        The fixed parameters (a controlled model: "pd" or "delayed-pd").
+    x, y : tuple or str
+        Axes, as in :func:`sweep`.
+    perturb : str
+        "sigma" (push σ(0) [rad/s] with φ(0) = 0) or "phi" (φ(0) [rad] with σ(0) = 0).
+    horizon : float
+        A push is survived if the skater does not fall (|φ| = π/2) within it [s].
+    max_push : float, optional
+        Largest push tried (default 2 rad/s for sigma, 1 rad for phi).
+    coarse, refine : int
+        Coarse pushes scanned upwards, then bisection steps in the first that falls.
+    rtol, atol, method : float, float, str
+        Integrator settings ("dopri5" default, or "dop853").
+    capture : float
+        Early stop of a survived run near the origin (0: run every survivor to the horizon).
+    threads : int, optional
+        Worker threads (default all cores); the map does not depend on it.
+    max_points : int
+        Refuse larger grids.
+    progress : bool or callable
+        As in :func:`sweep`.
+
+    Returns
+    -------
+    Basin
+        ``.safe_push``, ``.fall_push``, ``.fall_time`` [s], ``.status`` (codes, see
+        ``.status_names``), ``.verdict``, ``.abscissa``, ``.d_tilde``, … each of shape
+        (len(y), len(x)): the columns of the CLI's basin.csv.
+    """
+    cb, close = _bar(progress, _axis_len(x) * _axis_len(y), "basin")
+    try:
+        return _wobble.basin(
+            params, x, y, model, perturb, horizon, max_push, coarse, refine, rtol, atol,
+            method, capture, threads, max_points, cb,
+        )
+    finally:
+        close()
+
+
+def equilibria(params: Params, model: Optional[str] = None) -> List[Dict[str, Any]]:
+    """Every equilibrium σ = 0, φ = φ* in [−π/2, π/2] of the constant-speed board (2.2.9)
+    or the totally self-balancing board (2.1.38), ascending in φ.
+
+    ``model``: "constant-speed" or "self-balancing"; default self-balancing when
+    ``params.model`` is, else constant-speed (the CLI's rule). Each equilibrium is a dict as
+    in ``wobble equilibria --json``: phi [rad], phi_deg, multiplicity, type, stability,
+    jacobian, eigenvalues ([re, im] pairs, 1/s).
+    """
+    return _wobble.equilibria(params, model)
+
+
+def orbits(
+    params: Params,
+    vary: str,
+    start: float,
+    stop: float,
+    nodes: int = 65,
+    intervals: int = 40,
+    degree: int = 5,
+    scan: int = 41,
+    max_points: int = 200,
+    max_step: float = 0.05,
+) -> Orbits:
+    """Periodic orbits of the delayed skater (as ``wobble orbits --continue VARY --from
+    START --to STOP``): the Hopf points in [start, stop] and the branch of orbits born at
+    each, continued by Fourier collocation with Floquet multipliers.
+
+    ``vary``: "P" [N m/rad], "D" [N m s/rad] or "V" [m/s]. ``nodes``: collocation nodes
+    per period (odd, 15–1025); ``intervals``, ``degree``: the monodromy collocation;
+    ``scan``: samples of the Hopf-point scan; ``max_points``: orbits per branch;
+    ``max_step``: largest continuation step.
+    """
+    return _wobble.orbits(
+        params, vary, start, stop, nodes, intervals, degree, scan, max_points, max_step
+    )
+
+
+def _simulation_to_pandas(self: Simulation, n: Optional[int] = 2001):
+    """The samples of :meth:`Simulation.sample` (n uniform points, the columns of the CLI's
+    trajectory.csv) as a pandas DataFrame indexed by t [s]; with ``n=None`` the accepted
+    steps and states instead. Needs pandas."""
+    import pandas as pd
+
+    if n is None:
+        df = pd.DataFrame(self.y, columns=self.state_names)
+        df.insert(0, "t", self.t)
+    else:
+        df = pd.DataFrame(self.sample(n))
+    return df.set_index("t")
+
+
+def _grid_to_xarray(self: Grid):
+    """The chart as an ``xarray.Dataset`` with coordinates ``x_key``, ``y_key`` and the
+    variables verdict (with attribute ``verdict_names``), abscissa, unstable. Needs xarray."""
+    import xarray as xr
+
+    dims = (self.y_key, self.x_key)
+    return xr.Dataset(
+        {
+            "verdict": (dims, self.verdict, {"verdict_names": list(self.verdict_names)}),
+            "abscissa": (dims, self.abscissa, {"units": "1/s"}),
+            "unstable": (dims, self.unstable),
+        },
+        coords={self.x_key: self.x, self.y_key: self.y},
+        attrs={"model": self.model},
+    )
+
+
+def _basin_to_xarray(self: Basin):
+    """The map as an ``xarray.Dataset`` (the columns of basin.csv). Needs xarray."""
+    import xarray as xr
+
+    dims = (self.y_key, self.x_key)
+    names = ["safe_push", "fall_push", "fall_time", "status", "verdict", "abscissa", "d_tilde"]
+    return xr.Dataset(
+        {k: (dims, getattr(self, k)) for k in names},
+        coords={self.x_key: self.x, self.y_key: self.y},
+        attrs={"perturb": self.perturb},
+    )
+
+
+def _attach(cls: type, name: str, fn: Callable) -> None:
+    setattr(cls, name, fn)
+
+
+_attach(Simulation, "to_pandas", _simulation_to_pandas)
+_attach(Grid, "to_xarray", _grid_to_xarray)
+_attach(Basin, "to_xarray", _basin_to_xarray)

@@ -1,0 +1,367 @@
+//! `wobble.sweep` (two-parameter stability charts) and `wobble.basin` (safe-push maps):
+//! results as (len(y), len(x)) numpy arrays, row j at y[j], column i at x[i].
+
+use crate::errors::{self, guard, ParamError};
+use crate::interrupt::run_watched;
+use crate::params::PyParams;
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyString, PyTuple};
+use wobble::basin::{basin_map, BasinMap, BasinSpec, Perturbation, PushOptions, PushStatus};
+use wobble::linear::Verdict;
+use wobble::sweep::{sweep as lib_sweep, SweepAxis, SweepGrid, SweepSpec};
+use wobble_ode::Method;
+
+/// Verdict codes of `verdict` arrays: the index into this list.
+pub const VERDICT_NAMES: [&str; 6] = [
+    "asymptotically-stable",
+    "marginally-stable",
+    "statically-unstable",
+    "dynamically-unstable",
+    "essentially-unstable",
+    "undecided",
+];
+
+fn verdict_code(v: Option<Verdict>) -> i8 {
+    match v {
+        Some(Verdict::AsymptoticallyStable) => 0,
+        Some(Verdict::MarginallyStable) => 1,
+        Some(Verdict::StaticallyUnstable) => 2,
+        Some(Verdict::DynamicallyUnstable) => 3,
+        Some(Verdict::EssentiallyUnstable) => 4,
+        None => 5,
+    }
+}
+
+/// Status codes of a basin's `status` array.
+pub const STATUS_NAMES: [&str; 3] = ["linearly-unstable", "bracketed", "above-cap"];
+
+fn status_code(s: PushStatus) -> i8 {
+    match s {
+        PushStatus::LinearlyUnstable => 0,
+        PushStatus::Bracketed => 1,
+        PushStatus::AboveCap => 2,
+    }
+}
+
+/// An axis from `("P", 0, 100, 400)` or the CLI's `"P:0:100:400"`.
+fn axis(name: &str, a: &Bound<'_, PyAny>) -> PyResult<SweepAxis> {
+    if a.is_instance_of::<PyString>() {
+        let s: String = a.extract()?;
+        return SweepAxis::parse(&s)
+            .map_err(|e| ParamError::new_err(format!("{name}: {e}")));
+    }
+    let bad = || {
+        ParamError::new_err(format!(
+            "{name}: expected (KEY, MIN, MAX, POINTS), e.g. (\"P\", 0, 100, 400), or \"P:0:100:400\""
+        ))
+    };
+    let t = a.cast::<PyTuple>().map_err(|_| bad())?;
+    if t.len() != 4 {
+        return Err(bad());
+    }
+    let key: String = t.get_item(0)?.extract().map_err(|_| bad())?;
+    let min: f64 = t.get_item(1)?.extract().map_err(|_| bad())?;
+    let max: f64 = t.get_item(2)?.extract().map_err(|_| bad())?;
+    let points: usize = t.get_item(3)?.extract().map_err(|_| bad())?;
+    SweepAxis::new(&key, min, max, points).map_err(|e| ParamError::new_err(format!("{name}: {e}")))
+}
+
+fn axis_values<'py>(py: Python<'py>, a: &SweepAxis) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_vec(py, a.values())
+}
+
+/// A stability chart: the verdict, spectral abscissa and unstable-root count on a grid.
+#[pyclass(module = "wobble", name = "Grid", frozen)]
+pub struct PyGrid {
+    g: SweepGrid,
+}
+
+#[pymethods]
+impl PyGrid {
+    /// The model swept.
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.g.spec.model.name()
+    }
+    /// The parameter on the horizontal axis.
+    #[getter]
+    fn x_key(&self) -> &str {
+        &self.g.spec.x.key
+    }
+    /// The parameter on the vertical axis.
+    #[getter]
+    fn y_key(&self) -> &str {
+        &self.g.spec.y.key
+    }
+    /// Horizontal axis values (SI units of `x_key`), shape (len(x),).
+    #[getter]
+    fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        axis_values(py, &self.g.spec.x)
+    }
+    /// Vertical axis values, shape (len(y),).
+    #[getter]
+    fn y<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        axis_values(py, &self.g.spec.y)
+    }
+    /// Names of the verdict codes: `verdict_names[code]`.
+    #[getter]
+    fn verdict_names(&self) -> Vec<&'static str> {
+        VERDICT_NAMES.to_vec()
+    }
+    /// Verdict codes (int8), shape (len(y), len(x)); see `verdict_names`.
+    #[getter]
+    fn verdict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<i8>>> {
+        let d = self.g.cells.iter().map(|c| verdict_code(c.verdict)).collect();
+        crate::convert::array2(py, self.g.ny(), self.g.nx(), d)
+    }
+    /// Spectral abscissa sup Re λ [1/s] (float64, NaN where undecided), shape (len(y), len(x)).
+    #[getter]
+    fn abscissa<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let d = self.g.cells.iter().map(|c| c.abscissa).collect();
+        crate::convert::array2(py, self.g.ny(), self.g.nx(), d)
+    }
+    /// Roots with Re λ > 0 (int32; −1 where undefined: a root on the imaginary axis,
+    /// infinitely many, or undecided), shape (len(y), len(x)).
+    #[getter]
+    fn unstable<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<i32>>> {
+        let d = self
+            .g
+            .cells
+            .iter()
+            .map(|c| c.unstable.map_or(-1, |n| n as i32))
+            .collect();
+        crate::convert::array2(py, self.g.ny(), self.g.nx(), d)
+    }
+    /// Whether each point is (asymptotically or marginally) stable, shape (len(y), len(x)).
+    #[getter]
+    fn stable<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<bool>>> {
+        crate::convert::array2(py, self.g.ny(), self.g.nx(), self.g.stable_mask())
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Grid(model={:?}, x={:?} × {}, y={:?} × {})",
+            self.model(),
+            self.g.spec.x.key,
+            self.g.nx(),
+            self.g.spec.y.key,
+            self.g.ny()
+        )
+    }
+}
+
+/// sweep(params, x, y, model=None, progress=None) -> Grid. See `help(wobble.sweep)`.
+#[pyfunction]
+#[pyo3(signature = (params, x, y, model=None, progress=None))]
+pub fn sweep(
+    py: Python<'_>,
+    params: PyRef<'_, PyParams>,
+    x: &Bound<'_, PyAny>,
+    y: &Bound<'_, PyAny>,
+    model: Option<&str>,
+    progress: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyGrid> {
+    guard(|| {
+        let kind = params.model_or(model)?;
+        let spec = SweepSpec::new(kind, params.p, axis("x", x)?, axis("y", y)?)
+            .map_err(errors::param)?;
+        let total = spec.len();
+        let g = run_watched(py, progress, total, move |ctl| {
+            lib_sweep(&spec, &|done, _n| ctl.tick(done))
+        })?
+        .map_err(errors::param)?;
+        Ok(PyGrid { g })
+    })
+}
+
+/// A safe-perturbation map: the largest push survived for the horizon at each point.
+#[pyclass(module = "wobble", name = "Basin", frozen)]
+pub struct PyBasin {
+    m: BasinMap,
+}
+
+impl PyBasin {
+    fn grid<'py, T: numpy::Element>(
+        &self,
+        py: Python<'py>,
+        f: impl Fn(&wobble::basin::BasinCell) -> T,
+    ) -> PyResult<Bound<'py, PyArray2<T>>> {
+        let d = self.m.cells.iter().map(f).collect();
+        crate::convert::array2(py, self.m.spec.y.points, self.m.spec.x.points, d)
+    }
+}
+
+#[pymethods]
+impl PyBasin {
+    /// The parameter on the horizontal axis.
+    #[getter]
+    fn x_key(&self) -> &str {
+        &self.m.spec.x.key
+    }
+    /// The parameter on the vertical axis.
+    #[getter]
+    fn y_key(&self) -> &str {
+        &self.m.spec.y.key
+    }
+    /// What is pushed: "sigma" (σ(0) [rad/s]) or "phi" (φ(0) [rad]).
+    #[getter]
+    fn perturb(&self) -> &'static str {
+        self.m.spec.push.perturbation.name()
+    }
+    /// Horizontal axis values, shape (len(x),).
+    #[getter]
+    fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        axis_values(py, &self.m.spec.x)
+    }
+    /// Vertical axis values, shape (len(y),).
+    #[getter]
+    fn y<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        axis_values(py, &self.m.spec.y)
+    }
+    /// The largest push survived (units of `perturb`), shape (len(y), len(x)); 0 where
+    /// straight-line motion is linearly unstable (basin.csv `safe_push`).
+    #[getter]
+    fn safe_push<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.grid(py, |c| c.push.safe)
+    }
+    /// The smallest push that fell (NaN if none), basin.csv `fall_push`.
+    #[getter]
+    fn fall_push<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.grid(py, |c| c.push.fall)
+    }
+    /// The fall time of `fall_push` [s] (NaN if none), basin.csv `fall_time`.
+    #[getter]
+    fn fall_time<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.grid(py, |c| c.push.fall_time)
+    }
+    /// Status codes (int8), see `status_names` (basin.csv `status`).
+    #[getter]
+    fn status<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<i8>>> {
+        self.grid(py, |c| status_code(c.push.status))
+    }
+    /// Names of the status codes.
+    #[getter]
+    fn status_names(&self) -> Vec<&'static str> {
+        STATUS_NAMES.to_vec()
+    }
+    /// Linear verdict codes (int8), see `verdict_names`.
+    #[getter]
+    fn verdict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<i8>>> {
+        self.grid(py, |c| verdict_code(c.verdict))
+    }
+    /// Names of the verdict codes.
+    #[getter]
+    fn verdict_names(&self) -> Vec<&'static str> {
+        VERDICT_NAMES.to_vec()
+    }
+    /// Spectral abscissa [1/s].
+    #[getter]
+    fn abscissa<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.grid(py, |c| c.abscissa)
+    }
+    /// The neutral coefficient d̃ = α_V θ_a d (3.4.14).
+    #[getter]
+    fn d_tilde<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.grid(py, |c| c.d_tilde)
+    }
+    /// Whether |d̃| ≥ 1 (the neutral difference operator is unstable).
+    #[getter]
+    fn neutral_unstable<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<bool>>> {
+        self.grid(py, |c| c.neutral_unstable)
+    }
+    /// A push above the first fall that was survived (NaN if none).
+    #[getter]
+    fn survivor_above<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.grid(py, |c| c.push.survivor_above.unwrap_or(f64::NAN))
+    }
+    /// Simulations run at each point (uint32).
+    #[getter]
+    fn simulations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<u32>>> {
+        self.grid(py, |c| c.push.simulations)
+    }
+    /// Runs the integrator gave up on (counted as falls), per point (uint32).
+    #[getter]
+    fn failures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<u32>>> {
+        self.grid(py, |c| c.push.failures)
+    }
+    /// Warnings about the map.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.m.warnings.clone()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Basin(x={:?} × {}, y={:?} × {}, perturb={:?})",
+            self.m.spec.x.key,
+            self.m.spec.x.points,
+            self.m.spec.y.key,
+            self.m.spec.y.points,
+            self.perturb()
+        )
+    }
+}
+
+/// basin(...) -> Basin. See `help(wobble.basin)`.
+#[pyfunction]
+#[pyo3(signature = (params, x, y, model=None, perturb="sigma", horizon=20.0, max_push=None,
+    coarse=4, refine=8, rtol=1e-5, atol=1e-9, method="dopri5", capture=1e-2, threads=None,
+    max_points=wobble::basin::DEFAULT_MAX_POINTS, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn basin(
+    py: Python<'_>,
+    params: PyRef<'_, PyParams>,
+    x: &Bound<'_, PyAny>,
+    y: &Bound<'_, PyAny>,
+    model: Option<&str>,
+    perturb: &str,
+    horizon: f64,
+    max_push: Option<f64>,
+    coarse: usize,
+    refine: usize,
+    rtol: f64,
+    atol: f64,
+    method: &str,
+    capture: f64,
+    threads: Option<usize>,
+    max_points: usize,
+    progress: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyBasin> {
+    guard(|| {
+        let kind = params.model_or(model)?;
+        let mut spec = BasinSpec::new(kind, params.p, axis("x", x)?, axis("y", y)?)
+            .map_err(errors::basin)?;
+        let method = match method {
+            "dop853" => Method::Dop853,
+            "dopri5" => Method::Dopri5,
+            m => {
+                return Err(ParamError::new_err(format!(
+                    "method = {m:?}: allowed are \"dopri5\" and \"dop853\""
+                )))
+            }
+        };
+        spec.push = PushOptions {
+            perturbation: Perturbation::parse(perturb).map_err(errors::basin)?,
+            horizon,
+            max_push,
+            coarse,
+            refine,
+            rtol,
+            atol,
+            method,
+            capture,
+            ..PushOptions::default()
+        };
+        spec.max_points = max_points;
+        if threads == Some(0) {
+            return Err(ParamError::new_err("threads = 0: need at least 1 thread"));
+        }
+        spec.threads = threads;
+        spec.check().map_err(errors::basin)?;
+        let total = spec.len();
+        let m = run_watched(py, progress, total, move |ctl| {
+            basin_map(&spec, &|done, _n| ctl.tick(done))
+        })?
+        .map_err(errors::basin)?;
+        Ok(PyBasin { m })
+    })
+}

@@ -1,0 +1,283 @@
+//! `wobble.Params`: the thesis's symbols with the CLI's sources — a case, a TOML file,
+//! overrides — applied in the CLI's order and validated once.
+#![allow(non_snake_case)]
+
+use crate::convert::to_py;
+use crate::errors::{self, guard, ParamError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyString};
+use serde_json::{Map, Value};
+use wobble::cases::{self, Case};
+use wobble::params::{INITIAL_KEYS, KEYS};
+use wobble::report_json::num;
+use wobble::{Groups, ModelKind, Params};
+
+/// Parameters of the skater, the board and the control, in SI units, with the model.
+#[pyclass(module = "wobble", name = "Params", frozen)]
+#[derive(Clone)]
+pub struct PyParams {
+    pub p: Params,
+    pub case: Option<Case>,
+    pub model: ModelKind,
+    /// Keys given explicitly (in a file or as keywords), as the CLI tracks them.
+    pub explicit: Vec<String>,
+}
+
+/// Apply keyword overrides like `--set KEY=VALUE`: numbers directly, strings (`spring`,
+/// angles such as `"pi/3"`) through the CLI's parser.
+fn apply_kwargs(
+    p: &mut Params,
+    kw: Option<&Bound<'_, PyDict>>,
+    explicit: &mut Vec<String>,
+) -> PyResult<()> {
+    let Some(kw) = kw else { return Ok(()) };
+    for (k, v) in kw.iter() {
+        let key: String = k.extract()?;
+        if v.is_instance_of::<PyString>() {
+            let s: String = v.extract()?;
+            p.apply_override(&format!("{key}={s}"))
+                .map_err(errors::param)?;
+        } else if v.is_instance_of::<PyBool>() || key == "spring" {
+            return Err(ParamError::new_err(format!(
+                "{key}: expected {}, found {}",
+                if key == "spring" {
+                    "\"sinh\" or \"linear\""
+                } else {
+                    "a number"
+                },
+                v.get_type().name()?
+            )));
+        } else {
+            let x: f64 = v.extract().map_err(|_| {
+                let ty = v
+                    .get_type()
+                    .name()
+                    .map(|n| n.to_string())
+                    .unwrap_or_default();
+                ParamError::new_err(format!("{key}: expected a number, found {ty}"))
+            })?;
+            p.set(&key, x).map_err(errors::param)?;
+        }
+        explicit.push(key);
+    }
+    Ok(())
+}
+
+impl PyParams {
+    fn build(
+        case: Option<&str>,
+        model: Option<&str>,
+        toml: Option<(&str, String)>,
+        kw: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let case = case.map(cases::get).transpose().map_err(errors::param)?;
+        let mut p = case.as_ref().map(|c| c.params).unwrap_or_default();
+        let mut explicit = Vec::new();
+        if let Some((path, text)) = toml {
+            let keys = p
+                .apply_toml(&text)
+                .map_err(|e| ParamError::new_err(format!("{path}: {e}")))?;
+            explicit.extend(keys);
+        }
+        apply_kwargs(&mut p, kw, &mut explicit)?;
+        p.validate().map_err(errors::param)?;
+        let model = match model {
+            Some(m) => ModelKind::parse(m).map_err(errors::param)?,
+            None => case.as_ref().map_or(ModelKind::DelayedPd, |c| c.model),
+        };
+        Ok(PyParams {
+            p,
+            case,
+            model,
+            explicit,
+        })
+    }
+
+    /// The model to use: the argument, else the parameters' own.
+    pub fn model_or(&self, model: Option<&str>) -> PyResult<ModelKind> {
+        match model {
+            Some(m) => ModelKind::parse(m).map_err(errors::param),
+            None => Ok(self.model),
+        }
+    }
+
+    /// The document of `wobble params --json`.
+    pub fn json(&self) -> Value {
+        let p = &self.p;
+        let mut obj = Map::new();
+        obj.insert(
+            "case".into(),
+            self.case.as_ref().map_or(Value::Null, |c| c.name.into()),
+        );
+        obj.insert("model".into(), self.model.name().into());
+        let opt = |v: Option<f64>| v.map_or(Value::Null, num);
+        for k in KEYS {
+            obj.insert(k.into(), opt(p.get(k)));
+        }
+        obj.insert("spring".into(), p.spring.name().into());
+        for k in INITIAL_KEYS {
+            obj.insert(k.into(), opt(p.get(k)));
+        }
+        for (k, v) in Groups::new(p).entries() {
+            obj.insert(k.into(), opt(v));
+        }
+        Value::Object(obj)
+    }
+}
+
+#[pymethods]
+impl PyParams {
+    /// Params(case=None, model=None, **symbols)
+    ///
+    /// Parameters from, in order, each overriding the one before: the built-in defaults
+    /// (Table 2.1 of the thesis, s_t, a, τ of Table 3.2, V, P, D of Table E.1), a case
+    /// (`"A.1"` … `"E.4"`, `"table-3.2"`) and keywords named by the thesis's symbols:
+    ///
+    /// h [m] half height of the skater, m [kg] mass, g [m/s²], l [m] half length of the
+    /// board, kappa_deg [°] kingpin angle κ, a [m] eccentricity (|a| ≤ l), s_t [N m/rad]
+    /// spring stiffness, V [m/s] speed, P [N m/rad] and D [N m s/rad] the skater's gains,
+    /// tau [s] reflex delay, spring ("sinh" or "linear"); initial conditions rho [m/s],
+    /// sigma [rad/s], phi [rad], X [m], Y [m], psi [rad]. Angles may be strings with pi,
+    /// e.g. psi="pi/3".
+    ///
+    /// model: "self-balancing", "constant-speed", "rigid", "pd" or "delayed-pd" (default:
+    /// the case's model, else "delayed-pd"); analyses use it unless given their own.
+    ///
+    /// Raises ParamError (a ValueError) with the CLI's one-line message.
+    #[new]
+    #[pyo3(signature = (case=None, model=None, **symbols))]
+    fn new(
+        case: Option<&str>,
+        model: Option<&str>,
+        symbols: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        guard(|| Self::build(case, model, None, symbols))
+    }
+
+    /// Params.from_toml(path, case=None, model=None, **symbols)
+    ///
+    /// Parameters from a TOML file with the keys of the CLI's `--params FILE` (the thesis's
+    /// symbols; initial conditions under [initial]), on top of the defaults or a case, with
+    /// keyword overrides applied last (like `--set`).
+    #[staticmethod]
+    #[pyo3(signature = (path, case=None, model=None, **symbols))]
+    fn from_toml(
+        path: std::path::PathBuf,
+        case: Option<&str>,
+        model: Option<&str>,
+        symbols: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        guard(|| {
+            let text = std::fs::read_to_string(&path).map_err(|e| {
+                ParamError::new_err(format!(
+                    "cannot read parameter file {}: {e}",
+                    path.display()
+                ))
+            })?;
+            let shown = path.display().to_string();
+            Self::build(case, model, Some((&shown, text)), symbols)
+        })
+    }
+
+    /// A copy with some symbols (and optionally the model) changed, validated again.
+    #[pyo3(signature = (model=None, **symbols))]
+    fn replace(&self, model: Option<&str>, symbols: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        guard(|| {
+            let mut out = self.clone();
+            apply_kwargs(&mut out.p, symbols, &mut out.explicit)?;
+            out.p.validate().map_err(errors::param)?;
+            if let Some(m) = model {
+                out.model = ModelKind::parse(m).map_err(errors::param)?;
+            }
+            Ok(out)
+        })
+    }
+
+    /// The value of a symbol (h, …, tau, rho, sigma, phi, X, Y, psi) in SI units.
+    fn get(&self, key: &str) -> PyResult<f64> {
+        self.p.get(key).ok_or_else(|| {
+            errors::param(wobble::ParamError::UnknownKey {
+                key: key.to_string(),
+                suggestion: wobble::params::nearest_key(key),
+                line: None,
+            })
+        })
+    }
+
+    fn __getitem__(&self, key: &str) -> PyResult<f64> {
+        self.get(key)
+    }
+
+    fn __getattr__(&self, name: &str) -> PyResult<f64> {
+        self.p.get(name).ok_or_else(|| {
+            pyo3::exceptions::PyAttributeError::new_err(format!(
+                "'Params' object has no attribute '{name}'"
+            ))
+        })
+    }
+
+    /// The model name ("delayed-pd", …).
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.model.name()
+    }
+
+    /// The case the parameters started from, or None.
+    #[getter]
+    fn case(&self) -> Option<&'static str> {
+        self.case.as_ref().map(|c| c.name)
+    }
+
+    /// The spring law: "sinh" or "linear".
+    #[getter]
+    fn spring(&self) -> &'static str {
+        self.p.spring.name()
+    }
+
+    /// Every dimensionless group, keys as `wobble params --json`: theta_h, theta_a,
+    /// alpha_g [1/s], alpha_st [1/s], alpha_V [1/s], zeta_g, zeta_V, p, d [s], p_tilde,
+    /// d_tilde, r, tau_tilde (None where undefined, e.g. p without a spring).
+    fn groups<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in Groups::new(&self.p).entries() {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The document of `wobble params --json`: case, model, every symbol, the spring law,
+    /// the initial conditions and the groups.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.json())
+    }
+
+    /// The parameters as a TOML file the CLI reads with `--params`.
+    fn to_toml(&self) -> String {
+        self.p.to_toml()
+    }
+
+    fn __repr__(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(c) = &self.case {
+            parts.push(format!("case={:?}", c.name));
+        }
+        parts.push(format!("model={:?}", self.model.name()));
+        for k in KEYS.iter().chain(INITIAL_KEYS.iter()) {
+            if let Some(v) = self.p.get(k) {
+                parts.push(format!("{k}={v:?}"));
+            }
+        }
+        parts.push(format!("spring={:?}", self.p.spring.name()));
+        format!("Params({})", parts.join(", "))
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PyParams>()
+            .map(|o| {
+                let o = o.get();
+                o.p == self.p && o.model == self.model
+            })
+            .unwrap_or(false)
+    }
+}

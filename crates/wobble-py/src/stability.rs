@@ -1,0 +1,107 @@
+//! `wobble.stability`: the linear verdict on straight-line motion, as `wobble stability`.
+
+use crate::convert::to_py;
+use crate::errors::{self, guard};
+use crate::params::PyParams;
+use numpy::{Complex64, PyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use wobble::cases::Case;
+use wobble::linear::{self, Stability};
+
+/// The linear stability of straight-line motion (the result of `wobble.stability`).
+#[pyclass(module = "wobble", name = "Stability", frozen)]
+pub struct PyStability {
+    s: Stability,
+    case: Option<Case>,
+}
+
+#[pymethods]
+impl PyStability {
+    /// The model analysed.
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.s.model.name()
+    }
+    /// The verdict, as the CLI prints it: "asymptotically-stable", "marginally-stable",
+    /// "statically-unstable", "dynamically-unstable" or "essentially-unstable".
+    #[getter]
+    fn verdict(&self) -> &'static str {
+        self.s.verdict.name()
+    }
+    /// The rightmost characteristic roots λ [1/s] (complex128), by decreasing real part.
+    #[getter]
+    fn rightmost_roots<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<Complex64>> {
+        PyArray1::from_slice(py, &self.s.rightmost_roots)
+    }
+    /// Number of roots with Re λ > 0 (with multiplicity); None when undefined (a root on
+    /// the imaginary axis of the delayed skater, or infinitely many).
+    #[getter]
+    fn unstable_root_count(&self) -> Option<usize> {
+        self.s.unstable_root_count
+    }
+    /// The Hurwitz determinants H₁ … Hₙ of the characteristic polynomial (None for the
+    /// delayed skater's quasi-polynomial).
+    #[getter]
+    fn hurwitz_determinants<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.s
+            .hurwitz
+            .as_ref()
+            .map(|h| PyArray1::from_slice(py, h))
+    }
+    /// Every critical value by key (e.g. "V_c" [m/s], "tau_c" [s]); None where it does not
+    /// exist (why: `to_dict()["critical_absent"]`).
+    #[getter]
+    fn critical<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for c in &self.s.critical {
+            d.set_item(c.key, c.value.as_ref().ok().copied())?;
+        }
+        Ok(d)
+    }
+    /// The document of `wobble stability --json` (equal numbers, equal keys).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(
+            py,
+            &wobble::report_json::stability_json(&self.s, self.case.as_ref()),
+        )
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Stability(model={:?}, verdict={:?}, unstable_root_count={})",
+            self.s.model.name(),
+            self.s.verdict.name(),
+            self.s
+                .unstable_root_count
+                .map_or("None".to_string(), |n| n.to_string())
+        )
+    }
+}
+
+/// stability(params, model=None) -> Stability
+///
+/// The linear stability of straight-line motion of `model` (default: `params.model`) at
+/// `params`: the verdict, the rightmost characteristic roots [1/s], the number of unstable
+/// roots, the Hurwitz determinants and every critical value — the numbers of
+/// `wobble stability --json`.
+///
+/// Raises ParamError for invalid input, AnalysisError when the root finder fails.
+#[pyfunction]
+#[pyo3(signature = (params, model=None))]
+pub fn stability(
+    py: Python<'_>,
+    params: PyRef<'_, PyParams>,
+    model: Option<&str>,
+) -> PyResult<PyStability> {
+    guard(|| {
+        let kind = params.model_or(model)?;
+        let p = params.p;
+        let s = py
+            .detach(|| linear::stability(kind, &p))
+            .map_err(errors::stability)?;
+        Ok(PyStability {
+            s,
+            case: params.case.clone(),
+        })
+    })
+}
