@@ -10,6 +10,7 @@ use pyo3::types::{PyDict, PyList};
 use serde_json::json;
 use wobble::nonlinear::{constant_speed_equilibria, self_balancing_equilibria};
 use wobble::orbits::{continue_orbits, Continuation, ContinuationOptions, ContinuationParam, OrbitOptions};
+use wobble::report_json::equilibrium_stability_name;
 use wobble::ModelKind;
 
 /// equilibria(params, model=None) -> list[dict]
@@ -44,17 +45,25 @@ pub fn equilibria<'py>(
         let p = params.p;
         let v = py
             .detach(move || match kind {
-                ModelKind::SelfBalancing => {
-                    self_balancing_equilibria(&p).map(|e| serde_json::to_value(e))
-                }
-                _ => constant_speed_equilibria(&p).map(|e| serde_json::to_value(e)),
+                ModelKind::SelfBalancing => self_balancing_equilibria(&p).map(|e| {
+                    let names = e.iter().map(|q| equilibrium_stability_name(q.stability));
+                    (serde_json::to_value(&e), names.collect::<Vec<_>>())
+                }),
+                _ => constant_speed_equilibria(&p).map(|e| {
+                    let names = e.iter().map(|q| equilibrium_stability_name(q.stability));
+                    (serde_json::to_value(&e), names.collect::<Vec<_>>())
+                }),
             })
-            .map_err(errors::param)?
-            .map_err(|e| errors::InternalError::new_err(e.to_string()))?;
+            .map_err(errors::param)?;
+        let (v, names) = (
+            v.0.map_err(|e| errors::InternalError::new_err(e.to_string()))?,
+            v.1,
+        );
         let list = PyList::empty(py);
         if let serde_json::Value::Array(items) = v {
-            for e in &items {
+            for (e, name) in items.iter().zip(names) {
                 let d = to_py(py, e)?;
+                d.set_item("stability", name)?;
                 if let Some(phi) = e.get("phi").and_then(|x| x.as_f64()) {
                     d.set_item("phi_deg", phi.to_degrees())?;
                 }

@@ -75,3 +75,15 @@ pub fn stability_json(s: &Stability, case: Option<&Case>) -> Value {
     }
     Value::Object(obj)
 }
+
+/// The name of an equilibrium's stability in `wobble equilibria --json` and the Python
+/// package (the serde names are shorter).
+pub fn equilibrium_stability_name(s: crate::nonlinear::Stability) -> &'static str {
+    use crate::nonlinear::Stability;
+    match s {
+        Stability::Asymptotic => "asymptotically-stable",
+        Stability::Lyapunov => "lyapunov-stable",
+        Stability::Unstable => "unstable",
+        Stability::Undetermined => "undetermined",
+    }
+}

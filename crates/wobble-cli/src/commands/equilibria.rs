@@ -84,12 +84,7 @@ pub fn rows(model: ModelKind, params: &Params) -> Result<Vec<Row>> {
 }
 
 fn stability_name(s: Stability) -> &'static str {
-    match s {
-        Stability::Asymptotic => "asymptotically-stable",
-        Stability::Lyapunov => "lyapunov-stable",
-        Stability::Unstable => "unstable",
-        Stability::Undetermined => "undetermined",
-    }
+    wobble::report_json::equilibrium_stability_name(s)
 }
 
 fn origin_name(o: OriginStability) -> &'static str {
