@@ -2,12 +2,16 @@
 //! results as (len(y), len(x)) numpy arrays, row j at y[j], column i at x[i].
 
 use crate::errors::{self, guard, ParamError};
-use crate::interrupt::run_watched;
+use crate::interrupt::{run_watched, Control, Interrupted};
 use crate::params::PyParams;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
-use wobble::basin::{basin_map, BasinMap, BasinSpec, Perturbation, PushOptions, PushStatus};
+use std::sync::atomic::Ordering;
+use wobble::basin::{
+    cell_at, map_warnings, BasinCell, BasinError, BasinMap, BasinSpec, Perturbation, PushOptions,
+    PushStatus,
+};
 use wobble::linear::Verdict;
 use wobble::sweep::{sweep as lib_sweep, SweepAxis, SweepGrid, SweepSpec};
 use wobble_ode::Method;
@@ -358,10 +362,49 @@ pub fn basin(
         spec.threads = threads;
         spec.check().map_err(errors::basin)?;
         let total = spec.len();
-        let m = run_watched(py, progress, total, move |ctl| {
-            basin_map(&spec, &|done, _n| ctl.tick(done))
-        })?
-        .map_err(errors::basin)?;
+        let m = run_watched(py, progress, total, move |ctl| basin_cancellable(spec, &ctl))?
+            .map_err(errors::basin)?;
         Ok(PyBasin { m })
+    })
+}
+
+/// `wobble::basin::basin_map` with a check of the cancel flag before every point: the
+/// library schedules each point as its own rayon job and reports progress only after it,
+/// so a cancelled map would otherwise still compute every remaining point. The points and
+/// the warnings are the library's ([`cell_at`], [`map_warnings`]), in the same order, so
+/// the map is the CLI's. Re-point to the library once its basin can be stopped.
+fn basin_cancellable(spec: BasinSpec, ctl: &Control) -> Result<BasinMap, BasinError> {
+    use rayon::prelude::*;
+    let n = spec.len();
+    let nx = spec.x.points;
+    let work = |k: usize| -> Result<BasinCell, BasinError> {
+        if ctl.cancelled() {
+            std::panic::panic_any(Interrupted);
+        }
+        let c = cell_at(&spec, k % nx, k / nx);
+        ctl.done.fetch_add(1, Ordering::Relaxed);
+        c
+    };
+    let go = || -> Vec<Result<BasinCell, BasinError>> {
+        (0..n).into_par_iter().with_max_len(1).map(work).collect()
+    };
+    let results = match spec.threads {
+        None => go(),
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| BasinError::BadOption {
+                field: "threads",
+                value: t.to_string(),
+                allowed: format!("cannot start the thread pool: {e}"),
+            })?
+            .install(go),
+    };
+    let cells = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let warnings = map_warnings(&spec, &cells);
+    Ok(BasinMap {
+        spec,
+        cells,
+        warnings,
     })
 }

@@ -815,7 +815,10 @@ impl BasinMap {
 /// thread that finished it.
 pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
 
-fn cell_at(spec: &BasinSpec, i: usize, j: usize) -> Result<BasinCell, BasinError> {
+/// One point (i, j) of the map: the linear verdict and, where straight-line motion is
+/// asymptotically stable, the safe push. [`basin_map`] is this over the grid; front ends
+/// that schedule the points themselves (to stop between points) call it directly.
+pub fn cell_at(spec: &BasinSpec, i: usize, j: usize) -> Result<BasinCell, BasinError> {
     let p = spec.params_at(i, j)?;
     let (verdict, abscissa) = match sweep::evaluate(spec.model, &p, None) {
         Ok((c, _)) => (c.verdict, c.abscissa),
@@ -901,7 +904,9 @@ fn run_indexed<T: Send>(
     }
 }
 
-fn map_warnings(spec: &BasinSpec, cells: &[BasinCell]) -> Vec<String> {
+/// The warnings of a finished map (|d̃| ≥ 1 points, non-monotone survival, integrator
+/// stops, points above the cap), as [`basin_map`] reports them.
+pub fn map_warnings(spec: &BasinSpec, cells: &[BasinCell]) -> Vec<String> {
     let mut w = Vec::new();
     let neutral = cells.iter().filter(|c| c.neutral_unstable).count();
     if neutral > 0 {
