@@ -13,6 +13,27 @@ use wobble::report_json::num;
 use wobble::{Groups, ModelKind, Params};
 
 /// Parameters of the skater, the board and the control, in SI units, with the model.
+///
+/// Params(case=None, model=None, **symbols)
+///
+/// Parameters from, in order, each overriding the one before: the built-in defaults
+/// (Table 2.1 of the thesis, s_t, a, τ of Table 3.2, V, P, D of Table E.1), a case
+/// (`"A.1"` … `"E.4"`, `"table-3.2"`) and keywords named by the thesis's symbols:
+///
+/// h [m] half height of the skater, m [kg] mass, g [m/s²], l [m] half length of the
+/// board, kappa_deg [°] kingpin angle κ, a [m] eccentricity (|a| ≤ l), s_t [N m/rad]
+/// spring stiffness, V [m/s] speed, P [N m/rad] and D [N m s/rad] the skater's gains,
+/// tau [s] reflex delay, spring ("sinh" or "linear"); initial conditions rho [m/s],
+/// sigma [rad/s], phi [rad], X [m], Y [m], psi [rad]. Angles may be strings with pi,
+/// e.g. psi="pi/3".
+///
+/// model: "self-balancing", "constant-speed", "rigid", "pd" or "delayed-pd" (default:
+/// the case's model, else "delayed-pd"); analyses use it unless given their own.
+///
+/// Raises ParamError (a ValueError) with the CLI's one-line message.
+///
+/// Read a symbol with `p.V`, `p["V"]` or `p.get("V")`; `p.replace(V=3)` gives a changed
+/// copy; `Params.from_toml(path)` reads the CLI's `--params` file.
 #[pyclass(module = "wobble", name = "Params", frozen)]
 #[derive(Clone)]
 pub struct PyParams {
@@ -127,23 +148,7 @@ impl PyParams {
 
 #[pymethods]
 impl PyParams {
-    /// Params(case=None, model=None, **symbols)
-    ///
-    /// Parameters from, in order, each overriding the one before: the built-in defaults
-    /// (Table 2.1 of the thesis, s_t, a, τ of Table 3.2, V, P, D of Table E.1), a case
-    /// (`"A.1"` … `"E.4"`, `"table-3.2"`) and keywords named by the thesis's symbols:
-    ///
-    /// h [m] half height of the skater, m [kg] mass, g [m/s²], l [m] half length of the
-    /// board, kappa_deg [°] kingpin angle κ, a [m] eccentricity (|a| ≤ l), s_t [N m/rad]
-    /// spring stiffness, V [m/s] speed, P [N m/rad] and D [N m s/rad] the skater's gains,
-    /// tau [s] reflex delay, spring ("sinh" or "linear"); initial conditions rho [m/s],
-    /// sigma [rad/s], phi [rad], X [m], Y [m], psi [rad]. Angles may be strings with pi,
-    /// e.g. psi="pi/3".
-    ///
-    /// model: "self-balancing", "constant-speed", "rigid", "pd" or "delayed-pd" (default:
-    /// the case's model, else "delayed-pd"); analyses use it unless given their own.
-    ///
-    /// Raises ParamError (a ValueError) with the CLI's one-line message.
+    /// See the class documentation.
     #[new]
     #[pyo3(signature = (case=None, model=None, **symbols))]
     fn new(
