@@ -42,7 +42,8 @@ pub fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
 
 /// A serde-serialisable value as a Python object (through its JSON form).
 pub fn ser_to_py<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py, PyAny>> {
-    let j = serde_json::to_value(v).map_err(|e| crate::errors::InternalError::new_err(e.to_string()))?;
+    let j = serde_json::to_value(v)
+        .map_err(|e| crate::errors::InternalError::new_err(e.to_string()))?;
     to_py(py, &j)
 }
 

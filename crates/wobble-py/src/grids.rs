@@ -52,8 +52,7 @@ fn status_code(s: PushStatus) -> i8 {
 fn axis(name: &str, a: &Bound<'_, PyAny>) -> PyResult<SweepAxis> {
     if a.is_instance_of::<PyString>() {
         let s: String = a.extract()?;
-        return SweepAxis::parse(&s)
-            .map_err(|e| ParamError::new_err(format!("{name}: {e}")));
+        return SweepAxis::parse(&s).map_err(|e| ParamError::new_err(format!("{name}: {e}")));
     }
     let bad = || {
         ParamError::new_err(format!(
@@ -116,7 +115,12 @@ impl PyGrid {
     /// Verdict codes (int8), shape (len(y), len(x)); see `verdict_names`.
     #[getter]
     fn verdict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<i8>>> {
-        let d = self.g.cells.iter().map(|c| verdict_code(c.verdict)).collect();
+        let d = self
+            .g
+            .cells
+            .iter()
+            .map(|c| verdict_code(c.verdict))
+            .collect();
         crate::convert::array2(py, self.g.ny(), self.g.nx(), d)
     }
     /// Spectral abscissa sup Re λ [1/s] (float64, NaN where undecided), shape (len(y), len(x)).
@@ -167,8 +171,8 @@ pub fn sweep(
 ) -> PyResult<PyGrid> {
     guard(|| {
         let kind = params.model_or(model)?;
-        let spec = SweepSpec::new(kind, params.p, axis("x", x)?, axis("y", y)?)
-            .map_err(errors::param)?;
+        let spec =
+            SweepSpec::new(kind, params.p, axis("x", x)?, axis("y", y)?).map_err(errors::param)?;
         let total = spec.len();
         let g = run_watched(py, progress, total, move |ctl| {
             lib_sweep(&spec, &|done, _n| ctl.tick(done))
@@ -332,8 +336,8 @@ pub fn basin(
 ) -> PyResult<PyBasin> {
     guard(|| {
         let kind = params.model_or(model)?;
-        let mut spec = BasinSpec::new(kind, params.p, axis("x", x)?, axis("y", y)?)
-            .map_err(errors::basin)?;
+        let mut spec =
+            BasinSpec::new(kind, params.p, axis("x", x)?, axis("y", y)?).map_err(errors::basin)?;
         let method = match method {
             "dop853" => Method::Dop853,
             "dopri5" => Method::Dopri5,
@@ -362,8 +366,10 @@ pub fn basin(
         spec.threads = threads;
         spec.check().map_err(errors::basin)?;
         let total = spec.len();
-        let m = run_watched(py, progress, total, move |ctl| basin_cancellable(spec, &ctl))?
-            .map_err(errors::basin)?;
+        let m = run_watched(py, progress, total, move |ctl| {
+            basin_cancellable(spec, &ctl)
+        })?
+        .map_err(errors::basin)?;
         Ok(PyBasin { m })
     })
 }

@@ -9,7 +9,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::json;
 use wobble::nonlinear::{constant_speed_equilibria, self_balancing_equilibria};
-use wobble::orbits::{continue_orbits, Continuation, ContinuationOptions, ContinuationParam, OrbitOptions};
+use wobble::orbits::{
+    continue_orbits, Continuation, ContinuationOptions, ContinuationParam, OrbitOptions,
+};
 use wobble::report_json::equilibrium_stability_name;
 use wobble::ModelKind;
 
@@ -144,7 +146,11 @@ impl PyOrbits {
             self.param.key(),
             self.c.scan.points.len(),
             self.c.branches.len(),
-            self.c.branches.iter().map(|b| b.points.len()).sum::<usize>()
+            self.c
+                .branches
+                .iter()
+                .map(|b| b.points.len())
+                .sum::<usize>()
         )
     }
 }
@@ -192,8 +198,10 @@ pub fn orbits(
             ..d
         };
         let p = params.p;
-        let c = run_watched(py, None, 1, move |_| continue_orbits(&p, param, start, stop, &opts))?
-            .map_err(errors::orbit)?;
+        let c = run_watched(py, None, 1, move |_| {
+            continue_orbits(&p, param, start, stop, &opts)
+        })?
+        .map_err(errors::orbit)?;
         Ok(PyOrbits { c, param })
     })
 }

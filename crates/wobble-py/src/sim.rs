@@ -14,9 +14,9 @@ use crate::params::PyParams;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
+use std::cell::Cell;
 use std::f64::consts::FRAC_PI_2;
 use std::sync::atomic::Ordering;
-use std::cell::Cell;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 use wobble::model::{AnyModel, EquationsOfMotion, Lag, ModelKind};
@@ -93,9 +93,12 @@ fn eval_source(src: &Source, dim: usize, t: f64, x: &mut [f64], dx: &mut [f64]) 
                      (the state and its derivative in state_names order); {what}"
                 ))
             };
-            let (a, b): (Vec<f64>, Vec<f64>) = r
-                .extract()
-                .map_err(|_| bad(format!("got {}", r.repr().map(|s| s.to_string()).unwrap_or_default())))?;
+            let (a, b): (Vec<f64>, Vec<f64>) = r.extract().map_err(|_| {
+                bad(format!(
+                    "got {}",
+                    r.repr().map(|s| s.to_string()).unwrap_or_default()
+                ))
+            })?;
             if a.len() != dim || b.len() != dim {
                 return Err(bad(format!("got lengths {} and {}", a.len(), b.len())));
             }
@@ -254,7 +257,8 @@ fn run_with_history(
     if let Some(e) = failure.lock().unwrap_or_else(|p| p.into_inner()).take() {
         return Err(e);
     }
-    let solution = result.map_err(|e| errors::SimulationError::new_err(format!("integration failed: {e}")))?;
+    let solution =
+        result.map_err(|e| errors::SimulationError::new_err(format!("integration failed: {e}")))?;
     let ending = match solution.terminal_event() {
         None => Ending::Completed,
         Some(e) if e.index == stop_index => {
@@ -303,7 +307,7 @@ fn sample_run(run: &Run, n: usize) -> PyResult<Columns> {
             let dim = c.solution.dim();
             let tau = c.params.tau;
             let (t0, tf) = (c.t0, c.solution.t_final());
-            let mut cols = vec![Vec::with_capacity(n); 8];
+            let mut cols: Vec<Vec<f64>> = (0..8).map(|_| Vec::with_capacity(n)).collect();
             let (mut x, mut xl, mut dxl) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
             for i in 0..n {
                 let t = t0 + (tf - t0) * i as f64 / (n - 1) as f64;
@@ -608,9 +612,10 @@ pub fn simulate(
                     )));
                 }
                 let (t0, x0) = match &source {
-                    Source::Callable(_) => {
-                        (0.0, kind.build(&p).map_err(errors::param)?.initial_state(&p))
-                    }
+                    Source::Callable(_) => (
+                        0.0,
+                        kind.build(&p).map_err(errors::param)?.initial_state(&p),
+                    ),
                     Source::Previous(prev) => {
                         let s = prev.solution();
                         if prev.kind() != kind {
@@ -635,7 +640,8 @@ pub fn simulate(
                 // cheaply (this thread keeps its Python thread state), and the stop event
                 // polls signals
                 let ctl = Control::default();
-                let run = py.detach(move || run_with_history(kind, p, opts, t0, x0, source, &ctl))?;
+                let run =
+                    py.detach(move || run_with_history(kind, p, opts, t0, x0, source, &ctl))?;
                 Ok(PySimulation {
                     run: Arc::new(Run::Custom(run)),
                     history: name.to_string(),

@@ -44,10 +44,7 @@ impl PyStability {
     /// delayed skater's quasi-polynomial).
     #[getter]
     fn hurwitz_determinants<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        self.s
-            .hurwitz
-            .as_ref()
-            .map(|h| PyArray1::from_slice(py, h))
+        self.s.hurwitz.as_ref().map(|h| PyArray1::from_slice(py, h))
     }
     /// Every critical value by key (e.g. "V_c" [m/s], "tau_c" [s]); None where it does not
     /// exist (why: `to_dict()["critical_absent"]`).
