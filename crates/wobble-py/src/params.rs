@@ -14,8 +14,6 @@ use wobble::{Groups, ModelKind, Params};
 
 /// Parameters of the skater, the board and the control, in SI units, with the model.
 ///
-/// Params(case=None, model=None, **symbols)
-///
 /// Parameters from, in order, each overriding the one before: the built-in defaults
 /// (Table 2.1 of the thesis, s_t, a, τ of Table 3.2, V, P, D of Table E.1), a case
 /// (`"A.1"` … `"E.4"`, `"table-3.2"`) and keywords named by the thesis's symbols:

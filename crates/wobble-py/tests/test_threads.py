@@ -59,7 +59,7 @@ def test_ctrl_c_stops_a_long_simulation_with_a_python_history():
     hist = lambda t: ([0.0, 0.0, p.V * t, 0.0, 0.0], [0.0, 0.0, p.V, 0.0, 0.0])  # noqa: E731
     sent = interrupt_after(0.3)
     with pytest.raises(KeyboardInterrupt):
-        wobble.simulate(p, t_end=1e6, rtol=1e-12, atol=1e-14, history=hist, max_steps=10**8)
+        wobble.simulate(p, t_end=1e5, rtol=1e-12, atol=1e-14, history=hist, max_steps=10**7)
     assert time.monotonic() - sent["t"] < 1.0
 
 
@@ -69,7 +69,7 @@ def test_ctrl_c_returns_from_a_long_simulation_with_a_builtin_history():
     p = wobble.Params(case="E.4")
     sent = interrupt_after(0.2)
     with pytest.raises(KeyboardInterrupt):
-        wobble.simulate(p, t_end=1e5, rtol=1e-12, atol=1e-14, max_steps=150_000)
+        wobble.simulate(p, t_end=1e5, rtol=1e-12, atol=1e-14, max_steps=300_000)
     assert time.monotonic() - sent["t"] < 1.0
 
 
