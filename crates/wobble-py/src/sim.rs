@@ -184,7 +184,7 @@ fn run_with_history(
     source: Source,
     ctl: &Control,
 ) -> PyResult<CustomRun> {
-    let model = kind.build(&p).map_err(errors::param)?;
+    let model = kind.build(&p).map_err(|e| errors::sim(e.into()))?;
     let dim = model.dim();
     let mut ode_opts = Options::new(opts.method, opts.rtol, opts.atol);
     ode_opts.max_stored_steps = opts.max_stored_steps;
@@ -614,7 +614,9 @@ pub fn simulate(
                 let (t0, x0) = match &source {
                     Source::Callable(_) => (
                         0.0,
-                        kind.build(&p).map_err(errors::param)?.initial_state(&p),
+                        kind.build(&p)
+                            .map_err(|e| errors::sim(e.into()))?
+                            .initial_state(&p),
                     ),
                     Source::Previous(prev) => {
                         let s = prev.solution();

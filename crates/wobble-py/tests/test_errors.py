@@ -76,3 +76,14 @@ def test_errors_are_one_line():
         with pytest.raises(wobble.ParamError) as e:
             call()
         assert "\n" not in str(e.value)
+
+
+def test_a_model_that_cannot_be_built_is_a_simulation_error_for_every_history():
+    # the controlled models need s_t > 0 (m_c = M_c/s_t, (3.1.14)); the same class and
+    # message whether the library's simulate or the user-history driver builds the model
+    p = wobble.Params(case="E.4", s_t=0.0)
+    with pytest.raises(wobble.SimulationError, match="s_t = 0") as a:
+        wobble.simulate(p)
+    with pytest.raises(wobble.SimulationError, match="s_t = 0") as b:
+        wobble.simulate(p, history=lambda t: ([0.0] * 5, [0.0] * 5))
+    assert str(a.value) == str(b.value)
