@@ -3,7 +3,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use wobble::{linear, ModelKind, Params};
+use wobble::{linear, ModelKind};
 
 fn bench(c: &mut Criterion) {
     let mut p = wobble::cases::get("E.1").expect("case E.1").params;
