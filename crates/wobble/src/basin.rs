@@ -828,7 +828,10 @@ pub use crate::executor::Progress;
 /// The former name of [`BasinOptions`], kept while the command line moves to the new one.
 pub type BasinSpec = BasinOptions;
 
-fn cell_at(spec: &BasinOptions, i: usize, j: usize) -> Result<BasinCell, BasinError> {
+/// One point (i, j) of the map: the linear verdict and, where straight-line motion is
+/// asymptotically stable, the safe push. [`basin_map`] is this over the grid; front ends
+/// that schedule the points themselves (to stop between points) call it directly.
+pub fn cell_at(spec: &BasinOptions, i: usize, j: usize) -> Result<BasinCell, BasinError> {
     let p = spec.params_at(i, j)?;
     let (verdict, abscissa) = match sweep::evaluate(spec.model, &p, None) {
         Ok((c, _)) => (c.verdict, c.abscissa),
@@ -888,7 +891,9 @@ pub fn basin_map(spec: &BasinOptions, progress: Progress<'_>) -> Result<BasinMap
     })
 }
 
-fn map_warnings(spec: &BasinOptions, cells: &[BasinCell]) -> Vec<String> {
+/// The warnings of a finished map (|d̃| ≥ 1 points, non-monotone survival, integrator
+/// stops, points above the cap), as [`basin_map`] reports them.
+pub fn map_warnings(spec: &BasinOptions, cells: &[BasinCell]) -> Vec<String> {
     let mut w = Vec::new();
     let neutral = cells.iter().filter(|c| c.neutral_unstable).count();
     if neutral > 0 {

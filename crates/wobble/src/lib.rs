@@ -58,6 +58,7 @@ pub mod noise;
 pub mod nonlinear;
 pub mod orbits;
 pub mod params;
+pub mod report_json;
 pub mod simulate;
 pub mod sweep;
 

@@ -14,10 +14,10 @@ pub struct Args {
     pub json: bool,
 }
 
-/// The JSON document of a stability report (shared with `GET /api/stability` of
-/// `wobble explore`, so the two cannot drift).
+/// The JSON document of a stability report (built by the library, so `wobble explore` and the Python
+/// package print the same document).
 pub fn to_json(s: &Stability, case: Option<&wobble::cases::Case>) -> serde_json::Value {
-    wobble_explore::json::stability_json(s, case)
+    wobble::report_json::stability_json(s, case)
 }
 
 pub fn run(args: Args) -> Result<()> {
