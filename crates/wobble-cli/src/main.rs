@@ -1,15 +1,11 @@
 //! `wobble`: dynamics and stability of a skateboard under human control.
 //!
-//! The binary parses arguments, calls the library, and renders or writes the results;
-//! no numerics live here.
+//! The binary parses arguments, calls the library (`wobble` for the numerics,
+//! `wobble-report` for figures, files and the report) and prints; no numerics and no
+//! figure logic live here.
 
-mod charts;
 mod commands;
-mod figures;
 mod input;
-mod output;
-mod portraits;
-mod reproduce;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -35,7 +31,7 @@ enum Command {
     Chart(commands::chart::Args),
     /// Regenerate every table and figure of the thesis with our numbers beside the printed
     /// ones, into an HTML report (default folder `report/`).
-    Reproduce(reproduce::Args),
+    Reproduce(commands::reproduce::Args),
     /// Safe-perturbation map: the largest push σ(0) or φ(0) survived, over two parameters.
     Basin(commands::basin::Args),
     /// Amplitude of the steady oscillation of φ against a parameter, forward and backward.
@@ -58,7 +54,7 @@ fn main() -> ExitCode {
         Command::Stability(a) => commands::stability::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Chart(a) => commands::chart::run(a),
-        Command::Reproduce(a) => reproduce::run(a),
+        Command::Reproduce(a) => commands::reproduce::run(a),
         Command::Equilibria(a) => commands::equilibria::run(a),
         Command::Portrait(a) => commands::portrait::run(a),
         Command::Basin(a) => commands::basin::run(a),

@@ -24,7 +24,7 @@
 //! | [`Heatmap`] | scalar [`Grid`] fill with a colour bar ([`Colormap::Diverging`] centred at 0) |
 //! | [`Contour`] / [`contour_lines`] | marching-squares level curves, joined into polylines |
 //! | [`Annotation`], [`Arrow`], [`RefLine`] | text at a point, arrows, `x = c` / `y = c` lines |
-//! | [`save`], [`render_svg`], [`render_png`], [`write_atomic`] | output |
+//! | [`save`], [`render_svg`], [`render_png`], [`write_atomic`], [`write_atomic_with`] | output |
 //!
 //! Labels use a small markup (see [`plain_text`]): `s_t`, `E_{err}`, `p̃^2`,
 //! Greek letters typed directly (`φ ψ σ τ ω κ ζ θ α β`) and combining accents
@@ -64,7 +64,7 @@ pub use figure::{
     Marker, Panel, RefKind, RefLine, Region, Scale, Scatter,
 };
 pub use grid::Grid;
-pub use save::{render_png, render_svg, save, write_atomic, Format};
+pub use save::{render_png, render_svg, save, write_atomic, write_atomic_with, Format};
 pub use text::{plain_text, HAlign, VAlign};
 
 use std::path::PathBuf;

@@ -119,6 +119,17 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
 /// is written, flushed to disk and renamed over `path`. On failure the
 /// temporary file is removed and the error names `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
+    write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+/// Write `path` atomically through `fill`, which streams into a buffered temporary file
+/// in the same directory (memory stays flat for large tables); the file is flushed to disk
+/// and renamed over `path`. On failure the temporary file is removed and the error names
+/// `path`. The one atomic writer of wobble: [`write_atomic`] and [`save`] use it.
+pub fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> Result<(), PlotError> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let io = |source| PlotError::Io {
         path: path.to_path_buf(),
@@ -141,8 +152,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
         COUNTER.fetch_add(1, Ordering::Relaxed)
     ));
     let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
+        let f = std::fs::File::create(&tmp)?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
+        fill(&mut w)?;
+        let f = w.into_inner().map_err(|e| e.into_error())?;
         f.sync_all()?;
         drop(f);
         std::fs::rename(&tmp, path)

@@ -3,7 +3,6 @@
 //! Writes the figure (SVG + PNG), the grids (CSV + JSON metadata), the curve tables and a
 //! summary with the numbers to compare with the thesis, every file atomically.
 
-use crate::charts::{self, ChartOutput, DEFAULT_RESOLUTION, FIGURES};
 use crate::input::ParamArgs;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -11,6 +10,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use wobble::sweep::{SweepAxis, SweepSpec, DEFAULT_MAX_BYTES};
+use wobble_report::charts::{self, ChartOutput, DEFAULT_RESOLUTION, FIGURES};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -97,7 +97,7 @@ fn print_summary(out: &ChartOutput, files: &[PathBuf]) {
         for c in &out.compared {
             println!(
                 "    {}: {:.6} vs {:.6} ({})",
-                c.quantity, c.ours, c.reference, c.source
+                c.quantity, c.ours, c.thesis, c.source
             );
         }
     }

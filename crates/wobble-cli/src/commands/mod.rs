@@ -8,5 +8,6 @@ pub mod equilibria;
 pub mod orbits;
 pub mod params;
 pub mod portrait;
+pub mod reproduce;
 pub mod simulate;
 pub mod stability;

@@ -4,10 +4,10 @@
 //! PNG and the CSV data behind each figure, every file atomically.
 
 use crate::input::ParamArgs;
-use crate::portraits::{self, PortraitOutput, DEFAULT_RESOLUTION, FIGURES};
 use anyhow::{bail, Result};
 use std::path::PathBuf;
 use wobble::ModelKind;
+use wobble_report::portraits::{self, PortraitOutput, DEFAULT_RESOLUTION, FIGURES};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {

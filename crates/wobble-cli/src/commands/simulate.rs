@@ -1,15 +1,13 @@
 //! `wobble simulate`: integrate a model from its initial conditions and write the
 //! trajectory and the thesis's panels.
 
-use crate::figures::{panel, panels_for, simulation_figure};
 use crate::input::ParamArgs;
-use crate::output::{csv_bytes, prepare_dir, write_file};
-use anyhow::{bail, Context, Result};
-use serde_json::{json, Value};
+use anyhow::{bail, Result};
+use serde_json::json;
 use std::path::PathBuf;
 use wobble::simulate::{simulate, Ending, HistoryKind, SimOptions, Simulation};
 use wobble_ode::Method;
-use wobble_plot::{save, Figure, Format};
+use wobble_report::simulation::{summary, write_outputs};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -70,71 +68,6 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
     };
     let sim = simulate(r.model, &r.params, &opts, history)?;
     Ok((r, sim))
-}
-
-/// The JSON summary of a run.
-pub fn summary(sim: &Simulation) -> Value {
-    let st = sim.stats();
-    let (ending, t_end_reason) = match sim.ending {
-        Ending::Completed => ("completed", None),
-        Ending::Fell { t } => ("fell", Some(t)),
-        Ending::Singular { t } => ("singular", Some(t)),
-    };
-    let names = sim.kind.state_names();
-    let fin: serde_json::Map<String, Value> = names
-        .iter()
-        .zip(sim.solution.x_final())
-        .map(|(n, v)| (n.to_string(), json!(v)))
-        .collect();
-    json!({
-        "model": sim.kind.name(),
-        "t_final": sim.t_final(),
-        "ending": ending,
-        "fell": matches!(sim.ending, Ending::Fell { .. }),
-        "fall_time": sim.fell_at(),
-        "singular_time": if let Ending::Singular { t } = sim.ending { Some(t) } else { None },
-        "end_time_of_event": t_end_reason,
-        "final_state": fin,
-        "max_abs_phi": sim.max_abs_phi(),
-        "max_abs_energy_error": sim.max_energy_error(),
-        "max_abs_c2_error": sim.max_c2_error(),
-        "accepted_steps": st.accepted,
-        "rejected_steps": st.rejected,
-        "rhs_evaluations": st.rhs_evals,
-        "warnings": sim.warnings,
-    })
-}
-
-/// Write trajectory.csv, the 2×2 figure and each panel into `dir`.
-pub fn write_outputs(
-    sim: &Simulation,
-    samples: usize,
-    dir: &std::path::Path,
-    title: &str,
-) -> Result<Vec<PathBuf>> {
-    let dir = prepare_dir(dir)?;
-    let s = sim.sample(samples)?;
-    let mut header = vec!["t", "phi", "sigma", "psi", "X", "Y", "beta", "M_c"];
-    let mut cols: Vec<&[f64]> = vec![&s.t, &s.phi, &s.sigma, &s.psi, &s.x, &s.y, &s.beta, &s.m_c];
-    if let Some(r) = &s.rho {
-        header.push("rho");
-        cols.push(r);
-    }
-    if let Some(e) = &s.energy_error {
-        header.push("energy_error");
-        cols.push(e);
-    }
-    let mut written = Vec::new();
-    let csv = dir.join("trajectory.csv");
-    write_file(&csv, &csv_bytes(&header, &cols)?)?;
-    written.push(csv);
-    let fig = simulation_figure(&s, sim.kind, title);
-    written.extend(save(&fig, dir.join("simulation"), Format::Both).context("figure")?);
-    for p in panels_for(sim.kind) {
-        let f = Figure::single(panel(&s, p));
-        written.extend(save(&f, dir.join(p.stem()), Format::Both).context("figure")?);
-    }
-    Ok(written)
 }
 
 pub fn run(args: Args) -> Result<()> {

@@ -1,27 +1,13 @@
 //! The report's data model and its two renderings: `summary.json` and `index.html`.
 
+pub use crate::compare::{Comparison, Table, Val};
 use serde_json::{json, Value};
 
-/// A value on either side of a comparison: a number or a word (a verdict).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Val {
-    Num(f64),
-    Text(String),
-}
-
-impl Val {
-    fn json(&self) -> Value {
-        match self {
-            Val::Num(x) if x.is_finite() => json!(x),
-            Val::Text(s) => json!(s),
-            _ => Value::Null,
-        }
-    }
-    fn html(&self) -> String {
-        match self {
-            Val::Num(x) => fmt_num(*x),
-            Val::Text(s) => esc(s),
-        }
+/// A value as HTML: numbers to six significant digits, words escaped.
+fn val_html(v: &Val) -> String {
+    match v {
+        Val::Num(x) => fmt_num(*x),
+        Val::Text(s) => esc(s),
     }
 }
 
@@ -38,73 +24,6 @@ pub fn fmt_num(x: f64) -> String {
     } else {
         format!("{x:.5e}")
     }
-}
-
-/// One compared quantity.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Comparison {
-    pub id: String,
-    pub quantity: String,
-    pub ours: Val,
-    pub thesis: Val,
-    pub rel_diff: Option<f64>,
-    pub agree: bool,
-    /// One sentence on why, where we disagree (or how the thesis's number is read).
-    pub why: Option<String>,
-}
-
-impl Comparison {
-    /// A numeric comparison; agrees within `tol` relative.
-    pub fn number(id: &str, quantity: &str, ours: f64, thesis: f64, tol: f64) -> Self {
-        let rel = if thesis == 0.0 {
-            (ours - thesis).abs()
-        } else {
-            ((ours - thesis) / thesis).abs()
-        };
-        Comparison {
-            id: id.into(),
-            quantity: quantity.into(),
-            ours: Val::Num(ours),
-            thesis: Val::Num(thesis),
-            rel_diff: Some(rel),
-            agree: rel <= tol,
-            why: None,
-        }
-    }
-    /// A comparison of words (verdicts), judged by the caller.
-    pub fn words(id: &str, quantity: &str, ours: &str, thesis: &str, agree: bool) -> Self {
-        Comparison {
-            id: id.into(),
-            quantity: quantity.into(),
-            ours: Val::Text(ours.into()),
-            thesis: Val::Text(thesis.into()),
-            rel_diff: None,
-            agree,
-            why: None,
-        }
-    }
-    pub fn because(mut self, why: impl Into<String>) -> Self {
-        self.why = Some(why.into());
-        self
-    }
-    fn json(&self) -> Value {
-        json!({
-            "id": self.id,
-            "quantity": self.quantity,
-            "ours": self.ours.json(),
-            "thesis": self.thesis.json(),
-            "rel_diff": self.rel_diff,
-            "agree": self.agree,
-            "why": self.why,
-        })
-    }
-}
-
-/// A simple table (header + rows of cells).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Table {
-    pub header: Vec<String>,
-    pub rows: Vec<Vec<String>>,
 }
 
 /// One item of the thesis: a table or a figure, with what we computed.
@@ -201,7 +120,7 @@ impl Report {
                     for r in &t.rows {
                         h.push_str("<tr>");
                         for c in r {
-                            h.push_str(&format!("<td>{}</td>", esc(c)));
+                            h.push_str(&format!("<td>{}</td>", val_html(c)));
                         }
                         h.push_str("</tr>");
                     }
@@ -218,8 +137,8 @@ impl Report {
                         h.push_str(&format!(
                             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td>{mark}<td>{}</td></tr>",
                             esc(&c.quantity),
-                            c.ours.html(),
-                            c.thesis.html(),
+                            val_html(&c.ours),
+                            val_html(&c.thesis),
                             c.rel_diff.map(|r| format!("{r:.1e}")).unwrap_or_default(),
                             c.why.as_deref().map(esc).unwrap_or_default()
                         ));

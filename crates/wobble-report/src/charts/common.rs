@@ -1,6 +1,7 @@
 //! Types and helpers shared by the figure builders.
 #![allow(non_snake_case)]
 
+pub use crate::compare::{Comparison, Table};
 use anyhow::{Context, Result};
 use wobble::linear::critical::{hopf_curve, s_t_c_at};
 use wobble::sweep::{self, gains_to_dimensional, SweepGrid, SweepSpec};
@@ -21,41 +22,6 @@ pub struct NamedGrid {
     pub grid: SweepGrid,
 }
 
-/// A table of numbers (closed-form curves, closed-form maps), written as CSV.
-#[derive(Debug, Clone, Default)]
-pub struct Table {
-    /// File stem.
-    pub name: String,
-    /// Column names.
-    pub header: Vec<String>,
-    /// Rows.
-    pub rows: Vec<Vec<f64>>,
-}
-
-/// One number of ours next to the thesis's (or the closed form's).
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct Compared {
-    /// What is compared, with the equation or figure.
-    pub quantity: String,
-    /// Our value (from the sweep or the closed form).
-    pub ours: f64,
-    /// The reference: the thesis's printed number or the closed form.
-    pub reference: f64,
-    /// Where the reference comes from (`thesis (3.4.29)`, `closed form (2.1.47b)`).
-    pub source: String,
-}
-
-impl Compared {
-    pub fn new(q: impl Into<String>, ours: f64, reference: f64, source: impl Into<String>) -> Self {
-        Self {
-            quantity: q.into(),
-            ours,
-            reference,
-            source: source.into(),
-        }
-    }
-}
-
 /// Everything a figure builder produces.
 #[derive(Debug, Clone)]
 pub struct ChartOutput {
@@ -70,7 +36,7 @@ pub struct ChartOutput {
     /// Closed-form curves and maps.
     pub tables: Vec<Table>,
     /// Numbers to compare with the thesis.
-    pub compared: Vec<Compared>,
+    pub compared: Vec<Comparison>,
 }
 
 /// Axis label of a parameter key, in the thesis's symbols and units.
@@ -315,7 +281,7 @@ pub fn sweep_chart(spec: SweepSpec, progress: ChartProgress<'_>) -> Result<Chart
                             .label(format!("Hopf (3.4.24), k = {k}")),
                     );
                 }
-                compared.push(Compared::new(
+                compared.push(Comparison::reference(
                     "P_SN (3.4.11) [N m]",
                     psn,
                     wobble::linear::critical::P_c(&p).unwrap_or(f64::NAN),

@@ -21,13 +21,13 @@ mod graphical;
 mod phase;
 
 #[allow(unused_imports)]
-pub use common::{params_at, Compared, PortraitOutput, Representative, REPRESENTATIVES};
+pub use common::{params_at, Comparison, PortraitOutput, Representative, REPRESENTATIVES};
 #[allow(unused_imports)]
 pub use domains::table_2_2;
 pub use phase::{phase_panel, PhaseResolution};
 
 use anyhow::{bail, Result};
-use common::CsvTable;
+use common::{Table, Val};
 use std::path::Path;
 use wobble::{Groups, Params, SpringLaw};
 use wobble_plot::Figure;
@@ -154,32 +154,38 @@ fn fig2_7(resolution: usize, dir: &Path) -> Result<PortraitOutput> {
 fn phase_figure(name: &str, a: f64, resolution: usize, dir: &Path) -> Result<PortraitOutput> {
     let res = PhaseResolution::from_n(resolution);
     let mut fig = Figure::new(2, 3).size(2700, 1700).font_size(21.0);
-    let mut eq_csv = CsvTable::new(&[
-        "domain",
-        "phi",
-        "type",
-        "stability",
-        "eig1_re",
-        "eig1_im",
-        "eig2_re",
-        "eig2_im",
-    ]);
-    let mut curve_csv = CsvTable::new(&["domain", "kind", "id", "phi", "sigma"]);
-    let mut params_csv = CsvTable::new(&[
-        "domain",
-        "zeta_g",
-        "zeta_V",
-        "theta_h",
-        "a",
-        "h",
-        "m",
-        "g",
-        "l",
-        "kappa_deg",
-        "s_t",
-        "V",
-        "sigma_window",
-    ]);
+    let mut eq_csv = Table::new(
+        "",
+        &[
+            "domain",
+            "phi",
+            "type",
+            "stability",
+            "eig1_re",
+            "eig1_im",
+            "eig2_re",
+            "eig2_im",
+        ],
+    );
+    let mut curve_csv = Table::new("", &["domain", "kind", "id", "phi", "sigma"]);
+    let mut params_csv = Table::new(
+        "",
+        &[
+            "domain",
+            "zeta_g",
+            "zeta_V",
+            "theta_h",
+            "a",
+            "h",
+            "m",
+            "g",
+            "l",
+            "kappa_deg",
+            "s_t",
+            "V",
+            "sigma_window",
+        ],
+    );
     // every type in the figure, for the legend in panel (a)
     let mut kinds = Vec::new();
     for r in REPRESENTATIVES {
@@ -224,7 +230,7 @@ fn phase_figure(name: &str, a: f64, resolution: usize, dir: &Path) -> Result<Por
                 data.sigma_max,
             ]
             .iter()
-            .fold(vec![d.name().to_string()], |mut v, x| {
+            .fold(vec![Val::from(d.name())], |mut v, x| {
                 v.push(common::cell(*x));
                 v
             }),
@@ -317,18 +323,21 @@ pub fn custom(params: &Params, resolution: usize, dir: &Path) -> Result<Portrait
         ),
     );
     out.save_figure(dir, "portrait", &fig)?;
-    let mut eq_csv = CsvTable::new(&[
-        "panel",
-        "phi",
-        "type",
-        "stability",
-        "eig1_re",
-        "eig1_im",
-        "eig2_re",
-        "eig2_im",
-    ]);
+    let mut eq_csv = Table::new(
+        "",
+        &[
+            "panel",
+            "phi",
+            "type",
+            "stability",
+            "eig1_re",
+            "eig1_im",
+            "eig2_re",
+            "eig2_im",
+        ],
+    );
     data.equilibria_csv("a", &mut eq_csv);
-    let mut curve_csv = CsvTable::new(&["panel", "kind", "id", "phi", "sigma"]);
+    let mut curve_csv = Table::new("", &["panel", "kind", "id", "phi", "sigma"]);
     data.curves_csv("a", &mut curve_csv);
     out.save_csv(dir, "portrait_equilibria.csv", &eq_csv)?;
     out.save_csv(dir, "portrait_curves.csv", &curve_csv)?;

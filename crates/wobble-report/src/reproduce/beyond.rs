@@ -3,7 +3,8 @@
 
 use super::report::{fmt_num, Section};
 use super::Ctx;
-use crate::commands::orbits::{orbit_at, write_outputs};
+use crate::orbits::{orbit_at, write_outputs};
+use crate::output::relative;
 use anyhow::Result;
 use wobble::cases;
 use wobble::orbits::{continue_orbits, ContinuationOptions, ContinuationParam, Criticality};
@@ -85,25 +86,12 @@ pub fn orbits(ctx: &Ctx) -> Result<Vec<Section>> {
                 }
             ));
         }
-        let rel = |p: &std::path::Path| {
-            p.strip_prefix(ctx.dir)
-                .map(|r| r.display().to_string())
-                .unwrap_or_default()
-        };
         out.push(Section {
             id: format!("Beyond: orbits in {key}"),
             title: format!("the speed wobble of case E.4 as a branch of periodic orbits in {key}"),
             text,
-            figures: files
-                .iter()
-                .filter(|p| p.extension().is_some_and(|e| e == "png"))
-                .map(|p| rel(p))
-                .collect(),
-            data: files
-                .iter()
-                .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-                .map(|p| rel(p))
-                .collect(),
+            figures: relative(&files, ctx.dir, "png"),
+            data: relative(&files, ctx.dir, "csv"),
             ..Default::default()
         });
     }
@@ -113,12 +101,12 @@ pub fn orbits(ctx: &Ctx) -> Result<Vec<Section>> {
 /// Safe-perturbation map over speed and reflex time, and the wobble amplitude of E.4
 /// against V in forward and backward sweeps (brute-force simulation).
 pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
-    use crate::commands::{amplitude, basin};
+    use crate::{amplitude, basin};
     use wobble::amplitude::{amplitude_sweep, AmplitudeSpec};
     use wobble::basin::{basin_map, BasinSpec};
     use wobble::sweep::SweepAxis;
     let quiet = |_: usize, _: usize| {};
-    let rel = |p: &std::path::Path| {
+    let _rel = |p: &std::path::Path| {
         p.strip_prefix(ctx.dir)
             .map(|r| r.display().to_string())
             .unwrap_or_default()
@@ -136,13 +124,7 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
     spec.push.max_push = Some(6.0);
     let t0 = std::time::Instant::now();
     let map = basin_map(&spec, &quiet)?;
-    let resolved = crate::input::Resolved {
-        params: e1.params,
-        model: e1.model,
-        case: Some(e1.clone()),
-        explicit: Vec::new(),
-    };
-    let meta = basin::metadata(&map, &resolved, t0.elapsed().as_secs_f64());
+    let meta = basin::metadata(&map, Some(e1.name), t0.elapsed().as_secs_f64());
     let dir = ctx.sub("beyond/basin_v_tau")?;
     let files = basin::write_outputs(
         &map,
@@ -156,8 +138,8 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
         text: vec![format!(
             "{nx} × {ny} points, each a scan and bisection of simulations of the neutral DDE (3.4.3) to 20 s; grey where straight running is linearly unstable, the black line where the spectral abscissa of (3.4.8) vanishes. The safe push shrinks with τ; at a fixed τ it grows with V from the saddle-node edge and drops to zero at the Hopf edge — the speed wobble (docs/speed-wobble.md)."
         )],
-        figures: files.iter().filter(|p| p.extension().is_some_and(|e| e == "png")).map(|p| rel(p)).collect(),
-        data: files.iter().filter(|p| p.extension().is_some_and(|e| e == "csv")).map(|p| rel(p)).collect(),
+        figures: relative(&files, ctx.dir, "png"),
+        data: relative(&files, ctx.dir, "csv"),
         ..Default::default()
     });
     // wobble amplitude of E.4 against V, forward and backward
@@ -166,13 +148,7 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
     let aspec = AmplitudeSpec::new(e4.model, e4.params, SweepAxis::new("V", 1.5, 3.0, n)?)?;
     let t0 = std::time::Instant::now();
     let sweep = amplitude_sweep(&aspec, &quiet)?;
-    let resolved = crate::input::Resolved {
-        params: e4.params,
-        model: e4.model,
-        case: Some(e4.clone()),
-        explicit: Vec::new(),
-    };
-    let meta = amplitude::metadata(&sweep, &resolved, t0.elapsed().as_secs_f64());
+    let meta = amplitude::metadata(&sweep, Some(e4.name), t0.elapsed().as_secs_f64());
     let dir = ctx.sub("beyond/amplitude_v")?;
     let files = amplitude::write_outputs(
         &sweep,
@@ -184,8 +160,8 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
         id: "Beyond: wobble amplitude".into(),
         title: "the steady oscillation of φ against V by simulation, forward and backward sweeps".into(),
         text: vec!["Each run continues from the previous run's final state (its last τ seconds as history), so hysteresis would show as a gap between the sweeps. The onset at the Hopf speed is soft (amplitude ∝ √distance, as the orbit continuation finds), the end is hard: a little beyond, the wobble becomes a fall.".into()],
-        figures: files.iter().filter(|p| p.extension().is_some_and(|e| e == "png")).map(|p| rel(p)).collect(),
-        data: files.iter().filter(|p| p.extension().is_some_and(|e| e == "csv")).map(|p| rel(p)).collect(),
+        figures: relative(&files, ctx.dir, "png"),
+        data: relative(&files, ctx.dir, "csv"),
         ..Default::default()
     });
     Ok(out)

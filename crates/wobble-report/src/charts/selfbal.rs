@@ -54,7 +54,7 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
         .unwrap_or(f64::NAN);
     let v_zero = s_t_c_zero(&base);
     let mut compared = vec![
-        Compared::new(
+        Comparison::reference(
             format!(
                 "V_c at s_t = 100 N m (sweep row s_t = {:.1} N m) [m/s]",
                 spec.y.value(j100)
@@ -63,7 +63,7 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             vc_row,
             "closed form (2.1.47b) at the row's s_t",
         ),
-        Compared::new(
+        Comparison::reference(
             format!(
                 "s_t,c at V = {:.4} m/s from the sweep [N m]",
                 spec.x.value(1)
@@ -72,13 +72,13 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             s_t_c_at(&base, spec.x.value(1)),
             "closed form (2.1.47a)",
         ),
-        Compared::new(
+        Comparison::reference(
             "s_t,c(0) = m g h [N m]",
             s_t_c_at(&base, 0.0),
             mgh,
             "Table 2.1",
         ),
-        Compared::new(
+        Comparison::reference(
             "V_c at s_t = 100 N m [m/s]",
             vc,
             ((base.g - 100.0 / (base.m * base.h)) * base.l / base.tan_kappa()).sqrt(),
@@ -91,7 +91,7 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             .first()
             .copied()
             .unwrap_or(f64::NAN);
-        compared.push(Compared::new(
+        compared.push(Comparison::reference(
             format!(
                 "s_t,c at V = {:.3} m/s from the sweep [N m]",
                 spec.x.value(i)
@@ -150,12 +150,12 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     let fig = Figure::single(panel)
         .size(1200, 800)
         .title("Fig. 2.4: totally self-balancing board (Table 2.1, a = 5 cm)");
-    let table = Table {
-        name: "fig2.4_s_t_c".into(),
-        header: vec!["V".into(), "s_t_c".into()],
-        rows: vs.iter().zip(&sc).map(|(v, s)| vec![*v, *s]).collect(),
-    };
-    compared.push(Compared::new(
+    let table = Table::numbers(
+        "fig2.4_s_t_c",
+        &["V", "s_t_c"],
+        vs.iter().zip(&sc).map(|(v, s)| vec![*v, *s]).collect(),
+    );
+    compared.push(Comparison::reference(
         "speed where s_t,c = 0 [m/s]",
         v_zero,
         (base.g * base.l / base.tan_kappa()).sqrt(),

@@ -9,76 +9,14 @@
 //! in Rust's shortest round-trip form, so the bytes are the same for the same grid.
 
 use super::common::{axis_label, ChartOutput, NamedGrid, Table};
-use anyhow::{Context, Result};
+use crate::output::{
+    csv_num as fmt, json_num as num, prepare_dir, save_figure, write_json, write_with,
+};
+use anyhow::Result;
 use serde_json::{json, Value};
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use wobble::sweep::{SweepGrid, VERSION};
-use wobble_plot::{save, Format};
-
-/// Write `path` through `fill` into a temporary file in the same folder, then rename.
-pub fn write_atomic_with(
-    path: &Path,
-    fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
-) -> Result<()> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(
-        ".{name}.tmp-{}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = (|| -> std::io::Result<()> {
-        let f = File::create(&tmp)?;
-        let mut w = BufWriter::with_capacity(1 << 16, f);
-        fill(&mut w)?;
-        let f = w.into_inner().map_err(|e| e.into_error())?;
-        f.sync_all()?;
-        drop(f);
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e).with_context(|| format!("cannot write {}", path.display()));
-    }
-    Ok(())
-}
-
-fn num(x: f64) -> Value {
-    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
-}
-
-fn fmt(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x}")
-    } else if x.is_nan() {
-        String::new()
-    } else if x > 0.0 {
-        "inf".into()
-    } else {
-        "-inf".into()
-    }
-}
-
-/// Make the folder (and parents) and check that files can be created in it.
-pub fn prepare_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
-    let probe = dir.join(format!(".wobble-write-test-{}", std::process::id()));
-    File::create(&probe)
-        .with_context(|| format!("the output folder {} is not writable", dir.display()))?;
-    let _ = std::fs::remove_file(&probe);
-    Ok(())
-}
 
 /// The CSV of a grid: header `X,Y,verdict,abscissa,unstable` with the parameter keys as
 /// `X`, `Y`; one line per point, x fastest.
@@ -150,22 +88,19 @@ pub fn grid_metadata(g: &SweepGrid, csv_name: &str, caption: &str) -> Value {
 /// Write one grid as `DIR/STEM.csv` and `DIR/STEM.json`.
 pub fn write_grid(dir: &Path, ng: &NamedGrid) -> Result<Vec<PathBuf>> {
     let csv = dir.join(format!("{}.csv", ng.name));
-    write_atomic_with(&csv, |w| write_grid_csv(w, &ng.grid))?;
+    write_with(&csv, |w| write_grid_csv(w, &ng.grid))?;
     let meta = grid_metadata(&ng.grid, &format!("{}.csv", ng.name), &ng.caption);
     let js = dir.join(format!("{}.json", ng.name));
-    write_atomic_with(&js, |w| {
-        serde_json::to_writer_pretty(&mut *w, &meta)?;
-        writeln!(w)
-    })?;
+    write_json(&js, &meta)?;
     Ok(vec![csv, js])
 }
 
 fn write_table(dir: &Path, t: &Table) -> Result<PathBuf> {
     let path = dir.join(format!("{}.csv", t.name));
-    write_atomic_with(&path, |w| {
+    write_with(&path, |w| {
         writeln!(w, "{}", t.header.join(","))?;
         for row in &t.rows {
-            let cells: Vec<String> = row.iter().map(|x| fmt(*x)).collect();
+            let cells: Vec<String> = row.iter().map(|x| x.csv()).collect();
             writeln!(w, "{}", cells.join(","))?;
         }
         Ok(())
@@ -184,21 +119,13 @@ pub fn write(out: &ChartOutput, dir: &Path) -> Result<Vec<PathBuf>> {
     for t in &out.tables {
         files.push(write_table(dir, t)?);
     }
-    files.extend(
-        save(&out.figure, dir.join(&out.name), Format::Both)
-            .with_context(|| format!("cannot save the figure {}", out.name))?,
-    );
+    files.extend(save_figure(&out.figure, dir, &out.name)?);
     let compared: Vec<Value> = out
         .compared
         .iter()
         .map(|c| {
-            let rel = if c.reference != 0.0 {
-                (c.ours - c.reference) / c.reference.abs()
-            } else {
-                f64::NAN
-            };
-            json!({"quantity": c.quantity, "ours": num(c.ours), "reference": num(c.reference),
-                   "source": c.source, "relative_difference": num(rel)})
+            json!({"quantity": c.quantity, "ours": c.ours.json(), "reference": c.thesis.json(),
+                   "source": c.source, "relative_difference": num(c.signed_rel_diff())})
         })
         .collect();
     let summary = dir.join(format!("{}.json", out.name));
@@ -213,10 +140,7 @@ pub fn write(out: &ChartOutput, dir: &Path) -> Result<Vec<PathBuf>> {
         "files": names,
         "compared": compared,
     });
-    write_atomic_with(&summary, |w| {
-        serde_json::to_writer_pretty(&mut *w, &doc)?;
-        writeln!(w)
-    })?;
+    write_json(&summary, &doc)?;
     files.push(summary);
     Ok(files)
 }

@@ -3,7 +3,7 @@
 
 use super::report::{fmt_num, fmt_param, Comparison, Section, Table};
 use super::Ctx;
-use crate::commands::simulate::write_outputs;
+use crate::simulation::write_outputs;
 use anyhow::Result;
 use wobble::cases::{self, Case};
 use wobble::linear::{self, stability};
@@ -43,10 +43,7 @@ fn param_table(c: &Case) -> Table {
     push("σ(0) [rad/s]", p.initial.sigma);
     push("φ(0) [rad]", p.initial.phi);
     push("ψ(0) [rad]", p.initial.psi);
-    Table {
-        header,
-        rows: vec![row],
-    }
+    Table::text(header, vec![row])
 }
 
 fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {

@@ -1,9 +1,10 @@
 //! Figures 2.4 and 3.3–3.11: the stability charts, with the sweep against the closed forms
 //! and the thesis's printed numbers.
 
-use super::report::{Comparison, Section};
+use super::report::Section;
 use super::Ctx;
 use crate::charts::{self, FIGURES};
+use crate::output::relative;
 use anyhow::Result;
 
 /// Points per sweep axis: full resolution, or reduced for `--quick`.
@@ -15,16 +16,7 @@ fn resolution(quick: bool) -> usize {
     }
 }
 
-/// Thesis-printed numbers must agree to their printed digits; sweep-estimated boundaries
-/// against closed forms to within a few grid cells.
-fn tolerance(source: &str, res: usize) -> f64 {
-    if source.starts_with("thesis") {
-        1e-5
-    } else {
-        (18.0 / res as f64).max(0.02)
-    }
-}
-
+/// The stability-chart sections: every figure of [`FIGURES`], built and written.
 pub fn all_charts(ctx: &Ctx) -> Result<Vec<Section>> {
     let res = resolution(ctx.quick);
     let quiet = |_: &str, _: usize, _: usize| {};
@@ -38,11 +30,10 @@ pub fn all_charts(ctx: &Ctx) -> Result<Vec<Section>> {
             if c.source == "chosen" {
                 continue;
             }
-            let id = format!("{name}_{k}");
-            let q = format!("{} — reference: {}", c.quantity, c.source);
-            let mut cmp =
-                Comparison::number(&id, &q, c.ours, c.reference, tolerance(&c.source, res));
-            if !c.ours.is_finite() {
+            let mut cmp = c.clone();
+            cmp.id = format!("{name}_{k}");
+            cmp.quantity = format!("{} — reference: {}", c.quantity, c.source);
+            if !c.ours.num().is_some_and(f64::is_finite) {
                 cmp.agree = false;
                 cmp = cmp.because("the sweep found no boundary here");
             } else if c.source.contains("docs/ERRATA.md") {
@@ -53,16 +44,7 @@ pub fn all_charts(ctx: &Ctx) -> Result<Vec<Section>> {
             }
             cmps.push(cmp);
         }
-        let rel = |p: &std::path::Path| {
-            p.strip_prefix(ctx.dir)
-                .map(|r| r.display().to_string())
-                .unwrap_or_default()
-        };
-        let data: Vec<String> = files
-            .iter()
-            .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-            .map(|p| rel(p))
-            .collect();
+        let data = relative(&files, ctx.dir, "csv");
         let id = format!("Figure {}", name.trim_start_matches("fig"));
         out.push(Section {
             id,

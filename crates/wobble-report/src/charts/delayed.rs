@@ -48,7 +48,7 @@ pub fn fig3_6(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             &|d, t| progress(&stage, d, t),
         );
         let agree = vals.iter().filter(|(a, b)| a == b).count() as f64 / vals.len() as f64;
-        compared.push(Compared::new(
+        compared.push(Comparison::reference(
             format!("r² = {r2}: fraction of cells where Table 3.1/(3.4.19) and |P(iω)| = |Q(iω)| (crossing_frequencies) give the same count"),
             agree,
             1.0,
@@ -136,15 +136,15 @@ pub fn fig3_6(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
         label_at(2, "II");
         label_at(3, "III");
         fig = fig.panel(panel);
-        tables.push(Table {
-            name: format!("fig3.6_r2_{r2}"),
-            header: vec![
-                "p_tilde_sq".into(),
-                "d_tilde_sq".into(),
-                "solutions".into(),
-                "crossing_frequencies".into(),
+        tables.push(Table::numbers(
+            format!("fig3.6_r2_{r2}"),
+            &[
+                "p_tilde_sq",
+                "d_tilde_sq",
+                "solutions",
+                "crossing_frequencies",
             ],
-            rows: (0..n * n)
+            (0..n * n)
                 .step_by(1)
                 .map(|k| {
                     let (i, j) = (k % n, k / n);
@@ -156,7 +156,7 @@ pub fn fig3_6(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
                     ]
                 })
                 .collect(),
-        });
+        ));
     }
     Ok(ChartOutput {
         name: "fig3.6".into(),
@@ -279,13 +279,13 @@ pub fn fig3_7(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     );
     // sweep vs closed form: the stable cells next to the SN line
     let mut compared = vec![
-        Compared::new("r", r, 2.0, "chosen"),
-        Compared::new("τ̃", tt, 1.0, "chosen"),
+        Comparison::reference("r", r, 2.0, "chosen"),
+        Comparison::reference("τ̃", tt, 1.0, "chosen"),
     ];
     let i_first = (0..g.nx()).find(|&i| (0..g.ny()).any(|j| g.cell(i, j).is_stable()));
     if let Some(i) = i_first {
         let (pt, _) = gains_to_dimensionless(&p, g.spec.x.value(i), 0.0);
-        compared.push(Compared::new(
+        compared.push(Comparison::reference(
             "leftmost stable p̃ in the sweep",
             pt,
             1.0,
@@ -305,13 +305,13 @@ pub fn fig3_7(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             .collect();
         edges.sort_by(|a, b| a.total_cmp(b));
         if let (Some(lo), Some(hi)) = (edges.first(), edges.last()) {
-            compared.push(Compared::new(
+            compared.push(Comparison::reference(
                 format!("lowest stable d̃ at p̃ = {pt:.4} (sweep)"),
                 ds[0],
                 *lo,
                 "Hopf curve (3.4.24) at the same p̃",
             ));
-            compared.push(Compared::new(
+            compared.push(Comparison::reference(
                 format!("highest stable d̃ at p̃ = {pt:.4} (sweep)"),
                 ds[ds.len() - 1],
                 *hi,
@@ -331,11 +331,11 @@ pub fn fig3_7(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             caption: format!("delayed PD model over P and D, r = {r:.4}, τ̃ = {tt:.4}"),
             grid: g,
         }],
-        tables: vec![Table {
-            name: "fig3.7_hopf".into(),
-            header: vec!["branch".into(), "p_tilde".into(), "d_tilde".into()],
+        tables: vec![Table::numbers(
+            "fig3.7_hopf",
+            &["branch", "p_tilde", "d_tilde"],
             rows,
-        }],
+        )],
         compared,
     })
 }
@@ -513,11 +513,11 @@ pub fn fig3_8(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     }
     let t2 = table_3_2()?;
     let compared = vec![
-        Compared::new("τ_c = 2/α_g, Table 2.1 [s]", tau_c(&t2), 0.588715, "thesis (3.4.29)"),
-        Compared::new("largest τ̃ on the grid where root counting finds stable gains", max_tt_counted, TAU_TILDE_C, "τ̃_c (3.4.29)"),
-        Compared::new("fraction of cells with |r| ≥ 1 (away from (3.4.28) = 0) where (3.4.28) and root counting agree", agree as f64 / total.max(1) as f64, 1.0, "(3.4.28)"),
-        Compared::new("cells with 0 < r < 1 where root counting finds stable gains though (3.4.28) fails", extra as f64, 0.0, "thesis: none (docs/ERRATA.md: there are)"),
-        Compared::new("r_min of panel (b), numerical minimum over α_V", rmin_num, r_min, "closed form (3.4.30)"),
+        Comparison::reference("τ_c = 2/α_g, Table 2.1 [s]", tau_c(&t2), 0.588715, "thesis (3.4.29)"),
+        Comparison::reference("largest τ̃ on the grid where root counting finds stable gains", max_tt_counted, TAU_TILDE_C, "τ̃_c (3.4.29)"),
+        Comparison::reference("fraction of cells with |r| ≥ 1 (away from (3.4.28) = 0) where (3.4.28) and root counting agree", agree as f64 / total.max(1) as f64, 1.0, "(3.4.28)"),
+        Comparison::reference("cells with 0 < r < 1 where root counting finds stable gains though (3.4.28) fails", extra as f64, 0.0, "thesis: none (docs/ERRATA.md: there are)"),
+        Comparison::reference("r_min of panel (b), numerical minimum over α_V", rmin_num, r_min, "closed form (3.4.30)"),
     ];
     let fig = Figure::new(2, 1)
         .panel(pa)
@@ -529,15 +529,15 @@ pub fn fig3_8(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
         caption: super::FIGURES[6].1.into(),
         figure: fig,
         grids: Vec::new(),
-        tables: vec![Table {
-            name: "fig3.8_r_tau".into(),
-            header: vec![
-                "r".into(),
-                "tau_tilde".into(),
-                "condition_3_4_28".into(),
-                "root_counting_stable_gains".into(),
+        tables: vec![Table::numbers(
+            "fig3.8_r_tau",
+            &[
+                "r",
+                "tau_tilde",
+                "condition_3_4_28",
+                "root_counting_stable_gains",
             ],
-            rows: (0..nr * nt)
+            (0..nr * nt)
                 .map(|k| {
                     let (i, j) = (k % nr, k / nr);
                     vec![
@@ -548,7 +548,7 @@ pub fn fig3_8(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
                     ]
                 })
                 .collect(),
-        }],
+        )],
         compared,
     })
 }
@@ -666,20 +666,20 @@ pub fn fig3_9(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
         caption: super::FIGURES[7].1.into(),
         figure: fig,
         grids: Vec::new(),
-        tables: vec![Table {
-            name: "fig3.9_s_t_tilde_c".into(),
-            header: vec!["a".into(), "s_t_tilde_c".into()],
-            rows: curve.iter().map(|(a, s)| vec![*a, *s]).collect(),
-        }],
+        tables: vec![Table::numbers(
+            "fig3.9_s_t_tilde_c",
+            &["a", "s_t_tilde_c"],
+            curve.iter().map(|(a, s)| vec![*a, *s]).collect(),
+        )],
         compared: vec![
-            Compared::new("max s̃_t,c at a = l [N m]", max, 142.125, "thesis §3.4.2"),
-            Compared::new(
+            Comparison::reference("max s̃_t,c at a = l [N m]", max, 142.125, "thesis §3.4.2"),
+            Comparison::reference(
                 "s_t where r_min = 1 at a = l, from the grid [N m]",
                 s_boundary,
                 max,
                 "closed form (3.4.31)",
             ),
-            Compared::new(
+            Comparison::reference(
                 "s̃_t,c at a = 0.05 m (Table 3.2) [N m]",
                 s_t_tilde_c(&base),
                 base.m * base.g * base.a * base.a * base.tan_kappa() / (4.0 * base.l),
@@ -861,7 +861,7 @@ pub fn fig3_10_or_11(
             let hopf_right = hopf_p_at_d(p, d_row);
             let unit = if dimensional { " [N m]" } else { "" };
             let conv = |x: f64| if dimensional { x } else { x / psn_dim };
-            compared.push(Compared::new(
+            compared.push(Comparison::reference(
                 format!(
                     "{}: left edge of the stable row D = {d_row:.3} N m s, {}{unit}",
                     vname(p.V),
@@ -871,7 +871,7 @@ pub fn fig3_10_or_11(
                 conv(psn_dim),
                 "SN line (3.4.11)",
             ));
-            compared.push(Compared::new(
+            compared.push(Comparison::reference(
                 format!(
                     "{}: right edge of the stable row D = {d_row:.3} N m s, {}{unit}",
                     vname(p.V),
@@ -937,13 +937,13 @@ pub fn fig3_10_or_11(
         fig = fig.panel(p);
     }
     let t = table_3_2()?;
-    compared.push(Compared::new(
+    compared.push(Comparison::reference(
         "τ_c = 2/α_g [s]",
         tau_c(&t),
         0.588715,
         "thesis (3.4.29)",
     ));
-    compared.push(Compared::new(
+    compared.push(Comparison::reference(
         "V* [m/s]",
         vstar,
         (t.s_t * t.l / (t.m * t.h * t.tan_kappa())).sqrt(),

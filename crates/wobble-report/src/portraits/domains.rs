@@ -1,7 +1,7 @@
 //! Fig 2.7 (the (ζ_g, ζ_V) plane with the boundaries (2.2.28), (2.2.30), (2.2.31) and the
 //! domains I–V) and the Table 2.2 comparison at the representative points.
 
-use super::common::{cell, params_at, Compared, CsvTable, REPRESENTATIVES};
+use super::common::{cell, params_at, Comparison, Table, REPRESENTATIVES};
 use anyhow::Result;
 use wobble::nonlinear::{
     classify_domain, constant_speed_equilibria, domain_map, stability_line_zeta_v, tangency_curve,
@@ -146,12 +146,12 @@ pub fn fig2_7_panel(n: usize, points: bool, compact: bool) -> Result<(Panel, Dom
 }
 
 /// The boundaries of Fig 2.7 as a CSV: curve, zeta_g, zeta_V.
-pub fn boundaries_csv() -> CsvTable {
-    let mut t = CsvTable::new(&["curve", "phi", "zeta_g", "zeta_V"]);
+pub fn boundaries_csv() -> Table {
+    let mut t = Table::new("", &["curve", "phi", "zeta_g", "zeta_V"]);
     for z in [1.0, ZETA_G.1] {
         t.push(vec![
             "stability (2.2.28)".into(),
-            String::new(),
+            String::new().into(),
             cell(z),
             cell(stability_line_zeta_v(z, 4.0)),
         ]);
@@ -179,17 +179,19 @@ pub fn boundaries_csv() -> CsvTable {
 }
 
 /// The domain map as a CSV: zeta_g, zeta_V, origin, equilibria, domain.
-pub fn map_csv(map: &DomainMap) -> CsvTable {
-    let mut t = CsvTable::new(&["zeta_g", "zeta_V", "origin", "equilibria", "domain"]);
+pub fn map_csv(map: &DomainMap) -> Table {
+    let mut t = Table::new("", &["zeta_g", "zeta_V", "origin", "equilibria", "domain"]);
     for (j, &zv) in map.zeta_v.iter().enumerate() {
         for (i, &zg) in map.zeta_g.iter().enumerate() {
             let c = map.at(i, j);
             t.push(vec![
                 cell(zg),
                 cell(zv),
-                format!("{:?}", c.origin).to_lowercase(),
-                c.equilibria.to_string(),
-                c.domain.map_or(String::new(), |d| d.name().to_string()),
+                format!("{:?}", c.origin).to_lowercase().into(),
+                c.equilibria.to_string().into(),
+                c.domain
+                    .map_or(String::new(), |d| d.name().to_string())
+                    .into(),
             ]);
         }
     }
@@ -199,19 +201,22 @@ pub fn map_csv(map: &DomainMap) -> CsvTable {
 /// Table 2.2, ours against the thesis: at each representative point (θ_h = 4, a = 0) the
 /// stability of the origin and the number of equilibria, by direct equilibrium counting
 /// of the constant-speed model ([`constant_speed_equilibria`]), against the table.
-pub fn table_2_2() -> Result<(Vec<Compared>, CsvTable)> {
+pub fn table_2_2() -> Result<(Vec<Comparison>, Table)> {
     let mut out = Vec::new();
-    let mut t = CsvTable::new(&[
-        "domain",
-        "zeta_g",
-        "zeta_V",
-        "origin_ours",
-        "origin_thesis",
-        "equilibria_ours",
-        "equilibria_thesis",
-        "types_ours",
-        "agree",
-    ]);
+    let mut t = Table::new(
+        "",
+        &[
+            "domain",
+            "zeta_g",
+            "zeta_V",
+            "origin_ours",
+            "origin_thesis",
+            "equilibria_ours",
+            "equilibria_thesis",
+            "types_ours",
+            "agree",
+        ],
+    );
     for r in REPRESENTATIVES {
         let p = params_at(r.zeta_g, r.zeta_v, 0.0);
         let eqs = constant_speed_equilibria(&p)?;
@@ -224,42 +229,43 @@ pub fn table_2_2() -> Result<(Vec<Compared>, CsvTable)> {
         let id = format!("Table 2.2 / {}", r.domain.name());
         let at = format!("(ζ_g, ζ_V) = ({}, {})", r.zeta_g, r.zeta_v);
         let classified = classify_domain(r.zeta_g, r.zeta_v)?;
-        out.push(Compared {
-            id: id.clone(),
-            quantity: format!("domain of the Fig 2.7 classifier at {at}"),
-            ours: classified.name().into(),
-            thesis: r.domain.name().into(),
-            agree: classified == r.domain,
-        });
+        out.push(Comparison::words(
+            &id,
+            &format!("domain of the Fig 2.7 classifier at {at}"),
+            &classified.name(),
+            &r.domain.name(),
+            classified == r.domain,
+        ));
         let a1 = ours_stable == r.domain.origin_stable();
         let a2 = eqs.len() == r.domain.equilibria();
-        out.push(Compared {
-            id: id.clone(),
-            quantity: format!("stability of the origin at {at}"),
-            ours: word(ours_stable).into(),
-            thesis: word(r.domain.origin_stable()).into(),
-            agree: a1,
-        });
-        out.push(Compared {
-            id,
-            quantity: format!("number of equilibria in [−π/2, π/2] at {at}"),
-            ours: eqs.len().to_string(),
-            thesis: r.domain.equilibria().to_string(),
-            agree: a2,
-        });
+        out.push(Comparison::words(
+            &id,
+            &format!("stability of the origin at {at}"),
+            &word(ours_stable),
+            &word(r.domain.origin_stable()),
+            a1,
+        ));
+        out.push(Comparison::words(
+            &id,
+            &format!("number of equilibria in [−π/2, π/2] at {at}"),
+            &eqs.len().to_string(),
+            &r.domain.equilibria().to_string(),
+            a2,
+        ));
         t.push(vec![
             r.domain.name().into(),
             cell(r.zeta_g),
             cell(r.zeta_v),
             word(ours_stable).into(),
             word(r.domain.origin_stable()).into(),
-            eqs.len().to_string(),
-            r.domain.equilibria().to_string(),
+            eqs.len().to_string().into(),
+            r.domain.equilibria().to_string().into(),
             eqs.iter()
                 .map(|e| e.kind.name())
                 .collect::<Vec<_>>()
-                .join(" "),
-            (a1 && a2).to_string(),
+                .join(" ")
+                .into(),
+            (a1 && a2).to_string().into(),
         ]);
     }
     Ok((out, t))

@@ -15,9 +15,7 @@ mod output;
 mod pd;
 mod selfbal;
 
-#[allow(unused_imports)]
-pub use common::{axis_label, ChartOutput, ChartProgress, Compared, NamedGrid, Table};
-#[allow(unused_imports)]
+pub use common::{axis_label, ChartOutput, ChartProgress, NamedGrid};
 pub use output::{write, write_grid};
 
 use anyhow::{bail, Result};
@@ -46,7 +44,7 @@ pub fn build(name: &str, resolution: usize, progress: ChartProgress<'_>) -> Resu
         bail!("--resolution {resolution}: need at least 10 points per axis");
     }
     let n = resolution;
-    match name.to_ascii_lowercase().as_str() {
+    let mut out = match name.to_ascii_lowercase().as_str() {
         "fig2.4" => selfbal::fig2_4(n, progress),
         "fig3.3" => pd::fig3_3_or_4(false, n, progress),
         "fig3.4" => pd::fig3_3_or_4(true, n, progress),
@@ -61,6 +59,21 @@ pub fn build(name: &str, resolution: usize, progress: ChartProgress<'_>) -> Resu
             "unknown figure `{name}`; the figures are: {}",
             FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
         ),
+    }?;
+    for c in &mut out.compared {
+        c.judge(tolerance(&c.source, n));
+    }
+    Ok(out)
+}
+
+/// How close a chart's number must be to its reference: the thesis's printed numbers to
+/// their printed digits; sweep-estimated boundaries against closed forms to within a few
+/// grid cells of a sweep with `resolution` points per axis.
+pub fn tolerance(source: &str, resolution: usize) -> f64 {
+    if source.starts_with("thesis") {
+        1e-5
+    } else {
+        (18.0 / resolution as f64).max(0.02)
     }
 }
 

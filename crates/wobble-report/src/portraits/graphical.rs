@@ -1,7 +1,7 @@
 //! Fig 2.6: the graphical solution of (2.2.24): f(φ) = sinh φ (2.2.27) against
 //! g(φ) = ζ_g sin φ + ζ_V q(φ) (2.2.26), crossings marked.
 
-use super::common::{cell, marker_of, CsvTable};
+use super::common::{cell, marker_of, Table};
 use anyhow::Result;
 use wobble::nonlinear::{graphical_solution, Balance, GraphicalSolution};
 use wobble::SpringLaw;
@@ -87,12 +87,12 @@ pub fn graphical_panel(
 }
 
 /// f and g as a CSV (phi, f, g) and the crossings (phi).
-pub fn csv(gs: &GraphicalSolution) -> (CsvTable, CsvTable) {
-    let mut t = CsvTable::new(&["phi", "f", "g"]);
+pub fn csv(gs: &GraphicalSolution) -> (Table, Table) {
+    let mut t = Table::new("", &["phi", "f", "g"]);
     for i in 0..gs.phi.len() {
         t.push(vec![cell(gs.phi[i]), cell(gs.f[i]), cell(gs.g[i])]);
     }
-    let mut c = CsvTable::new(&["phi_star"]);
+    let mut c = Table::new("", &["phi_star"]);
     for &x in &gs.crossings {
         c.push(vec![cell(x)]);
     }

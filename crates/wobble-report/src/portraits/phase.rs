@@ -3,7 +3,7 @@
 //! separatrices) and Figs B.1, B.2 (a ≠ 0: foci, trajectories from a grid of starts, the
 //! saddles' separatrices).
 
-use super::common::{cell, equilibrium_markers, trajectory, unzip, CsvTable, Planar, Stops};
+use super::common::{cell, equilibrium_markers, trajectory, unzip, Planar, Stops, Table};
 use anyhow::Result;
 use std::f64::consts::FRAC_PI_2;
 use wobble::energy::conserved_c2;
@@ -39,13 +39,13 @@ pub struct PhaseData {
 
 impl PhaseData {
     /// Append the curves to a CSV with columns panel, kind, id, phi, sigma.
-    pub fn curves_csv(&self, panel: &str, t: &mut CsvTable) {
+    pub fn curves_csv(&self, panel: &str, t: &mut Table) {
         for (kind, id, pts) in &self.curves {
             for &(phi, sigma) in pts {
                 t.push(vec![
                     panel.into(),
                     (*kind).into(),
-                    id.clone(),
+                    id.clone().into(),
                     cell(phi),
                     cell(sigma),
                 ]);
@@ -55,13 +55,13 @@ impl PhaseData {
 
     /// Append the equilibria to a CSV with columns panel, phi, type, stability,
     /// eig1_re, eig1_im, eig2_re, eig2_im.
-    pub fn equilibria_csv(&self, panel: &str, t: &mut CsvTable) {
+    pub fn equilibria_csv(&self, panel: &str, t: &mut Table) {
         for e in &self.equilibria {
             let mut row = vec![
                 panel.into(),
                 cell(e.phi),
                 e.kind.name().into(),
-                format!("{:?}", e.stability).to_lowercase(),
+                format!("{:?}", e.stability).to_lowercase().into(),
             ];
             for z in &e.eigenvalues {
                 row.push(cell(z.re));

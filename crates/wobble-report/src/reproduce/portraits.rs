@@ -3,6 +3,7 @@
 
 use super::report::{Comparison, Section, Table};
 use super::Ctx;
+use crate::output::relative;
 use crate::portraits::{self, FIGURES};
 use anyhow::Result;
 
@@ -17,18 +18,15 @@ pub fn all_portraits(ctx: &Ctx) -> Result<Vec<Section>> {
         if name == "fig2.8" {
             for (k, c) in po.compared.iter().enumerate() {
                 rows.push(vec![
-                    c.id.clone(),
-                    c.quantity.clone(),
+                    c.id.clone().into(),
+                    c.quantity.clone().into(),
                     c.ours.clone(),
                     c.thesis.clone(),
                 ]);
-                table22.push(Comparison::words(
-                    &format!("table_2_2_{}_{k}", c.id.rsplit(' ').next().unwrap_or("")),
-                    &format!("{} — {}", c.id, c.quantity),
-                    &c.ours,
-                    &c.thesis,
-                    c.agree,
-                ));
+                let mut t = c.clone();
+                t.id = format!("table_2_2_{}_{k}", c.id.rsplit(' ').next().unwrap_or(""));
+                t.quantity = format!("{} — {}", c.id, c.quantity);
+                table22.push(t);
             }
         }
         out.push(Section {
@@ -48,8 +46,8 @@ pub fn all_portraits(ctx: &Ctx) -> Result<Vec<Section>> {
             title: "structure of the phase space (θ_h = 4, a = 0)".into(),
             text: vec!["At one representative point of each domain of Fig. 2.7 (the points of Fig. 2.8), the stability of the origin and the number of equilibria are found by solving for the equilibria directly, and the domain by the classifier of the boundaries (2.2.28), (2.2.30), (2.2.31).".into()],
             table: Some(Table {
-                header: vec!["item".into(), "quantity".into(), "ours".into(), "thesis".into()],
                 rows,
+                ..Table::new("", &["item", "quantity", "ours", "thesis"])
             }),
             comparisons: table22,
             ..Default::default()
@@ -61,7 +59,7 @@ pub fn all_portraits(ctx: &Ctx) -> Result<Vec<Section>> {
 /// The equilibrium bifurcation diagram of §2.1.6 / §2.2.5 in V (Table 2.1, s_t = 100 N m,
 /// a = 0.05 m): the pitchfork at V_c of (2.1.47b), with the thesis's formula beside it.
 pub fn bifurcation(ctx: &Ctx) -> Result<Vec<Section>> {
-    use crate::commands::bifurcation::write_outputs;
+    use crate::bifurcation::write_outputs;
     use wobble::nonlinear::{bifurcation_diagram, ContinuationParameter, ContinuationSettings};
     let p = wobble::Params::default();
     let d = bifurcation_diagram(
@@ -87,17 +85,12 @@ pub fn bifurcation(ctx: &Ctx) -> Result<Vec<Section>> {
             1e-6,
         ));
     }
-    let rel = |p: &std::path::Path| {
-        p.strip_prefix(ctx.dir)
-            .map(|r| r.display().to_string())
-            .unwrap_or_default()
-    };
     Ok(vec![Section {
         id: "Bifurcation diagram (§2.1.6)".into(),
         title: "equilibria of the nearly self-balancing board against the speed".into(),
         text: vec!["Pseudo-arclength continuation of the equilibria (2.2.23) with fold and branch-point detection; stable branches solid, unstable dashed. The straight motion gains stability at V_c in a pitchfork (the thesis's text calls it saddle-node; docs/ERRATA.md).".into()],
-        figures: files.iter().filter(|p| p.extension().is_some_and(|e| e == "png")).map(|p| rel(p)).collect(),
-        data: files.iter().filter(|p| p.extension().is_some_and(|e| e == "csv")).map(|p| rel(p)).collect(),
+        figures: relative(&files, ctx.dir, "png"),
+        data: relative(&files, ctx.dir, "csv"),
         comparisons: cmps,
         ..Default::default()
     }])

@@ -1,30 +1,67 @@
 //! Output folders and files: every file is written whole or not at all.
 
 use anyhow::{bail, Context, Result};
+use serde_json::Value;
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// Make sure `dir` is a folder we may write into (create it if missing). A path that is a
-/// file is an error.
+/// Make sure `dir` is a folder we may write into (create it and its parents if missing).
+/// A path that is a file, or a folder that cannot be created or written, is an error. The
+/// one output-folder helper of the CLI and the report.
 pub fn prepare_dir(dir: &Path) -> Result<PathBuf> {
     if dir.exists() && !dir.is_dir() {
         bail!("output path {} is a file, not a folder", dir.display());
     }
     std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create output folder {}", dir.display()))?;
-    let probe = dir.join(".wobble-write-test");
+        .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
+    let probe = dir.join(format!(".wobble-write-test-{}", std::process::id()));
     std::fs::write(&probe, b"")
-        .with_context(|| format!("output folder {} is not writable", dir.display()))?;
+        .with_context(|| format!("the output folder {} is not writable", dir.display()))?;
     let _ = std::fs::remove_file(&probe);
     Ok(dir.to_path_buf())
 }
 
 /// Write bytes atomically (temporary file in the same folder, then rename).
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
-    wobble_plot::write_atomic(path, bytes)
-        .with_context(|| format!("cannot write {}", path.display()))
+    Ok(wobble_plot::write_atomic(path, bytes)?)
 }
 
-/// A CSV table: header and rows of numbers (NaN is written as an empty field).
+/// Write `path` atomically, streaming through `fill` (see [`wobble_plot::write_atomic_with`]).
+pub fn write_with(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
+) -> Result<()> {
+    Ok(wobble_plot::write_atomic_with(path, fill)?)
+}
+
+/// Write `value` as pretty JSON with a final newline, atomically.
+pub fn write_json(path: &Path, value: &Value) -> Result<()> {
+    write_with(path, |w| {
+        serde_json::to_writer_pretty(&mut *w, value)?;
+        writeln!(w)
+    })
+}
+
+/// A number as JSON: non-finite values (which JSON cannot hold) become `null`. The one
+/// JSON number helper.
+pub fn json_num(x: f64) -> Value {
+    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
+}
+
+/// A number as a CSV field: Rust's shortest round-trip form (`0.1`, `1e-7`, `inf`), empty
+/// for NaN. The one number format of every CSV wobble writes: reading a field back gives
+/// the same `f64`, and the same number always gives the same bytes.
+pub fn csv_num(x: f64) -> String {
+    if x.is_nan() {
+        String::new()
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A CSV table given by columns of numbers (a shorter column leaves its later fields
+/// empty), numbers by [`csv_num`].
 pub fn csv_bytes(header: &[&str], columns: &[&[f64]]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header)?;
@@ -32,14 +69,17 @@ pub fn csv_bytes(header: &[&str], columns: &[&[f64]]) -> Result<Vec<u8>> {
     for i in 0..n {
         let row: Vec<String> = columns
             .iter()
-            .map(|c| match c.get(i) {
-                Some(v) if v.is_finite() => format!("{v:.12e}"),
-                _ => String::new(),
-            })
+            .map(|c| c.get(i).map_or(String::new(), |v| csv_num(*v)))
             .collect();
         w.write_record(&row)?;
     }
     w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
+}
+
+/// Save `fig` as `DIR/STEM.svg` and `DIR/STEM.png` (atomically); returns the two paths.
+pub fn save_figure(fig: &wobble_plot::Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>> {
+    wobble_plot::save(fig, dir.join(stem), wobble_plot::Format::Both)
+        .with_context(|| format!("cannot save the figure {stem}"))
 }
 
 /// The marker file that identifies a folder written by `wobble reproduce`.
@@ -218,16 +258,14 @@ pub fn write_csv_figure_json(
     stem: &str,
     csv: &[u8],
     fig: &wobble_plot::Figure,
-    mut meta: serde_json::Value,
+    mut meta: Value,
 ) -> Result<Vec<PathBuf>> {
     let dir = prepare_dir(dir)?;
     let mut files = Vec::new();
     let c = dir.join(format!("{stem}.csv"));
     write_file(&c, csv)?;
     files.push(c);
-    files.extend(
-        wobble_plot::save(fig, dir.join(stem), wobble_plot::Format::Both).context("figure")?,
-    );
+    files.extend(save_figure(fig, &dir, stem)?);
     let j = dir.join(format!("{stem}.json"));
     meta["files"] = serde_json::json!(files
         .iter()
@@ -236,4 +274,17 @@ pub fn write_csv_figure_json(
     write_file(&j, serde_json::to_string_pretty(&meta)?.as_bytes())?;
     files.push(j);
     Ok(files)
+}
+
+/// The paths of `files` with extension `ext`, relative to `root` (for links in the report).
+pub fn relative(files: &[PathBuf], root: &Path, ext: &str) -> Vec<String> {
+    files
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == ext))
+        .map(|p| {
+            p.strip_prefix(root)
+                .map(|r| r.display().to_string())
+                .unwrap_or_default()
+        })
+        .collect()
 }

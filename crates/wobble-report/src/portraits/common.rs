@@ -2,9 +2,9 @@
 //! with the thesis, the representative parameter points, equilibrium markers, trajectories
 //! of the planar constant-speed model and CSV tables with text columns.
 
+pub use crate::compare::{Comparison, Table, Val};
 use crate::output::write_file;
 use anyhow::{Context, Result};
-use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 use std::path::{Path, PathBuf};
 use wobble::model::ConstantSpeed;
@@ -13,23 +13,8 @@ use wobble::Params;
 use wobble_ode::{solve_ode, Direction, Event, Method, OdeSystem, Options, RhsError};
 use wobble_plot::{save, Color, Figure, Format, Marker, Scatter};
 
-/// One quantity of ours next to the thesis's, with whether they agree.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Compared {
-    /// Where it is in the thesis (`Table 2.2 / I`).
-    pub id: String,
-    /// What is compared.
-    pub quantity: String,
-    /// Our value, as text.
-    pub ours: String,
-    /// The thesis's value, as printed.
-    pub thesis: String,
-    /// Whether they agree.
-    pub agree: bool,
-}
-
 /// Everything a portrait builder wrote.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PortraitOutput {
     /// File stem of the figure (`fig2.8`).
     pub name: String,
@@ -42,7 +27,7 @@ pub struct PortraitOutput {
     /// The CSV files (the data behind the figure), relative to the output folder.
     pub csv: Vec<PathBuf>,
     /// Comparisons with the thesis (Table 2.2 for Figs 2.7 and 2.8).
-    pub compared: Vec<Compared>,
+    pub compared: Vec<Comparison>,
 }
 
 impl PortraitOutput {
@@ -73,8 +58,8 @@ impl PortraitOutput {
     }
 
     /// Write a CSV table as `DIR/NAME` (atomically).
-    pub(crate) fn save_csv(&mut self, dir: &Path, name: &str, table: &CsvTable) -> Result<()> {
-        write_file(&dir.join(name), &table.bytes()?)?;
+    pub(crate) fn save_csv(&mut self, dir: &Path, name: &str, table: &Table) -> Result<()> {
+        write_file(&dir.join(name), &table.csv()?)?;
         self.csv.push(PathBuf::from(name));
         Ok(())
     }
@@ -90,40 +75,9 @@ impl PortraitOutput {
     }
 }
 
-/// A CSV table whose cells are text or numbers.
-#[derive(Debug, Clone, Default)]
-pub struct CsvTable {
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
-}
-
-/// A number as a CSV cell: shortest round-trip form, empty when not finite.
-pub fn cell(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x}")
-    } else {
-        String::new()
-    }
-}
-
-impl CsvTable {
-    pub fn new(header: &[&str]) -> Self {
-        Self {
-            header: header.iter().map(|s| s.to_string()).collect(),
-            rows: Vec::new(),
-        }
-    }
-    pub fn push(&mut self, row: Vec<String>) {
-        self.rows.push(row);
-    }
-    pub fn bytes(&self) -> Result<Vec<u8>> {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record(&self.header)?;
-        for r in &self.rows {
-            w.write_record(r)?;
-        }
-        w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
-    }
+/// A number as a table cell.
+pub fn cell(x: f64) -> Val {
+    Val::Num(x)
 }
 
 /// A representative point of one domain of Fig 2.7 / Table 2.2.

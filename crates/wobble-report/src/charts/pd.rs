@@ -247,13 +247,13 @@ pub fn fig3_3_or_4(positive: bool, n: usize, progress: ChartProgress<'_>) -> Res
     ));
     // sweep-estimated boundary vs closed form along a row (D = 60 and D = −60)
     let mut compared = vec![
-        Compared::new(
+        Comparison::reference(
             "P_c at V = 2 m/s, s_t = 100 N m [N m]",
             pc,
             mgh / (1.0 + base.h / base.l * base.m * 4.0 / 100.0 * base.tan_kappa()),
             "closed form (3.3.14)",
         ),
-        Compared::new(
+        Comparison::reference(
             "fraction of a–D cells agreeing with (3.3.13)",
             agree,
             1.0,
@@ -276,7 +276,7 @@ pub fn fig3_3_or_4(positive: bool, n: usize, progress: ChartProgress<'_>) -> Res
             } else {
                 (a_blue, "(3.3.13b) = 0 (3.3.16)")
             };
-            compared.push(Compared::new(
+            compared.push(Comparison::reference(
                 format!("a where stability changes on the row D = {dd:.2} N m s [m]"),
                 t,
                 ref_a,
@@ -284,11 +284,7 @@ pub fn fig3_3_or_4(positive: bool, n: usize, progress: ChartProgress<'_>) -> Res
             ));
         }
     }
-    let table = Table {
-        name: format!("{name}_P_c"),
-        header: vec!["s_t".into(), "V".into(), "P_c".into()],
-        rows,
-    };
+    let table = Table::numbers(format!("{name}_P_c"), &["s_t", "V", "P_c"], rows);
     let fig = Figure::new(1, 2)
         .panel(pa)
         .panel(
@@ -342,7 +338,7 @@ pub fn fig3_5(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             let (panel, g, agree) = a_d_panel(&p, n, &stage, false, progress)?;
             let pc = P_c(&p).unwrap_or(f64::NAN);
             fig = fig.panel(panel.title(format!("V = {V} m/s, P = {P} N m (P_c = {pc:.0} N m)")));
-            compared.push(Compared::new(
+            compared.push(Comparison::reference(
                 format!("fraction of cells agreeing with (3.3.13), V = {V}, P = {P}"),
                 agree,
                 1.0,

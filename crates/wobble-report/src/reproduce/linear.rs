@@ -14,22 +14,22 @@ pub fn parameter_tables(_ctx: &Ctx) -> Result<Vec<Section>> {
         id: "Table 2.1".into(),
         title: "parameters of the skater and the board".into(),
         text: vec!["The built-in defaults; θ_h = (h/l) tan κ is printed after (2.2.24).".into()],
-        table: Some(Table {
-            header: vec![
+        table: Some(Table::text(
+            vec![
                 "h [m]".into(),
                 "m [kg]".into(),
                 "g [m/s²]".into(),
                 "l [m]".into(),
                 "κ [°]".into(),
             ],
-            rows: vec![vec![
+            vec![vec![
                 fmt_param(p.h),
                 fmt_param(p.m),
                 fmt_param(p.g),
                 fmt_param(p.l),
                 fmt_param(p.kappa_deg),
             ]],
-        }),
+        )),
         comparisons: vec![Comparison::number(
             "theta_h",
             "θ_h = (h/l) tan κ (2.1.35)",
@@ -54,10 +54,7 @@ pub fn parameter_tables(_ctx: &Ctx) -> Result<Vec<Section>> {
                 fmt_num(g.alpha_V * g.theta_a)
             ),
         ],
-        table: Some(Table {
-            header: vec!["s_t [N m]".into(), "a [m]".into(), "τ [s]".into()],
-            rows: vec![vec![fmt_param(c.params.s_t), fmt_param(c.params.a), fmt_param(c.params.tau)]],
-        }),
+        table: Some(Table::text(vec!["s_t [N m]".into(), "a [m]".into(), "τ [s]".into()], vec![vec![fmt_param(c.params.s_t), fmt_param(c.params.a), fmt_param(c.params.tau)]])),
         ..Default::default()
     };
     Ok(vec![t21, t32])
@@ -153,10 +150,7 @@ pub fn critical_numbers(_ctx: &Ctx) -> Result<Vec<Section>> {
         id: "Table 3.1".into(),
         title: "number of positive solutions for ω̃²".into(),
         text: vec![format!("Sampled on a {n}×{n} grid of (p̃, d̃) ∈ [−3, 3] × [−2, 2] for r = 0.3, 1, 3: the number of positive roots of (3.4.17) found in each sign row. Row 2 never occurs, as (3.4.20)–(3.4.22) prove; in row 5 the count is 0 or 2 depending on the discriminant.")],
-        table: Some(Table {
-            header: vec!["o₂ o₀ o₁".into(), "thesis: solutions".into(), "samples".into(), "ours: solutions".into()],
-            rows,
-        }),
+        table: Some(Table::text(vec!["o₂ o₀ o₁".into(), "thesis: solutions".into(), "samples".into(), "ours: solutions".into()], rows)),
         comparisons: cmps,
         ..Default::default()
     };

@@ -9,21 +9,10 @@ mod linear;
 mod portraits;
 pub mod report;
 
-use crate::output::AtomicDir;
+use crate::output::{write_file, AtomicDir};
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use report::{Report, Section};
 use std::path::{Path, PathBuf};
-
-#[derive(Debug, clap::Args)]
-pub struct Args {
-    /// The report folder (replaced atomically; an existing folder must be an earlier report).
-    #[arg(long, default_value = "report", value_name = "DIR")]
-    pub out: PathBuf,
-    /// Reduced resolution (coarser charts, fewer samples): for tests and quick looks.
-    #[arg(long)]
-    pub quick: bool,
-}
 
 /// Settings every section builder gets.
 pub struct Ctx<'a> {
@@ -122,42 +111,37 @@ fn timestamp() -> String {
     format!("{y:04}-{mo:02}-{d:02} {h:02}:{m:02}:{s:02} UTC")
 }
 
-pub fn run(args: Args) -> Result<()> {
-    let started = std::time::Instant::now();
-    let atomic = AtomicDir::begin(&args.out)?;
-    let n = jobs().len() as u64;
-    let bar = ProgressBar::new(n);
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    let tick = |what: &str| {
-        bar.set_message(what.to_string());
-        bar.inc(0);
-    };
-    let report = build(atomic.path(), args.quick, &|w| {
-        tick(w);
-        bar.inc(1);
-    })?;
-    bar.finish_and_clear();
+/// What [`write`] produced.
+#[derive(Debug, Clone)]
+pub struct Written {
+    /// The report folder, in place.
+    pub dir: PathBuf,
+    /// The contents of `summary.json`.
+    pub summary: serde_json::Value,
+}
+
+/// The number of jobs [`write`] runs (and calls `tick` after).
+pub fn job_count() -> usize {
+    jobs().len()
+}
+
+/// Build the report and move it into `out` whole (see [`AtomicDir`]): every section,
+/// `summary.json` and `index.html`. `quick` reduces the resolution; `tick` is called with
+/// the name of each job before it runs.
+pub fn write(out: &Path, quick: bool, tick: &dyn Fn(&str)) -> Result<Written> {
+    let atomic = AtomicDir::begin(out)?;
+    let report = build(atomic.path(), quick, tick)?;
     let generated = timestamp();
-    let resolution = if args.quick { "reduced" } else { "full" };
+    let resolution = if quick { "reduced" } else { "full" };
     let summary = report.summary_json(&generated, resolution);
-    crate::output::write_file(
+    write_file(
         &atomic.path().join("summary.json"),
         serde_json::to_string_pretty(&summary)?.as_bytes(),
     )?;
-    crate::output::write_file(
+    write_file(
         &atomic.path().join("index.html"),
         report.html(&generated, resolution).as_bytes(),
     )?;
-    let out = atomic.commit()?;
-    let agree = summary["agree"].as_u64().unwrap_or(0);
-    let disagree = summary["disagree"].as_u64().unwrap_or(0);
-    println!(
-        "wrote {} in {:.1} s: {agree} quantities agree with the thesis, {disagree} disagree (each explained)",
-        out.join("index.html").display(),
-        started.elapsed().as_secs_f64()
-    );
-    Ok(())
+    let dir = atomic.commit()?;
+    Ok(Written { dir, summary })
 }

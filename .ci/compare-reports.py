@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""Compare two `wobble reproduce` reports item by item: the same items (by id), the same
+agree flags, the same words, and every number equal to a relative tolerance (default
+1e-12; absolute below 1e-300). Usage: compare-reports.py BEFORE/summary.json AFTER/summary.json
+Exits 1 and lists every difference when they differ."""
+import json
+import math
+import sys
+
+
+def close(a, b, rtol):
+    if a is None or b is None:
+        return a is b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        if math.isnan(a) or math.isnan(b):
+            return math.isnan(a) and math.isnan(b)
+        return abs(a - b) <= rtol * max(abs(a), abs(b)) or abs(a - b) < 1e-300
+    return a == b
+
+
+def main():
+    before, after = (json.load(open(p)) for p in sys.argv[1:3])
+    rtol = float(sys.argv[3]) if len(sys.argv) > 3 else 1e-12
+    diffs = []
+    for key in ("agree", "disagree", "resolution"):
+        if before[key] != after[key]:
+            diffs.append(f"{key}: {before[key]} -> {after[key]}")
+    b = {i["id"]: i for i in before["items"]}
+    a = {i["id"]: i for i in after["items"]}
+    if [i["id"] for i in before["items"]] != [i["id"] for i in after["items"]]:
+        diffs.append(f"item ids or order differ: only before {sorted(set(b) - set(a))}, only after {sorted(set(a) - set(b))}")
+    worst = 0.0
+    for k in b.keys() & a.keys():
+        for f in ("quantity", "ours", "thesis", "rel_diff", "agree", "why"):
+            x, y = b[k].get(f), a[k].get(f)
+            if not close(x, y, rtol):
+                diffs.append(f"{k}.{f}: {x!r} -> {y!r}")
+            elif isinstance(x, float) and isinstance(y, float) and x != 0:
+                worst = max(worst, abs(x - y) / abs(x))
+    n = len(b)
+    if diffs:
+        print(f"{len(diffs)} differences in {n} items:")
+        print("\n".join(diffs))
+        sys.exit(1)
+    print(f"{n} items equal: same ids, words and agree flags ({before['agree']} agree, "
+          f"{before['disagree']} disagree); largest relative difference of a number {worst:.1e} (tolerance {rtol:g})")
+
+
+if __name__ == "__main__":
+    main()
