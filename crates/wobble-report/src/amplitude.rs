@@ -1,7 +1,7 @@
 //! The outputs of an amplitude sweep: `amplitude.csv`, the forward/backward figure and the JSON metadata.
 
 use crate::charts::axis_label;
-use crate::output::write_csv_figure_json;
+use crate::output::{csv_num, write_csv_figure_json};
 use anyhow::Result;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -28,13 +28,7 @@ pub fn csv(s: &AmplitudeSweep) -> Result<Vec<u8>> {
         "d_tilde",
         "neutral_unstable",
     ])?;
-    let num = |v: f64| {
-        if v.is_finite() {
-            format!("{v:.9e}")
-        } else {
-            String::new()
-        }
-    };
+    let num = csv_num;
     for (dir, pts) in [
         (SweepDirection::Forward, &s.forward),
         (SweepDirection::Backward, &s.backward),

@@ -1,7 +1,7 @@
 //! The outputs of a safe-perturbation map: `basin.csv`, the heatmap figure and the JSON metadata.
 
 use crate::charts::axis_label;
-use crate::output::write_csv_figure_json;
+use crate::output::{csv_num, write_csv_figure_json};
 use anyhow::Result;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -32,13 +32,7 @@ pub fn csv(map: &BasinMap) -> Result<Vec<u8>> {
         "simulations",
         "failures",
     ])?;
-    let num = |v: f64| {
-        if v.is_finite() {
-            format!("{v:.9e}")
-        } else {
-            String::new()
-        }
-    };
+    let num = csv_num;
     for j in 0..s.y.points {
         for i in 0..s.x.points {
             let c = map.cell(i, j);

@@ -1,6 +1,6 @@
 //! The outputs of an equilibrium bifurcation diagram: `bifurcation.csv`, `special_points.csv`, the figure and the JSON summary.
 
-use crate::output::json_num;
+use crate::output::{csv_num, json_num};
 use crate::output::{prepare_dir, write_file};
 use anyhow::{Context, Result};
 use serde_json::{json, Value};
@@ -90,8 +90,8 @@ pub fn branches_csv(d: &BifurcationDiagram) -> Result<Vec<u8>> {
         for p in &b.points {
             w.write_record([
                 i.to_string(),
-                format!("{:.12e}", p.lambda),
-                format!("{:.12e}", p.phi),
+                csv_num(p.lambda),
+                csv_num(p.phi),
                 stability_name(p.stability).to_string(),
                 p.kind.name().to_string(),
             ])?;
@@ -112,8 +112,8 @@ pub fn special_csv(d: &BifurcationDiagram) -> Result<Vec<u8>> {
     for s in special_points(d) {
         w.write_record([
             kind_name(s.kind).to_string(),
-            format!("{:.12e}", s.lambda),
-            format!("{:.12e}", s.phi),
+            csv_num(s.lambda),
+            csv_num(s.phi),
             s.subcritical.map_or(String::new(), |b| b.to_string()),
         ])?;
     }

@@ -5,6 +5,7 @@ use anyhow::Result;
 use serde_json::{Map, Value};
 use wobble::params::{INITIAL_KEYS, KEYS};
 use wobble::Groups;
+use wobble_report::output::json_num;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -16,8 +17,7 @@ pub struct Args {
 }
 
 fn num(v: Option<f64>) -> Value {
-    v.and_then(serde_json::Number::from_f64)
-        .map_or(Value::Null, Value::Number)
+    v.map_or(Value::Null, json_num)
 }
 
 pub fn run(args: Args) -> Result<()> {

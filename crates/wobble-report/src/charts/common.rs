@@ -3,9 +3,10 @@
 
 pub use crate::compare::{Comparison, Table};
 use anyhow::{Context, Result};
-use wobble::linear::critical::{hopf_curve, s_t_c_at};
+use wobble::linear::critical::s_t_c_at;
+pub use wobble::linear::hopf_branch::{hopf_branch, hopf_branch_dimensional, hopf_p_at_d};
 use wobble::sweep::{self, gains_to_dimensional, SweepGrid, SweepSpec};
-use wobble::{Groups, ModelKind, Params};
+use wobble::ModelKind;
 use wobble_plot::{Color, Dash, Figure, Grid, LegendPos, Line, Panel, RefLine, Region};
 
 /// Progress of a chart: (stage, points done, points in the stage).
@@ -133,32 +134,6 @@ pub fn clip_polyline(
     (xs, ys)
 }
 
-/// The Hopf curve (3.4.24) in the p̃–d̃ plane for ω̃τ̃ ∈ [kπ, (k+1)π) (branch k), sampled
-/// finely, with the end points of the branch.
-pub fn hopf_branch(r: f64, tau_tilde: f64, k: usize, samples: usize) -> Vec<(f64, f64)> {
-    let (w0, w1) = (
-        k as f64 * std::f64::consts::PI / tau_tilde,
-        (k + 1) as f64 * std::f64::consts::PI / tau_tilde,
-    );
-    (0..=samples)
-        .map(|s| {
-            let t = s as f64 / samples as f64;
-            let w = (w0 + t * (w1 - w0)).max(1e-6);
-            hopf_curve(r, tau_tilde, w)
-        })
-        .collect()
-}
-
-/// The same branch in the P–D plane of `p`.
-pub fn hopf_branch_dimensional(p: &Params, k: usize, samples: usize) -> Vec<(f64, f64)> {
-    let g = Groups::new(p);
-    let r = g.r.unwrap_or(f64::NAN);
-    hopf_branch(r, g.tau_tilde, k, samples)
-        .into_iter()
-        .map(|(pt, dt)| gains_to_dimensional(p, pt, dt))
-        .collect()
-}
-
 /// Colours of Hopf branches k = 0, 1, 2, ….
 pub fn branch_color(k: usize) -> Color {
     [
@@ -187,23 +162,6 @@ pub fn widest_stable_row(g: &SweepGrid) -> Option<usize> {
         .filter(|(_, n)| *n > 0)
         .max_by_key(|(j, n)| (*n, usize::MAX - *j))
         .map(|(j, _)| j)
-}
-
-/// The x at which the Hopf branch 0 (in the P–D plane) crosses the horizontal line
-/// D = `d` farthest to the right; NaN if it does not.
-pub fn hopf_p_at_d(p: &Params, d: f64) -> f64 {
-    let pts = hopf_branch_dimensional(p, 0, 20_000);
-    let mut best = f64::NAN;
-    for w in pts.windows(2) {
-        let ((p0, d0), (p1, d1)) = (w[0], w[1]);
-        if (d0 - d) * (d1 - d) <= 0.0 && d0 != d1 {
-            let x = p0 + (d - d0) / (d1 - d0) * (p1 - p0);
-            if best.is_nan() || x > best {
-                best = x;
-            }
-        }
-    }
-    best
 }
 
 /// Generic chart of any sweep.

@@ -6,6 +6,8 @@ use anyhow::Result;
 use wobble::linear::critical::{
     existence_margin, hopf_start, omega_squared, s_t_tilde_c, tau_c, v_star, TAU_TILDE_C,
 };
+use wobble::linear::hopf_branch::{d_shape, DShape};
+use wobble::linear::searches::r_min_by_search;
 use wobble::sweep::{
     crossing_count, gains_to_dimensional, gains_to_dimensionless, map_grid, stable_gains_exist,
     SweepAxis, SweepGrid, SweepSpec,
@@ -297,7 +299,7 @@ pub fn fig3_7(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             .collect();
         // the Hopf curve (3.4.24) crosses the column p̃ = pt at the lower and upper edge
         // of the D-shaped domain: compare the sweep's edges there
-        let (shape, _, _) = d_shape(r, tt);
+        let shape = d_shape(r, tt).curve;
         let mut edges: Vec<f64> = shape
             .windows(2)
             .filter(|w| (w[0].0 - pt) * (w[1].0 - pt) <= 0.0 && w[0].0 != w[1].0)
@@ -553,32 +555,6 @@ pub fn fig3_8(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     })
 }
 
-/// The smallest r over all speeds, by golden-section search on ln α_V (independent of
-/// the closed form (3.4.30)).
-fn r_min_numeric(p: &Params) -> f64 {
-    let g = Groups::new(p);
-    let ta = g.theta_a;
-    if ta == 0.0 {
-        return f64::INFINITY;
-    }
-    let r = |lav: f64| {
-        let av = lav.exp();
-        (g.alpha_st.powi(2) + av * av * g.theta_h) / (g.alpha_g * av * ta.abs())
-    };
-    let (mut a, mut b) = ((1e-6f64).ln(), (1e4f64).ln());
-    let phi = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..200 {
-        let c = b - phi * (b - a);
-        let d = a + phi * (b - a);
-        if r(c) < r(d) {
-            b = d;
-        } else {
-            a = c;
-        }
-    }
-    r(0.5 * (a + b))
-}
-
 /// Fig. 3.9: s̃_t,c(a) of (3.4.31), against r_min > 1 found by minimising r over V.
 pub fn fig3_9(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     let base = table_3_2()?;
@@ -592,7 +568,7 @@ pub fn fig3_9(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             let mut p = base;
             p.a = lin(a0, a1, i, n);
             p.s_t = lin(s0, s1, j, n);
-            p.s_t > 0.0 && r_min_numeric(&p) > 1.0
+            p.s_t > 0.0 && r_min_by_search(&p) > 1.0
         },
         &|d, t| progress("fig3.9", d, t),
     );
@@ -689,21 +665,6 @@ pub fn fig3_9(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     })
 }
 
-/// The part of Hopf branch 0 right of the SN line (p̃ ≥ 1): the curved side of the
-/// D-shaped stable domain; and its p̃ and d̃ extents.
-type DShape = (Vec<(f64, f64)>, (f64, f64), (f64, f64));
-
-fn d_shape(r: f64, tt: f64) -> DShape {
-    let pts: Vec<(f64, f64)> = hopf_branch(r, tt, 0, 4000)
-        .into_iter()
-        .take_while(|(p, _)| *p >= 1.0 - 1e-9)
-        .collect();
-    let px = pts.iter().map(|p| p.0).fold(1.0, f64::max);
-    let dmin = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-    let dmax = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
-    (pts, (1.0, px), (dmin, dmax))
-}
-
 /// Figs. 3.10 (dimensionless p̃–d̃) and 3.11 (dimensional P–D) for several V.
 pub fn fig3_10_or_11(
     dimensional: bool,
@@ -739,7 +700,11 @@ pub fn fig3_10_or_11(
         p.V = v;
         let g = Groups::new(&p);
         let (r, tt) = (g.r.unwrap_or(f64::NAN), g.tau_tilde);
-        let (pts, (p0, p1), (d0, d1)) = d_shape(r, tt);
+        let DShape {
+            curve: pts,
+            p_range: (p0, p1),
+            d_range: (d0, d1),
+        } = d_shape(r, tt);
         common = (
             common.0.min(p0),
             common.1.max(p1),

@@ -4,27 +4,12 @@
 use super::common::*;
 use anyhow::Result;
 use wobble::linear::critical::{s_t_c_at, P_c};
+use wobble::linear::pd_signs::{pd_signs, pd_stable_by_signs};
 use wobble::sweep::{map_grid, row_transitions, SweepAxis, SweepGrid, SweepSpec};
 use wobble::{cases, ModelKind, Params};
 use wobble_plot::{
     Annotation, Color, Dash, Figure, Grid, HAlign, LegendPos, Line, Panel, RefLine, Region, VAlign,
 };
-
-/// (3.3.13a–c) at p with (a, D) replaced.
-pub fn signs(p: &Params, a: f64, D: f64) -> [f64; 3] {
-    let (m, h, l, tk, s_t, V, P, g) = (p.m, p.h, p.l, p.tan_kappa(), p.s_t, p.V, p.P, p.g);
-    [
-        a * P * m * h * V * tk + D * (m * h * V * V * tk + l * s_t),
-        a * D * V * tk + h * l * s_t,
-        l * s_t * (P - m * g * h) + h * m * P * V * V * tk,
-    ]
-}
-
-/// Stable by (3.3.13): all three of the same sign.
-pub fn stable_by_signs(p: &Params, a: f64, D: f64) -> bool {
-    let s = signs(p, a, D);
-    s.iter().all(|x| *x > 0.0) || s.iter().all(|x| *x < 0.0)
-}
 
 const A_RANGE: (f64, f64) = (-0.39, 0.39);
 const D_RANGE: (f64, f64) = (-100.0, 100.0);
@@ -60,7 +45,7 @@ fn a_d_panel(
         .enumerate()
         .filter(|(k, c)| {
             let (i, j) = (k % g.nx(), k / g.nx());
-            c.is_stable() == stable_by_signs(p, spec.x.value(i), spec.y.value(j))
+            c.is_stable() == pd_stable_by_signs(p, spec.x.value(i), spec.y.value(j))
         })
         .count() as f64
         / g.cells.len() as f64;
@@ -123,7 +108,7 @@ fn a_d_panel(
             (0.08, 35.0),
             (-0.08, -35.0),
         ] {
-            let s = signs(p, a, d);
+            let s = pd_signs(p, a, d);
             for (k, (val, col)) in s.iter().zip([RED, BLUE, Color::BLACK]).enumerate() {
                 panel = panel.annotate(
                     Annotation::new(a, d, sign_char(*val))
@@ -165,7 +150,7 @@ pub fn fig3_3_or_4(positive: bool, n: usize, progress: ChartProgress<'_>) -> Res
             let mut q = base;
             q.V = v0 + (v1 - v0) * i as f64 / (na - 1) as f64;
             q.P = p0 + (p1 - p0) * j as f64 / (na - 1) as f64;
-            let c = signs(&q, q.a, q.D)[2];
+            let c = pd_signs(&q, q.a, q.D)[2];
             if positive {
                 c > 0.0
             } else {

@@ -3,6 +3,7 @@
 use super::common::*;
 use anyhow::Result;
 use wobble::linear::critical::{s_t_c_at, v_c};
+use wobble::linear::searches::speed_of_zero_s_t_c;
 use wobble::sweep::{column_transitions, row_transitions, SweepAxis, SweepSpec};
 use wobble::{ModelKind, Params};
 use wobble_plot::{
@@ -52,7 +53,7 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
         .first()
         .copied()
         .unwrap_or(f64::NAN);
-    let v_zero = s_t_c_zero(&base);
+    let v_zero = speed_of_zero_s_t_c(&base);
     let mut compared = vec![
         Comparison::reference(
             format!(
@@ -175,16 +176,4 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     })
 }
 
-/// The speed at which s_t,c(V) = 0, by bisection on (2.1.47a).
-fn s_t_c_zero(p: &Params) -> f64 {
-    let (mut lo, mut hi) = (0.0, 100.0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if s_t_c_at(p, mid) > 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
+//END

@@ -5,12 +5,10 @@
 pub use crate::compare::{Comparison, Table, Val};
 use crate::output::write_file;
 use anyhow::{Context, Result};
-use std::f64::consts::FRAC_PI_2;
 use std::path::{Path, PathBuf};
-use wobble::model::ConstantSpeed;
+pub use wobble::nonlinear::{trajectory, Planar, Stops};
 use wobble::nonlinear::{ConstantSpeedEquilibrium, Domain, EquilibriumType};
 use wobble::Params;
-use wobble_ode::{solve_ode, Direction, Event, Method, OdeSystem, Options, RhsError};
 use wobble_plot::{save, Color, Figure, Format, Marker, Scatter};
 
 /// Everything a portrait builder wrote.
@@ -194,93 +192,6 @@ pub fn equilibrium_markers(eqs: &[ConstantSpeedEquilibrium], legend: bool) -> Ve
             }
         })
         .collect()
-}
-
-/// The planar constant-speed model (2.2.9a–b) in the state (σ, φ).
-pub struct Planar {
-    model: ConstantSpeed,
-}
-
-impl Planar {
-    pub fn new(p: &Params) -> Self {
-        Self {
-            model: ConstantSpeed::new(p),
-        }
-    }
-}
-
-impl OdeSystem for Planar {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), RhsError> {
-        dx[0] = self.model.sigma_dot(x[1], x[0]);
-        dx[1] = x[0];
-        Ok(())
-    }
-}
-
-/// Where a trajectory stops: the edge |φ| = π/2 (the skater falls), |σ| beyond the window,
-/// or arriving within `radius` (in (σ/σ_scale, φ)) of one of `targets`.
-pub struct Stops<'a> {
-    pub sigma_max: f64,
-    pub sigma_scale: f64,
-    pub targets: &'a [f64],
-    pub radius: f64,
-}
-
-/// Integrate from `x0 = (σ, φ)` for the signed time `t_end` (negative: backward) and return
-/// the curve as (φ, σ) points, densely sampled from the dense output.
-pub fn trajectory(sys: &Planar, x0: [f64; 2], t_end: f64, stops: &Stops<'_>) -> Vec<(f64, f64)> {
-    let opts = Options {
-        max_steps: 200_000,
-        ..Options::new(Method::Dop853, 1e-10, 1e-12)
-    };
-    let sm = stops.sigma_max;
-    let mut events = vec![
-        Event::new(|_, x: &[f64]| FRAC_PI_2 - x[1]).terminal(),
-        Event::new(|_, x: &[f64]| x[1] + FRAC_PI_2).terminal(),
-        Event::new(move |_, x: &[f64]| sm - x[0]).terminal(),
-        Event::new(move |_, x: &[f64]| x[0] + sm).terminal(),
-    ];
-    let (ss, r) = (stops.sigma_scale, stops.radius);
-    for &phi_e in stops.targets {
-        events.push(
-            Event::new(move |_, x: &[f64]| {
-                let (ds, dp) = (x[0] / ss, x[1] - phi_e);
-                ds * ds + dp * dp - r * r
-            })
-            .direction(Direction::Falling)
-            .terminal(),
-        );
-    }
-    let Ok(sol) = solve_ode(sys, 0.0, &x0, t_end, &opts, &events) else {
-        return Vec::new();
-    };
-    let ts = sol.t();
-    let mut out = Vec::with_capacity(ts.len() * 8);
-    let mut x = [0.0; 2];
-    out.push((x0[1], x0[0]));
-    // keep points about 0.2 % of the window apart (the curve stays smooth, the CSV small)
-    let min_step = 2e-3 * FRAC_PI_2;
-    let far = |a: (f64, f64), b: (f64, f64)| {
-        let (dp, ds) = (a.0 - b.0, (a.1 - b.1) / ss);
-        dp * dp + ds * ds >= min_step * min_step
-    };
-    let n_steps = ts.len().saturating_sub(1);
-    for (i, w) in ts.windows(2).enumerate() {
-        for k in 1..=8 {
-            let t = w[0] + (w[1] - w[0]) * k as f64 / 8.0;
-            if sol.eval(t, &mut x).is_ok() {
-                let q = (x[1], x[0]);
-                let last = i + 1 == n_steps && k == 8;
-                if last || out.last().is_none_or(|&l| far(l, q)) {
-                    out.push(q);
-                }
-            }
-        }
-    }
-    out
 }
 
 /// Split a polyline into x and y vectors.

@@ -20,9 +20,7 @@ mod domains;
 mod graphical;
 mod phase;
 
-#[allow(unused_imports)]
 pub use common::{params_at, Comparison, PortraitOutput, Representative, REPRESENTATIVES};
-#[allow(unused_imports)]
 pub use domains::table_2_2;
 pub use phase::{phase_panel, PhaseResolution};
 
@@ -44,13 +42,11 @@ pub const FIGURES: [(&str, &str); 5] = [
 /// Default resolution: nodes per axis of the domain map (Fig 2.7) and of the c₂ grid.
 pub const DEFAULT_RESOLUTION: usize = 300;
 /// Resolution of a quick build (the report's quick mode).
-#[allow(dead_code)]
 pub const QUICK_RESOLUTION: usize = 120;
 /// |a| of Figs B.1 and B.2 [m].
 pub const A_APPENDIX_B: f64 = 0.1;
 
 /// Build the figure `name` (see [`FIGURES`]) into `dir`; `quick` lowers the resolution.
-#[allow(dead_code)]
 pub fn build(name: &str, quick: bool, dir: &Path) -> Result<PortraitOutput> {
     build_with(
         name,

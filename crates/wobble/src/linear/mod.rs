@@ -7,7 +7,10 @@
 //! - [`stability`]: a [`Stability`] report with a [`Verdict`] for any model and parameters.
 
 pub mod critical;
+pub mod hopf_branch;
 pub mod jacobian;
+pub mod pd_signs;
+pub mod searches;
 
 use crate::groups::Groups;
 use crate::model::ModelKind;

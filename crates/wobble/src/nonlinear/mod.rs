@@ -27,6 +27,7 @@ pub mod domains;
 pub mod equilibria;
 pub mod portrait;
 mod roots;
+pub mod trajectory;
 
 pub use balance::Balance;
 pub use bendixson::{bendixson, bendixson_numerical};
@@ -47,6 +48,7 @@ pub use equilibria::{
 pub use portrait::{
     c2_grid, graphical_solution, separatrix_seeds, C2Grid, GraphicalSolution, SeparatrixSeed,
 };
+pub use trajectory::{trajectory, Planar, Stops};
 
 use crate::error::ParamError;
 use thiserror::Error;
