@@ -1,0 +1,256 @@
+//! What the figure builders draw and compare — series, labels, panel titles and the
+//! comparisons' numbers and agree flags — not pixels. The expected numbers are the
+//! thesis's printed values or closed forms named beside each assertion.
+
+use wobble::simulate::{simulate, HistoryKind, SimOptions};
+use wobble::ModelKind;
+use wobble_plot::{Figure, Layer, Panel};
+use wobble_report::charts;
+use wobble_report::compare::{Comparison, Val};
+use wobble_report::reproduce::report::{Report, Section};
+use wobble_report::simulation::{panels_for, simulation_figure, SimPanel};
+
+const QUIET: &(dyn Fn(&str, usize, usize) + Sync) = &|_, _, _| {};
+
+/// Every legend label of a panel (lines, markers, regions' categories, contours,
+/// reference lines).
+fn labels(p: &Panel) -> Vec<String> {
+    let mut out = Vec::new();
+    for l in &p.layers {
+        match l {
+            Layer::Line(x) => out.extend(x.label.clone()),
+            Layer::Scatter(x) => out.extend(x.label.clone()),
+            Layer::Contour(x) => out.extend(x.label.clone()),
+            Layer::RefLine(x) => out.extend(x.label.clone()),
+            Layer::Region(r) => out.extend(r.categories.iter().filter_map(|c| c.label.clone())),
+            Layer::Heatmap(h) => out.extend(h.colorbar.clone()),
+            _ => {}
+        }
+    }
+    out
+}
+
+fn lines(p: &Panel) -> usize {
+    p.layers
+        .iter()
+        .filter(|l| matches!(l, Layer::Line(x) if !x.x.is_empty()))
+        .count()
+}
+
+fn has(fig: &Figure, panel: usize, label: &str) -> bool {
+    labels(&fig.panels[panel]).iter().any(|l| l == label)
+}
+
+fn find<'a>(cmp: &'a [Comparison], quantity_starts: &str) -> &'a Comparison {
+    cmp.iter()
+        .find(|c| c.quantity.starts_with(quantity_starts))
+        .unwrap_or_else(|| panic!("no comparison `{quantity_starts}` in {cmp:#?}"))
+}
+
+fn num(v: &Val) -> f64 {
+    v.num().expect("a number")
+}
+
+/// Fig 2.4: one panel in the V–s_t plane with the stable sweep, s_t,c(V) (2.1.47a) and
+/// m g h; the closed forms it compares are exact.
+#[test]
+fn fig2_4_draws_the_critical_stiffness_over_the_sweep() {
+    let c = charts::build("fig2.4", 40, QUIET).unwrap();
+    assert_eq!(c.figure.panels.len(), 1);
+    let p = &c.figure.panels[0];
+    assert_eq!(p.x.label, "V (m/s)");
+    assert_eq!(p.y.label, "s_t (N m)");
+    for l in [
+        "s_{t,c}(V) (2.1.47a)",
+        "stable (roots of (2.1.43))",
+        "m g h = s_{t,c}(0)",
+    ] {
+        assert!(has(&c.figure, 0, l), "{l} missing from {:?}", labels(p));
+    }
+    assert_eq!(c.grids.len(), 1);
+    assert_eq!(c.grids[0].grid.cells.len(), 40 * 40);
+    assert_eq!(c.tables[0].header, ["V", "s_t_c"]);
+    // s_t,c(0) = m g h of Table 2.1: 75 · 9.81 · 0.85 = 625.3875 N m
+    let mgh = find(&c.compared, "s_t,c(0) = m g h");
+    assert!((num(&mgh.ours) - 625.3875).abs() < 1e-9, "{mgh:?}");
+    assert!(mgh.agree && mgh.rel_diff.unwrap() < 1e-12);
+    // the zero of s_t,c is √(g l/tan κ) ((2.1.47b) at s_t = 0)
+    let z = find(&c.compared, "speed where s_t,c = 0");
+    assert!(z.agree && z.rel_diff.unwrap() < 1e-12);
+    // every comparison judged with the chart tolerance of its source
+    for k in &c.compared {
+        let tol = charts::tolerance(&k.source, 40);
+        assert_eq!(k.agree, k.rel_diff.is_some_and(|r| r <= tol), "{k:?}");
+    }
+}
+
+/// Fig 3.5: nine a–D panels (P = 50, 300, 800 N m by V = 0, 1, 4 m/s), each with the
+/// zero line of (3.3.13a) and its P_c in the title; the sweep agrees with the sign rule
+/// (3.3.13) on (almost) every cell.
+#[test]
+fn fig3_5_draws_nine_panels_that_agree_with_the_sign_rule() {
+    let c = charts::build("fig3.5", 12, QUIET).unwrap();
+    assert_eq!(c.figure.panels.len(), 9);
+    assert_eq!(c.grids.len(), 9);
+    for (k, p) in c.figure.panels.iter().enumerate() {
+        let title = p.title.as_deref().unwrap();
+        assert!(title.contains("(P_c ="), "{title}");
+        assert!(
+            labels(p).iter().any(|l| l == "(3.3.13a) = 0"),
+            "panel {k}: {:?}",
+            labels(p)
+        );
+    }
+    // the three V = 0 panels have no (3.3.13b) hyperbola (D = −s_t h l/(V tan κ a))
+    assert_eq!(lines(&c.figure.panels[0]), 1);
+    assert_eq!(lines(&c.figure.panels[3]), 3);
+    assert_eq!(c.compared.len(), 9);
+    for k in &c.compared {
+        assert!(k
+            .quantity
+            .starts_with("fraction of cells agreeing with (3.3.13)"));
+        assert!(num(&k.ours) > 0.97, "{k:?}");
+        assert_eq!(num(&k.thesis), 1.0);
+    }
+}
+
+/// Fig 3.10: the overlay of every speed and five single-speed panels; τ_c = 2/α_g agrees
+/// with the thesis's 0.588715 s (3.4.29) to its printed digits, V* with (3.3.15).
+#[test]
+fn fig3_10_overlays_five_speeds_and_matches_tau_c() {
+    let c = charts::build("fig3.10", 12, QUIET).unwrap();
+    assert_eq!(c.figure.panels.len(), 6);
+    assert_eq!(c.figure.panels[0].title.as_deref(), Some("all speeds"));
+    let overlay = labels(&c.figure.panels[0]);
+    assert_eq!(
+        overlay.iter().filter(|l| l.starts_with("Hopf, ")).count(),
+        5
+    );
+    assert!(overlay.iter().any(|l| l == "SN line (3.4.11)"));
+    assert!(overlay.iter().any(|l| l == "stable at V* (root counting)"));
+    for p in &c.figure.panels[1..] {
+        assert!(p.title.as_deref().unwrap().contains("τ̃ ="));
+        assert_eq!(p.x.label, "p̃");
+    }
+    let tau = find(&c.compared, "τ_c = 2/α_g");
+    assert_eq!(tau.source, "thesis (3.4.29)");
+    assert!(tau.agree && (num(&tau.ours) - 0.588715).abs() < 1e-6);
+    assert!(find(&c.compared, "V* [m/s]").agree);
+    assert_eq!(c.grids.len(), 5);
+}
+
+/// Fig 3.9: s̃_t,c(a) (3.4.31) with its maximum 142.125 N m at a = l (thesis §3.4.2).
+#[test]
+fn fig3_9_marks_the_maximum_critical_stiffness() {
+    let c = charts::build("fig3.9", 50, QUIET).unwrap();
+    assert!(has(&c.figure, 0, "maximum at a = l"));
+    assert!(has(
+        &c.figure,
+        0,
+        "s̃_{t,c}(a) = m g a^2 tan κ/(4 l) (3.4.31)"
+    ));
+    let m = find(&c.compared, "max s̃_t,c at a = l");
+    assert!(m.agree, "{m:?}");
+    assert!((num(&m.ours) - 142.125).abs() < 1e-3);
+}
+
+/// Bad input: an unknown figure names the known ones; a resolution below 10 is refused.
+#[test]
+fn unknown_figures_and_tiny_resolutions_are_errors() {
+    let e = charts::build("fig9.9", 50, QUIET).unwrap_err().to_string();
+    assert!(
+        e.contains("unknown figure `fig9.9`") && e.contains("fig3.11"),
+        "{e}"
+    );
+    let e = charts::build("fig2.4", 5, QUIET).unwrap_err().to_string();
+    assert!(e.contains("--resolution 5"), "{e}");
+}
+
+/// The simulation figure: the four panels of the appendices, the energy error for the
+/// self-balancing boards and the control torque for the controlled ones.
+#[test]
+fn simulation_figure_has_the_thesis_panels() {
+    assert_eq!(panels_for(ModelKind::SelfBalancing)[3], SimPanel::Energy);
+    assert_eq!(panels_for(ModelKind::DelayedPd)[3], SimPanel::Torque);
+    let case = wobble::cases::get("E.1").unwrap();
+    let opts = SimOptions {
+        t_end: 2.0,
+        ..Default::default()
+    };
+    let sim = simulate(case.model, &case.params, &opts, HistoryKind::StraightLine).unwrap();
+    let s = sim.sample(200).unwrap();
+    let fig = simulation_figure(&s, case.model, "E.1");
+    assert_eq!(fig.title.as_deref(), Some("E.1"));
+    let titles: Vec<_> = fig
+        .panels
+        .iter()
+        .map(|p| p.title.clone().unwrap())
+        .collect();
+    assert_eq!(
+        titles,
+        [
+            "tilt of the skater",
+            "heading of the board",
+            "path of the board's point S",
+            "control torque"
+        ]
+    );
+    assert!(fig.panels[2].equal_aspect);
+    for p in &fig.panels {
+        assert_eq!(lines(p), 1);
+    }
+}
+
+/// The report: summary.json counts agreements, and index.html shows each section with
+/// its comparisons, a disagreement marked and explained.
+#[test]
+fn report_counts_and_renders_agreements_and_disagreements() {
+    let sec = Section {
+        id: "Figure 9.1".into(),
+        title: "a test".into(),
+        text: vec!["One paragraph.".into()],
+        comparisons: vec![
+            Comparison::number("a", "V_c [m/s]", 1.0, 1.0, 1e-9),
+            Comparison::number("b", "P_c [N m]", 2.0, 1.0, 1e-9).because("a reason"),
+        ],
+        ..Default::default()
+    };
+    let r = Report {
+        groups: vec![("Group".into(), vec![sec])],
+    };
+    let j = r.summary_json("now", "full");
+    assert_eq!(j["agree"], 1);
+    assert_eq!(j["disagree"], 1);
+    assert_eq!(j["items"][1]["rel_diff"], 1.0);
+    assert_eq!(j["items"][1]["why"], "a reason");
+    let h = r.html("now", "full");
+    assert!(h.contains("<section id=\"figure-9-1\">"));
+    assert!(h.contains("1 of 2 compared quantities agree"));
+    assert!(h.contains("<td class=\"no\">disagree</td><td>a reason</td>"));
+}
+
+/// Table 2.2 at the five representative points: domain, stability of the origin and the
+/// number of equilibria, 15 comparisons with the thesis's table, all agreeing.
+#[test]
+fn table_2_2_compares_fifteen_entries_that_agree() {
+    let (cmp, table) = wobble_report::portraits::table_2_2().unwrap();
+    assert_eq!(cmp.len(), 15);
+    assert!(cmp.iter().all(|c| c.agree), "{cmp:#?}");
+    assert!(cmp.iter().all(|c| c.id.starts_with("Table 2.2 / ")));
+    assert_eq!(table.rows.len(), 5);
+    assert_eq!(table.header[0], "domain");
+}
+
+/// Fig 2.6 written into a folder: the figure (PNG and SVG) and its CSVs, named relative
+/// to the folder.
+#[test]
+fn fig2_6_writes_its_figure_and_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let po = wobble_report::portraits::build("fig2.6", true, dir.path()).unwrap();
+    assert_eq!(po.name, "fig2.6");
+    assert!(!po.files.is_empty() && !po.svg.is_empty() && !po.csv.is_empty());
+    for f in po.all_files() {
+        assert!(f.is_relative(), "{}", f.display());
+        assert!(dir.path().join(&f).is_file(), "{}", f.display());
+    }
+}
