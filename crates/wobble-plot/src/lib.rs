@@ -46,6 +46,7 @@
 //! );
 //! save(&fig, "/tmp/phi", Format::Both).unwrap();
 //! ```
+#![warn(missing_docs)]
 
 mod canvas;
 mod color;

@@ -59,6 +59,7 @@ pub fn csv(s: &AmplitudeSweep) -> Result<Vec<u8>> {
     w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
 }
 
+/// A linear crossing (saddle-node, Hopf) in words.
 pub fn crossing_text(k: &CrossingKind) -> String {
     match k {
         CrossingKind::SaddleNode => "saddle-node".into(),

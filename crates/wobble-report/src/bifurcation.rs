@@ -46,6 +46,7 @@ fn kind_name(k: SpecialPointKind) -> &'static str {
     }
 }
 
+/// `trivial` or `non-trivial`.
 pub fn branch_kind_name(k: BranchKind) -> &'static str {
     match k {
         BranchKind::Trivial => "trivial",
@@ -283,6 +284,7 @@ pub fn write_outputs(d: &BifurcationDiagram, dir: &Path, title: &str) -> Result<
     Ok(files)
 }
 
+/// The figure title: the continuation parameter, the case and the fixed parameters.
 pub fn title(par: ContinuationParameter, p: &Params, case: Option<&str>) -> String {
     let g = Groups::new(p);
     let fixed = match par {

@@ -12,10 +12,15 @@ use wobble::{Groups, ModelKind, Params, SpringLaw};
 /// One equilibrium, model-independent.
 #[derive(Debug, Clone)]
 pub struct Row {
+    /// The tilt φ* (rad).
     pub phi: f64,
+    /// Its type (centre, saddle, focus, …).
     pub kind: EquilibriumType,
+    /// Its stability.
     pub stability: Stability,
+    /// Multiplicity as a root of the equilibrium equation.
     pub multiplicity: u8,
+    /// Eigenvalues of the linearisation as (re, im).
     pub eigenvalues: Vec<(f64, f64)>,
 }
 
@@ -114,6 +119,7 @@ pub fn domain_info(params: &Params) -> Result<DomainInfo, String> {
     })
 }
 
+/// A domain of Table 2.2 in words: its numeral, the origin's stability and the count.
 pub fn table_words(d: Domain) -> String {
     format!(
         "domain {}: {} origin, {} equilibri{}",
@@ -128,6 +134,7 @@ pub fn table_words(d: Domain) -> String {
     )
 }
 
+/// The phase-space structure at (ζ_g, ζ_V) in words.
 pub fn structure_words(s: &Structure) -> String {
     let same = match s.domain {
         Some(d) => format!(" (the structure of domain {})", d.name()),

@@ -11,6 +11,7 @@ use wobble_plot::{
     save, Color, Dash, Figure, Format, LegendPos, Line, Marker, Panel, RefLine, Scatter,
 };
 
+/// `supercritical`, `subcritical` or `undetermined`.
 pub fn criticality_name(c: Criticality) -> &'static str {
     match c {
         Criticality::Supercritical => "supercritical",
@@ -19,6 +20,7 @@ pub fn criticality_name(c: Criticality) -> &'static str {
     }
 }
 
+/// One branch of periodic orbits as JSON: Hopf point, verdict, extent, events, stop.
 pub fn branch_json(b: &Branch) -> Value {
     let stable: Vec<bool> = b.points.iter().filter_map(|p| p.stable()).collect();
     let amp = b.points.iter().map(|p| p.amplitude()).fold(0.0, f64::max);
@@ -288,6 +290,8 @@ fn profile_figure(
     Some(Figure::single(panel).title(title).size(1500, 700))
 }
 
+/// Write `branch.csv`, `hopf.csv`, `profiles.csv`, the bifurcation diagram and the orbit
+/// profiles (SVG and PNG) into `dir`; returns the files.
 pub fn write_outputs(
     c: &Continuation,
     param: ContinuationParam,

@@ -2,7 +2,7 @@
 //! any two-parameter sweep, with the data behind them and the numbers to compare with the
 //! thesis.
 //!
-//! [`build`] is the one entry point (also for `wobble reproduce`); [`write`] saves a
+//! [`build`] is the one entry point (also for `wobble reproduce`); [`write()`] saves a
 //! [`ChartOutput`] (SVG, PNG, CSV grids with JSON metadata, curve tables, comparisons),
 //! every file atomically.
 //!

@@ -43,7 +43,7 @@ pub const FIGURES: [(&str, &str); 5] = [
 pub const DEFAULT_RESOLUTION: usize = 300;
 /// Resolution of a quick build (the report's quick mode).
 pub const QUICK_RESOLUTION: usize = 120;
-/// |a| of Figs B.1 and B.2 [m].
+/// |a| of Figs B.1 and B.2 (m).
 pub const A_APPENDIX_B: f64 = 0.1;
 
 /// Build the figure `name` (see [`FIGURES`]) into `dir`; `quick` lowers the resolution.

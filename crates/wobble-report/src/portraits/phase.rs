@@ -98,6 +98,7 @@ pub struct PhaseResolution {
 }
 
 impl PhaseResolution {
+    /// The resolution for `n` nodes per axis of the c₂ grid.
     pub fn from_n(n: usize) -> Self {
         Self {
             grid: n.clamp(40, 2000),

@@ -111,7 +111,7 @@ fn timestamp() -> String {
     format!("{y:04}-{mo:02}-{d:02} {h:02}:{m:02}:{s:02} UTC")
 }
 
-/// What [`write`] produced.
+/// What [`write()`] produced.
 #[derive(Debug, Clone)]
 pub struct Written {
     /// The report folder, in place.
@@ -120,7 +120,7 @@ pub struct Written {
     pub summary: serde_json::Value,
 }
 
-/// The number of jobs [`write`] runs (and calls `tick` after).
+/// The number of jobs [`write()`] runs (and calls `tick` after).
 pub fn job_count() -> usize {
     jobs().len()
 }

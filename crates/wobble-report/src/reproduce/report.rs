@@ -31,6 +31,7 @@ pub fn fmt_num(x: f64) -> String {
 pub struct Section {
     /// "Table 2.1", "Figure A.1", …
     pub id: String,
+    /// What it shows, in a few words.
     pub title: String,
     /// Paragraphs of plain text.
     pub text: Vec<String>,
@@ -38,17 +39,21 @@ pub struct Section {
     pub figures: Vec<String>,
     /// CSV files relative to the report folder.
     pub data: Vec<String>,
+    /// A table shown in the section.
     pub table: Option<Table>,
+    /// Our numbers against the thesis's.
     pub comparisons: Vec<Comparison>,
 }
 
 /// The whole report.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Report {
+    /// Groups of sections (a heading and its sections), in order.
     pub groups: Vec<(String, Vec<Section>)>,
 }
 
 impl Report {
+    /// Every comparison of every section, in order.
     pub fn items(&self) -> impl Iterator<Item = &Comparison> {
         self.groups
             .iter()
