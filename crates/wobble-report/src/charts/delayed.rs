@@ -6,7 +6,7 @@ use anyhow::Result;
 use wobble::linear::critical::{
     existence_margin, hopf_start, omega_squared, s_t_tilde_c, tau_c, v_star, TAU_TILDE_C,
 };
-use wobble::linear::hopf_branch::{d_shape, DShape};
+use wobble::linear::hopf_branch::d_shape;
 use wobble::linear::searches::r_min_by_search;
 use wobble::sweep::{
     crossing_count, gains_to_dimensional, gains_to_dimensionless, map_grid, stable_gains_exist,
@@ -18,7 +18,7 @@ use wobble_plot::{
     RefLine, Region, Scatter, VAlign,
 };
 
-fn table_3_2() -> Result<Params> {
+pub(super) fn table_3_2() -> Result<Params> {
     Ok(cases::get("table-3.2")?.params)
 }
 
@@ -171,7 +171,7 @@ pub fn fig3_6(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
 }
 
 /// A P–D sweep of the delayed skater over a box given in dimensionless gains.
-fn delayed_sweep(
+pub(super) fn delayed_sweep(
     p: &Params,
     pt: (f64, f64),
     dt: (f64, f64),
@@ -191,7 +191,7 @@ fn delayed_sweep(
 }
 
 /// The sweep's grid in dimensionless axes.
-fn dimensionless_grid(p: &Params, g: &SweepGrid) -> Grid<bool> {
+pub(super) fn dimensionless_grid(p: &Params, g: &SweepGrid) -> Grid<bool> {
     let (a, b) = gains_to_dimensionless(p, g.spec.x.min, g.spec.y.min);
     let (c, d) = gains_to_dimensionless(p, g.spec.x.max, g.spec.y.max);
     stable_grid(g, (a, c), (b, d))
@@ -662,264 +662,5 @@ pub fn fig3_9(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
                 "closed form (3.4.31)",
             ),
         ],
-    })
-}
-
-/// Figs. 3.10 (dimensionless p̃–d̃) and 3.11 (dimensional P–D) for several V.
-pub fn fig3_10_or_11(
-    dimensional: bool,
-    n: usize,
-    progress: ChartProgress<'_>,
-) -> Result<ChartOutput> {
-    let name = if dimensional { "fig3.11" } else { "fig3.10" };
-    let base = table_3_2()?;
-    let vstar = v_star(&base);
-    let speeds: Vec<f64> = if dimensional {
-        vec![0.5, 1.0, 1.5, 2.0, 3.0]
-    } else {
-        vec![0.25, vstar, 1.0, 2.0, 4.0]
-    };
-    let vname = |v: f64| {
-        if (v - vstar).abs() < 1e-12 {
-            format!("V* = {v:.3} m/s")
-        } else {
-            format!("V = {v} m/s")
-        }
-    };
-    let n = n.clamp(10, 1000);
-    // common dimensionless box (Fig. 3.10)
-    let mut common = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    let mut shapes = Vec::new();
-    for &v in &speeds {
-        let mut p = base;
-        p.V = v;
-        let g = Groups::new(&p);
-        let (r, tt) = (g.r.unwrap_or(f64::NAN), g.tau_tilde);
-        let DShape {
-            curve: pts,
-            p_range: (p0, p1),
-            d_range: (d0, d1),
-        } = d_shape(r, tt);
-        common = (
-            common.0.min(p0),
-            common.1.max(p1),
-            common.2.min(d0),
-            common.3.max(d1),
-        );
-        shapes.push((p, r, tt, pts, (p0, p1), (d0, d1)));
-    }
-    let pad = |lo: f64, hi: f64, f: f64| (lo - f * (hi - lo), hi + f * (hi - lo));
-    let (cx0, cx1) = pad(common.0, common.1, 0.12);
-    let (cy0, cy1) = pad(common.2.min(0.0), common.3, 0.08);
-    let mut panels = Vec::new();
-    let mut grids = Vec::new();
-    let mut compared = Vec::new();
-    let mut overlay = Panel::new().legend(if dimensional {
-        LegendPos::TopLeft
-    } else {
-        LegendPos::BottomRight
-    });
-    let mut overlay_box = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for (k, (p, r, tt, pts, (p0, p1), (d0, d1))) in shapes.iter().enumerate() {
-        let col = branch_color(k);
-        let stage = format!("{name} {}", vname(p.V));
-        // the sweep box in dimensionless gains
-        let (bx, by) = if dimensional {
-            (pad(*p0, *p1, 0.15), pad(*d0, *d1, 0.15))
-        } else {
-            ((cx0, cx1), (cy0, cy1))
-        };
-        let g = delayed_sweep(p, bx, by, n, &stage, progress)?;
-        let to_axes = |pt: f64, dt: f64| {
-            if dimensional {
-                gains_to_dimensional(p, pt, dt)
-            } else {
-                (pt, dt)
-            }
-        };
-        let (ax0, ay0) = to_axes(bx.0, by.0);
-        let (ax1, ay1) = to_axes(bx.1, by.1);
-        let sg = if dimensional {
-            stable_grid_own(&g)
-        } else {
-            dimensionless_grid(p, &g)
-        };
-        let curve: Vec<(f64, f64)> = pts.iter().map(|(a, b)| to_axes(*a, *b)).collect();
-        let (psn, _) = to_axes(1.0, 0.0);
-        let start = to_axes(1.0, hopf_start(*r, *tt).1);
-        let close = curve.last().copied().unwrap_or(start);
-        let (hx, hy) = clip_polyline(&curve, (ax0, ax1), (ay0, ay1), 0.0);
-        let panel = Panel::new()
-            .x_label(if dimensional { "P (N m)" } else { "p̃" })
-            .y_label(if dimensional { "D (N m s)" } else { "d̃" })
-            .x_range(ax0, ax1)
-            .y_range(ay0, ay1)
-            .legend(LegendPos::None)
-            .title(format!("{} (r = {r:.2}, τ̃ = {tt:.3})", vname(p.V)))
-            .region(stable_region(&sg, "stable (root counting)"))
-            .ref_line(
-                RefLine::vertical(psn)
-                    .color(Color::BLACK)
-                    .dash(Dash::Solid)
-                    .width(2.0),
-            )
-            .line(Line::new(hx, hy).color(col).width(2.5))
-            .scatter(
-                Scatter::new(vec![start])
-                    .marker(Marker::FilledCircle)
-                    .size(7.0)
-                    .color(Color::BLACK),
-            );
-        panels.push(panel);
-        // overlay: the D-shapes (SN segment + Hopf branch) of every speed
-        let mut outline = vec![close, start];
-        outline.extend(curve.iter().copied());
-        let (ox, oy): (Vec<f64>, Vec<f64>) = outline.iter().copied().unzip();
-        overlay_box = (
-            overlay_box.0.min(ax0),
-            overlay_box.1.max(ax1),
-            overlay_box.2.min(ay0),
-            overlay_box.3.max(ay1),
-        );
-        let shade = if dimensional {
-            true
-        } else {
-            (p.V - vstar).abs() < 1e-12
-        };
-        if shade {
-            let label = if dimensional {
-                "stable (root counting)"
-            } else {
-                "stable at V* (root counting)"
-            };
-            overlay = overlay.region(Region::from_bool(
-                &sg,
-                STABLE,
-                if k == 0 || !dimensional {
-                    Some(label)
-                } else {
-                    None
-                },
-            ));
-        }
-        overlay = overlay.line(
-            Line::new(ox, oy)
-                .color(col)
-                .width(2.5)
-                .label(format!("Hopf, {}", vname(p.V))),
-        );
-        // sweep against closed forms on the widest stable row
-        if let Some(j) = widest_stable_row(&g) {
-            let d_row = g.spec.y.value(j);
-            let (l, rgt) = stable_extent_in_row(&g, j).unwrap_or((f64::NAN, f64::NAN));
-            let psn_dim = gains_to_dimensional(p, 1.0, 0.0).0;
-            let hopf_right = hopf_p_at_d(p, d_row);
-            let unit = if dimensional { " [N m]" } else { "" };
-            let conv = |x: f64| if dimensional { x } else { x / psn_dim };
-            compared.push(Comparison::reference(
-                format!(
-                    "{}: left edge of the stable row D = {d_row:.3} N m s, {}{unit}",
-                    vname(p.V),
-                    if dimensional { "P" } else { "p̃" }
-                ),
-                conv(l),
-                conv(psn_dim),
-                "SN line (3.4.11)",
-            ));
-            compared.push(Comparison::reference(
-                format!(
-                    "{}: right edge of the stable row D = {d_row:.3} N m s, {}{unit}",
-                    vname(p.V),
-                    if dimensional { "P" } else { "p̃" }
-                ),
-                conv(rgt),
-                conv(hopf_right),
-                "Hopf curve (3.4.24)",
-            ));
-        }
-        grids.push(NamedGrid {
-            name: format!("{name}_V{:.3}", p.V),
-            caption: format!(
-                "delayed PD model over P and D at {} (Tables 2.1, 3.2)",
-                vname(p.V)
-            ),
-            grid: g,
-        });
-    }
-    // legend keys for the single-speed panels
-    let overlay = overlay
-        .line(
-            Line::new(Vec::<f64>::new(), Vec::<f64>::new())
-                .color(Color::BLACK)
-                .width(2.0)
-                .label("SN line (3.4.11)"),
-        )
-        .scatter(
-            Scatter::new(Vec::<(f64, f64)>::new())
-                .marker(Marker::FilledCircle)
-                .size(7.0)
-                .color(Color::BLACK)
-                .label("Hopf start (3.4.25)"),
-        );
-    let overlay = if dimensional {
-        overlay
-            .x_label("P (N m)")
-            .y_label("D (N m s)")
-            .x_range(0.0, overlay_box.1)
-            .y_range(0.0, overlay_box.3)
-            .title("all speeds")
-    } else {
-        overlay
-            .x_label("p̃")
-            .y_label("d̃")
-            .x_range(cx0, cx1)
-            .y_range(cy0 - 1.1 * (cy1 - cy0), cy1)
-            .ref_line(
-                RefLine::vertical(1.0)
-                    .color(Color::BLACK)
-                    .dash(Dash::Solid)
-                    .width(2.0),
-            )
-            .title("all speeds")
-    };
-    let mut fig = Figure::new(2, 3).size(2400, 1500).title(if dimensional {
-        "Fig. 3.11: stability charts of the delayed PD skater (Tables 2.1, 3.2: s_t = 100 N m, a = 0.05 m, τ = 0.294 s)"
-    } else {
-        "Fig. 3.10: dimensionless stability charts of the delayed PD skater (Tables 2.1, 3.2)"
-    });
-    fig = fig.panel(overlay);
-    for p in panels {
-        fig = fig.panel(p);
-    }
-    let t = table_3_2()?;
-    compared.push(Comparison::reference(
-        "τ_c = 2/α_g [s]",
-        tau_c(&t),
-        0.588715,
-        "thesis (3.4.29)",
-    ));
-    compared.push(Comparison::reference(
-        "V* [m/s]",
-        vstar,
-        (t.s_t * t.l / (t.m * t.h * t.tan_kappa())).sqrt(),
-        "(3.4.32) corrected = (3.3.15)",
-    ));
-    Ok(ChartOutput {
-        name: name.into(),
-        caption: super::FIGURES[if dimensional { 9 } else { 8 }].1.into(),
-        figure: fig,
-        grids,
-        tables: Vec::new(),
-        compared,
     })
 }

@@ -14,6 +14,7 @@ mod delayed;
 mod output;
 mod pd;
 mod selfbal;
+mod speeds;
 
 pub use common::{axis_label, ChartOutput, ChartProgress, NamedGrid};
 pub use output::{write, write_grid};
@@ -53,8 +54,8 @@ pub fn build(name: &str, resolution: usize, progress: ChartProgress<'_>) -> Resu
         "fig3.7" => delayed::fig3_7(n, progress),
         "fig3.8" => delayed::fig3_8(n, progress),
         "fig3.9" => delayed::fig3_9(n, progress),
-        "fig3.10" => delayed::fig3_10_or_11(false, n, progress),
-        "fig3.11" => delayed::fig3_10_or_11(true, n, progress),
+        "fig3.10" => speeds::fig3_10_or_11(false, n, progress),
+        "fig3.11" => speeds::fig3_10_or_11(true, n, progress),
         _ => bail!(
             "unknown figure `{name}`; the figures are: {}",
             FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
