@@ -208,9 +208,11 @@ fn zero_of_s_t_c_is_the_critical_speed_without_spring() {
 /// and a trajectory towards a stable focus (a > 0) stops within the arrival radius.
 #[test]
 fn phase_trajectories_conserve_c2_and_stop_where_told() {
-    let mut p = Params::default();
-    p.a = 0.0;
-    p.V = 3.0;
+    let p = Params {
+        a: 0.0,
+        V: 3.0,
+        ..Params::default()
+    };
     let sys = Planar::new(&p);
     let free = Stops {
         sigma_max: 50.0,
@@ -236,10 +238,12 @@ fn phase_trajectories_conserve_c2_and_stop_where_told() {
         assert!((conserved_c2(&p, sigma, phi) - c0).abs() < 1e-8 * size);
     }
     // a hard push at low speed falls: the curve ends on the edge
-    let mut slow = Params::default();
-    slow.a = 0.0;
-    slow.V = 0.5;
-    slow.s_t = 50.0;
+    let slow = Params {
+        a: 0.0,
+        V: 0.5,
+        s_t: 50.0,
+        ..Params::default()
+    };
     let fall = trajectory(&Planar::new(&slow), [3.0, 0.0], 20.0, &free);
     let last = fall.last().unwrap();
     assert!(
@@ -248,9 +252,11 @@ fn phase_trajectories_conserve_c2_and_stop_where_told() {
         last.0
     );
     // towards the stable origin of a board with a > 0 (dissipative): stops at the radius
-    let mut damped = Params::default();
-    damped.a = 0.1;
-    damped.V = 3.0;
+    let damped = Params {
+        a: 0.1,
+        V: 3.0,
+        ..Params::default()
+    };
     let s = stability(ModelKind::ConstantSpeed, &damped).unwrap();
     assert!(s.verdict.is_stable(), "{:?}", s.verdict);
     let to_origin = Stops {

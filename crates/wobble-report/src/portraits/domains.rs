@@ -232,8 +232,8 @@ pub fn table_2_2() -> Result<(Vec<Comparison>, Table)> {
         out.push(Comparison::words(
             &id,
             &format!("domain of the Fig 2.7 classifier at {at}"),
-            &classified.name(),
-            &r.domain.name(),
+            classified.name(),
+            r.domain.name(),
             classified == r.domain,
         ));
         let a1 = ours_stable == r.domain.origin_stable();
@@ -241,8 +241,8 @@ pub fn table_2_2() -> Result<(Vec<Comparison>, Table)> {
         out.push(Comparison::words(
             &id,
             &format!("stability of the origin at {at}"),
-            &word(ours_stable),
-            &word(r.domain.origin_stable()),
+            word(ours_stable),
+            word(r.domain.origin_stable()),
             a1,
         ));
         out.push(Comparison::words(
