@@ -225,6 +225,8 @@ fn report_counts_and_renders_agreements_and_disagreements() {
     assert_eq!(j["items"][1]["why"], "a reason");
     let h = r.html("now", "full");
     assert!(h.contains("<section id=\"figure-9-1\">"));
+    // laid out for the device's width, tables scroll instead of widening the page
+    assert!(h.contains("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"));
     assert!(h.contains("1 of 2 compared quantities agree"));
     assert!(h.contains("<td class=\"no\">disagree</td><td>a reason</td>"));
 }
