@@ -229,6 +229,17 @@ fn report_counts_and_renders_agreements_and_disagreements() {
     assert!(h.contains("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"));
     assert!(h.contains("1 of 2 compared quantities agree"));
     assert!(h.contains("<td class=\"no\">disagree</td><td>a reason</td>"));
+    // the verdict box on top: counts, the disagreement with its reason and a link to
+    // its section; the section marked in the contents
+    let top = &h[..h.find("<nav").unwrap()];
+    assert!(top.contains("<strong>2</strong> quantities compared"));
+    assert!(top.contains("<strong class=\"no\">1 disagree</strong>"));
+    assert!(top.contains(
+        "<tr><td>P_c [N m]</td><td>2.00000</td><td>1.00000</td><td>a reason</td>\
+         <td><a href=\"#figure-9-1\">Figure 9.1</a></td></tr>"
+    ));
+    assert!(top.contains("<a href=\"summary.json\">summary.json</a>"));
+    assert!(h.contains("<a href=\"#figure-9-1\">Figure 9.1</a> <span class=\"no\">(1 disagree)</span>"));
 }
 
 /// Table 2.2 at the five representative points: domain, stability of the origin and the

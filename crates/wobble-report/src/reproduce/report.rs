@@ -75,6 +75,41 @@ impl Report {
         })
     }
 
+    /// The box at the top: how many quantities were compared, how many agree and
+    /// disagree, and a table of every disagreement (quantity, ours, thesis, why, a link to
+    /// its section); `summary.json` linked.
+    fn verdict_box(&self, total: usize, agree: usize) -> String {
+        let mut h = format!(
+            "<div class=\"verdict\" id=\"verdict\"><p><strong>{total}</strong> quantities compared with the thesis: \
+             <strong class=\"ok\">{agree} agree</strong>, <strong class=\"no\">{} disagree</strong>. \
+             Every number is in <a href=\"summary.json\">summary.json</a>.</p>\n",
+            total - agree
+        );
+        let bad: Vec<(&Section, &Comparison)> = self
+            .groups
+            .iter()
+            .flat_map(|(_, secs)| secs.iter())
+            .flat_map(|s| s.comparisons.iter().filter(|c| !c.agree).map(move |c| (s, c)))
+            .collect();
+        if !bad.is_empty() {
+            h.push_str("<table class=\"cmp\"><tr><th>disagreement</th><th>ours</th><th>thesis</th><th>why</th><th>section</th></tr>");
+            for (s, c) in bad {
+                h.push_str(&format!(
+                    "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td><a href=\"#{}\">{}</a></td></tr>",
+                    esc(&c.quantity),
+                    val_html(&c.ours),
+                    val_html(&c.thesis),
+                    c.why.as_deref().map(esc).unwrap_or_default(),
+                    anchor(&s.id),
+                    esc(&s.id)
+                ));
+            }
+            h.push_str("</table>\n");
+        }
+        h.push_str("</div>\n");
+        h
+    }
+
     /// `index.html`, self-contained apart from the images beside it.
     pub fn html(&self, generated: &str, resolution: &str) -> String {
         let mut h = String::new();
@@ -87,7 +122,8 @@ impl Report {
              {agree} of {total} compared quantities agree with the thesis; each disagreement says why.</p>\n",
             env!("CARGO_PKG_VERSION")
         ));
-        h.push_str("<nav><ul>");
+        h.push_str(&self.verdict_box(total, agree));
+        h.push_str("<nav id=\"contents\"><ul>");
         for (g, secs) in &self.groups {
             h.push_str(&format!(
                 "<li><a href=\"#{}\">{}</a><ul>",
@@ -95,8 +131,14 @@ impl Report {
                 esc(g)
             ));
             for s in secs {
+                let n = s.comparisons.iter().filter(|c| !c.agree).count();
+                let mark = if n > 0 {
+                    format!(" <span class=\"no\">({n} disagree)</span>")
+                } else {
+                    String::new()
+                };
                 h.push_str(&format!(
-                    "<li><a href=\"#{}\">{}</a></li>",
+                    "<li><a href=\"#{}\">{}</a>{mark}</li>",
                     anchor(&s.id),
                     esc(&s.id)
                 ));
@@ -177,7 +219,7 @@ impl Report {
 
 const CSS: &str = "body{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\
 h1{font-size:1.6em}h2{border-bottom:2px solid #0072B2;padding-bottom:.2em;margin-top:2em}h3{font-size:1.1em}\
-.meta{color:#555}nav p{font-size:.9em;margin:.3em 0}\
+.meta{color:#555}.verdict{border:2px solid #0072B2;border-radius:6px;padding:.2em 1em;margin:1em 0;background:#f5f9fc}.verdict p{font-size:1.05em}nav p{font-size:.9em;margin:.3em 0}\
 table{border-collapse:collapse;margin:.8em 0;font-size:.9em}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left}\
 th{background:#f2f2f2}.ok{color:#007a4d;font-weight:bold}.no{color:#c0392b;font-weight:bold}\
 figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}table{max-width:100%;overflow-x:auto;display:block}.data-links{font-size:.85em;color:#555}";
