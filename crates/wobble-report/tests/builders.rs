@@ -239,6 +239,9 @@ fn report_counts_and_renders_agreements_and_disagreements() {
          <td><a href=\"#figure-9-1\">Figure 9.1</a></td></tr>"
     ));
     assert!(top.contains("<a href=\"summary.json\">summary.json</a>"));
+    // every section ends with a way back to the contents and the verdict
+    assert_eq!(h.matches("<a href=\"#contents\">↑ contents</a>").count(), 1);
+    assert!(h.contains("id=\"contents\"") && h.contains("id=\"verdict\""));
     assert!(h.contains("<a href=\"#figure-9-1\">Figure 9.1</a> <span class=\"no\">(1 disagree)</span>"));
 }
 
