@@ -209,6 +209,7 @@ fn report_counts_and_renders_agreements_and_disagreements() {
         id: "Figure 9.1".into(),
         title: "a test".into(),
         text: vec!["One paragraph.".into()],
+        figures: vec!["charts/fig9.1/fig9.1.png".into()],
         comparisons: vec![
             Comparison::number("a", "V_c [m/s]", 1.0, 1.0, 1e-9),
             Comparison::number("b", "P_c [N m]", 2.0, 1.0, 1e-9).because("a reason"),
@@ -239,6 +240,14 @@ fn report_counts_and_renders_agreements_and_disagreements() {
          <td><a href=\"#figure-9-1\">Figure 9.1</a></td></tr>"
     ));
     assert!(top.contains("<a href=\"summary.json\">summary.json</a>"));
+    // a figure: a caption in <figcaption>, alt text saying what it shows, lazily loaded,
+    // the SVG linked
+    assert!(h.contains(
+        "<img src=\"charts/fig9.1/fig9.1.png\" alt=\"Figure 9.1 — a test\" loading=\"lazy\">"
+    ));
+    assert!(h.contains(
+        "<figcaption>Figure 9.1 — a test <a href=\"charts/fig9.1/fig9.1.svg\">(SVG for print)</a></figcaption>"
+    ));
     // every section ends with a way back to the contents and the verdict
     assert_eq!(h.matches("<a href=\"#contents\">↑ contents</a>").count(), 1);
     assert!(h.contains("id=\"contents\"") && h.contains("id=\"verdict\""));

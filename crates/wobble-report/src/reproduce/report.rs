@@ -194,9 +194,17 @@ impl Report {
                 }
                 for f in &s.figures {
                     let svg = f.trim_end_matches(".png").to_string() + ".svg";
+                    let what = if s.figures.len() > 1 {
+                        let stem = f.rsplit('/').next().unwrap_or(f).trim_end_matches(".png");
+                        format!("{} — {} ({stem})", s.id, s.title)
+                    } else {
+                        format!("{} — {}", s.id, s.title)
+                    };
                     h.push_str(&format!(
-                        "<figure><a href=\"{svg}\"><img src=\"{f}\" alt=\"{}\"></a></figure>\n",
-                        esc(&s.id)
+                        "<figure><a href=\"{svg}\"><img src=\"{f}\" alt=\"{}\" loading=\"lazy\"></a>\
+                         <figcaption>{} <a href=\"{svg}\">(SVG for print)</a></figcaption></figure>\n",
+                        esc(&what),
+                        esc(&what)
                     ));
                 }
                 if !s.data.is_empty() {
@@ -222,7 +230,7 @@ h1{font-size:1.6em}h2{border-bottom:2px solid #0072B2;padding-bottom:.2em;margin
 .meta{color:#555}.verdict{border:2px solid #0072B2;border-radius:6px;padding:.2em 1em;margin:1em 0;background:#f5f9fc}.verdict p{font-size:1.05em}nav p{font-size:.9em;margin:.3em 0}\
 table{border-collapse:collapse;margin:.8em 0;font-size:.9em}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left}\
 th{background:#f2f2f2}.ok{color:#007a4d;font-weight:bold}.no{color:#c0392b;font-weight:bold}\
-figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}table{max-width:100%;overflow-x:auto;display:block}.data-links{font-size:.85em;color:#555}.back{font-size:.8em;text-align:right;margin:.2em 0 1.5em}";
+figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}table{max-width:100%;overflow-x:auto;display:block}.data-links{font-size:.85em;color:#555}figcaption{font-size:.85em;color:#444;margin-top:.3em}.back{font-size:.8em;text-align:right;margin:.2em 0 1.5em}";
 
 /// HTML escaping.
 pub fn esc(s: &str) -> String {
