@@ -3,7 +3,9 @@
 agree flags, the same words, and every number equal to a relative tolerance (default
 1e-12; absolute below 1e-300). `rel_diff` is itself a relative difference, so it is
 compared absolutely (to the same tolerance): 0 and 1.6e-16 both say "equal". Usage: compare-reports.py BEFORE/summary.json AFTER/summary.json
-Exits 1 and lists every difference when they differ."""
+Exits 1 and lists every difference when they differ. A changed wording of `quantity`
+(e.g. a number in it rounded for the reader) is listed but allowed; with --strict-text
+it fails too."""
 import json
 import math
 import sys
@@ -24,8 +26,11 @@ def close(a, b, rtol, absolute=False):
 
 
 def main():
-    before, after = (json.load(open(p)) for p in sys.argv[1:3])
-    rtol = float(sys.argv[3]) if len(sys.argv) > 3 else 1e-12
+    args = [a for a in sys.argv[1:] if a != "--strict-text"]
+    strict_text = "--strict-text" in sys.argv
+    before, after = (json.load(open(p)) for p in args[:2])
+    rtol = float(args[2]) if len(args) > 2 else 1e-12
+    reworded = []
     diffs = []
     for key in ("agree", "disagree", "resolution"):
         if before[key] != after[key]:
@@ -39,13 +44,18 @@ def main():
     for k in b.keys() & a.keys():
         for f in ("quantity", "ours", "thesis", "rel_diff", "agree", "why"):
             x, y = b[k].get(f), a[k].get(f)
-            if not close(x, y, rtol, absolute=(f == "rel_diff")):
+            if f == "quantity" and x != y and not strict_text:
+                reworded.append(f"{k}: {x!r} -> {y!r}")
+            elif not close(x, y, rtol, absolute=(f == "rel_diff")):
                 diffs.append(f"{k}.{f}: {x!r} -> {y!r}")
             elif f == "rel_diff" and isinstance(x, float) and isinstance(y, float):
                 worst_rd = max(worst_rd, abs(x - y))
             elif isinstance(x, float) and isinstance(y, float) and x != 0:
                 worst = max(worst, abs(x - y) / abs(x))
     n = len(b)
+    if reworded:
+        print(f"{len(reworded)} quantities reworded (allowed):")
+        print("\n".join(reworded))
     if diffs:
         print(f"{len(diffs)} differences in {n} items:")
         print("\n".join(diffs))

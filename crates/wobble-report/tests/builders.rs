@@ -279,3 +279,29 @@ fn fig2_6_writes_its_figure_and_data() {
         assert!(dir.path().join(&f).is_file(), "{}", f.display());
     }
 }
+
+/// Numbers in prose are rounded to the digits that mean something; a difference against
+/// a thesis value of 0 is shown as the absolute one.
+#[test]
+fn prose_numbers_are_rounded_and_zero_references_give_absolute_differences() {
+    use wobble_report::reproduce::report::{fmt_param, fmt_sig};
+    assert_eq!(fmt_sig(1.3248910227377915, 4), "1.325");
+    assert_eq!(fmt_sig(37.820250601992974, 4), "37.82");
+    assert_eq!(fmt_sig(0.022076527625090655, 4), "0.02208");
+    assert_eq!(fmt_param(std::f64::consts::FRAC_PI_3), "1.0472");
+    for (x, s) in [(100.0, "100"), (0.05, "0.05"), (0.3937, "0.3937"), (0.294, "0.294")] {
+        assert_eq!(fmt_param(x), s);
+    }
+    let r = Report {
+        groups: vec![(
+            "G".into(),
+            vec![Section {
+                id: "S".into(),
+                comparisons: vec![Comparison::number("z", "extra cells", 450.0, 0.0, 0.5)],
+                ..Default::default()
+            }],
+        )],
+    };
+    let h = r.html("now", "full");
+    assert!(h.contains("<td>4.5e2 (abs.)</td>"), "{h}");
+}

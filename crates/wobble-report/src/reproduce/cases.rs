@@ -1,7 +1,7 @@
 //! Tables and figures A.1–E.4: every case simulated, with the stated outcome beside our
 //! linear verdict and our simulated outcome.
 
-use super::report::{fmt_num, fmt_param, Comparison, Section, Table};
+use super::report::{fmt_num, fmt_param, fmt_sig, Comparison, Section, Table};
 use super::Ctx;
 use crate::simulation::write_outputs;
 use anyhow::Result;
@@ -81,7 +81,10 @@ fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
         if let Some(agree) = outcome.matches(st) {
             let mut cmp = Comparison::words(
                 &format!("{}_simulated_outcome", c.name),
-                &format!("simulated outcome to t = {} s", sim.t_final().min(t_end(c))),
+                &format!(
+                    "simulated outcome to t = {} s",
+                    fmt_sig(sim.t_final().min(t_end(c)), 4)
+                ),
                 &outcome.describe(),
                 stated,
                 agree,

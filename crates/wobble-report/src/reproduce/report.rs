@@ -11,9 +11,22 @@ fn val_html(v: &Val) -> String {
     }
 }
 
-/// A parameter as the thesis prints it: the shortest decimal that round-trips.
+/// A parameter as the thesis prints it: at most six significant digits, trailing zeros
+/// dropped (100, 0.05, 0.294; π/3 as 1.0472).
 pub fn fmt_param(x: f64) -> String {
-    format!("{x}")
+    fmt_sig(x, 6)
+}
+
+/// `x` rounded to `digits` significant digits, in the shortest decimal form of the
+/// rounded value (no trailing zeros): for numbers in running text.
+pub fn fmt_sig(x: f64, digits: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let e = x.abs().log10().floor() as i32;
+    let decimals = (digits as i32 - 1 - e).max(0) as usize;
+    let rounded: f64 = format!("{x:.decimals$}").parse().unwrap_or(x);
+    format!("{rounded}")
 }
 
 /// Six significant digits, like the thesis's printed values.
@@ -174,7 +187,7 @@ impl Report {
                     h.push_str("</table>\n");
                 }
                 if !s.comparisons.is_empty() {
-                    h.push_str("<table class=\"cmp\"><tr><th>quantity</th><th>ours</th><th>thesis</th><th>rel. diff.</th><th></th><th>why</th></tr>");
+                    h.push_str("<table class=\"cmp\"><tr><th>quantity</th><th>ours</th><th>thesis</th><th>difference</th><th></th><th>why</th></tr>");
                     for c in &s.comparisons {
                         let mark = if c.agree {
                             "<td class=\"ok\">agree</td>"
@@ -186,7 +199,7 @@ impl Report {
                             esc(&c.quantity),
                             val_html(&c.ours),
                             val_html(&c.thesis),
-                            c.rel_diff.map(|r| format!("{r:.1e}")).unwrap_or_default(),
+                            rel_diff_html(c),
                             c.why.as_deref().map(esc).unwrap_or_default()
                         ));
                     }
@@ -231,6 +244,16 @@ h1{font-size:1.6em}h2{border-bottom:2px solid #0072B2;padding-bottom:.2em;margin
 table{border-collapse:collapse;margin:.8em 0;font-size:.9em}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left}\
 th{background:#f2f2f2}.ok{color:#007a4d;font-weight:bold}.no{color:#c0392b;font-weight:bold}\
 figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}table{max-width:100%;overflow-x:auto;display:block}.data-links{font-size:.85em;color:#555}figcaption{font-size:.85em;color:#444;margin-top:.3em}.back{font-size:.8em;text-align:right;margin:.2em 0 1.5em}";
+
+/// The difference column: relative where the thesis's value is not 0, else absolute
+/// (marked), empty for words.
+fn rel_diff_html(c: &Comparison) -> String {
+    match (c.rel_diff, &c.thesis) {
+        (Some(r), Val::Num(t)) if *t == 0.0 => format!("{r:.1e} (abs.)"),
+        (Some(r), _) => format!("{r:.1e}"),
+        (None, _) => String::new(),
+    }
+}
 
 /// HTML escaping.
 pub fn esc(s: &str) -> String {
