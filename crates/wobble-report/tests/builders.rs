@@ -251,7 +251,9 @@ fn report_counts_and_renders_agreements_and_disagreements() {
     // every section ends with a way back to the contents and the verdict
     assert_eq!(h.matches("<a href=\"#contents\">↑ contents</a>").count(), 1);
     assert!(h.contains("id=\"contents\"") && h.contains("id=\"verdict\""));
-    assert!(h.contains("<a href=\"#figure-9-1\">Figure 9.1</a> <span class=\"no\">(1 disagree)</span>"));
+    assert!(
+        h.contains("<a href=\"#figure-9-1\">Figure 9.1</a> <span class=\"no\">(1 disagree)</span>")
+    );
 }
 
 /// Table 2.2 at the five representative points: domain, stability of the origin and the
@@ -289,7 +291,12 @@ fn prose_numbers_are_rounded_and_zero_references_give_absolute_differences() {
     assert_eq!(fmt_sig(37.820250601992974, 4), "37.82");
     assert_eq!(fmt_sig(0.022076527625090655, 4), "0.02208");
     assert_eq!(fmt_param(std::f64::consts::FRAC_PI_3), "1.0472");
-    for (x, s) in [(100.0, "100"), (0.05, "0.05"), (0.3937, "0.3937"), (0.294, "0.294")] {
+    for (x, s) in [
+        (100.0, "100"),
+        (0.05, "0.05"),
+        (0.3937, "0.3937"),
+        (0.294, "0.294"),
+    ] {
         assert_eq!(fmt_param(x), s);
     }
     let r = Report {

@@ -102,7 +102,12 @@ impl Report {
             .groups
             .iter()
             .flat_map(|(_, secs)| secs.iter())
-            .flat_map(|s| s.comparisons.iter().filter(|c| !c.agree).map(move |c| (s, c)))
+            .flat_map(|s| {
+                s.comparisons
+                    .iter()
+                    .filter(|c| !c.agree)
+                    .map(move |c| (s, c))
+            })
             .collect();
         if !bad.is_empty() {
             h.push_str("<table class=\"cmp\"><tr><th>disagreement</th><th>ours</th><th>thesis</th><th>why</th><th>section</th></tr>");
