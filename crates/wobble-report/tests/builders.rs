@@ -311,4 +311,7 @@ fn prose_numbers_are_rounded_and_zero_references_give_absolute_differences() {
     };
     let h = r.html("now", "full");
     assert!(h.contains("<td>4.5e2 (abs.)</td>"), "{h}");
+    // no reason in any row: no empty why column
+    let main = &h[h.find("<main>").unwrap()..];
+    assert!(!main.contains("<th>why</th>"), "{main}");
 }

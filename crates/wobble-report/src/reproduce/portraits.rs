@@ -1,7 +1,7 @@
 //! Figures 2.6, 2.7, 2.8, B.1, B.2 and Table 2.2: equilibria, domains and phase portraits
 //! of the nearly self-balancing board.
 
-use super::report::{Comparison, Section, Table};
+use super::report::{Comparison, Section};
 use super::Ctx;
 use crate::output::relative;
 use crate::portraits::{self, FIGURES};
@@ -10,19 +10,12 @@ use anyhow::Result;
 pub fn all_portraits(ctx: &Ctx) -> Result<Vec<Section>> {
     let mut out = Vec::new();
     let mut table22: Vec<Comparison> = Vec::new();
-    let mut rows = Vec::new();
     for (name, caption) in FIGURES {
         let dir = ctx.sub(&format!("portraits/{name}"))?;
         let po = portraits::build(name, ctx.quick, &dir)?;
         let rel = |p: &std::path::Path| format!("portraits/{name}/{}", p.display());
         if name == "fig2.8" {
             for (k, c) in po.compared.iter().enumerate() {
-                rows.push(vec![
-                    c.id.clone().into(),
-                    c.quantity.clone().into(),
-                    c.ours.clone(),
-                    c.thesis.clone(),
-                ]);
                 let mut t = c.clone();
                 t.id = format!("table_2_2_{}_{k}", c.id.rsplit(' ').next().unwrap_or(""));
                 t.quantity = format!("{} — {}", c.id, c.quantity);
@@ -45,10 +38,7 @@ pub fn all_portraits(ctx: &Ctx) -> Result<Vec<Section>> {
             id: "Table 2.2".into(),
             title: "structure of the phase space (θ_h = 4, a = 0)".into(),
             text: vec!["At one representative point of each domain of Fig. 2.7 (the points of Fig. 2.8), the stability of the origin and the number of equilibria are found by solving for the equilibria directly, and the domain by the classifier of the boundaries (2.2.28), (2.2.30), (2.2.31).".into()],
-            table: Some(Table {
-                rows,
-                ..Table::new("", &["item", "quantity", "ours", "thesis"])
-            }),
+            // the comparisons are the table: each row once
             comparisons: table22,
             ..Default::default()
         },

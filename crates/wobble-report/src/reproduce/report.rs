@@ -192,20 +192,29 @@ impl Report {
                     h.push_str("</table>\n");
                 }
                 if !s.comparisons.is_empty() {
-                    h.push_str("<table class=\"cmp\"><tr><th>quantity</th><th>ours</th><th>thesis</th><th>difference</th><th></th><th>why</th></tr>");
+                    // a why column only where some row has a reason
+                    let why = s.comparisons.iter().any(|c| c.why.is_some());
+                    h.push_str(&format!(
+                        "<table class=\"cmp\"><tr><th>quantity</th><th>ours</th><th>thesis</th><th>difference</th><th></th>{}</tr>",
+                        if why { "<th>why</th>" } else { "" }
+                    ));
                     for c in &s.comparisons {
                         let mark = if c.agree {
                             "<td class=\"ok\">agree</td>"
                         } else {
                             "<td class=\"no\">disagree</td>"
                         };
+                        let reason = if why {
+                            format!("<td>{}</td>", c.why.as_deref().map(esc).unwrap_or_default())
+                        } else {
+                            String::new()
+                        };
                         h.push_str(&format!(
-                            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td>{mark}<td>{}</td></tr>",
+                            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td>{mark}{reason}</tr>",
                             esc(&c.quantity),
                             val_html(&c.ours),
                             val_html(&c.thesis),
                             rel_diff_html(c),
-                            c.why.as_deref().map(esc).unwrap_or_default()
                         ));
                     }
                     h.push_str("</table>\n");
