@@ -269,13 +269,20 @@ fn table_2_2_compares_fifteen_entries_that_agree() {
 }
 
 /// Fig 2.6 written into a folder: the figure (PNG and SVG) and its CSVs, named relative
-/// to the folder.
+/// to the folder; the PNG's size read from its header is the figure's.
 #[test]
 fn fig2_6_writes_its_figure_and_data() {
     let dir = tempfile::tempdir().unwrap();
     let po = wobble_report::portraits::build("fig2.6", true, dir.path()).unwrap();
     assert_eq!(po.name, "fig2.6");
     assert!(!po.files.is_empty() && !po.svg.is_empty() && !po.csv.is_empty());
+    let png = dir.path().join(&po.files[0]);
+    let (w, h) = wobble_report::reproduce::report::png_size(&png).unwrap();
+    assert!(w >= 100 && h >= 100, "{w}×{h}");
+    assert_eq!(
+        wobble_report::reproduce::report::png_size(&dir.path().join(&po.csv[0])),
+        None
+    );
     for f in po.all_files() {
         assert!(f.is_relative(), "{}", f.display());
         assert!(dir.path().join(&f).is_file(), "{}", f.display());

@@ -140,7 +140,11 @@ pub fn write(out: &Path, quick: bool, tick: &dyn Fn(&str)) -> Result<Written> {
     )?;
     write_file(
         &atomic.path().join("index.html"),
-        report.html(&generated, resolution).as_bytes(),
+        report
+            .html_sized(&generated, resolution, &|f| {
+                report::png_size(&atomic.path().join(f))
+            })
+            .as_bytes(),
     )?;
     let dir = atomic.commit()?;
     Ok(Written { dir, summary })

@@ -128,8 +128,20 @@ impl Report {
         h
     }
 
-    /// `index.html`, self-contained apart from the images beside it.
+    /// `index.html`, self-contained apart from the images beside it (no image sizes).
     pub fn html(&self, generated: &str, resolution: &str) -> String {
+        self.html_sized(generated, resolution, &|_| None)
+    }
+
+    /// `index.html` with each image's width and height from `size` (pixels, by its path
+    /// relative to the report), so the page does not reflow as lazily loaded images
+    /// arrive.
+    pub fn html_sized(
+        &self,
+        generated: &str,
+        resolution: &str,
+        size: &dyn Fn(&str) -> Option<(u32, u32)>,
+    ) -> String {
         let mut h = String::new();
         let agree = self.items().filter(|c| c.agree).count();
         let total = self.items().count();
@@ -221,6 +233,9 @@ impl Report {
                 }
                 for f in &s.figures {
                     let svg = f.trim_end_matches(".png").to_string() + ".svg";
+                    let dims = size(f)
+                        .map(|(w, h)| format!(" width=\"{w}\" height=\"{h}\""))
+                        .unwrap_or_default();
                     let what = if s.figures.len() > 1 {
                         let stem = f.rsplit('/').next().unwrap_or(f).trim_end_matches(".png");
                         format!("{} — {} ({stem})", s.id, s.title)
@@ -228,7 +243,7 @@ impl Report {
                         format!("{} — {}", s.id, s.title)
                     };
                     h.push_str(&format!(
-                        "<figure><a href=\"{svg}\"><img src=\"{f}\" alt=\"{}\" loading=\"lazy\"></a>\
+                        "<figure><a href=\"{svg}\"><img src=\"{f}\"{dims} alt=\"{}\" loading=\"lazy\"></a>\
                          <figcaption>{} <a href=\"{svg}\">(SVG for print)</a></figcaption></figure>\n",
                         esc(&what),
                         esc(&what)
@@ -258,6 +273,18 @@ h1{font-size:1.6em}h2{border-bottom:2px solid #0072B2;padding-bottom:.2em;margin
 table{border-collapse:collapse;margin:.8em 0;font-size:.9em}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left}\
 th{background:#f2f2f2}.ok{color:#007a4d;font-weight:bold}.no{color:#c0392b;font-weight:bold}\
 figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}table{max-width:100%;overflow-x:auto;display:block}.data-links{font-size:.85em;color:#555}figcaption{font-size:.85em;color:#444;margin-top:.3em}.back{font-size:.8em;text-align:right;margin:.2em 0 1.5em}";
+
+/// Width and height of a PNG from its header (IHDR), if `path` is one.
+pub fn png_size(path: &std::path::Path) -> Option<(u32, u32)> {
+    use std::io::Read;
+    let mut head = [0u8; 24];
+    std::fs::File::open(path).ok()?.read_exact(&mut head).ok()?;
+    if &head[..8] != b"\x89PNG\r\n\x1a\n" || &head[12..16] != b"IHDR" {
+        return None;
+    }
+    let be = |b: &[u8]| u32::from_be_bytes([b[0], b[1], b[2], b[3]]);
+    Some((be(&head[16..20]), be(&head[20..24])))
+}
 
 /// The difference column: relative where the thesis's value is not 0, else absolute
 /// (marked), empty for words.
