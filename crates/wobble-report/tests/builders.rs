@@ -213,6 +213,7 @@ fn report_counts_and_renders_agreements_and_disagreements() {
         comparisons: vec![
             Comparison::number("a", "V_c [m/s]", 1.0, 1.0, 1e-9),
             Comparison::number("b", "P_c [N m]", 2.0, 1.0, 1e-9).because("a reason"),
+            Comparison::number("c", "r", 1.0, 1.0, 1e-9).because("see docs/ERRATA.md"),
         ],
         ..Default::default()
     };
@@ -220,7 +221,7 @@ fn report_counts_and_renders_agreements_and_disagreements() {
         groups: vec![("Group".into(), vec![sec])],
     };
     let j = r.summary_json("now", "full");
-    assert_eq!(j["agree"], 1);
+    assert_eq!(j["agree"], 2);
     assert_eq!(j["disagree"], 1);
     assert_eq!(j["items"][1]["rel_diff"], 1.0);
     assert_eq!(j["items"][1]["why"], "a reason");
@@ -228,12 +229,14 @@ fn report_counts_and_renders_agreements_and_disagreements() {
     assert!(h.contains("<section id=\"figure-9-1\">"));
     // laid out for the device's width, tables scroll instead of widening the page
     assert!(h.contains("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"));
-    assert!(h.contains("1 of 2 compared quantities agree"));
+    assert!(h.contains("2 of 3 compared quantities agree"));
     assert!(h.contains("<td class=\"no\">disagree</td><td>a reason</td>"));
     // the verdict box on top: counts, the disagreement with its reason and a link to
     // its section; the section marked in the contents
     let top = &h[..h.find("<nav").unwrap()];
-    assert!(top.contains("<strong>2</strong> quantities compared"));
+    assert!(top.contains("<strong>3</strong> quantities compared"));
+    // a cited document is a link into the report's copy of it
+    assert!(h.contains("see <a href=\"docs/ERRATA.md\">docs/ERRATA.md</a>"));
     assert!(top.contains("<strong class=\"no\">1 disagree</strong>"));
     assert!(top.contains(
         "<tr><td>P_c [N m]</td><td>2.00000</td><td>1.00000</td><td>a reason</td>\

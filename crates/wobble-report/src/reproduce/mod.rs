@@ -9,7 +9,7 @@ mod linear;
 mod portraits;
 pub mod report;
 
-use crate::output::{write_file, AtomicDir};
+use crate::output::{prepare_dir, write_file, AtomicDir};
 use anyhow::{Context, Result};
 use report::{Report, Section};
 use std::path::{Path, PathBuf};
@@ -111,6 +111,16 @@ fn timestamp() -> String {
     format!("{y:04}-{mo:02}-{d:02} {h:02}:{m:02}:{s:02} UTC")
 }
 
+/// The documents the report cites, copied into it (`docs/…`) so that every reference
+/// can be followed offline.
+pub const CITED_DOCS: [(&str, &str); 2] = [
+    ("docs/ERRATA.md", include_str!("../../../../docs/ERRATA.md")),
+    (
+        "docs/speed-wobble.md",
+        include_str!("../../../../docs/speed-wobble.md"),
+    ),
+];
+
 /// What [`write()`] produced.
 #[derive(Debug, Clone)]
 pub struct Written {
@@ -146,6 +156,11 @@ pub fn write(out: &Path, quick: bool, tick: &dyn Fn(&str)) -> Result<Written> {
             })
             .as_bytes(),
     )?;
+    for (name, text) in CITED_DOCS {
+        let path = atomic.path().join(name);
+        prepare_dir(path.parent().unwrap_or(atomic.path()))?;
+        write_file(&path, text.as_bytes())?;
+    }
     let dir = atomic.commit()?;
     Ok(Written { dir, summary })
 }

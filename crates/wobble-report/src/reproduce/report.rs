@@ -117,7 +117,7 @@ impl Report {
                     esc(&c.quantity),
                     val_html(&c.ours),
                     val_html(&c.thesis),
-                    c.why.as_deref().map(esc).unwrap_or_default(),
+                    c.why.as_deref().map(|w| cite(&esc(w))).unwrap_or_default(),
                     anchor(&s.id),
                     esc(&s.id)
                 ));
@@ -186,7 +186,7 @@ impl Report {
                     esc(&s.title)
                 ));
                 for p in &s.text {
-                    h.push_str(&format!("<p>{}</p>\n", esc(p)));
+                    h.push_str(&format!("<p>{}</p>\n", cite(&esc(p))));
                 }
                 if let Some(t) = &s.table {
                     h.push_str("<table class=\"data\"><tr>");
@@ -217,7 +217,10 @@ impl Report {
                             "<td class=\"no\">disagree</td>"
                         };
                         let reason = if why {
-                            format!("<td>{}</td>", c.why.as_deref().map(esc).unwrap_or_default())
+                            format!(
+                                "<td>{}</td>",
+                                c.why.as_deref().map(|w| cite(&esc(w))).unwrap_or_default()
+                            )
                         } else {
                             String::new()
                         };
@@ -294,6 +297,15 @@ fn rel_diff_html(c: &Comparison) -> String {
         (Some(r), _) => format!("{r:.1e}"),
         (None, _) => String::new(),
     }
+}
+
+/// Links to the cited documents (copied into the report's `docs/`) in escaped text.
+fn cite(escaped: &str) -> String {
+    let mut out = escaped.to_string();
+    for (name, _) in super::CITED_DOCS {
+        out = out.replace(name, &format!("<a href=\"{name}\">{name}</a>"));
+    }
+    out
 }
 
 /// HTML escaping.
