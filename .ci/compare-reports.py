@@ -3,8 +3,8 @@
 agree flags, the same words, and every number equal to a relative tolerance (default
 1e-12; absolute below 1e-300). `rel_diff` is itself a relative difference, so it is
 compared absolutely (to the same tolerance): 0 and 1.6e-16 both say "equal". Usage: compare-reports.py BEFORE/summary.json AFTER/summary.json
-Exits 1 and lists every difference when they differ. A changed wording of `quantity`
-(e.g. a number in it rounded for the reader) is listed but allowed; with --strict-text
+Exits 1 and lists every difference when they differ. A changed wording of `quantity` or
+`why` (a number rounded for the reader, a reason added) is listed but allowed; with --strict-text
 it fails too."""
 import json
 import math
@@ -44,7 +44,7 @@ def main():
     for k in b.keys() & a.keys():
         for f in ("quantity", "ours", "thesis", "rel_diff", "agree", "why"):
             x, y = b[k].get(f), a[k].get(f)
-            if f == "quantity" and x != y and not strict_text:
+            if f in ("quantity", "why") and x != y and not strict_text:
                 reworded.append(f"{k}: {x!r} -> {y!r}")
             elif not close(x, y, rtol, absolute=(f == "rel_diff")):
                 diffs.append(f"{k}.{f}: {x!r} -> {y!r}")
@@ -54,7 +54,7 @@ def main():
                 worst = max(worst, abs(x - y) / abs(x))
     n = len(b)
     if reworded:
-        print(f"{len(reworded)} quantities reworded (allowed):")
+        print(f"{len(reworded)} quantity or why texts reworded (allowed):")
         print("\n".join(reworded))
     if diffs:
         print(f"{len(diffs)} differences in {n} items:")

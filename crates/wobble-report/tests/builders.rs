@@ -321,6 +321,28 @@ fn prose_numbers_are_rounded_and_zero_references_give_absolute_differences() {
     };
     let h = r.html("now", "full");
     assert!(h.contains("<td>4.5e2 (abs.)</td>"), "{h}");
+    // verdicts in one spelling on the page
+    let w = Report {
+        groups: vec![(
+            "G".into(),
+            vec![Section {
+                id: "S".into(),
+                comparisons: vec![Comparison::words(
+                    "v",
+                    "verdict",
+                    "statically-unstable",
+                    "statically unstable",
+                    true,
+                )],
+                ..Default::default()
+            }],
+        )],
+    }
+    .html("now", "full");
+    assert!(
+        w.contains("<td>statically unstable</td><td>statically unstable</td>"),
+        "{w}"
+    );
     // no reason in any row: no empty why column
     let main = &h[h.find("<main>").unwrap()..];
     assert!(!main.contains("<th>why</th>"), "{main}");

@@ -50,8 +50,7 @@ pub fn all_charts(ctx: &Ctx) -> Result<Vec<Section>> {
             id,
             title: caption.to_string(),
             text: vec![format!(
-                "{} Stable domains come from sweeps at {res} points per axis (root counting for the delayed skater, Routh–Hurwitz for the others); closed-form boundaries are overlaid.",
-                chart.caption
+                "Stable domains come from sweeps at {res} points per axis (root counting for the delayed skater, Routh–Hurwitz for the others); closed-form boundaries are overlaid."
             )],
             figures: vec![format!("charts/{name}/{name}.png")],
             data,

@@ -138,13 +138,20 @@ pub fn critical_numbers(_ctx: &Ctx) -> Result<Vec<Section>> {
                 found.join(", "),
             ),
         };
-        cmps.push(Comparison::words(
+        let cmp = Comparison::words(
             &format!("table_3_1_row_{}", k + 1),
             &format!("Table 3.1 row {} (o₂ o₀ o₁ = {})", k + 1, signs[k]),
             &ours,
             stated[k],
             ok,
-        ));
+        );
+        cmps.push(match k {
+            1 => cmp.because(
+                "the thesis marks this sign row as impossible (∄): no sample falls in it, as (3.4.20)–(3.4.22) prove",
+            ),
+            4 => cmp.because("0 or 2 by the sign of the discriminant o₁² − 4 o₀ o₂, as the thesis's ± says"),
+            _ => cmp,
+        });
     }
     let t31 = Section {
         id: "Table 3.1".into(),

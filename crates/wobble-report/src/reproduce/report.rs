@@ -3,12 +3,32 @@
 pub use crate::compare::{Comparison, Table, Val};
 use serde_json::{json, Value};
 
-/// A value as HTML: numbers to six significant digits, words escaped.
+/// A value as HTML: numbers to six significant digits, words escaped; a verdict in
+/// one spelling (`statically unstable`, as the thesis writes it, not the machine name
+/// `statically-unstable` of `summary.json`).
 fn val_html(v: &Val) -> String {
     match v {
         Val::Num(x) => fmt_num(*x),
-        Val::Text(s) => esc(s),
+        Val::Text(s) => esc(&verdict_words(s)),
     }
+}
+
+/// The machine names of verdicts in words; other text unchanged.
+fn verdict_words(s: &str) -> String {
+    const VERDICTS: [&str; 7] = [
+        "asymptotically-stable",
+        "marginally-stable",
+        "statically-unstable",
+        "dynamically-unstable",
+        "essentially-unstable",
+        "lyapunov-stable",
+        "stable-focus",
+    ];
+    let mut out = s.to_string();
+    for v in VERDICTS {
+        out = out.replace(v, &v.replace('-', " "));
+    }
+    out
 }
 
 /// A parameter as the thesis prints it: at most six significant digits, trailing zeros
@@ -186,7 +206,7 @@ impl Report {
                     esc(&s.title)
                 ));
                 for p in &s.text {
-                    h.push_str(&format!("<p>{}</p>\n", cite(&esc(p))));
+                    h.push_str(&format!("<p>{}</p>\n", cite(&esc(&verdict_words(p)))));
                 }
                 if let Some(t) = &s.table {
                     h.push_str("<table class=\"data\"><tr>");
