@@ -4,9 +4,9 @@
 //! parameters instead. Writes `ensemble.csv/.json/.svg/.png` (or `fallmap.*`) with `--out`;
 //! `--json` prints the JSON on stdout.
 
-use crate::charts::axis_label;
+use wobble_report::charts::axis_label;
 use crate::input::ParamArgs;
-use crate::output::{csv_bytes, write_csv_figure_json};
+use wobble_report::output::{csv_bytes, write_csv_figure_json};
 use anyhow::{bail, Context, Result};
 use serde_json::{json, Value};
 use std::path::PathBuf;

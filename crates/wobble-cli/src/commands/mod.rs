@@ -10,5 +10,6 @@ pub mod explore;
 pub mod orbits;
 pub mod params;
 pub mod portrait;
+pub mod reproduce;
 pub mod simulate;
 pub mod stability;

@@ -3,7 +3,8 @@
 
 use crate::input::ParamArgs;
 use anyhow::Result;
-use wobble::linear::{self, Characteristic, Stability};
+use wobble::linear::{self, Characteristic};
+use wobble_report::stability::to_json;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -12,12 +13,6 @@ pub struct Args {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
-}
-
-/// The JSON document of a stability report (built by the library, so `wobble explore` and the Python
-/// package print the same document).
-pub fn to_json(s: &Stability, case: Option<&wobble::cases::Case>) -> serde_json::Value {
-    wobble::report_json::stability_json(s, case)
 }
 
 pub fn run(args: Args) -> Result<()> {

@@ -1,0 +1,166 @@
+//! `wobble reproduce`: every table and figure of the thesis regenerated on the built-in
+//! parameters, with our numbers beside the printed ones, into one folder written
+//! atomically (`index.html`, `summary.json`, the figures and the CSV behind each).
+
+mod beyond;
+mod cases;
+mod charts;
+mod linear;
+mod portraits;
+pub mod report;
+
+use crate::output::{prepare_dir, write_file, AtomicDir};
+use anyhow::{Context, Result};
+use report::{Report, Section};
+use std::path::{Path, PathBuf};
+
+/// Settings every section builder gets.
+pub struct Ctx<'a> {
+    /// The folder being written (temporary until commit).
+    pub dir: &'a Path,
+    /// Reduced resolution.
+    pub quick: bool,
+}
+
+impl Ctx<'_> {
+    /// A subfolder of the report, created.
+    pub fn sub(&self, name: &str) -> Result<PathBuf> {
+        let p = self.dir.join(name);
+        std::fs::create_dir_all(&p).with_context(|| format!("cannot create {}", p.display()))?;
+        Ok(p)
+    }
+}
+
+/// A unit of work: a group name and a builder of its sections.
+type Job = (&'static str, &'static str, fn(&Ctx) -> Result<Vec<Section>>);
+
+fn jobs() -> Vec<Job> {
+    vec![
+        ("Parameters", "Tables 2.1 and 3.2", linear::parameter_tables),
+        (
+            "Linear stability",
+            "critical values and Table 3.1",
+            linear::critical_numbers,
+        ),
+        (
+            "Equilibria and phase portraits",
+            "equilibria, domains and phase portraits",
+            portraits::all_portraits,
+        ),
+        (
+            "Equilibria and phase portraits",
+            "the equilibrium bifurcation diagram",
+            portraits::bifurcation,
+        ),
+        (
+            "Stability charts",
+            "sweeping the stability charts",
+            charts::all_charts,
+        ),
+        (
+            "Simulations (Appendices A, C, D, E)",
+            "simulating every case",
+            cases::all_cases,
+        ),
+        (
+            "Beyond the thesis: the nonlinear speed wobble",
+            "continuing periodic orbits",
+            beyond::orbits,
+        ),
+        (
+            "Beyond the thesis: the nonlinear speed wobble",
+            "safe pushes and wobble amplitudes",
+            beyond::basins,
+        ),
+    ]
+}
+
+/// Build the report into `dir` (no commit). `tick` is called after each job.
+pub fn build(dir: &Path, quick: bool, tick: &dyn Fn(&str)) -> Result<Report> {
+    let ctx = Ctx { dir, quick };
+    let mut report = Report::default();
+    for (group, what, f) in jobs() {
+        tick(what);
+        let secs = f(&ctx).with_context(|| format!("{group}: {what}"))?;
+        match report.groups.iter_mut().find(|(g, _)| g == group) {
+            Some((_, v)) => v.extend(secs),
+            None => report.groups.push((group.to_string(), secs)),
+        }
+    }
+    Ok(report)
+}
+
+/// The one timestamp of the report (UTC, from the system clock).
+fn timestamp() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let days = secs / 86_400;
+    let (h, m, s) = ((secs / 3600) % 24, (secs / 60) % 60, secs % 60);
+    // civil date from days since 1970-01-01 (H. Hinnant's algorithm)
+    let z = days as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let mo = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(mo <= 2);
+    format!("{y:04}-{mo:02}-{d:02} {h:02}:{m:02}:{s:02} UTC")
+}
+
+/// The documents the report cites, copied into it (`docs/…`) so that every reference
+/// can be followed offline.
+pub const CITED_DOCS: [(&str, &str); 2] = [
+    ("docs/ERRATA.md", include_str!("../../../../docs/ERRATA.md")),
+    (
+        "docs/speed-wobble.md",
+        include_str!("../../../../docs/speed-wobble.md"),
+    ),
+];
+
+/// What [`write()`] produced.
+#[derive(Debug, Clone)]
+pub struct Written {
+    /// The report folder, in place.
+    pub dir: PathBuf,
+    /// The contents of `summary.json`.
+    pub summary: serde_json::Value,
+}
+
+/// The number of jobs [`write()`] runs (and calls `tick` after).
+pub fn job_count() -> usize {
+    jobs().len()
+}
+
+/// Build the report and move it into `out` whole (see [`AtomicDir`]): every section,
+/// `summary.json` and `index.html`. `quick` reduces the resolution; `tick` is called with
+/// the name of each job before it runs.
+pub fn write(out: &Path, quick: bool, tick: &dyn Fn(&str)) -> Result<Written> {
+    let atomic = AtomicDir::begin(out)?;
+    let report = build(atomic.path(), quick, tick)?;
+    let generated = timestamp();
+    let resolution = if quick { "reduced" } else { "full" };
+    let summary = report.summary_json(&generated, resolution);
+    write_file(
+        &atomic.path().join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    write_file(
+        &atomic.path().join("index.html"),
+        report
+            .html_sized(&generated, resolution, &|f| {
+                report::png_size(&atomic.path().join(f))
+            })
+            .as_bytes(),
+    )?;
+    for (name, text) in CITED_DOCS {
+        let path = atomic.path().join(name);
+        prepare_dir(path.parent().unwrap_or(atomic.path()))?;
+        write_file(&path, text.as_bytes())?;
+    }
+    let dir = atomic.commit()?;
+    Ok(Written { dir, summary })
+}
