@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Every test of wobble — Rust, Python and browser — in one command:
+#
+#   scripts/test-all.sh
+#
+# On a fresh machine it installs what the non-Rust tests need and is safe to run again:
+# a Python venv with maturin, numpy, pytest and the notebook tools (crates/wobble-py/run-tests.sh),
+# and Debian's chromium with npm's playwright-core for the browser tests
+# (crates/wobble-explore/e2e/run.sh; apt-get needs root). .ci/run calls exactly this script.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
+
+echo "== format and lints"
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets -- -D warnings
+
+echo "== Rust tests (unit, integration, doctests; the examples run in crates/wobble/tests/examples.rs)"
+cargo test --workspace
+
+echo "== Python package (crates/wobble-py): build with maturin, pytest"
+crates/wobble-py/run-tests.sh
+
+echo "== browser test of wobble explore (installs chromium and playwright-core if missing)"
+crates/wobble-explore/e2e/run.sh
+
+echo "== the report as its reader gets it (links offline, disagreements linked, no overflow at 1280/400 px)"
+report_tmp="$(mktemp -d)"
+trap 'rm -rf "$report_tmp"' EXIT
+cargo run -q -p wobble-cli -- reproduce --quick --out "$report_tmp/report"
+python3 .ci/check-report.py "$report_tmp/report"
+
+echo "== all tests passed"
