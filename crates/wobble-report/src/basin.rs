@@ -1,7 +1,8 @@
 //! The outputs of a safe-perturbation map: `basin.csv`, the heatmap figure and the JSON metadata.
 
 use crate::charts::axis_label;
-use crate::output::{csv_num, write_csv_figure_json};
+use crate::columnar::{Column, Table, TableFormat};
+use crate::output::{csv_num, write_table_figure_json};
 use anyhow::Result;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -176,14 +177,84 @@ pub fn fixed_text(p: &wobble::Params, skip: &[&str]) -> String {
     .join(", ")
 }
 
-/// Write the three outputs; returns the files.
+/// The columns of basin.csv, typed, for basin.parquet (same names, same order, same
+/// values: empty CSV fields are nulls).
+pub fn columns(map: &BasinMap) -> Vec<Column> {
+    let s = &map.spec;
+    let idx = |i: usize| Some(i32::try_from(i).unwrap_or(i32::MAX));
+    let mut ij = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for j in 0..s.y.points {
+        for i in 0..s.x.points {
+            ij.0.push(idx(i));
+            ij.1.push(idx(j));
+            ij.2.push(s.x.value(i));
+            ij.3.push(s.y.value(j));
+        }
+    }
+    let cells = || map.cells.iter();
+    let f = |g: &dyn Fn(&wobble::basin::BasinCell) -> f64| cells().map(g).collect::<Vec<f64>>();
+    vec![
+        Column::i32("i", ij.0),
+        Column::i32("j", ij.1),
+        Column::f64(s.x.key.as_str(), ij.2),
+        Column::f64(s.y.key.as_str(), ij.3),
+        Column::f64("safe_push", f(&|c| c.push.safe)),
+        Column::f64("fall_push", f(&|c| c.push.fall)),
+        Column::f64("fall_time", f(&|c| c.push.fall_time)),
+        Column::str(
+            "status",
+            cells().map(|c| c.push.status.name().to_string()).collect(),
+        ),
+        Column::str(
+            "verdict",
+            cells()
+                .map(|c| c.verdict.map_or("undecided", |v| v.name()).to_string())
+                .collect(),
+        ),
+        Column::f64("abscissa", f(&|c| c.abscissa)),
+        Column::f64("d_tilde", f(&|c| c.d_tilde)),
+        Column::i32(
+            "neutral_unstable",
+            cells().map(|c| Some(i32::from(c.neutral_unstable))).collect(),
+        ),
+        Column::f64(
+            "survivor_above",
+            f(&|c| c.push.survivor_above.unwrap_or(f64::NAN)),
+        ),
+        Column::i32(
+            "simulations",
+            cells().map(|c| idx(c.push.simulations as usize)).collect(),
+        ),
+        Column::i32(
+            "failures",
+            cells().map(|c| idx(c.push.failures as usize)).collect(),
+        ),
+    ]
+}
+
+/// Write the three outputs (basin.csv); returns the files.
 pub fn write_outputs(
     map: &BasinMap,
     dir: &Path,
     title: &str,
     meta: serde_json::Value,
 ) -> Result<Vec<PathBuf>> {
-    write_csv_figure_json(dir, "basin", &csv(map)?, &figure(map, title)?, meta)
+    write_outputs_as(map, dir, title, meta, TableFormat::Csv)
+}
+
+/// Write the three outputs with the table as basin.csv or basin.parquet; returns the files.
+pub fn write_outputs_as(
+    map: &BasinMap,
+    dir: &Path,
+    title: &str,
+    meta: serde_json::Value,
+    format: TableFormat,
+) -> Result<Vec<PathBuf>> {
+    let table = match format {
+        TableFormat::Csv => Table::Csv(csv(map)?),
+        TableFormat::Parquet => Table::Parquet(columns(map)),
+    };
+    write_table_figure_json(dir, "basin", &table, &figure(map, title)?, meta)
 }
 
 /// The metadata of a map.

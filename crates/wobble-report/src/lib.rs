@@ -22,6 +22,7 @@ pub mod amplitude;
 pub mod basin;
 pub mod bifurcation;
 pub mod charts;
+pub mod columnar;
 pub mod compare;
 pub mod equilibria;
 pub mod orbits;

@@ -258,13 +258,29 @@ pub fn write_csv_figure_json(
     stem: &str,
     csv: &[u8],
     fig: &wobble_plot::Figure,
+    meta: Value,
+) -> Result<Vec<PathBuf>> {
+    write_table_figure_json(
+        dir,
+        stem,
+        &crate::columnar::Table::Csv(csv.to_vec()),
+        fig,
+        meta,
+    )
+}
+
+/// Write the table as `STEM.csv` or `STEM.parquet`, the figure as `STEM.svg`/`STEM.png`
+/// and `STEM.json` (the metadata with the list of files written) into `dir`, each
+/// atomically; returns the files.
+pub fn write_table_figure_json(
+    dir: &Path,
+    stem: &str,
+    table: &crate::columnar::Table,
+    fig: &wobble_plot::Figure,
     mut meta: Value,
 ) -> Result<Vec<PathBuf>> {
     let dir = prepare_dir(dir)?;
-    let mut files = Vec::new();
-    let c = dir.join(format!("{stem}.csv"));
-    write_file(&c, csv)?;
-    files.push(c);
+    let mut files = vec![table.write(&dir, stem)?];
     files.extend(save_figure(fig, &dir, stem)?);
     let j = dir.join(format!("{stem}.json"));
     meta["files"] = serde_json::json!(files

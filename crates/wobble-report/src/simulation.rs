@@ -2,7 +2,8 @@
 //! simulation panels (Appendices A, C, D, E) from the samples of a run, `trajectory.csv`
 //! and the JSON summary.
 
-use crate::output::{csv_bytes, prepare_dir, write_file};
+use crate::columnar::{f64_columns, Table, TableFormat};
+use crate::output::{csv_bytes, prepare_dir};
 use anyhow::{Context, Result};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -123,6 +124,18 @@ pub fn write_outputs(
     dir: &Path,
     title: &str,
 ) -> Result<Vec<PathBuf>> {
+    write_outputs_as(sim, samples, dir, title, TableFormat::Csv)
+}
+
+/// Write the trajectory (trajectory.csv or trajectory.parquet, same columns), the 2×2
+/// figure and each panel into `dir`.
+pub fn write_outputs_as(
+    sim: &Simulation,
+    samples: usize,
+    dir: &Path,
+    title: &str,
+    format: TableFormat,
+) -> Result<Vec<PathBuf>> {
     let dir = prepare_dir(dir)?;
     let s = sim.sample(samples)?;
     let mut header = vec!["t", "phi", "sigma", "psi", "X", "Y", "beta", "M_c"];
@@ -136,9 +149,11 @@ pub fn write_outputs(
         cols.push(e);
     }
     let mut written = Vec::new();
-    let csv = dir.join("trajectory.csv");
-    write_file(&csv, &csv_bytes(&header, &cols)?)?;
-    written.push(csv);
+    let table = match format {
+        TableFormat::Csv => Table::Csv(csv_bytes(&header, &cols)?),
+        TableFormat::Parquet => Table::Parquet(f64_columns(&header, &cols)),
+    };
+    written.push(table.write(&dir, "trajectory")?);
     let fig = simulation_figure(&s, sim.kind, title);
     written.extend(save(&fig, dir.join("simulation"), Format::Both).context("figure")?);
     for p in panels_for(sim.kind) {

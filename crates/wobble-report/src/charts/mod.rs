@@ -17,7 +17,7 @@ mod selfbal;
 mod speeds;
 
 pub use common::{axis_label, ChartOutput, ChartProgress, NamedGrid};
-pub use output::{write, write_grid};
+pub use output::{grid_columns, write, write_as, write_grid, write_grid_as};
 
 use anyhow::{bail, Result};
 use wobble::sweep::SweepSpec;

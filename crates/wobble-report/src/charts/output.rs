@@ -9,6 +9,7 @@
 //! in Rust's shortest round-trip form, so the bytes are the same for the same grid.
 
 use super::common::{axis_label, ChartOutput, NamedGrid, Table};
+use crate::columnar::{write_parquet, Column, TableFormat};
 use crate::output::{
     csv_num as fmt, json_num as num, prepare_dir, save_figure, write_json, write_with,
 };
@@ -85,14 +86,62 @@ pub fn grid_metadata(g: &SweepGrid, csv_name: &str, caption: &str) -> Value {
     })
 }
 
+/// The columns of a grid's CSV, typed (x, y, abscissa `f64`; verdict a dictionary string;
+/// unstable a nullable `i32`), same names and order, x fastest.
+pub fn grid_columns(g: &SweepGrid) -> Vec<Column> {
+    let (nx, ny) = (g.spec.x.points, g.ny());
+    let xs = g.spec.x.values();
+    let n = nx * ny;
+    let (mut x, mut y) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut verdict, mut abscissa, mut unstable) =
+        (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    for j in 0..ny {
+        let yj = g.spec.y.value(j);
+        for (i, xi) in xs.iter().enumerate() {
+            let c = g.cell(i, j);
+            x.push(*xi);
+            y.push(yj);
+            verdict.push(c.verdict_name().to_string());
+            abscissa.push(c.abscissa);
+            unstable.push(c.unstable.map(|k| i32::try_from(k).unwrap_or(i32::MAX)));
+        }
+    }
+    vec![
+        Column::f64(g.spec.x.key.as_str(), x),
+        Column::f64(g.spec.y.key.as_str(), y),
+        Column::str("verdict", verdict),
+        Column::f64("abscissa", abscissa),
+        Column::i32("unstable", unstable),
+    ]
+}
+
 /// Write one grid as `DIR/STEM.csv` and `DIR/STEM.json`.
 pub fn write_grid(dir: &Path, ng: &NamedGrid) -> Result<Vec<PathBuf>> {
-    let csv = dir.join(format!("{}.csv", ng.name));
-    write_with(&csv, |w| write_grid_csv(w, &ng.grid))?;
-    let meta = grid_metadata(&ng.grid, &format!("{}.csv", ng.name), &ng.caption);
+    write_grid_as(dir, ng, TableFormat::Csv)
+}
+
+/// Write one grid as `DIR/STEM.csv` or `DIR/STEM.parquet`, and `DIR/STEM.json`.
+pub fn write_grid_as(dir: &Path, ng: &NamedGrid, format: TableFormat) -> Result<Vec<PathBuf>> {
+    let data = dir.join(format!("{}.{}", ng.name, format.ext()));
+    match format {
+        TableFormat::Csv => write_with(&data, |w| write_grid_csv(w, &ng.grid))?,
+        TableFormat::Parquet => write_parquet(&data, &grid_columns(&ng.grid))?,
+    }
+    let name = format!("{}.{}", ng.name, format.ext());
+    let mut meta = grid_metadata(&ng.grid, &name, &ng.caption);
+    if format == TableFormat::Parquet {
+        if let Some(m) = meta.as_object_mut() {
+            m.remove("csv");
+            m.insert("parquet".into(), name.into());
+            m.insert(
+                "order".into(),
+                "row-major: x varies fastest; row j·nx + i holds node (i, j)".into(),
+            );
+        }
+    }
     let js = dir.join(format!("{}.json", ng.name));
     write_json(&js, &meta)?;
-    Ok(vec![csv, js])
+    Ok(vec![data, js])
 }
 
 fn write_table(dir: &Path, t: &Table) -> Result<PathBuf> {
@@ -111,10 +160,15 @@ fn write_table(dir: &Path, t: &Table) -> Result<PathBuf> {
 /// Write everything of a chart into `dir`: `NAME.svg`, `NAME.png`, the grids, the tables
 /// and `NAME.json` (caption, files, comparisons). Returns the files written.
 pub fn write(out: &ChartOutput, dir: &Path) -> Result<Vec<PathBuf>> {
+    write_as(out, dir, TableFormat::Csv)
+}
+
+/// [`write`] with the grids as CSV or Parquet (the curve tables stay CSV: they are small).
+pub fn write_as(out: &ChartOutput, dir: &Path, format: TableFormat) -> Result<Vec<PathBuf>> {
     prepare_dir(dir)?;
     let mut files = Vec::new();
     for g in &out.grids {
-        files.extend(write_grid(dir, g)?);
+        files.extend(write_grid_as(dir, g, format)?);
     }
     for t in &out.tables {
         files.push(write_table(dir, t)?);

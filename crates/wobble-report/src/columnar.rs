@@ -1,0 +1,260 @@
+//! Columnar tables: the Parquet twin of the CSV files (grids, trajectories, basin maps),
+//! which pandas (`pd.read_parquet`), polars and xarray (through pandas) open natively.
+//!
+//! A table is a list of typed [`Column`]s with the same names as the CSV header. Numbers
+//! are `DOUBLE` (a CSV's empty field, NaN, is a null), counts `INT32` (nullable), names
+//! such as verdicts and status UTF-8 strings with dictionary encoding. Pages are Snappy
+//! compressed. Written through parquet's low-level column writer (no Arrow), atomically
+//! like every output: a temporary file in the same folder, renamed into place.
+
+use crate::output::write_with;
+use anyhow::{bail, Context, Result};
+use parquet::basic::{Compression, LogicalType, Repetition, Type as PhysicalType};
+use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int32Type};
+use parquet::file::properties::WriterProperties;
+use parquet::file::writer::SerializedFileWriter;
+use parquet::schema::types::Type;
+use std::path::Path;
+use std::sync::Arc;
+
+/// The values of one column.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Values {
+    /// Numbers; NaN is written as a null (as the CSV writes an empty field).
+    F64(Vec<f64>),
+    /// Integers; `None` is a null (an empty CSV field).
+    I32(Vec<Option<i32>>),
+    /// Names (verdicts, status), dictionary-encoded.
+    Str(Vec<String>),
+}
+
+impl Values {
+    fn len(&self) -> usize {
+        match self {
+            Values::F64(v) => v.len(),
+            Values::I32(v) => v.len(),
+            Values::Str(v) => v.len(),
+        }
+    }
+}
+
+/// One named column of a table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    /// The column's name, as in the CSV header.
+    pub name: String,
+    /// Its values.
+    pub values: Values,
+}
+
+impl Column {
+    /// A column of numbers.
+    pub fn f64(name: impl Into<String>, values: Vec<f64>) -> Self {
+        Self {
+            name: name.into(),
+            values: Values::F64(values),
+        }
+    }
+    /// A column of (nullable) integers.
+    pub fn i32(name: impl Into<String>, values: Vec<Option<i32>>) -> Self {
+        Self {
+            name: name.into(),
+            values: Values::I32(values),
+        }
+    }
+    /// A column of names.
+    pub fn str(name: impl Into<String>, values: Vec<String>) -> Self {
+        Self {
+            name: name.into(),
+            values: Values::Str(values),
+        }
+    }
+}
+
+/// The output format of grids and trajectories (`--format csv|parquet`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TableFormat {
+    /// Comma-separated text (the default): readable by every tool without a schema.
+    #[default]
+    Csv,
+    /// Apache Parquet: typed columns, compressed, ≈ 5–10× smaller than CSV.
+    Parquet,
+}
+
+impl TableFormat {
+    /// Parse `csv` or `parquet`; anything else is a one-line error.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "csv" => Ok(Self::Csv),
+            "parquet" => Ok(Self::Parquet),
+            other => bail!("--format {other}: unknown format; allowed: csv, parquet"),
+        }
+    }
+    /// The file extension (`csv` or `parquet`).
+    pub fn ext(self) -> &'static str {
+        match self {
+            Self::Csv => "csv",
+            Self::Parquet => "parquet",
+        }
+    }
+}
+
+fn schema(columns: &[Column]) -> Result<Type> {
+    let fields = columns
+        .iter()
+        .map(|c| {
+            let b = match &c.values {
+                Values::F64(_) => Type::primitive_type_builder(&c.name, PhysicalType::DOUBLE)
+                    .with_repetition(Repetition::OPTIONAL),
+                Values::I32(_) => Type::primitive_type_builder(&c.name, PhysicalType::INT32)
+                    .with_repetition(Repetition::OPTIONAL),
+                Values::Str(_) => Type::primitive_type_builder(&c.name, PhysicalType::BYTE_ARRAY)
+                    .with_repetition(Repetition::REQUIRED)
+                    .with_logical_type(Some(LogicalType::String)),
+            };
+            Ok(Arc::new(b.build()?))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Type::group_type_builder("schema")
+        .with_fields(fields)
+        .build()?)
+}
+
+/// The Parquet bytes of a table written into `w` (one row group).
+pub fn write_parquet_to<W: std::io::Write + Send>(w: W, columns: &[Column]) -> Result<()> {
+    let n = columns.first().map_or(0, |c| c.values.len());
+    if let Some(c) = columns.iter().find(|c| c.values.len() != n) {
+        bail!(
+            "parquet table: column {} has {} values, the first has {n}",
+            c.name,
+            c.values.len()
+        );
+    }
+    let props = WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_created_by(format!("wobble {}", wobble::sweep::VERSION))
+        .build();
+    let mut fw = SerializedFileWriter::new(w, Arc::new(schema(columns)?), Arc::new(props))?;
+    let mut rg = fw.next_row_group()?;
+    for c in columns {
+        let mut cw = rg
+            .next_column()?
+            .context("parquet: fewer column writers than columns")?;
+        match &c.values {
+            Values::F64(v) => {
+                let def: Vec<i16> = v.iter().map(|x| i16::from(!x.is_nan())).collect();
+                let vals: Vec<f64> = v.iter().copied().filter(|x| !x.is_nan()).collect();
+                cw.typed::<DoubleType>()
+                    .write_batch(&vals, Some(&def), None)?;
+            }
+            Values::I32(v) => {
+                let def: Vec<i16> = v.iter().map(|x| i16::from(x.is_some())).collect();
+                let vals: Vec<i32> = v.iter().flatten().copied().collect();
+                cw.typed::<Int32Type>()
+                    .write_batch(&vals, Some(&def), None)?;
+            }
+            Values::Str(v) => {
+                let vals: Vec<ByteArray> = v.iter().map(|s| ByteArray::from(s.as_str())).collect();
+                cw.typed::<ByteArrayType>().write_batch(&vals, None, None)?;
+            }
+        }
+        cw.close()?;
+    }
+    rg.close()?;
+    fw.close()?;
+    Ok(())
+}
+
+/// Write a table as a Parquet file at `path`, atomically.
+pub fn write_parquet(path: &Path, columns: &[Column]) -> Result<()> {
+    let mut err = None;
+    write_with(path, |w| {
+        write_parquet_to(&mut *w, columns).map_err(|e| {
+            let msg = format!("{e:#}");
+            err = Some(e);
+            std::io::Error::other(msg)
+        })
+    })
+    .with_context(|| format!("cannot write {}", path.display()))
+    .map_err(|e| err.take().unwrap_or(e))
+}
+
+/// Read a Parquet table written by [`write_parquet`] back into columns (nulls as NaN or
+/// `None`). For tests and tools; reads every row group.
+pub fn read_parquet(path: &Path) -> Result<Vec<Column>> {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let file =
+        std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let reader = SerializedFileReader::new(file)?;
+    let schema = reader.metadata().file_metadata().schema_descr_ptr();
+    let mut cols: Vec<Column> = schema
+        .columns()
+        .iter()
+        .map(|c| {
+            let name = c.name().to_string();
+            match c.physical_type() {
+                PhysicalType::DOUBLE => Ok(Column::f64(name, Vec::new())),
+                PhysicalType::INT32 => Ok(Column::i32(name, Vec::new())),
+                PhysicalType::BYTE_ARRAY => Ok(Column::str(name, Vec::new())),
+                t => bail!("column {name}: type {t} is not one wobble writes"),
+            }
+        })
+        .collect::<Result<_>>()?;
+    for row in reader.get_row_iter(None)? {
+        let row = row?;
+        for ((_, field), col) in row.get_column_iter().zip(cols.iter_mut()) {
+            match (&mut col.values, field) {
+                (Values::F64(v), Field::Double(x)) => v.push(*x),
+                (Values::F64(v), Field::Null) => v.push(f64::NAN),
+                (Values::I32(v), Field::Int(x)) => v.push(Some(*x)),
+                (Values::I32(v), Field::Null) => v.push(None),
+                (Values::Str(v), Field::Str(s)) => v.push(s.clone()),
+                (_, f) => bail!("column {}: unexpected value {f}", col.name),
+            }
+        }
+    }
+    Ok(cols)
+}
+
+/// Columns of numbers named by `header` (a shorter column is padded with nulls, as
+/// [`crate::output::csv_bytes`] leaves its later fields empty).
+pub fn f64_columns(header: &[&str], columns: &[&[f64]]) -> Vec<Column> {
+    let n = columns.iter().map(|c| c.len()).max().unwrap_or(0);
+    header
+        .iter()
+        .zip(columns)
+        .map(|(h, c)| {
+            let mut v = c.to_vec();
+            v.resize(n, f64::NAN);
+            Column::f64(*h, v)
+        })
+        .collect()
+}
+
+/// A table ready to write in one of the two formats.
+#[derive(Debug, Clone)]
+pub enum Table {
+    /// CSV bytes.
+    Csv(Vec<u8>),
+    /// Typed columns, written as Parquet.
+    Parquet(Vec<Column>),
+}
+
+impl Table {
+    /// Write `DIR/STEM.csv` or `DIR/STEM.parquet` atomically; returns the path.
+    pub fn write(&self, dir: &Path, stem: &str) -> Result<std::path::PathBuf> {
+        match self {
+            Table::Csv(bytes) => {
+                let p = dir.join(format!("{stem}.csv"));
+                crate::output::write_file(&p, bytes)?;
+                Ok(p)
+            }
+            Table::Parquet(cols) => {
+                let p = dir.join(format!("{stem}.parquet"));
+                write_parquet(&p, cols)?;
+                Ok(p)
+            }
+        }
+    }
+}
