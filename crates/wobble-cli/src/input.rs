@@ -3,12 +3,12 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use wobble::cases::{self, Case};
 use wobble::{ModelKind, Params};
 
 /// Where the parameters come from.
-#[derive(Debug, Clone, Args)]
+#[derive(Debug, Clone, Args, serde::Serialize)]
 pub struct ParamArgs {
     /// A built-in case: a table of the thesis (A.1–A.4, C.1–C.4, D.1–D.5, E.1–E.4, table-3.2).
     #[arg(long, value_name = "NAME")]
@@ -87,4 +87,24 @@ impl ParamArgs {
             explicit,
         })
     }
+}
+
+/// Write `DIR/run.json` (see [`wobble_report::output::write_run_json`]): the command, its
+/// resolved parameters (as `wobble params --json`, when there is one parameter set) and
+/// every option of `args`, defaults included.
+pub fn write_run(
+    dir: &Path,
+    command: &str,
+    r: Option<&Resolved>,
+    args: &impl serde::Serialize,
+) -> Result<PathBuf> {
+    let params = r.map(|r| {
+        wobble_report::output::params_json(&r.params, r.model, r.case.as_ref().map(|c| c.name))
+    });
+    wobble_report::output::write_run_json(dir, command, params, serde_json::to_value(args)?)
+}
+
+/// The `--format` of grids and trajectories.
+pub fn table_format(s: &str) -> Result<wobble_report::columnar::TableFormat> {
+    wobble_report::columnar::TableFormat::parse(s)
 }

@@ -99,7 +99,7 @@ fn reproduce_quick_report_and_agreement_marks() {
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     for c in ["A.1", "C.4", "D.5", "E.4"] {
         assert!(out.join(format!("cases/{c}/simulation.png")).exists());
-        assert!(out.join(format!("cases/{c}/trajectory.csv")).exists());
+        assert!(out.join(format!("cases/{c}/trajectory.parquet")).exists());
         assert!(html.contains(&format!("cases/{c}/simulation.png")));
     }
     // a second run replaces the report in place

@@ -76,6 +76,59 @@ pub fn csv_bytes(header: &[&str], columns: &[&[f64]]) -> Result<Vec<u8>> {
     w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
 }
 
+/// The resolved parameters as one flat JSON object: `case`, `model`, every parameter key,
+/// `spring`, the initial conditions and every dimensionless group — the object
+/// `wobble params --json` prints, and the `parameters` of every `run.json`.
+pub fn params_json(p: &wobble::Params, model: wobble::ModelKind, case: Option<&str>) -> Value {
+    use wobble::params::{INITIAL_KEYS, KEYS};
+    let num = |v: Option<f64>| v.map_or(Value::Null, json_num);
+    let mut obj = serde_json::Map::new();
+    obj.insert("case".into(), case.map_or(Value::Null, Value::from));
+    obj.insert("model".into(), model.name().into());
+    for k in KEYS {
+        obj.insert(k.into(), num(p.get(k)));
+    }
+    obj.insert("spring".into(), p.spring.name().into());
+    for k in INITIAL_KEYS {
+        obj.insert(k.into(), num(p.get(k)));
+    }
+    for (k, v) in wobble::Groups::new(p).entries() {
+        obj.insert(k.into(), num(v));
+    }
+    Value::Object(obj)
+}
+
+/// The name of the provenance file every output folder gets.
+pub const RUN_FILE: &str = "run.json";
+
+/// Write `DIR/run.json`, atomically: what produced the folder — `command` (the
+/// subcommand), `command_line` (the program's arguments, [`std::env::args`]),
+/// `wobble_version`, `model` and `parameters` (from [`params_json`], or null when the
+/// command uses several parameter sets, e.g. the thesis's figures), and `options` (every
+/// resolved option, defaults included). The one provenance helper of every command.
+pub fn write_run_json(
+    dir: &Path,
+    command: &str,
+    parameters: Option<Value>,
+    options: Value,
+) -> Result<PathBuf> {
+    let model = parameters
+        .as_ref()
+        .and_then(|p| p.get("model").cloned())
+        .unwrap_or(Value::Null);
+    let doc = serde_json::json!({
+        "command": command,
+        "command_line": std::env::args().collect::<Vec<_>>(),
+        "wobble_version": wobble::sweep::VERSION,
+        "model": model,
+        "parameters": parameters.unwrap_or(Value::Null),
+        "options": options,
+    });
+    let path = dir.join(RUN_FILE);
+    write_json(&path, &doc)?;
+    Ok(path)
+}
+
 /// Save `fig` as `DIR/STEM.svg` and `DIR/STEM.png` (atomically); returns the two paths.
 pub fn save_figure(fig: &wobble_plot::Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>> {
     wobble_plot::save(fig, dir.join(stem), wobble_plot::Format::Both)

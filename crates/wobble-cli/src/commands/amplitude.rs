@@ -15,7 +15,7 @@ use wobble_ode::Method;
 use wobble_report::amplitude::{crossing_text, metadata, write_outputs};
 use wobble_report::basin::fixed_text;
 
-#[derive(Debug, clap::Args)]
+#[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
@@ -121,6 +121,7 @@ pub fn run(a: Args) -> Result<()> {
         &title,
         metadata(&s, r.case.as_ref().map(|c| c.name), secs),
     )?;
+    crate::input::write_run(&a.out, "amplitude", Some(&r), &a)?;
     println!(
         "{} values of {} from {} to {}, forward and backward, in {:.1} s",
         spec.axis.points, spec.axis.key, spec.axis.min, spec.axis.max, secs

@@ -11,9 +11,10 @@ use std::time::Instant;
 use wobble::basin::{basin_map, BasinSpec, Perturbation, PushOptions, DEFAULT_MAX_POINTS};
 use wobble::sweep::SweepAxis;
 use wobble_ode::Method;
-use wobble_report::basin::{fixed_text, metadata, write_outputs};
+use crate::input::{table_format, write_run};
+use wobble_report::basin::{fixed_text, metadata, write_outputs_as};
 
-#[derive(Debug, clap::Args)]
+#[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
@@ -58,6 +59,10 @@ pub struct Args {
     /// Refuse grids with more points than this.
     #[arg(long, default_value_t = DEFAULT_MAX_POINTS)]
     pub max_points: usize,
+    /// Format of the map (basin.csv or basin.parquet): csv (default; any tool) or parquet (typed columns,
+    /// compressed; pandas.read_parquet, polars, xarray via pandas).
+    #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
+    pub format: String,
     /// Output folder (created if missing) for basin.csv, basin.json and the figure.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -129,7 +134,8 @@ pub fn run(a: Args) -> Result<()> {
         fixed_text(&spec.base, &[&spec.x.key, &spec.y.key])
     );
     let meta = metadata(&map, r.case.as_ref().map(|c| c.name), secs);
-    let files = write_outputs(&map, &a.out, &title, meta)?;
+    let files = write_outputs_as(&map, &a.out, &title, meta, table_format(&a.format)?)?;
+    write_run(&a.out, "basin", Some(&r), &a)?;
     let counts = map.status_counts();
     println!(
         "{} × {} points in {:.1} s: {} simulations; {} linearly unstable, {} bracketed, {} above the cap",

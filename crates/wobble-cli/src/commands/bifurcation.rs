@@ -14,7 +14,7 @@ use wobble_report::bifurcation::{
     branch_kind_name, stop_words, symbol, title, to_json, write_outputs,
 };
 
-#[derive(Debug, clap::Args)]
+#[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
@@ -66,6 +66,7 @@ pub fn run(args: Args) -> Result<()> {
     .context("bifurcation diagram")?;
     let case = r.case.as_ref().map(|c| c.name);
     let files = write_outputs(&d, &args.out, &title(par, p, case))?;
+    crate::input::write_run(&args.out, "bifurcation", Some(&r), &args)?;
     if args.json {
         println!(
             "{}",

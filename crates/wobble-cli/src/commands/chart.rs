@@ -12,7 +12,7 @@ use std::sync::Mutex;
 use wobble::sweep::{SweepAxis, SweepSpec, DEFAULT_MAX_BYTES};
 use wobble_report::charts::{self, ChartOutput, DEFAULT_RESOLUTION, FIGURES};
 
-#[derive(Debug, clap::Args)]
+#[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
     /// A figure of the thesis: fig2.4, fig3.3, …, fig3.11 (see --list). Omit it and give
     /// --x and --y for a sweep of your own.
@@ -31,6 +31,10 @@ pub struct Args {
     /// Points per axis of a figure's sweeps (speed against detail).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: usize,
+    /// Format of the grids (NAME.csv or NAME.parquet; curve tables stay CSV): csv (default; any tool) or parquet (typed columns,
+    /// compressed; pandas.read_parquet, polars, xarray via pandas).
+    #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
+    pub format: String,
     /// List the figures and exit.
     #[arg(long)]
     pub list: bool,
@@ -110,8 +114,10 @@ pub fn run(a: Args) -> Result<()> {
         }
         return Ok(());
     }
+    let format = crate::input::table_format(&a.format)?;
     let bar = Bar::new(a.quiet);
     let progress = |stage: &str, done: usize, total: usize| bar.update(stage, done, total);
+    let mut resolved = None;
     let out = match (&a.name, &a.x, &a.y) {
         (Some(name), None, None) => {
             if a.input.case.is_some()
@@ -128,7 +134,7 @@ pub fn run(a: Args) -> Result<()> {
         }
         (Some(_), _, _) => bail!("give either a figure name or --x and --y, not both"),
         (None, Some(x), Some(y)) => {
-            let r = a.input.resolve()?;
+            let r = resolved.insert(a.input.resolve()?);
             let spec = SweepSpec::new(
                 r.model,
                 r.params,
@@ -144,7 +150,8 @@ pub fn run(a: Args) -> Result<()> {
         ),
     };
     bar.bar.finish_and_clear();
-    let files = charts::write(&out, &a.out)?;
+    let files = charts::write_as(&out, &a.out, format)?;
+    crate::input::write_run(&a.out, "chart", resolved.as_ref(), &a)?;
     print_summary(&out, &files);
     Ok(())
 }

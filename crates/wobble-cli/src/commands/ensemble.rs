@@ -20,7 +20,7 @@ use wobble::ModelKind;
 use wobble_ode::Scheme;
 use wobble_plot::{Color, Colormap, Contour, Dash, Figure, Grid, Heatmap, LegendPos, Line, Panel};
 
-#[derive(Debug, clap::Args)]
+#[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
@@ -289,6 +289,7 @@ pub fn run(a: Args) -> Result<()> {
                     &survival_figure(&spec, &e),
                     j.clone(),
                 )?;
+                crate::input::write_run(dir, "ensemble", Some(&r), &a)?;
                 if !a.json {
                     for f in files {
                         println!("wrote {}", f.display());
@@ -367,6 +368,7 @@ pub fn run(a: Args) -> Result<()> {
                 &map_figure(&map)?,
                 j.clone(),
             )?;
+            crate::input::write_run(dir, "ensemble", Some(&r), &a)?;
             if a.json {
                 println!("{}", serde_json::to_string_pretty(&j)?);
             } else {

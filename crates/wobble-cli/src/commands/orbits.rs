@@ -10,7 +10,7 @@ use wobble::orbits::{continue_orbits, ContinuationOptions, ContinuationParam, Or
 use wobble::ModelKind;
 use wobble_report::orbits::{branch_json, criticality_name, orbit_at, write_outputs};
 
-#[derive(Debug, clap::Args)]
+#[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
@@ -86,7 +86,11 @@ pub fn run(args: Args) -> Result<()> {
     // the orbit at the given parameter value itself, when a branch passes it
     let at_base = orbit_at(&c, &r.params, base_value, &opts.orbit);
     let written = match &args.out {
-        Some(dir) => write_outputs(&c, param, base_value, at_base.as_ref(), dir, &title)?,
+        Some(dir) => {
+            let files = write_outputs(&c, param, base_value, at_base.as_ref(), dir, &title)?;
+            crate::input::write_run(dir, "orbits", Some(&r), &args)?;
+            files
+        }
         None => Vec::new(),
     };
     let n_orbits: usize = c.branches.iter().map(|b| b.points.len()).sum();

@@ -2,10 +2,9 @@
 
 use crate::input::ParamArgs;
 use anyhow::Result;
-use serde_json::{Map, Value};
-use wobble::params::{INITIAL_KEYS, KEYS, PARAMETERS};
+use wobble::params::PARAMETERS;
 use wobble::Groups;
-use wobble_report::output::json_num;
+use wobble_report::output::params_json;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -16,32 +15,13 @@ pub struct Args {
     pub json: bool,
 }
 
-fn num(v: Option<f64>) -> Value {
-    v.map_or(Value::Null, json_num)
-}
-
 pub fn run(args: Args) -> Result<()> {
     let r = args.input.resolve()?;
     let p = &r.params;
     let groups = Groups::new(p);
     if args.json {
-        let mut obj = Map::new();
-        obj.insert(
-            "case".into(),
-            r.case.as_ref().map_or(Value::Null, |c| c.name.into()),
-        );
-        obj.insert("model".into(), r.model.name().into());
-        for k in KEYS {
-            obj.insert(k.into(), num(p.get(k)));
-        }
-        obj.insert("spring".into(), p.spring.name().into());
-        for k in INITIAL_KEYS {
-            obj.insert(k.into(), num(p.get(k)));
-        }
-        for (k, v) in groups.entries() {
-            obj.insert(k.into(), num(v));
-        }
-        println!("{}", serde_json::to_string_pretty(&Value::Object(obj))?);
+        let obj = params_json(p, r.model, r.case.as_ref().map(|c| c.name));
+        println!("{}", serde_json::to_string_pretty(&obj)?);
         return Ok(());
     }
     if let Some(c) = &r.case {

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use wobble::ModelKind;
 use wobble_report::portraits::{self, PortraitOutput, DEFAULT_RESOLUTION, FIGURES};
 
-#[derive(Debug, clap::Args)]
+#[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
     /// A figure of the thesis: fig2.6, fig2.7, fig2.8, figB.1, figB.2 (see --list). Omit it
     /// for a phase portrait at the parameters of --case/--params/--set.
@@ -58,6 +58,7 @@ pub fn run(a: Args) -> Result<()> {
         || a.input.params_file.is_some()
         || !a.input.set.is_empty()
         || a.input.model.is_some();
+    let mut resolved = None;
     let out = match &a.name {
         Some(name) => {
             let name = portraits::figure_name(name)?;
@@ -69,7 +70,7 @@ pub fn run(a: Args) -> Result<()> {
             portraits::build_with(name, a.resolution, &a.out)?
         }
         None => {
-            let r = a.input.resolve()?;
+            let r = resolved.insert(a.input.resolve()?);
             if a.input.model.is_some() && r.model != ModelKind::ConstantSpeed {
                 bail!(
                     "--model {}: phase portraits are of the planar constant-speed model (2.2.9); use --model constant-speed or leave --model out",
@@ -79,6 +80,7 @@ pub fn run(a: Args) -> Result<()> {
             portraits::custom(&r.params, a.resolution, &a.out)?
         }
     };
+    crate::input::write_run(&a.out, "portrait", resolved.as_ref(), &a)?;
     print_summary(&out, &a.out);
     Ok(())
 }

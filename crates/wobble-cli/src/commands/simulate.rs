@@ -7,9 +7,9 @@ use serde_json::json;
 use std::path::PathBuf;
 use wobble::simulate::{simulate, Ending, HistoryKind, SimOptions, Simulation};
 use wobble_ode::Method;
-use wobble_report::simulation::{summary, write_outputs};
+use wobble_report::simulation::{summary, write_outputs_as};
 
-#[derive(Debug, clap::Args)]
+#[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
@@ -34,6 +34,10 @@ pub struct Args {
     /// Number of uniform samples written to trajectory.csv and drawn.
     #[arg(long, default_value_t = 2001)]
     pub samples: usize,
+    /// Format of the trajectory (trajectory.csv or trajectory.parquet): csv (default; any tool) or parquet (typed columns,
+    /// compressed; pandas.read_parquet, polars, xarray via pandas).
+    #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
+    pub format: String,
     /// Write trajectory.csv and the figures (SVG and PNG) into this folder.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -80,7 +84,12 @@ pub fn run(args: Args) -> Result<()> {
         None => format!("{} model", r.model),
     };
     let written = match &args.out {
-        Some(dir) => write_outputs(&sim, args.samples, dir, &title)?,
+        Some(dir) => {
+            let format = crate::input::table_format(&args.format)?;
+            let files = write_outputs_as(&sim, args.samples, dir, &title, format)?;
+            crate::input::write_run(dir, "simulate", Some(&r), &args)?;
+            files
+        }
         None => Vec::new(),
     };
     let sum = summary(&sim);

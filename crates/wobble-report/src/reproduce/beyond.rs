@@ -126,11 +126,12 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
     let map = basin_map(&spec, &quiet)?;
     let meta = basin::metadata(&map, Some(e1.name), t0.elapsed().as_secs_f64());
     let dir = ctx.sub("beyond/basin_v_tau")?;
-    let files = basin::write_outputs(
+    let files = basin::write_outputs_as(
         &map,
         &dir,
         "safe push σ(0) over speed and reflex time (gains of case E.1)",
         meta,
+        super::DATA_FORMAT,
     )?;
     out.push(Section {
         id: "Beyond: safe push".into(),
@@ -139,7 +140,7 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
             "{nx} × {ny} points, each a scan and bisection of simulations of the neutral DDE (3.4.3) to 20 s; grey where straight running is linearly unstable, the black line where the spectral abscissa of (3.4.8) vanishes. The safe push shrinks with τ; at a fixed τ it grows with V from the saddle-node edge and drops to zero at the Hopf edge — the speed wobble (docs/speed-wobble.md)."
         )],
         figures: relative(&files, ctx.dir, "png"),
-        data: relative(&files, ctx.dir, "csv"),
+        data: relative(&files, ctx.dir, super::DATA_FORMAT.ext()),
         ..Default::default()
     });
     // wobble amplitude of E.4 against V, forward and backward

@@ -2,8 +2,8 @@
 //! linear verdict and our simulated outcome.
 
 use super::report::{fmt_num, fmt_param, fmt_sig, Comparison, Section, Table};
-use super::Ctx;
-use crate::simulation::write_outputs;
+use super::{Ctx, DATA_FORMAT};
+use crate::simulation::write_outputs_as;
 use anyhow::Result;
 use wobble::cases::{self, Case};
 use wobble::linear::{self, stability};
@@ -57,7 +57,7 @@ fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
     let sim = simulate(c.model, &c.params, &opts, HistoryKind::StraightLine)?;
     let samples = if ctx.quick { 801 } else { 4001 };
     let title = format!("Case {}: {}", c.name, c.caption);
-    write_outputs(&sim, samples, &dir, &title)?;
+    write_outputs_as(&sim, samples, &dir, &title, DATA_FORMAT)?;
     let lin = stability(c.model, &c.params)?;
     let outcome = sim.outcome();
     let mut cmps = Vec::new();
@@ -135,7 +135,7 @@ fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
         title: c.caption.to_string(),
         text,
         figures: vec![format!("cases/{}/simulation.png", c.name)],
-        data: vec![format!("cases/{}/trajectory.csv", c.name)],
+        data: vec![format!("cases/{}/trajectory.{}", c.name, DATA_FORMAT.ext())],
         table: Some(param_table(c)),
         comparisons: cmps,
     })

@@ -2,7 +2,7 @@
 //! and the thesis's printed numbers.
 
 use super::report::Section;
-use super::Ctx;
+use super::{Ctx, DATA_FORMAT};
 use crate::charts::{self, FIGURES};
 use crate::output::relative;
 use anyhow::Result;
@@ -24,7 +24,7 @@ pub fn all_charts(ctx: &Ctx) -> Result<Vec<Section>> {
     for (name, caption) in FIGURES {
         let chart = charts::build(name, res, &quiet)?;
         let dir = ctx.sub(&format!("charts/{name}"))?;
-        let files = charts::write(&chart, &dir)?;
+        let files = charts::write_as(&chart, &dir, DATA_FORMAT)?;
         let mut cmps = Vec::new();
         for (k, c) in chart.compared.iter().enumerate() {
             if c.source == "chosen" {
@@ -44,7 +44,9 @@ pub fn all_charts(ctx: &Ctx) -> Result<Vec<Section>> {
             }
             cmps.push(cmp);
         }
-        let data = relative(&files, ctx.dir, "csv");
+        let mut data = relative(&files, ctx.dir, DATA_FORMAT.ext());
+        data.extend(relative(&files, ctx.dir, "csv"));
+        data.dedup();
         let id = format!("Figure {}", name.trim_start_matches("fig"));
         out.push(Section {
             id,

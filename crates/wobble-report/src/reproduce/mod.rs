@@ -111,6 +111,10 @@ fn timestamp() -> String {
     format!("{y:04}-{mo:02}-{d:02} {h:02}:{m:02}:{s:02} UTC")
 }
 
+/// The format of the report's data files (chart grids, trajectories, the basin map):
+/// Parquet keeps the full-resolution report small (tables of a few rows stay CSV).
+pub const DATA_FORMAT: crate::columnar::TableFormat = crate::columnar::TableFormat::Parquet;
+
 /// The documents the report cites, copied into it (`docs/…`) so that every reference
 /// can be followed offline.
 pub const CITED_DOCS: [(&str, &str); 2] = [
@@ -161,6 +165,13 @@ pub fn write(out: &Path, quick: bool, tick: &dyn Fn(&str)) -> Result<Written> {
         prepare_dir(path.parent().unwrap_or(atomic.path()))?;
         write_file(&path, text.as_bytes())?;
     }
+    crate::output::write_run_json(
+        atomic.path(),
+        "reproduce",
+        None,
+        serde_json::json!({"out": out, "quick": quick, "resolution": resolution,
+                           "data_format": DATA_FORMAT.ext()}),
+    )?;
     let dir = atomic.commit()?;
     Ok(Written { dir, summary })
 }
