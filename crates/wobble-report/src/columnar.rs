@@ -3,17 +3,19 @@
 //!
 //! A table is a list of typed [`Column`]s with the same names as the CSV header. Numbers
 //! are `DOUBLE` (a CSV's empty field, NaN, is a null), counts `INT32` (nullable), names
-//! such as verdicts and status UTF-8 strings with dictionary encoding. Pages are Snappy
-//! compressed. Written through parquet's low-level column writer (no Arrow), atomically
+//! such as verdicts and status UTF-8 strings with dictionary encoding. Pages are Zstandard
+//! compressed; high-cardinality numbers use the byte-stream-split encoding. Written through parquet's low-level column writer (no Arrow), atomically
 //! like every output: a temporary file in the same folder, renamed into place.
 
 use crate::output::write_with;
 use anyhow::{bail, Context, Result};
-use parquet::basic::{Compression, LogicalType, Repetition, Type as PhysicalType};
+use parquet::basic::{
+    Compression, Encoding, LogicalType, Repetition, Type as PhysicalType, ZstdLevel,
+};
 use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int32Type};
 use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
-use parquet::schema::types::Type;
+use parquet::schema::types::{ColumnPath, Type};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -99,6 +101,17 @@ impl TableFormat {
     }
 }
 
+/// The Zstandard level of every page (speed against size: 3 is zstd's default).
+const ZSTD_LEVEL: i32 = 3;
+
+/// Whether a column has at most 1/8 as many distinct values as rows (then a dictionary).
+fn few_distinct(v: &[f64]) -> bool {
+    let mut bits: Vec<u64> = v.iter().map(|x| x.to_bits()).collect();
+    bits.sort_unstable();
+    bits.dedup();
+    bits.len() * 8 <= v.len()
+}
+
 fn schema(columns: &[Column]) -> Result<Type> {
     let fields = columns
         .iter()
@@ -130,10 +143,23 @@ pub fn write_parquet_to<W: std::io::Write + Send>(w: W, columns: &[Column]) -> R
             c.values.len()
         );
     }
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .set_created_by(format!("wobble {}", wobble::sweep::VERSION))
-        .build();
+    let mut props = WriterProperties::builder()
+        .set_compression(Compression::ZSTD(ZstdLevel::try_new(ZSTD_LEVEL)?))
+        .set_created_by(format!("wobble {}", wobble::sweep::VERSION));
+    for c in columns {
+        // numbers with few distinct values (axes) compress best as a dictionary; the
+        // others (abscissae, trajectories) as split bytes, whose exponent and leading
+        // mantissa bytes repeat and so compress well.
+        if let Values::F64(v) = &c.values {
+            if !few_distinct(v) {
+                let path = ColumnPath::from(c.name.as_str());
+                props = props
+                    .set_column_dictionary_enabled(path.clone(), false)
+                    .set_column_encoding(path, Encoding::BYTE_STREAM_SPLIT);
+            }
+        }
+    }
+    let props = props.build();
     let mut fw = SerializedFileWriter::new(w, Arc::new(schema(columns)?), Arc::new(props))?;
     let mut rg = fw.next_row_group()?;
     for c in columns {
