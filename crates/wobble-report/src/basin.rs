@@ -215,7 +215,9 @@ pub fn columns(map: &BasinMap) -> Vec<Column> {
         Column::f64("d_tilde", f(&|c| c.d_tilde)),
         Column::i32(
             "neutral_unstable",
-            cells().map(|c| Some(i32::from(c.neutral_unstable))).collect(),
+            cells()
+                .map(|c| Some(i32::from(c.neutral_unstable)))
+                .collect(),
         ),
         Column::f64(
             "survivor_above",

@@ -3,6 +3,7 @@
 //! drawn over it. Writes `basin.csv`, `basin.json` and the figure `basin.svg`/`basin.png`.
 
 use crate::input::ParamArgs;
+use crate::input::{table_format, write_run};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -11,7 +12,6 @@ use std::time::Instant;
 use wobble::basin::{basin_map, BasinSpec, Perturbation, PushOptions, DEFAULT_MAX_POINTS};
 use wobble::sweep::SweepAxis;
 use wobble_ode::Method;
-use crate::input::{table_format, write_run};
 use wobble_report::basin::{fixed_text, metadata, write_outputs_as};
 
 #[derive(Debug, clap::Args, serde::Serialize)]

@@ -4,9 +4,7 @@
 //! parameters instead. Writes `ensemble.csv/.json/.svg/.png` (or `fallmap.*`) with `--out`;
 //! `--json` prints the JSON on stdout.
 
-use wobble_report::charts::axis_label;
 use crate::input::ParamArgs;
-use wobble_report::output::{csv_bytes, write_csv_figure_json};
 use anyhow::{bail, Context, Result};
 use serde_json::{json, Value};
 use std::path::PathBuf;
@@ -19,6 +17,8 @@ use wobble::sweep::SweepAxis;
 use wobble::ModelKind;
 use wobble_ode::Scheme;
 use wobble_plot::{Color, Colormap, Contour, Dash, Figure, Grid, Heatmap, LegendPos, Line, Panel};
+use wobble_report::charts::axis_label;
+use wobble_report::output::{csv_bytes, write_csv_figure_json};
 
 #[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {

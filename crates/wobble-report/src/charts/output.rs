@@ -93,8 +93,11 @@ pub fn grid_columns(g: &SweepGrid) -> Vec<Column> {
     let xs = g.spec.x.values();
     let n = nx * ny;
     let (mut x, mut y) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    let (mut verdict, mut abscissa, mut unstable) =
-        (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut verdict, mut abscissa, mut unstable) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
     for j in 0..ny {
         let yj = g.spec.y.value(j);
         for (i, xi) in xs.iter().enumerate() {
