@@ -44,8 +44,9 @@ def test_chart_grid_reads_in_pandas(cli, tmp_path):
         c = pd.read_csv(c_dir / f"{stem}.csv")
         p = pd.read_parquet(p_dir / f"{stem}.parquet")
         assert p["P"].dtype == "float64" and p["abscissa"].dtype == "float64"
-        assert p["verdict"].dtype == object or str(p["verdict"].dtype).startswith("string")
-        assert str(p["unstable"].dtype) in ("Int32", "float64", "int32")
+        assert pd.api.types.is_string_dtype(p["verdict"])
+        # int32 (float64 when nulls are present: pandas' default for a nullable int column)
+        assert str(p["unstable"].dtype) in ("int32", "float64", "Int32")
         _assert_equal_frames(c, p)
         # x fastest, as in the CSV: the first row of y holds every x
         assert p["D"].iloc[:13].nunique() == 1 and p["P"].iloc[:13].is_monotonic_increasing
