@@ -284,3 +284,88 @@ impl Table {
         }
     }
 }
+
+/// The columns of a [`crate::compare::Table`]: a column whose cells are all numbers is
+/// `f64`, any other the cells' CSV text (so the values are the CSV's, field by field).
+pub fn table_columns(t: &crate::compare::Table) -> Vec<Column> {
+    t.header
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let cells = || t.rows.iter().map(move |r| r.get(k));
+            if cells().all(|c| c.and_then(|v| v.num()).is_some()) {
+                Column::f64(
+                    name.as_str(),
+                    cells()
+                        .map(|c| c.and_then(|v| v.num()).unwrap_or(f64::NAN))
+                        .collect(),
+                )
+            } else {
+                Column::str(
+                    name.as_str(),
+                    cells()
+                        .map(|c| c.map_or(String::new(), |v| v.csv()))
+                        .collect(),
+                )
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compare::{Table as ValTable, Val};
+
+    /// Nulls, integers, names and numbers survive the round trip through parquet's own
+    /// reader exactly (bit-equal floats, NaN as null and back).
+    #[test]
+    fn round_trip_is_exact() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.parquet");
+        let x = vec![0.1, f64::NAN, -1e-300, f64::INFINITY, 1.0 / 3.0];
+        let cols = vec![
+            Column::f64("x", x.clone()),
+            Column::i32("n", vec![Some(1), None, Some(-7), Some(0), None]),
+            Column::str(
+                "verdict",
+                ["a", "b", "a", "", "c"].map(String::from).to_vec(),
+            ),
+        ];
+        write_parquet(&path, &cols).unwrap();
+        let back = read_parquet(&path).unwrap();
+        assert_eq!(back.len(), 3);
+        let Values::F64(bx) = &back[0].values else {
+            panic!("x is not f64")
+        };
+        for (a, b) in x.iter().zip(bx) {
+            assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
+        }
+        assert_eq!(back[1], cols[1]);
+        assert_eq!(back[2], cols[2]);
+        // columns of different lengths are an error, and no file is left behind
+        let bad = dir.path().join("bad.parquet");
+        let err = write_parquet(
+            &bad,
+            &[Column::f64("a", vec![1.0]), Column::f64("b", vec![])],
+        );
+        assert!(err
+            .unwrap_err()
+            .to_string()
+            .contains("column b has 0 values"));
+        assert!(!bad.exists());
+    }
+
+    /// A table of numbers and words: numeric columns become f64, mixed ones their CSV text.
+    #[test]
+    fn table_columns_follow_the_csv() {
+        let mut t = ValTable::new("t", &["p", "kind"]);
+        t.rows = vec![
+            vec![Val::Num(0.5), Val::Text("hopf".into())],
+            vec![Val::Num(2.0), Val::Num(3.0)],
+        ];
+        let c = table_columns(&t);
+        assert_eq!(c[0], Column::f64("p", vec![0.5, 2.0]));
+        assert_eq!(c[1], Column::str("kind", vec!["hopf".into(), "3".into()]));
+    }
+}

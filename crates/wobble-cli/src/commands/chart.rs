@@ -31,7 +31,7 @@ pub struct Args {
     /// Points per axis of a figure's sweeps (speed against detail).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: usize,
-    /// Format of the grids (NAME.csv or NAME.parquet; curve tables stay CSV): csv (default; any tool) or parquet (typed columns,
+    /// Format of the grids (NAME.csv or NAME.parquet; tables under 10000 rows stay CSV): csv (default; any tool) or parquet (typed columns,
     /// compressed; pandas.read_parquet, polars, xarray via pandas).
     #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
     pub format: String,

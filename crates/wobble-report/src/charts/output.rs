@@ -9,7 +9,7 @@
 //! in Rust's shortest round-trip form, so the bytes are the same for the same grid.
 
 use super::common::{axis_label, ChartOutput, NamedGrid, Table};
-use crate::columnar::{write_parquet, Column, TableFormat};
+use crate::columnar::{table_columns, write_parquet, Column, TableFormat};
 use crate::output::{
     csv_num as fmt, json_num as num, prepare_dir, save_figure, write_json, write_with,
 };
@@ -147,7 +147,16 @@ pub fn write_grid_as(dir: &Path, ng: &NamedGrid, format: TableFormat) -> Result<
     Ok(vec![data, js])
 }
 
-fn write_table(dir: &Path, t: &Table) -> Result<PathBuf> {
+/// Tables with at least this many rows follow `--format parquet`; shorter ones (curve
+/// points, a few crossings) stay CSV.
+pub const PARQUET_TABLE_ROWS: usize = 10_000;
+
+fn write_table(dir: &Path, t: &Table, format: TableFormat) -> Result<PathBuf> {
+    if format == TableFormat::Parquet && t.rows.len() >= PARQUET_TABLE_ROWS {
+        let path = dir.join(format!("{}.parquet", t.name));
+        write_parquet(&path, &table_columns(t))?;
+        return Ok(path);
+    }
     let path = dir.join(format!("{}.csv", t.name));
     write_with(&path, |w| {
         writeln!(w, "{}", t.header.join(","))?;
@@ -166,7 +175,8 @@ pub fn write(out: &ChartOutput, dir: &Path) -> Result<Vec<PathBuf>> {
     write_as(out, dir, TableFormat::Csv)
 }
 
-/// [`write`] with the grids as CSV or Parquet (the curve tables stay CSV: they are small).
+/// [`write`] with the grids (and tables of at least [`PARQUET_TABLE_ROWS`] rows) as CSV or
+/// Parquet.
 pub fn write_as(out: &ChartOutput, dir: &Path, format: TableFormat) -> Result<Vec<PathBuf>> {
     prepare_dir(dir)?;
     let mut files = Vec::new();
@@ -174,7 +184,7 @@ pub fn write_as(out: &ChartOutput, dir: &Path, format: TableFormat) -> Result<Ve
         files.extend(write_grid_as(dir, g, format)?);
     }
     for t in &out.tables {
-        files.push(write_table(dir, t)?);
+        files.push(write_table(dir, t, format)?);
     }
     files.extend(save_figure(&out.figure, dir, &out.name)?);
     let compared: Vec<Value> = out
