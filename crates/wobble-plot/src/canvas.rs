@@ -154,6 +154,11 @@ pub(crate) struct Canvas<'s> {
     pub scale: f64,
     /// Current clip rectangle (logical).
     pub clip: Option<Rect>,
+    /// The box every label drawn now must lie inside (the figure, or the panel's cell
+    /// while a panel is drawn), with its name for the error message.
+    pub frame: Option<(Rect, &'static str)>,
+    /// Labels whose ink left their frame, one message each (see [`crate::text::draw_text`]).
+    pub overflows: Vec<String>,
 }
 
 fn clip_segment(r: &Rect, a: (f64, f64), b: (f64, f64)) -> Option<((f64, f64), (f64, f64))> {

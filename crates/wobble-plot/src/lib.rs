@@ -88,6 +88,16 @@ pub enum PlotError {
     /// The figure description cannot be drawn (size, panel count, font size).
     #[error("invalid figure: {0}")]
     Figure(String),
+    /// Text would be cut off: a title, axis label, tick label, legend entry or
+    /// reference-line label (not an [`Annotation`], placed freely) whose ink (measured with the embedded font at render time) leaves its
+    /// panel's cell or the figure.
+    #[error("text outside its frame in the figure \"{figure}\": {}", labels.join("; "))]
+    TextOverflow {
+        /// The figure's title (empty when it has none).
+        figure: String,
+        /// One message per label: the text, its ink box and the frame it leaves.
+        labels: Vec<String>,
+    },
     /// The drawing backend reported an error.
     #[error("rendering failed: {0}")]
     Render(String),

@@ -30,7 +30,19 @@ fn supersampling(w: u32, h: u32) -> u32 {
     }
 }
 
-/// Render the figure as an SVG document.
+/// A [`PlotError::TextOverflow`] when any label left its frame.
+fn overflow_error(fig: &Figure, labels: Vec<String>) -> Result<(), PlotError> {
+    if labels.is_empty() {
+        return Ok(());
+    }
+    Err(PlotError::TextOverflow {
+        figure: fig.title.clone().unwrap_or_default(),
+        labels,
+    })
+}
+
+/// Render the figure as an SVG document. Fails with [`PlotError::TextOverflow`] when a
+/// title, axis label, tick label or legend entry does not fit inside its frame.
 pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
     validate(fig).map_err(PlotError::Figure)?;
     let _ = crate::text::font();
@@ -46,15 +58,19 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
             surf: &mut surf,
             scale: 1.0,
             clip: None,
+            frame: None,
+            overflows: Vec::new(),
         };
         draw_figure(fig, &mut cv).map_err(PlotError::Render)?;
         area.present()
             .map_err(|e| PlotError::Render(e.to_string()))?;
+        overflow_error(fig, std::mem::take(&mut cv.overflows))?;
     }
     Ok(out)
 }
 
-/// Render the figure as PNG bytes (`width × height` pixels).
+/// Render the figure as PNG bytes (`width × height` pixels). Fails with
+/// [`PlotError::TextOverflow`] when a label does not fit inside its frame.
 pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     validate(fig).map_err(PlotError::Figure)?;
     let _ = crate::text::font();
@@ -73,10 +89,13 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
             surf: &mut surf,
             scale: ss as f64,
             clip: None,
+            frame: None,
+            overflows: Vec::new(),
         };
         draw_figure(fig, &mut cv).map_err(PlotError::Render)?;
         area.present()
             .map_err(|e| PlotError::Render(e.to_string()))?;
+        overflow_error(fig, std::mem::take(&mut cv.overflows))?;
     }
     // Box-filter down to the output size.
     let (w, h) = (w as usize, h as usize);

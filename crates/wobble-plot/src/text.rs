@@ -300,9 +300,34 @@ fn accent_glyph(c: char) -> Option<char> {
     })
 }
 
+/// The ink box of a laid-out label, `(u_min, u_max, v_min, v_max)` in pixels relative
+/// to the start of its baseline (v downwards), from the embedded font's glyph outlines;
+/// accents add 0.35 em each above their letter. `None` for a label without ink.
+pub(crate) fn ink_box(lay: &TextLayout) -> Option<(f64, f64, f64, f64)> {
+    let f = font();
+    let mut b: Option<(f64, f64, f64, f64)> = None;
+    for g in &lay.glyphs {
+        let glyph = f
+            .glyph_id(g.ch)
+            .with_scale_and_position(px_scale(g.size), point(g.x as f32, g.dy as f32));
+        let Some(og) = f.outline_glyph(glyph) else {
+            continue;
+        };
+        let r = og.px_bounds();
+        let top = r.min.y as f64 - 0.35 * g.size * g.accents.len() as f64;
+        let (u0, u1, v0, v1) = (r.min.x as f64, r.max.x as f64, top, r.max.y as f64);
+        b = Some(match b {
+            None => (u0, u1, v0, v1),
+            Some((a, c, d, e)) => (a.min(u0), c.max(u1), d.min(v0), e.max(v1)),
+        });
+    }
+    b
+}
+
 /// Draw a label. `(x, y)` is the anchor point in logical pixels; with
 /// `rot270` the text reads bottom-to-top and the anchors refer to the
-/// rotated text box.
+/// rotated text box. When the canvas has a frame, a label whose ink leaves it is
+/// recorded in the canvas' overflows (and still drawn).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn draw_text(
     cv: &mut Canvas<'_>,
@@ -339,6 +364,29 @@ pub(crate) fn draw_text(
             (x + lu, y + lv)
         }
     };
+    if let Some((frame, name)) = cv.frame {
+        if let Some((a, b, c, d)) = ink_box(&lay) {
+            let (p, q) = (map(a, c), map(b, d));
+            let (x0, x1) = (p.0.min(q.0), p.0.max(q.0));
+            let (y0, y1) = (p.1.min(q.1), p.1.max(q.1));
+            // Half a pixel of slack for anti-aliasing.
+            let tol = 0.5;
+            if x0 < frame.x0 - tol
+                || x1 > frame.x1 + tol
+                || y0 < frame.y0 - tol
+                || y1 > frame.y1 + tol
+            {
+                cv.overflows.push(format!(
+                    "\"{}\" spans x {x0:.0}–{x1:.0}, y {y0:.0}–{y1:.0} px, outside {name} x {:.0}–{:.0}, y {:.0}–{:.0} px",
+                    plain_text(markup),
+                    frame.x0,
+                    frame.x1,
+                    frame.y0,
+                    frame.y1
+                ));
+            }
+        }
+    }
     if !cv.is_raster() {
         for r in &lay.runs {
             for (off, piece) in svg_pieces(&r.text, r.size) {

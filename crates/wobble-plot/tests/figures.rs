@@ -494,3 +494,71 @@ fn markup_plain_text() {
     assert_eq!(plain_text("τ\u{303}_c = 2"), "τ\u{303}c = 2");
     assert_eq!(plain_text("a\\_b"), "a_b");
 }
+
+/// Issue 20: a panel title wider than its panel is caught at render time (PNG and SVG),
+/// naming the label; the same title with room to spare renders. The title's width comes
+/// from the embedded font (DejaVu Sans, ~0.6 em per character at 31 px ≈ 19 px per
+/// character, so 60 characters ≈ 1100 px > an 800 px panel).
+#[test]
+fn overlong_panel_title_is_an_overflow_error() {
+    let long = "x".repeat(60);
+    let fig = Figure::new(1, 2)
+        .panel(
+            Panel::new()
+                .title(&long)
+                .line(Line::new(vec![0.0, 1.0], vec![0.0, 1.0])),
+        )
+        .panel(Panel::new().title("short"));
+    for r in [render_png(&fig).map(|_| ()), render_svg(&fig).map(|_| ())] {
+        match r {
+            Err(PlotError::TextOverflow { labels, .. }) => {
+                assert_eq!(labels.len(), 1, "{labels:?}");
+                assert!(
+                    labels[0].contains(&long) && labels[0].contains("its panel"),
+                    "{}",
+                    labels[0]
+                );
+            }
+            other => panic!("expected a TextOverflow, got {other:?}"),
+        }
+    }
+    let ok = Figure::new(1, 1)
+        .size(2400, 600)
+        .panel(Panel::new().title(&long));
+    render_png(&ok).unwrap();
+    render_svg(&ok).unwrap();
+}
+
+/// An overlong figure title is wrapped at spaces onto more lines (so its first and last
+/// letters stay inside, the D.1/E.3 case of issue 20); a single word too long for the
+/// figure is an overflow error naming the figure.
+#[test]
+fn overlong_figure_title_wraps_or_is_an_overflow_error() {
+    let words =
+        "Case D.1: PD controlled skateboard in the stable case with P less than P_c and negative a";
+    let fig = Figure::new(1, 1)
+        .size(1000, 700)
+        .title(words)
+        .panel(sim_figure().panels[0].clone());
+    render_png(&fig).unwrap();
+    let rgb = decode(&render_png(&fig).unwrap()).2;
+    // Nothing dark in the outermost columns: the title did not run off the sides.
+    let w = 1000usize;
+    let edge_dark = rgb
+        .chunks(3)
+        .enumerate()
+        .filter(|(i, p)| {
+            (i % w < 2 || i % w >= w - 2) && (p[0] as u32 + p[1] as u32 + p[2] as u32) < 300
+        })
+        .count();
+    assert_eq!(edge_dark, 0);
+    let word = "y".repeat(80);
+    let bad = Figure::new(1, 1).size(1000, 700).title(&word);
+    match render_svg(&bad) {
+        Err(PlotError::TextOverflow { figure, labels }) => {
+            assert_eq!(figure, word);
+            assert!(labels[0].contains("the figure"), "{}", labels[0]);
+        }
+        other => panic!("expected a TextOverflow, got {other:?}"),
+    }
+}

@@ -203,7 +203,11 @@ fn draw_annotation(
     for k in 0..=8 {
         marks.occupied.push((x0 + tw * k as f64 / 8.0, ay));
     }
-    draw_text(
+    // Annotations are placed by the caller at data points and may run out of the plot
+    // on purpose: they are not checked against the panel (titles, axis, tick and
+    // legend labels are).
+    let frame = cv.frame.take();
+    let r = draw_text(
         cv,
         &a.text,
         px + a.offset.0,
@@ -213,7 +217,9 @@ fn draw_annotation(
         a.h,
         a.v,
         false,
-    )
+    );
+    cv.frame = frame;
+    r
 }
 
 fn draw_arrow(

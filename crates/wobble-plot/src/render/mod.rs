@@ -61,21 +61,25 @@ pub(crate) fn draw_figure(fig: &Figure, cv: &mut Canvas<'_>) -> DrawResult {
     cv.clip = None;
     cv.fill_rect(Rect::new(0.0, 0.0, w, h), Color::WHITE)?;
     let st = Style::new(fig.font_size);
+    cv.frame = Some((Rect::new(0.0, 0.0, w, h), "the figure"));
     let mut top0 = 0.0;
     if let Some(t) = fig.title.as_deref().filter(|t| !t.is_empty()) {
         let ts = 1.3 * st.fs;
-        draw_text(
-            cv,
-            t,
-            0.5 * w,
-            st.pad + 0.3 * ts,
-            ts,
-            Color::BLACK,
-            HAlign::Center,
-            VAlign::Top,
-            false,
-        )?;
-        top0 = st.pad + 1.5 * ts;
+        let lines = wrap(t, ts, w - 2.0 * st.pad);
+        for (k, line) in lines.iter().enumerate() {
+            draw_text(
+                cv,
+                line,
+                0.5 * w,
+                st.pad + (0.3 + 1.25 * k as f64) * ts,
+                ts,
+                Color::BLACK,
+                HAlign::Center,
+                VAlign::Top,
+                false,
+            )?;
+        }
+        top0 = st.pad + (1.5 + 1.25 * (lines.len() - 1) as f64) * ts;
     }
     let (rows, cols) = (fig.rows.max(1), fig.cols.max(1));
     let (cw, ch) = (w / cols as f64, (h - top0) / rows as f64);
@@ -123,10 +127,39 @@ pub(crate) fn draw_figure(fig: &Figure, cv: &mut Canvas<'_>) -> DrawResult {
         if plot.w() < 8.0 || plot.h() < 8.0 {
             continue; // No room: the figure is too small for this many panels.
         }
+        // Every label of a panel stays inside its cell (so neighbours cannot overlap).
+        cv.frame = Some((cell, "its panel"));
         draw_panel(cv, p, prep, plot, cell, &st)?;
     }
     cv.clip = None;
+    cv.frame = None;
     Ok(())
+}
+
+/// Break `markup` at spaces into lines no wider than `width` at em size `size` (a word
+/// longer than `width` gets a line of its own; the frame check then reports it).
+pub(crate) fn wrap(markup: &str, size: f64, width: f64) -> Vec<String> {
+    if text_width(markup, size) <= width {
+        return vec![markup.to_string()];
+    }
+    let mut lines: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    for word in markup.split(' ').filter(|w| !w.is_empty()) {
+        let cand = if cur.is_empty() {
+            word.to_string()
+        } else {
+            format!("{cur} {word}")
+        };
+        if cur.is_empty() || text_width(&cand, size) <= width {
+            cur = cand;
+        } else {
+            lines.push(std::mem::replace(&mut cur, word.to_string()));
+        }
+    }
+    if !cur.is_empty() {
+        lines.push(cur);
+    }
+    lines
 }
 
 /// Draw one panel into `plot` (its axes) inside `cell` (its share of the figure): the
@@ -139,8 +172,17 @@ fn draw_panel(
     cell: Rect,
     st: &Style,
 ) -> DrawResult {
+    let mut plot = plot;
     if p.equal_aspect && !prep.xlog && !prep.ylog {
+        let before = max_label_width(&prep.yticks, st.fs);
         equalize_aspect(prep, plot, st.fs);
+        // New y ticks may have wider labels than the margin was made for: make room
+        // (the y label would otherwise leave the panel) and equalize again.
+        let extra = max_label_width(&prep.yticks, st.fs) - before;
+        if extra > 0.0 && plot.w() - extra >= 8.0 {
+            plot.x0 += extra;
+            equalize_aspect(prep, plot, st.fs);
+        }
     }
     let (xm, ym) = axis_maps(prep, plot);
     let colors = resolve_colors(p);
@@ -201,4 +243,23 @@ fn axis_maps(prep: &Prep, plot: Rect) -> (AxisMap, AxisMap) {
             p1: plot.y0,
         },
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Wrapped lines each fit (by the embedded font's advance widths), keep every word in
+    /// order, and a title that fits stays one line.
+    #[test]
+    fn wrap_fits_lines_and_keeps_words() {
+        let t = "Case E.3: delayed PD control of the skateboard beyond the critical delay";
+        assert_eq!(wrap(t, 36.0, 1e4), vec![t.to_string()]);
+        let lines = wrap(t, 36.0, 600.0);
+        assert!(lines.len() >= 2, "{lines:?}");
+        for l in &lines {
+            assert!(text_width(l, 36.0) <= 600.0, "{l}");
+        }
+        assert_eq!(lines.join(" "), t);
+    }
 }

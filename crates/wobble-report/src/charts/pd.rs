@@ -309,7 +309,7 @@ pub fn fig3_3_or_4(positive: bool, n: usize, progress: ChartProgress<'_>) -> Res
 pub fn fig3_5(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     let base = cases::get("table-3.2")?.params;
     let n = n.clamp(10, 400);
-    let mut fig = Figure::new(3, 3).size(2100, 1800).title(
+    let mut fig = Figure::new(3, 3).size(2400, 1900).title(
         "Fig. 3.5: PD skater in the a–D plane (s_t = 100 N m); grey: stable (root counting)",
     );
     let mut grids = Vec::new();
@@ -322,7 +322,14 @@ pub fn fig3_5(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
             let stage = format!("fig3.5 V = {V}, P = {P}");
             let (panel, g, agree) = a_d_panel(&p, n, &stage, false, progress)?;
             let pc = P_c(&p).unwrap_or(f64::NAN);
-            fig = fig.panel(panel.title(format!("V = {V} m/s, P = {P} N m (P_c = {pc:.0} N m)")));
+            // The first column carries the legend of the red and blue lines (the same in
+            // every panel of its row).
+            let panel = if P == 50.0 {
+                panel.legend(LegendPos::Best)
+            } else {
+                panel
+            };
+            fig = fig.panel(panel.title(format!("V = {V} m/s, P = {P} (P_c = {pc:.0}) N m")));
             compared.push(Comparison::reference(
                 format!("fraction of cells agreeing with (3.3.13), V = {V}, P = {P}"),
                 agree,
