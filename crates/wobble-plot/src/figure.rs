@@ -737,6 +737,10 @@ pub struct Figure {
     pub panel_letters: bool,
     /// The panels.
     pub panels: Vec<Panel>,
+    /// Widest PNG to write: a wider figure is rasterised scaled down to this width (same
+    /// layout, everything smaller in proportion); `None` renders at `width`. SVGs keep
+    /// the full size.
+    pub png_max_width: Option<u32>,
 }
 
 impl Figure {
@@ -752,6 +756,7 @@ impl Figure {
             font_size: 28.0,
             panel_letters: true,
             panels: Vec::new(),
+            png_max_width: None,
         }
     }
     /// A one-panel figure.
@@ -778,6 +783,22 @@ impl Figure {
     pub fn panel_letters(mut self, on: bool) -> Self {
         self.panel_letters = on;
         self
+    }
+    /// Rasterise PNGs at most `px` wide (scaled down in proportion; see
+    /// [`Figure::png_max_width`]).
+    pub fn png_max_width(mut self, px: u32) -> Self {
+        self.png_max_width = Some(px);
+        self
+    }
+    /// The PNG's pixel size: `width × height`, scaled down to [`Figure::png_max_width`].
+    pub fn png_size(&self) -> (u32, u32) {
+        match self.png_max_width {
+            Some(m) if m >= 16 && m < self.width => {
+                let h = (self.height as f64 * m as f64 / self.width as f64).round() as u32;
+                (m, h.max(1))
+            }
+            _ => (self.width, self.height),
+        }
     }
     /// Append a panel (row-major).
     pub fn panel(mut self, p: Panel) -> Self {

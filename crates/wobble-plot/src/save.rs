@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub enum Format {
     /// Scalable vector graphics (text kept as text, font family "DejaVu Sans").
     Svg,
-    /// Bitmap at the figure's pixel size, anti-aliased by 2× supersampling, tagged 300 dpi.
+    /// Bitmap at [`Figure::png_size`], anti-aliased by 2× supersampling, tagged 300 dpi.
     Png,
     /// Both, side by side (`name.svg` and `name.png`).
     Both,
@@ -69,12 +69,13 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
     Ok(out)
 }
 
-/// Render the figure as PNG bytes (`width × height` pixels). Fails with
+/// Render the figure as PNG bytes ([`Figure::png_size`] pixels: `width × height`, or
+/// scaled down to [`Figure::png_max_width`]), deflated at the best level. Fails with
 /// [`PlotError::TextOverflow`] when a label does not fit inside its frame.
 pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     validate(fig).map_err(PlotError::Figure)?;
     let _ = crate::text::font();
-    let (w, h) = (fig.width, fig.height);
+    let (w, h) = fig.png_size();
     let ss = supersampling(w, h);
     let (bw, bh) = (w * ss, h * ss);
     let mut buf = vec![255u8; (bw as usize) * (bh as usize) * 3];
@@ -87,7 +88,7 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
         };
         let mut cv = Canvas {
             surf: &mut surf,
-            scale: ss as f64,
+            scale: ss as f64 * w as f64 / fig.width as f64,
             clip: None,
             frame: None,
             overflows: Vec::new(),
@@ -120,6 +121,11 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
         let mut enc = png::Encoder::new(&mut png_bytes, w as u32, h as u32);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
+        // Figures are mostly flat colour: the best deflate level with the Up filter makes
+        // the report's displayed PNGs 4.9 MB instead of 14.0 MB with the defaults (8.4 MB
+        // with adaptive filtering at the default level), issue 20.
+        enc.set_compression(png::Compression::Best);
+        enc.set_filter(png::FilterType::Up);
         enc.set_pixel_dims(Some(png::PixelDimensions {
             xppu: 11811,
             yppu: 11811,

@@ -562,3 +562,29 @@ fn overlong_figure_title_wraps_or_is_an_overflow_error() {
         other => panic!("expected a TextOverflow, got {other:?}"),
     }
 }
+
+/// `png_max_width` rasterises a wider figure scaled down (issue 20: displayed PNGs ≤ 1600
+/// px): 2400 × 1200 → 1600 × 800 exactly (the aspect ratio), with ink in both halves
+/// (the whole figure, not a crop); the SVG keeps the full size.
+#[test]
+fn png_max_width_scales_the_bitmap_down() {
+    let fig = Figure::new(1, 3)
+        .size(2400, 1200)
+        .panel(sim_figure().panels[0].clone())
+        .panel(sim_figure().panels[1].clone())
+        .panel(sim_figure().panels[2].clone())
+        .png_max_width(1600);
+    assert_eq!(fig.png_size(), (1600, 800));
+    let (w, h, rgb) = decode(&render_png(&fig).unwrap());
+    assert_eq!((w, h), (1600, 800));
+    let right: Vec<u8> = rgb
+        .chunks(3)
+        .enumerate()
+        .filter(|(i, _)| i % 1600 >= 1200)
+        .flat_map(|(_, p)| p.to_vec())
+        .collect();
+    assert!(dark_pixels(&right) > 500, "right quarter has no ink");
+    assert!(render_svg(&fig).unwrap().contains("width=\"2400\""));
+    // Narrower than the limit: unchanged.
+    assert_eq!(sim_figure().png_max_width(1600).png_size(), (1600, 1200));
+}

@@ -158,7 +158,9 @@ pub fn figure(map: &BasinMap, title: &str) -> Result<Figure> {
                 .label("non-monotone (a larger push survived)"),
         );
     }
-    Ok(Figure::single(panel).size(1100, 780))
+    // Shown at ~97 % of its width, so 20 px ticks read like the other figures' (~14–20
+    // px as shown); the default 28 px was very large on the page (issue 20).
+    Ok(Figure::single(panel).size(1100, 780).font_size(20.0))
 }
 
 /// `P = 50 N m, D = 20 N m s, τ = 0.294 s, V = 2 m/s` without the keys in `skip`.

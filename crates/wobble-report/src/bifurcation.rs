@@ -1,7 +1,7 @@
 //! The outputs of an equilibrium bifurcation diagram: `bifurcation.csv`, `special_points.csv`, the figure and the JSON summary.
 
 use crate::output::{csv_num, json_num};
-use crate::output::{prepare_dir, write_file};
+use crate::output::{for_display, prepare_dir, write_file};
 use anyhow::{Context, Result};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -280,7 +280,14 @@ pub fn write_outputs(d: &BifurcationDiagram, dir: &Path, title: &str) -> Result<
     let s = dir.join("special_points.csv");
     write_file(&s, &special_csv(d)?)?;
     files.push(s);
-    files.extend(save(&figure(d, title), dir.join("bifurcation"), Format::Both).context("figure")?);
+    files.extend(
+        save(
+            &for_display(&figure(d, title)),
+            dir.join("bifurcation"),
+            Format::Both,
+        )
+        .context("figure")?,
+    );
     Ok(files)
 }
 

@@ -1,6 +1,6 @@
 //! The outputs of a periodic-orbit continuation: `branch.csv`, `hopf.csv`, `profiles.csv`, the bifurcation diagram and the orbit profiles.
 
-use crate::output::{csv_bytes, prepare_dir, write_file};
+use crate::output::{csv_bytes, for_display, prepare_dir, write_file};
 use anyhow::{Context, Result};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -393,9 +393,11 @@ pub fn write_outputs(
     )?;
     written.push(pcsv);
     let fig = bifurcation_figure(c, param, base_value, title);
-    written.extend(save(&fig, dir.join("bifurcation"), Format::Both).context("figure")?);
+    written
+        .extend(save(&for_display(&fig), dir.join("bifurcation"), Format::Both).context("figure")?);
     if let Some(fig) = profile_figure(c, param, base_value, at_base, title) {
-        written.extend(save(&fig, dir.join("profile"), Format::Both).context("figure")?);
+        written
+            .extend(save(&for_display(&fig), dir.join("profile"), Format::Both).context("figure")?);
     }
     Ok(written)
 }

@@ -76,9 +76,30 @@ pub fn csv_bytes(header: &[&str], columns: &[&[f64]]) -> Result<Vec<u8>> {
     w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
 }
 
-/// Save `fig` as `DIR/STEM.svg` and `DIR/STEM.png` (atomically); returns the two paths.
+/// Width in CSS px at which the report shows a figure: the page's `max-width: 1100px`
+/// less its 1 em (16 px) padding on each side (`figure img { max-width: 100% }`).
+pub const DISPLAY_WIDTH: f64 = 1068.0;
+/// Smallest tick-label size, in CSS px as shown at [`DISPLAY_WIDTH`] (issue 20: ~11 px).
+pub const MIN_DISPLAY_FONT: f64 = 11.0;
+/// Widest PNG written (issue 20): the page shows at most [`DISPLAY_WIDTH`] px, so 1600 px
+/// still serves a 1.5× screen; the SVG keeps the full size for print.
+pub const PNG_MAX_WIDTH: u32 = 1600;
+
+/// `fig` as the report shows it: tick labels (and all text, which scales from them) at
+/// least [`MIN_DISPLAY_FONT`] px when the figure is scaled to [`DISPLAY_WIDTH`], and the
+/// PNG at most [`PNG_MAX_WIDTH`] px wide.
+pub fn for_display(fig: &wobble_plot::Figure) -> wobble_plot::Figure {
+    let shown = (fig.width as f64).min(DISPLAY_WIDTH);
+    let min_fs = MIN_DISPLAY_FONT * fig.width as f64 / shown;
+    let mut f = fig.clone();
+    f.font_size = f.font_size.max(min_fs);
+    f.png_max_width(PNG_MAX_WIDTH)
+}
+
+/// Save `fig` as `DIR/STEM.svg` and `DIR/STEM.png` (atomically) as the report shows it
+/// ([`for_display`]); returns the two paths.
 pub fn save_figure(fig: &wobble_plot::Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>> {
-    wobble_plot::save(fig, dir.join(stem), wobble_plot::Format::Both)
+    wobble_plot::save(&for_display(fig), dir.join(stem), wobble_plot::Format::Both)
         .with_context(|| format!("cannot save the figure {stem}"))
 }
 

@@ -2,7 +2,7 @@
 //! simulation panels (Appendices A, C, D, E) from the samples of a run, `trajectory.csv`
 //! and the JSON summary.
 
-use crate::output::{csv_bytes, prepare_dir, write_file};
+use crate::output::{csv_bytes, for_display, prepare_dir, write_file};
 use anyhow::{Context, Result};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -140,10 +140,11 @@ pub fn write_outputs(
     write_file(&csv, &csv_bytes(&header, &cols)?)?;
     written.push(csv);
     let fig = simulation_figure(&s, sim.kind, title);
-    written.extend(save(&fig, dir.join("simulation"), Format::Both).context("figure")?);
+    written
+        .extend(save(&for_display(&fig), dir.join("simulation"), Format::Both).context("figure")?);
     for p in panels_for(sim.kind) {
         let f = Figure::single(panel(&s, p));
-        written.extend(save(&f, dir.join(p.stem()), Format::Both).context("figure")?);
+        written.extend(save(&for_display(&f), dir.join(p.stem()), Format::Both).context("figure")?);
     }
     Ok(written)
 }

@@ -128,10 +128,19 @@ pub(super) fn draw_axes(
     }
     if let Some(t) = &prep.title {
         let y = plot.y0 - st.gap - DESC * st.title;
+        // Flush with the frame; a title too long for that starts further left, over the
+        // y axis (never left of the cell's padding: the frame check reports what still
+        // does not fit).
+        let tw = text_width(t, st.title);
+        let x = if plot.x0 + tw <= cell.x1 - st.pad {
+            plot.x0
+        } else {
+            (cell.x1 - st.pad - tw).max(cell.x0 + st.pad)
+        };
         draw_text(
             cv,
             t,
-            plot.x0,
+            x,
             y,
             st.title,
             Color::BLACK,

@@ -42,8 +42,12 @@ impl PortraitOutput {
 
     /// Save `fig` as `DIR/STEM.svg` and `DIR/STEM.png` (atomically).
     pub(crate) fn save_figure(&mut self, dir: &Path, stem: &str, fig: &Figure) -> Result<()> {
-        let written = save(fig, dir.join(stem), Format::Both)
-            .with_context(|| format!("cannot draw {stem}"))?;
+        let written = save(
+            &crate::output::for_display(fig),
+            dir.join(stem),
+            Format::Both,
+        )
+        .with_context(|| format!("cannot draw {stem}"))?;
         for p in written {
             let rel = p.strip_prefix(dir).map(Path::to_path_buf).unwrap_or(p);
             if rel.extension().is_some_and(|e| e == "png") {
