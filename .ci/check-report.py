@@ -3,9 +3,11 @@
 image of index.html resolves offline (a file in the folder or an anchor on the page),
 nothing is fetched from the network, the disagreement table's links reach their sections,
 and — when a headless Chromium is installed — the page has no horizontal overflow at
-1280 and 400 px. Usage: check-report.py REPORT_DIR. Exits 1 on the first kind of failure."""
+1280 and 400 px; displayed PNGs are at most 1600 px wide and the HTML with the images it
+shows weighs at most 6 MB. Usage: check-report.py REPORT_DIR. Exits 1 on the first kind of failure."""
 import os
 import re
+import struct
 import shutil
 import subprocess
 import sys
@@ -30,6 +32,21 @@ def main():
     links = re.findall(r'href="#([^"]+)"', verdict)
     sections = set(re.findall(r'<section id="([^"]+)"', h))
     bad += [f"verdict link #{l} is not a section" for l in links if l not in sections]
+    # Page weight (issue 20): the HTML plus every image it shows, PNGs ≤ 1600 px wide.
+    weight = len(h.encode("utf-8"))
+    for s in re.findall(r'<img[^>]*\ssrc="([^"]+)"', h):
+        p = os.path.join(d, s)
+        if not os.path.isfile(p):
+            continue
+        weight += os.path.getsize(p)
+        if s.endswith(".png"):
+            with open(p, "rb") as f:
+                head = f.read(24)
+            w = struct.unpack(">I", head[16:20])[0]
+            if w > 1600:
+                bad.append(f"{s}: {w} px wide, more than 1600")
+    if weight > 6_000_000:
+        bad.append(f"HTML + displayed images weigh {weight / 1e6:.1f} MB, more than 6 MB")
     if "name=\"viewport\"" not in h:
         bad.append("no viewport meta")
     chrome = shutil.which("chromium") or shutil.which("chromium-browser") or shutil.which("google-chrome")
@@ -62,7 +79,8 @@ def main():
     if bad:
         print("\n".join(bad))
         sys.exit(1)
-    print(f"{len(refs)} links and images resolve offline; {len(links)} disagreement links reach their sections"
+    print(f"{len(refs)} links and images resolve offline; {len(links)} disagreement links reach their sections; "
+          f"HTML + displayed images {weight / 1e6:.1f} MB"
           + ("; " + "; ".join(widths) if widths else "; (no chromium: overflow not measured)"))
 
 
