@@ -4,9 +4,7 @@
 //! parameters instead. Writes `ensemble.csv/.json/.svg/.png` (or `fallmap.*`) with `--out`;
 //! `--json` prints the JSON on stdout.
 
-use wobble_report::charts::axis_label;
 use crate::input::ParamArgs;
-use wobble_report::output::{csv_bytes, write_csv_figure_json};
 use anyhow::{bail, Context, Result};
 use serde_json::{json, Value};
 use std::path::PathBuf;
@@ -19,6 +17,8 @@ use wobble::sweep::SweepAxis;
 use wobble::ModelKind;
 use wobble_ode::Scheme;
 use wobble_plot::{Color, Colormap, Contour, Dash, Figure, Grid, Heatmap, LegendPos, Line, Panel};
+use wobble_report::charts::axis_label;
+use wobble_report::output::{csv_bytes, write_csv_figure_json};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -135,21 +135,22 @@ pub fn to_json(spec: &EnsembleSpec, e: &Ensemble, r: &crate::input::Resolved) ->
 
 fn survival_figure(spec: &EnsembleSpec, e: &Ensemble) -> Figure {
     let p = &e.fall_probability;
+    // A figure title (it wraps when long, e.g. with τ_n; issue 20's frame check).
+    let title = format!(
+        "{} runs, q = {} rad s^-3/2{}: P(fall within {} s) = {:.3} [{:.3}, {:.3}]",
+        e.runs,
+        spec.disturbance.q,
+        if spec.disturbance.is_coloured() {
+            format!(", τ_n = {} s", spec.disturbance.tau_noise)
+        } else {
+            String::new()
+        },
+        spec.t_end,
+        p.estimate,
+        p.ci_low,
+        p.ci_high
+    );
     let panel = Panel::new()
-        .title(format!(
-            "{} runs, q = {} rad s^-3/2{}: P(fall within {} s) = {:.3} [{:.3}, {:.3}]",
-            e.runs,
-            spec.disturbance.q,
-            if spec.disturbance.is_coloured() {
-                format!(", τ_n = {} s", spec.disturbance.tau_noise)
-            } else {
-                String::new()
-            },
-            spec.t_end,
-            p.estimate,
-            p.ci_low,
-            p.ci_high
-        ))
         .x_label("t (s)")
         .y_label("survival S(t)")
         .x_range(0.0, spec.t_end)
@@ -160,7 +161,7 @@ fn survival_figure(spec: &EnsembleSpec, e: &Ensemble) -> Figure {
                 .color(Color::BLUE)
                 .label("fraction not fallen"),
         );
-    Figure::single(panel).size(1100, 700)
+    Figure::single(panel).size(1100, 700).title(title)
 }
 
 fn map_csv(map: &FallMap) -> Result<Vec<u8>> {
