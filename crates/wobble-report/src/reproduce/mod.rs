@@ -5,6 +5,7 @@
 mod beyond;
 mod cases;
 mod charts;
+mod cited;
 mod linear;
 mod portraits;
 pub mod report;
