@@ -3,7 +3,7 @@
 //! and the JSON summary.
 
 use crate::columnar::{f64_columns, Table, TableFormat};
-use crate::output::{csv_bytes, prepare_dir};
+use crate::output::{csv_bytes, for_display, prepare_dir};
 use anyhow::{Context, Result};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -155,10 +155,11 @@ pub fn write_outputs_as(
     };
     written.push(table.write(&dir, "trajectory")?);
     let fig = simulation_figure(&s, sim.kind, title);
-    written.extend(save(&fig, dir.join("simulation"), Format::Both).context("figure")?);
+    written
+        .extend(save(&for_display(&fig), dir.join("simulation"), Format::Both).context("figure")?);
     for p in panels_for(sim.kind) {
         let f = Figure::single(panel(&s, p));
-        written.extend(save(&f, dir.join(p.stem()), Format::Both).context("figure")?);
+        written.extend(save(&for_display(&f), dir.join(p.stem()), Format::Both).context("figure")?);
     }
     Ok(written)
 }

@@ -135,21 +135,22 @@ pub fn to_json(spec: &EnsembleSpec, e: &Ensemble, r: &crate::input::Resolved) ->
 
 fn survival_figure(spec: &EnsembleSpec, e: &Ensemble) -> Figure {
     let p = &e.fall_probability;
+    // A figure title (it wraps when long, e.g. with τ_n; issue 20's frame check).
+    let title = format!(
+        "{} runs, q = {} rad s^-3/2{}: P(fall within {} s) = {:.3} [{:.3}, {:.3}]",
+        e.runs,
+        spec.disturbance.q,
+        if spec.disturbance.is_coloured() {
+            format!(", τ_n = {} s", spec.disturbance.tau_noise)
+        } else {
+            String::new()
+        },
+        spec.t_end,
+        p.estimate,
+        p.ci_low,
+        p.ci_high
+    );
     let panel = Panel::new()
-        .title(format!(
-            "{} runs, q = {} rad s^-3/2{}: P(fall within {} s) = {:.3} [{:.3}, {:.3}]",
-            e.runs,
-            spec.disturbance.q,
-            if spec.disturbance.is_coloured() {
-                format!(", τ_n = {} s", spec.disturbance.tau_noise)
-            } else {
-                String::new()
-            },
-            spec.t_end,
-            p.estimate,
-            p.ci_low,
-            p.ci_high
-        ))
         .x_label("t (s)")
         .y_label("survival S(t)")
         .x_range(0.0, spec.t_end)
@@ -160,7 +161,7 @@ fn survival_figure(spec: &EnsembleSpec, e: &Ensemble) -> Figure {
                 .color(Color::BLUE)
                 .label("fraction not fallen"),
         );
-    Figure::single(panel).size(1100, 700)
+    Figure::single(panel).size(1100, 700).title(title)
 }
 
 fn map_csv(map: &FallMap) -> Result<Vec<u8>> {
