@@ -40,7 +40,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| call("/api/simulate?case=E.4&t_end=20&samples=1001"))
     });
     // the parts of the chart: the sweep alone, the JSON alone
-    let spec = wobble::sweep::SweepSpec::new(
+    let spec = wobble::sweep::SweepOptions::new(
         wobble::ModelKind::DelayedPd,
         wobble::cases::get("table-3.2").unwrap().params,
         wobble::sweep::SweepAxis::parse("P:0:90:200").unwrap(),

@@ -12,7 +12,7 @@ use serde_json::{json, Value};
 use std::sync::Arc;
 use std::time::Instant;
 use wobble::simulate::{simulate, HistoryKind, SimOptions};
-use wobble::sweep::{SweepAxis, SweepSpec};
+use wobble::sweep::{SweepAxis, SweepOptions};
 use wobble::{cases, ModelKind, Params};
 
 /// A JSON response with a `Server-Timing` header for the computation.
@@ -76,7 +76,7 @@ pub async fn stability(
 }
 
 /// The two axes of a chart request (`x=P:0:100:200`, `y=D:0:40:200`), within the limits.
-fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepSpec, ApiError> {
+fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepOptions, ApiError> {
     let axis = |key: &str, default: &str| -> Result<SweepAxis, ApiError> {
         let s = r.options.get(key).map_or(default, String::as_str);
         SweepAxis::parse(s).map_err(|e| ApiError::BadRequest(format!("{key}: {e}")))
@@ -98,7 +98,7 @@ fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepSpec, ApiError> {
             x.points, y.points, lim.max_grid_points
         )));
     }
-    SweepSpec::new(r.model, r.params, x, y).map_err(|e| ApiError::BadRequest(e.to_string()))
+    SweepOptions::new(r.model, r.params, x, y).map_err(|e| ApiError::BadRequest(e.to_string()))
 }
 
 /// `GET /api/chart?model=…&x=KEY:MIN:MAX:N&y=KEY:MIN:MAX:N&…`: a stability chart.

@@ -8,7 +8,7 @@ use crate::json::num;
 use serde_json::{json, Value};
 use wobble::linear::critical::{hopf_curve, s_t_c_at};
 use wobble::linear::Verdict;
-use wobble::sweep::{gains_to_dimensional, sweep, SweepError, SweepGrid, SweepSpec};
+use wobble::sweep::{gains_to_dimensional, sweep, SweepError, SweepGrid, SweepOptions};
 use wobble::{Groups, ModelKind};
 
 /// The verdict codes of [`chart_json`]'s `verdict` array, by index.
@@ -60,7 +60,7 @@ fn code(v: Option<Verdict>) -> u8 {
 }
 
 /// Run the sweep and compute the overlays of its plane.
-pub fn chart(spec: &SweepSpec) -> Result<Chart, SweepError> {
+pub fn chart(spec: &SweepOptions) -> Result<Chart, SweepError> {
     let grid = sweep(spec, &|_, _| {})?;
     let overlays = overlays(spec);
     Ok(Chart { grid, overlays })
@@ -68,7 +68,10 @@ pub fn chart(spec: &SweepSpec) -> Result<Chart, SweepError> {
 
 /// Clip a polyline to the box (with a margin of 2 % of each side), breaking it where
 /// it leaves.
-fn clip(points: impl IntoIterator<Item = (f64, f64)>, spec: &SweepSpec) -> Vec<Option<(f64, f64)>> {
+fn clip(
+    points: impl IntoIterator<Item = (f64, f64)>,
+    spec: &SweepOptions,
+) -> Vec<Option<(f64, f64)>> {
     let (x0, x1, y0, y1) = (spec.x.min, spec.x.max, spec.y.min, spec.y.max);
     let (mx, my) = (0.02 * (x1 - x0), 0.02 * (y1 - y0));
     let mut out: Vec<Option<(f64, f64)>> = Vec::new();
@@ -92,7 +95,7 @@ fn clip(points: impl IntoIterator<Item = (f64, f64)>, spec: &SweepSpec) -> Vec<O
 }
 
 /// The closed-form boundaries of the chart's plane (empty for planes without one).
-pub fn overlays(spec: &SweepSpec) -> Vec<Overlay> {
+pub fn overlays(spec: &SweepOptions) -> Vec<Overlay> {
     let p = spec.base;
     let (xk, yk) = (spec.x.key.as_str(), spec.y.key.as_str());
     let mut out = Vec::new();
@@ -262,7 +265,7 @@ mod tests {
     /// document built as a `Value` (the slow, obvious way).
     #[test]
     fn direct_json_equals_serde_json() {
-        let spec = SweepSpec::new(
+        let spec = SweepOptions::new(
             ModelKind::DelayedPd,
             wobble::cases::get("E.1").unwrap().params,
             SweepAxis::parse("P:0:90:23").unwrap(),

@@ -9,11 +9,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 use std::sync::atomic::Ordering;
 use wobble::basin::{
-    cell_at, map_warnings, BasinCell, BasinError, BasinMap, BasinSpec, Perturbation, PushOptions,
-    PushStatus,
+    cell_at, map_warnings, BasinCell, BasinError, BasinMap, BasinOptions, Perturbation,
+    PushOptions, PushStatus,
 };
 use wobble::linear::Verdict;
-use wobble::sweep::{sweep as lib_sweep, SweepAxis, SweepGrid, SweepSpec};
+use wobble::sweep::{sweep as lib_sweep, SweepAxis, SweepGrid, SweepOptions};
 use wobble_ode::Method;
 
 /// Verdict codes of `verdict` arrays: the index into this list.
@@ -171,8 +171,8 @@ pub fn sweep(
 ) -> PyResult<PyGrid> {
     guard(|| {
         let kind = params.model_or(model)?;
-        let spec =
-            SweepSpec::new(kind, params.p, axis("x", x)?, axis("y", y)?).map_err(errors::param)?;
+        let spec = SweepOptions::new(kind, params.p, axis("x", x)?, axis("y", y)?)
+            .map_err(errors::param)?;
         let total = spec.len();
         let g = run_watched(py, progress, total, move |ctl| {
             lib_sweep(&spec, &|done, _n| ctl.tick(done))
@@ -336,8 +336,8 @@ pub fn basin(
 ) -> PyResult<PyBasin> {
     guard(|| {
         let kind = params.model_or(model)?;
-        let mut spec =
-            BasinSpec::new(kind, params.p, axis("x", x)?, axis("y", y)?).map_err(errors::basin)?;
+        let mut spec = BasinOptions::new(kind, params.p, axis("x", x)?, axis("y", y)?)
+            .map_err(errors::basin)?;
         let method = match method {
             "dop853" => Method::Dop853,
             "dopri5" => Method::Dopri5,
@@ -379,7 +379,7 @@ pub fn basin(
 /// so a cancelled map would otherwise still compute every remaining point. The points and
 /// the warnings are the library's ([`cell_at`], [`map_warnings`]), in the same order, so
 /// the map is the CLI's. Re-point to the library once its basin can be stopped.
-fn basin_cancellable(spec: BasinSpec, ctl: &Control) -> Result<BasinMap, BasinError> {
+fn basin_cancellable(spec: BasinOptions, ctl: &Control) -> Result<BasinMap, BasinError> {
     use rayon::prelude::*;
     let n = spec.len();
     let nx = spec.x.points;

@@ -5,7 +5,8 @@ use anyhow::{Context, Result};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use wobble::orbits::{
-    solve_orbit, Branch, Continuation, ContinuationParam, Criticality, Floquet, Orbit, OrbitOptions,
+    solve_orbit, Continuation, ContinuationParam, Criticality, Floquet, Orbit, OrbitBranch,
+    OrbitOptions,
 };
 use wobble_plot::{
     save, Color, Dash, Figure, Format, LegendPos, Line, Marker, Panel, RefLine, Scatter,
@@ -21,7 +22,7 @@ pub fn criticality_name(c: Criticality) -> &'static str {
 }
 
 /// One branch of periodic orbits as JSON: Hopf point, verdict, extent, events, stop.
-pub fn branch_json(b: &Branch) -> Value {
+pub fn branch_json(b: &OrbitBranch) -> Value {
     let stable: Vec<bool> = b.points.iter().filter_map(|p| p.stable()).collect();
     let amp = b.points.iter().map(|p| p.amplitude()).fold(0.0, f64::max);
     json!({
@@ -52,7 +53,7 @@ pub fn branch_json(b: &Branch) -> Value {
 }
 
 /// Runs of equal stability, for solid/dashed drawing.
-fn runs(b: &Branch) -> Vec<(bool, Vec<(f64, f64)>)> {
+fn runs(b: &OrbitBranch) -> Vec<(bool, Vec<(f64, f64)>)> {
     let mut out: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
     // the branch starts on the Hopf point, at zero amplitude; between it and the first
     // orbit the drawing follows the square-root law A ∝ √|Δparam| (tests/orbits.rs)
@@ -344,7 +345,7 @@ pub fn write_outputs(
     )?;
     written.push(csv);
     let h = &c.branches;
-    let col = |f: &dyn Fn(&Branch) -> f64| h.iter().map(f).collect::<Vec<f64>>();
+    let col = |f: &dyn Fn(&OrbitBranch) -> f64| h.iter().map(f).collect::<Vec<f64>>();
     let hcsv = dir.join("hopf.csv");
     write_file(
         &hcsv,

@@ -10,13 +10,13 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use wobble::model::ModelKind;
-use wobble::noise::{ensemble, Disturbance, EnsembleSpec};
+use wobble::noise::{ensemble, Disturbance, EnsembleOptions};
 use wobble::Params;
 
 fn bench(c: &mut Criterion) {
     let mut p = Params::default();
     p.initial.sigma = 0.0;
-    let mut spec = EnsembleSpec::new(ModelKind::DelayedPd, p, Disturbance::white(0.02));
+    let mut spec = EnsembleOptions::new(ModelKind::DelayedPd, p, Disturbance::white(0.02));
     spec.runs = 1000;
     spec.t_end = 60.0;
     let mut g = c.benchmark_group("ensemble");

@@ -61,9 +61,6 @@ use serde::Serialize;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use wobble_ode::{Method, Options, Solution};
 
-/// The former name of [`AmplitudeOptions`], kept while the command line moves to the new one.
-pub type AmplitudeSpec = AmplitudeOptions;
-
 /// How long to integrate and when an oscillation counts as steady.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SettleOptions {

@@ -825,9 +825,6 @@ impl BasinMap {
 
 pub use crate::executor::Progress;
 
-/// The former name of [`BasinOptions`], kept while the command line moves to the new one.
-pub type BasinSpec = BasinOptions;
-
 /// One point (i, j) of the map: the linear verdict and, where straight-line motion is
 /// asymptotically stable, the safe push. [`basin_map`] is this over the grid; front ends
 /// that schedule the points themselves (to stop between points) call it directly.

@@ -443,9 +443,6 @@ impl SweepGrid {
 
 pub use crate::executor::Progress;
 
-/// The former name of [`SweepOptions`], kept while the command line moves to the new one.
-pub type SweepSpec = SweepOptions;
-
 /// Run a sweep. See the [module documentation](self) for the method.
 pub fn sweep(spec: &SweepOptions, progress: Progress<'_>) -> Result<SweepGrid, SweepError> {
     let (nx, ny) = (spec.x.points, spec.y.points);

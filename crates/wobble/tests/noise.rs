@@ -4,8 +4,8 @@
 
 use wobble::model::ModelKind;
 use wobble::noise::{
-    ensemble, fall_map, fall_map_cells, linear_variance, wilson, Disturbance, EnsembleSpec,
-    FallMapSpec, NoisySkater,
+    ensemble, fall_map, fall_map_cells, linear_variance, wilson, Disturbance, EnsembleOptions,
+    FallMapOptions, NoisySkater,
 };
 use wobble::simulate::{simulate, HistoryKind, SimOptions};
 use wobble::sweep::SweepAxis;
@@ -164,7 +164,7 @@ fn small_noise_variance_of_the_delayed_skater_agrees_with_the_linear_response() 
     for tau_noise in [0.0, 0.25] {
         let d = Disturbance { q: 0.01, tau_noise };
         let lin = linear_variance(&p, d).expect("stable");
-        let mut spec = EnsembleSpec::new(ModelKind::DelayedPd, p, d);
+        let mut spec = EnsembleOptions::new(ModelKind::DelayedPd, p, d);
         spec.runs = 200;
         spec.t_end = 60.0;
         spec.seed = 5;
@@ -254,7 +254,7 @@ fn without_noise_every_model_falls_or_survives_as_the_simulation_does() {
             HistoryKind::StraightLine,
         )
         .expect("sim");
-        let mut spec = EnsembleSpec::new(kind, p, Disturbance::white(0.0));
+        let mut spec = EnsembleOptions::new(kind, p, Disturbance::white(0.0));
         spec.runs = 3;
         spec.t_end = t_end;
         spec.h = 0.002;
@@ -269,6 +269,7 @@ fn without_noise_every_model_falls_or_survives_as_the_simulation_does() {
             }
             wobble::simulate::Ending::Completed => assert_eq!(e.falls, 0, "{kind}"),
             wobble::simulate::Ending::Singular { .. } => assert_eq!(e.failures, 3, "{kind}"),
+            wobble::simulate::Ending::Event { .. } => panic!("{kind}: no user event was given"),
         }
     }
     assert!(seen_fall, "the cases must include a fall");
@@ -278,7 +279,7 @@ fn without_noise_every_model_falls_or_survives_as_the_simulation_does() {
 fn same_seed_same_bytes_whatever_the_thread_count() {
     // q = 0.1 at Table E.1: about a quarter of the runs fall within 20 s
     let p = base_at_rest();
-    let mut spec = EnsembleSpec::new(ModelKind::DelayedPd, p, Disturbance::white(0.1));
+    let mut spec = EnsembleOptions::new(ModelKind::DelayedPd, p, Disturbance::white(0.1));
     spec.runs = 64;
     spec.t_end = 20.0;
     spec.seed = 42;
@@ -304,10 +305,10 @@ fn same_seed_same_bytes_whatever_the_thread_count() {
 fn a_tile_of_the_map_equals_the_same_cells_of_the_whole_map() {
     let mut p = base_at_rest();
     p.tau = 0.4;
-    let mut e = EnsembleSpec::new(ModelKind::DelayedPd, p, Disturbance::white(0.5));
+    let mut e = EnsembleOptions::new(ModelKind::DelayedPd, p, Disturbance::white(0.5));
     e.runs = 16;
     e.t_end = 10.0;
-    let spec = FallMapSpec {
+    let spec = FallMapOptions {
         ensemble: e,
         x: SweepAxis::new("V", 1.5, 3.0, 3).unwrap(),
         y: SweepAxis::new("tau", 0.3, 0.5, 2).unwrap(),
@@ -345,8 +346,8 @@ fn wilson_interval_known_values() {
 #[test]
 fn bad_settings_are_one_line_errors() {
     let p = Params::default();
-    let mk = |f: &dyn Fn(&mut EnsembleSpec)| {
-        let mut s = EnsembleSpec::new(ModelKind::DelayedPd, p, Disturbance::white(0.1));
+    let mk = |f: &dyn Fn(&mut EnsembleOptions)| {
+        let mut s = EnsembleOptions::new(ModelKind::DelayedPd, p, Disturbance::white(0.1));
         f(&mut s);
         ensemble(&s).expect_err("must fail").to_string()
     };

@@ -9,7 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
-use wobble::amplitude::{amplitude_sweep, AmplitudeSpec, SettleOptions};
+use wobble::amplitude::{amplitude_sweep, AmplitudeOptions, SettleOptions};
 use wobble::sweep::SweepAxis;
 use wobble_ode::Method;
 use wobble_report::amplitude::{crossing_text, metadata, write_outputs};
@@ -67,11 +67,11 @@ pub struct Args {
 }
 
 /// The sweep's specification from the arguments (checked before any work).
-pub fn spec_from(a: &Args) -> Result<(AmplitudeSpec, crate::input::Resolved)> {
+pub fn spec_from(a: &Args) -> Result<(AmplitudeOptions, crate::input::Resolved)> {
     let r = a.input.resolve()?;
     let axis =
         SweepAxis::new(&a.vary, a.from, a.to, a.points).context("--vary/--from/--to/--points")?;
-    let mut spec = AmplitudeSpec::new(r.model, r.params, axis)?;
+    let mut spec = AmplitudeOptions::new(r.model, r.params, axis)?;
     spec.settle = SettleOptions {
         window: a.window,
         min_time: a.min_time,

@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
-use wobble::basin::{basin_map, BasinSpec, Perturbation, PushOptions, DEFAULT_MAX_POINTS};
+use wobble::basin::{basin_map, BasinOptions, Perturbation, PushOptions, DEFAULT_MAX_POINTS};
 use wobble::sweep::SweepAxis;
 use wobble_ode::Method;
 use wobble_report::basin::{fixed_text, metadata, write_outputs};
@@ -67,11 +67,11 @@ pub struct Args {
 }
 
 /// The map's specification from the arguments (everything checked before any work).
-pub fn spec_from(a: &Args) -> Result<(BasinSpec, crate::input::Resolved)> {
+pub fn spec_from(a: &Args) -> Result<(BasinOptions, crate::input::Resolved)> {
     let r = a.input.resolve()?;
     let x = SweepAxis::parse(&a.x).context("--x")?;
     let y = SweepAxis::parse(&a.y).context("--y")?;
-    let mut spec = BasinSpec::new(r.model, r.params, x, y)?;
+    let mut spec = BasinOptions::new(r.model, r.params, x, y)?;
     spec.push = PushOptions {
         perturbation: Perturbation::parse(&a.perturb)?,
         horizon: a.horizon,

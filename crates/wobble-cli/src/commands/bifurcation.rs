@@ -9,7 +9,9 @@
 use crate::input::ParamArgs;
 use anyhow::{bail, Context, Result};
 use std::path::PathBuf;
-use wobble::nonlinear::{bifurcation_diagram, ContinuationParameter, ContinuationSettings};
+use wobble::nonlinear::{
+    bifurcation_diagram, ContinuationParameter, EquilibriumContinuationOptions,
+};
 use wobble_report::bifurcation::{
     branch_kind_name, stop_words, symbol, title, to_json, write_outputs,
 };
@@ -61,7 +63,7 @@ pub fn run(args: Args) -> Result<()> {
         p,
         par,
         (args.from, args.to),
-        &ContinuationSettings::default(),
+        &EquilibriumContinuationOptions::default(),
     )
     .context("bifurcation diagram")?;
     let case = r.case.as_ref().map(|c| c.name);

@@ -9,7 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
-use wobble::sweep::{SweepAxis, SweepSpec, DEFAULT_MAX_BYTES};
+use wobble::sweep::{SweepAxis, SweepOptions, DEFAULT_MAX_BYTES};
 use wobble_report::charts::{self, ChartOutput, DEFAULT_RESOLUTION, FIGURES};
 
 #[derive(Debug, clap::Args)]
@@ -129,7 +129,7 @@ pub fn run(a: Args) -> Result<()> {
         (Some(_), _, _) => bail!("give either a figure name or --x and --y, not both"),
         (None, Some(x), Some(y)) => {
             let r = a.input.resolve()?;
-            let spec = SweepSpec::new(
+            let spec = SweepOptions::new(
                 r.model,
                 r.params,
                 SweepAxis::parse(x).context("--x")?,

@@ -4,21 +4,21 @@
 //! parameters instead. Writes `ensemble.csv/.json/.svg/.png` (or `fallmap.*`) with `--out`;
 //! `--json` prints the JSON on stdout.
 
-use wobble_report::charts::axis_label;
 use crate::input::ParamArgs;
-use wobble_report::output::{csv_bytes, write_csv_figure_json};
 use anyhow::{bail, Context, Result};
 use serde_json::{json, Value};
 use std::path::PathBuf;
 use std::time::Instant;
 use wobble::noise::{
-    ensemble, fall_map, linear_variance, Disturbance, Ensemble, EnsembleSpec, FallMap, FallMapSpec,
-    DEFAULT_MAX_STEPS, DEFAULT_STEP,
+    ensemble, fall_map, linear_variance, Disturbance, Ensemble, EnsembleOptions, FallMap,
+    FallMapOptions, DEFAULT_MAX_STEPS, DEFAULT_STEP,
 };
 use wobble::sweep::SweepAxis;
 use wobble::ModelKind;
 use wobble_ode::Scheme;
 use wobble_plot::{Color, Colormap, Contour, Dash, Figure, Grid, Heatmap, LegendPos, Line, Panel};
+use wobble_report::charts::axis_label;
+use wobble_report::output::{csv_bytes, write_csv_figure_json};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -72,10 +72,10 @@ pub struct Args {
 }
 
 /// The ensemble specification from the arguments (everything checked before any work).
-pub fn spec_from(a: &Args) -> Result<(EnsembleSpec, crate::input::Resolved)> {
+pub fn spec_from(a: &Args) -> Result<(EnsembleOptions, crate::input::Resolved)> {
     let r = a.input.resolve()?;
     r.reject_delay_without_model()?;
-    let mut spec = EnsembleSpec::new(
+    let mut spec = EnsembleOptions::new(
         r.model,
         r.params,
         Disturbance {
@@ -94,12 +94,12 @@ pub fn spec_from(a: &Args) -> Result<(EnsembleSpec, crate::input::Resolved)> {
     };
     spec.threads = a.threads;
     spec.max_steps = a.max_steps;
-    spec.check()?;
+    spec.validate()?;
     Ok((spec, r))
 }
 
 /// The JSON of an ensemble (no timings, so the same seed gives the same bytes).
-pub fn to_json(spec: &EnsembleSpec, e: &Ensemble, r: &crate::input::Resolved) -> Value {
+pub fn to_json(spec: &EnsembleOptions, e: &Ensemble, r: &crate::input::Resolved) -> Value {
     let lin = (spec.model == ModelKind::DelayedPd)
         .then(|| linear_variance(&spec.params, spec.disturbance))
         .flatten();
@@ -133,7 +133,7 @@ pub fn to_json(spec: &EnsembleSpec, e: &Ensemble, r: &crate::input::Resolved) ->
     })
 }
 
-fn survival_figure(spec: &EnsembleSpec, e: &Ensemble) -> Figure {
+fn survival_figure(spec: &EnsembleOptions, e: &Ensemble) -> Figure {
     let p = &e.fall_probability;
     let panel = Panel::new()
         .title(format!(
@@ -343,12 +343,12 @@ pub fn run(a: Args) -> Result<()> {
             Ok(())
         }
         (Some(x), Some(y)) => {
-            let spec = FallMapSpec {
+            let spec = FallMapOptions {
                 ensemble: spec,
                 x: SweepAxis::parse(x).context("--x")?,
                 y: SweepAxis::parse(y).context("--y")?,
             };
-            spec.check()?;
+            spec.validate()?;
             let Some(dir) = &a.out else {
                 if !a.json {
                     bail!("--x/--y (map mode) needs --out DIR or --json");

@@ -5,7 +5,7 @@ pub use crate::compare::{Comparison, Table};
 use anyhow::{Context, Result};
 use wobble::linear::critical::s_t_c_at;
 pub use wobble::linear::hopf_branch::{hopf_branch, hopf_branch_dimensional, hopf_p_at_d};
-use wobble::sweep::{self, gains_to_dimensional, SweepGrid, SweepSpec};
+use wobble::sweep::{self, gains_to_dimensional, SweepGrid, SweepOptions};
 use wobble::ModelKind;
 use wobble_plot::{Color, Dash, Figure, Grid, LegendPos, Line, Panel, RefLine, Region};
 
@@ -72,7 +72,7 @@ pub const RED: Color = Color::hex(0xC0392B);
 pub const BLUE: Color = Color::BLUE;
 
 /// Run one sweep, reporting progress under `stage`.
-pub fn run(stage: &str, spec: &SweepSpec, progress: ChartProgress<'_>) -> Result<SweepGrid> {
+pub fn run(stage: &str, spec: &SweepOptions, progress: ChartProgress<'_>) -> Result<SweepGrid> {
     sweep::sweep(spec, &|d, t| progress(stage, d, t)).with_context(|| stage.to_string())
 }
 
@@ -165,7 +165,7 @@ pub fn widest_stable_row(g: &SweepGrid) -> Option<usize> {
 }
 
 /// Generic chart of any sweep.
-pub fn sweep_chart(spec: SweepSpec, progress: ChartProgress<'_>) -> Result<ChartOutput> {
+pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     let g = run("sweep", &spec, progress)?;
     let (xk, yk) = (spec.x.key.as_str(), spec.y.key.as_str());
     let region = count_region(&g);

@@ -10,7 +10,7 @@ use wobble::linear::hopf_branch::d_shape;
 use wobble::linear::searches::r_min_by_search;
 use wobble::sweep::{
     crossing_count, gains_to_dimensional, gains_to_dimensionless, map_grid, stable_gains_exist,
-    SweepAxis, SweepGrid, SweepSpec,
+    SweepAxis, SweepGrid, SweepOptions,
 };
 use wobble::{cases, Groups, ModelKind, Params};
 use wobble_plot::{
@@ -181,7 +181,7 @@ pub(super) fn delayed_sweep(
 ) -> Result<SweepGrid> {
     let (P0, D0) = gains_to_dimensional(p, pt.0, dt.0);
     let (P1, D1) = gains_to_dimensional(p, pt.1, dt.1);
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::DelayedPd,
         *p,
         SweepAxis::new("P", P0.min(P1), P0.max(P1), n)?,

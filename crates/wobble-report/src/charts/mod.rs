@@ -20,7 +20,7 @@ pub use common::{axis_label, ChartOutput, ChartProgress, NamedGrid};
 pub use output::{write, write_grid};
 
 use anyhow::{bail, Result};
-use wobble::sweep::SweepSpec;
+use wobble::sweep::SweepOptions;
 
 /// Every figure by name, with what it shows.
 pub const FIGURES: [(&str, &str); 10] = [
@@ -80,6 +80,6 @@ pub fn tolerance(source: &str, resolution: usize) -> f64 {
 
 /// A chart of any sweep: stable cells grey, other cells by their number of unstable roots,
 /// with the closed-form boundaries overlaid where the axes are ones the thesis charts.
-pub fn sweep_chart(spec: SweepSpec, progress: ChartProgress<'_>) -> Result<ChartOutput> {
+pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     common::sweep_chart(spec, progress)
 }

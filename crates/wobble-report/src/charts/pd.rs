@@ -5,7 +5,7 @@ use super::common::*;
 use anyhow::Result;
 use wobble::linear::critical::{s_t_c_at, P_c};
 use wobble::linear::pd_signs::{pd_signs, pd_stable_by_signs};
-use wobble::sweep::{map_grid, row_transitions, SweepAxis, SweepGrid, SweepSpec};
+use wobble::sweep::{map_grid, row_transitions, SweepAxis, SweepGrid, SweepOptions};
 use wobble::{cases, ModelKind, Params};
 use wobble_plot::{
     Annotation, Color, Dash, Figure, Grid, HAlign, LegendPos, Line, Panel, RefLine, Region, VAlign,
@@ -32,7 +32,7 @@ fn a_d_panel(
     marks: bool,
     progress: ChartProgress<'_>,
 ) -> Result<(Panel, SweepGrid, f64)> {
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::Pd,
         *p,
         SweepAxis::new("a", A_RANGE.0, A_RANGE.1, n)?,

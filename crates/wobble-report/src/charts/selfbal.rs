@@ -4,7 +4,7 @@ use super::common::*;
 use anyhow::Result;
 use wobble::linear::critical::{s_t_c_at, v_c};
 use wobble::linear::searches::speed_of_zero_s_t_c;
-use wobble::sweep::{column_transitions, row_transitions, SweepAxis, SweepSpec};
+use wobble::sweep::{column_transitions, row_transitions, SweepAxis, SweepOptions};
 use wobble::{ModelKind, Params};
 use wobble_plot::{
     Annotation, Color, Dash, Figure, HAlign, LegendPos, Line, Panel, RefLine, VAlign,
@@ -16,7 +16,7 @@ pub fn fig2_4(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     let base = Params::default();
     let (v0, v1) = (0.0, 2.5);
     let (s0, s1) = (0.0, 800.0);
-    let spec = SweepSpec::new(
+    let spec = SweepOptions::new(
         ModelKind::SelfBalancing,
         base,
         SweepAxis::new("V", v0, v1, n)?,

@@ -102,8 +102,8 @@ pub fn orbits(ctx: &Ctx) -> Result<Vec<Section>> {
 /// against V in forward and backward sweeps (brute-force simulation).
 pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
     use crate::{amplitude, basin};
-    use wobble::amplitude::{amplitude_sweep, AmplitudeSpec};
-    use wobble::basin::{basin_map, BasinSpec};
+    use wobble::amplitude::{amplitude_sweep, AmplitudeOptions};
+    use wobble::basin::{basin_map, BasinOptions};
     use wobble::sweep::SweepAxis;
     let quiet = |_: usize, _: usize| {};
     let _rel = |p: &std::path::Path| {
@@ -115,7 +115,7 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
     // safe push over (V, τ), case E.1's gains
     let e1 = cases::get("E.1")?;
     let (nx, ny) = if ctx.quick { (16, 12) } else { (80, 64) };
-    let mut spec = BasinSpec::new(
+    let mut spec = BasinOptions::new(
         e1.model,
         e1.params,
         SweepAxis::new("V", 0.5, 8.0, nx)?,
@@ -145,7 +145,7 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
     // wobble amplitude of E.4 against V, forward and backward
     let e4 = cases::get("E.4")?;
     let n = if ctx.quick { 12 } else { 40 };
-    let aspec = AmplitudeSpec::new(e4.model, e4.params, SweepAxis::new("V", 1.5, 3.0, n)?)?;
+    let aspec = AmplitudeOptions::new(e4.model, e4.params, SweepAxis::new("V", 1.5, 3.0, n)?)?;
     let t0 = std::time::Instant::now();
     let sweep = amplitude_sweep(&aspec, &quiet)?;
     let meta = amplitude::metadata(&sweep, Some(e4.name), t0.elapsed().as_secs_f64());

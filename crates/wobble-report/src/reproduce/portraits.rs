@@ -50,13 +50,15 @@ pub fn all_portraits(ctx: &Ctx) -> Result<Vec<Section>> {
 /// a = 0.05 m): the pitchfork at V_c of (2.1.47b), with the thesis's formula beside it.
 pub fn bifurcation(ctx: &Ctx) -> Result<Vec<Section>> {
     use crate::bifurcation::write_outputs;
-    use wobble::nonlinear::{bifurcation_diagram, ContinuationParameter, ContinuationSettings};
+    use wobble::nonlinear::{
+        bifurcation_diagram, ContinuationParameter, EquilibriumContinuationOptions,
+    };
     let p = wobble::Params::default();
     let d = bifurcation_diagram(
         &p,
         ContinuationParameter::V,
         (0.0, 6.0),
-        &ContinuationSettings::default(),
+        &EquilibriumContinuationOptions::default(),
     )?;
     let dir = ctx.sub("portraits/bifurcation_V")?;
     let files = write_outputs(

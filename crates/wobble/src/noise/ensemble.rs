@@ -24,7 +24,7 @@ pub const DEFAULT_STEP: f64 = 0.01;
 
 /// What to run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct EnsembleSpec {
+pub struct EnsembleOptions {
     /// The model.
     pub model: ModelKind,
     /// Validated parameters (initial conditions included).
@@ -54,17 +54,17 @@ pub struct EnsembleSpec {
     pub max_steps: u64,
 }
 
-/// Default of [`EnsembleSpec::max_steps`]: 2·10¹⁰ steps, about 80 min of one core.
+/// Default of [`EnsembleOptions::max_steps`]: 2·10¹⁰ steps, about 80 min of one core.
 pub const DEFAULT_MAX_STEPS: u64 = 20_000_000_000;
 
 fn scheme_name<S: serde::Serializer>(s: &Scheme, ser: S) -> Result<S::Ok, S::Error> {
     ser.serialize_str(s.name())
 }
 
-impl EnsembleSpec {
+impl EnsembleOptions {
     /// Defaults: 1000 runs, T = 60 s, h = 0.01 s, Heun, seed 1, straight-line history.
     pub fn new(model: ModelKind, params: Params, disturbance: Disturbance) -> Self {
-        EnsembleSpec {
+        EnsembleOptions {
             model,
             params,
             disturbance,
@@ -81,8 +81,8 @@ impl EnsembleSpec {
     }
 
     /// Check every setting (before any work).
-    pub fn check(&self) -> Result<(), NoiseError> {
-        self.disturbance.check()?;
+    pub fn validate(&self) -> Result<(), NoiseError> {
+        self.disturbance.validate()?;
         if self.runs == 0 {
             return Err(NoiseError::bad("runs", 0, "need at least 1 run"));
         }
@@ -110,11 +110,11 @@ impl EnsembleSpec {
         if self.threads == Some(0) {
             return Err(NoiseError::bad("threads", 0, "at least 1 thread"));
         }
-        self.check_work(1)
+        self.validate_work(1)
     }
 
-    /// Check that `cells` ensembles stay within [`EnsembleSpec::max_steps`].
-    pub fn check_work(&self, cells: usize) -> Result<(), NoiseError> {
+    /// Check that `cells` ensembles stay within [`EnsembleOptions::max_steps`].
+    pub fn validate_work(&self, cells: usize) -> Result<(), NoiseError> {
         let (_, n) = self.grid();
         let work = (self.runs as f64) * (n as f64) * (cells as f64);
         if work > self.max_steps as f64 {
@@ -163,7 +163,7 @@ pub struct RunSummary {
 /// Run `index` of the ensemble (deterministic in `(spec.seed, index)`).
 pub fn run_one(
     sys: &NoisySkater,
-    spec: &EnsembleSpec,
+    spec: &EnsembleOptions,
     index: u64,
 ) -> Result<RunSummary, NoiseError> {
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
@@ -338,8 +338,8 @@ pub struct Ensemble {
 }
 
 /// Run the ensemble.
-pub fn ensemble(spec: &EnsembleSpec) -> Result<Ensemble, NoiseError> {
-    spec.check()?;
+pub fn ensemble(spec: &EnsembleOptions) -> Result<Ensemble, NoiseError> {
+    spec.validate()?;
     let sys = NoisySkater::new(spec.model, &spec.params, spec.disturbance)?;
     let results = run_indexed(spec.runs, spec.threads, &|r| run_one(&sys, spec, r as u64))?;
     let runs: Vec<RunSummary> = results.into_iter().collect::<Result<_, _>>()?;
@@ -347,7 +347,7 @@ pub fn ensemble(spec: &EnsembleSpec) -> Result<Ensemble, NoiseError> {
 }
 
 /// Reduce the runs (in index order) to the ensemble's statistics.
-pub fn summarize(spec: &EnsembleSpec, runs: &[RunSummary]) -> Ensemble {
+pub fn summarize(spec: &EnsembleOptions, runs: &[RunSummary]) -> Ensemble {
     let (h, _) = spec.grid();
     let mut fall_times: Vec<f64> = runs.iter().filter_map(|r| r.fell_at).collect();
     fall_times.sort_by(f64::total_cmp);

@@ -8,7 +8,7 @@
 //! bit, to the same cells of [`fall_map`]: a distributed layer can hand out tiles and place
 //! the results by index.
 
-use super::ensemble::{run_indexed, run_one, summarize, EnsembleSpec, Proportion, RunSummary};
+use super::ensemble::{run_indexed, run_one, summarize, EnsembleOptions, Proportion, RunSummary};
 use super::{NoiseError, NoisySkater};
 use crate::params::Params;
 use crate::sweep::SweepAxis;
@@ -17,16 +17,16 @@ use std::ops::Range;
 
 /// What to map.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FallMapSpec {
+pub struct FallMapOptions {
     /// The ensemble at every cell (its parameters are the base, overridden by the axes).
-    pub ensemble: EnsembleSpec,
+    pub ensemble: EnsembleOptions,
     /// Horizontal axis.
     pub x: SweepAxis,
     /// Vertical axis.
     pub y: SweepAxis,
 }
 
-impl FallMapSpec {
+impl FallMapOptions {
     /// Number of cells.
     pub fn len(&self) -> usize {
         self.x.points * self.y.points
@@ -45,9 +45,9 @@ impl FallMapSpec {
         Ok(p)
     }
     /// Check the settings and the parameters of every cell (before any work).
-    pub fn check(&self) -> Result<(), NoiseError> {
-        self.ensemble.check()?;
-        self.ensemble.check_work(self.len())?;
+    pub fn validate(&self) -> Result<(), NoiseError> {
+        self.ensemble.validate()?;
+        self.ensemble.validate_work(self.len())?;
         if self.x.key == self.y.key {
             return Err(NoiseError::bad(
                 "y",
@@ -94,7 +94,7 @@ pub struct FallCell {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FallMap {
     /// What was mapped.
-    pub spec: FallMapSpec,
+    pub spec: FallMapOptions,
     /// Cells, row-major (`k = j · nx + i`).
     pub cells: Vec<FallCell>,
 }
@@ -102,10 +102,10 @@ pub struct FallMap {
 /// The cells `range` of the map (a tile), deterministic and independent of the tiling and
 /// of the number of threads. All runs of the tile go through one parallel loop.
 pub fn fall_map_cells(
-    spec: &FallMapSpec,
+    spec: &FallMapOptions,
     range: Range<usize>,
 ) -> Result<Vec<FallCell>, NoiseError> {
-    spec.ensemble.check()?;
+    spec.ensemble.validate()?;
     if range.end > spec.len() || range.start > range.end {
         return Err(NoiseError::bad(
             "cells",
@@ -126,7 +126,7 @@ pub fn fall_map_cells(
     let results = run_indexed(cells.len() * n, spec.ensemble.threads, &|w| {
         let (c, r) = (w / n, w % n);
         let (p, sys) = &systems[c];
-        let es = EnsembleSpec {
+        let es = EnsembleOptions {
             params: *p,
             ..spec.ensemble.clone()
         };
@@ -173,10 +173,10 @@ pub fn fall_map_cells(
 
 /// The whole map, with a progress callback called after each row (rows done, rows).
 pub fn fall_map(
-    spec: &FallMapSpec,
+    spec: &FallMapOptions,
     progress: &dyn Fn(usize, usize),
 ) -> Result<FallMap, NoiseError> {
-    spec.check()?;
+    spec.validate()?;
     let nx = spec.x.points;
     let mut cells = Vec::with_capacity(spec.len());
     for j in 0..spec.y.points {

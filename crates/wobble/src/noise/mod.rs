@@ -46,10 +46,10 @@ mod ensemble;
 mod map;
 
 pub use ensemble::{
-    ensemble, run_one, wilson, Ensemble, EnsembleSpec, Proportion, RunSummary, Stationary,
+    ensemble, run_one, wilson, Ensemble, EnsembleOptions, Proportion, RunSummary, Stationary,
     Survival, DEFAULT_MAX_STEPS, DEFAULT_STEP,
 };
-pub use map::{fall_map, fall_map_cells, FallCell, FallMap, FallMapSpec};
+pub use map::{fall_map, fall_map_cells, FallCell, FallMap, FallMapOptions};
 
 use crate::error::ModelError;
 use crate::groups::Groups;
@@ -75,7 +75,7 @@ impl Disturbance {
         Disturbance { q, tau_noise: 0.0 }
     }
     /// Check the ranges.
-    pub fn check(&self) -> Result<(), NoiseError> {
+    pub fn validate(&self) -> Result<(), NoiseError> {
         if !(self.q.is_finite() && self.q >= 0.0) {
             return Err(NoiseError::bad(
                 "noise",
@@ -168,7 +168,7 @@ const ZERO_LAG_DX: [f64; 6] = [0.0; 6];
 impl NoisySkater {
     /// The model `kind` at validated parameters with the disturbance.
     pub fn new(kind: ModelKind, p: &Params, disturbance: Disturbance) -> Result<Self, NoiseError> {
-        disturbance.check()?;
+        disturbance.validate()?;
         let delayed = kind.is_delayed() && p.tau > 0.0;
         let model = if kind.is_delayed() && !delayed {
             ModelKind::Pd.build(p)?

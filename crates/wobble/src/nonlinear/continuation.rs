@@ -65,9 +65,6 @@ impl ContinuationParameter {
     }
 }
 
-/// The former name of [`EquilibriumContinuationOptions`], kept while the command line moves to the new one.
-pub type ContinuationSettings = EquilibriumContinuationOptions;
-
 /// Settings of the continuation. Steps are in the scaled coordinates (φ \[rad\], μ ∈ [0, 1]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct EquilibriumContinuationOptions {

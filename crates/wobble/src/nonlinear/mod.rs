@@ -33,8 +33,8 @@ pub use balance::Balance;
 pub use bendixson::{bendixson, bendixson_numerical};
 pub use continuation::{
     bifurcation_diagram, BifurcationDiagram, BranchKind, BranchPoint, ContinuationParameter,
-    ContinuationSettings, EquilibriumBranch, EquilibriumContinuationOptions, PitchforkDirection,
-    SpecialPoint, SpecialPointKind, StopReason,
+    EquilibriumBranch, EquilibriumContinuationOptions, PitchforkDirection, SpecialPoint,
+    SpecialPointKind, StopReason,
 };
 pub use domains::{
     classify_domain, domain_map, stability_line_zeta_v, tangency_curve, tangency_point,

@@ -111,9 +111,6 @@ pub use hopf::*;
 pub use options::*;
 pub use orbit::*;
 
-/// The former name of [`OrbitBranch`], kept while the command line moves to the new one.
-pub type Branch = OrbitBranch;
-
 #[cfg(test)]
 mod tests {
     use super::field::{Field, FieldValue};
