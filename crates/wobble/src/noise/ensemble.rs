@@ -5,9 +5,11 @@
 //! on stream `r` (`ChaCha8Rng::seed_from_u64(seed)` then `set_stream(r)`), a counter-based
 //! generator, so each run's path depends on `(seed, r)` only. Runs are placed by index and
 //! every reduction runs over the index order, so the result is the same, bit for bit,
-//! whatever the number of threads or the order in which the runs finish.
+//! whatever the number of threads or the order in which the runs finish (the runs go
+//! through [`crate::executor::map_indexed`]).
 
 use super::{Disturbance, NoiseError, NoisySkater};
+use crate::executor::map_indexed;
 use crate::model::ModelKind;
 use crate::params::Params;
 use crate::simulate::HistoryKind;
@@ -341,7 +343,7 @@ pub struct Ensemble {
 pub fn ensemble(spec: &EnsembleOptions) -> Result<Ensemble, NoiseError> {
     spec.validate()?;
     let sys = NoisySkater::new(spec.model, &spec.params, spec.disturbance)?;
-    let results = run_indexed(spec.runs, spec.threads, &|r| run_one(&sys, spec, r as u64))?;
+    let results = map_indexed(spec.runs, spec.threads, &|r| run_one(&sys, spec, r as u64))?;
     let runs: Vec<RunSummary> = results.into_iter().collect::<Result<_, _>>()?;
     Ok(summarize(spec, &runs))
 }
@@ -414,39 +416,5 @@ fn variances(surv: &[&RunSummary]) -> Stationary {
         se_var_phi,
         se_var_sigma,
         runs: r,
-    }
-}
-
-/// `f(0..n)` in order, in parallel when the feature is on (on a pool of `threads` if
-/// given). Results are placed by index, so the order of completion does not matter.
-pub(crate) fn run_indexed<T: Send>(
-    n: usize,
-    threads: Option<usize>,
-    f: &(dyn Fn(usize) -> T + Sync),
-) -> Result<Vec<T>, NoiseError> {
-    if threads == Some(0) {
-        return Err(NoiseError::bad("threads", 0, "at least 1 thread"));
-    }
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        let go = || (0..n).into_par_iter().map(f).collect();
-        match threads {
-            None => Ok(go()),
-            Some(t) => {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(t)
-                    .build()
-                    .map_err(|e| {
-                        NoiseError::bad("threads", t, &format!("cannot start the thread pool: {e}"))
-                    })?;
-                Ok(pool.install(go))
-            }
-        }
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        let _ = threads;
-        Ok((0..n).map(f).collect())
     }
 }

@@ -8,7 +8,7 @@
 //! bit, to the same cells of [`fall_map`]: a distributed layer can hand out tiles and place
 //! the results by index.
 
-use super::ensemble::{run_indexed, run_one, summarize, EnsembleOptions, Proportion, RunSummary};
+use super::ensemble::{run_one, summarize, EnsembleOptions, Proportion, RunSummary};
 use super::{NoiseError, NoisySkater};
 use crate::params::Params;
 use crate::sweep::SweepAxis;
@@ -123,7 +123,7 @@ pub fn fall_map_cells(
         })
         .collect::<Result<_, NoiseError>>()?;
     let n = spec.ensemble.runs;
-    let results = run_indexed(cells.len() * n, spec.ensemble.threads, &|w| {
+    let results = crate::executor::map_indexed(cells.len() * n, spec.ensemble.threads, &|w| {
         let (c, r) = (w / n, w % n);
         let (p, sys) = &systems[c];
         let es = EnsembleOptions {

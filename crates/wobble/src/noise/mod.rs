@@ -125,6 +125,17 @@ pub enum NoiseError {
     Axis(#[from] crate::sweep::SweepError),
 }
 
+impl From<crate::executor::ExecError> for NoiseError {
+    /// The executor's refusal (the thread pool) is a bad `threads` setting.
+    fn from(e: crate::executor::ExecError) -> Self {
+        NoiseError::InvalidOption {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        }
+    }
+}
+
 impl NoiseError {
     pub(crate) fn bad(field: &'static str, value: impl ToString, allowed: &str) -> Self {
         NoiseError::InvalidOption {
