@@ -6,7 +6,8 @@
 
 use crate::json::num;
 use serde_json::{json, Value};
-use wobble::linear::critical::{hopf_curve, s_t_c_at};
+use wobble::linear::critical::s_t_c_at;
+use wobble::linear::hopf_branch::hopf_branch_dimensional;
 use wobble::linear::Verdict;
 use wobble::sweep::{gains_to_dimensional, sweep, SweepError, SweepGrid, SweepOptions};
 use wobble::{Groups, ModelKind};
@@ -130,17 +131,11 @@ pub fn overlays(spec: &SweepOptions) -> Vec<Overlay> {
                 }
             }
             let g = Groups::new(&p);
-            if let (Some(r), true) = (g.r, g.tau_tilde > 0.0) {
+            if let (Some(_), true) = (g.r, g.tau_tilde > 0.0) {
                 for k in 0..HOPF_BRANCHES {
-                    let w0 = k as f64 * std::f64::consts::PI / g.tau_tilde;
-                    let w1 = (k + 1) as f64 * std::f64::consts::PI / g.tau_tilde;
-                    let pts = (0..=HOPF_SAMPLES).map(|s| {
-                        let t = s as f64 / HOPF_SAMPLES as f64;
-                        let w = (w0 + t * (w1 - w0)).max(1e-6);
-                        let (pt, dt) = hopf_curve(r, g.tau_tilde, w);
-                        let (pp, dd) = gains_to_dimensional(&p, pt, dt);
-                        orient(pp, dd)
-                    });
+                    let pts = hopf_branch_dimensional(&p, k, HOPF_SAMPLES)
+                        .into_iter()
+                        .map(|(pp, dd)| orient(pp, dd));
                     let pts = clip(pts, spec);
                     if !pts.is_empty() {
                         out.push(Overlay {
