@@ -170,6 +170,49 @@ fn a_previous_run_as_history_is_the_shifted_continuation() {
     }
 }
 
+/// With the start time at the previous run's final time, a previous run as history is its
+/// continuation in absolute time: it starts at 10 s from the final state and agrees with
+/// `continue_to` to the tolerance (the step sequences differ); a start time at or after
+/// t_end is refused.
+#[test]
+fn a_previous_run_from_its_final_time_is_the_continuation() {
+    let p = e1();
+    let opts = SimOptions {
+        t_end: 10.0,
+        rtol: 1e-10,
+        atol: 1e-12,
+        ..SimOptions::default()
+    };
+    let first = simulate(ModelKind::DelayedPd, &p, &opts, HistoryKind::StraightLine).unwrap();
+    let cont = first.continue_to(15.0).unwrap();
+    let next = SimProblem::new(ModelKind::DelayedPd, &p)
+        .options(opts.clone())
+        .t_end(15.0)
+        .start_time(first.t_final())
+        .history(History::from(first.clone()))
+        .solve()
+        .unwrap();
+    assert_eq!(next.t_start(), 10.0);
+    assert_eq!(next.t_final(), 15.0);
+    assert_eq!(next.solution.state(0).unwrap(), first.solution.x_final());
+    for t in [10.5, 12.5, 15.0] {
+        let (a, b) = (next.state(t).unwrap(), cont.state(t).unwrap());
+        assert!(close(&a, &b, 1e-8), "t = {t}: {a:?} vs {b:?}");
+    }
+    // the lag of the first τ after t0 reads the previous run: M_c is continuous at 10 s
+    let (a, b) = (next.sample(2).unwrap(), cont.sample(4).unwrap());
+    assert_eq!((a.t[0], b.t[2]), (10.0, 10.0));
+    assert!((a.m_c[0] - b.m_c[2]).abs() <= 1e-8 * (1.0 + b.m_c[2].abs()));
+    let bad = SimProblem::new(ModelKind::DelayedPd, &p)
+        .options(opts)
+        .start_time(10.0)
+        .solve();
+    assert!(
+        matches!(bad, Err(SimError::InvalidOption { field: "t_end", .. })),
+        "{bad:?}"
+    );
+}
+
 /// A terminal user event stops the run where g = 0, with its index; a non-terminal one is
 /// only recorded.
 #[test]

@@ -41,6 +41,7 @@ pub struct SimProblem {
     pub(super) history: History,
     pub(super) x0: Option<Vec<f64>>,
     pub(super) events: Vec<SimEvent>,
+    pub(super) t0: f64,
 }
 
 impl SimProblem {
@@ -54,6 +55,7 @@ impl SimProblem {
             history: History::StraightLine,
             x0: None,
             events: Vec::new(),
+            t0: 0.0,
         }
     }
 
@@ -88,13 +90,21 @@ impl SimProblem {
         self
     }
 
-    /// The history on [−τ, 0] (delayed models only; the others ignore it).
+    /// The start time t0 \[s\] (default 0): the run covers [t0, t_end] and its history
+    /// [t0 − τ, t0]. A [`History::Previous`] is shifted so that its final time is t0; with
+    /// t0 = its final time, the new run continues the previous one in absolute time.
+    pub fn start_time(mut self, t0: f64) -> Self {
+        self.t0 = t0;
+        self
+    }
+
+    /// The history on [t0 − τ, t0] (delayed models only; the others ignore it).
     pub fn history(mut self, history: impl Into<History>) -> Self {
         self.history = history.into();
         self
     }
 
-    /// The state at t = 0, in the order of [`ModelKind::state_names`] (default: the
+    /// The state at t0, in the order of [`ModelKind::state_names`] (default: the
     /// parameters' initial conditions, or the final state of a [`History::Previous`]).
     pub fn initial_state(mut self, x0: impl Into<Vec<f64>>) -> Self {
         self.x0 = Some(x0.into());
@@ -125,5 +135,10 @@ impl SimProblem {
     /// The history.
     pub fn initial_history(&self) -> &History {
         &self.history
+    }
+
+    /// The start time t0 \[s\].
+    pub fn t_start(&self) -> f64 {
+        self.t0
     }
 }

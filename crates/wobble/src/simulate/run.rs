@@ -148,7 +148,7 @@ impl Simulation {
         &self.model
     }
 
-    /// The time the run started (0 for runs from a [`SimProblem`]).
+    /// The time the run started (the start time t0 of its [`SimProblem`], 0 by default).
     pub fn t_start(&self) -> f64 {
         self.solution.t()[0]
     }

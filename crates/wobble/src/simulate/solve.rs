@@ -14,9 +14,24 @@ use crate::model::{AnyModel, Controlled, Controller, EquationsOfMotion};
 use wobble_ode::{solve_neutral, solve_ode, Solution};
 
 impl SimProblem {
-    /// Run from t = 0 to `t_end`.
+    /// Run from t0 (0 unless [`SimProblem::start_time`] says otherwise) to `t_end`.
     pub fn solve(&self) -> Result<Simulation, SimError> {
         self.options.validate()?;
+        if !(self.t0.is_finite() && self.options.t_end > self.t0) {
+            return Err(SimError::invalid(
+                if self.t0.is_finite() {
+                    "t_end"
+                } else {
+                    "start_time"
+                },
+                if self.t0.is_finite() {
+                    self.options.t_end
+                } else {
+                    self.t0
+                },
+                "the end time must be finite and after the start time (a finite number of s)",
+            ));
+        }
         // the one place that decides which equations run (delayed-pd at τ = 0 is pd)
         let model = self.kind.effective(&self.params).build(&self.params)?;
         let x0 = match (&self.x0, &self.history) {
@@ -48,12 +63,12 @@ impl SimProblem {
             }
         }
         let start = Start {
-            t0: 0.0,
+            t0: self.t0,
             x0: &x0,
             v: self.params.V,
         };
         let hist = |t: f64, x: &mut [f64], dx: &mut [f64]| self.history.eval(&start, t, x, dx);
-        let (solution, ending, warnings) = integrate(self, &model, 0.0, &x0, &hist)?;
+        let (solution, ending, warnings) = integrate(self, &model, self.t0, &x0, &hist)?;
         let energy0 = energy_of(self.kind, &self.params, &x0);
         Ok(Simulation::new(
             self.clone(),
