@@ -10,6 +10,7 @@
 //! | [`portraits`] | equilibria, domains, phase trajectories | Figs 2.6–2.8, B.1, B.2 |
 //! | [`simulation`] | a [`wobble::simulate::Simulation`] | the 2 × 2 panels of Appendices A, C, D, E |
 //! | [`basin`], [`amplitude`] | safe-push maps, amplitude sweeps | heatmap, forward/backward figure |
+//! | [`ensemble`] | disturbed ensembles, fall-probability maps | survival curve, heatmap |
 //! | [`orbits`], [`bifurcation`] | periodic-orbit and equilibrium continuation | bifurcation diagrams, profiles |
 //! | [`equilibria`], [`stability`] | equilibria, linear stability | rows and JSON |
 //! | [`reproduce`] | all of the above on the thesis's parameters | `index.html` + `summary.json` |
@@ -23,6 +24,7 @@ pub mod basin;
 pub mod bifurcation;
 pub mod charts;
 pub mod compare;
+pub mod ensemble;
 pub mod equilibria;
 pub mod orbits;
 pub mod output;

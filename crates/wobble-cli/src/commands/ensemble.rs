@@ -6,19 +6,16 @@
 
 use crate::input::ParamArgs;
 use anyhow::{bail, Context, Result};
-use serde_json::{json, Value};
 use std::path::PathBuf;
 use std::time::Instant;
 use wobble::noise::{
-    ensemble, fall_map, linear_variance, Disturbance, Ensemble, EnsembleOptions, FallMap,
-    FallMapOptions, DEFAULT_MAX_STEPS, DEFAULT_STEP,
+    ensemble, fall_map, Disturbance, EnsembleOptions, FallMapOptions, DEFAULT_MAX_STEPS,
+    DEFAULT_STEP,
 };
 use wobble::sweep::SweepAxis;
-use wobble::ModelKind;
 use wobble_ode::Scheme;
-use wobble_plot::{Color, Colormap, Contour, Dash, Figure, Grid, Heatmap, LegendPos, Line, Panel};
-use wobble_report::charts::axis_label;
-use wobble_report::output::{csv_bytes, write_csv_figure_json};
+use wobble_report::ensemble as report;
+use wobble_report::output::write_csv_figure_json;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -98,180 +95,6 @@ pub fn spec_from(a: &Args) -> Result<(EnsembleOptions, crate::input::Resolved)> 
     Ok((spec, r))
 }
 
-/// The JSON of an ensemble (no timings, so the same seed gives the same bytes).
-pub fn to_json(spec: &EnsembleOptions, e: &Ensemble, r: &crate::input::Resolved) -> Value {
-    let lin = (spec.model == ModelKind::DelayedPd)
-        .then(|| linear_variance(&spec.params, spec.disturbance))
-        .flatten();
-    json!({
-        "command": "ensemble",
-        "wobble_version": wobble::sweep::VERSION,
-        "model": spec.model.name(),
-        "case": r.case.as_ref().map(|c| c.name),
-        "params": spec.params,
-        "noise": {"q": spec.disturbance.q, "tau_noise": spec.disturbance.tau_noise,
-                  "kind": if spec.disturbance.is_coloured() { "ornstein-uhlenbeck" } else { "white" }},
-        "runs": e.runs,
-        "t_end": spec.t_end,
-        "dt": e.h,
-        "dt_requested": spec.h,
-        "scheme": spec.scheme.name(),
-        "seed": spec.seed,
-        "falls": e.falls,
-        "failures": e.failures,
-        "fall_probability": e.fall_probability,
-        "survival": e.survival,
-        "stationary": e.stationary,
-        "linear_prediction": lin,
-        "fall_times": e.fall_times,
-        "steps": e.steps,
-        "notes": {
-            "fall_probability": "falls within t_end / (runs − failures), Wilson 95 % score interval",
-            "stationary": "time averages over [t_end/2, t_end] of the surviving runs, across runs; se by the delta method",
-            "linear_prediction": "q²/2π ∫|1/D(iω)|² S(ω) dω with D of (3.4.8): the small-noise limit",
-        },
-    })
-}
-
-fn survival_figure(spec: &EnsembleOptions, e: &Ensemble) -> Figure {
-    let p = &e.fall_probability;
-    let panel = Panel::new()
-        .title(format!(
-            "{} runs, q = {} rad s^-3/2{}: P(fall within {} s) = {:.3} [{:.3}, {:.3}]",
-            e.runs,
-            spec.disturbance.q,
-            if spec.disturbance.is_coloured() {
-                format!(", τ_n = {} s", spec.disturbance.tau_noise)
-            } else {
-                String::new()
-            },
-            spec.t_end,
-            p.estimate,
-            p.ci_low,
-            p.ci_high
-        ))
-        .x_label("t (s)")
-        .y_label("survival S(t)")
-        .x_range(0.0, spec.t_end)
-        .y_range(0.0, 1.02)
-        .legend(LegendPos::BottomLeft)
-        .line(
-            Line::new(e.survival.t.clone(), e.survival.s.clone())
-                .color(Color::BLUE)
-                .label("fraction not fallen"),
-        );
-    Figure::single(panel).size(1100, 700)
-}
-
-fn map_csv(map: &FallMap) -> Result<Vec<u8>> {
-    let s = &map.spec;
-    let col = |f: &dyn Fn(&wobble::noise::FallCell) -> f64| -> Vec<f64> {
-        map.cells.iter().map(f).collect()
-    };
-    let cols = [
-        col(&|c| c.i as f64),
-        col(&|c| c.j as f64),
-        col(&|c| c.x),
-        col(&|c| c.y),
-        col(&|c| c.fall_probability.estimate),
-        col(&|c| c.fall_probability.ci_low),
-        col(&|c| c.fall_probability.ci_high),
-        col(&|c| c.falls as f64),
-        col(&|c| c.failures as f64),
-        col(&|c| c.median_fall_time.unwrap_or(f64::NAN)),
-        col(&|c| c.var_phi.unwrap_or(f64::NAN)),
-        col(&|c| c.abscissa),
-    ];
-    let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
-    csv_bytes(
-        &[
-            "i",
-            "j",
-            &s.x.key,
-            &s.y.key,
-            "fall_probability",
-            "ci_low",
-            "ci_high",
-            "falls",
-            "failures",
-            "median_fall_time",
-            "var_phi",
-            "abscissa",
-        ],
-        &refs,
-    )
-}
-
-fn map_figure(map: &FallMap) -> Result<Figure> {
-    let s = &map.spec;
-    let (nx, ny) = (s.x.points, s.y.points);
-    let e = &s.ensemble;
-    let mut panel = Panel::new()
-        .title(format!(
-            "P(fall within {} s), q = {} rad s^-3/2, {} runs per point",
-            e.t_end, e.disturbance.q, e.runs
-        ))
-        .x_label(axis_label(&s.x.key))
-        .y_label(axis_label(&s.y.key))
-        .x_range(s.x.min, s.x.max)
-        .y_range(s.y.min, s.y.max)
-        .legend(LegendPos::TopRight);
-    if nx >= 2 && ny >= 2 {
-        let v: Vec<f64> = map
-            .cells
-            .iter()
-            .map(|c| c.fall_probability.estimate)
-            .collect();
-        let g = Grid::new((s.x.min, s.x.max), (s.y.min, s.y.max), nx, ny, v)?;
-        let ab: Vec<f64> = map.cells.iter().map(|c| c.abscissa).collect();
-        let ag = Grid::new((s.x.min, s.x.max), (s.y.min, s.y.max), nx, ny, ab)?;
-        panel = panel
-            .heatmap(
-                Heatmap::new(g.clone())
-                    .colormap(Colormap::Viridis)
-                    .limits(0.0, 1.0)
-                    .colorbar("fall probability"),
-            )
-            .contour(
-                Contour::new(g, vec![0.5])
-                    .color(Color::BLACK)
-                    .width(2.0)
-                    .label("P = 0.5"),
-            )
-            .contour(
-                Contour::new(ag, vec![0.0])
-                    .color(Color::VERMILLION)
-                    .dash(Dash::Dashed)
-                    .width(2.0)
-                    .label("linear stability boundary"),
-            );
-    }
-    Ok(Figure::single(panel).size(1100, 780))
-}
-
-fn map_json(map: &FallMap, r: &crate::input::Resolved) -> Value {
-    let s = &map.spec;
-    json!({
-        "command": "ensemble",
-        "mode": "map",
-        "wobble_version": wobble::sweep::VERSION,
-        "model": s.ensemble.model.name(),
-        "case": r.case.as_ref().map(|c| c.name),
-        "base_params": s.ensemble.params,
-        "noise": {"q": s.ensemble.disturbance.q, "tau_noise": s.ensemble.disturbance.tau_noise},
-        "runs": s.ensemble.runs,
-        "t_end": s.ensemble.t_end,
-        "dt_requested": s.ensemble.h,
-        "scheme": s.ensemble.scheme.name(),
-        "seed": s.ensemble.seed,
-        "x": s.x,
-        "y": s.y,
-        "points": map.cells.len(),
-        "random_streams": "common random numbers: every point uses the streams (seed, run index)",
-        "cells": map.cells,
-    })
-}
-
 pub fn run(a: Args) -> Result<()> {
     let (spec, r) = spec_from(&a)?;
     let t0 = Instant::now();
@@ -279,14 +102,15 @@ pub fn run(a: Args) -> Result<()> {
         (None, None) => {
             let e = ensemble(&spec)?;
             let secs = t0.elapsed().as_secs_f64();
-            let j = to_json(&spec, &e, &r);
+            let case = r.case.as_ref().map(|c| c.name);
+            let j = report::json(&spec, &e, case);
             if let Some(dir) = &a.out {
-                let csv = csv_bytes(&["t", "S"], &[&e.survival.t, &e.survival.s])?;
+                let csv = report::survival_csv(&e)?;
                 let files = write_csv_figure_json(
                     dir,
                     "ensemble",
                     &csv,
-                    &survival_figure(&spec, &e),
+                    &report::survival_figure(&spec, &e),
                     j.clone(),
                 )?;
                 if !a.json {
@@ -354,17 +178,23 @@ pub fn run(a: Args) -> Result<()> {
                     bail!("--x/--y (map mode) needs --out DIR or --json");
                 }
                 let map = fall_map(&spec, &|_, _| {})?;
-                println!("{}", serde_json::to_string_pretty(&map_json(&map, &r))?);
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&report::map_json(
+                        &map,
+                        r.case.as_ref().map(|c| c.name)
+                    ))?
+                );
                 return Ok(());
             };
             let map = fall_map(&spec, &|_, _| {})?;
             let secs = t0.elapsed().as_secs_f64();
-            let j = map_json(&map, &r);
+            let j = report::map_json(&map, r.case.as_ref().map(|c| c.name));
             let files = write_csv_figure_json(
                 dir,
                 "fallmap",
-                &map_csv(&map)?,
-                &map_figure(&map)?,
+                &report::map_csv(&map)?,
+                &report::map_figure(&map)?,
                 j.clone(),
             )?;
             if a.json {
