@@ -73,7 +73,7 @@ fn call_history(f: &Py<PyAny>, dim: usize, t: f64, x: &mut [f64], dx: &mut [f64]
 }
 
 /// The library's history for a Python callable: the first error it raises goes to
-/// `failure` and cancels the call (the stop event of [`user_problem`] ends the run).
+/// `failure` and cancels the call ([`stop_event`] then ends the run).
 fn callable_history(f: Py<PyAny>, dim: usize, failure: Failure, ctl: Control) -> History {
     History::function(move |t, x, dx| {
         if ctl.cancelled() {
