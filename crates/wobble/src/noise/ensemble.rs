@@ -5,9 +5,11 @@
 //! on stream `r` (`ChaCha8Rng::seed_from_u64(seed)` then `set_stream(r)`), a counter-based
 //! generator, so each run's path depends on `(seed, r)` only. Runs are placed by index and
 //! every reduction runs over the index order, so the result is the same, bit for bit,
-//! whatever the number of threads or the order in which the runs finish.
+//! whatever the number of threads or the order in which the runs finish (the runs go
+//! through [`crate::executor::map_indexed`]).
 
 use super::{Disturbance, NoiseError, NoisySkater};
+use crate::executor::map_indexed;
 use crate::model::ModelKind;
 use crate::params::Params;
 use crate::simulate::HistoryKind;
@@ -24,7 +26,7 @@ pub const DEFAULT_STEP: f64 = 0.01;
 
 /// What to run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct EnsembleSpec {
+pub struct EnsembleOptions {
     /// The model.
     pub model: ModelKind,
     /// Validated parameters (initial conditions included).
@@ -54,17 +56,17 @@ pub struct EnsembleSpec {
     pub max_steps: u64,
 }
 
-/// Default of [`EnsembleSpec::max_steps`]: 2·10¹⁰ steps, about 80 min of one core.
+/// Default of [`EnsembleOptions::max_steps`]: 2·10¹⁰ steps, about 80 min of one core.
 pub const DEFAULT_MAX_STEPS: u64 = 20_000_000_000;
 
 fn scheme_name<S: serde::Serializer>(s: &Scheme, ser: S) -> Result<S::Ok, S::Error> {
     ser.serialize_str(s.name())
 }
 
-impl EnsembleSpec {
+impl EnsembleOptions {
     /// Defaults: 1000 runs, T = 60 s, h = 0.01 s, Heun, seed 1, straight-line history.
     pub fn new(model: ModelKind, params: Params, disturbance: Disturbance) -> Self {
-        EnsembleSpec {
+        EnsembleOptions {
             model,
             params,
             disturbance,
@@ -81,8 +83,8 @@ impl EnsembleSpec {
     }
 
     /// Check every setting (before any work).
-    pub fn check(&self) -> Result<(), NoiseError> {
-        self.disturbance.check()?;
+    pub fn validate(&self) -> Result<(), NoiseError> {
+        self.disturbance.validate()?;
         if self.runs == 0 {
             return Err(NoiseError::bad("runs", 0, "need at least 1 run"));
         }
@@ -110,11 +112,11 @@ impl EnsembleSpec {
         if self.threads == Some(0) {
             return Err(NoiseError::bad("threads", 0, "at least 1 thread"));
         }
-        self.check_work(1)
+        self.validate_work(1)
     }
 
-    /// Check that `cells` ensembles stay within [`EnsembleSpec::max_steps`].
-    pub fn check_work(&self, cells: usize) -> Result<(), NoiseError> {
+    /// Check that `cells` ensembles stay within [`EnsembleOptions::max_steps`].
+    pub fn validate_work(&self, cells: usize) -> Result<(), NoiseError> {
         let (_, n) = self.grid();
         let work = (self.runs as f64) * (n as f64) * (cells as f64);
         if work > self.max_steps as f64 {
@@ -163,7 +165,7 @@ pub struct RunSummary {
 /// Run `index` of the ensemble (deterministic in `(spec.seed, index)`).
 pub fn run_one(
     sys: &NoisySkater,
-    spec: &EnsembleSpec,
+    spec: &EnsembleOptions,
     index: u64,
 ) -> Result<RunSummary, NoiseError> {
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
@@ -338,16 +340,16 @@ pub struct Ensemble {
 }
 
 /// Run the ensemble.
-pub fn ensemble(spec: &EnsembleSpec) -> Result<Ensemble, NoiseError> {
-    spec.check()?;
+pub fn ensemble(spec: &EnsembleOptions) -> Result<Ensemble, NoiseError> {
+    spec.validate()?;
     let sys = NoisySkater::new(spec.model, &spec.params, spec.disturbance)?;
-    let results = run_indexed(spec.runs, spec.threads, &|r| run_one(&sys, spec, r as u64))?;
+    let results = map_indexed(spec.runs, spec.threads, &|r| run_one(&sys, spec, r as u64))?;
     let runs: Vec<RunSummary> = results.into_iter().collect::<Result<_, _>>()?;
     Ok(summarize(spec, &runs))
 }
 
 /// Reduce the runs (in index order) to the ensemble's statistics.
-pub fn summarize(spec: &EnsembleSpec, runs: &[RunSummary]) -> Ensemble {
+pub fn summarize(spec: &EnsembleOptions, runs: &[RunSummary]) -> Ensemble {
     let (h, _) = spec.grid();
     let mut fall_times: Vec<f64> = runs.iter().filter_map(|r| r.fell_at).collect();
     fall_times.sort_by(f64::total_cmp);
@@ -414,39 +416,5 @@ fn variances(surv: &[&RunSummary]) -> Stationary {
         se_var_phi,
         se_var_sigma,
         runs: r,
-    }
-}
-
-/// `f(0..n)` in order, in parallel when the feature is on (on a pool of `threads` if
-/// given). Results are placed by index, so the order of completion does not matter.
-pub(crate) fn run_indexed<T: Send>(
-    n: usize,
-    threads: Option<usize>,
-    f: &(dyn Fn(usize) -> T + Sync),
-) -> Result<Vec<T>, NoiseError> {
-    if threads == Some(0) {
-        return Err(NoiseError::bad("threads", 0, "at least 1 thread"));
-    }
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        let go = || (0..n).into_par_iter().map(f).collect();
-        match threads {
-            None => Ok(go()),
-            Some(t) => {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(t)
-                    .build()
-                    .map_err(|e| {
-                        NoiseError::bad("threads", t, &format!("cannot start the thread pool: {e}"))
-                    })?;
-                Ok(pool.install(go))
-            }
-        }
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        let _ = threads;
-        Ok((0..n).map(f).collect())
     }
 }
