@@ -25,10 +25,8 @@ crates/wobble-py/run-tests.sh
 echo "== browser test of wobble explore (installs chromium and playwright-core if missing)"
 crates/wobble-explore/e2e/run.sh
 
-echo "== the report as its reader gets it (links offline, disagreements linked, no overflow at 1280/400 px)"
-report_tmp="$(mktemp -d)"
-trap 'rm -rf "$report_tmp"' EXIT
-cargo run -q -p wobble-cli -- reproduce --quick --out "$report_tmp/report"
-python3 .ci/check-report.py "$report_tmp/report"
+echo "== the report as its reader gets it: reproduce --quick, .ci/check-report.py (links offline,"
+echo "   disagreements linked, page weight) and headless chromium (no overflow at 1280/400 px)"
+crates/wobble-explore/e2e/report.sh --quick
 
 echo "== all tests passed"
