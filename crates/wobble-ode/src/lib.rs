@@ -172,6 +172,7 @@ pub use error::{Error, RhsError};
 pub use event::{brent, Direction, Event};
 pub use ode::{solve_ode, OdeSystem};
 pub use options::{Method, Options, Tolerance};
+pub use rk::NEGLIGIBLE_BELOW_ATOL;
 pub use sde::{integrate_sde, Control, Scheme, SdeRun, StochasticSystem};
 pub use solution::{EventHit, Solution, Stats};
 pub use tableau::Tableau;

@@ -39,7 +39,37 @@ pub(crate) struct Stepper {
     pub dense: Vec<f64>,
     rtol: Vec<f64>,
     atol: Vec<f64>,
+    /// Per component, the magnitude below which a state value or dense coefficient is
+    /// stored as exactly 0 ([`negligible`]).
+    negligible: Vec<f64>,
     pub nfev: usize,
+}
+
+/// How far below `atol` a value is negligible: `NEGLIGIBLE_BELOW_ATOL · atol`.
+///
+/// A decaying solution (σ, φ of a stable skater) would otherwise sink through the
+/// subnormal range (below 2.2e-308), where every floating-point operation is up to ~100×
+/// slower (issue 18: E.1 to 2000 s cost 40× more than to 200 s for 7× the steps). The
+/// error control never sees a value this small (its scale is `atol + rtol·|x|` ≥ `atol`),
+/// so setting it to 0 moves the solution by at most 1e-90·atol, far inside the tolerance;
+/// the cube of the threshold (1e-100 for atol = 1e-10) is still a normal number.
+pub const NEGLIGIBLE_BELOW_ATOL: f64 = 1e-90;
+
+/// The magnitude below which component values are stored as 0: `1e-90 · atol` for
+/// `atol > 0`; with `atol = 0` (pure relative control, every digit asked for) only
+/// subnormal numbers are flushed.
+pub(crate) fn negligible(atol: f64) -> f64 {
+    (atol * NEGLIGIBLE_BELOW_ATOL).max(f64::MIN_POSITIVE)
+}
+
+/// Set every `v` with `|v| < tiny` to +0 (subnormals included).
+#[inline]
+fn flush(values: &mut [f64], tiny: f64) {
+    for v in values.iter_mut() {
+        if v.abs() < tiny {
+            *v = 0.0;
+        }
+    }
 }
 
 fn check_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
@@ -66,6 +96,7 @@ impl Stepper {
             ytmp: vec![0.0; dim],
             ynew: vec![0.0; dim],
             dense: vec![0.0; (tab.dense_order + 1) * dim],
+            negligible: atol.iter().map(|&a| negligible(a)).collect(),
             rtol,
             atol,
             nfev: 0,
@@ -141,6 +172,11 @@ impl Stepper {
                 t: t + h,
                 component,
             });
+        }
+        for (y, &tiny) in self.ynew.iter_mut().zip(&self.negligible) {
+            if y.abs() < tiny {
+                *y = 0.0;
+            }
         }
         if self.fsal_in_error {
             self.eval_row(rhs, hist, interval, self.fsal, t + h, true)?;
@@ -246,6 +282,10 @@ impl Stepper {
             for (e, pe) in p.iter().enumerate().take(m) {
                 self.dense[comp * m + e] = *pe;
             }
+            flush(
+                &mut self.dense[comp * m..(comp + 1) * m],
+                self.negligible[comp],
+            );
         }
         Ok(())
     }

@@ -48,6 +48,28 @@ fn bench(c: &mut Criterion) {
     c.bench_function("E.1 continued from 30 s to 60 s, rtol 1e-8", |b| {
         b.iter(|| black_box(&half).continue_to(60.0).unwrap())
     });
+    // Issue 18: cost per step flat on long runs (σ, φ decay; once they are below
+    // 1e-90·atol they are stored as 0 rather than sinking into slow subnormal numbers)
+    let mut long = c.benchmark_group("E.1 long runs, rtol 1e-8");
+    long.sample_size(10);
+    for t_end in [20.0, 200.0, 2000.0, 20000.0] {
+        let o = SimOptions {
+            t_end,
+            ..opts.clone()
+        };
+        long.bench_function(format!("to {t_end} s"), |b| {
+            b.iter(|| {
+                simulate(
+                    e1.model,
+                    black_box(&e1.params),
+                    &o,
+                    HistoryKind::StraightLine,
+                )
+                .unwrap()
+            })
+        });
+    }
+    long.finish();
     let a1 = cases::get("A.1").unwrap();
     let opts = SimOptions {
         t_end: 60.0,

@@ -297,3 +297,38 @@ fn tilted_equilibria_differ_in_stability_between_the_two_models() {
         b.ending
     );
 }
+
+/// Issue 18: on a long run of a stable case σ and φ decay; once below 1e-90·atol they are
+/// stored as exactly 0 (wobble_ode::NEGLIGIBLE_BELOW_ATOL) instead of sinking into slow
+/// subnormal numbers, so the work per simulated second stays flat (steps and evaluations
+/// counted, not time: the criterion bench "E.1 long runs" shows the time).
+#[test]
+fn long_stable_runs_settle_to_exact_zeros_with_flat_work() {
+    let e1 = cases::get("E.1").unwrap();
+    let short = run(&e1.params, e1.model, 200.0, 1e-8);
+    let long = run(&e1.params, e1.model, 2000.0, 1e-8);
+    assert_eq!(long.outcome(), wobble::simulate::Outcome::Decays);
+    let x = long.state(2000.0).unwrap();
+    // σ and φ are the first two components of the controlled board's state; E.1's decay
+    // (≈ 20 decades per 100 s) reaches the flush level 1e-90·atol = 1e-100 near t = 600 s
+    // and stays at that level (the flushes are perturbations of that size, which the
+    // neutral term carries on), never below it into subnormal numbers
+    for t in [800.0, 1200.0, 2000.0] {
+        let x = long.state(t).unwrap();
+        assert!(x[0].abs() < 1e-98 && x[1].abs() < 1e-98, "t = {t}: {x:?}");
+    }
+    assert!(x[0] == 0.0 || x[0].abs() > f64::MIN_POSITIVE);
+    for s in [&short, &long] {
+        for v in s.state(s.t_final()).unwrap() {
+            assert!(v == 0.0 || v.abs() >= f64::MIN_POSITIVE, "{v:e}");
+        }
+    }
+    let (a, b) = (short.stats(), long.stats());
+    let ratio = (b.accepted as f64 / 2000.0) / (a.accepted as f64 / 200.0);
+    assert!(
+        (0.7..1.3).contains(&ratio),
+        "steps: {} to 200 s, {} to 2000 s",
+        a.accepted,
+        b.accepted
+    );
+}
