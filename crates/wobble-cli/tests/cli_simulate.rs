@@ -88,3 +88,41 @@ fn simulate_bad_input() {
     assert_ne!(code, 0);
     assert!(err.contains("is a file"), "{err}");
 }
+
+/// `--until-settled` (issue 18): E.1 asked for 20 000 s stops once |φ|, |σ| ≤ 1e-6 for 10 s
+/// — ending "settled" at the same time as the library's run (tests/simulation.rs) — and a
+/// bad threshold is one line naming the option's field.
+#[test]
+fn simulate_until_settled() {
+    let (code, stdout, err) = wobble(&[
+        "simulate",
+        "--case",
+        "E.1",
+        "--t-end",
+        "20000",
+        "--until-settled",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["ending"], "settled", "{v}");
+    let t = v["t_final"].as_f64().unwrap();
+    assert!(t > 10.0 && t < 200.0, "{t}");
+    let (code, stdout, _) = wobble(&[
+        "simulate",
+        "--case",
+        "E.1",
+        "--t-end",
+        "500",
+        "--until-settled",
+    ]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("settled: stopped at t = "), "{stdout}");
+    let (code, _, err) = wobble(&["simulate", "--until-settled", "--settle-window", "0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("settle_window = 0"), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    // the settling options need --until-settled
+    let (code, _, _) = wobble(&["simulate", "--settle-window", "3"]);
+    assert_ne!(code, 0);
+}

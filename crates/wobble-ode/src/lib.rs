@@ -171,7 +171,7 @@ pub use dde::{solve_neutral, History, NeutralDdeSystem};
 pub use error::{Error, RhsError};
 pub use event::{brent, Direction, Event};
 pub use ode::{solve_ode, OdeSystem};
-pub use options::{Method, Options, Tolerance};
+pub use options::{Method, Options, Settle, Tolerance};
 pub use rk::NEGLIGIBLE_BELOW_ATOL;
 pub use sde::{integrate_sde, Control, Scheme, SdeRun, StochasticSystem};
 pub use solution::{EventHit, Solution, Stats};

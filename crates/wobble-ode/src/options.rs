@@ -112,6 +112,21 @@ pub struct Options {
     pub beta: f64,
     /// Safety factor of the step-size controller, in (0, 1). Default 0.9.
     pub safety: f64,
+    /// Stop early once the solution has settled ([`Settle`]); `None` (default) runs to
+    /// `t_end`. The time is in [`Solution::settled_at`](crate::Solution::settled_at).
+    pub settle: Option<Settle>,
+}
+
+/// A run has *settled* at t when `|x_i| ≤ threshold` for every `i` in `components` at every
+/// accepted step (and at the start) in `[t − window, t]`; the solver then stops at t.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settle {
+    /// Components watched (indices into the state), at least one, each < dim.
+    pub components: Vec<usize>,
+    /// Largest |x_i| counted as settled, > 0 and finite.
+    pub threshold: f64,
+    /// How long the components must stay within `threshold`, > 0 and finite.
+    pub window: f64,
 }
 
 impl Default for Options {
@@ -127,6 +142,7 @@ impl Default for Options {
             max_stored_steps: 1_000_000,
             beta: 0.04,
             safety: 0.9,
+            settle: None,
         }
     }
 }
@@ -256,6 +272,36 @@ pub(crate) fn validate(
     }
     if !(opts.safety > 0.0 && opts.safety < 1.0) {
         return Err(invalid("safety", opts.safety, "must lie in (0, 1)"));
+    }
+    if let Some(st) = &opts.settle {
+        if st.components.is_empty() {
+            return Err(invalid(
+                "settle.components",
+                0.0,
+                "watch at least one component",
+            ));
+        }
+        if let Some(&c) = st.components.iter().find(|&&c| c >= dim) {
+            return Err(invalid(
+                "settle.components",
+                c as f64,
+                "each watched component must be an index below the system's dimension",
+            ));
+        }
+        if !(st.threshold.is_finite() && st.threshold > 0.0) {
+            return Err(invalid(
+                "settle.threshold",
+                st.threshold,
+                "must be > 0 and finite",
+            ));
+        }
+        if !(st.window.is_finite() && st.window > 0.0) {
+            return Err(invalid(
+                "settle.window",
+                st.window,
+                "must be > 0 and finite (s)",
+            ));
+        }
     }
     Ok(Checked { rtol, atol })
 }

@@ -505,6 +505,16 @@ fn run<R: StageRhs>(
     let mut facold: f64 = 1e-4;
     let mut last_rejected = false;
     let mut attempts = 0usize;
+    // Settling (Options::settle): since when the watched components are within threshold.
+    let quiet = |x: &[f64]| {
+        opts.settle
+            .as_ref()
+            .map(|s| s.components.iter().all(|&i| x[i].abs() <= s.threshold))
+    };
+    let mut quiet_since = match quiet(&x) {
+        Some(true) => Some(t),
+        _ => None,
+    };
     loop {
         if attempts >= opts.max_steps {
             return Err(Error::MaxStepsExceeded {
@@ -614,6 +624,14 @@ fn run<R: StageRhs>(
             t = t_new;
             x.copy_from_slice(&st.ynew);
             st.advance();
+            if let (Some(settle), Some(q)) = (&opts.settle, quiet(&x)) {
+                if !q {
+                    quiet_since = None;
+                } else if dir * (t - *quiet_since.get_or_insert(t)) >= settle.window {
+                    sol.settled_at = Some(t);
+                    return Ok(());
+                }
+            }
             if reaches {
                 if next_stop == t_end {
                     return Ok(());

@@ -45,6 +45,8 @@ pub struct Solution {
     pub(crate) interval_start: Vec<usize>,
     pub(crate) events: Vec<EventHit>,
     pub(crate) stats: Stats,
+    /// When the run stopped early because it settled ([`crate::Settle`]).
+    pub(crate) settled_at: Option<f64>,
 }
 
 impl Solution {
@@ -61,6 +63,7 @@ impl Solution {
             interval_start: vec![0],
             events: Vec::new(),
             stats: Stats::default(),
+            settled_at: None,
         }
     }
 
@@ -168,6 +171,7 @@ impl Solution {
         self.t.extend_from_slice(&next.t[1..]);
         self.x.extend_from_slice(&next.x[self.dim..]);
         self.events.extend(next.events.iter().cloned());
+        self.settled_at = next.settled_at;
         self.stats.accepted += next.stats.accepted;
         self.stats.rejected += next.stats.rejected;
         self.stats.rhs_evals += next.stats.rhs_evals;
@@ -240,6 +244,11 @@ impl Solution {
                 *dc = v * inv_h;
             }
         }
+    }
+
+    /// The time the run stopped because it settled ([`crate::Options::settle`]), if it did.
+    pub fn settled_at(&self) -> Option<f64> {
+        self.settled_at
     }
 
     /// Evaluate the dense output at `t` into `out` (length `dim`).

@@ -157,3 +157,62 @@ fn decaying_delay_equation_work_per_unit_time_is_flat_and_never_subnormal() {
         assert_eq!(a, b, "t = {t}");
     }
 }
+
+/// `Options::settle`: x′ = −x settles below 1e-6 at t* = ln 1e6 ≈ 13.816; with a 2 s window
+/// the run stops at the first accepted step at or after the first quiet step + 2 s.
+#[test]
+fn a_settled_run_stops_after_its_window() {
+    let opts = Options {
+        settle: Some(wobble_ode::Settle {
+            components: vec![0],
+            threshold: 1e-6,
+            window: 2.0,
+        }),
+        ..Options::new(Method::Dop853, 1e-10, 1e-12)
+    };
+    let sol = solve_ode(&Decay, 0.0, &[1.0], 100.0, &opts, &[]).unwrap();
+    let ts = sol.settled_at().expect("settles");
+    assert_eq!(ts, sol.t_final());
+    let t_star = 1e6f64.ln();
+    // the first quiet step ends within one step after t*, the stop within one step after +2 s
+    let h_max = sol.t().windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+    assert!(
+        ts >= t_star + 2.0 && ts <= t_star + 2.0 + 2.0 * h_max,
+        "settled at {ts}, t* + window = {}",
+        t_star + 2.0
+    );
+    // the same run without `settle` goes on and agrees on the common part
+    let full = solve_ode(
+        &Decay,
+        0.0,
+        &[1.0],
+        100.0,
+        &Options::new(Method::Dop853, 1e-10, 1e-12),
+        &[],
+    )
+    .unwrap();
+    assert_eq!(full.settled_at(), None);
+    assert_eq!(full.t_final(), 100.0);
+    let (mut a, mut b) = ([0.0], [0.0]);
+    sol.eval(10.0, &mut a).unwrap();
+    full.eval(10.0, &mut b).unwrap();
+    assert_eq!(a, b);
+    // bad settings are refused naming the field
+    for (c, thr, w, field) in [
+        (vec![], 1e-6, 1.0, "settle.components"),
+        (vec![3], 1e-6, 1.0, "settle.components"),
+        (vec![0], 0.0, 1.0, "settle.threshold"),
+        (vec![0], 1e-6, f64::NAN, "settle.window"),
+    ] {
+        let o = Options {
+            settle: Some(wobble_ode::Settle {
+                components: c,
+                threshold: thr,
+                window: w,
+            }),
+            ..Options::default()
+        };
+        let e = solve_ode(&Decay, 0.0, &[1.0], 1.0, &o, &[]).unwrap_err();
+        assert!(e.to_string().contains(field), "{e}");
+    }
+}

@@ -209,8 +209,9 @@ impl PySimulation {
     fn t_final(&self) -> f64 {
         self.run.sim.solution.t_final()
     }
-    /// How the run ended: "completed", "fell" (|φ| = π/2) or "singular" (the PD skater's
-    /// implicit equation (3.3.6) became singular).
+    /// How the run ended: "completed", "fell" (|φ| = π/2), "singular" (the PD skater's
+    /// implicit equation (3.3.6) became singular), "event" (a terminal event) or "settled"
+    /// (`until_settled`: |φ|, |σ| stayed within the threshold over the window).
     #[getter]
     fn ending(&self) -> &'static str {
         match self.run.sim.ending {
@@ -218,6 +219,7 @@ impl PySimulation {
             Ending::Fell { .. } => "fell",
             Ending::Singular { .. } => "singular",
             Ending::Event { .. } => "event",
+            Ending::Settled { .. } => "settled",
         }
     }
     /// The time of the fall [s], or None.
@@ -337,11 +339,12 @@ fn parse_method(m: &str) -> PyResult<Method> {
 }
 
 /// simulate(params, model=None, t_end=20.0, rtol=1e-8, atol=1e-10, method="dop853",
-/// history="straight-line", stop_at_fall=True) -> Simulation
+/// history="straight-line", stop_at_fall=True, max_steps=2000000, until_settled=False,
+/// settle_threshold=1e-6, settle_window=10.0) -> Simulation
 ///
 /// See the Python wrapper's documentation (`help(wobble.simulate)`).
 #[pyfunction]
-#[pyo3(signature = (params, model=None, t_end=20.0, rtol=1e-8, atol=1e-10, method="dop853", history=None, stop_at_fall=true, max_steps=2_000_000))]
+#[pyo3(signature = (params, model=None, t_end=20.0, rtol=1e-8, atol=1e-10, method="dop853", history=None, stop_at_fall=true, max_steps=2_000_000, until_settled=false, settle_threshold=1e-6, settle_window=10.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -354,6 +357,9 @@ pub fn simulate(
     history: Option<&Bound<'_, PyAny>>,
     stop_at_fall: bool,
     max_steps: usize,
+    until_settled: bool,
+    settle_threshold: f64,
+    settle_window: f64,
 ) -> PyResult<PySimulation> {
     guard(|| {
         let kind = params.model_or(model)?;
@@ -374,6 +380,10 @@ pub fn simulate(
             method: parse_method(method)?,
             stop_at_fall,
             max_stored_steps: max_steps,
+            settle: until_settled.then_some(wobble::simulate::SettleOptions {
+                threshold: settle_threshold,
+                window: settle_window,
+            }),
         };
         enum H {
             Builtin(HistoryKind, &'static str),

@@ -144,3 +144,19 @@ def test_history_errors(e4):
     prev = wobble.simulate(e4, t_end=2.0)
     with pytest.raises(wobble.ParamError, match="t_end"):
         wobble.simulate(e4, t_end=1.0, history=prev)
+
+
+def test_until_settled_matches_the_cli(cli_json):
+    # E.1 decays; asked for 20 000 s it stops once |φ|, |σ| ≤ 1e-6 for 10 s (issue 18),
+    # at the time `wobble simulate --until-settled` reports: the same run, bit for bit
+    p = wobble.Params(case="E.1")
+    sim = wobble.simulate(p, t_end=20000.0, until_settled=True)
+    assert sim.ending == "settled"
+    assert 10.0 < sim.t_final < 200.0
+    quiet = np.all(np.abs(sim.y[:, :2]) <= 1e-6, axis=1)
+    assert quiet[-1] and not quiet.all()
+    v = cli_json("simulate", "--case", "E.1", "--t-end", "20000", "--until-settled")
+    assert v["ending"] == "settled"
+    assert v["t_final"] == sim.t_final
+    with pytest.raises(wobble.ParamError, match="settle_window"):
+        wobble.simulate(p, until_settled=True, settle_window=-1.0)

@@ -317,6 +317,7 @@ impl PushOptions {
             stop_at_fall: true,
             // 20 s needs a few hundred steps; a run that needs millions is not a skater
             max_stored_steps: 200_000,
+            settle: None,
         }
     }
 }
@@ -391,7 +392,8 @@ fn push_scaled(
     }
     match simulate(kind, &q, &opts.sim_options(), opts.history) {
         Ok(sim) => Ok(match sim.ending {
-            Ending::Completed => PushOutcome::Survived {
+            // (a push run has no `settle`; a settled run survived)
+            Ending::Completed | Ending::Settled { .. } => PushOutcome::Survived {
                 max_abs_phi: max_abs_phi_steps(&sim),
             },
             Ending::Fell { t } => PushOutcome::Fell { t },

@@ -99,6 +99,7 @@ pub fn simulation_summary(sim: &Simulation) -> Value {
         Ending::Fell { t } => ("fell", Some(t)),
         Ending::Singular { t } => ("singular", Some(t)),
         Ending::Event { t, .. } => ("event", Some(t)),
+        Ending::Settled { t } => ("settled", Some(t)),
     };
     let names = sim.kind.state_names();
     let fin: Map<String, Value> = names

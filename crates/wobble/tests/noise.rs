@@ -270,6 +270,7 @@ fn without_noise_every_model_falls_or_survives_as_the_simulation_does() {
             wobble::simulate::Ending::Completed => assert_eq!(e.falls, 0, "{kind}"),
             wobble::simulate::Ending::Singular { .. } => assert_eq!(e.failures, 3, "{kind}"),
             wobble::simulate::Ending::Event { .. } => panic!("{kind}: no user event was set"),
+            wobble::simulate::Ending::Settled { .. } => panic!("{kind}: no settling was asked for"),
         }
     }
     assert!(seen_fall, "the cases must include a fall");

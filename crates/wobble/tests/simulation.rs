@@ -332,3 +332,67 @@ fn long_stable_runs_settle_to_exact_zeros_with_flat_work() {
         b.accepted
     );
 }
+
+/// `SimOptions::settle` (`--until-settled`): E.1 asked to run to 20 000 s stops once |φ|
+/// and |σ| have stayed below 1e-6 for 10 s, with the same trajectory as the full run up to
+/// there (the same steps: settling only adds the stop test).
+#[test]
+fn until_settled_stops_a_decaying_run_and_keeps_its_trajectory() {
+    let e1 = cases::get("E.1").unwrap();
+    let settle = wobble::simulate::SettleOptions {
+        threshold: 1e-6,
+        window: 10.0,
+    };
+    let opts = SimOptions {
+        t_end: 20_000.0,
+        settle: Some(settle),
+        ..Default::default()
+    };
+    let sim = simulate(e1.model, &e1.params, &opts, HistoryKind::StraightLine).unwrap();
+    let Ending::Settled { t } = sim.ending else {
+        panic!("{:?}", sim.ending)
+    };
+    assert_eq!(t, sim.t_final());
+    assert_eq!(sim.outcome(), wobble::simulate::Outcome::Decays);
+    // the last 10 s are within the threshold at every step; the 10 s before are not all
+    let s = &sim.solution;
+    let quiet = |i: usize| {
+        let x = s.state(i).unwrap();
+        x[0].abs() <= 1e-6 && x[1].abs() <= 1e-6
+    };
+    let ts = s.t();
+    let first_quiet = (0..ts.len())
+        .rev()
+        .take_while(|&i| quiet(i))
+        .last()
+        .unwrap();
+    assert!(
+        t - ts[first_quiet] >= 10.0 && t - ts[first_quiet] < 10.0 + 0.3,
+        "{t}"
+    );
+    assert!(!quiet(first_quiet - 1));
+    assert!(t < 200.0, "E.1 decays within a few tens of seconds: {t}");
+    let full = simulate(
+        e1.model,
+        &e1.params,
+        &SimOptions {
+            t_end: 40.0,
+            ..Default::default()
+        },
+        HistoryKind::StraightLine,
+    )
+    .unwrap();
+    for tt in [1.0, 5.0, 20.0] {
+        assert_eq!(sim.state(tt).unwrap(), full.state(tt).unwrap(), "t = {tt}");
+    }
+    // a bad setting names its field
+    let bad = SimOptions {
+        settle: Some(wobble::simulate::SettleOptions {
+            threshold: -1.0,
+            window: 10.0,
+        }),
+        ..Default::default()
+    };
+    let e = simulate(e1.model, &e1.params, &bad, HistoryKind::StraightLine).unwrap_err();
+    assert!(e.to_string().contains("settle_threshold"), "{e}");
+}

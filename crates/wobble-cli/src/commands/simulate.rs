@@ -5,7 +5,7 @@ use crate::input::ParamArgs;
 use anyhow::{bail, Result};
 use serde_json::json;
 use std::path::PathBuf;
-use wobble::simulate::{simulate, Ending, HistoryKind, SimOptions, Simulation};
+use wobble::simulate::{simulate, Ending, HistoryKind, SettleOptions, SimOptions, Simulation};
 use wobble_ode::Method;
 use wobble_report::simulation::{summary, write_outputs_as};
 
@@ -31,6 +31,27 @@ pub struct Args {
     /// Keep integrating after a fall (|φ| = π/2); the thesis calls such runs unrealistic.
     #[arg(long)]
     pub no_fall_stop: bool,
+    /// Stop early once the run has settled: |φ| [rad] and |σ| [rad/s] within
+    /// --settle-threshold at every step over the last --settle-window seconds (a long run of
+    /// a stable board then costs what its transient costs). Reported as ending "settled".
+    #[arg(long)]
+    pub until_settled: bool,
+    /// Settling threshold for |φ| [rad] and |σ| [rad/s] (with --until-settled).
+    #[arg(
+        long,
+        default_value_t = 1e-6,
+        allow_hyphen_values = true,
+        requires = "until_settled"
+    )]
+    pub settle_threshold: f64,
+    /// How long φ and σ must stay within the threshold [s] (with --until-settled).
+    #[arg(
+        long,
+        default_value_t = 10.0,
+        allow_hyphen_values = true,
+        requires = "until_settled"
+    )]
+    pub settle_window: f64,
     /// Number of uniform samples written to trajectory.csv and drawn.
     #[arg(long, default_value_t = 2001)]
     pub samples: usize,
@@ -63,6 +84,10 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
             Method::Dop853
         },
         stop_at_fall: !args.no_fall_stop,
+        settle: args.until_settled.then_some(SettleOptions {
+            threshold: args.settle_threshold,
+            window: args.settle_window,
+        }),
         ..SimOptions::default()
     };
     let history = if args.history == "constant" {
@@ -110,6 +135,10 @@ pub fn run(args: Args) -> Result<()> {
             "stopped at t = {t:.6} s: the PD skater's implicit equation (3.3.5a) is singular there (B(φ, σ) = 0 of (3.3.6))"
         ),
         Ending::Event { index, t } => println!("stopped at t = {t:.6} s by event {index}"),
+        Ending::Settled { t } => println!(
+            "settled: stopped at t = {t:.6} s (|φ|, |σ| ≤ {} over the last {} s)",
+            args.settle_threshold, args.settle_window
+        ),
     }
     println!("max |φ| = {:.6e} rad", sim.max_abs_phi());
     if let Some(e) = sim.max_energy_error() {

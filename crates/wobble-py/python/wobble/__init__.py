@@ -188,6 +188,9 @@ def simulate(
     history: History = "straight-line",
     stop_at_fall: bool = True,
     max_steps: int = 2_000_000,
+    until_settled: bool = False,
+    settle_threshold: float = 1e-6,
+    settle_window: float = 10.0,
 ) -> Simulation:
     """Simulate the nonlinear equations of motion from the initial conditions.
 
@@ -216,6 +219,10 @@ def simulate(
         Stop when the skater falls, |φ| = π/2.
     max_steps : int
         Limit on stored steps, so that a diverging run stops.
+    until_settled : bool
+        Stop early once the run has settled: |φ| ≤ ``settle_threshold`` [rad] and
+        |σ| ≤ ``settle_threshold`` [rad/s] at every step over the last ``settle_window``
+        seconds (as ``wobble simulate --until-settled``); ``.ending`` is then "settled".
 
     Returns
     -------
@@ -235,7 +242,18 @@ def simulate(
         way to stop it yet.
     """
     return _wobble.simulate(
-        params, model, t_end, rtol, atol, method, history, stop_at_fall, max_steps
+        params,
+        model,
+        t_end,
+        rtol,
+        atol,
+        method,
+        history,
+        stop_at_fall,
+        max_steps,
+        until_settled,
+        settle_threshold,
+        settle_window,
     )
 
 

@@ -180,6 +180,9 @@ def simulate(
     history: Union[str, Simulation, Callable[[float], Tuple[Sequence[float], Sequence[float]]], None] = None,
     stop_at_fall: bool = True,
     max_steps: int = 2000000,
+    until_settled: bool = False,
+    settle_threshold: float = 1e-6,
+    settle_window: float = 10.0,
 ) -> Simulation: ...
 def sweep(params: Params, x: Any, y: Any, model: Optional[str] = None, progress: Optional[Callable[[int, int], Any]] = None) -> Grid: ...
 def basin(params: Params, x: Any, y: Any, *args: Any, **kwargs: Any) -> Basin: ...

@@ -19,6 +19,29 @@ pub struct SimOptions {
     pub stop_at_fall: bool,
     /// Limit on stored steps, so a diverging run stops instead of filling memory.
     pub max_stored_steps: usize,
+    /// Stop early once the run has settled (`--until-settled`): `None` (default) runs to
+    /// t_end. A settled run ends with [`Ending::Settled`](super::Ending::Settled).
+    pub settle: Option<SettleOptions>,
+}
+
+/// When a run counts as settled: |φ| ≤ `threshold` \[rad\] and |σ| ≤ `threshold` \[rad/s\]
+/// at every accepted step over the last `window` seconds (straight running restored, the
+/// deviations of §2–3 decayed).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SettleOptions {
+    /// Largest |φ| \[rad\] and |σ| \[rad/s\] counted as settled, > 0. Default 1e-6.
+    pub threshold: f64,
+    /// How long both must stay within the threshold \[s\], > 0. Default 10 s.
+    pub window: f64,
+}
+
+impl Default for SettleOptions {
+    fn default() -> Self {
+        SettleOptions {
+            threshold: 1e-6,
+            window: 10.0,
+        }
+    }
 }
 
 impl Default for SimOptions {
@@ -30,6 +53,7 @@ impl Default for SimOptions {
             method: Method::Dop853,
             stop_at_fall: true,
             max_stored_steps: 2_000_000,
+            settle: None,
         }
     }
 }
@@ -57,6 +81,22 @@ impl SimOptions {
                 self.atol,
                 "the absolute tolerance must be ≥ 0",
             ));
+        }
+        if let Some(st) = &self.settle {
+            if !(st.threshold.is_finite() && st.threshold > 0.0) {
+                return Err(SimError::invalid(
+                    "settle_threshold",
+                    st.threshold,
+                    "the settling threshold must be a finite number > 0 (rad, rad/s)",
+                ));
+            }
+            if !(st.window.is_finite() && st.window > 0.0) {
+                return Err(SimError::invalid(
+                    "settle_window",
+                    st.window,
+                    "the settling window must be a finite number > 0 s",
+                ));
+            }
         }
         Ok(())
     }

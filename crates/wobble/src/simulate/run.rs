@@ -25,6 +25,12 @@ pub enum Ending {
         /// The time the surface was reached.
         t: f64,
     },
+    /// The run settled ([`super::SettleOptions`], `--until-settled`): |φ| and |σ| stayed
+    /// within the threshold over the window ending at t, where the run stopped.
+    Settled {
+        /// The time the run stopped.
+        t: f64,
+    },
     /// A terminal user event ([`super::SimEvent`]) stopped the run.
     Event {
         /// Index of the event among those given to the problem, in order.
@@ -437,6 +443,8 @@ impl Outcome {
                 }
             }
             Ending::Singular { t } => return Outcome::Singular { t },
+            // stopped because φ and σ stayed within the settling threshold
+            Ending::Settled { .. } => return Outcome::Decays,
             Ending::Event { .. } | Ending::Completed => {}
         }
         let tail = &phi[n - n / 10..];

@@ -167,7 +167,15 @@ pub(crate) fn integrate(
         pd.map(|m| (m, sign)),
         &problem.events,
     );
-    let solver = opts.solver();
+    let mut solver = opts.solver();
+    if let Some(st) = &opts.settle {
+        let (iphi, isig) = super::run::phi_sigma_idx(problem.kind);
+        solver.settle = Some(wobble_ode::Settle {
+            components: vec![iphi, isig],
+            threshold: st.threshold,
+            window: st.window,
+        });
+    }
     let mut warnings = Vec::new();
     let solution = if model.delay() > 0.0 {
         if let Some(dt) = Groups::new(p).d_tilde {
@@ -184,6 +192,9 @@ pub(crate) fn integrate(
         solve_ode(&System(model), t0, x0, opts.t_end, &solver, &events)?
     };
     let ending = match solution.terminal_event() {
+        None if solution.settled_at().is_some() => Ending::Settled {
+            t: solution.t_final(),
+        },
         None => Ending::Completed,
         Some(e) => match roles[e.index] {
             Role::Fall => Ending::Fell { t: e.t },
