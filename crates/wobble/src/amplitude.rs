@@ -545,27 +545,53 @@ fn settle_at(
     }
 }
 
-/// Run one direction.
+/// One direction of a sweep: its points in the order run and its warnings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DirectionRun {
+    /// Which direction.
+    pub direction: SweepDirection,
+    /// The points in the order they were run (increasing index forward, decreasing backward).
+    pub points: Vec<AmplitudePoint>,
+    /// Integration failures along the way.
+    pub warnings: Vec<String>,
+}
+
+/// Run one direction (a continuation: each value starts from the previous one's state, so
+/// a direction is sequential and is the unit of work a distributed front end hands out).
+/// `tick` is called after each value. Checks the spec first ([`AmplitudeOptions::validate`]).
+pub fn amplitude_direction(
+    spec: &AmplitudeOptions,
+    direction: SweepDirection,
+    tick: &(dyn Fn() + Sync),
+) -> Result<DirectionRun, BasinError> {
+    spec.validate()?;
+    run_direction(spec, direction, tick)
+}
+
 fn run_direction(
     spec: &AmplitudeOptions,
-    dir: SweepDirection,
+    direction: SweepDirection,
     tick: &(dyn Fn() + Sync),
-) -> Result<(Vec<AmplitudePoint>, Vec<String>), BasinError> {
+) -> Result<DirectionRun, BasinError> {
     let n = spec.axis.points;
-    let order: Vec<usize> = match dir {
+    let order: Vec<usize> = match direction {
         SweepDirection::Forward => (0..n).collect(),
         SweepDirection::Backward => (0..n).rev().collect(),
     };
-    let mut out = Vec::with_capacity(n);
+    let mut points = Vec::with_capacity(n);
     let mut warnings = Vec::new();
     let mut carried: Option<Carried> = None;
     for i in order {
         let (pt, c) = settle_at(spec, i, carried.as_ref(), &mut warnings)?;
-        out.push(pt);
+        points.push(pt);
         carried = c;
         tick();
     }
-    Ok((out, warnings))
+    Ok(DirectionRun {
+        direction,
+        points,
+        warnings,
+    })
 }
 
 /// Run the forward and the backward sweep (in parallel with each other when the feature
@@ -583,47 +609,75 @@ pub fn amplitude_sweep(
     let fwd = || run_direction(spec, SweepDirection::Forward, &tick);
     let bwd = || run_direction(spec, SweepDirection::Backward, &tick);
     let (f, b) = crate::executor::join(fwd, bwd);
-    let (forward, mut warnings) = f?;
-    let (backward, wb) = b?;
-    warnings.extend(wb);
-    let crossings = linear_crossings(
-        spec.model,
-        &spec.base,
-        &spec.axis.key,
-        spec.axis.min,
-        spec.axis.max,
-        (20 * spec.axis.points).max(400),
-    )?;
-    let neutral = forward.iter().filter(|p| p.d_tilde.abs() >= 1.0).count();
-    if neutral > 0 {
-        warnings.insert(
-            0,
-            format!(
-                "{neutral} of {} values have |d̃| ≥ 1: the neutral difference operator is \
-                 unstable there (essentially unstable; marked in the output)",
-                forward.len()
-            ),
-        );
+    AmplitudeSweep::from_directions(spec.clone(), f?, b?)
+}
+
+impl AmplitudeSweep {
+    /// The sweep from its two directions (each from [`amplitude_direction`], wherever it
+    /// ran): the linear crossings along the axis and the warnings, as [`amplitude_sweep`]
+    /// gives them.
+    pub fn from_directions(
+        spec: AmplitudeOptions,
+        forward: DirectionRun,
+        backward: DirectionRun,
+    ) -> Result<Self, BasinError> {
+        let n = spec.axis.points;
+        let ok = |r: &DirectionRun, d: SweepDirection| r.direction == d && r.points.len() == n;
+        if !ok(&forward, SweepDirection::Forward) || !ok(&backward, SweepDirection::Backward) {
+            return Err(BasinError::InvalidOption {
+                field: "directions",
+                value: format!(
+                    "{} with {} points, {} with {} points",
+                    forward.direction.name(),
+                    forward.points.len(),
+                    backward.direction.name(),
+                    backward.points.len()
+                ),
+                allowed: format!("the forward and the backward run, {n} points each"),
+            });
+        }
+        let (forward, mut warnings) = (forward.points, forward.warnings);
+        let (backward, wb) = (backward.points, backward.warnings);
+        warnings.extend(wb);
+        let crossings = linear_crossings(
+            spec.model,
+            &spec.base,
+            &spec.axis.key,
+            spec.axis.min,
+            spec.axis.max,
+            (20 * spec.axis.points).max(400),
+        )?;
+        let neutral = forward.iter().filter(|p| p.d_tilde.abs() >= 1.0).count();
+        if neutral > 0 {
+            warnings.insert(
+                0,
+                format!(
+                    "{neutral} of {} values have |d̃| ≥ 1: the neutral difference operator is \
+                     unstable there (essentially unstable; marked in the output)",
+                    forward.len()
+                ),
+            );
+        }
+        let transient = forward
+            .iter()
+            .chain(backward.iter())
+            .filter(|p| matches!(p.steady, Steady::Transient { .. }))
+            .count();
+        if transient > 0 {
+            warnings.push(format!(
+                "{transient} runs did not settle within {} s (state `transient`: still growing \
+                 or decaying, usually next to a bifurcation)",
+                spec.settle.max_time
+            ));
+        }
+        Ok(AmplitudeSweep {
+            spec,
+            forward,
+            backward,
+            crossings,
+            warnings,
+        })
     }
-    let transient = forward
-        .iter()
-        .chain(backward.iter())
-        .filter(|p| matches!(p.steady, Steady::Transient { .. }))
-        .count();
-    if transient > 0 {
-        warnings.push(format!(
-            "{transient} runs did not settle within {} s (state `transient`: still growing \
-             or decaying, usually next to a bifurcation)",
-            spec.settle.max_time
-        ));
-    }
-    Ok(AmplitudeSweep {
-        spec: spec.clone(),
-        forward,
-        backward,
-        crossings,
-        warnings,
-    })
 }
 
 /// Where the linear stability of straight motion changes as `key` runs from `min` to

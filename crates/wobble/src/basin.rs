@@ -888,6 +888,68 @@ pub fn basin_map(spec: &BasinOptions, progress: Progress<'_>) -> Result<BasinMap
     })
 }
 
+/// The cells `cells` (flat indices `j · nx + i`) of the map — a tile — in order: bit for
+/// bit the same as those cells of [`basin_map`] (each is [`cell_at`], a pure function of
+/// its point), so a distributed front end can hand out ranges and place the results by
+/// index, then finish the map with [`BasinMap::from_cells`]. Checks the options and the
+/// tile's points first; the error is then the first in index order, as in [`basin_map`]
+/// (which checks every point of the grid first: [`BasinOptions::validate`]). Points run
+/// on [`BasinOptions::threads`] threads (`Some(1)`: the calling thread).
+pub fn basin_cells(
+    spec: &BasinOptions,
+    cells: std::ops::Range<usize>,
+) -> Result<Vec<BasinCell>, BasinError> {
+    check_model(spec.model)?;
+    spec.push.validate()?;
+    if cells.start >= cells.end || cells.end > spec.len() {
+        return Err(BasinError::InvalidOption {
+            field: "cells",
+            value: format!("{}..{}", cells.start, cells.end),
+            allowed: format!("a non-empty range within 0..{}", spec.len()),
+        });
+    }
+    let nx = spec.x.points;
+    for k in cells.clone() {
+        spec.params_at(k % nx, k / nx)?;
+    }
+    let first = cells.start;
+    let results = crate::executor::map_indexed(cells.len(), spec.threads, &|w| {
+        let k = first + w;
+        cell_at(spec, k % nx, k / nx)
+    })
+    .map_err(|e| BasinError::InvalidOption {
+        field: e.field,
+        value: e.value,
+        allowed: e.allowed,
+    })?;
+    results.into_iter().collect()
+}
+
+impl BasinMap {
+    /// The map of `spec` from all its cells in index order (e.g. the tiles of
+    /// [`basin_cells`] put together), with the warnings of [`basin_map`].
+    pub fn from_cells(spec: BasinOptions, cells: Vec<BasinCell>) -> Result<Self, BasinError> {
+        if cells.len() != spec.len() {
+            return Err(BasinError::InvalidOption {
+                field: "cells",
+                value: cells.len().to_string(),
+                allowed: format!(
+                    "a {} × {} map has {} cells",
+                    spec.x.points,
+                    spec.y.points,
+                    spec.len()
+                ),
+            });
+        }
+        let warnings = map_warnings(&spec, &cells);
+        Ok(BasinMap {
+            spec,
+            cells,
+            warnings,
+        })
+    }
+}
+
 /// The warnings of a finished map (|d̃| ≥ 1 points, non-monotone survival, integrator
 /// stops, points above the cap), as [`basin_map`] reports them.
 pub fn map_warnings(spec: &BasinOptions, cells: &[BasinCell]) -> Vec<String> {

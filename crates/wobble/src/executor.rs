@@ -35,6 +35,8 @@ pub struct ExecError {
 /// `f(0), …, f(n − 1)` in order, in parallel when the feature `parallel` is on, one index
 /// per task (the points of a survey cost very different amounts), on a pool of `threads`
 /// threads if given (else rayon's global pool: all cores or `RAYON_NUM_THREADS`).
+/// `threads = Some(1)` runs on the calling thread, without a pool (what a task of a
+/// distributed run wants: its worker already runs one task per core).
 pub fn map_indexed<T: Send>(
     n: usize,
     threads: Option<usize>,
@@ -46,6 +48,9 @@ pub fn map_indexed<T: Send>(
             value: "0".into(),
             allowed: "at least 1 thread".into(),
         });
+    }
+    if threads == Some(1) {
+        return Ok((0..n).map(f).collect());
     }
     #[cfg(feature = "parallel")]
     {

@@ -131,6 +131,19 @@ pub enum SweepError {
         /// The memory limit \[bytes\].
         limit: usize,
     },
+    /// The thread pool of a tile ([`sweep_rows`]) could not be set up.
+    #[error(transparent)]
+    Threads(#[from] crate::executor::ExecError),
+    /// A tile ([`sweep_rows`]) outside the grid.
+    #[error("rows {start}..{end}: a tile must be a non-empty range within rows 0..{rows}")]
+    Tile {
+        /// First row of the tile.
+        start: usize,
+        /// One past its last row.
+        end: usize,
+        /// Rows of the grid.
+        rows: usize,
+    },
     /// The parameters at a grid point are invalid.
     #[error("grid point (i = {i}, j = {j}) at {x_key} = {x}, {y_key} = {y}: {reason}")]
     InvalidPoint {
@@ -330,6 +343,22 @@ impl SweepOptions {
         self.x.points as u128 * self.y.points as u128 * std::mem::size_of::<Cell>() as u128
     }
 
+    /// Refuse a result array above [`SweepOptions::max_bytes`] (before anything is
+    /// allocated): what [`sweep`] checks first.
+    pub fn check_size(&self) -> Result<(), SweepError> {
+        let bytes = self.result_bytes();
+        if bytes > self.max_bytes as u128 {
+            return Err(SweepError::TooLarge {
+                nx: self.x.points,
+                ny: self.y.points,
+                points: self.x.points as u128 * self.y.points as u128,
+                bytes,
+                limit: self.max_bytes,
+            });
+        }
+        Ok(())
+    }
+
     /// The parameters at grid point (i, j), validated.
     pub fn params_at(&self, i: usize, j: usize) -> Result<Params, SweepError> {
         let mut p = self.base;
@@ -446,16 +475,8 @@ pub use crate::executor::Progress;
 /// Run a sweep. See the [module documentation](self) for the method.
 pub fn sweep(spec: &SweepOptions, progress: Progress<'_>) -> Result<SweepGrid, SweepError> {
     let (nx, ny) = (spec.x.points, spec.y.points);
+    spec.check_size()?;
     let bytes = spec.result_bytes();
-    if bytes > spec.max_bytes as u128 {
-        return Err(SweepError::TooLarge {
-            nx,
-            ny,
-            points: nx as u128 * ny as u128,
-            bytes,
-            limit: spec.max_bytes,
-        });
-    }
     let n = nx * ny;
     let mut cells: Vec<Cell> = Vec::new();
     cells
@@ -503,6 +524,37 @@ pub fn sweep(spec: &SweepOptions, progress: Progress<'_>) -> Result<SweepGrid, S
         spec: spec.clone(),
         cells,
     })
+}
+
+/// The rows `rows` of the sweep — a tile — row-major: bit for bit the same cells as those
+/// rows of [`sweep`] (each row is computed by the same code, from the full axes' values, and
+/// the warm start never crosses a row), so a distributed front end can hand out row ranges
+/// and place the results by index. The error is the first invalid point in row-major
+/// order within the tile, as [`sweep`] reports it for the grid. Rows run on `threads`
+/// threads ([`crate::executor::map_indexed`]; `Some(1)`: the calling thread).
+pub fn sweep_rows(
+    spec: &SweepOptions,
+    rows: std::ops::Range<usize>,
+    threads: Option<usize>,
+) -> Result<Vec<Cell>, SweepError> {
+    let (nx, ny) = (spec.x.points, spec.y.points);
+    if rows.start >= rows.end || rows.end > ny {
+        return Err(SweepError::Tile {
+            start: rows.start,
+            end: rows.end,
+            rows: ny,
+        });
+    }
+    let first = rows.start;
+    let done = crate::executor::map_indexed(rows.len(), threads, &|k| {
+        let mut row = vec![Cell::UNDECIDED; nx];
+        sweep_row(spec, first + k, &mut row).map(|()| row)
+    })?;
+    let mut cells = Vec::with_capacity(rows.len() * nx);
+    for row in done {
+        cells.extend(row?);
+    }
+    Ok(cells)
 }
 
 fn sweep_row(spec: &SweepOptions, j: usize, row: &mut [Cell]) -> Result<(), SweepError> {

@@ -341,11 +341,33 @@ pub struct Ensemble {
 
 /// Run the ensemble.
 pub fn ensemble(spec: &EnsembleOptions) -> Result<Ensemble, NoiseError> {
-    spec.validate()?;
-    let sys = NoisySkater::new(spec.model, &spec.params, spec.disturbance)?;
-    let results = map_indexed(spec.runs, spec.threads, &|r| run_one(&sys, spec, r as u64))?;
-    let runs: Vec<RunSummary> = results.into_iter().collect::<Result<_, _>>()?;
+    let runs = ensemble_runs(spec, 0..spec.runs)?;
     Ok(summarize(spec, &runs))
+}
+
+/// The runs `runs` of the ensemble — a tile — in index order: bit for bit the same as
+/// those runs of [`ensemble`] (run `r` depends on `(seed, r)` only), so a distributed
+/// front end can hand out ranges of runs, put the summaries together in index order and
+/// reduce them with [`summarize`]. Checks the settings first. Runs go through
+/// [`map_indexed`] on [`EnsembleOptions::threads`] threads (`Some(1)`: the calling thread).
+pub fn ensemble_runs(
+    spec: &EnsembleOptions,
+    runs: std::ops::Range<usize>,
+) -> Result<Vec<RunSummary>, NoiseError> {
+    spec.validate()?;
+    if runs.start >= runs.end || runs.end > spec.runs {
+        return Err(NoiseError::bad(
+            "runs",
+            format!("{}..{}", runs.start, runs.end),
+            &format!("a non-empty range within 0..{}", spec.runs),
+        ));
+    }
+    let sys = NoisySkater::new(spec.model, &spec.params, spec.disturbance)?;
+    let first = runs.start;
+    let results = map_indexed(runs.len(), spec.threads, &|r| {
+        run_one(&sys, spec, (first + r) as u64)
+    })?;
+    results.into_iter().collect()
 }
 
 /// Reduce the runs (in index order) to the ensemble's statistics.

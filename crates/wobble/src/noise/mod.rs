@@ -46,8 +46,8 @@ mod ensemble;
 mod map;
 
 pub use ensemble::{
-    ensemble, run_one, wilson, Ensemble, EnsembleOptions, Proportion, RunSummary, Stationary,
-    Survival, DEFAULT_MAX_STEPS, DEFAULT_STEP,
+    ensemble, ensemble_runs, run_one, summarize, wilson, Ensemble, EnsembleOptions, Proportion,
+    RunSummary, Stationary, Survival, DEFAULT_MAX_STEPS, DEFAULT_STEP,
 };
 pub use map::{fall_map, fall_map_cells, FallCell, FallMap, FallMapOptions};
 
