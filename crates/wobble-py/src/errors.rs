@@ -88,6 +88,15 @@ pub fn basin(e: BasinError) -> PyErr {
     }
 }
 
+/// A noise error: settings, parameters, axes and the model are input; the integrator's
+/// refusal is a failed simulation.
+pub fn noise(e: wobble::noise::NoiseError) -> PyErr {
+    match e {
+        wobble::noise::NoiseError::Solver(_) => SimulationError::new_err(e.to_string()),
+        _ => param(e),
+    }
+}
+
 /// An orbit error: options and parameters are input, the rest a failed analysis.
 pub fn orbit(e: OrbitError) -> PyErr {
     match e {

@@ -1,19 +1,20 @@
 //! `wobble.sweep` (two-parameter stability charts) and `wobble.basin` (safe-push maps):
 //! results as (len(y), len(x)) numpy arrays, row j at y[j], column i at x[i].
 
+use crate::cols::{self, Cols};
 use crate::errors::{self, guard, ParamError};
 use crate::interrupt::{run_watched, Control, Interrupted};
 use crate::params::PyParams;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyString, PyTuple};
+use pyo3::types::{PyDict, PyString, PyTuple};
 use std::sync::atomic::Ordering;
 use wobble::basin::{
     cell_at, map_warnings, BasinCell, BasinError, BasinMap, BasinOptions, Perturbation,
-    PushOptions, PushStatus,
+    PushOptions, PushStatus, SafePush,
 };
 use wobble::linear::Verdict;
-use wobble::sweep::{sweep as lib_sweep, SweepAxis, SweepGrid, SweepOptions};
+use wobble::sweep::{sweep as lib_sweep, Cell, SweepAxis, SweepGrid, SweepOptions};
 use wobble_ode::Method;
 
 /// Verdict codes of `verdict` arrays: the index into this list.
@@ -26,7 +27,20 @@ pub const VERDICT_NAMES: [&str; 6] = [
     "undecided",
 ];
 
-fn verdict_code(v: Option<Verdict>) -> i8 {
+/// The verdict of a code of [`verdict_code`].
+pub fn verdict_from(code: i8) -> PyResult<Option<Verdict>> {
+    Ok(match code {
+        0 => Some(Verdict::AsymptoticallyStable),
+        1 => Some(Verdict::MarginallyStable),
+        2 => Some(Verdict::StaticallyUnstable),
+        3 => Some(Verdict::DynamicallyUnstable),
+        4 => Some(Verdict::EssentiallyUnstable),
+        5 => None,
+        c => return Err(crate::cols::bad_code("verdict", c)),
+    })
+}
+
+pub fn verdict_code(v: Option<Verdict>) -> i8 {
     match v {
         Some(Verdict::AsymptoticallyStable) => 0,
         Some(Verdict::MarginallyStable) => 1,
@@ -40,6 +54,15 @@ fn verdict_code(v: Option<Verdict>) -> i8 {
 /// Status codes of a basin's `status` array.
 pub const STATUS_NAMES: [&str; 3] = ["linearly-unstable", "bracketed", "above-cap"];
 
+fn status_from(code: i8) -> PyResult<PushStatus> {
+    Ok(match code {
+        0 => PushStatus::LinearlyUnstable,
+        1 => PushStatus::Bracketed,
+        2 => PushStatus::AboveCap,
+        c => return Err(crate::cols::bad_code("status", c)),
+    })
+}
+
 fn status_code(s: PushStatus) -> i8 {
     match s {
         PushStatus::LinearlyUnstable => 0,
@@ -49,7 +72,7 @@ fn status_code(s: PushStatus) -> i8 {
 }
 
 /// An axis from `("P", 0, 100, 400)` or the CLI's `"P:0:100:400"`.
-fn axis(name: &str, a: &Bound<'_, PyAny>) -> PyResult<SweepAxis> {
+pub fn axis(name: &str, a: &Bound<'_, PyAny>) -> PyResult<SweepAxis> {
     if a.is_instance_of::<PyString>() {
         let s: String = a.extract()?;
         return SweepAxis::parse(&s).map_err(|e| ParamError::new_err(format!("{name}: {e}")));
@@ -77,7 +100,7 @@ fn axis_values<'py>(py: Python<'py>, a: &SweepAxis) -> Bound<'py, PyArray1<f64>>
 /// A stability chart: the verdict, spectral abscissa and unstable-root count on a grid.
 #[pyclass(module = "wobble", name = "Grid", frozen)]
 pub struct PyGrid {
-    g: SweepGrid,
+    pub g: SweepGrid,
 }
 
 #[pymethods]
@@ -185,7 +208,7 @@ pub fn sweep(
 /// A safe-perturbation map: the largest push survived for the horizon at each point.
 #[pyclass(module = "wobble", name = "Basin", frozen)]
 pub struct PyBasin {
-    m: BasinMap,
+    pub m: BasinMap,
 }
 
 impl PyBasin {
@@ -335,31 +358,24 @@ pub fn basin(
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyBasin> {
     guard(|| {
-        let kind = params.model_or(model)?;
-        let mut spec = BasinOptions::new(kind, params.p, axis("x", x)?, axis("y", y)?)
-            .map_err(errors::basin)?;
-        let method = match method {
-            "dop853" => Method::Dop853,
-            "dopri5" => Method::Dopri5,
-            m => {
-                return Err(ParamError::new_err(format!(
-                    "method = {m:?}: allowed are \"dopri5\" and \"dop853\""
-                )))
-            }
-        };
-        spec.push = PushOptions {
-            perturbation: Perturbation::parse(perturb).map_err(errors::basin)?,
-            horizon,
-            max_push,
-            coarse,
-            refine,
-            rtol,
-            atol,
-            method,
-            capture,
-            ..PushOptions::default()
-        };
-        spec.max_points = max_points;
+        let mut spec = basin_options(
+            &params,
+            x,
+            y,
+            model,
+            BasinArgs {
+                perturb,
+                horizon,
+                max_push,
+                coarse,
+                refine,
+                rtol,
+                atol,
+                method,
+                capture,
+                max_points,
+            },
+        )?;
         if threads == Some(0) {
             return Err(ParamError::new_err("threads = 0: need at least 1 thread"));
         }
@@ -372,6 +388,161 @@ pub fn basin(
         .map_err(errors::basin)?;
         Ok(PyBasin { m })
     })
+}
+
+/// The options of `wobble.basin` besides the parameters, the axes and the model.
+pub struct BasinArgs<'a> {
+    pub perturb: &'a str,
+    pub horizon: f64,
+    pub max_push: Option<f64>,
+    pub coarse: usize,
+    pub refine: usize,
+    pub rtol: f64,
+    pub atol: f64,
+    pub method: &'a str,
+    pub capture: f64,
+    pub max_points: usize,
+}
+
+/// The map's options from `wobble.basin`'s arguments (not yet validated).
+pub fn basin_options(
+    params: &PyParams,
+    x: &Bound<'_, PyAny>,
+    y: &Bound<'_, PyAny>,
+    model: Option<&str>,
+    a: BasinArgs<'_>,
+) -> PyResult<BasinOptions> {
+    let kind = params.model_or(model)?;
+    let mut spec =
+        BasinOptions::new(kind, params.p, axis("x", x)?, axis("y", y)?).map_err(errors::basin)?;
+    spec.push = PushOptions {
+        perturbation: Perturbation::parse(a.perturb).map_err(errors::basin)?,
+        horizon: a.horizon,
+        max_push: a.max_push,
+        coarse: a.coarse,
+        refine: a.refine,
+        rtol: a.rtol,
+        atol: a.atol,
+        method: method(a.method)?,
+        capture: a.capture,
+        ..PushOptions::default()
+    };
+    spec.max_points = a.max_points;
+    Ok(spec)
+}
+
+/// `"dopri5"` or `"dop853"`.
+pub fn method(m: &str) -> PyResult<Method> {
+    match m {
+        "dop853" => Ok(Method::Dop853),
+        "dopri5" => Ok(Method::Dopri5),
+        m => Err(ParamError::new_err(format!(
+            "method = {m:?}: allowed are \"dopri5\" and \"dop853\""
+        ))),
+    }
+}
+
+/// A sweep tile's cells as columns (`verdict`, `abscissa`, `unstable`).
+pub fn sweep_columns<'py>(py: Python<'py>, cells: &[Cell]) -> PyResult<Bound<'py, PyDict>> {
+    let c = Cols::new(py);
+    c.put(
+        "verdict",
+        cells.iter().map(|c| verdict_code(c.verdict)).collect(),
+    )?;
+    c.put("abscissa", cells.iter().map(|c| c.abscissa).collect())?;
+    c.put(
+        "unstable",
+        cells
+            .iter()
+            .map(|c| c.unstable.map_or(-1i64, i64::from))
+            .collect(),
+    )?;
+    Ok(c.d)
+}
+
+/// The inverse of [`sweep_columns`] for `n` cells.
+pub fn sweep_cells(d: &Bound<'_, PyDict>, n: usize) -> PyResult<Vec<Cell>> {
+    let v: Vec<i8> = cols::get(d, "verdict", n)?;
+    let a: Vec<f64> = cols::get(d, "abscissa", n)?;
+    let u: Vec<i64> = cols::get(d, "unstable", n)?;
+    (0..n)
+        .map(|k| {
+            Ok(Cell {
+                verdict: verdict_from(v[k])?,
+                abscissa: a[k],
+                unstable: (u[k] >= 0).then_some(u[k] as u32),
+            })
+        })
+        .collect()
+}
+
+/// A basin tile's cells as columns (every field of `BasinCell`).
+pub fn basin_columns<'py>(py: Python<'py>, cells: &[BasinCell]) -> PyResult<Bound<'py, PyDict>> {
+    let c = Cols::new(py);
+    c.put(
+        "status",
+        cells.iter().map(|c| status_code(c.push.status)).collect(),
+    )?;
+    c.put("safe_push", cells.iter().map(|c| c.push.safe).collect())?;
+    c.put("fall_push", cells.iter().map(|c| c.push.fall).collect())?;
+    c.put(
+        "fall_time",
+        cells.iter().map(|c| c.push.fall_time).collect(),
+    )?;
+    c.put_opt(
+        "survivor_above",
+        cells.iter().map(|c| c.push.survivor_above),
+    )?;
+    c.put(
+        "simulations",
+        cells.iter().map(|c| c.push.simulations).collect(),
+    )?;
+    c.put("failures", cells.iter().map(|c| c.push.failures).collect())?;
+    c.put(
+        "verdict",
+        cells.iter().map(|c| verdict_code(c.verdict)).collect(),
+    )?;
+    c.put("abscissa", cells.iter().map(|c| c.abscissa).collect())?;
+    c.put("d_tilde", cells.iter().map(|c| c.d_tilde).collect())?;
+    c.put(
+        "neutral_unstable",
+        cells.iter().map(|c| c.neutral_unstable).collect(),
+    )?;
+    Ok(c.d)
+}
+
+/// The inverse of [`basin_columns`] for `n` cells.
+pub fn basin_cells_of(d: &Bound<'_, PyDict>, n: usize) -> PyResult<Vec<BasinCell>> {
+    let status: Vec<i8> = cols::get(d, "status", n)?;
+    let safe: Vec<f64> = cols::get(d, "safe_push", n)?;
+    let fall: Vec<f64> = cols::get(d, "fall_push", n)?;
+    let fall_time: Vec<f64> = cols::get(d, "fall_time", n)?;
+    let above = cols::get_opt(d, "survivor_above", n)?;
+    let sims: Vec<u32> = cols::get(d, "simulations", n)?;
+    let failures: Vec<u32> = cols::get(d, "failures", n)?;
+    let verdict: Vec<i8> = cols::get(d, "verdict", n)?;
+    let abscissa: Vec<f64> = cols::get(d, "abscissa", n)?;
+    let d_tilde: Vec<f64> = cols::get(d, "d_tilde", n)?;
+    let neutral: Vec<bool> = cols::get(d, "neutral_unstable", n)?;
+    (0..n)
+        .map(|k| {
+            Ok(BasinCell {
+                push: SafePush {
+                    status: status_from(status[k])?,
+                    safe: safe[k],
+                    fall: fall[k],
+                    fall_time: fall_time[k],
+                    survivor_above: above[k],
+                    simulations: sims[k],
+                    failures: failures[k],
+                },
+                verdict: verdict_from(verdict[k])?,
+                abscissa: abscissa[k],
+                d_tilde: d_tilde[k],
+                neutral_unstable: neutral[k],
+            })
+        })
+        .collect()
 }
 
 /// `wobble::basin::basin_map` with a check of the cancel flag before every point: the

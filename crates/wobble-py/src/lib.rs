@@ -3,16 +3,23 @@
 //! The Python layer (`python/wobble/__init__.py`) adds progress bars, pandas/xarray
 //! conversions and the documentation `help()` shows.
 //!
-//! Long calls (simulate, sweep, basin, orbits) release the GIL and run on a worker thread
+//! `plans` cuts sweep, basin, amplitude, ensemble and fall map into tiles for
+//! `wobble.distributed` (Dask).
+//!
+//! Long calls (simulate, sweep, basin, amplitude, ensemble, fall map, orbits) release the GIL and run on a worker thread
 //! (rayon inside); the calling thread wakes every 50 ms to run Python's signal handlers,
 //! so Ctrl-C raises `KeyboardInterrupt` at once ([`interrupt`]).
 
+mod amplitude;
+mod cols;
 mod convert;
 mod errors;
 mod grids;
 mod interrupt;
+mod noise;
 mod nonlinear;
 mod params;
+mod plans;
 mod sim;
 mod stability;
 
@@ -32,11 +39,23 @@ fn _wobble(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grids::PyGrid>()?;
     m.add_class::<grids::PyBasin>()?;
     m.add_class::<nonlinear::PyOrbits>()?;
+    m.add_class::<amplitude::PyAmplitude>()?;
+    m.add_class::<noise::PyEnsemble>()?;
+    m.add_class::<noise::PyFallMap>()?;
+    m.add_class::<plans::SweepPlan>()?;
+    m.add_class::<plans::BasinPlan>()?;
+    m.add_class::<plans::EnsemblePlan>()?;
+    m.add_class::<plans::FallMapPlan>()?;
+    m.add_class::<plans::AmplitudePlan>()?;
+    m.add("STEADY_NAMES", amplitude::STEADY_NAMES.to_vec())?;
     m.add_function(wrap_pyfunction!(stability::stability, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(grids::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(grids::basin, m)?)?;
     m.add_function(wrap_pyfunction!(nonlinear::equilibria, m)?)?;
     m.add_function(wrap_pyfunction!(nonlinear::orbits, m)?)?;
+    m.add_function(wrap_pyfunction!(amplitude::amplitude, m)?)?;
+    m.add_function(wrap_pyfunction!(noise::ensemble, m)?)?;
+    m.add_function(wrap_pyfunction!(noise::fall_map, m)?)?;
     Ok(())
 }

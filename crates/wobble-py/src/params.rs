@@ -274,6 +274,74 @@ impl PyParams {
         format!("Params({})", parts.join(", "))
     }
 
+    /// Pickling (e.g. to a Dask worker): every field exactly (floats as floats), so the
+    /// copy is equal to the original bit for bit.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyAny>,))> {
+        let f = py.import("wobble")?.getattr("_params_from_state")?;
+        let p = &self.p;
+        let keys: Vec<f64> = KEYS.iter().map(|k| p.get(k).unwrap_or(f64::NAN)).collect();
+        let i = &p.initial;
+        let state = (
+            self.case.as_ref().map(|c| c.name),
+            self.model.name(),
+            p.spring.name(),
+            keys,
+            i.rho,
+            (i.sigma, i.phi, i.X, i.Y, i.psi),
+            self.explicit.clone(),
+        );
+        Ok((f, (state.into_pyobject(py)?.into_any(),)))
+    }
+
+    /// The inverse of `__reduce__` (called by `wobble._params_from_state`).
+    #[staticmethod]
+    #[allow(clippy::type_complexity)]
+    fn _from_state(
+        state: (
+            Option<String>,
+            String,
+            String,
+            Vec<f64>,
+            Option<f64>,
+            (f64, f64, f64, f64, f64),
+            Vec<String>,
+        ),
+    ) -> PyResult<Self> {
+        let (case, model, spring, keys, rho, init, explicit) = state;
+        let case = case
+            .as_deref()
+            .map(cases::get)
+            .transpose()
+            .map_err(errors::param)?;
+        let mut p = Params::default();
+        if keys.len() != KEYS.len() {
+            return Err(ParamError::new_err("Params state: wrong number of values"));
+        }
+        for (k, v) in KEYS.iter().zip(keys) {
+            p.set(k, v).map_err(errors::param)?;
+        }
+        p.apply_override(&format!("spring={spring}"))
+            .map_err(errors::param)?;
+        p.initial.rho = rho;
+        (
+            p.initial.sigma,
+            p.initial.phi,
+            p.initial.X,
+            p.initial.Y,
+            p.initial.psi,
+        ) = init;
+        p.validate().map_err(errors::param)?;
+        Ok(PyParams {
+            p,
+            case,
+            model: ModelKind::parse(&model).map_err(errors::param)?,
+            explicit,
+        })
+    }
+
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
         other
             .cast::<PyParams>()

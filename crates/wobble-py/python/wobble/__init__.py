@@ -15,6 +15,9 @@ Errors: :class:`ParamError` (a ``ValueError``) for invalid input, with the CLI's
 message; :class:`SimulationError`, :class:`AnalysisError` for computations that failed;
 :class:`InternalError` for a bug (a Rust panic, caught). Long calls release the GIL, run in
 parallel inside, and stop on Ctrl-C (``KeyboardInterrupt``).
+
+On a Dask cluster: :mod:`wobble.distributed` (sweep, basin, amplitude, ensemble and fall
+map in tiles, the same results bit for bit).
 """
 
 from __future__ import annotations
@@ -27,8 +30,11 @@ import numpy as np
 
 from . import _wobble
 from ._wobble import (
+    Amplitude,
     AnalysisError,
     Basin,
+    Ensemble,
+    FallMap,
     Grid,
     InternalError,
     Orbits,
@@ -52,12 +58,18 @@ __all__ = [
     "Grid",
     "Basin",
     "Orbits",
+    "Amplitude",
+    "Ensemble",
+    "FallMap",
     "stability",
     "simulate",
     "sweep",
     "basin",
     "equilibria",
     "orbits",
+    "amplitude",
+    "ensemble",
+    "fall_map",
     "WobbleError",
     "ParamError",
     "SimulationError",
@@ -341,6 +353,150 @@ def basin(
         close()
 
 
+def amplitude(
+    params: Params,
+    vary: str,
+    start: float,
+    stop: float,
+    points: int = 60,
+    model: Optional[str] = None,
+    window: float = 10.0,
+    min_time: float = 40.0,
+    max_time: float = 300.0,
+    rel_change: float = 0.01,
+    decay_level: float = 1e-4,
+    kick: float = 1e-3,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    method: str = "dop853",
+    progress: ProgressArg = False,
+) -> Amplitude:
+    """The steady amplitude max |φ| against one parameter, by simulation, in a forward and
+    a backward sweep (as ``wobble amplitude --vary VARY --from START --to STOP``): each run
+    continues from the previous value's state, so hysteresis shows.
+
+    Parameters
+    ----------
+    vary : str
+        The parameter (V, P, D, tau, …); ``points`` values from ``start`` to ``stop``.
+    window, min_time, max_time : float
+        Measuring window, shortest and longest integration per value [s].
+    rel_change, decay_level, kick : float
+        Steadiness test, the amplitude counted as decayed [rad], the kick added to σ [rad/s]
+        when the carried motion has decayed.
+    rtol, atol, method
+        Integrator settings ("dop853" default, or "dopri5").
+    progress : bool or callable
+        As in :func:`sweep`, counting the 2 × points runs.
+
+    Returns
+    -------
+    Amplitude
+        ``.x``, ``.forward`` and ``.backward`` (dicts of arrays in axis order: amplitude,
+        state, period, …), ``.crossings`` (the linear saddle-node/Hopf values),
+        ``.hysteresis()``, ``.warnings``, ``.to_dict()``.
+    """
+    cb, close = _bar(progress, 2 * int(points), "amplitude")
+    try:
+        return _wobble.amplitude(
+            params, vary, start, stop, points, model, window, min_time, max_time, rel_change,
+            decay_level, kick, rtol, atol, method, cb,
+        )
+    finally:
+        close()
+
+
+def ensemble(
+    params: Params,
+    noise: float,
+    noise_tau: float = 0.0,
+    runs: int = 1000,
+    t_end: float = 60.0,
+    seed: int = 1,
+    dt: float = 0.01,
+    scheme: str = "heun",
+    model: Optional[str] = None,
+    threads: Optional[int] = None,
+    max_steps: int = 20_000_000_000,
+    progress: ProgressArg = False,
+) -> Ensemble:
+    """Runs under a random disturbance torque on σ′ (as ``wobble ensemble``): the fall
+    probability within ``t_end`` with its Wilson 95 % interval, the survival curve and the
+    stationary variances of φ and σ.
+
+    Parameters
+    ----------
+    noise : float
+        Intensity q [rad s^-3/2] of σ′ = f(…) + q ξ(t).
+    noise_tau : float
+        Correlation time [s] of an Ornstein–Uhlenbeck disturbance (0: white noise).
+    runs, t_end, seed
+        N runs of T seconds; run r draws from stream r of ChaCha8 seeded with ``seed``, so
+        the result depends on (seed, runs) only — not on threads or tiling.
+    dt, scheme
+        Requested step [s] (the delayed skater uses τ/⌈τ/dt⌉) and "heun" or "euler".
+    threads : int, optional
+        Worker threads (default all cores); the result does not depend on it.
+    max_steps : int
+        Refuse work of more steps than this (runs × t_end/dt).
+    progress : bool or callable
+        As in :func:`sweep`, counting runs.
+
+    Returns
+    -------
+    Ensemble
+        ``.fall_probability`` (dict estimate, ci_low, ci_high), ``.falls``, ``.failures``,
+        ``.survival_t``, ``.survival``, ``.stationary``, ``.fall_times``, ``.to_dict()``.
+    """
+    cb, close = _bar(progress, int(runs), "ensemble")
+    try:
+        return _wobble.ensemble(
+            params, noise, noise_tau, runs, t_end, seed, dt, scheme, model, threads,
+            max_steps, cb,
+        )
+    finally:
+        close()
+
+
+def fall_map(
+    params: Params,
+    noise: float,
+    x: Axis,
+    y: Axis,
+    noise_tau: float = 0.0,
+    runs: int = 200,
+    t_end: float = 60.0,
+    seed: int = 1,
+    dt: float = 0.01,
+    scheme: str = "heun",
+    model: Optional[str] = None,
+    threads: Optional[int] = None,
+    max_steps: int = 20_000_000_000,
+    progress: ProgressArg = False,
+) -> FallMap:
+    """The fall probability within ``t_end`` over two parameters (as ``wobble ensemble
+    --x ... --y ...``): an ensemble of ``runs`` at every grid point, all points on the same
+    random streams (common random numbers).
+
+    Arguments as :func:`ensemble`, with the axes ``x``, ``y`` as in :func:`sweep`.
+
+    Returns
+    -------
+    FallMap
+        ``.fall_probability``, ``.ci_low``, ``.ci_high``, ``.falls``, ``.failures``,
+        ``.median_fall_time``, ``.var_phi``, ``.abscissa``, ``.steps``, each of shape
+        (len(y), len(x)); ``.x``, ``.y``; ``.to_dict()``.
+    """
+    cb, close = _bar(progress, _axis_len(x) * _axis_len(y), "fall map")
+    try:
+        return _wobble.fall_map(
+            params, noise, x, y, noise_tau, runs, t_end, seed, dt, scheme, model, threads,
+            max_steps, cb,
+        )
+    finally:
+        close()
+
+
 def equilibria(params: Params, model: Optional[str] = None) -> List[Dict[str, Any]]:
     """Every equilibrium σ = 0, φ = φ* in [−π/2, π/2] of the constant-speed board (2.2.9)
     or the totally self-balancing board (2.1.38), ascending in φ.
@@ -421,6 +577,11 @@ def _basin_to_xarray(self: Basin):
         coords={self.x_key: self.x, self.y_key: self.y},
         attrs={"perturb": self.perturb},
     )
+
+
+def _params_from_state(state):
+    """Unpickle a :class:`Params` (its ``__reduce__`` names this function)."""
+    return Params._from_state(state)
 
 
 def _attach(cls: type, name: str, fn: Callable) -> None:

@@ -1,0 +1,456 @@
+"""wobble on a Dask cluster: sweeps, safe-push maps, amplitude sweeps, noise ensembles and
+fall-probability maps cut into tiles, each tile one Dask task calling the Rust core with
+the GIL released.
+
+>>> from dask.distributed import Client, LocalCluster
+>>> import wobble, wobble.distributed as wd
+>>> client = Client(LocalCluster(n_workers=2, threads_per_worker=1))      # doctest: +SKIP
+>>> b = wd.basin(client, wobble.Params(case="E.1"), x="V:0.5:8:100",
+...              y="tau:0.02:0.34:80", checkpoint="basin-ckpt")           # doctest: +SKIP
+
+Every function takes a ``dask.distributed.Client`` (None: the current one) and the local
+call's arguments, and returns the local call's result object, **bit for bit the same** as
+the local call whatever the number of workers, the tile size or the order the tiles finish
+in: a tile computes exactly those points of the whole grid (the library's tile entry
+points), and the tiles are put together by index.
+
+Options of every function (keywords):
+
+``tile``
+    Units per tile — rows (sweep, basin, fall map) or runs (ensemble); default: chosen
+    from the measured cost per unit (the first tiles are one unit each, later ones sized to
+    take about ``tile_seconds`` and shrink towards the end, so that no worker waits for a
+    long last tile).
+``tile_seconds``
+    Target duration of an automatic tile (default 1 s).
+``checkpoint``
+    A folder: each finished tile is written there atomically (a columnar ``.npz`` file)
+    next to a manifest with the spec and its hash; a run restarted with the same spec and
+    folder reads the finished tiles and computes only the rest; a different spec in the
+    same folder is refused (:class:`CheckpointError`).
+``retries``
+    Times a tile is resubmitted after an unexpected exception on a worker (default 3).
+    A worker that dies mid-run (killed, out of memory, node lost) loses only its tiles:
+    the scheduler reruns them elsewhere (up to ``distributed.scheduler.allowed-failures``
+    deaths per tile). Errors of wobble itself (``ParamError``, ``WobbleError``) are not
+    retried: they are raised as in the local call.
+``progress``
+    True: a progress bar counting tiles (tqdm in a terminal or Jupyter, else a text bar);
+    a callable is called with (tiles done, tiles planned). Dask's dashboard shows the
+    tasks too (``client.dashboard_link``; keys ``wobble-ANALYSIS-…``).
+``threads``
+    Threads of one tile (default 1: Dask runs one task per worker thread, so a worker
+    with ``threads_per_worker=k`` computes k tiles at once).
+
+The amplitude sweep is two continuations (forward and backward), each sequential along
+the axis: it is two tasks, at most twice as fast as one core.
+
+A command line: ``python -m wobble.distributed basin --scheduler tcp://HOST:8786 ...
+--out DIR`` (see ``python -m wobble.distributed --help``).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+import uuid
+from typing import Any, Dict, List, Optional, Tuple
+
+from .. import ParamError, WobbleError, _wobble
+from ._checkpoint import Checkpoint, CheckpointError
+
+__all__ = [
+    "sweep",
+    "basin",
+    "amplitude",
+    "ensemble",
+    "fall_map",
+    "run_plan",
+    "CheckpointError",
+]
+
+log = logging.getLogger("wobble.distributed")
+
+#: Default target duration of an automatically sized tile [s].
+TILE_SECONDS = 1.0
+
+_UNIT = {"sweep": "rows", "basin": "rows", "fall_map": "rows", "ensemble": "runs", "amplitude": "directions"}
+
+
+def _run_tile(plan, start: int, end: int, threads: Optional[int]):
+    """One task: the tile's columns and the seconds it took, or wobble's own exception
+    (deterministic: raised by the driver as the local call raises it, never retried)."""
+    t0 = time.perf_counter()
+    try:
+        cols = plan.tile(start, end, threads)
+    except (ParamError, WobbleError) as e:
+        return ("error", e, time.perf_counter() - t0)
+    return ("ok", cols, time.perf_counter() - t0)
+
+
+class _TileBar:
+    """A progress bar of tiles whose total may grow as tiles are planned: tqdm (terminal or
+    Jupyter) if installed, else wobble's text bar."""
+
+    def __init__(self, desc: str) -> None:
+        self.desc = desc
+        self.bar = None
+        self.text = None
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.bar is None and self.text is None:
+            try:
+                from tqdm.auto import tqdm
+
+                self.bar = tqdm(total=total, desc=self.desc, unit="tile")
+            except ImportError:
+                from .. import _TextBar
+
+                self.text = _TextBar(total, self.desc)
+        if self.bar is not None:
+            if self.bar.total != total:
+                self.bar.total = total
+            self.bar.update(done - self.bar.n)
+        else:
+            self.text.total = max(int(total), 1)
+            self.text(done, total)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+        elif self.text is not None:
+            self.text.close()
+
+
+def _progress(progress: Any, desc: str):
+    """(callback, close) for a progress argument: True → a bar of tiles; a callable →
+    called with (tiles done, tiles planned); False/None → nothing."""
+    if progress is None or progress is False:
+        return None, lambda: None
+    if progress is True:
+        bar = _TileBar(desc)
+        return bar, bar.close
+    if callable(progress):
+        return progress, lambda: None
+    raise ParamError(f"progress = {progress!r}: expected True, False or a callable (done, total)")
+
+
+def _client(client):
+    if client is not None:
+        return client
+    from dask.distributed import get_client
+
+    return get_client()
+
+
+def _threads(client) -> int:
+    """Worker threads of the cluster now (at least 1, for a cluster still starting)."""
+    try:
+        return max(1, sum(client.nthreads().values()))
+    except Exception:  # noqa: BLE001 - a cluster without workers yet
+        return 1
+
+
+class _Sizer:
+    """Tile sizes: fixed, or guided by the measured cost per unit — the first tiles are
+    one unit each; then units that take about ``seconds``, but never more than a quarter
+    of the remaining units per worker thread, so tiles shrink towards the end."""
+
+    def __init__(self, fixed: Optional[int], seconds: float) -> None:
+        self.fixed = fixed
+        self.seconds = seconds
+        self.busy = 0.0
+        self.units = 0
+
+    def measured(self, units: int, seconds: float) -> None:
+        self.busy += seconds
+        self.units += units
+
+    def cost(self) -> Optional[float]:
+        """Seconds per unit so far (None before the first tile)."""
+        return self.busy / self.units if self.units else None
+
+    def next(self, remaining: int, threads: int) -> int:
+        if self.fixed is not None:
+            return self.fixed
+        c = self.cost()
+        if c is None:
+            return 1
+        want = int(self.seconds / c) if c > 0 else remaining
+        cap = -(-remaining // (4 * threads))
+        return max(1, min(want, cap))
+
+
+def _gaps(units: int, done: List[Tuple[int, int]]) -> List[Tuple[int, int]]:
+    """The ranges of 0..units not covered by the sorted, disjoint ranges ``done``."""
+    out, a = [], 0
+    for s, e in done:
+        if s > a:
+            out.append((a, s))
+        a = max(a, e)
+    if a < units:
+        out.append((a, units))
+    return out
+
+
+def run_plan(
+    client,
+    plan,
+    *,
+    tile: Optional[int] = None,
+    tile_seconds: float = TILE_SECONDS,
+    checkpoint: Optional[str] = None,
+    retries: int = 3,
+    progress: Any = False,
+    threads: Optional[int] = 1,
+):
+    """Run a plan (``wobble._wobble.SweepPlan``, ``BasinPlan``, …) on the cluster and
+    return its result. The functions of this module build the plan from the local call's
+    arguments and call this; see the module documentation for the options."""
+    from dask.distributed import as_completed
+
+    client = _client(client)
+    if tile is not None and (not isinstance(tile, int) or isinstance(tile, bool) or tile < 1):
+        raise ParamError(f"tile = {tile!r}: a tile is a whole number ≥ 1 of {_UNIT.get(plan.analysis, 'units')}")
+    if not (isinstance(tile_seconds, (int, float)) and tile_seconds > 0):
+        raise ParamError(f"tile_seconds = {tile_seconds!r}: must be a number > 0")
+    if not isinstance(retries, int) or retries < 0:
+        raise ParamError(f"retries = {retries!r}: must be a whole number ≥ 0")
+    if threads is not None and (not isinstance(threads, int) or threads < 1):
+        raise ParamError(f"threads = {threads!r}: need at least 1 thread per tile (or None: all cores)")
+    units = plan.units
+    analysis = plan.analysis
+    if analysis == "amplitude":
+        tile = 1
+    unit = _UNIT.get(analysis, "units")
+
+    ck = None
+    results: Dict[int, Tuple[int, Dict[str, Any]]] = {}  # start -> (end, columns)
+    if checkpoint is not None:
+        ck = Checkpoint(str(checkpoint), plan.spec(), units, unit)
+        for s, e, cols in ck.finished():
+            results[s] = (e, cols)
+    skipped = len(results)
+    queue = _gaps(units, sorted((s, e) for s, (e, _) in results.items()))
+    remaining = sum(e - s for s, e in queue)
+    if skipped:
+        log.info("%s: %d tiles (%d of %d %s) from checkpoint %s", analysis, skipped,
+                 units - remaining, units, unit, checkpoint)
+
+    sizer = _Sizer(tile, tile_seconds)
+    planned = skipped + (0 if tile is None else sum(-(-(e - s) // tile) for s, e in queue))
+    cb, close = _progress(progress, f"{analysis} tiles")
+    done = skipped
+    token = uuid.uuid4().hex[:12]
+    futures: Dict[Any, Tuple[int, int]] = {}
+    ac = as_completed()
+    first_error: Optional[Tuple[int, BaseException]] = None
+
+    def submit_more() -> None:
+        nonlocal remaining, planned
+        limit = max(2 * _threads(client), 4)
+        while queue and len(futures) < limit:
+            s, e = queue[0]
+            n = min(sizer.next(remaining, _threads(client)), e - s)
+            if first_error is not None and s > first_error[0]:
+                return  # nothing after the first error is needed
+            queue[0] = (s + n, e)
+            if s + n == e:
+                queue.pop(0)
+            remaining -= n
+            if tile is None:
+                planned += 1
+            f = client.submit(
+                _run_tile, plan, s, s + n, threads,
+                key=f"wobble-{analysis}-{s}-{s + n}-{token}", retries=retries, pure=False,
+            )
+            futures[f] = (s, s + n)
+            ac.add(f)
+
+    def report() -> None:
+        if cb is not None:
+            cb(done, max(planned, done))
+
+    try:
+        report()
+        submit_more()
+        for f in ac:
+            s, e = futures.pop(f)
+            status, value, seconds = f.result()  # an unexpected exception propagates
+            f.release()
+            if status == "error":
+                if first_error is None or s < first_error[0]:
+                    first_error = (s, value)
+            else:
+                sizer.measured(e - s, seconds)
+                results[s] = (e, value)
+                if ck is not None:
+                    ck.write(s, e, value)
+                done += 1
+                report()
+            if first_error is not None:
+                # the local call reports the first bad point in index order: wait for the
+                # tiles before it, drop the rest
+                pending_before = any(a < first_error[0] for a, _ in futures.values())
+                if not pending_before:
+                    break
+            submit_more()
+        if first_error is not None:
+            for f in list(futures):
+                f.cancel()
+            raise first_error[1]
+    finally:
+        close()
+        for f in list(futures):
+            f.cancel()
+
+    starts = sorted(results)
+    tiles = [results[s][1] for s in starts]
+    cost = sizer.cost()
+    log.info("%s: %d tiles computed, %d from checkpoint%s", analysis, done - skipped, skipped,
+             f", {cost * 1e3:.3g} ms per {unit[:-1]}" if cost else "")
+    return plan.assemble(tiles)
+
+
+def _opts(kw: Dict[str, Any]) -> Dict[str, Any]:
+    return {k: kw[k] for k in ("tile", "tile_seconds", "checkpoint", "retries", "progress", "threads")}
+
+
+def sweep(
+    client,
+    params,
+    x,
+    y,
+    model: Optional[str] = None,
+    progress: Any = False,
+    *,
+    tile: Optional[int] = None,
+    tile_seconds: float = TILE_SECONDS,
+    checkpoint: Optional[str] = None,
+    retries: int = 3,
+    threads: Optional[int] = 1,
+):
+    """:func:`wobble.sweep` on the cluster, in tiles of rows; the same ``Grid``, bit for
+    bit. An invalid grid point raises the local call's ``ParamError`` (the first bad point
+    in row-major order). Options: see :mod:`wobble.distributed`."""
+    plan = _wobble.SweepPlan(params, x, y, model)
+    return run_plan(client, plan, **_opts(locals()))
+
+
+def basin(
+    client,
+    params,
+    x,
+    y,
+    model: Optional[str] = None,
+    perturb: str = "sigma",
+    horizon: float = 20.0,
+    max_push: Optional[float] = None,
+    coarse: int = 4,
+    refine: int = 8,
+    rtol: float = 1e-5,
+    atol: float = 1e-9,
+    method: str = "dopri5",
+    capture: float = 1e-2,
+    threads: Optional[int] = 1,
+    max_points: int = 4_000_000,
+    progress: Any = False,
+    *,
+    tile: Optional[int] = None,
+    tile_seconds: float = TILE_SECONDS,
+    checkpoint: Optional[str] = None,
+    retries: int = 3,
+):
+    """:func:`wobble.basin` on the cluster, in tiles of rows; the same ``Basin``, bit for
+    bit (warnings included). ``threads`` is per tile here (default 1). Options: see
+    :mod:`wobble.distributed`."""
+    plan = _wobble.BasinPlan(params, x, y, model, perturb, horizon, max_push, coarse, refine,
+                             rtol, atol, method, capture, max_points)
+    return run_plan(client, plan, **_opts(locals()))
+
+
+def amplitude(
+    client,
+    params,
+    vary: str,
+    start: float,
+    stop: float,
+    points: int = 60,
+    model: Optional[str] = None,
+    window: float = 10.0,
+    min_time: float = 40.0,
+    max_time: float = 300.0,
+    rel_change: float = 0.01,
+    decay_level: float = 1e-4,
+    kick: float = 1e-3,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    method: str = "dop853",
+    progress: Any = False,
+    *,
+    checkpoint: Optional[str] = None,
+    retries: int = 3,
+):
+    """:func:`wobble.amplitude` on the cluster: the forward and the backward sweep as two
+    tasks (each is a continuation, sequential along the axis), put together with the
+    linear crossings; the same ``Amplitude``, bit for bit."""
+    plan = _wobble.AmplitudePlan(params, vary, start, stop, points, model, window, min_time,
+                                 max_time, rel_change, decay_level, kick, rtol, atol, method)
+    return run_plan(client, plan, tile=1, checkpoint=checkpoint, retries=retries,
+                    progress=progress)
+
+
+def ensemble(
+    client,
+    params,
+    noise: float,
+    noise_tau: float = 0.0,
+    runs: int = 1000,
+    t_end: float = 60.0,
+    seed: int = 1,
+    dt: float = 0.01,
+    scheme: str = "heun",
+    model: Optional[str] = None,
+    threads: Optional[int] = 1,
+    max_steps: int = 20_000_000_000,
+    progress: Any = False,
+    *,
+    tile: Optional[int] = None,
+    tile_seconds: float = TILE_SECONDS,
+    checkpoint: Optional[str] = None,
+    retries: int = 3,
+):
+    """:func:`wobble.ensemble` on the cluster, in tiles of runs (run r depends on (seed,
+    r) only); the same ``Ensemble``, bit for bit. Options: see :mod:`wobble.distributed`."""
+    plan = _wobble.EnsemblePlan(params, noise, noise_tau, runs, t_end, seed, dt, scheme, model,
+                                max_steps)
+    return run_plan(client, plan, **_opts(locals()))
+
+
+def fall_map(
+    client,
+    params,
+    noise: float,
+    x,
+    y,
+    noise_tau: float = 0.0,
+    runs: int = 200,
+    t_end: float = 60.0,
+    seed: int = 1,
+    dt: float = 0.01,
+    scheme: str = "heun",
+    model: Optional[str] = None,
+    threads: Optional[int] = 1,
+    max_steps: int = 20_000_000_000,
+    progress: Any = False,
+    *,
+    tile: Optional[int] = None,
+    tile_seconds: float = TILE_SECONDS,
+    checkpoint: Optional[str] = None,
+    retries: int = 3,
+):
+    """:func:`wobble.fall_map` on the cluster, in tiles of rows; the same ``FallMap``, bit
+    for bit. Options: see :mod:`wobble.distributed`."""
+    plan = _wobble.FallMapPlan(params, noise, x, y, noise_tau, runs, t_end, seed, dt, scheme,
+                               model, max_steps)
+    return run_plan(client, plan, **_opts(locals()))

@@ -1,0 +1,341 @@
+//! `wobble.amplitude`: the steady amplitude of φ against one parameter, by simulation, in a
+//! forward and a backward sweep (as `wobble amplitude`).
+
+use crate::cols::{self, Cols};
+use crate::convert::ser_to_py;
+use crate::errors::{self, guard, ParamError};
+use crate::grids::{method, verdict_code, verdict_from};
+use crate::interrupt::run_watched;
+use crate::params::PyParams;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use wobble::amplitude::{
+    amplitude_sweep, AmplitudeOptions, AmplitudePoint, AmplitudeSweep, DirectionRun, SettleOptions,
+    Steady, SweepDirection,
+};
+use wobble::sweep::SweepAxis;
+
+/// The settling options of `wobble.amplitude`.
+pub struct SettleArgs<'a> {
+    pub window: f64,
+    pub min_time: f64,
+    pub max_time: f64,
+    pub rel_change: f64,
+    pub decay_level: f64,
+    pub kick: f64,
+    pub rtol: f64,
+    pub atol: f64,
+    pub method: &'a str,
+}
+
+/// The sweep's options from `wobble.amplitude`'s arguments, validated.
+pub fn amplitude_options(
+    params: &PyParams,
+    vary: &str,
+    start: f64,
+    stop: f64,
+    points: usize,
+    model: Option<&str>,
+    a: SettleArgs<'_>,
+) -> PyResult<AmplitudeOptions> {
+    let kind = params.model_or(model)?;
+    let axis = SweepAxis::new(vary, start, stop, points)
+        .map_err(|e| ParamError::new_err(format!("vary/start/stop/points: {e}")))?;
+    let mut spec = AmplitudeOptions::new(kind, params.p, axis).map_err(errors::basin)?;
+    spec.settle = SettleOptions {
+        window: a.window,
+        min_time: a.min_time,
+        max_time: a.max_time,
+        rel_change: a.rel_change,
+        decay_level: a.decay_level,
+        kick: a.kick,
+        rtol: a.rtol,
+        atol: a.atol,
+        method: method(a.method)?,
+    };
+    spec.validate().map_err(errors::basin)?;
+    Ok(spec)
+}
+
+/// Names of the codes of the `state` columns.
+pub const STEADY_NAMES: [&str; 5] = ["decayed", "oscillating", "transient", "fell", "failed"];
+
+fn steady_code(s: &Steady) -> (i8, f64, f64) {
+    match *s {
+        Steady::Decayed => (0, f64::NAN, f64::NAN),
+        Steady::Oscillating { amplitude } => (1, amplitude, f64::NAN),
+        Steady::Transient { amplitude, ratio } => (2, amplitude, ratio),
+        Steady::Fell { t } => (3, t, f64::NAN),
+        Steady::Failed { t } => (4, t, f64::NAN),
+    }
+}
+
+fn steady_from(code: i8, a: f64, b: f64) -> PyResult<Steady> {
+    Ok(match code {
+        0 => Steady::Decayed,
+        1 => Steady::Oscillating { amplitude: a },
+        2 => Steady::Transient {
+            amplitude: a,
+            ratio: b,
+        },
+        3 => Steady::Fell { t: a },
+        4 => Steady::Failed { t: a },
+        c => return Err(cols::bad_code("state", c)),
+    })
+}
+
+/// One direction as columns (every field of `AmplitudePoint`, in the order run), with its
+/// `direction` (0 forward, 1 backward) and `warnings`.
+pub fn direction_columns<'py>(py: Python<'py>, r: &DirectionRun) -> PyResult<Bound<'py, PyDict>> {
+    let c = Cols::new(py);
+    let p = &r.points;
+    c.put("index", p.iter().map(|p| p.index as u64).collect())?;
+    c.put("value", p.iter().map(|p| p.value).collect())?;
+    let st: Vec<(i8, f64, f64)> = p.iter().map(|p| steady_code(&p.steady)).collect();
+    c.put("state", st.iter().map(|s| s.0).collect())?;
+    c.put("state_a", st.iter().map(|s| s.1).collect())?;
+    c.put("state_b", st.iter().map(|s| s.2).collect())?;
+    c.put("previous", p.iter().map(|p| p.previous).collect())?;
+    c.put("period", p.iter().map(|p| p.period).collect())?;
+    c.put("time", p.iter().map(|p| p.time).collect())?;
+    c.put("continued", p.iter().map(|p| p.continued).collect())?;
+    c.put("kicked", p.iter().map(|p| p.kicked).collect())?;
+    c.put(
+        "verdict",
+        p.iter().map(|p| verdict_code(p.verdict)).collect(),
+    )?;
+    c.put("d_tilde", p.iter().map(|p| p.d_tilde).collect())?;
+    let dir = match r.direction {
+        SweepDirection::Forward => 0i8,
+        SweepDirection::Backward => 1,
+    };
+    c.put("direction", vec![dir])?;
+    c.d.set_item("warnings", PyList::new(py, &r.warnings)?)?;
+    Ok(c.d)
+}
+
+/// The inverse of [`direction_columns`].
+pub fn direction_of(d: &Bound<'_, PyDict>) -> PyResult<DirectionRun> {
+    let dir: Vec<i8> = cols::get(d, "direction", 1)?;
+    let direction = match dir[0] {
+        0 => SweepDirection::Forward,
+        1 => SweepDirection::Backward,
+        c => return Err(cols::bad_code("direction", c)),
+    };
+    let n = d
+        .get_item("index")?
+        .ok_or_else(|| ParamError::new_err("tile columns: `index` is missing"))?
+        .len()?;
+    let index: Vec<u64> = cols::get(d, "index", n)?;
+    let value: Vec<f64> = cols::get(d, "value", n)?;
+    let state: Vec<i8> = cols::get(d, "state", n)?;
+    let sa: Vec<f64> = cols::get(d, "state_a", n)?;
+    let sb: Vec<f64> = cols::get(d, "state_b", n)?;
+    let previous: Vec<f64> = cols::get(d, "previous", n)?;
+    let period: Vec<f64> = cols::get(d, "period", n)?;
+    let time: Vec<f64> = cols::get(d, "time", n)?;
+    let continued: Vec<bool> = cols::get(d, "continued", n)?;
+    let kicked: Vec<bool> = cols::get(d, "kicked", n)?;
+    let verdict: Vec<i8> = cols::get(d, "verdict", n)?;
+    let d_tilde: Vec<f64> = cols::get(d, "d_tilde", n)?;
+    let points = (0..n)
+        .map(|k| {
+            Ok(AmplitudePoint {
+                index: index[k] as usize,
+                value: value[k],
+                steady: steady_from(state[k], sa[k], sb[k])?,
+                previous: previous[k],
+                period: period[k],
+                time: time[k],
+                continued: continued[k],
+                kicked: kicked[k],
+                verdict: verdict_from(verdict[k])?,
+                d_tilde: d_tilde[k],
+            })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let mut warnings = Vec::new();
+    if let Some(w) = d.get_item("warnings")? {
+        for s in w.try_iter()? {
+            warnings.push(s?.extract::<String>()?);
+        }
+    }
+    Ok(DirectionRun {
+        direction,
+        points,
+        warnings,
+    })
+}
+
+/// A forward and backward amplitude sweep.
+#[pyclass(module = "wobble", name = "Amplitude", frozen)]
+pub struct PyAmplitude {
+    pub s: AmplitudeSweep,
+}
+
+impl PyAmplitude {
+    /// The points of one direction in axis order.
+    fn by_index(&self, dir: SweepDirection) -> Vec<&AmplitudePoint> {
+        let mut v: Vec<&AmplitudePoint> = match dir {
+            SweepDirection::Forward => self.s.forward.iter().collect(),
+            SweepDirection::Backward => self.s.backward.iter().collect(),
+        };
+        v.sort_by_key(|p| p.index);
+        v
+    }
+
+    fn columns<'py>(&self, py: Python<'py>, dir: SweepDirection) -> PyResult<Bound<'py, PyDict>> {
+        let p = self.by_index(dir);
+        let d = PyDict::new(py);
+        let f =
+            |g: &dyn Fn(&AmplitudePoint) -> f64| -> Vec<f64> { p.iter().map(|x| g(x)).collect() };
+        d.set_item(
+            "amplitude",
+            PyArray1::from_vec(py, f(&|x| x.steady.amplitude())),
+        )?;
+        d.set_item(
+            "state",
+            p.iter().map(|x| x.steady.name()).collect::<Vec<_>>(),
+        )?;
+        d.set_item("period", PyArray1::from_vec(py, f(&|x| x.period)))?;
+        d.set_item("previous", PyArray1::from_vec(py, f(&|x| x.previous)))?;
+        d.set_item("time", PyArray1::from_vec(py, f(&|x| x.time)))?;
+        d.set_item(
+            "continued",
+            PyArray1::from_vec(py, p.iter().map(|x| x.continued).collect()),
+        )?;
+        d.set_item(
+            "kicked",
+            PyArray1::from_vec(py, p.iter().map(|x| x.kicked).collect()),
+        )?;
+        d.set_item(
+            "verdict",
+            PyArray1::from_vec(py, p.iter().map(|x| verdict_code(x.verdict)).collect()),
+        )?;
+        Ok(d)
+    }
+}
+
+#[pymethods]
+impl PyAmplitude {
+    /// The parameter varied.
+    #[getter]
+    fn key(&self) -> &str {
+        &self.s.spec.axis.key
+    }
+    /// Its values, shape (points,).
+    #[getter]
+    fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.s.spec.axis.values())
+    }
+    /// The forward sweep in axis order: dict of arrays amplitude [rad] (0 decayed, NaN
+    /// after a fall), state (names: decayed, oscillating, transient, fell, failed), period
+    /// [s], previous (the window before), time [s], continued, kicked, verdict (codes of
+    /// `wobble.VERDICT_NAMES`).
+    #[getter]
+    fn forward<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.columns(py, SweepDirection::Forward)
+    }
+    /// The backward sweep, also in axis order (it was run from the last value down).
+    #[getter]
+    fn backward<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.columns(py, SweepDirection::Backward)
+    }
+    /// The linear stability changes inside the range: list of dicts value, kind
+    /// (saddle-node, hopf with omega [rad/s], neutral), stable_above.
+    #[getter]
+    fn crossings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        ser_to_py(py, &self.s.crossings)
+    }
+    /// Warnings (|d̃| ≥ 1, failures, values that did not settle).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.s.warnings.clone()
+    }
+    /// Values where forward and backward disagree: list of (value, forward state,
+    /// backward state).
+    fn hysteresis(&self) -> Vec<(f64, &'static str, &'static str)> {
+        self.s
+            .hysteresis()
+            .into_iter()
+            .map(|(v, f, b)| (v, f.name(), b.name()))
+            .collect()
+    }
+    /// Every point as dicts: forward, backward (in the order run), crossings, warnings.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let j = serde_json::json!({
+            "key": self.s.spec.axis.key,
+            "forward": self.s.forward,
+            "backward": self.s.backward,
+            "crossings": self.s.crossings,
+            "warnings": self.s.warnings,
+        });
+        crate::convert::to_py(py, &j)
+    }
+    fn __repr__(&self) -> String {
+        let a = &self.s.spec.axis;
+        format!(
+            "Amplitude({:?} from {} to {}, {} values, {} crossings)",
+            a.key,
+            a.min,
+            a.max,
+            a.points,
+            self.s.crossings.len()
+        )
+    }
+}
+
+/// amplitude(...) -> Amplitude. See `help(wobble.amplitude)`.
+#[pyfunction]
+#[pyo3(signature = (params, vary, start, stop, points=60, model=None, window=10.0, min_time=40.0,
+    max_time=300.0, rel_change=0.01, decay_level=1e-4, kick=1e-3, rtol=1e-8, atol=1e-10,
+    method="dop853", progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn amplitude(
+    py: Python<'_>,
+    params: PyRef<'_, PyParams>,
+    vary: &str,
+    start: f64,
+    stop: f64,
+    points: usize,
+    model: Option<&str>,
+    window: f64,
+    min_time: f64,
+    max_time: f64,
+    rel_change: f64,
+    decay_level: f64,
+    kick: f64,
+    rtol: f64,
+    atol: f64,
+    method: &str,
+    progress: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyAmplitude> {
+    guard(|| {
+        let spec = amplitude_options(
+            &params,
+            vary,
+            start,
+            stop,
+            points,
+            model,
+            SettleArgs {
+                window,
+                min_time,
+                max_time,
+                rel_change,
+                decay_level,
+                kick,
+                rtol,
+                atol,
+                method,
+            },
+        )?;
+        let total = 2 * spec.axis.points;
+        let s = run_watched(py, progress, total, move |ctl| {
+            amplitude_sweep(&spec, &|d, _| ctl.tick(d))
+        })?
+        .map_err(errors::basin)?;
+        Ok(PyAmplitude { s })
+    })
+}
