@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Build the Python package `wobble` from this checkout and run its pytest suite.
 #
-# Creates (or reuses) a venv, installs maturin, numpy, pytest, pandas, pyarrow, tqdm and the
-# notebook tools (nbclient, ipykernel, matplotlib), builds the package, builds the `wobble`
+# Creates (or reuses) a venv, installs maturin, numpy, pytest, pandas, pyarrow, tqdm, the
+# notebook tools (nbclient, ipykernel, matplotlib) and dask[distributed] + dask-jobqueue
+# (tests/test_distributed.py), builds the package, builds the `wobble`
 # CLI the tests compare against, and runs pytest. Idempotent: run it again and it reuses
 # the venv and cargo's build cache.
 #
@@ -29,7 +30,8 @@ fi
 py="$venv/bin/python"
 "$py" --version
 "$py" -m pip install -q --disable-pip-version-check \
-    "maturin>=1.7,<2" numpy pytest pandas pyarrow tqdm nbclient nbformat ipykernel matplotlib
+    "maturin>=1.7,<2" numpy pytest pandas pyarrow tqdm nbclient nbformat ipykernel matplotlib \
+    "dask[distributed]" dask-jobqueue
 
 echo "== build and install the package"
 if [ "${WOBBLE_PY_PIP:-0}" = 1 ]; then

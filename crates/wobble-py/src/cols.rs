@@ -39,6 +39,12 @@ pub fn get<T: numpy::Element + Copy>(
     let a = d
         .get_item(name)?
         .ok_or_else(|| ParamError::new_err(format!("tile columns: `{name}` is missing")))?;
+    // arrays that crossed a process (pickle protocol 5 buffers) may be unaligned: take an
+    // aligned, contiguous copy where needed, as numpy's own `require` does
+    let a = d
+        .py()
+        .import("numpy")?
+        .call_method1("require", (a, d.py().None(), "CA"))?;
     let a: PyReadonlyArray1<'_, T> = a.extract().map_err(|_| {
         ParamError::new_err(format!(
             "tile columns: `{name}` must be a 1-D array of {}",
