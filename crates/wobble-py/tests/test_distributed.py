@@ -161,6 +161,21 @@ DRIVER = textwrap.dedent("""
 """)
 
 
+def _scheduler_tasks(dask_scheduler):
+    return len(dask_scheduler.tasks)
+
+
+def wait_idle(client, timeout=60.0):
+    """Until the scheduler holds no task (a dead client's tasks are released when its
+    connection closes), so that the task stream records only what comes next."""
+    import time
+
+    end = time.monotonic() + timeout
+    while client.run_on_scheduler(_scheduler_tasks):
+        assert time.monotonic() < end, "the scheduler kept the dead driver's tasks"
+        time.sleep(0.05)
+
+
 def test_a_killed_driver_restarts_from_its_checkpoint(clients, local_basin, tmp_path):
     c = clients[2]
     ck = tmp_path / "ckpt"
@@ -174,6 +189,7 @@ def test_a_killed_driver_restarts_from_its_checkpoint(clients, local_basin, tmp_
     assert not list(ck.glob(".tmp-*")), "no half-written file"
     stamps = {t.name: t.stat().st_mtime_ns for t in tiles}
     rows_done = {int(re.match(r"tile-(\d+)-", t.name).group(1)) for t in tiles}
+    wait_idle(c)
 
     with get_task_stream(c) as ts:
         b = wd.basin(c, BASIN_P, **BASIN, tile=1, checkpoint=str(ck))
