@@ -185,3 +185,79 @@ def sweep(params: Params, x: Any, y: Any, model: Optional[str] = None, progress:
 def basin(params: Params, x: Any, y: Any, *args: Any, **kwargs: Any) -> Basin: ...
 def equilibria(params: Params, model: Optional[str] = None) -> List[Dict[str, Any]]: ...
 def orbits(params: Params, vary: str, start: float, stop: float, *args: Any, **kwargs: Any) -> Orbits: ...
+
+STEADY_NAMES: List[str]
+
+class Amplitude:
+    """A forward and backward amplitude sweep; see help(wobble.amplitude)."""
+
+    key: str
+    x: npt.NDArray[np.float64]
+    forward: Dict[str, Any]
+    backward: Dict[str, Any]
+    crossings: List[Dict[str, Any]]
+    warnings: List[str]
+    def hysteresis(self) -> List[Tuple[float, str, str]]: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+
+class Ensemble:
+    """Runs under a random disturbance; see help(wobble.ensemble)."""
+
+    runs: int
+    falls: int
+    failures: int
+    h: float
+    steps: int
+    fall_probability: Dict[str, float]
+    survival_t: npt.NDArray[np.float64]
+    survival: npt.NDArray[np.float64]
+    fall_times: npt.NDArray[np.float64]
+    stationary: Dict[str, Any]
+    def to_dict(self) -> Dict[str, Any]: ...
+
+class FallMap:
+    """The fall probability over two parameters; see help(wobble.fall_map)."""
+
+    x_key: str
+    y_key: str
+    x: npt.NDArray[np.float64]
+    y: npt.NDArray[np.float64]
+    fall_probability: npt.NDArray[np.float64]
+    ci_low: npt.NDArray[np.float64]
+    ci_high: npt.NDArray[np.float64]
+    falls: npt.NDArray[np.uint64]
+    failures: npt.NDArray[np.uint64]
+    median_fall_time: npt.NDArray[np.float64]
+    var_phi: npt.NDArray[np.float64]
+    abscissa: npt.NDArray[np.float64]
+    steps: npt.NDArray[np.uint64]
+    def to_dict(self) -> List[Dict[str, Any]]: ...
+
+class _Plan:
+    """An analysis in tiles (wobble.distributed): units, tile(start, end), assemble(tiles)."""
+
+    analysis: str
+    units: int
+    unit_points: int
+    def tile(self, start: int, end: int, threads: Optional[int] = 1) -> Dict[str, Any]: ...
+    def assemble(self, tiles: Sequence[Dict[str, Any]]) -> Any: ...
+    def spec(self) -> Dict[str, Any]: ...
+
+class SweepPlan(_Plan):
+    def __init__(self, params: Params, x: Any, y: Any, model: Optional[str] = None) -> None: ...
+
+class BasinPlan(_Plan):
+    def __init__(self, params: Params, x: Any, y: Any, *args: Any, **kwargs: Any) -> None: ...
+
+class EnsemblePlan(_Plan):
+    def __init__(self, params: Params, noise: float, *args: Any, **kwargs: Any) -> None: ...
+
+class FallMapPlan(_Plan):
+    def __init__(self, params: Params, noise: float, x: Any, y: Any, *args: Any, **kwargs: Any) -> None: ...
+
+class AmplitudePlan(_Plan):
+    def __init__(self, params: Params, vary: str, start: float, stop: float, *args: Any, **kwargs: Any) -> None: ...
+
+def amplitude(params: Params, vary: str, start: float, stop: float, *args: Any, **kwargs: Any) -> Amplitude: ...
+def ensemble(params: Params, noise: float, *args: Any, **kwargs: Any) -> Ensemble: ...
+def fall_map(params: Params, noise: float, x: Any, y: Any, *args: Any, **kwargs: Any) -> FallMap: ...

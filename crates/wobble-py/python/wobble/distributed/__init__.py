@@ -143,12 +143,24 @@ def _client(client):
     return get_client()
 
 
-def _threads(client) -> int:
-    """Worker threads of the cluster now (at least 1, for a cluster still starting)."""
-    try:
-        return max(1, sum(client.nthreads().values()))
-    except Exception:  # noqa: BLE001 - a cluster without workers yet
-        return 1
+class _Threads:
+    """Worker threads of the cluster (at least 1, for a cluster still starting), asked of
+    the scheduler at most once a second (each ask is a round trip: not once per tile)."""
+
+    def __init__(self, client) -> None:
+        self.client = client
+        self.when = -1e9
+        self.n = 1
+
+    def __call__(self) -> int:
+        now = time.monotonic()
+        if now - self.when > 1.0:
+            try:
+                self.n = max(1, sum(self.client.nthreads().values()))
+            except Exception:  # noqa: BLE001 - a cluster without workers yet
+                self.n = 1
+            self.when = now
+        return self.n
 
 
 class _Sizer:
@@ -242,16 +254,21 @@ def run_plan(
     cb, close = _progress(progress, f"{analysis} tiles")
     done = skipped
     token = uuid.uuid4().hex[:12]
+    nthreads = _Threads(client)
     futures: Dict[Any, Tuple[int, int]] = {}
-    ac = as_completed()
+    # results are fetched on the client's event loop as tasks finish (not one blocking
+    # round trip per tile); an unexpected exception of a task is raised here
+    ac = as_completed(loop=client.loop, with_results=True)
     first_error: Optional[Tuple[int, BaseException]] = None
 
     def submit_more() -> None:
         nonlocal remaining, planned
-        limit = max(2 * _threads(client), 4)
+        # enough tiles in flight that no worker thread waits for the driver's next
+        # submission, few enough that guided sizes still adapt
+        limit = max(8 * nthreads(), 16)
         while queue and len(futures) < limit:
             s, e = queue[0]
-            n = min(sizer.next(remaining, _threads(client)), e - s)
+            n = min(sizer.next(remaining, nthreads()), e - s)
             if first_error is not None and s > first_error[0]:
                 return  # nothing after the first error is needed
             queue[0] = (s + n, e)
@@ -274,9 +291,8 @@ def run_plan(
     try:
         report()
         submit_more()
-        for f in ac:
+        for f, (status, value, seconds) in ac:
             s, e = futures.pop(f)
-            status, value, seconds = f.result()  # an unexpected exception propagates
             f.release()
             if status == "error":
                 if first_error is None or s < first_error[0]:
