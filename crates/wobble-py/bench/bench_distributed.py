@@ -17,7 +17,8 @@ machine is shared (another engineer may be using the CPU): compare figures of on
 3. the scaling model, with c of the same round, n points, W worker threads, k tiles and
    o the overhead per tile of 1.:
        T(W) ≈ n c / W + k o / W
-   checked against the 1- and 2-worker runs of each round.
+   checked against the 1- and 2-worker runs of each round; on a shared machine also with
+   the cores the local call got (its speed-up over 1 thread) in place of W.
 
 Nothing here is asserted; the figures go into the issue's closing note.
 """
@@ -120,6 +121,13 @@ def main():
             t, k = row[w]
             model = n * n * cost / w + k * max(o, 0.0) / w
             parts.append(f"W = {w}: predicted {model:.2f} s, measured {t:.2f} s ({t / model:.2f}×)")
+        # on a shared machine the cores we get are fewer than W: the local call's speed-up
+        # s = t(1 thread) / t(all cores) measures them; the model with min(W, s) cores
+        s_eff = row["1 thread"] / row["local"]
+        t2, k2n = row[2]
+        m2 = n * n * cost / min(2, s_eff) + k2n * max(o, 0.0) / 2
+        parts.append(f"W = 2 on the {s_eff:.2f} cores the local call got: predicted {m2:.2f} s "
+                     f"({t2 / m2:.2f}×)")
         print(f"  round {r + 1} (c = {cost * 1e3:.3f} ms/point): " + "; ".join(parts))
     cost = min(r["1 thread"] for r in rounds) / (n * n)
     print("  expected for this map on W threads (c = best round): "
