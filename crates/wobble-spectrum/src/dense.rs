@@ -50,6 +50,9 @@ impl EigenWorkspace {
         if n == 0 {
             return Ok(());
         }
+        // an overflowed entry would make balancing loop forever (∞/4 = ∞) and the QR
+        // iteration meaningless: refuse it, naming the matrix
+        crate::error::check_finite("matrix entry of the eigenvalue problem", m)?;
         balance(m, n);
         for i in 0..n {
             for j in 0..n {
@@ -85,7 +88,9 @@ pub(crate) fn eigenvalues(m: &mut [f64], n: usize) -> Result<Vec<Complex64>> {
 }
 
 /// Parlett–Reinsch diagonal balancing by powers of two (similarity, so eigenvalues are
-/// unchanged and exact in floating point).
+/// unchanged and exact in floating point). Rows or columns whose sums are not finite are
+/// left alone, and each scaling factor is bounded (2^±1100 spans every finite f64), so it
+/// always ends.
 pub(crate) fn balance(m: &mut [f64], n: usize) {
     const RADIX: f64 = 2.0;
     let mut done = false;
@@ -102,21 +107,27 @@ pub(crate) fn balance(m: &mut [f64], n: usize) {
                     r += m[i * n + j].abs();
                 }
             }
-            if c == 0.0 || r == 0.0 {
+            if c == 0.0 || r == 0.0 || !(c.is_finite() && r.is_finite()) {
                 continue;
             }
             let s = c + r;
             let mut f = 1.0;
             let mut cc = c;
             let g0 = r / RADIX;
-            while cc < g0 {
+            let mut k = 0;
+            while cc < g0 && k < 1100 {
                 f *= RADIX;
                 cc *= RADIX * RADIX;
+                k += 1;
             }
             let g1 = r * RADIX;
-            while cc > g1 {
+            while cc > g1 && k > -1100 {
                 f /= RADIX;
                 cc /= RADIX * RADIX;
+                k -= 1;
+            }
+            if !(f.is_finite() && f > 0.0 && cc.is_finite()) {
+                continue;
             }
             if (cc + r) / f < 0.95 * s {
                 done = false;
@@ -128,6 +139,31 @@ pub(crate) fn balance(m: &mut [f64], n: usize) {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Entries near the top of the f64 range (where the collocation matrix of D = 1e308
+    /// landed, issue 12) are balanced in bounded time, and an overflowed entry is an error
+    /// instead of an endless balancing loop.
+    #[test]
+    fn balancing_ends_on_extreme_and_infinite_entries() {
+        let mut m = vec![0.0, 1e308, 1e-308, 0.0];
+        balance(&mut m, 2);
+        assert!(m.iter().all(|v| v.is_finite()));
+        let mut m = vec![1.0, f64::INFINITY, 1.0, 1.0];
+        balance(&mut m, 2);
+        let mut m = vec![1.0, f64::INFINITY, 1.0, 1.0];
+        let e = eigenvalues(&mut m, 2).unwrap_err();
+        assert!(matches!(e, SpectrumError::NonFinite { .. }), "{e}");
+        // a balanced problem still has its eigenvalues: [[0, 1e300], [1e-300, 0]] has ±1
+        let mut m = vec![0.0, 1e300, 1e-300, 0.0];
+        let mut ev = eigenvalues(&mut m, 2).unwrap();
+        ev.sort_by(|a, b| a.re.total_cmp(&b.re));
+        assert!((ev[0].re + 1.0).abs() < 1e-12 && (ev[1].re - 1.0).abs() < 1e-12, "{ev:?}");
     }
 }
 
