@@ -37,6 +37,73 @@ pub struct Resolved {
 }
 
 impl Resolved {
+    /// The parameters (and the spring law) that differ from the case's, as `key = value`
+    /// in the order of the parameter table; `with_initial`: the initial conditions too.
+    pub fn changes(&self, with_initial: bool) -> Vec<String> {
+        let Some(c) = &self.case else {
+            return Vec::new();
+        };
+        let mut out: Vec<String> = wobble::params::PARAMETERS
+            .iter()
+            .filter(|i| with_initial || !i.key.starts_with("initial."))
+            .filter(|i| i.key != "initial.rho" || self.params.initial.rho != c.params.initial.rho)
+            .filter_map(|i| {
+                let (now, was) = (self.params.get(i.key)?, c.params.get(i.key)?);
+                (now != was).then(|| format!("{} = {}", i.key, wobble::fmt::num(now)))
+            })
+            .collect();
+        if self.params.spring != c.params.spring {
+            out.push(format!("spring = {}", self.params.spring.name()));
+        }
+        out
+    }
+
+    /// Why the case's stated outcome is not this run's to compare with, if it is not: the
+    /// model is another than the case's, or parameters (`with_initial`: or initial
+    /// conditions) were changed.
+    pub fn case_mismatch(&self, with_initial: bool) -> Option<String> {
+        let c = self.case.as_ref()?;
+        if self.model != c.model {
+            return Some(format!(
+                "the thesis's outcome of case {} is for the {} model, not {}",
+                c.name, c.model, self.model
+            ));
+        }
+        let ch = self.changes(with_initial);
+        (!ch.is_empty()).then(|| {
+            format!(
+                "case {} modified ({}): the thesis's outcome is for its own parameters",
+                c.name,
+                ch.join(", ")
+            )
+        })
+    }
+
+    /// A title for figures and text: the case and its caption (which states the thesis's
+    /// outcome) only when the run is the case's own; a modified case names its changes
+    /// and the model instead.
+    pub fn title(&self) -> String {
+        match &self.case {
+            Some(c) if self.case_mismatch(true).is_none() => {
+                format!("Case {}: {}", c.name, c.caption)
+            }
+            Some(c) => {
+                let ch = self.changes(true);
+                if ch.is_empty() {
+                    format!("Case {} parameters, {} model", c.name, self.model)
+                } else {
+                    format!(
+                        "Case {} modified ({}), {} model",
+                        c.name,
+                        ch.join(", "),
+                        self.model
+                    )
+                }
+            }
+            None => format!("{} model", self.model),
+        }
+    }
+
     /// A delay given explicitly to a model without one is an error, not silently ignored.
     pub fn reject_delay_without_model(&self) -> Result<()> {
         if !self.model.is_delayed()
@@ -45,7 +112,7 @@ impl Resolved {
         {
             anyhow::bail!(
                 "tau = {}: the model `{}` has no delay; use --model delayed-pd, or leave tau out",
-                self.params.tau,
+                wobble::fmt::num(self.params.tau),
                 self.model
             );
         }
@@ -63,7 +130,7 @@ impl ParamArgs {
         let mut params = case.as_ref().map(|c| c.params).unwrap_or_default();
         let mut explicit = Vec::new();
         if let Some(path) = &self.params_file {
-            let text = std::fs::read_to_string(path)
+            let text = read_limited(path, MAX_PARAMS_FILE)
                 .with_context(|| format!("cannot read parameter file {}", path.display()))?;
             explicit.extend(
                 params
@@ -73,7 +140,10 @@ impl ParamArgs {
         }
         for s in &self.set {
             params.apply_override(s)?;
-            explicit.extend(s.split_once('=').map(|(k, _)| k.trim().to_string()));
+            explicit.extend(s.split_once('=').map(|(k, _)| {
+                let k = k.trim();
+                wobble::params::canonical_key(k).unwrap_or(k).to_string()
+            }));
         }
         params.validate()?;
         let model = match &self.model {
@@ -87,6 +157,42 @@ impl ParamArgs {
             explicit,
         })
     }
+}
+
+/// Half the available memory (from /proc/meminfo), at most `cap` (and `cap` where the
+/// figure is unknown).
+pub fn memory_limit(cap: usize) -> usize {
+    let avail = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
+        s.lines()
+            .find(|l| l.starts_with("MemAvailable:"))
+            .and_then(|l| l.split_whitespace().nth(1)?.parse::<usize>().ok())
+            .map(|kib| kib.saturating_mul(1024) / 2)
+    });
+    avail.map_or(cap, |a| a.min(cap))
+}
+
+/// The largest parameter file read (1 MiB; the thesis's parameters take 300 bytes).
+pub const MAX_PARAMS_FILE: u64 = 1 << 20;
+
+/// The text of a file of at most `limit` bytes, read without ever holding more than
+/// `limit + 1` bytes (`--params /dev/zero` must not fill the memory).
+pub fn read_limited(path: &Path, limit: u64) -> Result<String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path)?;
+    let mut bytes = Vec::new();
+    file.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        anyhow::bail!(
+            "larger than {} KiB, the most a parameter file may hold",
+            limit / 1024
+        );
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        anyhow::anyhow!(
+            "not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        )
+    })
 }
 
 /// Write `DIR/run.json` (see [`wobble_report::output::write_run_json`]): the command, its

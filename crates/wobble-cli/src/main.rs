@@ -52,8 +52,30 @@ enum Command {
     Explore(commands::explore::Args),
 }
 
+/// The error's chain of causes on one line, each cause once: a cause whose text its
+/// parent already shows (thiserror's `"integration failed: {0}"` over the same source,
+/// or a context repeating its source) is not printed again.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut msg = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if c.is_empty() || msg.contains(&c) {
+            continue;
+        }
+        if !msg.is_empty() {
+            msg.push_str(": ");
+        }
+        msg.push_str(&c);
+    }
+    msg
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = wobble::executor::check_env_threads() {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     let result = match cli.command {
         Command::Params(a) => commands::params::run(a),
         Command::Stability(a) => commands::stability::run(a),
@@ -72,13 +94,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            // one line: the chain of causes joined
-            let msg = e
-                .chain()
-                .map(|c| c.to_string())
-                .collect::<Vec<_>>()
-                .join(": ");
-            eprintln!("error: {msg}");
+            eprintln!("error: {}", one_line(&e));
             ExitCode::from(2)
         }
     }

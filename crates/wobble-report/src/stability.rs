@@ -10,3 +10,12 @@ use wobble::linear::Stability;
 pub fn to_json(s: &Stability, case: Option<&wobble::cases::Case>) -> Value {
     wobble::report_json::stability_json(s, case)
 }
+
+/// [`to_json`] with the reason the case's stated outcome is not compared, if it is not.
+pub fn to_json_compared(
+    s: &Stability,
+    case: Option<&wobble::cases::Case>,
+    not_compared: Option<&str>,
+) -> Value {
+    wobble::report_json::stability_json_compared(s, case, not_compared)
+}

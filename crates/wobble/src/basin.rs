@@ -743,6 +743,11 @@ impl BasinOptions {
     /// grid point's parameters.
     pub fn validate(&self) -> Result<(), BasinError> {
         self.push.validate()?;
+        crate::executor::check_threads(self.threads).map_err(|e| BasinError::InvalidOption {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        })?;
         let points = self.x.points as u128 * self.y.points as u128;
         if points > self.max_points as u128 {
             return Err(BasinError::TooLarge {

@@ -2,13 +2,14 @@
 //! allowed, so a command-line front end can print it on one line.
 
 use thiserror::Error;
+use wobble_fmt::{echo, num};
 
 /// An invalid parameter, parameter file or parameter override.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum ParamError {
     /// A number that must be finite is NaN or infinite.
-    #[error("{field} = {value}: must be a finite number")]
+    #[error("{field} = {}: must be a finite number", num(*value))]
     NotFinite {
         /// The field or argument.
         field: String,
@@ -16,7 +17,7 @@ pub enum ParamError {
         value: f64,
     },
     /// A number outside its allowed range.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{field} = {}: {allowed}", num(*value))]
     OutOfRange {
         /// The field or argument.
         field: String,
@@ -26,7 +27,7 @@ pub enum ParamError {
         allowed: String,
     },
     /// A key that is not a parameter.
-    #[error("unknown key `{key}`{}{}", at_line(*line), suggestion_text(suggestion))]
+    #[error("unknown key `{}`{}{}", echo(key), at_line(*line), suggestion_text(suggestion))]
     UnknownKey {
         /// The key.
         key: String,
@@ -36,7 +37,7 @@ pub enum ParamError {
         line: Option<usize>,
     },
     /// A value of the wrong type (e.g. a string where a number is needed).
-    #[error("{field}: expected {expected}, found {found}{}", at_line(*line))]
+    #[error("{}: expected {expected}, found {}{}", echo(field), echo(found), at_line(*line))]
     WrongType {
         /// The field or argument.
         field: String,
@@ -48,7 +49,7 @@ pub enum ParamError {
         line: Option<usize>,
     },
     /// A TOML syntax error.
-    #[error("TOML syntax error at line {line}, column {column}: {message}")]
+    #[error("TOML syntax error at line {line}, column {column}: {}", echo(message))]
     Syntax {
         /// Line in the file, if known.
         line: usize,
@@ -58,13 +59,13 @@ pub enum ParamError {
         message: String,
     },
     /// A `--set` argument that is not `KEY=VALUE`.
-    #[error("--set {arg}: expected KEY=VALUE, e.g. --set V=3.5")]
+    #[error("--set {}: expected KEY=VALUE, e.g. --set V=3.5", echo(arg))]
     BadOverride {
         /// The argument as given.
         arg: String,
     },
     /// A case name that is not a built-in preset.
-    #[error("unknown case `{name}`; the built-in cases are: {valid}")]
+    #[error("unknown case `{}`; the built-in cases are: {valid}", echo(name))]
     UnknownCase {
         /// The name as given.
         name: String,
@@ -72,7 +73,7 @@ pub enum ParamError {
         valid: String,
     },
     /// A model name that is not known.
-    #[error("unknown model `{name}`; the models are: {valid}")]
+    #[error("unknown model `{}`; the models are: {valid}", echo(name))]
     UnknownModel {
         /// The name as given.
         name: String,
@@ -102,8 +103,9 @@ pub enum ModelError {
     /// The implicit equation of the PD skater (3.3.5a) is singular: B(φ, σ) of (3.3.6) is zero,
     /// so σ̇ is not determined.
     #[error(
-        "the PD model is singular at φ = {phi}, σ = {sigma}: B(φ, σ) of (3.3.6) = {b:e} \
-         (1 + d̃·cos φ/(1 + m_c²) must not vanish; d̃ = {d_tilde})"
+        "the PD model is singular at φ = {}, σ = {}: B(φ, σ) of (3.3.6) = {} \
+         (1 + d̃·cos φ/(1 + m_c²) must not vanish; d̃ = {})",
+        num(*phi), num(*sigma), num(*b), num(*d_tilde)
     )]
     SingularPd {
         /// φ \[rad\].
@@ -116,7 +118,7 @@ pub enum ModelError {
         d_tilde: f64,
     },
     /// The self-balancing model's mass matrix B(φ) of (2.1.37b) vanishes.
-    #[error("the self-balancing model is singular at φ = {phi}: B(φ) of (2.1.37b) = {b:e}")]
+    #[error("the self-balancing model is singular at φ = {}: B(φ) of (2.1.37b) = {}", num(*phi), num(*b))]
     SingularSelfBalancing {
         /// φ \[rad\].
         phi: f64,
@@ -127,13 +129,13 @@ pub enum ModelError {
     #[error("the delayed model needs the state and its derivative at t − τ")]
     MissingLag,
     /// A model that needs a positive spring stiffness got another.
-    #[error("s_t = {s_t}: the controlled models need s_t > 0 (m_c = M_c/s_t, eq. 3.1.14)")]
+    #[error("s_t = {}: the controlled models need s_t > 0 (m_c = M_c/s_t, eq. 3.1.14)", num(*s_t))]
     NeedsSpring {
         /// The spring stiffness s_t [N m/rad].
         s_t: f64,
     },
     /// A state or control value that is not finite.
-    #[error("{what} is not finite at t = {t}")]
+    #[error("{what} is not finite at t = {}", num(*t))]
     NotFinite {
         /// The quantity.
         what: String,

@@ -32,21 +32,76 @@ pub struct ExecError {
     pub allowed: String,
 }
 
+/// How many worker threads per core a survey may ask for ([`max_threads`]).
+pub const THREADS_PER_CORE: usize = 4;
+
+/// The most worker threads a survey may use: [`THREADS_PER_CORE`] × the cores this
+/// process may run on. More only adds start-up time and memory (10 000 threads took over
+/// a minute to start for a 9-point map).
+pub fn max_threads() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    THREADS_PER_CORE * cores
+}
+
+/// A `threads` option: `None` (rayon's global pool) or 1 ≤ t ≤ [`max_threads`].
+///
+/// ```
+/// use wobble::executor::{check_threads, max_threads};
+/// assert!(check_threads(Some(1)).is_ok() && check_threads(None).is_ok());
+/// let e = check_threads(Some(max_threads() + 1)).unwrap_err();
+/// assert_eq!(e.field, "threads");
+/// assert!(check_threads(Some(0)).is_err());
+/// ```
+pub fn check_threads(threads: Option<usize>) -> Result<(), ExecError> {
+    match threads {
+        Some(0) => Err(ExecError {
+            field: "threads",
+            value: "0".into(),
+            allowed: "at least 1 thread".into(),
+        }),
+        Some(t) if t > max_threads() => Err(ExecError {
+            field: "threads",
+            value: t.to_string(),
+            allowed: format!(
+                "at most {} ({THREADS_PER_CORE} per core, {} cores here)",
+                max_threads(),
+                max_threads() / THREADS_PER_CORE
+            ),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// The size of rayon's global pool, `RAYON_NUM_THREADS`, checked like a `threads` option
+/// (0 or unset means all cores, as rayon reads it).
+pub fn check_env_threads() -> Result<(), ExecError> {
+    let Ok(v) = std::env::var("RAYON_NUM_THREADS") else {
+        return Ok(());
+    };
+    match v.trim().parse::<usize>() {
+        Ok(0) => Ok(()),
+        Ok(t) => check_threads(Some(t)).map_err(|e| ExecError {
+            field: "RAYON_NUM_THREADS",
+            ..e
+        }),
+        Err(_) => Err(ExecError {
+            field: "RAYON_NUM_THREADS",
+            value: crate::fmt::echo(&v),
+            allowed: "a whole number of threads (0: all cores)".into(),
+        }),
+    }
+}
+
 /// `f(0), …, f(n − 1)` in order, in parallel when the feature `parallel` is on, one index
 /// per task (the points of a survey cost very different amounts), on a pool of `threads`
-/// threads if given (else rayon's global pool: all cores or `RAYON_NUM_THREADS`).
+/// threads if given (else rayon's global pool: all cores or `RAYON_NUM_THREADS`);
+/// `threads` must pass [`check_threads`].
 pub fn map_indexed<T: Send>(
     n: usize,
     threads: Option<usize>,
     f: &(dyn Fn(usize) -> T + Sync),
 ) -> Result<Vec<T>, ExecError> {
-    if threads == Some(0) {
-        return Err(ExecError {
-            field: "threads",
-            value: "0".into(),
-            allowed: "at least 1 thread".into(),
-        });
-    }
+    check_threads(threads)?;
     #[cfg(feature = "parallel")]
     {
         let go = || map(n, f);

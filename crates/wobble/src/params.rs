@@ -219,7 +219,32 @@ pub const PARAMETERS: [ParamInfo; 17] = [
     info("initial.psi", "ψ(0)", "rad", "initial heading of the board"),
 ];
 
-/// The metadata of a key accepted by [`Params::set`] (`sigma` and `initial.sigma` alike).
+/// The key a name stands for: the key itself, an initial condition without its
+/// `initial.` prefix (`sigma`), or the thesis's symbol from [`PARAMETERS`] (`τ`, `κ`,
+/// `σ(0)` or `σ`, `φ`, `ψ`, `ρ`). `None` for a name that is none of these.
+///
+/// ```
+/// use wobble::params::canonical_key;
+/// assert_eq!(canonical_key("τ"), Some("tau"));
+/// assert_eq!(canonical_key("κ"), Some("kappa_deg"));
+/// assert_eq!(canonical_key("σ(0)"), Some("initial.sigma"));
+/// assert_eq!(canonical_key("phi"), Some("initial.phi"));
+/// assert_eq!(canonical_key("foo"), None);
+/// ```
+pub fn canonical_key(name: &str) -> Option<&'static str> {
+    PARAMETERS
+        .iter()
+        .find(|p| {
+            p.key == name
+                || p.key.strip_prefix("initial.") == Some(name)
+                || p.symbol == name
+                || p.symbol.strip_suffix("(0)") == Some(name)
+        })
+        .map(|p| p.key)
+}
+
+/// The metadata of a key accepted by [`Params::set`] (`sigma` and `initial.sigma` alike,
+/// or the thesis's symbol, `σ(0)`).
 ///
 /// ```
 /// let v = wobble::params::param_info("V").unwrap();
@@ -227,10 +252,17 @@ pub const PARAMETERS: [ParamInfo; 17] = [
 /// assert_eq!(wobble::params::param_info("sigma").unwrap().label(), "σ(0) (rad/s)");
 /// ```
 pub fn param_info(key: &str) -> Option<&'static ParamInfo> {
-    PARAMETERS
-        .iter()
-        .find(|p| p.key == key || p.key.strip_prefix("initial.") == Some(key))
+    let key = canonical_key(key)?;
+    PARAMETERS.iter().find(|p| p.key == key)
 }
+
+/// The largest magnitude of any numeric parameter (SI units; κ in degrees): 1e9.
+pub const MAX_MAGNITUDE: f64 = 1e9;
+/// The smallest magnitude of a numeric parameter that is not 0: 1e-12.
+pub const MIN_MAGNITUDE: f64 = 1e-12;
+
+/// The keys that must be > 0.
+const POSITIVE_KEYS: [&str; 5] = ["h", "m", "g", "l", "kappa_deg"];
 
 /// The top-level numeric keys, in the order of the thesis's tables.
 pub const KEYS: [&str; 11] = [
@@ -261,9 +293,9 @@ impl Params {
         self.initial.rho.unwrap_or(self.V)
     }
 
-    /// A mutable reference to the numeric field of a key (`V`, `initial.sigma`, …).
+    /// A mutable reference to the numeric field of a key (`V`, `initial.sigma`, `τ`, …).
     fn field_mut(&mut self, key: &str) -> Option<&mut f64> {
-        Some(match key {
+        Some(match canonical_key(key)? {
             "h" => &mut self.h,
             "m" => &mut self.m,
             "g" => &mut self.g,
@@ -275,28 +307,28 @@ impl Params {
             "P" => &mut self.P,
             "D" => &mut self.D,
             "tau" => &mut self.tau,
-            "initial.sigma" | "sigma" => &mut self.initial.sigma,
-            "initial.phi" | "phi" => &mut self.initial.phi,
-            "initial.X" | "X" => &mut self.initial.X,
-            "initial.Y" | "Y" => &mut self.initial.Y,
-            "initial.psi" | "psi" => &mut self.initial.psi,
+            "initial.sigma" => &mut self.initial.sigma,
+            "initial.phi" => &mut self.initial.phi,
+            "initial.X" => &mut self.initial.X,
+            "initial.Y" => &mut self.initial.Y,
+            "initial.psi" => &mut self.initial.psi,
             _ => return None,
         })
     }
 
     /// The value of a numeric key, as accepted by [`Params::set`].
     pub fn get(&self, key: &str) -> Option<f64> {
-        if matches!(key, "initial.rho" | "rho") {
+        if canonical_key(key) == Some("initial.rho") {
             return Some(self.rho0());
         }
         let mut copy = *self;
         copy.field_mut(key).map(|v| *v)
     }
 
-    /// Set a numeric key (`h`, …, `tau`, `initial.sigma` or plain `sigma`, …) without
-    /// validating; call [`Params::validate`] after all sources are applied.
+    /// Set a numeric key (`h`, …, `tau`, `initial.sigma` or plain `sigma`, …, or the
+    /// thesis's symbol, [`canonical_key`]) without validating; call [`Params::validate`] after all sources are applied.
     pub fn set(&mut self, key: &str, value: f64) -> Result<(), ParamError> {
-        if matches!(key, "initial.rho" | "rho") {
+        if canonical_key(key) == Some("initial.rho") {
             self.initial.rho = Some(value);
             return Ok(());
         }
@@ -389,7 +421,11 @@ impl Params {
                     })?;
                     for (k, v) in inner {
                         let line = find_key_line(text, k, Some("initial"));
-                        if !INITIAL_KEYS.contains(&k.as_str()) {
+                        let k = match canonical_key(k).and_then(|c| c.strip_prefix("initial.")) {
+                            Some(c) => c,
+                            None => k.as_str(),
+                        };
+                        if !INITIAL_KEYS.contains(&k) {
                             return Err(ParamError::UnknownKey {
                                 key: format!("initial.{k}"),
                                 suggestion: nearest_in(k, &INITIAL_KEYS)
@@ -402,7 +438,8 @@ impl Params {
                         set.push(format!("initial.{k}"));
                     }
                 }
-                k if KEYS.contains(&k) => {
+                k if canonical_key(k).is_some_and(|c| KEYS.contains(&c)) => {
+                    let k = canonical_key(k).unwrap_or(k);
                     let x = toml_number(k, value, line)?;
                     self.set(k, x)?;
                     set.push(k.to_string());
@@ -420,7 +457,11 @@ impl Params {
     }
 
     /// Check every field: finite numbers; h, m, g, l > 0; 0 < κ < 90°; |a| ≤ l (S stands
-    /// on the board, between the trucks); s_t ≥ 0; τ ≥ 0.
+    /// on the board, between the trucks); s_t ≥ 0; τ ≥ 0; every number 0 or of a
+    /// magnitude in [[`MIN_MAGNITUDE`], [`MAX_MAGNITUDE`]] (SI units, κ in degrees), so
+    /// that no product of the analysis overflows or underflows (e.g. h = 1e308 made the
+    /// characteristic coefficients infinite); and the skater upright, |φ(0)| < π/2, unless
+    /// a run does not stop at falls (checked there, [`crate::simulate::SimOptions`]).
     pub fn validate(&self) -> Result<(), ParamError> {
         for key in KEYS {
             let v = self.get(key).expect("known key");
@@ -437,6 +478,28 @@ impl Params {
                 return Err(ParamError::NotFinite {
                     field: format!("initial.{key}"),
                     value: v,
+                });
+            }
+        }
+        for info in &PARAMETERS {
+            let v = self.get(info.key).expect("known key");
+            if v != 0.0 && !(MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&v.abs()) {
+                return Err(ParamError::OutOfRange {
+                    field: info.key.into(),
+                    value: v,
+                    allowed: format!(
+                        "the {} must {} between {} and {} {} (beyond that the analysis \
+                         overflows)",
+                        info.description,
+                        if POSITIVE_KEYS.contains(&info.key) {
+                            "lie"
+                        } else {
+                            "be 0 or of a magnitude"
+                        },
+                        wobble_fmt::num(MIN_MAGNITUDE),
+                        wobble_fmt::num(MAX_MAGNITUDE),
+                        info.unit
+                    ),
                 });
             }
         }
@@ -469,7 +532,7 @@ impl Params {
                 value: self.a,
                 allowed: format!(
                     "the skater must stand between the trucks, |a| ≤ l = {}",
-                    self.l
+                    wobble_fmt::num(self.l)
                 ),
             });
         }
@@ -607,23 +670,39 @@ fn find_key_line(text: &str, key: &str, section: Option<&str>) -> Option<usize> 
     None
 }
 
-/// Levenshtein distance, for "did you mean" suggestions.
+/// Edit distance with adjacent transpositions (optimal string alignment), for "did you
+/// mean" suggestions: `sigam` is one edit from `sigma`.
 fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for j in 0..=b.len() {
+        d[0][j] = j;
+    }
     for i in 1..=a.len() {
-        let mut cur = vec![i; b.len() + 1];
         for j in 1..=b.len() {
             let cost = usize::from(a[i - 1] != b[j - 1]);
-            cur[j] = (prev[j] + 1).min(cur[j - 1] + 1).min(prev[j - 1] + cost);
+            let mut v = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                v = v.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = v;
         }
-        prev = cur;
     }
-    prev[b.len()]
+    d[a.len()][b.len()]
 }
 
+/// The candidate closest to `key`, if it is close: at most max(1, (len − 1)/2) edits
+/// from a candidate of len characters, ignoring case, and fewer edits than the longer
+/// name has characters (so `Vv` finds `V` and `tua` finds `tau`, but neither `x` finds
+/// `h` nor `foo` finds `rho`: replacing every letter is no resemblance).
 fn nearest_in(key: &str, candidates: &[&str]) -> Option<String> {
+    if key.chars().count() > 64 {
+        return None;
+    }
     let lower = key.to_lowercase();
     candidates
         .iter()
@@ -631,7 +710,10 @@ fn nearest_in(key: &str, candidates: &[&str]) -> Option<String> {
             let d = edit_distance(key, c).min(edit_distance(&lower, &c.to_lowercase()));
             (d, *c)
         })
-        .filter(|(d, c)| *d <= 2.max(c.len() / 2))
+        .filter(|(d, c)| {
+            let n = c.chars().count();
+            *d <= 1.max(n.saturating_sub(1) / 2) && *d < n.max(key.chars().count())
+        })
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c.to_string())
 }

@@ -13,6 +13,17 @@ pub fn num(x: f64) -> Value {
 
 /// The JSON document of a stability report, as printed by `wobble stability --json`.
 pub fn stability_json(s: &Stability, case: Option<&Case>) -> Value {
+    stability_json_compared(s, case, None)
+}
+
+/// [`stability_json`], where the case's stated outcome does not apply when `not_compared`
+/// says why (another model, changed parameters): then `thesis.agree` is null and
+/// `thesis.not_compared` holds the reason.
+pub fn stability_json_compared(
+    s: &Stability,
+    case: Option<&Case>,
+    not_compared: Option<&str>,
+) -> Value {
     let roots: Vec<Value> = s
         .rightmost_roots
         .iter()
@@ -57,22 +68,27 @@ pub fn stability_json(s: &Stability, case: Option<&Case>) -> Value {
         serde_json::to_value(&s.characteristic).unwrap_or(Value::Null),
     );
     if let Some(ch) = &s.chain {
-        obj.insert(
-            "neutral_chain".into(),
-            json!({"ratio": num(ch.ratio), "asymptote": num(ch.asymptote),
-                   "difference_operator_stable": ch.difference_operator_stable}),
-        );
+        let mut c = json!({"ratio": num(ch.ratio), "asymptote": num(ch.asymptote),
+                   "difference_operator_stable": ch.difference_operator_stable});
+        if let Some(why) = linear::chain_asymptote_absent(ch) {
+            c["asymptote_absent"] = why.into();
+        }
+        obj.insert("neutral_chain".into(), c);
     }
     obj.insert("critical".into(), critical.into());
     obj.insert("critical_absent".into(), absent.into());
     obj.insert("distance_to_critical".into(), distance.into());
     if let Some(c) = case {
         let stated = c.stated.map(|x| x.label());
-        let agree = c.stated.and_then(|st| linear::agrees(st, s.verdict));
-        obj.insert(
-            "thesis".into(),
-            json!({"case": c.name, "stated": stated, "agree": agree, "note": c.note}),
-        );
+        let agree = match not_compared {
+            Some(_) => None,
+            None => c.stated.and_then(|st| linear::agrees(st, s.verdict)),
+        };
+        let mut t = json!({"case": c.name, "stated": stated, "agree": agree, "note": c.note});
+        if let Some(why) = not_compared {
+            t["not_compared"] = why.into();
+        }
+        obj.insert("thesis".into(), t);
     }
     Value::Object(obj)
 }

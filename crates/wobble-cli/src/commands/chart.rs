@@ -43,16 +43,6 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// Half the available memory (from /proc/meminfo), at most the library's default limit.
-fn memory_limit() -> usize {
-    let avail = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
-        s.lines()
-            .find(|l| l.starts_with("MemAvailable:"))
-            .and_then(|l| l.split_whitespace().nth(1)?.parse::<usize>().ok())
-            .map(|kib| kib.saturating_mul(1024) / 2)
-    });
-    avail.map_or(DEFAULT_MAX_BYTES, |a| a.min(DEFAULT_MAX_BYTES))
-}
 
 struct Bar {
     bar: ProgressBar,
@@ -141,7 +131,7 @@ pub fn run(a: Args) -> Result<()> {
                 SweepAxis::parse(x).context("--x")?,
                 SweepAxis::parse(y).context("--y")?,
             )?
-            .max_bytes(memory_limit());
+            .max_bytes(crate::input::memory_limit(DEFAULT_MAX_BYTES));
             charts::sweep_chart(spec, &progress)?
         }
         (None, _, _) => bail!(

@@ -25,12 +25,17 @@ pub struct Args {
     /// Runge–Kutta pair: dop853 (8th order, default) or dopri5.
     #[arg(long, default_value = "dop853", value_parser = ["dop853", "dopri5"])]
     pub method: String,
-    /// History of the delayed skater on [−τ, 0]: straight-line (Appendix E) or constant.
-    #[arg(long, default_value = "straight-line", value_parser = ["straight-line", "constant"])]
-    pub history: String,
+    /// History of the delayed skater on [−τ, 0]: straight-line (Appendix E, the default) or
+    /// constant. Only for a model with a delay.
+    #[arg(long, value_parser = ["straight-line", "constant"])]
+    pub history: Option<String>,
     /// Keep integrating after a fall (|φ| = π/2); the thesis calls such runs unrealistic.
     #[arg(long)]
     pub no_fall_stop: bool,
+    /// Most integration steps stored (the run is refused up front when it needs more, and
+    /// each step takes about 450 bytes; at most half the available memory).
+    #[arg(long, value_name = "N", default_value_t = SimOptions::default().max_stored_steps)]
+    pub max_steps: usize,
     /// Number of uniform samples written to trajectory.csv and drawn.
     #[arg(long, default_value_t = 2001)]
     pub samples: usize,
@@ -46,12 +51,35 @@ pub struct Args {
     pub json: bool,
 }
 
+/// Memory of one stored step of a run, rounded up: 2e6 steps of the delayed skater took
+/// 755 MB, of the PD skater 880 MB (issue 12).
+const BYTES_PER_STEP: usize = 450;
+
 /// Run a simulation with the CLI's settings.
 pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
     let r = args.input.resolve()?;
     r.reject_delay_without_model()?;
     if args.samples < 2 || args.samples > 10_000_000 {
         bail!("--samples {}: must be between 2 and 10000000", args.samples);
+    }
+    if let Some(h) = &args.history {
+        if !r.model.effective(&r.params).is_delayed() {
+            bail!(
+                "--history {h}: the {} model has no delay (τ = {}), so there is no history \
+                 on [−τ, 0] to choose; leave --history out, or use --model delayed-pd with τ > 0",
+                r.model,
+                wobble::fmt::num(r.params.tau)
+            );
+        }
+    }
+    let memory = crate::input::memory_limit(usize::MAX);
+    if args.max_steps == 0 || args.max_steps.saturating_mul(BYTES_PER_STEP) > memory {
+        bail!(
+            "--max-steps {}: must be between 1 and {} (about {BYTES_PER_STEP} bytes a stored \
+             step, at most half the available memory)",
+            args.max_steps,
+            memory / BYTES_PER_STEP
+        );
     }
     let opts = SimOptions {
         t_end: args.t_end,
@@ -63,9 +91,9 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
             Method::Dop853
         },
         stop_at_fall: !args.no_fall_stop,
-        ..SimOptions::default()
+        max_stored_steps: args.max_steps,
     };
-    let history = if args.history == "constant" {
+    let history = if args.history.as_deref() == Some("constant") {
         HistoryKind::Constant
     } else {
         HistoryKind::StraightLine
@@ -79,10 +107,7 @@ pub fn run(args: Args) -> Result<()> {
     for w in &sim.warnings {
         eprintln!("warning: {w}");
     }
-    let title = match &r.case {
-        Some(c) => format!("Case {}: {}", c.name, c.caption),
-        None => format!("{} model", r.model),
-    };
+    let title = r.title();
     let written = match &args.out {
         Some(dir) => {
             let format = crate::input::table_format(&args.format)?;

@@ -3,8 +3,9 @@
 
 use crate::input::ParamArgs;
 use anyhow::Result;
+use wobble::fmt::{fixed, num};
 use wobble::linear::{self, Characteristic};
-use wobble_report::stability::to_json;
+use wobble_report::stability::to_json_compared;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -15,13 +16,35 @@ pub struct Args {
     pub json: bool,
 }
 
+/// A signed coefficient for a printed equation: `+12.652229`, `-1.2e10`.
+fn signed(x: f64) -> String {
+    signed_to(x, 6)
+}
+
+/// [`signed`] with `decimals` decimals.
+fn signed_to(x: f64, decimals: usize) -> String {
+    let s = fixed(x, decimals);
+    if s.starts_with('-') {
+        s
+    } else {
+        format!("+{s}")
+    }
+}
+
 pub fn run(args: Args) -> Result<()> {
     let r = args.input.resolve()?;
     let s = linear::stability(r.model, &r.params)?;
+    // the thesis's verdict of a case is compared only with the case's own model and
+    // parameters (initial conditions do not enter the linear analysis)
+    let mismatch = r.case_mismatch(false);
     if args.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&to_json(&s, r.case.as_ref()))?
+            serde_json::to_string_pretty(&to_json_compared(
+                &s,
+                r.case.as_ref(),
+                mismatch.as_deref()
+            ))?
         );
         return Ok(());
     }
@@ -32,13 +55,17 @@ pub fn run(args: Args) -> Result<()> {
     println!("verdict: {}", s.verdict.name());
     if let Some(c) = &r.case {
         if let Some(st) = c.stated {
-            let agree = linear::agrees(st, s.verdict);
-            let mark = match agree {
-                Some(true) => "agrees",
-                Some(false) => "DISAGREES",
-                None => "no linear claim",
-            };
-            println!("thesis:  {} ({mark})", st.label());
+            match &mismatch {
+                Some(why) => println!("thesis:  {} (not compared: {why})", st.label()),
+                None => {
+                    let mark = match linear::agrees(st, s.verdict) {
+                        Some(true) => "agrees",
+                        Some(false) => "DISAGREES",
+                        None => "no linear claim",
+                    };
+                    println!("thesis:  {} ({mark})", st.label());
+                }
+            }
         }
         if let Some(n) = c.note {
             println!("note:    {n}");
@@ -54,22 +81,29 @@ pub fn run(args: Args) -> Result<()> {
                 .iter()
                 .enumerate()
                 .rev()
-                .map(|(k, c)| format!("{c:+.6} λ^{k}"))
+                .map(|(k, c)| format!("{} λ^{k}", signed(*c)))
                 .collect();
             println!("characteristic polynomial: {}", terms.join(" "));
         }
         Characteristic::QuasiPolynomial { c, b, k, g, tau } => {
             println!(
-                "characteristic function (3.4.8): (1 {c:+.6} e^(−λτ)) λ² {b:+.6} e^(−λτ) λ {k:+.6} e^(−λτ) {:+.6}, τ = {tau} s",
-                -g
+                "characteristic function (3.4.8): (1 {} e^(−λτ)) λ² {} e^(−λτ) λ {} e^(−λτ) {}, τ = {} s",
+                signed(*c),
+                signed(*b),
+                signed(*k),
+                signed(-g),
+                num(*tau)
             );
         }
     }
     if let Some(ch) = &s.chain {
+        let asymptote = match linear::chain_asymptote_absent(ch) {
+            Some(why) => format!("asymptote ln|d̃|/τ: {why}"),
+            None => format!("asymptote ln|d̃|/τ = {} 1/s", fixed(ch.asymptote, 6)),
+        };
         println!(
-            "neutral chain: |d̃| = {:.6}, asymptote ln|d̃|/τ = {:.6} 1/s{}",
-            ch.ratio,
-            ch.asymptote,
+            "neutral chain: |d̃| = {}, {asymptote}{}",
+            fixed(ch.ratio, 6),
             if ch.difference_operator_stable {
                 ""
             } else {
@@ -79,13 +113,13 @@ pub fn run(args: Args) -> Result<()> {
     }
     println!("rightmost roots:");
     for z in &s.rightmost_roots {
-        println!("  {:>14.8} {:+14.8} i", z.re, z.im);
+        println!("  {:>14} {:>14} i", fixed(z.re, 8), signed_to(z.im, 8));
     }
     if let Some(h) = &s.hurwitz {
         let hs: Vec<String> = h
             .iter()
             .enumerate()
-            .map(|(i, x)| format!("H{} = {x:.6}", i + 1))
+            .map(|(i, x)| format!("H{} = {}", i + 1, fixed(*x, 6)))
             .collect();
         println!("Hurwitz determinants: {}", hs.join(", "));
     }
@@ -93,10 +127,10 @@ pub fn run(args: Args) -> Result<()> {
     for c in &s.critical {
         let dist = c
             .distance
-            .map(|(p, d)| format!("   ({p} − this = {d:+.6})"))
+            .map(|(p, d)| format!("   ({p} − this = {})", signed(d)))
             .unwrap_or_default();
         match &c.value {
-            Ok(v) => println!("  {:<16} = {v:>14.6}  {}{dist}", c.key, c.meaning),
+            Ok(v) => println!("  {:<16} = {:>14}  {}{dist}", c.key, fixed(*v, 6), c.meaning),
             Err(why) => println!("  {:<16}   absent: {why}", c.key),
         }
     }

@@ -7,6 +7,7 @@
 use crate::groups::Groups;
 use crate::params::Params;
 use serde::Serialize;
+use wobble_fmt::num;
 
 /// Why a critical value does not exist at a parameter point.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -44,10 +45,10 @@ pub fn v_c(p: &Params) -> Critical {
     let x = p.g - p.s_t / (p.m * p.h);
     if x <= 0.0 {
         return absent(format!(
-            "no critical speed: s_t = {} N m ≥ m g h = {:.4} N m, so the spring alone keeps \
+            "no critical speed: s_t = {} N m ≥ m g h = {} N m, so the spring alone keeps \
              the straight motion statically stable at every speed",
-            p.s_t,
-            p.m * p.g * p.h
+            num(p.s_t),
+            num(p.m * p.g * p.h)
         ));
     }
     Ok(x.sqrt() * (p.l / p.tan_kappa()).sqrt())
@@ -125,7 +126,8 @@ pub fn tau_tilde_max(r: f64) -> Critical {
     };
     if t.is_nan() || t <= 0.0 {
         return absent(format!(
-            "no delay admits a stable domain at r = {r:.6} (needs r ≥ 1/√2 or r < −1, (3.4.28))"
+            "no delay admits a stable domain at r = {} (needs r ≥ 1/√2 or r < −1, (3.4.28))",
+            num(r)
         ));
     }
     Ok(t)

@@ -336,7 +336,12 @@ fn delayed_stability(
     let mut ps = Pseudospectral::new(PseudospectralOptions::default())?;
     let spectrum = ps.spectrum_quasi(&d);
     let mut roots: Vec<Complex64> = match &spectrum {
-        Ok(s) => s.roots.iter().map(|r| r.value).collect(),
+        Ok(s) => s
+            .roots
+            .iter()
+            .map(|r| r.value)
+            .filter(|z| z.re.is_finite() && z.im.is_finite())
+            .collect(),
         Err(_) => Vec::new(),
     };
     if !chain.difference_operator_stable {
@@ -414,14 +419,25 @@ fn delayed_stability(
 pub fn critical_values(model: ModelKind, p: &Params) -> Vec<CriticalValue> {
     use critical::*;
     let g = Groups::new(p);
-    let cv = |key, meaning, value: Critical, param: Option<(&'static str, f64)>| CriticalValue {
-        key,
-        meaning,
-        distance: match (&value, param) {
-            (Ok(v), Some((name, x))) => Some((name, x - v)),
-            _ => None,
-        },
-        value,
+    // a closed form that overflows or divides 0 by 0 at extreme parameters is absent with
+    // the reason, never NaN or ±∞ (in text and JSON alike)
+    let cv = |key, meaning, value: Critical, param: Option<(&'static str, f64)>| {
+        let value = match value {
+            Ok(v) if !v.is_finite() => Err(Absent(format!(
+                "not a finite number at these parameters (the closed form gives {})",
+                crate::fmt::num(v)
+            ))),
+            v => v,
+        };
+        CriticalValue {
+            key,
+            meaning,
+            distance: match (&value, param) {
+                (Ok(v), Some((name, x))) if (x - v).is_finite() => Some((name, x - v)),
+                _ => None,
+            },
+            value,
+        }
     };
     let mut out = vec![
         cv(
@@ -522,7 +538,7 @@ pub fn delay_margin(p: &Params) -> Critical {
     if dt.abs() >= 1.0 {
         return Err(critical::Absent(format!(
             "|d̃| = {} ≥ 1: the neutral difference operator is unstable for every τ > 0",
-            dt.abs()
+            crate::fmt::num(dt.abs())
         )));
     }
     match ode_roots(ModelKind::Pd, p).map(|(_, roots, _)| classify(&roots)) {
@@ -538,6 +554,24 @@ pub fn delay_margin(p: &Params) -> Critical {
     let crossings = critical::delay_crossings(p)?;
     crossings.first().map(|c| c.tau).ok_or_else(|| {
         critical::Absent("no root crosses the imaginary axis: stable for every delay".into())
+    })
+}
+
+/// Why the neutral chain has no asymptote ln|d̃|/τ, if it has none: d̃ = 0 (a = 0, V = 0 or
+/// D = 0) makes the equation retarded, and its roots have no vertical asymptote (their
+/// real parts go to −∞).
+pub fn chain_asymptote_absent(ch: &NeutralChain) -> Option<String> {
+    (!ch.asymptote.is_finite()).then(|| {
+        if ch.ratio == 0.0 {
+            "none: d̃ = 0 (a = 0, V = 0 or D = 0), so (3.4.8) is retarded and its roots' real \
+             parts go to −∞"
+                .to_string()
+        } else {
+            format!(
+                "not a finite number at |d̃| = {}",
+                crate::fmt::num(ch.ratio)
+            )
+        }
     })
 }
 

@@ -109,8 +109,8 @@ impl EnsembleOptions {
                 "need at least 2 points",
             ));
         }
-        if self.threads == Some(0) {
-            return Err(NoiseError::bad("threads", 0, "at least 1 thread"));
+        if let Err(e) = crate::executor::check_threads(self.threads) {
+            return Err(NoiseError::bad(e.field, e.value, &e.allowed));
         }
         self.validate_work(1)
     }

@@ -2,24 +2,31 @@
 
 use crate::error::ModelError;
 use wobble_ode::Method;
+use wobble_fmt::num;
 
 /// Options of a simulation: end time, tolerances, method, the fall stop, the memory limit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimOptions {
     /// End time \[s\], > 0.
     pub t_end: f64,
-    /// Relative tolerance, > 0.
+    /// Relative tolerance, in [[`MIN_RTOL`], 1).
     pub rtol: f64,
-    /// Absolute tolerance, ≥ 0.
+    /// Absolute tolerance, in [0, 1).
     pub atol: f64,
     /// Runge–Kutta pair (DOP853 by default; DOPRI5 for loose tolerances).
     pub method: Method,
     /// Stop when the skater falls, |φ| = π/2 (the thesis: "the simulation is unrealistic
     /// if |φ| > π/2").
     pub stop_at_fall: bool,
-    /// Limit on stored steps, so a diverging run stops instead of filling memory.
+    /// Limit on stored steps, so a diverging run stops instead of filling memory; a run
+    /// that needs more (estimated up front, [`crate::simulate::SimProblem::min_steps`]) is
+    /// refused before it starts.
     pub max_stored_steps: usize,
 }
+
+/// The smallest relative tolerance: a hundred times the machine epsilon (tighter ones
+/// end in step-size underflow).
+pub const MIN_RTOL: f64 = 100.0 * f64::EPSILON;
 
 impl Default for SimOptions {
     fn default() -> Self {
@@ -40,22 +47,32 @@ impl SimOptions {
         if !(self.t_end.is_finite() && self.t_end > 0.0) {
             return Err(SimError::invalid(
                 "t_end",
-                self.t_end,
+                num(self.t_end),
                 "the end time must be a finite number > 0 s",
             ));
         }
-        if !(self.rtol.is_finite() && self.rtol > 0.0) {
+        if !(self.rtol.is_finite() && (MIN_RTOL..1.0).contains(&self.rtol)) {
             return Err(SimError::invalid(
                 "rtol",
-                self.rtol,
-                "the relative tolerance must be > 0",
+                num(self.rtol),
+                format!(
+                    "the relative tolerance must lie in {} ≤ rtol < 1 (e.g. 1e-8)",
+                    num(MIN_RTOL)
+                ),
             ));
         }
-        if !(self.atol.is_finite() && self.atol >= 0.0) {
+        if !(self.atol.is_finite() && (0.0..1.0).contains(&self.atol)) {
             return Err(SimError::invalid(
                 "atol",
-                self.atol,
-                "the absolute tolerance must be ≥ 0",
+                num(self.atol),
+                "the absolute tolerance must lie in 0 ≤ atol < 1 (e.g. 1e-10; angles are in rad)",
+            ));
+        }
+        if self.max_stored_steps == 0 {
+            return Err(SimError::invalid(
+                "max_stored_steps",
+                0,
+                "at least 1 stored step",
             ));
         }
         Ok(())

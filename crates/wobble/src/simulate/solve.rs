@@ -11,6 +11,9 @@ use super::system::System;
 use crate::error::ModelError;
 use crate::groups::Groups;
 use crate::model::{AnyModel, Controlled, Controller, EquationsOfMotion};
+use super::events::phi_index;
+use std::f64::consts::FRAC_PI_2;
+use wobble_fmt::num;
 use wobble_ode::{solve_neutral, solve_ode, Solution};
 
 impl SimProblem {
@@ -49,10 +52,20 @@ impl SimProblem {
         if let Some(v) = x0.iter().find(|v| !v.is_finite()) {
             return Err(SimError::invalid(
                 "initial_state",
-                *v,
+                num(*v),
                 "every component of the initial state must be finite",
             ));
         }
+        let phi0 = x0[phi_index(self.kind)];
+        if self.options.stop_at_fall && phi0.abs() >= FRAC_PI_2 {
+            return Err(SimError::invalid(
+                "initial.phi",
+                num(phi0),
+                "the skater has already fallen: a run starts upright, |φ(0)| < π/2 (the fall \
+                 |φ| = π/2 of every model), or it keeps going past a fall (no fall stop)",
+            ));
+        }
+        self.check_cost(self.t0)?;
         if let History::Previous(prev) = &self.history {
             if prev.dim() != model.dim() {
                 return Err(SimError::invalid(
@@ -104,6 +117,7 @@ impl Simulation {
         }
         let mut problem = self.problem.clone();
         problem = problem.t_end(t_end);
+        problem.check_cost(tf)?;
         let x0 = self.solution.x_final().to_vec();
         let hist = |t: f64, x: &mut [f64], dx: &mut [f64]| self.past(t, x, dx);
         let (next, ending, warnings) = integrate(&problem, &self.model, tf, &x0, &hist)?;
@@ -118,6 +132,75 @@ impl Simulation {
             ending,
             all,
             self.energy0,
+        ))
+    }
+}
+
+/// The largest |z| on the boundary of the stability region of DOPRI5 (≈ 3.3) and DOP853
+/// (≈ 6.1) along the axes, rounded up: an explicit Runge–Kutta step h on a mode λ stays
+/// stable only while h|λ| is below it, so the step control cannot take longer steps for
+/// long (Hairer & Wanner, Solving ODEs II, §IV.2).
+const RK_STABILITY_BOUND: f64 = 7.0;
+
+impl SimProblem {
+    /// A lower estimate of the steps the run from t0 to t_end must store, before any
+    /// work: for a delayed model every multiple of τ after t0 is a step boundary (method
+    /// of steps), so at least (t_end − t0)/τ; for the others the explicit method's
+    /// stability bounds the step by 7/|λ|max, |λ|max the largest modulus among the
+    /// characteristic roots at straight-line motion (the linearisation), so at least
+    /// (t_end − t0)|λ|max/7. Returns the estimate and what it comes from.
+    pub fn min_steps(&self) -> (f64, String) {
+        let span = self.options.t_end - self.t0;
+        let model = self.kind.effective(&self.params);
+        if model.is_delayed() && self.params.tau > 0.0 {
+            let tau = self.params.tau;
+            return (
+                span / tau,
+                format!(
+                    "the delayed solver stops at every multiple of τ = {} s",
+                    num(tau)
+                ),
+            );
+        }
+        let rho = crate::linear::ode_jacobian(model, &self.params)
+            .ok()
+            .map(|j| crate::linear::characteristic_polynomial(&j))
+            .and_then(|c| wobble_spectrum::Poly::new(c).ok()?.roots().ok())
+            .map_or(0.0, |roots| roots.iter().map(|z| z.norm()).fold(0.0, f64::max));
+        (
+            span * rho / RK_STABILITY_BOUND,
+            format!(
+                "an explicit Runge–Kutta step is at most {}/|λ|max = {} s, |λ|max = {} 1/s \
+                 at straight-line motion",
+                RK_STABILITY_BOUND,
+                num(RK_STABILITY_BOUND / rho),
+                num(rho)
+            ),
+        )
+    }
+
+    /// Refuse up front a run from `t0` whose [`SimProblem::min_steps`] exceed the stored
+    /// steps allowed, naming the estimate and the option that raises the limit.
+    pub(crate) fn check_cost(&self, t0: f64) -> Result<(), SimError> {
+        let mut at = self.clone();
+        at.t0 = t0;
+        let (steps, why) = at.min_steps();
+        let limit = self.options.max_stored_steps as f64;
+        if steps.is_finite() && steps <= limit {
+            return Ok(());
+        }
+        let longest = (limit / steps) * (self.options.t_end - t0);
+        Err(SimError::invalid(
+            "t_end",
+            num(self.options.t_end),
+            format!(
+                "a run to t_end needs at least {} steps ({why}), more than the limit of {} \
+                 stored steps (max_stored_steps; `wobble simulate --max-steps N`): end at \
+                 most {} s after the start, or raise the limit",
+                num(steps.round()),
+                num(limit),
+                num(longest)
+            ),
         ))
     }
 }
