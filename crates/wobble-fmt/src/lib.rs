@@ -117,6 +117,21 @@ pub fn truncate(s: &str, max: usize) -> String {
     }
 }
 
+/// A value that an error holds as text: a number ([`num`]) if it reads as one (the
+/// options' values are formatted by their callers, `1e300.to_string()` is 301 digits),
+/// else the text, [`echo`]ed.
+///
+/// ```
+/// assert_eq!(wobble_fmt::value(&1e300.to_string()), "1e300");
+/// assert_eq!(wobble_fmt::value("dopri7"), "dopri7");
+/// ```
+pub fn value(s: &str) -> String {
+    match s.trim().parse::<f64>() {
+        Ok(x) if !s.trim().is_empty() => num(x).to_string(),
+        _ => echo(s),
+    }
+}
+
 /// How many characters of a user's value a message echoes ([`truncate`]).
 pub const ECHO_CHARS: usize = 60;
 

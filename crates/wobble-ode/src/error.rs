@@ -23,7 +23,7 @@ impl RhsError {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum Error {
     /// An option or argument is outside its allowed range; `field` names it.
-    #[error("invalid `{field}` = {value}: {allowed}")]
+    #[error("invalid `{field}` = {}: {allowed}", wobble_fmt::value(value))]
     InvalidOption {
         /// Name of the option or argument.
         field: &'static str,
@@ -33,7 +33,7 @@ pub enum Error {
         allowed: &'static str,
     },
     /// The step size fell below the resolution of `t` (a singularity, or a stiff problem).
-    #[error("step size underflow at t = {t}: h = {h:e}")]
+    #[error("step size underflow at t = {}: h = {}", wobble_fmt::num(*t), wobble_fmt::num(*h))]
     StepSizeUnderflow {
         /// Time reached.
         t: f64,
@@ -41,7 +41,7 @@ pub enum Error {
         h: f64,
     },
     /// A stage or solution value became NaN or infinite.
-    #[error("non-finite state component {component} at t = {t}")]
+    #[error("non-finite state component {component} at t = {}", wobble_fmt::num(*t))]
     NonFiniteState {
         /// Time at which it was produced.
         t: f64,
@@ -49,7 +49,7 @@ pub enum Error {
         component: usize,
     },
     /// The right-hand side returned NaN or infinity.
-    #[error("non-finite derivative component {component} at t = {t}")]
+    #[error("non-finite derivative component {component} at t = {}", wobble_fmt::num(*t))]
     NonFiniteDerivative {
         /// Time of the evaluation.
         t: f64,
@@ -57,7 +57,7 @@ pub enum Error {
         component: usize,
     },
     /// The initial history of a delay equation returned NaN or infinity.
-    #[error("non-finite initial history (component {component}) at t = {t}")]
+    #[error("non-finite initial history (component {component}) at t = {}", wobble_fmt::num(*t))]
     NonFiniteHistory {
         /// Time at which the history was evaluated.
         t: f64,
@@ -65,7 +65,7 @@ pub enum Error {
         component: usize,
     },
     /// An event function returned NaN or infinity.
-    #[error("event function {index} is not finite at t = {t}")]
+    #[error("event function {index} is not finite at t = {}", wobble_fmt::num(*t))]
     NonFiniteEvent {
         /// Time of the evaluation.
         t: f64,
@@ -73,7 +73,7 @@ pub enum Error {
         index: usize,
     },
     /// More than `max_steps` steps (accepted + rejected) were needed.
-    #[error("maximum number of steps ({max_steps}) exceeded at t = {t}")]
+    #[error("maximum number of steps ({max_steps}) exceeded at t = {}", wobble_fmt::num(*t))]
     MaxStepsExceeded {
         /// Time reached.
         t: f64,
@@ -81,7 +81,7 @@ pub enum Error {
         max_steps: usize,
     },
     /// The stored output reached `max_stored_steps`.
-    #[error("stored output limit ({limit} steps) reached at t = {t}")]
+    #[error("stored output limit ({limit} steps) reached at t = {}", wobble_fmt::num(*t))]
     OutputLimit {
         /// Time reached.
         t: f64,
@@ -89,7 +89,7 @@ pub enum Error {
         limit: usize,
     },
     /// The right-hand side reported a failure.
-    #[error("right-hand side failed at t = {t}: {message}")]
+    #[error("right-hand side failed at t = {}: {message}", wobble_fmt::num(*t))]
     Rhs {
         /// Time of the failing evaluation.
         t: f64,
@@ -97,7 +97,7 @@ pub enum Error {
         message: String,
     },
     /// `Solution::eval` was asked for a time outside the integrated range.
-    #[error("t = {t} is outside the solution range [{t_min}, {t_max}]")]
+    #[error("t = {} is outside the solution range [{}, {}]", wobble_fmt::num(*t), wobble_fmt::num(*t_min), wobble_fmt::num(*t_max))]
     OutOfRange {
         /// Requested time.
         t: f64,

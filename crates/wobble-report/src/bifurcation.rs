@@ -80,6 +80,14 @@ pub fn stop_words(s: &StopReason) -> String {
         StopReason::SingularStart { lambda, phi } => {
             format!("singular start (∇G = 0) at λ = {lambda:.6}, φ = {phi:+.6}")
         }
+        StopReason::Unconverged {
+            lambda,
+            phi,
+            residual,
+        } => format!(
+            "cut at λ = {lambda:.6}, φ = {phi:+.6}: the next point is no equilibrium (relative residual {})",
+            wobble::fmt::num(residual)
+        ),
     }
 }
 

@@ -19,7 +19,7 @@ pub enum SpectrumError {
         value: f64,
     },
     /// The delay is negative or not finite.
-    #[error("delay tau = {0} is invalid; it must be finite and >= 0")]
+    #[error("delay tau = {} is invalid; it must be finite and >= 0", wobble_fmt::num(*.0))]
     InvalidDelay(f64),
     /// Matrices of a delay equation do not have matching square shapes.
     #[error("matrix {what} is {rows}x{cols}, expected {n}x{n}")]
@@ -44,7 +44,7 @@ pub enum SpectrumError {
     /// The difference operator is not exponentially stable: |c| >= 1 (scalar) or ρ(C) >= 1.
     /// Infinitely many roots then lie at or right of Re λ = ln|c|/τ >= 0, so root counts
     /// and rightmost roots are not defined.
-    #[error("neutral difference operator not stable: |leading ratio| = {ratio} must be < 1")]
+    #[error("neutral difference operator not stable: |leading ratio| = {} must be < 1", wobble_fmt::num(*ratio))]
     UnstableDifferenceOperator {
         /// |q_n / p_n| or ρ(C).
         ratio: f64,

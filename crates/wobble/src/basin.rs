@@ -134,7 +134,7 @@ impl Perturbation {
 #[non_exhaustive]
 pub enum BasinError {
     /// An option out of range.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{field} = {}: {allowed}", wobble_fmt::value(value))]
     InvalidOption {
         /// The option.
         field: &'static str,

@@ -22,7 +22,7 @@ pub fn no_progress(_done: usize, _total: usize) {}
 
 /// The thread pool could not be set up.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{field} = {value}: {allowed}")]
+#[error("{field} = {}: {allowed}", wobble_fmt::value(value))]
 pub struct ExecError {
     /// The option (`threads`).
     pub field: &'static str,

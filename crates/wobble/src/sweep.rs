@@ -88,7 +88,7 @@ pub enum SweepError {
         valid: String,
     },
     /// min ≥ max, or a bound that is not finite.
-    #[error("range of {key}: min = {min}, max = {max}: {why}")]
+    #[error("range of {key}: min = {}, max = {}: {why}", crate::fmt::num(*min), crate::fmt::num(*max))]
     BadBounds {
         /// The key.
         key: String,
@@ -99,13 +99,27 @@ pub enum SweepError {
         /// Why it is refused.
         why: String,
     },
-    /// Zero points along an axis.
-    #[error("range of {key}: {points} points; need at least 1")]
+    /// Fewer than two points along an axis (one point cannot span MIN to MAX).
+    #[error(
+        "range of {key}: {points} point(s); an axis from MIN to MAX needs at least 2 \
+         (for one value, use --set {key}=VALUE)"
+    )]
     NoPoints {
         /// The key.
         key: String,
         /// Points in all.
         points: usize,
+    },
+    /// An axis over a parameter that cannot change the chart: one the model does not
+    /// contain, or an initial condition (the linear stability does not depend on it).
+    #[error("{key}: {why}; a chart over it would be flat — sweep a parameter the {model} model uses")]
+    UnusedKey {
+        /// The key.
+        key: String,
+        /// The model.
+        model: &'static str,
+        /// Why it does not matter.
+        why: String,
     },
     /// Both axes name the same parameter.
     #[error("both axes sweep `{key}`; choose two different parameters")]
@@ -210,7 +224,14 @@ impl SweepAxis {
         if min >= max {
             return Err(bad("min must be smaller than max"));
         }
-        if points == 0 {
+        let big = crate::params::MAX_MAGNITUDE;
+        if min.abs() > big || max.abs() > big {
+            return Err(bad(&format!(
+                "both bounds must lie within ±{} (the parameters' largest magnitude)",
+                crate::fmt::num(big)
+            )));
+        }
+        if points < 2 {
             return Err(SweepError::NoPoints {
                 key: key.to_string(),
                 points,
@@ -299,6 +320,23 @@ impl SweepOptions {
     ) -> Result<Self, SweepError> {
         if canonical(&x.key) == canonical(&y.key) {
             return Err(SweepError::SameKey { key: x.key });
+        }
+        for a in [&x, &y] {
+            let key = crate::params::canonical_key(&a.key).unwrap_or(&a.key);
+            let why = if key.starts_with("initial.") {
+                Some("an initial condition does not enter the linear stability".to_string())
+            } else if !model.uses(key) {
+                Some(format!("the {model} model has no {key}"))
+            } else {
+                None
+            };
+            if let Some(why) = why {
+                return Err(SweepError::UnusedKey {
+                    key: a.key.clone(),
+                    model: model.name(),
+                    why,
+                });
+            }
         }
         Ok(Self {
             model,

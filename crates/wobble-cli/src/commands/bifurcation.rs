@@ -9,6 +9,7 @@
 use crate::input::ParamArgs;
 use anyhow::{bail, Context, Result};
 use std::path::PathBuf;
+use wobble::fmt::{fixed, num};
 use wobble::nonlinear::{
     bifurcation_diagram, ContinuationParameter, EquilibriumContinuationOptions,
 };
@@ -53,11 +54,17 @@ pub fn run(args: Args) -> Result<()> {
     if !(args.from.is_finite() && args.to.is_finite()) || args.from >= args.to {
         bail!(
             "--from {} --to {}: the window needs finite bounds with --from < --to",
-            args.from,
-            args.to
+            num(args.from),
+            num(args.to)
         );
     }
     let r = args.input.resolve()?;
+    crate::commands::equilibria::equilibrium_model(
+        args.input.model.as_deref(),
+        r.model,
+        r.case.as_ref(),
+        "the bifurcation diagram is",
+    )?;
     let p = &r.params;
     let d = bifurcation_diagram(
         p,
@@ -79,7 +86,8 @@ pub fn run(args: Args) -> Result<()> {
     let sym = symbol(par);
     println!(
         "bifurcation diagram of (2.2.9) against {sym} ∈ [{}, {}]",
-        args.from, args.to
+        num(args.from),
+        num(args.to)
     );
     println!("pitchforks ({}):", d.pitchforks.len());
     for s in &d.pitchforks {
@@ -89,15 +97,18 @@ pub fn run(args: Args) -> Result<()> {
             None => "degenerate",
         };
         println!(
-            "  {sym} = {:.9}  {sub}, residual {:.1e}",
-            s.lambda, s.residual
+            "  {sym} = {}  {sub}, residual {:.1e}",
+            fixed(s.lambda, 9),
+            s.residual
         );
     }
     println!("folds ({}):", d.folds.len());
     for s in &d.folds {
         println!(
-            "  {sym} = {:.9}  φ* = {:+.6} rad, residual {:.1e}",
-            s.lambda, s.phi, s.residual
+            "  {sym} = {}  φ* = {:+.6} rad, residual {:.1e}",
+            fixed(s.lambda, 9),
+            s.phi,
+            s.residual
         );
     }
     println!("branches ({}):", d.branches.len());

@@ -23,27 +23,54 @@ pub struct Args {
     pub json: bool,
 }
 
-/// The model whose equilibria are wanted: `--model` if given (constant-speed or
-/// self-balancing only), else self-balancing for a self-balancing case, else constant-speed.
-pub fn equilibrium_model(explicit: Option<&str>, resolved: ModelKind) -> Result<ModelKind> {
-    match explicit {
+/// The model whose equilibria are wanted (by `equilibria`, `bifurcation`, `portrait`:
+/// `what`: the result and its verb, "the equilibria are"): `--model` if given (constant-speed or self-balancing only;
+/// any other is refused with the reason), else self-balancing for a self-balancing case,
+/// else constant-speed — and when that is not the case's own model, a note on stderr
+/// says so instead of switching silently.
+pub fn equilibrium_model(
+    explicit: Option<&str>,
+    resolved: ModelKind,
+    case: Option<&wobble::cases::Case>,
+    what: &str,
+) -> Result<ModelKind> {
+    let model = match explicit {
         Some(_) => match resolved {
-            ModelKind::ConstantSpeed | ModelKind::SelfBalancing => Ok(resolved),
+            ModelKind::ConstantSpeed | ModelKind::SelfBalancing => resolved,
             other => bail!(
-                "--model {other}: equilibria are computed for the self-balancing boards only; use --model constant-speed or --model self-balancing"
+                "--model {other}: {what} of the self-balancing boards only (the equilibria of \
+                 (2.2.9)/(2.1.38); a controlled skater's straight motion is its one equilibrium); \
+                 use --model constant-speed or --model self-balancing"
             ),
         },
-        None => Ok(if resolved == ModelKind::SelfBalancing {
-            ModelKind::SelfBalancing
-        } else {
-            ModelKind::ConstantSpeed
-        }),
+        None => {
+            if resolved == ModelKind::SelfBalancing {
+                ModelKind::SelfBalancing
+            } else {
+                ModelKind::ConstantSpeed
+            }
+        }
+    };
+    if let Some(c) = case {
+        if explicit.is_none() && c.model != model {
+            eprintln!(
+                "note: case {} is a {} case; {what} of the {model} model at its parameters \
+                 (P, D and τ do not enter)",
+                c.name, c.model
+            );
+        }
     }
+    Ok(model)
 }
 
 pub fn run(args: Args) -> Result<()> {
     let r = args.input.resolve()?;
-    let model = equilibrium_model(args.input.model.as_deref(), r.model)?;
+    let model = equilibrium_model(
+        args.input.model.as_deref(),
+        r.model,
+        r.case.as_ref(),
+        "the equilibria are",
+    )?;
     let p = &r.params;
     let rows = rows(model, p)?;
     let dom = domain_info(p);

@@ -71,6 +71,27 @@ impl ModelKind {
             })
     }
 
+    /// Whether the model's equations contain the parameter `key` (a key of
+    /// [`crate::params::PARAMETERS`]): the boards without a skater's control (§2, §3.2)
+    /// have no gains P, D and no delay τ, the PD skater (§3.3) no delay. The initial
+    /// conditions belong to every model (they start its runs).
+    ///
+    /// ```
+    /// use wobble::ModelKind;
+    /// assert!(!ModelKind::SelfBalancing.uses("P") && ModelKind::SelfBalancing.uses("V"));
+    /// assert!(!ModelKind::Pd.uses("tau") && ModelKind::DelayedPd.uses("tau"));
+    /// ```
+    pub fn uses(self, key: &str) -> bool {
+        let key = crate::params::canonical_key(key).unwrap_or(key);
+        match self {
+            ModelKind::SelfBalancing | ModelKind::ConstantSpeed | ModelKind::Rigid => {
+                !matches!(key, "P" | "D" | "tau")
+            }
+            ModelKind::Pd => key != "tau",
+            ModelKind::DelayedPd => true,
+        }
+    }
+
     /// Names of the state components, in order.
     pub fn state_names(self) -> &'static [&'static str] {
         match self {

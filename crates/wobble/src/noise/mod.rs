@@ -102,7 +102,7 @@ impl Disturbance {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NoiseError {
     /// A setting out of range.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{field} = {}: {allowed}", wobble_fmt::value(value))]
     InvalidOption {
         /// The setting.
         field: &'static str,

@@ -144,7 +144,21 @@ pub enum StopReason {
         /// φ at the seed.
         phi: f64,
     },
+    /// The next point does not satisfy G = 0 to [`RESIDUAL_TOL`] (relative): the branch is
+    /// cut there rather than drawn through points that are not equilibria.
+    Unconverged {
+        /// λ at the last good point.
+        lambda: f64,
+        /// φ at the last good point.
+        phi: f64,
+        /// The relative residual |G|/scale of the next point.
+        residual: f64,
+    },
 }
+
+/// The largest relative residual |G(φ, λ)|/scale of a reported equilibrium or pitchfork
+/// (the corrector reaches ~1e-14; a window of 1e300 gave a "pitchfork" of residual 0.63).
+pub const RESIDUAL_TOL: f64 = 1e-8;
 
 /// Trivial (φ = 0) or not.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -666,8 +680,20 @@ pub fn bifurcation_diagram(
         &format!("{name} upper bound"),
         hi,
         |v| v > lo,
-        &format!("must exceed the lower bound {lo}"),
+        &format!("must exceed the lower bound {}", crate::fmt::num(lo)),
     )?;
+    let big = crate::params::MAX_MAGNITUDE;
+    for (end, v) in [("lower", lo), ("upper", hi)] {
+        check(
+            &format!("{name} {end} bound"),
+            v,
+            |v| v.abs() <= big,
+            &format!(
+                "the window must lie within ±{} (the parameters' largest magnitude)",
+                crate::fmt::num(big)
+            ),
+        )?;
+    }
     match parameter {
         ContinuationParameter::SpringStiffness => {
             check(
@@ -908,6 +934,15 @@ pub fn bifurcation_diagram(
                 StopReason::SingularStart { lambda, phi: -phi }
             }
             StopReason::ClosedLoop => StopReason::ClosedLoop,
+            StopReason::Unconverged {
+                lambda,
+                phi,
+                residual,
+            } => StopReason::Unconverged {
+                lambda,
+                phi: -phi,
+                residual,
+            },
         };
         branches.push(EquilibriumBranch {
             kind: BranchKind::NonTrivial,
@@ -956,6 +991,22 @@ pub fn bifurcation_diagram(
         }
     }
     folds.sort_by(|a, b| a.lambda.total_cmp(&b.lambda).then(a.phi.total_cmp(&b.phi)));
+    // only points that are equilibria are reported: a pitchfork or fold off G = 0, or a
+    // stretch of branch through such points, is dropped (cut with the reason)
+    let rel = |phi: f64, lambda: f64| {
+        let bal = pb.balance(lambda);
+        bal.reduced(phi).0.abs() / bal.scale()
+    };
+    pitchforks.retain(|p| rel(0.0, p.lambda) <= RESIDUAL_TOL);
+    folds.retain(|f| rel(f.phi, f.lambda) <= RESIDUAL_TOL);
+    let branches = branches
+        .into_iter()
+        .flat_map(|b| match b.kind {
+            // φ = 0 solves G = 0 exactly; `reduced` is G/φ, zero only at the pitchforks
+            BranchKind::Trivial => vec![b],
+            BranchKind::NonTrivial => split_unconverged(b, &rel),
+        })
+        .collect();
     Ok(BifurcationDiagram {
         parameter,
         lambda_range: range,
@@ -963,4 +1014,45 @@ pub fn bifurcation_diagram(
         folds,
         pitchforks,
     })
+}
+
+/// The stretches of `b` whose points all have a relative residual within [`RESIDUAL_TOL`];
+/// a cut end is [`StopReason::Unconverged`], and a stretch of one point is dropped unless
+/// the branch was that one point.
+fn split_unconverged(
+    b: EquilibriumBranch,
+    rel: &dyn Fn(f64, f64) -> f64,
+) -> Vec<EquilibriumBranch> {
+    let res: Vec<f64> = b.points.iter().map(|p| rel(p.phi, p.lambda)).collect();
+    if res.iter().all(|&r| r <= RESIDUAL_TOL) {
+        return vec![b];
+    }
+    let n = b.points.len();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < n {
+        if res[i] > RESIDUAL_TOL {
+            i += 1;
+            continue;
+        }
+        let j0 = i;
+        while i < n && res[i] <= RESIDUAL_TOL {
+            i += 1;
+        }
+        if i - j0 < 2 {
+            continue;
+        }
+        let cut = |k: usize, next: usize| StopReason::Unconverged {
+            lambda: b.points[k].lambda,
+            phi: b.points[k].phi,
+            residual: res[next],
+        };
+        out.push(EquilibriumBranch {
+            kind: b.kind,
+            points: b.points[j0..i].to_vec(),
+            start: if j0 == 0 { b.start } else { cut(j0, j0 - 1) },
+            end: if i == n { b.end } else { cut(i - 1, i) },
+        });
+    }
+    out
 }

@@ -62,7 +62,7 @@ pub enum NonlinearError {
     #[error(transparent)]
     Param(#[from] ParamError),
     /// A number that must be finite is NaN or infinite.
-    #[error("{field} = {value}: must be a finite number")]
+    #[error("{field} = {}: must be a finite number", wobble_fmt::num(*value))]
     NotFinite {
         /// The argument.
         field: String,
@@ -70,7 +70,7 @@ pub enum NonlinearError {
         value: f64,
     },
     /// A number outside its allowed range.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{field} = {}: {allowed}", wobble_fmt::num(*value))]
     OutOfRange {
         /// The argument.
         field: String,

@@ -9,7 +9,7 @@ use crate::simulate::SimError;
 #[non_exhaustive]
 pub enum OrbitError {
     /// A setting out of range.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{field} = {}: {allowed}", wobble_fmt::value(value))]
     InvalidOption {
         /// The option.
         field: &'static str,
@@ -27,7 +27,7 @@ pub enum OrbitError {
         allowed: &'static str,
     },
     /// The parameters at a continuation value are not valid.
-    #[error("{param} = {value}: {source}")]
+    #[error("{param} = {}: {source}", wobble_fmt::num(*value))]
     Param {
         /// The parameter.
         param: &'static str,

@@ -93,7 +93,7 @@ impl SimOptions {
 #[non_exhaustive]
 pub enum SimError {
     /// A setting out of range.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{field} = {}: {allowed}", wobble_fmt::value(value))]
     InvalidOption {
         /// The option.
         field: &'static str,
