@@ -101,7 +101,7 @@ pub enum SweepError {
     },
     /// Fewer than two points along an axis (one point cannot span MIN to MAX).
     #[error(
-        "range of {key}: {points} point(s); an axis from MIN to MAX needs at least 2 \
+        "range of {key}: {points} points; an axis from MIN to MAX needs at least 2 \
          (for one value, use --set {key}=VALUE)"
     )]
     NoPoints {

@@ -407,6 +407,41 @@ fn bad_ranges_are_clear_errors() {
     assert!(e.contains("both axes sweep `P`"), "{e}");
 }
 
+/// Issue 12: an axis of one point (`P:0:100:1`) was the value at P = 0 painted over the
+/// whole 0–100 width; an axis beyond the parameters' range (±1e9) made no sense; an axis
+/// over a parameter the model does not contain, or over an initial condition, drew a flat
+/// chart. Each is refused, naming the key and what is allowed.
+#[test]
+fn axes_that_cannot_make_a_chart_are_refused() {
+    let e = err(SweepAxis::parse("P:0:100:1"));
+    assert!(e.contains("1 points") && e.contains("at least 2") && e.contains("--set P="), "{e}");
+    let e = err(SweepAxis::parse("V:0:1e300:10"));
+    assert!(e.contains("±1e9") && e.contains("max = 1e300"), "{e}");
+    let d = SweepAxis::parse("D:0:40:3").unwrap();
+    let unused = |model, x: &str| {
+        SweepOptions::new(model, Params::default(), SweepAxis::parse(x).unwrap(), d.clone())
+            .unwrap_err()
+            .to_string()
+    };
+    let e = unused(ModelKind::DelayedPd, "initial.sigma:0:1:3");
+    assert!(e.contains("initial condition") && e.contains("flat"), "{e}");
+    // the self-balancing board has no gains at all: D on the other axis is refused too
+    let e = SweepOptions::new(
+        ModelKind::SelfBalancing,
+        Params::default(),
+        SweepAxis::parse("V:0:4:3").unwrap(),
+        d.clone(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("self-balancing model has no D"), "{e}");
+    let e = unused(ModelKind::Pd, "tau:0:1:3");
+    assert!(e.contains("pd model has no tau"), "{e}");
+    // what the model does use is accepted
+    SweepOptions::new(ModelKind::Pd, Params::default(), SweepAxis::parse("P:0:100:3").unwrap(), d)
+        .unwrap();
+}
+
 #[test]
 fn a_grid_too_large_is_refused_before_allocating() {
     let spec = SweepOptions::new(

@@ -7,6 +7,7 @@
 //! the same (ζ_g, ζ_V), and the structure at the actual θ_h (origin stability and number of
 //! equilibria, counted directly) is printed beside it.
 
+use wobble::fmt::{fixed, num};
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
 use wobble::{Groups, ModelKind, SpringLaw};
@@ -88,11 +89,11 @@ pub fn run(args: Args) -> Result<()> {
         None => println!("{model} model"),
     }
     println!(
-        "θ_h = {:.6}, a = {} m, V = {} m/s, s_t = {} N m, spring {}",
-        g.theta_h,
-        p.a,
-        p.V,
-        p.s_t,
+        "θ_h = {}, a = {} m, V = {} m/s, s_t = {} N m, spring {}",
+        fixed(g.theta_h, 6),
+        num(p.a),
+        num(p.V),
+        num(p.s_t),
         match p.spring {
             SpringLaw::Sinh => "sinh",
             SpringLaw::Linear => "linear",
@@ -104,10 +105,18 @@ pub fn run(args: Args) -> Result<()> {
             .eigenvalues
             .iter()
             .map(|&(re, im)| {
+                let signed = |x: f64| {
+                    let s = fixed(x, 6);
+                    if s.starts_with('-') {
+                        s
+                    } else {
+                        format!("+{s}")
+                    }
+                };
                 if im == 0.0 {
-                    format!("{re:+.6}")
+                    signed(re)
                 } else {
-                    format!("{re:+.6}{im:+.6}i")
+                    format!("{}{}i", signed(re), signed(im))
                 }
             })
             .collect();
@@ -128,8 +137,9 @@ pub fn run(args: Args) -> Result<()> {
     match &dom {
         Ok(d) => {
             println!(
-                "energy ratios (2.2.25): ζ_g = m g h/s_t = {:.6}, ζ_V = m V²/s_t = {:.6}",
-                d.zeta_g, d.zeta_v
+                "energy ratios (2.2.25): ζ_g = m g h/s_t = {}, ζ_V = m V²/s_t = {}",
+                fixed(d.zeta_g, 6),
+                fixed(d.zeta_v, 6)
             );
             if d.is_simplified_case() {
                 println!("Table 2.2: {}", table_words(d.table_domain));

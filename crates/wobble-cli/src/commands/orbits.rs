@@ -1,6 +1,7 @@
 //! `wobble orbits`: periodic orbits of the delayed skater continued in P, D or V from the
 //! Hopf points in a range — the branch as CSV, a bifurcation diagram and orbit profiles.
 
+use wobble::fmt::{fixed, num};
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
 use serde_json::json;
@@ -119,17 +120,19 @@ pub fn run(args: Args) -> Result<()> {
     println!("{title}");
     for (a, b) in &c.scan.neutral_unstable {
         println!(
-            "warning: |d̃| ≥ 1 for {} in [{a:.6}, {b:.6}]: the neutral difference operator is \
+            "warning: |d̃| ≥ 1 for {} in [{}, {}]: the neutral difference operator is \
              unstable there; skipped",
-            param.key()
+            param.key(),
+            fixed(*a, 6),
+            fixed(*b, 6)
         );
     }
     for (i, b) in c.branches.iter().enumerate() {
         println!(
-            "branch {i}: Hopf point at {} = {:.6} {} (ω = {:.6} rad/s, 2π/ω = {:.6} s, \
+            "branch {i}: Hopf point at {} = {} {} (ω = {:.6} rad/s, 2π/ω = {:.6} s, \
              dRe λ/d{} = {:+.4e}): {}",
             param.key(),
-            b.hopf.value,
+            fixed(b.hopf.value, 6),
             param.unit(),
             b.hopf.omega,
             b.hopf.period,
@@ -139,12 +142,12 @@ pub fn run(args: Args) -> Result<()> {
         );
         if let (Some(f), Some(l)) = (b.points.first(), b.points.last()) {
             println!(
-                "  {} orbits, {} from {:.6} to {:.6}, amplitude up to {:.6} rad, period {:.4}–{:.4} s, \
+                "  {} orbits, {} from {} to {}, amplitude up to {:.6} rad, period {:.4}–{:.4} s, \
                  {} stable",
                 b.points.len(),
                 param.key(),
-                f.value,
-                l.value,
+                fixed(f.value, 6),
+                fixed(l.value, 6),
                 b.points.iter().map(|p| p.amplitude()).fold(0.0, f64::max),
                 f.period(),
                 l.period(),
@@ -171,7 +174,7 @@ pub fn run(args: Args) -> Result<()> {
         print!(
             "orbit at the given {} = {}: amplitude {:.6} rad, period {:.6} s",
             param.key(),
-            base_value,
+            num(base_value),
             o.amplitude,
             o.period
         );

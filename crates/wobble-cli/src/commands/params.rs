@@ -63,7 +63,7 @@ pub fn run(args: Args) -> Result<()> {
 
 fn fmt(v: Option<f64>) -> String {
     match v {
-        Some(x) => format!("{x:.6}"),
+        Some(x) => wobble::fmt::fixed(x, 6),
         None => "undefined".into(),
     }
 }

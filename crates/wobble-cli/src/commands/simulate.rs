@@ -1,6 +1,7 @@
 //! `wobble simulate`: integrate a model from its initial conditions and write the
 //! trajectory and the thesis's panels.
 
+use wobble::fmt::{fixed, num};
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
 use serde_json::json;
@@ -129,12 +130,13 @@ pub fn run(args: Args) -> Result<()> {
     }
     println!("{title}");
     match sim.ending {
-        Ending::Completed => println!("ran to t = {} s", sim.t_final()),
-        Ending::Fell { t } => println!("FELL at t = {t:.6} s (|φ| = π/2)"),
+        Ending::Completed => println!("ran to t = {} s", num(sim.t_final())),
+        Ending::Fell { t } => println!("FELL at t = {} s (|φ| = π/2)", fixed(t, 6)),
         Ending::Singular { t } => println!(
-            "stopped at t = {t:.6} s: the PD skater's implicit equation (3.3.5a) is singular there (B(φ, σ) = 0 of (3.3.6))"
+            "stopped at t = {} s: the PD skater's implicit equation (3.3.5a) is singular there (B(φ, σ) = 0 of (3.3.6))",
+            fixed(t, 6)
         ),
-        Ending::Event { index, t } => println!("stopped at t = {t:.6} s by event {index}"),
+        Ending::Event { index, t } => println!("stopped at t = {} s by event {index}", fixed(t, 6)),
     }
     println!("max |φ| = {:.6e} rad", sim.max_abs_phi());
     if let Some(e) = sim.max_energy_error() {

@@ -27,7 +27,7 @@ pub enum OrbitError {
         allowed: &'static str,
     },
     /// The parameters at a continuation value are not valid.
-    #[error("{param} = {}: {source}", wobble_fmt::num(*value))]
+    #[error("{}", param_message(param, *value, source))]
     Param {
         /// The parameter.
         param: &'static str,
@@ -46,7 +46,7 @@ pub enum OrbitError {
     #[error(transparent)]
     Stability(#[from] StabilityError),
     /// No Hopf point in the requested range.
-    #[error("no Hopf point for {param} in [{from}, {to}]: {detail}")]
+    #[error("no Hopf point for {param} in [{}, {}]: {detail}", wobble_fmt::num(*from), wobble_fmt::num(*to))]
     NoHopf {
         /// The parameter.
         param: &'static str,
@@ -90,5 +90,16 @@ pub(super) fn invalid(
         field,
         value: value.to_string(),
         allowed: allowed.into(),
+    }
+}
+
+/// `P = 1e300: why`, without saying `P = 1e300` twice when the reason already starts so.
+fn param_message(param: &str, value: f64, source: &ParamError) -> String {
+    let head = format!("{param} = {}", wobble_fmt::num(value));
+    let why = source.to_string();
+    if why.starts_with(&head) {
+        why
+    } else {
+        format!("{head}: {why}")
     }
 }

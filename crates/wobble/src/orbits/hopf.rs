@@ -113,10 +113,12 @@ pub fn hopf_points(
     if !(from.is_finite() && to.is_finite() && from != to) {
         return Err(invalid(
             "from/to",
-            format!("{from}..{to}"),
+            format!("{}..{}", crate::fmt::num(from), crate::fmt::num(to)),
             "two different finite values",
         ));
     }
+    // the far end is a parameter value too: checked like one (|x| ≤ 1e9, P, D, V in range)
+    field_of(&param.at(base, to)?)?;
     if !(3..=10_000).contains(&scan) {
         return Err(invalid("scan", scan, "3..=10000 samples"));
     }
