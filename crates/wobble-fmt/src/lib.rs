@@ -49,7 +49,11 @@ fn digits(x: f64) -> (bool, String, i32) {
     let exp: i32 = exp.parse().unwrap_or(0);
     let d: String = mantissa.chars().filter(|c| c.is_ascii_digit()).collect();
     let d = d.trim_end_matches('0').to_string();
-    (x.is_sign_negative(), if d.is_empty() { "0".into() } else { d }, exp)
+    (
+        x.is_sign_negative(),
+        if d.is_empty() { "0".into() } else { d },
+        exp,
+    )
 }
 
 impl fmt::Display for Num {

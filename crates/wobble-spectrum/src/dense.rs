@@ -163,7 +163,10 @@ mod tests {
         let mut m = vec![0.0, 1e300, 1e-300, 0.0];
         let mut ev = eigenvalues(&mut m, 2).unwrap();
         ev.sort_by(|a, b| a.re.total_cmp(&b.re));
-        assert!((ev[0].re + 1.0).abs() < 1e-12 && (ev[1].re - 1.0).abs() < 1e-12, "{ev:?}");
+        assert!(
+            (ev[0].re + 1.0).abs() < 1e-12 && (ev[1].re - 1.0).abs() < 1e-12,
+            "{ev:?}"
+        );
     }
 }
 

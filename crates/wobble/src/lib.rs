@@ -63,12 +63,12 @@ pub mod simulate;
 pub mod sweep;
 
 pub use error::{ModelError, ParamError};
-/// How messages print numbers and echo values ([`wobble_fmt`]): `fmt::num(1e308)` is `1e308`.
-pub use wobble_fmt as fmt;
 pub use executor::ExecError;
 pub use groups::Groups;
 pub use model::{AnyModel, EquationsOfMotion, ModelKind};
 pub use params::{Params, SpringLaw};
+/// How messages print numbers and echo values ([`wobble_fmt`]): `fmt::num(1e308)` is `1e308`.
+pub use wobble_fmt as fmt;
 
 /// The code blocks of README.md ("Using the library") are doctests.
 #[cfg(doctest)]

@@ -112,7 +112,9 @@ pub enum SweepError {
     },
     /// An axis over a parameter that cannot change the chart: one the model does not
     /// contain, or an initial condition (the linear stability does not depend on it).
-    #[error("{key}: {why}; a chart over it would be flat — sweep a parameter the {model} model uses")]
+    #[error(
+        "{key}: {why}; a chart over it would be flat — sweep a parameter the {model} model uses"
+    )]
     UnusedKey {
         /// The key.
         key: String,

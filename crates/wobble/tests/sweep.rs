@@ -414,14 +414,22 @@ fn bad_ranges_are_clear_errors() {
 #[test]
 fn axes_that_cannot_make_a_chart_are_refused() {
     let e = err(SweepAxis::parse("P:0:100:1"));
-    assert!(e.contains("1 points") && e.contains("at least 2") && e.contains("--set P="), "{e}");
+    assert!(
+        e.contains("1 points") && e.contains("at least 2") && e.contains("--set P="),
+        "{e}"
+    );
     let e = err(SweepAxis::parse("V:0:1e300:10"));
     assert!(e.contains("±1e9") && e.contains("max = 1e300"), "{e}");
     let d = SweepAxis::parse("D:0:40:3").unwrap();
     let unused = |model, x: &str| {
-        SweepOptions::new(model, Params::default(), SweepAxis::parse(x).unwrap(), d.clone())
-            .unwrap_err()
-            .to_string()
+        SweepOptions::new(
+            model,
+            Params::default(),
+            SweepAxis::parse(x).unwrap(),
+            d.clone(),
+        )
+        .unwrap_err()
+        .to_string()
     };
     let e = unused(ModelKind::DelayedPd, "initial.sigma:0:1:3");
     assert!(e.contains("initial condition") && e.contains("flat"), "{e}");
@@ -438,8 +446,13 @@ fn axes_that_cannot_make_a_chart_are_refused() {
     let e = unused(ModelKind::Pd, "tau:0:1:3");
     assert!(e.contains("pd model has no tau"), "{e}");
     // what the model does use is accepted
-    SweepOptions::new(ModelKind::Pd, Params::default(), SweepAxis::parse("P:0:100:3").unwrap(), d)
-        .unwrap();
+    SweepOptions::new(
+        ModelKind::Pd,
+        Params::default(),
+        SweepAxis::parse("P:0:100:3").unwrap(),
+        d,
+    )
+    .unwrap();
 }
 
 #[test]

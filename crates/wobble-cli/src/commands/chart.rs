@@ -43,7 +43,6 @@ pub struct Args {
     pub quiet: bool,
 }
 
-
 struct Bar {
     bar: ProgressBar,
     stage: Mutex<String>,

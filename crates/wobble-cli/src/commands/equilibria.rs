@@ -7,9 +7,9 @@
 //! the same (ζ_g, ζ_V), and the structure at the actual θ_h (origin stability and number of
 //! equilibria, counted directly) is printed beside it.
 
-use wobble::fmt::{fixed, num};
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
+use wobble::fmt::{fixed, num};
 use wobble::{Groups, ModelKind, SpringLaw};
 use wobble_report::equilibria::{
     domain_info, rows, stability_name, structure_words, table_words, to_json,

@@ -1,12 +1,12 @@
 //! `wobble orbits`: periodic orbits of the delayed skater continued in P, D or V from the
 //! Hopf points in a range — the branch as CSV, a bifurcation diagram and orbit profiles.
 
-use wobble::fmt::{fixed, num};
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
+use wobble::fmt::{fixed, num};
 use wobble::orbits::{continue_orbits, ContinuationOptions, ContinuationParam, OrbitOptions};
 use wobble::ModelKind;
 use wobble_report::orbits::{branch_json, criticality_name, orbit_at, write_outputs};

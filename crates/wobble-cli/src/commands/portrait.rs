@@ -77,7 +77,11 @@ pub fn run(a: Args) -> Result<()> {
                     r.model
                 );
             }
-            if let Some(c) = r.case.as_ref().filter(|c| c.model != ModelKind::ConstantSpeed) {
+            if let Some(c) = r
+                .case
+                .as_ref()
+                .filter(|c| c.model != ModelKind::ConstantSpeed)
+            {
                 eprintln!(
                     "note: case {} is a {} case; the phase portrait is of the constant-speed model (2.2.9) at its parameters (P, D and τ do not enter)",
                     c.name, c.model

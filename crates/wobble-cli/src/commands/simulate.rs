@@ -1,11 +1,11 @@
 //! `wobble simulate`: integrate a model from its initial conditions and write the
 //! trajectory and the thesis's panels.
 
-use wobble::fmt::{fixed, num};
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
 use serde_json::json;
 use std::path::PathBuf;
+use wobble::fmt::{fixed, num};
 use wobble::simulate::{simulate, Ending, HistoryKind, SimOptions, Simulation};
 use wobble_ode::Method;
 use wobble_report::simulation::{summary, write_outputs_as};

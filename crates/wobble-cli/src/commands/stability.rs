@@ -130,7 +130,12 @@ pub fn run(args: Args) -> Result<()> {
             .map(|(p, d)| format!("   ({p} − this = {})", signed(d)))
             .unwrap_or_default();
         match &c.value {
-            Ok(v) => println!("  {:<16} = {:>14}  {}{dist}", c.key, fixed(*v, 6), c.meaning),
+            Ok(v) => println!(
+                "  {:<16} = {:>14}  {}{dist}",
+                c.key,
+                fixed(*v, 6),
+                c.meaning
+            ),
             Err(why) => println!("  {:<16}   absent: {why}", c.key),
         }
     }

@@ -567,10 +567,7 @@ pub fn chain_asymptote_absent(ch: &NeutralChain) -> Option<String> {
              parts go to −∞"
                 .to_string()
         } else {
-            format!(
-                "not a finite number at |d̃| = {}",
-                crate::fmt::num(ch.ratio)
-            )
+            format!("not a finite number at |d̃| = {}", crate::fmt::num(ch.ratio))
         }
     })
 }

@@ -1,8 +1,8 @@
 //! The options of a run and why a run could not be made.
 
 use crate::error::ModelError;
-use wobble_ode::Method;
 use wobble_fmt::num;
+use wobble_ode::Method;
 
 /// Options of a simulation: end time, tolerances, method, the fall stop, the memory limit.
 #[derive(Debug, Clone, PartialEq)]

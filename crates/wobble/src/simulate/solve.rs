@@ -2,6 +2,7 @@
 //! singular surface, the neutral solver or the ODE solver through the adapter), and the
 //! continuation of a finished [`Simulation`].
 
+use super::events::phi_index;
 use super::events::{solver_events, Role, SINGULAR_LEVEL};
 use super::history::{History, Start};
 use super::options::SimError;
@@ -11,7 +12,6 @@ use super::system::System;
 use crate::error::ModelError;
 use crate::groups::Groups;
 use crate::model::{AnyModel, Controlled, Controller, EquationsOfMotion};
-use super::events::phi_index;
 use std::f64::consts::FRAC_PI_2;
 use wobble_fmt::num;
 use wobble_ode::{solve_neutral, solve_ode, Solution};
@@ -166,7 +166,9 @@ impl SimProblem {
             .ok()
             .map(|j| crate::linear::characteristic_polynomial(&j))
             .and_then(|c| wobble_spectrum::Poly::new(c).ok()?.roots().ok())
-            .map_or(0.0, |roots| roots.iter().map(|z| z.norm()).fold(0.0, f64::max));
+            .map_or(0.0, |roots| {
+                roots.iter().map(|z| z.norm()).fold(0.0, f64::max)
+            });
         (
             span * rho / RK_STABILITY_BOUND,
             format!(

@@ -1,0 +1,510 @@
+//! Issue 12, input and results: every row of the adversarial table that is not about
+//! output folders, through the binary. Each bad input gets one clear line on stderr (the
+//! field, the value, what is allowed) and exit status 2 before any work starts — no hang,
+//! no runaway memory, no NaN or ±∞ printed as a result. One test per class of cause.
+
+mod common;
+use common::wobble;
+
+/// The one line of an error: exit 2, `error: ` once, no newline inside, short.
+fn one_line_error(args: &[&str]) -> String {
+    let (code, out, err) = wobble(args);
+    assert_eq!(
+        code, 2,
+        "{args:?}: exit {code}\nstdout: {out}\nstderr: {err}"
+    );
+    let line = err.trim_end();
+    assert!(
+        line.starts_with("error: ") && !line.contains('\n'),
+        "{args:?}: not one line: {err}"
+    );
+    assert_eq!(line.matches("error:").count(), 1, "{line}");
+    assert!(
+        line.len() < 600,
+        "{args:?}: {} characters: {line}",
+        line.len()
+    );
+    line.to_string()
+}
+
+/// No run of 20 digits (a 1e308 printed positionally) in any line.
+fn no_long_numbers(text: &str) {
+    let mut run = 0;
+    for c in text.chars() {
+        run = if c.is_ascii_digit() { run + 1 } else { 0 };
+        assert!(run < 20, "a 20-digit number in: {text}");
+    }
+}
+
+/// D = 1e308 hung in the eigenvalue balancing of the spectrum; magnitudes the analysis
+/// cannot represent (h, m, g, τ = 1e308, κ or V = 1e-320) printed NaN or a message
+/// naming no field. Each is now refused naming the field, once, in short notation.
+#[test]
+fn extreme_parameters_are_refused_naming_the_field() {
+    for (set, field) in [
+        ("D=1e308", "D"),
+        ("D=1.7e308", "D"),
+        ("h=1e308", "h"),
+        ("m=1e308", "m"),
+        ("tau=1e308", "tau"),
+        ("kappa_deg=1e-320", "kappa_deg"),
+        ("V=1e-320", "V"),
+        ("s_t=1e-320", "s_t"),
+    ] {
+        let e = one_line_error(&["stability", "--set", set]);
+        let value = set.split_once('=').unwrap().1;
+        let head = format!("error: {field} = {value}: ");
+        assert!(e.starts_with(&head), "{e}");
+        assert_eq!(e.matches(&format!("{field} = ")).count(), 1, "{e}");
+        assert!(e.contains("1e-12") && e.contains("1e9"), "the range: {e}");
+        no_long_numbers(&e);
+    }
+}
+
+/// a = 0 (and V = 0, D = 0) made d̃ = 0 and printed "asymptote … = -inf"; now the text
+/// and the JSON give the reason, and no value of either is NaN or ±∞.
+#[test]
+fn values_that_do_not_exist_are_absent_with_the_reason() {
+    for set in [
+        "a=0",
+        "V=0",
+        "D=0",
+        "m=1e9",
+        "g=1e9",
+        "tau=1e9",
+        "kappa_deg=1e-12",
+    ] {
+        let (code, out, err) = wobble(&["stability", "--set", set]);
+        assert_eq!(code, 0, "{set}: {err}");
+        for bad in ["NaN", "inf", "-inf"] {
+            assert!(
+                !out.split_whitespace().any(|w| w == bad),
+                "{set}: {bad} printed:\n{out}"
+            );
+        }
+        no_long_numbers(&out);
+        let (code, json, err) = wobble(&["stability", "--set", set, "--json"]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        // every null critical value has its reason
+        for (k, x) in v["critical"].as_object().unwrap() {
+            if x.is_null() {
+                assert!(
+                    v["critical_absent"][k].is_string(),
+                    "{set}: {k} null, no reason"
+                );
+            }
+        }
+        let chain = &v["neutral_chain"];
+        if chain["asymptote"].is_null() {
+            assert!(chain["asymptote_absent"].is_string(), "{set}: {chain}");
+        }
+    }
+    let (_, out, _) = wobble(&["stability", "--set", "a=0"]);
+    assert!(out.contains("asymptote ln|d̃|/τ: none: d̃ = 0"), "{out}");
+}
+
+/// `--t-end 1e12` ran 268 s to 755 MB before the stored-output limit, `tau = 1e-9` 8 s to
+/// the step limit: both are refused up front with the estimate and the option that raises
+/// the limit. The estimates: (t_end − 0)/τ steps for the delayed skater (a step boundary
+/// at every multiple of τ), 20 s / 1e-9 s = 2e10; t_end·|λ|max/7 for an ODE model.
+#[test]
+fn runs_longer_than_the_step_limit_are_refused_before_they_start() {
+    let e = one_line_error(&["simulate", "--t-end", "1e12"]);
+    // 1e12 / 0.294 = 3.401361e12
+    assert!(
+        e.contains("t_end = 1e12") && e.contains("3.401361e12 steps"),
+        "{e}"
+    );
+    assert!(e.contains("--max-steps"), "{e}");
+    let e = one_line_error(&["simulate", "--t-end", "1e12", "--model", "pd"]);
+    assert!(e.contains("t_end = 1e12") && e.contains("|λ|max"), "{e}");
+    let e = one_line_error(&["simulate", "--set", "tau=1e-9"]);
+    assert!(e.contains("2e10 steps") && e.contains("τ = 1e-9 s"), "{e}");
+    // the limit can be raised, within the memory
+    let e = one_line_error(&["simulate", "--max-steps", "100000000000000"]);
+    assert!(e.contains("--max-steps 100000000000000"), "{e}");
+    let (code, _, err) = wobble(&["simulate", "--t-end", "2", "--max-steps", "1000"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+/// Bad simulation settings: rtol = 10 was accepted, --history on a model without delay
+/// ignored, a start at or beyond the fall |φ| = π/2 run on to |φ| = 11.5 rad.
+#[test]
+fn settings_that_do_not_apply_are_refused() {
+    let e = one_line_error(&["simulate", "--rtol", "10"]);
+    assert!(e.contains("rtol = 10") && e.contains("rtol < 1"), "{e}");
+    let e = one_line_error(&["simulate", "--atol", "5"]);
+    assert!(e.contains("atol = 5"), "{e}");
+    let e = one_line_error(&["simulate", "--model", "pd", "--history", "constant"]);
+    assert!(
+        e.contains("--history constant") && e.contains("no delay"),
+        "{e}"
+    );
+    for phi in ["pi/2", "10", "-2"] {
+        let e = one_line_error(&["simulate", "--set", &format!("initial.phi={phi}")]);
+        assert!(
+            e.contains("initial.phi = ") && e.contains("already fallen"),
+            "{e}"
+        );
+    }
+    // a start just inside the fall is a run (it falls)
+    let (code, out, err) = wobble(&["simulate", "--set", "initial.phi=1.5", "--t-end", "5"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("FELL"), "{out}");
+}
+
+/// `--threads 10000` took over a minute for 9 points: threads are capped at 4 per core,
+/// in every survey that takes them and in RAYON_NUM_THREADS.
+#[test]
+fn thread_counts_are_capped() {
+    let base = [
+        "basin",
+        "--case",
+        "E.1",
+        "--x",
+        "V:1:2:2",
+        "--y",
+        "tau:0.1:0.2:2",
+        "--out",
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("b");
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend([out.to_str().unwrap(), "--threads", "10000"]);
+    let e = one_line_error(&args);
+    assert!(
+        e.contains("threads = 10000") && e.contains("per core"),
+        "{e}"
+    );
+    assert!(!out.exists(), "nothing written for a refused run");
+    let e = one_line_error(&[
+        "ensemble",
+        "--noise",
+        "0.1",
+        "--runs",
+        "2",
+        "--t-end",
+        "1",
+        "--threads",
+        "10000",
+    ]);
+    assert!(e.contains("threads = 10000"), "{e}");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_wobble"))
+        .args(["params"])
+        .env("RAYON_NUM_THREADS", "10000")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("RAYON_NUM_THREADS = 10000"));
+}
+
+/// `--params /dev/zero` read 2.1 GB before running out of memory; a TOML file with a huge
+/// string value had the whole value echoed in the error.
+#[test]
+fn input_files_are_read_with_a_limit_and_values_echoed_short() {
+    let e = one_line_error(&["params", "--params", "/dev/zero"]);
+    assert!(
+        e.contains("/dev/zero") && e.contains("larger than 1024 KiB"),
+        "{e}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("big.toml");
+    std::fs::write(&f, format!("h = \"{}\"\n", "x".repeat(500_000))).unwrap();
+    let e = one_line_error(&["params", "--params", f.to_str().unwrap()]);
+    assert!(
+        e.contains("h: expected a number") && e.contains("characters)"),
+        "{e}"
+    );
+    let long = format!("V={}", "9".repeat(5000));
+    let e = one_line_error(&["params", "--set", &format!("{long}x")]);
+    assert!(e.contains("characters)"), "{e}");
+}
+
+/// Causes were printed twice ("integration failed: X: X"); numbers in messages as
+/// 300-digit decimals. A step-size underflow (t_end = 1e-320 is finite and > 0) now says
+/// so once, with h in short notation.
+#[test]
+fn one_cause_chain_printed_once_in_short_numbers() {
+    let e = one_line_error(&["simulate", "--t-end", "1e-320"]);
+    assert_eq!(e.matches("step size underflow").count(), 1, "{e}");
+    no_long_numbers(&e);
+    let (code, out, _) = wobble(&["simulate", "--t-end", "1e-300"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("ran to t = 1e-300 s"), "{out}");
+    for args in [
+        &["params", "--set", "V=1e9", "--set", "s_t=1e-12"][..],
+        &["equilibria", "--set", "V=1e9"][..],
+        &["stability", "--set", "P=1e9"][..],
+    ] {
+        let (code, out, err) = wobble(args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        no_long_numbers(&out);
+    }
+    let e = one_line_error(&[
+        "orbits",
+        "--case",
+        "E.4",
+        "--continue",
+        "P",
+        "--from",
+        "40",
+        "--to",
+        "1e300",
+    ]);
+    assert!(
+        e.contains("P = 1e300") && e.matches("P = 1e300").count() == 1,
+        "{e}"
+    );
+}
+
+/// Ranges that make no sense: a bifurcation window to 1e300 gave 64 one-point branches
+/// and a "pitchfork" at V = 1.3266 with residual 0.63; one point on a chart or amplitude
+/// axis painted one value over the whole range or ignored --to.
+#[test]
+fn ranges_that_make_no_sense_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let out = d("bif");
+    let e = one_line_error(&[
+        "bifurcation",
+        "--vary",
+        "V",
+        "--from",
+        "0",
+        "--to",
+        "1e300",
+        "--out",
+        &out,
+    ]);
+    assert!(
+        e.contains("V upper bound = 1e300") && e.contains("±1e9"),
+        "{e}"
+    );
+    let out = d("chart");
+    let e = one_line_error(&[
+        "chart",
+        "--x",
+        "P:0:100:1",
+        "--y",
+        "D:0:40:3",
+        "--out",
+        &out,
+        "--quiet",
+    ]);
+    assert!(e.contains("1 points") && e.contains("at least 2"), "{e}");
+    let out = d("amp");
+    let e = one_line_error(&[
+        "amplitude",
+        "--case",
+        "E.4",
+        "--vary",
+        "V",
+        "--from",
+        "1.5",
+        "--to",
+        "3",
+        "--points",
+        "1",
+        "--out",
+        &out,
+        "--quiet",
+    ]);
+    assert!(e.contains("1 points"), "{e}");
+    // a wide but sensible window: one pitchfork, at V_c = 1.285776 m/s of (2.1.47b) (the
+    // default window's value), with a residual at rounding level
+    let out = d("bif2");
+    let (code, json, err) = wobble(&[
+        "bifurcation",
+        "--vary",
+        "V",
+        "--from",
+        "0",
+        "--to",
+        "1e6",
+        "--out",
+        &out,
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let pf = v["pitchforks"].as_array().unwrap();
+    assert_eq!(pf.len(), 1, "{json}");
+    assert!(
+        (pf[0]["lambda"].as_f64().unwrap() - 1.285776).abs() < 1e-6,
+        "{json}"
+    );
+    assert!(pf[0]["residual"].as_f64().unwrap() < 1e-10, "{json}");
+}
+
+/// A chart over parameters the model does not use (P, D of the self-balancing board, an
+/// initial condition) drew a flat chart without a word.
+#[test]
+fn charts_over_unused_parameters_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c");
+    let out = out.to_str().unwrap();
+    let e = one_line_error(&[
+        "chart",
+        "--model",
+        "self-balancing",
+        "--x",
+        "P:0:100:3",
+        "--y",
+        "D:0:40:3",
+        "--out",
+        out,
+        "--quiet",
+    ]);
+    assert!(
+        e.contains("self-balancing model has no P") && e.contains("flat"),
+        "{e}"
+    );
+    let e = one_line_error(&[
+        "chart",
+        "--x",
+        "initial.sigma:0:1:3",
+        "--y",
+        "D:0:40:3",
+        "--out",
+        out,
+        "--quiet",
+    ]);
+    assert!(e.contains("initial condition"), "{e}");
+}
+
+/// The thesis's verdict of a case is compared only with the case's own model and
+/// parameters: `--case A.1 --model delayed-pd` printed "thesis: stable (DISAGREES)";
+/// a simulate of E.1 with τ = 0.5, P = 200 was titled "… for the stable case" while it fell.
+#[test]
+fn a_case_is_compared_and_titled_only_as_itself() {
+    let (code, out, err) = wobble(&["stability", "--case", "A.1", "--model", "delayed-pd"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        !out.contains("DISAGREES") && out.contains("not compared"),
+        "{out}"
+    );
+    let (_, json, _) = wobble(&[
+        "stability",
+        "--case",
+        "A.1",
+        "--model",
+        "delayed-pd",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert!(v["thesis"]["agree"].is_null() && v["thesis"]["not_compared"].is_string());
+    let (_, json, _) = wobble(&["stability", "--case", "E.1", "--set", "P=200", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert!(
+        v["thesis"]["not_compared"]
+            .as_str()
+            .unwrap()
+            .contains("P = 200"),
+        "{v}"
+    );
+    // the case itself is still compared (E.1: stable, and so is our verdict)
+    let (_, json, _) = wobble(&["stability", "--case", "E.1", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["thesis"]["agree"], true, "{v}");
+    let (code, out, err) = wobble(&[
+        "simulate", "--case", "E.1", "--set", "tau=0.5", "--set", "P=200",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let title = out.lines().next().unwrap();
+    assert!(
+        title.contains("modified") && title.contains("P = 200") && title.contains("tau = 0.5"),
+        "{title}"
+    );
+    assert!(!title.contains("stable case"), "{title}");
+    let (_, out, _) = wobble(&["simulate", "--case", "E.1", "--t-end", "1"]);
+    assert!(
+        out.starts_with("Case E.1: delayed PD controlled skateboard for the stable case"),
+        "{out}"
+    );
+}
+
+/// bifurcation, portrait and equilibria do the analysis of the self-balancing boards: an
+/// explicit controlled --model is refused by all three, and a delayed case's model
+/// is left with a note (it was switched silently).
+#[test]
+fn the_board_analyses_refuse_or_name_a_model_switch() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x");
+    let out = out.to_str().unwrap();
+    let e = one_line_error(&[
+        "bifurcation",
+        "--model",
+        "delayed-pd",
+        "--vary",
+        "V",
+        "--from",
+        "0",
+        "--to",
+        "4",
+        "--out",
+        out,
+    ]);
+    assert!(
+        e.contains("--model delayed-pd") && e.contains("constant-speed"),
+        "{e}"
+    );
+    let e = one_line_error(&["equilibria", "--model", "delayed-pd"]);
+    assert!(e.contains("--model delayed-pd"), "{e}");
+    let e = one_line_error(&["portrait", "--model", "delayed-pd", "--out", out]);
+    assert!(e.contains("--model delayed-pd"), "{e}");
+    let (code, _, err) = wobble(&["equilibria", "--case", "E.1"]);
+    assert_eq!(code, 0);
+    assert!(err.contains("note: case E.1 is a delayed-pd case"), "{err}");
+    let (code, _, err) = wobble(&[
+        "bifurcation",
+        "--case",
+        "E.1",
+        "--vary",
+        "V",
+        "--from",
+        "0",
+        "--to",
+        "4",
+        "--out",
+        out,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("note: case E.1 is a delayed-pd case"), "{err}");
+}
+
+/// `--set τ=0.3` suggested `h`, `--set foo=1` suggested `initial.rho`: the thesis's
+/// symbols are keys, and only close names are suggested.
+#[test]
+fn thesis_symbols_are_keys_and_suggestions_are_close() {
+    let (code, json, err) = wobble(&[
+        "params",
+        "--set",
+        "τ=0.3",
+        "--set",
+        "κ=60",
+        "--set",
+        "σ(0)=0.2",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(
+        (
+            v["tau"].as_f64(),
+            v["kappa_deg"].as_f64(),
+            v["sigma"].as_f64()
+        ),
+        (Some(0.3), Some(60.0), Some(0.2))
+    );
+    let e = one_line_error(&["params", "--set", "foo=1"]);
+    assert!(
+        e.contains("unknown key `foo`") && !e.contains("did you mean"),
+        "{e}"
+    );
+    let e = one_line_error(&["params", "--set", "tua=1"]);
+    assert!(e.contains("did you mean `tau`"), "{e}");
+    // a delay given by its symbol to a model without one is refused like `tau`
+    let e = one_line_error(&["simulate", "--model", "pd", "--set", "τ=0.3"]);
+    assert!(e.contains("no delay"), "{e}");
+}
