@@ -37,46 +37,19 @@ pub struct Resolved {
 }
 
 impl Resolved {
-    /// The parameters (and the spring law) that differ from the case's, as `key = value`
-    /// in the order of the parameter table; `with_initial`: the initial conditions too.
+    /// The parameters that differ from the case's ([`Case::changes`]).
     pub fn changes(&self, with_initial: bool) -> Vec<String> {
-        let Some(c) = &self.case else {
-            return Vec::new();
-        };
-        let mut out: Vec<String> = wobble::params::PARAMETERS
-            .iter()
-            .filter(|i| with_initial || !i.key.starts_with("initial."))
-            .filter(|i| i.key != "initial.rho" || self.params.initial.rho != c.params.initial.rho)
-            .filter_map(|i| {
-                let (now, was) = (self.params.get(i.key)?, c.params.get(i.key)?);
-                (now != was).then(|| format!("{} = {}", i.key, wobble::fmt::num(now)))
-            })
-            .collect();
-        if self.params.spring != c.params.spring {
-            out.push(format!("spring = {}", self.params.spring.name()));
-        }
-        out
+        self.case
+            .as_ref()
+            .map_or_else(Vec::new, |c| c.changes(&self.params, with_initial))
     }
 
-    /// Why the case's stated outcome is not this run's to compare with, if it is not: the
-    /// model is another than the case's, or parameters (`with_initial`: or initial
-    /// conditions) were changed.
+    /// Why the case's stated outcome does not apply here, if it does not
+    /// ([`Case::mismatch`]).
     pub fn case_mismatch(&self, with_initial: bool) -> Option<String> {
-        let c = self.case.as_ref()?;
-        if self.model != c.model {
-            return Some(format!(
-                "the thesis's outcome of case {} is for the {} model, not {}",
-                c.name, c.model, self.model
-            ));
-        }
-        let ch = self.changes(with_initial);
-        (!ch.is_empty()).then(|| {
-            format!(
-                "case {} modified ({}): the thesis's outcome is for its own parameters",
-                c.name,
-                ch.join(", ")
-            )
-        })
+        self.case
+            .as_ref()?
+            .mismatch(self.model, &self.params, with_initial)
     }
 
     /// A title for figures and text: the case and its caption (which states the thesis's

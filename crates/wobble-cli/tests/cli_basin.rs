@@ -130,7 +130,7 @@ fn bad_input_is_refused() {
                 "--out",
                 o,
             ],
-            "need at least 1",
+            "needs at least 2",
         ),
         (
             &[

@@ -2,7 +2,7 @@
 
 use crate::chart::{chart, chart_json};
 use crate::error::ApiError;
-use crate::json::{num, simulation_summary, stability_json};
+use crate::json::{num, simulation_summary, stability_json_compared};
 use crate::query::{pairs, resolve, Resolved};
 use crate::AppState;
 use axum::extract::{RawQuery, State};
@@ -69,7 +69,13 @@ pub async fn stability(
     let (v, ms) = heavy(&state, move || {
         let s = wobble::linear::stability(r.model, &r.params)
             .map_err(|e| ApiError::Unprocessable(e.to_string()))?;
-        Ok(stability_json(&s, r.case.as_ref()))
+        // the case's verdict is compared only with its own model and parameters, as the
+        // CLI does
+        let why = r
+            .case
+            .as_ref()
+            .and_then(|c| c.mismatch(r.model, &r.params, false));
+        Ok(stability_json_compared(&s, r.case.as_ref(), why.as_deref()))
     })
     .await?;
     Ok(json_response(&v, Some(ms)))

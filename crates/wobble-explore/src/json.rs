@@ -3,4 +3,4 @@
 //! `GET /api/stability` (and `wobble simulate --json` and the summary of
 //! `GET /api/simulate`) cannot drift apart.
 
-pub use wobble::report_json::{num, simulation_summary, stability_json};
+pub use wobble::report_json::{num, simulation_summary, stability_json, stability_json_compared};

@@ -14,6 +14,8 @@ use wobble::linear::{self, Stability};
 pub struct PyStability {
     s: Stability,
     case: Option<Case>,
+    /// Why the case's stated verdict is not compared (another model, changed parameters).
+    not_compared: Option<String>,
 }
 
 #[pymethods]
@@ -60,7 +62,11 @@ impl PyStability {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_py(
             py,
-            &wobble::report_json::stability_json(&self.s, self.case.as_ref()),
+            &wobble::report_json::stability_json_compared(
+                &self.s,
+                self.case.as_ref(),
+                self.not_compared.as_deref(),
+            ),
         )
     }
     fn __repr__(&self) -> String {
@@ -96,9 +102,14 @@ pub fn stability(
         let s = py
             .detach(|| linear::stability(kind, &p))
             .map_err(errors::stability)?;
+        let not_compared = params
+            .case
+            .as_ref()
+            .and_then(|c| c.mismatch(kind, &p, false));
         Ok(PyStability {
             s,
             case: params.case.clone(),
+            not_compared,
         })
     })
 }

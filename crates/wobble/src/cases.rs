@@ -58,6 +58,56 @@ pub struct Case {
     pub note: Option<&'static str>,
 }
 
+impl Case {
+    /// The parameters (and the spring law) of `p` that differ from the case's, as
+    /// `key = value` in the order of [`crate::params::PARAMETERS`]; `with_initial`: the
+    /// initial conditions too.
+    ///
+    /// ```
+    /// let e1 = wobble::cases::get("E.1")?;
+    /// let mut p = e1.params;
+    /// p.set("tau", 0.5)?;
+    /// assert_eq!(e1.changes(&p, true), ["tau = 0.5"]);
+    /// # Ok::<(), wobble::Error>(())
+    /// ```
+    pub fn changes(&self, p: &Params, with_initial: bool) -> Vec<String> {
+        let mut out: Vec<String> = crate::params::PARAMETERS
+            .iter()
+            .filter(|i| with_initial || !i.key.starts_with("initial."))
+            .filter(|i| i.key != "initial.rho" || p.initial.rho != self.params.initial.rho)
+            .filter_map(|i| {
+                let (now, was) = (p.get(i.key)?, self.params.get(i.key)?);
+                (now != was).then(|| format!("{} = {}", i.key, crate::fmt::num(now)))
+            })
+            .collect();
+        if p.spring != self.params.spring {
+            out.push(format!("spring = {}", p.spring.name()));
+        }
+        out
+    }
+
+    /// Why the case's stated outcome is not the one to compare a result of `model` at `p`
+    /// with, if it is not: another model than the case's, or changed parameters
+    /// (`with_initial`: or initial conditions, which a simulation depends on and the
+    /// linear analysis does not).
+    pub fn mismatch(&self, model: ModelKind, p: &Params, with_initial: bool) -> Option<String> {
+        if model != self.model {
+            return Some(format!(
+                "the thesis's outcome of case {} is for the {} model, not {model}",
+                self.name, self.model
+            ));
+        }
+        let ch = self.changes(p, with_initial);
+        (!ch.is_empty()).then(|| {
+            format!(
+                "case {} modified ({}): the thesis's outcome is for its own parameters",
+                self.name,
+                ch.join(", ")
+            )
+        })
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn sb(
     name: &'static str,
