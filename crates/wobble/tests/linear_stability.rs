@@ -506,3 +506,58 @@ fn stability_near_the_saddle_node_line() {
     let d = linear::delayed_quasi_polynomial(&p).unwrap();
     assert!(z.re < 0.0 && d.eval(z).norm() / d.scale(z) < 1e-10, "{z}");
 }
+
+/// Issue 12: at the ends of the valid range (each parameter at 1e9 or 1e-12, and a = 0,
+/// V = 0, D = 0, where d̃ = 0) no result is NaN or ±∞: a critical value that cannot be
+/// computed is absent with the reason, distances are finite, roots finite, and the
+/// neutral chain without an asymptote (d̃ = 0) says why.
+#[test]
+fn no_result_is_nan_or_infinite_at_the_ends_of_the_valid_range() {
+    let mut sets: Vec<(&str, f64)> = Vec::new();
+    for key in ["h", "m", "g", "l", "s_t", "V", "P", "D", "tau"] {
+        sets.push((key, 1e9));
+        sets.push((key, 1e-12));
+    }
+    sets.extend([
+        ("a", 0.0),
+        ("V", 0.0),
+        ("D", 0.0),
+        ("kappa_deg", 1e-12),
+        ("s_t", 0.0),
+    ]);
+    for (key, v) in sets {
+        let mut p = Params::default();
+        p.set(key, v).unwrap();
+        if key == "l" && v < 0.05 {
+            p.a = 0.0; // |a| ≤ l
+        }
+        p.validate().unwrap();
+        for model in [
+            ModelKind::DelayedPd,
+            ModelKind::Pd,
+            ModelKind::ConstantSpeed,
+        ] {
+            let Ok(s) = linear::stability(model, &p) else {
+                continue; // a typed error (e.g. s_t = 0 for a controlled model) is fine
+            };
+            for c in &s.critical {
+                if let Ok(x) = c.value {
+                    assert!(x.is_finite(), "{key} = {v}, {model}: {} = {x}", c.key);
+                }
+                if let Some((_, d)) = c.distance {
+                    assert!(d.is_finite(), "{key} = {v}: distance of {}", c.key);
+                }
+            }
+            assert!(s
+                .rightmost_roots
+                .iter()
+                .all(|z| z.re.is_finite() && z.im.is_finite()));
+            if let Some(ch) = &s.chain {
+                assert!(
+                    ch.asymptote.is_finite() || linear::chain_asymptote_absent(ch).is_some(),
+                    "{key} = {v}"
+                );
+            }
+        }
+    }
+}

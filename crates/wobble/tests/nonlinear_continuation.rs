@@ -282,3 +282,27 @@ fn bad_input_is_a_typed_error() {
     let bad = EquilibriumContinuationOptions { seeds: 1, ..s };
     assert!(bifurcation_diagram(&p, ContinuationParameter::V, (0.0, 1.0), &bad).is_err());
 }
+
+/// Issue 12: a window to 1e300 gave 64 one-point branches and a "pitchfork" at V = 1.3266
+/// with residual 0.63. Windows beyond ±1e9 are refused; a wide one (to 1e6) reports the one
+/// pitchfork at V_c of (2.1.47b) to rounding, and no pitchfork or fold off G = 0.
+#[test]
+fn windows_that_make_no_sense_are_refused_and_no_point_off_g_is_reported() {
+    let p = Params::default();
+    let opts = EquilibriumContinuationOptions::default();
+    let e = bifurcation_diagram(&p, ContinuationParameter::V, (0.0, 1e300), &opts).unwrap_err();
+    assert!(e.to_string().contains("V upper bound = 1e300"), "{e}");
+    let d = bifurcation_diagram(&p, ContinuationParameter::V, (0.0, 1e6), &opts).unwrap();
+    let vc = wobble::linear::critical::v_c(&p).unwrap();
+    assert_eq!(d.pitchforks.len(), 1, "{:?}", d.pitchforks);
+    assert!(
+        (d.pitchforks[0].lambda - vc).abs() < 1e-9,
+        "{} vs {vc}",
+        d.pitchforks[0].lambda
+    );
+    assert!(d.pitchforks[0].residual < 1e-10);
+    assert!(d
+        .branches
+        .iter()
+        .all(|b| b.points.len() >= 2 || matches!(b.start, StopReason::SingularStart { .. })));
+}

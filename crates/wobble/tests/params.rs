@@ -232,3 +232,88 @@ fn every_case_is_valid_and_builds() {
     assert_eq!((a4.rho0(), a4.initial.sigma), (0.5, 0.0));
     assert!((a4.initial.psi - std::f64::consts::PI / 3.0).abs() < 1e-15);
 }
+
+/// Issue 12: every number is 0 or of a magnitude in [1e-12, 1e9] (h = 1e308 overflowed the
+/// characteristic coefficients, V = 1e-320 gave NaN critical values); the error names the
+/// field, the value in short notation and the range.
+#[test]
+fn magnitudes_the_analysis_cannot_represent_are_refused() {
+    for (key, v) in [
+        ("h", 1e308),
+        ("D", 1e308),
+        ("V", 1e-320),
+        ("initial.sigma", 2e9),
+        ("kappa_deg", 1e-13),
+    ] {
+        let mut p = Params::default();
+        p.set(key, v).unwrap();
+        let e = p.validate().unwrap_err();
+        assert!(
+            matches!(e, ParamError::OutOfRange { ref field, .. } if field == key),
+            "{key}: {e}"
+        );
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with(&format!("{key} = {}", wobble::fmt::num(v))),
+            "{msg}"
+        );
+        assert!(msg.contains("1e-12") && msg.contains("1e9"), "{msg}");
+    }
+    // the ends of the range and 0 (where allowed) are valid
+    for (key, v) in [
+        ("m", 1e9),
+        ("g", 1e-12),
+        ("a", 0.0),
+        ("V", -1e9),
+        ("P", 0.0),
+    ] {
+        let mut p = Params::default();
+        p.set(key, v).unwrap();
+        p.validate().unwrap_or_else(|e| panic!("{key} = {v}: {e}"));
+    }
+}
+
+/// The thesis's symbols (from `PARAMETERS`) are keys, in `--set` and in TOML; a name that
+/// is close to none is not given a far-fetched suggestion (`foo` suggested `initial.rho`,
+/// `τ` suggested `h`).
+#[test]
+fn thesis_symbols_are_keys_and_suggestions_are_close() {
+    let mut p = Params::default();
+    p.apply_override("τ=0.3").unwrap();
+    p.apply_override("κ=60").unwrap();
+    p.apply_override("σ(0)=0.2").unwrap();
+    p.apply_override("ψ=pi/2").unwrap();
+    assert_eq!((p.tau, p.kappa_deg, p.initial.sigma), (0.3, 60.0, 0.2));
+    assert!((p.initial.psi - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    let mut q = Params::default();
+    let set = q
+        .apply_toml("\"τ\" = 0.25\n[initial]\n\"φ\" = 0.1\n")
+        .unwrap();
+    assert_eq!((q.tau, q.initial.phi), (0.25, 0.1));
+    assert_eq!(
+        set,
+        ["initial.phi", "tau"],
+        "the keys set, canonical (in the TOML table's order)"
+    );
+    let suggestion = |k: &str| match Params::default().apply_override(&format!("{k}=1")) {
+        Err(ParamError::UnknownKey { suggestion, .. }) => suggestion,
+        other => panic!("{k}: {other:?}"),
+    };
+    assert_eq!(suggestion("foo"), None);
+    assert_eq!(suggestion("θ"), None);
+    assert_eq!(suggestion("x"), Some("initial.X".into()));
+    assert_eq!(suggestion("tua"), Some("tau".into()));
+    assert_eq!(suggestion("Vv"), Some("V".into()));
+    assert_eq!(suggestion("sigam"), Some("initial.sigma".into()));
+    assert_eq!(suggestion("kapa_deg"), Some("kappa_deg".into()));
+}
+
+/// A 100 MB value is not echoed whole: the message keeps 60 characters and the length.
+#[test]
+fn long_values_are_echoed_truncated() {
+    let e = Params::default()
+        .apply_toml(&format!("h = \"{}\"\n", "x".repeat(100_000)))
+        .unwrap_err()
+        .to_string();
+    assert!(e.len() < 200 && e.contains("characters)"), "{}", e.len());
+}

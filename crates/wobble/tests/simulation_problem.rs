@@ -329,3 +329,69 @@ fn the_executor_is_deterministic() {
     assert_eq!(a[3], 1.0 + 2f64.sqrt() + 3f64.sqrt());
     assert!(map_indexed(3, Some(0), &f).is_err());
 }
+
+/// Issue 12: a run that needs more steps than it may store is refused before any work,
+/// with the estimate: for the delayed skater at least (t_end − t0)/τ steps (every
+/// multiple of τ is a step boundary), for an ODE model at least t_end·|λ|max/7 (the
+/// explicit methods' stability bound on h|λ|). `--t-end 1e12` ran 268 s before failing.
+#[test]
+fn runs_needing_more_steps_than_allowed_are_refused_up_front() {
+    let p = Params::default();
+    let long = SimProblem::new(ModelKind::DelayedPd, &p).t_end(1e12);
+    let (steps, why) = long.min_steps();
+    assert_eq!(steps, 1e12 / 0.294, "{why}");
+    let e = long.solve().unwrap_err();
+    assert!(
+        matches!(e, SimError::InvalidOption { field: "t_end", .. }),
+        "{e}"
+    );
+    assert!(e.to_string().contains("3.401361e12 steps"), "{e}");
+    let mut q = p;
+    q.tau = 1e-9;
+    let (steps, _) = SimProblem::new(ModelKind::DelayedPd, &q).min_steps();
+    assert!((steps - 2e10).abs() < 1.0, "20 s / 1e-9 s: {steps}");
+    // the PD skater: |λ|max is the largest modulus of its characteristic roots (3.3.10)
+    let pd = SimProblem::new(ModelKind::Pd, &p).t_end(1e12);
+    let lam = wobble::linear::stability(ModelKind::Pd, &p)
+        .unwrap()
+        .rightmost_roots
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max);
+    let (steps, _) = pd.min_steps();
+    assert!(
+        (steps - 1e12 * lam / 7.0).abs() <= 1e-9 * steps,
+        "{steps} vs {lam}"
+    );
+    assert!(pd.solve().is_err());
+    // the default run is far inside the limit, and runs
+    let (steps, _) = SimProblem::new(ModelKind::DelayedPd, &p).min_steps();
+    assert!((steps - 20.0 / 0.294).abs() < 1e-9);
+    // a start at or past the fall is refused unless the run does not stop at falls
+    let mut fallen = p;
+    fallen.initial.phi = std::f64::consts::FRAC_PI_2;
+    let e = SimProblem::new(ModelKind::Pd, &fallen).solve().unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SimError::InvalidOption {
+                field: "initial.phi",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    SimProblem::new(ModelKind::Pd, &fallen)
+        .stop_at_fall(false)
+        .t_end(0.1)
+        .solve()
+        .unwrap();
+    let e = SimProblem::new(ModelKind::Pd, &p)
+        .tolerances(10.0, 1e-10)
+        .solve()
+        .unwrap_err();
+    assert!(
+        matches!(e, SimError::InvalidOption { field: "rtol", .. }),
+        "{e}"
+    );
+}
