@@ -109,7 +109,9 @@ async fn stability_is_the_library_report() {
             }
         }
         let s = linear::stability(model, &p).unwrap();
-        let want = wobble_explore::json::stability_json(&s, case.as_ref());
+        // a case's verdict is compared only with its own model and parameters
+        let why = case.as_ref().and_then(|c| c.mismatch(model, &p, false));
+        let want = wobble_explore::json::stability_json_compared(&s, case.as_ref(), why.as_deref());
         // compared as text: parsing JSON numbers back need not round-trip the last bit
         assert_eq!(r.body, want.to_string(), "{q}");
     }
