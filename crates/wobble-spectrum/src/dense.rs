@@ -142,34 +142,6 @@ pub(crate) fn balance(m: &mut [f64], n: usize) {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Entries near the top of the f64 range (where the collocation matrix of D = 1e308
-    /// landed, issue 12) are balanced in bounded time, and an overflowed entry is an error
-    /// instead of an endless balancing loop.
-    #[test]
-    fn balancing_ends_on_extreme_and_infinite_entries() {
-        let mut m = vec![0.0, 1e308, 1e-308, 0.0];
-        balance(&mut m, 2);
-        assert!(m.iter().all(|v| v.is_finite()));
-        let mut m = vec![1.0, f64::INFINITY, 1.0, 1.0];
-        balance(&mut m, 2);
-        let mut m = vec![1.0, f64::INFINITY, 1.0, 1.0];
-        let e = eigenvalues(&mut m, 2).unwrap_err();
-        assert!(matches!(e, SpectrumError::NonFinite { .. }), "{e}");
-        // a balanced problem still has its eigenvalues: [[0, 1e300], [1e-300, 0]] has ±1
-        let mut m = vec![0.0, 1e300, 1e-300, 0.0];
-        let mut ev = eigenvalues(&mut m, 2).unwrap();
-        ev.sort_by(|a, b| a.re.total_cmp(&b.re));
-        assert!(
-            (ev[0].re + 1.0).abs() < 1e-12 && (ev[1].re - 1.0).abs() < 1e-12,
-            "{ev:?}"
-        );
-    }
-}
-
 /// LU factorisation with partial pivoting of a small complex matrix, in place (row-major).
 /// Returns the permutation sign and the pivots' product (the determinant).
 pub(crate) fn lu_complex(a: &mut [Complex64], piv: &mut [usize], n: usize) -> Complex64 {
@@ -313,5 +285,33 @@ pub(crate) fn solve_real(a: &mut [f64], n: usize, b: &mut [f64], nrhs: usize) ->
         0.0
     } else {
         minpiv / scale
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Entries near the top of the f64 range (where the collocation matrix of D = 1e308
+    /// landed, issue 12) are balanced in bounded time, and an overflowed entry is an error
+    /// instead of an endless balancing loop.
+    #[test]
+    fn balancing_ends_on_extreme_and_infinite_entries() {
+        let mut m = vec![0.0, 1e308, 1e-308, 0.0];
+        balance(&mut m, 2);
+        assert!(m.iter().all(|v| v.is_finite()));
+        let mut m = vec![1.0, f64::INFINITY, 1.0, 1.0];
+        balance(&mut m, 2);
+        let mut m = vec![1.0, f64::INFINITY, 1.0, 1.0];
+        let e = eigenvalues(&mut m, 2).unwrap_err();
+        assert!(matches!(e, SpectrumError::NonFinite { .. }), "{e}");
+        // a balanced problem still has its eigenvalues: [[0, 1e300], [1e-300, 0]] has ±1
+        let mut m = vec![0.0, 1e300, 1e-300, 0.0];
+        let mut ev = eigenvalues(&mut m, 2).unwrap();
+        ev.sort_by(|a, b| a.re.total_cmp(&b.re));
+        assert!(
+            (ev[0].re + 1.0).abs() < 1e-12 && (ev[1].re - 1.0).abs() < 1e-12,
+            "{ev:?}"
+        );
     }
 }
