@@ -17,7 +17,8 @@ pub struct ParamArgs {
     /// spring; initial conditions under [initial]: rho, sigma, phi, X, Y, psi).
     #[arg(long = "params", value_name = "FILE")]
     pub params_file: Option<PathBuf>,
-    /// Override one parameter, e.g. --set V=3.5 --set initial.sigma=0.2 (repeatable).
+    /// Override one parameter, e.g. --set V=3.5 --set initial.sigma=0.2 (repeatable); the
+    /// thesis's symbols work too (--set τ=0.3, κ, σ, φ, ψ, ρ).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// The model: self-balancing, constant-speed, rigid, pd, delayed-pd (default: the
