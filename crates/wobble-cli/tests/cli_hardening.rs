@@ -121,6 +121,48 @@ fn runs_longer_than_the_step_limit_are_refused_before_they_start() {
     assert!(e.contains("t_end = 1e12") && e.contains("|λ|max"), "{e}");
     let e = one_line_error(&["simulate", "--set", "tau=1e-9"]);
     assert!(e.contains("2e10 steps") && e.contains("τ = 1e-9 s"), "{e}");
+    // the surveys made of runs check theirs before the first one (a refused run counted
+    // as a fall in the basin map)
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("b");
+    let out = out.to_str().unwrap();
+    let e = one_line_error(&[
+        "basin",
+        "--set",
+        "tau=1e-9",
+        "--x",
+        "V:1:2:2",
+        "--y",
+        "P:40:60:2",
+        "--out",
+        out,
+        "--quiet",
+    ]);
+    assert!(
+        e.contains("horizon = 20") && e.contains("2e10 steps"),
+        "{e}"
+    );
+    let e = one_line_error(&[
+        "amplitude",
+        "--set",
+        "tau=1e-9",
+        "--vary",
+        "V",
+        "--from",
+        "1",
+        "--to",
+        "2",
+        "--points",
+        "2",
+        "--out",
+        out,
+        "--quiet",
+    ]);
+    assert!(
+        e.contains("max_time = 300") && e.contains("3e11 steps"),
+        "{e}"
+    );
+    assert!(!std::path::Path::new(out).exists());
     // the limit can be raised, within the memory
     let e = one_line_error(&["simulate", "--max-steps", "100000000000000"]);
     assert!(e.contains("--max-steps 100000000000000"), "{e}");

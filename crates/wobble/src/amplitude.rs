@@ -319,10 +319,21 @@ impl AmplitudeOptions {
         for i in 0..self.axis.points {
             let p = self.params_at(i)?;
             self.settle.validate(p.tau)?;
+            crate::simulate::check_run_length(
+                self.model,
+                &p,
+                self.settle.max_time,
+                MAX_STORED_STEPS,
+                "max_time",
+            )
+            .map_err(BasinError::from)?;
         }
         Ok(())
     }
 }
+
+/// The stored steps one run of a sweep may take.
+const MAX_STORED_STEPS: usize = 500_000;
 
 /// Kind of a change of linear stability along the axis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -451,8 +462,8 @@ fn settle_at(
         .build(&p)
         .map_err(crate::simulate::SimError::from)?;
     let mut opts = Options::new(so.method, so.rtol, so.atol);
-    opts.max_stored_steps = 500_000;
-    opts.max_steps = 2_000_000;
+    opts.max_stored_steps = MAX_STORED_STEPS;
+    opts.max_steps = 4 * MAX_STORED_STEPS;
     let (verdict, _) = match sweep::evaluate(spec.model, &p, None) {
         Ok((c, r)) => (c.verdict, r),
         Err(_) => (None, None),

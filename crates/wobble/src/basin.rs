@@ -770,9 +770,19 @@ impl BasinOptions {
                 });
             }
         }
+        let so = self.push.sim_options();
         for j in 0..self.y.points {
             for i in 0..self.x.points {
-                self.params_at(i, j)?;
+                let p = self.params_at(i, j)?;
+                // a run that cannot fit its stored steps would count as a fall: refused
+                crate::simulate::check_run_length(
+                    self.model,
+                    &p,
+                    so.t_end,
+                    so.max_stored_steps,
+                    "horizon",
+                )
+                .map_err(BasinError::from)?;
             }
         }
         Ok(())

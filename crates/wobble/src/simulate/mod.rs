@@ -40,6 +40,7 @@ pub use history::{History, HistoryFn, HistoryKind, Past};
 pub use options::{SimError, SimOptions};
 pub use problem::SimProblem;
 pub use run::{Ending, Outcome, Samples, Simulation};
+pub use solve::check_run_length;
 pub(crate) use system::System;
 pub use wobble_ode::{Direction, EventHit, Method};
 

@@ -207,6 +207,34 @@ impl SimProblem {
     }
 }
 
+/// The up-front check of a survey's runs (basin maps, amplitude sweeps): `kind` at `p`
+/// run for `span` seconds may store at most `limit` steps ([`SimProblem::min_steps`]);
+/// otherwise an [`SimError::InvalidOption`] naming `field` (the survey's option that sets
+/// the run's length) and the estimate.
+pub fn check_run_length(
+    kind: crate::model::ModelKind,
+    p: &crate::params::Params,
+    span: f64,
+    limit: usize,
+    field: &'static str,
+) -> Result<(), SimError> {
+    let (steps, why) = SimProblem::new(kind, p).t_end(span).min_steps();
+    if steps.is_finite() && steps <= limit as f64 {
+        return Ok(());
+    }
+    Err(SimError::invalid(
+        field,
+        num(span),
+        format!(
+            "each run would need at least {} steps ({why}), more than the {} a run may \
+             store: at most {} s, or a longer τ",
+            num(steps.round()),
+            num(limit as f64),
+            num(span * limit as f64 / steps)
+        ),
+    ))
+}
+
 /// The PD model behind the singular-surface event (3.3.6), for the PD skater (and the
 /// delayed one at τ = 0).
 fn pd_model(model: &AnyModel) -> Option<&Controlled> {
