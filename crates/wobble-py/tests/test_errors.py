@@ -54,13 +54,17 @@ def test_param_errors(call, match):
 
 
 def test_simulation_error():
-    # the step limit stops a run that cannot finish within it
-    with pytest.raises(wobble.SimulationError, match="integration failed"):
+    # a run that cannot fit the step limit is refused before it starts (issue 12): 20 s
+    # of the delayed skater at τ = 0.294 s has a step boundary every τ, ≥ 68 steps
+    with pytest.raises(wobble.ParamError, match="t_end = 20"):
         wobble.simulate(wobble.Params(case="E.4"), t_end=20.0, max_steps=10)
+    # one within that estimate stops when its steps reach the limit (E.4 needs 289)
+    with pytest.raises(wobble.SimulationError, match="integration failed"):
+        wobble.simulate(wobble.Params(case="E.4"), t_end=20.0, max_steps=70)
     # also with a user history
     with pytest.raises(wobble.SimulationError, match="integration failed"):
         wobble.simulate(
-            wobble.Params(case="E.4"), t_end=20.0, max_steps=10,
+            wobble.Params(case="E.4"), t_end=20.0, max_steps=70,
             history=lambda t: ([0.0, 0.0, 2.0 * t, 0.0, 0.0], [0.0, 0.0, 2.0, 0.0, 0.0]),
         )
 

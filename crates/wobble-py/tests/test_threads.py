@@ -69,7 +69,9 @@ def test_ctrl_c_returns_from_a_long_simulation_with_a_builtin_history():
     p = wobble.Params(case="E.4")
     sent = interrupt_after(0.2)
     with pytest.raises(KeyboardInterrupt):
-        wobble.simulate(p, t_end=1e5, rtol=1e-12, atol=1e-14, max_steps=300_000)
+        # (the limit is above the 1e5 s / 0.294 s = 340136 steps a run must take, which would
+        # be refused before it starts)
+        wobble.simulate(p, t_end=1e5, rtol=1e-12, atol=1e-14, max_steps=400_000)
     assert time.monotonic() - sent["t"] < 1.0
 
 
