@@ -72,7 +72,11 @@ pub const DEFAULT_MAX_BYTES: usize = 2 << 30;
 #[non_exhaustive]
 pub enum SweepError {
     /// A range specification that is not `KEY:MIN:MAX:POINTS`.
-    #[error("range `{spec}`: expected KEY:MIN:MAX:POINTS, e.g. P:0:800:1000 ({why})")]
+    #[error(
+        "range `{}`: expected KEY:MIN:MAX:POINTS, e.g. P:0:800:1000 ({})",
+        crate::fmt::echo(spec),
+        crate::fmt::echo(why)
+    )]
     BadRange {
         /// The range as given.
         spec: String,
@@ -80,7 +84,10 @@ pub enum SweepError {
         why: String,
     },
     /// A key that is not a numeric parameter.
-    #[error("unknown parameter `{key}`; the parameters that can be swept are: {valid}")]
+    #[error(
+        "unknown parameter `{}`; the parameters that can be swept are: {valid}",
+        crate::fmt::echo(key)
+    )]
     UnknownKey {
         /// The key.
         key: String,

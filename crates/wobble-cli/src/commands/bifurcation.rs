@@ -45,7 +45,10 @@ pub fn parse_parameter(s: &str) -> Result<ContinuationParameter> {
         "V" | "v" => ContinuationParameter::V,
         "s_t" | "st" => ContinuationParameter::SpringStiffness,
         "zeta_V" | "zeta_v" | "ζ_V" => ContinuationParameter::ZetaV,
-        other => bail!("--vary {other}: unknown parameter; use V, s_t or zeta_V"),
+        other => bail!(
+            "--vary {}: unknown parameter; use V, s_t or zeta_V",
+            wobble::fmt::echo(other)
+        ),
     })
 }
 
