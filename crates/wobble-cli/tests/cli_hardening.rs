@@ -56,7 +56,10 @@ fn extreme_parameters_are_refused_naming_the_field() {
         let head = format!("error: {field} = {value}: ");
         assert!(e.starts_with(&head), "{e}");
         assert_eq!(e.matches(&format!("{field} = ")).count(), 1, "{e}");
-        assert!(e.contains("1e-12") && e.contains("1e9"), "the range: {e}");
+        assert!(
+            e.contains("1e-12") && (e.contains("1e9") || e.contains("κ < 90")),
+            "the range: {e}"
+        );
         no_long_numbers(&e);
     }
 }
@@ -102,6 +105,8 @@ fn values_that_do_not_exist_are_absent_with_the_reason() {
     }
     let (_, out, _) = wobble(&["stability", "--set", "a=0"]);
     assert!(out.contains("asymptote ln|d̃|/τ: none: d̃ = 0"), "{out}");
+    let (_, out, _) = wobble(&["stability", "--set", "tau=0"]);
+    assert!(out.contains("asymptote ln|d̃|/τ: none: τ = 0"), "{out}");
 }
 
 /// `--t-end 1e12` ran 268 s to 755 MB before the stored-output limit, `tau = 1e-9` 8 s to

@@ -262,7 +262,7 @@ pub const MAX_MAGNITUDE: f64 = 1e9;
 pub const MIN_MAGNITUDE: f64 = 1e-12;
 
 /// The keys that must be > 0.
-const POSITIVE_KEYS: [&str; 5] = ["h", "m", "g", "l", "kappa_deg"];
+const POSITIVE_KEYS: [&str; 4] = ["h", "m", "g", "l"];
 
 /// The top-level numeric keys, in the order of the thesis's tables.
 pub const KEYS: [&str; 11] = [
@@ -481,7 +481,7 @@ impl Params {
                 });
             }
         }
-        for info in &PARAMETERS {
+        for info in PARAMETERS.iter().filter(|i| i.key != "kappa_deg") {
             let v = self.get(info.key).expect("known key");
             if v != 0.0 && !(MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&v.abs()) {
                 return Err(ParamError::OutOfRange {
@@ -519,11 +519,14 @@ impl Params {
         positive("m", self.m)?;
         positive("g", self.g)?;
         positive("l", self.l)?;
-        if !(self.kappa_deg > 0.0 && self.kappa_deg < 90.0) {
+        if !(self.kappa_deg >= MIN_MAGNITUDE && self.kappa_deg < 90.0) {
             return Err(ParamError::OutOfRange {
                 field: "kappa_deg".into(),
                 value: self.kappa_deg,
-                allowed: "the kingpin angle must lie in 0 < κ < 90 degrees".into(),
+                allowed: format!(
+                    "the kingpin angle must lie in 0 < κ < 90 degrees (and κ ≥ {})",
+                    wobble_fmt::num(MIN_MAGNITUDE)
+                ),
             });
         }
         if self.a.abs() > self.l {

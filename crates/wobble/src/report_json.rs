@@ -70,7 +70,11 @@ pub fn stability_json_compared(
     if let Some(ch) = &s.chain {
         let mut c = json!({"ratio": num(ch.ratio), "asymptote": num(ch.asymptote),
                    "difference_operator_stable": ch.difference_operator_stable});
-        if let Some(why) = linear::chain_asymptote_absent(ch) {
+        let tau = match s.characteristic {
+            linear::Characteristic::QuasiPolynomial { tau, .. } => tau,
+            linear::Characteristic::Polynomial { .. } => 0.0,
+        };
+        if let Some(why) = linear::chain_asymptote_absent(ch, tau) {
             c["asymptote_absent"] = why.into();
         }
         obj.insert("neutral_chain".into(), c);

@@ -554,7 +554,7 @@ fn no_result_is_nan_or_infinite_at_the_ends_of_the_valid_range() {
                 .all(|z| z.re.is_finite() && z.im.is_finite()));
             if let Some(ch) = &s.chain {
                 assert!(
-                    ch.asymptote.is_finite() || linear::chain_asymptote_absent(ch).is_some(),
+                    ch.asymptote.is_finite() || linear::chain_asymptote_absent(ch, p.tau).is_some(),
                     "{key} = {v}"
                 );
             }

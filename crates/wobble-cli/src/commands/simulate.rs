@@ -65,11 +65,14 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
     }
     if let Some(h) = &args.history {
         if !r.model.effective(&r.params).is_delayed() {
+            let which = if r.model.is_delayed() {
+                format!("the {} model at τ = 0", r.model)
+            } else {
+                format!("the {} model", r.model)
+            };
             bail!(
-                "--history {h}: the {} model has no delay (τ = {}), so there is no history \
-                 on [−τ, 0] to choose; leave --history out, or use --model delayed-pd with τ > 0",
-                r.model,
-                wobble::fmt::num(r.params.tau)
+                "--history {h}: {which} has no delay, so there is no history on [−τ, 0] to \
+                 choose; leave --history out, or use --model delayed-pd with τ > 0"
             );
         }
     }

@@ -97,7 +97,11 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     if let Some(ch) = &s.chain {
-        let asymptote = match linear::chain_asymptote_absent(ch) {
+        let tau = match s.characteristic {
+            Characteristic::QuasiPolynomial { tau, .. } => tau,
+            Characteristic::Polynomial { .. } => 0.0,
+        };
+        let asymptote = match linear::chain_asymptote_absent(ch, tau) {
             Some(why) => format!("asymptote ln|d̃|/τ: {why}"),
             None => format!("asymptote ln|d̃|/τ = {} 1/s", fixed(ch.asymptote, 6)),
         };

@@ -557,12 +557,16 @@ pub fn delay_margin(p: &Params) -> Critical {
     })
 }
 
-/// Why the neutral chain has no asymptote ln|d̃|/τ, if it has none: d̃ = 0 (a = 0, V = 0 or
-/// D = 0) makes the equation retarded, and its roots have no vertical asymptote (their
-/// real parts go to −∞).
-pub fn chain_asymptote_absent(ch: &NeutralChain) -> Option<String> {
+/// Why the neutral chain has no asymptote ln|d̃|/τ at delay `tau`, if it has none: τ = 0
+/// leaves no delay (the PD skater), and d̃ = 0 (a = 0, V = 0 or D = 0) makes the equation
+/// retarded, its roots with no vertical asymptote (their real parts go to −∞).
+pub fn chain_asymptote_absent(ch: &NeutralChain, tau: f64) -> Option<String> {
     (!ch.asymptote.is_finite()).then(|| {
-        if ch.ratio == 0.0 {
+        if tau == 0.0 {
+            "none: τ = 0, so the delayed skater is the PD skater (3.3.5), without a neutral \
+             chain"
+                .to_string()
+        } else if ch.ratio == 0.0 {
             "none: d̃ = 0 (a = 0, V = 0 or D = 0), so (3.4.8) is retarded and its roots' real \
              parts go to −∞"
                 .to_string()
