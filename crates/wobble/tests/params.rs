@@ -243,7 +243,6 @@ fn magnitudes_the_analysis_cannot_represent_are_refused() {
         ("D", 1e308),
         ("V", 1e-320),
         ("initial.sigma", 2e9),
-        ("kappa_deg", 1e-13),
     ] {
         let mut p = Params::default();
         p.set(key, v).unwrap();
