@@ -259,8 +259,10 @@ fn magnitudes_the_analysis_cannot_represent_are_refused() {
         assert!(msg.contains("1e-12") && msg.contains("1e9"), "{msg}");
     }
     // κ has its own range, 1e-12 ≤ κ < 90°
-    let mut p = Params::default();
-    p.kappa_deg = 1e-320;
+    let p = Params {
+        kappa_deg: 1e-320,
+        ..Params::default()
+    };
     let e = p.validate().unwrap_err().to_string();
     assert!(
         e.starts_with("kappa_deg = 1e-320") && e.contains("κ ≥ 1e-12"),
