@@ -134,7 +134,7 @@ impl Perturbation {
 #[non_exhaustive]
 pub enum BasinError {
     /// An option out of range.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{field} = {}: {allowed}", wobble_fmt::value(value))]
     InvalidOption {
         /// The option.
         field: &'static str,
@@ -745,6 +745,11 @@ impl BasinOptions {
     /// grid point's parameters.
     pub fn validate(&self) -> Result<(), BasinError> {
         self.push.validate()?;
+        crate::executor::check_threads(self.threads).map_err(|e| BasinError::InvalidOption {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        })?;
         let points = self.x.points as u128 * self.y.points as u128;
         if points > self.max_points as u128 {
             return Err(BasinError::TooLarge {
@@ -767,9 +772,19 @@ impl BasinOptions {
                 });
             }
         }
+        let so = self.push.sim_options();
         for j in 0..self.y.points {
             for i in 0..self.x.points {
-                self.params_at(i, j)?;
+                let p = self.params_at(i, j)?;
+                // a run that cannot fit its stored steps would count as a fall: refused
+                crate::simulate::check_run_length(
+                    self.model,
+                    &p,
+                    so.t_end,
+                    so.max_stored_steps,
+                    "horizon",
+                )
+                .map_err(BasinError::from)?;
             }
         }
         Ok(())

@@ -67,6 +67,8 @@ pub use executor::ExecError;
 pub use groups::Groups;
 pub use model::{AnyModel, EquationsOfMotion, ModelKind};
 pub use params::{Params, SpringLaw};
+/// How messages print numbers and echo values ([`wobble_fmt`]): `fmt::num(1e308)` is `1e308`.
+pub use wobble_fmt as fmt;
 
 /// The code blocks of README.md ("Using the library") are doctests.
 #[cfg(doctest)]

@@ -9,6 +9,7 @@
 
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
+use wobble::fmt::{fixed, num};
 use wobble::{Groups, ModelKind, SpringLaw};
 use wobble_report::equilibria::{
     domain_info, rows, stability_name, structure_words, table_words, to_json,
@@ -23,27 +24,54 @@ pub struct Args {
     pub json: bool,
 }
 
-/// The model whose equilibria are wanted: `--model` if given (constant-speed or
-/// self-balancing only), else self-balancing for a self-balancing case, else constant-speed.
-pub fn equilibrium_model(explicit: Option<&str>, resolved: ModelKind) -> Result<ModelKind> {
-    match explicit {
+/// The model whose equilibria are wanted (by `equilibria`, `bifurcation`, `portrait`:
+/// `what`: the result and its verb, "the equilibria are"): `--model` if given (constant-speed or self-balancing only;
+/// any other is refused with the reason), else self-balancing for a self-balancing case,
+/// else constant-speed — and when that is not the case's own model, a note on stderr
+/// says so instead of switching silently.
+pub fn equilibrium_model(
+    explicit: Option<&str>,
+    resolved: ModelKind,
+    case: Option<&wobble::cases::Case>,
+    what: &str,
+) -> Result<ModelKind> {
+    let model = match explicit {
         Some(_) => match resolved {
-            ModelKind::ConstantSpeed | ModelKind::SelfBalancing => Ok(resolved),
+            ModelKind::ConstantSpeed | ModelKind::SelfBalancing => resolved,
             other => bail!(
-                "--model {other}: equilibria are computed for the self-balancing boards only; use --model constant-speed or --model self-balancing"
+                "--model {other}: {what} of the self-balancing boards only (the equilibria of \
+                 (2.2.9)/(2.1.38); a controlled skater's straight motion is its one equilibrium); \
+                 use --model constant-speed or --model self-balancing"
             ),
         },
-        None => Ok(if resolved == ModelKind::SelfBalancing {
-            ModelKind::SelfBalancing
-        } else {
-            ModelKind::ConstantSpeed
-        }),
+        None => {
+            if resolved == ModelKind::SelfBalancing {
+                ModelKind::SelfBalancing
+            } else {
+                ModelKind::ConstantSpeed
+            }
+        }
+    };
+    if let Some(c) = case {
+        if explicit.is_none() && c.model != model {
+            eprintln!(
+                "note: case {} is a {} case; {what} of the {model} model at its parameters \
+                 (P, D and τ do not enter)",
+                c.name, c.model
+            );
+        }
     }
+    Ok(model)
 }
 
 pub fn run(args: Args) -> Result<()> {
     let r = args.input.resolve()?;
-    let model = equilibrium_model(args.input.model.as_deref(), r.model)?;
+    let model = equilibrium_model(
+        args.input.model.as_deref(),
+        r.model,
+        r.case.as_ref(),
+        "the equilibria are",
+    )?;
     let p = &r.params;
     let rows = rows(model, p)?;
     let dom = domain_info(p);
@@ -61,11 +89,11 @@ pub fn run(args: Args) -> Result<()> {
         None => println!("{model} model"),
     }
     println!(
-        "θ_h = {:.6}, a = {} m, V = {} m/s, s_t = {} N m, spring {}",
-        g.theta_h,
-        p.a,
-        p.V,
-        p.s_t,
+        "θ_h = {}, a = {} m, V = {} m/s, s_t = {} N m, spring {}",
+        fixed(g.theta_h, 6),
+        num(p.a),
+        num(p.V),
+        num(p.s_t),
         match p.spring {
             SpringLaw::Sinh => "sinh",
             SpringLaw::Linear => "linear",
@@ -77,10 +105,18 @@ pub fn run(args: Args) -> Result<()> {
             .eigenvalues
             .iter()
             .map(|&(re, im)| {
+                let signed = |x: f64| {
+                    let s = fixed(x, 6);
+                    if s.starts_with('-') {
+                        s
+                    } else {
+                        format!("+{s}")
+                    }
+                };
                 if im == 0.0 {
-                    format!("{re:+.6}")
+                    signed(re)
                 } else {
-                    format!("{re:+.6}{im:+.6}i")
+                    format!("{}{}i", signed(re), signed(im))
                 }
             })
             .collect();
@@ -101,8 +137,9 @@ pub fn run(args: Args) -> Result<()> {
     match &dom {
         Ok(d) => {
             println!(
-                "energy ratios (2.2.25): ζ_g = m g h/s_t = {:.6}, ζ_V = m V²/s_t = {:.6}",
-                d.zeta_g, d.zeta_v
+                "energy ratios (2.2.25): ζ_g = m g h/s_t = {}, ζ_V = m V²/s_t = {}",
+                fixed(d.zeta_g, 6),
+                fixed(d.zeta_v, 6)
             );
             if d.is_simplified_case() {
                 println!("Table 2.2: {}", table_words(d.table_domain));

@@ -5,6 +5,7 @@ use crate::input::ParamArgs;
 use anyhow::{bail, Result};
 use serde_json::json;
 use std::path::PathBuf;
+use wobble::fmt::{fixed, num};
 use wobble::simulate::{simulate, Ending, HistoryKind, SettleOptions, SimOptions, Simulation};
 use wobble_ode::Method;
 use wobble_report::simulation::{summary, write_outputs_as};
@@ -25,9 +26,10 @@ pub struct Args {
     /// Runge–Kutta pair: dop853 (8th order, default) or dopri5.
     #[arg(long, default_value = "dop853", value_parser = ["dop853", "dopri5"])]
     pub method: String,
-    /// History of the delayed skater on [−τ, 0]: straight-line (Appendix E) or constant.
-    #[arg(long, default_value = "straight-line", value_parser = ["straight-line", "constant"])]
-    pub history: String,
+    /// History of the delayed skater on [−τ, 0]: straight-line (Appendix E, the default) or
+    /// constant. Only for a model with a delay.
+    #[arg(long, value_parser = ["straight-line", "constant"])]
+    pub history: Option<String>,
     /// Keep integrating after a fall (|φ| = π/2); the thesis calls such runs unrealistic.
     #[arg(long)]
     pub no_fall_stop: bool,
@@ -52,6 +54,10 @@ pub struct Args {
         requires = "until_settled"
     )]
     pub settle_window: f64,
+    /// Most integration steps stored (the run is refused up front when it needs more, and
+    /// each step takes about 450 bytes; at most half the available memory).
+    #[arg(long, value_name = "N", default_value_t = SimOptions::default().max_stored_steps)]
+    pub max_steps: usize,
     /// Number of uniform samples written to trajectory.csv and drawn.
     #[arg(long, default_value_t = 2001)]
     pub samples: usize,
@@ -67,12 +73,38 @@ pub struct Args {
     pub json: bool,
 }
 
+/// Memory of one stored step of a run, rounded up: 2e6 steps of the delayed skater took
+/// 755 MB, of the PD skater 880 MB (issue 12).
+const BYTES_PER_STEP: usize = 450;
+
 /// Run a simulation with the CLI's settings.
 pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
     let r = args.input.resolve()?;
     r.reject_delay_without_model()?;
     if args.samples < 2 || args.samples > 10_000_000 {
         bail!("--samples {}: must be between 2 and 10000000", args.samples);
+    }
+    if let Some(h) = &args.history {
+        if !r.model.effective(&r.params).is_delayed() {
+            let which = if r.model.is_delayed() {
+                format!("the {} model at τ = 0", r.model)
+            } else {
+                format!("the {} model", r.model)
+            };
+            bail!(
+                "--history {h}: {which} has no delay, so there is no history on [−τ, 0] to \
+                 choose; leave --history out, or use --model delayed-pd with τ > 0"
+            );
+        }
+    }
+    let memory = crate::input::memory_limit(usize::MAX);
+    if args.max_steps == 0 || args.max_steps.saturating_mul(BYTES_PER_STEP) > memory {
+        bail!(
+            "--max-steps {}: must be between 1 and {} (about {BYTES_PER_STEP} bytes a stored \
+             step, at most half the available memory)",
+            args.max_steps,
+            memory / BYTES_PER_STEP
+        );
     }
     let opts = SimOptions {
         t_end: args.t_end,
@@ -88,9 +120,9 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
             threshold: args.settle_threshold,
             window: args.settle_window,
         }),
-        ..SimOptions::default()
+        max_stored_steps: args.max_steps,
     };
-    let history = if args.history == "constant" {
+    let history = if args.history.as_deref() == Some("constant") {
         HistoryKind::Constant
     } else {
         HistoryKind::StraightLine
@@ -104,10 +136,7 @@ pub fn run(args: Args) -> Result<()> {
     for w in &sim.warnings {
         eprintln!("warning: {w}");
     }
-    let title = match &r.case {
-        Some(c) => format!("Case {}: {}", c.name, c.caption),
-        None => format!("{} model", r.model),
-    };
+    let title = r.title();
     let written = match &args.out {
         Some(dir) => {
             let format = crate::input::table_format(&args.format)?;
@@ -129,15 +158,18 @@ pub fn run(args: Args) -> Result<()> {
     }
     println!("{title}");
     match sim.ending {
-        Ending::Completed => println!("ran to t = {} s", sim.t_final()),
-        Ending::Fell { t } => println!("FELL at t = {t:.6} s (|φ| = π/2)"),
+        Ending::Completed => println!("ran to t = {} s", num(sim.t_final())),
+        Ending::Fell { t } => println!("FELL at t = {} s (|φ| = π/2)", fixed(t, 6)),
         Ending::Singular { t } => println!(
-            "stopped at t = {t:.6} s: the PD skater's implicit equation (3.3.5a) is singular there (B(φ, σ) = 0 of (3.3.6))"
+            "stopped at t = {} s: the PD skater's implicit equation (3.3.5a) is singular there (B(φ, σ) = 0 of (3.3.6))",
+            fixed(t, 6)
         ),
-        Ending::Event { index, t } => println!("stopped at t = {t:.6} s by event {index}"),
+        Ending::Event { index, t } => println!("stopped at t = {} s by event {index}", fixed(t, 6)),
         Ending::Settled { t } => println!(
-            "settled: stopped at t = {t:.6} s (|φ|, |σ| ≤ {} over the last {} s)",
-            args.settle_threshold, args.settle_window
+            "settled: stopped at t = {} s (|φ|, |σ| ≤ {} over the last {} s)",
+            fixed(t, 6),
+            num(args.settle_threshold),
+            num(args.settle_window)
         ),
     }
     println!("max |φ| = {:.6e} rad", sim.max_abs_phi());

@@ -1,6 +1,7 @@
 //! The options of a run and why a run could not be made.
 
 use crate::error::ModelError;
+use wobble_fmt::num;
 use wobble_ode::Method;
 
 /// Options of a simulation: end time, tolerances, method, the fall stop, the memory limit.
@@ -8,16 +9,18 @@ use wobble_ode::Method;
 pub struct SimOptions {
     /// End time \[s\], > 0.
     pub t_end: f64,
-    /// Relative tolerance, > 0.
+    /// Relative tolerance, in [[`MIN_RTOL`], 1).
     pub rtol: f64,
-    /// Absolute tolerance, ≥ 0.
+    /// Absolute tolerance, in [0, 1).
     pub atol: f64,
     /// Runge–Kutta pair (DOP853 by default; DOPRI5 for loose tolerances).
     pub method: Method,
     /// Stop when the skater falls, |φ| = π/2 (the thesis: "the simulation is unrealistic
     /// if |φ| > π/2").
     pub stop_at_fall: bool,
-    /// Limit on stored steps, so a diverging run stops instead of filling memory.
+    /// Limit on stored steps, so a diverging run stops instead of filling memory; a run
+    /// that needs more (estimated up front, [`crate::simulate::SimProblem::min_steps`]) is
+    /// refused before it starts.
     pub max_stored_steps: usize,
     /// Stop early once the run has settled (`--until-settled`): `None` (default) runs to
     /// t_end. A settled run ends with [`Ending::Settled`](super::Ending::Settled).
@@ -44,6 +47,10 @@ impl Default for SettleOptions {
     }
 }
 
+/// The smallest relative tolerance: a hundred times the machine epsilon (tighter ones
+/// end in step-size underflow).
+pub const MIN_RTOL: f64 = 100.0 * f64::EPSILON;
+
 impl Default for SimOptions {
     fn default() -> Self {
         SimOptions {
@@ -64,22 +71,32 @@ impl SimOptions {
         if !(self.t_end.is_finite() && self.t_end > 0.0) {
             return Err(SimError::invalid(
                 "t_end",
-                self.t_end,
+                num(self.t_end),
                 "the end time must be a finite number > 0 s",
             ));
         }
-        if !(self.rtol.is_finite() && self.rtol > 0.0) {
+        if !(self.rtol.is_finite() && (MIN_RTOL..1.0).contains(&self.rtol)) {
             return Err(SimError::invalid(
                 "rtol",
-                self.rtol,
-                "the relative tolerance must be > 0",
+                num(self.rtol),
+                format!(
+                    "the relative tolerance must lie in {} ≤ rtol < 1 (e.g. 1e-8)",
+                    num(MIN_RTOL)
+                ),
             ));
         }
-        if !(self.atol.is_finite() && self.atol >= 0.0) {
+        if !(self.atol.is_finite() && (0.0..1.0).contains(&self.atol)) {
             return Err(SimError::invalid(
                 "atol",
-                self.atol,
-                "the absolute tolerance must be ≥ 0",
+                num(self.atol),
+                "the absolute tolerance must lie in 0 ≤ atol < 1 (e.g. 1e-10; angles are in rad)",
+            ));
+        }
+        if self.max_stored_steps == 0 {
+            return Err(SimError::invalid(
+                "max_stored_steps",
+                0,
+                "at least 1 stored step",
             ));
         }
         if let Some(st) = &self.settle {
@@ -116,7 +133,7 @@ impl SimOptions {
 #[non_exhaustive]
 pub enum SimError {
     /// A setting out of range.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{field} = {}: {allowed}", wobble_fmt::value(value))]
     InvalidOption {
         /// The option.
         field: &'static str,
