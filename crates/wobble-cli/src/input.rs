@@ -6,6 +6,7 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 use wobble::cases::{self, Case};
 use wobble::{ModelKind, Params};
+use wobble_report::output::AtomicDir;
 
 /// Where the parameters come from.
 #[derive(Debug, Clone, Args, serde::Serialize)]
@@ -102,6 +103,20 @@ pub fn write_run(
         wobble_report::output::params_json(&r.params, r.model, r.case.as_ref().map(|c| c.name))
     });
     wobble_report::output::write_run_json(dir, command, params, serde_json::to_value(args)?)
+}
+
+/// Open the output folder `dir` of a run: its files go into a locked temporary sibling
+/// folder, swapped in whole by [`commit`] (see [`wobble_report::output::AtomicDir`]).
+pub fn begin_out(dir: &Path) -> Result<AtomicDir> {
+    AtomicDir::begin(dir)
+}
+
+/// Swap the finished folder in; returns `files` (written into the temporary folder) at
+/// their final paths, as the user named the folder.
+pub fn commit(out: AtomicDir, files: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let shown = out.finals(files);
+    out.commit()?;
+    Ok(shown)
 }
 
 /// The `--format` of grids and trajectories.

@@ -93,6 +93,7 @@ pub fn spec_from(a: &Args) -> Result<(AmplitudeOptions, crate::input::Resolved)>
 
 pub fn run(a: Args) -> Result<()> {
     let (spec, r) = spec_from(&a)?;
+    let out = crate::input::begin_out(&a.out)?;
     let pb = if a.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {
@@ -117,11 +118,12 @@ pub fn run(a: Args) -> Result<()> {
     );
     let files = write_outputs(
         &s,
-        &a.out,
+        out.path(),
         &title,
         metadata(&s, r.case.as_ref().map(|c| c.name), secs),
     )?;
-    crate::input::write_run(&a.out, "amplitude", Some(&r), &a)?;
+    crate::input::write_run(out.path(), "amplitude", Some(&r), &a)?;
+    let files = crate::input::commit(out, &files)?;
     println!(
         "{} values of {} from {} to {}, forward and backward, in {:.1} s",
         spec.axis.points, spec.axis.key, spec.axis.min, spec.axis.max, secs

@@ -119,6 +119,7 @@ fn bar(quiet: bool, n: usize) -> ProgressBar {
 
 pub fn run(a: Args) -> Result<()> {
     let (spec, r) = spec_from(&a)?;
+    let out = crate::input::begin_out(&a.out)?;
     let n = spec.len();
     let pb = bar(a.quiet, n);
     let t0 = Instant::now();
@@ -134,8 +135,9 @@ pub fn run(a: Args) -> Result<()> {
         fixed_text(&spec.base, &[&spec.x.key, &spec.y.key])
     );
     let meta = metadata(&map, r.case.as_ref().map(|c| c.name), secs);
-    let files = write_outputs_as(&map, &a.out, &title, meta, table_format(&a.format)?)?;
-    write_run(&a.out, "basin", Some(&r), &a)?;
+    let files = write_outputs_as(&map, out.path(), &title, meta, table_format(&a.format)?)?;
+    write_run(out.path(), "basin", Some(&r), &a)?;
+    let files = crate::input::commit(out, &files)?;
     let counts = map.status_counts();
     println!(
         "{} × {} points in {:.1} s: {} simulations; {} linearly unstable, {} bracketed, {} above the cap",

@@ -59,6 +59,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let r = args.input.resolve()?;
     let p = &r.params;
+    let out = crate::input::begin_out(&args.out)?;
     let d = bifurcation_diagram(
         p,
         par,
@@ -67,8 +68,9 @@ pub fn run(args: Args) -> Result<()> {
     )
     .context("bifurcation diagram")?;
     let case = r.case.as_ref().map(|c| c.name);
-    let files = write_outputs(&d, &args.out, &title(par, p, case))?;
-    crate::input::write_run(&args.out, "bifurcation", Some(&r), &args)?;
+    let files = write_outputs(&d, out.path(), &title(par, p, case))?;
+    crate::input::write_run(out.path(), "bifurcation", Some(&r), &args)?;
+    let files = crate::input::commit(out, &files)?;
     if args.json {
         println!(
             "{}",

@@ -25,9 +25,11 @@ pub struct Args {
     /// Vertical axis of a custom sweep: KEY:MIN:MAX:POINTS, e.g. D:-100:300:800.
     #[arg(long, value_name = "KEY:MIN:MAX:POINTS", allow_hyphen_values = true)]
     pub y: Option<String>,
-    /// Output folder (created if missing).
-    #[arg(long, value_name = "DIR", default_value = ".")]
-    pub out: PathBuf,
+    /// Output folder, replaced as a whole by this run's files (default: the chart's name,
+    /// e.g. fig3.11/ or sweep_delayed-pd_P_D/). A folder holding files wobble did not
+    /// write is refused.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Points per axis of a figure's sweeps (speed against detail).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: usize,
@@ -118,7 +120,7 @@ pub fn run(a: Args) -> Result<()> {
     let bar = Bar::new(a.quiet);
     let progress = |stage: &str, done: usize, total: usize| bar.update(stage, done, total);
     let mut resolved = None;
-    let out = match (&a.name, &a.x, &a.y) {
+    let (dir, out) = match (&a.name, &a.x, &a.y) {
         (Some(name), None, None) => {
             if a.input.case.is_some()
                 || a.input.params_file.is_some()
@@ -130,7 +132,14 @@ pub fn run(a: Args) -> Result<()> {
                      apply only to a custom sweep with --x and --y"
                 );
             }
-            charts::build(name, a.resolution, &progress)?
+            let Some((name, _)) = FIGURES.iter().find(|f| f.0.eq_ignore_ascii_case(name)) else {
+                bail!(
+                    "unknown figure `{name}`; the figures are: {}",
+                    FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
+                );
+            };
+            let out = crate::input::begin_out(a.out.as_deref().unwrap_or(name.as_ref()))?;
+            (out, charts::build(name, a.resolution, &progress)?)
         }
         (Some(_), _, _) => bail!("give either a figure name or --x and --y, not both"),
         (None, Some(x), Some(y)) => {
@@ -142,7 +151,9 @@ pub fn run(a: Args) -> Result<()> {
                 SweepAxis::parse(y).context("--y")?,
             )?
             .max_bytes(memory_limit());
-            charts::sweep_chart(spec, &progress)?
+            let default = PathBuf::from(charts::sweep_name(&spec));
+            let out = crate::input::begin_out(a.out.as_deref().unwrap_or(&default))?;
+            (out, charts::sweep_chart(spec, &progress)?)
         }
         (None, _, _) => bail!(
             "give a figure name ({}) or both --x and --y (KEY:MIN:MAX:POINTS)",
@@ -150,8 +161,9 @@ pub fn run(a: Args) -> Result<()> {
         ),
     };
     bar.bar.finish_and_clear();
-    let files = charts::write_as(&out, &a.out, format)?;
-    crate::input::write_run(&a.out, "chart", resolved.as_ref(), &a)?;
+    let files = charts::write_as(&out, dir.path(), format)?;
+    crate::input::write_run(dir.path(), "chart", resolved.as_ref(), &a)?;
+    let files = crate::input::commit(dir, &files)?;
     print_summary(&out, &files);
     Ok(())
 }

@@ -97,6 +97,7 @@ pub fn spec_from(a: &Args) -> Result<(EnsembleOptions, crate::input::Resolved)> 
 
 pub fn run(a: Args) -> Result<()> {
     let (spec, r) = spec_from(&a)?;
+    let out = a.out.as_deref().map(crate::input::begin_out).transpose()?;
     let t0 = Instant::now();
     match (&a.x, &a.y) {
         (None, None) => {
@@ -104,16 +105,17 @@ pub fn run(a: Args) -> Result<()> {
             let secs = t0.elapsed().as_secs_f64();
             let case = r.case.as_ref().map(|c| c.name);
             let j = report::json(&spec, &e, case);
-            if let Some(dir) = &a.out {
+            if let Some(out) = out {
                 let csv = report::survival_csv(&e)?;
                 let files = write_csv_figure_json(
-                    dir,
+                    out.path(),
                     "ensemble",
                     &csv,
                     &report::survival_figure(&spec, &e),
                     j.clone(),
                 )?;
-                crate::input::write_run(dir, "ensemble", Some(&r), &a)?;
+                crate::input::write_run(out.path(), "ensemble", Some(&r), &a)?;
+                let files = crate::input::commit(out, &files)?;
                 if !a.json {
                     for f in files {
                         println!("wrote {}", f.display());
@@ -174,7 +176,7 @@ pub fn run(a: Args) -> Result<()> {
                 y: SweepAxis::parse(y).context("--y")?,
             };
             spec.validate()?;
-            let Some(dir) = &a.out else {
+            let Some(out) = out else {
                 if !a.json {
                     bail!("--x/--y (map mode) needs --out DIR or --json");
                 }
@@ -192,13 +194,14 @@ pub fn run(a: Args) -> Result<()> {
             let secs = t0.elapsed().as_secs_f64();
             let j = report::map_json(&map, r.case.as_ref().map(|c| c.name));
             let files = write_csv_figure_json(
-                dir,
+                out.path(),
                 "fallmap",
                 &report::map_csv(&map)?,
                 &report::map_figure(&map)?,
                 j.clone(),
             )?;
-            crate::input::write_run(dir, "ensemble", Some(&r), &a)?;
+            crate::input::write_run(out.path(), "ensemble", Some(&r), &a)?;
+            let files = crate::input::commit(out, &files)?;
             if a.json {
                 println!("{}", serde_json::to_string_pretty(&j)?);
             } else {

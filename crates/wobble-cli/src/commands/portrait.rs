@@ -5,7 +5,7 @@
 
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use wobble::ModelKind;
 use wobble_report::portraits::{self, PortraitOutput, DEFAULT_RESOLUTION, FIGURES};
 
@@ -16,9 +16,10 @@ pub struct Args {
     pub name: Option<String>,
     #[command(flatten)]
     pub input: ParamArgs,
-    /// Output folder (created if missing).
-    #[arg(long, value_name = "DIR", default_value = ".")]
-    pub out: PathBuf,
+    /// Output folder, replaced as a whole by this run's files (default: the figure's name,
+    /// e.g. fig2.8/, or portrait/). A folder holding files wobble did not write is refused.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Nodes per axis of the domain map (Fig 2.7) and of the c₂ grid (phase portraits).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
     pub resolution: usize,
@@ -59,7 +60,7 @@ pub fn run(a: Args) -> Result<()> {
         || !a.input.set.is_empty()
         || a.input.model.is_some();
     let mut resolved = None;
-    let out = match &a.name {
+    let (dir, out) = match &a.name {
         Some(name) => {
             let name = portraits::figure_name(name)?;
             if given {
@@ -67,7 +68,9 @@ pub fn run(a: Args) -> Result<()> {
                     "the figure {name} uses its own representative parameters (see its caption); --case/--params/--set/--model apply only to a portrait without a figure name"
                 );
             }
-            portraits::build_with(name, a.resolution, &a.out)?
+            let dir = crate::input::begin_out(a.out.as_deref().unwrap_or(name.as_ref()))?;
+            let out = portraits::build_with(name, a.resolution, dir.path())?;
+            (dir, out)
         }
         None => {
             let r = resolved.insert(a.input.resolve()?);
@@ -77,10 +80,14 @@ pub fn run(a: Args) -> Result<()> {
                     r.model
                 );
             }
-            portraits::custom(&r.params, a.resolution, &a.out)?
+            let dir = crate::input::begin_out(a.out.as_deref().unwrap_or(Path::new("portrait")))?;
+            let out = portraits::custom(&r.params, a.resolution, dir.path())?;
+            (dir, out)
         }
     };
-    crate::input::write_run(&a.out, "portrait", resolved.as_ref(), &a)?;
-    print_summary(&out, &a.out);
+    crate::input::write_run(dir.path(), "portrait", resolved.as_ref(), &a)?;
+    let shown = dir.given().to_path_buf();
+    crate::input::commit(dir, &[])?;
+    print_summary(&out, &shown);
     Ok(())
 }

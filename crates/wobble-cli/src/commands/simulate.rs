@@ -75,6 +75,7 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    let out = args.out.as_deref().map(crate::input::begin_out).transpose()?;
     let (r, sim) = run_sim(&args)?;
     for w in &sim.warnings {
         eprintln!("warning: {w}");
@@ -83,12 +84,12 @@ pub fn run(args: Args) -> Result<()> {
         Some(c) => format!("Case {}: {}", c.name, c.caption),
         None => format!("{} model", r.model),
     };
-    let written = match &args.out {
-        Some(dir) => {
+    let written = match out {
+        Some(out) => {
             let format = crate::input::table_format(&args.format)?;
-            let files = write_outputs_as(&sim, args.samples, dir, &title, format)?;
-            crate::input::write_run(dir, "simulate", Some(&r), &args)?;
-            files
+            let files = write_outputs_as(&sim, args.samples, out.path(), &title, format)?;
+            crate::input::write_run(out.path(), "simulate", Some(&r), &args)?;
+            crate::input::commit(out, &files)?
         }
         None => Vec::new(),
     };

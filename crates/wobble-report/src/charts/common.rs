@@ -165,6 +165,11 @@ pub fn widest_stable_row(g: &SweepGrid) -> Option<usize> {
 }
 
 /// Generic chart of any sweep.
+/// The name of a custom sweep's chart (the stem of its files): `sweep_MODEL_X_Y`.
+pub fn sweep_name(spec: &SweepOptions) -> String {
+    format!("sweep_{}_{}_{}", spec.model.name(), spec.x.key, spec.y.key)
+}
+
 pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     let g = run("sweep", &spec, progress)?;
     let (xk, yk) = (spec.x.key.as_str(), spec.y.key.as_str());
@@ -255,7 +260,7 @@ pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<Ch
         xk,
         yk
     ));
-    let name = format!("sweep_{}_{}_{}", spec.model.name(), xk, yk);
+    let name = sweep_name(&spec);
     Ok(ChartOutput {
         caption: format!(
             "sweep of the {} model over {xk} and {yk}",

@@ -78,6 +78,12 @@ pub fn tolerance(source: &str, resolution: usize) -> f64 {
     }
 }
 
+/// The name of a custom sweep's chart (the stem of its files, and `wobble chart`'s default
+/// output folder): `sweep_MODEL_X_Y`.
+pub fn sweep_name(spec: &SweepOptions) -> String {
+    common::sweep_name(spec)
+}
+
 /// A chart of any sweep: stable cells grey, other cells by their number of unstable roots,
 /// with the closed-form boundaries overlaid where the axes are ones the thesis charts.
 pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<ChartOutput> {
