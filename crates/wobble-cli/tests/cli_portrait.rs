@@ -235,14 +235,14 @@ fn fig2_8_centres_saddles_and_separatrices_on_the_saddle_level() {
 #[test]
 fn appendix_b_foci_are_stable_for_positive_a_and_unstable_for_negative_a() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path();
-    run_figure("figB.1", dir, "60");
-    run_figure("figB.2", dir, "60");
-    no_temporary_files(dir);
     for (stem, focus, sign) in [
         ("figB.1", "stable-focus", 1.0),
         ("figB.2", "unstable-focus", -1.0),
     ] {
+        // each run replaces its output folder as a whole: one folder per figure
+        let dir = &tmp.path().join(stem);
+        run_figure(stem, dir, "60");
+        no_temporary_files(tmp.path());
         let types = panel_types(dir, stem);
         assert_eq!(types.len(), 5);
         for (d, ts) in &types {
@@ -342,8 +342,16 @@ fn bad_input_is_one_line() {
         "own representative parameters",
     );
     one_line_error(&["portrait", "--model", "pd", "--out", d], "constant-speed");
+    let fresh = tmp.path().join("out");
     one_line_error(
-        &["portrait", "fig2.7", "--resolution", "5", "--out", d],
+        &[
+            "portrait",
+            "fig2.7",
+            "--resolution",
+            "5",
+            "--out",
+            fresh.to_str().unwrap(),
+        ],
         "--resolution 5",
     );
     one_line_error(&["portrait", "--set", "s_t=-3", "--out", d], "s_t");

@@ -1,7 +1,11 @@
 //! `wobble reproduce` at reduced resolution: the report is complete, its agreement marks
-//! are the expected ones, and bad output paths lose nothing.
+//! are the expected ones, runs killed part way leave it whole (and the next run removes
+//! their temporaries), and bad output paths or a user's own file lose nothing.
 
 use std::process::Command;
+
+#[path = "common/faults.rs"]
+mod faults;
 
 fn wobble(args: &[&str], cwd: &std::path::Path) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_wobble"))
@@ -102,7 +106,22 @@ fn reproduce_quick_report_and_agreement_marks() {
         assert!(out.join(format!("cases/{c}/trajectory.parquet")).exists());
         assert!(html.contains(&format!("cases/{c}/simulation.png")));
     }
-    // a second run replaces the report in place
+    // a user's own file in the report is never deleted: the run is refused at once
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let (code, _, err) = wobble(
+        &["reproduce", "--quick", "--out", out.to_str().unwrap()],
+        dir.path(),
+    );
+    assert_eq!(code, 2);
+    assert!(err.contains("did not write (1 entry: notes.txt)"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    std::fs::remove_file(out.join("notes.txt")).unwrap();
+    // runs killed part way (issue 12) leave the report whole
+    killed_runs_keep_the_report(&out, dir.path());
+    // a second run replaces the report in place, and removes the killed runs' temporaries
     let (code, _, err) = wobble(
         &["reproduce", "--quick", "--out", out.to_str().unwrap()],
         dir.path(),
@@ -113,6 +132,24 @@ fn reproduce_quick_report_and_agreement_marks() {
         .map(|e| e.unwrap().file_name())
         .collect();
     assert_eq!(leftovers.len(), 1, "temporary folders left: {leftovers:?}");
+}
+
+/// `reproduce --quick` (≈ 13 s in the debug build) killed with SIGKILL and SIGINT at
+/// delays drawn with a fixed seed and while it writes its stability charts: the report is
+/// the previous one byte for byte (or a complete new one, if a run finished first).
+fn killed_runs_keep_the_report(out: &std::path::Path, cwd: &std::path::Path) {
+    let mut before = faults::snapshot(out);
+    let args = ["reproduce", "--quick", "--out", out.to_str().unwrap()];
+    let d = faults::delays(7, 2, 0.3, 6.0);
+    for (at, signal) in [
+        (faults::At::Delay(d[0]), "KILL"),
+        (faults::At::Delay(d[1]), "INT"),
+        (faults::At::Writing("charts"), "KILL"),
+    ] {
+        before = faults::killed_run_keeps_folder_whole(&args, cwd, out, &before, at, signal);
+    }
+    // the killed runs left their temporaries (the run killed while writing surely did)
+    assert!(!faults::temporaries(out).is_empty());
 }
 
 #[test]
@@ -137,7 +174,10 @@ fn reproduce_refuses_bad_output_paths_and_loses_nothing() {
         dir.path(),
     );
     assert_ne!(code, 0);
-    assert!(err.contains("not a wobble report"), "{err}");
+    assert!(
+        err.contains("not a wobble output folder") && err.contains("draft.tex"),
+        "{err}"
+    );
     assert!(other.join("draft.tex").exists());
     // inside a source tree
     let src = dir.path().join("proj");

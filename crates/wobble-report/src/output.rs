@@ -109,6 +109,7 @@ pub const RUN_FILE: &str = "run.json";
 /// `wobble_version`, `model` and `parameters` (from [`params_json`], or null when the
 /// command uses several parameter sets, e.g. the thesis's figures), and `options` (every
 /// resolved option, defaults included). The one provenance helper of every command.
+/// [`AtomicDir::commit`] adds `files` ([`MANIFEST`]): everything wobble wrote there.
 pub fn write_run_json(
     dir: &Path,
     command: &str,

@@ -74,7 +74,11 @@ pub fn run(args: Args) -> Result<()> {
         min_step: ContinuationOptions::default().min_step.min(args.max_step),
         ..ContinuationOptions::default()
     };
-    let out = args.out.as_deref().map(crate::input::begin_out).transpose()?;
+    let out = args
+        .out
+        .as_deref()
+        .map(crate::input::begin_out)
+        .transpose()?;
     let t0 = Instant::now();
     let c = continue_orbits(&r.params, param, args.from, args.to, &opts)?;
     let elapsed = t0.elapsed().as_secs_f64();
@@ -88,8 +92,7 @@ pub fn run(args: Args) -> Result<()> {
     let at_base = orbit_at(&c, &r.params, base_value, &opts.orbit);
     let written = match out {
         Some(out) => {
-            let files =
-                write_outputs(&c, param, base_value, at_base.as_ref(), out.path(), &title)?;
+            let files = write_outputs(&c, param, base_value, at_base.as_ref(), out.path(), &title)?;
             crate::input::write_run(out.path(), "orbits", Some(&r), &args)?;
             crate::input::commit(out, &files)?
         }

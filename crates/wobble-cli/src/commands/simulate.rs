@@ -75,7 +75,11 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let out = args.out.as_deref().map(crate::input::begin_out).transpose()?;
+    let out = args
+        .out
+        .as_deref()
+        .map(crate::input::begin_out)
+        .transpose()?;
     let (r, sim) = run_sim(&args)?;
     for w in &sim.warnings {
         eprintln!("warning: {w}");

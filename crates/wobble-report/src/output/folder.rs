@@ -4,10 +4,10 @@
 //! The rules, shared by every command that writes a folder (`--out DIR`):
 //!
 //! - **One folder, one run.** `DIR` ends up holding exactly the files of the last run that
-//!   finished (its outputs, `run.json` and the manifest [`MANIFEST`]), or — if the run fails,
+//!   finished (its outputs and `run.json`), or — if the run fails,
 //!   is killed or interrupted — exactly what it held before. Two runs never mix their files.
-//! - **Files wobble did not write are never deleted.** [`MANIFEST`] lists what wobble wrote
-//!   into `DIR`; a `DIR` that holds anything else (a user's notes, a folder that was never
+//! - **Files wobble did not write are never deleted.** `run.json` lists what wobble wrote
+//!   into `DIR` (its [`MANIFEST`] key, `files`); a `DIR` that holds anything else (a user's notes, a folder that was never
 //!   an output folder such as `$HOME` or `/proc`) is refused, naming the files, before any
 //!   work starts, and checked again just before the swap. Move them away or choose
 //!   another `--out`; there is no override.
@@ -22,13 +22,14 @@
 //! without it) `DIR` is first renamed to `.DIR.old-PID`, and a run killed between the two
 //! renames leaves the old folder there, which the next run puts back.
 
+use crate::output::RUN_FILE;
 use anyhow::{bail, Context, Result};
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
-/// The manifest wobble writes into every output folder: the relative path of every file
-/// and folder it wrote there, one a line (after a `#` comment line).
-pub const MANIFEST: &str = ".wobble-manifest";
+/// The key of `run.json` (see [`crate::output::write_run_json`]) that lists what wobble
+/// wrote into the folder: the relative path of every file and folder but `run.json`.
+pub const MANIFEST: &str = "files";
 
 /// The marker in a temporary folder while its run writes (removed just before the swap).
 const WRITING: &str = ".wobble-writing";
@@ -87,9 +88,18 @@ impl AtomicDir {
             check_not_mount_point(path, &abs, &parent)?;
             check_only_wobble_files(path, &abs)?;
         }
-        std::fs::create_dir_all(&parent).with_context(|| {
-            format!("cannot create {} (for the output folder {shown})", parent.display())
-        })?;
+        if let Some(file) = parent
+            .ancestors()
+            .find(|a| a.exists())
+            .filter(|a| !a.is_dir())
+        {
+            bail!(
+                "cannot create the output folder {shown}: {} is a file, not a folder",
+                file.display()
+            );
+        }
+        std::fs::create_dir_all(&parent)
+            .with_context(|| format!("cannot create the output folder {shown}"))?;
         let _guard = ParentLock::take(&parent);
         clean_stale(&parent, &name, &abs)?;
         let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
@@ -141,13 +151,27 @@ impl AtomicDir {
         let mut entries = Vec::new();
         walk(&self.tmp, Path::new(""), &mut entries)
             .with_context(|| format!("cannot list {}", self.tmp.display()))?;
-        let mut text = String::from("# files and folders written by wobble; see `wobble --help`\n");
-        for e in entries.iter().filter(|e| e.as_str() != MANIFEST) {
-            text.push_str(e);
-            text.push('\n');
-        }
-        crate::output::write_file(&self.tmp.join(MANIFEST), text.as_bytes())?;
-        let parent = self.final_path.parent().map(Path::to_path_buf).unwrap_or_default();
+        entries.retain(|e| e != RUN_FILE);
+        let run = self.tmp.join(RUN_FILE);
+        let mut doc = match std::fs::read(&run) {
+            Ok(b) => serde_json::from_slice(&b)
+                .with_context(|| format!("{RUN_FILE} of {}", self.given.display()))?,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => serde_json::json!({}),
+            Err(e) => return Err(e).with_context(|| format!("cannot read {}", run.display())),
+        };
+        let Some(obj) = doc.as_object_mut() else {
+            bail!(
+                "{RUN_FILE} of {} is not a JSON object",
+                self.given.display()
+            );
+        };
+        obj.insert(MANIFEST.into(), serde_json::json!(entries));
+        crate::output::write_json(&run, &doc)?;
+        let parent = self
+            .final_path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
         let _guard = ParentLock::take(&parent);
         if let Ok(m) = self.final_path.metadata() {
             // the new folder keeps the old one's permissions
@@ -269,7 +293,7 @@ fn virtual_fs(p: &Path) -> Option<&'static str> {
 /// The temporary folder could not be created in `parent`.
 fn create_error(parent: &Path, given: &Path, e: std::io::Error) -> anyhow::Error {
     let why = match virtual_fs(parent) {
-        Some(k) => format!("{} is on {k}, which holds no files of ours", parent.display()),
+        Some(k) => format!("{} is on {k}, which cannot hold files", parent.display()),
         None => match e.kind() {
             std::io::ErrorKind::PermissionDenied => format!("{} is not writable", parent.display()),
             _ => e.to_string(),
@@ -284,44 +308,74 @@ fn create_error(parent: &Path, given: &Path, e: std::io::Error) -> anyhow::Error
 
 /// Refuse a folder holding anything that its manifest does not list.
 fn check_only_wobble_files(given: &Path, abs: &Path) -> Result<()> {
-    let mut entries = Vec::new();
-    walk(abs, Path::new(""), &mut entries)
-        .with_context(|| format!("cannot read the output folder {}", given.display()))?;
-    entries.retain(|e| e != MANIFEST);
-    if entries.is_empty() {
-        return Ok(());
-    }
-    let listed: std::collections::HashSet<String> = match std::fs::read_to_string(abs.join(MANIFEST)) {
-        Ok(s) => s
-            .lines()
-            .filter(|l| !l.starts_with('#') && !l.is_empty())
-            .map(str::to_string)
-            .collect(),
-        Err(_) if abs.join(LEGACY_REPORT_MARKER).exists() => bail!(
-            "refusing to replace {}: it was written by an older wobble that kept no list of its files ({MANIFEST}), so your own files there cannot be told from wobble's; delete the folder or choose another --out",
-            given.display()
-        ),
-        Err(_) => std::collections::HashSet::new(),
+    let read = |e| {
+        anyhow::Error::new(e).context(format!("cannot read the output folder {}", given.display()))
     };
-    let foreign: Vec<&String> = entries.iter().filter(|e| !listed.contains(*e)).collect();
+    let manifest = match std::fs::read(abs.join(RUN_FILE)) {
+        Ok(b) => Some(listed_files(&b)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => return Err(read(e)),
+    };
+    let Some(known) = manifest.flatten() else {
+        // not a wobble output folder: only an empty one may be replaced (its top level is
+        // listed, never walked: it may be a home folder)
+        let mut names: Vec<String> = std::fs::read_dir(abs)
+            .map_err(read)?
+            .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+            .collect();
+        if names.is_empty() {
+            return Ok(());
+        }
+        names.sort();
+        if names
+            .iter()
+            .any(|n| n == LEGACY_REPORT_MARKER || n == RUN_FILE)
+        {
+            bail!(
+                "refusing to replace {}: it was written by an older wobble that kept no list of its files (`{MANIFEST}` in {RUN_FILE}), so your own files there cannot be told from wobble's; delete the folder or choose another --out",
+                given.display()
+            );
+        }
+        bail!(
+            "refusing to replace {}: it is not empty and is not a wobble output folder ({}); wobble replaces an output folder as a whole and never deletes files it did not write: choose another --out",
+            given.display(),
+            listed(&names)
+        );
+    };
+    let mut entries = Vec::new();
+    walk(abs, Path::new(""), &mut entries).map_err(read)?;
+    let foreign: Vec<String> = entries
+        .into_iter()
+        .filter(|e| e != RUN_FILE && !known.contains(e))
+        .collect();
     if foreign.is_empty() {
         return Ok(());
     }
-    let mut names: Vec<&str> = foreign.iter().take(LIST).map(|s| s.as_str()).collect();
-    if foreign.len() > LIST {
-        names.push("…");
-    }
-    let what = if listed.is_empty() {
-        "it is not empty and is not a wobble output folder".to_string()
-    } else {
-        "it holds files wobble did not write".to_string()
-    };
     bail!(
-        "refusing to replace {}: {what} ({} of them: {}); wobble replaces an output folder as a whole and never deletes files it did not write: move them away or choose another --out",
+        "refusing to replace {}: it holds files wobble did not write ({}); wobble replaces an output folder as a whole and never deletes files it did not write: move them away or choose another --out",
         given.display(),
-        foreign.len(),
-        names.join(", ")
+        listed(&foreign)
     )
+}
+
+/// The [`MANIFEST`] of a `run.json`'s bytes (None: not JSON, or no list).
+fn listed_files(run_json: &[u8]) -> Option<std::collections::HashSet<String>> {
+    let v: serde_json::Value = serde_json::from_slice(run_json).ok()?;
+    v.get(MANIFEST)?
+        .as_array()?
+        .iter()
+        .map(|e| e.as_str().map(str::to_string))
+        .collect()
+}
+
+/// "N: a, b, c, …" (at most [`LIST`] names).
+fn listed(names: &[String]) -> String {
+    let mut shown: Vec<&str> = names.iter().take(LIST).map(String::as_str).collect();
+    if names.len() > LIST {
+        shown.push("…");
+    }
+    let what = if names.len() == 1 { "entry" } else { "entries" };
+    format!("{} {what}: {}", names.len(), shown.join(", "))
 }
 
 /// Every entry under `dir` (files, folders, links; links not followed) as a relative path
@@ -378,18 +432,25 @@ fn clean_stale(parent: &Path, name: &str, abs: &Path) -> Result<()> {
             olds.push(p);
         } else if is_ours(&p) {
             std::fs::remove_dir_all(&p).with_context(|| {
-                format!("cannot remove the stale temporary folder {} of a killed run", p.display())
+                format!(
+                    "cannot remove the stale temporary folder {} of a killed run",
+                    p.display()
+                )
             })?;
         }
     }
     for old in olds {
         if !abs.exists() {
             // killed between the two renames of a swap: the old outputs go back
-            std::fs::rename(&old, abs)
-                .with_context(|| format!("cannot put {} back to {}", old.display(), abs.display()))?;
+            std::fs::rename(&old, abs).with_context(|| {
+                format!("cannot put {} back to {}", old.display(), abs.display())
+            })?;
         } else if is_ours(&old) {
             std::fs::remove_dir_all(&old).with_context(|| {
-                format!("cannot remove the stale folder {} of a killed run", old.display())
+                format!(
+                    "cannot remove the stale folder {} of a killed run",
+                    old.display()
+                )
             })?;
         }
     }
@@ -399,7 +460,7 @@ fn clean_stale(parent: &Path, name: &str, abs: &Path) -> Result<()> {
 /// A temporary that wobble made: it holds the writing marker, a manifest, or nothing.
 fn is_ours(p: &Path) -> bool {
     p.join(WRITING).exists()
-        || p.join(MANIFEST).exists()
+        || p.join(RUN_FILE).exists()
         || p.join(LEGACY_REPORT_MARKER).exists()
         || std::fs::read_dir(p).is_ok_and(|mut d| d.next().is_none())
 }
