@@ -32,6 +32,7 @@ mod chain;
 mod count;
 mod dense;
 mod error;
+pub mod fuzz;
 mod neutral;
 mod poly;
 mod pseudospectral;

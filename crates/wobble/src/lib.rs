@@ -50,6 +50,7 @@ pub mod cases;
 pub mod energy;
 pub mod error;
 pub mod executor;
+pub mod fuzz;
 pub mod groups;
 pub mod linear;
 pub mod mechanics;
