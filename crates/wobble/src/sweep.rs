@@ -189,7 +189,8 @@ impl SweepAxis {
         crate::params::param_info(&self.key).map_or_else(|| self.key.clone(), |p| p.label())
     }
 
-    /// A checked axis: known key, finite bounds, min < max, at least one point.
+    /// A checked axis: known key, finite bounds, min < max with a finite max − min, at
+    /// least one point.
     pub fn new(key: &str, min: f64, max: f64, points: usize) -> Result<Self, SweepError> {
         let valid = Params::settable_keys();
         if !valid.iter().any(|k| k == key) && Params::default().get(key).is_none() {
@@ -209,6 +210,10 @@ impl SweepAxis {
         }
         if min >= max {
             return Err(bad("min must be smaller than max"));
+        }
+        if !(max - min).is_finite() {
+            // found by fuzzing (issue 12): e.g. −1e308 to 1e308 gave infinite values and step
+            return Err(bad("max − min must be a finite number (at most 1.8e308)"));
         }
         if points == 0 {
             return Err(SweepError::NoPoints {

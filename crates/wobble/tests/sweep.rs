@@ -394,6 +394,12 @@ fn bad_ranges_are_clear_errors() {
     assert!(e.contains("finite"), "{e}");
     let e = err(SweepAxis::parse("P:nan:1:10"));
     assert!(e.contains("finite"), "{e}");
+    // found by fuzzing (fuzz/corpus/sweep_axis/seed_huge_range): a range wider than a
+    // double gave infinite grid values and step
+    let e = err(SweepAxis::parse("V:-1e308:1e308:3"));
+    assert!(e.contains("max − min must be a finite number"), "{e}");
+    let a = SweepAxis::parse("V:-8e307:8e307:3").unwrap();
+    assert_eq!(a.values(), [-8e307, 0.0, 8e307]);
     let e = err(SweepAxis::parse("P:0:800"));
     assert!(e.contains("KEY:MIN:MAX:POINTS"), "{e}");
     let e = err(SweepAxis::parse("P:0:x:10"));
