@@ -74,7 +74,11 @@ pub fn quasi_polynomial(data: &[u8]) {
     let _ = crossing_frequencies(&d);
     if let Ok(r) = rightmost_root(&d, None) {
         if let Some(root) = r.root {
-            assert!(finite(root.value), "rightmost root {:?} of {d:?}", root.value);
+            assert!(
+                finite(root.value),
+                "rightmost root {:?} of {d:?}",
+                root.value
+            );
         }
     }
     if d.p().degree() <= 2 {
@@ -85,7 +89,11 @@ pub fn quasi_polynomial(data: &[u8]) {
         if let Ok(mut ps) = Pseudospectral::new(opts) {
             if let Ok(s) = ps.spectrum_quasi(&d) {
                 if let Some(r) = s.rightmost() {
-                    assert!(finite(r.value), "pseudospectral root {:?} of {d:?}", r.value);
+                    assert!(
+                        finite(r.value),
+                        "pseudospectral root {:?} of {d:?}",
+                        r.value
+                    );
                 }
             }
         }

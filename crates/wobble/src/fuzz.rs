@@ -71,14 +71,21 @@ pub fn sweep_axis(data: &[u8]) {
         }
     };
     assert!(a.min.is_finite() && a.max.is_finite() && a.min < a.max && a.points >= 1);
-    assert!(a.step().is_finite() && a.step() >= 0.0, "{a:?}: step {}", a.step());
+    assert!(
+        a.step().is_finite() && a.step() >= 0.0,
+        "{a:?}: step {}",
+        a.step()
+    );
     assert_eq!(a.value(0), a.min);
     let n = a.points.min(10_000_000);
     // the ends and a spread of interior indices (all of them for small axes)
     let stride = (n / 1000).max(1);
     for i in (0..n).step_by(stride).chain([n - 1]) {
         let v = a.value(i);
-        assert!(v.is_finite() && v >= a.min && v <= a.max, "{a:?}: value({i}) = {v}");
+        assert!(
+            v.is_finite() && v >= a.min && v <= a.max,
+            "{a:?}: value({i}) = {v}"
+        );
     }
     if a.points > 1 {
         assert_eq!(a.value(a.points - 1), a.max);

@@ -118,6 +118,9 @@ pub enum Error {
     /// Basin maps and amplitude sweeps.
     #[error(transparent)]
     Basin(#[from] basin::BasinError),
+    /// Random-torque ensembles and fall-probability maps.
+    #[error(transparent)]
+    Noise(#[from] noise::NoiseError),
     /// The parallel executor.
     #[error(transparent)]
     Exec(#[from] ExecError),

@@ -63,7 +63,8 @@ impl Verdict {
     }
 }
 
-/// A failure of the linear analysis (never of the input, which is validated before).
+/// Why the linear analysis could not answer: parameters that do not validate, or a
+/// failure of the analysis itself.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum StabilityError {
@@ -82,6 +83,10 @@ pub enum StabilityError {
     /// The root finder failed.
     #[error("characteristic roots: {0}")]
     Spectrum(#[from] SpectrumError),
+    /// The parameters do not pass [`Params::validate`] (issue 12: a library caller that
+    /// skipped validation got results computed from, e.g., κ = 90° or τ < 0).
+    #[error(transparent)]
+    Param(#[from] crate::error::ParamError),
 }
 
 /// The characteristic equation of the linearised model.
@@ -263,6 +268,7 @@ pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, Stability
 /// # Ok::<(), wobble::Error>(())
 /// ```
 pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityError> {
+    p.validate()?;
     let critical = critical_values(model, p);
     if model == ModelKind::DelayedPd {
         return delayed_stability(p, critical);

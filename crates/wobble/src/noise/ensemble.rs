@@ -85,6 +85,7 @@ impl EnsembleOptions {
     /// Check every setting (before any work).
     pub fn validate(&self) -> Result<(), NoiseError> {
         self.disturbance.validate()?;
+        self.params.validate()?;
         if self.runs == 0 {
             return Err(NoiseError::bad("runs", 0, "need at least 1 run"));
         }

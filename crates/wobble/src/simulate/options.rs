@@ -91,6 +91,9 @@ pub enum SimError {
     /// The integrator failed (singular right-hand side, step-size underflow, limits…).
     #[error("integration failed: {0}")]
     Solver(#[from] wobble_ode::Error),
+    /// The parameters do not pass [`crate::Params::validate`].
+    #[error(transparent)]
+    Param(#[from] crate::error::ParamError),
 }
 
 impl SimError {

@@ -17,6 +17,7 @@ impl SimProblem {
     /// Run from t0 (0 unless [`SimProblem::start_time`] says otherwise) to `t_end`.
     pub fn solve(&self) -> Result<Simulation, SimError> {
         self.options.validate()?;
+        self.params.validate()?;
         if !(self.t0.is_finite() && self.options.t_end > self.t0) {
             return Err(SimError::invalid(
                 if self.t0.is_finite() {
