@@ -13,7 +13,13 @@ use std::process::ExitCode;
 /// Dynamics and stability of a skateboard under human control — the models of
 /// B. Várszegi, "The effect of time delay in skateboard balancing" (BME, 2013).
 #[derive(Debug, Parser)]
-#[command(name = "wobble", version)]
+#[command(
+    name = "wobble",
+    version,
+    after_help = "Output folders (--out DIR) hold one run, whole: it is written into a temporary folder \
+beside DIR and swapped in when done; a failed or killed run leaves DIR as it was. DIR's run.json \
+lists what wobble wrote; a folder holding anything else is refused, never emptied."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

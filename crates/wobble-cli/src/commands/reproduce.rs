@@ -7,7 +7,8 @@ use std::path::PathBuf;
 
 #[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
-    /// The report folder (replaced atomically; an existing folder must be an earlier report).
+    /// The report folder, replaced as a whole when the report is done (a folder holding
+    /// files wobble did not write is refused).
     #[arg(long, default_value = "report", value_name = "DIR")]
     pub out: PathBuf,
     /// Reduced resolution (coarser charts, fewer samples): for tests and quick looks.

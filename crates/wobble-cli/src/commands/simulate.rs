@@ -38,7 +38,8 @@ pub struct Args {
     /// compressed; pandas.read_parquet, polars, xarray via pandas).
     #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
     pub format: String,
-    /// Write trajectory.csv and the figures (SVG and PNG) into this folder.
+    /// Write trajectory.csv and the figures (SVG and PNG) into this folder, replaced as a
+    /// whole (a folder holding files wobble did not write is refused).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print a JSON summary instead of text.
