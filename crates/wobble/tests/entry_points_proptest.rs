@@ -6,6 +6,9 @@
 //! grid points, seconds of simulated time) and few, so the file runs in seconds; a
 //! watchdog turns a hang into a failure naming the input.
 
+// the closures return the library's own error, as a caller's `?` does
+#![allow(clippy::result_large_err)]
+
 use proptest::prelude::*;
 use std::sync::mpsc;
 use std::time::Duration;
