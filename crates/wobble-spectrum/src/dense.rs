@@ -50,6 +50,8 @@ impl EigenWorkspace {
         if n == 0 {
             return Ok(());
         }
+        // an infinite entry made balance() loop forever (found by fuzzing, issue 12)
+        crate::error::check_finite("matrix entry of an eigenvalue problem", m)?;
         balance(m, n);
         for i in 0..n {
             for j in 0..n {
@@ -102,7 +104,8 @@ pub(crate) fn balance(m: &mut [f64], n: usize) {
                     r += m[i * n + j].abs();
                 }
             }
-            if c == 0.0 || r == 0.0 {
+            if c == 0.0 || r == 0.0 || !(c.is_finite() && r.is_finite()) {
+                // (an infinite row or column sum would scale for ever)
                 continue;
             }
             let s = c + r;

@@ -194,6 +194,10 @@ impl Poly {
                 for (i, &ci) in c.iter().enumerate().take(n) {
                     m[i * n + (n - 1)] = -ci / lead;
                 }
+                crate::error::check_finite(
+                    "companion matrix (the coefficients span more than a double's range)",
+                    &m,
+                )?;
                 let ev = dense::eigenvalues(&mut m, n)?;
                 for mut r in ev {
                     let mut f = horner(c, r).norm();

@@ -30,6 +30,22 @@ fn taylor_shift_matches_direct_evaluation() {
     }
 }
 
+/// Found by fuzzing (issue 12, `fuzz/corpus/spectrum/regression_companion_overflow`):
+/// coefficients spanning more than a double's range (a tiny leading coefficient beside a
+/// huge one) overflowed the companion matrix, whose infinite entries made the balancing
+/// loop for ever. Now an error naming the companion matrix, at once.
+#[test]
+fn roots_of_coefficients_beyond_a_doubles_range_are_an_error_not_a_hang() {
+    let p = Poly::new([7.3e-304, 1.3e-284, -2.96e262, 1.07e-311, 8.9e-307]).unwrap();
+    match p.roots() {
+        Err(SpectrumError::NonFinite { what, value }) => {
+            assert!(what.contains("companion matrix"), "{what}");
+            assert!(value.is_infinite());
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn known_roots() {
     // (x − 1)(x + 2)(x² + 1)(x − 3) expanded by from_roots, then solved again.
