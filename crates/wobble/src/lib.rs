@@ -50,6 +50,7 @@ pub mod cases;
 pub mod energy;
 pub mod error;
 pub mod executor;
+pub mod fuzz;
 pub mod groups;
 pub mod linear;
 pub mod mechanics;
@@ -119,6 +120,9 @@ pub enum Error {
     /// Basin maps and amplitude sweeps.
     #[error(transparent)]
     Basin(#[from] basin::BasinError),
+    /// Random-torque ensembles and fall-probability maps.
+    #[error(transparent)]
+    Noise(#[from] noise::NoiseError),
     /// The parallel executor.
     #[error(transparent)]
     Exec(#[from] ExecError),

@@ -225,7 +225,8 @@ impl SweepAxis {
         crate::params::param_info(&self.key).map_or_else(|| self.key.clone(), |p| p.label())
     }
 
-    /// A checked axis: known key, finite bounds, min < max, at least one point.
+    /// A checked axis: known key, finite bounds, min < max with a finite max − min, at
+    /// least one point.
     pub fn new(key: &str, min: f64, max: f64, points: usize) -> Result<Self, SweepError> {
         let valid = Params::settable_keys();
         if !valid.iter().any(|k| k == key) && Params::default().get(key).is_none() {

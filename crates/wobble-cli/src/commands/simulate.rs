@@ -65,7 +65,8 @@ pub struct Args {
     /// compressed; pandas.read_parquet, polars, xarray via pandas).
     #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
     pub format: String,
-    /// Write trajectory.csv and the figures (SVG and PNG) into this folder.
+    /// Write trajectory.csv and the figures (SVG and PNG) into this folder, replaced as a
+    /// whole (a folder holding files wobble did not write is refused).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print a JSON summary instead of text.
@@ -132,17 +133,22 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    let out = args
+        .out
+        .as_deref()
+        .map(crate::input::begin_out)
+        .transpose()?;
     let (r, sim) = run_sim(&args)?;
     for w in &sim.warnings {
         eprintln!("warning: {w}");
     }
     let title = r.title();
-    let written = match &args.out {
-        Some(dir) => {
+    let written = match out {
+        Some(out) => {
             let format = crate::input::table_format(&args.format)?;
-            let files = write_outputs_as(&sim, args.samples, dir, &title, format)?;
-            crate::input::write_run(dir, "simulate", Some(&r), &args)?;
-            files
+            let files = write_outputs_as(&sim, args.samples, out.path(), &title, format)?;
+            crate::input::write_run(out.path(), "simulate", Some(&r), &args)?;
+            crate::input::commit(out, &files)?
         }
         None => Vec::new(),
     };
