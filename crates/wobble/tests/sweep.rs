@@ -395,11 +395,12 @@ fn bad_ranges_are_clear_errors() {
     let e = err(SweepAxis::parse("P:nan:1:10"));
     assert!(e.contains("finite"), "{e}");
     // found by fuzzing (fuzz/corpus/sweep_axis/seed_huge_range): a range wider than a
-    // double gave infinite grid values and step
+    // double gave infinite grid values and step; bounds are now held to the parameters'
+    // largest magnitude, 1e9 (issue 12)
     let e = err(SweepAxis::parse("V:-1e308:1e308:3"));
-    assert!(e.contains("max − min must be a finite number"), "{e}");
-    let a = SweepAxis::parse("V:-8e307:8e307:3").unwrap();
-    assert_eq!(a.values(), [-8e307, 0.0, 8e307]);
+    assert!(e.contains("both bounds must lie within ±1e9"), "{e}");
+    let a = SweepAxis::parse("V:-1e9:1e9:3").unwrap();
+    assert_eq!(a.values(), [-1e9, 0.0, 1e9]);
     let e = err(SweepAxis::parse("P:0:800"));
     assert!(e.contains("KEY:MIN:MAX:POINTS"), "{e}");
     let e = err(SweepAxis::parse("P:0:x:10"));
