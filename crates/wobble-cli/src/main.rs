@@ -76,8 +76,23 @@ fn one_line(e: &anyhow::Error) -> String {
     msg
 }
 
+/// Restore the default action of SIGPIPE (Rust ignores it, so `println!` into a closed
+/// pipe — `wobble … | head` — panicked): the process then ends quietly, as Unix tools do.
+/// Not for `wobble explore`, whose server must outlive a client that hangs up.
+fn default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called once at start-up, before any thread is spawned; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if !matches!(cli.command, Command::Explore(_)) {
+        default_sigpipe();
+    }
     if let Err(e) = wobble::executor::check_env_threads() {
         eprintln!("error: {e}");
         return ExitCode::from(2);

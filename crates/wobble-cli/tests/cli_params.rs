@@ -91,3 +91,34 @@ fn bad_input_classes_through_the_binary() {
         "cannot read",
     );
 }
+
+/// `wobble … | head`: a reader that hangs up ends the process quietly (SIGPIPE's default
+/// action), not with a panic and a backtrace on stderr. The pipe is closed before the
+/// child has written (it has to start and parse first), so its first write meets it.
+#[cfg(unix)]
+#[test]
+fn a_closed_stdout_pipe_ends_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::{Command, Stdio};
+    for args in [
+        &["params", "--case", "E.1", "--json"][..],
+        &["stability", "--case", "E.4"][..],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_wobble"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        // killed by SIGPIPE, or (had it written before the hang-up) a normal exit
+        assert!(
+            out.status.signal() == Some(13) || out.status.success(),
+            "{args:?}: {:?} {err}",
+            out.status
+        );
+    }
+}
