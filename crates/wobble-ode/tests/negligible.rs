@@ -7,42 +7,10 @@
 //! rightmost characteristic roots λ = −e^{−λ} ≈ −0.3181 ± 1.3372i make it decay below 1e-308
 //! after t ≈ 2230.
 
-use wobble_ode::{
-    solve_neutral, solve_ode, Method, NeutralDdeSystem, OdeSystem, Options, RhsError, Solution,
-    NEGLIGIBLE_BELOW_ATOL,
-};
+mod common;
 
-struct Decay;
-impl OdeSystem for Decay {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn rhs(&self, _t: f64, x: &[f64], d: &mut [f64]) -> Result<(), RhsError> {
-        d[0] = -x[0];
-        Ok(())
-    }
-}
-
-struct Retarded;
-impl NeutralDdeSystem for Retarded {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn delay(&self) -> f64 {
-        1.0
-    }
-    fn rhs(
-        &self,
-        _t: f64,
-        _x: &[f64],
-        xl: &[f64],
-        _dxl: &[f64],
-        d: &mut [f64],
-    ) -> Result<(), RhsError> {
-        d[0] = -xl[0];
-        Ok(())
-    }
-}
+use common::{Decay, Retarded};
+use wobble_ode::{solve_neutral, solve_ode, Method, Options, Solution, NEGLIGIBLE_BELOW_ATOL};
 
 /// Every stored state is either exactly 0 or at least `tiny` in magnitude; with `dense`,
 /// the dense output at three interior points of every step is 0 or a normal number.

@@ -6,28 +6,10 @@
 //! of the retarded case is measured in `neutral.rs` on x′ = −2x + x(t − 1), whose solution is
 //! not a polynomial.)
 
-use wobble_ode::{solve_neutral, Method, NeutralDdeSystem, Options, RhsError};
+mod common;
 
-struct Retarded;
-impl NeutralDdeSystem for Retarded {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn delay(&self) -> f64 {
-        1.0
-    }
-    fn rhs(
-        &self,
-        _t: f64,
-        _x: &[f64],
-        xl: &[f64],
-        _dxl: &[f64],
-        d: &mut [f64],
-    ) -> Result<(), RhsError> {
-        d[0] = -xl[0];
-        Ok(())
-    }
-}
+use common::Retarded;
+use wobble_ode::{solve_neutral, Method, Options};
 
 fn ones(_t: f64, x: &mut [f64], d: &mut [f64]) {
     x[0] = 1.0;

@@ -2,7 +2,7 @@
 #![allow(clippy::excessive_precision)]
 #![allow(dead_code)]
 
-use wobble_ode::{OdeSystem, RhsError};
+use wobble_ode::{NeutralDdeSystem, OdeSystem, RhsError};
 
 /// Least-squares slope of log(err) against log(h).
 pub fn slope(h: &[f64], err: &[f64]) -> f64 {
@@ -88,6 +88,29 @@ impl OdeSystem for Logistic {
     }
     fn rhs(&self, _t: f64, x: &[f64], d: &mut [f64]) -> Result<(), RhsError> {
         d[0] = x[0] * (1.0 - x[0]);
+        Ok(())
+    }
+}
+
+/// The retarded delay equation x′(t) = −x(t − 1) (τ = 1; with x ≡ 1 on [−1, 0] its solution
+/// is a piecewise polynomial, tests/retarded.rs).
+pub struct Retarded;
+impl NeutralDdeSystem for Retarded {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delay(&self) -> f64 {
+        1.0
+    }
+    fn rhs(
+        &self,
+        _t: f64,
+        _x: &[f64],
+        xl: &[f64],
+        _dxl: &[f64],
+        d: &mut [f64],
+    ) -> Result<(), RhsError> {
+        d[0] = -xl[0];
         Ok(())
     }
 }
