@@ -21,6 +21,7 @@ impl RhsError {
 
 /// Every way an integration can fail.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum Error {
     /// An option or argument is outside its allowed range; `field` names it.
     #[error("invalid `{field}` = {}: {allowed}", wobble_fmt::value(value))]

@@ -54,6 +54,7 @@ impl Method {
 
 /// A tolerance: one value for all components, or one per component.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Tolerance {
     /// Same tolerance for every component.
     Scalar(f64),

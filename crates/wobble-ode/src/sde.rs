@@ -82,6 +82,7 @@ pub trait StochasticSystem {
 
 /// The stochastic integrator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Scheme {
     /// Euler–Maruyama: strong order 1, weak order 1 (additive noise).
     EulerMaruyama,
@@ -130,6 +131,7 @@ pub const MAX_LAG_SLOTS: usize = 100_000_000;
 
 /// What the observer wants after seeing a grid point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Control {
     /// Go on.
     Continue,

@@ -72,6 +72,7 @@ use std::path::PathBuf;
 
 /// Everything that can go wrong while building or saving a figure.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlotError {
     /// Reading or writing a file failed.
     #[error("cannot write {}: {source}", path.display())]

@@ -68,6 +68,8 @@ fn steady_code(s: &Steady) -> (i8, f64, f64) {
         Steady::Transient { amplitude, ratio } => (2, amplitude, ratio),
         Steady::Fell { t } => (3, t, f64::NAN),
         Steady::Failed { t } => (4, t, f64::NAN),
+        // a state this version of the package does not know: no code of STEADY_NAMES
+        _ => (-1, f64::NAN, f64::NAN),
     }
 }
 

@@ -68,6 +68,8 @@ fn status_code(s: PushStatus) -> i8 {
         PushStatus::LinearlyUnstable => 0,
         PushStatus::Bracketed => 1,
         PushStatus::AboveCap => 2,
+        // a status this version of the package does not know
+        _ => -1,
     }
 }
 

@@ -10,7 +10,7 @@ use pyo3::types::{PyDict, PyList};
 use serde_json::json;
 use wobble::nonlinear::{constant_speed_equilibria, self_balancing_equilibria};
 use wobble::orbits::{
-    continue_orbits, Continuation, ContinuationOptions, ContinuationParam, OrbitOptions,
+    continue_orbits, Continuation, ContinuationOptions, ContinuationParameter, OrbitOptions,
 };
 use wobble::report_json::equilibrium_stability_name;
 use wobble::ModelKind;
@@ -81,7 +81,7 @@ pub fn equilibria<'py>(
 #[pyclass(module = "wobble", name = "Orbits", frozen)]
 pub struct PyOrbits {
     c: Continuation,
-    param: ContinuationParam,
+    param: ContinuationParameter,
 }
 
 #[pymethods]
@@ -181,7 +181,7 @@ pub fn orbits(
                 params.model
             )));
         }
-        let param = ContinuationParam::parse(vary).map_err(errors::orbit)?;
+        let param = wobble::orbits::orbit_parameter(vary).map_err(errors::orbit)?;
         let d = ContinuationOptions::default();
         let opts = ContinuationOptions {
             orbit: OrbitOptions {

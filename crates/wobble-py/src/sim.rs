@@ -214,13 +214,7 @@ impl PySimulation {
     /// (`until_settled`: |φ|, |σ| stayed within the threshold over the window).
     #[getter]
     fn ending(&self) -> &'static str {
-        match self.run.sim.ending {
-            Ending::Completed => "completed",
-            Ending::Fell { .. } => "fell",
-            Ending::Singular { .. } => "singular",
-            Ending::Event { .. } => "event",
-            Ending::Settled { .. } => "settled",
-        }
+        self.run.sim.ending.name()
     }
     /// The time of the fall [s], or None.
     #[getter]

@@ -68,6 +68,7 @@ pub fn crossing_text(k: &CrossingKind) -> String {
         }
         CrossingKind::Hopf { .. } => "Hopf".into(),
         CrossingKind::Neutral => "|d̃| = 1".into(),
+        other => format!("{other:?}"),
     }
 }
 
@@ -171,6 +172,7 @@ pub fn figure(s: &AmplitudeSweep, title: &str) -> Figure {
             CrossingKind::SaddleNode => Color::BLACK,
             CrossingKind::Hopf { .. } => Color::PURPLE,
             CrossingKind::Neutral => Color::ORANGE,
+            _ => Color::GREY,
         };
         panel = panel.ref_line(
             RefLine::vertical(c.value)

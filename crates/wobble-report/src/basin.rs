@@ -6,7 +6,7 @@ use crate::output::{csv_num, write_table_figure_json};
 use anyhow::Result;
 use serde_json::json;
 use std::path::{Path, PathBuf};
-use wobble::basin::{BasinMap, Perturbation, PushStatus};
+use wobble::basin::{BasinMap, PushStatus};
 use wobble_plot::{
     Color, Colormap, Contour, Dash, Figure, Grid, Heatmap, LegendPos, Marker, Panel, Region,
     Scatter,
@@ -89,14 +89,8 @@ pub fn figure(map: &BasinMap, title: &str) -> Result<Figure> {
         .cells
         .iter()
         .any(|c| c.push.status == PushStatus::AboveCap);
-    let unit = match s.push.perturbation {
-        Perturbation::Sigma => "rad/s",
-        Perturbation::Phi => "rad",
-    };
-    let sym = match s.push.perturbation {
-        Perturbation::Sigma => "σ(0)",
-        Perturbation::Phi => "φ(0)",
-    };
+    let unit = s.push.perturbation.unit();
+    let sym = s.push.perturbation.symbol();
     let mut panel = Panel::new()
         .title(title)
         .x_label(axis_label(&s.x.key))

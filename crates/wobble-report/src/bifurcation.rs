@@ -12,22 +12,17 @@ use wobble::nonlinear::{
 use wobble::{Groups, Params};
 use wobble_plot::{save, Color, Dash, Figure, Format, LegendPos, Line, Marker, Panel, Scatter};
 
-/// The axis label in the thesis's symbols.
-fn axis_label(p: ContinuationParameter) -> &'static str {
-    match p {
-        ContinuationParameter::V => "V [m/s]",
-        ContinuationParameter::SpringStiffness => "s_t [N m]",
-        ContinuationParameter::ZetaV => "ζ_V",
+/// The axis label in the thesis's symbols: `V [m/s]`, `s_t [N m]`, `ζ_V`.
+fn axis_label(p: ContinuationParameter) -> String {
+    match p.unit() {
+        "1" => p.symbol().to_string(),
+        unit => format!("{} [{unit}]", p.symbol()),
     }
 }
 
 /// The symbol in legends and text.
 pub fn symbol(p: ContinuationParameter) -> &'static str {
-    match p {
-        ContinuationParameter::V => "V",
-        ContinuationParameter::SpringStiffness => "s_t",
-        ContinuationParameter::ZetaV => "ζ_V",
-    }
+    p.symbol()
 }
 
 fn stability_name(s: Stability) -> &'static str {
@@ -88,6 +83,7 @@ pub fn stop_words(s: &StopReason) -> String {
             "cut at λ = {lambda:.6}, φ = {phi:+.6}: the next point is no equilibrium (relative residual {})",
             wobble::fmt::num(residual)
         ),
+        other => format!("{other:?}"),
     }
 }
 
@@ -266,7 +262,7 @@ pub fn to_json(d: &BifurcationDiagram, case: Option<&str>, files: &[PathBuf]) ->
     Ok(json!({
         "command": "bifurcation",
         "case": case,
-        "parameter": d.parameter.name(),
+        "parameter": d.parameter.key(),
         "range": [json_num(d.lambda_range.0), json_num(d.lambda_range.1)],
         "pitchforks": serde_json::to_value(&d.pitchforks)?,
         "folds": serde_json::to_value(&d.folds)?,
@@ -309,6 +305,7 @@ pub fn title(par: ContinuationParameter, p: &Params, case: Option<&str>) -> Stri
             Some(zg) => format!("ζ_g = {zg:.4}"),
             None => format!("s_t = {} N m", p.s_t),
         },
+        _ => format!("s_t = {} N m, V = {} m/s", p.s_t, p.V),
     };
     let case = case.map_or(String::new(), |c| format!("case {c}, "));
     format!(

@@ -5,7 +5,7 @@ use anyhow::{Context, Result};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use wobble::orbits::{
-    solve_orbit, Continuation, ContinuationParam, Criticality, Floquet, Orbit, OrbitBranch,
+    solve_orbit, Continuation, ContinuationParameter, Criticality, Floquet, Orbit, OrbitBranch,
     OrbitOptions,
 };
 use wobble_plot::{
@@ -86,7 +86,7 @@ fn runs(b: &OrbitBranch) -> Vec<(bool, Vec<(f64, f64)>)> {
 
 fn bifurcation_figure(
     c: &Continuation,
-    param: ContinuationParam,
+    param: ContinuationParameter,
     base_value: f64,
     title: &str,
 ) -> Figure {
@@ -227,7 +227,7 @@ fn profile_line(o: &Orbit, color: Color, width: f64, label: String, stable: Opti
 
 fn profile_figure(
     c: &Continuation,
-    param: ContinuationParam,
+    param: ContinuationParameter,
     base_value: f64,
     at_base: Option<&(Orbit, Option<Floquet>)>,
     title: &str,
@@ -295,7 +295,7 @@ fn profile_figure(
 /// profiles (SVG and PNG) into `dir`; returns the files.
 pub fn write_outputs(
     c: &Continuation,
-    param: ContinuationParam,
+    param: ContinuationParameter,
     base_value: f64,
     at_base: Option<&(Orbit, Option<Floquet>)>,
     dir: &Path,

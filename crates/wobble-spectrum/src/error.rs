@@ -6,6 +6,7 @@ use thiserror::Error;
 ///
 /// Every variant names the offending value and, where there is one, the allowed range.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum SpectrumError {
     /// A polynomial was given no coefficients at all, or only zeros where a degree was needed.
     #[error("polynomial is zero: {0}")]

@@ -6,8 +6,8 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use wobble::cases;
 use wobble::orbits::{
-    continue_orbits, orbit_from_simulation, solve_orbit, ContinuationOptions, ContinuationParam,
-    OrbitOptions,
+    continue_orbits, orbit_from_simulation, solve_orbit, ContinuationOptions,
+    ContinuationParameter, OrbitOptions,
 };
 
 fn bench(c: &mut Criterion) {
@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let r = continue_orbits(
                     black_box(&p),
-                    ContinuationParam::P,
+                    ContinuationParameter::P,
                     50.0,
                     65.0,
                     &ContinuationOptions {

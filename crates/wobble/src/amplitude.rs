@@ -158,6 +158,7 @@ impl SettleOptions {
 /// What the motion settled to at one value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(tag = "state", rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum Steady {
     /// Back to straight-line motion: amplitude below the decay level.
     Decayed,
@@ -338,6 +339,7 @@ const MAX_STORED_STEPS: usize = 500_000;
 /// Kind of a change of linear stability along the axis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum CrossingKind {
     /// A real root crosses (λ = 0): the saddle-node line p̃ = 1 (3.4.11).
     SaddleNode,

@@ -70,6 +70,7 @@ pub const DEFAULT_MAX_POINTS: usize = 4_000_000;
 /// What is pushed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum Perturbation {
     /// The initial angular velocity σ(0) = φ̇(0) [rad/s], with φ(0) = 0.
     #[default]
@@ -90,6 +91,21 @@ impl Perturbation {
                 allowed: "sigma (initial angular velocity) or phi (initial tilt)".into(),
             }),
         }
+    }
+    /// The parameter key of the pushed initial value (`initial.sigma`, `initial.phi`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Perturbation::Sigma => "initial.sigma",
+            Perturbation::Phi => "initial.phi",
+        }
+    }
+    /// Its symbol, `σ(0)` or `φ(0)` (from [`crate::params::PARAMETERS`]).
+    pub fn symbol(self) -> &'static str {
+        crate::params::param_info(self.key()).map_or(self.key(), |i| i.symbol)
+    }
+    /// Its unit, `rad/s` or `rad` (from [`crate::params::PARAMETERS`]).
+    pub fn unit(self) -> &'static str {
+        crate::params::param_info(self.key()).map_or("1", |i| i.unit)
     }
     /// `sigma` or `phi`.
     pub fn name(self) -> &'static str {
@@ -325,6 +341,7 @@ impl PushOptions {
 /// The result of one push.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(tag = "outcome", rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum PushOutcome {
     /// No fall within the horizon.
     Survived {
@@ -524,6 +541,7 @@ fn max_abs_phi_steps(sim: &crate::simulate::Simulation) -> f64 {
 /// How the safe push at a point was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum PushStatus {
     /// Straight-line motion not asymptotically stable: safe push 0, no simulation.
     LinearlyUnstable,

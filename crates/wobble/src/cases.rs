@@ -12,6 +12,7 @@ use std::f64::consts::PI;
 /// The outcome the thesis states for a case (its figure caption).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum Stated {
     /// "stable case": the perturbation decays (or, for the totally self-balancing board,
     /// stays bounded: its straight motion is only Lyapunov stable, §2.1.5).

@@ -17,7 +17,7 @@ use wobble::basin::{basin_map, BasinOptions, PushOptions};
 use wobble::linear::stability;
 use wobble::noise::{ensemble, Disturbance, EnsembleOptions};
 use wobble::nonlinear::constant_speed_equilibria;
-use wobble::orbits::{continue_orbits, ContinuationOptions, ContinuationParam};
+use wobble::orbits::{continue_orbits, ContinuationOptions, ContinuationParameter};
 use wobble::simulate::{simulate, HistoryKind, SimOptions};
 use wobble::sweep::{sweep, SweepAxis, SweepOptions};
 use wobble::{ModelKind, Params};
@@ -204,7 +204,7 @@ proptest! {
     fn orbits_answer(p in params()) {
         let r = bounded(format!("orbits {p:?}"), move || {
             let opts = ContinuationOptions { max_points: 4, scan: 40, ..ContinuationOptions::default() };
-            continue_orbits(&p, ContinuationParam::P, 30.0, 90.0, &opts).map(|_| ())
+            continue_orbits(&p, ContinuationParameter::P, 30.0, 90.0, &opts).map(|_| ())
         });
         refuses_invalid(&p, &r, "orbits");
     }

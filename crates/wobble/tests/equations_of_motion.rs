@@ -110,6 +110,7 @@ fn check_controller(seed: u64, controller: Controller, label: &str) {
                 let (m_c, m_c_dot) = f(0.3);
                 Control::Prescribed { m_c, m_c_dot }
             }
+            other => panic!("no Appell–Gibbs counterpart written for {other:?}"),
         };
         let fp = mechanics::controlled_rhs(&p, control, &x);
         for i in 0..5 {

@@ -271,6 +271,7 @@ fn without_noise_every_model_falls_or_survives_as_the_simulation_does() {
             wobble::simulate::Ending::Singular { .. } => assert_eq!(e.failures, 3, "{kind}"),
             wobble::simulate::Ending::Event { .. } => panic!("{kind}: no user event was set"),
             wobble::simulate::Ending::Settled { .. } => panic!("{kind}: no settling was asked for"),
+            other => panic!("{kind}: unexpected ending {other:?}"),
         }
     }
     assert!(seen_fall, "the cases must include a fall");

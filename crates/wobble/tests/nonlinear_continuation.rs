@@ -26,6 +26,7 @@ fn with_lambda(p: &Params, par: ContinuationParameter, lambda: f64) -> Params {
         ContinuationParameter::V => q.V = lambda,
         ContinuationParameter::SpringStiffness => q.s_t = lambda,
         ContinuationParameter::ZetaV => q.V = (lambda * p.s_t / p.m).sqrt(),
+        other => panic!("{other} is not a parameter of equilibrium branches"),
     }
     q
 }

@@ -150,13 +150,13 @@ fn mesh_refinement_converges() {
 
 #[test]
 fn hopf_point_of_e4_lies_on_the_closed_form_curve() {
-    let scan = hopf_points(&e4(), ContinuationParam::P, 45.0, 65.0, 41).unwrap();
+    let scan = hopf_points(&e4(), ContinuationParameter::P, 45.0, 65.0, 41).unwrap();
     assert_eq!(scan.points.len(), 1, "{:?}", scan.points);
     let h = &scan.points[0];
     // E.1 (P = 50) is stable and E.4 (P = 60) unstable: the crossing lies between
     assert!(h.value > 50.0 && h.value < 60.0, "{h:?}");
     assert!(h.crossing_speed > 0.0);
-    let p = ContinuationParam::P.at(&e4(), h.value).unwrap();
+    let p = wobble::orbits::with_parameter(ContinuationParameter::P, &e4(), h.value).unwrap();
     let g = Groups::new(&p);
     let (pt, dt) = hopf_curve(g.r.unwrap(), g.tau_tilde, h.omega / g.alpha_g);
     assert!(
@@ -175,7 +175,7 @@ fn hopf_point_of_e4_lies_on_the_closed_form_curve() {
 #[test]
 fn amplitude_grows_as_sqrt_of_the_distance_and_period_tends_to_two_pi_over_omega() {
     let base = e4();
-    let h = hopf_points(&base, ContinuationParam::P, 45.0, 65.0, 41)
+    let h = hopf_points(&base, ContinuationParameter::P, 45.0, 65.0, 41)
         .unwrap()
         .points[0]
         .clone();
@@ -223,7 +223,7 @@ fn amplitude_grows_as_sqrt_of_the_distance_and_period_tends_to_two_pi_over_omega
 fn e4_branch_is_supercritical_and_passes_through_the_limit_cycle() {
     let c = continue_orbits(
         &e4(),
-        ContinuationParam::P,
+        ContinuationParameter::P,
         50.0,
         62.0,
         &ContinuationOptions::default(),
@@ -292,7 +292,7 @@ fn hopf_points_along_fig_3_11_are_supercritical() {
         let (pt, dt) = hopf_curve(g.r.unwrap(), g.tau_tilde, wt);
         b.P = pt * g.alpha_g * g.alpha_g / g.stiffness() * b.s_t;
         b.D = dt / (g.alpha_V * g.theta_a) * b.s_t;
-        let c = continue_orbits(&b, ContinuationParam::P, 0.9 * b.P, 1.1 * b.P, &opts).unwrap();
+        let c = continue_orbits(&b, ContinuationParameter::P, 0.9 * b.P, 1.1 * b.P, &opts).unwrap();
         let br = c
             .branches
             .iter()
@@ -314,7 +314,7 @@ fn continuation_that_loses_its_orbit_says_where() {
     // the orbit is lost: the stop names the reason and the parameter value
     let c = continue_orbits(
         &e4(),
-        ContinuationParam::P,
+        ContinuationParameter::P,
         50.0,
         200.0,
         &ContinuationOptions {
@@ -350,7 +350,7 @@ fn neutral_ranges_are_flagged() {
     let p = e4();
     let g = Groups::new(&p);
     let d1 = p.s_t / (g.alpha_V * g.theta_a);
-    let scan = hopf_points(&p, ContinuationParam::D, 100.0, 250.0, 31).unwrap();
+    let scan = hopf_points(&p, ContinuationParameter::D, 100.0, 250.0, 31).unwrap();
     assert_eq!(scan.neutral_unstable.len(), 1);
     let (a, b) = scan.neutral_unstable[0];
     assert!(
@@ -374,25 +374,25 @@ fn bad_input_gives_typed_errors() {
         }
         r => panic!("{r:?}"),
     }
-    match ContinuationParam::parse("tau") {
+    match wobble::orbits::orbit_parameter("tau") {
         Err(e @ OrbitError::UnknownParameter { .. }) => {
             assert!(e.to_string().contains("P, D, V"), "{e}")
         }
         r => panic!("{r:?}"),
     }
     assert!(matches!(
-        hopf_points(&p, ContinuationParam::P, 50.0, 50.0, 11),
+        hopf_points(&p, ContinuationParameter::P, 50.0, 50.0, 11),
         Err(OrbitError::InvalidOption { .. })
     ));
     let mut no_delay = p;
     no_delay.tau = 0.0;
-    match hopf_points(&no_delay, ContinuationParam::P, 50.0, 60.0, 11) {
+    match hopf_points(&no_delay, ContinuationParameter::P, 50.0, 60.0, 11) {
         Err(OrbitError::InvalidOption { field, .. }) => assert_eq!(field, "tau"),
         r => panic!("{r:?}"),
     }
     match continue_orbits(
         &p,
-        ContinuationParam::P,
+        ContinuationParameter::P,
         50.0,
         54.0,
         &ContinuationOptions::default(),
@@ -400,7 +400,7 @@ fn bad_input_gives_typed_errors() {
         Err(e @ OrbitError::NoHopf { .. }) => assert!(e.to_string().contains("Re λ"), "{e}"),
         r => panic!("{r:?}"),
     }
-    match ContinuationParam::P.at(&p, f64::NAN) {
+    match wobble::orbits::with_parameter(ContinuationParameter::P, &p, f64::NAN) {
         Err(OrbitError::Param { param, .. }) => assert_eq!(param, "P"),
         r => panic!("{r:?}"),
     }
@@ -421,7 +421,7 @@ fn bad_input_gives_typed_errors() {
         ..ContinuationOptions::default()
     };
     assert!(matches!(
-        continue_orbits(&p, ContinuationParam::P, 50.0, 62.0, &bad_steps),
+        continue_orbits(&p, ContinuationParameter::P, 50.0, 62.0, &bad_steps),
         Err(OrbitError::InvalidOption { field: "step", .. })
     ));
 }
@@ -432,7 +432,7 @@ fn e4_branch_in_v_loses_stability_through_a_multiplier_plus_one() {
     // with no fold: the symmetric orbit loses stability (symmetry-breaking pitchfork)
     let c = continue_orbits(
         &e4(),
-        ContinuationParam::V,
+        ContinuationParameter::V,
         1.5,
         2.3,
         &ContinuationOptions::default(),
@@ -458,7 +458,7 @@ fn unstable_orbit_repels_at_the_rate_of_its_multiplier() {
     // the deviation growing per period by the dominant multiplier μ
     let c = continue_orbits(
         &e4(),
-        ContinuationParam::V,
+        ContinuationParameter::V,
         1.5,
         2.25,
         &ContinuationOptions::default(),

@@ -35,8 +35,8 @@ fn survey_along_fig_3_11() {
             b.D = dtl / (g.alpha_V * g.theta_a) * base.s_t;
             let mut cells = Vec::new();
             let mut verdicts = Vec::new();
-            for param in [ContinuationParam::P, ContinuationParam::D] {
-                let x = param.get(&b);
+            for param in [ContinuationParameter::P, ContinuationParameter::D] {
+                let x = param.value(&b);
                 let c = continue_orbits(&b, param, 0.85 * x, 1.15 * x, &opts).unwrap();
                 let br = c
                     .branches

@@ -41,15 +41,14 @@ pub struct Args {
 
 /// The parameter named on the command line.
 pub fn parse_parameter(s: &str) -> Result<ContinuationParameter> {
-    Ok(match s {
-        "V" | "v" => ContinuationParameter::V,
-        "s_t" | "st" => ContinuationParameter::SpringStiffness,
-        "zeta_V" | "zeta_v" | "ζ_V" => ContinuationParameter::ZetaV,
-        other => bail!(
-            "--vary {}: unknown parameter; use V, s_t or zeta_V",
-            wobble::fmt::echo(other)
+    match ContinuationParameter::parse(s) {
+        Some(p) if ContinuationParameter::EQUILIBRIA.contains(&p) => Ok(p),
+        _ => bail!(
+            "--vary {}: unknown parameter; use {}",
+            wobble::fmt::echo(s),
+            ContinuationParameter::list(&ContinuationParameter::EQUILIBRIA)
         ),
-    })
+    }
 }
 
 pub fn run(args: Args) -> Result<()> {

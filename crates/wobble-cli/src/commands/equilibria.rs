@@ -94,10 +94,7 @@ pub fn run(args: Args) -> Result<()> {
         num(p.a),
         num(p.V),
         num(p.s_t),
-        match p.spring {
-            SpringLaw::Sinh => "sinh",
-            SpringLaw::Linear => "linear",
-        }
+        p.spring.name()
     );
     println!("equilibria in φ ∈ [−π/2, π/2] ({}):", rows.len());
     for e in &rows {

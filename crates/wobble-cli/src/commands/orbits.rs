@@ -7,7 +7,7 @@ use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use wobble::fmt::{fixed, num};
-use wobble::orbits::{continue_orbits, ContinuationOptions, ContinuationParam, OrbitOptions};
+use wobble::orbits::{continue_orbits, ContinuationOptions, OrbitOptions};
 use wobble::ModelKind;
 use wobble_report::orbits::{branch_json, criticality_name, orbit_at, write_outputs};
 
@@ -58,7 +58,7 @@ pub fn run(args: Args) -> Result<()> {
             r.model
         );
     }
-    let param = ContinuationParam::parse(&args.param)?;
+    let param = wobble::orbits::orbit_parameter(&args.param)?;
     let opts = ContinuationOptions {
         orbit: OrbitOptions {
             nodes: args.nodes,
@@ -83,7 +83,7 @@ pub fn run(args: Args) -> Result<()> {
     let t0 = Instant::now();
     let c = continue_orbits(&r.params, param, args.from, args.to, &opts)?;
     let elapsed = t0.elapsed().as_secs_f64();
-    let base_value = param.get(&r.params);
+    let base_value = param.value(&r.params);
     let who = match &r.case {
         Some(c) => format!("Case {}", c.name),
         None => "Delayed PD skater".to_string(),

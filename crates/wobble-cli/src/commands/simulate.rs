@@ -177,6 +177,7 @@ pub fn run(args: Args) -> Result<()> {
             num(args.settle_threshold),
             num(args.settle_window)
         ),
+        other => println!("stopped at t = {} s: {other:?}", fixed(sim.t_final(), 6)),
     }
     println!("max |φ| = {:.6e} rad", sim.max_abs_phi());
     if let Some(e) = sim.max_energy_error() {

@@ -95,11 +95,12 @@ pub fn run(args: Args) -> Result<()> {
                 num(*tau)
             );
         }
+        other => println!("characteristic equation: {other:?}"),
     }
     if let Some(ch) = &s.chain {
         let tau = match s.characteristic {
             Characteristic::QuasiPolynomial { tau, .. } => tau,
-            Characteristic::Polynomial { .. } => 0.0,
+            _ => 0.0,
         };
         let asymptote = match linear::chain_asymptote_absent(ch, tau) {
             Some(why) => format!("asymptote ln|d̃|/τ: {why}"),

@@ -21,6 +21,7 @@ pub fn graphical_panel(
     let f_label = match spring {
         SpringLaw::Sinh => "f(φ) = sinh φ (2.2.27)",
         SpringLaw::Linear => "f(φ) = φ (linear spring)",
+        _ => "f(φ) = S(φ)/s_t",
     };
     let g_label = if (theta_h - 4.0).abs() < 1e-12 {
         "g(φ) = ζ_g sin φ + 2ζ_V (sin 2φ − sin 4φ) (2.2.26)".to_string()

@@ -7,7 +7,7 @@ use crate::orbits::{orbit_at, write_outputs};
 use crate::output::relative;
 use anyhow::Result;
 use wobble::cases;
-use wobble::orbits::{continue_orbits, ContinuationOptions, ContinuationParam, Criticality};
+use wobble::orbits::{continue_orbits, ContinuationOptions, ContinuationParameter, Criticality};
 use wobble::simulate::{simulate, HistoryKind, Outcome, SimOptions};
 
 fn criticality(c: Criticality) -> &'static str {
@@ -40,11 +40,11 @@ pub fn orbits(ctx: &Ctx) -> Result<Vec<Section>> {
     };
     let mut out = Vec::new();
     for (param, from, to) in [
-        (ContinuationParam::P, 50.0, 66.0),
-        (ContinuationParam::V, 1.5, 2.6),
+        (ContinuationParameter::P, 50.0, 66.0),
+        (ContinuationParameter::V, 1.5, 2.6),
     ] {
         let c = continue_orbits(&e4.params, param, from, to, &opts)?;
-        let base = param.get(&e4.params);
+        let base = param.value(&e4.params);
         let at = orbit_at(&c, &e4.params, base, &opts.orbit);
         let key = param.key();
         let dir = ctx.sub(&format!("beyond/orbits_{key}"))?;

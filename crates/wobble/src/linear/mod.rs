@@ -92,6 +92,7 @@ pub enum StabilityError {
 /// The characteristic equation of the linearised model.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum Characteristic {
     /// det(λI − J) = Σ cₖ λᵏ (coefficients ascending).
     Polynomial {

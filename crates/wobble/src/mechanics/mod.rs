@@ -30,6 +30,7 @@ use crate::params::{Params, SpringLaw};
 
 /// Which board: decides the coordinates, constraints and pseudo-velocities.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Variant {
     /// §2.1: q = (X, Y, ψ, φ), constraints (2.1.21), π = (ρ, σ) (2.1.23).
     SelfBalancing,
@@ -321,6 +322,7 @@ pub fn controlled_sigma_dot(
 
 /// A control law for [`controlled_rhs`], in dimensional torques.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub enum Control {
     /// M_c = s_t S(φ): board rigidly fixed to the skater.
     Rigid,

@@ -81,6 +81,7 @@ pub type TorqueFn = Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync>;
 
 /// How the skater produces the control torque M_c between himself and the board.
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum Controller {
     /// Rigid connection β = φ, m_c = S(φ) (3.2.1)–(3.2.2): reproduces (2.2.9).
     Rigid,

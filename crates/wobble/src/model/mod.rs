@@ -26,6 +26,7 @@ use serde::{Deserialize, Serialize};
 /// The models of the thesis, by their command-line names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum ModelKind {
     /// The totally self-balancing board, §2.1.
     SelfBalancing,
@@ -220,6 +221,7 @@ impl Coeffs {
 
 /// Any of the thesis's models, for code that picks the model at run time.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub enum AnyModel {
     /// §2.1.
     SelfBalancing(SelfBalancing),

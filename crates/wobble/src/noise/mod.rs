@@ -100,6 +100,7 @@ impl Disturbance {
 
 /// Why an ensemble or a map could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum NoiseError {
     /// A setting out of range.
     #[error("{field} = {}: {allowed}", wobble_fmt::value(value))]

@@ -42,25 +42,27 @@ use crate::params::Params;
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 
-/// The continuation parameter λ.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ContinuationParameter {
-    /// Longitudinal speed V [m/s].
+pub use crate::params::ContinuationParameter;
+
+/// The λ of an equilibrium branch: [`ContinuationParameter::EQUILIBRIA`], checked once by
+/// [`bifurcation_diagram`] so that the stages below need no case for P or D.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lambda {
     V,
-    /// Spring stiffness s_t [N m/rad].
     SpringStiffness,
-    /// Energy ratio ζ_V = m V²/s_t (2.2.25), at the parameters' ζ_g = m g h/s_t.
     ZetaV,
 }
 
-impl ContinuationParameter {
-    /// The key used on the command line and in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            ContinuationParameter::V => "V",
-            ContinuationParameter::SpringStiffness => "s_t",
-            ContinuationParameter::ZetaV => "zeta_V",
+impl Lambda {
+    fn of(p: ContinuationParameter) -> Result<Lambda, NonlinearError> {
+        match p {
+            ContinuationParameter::V => Ok(Lambda::V),
+            ContinuationParameter::SpringStiffness => Ok(Lambda::SpringStiffness),
+            ContinuationParameter::ZetaV => Ok(Lambda::ZetaV),
+            other => Err(NonlinearError::UnknownParameter {
+                name: other.key().to_string(),
+                allowed: ContinuationParameter::list(&ContinuationParameter::EQUILIBRIA),
+            }),
         }
     }
 }
@@ -98,6 +100,7 @@ impl Default for EquilibriumContinuationOptions {
 /// Why one end of a branch ends.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "kebab-case", tag = "reason")]
+#[non_exhaustive]
 pub enum StopReason {
     /// Reached the edge of the λ window (the last point is on it).
     ParameterBound {
@@ -267,7 +270,7 @@ struct HVal {
 struct Problem {
     base: Params,
     groups: Groups,
-    param: ContinuationParameter,
+    param: Lambda,
     lo: f64,
     hi: f64,
     zeta_g: f64,
@@ -283,21 +286,21 @@ impl Problem {
         let g = &self.groups;
         let (h, m) = (self.base.h, self.base.m);
         match self.param {
-            ContinuationParameter::V => Balance {
+            Lambda::V => Balance {
                 k_g: g.alpha_g * g.alpha_g,
                 k_v: (lambda / h).powi(2),
                 k_s: g.alpha_st * g.alpha_st,
                 theta_h: g.theta_h,
                 spring: self.base.spring,
             },
-            ContinuationParameter::SpringStiffness => Balance {
+            Lambda::SpringStiffness => Balance {
                 k_g: g.alpha_g * g.alpha_g,
                 k_v: g.alpha_V * g.alpha_V,
                 k_s: lambda / (m * h * h),
                 theta_h: g.theta_h,
                 spring: self.base.spring,
             },
-            ContinuationParameter::ZetaV => Balance {
+            Lambda::ZetaV => Balance {
                 k_g: self.zeta_g,
                 k_v: lambda,
                 k_s: 1.0,
@@ -312,7 +315,7 @@ impl Problem {
         let g = &self.groups;
         let (h, m) = (self.base.h, self.base.m);
         let (bal, alpha_v) = match self.param {
-            ContinuationParameter::ZetaV => {
+            Lambda::ZetaV => {
                 let sign = if self.base.V < 0.0 { -1.0 } else { 1.0 };
                 let v = sign * (lambda.max(0.0) * self.base.s_t / m).sqrt();
                 let mut b = self.balance(lambda);
@@ -321,8 +324,8 @@ impl Problem {
                 b.k_v = (v / h).powi(2);
                 (b, v / h)
             }
-            ContinuationParameter::V => (self.balance(lambda), lambda / h),
-            ContinuationParameter::SpringStiffness => (self.balance(lambda), g.alpha_V),
+            Lambda::V => (self.balance(lambda), lambda / h),
+            Lambda::SpringStiffness => (self.balance(lambda), g.alpha_V),
         };
         (bal, alpha_v * g.theta_a)
     }
@@ -345,8 +348,8 @@ impl Problem {
         let w = self.hi - self.lo;
         let th = bal.theta_h;
         let (gl, gpl) = match self.param {
-            ContinuationParameter::V | ContinuationParameter::ZetaV => {
-                let dk = if self.param == ContinuationParameter::V {
+            Lambda::V | Lambda::ZetaV => {
+                let dk = if self.param == Lambda::V {
                     2.0 * lambda / (self.base.h * self.base.h)
                 } else {
                     1.0
@@ -354,7 +357,7 @@ impl Problem {
                 let (p, dp, _) = p3(th, phi);
                 (th * p * dk, th * dp * dk)
             }
-            ContinuationParameter::SpringStiffness => {
+            Lambda::SpringStiffness => {
                 let dk = 1.0 / (self.base.m * self.base.h * self.base.h);
                 let (r, dr, _) = reduced_spring(bal.spring, phi);
                 (-r * dk, -dr * dk)
@@ -673,8 +676,62 @@ pub fn bifurcation_diagram(
     settings: &EquilibriumContinuationOptions,
 ) -> Result<BifurcationDiagram, NonlinearError> {
     params.validate()?;
+    let lambda = Lambda::of(parameter)?;
+    check_window(params, parameter, lambda, range, settings)?;
     let (lo, hi) = range;
-    let name = parameter.name();
+    let pb = Problem {
+        base: *params,
+        groups: Groups::new(params),
+        param: lambda,
+        lo,
+        hi,
+        zeta_g: if params.s_t > 0.0 {
+            params.m * params.g * params.h / params.s_t
+        } else {
+            0.0
+        },
+    };
+    let (mut pitchforks, pf_mu) = pitchforks(&pb);
+    let trivial = trivial_branch(&pb, &pitchforks, settings.trivial_points);
+    let mut seeds = seeds(&pb, settings.seeds, &pf_mu);
+    let (mut branches, turn_pts) = trace_branches(&pb, &mut seeds, settings);
+    branches.insert(0, trivial);
+    let mut folds = folds(&pb, turn_pts);
+    // only points that are equilibria are reported: a pitchfork or fold off G = 0, or a
+    // stretch of branch through such points, is dropped (cut with the reason)
+    let rel = |phi: f64, lambda: f64| {
+        let bal = pb.balance(lambda);
+        bal.reduced(phi).0.abs() / bal.scale()
+    };
+    pitchforks.retain(|p| rel(0.0, p.lambda) <= RESIDUAL_TOL);
+    folds.retain(|f| rel(f.phi, f.lambda) <= RESIDUAL_TOL);
+    let branches = branches
+        .into_iter()
+        .flat_map(|b| match b.kind {
+            // φ = 0 solves G = 0 exactly; `reduced` is G/φ, zero only at the pitchforks
+            BranchKind::Trivial => vec![b],
+            BranchKind::NonTrivial => split_unconverged(b, &rel),
+        })
+        .collect();
+    Ok(BifurcationDiagram {
+        parameter,
+        lambda_range: range,
+        branches,
+        folds,
+        pitchforks,
+    })
+}
+
+/// The window and the step settings of [`bifurcation_diagram`], checked.
+fn check_window(
+    params: &Params,
+    parameter: ContinuationParameter,
+    lambda: Lambda,
+    range: (f64, f64),
+    set: &EquilibriumContinuationOptions,
+) -> Result<(), NonlinearError> {
+    let (lo, hi) = range;
+    let name = parameter.key();
     finite(&format!("{name} lower bound"), lo)?;
     check(
         &format!("{name} upper bound"),
@@ -694,8 +751,8 @@ pub fn bifurcation_diagram(
             ),
         )?;
     }
-    match parameter {
-        ContinuationParameter::SpringStiffness => {
+    match lambda {
+        Lambda::SpringStiffness => {
             check(
                 "s_t lower bound",
                 lo,
@@ -703,7 +760,7 @@ pub fn bifurcation_diagram(
                 "the spring stiffness must be ≥ 0",
             )?;
         }
-        ContinuationParameter::ZetaV => {
+        Lambda::ZetaV => {
             check(
                 "zeta_V lower bound",
                 lo,
@@ -717,9 +774,8 @@ pub fn bifurcation_diagram(
                 "continuation in ζ_V needs s_t > 0 (ζ = energy/s_t, eq. 2.2.25)",
             )?;
         }
-        ContinuationParameter::V => {}
+        Lambda::V => {}
     }
-    let set = settings;
     check(
         "ds_min",
         set.ds_min,
@@ -751,28 +807,18 @@ pub fn bifurcation_diagram(
             });
         }
     }
-    let groups = Groups::new(params);
-    let pb = Problem {
-        base: *params,
-        groups,
-        param: parameter,
-        lo,
-        hi,
-        zeta_g: if params.s_t > 0.0 {
-            params.m * params.g * params.h / params.s_t
-        } else {
-            0.0
-        },
-    };
+    Ok(())
+}
 
-    // --- pitchforks: G(0, μ) = F_φ(0, λ) = 0 ---
+/// The pitchforks: G(0, μ) = F_φ(0, λ) = 0 on the trivial branch, with their μ.
+fn pitchforks(pb: &Problem) -> (Vec<SpecialPoint>, Vec<f64>) {
     // G(0, λ) is affine in s_t and ζ_V and monotone in |V|, so with a node at V = 0 every
     // scan interval holds at most one root and the sign test cannot miss one
     let n_scan = 512;
     let g0 = |mu: f64| pb.hval(0.0, mu).h;
     let mut nodes: Vec<f64> = (0..=n_scan).map(|i| i as f64 / n_scan as f64).collect();
-    if parameter == ContinuationParameter::V && lo < 0.0 && hi > 0.0 {
-        nodes.push(-lo / (hi - lo));
+    if pb.param == Lambda::V && pb.lo < 0.0 && pb.hi > 0.0 {
+        nodes.push(-pb.lo / (pb.hi - pb.lo));
         nodes.sort_by(f64::total_cmp);
     }
     let mut pitchforks = Vec::new();
@@ -821,31 +867,42 @@ pub fn bifurcation_diagram(
         });
     }
 
-    // --- trivial branch ---
-    let mut lams: Vec<f64> = (0..set.trivial_points)
-        .map(|i| pb.lambda(i as f64 / (set.trivial_points - 1) as f64))
+    (pitchforks, pf_mu)
+}
+
+/// The trivial branch φ = 0 at `trivial_points` values of λ and at the pitchforks.
+fn trivial_branch(
+    pb: &Problem,
+    pitchforks: &[SpecialPoint],
+    trivial_points: usize,
+) -> EquilibriumBranch {
+    let mut lams: Vec<f64> = (0..trivial_points)
+        .map(|i| pb.lambda(i as f64 / (trivial_points - 1) as f64))
         .collect();
     lams.extend(pitchforks.iter().map(|p| p.lambda));
     lams.sort_by(f64::total_cmp);
     lams.dedup();
-    let trivial = EquilibriumBranch {
+    EquilibriumBranch {
         kind: BranchKind::Trivial,
         points: lams.iter().map(|&l| pb.point(0.0, l)).collect(),
         start: StopReason::ParameterBound {
-            lambda: lo,
+            lambda: pb.lo,
             phi: 0.0,
         },
         end: StopReason::ParameterBound {
-            lambda: hi,
+            lambda: pb.hi,
             phi: 0.0,
         },
-    };
+    }
+}
 
-    // --- seeds: every positive root at sampled λ, and the pitchforks ---
+/// The seeds of the non-trivial branches: every positive root at `n_seeds` sampled λ, and
+/// the pitchforks.
+fn seeds(pb: &Problem, n_seeds: usize, pf_mu: &[f64]) -> Vec<Seed> {
     let mut seeds = Vec::new();
     let mut buf = Vec::new();
-    for k in 0..set.seeds {
-        let mu = k as f64 / (set.seeds - 1) as f64;
+    for k in 0..n_seeds {
+        let mu = k as f64 / (n_seeds - 1) as f64;
         let bal = pb.balance(pb.lambda(mu));
         for (phi, _) in all_roots(&bal, &mut buf) {
             if phi > 0.0 {
@@ -857,7 +914,7 @@ pub fn bifurcation_diagram(
             }
         }
     }
-    for &mu in &pf_mu {
+    for &mu in pf_mu {
         seeds.push(Seed {
             phi: 0.0,
             mu,
@@ -865,7 +922,17 @@ pub fn bifurcation_diagram(
         });
     }
 
-    let mut branches = vec![trivial];
+    seeds
+}
+
+/// The non-trivial branches traced from every seed not yet covered (each symmetric pair as
+/// one branch through φ = 0 or as two mirror images), and the tangent turns met on the way.
+fn trace_branches(
+    pb: &Problem,
+    seeds: &mut [Seed],
+    set: &EquilibriumContinuationOptions,
+) -> (Vec<EquilibriumBranch>, Vec<[f64; 2]>) {
+    let mut branches = Vec::new();
     let mut turn_pts: Vec<[f64; 2]> = Vec::new();
     let mut idx = 0;
     while idx < seeds.len() {
@@ -888,11 +955,11 @@ pub fn bifurcation_diagram(
             });
             continue;
         };
-        let fwd = trace(&pb, start, t0, set, &mut seeds);
+        let fwd = trace(pb, start, t0, set, seeds);
         let (bwd_pts, bwd_stop, bwd_turns) = if fwd.stop == StopReason::ClosedLoop {
             (Vec::new(), StopReason::ClosedLoop, Vec::new())
         } else {
-            let b = trace(&pb, start, [-t0[0], -t0[1]], set, &mut seeds);
+            let b = trace(pb, start, [-t0[0], -t0[1]], set, seeds);
             (b.points, b.stop, b.turns)
         };
         turn_pts.extend(fwd.turns.iter().chain(bwd_turns.iter()));
@@ -905,7 +972,64 @@ pub fn bifurcation_diagram(
                 .map(|p| pb.point(sign * p[0], pb.lambda(p[1])))
                 .collect()
         };
-        let mirror_stop = |s: StopReason| match s {
+        branches.push(EquilibriumBranch {
+            kind: BranchKind::NonTrivial,
+            points: to_points(1.0),
+            start: bwd_stop,
+            end: fwd.stop,
+        });
+        if !crosses_zero {
+            branches.push(EquilibriumBranch {
+                kind: BranchKind::NonTrivial,
+                points: to_points(-1.0),
+                start: bwd_stop.mirrored(),
+                end: fwd.stop.mirrored(),
+            });
+        }
+    }
+
+    (branches, turn_pts)
+}
+
+/// The folds: Newton on {G = 0, G_φ = 0} from each tangent turn, both signs of φ, ascending.
+fn folds(pb: &Problem, turn_pts: Vec<[f64; 2]>) -> Vec<SpecialPoint> {
+    let mut folds: Vec<SpecialPoint> = Vec::new();
+    for tp in turn_pts {
+        let Some((x, res)) = pb.locate_turn(tp) else {
+            continue;
+        };
+        if !(0.0..=1.0).contains(&x[1]) || x[0].abs() > FRAC_PI_2 {
+            continue;
+        }
+        if x[0].abs() < 1e-7 {
+            continue; // a pitchfork, reported above
+        }
+        for sign in [1.0, -1.0] {
+            let phi = sign * x[0];
+            let lambda = pb.lambda(x[1]);
+            if folds.iter().any(|f| {
+                (f.phi - phi).abs() < 1e-8 && (f.lambda - lambda).abs() <= 1e-8 * (pb.hi - pb.lo)
+            }) {
+                continue;
+            }
+            folds.push(SpecialPoint {
+                kind: SpecialPointKind::Fold,
+                lambda,
+                phi,
+                residual: res,
+                direction: None,
+                subcritical: None,
+            });
+        }
+    }
+    folds.sort_by(|a, b| a.lambda.total_cmp(&b.lambda).then(a.phi.total_cmp(&b.phi)));
+    folds
+}
+
+impl StopReason {
+    /// The same stop on the mirror-image branch (φ → −φ).
+    fn mirrored(self) -> StopReason {
+        match self {
             StopReason::ParameterBound { lambda, phi } => {
                 StopReason::ParameterBound { lambda, phi: -phi }
             }
@@ -943,77 +1067,8 @@ pub fn bifurcation_diagram(
                 phi: -phi,
                 residual,
             },
-        };
-        branches.push(EquilibriumBranch {
-            kind: BranchKind::NonTrivial,
-            points: to_points(1.0),
-            start: bwd_stop,
-            end: fwd.stop,
-        });
-        if !crosses_zero {
-            branches.push(EquilibriumBranch {
-                kind: BranchKind::NonTrivial,
-                points: to_points(-1.0),
-                start: mirror_stop(bwd_stop),
-                end: mirror_stop(fwd.stop),
-            });
         }
     }
-
-    // --- folds: Newton on {G = 0, G_φ = 0} from each tangent turn ---
-    let mut folds: Vec<SpecialPoint> = Vec::new();
-    for tp in turn_pts {
-        let Some((x, res)) = pb.locate_turn(tp) else {
-            continue;
-        };
-        if !(0.0..=1.0).contains(&x[1]) || x[0].abs() > FRAC_PI_2 {
-            continue;
-        }
-        if x[0].abs() < 1e-7 {
-            continue; // a pitchfork, reported above
-        }
-        for sign in [1.0, -1.0] {
-            let phi = sign * x[0];
-            let lambda = pb.lambda(x[1]);
-            if folds.iter().any(|f| {
-                (f.phi - phi).abs() < 1e-8 && (f.lambda - lambda).abs() <= 1e-8 * (hi - lo)
-            }) {
-                continue;
-            }
-            folds.push(SpecialPoint {
-                kind: SpecialPointKind::Fold,
-                lambda,
-                phi,
-                residual: res,
-                direction: None,
-                subcritical: None,
-            });
-        }
-    }
-    folds.sort_by(|a, b| a.lambda.total_cmp(&b.lambda).then(a.phi.total_cmp(&b.phi)));
-    // only points that are equilibria are reported: a pitchfork or fold off G = 0, or a
-    // stretch of branch through such points, is dropped (cut with the reason)
-    let rel = |phi: f64, lambda: f64| {
-        let bal = pb.balance(lambda);
-        bal.reduced(phi).0.abs() / bal.scale()
-    };
-    pitchforks.retain(|p| rel(0.0, p.lambda) <= RESIDUAL_TOL);
-    folds.retain(|f| rel(f.phi, f.lambda) <= RESIDUAL_TOL);
-    let branches = branches
-        .into_iter()
-        .flat_map(|b| match b.kind {
-            // φ = 0 solves G = 0 exactly; `reduced` is G/φ, zero only at the pitchforks
-            BranchKind::Trivial => vec![b],
-            BranchKind::NonTrivial => split_unconverged(b, &rel),
-        })
-        .collect();
-    Ok(BifurcationDiagram {
-        parameter,
-        lambda_range: range,
-        branches,
-        folds,
-        pitchforks,
-    })
 }
 
 /// The stretches of `b` whose points all have a relative residual within [`RESIDUAL_TOL`];

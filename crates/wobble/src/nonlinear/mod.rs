@@ -79,6 +79,14 @@ pub enum NonlinearError {
         /// The allowed range, in words.
         allowed: String,
     },
+    /// A parameter equilibrium branches are not continued in (P, D belong to orbit branches).
+    #[error("cannot continue equilibria in `{name}`; allowed: {allowed}")]
+    UnknownParameter {
+        /// The parameter's key.
+        name: String,
+        /// The parameters that can be continued.
+        allowed: String,
+    },
 }
 
 /// Check that `value` is finite.

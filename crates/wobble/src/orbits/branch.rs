@@ -74,7 +74,7 @@ pub fn orbit_near_hopf(
     let (u, res, it) = cor
         .solve(u, &phi0, Some((&v, a)))
         .map_err(|f| failure_error(f, "orbit near the Hopf point"))?;
-    let p = hopf.param.at(base, u.value)?;
+    let p = with_parameter(hopf.param, base, u.value)?;
     Ok((Orbit::new(p, u.period, u.phi, res, it), u.value))
 }
 
@@ -107,6 +107,7 @@ impl BranchPoint {
 /// Why a branch ended.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "reason", rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum Stop {
     /// The branch left the requested range.
     LeftRange {
@@ -244,6 +245,7 @@ pub struct HopfVerdict {
 /// What happens to an orbit along a branch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum EventKind {
     /// The branch turns back in the parameter (a multiplier passes +1 there).
     Fold,
@@ -413,7 +415,7 @@ pub fn continue_branch(
                     };
                     break;
                 }
-                let p = param.at(base, u.value)?;
+                let p = with_parameter(param, base, u.value)?;
                 let dt = d_tilde_of(&p);
                 if dt.abs() >= 1.0 {
                     stop = Stop::NeutralUnstable {
@@ -593,7 +595,7 @@ pub struct Continuation {
 /// the range.
 pub fn continue_orbits(
     base: &Params,
-    param: ContinuationParam,
+    param: ContinuationParameter,
     from: f64,
     to: f64,
     opts: &ContinuationOptions,

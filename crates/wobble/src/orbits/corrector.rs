@@ -5,7 +5,7 @@ use super::error::{invalid, OrbitError};
 use super::field::Field;
 use super::fourier;
 use super::linalg::Lu;
-use super::options::{ContinuationParam, OrbitOptions};
+use super::options::{with_parameter, ContinuationParameter, OrbitOptions};
 use super::orbit::{field_of, Orbit};
 use crate::params::Params;
 use crate::simulate::SimError;
@@ -30,7 +30,7 @@ pub(super) struct Point {
 pub(super) struct Corrector<'a> {
     pub(super) base: &'a Params,
     /// `None`: the parameter is fixed at the base value.
-    pub(super) param: Option<ContinuationParam>,
+    pub(super) param: Option<ContinuationParameter>,
     pub(super) tol: f64,
     pub(super) max_iter: usize,
 }
@@ -43,7 +43,7 @@ impl Corrector<'_> {
     pub(super) fn field(&self, value: f64) -> Result<Field, OrbitError> {
         match self.param {
             None => field_of(self.base),
-            Some(k) => field_of(&k.at(self.base, value)?),
+            Some(k) => field_of(&with_parameter(k, self.base, value)?),
         }
     }
 

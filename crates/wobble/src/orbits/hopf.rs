@@ -14,7 +14,7 @@ use wobble_spectrum::{rightmost_root, QuasiPolynomial};
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HopfPoint {
     /// The parameter.
-    pub param: ContinuationParam,
+    pub param: ContinuationParameter,
     /// Its value at the crossing.
     pub value: f64,
     /// ω [rad/s] of the crossing pair.
@@ -32,7 +32,7 @@ pub struct HopfPoint {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HopfScan {
     /// The parameter scanned.
-    pub param: ContinuationParam,
+    pub param: ContinuationParameter,
     /// Hopf points, in scan order.
     pub points: Vec<HopfPoint>,
     /// Ranges with |d̃| ≥ 1 inside the scan (flagged, skipped).
@@ -65,20 +65,12 @@ pub(super) fn newton_root(q: &QuasiPolynomial, mut z: Complex64) -> Option<Compl
 /// Where |d̃| ≥ 1 inside [lo, hi] (d̃ is linear in D and in V, independent of P).
 pub(super) fn neutral_ranges(
     base: &Params,
-    param: ContinuationParam,
+    param: ContinuationParameter,
     lo: f64,
     hi: f64,
 ) -> Vec<(f64, f64)> {
-    let at = |v: f64| {
-        let mut p = *base;
-        match param {
-            ContinuationParam::P => p.P = v,
-            ContinuationParam::D => p.D = v,
-            ContinuationParam::V => p.V = v,
-        }
-        d_tilde_of(&p)
-    };
-    if param == ContinuationParam::P {
+    let at = |v: f64| d_tilde_of(&param.with(base, v));
+    if param == ContinuationParameter::P {
         return if at(lo).abs() >= 1.0 {
             vec![(lo, hi)]
         } else {
@@ -105,7 +97,7 @@ pub(super) fn neutral_ranges(
 /// Locate the Hopf points for `param` in [from, to] with `scan` samples (≥ 3).
 pub fn hopf_points(
     base: &Params,
-    param: ContinuationParam,
+    param: ContinuationParameter,
     from: f64,
     to: f64,
     scan: usize,
@@ -117,17 +109,18 @@ pub fn hopf_points(
             "two different finite values",
         ));
     }
+    check_orbit_parameter(param)?;
     // the far end is a parameter value too: checked like one (|x| ≤ 1e9, P, D, V in range)
-    field_of(&param.at(base, to)?)?;
+    field_of(&with_parameter(param, base, to)?)?;
     if !(3..=10_000).contains(&scan) {
         return Err(invalid("scan", scan, "3..=10000 samples"));
     }
-    field_of(&param.at(base, from)?)?;
+    field_of(&with_parameter(param, base, from)?)?;
     let (lo, hi) = (from.min(to), from.max(to));
     let neutral = neutral_ranges(base, param, lo, hi);
     let in_neutral = |v: f64| neutral.iter().any(|(a, b)| v >= *a && v <= *b);
     let quasi = |v: f64| -> Result<QuasiPolynomial, OrbitError> {
-        Ok(delayed_quasi_polynomial(&param.at(base, v)?)?)
+        Ok(delayed_quasi_polynomial(&with_parameter(param, base, v)?)?)
     };
     let mut samples = Vec::with_capacity(scan);
     let mut warm = None;
@@ -244,7 +237,7 @@ pub fn hopf_points(
             omega,
             period: 2.0 * PI / omega,
             crossing_speed: (zp.re - zm.re) / (2.0 * h),
-            d_tilde: d_tilde_of(&param.at(base, v)?),
+            d_tilde: d_tilde_of(&with_parameter(param, base, v)?),
         });
     }
     Ok(HopfScan {

@@ -77,10 +77,10 @@
 
 //! ```
 //! use wobble::cases;
-//! use wobble::orbits::{hopf_points, orbit_near_hopf, ContinuationParam, OrbitOptions};
+//! use wobble::orbits::{hopf_points, orbit_near_hopf, ContinuationParameter, OrbitOptions};
 //! let e4 = cases::get("E.4")?.params;
 //! // the Hopf point in P between E.1 (P = 50, stable) and E.4 (P = 60, wobbling)
-//! let scan = hopf_points(&e4, ContinuationParam::P, 45.0, 65.0, 21)?;
+//! let scan = hopf_points(&e4, ContinuationParameter::P, 45.0, 65.0, 21)?;
 //! let hopf = &scan.points[0];
 //! assert!(hopf.value > 50.0 && hopf.value < 60.0);
 //! // a small orbit of the branch born there: its period is close to 2π/ω

@@ -1,74 +1,41 @@
-//! The settings of orbits and continuation, and the parameter a branch is continued in.
+//! The settings of orbits and continuation, and the parameter a branch is continued in
+//! ([`ContinuationParameter`], shared with the equilibrium branches).
 
 use super::error::{invalid, OrbitError};
 use crate::params::Params;
 use serde::Serialize;
 
-/// The parameter an orbit branch is continued in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-pub enum ContinuationParam {
-    /// Proportional gain P \[N m\].
-    P,
-    /// Derivative gain D \[N m s\].
-    D,
-    /// Longitudinal speed V [m/s].
-    V,
+pub use crate::params::ContinuationParameter;
+
+/// Read the parameter an orbit branch is continued in: one of
+/// [`ContinuationParameter::ORBITS`] (`P`, `D`, `V`), by key or symbol.
+pub fn orbit_parameter(name: &str) -> Result<ContinuationParameter, OrbitError> {
+    ContinuationParameter::parse(name)
+        .filter(|p| ContinuationParameter::ORBITS.contains(p))
+        .ok_or_else(|| OrbitError::UnknownParameter {
+            name: name.to_string(),
+            allowed: "P, D, V",
+        })
 }
 
-impl ContinuationParam {
-    /// The parameter key (as in `--set`).
-    pub fn key(self) -> &'static str {
-        match self {
-            ContinuationParam::P => "P",
-            ContinuationParam::D => "D",
-            ContinuationParam::V => "V",
-        }
-    }
-    /// Its unit (from [`crate::params::PARAMETERS`]).
-    pub fn unit(self) -> &'static str {
-        crate::params::param_info(self.key()).map_or("", |p| p.unit)
-    }
-    /// Parse `P`, `D` or `V`.
-    pub fn parse(name: &str) -> Result<Self, OrbitError> {
-        match name {
-            "P" => Ok(ContinuationParam::P),
-            "D" => Ok(ContinuationParam::D),
-            "V" => Ok(ContinuationParam::V),
-            _ => Err(OrbitError::UnknownParameter {
-                name: name.to_string(),
-                allowed: "P, D, V",
-            }),
-        }
-    }
-    /// The value in `p`.
-    pub fn get(self, p: &Params) -> f64 {
-        match self {
-            ContinuationParam::P => p.P,
-            ContinuationParam::D => p.D,
-            ContinuationParam::V => p.V,
-        }
-    }
-    /// `base` with this parameter set to `value`, validated.
-    pub fn at(self, base: &Params, value: f64) -> Result<Params, OrbitError> {
-        let mut p = *base;
-        match self {
-            ContinuationParam::P => p.P = value,
-            ContinuationParam::D => p.D = value,
-            ContinuationParam::V => p.V = value,
-        }
-        p.validate().map_err(|source| OrbitError::Param {
-            param: self.key(),
-            value,
-            source,
-        })?;
-        Ok(p)
-    }
+/// Refuse a parameter orbits are not continued in (s_t, ζ_V belong to equilibrium branches).
+pub(super) fn check_orbit_parameter(param: ContinuationParameter) -> Result<(), OrbitError> {
+    orbit_parameter(param.key()).map(|_| ())
 }
 
-impl std::fmt::Display for ContinuationParam {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.key())
-    }
+/// `base` with `param` set to `value`, validated ([`OrbitError::Param`] names the parameter).
+pub fn with_parameter(
+    param: ContinuationParameter,
+    base: &Params,
+    value: f64,
+) -> Result<Params, OrbitError> {
+    let p = param.with(base, value);
+    p.validate().map_err(|source| OrbitError::Param {
+        param: param.key(),
+        value,
+        source,
+    })?;
+    Ok(p)
 }
 
 /// Discretisation and Newton settings.

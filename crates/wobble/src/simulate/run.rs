@@ -11,6 +11,7 @@ use wobble_ode::{EventHit, Solution, Stats};
 
 /// How a simulation ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Ending {
     /// It reached t_end.
     Completed,
@@ -38,6 +39,20 @@ pub enum Ending {
         /// The time of the event.
         t: f64,
     },
+}
+
+impl Ending {
+    /// Its name in files and the other faces: `completed`, `fell`, `singular`, `settled`,
+    /// `event`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Ending::Completed => "completed",
+            Ending::Fell { .. } => "fell",
+            Ending::Singular { .. } => "singular",
+            Ending::Settled { .. } => "settled",
+            Ending::Event { .. } => "event",
+        }
+    }
 }
 
 /// A finished simulation: the dense solution and what the thesis plots, however it was
@@ -329,6 +344,7 @@ impl Simulation {
 
 /// What a run did, in the thesis's terms, read off the trajectory.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Outcome {
     /// φ stayed exactly 0: the run started on the equilibrium.
     Rest,
