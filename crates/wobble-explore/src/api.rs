@@ -161,11 +161,9 @@ fn sim_settings(
             )))
         }
     };
-    let opts = SimOptions {
-        t_end,
-        max_stored_steps: lim.max_stored_steps,
-        ..SimOptions::default()
-    };
+    let opts = SimOptions::default()
+        .t_end(t_end)
+        .max_stored_steps(lim.max_stored_steps);
     Ok((opts, samples, history))
 }
 

@@ -236,11 +236,9 @@ async fn simulation_follows_the_verdict() {
     let sim = wobble::simulate::simulate(
         c.model,
         &c.params,
-        &wobble::simulate::SimOptions {
-            t_end: 20.0,
-            max_stored_steps: Limits::default().max_stored_steps,
-            ..Default::default()
-        },
+        &wobble::simulate::SimOptions::default()
+            .t_end(20.0)
+            .max_stored_steps(Limits::default().max_stored_steps),
         wobble::simulate::HistoryKind::StraightLine,
     )
     .unwrap();

@@ -88,7 +88,8 @@ impl Tolerance {
 /// The error of a step is measured as in Hairer's codes: component `i` is scaled by
 /// `atol_i + rtol_i · max(|x_i(t)|, |x_i(t+h)|)`, and a step is accepted when the RMS norm of
 /// the scaled estimate is ≤ 1.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Options {
     /// Runge–Kutta pair. Default [`Method::Dop853`].
     pub method: Method,

@@ -277,10 +277,7 @@ fn delay_equation_errors() {
         solve_neutral(&Dde { tau: 1.0 }, &ones, 0.0, &[1.0], 20.0, &o2, &[]),
         Err(Error::OutputLimit { limit: 150, .. })
     ));
-    let o3 = Options {
-        max_steps: 5,
-        ..Options::default()
-    };
+    let o3 = Options::default().max_steps(5);
     assert!(matches!(
         solve_neutral(&Dde { tau: 1.0 }, &ones, 0.0, &[1.0], 20.0, &o3, &[]),
         Err(Error::MaxStepsExceeded { max_steps: 5, .. })

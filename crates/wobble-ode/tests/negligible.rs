@@ -130,14 +130,11 @@ fn decaying_delay_equation_work_per_unit_time_is_flat_and_never_subnormal() {
 /// the run stops at the first accepted step at or after the first quiet step + 2 s.
 #[test]
 fn a_settled_run_stops_after_its_window() {
-    let opts = Options {
-        settle: Some(wobble_ode::Settle {
-            components: vec![0],
-            threshold: 1e-6,
-            window: 2.0,
-        }),
-        ..Options::new(Method::Dop853, 1e-10, 1e-12)
-    };
+    let opts = Options::new(Method::Dop853, 1e-10, 1e-12).settle(Some(wobble_ode::Settle {
+        components: vec![0],
+        threshold: 1e-6,
+        window: 2.0,
+    }));
     let sol = solve_ode(&Decay, 0.0, &[1.0], 100.0, &opts, &[]).unwrap();
     let ts = sol.settled_at().expect("settles");
     assert_eq!(ts, sol.t_final());
@@ -172,14 +169,11 @@ fn a_settled_run_stops_after_its_window() {
         (vec![0], 0.0, 1.0, "settle.threshold"),
         (vec![0], 1e-6, f64::NAN, "settle.window"),
     ] {
-        let o = Options {
-            settle: Some(wobble_ode::Settle {
-                components: c,
-                threshold: thr,
-                window: w,
-            }),
-            ..Options::default()
-        };
+        let o = Options::default().settle(Some(wobble_ode::Settle {
+            components: c,
+            threshold: thr,
+            window: w,
+        }));
         let e = solve_ode(&Decay, 0.0, &[1.0], 1.0, &o, &[]).unwrap_err();
         assert!(e.to_string().contains(field), "{e}");
     }

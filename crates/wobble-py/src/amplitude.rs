@@ -43,17 +43,16 @@ pub fn amplitude_options(
     let axis = SweepAxis::new(vary, start, stop, points)
         .map_err(|e| ParamError::new_err(format!("vary/start/stop/points: {e}")))?;
     let mut spec = AmplitudeOptions::new(kind, params.p, axis).map_err(errors::basin)?;
-    spec.settle = SettleOptions {
-        window: a.window,
-        min_time: a.min_time,
-        max_time: a.max_time,
-        rel_change: a.rel_change,
-        decay_level: a.decay_level,
-        kick: a.kick,
-        rtol: a.rtol,
-        atol: a.atol,
-        method: method(a.method)?,
-    };
+    spec.settle = SettleOptions::default()
+        .window(a.window)
+        .min_time(a.min_time)
+        .max_time(a.max_time)
+        .rel_change(a.rel_change)
+        .decay_level(a.decay_level)
+        .kick(a.kick)
+        .rtol(a.rtol)
+        .atol(a.atol)
+        .method(method(a.method)?);
     spec.validate().map_err(errors::basin)?;
     Ok(spec)
 }

@@ -417,18 +417,16 @@ pub fn basin_options(
     let kind = params.model_or(model)?;
     let mut spec =
         BasinOptions::new(kind, params.p, axis("x", x)?, axis("y", y)?).map_err(errors::basin)?;
-    spec.push = PushOptions {
-        perturbation: Perturbation::parse(a.perturb).map_err(errors::basin)?,
-        horizon: a.horizon,
-        max_push: a.max_push,
-        coarse: a.coarse,
-        refine: a.refine,
-        rtol: a.rtol,
-        atol: a.atol,
-        method: method(a.method)?,
-        capture: a.capture,
-        ..PushOptions::default()
-    };
+    spec.push = PushOptions::default()
+        .perturbation(Perturbation::parse(a.perturb).map_err(errors::basin)?)
+        .horizon(a.horizon)
+        .max_push(a.max_push)
+        .coarse(a.coarse)
+        .refine(a.refine)
+        .rtol(a.rtol)
+        .atol(a.atol)
+        .method(method(a.method)?)
+        .capture(a.capture);
     spec.max_points = a.max_points;
     Ok(spec)
 }

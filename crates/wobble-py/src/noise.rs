@@ -431,11 +431,11 @@ pub fn fall_map_options(
     model: Option<&str>,
     a: EnsembleArgs<'_>,
 ) -> PyResult<FallMapOptions> {
-    let spec = FallMapOptions {
-        ensemble: ensemble_options(params, model, a)?,
-        x: axis("x", x)?,
-        y: axis("y", y)?,
-    };
+    let spec = FallMapOptions::new(
+        ensemble_options(params, model, a)?,
+        axis("x", x)?,
+        axis("y", y)?,
+    );
     spec.validate().map_err(errors::noise)?;
     Ok(spec)
 }

@@ -183,20 +183,19 @@ pub fn orbits(
         }
         let param = wobble::orbits::orbit_parameter(vary).map_err(errors::orbit)?;
         let d = ContinuationOptions::default();
-        let opts = ContinuationOptions {
-            orbit: OrbitOptions {
-                nodes,
-                floquet_intervals: intervals,
-                floquet_degree: degree,
-                ..OrbitOptions::default()
-            },
-            scan,
-            max_points,
-            max_step,
-            initial_step: d.initial_step.min(max_step),
-            min_step: d.min_step.min(max_step),
-            ..d
-        };
+        let opts = d
+            .clone()
+            .orbit(
+                OrbitOptions::default()
+                    .nodes(nodes)
+                    .floquet_intervals(intervals)
+                    .floquet_degree(degree),
+            )
+            .scan(scan)
+            .max_points(max_points)
+            .max_step(max_step)
+            .initial_step(d.initial_step.min(max_step))
+            .min_step(d.min_step.min(max_step));
         let p = params.p;
         let c = run_watched(py, None, 1, move |_| {
             continue_orbits(&p, param, start, stop, &opts)

@@ -530,11 +530,11 @@ impl FallMapPlan {
                 max_steps,
             };
             let spec = if _checked {
-                FallMapOptions {
-                    ensemble: ensemble_options(&params.borrow(), model, a)?,
-                    x: crate::grids::axis("x", &x)?,
-                    y: crate::grids::axis("y", &y)?,
-                }
+                FallMapOptions::new(
+                    ensemble_options(&params.borrow(), model, a)?,
+                    crate::grids::axis("x", &x)?,
+                    crate::grids::axis("y", &y)?,
+                )
             } else {
                 fall_map_options(&params.borrow(), &x, &y, model, a)?
             };

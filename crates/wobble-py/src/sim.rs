@@ -367,18 +367,20 @@ pub fn simulate(
         if max_steps == 0 {
             return Err(ParamError::new_err("max_steps = 0: need at least 1"));
         }
-        let opts = SimOptions {
-            t_end,
-            rtol,
-            atol,
-            method: parse_method(method)?,
-            stop_at_fall,
-            max_stored_steps: max_steps,
-            settle: until_settled.then_some(wobble::simulate::SettleOptions {
-                threshold: settle_threshold,
-                window: settle_window,
-            }),
-        };
+        let opts = SimOptions::default()
+            .t_end(t_end)
+            .rtol(rtol)
+            .atol(atol)
+            .method(parse_method(method)?)
+            .stop_at_fall(stop_at_fall)
+            .max_stored_steps(max_steps)
+            .settle(
+                until_settled.then_some(
+                    wobble::simulate::SettleOptions::default()
+                        .threshold(settle_threshold)
+                        .window(settle_window),
+                ),
+            );
         enum H {
             Builtin(HistoryKind, &'static str),
             User(Source, &'static str),

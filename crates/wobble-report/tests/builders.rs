@@ -173,10 +173,7 @@ fn simulation_figure_has_the_thesis_panels() {
     assert_eq!(panels_for(ModelKind::SelfBalancing)[3], SimPanel::Energy);
     assert_eq!(panels_for(ModelKind::DelayedPd)[3], SimPanel::Torque);
     let case = wobble::cases::get("E.1").unwrap();
-    let opts = SimOptions {
-        t_end: 2.0,
-        ..Default::default()
-    };
+    let opts = SimOptions::default().t_end(2.0);
     let sim = simulate(case.model, &case.params, &opts, HistoryKind::StraightLine).unwrap();
     let s = sim.sample(200).unwrap();
     let fig = simulation_figure(&s, case.model, "E.1");

@@ -73,11 +73,11 @@ fn fall_map_table_and_heatmap() {
     let mut ens = small();
     ens.runs = 2;
     ens.t_end = 1.0;
-    let spec = FallMapOptions {
-        ensemble: ens,
-        x: SweepAxis::parse("V:1:3:3").unwrap(),
-        y: SweepAxis::parse("tau:0.1:0.3:2").unwrap(),
-    };
+    let spec = FallMapOptions::new(
+        ens,
+        SweepAxis::parse("V:1:3:3").unwrap(),
+        SweepAxis::parse("tau:0.1:0.3:2").unwrap(),
+    );
     let map = fall_map(&spec, &|_, _| {}).unwrap();
     let csv = String::from_utf8(report::map_csv(&map).unwrap()).unwrap();
     let rows: Vec<&str> = csv.lines().collect();

@@ -72,11 +72,7 @@ fn rightmost(c: &mut Criterion) {
         b.iter(|| rightmost_root(black_box(&d), Some(root)).unwrap())
     });
     for n in [8usize, 16, 24] {
-        let mut ps = Pseudospectral::new(PseudospectralOptions {
-            nodes: n,
-            ..Default::default()
-        })
-        .unwrap();
+        let mut ps = Pseudospectral::new(PseudospectralOptions::default().nodes(n)).unwrap();
         g.bench_function(BenchmarkId::new("pseudospectral_all_roots", n), |b| {
             b.iter(|| ps.spectrum_quasi(black_box(&d)).unwrap())
         });

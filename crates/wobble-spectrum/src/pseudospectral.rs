@@ -9,7 +9,8 @@ use num_complex::Complex64;
 use std::f64::consts::PI;
 
 /// Settings of [`Pseudospectral`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(derive_setters::Setters, Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct PseudospectralOptions {
     /// Number `N` of Chebyshev intervals (`N + 1` nodes on `[−τ, 0]`); `N ≥ 2`.
     pub nodes: usize,

@@ -20,13 +20,10 @@ fn reference_spectrum(d: &QuasiPolynomial) -> Spectrum {
         .fold(0.0, f64::max)
         * 2.0;
     let nodes = ((2.0 * r * d.tau()).ceil() as usize + 24).min(40);
-    Pseudospectral::new(PseudospectralOptions {
-        nodes,
-        ..Default::default()
-    })
-    .unwrap()
-    .spectrum_quasi(d)
-    .unwrap()
+    Pseudospectral::new(PseudospectralOptions::default().nodes(nodes))
+        .unwrap()
+        .spectrum_quasi(d)
+        .unwrap()
 }
 
 /// Checks one point; returns Some(unstable count) if it was not too close to the margin.
@@ -255,11 +252,7 @@ fn wide_range_rightmost_never_misses() {
         seed ^= seed << 17;
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
-    let mut ps = Pseudospectral::new(PseudospectralOptions {
-        nodes: 64,
-        ..Default::default()
-    })
-    .unwrap();
+    let mut ps = Pseudospectral::new(PseudospectralOptions::default().nodes(64)).unwrap();
     for _ in 0..150 {
         let c = -0.99 + 1.98 * rnd();
         let b = -5.0 + 30.0 * rnd();

@@ -12,11 +12,7 @@ use wobble_spectrum::{
 };
 
 fn ps(nodes: usize) -> Pseudospectral {
-    Pseudospectral::new(PseudospectralOptions {
-        nodes,
-        ..Default::default()
-    })
-    .unwrap()
+    Pseudospectral::new(PseudospectralOptions::default().nodes(nodes)).unwrap()
 }
 
 /// `λ + a e^{−λτ}`: P = λ, Q = a.

@@ -6,11 +6,7 @@ use proptest::prelude::*;
 use wobble_spectrum::{NeutralDde, Pseudospectral, PseudospectralOptions, QuasiPolynomial};
 
 fn ps(nodes: usize) -> Pseudospectral {
-    Pseudospectral::new(PseudospectralOptions {
-        nodes,
-        ..Default::default()
-    })
-    .unwrap()
+    Pseudospectral::new(PseudospectralOptions::default().nodes(nodes)).unwrap()
 }
 
 proptest! {

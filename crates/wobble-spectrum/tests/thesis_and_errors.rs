@@ -34,13 +34,10 @@ fn thesis_point_is_stable_with_certified_root() {
     let root = r.root.unwrap();
     assert_eq!(r.unstable, RootCount::Exact(0));
     assert!(root.residual <= 1e-12);
-    let s = Pseudospectral::new(PseudospectralOptions {
-        nodes: 48,
-        ..Default::default()
-    })
-    .unwrap()
-    .spectrum_quasi(&d)
-    .unwrap();
+    let s = Pseudospectral::new(PseudospectralOptions::default().nodes(48))
+        .unwrap()
+        .spectrum_quasi(&d)
+        .unwrap();
     let top = s.rightmost().unwrap().value;
     assert!((top - root.value).norm() < 1e-12, "{top} vs {}", root.value);
     assert!((root.value - Complex64::new(-0.453_563_937_154_6, 3.216_020_711_219)).norm() < 1e-9);
@@ -133,10 +130,7 @@ fn invalid_inputs_are_typed_errors() {
         })
     ));
     assert!(matches!(
-        Pseudospectral::new(PseudospectralOptions {
-            nodes: 1,
-            ..Default::default()
-        }),
+        Pseudospectral::new(PseudospectralOptions::default().nodes(1)),
         Err(SpectrumError::TooFewNodes(1))
     ));
     // τ = 0 with I − C singular: no explicit ODE.

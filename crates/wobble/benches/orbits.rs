@@ -33,10 +33,7 @@ fn bench(c: &mut Criterion) {
                     ContinuationParameter::P,
                     50.0,
                     65.0,
-                    &ContinuationOptions {
-                        max_step: 0.01,
-                        ..ContinuationOptions::default()
-                    },
+                    &ContinuationOptions::default().max_step(0.01),
                 )
                 .unwrap();
                 let n = r.branches[0].points.len();

@@ -8,12 +8,7 @@ use wobble::simulate::{simulate, History, HistoryKind, SimOptions, SimProblem};
 
 fn bench(c: &mut Criterion) {
     let e1 = cases::get("E.1").unwrap();
-    let opts = SimOptions {
-        t_end: 60.0,
-        rtol: 1e-8,
-        atol: 1e-10,
-        ..Default::default()
-    };
+    let opts = SimOptions::default().t_end(60.0).rtol(1e-8).atol(1e-10);
     c.bench_function("simulate E.1 to 60 s, rtol 1e-8 (neutral DDE)", |b| {
         b.iter(|| {
             simulate(
@@ -53,10 +48,7 @@ fn bench(c: &mut Criterion) {
     let mut long = c.benchmark_group("E.1 long runs, rtol 1e-8");
     long.sample_size(10);
     for t_end in [20.0, 200.0, 2000.0, 20000.0] {
-        let o = SimOptions {
-            t_end,
-            ..opts.clone()
-        };
+        let o = opts.clone().t_end(t_end);
         long.bench_function(format!("to {t_end} s"), |b| {
             b.iter(|| {
                 simulate(
@@ -71,12 +63,7 @@ fn bench(c: &mut Criterion) {
     }
     long.finish();
     let a1 = cases::get("A.1").unwrap();
-    let opts = SimOptions {
-        t_end: 60.0,
-        rtol: 1e-10,
-        atol: 1e-12,
-        ..Default::default()
-    };
+    let opts = SimOptions::default().t_end(60.0).rtol(1e-10).atol(1e-12);
     c.bench_function(
         "simulate A.1 to 60 s, rtol 1e-10 (self-balancing ODE)",
         |b| {

@@ -62,7 +62,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use wobble_ode::{Method, Options, Solution};
 
 /// How long to integrate and when an oscillation counts as steady.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct SettleOptions {
     /// Length of one measuring window \[s\] (default 10; at least τ).
     pub window: f64,
@@ -255,7 +256,8 @@ pub struct AmplitudePoint {
 }
 
 /// What to sweep.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct AmplitudeOptions {
     /// The model (pd or delayed-pd).
     pub model: ModelKind,

@@ -192,7 +192,8 @@ pub enum BasinError {
 }
 
 /// Settings of the search for the safe push at one point.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct PushOptions {
     /// σ(0) or φ(0).
     pub perturbation: Perturbation,
@@ -694,7 +695,8 @@ pub fn safe_push_simulated(
 }
 
 /// What to map.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct BasinOptions {
     /// The model (pd or delayed-pd).
     pub model: ModelKind,

@@ -85,7 +85,7 @@ pub struct ReadmeDoctests;
 /// ```
 /// fn run() -> Result<(), wobble::Error> {
 ///     let p = wobble::cases::get("E.1")?.params; // a ParamError
-///     let opts = wobble::simulate::SimOptions { t_end: -1.0, ..Default::default() };
+///     let opts = wobble::simulate::SimOptions::default().t_end(-1.0);
 ///     wobble::simulate::simulate(wobble::ModelKind::DelayedPd, &p, &opts, Default::default())?; // a SimError
 ///     Ok(())
 /// }

@@ -319,7 +319,8 @@ impl SweepAxis {
 }
 
 /// What to sweep.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct SweepOptions {
     /// The model analysed at every point.
     pub model: ModelKind,
@@ -368,12 +369,6 @@ impl SweepOptions {
             y,
             max_bytes: DEFAULT_MAX_BYTES,
         })
-    }
-
-    /// Set the memory limit of the result array.
-    pub fn max_bytes(mut self, bytes: usize) -> Self {
-        self.max_bytes = bytes;
-        self
     }
 
     /// Number of points.

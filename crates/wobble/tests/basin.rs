@@ -25,22 +25,17 @@ fn case(name: &str) -> Params {
 /// DOP853 at rtol 1e-9 (independent of the basin module's settings and early stop).
 fn falls_exact(p: &Params, s: f64, t_end: f64, perturbation: Perturbation) -> bool {
     let q = perturbation.apply(p, s);
-    let opts = SimOptions {
-        t_end,
-        rtol: 1e-9,
-        atol: 1e-12,
-        method: Method::Dop853,
-        ..Default::default()
-    };
+    let opts = SimOptions::default()
+        .t_end(t_end)
+        .rtol(1e-9)
+        .atol(1e-12)
+        .method(Method::Dop853);
     let sim = simulate(DPD, &q, &opts, HistoryKind::StraightLine).unwrap();
     matches!(sim.ending, Ending::Fell { .. })
 }
 
 fn horizon(h: f64) -> PushOptions {
-    PushOptions {
-        horizon: h,
-        ..Default::default()
-    }
+    PushOptions::default().horizon(h)
 }
 
 /// E.2: the boundary of the basin in σ(0) lies between 0.05 (decays) and 0.1 (falls) once
@@ -80,10 +75,7 @@ fn e2_safe_push_depends_on_the_horizon() {
 fn e1_bisection_verified_by_direct_simulation() {
     let p = case("E.1");
     for pert in [Perturbation::Sigma, Perturbation::Phi] {
-        let o = PushOptions {
-            perturbation: pert,
-            ..Default::default()
-        };
+        let o = PushOptions::default().perturbation(pert);
         let r = safe_push(DPD, &p, &o).unwrap();
         assert_eq!(r.status, PushStatus::Bracketed, "{pert:?}");
         assert!(r.safe > 0.0 && r.fall > r.safe);
@@ -314,27 +306,13 @@ fn bad_input_is_refused_with_clear_errors() {
     // options
     let p = case("E.1");
     for o in [
-        PushOptions {
-            horizon: 0.0,
-            ..Default::default()
-        },
-        PushOptions {
-            horizon: f64::NAN,
-            ..Default::default()
-        },
-        PushOptions {
-            perturbation: Perturbation::Phi,
-            max_push: Some(2.0),
-            ..Default::default()
-        },
-        PushOptions {
-            coarse: 0,
-            ..Default::default()
-        },
-        PushOptions {
-            max_push: Some(-1.0),
-            ..Default::default()
-        },
+        PushOptions::default().horizon(0.0),
+        PushOptions::default().horizon(f64::NAN),
+        PushOptions::default()
+            .perturbation(Perturbation::Phi)
+            .max_push(Some(2.0)),
+        PushOptions::default().coarse(0),
+        PushOptions::default().max_push(Some(-1.0)),
     ] {
         let e = safe_push(DPD, &p, &o).unwrap_err();
         assert!(matches!(e, BasinError::InvalidOption { .. }), "{e}");

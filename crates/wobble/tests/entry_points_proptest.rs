@@ -142,7 +142,7 @@ proptest! {
     #[test]
     fn simulate_answers(p in params(), kind in model()) {
         let r = bounded(format!("simulate {kind:?} {p:?}"), move || {
-            let opts = SimOptions { t_end: 2.0, rtol: 1e-6, atol: 1e-8, ..SimOptions::default() };
+            let opts = SimOptions::default().t_end(2.0).rtol(1e-6).atol(1e-8);
             simulate(kind, &p, &opts, HistoryKind::StraightLine).map(|_| ())
         });
         refuses_invalid(&p, &r, "simulate");
@@ -157,7 +157,7 @@ proptest! {
                 SweepAxis::new("V", 1.0, 3.0, 2)?,
                 SweepAxis::new("P", 40.0, 80.0, 2)?,
             )?;
-            spec.push = PushOptions { horizon: 2.0, coarse: 2, refine: 1, rtol: 1e-5, ..PushOptions::default() };
+            spec.push = PushOptions::default().horizon(2.0).coarse(2).refine(1).rtol(1e-5);
             spec.threads = Some(1);
             basin_map(&spec, &|_, _| {})?;
             Ok(())
@@ -169,14 +169,7 @@ proptest! {
     fn amplitude_answers(p in params()) {
         let r = bounded(format!("amplitude {p:?}"), move || -> Result<(), wobble::Error> {
             let mut spec = AmplitudeOptions::new(ModelKind::DelayedPd, p, SweepAxis::new("V", 1.5, 2.5, 2)?)?;
-            spec.settle = SettleOptions {
-                window: 1.0,
-                min_time: 2.0,
-                max_time: 4.0,
-                rtol: 1e-6,
-                atol: 1e-8,
-                ..SettleOptions::default()
-            };
+            spec.settle = SettleOptions::default().window(1.0).min_time(2.0).max_time(4.0).rtol(1e-6).atol(1e-8);
             amplitude_sweep(&spec, &|_, _| {})?;
             Ok(())
         });
@@ -203,7 +196,7 @@ proptest! {
     #[test]
     fn orbits_answer(p in params()) {
         let r = bounded(format!("orbits {p:?}"), move || {
-            let opts = ContinuationOptions { max_points: 4, scan: 40, ..ContinuationOptions::default() };
+            let opts = ContinuationOptions::default().max_points(4).scan(40);
             continue_orbits(&p, ContinuationParameter::P, 30.0, 90.0, &opts).map(|_| ())
         });
         refuses_invalid(&p, &r, "orbits");

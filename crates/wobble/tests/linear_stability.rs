@@ -407,11 +407,7 @@ fn rightmost_root_converges_with_the_discretisation() {
     let d = linear::delayed_quasi_polynomial(&p).unwrap();
     let mut last = None;
     for n in [8, 12, 16, 24, 32] {
-        let mut ps = Pseudospectral::new(PseudospectralOptions {
-            nodes: n,
-            ..Default::default()
-        })
-        .unwrap();
+        let mut ps = Pseudospectral::new(PseudospectralOptions::default().nodes(n)).unwrap();
         let s = ps.spectrum_quasi(&d).unwrap();
         let raw = s.eigenvalues[0];
         let refined = s.rightmost().unwrap().value;
@@ -448,11 +444,7 @@ fn root_count_agrees_with_spectrum() {
             continue; // beyond what a fixed collocation resolves; the count itself is fine
         }
         let d = linear::delayed_quasi_polynomial(&p).unwrap();
-        let mut ps = Pseudospectral::new(PseudospectralOptions {
-            nodes: 48,
-            ..Default::default()
-        })
-        .unwrap();
+        let mut ps = Pseudospectral::new(PseudospectralOptions::default().nodes(48)).unwrap();
         let spec = ps.spectrum_quasi(&d).unwrap();
         let right = spec.roots.iter().filter(|z| z.value.re > 1e-9).count();
         assert_eq!(

@@ -64,12 +64,7 @@ fn without_noise_the_difference_form_reproduces_the_neutral_solver_at_order_2() 
         (HistoryKind::StraightLine, Params::default()),
         (HistoryKind::Constant, resting_tilted),
     ] {
-        let opts = SimOptions {
-            t_end,
-            rtol: 1e-12,
-            atol: 1e-14,
-            ..SimOptions::default()
-        };
+        let opts = SimOptions::default().t_end(t_end).rtol(1e-12).atol(1e-14);
         let sim = simulate(ModelKind::DelayedPd, &p, &opts, history).expect("sim");
         let x = sim.state(t_end).expect("state");
         let (phi_ref, sig_ref) = (x[1], x[0]);
@@ -247,10 +242,7 @@ fn without_noise_every_model_falls_or_survives_as_the_simulation_does() {
         let sim = simulate(
             kind,
             &p,
-            &SimOptions {
-                t_end,
-                ..SimOptions::default()
-            },
+            &SimOptions::default().t_end(t_end),
             HistoryKind::StraightLine,
         )
         .expect("sim");
@@ -310,11 +302,11 @@ fn a_tile_of_the_map_equals_the_same_cells_of_the_whole_map() {
     let mut e = EnsembleOptions::new(ModelKind::DelayedPd, p, Disturbance::white(0.5));
     e.runs = 16;
     e.t_end = 10.0;
-    let spec = FallMapOptions {
-        ensemble: e,
-        x: SweepAxis::new("V", 1.5, 3.0, 3).unwrap(),
-        y: SweepAxis::new("tau", 0.3, 0.5, 2).unwrap(),
-    };
+    let spec = FallMapOptions::new(
+        e,
+        SweepAxis::new("V", 1.5, 3.0, 3).unwrap(),
+        SweepAxis::new("tau", 0.3, 0.5, 2).unwrap(),
+    );
     let map = fall_map(&spec, &|_, _| {}).expect("map");
     assert_eq!(map.cells.len(), 6);
     let tile = fall_map_cells(&spec, 2..5).expect("tile");

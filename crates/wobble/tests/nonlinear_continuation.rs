@@ -231,10 +231,7 @@ fn folds_in_zeta_v_lie_on_the_tangency_curve() {
 #[test]
 fn stops_are_typed_and_never_hang() {
     let p = Params::default();
-    let tiny = EquilibriumContinuationOptions {
-        max_points: 3,
-        ..Default::default()
-    };
+    let tiny = EquilibriumContinuationOptions::default().max_points(3);
     let d = bifurcation_diagram(&p, ContinuationParameter::V, (0.0, 8.0), &tiny).unwrap();
     assert!(d
         .branches
@@ -278,9 +275,9 @@ fn bad_input_is_a_typed_error() {
     };
     let e = bifurcation_diagram(&q, ContinuationParameter::ZetaV, (0.0, 1.0), &s).unwrap_err();
     assert!(e.to_string().contains("s_t = 0"), "{e}");
-    let bad = EquilibriumContinuationOptions { ds_min: 0.0, ..s };
+    let bad = s.ds_min(0.0);
     assert!(bifurcation_diagram(&p, ContinuationParameter::V, (0.0, 1.0), &bad).is_err());
-    let bad = EquilibriumContinuationOptions { seeds: 1, ..s };
+    let bad = s.seeds(1);
     assert!(bifurcation_diagram(&p, ContinuationParameter::V, (0.0, 1.0), &bad).is_err());
 }
 

@@ -22,10 +22,7 @@ fn late_amplitude(p: &Params, t_end: f64, window: f64) -> f64 {
     let sim = simulate(
         ModelKind::DelayedPd,
         p,
-        &SimOptions {
-            t_end,
-            ..SimOptions::default()
-        },
+        &SimOptions::default().t_end(t_end),
         HistoryKind::StraightLine,
     )
     .unwrap();
@@ -95,11 +92,7 @@ fn mesh_refinement_converges() {
     let mut p = e4();
     p.P = 66.5;
     p.initial.sigma = 0.01;
-    let tight = |n: usize| OrbitOptions {
-        nodes: n,
-        newton_tol: 1e-14,
-        ..OrbitOptions::default()
-    };
+    let tight = |n: usize| OrbitOptions::default().nodes(n).newton_tol(1e-14);
     let start = orbit_from_simulation(&p, 100.0, &tight(129)).unwrap();
     assert!(start.period > 3.5, "T = {}", start.period);
     let fine = solve_orbit(&p, &start.phi, start.period, &tight(129)).unwrap();
@@ -129,11 +122,11 @@ fn mesh_refinement_converges() {
     let mut lead = Vec::new();
     for l in [10, 20, 40, 80] {
         let f = fine
-            .floquet(&OrbitOptions {
-                floquet_intervals: l,
-                floquet_degree: 5,
-                ..OrbitOptions::default()
-            })
+            .floquet(
+                &OrbitOptions::default()
+                    .floquet_intervals(l)
+                    .floquet_degree(5),
+            )
             .unwrap();
         triv.push(f.trivial_error);
         lead.push(f.max_nontrivial);
@@ -281,10 +274,7 @@ fn stable_orbit_attracts_starts_inside_and_outside() {
 fn hopf_points_along_fig_3_11_are_supercritical() {
     // a handful of points on the Hopf curves (3.4.24) of Fig 3.11 (Table 3.2), several V
     let base0 = cases::get("table-3.2").unwrap().params;
-    let opts = ContinuationOptions {
-        max_points: 6,
-        ..ContinuationOptions::default()
-    };
+    let opts = ContinuationOptions::default().max_points(6);
     for (v, wt) in [(1.0, 0.5), (2.0, 0.3), (3.0, 0.8)] {
         let mut b = base0;
         b.V = v;
@@ -317,10 +307,7 @@ fn continuation_that_loses_its_orbit_says_where() {
         ContinuationParameter::P,
         50.0,
         200.0,
-        &ContinuationOptions {
-            max_points: 400,
-            ..ContinuationOptions::default()
-        },
+        &ContinuationOptions::default().max_points(400),
     )
     .unwrap();
     let b = &c.branches[0];
@@ -364,10 +351,7 @@ fn neutral_ranges_are_flagged() {
 #[test]
 fn bad_input_gives_typed_errors() {
     let p = e4();
-    let even = OrbitOptions {
-        nodes: 64,
-        ..OrbitOptions::default()
-    };
+    let even = OrbitOptions::default().nodes(64);
     match orbit_from_simulation(&p, 60.0, &even) {
         Err(OrbitError::InvalidOption { field, value, .. }) => {
             assert_eq!((field, value.as_str()), ("nodes", "64"))
@@ -415,11 +399,9 @@ fn bad_input_gives_typed_errors() {
         orbit_from_simulation(&e1, 60.0, &OrbitOptions::default()),
         Err(OrbitError::NoOscillation(_))
     ));
-    let bad_steps = ContinuationOptions {
-        initial_step: 0.1,
-        max_step: 0.05,
-        ..ContinuationOptions::default()
-    };
+    let bad_steps = ContinuationOptions::default()
+        .initial_step(0.1)
+        .max_step(0.05);
     assert!(matches!(
         continue_orbits(&p, ContinuationParameter::P, 50.0, 62.0, &bad_steps),
         Err(OrbitError::InvalidOption { field: "step", .. })

@@ -10,10 +10,7 @@ use wobble::orbits::*;
 #[ignore]
 fn survey_along_fig_3_11() {
     let base0 = wobble::cases::get("table-3.2").unwrap().params;
-    let opts = ContinuationOptions {
-        max_points: 12,
-        ..ContinuationOptions::default()
-    };
+    let opts = ContinuationOptions::default().max_points(12);
     println!("| V [m/s] | ω̃ | P_H [N m] | D_H [N m s] | in P: κ (ΔP ≈ κA²) | in D: κ (ΔD ≈ κA²) | verdict |");
     println!("|---|---|---|---|---|---|---|");
     let mut all_super = true;

@@ -7,12 +7,10 @@ use wobble::simulate::{simulate, Ending, HistoryKind, SimError, SimOptions};
 use wobble::{ModelKind, Params};
 
 fn run(p: &Params, kind: ModelKind, t_end: f64, rtol: f64) -> wobble::simulate::Simulation {
-    let opts = SimOptions {
-        t_end,
-        rtol,
-        atol: rtol * 1e-2,
-        ..Default::default()
-    };
+    let opts = SimOptions::default()
+        .t_end(t_end)
+        .rtol(rtol)
+        .atol(rtol * 1e-2);
     simulate(kind, p, &opts, HistoryKind::StraightLine).unwrap()
 }
 
@@ -159,12 +157,7 @@ fn small_perturbations_grow_at_the_rightmost_root_rate() {
         let mut p = c.params;
         // small: the nonlinear terms are O(φ²) relative; growing cases start smaller
         p.initial.sigma = if lam.re > 0.0 { 1e-8 } else { 1e-4 };
-        let opts = SimOptions {
-            t_end: 45.0,
-            rtol: 1e-12,
-            atol: 1e-24,
-            ..Default::default()
-        };
+        let opts = SimOptions::default().t_end(45.0).rtol(1e-12).atol(1e-24);
         let s = simulate(c.model, &p, &opts, HistoryKind::StraightLine).unwrap();
         // envelope max|φ| over one period-long window at two times
         let period = 2.0 * std::f64::consts::PI / lam.im;
@@ -225,11 +218,7 @@ fn bad_options_are_errors() {
         (10.0, 0.0, "rtol"),
         (10.0, -1e-3, "rtol"),
     ] {
-        let opts = SimOptions {
-            t_end,
-            rtol,
-            ..Default::default()
-        };
+        let opts = SimOptions::default().t_end(t_end).rtol(rtol);
         let e = simulate(ModelKind::DelayedPd, &p, &opts, HistoryKind::StraightLine).unwrap_err();
         assert!(
             matches!(e, SimError::InvalidOption { field: f, .. } if f == field),
@@ -339,15 +328,10 @@ fn long_stable_runs_settle_to_exact_zeros_with_flat_work() {
 #[test]
 fn until_settled_stops_a_decaying_run_and_keeps_its_trajectory() {
     let e1 = cases::get("E.1").unwrap();
-    let settle = wobble::simulate::SettleOptions {
-        threshold: 1e-6,
-        window: 10.0,
-    };
-    let opts = SimOptions {
-        t_end: 20_000.0,
-        settle: Some(settle),
-        ..Default::default()
-    };
+    let settle = wobble::simulate::SettleOptions::default()
+        .threshold(1e-6)
+        .window(10.0);
+    let opts = SimOptions::default().t_end(20_000.0).settle(Some(settle));
     let sim = simulate(e1.model, &e1.params, &opts, HistoryKind::StraightLine).unwrap();
     let Ending::Settled { t } = sim.ending else {
         panic!("{:?}", sim.ending)
@@ -375,10 +359,7 @@ fn until_settled_stops_a_decaying_run_and_keeps_its_trajectory() {
     let full = simulate(
         e1.model,
         &e1.params,
-        &SimOptions {
-            t_end: 40.0,
-            ..Default::default()
-        },
+        &SimOptions::default().t_end(40.0),
         HistoryKind::StraightLine,
     )
     .unwrap();
@@ -386,13 +367,11 @@ fn until_settled_stops_a_decaying_run_and_keeps_its_trajectory() {
         assert_eq!(sim.state(tt).unwrap(), full.state(tt).unwrap(), "t = {tt}");
     }
     // a bad setting names its field
-    let bad = SimOptions {
-        settle: Some(wobble::simulate::SettleOptions {
-            threshold: -1.0,
-            window: 10.0,
-        }),
-        ..Default::default()
-    };
+    let bad = SimOptions::default().settle(Some(
+        wobble::simulate::SettleOptions::default()
+            .threshold(-1.0)
+            .window(10.0),
+    ));
     let e = simulate(e1.model, &e1.params, &bad, HistoryKind::StraightLine).unwrap_err();
     assert!(e.to_string().contains("settle_threshold"), "{e}");
 }

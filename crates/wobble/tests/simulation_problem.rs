@@ -114,11 +114,7 @@ fn straight_line_history_as_a_function_is_the_same_run() {
 #[test]
 fn a_continued_run_matches_one_run() {
     let p = e1();
-    let opts = SimOptions {
-        rtol: 1e-10,
-        atol: 1e-12,
-        ..SimOptions::default()
-    };
+    let opts = SimOptions::default().rtol(1e-10).atol(1e-12);
     let one = simulate(ModelKind::DelayedPd, &p, &opts, HistoryKind::StraightLine).unwrap();
     let first = SimProblem::new(ModelKind::DelayedPd, &p)
         .options(opts.clone())
@@ -148,12 +144,7 @@ fn a_continued_run_matches_one_run() {
 #[test]
 fn a_previous_run_as_history_is_the_shifted_continuation() {
     let p = e1();
-    let opts = SimOptions {
-        t_end: 10.0,
-        rtol: 1e-10,
-        atol: 1e-12,
-        ..SimOptions::default()
-    };
+    let opts = SimOptions::default().t_end(10.0).rtol(1e-10).atol(1e-12);
     let first = simulate(ModelKind::DelayedPd, &p, &opts, HistoryKind::StraightLine).unwrap();
     let cont = first.continue_to(15.0).unwrap();
     let next = SimProblem::new(ModelKind::DelayedPd, &p)
@@ -177,12 +168,7 @@ fn a_previous_run_as_history_is_the_shifted_continuation() {
 #[test]
 fn a_previous_run_from_its_final_time_is_the_continuation() {
     let p = e1();
-    let opts = SimOptions {
-        t_end: 10.0,
-        rtol: 1e-10,
-        atol: 1e-12,
-        ..SimOptions::default()
-    };
+    let opts = SimOptions::default().t_end(10.0).rtol(1e-10).atol(1e-12);
     let first = simulate(ModelKind::DelayedPd, &p, &opts, HistoryKind::StraightLine).unwrap();
     let cont = first.continue_to(15.0).unwrap();
     let next = SimProblem::new(ModelKind::DelayedPd, &p)
@@ -286,10 +272,7 @@ fn bad_problems_are_refused() {
     let other = simulate(
         ModelKind::SelfBalancing,
         &p,
-        &SimOptions {
-            t_end: 1.0,
-            ..SimOptions::default()
-        },
+        &SimOptions::default().t_end(1.0),
         HistoryKind::StraightLine,
     )
     .unwrap();

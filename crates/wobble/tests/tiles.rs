@@ -88,11 +88,7 @@ fn basin_cells_put_together_are_the_map() {
         SweepAxis::new("tau", 0.05, 0.35, 3).unwrap(),
     )
     .unwrap();
-    spec.push = PushOptions {
-        horizon: 4.0,
-        refine: 4,
-        ..PushOptions::default()
-    };
+    spec.push = PushOptions::default().horizon(4.0).refine(4);
     let whole = basin_map(&spec, &|_, _| {}).unwrap();
     let json = |m: &BasinMap| serde_json::to_string(&(&m.cells, &m.warnings)).unwrap();
     assert!(whole.simulations() > 0, "some points are simulated");
@@ -138,12 +134,10 @@ fn amplitude_directions_put_together_are_the_sweep() {
         SweepAxis::new("D", 19.0, 21.0, 3).unwrap(),
     )
     .unwrap();
-    spec.settle = SettleOptions {
-        window: 5.0,
-        min_time: 10.0,
-        max_time: 20.0,
-        ..SettleOptions::default()
-    };
+    spec.settle = SettleOptions::default()
+        .window(5.0)
+        .min_time(10.0)
+        .max_time(20.0);
     let whole = amplitude_sweep(&spec, &|_, _| {}).unwrap();
     let f = amplitude_direction(&spec, SweepDirection::Forward, &|| {}).unwrap();
     let b = amplitude_direction(&spec, SweepDirection::Backward, &|| {}).unwrap();

@@ -72,21 +72,20 @@ pub fn spec_from(a: &Args) -> Result<(AmplitudeOptions, crate::input::Resolved)>
     let axis =
         SweepAxis::new(&a.vary, a.from, a.to, a.points).context("--vary/--from/--to/--points")?;
     let mut spec = AmplitudeOptions::new(r.model, r.params, axis)?;
-    spec.settle = SettleOptions {
-        window: a.window,
-        min_time: a.min_time,
-        max_time: a.max_time,
-        rel_change: a.rel_change,
-        decay_level: a.decay_level,
-        kick: a.kick,
-        rtol: a.rtol,
-        atol: a.atol,
-        method: if a.method == "dopri5" {
+    spec.settle = SettleOptions::default()
+        .window(a.window)
+        .min_time(a.min_time)
+        .max_time(a.max_time)
+        .rel_change(a.rel_change)
+        .decay_level(a.decay_level)
+        .kick(a.kick)
+        .rtol(a.rtol)
+        .atol(a.atol)
+        .method(if a.method == "dopri5" {
             Method::Dopri5
         } else {
             Method::Dop853
-        },
-    };
+        });
     spec.validate()?;
     Ok((spec, r))
 }

@@ -77,22 +77,20 @@ pub fn spec_from(a: &Args) -> Result<(BasinOptions, crate::input::Resolved)> {
     let x = SweepAxis::parse(&a.x).context("--x")?;
     let y = SweepAxis::parse(&a.y).context("--y")?;
     let mut spec = BasinOptions::new(r.model, r.params, x, y)?;
-    spec.push = PushOptions {
-        perturbation: Perturbation::parse(&a.perturb)?,
-        horizon: a.horizon,
-        max_push: a.max_push,
-        coarse: a.coarse,
-        refine: a.refine,
-        rtol: a.rtol,
-        atol: a.atol,
-        method: if a.method == "dop853" {
+    spec.push = PushOptions::default()
+        .perturbation(Perturbation::parse(&a.perturb)?)
+        .horizon(a.horizon)
+        .max_push(a.max_push)
+        .coarse(a.coarse)
+        .refine(a.refine)
+        .rtol(a.rtol)
+        .atol(a.atol)
+        .method(if a.method == "dop853" {
             Method::Dop853
         } else {
             Method::Dopri5
-        },
-        capture: a.capture,
-        ..PushOptions::default()
-    };
+        })
+        .capture(a.capture);
     spec.max_points = a.max_points;
     spec.threads = a.threads;
     if a.threads == Some(0) {

@@ -170,11 +170,11 @@ pub fn run(a: Args) -> Result<()> {
             Ok(())
         }
         (Some(x), Some(y)) => {
-            let spec = FallMapOptions {
-                ensemble: spec,
-                x: SweepAxis::parse(x).context("--x")?,
-                y: SweepAxis::parse(y).context("--y")?,
-            };
+            let spec = FallMapOptions::new(
+                spec,
+                SweepAxis::parse(x).context("--x")?,
+                SweepAxis::parse(y).context("--y")?,
+            );
             spec.validate()?;
             let Some(out) = out else {
                 if !a.json {

@@ -59,22 +59,22 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     let param = wobble::orbits::orbit_parameter(&args.param)?;
-    let opts = ContinuationOptions {
-        orbit: OrbitOptions {
-            nodes: args.nodes,
-            floquet_intervals: args.intervals,
-            floquet_degree: args.degree,
-            ..OrbitOptions::default()
-        },
-        scan: args.scan,
-        max_points: args.max_points,
-        max_step: args.max_step,
-        initial_step: ContinuationOptions::default()
-            .initial_step
-            .min(args.max_step),
-        min_step: ContinuationOptions::default().min_step.min(args.max_step),
-        ..ContinuationOptions::default()
-    };
+    let opts = ContinuationOptions::default()
+        .orbit(
+            OrbitOptions::default()
+                .nodes(args.nodes)
+                .floquet_intervals(args.intervals)
+                .floquet_degree(args.degree),
+        )
+        .scan(args.scan)
+        .max_points(args.max_points)
+        .max_step(args.max_step)
+        .initial_step(
+            ContinuationOptions::default()
+                .initial_step
+                .min(args.max_step),
+        )
+        .min_step(ContinuationOptions::default().min_step.min(args.max_step));
     let out = args
         .out
         .as_deref()

@@ -107,22 +107,24 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
             memory / BYTES_PER_STEP
         );
     }
-    let opts = SimOptions {
-        t_end: args.t_end,
-        rtol: args.rtol,
-        atol: args.atol,
-        method: if args.method == "dopri5" {
+    let opts = SimOptions::default()
+        .t_end(args.t_end)
+        .rtol(args.rtol)
+        .atol(args.atol)
+        .method(if args.method == "dopri5" {
             Method::Dopri5
         } else {
             Method::Dop853
-        },
-        stop_at_fall: !args.no_fall_stop,
-        settle: args.until_settled.then_some(SettleOptions {
-            threshold: args.settle_threshold,
-            window: args.settle_window,
-        }),
-        max_stored_steps: args.max_steps,
-    };
+        })
+        .stop_at_fall(!args.no_fall_stop)
+        .settle(
+            args.until_settled.then_some(
+                SettleOptions::default()
+                    .threshold(args.settle_threshold)
+                    .window(args.settle_window),
+            ),
+        )
+        .max_stored_steps(args.max_steps);
     let history = if args.history.as_deref() == Some("constant") {
         HistoryKind::Constant
     } else {

@@ -26,12 +26,7 @@ pub fn orbits(ctx: &Ctx) -> Result<Vec<Section>> {
     let sim = simulate(
         e4.model,
         &e4.params,
-        &SimOptions {
-            t_end: 60.0,
-            rtol: 1e-10,
-            atol: 1e-12,
-            ..Default::default()
-        },
+        &SimOptions::default().t_end(60.0).rtol(1e-10).atol(1e-12),
         HistoryKind::StraightLine,
     )?;
     let sim_amp = match sim.outcome() {

@@ -48,12 +48,10 @@ fn param_table(c: &Case) -> Table {
 
 fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
     let dir = ctx.sub(&format!("cases/{}", c.name))?;
-    let opts = SimOptions {
-        t_end: t_end(c),
-        rtol: 1e-10,
-        atol: 1e-12,
-        ..Default::default()
-    };
+    let opts = SimOptions::default()
+        .t_end(t_end(c))
+        .rtol(1e-10)
+        .atol(1e-12);
     let sim = simulate(c.model, &c.params, &opts, HistoryKind::StraightLine)?;
     let samples = if ctx.quick { 801 } else { 4001 };
     let title = format!("Case {}: {}", c.name, c.caption);

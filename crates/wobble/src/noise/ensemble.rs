@@ -25,7 +25,8 @@ use wobble_ode::{integrate_sde, Control, Scheme};
 pub const DEFAULT_STEP: f64 = 0.01;
 
 /// What to run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct EnsembleOptions {
     /// The model.
     pub model: ModelKind,

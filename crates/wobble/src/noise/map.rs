@@ -16,7 +16,8 @@ use serde::Serialize;
 use std::ops::Range;
 
 /// What to map.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct FallMapOptions {
     /// The ensemble at every cell (its parameters are the base, overridden by the axes).
     pub ensemble: EnsembleOptions,
@@ -27,6 +28,10 @@ pub struct FallMapOptions {
 }
 
 impl FallMapOptions {
+    /// The map of `ensemble` over the axes `x` and `y`.
+    pub fn new(ensemble: EnsembleOptions, x: SweepAxis, y: SweepAxis) -> Self {
+        FallMapOptions { ensemble, x, y }
+    }
     /// Number of cells.
     pub fn len(&self) -> usize {
         self.x.points * self.y.points

@@ -68,7 +68,8 @@ impl Lambda {
 }
 
 /// Settings of the continuation. Steps are in the scaled coordinates (φ \[rad\], μ ∈ [0, 1]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(derive_setters::Setters, Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct EquilibriumContinuationOptions {
     /// Initial step Δs.
     pub ds: f64,

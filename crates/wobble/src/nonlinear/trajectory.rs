@@ -53,10 +53,7 @@ pub struct Stops<'a> {
 /// (8 per step, thinned to about 0.2 % of the window apart; the last point kept). Empty
 /// if the integration fails.
 pub fn trajectory(sys: &Planar, x0: [f64; 2], t_end: f64, stops: &Stops<'_>) -> Vec<(f64, f64)> {
-    let opts = Options {
-        max_steps: 200_000,
-        ..Options::new(Method::Dop853, 1e-10, 1e-12)
-    };
+    let opts = Options::new(Method::Dop853, 1e-10, 1e-12).max_steps(200_000);
     let sm = stops.sigma_max;
     let mut events = vec![
         Event::new(|_, x: &[f64]| FRAC_PI_2 - x[1]).terminal(),

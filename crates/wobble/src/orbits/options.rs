@@ -39,7 +39,8 @@ pub fn with_parameter(
 }
 
 /// Discretisation and Newton settings.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct OrbitOptions {
     /// Fourier collocation nodes N per period (odd, 15..=1025). Default 65.
     pub nodes: usize,
@@ -100,7 +101,8 @@ impl OrbitOptions {
 }
 
 /// Settings of a continuation.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct ContinuationOptions {
     /// Discretisation.
     pub orbit: OrbitOptions,

@@ -5,7 +5,8 @@ use wobble_fmt::num;
 use wobble_ode::Method;
 
 /// Options of a simulation: end time, tolerances, method, the fall stop, the memory limit.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct SimOptions {
     /// End time \[s\], > 0.
     pub t_end: f64,
@@ -30,7 +31,8 @@ pub struct SimOptions {
 /// When a run counts as settled: |φ| ≤ `threshold` \[rad\] and |σ| ≤ `threshold` \[rad/s\]
 /// at every accepted step over the last `window` seconds (straight running restored, the
 /// deviations of §2–3 decayed).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(derive_setters::Setters, Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[non_exhaustive]
 pub struct SettleOptions {
     /// Largest |φ| \[rad\] and |σ| \[rad/s\] counted as settled, > 0. Default 1e-6.
     pub threshold: f64,
