@@ -20,6 +20,28 @@ pub trait NeutralDdeSystem {
         dx_tau: &[f64],
         dxdt: &mut [f64],
     ) -> Result<(), RhsError>;
+
+    /// The Jacobian `∂f/∂x` with respect to the *current* state (row-major `dim × dim`) for
+    /// implicit methods: return `Ok(true)` after writing it, `Ok(false)` (the default) to
+    /// have it approximated by forward differences. The delayed arguments are fixed by the
+    /// method of steps, so they do not enter.
+    fn jacobian(
+        &self,
+        _t: f64,
+        _x: &[f64],
+        _x_tau: &[f64],
+        _dx_tau: &[f64],
+        _jac: &mut [f64],
+    ) -> Result<bool, RhsError> {
+        Ok(false)
+    }
+
+    /// Stiffness hint for [`Method::Auto`](crate::Method::Auto): an estimate of the largest
+    /// decay rate `|λ|` of `∂f/∂x` (1/time), 0 (the default) for a non-stiff system. The
+    /// rule is [`Method::resolve`](crate::Method::resolve), with the delay as time scale.
+    fn stiffness_rate(&self) -> f64 {
+        0.0
+    }
 }
 
 /// The initial history on `[t0 − τ, t0]`: `x(t)` and `x′(t)`.
@@ -46,16 +68,10 @@ struct NeutralRhs<'a, S: ?Sized, H: ?Sized> {
     dx_tau: Vec<f64>,
 }
 
-impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> StageRhs for NeutralRhs<'_, S, H> {
+impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> NeutralRhs<'_, S, H> {
+    /// `x(t − τ)`, `x′(t − τ)` into `x_tau`, `dx_tau`.
     #[inline]
-    fn eval(
-        &mut self,
-        hist: &Solution,
-        interval: usize,
-        t: f64,
-        x: &[f64],
-        dx: &mut [f64],
-    ) -> Result<(), Error> {
+    fn lags(&mut self, hist: &Solution, interval: usize, t: f64) -> Result<(), Error> {
         let tl = t - self.tau;
         if interval == 0 {
             let tl = tl.min(self.t0);
@@ -79,8 +95,40 @@ impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> StageRhs for NeutralRhs<
             let i = hist.locate(tl, lo, hi);
             hist.eval_step(i, tl, Some(&mut self.x_tau), Some(&mut self.dx_tau));
         }
+        Ok(())
+    }
+}
+
+impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> StageRhs for NeutralRhs<'_, S, H> {
+    #[inline]
+    fn eval(
+        &mut self,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+    ) -> Result<(), Error> {
+        self.lags(hist, interval, t)?;
         self.system
             .rhs(t, x, &self.x_tau, &self.dx_tau, dx)
+            .map_err(|e| Error::Rhs {
+                t,
+                message: e.message,
+            })
+    }
+
+    fn jacobian(
+        &mut self,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        jac: &mut [f64],
+    ) -> Result<bool, Error> {
+        self.lags(hist, interval, t)?;
+        self.system
+            .jacobian(t, x, &self.x_tau, &self.dx_tau, jac)
             .map_err(|e| Error::Rhs {
                 t,
                 message: e.message,
@@ -126,5 +174,6 @@ pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
         x_tau: vec![0.0; dim],
         dx_tau: vec![0.0; dim],
     };
-    drive(&mut rhs, dim, t0, x0, t_end, opts, events, Some(tau))
+    let rate = system.stiffness_rate();
+    drive(&mut rhs, dim, t0, x0, t_end, opts, events, Some(tau), rate)
 }

@@ -40,6 +40,16 @@ pub enum Error {
         /// The step size that could not be taken.
         h: f64,
     },
+    /// The Newton iteration of an implicit method did not converge on a step of fixed size
+    /// ([`Options::fixed_step`](crate::Options::fixed_step)); adaptive runs reject the step
+    /// and retry with a smaller one instead.
+    #[error("Newton iteration failed at t = {} with the fixed step h = {}", wobble_fmt::num(*t), wobble_fmt::num(*h))]
+    NewtonFailure {
+        /// Time of the step start.
+        t: f64,
+        /// The step size.
+        h: f64,
+    },
     /// A stage or solution value became NaN or infinite.
     #[error("non-finite state component {component} at t = {}", wobble_fmt::num(*t))]
     NonFiniteState {

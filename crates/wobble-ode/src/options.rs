@@ -3,9 +3,9 @@
 use crate::tableau::{Tableau, DOP853, DOPRI5};
 use crate::Error;
 
-/// The Runge–Kutta pair used for stepping.
+/// The Runge–Kutta method used for stepping.
 ///
-/// Serialised by its [`name`](Method::name) (`"dopri5"`, `"dop853"`).
+/// Serialised by its [`name`](Method::name) (`"dopri5"`, `"dop853"`, `"radau5"`, `"auto"`).
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
 )]
@@ -17,17 +17,66 @@ pub enum Method {
     /// Dormand–Prince 8(5,3) with the 7th-order dense output (Hairer's `dop853`).
     #[default]
     Dop853,
+    /// Radau IIA of order 5, implicit and L-stable, with its collocation polynomial (order 3)
+    /// as dense output and Hairer–Wanner's RADAU5 step control: for stiff systems.
+    Radau5,
+    /// [`Method::Dop853`] or, when the system says it is stiff, [`Method::Radau5`]; the rule
+    /// is [`Method::resolve`]. The [`Solution`](crate::Solution) reports the method used.
+    Auto,
 }
 
-impl Method {
-    /// Every method, cheapest first.
-    pub const ALL: [Method; 2] = [Method::Dopri5, Method::Dop853];
+/// [`Method::Auto`] picks [`Method::Radau5`] when the system's stiffness rate times the
+/// problem's time scale reaches this. See [`Method::resolve`].
+pub const AUTO_STIFF_THRESHOLD: f64 = 300.0;
 
-    /// The lower-case name (`"dopri5"`, `"dop853"`), as in Hairer's codes.
+impl Method {
+    /// Every method (explicit ones cheapest first, then the implicit one and `auto`).
+    pub const ALL: [Method; 4] = [Method::Dopri5, Method::Dop853, Method::Radau5, Method::Auto];
+
+    /// The lower-case name (`"dopri5"`, `"dop853"`, `"radau5"`, as in Hairer's codes, and
+    /// `"auto"`).
     pub fn name(self) -> &'static str {
         match self {
             Method::Dopri5 => "dopri5",
             Method::Dop853 => "dop853",
+            Method::Radau5 => "radau5",
+            Method::Auto => "auto",
+        }
+    }
+
+    /// Whether the method is implicit (solves a nonlinear system per step).
+    pub fn is_implicit(self) -> bool {
+        self == Method::Radau5
+    }
+
+    /// The method [`Method::Auto`] stands for; any other method is returned unchanged.
+    ///
+    /// **Rule.** With `rate` the system's stiffness hint
+    /// ([`OdeSystem::stiffness_rate`](crate::OdeSystem::stiffness_rate): an estimate of the
+    /// largest decay rate `|λ|` of `∂f/∂x`, in 1/time) and `scale` the problem's time scale
+    /// (the delay τ for delay equations, whose steps never exceed τ; `|t_end − t0|` for
+    /// ODEs), `Auto` is [`Method::Radau5`] when `rate · scale ≥` [`AUTO_STIFF_THRESHOLD`]
+    /// (300) and [`Method::Dop853`] otherwise (also for a hint of 0 or not finite).
+    /// DOP853 is stable for `h|λ| ≲ 6`, so it needs at least `rate · scale / 6 ≈ 50` steps
+    /// per time scale at the threshold, each of 12 evaluations: more than Radau5 spends on
+    /// a smooth solution at the usual tolerances (`benches/stiff.rs`).
+    pub fn resolve(self, rate: f64, scale: f64) -> Method {
+        match self {
+            Method::Auto if rate.is_finite() && rate * scale.abs() >= AUTO_STIFF_THRESHOLD => {
+                Method::Radau5
+            }
+            Method::Auto => Method::Dop853,
+            m => m,
+        }
+    }
+
+    /// Polynomial degree of the dense output (order 4 / 7 for the explicit pairs, the cubic
+    /// collocation polynomial for Radau5; `Auto` as DOP853, the larger).
+    pub fn dense_degree(self) -> usize {
+        match self {
+            Method::Dopri5 => DOPRI5.dense_order,
+            Method::Dop853 | Method::Auto => DOP853.dense_order,
+            Method::Radau5 => 3,
         }
     }
 
@@ -39,15 +88,17 @@ impl Method {
             .ok_or_else(|| Error::InvalidOption {
                 field: "method",
                 value: name.to_string(),
-                allowed: "one of dopri5, dop853",
+                allowed: "one of dopri5, dop853, radau5, auto",
             })
     }
 
-    /// The coefficients of the method (for inspection and for the order-condition tests).
-    pub fn tableau(self) -> &'static Tableau {
+    /// The coefficients of an explicit method (for inspection and for the order-condition
+    /// tests); `None` for [`Method::Radau5`] and [`Method::Auto`].
+    pub fn tableau(self) -> Option<&'static Tableau> {
         match self {
-            Method::Dopri5 => &DOPRI5,
-            Method::Dop853 => &DOP853,
+            Method::Dopri5 => Some(&DOPRI5),
+            Method::Dop853 => Some(&DOP853),
+            Method::Radau5 | Method::Auto => None,
         }
     }
 }
@@ -89,7 +140,8 @@ impl Tolerance {
 /// the scaled estimate is ≤ 1.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
-    /// Runge–Kutta pair. Default [`Method::Dop853`].
+    /// Runge–Kutta method. Default [`Method::Dop853`]; [`Method::Auto`] chooses by the
+    /// system's stiffness hint.
     pub method: Method,
     /// Relative tolerance, > 0 and finite. Default 1e-8.
     pub rtol: Tolerance,
@@ -108,7 +160,8 @@ pub struct Options {
     /// Limit on stored accepted steps, ≥ 1, so that a diverging run stops with
     /// [`Error::OutputLimit`] instead of exhausting memory. Default 1 000 000.
     pub max_stored_steps: usize,
-    /// PI-controller stabilisation β (Hairer's `beta`), in [0, 0.2]. Default 0.04.
+    /// PI-controller stabilisation β (Hairer's `beta`), in [0, 0.2]. Default 0.04. Not used
+    /// by [`Method::Radau5`] (RADAU5's predictive controller has no such parameter).
     pub beta: f64,
     /// Safety factor of the step-size controller, in (0, 1). Default 0.9.
     pub safety: f64,

@@ -6,8 +6,9 @@
 
 use crate::event::{locate_root, Direction, Event};
 use crate::options::{validate, Options};
-use crate::solution::{EventHit, Solution};
+use crate::solution::{EventHit, Solution, Stats};
 use crate::tableau::{Tableau, DP5_D, DP8_D};
+use crate::radau::Radau;
 use crate::{Error, Method};
 
 /// A right-hand side as the stepper sees it: it may look at the solution built so far
@@ -21,6 +22,83 @@ pub(crate) trait StageRhs {
         x: &[f64],
         dx: &mut [f64],
     ) -> Result<(), Error>;
+
+    /// `∂f/∂x` (row-major `dim × dim`) at `(t, x)` if the system supplies it: `Ok(true)`
+    /// when written, `Ok(false)` to have it approximated by differences.
+    fn jacobian(
+        &mut self,
+        _hist: &Solution,
+        _interval: usize,
+        _t: f64,
+        _x: &[f64],
+        _jac: &mut [f64],
+    ) -> Result<bool, Error> {
+        Ok(false)
+    }
+}
+
+/// One-step method as the adaptive driver sees it (explicit pairs in [`Stepper`], Radau IIA
+/// in [`crate::radau::Radau`]).
+pub(crate) trait Stepping {
+    /// `f(t, x)` at the start of a step (or after a breakpoint).
+    fn eval_k0<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), Error>;
+    /// First step size, after `eval_k0`.
+    fn initial_step<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        t: f64,
+        x: &[f64],
+        dir: f64,
+        h_cap: f64,
+    ) -> Result<f64, Error>;
+    /// Attempt a step of (signed) size `h`; new state in `ynew`, returns the scaled error.
+    fn step<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<f64, Error>;
+    /// After acceptance: the dense coefficients (and whatever the next step needs).
+    fn finish<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), Error>;
+    /// Scaled defect of the continuous extension, if the method controls it.
+    fn defect<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<Option<f64>, Error>;
+    /// Move on to the next step (the accepted one had size `h`).
+    fn advance(&mut self, h: f64);
+    fn ynew(&self) -> &[f64];
+    fn dense(&self) -> &[f64];
+    /// Next step size (magnitude) after accepting a step of size `h` with error `err`.
+    fn h_after_accept(&mut self, h: f64, err: f64, opts: &Options) -> f64;
+    /// Retry step size (magnitude) after rejecting a step of size `h` with error `err`.
+    fn h_after_reject(&mut self, h: f64, err: f64, opts: &Options) -> f64;
+    /// Write the work counters.
+    fn record(&self, stats: &mut Stats);
 }
 
 /// Preallocated workspace of one method for one dimension.
@@ -43,6 +121,9 @@ pub(crate) struct Stepper {
     /// stored as exactly 0 ([`negligible`]).
     negligible: Vec<f64>,
     pub nfev: usize,
+    ctl: Control,
+    facold: f64,
+    last_rejected: bool,
 }
 
 /// How far below `atol` a value is negligible: `NEGLIGIBLE_BELOW_ATOL · atol`.
@@ -80,8 +161,14 @@ fn check_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
 }
 
 impl Stepper {
-    pub fn new(method: Method, dim: usize, rtol: Vec<f64>, atol: Vec<f64>) -> Self {
-        let tab = method.tableau();
+    pub fn new(
+        method: Method,
+        tab: &'static Tableau,
+        dim: usize,
+        rtol: Vec<f64>,
+        atol: Vec<f64>,
+        beta: f64,
+    ) -> Self {
         let n_method = tab.b.len();
         let fsal = n_method;
         let fsal_in_error = tab.errors.iter().any(|(_, e)| e[fsal] != 0.0);
@@ -100,6 +187,9 @@ impl Stepper {
             rtol,
             atol,
             nfev: 0,
+            ctl: control(method, beta),
+            facold: 1e-4,
+            last_rejected: false,
         }
     }
 
@@ -250,7 +340,7 @@ impl Stepper {
                     }
                     r[4] = h * s;
                 }
-                Method::Dop853 => {
+                _ => {
                     for (row, drow) in DP8_D.iter().enumerate() {
                         let mut s = 0.0;
                         for (j, &dj) in drow.iter().enumerate() {
@@ -314,7 +404,7 @@ impl Stepper {
         let m = self.tab.dense_order + 1;
         let thetas: &[f64] = match self.method {
             Method::Dopri5 => &[0.15, 0.65],
-            Method::Dop853 => &[0.7, 0.95],
+            _ => &[0.7, 0.95],
         };
         let scratch = self.tab.c.len();
         let mut worst: f64 = 0.0;
@@ -347,9 +437,79 @@ impl Stepper {
         Ok(if worst.is_nan() { f64::INFINITY } else { worst })
     }
 
-    /// Hairer's initial step size (`hinit` of dopri5.f / dop853.f), capped by `h_cap`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn initial_step<R: StageRhs>(
+}
+
+/// Hairer's initial step size (`hinit` of dopri5.f / dop853.f) for a method whose error
+/// estimate is of order `iord`, from `f0 = f(t, x)`, capped by `h_cap`. `tmp`, `f1` are
+/// scratch of length `dim`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn hinit<R: StageRhs>(
+    rhs: &mut R,
+    hist: &Solution,
+    t: f64,
+    x: &[f64],
+    f0: &[f64],
+    dir: f64,
+    h_cap: f64,
+    iord: i32,
+    rtol: &[f64],
+    atol: &[f64],
+    tmp: &mut [f64],
+    f1: &mut [f64],
+    nfev: &mut usize,
+) -> Result<f64, Error> {
+    let d = x.len();
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..d {
+        let sk = atol[i] + rtol[i] * x[i].abs();
+        if sk > 0.0 {
+            dnf += (f0[i] / sk).powi(2);
+            dny += (x[i] / sk).powi(2);
+        }
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(h_cap);
+    // Explicit Euler step and the derivative there.
+    for i in 0..d {
+        tmp[i] = x[i] + dir * h * f0[i];
+    }
+    *nfev += 1;
+    rhs.eval(hist, 0, t + dir * h, tmp, f1)?;
+    check_finite_dx(t + dir * h, f1)?;
+    let mut der2 = 0.0;
+    for i in 0..d {
+        let sk = atol[i] + rtol[i] * x[i].abs();
+        if sk > 0.0 {
+            der2 += ((f1[i] - f0[i]) / sk).powi(2);
+        }
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / iord as f64)
+    };
+    Ok((100.0 * h).min(h1).min(h_cap))
+}
+
+impl Stepping for Stepper {
+    fn eval_k0<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), Error> {
+        Stepper::eval_k0(self, rhs, hist, interval, t, x)
+    }
+
+    fn initial_step<R: StageRhs>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -357,44 +517,98 @@ impl Stepper {
         x: &[f64],
         dir: f64,
         h_cap: f64,
-        iord: i32,
     ) -> Result<f64, Error> {
         let d = self.dim;
-        let (mut dnf, mut dny) = (0.0, 0.0);
-        for i in 0..d {
-            let sk = self.atol[i] + self.rtol[i] * x[i].abs();
-            if sk > 0.0 {
-                dnf += (self.k[i] / sk).powi(2);
-                dny += (x[i] / sk).powi(2);
-            }
-        }
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            (dny / dnf).sqrt() * 0.01
-        };
-        h = h.min(h_cap);
-        // Explicit Euler step, derivative there into the last stage row (scratch).
         let last = self.tab.c.len();
-        for i in 0..d {
-            self.ytmp[i] = x[i] + dir * h * self.k[i];
+        let (k0, rest) = self.k.split_at_mut(d);
+        let f1 = &mut rest[(last - 1) * d..last * d];
+        hinit(
+            rhs,
+            hist,
+            t,
+            x,
+            k0,
+            dir,
+            h_cap,
+            self.ctl.iord,
+            &self.rtol,
+            &self.atol,
+            &mut self.ytmp,
+            f1,
+            &mut self.nfev,
+        )
+    }
+
+    fn step<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<f64, Error> {
+        Stepper::step(self, rhs, hist, interval, t, x, h)
+    }
+
+    fn finish<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), Error> {
+        Stepper::finish(self, rhs, hist, interval, t, x, h)
+    }
+
+    fn defect<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<Option<f64>, Error> {
+        Stepper::defect(self, rhs, hist, interval, t, x, h).map(Some)
+    }
+
+    fn advance(&mut self, _h: f64) {
+        Stepper::advance(self)
+    }
+
+    fn ynew(&self) -> &[f64] {
+        &self.ynew
+    }
+
+    fn dense(&self) -> &[f64] {
+        &self.dense
+    }
+
+    fn h_after_accept(&mut self, h: f64, err: f64, opts: &Options) -> f64 {
+        let ctl = &self.ctl;
+        let fac11 = err.powf(ctl.expo1);
+        let fac = fac11 / self.facold.powf(opts.beta);
+        let fac = ctl.facc2.max(ctl.facc1.min(fac / opts.safety));
+        let mut h_new = h / fac;
+        self.facold = err.max(1e-4);
+        if self.last_rejected {
+            h_new = h_new.min(h);
         }
-        self.eval_row(rhs, hist, 0, last, t + dir * h, false)?;
-        let mut der2 = 0.0;
-        for i in 0..d {
-            let sk = self.atol[i] + self.rtol[i] * x[i].abs();
-            if sk > 0.0 {
-                der2 += ((self.k[last * d + i] - self.k[i]) / sk).powi(2);
-            }
-        }
-        let der2 = der2.sqrt() / h;
-        let der12 = der2.abs().max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(1.0 / iord as f64)
-        };
-        Ok((100.0 * h).min(h1).min(h_cap))
+        self.last_rejected = false;
+        h_new
+    }
+
+    fn h_after_reject(&mut self, h: f64, err: f64, opts: &Options) -> f64 {
+        let fac11 = err.powf(self.ctl.expo1);
+        self.last_rejected = true;
+        h / self.ctl.facc1.min(fac11 / opts.safety)
+    }
+
+    fn record(&self, stats: &mut Stats) {
+        stats.rhs_evals = self.nfev;
     }
 }
 
@@ -416,7 +630,7 @@ fn control(method: Method, beta: f64) -> Control {
             iord: 5,
         },
         // dop853.f: fac1 = 0.333, fac2 = 6, expo1 = 1/8 − 0.2 β.
-        Method::Dop853 => Control {
+        _ => Control {
             expo1: 0.125 - 0.2 * beta,
             facc1: 1.0 / 0.333,
             facc2: 1.0 / 6.0,
@@ -427,6 +641,8 @@ fn control(method: Method, beta: f64) -> Control {
 
 /// The adaptive (or fixed-step) integration loop. With `tau = Some(τ)` the steps end on
 /// every breakpoint `t0 + kτ` and `f` is re-evaluated there (right limit of `x′`).
+/// `stiffness` is the system's [stiffness hint](crate::OdeSystem::stiffness_rate), used to
+/// resolve [`Method::Auto`].
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn drive<R: StageRhs>(
     rhs: &mut R,
@@ -437,26 +653,35 @@ pub(crate) fn drive<R: StageRhs>(
     opts: &Options,
     events: &[Event<'_>],
     tau: Option<f64>,
+    stiffness: f64,
 ) -> Result<Solution, Error> {
     let checked = validate(opts, dim, t0, x0, t_end)?;
-    let method = opts.method;
+    let scale = tau.unwrap_or((t_end - t0).abs());
+    let method = opts.method.resolve(stiffness, scale);
     let dir = if t_end > t0 { 1.0 } else { -1.0 };
-    let mut st = Stepper::new(method, dim, checked.rtol, checked.atol);
     let mut sol = Solution::new(method, dim, dir, t0, x0);
-    let ctl = control(method, opts.beta);
-    let result = run(
-        rhs, &mut st, &mut sol, &ctl, t0, x0, t_end, dir, opts, events, tau,
-    );
-    sol.stats.rhs_evals = st.nfev;
+    let result = match method.tableau() {
+        Some(tab) => {
+            let mut st = Stepper::new(method, tab, dim, checked.rtol, checked.atol, opts.beta);
+            let r = run(rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, tau);
+            st.record(&mut sol.stats);
+            r
+        }
+        None => {
+            let mut st = Radau::new(dim, &checked.rtol, &checked.atol, opts);
+            let r = run(rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, tau);
+            st.record(&mut sol.stats);
+            r
+        }
+    };
     result.map(|()| sol)
 }
 
 #[allow(clippy::too_many_arguments)]
-fn run<R: StageRhs>(
+fn run<R: StageRhs, S: Stepping>(
     rhs: &mut R,
-    st: &mut Stepper,
+    st: &mut S,
     sol: &mut Solution,
-    ctl: &Control,
     t0: f64,
     x0: &[f64],
     t_end: f64,
@@ -488,7 +713,7 @@ fn run<R: StageRhs>(
         (None, Some(hi)) => hi,
         (None, None) => {
             let cap = h_max.min((next_stop - t).abs());
-            st.initial_step(rhs, sol, t, &x, dir, cap, ctl.iord)?
+            st.initial_step(rhs, sol, t, &x, dir, cap)?
         }
     }
     .min(h_max);
@@ -502,8 +727,6 @@ fn run<R: StageRhs>(
     }
     let mut xbuf = vec![0.0; dim];
     let mut hits: Vec<(f64, usize)> = Vec::new();
-    let mut facold: f64 = 1e-4;
-    let mut last_rejected = false;
     let mut attempts = 0usize;
     // Settling (Options::settle): since when the watched components are within threshold.
     let quiet = |x: &[f64]| {
@@ -540,7 +763,9 @@ fn run<R: StageRhs>(
             // history, so its defect is controlled too (residual control).
             st.finish(rhs, sol, interval, t, &x, hs)?;
             finished = true;
-            err = err.max(st.defect(rhs, sol, interval, t, &x, hs)?);
+            if let Some(defect) = st.defect(rhs, sol, interval, t, &x, hs)? {
+                err = err.max(defect);
+            }
         }
         if fixed || err <= 1.0 {
             if sol.n_steps() >= opts.max_stored_steps {
@@ -554,12 +779,12 @@ fn run<R: StageRhs>(
             }
             sol.stats.accepted += 1;
             let t_new = if reaches { next_stop } else { t + hs };
-            sol.push_step(hs, &st.dense, t_new, &st.ynew);
+            sol.push_step(hs, st.dense(), t_new, st.ynew());
             // Events on the dense output of this step.
             hits.clear();
             let seg = sol.n_steps() - 1;
             for (index, ev) in events.iter().enumerate() {
-                let g_new = (ev.g)(t_new, &st.ynew);
+                let g_new = (ev.g)(t_new, st.ynew());
                 if !g_new.is_finite() {
                     return Err(Error::NonFiniteEvent { t: t_new, index });
                 }
@@ -622,8 +847,8 @@ fn run<R: StageRhs>(
                 return Ok(());
             }
             t = t_new;
-            x.copy_from_slice(&st.ynew);
-            st.advance();
+            x.copy_from_slice(st.ynew());
+            st.advance(hs);
             if let (Some(settle), Some(q)) = (&opts.settle, quiet(&x)) {
                 if !q {
                     quiet_since = None;
@@ -645,22 +870,11 @@ fn run<R: StageRhs>(
             if let Some(hf) = opts.fixed_step {
                 h = hf;
             } else {
-                let fac11 = err.powf(ctl.expo1);
-                let fac = fac11 / facold.powf(opts.beta);
-                let fac = ctl.facc2.max(ctl.facc1.min(fac / opts.safety));
-                let mut h_new = h / fac;
-                facold = err.max(1e-4);
-                if last_rejected {
-                    h_new = h_new.min(h);
-                }
-                last_rejected = false;
-                h = h_new.min(h_max);
+                h = st.h_after_accept(h, err, opts).min(h_max);
             }
         } else {
             sol.stats.rejected += 1;
-            let fac11 = err.powf(ctl.expo1);
-            h /= ctl.facc1.min(fac11 / opts.safety);
-            last_rejected = true;
+            h = st.h_after_reject(h, err, opts);
         }
     }
 }

@@ -9,8 +9,13 @@ pub struct Stats {
     pub accepted: usize,
     /// Rejected steps.
     pub rejected: usize,
-    /// Right-hand side evaluations (including dense-output stages and initial-step selection).
+    /// Right-hand side evaluations (including dense-output stages, initial-step selection
+    /// and, for [`Method::Radau5`], the finite-difference Jacobians).
     pub rhs_evals: usize,
+    /// Jacobians `∂f/∂x` formed (implicit methods; 0 for explicit ones).
+    pub jacobians: usize,
+    /// LU decompositions of the Newton iteration matrices (implicit methods; 0 otherwise).
+    pub lu_decompositions: usize,
 }
 
 /// An event that was located during the integration.
@@ -54,7 +59,7 @@ impl Solution {
         Self {
             method,
             dim,
-            ncoef: method.tableau().dense_order + 1,
+            ncoef: method.dense_degree() + 1,
             dir,
             t: vec![t0],
             x: x0.to_vec(),
@@ -175,6 +180,8 @@ impl Solution {
         self.stats.accepted += next.stats.accepted;
         self.stats.rejected += next.stats.rejected;
         self.stats.rhs_evals += next.stats.rhs_evals;
+        self.stats.jacobians += next.stats.jacobians;
+        self.stats.lu_decompositions += next.stats.lu_decompositions;
         Ok(())
     }
 
