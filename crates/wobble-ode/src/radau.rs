@@ -87,8 +87,12 @@ fn lu_factor(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
 
 /// Solve `LU x = b` in place after [`lu_factor`].
 fn lu_solve(a: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
+    // The factorisation swapped whole rows, so L is in the final row order: permute b
+    // completely first, then substitute.
     for k in 0..n {
         b.swap(k, piv[k]);
+    }
+    for k in 0..n {
         let bk = b[k];
         if bk != 0.0 {
             for i in k + 1..n {
@@ -593,18 +597,47 @@ impl Stepping for Radau {
         )
     }
 
+    /// Filtered defect of the collocation polynomial `u` (delay equations, whose lags read
+    /// `u` between the step ends): `((u1/h) I − J)⁻¹ (u′(θ)/h − f(t + θh, u(θ)))` at θ = 0.4
+    /// and 0.85, where the interpolation error `∝ θ(θ − c1)(θ − c2)(θ − 1)` peaks. For a
+    /// non-stiff component this is `γ₀h` times the defect, `O(h⁴)` like the error of `u`;
+    /// for a stiff one (`|hλ| ≫ 1`) the factor `(u1/h + |λ|)⁻¹` turns `λ × error` back into
+    /// the error of `u` itself — the raw defect would be `|λ|` times too large and bring
+    /// back the explicit step limit. The embedded estimate alone does not see this error:
+    /// for a stiff component it is filtered by the same factor.
     fn defect<R: StageRhs>(
         &mut self,
-        _rhs: &mut R,
-        _hist: &Solution,
-        _interval: usize,
-        _t: f64,
-        _x: &[f64],
-        _h: f64,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
     ) -> Result<Option<f64>, Error> {
-        // The defect ‖u′ − f(u)‖ of a stiff problem is ‖J‖ times the (controlled) error of u:
-        // controlling it would bring back the explicit step limit. Not measured.
-        Ok(None)
+        let n = self.dim;
+        let mut worst: f64 = 0.0;
+        let mut fu = std::mem::take(&mut self.tmp2);
+        for th in [0.4, 0.85] {
+            for i in 0..n {
+                let c = &self.dense[i * 4..i * 4 + 4];
+                self.tmp[i] = ((c[3] * th + c[2]) * th + c[1]) * th + c[0];
+            }
+            let r = Self::eval(rhs, &mut self.nfev, hist, interval, t + th * h, &self.tmp, &mut fu);
+            if let Err(e) = r {
+                self.tmp2 = fu;
+                return Err(e);
+            }
+            let mut d = vec![0.0; n];
+            for i in 0..n {
+                let c = &self.dense[i * 4..i * 4 + 4];
+                let du = (3.0 * c[3] * th + 2.0 * c[2]) * th + c[1];
+                d[i] = du / h - fu[i];
+            }
+            lu_solve(&self.e1, n, &self.piv1, &mut d);
+            worst = worst.max(self.scaled_rms(&d, x, Some(&self.ynew)));
+        }
+        self.tmp2 = fu;
+        Ok(Some(if worst.is_nan() { f64::INFINITY } else { worst }))
     }
 
     fn advance(&mut self, h: f64) {
@@ -669,5 +702,32 @@ impl Stepping for Radau {
         stats.rhs_evals = self.nfev;
         stats.jacobians = self.njac;
         stats.lu_decompositions = self.nlu;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lu_solves_the_newton_matrix() {
+        let (n, h, l) = (1usize, 1.723, -1e4);
+        let m = 3 * n;
+        let mut a = vec![0.0; 9];
+        for bi in 0..3 {
+            for bj in 0..3 {
+                a[bi * m + bj] = if bi == bj { 1.0 } else { 0.0 } - h * A[bi][bj] * l;
+            }
+        }
+        let orig = a.clone();
+        let mut piv = [0; 3];
+        assert!(lu_factor(&mut a, 3, &mut piv));
+        let b = [1.0, -2.0, 3.0];
+        let mut x = b;
+        lu_solve(&a, 3, &piv, &mut x);
+        for i in 0..3 {
+            let r: f64 = (0..3).map(|j| orig[i * 3 + j] * x[j]).sum::<f64>() - b[i];
+            assert!(r.abs() < 1e-9, "row {i}: residual {r}, x = {x:?}, piv = {piv:?}");
+        }
     }
 }

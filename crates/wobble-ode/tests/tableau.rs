@@ -72,7 +72,7 @@ fn stage_weights(tab: &Tableau, all: &[Tree], s: usize) -> Vec<Vec<f64>> {
 }
 
 fn check(method: Method, n_trees_expected: usize) {
-    let tab = method.tableau();
+    let tab = method.tableau().expect("an explicit method");
     let s = tab.b.len();
     let all = trees(tab.order);
     assert_eq!(all.len(), n_trees_expected);
