@@ -4,7 +4,9 @@
 //! λ = 1e4, against the same problems with λ = 1 (non-stiff), rtol 1e-6, atol 1e-8.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use wobble_ode::{solve_neutral, solve_ode, Method, NeutralDdeSystem, OdeSystem, Options, RhsError};
+use wobble_ode::{
+    solve_neutral, solve_ode, Method, NeutralDdeSystem, OdeSystem, Options, RhsError,
+};
 
 struct Pr(f64);
 impl OdeSystem for Pr {
@@ -44,9 +46,16 @@ fn bench(c: &mut Criterion) {
         ("pr_lambda1_dop853", 1.0, Method::Dop853),
         ("pr_lambda1_radau5", 1.0, Method::Radau5),
     ] {
-        let opts = Options { max_steps: 1_000_000, ..Options::new(method, 1e-6, 1e-8) };
+        let opts = Options {
+            max_steps: 1_000_000,
+            ..Options::new(method, 1e-6, 1e-8)
+        };
         let sol = solve_ode(&Pr(lambda), 0.0, &[0.0], 10.0, &opts, &[]).unwrap();
-        println!("{name}: error {:.1e}, {:?}", (sol.x_final()[0] - 10f64.sin()).abs(), sol.stats());
+        println!(
+            "{name}: error {:.1e}, {:?}",
+            (sol.x_final()[0] - 10f64.sin()).abs(),
+            sol.stats()
+        );
         c.bench_function(name, |b| {
             b.iter(|| solve_ode(&Pr(lambda), 0.0, black_box(&[0.0]), 10.0, &opts, &[]).unwrap())
         });
@@ -56,11 +65,20 @@ fn bench(c: &mut Criterion) {
         ("dde_lambda1e4_dop853", 1e4, Method::Dop853),
         ("dde_lambda1_dop853", 1.0, Method::Dop853),
     ] {
-        let opts = Options { max_steps: 1_000_000, ..Options::new(method, 1e-6, 1e-8) };
+        let opts = Options {
+            max_steps: 1_000_000,
+            ..Options::new(method, 1e-6, 1e-8)
+        };
         let sol = solve_neutral(&Sd(lambda), &sine, 0.0, &[0.0], 10.0, &opts, &[]).unwrap();
-        println!("{name}: error {:.1e}, {:?}", (sol.x_final()[0] - 10f64.sin()).abs(), sol.stats());
+        println!(
+            "{name}: error {:.1e}, {:?}",
+            (sol.x_final()[0] - 10f64.sin()).abs(),
+            sol.stats()
+        );
         c.bench_function(name, |b| {
-            b.iter(|| solve_neutral(&Sd(lambda), &sine, 0.0, black_box(&[0.0]), 10.0, &opts, &[]).unwrap())
+            b.iter(|| {
+                solve_neutral(&Sd(lambda), &sine, 0.0, black_box(&[0.0]), 10.0, &opts, &[]).unwrap()
+            })
         });
     }
 }

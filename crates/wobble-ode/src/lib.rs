@@ -1,7 +1,8 @@
 //! # wobble-ode
 //!
-//! Adaptive explicit Runge–Kutta integrators with dense output and event location, and a
-//! solver for neutral delay differential equations with one constant delay built on them.
+//! Adaptive explicit Runge–Kutta integrators and an implicit Radau IIA method for stiff
+//! problems, all with dense output and event location, and a solver for neutral delay
+//! differential equations with one constant delay built on them.
 //! Domain-agnostic: no I/O, no printing, no panics on user input (every failure is an
 //! [`Error`]).
 //!
@@ -37,7 +38,7 @@
 //! # Ok::<(), wobble_ode::Error>(())
 //! ```
 //!
-//! ## Error control (both methods)
+//! ## Error control (DOPRI5, DOP853)
 //!
 //! Component `i` of the local error estimate is scaled by
 //! `sc_i = atol_i + rtol_i · max(|x_i(t)|, |x_i(t+h)|)`; a step is accepted when the RMS of the
@@ -85,6 +86,66 @@
 //! ## Reference
 //! HNW I, §II.5 ("DOP853") and §II.6 (dense output of order 7); Hairer's `dop853.f`.
 //!
+//! # Radau5 (stiff problems)
+//!
+//! ## Method
+//! The 3-stage Radau IIA collocation method of order 5 (stage order 3, L-stable, stiffly
+//! accurate: `x_{n+1}` is the last stage). The stage increments `Z` solve
+//! `Z = h (A⊗I) F(x_n + Z)` by simplified Newton iterations with the matrix
+//! `I − h A⊗J`, factored by a small LU of this crate (the full `3n × 3n` system rather than
+//! radau5.f's transformed real + complex pair: for n ≲ 10 its cost is a few right-hand sides,
+//! and no linear-algebra dependency is needed). `J = ∂f/∂x` comes from
+//! [`OdeSystem::jacobian`] / [`NeutralDdeSystem::jacobian`] if the system supplies it, else
+//! from forward differences (`dim` evaluations). As in Hairer–Wanner's RADAU5: starting
+//! values from the previous step's collocation polynomial; at most 7 iterations, stopped
+//! when `θ/(1−θ)·‖ΔZ‖ ≤ κ` (θ the observed contraction); a divergent or too slow iteration
+//! rejects the step and retries with a smaller `h` (with a fixed step:
+//! [`Error::NewtonFailure`]); the Jacobian is kept while the iteration contracts fast
+//! (θ ≤ 0.001) and the LU while `h` is unchanged (`h_new/h ∈ [1, 1.2]` keeps `h`); the error
+//! estimate `((u1/h) I − J)⁻¹ (f(x_n) + Σ d_i z_i / h)` (order 3, filtered for stiff
+//! components, refined once after a rejection); Gustafsson's predictive step-size
+//! controller with a safety factor reduced by the Newton iterations used.
+//! As in radau5.f the tolerances are used as `rtol' = 0.1 rtol^{2/3}`,
+//! `atol' = rtol'·atol/rtol`, so the global error is about `rtol'` (2e-6 for rtol 1e-7);
+//! [`Options::beta`] is not used. [`Stats`] counts the Jacobians and LU decompositions.
+//!
+//! **Dense output** is the collocation polynomial (cubic; local error `O(h⁴)`, measured
+//! order 4 in `tests/stiff.rs`). In delay equations it is also the history, and for a stiff
+//! component the embedded estimate does not see its error (the estimate is filtered by
+//! `1/(hλ)`), so each accepted step is also checked by the *filtered defect*
+//! `((u1/h) I − J)⁻¹ (u′(θ)/h − f(t+θh, u(θ)))` at θ = 0.4, 0.85 (2 evaluations a step): it
+//! is `γ₀h` × defect for non-stiff components and the error of `u` itself for stiff ones.
+//! (The raw defect used for the explicit pairs would be `|λ|` × the error and bring back
+//! the explicit step limit.) In ODE runs the dense output is not controlled: between the
+//! step ends of a stiff component expect errors up to ~1e3 × rtol' (bound
+//! [`Options::h_max`] if that matters).
+//!
+//! ## Automatic choice
+//! [`Method::Auto`] is Radau5 when the system's [`OdeSystem::stiffness_rate`] (or
+//! [`NeutralDdeSystem::stiffness_rate`]) `λ` times the time scale `T` (the delay τ; for ODEs
+//! `|t_end − t0|`) is ≥ [`AUTO_STIFF_THRESHOLD`] = 300, else DOP853 ([`Method::resolve`]).
+//!
+//! ## Requirements
+//! `f` smooth (C⁵) on each integration interval; systems small enough for a dense LU.
+//! Meant for stiff ODEs and stiff *retarded* delay equations: in a neutral one the
+//! `x′(t−τ)` history is the derivative of the cubic (order 3), with no defect control of its
+//! own.
+//!
+//! ## Measured (`tests/stiff.rs`, `benches/stiff.rs`)
+//! Orders 5 (step ends) and 4 (dense output) on the oscillator, 5 on a retarded DDE;
+//! Prothero–Robinson with λ up to 1e6 in under 80 steps; Van der Pol (ε = 1e-6) and
+//! Robertson against Hairer's test-set references; on Prothero–Robinson at λ = 1e4 (rtol
+//! 1e-6) Radau5 takes 10 steps and 55 evaluations (12.7 µs) where DOP853 takes 15 640 steps
+//! (31 ms), and the non-stiff λ = 1 run with DOP853 35 µs; on the stiff retarded DDE
+//! 77 µs against 152 ms (DOP853) and 66 µs (DOP853, λ = 1).
+//!
+//! ## Reference
+//! E. Hairer, G. Wanner, *Solving Ordinary Differential Equations II*, 2nd ed., Springer
+//! 1996, §IV.5 (Radau IIA), §IV.8 (implementation of implicit RK methods: simplified
+//! Newton, error estimate, step control), §IV.10 (test problems); Hairer's `radau5.f`;
+//! A. Prothero, A. Robinson, Math. Comp. 28 (1974) 145–162; K. Gustafsson, ACM TOMS 20
+//! (1994) 496–517; Bellen–Zennaro (see below) for implicit methods in the method of steps.
+//!
 //! # Events
 //!
 //! ## Method
@@ -107,7 +168,8 @@
 //! ## Method
 //! `x′(t) = f(t, x(t), x(t−τ), x′(t−τ))` for `t ≥ t0`, with `x, x′` given on `[t0−τ, t0]` by
 //! a [`History`] and `x(t0) = x0` (which may differ from the history's end value), is solved
-//! by the method of steps on DOPRI5 or DOP853:
+//! by the method of steps on DOPRI5, DOP853 or Radau5 (see “Radau5” for its history and
+//! defect control):
 //!
 //! * **Breakpoints.** Steps end exactly on every `t0 + kτ` (they are stops of the step-size
 //!   logic, assigned, not accumulated), so **every step satisfies h ≤ τ**: all lagged

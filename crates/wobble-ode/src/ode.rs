@@ -87,5 +87,15 @@ pub fn solve_ode<S: OdeSystem + ?Sized>(
 ) -> Result<Solution, Error> {
     let mut rhs = OdeRhs(system);
     let rate = system.stiffness_rate();
-    drive(&mut rhs, system.dim(), t0, x0, t_end, opts, events, None, rate)
+    drive(
+        &mut rhs,
+        system.dim(),
+        t0,
+        x0,
+        t_end,
+        opts,
+        events,
+        None,
+        rate,
+    )
 }

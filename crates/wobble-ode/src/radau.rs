@@ -32,7 +32,11 @@ const A: [[f64; 3]; 3] = [
     [(16.0 - SQ6) / 36.0, (16.0 + SQ6) / 36.0, 1.0 / 9.0],
 ];
 /// Error-estimate weights `dd_i` of `radau5.f` (`DD1, DD2, DD3`).
-const DD: [f64; 3] = [-(13.0 + 7.0 * SQ6) / 3.0, (-13.0 + 7.0 * SQ6) / 3.0, -1.0 / 3.0];
+const DD: [f64; 3] = [
+    -(13.0 + 7.0 * SQ6) / 3.0,
+    (-13.0 + 7.0 * SQ6) / 3.0,
+    -1.0 / 3.0,
+];
 /// Most Newton iterations per step (`NIT` of radau5.f).
 const NIT_MAX: usize = 7;
 /// Jacobian kept when the Newton contraction rate is below this (`THET`).
@@ -329,7 +333,8 @@ impl Radau {
                 self.e1[i * n + j] = id - self.jac[i * n + j];
             }
         }
-        let ok = lu_factor(&mut self.m3, m, &mut self.piv3) && lu_factor(&mut self.e1, n, &mut self.piv1);
+        let ok = lu_factor(&mut self.m3, m, &mut self.piv3)
+            && lu_factor(&mut self.e1, n, &mut self.piv1);
         self.h_lu = ok.then_some(h);
         ok
     }
@@ -377,7 +382,15 @@ impl Radau {
                     self.tmp[i] = x[i] + self.z[s * n + i];
                 }
                 let out = &mut self.fz[s * n..(s + 1) * n];
-                match Self::eval(rhs, &mut self.nfev, hist, interval, t + C[s] * h, &self.tmp, out) {
+                match Self::eval(
+                    rhs,
+                    &mut self.nfev,
+                    hist,
+                    interval,
+                    t + C[s] * h,
+                    &self.tmp,
+                    out,
+                ) {
                     Ok(()) => {}
                     // A wild iterate is a failed iteration, not a failed problem.
                     Err(Error::NonFiniteDerivative { .. }) => {
@@ -403,7 +416,11 @@ impl Radau {
             }
             if newt > 1 && newt < NIT_MAX {
                 let thq = dyno / dynold;
-                self.theta = if newt == 2 { thq } else { (thq * thqold).sqrt() };
+                self.theta = if newt == 2 {
+                    thq
+                } else {
+                    (thq * thqold).sqrt()
+                };
                 thqold = thq;
                 if self.theta < 0.99 {
                     self.faccon = self.theta / (1.0 - self.theta);
@@ -521,7 +538,10 @@ impl Stepping for Radau {
             self.ynew[i] = x[i] + self.z[2 * n + i];
         }
         if let Some(component) = self.ynew.iter().position(|v| !v.is_finite()) {
-            return Err(Error::NonFiniteState { t: t + h, component });
+            return Err(Error::NonFiniteState {
+                t: t + h,
+                component,
+            });
         }
         for (y, &tiny) in self.ynew.iter_mut().zip(&self.negligible) {
             if y.abs() < tiny {
@@ -622,7 +642,15 @@ impl Stepping for Radau {
                 let c = &self.dense[i * 4..i * 4 + 4];
                 self.tmp[i] = ((c[3] * th + c[2]) * th + c[1]) * th + c[0];
             }
-            let r = Self::eval(rhs, &mut self.nfev, hist, interval, t + th * h, &self.tmp, &mut fu);
+            let r = Self::eval(
+                rhs,
+                &mut self.nfev,
+                hist,
+                interval,
+                t + th * h,
+                &self.tmp,
+                &mut fu,
+            );
             if let Err(e) = r {
                 self.tmp2 = fu;
                 return Err(e);
@@ -727,7 +755,10 @@ mod tests {
         lu_solve(&a, 3, &piv, &mut x);
         for i in 0..3 {
             let r: f64 = (0..3).map(|j| orig[i * 3 + j] * x[j]).sum::<f64>() - b[i];
-            assert!(r.abs() < 1e-9, "row {i}: residual {r}, x = {x:?}, piv = {piv:?}");
+            assert!(
+                r.abs() < 1e-9,
+                "row {i}: residual {r}, x = {x:?}, piv = {piv:?}"
+            );
         }
     }
 }

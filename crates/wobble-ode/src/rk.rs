@@ -6,9 +6,9 @@
 
 use crate::event::{locate_root, Direction, Event};
 use crate::options::{validate, Options};
+use crate::radau::Radau;
 use crate::solution::{EventHit, Solution, Stats};
 use crate::tableau::{Tableau, DP5_D, DP8_D};
-use crate::radau::Radau;
 use crate::{Error, Method};
 
 /// A right-hand side as the stepper sees it: it may look at the solution built so far
@@ -436,7 +436,6 @@ impl Stepper {
         }
         Ok(if worst.is_nan() { f64::INFINITY } else { worst })
     }
-
 }
 
 /// Hairer's initial step size (`hinit` of dopri5.f / dop853.f) for a method whose error
@@ -663,13 +662,17 @@ pub(crate) fn drive<R: StageRhs>(
     let result = match method.tableau() {
         Some(tab) => {
             let mut st = Stepper::new(method, tab, dim, checked.rtol, checked.atol, opts.beta);
-            let r = run(rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, tau);
+            let r = run(
+                rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, tau,
+            );
             st.record(&mut sol.stats);
             r
         }
         None => {
             let mut st = Radau::new(dim, &checked.rtol, &checked.atol, opts);
-            let r = run(rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, tau);
+            let r = run(
+                rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, tau,
+            );
             st.record(&mut sol.stats);
             r
         }

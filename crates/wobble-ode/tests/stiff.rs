@@ -154,7 +154,15 @@ fn order_five_at_step_ends_and_collocation_dense_output_on_the_oscillator() {
     let (mut hs, mut e_end, mut e_mid) = (vec![], vec![], vec![]);
     for k in 0..4 {
         let h = 0.2 / 2f64.powi(k);
-        let sol = solve_ode(&Harmonic, 0.0, &[1.0, 0.0], 4.0, &Options::fixed(Method::Radau5, h), &[]).unwrap();
+        let sol = solve_ode(
+            &Harmonic,
+            0.0,
+            &[1.0, 0.0],
+            4.0,
+            &Options::fixed(Method::Radau5, h),
+            &[],
+        )
+        .unwrap();
         let x = sol.x_final();
         e_end.push(((x[0] - 4f64.cos()).powi(2) + (x[1] + 4f64.sin()).powi(2)).sqrt());
         let mut worst: f64 = 0.0;
@@ -168,8 +176,14 @@ fn order_five_at_step_ends_and_collocation_dense_output_on_the_oscillator() {
         hs.push(h);
     }
     let (p_end, p_mid) = (slope(&hs, &e_end), slope(&hs, &e_mid));
-    assert!((4.7..5.5).contains(&p_end), "order at step ends {p_end} ({e_end:?})");
-    assert!((3.7..4.6).contains(&p_mid), "dense-output order {p_mid} ({e_mid:?})");
+    assert!(
+        (4.7..5.5).contains(&p_end),
+        "order at step ends {p_end} ({e_end:?})"
+    );
+    assert!(
+        (3.7..4.6).contains(&p_mid),
+        "dense-output order {p_mid} ({e_mid:?})"
+    );
 }
 
 #[test]
@@ -179,7 +193,16 @@ fn order_five_on_a_retarded_dde_with_a_known_solution() {
     let (mut hs, mut errs) = (vec![], vec![]);
     for n in [4, 8, 16, 32] {
         let h = 1.0 / n as f64;
-        let sol = solve_neutral(&LinearDelay, &sine, 0.0, &[0.0], 3.0, &Options::fixed(Method::Radau5, h), &[]).unwrap();
+        let sol = solve_neutral(
+            &LinearDelay,
+            &sine,
+            0.0,
+            &[0.0],
+            3.0,
+            &Options::fixed(Method::Radau5, h),
+            &[],
+        )
+        .unwrap();
         errs.push((sol.x_final()[0] - 3f64.sin()).abs());
         hs.push(h);
     }
@@ -194,7 +217,10 @@ fn prothero_robinson_up_to_lambda_1e6_costs_the_same_as_the_mild_problem() {
     let opts = Options::new(Method::Radau5, 1e-6, 1e-8);
     let mut steps = vec![];
     for lambda in [1e1, 1e4, 1e6] {
-        let sys = ProtheroRobinson { lambda, hint: false };
+        let sys = ProtheroRobinson {
+            lambda,
+            hint: false,
+        };
         let sol = solve_ode(&sys, 0.0, &[0.0], 10.0, &opts, &[]).unwrap();
         let err = (sol.x_final()[0] - 10f64.sin()).abs();
         // rtol 1e-6: the global error stays a few times the tolerance.
@@ -206,19 +232,32 @@ fn prothero_robinson_up_to_lambda_1e6_costs_the_same_as_the_mild_problem() {
         let s = sol.stats();
         // Measured: 33–59 steps; the Jacobian is reused and the LU redone only when h changes.
         assert!(s.accepted < 80, "λ = {lambda}: {s:?}");
-        assert!(s.jacobians <= s.accepted + s.rejected && s.lu_decompositions <= s.accepted + s.rejected + 1, "{s:?}");
+        assert!(
+            s.jacobians <= s.accepted + s.rejected
+                && s.lu_decompositions <= s.accepted + s.rejected + 1,
+            "{s:?}"
+        );
         steps.push(s.accepted);
     }
     // DOP853 on λ = 1e4 needs at least λ·T/6 ≈ 1.7e4 steps; cap it to show it cannot.
     let dop = solve_ode(
-        &ProtheroRobinson { lambda: 1e4, hint: false },
+        &ProtheroRobinson {
+            lambda: 1e4,
+            hint: false,
+        },
         0.0,
         &[0.0],
         10.0,
-        &Options { max_steps: 5000, ..Options::new(Method::Dop853, 1e-6, 1e-8) },
+        &Options {
+            max_steps: 5000,
+            ..Options::new(Method::Dop853, 1e-6, 1e-8)
+        },
         &[],
     );
-    assert!(matches!(dop, Err(Error::MaxStepsExceeded { .. })), "{dop:?}");
+    assert!(
+        matches!(dop, Err(Error::MaxStepsExceeded { .. })),
+        "{dop:?}"
+    );
     assert!(steps[2] <= 2 * steps[0] + 10, "{steps:?}");
 }
 
@@ -229,7 +268,15 @@ fn van_der_pol_mu_1e3_matches_the_test_set_reference() {
     let (r1, r2) = (1.706_167_732_170_483, -0.892_809_701_024_797_5);
     let mut last_steps = 0;
     for (tol, bound) in [(1e-6, 2e-4), (1e-9, 2e-7)] {
-        let sol = solve_ode(&VanDerPol, 0.0, &[2.0, 0.0], 2.0, &Options::new(Method::Radau5, tol, tol), &[]).unwrap();
+        let sol = solve_ode(
+            &VanDerPol,
+            0.0,
+            &[2.0, 0.0],
+            2.0,
+            &Options::new(Method::Radau5, tol, tol),
+            &[],
+        )
+        .unwrap();
         let y = sol.x_final();
         let e = ((y[0] - r1) / r1).abs().max(((y[1] - r2) / r2).abs());
         assert!(e < bound, "tol {tol:e}: relative error {e:e}, y = {y:?}");
@@ -252,19 +299,38 @@ fn robertson_to_t40_with_and_without_an_analytic_jacobian() {
     };
     let mut counts = vec![];
     for analytic_jacobian in [false, true] {
-        let sol = solve_ode(&Robertson { analytic_jacobian }, 0.0, &[1.0, 0.0, 0.0], 40.0, &opts, &[]).unwrap();
+        let sol = solve_ode(
+            &Robertson { analytic_jacobian },
+            0.0,
+            &[1.0, 0.0, 0.0],
+            40.0,
+            &opts,
+            &[],
+        )
+        .unwrap();
         let y = sol.x_final();
         for i in 0..3 {
-            assert!(((y[i] - r[i]) / r[i]).abs() < 1e-6, "component {i}: {} vs {}", y[i], r[i]);
+            assert!(
+                ((y[i] - r[i]) / r[i]).abs() < 1e-6,
+                "component {i}: {} vs {}",
+                y[i],
+                r[i]
+            );
         }
         // Mass is conserved by the equations, and Radau IIA keeps linear invariants.
         assert!((y.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         counts.push(sol.stats());
     }
     let (fd, an) = (counts[0], counts[1]);
-    assert_eq!(fd.jacobians, an.jacobians, "same iteration, same Jacobian count");
+    assert_eq!(
+        fd.jacobians, an.jacobians,
+        "same iteration, same Jacobian count"
+    );
     // Finite differences cost dim = 3 evaluations per Jacobian.
-    assert!(fd.rhs_evals >= an.rhs_evals + 3 * fd.jacobians - 30, "{fd:?} vs {an:?}");
+    assert!(
+        fd.rhs_evals >= an.rhs_evals + 3 * fd.jacobians - 30,
+        "{fd:?} vs {an:?}"
+    );
     assert!(an.accepted < 200, "{an:?}");
 }
 
@@ -277,18 +343,36 @@ fn stiff_retarded_dde_is_solved_with_steps_set_by_accuracy() {
     // 5e-4, since the embedded estimate of a stiff component is filtered by 1/(hλ)).
     let opts = Options::new(Method::Auto, 1e-7, 1e-9);
     for lambda in [1e4, 1e6] {
-        let sol = solve_neutral(&StiffDelay { lambda }, &sine, 0.0, &[0.0], 10.0, &opts, &[]).unwrap();
-        assert_eq!(sol.method(), Method::Radau5, "λτ ≥ 300 picks the implicit method");
+        let sol =
+            solve_neutral(&StiffDelay { lambda }, &sine, 0.0, &[0.0], 10.0, &opts, &[]).unwrap();
+        assert_eq!(
+            sol.method(),
+            Method::Radau5,
+            "λτ ≥ 300 picks the implicit method"
+        );
         let mut y = [0.0];
         for t in [0.5, 1.0, 4.2, 10.0] {
             sol.eval(t, &mut y).unwrap();
-            assert!((y[0] - t.sin()).abs() < 1e-5, "λ = {lambda}, t = {t}: {}", y[0]);
+            assert!(
+                (y[0] - t.sin()).abs() < 1e-5,
+                "λ = {lambda}, t = {t}: {}",
+                y[0]
+            );
         }
         let s = sol.stats();
         assert!(s.accepted < 150, "λ = {lambda}: {s:?}");
     }
     // DOP853 on λ = 1e4 needs ≥ λ·10/6 steps: stability, not accuracy.
-    let dop = solve_neutral(&StiffDelay { lambda: 1e4 }, &sine, 0.0, &[0.0], 10.0, &Options::new(Method::Dop853, 1e-7, 1e-9), &[]).unwrap();
+    let dop = solve_neutral(
+        &StiffDelay { lambda: 1e4 },
+        &sine,
+        0.0,
+        &[0.0],
+        10.0,
+        &Options::new(Method::Dop853, 1e-7, 1e-9),
+        &[],
+    )
+    .unwrap();
     assert!(dop.stats().accepted > 10_000, "{:?}", dop.stats());
 }
 
@@ -302,11 +386,25 @@ fn boundary_layers_of_a_stiff_retarded_dde_on_the_first_two_intervals() {
             1.0 - (-lambda * t).exp() - lambda * (t - 1.0) * (-lambda * (t - 1.0)).exp()
         }
     };
-    let sol = solve_neutral(&LayerDelay { lambda }, &one, 0.0, &[0.0], 2.0, &Options::new(Method::Radau5, 1e-8, 1e-10), &[]).unwrap();
+    let sol = solve_neutral(
+        &LayerDelay { lambda },
+        &one,
+        0.0,
+        &[0.0],
+        2.0,
+        &Options::new(Method::Radau5, 1e-8, 1e-10),
+        &[],
+    )
+    .unwrap();
     let mut y = [0.0];
     for t in [1e-6, 1e-5, 3e-5, 0.5, 1.0, 1.0 + 2e-5, 1.5, 2.0] {
         sol.eval(t, &mut y).unwrap();
-        assert!((y[0] - exact(t)).abs() < 1e-6, "t = {t}: {} vs {}", y[0], exact(t));
+        assert!(
+            (y[0] - exact(t)).abs() < 1e-6,
+            "t = {t}: {} vs {}",
+            y[0],
+            exact(t)
+        );
     }
     assert!(sol.stats().accepted < 200, "{:?}", sol.stats());
 }
@@ -314,10 +412,32 @@ fn boundary_layers_of_a_stiff_retarded_dde_on_the_first_two_intervals() {
 #[test]
 fn auto_follows_the_stiffness_hint() {
     let opts = Options::new(Method::Auto, 1e-6, 1e-8);
-    let stiff = solve_ode(&ProtheroRobinson { lambda: 1e4, hint: true }, 0.0, &[0.0], 1.0, &opts, &[]).unwrap();
+    let stiff = solve_ode(
+        &ProtheroRobinson {
+            lambda: 1e4,
+            hint: true,
+        },
+        0.0,
+        &[0.0],
+        1.0,
+        &opts,
+        &[],
+    )
+    .unwrap();
     assert_eq!(stiff.method(), Method::Radau5);
     // λ·T = 100 < 300: not worth an implicit method.
-    let mild = solve_ode(&ProtheroRobinson { lambda: 1e2, hint: true }, 0.0, &[0.0], 1.0, &opts, &[]).unwrap();
+    let mild = solve_ode(
+        &ProtheroRobinson {
+            lambda: 1e2,
+            hint: true,
+        },
+        0.0,
+        &[0.0],
+        1.0,
+        &opts,
+        &[],
+    )
+    .unwrap();
     assert_eq!(mild.method(), Method::Dop853);
     let none = solve_ode(&Harmonic, 0.0, &[1.0, 0.0], 1.0, &opts, &[]).unwrap();
     assert_eq!(none.method(), Method::Dop853);
@@ -333,15 +453,34 @@ fn names_and_serde() {
         assert_eq!(json, format!("\"{}\"", m.name()));
         assert_eq!(serde_json::from_str::<Method>(&json).unwrap(), m);
     }
-    assert!(matches!(Method::parse("radau"), Err(Error::InvalidOption { field: "method", .. })));
+    assert!(matches!(
+        Method::parse("radau"),
+        Err(Error::InvalidOption {
+            field: "method",
+            ..
+        })
+    ));
 }
 
 #[test]
 fn events_and_settle_work_with_radau5() {
     // y = sin t crosses 0 downwards at π; located on the cubic collocation polynomial.
-    let sys = ProtheroRobinson { lambda: 1e5, hint: false };
-    let ev = Event::new(|_t, x: &[f64]| x[0]).direction(Direction::Falling).terminal();
-    let sol = solve_ode(&sys, 0.0, &[0.0], 10.0, &Options::new(Method::Radau5, 1e-9, 1e-11), &[ev]).unwrap();
+    let sys = ProtheroRobinson {
+        lambda: 1e5,
+        hint: false,
+    };
+    let ev = Event::new(|_t, x: &[f64]| x[0])
+        .direction(Direction::Falling)
+        .terminal();
+    let sol = solve_ode(
+        &sys,
+        0.0,
+        &[0.0],
+        10.0,
+        &Options::new(Method::Radau5, 1e-9, 1e-11),
+        &[ev],
+    )
+    .unwrap();
     let hit = sol.terminal_event().expect("the zero at π");
     assert!((hit.t - std::f64::consts::PI).abs() < 1e-7, "{}", hit.t);
     // Settling of a decaying stiff system y′ = −λ y (+ a slow mode).
@@ -357,7 +496,11 @@ fn events_and_settle_work_with_radau5() {
         }
     }
     let opts = Options {
-        settle: Some(Settle { components: vec![0, 1], threshold: 1e-3, window: 1.0 }),
+        settle: Some(Settle {
+            components: vec![0, 1],
+            threshold: 1e-3,
+            window: 1.0,
+        }),
         ..Options::new(Method::Radau5, 1e-8, 1e-10)
     };
     let sol = solve_ode(&Decay2, 0.0, &[1.0, 1.0], 100.0, &opts, &[]).unwrap();
@@ -382,7 +525,14 @@ fn failures_are_errors_not_hangs() {
             Ok(())
         }
     }
-    let r = solve_ode(&Blowup, 0.0, &[1.0], 2.0, &Options::new(Method::Radau5, 1e-8, 1e-8), &[]);
+    let r = solve_ode(
+        &Blowup,
+        0.0,
+        &[1.0],
+        2.0,
+        &Options::new(Method::Radau5, 1e-8, 1e-8),
+        &[],
+    );
     match r {
         Err(Error::StepSizeUnderflow { t, .. }) | Err(Error::NonFiniteState { t, .. }) => {
             assert!((t - 1.0).abs() < 1e-3, "stopped at {t}")
@@ -390,9 +540,29 @@ fn failures_are_errors_not_hangs() {
         other => panic!("expected underflow near t = 1, got {other:?}"),
     }
     // A fixed step far too long for Newton on y′ = y² near the blow-up: a NewtonFailure.
-    let r = solve_ode(&Blowup, 0.0, &[1.0], 0.99, &Options::fixed(Method::Radau5, 0.9), &[]);
+    let r = solve_ode(
+        &Blowup,
+        0.0,
+        &[1.0],
+        0.99,
+        &Options::fixed(Method::Radau5, 0.9),
+        &[],
+    );
     assert!(matches!(r, Err(Error::NewtonFailure { .. })), "{r:?}");
     // Step limit.
-    let r = solve_ode(&VanDerPol, 0.0, &[2.0, 0.0], 2.0, &Options { max_steps: 20, ..Options::new(Method::Radau5, 1e-8, 1e-8) }, &[]);
-    assert!(matches!(r, Err(Error::MaxStepsExceeded { max_steps: 20, .. })), "{r:?}");
+    let r = solve_ode(
+        &VanDerPol,
+        0.0,
+        &[2.0, 0.0],
+        2.0,
+        &Options {
+            max_steps: 20,
+            ..Options::new(Method::Radau5, 1e-8, 1e-8)
+        },
+        &[],
+    );
+    assert!(
+        matches!(r, Err(Error::MaxStepsExceeded { max_steps: 20, .. })),
+        "{r:?}"
+    );
 }
