@@ -23,8 +23,9 @@ pub struct Args {
     /// Absolute tolerance of the integrator.
     #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
     pub atol: f64,
-    /// Runge–Kutta pair: dop853 (8th order, default) or dopri5.
-    #[arg(long, default_value = "dop853", value_parser = ["dop853", "dopri5"])]
+    /// Integration method: auto (default: dop853, or radau5 for a model that says it is
+    /// stiff), dop853 (8th order), dopri5, or radau5 (implicit, for stiff models).
+    #[arg(long, default_value = "auto", value_parser = ["auto", "dop853", "dopri5", "radau5"])]
     pub method: String,
     /// History of the delayed skater on [−τ, 0]: straight-line (Appendix E, the default) or
     /// constant. Only for a model with a delay.
@@ -111,11 +112,7 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
         t_end: args.t_end,
         rtol: args.rtol,
         atol: args.atol,
-        method: if args.method == "dopri5" {
-            Method::Dopri5
-        } else {
-            Method::Dop853
-        },
+        method: Method::parse(&args.method)?,
         stop_at_fall: !args.no_fall_stop,
         settle: args.until_settled.then_some(SettleOptions {
             threshold: args.settle_threshold,

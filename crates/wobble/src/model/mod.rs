@@ -184,6 +184,13 @@ pub trait EquationsOfMotion {
     fn outputs(&self, t: f64, x: &[f64], lag: Option<Lag<'_>>) -> Outputs;
     /// The initial state from the parameters' initial conditions.
     fn initial_state(&self, params: &Params) -> Vec<f64>;
+    /// Largest decay rate |λ| of ∂f/∂x the model knows of \[1/s\], 0 (the default) for a
+    /// non-stiff model: the hint by which [`wobble_ode::Method::Auto`] (the simulations'
+    /// default) picks the implicit Radau5 (rule: [`wobble_ode::Method::resolve`]). A damped
+    /// board relaxes at s_t S′(β)/c_t ≥ s_t/c_t.
+    fn stiffness_rate(&self) -> f64 {
+        0.0
+    }
 }
 
 /// Coefficients shared by all models, precomputed from the parameters.

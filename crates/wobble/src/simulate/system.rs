@@ -20,6 +20,9 @@ impl<M: EquationsOfMotion + ?Sized> OdeSystem for System<'_, M> {
             .rhs(t, x, None, dxdt)
             .map_err(|e| RhsError::new(e.to_string()))
     }
+    fn stiffness_rate(&self) -> f64 {
+        self.0.stiffness_rate()
+    }
 }
 
 impl<M: EquationsOfMotion + ?Sized> NeutralDdeSystem for System<'_, M> {
@@ -49,5 +52,8 @@ impl<M: EquationsOfMotion + ?Sized> NeutralDdeSystem for System<'_, M> {
                 dxdt,
             )
             .map_err(|e| RhsError::new(e.to_string()))
+    }
+    fn stiffness_rate(&self) -> f64 {
+        self.0.stiffness_rate()
     }
 }
