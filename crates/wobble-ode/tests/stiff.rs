@@ -566,3 +566,28 @@ fn failures_are_errors_not_hangs() {
         "{r:?}"
     );
 }
+
+#[test]
+fn backward_integration_and_append() {
+    // cos, −sin integrated from t = 4 back to 0 must return to (1, 0).
+    let x4 = [4f64.cos(), -4f64.sin()];
+    let opts = Options::new(Method::Radau5, 1e-9, 1e-11);
+    let back = solve_ode(&Harmonic, 4.0, &x4, 0.0, &opts, &[]).unwrap();
+    let x = back.x_final();
+    // Radau5's internal tolerance 0.1·rtol^{2/3} = 1e-7, over a few periods.
+    assert!((x[0] - 1.0).abs() < 1e-6 && x[1].abs() < 1e-6, "{x:?}");
+    // Two Radau5 pieces join into one solution with dense output across the joint.
+    let a = solve_ode(&Harmonic, 0.0, &[1.0, 0.0], 2.0, &opts, &[]).unwrap();
+    let b = solve_ode(&Harmonic, 2.0, a.x_final(), 4.0, &opts, &[]).unwrap();
+    let mut joined = a.clone();
+    joined.append(&b).unwrap();
+    let mut y = [0.0; 2];
+    joined.eval(3.0, &mut y).unwrap();
+    assert!((y[0] - 3f64.cos()).abs() < 1e-5, "{y:?}");
+    let s = joined.stats();
+    assert_eq!(s.jacobians, a.stats().jacobians + b.stats().jacobians);
+    assert_eq!(
+        s.lu_decompositions,
+        a.stats().lu_decompositions + b.stats().lu_decompositions
+    );
+}
