@@ -176,6 +176,7 @@ fn order_five_at_step_ends_and_collocation_dense_output_on_the_oscillator() {
         hs.push(h);
     }
     let (p_end, p_mid) = (slope(&hs, &e_end), slope(&hs, &e_mid));
+    println!("oscillator: order {p_end:.2} at step ends, {p_mid:.2} dense");
     assert!(
         (4.7..5.5).contains(&p_end),
         "order at step ends {p_end} ({e_end:?})"
@@ -207,6 +208,7 @@ fn order_five_on_a_retarded_dde_with_a_known_solution() {
         hs.push(h);
     }
     let p = slope(&hs, &errs);
+    println!("retarded DDE: order {p:.2}");
     assert!((4.6..6.0).contains(&p), "order {p} ({errs:?})");
 }
 
@@ -237,6 +239,7 @@ fn prothero_robinson_up_to_lambda_1e6_costs_the_same_as_the_mild_problem() {
                 && s.lu_decompositions <= s.accepted + s.rejected + 1,
             "{s:?}"
         );
+        println!("Prothero–Robinson λ = {lambda:e}: {s:?}");
         steps.push(s.accepted);
     }
     // DOP853 on λ = 1e4 needs at least λ·T/6 ≈ 1.7e4 steps; cap it to show it cannot.
@@ -267,7 +270,8 @@ fn van_der_pol_mu_1e3_matches_the_test_set_reference() {
     // y1 = 1.706167732170483, y2 = −0.8928097010247975.
     let (r1, r2) = (1.706_167_732_170_483, -0.892_809_701_024_797_5);
     let mut last_steps = 0;
-    for (tol, bound) in [(1e-6, 2e-4), (1e-9, 2e-7)] {
+    // Measured relative errors 2.7e-7 and 4.3e-10 (477 and 1532 steps); bounds 10× those.
+    for (tol, bound) in [(1e-6, 3e-6), (1e-9, 5e-9)] {
         let sol = solve_ode(
             &VanDerPol,
             0.0,
@@ -281,6 +285,7 @@ fn van_der_pol_mu_1e3_matches_the_test_set_reference() {
         let e = ((y[0] - r1) / r1).abs().max(((y[1] - r2) / r2).abs());
         assert!(e < bound, "tol {tol:e}: relative error {e:e}, y = {y:?}");
         let s = sol.stats();
+        println!("Van der Pol tol {tol:e}: relative error {e:.1e}, {s:?}");
         // Hairer's radau5 needs a few hundred steps here (HNW II, Fig. IV.10.x); so do we.
         assert!(s.accepted < 3000, "tol {tol:e}: {s:?}");
         assert!(s.accepted > last_steps);
@@ -322,6 +327,7 @@ fn robertson_to_t40_with_and_without_an_analytic_jacobian() {
         counts.push(sol.stats());
     }
     let (fd, an) = (counts[0], counts[1]);
+    println!("Robertson: FD {fd:?}, analytic {an:?}");
     assert_eq!(
         fd.jacobians, an.jacobians,
         "same iteration, same Jacobian count"
@@ -360,6 +366,7 @@ fn stiff_retarded_dde_is_solved_with_steps_set_by_accuracy() {
             );
         }
         let s = sol.stats();
+        println!("stiff DDE λ = {lambda:e}: {s:?}");
         assert!(s.accepted < 150, "λ = {lambda}: {s:?}");
     }
     // DOP853 on λ = 1e4 needs ≥ λ·10/6 steps: stability, not accuracy.
