@@ -289,7 +289,7 @@ impl PyParams {
             self.model.name(),
             p.spring.name(),
             keys,
-            i.rho,
+            (i.rho, i.beta),
             (i.sigma, i.phi, i.X, i.Y, i.psi),
             self.explicit.clone(),
         );
@@ -305,12 +305,12 @@ impl PyParams {
             String,
             String,
             Vec<f64>,
-            Option<f64>,
+            (Option<f64>, Option<f64>),
             (f64, f64, f64, f64, f64),
             Vec<String>,
         ),
     ) -> PyResult<Self> {
-        let (case, model, spring, keys, rho, init, explicit) = state;
+        let (case, model, spring, keys, (rho, beta), init, explicit) = state;
         let case = case
             .as_deref()
             .map(cases::get)
@@ -326,6 +326,7 @@ impl PyParams {
         p.apply_override(&format!("spring={spring}"))
             .map_err(errors::param)?;
         p.initial.rho = rho;
+        p.initial.beta = beta;
         (
             p.initial.sigma,
             p.initial.phi,

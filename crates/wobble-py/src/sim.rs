@@ -174,7 +174,7 @@ impl PySimulation {
     /// "rho_tilde" (ρ/h [1/s]) first.
     #[getter]
     fn state_names(&self) -> Vec<&'static str> {
-        self.run.sim.kind.state_names().to_vec()
+        self.run.sim.state_names().to_vec()
     }
     /// The history used on [t0 − τ, t0]: "straight-line", "constant", "callable" or
     /// "simulation".
@@ -442,7 +442,7 @@ pub fn simulate(
                 let problem = match source {
                     Source::Callable(f) => problem.history(callable_history(
                         f,
-                        kind.state_names().len(),
+                        kind.state_names_at(&p).len(),
                         failure.clone(),
                         ctl.clone(),
                     )),

@@ -68,6 +68,10 @@ pub enum SpectrumError {
         /// The computed (non-integer) winding, in units of π.
         winding: f64,
     },
+    /// The matrix root count ([`crate::count_unstable_matrix`]) was given a neutral
+    /// equation (C ≠ 0); it counts retarded ones.
+    #[error("the matrix root count needs a retarded equation (C = 0); this one is neutral")]
+    NeutralMatrixCount,
     /// No characteristic root could be located and certified.
     #[error("rightmost root search failed: {0}")]
     RootSearchFailed(&'static str),

@@ -10,6 +10,8 @@
 //!   (count-bracketed Newton, no eigen-solver), with warm starts for sweeps.
 //! * [`count_unstable`]: the number of roots in the open right half-plane from the
 //!   argument principle on the imaginary axis — independent of every eigen-solver.
+//! * [`count_unstable_matrix`]: the same count for a retarded matrix DDE from
+//!   `det Δ(iω)` alone (no scalar reduction, no eigen-solver).
 //! * [`NeutralChain`]: the essential spectrum of the difference operator.
 //!
 //! No I/O, no printing; every fallible function returns [`SpectrumError`].
@@ -32,6 +34,7 @@ mod chain;
 mod count;
 mod dense;
 mod error;
+mod matrix_count;
 pub mod fuzz;
 mod neutral;
 mod poly;
@@ -45,6 +48,7 @@ pub use count::{
     MARGINAL_TOL,
 };
 pub use error::{Result, SpectrumError};
+pub use matrix_count::count_unstable_matrix;
 pub use neutral::NeutralDde;
 pub use num_complex::Complex64;
 pub use poly::{Poly, RouthHurwitz};

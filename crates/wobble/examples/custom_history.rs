@@ -40,7 +40,7 @@ pub fn main() -> Result<(), Box<dyn std::error::Error>> {
         sim.t_final(),
         sim.stats().accepted
     );
-    for (name, value) in sim.kind.state_names().iter().zip(sim.solution.x_final()) {
+    for (name, value) in sim.state_names().iter().zip(sim.solution.x_final()) {
         println!("  {name:>5} = {value:+.10e}");
     }
     Ok(())

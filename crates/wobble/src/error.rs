@@ -134,6 +134,10 @@ pub enum ModelError {
         /// The spring stiffness s_t [N m/rad].
         s_t: f64,
     },
+    /// Parameters the model cannot take (c_t > 0 without board balance,
+    /// [`crate::ModelKind::check_params`]).
+    #[error(transparent)]
+    Param(#[from] ParamError),
     /// A state or control value that is not finite.
     #[error("{what} is not finite at t = {}", num(*t))]
     NotFinite {

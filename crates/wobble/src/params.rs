@@ -1,8 +1,8 @@
 //! Parameters of the skater and the board, their sources and their validation.
 //!
 //! One [`Params`] holds every symbol of the thesis (Table 2.1 and the appendix tables):
-//! `h, m, g, l, kappa_deg, a, s_t, V, P, D, tau`, the spring law, and the initial
-//! conditions `rho, sigma, phi, X, Y, psi`. Parameters are validated once, here, at the
+//! `h, m, g, l, kappa_deg, a, s_t, c_t, V, P, D, tau`, the spring law, and the initial
+//! conditions `rho, sigma, phi, X, Y, psi, beta`. Parameters are validated once, here, at the
 //! edge; every later stage trusts them.
 //!
 //! Sources are applied in this order, each overriding the one before: the built-in
@@ -86,6 +86,10 @@ pub struct Initial {
     pub Y: f64,
     /// ψ(0), heading of the board \[rad\].
     pub psi: f64,
+    /// β(0), tilt of the board \[rad\] (damped trucks, c_t > 0, only: there β is a state).
+    /// `None`: the board in balance with the history's torque, S(β(0)) = M_c(0)/s_t.
+    #[serde(default)]
+    pub beta: Option<f64>,
 }
 
 impl Default for Initial {
@@ -97,6 +101,7 @@ impl Default for Initial {
             X: 0.0,
             Y: 0.0,
             psi: 0.0,
+            beta: None,
         }
     }
 }
@@ -105,7 +110,7 @@ impl Default for Initial {
 ///
 /// Defaults: Table 2.1 (h = 0.85 m, m = 75 kg, g = 9.81 m/s², l = 0.3937 m, κ = 63°);
 /// s_t, a and τ of Table 3.2 (100 N m, 0.05 m, 0.294 s); V, P and D of Table E.1
-/// (2 m/s, 50 N m, 20 N m s); the initial conditions σ(0) = 0.1 rad/s, the rest zero.
+/// (2 m/s, 50 N m, 20 N m s); no truck damping (c_t = 0); the initial conditions σ(0) = 0.1 rad/s, the rest zero.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Params {
     /// Half height of the skater: distance of the mass point C from S \[m\].
@@ -122,6 +127,11 @@ pub struct Params {
     pub a: f64,
     /// Torsional stiffness of the suspension [N m/rad].
     pub s_t: f64,
+    /// Torsional damping of the suspension [N m s/rad], a damper in parallel with the
+    /// spring: the board's balance becomes M_c = s_t S(β) + c_t β̇. 0 (the default) is the
+    /// thesis's undamped, massless board; c_t > 0 makes β a state of the controlled models.
+    #[serde(default)]
+    pub c_t: f64,
     /// Longitudinal speed [m/s].
     pub V: f64,
     /// Proportional gain of the skater [N m/rad] (3.3.1).
@@ -146,6 +156,7 @@ impl Default for Params {
             kappa_deg: 63.0,
             a: 0.05,
             s_t: 100.0,
+            c_t: 0.0,
             V: 2.0,
             P: 50.0,
             D: 20.0,
@@ -194,7 +205,7 @@ const fn info(
 
 /// Every numeric parameter: the [`KEYS`] (Table 2.1, Table 3.2, (3.3.1), (3.4.1)), then the
 /// initial conditions [`INITIAL_KEYS`] (as `initial.KEY`).
-pub const PARAMETERS: [ParamInfo; 17] = [
+pub const PARAMETERS: [ParamInfo; 19] = [
     info("h", "h", "m", "half height of the skater"),
     info("m", "m", "kg", "mass of the skater"),
     info("g", "g", "m/s²", "gravitational acceleration"),
@@ -202,6 +213,7 @@ pub const PARAMETERS: [ParamInfo; 17] = [
     info("kappa_deg", "κ", "°", "kingpin angle κ"),
     info("a", "a", "m", "eccentricity of the skater"),
     info("s_t", "s_t", "N m", "spring stiffness"),
+    info("c_t", "c_t", "N m s", "truck damping"),
     info("V", "V", "m/s", "longitudinal speed"),
     info("P", "P", "N m", "proportional gain"),
     info("D", "D", "N m s", "derivative gain"),
@@ -217,6 +229,12 @@ pub const PARAMETERS: [ParamInfo; 17] = [
     info("initial.X", "X(0)", "m", "initial position of S"),
     info("initial.Y", "Y(0)", "m", "initial position of S"),
     info("initial.psi", "ψ(0)", "rad", "initial heading of the board"),
+    info(
+        "initial.beta",
+        "β(0)",
+        "rad",
+        "initial tilt of the board (c_t > 0; default: in balance)",
+    ),
 ];
 
 /// The key a name stands for: the key itself, an initial condition without its
@@ -265,7 +283,7 @@ pub const MIN_MAGNITUDE: f64 = 1e-12;
 const POSITIVE_KEYS: [&str; 4] = ["h", "m", "g", "l"];
 
 /// The top-level numeric keys, in the order of the thesis's tables.
-pub const KEYS: [&str; 11] = [
+pub const KEYS: [&str; 12] = [
     "h",
     "m",
     "g",
@@ -273,13 +291,14 @@ pub const KEYS: [&str; 11] = [
     "kappa_deg",
     "a",
     "s_t",
+    "c_t",
     "V",
     "P",
     "D",
     "tau",
 ];
 /// The keys of the `[initial]` table.
-pub const INITIAL_KEYS: [&str; 6] = ["rho", "sigma", "phi", "X", "Y", "psi"];
+pub const INITIAL_KEYS: [&str; 7] = ["rho", "sigma", "phi", "X", "Y", "psi", "beta"];
 
 impl Params {
     /// tan κ.
@@ -303,6 +322,7 @@ impl Params {
             "kappa_deg" => &mut self.kappa_deg,
             "a" => &mut self.a,
             "s_t" => &mut self.s_t,
+            "c_t" => &mut self.c_t,
             "V" => &mut self.V,
             "P" => &mut self.P,
             "D" => &mut self.D,
@@ -316,10 +336,13 @@ impl Params {
         })
     }
 
-    /// The value of a numeric key, as accepted by [`Params::set`].
+    /// The value of a numeric key, as accepted by [`Params::set`]; `None` for an unknown
+    /// key and for `initial.beta` when not given (the board starts in balance).
     pub fn get(&self, key: &str) -> Option<f64> {
-        if canonical_key(key) == Some("initial.rho") {
-            return Some(self.rho0());
+        match canonical_key(key) {
+            Some("initial.rho") => return Some(self.rho0()),
+            Some("initial.beta") => return self.initial.beta,
+            _ => {}
         }
         let mut copy = *self;
         copy.field_mut(key).map(|v| *v)
@@ -328,9 +351,16 @@ impl Params {
     /// Set a numeric key (`h`, …, `tau`, `initial.sigma` or plain `sigma`, …, or the
     /// thesis's symbol, [`canonical_key`]) without validating; call [`Params::validate`] after all sources are applied.
     pub fn set(&mut self, key: &str, value: f64) -> Result<(), ParamError> {
-        if canonical_key(key) == Some("initial.rho") {
-            self.initial.rho = Some(value);
-            return Ok(());
+        match canonical_key(key) {
+            Some("initial.rho") => {
+                self.initial.rho = Some(value);
+                return Ok(());
+            }
+            Some("initial.beta") => {
+                self.initial.beta = Some(value);
+                return Ok(());
+            }
+            _ => {}
         }
         match self.field_mut(key) {
             Some(f) => {
@@ -370,7 +400,7 @@ impl Params {
             self.spring = parse_spring(value, None)?;
             return Ok(());
         }
-        if self.get(key).is_none() {
+        if canonical_key(key).is_none() {
             return Err(ParamError::UnknownKey {
                 key: key.to_string(),
                 suggestion: nearest_key(key),
@@ -457,7 +487,7 @@ impl Params {
     }
 
     /// Check every field: finite numbers; h, m, g, l > 0; 0 < κ < 90°; |a| ≤ l (S stands
-    /// on the board, between the trucks); s_t ≥ 0; τ ≥ 0; every number 0 or of a
+    /// on the board, between the trucks); s_t ≥ 0; c_t ≥ 0; τ ≥ 0; every number 0 or of a
     /// magnitude in [[`MIN_MAGNITUDE`], [`MAX_MAGNITUDE`]] (SI units, κ in degrees), so
     /// that no product of the analysis overflows or underflows (e.g. h = 1e308 made the
     /// characteristic coefficients infinite); and the skater upright, |φ(0)| < π/2, unless
@@ -473,7 +503,9 @@ impl Params {
             }
         }
         for key in INITIAL_KEYS {
-            let v = self.get(key).expect("known key");
+            let Some(v) = self.get(key) else {
+                continue; // initial.beta not given
+            };
             if !v.is_finite() {
                 return Err(ParamError::NotFinite {
                     field: format!("initial.{key}"),
@@ -482,7 +514,9 @@ impl Params {
             }
         }
         for info in PARAMETERS.iter().filter(|i| i.key != "kappa_deg") {
-            let v = self.get(info.key).expect("known key");
+            let Some(v) = self.get(info.key) else {
+                continue; // initial.beta not given
+            };
             if v != 0.0 && !(MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&v.abs()) {
                 return Err(ParamError::OutOfRange {
                     field: info.key.into(),
@@ -546,6 +580,13 @@ impl Params {
                 allowed: "the spring stiffness must be ≥ 0".into(),
             });
         }
+        if self.c_t < 0.0 {
+            return Err(ParamError::OutOfRange {
+                field: "c_t".into(),
+                value: self.c_t,
+                allowed: "the truck damping must be ≥ 0 (0: the thesis's undamped board)".into(),
+            });
+        }
         if self.tau < 0.0 {
             return Err(ParamError::OutOfRange {
                 field: "tau".into(),
@@ -554,6 +595,22 @@ impl Params {
             });
         }
         Ok(())
+    }
+
+    /// Refuse damped trucks (c_t > 0) for an analysis derived for the undamped board only
+    /// (`what`, e.g. "the periodic orbits"), never silently ignoring c_t.
+    pub fn undamped_only(&self, what: &str) -> Result<(), ParamError> {
+        if self.c_t == 0.0 {
+            return Ok(());
+        }
+        Err(ParamError::OutOfRange {
+            field: "c_t".into(),
+            value: self.c_t,
+            allowed: format!(
+                "{what} are derived for the undamped board only: c_t must be 0 here \
+                 (simulation, stability, charts and the delay margin take c_t > 0)"
+            ),
+        })
     }
 
     /// The parameters as a flat TOML document that [`Params::apply_toml`] reads back.
@@ -567,7 +624,9 @@ impl Params {
             self.spring.name()
         ));
         for key in INITIAL_KEYS {
-            if key == "rho" && self.initial.rho.is_none() {
+            if (key == "rho" && self.initial.rho.is_none())
+                || (key == "beta" && self.initial.beta.is_none())
+            {
                 continue;
             }
             s.push_str(&format!("{key} = {:?}\n", self.get(key).unwrap()));

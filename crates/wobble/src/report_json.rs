@@ -71,7 +71,8 @@ pub fn stability_json_compared(
         let mut c = json!({"ratio": num(ch.ratio), "asymptote": num(ch.asymptote),
                    "difference_operator_stable": ch.difference_operator_stable});
         let tau = match s.characteristic {
-            linear::Characteristic::QuasiPolynomial { tau, .. } => tau,
+            linear::Characteristic::QuasiPolynomial { tau, .. }
+            | linear::Characteristic::Retarded { tau, .. } => tau,
             linear::Characteristic::Polynomial { .. } => 0.0,
         };
         if let Some(why) = linear::chain_asymptote_absent(ch, tau) {
@@ -121,7 +122,7 @@ pub fn simulation_summary(sim: &Simulation) -> Value {
         Ending::Event { t, .. } => ("event", Some(t)),
         Ending::Settled { t } => ("settled", Some(t)),
     };
-    let names = sim.kind.state_names();
+    let names = sim.state_names();
     let fin: Map<String, Value> = names
         .iter()
         .zip(sim.solution.x_final())

@@ -423,6 +423,7 @@ impl SweepOptions {
         p.set(&self.y.key, y).map_err(|e| invalid(e.to_string()))?;
         p.set(&self.x.key, x).map_err(|e| invalid(e.to_string()))?;
         p.validate()
+            .and_then(|()| self.model.check_params(&p))
             .map_err(|e: ParamError| invalid(e.to_string()))?;
         Ok(p)
     }
@@ -677,9 +678,47 @@ fn delayed(
     p: &Params,
     warm: Option<Complex64>,
 ) -> Result<(Cell, Option<Complex64>), StabilityError> {
+    if p.c_t > 0.0 {
+        // damped trucks: the retarded (σ, φ, β) characteristic function
+        let d = linear::damped_quasi_polynomial(p)?;
+        let d0 = d.p().coeff(0) + d.q().coeff(0);
+        return classify_retarded(&d, d0, warm);
+    }
     let (c, b, k, g) =
         linear::delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
     classify_quasi(c, b, k, g, p.tau, warm)
+}
+
+/// Verdict, abscissa and count of a retarded quasi-polynomial D (τ > 0; the damped
+/// skater's), D(0) = `d0`, with the rightmost root for the next warm start.
+fn classify_retarded(
+    d: &QuasiPolynomial,
+    d0: f64,
+    warm: Option<Complex64>,
+) -> Result<(Cell, Option<Complex64>), StabilityError> {
+    let (unstable, abscissa, root) = match rightmost_root(d, warm) {
+        Ok(r) => (r.unstable, r.abscissa, r.root.map(|x| x.value)),
+        Err(_) => rightmost_fallback(d, 0.0, d.tau())?,
+    };
+    Ok((cell_of(unstable, abscissa, root, d0), root))
+}
+
+/// The cell of a count, an abscissa and the rightmost root, D(0) = `d0` (its sign decides
+/// static instability).
+fn cell_of(unstable: RootCount, abscissa: f64, root: Option<Complex64>, d0: f64) -> Cell {
+    let verdict = match unstable {
+        RootCount::Exact(0) => Verdict::AsymptoticallyStable,
+        RootCount::Exact(_) => unstable_kind(d0, root),
+        RootCount::Marginal { .. } => match root {
+            Some(z) if z.re > 0.0 && !on_axis(z) => unstable_kind(d0, root),
+            _ => Verdict::MarginallyStable,
+        },
+    };
+    Cell {
+        verdict: Some(verdict),
+        abscissa,
+        unstable: unstable.unstable().map(|n| n as u32),
+    }
 }
 
 /// Verdict, abscissa and count of D(λ) = (1 + c e^{−λτ})λ² + b e^{−λτ}λ + k e^{−λτ} − g,

@@ -95,12 +95,27 @@ pub fn run(args: Args) -> Result<()> {
                 num(*tau)
             );
         }
+        Characteristic::Retarded { p, q, tau } => {
+            let poly = |c: &[f64]| {
+                c.iter()
+                    .enumerate()
+                    .rev()
+                    .map(|(k, c)| format!("{} λ^{k}", signed(*c)))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            };
+            println!(
+                "characteristic function (damped trucks, retarded): {} + ({}) e^(−λτ), τ = {} s",
+                poly(p),
+                poly(q),
+                num(*tau)
+            );
+        }
     }
-    if let Some(ch) = &s.chain {
-        let tau = match s.characteristic {
-            Characteristic::QuasiPolynomial { tau, .. } => tau,
-            Characteristic::Polynomial { .. } => 0.0,
-        };
+    if matches!(s.characteristic, Characteristic::Retarded { .. }) {
+        println!("neutral chain: none (damped trucks: the equation is retarded)");
+    } else if let Some(ch) = &s.chain {
+        let tau = s.characteristic.tau();
         let asymptote = match linear::chain_asymptote_absent(ch, tau) {
             Some(why) => format!("asymptote ln|d̃|/τ: {why}"),
             None => format!("asymptote ln|d̃|/τ = {} 1/s", fixed(ch.asymptote, 6)),

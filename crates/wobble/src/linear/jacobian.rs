@@ -63,7 +63,53 @@ pub fn jacobian_self_balancing(p: &Params) -> Matrix {
 pub fn jacobian_constant_speed(p: &Params) -> Matrix {
     let g = Groups::new(p);
     let k = g.alpha_g.powi(2) - g.alpha_st.powi(2) - g.alpha_V.powi(2) * g.theta_h;
-    Matrix::from_rows([[-g.alpha_V * g.theta_a, k], [1.0, 0.0]])
+    // the rigid connection on damped trucks transmits c_t φ̇ more: α_st² ε σ = c_t σ/(m h²)
+    let damping = p.c_t / (p.m * p.h * p.h);
+    Matrix::from_rows([[-g.alpha_V * g.theta_a - damping, k], [1.0, 0.0]])
+}
+
+/// J of the PD skater on damped trucks (c_t > 0), state (σ, φ, β): β̇ = (p φ + d σ − β)/ε,
+/// σ̇ = α_g² φ − α_V² θ_h β − α_st² (p φ + d σ) − α_V θ_a β̇ (the linearised (3.1.18a) with
+/// ν = β̇, ε = c_t/s_t); `None` when s_t = 0 or c_t = 0 (then [`jacobian_pd`]).
+pub fn jacobian_pd_damped(p: &Params) -> Option<Matrix> {
+    let l = linearisation_delayed_pd_damped(p)?;
+    let n = 3;
+    let mut j = Matrix::zeros(n);
+    for t in 0..n * n {
+        j.a[t] = l.j.a[t] + l.t0.a[t];
+    }
+    Some(j)
+}
+
+/// J, T₀, T₁ (= 0) of the delayed skater on damped trucks (c_t > 0), state (σ, φ, β): a
+/// *retarded* DDE x′ = J x + T₀ x(t − τ), with m_c = p φ(t − τ) + d σ(t − τ) and
+/// β̇ = (m_c − β)/ε, σ̇ = α_g² φ − α_V² θ_h β − α_st² m_c − α_V θ_a β̇ (the linearised
+/// (3.1.18a), ε = c_t/s_t). `None` when s_t = 0 or c_t = 0 (then
+/// [`linearisation_delayed_pd`]).
+pub fn linearisation_delayed_pd_damped(p: &Params) -> Option<DelayedLinearisation> {
+    let g = Groups::new(p);
+    let (pp, d) = (g.p?, g.d?);
+    if p.c_t <= 0.0 {
+        return None;
+    }
+    let eps = p.c_t / p.s_t;
+    let avta = g.alpha_V * g.theta_a;
+    let w = g.alpha_st.powi(2) + avta / eps; // ∂σ̇/∂m_c through α_st² m_c and α_V θ_a β̇
+    let avth = g.alpha_V.powi(2) * g.theta_h;
+    Some(DelayedLinearisation {
+        j: Matrix::from_rows([
+            [0.0, g.alpha_g.powi(2), -avth + avta / eps],
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, -1.0 / eps],
+        ]),
+        t0: Matrix::from_rows([
+            [-w * d, -w * pp, 0.0],
+            [0.0, 0.0, 0.0],
+            [d / eps, pp / eps, 0.0],
+        ]),
+        t1: Matrix::zeros(3),
+        tau: p.tau,
+    })
 }
 
 /// J of the PD skater (3.3.10), state (σ, φ); `None` when 1 + α_V θ_a d = 0 (the implicit
@@ -139,9 +185,14 @@ pub fn linearise<M: EquationsOfMotion>(
     p: &Params,
 ) -> Result<(Matrix, Matrix, Matrix), ModelError> {
     let kind = model.kind();
-    let idx = reduced_indices(kind);
+    // on damped trucks the board tilt β (the last state) joins (σ, φ)
+    let mut idx = reduced_indices(kind).to_vec();
+    let mut x0 = straight_line_state(kind, p);
+    if model.dim() > x0.len() {
+        idx.push(x0.len());
+        x0.resize(model.dim(), 0.0);
+    }
     let n = idx.len();
-    let x0 = straight_line_state(kind, p);
     let dim = x0.len();
     let zero = vec![0.0; dim];
     let mut lag_x = zero.clone();

@@ -111,6 +111,30 @@ pub enum Characteristic {
         /// τ \[s\].
         tau: f64,
     },
+    /// The delayed skater on damped trucks (c_t > 0): ε det Δ(λ) of the 3×3 (σ, φ, β)
+    /// characteristic matrix, the retarded D(λ) = P(λ) + Q(λ) e^{−λτ} with
+    /// P = (1 + ελ)(λ² − α_g²), Q = ((α_V θ_a + α_st² ε)λ + α_st² + α_V² θ_h)(p + dλ),
+    /// ε = c_t/s_t ([`damped_quasi_polynomial`]); at ε = 0 it is (3.4.8).
+    Retarded {
+        /// P, ascending.
+        p: Vec<f64>,
+        /// Q, ascending.
+        q: Vec<f64>,
+        /// τ \[s\].
+        tau: f64,
+    },
+}
+
+impl Characteristic {
+    /// The delay of the characteristic equation (0 for a polynomial).
+    pub fn tau(&self) -> f64 {
+        match self {
+            Characteristic::Polynomial { .. } => 0.0,
+            Characteristic::QuasiPolynomial { tau, .. } | Characteristic::Retarded { tau, .. } => {
+                *tau
+            }
+        }
+    }
 }
 
 /// One critical value with the parameter it bounds and the distance to it.
@@ -248,6 +272,40 @@ pub fn delayed_coefficients(p: &Params) -> Option<(f64, f64, f64, f64)> {
     Some((avta * d, s * d + avta * pp, s * pp, g.alpha_g * g.alpha_g))
 }
 
+/// P and Q (ascending) of the damped delayed skater's characteristic function
+/// D(λ) = P(λ) + Q(λ) e^{−λτ} = ε det Δ(λ), Δ the characteristic matrix of
+/// [`jacobian::linearisation_delayed_pd_damped`]: eliminating β = m_c/(1 + ελ) from the
+/// linearised (σ, φ, β) equations gives P = (1 + ελ)(λ² − α_g²),
+/// Q = ((α_V θ_a + α_st² ε)λ + α_st² + α_V² θ_h)(p + dλ), ε = c_t/s_t. Retarded
+/// (deg Q = 2 < deg P = 3); at ε = 0 it is (3.4.8). `None` when s_t = 0.
+pub fn damped_coefficients(p: &Params) -> Option<(Vec<f64>, Vec<f64>)> {
+    let g = Groups::new(p);
+    let (pp, d) = (g.p?, g.d?);
+    let eps = p.c_t / p.s_t;
+    let ga = g.alpha_g * g.alpha_g;
+    let s = g.stiffness();
+    let u = g.alpha_V * g.theta_a + g.alpha_st * g.alpha_st * eps;
+    let poly_p = vec![-ga, -ga * eps, 1.0, eps];
+    let poly_q = vec![s * pp, s * d + u * pp, u * d];
+    Some((poly_p, poly_q))
+}
+
+/// The damped delayed skater's characteristic quasi-polynomial ([`damped_coefficients`]).
+pub fn damped_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, StabilityError> {
+    let (pp, q) = damped_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
+    Ok(QuasiPolynomial::new(Poly::new(pp)?, Poly::new(q)?, p.tau)?)
+}
+
+/// The delayed skater's characteristic quasi-polynomial at `p`: (3.4.8) without damping,
+/// [`damped_quasi_polynomial`] with (c_t > 0).
+pub fn characteristic_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, StabilityError> {
+    if p.c_t > 0.0 {
+        damped_quasi_polynomial(p)
+    } else {
+        delayed_quasi_polynomial(p)
+    }
+}
+
 /// The characteristic quasi-polynomial (3.4.8) of the delayed skater.
 pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, StabilityError> {
     let (c, b, k, g) = delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
@@ -269,6 +327,7 @@ pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, Stability
 /// ```
 pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityError> {
     p.validate()?;
+    model.check_params(p)?;
     let critical = critical_values(model, p);
     if model == ModelKind::DelayedPd {
         return delayed_stability(p, critical);
@@ -301,6 +360,11 @@ pub(crate) fn ode_jacobian(model: ModelKind, p: &Params) -> Result<Matrix, Stabi
             if p.s_t <= 0.0 {
                 return Err(StabilityError::NeedsSpring { s_t: p.s_t });
             }
+            if p.c_t > 0.0 {
+                // damped trucks: (σ, φ, β), explicit, never singular
+                return jacobian::jacobian_pd_damped(p)
+                    .ok_or(StabilityError::NeedsSpring { s_t: p.s_t });
+            }
             jacobian::jacobian_pd(p).ok_or(StabilityError::SingularPd {
                 d_tilde: Groups::new(p).d_tilde.unwrap_or(f64::NAN),
             })?
@@ -328,15 +392,26 @@ fn delayed_stability(
     p: &Params,
     critical: Vec<CriticalValue>,
 ) -> Result<Stability, StabilityError> {
-    let (c, b, k, g) = delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
-    let d = QuasiPolynomial::second_order(c, b, k, g, p.tau)?;
-    let chain = NeutralChain::scalar(c, p.tau);
-    let characteristic = Characteristic::QuasiPolynomial {
-        c,
-        b,
-        k,
-        g,
-        tau: p.tau,
+    let (d, chain, characteristic) = if p.c_t > 0.0 {
+        let d = damped_quasi_polynomial(p)?;
+        let characteristic = Characteristic::Retarded {
+            p: d.p().coeffs().to_vec(),
+            q: d.q().coeffs().to_vec(),
+            tau: p.tau,
+        };
+        (d, NeutralChain::scalar(0.0, p.tau), characteristic)
+    } else {
+        let (c, b, k, g) =
+            delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
+        let d = QuasiPolynomial::second_order(c, b, k, g, p.tau)?;
+        let characteristic = Characteristic::QuasiPolynomial {
+            c,
+            b,
+            k,
+            g,
+            tau: p.tau,
+        };
+        (d, NeutralChain::scalar(c, p.tau), characteristic)
     };
     // finite roots by the pseudospectral method; the rightmost one certified separately
     let mut ps = Pseudospectral::new(PseudospectralOptions::default())?;
@@ -427,7 +502,27 @@ pub fn critical_values(model: ModelKind, p: &Params) -> Vec<CriticalValue> {
     let g = Groups::new(p);
     // a closed form that overflows or divides 0 by 0 at extreme parameters is absent with
     // the reason, never NaN or ±∞ (in text and JSON alike)
-    let cv = |key, meaning, value: Critical, param: Option<(&'static str, f64)>| {
+    // the closed forms of §3.4 solve the undamped neutral (3.4.8); the static ones
+    // (D(0) = k − g) and those of §2 hold on damped trucks too
+    let undamped_only = [
+        "V_star",
+        "tau_c",
+        "s_t_tilde_c",
+        "r",
+        "r_min",
+        "existence_margin",
+        "tau_max",
+    ];
+    let cv = |key: &'static str, meaning, value: Critical, param: Option<(&'static str, f64)>| {
+        let value = if p.c_t > 0.0 && undamped_only.contains(&key) {
+            Err(Absent(
+                "a closed form of the undamped board's neutral equation (3.4.8), not of \
+                 damped trucks (c_t > 0)"
+                    .into(),
+            ))
+        } else {
+            value
+        };
         let value = match value {
             Ok(v) if !v.is_finite() => Err(Absent(format!(
                 "not a finite number at these parameters (the closed form gives {})",
@@ -537,6 +632,9 @@ pub fn critical_values(model: ModelKind, p: &Params) -> Vec<CriticalValue> {
 /// the PD skater is unstable without delay, when no root ever crosses (stable for every
 /// delay), or when |d̃| ≥ 1.
 pub fn delay_margin(p: &Params) -> Critical {
+    if p.c_t > 0.0 {
+        return damped_delay_margin(p);
+    }
     let g = Groups::new(p);
     let Some(dt) = g.d_tilde else {
         return Err(critical::Absent("the delayed skater needs s_t > 0".into()));
@@ -561,6 +659,40 @@ pub fn delay_margin(p: &Params) -> Critical {
     crossings.first().map(|c| c.tau).ok_or_else(|| {
         critical::Absent("no root crosses the imaginary axis: stable for every delay".into())
     })
+}
+
+/// The delay margin on damped trucks (c_t > 0): the smallest τ at which a root of the
+/// retarded [`damped_quasi_polynomial`] reaches the imaginary axis, starting from the
+/// damped PD skater at τ = 0. D-subdivision in τ: at a crossing frequency ω > 0,
+/// |P(iω)| = |Q(iω)|, and e^{−iωτ} = −P(iω)/Q(iω) gives τ = (−arg(−P/Q) mod 2π)/ω; λ = 0
+/// does not move with τ.
+fn damped_delay_margin(p: &Params) -> Critical {
+    match ode_roots(ModelKind::Pd, p).map(|(_, roots, _)| classify(&roots)) {
+        Ok(Verdict::AsymptoticallyStable) => {}
+        Ok(v) => {
+            return Err(critical::Absent(format!(
+                "the PD skater is already {} without delay",
+                v.name()
+            )))
+        }
+        Err(e) => return Err(critical::Absent(e.to_string())),
+    }
+    let d = damped_quasi_polynomial(p).map_err(|e| critical::Absent(e.to_string()))?;
+    let freqs = wobble_spectrum::crossing_frequencies(&d)
+        .map_err(|e| critical::Absent(e.to_string()))?;
+    freqs
+        .iter()
+        .filter(|&&w| w > 0.0)
+        .map(|&w| {
+            let iw = Complex64::new(0.0, w);
+            let z = -d.p().eval_complex(iw) / d.q().eval_complex(iw);
+            (-z.arg()).rem_euclid(2.0 * std::f64::consts::PI) / w
+        })
+        .filter(|t| t.is_finite())
+        .min_by(|a, b| a.total_cmp(b))
+        .ok_or_else(|| {
+            critical::Absent("no root crosses the imaginary axis: stable for every delay".into())
+        })
 }
 
 /// Why the neutral chain has no asymptote ln|d̃|/τ at delay `tau`, if it has none: τ = 0

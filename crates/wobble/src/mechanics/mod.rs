@@ -64,6 +64,7 @@ struct Phys {
     a: f64,
     tk: f64,
     s_t: f64,
+    c_t: f64,
     v: f64,
     spring: SpringLaw,
 }
@@ -78,6 +79,7 @@ impl Phys {
             a: p.a,
             tk: p.tan_kappa(),
             s_t: p.s_t,
+            c_t: p.c_t,
             v: p.V,
             spring: p.spring,
         }
@@ -240,7 +242,9 @@ pub fn appell_gibbs(
                 let beta = q[4];
                 let omega_b = angular(psi, gj[4], gj[2]);
                 let mc = [-m_c_torque * psi.cos(), -m_c_torque * psi.sin(), 0.0];
-                let sp = ph.s_t * spring_torque(ph.spring, beta);
+                // the suspension: spring s_t S(β) and, in parallel, the truck damper
+                // c_t β̇ (β̇ = q̇[4] of the actual motion) between board and ground
+                let sp = ph.s_t * spring_torque(ph.spring, beta) + ph.c_t * qd[4];
                 let mst = [-sp * psi.cos(), -sp * psi.sin(), 0.0];
                 power += dot(&mc, &omega_s) - dot(&mc, &omega_b) + dot(&mst, &omega_b);
             }
@@ -304,8 +308,9 @@ pub fn constant_speed_rhs(params: &Params, x: &[f64]) -> [f64; 5] {
 
 /// The controlled board's Appell–Gibbs equation for σ at coordinates (X, Y, ψ, φ, β),
 /// pseudo-velocities (σ, ν) and control torque M_c \[N m\]. Returns
-/// (σ̇, Π_ν, |∂a_C/∂ν̇|): the ν equation reads 0·ν̇ = Π_ν, so Π_ν = M_c − s_t S(β) must
-/// vanish (3.1.11), and ∂a_C/∂ν̇ = 0 because the board is massless.
+/// (σ̇, Π_ν, |∂a_C/∂ν̇|): the ν equation reads 0·ν̇ = Π_ν, so Π_ν = M_c − s_t S(β) − c_t ν
+/// must vanish ((3.1.11), with the truck damper), and ∂a_C/∂ν̇ = 0 because the board is
+/// massless.
 pub fn controlled_sigma_dot(
     params: &Params,
     q: &[f64; 5],
@@ -352,6 +357,17 @@ pub enum Control {
 pub fn controlled_rhs(params: &Params, control: Control, x: &[f64]) -> [f64; 5] {
     let (sigma, phi, psi) = (x[0], x[1], x[4]);
     let (p, d, st) = (params.P, params.D, params.s_t);
+    if let (Control::Rigid, true) = (control, params.c_t > 0.0) {
+        // rigid connection on damped trucks: β = φ, ν = σ, and M_c is the torque that
+        // balances the board, Π_ν(M_c) = 0 (affine in M_c: two evaluations)
+        let q = [x[2], x[3], psi, phi, phi];
+        let pi_nu = |mc: f64| controlled_sigma_dot(params, &q, sigma, sigma, mc).1;
+        let (f0, f1) = (pi_nu(0.0), pi_nu(1.0) - pi_nu(0.0));
+        let m_c = -f0 / f1;
+        let sd = controlled_sigma_dot(params, &q, sigma, sigma, m_c).0;
+        let ag = appell_gibbs(Variant::Controlled, params, &q, &[sigma, sigma], m_c);
+        return [sd, ag.qdot[3], ag.qdot[0], ag.qdot[1], ag.qdot[2]];
+    }
     let m_c = match control {
         Control::Rigid => st * spring_torque(params.spring, phi),
         Control::Pd => p * phi + d * sigma,
@@ -401,6 +417,33 @@ pub fn controlled_rhs(params: &Params, control: Control, x: &[f64]) -> [f64; 5] 
     };
     let ag = appell_gibbs(Variant::Controlled, params, &q, &[sigma, 0.0], m_c);
     [sd, ag.qdot[3], ag.qdot[0], ag.qdot[1], ag.qdot[2]]
+}
+
+/// First-principles right-hand side of the controlled board on damped trucks (c_t > 0),
+/// state (σ, φ, X, Y, ψ, β) as in [`crate::model::Controlled`] then.
+///
+/// β is a coordinate of its own: the Appell equation of ν, 0·ν̇ = Π_ν with
+/// Π_ν = M_c − s_t S(β) − c_t ν (affine in ν, solved from two evaluations), gives ν = β̇;
+/// σ̇ follows from the σ equation at that ν. For the delayed law only (σ, φ) at t − τ
+/// enter: the equation is retarded. `Control::Rigid` has no β of its own (use
+/// [`controlled_rhs`]); here it is treated as `Pd` would be, so do not pass it.
+pub fn controlled_damped_rhs(params: &Params, control: Control, x: &[f64]) -> [f64; 6] {
+    let (sigma, phi, psi, beta) = (x[0], x[1], x[4], x[5]);
+    let (p, d) = (params.P, params.D);
+    let m_c = match control {
+        Control::Rigid | Control::Pd => p * phi + d * sigma,
+        Control::DelayedPd {
+            sigma_lag, phi_lag, ..
+        } => p * phi_lag + d * sigma_lag,
+        Control::Prescribed { m_c, .. } => m_c,
+    };
+    let q = [x[2], x[3], psi, phi, beta];
+    let pi_nu = |nu: f64| controlled_sigma_dot(params, &q, sigma, nu, m_c).1;
+    let (f0, f1) = (pi_nu(0.0), pi_nu(1.0) - pi_nu(0.0));
+    let nu = -f0 / f1;
+    let sd = controlled_sigma_dot(params, &q, sigma, nu, m_c).0;
+    let ag = appell_gibbs(Variant::Controlled, params, &q, &[sigma, nu], m_c);
+    [sd, ag.qdot[3], ag.qdot[0], ag.qdot[1], ag.qdot[2], ag.qdot[4]]
 }
 
 /// Kinetic energy ½ m |v_C|² \[J\] of the self-balancing board at state (ρ̃, σ, φ, X, Y, ψ),

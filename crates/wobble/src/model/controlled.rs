@@ -112,6 +112,15 @@ impl std::fmt::Debug for Controller {
 /// F₁ = −α_V θ_a cos φ cos β. For the PD skater ν contains σ̇ itself, and (3.3.5)–(3.3.7)
 /// is this linear equation solved for σ̇; for the delayed skater ν contains σ̇(t − τ),
 /// which makes (3.4.3) a neutral equation.
+///
+/// # Damped trucks (c_t > 0)
+/// A torsional damper in parallel with the spring changes the massless board's balance
+/// (3.1.11) to M_c = s_t S(β) + c_t β̇: β is no longer fixed by m_c but relaxes to it,
+/// ν = β̇ = (m_c − S(β))/ε with the board's time constant ε = c_t/s_t, and σ̇ = F₀ + F₁ ν
+/// is explicit (no σ̇ on the right, no σ̇(t − τ): the delayed skater becomes a *retarded*
+/// DDE). The state gains β as its last component, (σ, φ, X, Y, ψ, β)
+/// ([`crate::model::DAMPED_STATE_NAMES`]). The rigid connection keeps β = φ and 5 states; the
+/// damper then only adds c_t φ̇ to the torque the skater transmits, m_c = S(φ) + ε σ.
 #[derive(Debug, Clone)]
 pub struct Controlled {
     pub(crate) c: Coeffs,
@@ -120,6 +129,8 @@ pub struct Controlled {
     /// d = D/s_t (3.3.3).
     pub(crate) d: f64,
     pub(crate) tau: f64,
+    /// ε = c_t/s_t \[s\], the board's relaxation time; 0: the thesis's undamped board.
+    pub(crate) eps: f64,
     pub(crate) controller: Controller,
 }
 
@@ -134,8 +145,43 @@ impl Controlled {
             p: params.P / params.s_t,
             d: params.D / params.s_t,
             tau: params.tau,
+            eps: params.c_t / params.s_t,
             controller,
         })
+    }
+
+    /// Whether the trucks are damped (c_t > 0) and β is a state (every controller but the
+    /// rigid connection, where β = φ).
+    pub fn board_is_state(&self) -> bool {
+        self.eps > 0.0 && !matches!(self.controller, Controller::Rigid)
+    }
+
+    /// The board's relaxation time ε = c_t/s_t \[s\] (0 without damping).
+    pub fn board_time_constant(&self) -> f64 {
+        self.eps
+    }
+
+    /// A stiffness estimate of the damped board: the rate |∂β̇/∂β| = S′(β)/ε \[1/s\] at
+    /// tilt β (s_t S′(β)/c_t); `None` without damping. Small c_t makes it large (10⁴ 1/s
+    /// at c_t = 0.01 N m s, s_t = 100 N m): an explicit method's step is bounded by
+    /// about 3/rate.
+    pub fn board_rate(&self, beta: f64) -> Option<f64> {
+        self.board_is_state().then(|| {
+            let s_prime = match self.c.spring {
+                crate::params::SpringLaw::Sinh => beta.cosh(),
+                crate::params::SpringLaw::Linear => 1.0,
+            };
+            s_prime / self.eps
+        })
+    }
+
+    /// The tilt β with S(β) = m_c(t): the damped board in balance with the skater's
+    /// torque at time t (its default initial tilt, S(β(0)) = M_c(0)/s_t).
+    pub fn balanced_tilt(&self, t: f64, x: &[f64], lag: Option<Lag<'_>>) -> f64 {
+        match self.m_c(t, x, lag) {
+            Ok((m, _)) => self.c.spring.tilt(m),
+            Err(_) => f64::NAN,
+        }
     }
 
     /// The controller.
@@ -143,11 +189,20 @@ impl Controlled {
         &self.controller
     }
 
-    /// F₀ and F₁ of σ̇ = F₀ + F₁ ν (3.1.18a) at skater tilt φ and control m_c.
+    /// F₀ and F₁ of σ̇ = F₀ + F₁ ν (3.1.18a) at skater tilt φ and control m_c, with the
+    /// undamped board's tilt β = S⁻¹(m_c) (3.1.16).
     #[inline]
     fn f0_f1(&self, phi: f64, m_c: f64) -> (f64, f64, f64) {
+        let beta = self.c.spring.tilt(m_c);
+        let (f0, f1) = self.f0_f1_at(phi, beta, m_c);
+        (f0, f1, beta)
+    }
+
+    /// F₀ and F₁ of (3.1.18a) at skater tilt φ, board tilt β and control m_c (independent
+    /// of each other on the damped board).
+    #[inline]
+    fn f0_f1_at(&self, phi: f64, beta: f64, m_c: f64) -> (f64, f64) {
         let c = &self.c;
-        let beta = c.spring.tilt(m_c);
         let (sb, cb) = beta.sin_cos();
         let (s, co) = phi.sin_cos();
         let av2 = c.alpha_V * c.alpha_V;
@@ -156,11 +211,12 @@ impl Controlled {
             + c.alpha_g2 * s
             - c.alpha_st2 * m_c;
         let f1 = -c.alpha_V * c.theta_a * co * cb;
-        (f0, f1, beta)
+        (f0, f1)
     }
 
     /// The dimensionless control torque m_c = M_c/s_t (3.1.14) and its rate (3.1.17)'s
     /// ṁ_c, for the explicit controllers; `None` for the PD controller, whose ṁ_c needs σ̇.
+    /// With damped trucks the rigid connection transmits m_c = S(φ) + ε σ.
     fn m_c(
         &self,
         t: f64,
@@ -169,6 +225,10 @@ impl Controlled {
     ) -> Result<(f64, Option<f64>), ModelError> {
         let (sigma, phi) = (x[0], x[1]);
         Ok(match &self.controller {
+            Controller::Rigid if self.eps > 0.0 => {
+                // ṁ_c is not needed: β = φ and ν = σ exactly
+                (self.c.spring.torque(phi) + self.eps * sigma, None)
+            }
             Controller::Rigid => {
                 let m = self.c.spring.torque(phi);
                 // ν = σ exactly; ṁ_c = S′(φ) σ
@@ -179,6 +239,11 @@ impl Controlled {
                 (m, Some(dm))
             }
             Controller::Pd => (self.p * phi + self.d * sigma, None),
+            Controller::DelayedPd if self.eps > 0.0 => {
+                // retarded: ṁ_c (with σ̇(t − τ)) is not needed
+                let lag = lag.ok_or(ModelError::MissingLag)?;
+                (self.p * lag.x[1] + self.d * lag.x[0], None)
+            }
             Controller::DelayedPd => {
                 let lag = lag.ok_or(ModelError::MissingLag)?;
                 let (sig_t, phi_t, dsig_t) = (lag.x[0], lag.x[1], lag.dx[0]);
@@ -224,6 +289,22 @@ impl EquationsOfMotion for Controlled {
         }
     }
 
+    fn dim(&self) -> usize {
+        if self.board_is_state() {
+            6
+        } else {
+            5
+        }
+    }
+
+    fn state_names(&self) -> &'static [&'static str] {
+        if self.board_is_state() {
+            &super::DAMPED_STATE_NAMES
+        } else {
+            self.kind().state_names()
+        }
+    }
+
     #[inline]
     fn rhs(
         &self,
@@ -234,6 +315,23 @@ impl EquationsOfMotion for Controlled {
     ) -> Result<(), ModelError> {
         let (sigma, phi, psi) = (x[0], x[1], x[4]);
         let (m, dm) = self.m_c(t, x, lag)?;
+        if self.eps > 0.0 {
+            // the damped board: M_c = s_t S(β) + c_t β̇, so ν = (m_c − S(β))/ε
+            let (beta, nu) = if self.board_is_state() {
+                let beta = x[5];
+                (beta, (m - self.c.spring.torque(beta)) / self.eps)
+            } else {
+                (phi, sigma) // rigid: β = φ
+            };
+            let (f0, f1) = self.f0_f1_at(phi, beta, m);
+            dx[0] = f0 + f1 * nu;
+            dx[1] = sigma;
+            planar(&self.c, beta, psi, dx);
+            if self.board_is_state() {
+                dx[5] = nu;
+            }
+            return Ok(());
+        }
         let (f0, f1, beta) = self.f0_f1(phi, m);
         let dtilt = self.c.spring.tilt_derivative(m);
         dx[0] = match dm {
@@ -260,14 +358,34 @@ impl EquationsOfMotion for Controlled {
 
     fn outputs(&self, t: f64, x: &[f64], lag: Option<Lag<'_>>) -> Outputs {
         let m = self.m_c(t, x, lag).map(|(m, _)| m).unwrap_or(f64::NAN);
+        let beta = if self.board_is_state() {
+            x[5]
+        } else if self.eps > 0.0 {
+            x[1] // rigid: β = φ
+        } else {
+            self.c.spring.tilt(m)
+        };
         Outputs {
-            beta: self.c.spring.tilt(m),
+            beta,
             m_c: self.c.s_t * m,
         }
     }
 
+    /// The parameters' initial conditions; on the damped board β(0) is `initial.beta`, or
+    /// when not given the board in balance with the torque at t = 0 from the state alone
+    /// (PD, prescribed). For the delayed skater the torque at 0 comes from the history
+    /// (φ, σ at −τ), which the simulation supplies ([`crate::simulate::SimProblem`]).
     fn initial_state(&self, p: &Params) -> Vec<f64> {
         let i = &p.initial;
-        vec![i.sigma, i.phi, i.X, i.Y, i.psi]
+        let mut x = vec![i.sigma, i.phi, i.X, i.Y, i.psi];
+        if self.board_is_state() {
+            let beta = match (i.beta, &self.controller) {
+                (Some(b), _) => b,
+                (None, Controller::DelayedPd) => 0.0, // straight-line history: M_c(0) = 0
+                (None, _) => self.balanced_tilt(0.0, &x, None),
+            };
+            x.push(beta);
+        }
+        x
     }
 }

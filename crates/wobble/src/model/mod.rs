@@ -84,20 +84,61 @@ impl ModelKind {
     pub fn uses(self, key: &str) -> bool {
         let key = crate::params::canonical_key(key).unwrap_or(key);
         match self {
-            ModelKind::SelfBalancing | ModelKind::ConstantSpeed | ModelKind::Rigid => {
-                !matches!(key, "P" | "D" | "tau")
+            ModelKind::SelfBalancing | ModelKind::ConstantSpeed => {
+                !matches!(key, "P" | "D" | "tau" | "c_t" | "initial.beta")
             }
+            ModelKind::Rigid => !matches!(key, "P" | "D" | "tau" | "initial.beta"),
             ModelKind::Pd => key != "tau",
             ModelKind::DelayedPd => true,
         }
     }
 
-    /// Names of the state components, in order.
+    /// Names of the state components, in order, of the undamped model (c_t = 0); see
+    /// [`ModelKind::state_names_at`] for any parameters.
     pub fn state_names(self) -> &'static [&'static str] {
         match self {
             ModelKind::SelfBalancing => &["rho_tilde", "sigma", "phi", "X", "Y", "psi"],
             _ => &["sigma", "phi", "X", "Y", "psi"],
         }
+    }
+
+    /// Names of the state components at parameters `p`: with damped trucks (c_t > 0) the
+    /// PD and delayed skaters carry the board tilt β as a last state,
+    /// [`DAMPED_STATE_NAMES`].
+    pub fn state_names_at(self, p: &Params) -> &'static [&'static str] {
+        if self.board_is_state_at(p) {
+            &DAMPED_STATE_NAMES
+        } else {
+            self.state_names()
+        }
+    }
+
+    /// Whether β is a state at `p`: the PD or delayed skater on damped trucks (c_t > 0).
+    pub fn board_is_state_at(self, p: &Params) -> bool {
+        matches!(self, ModelKind::Pd | ModelKind::DelayedPd) && p.c_t > 0.0
+    }
+
+    /// Whether the model has a board whose balance a truck damper enters (every controlled
+    /// model); the self-balancing boards of §2 tilt with the skater and have none.
+    pub fn has_board_balance(self) -> bool {
+        !matches!(self, ModelKind::SelfBalancing | ModelKind::ConstantSpeed)
+    }
+
+    /// Refuse parameters this model cannot take beyond [`Params::validate`]: c_t > 0 on a
+    /// board without board balance (self-balancing, constant-speed), never silently
+    /// ignored.
+    pub fn check_params(self, p: &Params) -> Result<(), ParamError> {
+        if p.c_t != 0.0 && !self.has_board_balance() {
+            return Err(ParamError::OutOfRange {
+                field: "c_t".into(),
+                value: p.c_t,
+                allowed: format!(
+                    "the {} board has no torque balance of a board for a truck damper to act                      on (its board tilts with the skater, §2): c_t must be 0; use the rigid,                      pd or delayed-pd model",
+                    self.name()
+                ),
+            });
+        }
+        Ok(())
     }
 
     /// Whether the model has a delay (a neutral DDE).
@@ -121,8 +162,9 @@ impl ModelKind {
         self.effective(p).is_delayed()
     }
 
-    /// Build the model for validated parameters.
+    /// Build the model for validated parameters ([`ModelKind::check_params`] too).
     pub fn build(self, params: &Params) -> Result<AnyModel, ModelError> {
+        self.check_params(params)?;
         Ok(match self {
             ModelKind::SelfBalancing => AnyModel::SelfBalancing(SelfBalancing::new(params)),
             ModelKind::ConstantSpeed => AnyModel::ConstantSpeed(ConstantSpeed::new(params)),
@@ -140,6 +182,11 @@ impl std::fmt::Display for ModelKind {
         f.write_str(self.name())
     }
 }
+
+/// The state of the PD and delayed skaters on damped trucks (c_t > 0): the undamped state
+/// (σ, φ, X, Y, ψ) with the board tilt β appended, so that every index of the undamped
+/// state keeps its meaning.
+pub const DAMPED_STATE_NAMES: [&str; 6] = ["sigma", "phi", "X", "Y", "psi", "beta"];
 
 /// The state and its time derivative at t − τ, for delayed models.
 #[derive(Debug, Clone, Copy)]
@@ -166,7 +213,11 @@ pub trait EquationsOfMotion {
     fn kind(&self) -> ModelKind;
     /// Dimension of the state.
     fn dim(&self) -> usize {
-        self.kind().state_names().len()
+        self.state_names().len()
+    }
+    /// Names of the state components, in order.
+    fn state_names(&self) -> &'static [&'static str] {
+        self.kind().state_names()
     }
     /// Delay τ \[s\]; 0 for models without delay.
     fn delay(&self) -> f64 {
@@ -245,6 +296,12 @@ impl EquationsOfMotion for AnyModel {
     }
     fn delay(&self) -> f64 {
         self.inner().delay()
+    }
+    fn dim(&self) -> usize {
+        self.inner().dim()
+    }
+    fn state_names(&self) -> &'static [&'static str] {
+        self.inner().state_names()
     }
     #[inline]
     fn rhs(

@@ -42,6 +42,7 @@ impl FallMapOptions {
         p.set(&self.x.key, self.x.value(i))?;
         p.set(&self.y.key, self.y.value(j))?;
         p.validate()?;
+        p.undamped_only("the noisy runs (difference-operator form of the neutral (3.4.3))")?;
         Ok(p)
     }
     /// Check the settings and the parameters of every cell (before any work).

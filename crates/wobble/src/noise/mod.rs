@@ -180,6 +180,7 @@ impl NoisySkater {
     /// The model `kind` at validated parameters with the disturbance.
     pub fn new(kind: ModelKind, p: &Params, disturbance: Disturbance) -> Result<Self, NoiseError> {
         disturbance.validate()?;
+        p.undamped_only("the noisy runs (difference-operator form of the neutral (3.4.3))")?;
         let delayed = kind.is_delayed() && p.tau > 0.0;
         let model = if kind.is_delayed() && !delayed {
             ModelKind::Pd.build(p)?

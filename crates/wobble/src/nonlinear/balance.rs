@@ -45,6 +45,7 @@ impl Balance {
     /// α_V = V/h (for the self-balancing model, ρ̃ = α_V; (2.1.51)).
     pub fn from_params(params: &Params) -> Result<Self, NonlinearError> {
         params.validate()?;
+        params.undamped_only("the equilibria and phase portraits of §2–3")?;
         let g = Groups::new(params);
         Ok(Balance {
             k_g: g.alpha_g * g.alpha_g,

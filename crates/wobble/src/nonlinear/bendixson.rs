@@ -20,6 +20,7 @@ use crate::params::Params;
 /// Thesis §2.2.6; ERRATA.md, entry (2.2.33).
 pub fn bendixson(params: &Params, phi: f64, sigma: f64) -> Result<f64, NonlinearError> {
     params.validate()?;
+    params.undamped_only("the Bendixson criterion values")?;
     super::finite("phi", phi)?;
     super::finite("sigma", sigma)?;
     let g = Groups::new(params);
@@ -36,6 +37,7 @@ pub fn bendixson_numerical(
     h: f64,
 ) -> Result<f64, NonlinearError> {
     params.validate()?;
+    params.undamped_only("the Bendixson criterion values")?;
     super::finite("phi", phi)?;
     super::finite("sigma", sigma)?;
     super::check("h", h, |v| v > 0.0, "the difference step must be > 0")?;

@@ -673,6 +673,7 @@ pub fn bifurcation_diagram(
     settings: &EquilibriumContinuationOptions,
 ) -> Result<BifurcationDiagram, NonlinearError> {
     params.validate()?;
+    params.undamped_only("the equilibrium continuations (bifurcation diagrams)")?;
     let (lo, hi) = range;
     let name = parameter.name();
     finite(&format!("{name} lower bound"), lo)?;

@@ -82,6 +82,7 @@ pub fn c2_grid(
     n_sigma: usize,
 ) -> Result<C2Grid, NonlinearError> {
     params.validate()?;
+    params.undamped_only("the c₂ grids")?;
     for (f, (lo, hi)) in [("phi", phi), ("sigma", sigma)] {
         super::finite(&format!("{f} lower bound"), lo)?;
         check(

@@ -179,6 +179,7 @@ pub fn solve_orbit(
 ) -> Result<Orbit, OrbitError> {
     opts.validate()?;
     params.validate()?;
+    params.undamped_only("the periodic orbits (Fourier collocation of the neutral (3.4.3))")?;
     if guess.len() < 4 || guess.iter().any(|v| !v.is_finite()) {
         return Err(invalid(
             "guess",

@@ -56,7 +56,11 @@ impl ContinuationParam {
             ContinuationParam::D => p.D = value,
             ContinuationParam::V => p.V = value,
         }
-        p.validate().map_err(|source| OrbitError::Param {
+        p.validate()
+            .and_then(|()| {
+                p.undamped_only("the periodic orbits (Fourier collocation of the neutral (3.4.3))")
+            })
+            .map_err(|source| OrbitError::Param {
             param: self.key(),
             value,
             source,

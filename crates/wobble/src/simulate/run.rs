@@ -118,6 +118,12 @@ pub struct Samples {
 }
 
 impl Simulation {
+    /// Names of the state components, in order (with the board tilt `beta` last on
+    /// damped trucks, [`crate::model::DAMPED_STATE_NAMES`]).
+    pub fn state_names(&self) -> &'static [&'static str] {
+        self.model.state_names()
+    }
+
     pub(crate) fn new(
         problem: SimProblem,
         model: AnyModel,

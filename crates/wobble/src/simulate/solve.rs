@@ -11,7 +11,7 @@ use super::run::{energy_of, Ending, Simulation};
 use super::system::System;
 use crate::error::ModelError;
 use crate::groups::Groups;
-use crate::model::{AnyModel, Controlled, Controller, EquationsOfMotion};
+use crate::model::{AnyModel, Controlled, Controller, EquationsOfMotion, Lag};
 use std::f64::consts::FRAC_PI_2;
 use wobble_fmt::num;
 use wobble_ode::{solve_neutral, solve_ode, Solution};
@@ -38,7 +38,7 @@ impl SimProblem {
         }
         // the one place that decides which equations run (delayed-pd at τ = 0 is pd)
         let model = self.kind.effective(&self.params).build(&self.params)?;
-        let x0 = match (&self.x0, &self.history) {
+        let mut x0 = match (&self.x0, &self.history) {
             (Some(x), _) => x.clone(),
             (None, History::Previous(prev)) => prev.x_final().to_vec(),
             (None, _) => model.initial_state(&self.params),
@@ -74,6 +74,29 @@ impl SimProblem {
                     prev.dim() as f64,
                     "a previous run used as history must have the model's state dimension",
                 ));
+            }
+        }
+        if let (AnyModel::Controlled(m), None, None, false) = (
+            &model,
+            &self.x0,
+            self.params.initial.beta,
+            matches!(self.history, History::Previous(_)),
+        ) {
+            if m.board_is_state() && model.delay() > 0.0 {
+                // the damped board starts in balance with the history's torque,
+                // S(β(t0)) = M_c(t0)/s_t, M_c(t0) from φ, σ at t0 − τ
+                let n = model.dim();
+                let copy = x0.clone();
+                let at = Start {
+                    t0: self.t0,
+                    x0: &copy,
+                    v: self.params.V,
+                };
+                let (mut lx, mut ldx) = (vec![0.0; n], vec![0.0; n]);
+                self.history
+                    .eval(&at, self.t0 - model.delay(), &mut lx, &mut ldx);
+                let lag = Lag { x: &lx, dx: &ldx };
+                x0[n - 1] = m.balanced_tilt(self.t0, &copy, Some(lag));
             }
         }
         let start = Start {
@@ -153,6 +176,26 @@ impl SimProblem {
     pub fn min_steps(&self) -> (f64, String) {
         let span = self.options.t_end - self.t0;
         let model = self.kind.effective(&self.params);
+        if model.board_is_state_at(&self.params) && self.params.s_t > 0.0 {
+            // damped trucks: the board relaxes at the rate s_t S′(β)/c_t ≥ s_t/c_t, which
+            // bounds an explicit step by 7 c_t/s_t (the stiffness of small c_t)
+            let rate = self.params.s_t / self.params.c_t;
+            let by_rate = span * rate / RK_STABILITY_BOUND;
+            let by_delay = if model.is_delayed() {
+                span / self.params.tau
+            } else {
+                0.0
+            };
+            return (
+                by_rate.max(by_delay),
+                format!(
+                    "the damped board relaxes at s_t/c_t = {} 1/s, so an explicit \
+                     Runge–Kutta step is at most {} s",
+                    num(rate),
+                    num(RK_STABILITY_BOUND / rate)
+                ),
+            );
+        }
         if model.is_delayed() && self.params.tau > 0.0 {
             let tau = self.params.tau;
             return (
@@ -240,7 +283,12 @@ pub fn check_run_length(
 /// delayed one at τ = 0).
 fn pd_model(model: &AnyModel) -> Option<&Controlled> {
     match model {
-        AnyModel::Controlled(m) if matches!(m.controller(), Controller::Pd) => Some(m),
+        // on damped trucks the PD skater's equation is explicit: no singular surface
+        AnyModel::Controlled(m)
+            if matches!(m.controller(), Controller::Pd) && m.board_time_constant() == 0.0 =>
+        {
+            Some(m)
+        }
         _ => None,
     }
 }
