@@ -72,6 +72,8 @@ fn newton_d(d: &QuasiPolynomial, l0: Complex64) -> Option<Root> {
 /// `|q_n/p_n| < 1` ([`SpectrumError::UnstableDifferenceOperator`] otherwise). Roots within
 /// `10⁻⁴(|ln|c||/τ + 1/τ)` right of the chain asymptote are not separated from the chain:
 /// if no root lies right of that line, `root` is `None` and `abscissa` the asymptote.
+/// The search does not step left of `Re λ = −300/τ` (where `|Q|² e^{−2 Re λ τ}` of the count nears overflow): a stable
+/// equation whose roots all lie there gives [`SpectrumError::RootSearchFailed`].
 ///
 /// ## Reference
 /// G. Stépán, *Retarded Dynamical Systems*, Longman 1989, ch. 2 (root counting);
@@ -173,9 +175,18 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
         hi = 0.0;
         hi_f = freqs0.clone();
         let mut h = 0.25 * big.max(1.0 / tau);
+        if ratio == 0.0 && big > 8.0 / tau {
+            // a retarded equation with a fast mode (e.g. a stiff truck damper): its roots
+            // Re λ ≈ −ln(|λ| |p_n/q_m|)/τ fill the left half-plane densely far out, where
+            // the counts are huge and ill-conditioned; bracket from near the axis instead
+            h = 2.0 / tau;
+        }
         let mut steps = 0;
+        // left of Re λ = −300/τ the count's |Q(σ + μ)|² e^{−2στ} overflows; a retarded equation
+        // with a fast mode (a large bound `big`) would step there first
+        let overflow = -300.0 / tau;
         loop {
-            let s = (-h).max(floor);
+            let s = (-h).max(floor).max(overflow);
             let (c, f) = count(s)?;
             if positive(&c) {
                 lo = s;
@@ -191,6 +202,11 @@ pub fn rightmost_root(d: &QuasiPolynomial, warm_start: Option<Complex64>) -> Res
                     unstable,
                     chain,
                 });
+            }
+            if s == overflow {
+                return Err(SpectrumError::RootSearchFailed(
+                    "no root right of Re λ = −300/τ, beyond which the count overflows",
+                ));
             }
             h *= 2.0;
             steps += 1;
