@@ -75,7 +75,16 @@ pub fn stability_json_compared(
             | linear::Characteristic::Retarded { tau, .. } => tau,
             linear::Characteristic::Polynomial { .. } => 0.0,
         };
-        if let Some(why) = linear::chain_asymptote_absent(ch, tau) {
+        let why = if matches!(s.characteristic, linear::Characteristic::Retarded { .. }) {
+            Some(
+                "none: damped trucks (c_t > 0) make the delayed skater retarded, its roots' \
+                 real parts go to −∞"
+                    .to_string(),
+            )
+        } else {
+            linear::chain_asymptote_absent(ch, tau)
+        };
+        if let Some(why) = why {
             c["asymptote_absent"] = why.into();
         }
         obj.insert("neutral_chain".into(), c);

@@ -133,7 +133,9 @@ impl ModelKind {
                 field: "c_t".into(),
                 value: p.c_t,
                 allowed: format!(
-                    "the {} board has no torque balance of a board for a truck damper to act                      on (its board tilts with the skater, §2): c_t must be 0; use the rigid,                      pd or delayed-pd model",
+                    "the {} board has no torque balance of a board for a truck damper to act \
+                     on (its board tilts with the skater, §2): c_t must be 0; use the rigid, \
+                     pd or delayed-pd model",
                     self.name()
                 ),
             });
