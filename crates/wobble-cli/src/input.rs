@@ -14,8 +14,9 @@ pub struct ParamArgs {
     /// A built-in case: a table of the thesis (A.1–A.4, C.1–C.4, D.1–D.5, E.1–E.4, table-3.2).
     #[arg(long, value_name = "NAME")]
     pub case: Option<String>,
-    /// A TOML file with parameters (keys h, m, g, l, kappa_deg, a, s_t, V, P, D, tau,
-    /// spring; initial conditions under [initial]: rho, sigma, phi, X, Y, psi).
+    /// A TOML file with parameters (keys h, m, g, l, kappa_deg, a, s_t, c_t, V, P, D, tau,
+    /// spring; initial conditions under [initial]: rho, sigma, phi, X, Y, psi, beta). c_t
+    /// is the truck damping [N m s] (default 0, the thesis); beta = β(0), only with c_t > 0.
     #[arg(long = "params", value_name = "FILE")]
     pub params_file: Option<PathBuf>,
     /// Override one parameter, e.g. --set V=3.5 --set initial.sigma=0.2 (repeatable); the

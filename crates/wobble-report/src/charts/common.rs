@@ -215,9 +215,12 @@ pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<Ch
                         .label("SN: P = P_{SN} (3.4.11)"),
                 );
                 let (lo, hi) = if swap { xr } else { yr };
+                // |d̃| = 1 and the Hopf curves (3.4.24) belong to the undamped neutral
+                // (3.4.8); on damped trucks (c_t > 0) only the SN line (D(0) = k − g) holds
+                let undamped = p.c_t == 0.0;
                 let inside: Vec<f64> = [d1, -d1]
                     .into_iter()
-                    .filter(|d| *d > lo && *d < hi)
+                    .filter(|d| undamped && *d > lo && *d < hi)
                     .collect();
                 for (k, dd) in inside.into_iter().enumerate() {
                     let l = if swap {
@@ -228,7 +231,7 @@ pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<Ch
                     let l = l.color(Color::GREY).dash(Dash::Dotted);
                     panel = panel.ref_line(if k == 0 { l.label("|d̃| = 1") } else { l });
                 }
-                for k in 0..4 {
+                for k in (0..4).filter(|_| undamped) {
                     let pts: Vec<(f64, f64)> = hopf_branch_dimensional(&p, k, 4000)
                         .into_iter()
                         .map(|(a, b)| if swap { (b, a) } else { (a, b) })
