@@ -280,3 +280,28 @@ fn zero_damping_is_the_undamped_model() {
     assert_eq!(a.verdict, Verdict::AsymptoticallyStable);
 }
 
+
+/// Small c_t is stiff (β relaxes at s_t/c_t = 10⁴ 1/s at c_t = 0.01 N m s): the default
+/// `Method::Auto` picks the implicit Radau5 from the model's stiffness estimate and the run
+/// stays cheap (accepted steps within 5× of the undamped run's); an explicit method at
+/// the same c_t is estimated up front by the run-length guard, ≥ span·(s_t/c_t)/7 steps.
+#[test]
+fn small_damping_is_stiff_and_auto_picks_the_implicit_method() {
+    use wobble::model::EquationsOfMotion as _;
+    let p = damped(0.01);
+    let model = ModelKind::DelayedPd.build(&p).unwrap();
+    assert_eq!(model.stiffness_rate(), 1e4);
+    let und = SimProblem::new(ModelKind::DelayedPd, &Params::default())
+        .t_end(5.0)
+        .solve()
+        .unwrap();
+    let sim = SimProblem::new(ModelKind::DelayedPd, &p).t_end(5.0).solve().unwrap();
+    assert_eq!(sim.solution.method(), wobble_ode::Method::Radau5);
+    let (a, b) = (sim.stats().accepted, und.stats().accepted);
+    assert!(a <= 5 * b, "damped {a} vs undamped {b} steps");
+    let (steps, why) = SimProblem::new(ModelKind::DelayedPd, &p)
+        .t_end(5.0)
+        .method(wobble_ode::Method::Dop853)
+        .min_steps();
+    assert!(steps >= 5.0 * 1e4 / 7.0 * 0.999, "{steps}: {why}");
+}

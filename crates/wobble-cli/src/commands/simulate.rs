@@ -23,8 +23,9 @@ pub struct Args {
     /// Absolute tolerance of the integrator.
     #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
     pub atol: f64,
-    /// Runge–Kutta pair: dop853 (8th order, default) or dopri5.
-    #[arg(long, default_value = "dop853", value_parser = ["dop853", "dopri5"])]
+    /// Runge–Kutta method: auto (default: dop853, or the implicit radau5 when the model is
+    /// stiff — damped trucks at small c_t, rate s_t/c_t), dop853 (8th order), dopri5, radau5.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "dop853", "dopri5", "radau5"])]
     pub method: String,
     /// History of the delayed skater on [−τ, 0]: straight-line (Appendix E, the default) or
     /// constant. Only for a model with a delay.
@@ -111,10 +112,11 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
         t_end: args.t_end,
         rtol: args.rtol,
         atol: args.atol,
-        method: if args.method == "dopri5" {
-            Method::Dopri5
-        } else {
-            Method::Dop853
+        method: match args.method.as_str() {
+            "dopri5" => Method::Dopri5,
+            "dop853" => Method::Dop853,
+            "radau5" => Method::Radau5,
+            _ => Method::Auto,
         },
         stop_at_fall: !args.no_fall_stop,
         settle: args.until_settled.then_some(SettleOptions {

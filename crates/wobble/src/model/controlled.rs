@@ -289,6 +289,10 @@ impl EquationsOfMotion for Controlled {
         }
     }
 
+    fn stiffness_rate(&self) -> f64 {
+        self.board_rate(0.0).unwrap_or(0.0)
+    }
+
     fn dim(&self) -> usize {
         if self.board_is_state() {
             6

@@ -237,6 +237,13 @@ pub trait EquationsOfMotion {
     fn outputs(&self, t: f64, x: &[f64], lag: Option<Lag<'_>>) -> Outputs;
     /// The initial state from the parameters' initial conditions.
     fn initial_state(&self, params: &Params) -> Vec<f64>;
+    /// Stiffness estimate \[1/s\]: the largest decay rate of the linearisation that an
+    /// explicit method must resolve, 0 for a non-stiff model (every undamped one). The
+    /// damped board's s_t S′(0)/c_t ([`Controlled::board_rate`]); `Method::Auto` picks the
+    /// implicit Radau5 when it is large against the time scale.
+    fn stiffness_rate(&self) -> f64 {
+        0.0
+    }
 }
 
 /// Coefficients shared by all models, precomputed from the parameters.
@@ -324,5 +331,8 @@ impl EquationsOfMotion for AnyModel {
     }
     fn initial_state(&self, params: &Params) -> Vec<f64> {
         self.inner().initial_state(params)
+    }
+    fn stiffness_rate(&self) -> f64 {
+        self.inner().stiffness_rate()
     }
 }

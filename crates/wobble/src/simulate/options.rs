@@ -13,7 +13,9 @@ pub struct SimOptions {
     pub rtol: f64,
     /// Absolute tolerance, in [0, 1).
     pub atol: f64,
-    /// Runge–Kutta pair (DOP853 by default; DOPRI5 for loose tolerances).
+    /// Runge–Kutta method: `Method::Auto` by default — DOP853, or the implicit Radau5 when
+    /// the model says it is stiff (damped trucks at small c_t, rate s_t/c_t); DOPRI5 for
+    /// loose tolerances.
     pub method: Method,
     /// Stop when the skater falls, |φ| = π/2 (the thesis: "the simulation is unrealistic
     /// if |φ| > π/2").
@@ -57,7 +59,7 @@ impl Default for SimOptions {
             t_end: 20.0,
             rtol: 1e-8,
             atol: 1e-10,
-            method: Method::Dop853,
+            method: Method::Auto,
             stop_at_fall: true,
             max_stored_steps: 2_000_000,
             settle: None,

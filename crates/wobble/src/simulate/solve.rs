@@ -180,12 +180,28 @@ impl SimProblem {
             // damped trucks: the board relaxes at the rate s_t S′(β)/c_t ≥ s_t/c_t, which
             // bounds an explicit step by 7 c_t/s_t (the stiffness of small c_t)
             let rate = self.params.s_t / self.params.c_t;
-            let by_rate = span * rate / RK_STABILITY_BOUND;
             let by_delay = if model.is_delayed() {
                 span / self.params.tau
             } else {
                 0.0
             };
+            let scale = if model.is_delayed() {
+                self.params.tau
+            } else {
+                span
+            };
+            if self.options.method.resolve(rate, scale).is_implicit() {
+                // Radau5 (A-stable) is not bounded by the board's rate
+                return (
+                    by_delay,
+                    format!(
+                        "the implicit Radau5 (the damped board is stiff, s_t/c_t = {} 1/s) \
+                         stops at every multiple of τ",
+                        num(rate)
+                    ),
+                );
+            }
+            let by_rate = span * rate / RK_STABILITY_BOUND;
             return (
                 by_rate.max(by_delay),
                 format!(

@@ -14,6 +14,9 @@ impl<M: EquationsOfMotion + ?Sized> OdeSystem for System<'_, M> {
     fn dim(&self) -> usize {
         self.0.dim()
     }
+    fn stiffness_rate(&self) -> f64 {
+        self.0.stiffness_rate()
+    }
     #[inline]
     fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
         self.0
@@ -25,6 +28,9 @@ impl<M: EquationsOfMotion + ?Sized> OdeSystem for System<'_, M> {
 impl<M: EquationsOfMotion + ?Sized> NeutralDdeSystem for System<'_, M> {
     fn dim(&self) -> usize {
         self.0.dim()
+    }
+    fn stiffness_rate(&self) -> f64 {
+        self.0.stiffness_rate()
     }
     fn delay(&self) -> f64 {
         self.0.delay()
