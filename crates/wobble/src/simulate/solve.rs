@@ -346,6 +346,19 @@ pub(crate) fn integrate(
         &problem.events,
     );
     let mut solver = opts.solver();
+    let rate = model.stiffness_rate();
+    let scale = if model.delay() > 0.0 {
+        model.delay()
+    } else {
+        opts.t_end - t0
+    };
+    if rate > 0.0 && !solver.method.resolve(rate, scale).is_implicit() {
+        // an explicit method on the damped board: its fast mode is at rest until the
+        // torque moves (β in balance), so the step control would let h grow past the
+        // stability bound and the first torque jump (t = τ) would blow the stages up;
+        // bound h by half the stability bound 7/rate instead
+        solver.h_max = solver.h_max.min(0.5 * RK_STABILITY_BOUND / rate);
+    }
     if let Some(st) = &opts.settle {
         let (iphi, isig) = super::run::phi_sigma_idx(problem.kind);
         solver.settle = Some(wobble_ode::Settle {
