@@ -25,11 +25,11 @@ const TAU: f64 = 0.5;
 #[test]
 fn block_diagonal_count_is_the_sum_of_the_scalar_counts() {
     let cases = [
-        (0.5, 2.0, 1.0, 0.3),   // stable-ish
-        (-0.2, 1.0, 0.5, 0.1),  // negative damping
-        (1.0, -3.0, 0.4, 0.2),  // a saddle
-        (0.1, 4.0, 3.0, 2.5),   // strong delayed feedback
-        (2.0, 1.0, -0.5, 0.0),  // weak
+        (0.5, 2.0, 1.0, 0.3),  // stable-ish
+        (-0.2, 1.0, 0.5, 0.1), // negative damping
+        (1.0, -3.0, 0.4, 0.2), // a saddle
+        (0.1, 4.0, 3.0, 2.5),  // strong delayed feedback
+        (2.0, 1.0, -0.5, 0.0), // weak
     ];
     let mut seen = Vec::new();
     for (i, c1) in cases.iter().enumerate() {
@@ -48,12 +48,18 @@ fn block_diagonal_count_is_the_sum_of_the_scalar_counts() {
                 (RootCount::Exact(n1), RootCount::Exact(n2)) => n1 + n2,
                 other => panic!("marginal test case {other:?}"),
             };
-            assert_eq!(count_unstable_matrix(&dde).unwrap(), RootCount::Exact(expect));
+            assert_eq!(
+                count_unstable_matrix(&dde).unwrap(),
+                RootCount::Exact(expect)
+            );
             seen.push(expect);
         }
     }
     // the cases cover stable and several unstable totals
-    assert!(seen.contains(&0) && seen.iter().any(|&n| n >= 2), "{seen:?}");
+    assert!(
+        seen.contains(&0) && seen.iter().any(|&n| n >= 2),
+        "{seen:?}"
+    );
 }
 
 #[test]

@@ -36,7 +36,12 @@ pub fn run(args: Args) -> Result<()> {
     println!("\ninitial conditions");
     for info in &PARAMETERS {
         if let Some(k) = info.key.strip_prefix("initial.") {
-            println!("  {k:<10} = {:>12} {}", fmt(p.get(k)), info.unit);
+            let value = match (k, p.get(k)) {
+                // β(0) not given: the damped board starts in balance (c_t > 0 only)
+                ("beta", None) => "in balance".to_string(),
+                (_, v) => fmt(v),
+            };
+            println!("  {k:<10} = {value:>12} {}", info.unit);
         }
     }
     println!("\ndimensionless groups");
