@@ -246,7 +246,8 @@ fn run_json_says_what_produced_the_folder() {
     }
     let sim_run = json_file(&sim_dir.join("run.json"));
     assert_eq!(sim_run["options"]["rtol"], 1e-9);
-    assert_eq!(sim_run["options"]["method"], "dop853"); // a default, resolved
+    // a default, resolved: `auto` (DOP853 unless the model is stiff, damped trucks)
+    assert_eq!(sim_run["options"]["method"], "auto");
     assert_eq!(sim_run["options"]["format"], "csv");
     let chart_run = json_file(&chart_dir.join("run.json"));
     assert_eq!(chart_run["options"]["format"], "parquet");
