@@ -261,7 +261,7 @@ const fn pm(
 
 /// The sliders' ranges span the thesis's tables (Table 2.1, 3.2, A–E); the number
 /// fields accept anything that [`Params::validate`] accepts.
-const PARAMS: [ParamMeta; 16] = [
+const PARAMS: [ParamMeta; 17] = [
     pm("V", "V", "m/s", (-4.0, 10.0, 0.01), "any", "speed"),
     pm(
         "P",
@@ -294,6 +294,14 @@ const PARAMS: [ParamMeta; 16] = [
         (0.0, 1000.0, 1.0),
         "s_t ≥ 0 (> 0 for the controlled models)",
         "torsional stiffness of the suspension",
+    ),
+    pm(
+        "c_t",
+        "c_t",
+        "N m s",
+        (0.0, 20.0, 0.01),
+        "c_t ≥ 0 (0 = the thesis; > 0 only for the controlled models)",
+        "torsional damping of the trucks (docs/damping.md)",
     ),
     pm(
         "a",
