@@ -23,8 +23,8 @@ pub struct Args {
     /// Absolute tolerance of the integrator.
     #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
     pub atol: f64,
-    /// Integration method: auto (default: dop853, or radau5 for a model that says it is
-    /// stiff), dop853 (8th order), dopri5, or radau5 (implicit, for stiff models).
+    /// Runge–Kutta method: auto (default: dop853, or the implicit radau5 when the model is
+    /// stiff — damped trucks at small c_t, rate s_t/c_t), dop853 (8th order), dopri5, radau5.
     #[arg(long, default_value = "auto", value_parser = ["auto", "dop853", "dopri5", "radau5"])]
     pub method: String,
     /// History of the delayed skater on [−τ, 0]: straight-line (Appendix E, the default) or

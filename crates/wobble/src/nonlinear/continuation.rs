@@ -677,6 +677,7 @@ pub fn bifurcation_diagram(
     settings: &EquilibriumContinuationOptions,
 ) -> Result<BifurcationDiagram, NonlinearError> {
     params.validate()?;
+    params.undamped_only("the equilibrium continuations (bifurcation diagrams)")?;
     let lambda = Lambda::of(parameter)?;
     check_window(params, parameter, lambda, range, settings)?;
     let (lo, hi) = range;

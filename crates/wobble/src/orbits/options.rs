@@ -30,11 +30,15 @@ pub fn with_parameter(
     value: f64,
 ) -> Result<Params, OrbitError> {
     let p = param.with(base, value);
-    p.validate().map_err(|source| OrbitError::Param {
-        param: param.key(),
-        value,
-        source,
-    })?;
+    p.validate()
+        .and_then(|()| {
+            p.undamped_only("the periodic orbits (Fourier collocation of the neutral (3.4.3))")
+        })
+        .map_err(|source| OrbitError::Param {
+            param: param.key(),
+            value,
+            source,
+        })?;
     Ok(p)
 }
 

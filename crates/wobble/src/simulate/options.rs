@@ -14,9 +14,9 @@ pub struct SimOptions {
     pub rtol: f64,
     /// Absolute tolerance, in [0, 1).
     pub atol: f64,
-    /// Runge–Kutta method: [`Method::Auto`] by default (DOP853, or the implicit Radau5 when
-    /// the model says it is stiff, [`crate::model::EquationsOfMotion::stiffness_rate`]);
-    /// DOPRI5 for loose tolerances.
+    /// Runge–Kutta method: `Method::Auto` by default — DOP853, or the implicit Radau5 when
+    /// the model says it is stiff (damped trucks at small c_t, rate s_t/c_t); DOPRI5 for
+    /// loose tolerances.
     pub method: Method,
     /// Stop when the skater falls, |φ| = π/2 (the thesis: "the simulation is unrealistic
     /// if |φ| > π/2").

@@ -14,20 +14,23 @@ impl<M: EquationsOfMotion + ?Sized> OdeSystem for System<'_, M> {
     fn dim(&self) -> usize {
         self.0.dim()
     }
+    fn stiffness_rate(&self) -> f64 {
+        self.0.stiffness_rate()
+    }
     #[inline]
     fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), RhsError> {
         self.0
             .rhs(t, x, None, dxdt)
             .map_err(|e| RhsError::new(e.to_string()))
     }
-    fn stiffness_rate(&self) -> f64 {
-        self.0.stiffness_rate()
-    }
 }
 
 impl<M: EquationsOfMotion + ?Sized> NeutralDdeSystem for System<'_, M> {
     fn dim(&self) -> usize {
         self.0.dim()
+    }
+    fn stiffness_rate(&self) -> f64 {
+        self.0.stiffness_rate()
     }
     fn delay(&self) -> f64 {
         self.0.delay()
@@ -52,8 +55,5 @@ impl<M: EquationsOfMotion + ?Sized> NeutralDdeSystem for System<'_, M> {
                 dxdt,
             )
             .map_err(|e| RhsError::new(e.to_string()))
-    }
-    fn stiffness_rate(&self) -> f64 {
-        self.0.stiffness_rate()
     }
 }
