@@ -45,6 +45,9 @@ enum Command {
     /// Periodic orbits of the delayed skater continued from the Hopf points: branch,
     /// Floquet multipliers, sub-/supercritical verdict, bifurcation diagram.
     Orbits(commands::orbits::Args),
+    /// Hopf normal form of the delayed skater: the first Lyapunov coefficient ℓ₁ at the
+    /// Hopf points (sub-/supercritical, amplitude law), or a map of it over a plane.
+    Hopf(commands::hopf::Args),
     /// Equilibria of the self-balancing boards with types, eigenvalues and the Table 2.2 domain.
     Equilibria(commands::equilibria::Args),
     /// Phase portraits and the nonlinear figures (Figs 2.6, 2.7, 2.8, B.1, B.2).
@@ -108,6 +111,7 @@ fn main() -> ExitCode {
         Command::Basin(a) => commands::basin::run(a),
         Command::Amplitude(a) => commands::amplitude::run(a),
         Command::Orbits(a) => commands::orbits::run(a),
+        Command::Hopf(a) => commands::hopf::run(a),
         Command::Bifurcation(a) => commands::bifurcation::run(a),
         Command::Ensemble(a) => commands::ensemble::run(a),
         Command::Explore(a) => commands::explore::run(a),

@@ -27,6 +27,7 @@ pub mod columnar;
 pub mod compare;
 pub mod ensemble;
 pub mod equilibria;
+pub mod hopf;
 pub mod orbits;
 pub mod output;
 pub mod portraits;

@@ -7,6 +7,7 @@ pub mod chart;
 pub mod ensemble;
 pub mod equilibria;
 pub mod explore;
+pub mod hopf;
 pub mod orbits;
 pub mod params;
 pub mod portrait;

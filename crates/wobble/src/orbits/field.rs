@@ -77,3 +77,24 @@ impl Field {
         }
     }
 }
+
+impl Field {
+    /// G(φ, m, ṁ) of (3.4.3a) in any [`Scalar`](crate::mechanics::Scalar), for exact
+    /// higher derivatives with nested dual numbers (the Hopf normal form). The same
+    /// formula as [`Field::eval`]'s value (`tests` check they agree).
+    pub(crate) fn g<T: crate::mechanics::Scalar>(&self, phi: T, m: T, mdot: T) -> T {
+        let one = T::cst(1.0);
+        let (b, b1) = match self.spring {
+            SpringLaw::Sinh => (m.asinh(), one / (one + m * m).sqrt()),
+            SpringLaw::Linear => (m, one),
+        };
+        let (sb, cb) = (b.sin(), b.cos());
+        let (s, c) = (phi.sin(), phi.cos());
+        let a = T::cst(self.av2);
+        let th = T::cst(self.theta_h);
+        let f0 = -(a * th * c * sb) + a * th * th * s * c * sb * sb + T::cst(self.ag2) * s
+            - T::cst(self.ast2) * m;
+        let f1 = -(T::cst(self.av * self.theta_a) * c * cb);
+        f0 + f1 * b1 * mdot
+    }
+}

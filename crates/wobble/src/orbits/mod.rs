@@ -101,6 +101,7 @@ mod floquet;
 mod fourier;
 mod hopf;
 mod linalg;
+mod normal_form;
 mod options;
 mod orbit;
 
@@ -108,6 +109,7 @@ pub use branch::*;
 pub use corrector::*;
 pub use error::OrbitError;
 pub use hopf::*;
+pub use normal_form::*;
 pub use options::*;
 pub use orbit::*;
 

@@ -1,0 +1,182 @@
+//! `wobble hopf`: the Hopf normal form of the delayed skater — the first Lyapunov
+//! coefficient ℓ₁ at each Hopf point (sub- or supercritical, the amplitude law), from the
+//! centre-manifold reduction; with `--rows` a map of sub-/supercritical over a plane.
+
+use crate::input::ParamArgs;
+use anyhow::{bail, Result};
+use serde_json::json;
+use std::path::PathBuf;
+use wobble::fmt::{fixed, num};
+use wobble::orbits::{
+    criticality_map, skater_normal_form_here, skater_normal_forms, ContinuationParam,
+    HopfNormalForm,
+};
+use wobble::ModelKind;
+use wobble_report::hopf::{normal_form_json, write_map, write_points};
+use wobble_report::orbits::criticality_name;
+
+#[derive(Debug, clap::Args, serde::Serialize)]
+pub struct Args {
+    #[command(flatten)]
+    pub input: ParamArgs,
+    /// The parameter whose crossing is the Hopf point: P [N m], D [N m s] or V [m/s].
+    #[arg(long = "param", value_name = "P|D|V")]
+    pub param: String,
+    /// One end of a range searched for Hopf points. Without --from/--to the given
+    /// parameters must be a Hopf point themselves.
+    #[arg(long, allow_hyphen_values = true, requires = "to")]
+    pub from: Option<f64>,
+    /// The other end of the range.
+    #[arg(long, allow_hyphen_values = true, requires = "from")]
+    pub to: Option<f64>,
+    /// Samples of the Hopf-point scan over the range (3–10000).
+    #[arg(long, default_value_t = 41)]
+    pub scan: usize,
+    /// Map: the row parameter (any settable key, e.g. tau over --param V, D over --param P);
+    /// needs --from/--to, --row-from/--row-to and --out.
+    #[arg(long, value_name = "KEY", requires_all = ["row_from", "row_to", "from"])]
+    pub rows_of: Option<String>,
+    /// Map: first row value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub row_from: Option<f64>,
+    /// Map: last row value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub row_to: Option<f64>,
+    /// Map: number of rows (2–2000).
+    #[arg(long, default_value_t = 40)]
+    pub rows: usize,
+    /// Write hopf.csv (or, with --rows-of, criticality.csv and criticality.svg/.png) here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn print_point(h: &HopfNormalForm) {
+    let k = h.param.key();
+    println!(
+        "Hopf point at {k} = {} {} (ω = {:.6} rad/s, 2π/ω = {:.6} s, dRe λ/d{k} = {:+.4e}, d̃ = {:.4})",
+        fixed(h.value, 6),
+        h.param.unit(),
+        h.omega,
+        h.period,
+        h.crossing_speed,
+        h.d_tilde
+    );
+    println!(
+        "  first Lyapunov coefficient ℓ₁ = {:+.6e} (c₁ = {:+.6e} {:+.6e}i, φ normalised to q = 1): {}",
+        h.lyapunov_coefficient,
+        h.c1.0,
+        h.c1.1,
+        criticality_name(h.criticality)
+    );
+    let side = if h.kappa > 0.0 { "above" } else { "below" };
+    println!(
+        "  amplitude law: max|φ| ≈ √(({k} − {})/({:+.6e})) rad, orbits {side} the Hopf value, {}",
+        num(h.value),
+        h.kappa,
+        match h.criticality {
+            wobble::orbits::Criticality::Supercritical =>
+                "stable, where the straight run is unstable (soft loss of stability)",
+            wobble::orbits::Criticality::Subcritical =>
+                "unstable, where the straight run is stable (hard loss of stability)",
+            _ => "undetermined",
+        }
+    );
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let r = args.input.resolve()?;
+    if r.model != ModelKind::DelayedPd {
+        bail!(
+            "--model {}: the Hopf normal form is computed for the delayed PD skater only (delayed-pd)",
+            r.model
+        );
+    }
+    let param = ContinuationParam::parse(&args.param)?;
+    if let Some(row_key) = &args.rows_of {
+        let (Some(from), Some(to), Some(rf), Some(rt)) =
+            (args.from, args.to, args.row_from, args.row_to)
+        else {
+            bail!("--rows-of needs --from, --to, --row-from and --row-to");
+        };
+        let Some(out_dir) = args.out.as_deref() else {
+            bail!("--rows-of writes a map: give --out DIR");
+        };
+        let out = crate::input::begin_out(out_dir)?;
+        let m = criticality_map(&r.params, param, from, to, row_key, rf, rt, args.rows, args.scan)?;
+        let given = (param.get(&r.params), r.params.get(row_key).unwrap_or(f64::NAN));
+        let title = format!(
+            "Sub-/supercritical Hopf points of the delayed PD skater over ({}, {row_key})",
+            param.key()
+        );
+        let files = write_map(&m, given, out.path(), &title)?;
+        crate::input::write_run(out.path(), "hopf", Some(&r), &args)?;
+        let written = crate::input::commit(out, &files)?;
+        let n_sup = m
+            .points()
+            .filter(|p| p.2.criticality == wobble::orbits::Criticality::Supercritical)
+            .count();
+        let n_sub = m
+            .points()
+            .filter(|p| p.2.criticality == wobble::orbits::Criticality::Subcritical)
+            .count();
+        let failed = m.rows.iter().filter(|r| r.error.is_some()).count();
+        if args.json {
+            let v = json!({
+                "parameter": param.key(),
+                "rows_of": row_key,
+                "supercritical_points": n_sup,
+                "subcritical_points": n_sub,
+                "rows_failed": m.rows.iter().filter_map(|r| r.error.as_ref().map(|e| json!({"row": r.row, "error": e}))).collect::<Vec<_>>(),
+                "files": written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+            });
+            println!("{}", serde_json::to_string_pretty(&v)?);
+        } else {
+            println!("{title}");
+            println!(
+                "{} rows: {n_sup} supercritical and {n_sub} subcritical Hopf points{}",
+                m.rows.len(),
+                if failed > 0 {
+                    format!(", {failed} rows could not be scanned (see criticality.csv gaps)")
+                } else {
+                    String::new()
+                }
+            );
+            for f in &written {
+                println!("wrote {}", f.display());
+            }
+        }
+        return Ok(());
+    }
+    let points = match (args.from, args.to) {
+        (Some(from), Some(to)) => skater_normal_forms(&r.params, param, from, to, args.scan)?,
+        _ => vec![skater_normal_form_here(&r.params, param)?],
+    };
+    let written = match args.out.as_deref() {
+        Some(d) => {
+            let out = crate::input::begin_out(d)?;
+            let files = write_points(&points, out.path())?;
+            crate::input::write_run(out.path(), "hopf", Some(&r), &args)?;
+            crate::input::commit(out, &files)?
+        }
+        None => Vec::new(),
+    };
+    if args.json {
+        let v = json!({
+            "parameter": param.key(),
+            "hopf_points": points.iter().map(normal_form_json).collect::<Vec<_>>(),
+            "files": written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    for h in &points {
+        print_point(h);
+    }
+    for f in &written {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}

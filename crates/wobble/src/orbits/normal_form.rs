@@ -1,0 +1,767 @@
+//! The Hopf normal form: the first Lyapunov coefficient ℓ₁ at a Hopf point, from the
+//! centre-manifold reduction written with the characteristic matrix — not from orbits.
+//!
+//! # Method
+//!
+//! A delay equation (retarded or neutral) is written as
+//!
+//! ```text
+//! M(d/dt) x(t) = F(y(t)),   y(t) = 𝒜 x_t,   F(0) = 0, F analytic,
+//! ```
+//!
+//! with x ∈ ℝⁿ, M a polynomial in d/dt (λ for a first-order system, λ² for the skater's
+//! tilt equation), and y ∈ ℝᵏ the arguments of the nonlinearity: linear functionals of the
+//! history (x(t), x(t − τ), ẋ(t − τ), ẍ(t − τ), …) known through their action on
+//! exponentials, 𝒜(e^{λ·}v) = A(λ) v e^{λt}. The characteristic matrix is
+//! Δ(λ) = M(λ) − DF(0) A(λ); for the skater (3.4.3) it holds λ² e^{−λτ} (neutral).
+//!
+//! At a Hopf point Δ(iω) q = 0, p Δ(iω) = 0, |q| = 1, p Δ′(iω) q = 1. Put the centre
+//! manifold x(t + s) = z(t + s) q + c.c. + ½ h₂₀ z² + h₁₁ z z̄ + … with
+//! ż = iω z + c₁ z|z|² and z(t + s) = z e^{iωs}(1 + c₁ s |z|²) + O(|z|⁵) into the equation,
+//! and use that the linear part maps e^{λs} v to Δ(λ) v and s e^{λs} v to Δ′(λ) v. Orders
+//! z², z z̄, z² z̄ give
+//!
+//! ```text
+//! h₂₀ = Δ(2iω)⁻¹ B(A(iω)q, A(iω)q),        h₁₁ = Δ(0)⁻¹ B(A(iω)q, A(−iω)q̄),
+//! c₁  = ½ p [ C(a, a, ā) + B(ā, A(2iω) h₂₀) + 2 B(a, A(0) h₁₁) ],   a = A(iω) q,
+//! ℓ₁  = Re c₁ / ω,
+//! ```
+//!
+//! B and C the second and third derivatives of F at 0 (computed exactly with nested dual
+//! numbers, [`crate::mechanics::Dual`]). This is the characteristic-matrix form of the
+//! centre-manifold reduction used by DDE-BIFTOOL's normal-form routines for retarded
+//! equations (Janssens 2010; Bosschaert, Janssens & Kuznetsov 2020); the derivation above
+//! uses only that the equation is linear in the history's exponentials, so it holds for
+//! the neutral skater too where the neutral difference operator is stable (|d̃| < 1), as
+//! for the normal forms of neutral equations (Weedermann 2006).
+//!
+//! **Amplitude law.** With the parameter μ, λ(μ) the crossing root, ṙ = r(Re λ′ Δμ +
+//! Re c₁ r²): orbits exist where −Re λ′ Δμ / Re c₁ > 0 and, since x ≈ 2 Re(z q),
+//! max |x| ≈ 2|q| r = 2 √(−Re λ′ Δμ / Re c₁) (|q| = 1). ℓ₁ < 0: supercritical (soft loss
+//! of stability, small stable orbits on the unstable side); ℓ₁ > 0: subcritical (hard).
+//! For the skater G is odd (φ → −φ), so B = 0, the orbit has no even harmonics and the
+//! law's relative error is O(Δμ).
+//!
+//! ## References
+//!
+//! - Yu. A. Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., Springer 2004,
+//!   §3.5 and §8.7 (ℓ₁ = Re c₁/ω, projection method).
+//! - S. Janssens, *On a normalization technique for codimension two bifurcations of
+//!   equilibria of delay differential equations*, MSc thesis, Utrecht 2010.
+//! - M. M. Bosschaert, S. G. Janssens, Yu. A. Kuznetsov, *Switching to nonhyperbolic cycles
+//!   from codimension two bifurcations of equilibria of delay differential equations*,
+//!   SIAM J. Appl. Dyn. Syst. 19 (2020) 252–303.
+//! - H. Weedermann, *Hopf bifurcation calculations for scalar neutral delay differential
+//!   equations*, Nonlinearity 19 (2006) 2091–2102.
+
+use super::error::{invalid, OrbitError};
+use super::field::Field;
+use super::hopf::{d_tilde_of, hopf_points, newton_root, HopfPoint};
+use super::options::ContinuationParam;
+use super::orbit::field_of;
+use super::Criticality;
+use crate::linear::{delayed_quasi_polynomial, StabilityError};
+use crate::mechanics::{Dual, Scalar};
+use crate::params::Params;
+use num_complex::Complex64 as C;
+use serde::Serialize;
+use wobble_spectrum::rightmost_root;
+
+/// A delay equation M(d/dt) x = F(A x_t) in the form the normal form needs (see the
+/// module documentation). Matrices are row-major.
+pub trait HopfSystem {
+    /// n: the number of unknowns x.
+    fn dim(&self) -> usize;
+    /// k: the number of arguments y of the nonlinearity.
+    fn arity(&self) -> usize;
+    /// M(λ) and M′(λ), n × n.
+    fn lhs(&self, lambda: C) -> (Vec<C>, Vec<C>);
+    /// A(λ) and A′(λ), k × n: the arguments of F for x = e^{λt} v are A(λ) v e^{λt}.
+    fn arguments(&self, lambda: C) -> (Vec<C>, Vec<C>);
+    /// F(y) ∈ ℝⁿ, with F(0) = 0, in any scalar (for exact derivatives).
+    fn nonlinearity<T: Scalar>(&self, y: &[T], out: &mut [T]);
+}
+
+/// F's Taylor coefficients at 0: Jacobian (n × k), Hessian (n × k × k), third
+/// derivative (n × k × k × k), exact (nested dual numbers).
+#[derive(Debug, Clone)]
+struct Taylor {
+    n: usize,
+    k: usize,
+    jac: Vec<f64>,
+    hess: Vec<f64>,
+    third: Vec<f64>,
+}
+
+type D3 = Dual<Dual<Dual<f64>>>;
+
+fn seed(v: f64, e1: f64, e2: f64, e3: f64) -> D3 {
+    // outer ε₁, middle ε₂, inner ε₃
+    Dual::new(
+        Dual::new(Dual::new(v, e3), Dual::new(e2, 0.0)),
+        Dual::new(Dual::new(e1, 0.0), Dual::new(0.0, 0.0)),
+    )
+}
+
+impl Taylor {
+    fn of<S: HopfSystem>(s: &S) -> Self {
+        let (n, k) = (s.dim(), s.arity());
+        let mut jac = vec![0.0; n * k];
+        let mut hess = vec![0.0; n * k * k];
+        let mut third = vec![0.0; n * k * k * k];
+        let mut out = vec![D3::cst(0.0); n];
+        for i in 0..k {
+            for j in i..k {
+                for l in j..k {
+                    let y: Vec<D3> = (0..k)
+                        .map(|m| {
+                            let d = |a: usize| if a == m { 1.0 } else { 0.0 };
+                            seed(0.0, d(i), d(j), d(l))
+                        })
+                        .collect();
+                    s.nonlinearity(&y, &mut out);
+                    for (r, o) in out.iter().enumerate() {
+                        // ε₁ε₂ε₃: ∂³F/∂y_i∂y_j∂y_l; ε₁ε₂: ∂²/∂y_i∂y_j; ε₁: ∂/∂y_i
+                        let t = o.e.e.e;
+                        for (a, b, c) in perms(i, j, l) {
+                            third[((r * k + a) * k + b) * k + c] = t;
+                        }
+                        if l == j {
+                            let h = o.e.e.v;
+                            hess[(r * k + i) * k + j] = h;
+                            hess[(r * k + j) * k + i] = h;
+                        }
+                        if j == i && l == i {
+                            jac[r * k + i] = o.e.v.v;
+                        }
+                    }
+                }
+            }
+        }
+        Taylor {
+            n,
+            k,
+            jac,
+            hess,
+            third,
+        }
+    }
+
+    fn b(&self, u: &[C], v: &[C]) -> Vec<C> {
+        let k = self.k;
+        (0..self.n)
+            .map(|r| {
+                let mut s = C::new(0.0, 0.0);
+                for i in 0..k {
+                    for j in 0..k {
+                        s += self.hess[(r * k + i) * k + j] * u[i] * v[j];
+                    }
+                }
+                s
+            })
+            .collect()
+    }
+
+    fn c(&self, u: &[C], v: &[C], w: &[C]) -> Vec<C> {
+        let k = self.k;
+        (0..self.n)
+            .map(|r| {
+                let mut s = C::new(0.0, 0.0);
+                for i in 0..k {
+                    for j in 0..k {
+                        for l in 0..k {
+                            s += self.third[((r * k + i) * k + j) * k + l] * u[i] * v[j] * w[l];
+                        }
+                    }
+                }
+                s
+            })
+            .collect()
+    }
+}
+
+fn perms(i: usize, j: usize, l: usize) -> [(usize, usize, usize); 6] {
+    [
+        (i, j, l),
+        (i, l, j),
+        (j, i, l),
+        (j, l, i),
+        (l, i, j),
+        (l, j, i),
+    ]
+}
+
+/// y = A v (A is rows × cols, row-major).
+fn mat_vec(a: &[C], rows: usize, v: &[C]) -> Vec<C> {
+    let cols = v.len();
+    (0..rows)
+        .map(|r| (0..cols).map(|c| a[r * cols + c] * v[c]).sum())
+        .collect()
+}
+
+/// Δ(λ) = M(λ) − J A(λ) and Δ′(λ) = M′(λ) − J A′(λ).
+fn characteristic<S: HopfSystem>(s: &S, t: &Taylor, lambda: C) -> (Vec<C>, Vec<C>) {
+    let (n, k) = (t.n, t.k);
+    let (mut d, mut dd) = s.lhs(lambda);
+    let (a, da) = s.arguments(lambda);
+    for r in 0..n {
+        for c in 0..n {
+            let (mut x, mut y) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+            for m in 0..k {
+                x += t.jac[r * k + m] * a[m * n + c];
+                y += t.jac[r * k + m] * da[m * n + c];
+            }
+            d[r * n + c] -= x;
+            dd[r * n + c] -= y;
+        }
+    }
+    (d, dd)
+}
+
+/// LU with full pivoting of an n × n complex matrix: (LU, row perm, col perm).
+fn lu_full(mut a: Vec<C>, n: usize) -> (Vec<C>, Vec<usize>, Vec<usize>) {
+    let mut rp: Vec<usize> = (0..n).collect();
+    let mut cp: Vec<usize> = (0..n).collect();
+    for kk in 0..n {
+        let (mut bi, mut bj, mut bm) = (kk, kk, -1.0);
+        for i in kk..n {
+            for j in kk..n {
+                let m = a[i * n + j].norm();
+                if m > bm {
+                    (bi, bj, bm) = (i, j, m);
+                }
+            }
+        }
+        if bi != kk {
+            for j in 0..n {
+                a.swap(kk * n + j, bi * n + j);
+            }
+            rp.swap(kk, bi);
+        }
+        if bj != kk {
+            for i in 0..n {
+                a.swap(i * n + kk, i * n + bj);
+            }
+            cp.swap(kk, bj);
+        }
+        let piv = a[kk * n + kk];
+        if piv.norm() == 0.0 {
+            continue;
+        }
+        for i in kk + 1..n {
+            let f = a[i * n + kk] / piv;
+            a[i * n + kk] = f;
+            for j in kk + 1..n {
+                let u = a[kk * n + j];
+                a[i * n + j] -= f * u;
+            }
+        }
+    }
+    (a, rp, cp)
+}
+
+/// The null vector of a (numerically) singular n × n matrix: full-pivoting LU, last
+/// unknown 1, back substitution; normalised |v| = 1 with its largest entry real > 0.
+fn null_vector(a: &[C], n: usize) -> Vec<C> {
+    let (lu, _rp, cp) = lu_full(a.to_vec(), n);
+    let mut y = vec![C::new(0.0, 0.0); n];
+    y[n - 1] = C::new(1.0, 0.0);
+    for i in (0..n - 1).rev() {
+        let mut s = C::new(0.0, 0.0);
+        for j in i + 1..n {
+            s -= lu[i * n + j] * y[j];
+        }
+        y[i] = s / lu[i * n + i];
+    }
+    let mut v = vec![C::new(0.0, 0.0); n];
+    for (j, &c) in cp.iter().enumerate() {
+        v[c] = y[j];
+    }
+    let norm = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    let big = v
+        .iter()
+        .copied()
+        .fold(C::new(0.0, 0.0), |m, z| if z.norm() > m.norm() { z } else { m });
+    let phase = big.conj() / big.norm();
+    v.iter().map(|z| z * phase / norm).collect()
+}
+
+/// Solve a x = b (n × n complex, full pivoting); `None` if singular relative to `scale`.
+fn solve_c(a: &[C], n: usize, b: &[C]) -> Option<Vec<C>> {
+    let scale = a.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let (lu, rp, cp) = lu_full(a.to_vec(), n);
+    if (0..n).any(|i| !(lu[i * n + i].norm() > 1e-12 * scale)) {
+        return None;
+    }
+    let mut y: Vec<C> = rp.iter().map(|&r| b[r]).collect();
+    for i in 0..n {
+        for j in 0..i {
+            let f = lu[i * n + j];
+            let yj = y[j];
+            y[i] -= f * yj;
+        }
+    }
+    for i in (0..n).rev() {
+        let mut s = y[i];
+        for j in i + 1..n {
+            s -= lu[i * n + j] * y[j];
+        }
+        y[i] = s / lu[i * n + i];
+    }
+    let mut x = vec![C::new(0.0, 0.0); n];
+    for (j, &c) in cp.iter().enumerate() {
+        x[c] = y[j];
+    }
+    Some(x)
+}
+
+/// The normal-form coefficients at a Hopf point ±iω of a [`HopfSystem`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NormalForm {
+    /// ω [rad/s].
+    pub omega: f64,
+    /// c₁ of ż = iωz + c₁ z|z|² (|q| = 1, p Δ′(iω) q = 1), real part.
+    pub c1_re: f64,
+    /// c₁, imaginary part (the amplitude-dependence of the frequency).
+    pub c1_im: f64,
+    /// ℓ₁ = Re c₁ / ω: < 0 supercritical, > 0 subcritical.
+    pub lyapunov_coefficient: f64,
+    /// |Δ(iω) q| / max|Δ(iω)|: how singular Δ(iω) is (≈ 0 at a Hopf point).
+    pub null_residual: f64,
+    /// q (|q| = 1) as (re, im) pairs.
+    #[serde(skip)]
+    pub q: Vec<C>,
+    /// p (p Δ′(iω) q = 1).
+    #[serde(skip)]
+    pub p: Vec<C>,
+}
+
+/// The first Lyapunov coefficient of `sys` at the purely imaginary pair ±iω.
+///
+/// Errors if Δ(iω) is not singular (relative residual above `1e-6`: ±iω is not a root),
+/// if p Δ′(iω) q = 0 (a multiple root) or if Δ(2iω) or Δ(0) is singular (a resonance:
+/// 2iω or 0 is a root too).
+pub fn normal_form<S: HopfSystem>(sys: &S, omega: f64) -> Result<NormalForm, OrbitError> {
+    if !(omega.is_finite() && omega > 0.0) {
+        return Err(invalid("omega", omega, "a finite Hopf frequency ω > 0 rad/s"));
+    }
+    let t = Taylor::of(sys);
+    let n = t.n;
+    let iw = C::new(0.0, omega);
+    let (d1, dd1) = characteristic(sys, &t, iw);
+    let q = null_vector(&d1, n);
+    let dq = mat_vec(&d1, n, &q);
+    let scale = d1.iter().map(|z| z.norm()).fold(0.0, f64::max).max(1e-300);
+    let null_residual = dq.iter().map(|z| z.norm()).fold(0.0, f64::max) / scale;
+    if !(null_residual <= 1e-6) {
+        return Err(invalid(
+            "omega",
+            omega,
+            format!(
+                "±iω is not a characteristic root: |Δ(iω)q|/|Δ(iω)| = {null_residual:.2e} \
+                 (a Hopf point needs ≤ 1e-6)"
+            ),
+        ));
+    }
+    // left null vector: null vector of Δ(iω)ᵀ
+    let d1t: Vec<C> = (0..n * n).map(|i| d1[(i % n) * n + i / n]).collect();
+    let pl = null_vector(&d1t, n);
+    let dq1 = mat_vec(&dd1, n, &q);
+    let norm: C = pl.iter().zip(&dq1).map(|(a, b)| a * b).sum();
+    if !(norm.norm() > 1e-12 * scale) {
+        return Err(invalid(
+            "omega",
+            omega,
+            "p Δ′(iω) q = 0: iω is a multiple root (not a generic Hopf point)",
+        ));
+    }
+    let p: Vec<C> = pl.iter().map(|z| z / norm).collect();
+    let k = t.k;
+    let (a1, _) = sys.arguments(iw);
+    let a = mat_vec(&a1, k, &q);
+    let ab: Vec<C> = a.iter().map(|z| z.conj()).collect();
+    let resonance = |what: &str| {
+        invalid(
+            "omega",
+            omega,
+            format!("Δ({what}) is singular: a resonance, no generic Hopf normal form"),
+        )
+    };
+    let (d2, _) = characteristic(sys, &t, 2.0 * iw);
+    let h20 = solve_c(&d2, n, &t.b(&a, &a)).ok_or_else(|| resonance("2iω"))?;
+    let (d0, _) = characteristic(sys, &t, C::new(0.0, 0.0));
+    let h11 = solve_c(&d0, n, &t.b(&a, &ab)).ok_or_else(|| resonance("0"))?;
+    let y20 = mat_vec(&sys.arguments(2.0 * iw).0, k, &h20);
+    let y11 = mat_vec(&sys.arguments(C::new(0.0, 0.0)).0, k, &h11);
+    let cc = t.c(&a, &a, &ab);
+    let b1 = t.b(&ab, &y20);
+    let b2 = t.b(&a, &y11);
+    let c1: C = (0..n)
+        .map(|r| 0.5 * p[r] * (cc[r] + b1[r] + 2.0 * b2[r]))
+        .sum();
+    Ok(NormalForm {
+        omega,
+        c1_re: c1.re,
+        c1_im: c1.im,
+        lyapunov_coefficient: c1.re / omega,
+        null_residual,
+        q,
+        p,
+    })
+}
+
+/// The delayed skater's tilt equation (3.4.3a–b) as a [`HopfSystem`]: n = 1 (φ),
+/// M(λ) = λ², arguments y = (φ, m, ṁ) with m = p φ(t−τ) + d φ̇(t−τ),
+/// ṁ = p φ̇(t−τ) + d φ̈(t−τ): A(λ) = (1, (p + dλ) e^{−λτ}, λ (p + dλ) e^{−λτ}).
+#[derive(Debug, Clone, Copy)]
+pub struct SkaterTilt {
+    field: Field,
+}
+
+impl SkaterTilt {
+    /// From validated parameters of the delayed PD skater (τ > 0, s_t > 0).
+    pub fn new(p: &Params) -> Result<Self, OrbitError> {
+        p.validate()?;
+        Ok(SkaterTilt {
+            field: field_of(p)?,
+        })
+    }
+}
+
+impl HopfSystem for SkaterTilt {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn arity(&self) -> usize {
+        3
+    }
+    fn lhs(&self, l: C) -> (Vec<C>, Vec<C>) {
+        (vec![l * l], vec![2.0 * l])
+    }
+    fn arguments(&self, l: C) -> (Vec<C>, Vec<C>) {
+        let (p, d, tau) = (self.field.p, self.field.d, self.field.tau);
+        let e = (-l * tau).exp();
+        let m = (p + d * l) * e;
+        let dm = d * e - tau * m;
+        let md = l * m;
+        let dmd = m + l * dm;
+        (vec![C::new(1.0, 0.0), m, md], vec![C::new(0.0, 0.0), dm, dmd])
+    }
+    fn nonlinearity<T: Scalar>(&self, y: &[T], out: &mut [T]) {
+        out[0] = self.field.g(y[0], y[1], y[2]);
+    }
+}
+
+/// The Hopf normal form of the delayed skater at one Hopf point, with the crossing and
+/// the amplitude law.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HopfNormalForm {
+    /// The parameter of the crossing.
+    pub param: ContinuationParam,
+    /// Its value at the Hopf point.
+    pub value: f64,
+    /// ω [rad/s].
+    pub omega: f64,
+    /// 2π/ω \[s\].
+    pub period: f64,
+    /// d Re λ / d(parameter) of the crossing pair.
+    pub crossing_speed: f64,
+    /// d̃ = α_V θ_a d there (|d̃| < 1 needed).
+    pub d_tilde: f64,
+    /// c₁ (Re, Im) with the tilt normalised q = 1.
+    pub c1: (f64, f64),
+    /// ℓ₁ = Re c₁/ω \[1/rad²\] (q = 1 rad): < 0 supercritical, > 0 subcritical.
+    pub lyapunov_coefficient: f64,
+    /// From the sign of ℓ₁.
+    pub criticality: Criticality,
+    /// κ of Δparam ≈ κ A² (A = max |φ|): κ = −Re c₁ / (4 Re λ′) — comparable with
+    /// [`super::HopfVerdict::kappa`] from the orbit branch.
+    pub kappa: f64,
+    /// |Δ(iω)q|/|Δ(iω)|.
+    pub null_residual: f64,
+}
+
+impl HopfNormalForm {
+    /// The amplitude law A ≈ 2 √(−Re λ′ Δμ / Re c₁) (max |φ| \[rad\]) of the orbit at
+    /// parameter `value`; `None` on the side where no small orbit exists.
+    pub fn predicted_amplitude(&self, value: f64) -> Option<f64> {
+        let r2 = (value - self.value) / self.kappa;
+        (r2 >= 0.0 && r2.is_finite()).then(|| r2.sqrt())
+    }
+}
+
+/// The skater's Hopf normal form at a located Hopf point.
+pub fn skater_normal_form(base: &Params, hopf: &HopfPoint) -> Result<HopfNormalForm, OrbitError> {
+    let p = hopf.param.at(base, hopf.value)?;
+    let nf = normal_form(&SkaterTilt::new(&p)?, hopf.omega)?;
+    let criticality = if !nf.lyapunov_coefficient.is_finite() || nf.lyapunov_coefficient == 0.0 {
+        Criticality::Undetermined
+    } else if nf.lyapunov_coefficient < 0.0 {
+        Criticality::Supercritical
+    } else {
+        Criticality::Subcritical
+    };
+    if !(hopf.crossing_speed.is_finite() && hopf.crossing_speed != 0.0) {
+        return Err(invalid(
+            "crossing_speed",
+            hopf.crossing_speed,
+            "a transversal crossing (d Re λ/d parameter ≠ 0)",
+        ));
+    }
+    Ok(HopfNormalForm {
+        param: hopf.param,
+        value: hopf.value,
+        omega: hopf.omega,
+        period: hopf.period,
+        crossing_speed: hopf.crossing_speed,
+        d_tilde: hopf.d_tilde,
+        c1: (nf.c1_re, nf.c1_im),
+        lyapunov_coefficient: nf.lyapunov_coefficient,
+        criticality,
+        kappa: -nf.c1_re / (4.0 * hopf.crossing_speed),
+        null_residual: nf.null_residual,
+    })
+}
+
+/// The skater's Hopf normal forms at every Hopf point for `param` in [from, to]
+/// ([`hopf_points`] with `scan` samples). Errors if there is none.
+pub fn skater_normal_forms(
+    base: &Params,
+    param: ContinuationParam,
+    from: f64,
+    to: f64,
+    scan: usize,
+) -> Result<Vec<HopfNormalForm>, OrbitError> {
+    let s = hopf_points(base, param, from, to, scan)?;
+    if s.points.is_empty() {
+        return Err(OrbitError::NoHopf {
+            param: param.key(),
+            from,
+            to,
+            detail: "the rightmost characteristic pair does not cross the imaginary axis \
+                     there"
+                .into(),
+        });
+    }
+    s.points
+        .iter()
+        .map(|h| skater_normal_form(base, h))
+        .collect()
+}
+
+/// The skater's Hopf normal form at `base` itself, which must be a Hopf point in `param`:
+/// the rightmost characteristic root there must be a complex pair with
+/// |Re λ| ≤ `1e-6`·|λ|. Re λ′ from central differences in `param` on the tracked root.
+pub fn skater_normal_form_here(
+    base: &Params,
+    param: ContinuationParam,
+) -> Result<HopfNormalForm, OrbitError> {
+    base.validate()?;
+    field_of(base)?;
+    let q = delayed_quasi_polynomial(base)?;
+    let r = rightmost_root(&q, None).map_err(StabilityError::Spectrum)?;
+    let v = param.get(base);
+    let Some(z) = r.root.map(|r| r.value) else {
+        return Err(OrbitError::NoHopf {
+            param: param.key(),
+            from: v,
+            to: v,
+            detail: "no rightmost characteristic root found".into(),
+        });
+    };
+    let z = newton_root(&q, z).unwrap_or(z);
+    if !(z.re.abs() <= 1e-6 * z.norm()) || !(z.im.abs() > 1e-8) {
+        return Err(OrbitError::NoHopf {
+            param: param.key(),
+            from: v,
+            to: v,
+            detail: format!(
+                "not a Hopf point: the rightmost root is λ = {:.6e} {:+.6e}i (a Hopf point \
+                 needs Re λ ≈ 0 and Im λ ≠ 0); locate one with a range (--from/--to)",
+                z.re, z.im
+            ),
+        });
+    }
+    let h = 1e-6 * v.abs().max(1e-3);
+    let track = |x: f64| -> Result<Option<C>, OrbitError> {
+        Ok(newton_root(&delayed_quasi_polynomial(&param.at(base, x)?)?, z))
+    };
+    let (Some(zp), Some(zm)) = (track(v + h)?, track(v - h)?) else {
+        return Err(OrbitError::NoHopf {
+            param: param.key(),
+            from: v - h,
+            to: v + h,
+            detail: "the crossing root could not be tracked".into(),
+        });
+    };
+    let hopf = HopfPoint {
+        param,
+        value: v,
+        omega: z.im.abs(),
+        period: 2.0 * std::f64::consts::PI / z.im.abs(),
+        crossing_speed: (zp.re - zm.re) / (2.0 * h),
+        d_tilde: d_tilde_of(base),
+    };
+    skater_normal_form(base, &hopf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn taylor_tensors_match_finite_differences() {
+        let p = crate::cases::get("E.4").unwrap().params;
+        let s = SkaterTilt::new(&p).unwrap();
+        let t = Taylor::of(&s);
+        let g = |y: [f64; 3]| s.field.g(y[0], y[1], y[2]);
+        // G(0) = 0, and the first derivatives equal Field::eval's hand-written partials
+        let v = s.field.eval(0.0, 0.0, 0.0);
+        assert_eq!(g([0.0; 3]), 0.0);
+        assert!((t.jac[0] - v.g_phi).abs() < 1e-12);
+        assert!((t.jac[1] - v.g_m).abs() < 1e-12);
+        assert!((t.jac[2] - v.g_mdot).abs() < 1e-12);
+        // third derivatives against a central 3rd difference (error O(h²) ≈ 1e-5 rel.)
+        let h = 1e-2;
+        for (i, j, l) in [(0, 0, 0), (0, 1, 2), (1, 1, 2), (2, 2, 1)] {
+            let mut acc = 0.0;
+            for (si, sj, sl) in [
+                (1.0, 1.0, 1.0),
+                (1.0, 1.0, -1.0),
+                (1.0, -1.0, 1.0),
+                (-1.0, 1.0, 1.0),
+                (1.0, -1.0, -1.0),
+                (-1.0, 1.0, -1.0),
+                (-1.0, -1.0, 1.0),
+                (-1.0, -1.0, -1.0),
+            ] {
+                let mut y = [0.0; 3];
+                y[i] += si * h;
+                y[j] += sj * h;
+                y[l] += sl * h;
+                acc += si * sj * sl * g(y);
+            }
+            let fd = acc / (8.0 * h * h * h);
+            let ex = t.third[(i * 3 + j) * 3 + l];
+            assert!((fd - ex).abs() < 1e-3 * (1.0 + ex.abs()), "{i}{j}{l}: {fd} vs {ex}");
+        }
+        // G is odd: the Hessian vanishes at 0
+        assert!(t.hess.iter().all(|h| h.abs() < 1e-14));
+    }
+}
+
+/// The Hopf points of one row of a [`CriticalityMap`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalityRow {
+    /// The row parameter's value.
+    pub row: f64,
+    /// The normal forms at the Hopf points in `param` on this row (possibly none).
+    pub points: Vec<HopfNormalForm>,
+    /// Why the row could not be scanned (invalid parameters, failed root search).
+    pub error: Option<String>,
+}
+
+/// Sub-/supercritical over a plane: for each value of `row_key` (any settable parameter,
+/// e.g. τ over V, or D over P) the Hopf points in `param` over [from, to] with their ℓ₁.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalityMap {
+    /// The parameter scanned for Hopf points (x).
+    pub param: ContinuationParam,
+    /// The row parameter (y).
+    pub row_key: String,
+    /// The rows.
+    pub rows: Vec<CriticalityRow>,
+}
+
+impl CriticalityMap {
+    /// (x, y, normal form) of every Hopf point found.
+    pub fn points(&self) -> impl Iterator<Item = (f64, f64, &HopfNormalForm)> {
+        self.rows
+            .iter()
+            .flat_map(|r| r.points.iter().map(move |h| (h.value, r.row, h)))
+    }
+}
+
+/// Scan `rows` values of `row_key` over [row_from, row_to]; on each, the Hopf points in
+/// `param` over [from, to] (`scan` samples) and ℓ₁ there. A row that cannot be scanned
+/// keeps its reason; invalid settings (ranges, counts, an unknown key) are errors.
+#[allow(clippy::too_many_arguments)]
+pub fn criticality_map(
+    base: &Params,
+    param: ContinuationParam,
+    from: f64,
+    to: f64,
+    row_key: &str,
+    row_from: f64,
+    row_to: f64,
+    rows: usize,
+    scan: usize,
+) -> Result<CriticalityMap, OrbitError> {
+    if row_key == param.key() {
+        return Err(invalid(
+            "row",
+            row_key,
+            format!("a parameter other than the scanned one ({param})"),
+        ));
+    }
+    if base.get(row_key).is_none() {
+        return Err(invalid(
+            "row",
+            row_key,
+            "a settable parameter key (see `wobble params`)",
+        ));
+    }
+    if !(2..=2000).contains(&rows) {
+        return Err(invalid("rows", rows, "2..=2000 rows"));
+    }
+    if !(row_from.is_finite() && row_to.is_finite() && row_from != row_to) {
+        return Err(invalid(
+            "row range",
+            format!("{row_from}..{row_to}"),
+            "two different finite values",
+        ));
+    }
+    if !(from.is_finite() && to.is_finite() && from != to) {
+        return Err(invalid(
+            "from/to",
+            format!("{from}..{to}"),
+            "two different finite values",
+        ));
+    }
+    if !(3..=10_000).contains(&scan) {
+        return Err(invalid("scan", scan, "3..=10000 samples"));
+    }
+    let mut out = Vec::with_capacity(rows);
+    for i in 0..rows {
+        let y = row_from + (row_to - row_from) * i as f64 / (rows - 1) as f64;
+        let mut b = *base;
+        let row = b
+            .set(row_key, y)
+            .map_err(OrbitError::from)
+            .and_then(|_| {
+                b.validate()?;
+                let s = hopf_points(&b, param, from, to, scan)?;
+                s.points
+                    .iter()
+                    .map(|h| skater_normal_form(&b, h))
+                    .collect::<Result<Vec<_>, _>>()
+            });
+        out.push(match row {
+            Ok(points) => CriticalityRow {
+                row: y,
+                points,
+                error: None,
+            },
+            Err(e) => CriticalityRow {
+                row: y,
+                points: Vec::new(),
+                error: Some(e.to_string()),
+            },
+        });
+    }
+    Ok(CriticalityMap {
+        param,
+        row_key: row_key.to_string(),
+        rows: out,
+    })
+}
