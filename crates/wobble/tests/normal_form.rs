@@ -133,6 +133,7 @@ fn skater_amplitude_law_matches_the_continued_orbits() {
             let pred = nf.predicted_amplitude(value).expect("orbit on the predicted side");
             errs.push(((pred - orbit.amplitude) / orbit.amplitude).abs());
         }
+        println!("V = {v}, {param}: ℓ₁ = {:.6e}, relative errors of the law at A ≈ 0.08, 0.04, 0.02: {errs:?}", nf.lyapunov_coefficient);
         // O(Δμ) = O(A²): halving A divides the error by ≈ 4 (≥ 3 asked); small already
         assert!(errs[2] < 2e-3, "V = {v}: {errs:?}");
         assert!(errs[0] / errs[1] > 3.0 && errs[1] / errs[2] > 3.0, "V = {v}: {errs:?}");
@@ -156,6 +157,7 @@ fn skater_kappa_agrees_with_the_branch_verdict() {
     let nf = skater_normal_form(&b, &br.hopf).unwrap();
     assert_eq!(nf.criticality, br.verdict.criticality);
     let k = br.verdict.kappa.unwrap();
+    println!("κ from ℓ₁ {} vs κ of the branch {k}", nf.kappa);
     // the branch's κ is a fit over orbits up to a finite amplitude: agreement to 10 %
     assert!((nf.kappa - k).abs() < 0.1 * k.abs(), "{} vs {k}", nf.kappa);
 }
@@ -179,7 +181,7 @@ fn ode_limit_matches_the_planar_formula() {
     // classical planar formula (Guckenheimer & Holmes 1983, (3.4.11), mapped to u = φ,
     // y = φ̇ with φ normalised to q = 1) gives ℓ₁ = (f_φφφ̇/ω + ω f_φ̇φ̇φ̇)/4 (f is odd: no
     // quadratic terms). All derivatives by central differences — independent of the
-    // dual-number Taylor tensors — with error O(h²) ≈ 1e-5 relative.
+    // dual-number Taylor tensors — with error O(h²), h = 5e-3: ≈ 3e-5 relative (4e-4 at h = 2e-2).
     let mut b = wobble::cases::get("table-3.2").unwrap().params;
     b.V = 2.0;
     b.tau = 1e-3;
@@ -209,18 +211,18 @@ fn ode_limit_matches_the_planar_formula() {
         let g1 = g(&b, [u, m, 1.0]) - g0;
         (g0 + g1 * p * y) / (1.0 - g1 * d)
     };
-    let h = 2e-2;
+    let h = 5e-3;
     let uu = |y: f64| (f(h, y) - 2.0 * f(0.0, y) + f(-h, y)) / (h * h);
     let f_uuy = (uu(h) - uu(-h)) / (2.0 * h);
     let f_yyy =
         (f(0.0, 2.0 * h) - 2.0 * f(0.0, h) + 2.0 * f(0.0, -h) - f(0.0, -2.0 * h)) / (2.0 * h.powi(3));
     let ode = (f_uuy / w + w * f_yyy) / 4.0;
     let mut errs = Vec::new();
-    for tau in [1e-2, 1e-3, 1e-4] {
+    for tau in [2e-3, 2e-4, 2e-5] {
         let mut bt = b;
         bt.tau = tau;
         let x = bt.D;
-        let nf = skater_normal_forms(&bt, ContinuationParam::D, 0.8 * x, 1.2 * x, 21)
+        let nf = skater_normal_forms(&bt, ContinuationParam::D, 0.5 * x, 1.5 * x, 21)
             .unwrap()
             .into_iter()
             .min_by(|a, c| (a.value - x).abs().total_cmp(&(c.value - x).abs()))
@@ -228,9 +230,9 @@ fn ode_limit_matches_the_planar_formula() {
         assert!((nf.omega - w).abs() < 0.1 * w, "τ = {tau}: ω {} vs {w}", nf.omega);
         errs.push((nf.lyapunov_coefficient - ode).abs() / ode.abs());
     }
-    println!("ODE ℓ₁ = {ode}, ω = {w}, D_H = {}, relative errors at τ = 1e-2, 1e-3, 1e-4: {errs:?}", b.D);
+    println!("ODE ℓ₁ = {ode}, ω = {w}, D_H = {}, relative errors at τ = 2e-3, 2e-4, 2e-5: {errs:?}", b.D);
     // the delay's effect is O(τ): the error falls ≈ 10× per decade down to the
     // finite-difference floor
-    assert!(errs[2] < 2e-3, "{errs:?} (ℓ₁ of the ODE {ode})");
+    assert!(errs[2] < 1e-4, "{errs:?} (ℓ₁ of the ODE {ode})");
     assert!(errs[0] > 5.0 * errs[1], "{errs:?}");
 }

@@ -326,7 +326,8 @@ pub struct NormalForm {
     pub c1_im: f64,
     /// ℓ₁ = Re c₁ / ω: < 0 supercritical, > 0 subcritical.
     pub lyapunov_coefficient: f64,
-    /// |Δ(iω) q| / max|Δ(iω)|: how singular Δ(iω) is (≈ 0 at a Hopf point).
+    /// |Δ(iω) q| relative to the size of Δ's terms, |M(iω)| + |J||A(iω)|: how singular
+    /// Δ(iω) is (≈ 0 at a Hopf point).
     pub null_residual: f64,
     /// q (|q| = 1) as (re, im) pairs.
     #[serde(skip)]
@@ -351,14 +352,28 @@ pub fn normal_form<S: HopfSystem>(sys: &S, omega: f64) -> Result<NormalForm, Orb
     let (d1, dd1) = characteristic(sys, &t, iw);
     let q = null_vector(&d1, n);
     let dq = mat_vec(&d1, n, &q);
-    let scale = d1.iter().map(|z| z.norm()).fold(0.0, f64::max).max(1e-300);
+    // the size of Δ(iω)'s terms, |M(iω)| + |J| |A(iω)| (Δ itself is ≈ 0 there)
+    let scale = {
+        let (m, _) = sys.lhs(iw);
+        let (a, _) = sys.arguments(iw);
+        let mut s = m.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        for r in 0..n {
+            for c in 0..n {
+                let x: f64 = (0..t.k)
+                    .map(|j| t.jac[r * t.k + j].abs() * a[j * n + c].norm())
+                    .sum();
+                s = s.max(x);
+            }
+        }
+        s.max(1e-300)
+    };
     let null_residual = dq.iter().map(|z| z.norm()).fold(0.0, f64::max) / scale;
     if !(null_residual <= 1e-6) {
         return Err(invalid(
             "omega",
             omega,
             format!(
-                "±iω is not a characteristic root: |Δ(iω)q|/|Δ(iω)| = {null_residual:.2e} \
+                "±iω is not a characteristic root: |Δ(iω)q| relative to Δ's terms = {null_residual:.2e} \
                  (a Hopf point needs ≤ 1e-6)"
             ),
         ));
@@ -477,7 +492,7 @@ pub struct HopfNormalForm {
     /// κ of Δparam ≈ κ A² (A = max |φ|): κ = −Re c₁ / (4 Re λ′) — comparable with
     /// [`super::HopfVerdict::kappa`] from the orbit branch.
     pub kappa: f64,
-    /// |Δ(iω)q|/|Δ(iω)|.
+    /// |Δ(iω)q| relative to the size of Δ's terms.
     pub null_residual: f64,
 }
 
