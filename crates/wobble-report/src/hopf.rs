@@ -84,12 +84,13 @@ pub fn map_figure(m: &CriticalityMap, given: (f64, f64), title: &str) -> Figure 
         }
     }
     let unit = |k: &str| wobble::params::param_info(k).map_or("", |p| p.unit);
+    let sym = |k: &str| wobble::params::param_info(k).map_or(k.to_string(), |p| p.symbol.to_string());
     let xk = m.param.key();
     let yk = m.row_key.as_str();
     let mut panel = Panel::new()
         .title("Hopf points (stability boundary) by the sign of the first Lyapunov coefficient ℓ₁")
-        .x_label(format!("{xk} [{}]", unit(xk)))
-        .y_label(format!("{yk} [{}]", unit(yk)))
+        .x_label(format!("{} [{}]", sym(xk), unit(xk)))
+        .y_label(format!("{} [{}]", sym(yk), unit(yk)))
         .legend(LegendPos::Outside);
     panel = panel.scatter(
         Scatter::new(sup.clone())
