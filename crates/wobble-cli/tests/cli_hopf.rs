@@ -30,7 +30,10 @@ fn hopf_of_e4_in_p_gives_the_lyapunov_coefficient() {
         "P",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(text.contains("supercritical") && text.contains("soft loss"), "{text}");
+    assert!(
+        text.contains("supercritical") && text.contains("soft loss"),
+        "{text}"
+    );
     assert!(text.contains(&format!("{l1:+.6e}")), "{text} vs {l1}");
 }
 
@@ -39,9 +42,26 @@ fn hopf_map_writes_csv_and_figures() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("map");
     let (code, stdout, err) = wobble(&[
-        "hopf", "--case", "table-3.2", "--param", "P", "--from", "40", "--to", "60",
-        "--rows-of", "D", "--row-from", "14", "--row-to", "24", "--rows", "4", "--out",
-        out.to_str().unwrap(), "--json",
+        "hopf",
+        "--case",
+        "table-3.2",
+        "--param",
+        "P",
+        "--from",
+        "40",
+        "--to",
+        "60",
+        "--rows-of",
+        "D",
+        "--row-from",
+        "14",
+        "--row-to",
+        "24",
+        "--rows",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
     ]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
@@ -61,9 +81,14 @@ fn hopf_bad_input_is_a_clear_error() {
     // a point that is not a Hopf point
     let (code, _, err) = wobble(&["hopf", "--case", "E.1", "--param", "P"]);
     assert_eq!(code, 2);
-    assert!(err.contains("not a Hopf point") && err.contains("--from/--to"), "{err}");
+    assert!(
+        err.contains("not a Hopf point") && err.contains("--from/--to"),
+        "{err}"
+    );
     // a range without a crossing
-    let (code, _, err) = wobble(&["hopf", "--case", "E.1", "--param", "P", "--from", "40", "--to", "45"]);
+    let (code, _, err) = wobble(&[
+        "hopf", "--case", "E.1", "--param", "P", "--from", "40", "--to", "45",
+    ]);
     assert_eq!(code, 2);
     assert!(err.contains("no Hopf point for P in [40, 45]"), "{err}");
     // an unknown parameter, a model without delay, a map without --out
@@ -74,8 +99,21 @@ fn hopf_bad_input_is_a_clear_error() {
     assert_eq!(code, 2);
     assert!(err.contains("delayed-pd"), "{err}");
     let (code, _, err) = wobble(&[
-        "hopf", "--case", "E.4", "--param", "P", "--from", "40", "--to", "60", "--rows-of",
-        "D", "--row-from", "1", "--row-to", "2",
+        "hopf",
+        "--case",
+        "E.4",
+        "--param",
+        "P",
+        "--from",
+        "40",
+        "--to",
+        "60",
+        "--rows-of",
+        "D",
+        "--row-from",
+        "1",
+        "--row-to",
+        "2",
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("--out"), "{err}");

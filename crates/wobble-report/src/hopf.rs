@@ -84,7 +84,8 @@ pub fn map_figure(m: &CriticalityMap, given: (f64, f64), title: &str) -> Figure 
         }
     }
     let unit = |k: &str| wobble::params::param_info(k).map_or("", |p| p.unit);
-    let sym = |k: &str| wobble::params::param_info(k).map_or(k.to_string(), |p| p.symbol.to_string());
+    let sym =
+        |k: &str| wobble::params::param_info(k).map_or(k.to_string(), |p| p.symbol.to_string());
     let xk = m.param.key();
     let yk = m.row_key.as_str();
     let mut panel = Panel::new()
@@ -96,7 +97,10 @@ pub fn map_figure(m: &CriticalityMap, given: (f64, f64), title: &str) -> Figure 
         Scatter::new(sup.clone())
             .color(Color::BLUE)
             .size(3.5)
-            .label(format!("supercritical, ℓ₁ < 0 (soft) — {} points", sup.len())),
+            .label(format!(
+                "supercritical, ℓ₁ < 0 (soft) — {} points",
+                sup.len()
+            )),
     );
     panel = panel.scatter(
         Scatter::new(sub.clone())
@@ -124,7 +128,8 @@ pub fn write_map(
 ) -> Result<Vec<PathBuf>> {
     let dir = prepare_dir(dir)?;
     let pts: Vec<_> = m.points().collect();
-    let col = |f: &dyn Fn(&(f64, f64, &HopfNormalForm)) -> f64| pts.iter().map(f).collect::<Vec<f64>>();
+    let col =
+        |f: &dyn Fn(&(f64, f64, &HopfNormalForm)) -> f64| pts.iter().map(f).collect::<Vec<f64>>();
     let p = dir.join("criticality.csv");
     write_file(
         &p,
@@ -149,8 +154,7 @@ pub fn write_map(
     )?;
     let mut written = vec![p];
     let fig = map_figure(m, given, title);
-    written.extend(
-        save(&for_display(&fig), dir.join("criticality"), Format::Both).context("figure")?,
-    );
+    written
+        .extend(save(&for_display(&fig), dir.join("criticality"), Format::Both).context("figure")?);
     Ok(written)
 }

@@ -130,13 +130,18 @@ fn skater_amplitude_law_matches_the_continued_orbits() {
         let mut errs = Vec::new();
         for a in [0.08, 0.04, 0.02] {
             let (orbit, value) = orbit_near_hopf(&b, &hopf, a, &OrbitOptions::default()).unwrap();
-            let pred = nf.predicted_amplitude(value).expect("orbit on the predicted side");
+            let pred = nf
+                .predicted_amplitude(value)
+                .expect("orbit on the predicted side");
             errs.push(((pred - orbit.amplitude) / orbit.amplitude).abs());
         }
         println!("V = {v}, {param}: ℓ₁ = {:.6e}, relative errors of the law at A ≈ 0.08, 0.04, 0.02: {errs:?}", nf.lyapunov_coefficient);
         // O(Δμ) = O(A²): halving A divides the error by ≈ 4 (≥ 3 asked); small already
         assert!(errs[2] < 2e-3, "V = {v}: {errs:?}");
-        assert!(errs[0] / errs[1] > 3.0 && errs[1] / errs[2] > 3.0, "V = {v}: {errs:?}");
+        assert!(
+            errs[0] / errs[1] > 3.0 && errs[1] / errs[2] > 3.0,
+            "V = {v}: {errs:?}"
+        );
     }
 }
 
@@ -214,8 +219,8 @@ fn ode_limit_matches_the_planar_formula() {
     let h = 5e-3;
     let uu = |y: f64| (f(h, y) - 2.0 * f(0.0, y) + f(-h, y)) / (h * h);
     let f_uuy = (uu(h) - uu(-h)) / (2.0 * h);
-    let f_yyy =
-        (f(0.0, 2.0 * h) - 2.0 * f(0.0, h) + 2.0 * f(0.0, -h) - f(0.0, -2.0 * h)) / (2.0 * h.powi(3));
+    let f_yyy = (f(0.0, 2.0 * h) - 2.0 * f(0.0, h) + 2.0 * f(0.0, -h) - f(0.0, -2.0 * h))
+        / (2.0 * h.powi(3));
     let ode = (f_uuy / w + w * f_yyy) / 4.0;
     let mut errs = Vec::new();
     for tau in [2e-3, 2e-4, 2e-5] {
@@ -227,10 +232,17 @@ fn ode_limit_matches_the_planar_formula() {
             .into_iter()
             .min_by(|a, c| (a.value - x).abs().total_cmp(&(c.value - x).abs()))
             .unwrap();
-        assert!((nf.omega - w).abs() < 0.1 * w, "τ = {tau}: ω {} vs {w}", nf.omega);
+        assert!(
+            (nf.omega - w).abs() < 0.1 * w,
+            "τ = {tau}: ω {} vs {w}",
+            nf.omega
+        );
         errs.push((nf.lyapunov_coefficient - ode).abs() / ode.abs());
     }
-    println!("ODE ℓ₁ = {ode}, ω = {w}, D_H = {}, relative errors at τ = 2e-3, 2e-4, 2e-5: {errs:?}", b.D);
+    println!(
+        "ODE ℓ₁ = {ode}, ω = {w}, D_H = {}, relative errors at τ = 2e-3, 2e-4, 2e-5: {errs:?}",
+        b.D
+    );
     // the delay's effect is O(τ): the error falls ≈ 10× per decade down to the
     // finite-difference floor
     assert!(errs[2] < 1e-4, "{errs:?} (ℓ₁ of the ODE {ode})");

@@ -105,8 +105,13 @@ pub fn run(args: Args) -> Result<()> {
             bail!("--rows-of writes a map: give --out DIR");
         };
         let out = crate::input::begin_out(out_dir)?;
-        let m = criticality_map(&r.params, param, from, to, row_key, rf, rt, args.rows, args.scan)?;
-        let given = (param.get(&r.params), r.params.get(row_key).unwrap_or(f64::NAN));
+        let m = criticality_map(
+            &r.params, param, from, to, row_key, rf, rt, args.rows, args.scan,
+        )?;
+        let given = (
+            param.get(&r.params),
+            r.params.get(row_key).unwrap_or(f64::NAN),
+        );
         let title = format!(
             "Sub-/supercritical Hopf points of the delayed PD skater over ({}, {row_key})",
             param.key()

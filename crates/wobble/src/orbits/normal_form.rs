@@ -278,10 +278,10 @@ fn null_vector(a: &[C], n: usize) -> Vec<C> {
         v[c] = y[j];
     }
     let norm = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-    let big = v
-        .iter()
-        .copied()
-        .fold(C::new(0.0, 0.0), |m, z| if z.norm() > m.norm() { z } else { m });
+    let big = v.iter().copied().fold(
+        C::new(0.0, 0.0),
+        |m, z| if z.norm() > m.norm() { z } else { m },
+    );
     let phase = big.conj() / big.norm();
     v.iter().map(|z| z * phase / norm).collect()
 }
@@ -344,7 +344,11 @@ pub struct NormalForm {
 /// 2iω or 0 is a root too).
 pub fn normal_form<S: HopfSystem>(sys: &S, omega: f64) -> Result<NormalForm, OrbitError> {
     if !(omega.is_finite() && omega > 0.0) {
-        return Err(invalid("omega", omega, "a finite Hopf frequency ω > 0 rad/s"));
+        return Err(invalid(
+            "omega",
+            omega,
+            "a finite Hopf frequency ω > 0 rad/s",
+        ));
     }
     let t = Taylor::of(sys);
     let n = t.n;
@@ -460,7 +464,10 @@ impl HopfSystem for SkaterTilt {
         let dm = d * e - tau * m;
         let md = l * m;
         let dmd = m + l * dm;
-        (vec![C::new(1.0, 0.0), m, md], vec![C::new(0.0, 0.0), dm, dmd])
+        (
+            vec![C::new(1.0, 0.0), m, md],
+            vec![C::new(0.0, 0.0), dm, dmd],
+        )
     }
     fn nonlinearity<T: Scalar>(&self, y: &[T], out: &mut [T]) {
         out[0] = self.field.g(y[0], y[1], y[2]);
@@ -599,7 +606,10 @@ pub fn skater_normal_form_here(
     }
     let h = 1e-6 * v.abs().max(1e-3);
     let track = |x: f64| -> Result<Option<C>, OrbitError> {
-        Ok(newton_root(&delayed_quasi_polynomial(&param.at(base, x)?)?, z))
+        Ok(newton_root(
+            &delayed_quasi_polynomial(&param.at(base, x)?)?,
+            z,
+        ))
     };
     let (Some(zp), Some(zm)) = (track(v + h)?, track(v - h)?) else {
         return Err(OrbitError::NoHopf {
@@ -658,7 +668,10 @@ mod tests {
             }
             let fd = acc / (8.0 * h * h * h);
             let ex = t.third[(i * 3 + j) * 3 + l];
-            assert!((fd - ex).abs() < 1e-3 * (1.0 + ex.abs()), "{i}{j}{l}: {fd} vs {ex}");
+            assert!(
+                (fd - ex).abs() < 1e-3 * (1.0 + ex.abs()),
+                "{i}{j}{l}: {fd} vs {ex}"
+            );
         }
         // G is odd: the Hessian vanishes at 0
         assert!(t.hess.iter().all(|h| h.abs() < 1e-14));
@@ -750,17 +763,14 @@ pub fn criticality_map(
     for i in 0..rows {
         let y = row_from + (row_to - row_from) * i as f64 / (rows - 1) as f64;
         let mut b = *base;
-        let row = b
-            .set(row_key, y)
-            .map_err(OrbitError::from)
-            .and_then(|_| {
-                b.validate()?;
-                let s = hopf_points(&b, param, from, to, scan)?;
-                s.points
-                    .iter()
-                    .map(|h| skater_normal_form(&b, h))
-                    .collect::<Result<Vec<_>, _>>()
-            });
+        let row = b.set(row_key, y).map_err(OrbitError::from).and_then(|_| {
+            b.validate()?;
+            let s = hopf_points(&b, param, from, to, scan)?;
+            s.points
+                .iter()
+                .map(|h| skater_normal_form(&b, h))
+                .collect::<Result<Vec<_>, _>>()
+        });
         out.push(match row {
             Ok(points) => CriticalityRow {
                 row: y,
