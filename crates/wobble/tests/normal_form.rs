@@ -248,3 +248,38 @@ fn ode_limit_matches_the_planar_formula() {
     assert!(errs[2] < 1e-4, "{errs:?} (ℓ₁ of the ODE {ode})");
     assert!(errs[0] > 5.0 * errs[1], "{errs:?}");
 }
+
+#[test]
+fn damped_skater_tends_to_the_neutral_one_as_c_t_goes_to_zero() {
+    // the retarded damped model (σ, φ, β) with ε = c_t/s_t → 0: β relaxes to S⁻¹(m) and the
+    // neutral skater is recovered, so the Hopf point and ℓ₁ converge to the undamped ones
+    // (the roots' error is O(ε), docs/damping.md)
+    let b = fig_3_11_point(2.0, 0.3);
+    let nf0 = skater_normal_form_here(&b, ContinuationParam::P).unwrap();
+    let mut errs = Vec::new();
+    for c_t in [1e-1, 1e-2, 1e-3] {
+        let mut bd = b;
+        bd.c_t = c_t;
+        let (v, w, nf) =
+            damped_normal_form(&bd, ContinuationParam::P, nf0.value, nf0.omega).unwrap();
+        assert!(nf.null_residual < 1e-8);
+        errs.push((
+            (v - nf0.value).abs() / nf0.value,
+            (w - nf0.omega).abs() / nf0.omega,
+            // normalised as the tilt equation's: q_φ = 1
+            (nf.lyapunov_coefficient_in(1) - nf0.lyapunov_coefficient).abs()
+                / nf0.lyapunov_coefficient.abs(),
+        ));
+    }
+    println!("damped → undamped (rel. errors of P_H, ω, ℓ₁) at c_t = 0.1, 0.01, 0.001: {errs:?}");
+    assert!(errs[2].2 < 1e-2, "{errs:?}");
+    assert!(
+        errs[0].2 > 5.0 * errs[1].2 && errs[1].2 > 5.0 * errs[2].2,
+        "{errs:?}"
+    );
+    // the undamped-only computations refuse c_t > 0 rather than ignore it
+    let mut bd = b;
+    bd.c_t = 0.5;
+    let e = skater_normal_form_here(&bd, ContinuationParam::P).unwrap_err();
+    assert!(e.to_string().contains("c_t"), "{e}");
+}

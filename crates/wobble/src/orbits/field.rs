@@ -88,6 +88,13 @@ impl Field {
             SpringLaw::Sinh => (m.asinh(), one / (one + m * m).sqrt()),
             SpringLaw::Linear => (m, one),
         };
+        let (f0, f1) = self.f0_f1(phi, b, m);
+        f0 + f1 * b1 * mdot
+    }
+
+    /// F₀(φ, β, m) and F₁(φ, β) of σ̇ = F₀ + F₁ β̇ (3.1.18a) with the board tilt β
+    /// independent of m (the damped board), in any scalar.
+    pub(crate) fn f0_f1<T: crate::mechanics::Scalar>(&self, phi: T, b: T, m: T) -> (T, T) {
         let (sb, cb) = (b.sin(), b.cos());
         let (s, c) = (phi.sin(), phi.cos());
         let a = T::cst(self.av2);
@@ -95,6 +102,14 @@ impl Field {
         let f0 = -(a * th * c * sb) + a * th * th * s * c * sb * sb + T::cst(self.ag2) * s
             - T::cst(self.ast2) * m;
         let f1 = -(T::cst(self.av * self.theta_a) * c * cb);
-        f0 + f1 * b1 * mdot
+        (f0, f1)
+    }
+
+    /// S(β): sinh β or β.
+    pub(crate) fn spring_torque<T: crate::mechanics::Scalar>(&self, b: T) -> T {
+        match self.spring {
+            SpringLaw::Sinh => b.sinh(),
+            SpringLaw::Linear => b,
+        }
     }
 }

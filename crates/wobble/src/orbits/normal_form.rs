@@ -337,6 +337,17 @@ pub struct NormalForm {
     pub p: Vec<C>,
 }
 
+impl NormalForm {
+    /// ℓ₁ with q normalised to q_i = 1 instead of |q| = 1 (c₁ scales with |q|²): the
+    /// value comparable between formulations with different unknowns (e.g. the skater's
+    /// tilt equation, q = 1 in φ, against the damped system's (σ, φ, β), i = 1).
+    pub fn lyapunov_coefficient_in(&self, i: usize) -> f64 {
+        self.q
+            .get(i)
+            .map_or(f64::NAN, |qi| self.lyapunov_coefficient / qi.norm_sqr())
+    }
+}
+
 /// The first Lyapunov coefficient of `sys` at the purely imaginary pair ±iω.
 ///
 /// Errors if Δ(iω) is not singular (relative residual above `1e-6`: ±iω is not a root),
@@ -441,6 +452,7 @@ impl SkaterTilt {
     /// From validated parameters of the delayed PD skater (τ > 0, s_t > 0).
     pub fn new(p: &Params) -> Result<Self, OrbitError> {
         p.validate()?;
+        p.undamped_only("the Hopf normal form of the neutral skater (use DampedSkater)")?;
         Ok(SkaterTilt {
             field: field_of(p)?,
         })
@@ -472,6 +484,139 @@ impl HopfSystem for SkaterTilt {
     fn nonlinearity<T: Scalar>(&self, y: &[T], out: &mut [T]) {
         out[0] = self.field.g(y[0], y[1], y[2]);
     }
+}
+
+/// The delayed skater on damped trucks (c_t > 0, issue 16 item 1) as a [`HopfSystem`]:
+/// the retarded system in x = (σ, φ, β), M(λ) = λI, arguments y = (σ, φ, β, σ(t−τ),
+/// φ(t−τ)), F = (F₀(φ, β, m) + F₁(φ, β) ν, σ, ν) with m = p φ(t−τ) + d σ(t−τ) and
+/// ν = β̇ = (m − S(β))/ε, ε = c_t/s_t (see [`crate::model::Controlled`]).
+#[derive(Debug, Clone, Copy)]
+pub struct DampedSkater {
+    field: Field,
+    eps: f64,
+}
+
+impl DampedSkater {
+    /// From validated parameters with c_t > 0 (τ > 0, s_t > 0).
+    pub fn new(p: &Params) -> Result<Self, OrbitError> {
+        p.validate()?;
+        if !(p.c_t > 0.0) {
+            return Err(invalid("c_t", p.c_t, "c_t > 0 N m s for the damped skater"));
+        }
+        let mut undamped = *p;
+        undamped.c_t = 0.0;
+        Ok(DampedSkater {
+            field: field_of(&undamped)?,
+            eps: p.c_t / p.s_t,
+        })
+    }
+}
+
+impl HopfSystem for DampedSkater {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn arity(&self) -> usize {
+        5
+    }
+    fn lhs(&self, l: C) -> (Vec<C>, Vec<C>) {
+        let (z, o) = (C::new(0.0, 0.0), C::new(1.0, 0.0));
+        (
+            vec![l, z, z, z, l, z, z, z, l],
+            vec![o, z, z, z, o, z, z, z, o],
+        )
+    }
+    fn arguments(&self, l: C) -> (Vec<C>, Vec<C>) {
+        let (z, o) = (C::new(0.0, 0.0), C::new(1.0, 0.0));
+        let e = (-l * self.field.tau).exp();
+        let de = -self.field.tau * e;
+        (
+            vec![o, z, z, z, o, z, z, z, o, e, z, z, z, e, z],
+            vec![z, z, z, z, z, z, z, z, z, de, z, z, z, de, z],
+        )
+    }
+    fn nonlinearity<T: Scalar>(&self, y: &[T], out: &mut [T]) {
+        let f = &self.field;
+        let m = T::cst(f.p) * y[4] + T::cst(f.d) * y[3];
+        let nu = (m - f.spring_torque(y[2])) / T::cst(self.eps);
+        let (f0, f1) = f.f0_f1(y[1], y[2], m);
+        out[0] = f0 + f1 * nu;
+        out[1] = y[0];
+        out[2] = nu;
+    }
+}
+
+/// det Δ(λ) of a [`HopfSystem`] (Gaussian elimination), for locating its Hopf points.
+pub fn characteristic_determinant<S: HopfSystem>(sys: &S, lambda: C) -> C {
+    let t = Taylor::of(sys);
+    let n = t.n;
+    let (d, _) = characteristic(sys, &t, lambda);
+    let (lu, rp, cp) = lu_full(d, n);
+    let sign = |p: &[usize]| {
+        let mut v = p.to_vec();
+        let mut s = 1.0;
+        for i in 0..v.len() {
+            while v[i] != i {
+                let j = v[i];
+                v.swap(i, j);
+                s = -s;
+            }
+        }
+        s
+    };
+    (0..n).map(|i| lu[i * n + i]).product::<C>() * sign(&rp) * sign(&cp)
+}
+
+/// The damped skater's Hopf point in `param` near (`value`, `omega`) — Newton's method on
+/// det Δ(iω) = 0 in (value, ω) — and its first Lyapunov coefficient ℓ₁.
+/// Returns (value, ω, normal form).
+pub fn damped_normal_form(
+    base: &Params,
+    param: ContinuationParam,
+    value: f64,
+    omega: f64,
+) -> Result<(f64, f64, NormalForm), OrbitError> {
+    // `ContinuationParam::at` refuses c_t > 0 (the orbits are undamped-only): set directly
+    let at = |v: f64| -> Result<Params, OrbitError> {
+        let mut p = *base;
+        p.set(param.key(), v)?;
+        p.validate().map_err(|source| OrbitError::Param {
+            param: param.key(),
+            value: v,
+            source,
+        })?;
+        Ok(p)
+    };
+    let det = |v: f64, w: f64| -> Result<C, OrbitError> {
+        let s = DampedSkater::new(&at(v)?)?;
+        Ok(characteristic_determinant(&s, C::new(0.0, w)))
+    };
+    let (mut v, mut w) = (value, omega);
+    for _ in 0..50 {
+        let f = det(v, w)?;
+        let (hv, hw) = (1e-7 * v.abs().max(1e-3), 1e-7 * w.abs().max(1e-3));
+        let fv = (det(v + hv, w)? - det(v - hv, w)?) / (2.0 * hv);
+        let fw = (det(v, w + hw)? - det(v, w - hw)?) / (2.0 * hw);
+        // [fv.re fw.re; fv.im fw.im] (dv, dw) = −(f.re, f.im)
+        let j = fv.re * fw.im - fw.re * fv.im;
+        if !(j.abs() > 0.0) {
+            break;
+        }
+        let dv = -(f.re * fw.im - fw.re * f.im) / j;
+        let dw = -(fv.re * f.im - f.re * fv.im) / j;
+        v += dv;
+        w += dw;
+        if dv.abs() <= 1e-12 * v.abs().max(1e-3) && dw.abs() <= 1e-12 * w.abs() {
+            let nf = normal_form(&DampedSkater::new(&at(v)?)?, w)?;
+            return Ok((v, w, nf));
+        }
+    }
+    Err(OrbitError::NoHopf {
+        param: param.key(),
+        from: value,
+        to: value,
+        detail: "Newton's method on det Δ(iω) = 0 did not converge from the given guess".into(),
+    })
 }
 
 /// The Hopf normal form of the delayed skater at one Hopf point, with the crossing and
