@@ -283,3 +283,28 @@ fn damped_skater_tends_to_the_neutral_one_as_c_t_goes_to_zero() {
     let e = skater_normal_form_here(&bd, ContinuationParam::P).unwrap_err();
     assert!(e.to_string().contains("c_t"), "{e}");
 }
+
+#[test]
+fn damped_scan_finds_the_hopf_point_of_the_exact_newton() {
+    // the scan over P on damped trucks (c_t = 0.01 N m s) locates the crossing that
+    // Newton's method finds from the undamped Hopf point, with the same ℓ₁ (q_φ = 1)
+    let mut b = fig_3_11_point(2.0, 0.3);
+    let p_h = b.P;
+    b.c_t = 0.01;
+    let nfs = skater_normal_forms(&b, ContinuationParam::P, 0.9 * p_h, 1.1 * p_h, 21).unwrap();
+    let (v, w, nf) = damped_normal_form(&b, ContinuationParam::P, p_h, 1.0).unwrap_or_else(|_| {
+        let g = Groups::new(&b);
+        damped_normal_form(&b, ContinuationParam::P, p_h, 0.3 * g.alpha_g).unwrap()
+    });
+    let h = nfs
+        .iter()
+        .min_by(|a, c| (a.value - v).abs().total_cmp(&(c.value - v).abs()))
+        .unwrap();
+    assert!((h.value - v).abs() < 1e-9 * v, "{} vs {v}", h.value);
+    assert!((h.omega - w).abs() < 1e-9 * w);
+    assert!((h.lyapunov_coefficient - nf.lyapunov_coefficient_in(1)).abs() < 1e-9);
+    assert_eq!(h.criticality, Criticality::Supercritical);
+    // the crossing speed agrees in sign and size with the undamped one (O(c_t) apart)
+    let u = skater_normal_form_here(&fig_3_11_point(2.0, 0.3), ContinuationParam::P).unwrap();
+    assert!((h.crossing_speed - u.crossing_speed).abs() < 0.05 * u.crossing_speed.abs());
+}

@@ -619,6 +619,102 @@ pub fn damped_normal_form(
     })
 }
 
+/// The damped skater's Hopf points in `param` over [from, to] (`scan` samples of the
+/// rightmost root of the (σ, φ, β) linearisation, [`crate::linear::stability`]; each
+/// crossing refined by [`damped_normal_form`]) with ℓ₁ normalised to q_φ = 1, so that it
+/// compares with the neutral skater's; Re λ′ from the refined Hopf point's neighbours.
+pub fn damped_normal_forms(
+    base: &Params,
+    param: ContinuationParam,
+    from: f64,
+    to: f64,
+    scan: usize,
+) -> Result<Vec<HopfNormalForm>, OrbitError> {
+    if !(from.is_finite() && to.is_finite() && from != to) {
+        return Err(invalid(
+            "from/to",
+            format!("{from}..{to}"),
+            "two different finite values",
+        ));
+    }
+    if !(3..=10_000).contains(&scan) {
+        return Err(invalid("scan", scan, "3..=10000 samples"));
+    }
+    let at = |v: f64| -> Result<Params, OrbitError> {
+        let mut p = *base;
+        p.set(param.key(), v)?;
+        p.validate().map_err(|source| OrbitError::Param {
+            param: param.key(),
+            value: v,
+            source,
+        })?;
+        Ok(p)
+    };
+    let root = |v: f64| -> Result<Option<C>, OrbitError> {
+        let s = crate::linear::stability(crate::ModelKind::DelayedPd, &at(v)?)?;
+        Ok(s.rightmost_roots.first().copied())
+    };
+    let mut prev: Option<(f64, C)> = None;
+    let mut out: Vec<HopfNormalForm> = Vec::new();
+    for i in 0..scan {
+        let v = from + (to - from) * i as f64 / (scan - 1) as f64;
+        let Some(z) = root(v)? else {
+            prev = None;
+            continue;
+        };
+        if let Some((va, za)) = prev {
+            let complex = za.im.abs() > 1e-8 && z.im.abs() > 1e-8;
+            if complex && (za.re >= 0.0) != (z.re >= 0.0) {
+                // secant guess for the crossing, then Newton in (value, ω)
+                let s = za.re / (za.re - z.re);
+                let (v0, w0) = (
+                    va + s * (v - va),
+                    za.im.abs() + s * (z.im.abs() - za.im.abs()),
+                );
+                let (vh, w, nf) = damped_normal_form(base, param, v0, w0)?;
+                let h = 1e-6 * vh.abs().max(1e-3);
+                let re =
+                    |x: f64| -> Result<f64, OrbitError> { Ok(root(x)?.map_or(f64::NAN, |z| z.re)) };
+                let speed = (re(vh + h)? - re(vh - h)?) / (2.0 * h);
+                let qphi = nf.q[1].norm_sqr();
+                let (c1r, c1i) = (nf.c1_re / qphi, nf.c1_im / qphi);
+                let l1 = nf.lyapunov_coefficient_in(1);
+                out.push(HopfNormalForm {
+                    param,
+                    value: vh,
+                    omega: w,
+                    period: 2.0 * std::f64::consts::PI / w,
+                    crossing_speed: speed,
+                    d_tilde: 0.0,
+                    c1: (c1r, c1i),
+                    lyapunov_coefficient: l1,
+                    criticality: if !l1.is_finite() || l1 == 0.0 {
+                        Criticality::Undetermined
+                    } else if l1 < 0.0 {
+                        Criticality::Supercritical
+                    } else {
+                        Criticality::Subcritical
+                    },
+                    kappa: -c1r / (4.0 * speed),
+                    null_residual: nf.null_residual,
+                });
+            }
+        }
+        prev = Some((v, z));
+    }
+    if out.is_empty() {
+        return Err(OrbitError::NoHopf {
+            param: param.key(),
+            from,
+            to,
+            detail: "the rightmost characteristic pair of the damped skater does not cross \
+                     the imaginary axis there"
+                .into(),
+        });
+    }
+    Ok(out)
+}
+
 /// The Hopf normal form of the delayed skater at one Hopf point, with the crossing and
 /// the amplitude law.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -633,7 +729,7 @@ pub struct HopfNormalForm {
     pub period: f64,
     /// d Re λ / d(parameter) of the crossing pair.
     pub crossing_speed: f64,
-    /// d̃ = α_V θ_a d there (|d̃| < 1 needed).
+    /// d̃ = α_V θ_a d there (|d̃| < 1 needed); 0 for the damped (retarded) skater.
     pub d_tilde: f64,
     /// c₁ (Re, Im) with the tilt normalised q = 1.
     pub c1: (f64, f64),
@@ -691,7 +787,8 @@ pub fn skater_normal_form(base: &Params, hopf: &HopfPoint) -> Result<HopfNormalF
 }
 
 /// The skater's Hopf normal forms at every Hopf point for `param` in [from, to]
-/// ([`hopf_points`] with `scan` samples). Errors if there is none.
+/// ([`hopf_points`] with `scan` samples); on damped trucks (c_t > 0)
+/// [`damped_normal_forms`]. Errors if there is none.
 pub fn skater_normal_forms(
     base: &Params,
     param: ContinuationParam,
@@ -699,6 +796,9 @@ pub fn skater_normal_forms(
     to: f64,
     scan: usize,
 ) -> Result<Vec<HopfNormalForm>, OrbitError> {
+    if base.c_t > 0.0 {
+        return damped_normal_forms(base, param, from, to, scan);
+    }
     let s = hopf_points(base, param, from, to, scan)?;
     if s.points.is_empty() {
         return Err(OrbitError::NoHopf {
@@ -724,6 +824,14 @@ pub fn skater_normal_form_here(
     param: ContinuationParam,
 ) -> Result<HopfNormalForm, OrbitError> {
     base.validate()?;
+    if base.c_t > 0.0 {
+        return Err(invalid(
+            "c_t",
+            base.c_t,
+            "0 for a Hopf point given exactly; on damped trucks give a range (--from/--to) \
+             in which the Hopf point is located",
+        ));
+    }
     field_of(base)?;
     let q = delayed_quasi_polynomial(base)?;
     let r = rightmost_root(&q, None).map_err(StabilityError::Spectrum)?;
@@ -910,11 +1018,10 @@ pub fn criticality_map(
         let mut b = *base;
         let row = b.set(row_key, y).map_err(OrbitError::from).and_then(|_| {
             b.validate()?;
-            let s = hopf_points(&b, param, from, to, scan)?;
-            s.points
-                .iter()
-                .map(|h| skater_normal_form(&b, h))
-                .collect::<Result<Vec<_>, _>>()
+            match skater_normal_forms(&b, param, from, to, scan) {
+                Err(OrbitError::NoHopf { .. }) => Ok(Vec::new()),
+                r => r,
+            }
         });
         out.push(match row {
             Ok(points) => CriticalityRow {
