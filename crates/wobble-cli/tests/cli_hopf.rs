@@ -118,3 +118,26 @@ fn hopf_bad_input_is_a_clear_error() {
     assert_eq!(code, 2);
     assert!(err.contains("--out"), "{err}");
 }
+
+#[test]
+fn hopf_on_damped_trucks_is_near_the_undamped_point() {
+    // c_t = 0.05 N m s (ε = 5e-4 s): the retarded damped skater's Hopf point and ℓ₁ lie
+    // O(c_t) from the neutral skater's (P_H = 55.6705, ℓ₁ = −17.156 at E.4,
+    // hopf_of_e4_in_p_gives_the_lyapunov_coefficient); measured 55.585 and −17.21
+    let (code, stdout, err) = wobble(&[
+        "hopf", "--case", "E.4", "--set", "c_t=0.05", "--param", "P", "--from", "45", "--to", "65",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let h = &v["hopf_points"][0];
+    let ph = h["value"].as_f64().unwrap();
+    assert!((ph - 55.6705).abs() < 0.2, "{h}");
+    let l1 = h["lyapunov_coefficient"].as_f64().unwrap();
+    assert!((l1 + 17.156).abs() < 0.2, "{h}");
+    assert_eq!(h["criticality"], "supercritical");
+    // a damped point given exactly is refused with the way out
+    let (code, _, err) = wobble(&["hopf", "--case", "E.4", "--set", "c_t=0.05", "--param", "P"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("c_t") && err.contains("--from/--to"), "{err}");
+}
