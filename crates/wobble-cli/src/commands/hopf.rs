@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(long = "param", value_name = "P|D|V")]
     pub param: String,
     /// One end of a range searched for Hopf points. Without --from/--to the given
-    /// parameters must be a Hopf point themselves.
+    /// parameters must be a Hopf point themselves (undamped only: with c_t > 0 give a range).
     #[arg(long, allow_hyphen_values = true, requires = "to")]
     pub from: Option<f64>,
     /// The other end of the range.
