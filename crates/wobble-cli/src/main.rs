@@ -45,6 +45,9 @@ enum Command {
     /// Periodic orbits of the delayed skater continued from the Hopf points: branch,
     /// Floquet multipliers, sub-/supercritical verdict, bifurcation diagram.
     Orbits(commands::orbits::Args),
+    /// Where to stand and which board: the gains of the largest delay margin over speed, the
+    /// stable gain region, and the highest speed keeping a margin over two board parameters.
+    Design(commands::design::Args),
     /// Equilibria of the self-balancing boards with types, eigenvalues and the Table 2.2 domain.
     Equilibria(commands::equilibria::Args),
     /// Phase portraits and the nonlinear figures (Figs 2.6, 2.7, 2.8, B.1, B.2).
@@ -107,6 +110,7 @@ fn main() -> ExitCode {
         Command::Portrait(a) => commands::portrait::run(a),
         Command::Basin(a) => commands::basin::run(a),
         Command::Amplitude(a) => commands::amplitude::run(a),
+        Command::Design(a) => commands::design::run(a),
         Command::Orbits(a) => commands::orbits::run(a),
         Command::Bifurcation(a) => commands::bifurcation::run(a),
         Command::Ensemble(a) => commands::ensemble::run(a),

@@ -25,6 +25,7 @@ pub mod bifurcation;
 pub mod charts;
 pub mod columnar;
 pub mod compare;
+pub mod design;
 pub mod ensemble;
 pub mod equilibria;
 pub mod orbits;

@@ -47,6 +47,7 @@
 pub mod amplitude;
 pub mod basin;
 pub mod cases;
+pub mod design;
 pub mod energy;
 pub mod error;
 pub mod executor;
@@ -126,6 +127,9 @@ pub enum Error {
     /// The parallel executor.
     #[error(transparent)]
     Exec(#[from] ExecError),
+    /// Best gains, delay margins and highest-speed charts ([`design`]).
+    #[error(transparent)]
+    Design(#[from] design::DesignError),
 }
 
 /// `Result` with the library's [`Error`].

@@ -4,6 +4,7 @@ pub mod amplitude;
 pub mod basin;
 pub mod bifurcation;
 pub mod chart;
+pub mod design;
 pub mod ensemble;
 pub mod equilibria;
 pub mod explore;

@@ -1,0 +1,225 @@
+//! `wobble design`: where to stand and which board. Over speed, the gains (P, D) that
+//! maximise the delay margin of the delayed skater, that margin and the area of the
+//! stable P–D region at the rider's τ; with --x and --y, over two board or stance
+//! parameters, the highest speed up to which the rider keeps a delay margin of at least
+//! --margin % above τ with the best gains, the current board marked.
+
+use crate::input::ParamArgs;
+use anyhow::{bail, Context, Result};
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+use wobble::design::{
+    design_over_speed, highest_speed_chart, ChartOptions, DesignOptions, HighestSpeedChart,
+    SpeedDesign,
+};
+use wobble::fmt::fixed;
+use wobble::sweep::SweepAxis;
+use wobble::ModelKind;
+use wobble_report::design as out;
+
+#[derive(Debug, clap::Args, serde::Serialize)]
+pub struct Args {
+    #[command(flatten)]
+    pub input: ParamArgs,
+    /// Speeds: MIN:MAX:POINTS [m/s], e.g. 0.5:10:50.
+    #[arg(long, value_name = "MIN:MAX:POINTS", default_value = "0.5:10:50", allow_hyphen_values = true)]
+    pub speeds: String,
+    /// The delay margin asked for, in % above the rider's τ (chart only).
+    #[arg(long, value_name = "PERCENT", default_value_t = 10.0, allow_hyphen_values = true)]
+    pub margin: f64,
+    /// Horizontal axis of the highest-speed chart: KEY:MIN:MAX:POINTS, KEY one of
+    /// kappa_deg, s_t, a, l (c_t with truck damping), e.g. a:-0.2:0.2:41.
+    #[arg(long, value_name = "KEY:MIN:MAX:POINTS", allow_hyphen_values = true)]
+    pub x: Option<String>,
+    /// Vertical axis of the highest-speed chart, e.g. s_t:40:400:41.
+    #[arg(long, value_name = "KEY:MIN:MAX:POINTS", allow_hyphen_values = true)]
+    pub y: Option<String>,
+    /// The gains keep P ≥ (1 + this/100) P_c: the delay margin's supremum lies on the
+    /// saddle-node line P = P_c, where a zero root leaves no static margin.
+    #[arg(long, value_name = "PERCENT", default_value_t = 1.0, allow_hyphen_values = true)]
+    pub static_margin: f64,
+    /// Lattice points per side of the global stage of the gain search.
+    #[arg(long, value_name = "N", default_value_t = 41)]
+    pub grid: usize,
+    /// Lattice points per side that count the stable region.
+    #[arg(long, value_name = "N", default_value_t = 120)]
+    pub area_grid: usize,
+    /// Threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Print JSON (per speed: V, P, D, delay_margin [s], region_area, …) instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Output folder for the tables, figures (SVG + PNG) and JSON, replaced as a whole.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Format of the tables: csv (default) or parquet.
+    #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
+    pub format: String,
+}
+
+fn speed_axis(s: &str) -> Result<SweepAxis> {
+    SweepAxis::parse(&format!("V:{s}")).with_context(|| format!("--speeds {s}"))
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let r = a.input.resolve()?;
+    if a.input.model.is_some() && r.model != ModelKind::DelayedPd {
+        bail!(
+            "--model {}: `wobble design` analyses the delayed PD skater (delayed-pd) only",
+            r.model
+        );
+    }
+    if !a.margin.is_finite() || a.margin < 0.0 || a.margin > 1000.0 {
+        bail!("--margin {}: a percentage from 0 to 1000", a.margin);
+    }
+    if !a.static_margin.is_finite() || a.static_margin <= 0.0 || a.static_margin > 100.0 {
+        bail!("--static-margin {}: a percentage in (0, 100]", a.static_margin);
+    }
+    let format = crate::input::table_format(&a.format)?;
+    let speeds = speed_axis(&a.speeds)?;
+    let mut o = DesignOptions::new(r.params, speeds.clone())?;
+    o.search.grid = a.grid;
+    o.search.area_grid = a.area_grid;
+    o.search.static_margin = a.static_margin / 100.0;
+    o.threads = a.threads;
+    o.validate()?;
+    let chart_opts = match (&a.x, &a.y) {
+        (Some(x), Some(y)) => {
+            let mut c = ChartOptions::new(
+                r.params,
+                SweepAxis::parse(x).context("--x")?,
+                SweepAxis::parse(y).context("--y")?,
+                speeds.min.max(0.0),
+                speeds.max,
+            )?;
+            c.fraction = a.margin / 100.0;
+            c.search = o.search;
+            c.threads = a.threads;
+            c.validate()?;
+            Some(c)
+        }
+        (None, None) => None,
+        _ => bail!("the highest-speed chart needs both --x and --y (KEY:MIN:MAX:POINTS)"),
+    };
+    let dir = a.out.as_deref().map(crate::input::begin_out).transpose()?;
+    let t0 = Instant::now();
+    let rows = design_over_speed(&o)?;
+    let t_speed = t0.elapsed().as_secs_f64();
+    let chart = chart_opts.as_ref().map(highest_speed_chart).transpose()?;
+    let secs = t0.elapsed().as_secs_f64();
+    let tau = r.params.tau;
+    let fraction = a.margin / 100.0;
+    let meta = json!({
+        "model": "delayed-pd",
+        "case": r.case.as_ref().map(|c| c.name),
+        "base_params": r.params,
+        "search": o.search,
+        "margin_percent": a.margin,
+        "elapsed_seconds": secs,
+    });
+    if a.json {
+        let mut j = out::speed_metadata(&rows, meta.clone());
+        if let Some(c) = &chart {
+            j = out::chart_metadata(c, j);
+        }
+        println!("{}", serde_json::to_string_pretty(&j)?);
+    } else {
+        print_text(&rows, tau, t_speed);
+        if let Some(c) = &chart {
+            print_chart(c, secs - t_speed);
+        }
+    }
+    if let Some(dir) = dir {
+        let title = format!("wobble design; {}", r.title());
+        let fig = out::speed_figure(&rows, tau, fraction, &title);
+        let mut files = out::write_speed_outputs(
+            &rows,
+            dir.path(),
+            format,
+            &fig,
+            out::speed_metadata(&rows, meta.clone()),
+        )?;
+        if let Some(c) = &chart {
+            files.extend(out::write_chart_outputs(
+                c,
+                dir.path(),
+                format,
+                &title,
+                out::chart_metadata(c, meta),
+            )?);
+        }
+        crate::input::write_run(dir.path(), "design", Some(&r), &a)?;
+        let files = crate::input::commit(dir, &files)?;
+        if !a.json {
+            for f in files {
+                println!("wrote {}", f.display());
+            }
+        }
+    }
+    Ok(())
+}
+
+fn print_text(rows: &[SpeedDesign], tau: f64, secs: f64) {
+    println!(
+        "best gains for the largest delay margin at {} speeds ({:.2} s); rider's τ = {} s",
+        rows.len(),
+        secs,
+        fixed(tau, 3)
+    );
+    println!(
+        "{:>8} {:>10} {:>10} {:>12} {:>8} {:>14} {:>10}",
+        "V (m/s)", "P (N m)", "D (N m s)", "margin (s)", "margin/τ", "area (N²m²s)", "(3.4.28)"
+    );
+    for d in rows {
+        println!(
+            "{:>8} {:>10} {:>10} {:>12} {:>8} {:>14} {:>10}",
+            fixed(d.V, 3),
+            fixed(d.P, 3),
+            fixed(d.D, 3),
+            fixed(d.delay_margin, 4),
+            fixed(d.margin_ratio, 3),
+            fixed(d.region_area, 2),
+            if d.tau_max.is_finite() {
+                fixed(d.tau_max, 4)
+            } else {
+                "-".into()
+            }
+        );
+    }
+}
+
+fn print_chart(c: &HighestSpeedChart, secs: f64) {
+    let o = &c.options;
+    let none = c.speed.iter().filter(|v| v.is_nan()).count();
+    let full = c.speed.iter().filter(|v| **v >= o.speed_max).count();
+    println!(
+        "highest speed keeping a delay margin ≥ {} s at every speed from {} m/s, over {} × {} ({:.2} s):",
+        fixed(c.target_margin, 4),
+        o.speed_min,
+        o.x.label(),
+        o.y.label(),
+        secs
+    );
+    println!(
+        "  {} of {} boards up to {} m/s (the range's end), {} none",
+        full,
+        c.speed.len(),
+        o.speed_max,
+        none
+    );
+    let (x, y, v) = c.current;
+    println!(
+        "  this board ({} = {}, {} = {}): {}",
+        o.x.key,
+        x,
+        o.y.key,
+        y,
+        if v.is_finite() {
+            format!("{} m/s", fixed(v, 3))
+        } else {
+            "no speed in the range".into()
+        }
+    );
+}
