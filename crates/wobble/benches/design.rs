@@ -12,7 +12,8 @@ fn bench(c: &mut Criterion) {
     let p = wobble::cases::get("table-3.2").expect("table-3.2").params;
     let mut g = c.benchmark_group("design");
     g.sample_size(10);
-    let o = DesignOptions::new(p, SweepAxis::new("V", 0.5, 10.0, 50).expect("axis")).expect("options");
+    let o =
+        DesignOptions::new(p, SweepAxis::new("V", 0.5, 10.0, 50).expect("axis")).expect("options");
     g.bench_function("over_50_speeds", |b| {
         b.iter(|| design_over_speed(black_box(&o)).expect("design"))
     });

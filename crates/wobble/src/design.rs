@@ -81,7 +81,11 @@ pub enum DesignError {
     },
 }
 
-fn bad(field: &'static str, value: impl std::fmt::Display, allowed: impl Into<String>) -> DesignError {
+fn bad(
+    field: &'static str,
+    value: impl std::fmt::Display,
+    allowed: impl Into<String>,
+) -> DesignError {
     DesignError::Option {
         field,
         value: value.to_string(),
@@ -124,7 +128,9 @@ impl SearchOptions {
         if !(1..=100).contains(&self.seeds) {
             return Err(bad("seeds", self.seeds, "a whole number from 1 to 100"));
         }
-        if !(self.static_margin.is_finite() && self.static_margin > 0.0 && self.static_margin <= 1.0)
+        if !(self.static_margin.is_finite()
+            && self.static_margin > 0.0
+            && self.static_margin <= 1.0)
         {
             return Err(bad(
                 "static_margin",
@@ -133,7 +139,11 @@ impl SearchOptions {
             ));
         }
         if !(10..=2000).contains(&self.area_grid) {
-            return Err(bad("area_grid", self.area_grid, "a whole number from 10 to 2000"));
+            return Err(bad(
+                "area_grid",
+                self.area_grid,
+                "a whole number from 10 to 2000",
+            ));
         }
         Ok(())
     }
@@ -225,8 +235,20 @@ pub fn maximise(
     let n = grid.max(2);
     let hx = (hi.0 - lo.0) / (n - 1) as f64;
     let hy = (hi.1 - lo.1) / (n - 1) as f64;
-    let xs = |i: usize| if i + 1 == n { hi.0 } else { lo.0 + i as f64 * hx };
-    let ys = |j: usize| if j + 1 == n { hi.1 } else { lo.1 + j as f64 * hy };
+    let xs = |i: usize| {
+        if i + 1 == n {
+            hi.0
+        } else {
+            lo.0 + i as f64 * hx
+        }
+    };
+    let ys = |j: usize| {
+        if j + 1 == n {
+            hi.1
+        } else {
+            lo.1 + j as f64 * hy
+        }
+    };
     let mut v = vec![0.0; n * n];
     for j in 0..n {
         for i in 0..n {
@@ -302,7 +324,10 @@ pub fn maximise(
                 (1.0, -1.0),
                 (-1.0, 1.0),
             ] {
-                let (cx, cy) = (clamp(x + dx * sx, lo.0, hi.0), clamp(y + dy * sy, lo.1, hi.1));
+                let (cx, cy) = (
+                    clamp(x + dx * sx, lo.0, hi.0),
+                    clamp(y + dy * sy, lo.1, hi.1),
+                );
                 if (cx, cy) == (x, y) {
                     continue;
                 }
@@ -394,7 +419,11 @@ pub fn design_at(p: &Params, o: &SearchOptions) -> Result<SpeedDesign, DesignErr
     let bx = gain_box(sc.r, o.static_margin);
     let best = maximise(&f, bx.lo, bx.hi, o.grid, o.seeds);
     let (area, open, area_evals) = region_area(&f, p.tau, sc, best, o.area_grid);
-    let r_cf = if sc.r.is_finite() { sc.r } else { f64::INFINITY };
+    let r_cf = if sc.r.is_finite() {
+        sc.r
+    } else {
+        f64::INFINITY
+    };
     let tau_max = if r_cf >= 0.75 || r_cf <= -1.2 {
         crate::linear::critical::tau_tilde_max(r_cf)
             .map(|t| t / sc.alpha_g)
@@ -700,7 +729,11 @@ impl ChartOptions {
             ));
         }
         if self.r_scan < 11 || self.r_scan > 100_001 || self.r_scan % 2 == 0 {
-            return Err(bad("r_scan", self.r_scan, "an odd whole number from 11 to 100001"));
+            return Err(bad(
+                "r_scan",
+                self.r_scan,
+                "an odd whole number from 11 to 100001",
+            ));
         }
         let n = self.x.points as u128 * self.y.points as u128;
         if n > 4_000_000 {
@@ -731,7 +764,10 @@ impl ChartOptions {
         let mut p = self.base;
         let (x, y) = (self.x.value(i), self.y.value(j));
         let at = || format!("{} = {}, {} = {}", self.x.key, num(x), self.y.key, num(y));
-        let err = |e| DesignError::Param { at: at(), source: e };
+        let err = |e| DesignError::Param {
+            at: at(),
+            source: e,
+        };
         p.set(&self.x.key, x).map_err(err)?;
         p.set(&self.y.key, y).map_err(err)?;
         p.validate().map_err(err)?;
@@ -775,14 +811,26 @@ impl MarginSet {
 }
 
 /// Parameters with the board's r set to 1/s through the eccentricity a (every design
-/// number depends on the board only through r, see the module doc); `base.V` ≠ 0.
+/// number depends on the board only through r, see the module doc), at the speed V*
+/// (3.4.32) where the needed |a| is smallest; where even that would put the skater
+/// beyond a truck (|a| > 0.9 l) the spring is softened, a ∝ √s_t at V*.
 fn params_with_inverse_r(base: &Params, s: f64) -> Params {
-    let mut p = *base;
-    let g = Groups::new(base);
-    let av = base.V / base.h;
-    // s = α_g α_V θ_a / stiffness  ⇒  θ_a = s · stiffness/(α_g α_V), a = θ_a l/tan κ
-    let theta_a = s * g.stiffness() / (g.alpha_g * av);
-    p.a = theta_a * base.l / base.tan_kappa();
+    let at = |p: &Params| {
+        let mut p = *p;
+        p.V = crate::linear::critical::v_star(&p);
+        let g = Groups::new(&p);
+        let av = p.V / p.h;
+        // s = α_g α_V θ_a / stiffness  ⇒  θ_a = s · stiffness/(α_g α_V), a = θ_a l/tan κ
+        let theta_a = s * g.stiffness() / (g.alpha_g * av);
+        p.a = theta_a * p.l / p.tan_kappa();
+        p
+    };
+    let mut p = at(base);
+    if p.a.abs() > 0.9 * p.l {
+        let mut q = *base;
+        q.s_t *= (0.9 * p.l / p.a.abs()).powi(2);
+        p = at(&q);
+    }
     p
 }
 
@@ -795,7 +843,13 @@ pub fn best_margin_tilde(base: &Params, s: f64, o: &SearchOptions) -> Result<f64
     })?;
     let sc = scales(&p);
     let bx = gain_box(sc.r, o.static_margin);
-    let best = maximise(&|pt, q| margin_at(&p, &sc, pt, q), bx.lo, bx.hi, o.grid, o.seeds);
+    let best = maximise(
+        &|pt, q| margin_at(&p, &sc, pt, q),
+        bx.lo,
+        bx.hi,
+        o.grid,
+        o.seeds,
+    );
     Ok(best.value * sc.alpha_g)
 }
 
@@ -808,10 +862,7 @@ pub fn margin_set(
     o: &SearchOptions,
     threads: Option<usize>,
 ) -> Result<MarginSet, DesignError> {
-    let mut b = *base;
-    if b.V == 0.0 {
-        b.V = 1.0;
-    }
+    let b = *base;
     let target = (1.0 + fraction) * b.tau * Groups::new(&b).alpha_g;
     let n = n.max(3) | 1;
     let s: Vec<f64> = (0..n)

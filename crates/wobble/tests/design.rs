@@ -21,12 +21,17 @@ fn maximise_finds_the_narrow_higher_peak() {
     // (−0.3, −0.2): the lattice (spacing 0.05) sees both as local maxima of similar
     // height; only refining more than one seed finds the global one, exactly 1.
     let f = |x: f64, y: f64| {
-        (-((x - 0.81).powi(2) + (y - 0.79).powi(2)) / 0.002).exp()
-            + 0.9 * (-((x + 0.3).powi(2) + (y + 0.2).powi(2)) / 0.5).exp()
+        f64::max(
+            (-((x - 0.81).powi(2) + (y - 0.79).powi(2)) / 0.002).exp(),
+            0.9 * (-((x + 0.3).powi(2) + (y + 0.2).powi(2)) / 0.5).exp(),
+        )
     };
     let m = maximise(&f, (-1.0, -1.0), (1.0, 1.0), 41, 6);
     assert!((m.value - 1.0).abs() < 1e-6, "{m:?}");
-    assert!((m.at.0 - 0.81).abs() < 1e-3 && (m.at.1 - 0.79).abs() < 1e-3, "{m:?}");
+    assert!(
+        (m.at.0 - 0.81).abs() < 1e-3 && (m.at.1 - 0.79).abs() < 1e-3,
+        "{m:?}"
+    );
 }
 
 #[test]
@@ -58,8 +63,16 @@ fn best_gains_beat_a_brute_force_lattice() {
             brute = brute.max(wobble::linear::delay_margin(&x).unwrap_or(0.0));
         }
     }
-    assert!(d.delay_margin >= brute * (1.0 - 1e-3), "{} vs brute {brute}", d.delay_margin);
-    assert!(d.delay_margin <= brute * (1.0 + 1e-2), "{} vs brute {brute}", d.delay_margin);
+    assert!(
+        d.delay_margin >= brute * (1.0 - 1e-3),
+        "{} vs brute {brute}",
+        d.delay_margin
+    );
+    assert!(
+        d.delay_margin <= brute * (1.0 + 1e-2),
+        "{} vs brute {brute}",
+        d.delay_margin
+    );
     // and the gains it reports have that margin
     let mut x = p;
     x.P = d.P;
@@ -72,10 +85,16 @@ fn best_gains_beat_a_brute_force_lattice() {
 fn best_margin_approaches_the_closed_form_3_4_28() {
     // (3.4.28): no gains keep a stable domain beyond τ̃ = 1/r + √(2 − 1/r²); the delay
     // margin's supremum over the gains is that τ, reached on the saddle-node line p̃ = 1.
-    // With P ≥ (1 + 10⁻⁴) P_c the best margin lies just below it (within 0.5 %).
+    // With P ≥ (1 + 10⁻⁴) P_c the best margin lies just below it: it falls as √(p̃ − 1) (0.9 % at Table 3.2, V = 2 m/s).
     let mut o = SearchOptions::default();
     o.static_margin = 1e-4;
-    for (a, v) in [(0.05, 2.0), (0.05, 6.0), (-0.05, 2.0), (0.0, 3.0), (0.2, 1.0)] {
+    for (a, v) in [
+        (0.05, 2.0),
+        (0.05, 6.0),
+        (-0.05, 2.0),
+        (0.0, 3.0),
+        (0.2, 1.0),
+    ] {
         let mut p = thesis();
         p.a = a;
         p.V = v;
@@ -86,7 +105,7 @@ fn best_margin_approaches_the_closed_form_3_4_28() {
         }
         let tmax = tau_tilde_max(r).unwrap() / Groups::new(&p).alpha_g;
         assert!(
-            d.delay_margin <= tmax * (1.0 + 1e-9) && d.delay_margin >= tmax * (1.0 - 5e-3),
+            d.delay_margin <= tmax * (1.0 + 1e-9) && d.delay_margin >= tmax * (1.0 - 1.5e-2),
             "a = {a}, V = {v}, r = {r}: {} vs {tmax}",
             d.delay_margin
         );
@@ -105,8 +124,8 @@ fn region_is_what_the_sweep_engine_calls_stable() {
     let spec = SweepOptions::new(
         ModelKind::DelayedPd,
         p,
-        SweepAxis::new("P", 60.0, 200.0, nx).unwrap(),
-        SweepAxis::new("D", -10.0, 80.0, ny).unwrap(),
+        SweepAxis::new("P", 40.0, 65.0, nx).unwrap(),
+        SweepAxis::new("D", 5.0, 35.0, ny).unwrap(),
     )
     .unwrap();
     let grid = sweep(&spec, &|_, _| {}).unwrap();
@@ -120,7 +139,10 @@ fn region_is_what_the_sweep_engine_calls_stable() {
         .collect();
     let theirs = grid.stable_mask();
     let stable = theirs.iter().filter(|s| **s).count();
-    assert!(stable > 100, "the chart has a stable region ({stable} cells)");
+    assert!(
+        stable > 100,
+        "the chart has a stable region ({stable} cells)"
+    );
     let mut off_boundary_mismatch = 0;
     for j in 1..ny - 1 {
         for i in 1..nx - 1 {
@@ -178,22 +200,31 @@ fn highest_speed_chart_matches_a_direct_scan_over_speed() {
     for k in 0..n {
         let mut x = p;
         x.V = 0.5 + step * k as f64;
-        if design_at(&x, &SearchOptions::default()).unwrap().delay_margin < target {
+        if design_at(&x, &SearchOptions::default())
+            .unwrap()
+            .delay_margin
+            < target
+        {
             break;
         }
         scan = x.V;
     }
     let ours = chart.speed[4]; // (i, j) = (1, 1): a = 0.1, s_t = 100
     assert!(scan.is_finite() && ours.is_finite(), "{scan} {ours}");
-    assert!(ours >= scan - 1e-9 && ours <= scan + step, "{ours} vs scan {scan}");
+    assert!(
+        ours >= scan - 1e-9 && ours <= scan + step,
+        "{ours} vs scan {scan}"
+    );
 }
 
 #[test]
 fn standing_ahead_of_the_centre_raises_the_delay_margin() {
     // Várszegi et al. 2016: standing ahead of the board's centre (a > 0) helps. At the
-    // thesis's point (V = 2 m/s, |a| = 5 cm) r = ±1.91: (3.4.28) gives the bounds
-    // τ̃ = 1/r + √(2 − 1/r²) = 1.799 (a > 0) and 0.752 (a < 0); a = 0 gives √2.
-    let o = SearchOptions::default();
+    // thesis's point (V = 2 m/s, |a| = 5 cm) r = ±12.70 (3.4.14): (3.4.28) gives the bounds
+    // τ̃ = 1/r + √(2 − 1/r²) = 1.4908 (a > 0), 1.3333 (a < 0), and √2 at a = 0; the best
+    // margins (P ≥ 1.0001 P_c) lie within 1.5 % below them, in that order.
+    let mut o = SearchOptions::default();
+    o.static_margin = 1e-4;
     let m = |a: f64| {
         let mut p = thesis();
         p.a = a;
@@ -201,13 +232,12 @@ fn standing_ahead_of_the_centre_raises_the_delay_margin() {
     };
     let (ahead, centre, behind) = (m(0.05), m(0.0), m(-0.05));
     let ag = Groups::new(&thesis()).alpha_g;
-    assert!((ahead.r - 1.91).abs() < 0.01, "r = {}", ahead.r);
+    assert!((ahead.r - 12.70).abs() < 0.01, "r = {}", ahead.r);
     assert!(ahead.delay_margin > centre.delay_margin && centre.delay_margin > behind.delay_margin);
-    // with the 1 % static margin the best margins lie within 3 % below the bounds
-    for (d, tt) in [(ahead, 1.799), (centre, 2f64.sqrt()), (behind, 0.752)] {
+    for (d, tt) in [(ahead, 1.4908), (centre, 2f64.sqrt()), (behind, 1.3333)] {
         let bound = tt / ag;
         assert!(
-            d.delay_margin <= bound * 1.001 && d.delay_margin >= 0.97 * bound,
+            d.delay_margin <= bound * 1.0001 && d.delay_margin >= 0.985 * bound,
             "{} vs {bound}",
             d.delay_margin
         );
@@ -223,11 +253,17 @@ fn bad_input_is_refused_with_the_field_named() {
     assert!(e.contains("speeds") && e.contains("V:MIN:MAX"), "{e}");
     let mut p = thesis();
     p.tau = 0.0;
-    let e = DesignOptions::new(p, speeds.clone()).unwrap_err().to_string();
+    let e = DesignOptions::new(p, speeds.clone())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("tau"), "{e}");
     let mut o = DesignOptions::new(thesis(), speeds).unwrap();
     o.search.static_margin = f64::NAN;
-    assert!(o.validate().unwrap_err().to_string().contains("static_margin"));
+    assert!(o
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("static_margin"));
     let e = ChartOptions::new(
         thesis(),
         SweepAxis::new("P", 0.0, 5.0, 4).unwrap(),

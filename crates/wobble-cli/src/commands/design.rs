@@ -23,10 +23,20 @@ pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
     /// Speeds: MIN:MAX:POINTS [m/s], e.g. 0.5:10:50.
-    #[arg(long, value_name = "MIN:MAX:POINTS", default_value = "0.5:10:50", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "MIN:MAX:POINTS",
+        default_value = "0.5:10:50",
+        allow_hyphen_values = true
+    )]
     pub speeds: String,
     /// The delay margin asked for, in % above the rider's τ (chart only).
-    #[arg(long, value_name = "PERCENT", default_value_t = 10.0, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "PERCENT",
+        default_value_t = 10.0,
+        allow_hyphen_values = true
+    )]
     pub margin: f64,
     /// Horizontal axis of the highest-speed chart: KEY:MIN:MAX:POINTS, KEY one of
     /// kappa_deg, s_t, a, l (c_t with truck damping), e.g. a:-0.2:0.2:41.
@@ -37,7 +47,12 @@ pub struct Args {
     pub y: Option<String>,
     /// The gains keep P ≥ (1 + this/100) P_c: the delay margin's supremum lies on the
     /// saddle-node line P = P_c, where a zero root leaves no static margin.
-    #[arg(long, value_name = "PERCENT", default_value_t = 1.0, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "PERCENT",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
     pub static_margin: f64,
     /// Lattice points per side of the global stage of the gain search.
     #[arg(long, value_name = "N", default_value_t = 41)]
@@ -75,7 +90,10 @@ pub fn run(a: Args) -> Result<()> {
         bail!("--margin {}: a percentage from 0 to 1000", a.margin);
     }
     if !a.static_margin.is_finite() || a.static_margin <= 0.0 || a.static_margin > 100.0 {
-        bail!("--static-margin {}: a percentage in (0, 100]", a.static_margin);
+        bail!(
+            "--static-margin {}: a percentage in (0, 100]",
+            a.static_margin
+        );
     }
     let format = crate::input::table_format(&a.format)?;
     let speeds = speed_axis(&a.speeds)?;
