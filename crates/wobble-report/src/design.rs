@@ -84,7 +84,9 @@ pub fn speed_rows_json(rows: &[SpeedDesign]) -> Value {
 }
 
 /// Three panels over speed: (a) the best delay margin with the rider's τ, the asked
-/// margin and the bound (3.4.28); (b) the best gains P, D and P_c; (c) the region's area.
+/// margin and the bound (3.4.28); (b) the best gains P, D and P_c; (c) the region's area
+/// (log axes in (b) and (c): both fall by decades with speed as the lean-to-steer
+/// stiffness α_V²θ_h grows).
 pub fn speed_figure(rows: &[SpeedDesign], tau: f64, fraction: f64, title: &str) -> Figure {
     let v: Vec<f64> = rows.iter().map(|d| d.V).collect();
     let (v0, v1) = (
@@ -138,7 +140,7 @@ pub fn speed_figure(rows: &[SpeedDesign], tau: f64, fraction: f64, title: &str) 
         .x_label("V (m/s)")
         .y_label("P (N m), D (N m s)")
         .x_range(v0, v1)
-        .y_pad(0.08)
+        .y_log()
         .legend(LegendPos::TopRight)
         .line(
             Line::new(v.clone(), rows.iter().map(|d| d.P).collect::<Vec<_>>())
@@ -164,9 +166,15 @@ pub fn speed_figure(rows: &[SpeedDesign], tau: f64, fraction: f64, title: &str) 
         .x_label("V (m/s)")
         .y_label("area of the P–D region (N² m² s)")
         .x_range(v0, v1)
-        .y_pad(0.08)
+        .y_log()
         .line(
-            Line::new(v, rows.iter().map(|d| d.region_area).collect::<Vec<_>>())
+            // an empty region (area 0) breaks the line on the log axis
+            Line::new(
+                v,
+                rows.iter()
+                    .map(|d| if d.region_area > 0.0 { d.region_area } else { f64::NAN })
+                    .collect::<Vec<_>>(),
+            )
                 .color(Color::PURPLE)
                 .width(2.5),
         );
