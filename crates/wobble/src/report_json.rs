@@ -71,10 +71,20 @@ pub fn stability_json_compared(
         let mut c = json!({"ratio": num(ch.ratio), "asymptote": num(ch.asymptote),
                    "difference_operator_stable": ch.difference_operator_stable});
         let tau = match s.characteristic {
-            linear::Characteristic::QuasiPolynomial { tau, .. } => tau,
+            linear::Characteristic::QuasiPolynomial { tau, .. }
+            | linear::Characteristic::Retarded { tau, .. } => tau,
             linear::Characteristic::Polynomial { .. } => 0.0,
         };
-        if let Some(why) = linear::chain_asymptote_absent(ch, tau) {
+        let why = if matches!(s.characteristic, linear::Characteristic::Retarded { .. }) {
+            Some(
+                "none: damped trucks (c_t > 0) make the delayed skater retarded, its roots' \
+                 real parts go to −∞"
+                    .to_string(),
+            )
+        } else {
+            linear::chain_asymptote_absent(ch, tau)
+        };
+        if let Some(why) = why {
             c["asymptote_absent"] = why.into();
         }
         obj.insert("neutral_chain".into(), c);
@@ -121,7 +131,7 @@ pub fn simulation_summary(sim: &Simulation) -> Value {
         Ending::Event { t, .. } => ("event", Some(t)),
         Ending::Settled { t } => ("settled", Some(t)),
     };
-    let names = sim.kind.state_names();
+    let names = sim.state_names();
     let fin: Map<String, Value> = names
         .iter()
         .zip(sim.solution.x_final())
