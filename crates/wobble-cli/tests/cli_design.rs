@@ -39,14 +39,26 @@ fn out_folder_holds_tables_figures_and_the_chart() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(stdout.contains("this board (a = 0.05, kappa_deg = 63)"), "{stdout}");
+    assert!(
+        stdout.contains("this board (a = 0.05, kappa_deg = 63)"),
+        "{stdout}"
+    );
     let csv = std::fs::read_to_string(out.join("design.csv")).unwrap();
-    assert!(csv.starts_with("V,P,D,p_tilde,d_tilde,delay_margin,"), "{csv}");
+    assert!(
+        csv.starts_with("V,P,D,p_tilde,d_tilde,delay_margin,"),
+        "{csv}"
+    );
     assert_eq!(csv.lines().count(), 5);
     let chart = std::fs::read_to_string(out.join("design_chart.csv")).unwrap();
     assert!(chart.starts_with("a,kappa_deg,highest_speed"));
     assert_eq!(chart.lines().count(), 16);
-    for f in ["design.png", "design.svg", "design_chart.png", "design_chart.svg", "run.json"] {
+    for f in [
+        "design.png",
+        "design.svg",
+        "design_chart.png",
+        "design_chart.svg",
+        "run.json",
+    ] {
         assert!(std::fs::metadata(out.join(f)).unwrap().len() > 500, "{f}");
     }
 }
@@ -54,12 +66,21 @@ fn out_folder_holds_tables_figures_and_the_chart() {
 #[test]
 fn bad_input_is_refused() {
     let cases: &[(&[&str], &str)] = &[
-        (&["design", "--speeds", "3:1:10"], "min must be smaller than max"),
+        (
+            &["design", "--speeds", "3:1:10"],
+            "min must be smaller than max",
+        ),
         (&["design", "--speeds", "1:3:1"], "needs at least 2"),
         (&["design", "--speeds", "1:nan:10"], "finite"),
-        (&["design", "--x", "P:0:100:5", "--y", "a:0:0.1:5"], "board or stance parameter"),
+        (
+            &["design", "--x", "P:0:100:5", "--y", "a:0:0.1:5"],
+            "board or stance parameter",
+        ),
         (&["design", "--x", "a:0:0.1:5"], "needs both --x and --y"),
-        (&["design", "--x", "zz:0:0.1:5", "--y", "a:0:0.1:5"], "unknown parameter"),
+        (
+            &["design", "--x", "zz:0:0.1:5", "--y", "a:0:0.1:5"],
+            "unknown parameter",
+        ),
         (&["design", "--margin", "nan"], "--margin"),
         (&["design", "--static-margin", "0"], "--static-margin"),
         (&["design", "--set", "tau=0"], "τ > 0"),

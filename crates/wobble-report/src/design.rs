@@ -172,11 +172,17 @@ pub fn speed_figure(rows: &[SpeedDesign], tau: f64, fraction: f64, title: &str) 
             Line::new(
                 v,
                 rows.iter()
-                    .map(|d| if d.region_area > 0.0 { d.region_area } else { f64::NAN })
+                    .map(|d| {
+                        if d.region_area > 0.0 {
+                            d.region_area
+                        } else {
+                            f64::NAN
+                        }
+                    })
                     .collect::<Vec<_>>(),
             )
-                .color(Color::PURPLE)
-                .width(2.5),
+            .color(Color::PURPLE)
+            .width(2.5),
         );
     Figure::new(1, 3)
         .title(title)

@@ -42,7 +42,8 @@ pub fn count_unstable_matrix(dde: &NeutralDde) -> Result<RootCount> {
     let m = frob(dde.a()) + frob(dde.b());
     let omega_max = 1.05 * m / (PI / (2.0 * n as f64)).sin() + 1.0;
     let det = |w: f64| dde.characteristic_function(Complex64::new(0.0, w));
-    let marginal = |w: f64, d: Complex64| d.norm() <= MARGINAL_TOL * dde.scale(Complex64::new(0.0, w));
+    let marginal =
+        |w: f64, d: Complex64| d.norm() <= MARGINAL_TOL * dde.scale(Complex64::new(0.0, w));
     let iwn = Complex64::new(0.0, omega_max).powu(n as u32);
     let mut dv = det(omega_max);
     let mut phi = n as f64 * PI / 2.0 + (dv / iwn).arg();

@@ -160,6 +160,8 @@ struct Scales {
     d_unit: f64,
     /// α_g [1/s].
     alpha_g: f64,
+    /// The undamped board (c_t = 0): the equation is neutral and needs |d̃| < 1.
+    neutral: bool,
 }
 
 fn scales(p: &Params) -> Scales {
@@ -175,6 +177,7 @@ fn scales(p: &Params) -> Scales {
         p_unit: p.s_t * g.alpha_g * g.alpha_g / s,
         d_unit: p.s_t * g.alpha_g / s,
         alpha_g: g.alpha_g,
+        neutral: p.c_t == 0.0,
     }
 }
 
@@ -185,13 +188,18 @@ struct Box2 {
     hi: (f64, f64),
 }
 
-/// |d̃| = |q/r| < 1 with a little room: the neutral operator must be stable.
-fn q_limit(r: f64) -> f64 {
-    r.abs() * (1.0 - 1e-9)
+/// |d̃| = |q/r| < 1 with a little room: the neutral operator must be stable (undamped
+/// board); on damped trucks (c_t > 0) the equation is retarded and q is not bounded so.
+fn q_limit(sc: &Scales) -> f64 {
+    if sc.neutral {
+        sc.r.abs() * (1.0 - 1e-9)
+    } else {
+        f64::INFINITY
+    }
 }
 
-fn gain_box(r: f64, static_margin: f64) -> Box2 {
-    let ql = q_limit(r);
+fn gain_box(sc: &Scales, static_margin: f64) -> Box2 {
+    let ql = q_limit(sc);
     Box2 {
         lo: (1.0 + static_margin, (-6.0f64).max(-ql)),
         hi: (1.0 + static_margin + 4.0, 6.0f64.min(ql)),
@@ -416,7 +424,7 @@ pub fn design_at(p: &Params, o: &SearchOptions) -> Result<SpeedDesign, DesignErr
     }
     let sc = scales(p);
     let f = |pt: f64, q: f64| margin_at(p, &sc, pt, q);
-    let bx = gain_box(sc.r, o.static_margin);
+    let bx = gain_box(&sc, o.static_margin);
     let best = maximise(&f, bx.lo, bx.hi, o.grid, o.seeds);
     let (area, open, area_evals) = region_area(&f, p.tau, sc, best, o.area_grid);
     let r_cf = if sc.r.is_finite() {
@@ -424,7 +432,7 @@ pub fn design_at(p: &Params, o: &SearchOptions) -> Result<SpeedDesign, DesignErr
     } else {
         f64::INFINITY
     };
-    let tau_max = if r_cf >= 0.75 || r_cf <= -1.2 {
+    let tau_max = if sc.neutral && (r_cf >= 0.75 || r_cf <= -1.2) {
         crate::linear::critical::tau_tilde_max(r_cf)
             .map(|t| t / sc.alpha_g)
             .unwrap_or(f64::NAN)
@@ -494,7 +502,7 @@ fn region_area(
         // resolution of the search)
         return (0.0, false, 0);
     }
-    let ql = q_limit(sc.r);
+    let ql = q_limit(&sc);
     let mut b = Box2 {
         lo: (1.0, (-6.0f64).max(-ql)),
         hi: (5.0, 6.0f64.min(ql)),
@@ -632,8 +640,9 @@ pub fn design_over_speed(o: &DesignOptions) -> Result<Vec<SpeedDesign>, DesignEr
     out.into_iter().collect()
 }
 
-/// The keys a highest-speed chart may vary: the board and the stance.
-pub const CHART_KEYS: [&str; 5] = ["kappa_deg", "s_t", "a", "l", "c_t"];
+/// The keys a highest-speed chart may vary: the board and the stance. (Truck damping c_t
+/// breaks the r-scaling the chart rests on, so it is refused as an axis.)
+pub const CHART_KEYS: [&str; 4] = ["kappa_deg", "s_t", "a", "l"];
 
 /// What a highest-speed chart computes.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -689,6 +698,15 @@ impl ChartOptions {
         executor::check_threads(self.threads)?;
         for ax in [&self.x, &self.y] {
             let key = crate::params::canonical_key(&ax.key).unwrap_or(&ax.key);
+            if key == "c_t" {
+                return Err(bad(
+                    "chart axis",
+                    key,
+                    "the highest-speed chart rests on the r-scaling of the undamped board \
+                     (c_t = 0); chart c_t with `wobble chart`, or run `wobble design \
+                     --set c_t=…` over speed",
+                ));
+            }
             if !CHART_KEYS.contains(&key) {
                 return Err(bad(
                     "chart axis",
@@ -697,13 +715,6 @@ impl ChartOptions {
                         "a board or stance parameter: {} (κ in degrees)",
                         CHART_KEYS.join(", ")
                     ),
-                ));
-            }
-            if Params::default().get(key).is_none() {
-                return Err(bad(
-                    "chart axis",
-                    key,
-                    "this build has no truck damping c_t (issue 16 item 1)",
                 ));
             }
         }
@@ -750,10 +761,10 @@ impl ChartOptions {
                 "a design needs the rider's reflex delay τ > 0",
             ));
         }
-        if self.base.get("c_t").is_some_and(|c| c != 0.0) {
+        if self.base.c_t != 0.0 {
             return Err(bad(
                 "c_t",
-                num(self.base.get("c_t").unwrap_or(0.0)),
+                num(self.base.c_t),
                 "the highest-speed chart uses the r-scaling of the undamped board (c_t = 0)",
             ));
         }
@@ -842,7 +853,7 @@ pub fn best_margin_tilde(base: &Params, s: f64, o: &SearchOptions) -> Result<f64
         source: e,
     })?;
     let sc = scales(&p);
-    let bx = gain_box(sc.r, o.static_margin);
+    let bx = gain_box(&sc, o.static_margin);
     let best = maximise(
         &|pt, q| margin_at(&p, &sc, pt, q),
         bx.lo,

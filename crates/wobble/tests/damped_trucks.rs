@@ -14,7 +14,9 @@ use wobble::mechanics::{self, Control};
 use wobble::model::{Controlled, Controller, EquationsOfMotion, Lag};
 use wobble::simulate::SimProblem;
 use wobble::{model, ModelKind, Params};
-use wobble_spectrum::{count_unstable, count_unstable_matrix, rightmost_root, NeutralDde, RootCount};
+use wobble_spectrum::{
+    count_unstable, count_unstable_matrix, rightmost_root, NeutralDde, RootCount,
+};
 
 fn damped(c_t: f64) -> Params {
     Params {
@@ -77,7 +79,14 @@ fn damped_equations_match_appell_gibbs() {
             p.c_t = 10f64.powf(r.gen_range(-2.0..1.5));
             let s5 = random_state5(&mut r);
             let x = [s5[0], s5[1], s5[2], s5[3], s5[4], r.gen_range(-1.2..1.2)];
-            let lag_x = [r.gen_range(-5.0..5.0), r.gen_range(-1.5..1.5), 0.0, 0.0, 0.0, 0.0];
+            let lag_x = [
+                r.gen_range(-5.0..5.0),
+                r.gen_range(-1.5..1.5),
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ];
             let lag_dx = [r.gen_range(-20.0..20.0), lag_x[0], 0.0, 0.0, 0.0, 0.0];
             let m = Controlled::new(&p, controller.clone()).unwrap();
             assert_eq!(m.dim(), 6);
@@ -107,7 +116,10 @@ fn damped_equations_match_appell_gibbs() {
                 worst = worst.max((dx[i] - fp[i]).abs() / scale.max(fp[i].abs()));
             }
         }
-        assert!(worst < 1e-10, "{controller:?}: worst relative difference {worst:e}");
+        assert!(
+            worst < 1e-10,
+            "{controller:?}: worst relative difference {worst:e}"
+        );
     }
     // the rigid connection on damped trucks: β = φ, five states, M_c = s_t S(φ) + c_t φ̇
     let mut r = rng(14);
@@ -125,7 +137,10 @@ fn damped_equations_match_appell_gibbs() {
             worst = worst.max(rel(dx[i], fp[i]));
         }
     }
-    assert!(worst < 1e-10, "rigid, damped: worst relative difference {worst:e}");
+    assert!(
+        worst < 1e-10,
+        "rigid, damped: worst relative difference {worst:e}"
+    );
 }
 
 /// The (σ, φ, β) linearisation: the numerical linearisation of the damped delayed model
@@ -148,7 +163,11 @@ fn damped_linearisation_and_characteristic_function() {
         let dde = linear_dde(&l);
         let d = linear::damped_quasi_polynomial(&p).unwrap();
         let eps = p.c_t / p.s_t;
-        for lam in [Complex64::new(0.3, 1.7), Complex64::new(-1.0, 4.0), Complex64::new(2.0, 0.0)] {
+        for lam in [
+            Complex64::new(0.3, 1.7),
+            Complex64::new(-1.0, 4.0),
+            Complex64::new(2.0, 0.0),
+        ] {
             let lhs = dde.characteristic_function(lam) * eps;
             let rhs = d.eval(lam);
             assert!(
@@ -200,7 +219,10 @@ fn matrix_count_agrees_with_scalar_count_and_rightmost_root() {
             }
         }
     }
-    assert!(stable >= 3 && unstable >= 5, "{stable} stable, {unstable} unstable");
+    assert!(
+        stable >= 3 && unstable >= 5,
+        "{stable} stable, {unstable} unstable"
+    );
 }
 
 /// `stability` of the damped delayed skater: verdict, rightmost roots, count; and the
@@ -214,7 +236,10 @@ fn damped_verdict_agrees_with_simulation() {
         .find(|&pp| {
             let mut p = damped(2.0);
             p.P = pp;
-            let re = linear::stability(ModelKind::DelayedPd, &p).unwrap().rightmost_roots[0].re;
+            let re = linear::stability(ModelKind::DelayedPd, &p)
+                .unwrap()
+                .rightmost_roots[0]
+                .re;
             re > 0.05 && re < 0.4
         })
         .expect("a mildly unstable gain");
@@ -255,10 +280,16 @@ fn damped_verdict_agrees_with_simulation() {
 #[test]
 fn roots_converge_to_the_neutral_model_as_c_t_vanishes() {
     let p0 = Params::default();
-    let neutral = linear::stability(ModelKind::DelayedPd, &p0).unwrap().rightmost_roots[0];
+    let neutral = linear::stability(ModelKind::DelayedPd, &p0)
+        .unwrap()
+        .rightmost_roots[0];
     let err = |c_t: f64| {
         let d = linear::damped_quasi_polynomial(&damped(c_t)).unwrap();
-        let z = rightmost_root(&d, Some(neutral)).unwrap().root.unwrap().value;
+        let z = rightmost_root(&d, Some(neutral))
+            .unwrap()
+            .root
+            .unwrap()
+            .value;
         let z = if z.im * neutral.im < 0.0 { z.conj() } else { z };
         (z - neutral).norm()
     };
@@ -279,4 +310,3 @@ fn zero_damping_is_the_undamped_model() {
     assert_eq!(ModelKind::DelayedPd.state_names_at(&p).len(), 5);
     assert_eq!(a.verdict, Verdict::AsymptoticallyStable);
 }
-

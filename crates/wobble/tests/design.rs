@@ -295,3 +295,33 @@ fn bad_input_is_refused_with_the_field_named() {
     let e = highest_speed_chart(&e).unwrap_err().to_string();
     assert!(e.contains("s_t"), "{e}");
 }
+
+#[test]
+fn damped_trucks_approach_the_undamped_design_as_c_t_vanishes() {
+    // issue 16 item 1: as c_t → 0 the damped (retarded) skater's roots converge to the
+    // neutral one's, so the best margin at c_t = 10⁻³ N m s lies within 1 % of the
+    // undamped best margin at Table 3.2 (V = 2 m/s), and the bound (3.4.28), which holds
+    // for the neutral equation only, is not reported for c_t > 0.
+    let o = SearchOptions::default();
+    let undamped = design_at(&thesis(), &o).unwrap();
+    let mut p = thesis();
+    p.c_t = 1e-3;
+    let damped = design_at(&p, &o).unwrap();
+    assert!(
+        (damped.delay_margin - undamped.delay_margin).abs() <= 0.01 * undamped.delay_margin,
+        "{} vs {}",
+        damped.delay_margin,
+        undamped.delay_margin
+    );
+    assert!(damped.tau_max.is_nan());
+    let e = ChartOptions::new(
+        thesis(),
+        SweepAxis::new("c_t", 0.0, 1.0, 4).unwrap(),
+        SweepAxis::new("a", 0.0, 0.1, 4).unwrap(),
+        0.5,
+        5.0,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("c_t") && e.contains("r-scaling"), "{e}");
+}

@@ -39,7 +39,8 @@ pub struct Args {
     )]
     pub margin: f64,
     /// Horizontal axis of the highest-speed chart: KEY:MIN:MAX:POINTS, KEY one of
-    /// kappa_deg, s_t, a, l (c_t with truck damping), e.g. a:-0.2:0.2:41.
+    /// kappa_deg, s_t, a, l, e.g. a:-0.2:0.2:41 (the chart needs c_t = 0; over speed,
+    /// --set c_t=… designs for damped trucks).
     #[arg(long, value_name = "KEY:MIN:MAX:POINTS", allow_hyphen_values = true)]
     pub x: Option<String>,
     /// Vertical axis of the highest-speed chart, e.g. s_t:40:400:41.

@@ -678,8 +678,8 @@ fn damped_delay_margin(p: &Params) -> Critical {
         Err(e) => return Err(critical::Absent(e.to_string())),
     }
     let d = damped_quasi_polynomial(p).map_err(|e| critical::Absent(e.to_string()))?;
-    let freqs = wobble_spectrum::crossing_frequencies(&d)
-        .map_err(|e| critical::Absent(e.to_string()))?;
+    let freqs =
+        wobble_spectrum::crossing_frequencies(&d).map_err(|e| critical::Absent(e.to_string()))?;
     freqs
         .iter()
         .filter(|&&w| w > 0.0)

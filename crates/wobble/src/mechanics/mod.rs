@@ -443,7 +443,9 @@ pub fn controlled_damped_rhs(params: &Params, control: Control, x: &[f64]) -> [f
     let nu = -f0 / f1;
     let sd = controlled_sigma_dot(params, &q, sigma, nu, m_c).0;
     let ag = appell_gibbs(Variant::Controlled, params, &q, &[sigma, nu], m_c);
-    [sd, ag.qdot[3], ag.qdot[0], ag.qdot[1], ag.qdot[2], ag.qdot[4]]
+    [
+        sd, ag.qdot[3], ag.qdot[0], ag.qdot[1], ag.qdot[2], ag.qdot[4],
+    ]
 }
 
 /// Kinetic energy ½ m |v_C|² \[J\] of the self-balancing board at state (ρ̃, σ, φ, X, Y, ψ),

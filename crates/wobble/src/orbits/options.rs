@@ -61,10 +61,10 @@ impl ContinuationParam {
                 p.undamped_only("the periodic orbits (Fourier collocation of the neutral (3.4.3))")
             })
             .map_err(|source| OrbitError::Param {
-            param: self.key(),
-            value,
-            source,
-        })?;
+                param: self.key(),
+                value,
+                source,
+            })?;
         Ok(p)
     }
 }
