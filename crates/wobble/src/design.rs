@@ -739,7 +739,7 @@ impl ChartOptions {
                 "a fraction in [0, 10] (0.1 = 10 % above τ)",
             ));
         }
-        if self.r_scan < 11 || self.r_scan > 100_001 || self.r_scan % 2 == 0 {
+        if self.r_scan < 11 || self.r_scan > 100_001 || self.r_scan.is_multiple_of(2) {
             return Err(bad(
                 "r_scan",
                 self.r_scan,
