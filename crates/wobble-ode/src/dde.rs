@@ -1,7 +1,7 @@
 //! Neutral delay differential equations with one constant delay, by the method of steps.
 
 use crate::rk::{drive, StageRhs};
-use crate::{Error, Event, Options, RhsError, Solution};
+use crate::{Error, Event, Options, RhsError, Solution, SolutionConcept};
 
 /// A neutral delay equation `x′(t) = f(t, x(t), x(t−τ), x′(t−τ))` with constant `τ > 0`.
 ///
@@ -20,6 +20,33 @@ pub trait NeutralDdeSystem {
         dx_tau: &[f64],
         dxdt: &mut [f64],
     ) -> Result<(), RhsError>;
+
+    /// Whether the system states Hale's jump map ([`jump`](NeutralDdeSystem::jump)), which
+    /// [`SolutionConcept::Hale`] needs. Default `false`.
+    fn states_jump(&self) -> bool {
+        false
+    }
+
+    /// Hale's jump map at a breakpoint `t = t0 + kτ`: given the left limit `x(t⁻)` and both
+    /// limits of the lag, `x(t⁻−τ)` (`lag_left`) and `x(t⁺−τ)` (`lag_right`), write the right
+    /// limit `x(t⁺)` into `x_right`. For an equation in difference-operator form
+    /// `d/dt 𝒟(x(t), x(t−τ)) = g(t, x(t), x(t−τ))` this solves
+    /// `𝒟(x(t⁺), lag_right) = 𝒟(x(t⁻), lag_left)`; for `x′ = a x + b x(t−τ) + c x′(t−τ)`
+    /// (`𝒟 = x − c x(t−τ)`) it is `x(t⁺) = x(t⁻) + c (lag_right − lag_left)`.
+    /// Only called when [`states_jump`](NeutralDdeSystem::states_jump) is true; the default
+    /// keeps `x` continuous.
+    fn jump(
+        &self,
+        t: f64,
+        x_left: &[f64],
+        lag_left: &[f64],
+        lag_right: &[f64],
+        x_right: &mut [f64],
+    ) -> Result<(), RhsError> {
+        let _ = (t, lag_left, lag_right);
+        x_right.copy_from_slice(x_left);
+        Ok(())
+    }
 }
 
 /// The initial history on `[t0 − τ, t0]`: `x(t)` and `x′(t)`.
@@ -44,6 +71,8 @@ struct NeutralRhs<'a, S: ?Sized, H: ?Sized> {
     tau: f64,
     x_tau: Vec<f64>,
     dx_tau: Vec<f64>,
+    concept: SolutionConcept,
+    lag_left: Vec<f64>,
 }
 
 impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> StageRhs for NeutralRhs<'_, S, H> {
@@ -86,13 +115,53 @@ impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> StageRhs for NeutralRhs<
                 message: e.message,
             })
     }
+
+    fn jump(
+        &mut self,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &mut [f64],
+    ) -> Result<bool, Error> {
+        if self.concept != SolutionConcept::Hale || interval == 0 {
+            return Ok(false);
+        }
+        // The lag t − τ is the breakpoint t0 + (k−1)τ: its left limit is the end of interval
+        // k − 2 (the history's end value for k = 1), its right limit the start of interval
+        // k − 1 (x0 for k = 1).
+        let tl = t - self.tau;
+        let first = hist.interval_start[interval - 1];
+        if interval == 1 {
+            self.history
+                .history(self.t0, &mut self.lag_left, &mut self.dx_tau);
+            if let Some(p) = self.lag_left.iter().position(|v| !v.is_finite()) {
+                return Err(Error::NonFiniteHistory {
+                    t: self.t0,
+                    component: p,
+                });
+            }
+        } else {
+            hist.eval_step(first - 1, tl, Some(&mut self.lag_left), None);
+        }
+        hist.eval_step(first, tl, Some(&mut self.x_tau), None);
+        let left = x.to_vec();
+        self.system
+            .jump(t, &left, &self.lag_left, &self.x_tau, x)
+            .map_err(|e| Error::Rhs {
+                t,
+                message: e.message,
+            })?;
+        Ok(true)
+    }
 }
 
 /// Integrate the neutral delay equation from `t0` to `t_end > t0` with initial state
 /// `x(t0) = x0` and initial history `history` on `[t0 − τ, t0]`.
 ///
 /// See the crate documentation (“Neutral DDE solver”) for the method. Steps end on every
-/// breakpoint `t0 + kτ` and never exceed τ.
+/// breakpoint `t0 + kτ` and never exceed τ. [`Options::concept`] selects the solution
+/// ([`SolutionConcept`]); the result names it ([`Solution::concept`]) and, for Hale's,
+/// lists the jumps ([`Solution::jumps`]).
 pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
     system: &S,
     history: &H,
@@ -117,6 +186,14 @@ pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
             allowed: "delay equations integrate forward: t_end > t0, both finite",
         });
     }
+    if opts.concept == SolutionConcept::Hale && !system.states_jump() {
+        return Err(Error::InvalidOption {
+            field: "concept",
+            value: "hale".to_string(),
+            allowed: "Hale's solution needs a system that states its jump map \
+                      (NeutralDdeSystem::states_jump); use the pointwise concept",
+        });
+    }
     let dim = system.dim();
     let mut rhs = NeutralRhs {
         system,
@@ -125,6 +202,8 @@ pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
         tau,
         x_tau: vec![0.0; dim],
         dx_tau: vec![0.0; dim],
+        concept: opts.concept,
+        lag_left: vec![0.0; dim],
     };
     drive(&mut rhs, dim, t0, x0, t_end, opts, events, Some(tau))
 }

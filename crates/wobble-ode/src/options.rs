@@ -52,6 +52,69 @@ impl Method {
     }
 }
 
+/// Which solution of a neutral equation the solver computes when the initial data do not
+/// match the equation at `t0` (`x(t0) ≠` the history's end value, or `x′(t0⁻) ≠ f` there).
+///
+/// Then `x′(t−τ)` has a jump at `t0 + τ` (an impulse, if `x` jumps at `t0`), and two
+/// solutions are in use (Bellen & Zennaro 2003, §2.4; Hale & Verduyn Lunel 1993, ch. 9):
+///
+/// * [`Pointwise`](SolutionConcept::Pointwise): the equation holds pointwise on each side of
+///   every breakpoint with the one-sided derivatives `x′(t−τ)`, the impulse is dropped and
+///   `x` stays continuous (what dde23-type solvers, Mathematica's `NDSolve` and most
+///   method-of-steps codes compute);
+/// * [`Hale`](SolutionConcept::Hale): the equation is read as `d/dt 𝒟(x_t) = g(x_t)` with the
+///   difference operator `𝒟` continuous in t, so `x` jumps at every breakpoint `t0 + kτ`
+///   such that `𝒟(x(t⁺), x(t⁺−τ)) = 𝒟(x(t⁻), x(t⁻−τ))`. The system states this jump map
+///   ([`NeutralDdeSystem::jump`](crate::NeutralDdeSystem::jump)); between breakpoints both
+///   concepts solve the same equation.
+///
+/// With matching initial data (or a retarded equation) the two coincide. Serialised by its
+/// [`name`](SolutionConcept::name) (`"pointwise"`, `"hale"`).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+#[non_exhaustive]
+pub enum SolutionConcept {
+    /// `x` continuous, the equation pointwise with one-sided lagged derivatives.
+    #[default]
+    Pointwise,
+    /// Hale's solution: `𝒟(x_t)` continuous, `x` jumps at the breakpoints.
+    Hale,
+}
+
+impl SolutionConcept {
+    /// Both concepts.
+    pub const ALL: [SolutionConcept; 2] = [SolutionConcept::Pointwise, SolutionConcept::Hale];
+
+    /// The lower-case name (`"pointwise"`, `"hale"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            SolutionConcept::Pointwise => "pointwise",
+            SolutionConcept::Hale => "hale",
+        }
+    }
+
+    /// The concept of a [`name`](SolutionConcept::name).
+    pub fn parse(name: &str) -> Result<Self, Error> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == name)
+            .ok_or_else(|| Error::InvalidOption {
+                field: "solution",
+                value: name.to_string(),
+                allowed: "one of hale (the difference operator continuous, x jumps at t0 + kτ), \
+                          pointwise (x continuous, the impulse of x′(t−τ) dropped)",
+            })
+    }
+}
+
+impl std::fmt::Display for SolutionConcept {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// A tolerance: one value for all components, or one per component.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Tolerance {
@@ -115,6 +178,10 @@ pub struct Options {
     /// Stop early once the solution has settled ([`Settle`]); `None` (default) runs to
     /// `t_end`. The time is in [`Solution::settled_at`](crate::Solution::settled_at).
     pub settle: Option<Settle>,
+    /// Which solution of a neutral equation ([`solve_neutral`](crate::solve_neutral)) with
+    /// initial data that do not match at t0. Default [`SolutionConcept::Pointwise`];
+    /// [`SolutionConcept::Hale`] needs a system that states its jump map. ODEs ignore it.
+    pub concept: SolutionConcept,
 }
 
 /// A run has *settled* at t when `|x_i| ≤ threshold` for every `i` in `components` at every
@@ -143,6 +210,7 @@ impl Default for Options {
             beta: 0.04,
             safety: 0.9,
             settle: None,
+            concept: SolutionConcept::Pointwise,
         }
     }
 }

@@ -21,6 +21,18 @@ pub(crate) trait StageRhs {
         x: &[f64],
         dx: &mut [f64],
     ) -> Result<(), Error>;
+
+    /// At the breakpoint that starts interval `interval`, replace the left limit `x(t⁻)` by
+    /// the right limit of the solution concept; `Ok(true)` if a jump map was applied.
+    fn jump(
+        &mut self,
+        _hist: &Solution,
+        _interval: usize,
+        _t: f64,
+        _x: &mut [f64],
+    ) -> Result<bool, Error> {
+        Ok(false)
+    }
 }
 
 /// Preallocated workspace of one method for one dimension.
@@ -443,6 +455,9 @@ pub(crate) fn drive<R: StageRhs>(
     let dir = if t_end > t0 { 1.0 } else { -1.0 };
     let mut st = Stepper::new(method, dim, checked.rtol, checked.atol);
     let mut sol = Solution::new(method, dim, dir, t0, x0);
+    if tau.is_some() {
+        sol.concept = Some(opts.concept);
+    }
     let ctl = control(method, opts.beta);
     let result = run(
         rhs, &mut st, &mut sol, &ctl, t0, x0, t_end, dir, opts, events, tau,
@@ -640,6 +655,22 @@ fn run<R: StageRhs>(
                 interval += 1;
                 sol.interval_start.push(sol.n_steps());
                 next_stop = stop_of(interval);
+                let left = x.clone();
+                if rhs.jump(sol, interval, t, &mut x)? {
+                    // Hale's concept: x jumps here; the stored point is the right limit
+                    // (where the next step starts), the left limit is kept in the jump.
+                    if let Some(component) = x.iter().position(|v| !v.is_finite()) {
+                        return Err(Error::NonFiniteState { t, component });
+                    }
+                    sol.record_jump(t, left, &x);
+                    for (index, ev) in events.iter().enumerate() {
+                        let g = (ev.g)(t, &x);
+                        if !g.is_finite() {
+                            return Err(Error::NonFiniteEvent { t, index });
+                        }
+                        g_prev[index] = g;
+                    }
+                }
                 st.eval_k0(rhs, sol, interval, t, &x)?;
             }
             if let Some(hf) = opts.fixed_step {

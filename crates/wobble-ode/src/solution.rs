@@ -1,6 +1,17 @@
 //! The result of an integration: accepted steps, their dense output, events and statistics.
 
-use crate::{Error, Method};
+use crate::{Error, Method, SolutionConcept};
+
+/// A jump of the state at a breakpoint (Hale's solution concept, [`SolutionConcept::Hale`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Jump {
+    /// The breakpoint t0 + kτ.
+    pub t: f64,
+    /// The left limit x(t⁻) (the right limit is the stored state there, [`Solution::eval`]).
+    pub left: Vec<f64>,
+    /// The right limit x(t⁺).
+    pub right: Vec<f64>,
+}
 
 /// Counters of an integration.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -47,6 +58,9 @@ pub struct Solution {
     pub(crate) stats: Stats,
     /// When the run stopped early because it settled ([`crate::Settle`]).
     pub(crate) settled_at: Option<f64>,
+    /// The solution concept of a delay equation (`None` for an ODE).
+    pub(crate) concept: Option<SolutionConcept>,
+    pub(crate) jumps: Vec<Jump>,
 }
 
 impl Solution {
@@ -64,7 +78,33 @@ impl Solution {
             events: Vec::new(),
             stats: Stats::default(),
             settled_at: None,
+            concept: None,
+            jumps: Vec::new(),
         }
+    }
+
+    /// Record a jump at the last stored point: it becomes the right limit.
+    pub(crate) fn record_jump(&mut self, t: f64, left: Vec<f64>, right: &[f64]) {
+        let n = self.t.len();
+        self.x[(n - 1) * self.dim..].copy_from_slice(right);
+        self.jumps.push(Jump {
+            t,
+            left,
+            right: right.to_vec(),
+        });
+    }
+
+    /// The solution concept of a neutral delay equation ([`crate::Options::concept`]);
+    /// `None` for an ODE.
+    pub fn concept(&self) -> Option<SolutionConcept> {
+        self.concept
+    }
+
+    /// The jumps of the state at breakpoints, in time order (Hale's concept; empty for the
+    /// pointwise one). At a jump [`state`](Solution::state) and [`eval`](Solution::eval) give
+    /// the right limit.
+    pub fn jumps(&self) -> &[Jump] {
+        &self.jumps
     }
 
     pub(crate) fn push_step(&mut self, h: f64, coef: &[f64], t_new: f64, x_new: &[f64]) {
@@ -144,6 +184,15 @@ impl Solution {
                 allowed: "a solution of the same method and dimension",
             });
         }
+        if let (Some(a), Some(b)) = (self.concept, next.concept) {
+            if a != b {
+                return Err(Error::InvalidOption {
+                    field: "next",
+                    value: format!("a {b} solution"),
+                    allowed: "a solution of the same solution concept",
+                });
+            }
+        }
         let (tf, t0) = (self.t_final(), next.t[0]);
         if t0 != tf || (next.dir != self.dir && !next.seg_h.is_empty() && !self.seg_h.is_empty()) {
             return Err(Error::InvalidOption {
@@ -171,6 +220,10 @@ impl Solution {
         self.t.extend_from_slice(&next.t[1..]);
         self.x.extend_from_slice(&next.x[self.dim..]);
         self.events.extend(next.events.iter().cloned());
+        self.jumps.extend(next.jumps.iter().cloned());
+        if self.concept.is_none() {
+            self.concept = next.concept;
+        }
         self.settled_at = next.settled_at;
         self.stats.accepted += next.stats.accepted;
         self.stats.rejected += next.stats.rejected;

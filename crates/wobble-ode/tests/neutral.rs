@@ -40,6 +40,21 @@ impl NeutralDdeSystem for Neutral {
         d[0] = self.lam * x[0] + self.p * dxl[0] + self.q * xl[0];
         Ok(())
     }
+    fn states_jump(&self) -> bool {
+        true
+    }
+    /// 𝒟 = x − p x(t−1) continuous: x(t⁺) = x(t⁻) + p (x(t⁺−1) − x(t⁻−1)).
+    fn jump(
+        &self,
+        _t: f64,
+        x: &[f64],
+        lag_left: &[f64],
+        lag_right: &[f64],
+        x_right: &mut [f64],
+    ) -> Result<(), RhsError> {
+        x_right[0] = x[0] + self.p * (lag_right[0] - lag_left[0]);
+        Ok(())
+    }
 }
 
 fn peval(c: &[f64], s: f64) -> f64 {
@@ -70,7 +85,13 @@ struct Exact {
 }
 impl Exact {
     fn new(sys: &Neutral, h0: f64, x0: f64, n: usize) -> Self {
+        Self::with_concept(sys, h0, x0, n, false)
+    }
+    /// With `hale`, x jumps at every k by p times its jump at k − 1 (x0 − h0 at 0), so that
+    /// 𝒟 = x − p x(t−1) is continuous; otherwise x is continuous (the pointwise solution).
+    fn with_concept(sys: &Neutral, h0: f64, x0: f64, n: usize, hale: bool) -> Self {
         let lam = sys.lam;
+        let mut jump = x0 - h0;
         let (mut a, mut b) = (Vec::new(), Vec::new());
         let (mut ap, mut bp) = (vec![h0], vec![0.0]);
         let mut start = x0;
@@ -92,6 +113,10 @@ impl Exact {
             beta.extend(big_b.iter().enumerate().map(|(i, v)| v / (i + 1) as f64));
             beta[0] = start - peval(&alpha, 0.0);
             start = peval(&alpha, 1.0) + peval(&beta, 1.0) * lam.exp();
+            if hale {
+                jump *= sys.p;
+                start += jump;
+            }
             a.push(alpha.clone());
             b.push(beta.clone());
             ap = alpha;
@@ -456,4 +481,99 @@ impl NeutralDdeSystem for Half {
         d[0] = -2.0 * x[0] + 0.5 * dxl[0] + xl[0];
         Ok(())
     }
+}
+
+/// Initial data that do not match: history x ≡ 1 on [−1, 0), x(0) = 2. Both solutions by the
+/// method of steps ([`Exact::with_concept`]): on [0, 1] they agree (x = 1/4 + ... as above
+/// with x(0) = 2); from t = 1 on the pointwise one is continuous and Hale's jumps by
+/// p^k (x0 − h0) = 0.5^k at t = k.
+#[test]
+fn both_solution_concepts_match_their_closed_forms() {
+    use wobble_ode::SolutionConcept;
+    for sys in [TEST_EQ, GENERAL_EQ] {
+        let mut results = Vec::new();
+        for concept in SolutionConcept::ALL {
+            let hale = concept == SolutionConcept::Hale;
+            let ex = Exact::with_concept(&sys, 1.0, 2.0, 7, hale);
+            let opts = Options {
+                concept,
+                ..Options::new(Method::Dop853, 1e-11, 1e-14)
+            };
+            let sol = solve_neutral(&sys, &ones, 0.0, &[2.0], 6.0, &opts, &[]).unwrap();
+            assert_eq!(sol.concept(), Some(concept));
+            let mut x = [0.0];
+            // (at t_end = 6 the run ends with the left limit; no jump is made there)
+            for t in [0.5, 1.0, 1.5, 2.0, 3.25, 5.75] {
+                sol.eval(t, &mut x).unwrap();
+                let err = (x[0] - ex.x(t)).abs();
+                assert!(err < 1e-9, "{concept} q = {}, t = {t}: err {err:e}", sys.q);
+            }
+            if hale {
+                // jumps at 1 … 5 (none at t_end = 6), of size 0.5^k, left limits exact
+                assert_eq!(sol.jumps().len(), 5);
+                for (k, j) in sol.jumps().iter().enumerate() {
+                    let kk = (k + 1) as f64;
+                    assert_eq!(j.t, kk);
+                    let size = j.right[0] - j.left[0];
+                    assert!((size - 0.5f64.powi(k as i32 + 1)).abs() < 1e-9, "{size}");
+                    assert!((j.left[0] - ex.x(kk - 1e-12)).abs() < 1e-9);
+                }
+            } else {
+                assert!(sol.jumps().is_empty());
+            }
+            sol.eval(1.5, &mut x).unwrap();
+            results.push(x[0]);
+        }
+        // The two are different solutions: at t = 1.5 they differ by the jump 0.5 e^{−1}
+        // carried by x′ = −2x (plus what the lag adds), far beyond the tolerance.
+        assert!((results[0] - results[1]).abs() > 0.1, "{results:?}");
+    }
+}
+
+#[test]
+fn hale_solution_converges_at_the_method_order() {
+    use wobble_ode::SolutionConcept;
+    // Constant steps 1/n with τ/h integer; errors against the closed form of Hale's solution.
+    let ex = Exact::with_concept(&GENERAL_EQ, 1.0, 2.0, 6, true);
+    let mut errs = Vec::new();
+    let ns = [4usize, 8, 16, 32];
+    for &n in &ns {
+        let opts = Options {
+            concept: SolutionConcept::Hale,
+            ..Options::fixed(Method::Dopri5, 1.0 / n as f64)
+        };
+        let sol = solve_neutral(&GENERAL_EQ, &ones, 0.0, &[2.0], 5.0, &opts, &[]).unwrap();
+        let mut worst: f64 = 0.0;
+        let mut x = [0.0];
+        for i in 0..200 {
+            let t = (i as f64 + 0.37) / 40.0;
+            sol.eval(t, &mut x).unwrap();
+            worst = worst.max((x[0] - ex.x(t)).abs());
+        }
+        errs.push(worst);
+    }
+    let hs: Vec<f64> = ns.iter().map(|&n| 1.0 / n as f64).collect();
+    let order = slope(&hs, &errs);
+    println!("Hale, DOPRI5: x errors {} (order {order:.2})", fmt_e(&errs));
+    // DOPRI5's dense output is of order 4 (its derivative feeds the neutral term): ≥ 3.8
+    // as for the pointwise solution above.
+    assert!(order > 3.8, "order {order}");
+}
+
+#[test]
+fn hale_needs_a_jump_map() {
+    use wobble_ode::SolutionConcept;
+    let hist = |_t: f64, x: &mut [f64], d: &mut [f64]| {
+        x.fill(1.0);
+        d.fill(0.0);
+    };
+    let opts = Options {
+        concept: SolutionConcept::Hale,
+        ..Options::default()
+    };
+    let err = solve_neutral(&Pair, &hist, 0.0, &[1.0, 1.0], 2.0, &opts, &[]).unwrap_err();
+    let msg = err.to_string();
+    assert!(msg.contains("concept") && msg.contains("jump map"), "{msg}");
+    assert_eq!(SolutionConcept::parse("hale").unwrap(), SolutionConcept::Hale);
+    assert!(SolutionConcept::parse("strong").is_err());
 }
