@@ -159,7 +159,7 @@ impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> StageRhs for NeutralRhs<
 /// `x(t0) = x0` and initial history `history` on `[t0 − τ, t0]`.
 ///
 /// See the crate documentation (“Neutral DDE solver”) for the method. Steps end on every
-/// breakpoint `t0 + kτ` and never exceed τ. [`Options::concept`] selects the solution
+/// breakpoint `t0 + kτ` and never exceed τ. [`Options::solution`] selects the solution
 /// ([`SolutionConcept`]); the result names it ([`Solution::concept`]) and, for Hale's,
 /// lists the jumps ([`Solution::jumps`]).
 pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
@@ -186,9 +186,9 @@ pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
             allowed: "delay equations integrate forward: t_end > t0, both finite",
         });
     }
-    if opts.concept == SolutionConcept::Hale && !system.states_jump() {
+    if opts.solution == SolutionConcept::Hale && !system.states_jump() {
         return Err(Error::InvalidOption {
-            field: "concept",
+            field: "solution",
             value: "hale".to_string(),
             allowed: "Hale's solution needs a system that states its jump map \
                       (NeutralDdeSystem::states_jump); use the pointwise concept",
@@ -202,7 +202,7 @@ pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
         tau,
         x_tau: vec![0.0; dim],
         dx_tau: vec![0.0; dim],
-        concept: opts.concept,
+        concept: opts.solution,
         lag_left: vec![0.0; dim],
     };
     drive(&mut rhs, dim, t0, x0, t_end, opts, events, Some(tau))

@@ -181,7 +181,7 @@ pub struct Options {
     /// Which solution of a neutral equation ([`solve_neutral`](crate::solve_neutral)) with
     /// initial data that do not match at t0. Default [`SolutionConcept::Pointwise`];
     /// [`SolutionConcept::Hale`] needs a system that states its jump map. ODEs ignore it.
-    pub concept: SolutionConcept,
+    pub solution: SolutionConcept,
 }
 
 /// A run has *settled* at t when `|x_i| ≤ threshold` for every `i` in `components` at every
@@ -210,7 +210,7 @@ impl Default for Options {
             beta: 0.04,
             safety: 0.9,
             settle: None,
-            concept: SolutionConcept::Pointwise,
+            solution: SolutionConcept::Pointwise,
         }
     }
 }

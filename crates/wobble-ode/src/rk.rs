@@ -456,7 +456,7 @@ pub(crate) fn drive<R: StageRhs>(
     let mut st = Stepper::new(method, dim, checked.rtol, checked.atol);
     let mut sol = Solution::new(method, dim, dir, t0, x0);
     if tau.is_some() {
-        sol.concept = Some(opts.concept);
+        sol.concept = Some(opts.solution);
     }
     let ctl = control(method, opts.beta);
     let result = run(
@@ -649,6 +649,22 @@ fn run<R: StageRhs>(
             }
             if reaches {
                 if next_stop == t_end {
+                    // A run that ends on a breakpoint t0 + kτ (a window of a longer run, to be
+                    // continued) ends with the right limit there, so that its continuation
+                    // carries Hale's jumps on; its dense output keeps the left limit.
+                    if let Some(tau) = tau {
+                        let k = ((t_end - t0) / tau).round();
+                        if k >= 1.0 && (t0 + k * tau - t_end).abs() <= 1e-12 * tau.max(t_end.abs())
+                        {
+                            let left = x.clone();
+                            if rhs.jump(sol, interval + 1, t, &mut x)? && x != left {
+                                if let Some(component) = x.iter().position(|v| !v.is_finite()) {
+                                    return Err(Error::NonFiniteState { t, component });
+                                }
+                                sol.record_jump(t, left, &x);
+                            }
+                        }
+                    }
                     return Ok(());
                 }
                 // Breakpoint: x′ may jump, so f is evaluated again with right limits.
@@ -656,7 +672,7 @@ fn run<R: StageRhs>(
                 sol.interval_start.push(sol.n_steps());
                 next_stop = stop_of(interval);
                 let left = x.clone();
-                if rhs.jump(sol, interval, t, &mut x)? {
+                if rhs.jump(sol, interval, t, &mut x)? && x != left {
                     // Hale's concept: x jumps here; the stored point is the right limit
                     // (where the next step starts), the left limit is kept in the jump.
                     if let Some(component) = x.iter().position(|v| !v.is_finite()) {

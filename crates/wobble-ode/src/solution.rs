@@ -94,7 +94,7 @@ impl Solution {
         });
     }
 
-    /// The solution concept of a neutral delay equation ([`crate::Options::concept`]);
+    /// The solution concept of a neutral delay equation ([`crate::Options::solution`]);
     /// `None` for an ODE.
     pub fn concept(&self) -> Option<SolutionConcept> {
         self.concept

@@ -496,7 +496,7 @@ fn both_solution_concepts_match_their_closed_forms() {
             let hale = concept == SolutionConcept::Hale;
             let ex = Exact::with_concept(&sys, 1.0, 2.0, 7, hale);
             let opts = Options {
-                concept,
+                solution: concept,
                 ..Options::new(Method::Dop853, 1e-11, 1e-14)
             };
             let sol = solve_neutral(&sys, &ones, 0.0, &[2.0], 6.0, &opts, &[]).unwrap();
@@ -539,7 +539,7 @@ fn hale_solution_converges_at_the_method_order() {
     let ns = [4usize, 8, 16, 32];
     for &n in &ns {
         let opts = Options {
-            concept: SolutionConcept::Hale,
+            solution: SolutionConcept::Hale,
             ..Options::fixed(Method::Dopri5, 1.0 / n as f64)
         };
         let sol = solve_neutral(&GENERAL_EQ, &ones, 0.0, &[2.0], 5.0, &opts, &[]).unwrap();
@@ -573,7 +573,7 @@ fn hale_needs_a_jump_map() {
     };
     let err = solve_neutral(&Pair, &hist, 0.0, &[1.0, 1.0], 2.0, &opts, &[]).unwrap_err();
     let msg = err.to_string();
-    assert!(msg.contains("concept") && msg.contains("jump map"), "{msg}");
+    assert!(msg.contains("solution") && msg.contains("jump map"), "{msg}");
     assert_eq!(SolutionConcept::parse("hale").unwrap(), SolutionConcept::Hale);
     assert!(SolutionConcept::parse("strong").is_err());
 }

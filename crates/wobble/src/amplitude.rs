@@ -83,6 +83,9 @@ pub struct SettleOptions {
     /// Runge–Kutta pair (DOP853).
     #[serde(serialize_with = "ser_method")]
     pub method: Method,
+    /// Which solution of the neutral delayed skater a kick starts
+    /// ([`crate::simulate::SimOptions::solution`]; default Hale's).
+    pub solution: wobble_ode::SolutionConcept,
 }
 
 fn ser_method<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
@@ -101,6 +104,7 @@ impl Default for SettleOptions {
             rtol: 1e-8,
             atol: 1e-10,
             method: Method::Dop853,
+            solution: wobble_ode::SolutionConcept::Hale,
         }
     }
 }
@@ -464,6 +468,15 @@ fn settle_at(
     let mut opts = Options::new(so.method, so.rtol, so.atol);
     opts.max_stored_steps = MAX_STORED_STEPS;
     opts.max_steps = 4 * MAX_STORED_STEPS;
+    opts.solution = so.solution;
+    // Hale's solution jumps at every kτ: windows of whole multiples of τ end on a
+    // breakpoint, so each carries the chain of jumps on.
+    let win = match so.solution {
+        wobble_ode::SolutionConcept::Hale if delayed => {
+            (so.window / p.tau).round().max(1.0) * p.tau
+        }
+        _ => so.window,
+    };
     let (verdict, _) = match sweep::evaluate(spec.model, &p, None) {
         Ok((c, r)) => (c.verdict, r),
         Err(_) => (None, None),
@@ -502,7 +515,7 @@ fn settle_at(
             (None, true, Some(c)) => Start::Continue(&c.last),
             _ => Start::Fresh,
         };
-        let sol = match window(&model, delayed, &start, &x0, p.V, so.window, &opts) {
+        let sol = match window(&model, delayed, &start, &x0, p.V, win, &opts) {
             Ok(s) => s,
             Err(e) => {
                 warnings.push(format!(
@@ -526,7 +539,7 @@ fn settle_at(
                 Some(Steady::Decayed)
             } else if amp >= so.decay_level && (amp - prev_amp).abs() <= so.rel_change * amp {
                 Some(Steady::Oscillating { amplitude: amp })
-            } else if time + so.window > so.max_time + 1e-9 {
+            } else if time + win > so.max_time + 1e-9 {
                 Some(Steady::Transient {
                     amplitude: amp,
                     ratio: amp / prev_amp,

@@ -205,6 +205,9 @@ pub struct PushOptions {
     /// there is none). Default 1e-2; 0 runs every survivor to the horizon. Only for the
     /// delayed skater with the straight-line history.
     pub capture: f64,
+    /// Which solution of the neutral delayed skater a push starts ([`SimOptions::solution`];
+    /// default Hale's, the regularised board's limit).
+    pub solution: wobble_ode::SolutionConcept,
 }
 
 /// Chunk length of a run with early capture \[s\].
@@ -239,6 +242,7 @@ impl Default for PushOptions {
             method: Method::Dopri5,
             history: HistoryKind::StraightLine,
             capture: 1e-2,
+            solution: wobble_ode::SolutionConcept::Hale,
         }
     }
 }
@@ -318,6 +322,7 @@ impl PushOptions {
             // 20 s needs a few hundred steps; a run that needs millions is not a skater
             max_stored_steps: 200_000,
             settle: None,
+            solution: self.solution,
         }
     }
 }
@@ -415,13 +420,20 @@ fn push_chunked(q: &Params, opts: &PushOptions, level: f64) -> Result<PushOutcom
     let mut o = wobble_ode::Options::new(opts.method, opts.rtol, opts.atol);
     o.max_stored_steps = 200_000;
     o.max_steps = 800_000;
+    o.solution = opts.solution;
+    // Hale's solution jumps at every kτ: chunks of whole multiples of τ end on a breakpoint,
+    // so each continues the chain of jumps (wobble_ode carries the right limit over).
+    let chunk = match opts.solution {
+        wobble_ode::SolutionConcept::Hale => (CHUNK / q.tau).ceil() * q.tau,
+        _ => CHUNK,
+    };
     let mut x0 = model.initial_state(q);
     let mut prev: Option<wobble_ode::Solution> = None;
     let mut t = 0.0;
     let mut max_phi: f64 = 0.0;
     let mut xs = vec![0.0; 5];
     while t < opts.horizon {
-        let len = CHUNK.min(opts.horizon - t).max(q.tau.min(opts.horizon - t));
+        let len = chunk.min(opts.horizon - t).max(q.tau.min(opts.horizon - t));
         let start = match &prev {
             Some(s) => Start::Continue(s),
             None => Start::Fresh,

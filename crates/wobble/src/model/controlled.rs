@@ -270,4 +270,19 @@ impl EquationsOfMotion for Controlled {
         let i = &p.initial;
         vec![i.sigma, i.phi, i.X, i.Y, i.psi]
     }
+
+    fn states_jump(&self) -> bool {
+        matches!(self.controller, Controller::DelayedPd)
+    }
+
+    /// 𝒟 = σ + α_V θ_a cos φ sin β continuous across a breakpoint (φ, X, Y, ψ are):
+    /// σ(t⁺) = σ(t⁻) + α_V θ_a cos φ (sin β(t⁻) − sin β(t⁺)), β = S⁻¹(p φ(t−τ) + d σ(t−τ)).
+    fn jump(&self, x_left: &[f64], lag_left: &[f64], lag_right: &[f64], x_right: &mut [f64]) {
+        x_right.copy_from_slice(x_left);
+        if self.states_jump() {
+            let tilt = |l: &[f64]| self.c.spring.tilt(self.p * l[1] + self.d * l[0]).sin();
+            let (sb_l, sb_r) = (tilt(lag_left), tilt(lag_right));
+            x_right[0] += self.c.alpha_V * self.c.theta_a * x_left[1].cos() * (sb_l - sb_r);
+        }
+    }
 }

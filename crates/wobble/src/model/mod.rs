@@ -184,6 +184,19 @@ pub trait EquationsOfMotion {
     fn outputs(&self, t: f64, x: &[f64], lag: Option<Lag<'_>>) -> Outputs;
     /// The initial state from the parameters' initial conditions.
     fn initial_state(&self, params: &Params) -> Vec<f64>;
+    /// Whether the model states Hale's jump map ([`EquationsOfMotion::jump`]): the neutral
+    /// delayed skater does.
+    fn states_jump(&self) -> bool {
+        false
+    }
+    /// Hale's jump map at a breakpoint kτ of a neutral model: from the left limit
+    /// `x_left` and the lag's left and right limits, the right limit `x_right` that keeps
+    /// the difference operator 𝒟 continuous (see [`Controlled`]). The default keeps x
+    /// continuous.
+    fn jump(&self, x_left: &[f64], lag_left: &[f64], lag_right: &[f64], x_right: &mut [f64]) {
+        let _ = (lag_left, lag_right);
+        x_right.copy_from_slice(x_left);
+    }
 }
 
 /// Coefficients shared by all models, precomputed from the parameters.
@@ -265,5 +278,11 @@ impl EquationsOfMotion for AnyModel {
     }
     fn initial_state(&self, params: &Params) -> Vec<f64> {
         self.inner().initial_state(params)
+    }
+    fn states_jump(&self) -> bool {
+        self.inner().states_jump()
+    }
+    fn jump(&self, x_left: &[f64], lag_left: &[f64], lag_right: &[f64], x_right: &mut [f64]) {
+        self.inner().jump(x_left, lag_left, lag_right, x_right)
     }
 }

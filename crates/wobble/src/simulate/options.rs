@@ -2,7 +2,7 @@
 
 use crate::error::ModelError;
 use wobble_fmt::num;
-use wobble_ode::Method;
+use wobble_ode::{Method, SolutionConcept};
 
 /// Options of a simulation: end time, tolerances, method, the fall stop, the memory limit.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,6 +25,12 @@ pub struct SimOptions {
     /// Stop early once the run has settled (`--until-settled`): `None` (default) runs to
     /// t_end. A settled run ends with [`Ending::Settled`](super::Ending::Settled).
     pub settle: Option<SettleOptions>,
+    /// Which solution of the neutral delayed skater (3.4.3) a push starts
+    /// ([`SolutionConcept`]; `--solution`): Hale's (default), with the difference operator
+    /// σ + α_V θ_a cos φ sin β continuous and σ jumping at every kτ, the limit of the
+    /// regularised board (a truck damper c_t → 0); or the pointwise one of the thesis's
+    /// App. E figures (σ continuous). The other models ignore it.
+    pub solution: SolutionConcept,
 }
 
 /// When a run counts as settled: |φ| ≤ `threshold` \[rad\] and |σ| ≤ `threshold` \[rad/s\]
@@ -61,6 +67,7 @@ impl Default for SimOptions {
             stop_at_fall: true,
             max_stored_steps: 2_000_000,
             settle: None,
+            solution: SolutionConcept::Hale,
         }
     }
 }
@@ -124,6 +131,7 @@ impl SimOptions {
         let mut o = wobble_ode::Options::new(self.method, self.rtol, self.atol);
         o.max_stored_steps = self.max_stored_steps;
         o.max_steps = self.max_stored_steps.saturating_mul(4);
+        o.solution = self.solution;
         o
     }
 }

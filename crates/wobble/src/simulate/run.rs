@@ -211,6 +211,12 @@ impl Simulation {
         self.solution.t_final()
     }
 
+    /// The solution concept of a neutral run (the delayed skater with τ > 0; `None` for
+    /// the ODE models): [`SimOptions::solution`](super::SimOptions::solution).
+    pub fn solution_concept(&self) -> Option<wobble_ode::SolutionConcept> {
+        self.solution.concept()
+    }
+
     /// Accepted/rejected steps and right-hand-side evaluations.
     pub fn stats(&self) -> Stats {
         self.solution.stats()

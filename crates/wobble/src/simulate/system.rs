@@ -50,4 +50,18 @@ impl<M: EquationsOfMotion + ?Sized> NeutralDdeSystem for System<'_, M> {
             )
             .map_err(|e| RhsError::new(e.to_string()))
     }
+    fn states_jump(&self) -> bool {
+        self.0.states_jump()
+    }
+    fn jump(
+        &self,
+        _t: f64,
+        x_left: &[f64],
+        lag_left: &[f64],
+        lag_right: &[f64],
+        x_right: &mut [f64],
+    ) -> Result<(), RhsError> {
+        self.0.jump(x_left, lag_left, lag_right, x_right);
+        Ok(())
+    }
 }
