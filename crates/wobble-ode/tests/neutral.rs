@@ -568,7 +568,7 @@ fn hale_needs_a_jump_map() {
         d.fill(0.0);
     };
     let opts = Options {
-        concept: SolutionConcept::Hale,
+        solution: SolutionConcept::Hale,
         ..Options::default()
     };
     let err = solve_neutral(&Pair, &hist, 0.0, &[1.0, 1.0], 2.0, &opts, &[]).unwrap_err();

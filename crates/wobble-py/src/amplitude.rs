@@ -53,6 +53,7 @@ pub fn amplitude_options(
         rtol: a.rtol,
         atol: a.atol,
         method: method(a.method)?,
+        solution: wobble_ode::SolutionConcept::Hale,
     };
     spec.validate().map_err(errors::basin)?;
     Ok(spec)

@@ -182,6 +182,12 @@ impl PySimulation {
     fn history(&self) -> &str {
         &self.history
     }
+    /// The solution concept of a neutral run (the delayed skater with tau > 0): "hale" or
+    /// "pointwise" (the `solution` argument); None for the models without delay.
+    #[getter]
+    fn solution(&self) -> Option<&'static str> {
+        self.run.sim.solution_concept().map(|c| c.name())
+    }
     /// Accepted step times [s], shape (n,).
     #[getter]
     fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -340,11 +346,11 @@ fn parse_method(m: &str) -> PyResult<Method> {
 
 /// simulate(params, model=None, t_end=20.0, rtol=1e-8, atol=1e-10, method="dop853",
 /// history="straight-line", stop_at_fall=True, max_steps=2000000, until_settled=False,
-/// settle_threshold=1e-6, settle_window=10.0) -> Simulation
+/// settle_threshold=1e-6, settle_window=10.0, solution="hale") -> Simulation
 ///
 /// See the Python wrapper's documentation (`help(wobble.simulate)`).
 #[pyfunction]
-#[pyo3(signature = (params, model=None, t_end=20.0, rtol=1e-8, atol=1e-10, method="dop853", history=None, stop_at_fall=true, max_steps=2_000_000, until_settled=false, settle_threshold=1e-6, settle_window=10.0))]
+#[pyo3(signature = (params, model=None, t_end=20.0, rtol=1e-8, atol=1e-10, method="dop853", history=None, stop_at_fall=true, max_steps=2_000_000, until_settled=false, settle_threshold=1e-6, settle_window=10.0, solution="hale"))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -360,6 +366,7 @@ pub fn simulate(
     until_settled: bool,
     settle_threshold: f64,
     settle_window: f64,
+    solution: &str,
 ) -> PyResult<PySimulation> {
     guard(|| {
         let kind = params.model_or(model)?;
@@ -384,6 +391,17 @@ pub fn simulate(
                 threshold: settle_threshold,
                 window: settle_window,
             }),
+            solution: match solution {
+                "hale" => wobble_ode::SolutionConcept::Hale,
+                "pointwise" => wobble_ode::SolutionConcept::Pointwise,
+                other => {
+                    return Err(ParamError::new_err(format!(
+                        "solution = {other:?}: allowed are \"hale\" (the difference operator \
+                         continuous, σ jumps at every kτ: the damped board's limit) and \
+                         \"pointwise\" (σ continuous, the thesis's App. E runs)"
+                    )))
+                }
+            },
         };
         enum H {
             Builtin(HistoryKind, &'static str),

@@ -129,6 +129,9 @@ pub fn simulation_summary(sim: &Simulation) -> Value {
         .collect();
     json!({
         "model": sim.kind.name(),
+        // the solution concept of a neutral run (SimOptions::solution), null for an ODE
+        "solution": sim.solution_concept().map(|c| c.name()),
+        "jumps": sim.solution.jumps().len(),
         "t_final": sim.t_final(),
         "ending": ending,
         "fell": matches!(sim.ending, Ending::Fell { .. }),

@@ -58,6 +58,12 @@ pub struct Args {
     /// Runge–Kutta pair: dop853 (default) or dopri5.
     #[arg(long, default_value = "dop853", value_parser = ["dop853", "dopri5"])]
     pub method: String,
+    /// Which solution of the neutral delayed skater a kick starts: hale (default) keeps the
+    /// difference operator σ + α_V θ_a cos φ sin β continuous, so σ jumps at every kτ — the
+    /// limit of a board with a small truck damper c_t → 0; pointwise keeps σ continuous (the
+    /// thesis's App. E runs).
+    #[arg(long, default_value = "hale", value_parser = ["hale", "pointwise"])]
+    pub solution: String,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -86,6 +92,7 @@ pub fn spec_from(a: &Args) -> Result<(AmplitudeOptions, crate::input::Resolved)>
         } else {
             Method::Dop853
         },
+        solution: wobble_ode::SolutionConcept::parse(&a.solution)?,
     };
     spec.validate()?;
     Ok((spec, r))

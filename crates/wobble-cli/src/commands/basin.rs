@@ -48,6 +48,13 @@ pub struct Args {
     /// Runge–Kutta pair: dopri5 (default, fast) or dop853.
     #[arg(long, default_value = "dopri5", value_parser = ["dop853", "dopri5"])]
     pub method: String,
+    /// Which solution of the neutral delayed skater a push starts: hale (default) keeps the
+    /// difference operator σ + α_V θ_a cos φ sin β continuous, so σ jumps at every kτ — the
+    /// limit of a board with a small truck damper c_t → 0 (the physical run); pointwise
+    /// keeps σ continuous (what the thesis's App. E figures show; E.2 falls with it). Only
+    /// matters for the delayed skater after a push.
+    #[arg(long, default_value = "hale", value_parser = ["hale", "pointwise"])]
+    pub solution: String,
     /// Early stop of a survived run once max(|φ|, |σ|/α_g) stays below CAPTURE · φ* for a
     /// 2 s chunk (φ*: smallest nontrivial equilibrium tilt); 0 runs every survivor to the
     /// horizon.
@@ -91,6 +98,7 @@ pub fn spec_from(a: &Args) -> Result<(BasinOptions, crate::input::Resolved)> {
             Method::Dopri5
         },
         capture: a.capture,
+        solution: wobble_ode::SolutionConcept::parse(&a.solution)?,
         ..PushOptions::default()
     };
     spec.max_points = a.max_points;

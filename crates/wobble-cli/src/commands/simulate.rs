@@ -30,6 +30,13 @@ pub struct Args {
     /// constant. Only for a model with a delay.
     #[arg(long, value_parser = ["straight-line", "constant"])]
     pub history: Option<String>,
+    /// Which solution of the neutral delayed skater a push starts: hale (default) keeps the
+    /// difference operator σ + α_V θ_a cos φ sin β continuous, so σ jumps at every kτ — the
+    /// limit of a board with a small truck damper c_t → 0 (the physical run); pointwise
+    /// keeps σ continuous (what the thesis's App. E figures show; E.2 falls with it). Only
+    /// matters for the delayed skater after a push.
+    #[arg(long, default_value = "hale", value_parser = ["hale", "pointwise"])]
+    pub solution: String,
     /// Keep integrating after a fall (|φ| = π/2); the thesis calls such runs unrealistic.
     #[arg(long)]
     pub no_fall_stop: bool,
@@ -122,6 +129,7 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
             window: args.settle_window,
         }),
         max_stored_steps: args.max_steps,
+        solution: wobble_ode::SolutionConcept::parse(&args.solution)?,
     };
     let history = if args.history.as_deref() == Some("constant") {
         HistoryKind::Constant
@@ -177,6 +185,12 @@ pub fn run(args: Args) -> Result<()> {
             num(args.settle_threshold),
             num(args.settle_window)
         ),
+    }
+    if let Some(c) = sim.solution_concept() {
+        println!(
+            "solution: {c} ({} jumps of σ at multiples of τ)",
+            sim.solution.jumps().len()
+        );
     }
     println!("max |φ| = {:.6e} rad", sim.max_abs_phi());
     if let Some(e) = sim.max_energy_error() {

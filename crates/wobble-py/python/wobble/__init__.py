@@ -203,6 +203,7 @@ def simulate(
     until_settled: bool = False,
     settle_threshold: float = 1e-6,
     settle_window: float = 10.0,
+    solution: str = "hale",
 ) -> Simulation:
     """Simulate the nonlinear equations of motion from the initial conditions.
 
@@ -235,6 +236,11 @@ def simulate(
         Stop early once the run has settled: |φ| ≤ ``settle_threshold`` [rad] and
         |σ| ≤ ``settle_threshold`` [rad/s] at every step over the last ``settle_window``
         seconds (as ``wobble simulate --until-settled``); ``.ending`` is then "settled".
+    solution : str
+        Which solution of the neutral delayed skater a push starts (``--solution``):
+        "hale" (default; σ + α_V θ_a cos φ sin β continuous, σ jumps at every kτ — the
+        limit of a board with a small truck damper) or "pointwise" (σ continuous, the
+        thesis's App. E runs). ``.solution`` of the result names it.
 
     Returns
     -------
@@ -266,6 +272,7 @@ def simulate(
         until_settled,
         settle_threshold,
         settle_window,
+        solution,
     )
 
 
