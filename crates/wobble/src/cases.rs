@@ -435,9 +435,11 @@ fn note(name: &str) -> Option<&'static str> {
         }
         "E.2" => {
             "linearly the case is (barely) stable: P = 46 N m lies 0.9 % above P_SN = 45.61 N m \
-             (3.4.11) and the rightmost root is real, −0.052 1/s. The fall in the simulation is \
-             nonlinear: near the saddle-node the basin of straight motion is small, and \
-             σ(0) = 0.1 rad/s lies outside it (σ(0) = 0.05 decays)"
+             (3.4.11) and the rightmost root is real, −0.052 1/s. The thesis's figure E.2 is the \
+             pointwise solution of the neutral equation (NDSolve keeps σ continuous), which falls \
+             at t ≈ 37.8 s; the physical solution (Hale's: σ + α_V θ_a cos φ sin β continuous, \
+             the limit of a damped board, docs/ERRATA.md) reacts less to the push and decays \
+             (φ(200 s) = 4e-6 rad). `--solution pointwise` reproduces the figure"
         }
         _ => return None,
     })

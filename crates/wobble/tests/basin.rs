@@ -3,7 +3,8 @@
 //! against exact runs, determinism across thread counts, and bad input.
 //!
 //! Expected numbers: the known facts of case E.2 (thesis Table E.2, our ERRATA.md): P = 46
-//! is linearly stable, σ(0) = 0.05 decays and σ(0) = 0.1 falls (at t ≈ 37.8 s).
+//! is linearly stable; in the pointwise solution of the thesis's figure σ(0) = 0.05 decays
+//! and σ(0) = 0.1 falls (at t ≈ 37.8 s); in Hale's (the default) σ(0) = 0.1 decays.
 
 use wobble::basin::{
     basin_map, equilibrium_tilt, push, safe_push, safe_push_simulated, BasinError, BasinOptions,
@@ -13,7 +14,7 @@ use wobble::cases;
 use wobble::simulate::{simulate, Ending, HistoryKind, SimOptions};
 use wobble::sweep::{SweepAxis, SweepError};
 use wobble::{ModelKind, Params};
-use wobble_ode::Method;
+use wobble_ode::{Method, SolutionConcept};
 
 const DPD: ModelKind = ModelKind::DelayedPd;
 
@@ -24,12 +25,23 @@ fn case(name: &str) -> Params {
 /// Whether the skater falls within `t_end` after σ(0) = s (φ(0) = 0), by `simulate` with
 /// DOP853 at rtol 1e-9 (independent of the basin module's settings and early stop).
 fn falls_exact(p: &Params, s: f64, t_end: f64, perturbation: Perturbation) -> bool {
+    falls_exact_in(p, s, t_end, perturbation, SolutionConcept::Hale)
+}
+
+fn falls_exact_in(
+    p: &Params,
+    s: f64,
+    t_end: f64,
+    perturbation: Perturbation,
+    solution: SolutionConcept,
+) -> bool {
     let q = perturbation.apply(p, s);
     let opts = SimOptions {
         t_end,
         rtol: 1e-9,
         atol: 1e-12,
         method: Method::Dop853,
+        solution,
         ..Default::default()
     };
     let sim = simulate(DPD, &q, &opts, HistoryKind::StraightLine).unwrap();
@@ -43,12 +55,23 @@ fn horizon(h: f64) -> PushOptions {
     }
 }
 
-/// E.2: the boundary of the basin in σ(0) lies between 0.05 (decays) and 0.1 (falls) once
-/// the horizon covers the slow fall of σ(0) = 0.1 (37.8 s): 60 s here.
+/// E.2 in the pointwise solution (the thesis's figure): the boundary of the basin in σ(0)
+/// lies between 0.05 (decays) and 0.1 (falls) once the horizon covers the slow fall of
+/// σ(0) = 0.1 (37.8 s): 60 s here. In Hale's solution σ(0) = 0.1 survives.
 #[test]
 fn e2_basin_boundary_between_0_05_and_0_1() {
     let p = case("E.2");
-    let r = safe_push(DPD, &p, &horizon(60.0)).unwrap();
+    let pw = SolutionConcept::Pointwise;
+    let falls_exact = |p: &Params, s, t, pert| falls_exact_in(p, s, t, pert, pw);
+    let r = safe_push(
+        DPD,
+        &p,
+        &PushOptions {
+            solution: pw,
+            ..horizon(60.0)
+        },
+    )
+    .unwrap();
     assert_eq!(r.status, PushStatus::Bracketed);
     assert!(r.safe >= 0.05 && r.safe < r.fall && r.fall <= 0.1, "{r:?}");
     assert!(r.fall - r.safe <= 2.0 / 4.0 / 256.0 + 1e-15);
@@ -58,6 +81,10 @@ fn e2_basin_boundary_between_0_05_and_0_1() {
     assert!(falls_exact(&p, r.fall, 60.0, Perturbation::Sigma));
     assert!(!falls_exact(&p, 0.05, 60.0, Perturbation::Sigma));
     assert!(falls_exact(&p, 0.1, 60.0, Perturbation::Sigma));
+    // Hale's solution, the physical one: the printed push is survived
+    assert!(!falls_exact_in(&p, 0.1, 60.0, Perturbation::Sigma, SolutionConcept::Hale));
+    let hale = safe_push(DPD, &p, &horizon(60.0)).unwrap();
+    assert!(hale.safe > r.safe, "{hale:?} vs pointwise {r:?}");
 }
 
 /// The same point with the default 20 s horizon: σ(0) = 0.1 does not fall *yet*, so the
@@ -65,8 +92,14 @@ fn e2_basin_boundary_between_0_05_and_0_1() {
 #[test]
 fn e2_safe_push_depends_on_the_horizon() {
     let p = case("E.2");
-    let r20 = safe_push(DPD, &p, &horizon(20.0)).unwrap();
-    let r60 = safe_push(DPD, &p, &horizon(60.0)).unwrap();
+    let pw = SolutionConcept::Pointwise;
+    let falls_exact = |p: &Params, s, t, pert| falls_exact_in(p, s, t, pert, pw);
+    let at = |h| PushOptions {
+        solution: pw,
+        ..horizon(h)
+    };
+    let r20 = safe_push(DPD, &p, &at(20.0)).unwrap();
+    let r60 = safe_push(DPD, &p, &at(60.0)).unwrap();
     assert!(r20.safe > 0.1, "{r20:?}");
     assert!(r60.safe < r20.safe);
     assert!(r20.fall_time <= 20.0 && r60.fall_time <= 60.0);

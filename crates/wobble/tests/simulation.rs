@@ -108,21 +108,41 @@ fn every_case_behaves_as_its_linear_verdict() {
     }
 }
 
-/// E.2: linearly stable (P just above P_SN), but σ(0) = 0.1 lies outside the basin of
-/// straight motion, so the thesis's simulation falls while a smaller push decays.
+/// E.2: linearly stable (P just above P_SN). The thesis's figure is the pointwise solution
+/// of the neutral equation, which falls after the printed push σ(0) = 0.1 (at t ≈ 37.8 s);
+/// the physical one (Hale's, the default; `tests/solution_concept.rs`) decays, and so does
+/// a smaller push.
 #[test]
-fn case_e2_is_linearly_stable_but_falls_after_the_printed_push() {
+fn case_e2_is_linearly_stable_and_falls_only_in_the_pointwise_solution() {
     let c = cases::get("E.2").unwrap();
     assert_eq!(
         stability(c.model, &c.params).unwrap().verdict,
         Verdict::AsymptoticallyStable
     );
-    let s = run(&c.params, c.model, 60.0, 1e-10);
+    let pointwise = simulate(
+        c.model,
+        &c.params,
+        &SimOptions {
+            t_end: 60.0,
+            rtol: 1e-10,
+            atol: 1e-12,
+            solution: wobble_ode::SolutionConcept::Pointwise,
+            ..SimOptions::default()
+        },
+        HistoryKind::StraightLine,
+    )
+    .unwrap();
+    // the thesis's Fig. E.2 (NDSolve): the fall at t = 37.82 s
     assert!(
-        matches!(s.ending, Ending::Fell { t } if t > 20.0),
+        matches!(pointwise.ending, Ending::Fell { t } if (t - 37.82).abs() < 0.01),
         "{:?}",
-        s.ending
+        pointwise.ending
     );
+    let s = run(&c.params, c.model, 200.0, 1e-10);
+    assert_eq!(s.ending, Ending::Completed);
+    let x = s.state(200.0).unwrap();
+    // measured φ(200) = 4.0e-6 rad: the slow real root −0.052 1/s
+    assert!(x[1].abs() < 1e-4, "φ(200) = {}", x[1]);
     let mut p = c.params;
     p.initial.sigma = 0.02;
     let s = run(&p, c.model, 120.0, 1e-10);
