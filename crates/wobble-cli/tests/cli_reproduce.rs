@@ -44,7 +44,9 @@ fn reproduce_quick_report_and_agreement_marks() {
         assert_eq!(get(id)["agree"], true, "{id}: {}", get(id));
     }
     assert!((get("tau_c")["ours"].as_f64().unwrap() - 0.588715).abs() < 1e-6);
-    // the disagreements are exactly the explained ones: D.1 (both), E.2 (linear), and
+    assert_eq!(get("E.2_simulated_outcome_pointwise")["agree"], true);
+    // the disagreements are exactly the explained ones: D.1 (both), E.2 (linear, and the
+    // outcome of the physical solution), and
     // Fig. 3.8's cells where (3.4.28) fails for 0 < r < 1 though stable gains exist
     let mut disagree: Vec<&str> = items
         .iter()
@@ -68,6 +70,9 @@ fn reproduce_quick_report_and_agreement_marks() {
             "D.1_linear_verdict",
             "D.1_simulated_outcome",
             "E.2_linear_verdict",
+            // Hale's solution (the damped board's limit) decays; the thesis's figure is the
+            // pointwise one, which falls (E.2_simulated_outcome_pointwise agrees)
+            "E.2_simulated_outcome",
             "fig3.8 (3.4.28)"
         ]
     );

@@ -9,6 +9,7 @@ use wobble::cases::{self, Case};
 use wobble::linear::{self, stability};
 use wobble::simulate::{simulate, HistoryKind, SimOptions};
 use wobble::ModelKind;
+use wobble_ode::SolutionConcept;
 
 fn t_end(c: &Case) -> f64 {
     if c.model == ModelKind::DelayedPd {
@@ -96,6 +97,36 @@ fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
             }
             cmps.push(cmp);
         }
+        // The delayed skater after a push: the physical run above is Hale's solution; where
+        // the thesis's (NDSolve's) pointwise solution ends differently, compare that too,
+        // so the report shows both what the figure shows and why it differs (issue 19).
+        if sim.solution_concept() == Some(SolutionConcept::Hale) {
+            let pw = simulate(
+                c.model,
+                &c.params,
+                &SimOptions {
+                    solution: SolutionConcept::Pointwise,
+                    ..opts.clone()
+                },
+                HistoryKind::StraightLine,
+            )?;
+            let pw_outcome = pw.outcome();
+            if pw_outcome.label() != outcome.label() {
+                if let Some(agree) = pw_outcome.matches(st) {
+                    cmps.push(Comparison::words(
+                        &format!("{}_simulated_outcome_pointwise", c.name),
+                        &format!(
+                            "simulated outcome of the pointwise solution (σ continuous, as \
+                             NDSolve) to t = {} s",
+                            fmt_sig(pw.t_final().min(t_end(c)), 4)
+                        ),
+                        &pw_outcome.label(),
+                        stated,
+                        agree,
+                    ));
+                }
+            }
+        }
     }
     let z = lin.rightmost_roots.first().copied();
     let mut text = vec![format!(
@@ -110,7 +141,8 @@ fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
         ))
         .unwrap_or_else(|| "—".into()),
         if c.model == ModelKind::DelayedPd {
-            ", history of Appendix E (straight motion before t = 0)"
+            ", history of Appendix E (straight motion before t = 0), Hale's solution of the \
+             neutral equation (σ jumps at every kτ; the limit of a damped board, docs/ERRATA.md)"
         } else {
             ""
         },

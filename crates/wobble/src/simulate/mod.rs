@@ -42,7 +42,7 @@ pub use problem::SimProblem;
 pub use run::{Ending, Outcome, Samples, Simulation};
 pub use solve::check_run_length;
 pub(crate) use system::System;
-pub use wobble_ode::{Direction, EventHit, Method};
+pub use wobble_ode::{Direction, EventHit, Method, SolutionConcept};
 
 use crate::model::ModelKind;
 use crate::params::Params;
