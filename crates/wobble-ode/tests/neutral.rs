@@ -502,15 +502,18 @@ fn both_solution_concepts_match_their_closed_forms() {
             let sol = solve_neutral(&sys, &ones, 0.0, &[2.0], 6.0, &opts, &[]).unwrap();
             assert_eq!(sol.concept(), Some(concept));
             let mut x = [0.0];
-            // (at t_end = 6 the run ends with the left limit; no jump is made there)
+            // (at t_end = 6 the dense output gives the left limit)
             for t in [0.5, 1.0, 1.5, 2.0, 3.25, 5.75] {
                 sol.eval(t, &mut x).unwrap();
                 let err = (x[0] - ex.x(t)).abs();
                 assert!(err < 1e-9, "{concept} q = {}, t = {t}: err {err:e}", sys.q);
             }
             if hale {
-                // jumps at 1 … 5 (none at t_end = 6), of size 0.5^k, left limits exact
-                assert_eq!(sol.jumps().len(), 5);
+                // jumps at 1 … 6 of size 0.5^k, left limits exact; the run ends on the
+                // breakpoint 6, so its final state is the right limit there (to be continued)
+                // while its dense output ends with the left limit
+                assert_eq!(sol.jumps().len(), 6);
+                assert!((sol.x_final()[0] - ex.x(6.0)).abs() < 1e-9);
                 for (k, j) in sol.jumps().iter().enumerate() {
                     let kk = (k + 1) as f64;
                     assert_eq!(j.t, kk);
@@ -573,7 +576,13 @@ fn hale_needs_a_jump_map() {
     };
     let err = solve_neutral(&Pair, &hist, 0.0, &[1.0, 1.0], 2.0, &opts, &[]).unwrap_err();
     let msg = err.to_string();
-    assert!(msg.contains("solution") && msg.contains("jump map"), "{msg}");
-    assert_eq!(SolutionConcept::parse("hale").unwrap(), SolutionConcept::Hale);
+    assert!(
+        msg.contains("solution") && msg.contains("jump map"),
+        "{msg}"
+    );
+    assert_eq!(
+        SolutionConcept::parse("hale").unwrap(),
+        SolutionConcept::Hale
+    );
     assert!(SolutionConcept::parse("strong").is_err());
 }

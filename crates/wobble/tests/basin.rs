@@ -82,7 +82,13 @@ fn e2_basin_boundary_between_0_05_and_0_1() {
     assert!(!falls_exact(&p, 0.05, 60.0, Perturbation::Sigma));
     assert!(falls_exact(&p, 0.1, 60.0, Perturbation::Sigma));
     // Hale's solution, the physical one: the printed push is survived
-    assert!(!falls_exact_in(&p, 0.1, 60.0, Perturbation::Sigma, SolutionConcept::Hale));
+    assert!(!falls_exact_in(
+        &p,
+        0.1,
+        60.0,
+        Perturbation::Sigma,
+        SolutionConcept::Hale
+    ));
     let hale = safe_push(DPD, &p, &horizon(60.0)).unwrap();
     assert!(hale.safe > r.safe, "{hale:?} vs pointwise {r:?}");
 }

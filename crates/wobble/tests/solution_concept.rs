@@ -86,7 +86,8 @@ impl NeutralDdeSystem for Damped {
         let (sb, cb) = beta.sin_cos();
         let (s, c) = phi.sin_cos();
         let av2 = self.av * self.av;
-        let f0 = -av2 * self.th * c * sb + 0.5 * av2 * self.th * self.th * (2.0 * phi).sin() * sb * sb
+        let f0 = -av2 * self.th * c * sb
+            + 0.5 * av2 * self.th * self.th * (2.0 * phi).sin() * sb * sb
             + self.ag2 * s
             - self.ast2 * m_c;
         let f1 = -self.av * self.ta * c * cb;
@@ -144,7 +145,10 @@ fn massless_phi(q: &Params, solution: SolutionConcept) -> Vec<f64> {
 }
 
 fn dist(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
