@@ -161,9 +161,14 @@ fn loose_tolerance_and_capture_keep_the_verdicts() {
     p3.V = 3.0;
     p3.P = 60.0;
     for (p, h) in [(case("E.1"), 20.0), (case("E.2"), 60.0), (p3, 20.0)] {
-        let o = horizon(h);
+        // cap 6 rad/s: under Hale's solution p3 survives the default cap of 2 rad/s
+        let o = PushOptions {
+            max_push: Some(6.0),
+            ..horizon(h)
+        };
         let r = safe_push(DPD, &p, &o).unwrap();
         let th = 0.5 * (r.safe + r.fall);
+        assert!(th.is_finite(), "{r:?} at {p:?}");
         for f in [0.3, 0.8, 0.97, 0.99, 1.01, 1.03, 1.2, 2.0] {
             let s = th * f;
             if s >= o.cap() {
