@@ -42,16 +42,19 @@
 //! value at `t0`, the left limit), for `n ≥ k` from the stored grid (with `x(t0) = x0`,
 //! the right limit) — as in the deterministic neutral solver, no lag is ever taken across
 //! the breakpoint `t0`. At the breakpoint `t0 + τ` the lag jumps from `history(t0)` to
-//! `x0` when the two differ; like the method-of-steps solution of [`crate::solve_neutral`],
-//! which integrates `x′` and keeps `x` continuous, the state is then kept continuous and
-//! `y` is recomputed from it with the new lag (later breakpoints need nothing: the lag is
-//! continuous there). With `history(t0) = x0` this changes nothing.
+//! `x0` when the two differ. For the pointwise solution
+//! ([`StochasticSystem::solution_concept`]), like the pointwise method-of-steps solution of
+//! [`crate::solve_neutral`], the state is then kept continuous and `y` is recomputed from it
+//! with the new lag (later breakpoints need nothing: the lag is continuous there); for
+//! Hale's, `y` is integrated on and `x` jumps at every `t0 + kτ`, as Hale's solution of
+//! [`crate::solve_neutral`] does. With `history(t0) = x0` this changes nothing.
 //!
 //! # Cost
 //! `k` (or `⌈(t_end − t0)/h⌉`) steps of 1 (EM) or 2 (Heun) drift evaluations and `m`
 //! normal variates each; memory `(k + 1) · dim` numbers per run, independent of `t_end`.
 
 use crate::error::{Error, RhsError};
+use crate::SolutionConcept;
 
 /// A stochastic (neutral) delay equation with additive noise in difference-operator form
 /// (see the [module documentation](self)).
@@ -61,6 +64,14 @@ pub trait StochasticSystem {
     /// Number of independent Wiener processes `m` (columns of `G`).
     fn noise_dim(&self) -> usize {
         1
+    }
+    /// Which solution when the history's end value differs from `x0`
+    /// ([`SolutionConcept`]): with [`Hale`](SolutionConcept::Hale) `y = 𝒟(x, x_τ)` is simply
+    /// integrated on, so `x` jumps wherever the lag does (at `t0 + kτ`); with
+    /// [`Pointwise`](SolutionConcept::Pointwise) (default) `y` is re-based at `t0 + τ` so
+    /// that `x` stays continuous, as in [`crate::solve_neutral`]'s pointwise solution.
+    fn solution_concept(&self) -> SolutionConcept {
+        SolutionConcept::Pointwise
     }
     /// The constant delay τ ≥ 0 (0: an ordinary SDE; the lag slices are then `x` itself).
     fn delay(&self) -> f64 {
@@ -329,7 +340,7 @@ where
             sys.recover(t1, &y, &y, &mut x);
         } else if n + 1 < k {
             sys.recover(t1, &y, &hist_b, &mut x);
-        } else if n + 1 == k {
+        } else if n + 1 == k && sys.solution_concept() == SolutionConcept::Pointwise {
             // breakpoint t0 + τ: keep x continuous, re-base y on the new lag x(t0) = x0
             sys.recover(t1, &y, &hist_b, &mut x);
             let x0s = &ring[..dim];

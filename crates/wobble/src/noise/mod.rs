@@ -336,6 +336,12 @@ impl StochasticSystem for NoisySkater {
         self.n_model + self.disturbance.is_coloured() as usize
     }
 
+    /// Hale's: z = 𝒟 continuous, σ jumps after a push, the limit of the damped board, as
+    /// the deterministic runs by default ([`crate::simulate::SimOptions::solution`]).
+    fn solution_concept(&self) -> wobble_ode::SolutionConcept {
+        wobble_ode::SolutionConcept::Hale
+    }
+
     fn delay(&self) -> f64 {
         self.tau
     }
@@ -397,6 +403,9 @@ impl<'a> MemoSkater<'a> {
 }
 
 impl StochasticSystem for MemoSkater<'_> {
+    fn solution_concept(&self) -> wobble_ode::SolutionConcept {
+        self.sys.solution_concept()
+    }
     fn dim(&self) -> usize {
         self.sys.dim()
     }
