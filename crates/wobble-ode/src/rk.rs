@@ -35,6 +35,18 @@ pub(crate) trait StageRhs {
     ) -> Result<bool, Error> {
         Ok(false)
     }
+
+    /// At the breakpoint that starts interval `interval`, replace the left limit `x(t⁻)` by
+    /// the right limit of the solution concept; `Ok(true)` if a jump map was applied.
+    fn jump(
+        &mut self,
+        _hist: &Solution,
+        _interval: usize,
+        _t: f64,
+        _x: &mut [f64],
+    ) -> Result<bool, Error> {
+        Ok(false)
+    }
 }
 
 /// One-step method as the adaptive driver sees it (explicit pairs in [`Stepper`], Radau IIA
@@ -659,6 +671,9 @@ pub(crate) fn drive<R: StageRhs>(
     let method = opts.method.resolve(stiffness, scale);
     let dir = if t_end > t0 { 1.0 } else { -1.0 };
     let mut sol = Solution::new(method, dim, dir, t0, x0);
+    if tau.is_some() {
+        sol.concept = Some(opts.solution);
+    }
     let result = match method.tableau() {
         Some(tab) => {
             let mut st = Stepper::new(method, tab, dim, checked.rtol, checked.atol, opts.beta);
@@ -862,12 +877,44 @@ fn run<R: StageRhs, S: Stepping>(
             }
             if reaches {
                 if next_stop == t_end {
+                    // A run that ends on a breakpoint t0 + kτ (a window of a longer run, to be
+                    // continued) ends with the right limit there, so that its continuation
+                    // carries Hale's jumps on; its dense output keeps the left limit.
+                    if let Some(tau) = tau {
+                        let k = ((t_end - t0) / tau).round();
+                        if k >= 1.0 && (t0 + k * tau - t_end).abs() <= 1e-12 * tau.max(t_end.abs())
+                        {
+                            let left = x.clone();
+                            if rhs.jump(sol, interval + 1, t, &mut x)? && x != left {
+                                if let Some(component) = x.iter().position(|v| !v.is_finite()) {
+                                    return Err(Error::NonFiniteState { t, component });
+                                }
+                                sol.record_jump(t, left, &x);
+                            }
+                        }
+                    }
                     return Ok(());
                 }
                 // Breakpoint: x′ may jump, so f is evaluated again with right limits.
                 interval += 1;
                 sol.interval_start.push(sol.n_steps());
                 next_stop = stop_of(interval);
+                let left = x.clone();
+                if rhs.jump(sol, interval, t, &mut x)? && x != left {
+                    // Hale's concept: x jumps here; the stored point is the right limit
+                    // (where the next step starts), the left limit is kept in the jump.
+                    if let Some(component) = x.iter().position(|v| !v.is_finite()) {
+                        return Err(Error::NonFiniteState { t, component });
+                    }
+                    sol.record_jump(t, left, &x);
+                    for (index, ev) in events.iter().enumerate() {
+                        let g = (ev.g)(t, &x);
+                        if !g.is_finite() {
+                            return Err(Error::NonFiniteEvent { t, index });
+                        }
+                        g_prev[index] = g;
+                    }
+                }
                 st.eval_k0(rhs, sol, interval, t, &x)?;
             }
             if let Some(hf) = opts.fixed_step {

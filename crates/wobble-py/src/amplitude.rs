@@ -52,7 +52,8 @@ pub fn amplitude_options(
         .kick(a.kick)
         .rtol(a.rtol)
         .atol(a.atol)
-        .method(method(a.method)?);
+        .method(method(a.method)?)
+        .solution(wobble_ode::SolutionConcept::Hale);
     spec.validate().map_err(errors::basin)?;
     Ok(spec)
 }

@@ -245,6 +245,19 @@ pub trait EquationsOfMotion {
     fn stiffness_rate(&self) -> f64 {
         0.0
     }
+    /// Whether the model states Hale's jump map ([`EquationsOfMotion::jump`]): the neutral
+    /// delayed skater does.
+    fn states_jump(&self) -> bool {
+        false
+    }
+    /// Hale's jump map at a breakpoint kτ of a neutral model: from the left limit
+    /// `x_left` and the lag's left and right limits, the right limit `x_right` that keeps
+    /// the difference operator 𝒟 continuous (see [`Controlled`]). The default keeps x
+    /// continuous.
+    fn jump(&self, x_left: &[f64], lag_left: &[f64], lag_right: &[f64], x_right: &mut [f64]) {
+        let _ = (lag_left, lag_right);
+        x_right.copy_from_slice(x_left);
+    }
 }
 
 /// Coefficients shared by all models, precomputed from the parameters.
@@ -336,5 +349,11 @@ impl EquationsOfMotion for AnyModel {
     }
     fn stiffness_rate(&self) -> f64 {
         self.inner().stiffness_rate()
+    }
+    fn states_jump(&self) -> bool {
+        self.inner().states_jump()
+    }
+    fn jump(&self, x_left: &[f64], lag_left: &[f64], lag_right: &[f64], x_right: &mut [f64]) {
+        self.inner().jump(x_left, lag_left, lag_right, x_right)
     }
 }
