@@ -91,7 +91,9 @@ fn mesh_refinement_converges() {
     // period is 1.8 T_H and the orbit has harmonics that a coarse mesh misses
     let mut p = e4();
     p.P = 66.5;
-    p.initial.sigma = 0.01;
+    // the cycle's basin is thin here: with Hale's solution (the default, issue 19) the push
+    // σ(0) = 0.01 falls at t = 9.7 s (it reached the cycle under the pointwise one), 0.02 settles
+    p.initial.sigma = 0.02;
     let tight = |n: usize| OrbitOptions::default().nodes(n).newton_tol(1e-14);
     let start = orbit_from_simulation(&p, 100.0, &tight(129)).unwrap();
     assert!(start.period > 3.5, "T = {}", start.period);

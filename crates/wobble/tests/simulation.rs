@@ -393,3 +393,22 @@ fn until_settled_stops_a_decaying_run_and_keeps_its_trajectory() {
     let e = simulate(e1.model, &e1.params, &bad, HistoryKind::StraightLine).unwrap_err();
     assert!(e.to_string().contains("settle_threshold"), "{e}");
 }
+
+/// Sampling ends exactly at t_final: (t_f − t_0)·i/(n − 1) rounds one ulp past t_f for some
+/// (t_f, n) — E.1 at V = 3 m/s falls at t = 1.8844844693848026 s (Hale's solution) and 300 000
+/// samples asked the dense output for a time after the run (found by tests/cli_faults.rs).
+#[test]
+fn samples_end_exactly_at_the_final_time() {
+    let mut p = wobble::cases::get("E.1").unwrap().params;
+    p.V = 3.0;
+    let sim = wobble::simulate::SimProblem::new(ModelKind::DelayedPd, &p)
+        .t_end(20.0)
+        .solve()
+        .unwrap();
+    let tf = sim.t_final();
+    assert!(tf < 2.0, "E.1 at V = 3 falls, at {tf}");
+    // the rounding that bit: tf·299999/299999 ≠ tf for this tf
+    assert_ne!(tf * 299_999.0 / 299_999.0, tf);
+    let s = sim.sample(300_000).unwrap();
+    assert_eq!(*s.t.last().unwrap(), tf);
+}

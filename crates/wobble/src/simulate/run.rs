@@ -281,7 +281,13 @@ impl Simulation {
         };
         let mut x = vec![0.0; self.solution.dim()];
         for i in 0..n {
-            let t = t0 + (tf - t0) * i as f64 / (n - 1) as f64;
+            // (tf − t0)·i/(n − 1) can round one ulp past tf at i = n − 1 (a 300 000-sample run
+            // falling at t = 1.8844844693848026 did): the last sample is tf itself
+            let t = if i + 1 == n {
+                tf
+            } else {
+                t0 + (tf - t0) * i as f64 / (n - 1) as f64
+            };
             self.solution.eval(t, &mut x)?;
             let lag = if self.model.delay() > 0.0 {
                 Some(self.lag_at(t)?)
