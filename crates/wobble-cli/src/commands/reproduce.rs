@@ -14,6 +14,9 @@ pub struct Args {
     /// Reduced resolution (coarser charts, fewer samples): for tests and quick looks.
     #[arg(long)]
     pub quick: bool,
+    /// Print each job's wall-clock time to stderr (the jobs run in parallel).
+    #[arg(long)]
+    pub timings: bool,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -28,6 +31,11 @@ pub fn run(args: Args) -> Result<()> {
         bar.inc(1);
     })?;
     bar.finish_and_clear();
+    if args.timings {
+        for (what, secs) in &written.job_seconds {
+            eprintln!("{secs:8.3} s  {what}");
+        }
+    }
     let agree = written.summary["agree"].as_u64().unwrap_or(0);
     let disagree = written.summary["disagree"].as_u64().unwrap_or(0);
     println!(

@@ -2,7 +2,7 @@
 //! Every file is written to a temporary file in the same folder and renamed into place,
 //! so a reader never sees a half-written file and a failure leaves none behind.
 //!
-//! Grids are CSV, streamed row by row (memory stays flat): one line per point,
+//! Grids are CSV, encoded in parallel in batches of rows (memory stays bounded): one line per point,
 //! `x,y,verdict,abscissa,unstable`, x fastest. A 1000 × 1000 grid is ≈ 50 MB and takes
 //! well under a second to write; CSV is read by every tool (numpy, pandas, gnuplot, a
 //! spreadsheet) without a schema, which a binary format would need. Floats are written
@@ -21,28 +21,56 @@ use wobble::sweep::{SweepGrid, VERSION};
 
 /// The CSV of a grid: header `X,Y,verdict,abscissa,unstable` with the parameter keys as
 /// `X`, `Y`; one line per point, x fastest.
+///
+/// Encoded in parallel, [`ROWS_PER_BATCH`] grid rows at a time ([`wobble::executor::map`],
+/// one row per task, the rows put back in order, so the bytes do not depend on the number
+/// of threads), each batch then written while memory stays bounded. The x values are
+/// formatted once per column and the y value once per row; only the abscissa and the
+/// count are formatted per point, straight into the batch's buffer.
 pub fn write_grid_csv(w: &mut impl Write, g: &SweepGrid) -> std::io::Result<()> {
     writeln!(
         w,
         "{},{},verdict,abscissa,unstable",
         g.spec.x.key, g.spec.y.key
     )?;
-    let xs = g.spec.x.values();
-    for j in 0..g.ny() {
-        let y = fmt(g.spec.y.value(j));
-        for (i, x) in xs.iter().enumerate() {
-            let c = g.cell(i, j);
-            let n = c.unstable.map_or(String::new(), |n| n.to_string());
-            writeln!(
-                w,
-                "{},{y},{},{},{n}",
-                fmt(*x),
-                c.verdict_name(),
-                fmt(c.abscissa)
-            )?;
+    let xs: Vec<String> = g.spec.x.values().into_iter().map(fmt).collect();
+    let ny = g.ny();
+    for first in (0..ny).step_by(ROWS_PER_BATCH) {
+        let rows = ROWS_PER_BATCH.min(ny - first);
+        let encoded = wobble::executor::map(rows, &|k| encode_grid_row(g, &xs, first + k));
+        for row in encoded {
+            w.write_all(&row?)?;
         }
     }
     Ok(())
+}
+
+/// Grid rows encoded together by [`write_grid_csv`] (1000 × 64 points ≈ 5 MB of CSV).
+pub const ROWS_PER_BATCH: usize = 64;
+
+/// The CSV lines of grid row `j`, with the x values `xs` already formatted.
+fn encode_grid_row(g: &SweepGrid, xs: &[String], j: usize) -> std::io::Result<Vec<u8>> {
+    let y = fmt(g.spec.y.value(j));
+    let mut out = Vec::with_capacity(xs.len() * (y.len() + 48));
+    for (i, x) in xs.iter().enumerate() {
+        let c = g.cell(i, j);
+        out.extend_from_slice(x.as_bytes());
+        out.push(b',');
+        out.extend_from_slice(y.as_bytes());
+        out.push(b',');
+        out.extend_from_slice(c.verdict_name().as_bytes());
+        out.push(b',');
+        // csv_num without the String: shortest round trip, empty for NaN
+        if !c.abscissa.is_nan() {
+            write!(out, "{}", c.abscissa)?;
+        }
+        out.push(b',');
+        if let Some(n) = c.unstable {
+            write!(out, "{n}")?;
+        }
+        out.push(b'\n');
+    }
+    Ok(out)
 }
 
 /// The JSON metadata of a grid.

@@ -76,19 +76,43 @@ fn jobs() -> Vec<Job> {
     ]
 }
 
-/// Build the report into `dir` (no commit). `tick` is called after each job.
-pub fn build(dir: &Path, quick: bool, tick: &dyn Fn(&str)) -> Result<Report> {
+/// Build the report into `dir` (no commit). `tick` is called with the name of each job as
+/// it finishes.
+///
+/// The jobs are independent (each writes its own files and returns its sections), so they
+/// run in parallel through [`wobble::executor::map`] (the surveys inside them share the
+/// same pool); the sections are put together in job order, so the report and
+/// `summary.json` are the same as with the jobs one after another.
+pub fn build(dir: &Path, quick: bool, tick: &(dyn Fn(&str) + Sync)) -> Result<Report> {
+    Ok(build_timed(dir, quick, tick)?.0)
+}
+
+/// [`build`], with each job's wall-clock time \[s\] (by job description, in job order).
+fn build_timed(
+    dir: &Path,
+    quick: bool,
+    tick: &(dyn Fn(&str) + Sync),
+) -> Result<(Report, Vec<(&'static str, f64)>)> {
     let ctx = Ctx { dir, quick };
-    let mut report = Report::default();
-    for (group, what, f) in jobs() {
+    let jobs = jobs();
+    let results = wobble::executor::map(jobs.len(), &|k| {
+        let (group, what, f) = jobs[k];
+        let started = std::time::Instant::now();
+        let secs = f(&ctx).with_context(|| format!("{group}: {what}"));
         tick(what);
-        let secs = f(&ctx).with_context(|| format!("{group}: {what}"))?;
+        (secs, started.elapsed())
+    });
+    let mut report = Report::default();
+    let mut timings = Vec::with_capacity(jobs.len());
+    for ((group, what, _), (secs, took)) in jobs.iter().zip(results) {
+        timings.push((*what, took.as_secs_f64()));
+        let secs = secs?;
         match report.groups.iter_mut().find(|(g, _)| g == group) {
             Some((_, v)) => v.extend(secs),
             None => report.groups.push((group.to_string(), secs)),
         }
     }
-    Ok(report)
+    Ok((report, timings))
 }
 
 /// The one timestamp of the report (UTC, from the system clock).
@@ -133,6 +157,8 @@ pub struct Written {
     pub dir: PathBuf,
     /// The contents of `summary.json`.
     pub summary: serde_json::Value,
+    /// Each job's wall-clock time \[s\], in job order.
+    pub job_seconds: Vec<(&'static str, f64)>,
 }
 
 /// The number of jobs [`write()`] runs (and calls `tick` after).
@@ -142,10 +168,10 @@ pub fn job_count() -> usize {
 
 /// Build the report and move it into `out` whole (see [`AtomicDir`]): every section,
 /// `summary.json` and `index.html`. `quick` reduces the resolution; `tick` is called with
-/// the name of each job before it runs.
-pub fn write(out: &Path, quick: bool, tick: &dyn Fn(&str)) -> Result<Written> {
+/// the name of each job when it has finished.
+pub fn write(out: &Path, quick: bool, tick: &(dyn Fn(&str) + Sync)) -> Result<Written> {
     let atomic = AtomicDir::begin(out)?;
-    let report = build(atomic.path(), quick, tick)?;
+    let (report, job_seconds) = build_timed(atomic.path(), quick, tick)?;
     let generated = timestamp();
     let resolution = if quick { "reduced" } else { "full" };
     let summary = report.summary_json(&generated, resolution);
@@ -174,5 +200,9 @@ pub fn write(out: &Path, quick: bool, tick: &dyn Fn(&str)) -> Result<Written> {
                            "data_format": DATA_FORMAT.ext()}),
     )?;
     let dir = atomic.commit()?;
-    Ok(Written { dir, summary })
+    Ok(Written {
+        dir,
+        summary,
+        job_seconds,
+    })
 }
