@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 use std::sync::atomic::Ordering;
 use wobble::basin::{
-    cell_at, map_warnings, BasinCell, BasinError, BasinMap, BasinOptions, Perturbation,
+    map_warnings, row_cells, BasinCell, BasinError, BasinMap, BasinOptions, Perturbation,
     PushOptions, PushStatus, SafePush,
 };
 use wobble::linear::Verdict;
@@ -545,25 +545,29 @@ pub fn basin_cells_of(d: &Bound<'_, PyDict>, n: usize) -> PyResult<Vec<BasinCell
         .collect()
 }
 
-/// `wobble::basin::basin_map` with a check of the cancel flag before every point: the
-/// library schedules each point as its own rayon job and reports progress only after it,
-/// so a cancelled map would otherwise still compute every remaining point. The points and
-/// the warnings are the library's ([`cell_at`], [`map_warnings`]), in the same order, so
-/// the map is the CLI's. Re-point to the library once its basin can be stopped.
+/// `wobble::basin::basin_map` with a check of the cancel flag before every row: the
+/// library schedules each row as its own rayon job and reports progress only after each
+/// point, so a cancelled map would otherwise still compute every remaining row. The rows
+/// and the warnings are the library's ([`row_cells`], [`map_warnings`]), in the same
+/// order, so the map is the CLI's. Re-point to the library once its basin can be stopped.
 fn basin_cancellable(spec: BasinOptions, ctl: &Control) -> Result<BasinMap, BasinError> {
     use rayon::prelude::*;
-    let n = spec.len();
     let nx = spec.x.points;
-    let work = |k: usize| -> Result<BasinCell, BasinError> {
+    let tick = || {
+        ctl.done.fetch_add(1, Ordering::Relaxed);
+    };
+    let work = |j: usize| -> Result<Vec<BasinCell>, BasinError> {
         if ctl.cancelled() {
             std::panic::panic_any(Interrupted);
         }
-        let c = cell_at(&spec, k % nx, k / nx);
-        ctl.done.fetch_add(1, Ordering::Relaxed);
-        c
+        row_cells(&spec, j, 0..nx, &tick)
     };
-    let go = || -> Vec<Result<BasinCell, BasinError>> {
-        (0..n).into_par_iter().with_max_len(1).map(work).collect()
+    let go = || -> Vec<Result<Vec<BasinCell>, BasinError>> {
+        (0..spec.y.points)
+            .into_par_iter()
+            .with_max_len(1)
+            .map(work)
+            .collect()
     };
     let results = match spec.threads {
         None => go(),
@@ -577,7 +581,10 @@ fn basin_cancellable(spec: BasinOptions, ctl: &Control) -> Result<BasinMap, Basi
             })?
             .install(go),
     };
-    let cells = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let mut cells = Vec::with_capacity(spec.len());
+    for r in results {
+        cells.extend(r?);
+    }
     let warnings = map_warnings(&spec, &cells);
     Ok(BasinMap {
         spec,

@@ -30,7 +30,7 @@
 //! 2. **Bisect** `B` times between the last coarse push that survived (or 0) and the first
 //!    that fell. The result is a bracket: `safe` survived, `fall` fell, `fall − safe =
 //!    S/(K 2^B)` (2/(4·256) ≈ 0.002 rad/s by default). Typically `K_fall + B` ≈ 12
-//!    simulations.
+//!    simulations (in a map, with the warm start below, typically 2 plus step 3).
 //! 3. **Check monotonicity above**: the remaining coarse pushes above the first fall are
 //!    simulated too (big pushes fall fast, so this is cheap). If one of them survives, the
 //!    point is flagged [`SafePush::survivor_above`]: a larger push can be survived where a
@@ -41,9 +41,28 @@
 //! a fall window narrower than that interval and below the first coarse fall would be
 //! missed (refine with a larger `K`).
 //!
-//! Parallel over points (feature `parallel`); each point is a pure function of its
-//! parameters, written into its own slot, so the map is the same, bit for bit, whatever the
-//! number of threads ([`BasinOptions::threads`]).
+//! ## Warm start
+//! Every bracket the search can end with is a cell of one fixed lattice: the pushes
+//! `v(c)`, c = 0 … K·2^B, that the bisection reaches (v(0) = 0, v(K 2^B) = S, computed by
+//! the same halvings as step 2, so `v(c)` is bit for bit the push the full search would
+//! simulate). In a map ([`PushOptions::warm_start`], the default), a point whose left
+//! neighbour in the same row was bracketed at `[v(c), v(c + 1)]` (or was above the cap)
+//! first simulates `v(c)` and `v(c + 1)`; if the first survives and the second falls, that
+//! is its bracket (2 simulations instead of ≈ 8 + K). Otherwise it gallops away from `c`
+//! (steps 1, 2, 4, … lattice cells) until survival changes, and bisects the lattice cells
+//! in between. Step 3 (the coarse pushes above the fall) runs as before. Where survival is
+//! monotone in the push, this finds the same bracket as the full search: the same
+//! `safe`, `fall`, `fall_time`, status and `survivor_above`; only `simulations` (and
+//! `failures`) differ. Where it is not (a fall window below the bracket that the full
+//! search's coarse scan would hit, or one inside the galloped range), the two can
+//! differ; `tests/basin_warm.rs` checks on a 40 × 40 map of E.1 that they agree at every
+//! point but a documented few. A point with no bracketed neighbour (the first of a row,
+//! after a linearly unstable point) runs the full search.
+//!
+//! Parallel over rows (feature `parallel`); each row is computed left to right from its
+//! first point, a pure function of its parameters, written into its own slots, so the map
+//! is the same, bit for bit, whatever the number of threads ([`BasinOptions::threads`])
+//! or tiles ([`basin_cells`]).
 //!
 //! ## Requirements
 //! A controlled model (`pd`, `delayed-pd`); every grid point valid ([`Params::validate`]).
@@ -205,6 +224,11 @@ pub struct PushOptions {
     /// there is none). Default 1e-2; 0 runs every survivor to the horizon. Only for the
     /// delayed skater with the straight-line history.
     pub capture: f64,
+    /// In a map ([`basin_map`], [`basin_cells`], [`row_cells`]): start each point's search
+    /// from the bracket of its left neighbour in the same row (see [Warm start](self#warm-start)).
+    /// Default true; false runs the full scan and bisection at every point. A single
+    /// [`safe_push`] always runs the full search.
+    pub warm_start: bool,
 }
 
 /// Chunk length of a run with early capture \[s\].
@@ -239,6 +263,7 @@ impl Default for PushOptions {
             method: Method::Dopri5,
             history: HistoryKind::StraightLine,
             capture: 1e-2,
+            warm_start: true,
         }
     }
 }
@@ -675,6 +700,212 @@ pub fn safe_push_simulated(
     })
 }
 
+/// The lattice of pushes that the bisection can reach (see [Warm start](self#warm-start)):
+/// `cells` = K·2^B lattice cells, `None` when the lattice is too fine to index (K·2^B >
+/// 2^52) and the warm start is off.
+struct Lattice {
+    cap: f64,
+    coarse: u64,
+    refine: u32,
+}
+
+impl Lattice {
+    fn new(opts: &PushOptions) -> Option<Self> {
+        let (k, b) = (opts.coarse as u64, opts.refine as u32);
+        (b <= 52 && k.checked_shl(b).is_some_and(|n| n <= 1 << 52)).then_some(Lattice {
+            cap: opts.cap(),
+            coarse: k,
+            refine: b,
+        })
+    }
+    /// K·2^B: the index of the cap.
+    fn top(&self) -> u64 {
+        self.coarse << self.refine
+    }
+    /// The coarse push S k/K, as the full search computes it.
+    fn coarse_push(&self, k: u64) -> f64 {
+        self.cap * k as f64 / self.coarse as f64
+    }
+    /// The push v(c), by the halvings of the bisection inside coarse interval c / 2^B;
+    /// `None` if a halving does not split its interval (below rounding: the full search
+    /// stops bisecting there too).
+    fn push(&self, c: u64) -> Option<f64> {
+        let (k, m) = (c >> self.refine, c & ((1u64 << self.refine) - 1));
+        if k >= self.coarse {
+            return (c == self.top()).then(|| self.coarse_push(self.coarse));
+        }
+        let mut lo = if k == 0 { 0.0 } else { self.coarse_push(k) };
+        let mut hi = self.coarse_push(k + 1);
+        for bit in (0..self.refine).rev() {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                return None;
+            }
+            if (m >> bit) & 1 == 1 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(lo)
+    }
+    /// The lattice index of a neighbour's result, if it lies on the lattice.
+    fn index_of(&self, r: &SafePush) -> Option<u64> {
+        match r.status {
+            PushStatus::AboveCap => Some(self.top()),
+            PushStatus::Bracketed => {
+                let h = self.cap / self.top() as f64;
+                let c = (r.safe / h).round();
+                if !(c >= 0.0 && c < self.top() as f64) {
+                    return None;
+                }
+                let c = c as u64;
+                (self.push(c) == Some(r.safe) && self.push(c + 1) == Some(r.fall)).then_some(c)
+            }
+            PushStatus::LinearlyUnstable => None,
+        }
+    }
+}
+
+/// The safe push at `p` (straight-line motion asymptotically stable), its search started
+/// from the lattice cell of `guess` (a neighbour's result) when it lies on the lattice:
+/// see [Warm start](self#warm-start). Without a usable guess, [`safe_push_simulated`].
+pub fn safe_push_from(
+    kind: ModelKind,
+    p: &Params,
+    opts: &PushOptions,
+    guess: Option<&SafePush>,
+) -> Result<SafePush, BasinError> {
+    check_model(kind)?;
+    opts.validate()?;
+    let Some(lat) = Lattice::new(opts) else {
+        return safe_push_simulated(kind, p, opts);
+    };
+    let Some(g) = guess.and_then(|r| lat.index_of(r)) else {
+        return safe_push_simulated(kind, p, opts);
+    };
+    let scale = capture_scale(kind, p, opts);
+    let mut sims = 0u32;
+    let mut failures = 0u32;
+    // survival of lattice push c (v(0) = 0 survives without a run), with the fall time
+    let mut survives = |c: u64| -> Result<Option<(bool, f64)>, BasinError> {
+        if c == 0 {
+            return Ok(Some((true, f64::NAN)));
+        }
+        let Some(s) = lat.push(c) else {
+            return Ok(None);
+        };
+        let o = push_scaled(kind, p, opts, s, scale)?;
+        sims += 1;
+        Ok(Some(match o {
+            PushOutcome::Survived { .. } => (true, f64::NAN),
+            PushOutcome::Fell { t } => (false, t),
+            PushOutcome::Failed { t } => {
+                failures += 1;
+                (false, t)
+            }
+        }))
+    };
+    let top = lat.top();
+    // lo survives, hi falls (with its fall time); None: off the lattice, full search
+    let bracket = (|| -> Result<Option<(u64, u64, f64)>, BasinError> {
+        let Some((ok, t)) = survives(g)? else {
+            return Ok(None);
+        };
+        let (mut lo, mut hi, mut hi_t);
+        if ok {
+            lo = g;
+            let mut step = 1u64;
+            loop {
+                if lo == top {
+                    return Ok(Some((top, top, f64::NAN)));
+                }
+                let c = (lo + step).min(top);
+                let Some((ok, t)) = survives(c)? else {
+                    return Ok(None);
+                };
+                if ok {
+                    lo = c;
+                    step *= 2;
+                } else {
+                    (hi, hi_t) = (c, t);
+                    break;
+                }
+            }
+        } else {
+            (hi, hi_t) = (g, t);
+            let mut step = 1u64;
+            loop {
+                let c = hi.saturating_sub(step);
+                let Some((ok, t)) = survives(c)? else {
+                    return Ok(None);
+                };
+                if ok {
+                    lo = c;
+                    break;
+                }
+                (hi, hi_t) = (c, t);
+                step *= 2;
+            }
+        }
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            let Some((ok, t)) = survives(mid)? else {
+                return Ok(None);
+            };
+            if ok {
+                lo = mid;
+            } else {
+                (hi, hi_t) = (mid, t);
+            }
+        }
+        Ok(Some((lo, hi, hi_t)))
+    })()?;
+    let Some((lo, hi, hi_t)) = bracket else {
+        return safe_push_simulated(kind, p, opts);
+    };
+    if lo == top {
+        return Ok(SafePush {
+            status: PushStatus::AboveCap,
+            safe: lat.cap,
+            fall: f64::NAN,
+            fall_time: f64::NAN,
+            survivor_above: None,
+            simulations: sims,
+            failures,
+        });
+    }
+    let (safe, fall) = match (lat.push(lo), lat.push(hi)) {
+        (Some(a), Some(b)) => (a, b),
+        _ => return safe_push_simulated(kind, p, opts),
+    };
+    // 3. the coarse pushes above the first coarse push at or above the fall
+    let per = 1u64 << lat.refine;
+    let k_fall = hi.div_ceil(per);
+    let mut survivor_above = None;
+    for k in k_fall + 1..=lat.coarse {
+        let s = lat.coarse_push(k);
+        let o = push_scaled(kind, p, opts, s, scale)?;
+        sims += 1;
+        if matches!(o, PushOutcome::Failed { .. }) {
+            failures += 1;
+        }
+        if !o.is_fall() {
+            survivor_above = Some(s);
+            break;
+        }
+    }
+    Ok(SafePush {
+        status: PushStatus::Bracketed,
+        safe,
+        fall,
+        fall_time: hi_t,
+        survivor_above,
+        simulations: sims,
+        failures,
+    })
+}
+
 /// What to map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BasinOptions {
@@ -842,10 +1073,21 @@ impl BasinMap {
 
 pub use crate::executor::Progress;
 
-/// One point (i, j) of the map: the linear verdict and, where straight-line motion is
-/// asymptotically stable, the safe push. [`basin_map`] is this over the grid; front ends
-/// that schedule the points themselves (to stop between points) call it directly.
+/// One point (i, j) of the map on its own: the linear verdict and, where straight-line
+/// motion is asymptotically stable, the safe push by the full search. With
+/// [`PushOptions::warm_start`] off, [`basin_map`] is this over the grid; with it on (the
+/// default) only the first point of each row is, and the map's cells are [`row_cells`].
 pub fn cell_at(spec: &BasinOptions, i: usize, j: usize) -> Result<BasinCell, BasinError> {
+    cell_after(spec, i, j, None)
+}
+
+/// Point (i, j), its search warm-started from `left` (the point (i − 1, j)) if given.
+fn cell_after(
+    spec: &BasinOptions,
+    i: usize,
+    j: usize,
+    left: Option<&BasinCell>,
+) -> Result<BasinCell, BasinError> {
     let p = spec.params_at(i, j)?;
     let (verdict, abscissa) = match sweep::evaluate(spec.model, &p, None) {
         Ok((c, _)) => (c.verdict, c.abscissa),
@@ -853,7 +1095,12 @@ pub fn cell_at(spec: &BasinOptions, i: usize, j: usize) -> Result<BasinCell, Bas
     };
     let d_tilde = Groups::new(&p).d_tilde.unwrap_or(f64::NAN);
     let push = if verdict == Some(Verdict::AsymptoticallyStable) {
-        safe_push_simulated(spec.model, &p, &spec.push)?
+        match left {
+            Some(l) if spec.push.warm_start => {
+                safe_push_from(spec.model, &p, &spec.push, Some(&l.push))?
+            }
+            _ => safe_push_simulated(spec.model, &p, &spec.push)?,
+        }
     } else {
         SafePush::unstable()
     };
@@ -866,6 +1113,41 @@ pub fn cell_at(spec: &BasinOptions, i: usize, j: usize) -> Result<BasinCell, Bas
     })
 }
 
+/// The points `cols` of row `j`, as in [`basin_map`]: with [`PushOptions::warm_start`] the
+/// row is computed from its first point (i = 0) left to right, each search started from its
+/// left neighbour's bracket, and the points before `cols.start` are computed and dropped;
+/// without it each point is [`cell_at`]. `each` is called after every point computed.
+/// Front ends that schedule the rows themselves (to stop between rows) call this.
+pub fn row_cells(
+    spec: &BasinOptions,
+    j: usize,
+    cols: std::ops::Range<usize>,
+    each: &dyn Fn(),
+) -> Result<Vec<BasinCell>, BasinError> {
+    if cols.start >= cols.end || cols.end > spec.x.points || j >= spec.y.points {
+        return Err(BasinError::InvalidOption {
+            field: "cells",
+            value: format!("row {j}, points {}..{}", cols.start, cols.end),
+            allowed: format!(
+                "a row below {} and a non-empty range within 0..{}",
+                spec.y.points, spec.x.points
+            ),
+        });
+    }
+    let from = if spec.push.warm_start { 0 } else { cols.start };
+    let mut out = Vec::with_capacity(cols.len());
+    let mut left: Option<BasinCell> = None;
+    for i in from..cols.end {
+        let c = cell_after(spec, i, j, left.as_ref())?;
+        each();
+        if i >= cols.start {
+            out.push(c);
+        }
+        left = Some(c);
+    }
+    Ok(out)
+}
+
 /// Compute a safe-perturbation map. See the [module documentation](self).
 pub fn basin_map(spec: &BasinOptions, progress: Progress<'_>) -> Result<BasinMap, BasinError> {
     check_model(spec.model)?;
@@ -873,11 +1155,7 @@ pub fn basin_map(spec: &BasinOptions, progress: Progress<'_>) -> Result<BasinMap
     let n = spec.len();
     let nx = spec.x.points;
     let done = AtomicUsize::new(0);
-    let work = |idx: usize| -> Result<BasinCell, BasinError> {
-        let c = cell_at(spec, idx % nx, idx / nx);
-        progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
-        c
-    };
+    let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
     if spec.threads == Some(0) {
         return Err(BasinError::InvalidOption {
             field: "threads",
@@ -885,18 +1163,26 @@ pub fn basin_map(spec: &BasinOptions, progress: Progress<'_>) -> Result<BasinMap
             allowed: "at least 1 thread".into(),
         });
     }
-    let results: Vec<Result<BasinCell, BasinError>> =
-        crate::executor::map_indexed(n, spec.threads, &work).map_err(|e| {
-            BasinError::InvalidOption {
-                field: e.field,
-                value: e.value,
-                allowed: e.allowed,
-            }
-        })?;
-    let mut cells = Vec::with_capacity(n);
-    for r in results {
-        cells.push(r?);
-    }
+    let cells = if spec.push.warm_start {
+        // one task per row: each row is a chain of warm starts from its first point
+        let rows = crate::executor::map_indexed(spec.y.points, spec.threads, &|j| {
+            row_cells(spec, j, 0..nx, &tick)
+        })
+        .map_err(exec_error)?;
+        let mut cells = Vec::with_capacity(n);
+        for r in rows {
+            cells.extend(r?);
+        }
+        cells
+    } else {
+        let work = |idx: usize| -> Result<BasinCell, BasinError> {
+            let c = cell_at(spec, idx % nx, idx / nx);
+            tick();
+            c
+        };
+        let results = crate::executor::map_indexed(n, spec.threads, &work).map_err(exec_error)?;
+        results.into_iter().collect::<Result<Vec<_>, _>>()?
+    };
     let warnings = map_warnings(spec, &cells);
     Ok(BasinMap {
         spec: spec.clone(),
@@ -906,12 +1192,14 @@ pub fn basin_map(spec: &BasinOptions, progress: Progress<'_>) -> Result<BasinMap
 }
 
 /// The cells `cells` (flat indices `j · nx + i`) of the map — a tile — in order: bit for
-/// bit the same as those cells of [`basin_map`] (each is [`cell_at`], a pure function of
-/// its point), so a distributed front end can hand out ranges and place the results by
-/// index, then finish the map with [`BasinMap::from_cells`]. Checks the options and the
+/// bit the same as those cells of [`basin_map`] (each row piece is [`row_cells`], which
+/// computes a row from its first point as the map does, so a tile that starts inside a row
+/// recomputes that row's points before it), so a distributed front end can hand out ranges
+/// (whole rows cost nothing extra) and place the results by index, then finish the map
+/// with [`BasinMap::from_cells`]. Checks the options and the
 /// tile's points first; the error is then the first in index order, as in [`basin_map`]
-/// (which checks every point of the grid first: [`BasinOptions::validate`]). Points run
-/// on [`BasinOptions::threads`] threads (`Some(1)`: the calling thread).
+/// (which checks every point of the grid first: [`BasinOptions::validate`]). Row pieces
+/// run on [`BasinOptions::threads`] threads (`Some(1)`: the calling thread).
 pub fn basin_cells(
     spec: &BasinOptions,
     cells: std::ops::Range<usize>,
@@ -929,17 +1217,38 @@ pub fn basin_cells(
     for k in cells.clone() {
         spec.params_at(k % nx, k / nx)?;
     }
-    let first = cells.start;
-    let results = crate::executor::map_indexed(cells.len(), spec.threads, &|w| {
-        let k = first + w;
-        cell_at(spec, k % nx, k / nx)
-    })
-    .map_err(|e| BasinError::InvalidOption {
+    // the tile's pieces of rows, each computed as in the whole map
+    let pieces: Vec<(usize, std::ops::Range<usize>)> = (cells.start / nx..cells.end.div_ceil(nx))
+        .map(|j| (j, cells.start.max(j * nx) - j * nx..cells.end.min((j + 1) * nx) - j * nx))
+        .collect();
+    let rows = if spec.push.warm_start {
+        crate::executor::map_indexed(pieces.len(), spec.threads, &|w| {
+            let (j, cols) = pieces[w].clone();
+            row_cells(spec, j, cols, &|| {})
+        })
+        .map_err(exec_error)?
+    } else {
+        let first = cells.start;
+        let results = crate::executor::map_indexed(cells.len(), spec.threads, &|w| {
+            let k = first + w;
+            cell_at(spec, k % nx, k / nx)
+        })
+        .map_err(exec_error)?;
+        return results.into_iter().collect();
+    };
+    let mut out = Vec::with_capacity(cells.len());
+    for r in rows {
+        out.extend(r?);
+    }
+    Ok(out)
+}
+
+fn exec_error(e: crate::executor::ExecError) -> BasinError {
+    BasinError::InvalidOption {
         field: e.field,
         value: e.value,
         allowed: e.allowed,
-    })?;
-    results.into_iter().collect()
+    }
 }
 
 impl BasinMap {

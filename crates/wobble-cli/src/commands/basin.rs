@@ -53,6 +53,11 @@ pub struct Args {
     /// horizon.
     #[arg(long, default_value_t = 1e-2, allow_hyphen_values = true)]
     pub capture: f64,
+    /// Run the full scan and bisection at every point instead of starting each point's
+    /// search from its left neighbour's bracket (the warm start, ≈ 3× fewer simulations;
+    /// the same brackets wherever survival is monotone in the push, see docs/performance.md).
+    #[arg(long)]
+    pub exhaustive: bool,
     /// Worker threads (default: all cores). The map does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -91,6 +96,7 @@ pub fn spec_from(a: &Args) -> Result<(BasinOptions, crate::input::Resolved)> {
             Method::Dopri5
         },
         capture: a.capture,
+        warm_start: !a.exhaustive,
         ..PushOptions::default()
     };
     spec.max_points = a.max_points;
