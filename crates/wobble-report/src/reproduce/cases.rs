@@ -142,9 +142,10 @@ fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
 }
 
 pub fn all_cases(ctx: &Ctx) -> Result<Vec<Section>> {
-    cases::all()
-        .iter()
-        .filter(|c| c.figure.is_some())
-        .map(|c| case_section(ctx, c))
+    // the cases are independent simulations: in parallel, sections in case order
+    let all = cases::all();
+    let shown: Vec<&Case> = all.iter().filter(|c| c.figure.is_some()).collect();
+    wobble::executor::map(shown.len(), &|k| case_section(ctx, shown[k]))
+        .into_iter()
         .collect()
 }

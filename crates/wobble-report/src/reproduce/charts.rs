@@ -20,11 +20,17 @@ fn resolution(quick: bool) -> usize {
 pub fn all_charts(ctx: &Ctx) -> Result<Vec<Section>> {
     let res = resolution(ctx.quick);
     let quiet = |_: &str, _: usize, _: usize| {};
-    let mut out = Vec::new();
-    for (name, caption) in FIGURES {
+    // each figure built and written on its own (in parallel; sections in figure order)
+    let built = wobble::executor::map(FIGURES.len(), &|k| -> Result<_> {
+        let name = FIGURES[k].0;
         let chart = charts::build(name, res, &quiet)?;
         let dir = ctx.sub(&format!("charts/{name}"))?;
         let files = charts::write_as(&chart, &dir, DATA_FORMAT)?;
+        Ok((chart, files))
+    });
+    let mut out = Vec::new();
+    for ((name, caption), b) in FIGURES.iter().zip(built) {
+        let (chart, files) = b?;
         let mut cmps = Vec::new();
         for (k, c) in chart.compared.iter().enumerate() {
             if c.source == "chosen" {

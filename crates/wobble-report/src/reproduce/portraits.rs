@@ -8,11 +8,16 @@ use crate::portraits::{self, FIGURES};
 use anyhow::Result;
 
 pub fn all_portraits(ctx: &Ctx) -> Result<Vec<Section>> {
+    // each portrait built and written on its own (in parallel; sections in figure order)
+    let built = wobble::executor::map(FIGURES.len(), &|k| -> Result<_> {
+        let dir = ctx.sub(&format!("portraits/{}", FIGURES[k].0))?;
+        portraits::build(FIGURES[k].0, ctx.quick, &dir)
+    });
     let mut out = Vec::new();
     let mut table22: Vec<Comparison> = Vec::new();
-    for (name, caption) in FIGURES {
-        let dir = ctx.sub(&format!("portraits/{name}"))?;
-        let po = portraits::build(name, ctx.quick, &dir)?;
+    for ((name, caption), po) in FIGURES.iter().zip(built) {
+        let po = po?;
+        let name = *name;
         let rel = |p: &std::path::Path| format!("portraits/{name}/{}", p.display());
         if name == "fig2.8" {
             for (k, c) in po.compared.iter().enumerate() {
