@@ -46,9 +46,11 @@
 //! `v(c)`, c = 0 … K·2^B, that the bisection reaches (v(0) = 0, v(K 2^B) = S, computed by
 //! the same halvings as step 2, so `v(c)` is bit for bit the push the full search would
 //! simulate). In a map ([`PushOptions::warm_start`], the default), a point whose left
-//! neighbour in the same row was bracketed at `[v(c), v(c + 1)]` (or was above the cap)
-//! first simulates `v(c)` and `v(c + 1)`; if the first survives and the second falls, that
-//! is its bracket (2 simulations instead of ≈ 8 + K). Otherwise it gallops away from `c`
+//! neighbour in the same row was bracketed at `[v(c₁), v(c₁ + 1)]` (or was above the cap,
+//! c₁ = K 2^B) guesses c = c₁, or 2c₁ − c₂ when the point before was bracketed at c₂
+//! (linear extrapolation along the row), and first simulates `v(c)` and `v(c + 1)`; if the
+//! first survives and the second falls, that is its bracket (2 simulations instead of
+//! ≈ 8 + K). Otherwise it gallops away from `c`
 //! (steps 1, 2, 4, … lattice cells) until survival changes, and bisects the lattice cells
 //! in between. Step 3 (the coarse pushes above the fall) runs as before. Where survival is
 //! monotone in the push, this finds the same bracket as the full search: the same
@@ -778,12 +780,22 @@ pub fn safe_push_from(
 ) -> Result<SafePush, BasinError> {
     check_model(kind)?;
     opts.validate()?;
-    let Some(lat) = Lattice::new(opts) else {
+    let lat = Lattice::new(opts);
+    let g = lat.as_ref().zip(guess).and_then(|(l, r)| l.index_of(r));
+    safe_push_near(kind, p, opts, g)
+}
+
+/// The search of [`safe_push_from`] started at lattice index `guess` (full search without).
+fn safe_push_near(
+    kind: ModelKind,
+    p: &Params,
+    opts: &PushOptions,
+    guess: Option<u64>,
+) -> Result<SafePush, BasinError> {
+    let (Some(lat), Some(g)) = (Lattice::new(opts), guess) else {
         return safe_push_simulated(kind, p, opts);
     };
-    let Some(g) = guess.and_then(|r| lat.index_of(r)) else {
-        return safe_push_simulated(kind, p, opts);
-    };
+    let g = g.min(lat.top());
     let scale = capture_scale(kind, p, opts);
     let mut sims = 0u32;
     let mut failures = 0u32;
@@ -1081,12 +1093,12 @@ pub fn cell_at(spec: &BasinOptions, i: usize, j: usize) -> Result<BasinCell, Bas
     cell_after(spec, i, j, None)
 }
 
-/// Point (i, j), its search warm-started from `left` (the point (i − 1, j)) if given.
+/// Point (i, j), its search warm-started from the lattice index `guess` if given.
 fn cell_after(
     spec: &BasinOptions,
     i: usize,
     j: usize,
-    left: Option<&BasinCell>,
+    guess: Option<u64>,
 ) -> Result<BasinCell, BasinError> {
     let p = spec.params_at(i, j)?;
     let (verdict, abscissa) = match sweep::evaluate(spec.model, &p, None) {
@@ -1095,10 +1107,8 @@ fn cell_after(
     };
     let d_tilde = Groups::new(&p).d_tilde.unwrap_or(f64::NAN);
     let push = if verdict == Some(Verdict::AsymptoticallyStable) {
-        match left {
-            Some(l) if spec.push.warm_start => {
-                safe_push_from(spec.model, &p, &spec.push, Some(&l.push))?
-            }
+        match guess {
+            Some(_) if spec.push.warm_start => safe_push_near(spec.model, &p, &spec.push, guess)?,
             _ => safe_push_simulated(spec.model, &p, &spec.push)?,
         }
     } else {
@@ -1135,15 +1145,24 @@ pub fn row_cells(
         });
     }
     let from = if spec.push.warm_start { 0 } else { cols.start };
+    let lat = Lattice::new(&spec.push);
+    let index = |c: &BasinCell| lat.as_ref().and_then(|l| l.index_of(&c.push));
     let mut out = Vec::with_capacity(cols.len());
-    let mut left: Option<BasinCell> = None;
+    // the lattice indices of the two points to the left
+    let (mut left, mut left2): (Option<u64>, Option<u64>) = (None, None);
     for i in from..cols.end {
-        let c = cell_after(spec, i, j, left.as_ref())?;
+        // linear extrapolation from the two left neighbours, else the nearest one
+        let guess = match (left, left2) {
+            (Some(a), Some(b)) => Some((2 * a).saturating_sub(b)),
+            (a, _) => a,
+        };
+        let c = cell_after(spec, i, j, guess)?;
         each();
         if i >= cols.start {
             out.push(c);
         }
-        left = Some(c);
+        left2 = left;
+        left = index(&c);
     }
     Ok(out)
 }
