@@ -54,9 +54,9 @@ fn warm_start_finds_the_full_searchs_brackets() {
             differ.push((k, f.push, w.push));
         }
     }
-    // The documented tolerance (docs/performance.md): the brackets differ only where
-    // survival is not monotone in the push, at most 0.5 % of the bracketed points; there
-    // the warm start's bracket still survives at `safe` and falls at `fall`.
+    // The documented tolerance (docs/performance.md): the brackets may differ only where
+    // survival is not monotone in the push; at most 0.5 % of the bracketed points (measured
+    // here: none, and none of 2 500 on the 50 × 50 map).
     assert!(
         differ.len() * 200 <= bracketed,
         "{} of {bracketed} points differ: {:?}",
@@ -64,11 +64,12 @@ fn warm_start_finds_the_full_searchs_brackets() {
         &differ[..differ.len().min(5)]
     );
     let (sf, sw) = (full.simulations(), warm.simulations());
-    // measured: 11 441 against 19 152 (60 %; at 40 points per axis neighbours are ~5 lattice
-    // cells apart, on the 200 × 200 map fewer); the saved runs are the long survivors
+    eprintln!("warm start {sw} simulations, full search {sf}; {} points differ", differ.len());
+    // measured: 7 717 against 19 152 (40 %), no point different; the saved runs are the
+    // long survivors below the threshold
     assert!(
-        sw * 10 <= sf * 7,
-        "warm start {sw} simulations, full search {sf}: expected at most 70 %"
+        sw * 2 <= sf,
+        "warm start {sw} simulations, full search {sf}: expected at most 50 %"
     );
     // one thread: the same cells, bit for bit
     let one = map(true, Some(1));
