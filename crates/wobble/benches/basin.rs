@@ -49,7 +49,11 @@ fn bench(c: &mut Criterion) {
             ..PushOptions::default()
         };
         spec.threads = Some(1);
-        let name = if warm_start { "warm start" } else { "full search" };
+        let name = if warm_start {
+            "warm start"
+        } else {
+            "full search"
+        };
         c.bench_function(&format!("basin: 25 × 2 points, {name}"), |b| {
             b.iter(|| basin_map(black_box(&spec), &|_, _| {}).unwrap())
         });

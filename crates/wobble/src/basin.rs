@@ -1238,7 +1238,12 @@ pub fn basin_cells(
     }
     // the tile's pieces of rows, each computed as in the whole map
     let pieces: Vec<(usize, std::ops::Range<usize>)> = (cells.start / nx..cells.end.div_ceil(nx))
-        .map(|j| (j, cells.start.max(j * nx) - j * nx..cells.end.min((j + 1) * nx) - j * nx))
+        .map(|j| {
+            (
+                j,
+                cells.start.max(j * nx) - j * nx..cells.end.min((j + 1) * nx) - j * nx,
+            )
+        })
         .collect();
     let rows = if spec.push.warm_start {
         crate::executor::map_indexed(pieces.len(), spec.threads, &|w| {

@@ -64,7 +64,10 @@ fn warm_start_finds_the_full_searchs_brackets() {
         &differ[..differ.len().min(5)]
     );
     let (sf, sw) = (full.simulations(), warm.simulations());
-    eprintln!("warm start {sw} simulations, full search {sf}; {} points differ", differ.len());
+    eprintln!(
+        "warm start {sw} simulations, full search {sf}; {} points differ",
+        differ.len()
+    );
     // measured: 7 717 against 19 152 (40 %), no point different; the saved runs are the
     // long survivors below the threshold
     assert!(
