@@ -979,6 +979,7 @@ impl BasinOptions {
             x: self.x.clone(),
             y: self.y.clone(),
             max_bytes: usize::MAX,
+            abscissa: true,
         };
         Ok(s.params_at(i, j)?)
     }

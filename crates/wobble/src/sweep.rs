@@ -30,6 +30,9 @@
 //!   spectral abscissa from [`wobble_spectrum::rightmost_root`] (certified by the count),
 //!   warm-started from the previous point of the row. |d̃| ≥ 1 (unstable difference
 //!   operator) is essentially unstable with abscissa ln|d̃|/τ. At τ = 0 the PD skater.
+//!   With [`SweepOptions::abscissa`] off, the rightmost root is skipped: the count gives
+//!   stable/unstable and D on the real half-line static/dynamic ([`classify_quasi_count`],
+//!   same verdicts), several times cheaper a point.
 //! - every other model: the characteristic polynomial of its Jacobian
 //!   ([`crate::linear::jacobian`], Faddeev–LeVerrier) and its roots ([`wobble_spectrum::Poly`]).
 //!
@@ -331,6 +334,12 @@ pub struct SweepOptions {
     pub y: SweepAxis,
     /// Largest result array allowed, in bytes ([`DEFAULT_MAX_BYTES`]).
     pub max_bytes: usize,
+    /// Whether the delayed skater's spectral abscissa is computed (`true` by default). Off,
+    /// its cells hold the verdict and the root count only, the abscissa is NaN, and the
+    /// sweep costs a root count a point instead of a certified rightmost root
+    /// ([`classify_quasi_count`]); the verdicts are the same. The polynomial models and
+    /// the essentially unstable cells get their abscissa either way (it is free there).
+    pub abscissa: bool,
 }
 
 impl SweepOptions {
@@ -367,7 +376,20 @@ impl SweepOptions {
             x,
             y,
             max_bytes: DEFAULT_MAX_BYTES,
+            abscissa: true,
         })
+    }
+
+    /// Compute the delayed skater's spectral abscissa or not ([`SweepOptions::abscissa`]).
+    pub fn abscissa(mut self, on: bool) -> Self {
+        self.abscissa = on;
+        self
+    }
+
+    /// Whether the abscissa column is filled at every decided point: always for the
+    /// polynomial models, for the delayed skater when [`SweepOptions::abscissa`] is on.
+    pub fn computes_abscissa(&self) -> bool {
+        self.abscissa || self.model != ModelKind::DelayedPd
     }
 
     /// Set the memory limit of the result array.
@@ -609,7 +631,12 @@ fn sweep_row(spec: &SweepOptions, j: usize, row: &mut [Cell]) -> Result<(), Swee
     let mut warm: Option<Complex64> = None;
     for (i, out) in row.iter_mut().enumerate() {
         let p = spec.params_at(i, j)?;
-        match evaluate(spec.model, &p, warm) {
+        let cell = if spec.abscissa {
+            evaluate(spec.model, &p, warm)
+        } else {
+            evaluate_verdict(spec.model, &p).map(|c| (c, None))
+        };
+        match cell {
             Ok((cell, root)) => {
                 *out = cell;
                 warm = root;
@@ -648,6 +675,19 @@ pub fn evaluate(
         delayed(p, warm)
     } else {
         Ok((polynomial(model.effective(p), p)?, None))
+    }
+}
+
+/// The cell at one parameter point (validated) without the delayed skater's spectral
+/// abscissa: for τ > 0 [`classify_quasi_count`] (abscissa NaN except when essentially
+/// unstable), otherwise as [`evaluate`]. Same verdict and count as [`evaluate`].
+pub fn evaluate_verdict(model: ModelKind, p: &Params) -> Result<Cell, StabilityError> {
+    if model.has_delay_at(p) {
+        let (c, b, k, g) =
+            linear::delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
+        classify_quasi_count(c, b, k, g, p.tau)
+    } else {
+        Ok(polynomial(model.effective(p), p)?)
     }
 }
 
@@ -724,6 +764,152 @@ pub fn classify_quasi(
         },
         root,
     ))
+}
+
+/// Verdict and count of D(λ) of [`classify_quasi`] without the spectral abscissa (NaN in
+/// the cell unless essentially unstable): the same verdict at a fraction of the cost.
+///
+/// # Method
+/// The number of roots with Re λ > 0 ([`wobble_spectrum::count_unstable`]) decides
+/// stable against unstable. An unstable point is statically unstable, as in
+/// [`classify_quasi`], when D(0) = k − g < 0 or when the rightmost root is real; the latter
+/// is read off D on the real half-line (below, [`rightmost_is_real`]) and the counts
+/// [`wobble_spectrum::count_right_of`] instead of the rightmost root. Where that is not
+/// conclusive (a root on the imaginary axis, a real root that is (nearly) double, a real
+/// and a complex root with the same real part to within 2⁻²⁰ of the search interval) the
+/// cell is computed by [`classify_quasi`], so the verdict never depends on the shortcut.
+pub fn classify_quasi_count(
+    c: f64,
+    b: f64,
+    k: f64,
+    g: f64,
+    tau: f64,
+) -> Result<Cell, StabilityError> {
+    let full = || {
+        classify_quasi(c, b, k, g, tau, None).map(|(mut cell, _)| {
+            if cell.verdict != Some(Verdict::EssentiallyUnstable) {
+                cell.abscissa = f64::NAN;
+            }
+            cell
+        })
+    };
+    if c.abs() >= 1.0 {
+        return full();
+    }
+    let d = QuasiPolynomial::second_order(c, b, k, g, tau)?;
+    let n = match wobble_spectrum::count_unstable(&d) {
+        Ok(RootCount::Exact(n)) => n,
+        _ => return full(),
+    };
+    let verdict = if n == 0 {
+        Verdict::AsymptoticallyStable
+    } else if k - g < 0.0 {
+        Verdict::StaticallyUnstable
+    } else {
+        match rightmost_is_real(&d, c, b, k, g, tau) {
+            Some(true) => Verdict::StaticallyUnstable,
+            Some(false) => Verdict::DynamicallyUnstable,
+            None => return full(),
+        }
+    };
+    Ok(Cell {
+        verdict: Some(verdict),
+        abscissa: f64::NAN,
+        unstable: Some(n as u32),
+    })
+}
+
+/// Whether the rightmost root of D(λ) = (1 + c e^{−λτ})λ² + b e^{−λτ}λ + k e^{−λτ} − g
+/// (3.4.8) is real, for |c| < 1, D(0) = k − g ≥ 0 and at least one root with Re λ > 0;
+/// `None` when this cannot be decided here.
+///
+/// # Method
+/// On the real half-line f(x) = D(x) = x² − g + e^{−xτ}(c x² + b x + k). Since
+/// e^{−xτ} ≤ 1, f(x) ≥ (1 − |c|)x² − |b|x − |k| − max(g, 0) > 0 beyond the positive
+/// root X of that quadratic: every real root ≥ 0 lies in [0, X]. [0, X] is searched from
+/// the right by bisection, a piece [a, b] being free of roots when the lower bound
+/// (f(a) + f(b))/2 − L(b − a)/2 > 0 with L ≥ |f'| on it,
+/// L = 2b + e^{−aτ}(τ(|c|b² + |b|b + |k|) + 2|c|b + |b|).
+/// - No real root ≥ 0: the unstable roots are complex, the rightmost too: `Some(false)`.
+/// - The rightmost sign change in [a, b] (f(a) < 0 < f(b), no root right of b): if exactly
+///   one root has Re λ > a it is that real root (`Some(true)`); if a root has Re λ > b it
+///   is complex (`Some(false)`); otherwise [a, b] is halved, at most 20 times.
+fn rightmost_is_real(
+    d: &QuasiPolynomial,
+    c: f64,
+    b: f64,
+    k: f64,
+    g: f64,
+    tau: f64,
+) -> Option<bool> {
+    let f = |x: f64| x * x - g + (-x * tau).exp() * ((c * x + b) * x + k);
+    let lip = |lo: f64, hi: f64| {
+        2.0 * hi
+            + (-lo * tau).exp()
+                * (tau * ((c.abs() * hi + b.abs()) * hi + k.abs()) + 2.0 * c.abs() * hi + b.abs())
+    };
+    let a2 = 1.0 - c.abs();
+    let c0 = k.abs() + g.max(0.0);
+    let x_max = (b.abs() + (b * b + 4.0 * a2 * c0).sqrt()) / (2.0 * a2) * (1.0 + 1e-9) + 1e-12;
+    if !x_max.is_finite() {
+        return None;
+    }
+    let min_width = x_max * (2f64).powi(-48);
+    // Right-first depth-first search for the rightmost piece with a sign change.
+    let mut stack: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(64);
+    stack.push((0.0, x_max, f(0.0), f(x_max)));
+    let mut change = None;
+    while let Some((lo, hi, flo, fhi)) = stack.pop() {
+        if !(flo.is_finite() && fhi.is_finite()) {
+            return None;
+        }
+        if fhi <= 0.0 {
+            // f > 0 right of hi was established, so hi itself is (next to) a root
+            return None;
+        }
+        if flo < 0.0 {
+            change = Some((lo, hi, flo, fhi));
+            break;
+        }
+        if 0.5 * (flo + fhi) - 0.5 * lip(lo, hi) * (hi - lo) > 0.0 {
+            continue;
+        }
+        if hi - lo < min_width {
+            return None; // a (nearly) double root, or f = 0 at lo
+        }
+        let m = 0.5 * (lo + hi);
+        let fm = f(m);
+        stack.push((lo, m, flo, fm));
+        stack.push((m, hi, fm, fhi));
+    }
+    let Some((mut lo, mut hi, _, mut fhi)) = change else {
+        return Some(false);
+    };
+    for _ in 0..=20 {
+        match wobble_spectrum::count_right_of(d, lo) {
+            Ok(RootCount::Exact(1)) => return Some(true),
+            Ok(RootCount::Exact(_)) => {}
+            _ => return None,
+        }
+        match wobble_spectrum::count_right_of(d, hi) {
+            Ok(RootCount::Exact(0)) => {}
+            Ok(RootCount::Exact(_)) => return Some(false),
+            _ => return None,
+        }
+        // the rightmost sign change in [lo, hi]: the right half if it has one or is not
+        // free of roots, else the left half
+        let m = 0.5 * (lo + hi);
+        let fm = f(m);
+        if fm < 0.0 {
+            lo = m;
+        } else if fm > 0.0 && 0.5 * (fm + fhi) - 0.5 * lip(m, hi) * (hi - m) > 0.0 {
+            hi = m;
+            fhi = fm;
+        } else {
+            return None;
+        }
+    }
+    None
 }
 
 /// When the count-bracketed Newton of `rightmost_root` does not certify a root (it happens
