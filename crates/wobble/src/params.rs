@@ -328,13 +328,9 @@ impl Params {
     /// Set a numeric key (`h`, …, `tau`, `initial.sigma` or plain `sigma`, …, or the
     /// thesis's symbol, [`canonical_key`]) without validating; call [`Params::validate`] after all sources are applied.
     pub fn set(&mut self, key: &str, value: f64) -> Result<(), ParamError> {
-        if canonical_key(key) == Some("initial.rho") {
-            self.initial.rho = Some(value);
-            return Ok(());
-        }
-        match self.field_mut(key) {
-            Some(f) => {
-                *f = value;
+        match Self::setter(key) {
+            Some(set) => {
+                set(self, value);
                 Ok(())
             }
             None => Err(ParamError::UnknownKey {
@@ -343,6 +339,32 @@ impl Params {
                 line: None,
             }),
         }
+    }
+
+    /// The function that sets the numeric key `key` as [`Params::set`] does, resolved once:
+    /// for loops that set the same key many times (a sweep sets two keys a grid point, and
+    /// resolving a key by name costs more than analysing the point). `None` for an unknown key.
+    pub fn setter(key: &str) -> Option<fn(&mut Params, f64)> {
+        Some(match canonical_key(key)? {
+            "h" => |p, v| p.h = v,
+            "m" => |p, v| p.m = v,
+            "g" => |p, v| p.g = v,
+            "l" => |p, v| p.l = v,
+            "kappa_deg" => |p, v| p.kappa_deg = v,
+            "a" => |p, v| p.a = v,
+            "s_t" => |p, v| p.s_t = v,
+            "V" => |p, v| p.V = v,
+            "P" => |p, v| p.P = v,
+            "D" => |p, v| p.D = v,
+            "tau" => |p, v| p.tau = v,
+            "initial.rho" => |p, v| p.initial.rho = Some(v),
+            "initial.sigma" => |p, v| p.initial.sigma = v,
+            "initial.phi" => |p, v| p.initial.phi = v,
+            "initial.X" => |p, v| p.initial.X = v,
+            "initial.Y" => |p, v| p.initial.Y = v,
+            "initial.psi" => |p, v| p.initial.psi = v,
+            _ => return None,
+        })
     }
 
     /// Every key that [`Params::set`] accepts, for error messages and sweeps.

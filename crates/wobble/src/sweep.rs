@@ -629,8 +629,20 @@ pub fn sweep_rows(
 
 fn sweep_row(spec: &SweepOptions, j: usize, row: &mut [Cell]) -> Result<(), SweepError> {
     let mut warm: Option<Complex64> = None;
+    // the keys resolved once a row (by name, per point, they cost more than the analysis)
+    let (Some(set_x), Some(set_y)) = (Params::setter(&spec.x.key), Params::setter(&spec.y.key))
+    else {
+        return spec.params_at(0, j).map(|_| ());
+    };
+    let mut row_base = spec.base;
+    set_y(&mut row_base, spec.y.value(j));
     for (i, out) in row.iter_mut().enumerate() {
-        let p = spec.params_at(i, j)?;
+        let mut p = row_base;
+        set_x(&mut p, spec.x.value(i));
+        if p.validate().is_err() {
+            // the error as params_at words it
+            spec.params_at(i, j)?;
+        }
         let cell = if spec.abscissa {
             evaluate(spec.model, &p, warm)
         } else {
