@@ -293,6 +293,30 @@ impl Params {
         self.initial.rho.unwrap_or(self.V)
     }
 
+    /// The value of every numeric parameter in the order of [`PARAMETERS`] (`initial.rho`
+    /// as [`Params::rho0`]), what [`Params::get`] returns for each key.
+    fn values(&self) -> [f64; 17] {
+        [
+            self.h,
+            self.m,
+            self.g,
+            self.l,
+            self.kappa_deg,
+            self.a,
+            self.s_t,
+            self.V,
+            self.P,
+            self.D,
+            self.tau,
+            self.rho0(),
+            self.initial.sigma,
+            self.initial.phi,
+            self.initial.X,
+            self.initial.Y,
+            self.initial.psi,
+        ]
+    }
+
     /// A mutable reference to the numeric field of a key (`V`, `initial.sigma`, `τ`, …).
     fn field_mut(&mut self, key: &str) -> Option<&mut f64> {
         Some(match canonical_key(key)? {
@@ -485,26 +509,20 @@ impl Params {
     /// characteristic coefficients infinite); and the skater upright, |φ(0)| < π/2, unless
     /// a run does not stop at falls (checked there, [`crate::simulate::SimOptions`]).
     pub fn validate(&self) -> Result<(), ParamError> {
-        for key in KEYS {
-            let v = self.get(key).expect("known key");
+        // by field, not by name: a sweep validates every grid point
+        let values = self.values();
+        for (info, &v) in PARAMETERS.iter().zip(&values) {
             if !v.is_finite() {
                 return Err(ParamError::NotFinite {
-                    field: key.into(),
+                    field: info.key.into(),
                     value: v,
                 });
             }
         }
-        for key in INITIAL_KEYS {
-            let v = self.get(key).expect("known key");
-            if !v.is_finite() {
-                return Err(ParamError::NotFinite {
-                    field: format!("initial.{key}"),
-                    value: v,
-                });
+        for (info, &v) in PARAMETERS.iter().zip(&values) {
+            if info.key == "kappa_deg" {
+                continue;
             }
-        }
-        for info in PARAMETERS.iter().filter(|i| i.key != "kappa_deg") {
-            let v = self.get(info.key).expect("known key");
             if v != 0.0 && !(MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&v.abs()) {
                 return Err(ParamError::OutOfRange {
                     field: info.key.into(),
@@ -758,4 +776,27 @@ pub fn nearest_key(key: &str) -> Option<String> {
         }
     }
     nearest_in(key, &refs)
+}
+
+#[cfg(test)]
+mod values_tests {
+    use super::*;
+
+    /// `values` (used by `validate`) lists the fields in the order of PARAMETERS: each
+    /// equals `get` of its key, at parameters where all values differ.
+    #[test]
+    fn values_follow_the_parameter_table() {
+        let mut p = Params::default();
+        for (n, info) in PARAMETERS.iter().enumerate() {
+            p.set(info.key, 0.25 + n as f64).unwrap();
+        }
+        for (info, v) in PARAMETERS.iter().zip(p.values()) {
+            assert_eq!(p.get(info.key), Some(v), "{}", info.key);
+        }
+        let mut set = Params::default();
+        for (n, info) in PARAMETERS.iter().enumerate() {
+            Params::setter(info.key).unwrap()(&mut set, 0.25 + n as f64);
+        }
+        assert_eq!(set, p, "setter and set agree");
+    }
 }
