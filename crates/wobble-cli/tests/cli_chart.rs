@@ -232,6 +232,69 @@ fn csv_bytes_do_not_depend_on_the_thread_count() {
     assert!(bytes[0] == bytes[1]);
 }
 
+/// `--abscissa`: without it the delayed chart's abscissa column is empty (but for the
+/// essentially unstable points) and the JSON says it was not computed; with it the column
+/// is filled; the verdicts and counts are the same either way.
+#[test]
+fn abscissa_is_computed_only_when_asked_for() {
+    let mut grids = Vec::new();
+    for extra in [&[][..], &["--abscissa"][..]] {
+        let dir = tempfile::tempdir().unwrap();
+        let mut args = vec![
+            "chart",
+            "--model",
+            "delayed-pd",
+            "--x",
+            "P:-200:800:60",
+            "--y",
+            "D:-100:300:45",
+            "--quiet",
+            "--out",
+            dir.path().to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let (code, _, err) = wobble(&args);
+        assert_eq!(code, 0, "{err}");
+        let csv =
+            std::fs::read_to_string(dir.path().join("sweep_delayed-pd_P_D_grid.csv")).unwrap();
+        let meta = json(&dir.path().join("sweep_delayed-pd_P_D_grid.json"));
+        let computed: Vec<String> = meta["computed"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap().to_string())
+            .collect();
+        assert_eq!(
+            computed.contains(&"abscissa".to_string()),
+            !extra.is_empty()
+        );
+        grids.push(csv);
+    }
+    let rows = |s: &str| -> Vec<Vec<String>> {
+        s.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    let (without, with) = (rows(&grids[0]), rows(&grids[1]));
+    assert_eq!(without.len(), 60 * 45);
+    let mut essential = 0;
+    for (a, b) in without.iter().zip(&with) {
+        assert_eq!(
+            (&a[..3], &a[4]),
+            (&b[..3], &b[4]),
+            "verdict or count differ"
+        );
+        if a[2] == "essentially-unstable" {
+            essential += 1;
+            assert_eq!(a[3], b[3]);
+        } else if a[2] != "undecided" {
+            assert!(a[3].is_empty() && !b[3].is_empty(), "{a:?} {b:?}");
+        }
+    }
+    assert!(essential > 0 && essential < without.len());
+}
+
 /// Bad input: exit code 2, one clear line, and no file written.
 #[test]
 fn bad_input_is_a_clear_error_and_writes_nothing() {

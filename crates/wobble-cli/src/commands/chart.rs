@@ -37,6 +37,12 @@ pub struct Args {
     /// compressed; pandas.read_parquet, polars, xarray via pandas).
     #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
     pub format: String,
+    /// Also compute the delayed skater's spectral abscissa (the grid's `abscissa` column) in
+    /// a custom sweep. Without it that column is empty for the delayed model (τ > 0) and
+    /// the sweep costs a root count a point, several times less; the verdicts and root
+    /// counts are the same. The grid's JSON says which columns were computed.
+    #[arg(long)]
+    pub abscissa: bool,
     /// List the figures and exit.
     #[arg(long)]
     pub list: bool,
@@ -139,7 +145,8 @@ pub fn run(a: Args) -> Result<()> {
                 SweepAxis::parse(x).context("--x")?,
                 SweepAxis::parse(y).context("--y")?,
             )?
-            .max_bytes(crate::input::memory_limit(DEFAULT_MAX_BYTES));
+            .max_bytes(crate::input::memory_limit(DEFAULT_MAX_BYTES))
+            .abscissa(a.abscissa);
             let default = PathBuf::from(charts::sweep_name(&spec));
             let out = crate::input::begin_out(a.out.as_deref().unwrap_or(&default))?;
             (out, charts::sweep_chart(spec, &progress)?)

@@ -84,7 +84,13 @@ pub fn grid_metadata(g: &SweepGrid, csv_name: &str, caption: &str) -> Value {
         .into_iter()
         .map(|(k, n)| (k.to_string(), n.into()))
         .collect();
-    let method = if g.spec.model == wobble::ModelKind::DelayedPd {
+    let method = if g.spec.model == wobble::ModelKind::DelayedPd && !g.spec.abscissa {
+        "quasi-polynomial (3.4.8): unstable roots by the argument principle (count_unstable); \
+         statically against dynamically unstable from D(0) and a certified search of D on the \
+         real half-line with count_right_of (classify_quasi_count; the rightmost root where \
+         that is not conclusive); abscissa not computed (wobble chart --abscissa) except \
+         |d̃| ≥ 1: essentially unstable with abscissa ln|d̃|/τ; τ = 0 as the PD model"
+    } else if g.spec.model == wobble::ModelKind::DelayedPd {
         "quasi-polynomial (3.4.8): unstable roots by the argument principle (count_unstable), \
          spectral abscissa by the certified rightmost root (rightmost_root, warm-started along \
          each row); |d̃| ≥ 1 essentially unstable with abscissa ln|d̃|/τ; τ = 0 as the PD model"
@@ -104,11 +110,20 @@ pub fn grid_metadata(g: &SweepGrid, csv_name: &str, caption: &str) -> Value {
             g.spec.x.key.clone(): "x value",
             g.spec.y.key.clone(): "y value",
             "verdict": "asymptotically-stable | marginally-stable | statically-unstable | dynamically-unstable | essentially-unstable | undecided",
-            "abscissa": "spectral abscissa sup Re λ [1/s] (empty when undecided)",
+            "abscissa": if g.spec.computes_abscissa() {
+                "spectral abscissa sup Re λ [1/s] (empty when undecided)"
+            } else {
+                "spectral abscissa sup Re λ [1/s], not computed: empty except for essentially unstable points (ln|d̃|/τ)"
+            },
             "unstable": "number of roots with Re λ > 0 (empty: a root on the imaginary axis, infinitely many, or undecided)"
         },
         "parameters": serde_json::to_value(g.spec.base).unwrap_or(Value::Null),
         "swept": [g.spec.x.key, g.spec.y.key],
+        "computed": if g.spec.computes_abscissa() {
+            json!([g.spec.x.key, g.spec.y.key, "verdict", "abscissa", "unstable"])
+        } else {
+            json!([g.spec.x.key, g.spec.y.key, "verdict", "unstable"])
+        },
         "verdict_counts": counts,
         "method": method,
     })
