@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Times the wobble CLI commands of docs/performance.md (release build), min of N runs each,
 # with the load average before each command (the machine is shared: compare runs made at
-# similar load). Usage: benches/time-cli.sh [N] [WOBBLE_BINARY]  (defaults: 3, a release
-# build of this checkout in $CARGO_TARGET_DIR or target/). Output: one line per command,
-# "min_s  runs  load  command". Writes only into a temporary folder, removed at the end.
+# similar load; the CPU time, user + system, depends less on it). Usage:
+# benches/time-cli.sh [N] [WOBBLE_BINARY]  (defaults: 3, a release build of this checkout in
+# $CARGO_TARGET_DIR or target/). Output: one line per command,
+# "min_wall_s  min_cpu_s  runs  load  command". Writes only into a temporary folder, removed
+# at the end.
 set -euo pipefail
 n=${1:-3}
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -17,24 +19,31 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 
 time_cmd() {
-    local best="" load
+    local best="" cpu="" load
     load=$(cut -d' ' -f1 /proc/loadavg)
     for ((k = 0; k < n; k++)); do
-        local t0 t1 dt
+        local t0 t1 dt c
         t0=$(date +%s.%N)
-        "$bin" "$@" >/dev/null 2>&1
+        /usr/bin/time -o "$work/cpu" -f "%U %S" "$bin" "$@" >/dev/null 2>&1
+        c=$(tail -1 "$work/cpu")
         t1=$(date +%s.%N)
         dt=$(echo "$t1 - $t0" | bc -l)
+        c=$(echo "$c" | awk '{print $1 + $2}')
         if [[ -z "$best" ]] || (($(echo "$dt < $best" | bc -l))); then best=$dt; fi
+        if [[ -z "$cpu" ]] || (($(echo "$c < $cpu" | bc -l))); then cpu=$c; fi
     done
-    printf '%8.3f  %d  %5s  wobble %s\n' "$best" "$n" "$load" "$*"
+    printf '%8.3f  %8.3f  %d  %5s  wobble %s\n' "$best" "$cpu" "$n" "$load" "$*"
 }
 
-echo "# min wall-clock seconds of $n runs; load = 1-min load average before; $(nproc) cores"
-# chart: cost ∝ grid points (root count + rightmost root per point, CSV per point)
+echo "# min wall-clock and min CPU (user + system) seconds of $n runs; load = 1-min load average before; $(nproc) cores"
+# chart: cost ∝ grid points (root count per point, CSV per point; --abscissa adds the
+# rightmost root per point)
 for pts in 250 500 1000; do
     time_cmd chart --model delayed-pd --case E.1 --x P:0:100:$pts --y D:0:40:$pts --out chart$pts
 done
+if "$bin" chart --help | grep -q -- --abscissa; then # (builds before it computed it always)
+    time_cmd chart --model delayed-pd --case E.1 --x P:0:100:1000 --y D:0:40:1000 --abscissa --out chartabs
+fi
 time_cmd chart --model delayed-pd --case E.1 --x P:0:100:1000 --y D:0:40:1000 --format parquet --out chartpq
 # simulate: cost ∝ steps ∝ t_end
 for t in 20 200 2000 20000; do
