@@ -1,5 +1,7 @@
 //! Sweep speed: the 1000 × 1000 grids of issue 5 (delayed PD skater in the P–D plane
-//! ≤ 10 s on 2 cores; PD skater without delay ≤ 1 s), and a 100 × 100 grid for quick runs.
+//! ≤ 10 s on 2 cores; PD skater without delay ≤ 1 s), and a 100 × 100 grid for quick runs;
+//! the E.1 chart of issue 18 (P ∈ [0, 100], D ∈ [0, 40]) with and without the abscissa
+//! (the sweep target: ≤ 0.45 s for 1000 × 1000 on 2 threads without it).
 //!
 //! `cargo bench -p wobble --bench sweep -- --warm-up-time 1 --measurement-time 5 --sample-size 10`
 
@@ -33,6 +35,22 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("pd_P_D_{n}x{n}"), |b| {
             b.iter(|| sweep(&s, &|_, _| {}).unwrap())
         });
+    }
+    for n in [200usize, 1000] {
+        let e1 = SweepOptions::new(
+            ModelKind::DelayedPd,
+            cases::get("E.1").unwrap().params,
+            SweepAxis::new("P", 0.0, 100.0, n).unwrap(),
+            SweepAxis::new("D", 0.0, 40.0, n).unwrap(),
+        )
+        .unwrap();
+        for abscissa in [true, false] {
+            let s = e1.clone().abscissa(abscissa);
+            let what = if abscissa { "with" } else { "without" };
+            g.bench_function(format!("e1_P_D_{n}x{n}_{what}_abscissa"), |b| {
+                b.iter(|| sweep(&s, &|_, _| {}).unwrap())
+            });
+        }
     }
     g.finish();
 }
