@@ -313,6 +313,34 @@ impl Params {
         self.initial.rho.unwrap_or(self.V)
     }
 
+    /// The value of every numeric parameter in the order of [`PARAMETERS`] (`initial.rho`
+    /// as [`Params::rho0`]; `initial.beta` `None` when not given), what [`Params::get`]
+    /// returns for each key. Its length is that of the table, so a new parameter that is
+    /// not added here does not compile.
+    fn values(&self) -> [Option<f64>; PARAMETERS.len()] {
+        [
+            Some(self.h),
+            Some(self.m),
+            Some(self.g),
+            Some(self.l),
+            Some(self.kappa_deg),
+            Some(self.a),
+            Some(self.s_t),
+            Some(self.c_t),
+            Some(self.V),
+            Some(self.P),
+            Some(self.D),
+            Some(self.tau),
+            Some(self.rho0()),
+            Some(self.initial.sigma),
+            Some(self.initial.phi),
+            Some(self.initial.X),
+            Some(self.initial.Y),
+            Some(self.initial.psi),
+            self.initial.beta,
+        ]
+    }
+
     /// A mutable reference to the numeric field of a key (`V`, `initial.sigma`, `τ`, …).
     fn field_mut(&mut self, key: &str) -> Option<&mut f64> {
         Some(match canonical_key(key)? {
@@ -352,20 +380,9 @@ impl Params {
     /// Set a numeric key (`h`, …, `tau`, `initial.sigma` or plain `sigma`, …, or the
     /// thesis's symbol, [`canonical_key`]) without validating; call [`Params::validate`] after all sources are applied.
     pub fn set(&mut self, key: &str, value: f64) -> Result<(), ParamError> {
-        match canonical_key(key) {
-            Some("initial.rho") => {
-                self.initial.rho = Some(value);
-                return Ok(());
-            }
-            Some("initial.beta") => {
-                self.initial.beta = Some(value);
-                return Ok(());
-            }
-            _ => {}
-        }
-        match self.field_mut(key) {
-            Some(f) => {
-                *f = value;
+        match Self::setter(key) {
+            Some(set) => {
+                set(self, value);
                 Ok(())
             }
             None => Err(ParamError::UnknownKey {
@@ -374,6 +391,34 @@ impl Params {
                 line: None,
             }),
         }
+    }
+
+    /// The function that sets the numeric key `key` as [`Params::set`] does, resolved once:
+    /// for loops that set the same key many times (a sweep sets two keys a grid point, and
+    /// resolving a key by name costs more than analysing the point). `None` for an unknown key.
+    pub fn setter(key: &str) -> Option<fn(&mut Params, f64)> {
+        Some(match canonical_key(key)? {
+            "h" => |p, v| p.h = v,
+            "m" => |p, v| p.m = v,
+            "g" => |p, v| p.g = v,
+            "l" => |p, v| p.l = v,
+            "kappa_deg" => |p, v| p.kappa_deg = v,
+            "a" => |p, v| p.a = v,
+            "s_t" => |p, v| p.s_t = v,
+            "c_t" => |p, v| p.c_t = v,
+            "V" => |p, v| p.V = v,
+            "P" => |p, v| p.P = v,
+            "D" => |p, v| p.D = v,
+            "tau" => |p, v| p.tau = v,
+            "initial.rho" => |p, v| p.initial.rho = Some(v),
+            "initial.sigma" => |p, v| p.initial.sigma = v,
+            "initial.phi" => |p, v| p.initial.phi = v,
+            "initial.X" => |p, v| p.initial.X = v,
+            "initial.Y" => |p, v| p.initial.Y = v,
+            "initial.psi" => |p, v| p.initial.psi = v,
+            "initial.beta" => |p, v| p.initial.beta = Some(v),
+            _ => return None,
+        })
     }
 
     /// Every key that [`Params::set`] accepts, for error messages and sweeps.
@@ -494,30 +539,26 @@ impl Params {
     /// characteristic coefficients infinite); and the skater upright, |φ(0)| < π/2, unless
     /// a run does not stop at falls (checked there, [`crate::simulate::SimOptions`]).
     pub fn validate(&self) -> Result<(), ParamError> {
-        for key in KEYS {
-            let v = self.get(key).expect("known key");
-            if !v.is_finite() {
-                return Err(ParamError::NotFinite {
-                    field: key.into(),
-                    value: v,
-                });
-            }
-        }
-        for key in INITIAL_KEYS {
-            let Some(v) = self.get(key) else {
+        // by field, not by name: a sweep validates every grid point
+        let values = self.values();
+        for (info, &v) in PARAMETERS.iter().zip(&values) {
+            let Some(v) = v else {
                 continue; // initial.beta not given
             };
             if !v.is_finite() {
                 return Err(ParamError::NotFinite {
-                    field: format!("initial.{key}"),
+                    field: info.key.into(),
                     value: v,
                 });
             }
         }
-        for info in PARAMETERS.iter().filter(|i| i.key != "kappa_deg") {
-            let Some(v) = self.get(info.key) else {
+        for (info, &v) in PARAMETERS.iter().zip(&values) {
+            let Some(v) = v else {
                 continue; // initial.beta not given
             };
+            if info.key == "kappa_deg" {
+                continue;
+            }
             if v != 0.0 && !(MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&v.abs()) {
                 return Err(ParamError::OutOfRange {
                     field: info.key.into(),
@@ -937,5 +978,28 @@ impl std::fmt::Display for ContinuationParameter {
 impl serde::Serialize for ContinuationParameter {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.serialize_str(self.key())
+    }
+}
+
+#[cfg(test)]
+mod values_tests {
+    use super::*;
+
+    /// `values` (used by `validate`) lists the fields in the order of PARAMETERS: each
+    /// equals `get` of its key, at parameters where all values differ.
+    #[test]
+    fn values_follow_the_parameter_table() {
+        let mut p = Params::default();
+        for (n, info) in PARAMETERS.iter().enumerate() {
+            p.set(info.key, 0.25 + n as f64).unwrap();
+        }
+        for (info, v) in PARAMETERS.iter().zip(p.values()) {
+            assert_eq!(p.get(info.key), v, "{}", info.key);
+        }
+        let mut set = Params::default();
+        for (n, info) in PARAMETERS.iter().enumerate() {
+            Params::setter(info.key).unwrap()(&mut set, 0.25 + n as f64);
+        }
+        assert_eq!(set, p, "setter and set agree");
     }
 }

@@ -2,7 +2,7 @@
 //! Every file is written to a temporary file in the same folder and renamed into place,
 //! so a reader never sees a half-written file and a failure leaves none behind.
 //!
-//! Grids are CSV, streamed row by row (memory stays flat): one line per point,
+//! Grids are CSV, encoded in parallel in batches of rows (memory stays bounded): one line per point,
 //! `x,y,verdict,abscissa,unstable`, x fastest. A 1000 × 1000 grid is ≈ 50 MB and takes
 //! well under a second to write; CSV is read by every tool (numpy, pandas, gnuplot, a
 //! spreadsheet) without a schema, which a binary format would need. Floats are written
@@ -21,28 +21,56 @@ use wobble::sweep::{SweepGrid, VERSION};
 
 /// The CSV of a grid: header `X,Y,verdict,abscissa,unstable` with the parameter keys as
 /// `X`, `Y`; one line per point, x fastest.
+///
+/// Encoded in parallel, [`ROWS_PER_BATCH`] grid rows at a time ([`wobble::executor::map`],
+/// one row per task, the rows put back in order, so the bytes do not depend on the number
+/// of threads), each batch then written while memory stays bounded. The x values are
+/// formatted once per column and the y value once per row; only the abscissa and the
+/// count are formatted per point, straight into the batch's buffer.
 pub fn write_grid_csv(w: &mut impl Write, g: &SweepGrid) -> std::io::Result<()> {
     writeln!(
         w,
         "{},{},verdict,abscissa,unstable",
         g.spec.x.key, g.spec.y.key
     )?;
-    let xs = g.spec.x.values();
-    for j in 0..g.ny() {
-        let y = fmt(g.spec.y.value(j));
-        for (i, x) in xs.iter().enumerate() {
-            let c = g.cell(i, j);
-            let n = c.unstable.map_or(String::new(), |n| n.to_string());
-            writeln!(
-                w,
-                "{},{y},{},{},{n}",
-                fmt(*x),
-                c.verdict_name(),
-                fmt(c.abscissa)
-            )?;
+    let xs: Vec<String> = g.spec.x.values().into_iter().map(fmt).collect();
+    let ny = g.ny();
+    for first in (0..ny).step_by(ROWS_PER_BATCH) {
+        let rows = ROWS_PER_BATCH.min(ny - first);
+        let encoded = wobble::executor::map(rows, &|k| encode_grid_row(g, &xs, first + k));
+        for row in encoded {
+            w.write_all(&row?)?;
         }
     }
     Ok(())
+}
+
+/// Grid rows encoded together by [`write_grid_csv`] (1000 × 64 points ≈ 5 MB of CSV).
+pub const ROWS_PER_BATCH: usize = 64;
+
+/// The CSV lines of grid row `j`, with the x values `xs` already formatted.
+fn encode_grid_row(g: &SweepGrid, xs: &[String], j: usize) -> std::io::Result<Vec<u8>> {
+    let y = fmt(g.spec.y.value(j));
+    let mut out = Vec::with_capacity(xs.len() * (y.len() + 48));
+    for (i, x) in xs.iter().enumerate() {
+        let c = g.cell(i, j);
+        out.extend_from_slice(x.as_bytes());
+        out.push(b',');
+        out.extend_from_slice(y.as_bytes());
+        out.push(b',');
+        out.extend_from_slice(c.verdict_name().as_bytes());
+        out.push(b',');
+        // csv_num without the String: shortest round trip, empty for NaN
+        if !c.abscissa.is_nan() {
+            write!(out, "{}", c.abscissa)?;
+        }
+        out.push(b',');
+        if let Some(n) = c.unstable {
+            write!(out, "{n}")?;
+        }
+        out.push(b'\n');
+    }
+    Ok(out)
 }
 
 /// The JSON metadata of a grid.
@@ -56,7 +84,13 @@ pub fn grid_metadata(g: &SweepGrid, csv_name: &str, caption: &str) -> Value {
         .into_iter()
         .map(|(k, n)| (k.to_string(), n.into()))
         .collect();
-    let method = if g.spec.model == wobble::ModelKind::DelayedPd {
+    let method = if g.spec.model == wobble::ModelKind::DelayedPd && !g.spec.abscissa {
+        "quasi-polynomial (3.4.8): unstable roots by the argument principle (count_unstable); \
+         statically against dynamically unstable from D(0) and a certified search of D on the \
+         real half-line with count_right_of (classify_quasi_count; the rightmost root where \
+         that is not conclusive); abscissa not computed (wobble chart --abscissa) except \
+         |d̃| ≥ 1: essentially unstable with abscissa ln|d̃|/τ; τ = 0 as the PD model"
+    } else if g.spec.model == wobble::ModelKind::DelayedPd {
         "quasi-polynomial (3.4.8): unstable roots by the argument principle (count_unstable), \
          spectral abscissa by the certified rightmost root (rightmost_root, warm-started along \
          each row); |d̃| ≥ 1 essentially unstable with abscissa ln|d̃|/τ; τ = 0 as the PD model"
@@ -76,11 +110,20 @@ pub fn grid_metadata(g: &SweepGrid, csv_name: &str, caption: &str) -> Value {
             g.spec.x.key.clone(): "x value",
             g.spec.y.key.clone(): "y value",
             "verdict": "asymptotically-stable | marginally-stable | statically-unstable | dynamically-unstable | essentially-unstable | undecided",
-            "abscissa": "spectral abscissa sup Re λ [1/s] (empty when undecided)",
+            "abscissa": if g.spec.computes_abscissa() {
+                "spectral abscissa sup Re λ [1/s] (empty when undecided)"
+            } else {
+                "spectral abscissa sup Re λ [1/s], not computed: empty except for essentially unstable points (ln|d̃|/τ)"
+            },
             "unstable": "number of roots with Re λ > 0 (empty: a root on the imaginary axis, infinitely many, or undecided)"
         },
         "parameters": serde_json::to_value(g.spec.base).unwrap_or(Value::Null),
         "swept": [g.spec.x.key, g.spec.y.key],
+        "computed": if g.spec.computes_abscissa() {
+            json!([g.spec.x.key, g.spec.y.key, "verdict", "abscissa", "unstable"])
+        } else {
+            json!([g.spec.x.key, g.spec.y.key, "verdict", "unstable"])
+        },
         "verdict_counts": counts,
         "method": method,
     })
