@@ -36,7 +36,14 @@ try {
   const page = ctx.pages()[0] || (await ctx.newPage());
   page.on("console", (m) => { if (m.type() === "error") problems.push("console: " + m.text()); });
   page.on("pageerror", (e) => problems.push("page error: " + e.message));
-  page.on("requestfailed", (r) => problems.push(`failed request: ${r.url()} (${r.failure()?.errorText})`));
+  // net::ERR_ABORTED is a request the page itself cancelled (a lazy image still loading when
+  // the next page.goto of the link checks navigates away: seen once in CI-like runs), not a
+  // missing or unreadable file (net::ERR_FILE_NOT_FOUND, …), which stays a failure; every
+  // image is checked to load above anyway
+  page.on("requestfailed", (r) => {
+    const why = r.failure()?.errorText;
+    if (why !== "net::ERR_ABORTED") problems.push(`failed request: ${r.url()} (${why})`);
+  });
   // offline: only files of the report folder may be read
   await page.route("**/*", (route) => {
     const u = route.request().url();

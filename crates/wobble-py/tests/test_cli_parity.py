@@ -104,7 +104,7 @@ def test_simulation_equals_cli(kw, args, cli_json, tmp_path):
 def test_sweep_equals_cli_chart_csv(cli, tmp_path):
     code, _, err = cli(
         "chart", "--model", "delayed-pd", "--x", "P:0:100:21", "--y", "D:0:40:11",
-        "--set", "V=3", "--out", str(tmp_path), "--quiet",
+        "--set", "V=3", "--abscissa", "--out", str(tmp_path), "--quiet",
     )
     assert code == 0, err
     files = list(tmp_path.glob("*.csv"))

@@ -64,9 +64,13 @@ def test_amplitude_equals_the_cli(cli, tmp_path):
         d = a.forward if r["direction"] == "forward" else a.backward
         i = int(r["index"])
         assert d["state"][i] == r["state"]
-        assert d["amplitude"][i] == float(r["amplitude"])
-        assert d["period"][i] == float(r["period"])
-        assert d["time"][i] == float(r["time"])
+        # an empty CSV field is a quantity not determined (NaN in the arrays), e.g. the period
+        # of the first window at D = 19 under Hale's solution
+        for key in ("amplitude", "period", "time"):
+            if r[key] == "":
+                assert math.isnan(d[key][i]), (key, i)
+            else:
+                assert d[key][i] == float(r[key]), (key, i)
     # E.4's limit cycle: max |φ| ≈ 0.165 rad at D = 20 (crates/wobble/tests/basin_amplitude.rs)
     assert abs(a.forward["amplitude"][1] - 0.165) < 0.002
     assert a.hysteresis() == []
