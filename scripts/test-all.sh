@@ -16,6 +16,9 @@ echo "== format and lints"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 
+echo "== API docs of the library crates build without a warning (broken links, private items)"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --exclude wobble-cli --no-deps --lib --quiet
+
 echo "== Rust tests (unit, integration, doctests; the examples run in crates/wobble/tests/examples.rs)"
 cargo test --workspace
 

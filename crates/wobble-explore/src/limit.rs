@@ -12,15 +12,15 @@ pub struct Limits {
     pub max_axis_points: usize,
     /// Most points of a chart (nx · ny).
     pub max_grid_points: usize,
-    /// Longest simulation [s].
+    /// Longest simulation \[s\].
     pub max_t_end: f64,
     /// Most samples of a simulation's trajectory.
     pub max_samples: usize,
     /// Most integrator steps stored in a simulation (a diverging run stops there).
     pub max_stored_steps: usize,
-    /// Largest request body [bytes] (the API has only GET endpoints).
+    /// Largest request body \[bytes\] (the API has only GET endpoints).
     pub max_body_bytes: usize,
-    /// Longest query string [bytes].
+    /// Longest query string \[bytes\].
     pub max_query_bytes: usize,
     /// Heavy requests (stability, chart, simulate) computed at the same time.
     pub workers: usize,

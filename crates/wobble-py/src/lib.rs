@@ -8,7 +8,7 @@
 //!
 //! Long calls (simulate, sweep, basin, amplitude, ensemble, fall map, orbits) release the GIL and run on a worker thread
 //! (rayon inside); the calling thread wakes every 50 ms to run Python's signal handlers,
-//! so Ctrl-C raises `KeyboardInterrupt` at once ([`interrupt`]).
+//! so Ctrl-C raises `KeyboardInterrupt` at once (the `interrupt` module).
 
 mod amplitude;
 mod cols;

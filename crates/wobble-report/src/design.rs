@@ -58,7 +58,7 @@ pub fn speed_table(rows: &[SpeedDesign], format: TableFormat) -> Result<Table> {
     })
 }
 
-/// The per-speed rows as JSON (`V`, `P`, `D`, `delay_margin` [s], `region_area`, …; null
+/// The per-speed rows as JSON (`V`, `P`, `D`, `delay_margin` \[s\], `region_area`, …; null
 /// for a value that is not finite).
 pub fn speed_rows_json(rows: &[SpeedDesign]) -> Value {
     Value::Array(

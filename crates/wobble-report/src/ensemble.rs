@@ -46,7 +46,7 @@ pub fn json(spec: &EnsembleOptions, e: &Ensemble, case: Option<&str>) -> Value {
     })
 }
 
-/// ensemble.csv: the survival curve, columns t [s] and S.
+/// ensemble.csv: the survival curve, columns t \[s\] and S.
 pub fn survival_csv(e: &Ensemble) -> Result<Vec<u8>> {
     csv_bytes(&["t", "S"], &[&e.survival.t, &e.survival.s])
 }
@@ -175,7 +175,7 @@ pub fn map_figure(map: &FallMap) -> Result<Figure> {
     Ok(Figure::single(panel).size(1100, 780))
 }
 
-/// fallmap.json: the map's settings and its cells; `case` as in [`json`].
+/// fallmap.json: the map's settings and its cells; `case` as in [`json()`].
 pub fn map_json(map: &FallMap, case: Option<&str>) -> Value {
     let s = &map.spec;
     json!({

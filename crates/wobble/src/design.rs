@@ -206,7 +206,7 @@ fn gain_box(sc: &Scales, static_margin: f64) -> Box2 {
     }
 }
 
-/// The delay margin [s] at the dimensionless gains (p̃, q): [`crate::linear::delay_margin`]
+/// The delay margin \[s\] at the dimensionless gains (p̃, q): [`crate::linear::delay_margin`]
 /// of `base` with P = p̃ P-unit and D = q D-unit; 0 where it is absent (the PD skater not
 /// stable, |d̃| ≥ 1).
 fn margin_at(base: &Params, sc: &Scales, pt: f64, q: f64) -> f64 {
@@ -368,7 +368,7 @@ pub fn maximise(
 /// The best gains at one parameter point (its own V, rider and board).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SpeedDesign {
-    /// Speed [m/s].
+    /// Speed \[m/s\].
     pub V: f64,
     /// The proportional gain that maximises the delay margin [N m/rad].
     pub P: f64,
@@ -378,7 +378,7 @@ pub struct SpeedDesign {
     pub p_tilde: f64,
     /// d̃ = q/r of the best gains (3.4.14).
     pub d_tilde: f64,
-    /// The largest delay margin [s] (0: no gains stabilise even without delay).
+    /// The largest delay margin \[s\] (0: no gains stabilise even without delay).
     pub delay_margin: f64,
     /// delay_margin/τ.
     pub margin_ratio: f64,
@@ -392,7 +392,7 @@ pub struct SpeedDesign {
     pub r: f64,
     /// The saddle-node gain P_c (3.3.14) [N m].
     pub P_c: f64,
-    /// The largest τ with a stable p̃–d̃ domain from (3.4.28) [s], where that bound holds
+    /// The largest τ with a stable p̃–d̃ domain from (3.4.28) \[s\], where that bound holds
     /// (r ≥ 0.75 or r ≤ −1.2, see [`crate::linear::critical::tau_tilde_max`]); NaN elsewhere.
     #[serde(serialize_with = "ser_finite")]
     pub tau_max: f64,
@@ -654,9 +654,9 @@ pub struct ChartOptions {
     pub x: SweepAxis,
     /// Vertical axis.
     pub y: SweepAxis,
-    /// The speeds considered: from `speed_min` to `speed_max` [m/s].
+    /// The speeds considered: from `speed_min` to `speed_max` \[m/s\].
     pub speed_min: f64,
-    /// Largest speed considered [m/s].
+    /// Largest speed considered \[m/s\].
     pub speed_max: f64,
     /// The margin asked for: delay margin ≥ (1 + fraction) τ (0.10 = 10 %).
     pub fraction: f64,
@@ -972,14 +972,14 @@ pub fn highest_speed(p: &Params, set: &MarginSet, v_min: f64, v_max: f64) -> Opt
 pub struct HighestSpeedChart {
     /// The options.
     pub options: ChartOptions,
-    /// Row-major (index j · nx + i): the highest speed [m/s], NaN where no speed in the
+    /// Row-major (index j · nx + i): the highest speed \[m/s\], NaN where no speed in the
     /// range keeps the margin.
     pub speed: Vec<f64>,
     /// The set of 1/r keeping the margin.
     pub set: MarginSet,
     /// The board's own point (x, y) and its highest speed (NaN: none).
     pub current: (f64, f64, f64),
-    /// The delay margin asked for [s].
+    /// The delay margin asked for \[s\].
     pub target_margin: f64,
 }
 

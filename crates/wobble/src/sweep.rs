@@ -819,8 +819,8 @@ pub fn classify_quasi(
 /// # Method
 /// The number of roots with Re λ > 0 ([`wobble_spectrum::count_unstable`]) decides
 /// stable against unstable. An unstable point is statically unstable, as in
-/// [`classify_quasi`], when D(0) = k − g < 0 or when the rightmost root is real; the latter
-/// is read off D on the real half-line (below, [`rightmost_is_real`]) and the counts
+/// `classify_quasi`, when D(0) = k − g < 0 or when the rightmost root is real; the latter
+/// is read off D on the real half-line (below, `rightmost_is_real`) and the counts
 /// [`wobble_spectrum::count_right_of`] instead of the rightmost root. Where that is not
 /// conclusive (a root on the imaginary axis, a real root that is (nearly) double, a real
 /// and a complex root with the same real part to within 2⁻²⁰ of the search interval) the

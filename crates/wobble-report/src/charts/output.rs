@@ -218,7 +218,7 @@ pub fn write(out: &ChartOutput, dir: &Path) -> Result<Vec<PathBuf>> {
     write_as(out, dir, TableFormat::Csv)
 }
 
-/// [`write`] with the grids (and tables of at least [`PARQUET_TABLE_ROWS`] rows) as CSV or
+/// [`write()`] with the grids (and tables of at least `PARQUET_TABLE_ROWS` rows) as CSV or
 /// Parquet.
 pub fn write_as(out: &ChartOutput, dir: &Path, format: TableFormat) -> Result<Vec<PathBuf>> {
     prepare_dir(dir)?;

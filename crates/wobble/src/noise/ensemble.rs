@@ -21,7 +21,7 @@ use std::f64::consts::FRAC_PI_2;
 use wobble_ode::sde::grid_step;
 use wobble_ode::{integrate_sde, Control, Scheme};
 
-/// The default requested step [s] (the delayed skater uses τ/⌈τ/h⌉).
+/// The default requested step \[s\] (the delayed skater uses τ/⌈τ/h⌉).
 pub const DEFAULT_STEP: f64 = 0.01;
 
 /// What to run.
@@ -36,9 +36,9 @@ pub struct EnsembleOptions {
     pub disturbance: Disturbance,
     /// Number of runs N ≥ 1.
     pub runs: usize,
-    /// Horizon T [s] > 0: "falls within T".
+    /// Horizon T \[s\] > 0: "falls within T".
     pub t_end: f64,
-    /// Requested step [s] > 0.
+    /// Requested step \[s\] > 0.
     pub h: f64,
     /// The integrator.
     #[serde(serialize_with = "scheme_name")]
@@ -306,7 +306,7 @@ pub struct Survival {
 /// Stationary variances over t ∈ [T/2, T] of the surviving runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Stationary {
-    /// var φ = mean over runs of ⟨φ²⟩ − (mean of ⟨φ⟩)² [rad²].
+    /// var φ = mean over runs of ⟨φ²⟩ − (mean of ⟨φ⟩)² \[rad²\].
     pub var_phi: Option<f64>,
     /// var σ, the same for σ [rad²/s²].
     pub var_sigma: Option<f64>,
@@ -329,7 +329,7 @@ pub struct Ensemble {
     /// Runs that stopped because the model could not be evaluated (excluded from the
     /// proportion; see [`RunSummary::failed_at`]).
     pub failures: usize,
-    /// Step taken [s].
+    /// Step taken \[s\].
     pub h: f64,
     /// Steps taken over all runs.
     pub steps: u64,

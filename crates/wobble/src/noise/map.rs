@@ -85,7 +85,7 @@ pub struct FallCell {
     pub falls: usize,
     /// Runs whose model could not be evaluated (excluded).
     pub failures: usize,
-    /// Median fall time of the runs that fell [s].
+    /// Median fall time of the runs that fell \[s\].
     pub median_fall_time: Option<f64>,
     /// Stationary var φ of the survivors.
     pub var_phi: Option<f64>,

@@ -65,7 +65,7 @@ use wobble_ode::{RhsError, StochasticSystem};
 pub struct Disturbance {
     /// Intensity q [rad s^-3/2], ≥ 0.
     pub q: f64,
-    /// Correlation time τ_n [s] of the Ornstein–Uhlenbeck disturbance; 0: white noise.
+    /// Correlation time τ_n \[s\] of the Ornstein–Uhlenbeck disturbance; 0: white noise.
     pub tau_noise: f64,
 }
 
@@ -433,7 +433,7 @@ impl StochasticSystem for MemoSkater<'_> {
 /// Stationary variances of the linearised delayed skater under the disturbance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LinearVariance {
-    /// var φ = q²/2π ∫ |1/D(iω)|² S(ω) dω [rad²].
+    /// var φ = q²/2π ∫ |1/D(iω)|² S(ω) dω \[rad²\].
     pub var_phi: f64,
     /// var σ = q²/2π ∫ ω² |1/D(iω)|² S(ω) dω [rad²/s²].
     pub var_sigma: f64,

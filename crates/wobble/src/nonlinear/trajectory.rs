@@ -38,11 +38,11 @@ impl OdeSystem for Planar {
 /// equilibria φ = `targets` (σ = 0).
 #[derive(Debug, Clone, Copy)]
 pub struct Stops<'a> {
-    /// The window's half-height in σ [rad/s].
+    /// The window's half-height in σ \[rad/s\].
     pub sigma_max: f64,
     /// The scale of σ against φ in distances [rad/s per rad].
     pub sigma_scale: f64,
-    /// Tilts φ of the equilibria to stop at [rad].
+    /// Tilts φ of the equilibria to stop at \[rad\].
     pub targets: &'a [f64],
     /// Arrival radius in the scaled plane.
     pub radius: f64,

@@ -10,7 +10,7 @@ use wobble_ode::{Method, SolutionConcept};
 pub struct SimOptions {
     /// End time \[s\], > 0.
     pub t_end: f64,
-    /// Relative tolerance, in [[`MIN_RTOL`], 1).
+    /// Relative tolerance, in \[`MIN_RTOL` = 100 ε ≈ 2.2e-14, 1).
     pub rtol: f64,
     /// Absolute tolerance, in [0, 1).
     pub atol: f64,
