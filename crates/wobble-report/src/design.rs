@@ -288,8 +288,13 @@ pub fn chart_metadata(c: &HighestSpeedChart, extra: Value) -> Value {
         "fraction": c.options.fraction,
         "target_margin": c.target_margin,
         "current": {"x": c.current.0, "y": c.current.1, "highest_speed": json_num(c.current.2)},
-        "inverse_r_intervals": c.set.intervals,
-        "target_tau_tilde": c.set.target_tilde,
+        "method": c.method,
+        "speed_points": match c.method {
+            wobble::design::ChartMethod::SpeedScan => json!(c.options.speed_points),
+            _ => Value::Null,
+        },
+        "inverse_r_intervals": c.set.as_ref().map(|s| &s.intervals),
+        "target_tau_tilde": c.set.as_ref().map(|s| s.target_tilde),
     });
     m
 }

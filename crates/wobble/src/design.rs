@@ -12,7 +12,9 @@
 //! r = ±∞ when α_V θ_a = 0). So the best dimensionless margin τ̃*(r) is a function of r
 //! alone, which is what makes the highest-speed chart cheap: the set of r at which the
 //! rider keeps the margin is found once ([`margin_set`]), and each chart point only asks
-//! at which speeds its r(V) lies in that set (a quadratic in V).
+//! at which speeds its r(V) lies in that set (a quadratic in V). This holds for the
+//! undamped board only: with truck damping c_t > 0 the equation is retarded and depends on
+//! c_t as well, so a chart with damped trucks scans the speeds directly ([`ChartMethod`]).
 //!
 //! # The gains that maximise the delay margin
 //! The delay margin of a gain pair is [`crate::linear::delay_margin`]: the smallest τ at
@@ -408,6 +410,33 @@ fn ser_finite<S: serde::Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
     }
 }
 
+/// The largest delay margin \[s\] over the gains at `p` (its V, τ): [`design_at`]'s
+/// search without the region's area.
+pub fn best_delay_margin(p: &Params, o: &SearchOptions) -> Result<f64, DesignError> {
+    o.validate()?;
+    p.validate().map_err(|e| DesignError::Param {
+        at: format!("V = {}", num(p.V)),
+        source: e,
+    })?;
+    if p.s_t <= 0.0 {
+        return Err(bad(
+            "s_t",
+            num(p.s_t),
+            "the controlled models need s_t > 0 (they divide by s_t, eq. 3.1.14)",
+        ));
+    }
+    let sc = scales(p);
+    let bx = gain_box(&sc, o.static_margin);
+    let best = maximise(
+        &|pt, q| margin_at(p, &sc, pt, q),
+        bx.lo,
+        bx.hi,
+        o.grid,
+        o.seeds,
+    );
+    Ok(best.value)
+}
+
 /// The best gains, their delay margin and the stable region's area at `p` (its V, τ).
 pub fn design_at(p: &Params, o: &SearchOptions) -> Result<SpeedDesign, DesignError> {
     o.validate()?;
@@ -640,9 +669,25 @@ pub fn design_over_speed(o: &DesignOptions) -> Result<Vec<SpeedDesign>, DesignEr
     out.into_iter().collect()
 }
 
-/// The keys a highest-speed chart may vary: the board and the stance. (Truck damping c_t
-/// breaks the r-scaling the chart rests on, so it is refused as an axis.)
-pub const CHART_KEYS: [&str; 4] = ["kappa_deg", "s_t", "a", "l"];
+/// The keys a highest-speed chart may vary: the board and the stance. Truck damping c_t
+/// breaks the r-scaling of the fast path, so a chart with a c_t axis or a damped base is
+/// computed by the direct scan over speed ([`ChartMethod::SpeedScan`]).
+pub const CHART_KEYS: [&str; 5] = ["kappa_deg", "s_t", "a", "l", "c_t"];
+
+/// How a highest-speed chart was computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ChartMethod {
+    /// The undamped board (c_t = 0 everywhere): the set of 1/r keeping the margin, found
+    /// once ([`margin_set`]), and per board a quadratic in V ([`highest_speed`]); the
+    /// speed is exact up to the bisection.
+    RScaling,
+    /// Damped trucks (c_t > 0 somewhere): the best margin ([`design_at`]'s gain search) at
+    /// each of `speed_points` equally spaced speeds per board, upwards until the first
+    /// speed that misses the margin; the speed is the last one that keeps it, so it lies
+    /// within one speed step below the true one.
+    SpeedScan,
+}
 
 /// What a highest-speed chart computes.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -660,8 +705,14 @@ pub struct ChartOptions {
     pub speed_max: f64,
     /// The margin asked for: delay margin ≥ (1 + fraction) τ (0.10 = 10 %).
     pub fraction: f64,
-    /// Points of the scan over 1/r that finds the set of r keeping the margin (odd ≥ 11).
+    /// Points of the scan over 1/r that finds the set of r keeping the margin (odd ≥ 11;
+    /// the undamped fast path).
     pub r_scan: usize,
+    /// Speeds from `speed_min` to `speed_max` (ends included, 2 to 10000) of the direct
+    /// scan used for damped trucks ([`ChartMethod::SpeedScan`]).
+    pub speed_points: usize,
+    /// Use the direct scan on an undamped board too (a check of the fast path; slower).
+    pub force_scan: bool,
     /// The gain search.
     pub search: SearchOptions,
     /// Threads.
@@ -685,6 +736,8 @@ impl ChartOptions {
             speed_max,
             fraction: 0.10,
             r_scan: 161,
+            speed_points: 20,
+            force_scan: false,
             search: SearchOptions::default(),
             threads: None,
         };
@@ -698,15 +751,6 @@ impl ChartOptions {
         executor::check_threads(self.threads)?;
         for ax in [&self.x, &self.y] {
             let key = crate::params::canonical_key(&ax.key).unwrap_or(&ax.key);
-            if key == "c_t" {
-                return Err(bad(
-                    "chart axis",
-                    key,
-                    "the highest-speed chart rests on the r-scaling of the undamped board \
-                     (c_t = 0); chart c_t with `wobble chart`, or run `wobble design \
-                     --set c_t=…` over speed",
-                ));
-            }
             if !CHART_KEYS.contains(&key) {
                 return Err(bad(
                     "chart axis",
@@ -761,14 +805,54 @@ impl ChartOptions {
                 "a design needs the rider's reflex delay τ > 0",
             ));
         }
-        if self.base.c_t != 0.0 {
+        if !(2..=10_000).contains(&self.speed_points) {
             return Err(bad(
-                "c_t",
-                num(self.base.c_t),
-                "the highest-speed chart uses the r-scaling of the undamped board (c_t = 0)",
+                "speed_points",
+                self.speed_points,
+                "a whole number of speeds from 2 to 10000",
             ));
         }
         Ok(())
+    }
+
+    /// The method this chart uses: the r-scaling fast path when the base is undamped,
+    /// neither axis is c_t and `force_scan` is off; the direct scan over speed otherwise.
+    pub fn method(&self) -> ChartMethod {
+        let damped_axis = [&self.x, &self.y]
+            .iter()
+            .any(|ax| crate::params::canonical_key(&ax.key) == Some("c_t"));
+        if self.force_scan || damped_axis || self.base.c_t != 0.0 {
+            ChartMethod::SpeedScan
+        } else {
+            ChartMethod::RScaling
+        }
+    }
+
+    /// The i-th speed of the direct scan.
+    fn scan_speed(&self, k: usize) -> f64 {
+        let n = self.speed_points;
+        if k + 1 == n {
+            self.speed_max
+        } else {
+            self.speed_min + (self.speed_max - self.speed_min) * k as f64 / (n - 1) as f64
+        }
+    }
+
+    /// The highest speed of the direct scan for board `p`: the last scanned speed before
+    /// the first one whose best delay margin ([`best_delay_margin`]) misses the target;
+    /// None when the first speed misses it already.
+    fn scan_highest_speed(&self, p: &Params) -> Result<Option<f64>, DesignError> {
+        let target = (1.0 + self.fraction) * p.tau;
+        let mut last = None;
+        for k in 0..self.speed_points {
+            let mut q = *p;
+            q.V = self.scan_speed(k);
+            if best_delay_margin(&q, &self.search)? < target {
+                break;
+            }
+            last = Some(q.V);
+        }
+        Ok(last)
     }
 
     fn params_at(&self, i: usize, j: usize) -> Result<Params, DesignError> {
@@ -967,7 +1051,8 @@ pub fn highest_speed(p: &Params, set: &MarginSet, v_min: f64, v_max: f64) -> Opt
 }
 
 /// A highest-speed chart: per (x, y) the highest speed up to which the rider keeps the
-/// margin ([`highest_speed`]).
+/// margin ([`highest_speed`] on the undamped fast path, the direct scan over speed for
+/// damped trucks, see [`ChartMethod`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HighestSpeedChart {
     /// The options.
@@ -975,8 +1060,10 @@ pub struct HighestSpeedChart {
     /// Row-major (index j · nx + i): the highest speed \[m/s\], NaN where no speed in the
     /// range keeps the margin.
     pub speed: Vec<f64>,
-    /// The set of 1/r keeping the margin.
-    pub set: MarginSet,
+    /// How it was computed.
+    pub method: ChartMethod,
+    /// The set of 1/r keeping the margin (the r-scaling fast path only).
+    pub set: Option<MarginSet>,
     /// The board's own point (x, y) and its highest speed (NaN: none).
     pub current: (f64, f64, f64),
     /// The delay margin asked for \[s\].
@@ -990,6 +1077,26 @@ pub fn highest_speed_chart(o: &ChartOptions) -> Result<HighestSpeedChart, Design
     let pts: Vec<Params> = (0..nx * ny)
         .map(|k| o.params_at(k % nx, k / nx))
         .collect::<Result<_, _>>()?;
+    let cx = o.base.get(&o.x.key).unwrap_or(f64::NAN);
+    let cy = o.base.get(&o.y.key).unwrap_or(f64::NAN);
+    if o.method() == ChartMethod::SpeedScan {
+        // each board scans upwards and stops at its first miss; the boards in parallel,
+        // the current board last (map_indexed keeps the order)
+        let all: Vec<Params> = pts.iter().copied().chain([o.base]).collect();
+        let out = executor::map_indexed(all.len(), o.threads, &|k| o.scan_highest_speed(&all[k]))?
+            .into_iter()
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut speed: Vec<f64> = out.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+        let cur = speed.pop().unwrap_or(f64::NAN);
+        return Ok(HighestSpeedChart {
+            options: o.clone(),
+            method: ChartMethod::SpeedScan,
+            speed,
+            set: None,
+            current: (cx, cy, cur),
+            target_margin: (1.0 + o.fraction) * o.base.tau,
+        });
+    }
     // the largest |1/r| over the chart and the speed range: at an end of the range or at
     // V* (3.4.32), where r is smallest
     let mut s_max: f64 = 0.0;
@@ -1009,13 +1116,12 @@ pub fn highest_speed_chart(o: &ChartOptions) -> Result<HighestSpeedChart, Design
         .iter()
         .map(|p| highest_speed(p, &set, o.speed_min, o.speed_max).unwrap_or(f64::NAN))
         .collect();
-    let cx = o.base.get(&o.x.key).unwrap_or(f64::NAN);
-    let cy = o.base.get(&o.y.key).unwrap_or(f64::NAN);
     let cur = highest_speed(&o.base, &set, o.speed_min, o.speed_max).unwrap_or(f64::NAN);
     Ok(HighestSpeedChart {
         options: o.clone(),
+        method: ChartMethod::RScaling,
         speed,
-        set,
+        set: Some(set),
         current: (cx, cy, cur),
         target_margin: (1.0 + o.fraction) * o.base.tau,
     })

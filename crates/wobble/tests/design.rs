@@ -314,14 +314,99 @@ fn damped_trucks_approach_the_undamped_design_as_c_t_vanishes() {
         undamped.delay_margin
     );
     assert!(damped.tau_max.is_nan());
-    let e = ChartOptions::new(
-        thesis(),
-        SweepAxis::new("c_t", 0.0, 1.0, 4).unwrap(),
-        SweepAxis::new("a", 0.0, 0.1, 4).unwrap(),
+}
+
+#[test]
+fn the_speed_scan_agrees_with_the_r_scaling_on_an_undamped_board() {
+    // issue 16 gap: the direct scan over speed (used for damped trucks) against the exact
+    // r-scaling shortcut on the same undamped 2 × 2 chart (τ = 0.4 s, margin 0.44 s, as in
+    // the test above): every board's scanned speed lies within one speed step below the
+    // shortcut's (the scan reports the last scanned speed that keeps the margin).
+    let mut base = thesis();
+    base.tau = 0.4;
+    let mut o = ChartOptions::new(
+        base,
+        SweepAxis::new("a", 0.05, 0.1, 2).unwrap(),
+        SweepAxis::new("s_t", 80.0, 120.0, 2).unwrap(),
         0.5,
-        5.0,
+        2.0,
     )
-    .unwrap_err()
-    .to_string();
-    assert!(e.contains("c_t") && e.contains("r-scaling"), "{e}");
+    .unwrap();
+    o.r_scan = 61;
+    o.speed_points = 16;
+    let fast = highest_speed_chart(&o).unwrap();
+    assert_eq!(fast.method, ChartMethod::RScaling);
+    o.force_scan = true;
+    let scan = highest_speed_chart(&o).unwrap();
+    assert_eq!(scan.method, ChartMethod::SpeedScan);
+    let step = 1.5 / 15.0;
+    // a = 5 cm keeps no such margin at 0.5 m/s (NaN in both); the a = 10 cm boards do
+    assert!(fast.speed.iter().filter(|v| v.is_finite()).count() >= 2);
+    for (k, (&f, &s)) in fast.speed.iter().zip(&scan.speed).enumerate() {
+        if f.is_nan() {
+            assert!(
+                s.is_nan(),
+                "board {k}: scan {s} where the shortcut has none"
+            );
+            continue;
+        }
+        assert!(
+            s <= f + 1e-9 && s >= f - step - 1e-9,
+            "board {k}: scan {s} vs {f}"
+        );
+    }
+    // the current board (a = 5 cm, s_t = 100): the same verdict
+    let (fc, sc) = (fast.current.2, scan.current.2);
+    assert!(
+        (fc.is_nan() && sc.is_nan()) || (sc <= fc + 1e-9 && sc >= fc - step - 1e-9),
+        "{sc} vs {fc}"
+    );
+}
+
+#[test]
+fn a_damped_chart_scans_speed_and_matches_design_at_each_board() {
+    // a c_t axis: the chart takes the scan path, and each board's speed is the last of the
+    // scanned speeds before the first whose best margin (design_at) misses 1.1 τ; checked
+    // independently here on the four boards with design_at over the same speeds.
+    let mut base = thesis();
+    base.tau = 0.4;
+    let mut o = ChartOptions::new(
+        base,
+        SweepAxis::new("c_t", 0.0, 2.0, 2).unwrap(),
+        SweepAxis::new("a", 0.05, 0.1, 2).unwrap(),
+        0.5,
+        2.0,
+    )
+    .unwrap();
+    o.speed_points = 6;
+    let chart = highest_speed_chart(&o).unwrap();
+    assert_eq!(chart.method, ChartMethod::SpeedScan);
+    assert!(chart.set.is_none());
+    for (k, (c_t, a)) in [(0.0, 0.05), (2.0, 0.05), (0.0, 0.1), (2.0, 0.1)]
+        .into_iter()
+        .enumerate()
+    {
+        let mut p = base;
+        p.c_t = c_t;
+        p.a = a;
+        let mut want = f64::NAN;
+        for i in 0..6 {
+            p.V = 0.5 + 0.3 * i as f64;
+            if design_at(&p, &o.search).unwrap().delay_margin < 1.1 * base.tau {
+                break;
+            }
+            want = p.V;
+        }
+        let got = chart.speed[k];
+        assert!(
+            (got - want).abs() < 1e-9 || (got.is_nan() && want.is_nan()),
+            "c_t = {c_t}, a = {a}: {got} vs {want}"
+        );
+    }
+    // at least one board keeps the margin somewhere (the chart is not empty)
+    assert!(
+        chart.speed.iter().any(|v| v.is_finite()),
+        "{:?}",
+        chart.speed
+    );
 }

@@ -39,8 +39,9 @@ pub struct Args {
     )]
     pub margin: f64,
     /// Horizontal axis of the highest-speed chart: KEY:MIN:MAX:POINTS, KEY one of
-    /// kappa_deg, s_t, a, l, e.g. a:-0.2:0.2:41 (the chart needs c_t = 0; over speed,
-    /// --set c_t=… designs for damped trucks).
+    /// kappa_deg, s_t, a, l, c_t, e.g. a:-0.2:0.2:41. Undamped boards (c_t = 0) use the
+    /// exact r-scaling shortcut; with damped trucks (a c_t axis or --set c_t=…) each board
+    /// scans the --speeds points upwards, so its speed is within one speed step below.
     #[arg(long, value_name = "KEY:MIN:MAX:POINTS", allow_hyphen_values = true)]
     pub x: Option<String>,
     /// Vertical axis of the highest-speed chart, e.g. s_t:40:400:41.
@@ -114,6 +115,7 @@ pub fn run(a: Args) -> Result<()> {
                 speeds.max,
             )?;
             c.fraction = a.margin / 100.0;
+            c.speed_points = speeds.points;
             c.search = o.search;
             c.threads = a.threads;
             c.validate()?;
@@ -214,12 +216,20 @@ fn print_chart(c: &HighestSpeedChart, secs: f64) {
     let none = c.speed.iter().filter(|v| v.is_nan()).count();
     let full = c.speed.iter().filter(|v| **v >= o.speed_max).count();
     println!(
-        "highest speed keeping a delay margin ≥ {} s at every speed from {} m/s, over {} × {} ({:.2} s):",
+        "highest speed keeping a delay margin ≥ {} s at every speed from {} m/s, over {} × {} ({:.2} s, {}):",
         fixed(c.target_margin, 4),
         o.speed_min,
         o.x.label(),
         o.y.label(),
-        secs
+        secs,
+        match c.method {
+            wobble::design::ChartMethod::RScaling => "r-scaling, exact".to_string(),
+            wobble::design::ChartMethod::SpeedScan => format!(
+                "damped trucks: scan of {} speeds, within one step {} m/s below",
+                o.speed_points,
+                fixed((o.speed_max - o.speed_min) / (o.speed_points - 1) as f64, 3)
+            ),
+        }
     );
     println!(
         "  {} of {} boards up to {} m/s (the range's end), {} none",
