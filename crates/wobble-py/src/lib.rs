@@ -13,6 +13,7 @@
 mod amplitude;
 mod cols;
 mod convert;
+mod design;
 mod errors;
 mod grids;
 mod interrupt;
@@ -55,6 +56,8 @@ fn _wobble(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(nonlinear::equilibria, m)?)?;
     m.add_function(wrap_pyfunction!(nonlinear::orbits, m)?)?;
     m.add_function(wrap_pyfunction!(amplitude::amplitude, m)?)?;
+    m.add_function(wrap_pyfunction!(design::design, m)?)?;
+    m.add_function(wrap_pyfunction!(design::hopf, m)?)?;
     m.add_function(wrap_pyfunction!(noise::ensemble, m)?)?;
     m.add_function(wrap_pyfunction!(noise::fall_map, m)?)?;
     Ok(())

@@ -66,6 +66,8 @@ __all__ = [
     "sweep",
     "basin",
     "equilibria",
+    "design",
+    "hopf",
     "orbits",
     "amplitude",
     "ensemble",
@@ -616,3 +618,62 @@ def _attach(cls: type, name: str, fn: Callable) -> None:
 _attach(Simulation, "to_pandas", _simulation_to_pandas)
 _attach(Grid, "to_xarray", _grid_to_xarray)
 _attach(Basin, "to_xarray", _basin_to_xarray)
+
+
+def design(
+    params: Params,
+    speeds: str = "0.5:10:50",
+    static_margin: float = 1.0,
+    grid: int = 41,
+    area_grid: int = 120,
+    threads: Optional[int] = None,
+) -> Dict[str, Any]:
+    """Where to stand and which board, over speed (as ``wobble design --speeds SPEEDS``): at
+    each speed the gains (P, D) that maximise the delay margin, that margin and the area of
+    the P–D region stable up to the rider's τ.
+
+    Parameters
+    ----------
+    params : Params
+        The rider and the board (delayed-pd; V, P and D are replaced).
+    speeds : str
+        "MIN:MAX:POINTS" [m/s].
+    static_margin : float
+        The gains keep P ≥ (1 + static_margin/100) P_c, in %.
+    grid, area_grid : int
+        Lattice points per side of the gain search and of the area count.
+    threads : int, optional
+        Worker threads (default all cores); the numbers do not depend on it.
+
+    Returns
+    -------
+    dict
+        Arrays V [m/s], P [N m/rad], D [N m s/rad], p_tilde, d_tilde, delay_margin [s],
+        margin_ratio, region_area [N m · N m s], region_open, r, P_c [N m], tau_max [s]
+        (NaN where not defined), evaluations: the rows of ``wobble design --json``'s
+        "speeds".
+    """
+    return _wobble.design(params, speeds, static_margin, grid, area_grid, threads)
+
+
+def hopf(
+    params: Params,
+    param: str,
+    lo: Optional[float] = None,
+    hi: Optional[float] = None,
+    scan: int = 41,
+) -> List[Dict[str, Any]]:
+    """The Hopf normal form of the delayed skater (as ``wobble hopf --param PARAM --from LO
+    --to HI``): the first Lyapunov coefficient ℓ₁ at every Hopf point in [lo, hi] from the
+    centre-manifold reduction (< 0 supercritical, > 0 subcritical), or at ``params`` itself
+    when lo and hi are None.
+
+    Returns
+    -------
+    list of dict
+        As ``wobble hopf --json``'s "hopf_points": parameter, value, omega [rad/s],
+        period [s], crossing_speed, d_tilde, c1 {re, im}, lyapunov_coefficient [1/rad²],
+        criticality, kappa (Δparam ≈ κ A², A = max |φ| [rad]), amplitude_law,
+        null_residual.
+    """
+    return _wobble.hopf(params, param, lo, hi, scan)

@@ -1,0 +1,168 @@
+//! `wobble.design` and `wobble.hopf`: the best gains over speed (as `wobble design`) and
+//! the Hopf normal form of the delayed skater (as `wobble hopf`).
+
+use crate::cols::Cols;
+use crate::errors::{self, guard, AnalysisError, ParamError};
+use crate::interrupt::run_watched;
+use crate::params::PyParams;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use wobble::design::{design_over_speed, DesignError, DesignOptions};
+use wobble::orbits::{orbit_parameter, skater_normal_form_here, skater_normal_forms, Criticality};
+use wobble::sweep::SweepAxis;
+use wobble::ModelKind;
+
+fn design_err(e: DesignError) -> PyErr {
+    match e {
+        DesignError::Exec(_) | DesignError::Param { .. } | DesignError::Axis(_) => errors::param(e),
+        DesignError::Option { .. } => errors::param(e),
+        _ => AnalysisError::new_err(e.to_string()),
+    }
+}
+
+fn delayed_pd_only(params: &PyParams, what: &str) -> PyResult<()> {
+    if params.model != ModelKind::DelayedPd {
+        return Err(ParamError::new_err(format!(
+            "model = {}: {what} analyses the delayed PD skater (delayed-pd) only",
+            params.model
+        )));
+    }
+    Ok(())
+}
+
+/// design(params, speeds="0.5:10:50", static_margin=1.0, grid=41, area_grid=120,
+/// threads=None) -> dict of arrays
+///
+/// At each speed (MIN:MAX:POINTS [m/s], as `wobble design --speeds`) the gains that
+/// maximise the delay margin and the area of the gains stable up to the rider's τ: the
+/// arrays V, P, D, p_tilde, d_tilde, delay_margin [s], margin_ratio, region_area,
+/// region_open, r, P_c, tau_max (NaN where `--json` has null) and evaluations, in the
+/// order of `wobble design --json`'s "speeds". `static_margin` is in % as the CLI's.
+#[pyfunction]
+#[pyo3(signature = (params, speeds="0.5:10:50", static_margin=1.0, grid=41, area_grid=120, threads=None))]
+pub fn design<'py>(
+    py: Python<'py>,
+    params: PyRef<'py, PyParams>,
+    speeds: &str,
+    static_margin: f64,
+    grid: usize,
+    area_grid: usize,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guard(|| {
+        delayed_pd_only(&params, "design")?;
+        if !static_margin.is_finite() || static_margin <= 0.0 || static_margin > 100.0 {
+            return Err(ParamError::new_err(format!(
+                "static_margin = {static_margin}: a percentage in (0, 100]"
+            )));
+        }
+        let axis = SweepAxis::parse(&format!("V:{speeds}"))
+            .map_err(|e| ParamError::new_err(format!("speeds = {speeds}: {e}")))?;
+        let mut o = DesignOptions::new(params.p, axis).map_err(design_err)?;
+        o.search.grid = grid;
+        o.search.area_grid = area_grid;
+        o.search.static_margin = static_margin / 100.0;
+        o.threads = threads;
+        o.validate().map_err(design_err)?;
+        let n = o.speeds.points;
+        let rows = run_watched(py, None, n, move |_| design_over_speed(&o))?.map_err(design_err)?;
+        let c = Cols::new(py);
+        let col = |f: &dyn Fn(&wobble::design::SpeedDesign) -> f64| -> Vec<f64> {
+            rows.iter().map(f).collect()
+        };
+        c.put("V", col(&|d| d.V))?;
+        c.put("P", col(&|d| d.P))?;
+        c.put("D", col(&|d| d.D))?;
+        c.put("p_tilde", col(&|d| d.p_tilde))?;
+        c.put("d_tilde", col(&|d| d.d_tilde))?;
+        c.put("delay_margin", col(&|d| d.delay_margin))?;
+        c.put("margin_ratio", col(&|d| d.margin_ratio))?;
+        c.put("region_area", col(&|d| d.region_area))?;
+        c.put("region_open", rows.iter().map(|d| d.region_open).collect())?;
+        c.put("r", col(&|d| d.r))?;
+        c.put("P_c", col(&|d| d.P_c))?;
+        c.put("tau_max", col(&|d| d.tau_max))?;
+        c.put(
+            "evaluations",
+            rows.iter().map(|d| d.evaluations as u64).collect(),
+        )?;
+        Ok(c.d)
+    })
+}
+
+fn criticality(c: Criticality) -> &'static str {
+    match c {
+        Criticality::Supercritical => "supercritical",
+        Criticality::Subcritical => "subcritical",
+        _ => "undetermined",
+    }
+}
+
+/// hopf(params, param, lo=None, hi=None, scan=41) -> list[dict]
+///
+/// The Hopf normal form at every Hopf point of the delayed skater for `param` ("P", "D" or
+/// "V") in [lo, hi] (a scan of `scan` samples), or at `params` itself when lo and hi are
+/// None (which must then be a Hopf point; undamped only): dicts as `wobble hopf --json`'s
+/// "hopf_points" — parameter, value, omega [rad/s], period [s], crossing_speed, d_tilde,
+/// c1 {re, im}, lyapunov_coefficient ℓ₁ [1/rad²] (< 0 supercritical), criticality, kappa
+/// (Δparam ≈ κ A²), amplitude_law, null_residual.
+#[pyfunction]
+#[pyo3(signature = (params, param, lo=None, hi=None, scan=41))]
+pub fn hopf<'py>(
+    py: Python<'py>,
+    params: PyRef<'py, PyParams>,
+    param: &str,
+    lo: Option<f64>,
+    hi: Option<f64>,
+    scan: usize,
+) -> PyResult<Bound<'py, PyList>> {
+    guard(|| {
+        delayed_pd_only(&params, "hopf")?;
+        let which = orbit_parameter(param).map_err(errors::orbit)?;
+        let p = params.p;
+        let range = match (lo, hi) {
+            (Some(a), Some(b)) => Some((a, b)),
+            (None, None) => None,
+            _ => {
+                return Err(ParamError::new_err(
+                    "lo/hi: give both ends of the range, or neither (params is a Hopf point)",
+                ))
+            }
+        };
+        let points = run_watched(py, None, scan, move |_| match range {
+            Some((a, b)) => skater_normal_forms(&p, which, a, b, scan),
+            None => skater_normal_form_here(&p, which).map(|h| vec![h]),
+        })?
+        .map_err(errors::orbit)?;
+        let out = PyList::empty(py);
+        for h in &points {
+            let d = PyDict::new(py);
+            d.set_item("parameter", h.param.key())?;
+            d.set_item("value", h.value)?;
+            d.set_item("omega", h.omega)?;
+            d.set_item("period", h.period)?;
+            d.set_item("crossing_speed", h.crossing_speed)?;
+            d.set_item("d_tilde", h.d_tilde)?;
+            let c1 = PyDict::new(py);
+            c1.set_item("re", h.c1.0)?;
+            c1.set_item("im", h.c1.1)?;
+            d.set_item("c1", c1)?;
+            d.set_item("lyapunov_coefficient", h.lyapunov_coefficient)?;
+            d.set_item("criticality", criticality(h.criticality))?;
+            d.set_item("kappa", h.kappa)?;
+            // the same text as wobble-report's normal_form_json
+            d.set_item(
+                "amplitude_law",
+                format!(
+                    "max|φ| ≈ √(({} − {})/{:.6e}) rad",
+                    h.param.key(),
+                    h.value,
+                    h.kappa
+                ),
+            )?;
+            d.set_item("null_residual", h.null_residual)?;
+            out.append(d)?;
+        }
+        Ok(out)
+    })
+}
