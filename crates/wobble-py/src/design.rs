@@ -65,7 +65,9 @@ pub fn design<'py>(
         o.threads = threads;
         o.validate().map_err(design_err)?;
         let n = o.speeds.points;
-        let rows = run_watched(py, None, n, move |_| design_over_speed(&o))?.map_err(design_err)?;
+        let rows = run_watched(py, None, n, move |_| {
+            design_over_speed(&o).map_err(design_err)
+        })??;
         let c = Cols::new(py);
         let col = |f: &dyn Fn(&wobble::design::SpeedDesign) -> f64| -> Vec<f64> {
             rows.iter().map(f).collect()
