@@ -92,3 +92,36 @@ fn bad_input_is_refused() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn a_c_t_axis_gives_a_speed_scan_chart() {
+    // damped trucks: the chart scans the --speeds points (method "speed-scan", no set of
+    // 1/r); an undamped chart keeps the r-scaling fast path
+    let args = |x: &'static str| {
+        [
+            "design",
+            "--set",
+            "tau=0.4",
+            "--speeds",
+            "0.5:2:4",
+            "--grid",
+            "21",
+            "--x",
+            x,
+            "--y",
+            "a:0.1:0.2:2",
+            "--json",
+        ]
+    };
+    let (code, stdout, err) = wobble(&args("c_t:0:1:2"));
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["chart"]["method"], "speed-scan", "{}", v["chart"]);
+    assert_eq!(v["chart"]["speed_points"], 4);
+    assert!(v["chart"]["inverse_r_intervals"].is_null());
+    let (code, stdout, err) = wobble(&args("s_t:80:120:2"));
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["chart"]["method"], "r-scaling", "{}", v["chart"]);
+    assert!(v["chart"]["inverse_r_intervals"].is_array());
+}
