@@ -10,7 +10,8 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use wobble::design::{HighestSpeedChart, SpeedDesign};
 use wobble_plot::{
-    Color, Colormap, Dash, Figure, Grid, Heatmap, LegendPos, Line, Marker, Panel, RefLine, Scatter,
+    Color, Colormap, Dash, Figure, Grid, Heatmap, LegendPos, Line, Marker, Panel, RefLine, Region,
+    Scatter,
 };
 
 /// The column names of the per-speed table, in order.
@@ -229,7 +230,7 @@ pub fn chart_table(c: &HighestSpeedChart, format: TableFormat) -> Result<Table> 
     })
 }
 
-/// The highest speed as a heatmap (blank: the margin fails already at the lowest speed),
+/// The highest speed as a heatmap (grey: the margin fails already at the lowest speed),
 /// the current board marked.
 pub fn chart_figure(c: &HighestSpeedChart, title: &str) -> Result<Figure> {
     let o = &c.options;
@@ -256,13 +257,29 @@ pub fn chart_figure(c: &HighestSpeedChart, title: &str) -> Result<Figure> {
         .x_range(o.x.min, o.x.max)
         .y_range(o.y.min, o.y.max)
         .grid(false)
-        .legend(LegendPos::Outside)
-        .heatmap(
-            Heatmap::new(grid)
-                .colormap(Colormap::Viridis)
-                .limits(o.speed_min, o.speed_max)
-                .colorbar("highest speed (m/s)"),
-        );
+        .legend(LegendPos::TopRight);
+    if c.speed.iter().any(|v| !v.is_finite()) {
+        // grey underneath everything (as the basin maps do): the boards where no speed keeps
+        // the margin are NaN in the heatmap, and say so in the legend instead of staying white
+        let all = Grid::new(
+            (o.x.min, o.x.max),
+            (o.y.min, o.y.max),
+            o.x.points,
+            o.y.points,
+            vec![true; o.x.points * o.y.points],
+        )?;
+        p = p.region(Region::from_bool(
+            &all,
+            Color::hex(0xD9D9D9),
+            Some("no speed keeps the margin"),
+        ));
+    }
+    p = p.heatmap(
+        Heatmap::new(grid)
+            .colormap(Colormap::Viridis)
+            .limits(o.speed_min, o.speed_max)
+            .colorbar("highest speed (m/s)"),
+    );
     if cx.is_finite() && cy.is_finite() {
         p = p.scatter(
             Scatter::new(vec![(cx, cy)])
