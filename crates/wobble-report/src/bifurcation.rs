@@ -20,11 +20,6 @@ fn axis_label(p: ContinuationParameter) -> String {
     }
 }
 
-/// The symbol in legends and text.
-pub fn symbol(p: ContinuationParameter) -> &'static str {
-    p.symbol()
-}
-
 fn stability_name(s: Stability) -> &'static str {
     match s {
         Stability::Asymptotic => "asymptotically-stable",
@@ -143,7 +138,7 @@ fn distinct_lambdas<'a>(pts: impl Iterator<Item = &'a SpecialPoint>) -> Vec<f64>
 /// The figure: φ* against λ.
 pub fn figure(d: &BifurcationDiagram, title: &str) -> Figure {
     let par = d.parameter;
-    let sym = symbol(par);
+    let sym = par.symbol();
     let mut panel = Panel::new()
         .title(title)
         .x_label(axis_label(par))
@@ -310,7 +305,7 @@ pub fn title(par: ContinuationParameter, p: &Params, case: Option<&str>) -> Stri
     let case = case.map_or(String::new(), |c| format!("case {c}, "));
     format!(
         "Equilibria of (2.2.9) against {}: {case}{fixed}, θ_h = {:.4}, a = {} m",
-        symbol(par),
+        par.symbol(),
         g.theta_h,
         p.a
     )

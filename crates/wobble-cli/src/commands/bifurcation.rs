@@ -13,9 +13,7 @@ use wobble::fmt::{fixed, num};
 use wobble::nonlinear::{
     bifurcation_diagram, ContinuationParameter, EquilibriumContinuationOptions,
 };
-use wobble_report::bifurcation::{
-    branch_kind_name, stop_words, symbol, title, to_json, write_outputs,
-};
+use wobble_report::bifurcation::{branch_kind_name, stop_words, title, to_json, write_outputs};
 
 #[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
@@ -87,7 +85,7 @@ pub fn run(args: Args) -> Result<()> {
         );
         return Ok(());
     }
-    let sym = symbol(par);
+    let sym = par.symbol();
     println!(
         "bifurcation diagram of (2.2.9) against {sym} ∈ [{}, {}]",
         num(args.from),

@@ -20,7 +20,14 @@ pub fn orbit_parameter(name: &str) -> Result<ContinuationParameter, OrbitError> 
 
 /// Refuse a parameter orbits are not continued in (s_t, ζ_V belong to equilibrium branches).
 pub(super) fn check_orbit_parameter(param: ContinuationParameter) -> Result<(), OrbitError> {
-    orbit_parameter(param.key()).map(|_| ())
+    if ContinuationParameter::ORBITS.contains(&param) {
+        Ok(())
+    } else {
+        Err(OrbitError::UnknownParameter {
+            name: param.key().to_string(),
+            allowed: "P, D, V",
+        })
+    }
 }
 
 /// `base` with `param` set to `value`, validated ([`OrbitError::Param`] names the parameter).
