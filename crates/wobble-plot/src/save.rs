@@ -70,7 +70,7 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
 }
 
 /// Render the figure as PNG bytes ([`Figure::png_size`] pixels: `width × height`, or
-/// scaled down to [`Figure::png_max_width`]), deflated at the best level. Fails with
+/// scaled down to [`Figure::png_max_width`]), deflated at the default level with the Up filter. Fails with
 /// [`PlotError::TextOverflow`] when a label does not fit inside its frame.
 pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     validate(fig).map_err(PlotError::Figure)?;
@@ -98,22 +98,25 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
             .map_err(|e| PlotError::Render(e.to_string()))?;
         overflow_error(fig, std::mem::take(&mut cv.overflows))?;
     }
-    // Box-filter down to the output size.
+    // Box-filter down to the output size: row sums of ss × ss blocks, one output row at a time.
     let (w, h) = (w as usize, h as usize);
     let (bw, ss) = (bw as usize, ss as usize);
     let mut small = vec![0u8; w * h * 3];
     let n = (ss * ss) as u32;
-    for y in 0..h {
-        for x in 0..w {
-            for c in 0..3 {
-                let mut s = 0u32;
-                for dy in 0..ss {
-                    for dx in 0..ss {
-                        s += buf[((y * ss + dy) * bw + x * ss + dx) * 3 + c] as u32;
-                    }
+    let mut acc = vec![0u32; w * 3];
+    for (y, out) in small.chunks_exact_mut(w * 3).enumerate() {
+        acc.fill(0);
+        for line in buf[y * ss * bw * 3..(y + 1) * ss * bw * 3].chunks_exact(bw * 3) {
+            for (a, px) in acc.chunks_exact_mut(3).zip(line.chunks_exact(ss * 3)) {
+                for sub in px.chunks_exact(3) {
+                    a[0] += sub[0] as u32;
+                    a[1] += sub[1] as u32;
+                    a[2] += sub[2] as u32;
                 }
-                small[(y * w + x) * 3 + c] = ((s + n / 2) / n) as u8;
             }
+        }
+        for (o, a) in out.iter_mut().zip(&acc) {
+            *o = ((a + n / 2) / n) as u8;
         }
     }
     let mut png_bytes = Vec::new();
@@ -121,10 +124,11 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
         let mut enc = png::Encoder::new(&mut png_bytes, w as u32, h as u32);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        // Figures are mostly flat colour: the best deflate level with the Up filter makes
-        // the report's displayed PNGs 4.9 MB instead of 14.0 MB with the defaults (8.4 MB
-        // with adaptive filtering at the default level), issue 20.
-        enc.set_compression(png::Compression::Best);
+        // Figures are mostly flat colour: the Up filter makes the report's PNGs a third of
+        // their size with the default filter (issue 20). With it, the default deflate level
+        // is as small as the best (the report's 107 PNGs: 6.51 MB against 6.58 MB) in a third
+        // of the time (1.0 s against 3.0 s of CPU, issue 18).
+        enc.set_compression(png::Compression::Default);
         enc.set_filter(png::FilterType::Up);
         enc.set_pixel_dims(Some(png::PixelDimensions {
             xppu: 11811,
