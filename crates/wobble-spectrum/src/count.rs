@@ -175,42 +175,56 @@ fn arg_c(omega: f64, z: Complex64) -> f64 {
     }
 }
 
-struct Ctx<'a> {
-    p: &'a [f64],
-    q: &'a [f64],
+struct Ctx {
     tau: f64,
     zp: SmallBuf<Complex64>,
     zq: SmallBuf<Complex64>,
 }
 
-impl Ctx<'_> {
-    /// Branch of arg D(iω) valid where |P(iω)| ≥ |Q(iω)|.
-    fn branch_p(&self, omega: f64) -> f64 {
+/// `P(iω)`, `Q(iω)` and `e^{−iωτ}` at one end point of the intervals of [`count_detail`],
+/// computed once and shared by the marginal test and both branches (the same expressions
+/// as [`QuasiPolynomial::eval`], so the same numbers).
+#[derive(Clone, Copy, Default)]
+struct AxisPoint {
+    omega: f64,
+    pv: Complex64,
+    qv: Complex64,
+    e: Complex64,
+}
+
+impl AxisPoint {
+    fn new(p: &[f64], q: &[f64], tau: f64, omega: f64) -> Self {
         let iw = Complex64::new(0.0, omega);
-        let pv = horner(self.p, iw);
-        let qv = horner(self.q, iw);
-        let e = Complex64::from_polar(1.0, -omega * self.tau);
-        let f = (Complex64::new(1.0, 0.0) + qv / pv * e).arg();
+        AxisPoint {
+            omega,
+            pv: horner(p, iw),
+            qv: horner(q, iw),
+            e: Complex64::from_polar(1.0, -omega * tau),
+        }
+    }
+}
+
+impl Ctx {
+    /// Branch of arg D(iω) valid where |P(iω)| ≥ |Q(iω)|.
+    fn branch_p(&self, a: &AxisPoint) -> f64 {
+        let f = (Complex64::new(1.0, 0.0) + a.qv / a.pv * a.e).arg();
         self.zp
             .as_slice()
             .iter()
-            .map(|&z| arg_c(omega, z))
+            .map(|&z| arg_c(a.omega, z))
             .sum::<f64>()
             + f
     }
     /// Branch of arg D(iω) (up to a constant) valid where |Q(iω)| ≥ |P(iω)|.
-    fn branch_q(&self, omega: f64) -> f64 {
-        let iw = Complex64::new(0.0, omega);
-        let pv = horner(self.p, iw);
-        let qv = horner(self.q, iw);
-        let e = Complex64::from_polar(1.0, omega * self.tau);
-        let f = (Complex64::new(1.0, 0.0) + pv / qv * e).arg();
+    fn branch_q(&self, a: &AxisPoint) -> f64 {
+        let e = Complex64::from_polar(1.0, a.omega * self.tau);
+        let f = (Complex64::new(1.0, 0.0) + a.pv / a.qv * e).arg();
         self.zq
             .as_slice()
             .iter()
-            .map(|&z| arg_c(omega, z))
+            .map(|&z| arg_c(a.omega, z))
             .sum::<f64>()
-            - omega * self.tau
+            - a.omega * self.tau
             + f
     }
 }
@@ -305,45 +319,66 @@ pub(crate) fn count_detail(d: &QuasiPolynomial) -> Result<(RootCount, SmallBuf<f
     crossing_polynomial(p, q, w);
     let freqs = positive_frequencies(w)?;
 
-    let marginal = |omega: f64| -> bool {
-        let l = Complex64::new(0.0, omega);
-        d.eval(l).norm() <= MARGINAL_TOL * d.scale(l)
-    };
-    if marginal(0.0) {
-        return Ok((RootCount::Marginal { omega: 0.0 }, freqs));
-    }
+    // the end points of the intervals: ω = 0 and the crossing frequencies, each evaluated
+    // once (index 0 is ω = 0, index k + 1 the k-th frequency)
+    let mut pts: SmallBuf<AxisPoint> = SmallBuf::new();
+    pts.push(AxisPoint::new(p, q, tau, 0.0));
     for &om in freqs.as_slice() {
-        if marginal(om) {
-            return Ok((RootCount::Marginal { omega: om }, freqs));
+        pts.push(AxisPoint::new(p, q, tau, om));
+    }
+    let pts = pts.as_slice();
+    // |D(iω)| ≤ MARGINAL_TOL · scale: a root on the axis (D = P + Q e^{−iωτ} as D.eval)
+    let marginal_at = |a: &AxisPoint| -> bool {
+        (a.pv + a.qv * a.e).norm() <= MARGINAL_TOL * d.scale(Complex64::new(0.0, a.omega))
+    };
+    for a in pts {
+        if marginal_at(a) {
+            return Ok((RootCount::Marginal { omega: a.omega }, freqs));
         }
     }
     let ctx = Ctx {
-        p,
-        q,
         tau,
         zp: roots_of(p)?,
         zq: roots_of(q)?,
     };
     // A root of P on the axis inside a |P| ≥ |Q| interval means D ≈ 0 there too.
     for &z in ctx.zp.as_slice() {
-        if z.re.abs() <= 1e-9 * (1.0 + z.norm()) && z.im >= 0.0 && marginal(z.im) {
+        if z.re.abs() <= 1e-9 * (1.0 + z.norm())
+            && z.im >= 0.0
+            && marginal_at(&AxisPoint::new(p, q, tau, z.im))
+        {
             return Ok((RootCount::Marginal { omega: z.im }, freqs));
         }
     }
+    // the change of the argument interval by interval, from the top frequency down to 0;
+    // each branch at each end point evaluated at most once
     let f = freqs.as_slice();
-    let mut upper = f.last().copied().unwrap_or(0.0);
-    let mut phi = ctx.branch_p(upper);
+    let mut bp: SmallBuf<Option<f64>> = SmallBuf::new();
+    let mut bq: SmallBuf<Option<f64>> = SmallBuf::new();
+    for _ in pts {
+        bp.push(None);
+        bq.push(None);
+    }
+    let (bp, bq) = (bp.as_mut_slice(), bq.as_mut_slice());
+    let mut branch = |use_p: bool, i: usize| -> f64 {
+        let slot = if use_p { &mut bp[i] } else { &mut bq[i] };
+        *slot.get_or_insert_with(|| {
+            if use_p {
+                ctx.branch_p(&pts[i])
+            } else {
+                ctx.branch_q(&pts[i])
+            }
+        })
+    };
+    let mut phi = branch(true, f.len());
     for k in (0..f.len()).rev() {
         let lower = if k == 0 { 0.0 } else { f[k - 1] };
-        let mid = 0.5 * (lower + upper);
+        let mid = 0.5 * (lower + f[k]);
         let s = mid * mid;
         let wmid = w.iter().rev().fold(0.0, |acc, &a| acc * s + a);
-        if wmid >= 0.0 {
-            phi += ctx.branch_p(lower) - ctx.branch_p(upper);
-        } else {
-            phi += ctx.branch_q(lower) - ctx.branch_q(upper);
-        }
-        upper = lower;
+        let use_p = wmid >= 0.0;
+        // points k (lower) and k + 1 (upper)
+        phi += branch(use_p, k) - branch(use_p, k + 1);
     }
     let winding = phi / PI;
     let nr = winding.round();
