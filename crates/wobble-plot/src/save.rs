@@ -98,30 +98,10 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
             .map_err(|e| PlotError::Render(e.to_string()))?;
         overflow_error(fig, std::mem::take(&mut cv.overflows))?;
     }
-    // Box-filter down to the output size: row sums of ss × ss blocks, one output row at a time.
-    let (w, h) = (w as usize, h as usize);
-    let (bw, ss) = (bw as usize, ss as usize);
-    let mut small = vec![0u8; w * h * 3];
-    let n = (ss * ss) as u32;
-    let mut acc = vec![0u32; w * 3];
-    for (y, out) in small.chunks_exact_mut(w * 3).enumerate() {
-        acc.fill(0);
-        for line in buf[y * ss * bw * 3..(y + 1) * ss * bw * 3].chunks_exact(bw * 3) {
-            for (a, px) in acc.chunks_exact_mut(3).zip(line.chunks_exact(ss * 3)) {
-                for sub in px.chunks_exact(3) {
-                    a[0] += sub[0] as u32;
-                    a[1] += sub[1] as u32;
-                    a[2] += sub[2] as u32;
-                }
-            }
-        }
-        for (o, a) in out.iter_mut().zip(&acc) {
-            *o = ((a + n / 2) / n) as u8;
-        }
-    }
+    let small = box_filter(&buf, w as usize, h as usize, ss as usize);
     let mut png_bytes = Vec::new();
     {
-        let mut enc = png::Encoder::new(&mut png_bytes, w as u32, h as u32);
+        let mut enc = png::Encoder::new(&mut png_bytes, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
         // Figures are mostly flat colour: the Up filter makes the report's PNGs a third of
@@ -142,6 +122,47 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
             .map_err(|e| PlotError::Render(format!("PNG encoding: {e}")))?;
     }
     Ok(png_bytes)
+}
+
+/// Average `ss × ss` blocks of the RGB bitmap `buf` (`w·ss × h·ss` pixels) into a `w × h`
+/// bitmap, rounding to nearest. The 2× case (every figure but the huge ones) sums the two
+/// lines of a block first, a loop the compiler vectorises; it is the same arithmetic.
+fn box_filter(buf: &[u8], w: usize, h: usize, ss: usize) -> Vec<u8> {
+    let line = w * ss * 3;
+    let mut small = vec![0u8; w * h * 3];
+    if ss == 2 {
+        let mut v = vec![0u16; line];
+        for (y, out) in small.chunks_exact_mut(w * 3).enumerate() {
+            let (l0, l1) = buf[2 * y * line..(2 * y + 2) * line].split_at(line);
+            for ((s, &a), &b) in v.iter_mut().zip(l0).zip(l1) {
+                *s = a as u16 + b as u16;
+            }
+            for (o, px) in out.chunks_exact_mut(3).zip(v.chunks_exact(6)) {
+                o[0] = ((px[0] + px[3] + 2) >> 2) as u8;
+                o[1] = ((px[1] + px[4] + 2) >> 2) as u8;
+                o[2] = ((px[2] + px[5] + 2) >> 2) as u8;
+            }
+        }
+        return small;
+    }
+    let n = (ss * ss) as u32;
+    let mut acc = vec![0u32; w * 3];
+    for (y, out) in small.chunks_exact_mut(w * 3).enumerate() {
+        acc.fill(0);
+        for l in buf[y * ss * line..(y + 1) * ss * line].chunks_exact(line) {
+            for (a, px) in acc.chunks_exact_mut(3).zip(l.chunks_exact(ss * 3)) {
+                for sub in px.chunks_exact(3) {
+                    a[0] += sub[0] as u32;
+                    a[1] += sub[1] as u32;
+                    a[2] += sub[2] as u32;
+                }
+            }
+        }
+        for (o, a) in out.iter_mut().zip(&acc) {
+            *o = ((a + n / 2) / n) as u8;
+        }
+    }
+    small
 }
 
 /// Write `bytes` to `path` atomically: a temporary file in the same directory
@@ -242,4 +263,44 @@ pub fn save(
         written.push(p);
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::box_filter;
+
+    /// The block average written out index by index (the definition), against the fast
+    /// paths: ss = 2 (the vectorised one), ss = 1 and 3 (the general one), on a bitmap of
+    /// pseudo-random bytes (a fixed LCG), where every rounding case occurs.
+    #[test]
+    fn box_filter_is_the_rounded_block_mean() {
+        let mut seed = 12345u64;
+        for ss in [1usize, 2, 3] {
+            let (w, h) = (37, 23);
+            let buf: Vec<u8> = (0..w * ss * h * ss * 3)
+                .map(|_| {
+                    seed = seed
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    (seed >> 56) as u8
+                })
+                .collect();
+            let got = box_filter(&buf, w, h, ss);
+            let n = (ss * ss) as u32;
+            for y in 0..h {
+                for x in 0..w {
+                    for c in 0..3 {
+                        let mut s = 0u32;
+                        for dy in 0..ss {
+                            for dx in 0..ss {
+                                s += buf[((y * ss + dy) * w * ss + x * ss + dx) * 3 + c] as u32;
+                            }
+                        }
+                        let want = ((s + n / 2) / n) as u8;
+                        assert_eq!(got[(y * w + x) * 3 + c], want, "ss {ss} at ({x}, {y}, {c})");
+                    }
+                }
+            }
+        }
+    }
 }
