@@ -186,7 +186,10 @@ pub(super) fn delayed_sweep(
         *p,
         SweepAxis::new("P", P0.min(P1), P0.max(P1), n)?,
         SweepAxis::new("D", D0.min(D1), D0.max(D1), n)?,
-    )?;
+    )?
+    // the figures show the verdict and the root count, not the abscissa: the root count
+    // alone decides them (issue 18; the grid's metadata says the abscissa was not computed)
+    .abscissa(false);
     run(stage, &spec, progress)
 }
 
