@@ -344,3 +344,25 @@ fn prose_numbers_are_rounded_and_zero_references_give_absolute_differences() {
     let main = &h[h.find("<main>").unwrap()..];
     assert!(!main.contains("<th>why</th>"), "{main}");
 }
+
+/// A phase figure built with Fig 2.7's domain map handed in (as `wobble reproduce` does) is
+/// the same, file for file, as one that computes its own; a map of another size is refused.
+#[test]
+fn shared_domain_map_gives_the_same_figure() {
+    use wobble_report::portraits::{build_sharing, build_with, fig2_7_map};
+    let n = 40;
+    let (own, shared) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let map = fig2_7_map(n).unwrap();
+    let a = build_with("figB.1", n, own.path()).unwrap();
+    let b = build_sharing("figB.1", n, shared.path(), Some(&map)).unwrap();
+    assert_eq!(a.all_files(), b.all_files());
+    for f in a.all_files() {
+        let (x, y) = (
+            std::fs::read(own.path().join(&f)).unwrap(),
+            std::fs::read(shared.path().join(&f)).unwrap(),
+        );
+        assert!(x == y, "{} differs", f.display());
+    }
+    let err = build_sharing("fig2.7", n + 1, shared.path(), Some(&map)).unwrap_err();
+    assert!(err.to_string().contains("40 × 40"), "{err}");
+}

@@ -62,16 +62,21 @@ pub fn tangency_in_window() -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The Fig 2.7 panel from a domain map of `n × n` nodes, with the representative points of
-/// Figs 2.8, B.1, B.2 marked when `points`.
-pub fn fig2_7_panel(n: usize, points: bool, compact: bool) -> Result<(Panel, DomainMap)> {
-    let map = domain_map(ZETA_G, ZETA_V, n, n, 4.0, SpringLaw::Sinh)?;
+/// The domain map of Fig 2.7: `n × n` nodes of its window, θ_h = 4, the sinh spring.
+pub fn fig2_7_map(n: usize) -> Result<DomainMap> {
+    Ok(domain_map(ZETA_G, ZETA_V, n, n, 4.0, SpringLaw::Sinh)?)
+}
+
+/// The Fig 2.7 panel from its domain map ([`fig2_7_map`]), with the representative points
+/// of Figs 2.8, B.1, B.2 marked when `points`.
+pub fn fig2_7_panel(map: &DomainMap, points: bool, compact: bool) -> Result<Panel> {
+    let (n, ny) = (map.zeta_g.len(), map.zeta_v.len());
     let values: Vec<u32> = map
         .cells
         .iter()
         .map(|c| c.domain.map_or(0, |d| d as u32 + 1))
         .collect();
-    let grid = Grid::new(ZETA_G, ZETA_V, n, n, values)?;
+    let grid = Grid::new(ZETA_G, ZETA_V, n, ny, values)?;
     let mut region = Region::new(grid);
     for d in Domain::ALL {
         let label = domain_label(d);
@@ -142,7 +147,7 @@ pub fn fig2_7_panel(n: usize, points: bool, compact: bool) -> Result<(Panel, Dom
         }
         panel = panel.scatter(sc);
     }
-    Ok((panel, map))
+    Ok(panel)
 }
 
 /// The boundaries of Fig 2.7 as a CSV: curve, zeta_g, zeta_V.

@@ -17,6 +17,7 @@
 
 mod common;
 mod domains;
+pub use domains::fig2_7_map;
 mod graphical;
 mod phase;
 
@@ -27,6 +28,7 @@ pub use phase::{phase_panel, PhaseResolution};
 use anyhow::{bail, Result};
 use common::{Table, Val};
 use std::path::Path;
+use wobble::nonlinear::DomainMap;
 use wobble::{Groups, Params, SpringLaw};
 use wobble_plot::Figure;
 
@@ -48,15 +50,16 @@ pub const A_APPENDIX_B: f64 = 0.1;
 
 /// Build the figure `name` (see [`FIGURES`]) into `dir`; `quick` lowers the resolution.
 pub fn build(name: &str, quick: bool, dir: &Path) -> Result<PortraitOutput> {
-    build_with(
-        name,
-        if quick {
-            QUICK_RESOLUTION
-        } else {
-            DEFAULT_RESOLUTION
-        },
-        dir,
-    )
+    build_with(name, resolution(quick), dir)
+}
+
+/// Nodes per axis of a default (`quick`: quick) build.
+pub fn resolution(quick: bool) -> usize {
+    if quick {
+        QUICK_RESOLUTION
+    } else {
+        DEFAULT_RESOLUTION
+    }
 }
 
 /// The canonical name of a figure (case-insensitive), or an error listing the valid ones.
@@ -82,15 +85,47 @@ fn check_resolution(resolution: usize) -> Result<()> {
 
 /// Build the figure `name` with `resolution` nodes per axis into `dir`.
 pub fn build_with(name: &str, resolution: usize, dir: &Path) -> Result<PortraitOutput> {
+    build_sharing(name, resolution, dir, None)
+}
+
+/// [`build_with`], with Fig 2.7's domain map at `resolution` given (`Some`) instead of
+/// computed: Fig 2.7 and the last panel of Figs 2.8, B.1, B.2 draw the same map, so a caller
+/// building several of them ([`crate::reproduce`]) computes it once. The figures are the
+/// same either way.
+pub fn build_sharing(
+    name: &str,
+    resolution: usize,
+    dir: &Path,
+    shared: Option<&DomainMap>,
+) -> Result<PortraitOutput> {
     let name = figure_name(name)?;
     check_resolution(resolution)?;
+    if let Some(m) = shared {
+        if m.zeta_g.len() != resolution || m.zeta_v.len() != resolution {
+            bail!(
+                "the shared domain map has {} × {} nodes, the figures {resolution} × {resolution}",
+                m.zeta_g.len(),
+                m.zeta_v.len()
+            );
+        }
+    }
     crate::output::prepare_dir(dir)?;
+    if name == "fig2.6" {
+        return fig2_6(resolution, dir);
+    }
+    let own;
+    let map = match shared {
+        Some(m) => m,
+        None => {
+            own = domains::fig2_7_map(resolution)?;
+            &own
+        }
+    };
     match name {
-        "fig2.6" => fig2_6(resolution, dir),
-        "fig2.7" => fig2_7(resolution, dir),
-        "fig2.8" => phase_figure(name, 0.0, resolution, dir),
-        "figB.1" => phase_figure(name, A_APPENDIX_B, resolution, dir),
-        _ => phase_figure(name, -A_APPENDIX_B, resolution, dir),
+        "fig2.7" => fig2_7(map, dir),
+        "fig2.8" => phase_figure(name, 0.0, resolution, map, dir),
+        "figB.1" => phase_figure(name, A_APPENDIX_B, resolution, map, dir),
+        _ => phase_figure(name, -A_APPENDIX_B, resolution, map, dir),
     }
 }
 
@@ -126,8 +161,9 @@ fn fig2_6(resolution: usize, dir: &Path) -> Result<PortraitOutput> {
     Ok(out)
 }
 
-fn fig2_7(resolution: usize, dir: &Path) -> Result<PortraitOutput> {
-    let (panel, map) = domains::fig2_7_panel(resolution, true, false)?;
+fn fig2_7(map: &DomainMap, dir: &Path) -> Result<PortraitOutput> {
+    let resolution = map.zeta_g.len();
+    let panel = domains::fig2_7_panel(map, true, false)?;
     let panel = panel.title("Phase-space structures in the plane of energy ratios (θ_h = 4)");
     let fig = Figure::single(panel).size(2000, 1150).font_size(24.0);
     let (hist, none) = map.histogram();
@@ -139,7 +175,7 @@ fn fig2_7(resolution: usize, dir: &Path) -> Result<PortraitOutput> {
         ),
     );
     out.save_figure(dir, "fig2.7", &fig)?;
-    out.save_csv(dir, "fig2.7_domains.csv", &domains::map_csv(&map))?;
+    out.save_csv(dir, "fig2.7_domains.csv", &domains::map_csv(map))?;
     out.save_csv(dir, "fig2.7_boundaries.csv", &domains::boundaries_csv())?;
     let (cmp, table) = domains::table_2_2()?;
     out.save_csv(dir, "table2.2.csv", &table)?;
@@ -147,7 +183,13 @@ fn fig2_7(resolution: usize, dir: &Path) -> Result<PortraitOutput> {
     Ok(out)
 }
 
-fn phase_figure(name: &str, a: f64, resolution: usize, dir: &Path) -> Result<PortraitOutput> {
+fn phase_figure(
+    name: &str,
+    a: f64,
+    resolution: usize,
+    domain_map: &DomainMap,
+    dir: &Path,
+) -> Result<PortraitOutput> {
     let res = PhaseResolution::from_n(resolution);
     let mut fig = Figure::new(2, 3).size(2700, 1700).font_size(21.0);
     let mut eq_csv = Table::new(
@@ -232,7 +274,7 @@ fn phase_figure(name: &str, a: f64, resolution: usize, dir: &Path) -> Result<Por
             }),
         );
     }
-    let (map_panel, _) = domains::fig2_7_panel(resolution.min(200), true, true)?;
+    let map_panel = domains::fig2_7_panel(domain_map, true, true)?;
     fig = fig.panel(map_panel.title("the five points in the plane of Fig 2.7"));
     let what = match name {
         "fig2.8" => "a = 0 (Hamiltonian): level curves of c₂ (2.2.18) in grey, centres (filled) and saddles (crosses), separatrices (red) started along the saddles' eigenvectors",

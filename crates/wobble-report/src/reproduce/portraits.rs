@@ -8,10 +8,14 @@ use crate::portraits::{self, FIGURES};
 use anyhow::Result;
 
 pub fn all_portraits(ctx: &Ctx) -> Result<Vec<Section>> {
-    // each portrait built and written on its own (in parallel; sections in figure order)
+    // Fig 2.7's domain map, drawn again in the last panel of Figs 2.8, B.1, B.2: computed
+    // once (in parallel), then each portrait built and written on its own (in parallel;
+    // sections in figure order)
+    let resolution = portraits::resolution(ctx.quick);
+    let domains = portraits::fig2_7_map(resolution)?;
     let built = wobble::executor::map(FIGURES.len(), &|k| -> Result<_> {
         let dir = ctx.sub(&format!("portraits/{}", FIGURES[k].0))?;
-        portraits::build(FIGURES[k].0, ctx.quick, &dir)
+        portraits::build_sharing(FIGURES[k].0, resolution, &dir, Some(&domains))
     });
     let mut out = Vec::new();
     let mut table22: Vec<Comparison> = Vec::new();
