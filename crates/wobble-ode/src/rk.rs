@@ -124,15 +124,15 @@ pub(crate) struct Stepper {
     /// Stage derivatives, `c.len()` rows of `dim`, plus one scratch row.
     k: Vec<f64>,
     ytmp: Vec<f64>,
-    pub ynew: Vec<f64>,
+    ynew: Vec<f64>,
     /// Dense coefficients of the last accepted step, `dim × (dense_order+1)` (monomials in θ).
-    pub dense: Vec<f64>,
+    dense: Vec<f64>,
     rtol: Vec<f64>,
     atol: Vec<f64>,
     /// Per component, the magnitude below which a state value or dense coefficient is
     /// stored as exactly 0 ([`negligible`]).
     negligible: Vec<f64>,
-    pub nfev: usize,
+    nfev: usize,
     ctl: Control,
     facold: f64,
     last_rejected: bool,
@@ -173,7 +173,7 @@ fn check_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
 }
 
 impl Stepper {
-    pub fn new(
+    fn new(
         method: Method,
         tab: &'static Tableau,
         dim: usize,
@@ -223,19 +223,6 @@ impl Stepper {
         check_finite_dx(t, out)
     }
 
-    /// `f(t, x)` into the first stage (start of a step, or after a breakpoint).
-    pub fn eval_k0<R: StageRhs>(
-        &mut self,
-        rhs: &mut R,
-        hist: &Solution,
-        interval: usize,
-        t: f64,
-        x: &[f64],
-    ) -> Result<(), Error> {
-        self.ytmp.copy_from_slice(x);
-        self.eval_row(rhs, hist, interval, 0, t, false)
-    }
-
     /// `ytmp = x + h Σ_j a_ij k_j`.
     fn stage_state(&mut self, x: &[f64], h: f64, i: usize) {
         let d = self.dim;
@@ -250,10 +237,113 @@ impl Stepper {
             }
         }
     }
+}
+
+/// Hairer's initial step size (`hinit` of dopri5.f / dop853.f) for a method whose error
+/// estimate is of order `iord`, from `f0 = f(t, x)`, capped by `h_cap`. `tmp`, `f1` are
+/// scratch of length `dim`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn hinit<R: StageRhs>(
+    rhs: &mut R,
+    hist: &Solution,
+    t: f64,
+    x: &[f64],
+    f0: &[f64],
+    dir: f64,
+    h_cap: f64,
+    iord: i32,
+    rtol: &[f64],
+    atol: &[f64],
+    tmp: &mut [f64],
+    f1: &mut [f64],
+    nfev: &mut usize,
+) -> Result<f64, Error> {
+    let d = x.len();
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..d {
+        let sk = atol[i] + rtol[i] * x[i].abs();
+        if sk > 0.0 {
+            dnf += (f0[i] / sk).powi(2);
+            dny += (x[i] / sk).powi(2);
+        }
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(h_cap);
+    // Explicit Euler step and the derivative there.
+    for i in 0..d {
+        tmp[i] = x[i] + dir * h * f0[i];
+    }
+    *nfev += 1;
+    rhs.eval(hist, 0, t + dir * h, tmp, f1)?;
+    check_finite_dx(t + dir * h, f1)?;
+    let mut der2 = 0.0;
+    for i in 0..d {
+        let sk = atol[i] + rtol[i] * x[i].abs();
+        if sk > 0.0 {
+            der2 += ((f1[i] - f0[i]) / sk).powi(2);
+        }
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / iord as f64)
+    };
+    Ok((100.0 * h).min(h1).min(h_cap))
+}
+
+impl Stepping for Stepper {
+    /// `f(t, x)` into the first stage (start of a step, or after a breakpoint).
+    fn eval_k0<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), Error> {
+        self.ytmp.copy_from_slice(x);
+        self.eval_row(rhs, hist, interval, 0, t, false)
+    }
+
+    fn initial_step<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        t: f64,
+        x: &[f64],
+        dir: f64,
+        h_cap: f64,
+    ) -> Result<f64, Error> {
+        let d = self.dim;
+        let last = self.tab.c.len();
+        let (k0, rest) = self.k.split_at_mut(d);
+        let f1 = &mut rest[(last - 1) * d..last * d];
+        hinit(
+            rhs,
+            hist,
+            t,
+            x,
+            k0,
+            dir,
+            h_cap,
+            self.ctl.iord,
+            &self.rtol,
+            &self.atol,
+            &mut self.ytmp,
+            f1,
+            &mut self.nfev,
+        )
+    }
 
     /// Attempt one step of size `h` (signed) from `(t, x)` with `k0 = f(t, x)` already in
     /// place. Leaves the new state in `ynew` and returns the scaled error norm.
-    pub fn step<R: StageRhs>(
+    fn step<R: StageRhs>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -317,7 +407,7 @@ impl Stepper {
 
     /// After acceptance: FSAL stage (if not yet done), dense-output stages and the
     /// polynomial coefficients of the continuous extension in `dense`.
-    pub fn finish<R: StageRhs>(
+    fn finish<R: StageRhs>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -392,18 +482,10 @@ impl Stepper {
         Ok(())
     }
 
-    /// Make the FSAL stage of the accepted step the first stage of the next one.
-    pub fn advance(&mut self) {
-        let d = self.dim;
-        let (head, tail) = self.k.split_at_mut(self.fsal * d);
-        head[..d].copy_from_slice(&tail[..d]);
-    }
-
     /// Scaled defect `|h| · ‖u′(θ) − f(t + θh, u(θ))‖` of the continuous extension `u` of the
     /// last accepted step, maximised over the method's sample points θ. Used by the delay
     /// solver, where `u′` is the stored derivative history.
-    #[allow(clippy::too_many_arguments)]
-    pub fn defect<R: StageRhs>(
+    fn defect<R: StageRhs>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -411,7 +493,7 @@ impl Stepper {
         t: f64,
         x: &[f64],
         h: f64,
-    ) -> Result<f64, Error> {
+    ) -> Result<Option<f64>, Error> {
         let d = self.dim;
         let m = self.tab.dense_order + 1;
         let thetas: &[f64] = match self.method {
@@ -446,148 +528,14 @@ impl Stepper {
             }
             worst = worst.max(h.abs() * (sum / d as f64).sqrt());
         }
-        Ok(if worst.is_nan() { f64::INFINITY } else { worst })
-    }
-}
-
-/// Hairer's initial step size (`hinit` of dopri5.f / dop853.f) for a method whose error
-/// estimate is of order `iord`, from `f0 = f(t, x)`, capped by `h_cap`. `tmp`, `f1` are
-/// scratch of length `dim`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn hinit<R: StageRhs>(
-    rhs: &mut R,
-    hist: &Solution,
-    t: f64,
-    x: &[f64],
-    f0: &[f64],
-    dir: f64,
-    h_cap: f64,
-    iord: i32,
-    rtol: &[f64],
-    atol: &[f64],
-    tmp: &mut [f64],
-    f1: &mut [f64],
-    nfev: &mut usize,
-) -> Result<f64, Error> {
-    let d = x.len();
-    let (mut dnf, mut dny) = (0.0, 0.0);
-    for i in 0..d {
-        let sk = atol[i] + rtol[i] * x[i].abs();
-        if sk > 0.0 {
-            dnf += (f0[i] / sk).powi(2);
-            dny += (x[i] / sk).powi(2);
-        }
-    }
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        (dny / dnf).sqrt() * 0.01
-    };
-    h = h.min(h_cap);
-    // Explicit Euler step and the derivative there.
-    for i in 0..d {
-        tmp[i] = x[i] + dir * h * f0[i];
-    }
-    *nfev += 1;
-    rhs.eval(hist, 0, t + dir * h, tmp, f1)?;
-    check_finite_dx(t + dir * h, f1)?;
-    let mut der2 = 0.0;
-    for i in 0..d {
-        let sk = atol[i] + rtol[i] * x[i].abs();
-        if sk > 0.0 {
-            der2 += ((f1[i] - f0[i]) / sk).powi(2);
-        }
-    }
-    let der2 = der2.sqrt() / h;
-    let der12 = der2.abs().max(dnf.sqrt());
-    let h1 = if der12 <= 1e-15 {
-        (h * 1e-3).max(1e-6)
-    } else {
-        (0.01 / der12).powf(1.0 / iord as f64)
-    };
-    Ok((100.0 * h).min(h1).min(h_cap))
-}
-
-impl Stepping for Stepper {
-    fn eval_k0<R: StageRhs>(
-        &mut self,
-        rhs: &mut R,
-        hist: &Solution,
-        interval: usize,
-        t: f64,
-        x: &[f64],
-    ) -> Result<(), Error> {
-        Stepper::eval_k0(self, rhs, hist, interval, t, x)
+        Ok(Some(if worst.is_nan() { f64::INFINITY } else { worst }))
     }
 
-    fn initial_step<R: StageRhs>(
-        &mut self,
-        rhs: &mut R,
-        hist: &Solution,
-        t: f64,
-        x: &[f64],
-        dir: f64,
-        h_cap: f64,
-    ) -> Result<f64, Error> {
-        let d = self.dim;
-        let last = self.tab.c.len();
-        let (k0, rest) = self.k.split_at_mut(d);
-        let f1 = &mut rest[(last - 1) * d..last * d];
-        hinit(
-            rhs,
-            hist,
-            t,
-            x,
-            k0,
-            dir,
-            h_cap,
-            self.ctl.iord,
-            &self.rtol,
-            &self.atol,
-            &mut self.ytmp,
-            f1,
-            &mut self.nfev,
-        )
-    }
-
-    fn step<R: StageRhs>(
-        &mut self,
-        rhs: &mut R,
-        hist: &Solution,
-        interval: usize,
-        t: f64,
-        x: &[f64],
-        h: f64,
-    ) -> Result<f64, Error> {
-        Stepper::step(self, rhs, hist, interval, t, x, h)
-    }
-
-    fn finish<R: StageRhs>(
-        &mut self,
-        rhs: &mut R,
-        hist: &Solution,
-        interval: usize,
-        t: f64,
-        x: &[f64],
-        h: f64,
-    ) -> Result<(), Error> {
-        Stepper::finish(self, rhs, hist, interval, t, x, h)
-    }
-
-    fn defect<R: StageRhs>(
-        &mut self,
-        rhs: &mut R,
-        hist: &Solution,
-        interval: usize,
-        t: f64,
-        x: &[f64],
-        h: f64,
-    ) -> Result<Option<f64>, Error> {
-        Stepper::defect(self, rhs, hist, interval, t, x, h).map(Some)
-    }
-
+    /// Make the FSAL stage of the accepted step the first stage of the next one.
     fn advance(&mut self, _h: f64) {
-        Stepper::advance(self)
+        let d = self.dim;
+        let (head, tail) = self.k.split_at_mut(self.fsal * d);
+        head[..d].copy_from_slice(&tail[..d]);
     }
 
     fn ynew(&self) -> &[f64] {
