@@ -19,14 +19,14 @@
 //!
 //! # Method
 //! At each value of the parameter the model is integrated in windows of
-//! [`SettleOptions::window`] seconds; the amplitude of a window is max |φ| over it (dense
+//! [`SteadyOptions::window`] seconds; the amplitude of a window is max |φ| over it (dense
 //! output, 2000 samples a window). Integration stops
-//! - with [`Steady::Oscillating`] once the time is at least [`SettleOptions::min_time`] and
-//!   two successive windows' amplitudes differ by less than [`SettleOptions::rel_change`];
+//! - with [`Steady::Oscillating`] once the time is at least [`SteadyOptions::min_time`] and
+//!   two successive windows' amplitudes differ by less than [`SteadyOptions::rel_change`];
 //! - with [`Steady::Decayed`] once (after `min_time`) the amplitude is below
-//!   [`SettleOptions::decay_level`] and not growing;
+//!   [`SteadyOptions::decay_level`] and not growing;
 //! - with [`Steady::Fell`] at the fall |φ| = π/2 (terminal event: a diverging run stops);
-//! - with [`Steady::Transient`] at [`SettleOptions::max_time`] otherwise (still growing or
+//! - with [`Steady::Transient`] at [`SteadyOptions::max_time`] otherwise (still growing or
 //!   decaying slowly — typical right next to a bifurcation).
 //!
 //! **Continuation.** The *forward* sweep visits the values in increasing order, the
@@ -34,7 +34,7 @@
 //! with the previous run's last τ seconds as its initial history (the dense output of the
 //! last window, at the previous parameter value): the rider keeps moving as the parameter
 //! changes. If the carried motion has decayed (amplitude below `decay_level`), a kick
-//! [`SettleOptions::kick`] is added to σ so that an equilibrium that has lost stability is
+//! [`SteadyOptions::kick`] is added to σ so that an equilibrium that has lost stability is
 //! left; the kick is small against any limit cycle, so a coexisting large cycle is not
 //! reached from it — which is what makes hysteresis visible. The first run of each sweep,
 //! and the run after a fall, start from the base parameters' initial conditions with the
@@ -64,7 +64,7 @@ use wobble_ode::{Method, Options, Solution};
 /// How long to integrate and when an oscillation counts as steady.
 #[derive(derive_setters::Setters, Debug, Clone, PartialEq, Serialize)]
 #[non_exhaustive]
-pub struct SettleOptions {
+pub struct SteadyOptions {
     /// Length of one measuring window \[s\] (default 10; at least τ).
     pub window: f64,
     /// Shortest integration per value before a verdict \[s\] (default 40).
@@ -89,13 +89,19 @@ pub struct SettleOptions {
     pub solution: wobble_ode::SolutionConcept,
 }
 
+/// The former name of [`SteadyOptions`], which [`crate::simulate::SettleOptions`] (when a
+/// simulation has decayed to rest) also had. Kept only until wobble-py imports
+/// `SteadyOptions` (crates/wobble-py/src/amplitude.rs); remove it then.
+#[doc(hidden)]
+pub type SettleOptions = SteadyOptions;
+
 fn ser_method<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(m.name())
 }
 
-impl Default for SettleOptions {
+impl Default for SteadyOptions {
     fn default() -> Self {
-        SettleOptions {
+        SteadyOptions {
             window: 10.0,
             min_time: 40.0,
             max_time: 300.0,
@@ -110,7 +116,7 @@ impl Default for SettleOptions {
     }
 }
 
-impl SettleOptions {
+impl SteadyOptions {
     /// Check the settings against the delay τ.
     pub fn validate(&self, tau: f64) -> Result<(), BasinError> {
         let bad = |field: &'static str, v: f64, allowed: String| {
@@ -270,7 +276,7 @@ pub struct AmplitudeOptions {
     /// The parameter and its values.
     pub axis: SweepAxis,
     /// Integration and steadiness settings.
-    pub settle: SettleOptions,
+    pub settle: SteadyOptions,
 }
 
 impl AmplitudeOptions {
@@ -288,7 +294,7 @@ impl AmplitudeOptions {
             model,
             base,
             axis,
-            settle: SettleOptions::default(),
+            settle: SteadyOptions::default(),
         })
     }
 

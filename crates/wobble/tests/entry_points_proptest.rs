@@ -12,7 +12,7 @@
 use proptest::prelude::*;
 use std::sync::mpsc;
 use std::time::Duration;
-use wobble::amplitude::{amplitude_sweep, AmplitudeOptions, SettleOptions};
+use wobble::amplitude::{amplitude_sweep, AmplitudeOptions, SteadyOptions};
 use wobble::basin::{basin_map, BasinOptions, PushOptions};
 use wobble::linear::stability;
 use wobble::noise::{ensemble, Disturbance, EnsembleOptions};
@@ -169,7 +169,7 @@ proptest! {
     fn amplitude_answers(p in params()) {
         let r = bounded(format!("amplitude {p:?}"), move || -> Result<(), wobble::Error> {
             let mut spec = AmplitudeOptions::new(ModelKind::DelayedPd, p, SweepAxis::new("V", 1.5, 2.5, 2)?)?;
-            spec.settle = SettleOptions::default().window(1.0).min_time(2.0).max_time(4.0).rtol(1e-6).atol(1e-8);
+            spec.settle = SteadyOptions::default().window(1.0).min_time(2.0).max_time(4.0).rtol(1e-6).atol(1e-8);
             amplitude_sweep(&spec, &|_, _| {})?;
             Ok(())
         });

@@ -4,7 +4,7 @@
 //! outside the grid is refused; an invalid point is the same error as in the whole call.
 
 use wobble::amplitude::{
-    amplitude_direction, amplitude_sweep, AmplitudeOptions, AmplitudeSweep, SettleOptions,
+    amplitude_direction, amplitude_sweep, AmplitudeOptions, AmplitudeSweep, SteadyOptions,
     SweepDirection,
 };
 use wobble::basin::{basin_cells, basin_map, BasinMap, BasinOptions, PushOptions};
@@ -134,7 +134,7 @@ fn amplitude_directions_put_together_are_the_sweep() {
         SweepAxis::new("D", 19.0, 21.0, 3).unwrap(),
     )
     .unwrap();
-    spec.settle = SettleOptions::default()
+    spec.settle = SteadyOptions::default()
         .window(5.0)
         .min_time(10.0)
         .max_time(20.0);

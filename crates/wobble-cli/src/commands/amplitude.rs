@@ -9,7 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
-use wobble::amplitude::{amplitude_sweep, AmplitudeOptions, SettleOptions};
+use wobble::amplitude::{amplitude_sweep, AmplitudeOptions, SteadyOptions};
 use wobble::sweep::SweepAxis;
 use wobble_ode::Method;
 use wobble_report::amplitude::{crossing_text, metadata, write_outputs};
@@ -78,7 +78,7 @@ pub fn spec_from(a: &Args) -> Result<(AmplitudeOptions, crate::input::Resolved)>
     let axis =
         SweepAxis::new(&a.vary, a.from, a.to, a.points).context("--vary/--from/--to/--points")?;
     let mut spec = AmplitudeOptions::new(r.model, r.params, axis)?;
-    spec.settle = SettleOptions::default()
+    spec.settle = SteadyOptions::default()
         .window(a.window)
         .min_time(a.min_time)
         .max_time(a.max_time)
