@@ -306,3 +306,30 @@ fn damped_scan_finds_the_hopf_point_of_the_exact_newton() {
     let u = skater_normal_form_here(&fig_3_11_point(2.0, 0.3), ContinuationParameter::P).unwrap();
     assert!((h.crossing_speed - u.crossing_speed).abs() < 0.05 * u.crossing_speed.abs());
 }
+
+#[test]
+fn damped_and_neutral_normal_forms_take_the_same_parameters() {
+    // one rule for both paths of `skater_normal_forms`: orbits and Hopf normal forms are
+    // continued in P, D or V (ContinuationParameter::ORBITS), with or without truck damping
+    let b = fig_3_11_point(2.0, 0.3);
+    let mut bd = b;
+    bd.c_t = 0.01;
+    for base in [b, bd] {
+        let s = base.s_t;
+        let e = skater_normal_forms(
+            &base,
+            ContinuationParameter::SpringStiffness,
+            0.9 * s,
+            1.1 * s,
+            5,
+        )
+        .unwrap_err();
+        assert!(matches!(e, OrbitError::UnknownParameter { .. }), "{e}");
+        assert!(e.to_string().contains("P, D, V"), "{e}");
+    }
+    let e = damped_normal_form(&bd, ContinuationParameter::ZetaV, 0.5, 1.0).unwrap_err();
+    assert!(matches!(e, OrbitError::UnknownParameter { .. }), "{e}");
+    // a value out of range is named as the undamped path names it
+    let e = damped_normal_form(&bd, ContinuationParameter::V, 2e9, 1.0).unwrap_err();
+    assert!(matches!(e, OrbitError::Param { param: "V", .. }), "{e:?}");
+}

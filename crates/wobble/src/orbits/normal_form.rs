@@ -57,7 +57,9 @@
 use super::error::{invalid, OrbitError};
 use super::field::Field;
 use super::hopf::{d_tilde_of, hopf_points, newton_root, HopfPoint};
-use super::options::{with_parameter, ContinuationParameter};
+use super::options::{
+    check_orbit_parameter, validated_with, with_parameter, ContinuationParameter,
+};
 use super::orbit::field_of;
 use super::Criticality;
 use crate::linear::{delayed_quasi_polynomial, StabilityError};
@@ -576,17 +578,8 @@ pub fn damped_normal_form(
     value: f64,
     omega: f64,
 ) -> Result<(f64, f64, NormalForm), OrbitError> {
-    // `with_parameter` refuses c_t > 0 (the orbits are undamped-only): set directly
-    let at = |v: f64| -> Result<Params, OrbitError> {
-        let mut p = *base;
-        p.set(param.key(), v)?;
-        p.validate().map_err(|source| OrbitError::Param {
-            param: param.key(),
-            value: v,
-            source,
-        })?;
-        Ok(p)
-    };
+    check_orbit_parameter(param)?;
+    let at = |v: f64| validated_with(param, base, v);
     let det = |v: f64, w: f64| -> Result<C, OrbitError> {
         let s = DampedSkater::new(&at(v)?)?;
         Ok(characteristic_determinant(&s, C::new(0.0, w)))
@@ -640,16 +633,8 @@ pub fn damped_normal_forms(
     if !(3..=10_000).contains(&scan) {
         return Err(invalid("scan", scan, "3..=10000 samples"));
     }
-    let at = |v: f64| -> Result<Params, OrbitError> {
-        let mut p = *base;
-        p.set(param.key(), v)?;
-        p.validate().map_err(|source| OrbitError::Param {
-            param: param.key(),
-            value: v,
-            source,
-        })?;
-        Ok(p)
-    };
+    check_orbit_parameter(param)?;
+    let at = |v: f64| validated_with(param, base, v);
     let root = |v: f64| -> Result<Option<C>, OrbitError> {
         let s = crate::linear::stability(crate::ModelKind::DelayedPd, &at(v)?)?;
         Ok(s.rightmost_roots.first().copied())

@@ -31,21 +31,36 @@ pub(super) fn check_orbit_parameter(param: ContinuationParameter) -> Result<(), 
 }
 
 /// `base` with `param` set to `value`, validated ([`OrbitError::Param`] names the parameter).
+/// The orbits are of the neutral skater, so damped trucks (c_t > 0) are refused.
 pub fn with_parameter(
     param: ContinuationParameter,
     base: &Params,
     value: f64,
 ) -> Result<Params, OrbitError> {
-    let p = param.with(base, value);
-    p.validate()
-        .and_then(|()| {
-            p.undamped_only("the periodic orbits (Fourier collocation of the neutral (3.4.3))")
-        })
+    let p = validated_with(param, base, value)?;
+    p.undamped_only("the periodic orbits (Fourier collocation of the neutral (3.4.3))")
         .map_err(|source| OrbitError::Param {
             param: param.key(),
             value,
             source,
         })?;
+    Ok(p)
+}
+
+/// `base` with `param` set to `value` ([`ContinuationParameter::with`]), validated
+/// ([`OrbitError::Param`] names the parameter); damped trucks allowed (the Hopf normal form
+/// of [`DampedSkater`](super::DampedSkater)).
+pub(super) fn validated_with(
+    param: ContinuationParameter,
+    base: &Params,
+    value: f64,
+) -> Result<Params, OrbitError> {
+    let p = param.with(base, value);
+    p.validate().map_err(|source| OrbitError::Param {
+        param: param.key(),
+        value,
+        source,
+    })?;
     Ok(p)
 }
 
