@@ -43,7 +43,8 @@ pub enum Error {
     },
     /// The Newton iteration of an implicit method did not converge on a step of fixed size
     /// ([`Options::fixed_step`](crate::Options::fixed_step)); adaptive runs reject the step
-    /// and retry with a smaller one instead.
+    /// and retry with a smaller one instead. An iterate where `f` is not finite is
+    /// [`Error::NonFiniteDerivative`] instead.
     #[error("Newton iteration failed at t = {} with the fixed step h = {}", wobble_fmt::num(*t), wobble_fmt::num(*h))]
     NewtonFailure {
         /// Time of the step start.
@@ -51,7 +52,9 @@ pub enum Error {
         /// The step size.
         h: f64,
     },
-    /// A stage or solution value became NaN or infinite.
+    /// A stage or solution value became NaN or infinite. Inside an adaptive step this
+    /// rejects the step (h shrinks); it is the error once h underflows, or at once with a
+    /// fixed step or at a state already accepted (a jump map's right limit).
     #[error("non-finite state component {component} at t = {}", wobble_fmt::num(*t))]
     NonFiniteState {
         /// Time at which it was produced.
@@ -59,7 +62,11 @@ pub enum Error {
         /// Component index.
         component: usize,
     },
-    /// The right-hand side returned NaN or infinity.
+    /// The right-hand side returned NaN or infinity. At a stage of an adaptive step (every
+    /// method, Radau's Newton iterates too) this rejects the step and h shrinks; it is the
+    /// error, with the stage's `t`, once h underflows (instead of
+    /// [`Error::StepSizeUnderflow`]), or at once with a fixed step or at an accepted state
+    /// (the start, a breakpoint).
     #[error("non-finite derivative component {component} at t = {}", wobble_fmt::num(*t))]
     NonFiniteDerivative {
         /// Time of the evaluation.

@@ -184,6 +184,8 @@ pub(crate) struct Radau {
     first: bool,
     last_rejected: bool,
     newton_failed: Option<f64>,
+    /// The non-finite `f` a Newton iterate of the current step met (the step is rejected).
+    non_finite: Option<Error>,
     hacc: f64,
     erracc: f64,
     nfev: usize,
@@ -239,6 +241,7 @@ impl Radau {
             first: true,
             last_rejected: false,
             newton_failed: None,
+            non_finite: None,
             hacc: 0.0,
             erracc: 1e-2,
             nfev: 0,
@@ -392,9 +395,11 @@ impl Radau {
                     out,
                 ) {
                     Ok(()) => {}
-                    // A wild iterate is a failed iteration, not a failed problem.
-                    Err(Error::NonFiniteDerivative { .. }) => {
-                        return Ok(Err(NewtonFail::Shrink(0.5)))
+                    // A wild iterate is a failed iteration, not a failed problem: the
+                    // step is rejected (and the value kept for the error if h underflows).
+                    Err(e @ Error::NonFiniteDerivative { .. }) => {
+                        self.non_finite = Some(e);
+                        return Ok(Err(NewtonFail::Shrink(0.5)));
                     }
                     Err(e) => return Err(e),
                 }
@@ -449,7 +454,10 @@ impl Radau {
 
     fn fail(&mut self, t: f64, h: f64, factor: f64) -> Result<f64, Error> {
         if self.fixed {
-            return Err(Error::NewtonFailure { t, h });
+            return Err(self
+                .non_finite
+                .take()
+                .unwrap_or(Error::NewtonFailure { t, h }));
         }
         self.newton_failed = Some(factor);
         Ok(f64::INFINITY)
@@ -505,6 +513,7 @@ impl Stepping for Radau {
     ) -> Result<f64, Error> {
         let n = self.dim;
         self.newton_failed = None;
+        self.non_finite = None;
         if !self.have_jac || self.want_jac {
             self.jacobian(rhs, hist, interval, t, x)?;
             self.have_jac = true;
@@ -730,6 +739,10 @@ impl Stepping for Radau {
         stats.rhs_evals = self.nfev;
         stats.jacobians = self.njac;
         stats.lu_decompositions = self.nlu;
+    }
+
+    fn take_non_finite(&mut self) -> Option<Error> {
+        self.non_finite.take()
     }
 }
 

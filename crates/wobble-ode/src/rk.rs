@@ -111,6 +111,11 @@ pub(crate) trait Stepping {
     fn h_after_reject(&mut self, h: f64, err: f64, opts: &Options) -> f64;
     /// Write the work counters.
     fn record(&self, stats: &mut Stats);
+    /// The non-finite value that made the last attempted step fail without an error (Radau's
+    /// wild Newton iterate, a rejected step), taken; `None` if there was none.
+    fn take_non_finite(&mut self) -> Option<Error> {
+        None
+    }
 }
 
 /// Preallocated workspace of one method for one dimension.
@@ -279,7 +284,11 @@ pub(crate) fn hinit<R: StageRhs>(
     }
     *nfev += 1;
     rhs.eval(hist, 0, t + dir * h, tmp, f1)?;
-    check_finite_dx(t + dir * h, f1)?;
+    if f1.iter().any(|v| !v.is_finite()) {
+        // f is not finite at the probe: start with the probe's step, which the driver
+        // rejects and shrinks like any step that meets a non-finite value.
+        return Ok(h);
+    }
     let mut der2 = 0.0;
     for i in 0..d {
         let sk = atol[i] + rtol[i] * x[i].abs();
@@ -643,6 +652,35 @@ pub(crate) fn drive<R: StageRhs>(
     result.map(|()| sol)
 }
 
+/// One attempted step of (signed) size `h` from `(t, x)`: stages and error estimate, then,
+/// if it may be accepted (`err ≤ 1` or a `fixed` step), the dense output and, for delay
+/// equations (`delay`, adaptive), the defect of the continuous extension: its derivative is
+/// the stored x′ history, so that is controlled too (residual control). Returns the
+/// scaled error.
+#[allow(clippy::too_many_arguments)]
+fn attempt<R: StageRhs, S: Stepping>(
+    rhs: &mut R,
+    st: &mut S,
+    sol: &Solution,
+    interval: usize,
+    t: f64,
+    x: &[f64],
+    h: f64,
+    fixed: bool,
+    delay: bool,
+) -> Result<f64, Error> {
+    let mut err = st.step(rhs, sol, interval, t, x, h)?;
+    if fixed || err <= 1.0 {
+        st.finish(rhs, sol, interval, t, x, h)?;
+        if delay && !fixed {
+            if let Some(defect) = st.defect(rhs, sol, interval, t, x, h)? {
+                err = err.max(defect);
+            }
+        }
+    }
+    Ok(err)
+}
+
 #[allow(clippy::too_many_arguments)]
 fn run<R: StageRhs, S: Stepping>(
     rhs: &mut R,
@@ -694,6 +732,8 @@ fn run<R: StageRhs, S: Stepping>(
     let mut xbuf = vec![0.0; dim];
     let mut hits: Vec<(f64, usize)> = Vec::new();
     let mut attempts = 0usize;
+    // Why the last attempt was rejected, if for a non-finite value.
+    let mut non_finite: Option<Error> = None;
     // Settling (Options::settle): since when the watched components are within threshold.
     let quiet = |x: &[f64]| {
         opts.settle
@@ -717,22 +757,29 @@ fn run<R: StageRhs, S: Stepping>(
             h = remaining;
         }
         if h <= 4.0 * f64::EPSILON * t.abs() || h < f64::MIN_POSITIVE || t + dir * h == t {
-            return Err(Error::StepSizeUnderflow { t, h: dir * h });
+            // Shrunk to nothing: because of a non-finite stage value, if that is what
+            // rejected the last attempt (it names t and the component).
+            return Err(non_finite.unwrap_or(Error::StepSizeUnderflow { t, h: dir * h }));
         }
         attempts += 1;
         let hs = dir * h;
-        let mut err = st.step(rhs, sol, interval, t, &x, hs)?;
         let fixed = opts.fixed_step.is_some();
-        let mut finished = false;
-        if tau.is_some() && !fixed && err <= 1.0 {
-            // Delay equations: the derivative of the continuous extension is the stored x′
-            // history, so its defect is controlled too (residual control).
-            st.finish(rhs, sol, interval, t, &x, hs)?;
-            finished = true;
-            if let Some(defect) = st.defect(rhs, sol, interval, t, &x, hs)? {
-                err = err.max(defect);
+        let err = match attempt(rhs, st, sol, interval, t, &x, hs, fixed, tau.is_some()) {
+            Ok(err) => {
+                non_finite = st.take_non_finite();
+                err
             }
-        }
+            // A non-finite stage value (f or a stage state NaN or infinite) rejects the
+            // step: a smaller one may stay clear of where f is not finite. It is the error
+            // once h can shrink no further (or with a fixed step).
+            Err(e @ (Error::NonFiniteDerivative { .. } | Error::NonFiniteState { .. }))
+                if !fixed =>
+            {
+                non_finite = Some(e);
+                f64::INFINITY
+            }
+            Err(e) => return Err(e),
+        };
         if fixed || err <= 1.0 {
             if sol.n_steps() >= opts.max_stored_steps {
                 return Err(Error::OutputLimit {
@@ -740,9 +787,7 @@ fn run<R: StageRhs, S: Stepping>(
                     limit: opts.max_stored_steps,
                 });
             }
-            if !finished {
-                st.finish(rhs, sol, interval, t, &x, hs)?;
-            }
+            non_finite = None;
             sol.stats.accepted += 1;
             let t_new = if reaches { next_stop } else { t + hs };
             sol.push_step(hs, st.dense(), t_new, st.ynew());
