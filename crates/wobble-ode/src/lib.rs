@@ -50,6 +50,13 @@
 //! [`Options::max_stored_steps`] bound the work and the memory.
 //! [`Options::fixed_step`] switches error control off (for convergence studies).
 //!
+//! A NaN or infinite stage value (`f`, or a stage state) rejects the step in every method
+//! (Radau5's Newton iterates included), as an error estimate of ∞ would: a smaller step may
+//! keep clear of where `f` is not defined. If `h` shrinks to the resolution of `t` that way,
+//! the error is [`Error::NonFiniteDerivative`] (or [`Error::NonFiniteState`]) with the
+//! stage's `t` and the component, not [`Error::StepSizeUnderflow`]; with a fixed step, or at
+//! an accepted state (the start, a breakpoint), it is that error at once.
+//!
 //! # DOPRI5
 //!
 //! ## Method
@@ -100,7 +107,8 @@
 //! values from the previous step's collocation polynomial; at most 7 iterations, stopped
 //! when `θ/(1−θ)·‖ΔZ‖ ≤ κ` (θ the observed contraction); a divergent or too slow iteration
 //! rejects the step and retries with a smaller `h` (with a fixed step:
-//! [`Error::NewtonFailure`]); the Jacobian is kept while the iteration contracts fast
+//! [`Error::NewtonFailure`], or [`Error::NonFiniteDerivative`] for an iterate where `f` is
+//! not finite); the Jacobian is kept while the iteration contracts fast
 //! (θ ≤ 0.001) and the LU while `h` is unchanged (`h_new/h ∈ [1, 1.2]` keeps `h`); the error
 //! estimate `((u1/h) I − J)⁻¹ (f(x_n) + Σ d_i z_i / h)` (order 3, filtered for stiff
 //! components, refined once after a rejection); Gustafsson's predictive step-size

@@ -10,7 +10,7 @@
 // Component loops index several parallel arrays; iterators would hide the formulas.
 #![allow(clippy::needless_range_loop)]
 
-use crate::rk::{hinit, negligible, StageRhs, Stepping};
+use crate::rk::{check_finite_dx, flush_each, hinit, negligible, StageRhs, Stepping};
 use crate::solution::{Solution, Stats};
 use crate::{Error, Options};
 
@@ -262,10 +262,7 @@ impl Radau {
     ) -> Result<(), Error> {
         *nfev += 1;
         rhs.eval(hist, interval, t, x, out)?;
-        match out.iter().position(|v| !v.is_finite()) {
-            Some(component) => Err(Error::NonFiniteDerivative { t, component }),
-            None => Ok(()),
-        }
+        check_finite_dx(t, out)
     }
 
     /// `∂f/∂x` at `(t, x)`: the system's own if it offers one, else forward differences
@@ -552,11 +549,7 @@ impl Stepping for Radau {
                 component,
             });
         }
-        for (y, &tiny) in self.ynew.iter_mut().zip(&self.negligible) {
-            if y.abs() < tiny {
-                *y = 0.0;
-            }
-        }
+        flush_each(&mut self.ynew, &self.negligible);
         // Error estimate of radau5.f (ESTRAD): ((u1/h) I − J)⁻¹ (f0 + Σ dd_i z_i / h).
         let mut f2 = std::mem::take(&mut self.tmp2);
         for i in 0..n {

@@ -170,7 +170,18 @@ fn flush(values: &mut [f64], tiny: f64) {
     }
 }
 
-fn check_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
+/// Set `values[i]` to +0 where `|values[i]| < tiny[i]` (per-component thresholds).
+#[inline]
+pub(crate) fn flush_each(values: &mut [f64], tiny: &[f64]) {
+    for (v, &t) in values.iter_mut().zip(tiny) {
+        if v.abs() < t {
+            *v = 0.0;
+        }
+    }
+}
+
+/// `Err(NonFiniteDerivative)` naming the first NaN or infinite component of `dx = f(t, ·)`.
+pub(crate) fn check_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
     match dx.iter().position(|v| !v.is_finite()) {
         Some(component) => Err(Error::NonFiniteDerivative { t, component }),
         None => Ok(()),
@@ -245,8 +256,9 @@ impl Stepper {
 }
 
 /// Hairer's initial step size (`hinit` of dopri5.f / dop853.f) for a method whose error
-/// estimate is of order `iord`, from `f0 = f(t, x)`, capped by `h_cap`. `tmp`, `f1` are
-/// scratch of length `dim`.
+/// estimate is of order `iord`, from `f0 = f(t, x)`, capped by `h_cap`; the probe step
+/// itself if `f` is not finite at the probe's Euler point. `tmp`, `f1` are scratch of
+/// length `dim`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn hinit<R: StageRhs>(
     rhs: &mut R,
@@ -374,11 +386,7 @@ impl Stepping for Stepper {
                 component,
             });
         }
-        for (y, &tiny) in self.ynew.iter_mut().zip(&self.negligible) {
-            if y.abs() < tiny {
-                *y = 0.0;
-            }
-        }
+        flush_each(&mut self.ynew, &self.negligible);
         if self.fsal_in_error {
             self.eval_row(rhs, hist, interval, self.fsal, t + h, true)?;
         }
