@@ -10,7 +10,7 @@
 // Component loops index several parallel arrays; iterators would hide the formulas.
 #![allow(clippy::needless_range_loop)]
 
-use crate::rk::{hinit, negligible, StageRhs, Stepping};
+use crate::rk::{check_finite_dx, flush_each, hinit, negligible, StageRhs, Stepping};
 use crate::solution::{Solution, Stats};
 use crate::{Error, Options};
 
@@ -184,6 +184,8 @@ pub(crate) struct Radau {
     first: bool,
     last_rejected: bool,
     newton_failed: Option<f64>,
+    /// The non-finite `f` a Newton iterate of the current step met (the step is rejected).
+    non_finite: Option<Error>,
     hacc: f64,
     erracc: f64,
     nfev: usize,
@@ -239,6 +241,7 @@ impl Radau {
             first: true,
             last_rejected: false,
             newton_failed: None,
+            non_finite: None,
             hacc: 0.0,
             erracc: 1e-2,
             nfev: 0,
@@ -259,10 +262,7 @@ impl Radau {
     ) -> Result<(), Error> {
         *nfev += 1;
         rhs.eval(hist, interval, t, x, out)?;
-        match out.iter().position(|v| !v.is_finite()) {
-            Some(component) => Err(Error::NonFiniteDerivative { t, component }),
-            None => Ok(()),
-        }
+        check_finite_dx(t, out)
     }
 
     /// `∂f/∂x` at `(t, x)`: the system's own if it offers one, else forward differences
@@ -392,9 +392,11 @@ impl Radau {
                     out,
                 ) {
                     Ok(()) => {}
-                    // A wild iterate is a failed iteration, not a failed problem.
-                    Err(Error::NonFiniteDerivative { .. }) => {
-                        return Ok(Err(NewtonFail::Shrink(0.5)))
+                    // A wild iterate is a failed iteration, not a failed problem: the
+                    // step is rejected (and the value kept for the error if h underflows).
+                    Err(e @ Error::NonFiniteDerivative { .. }) => {
+                        self.non_finite = Some(e);
+                        return Ok(Err(NewtonFail::Shrink(0.5)));
                     }
                     Err(e) => return Err(e),
                 }
@@ -449,7 +451,10 @@ impl Radau {
 
     fn fail(&mut self, t: f64, h: f64, factor: f64) -> Result<f64, Error> {
         if self.fixed {
-            return Err(Error::NewtonFailure { t, h });
+            return Err(self
+                .non_finite
+                .take()
+                .unwrap_or(Error::NewtonFailure { t, h }));
         }
         self.newton_failed = Some(factor);
         Ok(f64::INFINITY)
@@ -505,6 +510,7 @@ impl Stepping for Radau {
     ) -> Result<f64, Error> {
         let n = self.dim;
         self.newton_failed = None;
+        self.non_finite = None;
         if !self.have_jac || self.want_jac {
             self.jacobian(rhs, hist, interval, t, x)?;
             self.have_jac = true;
@@ -543,11 +549,7 @@ impl Stepping for Radau {
                 component,
             });
         }
-        for (y, &tiny) in self.ynew.iter_mut().zip(&self.negligible) {
-            if y.abs() < tiny {
-                *y = 0.0;
-            }
-        }
+        flush_each(&mut self.ynew, &self.negligible);
         // Error estimate of radau5.f (ESTRAD): ((u1/h) I − J)⁻¹ (f0 + Σ dd_i z_i / h).
         let mut f2 = std::mem::take(&mut self.tmp2);
         for i in 0..n {
@@ -730,6 +732,10 @@ impl Stepping for Radau {
         stats.rhs_evals = self.nfev;
         stats.jacobians = self.njac;
         stats.lu_decompositions = self.nlu;
+    }
+
+    fn take_non_finite(&mut self) -> Option<Error> {
+        self.non_finite.take()
     }
 }
 
