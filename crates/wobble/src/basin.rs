@@ -19,8 +19,9 @@
 //! A push `s` is the initial condition σ(0) = s, φ(0) = 0 (or φ(0) = s, σ(0) = 0) with the
 //! straight-line history of Appendix E (σ = φ = 0 on [−τ, 0]); the equations are odd in
 //! (φ, σ), so −s behaves as s. One push is one simulation ([`crate::simulate::simulate`],
-//! DOPRI5 at rtol 1e-5 by default, in chunks of 2 s with an early stop once the motion has
-//! died out, see [`PushOptions::capture`]; the fall event |φ| = π/2 is terminal, so a diverging
+//! DOPRI5 at rtol 1e-5 by default, in chunks of 2 s with an early stop once the motion is
+//! small enough for the linearised equation to govern it, see [`PushOptions::capture`]; the
+//! fall event |φ| = π/2 is terminal, so a diverging
 //! run stops there).
 //!
 //! Per point, with cap `S` = [`PushOptions::max_push`], `K` = [`PushOptions::coarse`] and
@@ -237,10 +238,12 @@ pub struct PushOptions {
     /// History on [−τ, 0] (default straight line, Appendix E).
     #[serde(serialize_with = "history_name")]
     pub history: HistoryKind,
-    /// Early stop of a survived run: the run counts as survived as soon as, over one
-    /// chunk of [`CHUNK`] seconds, max(|φ|, |σ|/α_g) stays below `capture · φ*`, where φ*
-    /// is the smallest tilt of a nontrivial equilibrium ([`equilibrium_tilt`], 1 rad if
-    /// there is none). Default 1e-2; 0 runs every survivor to the horizon. Only for the
+    /// Early stop of a survived run: the run counts as survived as soon as
+    /// max(|φ|, |σ|/α_g) has stayed below `capture · φ*` for max(τ, 1/|Re λ₁|) seconds,
+    /// where φ* is the smallest tilt of a nontrivial equilibrium ([`equilibrium_tilt`], 1 rad
+    /// if there is none) and λ₁ the rightmost root of straight-line motion (why that is
+    /// enough: [`push_run`]). Default 0.1; 0 runs every survivor to the horizon, and so
+    /// does a point whose straight-line motion is not asymptotically stable. Only for the
     /// delayed skater with the straight-line history.
     pub capture: f64,
     /// Which solution of the neutral delayed skater a push starts ([`SimOptions::solution`];
@@ -284,7 +287,7 @@ impl Default for PushOptions {
             atol: 1e-9,
             method: Method::Dopri5,
             history: HistoryKind::StraightLine,
-            capture: 1e-2,
+            capture: 0.1,
             solution: wobble_ode::SolutionConcept::Hale,
             warm_start: true,
         }
@@ -417,16 +420,87 @@ pub fn push(
     opts: &PushOptions,
     size: f64,
 ) -> Result<PushOutcome, BasinError> {
-    check_model(kind)?;
-    let scale = capture_scale(kind, p, opts);
-    push_scaled(kind, p, opts, size, scale)
+    Ok(push_run(kind, p, opts, size)?.outcome)
 }
 
-/// The capture level `capture · φ*` of a point, or `None` when runs go to the horizon.
-fn capture_scale(kind: ModelKind, p: &Params, opts: &PushOptions) -> Option<f64> {
+/// One push with what it cost: the outcome, the accepted steps and the simulated time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct PushRun {
+    /// The outcome.
+    pub outcome: PushOutcome,
+    /// Accepted integrator steps, over all chunks (a rerun chunk counted twice).
+    pub steps: usize,
+    /// How far the run went \[s\]: the fall time, the horizon, or the early stop.
+    pub t: f64,
+}
+
+/// [`push`] with its cost ([`PushRun`]); the early stop of [`PushOptions::capture`] as in
+/// a map.
+///
+/// # Why the run may stop there
+/// The delayed skater's future from t on is fixed by its state over the last τ, (φ, σ)
+/// on [t − τ, t] (the control (3.4.1) reads φ, φ̇ at t − τ; X, Y, ψ do not act back). Once
+/// max(|φ|, |σ|/α_g) stays below `level = capture · φ*` over a window of at least τ, the
+/// run is in the region where the linearised equation (3.4.4)–(3.4.6) governs: the restoring
+/// torque's nonlinearity is of relative size (level/φ*)² = capture² (10⁻⁴ by default)
+/// against the linear one, and the nearest other equilibria (the saddles at ±φ* that
+/// bound the basin) are 1/capture times farther away. There the motion decays like
+/// e^{Re λ₁ t}, λ₁ the rightmost root of the characteristic function (3.4.8)
+/// ([`sweep::evaluate`], computed once per point), times a bounded transient factor that
+/// the margin 1/capture leaves room for; so the run survives the horizon. The window is
+/// max(τ, 1/|Re λ₁|): beyond the τ that fixes the future, the motion must stay small for
+/// the time in which a linear motion decays by e, so that a run that is small only in
+/// passing (or trapped near a small unstable orbit close to the stability boundary,
+/// where |Re λ₁| → 0 and the window grows to the horizon) is not stopped. Checked against
+/// runs to the horizon at every point of a 40 × 40 map (`tests/basin_warm.rs`): no bracket
+/// differs there, nor on 50 × 50 and two other maps across the stability boundaries
+/// (docs/performance.md).
+pub fn push_run(
+    kind: ModelKind,
+    p: &Params,
+    opts: &PushOptions,
+    size: f64,
+) -> Result<PushRun, BasinError> {
+    check_model(kind)?;
+    let capture = capture_of(kind, p, opts);
+    push_scaled(kind, p, opts, size, capture)
+}
+
+/// The early stop of the survived runs at one point ([`PushOptions::capture`]): the same
+/// for every push there, so computed once per point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Capture {
+    /// max(|φ|, |σ|/α_g) below which the linearisation governs: `capture · φ*`.
+    level: f64,
+    /// How long the motion must stay below `level` \[s\]: max(τ, 1/|Re λ₁|).
+    window: f64,
+}
+
+/// The capture of a point ([`push_run`] says why it is enough), or `None` when runs go to
+/// the horizon (`capture` = 0, a history other than the straight line, no delay). A point
+/// whose straight-line motion is not asymptotically stable (Re λ₁ ≥ 0 or undecided:
+/// nothing says that a small motion decays) gets an endless window: its runs go to the
+/// horizon too.
+fn capture_of(kind: ModelKind, p: &Params, opts: &PushOptions) -> Option<Capture> {
     let chunked = kind.has_delay_at(p) && opts.history == HistoryKind::StraightLine;
-    (chunked && opts.capture > 0.0)
-        .then(|| opts.capture * equilibrium_tilt(kind, p).unwrap_or(1.0).min(1.0))
+    if !(chunked && opts.capture > 0.0) {
+        return None;
+    }
+    let level = opts.capture * equilibrium_tilt(kind, p).unwrap_or(1.0).min(1.0);
+    let rate = match sweep::evaluate(kind, p, None) {
+        Ok((c, _)) if c.verdict == Some(Verdict::AsymptoticallyStable) && c.abscissa < 0.0 => {
+            -c.abscissa
+        }
+        _ => return Some(Capture {
+            level,
+            window: f64::INFINITY,
+        }),
+    };
+    Some(Capture {
+        level,
+        window: (1.0 / rate).max(p.tau),
+    })
 }
 
 fn push_scaled(
@@ -434,29 +508,43 @@ fn push_scaled(
     p: &Params,
     opts: &PushOptions,
     size: f64,
-    capture: Option<f64>,
-) -> Result<PushOutcome, BasinError> {
+    capture: Option<Capture>,
+) -> Result<PushRun, BasinError> {
     let q = opts.perturbation.apply(p, size);
-    if let Some(level) = capture {
-        return push_chunked(&q, opts, level);
+    if let Some(c) = capture {
+        return push_chunked(&q, opts, c);
     }
     match simulate(kind, &q, &opts.sim_options(), opts.history) {
-        Ok(sim) => Ok(match sim.ending {
-            // (a push run has no `settle`; a settled run survived)
-            Ending::Completed | Ending::Settled { .. } => PushOutcome::Survived {
-                max_abs_phi: max_abs_phi_steps(&sim),
-            },
-            Ending::Fell { t } => PushOutcome::Fell { t },
-            Ending::Singular { t } | Ending::Event { t, .. } => PushOutcome::Failed { t },
+        Ok(sim) => {
+            let outcome = match sim.ending {
+                // (a push run has no `settle`; a settled run survived)
+                Ending::Completed | Ending::Settled { .. } => PushOutcome::Survived {
+                    max_abs_phi: max_abs_phi_steps(&sim),
+                },
+                Ending::Fell { t } => PushOutcome::Fell { t },
+                Ending::Singular { t } | Ending::Event { t, .. } => PushOutcome::Failed { t },
+            };
+            Ok(PushRun {
+                outcome,
+                steps: sim.solution.stats().accepted,
+                t: sim.solution.t_final(),
+            })
+        }
+        Err(SimError::Solver(_)) => Ok(PushRun {
+            outcome: PushOutcome::Failed { t: f64::NAN },
+            steps: 0,
+            t: f64::NAN,
         }),
-        Err(SimError::Solver(_)) => Ok(PushOutcome::Failed { t: f64::NAN }),
         Err(e) => Err(e.into()),
     }
 }
 
 /// The delayed skater in chunks of [`CHUNK`] seconds, each continuing from the last, with
-/// the early stop once the motion stays below `level` for a whole chunk.
-fn push_chunked(q: &Params, opts: &PushOptions, level: f64) -> Result<PushOutcome, BasinError> {
+/// the early stop of [`Capture`]: the integrator stops at the first accepted step after
+/// which (σ, φ) stayed within the level for the window ([`wobble_ode::Settle`], counted
+/// across chunks); the last τ before it is then checked on the dense output as well (a
+/// chunk that fails that check is run again without the stop).
+fn push_chunked(q: &Params, opts: &PushOptions, cap: Capture) -> Result<PushRun, BasinError> {
     use crate::simulate::window::{window, Start};
     let model = ModelKind::DelayedPd
         .build(q)
@@ -466,6 +554,9 @@ fn push_chunked(q: &Params, opts: &PushOptions, level: f64) -> Result<PushOutcom
     o.max_stored_steps = 200_000;
     o.max_steps = 800_000;
     o.solution = opts.solution;
+    // one threshold for σ and φ: within it, max(|φ|, |σ|/α_g) ≤ level
+    let threshold = cap.level * alpha_g.min(1.0);
+    let quiet = |x: &[f64]| x[0].abs() <= threshold && x[1].abs() <= threshold;
     // Hale's solution jumps at every kτ: chunks of whole multiples of τ end on a breakpoint,
     // so each continues the chain of jumps (wobble_ode carries the right limit over).
     let chunk = match opts.solution {
@@ -476,24 +567,63 @@ fn push_chunked(q: &Params, opts: &PushOptions, level: f64) -> Result<PushOutcom
     let mut prev: Option<wobble_ode::Solution> = None;
     let mut t = 0.0;
     let mut max_phi: f64 = 0.0;
+    let mut steps = 0usize;
     let mut xs = vec![0.0; 5];
+    // how long the motion has been quiet at the end of the previous chunk
+    let mut quiet_for = 0.0;
     while t < opts.horizon {
         let len = chunk.min(opts.horizon - t).max(q.tau.min(opts.horizon - t));
         let start = match &prev {
             Some(s) => Start::Continue(s),
             None => Start::Fresh,
         };
-        let sol = match window(&model, true, &start, &x0, q.V, len, &o) {
+        let need = cap.window - quiet_for;
+        o.settle = (need.is_finite() && need < len).then(|| wobble_ode::Settle {
+            components: vec![0, 1],
+            threshold,
+            window: need.max(f64::MIN_POSITIVE),
+        });
+        let mut sol = match window(&model, true, &start, &x0, q.V, len, &o) {
             Ok(s) => s,
-            Err(_) => return Ok(PushOutcome::Failed { t }),
+            Err(_) => return Ok(failed(t, steps)),
         };
+        steps += sol.stats().accepted;
         if let Some(ev) = sol.terminal_event() {
-            return Ok(PushOutcome::Fell { t: t + ev.t });
+            return Ok(PushRun {
+                outcome: PushOutcome::Fell { t: t + ev.t },
+                steps,
+                t: t + ev.t,
+            });
         }
-        let mut chunk_max: f64 = 0.0;
-        for i in 0..sol.t().len() {
+        let mut settled = sol.settled_at();
+        if let Some(ts) = settled {
+            // the last τ (the state that fixes the future) densely
+            let from = (ts - q.tau).max(0.0);
+            let n = 16;
+            let dense_quiet = (0..=n).all(|k| {
+                sol.eval(from + (ts - from) * k as f64 / n as f64, &mut xs)
+                    .is_ok_and(|()| quiet(&xs))
+            });
+            if !dense_quiet {
+                settled = None;
+                o.settle = None;
+                sol = match window(&model, true, &start, &x0, q.V, len, &o) {
+                    Ok(s) => s,
+                    Err(_) => return Ok(failed(t, steps)),
+                };
+                steps += sol.stats().accepted;
+                if let Some(ev) = sol.terminal_event() {
+                    return Ok(PushRun {
+                        outcome: PushOutcome::Fell { t: t + ev.t },
+                        steps,
+                        t: t + ev.t,
+                    });
+                }
+            }
+        }
+        let ts = sol.t();
+        for i in 0..ts.len() {
             if let Some(x) = sol.state(i) {
-                chunk_max = chunk_max.max(x[1].abs()).max(x[0].abs() / alpha_g);
                 max_phi = max_phi.max(x[1].abs());
             }
         }
@@ -503,26 +633,52 @@ fn push_chunked(q: &Params, opts: &PushOptions, level: f64) -> Result<PushOutcom
                 .eval(sol.t_final() * k as f64 / n as f64, &mut xs)
                 .is_ok()
             {
-                chunk_max = chunk_max.max(xs[1].abs()).max(xs[0].abs() / alpha_g);
                 max_phi = max_phi.max(xs[1].abs());
             }
         }
         t += sol.t_final();
-        if chunk_max < level && sol.t_final() >= q.tau {
+        if settled.is_some() {
             break;
         }
+        // the quiet tail of this chunk, carried into the next one's window
+        let mut since = sol.t_final();
+        for i in (0..ts.len()).rev() {
+            match sol.state(i) {
+                Some(x) if quiet(x) => since = ts[i],
+                _ => break,
+            }
+        }
+        quiet_for = if since == 0.0 && quiet(&x0) {
+            quiet_for + sol.t_final()
+        } else {
+            sol.t_final() - since
+        };
         x0 = sol.x_final().to_vec();
         prev = Some(sol);
     }
-    Ok(PushOutcome::Survived {
-        max_abs_phi: max_phi,
+    Ok(PushRun {
+        outcome: PushOutcome::Survived {
+            max_abs_phi: max_phi,
+        },
+        steps,
+        t: t.min(opts.horizon),
     })
+}
+
+fn failed(t: f64, steps: usize) -> PushRun {
+    PushRun {
+        outcome: PushOutcome::Failed { t },
+        steps,
+        t,
+    }
 }
 
 /// The smallest tilt φ* ∈ (0, π/2) of a nontrivial equilibrium (σ = 0, φ = φ* constant,
 /// so m_c = p φ*), the scale at which the nonlinearity bends the restoring torque back: the
 /// saddles that bound the basin near the saddle-node P_SN (3.4.11). `None` if the
-/// restoring torque keeps its sign up to π/2 (sampled at 2000 tilts, then bisected).
+/// restoring torque keeps its sign up to π/2 (sampled at 250 tilts, π/500 apart, then
+/// bisected to a relative 2⁻⁴⁴: a map computes it once per point, where 2000 samples cost
+/// as much as a short run).
 pub fn equilibrium_tilt(kind: ModelKind, p: &Params) -> Option<f64> {
     let model = match kind {
         ModelKind::DelayedPd | ModelKind::Pd => kind.effective(p).build(p).ok()?,
@@ -539,7 +695,7 @@ pub fn equilibrium_tilt(kind: ModelKind, p: &Params) -> Option<f64> {
             Err(_) => f64::NAN,
         }
     };
-    let n = 2000;
+    let n = 250;
     let top = std::f64::consts::FRAC_PI_2 * (1.0 - 1e-9);
     let mut a = 1e-6;
     let mut fa = accel(a);
@@ -551,7 +707,7 @@ pub fn equilibrium_tilt(kind: ModelKind, p: &Params) -> Option<f64> {
         let fb = accel(b);
         if fa.is_finite() && fb.is_finite() && (fa < 0.0) != (fb < 0.0) {
             let (mut lo, mut hi, flo) = (a, b, fa);
-            for _ in 0..60 {
+            for _ in 0..44 {
                 let m = 0.5 * (lo + hi);
                 if (accel(m) < 0.0) == (flo < 0.0) {
                     lo = m;
@@ -665,9 +821,9 @@ pub fn safe_push_simulated(
     let coarse = |k: usize| cap * k as f64 / k_max as f64;
     let mut sims = 0u32;
     let mut failures = 0u32;
-    let scale = capture_scale(kind, p, opts);
+    let scale = capture_of(kind, p, opts);
     let mut run = |s: f64| -> Result<PushOutcome, BasinError> {
-        let o = push_scaled(kind, p, opts, s, scale)?;
+        let o = push_scaled(kind, p, opts, s, scale)?.outcome;
         sims += 1;
         if matches!(o, PushOutcome::Failed { .. }) {
             failures += 1;
@@ -827,7 +983,7 @@ fn safe_push_near(
         return safe_push_simulated(kind, p, opts);
     };
     let g = g.min(lat.top());
-    let scale = capture_scale(kind, p, opts);
+    let scale = capture_of(kind, p, opts);
     let mut sims = 0u32;
     let mut failures = 0u32;
     // survival of lattice push c (v(0) = 0 survives without a run), with the fall time
@@ -838,7 +994,7 @@ fn safe_push_near(
         let Some(s) = lat.push(c) else {
             return Ok(None);
         };
-        let o = push_scaled(kind, p, opts, s, scale)?;
+        let o = push_scaled(kind, p, opts, s, scale)?.outcome;
         sims += 1;
         Ok(Some(match o {
             PushOutcome::Survived { .. } => (true, f64::NAN),
@@ -928,7 +1084,7 @@ fn safe_push_near(
     let mut survivor_above = None;
     for k in k_fall + 1..=lat.coarse {
         let s = lat.coarse_push(k);
-        let o = push_scaled(kind, p, opts, s, scale)?;
+        let o = push_scaled(kind, p, opts, s, scale)?.outcome;
         sims += 1;
         if matches!(o, PushOutcome::Failed { .. }) {
             failures += 1;

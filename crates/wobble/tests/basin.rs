@@ -178,7 +178,7 @@ fn capture_does_not_change_the_map() {
         s.push.capture = capture;
         basin_map(&s, &|_, _| {}).unwrap()
     };
-    let (a, b) = (mk(0.0), mk(1e-2));
+    let (a, b) = (mk(0.0), mk(PushOptions::default().capture));
     let safe =
         |m: &wobble::basin::BasinMap| m.cells.iter().map(|c| c.push.safe).collect::<Vec<_>>();
     assert_eq!(safe(&a), safe(&b));

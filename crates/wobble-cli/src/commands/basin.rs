@@ -55,10 +55,10 @@ pub struct Args {
     /// matters for the delayed skater after a push.
     #[arg(long, default_value = "hale", value_parser = ["hale", "pointwise"])]
     pub solution: String,
-    /// Early stop of a survived run once max(|φ|, |σ|/α_g) stays below CAPTURE · φ* for a
-    /// 2 s chunk (φ*: smallest nontrivial equilibrium tilt); 0 runs every survivor to the
-    /// horizon.
-    #[arg(long, default_value_t = 1e-2, allow_hyphen_values = true)]
+    /// Early stop of a survived run once max(|φ|, |σ|/α_g) has stayed below CAPTURE · φ*
+    /// for max(τ, 1/|Re λ₁|) (φ*: smallest nontrivial equilibrium tilt; λ₁: rightmost root,
+    /// so the linearised motion governs and decays); 0 runs every survivor to the horizon.
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
     pub capture: f64,
     /// Run the full scan and bisection at every point instead of starting each point's
     /// search from its left neighbour's bracket (the warm start, ≈ 3× fewer simulations;
