@@ -337,7 +337,7 @@ impl PyBasin {
 /// basin(...) -> Basin. See `help(wobble.basin)`.
 #[pyfunction]
 #[pyo3(signature = (params, x, y, model=None, perturb="sigma", horizon=20.0, max_push=None,
-    coarse=4, refine=8, rtol=1e-5, atol=1e-9, method="dopri5", capture=1e-2, threads=None,
+    coarse=4, refine=8, rtol=1e-5, atol=1e-9, method="dopri5", capture=0.1, threads=None,
     max_points=wobble::basin::DEFAULT_MAX_POINTS, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn basin(

@@ -220,7 +220,7 @@ pub struct BasinPlan {
 impl BasinPlan {
     #[new]
     #[pyo3(signature = (params, x, y, model=None, perturb="sigma", horizon=20.0, max_push=None,
-        coarse=4, refine=8, rtol=1e-5, atol=1e-9, method="dopri5", capture=1e-2,
+        coarse=4, refine=8, rtol=1e-5, atol=1e-9, method="dopri5", capture=0.1,
         max_points=wobble::basin::DEFAULT_MAX_POINTS, _checked=false))]
     #[allow(clippy::too_many_arguments)]
     fn new(

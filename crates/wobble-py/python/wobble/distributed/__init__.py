@@ -367,7 +367,7 @@ def basin(
     rtol: float = 1e-5,
     atol: float = 1e-9,
     method: str = "dopri5",
-    capture: float = 1e-2,
+    capture: float = 0.1,
     threads: Optional[int] = 1,
     max_points: int = 4_000_000,
     progress: Any = False,

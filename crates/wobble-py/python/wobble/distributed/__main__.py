@@ -84,7 +84,7 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--rtol", type=float, default=1e-5)
     b.add_argument("--atol", type=float, default=1e-9)
     b.add_argument("--method", default="dopri5", choices=["dopri5", "dop853"])
-    b.add_argument("--capture", type=float, default=1e-2, help="early stop of a survived run (0: none)")
+    b.add_argument("--capture", type=float, default=0.1, help="early stop of a survived run (0: none)")
     b.add_argument("--max-points", type=int, default=4_000_000)
     s = sub.add_parser("sweep", help="stability chart over two parameters (as `wobble chart --x --y`)")
     _common(s)
