@@ -239,12 +239,12 @@ pub struct PushOptions {
     #[serde(serialize_with = "history_name")]
     pub history: HistoryKind,
     /// Early stop of a survived run: the run counts as survived as soon as
-    /// max(|φ|, |σ|/α_g) has stayed below `capture · φ*` for max(τ, 1/|Re λ₁|) seconds,
-    /// where φ* is the smallest tilt of a nontrivial equilibrium ([`equilibrium_tilt`], 1 rad
-    /// if there is none) and λ₁ the rightmost root of straight-line motion (why that is
+    /// max(|φ|, |σ|/α_g) has stayed below `capture · φ*` for τ, where φ* is the smallest
+    /// tilt of a nontrivial equilibrium ([`equilibrium_tilt`], 1 rad if there is none), at
+    /// a point whose rightmost root λ₁ has |Re λ₁| · horizon ≥ 1, Re λ₁ < 0 (why that is
     /// enough: [`push_run`]). Default 0.1; 0 runs every survivor to the horizon, and so
-    /// does a point whose straight-line motion is not asymptotically stable. Only for the
-    /// delayed skater with the straight-line history.
+    /// does a point whose straight-line motion is not asymptotically stable or barely
+    /// decays. Only for the delayed skater with the straight-line history.
     pub capture: f64,
     /// Which solution of the neutral delayed skater a push starts ([`SimOptions::solution`];
     /// default Hale's, the regularised board's limit).
@@ -443,16 +443,18 @@ pub struct PushRun {
 /// on [t − τ, t] (the control (3.4.1) reads φ, φ̇ at t − τ; X, Y, ψ do not act back). Once
 /// max(|φ|, |σ|/α_g) stays below `level = capture · φ*` over a window of at least τ, the
 /// run is in the region where the linearised equation (3.4.4)–(3.4.6) governs: the restoring
-/// torque's nonlinearity is of relative size (level/φ*)² = capture² (10⁻⁴ by default)
+/// torque's nonlinearity is of relative size (level/φ*)² = capture² (10⁻² by default)
 /// against the linear one, and the nearest other equilibria (the saddles at ±φ* that
 /// bound the basin) are 1/capture times farther away. There the motion decays like
 /// e^{Re λ₁ t}, λ₁ the rightmost root of the characteristic function (3.4.8)
 /// ([`sweep::evaluate`], computed once per point), times a bounded transient factor that
-/// the margin 1/capture leaves room for; so the run survives the horizon. The window is
-/// max(τ, 1/|Re λ₁|): beyond the τ that fixes the future, the motion must stay small for
-/// the time in which a linear motion decays by e, so that a run that is small only in
-/// passing (or trapped near a small unstable orbit close to the stability boundary,
-/// where |Re λ₁| → 0 and the window grows to the horizon) is not stopped. Checked against
+/// the margin 1/capture leaves room for; so the run survives the horizon. The window is τ,
+/// the segment that fixes the future, checked at every accepted step (under Hale's
+/// solution, the default, steps end at every breakpoint kτ, so they are at most τ long)
+/// and densely over its last τ. Where
+/// |Re λ₁| · horizon < 1 (a linear motion would not even decay by e before the horizon:
+/// close to the stability boundary, where the basin can shrink below any fixed level, as
+/// at a subcritical Hopf edge) there is no early stop. Checked against
 /// runs to the horizon at every point of a 40 × 40 map (`tests/basin_warm.rs`): no bracket
 /// differs there, nor on 50 × 50 and two other maps across the stability boundaries
 /// (docs/performance.md).
@@ -473,7 +475,8 @@ pub fn push_run(
 struct Capture {
     /// max(|φ|, |σ|/α_g) below which the linearisation governs: `capture · φ*`.
     level: f64,
-    /// How long the motion must stay below `level` \[s\]: max(τ, 1/|Re λ₁|).
+    /// How long the motion must stay below `level` \[s\]: τ, or endless where
+    /// |Re λ₁| · horizon < 1.
     window: f64,
 }
 
@@ -499,7 +502,12 @@ fn capture_of(kind: ModelKind, p: &Params, opts: &PushOptions) -> Option<Capture
     };
     Some(Capture {
         level,
-        window: (1.0 / rate).max(p.tau),
+        // a linear motion that does not decay by e within the horizon: no early stop
+        window: if rate * opts.horizon >= 1.0 {
+            p.tau
+        } else {
+            f64::INFINITY
+        },
     })
 }
 

@@ -56,8 +56,9 @@ pub struct Args {
     #[arg(long, default_value = "hale", value_parser = ["hale", "pointwise"])]
     pub solution: String,
     /// Early stop of a survived run once max(|φ|, |σ|/α_g) has stayed below CAPTURE · φ*
-    /// for max(τ, 1/|Re λ₁|) (φ*: smallest nontrivial equilibrium tilt; λ₁: rightmost root,
-    /// so the linearised motion governs and decays); 0 runs every survivor to the horizon.
+    /// for τ (φ*: smallest nontrivial equilibrium tilt): the linearised motion governs
+    /// there and decays, where the rightmost root λ₁ has |Re λ₁| · horizon ≥ 1 (elsewhere
+    /// no early stop); 0 runs every survivor to the horizon.
     #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
     pub capture: f64,
     /// Run the full scan and bisection at every point instead of starting each point's
