@@ -77,7 +77,7 @@ fn fast_path_finds_the_full_searchs_brackets() {
         "fast path {sw} simulations, full search {sf}; {} points differ",
         differ.len()
     );
-    // measured: 7 717 against 19 152 (40 %); the saved runs are the long survivors below
+    // measured: 7 558 against 19 152 (39 %); the saved runs are the long survivors below
     // the threshold
     assert!(
         sw * 2 <= sf,
@@ -116,7 +116,7 @@ fn fast_path_finds_the_full_searchs_brackets() {
         t_fast / runs as f64,
         steps_full as f64 / runs as f64
     );
-    // measured: 29 % of the steps (≈ 100 against 350 a run, 3.1 s of 20)
+    // measured: 25 % of the steps (83.9 against 339.2 a run, 2.63 s of 20)
     assert!(runs > 300, "{runs} survivors");
     assert!(
         steps_fast * 10 <= steps_full * 4,
