@@ -27,13 +27,15 @@ fn bench(c: &mut Criterion) {
         |b| b.iter(|| safe_push(ModelKind::DelayedPd, black_box(&big), &o).unwrap()),
     );
     // the early stop (PushOptions::capture) against the run to the horizon
-    c.bench_function("basin: one surviving push at E.1 (sigma 0.1, early stop)", |b| {
-        b.iter(|| push(ModelKind::DelayedPd, black_box(&e1), &o, 0.1).unwrap())
-    });
+    c.bench_function(
+        "basin: one surviving push at E.1 (sigma 0.1, early stop)",
+        |b| b.iter(|| push(ModelKind::DelayedPd, black_box(&e1), &o, 0.1).unwrap()),
+    );
     let to_horizon = PushOptions::default().capture(0.0);
-    c.bench_function("basin: one surviving push at E.1 (sigma 0.1, to 20 s)", |b| {
-        b.iter(|| push(ModelKind::DelayedPd, black_box(&e1), &to_horizon, 0.1).unwrap())
-    });
+    c.bench_function(
+        "basin: one surviving push at E.1 (sigma 0.1, to 20 s)",
+        |b| b.iter(|| push(ModelKind::DelayedPd, black_box(&e1), &to_horizon, 0.1).unwrap()),
+    );
     // two rows of 25 points near the timing map of docs/performance.md (τ = 0.1 s, P = 90 N m,
     // V from 2.3 to 3.3 m/s, D = 19 and 21 N m s, σ(0) up to 6 rad/s), one thread: warm start against the full
     // search at every point

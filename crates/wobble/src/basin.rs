@@ -495,10 +495,12 @@ fn capture_of(kind: ModelKind, p: &Params, opts: &PushOptions) -> Option<Capture
         Ok((c, _)) if c.verdict == Some(Verdict::AsymptoticallyStable) && c.abscissa < 0.0 => {
             -c.abscissa
         }
-        _ => return Some(Capture {
-            level,
-            window: f64::INFINITY,
-        }),
+        _ => {
+            return Some(Capture {
+                level,
+                window: f64::INFINITY,
+            })
+        }
     };
     Some(Capture {
         level,

@@ -97,8 +97,14 @@ fn fast_path_finds_the_full_searchs_brackets() {
         let p = sp.params_at(k % 40, k / 40).unwrap();
         let a = push_run(ModelKind::DelayedPd, &p, &sp.push, c.push.safe).unwrap();
         let b = push_run(ModelKind::DelayedPd, &p, &to_horizon.push, c.push.safe).unwrap();
-        assert!(matches!(a.outcome, PushOutcome::Survived { .. }), "{k}: {a:?}");
-        assert!(matches!(b.outcome, PushOutcome::Survived { .. }), "{k}: {b:?}");
+        assert!(
+            matches!(a.outcome, PushOutcome::Survived { .. }),
+            "{k}: {a:?}"
+        );
+        assert!(
+            matches!(b.outcome, PushOutcome::Survived { .. }),
+            "{k}: {b:?}"
+        );
         // capture 0: every survivor runs to the horizon
         assert_eq!(b.t, 20.0, "{k}: {b:?}");
         // (near the stability edge, where Re λ₁ → 0, the window of the early stop grows and a
