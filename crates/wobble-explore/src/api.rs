@@ -81,7 +81,9 @@ pub async fn stability(
     Ok(json_response(&v, Some(ms)))
 }
 
-/// The two axes of a chart request (`x=P:0:100:200`, `y=D:0:40:200`), within the limits.
+/// The two axes of a chart request (`x=P:0:100:200`, `y=D:0:40:200`), within the limits,
+/// and `abscissa=true` to compute the delayed skater's spectral abscissa too (off by
+/// default, as in the library, the CLI and Python: the chart shows verdicts and counts).
 fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepOptions, ApiError> {
     let axis = |key: &str, default: &str| -> Result<SweepAxis, ApiError> {
         let s = r.options.get(key).map_or(default, String::as_str);
@@ -104,7 +106,10 @@ fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepOptions, ApiError> 
             x.points, y.points, lim.max_grid_points
         )));
     }
-    SweepOptions::new(r.model, r.params, x, y).map_err(|e| ApiError::BadRequest(e.to_string()))
+    let abscissa = r.switch("abscissa", false)?;
+    SweepOptions::new(r.model, r.params, x, y)
+        .map(|s| s.abscissa(abscissa))
+        .map_err(|e| ApiError::BadRequest(e.to_string()))
 }
 
 /// `GET /api/chart?model=…&x=KEY:MIN:MAX:N&y=KEY:MIN:MAX:N&…`: a stability chart.
@@ -112,7 +117,7 @@ pub async fn chart_handler(
     State(state): State<Arc<AppState>>,
     RawQuery(q): RawQuery,
 ) -> Result<Response, ApiError> {
-    let r = parsed(&state, &q, &["x", "y"])?;
+    let r = parsed(&state, &q, &["x", "y", "abscissa"])?;
     let spec = chart_spec(&state, &r)?;
     let (text, ms) = heavy(&state, move || {
         let c = chart(&spec).map_err(|e| ApiError::BadRequest(e.to_string()))?;

@@ -164,10 +164,23 @@ pub fn overlays(spec: &SweepOptions) -> Vec<Overlay> {
     out
 }
 
+/// The columns a chart holds, the CLI's `computed` (`wobble-report` `grid_metadata`):
+/// the two keys, `verdict`, `abscissa` where [`SweepOptions::computes_abscissa`], `unstable`.
+pub fn computed(spec: &SweepOptions) -> Value {
+    if spec.computes_abscissa() {
+        json!([spec.x.key, spec.y.key, "verdict", "abscissa", "unstable"])
+    } else {
+        json!([spec.x.key, spec.y.key, "verdict", "unstable"])
+    }
+}
+
 /// The chart as JSON text: axes, row-major cells (`cells[j·nx + i]`, x fastest) as
 /// verdict codes ([`VERDICT_CODES`]), unstable-root counts (`null`: undefined) and
-/// spectral abscissae [1/s] (`null`: undecided), the verdict counts, the overlays and the
-/// current point (the base parameters' values of the two keys).
+/// spectral abscissae [1/s] (`null`: undecided, or not computed), the verdict counts, the
+/// overlays, the current point (the base parameters' values of the two keys) and
+/// `computed`, the columns computed (as the CLI's grid JSON: without `abscissa` unless the
+/// request asked for it, when the delayed skater's abscissa is `null` except at
+/// essentially unstable points).
 ///
 /// The three cell arrays are written directly (numbers formatted by `ryu`, as serde_json
 /// formats them), which is 5–10 times faster than building a `serde_json::Value` of
@@ -210,6 +223,7 @@ pub fn chart_json(c: &Chart) -> String {
     field(&mut out, "x", &axis(&spec.x));
     field(&mut out, "y", &axis(&spec.y));
     field(&mut out, "current", &current);
+    field(&mut out, "computed", &computed(spec));
     field(&mut out, "verdict_codes", &json!(VERDICT_CODES));
     out.push_str("\"verdict\":[");
     for (k, cell) in g.cells.iter().enumerate() {
@@ -267,7 +281,9 @@ mod tests {
             // D up to 250 N m s reaches |d̃| ≥ 1: essentially unstable cells, null counts
             SweepAxis::parse("D:-10:250:17").unwrap(),
         )
-        .unwrap();
+        .unwrap()
+        // with the abscissa: its numbers are what the hand-written formatting must get right
+        .abscissa(true);
         let c = chart(&spec).unwrap();
         let g = &c.grid;
         assert!(g.cells.iter().any(|x| x.unstable.is_none()));
@@ -293,6 +309,7 @@ mod tests {
             "x": {"key": "P", "min": 0.0, "max": 90.0, "points": 23},
             "y": {"key": "D", "min": -10.0, "max": 250.0, "points": 17},
             "current": {"x": spec.base.P, "y": spec.base.D},
+            "computed": ["P", "D", "verdict", "abscissa", "unstable"],
             "verdict_codes": VERDICT_CODES,
             "verdict": g.cells.iter().map(|x| code(x.verdict)).collect::<Vec<_>>(),
             "unstable": g.cells.iter().map(|x| x.unstable).collect::<Vec<_>>(),

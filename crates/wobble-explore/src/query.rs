@@ -51,6 +51,20 @@ impl Resolved {
         }
     }
 
+    /// An endpoint option parsed as a switch (`true`/`false`, `1`/`0`), or `default` when
+    /// absent.
+    pub fn switch(&self, key: &str, default: bool) -> Result<bool, ApiError> {
+        match self.options.get(key).map(String::as_str) {
+            None => Ok(default),
+            Some("true" | "1") => Ok(true),
+            Some("false" | "0") => Ok(false),
+            Some(v) => Err(ApiError::BadRequest(format!(
+                "{key} = `{}`: expected true or false",
+                wobble::fmt::echo(v)
+            ))),
+        }
+    }
+
     /// An endpoint option parsed as a whole number ≥ 0, or `default` when absent.
     pub fn count(&self, key: &str, default: usize) -> Result<usize, ApiError> {
         match self.options.get(key) {

@@ -183,6 +183,63 @@ async fn chart_cells_agree_with_the_stability_report_and_carry_the_overlays() {
     assert_eq!(get(uri).await.body, r.body);
 }
 
+/// `abscissa=true` computes the delayed skater's spectral abscissa, as `wobble chart
+/// --abscissa` and Python's `sweep(..., abscissa=True)`; without it (the default of every
+/// face) only where it is free (essentially unstable points). Both settings give the
+/// library's sweep with the same setting (what the CLI and Python run), the same verdicts
+/// and counts, and say what was computed.
+#[tokio::test]
+async fn chart_abscissa_only_when_asked_for_as_in_the_other_faces() {
+    let base = cases::get("table-3.2").unwrap().params;
+    // D up to 300 N m s reaches |d̃| ≥ 1: essentially unstable cells
+    let (x, y) = ("P:-200:800:17", "D:-100:300:13");
+    let mut charts = Vec::new();
+    for (query, abscissa) in [("", false), ("&abscissa=false", false), ("&abscissa=true", true)] {
+        let r = get(&format!("/api/chart?case=table-3.2&x={x}&y={y}{query}")).await;
+        assert_eq!(r.status, StatusCode::OK, "{}", r.body);
+        let c = r.json();
+        let spec = wobble::sweep::SweepOptions::new(
+            wobble::ModelKind::DelayedPd,
+            base,
+            wobble::sweep::SweepAxis::parse(x).unwrap(),
+            wobble::sweep::SweepAxis::parse(y).unwrap(),
+        )
+        .unwrap()
+        .abscissa(abscissa);
+        let lib = wobble::sweep::sweep(&spec, &|_, _| {}).unwrap();
+        let computed: Vec<&str> = c["computed"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect();
+        assert_eq!(computed.contains(&"abscissa"), abscissa, "{query}");
+        let a = c["abscissa"].as_array().unwrap();
+        let mut essential = 0;
+        for (k, cell) in lib.cells.iter().enumerate() {
+            assert_eq!(c["unstable"][k].as_u64(), cell.unstable.map(u64::from), "{k}");
+            match a[k].as_f64() {
+                // JSON text of the shortest round-trip form: equal to the last bits but
+                // for the parser's rounding
+                Some(v) => assert!((v - cell.abscissa).abs() <= 1e-15 * cell.abscissa.abs()),
+                None => assert!(!cell.abscissa.is_finite(), "{k}: {}", cell.abscissa),
+            }
+            if cell.verdict == Some(linear::Verdict::EssentiallyUnstable) {
+                essential += 1;
+                assert!(a[k].is_f64(), "{k}: free at |d̃| ≥ 1");
+            } else if !abscissa {
+                assert!(a[k].is_null(), "{k}: computed although not asked for");
+            }
+        }
+        assert!(essential > 0);
+        charts.push(c);
+    }
+    assert_eq!(charts[0], charts[1]);
+    assert_eq!(charts[0]["verdict"], charts[2]["verdict"]);
+    assert_eq!(charts[0]["unstable"], charts[2]["unstable"]);
+    assert_eq!(charts[0]["counts"], charts[2]["counts"]);
+}
+
 #[tokio::test]
 async fn chart_over_any_two_parameters_and_models() {
     let r = get("/api/chart?model=self-balancing&x=V:0.1:4:20&y=s_t:0:200:20").await;
@@ -317,6 +374,7 @@ async fn bad_input_gets_400_with_the_cli_message() {
         ("/api/chart?x=P:0:10:20&y=P:0:1:20", "both axes"),
         ("/api/chart?x=speed:0:10:20&y=D:0:1:20", "unknown parameter"),
         ("/api/chart?x=a:-1:1:20&y=D:0:1:20", "grid point"),
+        ("/api/chart?abscissa=yes", "expected true or false"),
         ("/api/simulate?t_end=-1", "t_end"),
         ("/api/simulate?t_end=x", "t_end"),
         ("/api/simulate?samples=1", "samples"),

@@ -19,6 +19,8 @@ fn spec(model: ModelKind, n: usize) -> SweepOptions {
         SweepAxis::new("D", -100.0, 300.0, n).unwrap(),
     )
     .unwrap()
+    // issue 5's targets were set for the full chart (with the abscissa): keep measuring it
+    .abscissa(true)
 }
 
 fn bench(c: &mut Criterion) {

@@ -30,9 +30,9 @@
 //!   spectral abscissa from [`wobble_spectrum::rightmost_root`] (certified by the count),
 //!   warm-started from the previous point of the row. |d̃| ≥ 1 (unstable difference
 //!   operator) is essentially unstable with abscissa ln|d̃|/τ. At τ = 0 the PD skater.
-//!   With [`SweepOptions::abscissa`] off, the rightmost root is skipped: the count gives
-//!   stable/unstable and D on the real half-line static/dynamic ([`classify_quasi_count`],
-//!   same verdicts), several times cheaper a point.
+//!   With [`SweepOptions::abscissa`] off (the default), the rightmost root is skipped:
+//!   the count gives stable/unstable and D on the real half-line static/dynamic
+//!   ([`classify_quasi_count`], same verdicts), several times cheaper a point.
 //! - every other model: the characteristic polynomial of its Jacobian
 //!   ([`crate::linear::jacobian`], Faddeev–LeVerrier) and its roots ([`wobble_spectrum::Poly`]).
 //!
@@ -335,11 +335,14 @@ pub struct SweepOptions {
     pub y: SweepAxis,
     /// Largest result array allowed, in bytes ([`DEFAULT_MAX_BYTES`]).
     pub max_bytes: usize,
-    /// Whether the delayed skater's spectral abscissa is computed (`true` by default). Off,
-    /// its cells hold the verdict and the root count only, the abscissa is NaN, and the
-    /// sweep costs a root count a point instead of a certified rightmost root
-    /// ([`classify_quasi_count`]); the verdicts are the same. The polynomial models and
-    /// the essentially unstable cells get their abscissa either way (it is free there).
+    /// Whether the delayed skater's spectral abscissa is computed (`false` by default, as
+    /// in every face: `wobble chart --abscissa`, Python's `sweep(..., abscissa=True)`).
+    /// Off, the delayed skater's cells hold the verdict and the root count only: the
+    /// abscissa is NaN except at essentially unstable points (|d̃| ≥ 1, where it is
+    /// ln|d̃|/τ and free), and the sweep costs a root count a point (≈ 0.3 µs) instead of
+    /// a certified rightmost root (which doubles the sweep; [`classify_quasi_count`]); the verdicts
+    /// and counts are the same. The polynomial models get their abscissa either way (it
+    /// is free there); [`SweepOptions::computes_abscissa`] says which case holds.
     pub abscissa: bool,
 }
 
@@ -377,7 +380,7 @@ impl SweepOptions {
             x,
             y,
             max_bytes: DEFAULT_MAX_BYTES,
-            abscissa: true,
+            abscissa: false,
         })
     }
 

@@ -21,7 +21,9 @@ fn run(model: ModelKind, base: Params, x: &str, y: &str) -> SweepGrid {
         SweepAxis::parse(x).unwrap(),
         SweepAxis::parse(y).unwrap(),
     )
-    .unwrap();
+    .unwrap()
+    // the abscissa too: the tests below compare it with `evaluate` and the references
+    .abscissa(true);
     sweep(&spec, &|_, _| {}).unwrap()
 }
 
@@ -336,7 +338,9 @@ fn deterministic_across_thread_counts() {
         SweepAxis::parse("P:0:800:150").unwrap(),
         SweepAxis::parse("D:-100:300:120").unwrap(),
     )
-    .unwrap();
+    .unwrap()
+    // with the abscissa: its warm starts along a row are what could depend on threads
+    .abscissa(true);
     let pool = |n| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)

@@ -1,4 +1,4 @@
-//! The sweep without the spectral abscissa (`SweepOptions::abscissa(false)`,
+//! The sweep without the spectral abscissa (the default, `SweepOptions::abscissa(false)`,
 //! `classify_quasi_count`) against the full method (certified rightmost root): the same
 //! verdict and the same root count at every point of the thesis's delayed charts.
 
@@ -34,8 +34,10 @@ fn both(model: ModelKind, case: &str, x: &str, y: &str) -> (SweepGrid, SweepGrid
         SweepAxis::parse(y).unwrap(),
     )
     .unwrap();
-    let full = sweep(&spec, &|_, _| {}).unwrap();
-    let fast = sweep(&spec.clone().abscissa(false), &|_, _| {}).unwrap();
+    // the default is the verdict-only sweep (issue 18: the abscissa only where asked for)
+    assert!(!spec.abscissa);
+    let full = sweep(&spec.clone().abscissa(true), &|_, _| {}).unwrap();
+    let fast = sweep(&spec, &|_, _| {}).unwrap();
     (full, fast)
 }
 

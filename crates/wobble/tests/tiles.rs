@@ -41,7 +41,9 @@ fn sweep_rows_put_together_are_the_sweep() {
         SweepAxis::new("P", 0.0, 120.0, 23).unwrap(),
         SweepAxis::new("D", -10.0, 40.0, 11).unwrap(),
     )
-    .unwrap();
+    .unwrap()
+    // with the abscissa, whose warm starts run along each row
+    .abscissa(true);
     let whole: Vec<_> = sweep(&spec, &|_, _| {}).unwrap().cells;
     let whole: Vec<_> = whole.iter().map(cell_bits).collect();
     for (size, threads) in [(1, Some(1)), (3, Some(2)), (7, None)] {
