@@ -149,6 +149,8 @@ impl PyGrid {
         crate::convert::array2(py, self.g.ny(), self.g.nx(), d)
     }
     /// Spectral abscissa sup Re λ [1/s] (float64, NaN where undecided), shape (len(y), len(x)).
+    /// Of the delayed skater only if asked for (`sweep(..., abscissa=True)`, see
+    /// `abscissa_computed`): otherwise NaN except at essentially unstable points (ln|d̃|/τ).
     #[getter]
     fn abscissa<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let d = self.g.cells.iter().map(|c| c.abscissa).collect();
@@ -165,6 +167,24 @@ impl PyGrid {
             .map(|c| c.unstable.map_or(-1, |n| n as i32))
             .collect();
         crate::convert::array2(py, self.g.ny(), self.g.nx(), d)
+    }
+    /// Whether the abscissa was computed at every decided point: always for the polynomial
+    /// models, for the delayed skater when asked for (`sweep(..., abscissa=True)`).
+    #[getter]
+    fn abscissa_computed(&self) -> bool {
+        self.g.spec.computes_abscissa()
+    }
+    /// The columns computed, as the CLI's grid JSON "computed": the two keys, "verdict",
+    /// "abscissa" (only if `abscissa_computed`) and "unstable".
+    #[getter]
+    fn computed(&self) -> Vec<String> {
+        let s = &self.g.spec;
+        let mut c = vec![s.x.key.clone(), s.y.key.clone(), "verdict".to_string()];
+        if s.computes_abscissa() {
+            c.push("abscissa".to_string());
+        }
+        c.push("unstable".to_string());
+        c
     }
     /// Whether each point is (asymptotically or marginally) stable, shape (len(y), len(x)).
     #[getter]
@@ -183,9 +203,10 @@ impl PyGrid {
     }
 }
 
-/// sweep(params, x, y, model=None, progress=None) -> Grid. See `help(wobble.sweep)`.
+/// sweep(params, x, y, model=None, progress=None, abscissa=False) -> Grid. See
+/// `help(wobble.sweep)`.
 #[pyfunction]
-#[pyo3(signature = (params, x, y, model=None, progress=None))]
+#[pyo3(signature = (params, x, y, model=None, progress=None, abscissa=false))]
 pub fn sweep(
     py: Python<'_>,
     params: PyRef<'_, PyParams>,
@@ -193,11 +214,13 @@ pub fn sweep(
     y: &Bound<'_, PyAny>,
     model: Option<&str>,
     progress: Option<&Bound<'_, PyAny>>,
+    abscissa: bool,
 ) -> PyResult<PyGrid> {
     guard(|| {
         let kind = params.model_or(model)?;
         let spec = SweepOptions::new(kind, params.p, axis("x", x)?, axis("y", y)?)
-            .map_err(errors::param)?;
+            .map_err(errors::param)?
+            .abscissa(abscissa);
         let total = spec.len();
         let g = run_watched(py, progress, total, move |ctl| {
             lib_sweep(&spec, &|done, _n| ctl.tick(done))

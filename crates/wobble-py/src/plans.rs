@@ -103,13 +103,14 @@ pub struct SweepPlan {
 #[pymethods]
 impl SweepPlan {
     #[new]
-    #[pyo3(signature = (params, x, y, model=None))]
+    #[pyo3(signature = (params, x, y, model=None, abscissa=false))]
     fn new(
         py: Python<'_>,
         params: Bound<'_, PyParams>,
         x: Bound<'_, PyAny>,
         y: Bound<'_, PyAny>,
         model: Option<&str>,
+        abscissa: bool,
     ) -> PyResult<Self> {
         guard(|| {
             let p = params.borrow();
@@ -120,12 +121,14 @@ impl SweepPlan {
                 crate::grids::axis("x", &x)?,
                 crate::grids::axis("y", &y)?,
             )
-            .map_err(errors::param)?;
+            .map_err(errors::param)?
+            .abscissa(abscissa);
             spec.check_size().map_err(errors::param)?;
             let m = model.into_pyobject(py)?.into_any();
+            let a = abscissa.into_pyobject(py)?.to_owned().into_any();
             Ok(SweepPlan {
                 spec,
-                args: args_tuple(py, vec![params.into_any(), x, y, m])?,
+                args: args_tuple(py, vec![params.into_any(), x, y, m, a])?,
             })
         })
     }
@@ -144,7 +147,8 @@ impl SweepPlan {
     fn unit_points(&self) -> usize {
         self.spec.x.points
     }
-    /// The rows `start..end` as columns verdict, abscissa, unstable (row-major).
+    /// The rows `start..end` as columns verdict, abscissa (NaN where not computed),
+    /// unstable (row-major).
     #[pyo3(signature = (start, end, threads=Some(1)))]
     fn tile<'py>(
         &self,
@@ -195,6 +199,8 @@ impl SweepPlan {
             "params": to_value(&s.base)?,
             "x": to_value(&s.x)?,
             "y": to_value(&s.y)?,
+            // a checkpoint of tiles with (or without) the abscissa is not this sweep's
+            "abscissa": s.abscissa,
         });
         to_py(py, &v)
     }

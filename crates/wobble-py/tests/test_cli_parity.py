@@ -6,6 +6,7 @@ print numbers with a fixed number of digits, so those comparisons use the CSV's 
 """
 
 import csv
+import json
 import math
 
 import numpy as np
@@ -101,29 +102,43 @@ def test_simulation_equals_cli(kw, args, cli_json, tmp_path):
         np.testing.assert_allclose(col, ref_col, rtol=1e-12, atol=1e-300)
 
 
-def test_sweep_equals_cli_chart_csv(cli, tmp_path):
+@pytest.mark.parametrize("abscissa", [False, True])
+def test_sweep_equals_cli_chart_csv(cli, tmp_path, abscissa):
+    """The chart with and without the abscissa (default off in both faces): the CLI's CSV
+    cell for cell, and its JSON's "computed" is the Grid's ``computed``. The box reaches
+    |d̃| ≥ 1 (essentially unstable, where the abscissa is free either way)."""
     code, _, err = cli(
-        "chart", "--model", "delayed-pd", "--x", "P:0:100:21", "--y", "D:0:40:11",
-        "--set", "V=3", "--abscissa", "--out", str(tmp_path), "--quiet",
+        "chart", "--model", "delayed-pd", "--x", "P:0:100:21", "--y", "D:0:400:41",
+        "--set", "V=3", *(["--abscissa"] if abscissa else []), "--out", str(tmp_path), "--quiet",
     )
     assert code == 0, err
     files = list(tmp_path.glob("*.csv"))
     assert len(files) == 1
     with open(files[0]) as fh:
         rows = list(csv.DictReader(fh))
-    g = wobble.sweep(wobble.Params(V=3), x=("P", 0, 100, 21), y="D:0:40:11", model="delayed-pd")
-    assert g.verdict.shape == (11, 21) and len(rows) == 11 * 21
+    with open(files[0].with_suffix(".json")) as fh:
+        meta = json.load(fh)
+    kw = {"abscissa": True} if abscissa else {}
+    g = wobble.sweep(wobble.Params(V=3), x=("P", 0, 100, 21), y="D:0:400:41", model="delayed-pd", **kw)
+    assert g.verdict.shape == (41, 21) and len(rows) == 41 * 21
+    assert g.computed == meta["computed"]
+    assert g.abscissa_computed is abscissa and ("abscissa" in g.computed) is abscissa
     names = g.verdict_names
+    kinds = set()
     for k, r in enumerate(rows):
         j, i = divmod(k, 21)
         # the chart CSV prints the shortest round-trip repr: exact
         assert float(r["P"]) == g.x[i] and float(r["D"]) == g.y[j]
         assert r["verdict"] == names[g.verdict[j, i]]
+        kinds.add(r["verdict"])
         if r["abscissa"] == "":
             assert math.isnan(g.abscissa[j, i])
+            assert not abscissa or r["verdict"] == "undecided"
         else:
             assert float(r["abscissa"]) == g.abscissa[j, i]
+            assert abscissa or r["verdict"] == "essentially-unstable"
         assert (int(r["unstable"]) if r["unstable"] else -1) == g.unstable[j, i]
+    assert {"asymptotically-stable", "essentially-unstable"} <= kinds, kinds
 
 
 def test_basin_equals_cli_basin_csv(cli, tmp_path):

@@ -101,6 +101,23 @@ def test_automatic_tiles_equal_the_local_call(clients, local_sweep, local_basin)
     same_bytes(wd.sweep(clients[2], SWEEP_P, **SWEEP), local_sweep, GRID_FIELDS)
 
 
+def test_sweep_with_the_abscissa_equals_the_local_call(clients, local_sweep):
+    """``abscissa=True`` as in the local call: the same bytes, the abscissa computed; the
+    verdicts and counts those of the default sweep (without it)."""
+    axes = dict(x=("P", 0.0, 100.0, 40), y=("D", 0.0, 40.0, 30))
+    local = wobble.sweep(SWEEP_P, **axes, abscissa=True)
+    g = wd.sweep(clients[2], SWEEP_P, **axes, abscissa=True, tile=4)
+    same_bytes(g, local, GRID_FIELDS)
+    assert g.abscissa_computed and "abscissa" in g.computed
+    assert not local_sweep.abscissa_computed and "abscissa" not in local_sweep.computed
+    plain = wd.sweep(clients[2], SWEEP_P, **axes, tile=4)
+    same_bytes(plain, wobble.sweep(SWEEP_P, **axes), GRID_FIELDS)
+    same_bytes(plain, g, ["verdict", "unstable"])
+    # verdict code 4: essentially unstable, where the abscissa ln|d̃|/τ is free
+    decided, free = g.verdict != 5, g.verdict == 4
+    assert np.isfinite(g.abscissa[decided]).all() and np.isnan(plain.abscissa[~free]).all()
+
+
 def test_ensemble_fall_map_and_amplitude_equal_the_local_calls(clients):
     c = clients[2]
     p = wobble.Params(case="E.1", sigma=0.0)
@@ -212,6 +229,9 @@ def test_a_killed_driver_restarts_from_its_checkpoint(clients, local_basin, tmp_
         wd.basin(c, BASIN_P, **{**BASIN, "horizon": 6.0}, checkpoint=str(ck))
     with pytest.raises(wd.CheckpointError, match="different spec"):
         wd.sweep(c, SWEEP_P, **SWEEP, checkpoint=str(ck))
+    # a sweep's checkpoint says whether its tiles hold the abscissa
+    assert wobble._wobble.SweepPlan(SWEEP_P, **SWEEP).spec()["abscissa"] is False
+    assert wobble._wobble.SweepPlan(SWEEP_P, **SWEEP, abscissa=True).spec()["abscissa"] is True
     assert isinstance(wd.CheckpointError("x"), wobble.ParamError)
 
 

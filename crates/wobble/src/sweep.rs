@@ -1,5 +1,5 @@
 //! Two-parameter stability sweeps: any two parameters by key, any model, per grid point the
-//! verdict, the spectral abscissa and the number of unstable characteristic roots.
+//! verdict, the number of unstable characteristic roots and (when asked for) the spectral abscissa.
 //!
 //! ```
 //! use wobble::sweep::{sweep, SweepAxis, SweepOptions};

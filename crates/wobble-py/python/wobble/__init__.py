@@ -284,6 +284,7 @@ def sweep(
     y: Axis,
     model: Optional[str] = None,
     progress: ProgressArg = False,
+    abscissa: bool = False,
 ) -> Grid:
     """A two-parameter stability chart (as ``wobble chart --model M --x ... --y ...``).
 
@@ -299,20 +300,29 @@ def sweep(
     progress : bool or callable
         True: a progress bar (tqdm in a terminal or Jupyter if installed, else a text bar
         on stderr); a callable is called with (points done, points in total).
+    abscissa : bool
+        Also compute the delayed skater's spectral abscissa at every point (as
+        ``wobble chart --abscissa``; default False, as the CLI and the library). Without
+        it the verdicts and root counts are the same and the sweep costs about half:
+        the root count decides the verdict, the certified rightmost root is skipped, and
+        ``.abscissa`` is NaN except at essentially unstable points (ln|d̃|/τ). The
+        polynomial models always get it (it is free there).
 
     Returns
     -------
     Grid
         ``.x``, ``.y`` (1-D axes); ``.verdict`` (int8 codes, see ``.verdict_names``),
         ``.abscissa`` (float64, spectral abscissa [1/s]), ``.unstable`` (int32, −1 where
-        undefined), ``.stable`` (bool), each of shape (len(y), len(x)); ``.to_xarray()``.
+        undefined), ``.stable`` (bool), each of shape (len(y), len(x)); ``.to_xarray()``;
+        ``.computed`` (the columns computed, as the CLI's grid JSON "computed") and
+        ``.abscissa_computed`` (bool).
 
     The GIL is released while the chart is computed in parallel; Ctrl-C raises
     ``KeyboardInterrupt`` within a second.
     """
     cb, close = _bar(progress, _axis_len(x) * _axis_len(y), "sweep")
     try:
-        return _wobble.sweep(params, x, y, model, cb)
+        return _wobble.sweep(params, x, y, model, cb, abscissa)
     finally:
         close()
 
@@ -589,7 +599,7 @@ def _grid_to_xarray(self: Grid):
             "unstable": (dims, self.unstable),
         },
         coords={self.x_key: self.x, self.y_key: self.y},
-        attrs={"model": self.model},
+        attrs={"model": self.model, "computed": list(self.computed)},
     )
 
 

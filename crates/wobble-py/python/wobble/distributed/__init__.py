@@ -339,6 +339,7 @@ def sweep(
     y,
     model: Optional[str] = None,
     progress: Any = False,
+    abscissa: bool = False,
     *,
     tile: Optional[int] = None,
     tile_seconds: float = TILE_SECONDS,
@@ -347,9 +348,10 @@ def sweep(
     threads: Optional[int] = 1,
 ):
     """:func:`wobble.sweep` on the cluster, in tiles of rows; the same ``Grid``, bit for
-    bit. An invalid grid point raises the local call's ``ParamError`` (the first bad point
-    in row-major order). Options: see :mod:`wobble.distributed`."""
-    plan = _wobble.SweepPlan(params, x, y, model)
+    bit (``abscissa`` as there: off by default). An invalid grid point raises the local
+    call's ``ParamError`` (the first bad point in row-major order). Options: see
+    :mod:`wobble.distributed`."""
+    plan = _wobble.SweepPlan(params, x, y, model, abscissa)
     return run_plan(client, plan, **_opts(locals()))
 
 

@@ -88,6 +88,9 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--max-points", type=int, default=4_000_000)
     s = sub.add_parser("sweep", help="stability chart over two parameters (as `wobble chart --x --y`)")
     _common(s)
+    s.add_argument("--abscissa", action="store_true",
+                   help="also compute the delayed skater's spectral abscissa (as `wobble chart "
+                   "--abscissa`; without it that column is empty but at essentially unstable points)")
     return ap
 
 
@@ -148,7 +151,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                                             a.coarse, a.refine, a.rtol, a.atol, a.method, a.capture,
                                             a.max_points)
         else:
-            plan = wobble._wobble.SweepPlan(p, a.x, a.y, a.model)
+            plan = wobble._wobble.SweepPlan(p, a.x, a.y, a.model, a.abscissa)
         client, cluster = _client(a)
     except (wobble.ParamError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
@@ -162,7 +165,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             lines, name = _basin_csv(r), "basin.csv"
             warnings = list(r.warnings)
         else:
-            r = sweep(client, p, a.x, a.y, a.model, **opts)
+            r = sweep(client, p, a.x, a.y, a.model, abscissa=a.abscissa, **opts)
             lines, name = _sweep_csv(r), "sweep.csv"
             warnings = []
         secs = time.monotonic() - t0
