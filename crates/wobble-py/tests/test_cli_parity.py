@@ -105,11 +105,12 @@ def test_simulation_equals_cli(kw, args, cli_json, tmp_path):
 @pytest.mark.parametrize("abscissa", [False, True])
 def test_sweep_equals_cli_chart_csv(cli, tmp_path, abscissa):
     """The chart with and without the abscissa (default off in both faces): the CLI's CSV
-    cell for cell, and its JSON's "computed" is the Grid's ``computed``. The box reaches
-    |d̃| ≥ 1 (essentially unstable, where the abscissa is free either way)."""
+    cell for cell, and its JSON's "computed" is the Grid's ``computed``. The box (table 3.2)
+    holds every verdict kind and reaches |d̃| ≥ 1 (essentially unstable, where the abscissa
+    is free either way)."""
     code, _, err = cli(
-        "chart", "--model", "delayed-pd", "--x", "P:0:100:21", "--y", "D:0:400:41",
-        "--set", "V=3", *(["--abscissa"] if abscissa else []), "--out", str(tmp_path), "--quiet",
+        "chart", "--model", "delayed-pd", "--x", "P:0:120:25", "--y", "D:-20:300:33",
+        "--case", "table-3.2", *(["--abscissa"] if abscissa else []), "--out", str(tmp_path), "--quiet",
     )
     assert code == 0, err
     files = list(tmp_path.glob("*.csv"))
@@ -119,14 +120,15 @@ def test_sweep_equals_cli_chart_csv(cli, tmp_path, abscissa):
     with open(files[0].with_suffix(".json")) as fh:
         meta = json.load(fh)
     kw = {"abscissa": True} if abscissa else {}
-    g = wobble.sweep(wobble.Params(V=3), x=("P", 0, 100, 21), y="D:0:400:41", model="delayed-pd", **kw)
-    assert g.verdict.shape == (41, 21) and len(rows) == 41 * 21
+    g = wobble.sweep(wobble.Params(case="table-3.2"), x=("P", 0, 120, 25), y="D:-20:300:33",
+                     model="delayed-pd", **kw)
+    assert g.verdict.shape == (33, 25) and len(rows) == 33 * 25
     assert g.computed == meta["computed"]
     assert g.abscissa_computed is abscissa and ("abscissa" in g.computed) is abscissa
     names = g.verdict_names
     kinds = set()
     for k, r in enumerate(rows):
-        j, i = divmod(k, 21)
+        j, i = divmod(k, 25)
         # the chart CSV prints the shortest round-trip repr: exact
         assert float(r["P"]) == g.x[i] and float(r["D"]) == g.y[j]
         assert r["verdict"] == names[g.verdict[j, i]]

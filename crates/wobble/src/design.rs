@@ -51,6 +51,7 @@ use crate::params::Params;
 use crate::sweep::{SweepAxis, SweepError};
 use serde::Serialize;
 use wobble_fmt::num;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Why a design could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -957,6 +958,20 @@ pub fn margin_set(
     o: &SearchOptions,
     threads: Option<usize>,
 ) -> Result<MarginSet, DesignError> {
+    margin_set_with(base, s_max, fraction, n, o, threads, &|_, _| {})
+}
+
+/// [`margin_set`] calling `progress(done, n)` after each scanned value of 1/r and after
+/// each bisection step (with done = n then), so a caller can show progress or stop.
+fn margin_set_with(
+    base: &Params,
+    s_max: f64,
+    fraction: f64,
+    n: usize,
+    o: &SearchOptions,
+    threads: Option<usize>,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<MarginSet, DesignError> {
     let b = *base;
     let target = (1.0 + fraction) * b.tau * Groups::new(&b).alpha_g;
     let n = n.max(3) | 1;
@@ -969,12 +984,18 @@ pub fn margin_set(
             }
         })
         .collect();
-    let tt: Vec<f64> = executor::map_indexed(n, threads, &|k| best_margin_tilde(&b, s[k], o))?
-        .into_iter()
-        .collect::<Result<_, _>>()?;
+    let done = AtomicUsize::new(0);
+    let tt: Vec<f64> = executor::map_indexed(n, threads, &|k| {
+        let t = best_margin_tilde(&b, s[k], o);
+        progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
+        t
+    })?
+    .into_iter()
+    .collect::<Result<_, _>>()?;
     let ok = |t: f64| t >= target;
     let edge = |mut lo: f64, mut hi: f64, lo_ok: bool| -> Result<f64, DesignError> {
         for _ in 0..40 {
+            progress(n, n);
             let mid = 0.5 * (lo + hi);
             if ok(best_margin_tilde(&b, mid, o)?) == lo_ok {
                 lo = mid;
@@ -1072,6 +1093,18 @@ pub struct HighestSpeedChart {
 
 /// The chart of [`ChartOptions`].
 pub fn highest_speed_chart(o: &ChartOptions) -> Result<HighestSpeedChart, DesignError> {
+    highest_speed_chart_with(o, &|_, _| {})
+}
+
+/// [`highest_speed_chart`] calling `progress(done, total)` as the work goes: boards
+/// scanned of all boards (the speed scan) or values of 1/r of [`ChartOptions::r_scan`]
+/// (the r-scaling path, also after each bisection step). The callback may unwind to stop
+/// the chart (the Python package's Ctrl-C does); the chart is the same whatever it does
+/// otherwise.
+pub fn highest_speed_chart_with(
+    o: &ChartOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<HighestSpeedChart, DesignError> {
     o.validate()?;
     let (nx, ny) = (o.x.points, o.y.points);
     let pts: Vec<Params> = (0..nx * ny)
@@ -1083,9 +1116,14 @@ pub fn highest_speed_chart(o: &ChartOptions) -> Result<HighestSpeedChart, Design
         // each board scans upwards and stops at its first miss; the boards in parallel,
         // the current board last (map_indexed keeps the order)
         let all: Vec<Params> = pts.iter().copied().chain([o.base]).collect();
-        let out = executor::map_indexed(all.len(), o.threads, &|k| o.scan_highest_speed(&all[k]))?
-            .into_iter()
-            .collect::<Result<Vec<_>, _>>()?;
+        let done = AtomicUsize::new(0);
+        let out = executor::map_indexed(all.len(), o.threads, &|k| {
+            let v = o.scan_highest_speed(&all[k]);
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, all.len());
+            v
+        })?
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
         let mut speed: Vec<f64> = out.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
         let cur = speed.pop().unwrap_or(f64::NAN);
         return Ok(HighestSpeedChart {
@@ -1111,7 +1149,15 @@ pub fn highest_speed_chart(o: &ChartOptions) -> Result<HighestSpeedChart, Design
     let s_max = if s_max > 0.0 { 1.001 * s_max } else { 1.0 };
     let mut base = o.base;
     base.V = o.speed_max;
-    let set = margin_set(&base, s_max, o.fraction, o.r_scan, &o.search, o.threads)?;
+    let set = margin_set_with(
+        &base,
+        s_max,
+        o.fraction,
+        o.r_scan,
+        &o.search,
+        o.threads,
+        progress,
+    )?;
     let speed: Vec<f64> = pts
         .iter()
         .map(|p| highest_speed(p, &set, o.speed_min, o.speed_max).unwrap_or(f64::NAN))
