@@ -7,8 +7,13 @@ use crate::interrupt::run_watched;
 use crate::params::PyParams;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use wobble::design::{design_over_speed, DesignError, DesignOptions};
+use numpy::{PyArray1, PyArray2};
+use wobble::design::{
+    design_over_speed, highest_speed_chart_with, ChartMethod, ChartOptions, DesignError,
+    DesignOptions, HighestSpeedChart,
+};
 use wobble::orbits::{orbit_parameter, skater_normal_form_here, skater_normal_forms, Criticality};
+use wobble::report_json::num;
 use wobble::sweep::SweepAxis;
 use wobble::ModelKind;
 
@@ -51,11 +56,7 @@ pub fn design<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(|| {
         delayed_pd_only(&params, "design")?;
-        if !static_margin.is_finite() || static_margin <= 0.0 || static_margin > 100.0 {
-            return Err(ParamError::new_err(format!(
-                "static_margin = {static_margin}: a percentage in (0, 100]"
-            )));
-        }
+        check_static_margin(static_margin)?;
         let axis = SweepAxis::parse(&format!("V:{speeds}"))
             .map_err(|e| ParamError::new_err(format!("speeds = {speeds}: {e}")))?;
         let mut o = DesignOptions::new(params.p, axis).map_err(design_err)?;
@@ -90,6 +91,179 @@ pub fn design<'py>(
         )?;
         Ok(c.d)
     })
+}
+
+/// The highest-speed chart of `wobble design --x … --y …`: per board the highest speed up
+/// to which the rider keeps the delay margin asked for.
+#[pyclass(module = "wobble", name = "DesignChart", frozen)]
+pub struct PyDesignChart {
+    c: HighestSpeedChart,
+}
+
+#[pymethods]
+impl PyDesignChart {
+    /// The board or stance parameter on the horizontal axis.
+    #[getter]
+    fn x_key(&self) -> &str {
+        &self.c.options.x.key
+    }
+    /// The parameter on the vertical axis.
+    #[getter]
+    fn y_key(&self) -> &str {
+        &self.c.options.y.key
+    }
+    /// Horizontal axis values (SI units of `x_key`; κ in degrees), shape (len(x),).
+    #[getter]
+    fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.c.options.x.values())
+    }
+    /// Vertical axis values, shape (len(y),).
+    #[getter]
+    fn y<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.c.options.y.values())
+    }
+    /// The highest speed [m/s] up to which the margin holds at every speed from
+    /// `speed_min` (float64, NaN where it fails at `speed_min` already; `speed_max` where it
+    /// never fails), shape (len(y), len(x)): design_chart.csv's `highest_speed`.
+    #[getter]
+    fn highest_speed<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let o = &self.c.options;
+        crate::convert::array2(py, o.y.points, o.x.points, self.c.speed.clone())
+    }
+    /// "r-scaling" (undamped boards: exact up to the bisection) or "speed-scan" (damped
+    /// trucks: the last of `speed_points` speeds that kept the margin, within one step).
+    #[getter]
+    fn method(&self) -> &'static str {
+        match self.c.method {
+            ChartMethod::RScaling => "r-scaling",
+            _ => "speed-scan",
+        }
+    }
+    /// The delay margin asked for, (1 + margin/100) τ [s].
+    #[getter]
+    fn target_margin(&self) -> f64 {
+        self.c.target_margin
+    }
+    /// The lowest speed considered [m/s].
+    #[getter]
+    fn speed_min(&self) -> f64 {
+        self.c.options.speed_min
+    }
+    /// The highest speed considered [m/s].
+    #[getter]
+    fn speed_max(&self) -> f64 {
+        self.c.options.speed_max
+    }
+    /// The board's own point and its highest speed: (x, y, speed) (speed NaN: none).
+    #[getter]
+    fn current(&self) -> (f64, f64, f64) {
+        self.c.current
+    }
+    /// The chart's part of `wobble design --x … --y … --json` ("chart"): x, y, speed_min,
+    /// speed_max, fraction, target_margin, current, method, speed_points,
+    /// inverse_r_intervals, target_tau_tilde (NaN as None).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        // the fields of wobble-report's `chart_metadata` (not a dependency of this crate)
+        let c = &self.c;
+        let o = &c.options;
+        let v = serde_json::json!({
+            "x": o.x,
+            "y": o.y,
+            "speed_min": o.speed_min,
+            "speed_max": o.speed_max,
+            "fraction": o.fraction,
+            "target_margin": c.target_margin,
+            "current": {"x": num(c.current.0), "y": num(c.current.1),
+                        "highest_speed": num(c.current.2)},
+            "method": c.method,
+            "speed_points": match c.method {
+                ChartMethod::SpeedScan => serde_json::json!(o.speed_points),
+                _ => serde_json::Value::Null,
+            },
+            "inverse_r_intervals": c.set.as_ref().map(|s| &s.intervals),
+            "target_tau_tilde": c.set.as_ref().map(|s| s.target_tilde),
+        });
+        crate::convert::to_py(py, &v)
+    }
+    fn __repr__(&self) -> String {
+        let o = &self.c.options;
+        format!(
+            "DesignChart(x={:?} × {}, y={:?} × {}, method={:?}, target_margin={:.4} s)",
+            o.x.key,
+            o.x.points,
+            o.y.key,
+            o.y.points,
+            self.method(),
+            self.c.target_margin
+        )
+    }
+}
+
+/// design_chart(params, x, y, speeds="0.5:10:50", margin=10.0, static_margin=1.0, grid=41,
+/// threads=None, progress=None) -> DesignChart. See `help(wobble.design_chart)`.
+#[pyfunction]
+#[pyo3(signature = (params, x, y, speeds="0.5:10:50", margin=10.0, static_margin=1.0, grid=41,
+    threads=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn design_chart(
+    py: Python<'_>,
+    params: PyRef<'_, PyParams>,
+    x: &Bound<'_, PyAny>,
+    y: &Bound<'_, PyAny>,
+    speeds: &str,
+    margin: f64,
+    static_margin: f64,
+    grid: usize,
+    threads: Option<usize>,
+    progress: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyDesignChart> {
+    guard(|| {
+        delayed_pd_only(&params, "design_chart")?;
+        // the checks and the options of `wobble design --x --y`, in its order
+        if !margin.is_finite() || !(0.0..=1000.0).contains(&margin) {
+            return Err(ParamError::new_err(format!(
+                "margin = {margin}: a percentage from 0 to 1000"
+            )));
+        }
+        check_static_margin(static_margin)?;
+        let speeds_axis = SweepAxis::parse(&format!("V:{speeds}"))
+            .map_err(|e| ParamError::new_err(format!("speeds = {speeds}: {e}")))?;
+        let mut o = DesignOptions::new(params.p, speeds_axis.clone()).map_err(design_err)?;
+        o.search.grid = grid;
+        o.search.static_margin = static_margin / 100.0;
+        o.threads = crate::call::threads(threads)?;
+        o.validate().map_err(design_err)?;
+        let mut c = ChartOptions::new(
+            params.p,
+            crate::grids::axis("x", x)?,
+            crate::grids::axis("y", y)?,
+            speeds_axis.min.max(0.0),
+            speeds_axis.max,
+        )
+        .map_err(design_err)?;
+        c.fraction = margin / 100.0;
+        c.speed_points = speeds_axis.points;
+        c.search = o.search;
+        c.threads = o.threads;
+        c.validate().map_err(design_err)?;
+        let total = match c.method() {
+            ChartMethod::RScaling => c.r_scan,
+            _ => c.x.points * c.y.points + 1,
+        };
+        let chart = crate::call::long(py, progress, total, design_err, move |ctl| {
+            highest_speed_chart_with(&c, &|done, _| ctl.tick(done))
+        })?;
+        Ok(PyDesignChart { c: chart })
+    })
+}
+
+fn check_static_margin(static_margin: f64) -> PyResult<()> {
+    if !static_margin.is_finite() || static_margin <= 0.0 || static_margin > 100.0 {
+        return Err(ParamError::new_err(format!(
+            "static_margin = {static_margin}: a percentage in (0, 100]"
+        )));
+    }
+    Ok(())
 }
 
 fn criticality(c: Criticality) -> &'static str {

@@ -6,11 +6,12 @@
 //! `plans` cuts sweep, basin, amplitude, ensemble and fall map into tiles for
 //! `wobble.distributed` (Dask).
 //!
-//! Long calls (simulate, sweep, basin, amplitude, ensemble, fall map, orbits) release the GIL and run on a worker thread
+//! Long calls (simulate, sweep, basin, amplitude, ensemble, fall map, orbits, design chart) release the GIL and run on a worker thread
 //! (rayon inside); the calling thread wakes every 50 ms to run Python's signal handlers,
 //! so Ctrl-C raises `KeyboardInterrupt` at once (the `interrupt` module).
 
 mod amplitude;
+mod call;
 mod cols;
 mod convert;
 mod design;
@@ -43,6 +44,7 @@ fn _wobble(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<amplitude::PyAmplitude>()?;
     m.add_class::<noise::PyEnsemble>()?;
     m.add_class::<noise::PyFallMap>()?;
+    m.add_class::<design::PyDesignChart>()?;
     m.add_class::<plans::SweepPlan>()?;
     m.add_class::<plans::BasinPlan>()?;
     m.add_class::<plans::EnsemblePlan>()?;
@@ -57,6 +59,7 @@ fn _wobble(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(nonlinear::orbits, m)?)?;
     m.add_function(wrap_pyfunction!(amplitude::amplitude, m)?)?;
     m.add_function(wrap_pyfunction!(design::design, m)?)?;
+    m.add_function(wrap_pyfunction!(design::design_chart, m)?)?;
     m.add_function(wrap_pyfunction!(design::hopf, m)?)?;
     m.add_function(wrap_pyfunction!(noise::ensemble, m)?)?;
     m.add_function(wrap_pyfunction!(noise::fall_map, m)?)?;

@@ -33,6 +33,7 @@ from ._wobble import (
     Amplitude,
     AnalysisError,
     Basin,
+    DesignChart,
     Ensemble,
     FallMap,
     Grid,
@@ -61,12 +62,14 @@ __all__ = [
     "Amplitude",
     "Ensemble",
     "FallMap",
+    "DesignChart",
     "stability",
     "simulate",
     "sweep",
     "basin",
     "equilibria",
     "design",
+    "design_chart",
     "hopf",
     "orbits",
     "amplitude",
@@ -118,48 +121,53 @@ class _TextBar:
             sys.stderr.flush()
 
 
-class _TqdmBar:
-    def __init__(self, total: int, desc: str) -> None:
-        from tqdm.auto import tqdm  # terminal or Jupyter widget
+class _Bar:
+    """A progress bar whose total is taken from each call (it may grow, as a distributed
+    run plans tiles, or be known only to the Rust side): tqdm in a terminal or Jupyter if
+    installed, else :class:`_TextBar`; created at the first call."""
 
-        self.bar = tqdm(total=total, desc=desc, unit="pt")
-        self.n = 0
+    def __init__(self, desc: str, unit: str = "pt") -> None:
+        self.desc = desc
+        self.unit = unit
+        self.bar = None
+        self.text: Optional[_TextBar] = None
 
     def __call__(self, done: int, total: int) -> None:
-        if done > self.n:
-            self.bar.update(done - self.n)
-            self.n = done
+        if self.bar is None and self.text is None:
+            try:
+                from tqdm.auto import tqdm  # terminal or Jupyter widget
+
+                self.bar = tqdm(total=total, desc=self.desc, unit=self.unit)
+            except ImportError:
+                self.text = _TextBar(total, self.desc)
+        if self.bar is not None:
+            if self.bar.total != total:
+                self.bar.total = total
+            if done > self.bar.n:
+                self.bar.update(done - self.bar.n)
+        else:
+            self.text.total = max(int(total), 1)
+            self.text(done, total)
 
     def close(self) -> None:
-        self.bar.close()
+        if self.bar is not None:
+            self.bar.close()
+        elif self.text is not None:
+            self.text.close()
 
 
-def _bar(progress: ProgressArg, total: int, desc: str):
-    """A (callback, close) pair for a progress argument: True → tqdm if installed, else a
-    text bar; a callable → called with (done, total); False/None → nothing."""
+def _progress(progress: ProgressArg, desc: str, unit: str = "pt"):
+    """A (callback, close) pair for a progress argument: True → a :class:`_Bar`; a
+    callable → called with (done, total); False/None → nothing. Shared with
+    :mod:`wobble.distributed` (a bar of tiles there)."""
     if progress is None or progress is False:
         return None, lambda: None
     if progress is True:
-        try:
-            bar = _TqdmBar(total, desc)
-        except ImportError:
-            bar = _TextBar(total, desc)
+        bar = _Bar(desc, unit)
         return bar, bar.close
     if callable(progress):
         return progress, lambda: None
     raise ParamError(f"progress = {progress!r}: expected True, False or a callable (done, total)")
-
-
-def _axis_len(a: Axis) -> int:
-    if isinstance(a, str):
-        try:
-            return int(a.rsplit(":", 1)[1])
-        except (IndexError, ValueError):
-            return 1
-    try:
-        return int(a[3])
-    except (TypeError, IndexError, ValueError):
-        return 1
 
 
 def stability(params: Params, model: Optional[str] = None) -> Stability:
@@ -320,7 +328,7 @@ def sweep(
     The GIL is released while the chart is computed in parallel; Ctrl-C raises
     ``KeyboardInterrupt`` within a second.
     """
-    cb, close = _bar(progress, _axis_len(x) * _axis_len(y), "sweep")
+    cb, close = _progress(progress, "sweep")
     try:
         return _wobble.sweep(params, x, y, model, cb, abscissa)
     finally:
@@ -380,7 +388,7 @@ def basin(
         ``.status_names``), ``.verdict``, ``.abscissa``, ``.d_tilde``, … each of shape
         (len(y), len(x)): the columns of the CLI's basin.csv.
     """
-    cb, close = _bar(progress, _axis_len(x) * _axis_len(y), "basin")
+    cb, close = _progress(progress, "basin")
     try:
         return _wobble.basin(
             params, x, y, model, perturb, horizon, max_push, coarse, refine, rtol, atol,
@@ -433,7 +441,7 @@ def amplitude(
         state, period, …), ``.crossings`` (the linear saddle-node/Hopf values),
         ``.hysteresis()``, ``.warnings``, ``.to_dict()``.
     """
-    cb, close = _bar(progress, 2 * int(points), "amplitude")
+    cb, close = _progress(progress, "amplitude")
     try:
         return _wobble.amplitude(
             params, vary, start, stop, points, model, window, min_time, max_time, rel_change,
@@ -485,7 +493,7 @@ def ensemble(
         ``.fall_probability`` (dict estimate, ci_low, ci_high), ``.falls``, ``.failures``,
         ``.survival_t``, ``.survival``, ``.stationary``, ``.fall_times``, ``.to_dict()``.
     """
-    cb, close = _bar(progress, int(runs), "ensemble")
+    cb, close = _progress(progress, "ensemble")
     try:
         return _wobble.ensemble(
             params, noise, noise_tau, runs, t_end, seed, dt, scheme, model, threads,
@@ -524,7 +532,7 @@ def fall_map(
         ``.median_fall_time``, ``.var_phi``, ``.abscissa``, ``.steps``, each of shape
         (len(y), len(x)); ``.x``, ``.y``; ``.to_dict()``.
     """
-    cb, close = _bar(progress, _axis_len(x) * _axis_len(y), "fall map")
+    cb, close = _progress(progress, "fall map")
     try:
         return _wobble.fall_map(
             params, noise, x, y, noise_tau, runs, t_end, seed, dt, scheme, model, threads,
@@ -664,6 +672,71 @@ def design(
         "speeds".
     """
     return _wobble.design(params, speeds, static_margin, grid, area_grid, threads)
+
+
+def design_chart(
+    params: Params,
+    x: Axis,
+    y: Axis,
+    speeds: str = "0.5:10:50",
+    margin: float = 10.0,
+    static_margin: float = 1.0,
+    grid: int = 41,
+    threads: Optional[int] = None,
+    progress: ProgressArg = False,
+) -> DesignChart:
+    """Which board: over two board or stance parameters, the highest speed up to which the
+    rider keeps a delay margin of ``margin`` % above their τ at every speed from the
+    lowest, with the best gains at each speed (as ``wobble design --speeds SPEEDS --x X
+    --y Y --margin MARGIN``, its design_chart.csv and the "chart" of its ``--json``).
+
+    Parameters
+    ----------
+    params : Params
+        The rider (h, m, τ > 0) and the board (delayed-pd; V, P and D are replaced); the
+        board's own point is marked as ``.current``.
+    x, y : tuple or str
+        Axes as in :func:`sweep`, each a board or stance key: kappa_deg [°], s_t
+        [N m/rad], a [m], l [m] or c_t [N m s/rad], e.g. ``("a", -0.2, 0.2, 41)`` or
+        ``"s_t:40:400:41"``.
+    speeds : str
+        "MIN:MAX:POINTS" [m/s]: the speeds considered, from MIN (at least 0) to MAX; with
+        damped trucks (c_t > 0 in ``params`` or a c_t axis) the POINTS speeds scanned.
+    margin : float
+        The delay margin asked for, in % above τ (0 to 1000; default 10).
+    static_margin : float
+        The gains keep P ≥ (1 + static_margin/100) P_c, in % (default 1).
+    grid : int
+        Lattice points per side of the global stage of the gain search.
+    threads : int, optional
+        Worker threads (default all cores); the chart does not depend on it.
+    progress : bool or callable
+        As in :func:`sweep`, counting the values of 1/r scanned (undamped boards) or the
+        boards (damped trucks).
+
+    Returns
+    -------
+    DesignChart
+        ``.x``, ``.y`` (1-D axes); ``.highest_speed`` [m/s] (float64, shape (len(y),
+        len(x)); NaN where the margin fails at the lowest speed already, ``speed_max``
+        where it never fails); ``.method`` ("r-scaling": undamped, exact up to the
+        bisection; "speed-scan": damped trucks, the last scanned speed that kept the
+        margin, within one speed step below); ``.target_margin`` [s]; ``.current`` (x, y,
+        speed) of the board of ``params``; ``.to_dict()``.
+
+    Raises
+    ------
+    ParamError
+        Invalid input, naming the field (e.g. ``margin``, ``x``, ``tau``).
+    KeyboardInterrupt
+        On Ctrl-C, within a second; the GIL is released while the chart is computed in
+        parallel.
+    """
+    cb, close = _progress(progress, "design chart")
+    try:
+        return _wobble.design_chart(params, x, y, speeds, margin, static_margin, grid, threads, cb)
+    finally:
+        close()
 
 
 def hopf(

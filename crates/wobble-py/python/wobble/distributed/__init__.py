@@ -57,6 +57,7 @@ import uuid
 from typing import Any, Dict, List, Optional, Tuple
 
 from .. import ParamError, WobbleError, _wobble
+from .. import _progress as _local_progress
 from ._checkpoint import Checkpoint, CheckpointError
 
 __all__ = [
@@ -88,51 +89,11 @@ def _run_tile(plan, start: int, end: int, threads: Optional[int]):
     return ("ok", cols, time.perf_counter() - t0)
 
 
-class _TileBar:
-    """A progress bar of tiles whose total may grow as tiles are planned: tqdm (terminal or
-    Jupyter) if installed, else wobble's text bar."""
-
-    def __init__(self, desc: str) -> None:
-        self.desc = desc
-        self.bar = None
-        self.text = None
-
-    def __call__(self, done: int, total: int) -> None:
-        if self.bar is None and self.text is None:
-            try:
-                from tqdm.auto import tqdm
-
-                self.bar = tqdm(total=total, desc=self.desc, unit="tile")
-            except ImportError:
-                from .. import _TextBar
-
-                self.text = _TextBar(total, self.desc)
-        if self.bar is not None:
-            if self.bar.total != total:
-                self.bar.total = total
-            self.bar.update(done - self.bar.n)
-        else:
-            self.text.total = max(int(total), 1)
-            self.text(done, total)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-        elif self.text is not None:
-            self.text.close()
-
-
 def _progress(progress: Any, desc: str):
-    """(callback, close) for a progress argument: True → a bar of tiles; a callable →
-    called with (tiles done, tiles planned); False/None → nothing."""
-    if progress is None or progress is False:
-        return None, lambda: None
-    if progress is True:
-        bar = _TileBar(desc)
-        return bar, bar.close
-    if callable(progress):
-        return progress, lambda: None
-    raise ParamError(f"progress = {progress!r}: expected True, False or a callable (done, total)")
+    """(callback, close) for a progress argument: True → a bar of tiles (its total grows
+    as tiles are planned); a callable → called with (tiles done, tiles planned);
+    False/None → nothing. wobble's own helper, counting tiles."""
+    return _local_progress(progress, desc, unit="tile")
 
 
 def _client(client):
