@@ -5,7 +5,6 @@ use crate::cols::{self, Cols};
 use crate::convert::ser_to_py;
 use crate::errors::{self, guard, ParamError};
 use crate::grids::{method, verdict_code, verdict_from};
-use crate::interrupt::run_watched;
 use crate::params::PyParams;
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -334,10 +333,9 @@ pub fn amplitude(
             },
         )?;
         let total = 2 * spec.axis.points;
-        let s = run_watched(py, progress, total, move |ctl| {
+        let s = crate::call::long(py, progress, total, errors::basin, move |ctl| {
             amplitude_sweep(&spec, &|d, _| ctl.tick(d))
-        })?
-        .map_err(errors::basin)?;
+        })?;
         Ok(PyAmplitude { s })
     })
 }

@@ -3,7 +3,6 @@
 
 use crate::cols::Cols;
 use crate::errors::{self, guard, AnalysisError, ParamError};
-use crate::interrupt::run_watched;
 use crate::params::PyParams;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -66,9 +65,7 @@ pub fn design<'py>(
         o.threads = threads;
         o.validate().map_err(design_err)?;
         let n = o.speeds.points;
-        let rows = run_watched(py, None, n, move |_| {
-            design_over_speed(&o).map_err(design_err)
-        })??;
+        let rows = crate::call::long(py, None, n, design_err, move |_| design_over_speed(&o))?;
         let c = Cols::new(py);
         let col = |f: &dyn Fn(&wobble::design::SpeedDesign) -> f64| -> Vec<f64> {
             rows.iter().map(f).collect()
@@ -305,11 +302,10 @@ pub fn hopf<'py>(
                 ))
             }
         };
-        let points = run_watched(py, None, scan, move |_| match range {
+        let points = crate::call::long(py, None, scan, errors::orbit, move |_| match range {
             Some((a, b)) => skater_normal_forms(&p, which, a, b, scan),
             None => skater_normal_form_here(&p, which).map(|h| vec![h]),
-        })?
-        .map_err(errors::orbit)?;
+        })?;
         let out = PyList::empty(py);
         for h in &points {
             let d = PyDict::new(py);

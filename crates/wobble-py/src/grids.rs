@@ -1,9 +1,10 @@
 //! `wobble.sweep` (two-parameter stability charts) and `wobble.basin` (safe-push maps):
 //! results as (len(y), len(x)) numpy arrays, row j at y[j], column i at x[i].
 
+use crate::call;
 use crate::cols::{self, Cols};
 use crate::errors::{self, guard, ParamError};
-use crate::interrupt::{run_watched, Control, Interrupted};
+use crate::interrupt::{Control, Interrupted};
 use crate::params::PyParams;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -217,17 +218,27 @@ pub fn sweep(
     abscissa: bool,
 ) -> PyResult<PyGrid> {
     guard(|| {
-        let kind = params.model_or(model)?;
-        let spec = SweepOptions::new(kind, params.p, axis("x", x)?, axis("y", y)?)
-            .map_err(errors::param)?
-            .abscissa(abscissa);
+        let spec = sweep_options(&params, model, x, y, abscissa)?;
         let total = spec.len();
-        let g = run_watched(py, progress, total, move |ctl| {
+        let g = call::long(py, progress, total, errors::param, move |ctl| {
             lib_sweep(&spec, &|done, _n| ctl.tick(done))
-        })?
-        .map_err(errors::param)?;
+        })?;
         Ok(PyGrid { g })
     })
+}
+
+/// The sweep's options from `wobble.sweep`'s (and `SweepPlan`'s) arguments.
+pub fn sweep_options(
+    params: &PyParams,
+    model: Option<&str>,
+    x: &Bound<'_, PyAny>,
+    y: &Bound<'_, PyAny>,
+    abscissa: bool,
+) -> PyResult<SweepOptions> {
+    let (kind, x, y) = call::grid_axes(params, model, x, y)?;
+    Ok(SweepOptions::new(kind, params.p, x, y)
+        .map_err(errors::param)?
+        .abscissa(abscissa))
 }
 
 /// A safe-perturbation map: the largest push survived for the horizon at each point.
@@ -401,16 +412,12 @@ pub fn basin(
                 max_points,
             },
         )?;
-        if threads == Some(0) {
-            return Err(ParamError::new_err("threads = 0: need at least 1 thread"));
-        }
-        spec.threads = threads;
+        spec.threads = call::threads(threads)?;
         spec.validate().map_err(errors::basin)?;
         let total = spec.len();
-        let m = run_watched(py, progress, total, move |ctl| {
+        let m = call::long(py, progress, total, errors::basin, move |ctl| {
             basin_cancellable(spec, &ctl)
-        })?
-        .map_err(errors::basin)?;
+        })?;
         Ok(PyBasin { m })
     })
 }
@@ -437,9 +444,8 @@ pub fn basin_options(
     model: Option<&str>,
     a: BasinArgs<'_>,
 ) -> PyResult<BasinOptions> {
-    let kind = params.model_or(model)?;
-    let mut spec =
-        BasinOptions::new(kind, params.p, axis("x", x)?, axis("y", y)?).map_err(errors::basin)?;
+    let (kind, x, y) = call::grid_axes(params, model, x, y)?;
+    let mut spec = BasinOptions::new(kind, params.p, x, y).map_err(errors::basin)?;
     spec.push = PushOptions::default()
         .perturbation(Perturbation::parse(a.perturb).map_err(errors::basin)?)
         .horizon(a.horizon)

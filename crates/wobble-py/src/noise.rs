@@ -2,11 +2,11 @@
 //! stationary variances) and `wobble.fall_map` (the fall probability over two parameters),
 //! as `wobble ensemble` without and with `--x/--y`.
 
+use crate::call;
 use crate::cols::{self, Cols};
 use crate::convert::ser_to_py;
 use crate::errors::{self, guard, ParamError};
 use crate::grids::axis;
-use crate::interrupt::run_watched;
 use crate::params::PyParams;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -230,16 +230,13 @@ pub fn ensemble(
                 max_steps,
             },
         )?;
-        if threads == Some(0) {
-            return Err(ParamError::new_err("threads = 0: need at least 1 thread"));
-        }
-        spec.threads = threads;
+        spec.threads = call::threads(threads)?;
         let n = spec.runs;
         let s = spec.clone();
         // in chunks of runs, for progress and Ctrl-C between chunks; each run depends on
         // (seed, index) only, so the chunks change nothing
         let chunk = n.div_ceil(50).max(16);
-        let all = run_watched(py, progress, n, move |ctl| {
+        let all = call::long(py, progress, n, errors::noise, move |ctl| {
             let mut all = Vec::with_capacity(n);
             let mut a = 0;
             while a < n {
@@ -248,9 +245,8 @@ pub fn ensemble(
                 ctl.tick(b);
                 a = b;
             }
-            Ok::<_, wobble::noise::NoiseError>(all)
-        })?
-        .map_err(errors::noise)?;
+            Ok(all)
+        })?;
         ensemble_of(&spec, &all)
     })
 }
@@ -480,16 +476,12 @@ pub fn fall_map(
                 max_steps,
             },
         )?;
-        if threads == Some(0) {
-            return Err(ParamError::new_err("threads = 0: need at least 1 thread"));
-        }
-        spec.ensemble.threads = threads;
+        spec.ensemble.threads = call::threads(threads)?;
         let total = spec.len();
         let nx = spec.x.points;
-        let m = run_watched(py, progress, total, move |ctl| {
+        let m = call::long(py, progress, total, errors::noise, move |ctl| {
             lib_fall_map(&spec, &|rows, _| ctl.tick(rows * nx))
-        })?
-        .map_err(errors::noise)?;
+        })?;
         Ok(PyFallMap { m })
     })
 }

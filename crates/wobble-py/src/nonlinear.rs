@@ -2,7 +2,6 @@
 
 use crate::convert::{ser_to_py, to_py};
 use crate::errors::{self, guard, ParamError};
-use crate::interrupt::run_watched;
 use crate::params::PyParams;
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -197,10 +196,9 @@ pub fn orbits(
             .initial_step(d.initial_step.min(max_step))
             .min_step(d.min_step.min(max_step));
         let p = params.p;
-        let c = run_watched(py, None, 1, move |_| {
+        let c = crate::call::long(py, None, 1, errors::orbit, move |_| {
             continue_orbits(&p, param, start, stop, &opts)
-        })?
-        .map_err(errors::orbit)?;
+        })?;
         Ok(PyOrbits { c, param })
     })
 }

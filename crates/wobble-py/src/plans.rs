@@ -15,11 +15,12 @@
 use crate::amplitude::{
     amplitude_options, direction_columns, direction_of, PyAmplitude, SettleArgs,
 };
+use crate::call;
 use crate::convert::to_py;
 use crate::errors::{self, guard, ParamError};
 use crate::grids::{
-    basin_cells_of, basin_columns, basin_options, sweep_cells, sweep_columns, BasinArgs, PyBasin,
-    PyGrid,
+    basin_cells_of, basin_columns, basin_options, sweep_cells, sweep_columns, sweep_options,
+    BasinArgs, PyBasin, PyGrid,
 };
 use crate::noise::{
     ensemble_of, ensemble_options, fall_cells_of, fall_columns, fall_map_options, run_columns,
@@ -62,10 +63,7 @@ fn check_range(start: usize, end: usize, units: usize, what: &str) -> PyResult<(
 }
 
 fn check_threads(threads: Option<usize>) -> PyResult<()> {
-    if threads == Some(0) {
-        return Err(ParamError::new_err("threads = 0: need at least 1 thread"));
-    }
-    Ok(())
+    call::threads(threads).map(|_| ())
 }
 
 /// The tiles, each a dict of columns, in order.
@@ -113,16 +111,7 @@ impl SweepPlan {
         abscissa: bool,
     ) -> PyResult<Self> {
         guard(|| {
-            let p = params.borrow();
-            let kind = p.model_or(model)?;
-            let spec = SweepOptions::new(
-                kind,
-                p.p,
-                crate::grids::axis("x", &x)?,
-                crate::grids::axis("y", &y)?,
-            )
-            .map_err(errors::param)?
-            .abscissa(abscissa);
+            let spec = sweep_options(&params.borrow(), model, &x, &y, abscissa)?;
             spec.check_size().map_err(errors::param)?;
             let m = model.into_pyobject(py)?.into_any();
             let a = abscissa.into_pyobject(py)?.to_owned().into_any();
@@ -160,9 +149,9 @@ impl SweepPlan {
         guard(|| {
             check_range(start, end, self.units(), "rows")?;
             check_threads(threads)?;
-            let cells = py
-                .detach(|| sweep_rows(&self.spec, start..end, threads))
-                .map_err(errors::param)?;
+            let cells = call::tile(py, errors::param, || {
+                sweep_rows(&self.spec, start..end, threads)
+            })?;
             sweep_columns(py, &cells)
         })
     }
@@ -324,9 +313,9 @@ impl BasinPlan {
             let nx = self.spec.x.points;
             let mut spec = self.spec.clone();
             spec.threads = threads;
-            let cells = py
-                .detach(|| basin_cells(&spec, start * nx..end * nx))
-                .map_err(errors::basin)?;
+            let cells = call::tile(py, errors::basin, || {
+                basin_cells(&spec, start * nx..end * nx)
+            })?;
             basin_columns(py, &cells)
         })
     }
@@ -457,9 +446,7 @@ impl EnsemblePlan {
             check_threads(threads)?;
             let mut spec = self.spec.clone();
             spec.threads = threads;
-            let runs = py
-                .detach(|| ensemble_runs(&spec, start..end))
-                .map_err(errors::noise)?;
+            let runs = call::tile(py, errors::noise, || ensemble_runs(&spec, start..end))?;
             run_columns(py, &runs)
         })
     }
@@ -585,9 +572,9 @@ impl FallMapPlan {
             let nx = self.spec.x.points;
             let mut spec = self.spec.clone();
             spec.ensemble.threads = threads;
-            let cells = py
-                .detach(|| fall_map_cells(&spec, start * nx..end * nx))
-                .map_err(errors::noise)?;
+            let cells = call::tile(py, errors::noise, || {
+                fall_map_cells(&spec, start * nx..end * nx)
+            })?;
             fall_columns(py, &cells)
         })
     }
@@ -748,9 +735,9 @@ impl AmplitudePlan {
             } else {
                 SweepDirection::Backward
             };
-            let r = py
-                .detach(|| amplitude_direction(&self.spec, dir, &|| {}))
-                .map_err(errors::basin)?;
+            let r = call::tile(py, errors::basin, || {
+                amplitude_direction(&self.spec, dir, &|| {})
+            })?;
             direction_columns(py, &r)
         })
     }

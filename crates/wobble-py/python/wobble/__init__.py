@@ -8,6 +8,12 @@ After B. Várszegi, *The effect of time delay in skateboard balancing* (MSc thes
 >>> wobble.stability(p).verdict
 '...'
 
+Calls (each as a ``wobble`` command, ``help(wobble.NAME)`` for the arguments):
+:func:`stability`, :func:`simulate`, :func:`sweep` (stability charts; ``abscissa=True`` as
+``--abscissa``), :func:`basin`, :func:`amplitude`, :func:`ensemble`, :func:`fall_map`,
+:func:`equilibria`, :func:`orbits`, :func:`design` (best gains over speed),
+:func:`design_chart` (the highest-speed chart of ``wobble design --x --y``), :func:`hopf`.
+
 Units are SI throughout: lengths [m], speed V [m/s], angles [rad] (kappa_deg in degrees),
 gains P [N m/rad] and D [N m s/rad], the delay tau [s], roots and abscissae [1/s].
 
