@@ -194,7 +194,11 @@ async fn chart_abscissa_only_when_asked_for_as_in_the_other_faces() {
     // D up to 300 N m s reaches |d̃| ≥ 1: essentially unstable cells
     let (x, y) = ("P:-200:800:17", "D:-100:300:13");
     let mut charts = Vec::new();
-    for (query, abscissa) in [("", false), ("&abscissa=false", false), ("&abscissa=true", true)] {
+    for (query, abscissa) in [
+        ("", false),
+        ("&abscissa=false", false),
+        ("&abscissa=true", true),
+    ] {
         let r = get(&format!("/api/chart?case=table-3.2&x={x}&y={y}{query}")).await;
         assert_eq!(r.status, StatusCode::OK, "{}", r.body);
         let c = r.json();
@@ -217,7 +221,11 @@ async fn chart_abscissa_only_when_asked_for_as_in_the_other_faces() {
         let a = c["abscissa"].as_array().unwrap();
         let mut essential = 0;
         for (k, cell) in lib.cells.iter().enumerate() {
-            assert_eq!(c["unstable"][k].as_u64(), cell.unstable.map(u64::from), "{k}");
+            assert_eq!(
+                c["unstable"][k].as_u64(),
+                cell.unstable.map(u64::from),
+                "{k}"
+            );
             match a[k].as_f64() {
                 // JSON text of the shortest round-trip form: equal to the last bits but
                 // for the parser's rounding

@@ -4,9 +4,9 @@
 use crate::cols::Cols;
 use crate::errors::{self, guard, AnalysisError, ParamError};
 use crate::params::PyParams;
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use numpy::{PyArray1, PyArray2};
 use wobble::design::{
     design_over_speed, highest_speed_chart_with, ChartMethod, ChartOptions, DesignError,
     DesignOptions, HighestSpeedChart,
@@ -65,7 +65,14 @@ pub fn design<'py>(
         o.threads = threads;
         o.validate().map_err(design_err)?;
         let n = o.speeds.points;
-        let rows = crate::call::long(py, None, n, design_err, move |_| design_over_speed(&o))?;
+        // boxed: the error is large for a closure's result (clippy::result_large_err)
+        let rows = crate::call::long(
+            py,
+            None,
+            n,
+            |e: Box<_>| design_err(*e),
+            move |_| design_over_speed(&o).map_err(Box::new),
+        )?;
         let c = Cols::new(py);
         let col = |f: &dyn Fn(&wobble::design::SpeedDesign) -> f64| -> Vec<f64> {
             rows.iter().map(f).collect()
@@ -247,9 +254,13 @@ pub fn design_chart(
             ChartMethod::RScaling => c.r_scan,
             _ => c.x.points * c.y.points + 1,
         };
-        let chart = crate::call::long(py, progress, total, design_err, move |ctl| {
-            highest_speed_chart_with(&c, &|done, _| ctl.tick(done))
-        })?;
+        let chart = crate::call::long(
+            py,
+            progress,
+            total,
+            |e: Box<_>| design_err(*e),
+            move |ctl| highest_speed_chart_with(&c, &|done, _| ctl.tick(done)).map_err(Box::new),
+        )?;
         Ok(PyDesignChart { c: chart })
     })
 }

@@ -50,8 +50,8 @@ use crate::groups::Groups;
 use crate::params::Params;
 use crate::sweep::{SweepAxis, SweepError};
 use serde::Serialize;
-use wobble_fmt::num;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use wobble_fmt::num;
 
 /// Why a design could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -1150,13 +1150,7 @@ pub fn highest_speed_chart_with(
     let mut base = o.base;
     base.V = o.speed_max;
     let set = margin_set_with(
-        &base,
-        s_max,
-        o.fraction,
-        o.r_scan,
-        &o.search,
-        o.threads,
-        progress,
+        &base, s_max, o.fraction, o.r_scan, &o.search, o.threads, progress,
     )?;
     let speed: Vec<f64> = pts
         .iter()
