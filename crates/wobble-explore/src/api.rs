@@ -112,7 +112,8 @@ fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepOptions, ApiError> 
         .map_err(|e| ApiError::BadRequest(e.to_string()))
 }
 
-/// `GET /api/chart?model=…&x=KEY:MIN:MAX:N&y=KEY:MIN:MAX:N&…`: a stability chart.
+/// `GET /api/chart?model=…&x=KEY:MIN:MAX:N&y=KEY:MIN:MAX:N&abscissa=false&…`: a stability chart
+/// (the abscissa only with `abscissa=true`, as in the other faces).
 pub async fn chart_handler(
     State(state): State<Arc<AppState>>,
     RawQuery(q): RawQuery,
