@@ -1,9 +1,10 @@
 //! `wobble.sweep` (two-parameter stability charts) and `wobble.basin` (safe-push maps):
 //! results as (len(y), len(x)) numpy arrays, row j at y[j], column i at x[i].
 
+use crate::call;
 use crate::cols::{self, Cols};
 use crate::errors::{self, guard, ParamError};
-use crate::interrupt::{run_watched, Control, Interrupted};
+use crate::interrupt::{Control, Interrupted};
 use crate::params::PyParams;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -149,6 +150,8 @@ impl PyGrid {
         crate::convert::array2(py, self.g.ny(), self.g.nx(), d)
     }
     /// Spectral abscissa sup Re λ [1/s] (float64, NaN where undecided), shape (len(y), len(x)).
+    /// Of the delayed skater only if asked for (`sweep(..., abscissa=True)`, see
+    /// `abscissa_computed`): otherwise NaN except at essentially unstable points (ln|d̃|/τ).
     #[getter]
     fn abscissa<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let d = self.g.cells.iter().map(|c| c.abscissa).collect();
@@ -165,6 +168,24 @@ impl PyGrid {
             .map(|c| c.unstable.map_or(-1, |n| n as i32))
             .collect();
         crate::convert::array2(py, self.g.ny(), self.g.nx(), d)
+    }
+    /// Whether the abscissa was computed at every decided point: always for the polynomial
+    /// models, for the delayed skater when asked for (`sweep(..., abscissa=True)`).
+    #[getter]
+    fn abscissa_computed(&self) -> bool {
+        self.g.spec.computes_abscissa()
+    }
+    /// The columns computed, as the CLI's grid JSON "computed": the two keys, "verdict",
+    /// "abscissa" (only if `abscissa_computed`) and "unstable".
+    #[getter]
+    fn computed(&self) -> Vec<String> {
+        let s = &self.g.spec;
+        let mut c = vec![s.x.key.clone(), s.y.key.clone(), "verdict".to_string()];
+        if s.computes_abscissa() {
+            c.push("abscissa".to_string());
+        }
+        c.push("unstable".to_string());
+        c
     }
     /// Whether each point is (asymptotically or marginally) stable, shape (len(y), len(x)).
     #[getter]
@@ -183,9 +204,10 @@ impl PyGrid {
     }
 }
 
-/// sweep(params, x, y, model=None, progress=None) -> Grid. See `help(wobble.sweep)`.
+/// sweep(params, x, y, model=None, progress=None, abscissa=False) -> Grid. See
+/// `help(wobble.sweep)`.
 #[pyfunction]
-#[pyo3(signature = (params, x, y, model=None, progress=None))]
+#[pyo3(signature = (params, x, y, model=None, progress=None, abscissa=false))]
 pub fn sweep(
     py: Python<'_>,
     params: PyRef<'_, PyParams>,
@@ -193,18 +215,30 @@ pub fn sweep(
     y: &Bound<'_, PyAny>,
     model: Option<&str>,
     progress: Option<&Bound<'_, PyAny>>,
+    abscissa: bool,
 ) -> PyResult<PyGrid> {
     guard(|| {
-        let kind = params.model_or(model)?;
-        let spec = SweepOptions::new(kind, params.p, axis("x", x)?, axis("y", y)?)
-            .map_err(errors::param)?;
+        let spec = sweep_options(&params, model, x, y, abscissa)?;
         let total = spec.len();
-        let g = run_watched(py, progress, total, move |ctl| {
+        let g = call::long(py, progress, total, errors::param, move |ctl| {
             lib_sweep(&spec, &|done, _n| ctl.tick(done))
-        })?
-        .map_err(errors::param)?;
+        })?;
         Ok(PyGrid { g })
     })
+}
+
+/// The sweep's options from `wobble.sweep`'s (and `SweepPlan`'s) arguments.
+pub fn sweep_options(
+    params: &PyParams,
+    model: Option<&str>,
+    x: &Bound<'_, PyAny>,
+    y: &Bound<'_, PyAny>,
+    abscissa: bool,
+) -> PyResult<SweepOptions> {
+    let (kind, x, y) = call::grid_axes(params, model, x, y)?;
+    Ok(SweepOptions::new(kind, params.p, x, y)
+        .map_err(errors::param)?
+        .abscissa(abscissa))
 }
 
 /// A safe-perturbation map: the largest push survived for the horizon at each point.
@@ -378,16 +412,12 @@ pub fn basin(
                 max_points,
             },
         )?;
-        if threads == Some(0) {
-            return Err(ParamError::new_err("threads = 0: need at least 1 thread"));
-        }
-        spec.threads = threads;
+        spec.threads = call::threads(threads)?;
         spec.validate().map_err(errors::basin)?;
         let total = spec.len();
-        let m = run_watched(py, progress, total, move |ctl| {
+        let m = call::long(py, progress, total, errors::basin, move |ctl| {
             basin_cancellable(spec, &ctl)
-        })?
-        .map_err(errors::basin)?;
+        })?;
         Ok(PyBasin { m })
     })
 }
@@ -414,9 +444,8 @@ pub fn basin_options(
     model: Option<&str>,
     a: BasinArgs<'_>,
 ) -> PyResult<BasinOptions> {
-    let kind = params.model_or(model)?;
-    let mut spec =
-        BasinOptions::new(kind, params.p, axis("x", x)?, axis("y", y)?).map_err(errors::basin)?;
+    let (kind, x, y) = call::grid_axes(params, model, x, y)?;
+    let mut spec = BasinOptions::new(kind, params.p, x, y).map_err(errors::basin)?;
     spec.push = PushOptions::default()
         .perturbation(Perturbation::parse(a.perturb).map_err(errors::basin)?)
         .horizon(a.horizon)

@@ -15,11 +15,12 @@
 use crate::amplitude::{
     amplitude_options, direction_columns, direction_of, PyAmplitude, SettleArgs,
 };
+use crate::call;
 use crate::convert::to_py;
 use crate::errors::{self, guard, ParamError};
 use crate::grids::{
-    basin_cells_of, basin_columns, basin_options, sweep_cells, sweep_columns, BasinArgs, PyBasin,
-    PyGrid,
+    basin_cells_of, basin_columns, basin_options, sweep_cells, sweep_columns, sweep_options,
+    BasinArgs, PyBasin, PyGrid,
 };
 use crate::noise::{
     ensemble_of, ensemble_options, fall_cells_of, fall_columns, fall_map_options, run_columns,
@@ -62,10 +63,7 @@ fn check_range(start: usize, end: usize, units: usize, what: &str) -> PyResult<(
 }
 
 fn check_threads(threads: Option<usize>) -> PyResult<()> {
-    if threads == Some(0) {
-        return Err(ParamError::new_err("threads = 0: need at least 1 thread"));
-    }
-    Ok(())
+    call::threads(threads).map(|_| ())
 }
 
 /// The tiles, each a dict of columns, in order.
@@ -103,29 +101,23 @@ pub struct SweepPlan {
 #[pymethods]
 impl SweepPlan {
     #[new]
-    #[pyo3(signature = (params, x, y, model=None))]
+    #[pyo3(signature = (params, x, y, model=None, abscissa=false))]
     fn new(
         py: Python<'_>,
         params: Bound<'_, PyParams>,
         x: Bound<'_, PyAny>,
         y: Bound<'_, PyAny>,
         model: Option<&str>,
+        abscissa: bool,
     ) -> PyResult<Self> {
         guard(|| {
-            let p = params.borrow();
-            let kind = p.model_or(model)?;
-            let spec = SweepOptions::new(
-                kind,
-                p.p,
-                crate::grids::axis("x", &x)?,
-                crate::grids::axis("y", &y)?,
-            )
-            .map_err(errors::param)?;
+            let spec = sweep_options(&params.borrow(), model, &x, &y, abscissa)?;
             spec.check_size().map_err(errors::param)?;
             let m = model.into_pyobject(py)?.into_any();
+            let a = abscissa.into_pyobject(py)?.to_owned().into_any();
             Ok(SweepPlan {
                 spec,
-                args: args_tuple(py, vec![params.into_any(), x, y, m])?,
+                args: args_tuple(py, vec![params.into_any(), x, y, m, a])?,
             })
         })
     }
@@ -144,7 +136,8 @@ impl SweepPlan {
     fn unit_points(&self) -> usize {
         self.spec.x.points
     }
-    /// The rows `start..end` as columns verdict, abscissa, unstable (row-major).
+    /// The rows `start..end` as columns verdict, abscissa (NaN where not computed),
+    /// unstable (row-major).
     #[pyo3(signature = (start, end, threads=Some(1)))]
     fn tile<'py>(
         &self,
@@ -156,9 +149,9 @@ impl SweepPlan {
         guard(|| {
             check_range(start, end, self.units(), "rows")?;
             check_threads(threads)?;
-            let cells = py
-                .detach(|| sweep_rows(&self.spec, start..end, threads))
-                .map_err(errors::param)?;
+            let cells = call::tile(py, errors::param, || {
+                sweep_rows(&self.spec, start..end, threads)
+            })?;
             sweep_columns(py, &cells)
         })
     }
@@ -195,6 +188,8 @@ impl SweepPlan {
             "params": to_value(&s.base)?,
             "x": to_value(&s.x)?,
             "y": to_value(&s.y)?,
+            // a checkpoint of tiles with (or without) the abscissa is not this sweep's
+            "abscissa": s.abscissa,
         });
         to_py(py, &v)
     }
@@ -318,9 +313,9 @@ impl BasinPlan {
             let nx = self.spec.x.points;
             let mut spec = self.spec.clone();
             spec.threads = threads;
-            let cells = py
-                .detach(|| basin_cells(&spec, start * nx..end * nx))
-                .map_err(errors::basin)?;
+            let cells = call::tile(py, errors::basin, || {
+                basin_cells(&spec, start * nx..end * nx)
+            })?;
             basin_columns(py, &cells)
         })
     }
@@ -451,9 +446,7 @@ impl EnsemblePlan {
             check_threads(threads)?;
             let mut spec = self.spec.clone();
             spec.threads = threads;
-            let runs = py
-                .detach(|| ensemble_runs(&spec, start..end))
-                .map_err(errors::noise)?;
+            let runs = call::tile(py, errors::noise, || ensemble_runs(&spec, start..end))?;
             run_columns(py, &runs)
         })
     }
@@ -579,9 +572,9 @@ impl FallMapPlan {
             let nx = self.spec.x.points;
             let mut spec = self.spec.clone();
             spec.ensemble.threads = threads;
-            let cells = py
-                .detach(|| fall_map_cells(&spec, start * nx..end * nx))
-                .map_err(errors::noise)?;
+            let cells = call::tile(py, errors::noise, || {
+                fall_map_cells(&spec, start * nx..end * nx)
+            })?;
             fall_columns(py, &cells)
         })
     }
@@ -742,9 +735,9 @@ impl AmplitudePlan {
             } else {
                 SweepDirection::Backward
             };
-            let r = py
-                .detach(|| amplitude_direction(&self.spec, dir, &|| {}))
-                .map_err(errors::basin)?;
+            let r = call::tile(py, errors::basin, || {
+                amplitude_direction(&self.spec, dir, &|| {})
+            })?;
             direction_columns(py, &r)
         })
     }
