@@ -10,8 +10,8 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use wobble::amplitude::{
-    amplitude_sweep, AmplitudeOptions, AmplitudePoint, AmplitudeSweep, DirectionRun, SettleOptions,
-    Steady, SweepDirection,
+    amplitude_sweep, AmplitudeOptions, AmplitudePoint, AmplitudeSweep, DirectionRun, Steady,
+    SteadyOptions, SweepDirection,
 };
 use wobble::sweep::SweepAxis;
 
@@ -42,7 +42,7 @@ pub fn amplitude_options(
     let axis = SweepAxis::new(vary, start, stop, points)
         .map_err(|e| ParamError::new_err(format!("vary/start/stop/points: {e}")))?;
     let mut spec = AmplitudeOptions::new(kind, params.p, axis).map_err(errors::basin)?;
-    spec.settle = SettleOptions::default()
+    spec.settle = SteadyOptions::default()
         .window(a.window)
         .min_time(a.min_time)
         .max_time(a.max_time)

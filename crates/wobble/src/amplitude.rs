@@ -89,12 +89,6 @@ pub struct SteadyOptions {
     pub solution: wobble_ode::SolutionConcept,
 }
 
-/// The former name of [`SteadyOptions`], which [`crate::simulate::SettleOptions`] (when a
-/// simulation has decayed to rest) also had. Kept only until wobble-py imports
-/// `SteadyOptions` (crates/wobble-py/src/amplitude.rs); remove it then.
-#[doc(hidden)]
-pub type SettleOptions = SteadyOptions;
-
 fn ser_method<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(m.name())
 }
