@@ -88,16 +88,21 @@ def test_gil_is_released_during_a_sweep():
     p = wobble.Params(V=3.0)
     th.start()
     time.sleep(0.05)
-    t0 = time.monotonic()
-    g = wobble.sweep(p, x=("P", 0, 100, 400), y=("D", 0, 40, 400))
-    t1 = time.monotonic()
+    # sweeps one after another until 0.3 s have been spent inside them (however fast one
+    # sweep is), each window recorded
+    windows = []
+    while sum(t1 - t0 for t0, t1 in windows) < 0.3:
+        t0 = time.monotonic()
+        g = wobble.sweep(p, x=("P", 0, 100, 400), y=("D", 0, 40, 400), abscissa=True)
+        windows.append((t0, time.monotonic()))
     stop.set()
     th.join()
-    during = [t for t in ticks if t0 <= t <= t1]
     assert g.verdict.shape == (400, 400)
-    # the other thread kept running: at least a tick every 50 ms on average
-    assert t1 - t0 > 0.1
-    assert len(during) >= (t1 - t0) / 0.05
+    inside = sum(t1 - t0 for t0, t1 in windows)
+    during = [t for t in ticks if any(t0 <= t <= t1 for t0, t1 in windows)]
+    # the other thread kept running inside the sweeps: at least a tick every 50 ms on
+    # average (with the GIL held there would be none)
+    assert len(during) >= inside / 0.05
 
 
 def test_progress_callback_is_called_with_growing_counts_and_the_total():
