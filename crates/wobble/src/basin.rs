@@ -593,18 +593,25 @@ fn push_chunked(q: &Params, opts: &PushOptions, cap: Capture) -> Result<PushRun,
             threshold,
             window: need.max(f64::MIN_POSITIVE),
         });
-        let mut sol = match window(&model, true, &start, &x0, q.V, len, &o) {
+        // one chunk from `start`: the solution, or the run's end (a fall or a failure)
+        let run_chunk =
+            |o: &wobble_ode::Options, steps: &mut usize| -> Result<wobble_ode::Solution, PushRun> {
+                let sol = window(&model, true, &start, &x0, q.V, len, o)
+                    .map_err(|_| failed(t, *steps))?;
+                *steps += sol.stats().accepted;
+                match sol.terminal_event() {
+                    Some(ev) => Err(PushRun {
+                        outcome: PushOutcome::Fell { t: t + ev.t },
+                        steps: *steps,
+                        t: t + ev.t,
+                    }),
+                    None => Ok(sol),
+                }
+            };
+        let mut sol = match run_chunk(&o, &mut steps) {
             Ok(s) => s,
-            Err(_) => return Ok(failed(t, steps)),
+            Err(end) => return Ok(end),
         };
-        steps += sol.stats().accepted;
-        if let Some(ev) = sol.terminal_event() {
-            return Ok(PushRun {
-                outcome: PushOutcome::Fell { t: t + ev.t },
-                steps,
-                t: t + ev.t,
-            });
-        }
         let mut settled = sol.settled_at();
         if let Some(ts) = settled {
             // the last τ (the state that fixes the future) densely
@@ -617,18 +624,10 @@ fn push_chunked(q: &Params, opts: &PushOptions, cap: Capture) -> Result<PushRun,
             if !dense_quiet {
                 settled = None;
                 o.settle = None;
-                sol = match window(&model, true, &start, &x0, q.V, len, &o) {
+                sol = match run_chunk(&o, &mut steps) {
                     Ok(s) => s,
-                    Err(_) => return Ok(failed(t, steps)),
+                    Err(end) => return Ok(end),
                 };
-                steps += sol.stats().accepted;
-                if let Some(ev) = sol.terminal_event() {
-                    return Ok(PushRun {
-                        outcome: PushOutcome::Fell { t: t + ev.t },
-                        steps,
-                        t: t + ev.t,
-                    });
-                }
             }
         }
         let ts = sol.t();

@@ -411,9 +411,9 @@ fn ser_finite<S: serde::Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
     }
 }
 
-/// The largest delay margin \[s\] over the gains at `p` (its V, τ): [`design_at`]'s
-/// search without the region's area.
-pub fn best_delay_margin(p: &Params, o: &SearchOptions) -> Result<f64, DesignError> {
+/// The search settings and the point checked (a controlled board needs s_t > 0), and the
+/// point's scales: what [`best_delay_margin`] and [`design_at`] start from.
+fn checked_scales(p: &Params, o: &SearchOptions) -> Result<Scales, DesignError> {
     o.validate()?;
     p.validate().map_err(|e| DesignError::Param {
         at: format!("V = {}", num(p.V)),
@@ -426,7 +426,13 @@ pub fn best_delay_margin(p: &Params, o: &SearchOptions) -> Result<f64, DesignErr
             "the controlled models need s_t > 0 (they divide by s_t, eq. 3.1.14)",
         ));
     }
-    let sc = scales(p);
+    Ok(scales(p))
+}
+
+/// The largest delay margin \[s\] over the gains at `p` (its V, τ): [`design_at`]'s
+/// search without the region's area.
+pub fn best_delay_margin(p: &Params, o: &SearchOptions) -> Result<f64, DesignError> {
+    let sc = checked_scales(p, o)?;
     let bx = gain_box(&sc, o.static_margin);
     let best = maximise(
         &|pt, q| margin_at(p, &sc, pt, q),
@@ -440,19 +446,7 @@ pub fn best_delay_margin(p: &Params, o: &SearchOptions) -> Result<f64, DesignErr
 
 /// The best gains, their delay margin and the stable region's area at `p` (its V, τ).
 pub fn design_at(p: &Params, o: &SearchOptions) -> Result<SpeedDesign, DesignError> {
-    o.validate()?;
-    p.validate().map_err(|e| DesignError::Param {
-        at: format!("V = {}", num(p.V)),
-        source: e,
-    })?;
-    if p.s_t <= 0.0 {
-        return Err(bad(
-            "s_t",
-            num(p.s_t),
-            "the controlled models need s_t > 0 (they divide by s_t, eq. 3.1.14)",
-        ));
-    }
-    let sc = scales(p);
+    let sc = checked_scales(p, o)?;
     let f = |pt: f64, q: f64| margin_at(p, &sc, pt, q);
     let bx = gain_box(&sc, o.static_margin);
     let best = maximise(&f, bx.lo, bx.hi, o.grid, o.seeds);
