@@ -94,6 +94,22 @@ pub(super) fn neutral_ranges(
     out
 }
 
+/// The scan of a parameter over [from, to] in `scan` samples: two different finite ends,
+/// 3 to 10 000 samples (the Hopf search and the normal forms over a range).
+pub(super) fn check_scan(from: f64, to: f64, scan: usize) -> Result<(), OrbitError> {
+    if !(from.is_finite() && to.is_finite() && from != to) {
+        return Err(invalid(
+            "from/to",
+            format!("{}..{}", crate::fmt::num(from), crate::fmt::num(to)),
+            "two different finite values",
+        ));
+    }
+    if !(3..=10_000).contains(&scan) {
+        return Err(invalid("scan", scan, "3..=10000 samples"));
+    }
+    Ok(())
+}
+
 /// Locate the Hopf points for `param` in [from, to] with `scan` samples (≥ 3).
 pub fn hopf_points(
     base: &Params,
@@ -102,19 +118,10 @@ pub fn hopf_points(
     to: f64,
     scan: usize,
 ) -> Result<HopfScan, OrbitError> {
-    if !(from.is_finite() && to.is_finite() && from != to) {
-        return Err(invalid(
-            "from/to",
-            format!("{}..{}", crate::fmt::num(from), crate::fmt::num(to)),
-            "two different finite values",
-        ));
-    }
+    check_scan(from, to, scan)?;
     check_orbit_parameter(param)?;
     // the far end is a parameter value too: checked like one (|x| ≤ 1e9, P, D, V in range)
     field_of(&with_parameter(param, base, to)?)?;
-    if !(3..=10_000).contains(&scan) {
-        return Err(invalid("scan", scan, "3..=10000 samples"));
-    }
     field_of(&with_parameter(param, base, from)?)?;
     let (lo, hi) = (from.min(to), from.max(to));
     let neutral = neutral_ranges(base, param, lo, hi);

@@ -56,7 +56,7 @@
 
 use super::error::{invalid, OrbitError};
 use super::field::Field;
-use super::hopf::{d_tilde_of, hopf_points, newton_root, HopfPoint};
+use super::hopf::{check_scan, d_tilde_of, hopf_points, newton_root, HopfPoint};
 use super::options::{
     check_orbit_parameter, validated_with, with_parameter, ContinuationParameter,
 };
@@ -623,16 +623,7 @@ pub fn damped_normal_forms(
     to: f64,
     scan: usize,
 ) -> Result<Vec<HopfNormalForm>, OrbitError> {
-    if !(from.is_finite() && to.is_finite() && from != to) {
-        return Err(invalid(
-            "from/to",
-            format!("{from}..{to}"),
-            "two different finite values",
-        ));
-    }
-    if !(3..=10_000).contains(&scan) {
-        return Err(invalid("scan", scan, "3..=10000 samples"));
-    }
+    check_scan(from, to, scan)?;
     check_orbit_parameter(param)?;
     let at = |v: f64| validated_with(param, base, v);
     let root = |v: f64| -> Result<Option<C>, OrbitError> {
@@ -987,16 +978,7 @@ pub fn criticality_map(
             "two different finite values",
         ));
     }
-    if !(from.is_finite() && to.is_finite() && from != to) {
-        return Err(invalid(
-            "from/to",
-            format!("{from}..{to}"),
-            "two different finite values",
-        ));
-    }
-    if !(3..=10_000).contains(&scan) {
-        return Err(invalid("scan", scan, "3..=10000 samples"));
-    }
+    check_scan(from, to, scan)?;
     let mut out = Vec::with_capacity(rows);
     for i in 0..rows {
         let y = row_from + (row_to - row_from) * i as f64 / (rows - 1) as f64;
