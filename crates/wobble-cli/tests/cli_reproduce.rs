@@ -139,9 +139,10 @@ fn reproduce_quick_report_and_agreement_marks() {
     assert_eq!(leftovers.len(), 1, "temporary folders left: {leftovers:?}");
 }
 
-/// `reproduce --quick` (≈ 13 s in the debug build) killed with SIGKILL and SIGINT at
+/// `reproduce --quick` (≈ 3 s in the debug build) killed with SIGKILL and SIGINT at
 /// delays drawn with a fixed seed and while it writes its stability charts: the report is
-/// the previous one byte for byte (or a complete new one, if a run finished first).
+/// the previous one byte for byte, or a complete new one if a run got past its commit (the
+/// new folder swapped in) before the signal.
 fn killed_runs_keep_the_report(out: &std::path::Path, cwd: &std::path::Path) {
     let mut before = faults::snapshot(out);
     let args = ["reproduce", "--quick", "--out", out.to_str().unwrap()];

@@ -156,10 +156,13 @@ pub fn killed_run_keeps_folder_whole(
 ) -> BTreeMap<String, (u64, u64)> {
     let status = kill_at(spawn(args, cwd), dir, at, signal);
     let after = snapshot(dir);
-    if &after != before {
+    if &after != before && !status.success() {
+        // killed after its commit (the new folder swapped in, the process not yet exited):
+        // then the folder is a complete new set, the same files as the previous complete
+        // one (checked below against its run.json as well)
         assert!(
-            status.success(),
-            "killed ({signal} at {at:?}, {status}) and {} changed",
+            before.is_empty() || after.keys().eq(before.keys()),
+            "killed ({signal} at {at:?}, {status}) and {} changed to another set of files",
             dir.display()
         );
     }
