@@ -30,7 +30,8 @@ proptest! {
     }
 
     /// Random 3×3 neutral systems with ρ(C) < 1: every refined root has a relative residual
-    /// ≤ 1e−12 and the rightmost root does not change between N = 16 and N = 32.
+    /// ≤ 1e−12, and N = 32 finds the rightmost root of N = 16 and nothing right of it is
+    /// missed by N = 32 (its rightmost is at least as far right).
     #[test]
     fn random_neutral_systems_converge(
         a in prop::collection::vec(-1.5f64..1.5, 9),
@@ -47,7 +48,17 @@ proptest! {
             let res = dde.characteristic_function(r.value).norm() / dde.scale(r.value);
             prop_assert!(res <= 1e-12, "residual {:e}", res);
         }
+        // N = 32 resolves every root N = 16 does, and more: it finds N = 16's rightmost
+        // root too, and its own rightmost is not to the left of it. (Equality of the two
+        // rightmost roots is not a property: with a neutral chain near the top, N = 32 may
+        // resolve a high-frequency chain root slightly to the right that N = 16 cannot —
+        // the regression seed: −0.96822 + 30.6i at N = 16, −0.96722 + 105.5i at N = 32.)
         let (r16, r32) = (s16.rightmost().unwrap().value, s32.rightmost().unwrap().value);
-        prop_assert!((r16.re - r32.re).abs() <= 1e-9 * (1.0 + r32.norm()), "{} vs {}", r16, r32);
+        let tol = 1e-8 * (1.0 + r16.norm());
+        prop_assert!(
+            s32.roots.iter().any(|r| (r.value - r16).norm() <= tol),
+            "N = 16's rightmost {} is not among N = 32's roots", r16
+        );
+        prop_assert!(r32.re >= r16.re - tol, "{} vs {}", r16, r32);
     }
 }
