@@ -332,6 +332,7 @@ impl AmplitudeOptions {
                 self.settle.max_time,
                 MAX_STORED_STEPS,
                 "max_time",
+                self.settle.method,
             )
             .map_err(BasinError::from)?;
         }

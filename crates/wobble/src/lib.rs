@@ -22,6 +22,7 @@
 //! | | [`basin`] | safe-push maps, [`basin::safe_push`], [`basin::basin_map`] |
 //! | | [`amplitude`] | forward/backward sweeps of the wobble amplitude |
 //! | | [`noise`] | the skater under random disturbance: ensembles, fall probability, maps |
+//! | options | [`options`] | every analysis's options declared once: key, kind, range, unit, doc; the faces are made from them |
 //! | running many points | [`executor`] | one deterministic parallel map and progress type for every survey |
 //! | errors | [`error`], [`Error`] | each module's error, and one type over all of them |
 //!
@@ -58,6 +59,7 @@ pub mod mechanics;
 pub mod model;
 pub mod noise;
 pub mod nonlinear;
+pub mod options;
 pub mod orbits;
 pub mod params;
 pub mod report_json;

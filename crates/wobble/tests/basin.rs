@@ -359,3 +359,95 @@ fn bad_input_is_refused_with_clear_errors() {
     let e = basin_map(&s, &|_, _| panic!("no work on bad input")).unwrap_err();
     assert!(e.to_string().contains("s_t"), "{e}");
 }
+
+/// Damped trucks (c_t > 0): at rest the damper is idle (β̇ = 0), so the board sits in the
+/// undamped balance S(β) = m_c and the equilibrium tilt φ* is the undamped board's. Checked
+/// on the equations: at the damped rest state σ̇ vanishes at the undamped φ* and β̇ = 0.
+#[test]
+fn damped_equilibrium_tilt_is_the_undamped_one() {
+    use wobble::model::MAX_DIM;
+    use wobble::EquationsOfMotion;
+    for name in ["E.1", "E.2", "E.4"] {
+        let p0 = case(name);
+        let undamped = equilibrium_tilt(DPD, &p0);
+        for c_t in [1e-3, 0.1, 1.0, 10.0] {
+            let mut p = p0;
+            p.c_t = c_t;
+            let damped = equilibrium_tilt(DPD, &p);
+            assert_eq!(damped.is_some(), undamped.is_some(), "{name} c_t = {c_t}");
+            let Some(phi) = undamped else { continue };
+            // the same root of σ̇; the damped σ̇ = F₀ + F₁ (m_c − S(β))/ε rounds differently
+            let d = damped.unwrap();
+            assert!(
+                (d - phi).abs() <= 1e-9 * phi,
+                "{name} c_t = {c_t}: {d} vs {phi}"
+            );
+            let m = DPD.build(&p).unwrap();
+            let l = m.layout();
+            assert_eq!(l.dim(), 6);
+            let mut x = [0.0; MAX_DIM];
+            m.rest_state(phi, &mut x[..6]);
+            let mut dx = [0.0; MAX_DIM];
+            let lag = wobble::model::Lag {
+                x: &x[..6],
+                dx: &[0.0; 6],
+            };
+            m.rhs(0.0, &x[..6], Some(lag), &mut dx[..6]).unwrap();
+            // β̇ = (m_c − S(β))/ε with S(β) = m_c up to the rounding of S(S⁻¹(m_c))
+            assert!(
+                dx[l.beta().unwrap()].abs() < 1e-9,
+                "{name}: β̇ = {} at rest",
+                dx[l.beta().unwrap()]
+            );
+            assert!(
+                dx[l.sigma()].abs() < 1e-9,
+                "{name}: σ̇ = {} at φ*",
+                dx[l.sigma()]
+            );
+        }
+    }
+}
+
+/// A safe-push map of damped boards is a map (it panicked on the 5-state rest state), and
+/// as c_t → 0 the damped board's safe push tends to the undamped one in Hale's solution —
+/// the regularisation that defines Hale's solution (tests/solution_concept.rs) — while
+/// linearly unstable points get 0 without a simulation on either board.
+#[test]
+fn damped_boards_have_safe_push_maps_converging_to_hale() {
+    let p = case("E.1");
+    let undamped = safe_push(DPD, &p, &PushOptions::default()).unwrap();
+    let mut gaps = Vec::new();
+    for c_t in [0.3, 0.1] {
+        let mut q = p;
+        q.c_t = c_t;
+        let r = safe_push(DPD, &q, &PushOptions::default()).unwrap();
+        assert_eq!(r.status, PushStatus::Bracketed, "c_t = {c_t}: {r:?}");
+        gaps.push((r.safe - undamped.safe).abs());
+    }
+    // the bracket width is cap/4/256 ≈ 0.002 rad/s: within a few widths, and closer at the
+    // smaller damper
+    let w = PushOptions::default().cap() / 4.0 / 256.0;
+    assert!(gaps[1] <= 3.0 * w, "gaps {gaps:?}, width {w}");
+    assert!(gaps[1] <= gaps[0] + w, "gaps {gaps:?}");
+    // a 3 × 3 map over speed and delay with c_t = 1
+    let mut q = p;
+    q.c_t = 1.0;
+    let s = BasinOptions::new(
+        DPD,
+        q,
+        SweepAxis::new("V", 0.5, 8.0, 3).unwrap(),
+        SweepAxis::new("tau", 0.02, 0.34, 3).unwrap(),
+    )
+    .unwrap();
+    let m = basin_map(&s, &|_, _| {}).unwrap();
+    assert_eq!(m.cells.len(), 9);
+    for c in &m.cells {
+        let stable = c.verdict == Some(wobble::linear::Verdict::AsymptoticallyStable);
+        assert_eq!(
+            c.push.status == PushStatus::LinearlyUnstable,
+            !stable,
+            "{c:?}"
+        );
+        assert!(c.push.safe.is_finite() && c.push.safe >= 0.0);
+    }
+}

@@ -398,6 +398,26 @@ impl EquationsOfMotion for Controlled {
         matches!(self.controller, Controller::DelayedPd)
     }
 
+    /// At rest the damper is idle (β̇ = 0), so the board's balance M_c = s_t S(β) + c_t β̇
+    /// is the undamped one, β = S⁻¹(m_c) (3.1.16), with m_c the skater's torque at the
+    /// constant state (p φ for PD and delayed PD, S(φ) for the rigid connection, where
+    /// β = φ anyway).
+    fn rest_state(&self, phi: f64, x: &mut [f64]) {
+        x.fill(0.0);
+        x[1] = phi;
+        if self.board_is_state() {
+            let lag = Lag {
+                x: &*x,
+                dx: &[0.0; super::MAX_DIM][..x.len()],
+            };
+            let m = self
+                .m_c(0.0, x, Some(lag))
+                .map(|(m, _)| m)
+                .unwrap_or(f64::NAN);
+            x[5] = self.c.spring.tilt(m);
+        }
+    }
+
     /// 𝒟 = σ + α_V θ_a cos φ sin β continuous across a breakpoint (φ, X, Y, ψ are):
     /// σ(t⁺) = σ(t⁻) + α_V θ_a cos φ (sin β(t⁻) − sin β(t⁺)), β = S⁻¹(p φ(t−τ) + d σ(t−τ)).
     fn jump(&self, x_left: &[f64], lag_left: &[f64], lag_right: &[f64], x_right: &mut [f64]) {

@@ -191,6 +191,59 @@ impl std::fmt::Display for ModelKind {
 /// state keeps its meaning.
 pub const DAMPED_STATE_NAMES: [&str; 6] = ["sigma", "phi", "X", "Y", "psi", "beta"];
 
+/// Most state components of any model variant (the damped skater's six).
+pub const MAX_DIM: usize = 6;
+
+/// A model variant's state layout: the names of its components in order, and where the
+/// components the analyses ask for sit. Analyses ask the layout; no index is a literal
+/// outside the model code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StateLayout {
+    /// The component names, in order ([`EquationsOfMotion::state_names`]).
+    pub names: &'static [&'static str],
+}
+
+impl StateLayout {
+    /// The layout of these names.
+    pub const fn new(names: &'static [&'static str]) -> Self {
+        StateLayout { names }
+    }
+
+    /// The number of components.
+    pub fn dim(&self) -> usize {
+        self.names.len()
+    }
+
+    /// The index of component `name` (`"sigma"`, `"phi"`, `"beta"`, …), if the model has it.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| *n == name)
+    }
+
+    /// The index of σ = φ̇ (every model has it).
+    pub fn sigma(&self) -> usize {
+        self.index("sigma").unwrap_or(0)
+    }
+
+    /// The index of the skater's tilt φ (every model has it).
+    pub fn phi(&self) -> usize {
+        self.index("phi").unwrap_or(1)
+    }
+
+    /// The index of the board tilt β, where it is a state (the damped skaters).
+    pub fn beta(&self) -> Option<usize> {
+        self.index("beta")
+    }
+
+    /// The components of the motion about straight running that a skater's balance is
+    /// judged by: σ, φ and, where it is a state, β (not the position X, Y nor the heading
+    /// ψ, which never return).
+    pub fn balance(&self) -> Vec<usize> {
+        let mut v = vec![self.sigma(), self.phi()];
+        v.extend(self.beta());
+        v
+    }
+}
+
 /// The state and its time derivative at t − τ, for delayed models.
 #[derive(Debug, Clone, Copy)]
 pub struct Lag<'a> {
@@ -221,6 +274,20 @@ pub trait EquationsOfMotion {
     /// Names of the state components, in order.
     fn state_names(&self) -> &'static [&'static str] {
         self.kind().state_names()
+    }
+    /// The state layout ([`StateLayout`]).
+    fn layout(&self) -> StateLayout {
+        StateLayout::new(self.state_names())
+    }
+    /// The state at rest with the skater tilted by `phi` (σ = 0, at the origin, heading 0):
+    /// on damped trucks the board in balance with the skater's torque, S(β) = m_c, which a
+    /// board at rest (β̇ = 0, so no damper torque c_t β̇) must be. Written into `x`, of
+    /// length [`EquationsOfMotion::dim`]. Models whose controller needs a lagged state
+    /// take it constant, equal to this state.
+    fn rest_state(&self, phi: f64, x: &mut [f64]) {
+        let l = self.layout();
+        x.fill(0.0);
+        x[l.phi()] = phi;
     }
     /// Delay τ \[s\]; 0 for models without delay.
     fn delay(&self) -> f64 {
@@ -326,6 +393,9 @@ impl EquationsOfMotion for AnyModel {
     }
     fn state_names(&self) -> &'static [&'static str] {
         self.inner().state_names()
+    }
+    fn rest_state(&self, phi: f64, x: &mut [f64]) {
+        self.inner().rest_state(phi, x)
     }
     #[inline]
     fn rhs(

@@ -647,7 +647,21 @@ pub fn damped_normal_forms(
                     va + s * (v - va),
                     za.im.abs() + s * (z.im.abs() - za.im.abs()),
                 );
-                let (vh, w, nf) = damped_normal_form(base, param, v0, w0)?;
+                // a failed refinement is reported over the interval asked, naming the
+                // crossing the scan found
+                let (vh, w, nf) = damped_normal_form(base, param, v0, w0).map_err(|e| match e {
+                    OrbitError::NoHopf { detail, .. } => OrbitError::NoHopf {
+                        param: param.key(),
+                        from,
+                        to,
+                        detail: format!(
+                            "the scan found a crossing near {} = {}, but {detail}",
+                            param.key(),
+                            wobble_fmt::num(v0)
+                        ),
+                    },
+                    e => e,
+                })?;
                 let h = 1e-6 * vh.abs().max(1e-3);
                 let re =
                     |x: f64| -> Result<f64, OrbitError> { Ok(root(x)?.map_or(f64::NAN, |z| z.re)) };

@@ -19,6 +19,9 @@ pub enum HistoryKind {
 }
 
 impl HistoryKind {
+    /// Both kinds.
+    pub const ALL: [HistoryKind; 2] = [HistoryKind::StraightLine, HistoryKind::Constant];
+
     /// The command-line name (`straight-line`, `constant`).
     pub fn name(self) -> &'static str {
         match self {

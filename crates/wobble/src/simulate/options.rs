@@ -178,3 +178,157 @@ impl SimError {
         }
     }
 }
+
+/// The options of a simulation, declared once ([`crate::options`]): `wobble simulate`'s
+/// arguments, `wobble.simulate`'s keywords, the explorer's `/api/simulate` query.
+impl crate::options::Declared for SimOptions {
+    const ANALYSIS: &'static str = "simulate";
+
+    fn declarations() -> &'static [crate::options::Decl<Self>] {
+        &SIM_OPTIONS
+    }
+}
+
+static SIM_OPTIONS: [crate::options::Decl<SimOptions>; 10] = {
+    use crate::options::{choice, count, flag, real, Decl, Face, Kind, Omission, Value};
+    const EXPLORER_FIXED: &[Omission] = &[Omission {
+        face: Face::Explorer,
+        why: "the explorer's runs use the library's settings (its page asks for t_end only)",
+    }];
+    [
+        Decl {
+            key: "t_end",
+            kind: Kind::above(0.0, f64::INFINITY),
+            unset: None,
+            unit: "s",
+            doc: "End time",
+            omitted: &[],
+            requires: None,
+            aliases: &[],
+            get: |o| Value::Real(o.t_end),
+            set: |o, v| o.t_end = real(v),
+        },
+        Decl {
+            key: "rtol",
+            kind: Kind::below(MIN_RTOL, 1.0),
+            unset: None,
+            unit: "",
+            doc: "Relative tolerance of the integrator",
+            omitted: EXPLORER_FIXED,
+            requires: None,
+            aliases: &[],
+            get: |o| Value::Real(o.rtol),
+            set: |o, v| o.rtol = real(v),
+        },
+        Decl {
+            key: "atol",
+            kind: Kind::below(0.0, 1.0),
+            unset: None,
+            unit: "",
+            doc: "Absolute tolerance of the integrator (angles in rad)",
+            omitted: EXPLORER_FIXED,
+            requires: None,
+            aliases: &[],
+            get: |o| Value::Real(o.atol),
+            set: |o, v| o.atol = real(v),
+        },
+        Decl {
+            key: "method",
+            kind: Kind::Choice(&["auto", "dop853", "dopri5", "radau5"]),
+            unset: None,
+            unit: "",
+            doc: "Integrator: auto (dop853, or the implicit radau5 when the model is stiff: damped trucks at small c_t, rate s_t/c_t), dop853 (8th order), dopri5, radau5",
+            omitted: EXPLORER_FIXED,
+            requires: None,
+            aliases: &[],
+            get: |o| Value::Choice(o.method.name()),
+            set: |o, v| o.method = choice(v, &Method::ALL, Method::name).unwrap_or(o.method),
+        },
+        Decl {
+            key: "solution",
+            kind: Kind::Choice(&["hale", "pointwise"]),
+            unset: None,
+            unit: "",
+            doc: "Which solution of the neutral delayed skater a push starts: hale (the difference operator σ + α_V θ_a cos φ sin β continuous, σ jumps at every kτ: the limit of a small truck damper c_t → 0) or pointwise (σ continuous, as the thesis's App. E figures; E.2 falls with it)",
+            omitted: EXPLORER_FIXED,
+            requires: None,
+            aliases: &[],
+            get: |o| Value::Choice(o.solution.name()),
+            set: |o, v| {
+                o.solution = choice(v, &SolutionConcept::ALL, SolutionConcept::name).unwrap_or(o.solution)
+            },
+        },
+        Decl {
+            key: "stop_at_fall",
+            kind: Kind::Flag,
+            unset: None,
+            unit: "",
+            doc: "Stop when the skater falls (|φ| = π/2); the thesis calls runs past it unrealistic",
+            omitted: EXPLORER_FIXED,
+            requires: None,
+            aliases: &["no_fall_stop"],
+            get: |o| Value::Flag(o.stop_at_fall),
+            set: |o, v| o.stop_at_fall = flag(v),
+        },
+        Decl {
+            key: "max_steps",
+            kind: Kind::Count { min: 1, max: u32::MAX as u64 },
+            unset: None,
+            unit: "",
+            doc: "Most integration steps stored (a run that needs more is refused up front; about 450 bytes a step)",
+            omitted: EXPLORER_FIXED,
+            requires: None,
+            aliases: &[],
+            get: |o| Value::Count(o.max_stored_steps as u64),
+            set: |o, v| o.max_stored_steps = count(v) as usize,
+        },
+        Decl {
+            key: "until_settled",
+            kind: Kind::Flag,
+            unset: None,
+            unit: "",
+            doc: "Stop early once |φ| and |σ| have stayed within settle_threshold over the last settle_window (reported as ending \"settled\")",
+            omitted: EXPLORER_FIXED,
+            requires: None,
+            aliases: &[],
+            get: |o| Value::Flag(o.settle.is_some()),
+            set: |o, v| {
+                o.settle = if flag(v) {
+                    Some(o.settle.unwrap_or_default())
+                } else {
+                    None
+                }
+            },
+        },
+        Decl {
+            key: "settle_threshold",
+            kind: Kind::above(0.0, f64::INFINITY),
+            unset: None,
+            unit: "rad, rad/s",
+            doc: "Settling threshold for |φ| and |σ|",
+            omitted: EXPLORER_FIXED,
+            requires: Some("until_settled"),
+            aliases: &[],
+            get: |o| Value::Real(o.settle.unwrap_or_default().threshold),
+            set: |o, v| {
+                let s = o.settle.get_or_insert_with(SettleOptions::default);
+                s.threshold = real(v);
+            },
+        },
+        Decl {
+            key: "settle_window",
+            kind: Kind::above(0.0, f64::INFINITY),
+            unset: None,
+            unit: "s",
+            doc: "How long φ and σ must stay within the threshold",
+            omitted: EXPLORER_FIXED,
+            requires: Some("until_settled"),
+            aliases: &[],
+            get: |o| Value::Real(o.settle.unwrap_or_default().window),
+            set: |o, v| {
+                let s = o.settle.get_or_insert_with(SettleOptions::default);
+                s.window = real(v);
+            },
+        },
+    ]
+};

@@ -139,6 +139,11 @@ impl Simulation {
         self.model.state_names()
     }
 
+    /// The state layout of the equations integrated ([`crate::model::StateLayout`]).
+    pub fn layout(&self) -> crate::model::StateLayout {
+        self.model.layout()
+    }
+
     pub(crate) fn new(
         problem: SimProblem,
         model: AnyModel,

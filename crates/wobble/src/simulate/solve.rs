@@ -14,7 +14,7 @@ use crate::groups::Groups;
 use crate::model::{AnyModel, Controlled, Controller, EquationsOfMotion, Lag};
 use std::f64::consts::FRAC_PI_2;
 use wobble_fmt::num;
-use wobble_ode::{solve_neutral, solve_ode, Solution};
+use wobble_ode::{solve_neutral, solve_ode, Method, Solution};
 
 impl SimProblem {
     /// Run from t0 (0 unless [`SimProblem::start_time`] says otherwise) to `t_end`.
@@ -268,19 +268,47 @@ impl SimProblem {
 }
 
 /// The up-front check of a survey's runs (basin maps, amplitude sweeps): `kind` at `p`
-/// run for `span` seconds may store at most `limit` steps ([`SimProblem::min_steps`]);
-/// otherwise an [`SimError::InvalidOption`] naming `field` (the survey's option that sets
-/// the run's length) and the estimate.
+/// run for `span` seconds with `method` may store at most `limit` steps
+/// ([`SimProblem::min_steps`]); otherwise an [`SimError::InvalidOption`] naming `field`
+/// (the survey's option that sets the run's length) and the estimate — and, where an
+/// explicit method meets a stiff damped board, the implicit one that is not bound by it.
 pub fn check_run_length(
     kind: crate::model::ModelKind,
     p: &crate::params::Params,
     span: f64,
     limit: usize,
     field: &'static str,
+    method: Method,
 ) -> Result<(), SimError> {
-    let (steps, why) = SimProblem::new(kind, p).t_end(span).min_steps();
+    let (steps, why) = SimProblem::new(kind, p)
+        .t_end(span)
+        .method(method)
+        .min_steps();
     if steps.is_finite() && steps <= limit as f64 {
         return Ok(());
+    }
+    let stiff = kind.effective(p).board_is_state_at(p) && !method.is_implicit();
+    if stiff {
+        let implicit = SimProblem::new(kind, p)
+            .t_end(span)
+            .method(Method::Radau5)
+            .min_steps()
+            .0;
+        if implicit.is_finite() && implicit <= limit as f64 {
+            return Err(SimError::invalid(
+                "method",
+                method.name(),
+                format!(
+                    "each run of {} s would need at least {} steps ({why}), more than the {} \
+                     a run may store; method radau5 (implicit, not bound by the board's \
+                     rate) needs about {}",
+                    num(span),
+                    num(steps.round()),
+                    num(limit as f64),
+                    num(implicit.round())
+                ),
+            ));
+        }
     }
     Err(SimError::invalid(
         field,

@@ -1,0 +1,582 @@
+//! One declaration per option of an analysis: its key, kind and allowed range, unit,
+//! one-line doc, the faces that leave it out (and why), and how it is read from and
+//! written to the library's option struct.
+//!
+//! The default is never written here: it is the option struct's [`Default`], read through
+//! the declaration ([`Decl::default_value`]), so a default lives in exactly one place and
+//! every face — the CLI's arguments and `--help`, Python's keyword defaults and docstrings,
+//! the Dask plans, the explorer's `/api/meta`, `run.json` — takes it from there. Parsing
+//! (text from the command line or a query string, [`Decl::parse`]) and the range check
+//! ([`Decl::check`], also run by the analysis's own `validate`) are the declaration's too,
+//! so every face refuses the same value with the same words.
+//!
+//! ```
+//! use wobble::basin::PushOptions;
+//! use wobble::options::{declaration, Declared, Value};
+//!
+//! let horizon = declaration::<PushOptions>("horizon").unwrap();
+//! assert_eq!(horizon.default_value(), Value::Real(20.0));
+//! assert_eq!(horizon.unit, "s");
+//! let mut o = PushOptions::default();
+//! wobble::options::apply(&mut o, "horizon", &horizon.parse("5").unwrap()).unwrap();
+//! assert_eq!(o.horizon, 5.0);
+//! assert!(horizon.parse("-1").is_err());
+//! ```
+
+use crate::fmt::{echo, num};
+use std::fmt;
+
+/// What values an option takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kind {
+    /// A finite real number in the interval from `min` to `max`, each end closed unless
+    /// marked open.
+    Real {
+        /// The lower end.
+        min: f64,
+        /// Whether `min` itself is excluded.
+        min_open: bool,
+        /// The upper end.
+        max: f64,
+        /// Whether `max` itself is excluded.
+        max_open: bool,
+    },
+    /// A whole number in `min..=max`.
+    Count {
+        /// The smallest allowed.
+        min: u64,
+        /// The largest allowed.
+        max: u64,
+    },
+    /// One of these names (the choice's `Display`/`FromStr` spelling).
+    Choice(&'static [&'static str]),
+    /// On or off (a CLI flag that is off unless given).
+    Flag,
+}
+
+impl Kind {
+    /// A real number in `[min, max]`.
+    pub const fn closed(min: f64, max: f64) -> Kind {
+        Kind::Real {
+            min,
+            min_open: false,
+            max,
+            max_open: false,
+        }
+    }
+
+    /// A real number with `min < x ≤ max`.
+    pub const fn above(min: f64, max: f64) -> Kind {
+        Kind::Real {
+            min,
+            min_open: true,
+            max,
+            max_open: false,
+        }
+    }
+
+    /// A real number with `min ≤ x < max`.
+    pub const fn below(min: f64, max: f64) -> Kind {
+        Kind::Real {
+            min,
+            min_open: false,
+            max,
+            max_open: true,
+        }
+    }
+
+    /// A real number with `min < x < max`.
+    pub const fn open(min: f64, max: f64) -> Kind {
+        Kind::Real {
+            min,
+            min_open: true,
+            max,
+            max_open: true,
+        }
+    }
+
+    /// The type's name as the faces document it (`"float"`, `"int"`, `"str"`, `"bool"`).
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Kind::Real { .. } => "float",
+            Kind::Count { .. } => "int",
+            Kind::Choice(_) => "str",
+            Kind::Flag => "bool",
+        }
+    }
+}
+
+/// A value of an option, as the faces pass it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    /// A real number.
+    Real(f64),
+    /// A whole number.
+    Count(u64),
+    /// One of a [`Kind::Choice`]'s names (the declaration's own spelling).
+    Choice(&'static str),
+    /// On or off.
+    Flag(bool),
+    /// Not given: the option's documented automatic value ([`Decl::unset`]).
+    Unset,
+}
+
+impl fmt::Display for Value {
+    /// Numbers as every message prints them ([`crate::fmt::num`]), names as they are,
+    /// `true`/`false`, and `auto` for an unset value.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::Real(x) => write!(f, "{}", num(*x)),
+            Value::Count(n) => write!(f, "{n}"),
+            Value::Choice(s) => f.write_str(s),
+            Value::Flag(b) => write!(f, "{b}"),
+            Value::Unset => f.write_str("auto"),
+        }
+    }
+}
+
+impl Value {
+    /// The value as JSON (`null` when unset), for `run.json` and `/api/meta`.
+    pub fn to_json(&self) -> serde_json::Value {
+        match self {
+            Value::Real(x) => serde_json::json!(x),
+            Value::Count(n) => serde_json::json!(n),
+            Value::Choice(s) => serde_json::json!(s),
+            Value::Flag(b) => serde_json::json!(b),
+            Value::Unset => serde_json::Value::Null,
+        }
+    }
+
+    fn real(&self) -> f64 {
+        match self {
+            Value::Real(x) => *x,
+            Value::Count(n) => *n as f64,
+            _ => f64::NAN,
+        }
+    }
+}
+
+/// The faces an option can be offered on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Face {
+    /// The `wobble` command.
+    Cli,
+    /// The Python package's local call.
+    Python,
+    /// `wobble.distributed` (Dask).
+    Distributed,
+    /// `wobble explore`'s JSON API.
+    Explorer,
+}
+
+impl Face {
+    /// Every face, in the order of the capability table.
+    pub const ALL: [Face; 4] = [Face::Cli, Face::Python, Face::Distributed, Face::Explorer];
+
+    /// The face's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Face::Cli => "cli",
+            Face::Python => "python",
+            Face::Distributed => "distributed",
+            Face::Explorer => "explorer",
+        }
+    }
+}
+
+/// A face that leaves an option out, and why.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Omission {
+    /// The face.
+    pub face: Face,
+    /// Why it does not offer the option.
+    pub why: &'static str,
+}
+
+/// The declaration of one option of the option struct `T`.
+pub struct Decl<T: 'static> {
+    /// The key: the Python keyword, the JSON field; the CLI's `--key` with `_` as `-`.
+    pub key: &'static str,
+    /// The values it takes.
+    pub kind: Kind,
+    /// `Some(meaning)`: the option may be left unset, and then means this (e.g. "2 rad/s
+    /// for sigma, 1 rad for phi").
+    pub unset: Option<&'static str>,
+    /// Its unit (`""` for none), as in [`crate::params::PARAMETERS`].
+    pub unit: &'static str,
+    /// One line: what it does.
+    pub doc: &'static str,
+    /// The faces that leave it out, with the reason.
+    pub omitted: &'static [Omission],
+    /// The key of a flag that must be on for this option to be given (e.g. a settling
+    /// window needs `until_settled`); a face refuses the option without it.
+    pub requires: Option<&'static str>,
+    /// Former spellings a face still accepts (the CLI's `--no-fall-stop`).
+    pub aliases: &'static [&'static str],
+    /// Its value in an option struct.
+    pub get: fn(&T) -> Value,
+    /// Set it in an option struct (to a value [`Decl::check`] accepted).
+    pub set: fn(&mut T, &Value),
+}
+
+impl<T: 'static> fmt::Debug for Decl<T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Decl")
+            .field("key", &self.key)
+            .field("kind", &self.kind)
+            .field("unit", &self.unit)
+            .finish_non_exhaustive()
+    }
+}
+
+/// An option struct whose options are declared.
+pub trait Declared: Default + Clone + 'static {
+    /// The analysis the options belong to (`"basin"`, `"simulate"`): the CLI command's
+    /// and the Python function's name.
+    const ANALYSIS: &'static str;
+
+    /// The faces that do not offer the analysis at all, and why.
+    const OMITTED: &'static [Omission] = &[];
+
+    /// Every option, in the order the faces list them.
+    fn declarations() -> &'static [Decl<Self>];
+}
+
+/// A value an option does not take.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{analysis}: {key} = {value}: {allowed}")]
+pub struct OptionError {
+    /// The analysis.
+    pub analysis: &'static str,
+    /// The option's key (or the unknown key, echoed).
+    pub key: String,
+    /// The value as given (shortened).
+    pub value: String,
+    /// What is allowed.
+    pub allowed: String,
+}
+
+impl<T: Declared> Decl<T> {
+    /// The default: the option struct's [`Default`] read through the declaration.
+    pub fn default_value(&self) -> Value {
+        (self.get)(&T::default())
+    }
+
+    /// Whether face `face` offers the option (and its analysis).
+    pub fn offered_on(&self, face: Face) -> bool {
+        self.omitted_on(face).is_none()
+    }
+
+    /// Why face `face` leaves it out (`None`: it offers it).
+    pub fn omitted_on(&self, face: Face) -> Option<&'static str> {
+        T::OMITTED
+            .iter()
+            .chain(self.omitted)
+            .find(|o| o.face == face)
+            .map(|o| o.why)
+    }
+
+    /// What is allowed, in words: `"0 < horizon ≤ 100000 s"`, `"one of dopri5, dop853"`.
+    pub fn allowed(&self) -> String {
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        let core = match self.kind {
+            Kind::Real {
+                min,
+                min_open,
+                max,
+                max_open,
+            } => {
+                let lo = if min == f64::NEG_INFINITY {
+                    String::new()
+                } else {
+                    format!("{} {} ", num(min), if min_open { "<" } else { "≤" })
+                };
+                let hi = if max == f64::INFINITY {
+                    String::new()
+                } else {
+                    format!(" {} {}", if max_open { "<" } else { "≤" }, num(max))
+                };
+                format!("a finite number with {lo}{}{hi}{unit}", self.key)
+            }
+            Kind::Count { min, max } => {
+                format!("a whole number with {min} ≤ {} ≤ {max}{unit}", self.key)
+            }
+            Kind::Choice(names) => format!("one of {}", names.join(", ")),
+            Kind::Flag => "true or false".to_string(),
+        };
+        match self.unset {
+            Some(meaning) => format!("{core}, or unset ({meaning})"),
+            None => core,
+        }
+    }
+
+    fn error(&self, value: impl fmt::Display) -> OptionError {
+        OptionError {
+            analysis: T::ANALYSIS,
+            key: self.key.to_string(),
+            value: echo(&value.to_string()),
+            allowed: self.allowed(),
+        }
+    }
+
+    /// Check a value: its kind, and its range or name.
+    pub fn check(&self, v: &Value) -> Result<(), OptionError> {
+        let ok = match (&self.kind, v) {
+            (_, Value::Unset) => self.unset.is_some(),
+            (
+                Kind::Real {
+                    min,
+                    min_open,
+                    max,
+                    max_open,
+                },
+                Value::Real(_) | Value::Count(_),
+            ) => {
+                let x = v.real();
+                x.is_finite()
+                    && (if *min_open { x > *min } else { x >= *min })
+                    && (if *max_open { x < *max } else { x <= *max })
+            }
+            (Kind::Count { min, max }, Value::Count(n)) => (*min..=*max).contains(n),
+            (Kind::Choice(names), Value::Choice(s)) => names.contains(s),
+            (Kind::Flag, Value::Flag(_)) => true,
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(self.error(v))
+        }
+    }
+
+    /// Parse a value from text (a command-line argument, a query string), checked:
+    /// `auto` (or an empty text) is the unset value where the option may be unset.
+    pub fn parse(&self, text: &str) -> Result<Value, OptionError> {
+        let t = text.trim();
+        if self.unset.is_some() && (t.is_empty() || t == "auto") {
+            return Ok(Value::Unset);
+        }
+        let v = match self.kind {
+            Kind::Real { .. } => match t.parse::<f64>() {
+                Ok(x) => Value::Real(x),
+                Err(_) => return Err(self.error(text)),
+            },
+            Kind::Count { .. } => match t.parse::<u64>() {
+                Ok(n) => Value::Count(n),
+                Err(_) => return Err(self.error(text)),
+            },
+            Kind::Choice(names) => match names.iter().find(|n| **n == t) {
+                Some(n) => Value::Choice(n),
+                None => return Err(self.error(text)),
+            },
+            Kind::Flag => match t {
+                "true" | "1" | "yes" | "on" => Value::Flag(true),
+                "false" | "0" | "no" | "off" => Value::Flag(false),
+                _ => return Err(self.error(text)),
+            },
+        };
+        self.check(&v)?;
+        Ok(v)
+    }
+
+    /// The one line a face prints as the option's help: the doc, the unit and, for an
+    /// option that may be unset, what unset means.
+    pub fn help(&self) -> String {
+        let mut s = self.doc.to_string();
+        if !self.unit.is_empty() {
+            s.push_str(&format!(" [{}]", self.unit));
+        }
+        if let Some(meaning) = self.unset {
+            s.push_str(&format!(" (default: {meaning})"));
+        }
+        s
+    }
+
+    /// The declaration as JSON (`/api/meta`, Python's `wobble.options`): key, type,
+    /// default, unit, doc, allowed and, for a choice, the names.
+    pub fn to_json(&self) -> serde_json::Value {
+        let mut o = serde_json::json!({
+            "key": self.key,
+            "type": self.kind.type_name(),
+            "default": self.default_value().to_json(),
+            "unit": self.unit,
+            "doc": self.doc,
+            "allowed": self.allowed(),
+        });
+        if let Kind::Choice(names) = self.kind {
+            o["choices"] = serde_json::json!(names);
+        }
+        if let Kind::Real { min, max, .. } = self.kind {
+            o["min"] = serde_json::json!(min.is_finite().then_some(min));
+            o["max"] = serde_json::json!(max.is_finite().then_some(max));
+        }
+        if let Kind::Count { min, max } = self.kind {
+            o["min"] = serde_json::json!(min);
+            o["max"] = serde_json::json!(max);
+        }
+        if let Some(meaning) = self.unset {
+            o["unset"] = serde_json::json!(meaning);
+        }
+        if let Some(flag) = self.requires {
+            o["requires"] = serde_json::json!(flag);
+        }
+        let omitted: serde_json::Map<String, serde_json::Value> = Face::ALL
+            .into_iter()
+            .filter_map(|f| {
+                self.omitted_on(f)
+                    .map(|why| (f.name().to_string(), why.into()))
+            })
+            .collect();
+        o["omitted"] = serde_json::Value::Object(omitted);
+        o
+    }
+}
+
+/// The declaration of `key` among `T`'s options.
+pub fn declaration<T: Declared>(key: &str) -> Option<&'static Decl<T>> {
+    T::declarations().iter().find(|d| d.key == key)
+}
+
+/// Set option `key` of `opts` to `value`, checked; an unknown key names the options
+/// there are.
+pub fn apply<T: Declared>(opts: &mut T, key: &str, value: &Value) -> Result<(), OptionError> {
+    let d = declaration::<T>(key).ok_or_else(|| unknown::<T>(key))?;
+    d.check(value)?;
+    (d.set)(opts, value);
+    Ok(())
+}
+
+/// The error of a key that is not one of `T`'s options.
+pub fn unknown<T: Declared>(key: &str) -> OptionError {
+    OptionError {
+        analysis: T::ANALYSIS,
+        key: echo(key),
+        value: "…".into(),
+        allowed: format!(
+            "not an option of {}; the options are {}",
+            T::ANALYSIS,
+            T::declarations()
+                .iter()
+                .map(|d| d.key)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// Set the options a face was given, in the order of the declarations whatever the order
+/// given: each key once, each value checked, and an option that needs a flag
+/// ([`Decl::requires`]) only with that flag on.
+pub fn apply_given<T: Declared>(opts: &mut T, given: &[(&str, Value)]) -> Result<(), OptionError> {
+    for (i, (k, _)) in given.iter().enumerate() {
+        if declaration::<T>(k).is_none() {
+            return Err(unknown::<T>(k));
+        }
+        if given[..i].iter().any(|(j, _)| j == k) {
+            return Err(OptionError {
+                analysis: T::ANALYSIS,
+                key: echo(k),
+                value: "…".into(),
+                allowed: "given twice; give each option once".into(),
+            });
+        }
+    }
+    for d in T::declarations() {
+        let Some(flag_key) = d.requires else { continue };
+        if let Some((_, v)) = given.iter().find(|(k, _)| *k == d.key) {
+            // the flag as given, else as it stands before anything is set (setting this
+            // option must not switch its flag on by itself)
+            let on = match given.iter().find(|(k, _)| *k == flag_key) {
+                Some((_, f)) => *f == Value::Flag(true),
+                None => {
+                    declaration::<T>(flag_key).is_some_and(|f| (f.get)(opts) == Value::Flag(true))
+                }
+            };
+            if !on {
+                return Err(OptionError {
+                    analysis: T::ANALYSIS,
+                    key: d.key.to_string(),
+                    value: echo(&v.to_string()),
+                    allowed: format!("only with {flag_key} on"),
+                });
+            }
+        }
+    }
+    for d in T::declarations() {
+        if let Some((_, v)) = given.iter().find(|(k, _)| *k == d.key) {
+            d.check(v)?;
+            (d.set)(opts, v);
+        }
+    }
+    Ok(())
+}
+
+/// Check every declared option of `opts` against its declaration (the analyses'
+/// `validate` starts with this; their own checks are the rules between options).
+pub fn check_all<T: Declared>(opts: &T) -> Result<(), OptionError> {
+    for d in T::declarations() {
+        d.check(&(d.get)(opts))?;
+    }
+    Ok(())
+}
+
+/// The options of `opts` as a JSON object, by key (what `run.json` records).
+pub fn to_json<T: Declared>(opts: &T) -> serde_json::Value {
+    serde_json::Value::Object(
+        T::declarations()
+            .iter()
+            .map(|d| (d.key.to_string(), (d.get)(opts).to_json()))
+            .collect(),
+    )
+}
+
+/// Every declared option of `T` as JSON, in order (see [`Decl::to_json`]).
+pub fn declarations_json<T: Declared>() -> serde_json::Value {
+    serde_json::Value::Array(T::declarations().iter().map(|d| d.to_json()).collect())
+}
+
+/// The declarations of every analysis that has them, by name, as JSON.
+pub fn all_json() -> serde_json::Value {
+    let mut m = serde_json::Map::new();
+    m.insert(
+        crate::basin::PushOptions::ANALYSIS.into(),
+        declarations_json::<crate::basin::PushOptions>(),
+    );
+    m.insert(
+        crate::simulate::SimOptions::ANALYSIS.into(),
+        declarations_json::<crate::simulate::SimOptions>(),
+    );
+    serde_json::Value::Object(m)
+}
+
+/// Read a value of a choice back as the enumeration it names (the [`Kind::Choice`]
+/// names are the enumeration's `name()`s, so this cannot fail for a checked value).
+pub fn choice<E: Copy>(v: &Value, all: &[E], name: fn(E) -> &'static str) -> Option<E> {
+    match v {
+        Value::Choice(s) => all.iter().copied().find(|e| name(*e) == *s),
+        _ => None,
+    }
+}
+
+/// The value as a real number (for a `Real` option).
+pub fn real(v: &Value) -> f64 {
+    v.real()
+}
+
+/// The value as a count (for a `Count` option; 0 otherwise).
+pub fn count(v: &Value) -> u64 {
+    match v {
+        Value::Count(n) => *n,
+        _ => 0,
+    }
+}
+
+/// The value as a flag (for a `Flag` option; false otherwise).
+pub fn flag(v: &Value) -> bool {
+    matches!(v, Value::Flag(true))
+}
