@@ -5,6 +5,7 @@
 //! figure logic live here.
 
 mod commands;
+mod declared;
 mod input;
 
 use clap::{Parser, Subcommand};

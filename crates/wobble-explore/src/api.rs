@@ -134,12 +134,13 @@ fn sim_settings(
     r: &Resolved,
 ) -> Result<(SimOptions, usize, HistoryKind), ApiError> {
     let lim = &state.limits;
-    let t_end = r.number("t_end", 20.0)?;
-    if t_end <= 0.0 {
-        return Err(ApiError::BadRequest(format!(
-            "t_end = {t_end}: the end time must be > 0 s"
-        )));
-    }
+    // the default and the range are the library's declaration (wobble::options)
+    let t_end_decl = wobble::options::declaration::<SimOptions>("t_end")
+        .ok_or_else(|| ApiError::Internal("simulate has no declared t_end".into()))?;
+    let t_end = r.number("t_end", SimOptions::default().t_end)?;
+    t_end_decl
+        .check(&wobble::options::Value::Real(t_end))
+        .map_err(|e| ApiError::BadRequest(e.to_string()))?;
     if t_end > lim.max_t_end {
         return Err(ApiError::TooLarge(format!(
             "t_end = {t_end} s; the limit is {} s",
@@ -435,6 +436,9 @@ pub async fn meta(State(state): State<Arc<AppState>>) -> Response {
         "limits": {"max_axis_points": l.max_axis_points, "max_grid_points": l.max_grid_points,
                    "max_t_end": l.max_t_end, "max_samples": l.max_samples},
         "wobble_version": wobble::sweep::VERSION,
+        // every analysis's declared options (key, type, default, unit, range, doc, the
+        // faces that leave one out): the explorer offers those not omitted for it
+        "options": wobble::options::all_json(),
     });
     json_response(&v, None)
 }

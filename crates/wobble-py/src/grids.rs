@@ -3,6 +3,7 @@
 
 use crate::call;
 use crate::cols::{self, Cols};
+use crate::declared::options_from;
 use crate::errors::{self, guard, ParamError};
 use crate::interrupt::{Control, Interrupted};
 use crate::params::PyParams;
@@ -11,10 +12,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 use std::sync::atomic::Ordering;
 use wobble::basin::{
-    map_warnings, row_cells, BasinCell, BasinError, BasinMap, BasinOptions, Perturbation,
-    PushOptions, PushStatus, SafePush,
+    map_warnings, row_cells, BasinCell, BasinError, BasinMap, BasinOptions, PushOptions,
+    PushStatus, SafePush,
 };
 use wobble::linear::Verdict;
+use wobble::options::Face;
 use wobble::sweep::{sweep as lib_sweep, Cell, SweepAxis, SweepGrid, SweepOptions};
 use wobble_ode::Method;
 
@@ -368,10 +370,11 @@ impl PyBasin {
     }
 }
 
-/// basin(...) -> Basin. See `help(wobble.basin)`.
+/// basin(params, x, y, model, options, threads, max_points, progress) -> Basin. See
+/// `help(wobble.basin)`; `options` are the keywords of the search
+/// (`wobble::basin::PushOptions`'s declarations).
 #[pyfunction]
-#[pyo3(signature = (params, x, y, model=None, perturb="sigma", horizon=20.0, max_push=None,
-    coarse=4, refine=8, rtol=1e-5, atol=1e-9, method="dopri5", capture=0.1, threads=None,
+#[pyo3(signature = (params, x, y, model=None, options=None, threads=None,
     max_points=wobble::basin::DEFAULT_MAX_POINTS, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn basin(
@@ -380,38 +383,13 @@ pub fn basin(
     x: &Bound<'_, PyAny>,
     y: &Bound<'_, PyAny>,
     model: Option<&str>,
-    perturb: &str,
-    horizon: f64,
-    max_push: Option<f64>,
-    coarse: usize,
-    refine: usize,
-    rtol: f64,
-    atol: f64,
-    method: &str,
-    capture: f64,
+    options: Option<&Bound<'_, PyDict>>,
     threads: Option<usize>,
     max_points: usize,
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyBasin> {
     guard(|| {
-        let mut spec = basin_options(
-            &params,
-            x,
-            y,
-            model,
-            BasinArgs {
-                perturb,
-                horizon,
-                max_push,
-                coarse,
-                refine,
-                rtol,
-                atol,
-                method,
-                capture,
-                max_points,
-            },
-        )?;
+        let mut spec = basin_options(&params, x, y, model, options, Face::Python, max_points)?;
         spec.threads = call::threads(threads)?;
         spec.validate().map_err(errors::basin)?;
         let total = spec.len();
@@ -422,53 +400,27 @@ pub fn basin(
     })
 }
 
-/// The options of `wobble.basin` besides the parameters, the axes and the model.
-pub struct BasinArgs<'a> {
-    pub perturb: &'a str,
-    pub horizon: f64,
-    pub max_push: Option<f64>,
-    pub coarse: usize,
-    pub refine: usize,
-    pub rtol: f64,
-    pub atol: f64,
-    pub method: &'a str,
-    pub capture: f64,
-    pub max_points: usize,
-}
-
-/// The map's options from `wobble.basin`'s arguments (not yet validated).
+/// The map's options from `wobble.basin`'s (or a plan's) arguments, not yet validated: the
+/// search's options from the declared keywords given (`face`: who was asked).
 pub fn basin_options(
     params: &PyParams,
     x: &Bound<'_, PyAny>,
     y: &Bound<'_, PyAny>,
     model: Option<&str>,
-    a: BasinArgs<'_>,
+    options: Option<&Bound<'_, PyDict>>,
+    face: Face,
+    max_points: usize,
 ) -> PyResult<BasinOptions> {
     let (kind, x, y) = call::grid_axes(params, model, x, y)?;
     let mut spec = BasinOptions::new(kind, params.p, x, y).map_err(errors::basin)?;
-    spec.push = PushOptions::default()
-        .perturbation(Perturbation::parse(a.perturb).map_err(errors::basin)?)
-        .horizon(a.horizon)
-        .max_push(a.max_push)
-        .coarse(a.coarse)
-        .refine(a.refine)
-        .rtol(a.rtol)
-        .atol(a.atol)
-        .method(method(a.method)?)
-        .capture(a.capture);
-    spec.max_points = a.max_points;
+    spec.push = options_from::<PushOptions>(options, face)?;
+    spec.max_points = max_points;
     Ok(spec)
 }
 
-/// `"dopri5"` or `"dop853"`.
+/// A method by its name (`dopri5`, `dop853`, `radau5`, `auto`), the CLI's words otherwise.
 pub fn method(m: &str) -> PyResult<Method> {
-    match m {
-        "dop853" => Ok(Method::Dop853),
-        "dopri5" => Ok(Method::Dopri5),
-        m => Err(ParamError::new_err(format!(
-            "method = {m:?}: allowed are \"dopri5\" and \"dop853\""
-        ))),
-    }
+    Method::parse(m).map_err(|e| ParamError::new_err(e.to_string()))
 }
 
 /// A sweep tile's cells as columns (`verdict`, `abscissa`, `unstable`).

@@ -14,6 +14,7 @@ mod amplitude;
 mod call;
 mod cols;
 mod convert;
+mod declared;
 mod design;
 mod errors;
 mod grids;
@@ -51,6 +52,8 @@ fn _wobble(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plans::FallMapPlan>()?;
     m.add_class::<plans::AmplitudePlan>()?;
     m.add("STEADY_NAMES", amplitude::STEADY_NAMES.to_vec())?;
+    m.add("DEFAULT_MAX_POINTS", wobble::basin::DEFAULT_MAX_POINTS)?;
+    m.add_function(wrap_pyfunction!(declared::declarations_json, m)?)?;
     m.add_function(wrap_pyfunction!(stability::stability, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(grids::sweep, m)?)?;

@@ -20,7 +20,7 @@ use crate::convert::to_py;
 use crate::errors::{self, guard, ParamError};
 use crate::grids::{
     basin_cells_of, basin_columns, basin_options, sweep_cells, sweep_columns, sweep_options,
-    BasinArgs, PyBasin, PyGrid,
+    PyBasin, PyGrid,
 };
 use crate::noise::{
     ensemble_of, ensemble_options, fall_cells_of, fall_columns, fall_map_options, run_columns,
@@ -33,6 +33,7 @@ use serde_json::{json, Value};
 use wobble::amplitude::{amplitude_direction, AmplitudeOptions, AmplitudeSweep, SweepDirection};
 use wobble::basin::{basin_cells, BasinMap, BasinOptions};
 use wobble::noise::{ensemble_runs, fall_map_cells, EnsembleOptions, FallMap, FallMapOptions};
+use wobble::options::Face;
 use wobble::sweep::{sweep_rows, SweepGrid, SweepOptions};
 
 fn version() -> &'static str {
@@ -214,8 +215,7 @@ pub struct BasinPlan {
 #[pymethods]
 impl BasinPlan {
     #[new]
-    #[pyo3(signature = (params, x, y, model=None, perturb="sigma", horizon=20.0, max_push=None,
-        coarse=4, refine=8, rtol=1e-5, atol=1e-9, method="dopri5", capture=0.1,
+    #[pyo3(signature = (params, x, y, model=None, options=None,
         max_points=wobble::basin::DEFAULT_MAX_POINTS, _checked=false))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -224,15 +224,7 @@ impl BasinPlan {
         x: Bound<'_, PyAny>,
         y: Bound<'_, PyAny>,
         model: Option<&str>,
-        perturb: &str,
-        horizon: f64,
-        max_push: Option<f64>,
-        coarse: usize,
-        refine: usize,
-        rtol: f64,
-        atol: f64,
-        method: &str,
-        capture: f64,
+        options: Option<Bound<'_, PyDict>>,
         max_points: usize,
         _checked: bool,
     ) -> PyResult<Self> {
@@ -242,18 +234,9 @@ impl BasinPlan {
                 &x,
                 &y,
                 model,
-                BasinArgs {
-                    perturb,
-                    horizon,
-                    max_push,
-                    coarse,
-                    refine,
-                    rtol,
-                    atol,
-                    method,
-                    capture,
-                    max_points,
-                },
+                options.as_ref(),
+                Face::Distributed,
+                max_points,
             )?;
             if _checked {
                 spec.push.validate().map_err(errors::basin)?;
@@ -265,15 +248,10 @@ impl BasinPlan {
                 x,
                 y,
                 model.into_pyobject(py)?.into_any(),
-                perturb.into_pyobject(py)?.into_any(),
-                horizon.into_pyobject(py)?.into_any(),
-                max_push.into_pyobject(py)?.into_any(),
-                coarse.into_pyobject(py)?.into_any(),
-                refine.into_pyobject(py)?.into_any(),
-                rtol.into_pyobject(py)?.into_any(),
-                atol.into_pyobject(py)?.into_any(),
-                method.into_pyobject(py)?.into_any(),
-                capture.into_pyobject(py)?.into_any(),
+                match options {
+                    Some(o) => o.into_any(),
+                    None => py.None().into_bound(py),
+                },
                 max_points.into_pyobject(py)?.into_any(),
                 true.into_pyobject(py)?.to_owned().into_any(),
             ];

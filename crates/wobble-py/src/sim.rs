@@ -8,6 +8,7 @@
 //! the callable failed, and the callable's exception is raised (a test checks that a
 //! callable returning the straight-line history reproduces the built-in run exactly).
 
+use crate::declared::options_from;
 use crate::errors::{self, guard, ParamError};
 use crate::interrupt::{run_watched, Control, POLL};
 use crate::params::PyParams;
@@ -17,11 +18,11 @@ use pyo3::types::{PyDict, PyString};
 use std::sync::atomic::Ordering;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
+use wobble::options::Face;
 use wobble::simulate::{
     simulate as lib_simulate, Direction, Ending, History, HistoryKind, Outcome, SimEvent,
     SimOptions, SimProblem, Simulation,
 };
-use wobble_ode::Method;
 
 /// Where the history of a run with a user history comes from.
 enum Source {
@@ -328,39 +329,19 @@ impl PySimulation {
     }
 }
 
-fn parse_method(m: &str) -> PyResult<Method> {
-    match m {
-        "dop853" => Ok(Method::Dop853),
-        "dopri5" => Ok(Method::Dopri5),
-        _ => Err(ParamError::new_err(format!(
-            "method = {m:?}: allowed are \"dop853\" and \"dopri5\""
-        ))),
-    }
-}
-
-/// simulate(params, model=None, t_end=20.0, rtol=1e-8, atol=1e-10, method="dop853",
-/// history="straight-line", stop_at_fall=True, max_steps=2000000, until_settled=False,
-/// settle_threshold=1e-6, settle_window=10.0, solution="hale") -> Simulation
+/// simulate(params, model=None, history=None, options=None) -> Simulation
 ///
-/// See the Python wrapper's documentation (`help(wobble.simulate)`).
+/// `options` are the run's keywords, declared once in the library
+/// (`wobble::simulate::SimOptions`). See the Python wrapper's documentation
+/// (`help(wobble.simulate)`).
 #[pyfunction]
-#[pyo3(signature = (params, model=None, t_end=20.0, rtol=1e-8, atol=1e-10, method="dop853", history=None, stop_at_fall=true, max_steps=2_000_000, until_settled=false, settle_threshold=1e-6, settle_window=10.0, solution="hale"))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (params, model=None, history=None, options=None))]
 pub fn simulate(
     py: Python<'_>,
     params: PyRef<'_, PyParams>,
     model: Option<&str>,
-    t_end: f64,
-    rtol: f64,
-    atol: f64,
-    method: &str,
     history: Option<&Bound<'_, PyAny>>,
-    stop_at_fall: bool,
-    max_steps: usize,
-    until_settled: bool,
-    settle_threshold: f64,
-    settle_window: f64,
-    solution: &str,
+    options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PySimulation> {
     guard(|| {
         let kind = params.model_or(model)?;
@@ -371,34 +352,7 @@ pub fn simulate(
                 p.tau, kind
             )));
         }
-        if max_steps == 0 {
-            return Err(ParamError::new_err("max_steps = 0: need at least 1"));
-        }
-        let opts = SimOptions::default()
-            .t_end(t_end)
-            .rtol(rtol)
-            .atol(atol)
-            .method(parse_method(method)?)
-            .stop_at_fall(stop_at_fall)
-            .max_stored_steps(max_steps)
-            .settle(
-                until_settled.then_some(
-                    wobble::simulate::SettleOptions::default()
-                        .threshold(settle_threshold)
-                        .window(settle_window),
-                ),
-            )
-            .solution(match solution {
-                "hale" => wobble_ode::SolutionConcept::Hale,
-                "pointwise" => wobble_ode::SolutionConcept::Pointwise,
-                other => {
-                    return Err(ParamError::new_err(format!(
-                        "solution = {other:?}: allowed are \"hale\" (the difference operator \
-                         continuous, σ jumps at every kτ: the damped board's limit) and \
-                         \"pointwise\" (σ continuous, the thesis's App. E runs)"
-                    )))
-                }
-            });
+        let opts: SimOptions = options_from(options, Face::Python)?;
         enum H {
             Builtin(HistoryKind, &'static str),
             User(Source, &'static str),

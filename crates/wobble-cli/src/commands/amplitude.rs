@@ -55,8 +55,9 @@ pub struct Args {
     /// Absolute tolerance of the integrator.
     #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
     pub atol: f64,
-    /// Runge–Kutta pair: dop853 (default) or dopri5.
-    #[arg(long, default_value = "dop853", value_parser = ["dop853", "dopri5"])]
+    /// Integrator: dop853 (default), dopri5, radau5 (implicit: damped trucks at small c_t
+    /// are stiff) or auto (radau5 when the model is stiff, else dop853).
+    #[arg(long, default_value = "dop853", value_parser = ["dop853", "dopri5", "radau5", "auto"])]
     pub method: String,
     /// Which solution of the neutral delayed skater a kick starts: hale (default) keeps the
     /// difference operator σ + α_V θ_a cos φ sin β continuous, so σ jumps at every kτ — the
@@ -87,11 +88,7 @@ pub fn spec_from(a: &Args) -> Result<(AmplitudeOptions, crate::input::Resolved)>
         .kick(a.kick)
         .rtol(a.rtol)
         .atol(a.atol)
-        .method(if a.method == "dopri5" {
-            Method::Dopri5
-        } else {
-            Method::Dop853
-        })
+        .method(Method::parse(&a.method)?)
         .solution(wobble_ode::SolutionConcept::parse(&a.solution)?);
     spec.validate()?;
     Ok((spec, r))

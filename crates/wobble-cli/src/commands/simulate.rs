@@ -1,71 +1,27 @@
 //! `wobble simulate`: integrate a model from its initial conditions and write the
 //! trajectory and the thesis's panels.
 
+use crate::declared::Opts;
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
 use serde_json::json;
 use std::path::PathBuf;
 use wobble::fmt::{fixed, num};
-use wobble::simulate::{simulate, Ending, HistoryKind, SettleOptions, SimOptions, Simulation};
-use wobble_ode::Method;
+use wobble::simulate::{simulate, Ending, HistoryKind, SimOptions, Simulation};
 use wobble_report::simulation::{summary, write_outputs_as};
 
 #[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
-    /// End time [s].
-    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
-    pub t_end: f64,
-    /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
-    pub rtol: f64,
-    /// Absolute tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
-    pub atol: f64,
-    /// Runge–Kutta method: auto (default: dop853, or the implicit radau5 when the model is
-    /// stiff — damped trucks at small c_t, rate s_t/c_t), dop853 (8th order), dopri5, radau5.
-    #[arg(long, default_value = "auto", value_parser = ["auto", "dop853", "dopri5", "radau5"])]
-    pub method: String,
+    /// The run's options, declared once in the library (`wobble::simulate::SimOptions`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub sim: Opts<SimOptions>,
     /// History of the delayed skater on [−τ, 0]: straight-line (Appendix E, the default) or
     /// constant. Only for a model with a delay.
     #[arg(long, value_parser = ["straight-line", "constant"])]
     pub history: Option<String>,
-    /// Which solution of the neutral delayed skater a push starts: hale (default) keeps the
-    /// difference operator σ + α_V θ_a cos φ sin β continuous, so σ jumps at every kτ — the
-    /// limit of a board with a small truck damper c_t → 0 (the physical run); pointwise
-    /// keeps σ continuous (what the thesis's App. E figures show; E.2 falls with it). Only
-    /// matters for the delayed skater after a push.
-    #[arg(long, default_value = "hale", value_parser = ["hale", "pointwise"])]
-    pub solution: String,
-    /// Keep integrating after a fall (|φ| = π/2); the thesis calls such runs unrealistic.
-    #[arg(long)]
-    pub no_fall_stop: bool,
-    /// Stop early once the run has settled: |φ| [rad] and |σ| [rad/s] within
-    /// --settle-threshold at every step over the last --settle-window seconds (a long run of
-    /// a stable board then costs what its transient costs). Reported as ending "settled".
-    #[arg(long)]
-    pub until_settled: bool,
-    /// Settling threshold for |φ| [rad] and |σ| [rad/s] (with --until-settled).
-    #[arg(
-        long,
-        default_value_t = 1e-6,
-        allow_hyphen_values = true,
-        requires = "until_settled"
-    )]
-    pub settle_threshold: f64,
-    /// How long φ and σ must stay within the threshold [s] (with --until-settled).
-    #[arg(
-        long,
-        default_value_t = 10.0,
-        allow_hyphen_values = true,
-        requires = "until_settled"
-    )]
-    pub settle_window: f64,
-    /// Most integration steps stored (the run is refused up front when it needs more, and
-    /// each step takes about 450 bytes; at most half the available memory).
-    #[arg(long, value_name = "N", default_value_t = SimOptions::default().max_stored_steps)]
-    pub max_steps: usize,
     /// Number of uniform samples written to trajectory.csv and drawn.
     #[arg(long, default_value_t = 2001)]
     pub samples: usize,
@@ -106,30 +62,16 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
             );
         }
     }
+    let opts = args.sim.value.clone();
     let memory = crate::input::memory_limit(usize::MAX);
-    if args.max_steps == 0 || args.max_steps.saturating_mul(BYTES_PER_STEP) > memory {
+    if opts.max_stored_steps.saturating_mul(BYTES_PER_STEP) > memory {
         bail!(
             "--max-steps {}: must be between 1 and {} (about {BYTES_PER_STEP} bytes a stored \
              step, at most half the available memory)",
-            args.max_steps,
+            opts.max_stored_steps,
             memory / BYTES_PER_STEP
         );
     }
-    let opts = SimOptions::default()
-        .t_end(args.t_end)
-        .rtol(args.rtol)
-        .atol(args.atol)
-        .method(Method::parse(&args.method)?)
-        .stop_at_fall(!args.no_fall_stop)
-        .settle(
-            args.until_settled.then_some(
-                SettleOptions::default()
-                    .threshold(args.settle_threshold)
-                    .window(args.settle_window),
-            ),
-        )
-        .max_stored_steps(args.max_steps)
-        .solution(wobble_ode::SolutionConcept::parse(&args.solution)?);
     let history = if args.history.as_deref() == Some("constant") {
         HistoryKind::Constant
     } else {
@@ -181,8 +123,8 @@ pub fn run(args: Args) -> Result<()> {
         Ending::Settled { t } => println!(
             "settled: stopped at t = {} s (|φ|, |σ| ≤ {} over the last {} s)",
             fixed(t, 6),
-            num(args.settle_threshold),
-            num(args.settle_window)
+            num(args.sim.value.settle.unwrap_or_default().threshold),
+            num(args.sim.value.settle.unwrap_or_default().window)
         ),
         other => println!("stopped at t = {} s: {other:?}", fixed(sim.t_final(), 6)),
     }

@@ -35,6 +35,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _wobble
+from ._declared import declared
 from ._wobble import (
     Amplitude,
     AnalysisError,
@@ -206,20 +207,12 @@ def stability(params: Params, model: Optional[str] = None) -> Stability:
     return _wobble.stability(params, model)
 
 
+@declared("simulate")
 def simulate(
     params: Params,
     model: Optional[str] = None,
-    t_end: float = 20.0,
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    method: str = "dop853",
     history: History = "straight-line",
-    stop_at_fall: bool = True,
-    max_steps: int = 2_000_000,
-    until_settled: bool = False,
-    settle_threshold: float = 1e-6,
-    settle_window: float = 10.0,
-    solution: str = "hale",
+    **options: Any,
 ) -> Simulation:
     """Simulate the nonlinear equations of motion from the initial conditions.
 
@@ -229,34 +222,19 @@ def simulate(
         Parameters and initial conditions (sigma [rad/s], phi [rad], X, Y [m], psi [rad]).
     model : str, optional
         The model; default ``params.model``.
-    t_end : float
-        End time [s] (default 20, as the CLI). With a previous simulation as ``history``
-        the run continues from that simulation's final time up to ``t_end``.
-    rtol, atol : float
-        Relative and absolute tolerances of the integrator (defaults as the CLI).
-    method : str
-        Runge–Kutta pair with dense output: "dop853" (default) or "dopri5".
     history : str, Simulation or callable
         The state on [t0 − τ, t0] of the delayed skater ("delayed-pd" with tau > 0):
         "straight-line" (default: σ = φ = 0, X = X(0) + V t, (E.0.1)), "constant" (the
         initial state held), a previous :class:`Simulation` (continue it: start from its
-        final time and state, its trajectory is the history), or a callable
-        ``f(t) -> (x, dx)`` returning the state and its time derivative, each a sequence
-        in ``state_names`` order, for t in [−τ, 0]; the run starts from the initial
-        conditions of ``params``.
-    stop_at_fall : bool
-        Stop when the skater falls, |φ| = π/2.
-    max_steps : int
-        Limit on stored steps, so that a diverging run stops.
-    until_settled : bool
-        Stop early once the run has settled: |φ| ≤ ``settle_threshold`` [rad] and
-        |σ| ≤ ``settle_threshold`` [rad/s] at every step over the last ``settle_window``
-        seconds (as ``wobble simulate --until-settled``); ``.ending`` is then "settled".
-    solution : str
-        Which solution of the neutral delayed skater a push starts (``--solution``):
-        "hale" (default; σ + α_V θ_a cos φ sin β continuous, σ jumps at every kτ — the
-        limit of a board with a small truck damper) or "pointwise" (σ continuous, the
-        thesis's App. E runs). ``.solution`` of the result names it.
+        final time and state, its trajectory is the history; ``t_end`` is then the end of
+        the continued run), or a callable ``f(t) -> (x, dx)`` returning the state and its
+        time derivative, each a sequence in ``state_names`` order, for t in [−τ, 0]; the run
+        starts from the initial conditions of ``params``.
+    {options}
+
+    The run's options are declared once in the library (``wobble::simulate::SimOptions``):
+    the same keys, defaults and checks as ``wobble simulate --help`` (``stop_at_fall``
+    there is ``--no-stop-at-fall``).
 
     Returns
     -------
@@ -275,21 +253,7 @@ def simulate(
         one with a built-in history finishes in the background, as the library offers no
         way to stop it yet.
     """
-    return _wobble.simulate(
-        params,
-        model,
-        t_end,
-        rtol,
-        atol,
-        method,
-        history,
-        stop_at_fall,
-        max_steps,
-        until_settled,
-        settle_threshold,
-        settle_window,
-        solution,
-    )
+    return _wobble.simulate(params, model, history, options)
 
 
 def sweep(
@@ -341,23 +305,17 @@ def sweep(
         close()
 
 
+@declared("basin")
 def basin(
     params: Params,
     x: Axis,
     y: Axis,
     model: Optional[str] = None,
-    perturb: str = "sigma",
-    horizon: float = 20.0,
-    max_push: Optional[float] = None,
-    coarse: int = 4,
-    refine: int = 8,
-    rtol: float = 1e-5,
-    atol: float = 1e-9,
-    method: str = "dopri5",
-    capture: float = 0.1,
+    *,
     threads: Optional[int] = None,
-    max_points: int = 4_000_000,
+    max_points: int = _wobble.DEFAULT_MAX_POINTS,
     progress: ProgressArg = False,
+    **options: Any,
 ) -> Basin:
     """A safe-perturbation map (as ``wobble basin``): over a grid of two parameters, the
     largest push the skater survives for ``horizon`` seconds.
@@ -365,27 +323,20 @@ def basin(
     Parameters
     ----------
     params : Params
-        The fixed parameters (a controlled model: "pd" or "delayed-pd").
+        The fixed parameters (a controlled model: "pd" or "delayed-pd"; damped trucks
+        c_t > 0 too).
     x, y : tuple or str
         Axes, as in :func:`sweep`.
-    perturb : str
-        "sigma" (push σ(0) [rad/s] with φ(0) = 0) or "phi" (φ(0) [rad] with σ(0) = 0).
-    horizon : float
-        A push is survived if the skater does not fall (|φ| = π/2) within it [s].
-    max_push : float, optional
-        Largest push tried (default 2 rad/s for sigma, 1 rad for phi).
-    coarse, refine : int
-        Coarse pushes scanned upwards, then bisection steps in the first that falls.
-    rtol, atol, method : float, float, str
-        Integrator settings ("dopri5" default, or "dop853").
-    capture : float
-        Early stop of a survived run near the origin (0: run every survivor to the horizon).
+    {options}
     threads : int, optional
         Worker threads (default all cores); the map does not depend on it.
     max_points : int
         Refuse larger grids.
     progress : bool or callable
         As in :func:`sweep`.
+
+    The search's options are declared once in the library (``wobble::basin::PushOptions``):
+    the same keys, defaults and checks as ``wobble basin --help``.
 
     Returns
     -------
@@ -396,10 +347,7 @@ def basin(
     """
     cb, close = _progress(progress, "basin")
     try:
-        return _wobble.basin(
-            params, x, y, model, perturb, horizon, max_push, coarse, refine, rtol, atol,
-            method, capture, threads, max_points, cb,
-        )
+        return _wobble.basin(params, x, y, model, options, threads, max_points, cb)
     finally:
         close()
 

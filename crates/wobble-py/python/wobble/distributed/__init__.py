@@ -58,6 +58,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 from .. import ParamError, WobbleError, _wobble
 from .. import _progress as _local_progress
+from .._declared import declared
 from ._checkpoint import Checkpoint, CheckpointError
 
 __all__ = [
@@ -316,35 +317,30 @@ def sweep(
     return run_plan(client, plan, **_opts(locals()))
 
 
+@declared("basin", face="distributed")
 def basin(
     client,
     params,
     x,
     y,
     model: Optional[str] = None,
-    perturb: str = "sigma",
-    horizon: float = 20.0,
-    max_push: Optional[float] = None,
-    coarse: int = 4,
-    refine: int = 8,
-    rtol: float = 1e-5,
-    atol: float = 1e-9,
-    method: str = "dopri5",
-    capture: float = 0.1,
-    threads: Optional[int] = 1,
-    max_points: int = 4_000_000,
-    progress: Any = False,
     *,
+    threads: Optional[int] = 1,
+    max_points: int = _wobble.DEFAULT_MAX_POINTS,
+    progress: Any = False,
     tile: Optional[int] = None,
     tile_seconds: float = TILE_SECONDS,
     checkpoint: Optional[str] = None,
     retries: int = 3,
+    **options: Any,
 ):
     """:func:`wobble.basin` on the cluster, in tiles of rows; the same ``Basin``, bit for
-    bit (warnings included). ``threads`` is per tile here (default 1). Options: see
-    :mod:`wobble.distributed`."""
-    plan = _wobble.BasinPlan(params, x, y, model, perturb, horizon, max_push, coarse, refine,
-                             rtol, atol, method, capture, max_points)
+    bit (warnings included). ``threads`` is per tile here (default 1). Cluster options: see
+    :mod:`wobble.distributed`. The search's options (declared once in the library):
+
+    {options}
+    """
+    plan = _wobble.BasinPlan(params, x, y, model, options, max_points)
     return run_plan(client, plan, **_opts(locals()))
 
 

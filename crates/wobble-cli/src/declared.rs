@@ -1,0 +1,164 @@
+//! The command line's arguments made from the library's option declarations
+//! ([`wobble::options`]): `--key` (the key with `_` as `-`) for each option a command
+//! offers, its help line, its default (the library's, printed by `--help`), its parser and
+//! range check. A flag that is on by default is given as `--no-key`. Nothing here types a
+//! default, a range or a doc.
+//!
+//! `#[command(flatten)] pub opts: Opts<PushOptions>` in a command's `Args` adds them all;
+//! `run.json` records them by key.
+
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::{Arg, ArgAction, ArgMatches, Args, Command, FromArgMatches};
+use wobble::options::{Decl, Declared, Face, Kind, Value};
+
+/// The options of one analysis, as the CLI was given them (the library's defaults for the
+/// rest).
+#[derive(Debug, Clone)]
+pub struct Opts<T: Declared> {
+    /// The option struct: the library's defaults with what the command line gave set.
+    pub value: T,
+}
+
+/// The long flag of option `key`: `max_push` → `max-push`; `no-…` for a flag that is on by
+/// default.
+pub fn long_name<T: Declared>(d: &Decl<T>) -> String {
+    let base = d.key.replace('_', "-");
+    if negated(d) {
+        format!("no-{base}")
+    } else {
+        base
+    }
+}
+
+fn negated<T: Declared>(d: &Decl<T>) -> bool {
+    d.kind == Kind::Flag && d.default_value() == Value::Flag(true)
+}
+
+/// Arg ids are leaked once per declaration so that clap can keep `&'static str`s; the
+/// declarations are static and the arguments are built once per process.
+fn id<T: Declared>(d: &'static Decl<T>) -> &'static str {
+    d.key
+}
+
+fn arg<T: Declared>(d: &'static Decl<T>) -> Arg {
+    let long: &'static str = Box::leak(long_name(d).into_boxed_str());
+    let mut help = d.help();
+    if let Some(flag) = d.requires {
+        help.push_str(&format!(" (with --{})", flag.replace('_', "-")));
+    }
+    let mut a = Arg::new(id(d)).long(long).help(help);
+    for alias in d.aliases {
+        let alias: &'static str = Box::leak(alias.replace('_', "-").into_boxed_str());
+        a = a.alias(alias);
+    }
+    if let Some(flag) = d.requires {
+        a = a.requires(flag);
+    }
+    match d.kind {
+        Kind::Flag => a.action(ArgAction::SetTrue),
+        Kind::Choice(names) => {
+            let a = a
+                .action(ArgAction::Set)
+                .value_name(value_name(d))
+                .value_parser(PossibleValuesParser::new(names.iter().copied()));
+            with_default(a, d)
+        }
+        _ => {
+            let parser = clap::builder::StringValueParser::new().try_map(move |s: String| {
+                d.parse(&s).map(|_| s).map_err(|e| {
+                    // the declaration's words; clap adds which argument
+                    e.allowed
+                })
+            });
+            let a = a
+                .action(ArgAction::Set)
+                .allow_hyphen_values(true)
+                .value_name(value_name(d))
+                .value_parser(parser);
+            with_default(a, d)
+        }
+    }
+}
+
+fn value_name<T: Declared>(d: &Decl<T>) -> &'static str {
+    match d.kind {
+        Kind::Count { .. } => "N",
+        _ => Box::leak(d.key.to_uppercase().into_boxed_str()),
+    }
+}
+
+fn with_default<T: Declared>(a: Arg, d: &Decl<T>) -> Arg {
+    match d.default_value() {
+        Value::Unset => a,
+        v => {
+            let s: &'static str = Box::leak(v.to_string().into_boxed_str());
+            a.default_value(s)
+        }
+    }
+}
+
+impl<T: Declared> Args for Opts<T> {
+    fn augment_args(cmd: Command) -> Command {
+        T::declarations()
+            .iter()
+            .filter(|d| d.offered_on(Face::Cli))
+            .fold(cmd, |cmd, d| cmd.arg(arg(d)))
+    }
+
+    fn augment_args_for_update(cmd: Command) -> Command {
+        Self::augment_args(cmd)
+    }
+}
+
+impl<T: Declared> FromArgMatches for Opts<T> {
+    fn from_arg_matches(m: &ArgMatches) -> Result<Self, clap::Error> {
+        let mut value = T::default();
+        let mut given = Vec::new();
+        for d in T::declarations().iter().filter(|d| d.offered_on(Face::Cli)) {
+            let v = match d.kind {
+                Kind::Flag => {
+                    let set = m.get_flag(d.key);
+                    if !set {
+                        continue;
+                    }
+                    Value::Flag(!negated(d))
+                }
+                _ => match m.get_one::<String>(d.key) {
+                    Some(s) => d.parse(s).map_err(|e| {
+                        clap::Error::raw(clap::error::ErrorKind::ValueValidation, e.to_string())
+                    })?,
+                    None => continue,
+                },
+            };
+            // the defaults are the option struct's own: only what the user gave is set
+            if m.value_source(d.key) == Some(clap::parser::ValueSource::CommandLine) {
+                given.push((d.key, v));
+            }
+        }
+        wobble::options::apply_given(&mut value, &given).map_err(|e| {
+            clap::Error::raw(clap::error::ErrorKind::ValueValidation, e.to_string())
+        })?;
+        Ok(Opts { value })
+    }
+
+    fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(m)?;
+        Ok(())
+    }
+}
+
+impl<T: Declared> serde::Serialize for Opts<T> {
+    /// By key, every option the CLI offers with the value in use (`run.json`).
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let decls: Vec<_> = T::declarations()
+            .iter()
+            .filter(|d| d.offered_on(Face::Cli))
+            .collect();
+        let mut m = s.serialize_map(Some(decls.len()))?;
+        for d in decls {
+            m.serialize_entry(d.key, &(d.get)(&self.value).to_json())?;
+        }
+        m.end()
+    }
+}

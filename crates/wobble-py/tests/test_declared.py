@@ -1,0 +1,120 @@
+"""One declaration, every face: the defaults ``wobble CMD --help`` prints equal the defaults
+of the Python signatures (``inspect.signature``) of ``wobble.CMD`` and
+``wobble.distributed.CMD``; options are refused with the CLI's words; the damped board's
+safe-push map and the damped simulation give the CLI's numbers.
+
+Expected values: what the other face prints (the CLI's --help, basin.csv, --json), read
+from that face, not from the declarations.
+"""
+
+import csv
+import inspect
+import math
+import re
+
+import pytest
+
+import wobble
+import wobble.distributed as wd
+
+
+def help_defaults(cli, cmd):
+    """The options of ``wobble CMD --help``: {key: default text or None}."""
+    code, out, err = cli(cmd, "--help")
+    assert code == 0, err
+    opts = {}
+    key = None
+    for line in out.splitlines():
+        m = re.match(r"\s+(?:-\w, )?--([a-z0-9-]+)", line)
+        if m:
+            key = m.group(1)
+            opts[key] = None
+        d = re.search(r"\[default: ([^\]]*)\]", line)
+        if d and key is not None:
+            opts[key] = d.group(1)
+    return opts
+
+
+def same(py_default, cli_text):
+    if isinstance(py_default, bool):
+        return False
+    if isinstance(py_default, (int, float)):
+        return float(cli_text) == float(py_default)
+    return str(py_default) == cli_text
+
+
+@pytest.mark.parametrize("cmd,funcs", [
+    ("basin", [wobble.basin, wd.basin]),
+    ("simulate", [wobble.simulate]),
+])
+def test_help_defaults_equal_python_signature_defaults(cli, cmd, funcs):
+    shown = help_defaults(cli, cmd)
+    for f in funcs:
+        sig = inspect.signature(f)
+        checked = 0
+        for name in wobble._declared.defaults(cmd, "python"):
+            p = sig.parameters[name]
+            flag = name.replace("_", "-")
+            if isinstance(p.default, bool):
+                # a flag: off by default is `--key`, on by default is `--no-key`
+                assert (flag if not p.default else "no-" + flag) in shown, (cmd, name)
+                checked += 1
+                continue
+            assert flag in shown, (cmd, name)
+            if p.default is None:
+                assert shown[flag] is None, (cmd, name, shown[flag])
+            else:
+                assert same(p.default, shown[flag]), (cmd, name, p.default, shown[flag])
+            checked += 1
+        assert checked >= 10, (cmd, checked)
+        assert "{options}" not in f.__doc__
+        assert "horizon" in f.__doc__ if cmd == "basin" else "t_end" in f.__doc__
+
+
+def test_options_are_refused_with_the_clis_words(cli):
+    p = wobble.Params(case="E.1")
+    with pytest.raises(wobble.ParamError, match=r"0 < horizon ≤ 100000 s"):
+        wobble.basin(p, x=("V", 1, 2, 2), y=("P", 40, 60, 2), horizon=1e6)
+    code, _, err = cli("basin", "--case", "E.1", "--x", "V:1:2:2", "--y", "P:40:60:2",
+                       "--horizon", "1e6", "--out", "/nonexistent/x")
+    assert code == 2 and "0 < horizon ≤ 100000 s" in err
+    with pytest.raises(wobble.ParamError, match="not an option of basin"):
+        wobble.basin(p, x=("V", 1, 2, 2), y=("P", 40, 60, 2), horizn=5.0)
+    with pytest.raises(wobble.ParamError, match="not offered by python"):
+        wobble.basin(p, x=("V", 1, 2, 2), y=("P", 40, 60, 2), history="constant")
+    with pytest.raises(wobble.ParamError, match="coarse"):
+        wobble.basin(p, x=("V", 1, 2, 2), y=("P", 40, 60, 2), coarse=-1)
+    with pytest.raises(wobble.ParamError, match="coarse"):
+        wobble.basin(p, x=("V", 1, 2, 2), y=("P", 40, 60, 2), coarse=2.5)
+    with pytest.raises(wobble.ParamError, match="only with until_settled"):
+        wobble.simulate(p, settle_window=3.0)
+    with pytest.raises(wobble.ParamError, match="method"):
+        wobble.simulate(p, method="euler")
+
+
+def test_damped_basin_equals_cli(cli, tmp_path):
+    code, _, err = cli(
+        "basin", "--case", "E.1", "--set", "c_t=1", "--x", "V:0.5:8:3", "--y",
+        "tau:0.02:0.34:3", "--out", str(tmp_path), "--quiet",
+    )
+    assert code == 0, err
+    with open(tmp_path / "basin.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    b = wobble.basin(wobble.Params(case="E.1", c_t=1.0), x=("V", 0.5, 8, 3),
+                     y=("tau", 0.02, 0.34, 3))
+    for r in rows:
+        i, j = int(r["i"]), int(r["j"])
+        e = float(r["safe_push"])
+        assert b.safe_push[j, i] == pytest.approx(e, rel=1e-9, abs=1e-12)
+        assert b.status_names[b.status[j, i]] == r["status"]
+
+
+def test_damped_simulation_uses_the_clis_method(cli_json):
+    """The CLI's default method is the library's (auto: radau5 on the stiff damped board)."""
+    ref = cli_json("simulate", "--case", "E.1", "--set", "c_t=0.01", "--t-end", "5")
+    sim = wobble.simulate(wobble.Params(case="E.1", c_t=0.01), t_end=5)
+    assert sim.stats["accepted_steps"] == ref["accepted_steps"]
+    for k, v in zip(sim.state_names, sim.y[-1].tolist()):
+        assert math.isclose(v, ref["final_state"][k], rel_tol=1e-12, abs_tol=1e-12), k
+    radau = wobble.simulate(wobble.Params(case="E.1", c_t=0.01), t_end=5, method="radau5")
+    assert radau.stats["accepted_steps"] == sim.stats["accepted_steps"]
