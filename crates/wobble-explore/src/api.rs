@@ -163,7 +163,8 @@ fn sim_settings(
         Some("constant") => HistoryKind::Constant,
         Some(other) => {
             return Err(ApiError::BadRequest(format!(
-                "history = `{other}`: expected straight-line or constant"
+                "history = `{}`: expected straight-line or constant",
+                wobble::fmt::echo(other)
             )))
         }
     };

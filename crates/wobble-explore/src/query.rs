@@ -45,7 +45,8 @@ impl Resolved {
             Some(v) => match wobble::params::parse_number(v) {
                 Some(x) if x.is_finite() => Ok(x),
                 _ => Err(ApiError::BadRequest(format!(
-                    "{key} = `{v}`: expected a finite number"
+                    "{key} = `{}`: expected a finite number",
+                    wobble::fmt::echo(v)
                 ))),
             },
         }
@@ -70,14 +71,25 @@ impl Resolved {
         match self.options.get(key) {
             None => Ok(default),
             Some(v) => v.trim().parse::<usize>().map_err(|_| {
-                ApiError::BadRequest(format!("{key} = `{v}`: expected a whole number ≥ 0"))
+                ApiError::BadRequest(format!(
+                    "{key} = `{}`: expected a whole number ≥ 0",
+                    wobble::fmt::echo(v)
+                ))
             }),
         }
     }
 }
 
+/// The parameter a query key names: its canonical key for a parameter and its aliases
+/// (`tau` and `τ`, `sigma`, `σ` and `initial.sigma`), else the key itself.
+fn meaning(key: &str) -> &str {
+    wobble::params::canonical_key(key).unwrap_or(key)
+}
+
 /// Split a raw query string into decoded `(key, value)` pairs; a key given twice is an
-/// error (the command line's later-wins rule would hide a typo in a URL).
+/// error (the command line's later-wins rule would hide a typo in a URL), also under two
+/// spellings of one parameter (`tau=0.3&%CF%84=0.4`: τ is an alias of tau), and the
+/// message names both.
 pub fn pairs(raw: Option<&str>) -> Result<Vec<(String, String)>, ApiError> {
     let raw = raw.unwrap_or("");
     let mut out: Vec<(String, String)> = Vec::new();
@@ -85,13 +97,20 @@ pub fn pairs(raw: Option<&str>) -> Result<Vec<(String, String)>, ApiError> {
         let (k, v) = (k.trim().to_string(), v.trim().to_string());
         if k.is_empty() {
             return Err(ApiError::BadRequest(format!(
-                "a query parameter without a name (`={v}`)"
+                "a query parameter without a name (`={}`)",
+                wobble::fmt::echo(&v)
             )));
         }
-        if out.iter().any(|(a, _)| *a == k) {
-            return Err(ApiError::BadRequest(format!(
-                "query parameter `{k}` given twice"
-            )));
+        if let Some((first, _)) = out.iter().find(|(a, _)| meaning(a) == meaning(&k)) {
+            let (echo, e) = (wobble::fmt::echo(first), wobble::fmt::echo(&k));
+            return Err(ApiError::BadRequest(if *first == k {
+                format!("query parameter `{e}` given twice")
+            } else {
+                format!(
+                    "query parameters `{echo}` and `{e}` name the same parameter `{}`: give it once",
+                    meaning(first)
+                )
+            }));
         }
         out.push((k, v));
     }
@@ -125,7 +144,10 @@ pub fn resolve(pairs: &[(String, String)], extra: &[&str]) -> Result<Resolved, A
             continue;
         }
         if k.contains('=') {
-            return Err(ApiError::BadRequest(format!("unknown parameter `{k}`")));
+            return Err(ApiError::BadRequest(format!(
+                "unknown parameter `{}`",
+                wobble::fmt::echo(k)
+            )));
         }
         params
             .apply_override(&format!("{k}={v}"))

@@ -372,6 +372,19 @@ async fn bad_input_gets_400_with_the_cli_message() {
         ("/api/stability?V=inf", "V"),
         ("/api/stability?Vv=3", "did you mean"),
         ("/api/stability?V=1&V=2", "given twice"),
+        ("/api/stability?tau=0.3&tau=0.4", "`tau` given twice"),
+        // τ is an alias of tau, σ and sigma of initial.sigma: both spellings named
+        ("/api/stability?tau=0.3&%CF%84=0.4", "`tau` and `τ`"),
+        ("/api/stability?%CF%84=0.3&tau=0.4", "`τ` and `tau`"),
+        (
+            "/api/simulate?sigma=0.1&initial.sigma=0.2",
+            "`sigma` and `initial.sigma`",
+        ),
+        (
+            "/api/stability?%CE%BA=30&kappa_deg=40",
+            "`κ` and `kappa_deg`",
+        ),
+        ("/api/chart?x=P:0:1:2&x=P:0:2:2", "`x` given twice"),
         ("/api/stability?case=Z.9", "Z.9"),
         ("/api/stability?model=bicycle", "bicycle"),
         ("/api/stability?spring=cubic", "spring"),
