@@ -1,5 +1,6 @@
 //! The errors of the web API: each is an HTTP status with a one-line message, sent as
-//! `{"error": "…"}`.
+//! `{"error": "…"}` — also the answers that axum and hyper would otherwise give by
+//! themselves (405, 413, 414, 431, a malformed request): see [`crate::head`].
 
 use axum::http::{header, StatusCode};
 use axum::response::{IntoResponse, Response};
@@ -28,6 +29,10 @@ pub enum ApiError {
     /// 500: a bug (a worker panicked).
     #[error("{0}")]
     Internal(String),
+    /// Any other status (405, 414, 431, a `Host` refused, too many connections) with its
+    /// message.
+    #[error("{1}")]
+    Status(StatusCode, String),
 }
 
 impl ApiError {
@@ -40,26 +45,34 @@ impl ApiError {
             ApiError::Busy(_) => StatusCode::SERVICE_UNAVAILABLE,
             ApiError::NotFound(_) => StatusCode::NOT_FOUND,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
+            ApiError::Status(s, _) => *s,
         }
     }
-}
 
-impl IntoResponse for ApiError {
-    fn into_response(self) -> Response {
-        // one line, whatever the cause chain looked like
+    /// The body: `{"error": "one line"}`, whatever the cause chain looked like.
+    pub fn body(&self) -> String {
         let msg: String = self
             .to_string()
             .split_whitespace()
             .collect::<Vec<_>>()
             .join(" ");
-        let body = serde_json::json!({ "error": msg }).to_string();
+        serde_json::json!({ "error": msg }).to_string()
+    }
+
+    fn retry_after(&self) -> bool {
+        matches!(self, ApiError::Busy(_))
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
         let mut r = (
             self.status(),
             [(header::CONTENT_TYPE, "application/json")],
-            body,
+            self.body(),
         )
             .into_response();
-        if matches!(self, ApiError::Busy(_)) {
+        if self.retry_after() {
             r.headers_mut()
                 .insert(header::RETRY_AFTER, header::HeaderValue::from_static("1"));
         }

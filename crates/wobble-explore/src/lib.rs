@@ -6,7 +6,9 @@
 //!
 //! - [`router`]: the axum [`Router`] of the page and the JSON API (`docs/explore.md`):
 //!   `GET /api/stability`, `/api/chart`, `/api/simulate`, `/api/meta`, `/api/params.toml`;
-//! - [`serve`]: bind (127.0.0.1 by default) and serve until Ctrl-C;
+//! - [`serve`]: bind (127.0.0.1 by default) and serve until Ctrl-C or SIGTERM;
+//!   [`server`]: the connections (header read timeout, request heads checked, the `Host`
+//!   of a loopback server, a bounded shutdown);
 //! - [`json`]: the JSON documents shared with the command line (`wobble stability --json`);
 //! - [`query`]: request parameters, resolved and validated as the command line does;
 //! - [`limit`]: request bounds and the admission of heavy requests (a queue, then 503).
@@ -19,14 +21,19 @@
 pub mod api;
 pub mod chart;
 pub mod error;
+pub mod head;
 pub mod json;
 pub mod limit;
 pub mod query;
+pub mod server;
 
 pub use error::ApiError;
 pub use limit::{Limiter, Limits};
+pub use server::serve_on;
 
-use axum::http::{header, HeaderValue};
+use axum::extract::{Request, State};
+use axum::http::{header, HeaderValue, StatusCode};
+use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
 use axum::Router;
@@ -99,6 +106,62 @@ fn asset(content_type: &'static str, body: &'static str) -> Response {
     r
 }
 
+/// Every error answer in the documented shape: what axum and tower-http answer by
+/// themselves (405 for a method other than GET/HEAD, 413 for a body over the limit, …)
+/// comes back as `{"error": "…"}` with its status (the handlers' errors already are).
+/// A request with a chunked body is answered with `Connection: close`: the head check
+/// of the connection ([`head`]) does not follow chunked bodies.
+async fn json_errors(State(body_limit): State<usize>, req: Request, next: Next) -> Response {
+    let method = req.method().clone();
+    let chunked = req.headers().contains_key(header::TRANSFER_ENCODING);
+    let length = req
+        .headers()
+        .get(header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok()?.parse::<u64>().ok());
+    let mut r = next.run(req).await;
+    if chunked {
+        r.headers_mut()
+            .insert(header::CONNECTION, HeaderValue::from_static("close"));
+    }
+    let status = r.status();
+    let is_json = r
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .is_some_and(|c| c.as_bytes().starts_with(b"application/json"));
+    if !(status.is_client_error() || status.is_server_error()) || is_json {
+        return r;
+    }
+    let err = match status {
+        StatusCode::METHOD_NOT_ALLOWED => ApiError::Status(
+            status,
+            format!(
+                "method {} not allowed: the explorer answers GET (and HEAD) only",
+                wobble::fmt::echo(method.as_str())
+            ),
+        ),
+        StatusCode::PAYLOAD_TOO_LARGE => ApiError::TooLarge(format!(
+            "a request body{} over the limit of {body_limit} bytes (the API takes no body)",
+            length.map_or(String::new(), |n| format!(" of {n} bytes"))
+        )),
+        StatusCode::NOT_FOUND => ApiError::NotFound("no such page; the explorer is at /".into()),
+        _ => ApiError::Status(
+            status,
+            format!(
+                "{} {}",
+                status.as_u16(),
+                status.canonical_reason().unwrap_or("error")
+            ),
+        ),
+    };
+    let mut out = err.into_response();
+    for h in [header::ALLOW, header::RETRY_AFTER, header::CONNECTION] {
+        if let Some(v) = r.headers().get(&h) {
+            out.headers_mut().insert(h, v.clone());
+        }
+    }
+    out
+}
+
 /// The router of the page, its assets and the JSON API.
 pub fn router(state: Arc<AppState>) -> Router {
     let body_limit = state.limits.max_body_bytes;
@@ -135,6 +198,7 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/api/{*rest}", get(api::not_found))
         .fallback(|| async { ApiError::NotFound("no such page; the explorer is at /".into()) })
         .layer(RequestBodyLimitLayer::new(body_limit))
+        .layer(middleware::from_fn_with_state(body_limit, json_errors))
         .with_state(state)
 }
 
@@ -143,31 +207,27 @@ pub fn is_exposed(host: IpAddr) -> bool {
     !host.is_loopback()
 }
 
-/// Serve `router` on an already bound listener until `shutdown` resolves.
-pub async fn serve_on(
-    listener: tokio::net::TcpListener,
-    router: Router,
-    shutdown: impl std::future::Future<Output = ()> + Send + 'static,
-) -> std::io::Result<()> {
-    axum::serve(listener, router)
-        .with_graceful_shutdown(shutdown)
-        .await
-}
-
 /// Bind `options.host:options.port`, call `ready` with the bound address, and serve until
-/// Ctrl-C. Runs its own tokio runtime; returns when the server has stopped.
+/// Ctrl-C (SIGINT) or SIGTERM ([`serve_on`]: the requests in flight get
+/// [`Limits::shutdown_grace`], then every connection is dropped). Runs its own tokio
+/// runtime; returns when the server has stopped, without waiting for a computation that
+/// is still running (it belongs to a dropped request).
 pub fn serve(options: Options, ready: impl FnOnce(SocketAddr)) -> std::io::Result<()> {
+    options
+        .limits
+        .check()
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e))?;
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
         .build()?;
-    rt.block_on(async move {
+    let served = rt.block_on(async move {
         let listener = tokio::net::TcpListener::bind((options.host, options.port)).await?;
+        // the handlers first: a signal right after `ready` is not lost
+        let stop = server::stop_signal()?;
         ready(listener.local_addr()?);
-        let app = router(AppState::new(options.limits));
-        serve_on(listener, app, async {
-            let _ = tokio::signal::ctrl_c().await;
-        })
-        .await
-    })
+        serve_on(listener, AppState::new(options.limits), stop).await
+    });
+    rt.shutdown_background();
+    served
 }

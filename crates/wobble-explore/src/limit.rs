@@ -3,6 +3,7 @@
 use crate::error::ApiError;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
+use std::time::Duration;
 use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 
 /// Bounds on what one request may ask for and on the work in flight.
@@ -26,7 +27,24 @@ pub struct Limits {
     pub workers: usize,
     /// Heavy requests that may wait for a worker; beyond them the answer is 503.
     pub queue: usize,
+    /// Longest request target (path and query) \[bytes\]; beyond it 414.
+    pub max_target_bytes: usize,
+    /// Longest request head (request line and headers) \[bytes\]; beyond it 431.
+    pub max_head_bytes: usize,
+    /// Most header fields of a request; beyond them 431.
+    pub max_headers: usize,
+    /// Connections open at the same time; beyond them a new one gets 503 and is closed.
+    pub max_connections: usize,
+    /// Time a client has to send a whole request head (also the longest idle time of a
+    /// kept-alive connection); then the connection is closed.
+    pub header_read_timeout: Duration,
+    /// At shutdown, time the requests in flight get to finish before every connection
+    /// is dropped.
+    pub shutdown_grace: Duration,
 }
+
+/// Most heavy requests waiting for a worker ([`Limits::check`]).
+pub const MAX_QUEUE: usize = 100_000;
 
 impl Default for Limits {
     fn default() -> Self {
@@ -40,7 +58,53 @@ impl Default for Limits {
             max_query_bytes: 8 * 1024,
             workers: 2,
             queue: 64,
+            max_target_bytes: 32 * 1024,
+            max_head_bytes: 64 * 1024,
+            max_headers: 100,
+            max_connections: 512,
+            header_read_timeout: Duration::from_secs(10),
+            shutdown_grace: Duration::from_millis(500),
         }
+    }
+}
+
+impl Limits {
+    /// Heavy requests at a time: 1 to [`wobble::executor::max_threads`] (4 per core);
+    /// the message says what is allowed.
+    pub fn check_workers(workers: usize) -> Result<(), String> {
+        let most = wobble::executor::max_threads();
+        if workers == 0 {
+            Err("need at least 1".into())
+        } else if workers > most {
+            Err(format!(
+                "at most {most} ({} per core, {} cores here)",
+                wobble::executor::THREADS_PER_CORE,
+                most / wobble::executor::THREADS_PER_CORE
+            ))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Whether these limits can be served: workers as [`Limits::check_workers`], the
+    /// queue at most [`MAX_QUEUE`], at least one connection, a head of at least 1 KiB
+    /// holding the longest target, at least one header field.
+    pub fn check(&self) -> Result<(), String> {
+        Limits::check_workers(self.workers)
+            .map_err(|e| format!("workers = {}: {e}", self.workers))?;
+        if self.queue > MAX_QUEUE {
+            return Err(format!("queue = {}: at most {MAX_QUEUE}", self.queue));
+        }
+        if self.max_connections == 0 || self.max_headers == 0 {
+            return Err("max_connections and max_headers must be at least 1".into());
+        }
+        if self.max_head_bytes < 1024 || self.max_target_bytes >= self.max_head_bytes {
+            return Err(format!(
+                "max_head_bytes = {} must be at least 1024 and above max_target_bytes = {}",
+                self.max_head_bytes, self.max_target_bytes
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -66,10 +130,12 @@ impl Drop for Waiting<'_> {
 impl Limiter {
     /// `workers` (at least 1) concurrent heavy requests and `queue` waiting ones.
     pub fn new(workers: usize, queue: usize) -> Self {
+        // beyond tokio's bound the semaphore would panic ([`Limits::check`] is far lower)
+        let workers = workers.clamp(1, Semaphore::MAX_PERMITS);
         Limiter {
-            permits: Arc::new(Semaphore::new(workers.max(1))),
+            permits: Arc::new(Semaphore::new(workers)),
             waiting: AtomicUsize::new(0),
-            workers: workers.max(1),
+            workers,
             queue,
         }
     }

@@ -471,18 +471,53 @@ async fn limits_are_named_in_413() {
         .unwrap();
     let r = call_with(AppState::new(Limits::default()), req).await;
     assert_eq!(r.status, StatusCode::PAYLOAD_TOO_LARGE);
+    assert_eq!(r.headers[header::CONTENT_TYPE], "application/json");
+    assert!(
+        r.error()
+            .contains(&format!("limit of {} bytes", lim.max_body_bytes)),
+        "{}",
+        r.error()
+    );
 }
 
+/// Unknown paths and methods, and what axum and tower-http answer by themselves (405, the
+/// body limit's 413): the documented JSON error with its status, not an empty or plain-text
+/// body.
 #[tokio::test]
 async fn unknown_paths_and_methods() {
     let r = get("/api/nothing").await;
     assert_eq!(r.status, StatusCode::NOT_FOUND);
     assert!(r.error().contains("docs/explore.md"));
-    assert_eq!(get("/etc/passwd").await.status, StatusCode::NOT_FOUND);
-    assert_eq!(get("/../Cargo.toml").await.status, StatusCode::NOT_FOUND);
-    let req = Request::post("/api/stability").body(Body::empty()).unwrap();
+    for uri in ["/etc/passwd", "/../Cargo.toml"] {
+        let r = get(uri).await;
+        assert_eq!(r.status, StatusCode::NOT_FOUND);
+        assert!(r.error().contains("no such page"));
+    }
+    for method in [
+        Method::POST,
+        Method::PUT,
+        Method::DELETE,
+        Method::PATCH,
+        Method::OPTIONS,
+        Method::from_bytes(b"BREW").unwrap(),
+    ] {
+        for uri in ["/api/stability", "/", "/api/meta", "/app.js"] {
+            let req = Request::builder()
+                .method(method.clone())
+                .uri(uri)
+                .body(Body::empty())
+                .unwrap();
+            let r = call_with(AppState::new(Limits::default()), req).await;
+            assert_eq!(r.status, StatusCode::METHOD_NOT_ALLOWED, "{method} {uri}");
+            assert_eq!(r.headers[header::CONTENT_TYPE], "application/json");
+            assert!(r.error().contains(method.as_str()), "{}", r.error());
+            assert!(r.headers[header::ALLOW].to_str().unwrap().contains("GET"));
+        }
+    }
+    // HEAD is GET without the body
+    let req = Request::head("/api/meta").body(Body::empty()).unwrap();
     let r = call_with(AppState::new(Limits::default()), req).await;
-    assert_eq!(r.status, StatusCode::METHOD_NOT_ALLOWED);
+    assert_eq!(r.status, StatusCode::OK);
 }
 
 /// With every worker busy and the queue full a heavy request gets 503 at once, light
