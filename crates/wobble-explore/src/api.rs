@@ -32,7 +32,11 @@ fn text_json_response(text: String, compute_ms: Option<f64>) -> Response {
 }
 
 /// Parse the query and check its length.
-fn parsed(state: &AppState, raw: &Option<String>, extra: &[&str]) -> Result<Resolved, ApiError> {
+pub(crate) fn parsed(
+    state: &AppState,
+    raw: &Option<String>,
+    extra: &[&str],
+) -> Result<Resolved, ApiError> {
     let len = raw.as_deref().map_or(0, str::len);
     if len > state.limits.max_query_bytes {
         return Err(ApiError::TooLarge(format!(
@@ -84,7 +88,7 @@ pub async fn stability(
 /// The two axes of a chart request (`x=P:0:100:200`, `y=D:0:40:200`), within the limits,
 /// and `abscissa=true` to compute the delayed skater's spectral abscissa too (off by
 /// default, as in the library, the CLI and Python: the chart shows verdicts and counts).
-fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepOptions, ApiError> {
+pub(crate) fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepOptions, ApiError> {
     let axis = |key: &str, default: &str| -> Result<SweepAxis, ApiError> {
         let s = r.options.get(key).map_or(default, String::as_str);
         SweepAxis::parse(s).map_err(|e| ApiError::BadRequest(format!("{key}: {e}")))
@@ -129,7 +133,7 @@ pub async fn chart_handler(
 }
 
 /// The simulation settings of a request: `t_end` [s], `samples`, `history`.
-fn sim_settings(
+pub(crate) fn sim_settings(
     state: &AppState,
     r: &Resolved,
 ) -> Result<(SimOptions, usize, HistoryKind), ApiError> {

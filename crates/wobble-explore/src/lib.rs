@@ -21,6 +21,7 @@
 pub mod api;
 pub mod chart;
 pub mod error;
+pub mod fuzz;
 pub mod head;
 pub mod json;
 pub mod limit;
