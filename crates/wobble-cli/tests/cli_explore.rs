@@ -7,6 +7,7 @@ mod common;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
 use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
 
 struct Server {
     child: Child,
@@ -130,4 +131,56 @@ fn exposed_host_warns() {
     assert_eq!(code, 2);
     assert!(err.contains("not a loopback address"), "{err}");
     assert!(err.contains("--workers 0"), "{err}");
+}
+
+/// `--workers` beyond 4 per core is refused before binding, on one line naming the limit,
+/// with status 2 (2⁶⁴ − 1 used to reach tokio's semaphore and panic).
+#[test]
+fn workers_beyond_the_limit_are_refused() {
+    for n in ["18446744073709551615", "100000"] {
+        let (code, out, err) = common::wobble(&["explore", "--port", "0", "--workers", n]);
+        assert_eq!(code, 2, "{out}{err}");
+        assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+        assert!(err.contains(&format!("--workers {n}")), "{err}");
+        assert!(err.contains("at most") && err.contains("per core"), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+/// Ctrl-C (SIGINT) and SIGTERM stop the server, status 0, although clients hold
+/// connections with half a request head (`GET / HTTP/1.1\r\n`) or nothing at all. The
+/// deadline is a bound against a hang (the header read timeout is 10 s and the grace at
+/// shutdown 0.5 s; before, the server ran on forever), not a measurement.
+#[cfg(unix)]
+#[test]
+fn signals_stop_the_server_whatever_the_clients_do() {
+    for sig in [libc::SIGINT, libc::SIGTERM] {
+        let mut server = start();
+        let mut slow = Vec::new();
+        for k in 0..50 {
+            let mut s = TcpStream::connect(&server.addr).expect("connect");
+            if k % 2 == 0 {
+                s.write_all(b"GET / HTTP/1.1\r\n").unwrap();
+            }
+            slow.push(s);
+        }
+        // serving, the slow ones accepted before this one
+        assert_eq!(get(&server.addr, "/api/meta").0, 200);
+        // SAFETY: kill(2) on the child's pid, which `server` has not reaped yet
+        let rc = unsafe { libc::kill(server.child.id() as libc::pid_t, sig) };
+        assert_eq!(rc, 0);
+        let deadline = Instant::now() + Duration::from_secs(120);
+        let status = loop {
+            if let Some(s) = server.child.try_wait().unwrap() {
+                break s;
+            }
+            assert!(
+                Instant::now() < deadline,
+                "signal {sig}: still running with slow clients"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        assert!(status.success(), "signal {sig}: {status:?}");
+        drop(slow);
+    }
 }

@@ -15,7 +15,8 @@ pub struct Args {
     /// Open the page in the default browser (xdg-open / open).
     #[arg(long)]
     pub open: bool,
-    /// Heavy requests (charts, simulations, stability) computed at the same time.
+    /// Heavy requests (charts, simulations, stability) computed at the same time: 1 to 4
+    /// per core.
     #[arg(long, default_value_t = 2)]
     pub workers: usize,
 }
@@ -27,8 +28,9 @@ pub fn run(a: Args) -> Result<()> {
             a.host
         );
     }
-    if a.workers == 0 {
-        anyhow::bail!("--workers 0: need at least 1");
+    // before binding: a count the limiter cannot hold is refused with the limit named
+    if let Err(e) = wobble_explore::Limits::check_workers(a.workers) {
+        anyhow::bail!("--workers {}: {e}", a.workers);
     }
     let options = wobble_explore::Options {
         host: a.host,
