@@ -98,6 +98,8 @@ pub struct HeadGuard<S> {
     framing: Framing,
     /// Request heads handed to hyper.
     heads: u64,
+    /// Bytes of the pending head already parsed without finding its end.
+    scanned: usize,
     refusal: Refusal,
     drain: Drain,
 }
@@ -112,6 +114,7 @@ impl<S> HeadGuard<S> {
             ready: 0,
             framing: Framing::Head,
             heads: 0,
+            scanned: 0,
             refusal,
             drain: Drain::No,
         }
@@ -160,80 +163,101 @@ impl<S> HeadGuard<S> {
                         Framing::Body(n - k)
                     };
                 }
-                Framing::Head => match check_head(&self.buf[self.ready..], &self.limits) {
-                    Ok(Some((len, framing))) => {
-                        self.ready += len;
-                        self.heads += 1;
-                        self.framing = framing;
+                Framing::Head => {
+                    let pending = &self.buf[self.ready..];
+                    // a head ends only at the end of a line: parse again only when a line
+                    // has ended since the last parse (a client sending a byte at a time
+                    // costs one parse a line, at most `max_headers` + 1 of them)
+                    let fresh = &pending[self.scanned.min(pending.len())..];
+                    let verdict = if at_end || fresh.contains(&b'\n') {
+                        check_head(pending, &self.limits)
+                    } else {
+                        partial_limits(pending, &self.limits).map(|()| None)
+                    };
+                    match verdict {
+                        Ok(Some((len, framing))) => {
+                            self.ready += len;
+                            self.heads += 1;
+                            self.scanned = 0;
+                            self.framing = framing;
+                        }
+                        Ok(None) if at_end => {
+                            // an incomplete head at the end of the stream: hyper sees it end
+                            self.ready = self.buf.len();
+                            return;
+                        }
+                        Ok(None) => {
+                            self.scanned = pending.len();
+                            return;
+                        }
+                        Err(e) => {
+                            self.refuse(e);
+                            return;
+                        }
                     }
-                    Ok(None) if at_end => {
-                        // an incomplete head at the end of the stream: hyper sees it end
-                        self.ready = self.buf.len();
-                        return;
-                    }
-                    Ok(None) => return,
-                    Err(e) => {
-                        self.refuse(e);
-                        return;
-                    }
-                },
+                }
             }
         }
     }
 }
 
+fn too_long_target(n: usize, lim: &HeadLimits) -> ApiError {
+    ApiError::Status(
+        StatusCode::URI_TOO_LONG,
+        format!(
+            "request target of {n} bytes or more; the limit is {} bytes",
+            lim.max_target_bytes
+        ),
+    )
+}
+
+fn too_large_head(lim: &HeadLimits) -> ApiError {
+    ApiError::Status(
+        StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE,
+        format!(
+            "request head over {} bytes or {} header fields (the limits)",
+            lim.max_head_bytes, lim.max_headers
+        ),
+    )
+}
+
+/// The limits an incomplete head `bytes` is already beyond, if any.
+fn partial_limits(bytes: &[u8], lim: &HeadLimits) -> Result<(), ApiError> {
+    // the request line so far: its target cannot be much shorter than that
+    let line = bytes
+        .iter()
+        .position(|&b| b == b'\n')
+        .unwrap_or(bytes.len());
+    if line > lim.max_target_bytes + 32 {
+        return Err(too_long_target(line.saturating_sub(32), lim));
+    }
+    if bytes.len() > lim.max_head_bytes {
+        return Err(too_large_head(lim));
+    }
+    Ok(())
+}
+
 /// Check one request head at the start of `bytes`: `Ok(Some((length, what follows)))` when
 /// complete and acceptable, `Ok(None)` when more bytes are needed, an error to answer.
 fn check_head(bytes: &[u8], lim: &HeadLimits) -> Result<Option<(usize, Framing)>, ApiError> {
-    let too_long_target = |n: usize| {
-        ApiError::Status(
-            StatusCode::URI_TOO_LONG,
-            format!(
-                "request target of {n} bytes or more; the limit is {} bytes",
-                lim.max_target_bytes
-            ),
-        )
-    };
-    let too_large_head = || {
-        ApiError::Status(
-            StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE,
-            format!(
-                "request head over {} bytes or {} header fields (the limits)",
-                lim.max_head_bytes, lim.max_headers
-            ),
-        )
-    };
     let bad = |what: &str| ApiError::BadRequest(format!("malformed HTTP request: {what}"));
     let mut headers = vec![httparse::EMPTY_HEADER; lim.max_headers];
     let mut req = httparse::Request::new(&mut headers);
     let status = match req.parse(bytes) {
         Ok(s) => s,
-        Err(httparse::Error::TooManyHeaders) => return Err(too_large_head()),
+        Err(httparse::Error::TooManyHeaders) => return Err(too_large_head(lim)),
         Err(e) => return Err(bad(&e.to_string())),
     };
     let len = match status {
         httparse::Status::Complete(len) => len,
-        httparse::Status::Partial => {
-            // the request line so far: its target cannot be shorter than that
-            let line = bytes
-                .iter()
-                .position(|&b| b == b'\n')
-                .unwrap_or(bytes.len());
-            if line > lim.max_target_bytes + 32 {
-                return Err(too_long_target(line.saturating_sub(32)));
-            }
-            if bytes.len() > lim.max_head_bytes {
-                return Err(too_large_head());
-            }
-            return Ok(None);
-        }
+        httparse::Status::Partial => return partial_limits(bytes, lim).map(|()| None),
     };
     let target = req.path.unwrap_or("");
     if target.len() > lim.max_target_bytes {
-        return Err(too_long_target(target.len()));
+        return Err(too_long_target(target.len(), lim));
     }
     if len > lim.max_head_bytes {
-        return Err(too_large_head());
+        return Err(too_large_head(lim));
     }
     if target.parse::<axum::http::Uri>().is_err() {
         return Err(bad(&format!(
@@ -398,6 +422,40 @@ mod tests {
             status(chunked),
             Ok(Some((chunked.len(), Framing::Unchecked)))
         );
+    }
+
+    /// A head sent a byte at a time reaches hyper whole, not before its end; a head beyond
+    /// a limit reaches it as the stand-in whose answer is the refusal.
+    #[tokio::test]
+    async fn heads_are_handed_over_whole_and_refusals_as_the_stand_in() {
+        use tokio::io::{AsyncReadExt, AsyncWriteExt};
+        let (mut client, server) = tokio::io::duplex(1 << 16);
+        let refusal = Refusal::default();
+        let mut guard = HeadGuard::new(server, LIM, refusal.clone());
+        let head = b"GET /a HTTP/1.1\r\nHost: x\r\n\r\n";
+        for b in &head[..head.len() - 1] {
+            client.write_all(&[*b]).await.unwrap();
+        }
+        let mut got = vec![0u8; head.len()];
+        // nothing of an incomplete head (a bound on the wait, not a measurement: a
+        // broken guard hands bytes over at once)
+        let early = tokio::time::timeout(Duration::from_millis(50), guard.read(&mut got)).await;
+        assert!(early.is_err(), "bytes of an incomplete head: {early:?}");
+        client.write_all(&head[head.len() - 1..]).await.unwrap();
+        guard.read_exact(&mut got).await.unwrap();
+        assert_eq!(&got[..], &head[..]);
+        assert_eq!(refusal.take(1), None);
+        // the second head is too long: hyper reads the stand-in, request 2 is refused
+        client
+            .write_all(format!("GET /{} HTTP/1.1\r\n\r\n", "x".repeat(200)).as_bytes())
+            .await
+            .unwrap();
+        let mut stand_in = vec![0u8; STAND_IN.len()];
+        guard.read_exact(&mut stand_in).await.unwrap();
+        assert_eq!(&stand_in[..], STAND_IN);
+        assert_eq!(refusal.take(1), None);
+        assert_eq!(refusal.take(2).map(|e| e.status().as_u16()), Some(414));
+        assert_eq!(refusal.take(2), None, "taken once");
     }
 
     #[test]

@@ -17,6 +17,7 @@ use hyper::service::Service as _;
 use hyper_util::rt::{TokioIo, TokioTimer};
 use hyper_util::service::TowerToHyperService;
 use std::future::Future;
+use std::net::SocketAddr;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
@@ -42,8 +43,10 @@ pub fn loopback_host_allowed(host: &str, port: u16) -> bool {
 }
 
 /// Refuse a request whose `Host` (or absolute request target) is not this loopback
-/// server's (see [`loopback_host_allowed`]).
-async fn host_check(State(port): State<u16>, req: Request, next: Next) -> Response {
+/// server's (see [`loopback_host_allowed`]; also its own address, e.g. `127.0.0.2:7171`
+/// when bound there).
+async fn host_check(State(local): State<SocketAddr>, req: Request, next: Next) -> Response {
+    let port = local.port();
     let host = req
         .uri()
         .authority()
@@ -54,7 +57,9 @@ async fn host_check(State(port): State<u16>, req: Request, next: Next) -> Respon
                 .map(|h| String::from_utf8_lossy(h.as_bytes()).into_owned())
         });
     match host {
-        Some(h) if loopback_host_allowed(&h, port) => next.run(req).await,
+        Some(h) if loopback_host_allowed(&h, port) || h.trim() == local.to_string() => {
+            next.run(req).await
+        }
         found => ApiError::Status(
             StatusCode::FORBIDDEN,
             format!(
@@ -79,7 +84,7 @@ pub async fn serve_on(
     let limits = state.limits.clone();
     let mut app = router(state);
     if local.ip().is_loopback() {
-        app = app.layer(middleware::from_fn_with_state(local.port(), host_check));
+        app = app.layer(middleware::from_fn_with_state(local, host_check));
     }
     let slots = Arc::new(Semaphore::new(limits.max_connections.max(1)));
     let (close_tx, close_rx) = watch::channel(false);

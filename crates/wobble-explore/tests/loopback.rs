@@ -448,3 +448,35 @@ fn limits_of_the_server_are_checked() {
     // and the limiter itself never panics on a huge count
     let _ = Arc::new(wobble_explore::Limiter::new(usize::MAX, usize::MAX));
 }
+
+/// A server bound to another loopback address (Linux routes all of 127.0.0.0/8 to lo)
+/// answers its own address as `Host` too, and still refuses foreign names.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn own_loopback_address_is_a_host() {
+    let listener = TcpListener::bind("127.0.0.2:0")
+        .await
+        .expect("bind 127.0.0.2");
+    let addr = listener.local_addr().unwrap();
+    let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
+    let server = tokio::spawn(serve_on(
+        listener,
+        AppState::new(Limits::default()),
+        async {
+            let _ = stop_rx.await;
+        },
+    ));
+    for (host, status) in [
+        (addr.to_string(), 200),
+        (format!("evil.example:{}", addr.port()), 403),
+    ] {
+        let r = raw(
+            addr,
+            format!("GET /api/meta HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n")
+                .as_bytes(),
+        )
+        .await;
+        assert_eq!(r.status, status, "{host}");
+    }
+    stop_tx.send(()).unwrap();
+    server.await.unwrap().unwrap();
+}
