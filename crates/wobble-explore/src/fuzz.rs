@@ -4,7 +4,8 @@
 //! [`crate::query::resolve`], the chart axes and the simulation settings). It is the body
 //! of the cargo-fuzz target `explore_query` (`fuzz/`) and of the corpus replay test
 //! (`tests/fuzz_corpus.rs`): whatever the input, the parser answers with parameters or a
-//! 400/413 error with a message, never panics, never loops — and what it accepts is
+//! 400/413 error with a message of one line and bounded length, never panics, never
+//! loops — and what it accepts is
 //! usable: validated, finite parameters; every key given once, under one spelling; the
 //! endpoint options within the limits.
 
@@ -32,6 +33,12 @@ fn check_error(e: &ApiError) {
     let body: serde_json::Value = serde_json::from_str(&e.body()).expect("JSON error body");
     let msg = body["error"].as_str().expect("an error message");
     assert!(!msg.trim().is_empty() && !msg.contains('\n'), "{msg:?}");
+    // user values are echoed truncated (wobble::fmt::echo): a long query, a short message
+    assert!(
+        msg.chars().count() <= 1000,
+        "{} characters: {msg}",
+        msg.len()
+    );
 }
 
 fn check_accepted(r: &Resolved, extra: &[&str], raw: &str) {
