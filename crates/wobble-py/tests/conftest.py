@@ -8,6 +8,7 @@ there the comparisons always run; elsewhere they are skipped when no binary exis
 import json
 import os
 import pathlib
+import signal
 import subprocess
 
 import pytest
@@ -59,3 +60,14 @@ def cli_json(cli):
         return json.loads(out)
 
     return run
+
+
+@pytest.fixture(autouse=True)
+def _keep_the_sigint_handler():
+    """Put Python's SIGINT handler back after each test: importing dask_jobqueue (the
+    Slurm example) replaces it with ``sys.exit`` at import time (dask_jobqueue/runner.py),
+    which turned every later Ctrl-C test's KeyboardInterrupt into SystemExit."""
+    before = signal.getsignal(signal.SIGINT)
+    yield
+    if signal.getsignal(signal.SIGINT) is not before:
+        signal.signal(signal.SIGINT, before)

@@ -25,6 +25,7 @@ from typing import List, Optional
 import wobble
 
 from . import basin, sweep
+from .._declared import offered
 from ._checkpoint import write_atomic
 
 
@@ -67,6 +68,30 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
 
 
+def _declared_arguments(p: argparse.ArgumentParser, analysis: str) -> None:
+    """The analysis's options as arguments, from the library's declarations (the keys,
+    defaults, choices and docs of ``wobble basin --help``)."""
+    for d in offered(analysis, "distributed"):
+        flag = "--" + d["key"].replace("_", "-")
+        doc = d["doc"] + (f" [{d['unit']}]" if d["unit"] else "")
+        if d["type"] == "bool":
+            if d["default"]:
+                p.add_argument("--no-" + d["key"].replace("_", "-"), dest=d["key"],
+                               action="store_false", help=doc)
+            else:
+                p.add_argument(flag, dest=d["key"], action="store_true", help=doc)
+            continue
+        kind = {"float": float, "int": int, "str": str}[d["type"]]
+        default = d["default"]
+        shown = d.get("unset") if default is None else default
+        p.add_argument(flag, dest=d["key"], type=kind, default=default,
+                       choices=d.get("choices"), help=f"{doc} (default: {shown})")
+
+
+def _declared_values(a: argparse.Namespace, analysis: str) -> dict:
+    return {d["key"]: getattr(a, d["key"]) for d in offered(analysis, "distributed")}
+
+
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="python -m wobble.distributed",
@@ -76,16 +101,8 @@ def _parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True, metavar="{basin,sweep}")
     b = sub.add_parser("basin", help="safe-push map (as `wobble basin`)")
     _common(b)
-    b.add_argument("--perturb", default="sigma", choices=["sigma", "phi"], help="push σ(0) or φ(0)")
-    b.add_argument("--horizon", type=float, default=20.0, help="survived = no fall within this [s]")
-    b.add_argument("--max-push", type=float, default=None, help="largest push tried (default 2 rad/s, 1 rad)")
-    b.add_argument("--coarse", type=int, default=4, help="coarse pushes scanned upwards")
-    b.add_argument("--refine", type=int, default=8, help="bisection steps")
-    b.add_argument("--rtol", type=float, default=1e-5)
-    b.add_argument("--atol", type=float, default=1e-9)
-    b.add_argument("--method", default="dopri5", choices=["dopri5", "dop853"])
-    b.add_argument("--capture", type=float, default=0.1, help="early stop of a survived run (0: none)")
-    b.add_argument("--max-points", type=int, default=4_000_000)
+    _declared_arguments(b, "basin")
+    b.add_argument("--max-points", type=int, default=wobble._wobble.DEFAULT_MAX_POINTS)
     s = sub.add_parser("sweep", help="stability chart over two parameters (as `wobble chart --x --y`)")
     _common(s)
     s.add_argument("--abscissa", action="store_true",
@@ -147,8 +164,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             raise wobble.ParamError(f"--tile {a.tile}: a tile is at least 1 row")
         # check the whole spec before any cluster starts
         if a.command == "basin":
-            plan = wobble._wobble.BasinPlan(p, a.x, a.y, a.model, a.perturb, a.horizon, a.max_push,
-                                            a.coarse, a.refine, a.rtol, a.atol, a.method, a.capture,
+            plan = wobble._wobble.BasinPlan(p, a.x, a.y, a.model, _declared_values(a, "basin"),
                                             a.max_points)
         else:
             plan = wobble._wobble.SweepPlan(p, a.x, a.y, a.model, a.abscissa)
@@ -160,8 +176,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         opts = dict(tile=a.tile, checkpoint=a.checkpoint, retries=a.retries, progress=not a.quiet)
         if a.command == "basin":
-            r = basin(client, p, a.x, a.y, a.model, a.perturb, a.horizon, a.max_push, a.coarse,
-                      a.refine, a.rtol, a.atol, a.method, a.capture, max_points=a.max_points, **opts)
+            r = basin(client, p, a.x, a.y, a.model, max_points=a.max_points, **opts,
+                      **_declared_values(a, "basin"))
             lines, name = _basin_csv(r), "basin.csv"
             warnings = list(r.warnings)
         else:
