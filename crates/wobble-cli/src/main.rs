@@ -4,8 +4,44 @@
 //! `wobble-report` for figures, files and the report) and prints; no numerics and no
 //! figure logic live here.
 
+/// `println!` for the results: a stdout that is full or closed (`> /dev/full`) is an error
+/// of the enclosing function (which returns `anyhow::Result`), never a panic.
+macro_rules! outln {
+    () => {
+        crate::write_stdout(format_args!("\n"))?
+    };
+    ($($t:tt)*) => {
+        crate::write_stdout(format_args!("{}\n", format_args!($($t)*)))?
+    };
+}
+
+/// `print!` likewise.
+macro_rules! out {
+    ($($t:tt)*) => {
+        crate::write_stdout(format_args!($($t)*))?
+    };
+}
+
+/// `eprintln!` for notes and warnings: a stderr that cannot be written (`2>/dev/full`)
+/// loses them, and the run goes on.
+macro_rules! errln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
 mod commands;
 mod input;
+
+/// Write to stdout, flushed at each line; the error names stdout.
+fn write_stdout(args: std::fmt::Arguments<'_>) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut o = std::io::stdout().lock();
+    o.write_fmt(args)
+        .and_then(|()| o.flush())
+        .map_err(|e| anyhow::anyhow!("cannot write the results to stdout: {e}"))
+}
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -100,7 +136,7 @@ fn main() -> ExitCode {
         default_sigpipe();
     }
     if let Err(e) = wobble::executor::check_env_threads() {
-        eprintln!("error: {e}");
+        errln!("error: {e}");
         return ExitCode::from(2);
     }
     let result = match cli.command {
@@ -123,7 +159,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", one_line(&e));
+            errln!("error: {}", one_line(&e));
             ExitCode::from(2)
         }
     }

@@ -555,3 +555,54 @@ fn thesis_symbols_are_keys_and_suggestions_are_close() {
     let e = one_line_error(&["simulate", "--model", "pd", "--set", "τ=0.3"]);
     assert!(e.contains("no delay"), "{e}");
 }
+
+/// Issue 26, a stream that cannot be written: `println!` into `> /dev/full` and
+/// `eprintln!` into `2>/dev/full` panicked (exit 101). A full stdout is now an error
+/// naming stdout (exit 2); a full stderr loses the message, not the exit status 2; a closed
+/// pipe ends the process by SIGPIPE, as Unix tools end.
+#[cfg(unix)]
+#[test]
+fn streams_that_cannot_be_written_are_not_panics() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::{Command, Stdio};
+    let full = || Stdio::from(std::fs::File::create("/dev/full").unwrap());
+    let o = Command::new(env!("CARGO_BIN_EXE_wobble"))
+        .args(["stability", "--json"])
+        .stdout(full())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.starts_with("error: cannot write the results to stdout: No space left on device")
+            && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    let o = Command::new(env!("CARGO_BIN_EXE_wobble"))
+        .args(["stability", "--set", "V=abc"])
+        .stderr(full())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{:?}", o.status);
+    // a pipe whose reading end is closed before wobble writes
+    let mut fds = [0; 2];
+    // SAFETY: `fds` is a valid array of two descriptors for pipe(2) to fill.
+    assert_eq!(unsafe { libc::pipe(fds.as_mut_ptr()) }, 0);
+    // SAFETY: fds[0] is ours, closed once; fds[1] is handed to the child (owned by Stdio).
+    let write_end = unsafe {
+        libc::close(fds[0]);
+        <std::os::fd::OwnedFd as std::os::fd::FromRawFd>::from_raw_fd(fds[1])
+    };
+    let o = Command::new(env!("CARGO_BIN_EXE_wobble"))
+        .args(["params"])
+        .stdout(Stdio::from(write_end))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.signal(), Some(libc::SIGPIPE), "{:?}", o.status);
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

@@ -116,7 +116,7 @@ pub fn run(a: Args) -> Result<()> {
     pb.finish_and_clear();
     let secs = t0.elapsed().as_secs_f64();
     for w in &s.warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let title = format!(
         "wobble amplitude; {}",
@@ -130,12 +130,16 @@ pub fn run(a: Args) -> Result<()> {
     )?;
     crate::input::write_run(out.path(), "amplitude", Some(&r), &a)?;
     let files = crate::input::commit(out, &files)?;
-    println!(
+    outln!(
         "{} values of {} from {} to {}, forward and backward, in {:.1} s",
-        spec.axis.points, spec.axis.key, spec.axis.min, spec.axis.max, secs
+        spec.axis.points,
+        spec.axis.key,
+        spec.axis.min,
+        spec.axis.max,
+        secs
     );
     for c in &s.crossings {
-        println!(
+        outln!(
             "linear: {} at {} = {:.6} (stable {})",
             crossing_text(&c.kind),
             spec.axis.key,
@@ -144,7 +148,7 @@ pub fn run(a: Args) -> Result<()> {
         );
     }
     for (v, f, b) in s.hysteresis() {
-        println!(
+        outln!(
             "forward and backward differ at {} = {v:.4}: forward {} {:.4}, backward {} {:.4}",
             spec.axis.key,
             f.name(),
@@ -154,7 +158,7 @@ pub fn run(a: Args) -> Result<()> {
         );
     }
     for f in files {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
     Ok(())
 }

@@ -140,7 +140,7 @@ pub fn run(a: Args) -> Result<()> {
     pb.finish_and_clear();
     let secs = t0.elapsed().as_secs_f64();
     for w in &map.warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let title = format!(
         "safe push, {} s horizon; {}",
@@ -152,7 +152,7 @@ pub fn run(a: Args) -> Result<()> {
     write_run(out.path(), "basin", Some(&r), &a)?;
     let files = crate::input::commit(out, &files)?;
     let counts = map.status_counts();
-    println!(
+    outln!(
         "{} × {} points in {:.1} s: {} simulations; {} linearly unstable, {} bracketed, {} above the cap",
         spec.x.points,
         spec.y.points,
@@ -163,7 +163,7 @@ pub fn run(a: Args) -> Result<()> {
         counts[2].1
     );
     for f in files {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
     Ok(())
 }

@@ -79,43 +79,43 @@ pub fn run(args: Args) -> Result<()> {
     crate::input::write_run(out.path(), "bifurcation", Some(&r), &args)?;
     let files = crate::input::commit(out, &files)?;
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&to_json(&d, case, &files)?)?
         );
         return Ok(());
     }
     let sym = par.symbol();
-    println!(
+    outln!(
         "bifurcation diagram of (2.2.9) against {sym} ∈ [{}, {}]",
         num(args.from),
         num(args.to)
     );
-    println!("pitchforks ({}):", d.pitchforks.len());
+    outln!("pitchforks ({}):", d.pitchforks.len());
     for s in &d.pitchforks {
         let sub = match s.subcritical {
             Some(true) => "subcritical",
             Some(false) => "supercritical",
             None => "degenerate",
         };
-        println!(
+        outln!(
             "  {sym} = {}  {sub}, residual {:.1e}",
             fixed(s.lambda, 9),
             s.residual
         );
     }
-    println!("folds ({}):", d.folds.len());
+    outln!("folds ({}):", d.folds.len());
     for s in &d.folds {
-        println!(
+        outln!(
             "  {sym} = {}  φ* = {:+.6} rad, residual {:.1e}",
             fixed(s.lambda, 9),
             s.phi,
             s.residual
         );
     }
-    println!("branches ({}):", d.branches.len());
+    outln!("branches ({}):", d.branches.len());
     for (i, b) in d.branches.iter().enumerate() {
-        println!(
+        outln!(
             "  {i}: {} ({} points); start: {}; end: {}",
             branch_kind_name(b.kind),
             b.points.len(),
@@ -124,7 +124,7 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     for f in &files {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
     Ok(())
 }

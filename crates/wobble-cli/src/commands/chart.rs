@@ -88,26 +88,30 @@ impl Bar {
     }
 }
 
-fn print_summary(out: &ChartOutput, files: &[PathBuf]) {
-    println!("{}: {}", out.name, out.caption);
+fn print_summary(out: &ChartOutput, files: &[PathBuf]) -> Result<()> {
+    outln!("{}: {}", out.name, out.caption);
     for f in files {
-        println!("  wrote {}", f.display());
+        outln!("  wrote {}", f.display());
     }
     if !out.compared.is_empty() {
-        println!("  compared (ours vs reference):");
+        outln!("  compared (ours vs reference):");
         for c in &out.compared {
-            println!(
+            outln!(
                 "    {}: {:.6} vs {:.6} ({})",
-                c.quantity, c.ours, c.thesis, c.source
+                c.quantity,
+                c.ours,
+                c.thesis,
+                c.source
             );
         }
     }
+    Ok(())
 }
 
 pub fn run(a: Args) -> Result<()> {
     if a.list {
         for (name, what) in FIGURES {
-            println!("{name:8} {what}");
+            outln!("{name:8} {what}");
         }
         return Ok(());
     }
@@ -160,6 +164,5 @@ pub fn run(a: Args) -> Result<()> {
     let files = charts::write_as(&out, dir.path(), format)?;
     crate::input::write_run(dir.path(), "chart", resolved.as_ref(), &a)?;
     let files = crate::input::commit(dir, &files)?;
-    print_summary(&out, &files);
-    Ok(())
+    print_summary(&out, &files)
 }

@@ -145,11 +145,11 @@ pub fn run(a: Args) -> Result<()> {
         if let Some(c) = &chart {
             j = out::chart_metadata(c, j);
         }
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        outln!("{}", serde_json::to_string_pretty(&j)?);
     } else {
-        print_text(&rows, tau, t_speed);
+        print_text(&rows, tau, t_speed)?;
         if let Some(c) = &chart {
-            print_chart(c, secs - t_speed);
+            print_chart(c, secs - t_speed)?;
         }
     }
     if let Some(dir) = dir {
@@ -175,26 +175,32 @@ pub fn run(a: Args) -> Result<()> {
         let files = crate::input::commit(dir, &files)?;
         if !a.json {
             for f in files {
-                println!("wrote {}", f.display());
+                outln!("wrote {}", f.display());
             }
         }
     }
     Ok(())
 }
 
-fn print_text(rows: &[SpeedDesign], tau: f64, secs: f64) {
-    println!(
+fn print_text(rows: &[SpeedDesign], tau: f64, secs: f64) -> Result<()> {
+    outln!(
         "best gains for the largest delay margin at {} speeds ({:.2} s); rider's τ = {} s",
         rows.len(),
         secs,
         fixed(tau, 3)
     );
-    println!(
+    outln!(
         "{:>8} {:>10} {:>10} {:>12} {:>8} {:>14} {:>10}",
-        "V (m/s)", "P (N m)", "D (N m s)", "margin (s)", "margin/τ", "area (N²m²s)", "(3.4.28)"
+        "V (m/s)",
+        "P (N m)",
+        "D (N m s)",
+        "margin (s)",
+        "margin/τ",
+        "area (N²m²s)",
+        "(3.4.28)"
     );
     for d in rows {
-        println!(
+        outln!(
             "{:>8} {:>10} {:>10} {:>12} {:>8} {:>14} {:>10}",
             fixed(d.V, 3),
             fixed(d.P, 3),
@@ -209,13 +215,14 @@ fn print_text(rows: &[SpeedDesign], tau: f64, secs: f64) {
             }
         );
     }
+    Ok(())
 }
 
-fn print_chart(c: &HighestSpeedChart, secs: f64) {
+fn print_chart(c: &HighestSpeedChart, secs: f64) -> Result<()> {
     let o = &c.options;
     let none = c.speed.iter().filter(|v| v.is_nan()).count();
     let full = c.speed.iter().filter(|v| **v >= o.speed_max).count();
-    println!(
+    outln!(
         "highest speed keeping a delay margin ≥ {} s at every speed from {} m/s, over {} × {} ({:.2} s, {}):",
         fixed(c.target_margin, 4),
         o.speed_min,
@@ -231,7 +238,7 @@ fn print_chart(c: &HighestSpeedChart, secs: f64) {
             ),
         }
     );
-    println!(
+    outln!(
         "  {} of {} boards up to {} m/s (the range's end), {} none",
         full,
         c.speed.len(),
@@ -239,7 +246,7 @@ fn print_chart(c: &HighestSpeedChart, secs: f64) {
         none
     );
     let (x, y, v) = c.current;
-    println!(
+    outln!(
         "  this board ({} = {}, {} = {}): {}",
         o.x.key,
         x,
@@ -251,4 +258,5 @@ fn print_chart(c: &HighestSpeedChart, secs: f64) {
             "no speed in the range".into()
         }
     );
+    Ok(())
 }

@@ -118,16 +118,16 @@ pub fn run(a: Args) -> Result<()> {
                 let files = crate::input::commit(out, &files)?;
                 if !a.json {
                     for f in files {
-                        println!("wrote {}", f.display());
+                        outln!("wrote {}", f.display());
                     }
                 }
             }
             if a.json {
-                println!("{}", serde_json::to_string_pretty(&j)?);
+                outln!("{}", serde_json::to_string_pretty(&j)?);
                 return Ok(());
             }
             let p = e.fall_probability;
-            println!(
+            outln!(
                 "{} runs of {} s ({} model, q = {}, dt = {:.6} s, {}) in {:.1} s",
                 e.runs,
                 spec.t_end,
@@ -137,7 +137,7 @@ pub fn run(a: Args) -> Result<()> {
                 spec.scheme.name(),
                 secs
             );
-            println!(
+            outln!(
                 "fall probability within {} s: {:.4}  (95 % Wilson interval {:.4} – {:.4}; {} falls{})",
                 spec.t_end,
                 p.estimate,
@@ -152,7 +152,7 @@ pub fn run(a: Args) -> Result<()> {
             );
             let st = e.stationary;
             let f = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.4e}"));
-            println!(
+            outln!(
                 "stationary (t ≥ T/2, {} survivors): var φ = {} ± {} rad², var σ = {} ± {} rad²/s²",
                 st.runs,
                 f(st.var_phi),
@@ -161,7 +161,7 @@ pub fn run(a: Args) -> Result<()> {
                 f(st.se_var_sigma)
             );
             if let Some(l) = j["linear_prediction"].as_object() {
-                println!(
+                outln!(
                     "linear response (3.4.8):        var φ = {} rad², var σ = {} rad²/s²",
                     f(l["var_phi"].as_f64()),
                     f(l["var_sigma"].as_f64())
@@ -181,7 +181,7 @@ pub fn run(a: Args) -> Result<()> {
                     bail!("--x/--y (map mode) needs --out DIR or --json");
                 }
                 let map = fall_map(&spec, &|_, _| {})?;
-                println!(
+                outln!(
                     "{}",
                     serde_json::to_string_pretty(&report::map_json(
                         &map,
@@ -203,14 +203,17 @@ pub fn run(a: Args) -> Result<()> {
             crate::input::write_run(out.path(), "ensemble", Some(&r), &a)?;
             let files = crate::input::commit(out, &files)?;
             if a.json {
-                println!("{}", serde_json::to_string_pretty(&j)?);
+                outln!("{}", serde_json::to_string_pretty(&j)?);
             } else {
-                println!(
+                outln!(
                     "{} × {} points × {} runs in {:.1} s",
-                    spec.x.points, spec.y.points, spec.ensemble.runs, secs
+                    spec.x.points,
+                    spec.y.points,
+                    spec.ensemble.runs,
+                    secs
                 );
                 for f in files {
-                    println!("wrote {}", f.display());
+                    outln!("wrote {}", f.display());
                 }
             }
             Ok(())

@@ -54,10 +54,11 @@ pub fn equilibrium_model(
     };
     if let Some(c) = case {
         if explicit.is_none() && c.model != model {
-            eprintln!(
+            errln!(
                 "note: case {} is a {} case; {what} of the {model} model at its parameters \
                  (P, D and τ do not enter)",
-                c.name, c.model
+                c.name,
+                c.model
             );
         }
     }
@@ -77,7 +78,7 @@ pub fn run(args: Args) -> Result<()> {
     let dom = domain_info(p);
     let case = r.case.as_ref().map(|c| c.name);
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&to_json(model, p, &rows, &dom, case))?
         );
@@ -85,10 +86,10 @@ pub fn run(args: Args) -> Result<()> {
     }
     let g = Groups::new(p);
     match case {
-        Some(c) => println!("case {c}, {model} model"),
-        None => println!("{model} model"),
+        Some(c) => outln!("case {c}, {model} model"),
+        None => outln!("{model} model"),
     }
-    println!(
+    outln!(
         "θ_h = {}, a = {} m, V = {} m/s, s_t = {} N m, spring {}",
         fixed(g.theta_h, 6),
         num(p.a),
@@ -96,7 +97,7 @@ pub fn run(args: Args) -> Result<()> {
         num(p.s_t),
         p.spring.name()
     );
-    println!("equilibria in φ ∈ [−π/2, π/2] ({}):", rows.len());
+    outln!("equilibria in φ ∈ [−π/2, π/2] ({}):", rows.len());
     for e in &rows {
         let eig: Vec<String> = e
             .eigenvalues
@@ -122,7 +123,7 @@ pub fn run(args: Args) -> Result<()> {
         } else {
             String::new()
         };
-        println!(
+        outln!(
             "  φ* = {:+.6} rad ({:+8.3}°)  {:<15} {:<22} λ = {}{mult}",
             e.phi,
             e.phi.to_degrees(),
@@ -133,19 +134,19 @@ pub fn run(args: Args) -> Result<()> {
     }
     match &dom {
         Ok(d) => {
-            println!(
+            outln!(
                 "energy ratios (2.2.25): ζ_g = m g h/s_t = {}, ζ_V = m V²/s_t = {}",
                 fixed(d.zeta_g, 6),
                 fixed(d.zeta_v, 6)
             );
             if d.is_simplified_case() {
-                println!("Table 2.2: {}", table_words(d.table_domain));
+                outln!("Table 2.2: {}", table_words(d.table_domain));
             } else {
-                println!(
+                outln!(
                     "Table 2.2 (for the θ_h = 4 simplification of (2.2.24), sinh spring): {}",
                     table_words(d.table_domain)
                 );
-                println!(
+                outln!(
                     "at the actual θ_h = {:.6}{}: {}",
                     d.theta_h,
                     if d.spring == SpringLaw::Linear {
@@ -157,7 +158,7 @@ pub fn run(args: Args) -> Result<()> {
                 );
             }
         }
-        Err(why) => println!("domain: none ({why})"),
+        Err(why) => outln!("domain: none ({why})"),
     }
     Ok(())
 }

@@ -22,7 +22,7 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<()> {
     if wobble_explore::is_exposed(a.host) {
-        eprintln!(
+        errln!(
             "warning: --host {} is not a loopback address: anyone who can reach this machine can use the explorer",
             a.host
         );
@@ -41,7 +41,10 @@ pub fn run(a: Args) -> Result<()> {
     let open = a.open;
     wobble_explore::serve(options, |addr| {
         let url = format!("http://{addr}/");
-        println!("wobble explore: serving on {url} (Ctrl-C to stop)");
+        // a stdout that cannot be written loses the line; the server still serves
+        let _ = crate::write_stdout(format_args!(
+            "wobble explore: serving on {url} (Ctrl-C to stop)\n"
+        ));
         if open {
             let opener = if cfg!(target_os = "macos") {
                 "open"
@@ -49,7 +52,7 @@ pub fn run(a: Args) -> Result<()> {
                 "xdg-open"
             };
             if let Err(e) = std::process::Command::new(opener).arg(&url).spawn() {
-                eprintln!("warning: could not open a browser with {opener}: {e}");
+                errln!("warning: could not open a browser with {opener}: {e}");
             }
         }
     })

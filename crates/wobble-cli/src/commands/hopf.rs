@@ -52,9 +52,9 @@ pub struct Args {
     pub json: bool,
 }
 
-fn print_point(h: &HopfNormalForm) {
+fn print_point(h: &HopfNormalForm) -> Result<()> {
     let k = h.param.key();
-    println!(
+    outln!(
         "Hopf point at {k} = {} {} (ω = {:.6} rad/s, 2π/ω = {:.6} s, dRe λ/d{k} = {:+.4e}, d̃ = {:.4})",
         fixed(h.value, 6),
         h.param.unit(),
@@ -63,7 +63,7 @@ fn print_point(h: &HopfNormalForm) {
         h.crossing_speed,
         h.d_tilde
     );
-    println!(
+    outln!(
         "  first Lyapunov coefficient ℓ₁ = {:+.6e} (c₁ = {:+.6e} {:+.6e}i, φ normalised to q = 1): {}",
         h.lyapunov_coefficient,
         h.c1.0,
@@ -71,7 +71,7 @@ fn print_point(h: &HopfNormalForm) {
         criticality_name(h.criticality)
     );
     let side = if h.kappa > 0.0 { "above" } else { "below" };
-    println!(
+    outln!(
         "  amplitude law: max|φ| ≈ √(({k} − {})/({:+.6e})) rad, orbits {side} the Hopf value, {}",
         num(h.value),
         h.kappa,
@@ -83,6 +83,7 @@ fn print_point(h: &HopfNormalForm) {
             _ => "undetermined",
         }
     );
+    Ok(())
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -136,10 +137,10 @@ pub fn run(args: Args) -> Result<()> {
                 "rows_failed": m.rows.iter().filter_map(|r| r.error.as_ref().map(|e| json!({"row": r.row, "error": e}))).collect::<Vec<_>>(),
                 "files": written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
             });
-            println!("{}", serde_json::to_string_pretty(&v)?);
+            outln!("{}", serde_json::to_string_pretty(&v)?);
         } else {
-            println!("{title}");
-            println!(
+            outln!("{title}");
+            outln!(
                 "{} rows: {n_sup} supercritical and {n_sub} subcritical Hopf points{}",
                 m.rows.len(),
                 if failed > 0 {
@@ -149,7 +150,7 @@ pub fn run(args: Args) -> Result<()> {
                 }
             );
             for f in &written {
-                println!("wrote {}", f.display());
+                outln!("wrote {}", f.display());
             }
         }
         return Ok(());
@@ -173,14 +174,14 @@ pub fn run(args: Args) -> Result<()> {
             "hopf_points": points.iter().map(normal_form_json).collect::<Vec<_>>(),
             "files": written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
     for h in &points {
-        print_point(h);
+        print_point(h)?;
     }
     for f in &written {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
     Ok(())
 }

@@ -119,12 +119,12 @@ pub fn run(args: Args) -> Result<()> {
             "seconds": elapsed,
             "files": written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!("{title}");
+    outln!("{title}");
     for (a, b) in &c.scan.neutral_unstable {
-        println!(
+        outln!(
             "warning: |d̃| ≥ 1 for {} in [{}, {}]: the neutral difference operator is \
              unstable there; skipped",
             param.key(),
@@ -133,7 +133,7 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     for (i, b) in c.branches.iter().enumerate() {
-        println!(
+        outln!(
             "branch {i}: Hopf point at {} = {} {} (ω = {:.6} rad/s, 2π/ω = {:.6} s, \
              dRe λ/d{} = {:+.4e}): {}",
             param.key(),
@@ -146,7 +146,7 @@ pub fn run(args: Args) -> Result<()> {
             criticality_name(b.verdict.criticality),
         );
         if let (Some(f), Some(l)) = (b.points.first(), b.points.last()) {
-            println!(
+            outln!(
                 "  {} orbits, {} from {} to {}, amplitude up to {:.6} rad, period {:.4}–{:.4} s, \
                  {} stable",
                 b.points.len(),
@@ -160,7 +160,7 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
         for e in &b.events {
-            println!(
+            outln!(
                 "  at {} ≈ {:.5} (amplitude {:.4} rad): {}; the orbits {} beyond",
                 param.key(),
                 e.value,
@@ -173,10 +173,10 @@ pub fn run(args: Args) -> Result<()> {
                 }
             );
         }
-        println!("  stop: {}", b.stop);
+        outln!("  stop: {}", b.stop);
     }
     if let Some((o, f)) = &at_base {
-        print!(
+        out!(
             "orbit at the given {} = {}: amplitude {:.6} rad, period {:.6} s",
             param.key(),
             num(base_value),
@@ -184,18 +184,18 @@ pub fn run(args: Args) -> Result<()> {
             o.period
         );
         match f {
-            Some(f) => println!(
+            Some(f) => outln!(
                 ", {} (largest non-trivial |μ| = {:.4}, trivial μ off 1 by {:.1e})",
                 if f.stable { "stable" } else { "unstable" },
                 f.max_nontrivial,
                 f.trivial_error
             ),
-            None => println!(),
+            None => outln!(),
         }
     }
-    println!("{n_orbits} orbits in {elapsed:.2} s");
+    outln!("{n_orbits} orbits in {elapsed:.2} s");
     for f in &written {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
     Ok(())
 }

@@ -21,19 +21,19 @@ pub fn run(args: Args) -> Result<()> {
     let groups = Groups::new(p);
     if args.json {
         let obj = params_json(p, r.model, r.case.as_ref().map(|c| c.name));
-        println!("{}", serde_json::to_string_pretty(&obj)?);
+        outln!("{}", serde_json::to_string_pretty(&obj)?);
         return Ok(());
     }
     if let Some(c) = &r.case {
-        println!("case {}: {} ({})", c.name, c.caption, c.model);
+        outln!("case {}: {} ({})", c.name, c.caption, c.model);
     }
-    println!("model: {}   spring law: {}", r.model, p.spring.name());
-    println!("\nparameters");
+    outln!("model: {}   spring law: {}", r.model, p.spring.name());
+    outln!("\nparameters");
     for info in PARAMETERS.iter().filter(|i| !i.key.starts_with("initial.")) {
         let (k, u, what) = (info.key, info.unit, info.description);
-        println!("  {k:<10} = {:>12} {u:<6} {what}", fmt(p.get(k)));
+        outln!("  {k:<10} = {:>12} {u:<6} {what}", fmt(p.get(k)));
     }
-    println!("\ninitial conditions");
+    outln!("\ninitial conditions");
     for info in &PARAMETERS {
         if let Some(k) = info.key.strip_prefix("initial.") {
             let value = match (k, p.get(k)) {
@@ -41,10 +41,10 @@ pub fn run(args: Args) -> Result<()> {
                 ("beta", None) => "in balance".to_string(),
                 (_, v) => fmt(v),
             };
-            println!("  {k:<10} = {value:>12} {}", info.unit);
+            outln!("  {k:<10} = {value:>12} {}", info.unit);
         }
     }
-    println!("\ndimensionless groups");
+    outln!("\ndimensionless groups");
     let eq = [
         ("theta_h", "(2.1.35)", "1"),
         ("theta_a", "(2.1.35)", "1"),
@@ -61,7 +61,7 @@ pub fn run(args: Args) -> Result<()> {
         ("tau_tilde", "(3.4.14)", "1"),
     ];
     for ((k, v), (_, e, u)) in groups.entries().into_iter().zip(eq) {
-        println!("  {k:<10} = {:>12} {u:<4} {e}", fmt(v));
+        outln!("  {k:<10} = {:>12} {u:<4} {e}", fmt(v));
     }
     Ok(())
 }

@@ -28,15 +28,15 @@ pub struct Args {
     pub list: bool,
 }
 
-fn print_summary(out: &PortraitOutput, dir: &std::path::Path) {
-    println!("{}: {}", out.name, out.caption);
+fn print_summary(out: &PortraitOutput, dir: &std::path::Path) -> Result<()> {
+    outln!("{}: {}", out.name, out.caption);
     for f in out.all_files() {
-        println!("  wrote {}", dir.join(f).display());
+        outln!("  wrote {}", dir.join(f).display());
     }
     if !out.compared.is_empty() {
-        println!("  compared (ours vs thesis):");
+        outln!("  compared (ours vs thesis):");
         for c in &out.compared {
-            println!(
+            outln!(
                 "    {}: {}: {} vs {} ({})",
                 c.id,
                 c.quantity,
@@ -46,12 +46,13 @@ fn print_summary(out: &PortraitOutput, dir: &std::path::Path) {
             );
         }
     }
+    Ok(())
 }
 
 pub fn run(a: Args) -> Result<()> {
     if a.list {
         for (name, what) in FIGURES {
-            println!("{name:8} {what}");
+            outln!("{name:8} {what}");
         }
         return Ok(());
     }
@@ -85,7 +86,7 @@ pub fn run(a: Args) -> Result<()> {
                 .as_ref()
                 .filter(|c| c.model != ModelKind::ConstantSpeed)
             {
-                eprintln!(
+                errln!(
                     "note: case {} is a {} case; the phase portrait is of the constant-speed model (2.2.9) at its parameters (P, D and τ do not enter)",
                     c.name, c.model
                 );
@@ -98,6 +99,5 @@ pub fn run(a: Args) -> Result<()> {
     crate::input::write_run(dir.path(), "portrait", resolved.as_ref(), &a)?;
     let shown = dir.given().to_path_buf();
     crate::input::commit(dir, &[])?;
-    print_summary(&out, &shown);
-    Ok(())
+    print_summary(&out, &shown)
 }

@@ -33,12 +33,12 @@ pub fn run(args: Args) -> Result<()> {
     bar.finish_and_clear();
     if args.timings {
         for (what, secs) in &written.job_seconds {
-            eprintln!("{secs:8.3} s  {what}");
+            errln!("{secs:8.3} s  {what}");
         }
     }
     let agree = written.summary["agree"].as_u64().unwrap_or(0);
     let disagree = written.summary["disagree"].as_u64().unwrap_or(0);
-    println!(
+    outln!(
         "wrote {} in {:.1} s: {agree} quantities agree with the thesis, {disagree} disagree (each explained)",
         written.dir.join("index.html").display(),
         started.elapsed().as_secs_f64()

@@ -147,7 +147,7 @@ pub fn run(args: Args) -> Result<()> {
         .transpose()?;
     let (r, sim) = run_sim(&args)?;
     for w in &sim.warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let title = r.title();
     let written = match out {
@@ -166,43 +166,45 @@ pub fn run(args: Args) -> Result<()> {
             .iter()
             .map(|p| p.display().to_string())
             .collect::<Vec<_>>());
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!("{title}");
+    outln!("{title}");
     match sim.ending {
-        Ending::Completed => println!("ran to t = {} s", num(sim.t_final())),
-        Ending::Fell { t } => println!("FELL at t = {} s (|φ| = π/2)", fixed(t, 6)),
-        Ending::Singular { t } => println!(
+        Ending::Completed => outln!("ran to t = {} s", num(sim.t_final())),
+        Ending::Fell { t } => outln!("FELL at t = {} s (|φ| = π/2)", fixed(t, 6)),
+        Ending::Singular { t } => outln!(
             "stopped at t = {} s: the PD skater's implicit equation (3.3.5a) is singular there (B(φ, σ) = 0 of (3.3.6))",
             fixed(t, 6)
         ),
-        Ending::Event { index, t } => println!("stopped at t = {} s by event {index}", fixed(t, 6)),
-        Ending::Settled { t } => println!(
+        Ending::Event { index, t } => outln!("stopped at t = {} s by event {index}", fixed(t, 6)),
+        Ending::Settled { t } => outln!(
             "settled: stopped at t = {} s (|φ|, |σ| ≤ {} over the last {} s)",
             fixed(t, 6),
             num(args.settle_threshold),
             num(args.settle_window)
         ),
-        other => println!("stopped at t = {} s: {other:?}", fixed(sim.t_final(), 6)),
+        other => outln!("stopped at t = {} s: {other:?}", fixed(sim.t_final(), 6)),
     }
     if let Some(c) = sim.solution_concept() {
-        println!(
+        outln!(
             "solution: {c} ({} jumps of σ at multiples of τ)",
             sim.solution.jumps().len()
         );
     }
-    println!("max |φ| = {:.6e} rad", sim.max_abs_phi());
+    outln!("max |φ| = {:.6e} rad", sim.max_abs_phi());
     if let Some(e) = sim.max_energy_error() {
-        println!("max |energy error (A.0.1)| = {e:.3e}");
+        outln!("max |energy error (A.0.1)| = {e:.3e}");
     }
     let st = sim.stats();
-    println!(
+    outln!(
         "steps: {} accepted, {} rejected; {} right-hand-side evaluations",
-        st.accepted, st.rejected, st.rhs_evals
+        st.accepted,
+        st.rejected,
+        st.rhs_evals
     );
     for f in &written {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
     Ok(())
 }

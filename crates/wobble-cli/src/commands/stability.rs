@@ -38,7 +38,7 @@ pub fn run(args: Args) -> Result<()> {
     // parameters (initial conditions do not enter the linear analysis)
     let mismatch = r.case_mismatch(false);
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&to_json_compared(
                 &s,
@@ -49,31 +49,31 @@ pub fn run(args: Args) -> Result<()> {
         return Ok(());
     }
     match &r.case {
-        Some(c) => println!("case {} — {} ({})", c.name, c.caption, r.model),
-        None => println!("model {}", r.model),
+        Some(c) => outln!("case {} — {} ({})", c.name, c.caption, r.model),
+        None => outln!("model {}", r.model),
     }
-    println!("verdict: {}", s.verdict.name());
+    outln!("verdict: {}", s.verdict.name());
     if let Some(c) = &r.case {
         if let Some(st) = c.stated {
             match &mismatch {
-                Some(why) => println!("thesis:  {} (not compared: {why})", st.label()),
+                Some(why) => outln!("thesis:  {} (not compared: {why})", st.label()),
                 None => {
                     let mark = match linear::agrees(st, s.verdict) {
                         Some(true) => "agrees",
                         Some(false) => "DISAGREES",
                         None => "no linear claim",
                     };
-                    println!("thesis:  {} ({mark})", st.label());
+                    outln!("thesis:  {} ({mark})", st.label());
                 }
             }
         }
         if let Some(n) = c.note {
-            println!("note:    {n}");
+            outln!("note:    {n}");
         }
     }
     match s.unstable_root_count {
-        Some(n) => println!("roots with Re λ > 0: {n}"),
-        None => println!("roots with Re λ > 0: undefined (a root lies on the imaginary axis)"),
+        Some(n) => outln!("roots with Re λ > 0: {n}"),
+        None => outln!("roots with Re λ > 0: undefined (a root lies on the imaginary axis)"),
     }
     match &s.characteristic {
         Characteristic::Polynomial { coefficients } => {
@@ -83,10 +83,10 @@ pub fn run(args: Args) -> Result<()> {
                 .rev()
                 .map(|(k, c)| format!("{} λ^{k}", signed(*c)))
                 .collect();
-            println!("characteristic polynomial: {}", terms.join(" "));
+            outln!("characteristic polynomial: {}", terms.join(" "));
         }
         Characteristic::QuasiPolynomial { c, b, k, g, tau } => {
-            println!(
+            outln!(
                 "characteristic function (3.4.8): (1 {} e^(−λτ)) λ² {} e^(−λτ) λ {} e^(−λτ) {}, τ = {} s",
                 signed(*c),
                 signed(*b),
@@ -104,24 +104,24 @@ pub fn run(args: Args) -> Result<()> {
                     .collect::<Vec<_>>()
                     .join(" ")
             };
-            println!(
+            outln!(
                 "characteristic function (damped trucks, retarded): {} + ({}) e^(−λτ), τ = {} s",
                 poly(p),
                 poly(q),
                 num(*tau)
             );
         }
-        other => println!("characteristic equation: {other:?}"),
+        other => outln!("characteristic equation: {other:?}"),
     }
     if matches!(s.characteristic, Characteristic::Retarded { .. }) {
-        println!("neutral chain: none (damped trucks: the equation is retarded)");
+        outln!("neutral chain: none (damped trucks: the equation is retarded)");
     } else if let Some(ch) = &s.chain {
         let tau = s.characteristic.tau();
         let asymptote = match linear::chain_asymptote_absent(ch, tau) {
             Some(why) => format!("asymptote ln|d̃|/τ: {why}"),
             None => format!("asymptote ln|d̃|/τ = {} 1/s", fixed(ch.asymptote, 6)),
         };
-        println!(
+        outln!(
             "neutral chain: |d̃| = {}, {asymptote}{}",
             fixed(ch.ratio, 6),
             if ch.difference_operator_stable {
@@ -131,9 +131,9 @@ pub fn run(args: Args) -> Result<()> {
             }
         );
     }
-    println!("rightmost roots:");
+    outln!("rightmost roots:");
     for z in &s.rightmost_roots {
-        println!("  {:>14} {:>14} i", fixed(z.re, 8), signed_to(z.im, 8));
+        outln!("  {:>14} {:>14} i", fixed(z.re, 8), signed_to(z.im, 8));
     }
     if let Some(h) = &s.hurwitz {
         let hs: Vec<String> = h
@@ -141,22 +141,22 @@ pub fn run(args: Args) -> Result<()> {
             .enumerate()
             .map(|(i, x)| format!("H{} = {}", i + 1, fixed(*x, 6)))
             .collect();
-        println!("Hurwitz determinants: {}", hs.join(", "));
+        outln!("Hurwitz determinants: {}", hs.join(", "));
     }
-    println!("critical values:");
+    outln!("critical values:");
     for c in &s.critical {
         let dist = c
             .distance
             .map(|(p, d)| format!("   ({p} − this = {})", signed(d)))
             .unwrap_or_default();
         match &c.value {
-            Ok(v) => println!(
+            Ok(v) => outln!(
                 "  {:<16} = {:>14}  {}{dist}",
                 c.key,
                 fixed(*v, 6),
                 c.meaning
             ),
-            Err(why) => println!("  {:<16}   absent: {why}", c.key),
+            Err(why) => outln!("  {:<16}   absent: {why}", c.key),
         }
     }
     Ok(())
