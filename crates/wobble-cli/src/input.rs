@@ -18,6 +18,7 @@ pub struct ParamArgs {
     /// spring; initial conditions under [initial]: rho, sigma, phi, X, Y, psi, beta). c_t
     /// is the truck damping [N m s] (default 0, the thesis); beta = β(0), only with c_t > 0.
     #[arg(long = "params", value_name = "FILE")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub params_file: Option<PathBuf>,
     /// Override one parameter, e.g. --set V=3.5 --set initial.sigma=0.2 (repeatable); the
     /// thesis's symbols work too (--set τ=0.3, κ, σ, φ, ψ, ρ).
@@ -27,6 +28,20 @@ pub struct ParamArgs {
     /// case's model, else delayed-pd).
     #[arg(long, value_name = "MODEL")]
     pub model: Option<String>,
+}
+
+/// A path in `run.json`, as text: lossily where it is not UTF-8 (serde refuses such a
+/// `PathBuf`, which failed a run with a non-UTF-8 `--out` after all its work).
+pub fn path_text<S: serde::Serializer>(p: &Path, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&p.to_string_lossy())
+}
+
+/// [`path_text`] of an optional path.
+pub fn opt_path_text<S: serde::Serializer>(p: &Option<PathBuf>, s: S) -> Result<S::Ok, S::Error> {
+    match p {
+        Some(p) => s.serialize_some(&*p.to_string_lossy()),
+        None => s.serialize_none(),
+    }
 }
 
 /// Validated parameters with the model and the case they came from.

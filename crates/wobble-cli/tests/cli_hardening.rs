@@ -606,3 +606,62 @@ fn streams_that_cannot_be_written_are_not_panics() {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+/// Runs that failed after their work: a dangling or looping symbolic link as `--out` was
+/// found at the final swap; a non-UTF-8 `--out` failed writing run.json. The links are
+/// refused before the work; a non-UTF-8 name is written, and recorded lossily.
+#[cfg(unix)]
+#[test]
+fn output_paths_are_checked_before_the_work() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = tempfile::tempdir().unwrap();
+    let dangling = dir.path().join("dangling");
+    std::os::unix::fs::symlink(dir.path().join("nowhere"), &dangling).unwrap();
+    let e = one_line_error(&[
+        "simulate",
+        "--t-end",
+        "1",
+        "--out",
+        dangling.to_str().unwrap(),
+    ]);
+    assert!(
+        e.contains("is a symbolic link") && e.contains("points to nothing"),
+        "{e}"
+    );
+    let looping = dir.path().join("loop");
+    std::os::unix::fs::symlink(&looping, &looping).unwrap();
+    let e = one_line_error(&[
+        "simulate",
+        "--t-end",
+        "1",
+        "--out",
+        looping.to_str().unwrap(),
+    ]);
+    assert!(
+        e.contains("is a symbolic link") && e.contains("loops"),
+        "{e}"
+    );
+    // non-UTF-8: written, and run.json records the name lossily
+    let name = std::ffi::OsStr::from_bytes(b"out-\xff");
+    let odd = dir.path().join(name);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_wobble"))
+        .args(["simulate", "--t-end", "1", "--out"])
+        .arg(&odd)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let run: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(odd.join("run.json")).unwrap()).unwrap();
+    assert!(
+        run["options"]["out"]
+            .as_str()
+            .unwrap()
+            .ends_with("out-\u{fffd}"),
+        "{run}"
+    );
+}

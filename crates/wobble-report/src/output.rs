@@ -105,7 +105,7 @@ pub fn params_json(p: &wobble::Params, model: wobble::ModelKind, case: Option<&s
 pub const RUN_FILE: &str = "run.json";
 
 /// Write `DIR/run.json`, atomically: what produced the folder — `command` (the
-/// subcommand), `command_line` (the program's arguments, [`std::env::args`]),
+/// subcommand), `command_line` (the program's arguments, [`std::env::args_os`], lossily where not UTF-8),
 /// `wobble_version`, `model` and `parameters` (from [`params_json`], or null when the
 /// command uses several parameter sets, e.g. the thesis's figures), and `options` (every
 /// resolved option, defaults included). The one provenance helper of every command.
@@ -122,7 +122,10 @@ pub fn write_run_json(
         .unwrap_or(Value::Null);
     let doc = serde_json::json!({
         "command": command,
-        "command_line": std::env::args().collect::<Vec<_>>(),
+        // args() would panic on an argument that is not UTF-8 (a `--out` name): lossy
+        "command_line": std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect::<Vec<_>>(),
         "wobble_version": wobble::sweep::VERSION,
         "model": model,
         "parameters": parameters.unwrap_or(Value::Null),

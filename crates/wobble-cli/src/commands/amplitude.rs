@@ -66,6 +66,7 @@ pub struct Args {
     pub solution: String,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::path_text")]
     pub out: PathBuf,
     /// No progress bar.
     #[arg(long)]

@@ -78,6 +78,7 @@ pub struct Args {
     pub format: String,
     /// Output folder (created if missing) for basin.csv, basin.json and the figure.
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::path_text")]
     pub out: PathBuf,
     /// No progress bar.
     #[arg(long)]

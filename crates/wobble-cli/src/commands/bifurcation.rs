@@ -31,6 +31,7 @@ pub struct Args {
     pub to: f64,
     /// Output folder.
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::path_text")]
     pub out: PathBuf,
     /// Print the special points and branch summaries as JSON instead of text.
     #[arg(long)]

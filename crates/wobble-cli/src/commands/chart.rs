@@ -29,6 +29,7 @@ pub struct Args {
     /// e.g. fig3.11/ or sweep_delayed-pd_P_D/). A folder holding files wobble did not
     /// write is refused.
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
     /// Points per axis of a figure's sweeps (speed against detail).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]

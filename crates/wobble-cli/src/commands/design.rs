@@ -70,6 +70,7 @@ pub struct Args {
     pub json: bool,
     /// Output folder for the tables, figures (SVG + PNG) and JSON, replaced as a whole.
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
     /// Format of the tables: csv (default) or parquet.
     #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]

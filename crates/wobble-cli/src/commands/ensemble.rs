@@ -62,6 +62,7 @@ pub struct Args {
     pub max_steps: u64,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
     /// Print the results as JSON on stdout.
     #[arg(long)]

@@ -46,6 +46,7 @@ pub struct Args {
     pub rows: usize,
     /// Write hopf.csv (or, with --rows-of, criticality.csv and criticality.svg/.png) here.
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
     /// Print JSON instead of text.
     #[arg(long)]

@@ -44,6 +44,7 @@ pub struct Args {
     pub max_step: f64,
     /// Write branch.csv, hopf.csv, profiles.csv and the figures (SVG and PNG) here.
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
     /// Print a JSON summary instead of text.
     #[arg(long)]

@@ -19,6 +19,7 @@ pub struct Args {
     /// Output folder, replaced as a whole by this run's files (default: the figure's name,
     /// e.g. fig2.8/, or portrait/). A folder holding files wobble did not write is refused.
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
     /// Nodes per axis of the domain map (Fig 2.7) and of the c₂ grid (phase portraits).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]

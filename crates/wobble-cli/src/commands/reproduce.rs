@@ -10,6 +10,7 @@ pub struct Args {
     /// The report folder, replaced as a whole when the report is done (a folder holding
     /// files wobble did not write is refused).
     #[arg(long, default_value = "report", value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::path_text")]
     pub out: PathBuf,
     /// Reduced resolution (coarser charts, fewer samples): for tests and quick looks.
     #[arg(long)]

@@ -76,6 +76,7 @@ pub struct Args {
     /// Write trajectory.csv and the figures (SVG and PNG) into this folder, replaced as a
     /// whole (a folder holding files wobble did not write is refused).
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
     /// Print a JSON summary instead of text.
     #[arg(long)]

@@ -72,6 +72,23 @@ impl AtomicDir {
             );
         };
         let parent = abs.parent().map(Path::to_path_buf).unwrap_or_default();
+        if std::fs::symlink_metadata(&abs).is_ok_and(|m| m.file_type().is_symlink()) {
+            // a link that resolves is followed by `absolute`; this one does not: the swap at
+            // the end would fail after all the work
+            let to = std::fs::read_link(&abs)
+                .map(|t| format!(" (to {})", t.display()))
+                .unwrap_or_default();
+            let why = match std::fs::metadata(&abs) {
+                #[cfg(unix)]
+                Err(e) if e.raw_os_error() == Some(rustix::io::Errno::LOOP.raw_os_error()) => {
+                    "loops"
+                }
+                _ => "points to nothing",
+            };
+            bail!(
+                "output path {shown} is a symbolic link{to} that {why}; remove the link or choose another --out"
+            );
+        }
         if abs.exists() && !abs.is_dir() {
             bail!("output path {shown} is a file, not a folder");
         }
