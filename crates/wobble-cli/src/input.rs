@@ -121,7 +121,7 @@ impl ParamArgs {
         let mut params = case.as_ref().map(|c| c.params).unwrap_or_default();
         let mut explicit = Vec::new();
         if let Some(path) = &self.params_file {
-            let text = read_limited(path, MAX_PARAMS_FILE)
+            let text = read_params_file(path)
                 .with_context(|| format!("cannot read parameter file {}", path.display()))?;
             explicit.extend(
                 params
@@ -162,28 +162,14 @@ pub fn memory_limit(cap: usize) -> usize {
     avail.map_or(cap, |a| a.min(cap))
 }
 
-/// The largest parameter file read (1 MiB; the thesis's parameters take 300 bytes).
-pub const MAX_PARAMS_FILE: u64 = 1 << 20;
-
-/// The text of a file of at most `limit` bytes, read without ever holding more than
-/// `limit + 1` bytes (`--params /dev/zero` must not fill the memory).
-pub fn read_limited(path: &Path, limit: u64) -> Result<String> {
-    use std::io::Read;
-    let file = std::fs::File::open(path)?;
-    let mut bytes = Vec::new();
-    file.take(limit + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > limit {
-        anyhow::bail!(
-            "larger than {} KiB, the most a parameter file may hold",
-            limit / 1024
-        );
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        anyhow::anyhow!(
-            "not UTF-8 text (invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        )
-    })
+/// The text of a parameter file: a regular file of at most
+/// [`wobble::file::MAX_INPUT_FILE`] bytes ([`wobble::file::read_small_text`], the reader
+/// every face shares: a FIFO or `/dev/zero` is refused at once, never read).
+pub fn read_params_file(path: &Path) -> Result<String> {
+    Ok(wobble::file::read_small_text(
+        path,
+        wobble::file::MAX_INPUT_FILE,
+    )?)
 }
 
 /// Write `DIR/run.json` (see [`wobble_report::output::write_run_json`]): the command, its

@@ -246,13 +246,14 @@ fn thread_counts_are_capped() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("RAYON_NUM_THREADS = 10000"));
 }
 
-/// `--params /dev/zero` read 2.1 GB before running out of memory; a TOML file with a huge
-/// string value had the whole value echoed in the error.
+/// `--params /dev/zero` read 2.1 GB before running out of memory (now refused as not a
+/// regular file, before it is read); a TOML file with a huge string value had the whole
+/// value echoed in the error.
 #[test]
 fn input_files_are_read_with_a_limit_and_values_echoed_short() {
     let e = one_line_error(&["params", "--params", "/dev/zero"]);
     assert!(
-        e.contains("/dev/zero") && e.contains("larger than 1024 KiB"),
+        e.contains("/dev/zero") && e.contains("not a regular file"),
         "{e}"
     );
     let dir = tempfile::tempdir().unwrap();
@@ -605,6 +606,54 @@ fn streams_that_cannot_be_written_are_not_panics() {
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
+}
+
+/// A parameter file or an output folder's run.json that is not a small regular file: a
+/// FIFO blocked the open for ever, /dev/zero was read to the limit, an 8 GB sparse
+/// run.json was read whole. One reader (`wobble::file::read_small`) refuses them all at
+/// once, from the file's type and size.
+#[cfg(unix)]
+#[test]
+fn inputs_that_are_not_small_regular_files_are_refused_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("p.toml");
+    let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+    // SAFETY: a valid NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+    let e = one_line_error(&["params", "--params", fifo.to_str().unwrap()]);
+    assert!(e.contains("not a regular file (a FIFO)"), "{e}");
+    let e = one_line_error(&["params", "--params", "/dev/zero"]);
+    assert!(
+        e.contains("/dev/zero") && e.contains("not a regular file (a character device)"),
+        "{e}"
+    );
+    let big = dir.path().join("big.toml");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len((1 << 20) + 1)
+        .unwrap();
+    let e = one_line_error(&["params", "--params", big.to_str().unwrap()]);
+    assert!(e.contains("1048577 bytes, larger than 1024 KiB"), "{e}");
+    // run.json of an output folder: a FIFO, then a sparse 8 GB file
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let run = out.join("run.json");
+    let c = std::ffi::CString::new(run.to_str().unwrap()).unwrap();
+    // SAFETY: as above.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+    let args = ["simulate", "--t-end", "1", "--out", out.to_str().unwrap()];
+    let e = one_line_error(&args);
+    assert!(
+        e.contains("its run.json cannot be read: not a regular file (a FIFO)"),
+        "{e}"
+    );
+    std::fs::remove_file(&run).unwrap();
+    std::fs::File::create(&run)
+        .unwrap()
+        .set_len(8 << 30)
+        .unwrap();
+    let e = one_line_error(&args);
+    assert!(e.contains("8589934592 bytes, larger than 1024 KiB"), "{e}");
 }
 
 /// Runs that failed after their work: a dangling or looping symbolic link as `--out` was

@@ -171,12 +171,14 @@ impl PyParams {
         symbols: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         guard(|| {
-            let text = std::fs::read_to_string(&path).map_err(|e| {
-                ParamError::new_err(format!(
-                    "cannot read parameter file {}: {e}",
-                    path.display()
-                ))
-            })?;
+            let text = wobble::file::read_small_text(&path, wobble::file::MAX_INPUT_FILE).map_err(
+                |e| {
+                    ParamError::new_err(format!(
+                        "cannot read parameter file {}: {e}",
+                        path.display()
+                    ))
+                },
+            )?;
             let shown = path.display().to_string();
             Self::build(case, model, Some((&shown, text)), symbols)
         })

@@ -1,6 +1,8 @@
 """Every error class: invalid input is ParamError (a ValueError) with the CLI's message;
 computations that fail are WobbleError subclasses; nothing panics."""
 
+import os
+
 import pytest
 
 import wobble
@@ -51,6 +53,22 @@ def test_hierarchy():
 def test_param_errors(call, match):
     with pytest.raises(wobble.ParamError, match=match):
         call()
+
+
+def test_from_toml_refuses_what_is_not_a_small_regular_file(tmp_path):
+    # issue 26: a FIFO blocked the open for ever and /dev/zero was read until memory ran
+    # out; the CLI's reader (wobble::file::read_small) refuses both at once
+    fifo = tmp_path / "board.toml"
+    os.mkfifo(fifo)
+    with pytest.raises(wobble.ParamError, match=r"not a regular file \(a FIFO\)"):
+        wobble.Params.from_toml(fifo)
+    with pytest.raises(wobble.ParamError, match=r"not a regular file \(a character device\)"):
+        wobble.Params.from_toml("/dev/zero")
+    big = tmp_path / "big.toml"
+    with open(big, "wb") as f:
+        f.truncate((1 << 20) + 1)
+    with pytest.raises(wobble.ParamError, match="larger than 1024 KiB"):
+        wobble.Params.from_toml(big)
 
 
 def test_simulation_error():

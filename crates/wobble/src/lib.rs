@@ -51,6 +51,7 @@ pub mod design;
 pub mod energy;
 pub mod error;
 pub mod executor;
+pub mod file;
 pub mod fuzz;
 pub mod groups;
 pub mod linear;

@@ -170,11 +170,13 @@ impl AtomicDir {
             .with_context(|| format!("cannot list {}", self.tmp.display()))?;
         entries.retain(|e| e != RUN_FILE);
         let run = self.tmp.join(RUN_FILE);
-        let mut doc = match std::fs::read(&run) {
-            Ok(b) => serde_json::from_slice(&b)
-                .with_context(|| format!("{RUN_FILE} of {}", self.given.display()))?,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => serde_json::json!({}),
-            Err(e) => return Err(e).with_context(|| format!("cannot read {}", run.display())),
+        let mut doc = if run.exists() {
+            let b = wobble::file::read_small(&run, wobble::file::MAX_INPUT_FILE)
+                .with_context(|| format!("cannot read {}", run.display()))?;
+            serde_json::from_slice(&b)
+                .with_context(|| format!("{RUN_FILE} of {}", self.given.display()))?
+        } else {
+            serde_json::json!({})
         };
         let Some(obj) = doc.as_object_mut() else {
             bail!(
@@ -328,10 +330,19 @@ fn check_only_wobble_files(given: &Path, abs: &Path) -> Result<()> {
     let read = |e| {
         anyhow::Error::new(e).context(format!("cannot read the output folder {}", given.display()))
     };
-    let manifest = match std::fs::read(abs.join(RUN_FILE)) {
-        Ok(b) => Some(listed_files(&b)),
+    let run = abs.join(RUN_FILE);
+    let manifest = match std::fs::symlink_metadata(&run) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
         Err(e) => return Err(read(e)),
+        // a FIFO, a device or a huge file is refused at once, never read
+        Ok(_) => Some(listed_files(
+            &wobble::file::read_small(&run, wobble::file::MAX_INPUT_FILE).map_err(|e| {
+                anyhow::Error::new(e).context(format!(
+                    "refusing to replace {}: its {RUN_FILE} cannot be read",
+                    given.display()
+                ))
+            })?,
+        )),
     };
     let Some(known) = manifest.flatten() else {
         // not a wobble output folder: only an empty one may be replaced (its top level is
