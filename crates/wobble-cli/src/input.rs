@@ -162,6 +162,43 @@ pub fn memory_limit(cap: usize) -> usize {
     avail.map_or(cap, |a| a.min(cap))
 }
 
+/// A memory size for `--max-memory`: bytes, or a number with a binary suffix K, M, G or T
+/// (KiB … TiB; `4G` is 4 GiB).
+pub fn parse_size(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    let t = t
+        .strip_suffix("iB")
+        .or_else(|| t.strip_suffix('B'))
+        .unwrap_or(t);
+    let (num, unit) = match t.char_indices().last() {
+        Some((i, c)) if c.is_ascii_alphabetic() => (&t[..i], c.to_ascii_uppercase()),
+        _ => (t, ' '),
+    };
+    let scale = match unit {
+        ' ' => 1.0,
+        'K' => 1024.0,
+        'M' => 1024.0 * 1024.0,
+        'G' => 1024.0 * 1024.0 * 1024.0,
+        'T' => 1024.0 * 1024.0 * 1024.0 * 1024.0,
+        _ => f64::NAN,
+    };
+    match num.trim().parse::<f64>() {
+        Ok(v) if (v * scale).is_finite() && v * scale >= 1.0 && v * scale < 1.8e19 => {
+            Ok((v * scale) as u64)
+        }
+        _ => Err(format!(
+            "`{}`: a memory size, e.g. 4G, 512M or a number of bytes (at least 1 byte, below 16 EiB)",
+            wobble::fmt::echo(s)
+        )),
+    }
+}
+
+/// The memory limit of a run: `--max-memory` as given, else half the available memory, at
+/// most [`wobble::executor::DEFAULT_MAX_MEMORY`].
+pub fn max_memory(given: Option<u64>) -> u64 {
+    given.unwrap_or_else(|| memory_limit(wobble::executor::DEFAULT_MAX_MEMORY as usize) as u64)
+}
+
 /// The text of a parameter file: a regular file of at most
 /// [`wobble::file::MAX_INPUT_FILE`] bytes ([`wobble::file::read_small_text`], the reader
 /// every face shares: a FIFO or `/dev/zero` is refused at once, never read).

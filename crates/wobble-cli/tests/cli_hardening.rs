@@ -608,6 +608,215 @@ fn streams_that_cannot_be_written_are_not_panics() {
     );
 }
 
+/// `--workers 18446744073709551615` asked tokio for a semaphore of that many permits
+/// (a panic); workers are threads, capped as `--threads` is (4 per core,
+/// `wobble::executor::max_threads`).
+#[test]
+fn explorer_workers_are_capped_like_threads() {
+    let e = one_line_error(&[
+        "explore",
+        "--port",
+        "0",
+        "--workers",
+        "18446744073709551615",
+    ]);
+    let max = wobble_max_threads();
+    assert!(
+        e.contains("--workers 18446744073709551615: at most")
+            && e.contains(&format!("at most {max} (4 per core")),
+        "{e}"
+    );
+}
+
+/// 4 per core, as `wobble::executor::max_threads` counts them.
+fn wobble_max_threads() -> usize {
+    4 * std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// 200 million runs of one step each asked for 22 GB before the first run (and 2e7 runs
+/// for more than 850 MB): the results are now estimated first and refused above
+/// `--max-memory` (default at most 2 GiB), naming the figure and the option. The
+/// estimate: every run's summary as the executor returns it and as collected (≥ 100 bytes
+/// a run: 2e8 runs are more than 18 GiB).
+#[test]
+fn memory_is_estimated_before_the_work() {
+    let e = one_line_error(&[
+        "ensemble",
+        "--noise",
+        "0.1",
+        "--set",
+        "sigma=0",
+        "--runs",
+        "200000000",
+        "--dt",
+        "0.3",
+        "--t-end",
+        "0.3",
+        "--json",
+    ]);
+    assert!(
+        e.starts_with("error: runs = 2e8: storing the results of 200000000 runs needs about ")
+            && e.contains("GiB, more than the limit of")
+            && e.contains("--max-memory"),
+        "{e}"
+    );
+    let gib: f64 = e
+        .split("needs about ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap();
+    assert!(gib > 18.0, "{e}");
+    // the limit is the option's: a small ensemble refused under a tiny limit, run under
+    // a larger one
+    let small = [
+        "ensemble", "--noise", "0.1", "--runs", "20", "--t-end", "0.5", "--json",
+    ];
+    let e = one_line_error(&[&small[..], &["--max-memory", "1K"]].concat());
+    assert!(e.contains("more than the limit of 1.0 KiB"), "{e}");
+    let (code, _, err) = wobble(&[&small[..], &["--max-memory", "64M"]].concat());
+    assert_eq!(code, 0, "{err}");
+    // (clap's refusal: exit 2 and its usage hint)
+    let (code, _, err) = wobble(&[&small[..], &["--max-memory", "lots"]].concat());
+    assert_eq!(code, 2);
+    assert!(err.contains("`lots`: a memory size, e.g. 4G"), "{err}");
+    // a map keeps a row of cells' runs at once
+    let e = one_line_error(&[
+        "ensemble",
+        "--noise",
+        "0.1",
+        "--runs",
+        "2000000",
+        "--t-end",
+        "0.02",
+        "--dt",
+        "0.02",
+        "--x",
+        "V:1:2:100",
+        "--y",
+        "tau:0.1:0.2:2",
+        "--json",
+    ]);
+    assert!(e.contains("at each of 200 points needs about"), "{e}");
+    // orbits: 400 intervals of degree 8 are a 6402 × 6402 Floquet matrix, held four times
+    // (4 · 6402² · 8 B = 1.22 GiB); under a 1 GiB limit that is refused at once
+    let e = one_line_error(&[
+        "orbits",
+        "--case",
+        "E.4",
+        "--continue",
+        "P",
+        "--from",
+        "40",
+        "--to",
+        "70",
+        "--nodes",
+        "1025",
+        "--intervals",
+        "400",
+        "--degree",
+        "8",
+        "--max-memory",
+        "1G",
+    ]);
+    assert!(
+        e.contains("a 6402 × 6402 matrix") && e.contains("needs about 1.2 GiB"),
+        "{e}"
+    );
+}
+
+/// Work of days was started without a word: a 2000 × 2000 basin map without early
+/// capture to a 4000 s horizon (4e6 points × 4000 s / τ, τ ≤ 0.3 s: over 5e10 steps,
+/// above the default limit of 2e10), and orbits with a 6402 × 6402 Floquet matrix at each
+/// of up to 200 orbits (⅔ · 6402³ · 200 ≈ 3.5e13 operations). Both are refused with the
+/// estimate and the option that raises the limit. The map here is 200 × 200 under a
+/// limit lowered to 1e8 (the same check, quick): each point needs at least 4000/0.3 =
+/// 13 334 steps (at most 4000/0.25 = 16 000), so the sum passes 1e8 within the first
+/// 7 500 of the 40 000 points, by at most one point's steps.
+#[test]
+fn work_that_would_take_days_is_refused_with_its_estimate() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("b");
+    let out = out.to_str().unwrap();
+    let map = [
+        "basin",
+        "--case",
+        "E.1",
+        "--capture",
+        "0",
+        "--horizon",
+        "4000",
+        "--x",
+        "V:1.5:2.5:200",
+        "--y",
+        "tau:0.25:0.3:200",
+        "--out",
+        out,
+        "--quiet",
+    ];
+    let e = one_line_error(&[&map[..], &["--max-steps", "100000000"]].concat());
+    assert!(
+        e.contains("points = 200 × 200")
+            && e.contains("horizon of 4000 s")
+            && e.contains("more than the limit of 1e8")
+            && e.contains("--max-steps"),
+        "{e}"
+    );
+    let (steps, first): (f64, usize) = {
+        let r = e.split("at least ").nth(1).unwrap();
+        let steps = r.split(' ').next().unwrap().parse().unwrap();
+        let first = r.split("in the first ").nth(1).unwrap();
+        (steps, first.split(' ').next().unwrap().parse().unwrap())
+    };
+    assert!(steps > 1e8 && steps <= 1e8 + 16_000.0, "{e}");
+    assert!(first <= 7_500, "{e}");
+    assert!(!std::path::Path::new(out).exists());
+    // with early capture a survived run may stop long before the horizon: not counted
+    let (code, _, err) = wobble(&[
+        "basin",
+        "--case",
+        "E.1",
+        "--horizon",
+        "40",
+        "--x",
+        "V:1.5:2.5:2",
+        "--y",
+        "tau:0.25:0.3:2",
+        "--out",
+        out,
+        "--quiet",
+        "--max-steps",
+        "1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let e = one_line_error(&[
+        "orbits",
+        "--case",
+        "E.4",
+        "--continue",
+        "P",
+        "--from",
+        "40",
+        "--to",
+        "70",
+        "--nodes",
+        "1025",
+        "--intervals",
+        "400",
+        "--degree",
+        "8",
+        "--max-memory",
+        "8G",
+    ]);
+    assert!(
+        e.contains("floquet_intervals = 400")
+            // 200 · (⅔ · 6402³ + ⅔ · 1027³) = 3.512974e13
+            && e.contains("about 3.512974e13 floating-point operations")
+            && e.contains("--max-flops"),
+        "{e}"
+    );
+}
+
 /// A parameter file or an output folder's run.json that is not a small regular file: a
 /// FIFO blocked the open for ever, /dev/zero was read to the limit, an 8 GB sparse
 /// run.json was read whole. One reader (`wobble::file::read_small`) refuses them all at

@@ -157,6 +157,10 @@ pub async fn serve_on(
 /// Bind `options.host:options.port`, call `ready` with the bound address, and serve until
 /// Ctrl-C. Runs its own tokio runtime; returns when the server has stopped.
 pub fn serve(options: Options, ready: impl FnOnce(SocketAddr)) -> std::io::Result<()> {
+    options
+        .limits
+        .validate()
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e))?;
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()

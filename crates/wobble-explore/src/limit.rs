@@ -44,6 +44,19 @@ impl Default for Limits {
     }
 }
 
+impl Limits {
+    /// Check the limits a server starts with: `workers` within 1 ≤ workers ≤
+    /// [`wobble::executor::max_threads`] (each worker computes on a thread of its own, so
+    /// workers are capped like any survey's threads; a semaphore of 2⁶⁴ − 1 permits does not
+    /// exist).
+    pub fn validate(&self) -> Result<(), wobble::ExecError> {
+        wobble::executor::check_threads(Some(self.workers)).map_err(|e| wobble::ExecError {
+            field: "workers",
+            ..e
+        })
+    }
+}
+
 /// Admission of heavy requests: `workers` run, `queue` wait, the rest get 503.
 #[derive(Debug)]
 pub struct Limiter {

@@ -78,7 +78,7 @@
 use crate::linear::Verdict;
 use crate::model::{EquationsOfMotion, Lag, ModelKind};
 use crate::params::Params;
-use crate::simulate::{simulate, Ending, HistoryKind, SimError, SimOptions};
+use crate::simulate::{simulate, Ending, HistoryKind, SimError, SimOptions, SimProblem};
 use crate::sweep::{self, SweepAxis, SweepError};
 use crate::Groups;
 use serde::Serialize;
@@ -88,6 +88,10 @@ use wobble_ode::Method;
 /// The default limit on the number of grid points of a map (about 9 minutes per million
 /// points per core at the default settings is the cost to expect).
 pub const DEFAULT_MAX_POINTS: usize = 4_000_000;
+
+/// Default of [`BasinOptions::max_steps`]: the ensembles' limit
+/// ([`crate::noise::DEFAULT_MAX_STEPS`], 2·10¹⁰ steps, about 80 min of one core).
+pub const DEFAULT_MAX_STEPS: u64 = crate::noise::DEFAULT_MAX_STEPS;
 
 /// What is pushed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -1130,6 +1134,10 @@ pub struct BasinOptions {
     pub push: PushOptions,
     /// Largest number of points allowed ([`DEFAULT_MAX_POINTS`]).
     pub max_points: usize,
+    /// Refuse a map whose estimated integration steps exceed this
+    /// ([`BasinOptions::min_steps`]; default [`DEFAULT_MAX_STEPS`]), so that a mistyped
+    /// horizon or grid is an error rather than a run of days.
+    pub max_steps: u64,
     /// Worker threads; `None`: rayon's global pool (all cores, or `RAYON_NUM_THREADS`).
     /// The result does not depend on it.
     pub threads: Option<usize>,
@@ -1154,6 +1162,7 @@ impl BasinOptions {
             y,
             push: PushOptions::default(),
             max_points: DEFAULT_MAX_POINTS,
+            max_steps: DEFAULT_MAX_STEPS,
             threads: None,
         })
     }
@@ -1161,6 +1170,33 @@ impl BasinOptions {
     /// Number of points.
     pub fn len(&self) -> usize {
         self.x.points.saturating_mul(self.y.points)
+    }
+
+    /// Refuse `steps`, the estimated integration steps of the map's first `points`, above
+    /// [`BasinOptions::max_steps`]. The estimate counts, without early capture
+    /// (`capture = 0`), one run to the horizon per point ([`SimProblem::min_steps`] of
+    /// each; a point searches its push with several), the least a point whose pushes
+    /// survive costs; with early capture a survived run may stop long before the horizon,
+    /// so nothing is counted then.
+    fn check_steps(&self, steps: f64, points: usize) -> Result<(), BasinError> {
+        if self.push.capture > 0.0 || steps <= self.max_steps as f64 {
+            return Ok(());
+        }
+        let of = if points < self.len() {
+            format!(" in the first {points} of {} points", self.len())
+        } else {
+            String::new()
+        };
+        Err(BasinError::InvalidOption {
+            field: "points",
+            value: format!("{} × {}", self.x.points, self.y.points),
+            allowed: format!(
+                "with capture = 0 every survived push runs to the horizon of {} s: at least {} integration steps{of} (one run per point, each at least the steps its solver must take), more than the limit of {}; use fewer points, a shorter horizon or capture > 0, or raise --max-steps",
+                crate::fmt::num(self.push.horizon),
+                crate::fmt::num(steps.round()),
+                crate::fmt::num(self.max_steps as f64)
+            ),
+        })
     }
 
     /// Never true for checked axes.
@@ -1214,18 +1250,25 @@ impl BasinOptions {
             }
         }
         let so = self.push.sim_options();
+        let mut steps = 0.0;
         for j in 0..self.y.points {
             for i in 0..self.x.points {
                 let p = self.params_at(i, j)?;
-                // a run that cannot fit its stored steps would count as a fall: refused
-                crate::simulate::check_run_length(
-                    self.model,
-                    &p,
-                    so.t_end,
-                    so.max_stored_steps,
-                    "horizon",
-                )
-                .map_err(BasinError::from)?;
+                let (run, _) = SimProblem::new(self.model, &p).t_end(so.t_end).min_steps();
+                if run.is_nan() || run > so.max_stored_steps as f64 {
+                    // a run that cannot fit its stored steps would count as a fall: refused
+                    crate::simulate::check_run_length(
+                        self.model,
+                        &p,
+                        so.t_end,
+                        so.max_stored_steps,
+                        "horizon",
+                    )
+                    .map_err(BasinError::from)?;
+                }
+                steps += run;
+                // a sum of lower bounds: refused as soon as it is over the limit
+                self.check_steps(steps, j * self.x.points + i + 1)?;
             }
         }
         Ok(())

@@ -72,6 +72,32 @@ pub fn check_threads(threads: Option<usize>) -> Result<(), ExecError> {
     }
 }
 
+/// The default limit on what one survey or analysis allocates for its results and working
+/// matrices, estimated before anything is allocated: 2 GiB (the default of
+/// [`crate::sweep::DEFAULT_MAX_BYTES`] too). The CLI's `--max-memory` raises it.
+pub const DEFAULT_MAX_MEMORY: u64 = 2 << 30;
+
+/// The reason to refuse work whose memory estimate `bytes` exceeds `limit`, naming both
+/// and the option that raises the limit; `None` within the limit.
+///
+/// ```
+/// use wobble::executor::memory_over;
+/// assert_eq!(memory_over(1 << 20, 2 << 20), None);
+/// assert_eq!(
+///     memory_over(3 << 30, 2 << 30).unwrap(),
+///     "needs about 3.0 GiB, more than the limit of 2.0 GiB (raise it with --max-memory)"
+/// );
+/// ```
+pub fn memory_over(bytes: u128, limit: u64) -> Option<String> {
+    (bytes > limit as u128).then(|| {
+        format!(
+            "needs about {}, more than the limit of {} (raise it with --max-memory)",
+            crate::sweep::human_bytes(bytes),
+            crate::sweep::human_bytes(limit as u128)
+        )
+    })
+}
+
 /// The size of rayon's global pool, `RAYON_NUM_THREADS`, checked like a `threads` option
 /// (0 or unset means all cores, as rayon reads it).
 pub fn check_env_threads() -> Result<(), ExecError> {

@@ -72,6 +72,10 @@ pub struct Args {
     /// Refuse grids with more points than this.
     #[arg(long, default_value_t = DEFAULT_MAX_POINTS)]
     pub max_points: usize,
+    /// Refuse maps estimated above this many integration steps (with --capture 0: one run
+    /// to the horizon per point, at the least).
+    #[arg(long, default_value_t = wobble::basin::DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
     /// Format of the map (basin.csv or basin.parquet): csv (default; any tool) or parquet (typed columns,
     /// compressed; pandas.read_parquet, polars, xarray via pandas).
     #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
@@ -108,6 +112,7 @@ pub fn spec_from(a: &Args) -> Result<(BasinOptions, crate::input::Resolved)> {
         .solution(wobble_ode::SolutionConcept::parse(&a.solution)?)
         .warm_start(!a.exhaustive);
     spec.max_points = a.max_points;
+    spec.max_steps = a.max_steps;
     spec.threads = a.threads;
     if a.threads == Some(0) {
         bail!("--threads 0: need at least 1 thread");

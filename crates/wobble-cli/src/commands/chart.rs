@@ -44,6 +44,10 @@ pub struct Args {
     /// counts are the same. The grid's JSON says which columns were computed.
     #[arg(long)]
     pub abscissa: bool,
+    /// Refuse a custom sweep whose results would need more memory than this (e.g. 4G, 512M;
+    /// default: half the available memory, at most 2G).
+    #[arg(long, value_name = "SIZE", value_parser = crate::input::parse_size)]
+    pub max_memory: Option<u64>,
     /// List the figures and exit.
     #[arg(long)]
     pub list: bool,
@@ -150,7 +154,10 @@ pub fn run(a: Args) -> Result<()> {
                 SweepAxis::parse(x).context("--x")?,
                 SweepAxis::parse(y).context("--y")?,
             )?
-            .max_bytes(crate::input::memory_limit(DEFAULT_MAX_BYTES))
+            .max_bytes(match a.max_memory {
+                Some(m) => usize::try_from(m).unwrap_or(usize::MAX),
+                None => crate::input::memory_limit(DEFAULT_MAX_BYTES),
+            })
             .abscissa(a.abscissa);
             let default = PathBuf::from(charts::sweep_name(&spec));
             let out = crate::input::begin_out(a.out.as_deref().unwrap_or(&default))?;

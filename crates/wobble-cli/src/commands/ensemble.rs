@@ -60,6 +60,10 @@ pub struct Args {
     /// Refuse work of more than this many integration steps (runs × t_end/dt × points).
     #[arg(long, default_value_t = DEFAULT_MAX_STEPS)]
     pub max_steps: u64,
+    /// Refuse work whose results would need more memory than this (e.g. 4G, 512M; default:
+    /// half the available memory, at most 2G).
+    #[arg(long, value_name = "SIZE", value_parser = crate::input::parse_size)]
+    pub max_memory: Option<u64>,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     #[serde(serialize_with = "crate::input::opt_path_text")]
@@ -92,6 +96,7 @@ pub fn spec_from(a: &Args) -> Result<(EnsembleOptions, crate::input::Resolved)> 
     };
     spec.threads = a.threads;
     spec.max_steps = a.max_steps;
+    spec.max_memory = crate::input::max_memory(a.max_memory);
     spec.validate()?;
     Ok((spec, r))
 }

@@ -15,7 +15,8 @@ pub struct Args {
     /// Open the page in the default browser (xdg-open / open).
     #[arg(long)]
     pub open: bool,
-    /// Heavy requests (charts, simulations, stability) computed at the same time.
+    /// Heavy requests (charts, simulations, stability) computed at the same time, each on a
+    /// thread of its own: at most 4 per core, like --threads.
     #[arg(long, default_value_t = 2)]
     pub workers: usize,
 }
@@ -27,9 +28,6 @@ pub fn run(a: Args) -> Result<()> {
             a.host
         );
     }
-    if a.workers == 0 {
-        anyhow::bail!("--workers 0: need at least 1");
-    }
     let options = wobble_explore::Options {
         host: a.host,
         port: a.port,
@@ -38,6 +36,10 @@ pub fn run(a: Args) -> Result<()> {
             ..Default::default()
         },
     };
+    options
+        .limits
+        .validate()
+        .map_err(|e| anyhow::anyhow!("--workers {}: {}", e.value, e.allowed))?;
     let open = a.open;
     wobble_explore::serve(options, |addr| {
         let url = format!("http://{addr}/");

@@ -42,6 +42,14 @@ pub struct Args {
     /// Largest continuation step (rms φ [rad] ⊕ T/T_H ⊕ Δparam/|param_H|), ≤ 1.
     #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     pub max_step: f64,
+    /// Refuse a continuation estimated above this many floating-point operations (up to
+    /// --max-points orbits, each a Newton step and the Floquet matrix's factorisation).
+    #[arg(long, value_name = "N", default_value_t = wobble::orbits::DEFAULT_MAX_FLOPS)]
+    pub max_flops: f64,
+    /// Refuse matrices needing more memory than this (e.g. 4G, 512M; default: half the
+    /// available memory, at most 2G).
+    #[arg(long, value_name = "SIZE", value_parser = crate::input::parse_size)]
+    pub max_memory: Option<u64>,
     /// Write branch.csv, hopf.csv, profiles.csv and the figures (SVG and PNG) here.
     #[arg(long, value_name = "DIR")]
     #[serde(serialize_with = "crate::input::opt_path_text")]
@@ -75,7 +83,11 @@ pub fn run(args: Args) -> Result<()> {
                 .initial_step
                 .min(args.max_step),
         )
-        .min_step(ContinuationOptions::default().min_step.min(args.max_step));
+        .min_step(ContinuationOptions::default().min_step.min(args.max_step))
+        .max_flops(args.max_flops)
+        .max_memory(crate::input::max_memory(args.max_memory));
+    // every setting checked before the output folder is opened and any work starts
+    opts.validate()?;
     let out = args
         .out
         .as_deref()

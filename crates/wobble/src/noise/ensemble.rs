@@ -55,6 +55,10 @@ pub struct EnsembleOptions {
     /// Refuse work of more than this many steps (runs × ⌈T/h⌉, times the cells of a map),
     /// so a mistyped setting is an error rather than a run of days.
     pub max_steps: u64,
+    /// Refuse an ensemble (or map) whose results would need more memory than this
+    /// \[bytes\] ([`EnsembleOptions::result_bytes`]; default
+    /// [`crate::executor::DEFAULT_MAX_MEMORY`]).
+    pub max_memory: u64,
 }
 
 /// Default of [`EnsembleOptions::max_steps`]: 2·10¹⁰ steps, about 80 min of one core.
@@ -80,6 +84,7 @@ impl EnsembleOptions {
             survival_points: 121,
             threads: None,
             max_steps: DEFAULT_MAX_STEPS,
+            max_memory: crate::executor::DEFAULT_MAX_MEMORY,
         }
     }
 
@@ -116,7 +121,40 @@ impl EnsembleOptions {
         if let Err(e) = crate::executor::check_threads(self.threads) {
             return Err(NoiseError::bad(e.field, e.value, &e.allowed));
         }
-        self.validate_work(1)
+        self.validate_work(1)?;
+        self.validate_memory(1, 1)
+    }
+
+    /// Bytes held for the results of `at_once` ensembles run together (every run's
+    /// summary, as the executor returns it and as collected) and of `kept` finished ones
+    /// (fall times and survival curve): what [`EnsembleOptions::validate_memory`] checks.
+    pub fn result_bytes(&self, at_once: usize, kept: usize) -> u128 {
+        let per_run = (std::mem::size_of::<Result<RunSummary, NoiseError>>()
+            + std::mem::size_of::<RunSummary>()) as u128;
+        let runs = self.runs as u128;
+        let per_kept = runs * 8 + self.survival_points as u128 * 16;
+        at_once as u128 * runs * per_run + kept as u128 * per_kept
+    }
+
+    /// Check [`EnsembleOptions::result_bytes`] against [`EnsembleOptions::max_memory`]
+    /// before any run (200 million runs asked for 22 GB).
+    pub fn validate_memory(&self, at_once: usize, kept: usize) -> Result<(), NoiseError> {
+        match crate::executor::memory_over(self.result_bytes(at_once, kept), self.max_memory) {
+            Some(why) => Err(NoiseError::InvalidOption {
+                field: "runs",
+                value: self.runs.to_string(),
+                allowed: format!(
+                    "storing the results of {} runs{} {why}; use fewer runs",
+                    self.runs,
+                    if kept > 1 {
+                        format!(" at each of {kept} points")
+                    } else {
+                        String::new()
+                    }
+                ),
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Check that `cells` ensembles stay within [`EnsembleOptions::max_steps`].

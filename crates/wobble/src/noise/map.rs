@@ -54,6 +54,8 @@ impl FallMapOptions {
     pub fn validate(&self) -> Result<(), NoiseError> {
         self.ensemble.validate()?;
         self.ensemble.validate_work(self.len())?;
+        // a row of cells runs at once (see fall_map); every cell keeps its fall times
+        self.ensemble.validate_memory(self.x.points, self.len())?;
         if self.x.key == self.y.key {
             return Err(NoiseError::bad(
                 "y",

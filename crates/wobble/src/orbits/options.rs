@@ -153,7 +153,19 @@ pub struct ContinuationOptions {
     /// Stop when the Fourier tail of an orbit (see [`Orbit::tail`](super::Orbit::tail)) exceeds this, in
     /// (0, 1). Default 1e-8.
     pub max_tail: f64,
+    /// Refuse a continuation estimated above this many floating-point operations
+    /// ([`ContinuationOptions::cost`]; default [`DEFAULT_MAX_FLOPS`]): the Floquet matrix
+    /// grows as (L m)², its factorisation as (L m)³, so 400 intervals of degree 8 would
+    /// take days for a branch.
+    pub max_flops: f64,
+    /// Refuse a continuation whose matrices would need more memory than this \[bytes\]
+    /// ([`ContinuationOptions::cost`]; default [`crate::executor::DEFAULT_MAX_MEMORY`]).
+    pub max_memory: u64,
 }
+
+/// Default of [`ContinuationOptions::max_flops`]: 10¹³ floating-point operations, tens of
+/// minutes of one core (the default settings' branch estimate is 9·10⁹).
+pub const DEFAULT_MAX_FLOPS: f64 = 1e13;
 
 impl Default for ContinuationOptions {
     fn default() -> Self {
@@ -168,6 +180,8 @@ impl Default for ContinuationOptions {
             multipliers: true,
             max_trivial_error: 1e-4,
             max_tail: 1e-8,
+            max_flops: DEFAULT_MAX_FLOPS,
+            max_memory: crate::executor::DEFAULT_MAX_MEMORY,
         }
     }
 }
@@ -207,6 +221,62 @@ impl ContinuationOptions {
                 "max_period_factor",
                 self.max_period_factor,
                 "a factor > 1",
+            ));
+        }
+        self.check_cost()
+    }
+
+    /// An estimate of a branch's cost before any work: (floating-point operations, bytes).
+    /// Each orbit takes at least one Newton step on the Fourier collocation system of
+    /// N + 2 unknowns (an LU, ⅔(N + 2)³) and, with multipliers, the Floquet collocation
+    /// on L intervals of degree m: an n × n system, n = 2(L m + 1), factorised (⅔ n³) and
+    /// held four times (the matrices A and B, the factors, the solution); the mesh only
+    /// grows with the period. A branch has up to `max_points` orbits.
+    pub fn cost(&self) -> (f64, u128) {
+        let o = &self.orbit;
+        let nf = (o.nodes + 2) as f64;
+        let n = 2 * (o.floquet_intervals * o.floquet_degree + 1);
+        let (floquet_flops, floquet_bytes) = if self.multipliers {
+            (2.0 / 3.0 * (n as f64).powi(3), 4 * (n as u128).pow(2) * 8)
+        } else {
+            (0.0, 0)
+        };
+        let newton_bytes = 2 * ((o.nodes + 2) as u128).pow(2) * 8;
+        let per_orbit = 2.0 / 3.0 * nf.powi(3) + floquet_flops;
+        (
+            per_orbit * self.max_points as f64,
+            floquet_bytes + newton_bytes,
+        )
+    }
+
+    /// Refuse a branch whose [`ContinuationOptions::cost`] exceeds the limits.
+    fn check_cost(&self) -> Result<(), OrbitError> {
+        let (flops, bytes) = self.cost();
+        let o = &self.orbit;
+        let what = format!(
+            "{} nodes, a Floquet collocation of {} intervals × degree {} (a {n} × {n} matrix)",
+            o.nodes,
+            o.floquet_intervals,
+            o.floquet_degree,
+            n = 2 * (o.floquet_intervals * o.floquet_degree + 1)
+        );
+        if let Some(why) = crate::executor::memory_over(bytes, self.max_memory) {
+            return Err(invalid(
+                "floquet_intervals",
+                o.floquet_intervals,
+                format!("{what} {why}; use fewer intervals or a lower degree"),
+            ));
+        }
+        if flops.is_nan() || self.max_flops.is_nan() || flops > self.max_flops {
+            return Err(invalid(
+                "floquet_intervals",
+                o.floquet_intervals,
+                format!(
+                    "{what}: a branch of up to {} orbits needs about {} floating-point operations, more than the limit of {}; use fewer intervals, a lower degree or fewer --max-points, or raise --max-flops",
+                    self.max_points,
+                    crate::fmt::num(flops),
+                    crate::fmt::num(self.max_flops)
+                ),
             ));
         }
         Ok(())
