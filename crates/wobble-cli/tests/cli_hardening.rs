@@ -817,6 +817,48 @@ fn work_that_would_take_days_is_refused_with_its_estimate() {
     );
 }
 
+/// `--noise-tau 1e-300` printed "fall probability within 5 s: NaN" and exit 0: the
+/// explicit schemes integrate τ_n η′ = −η + q ξ stably only for dt < 2τ_n (Euler and Heun
+/// on the decay rate 1/τ_n), so every run blew up and none was left to count. Refused now,
+/// with the step.
+#[test]
+fn a_disturbance_the_step_cannot_resolve_is_refused() {
+    let e = one_line_error(&[
+        "ensemble",
+        "--noise",
+        "0.1",
+        "--noise-tau",
+        "1e-300",
+        "--set",
+        "sigma=0",
+        "--t-end",
+        "5",
+        "--runs",
+        "10",
+    ]);
+    assert!(
+        // the step taken: τ/⌈τ/dt⌉ = 0.294/30 = 0.0098 s (a grid point at the lag)
+        e.contains("noise_tau = 1e-300") && e.contains("dt = 0.0098 s") && e.contains("dt < 2τ_n"),
+        "{e}"
+    );
+    // just resolved: it runs and prints a probability
+    let (code, out, err) = wobble(&[
+        "ensemble",
+        "--noise",
+        "0.1",
+        "--noise-tau",
+        "0.006",
+        "--set",
+        "sigma=0",
+        "--t-end",
+        "1",
+        "--runs",
+        "4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("fall probability within 1 s: 0.0000"), "{out}");
+}
+
 /// A parameter file or an output folder's run.json that is not a small regular file: a
 /// FIFO blocked the open for ever, /dev/zero was read to the limit, an 8 GB sparse
 /// run.json was read whole. One reader (`wobble::file::read_small`) refuses them all at
@@ -921,5 +963,47 @@ fn output_paths_are_checked_before_the_work() {
             .unwrap()
             .ends_with("out-\u{fffd}"),
         "{run}"
+    );
+}
+
+/// Runs that failed drawing after their work: numbers of 300 digits in a figure title
+/// (`--noise 1e300`), a portrait at V = 1e9 (ζ_V with 18 digits, a title wider than its
+/// panel). Titles print numbers as messages do (`wobble::fmt`).
+#[test]
+fn figure_titles_print_numbers_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("e");
+    let (code, _, err) = wobble(&[
+        "ensemble",
+        "--noise",
+        "1e300",
+        "--runs",
+        "3",
+        "--t-end",
+        "0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let svg = std::fs::read_to_string(out.join("ensemble.svg")).unwrap();
+    assert!(svg.contains("q = 1e300 rad"), "the title in short notation");
+    let out = dir.path().join("p");
+    let (code, _, err) = wobble(&[
+        "portrait",
+        "--set",
+        "V=1e9",
+        "--resolution",
+        "20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // ζ_V = m V²/s_t = 75 · 1e18 / 100 = 7.5e17 (groups.rs; the title printed
+    // 750000000000000000.0000)
+    let svg = std::fs::read_to_string(out.join("portrait.svg")).unwrap();
+    // (the title is drawn in pieces around the subscripts: "= 7.5e17, θ")
+    assert!(
+        svg.contains("= 7.5e17,") && !svg.contains("750000000"),
+        "the title in short notation"
     );
 }

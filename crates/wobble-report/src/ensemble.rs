@@ -33,6 +33,7 @@ pub fn json(spec: &EnsembleOptions, e: &Ensemble, case: Option<&str>) -> Value {
         "falls": e.falls,
         "failures": e.failures,
         "fall_probability": e.fall_probability,
+        "fall_probability_undefined": e.undefined(),
         "survival": e.survival,
         "stationary": e.stationary,
         "linear_prediction": lin,
@@ -56,19 +57,23 @@ pub fn survival_csv(e: &Ensemble) -> Result<Vec<u8>> {
 pub fn survival_figure(spec: &EnsembleOptions, e: &Ensemble) -> Figure {
     let p = &e.fall_probability;
     // A figure title (it wraps when long, e.g. with τ_n; issue 20's frame check).
+    // numbers as messages print them (q = 1e300 had 301 digits in the title)
+    let num = wobble::fmt::num;
     let title = format!(
-        "{} runs, q = {} rad s^-3/2{}: P(fall within {} s) = {:.3} [{:.3}, {:.3}]",
+        "{} runs, q = {} rad s^-3/2{}: P(fall within {} s) = {}",
         e.runs,
-        spec.disturbance.q,
+        num(spec.disturbance.q),
         if spec.disturbance.is_coloured() {
-            format!(", τ_n = {} s", spec.disturbance.tau_noise)
+            format!(", τ_n = {} s", num(spec.disturbance.tau_noise))
         } else {
             String::new()
         },
-        spec.t_end,
-        p.estimate,
-        p.ci_low,
-        p.ci_high
+        num(spec.t_end),
+        if e.undefined().is_some() {
+            "undefined (every run failed)".to_string()
+        } else {
+            format!("{:.3} [{:.3}, {:.3}]", p.estimate, p.ci_low, p.ci_high)
+        }
     );
     let panel = Panel::new()
         .x_label("t (s)")

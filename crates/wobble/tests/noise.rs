@@ -367,3 +367,69 @@ fn bad_settings_are_one_line_errors() {
     assert_eq!(k, 30);
     assert!((h - 0.0098).abs() < 1e-12);
 }
+
+/// Issue 26: when every run fails (the model cannot be evaluated before a fall or T),
+/// falls/(N − failures) is 0/0: the ensemble says "undefined" instead of a NaN
+/// probability; one run left to count makes it defined again.
+#[test]
+fn a_fall_probability_of_no_counted_run_is_undefined() {
+    let mut spec = EnsembleOptions::new(
+        ModelKind::DelayedPd,
+        Params::default(),
+        Disturbance::white(0.1),
+    );
+    spec.runs = 3;
+    spec.t_end = 1.0;
+    let failed = wobble::noise::RunSummary {
+        fell_at: None,
+        failed_at: Some(0.5),
+        n_half: 0,
+        means: [f64::NAN; 4],
+        steps: 50,
+    };
+    let e = wobble::noise::summarize(&spec, &[failed; 3]);
+    assert!(e.fall_probability.estimate.is_nan());
+    let why = e.undefined().expect("undefined");
+    assert!(why.starts_with("undefined: all 3 runs failed"), "{why}");
+    let survived = wobble::noise::RunSummary {
+        failed_at: None,
+        n_half: 10,
+        means: [0.0; 4],
+        ..failed
+    };
+    let e = wobble::noise::summarize(&spec, &[failed, failed, survived]);
+    assert_eq!((e.undefined(), e.fall_probability.estimate), (None, 0.0));
+}
+
+/// Issue 26: the results are estimated before any run and refused above `max_memory`;
+/// an Ornstein–Uhlenbeck disturbance faster than the step (dt ≥ 2τ_n, where the explicit
+/// schemes' η grows without bound) is refused.
+#[test]
+fn memory_and_unresolvable_disturbances_are_refused_before_the_runs() {
+    let mut spec = EnsembleOptions::new(ModelKind::Pd, Params::default(), Disturbance::white(0.1));
+    spec.runs = 1000;
+    spec.t_end = 1.0;
+    // each run's summary is held twice (as returned and as collected), plus its fall time
+    let per_run = spec.result_bytes(1, 0) / 1000;
+    assert!(per_run >= 2 * std::mem::size_of::<wobble::noise::RunSummary>() as u128);
+    spec.max_memory = (spec.result_bytes(1, 1) - 1) as u64;
+    let e = spec.validate().unwrap_err().to_string();
+    assert!(
+        e.starts_with("runs = 1000: storing the results of 1000 runs needs about"),
+        "{e}"
+    );
+    spec.max_memory = spec.result_bytes(1, 1) as u64;
+    spec.validate().unwrap();
+    // PD skater: the step taken is dt itself, 0.01 s; τ_n = 0.005 s is dt/2
+    spec.disturbance = Disturbance {
+        q: 0.1,
+        tau_noise: 0.005,
+    };
+    let e = spec.validate().unwrap_err().to_string();
+    assert!(
+        e.starts_with("noise_tau = 0.005: ") && e.contains("dt < 2τ_n"),
+        "{e}"
+    );
+    spec.disturbance.tau_noise = 0.0051;
+    spec.validate().unwrap();
+}

@@ -133,29 +133,33 @@ pub fn run(a: Args) -> Result<()> {
                 return Ok(());
             }
             let p = e.fall_probability;
+            let num = wobble::fmt::num;
             outln!(
                 "{} runs of {} s ({} model, q = {}, dt = {:.6} s, {}) in {:.1} s",
                 e.runs,
-                spec.t_end,
+                num(spec.t_end),
                 spec.model,
-                spec.disturbance.q,
+                num(spec.disturbance.q),
                 e.h,
                 spec.scheme.name(),
                 secs
             );
-            outln!(
-                "fall probability within {} s: {:.4}  (95 % Wilson interval {:.4} – {:.4}; {} falls{})",
-                spec.t_end,
-                p.estimate,
-                p.ci_low,
-                p.ci_high,
-                e.falls,
-                if e.failures > 0 {
-                    format!(", {} runs failed and are excluded", e.failures)
-                } else {
-                    String::new()
-                }
-            );
+            match e.undefined() {
+                Some(why) => outln!("fall probability within {} s: {why}", num(spec.t_end)),
+                None => outln!(
+                    "fall probability within {} s: {:.4}  (95 % Wilson interval {:.4} – {:.4}; {} falls{})",
+                    num(spec.t_end),
+                    p.estimate,
+                    p.ci_low,
+                    p.ci_high,
+                    e.falls,
+                    if e.failures > 0 {
+                        format!(", {} runs failed and are excluded", e.failures)
+                    } else {
+                        String::new()
+                    }
+                ),
+            }
             let st = e.stationary;
             let f = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.4e}"));
             outln!(

@@ -26,7 +26,10 @@ pub fn graphical_panel(
     let g_label = if (theta_h - 4.0).abs() < 1e-12 {
         "g(φ) = ζ_g sin φ + 2ζ_V (sin 2φ − sin 4φ) (2.2.26)".to_string()
     } else {
-        format!("g(φ) = ζ_g sin φ + ½ζ_V θ_h sin 2φ (θ_h sin^2φ − 1), θ_h = {theta_h:.4}")
+        format!(
+            "g(φ) = ζ_g sin φ + ½ζ_V θ_h sin 2φ (θ_h sin^2φ − 1), θ_h = {}",
+            wobble::fmt::fixed(theta_h, 4)
+        )
     };
     let mut panel = Panel::new()
         .x_label("φ (rad)")

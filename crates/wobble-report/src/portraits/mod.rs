@@ -318,12 +318,22 @@ pub fn custom(params: &Params, resolution: usize, dir: &Path) -> Result<Portrait
         (Some(zg), Some(zv)) if zg.is_finite() && zv.is_finite() => Some((zg, zv)),
         _ => None,
     };
+    // short notation outside 1e-4..1e7 (V = 1e9 gave ζ_V with 18 digits, and a title
+    // wider than its panel)
+    let f4 = |x: f64| wobble::fmt::fixed(x, 4);
     let title = match zetas {
         Some((zg, zv)) => format!(
-            "phase portrait: ζ_g = {zg:.4}, ζ_V = {zv:.4}, θ_h = {:.4}, a = {} m",
-            g.theta_h, params.a
+            "phase portrait: ζ_g = {}, ζ_V = {}, θ_h = {}, a = {} m",
+            f4(zg),
+            f4(zv),
+            f4(g.theta_h),
+            wobble::fmt::num(params.a)
         ),
-        None => format!("phase portrait: θ_h = {:.4}, a = {} m", g.theta_h, params.a),
+        None => format!(
+            "phase portrait: θ_h = {}, a = {} m",
+            f4(g.theta_h),
+            wobble::fmt::num(params.a)
+        ),
     };
     let mut fig_panels = vec![panel.title(title)];
     let mut gs_out = None;

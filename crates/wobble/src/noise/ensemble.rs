@@ -111,6 +111,21 @@ impl EnsembleOptions {
                 "the step must be a finite number > 0 s and at most the horizon",
             ));
         }
+        if self.disturbance.is_coloured() {
+            // the explicit schemes integrate τ_n η′ = −η + q ξ: with h ≥ 2τ_n the discrete
+            // η grows without bound (every run fails, and the fall probability is 0/0)
+            let (h, _) = self.grid();
+            if h >= 2.0 * self.disturbance.tau_noise {
+                return Err(NoiseError::bad(
+                    "noise_tau",
+                    self.disturbance.tau_noise,
+                    &format!(
+                        "the correlation time must exceed half the step (dt = {} s): the explicit schemes integrate τ_n η′ = −η + q ξ stably only for dt < 2τ_n; use a larger noise_tau, a smaller dt, or noise_tau = 0 (white noise)",
+                        wobble_fmt::num(h)
+                    ),
+                ));
+            }
+        }
         if self.survival_points < 2 {
             return Err(NoiseError::bad(
                 "survival_points",
@@ -371,7 +386,8 @@ pub struct Ensemble {
     pub h: f64,
     /// Steps taken over all runs.
     pub steps: u64,
-    /// Fall probability within T: falls/(N − failures) with its Wilson 95 % interval.
+    /// Fall probability within T: falls/(N − failures) with its Wilson 95 % interval
+    /// (estimate NaN when every run failed: see [`Ensemble::undefined`]).
     pub fall_probability: Proportion,
     /// Survival curve.
     pub survival: Survival,
@@ -379,6 +395,19 @@ pub struct Ensemble {
     pub stationary: Stationary,
     /// Fall times, sorted.
     pub fall_times: Vec<f64>,
+}
+
+impl Ensemble {
+    /// Why the fall probability does not exist, when every run failed (the model could
+    /// not be evaluated before a fall or the horizon): then there is no run to count.
+    pub fn undefined(&self) -> Option<String> {
+        (self.runs > 0 && self.failures == self.runs).then(|| {
+            format!(
+                "undefined: all {} runs failed (the model could not be evaluated before a fall or the horizon), so no run is left to count",
+                self.runs
+            )
+        })
+    }
 }
 
 /// Run the ensemble.
