@@ -130,10 +130,65 @@ fn default_sigpipe() {
     }
 }
 
+/// End on SIGINT, SIGTERM or SIGHUP without leaving an output folder's temporary behind:
+/// the signals are blocked in every thread (set before any is spawned, inherited by all)
+/// and one thread waits for them, removes the temporaries of the uncommitted output folders
+/// ([`wobble_report::output::abandon_temporaries`]) and ends the process by the same
+/// signal, as if it had not been caught. Not for `wobble explore`, which stops its server
+/// on Ctrl-C itself (and starts a browser, which must not inherit the blocked signals).
+fn clean_up_on_signals() {
+    #[cfg(unix)]
+    {
+        const SIGNALS: [libc::c_int; 3] = [libc::SIGINT, libc::SIGTERM, libc::SIGHUP];
+        // SAFETY: sigset_t is plain data that sigemptyset initialises; called once at
+        // start-up, before any other thread exists, so every later thread inherits the mask.
+        let set = unsafe {
+            let mut set: libc::sigset_t = std::mem::zeroed();
+            libc::sigemptyset(&mut set);
+            for s in SIGNALS {
+                libc::sigaddset(&mut set, s);
+            }
+            if libc::pthread_sigmask(libc::SIG_BLOCK, &set, std::ptr::null_mut()) != 0 {
+                return;
+            }
+            set
+        };
+        let waiter = std::thread::Builder::new()
+            .name("signals".into())
+            .spawn(move || {
+                let mut sig: libc::c_int = 0;
+                // SAFETY: `set` is an initialised signal set; `sig` a valid out pointer.
+                if unsafe { libc::sigwait(&set, &mut sig) } != 0 {
+                    return;
+                }
+                let _no_more_commits = wobble_report::output::abandon_temporaries();
+                // SAFETY: the default action of a terminating signal, unblocked in this
+                // thread and raised in it: the process ends as killed by `sig`.
+                unsafe {
+                    libc::signal(sig, libc::SIG_DFL);
+                    let mut one: libc::sigset_t = std::mem::zeroed();
+                    libc::sigemptyset(&mut one);
+                    libc::sigaddset(&mut one, sig);
+                    libc::pthread_sigmask(libc::SIG_UNBLOCK, &one, std::ptr::null_mut());
+                    libc::raise(sig);
+                }
+                std::process::exit(128 + sig);
+            });
+        if waiter.is_err() {
+            // no thread to wait: the signals keep their default action
+            // SAFETY: `set` as above.
+            unsafe {
+                libc::pthread_sigmask(libc::SIG_UNBLOCK, &set, std::ptr::null_mut());
+            }
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if !matches!(cli.command, Command::Explore(_)) {
         default_sigpipe();
+        clean_up_on_signals();
     }
     if let Err(e) = wobble::executor::check_env_threads() {
         errln!("error: {e}");

@@ -188,3 +188,61 @@ fn files_wobble_did_not_write_are_never_deleted() {
     }
     assert!(!inside.exists());
 }
+
+/// SIGINT or SIGTERM during a run left its temporary `.D.tmp-PID` (up to 11 MB) until the
+/// next run into D: the CLI's handler now removes it and ends the process by the same
+/// signal. The signal comes once the temporary exists, long before each run (seconds of
+/// work) could end, so the run is interrupted, never finished: its status says so.
+#[test]
+fn interrupted_runs_remove_their_temporary_before_they_end() {
+    use std::os::unix::process::ExitStatusExt;
+    let tmp = tempfile::tempdir().unwrap();
+    let runs: [(&[&str], &str); 4] = [
+        (
+            &[
+                "chart",
+                "--x",
+                "P:0:800:300",
+                "--y",
+                "D:-100:300:300",
+                "--quiet",
+                "--out",
+            ],
+            "INT",
+        ),
+        (
+            &[
+                "basin",
+                "--x",
+                "V:1:4:40",
+                "--y",
+                "P:40:120:40",
+                "--quiet",
+                "--out",
+            ],
+            "TERM",
+        ),
+        (
+            &[
+                "ensemble", "--noise", "0.1", "--runs", "20000", "--t-end", "30", "--out",
+            ],
+            "INT",
+        ),
+        (&["reproduce", "--quick", "--out"], "TERM"),
+    ];
+    for (i, (args, signal)) in runs.into_iter().enumerate() {
+        let dir = tmp.path().join(format!("d{i}"));
+        let mut a = args.to_vec();
+        a.push(dir.to_str().unwrap());
+        let status = faults::kill_at(
+            faults::spawn(&a, tmp.path()),
+            &dir,
+            At::Writing(".wobble-writing"),
+            signal,
+        );
+        let want = if signal == "INT" { 2 } else { 15 };
+        assert_eq!(status.signal(), Some(want), "{a:?}: {status}");
+        assert_eq!(temporaries(&dir), Vec::<String>::new(), "{a:?}");
+        assert!(!dir.exists(), "{a:?}");
+    }
+}

@@ -7,7 +7,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 mod folder;
-pub use folder::{AtomicDir, MANIFEST};
+pub use folder::{abandon_temporaries, AtomicDir, MANIFEST};
 
 /// Make sure `dir` is a folder we may write into (create it and its parents if missing).
 /// A path that is a file, or a folder that cannot be created or written, is an error. The

@@ -18,6 +18,11 @@
 //! - **No swap that could hurt.** `/`, the current folder (or a folder holding it), a
 //!   mount point, a source tree and its `crates`/`src`/`target`… folders are refused.
 //!
+//! - **Interrupted runs clean up.** Every uncommitted temporary of the process is listed
+//!   ([`abandon_temporaries`]), so a handler of SIGINT/SIGTERM (the CLI's) removes it
+//!   before the process ends; only a run killed outright (SIGKILL) leaves its temporary,
+//!   for the next run to remove.
+//!
 //! On Linux the swap is one `renameat2(RENAME_EXCHANGE)`; elsewhere (or on a file system
 //! without it) `DIR` is first renamed to `.DIR.old-PID`, and a run killed between the two
 //! renames leaves the old folder there, which the next run puts back.
@@ -26,6 +31,28 @@ use crate::output::RUN_FILE;
 use anyhow::{bail, Context, Result};
 use std::fs::File;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
+
+/// The temporaries of this process's uncommitted output folders. Held across a swap, so
+/// that [`abandon_temporaries`] never removes a folder while it is being swapped in.
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn live() -> MutexGuard<'static, Vec<PathBuf>> {
+    LIVE.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// Remove the temporary folder of every output folder of this process not yet committed,
+/// for a signal handler that is about to end the process (SIGINT, SIGTERM). Returns the
+/// lock on the list: while the caller holds it no run can swap its folder in, so hold it
+/// until the process ends. A commit already swapping finishes first (its folder is then
+/// whole, the new one).
+pub fn abandon_temporaries() -> MutexGuard<'static, Vec<PathBuf>> {
+    let mut list = live();
+    for tmp in list.drain(..) {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    list
+}
 
 /// The key of `run.json` (see [`crate::output::write_run_json`]) that lists what wobble
 /// wrote into the folder: the relative path of every file and folder but `run.json`.
@@ -125,6 +152,7 @@ impl AtomicDir {
             let _ = std::fs::remove_dir_all(&tmp);
         }
         std::fs::create_dir(&tmp).map_err(|e| create_error(&parent, path, e))?;
+        live().push(tmp.clone());
         let lock = lock(&tmp, false).ok().flatten();
         std::fs::write(tmp.join(WRITING), b"a wobble run is writing this folder\n")
             .with_context(|| format!("cannot write into {}", tmp.display()))?;
@@ -192,6 +220,14 @@ impl AtomicDir {
             .map(Path::to_path_buf)
             .unwrap_or_default();
         let _guard = ParentLock::take(&parent);
+        // no signal handler removes the temporary while it is swapped in
+        let mut live = live();
+        if !live.contains(&self.tmp) {
+            bail!(
+                "the run was interrupted; {} was left as it was",
+                self.given.display()
+            );
+        }
         if let Ok(m) = self.final_path.metadata() {
             // the new folder keeps the old one's permissions
             let _ = std::fs::set_permissions(&self.tmp, m.permissions());
@@ -209,6 +245,7 @@ impl AtomicDir {
             })?;
         }
         self.committed = true;
+        live.retain(|t| t != &self.tmp);
         Ok(self.final_path.clone())
     }
 }
@@ -216,6 +253,8 @@ impl AtomicDir {
 impl Drop for AtomicDir {
     fn drop(&mut self) {
         if !self.committed {
+            let mut live = live();
+            live.retain(|t| t != &self.tmp);
             let _ = std::fs::remove_dir_all(&self.tmp);
         }
     }
