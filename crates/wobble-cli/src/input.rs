@@ -18,6 +18,7 @@ pub struct ParamArgs {
     /// spring; initial conditions under [initial]: rho, sigma, phi, X, Y, psi, beta). c_t
     /// is the truck damping [N m s] (default 0, the thesis); beta = β(0), only with c_t > 0.
     #[arg(long = "params", value_name = "FILE")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub params_file: Option<PathBuf>,
     /// Override one parameter, e.g. --set V=3.5 --set initial.sigma=0.2 (repeatable); the
     /// thesis's symbols work too (--set τ=0.3, κ, σ, φ, ψ, ρ).
@@ -27,6 +28,20 @@ pub struct ParamArgs {
     /// case's model, else delayed-pd).
     #[arg(long, value_name = "MODEL")]
     pub model: Option<String>,
+}
+
+/// A path in `run.json`, as text: lossily where it is not UTF-8 (serde refuses such a
+/// `PathBuf`, which failed a run with a non-UTF-8 `--out` after all its work).
+pub fn path_text<S: serde::Serializer>(p: &Path, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&p.to_string_lossy())
+}
+
+/// [`path_text`] of an optional path.
+pub fn opt_path_text<S: serde::Serializer>(p: &Option<PathBuf>, s: S) -> Result<S::Ok, S::Error> {
+    match p {
+        Some(p) => s.serialize_some(&*p.to_string_lossy()),
+        None => s.serialize_none(),
+    }
 }
 
 /// Validated parameters with the model and the case they came from.
@@ -106,7 +121,7 @@ impl ParamArgs {
         let mut params = case.as_ref().map(|c| c.params).unwrap_or_default();
         let mut explicit = Vec::new();
         if let Some(path) = &self.params_file {
-            let text = read_limited(path, MAX_PARAMS_FILE)
+            let text = read_params_file(path)
                 .with_context(|| format!("cannot read parameter file {}", path.display()))?;
             explicit.extend(
                 params
@@ -147,28 +162,51 @@ pub fn memory_limit(cap: usize) -> usize {
     avail.map_or(cap, |a| a.min(cap))
 }
 
-/// The largest parameter file read (1 MiB; the thesis's parameters take 300 bytes).
-pub const MAX_PARAMS_FILE: u64 = 1 << 20;
-
-/// The text of a file of at most `limit` bytes, read without ever holding more than
-/// `limit + 1` bytes (`--params /dev/zero` must not fill the memory).
-pub fn read_limited(path: &Path, limit: u64) -> Result<String> {
-    use std::io::Read;
-    let file = std::fs::File::open(path)?;
-    let mut bytes = Vec::new();
-    file.take(limit + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > limit {
-        anyhow::bail!(
-            "larger than {} KiB, the most a parameter file may hold",
-            limit / 1024
-        );
+/// A memory size for `--max-memory`: bytes, or a number with a binary suffix K, M, G or T
+/// (KiB … TiB; `4G` is 4 GiB).
+pub fn parse_size(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    let t = t
+        .strip_suffix("iB")
+        .or_else(|| t.strip_suffix('B'))
+        .unwrap_or(t);
+    let (num, unit) = match t.char_indices().last() {
+        Some((i, c)) if c.is_ascii_alphabetic() => (&t[..i], c.to_ascii_uppercase()),
+        _ => (t, ' '),
+    };
+    let scale = match unit {
+        ' ' => 1.0,
+        'K' => 1024.0,
+        'M' => 1024.0 * 1024.0,
+        'G' => 1024.0 * 1024.0 * 1024.0,
+        'T' => 1024.0 * 1024.0 * 1024.0 * 1024.0,
+        _ => f64::NAN,
+    };
+    match num.trim().parse::<f64>() {
+        Ok(v) if (v * scale).is_finite() && v * scale >= 1.0 && v * scale < 1.8e19 => {
+            Ok((v * scale) as u64)
+        }
+        _ => Err(format!(
+            "`{}`: a memory size, e.g. 4G, 512M or a number of bytes (at least 1 byte, below 16 EiB)",
+            wobble::fmt::echo(s)
+        )),
     }
-    String::from_utf8(bytes).map_err(|e| {
-        anyhow::anyhow!(
-            "not UTF-8 text (invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        )
-    })
+}
+
+/// The memory limit of a run: `--max-memory` as given, else half the available memory, at
+/// most [`wobble::executor::DEFAULT_MAX_MEMORY`].
+pub fn max_memory(given: Option<u64>) -> u64 {
+    given.unwrap_or_else(|| memory_limit(wobble::executor::DEFAULT_MAX_MEMORY as usize) as u64)
+}
+
+/// The text of a parameter file: a regular file of at most
+/// [`wobble::file::MAX_INPUT_FILE`] bytes ([`wobble::file::read_small_text`], the reader
+/// every face shares: a FIFO or `/dev/zero` is refused at once, never read).
+pub fn read_params_file(path: &Path) -> Result<String> {
+    Ok(wobble::file::read_small_text(
+        path,
+        wobble::file::MAX_INPUT_FILE,
+    )?)
 }
 
 /// Write `DIR/run.json` (see [`wobble_report::output::write_run_json`]): the command, its

@@ -34,12 +34,17 @@ pub struct Args {
     /// Refuse grids with more points than this.
     #[arg(long, default_value_t = DEFAULT_MAX_POINTS)]
     pub max_points: usize,
+    /// Refuse maps estimated above this many integration steps (with --capture 0: one run
+    /// to the horizon per point, at the least).
+    #[arg(long, default_value_t = wobble::basin::DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
     /// Format of the map (basin.csv or basin.parquet): csv (default; any tool) or parquet (typed columns,
     /// compressed; pandas.read_parquet, polars, xarray via pandas).
     #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
     pub format: String,
     /// Output folder (created if missing) for basin.csv, basin.json and the figure.
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::path_text")]
     pub out: PathBuf,
     /// No progress bar.
     #[arg(long)]
@@ -54,6 +59,7 @@ pub fn spec_from(a: &Args) -> Result<(BasinOptions, crate::input::Resolved)> {
     let mut spec = BasinOptions::new(r.model, r.params, x, y)?;
     spec.push = a.push.value.clone();
     spec.max_points = a.max_points;
+    spec.max_steps = a.max_steps;
     spec.threads = a.threads;
     if a.threads == Some(0) {
         bail!("--threads 0: need at least 1 thread");
@@ -87,7 +93,7 @@ pub fn run(a: Args) -> Result<()> {
     pb.finish_and_clear();
     let secs = t0.elapsed().as_secs_f64();
     for w in &map.warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let title = format!(
         "safe push, {} s horizon; {}",
@@ -99,7 +105,7 @@ pub fn run(a: Args) -> Result<()> {
     write_run(out.path(), "basin", Some(&r), &a)?;
     let files = crate::input::commit(out, &files)?;
     let counts = map.status_counts();
-    println!(
+    outln!(
         "{} × {} points in {:.1} s: {} simulations; {} linearly unstable, {} bracketed, {} above the cap",
         spec.x.points,
         spec.y.points,
@@ -110,7 +116,7 @@ pub fn run(a: Args) -> Result<()> {
         counts[2].1
     );
     for f in files {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
     Ok(())
 }

@@ -29,6 +29,7 @@ pub struct Args {
     /// e.g. fig3.11/ or sweep_delayed-pd_P_D/). A folder holding files wobble did not
     /// write is refused.
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
     /// Points per axis of a figure's sweeps (speed against detail).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
@@ -43,6 +44,10 @@ pub struct Args {
     /// counts are the same. The grid's JSON says which columns were computed.
     #[arg(long)]
     pub abscissa: bool,
+    /// Refuse a custom sweep whose results would need more memory than this (e.g. 4G, 512M;
+    /// default: half the available memory, at most 2G).
+    #[arg(long, value_name = "SIZE", value_parser = crate::input::parse_size)]
+    pub max_memory: Option<u64>,
     /// List the figures and exit.
     #[arg(long)]
     pub list: bool,
@@ -88,26 +93,30 @@ impl Bar {
     }
 }
 
-fn print_summary(out: &ChartOutput, files: &[PathBuf]) {
-    println!("{}: {}", out.name, out.caption);
+fn print_summary(out: &ChartOutput, files: &[PathBuf]) -> Result<()> {
+    outln!("{}: {}", out.name, out.caption);
     for f in files {
-        println!("  wrote {}", f.display());
+        outln!("  wrote {}", f.display());
     }
     if !out.compared.is_empty() {
-        println!("  compared (ours vs reference):");
+        outln!("  compared (ours vs reference):");
         for c in &out.compared {
-            println!(
+            outln!(
                 "    {}: {:.6} vs {:.6} ({})",
-                c.quantity, c.ours, c.thesis, c.source
+                c.quantity,
+                c.ours,
+                c.thesis,
+                c.source
             );
         }
     }
+    Ok(())
 }
 
 pub fn run(a: Args) -> Result<()> {
     if a.list {
         for (name, what) in FIGURES {
-            println!("{name:8} {what}");
+            outln!("{name:8} {what}");
         }
         return Ok(());
     }
@@ -145,7 +154,10 @@ pub fn run(a: Args) -> Result<()> {
                 SweepAxis::parse(x).context("--x")?,
                 SweepAxis::parse(y).context("--y")?,
             )?
-            .max_bytes(crate::input::memory_limit(DEFAULT_MAX_BYTES))
+            .max_bytes(match a.max_memory {
+                Some(m) => usize::try_from(m).unwrap_or(usize::MAX),
+                None => crate::input::memory_limit(DEFAULT_MAX_BYTES),
+            })
             .abscissa(a.abscissa);
             let default = PathBuf::from(charts::sweep_name(&spec));
             let out = crate::input::begin_out(a.out.as_deref().unwrap_or(&default))?;
@@ -160,6 +172,5 @@ pub fn run(a: Args) -> Result<()> {
     let files = charts::write_as(&out, dir.path(), format)?;
     crate::input::write_run(dir.path(), "chart", resolved.as_ref(), &a)?;
     let files = crate::input::commit(dir, &files)?;
-    print_summary(&out, &files);
-    Ok(())
+    print_summary(&out, &files)
 }

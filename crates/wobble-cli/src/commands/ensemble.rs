@@ -60,8 +60,13 @@ pub struct Args {
     /// Refuse work of more than this many integration steps (runs × t_end/dt × points).
     #[arg(long, default_value_t = DEFAULT_MAX_STEPS)]
     pub max_steps: u64,
+    /// Refuse work whose results would need more memory than this (e.g. 4G, 512M; default:
+    /// half the available memory, at most 2G).
+    #[arg(long, value_name = "SIZE", value_parser = crate::input::parse_size)]
+    pub max_memory: Option<u64>,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
     /// Print the results as JSON on stdout.
     #[arg(long)]
@@ -91,6 +96,7 @@ pub fn spec_from(a: &Args) -> Result<(EnsembleOptions, crate::input::Resolved)> 
     };
     spec.threads = a.threads;
     spec.max_steps = a.max_steps;
+    spec.max_memory = crate::input::max_memory(a.max_memory);
     spec.validate()?;
     Ok((spec, r))
 }
@@ -118,41 +124,45 @@ pub fn run(a: Args) -> Result<()> {
                 let files = crate::input::commit(out, &files)?;
                 if !a.json {
                     for f in files {
-                        println!("wrote {}", f.display());
+                        outln!("wrote {}", f.display());
                     }
                 }
             }
             if a.json {
-                println!("{}", serde_json::to_string_pretty(&j)?);
+                outln!("{}", serde_json::to_string_pretty(&j)?);
                 return Ok(());
             }
             let p = e.fall_probability;
-            println!(
+            let num = wobble::fmt::num;
+            outln!(
                 "{} runs of {} s ({} model, q = {}, dt = {:.6} s, {}) in {:.1} s",
                 e.runs,
-                spec.t_end,
+                num(spec.t_end),
                 spec.model,
-                spec.disturbance.q,
+                num(spec.disturbance.q),
                 e.h,
                 spec.scheme.name(),
                 secs
             );
-            println!(
-                "fall probability within {} s: {:.4}  (95 % Wilson interval {:.4} – {:.4}; {} falls{})",
-                spec.t_end,
-                p.estimate,
-                p.ci_low,
-                p.ci_high,
-                e.falls,
-                if e.failures > 0 {
-                    format!(", {} runs failed and are excluded", e.failures)
-                } else {
-                    String::new()
-                }
-            );
+            match e.undefined() {
+                Some(why) => outln!("fall probability within {} s: {why}", num(spec.t_end)),
+                None => outln!(
+                    "fall probability within {} s: {:.4}  (95 % Wilson interval {:.4} – {:.4}; {} falls{})",
+                    num(spec.t_end),
+                    p.estimate,
+                    p.ci_low,
+                    p.ci_high,
+                    e.falls,
+                    if e.failures > 0 {
+                        format!(", {} runs failed and are excluded", e.failures)
+                    } else {
+                        String::new()
+                    }
+                ),
+            }
             let st = e.stationary;
             let f = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.4e}"));
-            println!(
+            outln!(
                 "stationary (t ≥ T/2, {} survivors): var φ = {} ± {} rad², var σ = {} ± {} rad²/s²",
                 st.runs,
                 f(st.var_phi),
@@ -161,7 +171,7 @@ pub fn run(a: Args) -> Result<()> {
                 f(st.se_var_sigma)
             );
             if let Some(l) = j["linear_prediction"].as_object() {
-                println!(
+                outln!(
                     "linear response (3.4.8):        var φ = {} rad², var σ = {} rad²/s²",
                     f(l["var_phi"].as_f64()),
                     f(l["var_sigma"].as_f64())
@@ -181,7 +191,7 @@ pub fn run(a: Args) -> Result<()> {
                     bail!("--x/--y (map mode) needs --out DIR or --json");
                 }
                 let map = fall_map(&spec, &|_, _| {})?;
-                println!(
+                outln!(
                     "{}",
                     serde_json::to_string_pretty(&report::map_json(
                         &map,
@@ -203,14 +213,17 @@ pub fn run(a: Args) -> Result<()> {
             crate::input::write_run(out.path(), "ensemble", Some(&r), &a)?;
             let files = crate::input::commit(out, &files)?;
             if a.json {
-                println!("{}", serde_json::to_string_pretty(&j)?);
+                outln!("{}", serde_json::to_string_pretty(&j)?);
             } else {
-                println!(
+                outln!(
                     "{} × {} points × {} runs in {:.1} s",
-                    spec.x.points, spec.y.points, spec.ensemble.runs, secs
+                    spec.x.points,
+                    spec.y.points,
+                    spec.ensemble.runs,
+                    secs
                 );
                 for f in files {
-                    println!("wrote {}", f.display());
+                    outln!("wrote {}", f.display());
                 }
             }
             Ok(())

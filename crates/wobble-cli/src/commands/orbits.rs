@@ -42,8 +42,17 @@ pub struct Args {
     /// Largest continuation step (rms φ [rad] ⊕ T/T_H ⊕ Δparam/|param_H|), ≤ 1.
     #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     pub max_step: f64,
+    /// Refuse a continuation estimated above this many floating-point operations (up to
+    /// --max-points orbits, each a Newton step and the Floquet matrix's factorisation).
+    #[arg(long, value_name = "N", default_value_t = wobble::orbits::DEFAULT_MAX_FLOPS)]
+    pub max_flops: f64,
+    /// Refuse matrices needing more memory than this (e.g. 4G, 512M; default: half the
+    /// available memory, at most 2G).
+    #[arg(long, value_name = "SIZE", value_parser = crate::input::parse_size)]
+    pub max_memory: Option<u64>,
     /// Write branch.csv, hopf.csv, profiles.csv and the figures (SVG and PNG) here.
     #[arg(long, value_name = "DIR")]
+    #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
     /// Print a JSON summary instead of text.
     #[arg(long)]
@@ -74,7 +83,11 @@ pub fn run(args: Args) -> Result<()> {
                 .initial_step
                 .min(args.max_step),
         )
-        .min_step(ContinuationOptions::default().min_step.min(args.max_step));
+        .min_step(ContinuationOptions::default().min_step.min(args.max_step))
+        .max_flops(args.max_flops)
+        .max_memory(crate::input::max_memory(args.max_memory));
+    // every setting checked before the output folder is opened and any work starts
+    opts.validate()?;
     let out = args
         .out
         .as_deref()
@@ -119,12 +132,12 @@ pub fn run(args: Args) -> Result<()> {
             "seconds": elapsed,
             "files": written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!("{title}");
+    outln!("{title}");
     for (a, b) in &c.scan.neutral_unstable {
-        println!(
+        outln!(
             "warning: |d̃| ≥ 1 for {} in [{}, {}]: the neutral difference operator is \
              unstable there; skipped",
             param.key(),
@@ -133,7 +146,7 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     for (i, b) in c.branches.iter().enumerate() {
-        println!(
+        outln!(
             "branch {i}: Hopf point at {} = {} {} (ω = {:.6} rad/s, 2π/ω = {:.6} s, \
              dRe λ/d{} = {:+.4e}): {}",
             param.key(),
@@ -146,7 +159,7 @@ pub fn run(args: Args) -> Result<()> {
             criticality_name(b.verdict.criticality),
         );
         if let (Some(f), Some(l)) = (b.points.first(), b.points.last()) {
-            println!(
+            outln!(
                 "  {} orbits, {} from {} to {}, amplitude up to {:.6} rad, period {:.4}–{:.4} s, \
                  {} stable",
                 b.points.len(),
@@ -160,7 +173,7 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
         for e in &b.events {
-            println!(
+            outln!(
                 "  at {} ≈ {:.5} (amplitude {:.4} rad): {}; the orbits {} beyond",
                 param.key(),
                 e.value,
@@ -173,10 +186,10 @@ pub fn run(args: Args) -> Result<()> {
                 }
             );
         }
-        println!("  stop: {}", b.stop);
+        outln!("  stop: {}", b.stop);
     }
     if let Some((o, f)) = &at_base {
-        print!(
+        out!(
             "orbit at the given {} = {}: amplitude {:.6} rad, period {:.6} s",
             param.key(),
             num(base_value),
@@ -184,18 +197,18 @@ pub fn run(args: Args) -> Result<()> {
             o.period
         );
         match f {
-            Some(f) => println!(
+            Some(f) => outln!(
                 ", {} (largest non-trivial |μ| = {:.4}, trivial μ off 1 by {:.1e})",
                 if f.stable { "stable" } else { "unstable" },
                 f.max_nontrivial,
                 f.trivial_error
             ),
-            None => println!(),
+            None => outln!(),
         }
     }
-    println!("{n_orbits} orbits in {elapsed:.2} s");
+    outln!("{n_orbits} orbits in {elapsed:.2} s");
     for f in &written {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
     Ok(())
 }

@@ -18,6 +18,11 @@
 //! - **No swap that could hurt.** `/`, the current folder (or a folder holding it), a
 //!   mount point, a source tree and its `crates`/`src`/`target`… folders are refused.
 //!
+//! - **Interrupted runs clean up.** Every uncommitted temporary of the process is listed
+//!   ([`abandon_temporaries`]), so a handler of SIGINT/SIGTERM (the CLI's) removes it
+//!   before the process ends; only a run killed outright (SIGKILL) leaves its temporary,
+//!   for the next run to remove.
+//!
 //! On Linux the swap is one `renameat2(RENAME_EXCHANGE)`; elsewhere (or on a file system
 //! without it) `DIR` is first renamed to `.DIR.old-PID`, and a run killed between the two
 //! renames leaves the old folder there, which the next run puts back.
@@ -26,6 +31,28 @@ use crate::output::RUN_FILE;
 use anyhow::{bail, Context, Result};
 use std::fs::File;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
+
+/// The temporaries of this process's uncommitted output folders. Held across a swap, so
+/// that [`abandon_temporaries`] never removes a folder while it is being swapped in.
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn live() -> MutexGuard<'static, Vec<PathBuf>> {
+    LIVE.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// Remove the temporary folder of every output folder of this process not yet committed,
+/// for a signal handler that is about to end the process (SIGINT, SIGTERM). Returns the
+/// lock on the list: while the caller holds it no run can swap its folder in, so hold it
+/// until the process ends. A commit already swapping finishes first (its folder is then
+/// whole, the new one).
+pub fn abandon_temporaries() -> MutexGuard<'static, Vec<PathBuf>> {
+    let mut list = live();
+    for tmp in list.drain(..) {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    list
+}
 
 /// The key of `run.json` (see [`crate::output::write_run_json`]) that lists what wobble
 /// wrote into the folder: the relative path of every file and folder but `run.json`.
@@ -72,6 +99,23 @@ impl AtomicDir {
             );
         };
         let parent = abs.parent().map(Path::to_path_buf).unwrap_or_default();
+        if std::fs::symlink_metadata(&abs).is_ok_and(|m| m.file_type().is_symlink()) {
+            // a link that resolves is followed by `absolute`; this one does not: the swap at
+            // the end would fail after all the work
+            let to = std::fs::read_link(&abs)
+                .map(|t| format!(" (to {})", t.display()))
+                .unwrap_or_default();
+            let why = match std::fs::metadata(&abs) {
+                #[cfg(unix)]
+                Err(e) if e.raw_os_error() == Some(rustix::io::Errno::LOOP.raw_os_error()) => {
+                    "loops"
+                }
+                _ => "points to nothing",
+            };
+            bail!(
+                "output path {shown} is a symbolic link{to} that {why}; remove the link or choose another --out"
+            );
+        }
         if abs.exists() && !abs.is_dir() {
             bail!("output path {shown} is a file, not a folder");
         }
@@ -108,6 +152,7 @@ impl AtomicDir {
             let _ = std::fs::remove_dir_all(&tmp);
         }
         std::fs::create_dir(&tmp).map_err(|e| create_error(&parent, path, e))?;
+        live().push(tmp.clone());
         let lock = lock(&tmp, false).ok().flatten();
         std::fs::write(tmp.join(WRITING), b"a wobble run is writing this folder\n")
             .with_context(|| format!("cannot write into {}", tmp.display()))?;
@@ -153,11 +198,13 @@ impl AtomicDir {
             .with_context(|| format!("cannot list {}", self.tmp.display()))?;
         entries.retain(|e| e != RUN_FILE);
         let run = self.tmp.join(RUN_FILE);
-        let mut doc = match std::fs::read(&run) {
-            Ok(b) => serde_json::from_slice(&b)
-                .with_context(|| format!("{RUN_FILE} of {}", self.given.display()))?,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => serde_json::json!({}),
-            Err(e) => return Err(e).with_context(|| format!("cannot read {}", run.display())),
+        let mut doc = if run.exists() {
+            let b = wobble::file::read_small(&run, wobble::file::MAX_INPUT_FILE)
+                .with_context(|| format!("cannot read {}", run.display()))?;
+            serde_json::from_slice(&b)
+                .with_context(|| format!("{RUN_FILE} of {}", self.given.display()))?
+        } else {
+            serde_json::json!({})
         };
         let Some(obj) = doc.as_object_mut() else {
             bail!(
@@ -173,6 +220,14 @@ impl AtomicDir {
             .map(Path::to_path_buf)
             .unwrap_or_default();
         let _guard = ParentLock::take(&parent);
+        // no signal handler removes the temporary while it is swapped in
+        let mut live = live();
+        if !live.contains(&self.tmp) {
+            bail!(
+                "the run was interrupted; {} was left as it was",
+                self.given.display()
+            );
+        }
         if let Ok(m) = self.final_path.metadata() {
             // the new folder keeps the old one's permissions
             let _ = std::fs::set_permissions(&self.tmp, m.permissions());
@@ -190,6 +245,7 @@ impl AtomicDir {
             })?;
         }
         self.committed = true;
+        live.retain(|t| t != &self.tmp);
         Ok(self.final_path.clone())
     }
 }
@@ -197,6 +253,8 @@ impl AtomicDir {
 impl Drop for AtomicDir {
     fn drop(&mut self) {
         if !self.committed {
+            let mut live = live();
+            live.retain(|t| t != &self.tmp);
             let _ = std::fs::remove_dir_all(&self.tmp);
         }
     }
@@ -311,10 +369,19 @@ fn check_only_wobble_files(given: &Path, abs: &Path) -> Result<()> {
     let read = |e| {
         anyhow::Error::new(e).context(format!("cannot read the output folder {}", given.display()))
     };
-    let manifest = match std::fs::read(abs.join(RUN_FILE)) {
-        Ok(b) => Some(listed_files(&b)),
+    let run = abs.join(RUN_FILE);
+    let manifest = match std::fs::symlink_metadata(&run) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
         Err(e) => return Err(read(e)),
+        // a FIFO, a device or a huge file is refused at once, never read
+        Ok(_) => Some(listed_files(
+            &wobble::file::read_small(&run, wobble::file::MAX_INPUT_FILE).map_err(|e| {
+                anyhow::Error::new(e).context(format!(
+                    "refusing to replace {}: its {RUN_FILE} cannot be read",
+                    given.display()
+                ))
+            })?,
+        )),
     };
     let Some(known) = manifest.flatten() else {
         // not a wobble output folder: only an empty one may be replaced (its top level is

@@ -88,7 +88,7 @@ pub use search::*;
 use crate::linear::Verdict;
 use crate::model::{EquationsOfMotion, Lag, ModelKind};
 use crate::params::Params;
-use crate::simulate::{simulate, Ending, HistoryKind, SimError, SimOptions};
+use crate::simulate::{simulate, Ending, HistoryKind, SimError, SimOptions, SimProblem};
 use crate::sweep::{self, SweepAxis, SweepError};
 use crate::Groups;
 use serde::Serialize;
@@ -98,6 +98,10 @@ use wobble_ode::Method;
 /// The default limit on the number of grid points of a map (about 9 minutes per million
 /// points per core at the default settings is the cost to expect).
 pub const DEFAULT_MAX_POINTS: usize = 4_000_000;
+
+/// Default of [`BasinOptions::max_steps`]: the ensembles' limit
+/// ([`crate::noise::DEFAULT_MAX_STEPS`], 2·10¹⁰ steps, about 80 min of one core).
+pub const DEFAULT_MAX_STEPS: u64 = crate::noise::DEFAULT_MAX_STEPS;
 
 /// What went wrong in a basin map or an amplitude sweep.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -55,6 +55,10 @@ pub struct EnsembleOptions {
     /// Refuse work of more than this many steps (runs × ⌈T/h⌉, times the cells of a map),
     /// so a mistyped setting is an error rather than a run of days.
     pub max_steps: u64,
+    /// Refuse an ensemble (or map) whose results would need more memory than this
+    /// \[bytes\] ([`EnsembleOptions::result_bytes`]; default
+    /// [`crate::executor::DEFAULT_MAX_MEMORY`]).
+    pub max_memory: u64,
 }
 
 /// Default of [`EnsembleOptions::max_steps`]: 2·10¹⁰ steps, about 80 min of one core.
@@ -80,6 +84,7 @@ impl EnsembleOptions {
             survival_points: 121,
             threads: None,
             max_steps: DEFAULT_MAX_STEPS,
+            max_memory: crate::executor::DEFAULT_MAX_MEMORY,
         }
     }
 
@@ -106,6 +111,21 @@ impl EnsembleOptions {
                 "the step must be a finite number > 0 s and at most the horizon",
             ));
         }
+        if self.disturbance.is_coloured() {
+            // the explicit schemes integrate τ_n η′ = −η + q ξ: with h ≥ 2τ_n the discrete
+            // η grows without bound (every run fails, and the fall probability is 0/0)
+            let (h, _) = self.grid();
+            if h >= 2.0 * self.disturbance.tau_noise {
+                return Err(NoiseError::bad(
+                    "noise_tau",
+                    self.disturbance.tau_noise,
+                    &format!(
+                        "the correlation time must exceed half the step (dt = {} s): the explicit schemes integrate τ_n η′ = −η + q ξ stably only for dt < 2τ_n; use a larger noise_tau, a smaller dt, or noise_tau = 0 (white noise)",
+                        wobble_fmt::num(h)
+                    ),
+                ));
+            }
+        }
         if self.survival_points < 2 {
             return Err(NoiseError::bad(
                 "survival_points",
@@ -116,7 +136,40 @@ impl EnsembleOptions {
         if let Err(e) = crate::executor::check_threads(self.threads) {
             return Err(NoiseError::bad(e.field, e.value, &e.allowed));
         }
-        self.validate_work(1)
+        self.validate_work(1)?;
+        self.validate_memory(1, 1)
+    }
+
+    /// Bytes held for the results of `at_once` ensembles run together (every run's
+    /// summary, as the executor returns it and as collected) and of `kept` finished ones
+    /// (fall times and survival curve): what [`EnsembleOptions::validate_memory`] checks.
+    pub fn result_bytes(&self, at_once: usize, kept: usize) -> u128 {
+        let per_run = (std::mem::size_of::<Result<RunSummary, NoiseError>>()
+            + std::mem::size_of::<RunSummary>()) as u128;
+        let runs = self.runs as u128;
+        let per_kept = runs * 8 + self.survival_points as u128 * 16;
+        at_once as u128 * runs * per_run + kept as u128 * per_kept
+    }
+
+    /// Check [`EnsembleOptions::result_bytes`] against [`EnsembleOptions::max_memory`]
+    /// before any run (200 million runs asked for 22 GB).
+    pub fn validate_memory(&self, at_once: usize, kept: usize) -> Result<(), NoiseError> {
+        match crate::executor::memory_over(self.result_bytes(at_once, kept), self.max_memory) {
+            Some(why) => Err(NoiseError::InvalidOption {
+                field: "runs",
+                value: self.runs.to_string(),
+                allowed: format!(
+                    "storing the results of {} runs{} {why}; use fewer runs",
+                    self.runs,
+                    if kept > 1 {
+                        format!(" at each of {kept} points")
+                    } else {
+                        String::new()
+                    }
+                ),
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Check that `cells` ensembles stay within [`EnsembleOptions::max_steps`].
@@ -333,7 +386,8 @@ pub struct Ensemble {
     pub h: f64,
     /// Steps taken over all runs.
     pub steps: u64,
-    /// Fall probability within T: falls/(N − failures) with its Wilson 95 % interval.
+    /// Fall probability within T: falls/(N − failures) with its Wilson 95 % interval
+    /// (estimate NaN when every run failed: see [`Ensemble::undefined`]).
     pub fall_probability: Proportion,
     /// Survival curve.
     pub survival: Survival,
@@ -341,6 +395,19 @@ pub struct Ensemble {
     pub stationary: Stationary,
     /// Fall times, sorted.
     pub fall_times: Vec<f64>,
+}
+
+impl Ensemble {
+    /// Why the fall probability does not exist, when every run failed (the model could
+    /// not be evaluated before a fall or the horizon): then there is no run to count.
+    pub fn undefined(&self) -> Option<String> {
+        (self.runs > 0 && self.failures == self.runs).then(|| {
+            format!(
+                "undefined: all {} runs failed (the model could not be evaluated before a fall or the horizon), so no run is left to count",
+                self.runs
+            )
+        })
+    }
 }
 
 /// Run the ensemble.
