@@ -66,11 +66,12 @@ enum Command {
 
 /// The error's chain of causes on one line, each cause once: a cause whose text its
 /// parent already shows (thiserror's `"integration failed: {0}"` over the same source,
-/// or a context repeating its source) is not printed again.
+/// or a context repeating its source) is not printed again; a control character quoted
+/// anywhere (a newline in a path or a `--set` value) is escaped, `\n`.
 fn one_line(e: &anyhow::Error) -> String {
     let mut msg = String::new();
     for cause in e.chain() {
-        let c = cause.to_string();
+        let c = wobble::fmt::one_line(&cause.to_string());
         if c.is_empty() || msg.contains(&c) {
             continue;
         }

@@ -39,10 +39,10 @@ pub fn num(x: f64) -> Num {
 
 /// The sign, the significant digits (no leading or trailing zeros) and the decimal
 /// exponent of the first digit: `x = ±0.d₁d₂… × 10^(exp + 1)`.
-fn digits(x: f64) -> (bool, String, i32) {
+fn digits(x: f64, all: bool) -> (bool, String, i32) {
     let mut s = format!("{:e}", x.abs());
     let count = |s: &str| s.split('e').next().unwrap_or("").replace('.', "").len();
-    if count(&s) > MAX_DIGITS {
+    if !all && count(&s) > MAX_DIGITS {
         s = format!("{:.*e}", MAX_DIGITS - 1, x.abs());
     }
     let (mantissa, exp) = s.split_once('e').unwrap_or((&s, "0"));
@@ -58,36 +58,64 @@ fn digits(x: f64) -> (bool, String, i32) {
 
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let x = self.0;
-        if x.is_nan() {
-            return f.pad("NaN");
-        }
-        if x.is_infinite() {
-            return f.pad(if x > 0.0 { "inf" } else { "-inf" });
-        }
-        if x == 0.0 {
-            return f.pad("0");
-        }
-        let (neg, d, exp) = digits(x);
-        let sign = if neg { "-" } else { "" };
-        let s = if (MIN_EXP..MAX_EXP).contains(&exp) {
-            if exp >= 0 {
-                let int_len = exp as usize + 1;
-                if d.len() <= int_len {
-                    format!("{sign}{d}{}", "0".repeat(int_len - d.len()))
-                } else {
-                    format!("{sign}{}.{}", &d[..int_len], &d[int_len..])
-                }
-            } else {
-                format!("{sign}0.{}{d}", "0".repeat((-exp - 1) as usize))
-            }
-        } else if d.len() == 1 {
-            format!("{sign}{d}e{exp}")
-        } else {
-            format!("{sign}{}.{}e{exp}", &d[..1], &d[1..])
-        };
-        f.pad(&s)
+        write_num(f, self.0, false)
     }
+}
+
+/// A number as a refusal prints the value it refuses: every digit of its shortest round
+/// trip, in [`num`]'s form ([`exact`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exact(pub f64);
+
+/// `x` with every digit of its shortest round trip (at most 17), in the form [`num`]
+/// chooses: how an error echoes a refused value, so that a value just outside a bound
+/// never reads as the bound (`1.0000001e9` is not `1e9`, which [`num`] prints).
+///
+/// ```
+/// assert_eq!(wobble_fmt::exact(1.0000001e9).to_string(), "1.0000001e9");
+/// assert_eq!(wobble_fmt::num(1.0000001e9).to_string(), "1e9");
+/// assert_eq!(wobble_fmt::exact(1e300).to_string(), "1e300");
+/// assert_eq!(wobble_fmt::exact(0.1 + 0.2).to_string(), "0.30000000000000004");
+/// ```
+pub fn exact(x: f64) -> Exact {
+    Exact(x)
+}
+
+impl fmt::Display for Exact {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write_num(f, self.0, true)
+    }
+}
+
+fn write_num(f: &mut fmt::Formatter<'_>, x: f64, all: bool) -> fmt::Result {
+    if x.is_nan() {
+        return f.pad("NaN");
+    }
+    if x.is_infinite() {
+        return f.pad(if x > 0.0 { "inf" } else { "-inf" });
+    }
+    if x == 0.0 {
+        return f.pad("0");
+    }
+    let (neg, d, exp) = digits(x, all);
+    let sign = if neg { "-" } else { "" };
+    let s = if (MIN_EXP..MAX_EXP).contains(&exp) {
+        if exp >= 0 {
+            let int_len = exp as usize + 1;
+            if d.len() <= int_len {
+                format!("{sign}{d}{}", "0".repeat(int_len - d.len()))
+            } else {
+                format!("{sign}{}.{}", &d[..int_len], &d[int_len..])
+            }
+        } else {
+            format!("{sign}0.{}{d}", "0".repeat((-exp - 1) as usize))
+        }
+    } else if d.len() == 1 {
+        format!("{sign}{d}e{exp}")
+    } else {
+        format!("{sign}{}.{}e{exp}", &d[..1], &d[1..])
+    };
+    f.pad(&s)
 }
 
 /// `x` with `decimals` decimals (`{:.N}`) where that is short — 10^−4 ≤ |x| < 10^7 or
@@ -110,28 +138,54 @@ pub fn fixed(x: f64, decimals: usize) -> String {
 /// let t = wobble_fmt::truncate(&long, 20);
 /// assert_eq!(t, format!("{}… (1000 characters)", "x".repeat(20)));
 /// assert_eq!(wobble_fmt::truncate("pi/3", 20), "pi/3");
+/// // a control character is escaped: the message stays one line
+/// assert_eq!(wobble_fmt::truncate("3\nP=4", 20), "3\\nP=4");
 /// ```
 pub fn truncate(s: &str, max: usize) -> String {
     let n = s.chars().count();
     if n <= max {
-        s.to_string()
+        escaped(s.chars())
     } else {
-        let head: String = s.chars().take(max).collect();
-        format!("{head}… ({n} characters)")
+        format!("{}… ({n} characters)", escaped(s.chars().take(max)))
     }
 }
 
-/// A value that an error holds as text: a number ([`num`]) if it reads as one (the
+/// `s` with every control character escaped as Rust writes it in a string (`\n`, `\t`,
+/// `\u{1b}`), nothing shortened: a message that must stay one line whatever it quotes.
+///
+/// ```
+/// assert_eq!(wobble_fmt::one_line("a\nb\tc"), "a\\nb\\tc");
+/// ```
+pub fn one_line(s: &str) -> String {
+    escaped(s.chars())
+}
+
+/// The characters with every control character escaped ([`one_line`]): an echoed value
+/// never breaks its message over lines.
+fn escaped(chars: impl Iterator<Item = char>) -> String {
+    let mut out = String::new();
+    for c in chars {
+        if c.is_control() {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// A value that an error holds as text: a number ([`exact`]) if it reads as one (the
 /// options' values are formatted by their callers, `1e300.to_string()` is 301 digits),
 /// else the text, [`echo`]ed.
 ///
 /// ```
 /// assert_eq!(wobble_fmt::value(&1e300.to_string()), "1e300");
+/// assert_eq!(wobble_fmt::value(&1.0000001e9.to_string()), "1.0000001e9");
 /// assert_eq!(wobble_fmt::value("dopri7"), "dopri7");
 /// ```
 pub fn value(s: &str) -> String {
     match s.trim().parse::<f64>() {
-        Ok(x) if !s.trim().is_empty() => num(x).to_string(),
+        Ok(x) if !s.trim().is_empty() => exact(x).to_string(),
         _ => echo(s),
     }
 }

@@ -2,7 +2,7 @@
 //! allowed, so a command-line front end can print it on one line.
 
 use thiserror::Error;
-use wobble_fmt::{echo, num};
+use wobble_fmt::{echo, exact, num};
 
 /// An invalid parameter, parameter file or parameter override.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -16,8 +16,9 @@ pub enum ParamError {
         /// Its value.
         value: f64,
     },
-    /// A number outside its allowed range.
-    #[error("{field} = {}: {allowed}", num(*value))]
+    /// A number outside its allowed range (printed with every digit, [`exact`]: a value
+    /// just outside a bound must not read as the bound).
+    #[error("{field} = {}: {allowed}", exact(*value))]
     OutOfRange {
         /// The field or argument.
         field: String,
@@ -47,6 +48,39 @@ pub enum ParamError {
         found: String,
         /// Line in the file, if known.
         line: Option<usize>,
+    },
+    /// One parameter given twice in one source, under two names (`tau` and `τ`, `sigma`
+    /// and `initial.sigma`) or the same one twice (two `--set V=…`): which one counts
+    /// would be a guess.
+    #[error(
+        "`{}`{} and `{}`{} both set {key}: give it once",
+        echo(first),
+        at_line(*first_line),
+        echo(second),
+        at_line(*line)
+    )]
+    Repeated {
+        /// The parameter's key ([`crate::params::canonical_key`]).
+        key: String,
+        /// The first name it was given under.
+        first: String,
+        /// Line of the first in the file, if known.
+        first_line: Option<usize>,
+        /// The second.
+        second: String,
+        /// Line of the second in the file, if known.
+        line: Option<usize>,
+    },
+    /// A parameter file's key that names a parameter in the wrong place (an initial
+    /// condition at the top level, or a quoted key with a dot in it).
+    #[error("`{}`{}: {allowed}", echo(key), at_line(*line))]
+    Misplaced {
+        /// The key as written.
+        key: String,
+        /// Line in the file, if known.
+        line: Option<usize>,
+        /// Where it belongs.
+        allowed: String,
     },
     /// A TOML syntax error.
     #[error("TOML syntax error at line {line}, column {column}: {}", echo(message))]

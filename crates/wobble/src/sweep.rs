@@ -98,7 +98,7 @@ pub enum SweepError {
         valid: String,
     },
     /// min ≥ max, or a bound that is not finite.
-    #[error("range of {key}: min = {}, max = {}: {why}", crate::fmt::num(*min), crate::fmt::num(*max))]
+    #[error("range of {key}: min = {}, max = {}: {why}", crate::fmt::exact(*min), crate::fmt::exact(*max))]
     BadBounds {
         /// The key.
         key: String,
@@ -119,6 +119,17 @@ pub enum SweepError {
         key: String,
         /// Points in all.
         points: usize,
+    },
+    /// More points along an axis than [`MAX_AXIS_POINTS`] (before the grid's size is even
+    /// computed: 2⁶³ points overflow it).
+    #[error("range of {key}: {points} points; an axis has at most {most}")]
+    TooManyPoints {
+        /// The key.
+        key: String,
+        /// Points asked for.
+        points: usize,
+        /// [`MAX_AXIS_POINTS`].
+        most: usize,
     },
     /// An axis over a parameter that cannot change the chart: one the model does not
     /// contain, or an initial condition (the linear stability does not depend on it).
@@ -263,6 +274,13 @@ impl SweepAxis {
                 points,
             });
         }
+        if points > MAX_AXIS_POINTS {
+            return Err(SweepError::TooManyPoints {
+                key: key.to_string(),
+                points,
+                most: MAX_AXIS_POINTS,
+            });
+        }
         Ok(Self {
             key: key.to_string(),
             min,
@@ -320,6 +338,11 @@ impl SweepAxis {
         }
     }
 }
+
+/// The most points along one axis: 10⁶ (a 10⁶ × 2 grid is far below any memory limit;
+/// [`SweepOptions::check_size`] bounds the product). With it the grid's point count fits
+/// a `usize` however the axes are given.
+pub const MAX_AXIS_POINTS: usize = 1_000_000;
 
 /// What to sweep.
 #[derive(derive_setters::Setters, Debug, Clone, PartialEq)]
