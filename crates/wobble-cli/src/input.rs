@@ -114,13 +114,7 @@ impl ParamArgs {
                     .with_context(|| format!("{}", path.display()))?,
             );
         }
-        for s in &self.set {
-            params.apply_override(s)?;
-            explicit.extend(s.split_once('=').map(|(k, _)| {
-                let k = k.trim();
-                wobble::params::canonical_key(k).unwrap_or(k).to_string()
-            }));
-        }
+        explicit.extend(params.apply_overrides(&self.set)?);
         params.validate()?;
         let model = match &self.model {
             Some(m) => ModelKind::parse(m)?,

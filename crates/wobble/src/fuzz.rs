@@ -41,16 +41,18 @@ pub fn params_toml(data: &[u8]) {
     }
 }
 
-/// The fuzz target `set_values`: each line of `data` one `--set KEY=VALUE`, applied in
-/// order, then validated as the CLI does.
+/// The fuzz target `set_values`: each line of `data` one `--set KEY=VALUE`, applied as
+/// the CLI and the Python keywords do ([`Params::apply_overrides`]: in order, a parameter
+/// named twice refused), then validated. A refusal is one line ([`crate::fmt::echo`]
+/// escapes control characters).
 pub fn set_values(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
+    let lines: Vec<&str> = text.lines().collect();
     let mut p = Params::default();
-    for line in text.lines() {
-        if let Err(e) = p.apply_override(line) {
-            assert!(!e.to_string().is_empty());
-            return;
-        }
+    if let Err(e) = p.apply_overrides(&lines) {
+        let msg = e.to_string();
+        assert!(!msg.is_empty() && !msg.contains('\n'), "{msg:?}");
+        return;
     }
     match p.validate() {
         Ok(()) => check_accepted(&p),

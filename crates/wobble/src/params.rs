@@ -462,11 +462,36 @@ impl Params {
         self.set(key, v)
     }
 
+    /// Apply the `KEY=VALUE` overrides of one source (every `--set` of a command line, the
+    /// keywords of one Python call) in order, refusing a parameter given twice, under one
+    /// name or two (`--set sigma=0.1 --set initial.sigma=0.2`): which one counts would be
+    /// a guess. Returns the keys set ([`canonical_key`]; `spring`).
+    pub fn apply_overrides<S: AsRef<str>>(
+        &mut self,
+        args: &[S],
+    ) -> Result<Vec<String>, ParamError> {
+        let keys: Vec<&str> = args
+            .iter()
+            .map(|a| a.as_ref().split_once('=').map_or("", |(k, _)| k.trim()))
+            .collect();
+        check_distinct(&keys)?;
+        let mut set = Vec::new();
+        for (arg, key) in args.iter().zip(keys) {
+            self.apply_override(arg.as_ref())?;
+            // accepted: a known key or spring
+            set.push(canonical_key(key).unwrap_or(key).to_string());
+        }
+        Ok(set)
+    }
+
     /// Apply a TOML document: top-level keys from [`KEYS`] and `spring`, initial
     /// conditions in an `[initial]` table. Errors name the key and its line. Returns the
     /// keys that were set (initial conditions as `initial.KEY`).
     pub fn apply_toml(&mut self, text: &str) -> Result<Vec<String>, ParamError> {
         let mut set = Vec::new();
+        // (key, name as written, line) of every parameter set so far: two names of one
+        // key (`tau` and `"τ"`) are refused, not resolved by the table's key order
+        let mut seen = Vec::new();
         let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
             let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((1, 1));
             ParamError::Syntax {
@@ -495,12 +520,13 @@ impl Params {
                         found: value.type_str().into(),
                         line,
                     })?;
-                    for (k, v) in inner {
-                        let line = find_key_line(text, k, Some("initial"));
-                        let k = match canonical_key(k).and_then(|c| c.strip_prefix("initial.")) {
-                            Some(c) => c,
-                            None => k.as_str(),
-                        };
+                    for (written, v) in inner {
+                        let line = find_key_line(text, written, Some("initial"));
+                        // a dot inside a key of [initial] was quoted ("initial.sigma"): no name
+                        let canonical = canonical_key(written)
+                            .filter(|_| !written.contains('.'))
+                            .and_then(|c| c.strip_prefix("initial."));
+                        let k = canonical.unwrap_or(written.as_str());
                         if !INITIAL_KEYS.contains(&k) {
                             return Err(ParamError::UnknownKey {
                                 key: format!("initial.{k}"),
@@ -509,16 +535,38 @@ impl Params {
                                 line,
                             });
                         }
-                        let x = toml_number(&format!("initial.{k}"), v, line)?;
-                        self.set(&format!("initial.{k}"), x)?;
-                        set.push(format!("initial.{k}"));
+                        let key = format!("initial.{k}");
+                        note_once(&mut seen, &key, written, line)?;
+                        let x = toml_number(&key, v, line)?;
+                        self.set(&key, x)?;
+                        set.push(key);
                     }
                 }
                 k if canonical_key(k).is_some_and(|c| KEYS.contains(&c)) => {
+                    let written = k;
                     let k = canonical_key(k).unwrap_or(k);
+                    note_once(&mut seen, k, written, line)?;
                     let x = toml_number(k, value, line)?;
                     self.set(k, x)?;
                     set.push(k.to_string());
+                }
+                k if canonical_key(k).is_some_and(|c| c.starts_with("initial.")) => {
+                    let c = canonical_key(k).unwrap_or(k);
+                    let name = c.trim_start_matches("initial.");
+                    // a top-level key with a dot in it was quoted: TOML reads
+                    // `"initial.sigma"` as one name, not as the table `initial`
+                    let why = if k.contains('.') {
+                        "a quoted key is one name, dot included, not the table [initial]"
+                    } else {
+                        "an initial condition belongs to the table [initial]"
+                    };
+                    return Err(ParamError::Misplaced {
+                        key: k.to_string(),
+                        line,
+                        allowed: format!(
+                            "{why}; write {c} = … (unquoted) or {name} = … under [initial]"
+                        ),
+                    });
                 }
                 k => {
                     return Err(ParamError::UnknownKey {
@@ -533,7 +581,8 @@ impl Params {
     }
 
     /// Check every field: finite numbers; h, m, g, l > 0; 0 < κ < 90°; |a| ≤ l (S stands
-    /// on the board, between the trucks); s_t ≥ 0; c_t ≥ 0; τ ≥ 0; every number 0 or of a
+    /// on the board, between the trucks); s_t ≥ 0; c_t ≥ 0; τ ≥ 0; β(0) only with c_t > 0
+    /// (else nothing would read it); every number 0 or of a
     /// magnitude in [[`MIN_MAGNITUDE`], [`MAX_MAGNITUDE`]] (SI units, κ in degrees), so
     /// that no product of the analysis overflows or underflows (e.g. h = 1e308 made the
     /// characteristic coefficients infinite); and the skater upright, |φ(0)| < π/2, unless
@@ -636,6 +685,16 @@ impl Params {
                 allowed: "the reflex delay must be ≥ 0".into(),
             });
         }
+        if let Some(beta) = self.initial.beta.filter(|_| self.c_t == 0.0) {
+            return Err(ParamError::OutOfRange {
+                field: "initial.beta".into(),
+                value: beta,
+                allowed: "β(0) is a state only on damped trucks (c_t > 0); with c_t = 0 the \
+                          board's tilt follows from the torque balance: leave initial.beta \
+                          out, or give c_t > 0"
+                    .into(),
+            });
+        }
         Ok(())
     }
 
@@ -675,6 +734,62 @@ impl Params {
         }
         s
     }
+}
+
+/// Refuse a parameter named twice among `names` (the keys of one source: `--set`s,
+/// keywords), under one name or two ([`canonical_key`]: `sigma` and `initial.sigma`,
+/// `tau` and `τ`). Names that are no key are left to the caller's own error.
+///
+/// ```
+/// use wobble::params::check_distinct;
+/// assert!(check_distinct(&["V", "P", "sigma"]).is_ok());
+/// let e = check_distinct(&["sigma", "V", "initial.sigma"]).unwrap_err();
+/// assert_eq!(
+///     e.to_string(),
+///     "`sigma` and `initial.sigma` both set initial.sigma: give it once"
+/// );
+/// ```
+pub fn check_distinct<S: AsRef<str>>(names: &[S]) -> Result<(), ParamError> {
+    let mut seen = Vec::new();
+    for name in names {
+        let name = name.as_ref();
+        let key = if name == "spring" {
+            Some("spring")
+        } else {
+            canonical_key(name)
+        };
+        if let Some(key) = key {
+            note_once(&mut seen, key, name, None)?;
+        }
+    }
+    Ok(())
+}
+
+/// Record that `key` was set under the name `written` (at `line`), refusing a key set
+/// before under any name.
+fn note_once<'a>(
+    seen: &mut Vec<(String, &'a str, Option<usize>)>,
+    key: &str,
+    written: &'a str,
+    line: Option<usize>,
+) -> Result<(), ParamError> {
+    if let Some((_, first, first_line)) = seen.iter().find(|(k, _, _)| k == key) {
+        // the file's order, not the table's (sorted) order
+        let (a, b) = if line < *first_line {
+            ((written, line), (*first, *first_line))
+        } else {
+            ((*first, *first_line), (written, line))
+        };
+        return Err(ParamError::Repeated {
+            key: key.to_string(),
+            first: a.0.to_string(),
+            first_line: a.1,
+            second: b.0.to_string(),
+            line: b.1,
+        });
+    }
+    seen.push((key.to_string(), written, line));
+    Ok(())
 }
 
 fn toml_number(field: &str, v: &toml::Value, line: Option<usize>) -> Result<f64, ParamError> {
@@ -824,8 +939,13 @@ fn nearest_in(key: &str, candidates: &[&str]) -> Option<String> {
         .map(|(_, c)| c.to_string())
 }
 
-/// The valid key nearest to a misspelt one, if any is close.
+/// The valid key nearest to a misspelt one, if any is close; never `key` itself (a
+/// message "unknown key `initial.sigma`; did you mean `initial.sigma`?" helps nobody).
 pub fn nearest_key(key: &str) -> Option<String> {
+    nearest_key_any(key).filter(|k| k != key)
+}
+
+fn nearest_key_any(key: &str) -> Option<String> {
     let mut all: Vec<String> = KEYS.iter().map(|s| s.to_string()).collect();
     all.push("spring".into());
     all.extend(INITIAL_KEYS.iter().map(|k| format!("initial.{k}")));

@@ -326,3 +326,146 @@ fn long_values_are_echoed_truncated() {
         .to_string();
     assert!(e.len() < 200 && e.contains("characters)"), "{}", e.len());
 }
+
+// --- issue 26 (Hardening II): silently accepted input and messages, in the library ---
+
+/// One parameter under two names in one TOML file (`tau` and `"τ"`, `sigma` and `σ`
+/// under [initial]) was resolved by the table's sorted key order; refused, both names
+/// and lines in the file's order.
+#[test]
+fn a_parameter_twice_in_one_file_is_refused() {
+    for (text, want) in [
+        (
+            "tau = 0.2\n\"τ\" = 0.3\n",
+            "`tau` (line 1) and `τ` (line 2) both set tau: give it once",
+        ),
+        (
+            "\"τ\" = 0.3\nV = 2\ntau = 0.2\n",
+            "`τ` (line 1) and `tau` (line 3) both set tau: give it once",
+        ),
+        (
+            "[initial]\nsigma = 0.2\n\"σ(0)\" = 0.3\n",
+            "`sigma` (line 2) and `σ(0)` (line 3) both set initial.sigma: give it once",
+        ),
+    ] {
+        let e = Params::default().apply_toml(text).unwrap_err();
+        assert!(matches!(e, ParamError::Repeated { .. }), "{e:?}");
+        assert_eq!(e.to_string(), want, "{text}");
+    }
+}
+
+/// `--set`s are one source: a parameter given twice (under one name or two) is refused;
+/// `check_distinct` is that rule for the Python keywords.
+#[test]
+fn a_parameter_twice_among_overrides_is_refused() {
+    let mut p = Params::default();
+    let e = p
+        .apply_overrides(&["sigma=0.1", "V=3", "initial.sigma=0.2"])
+        .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "`sigma` and `initial.sigma` both set initial.sigma: give it once"
+    );
+    assert_eq!(p, Params::default(), "nothing applied before the refusal");
+    let e = p
+        .apply_overrides(&["spring=linear", "spring=sinh"])
+        .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "`spring` and `spring` both set spring: give it once"
+    );
+    let set = p
+        .apply_overrides(&["τ=0.3", "sigma=0.2", "spring=linear"])
+        .unwrap();
+    assert_eq!(set, ["tau", "initial.sigma", "spring"]);
+    assert_eq!((p.tau, p.initial.sigma), (0.3, 0.2));
+    // an unknown key is the override's own error, not a repeat
+    let e = p.apply_overrides(&["Vv=1", "Vv=2"]).unwrap_err();
+    assert!(e.to_string().starts_with("unknown key `Vv`"), "{e}");
+}
+
+/// A quoted `"initial.sigma" = 0.3` at the top level (one TOML key with a dot) was
+/// refused with "did you mean `initial.sigma`?", the name written; a plain initial
+/// condition at the top level likewise. Both now say where the key belongs.
+#[test]
+fn an_initial_condition_in_the_wrong_place_says_where_it_belongs() {
+    let e = Params::default()
+        .apply_toml("V = 2\n\"initial.sigma\" = 0.3\n")
+        .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "`initial.sigma` (line 2): a quoted key is one name, dot included, not the table \
+         [initial]; write initial.sigma = … (unquoted) or sigma = … under [initial]"
+    );
+    let e = Params::default().apply_toml("\"σ\" = 0.3\n").unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("`σ` (line 1): an initial condition belongs to the table [initial]"),
+        "{e}"
+    );
+    // a quoted dotted key inside [initial] is no name either
+    let e = Params::default()
+        .apply_toml("[initial]\n\"initial.sigma\" = 0.3\n")
+        .unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("unknown key `initial.initial.sigma`"),
+        "{e}"
+    );
+    // no suggestion repeats the key itself
+    for k in wobble::params::Params::settable_keys() {
+        assert_ne!(wobble::params::nearest_key(&k), Some(k.clone()), "{k}");
+    }
+}
+
+/// β(0) with c_t = 0 was accepted and never read: the undamped board has no β state
+/// (docs/damping.md). `validate` refuses it; with c_t > 0, a model without the β state
+/// (rigid, self-balancing) refuses it in `check_params`.
+#[test]
+fn beta_is_refused_where_nothing_reads_it() {
+    let mut p = Params::default();
+    p.apply_override("beta=0.1").unwrap();
+    let e = p.validate().unwrap_err().to_string();
+    assert!(
+        e.starts_with("initial.beta = 0.1: β(0) is a state only on damped trucks (c_t > 0)"),
+        "{e}"
+    );
+    p.c_t = 0.5;
+    p.validate().unwrap();
+    wobble::ModelKind::DelayedPd.check_params(&p).unwrap();
+    wobble::ModelKind::Pd.check_params(&p).unwrap();
+    let e = wobble::ModelKind::Rigid
+        .check_params(&p)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("the rigid model never reads it"), "{e}");
+}
+
+/// A refused value is printed with every digit: `V = 1.0000001e9` is outside
+/// 1e-12..1e9, and its seven-digit rounding `1e9` read as allowed.
+#[test]
+fn a_refused_value_is_printed_with_its_digits() {
+    let mut p = Params::default();
+    p.apply_override("V=1.0000001e9").unwrap();
+    let e = p.validate().unwrap_err().to_string();
+    assert!(e.starts_with("V = 1.0000001e9: "), "{e}");
+    p.V = 1e300;
+    assert!(p
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .starts_with("V = 1e300: "));
+}
+
+/// A control character in an echoed value (`--set $'V=3\nP=4'`) split the message over
+/// lines; every echo escapes them.
+#[test]
+fn an_echoed_value_stays_on_one_line() {
+    let e = Params::default().apply_override("V=3\nP=4").unwrap_err();
+    assert_eq!(e.to_string(), "V: expected a number, found `3\\nP=4`");
+    let e = Params::default()
+        .apply_toml("V = \"\\u001b[2J\\r\"\n")
+        .unwrap_err()
+        .to_string();
+    assert!(!e.contains(['\n', '\r', '\u{1b}']), "{e:?}");
+}

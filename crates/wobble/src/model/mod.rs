@@ -126,8 +126,9 @@ impl ModelKind {
     }
 
     /// Refuse parameters this model cannot take beyond [`Params::validate`]: c_t > 0 on a
-    /// board without board balance (self-balancing, constant-speed), never silently
-    /// ignored.
+    /// board without board balance (self-balancing, constant-speed), β(0) where the board
+    /// tilt is no state (every model but pd and delayed-pd on damped trucks), never
+    /// silently ignored.
     pub fn check_params(self, p: &Params) -> Result<(), ParamError> {
         if p.c_t != 0.0 && !self.has_board_balance() {
             return Err(ParamError::OutOfRange {
@@ -140,6 +141,19 @@ impl ModelKind {
                     self.name()
                 ),
             });
+        }
+        if let Some(beta) = p.initial.beta {
+            if !self.board_is_state_at(p) {
+                return Err(ParamError::OutOfRange {
+                    field: "initial.beta".into(),
+                    value: beta,
+                    allowed: format!(
+                        "β(0) is a state only of the pd and delayed-pd skaters on damped \
+                         trucks (c_t > 0); the {} model never reads it: leave initial.beta out",
+                        self.name()
+                    ),
+                });
+            }
         }
         Ok(())
     }
