@@ -318,8 +318,17 @@ impl PushOptions {
             );
         }
         let cap = self.cap();
-        if !(cap.is_finite() && cap > 0.0) {
-            return bad("max_push", cap.to_string(), "the largest push must be > 0");
+        let most = crate::params::MAX_MAGNITUDE;
+        if !(cap.is_finite() && cap > 0.0 && cap <= most) {
+            return bad(
+                "max_push",
+                cap.to_string(),
+                &format!(
+                    "the largest push must be > 0 and at most {} (a push is an initial \
+                     condition, bounded as every parameter)",
+                    crate::fmt::num(most)
+                ),
+            );
         }
         if self.perturbation == Perturbation::Phi && cap >= std::f64::consts::FRAC_PI_2 {
             return bad(

@@ -664,6 +664,40 @@ pub fn design_over_speed(o: &DesignOptions) -> Result<Vec<SpeedDesign>, DesignEr
     out.into_iter().collect()
 }
 
+/// The delay margin asked for in percent above τ (`wobble design --margin`, Python
+/// `margin=`), 0 to 1000 %, as the fraction [`ChartOptions::fraction`]; `field` names it
+/// in the refusal, which prints the value as given ([`crate::fmt::exact`]: `1e300`, not
+/// 301 digits).
+///
+/// ```
+/// assert_eq!(wobble::design::margin_percent("--margin", 10.0).unwrap(), 0.1);
+/// let e = wobble::design::margin_percent("--margin", 1e300).unwrap_err();
+/// assert_eq!(e.to_string(), "--margin = 1e300: a percentage from 0 to 1000");
+/// ```
+pub fn margin_percent(field: &str, percent: f64) -> Result<f64, ParamError> {
+    if percent.is_finite() && (0.0..=1000.0).contains(&percent) {
+        return Ok(percent / 100.0);
+    }
+    Err(ParamError::OutOfRange {
+        field: field.into(),
+        value: percent,
+        allowed: "a percentage from 0 to 1000".into(),
+    })
+}
+
+/// The least excess of P over P_c in percent (`--static-margin`, Python
+/// `static_margin=`), in (0, 100], as the fraction [`SearchOptions::static_margin`].
+pub fn static_margin_percent(field: &str, percent: f64) -> Result<f64, ParamError> {
+    if percent.is_finite() && percent > 0.0 && percent <= 100.0 {
+        return Ok(percent / 100.0);
+    }
+    Err(ParamError::OutOfRange {
+        field: field.into(),
+        value: percent,
+        allowed: "a percentage in (0, 100]".into(),
+    })
+}
+
 /// The keys a highest-speed chart may vary: the board and the stance. Truck damping c_t
 /// breaks the r-scaling of the fast path, so a chart with a c_t axis or a damped base is
 /// computed by the direct scan over speed ([`ChartMethod::SpeedScan`]).

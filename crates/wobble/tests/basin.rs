@@ -359,3 +359,18 @@ fn bad_input_is_refused_with_clear_errors() {
     let e = basin_map(&s, &|_, _| panic!("no work on bad input")).unwrap_err();
     assert!(e.to_string().contains("s_t"), "{e}");
 }
+
+/// Issue 26: `--max-push 1e300` pushed σ(0) = 1e300 rad/s, beyond the bound of every
+/// parameter (wobble::params::MAX_MAGNITUDE = 1e9); refused before any simulation.
+#[test]
+fn a_push_beyond_the_parameters_bound_is_refused() {
+    let mut o = PushOptions::default();
+    o.max_push = Some(1e300);
+    let e = o.validate().unwrap_err().to_string();
+    assert!(
+        e.starts_with("max_push = 1e300: the largest push must be > 0 and at most 1e9"),
+        "{e}"
+    );
+    o.max_push = Some(wobble::params::MAX_MAGNITUDE);
+    o.validate().unwrap();
+}

@@ -333,3 +333,41 @@ fn damped_and_neutral_normal_forms_take_the_same_parameters() {
     let e = damped_normal_form(&bd, ContinuationParameter::V, 2e9, 1.0).unwrap_err();
     assert!(matches!(e, OrbitError::Param { param: "V", .. }), "{e:?}");
 }
+
+/// Issue 26: `hopf --rows-of initial.sigma` drew a map of identical rows: a Hopf point
+/// is one of the straight run's linearisation, which no initial condition enters.
+#[test]
+fn criticality_rows_of_an_initial_condition_are_refused() {
+    let p = wobble::cases::get("E.4").unwrap().params;
+    for key in ["initial.sigma", "sigma", "σ", "phi", "initial.beta"] {
+        let e = check_criticality_rows(
+            &p,
+            wobble::params::ContinuationParameter::P,
+            key,
+            0.0,
+            1.0,
+            2,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.starts_with(&format!(
+                "row = {key}: a model parameter (h, m, g, l, kappa_deg"
+            )),
+            "{e}"
+        );
+        assert!(
+            e.contains("an initial condition does not enter a Hopf point"),
+            "{e}"
+        );
+    }
+    check_criticality_rows(
+        &p,
+        wobble::params::ContinuationParameter::P,
+        "tau",
+        0.1,
+        0.3,
+        2,
+    )
+    .unwrap();
+}

@@ -592,3 +592,27 @@ fn no_undecided_cells_next_to_the_saddle_node_line() {
     let undecided = g.cells.iter().filter(|c| c.verdict.is_none()).count();
     assert_eq!(undecided, 0);
 }
+
+/// Issue 26: an axis of 2⁶³ points (numpy's uint64 from Python) fitted a usize, and the
+/// grid's point count overflowed (a panic, InternalError in Python); every axis now has
+/// at most MAX_AXIS_POINTS, so nx · ny always fits.
+#[test]
+fn an_axis_has_at_most_max_axis_points() {
+    for n in [1usize << 63, usize::MAX, MAX_AXIS_POINTS + 1] {
+        let e = SweepAxis::new("P", 0.0, 1.0, n).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("range of P: {n} points; an axis has at most 1000000")
+        );
+    }
+    let a = SweepAxis::new("P", 0.0, 1.0, MAX_AXIS_POINTS).unwrap();
+    assert!(
+        (MAX_AXIS_POINTS as u128).pow(2) < usize::MAX as u128,
+        "{a:?}"
+    );
+    // the bounds of a refused range are printed with every digit
+    let e = SweepAxis::new("P", 0.0, 1.0000001e9, 3)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("max = 1.0000001e9"), "{e}");
+}

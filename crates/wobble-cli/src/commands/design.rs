@@ -88,21 +88,14 @@ pub fn run(a: Args) -> Result<()> {
             r.model
         );
     }
-    if !a.margin.is_finite() || a.margin < 0.0 || a.margin > 1000.0 {
-        bail!("--margin {}: a percentage from 0 to 1000", a.margin);
-    }
-    if !a.static_margin.is_finite() || a.static_margin <= 0.0 || a.static_margin > 100.0 {
-        bail!(
-            "--static-margin {}: a percentage in (0, 100]",
-            a.static_margin
-        );
-    }
+    let fraction = wobble::design::margin_percent("--margin", a.margin)?;
+    let static_margin = wobble::design::static_margin_percent("--static-margin", a.static_margin)?;
     let format = crate::input::table_format(&a.format)?;
     let speeds = speed_axis(&a.speeds)?;
     let mut o = DesignOptions::new(r.params, speeds.clone())?;
     o.search.grid = a.grid;
     o.search.area_grid = a.area_grid;
-    o.search.static_margin = a.static_margin / 100.0;
+    o.search.static_margin = static_margin;
     o.threads = a.threads;
     o.validate()?;
     let chart_opts = match (&a.x, &a.y) {
@@ -114,7 +107,7 @@ pub fn run(a: Args) -> Result<()> {
                 speeds.min.max(0.0),
                 speeds.max,
             )?;
-            c.fraction = a.margin / 100.0;
+            c.fraction = fraction;
             c.speed_points = speeds.points;
             c.search = o.search;
             c.threads = a.threads;
@@ -131,7 +124,6 @@ pub fn run(a: Args) -> Result<()> {
     let chart = chart_opts.as_ref().map(highest_speed_chart).transpose()?;
     let secs = t0.elapsed().as_secs_f64();
     let tau = r.params.tau;
-    let fraction = a.margin / 100.0;
     let meta = json!({
         "model": "delayed-pd",
         "case": r.case.as_ref().map(|c| c.name),

@@ -8,7 +8,8 @@ use serde_json::json;
 use std::path::PathBuf;
 use wobble::fmt::{fixed, num};
 use wobble::orbits::{
-    criticality_map, skater_normal_form_here, skater_normal_forms, HopfNormalForm,
+    check_criticality_rows, criticality_map, skater_normal_form_here, skater_normal_forms,
+    HopfNormalForm,
 };
 use wobble::ModelKind;
 use wobble_report::hopf::{normal_form_json, write_map, write_points};
@@ -103,6 +104,7 @@ pub fn run(args: Args) -> Result<()> {
         let Some(out_dir) = args.out.as_deref() else {
             bail!("--rows-of writes a map: give --out DIR");
         };
+        check_criticality_rows(&r.params, param, row_key, rf, rt, args.rows)?;
         let out = crate::input::begin_out(out_dir)?;
         let m = criticality_map(
             &r.params, param, from, to, row_key, rf, rt, args.rows, args.scan,

@@ -939,6 +939,57 @@ impl CriticalityMap {
     }
 }
 
+/// The row settings of [`criticality_map`], checked before any work (and before a
+/// caller opens its output folder): a settable model parameter other than `param` (an
+/// initial condition does not enter a Hopf point, so its rows would all be the same),
+/// 2..=2000 rows over two different finite values.
+pub fn check_criticality_rows(
+    base: &Params,
+    param: ContinuationParameter,
+    row_key: &str,
+    row_from: f64,
+    row_to: f64,
+    rows: usize,
+) -> Result<(), OrbitError> {
+    if row_key == param.key() {
+        return Err(invalid(
+            "row",
+            row_key,
+            format!("a parameter other than the scanned one ({param})"),
+        ));
+    }
+    if base.get(row_key).is_none() && Params::setter(row_key).is_none() {
+        return Err(invalid(
+            "row",
+            crate::fmt::echo(row_key),
+            "a settable parameter key (see `wobble params`)",
+        ));
+    }
+    if crate::params::canonical_key(row_key).is_some_and(|k| k.starts_with("initial.")) {
+        // a Hopf point is one of the straight run's linearisation: no initial condition
+        // enters it, so every row would be the same
+        return Err(invalid(
+            "row",
+            crate::fmt::echo(row_key),
+            format!(
+                "a model parameter ({}): an initial condition does not enter a Hopf point",
+                crate::params::KEYS.join(", ")
+            ),
+        ));
+    }
+    if !(2..=2000).contains(&rows) {
+        return Err(invalid("rows", rows, "2..=2000 rows"));
+    }
+    if !(row_from.is_finite() && row_to.is_finite() && row_from != row_to) {
+        return Err(invalid(
+            "row range",
+            format!("{row_from}..{row_to}"),
+            "two different finite values",
+        ));
+    }
+    Ok(())
+}
+
 /// Scan `rows` values of `row_key` over [row_from, row_to]; on each, the Hopf points in
 /// `param` over [from, to] (`scan` samples) and ℓ₁ there. A row that cannot be scanned
 /// keeps its reason; invalid settings (ranges, counts, an unknown key) are errors.
@@ -954,30 +1005,7 @@ pub fn criticality_map(
     rows: usize,
     scan: usize,
 ) -> Result<CriticalityMap, OrbitError> {
-    if row_key == param.key() {
-        return Err(invalid(
-            "row",
-            row_key,
-            format!("a parameter other than the scanned one ({param})"),
-        ));
-    }
-    if base.get(row_key).is_none() {
-        return Err(invalid(
-            "row",
-            row_key,
-            "a settable parameter key (see `wobble params`)",
-        ));
-    }
-    if !(2..=2000).contains(&rows) {
-        return Err(invalid("rows", rows, "2..=2000 rows"));
-    }
-    if !(row_from.is_finite() && row_to.is_finite() && row_from != row_to) {
-        return Err(invalid(
-            "row range",
-            format!("{row_from}..{row_to}"),
-            "two different finite values",
-        ));
-    }
+    check_criticality_rows(base, param, row_key, row_from, row_to, rows)?;
     check_scan(from, to, scan)?;
     let mut out = Vec::with_capacity(rows);
     for i in 0..rows {
