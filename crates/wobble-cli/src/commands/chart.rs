@@ -115,6 +115,7 @@ pub fn run(a: Args) -> Result<()> {
     let bar = Bar::new(a.quiet);
     let progress = |stage: &str, done: usize, total: usize| bar.update(stage, done, total);
     let mut resolved = None;
+    let mut resolution_used = None;
     let (dir, out) = match (&a.name, &a.x, &a.y) {
         (Some(name), None, None) => {
             if a.input.case.is_some()
@@ -133,8 +134,17 @@ pub fn run(a: Args) -> Result<()> {
                     FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
                 );
             };
+            let used = charts::resolution_used(name, a.resolution)?;
+            if used != a.resolution {
+                eprintln!(
+                    "warning: --resolution {}: {name} draws {used} points per axis (its range); \
+                     run.json records resolution_used = {used}",
+                    a.resolution
+                );
+            }
+            resolution_used = Some(used);
             let out = crate::input::begin_out(a.out.as_deref().unwrap_or(name.as_ref()))?;
-            (out, charts::build(name, a.resolution, &progress)?)
+            (out, charts::build(name, used, &progress)?)
         }
         (Some(_), _, _) => bail!("give either a figure name or --x and --y, not both"),
         (None, Some(x), Some(y)) => {
@@ -158,7 +168,11 @@ pub fn run(a: Args) -> Result<()> {
     };
     bar.bar.finish_and_clear();
     let files = charts::write_as(&out, dir.path(), format)?;
-    crate::input::write_run(dir.path(), "chart", resolved.as_ref(), &a)?;
+    let mut args = serde_json::to_value(&a)?;
+    if let (Some(used), Some(obj)) = (resolution_used, args.as_object_mut()) {
+        obj.insert("resolution_used".into(), used.into());
+    }
+    crate::input::write_run(dir.path(), "chart", resolved.as_ref(), &args)?;
     let files = crate::input::commit(dir, &files)?;
     print_summary(&out, &files);
     Ok(())

@@ -28,7 +28,6 @@ fn lin(a: f64, b: f64, k: usize, n: usize) -> f64 {
 
 /// Fig. 3.6: the number of positive ω̃² of (3.4.17)–(3.4.19) in the p̃²–d̃² plane.
 pub fn fig3_6(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
-    let n = n.clamp(50, 600);
     let (x0, x1, y0, y1) = (0.0, 2.0, 0.0, 2.0);
     let mut fig = Figure::new(1, 3)
         .size(2400, 850)
@@ -562,7 +561,6 @@ pub fn fig3_8(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
 pub fn fig3_9(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     let base = table_3_2()?;
     let l = base.l;
-    let n = n.clamp(50, 500);
     let (a0, a1, s0, s1) = (0.0, l, 0.0, 200.0);
     let vals = map_grid(
         n,

@@ -39,12 +39,57 @@ pub const FIGURES: [(&str, &str); 10] = [
 /// Default points per axis of a chart's sweeps.
 pub const DEFAULT_RESOLUTION: usize = 300;
 
-/// Build the figure `name` (see [`FIGURES`]) with `resolution` points per sweep axis.
-pub fn build(name: &str, resolution: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
-    if resolution < 10 {
-        bail!("--resolution {resolution}: need at least 10 points per axis");
+/// The most points per axis any figure draws (`--resolution`).
+pub const MAX_RESOLUTION: usize = 1000;
+
+/// Points per axis each figure's main sweep draws, least and most: the figure's
+/// resolution is `--resolution` brought into this range ([`resolution_used`]).
+/// Fig. 3.8 draws (r, τ̃) at resolution/2 × resolution/3 points.
+const RESOLUTION_RANGE: [(&str, usize, usize); 10] = [
+    ("fig2.4", 10, MAX_RESOLUTION),
+    ("fig3.3", 10, MAX_RESOLUTION),
+    ("fig3.4", 10, MAX_RESOLUTION),
+    ("fig3.5", 10, 400),
+    ("fig3.6", 50, 600),
+    ("fig3.7", 10, MAX_RESOLUTION),
+    ("fig3.8", 80, 800),
+    ("fig3.9", 50, 500),
+    ("fig3.10", 10, MAX_RESOLUTION),
+    ("fig3.11", 10, MAX_RESOLUTION),
+];
+
+/// The points per axis the figure `name` draws for `--resolution` `resolution`: refused
+/// outside 10..=[`MAX_RESOLUTION`], else brought into the figure's own range (fig3.6
+/// draws 50 to 600). A caller that asked for more or less says so and records the value
+/// used (`wobble chart` in run.json's `resolution_used`).
+///
+/// ```
+/// use wobble_report::charts::resolution_used;
+/// assert_eq!(resolution_used("fig3.11", 300).unwrap(), 300);
+/// assert_eq!(resolution_used("fig3.6", 800).unwrap(), 600);
+/// assert!(resolution_used("fig3.11", 100_000).is_err());
+/// ```
+pub fn resolution_used(name: &str, resolution: usize) -> Result<usize> {
+    if !(10..=MAX_RESOLUTION).contains(&resolution) {
+        bail!("--resolution {resolution}: from 10 to {MAX_RESOLUTION} points per axis");
     }
-    let n = resolution;
+    let Some((_, lo, hi)) = RESOLUTION_RANGE
+        .iter()
+        .find(|f| f.0.eq_ignore_ascii_case(name))
+    else {
+        bail!(
+            "unknown figure `{}`; the figures are: {}",
+            wobble::fmt::echo(name),
+            FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
+        );
+    };
+    Ok(resolution.clamp(*lo, *hi))
+}
+
+/// Build the figure `name` (see [`FIGURES`]) with `resolution` points per sweep axis
+/// ([`resolution_used`]).
+pub fn build(name: &str, resolution: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
+    let n = resolution_used(name, resolution)?;
     let mut out = match name.to_ascii_lowercase().as_str() {
         "fig2.4" => selfbal::fig2_4(n, progress),
         "fig3.3" => pd::fig3_3_or_4(false, n, progress),
@@ -57,7 +102,8 @@ pub fn build(name: &str, resolution: usize, progress: ChartProgress<'_>) -> Resu
         "fig3.10" => speeds::fig3_10_or_11(false, n, progress),
         "fig3.11" => speeds::fig3_10_or_11(true, n, progress),
         _ => bail!(
-            "unknown figure `{name}`; the figures are: {}",
+            "unknown figure `{}`; the figures are: {}",
+            wobble::fmt::echo(name),
             FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
         ),
     }?;
@@ -88,4 +134,22 @@ pub fn sweep_name(spec: &SweepOptions) -> String {
 /// with the closed-form boundaries overlaid where the axes are ones the thesis charts.
 pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     common::sweep_chart(spec, progress)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every figure has a resolution range, in FIGURES' order, that holds the
+    /// default and `wobble reproduce --quick`'s 100 (so the report's figures run as asked).
+    #[test]
+    fn every_figure_has_a_resolution_range() {
+        for ((name, _), (r, lo, hi)) in FIGURES.iter().zip(RESOLUTION_RANGE) {
+            assert_eq!(*name, r);
+            assert!(
+                lo <= 100 && DEFAULT_RESOLUTION <= hi && hi <= MAX_RESOLUTION,
+                "{name}"
+            );
+        }
+    }
 }

@@ -308,7 +308,6 @@ pub fn fig3_3_or_4(positive: bool, n: usize, progress: ChartProgress<'_>) -> Res
 /// V = 0, 1, 4 m/s (rows).
 pub fn fig3_5(n: usize, progress: ChartProgress<'_>) -> Result<ChartOutput> {
     let base = cases::get("table-3.2")?.params;
-    let n = n.clamp(10, 400);
     let mut fig = Figure::new(3, 3).size(2400, 1900).title(
         "Fig. 3.5: PD skater in the a–D plane (s_t = 100 N m); grey: stable (root counting)",
     );

@@ -293,7 +293,6 @@ pub fn fig3_10_or_11(
     let name = if dimensional { "fig3.11" } else { "fig3.10" };
     let base = table_3_2()?;
     let vstar = v_star(&base);
-    let n = n.clamp(10, 1000);
     let speeds = speeds(dimensional, &base, vstar);
     let common = common_box(&speeds);
     let mut charts = Vec::new();
