@@ -367,3 +367,78 @@ fn bad_settings_are_one_line_errors() {
     assert_eq!(k, 30);
     assert!((h - 0.0098).abs() < 1e-12);
 }
+
+/// The number written right after `prefix` in `doc` (e.g. `4.42e-3`, `1.286`), and the
+/// half-width of its last printed digit: the doc's own rounding.
+fn doc_number(doc: &str, prefix: &str) -> (f64, f64) {
+    let at = doc
+        .find(prefix)
+        .unwrap_or_else(|| panic!("docs/noise.md no longer says `{prefix}`"))
+        + prefix.len();
+    let text: String = doc[at..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | '-'))
+        .collect();
+    let text = text.trim_end_matches(['.', '-', 'e']);
+    let value: f64 = text
+        .parse()
+        .unwrap_or_else(|_| panic!("`{prefix}` is followed by `{text}`, no number"));
+    let (mantissa, exp) = text.split_once('e').unwrap_or((text, "0"));
+    let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+    let exp: i32 = exp.parse().unwrap();
+    (value, 0.5 * 10f64.powi(exp - decimals))
+}
+
+/// Issue 26: docs/noise.md called 1.9 m/s "V_c" (the critical speed V_c (2.1.47b) is
+/// 1.286 m/s; 1.9 m/s is where the saddle-node gain P_c (3.3.14) equals the rider's
+/// P = 50 N m). Each number the doc derives from the closed forms or the linear response
+/// is read from the doc and computed here, to the doc's printed digits.
+#[test]
+fn the_numbers_of_docs_noise_md_are_the_codes() {
+    use wobble::linear::critical::{delay_crossings, tau_c, v_c, P_c};
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/noise.md"))
+        .expect("docs/noise.md");
+    let near = |prefix: &str, ours: f64| {
+        let (theirs, half) = doc_number(&doc, prefix);
+        assert!(
+            (ours - theirs).abs() <= half * (1.0 + 1e-9),
+            "docs/noise.md: `{prefix}{theirs}`, the code gives {ours}"
+        );
+    };
+    let e1 = base_at_rest(); // Table E.1 (the defaults), σ(0) = 0 as `--set sigma=0`
+    assert_eq!((e1.V, e1.P, e1.D, e1.tau), (2.0, 50.0, 20.0, 0.294));
+    // closed forms
+    near("τ < τ_c ≈ ", tau_c(&e1));
+    near("V_c = ", v_c(&e1).unwrap());
+    // P_c(V) = 50 N m: V² = (m g h/P − 1) s_t l/(m h tan κ), (3.3.14) solved for V
+    let v50 =
+        ((e1.m * e1.g * e1.h / e1.P - 1.0) * e1.s_t * e1.l / (e1.m * e1.h * e1.tan_kappa())).sqrt();
+    let mut at = e1;
+    at.V = v50;
+    assert!((P_c(&at).unwrap() - 50.0).abs() < 1e-9);
+    near("Below V ≈ ", v50);
+    // V = 3 m/s: the smallest delay at which a root crosses the imaginary axis
+    let mut v3 = e1;
+    v3.V = 3.0;
+    v3.tau = 0.0;
+    assert!(wobble::linear::stability(ModelKind::DelayedPd, &v3)
+        .unwrap()
+        .verdict
+        .is_stable());
+    let first = delay_crossings(&v3)
+        .unwrap()
+        .iter()
+        .map(|c| c.tau)
+        .fold(f64::INFINITY, f64::min);
+    near("linearly unstable from τ ≈ ", first);
+    // the linear response (3.4.8): var φ ∝ q²
+    let var = |q: f64, tau_noise: f64| {
+        linear_variance(&e1, Disturbance { q, tau_noise })
+            .expect("stable")
+            .var_phi
+    };
+    near("var φ 4.44e-5 ± 0.08e-5 vs ", var(0.01, 0.0));
+    near("3.61e-5 ± 0.07e-5 vs ", var(0.01, 0.25));
+    near("var φ 1.778e-4 ± 0.005e-4 vs ", var(0.02, 0.0));
+    near("above the linear prediction ", var(0.1, 0.0));
+}
