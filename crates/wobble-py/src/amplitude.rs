@@ -299,7 +299,7 @@ pub fn amplitude(
     vary: &str,
     start: f64,
     stop: f64,
-    points: usize,
+    #[pyo3(from_py_with = crate::args::points)] points: usize,
     model: Option<&str>,
     window: f64,
     min_time: f64,

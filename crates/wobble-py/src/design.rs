@@ -49,19 +49,20 @@ pub fn design<'py>(
     params: PyRef<'py, PyParams>,
     speeds: &str,
     static_margin: f64,
-    grid: usize,
-    area_grid: usize,
-    threads: Option<usize>,
+    #[pyo3(from_py_with = crate::args::grid)] grid: usize,
+    #[pyo3(from_py_with = crate::args::area_grid)] area_grid: usize,
+    #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(|| {
         delayed_pd_only(&params, "design")?;
-        check_static_margin(static_margin)?;
-        let axis = SweepAxis::parse(&format!("V:{speeds}"))
-            .map_err(|e| ParamError::new_err(format!("speeds = {speeds}: {e}")))?;
+        let static_margin = check_static_margin(static_margin)?;
+        let axis = SweepAxis::parse(&format!("V:{speeds}")).map_err(|e| {
+            ParamError::new_err(format!("speeds = {}: {e}", wobble::fmt::echo(speeds)))
+        })?;
         let mut o = DesignOptions::new(params.p, axis).map_err(design_err)?;
         o.search.grid = grid;
         o.search.area_grid = area_grid;
-        o.search.static_margin = static_margin / 100.0;
+        o.search.static_margin = static_margin;
         o.threads = threads;
         o.validate().map_err(design_err)?;
         let n = o.speeds.points;
@@ -217,24 +218,21 @@ pub fn design_chart(
     speeds: &str,
     margin: f64,
     static_margin: f64,
-    grid: usize,
-    threads: Option<usize>,
+    #[pyo3(from_py_with = crate::args::grid)] grid: usize,
+    #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyDesignChart> {
     guard(|| {
         delayed_pd_only(&params, "design_chart")?;
         // the checks and the options of `wobble design --x --y`, in its order
-        if !margin.is_finite() || !(0.0..=1000.0).contains(&margin) {
-            return Err(ParamError::new_err(format!(
-                "margin = {margin}: a percentage from 0 to 1000"
-            )));
-        }
-        check_static_margin(static_margin)?;
-        let speeds_axis = SweepAxis::parse(&format!("V:{speeds}"))
-            .map_err(|e| ParamError::new_err(format!("speeds = {speeds}: {e}")))?;
+        let fraction = wobble::design::margin_percent("margin", margin).map_err(errors::param)?;
+        let static_margin = check_static_margin(static_margin)?;
+        let speeds_axis = SweepAxis::parse(&format!("V:{speeds}")).map_err(|e| {
+            ParamError::new_err(format!("speeds = {}: {e}", wobble::fmt::echo(speeds)))
+        })?;
         let mut o = DesignOptions::new(params.p, speeds_axis.clone()).map_err(design_err)?;
         o.search.grid = grid;
-        o.search.static_margin = static_margin / 100.0;
+        o.search.static_margin = static_margin;
         o.threads = crate::call::threads(threads)?;
         o.validate().map_err(design_err)?;
         let mut c = ChartOptions::new(
@@ -245,7 +243,7 @@ pub fn design_chart(
             speeds_axis.max,
         )
         .map_err(design_err)?;
-        c.fraction = margin / 100.0;
+        c.fraction = fraction;
         c.speed_points = speeds_axis.points;
         c.search = o.search;
         c.threads = o.threads;
@@ -265,13 +263,9 @@ pub fn design_chart(
     })
 }
 
-fn check_static_margin(static_margin: f64) -> PyResult<()> {
-    if !static_margin.is_finite() || static_margin <= 0.0 || static_margin > 100.0 {
-        return Err(ParamError::new_err(format!(
-            "static_margin = {static_margin}: a percentage in (0, 100]"
-        )));
-    }
-    Ok(())
+/// `static_margin` (%) as the fraction of the search options.
+fn check_static_margin(static_margin: f64) -> PyResult<f64> {
+    wobble::design::static_margin_percent("static_margin", static_margin).map_err(errors::param)
 }
 
 fn criticality(c: Criticality) -> &'static str {
@@ -298,7 +292,7 @@ pub fn hopf<'py>(
     param: &str,
     lo: Option<f64>,
     hi: Option<f64>,
-    scan: usize,
+    #[pyo3(from_py_with = crate::args::scan)] scan: usize,
 ) -> PyResult<Bound<'py, PyList>> {
     guard(|| {
         delayed_pd_only(&params, "hopf")?;

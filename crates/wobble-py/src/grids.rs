@@ -92,7 +92,7 @@ pub fn axis(name: &str, a: &Bound<'_, PyAny>) -> PyResult<SweepAxis> {
     let key: String = t.get_item(0)?.extract().map_err(|_| bad())?;
     let min: f64 = t.get_item(1)?.extract().map_err(|_| bad())?;
     let max: f64 = t.get_item(2)?.extract().map_err(|_| bad())?;
-    let points: usize = t.get_item(3)?.extract().map_err(|_| bad())?;
+    let points: usize = crate::args::whole(&t.get_item(3)?, &format!("{name}: POINTS"))?;
     SweepAxis::new(&key, min, max, points).map_err(|e| ParamError::new_err(format!("{name}: {e}")))
 }
 
@@ -383,14 +383,14 @@ pub fn basin(
     perturb: &str,
     horizon: f64,
     max_push: Option<f64>,
-    coarse: usize,
-    refine: usize,
+    #[pyo3(from_py_with = crate::args::coarse)] coarse: usize,
+    #[pyo3(from_py_with = crate::args::refine)] refine: usize,
     rtol: f64,
     atol: f64,
     method: &str,
     capture: f64,
-    threads: Option<usize>,
-    max_points: usize,
+    #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = crate::args::max_points)] max_points: usize,
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyBasin> {
     guard(|| {

@@ -11,6 +11,7 @@
 //! so Ctrl-C raises `KeyboardInterrupt` at once (the `interrupt` module).
 
 mod amplitude;
+mod args;
 mod call;
 mod cols;
 mod convert;

@@ -165,11 +165,11 @@ pub fn orbits(
     vary: &str,
     start: f64,
     stop: f64,
-    nodes: usize,
-    intervals: usize,
-    degree: usize,
-    scan: usize,
-    max_points: usize,
+    #[pyo3(from_py_with = crate::args::nodes)] nodes: usize,
+    #[pyo3(from_py_with = crate::args::intervals)] intervals: usize,
+    #[pyo3(from_py_with = crate::args::degree)] degree: usize,
+    #[pyo3(from_py_with = crate::args::scan)] scan: usize,
+    #[pyo3(from_py_with = crate::args::max_points)] max_points: usize,
     max_step: f64,
 ) -> PyResult<PyOrbits> {
     guard(|| {

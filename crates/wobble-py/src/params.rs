@@ -42,44 +42,109 @@ pub struct PyParams {
     pub explicit: Vec<String>,
 }
 
-/// Apply keyword overrides like `--set KEY=VALUE`: numbers directly, strings (`spring`,
-/// angles such as `"pi/3"`) through the CLI's parser.
+/// Apply keyword overrides like `--set KEY=VALUE` (one source: a parameter given under
+/// two names, `sigma=` and `**{"initial.sigma": …}`, is refused as two `--set`s are):
+/// numbers directly, strings (`spring`, angles such as `"pi/3"`) through the CLI's parser.
 fn apply_kwargs(
     p: &mut Params,
     kw: Option<&Bound<'_, PyDict>>,
     explicit: &mut Vec<String>,
 ) -> PyResult<()> {
     let Some(kw) = kw else { return Ok(()) };
-    for (k, v) in kw.iter() {
-        let key: String = k.extract()?;
+    let mut keys = Vec::with_capacity(kw.len());
+    for k in kw.keys() {
+        // `**{1: 2}` cannot reach here (Python requires string keywords), a str subclass can
+        keys.push(k.extract::<String>()?);
+    }
+    wobble::params::check_distinct(&keys).map_err(errors::param)?;
+    for (key, v) in keys.iter().zip(kw.values()) {
+        let key = key.as_str();
+        if key.contains('=') {
+            // `**{"V=3": "4"}` would read as the override `V=3=4`
+            return Err(errors::param(wobble::ParamError::UnknownKey {
+                key: key.to_string(),
+                suggestion: None,
+                line: None,
+            }));
+        }
         if v.is_instance_of::<PyString>() {
             let s: String = v.extract()?;
             p.apply_override(&format!("{key}={s}"))
                 .map_err(errors::param)?;
         } else if v.is_instance_of::<PyBool>() || key == "spring" {
             return Err(ParamError::new_err(format!(
-                "{key}: expected {}, found {}",
+                "{}: expected {}, found {}",
+                wobble::fmt::echo(key),
                 if key == "spring" {
                     "\"sinh\" or \"linear\""
                 } else {
                     "a number"
                 },
-                v.get_type().name()?
+                type_name(&v)
             )));
         } else {
-            let x: f64 = v.extract().map_err(|_| {
-                let ty = v
-                    .get_type()
-                    .name()
-                    .map(|n| n.to_string())
-                    .unwrap_or_default();
-                ParamError::new_err(format!("{key}: expected a number, found {ty}"))
-            })?;
-            p.set(&key, x).map_err(errors::param)?;
+            let x = number(key, &v)?;
+            p.set(key, x).map_err(errors::param)?;
         }
-        explicit.push(key);
+        explicit.push(key.to_string());
     }
     Ok(())
+}
+
+/// The name of a value's type, for messages.
+fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// A keyword's value as a number: a float, an int or anything with `__float__` (numpy's
+/// scalars); an int too large for a float (`10**400`) is refused with the bound every
+/// parameter has, not as "not a number".
+fn number(key: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    match v.extract::<f64>() {
+        Ok(x) => Ok(x),
+        Err(_) if v.is_instance_of::<pyo3::types::PyInt>() => Err(ParamError::new_err(format!(
+            "{} = {}: too large for a number (a parameter's magnitude is at most {})",
+            wobble::fmt::echo(key),
+            v.repr()
+                .map(|r| wobble::fmt::echo(&r.to_string_lossy()))
+                .unwrap_or_default(),
+            wobble::fmt::num(wobble::params::MAX_MAGNITUDE)
+        ))),
+        Err(_) => Err(ParamError::new_err(format!(
+            "{}: expected a number, found {}",
+            wobble::fmt::echo(key),
+            type_name(v)
+        ))),
+    }
+}
+
+/// The refusal of `p.NAME = value` (or `del p.NAME`).
+fn immutable(name: &str, value: Option<&Bound<'_, PyAny>>) -> PyErr {
+    let name_shown = wobble::fmt::echo(name);
+    let given = value
+        .and_then(|v| v.repr().ok())
+        .map(|r| wobble::fmt::echo(&r.to_string_lossy()));
+    let what = match &given {
+        Some(v) => format!("p.{name_shown} = {v}"),
+        None => format!("del p.{name_shown}"),
+    };
+    let known = wobble::params::canonical_key(name).is_some() || name == "spring";
+    let how = match (&given, known) {
+        (Some(v), true) => format!("p.replace({name_shown}={v}) returns a changed copy"),
+        _ => "p.replace(SYMBOL=VALUE) returns a changed copy".to_string(),
+    };
+    let unknown = if known {
+        String::new()
+    } else {
+        let hint = wobble::params::nearest_key(name)
+            .map(|k| format!(", did you mean `{k}`?"))
+            .unwrap_or_default();
+        format!(" (and `{name_shown}` is no parameter{hint})")
+    };
+    ParamError::new_err(format!("{what}: Params are immutable{unknown}; {how}"))
 }
 
 impl PyParams {
@@ -212,11 +277,28 @@ impl PyParams {
     }
 
     fn __getattr__(&self, name: &str) -> PyResult<f64> {
+        // an AttributeError (hasattr and Jupyter's probes rely on it) that names the key
+        // nearest to a misspelt symbol
         self.p.get(name).ok_or_else(|| {
+            let hint = wobble::params::nearest_key(name)
+                .map(|k| format!("; did you mean `{k}`?"))
+                .unwrap_or_default();
             pyo3::exceptions::PyAttributeError::new_err(format!(
-                "'Params' object has no attribute '{name}'"
+                "'Params' object has no attribute '{}'{hint}",
+                wobble::fmt::echo(name)
             ))
         })
+    }
+
+    /// Params are immutable (a value that analyses, pickles and Dask workers share):
+    /// `p.V = 3` is refused with ParamError naming the symbol and `p.replace(V=3)`.
+    fn __setattr__(&self, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        Err(immutable(name, Some(value)))
+    }
+
+    /// See `__setattr__`.
+    fn __delattr__(&self, name: &str) -> PyResult<()> {
+        Err(immutable(name, None))
     }
 
     /// The model name ("delayed-pd", …).

@@ -142,9 +142,9 @@ impl SweepPlan {
     fn tile<'py>(
         &self,
         py: Python<'py>,
-        start: usize,
-        end: usize,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = crate::args::start)] start: usize,
+        #[pyo3(from_py_with = crate::args::end)] end: usize,
+        #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             check_range(start, end, self.units(), "rows")?;
@@ -227,13 +227,13 @@ impl BasinPlan {
         perturb: &str,
         horizon: f64,
         max_push: Option<f64>,
-        coarse: usize,
-        refine: usize,
+        #[pyo3(from_py_with = crate::args::coarse)] coarse: usize,
+        #[pyo3(from_py_with = crate::args::refine)] refine: usize,
         rtol: f64,
         atol: f64,
         method: &str,
         capture: f64,
-        max_points: usize,
+        #[pyo3(from_py_with = crate::args::max_points)] max_points: usize,
         _checked: bool,
     ) -> PyResult<Self> {
         guard(|| {
@@ -303,9 +303,9 @@ impl BasinPlan {
     fn tile<'py>(
         &self,
         py: Python<'py>,
-        start: usize,
-        end: usize,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = crate::args::start)] start: usize,
+        #[pyo3(from_py_with = crate::args::end)] end: usize,
+        #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             check_range(start, end, self.units(), "rows")?;
@@ -387,13 +387,13 @@ impl EnsemblePlan {
         params: Bound<'_, PyParams>,
         noise: f64,
         noise_tau: f64,
-        runs: usize,
+        #[pyo3(from_py_with = crate::args::runs)] runs: usize,
         t_end: f64,
-        seed: u64,
+        #[pyo3(from_py_with = crate::args::seed)] seed: u64,
         dt: f64,
         scheme: &str,
         model: Option<&str>,
-        max_steps: u64,
+        #[pyo3(from_py_with = crate::args::noise_max_steps)] max_steps: u64,
     ) -> PyResult<Self> {
         guard(|| {
             let a = EnsembleArgs {
@@ -437,9 +437,9 @@ impl EnsemblePlan {
     fn tile<'py>(
         &self,
         py: Python<'py>,
-        start: usize,
-        end: usize,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = crate::args::start)] start: usize,
+        #[pyo3(from_py_with = crate::args::end)] end: usize,
+        #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             check_range(start, end, self.units(), "runs")?;
@@ -502,13 +502,13 @@ impl FallMapPlan {
         x: Bound<'_, PyAny>,
         y: Bound<'_, PyAny>,
         noise_tau: f64,
-        runs: usize,
+        #[pyo3(from_py_with = crate::args::runs)] runs: usize,
         t_end: f64,
-        seed: u64,
+        #[pyo3(from_py_with = crate::args::seed)] seed: u64,
         dt: f64,
         scheme: &str,
         model: Option<&str>,
-        max_steps: u64,
+        #[pyo3(from_py_with = crate::args::noise_max_steps)] max_steps: u64,
         _checked: bool,
     ) -> PyResult<Self> {
         guard(|| {
@@ -562,9 +562,9 @@ impl FallMapPlan {
     fn tile<'py>(
         &self,
         py: Python<'py>,
-        start: usize,
-        end: usize,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = crate::args::start)] start: usize,
+        #[pyo3(from_py_with = crate::args::end)] end: usize,
+        #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             check_range(start, end, self.units(), "rows")?;
@@ -643,7 +643,7 @@ impl AmplitudePlan {
         vary: &str,
         start: f64,
         stop: f64,
-        points: usize,
+        #[pyo3(from_py_with = crate::args::points)] points: usize,
         model: Option<&str>,
         window: f64,
         min_time: f64,
@@ -719,9 +719,9 @@ impl AmplitudePlan {
     fn tile<'py>(
         &self,
         py: Python<'py>,
-        start: usize,
-        end: usize,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = crate::args::start)] start: usize,
+        #[pyo3(from_py_with = crate::args::end)] end: usize,
+        #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             check_threads(threads)?;

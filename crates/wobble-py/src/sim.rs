@@ -301,7 +301,11 @@ impl PySimulation {
     /// [rad], sigma [rad/s], psi [rad], X [m], Y [m], beta [rad] (board tilt), M_c [N m]
     /// (control torque), and rho [m/s], energy_error (A.0.1) for the self-balancing models.
     #[pyo3(signature = (n=2001))]
-    fn sample<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyDict>> {
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::args::n)] n: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             if !(2..=10_000_000).contains(&n) {
                 return Err(ParamError::new_err(format!(
@@ -356,7 +360,7 @@ pub fn simulate(
     method: &str,
     history: Option<&Bound<'_, PyAny>>,
     stop_at_fall: bool,
-    max_steps: usize,
+    #[pyo3(from_py_with = crate::args::max_steps)] max_steps: usize,
     until_settled: bool,
     settle_threshold: f64,
     settle_window: f64,
