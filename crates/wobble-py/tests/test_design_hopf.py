@@ -142,19 +142,17 @@ def test_design_chart_bad_input_names_the_field():
         wobble.design_chart(wobble.Params(case="E.1", model="pd"), **ok)
 
 
-def test_design_chart_stops_on_ctrl_c_within_a_second():
+def test_design_chart_stops_on_ctrl_c():
     """A damped chart (the speed scan: 400 boards × up to 20 gain searches) interrupted
-    after 0.3 s: KeyboardInterrupt within a second, the GIL released meanwhile."""
-    import time
-
-    from test_threads import interrupt_after
+    from its first progress report of unfinished work: KeyboardInterrupt, no report
+    after (the callback ran during the computation: the GIL was free). Deterministic: the
+    interrupt comes from inside the call, not after a delay (this failed once under load
+    with a 0.3 s timer: "DID NOT RAISE KeyboardInterrupt")."""
+    from test_threads import assert_stopped_while_running, ctrl_c_from_progress
 
     p = wobble.Params(case="E.1", tau=0.3)
-    seen = []
-    sent = interrupt_after(0.3)
+    cb, state = ctrl_c_from_progress()
     with pytest.raises(KeyboardInterrupt):
-        wobble.design_chart(p, x="c_t:0:2:20", y="a:0:0.2:20", speeds="0.5:4:20",
-                            progress=lambda d, n: seen.append((d, n)))
-    assert time.monotonic() - sent["t"] < 1.0
-    # the progress callback ran while the chart was computed (the GIL was free)
-    assert seen and all(n == 401 for _, n in seen)
+        wobble.design_chart(p, x="c_t:0:2:20", y="a:0:0.2:20", speeds="0.5:4:20", progress=cb)
+    assert_stopped_while_running(state)
+    assert all(n == 401 for _, n in state["reports"])
