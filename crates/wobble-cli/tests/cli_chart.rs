@@ -317,8 +317,12 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
             "KEY:MIN:MAX:POINTS",
         ),
         (
-            vec!["--x", "P:0:800:10000000", "--y", "D:0:1:10000000"],
+            vec!["--x", "P:0:800:1000000", "--y", "D:0:1:1000000"],
             "more than the limit",
+        ),
+        (
+            vec!["--x", "P:0:800:10000000", "--y", "D:0:1:10"],
+            "an axis has at most 1000000",
         ),
         (
             vec!["--x", "P:0:800:10", "--y", "s_t:-50:100:10"],

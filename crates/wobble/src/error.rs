@@ -55,21 +55,20 @@ pub enum ParamError {
     #[error(
         "`{}`{} and `{}`{} both set {key}: give it once",
         echo(first),
-        at_line(*first_line),
+        at_line(lines[0]),
         echo(second),
-        at_line(*line)
+        at_line(lines[1])
     )]
     Repeated {
         /// The parameter's key ([`crate::params::canonical_key`]).
         key: String,
         /// The first name it was given under.
         first: String,
-        /// Line of the first in the file, if known.
-        first_line: Option<usize>,
         /// The second.
         second: String,
-        /// Line of the second in the file, if known.
-        line: Option<usize>,
+        /// Lines of the first and the second in the file, if known (boxed: every error
+        /// that holds a ParamError stays small).
+        lines: Box<[Option<usize>; 2]>,
     },
     /// A parameter file's key that names a parameter in the wrong place (an initial
     /// condition at the top level, or a quoted key with a dot in it).

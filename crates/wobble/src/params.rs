@@ -783,9 +783,8 @@ fn note_once<'a>(
         return Err(ParamError::Repeated {
             key: key.to_string(),
             first: a.0.to_string(),
-            first_line: a.1,
             second: b.0.to_string(),
-            line: b.1,
+            lines: Box::new([a.1, b.1]),
         });
     }
     seen.push((key.to_string(), written, line));

@@ -471,15 +471,17 @@ fn a_grid_too_large_is_refused_before_allocating() {
     let spec = SweepOptions::new(
         ModelKind::Pd,
         Params::default(),
-        SweepAxis::parse("P:0:800:10000000").unwrap(),
-        SweepAxis::parse("D:-100:300:10000000").unwrap(),
+        // the most points an axis may have (MAX_AXIS_POINTS) on both
+        SweepAxis::parse("P:0:800:1000000").unwrap(),
+        SweepAxis::parse("D:-100:300:1000000").unwrap(),
     )
     .unwrap();
     let e = sweep(&spec, &|_, _| panic!("must not start")).unwrap_err();
     let msg = e.to_string();
     assert!(matches!(e, SweepError::TooLarge { .. }));
+    // 10¹² cells of 24 bytes
     assert!(
-        msg.contains("10000000 × 10000000") && msg.contains("2.1 PiB"),
+        msg.contains("1000000 × 1000000") && msg.contains("21.8 TiB"),
         "{msg}"
     );
     // a small limit refuses a small grid too

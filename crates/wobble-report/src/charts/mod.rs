@@ -147,7 +147,7 @@ mod tests {
         for ((name, _), (r, lo, hi)) in FIGURES.iter().zip(RESOLUTION_RANGE) {
             assert_eq!(*name, r);
             assert!(
-                lo <= 100 && DEFAULT_RESOLUTION <= hi && hi <= MAX_RESOLUTION,
+                lo <= 100 && (DEFAULT_RESOLUTION..=MAX_RESOLUTION).contains(&hi),
                 "{name}"
             );
         }
