@@ -7,16 +7,29 @@
 //! `#[command(flatten)] pub opts: Opts<PushOptions>` in a command's `Args` adds them all;
 //! `run.json` records them by key.
 
-use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::builder::PossibleValuesParser;
 use clap::{Arg, ArgAction, ArgMatches, Args, Command, FromArgMatches};
 use wobble::options::{Decl, Declared, Face, Kind, Value};
 
-/// The options of one analysis, as the CLI was given them (the library's defaults for the
-/// rest).
+/// The options of one analysis as the CLI was given them: the texts, parsed and checked by
+/// [`Opts::resolve`] (so that a value out of range is the command's one-line error, exit
+/// 2, in the declaration's words) onto the library's defaults.
 #[derive(Debug, Clone)]
 pub struct Opts<T: Declared> {
+    given: Vec<(&'static Decl<T>, String)>,
+}
+
+impl<T: Declared> Opts<T> {
     /// The option struct: the library's defaults with what the command line gave set.
-    pub value: T,
+    pub fn resolve(&self) -> Result<T, wobble::options::OptionError> {
+        let mut value = T::default();
+        let mut given = Vec::with_capacity(self.given.len());
+        for (d, text) in &self.given {
+            given.push((d.key, d.parse(text)?));
+        }
+        wobble::options::apply_given(&mut value, &given)?;
+        Ok(value)
+    }
 }
 
 /// The long flag of option `key`: `max_push` → `max-push`; `no-…` for a flag that is on by
@@ -64,17 +77,10 @@ fn arg<T: Declared>(d: &'static Decl<T>) -> Arg {
             with_default(a, d)
         }
         _ => {
-            let parser = clap::builder::StringValueParser::new().try_map(move |s: String| {
-                d.parse(&s).map(|_| s).map_err(|e| {
-                    // the declaration's words; clap adds which argument
-                    e.allowed
-                })
-            });
             let a = a
                 .action(ArgAction::Set)
                 .allow_hyphen_values(true)
-                .value_name(value_name(d))
-                .value_parser(parser);
+                .value_name(value_name(d));
             with_default(a, d)
         }
     }
@@ -112,33 +118,22 @@ impl<T: Declared> Args for Opts<T> {
 
 impl<T: Declared> FromArgMatches for Opts<T> {
     fn from_arg_matches(m: &ArgMatches) -> Result<Self, clap::Error> {
-        let mut value = T::default();
         let mut given = Vec::new();
         for d in T::declarations().iter().filter(|d| d.offered_on(Face::Cli)) {
-            let v = match d.kind {
-                Kind::Flag => {
-                    let set = m.get_flag(d.key);
-                    if !set {
-                        continue;
-                    }
-                    Value::Flag(!negated(d))
-                }
+            // the defaults are the option struct's own: only what the user gave is kept
+            if m.value_source(d.key) != Some(clap::parser::ValueSource::CommandLine) {
+                continue;
+            }
+            let text = match d.kind {
+                Kind::Flag => (!negated(d)).to_string(),
                 _ => match m.get_one::<String>(d.key) {
-                    Some(s) => d.parse(s).map_err(|e| {
-                        clap::Error::raw(clap::error::ErrorKind::ValueValidation, e.to_string())
-                    })?,
+                    Some(s) => s.clone(),
                     None => continue,
                 },
             };
-            // the defaults are the option struct's own: only what the user gave is set
-            if m.value_source(d.key) == Some(clap::parser::ValueSource::CommandLine) {
-                given.push((d.key, v));
-            }
+            given.push((d, text));
         }
-        wobble::options::apply_given(&mut value, &given).map_err(|e| {
-            clap::Error::raw(clap::error::ErrorKind::ValueValidation, e.to_string())
-        })?;
-        Ok(Opts { value })
+        Ok(Opts { given })
     }
 
     fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
@@ -155,9 +150,10 @@ impl<T: Declared> serde::Serialize for Opts<T> {
             .iter()
             .filter(|d| d.offered_on(Face::Cli))
             .collect();
+        let value = self.resolve().map_err(serde::ser::Error::custom)?;
         let mut m = s.serialize_map(Some(decls.len()))?;
         for d in decls {
-            m.serialize_entry(d.key, &(d.get)(&self.value).to_json())?;
+            m.serialize_entry(d.key, &(d.get)(&value).to_json())?;
         }
         m.end()
     }

@@ -143,9 +143,9 @@ impl SweepPlan {
     fn tile<'py>(
         &self,
         py: Python<'py>,
-        start: usize,
-        end: usize,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = crate::args::start)] start: usize,
+        #[pyo3(from_py_with = crate::args::end)] end: usize,
+        #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             check_range(start, end, self.units(), "rows")?;
@@ -225,7 +225,7 @@ impl BasinPlan {
         y: Bound<'_, PyAny>,
         model: Option<&str>,
         options: Option<Bound<'_, PyDict>>,
-        max_points: usize,
+        #[pyo3(from_py_with = crate::args::max_points)] max_points: usize,
         _checked: bool,
     ) -> PyResult<Self> {
         guard(|| {
@@ -281,9 +281,9 @@ impl BasinPlan {
     fn tile<'py>(
         &self,
         py: Python<'py>,
-        start: usize,
-        end: usize,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = crate::args::start)] start: usize,
+        #[pyo3(from_py_with = crate::args::end)] end: usize,
+        #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             check_range(start, end, self.units(), "rows")?;
@@ -365,13 +365,13 @@ impl EnsemblePlan {
         params: Bound<'_, PyParams>,
         noise: f64,
         noise_tau: f64,
-        runs: usize,
+        #[pyo3(from_py_with = crate::args::runs)] runs: usize,
         t_end: f64,
-        seed: u64,
+        #[pyo3(from_py_with = crate::args::seed)] seed: u64,
         dt: f64,
         scheme: &str,
         model: Option<&str>,
-        max_steps: u64,
+        #[pyo3(from_py_with = crate::args::noise_max_steps)] max_steps: u64,
     ) -> PyResult<Self> {
         guard(|| {
             let a = EnsembleArgs {
@@ -415,9 +415,9 @@ impl EnsemblePlan {
     fn tile<'py>(
         &self,
         py: Python<'py>,
-        start: usize,
-        end: usize,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = crate::args::start)] start: usize,
+        #[pyo3(from_py_with = crate::args::end)] end: usize,
+        #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             check_range(start, end, self.units(), "runs")?;
@@ -480,13 +480,13 @@ impl FallMapPlan {
         x: Bound<'_, PyAny>,
         y: Bound<'_, PyAny>,
         noise_tau: f64,
-        runs: usize,
+        #[pyo3(from_py_with = crate::args::runs)] runs: usize,
         t_end: f64,
-        seed: u64,
+        #[pyo3(from_py_with = crate::args::seed)] seed: u64,
         dt: f64,
         scheme: &str,
         model: Option<&str>,
-        max_steps: u64,
+        #[pyo3(from_py_with = crate::args::noise_max_steps)] max_steps: u64,
         _checked: bool,
     ) -> PyResult<Self> {
         guard(|| {
@@ -540,9 +540,9 @@ impl FallMapPlan {
     fn tile<'py>(
         &self,
         py: Python<'py>,
-        start: usize,
-        end: usize,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = crate::args::start)] start: usize,
+        #[pyo3(from_py_with = crate::args::end)] end: usize,
+        #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             check_range(start, end, self.units(), "rows")?;
@@ -621,7 +621,7 @@ impl AmplitudePlan {
         vary: &str,
         start: f64,
         stop: f64,
-        points: usize,
+        #[pyo3(from_py_with = crate::args::points)] points: usize,
         model: Option<&str>,
         window: f64,
         min_time: f64,
@@ -697,9 +697,9 @@ impl AmplitudePlan {
     fn tile<'py>(
         &self,
         py: Python<'py>,
-        start: usize,
-        end: usize,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = crate::args::start)] start: usize,
+        #[pyo3(from_py_with = crate::args::end)] end: usize,
+        #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             check_threads(threads)?;

@@ -302,7 +302,11 @@ impl PySimulation {
     /// [rad], sigma [rad/s], psi [rad], X [m], Y [m], beta [rad] (board tilt), M_c [N m]
     /// (control torque), and rho [m/s], energy_error (A.0.1) for the self-balancing models.
     #[pyo3(signature = (n=2001))]
-    fn sample<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyDict>> {
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::args::n)] n: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             if !(2..=10_000_000).contains(&n) {
                 return Err(ParamError::new_err(format!(

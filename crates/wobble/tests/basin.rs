@@ -451,3 +451,18 @@ fn damped_boards_have_safe_push_maps_converging_to_hale() {
         assert!(c.push.safe.is_finite() && c.push.safe >= 0.0);
     }
 }
+
+/// Issue 26: `--max-push 1e300` pushed σ(0) = 1e300 rad/s, beyond the bound of every
+/// parameter (wobble::params::MAX_MAGNITUDE = 1e9); refused before any simulation.
+#[test]
+fn a_push_beyond_the_parameters_bound_is_refused() {
+    let mut o = PushOptions::default();
+    o.max_push = Some(1e300);
+    let e = o.validate().unwrap_err().to_string();
+    assert!(
+        e.starts_with("max_push = 1e300: a finite number with 0 < max_push ≤ 1e9"),
+        "{e}"
+    );
+    o.max_push = Some(wobble::params::MAX_MAGNITUDE);
+    o.validate().unwrap();
+}

@@ -471,15 +471,17 @@ fn a_grid_too_large_is_refused_before_allocating() {
     let spec = SweepOptions::new(
         ModelKind::Pd,
         Params::default(),
-        SweepAxis::parse("P:0:800:10000000").unwrap(),
-        SweepAxis::parse("D:-100:300:10000000").unwrap(),
+        // the most points an axis may have (MAX_AXIS_POINTS) on both
+        SweepAxis::parse("P:0:800:1000000").unwrap(),
+        SweepAxis::parse("D:-100:300:1000000").unwrap(),
     )
     .unwrap();
     let e = sweep(&spec, &|_, _| panic!("must not start")).unwrap_err();
     let msg = e.to_string();
     assert!(matches!(e, SweepError::TooLarge { .. }));
+    // 10¹² cells of 24 bytes
     assert!(
-        msg.contains("10000000 × 10000000") && msg.contains("2.1 PiB"),
+        msg.contains("1000000 × 1000000") && msg.contains("21.8 TiB"),
         "{msg}"
     );
     // a small limit refuses a small grid too
@@ -591,4 +593,28 @@ fn no_undecided_cells_next_to_the_saddle_node_line() {
     let g = run(ModelKind::DelayedPd, p, "P:44:57:300", "D:10:27:300");
     let undecided = g.cells.iter().filter(|c| c.verdict.is_none()).count();
     assert_eq!(undecided, 0);
+}
+
+/// Issue 26: an axis of 2⁶³ points (numpy's uint64 from Python) fitted a usize, and the
+/// grid's point count overflowed (a panic, InternalError in Python); every axis now has
+/// at most MAX_AXIS_POINTS, so nx · ny always fits.
+#[test]
+fn an_axis_has_at_most_max_axis_points() {
+    for n in [1usize << 63, usize::MAX, MAX_AXIS_POINTS + 1] {
+        let e = SweepAxis::new("P", 0.0, 1.0, n).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("range of P: {n} points; an axis has at most 1000000")
+        );
+    }
+    let a = SweepAxis::new("P", 0.0, 1.0, MAX_AXIS_POINTS).unwrap();
+    assert!(
+        (MAX_AXIS_POINTS as u128).pow(2) < usize::MAX as u128,
+        "{a:?}"
+    );
+    // the bounds of a refused range are printed with every digit
+    let e = SweepAxis::new("P", 0.0, 1.0000001e9, 3)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("max = 1.0000001e9"), "{e}");
 }

@@ -57,7 +57,7 @@ pub fn spec_from(a: &Args) -> Result<(BasinOptions, crate::input::Resolved)> {
     let x = SweepAxis::parse(&a.x).context("--x")?;
     let y = SweepAxis::parse(&a.y).context("--y")?;
     let mut spec = BasinOptions::new(r.model, r.params, x, y)?;
-    spec.push = a.push.value.clone();
+    spec.push = a.push.resolve()?;
     spec.max_points = a.max_points;
     spec.max_steps = a.max_steps;
     spec.threads = a.threads;

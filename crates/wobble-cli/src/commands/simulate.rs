@@ -63,7 +63,7 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
             );
         }
     }
-    let opts = args.sim.value.clone();
+    let opts = args.sim.resolve()?;
     let memory = crate::input::memory_limit(usize::MAX);
     if opts.max_stored_steps.saturating_mul(BYTES_PER_STEP) > memory {
         bail!(
@@ -124,8 +124,8 @@ pub fn run(args: Args) -> Result<()> {
         Ending::Settled { t } => outln!(
             "settled: stopped at t = {} s (|φ|, |σ| ≤ {} over the last {} s)",
             fixed(t, 6),
-            num(args.sim.value.settle.unwrap_or_default().threshold),
-            num(args.sim.value.settle.unwrap_or_default().window)
+            num(args.sim.resolve()?.settle.unwrap_or_default().threshold),
+            num(args.sim.resolve()?.settle.unwrap_or_default().window)
         ),
         other => outln!("stopped at t = {} s: {other:?}", fixed(sim.t_final(), 6)),
     }

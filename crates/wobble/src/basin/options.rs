@@ -249,7 +249,8 @@ static PUSH_OPTIONS: [Decl<PushOptions>; 12] = [
     },
     Decl {
         key: "max_push",
-        kind: Kind::above(0.0, 1e3),
+        // a push is an initial condition, bounded as every parameter
+        kind: Kind::above(0.0, crate::params::MAX_MAGNITUDE),
         unset: Some("2 rad/s for sigma, 1 rad for phi"),
         unit: "rad/s or rad",
         doc: "Largest push tried (the cap S)",
