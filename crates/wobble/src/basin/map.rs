@@ -19,7 +19,7 @@ pub struct BasinOptions {
     /// Largest number of points allowed ([`DEFAULT_MAX_POINTS`]).
     pub max_points: usize,
     /// Refuse a map whose estimated integration steps exceed this
-    /// ([`BasinOptions::min_steps`]; default [`DEFAULT_MAX_STEPS`]), so that a mistyped
+    /// ([`SimProblem::min_steps`](crate::simulate::SimProblem::min_steps) of each point; default [`DEFAULT_MAX_STEPS`]), so that a mistyped
     /// horizon or grid is an error rather than a run of days.
     pub max_steps: u64,
     /// Worker threads; `None`: rayon's global pool (all cores, or `RAYON_NUM_THREADS`).
@@ -296,7 +296,7 @@ pub fn row_cells(
     Ok(out)
 }
 
-/// Compute a safe-perturbation map. See the [module documentation](self).
+/// Compute a safe-perturbation map. See the [module documentation](crate::basin).
 pub fn basin_map(spec: &BasinOptions, progress: Progress<'_>) -> Result<BasinMap, BasinError> {
     check_model(spec.model)?;
     spec.validate()?;

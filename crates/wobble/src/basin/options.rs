@@ -122,7 +122,7 @@ pub struct PushOptions {
     /// default Hale's, the regularised board's limit).
     pub solution: wobble_ode::SolutionConcept,
     /// In a map ([`basin_map`], [`basin_cells`], [`row_cells`]): start each point's search
-    /// from the bracket of its left neighbour in the same row (see [Warm start](self#warm-start)).
+    /// from the bracket of its left neighbour in the same row (see [Warm start](crate::basin#warm-start)).
     /// Default true; false runs the full scan and bisection at every point. A single
     /// [`safe_push`] always runs the full search.
     pub warm_start: bool,

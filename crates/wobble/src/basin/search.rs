@@ -61,7 +61,7 @@ impl SafePush {
 }
 
 /// The largest safe push at parameters `p` (validated), by scan, bisection and a
-/// monotonicity check (see the [module documentation](self)). Linearly unstable points
+/// monotonicity check (see the [module documentation](crate::basin)). Linearly unstable points
 /// return [`PushStatus::LinearlyUnstable`] without simulation.
 pub fn safe_push(kind: ModelKind, p: &Params, opts: &PushOptions) -> Result<SafePush, BasinError> {
     check_model(kind)?;
@@ -157,7 +157,7 @@ pub fn safe_push_simulated(
     })
 }
 
-/// The lattice of pushes that the bisection can reach (see [Warm start](self#warm-start)):
+/// The lattice of pushes that the bisection can reach (see [Warm start](crate::basin#warm-start)):
 /// `cells` = K·2^B lattice cells, `None` when the lattice is too fine to index (K·2^B >
 /// 2^52) and the warm start is off.
 pub(super) struct Lattice {
@@ -226,7 +226,7 @@ impl Lattice {
 
 /// The safe push at `p` (straight-line motion asymptotically stable), its search started
 /// from the lattice cell of `guess` (a neighbour's result) when it lies on the lattice:
-/// see [Warm start](self#warm-start). Without a usable guess, [`safe_push_simulated`].
+/// see [Warm start](crate::basin#warm-start). Without a usable guess, [`safe_push_simulated`].
 pub fn safe_push_from(
     kind: ModelKind,
     p: &Params,
