@@ -139,7 +139,7 @@ fn damped_basin_map_runs_and_records_options() {
     assert_eq!(csv.lines().count(), 10);
     let run: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
-    let args = &run["args"];
+    let args = &run["options"];
     for d in wobble::basin::PushOptions::declarations() {
         if d.offered_on(Face::Cli) {
             assert_eq!(
