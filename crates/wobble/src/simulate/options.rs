@@ -272,7 +272,8 @@ static SIM_OPTIONS: [crate::options::Decl<SimOptions>; 10] = {
         },
         Decl {
             key: "max_steps",
-            kind: Kind::Count { min: 1, max: u32::MAX as u64 },
+            // the memory bounds it (each face checks what it may allocate)
+            kind: Kind::Count { min: 1, max: u64::MAX },
             unset: None,
             unit: "",
             doc: "Most integration steps stored (a run that needs more is refused up front; about 450 bytes a step)",
