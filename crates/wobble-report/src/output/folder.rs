@@ -49,7 +49,21 @@ fn live() -> MutexGuard<'static, Vec<PathBuf>> {
 pub fn abandon_temporaries() -> MutexGuard<'static, Vec<PathBuf>> {
     let mut list = live();
     for tmp in list.drain(..) {
-        let _ = std::fs::remove_dir_all(&tmp);
+        // the run's other threads may still be writing into it: a removal that meets a file
+        // created meanwhile fails (the folder is not empty), so try again for a while
+        for _ in 0..200 {
+            match std::fs::remove_dir_all(&tmp) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    std::thread::sleep(std::time::Duration::from_millis(1))
+                }
+                _ => break,
+            }
+        }
+        if tmp.is_dir() {
+            // still there (written to all along): marked as ours, so that the next run,
+            // which removes a stale temporary only when it knows it as wobble's, does so
+            let _ = std::fs::write(tmp.join(WRITING), b"an interrupted wobble run left this\n");
+        }
     }
     list
 }
