@@ -3,6 +3,8 @@ computations that fail are WobbleError subclasses; nothing panics."""
 
 import os
 
+import re
+
 import pytest
 
 import wobble
@@ -162,7 +164,10 @@ def test_a_whole_number_argument_out_of_its_type_is_a_param_error_naming_it(call
         call()  # the valid call of the table's pattern runs
         return
     msg = one_line_param_error(call)
-    assert msg.startswith(field + ": must be a whole number from 0 to "), msg
+    # a declared option (wobble::options) says so in the declaration's words, prefixed
+    # by its analysis; the other whole-number arguments in src/args.rs's
+    declared = re.match(r"(simulate|basin): " + re.escape(field) + r": expected a whole number", msg)
+    assert declared or msg.startswith(field + ": must be a whole number from 0 to "), msg
 
 
 def test_an_axis_of_2_63_points_is_a_param_error_naming_the_limit():
@@ -225,7 +230,7 @@ def test_basin_max_push_is_bounded():
     msg = one_line_param_error(
         lambda: wobble.basin(wobble.Params(case="E.1"), x=("V", 1, 2, 2), y=("tau", 0.1, 0.2, 2), max_push=1e300)
     )
-    assert msg.startswith("max_push = 1e300: the largest push must be > 0 and at most 1e9"), msg
+    assert msg.startswith("basin: max_push = 1e300: a finite number with 0 < max_push ≤ 1e9"), msg
 
 
 def test_random_keywords_give_params_or_one_line_param_error():
