@@ -47,19 +47,13 @@ fn negated<T: Declared>(d: &Decl<T>) -> bool {
     d.kind == Kind::Flag && d.default_value() == Value::Flag(true)
 }
 
-/// Arg ids are leaked once per declaration so that clap can keep `&'static str`s; the
-/// declarations are static and the arguments are built once per process.
-fn id<T: Declared>(d: &'static Decl<T>) -> &'static str {
-    d.key
-}
-
 fn arg<T: Declared>(d: &'static Decl<T>) -> Arg {
     let long: &'static str = Box::leak(long_name(d).into_boxed_str());
     let mut help = d.help();
     if let Some(flag) = d.requires {
         help.push_str(&format!(" (with --{})", flag.replace('_', "-")));
     }
-    let mut a = Arg::new(id(d)).long(long).help(help);
+    let mut a = Arg::new(d.key).long(long).help(help);
     for alias in d.aliases {
         let alias: &'static str = Box::leak(alias.replace('_', "-").into_boxed_str());
         a = a.alias(alias);

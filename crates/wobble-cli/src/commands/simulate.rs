@@ -44,7 +44,7 @@ pub struct Args {
 const BYTES_PER_STEP: usize = 450;
 
 /// Run a simulation with the CLI's settings.
-pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
+pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation, SimOptions)> {
     let r = args.input.resolve()?;
     r.reject_delay_without_model()?;
     if args.samples < 2 || args.samples > 10_000_000 {
@@ -79,7 +79,7 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation)> {
         HistoryKind::StraightLine
     };
     let sim = simulate(r.model, &r.params, &opts, history)?;
-    Ok((r, sim))
+    Ok((r, sim, opts))
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -88,7 +88,8 @@ pub fn run(args: Args) -> Result<()> {
         .as_deref()
         .map(crate::input::begin_out)
         .transpose()?;
-    let (r, sim) = run_sim(&args)?;
+    let (r, sim, opts) = run_sim(&args)?;
+    let settle = opts.settle.unwrap_or_default();
     for w in &sim.warnings {
         errln!("warning: {w}");
     }
@@ -124,8 +125,8 @@ pub fn run(args: Args) -> Result<()> {
         Ending::Settled { t } => outln!(
             "settled: stopped at t = {} s (|φ|, |σ| ≤ {} over the last {} s)",
             fixed(t, 6),
-            num(args.sim.resolve()?.settle.unwrap_or_default().threshold),
-            num(args.sim.resolve()?.settle.unwrap_or_default().window)
+            num(settle.threshold),
+            num(settle.window)
         ),
         other => outln!("stopped at t = {} s: {other:?}", fixed(sim.t_final(), 6)),
     }

@@ -9,7 +9,6 @@ values are checked on the Rust side with the CLI's words. No default is typed he
 
 from __future__ import annotations
 
-import functools
 import inspect
 import json
 from typing import Any, Callable, Dict, List
@@ -67,13 +66,9 @@ def declared(analysis: str, face: str = "python") -> Callable[[Callable[..., Any
             for d in decls
         ]
 
-        @functools.wraps(fn)
-        def call(*args: Any, **kwargs: Any) -> Any:
-            return fn(*args, **kwargs)
-
-        call.__signature__ = sig.replace(parameters=positional + options + keyword)  # type: ignore[attr-defined]
-        if call.__doc__:
-            call.__doc__ = call.__doc__.replace("{options}", _doc_lines(decls).lstrip())
-        return call
+        fn.__signature__ = sig.replace(parameters=positional + options + keyword)  # type: ignore[attr-defined]
+        if fn.__doc__:
+            fn.__doc__ = fn.__doc__.replace("{options}", _doc_lines(decls).lstrip())
+        return fn
 
     return wrap
