@@ -3,8 +3,9 @@
 
 use crate::cols::{self, Cols};
 use crate::convert::ser_to_py;
+use crate::declared::options_from;
 use crate::errors::{self, guard, ParamError};
-use crate::grids::{method, verdict_code, verdict_from};
+use crate::grids::{verdict_code, verdict_from};
 use crate::params::PyParams;
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -13,22 +14,11 @@ use wobble::amplitude::{
     amplitude_sweep, AmplitudeOptions, AmplitudePoint, AmplitudeSweep, DirectionRun, Steady,
     SteadyOptions, SweepDirection,
 };
+use wobble::options::Face;
 use wobble::sweep::SweepAxis;
 
-/// The settling options of `wobble.amplitude`.
-pub struct SettleArgs<'a> {
-    pub window: f64,
-    pub min_time: f64,
-    pub max_time: f64,
-    pub rel_change: f64,
-    pub decay_level: f64,
-    pub kick: f64,
-    pub rtol: f64,
-    pub atol: f64,
-    pub method: &'a str,
-}
-
-/// The sweep's options from `wobble.amplitude`'s arguments, validated.
+/// The sweep's options from `wobble.amplitude`'s (or a plan's) arguments, validated: the
+/// settling options from the declared keywords given (`face`: who was asked).
 pub fn amplitude_options(
     params: &PyParams,
     vary: &str,
@@ -36,23 +26,14 @@ pub fn amplitude_options(
     stop: f64,
     points: usize,
     model: Option<&str>,
-    a: SettleArgs<'_>,
+    options: Option<&Bound<'_, PyDict>>,
+    face: Face,
 ) -> PyResult<AmplitudeOptions> {
     let kind = params.model_or(model)?;
     let axis = SweepAxis::new(vary, start, stop, points)
         .map_err(|e| ParamError::new_err(format!("vary/start/stop/points: {e}")))?;
     let mut spec = AmplitudeOptions::new(kind, params.p, axis).map_err(errors::basin)?;
-    spec.settle = SteadyOptions::default()
-        .window(a.window)
-        .min_time(a.min_time)
-        .max_time(a.max_time)
-        .rel_change(a.rel_change)
-        .decay_level(a.decay_level)
-        .kick(a.kick)
-        .rtol(a.rtol)
-        .atol(a.atol)
-        .method(method(a.method)?)
-        .solution(wobble_ode::SolutionConcept::Hale);
+    spec.settle = options_from::<SteadyOptions>(options, face)?;
     spec.validate().map_err(errors::basin)?;
     Ok(spec)
 }
@@ -287,11 +268,11 @@ impl PyAmplitude {
     }
 }
 
-/// amplitude(...) -> Amplitude. See `help(wobble.amplitude)`.
+/// amplitude(params, vary, start, stop, points=60, model=None, options=None, progress=None)
+/// -> Amplitude. See `help(wobble.amplitude)`; `options` are the declared keywords
+/// (`wobble::amplitude::SteadyOptions`).
 #[pyfunction]
-#[pyo3(signature = (params, vary, start, stop, points=60, model=None, window=10.0, min_time=40.0,
-    max_time=300.0, rel_change=0.01, decay_level=1e-4, kick=1e-3, rtol=1e-8, atol=1e-10,
-    method="dop853", progress=None))]
+#[pyo3(signature = (params, vary, start, stop, points=60, model=None, options=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn amplitude(
     py: Python<'_>,
@@ -301,15 +282,7 @@ pub fn amplitude(
     stop: f64,
     #[pyo3(from_py_with = crate::args::points)] points: usize,
     model: Option<&str>,
-    window: f64,
-    min_time: f64,
-    max_time: f64,
-    rel_change: f64,
-    decay_level: f64,
-    kick: f64,
-    rtol: f64,
-    atol: f64,
-    method: &str,
+    options: Option<&Bound<'_, PyDict>>,
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyAmplitude> {
     guard(|| {
@@ -320,17 +293,8 @@ pub fn amplitude(
             stop,
             points,
             model,
-            SettleArgs {
-                window,
-                min_time,
-                max_time,
-                rel_change,
-                decay_level,
-                kick,
-                rtol,
-                atol,
-                method,
-            },
+            options,
+            Face::Python,
         )?;
         let total = 2 * spec.axis.points;
         let s = crate::call::long(py, progress, total, errors::basin, move |ctl| {

@@ -18,7 +18,6 @@ use wobble::basin::{
 use wobble::linear::Verdict;
 use wobble::options::Face;
 use wobble::sweep::{sweep as lib_sweep, Cell, SweepAxis, SweepGrid, SweepOptions};
-use wobble_ode::Method;
 
 /// Verdict codes of `verdict` arrays: the index into this list.
 pub const VERDICT_NAMES: [&str; 6] = [
@@ -416,11 +415,6 @@ pub fn basin_options(
     spec.push = options_from::<PushOptions>(options, face)?;
     spec.max_points = max_points;
     Ok(spec)
-}
-
-/// A method by its name (`dopri5`, `dop853`, `radau5`, `auto`), the CLI's words otherwise.
-pub fn method(m: &str) -> PyResult<Method> {
-    Method::parse(m).map_err(|e| ParamError::new_err(e.to_string()))
 }
 
 /// A sweep tile's cells as columns (`verdict`, `abscissa`, `unstable`).

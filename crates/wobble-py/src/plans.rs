@@ -12,9 +12,7 @@
 //! pickling keeps the constructor's arguments and skips the whole-grid check on the worker
 //! (the tile checks its own points).
 
-use crate::amplitude::{
-    amplitude_options, direction_columns, direction_of, PyAmplitude, SettleArgs,
-};
+use crate::amplitude::{amplitude_options, direction_columns, direction_of, PyAmplitude};
 use crate::call;
 use crate::convert::to_py;
 use crate::errors::{self, guard, ParamError};
@@ -611,9 +609,7 @@ pub struct AmplitudePlan {
 #[pymethods]
 impl AmplitudePlan {
     #[new]
-    #[pyo3(signature = (params, vary, start, stop, points=60, model=None, window=10.0,
-        min_time=40.0, max_time=300.0, rel_change=0.01, decay_level=1e-4, kick=1e-3, rtol=1e-8,
-        atol=1e-10, method="dop853"))]
+    #[pyo3(signature = (params, vary, start, stop, points=60, model=None, options=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -623,15 +619,7 @@ impl AmplitudePlan {
         stop: f64,
         #[pyo3(from_py_with = crate::args::points)] points: usize,
         model: Option<&str>,
-        window: f64,
-        min_time: f64,
-        max_time: f64,
-        rel_change: f64,
-        decay_level: f64,
-        kick: f64,
-        rtol: f64,
-        atol: f64,
-        method: &str,
+        options: Option<Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         guard(|| {
             let spec = amplitude_options(
@@ -641,17 +629,8 @@ impl AmplitudePlan {
                 stop,
                 points,
                 model,
-                SettleArgs {
-                    window,
-                    min_time,
-                    max_time,
-                    rel_change,
-                    decay_level,
-                    kick,
-                    rtol,
-                    atol,
-                    method,
-                },
+                options.as_ref(),
+                Face::Distributed,
             )?;
             let items: Vec<Bound<'_, PyAny>> = vec![
                 params.into_any(),
@@ -660,15 +639,10 @@ impl AmplitudePlan {
                 stop.into_pyobject(py)?.into_any(),
                 points.into_pyobject(py)?.into_any(),
                 model.into_pyobject(py)?.into_any(),
-                window.into_pyobject(py)?.into_any(),
-                min_time.into_pyobject(py)?.into_any(),
-                max_time.into_pyobject(py)?.into_any(),
-                rel_change.into_pyobject(py)?.into_any(),
-                decay_level.into_pyobject(py)?.into_any(),
-                kick.into_pyobject(py)?.into_any(),
-                rtol.into_pyobject(py)?.into_any(),
-                atol.into_pyobject(py)?.into_any(),
-                method.into_pyobject(py)?.into_any(),
+                match options {
+                    Some(o) => o.into_any(),
+                    None => py.None().into_bound(py),
+                },
             ];
             Ok(AmplitudePlan {
                 spec,

@@ -9,6 +9,7 @@ from that face, not from the declarations.
 
 import csv
 import inspect
+import json
 import math
 import re
 
@@ -43,16 +44,21 @@ def same(py_default, cli_text):
     return str(py_default) == cli_text
 
 
-@pytest.mark.parametrize("cmd,funcs", [
-    ("basin", [wobble.basin, wd.basin]),
-    ("simulate", [wobble.simulate]),
-])
-def test_help_defaults_equal_python_signature_defaults(cli, cmd, funcs):
+def faces_of(cmd):
+    """(face, function) of every Python face offering analysis ``cmd``."""
+    out = [("python", getattr(wobble, cmd))]
+    if hasattr(wd, cmd):
+        out.append(("distributed", getattr(wd, cmd)))
+    return out
+
+
+@pytest.mark.parametrize("cmd", sorted(wobble._declared.DECLARATIONS))
+def test_help_defaults_equal_python_signature_defaults(cli, cmd):
     shown = help_defaults(cli, cmd)
-    for f in funcs:
+    for face, f in faces_of(cmd):
         sig = inspect.signature(f)
         checked = 0
-        for name in wobble._declared.defaults(cmd, "python"):
+        for name in wobble._declared.defaults(cmd, face):
             p = sig.parameters[name]
             flag = name.replace("_", "-")
             if isinstance(p.default, bool):
@@ -66,9 +72,53 @@ def test_help_defaults_equal_python_signature_defaults(cli, cmd, funcs):
             else:
                 assert same(p.default, shown[flag]), (cmd, name, p.default, shown[flag])
             checked += 1
-        assert checked >= 10, (cmd, checked)
+        # every declared option the face offers was found in --help
+        assert checked == len(wobble._declared.offered(cmd, face)) > 0, (cmd, face, checked)
         assert "{options}" not in f.__doc__
-        assert "horizon" in f.__doc__ if cmd == "basin" else "t_end" in f.__doc__
+        first = wobble._declared.offered(cmd, face)[0]["key"]
+        assert first in f.__doc__, (cmd, face)
+
+
+@pytest.fixture(scope="module")
+def explorer_meta():
+    """``/api/meta`` of a ``wobble explore`` started on a free loopback port."""
+    import subprocess
+    import urllib.request
+    from conftest import CLI
+
+    if CLI is None:
+        pytest.skip("no `wobble` binary")
+    proc = subprocess.Popen([CLI, "explore", "--port", "0"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        line = proc.stdout.readline()
+        m = re.search(r"http://([0-9.:]+)/", line)
+        assert m, line
+        with urllib.request.urlopen(f"http://{m.group(1)}/api/meta", timeout=30) as r:
+            yield json.load(r)
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+@pytest.mark.parametrize("cmd", sorted(wobble._declared.DECLARATIONS))
+def test_api_meta_defaults_equal_help_and_signature(cli, explorer_meta, cmd):
+    """The explorer's published defaults (/api/meta) are the CLI's and Python's, read from
+    each face."""
+    shown = help_defaults(cli, cmd)
+    sig = inspect.signature(getattr(wobble, cmd)).parameters
+    meta = {d["key"]: d for d in explorer_meta["options"][cmd]}
+    assert meta, cmd
+    for key, d in meta.items():
+        if key in sig:
+            assert d["default"] == sig[key].default, (cmd, key)
+        if isinstance(d["default"], bool) or "cli" in d["omitted"]:
+            continue
+        flag = key.replace("_", "-")
+        if d["default"] is None:
+            assert shown[flag] is None
+        else:
+            assert same(d["default"], shown[flag]), (cmd, key, d["default"], shown[flag])
 
 
 def test_options_are_refused_with_the_clis_words(cli):

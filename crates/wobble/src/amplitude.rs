@@ -111,54 +111,110 @@ impl Default for SteadyOptions {
 }
 
 impl SteadyOptions {
-    /// Check the settings against the delay τ.
+    /// Check the settings: each against its declaration
+    /// ([`SteadyOptions::declarations`](crate::options::Declared::declarations)), then the
+    /// rules between them and the delay τ (a window of at least τ; the longest run at least
+    /// the window and the shortest).
     pub fn validate(&self, tau: f64) -> Result<(), BasinError> {
+        crate::options::check_all(self).map_err(BasinError::from)?;
         let bad = |field: &'static str, v: f64, allowed: String| {
             Err(BasinError::InvalidOption {
                 field,
-                value: v.to_string(),
+                value: crate::fmt::num(v).to_string(),
                 allowed,
             })
         };
-        if !(self.window.is_finite() && self.window > 0.0 && self.window >= tau) {
+        if self.window < tau {
             return bad(
                 "window",
                 self.window,
-                format!("the window must be finite, > 0 and at least τ = {tau} s"),
+                format!("the window must be at least τ = {} s", crate::fmt::num(tau)),
             );
         }
-        if !(self.min_time.is_finite() && self.min_time >= 0.0) {
-            return bad("min_time", self.min_time, "must be ≥ 0 s".into());
-        }
-        if !(self.max_time.is_finite()
-            && self.max_time >= self.window
-            && self.max_time >= self.min_time
-            && self.max_time <= 1e5)
-        {
+        if self.max_time < self.window || self.max_time < self.min_time {
             return bad(
                 "max_time",
                 self.max_time,
-                "must be at least the window and min_time, and at most 100000 s".into(),
+                "must be at least the window and min_time".into(),
             );
-        }
-        if !(self.rel_change.is_finite() && self.rel_change > 0.0) {
-            return bad("rel_change", self.rel_change, "must be > 0".into());
-        }
-        if !(self.decay_level.is_finite() && self.decay_level > 0.0) {
-            return bad("decay_level", self.decay_level, "must be > 0 rad".into());
-        }
-        if !(self.kick.is_finite() && self.kick >= 0.0) {
-            return bad("kick", self.kick, "must be ≥ 0 rad/s".into());
-        }
-        if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol < 1.0) {
-            return bad("rtol", self.rtol, "0 < rtol < 1".into());
-        }
-        if !(self.atol.is_finite() && self.atol >= 0.0) {
-            return bad("atol", self.atol, "atol ≥ 0".into());
         }
         Ok(())
     }
 }
+
+/// The options of an amplitude sweep, declared once ([`crate::options`]): `wobble
+/// amplitude`'s arguments, `wobble.amplitude`'s and `wobble.distributed.amplitude`'s
+/// keywords, `run.json`.
+impl crate::options::Declared for SteadyOptions {
+    const ANALYSIS: &'static str = "amplitude";
+    const OMITTED: &'static [crate::options::Omission] = &[crate::options::Omission {
+        face: crate::options::Face::Explorer,
+        why: "the explorer draws stability charts and simulations, not amplitude sweeps",
+    }];
+
+    fn declarations() -> &'static [crate::options::Decl<Self>] {
+        &STEADY_OPTIONS
+    }
+}
+
+static STEADY_OPTIONS: [crate::options::Decl<SteadyOptions>; 10] = {
+    use crate::options::{choice_option, real_option, solution_option, Kind, ATOL_DOC, RTOL_DOC};
+    const MAX_TIME: f64 = 1e5;
+    [
+        real_option!(
+            "window",
+            window,
+            Kind::above(0.0, MAX_TIME),
+            "s",
+            "Measuring window: the amplitude is max |φ| over one window (at least τ)"
+        ),
+        real_option!(
+            "min_time",
+            min_time,
+            Kind::closed(0.0, MAX_TIME),
+            "s",
+            "Shortest integration per value"
+        ),
+        real_option!(
+            "max_time",
+            max_time,
+            Kind::above(0.0, MAX_TIME),
+            "s",
+            "Longest integration per value (at least window and min_time)"
+        ),
+        real_option!(
+            "rel_change",
+            rel_change,
+            Kind::above(0.0, f64::INFINITY),
+            "",
+            "Relative change between two windows below which the oscillation is steady"
+        ),
+        real_option!(
+            "decay_level",
+            decay_level,
+            Kind::above(0.0, f64::INFINITY),
+            "rad",
+            "Amplitude below which the motion has decayed to straight running"
+        ),
+        real_option!(
+            "kick",
+            kick,
+            Kind::closed(0.0, crate::params::MAX_MAGNITUDE),
+            "rad/s",
+            "Kick added to σ when the carried motion has decayed"
+        ),
+        real_option!("rtol", rtol, Kind::open(0.0, 1.0), "", RTOL_DOC),
+        real_option!("atol", atol, Kind::below(0.0, 1.0), "", ATOL_DOC),
+        choice_option!(
+            "method",
+            method,
+            Method,
+            &["dop853", "dopri5", "radau5", "auto"],
+            "Integrator: dop853, dopri5, radau5 (implicit: damped trucks at small c_t are stiff) or auto (radau5 when the model is stiff, else dop853)"
+        ),
+        solution_option!(solution),
+    ]
+};
 
 /// What the motion settled to at one value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

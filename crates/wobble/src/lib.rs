@@ -95,7 +95,7 @@ pub struct ReadmeDoctests;
 /// }
 /// let e = run().unwrap_err();
 /// assert!(matches!(e, wobble::Error::Sim(_)));
-/// assert_eq!(e.to_string(), "t_end = -1: the end time must be a finite number > 0 s");
+/// assert_eq!(e.to_string(), "t_end = -1: a finite number with t_end > 0 s");
 /// ```
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]

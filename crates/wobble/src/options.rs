@@ -251,6 +251,9 @@ pub struct OptionError {
     pub analysis: &'static str,
     /// The option's key (or the unknown key, echoed).
     pub key: String,
+    /// The declared key (`"option"` for a key that is not declared): the static name an
+    /// analysis's error type keeps.
+    pub field: &'static str,
     /// The value as given (shortened).
     pub value: String,
     /// What is allowed.
@@ -291,17 +294,19 @@ impl<T: Declared> Decl<T> {
                 max,
                 max_open,
             } => {
-                let lo = if min == f64::NEG_INFINITY {
-                    String::new()
-                } else {
-                    format!("{} {} ", num(min), if min_open { "<" } else { "≤" })
+                let lo_op = if min_open { "<" } else { "≤" };
+                let hi_op = if max_open { "<" } else { "≤" };
+                let key = self.key;
+                let range = match (min == f64::NEG_INFINITY, max == f64::INFINITY) {
+                    (true, true) => key.to_string(),
+                    // one bound: "t_end > 0 s", read with the key first
+                    (false, true) => {
+                        format!("{key} {} {}", if min_open { ">" } else { "≥" }, num(min))
+                    }
+                    (true, false) => format!("{key} {hi_op} {}", num(max)),
+                    (false, false) => format!("{} {lo_op} {key} {hi_op} {}", num(min), num(max)),
                 };
-                let hi = if max == f64::INFINITY {
-                    String::new()
-                } else {
-                    format!(" {} {}", if max_open { "<" } else { "≤" }, num(max))
-                };
-                format!("a finite number with {lo}{}{hi}{unit}", self.key)
+                format!("a finite number with {range}{unit}")
             }
             Kind::Count { min, max } => {
                 format!("a whole number with {min} ≤ {} ≤ {max}{unit}", self.key)
@@ -319,6 +324,7 @@ impl<T: Declared> Decl<T> {
         OptionError {
             analysis: T::ANALYSIS,
             key: self.key.to_string(),
+            field: self.key,
             value: echo(&value.to_string()),
             allowed: self.allowed(),
         }
@@ -456,6 +462,7 @@ pub fn unknown<T: Declared>(key: &str) -> OptionError {
     OptionError {
         analysis: T::ANALYSIS,
         key: echo(key),
+        field: "option",
         value: "…".into(),
         allowed: format!(
             "not an option of {}; the options are {}",
@@ -481,6 +488,7 @@ pub fn apply_given<T: Declared>(opts: &mut T, given: &[(&str, Value)]) -> Result
             return Err(OptionError {
                 analysis: T::ANALYSIS,
                 key: echo(k),
+                field: "option",
                 value: "…".into(),
                 allowed: "given twice; give each option once".into(),
             });
@@ -501,6 +509,7 @@ pub fn apply_given<T: Declared>(opts: &mut T, given: &[(&str, Value)]) -> Result
                 return Err(OptionError {
                     analysis: T::ANALYSIS,
                     key: d.key.to_string(),
+                    field: d.key,
                     value: echo(&v.to_string()),
                     allowed: format!("only with {flag_key} on"),
                 });
@@ -551,6 +560,10 @@ pub fn all_json() -> serde_json::Value {
         crate::simulate::SimOptions::ANALYSIS.into(),
         declarations_json::<crate::simulate::SimOptions>(),
     );
+    m.insert(
+        crate::amplitude::SteadyOptions::ANALYSIS.into(),
+        declarations_json::<crate::amplitude::SteadyOptions>(),
+    );
     serde_json::Value::Object(m)
 }
 
@@ -580,3 +593,110 @@ pub fn count(v: &Value) -> u64 {
 pub fn flag(v: &Value) -> bool {
     matches!(v, Value::Flag(true))
 }
+
+/// The doc of every `solution` option (basin, simulate, amplitude, …): one sentence, one
+/// place.
+pub const SOLUTION_DOC: &str = "Which solution of the neutral delayed skater a push starts: hale (the difference operator σ + α_V θ_a cos φ sin β continuous, σ jumps at every kτ: the limit of a small truck damper c_t → 0) or pointwise (σ continuous, as the thesis's App. E figures)";
+
+/// The names of a `solution` option.
+pub const SOLUTION_NAMES: &[&str] = &["hale", "pointwise"];
+
+/// The doc of an `atol` option.
+pub const ATOL_DOC: &str = "Absolute tolerance of the integrator (angles in rad)";
+
+/// The doc of an `rtol` option without more to say.
+pub const RTOL_DOC: &str = "Relative tolerance of the integrator";
+
+/// A declaration of a real option held in the field path `$($f).+` of the option struct:
+/// `real_option!("horizon", horizon, Kind::above(0.0, 1e5), "s", "doc")`. The other
+/// fields of [`Decl`] are the plain ones (nothing omitted, required or aliased); change
+/// them with struct update syntax, `Decl { omitted: X, ..real_option!(…) }`.
+macro_rules! real_option {
+    ($key:literal, $($f:ident).+, $kind:expr, $unit:literal, $doc:expr) => {
+        $crate::options::Decl {
+            key: $key,
+            kind: $kind,
+            unset: None,
+            unit: $unit,
+            doc: $doc,
+            omitted: &[],
+            requires: None,
+            aliases: &[],
+            get: |o| $crate::options::Value::Real(o.$($f).+),
+            set: |o, v| o.$($f).+ = $crate::options::real(v),
+        }
+    };
+}
+
+/// A declaration of a whole-number option held in a `usize` (or `u64`, `u32`) field.
+macro_rules! count_option {
+    ($key:literal, $($f:ident).+ as $t:ty, $min:expr, $max:expr, $unit:literal, $doc:expr) => {
+        $crate::options::Decl {
+            key: $key,
+            kind: $crate::options::Kind::Count { min: $min, max: $max },
+            unset: None,
+            unit: $unit,
+            doc: $doc,
+            omitted: &[],
+            requires: None,
+            aliases: &[],
+            get: |o| $crate::options::Value::Count(o.$($f).+ as u64),
+            set: |o, v| o.$($f).+ = $crate::options::count(v) as $t,
+        }
+    };
+}
+
+/// A declaration of a choice held in a field of enumeration `$e` (with `$e::ALL` and
+/// `$e::name`), offering the names `$names` (a subset of the enumeration's, in the order
+/// the faces list them).
+macro_rules! choice_option {
+    ($key:literal, $($f:ident).+, $e:ty, $names:expr, $doc:expr) => {
+        $crate::options::Decl {
+            key: $key,
+            kind: $crate::options::Kind::Choice($names),
+            unset: None,
+            unit: "",
+            doc: $doc,
+            omitted: &[],
+            requires: None,
+            aliases: &[],
+            get: |o| $crate::options::Value::Choice(o.$($f).+.name()),
+            set: |o, v| {
+                o.$($f).+ = $crate::options::choice(v, &<$e>::ALL, <$e>::name).unwrap_or(o.$($f).+)
+            },
+        }
+    };
+}
+
+/// A declaration of a flag held in a `bool` field.
+macro_rules! flag_option {
+    ($key:literal, $($f:ident).+, $doc:expr) => {
+        $crate::options::Decl {
+            key: $key,
+            kind: $crate::options::Kind::Flag,
+            unset: None,
+            unit: "",
+            doc: $doc,
+            omitted: &[],
+            requires: None,
+            aliases: &[],
+            get: |o| $crate::options::Value::Flag(o.$($f).+),
+            set: |o, v| o.$($f).+ = $crate::options::flag(v),
+        }
+    };
+}
+
+/// The `solution` option (Hale's or the pointwise solution) held in field `$f`.
+macro_rules! solution_option {
+    ($($f:ident).+) => {
+        choice_option!(
+            "solution",
+            $($f).+,
+            wobble_ode::SolutionConcept,
+            $crate::options::SOLUTION_NAMES,
+            $crate::options::SOLUTION_DOC
+        )
+    };
+}
+
+pub(crate) use {choice_option, count_option, flag_option, real_option, solution_option};

@@ -298,7 +298,7 @@ fn bad_problems_are_refused() {
         .into();
     assert_eq!(
         e.to_string(),
-        "rtol = 0: the relative tolerance must lie in 2.220446e-14 ≤ rtol < 1 (e.g. 1e-8)"
+        "rtol = 0: a finite number with 2.220446e-14 ≤ rtol < 1"
     );
 }
 

@@ -3,6 +3,7 @@
 //! run's state and last τ seconds), with the linear saddle-node/Hopf values drawn as
 //! vertical lines. Writes `amplitude.csv`, `amplitude.json` and `amplitude.svg`/`.png`.
 
+use crate::declared::Opts;
 use crate::input::ParamArgs;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -11,7 +12,6 @@ use std::path::PathBuf;
 use std::time::Instant;
 use wobble::amplitude::{amplitude_sweep, AmplitudeOptions, SteadyOptions};
 use wobble::sweep::SweepAxis;
-use wobble_ode::Method;
 use wobble_report::amplitude::{crossing_text, metadata, write_outputs};
 use wobble_report::basin::fixed_text;
 
@@ -31,40 +31,11 @@ pub struct Args {
     /// Number of values.
     #[arg(long, default_value_t = 60)]
     pub points: usize,
-    /// Measuring window [s]: the amplitude is max |φ| over one window.
-    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
-    pub window: f64,
-    /// Shortest integration per value [s].
-    #[arg(long, default_value_t = 40.0, allow_hyphen_values = true)]
-    pub min_time: f64,
-    /// Longest integration per value [s].
-    #[arg(long, default_value_t = 300.0, allow_hyphen_values = true)]
-    pub max_time: f64,
-    /// Relative change between two windows below which the oscillation is steady.
-    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
-    pub rel_change: f64,
-    /// Amplitude below which the motion has decayed to straight running [rad].
-    #[arg(long, default_value_t = 1e-4, allow_hyphen_values = true)]
-    pub decay_level: f64,
-    /// Kick added to σ [rad/s] when the carried motion has decayed.
-    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
-    pub kick: f64,
-    /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
-    pub rtol: f64,
-    /// Absolute tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
-    pub atol: f64,
-    /// Integrator: dop853 (default), dopri5, radau5 (implicit: damped trucks at small c_t
-    /// are stiff) or auto (radau5 when the model is stiff, else dop853).
-    #[arg(long, default_value = "dop853", value_parser = ["dop853", "dopri5", "radau5", "auto"])]
-    pub method: String,
-    /// Which solution of the neutral delayed skater a kick starts: hale (default) keeps the
-    /// difference operator σ + α_V θ_a cos φ sin β continuous, so σ jumps at every kτ — the
-    /// limit of a board with a small truck damper c_t → 0; pointwise keeps σ continuous (the
-    /// thesis's App. E runs).
-    #[arg(long, default_value = "hale", value_parser = ["hale", "pointwise"])]
-    pub solution: String,
+    /// The sweep's settling and integration options, declared once in the library
+    /// (`wobble::amplitude::SteadyOptions`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub settle: Opts<SteadyOptions>,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     #[serde(serialize_with = "crate::input::path_text")]
@@ -80,17 +51,7 @@ pub fn spec_from(a: &Args) -> Result<(AmplitudeOptions, crate::input::Resolved)>
     let axis =
         SweepAxis::new(&a.vary, a.from, a.to, a.points).context("--vary/--from/--to/--points")?;
     let mut spec = AmplitudeOptions::new(r.model, r.params, axis)?;
-    spec.settle = SteadyOptions::default()
-        .window(a.window)
-        .min_time(a.min_time)
-        .max_time(a.max_time)
-        .rel_change(a.rel_change)
-        .decay_level(a.decay_level)
-        .kick(a.kick)
-        .rtol(a.rtol)
-        .atol(a.atol)
-        .method(Method::parse(&a.method)?)
-        .solution(wobble_ode::SolutionConcept::parse(&a.solution)?);
+    spec.settle = a.settle.resolve()?;
     spec.validate()?;
     Ok((spec, r))
 }

@@ -352,6 +352,7 @@ def basin(
         close()
 
 
+@declared("amplitude")
 def amplitude(
     params: Params,
     vary: str,
@@ -359,16 +360,8 @@ def amplitude(
     stop: float,
     points: int = 60,
     model: Optional[str] = None,
-    window: float = 10.0,
-    min_time: float = 40.0,
-    max_time: float = 300.0,
-    rel_change: float = 0.01,
-    decay_level: float = 1e-4,
-    kick: float = 1e-3,
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    method: str = "dop853",
     progress: ProgressArg = False,
+    **options: Any,
 ) -> Amplitude:
     """The steady amplitude max |φ| against one parameter, by simulation, in a forward and
     a backward sweep (as ``wobble amplitude --vary VARY --from START --to STOP``): each run
@@ -378,15 +371,13 @@ def amplitude(
     ----------
     vary : str
         The parameter (V, P, D, tau, …); ``points`` values from ``start`` to ``stop``.
-    window, min_time, max_time : float
-        Measuring window, shortest and longest integration per value [s].
-    rel_change, decay_level, kick : float
-        Steadiness test, the amplitude counted as decayed [rad], the kick added to σ [rad/s]
-        when the carried motion has decayed.
-    rtol, atol, method
-        Integrator settings ("dop853" default, or "dopri5").
     progress : bool or callable
         As in :func:`sweep`, counting the 2 × points runs.
+    {options}
+
+    The sweep's options are declared once in the library
+    (``wobble::amplitude::SteadyOptions``): the same keys, defaults and checks as
+    ``wobble amplitude --help``.
 
     Returns
     -------
@@ -397,10 +388,7 @@ def amplitude(
     """
     cb, close = _progress(progress, "amplitude")
     try:
-        return _wobble.amplitude(
-            params, vary, start, stop, points, model, window, min_time, max_time, rel_change,
-            decay_level, kick, rtol, atol, method, cb,
-        )
+        return _wobble.amplitude(params, vary, start, stop, points, model, options, cb)
     finally:
         close()
 

@@ -151,10 +151,8 @@ pub enum BasinError {
 
 impl From<crate::options::OptionError> for BasinError {
     fn from(e: crate::options::OptionError) -> Self {
-        // the declared keys are static; an unknown key is not a field of ours
-        let field = crate::options::declaration::<PushOptions>(&e.key).map_or("option", |d| d.key);
         BasinError::InvalidOption {
-            field,
+            field: e.field,
             value: e.value,
             allowed: e.allowed,
         }

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::fmt::num;
-use crate::options::{choice, count, flag, real, Decl, Declared, Face, Kind, Omission, Value};
+use crate::options::{flag, real, Decl, Declared, Face, Kind, Omission, Value};
 
 /// What is pushed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -219,167 +219,106 @@ impl Declared for PushOptions {
     }
 }
 
-static PUSH_OPTIONS: [Decl<PushOptions>; 12] = [
-    Decl {
-        key: "perturb",
-        kind: Kind::Choice(&["sigma", "phi"]),
-        unset: None,
-        unit: "",
-        doc: "What is pushed: sigma (σ(0) [rad/s], with φ(0) = 0) or phi (φ(0) [rad], with σ(0) = 0)",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Choice(o.perturbation.name()),
-        set: |o, v| {
-            o.perturbation =
-                choice(v, &Perturbation::ALL, Perturbation::name).unwrap_or(o.perturbation)
+static PUSH_OPTIONS: [Decl<PushOptions>; 12] = {
+    use crate::options::{
+        choice_option, count_option, flag_option, real_option, solution_option, ATOL_DOC,
+    };
+    const LIBRARY_ONLY: &str =
+        "a safe push is defined from straight running (Appendix E); set it in the library";
+    [
+        choice_option!(
+            "perturb",
+            perturbation,
+            Perturbation,
+            &["sigma", "phi"],
+            "What is pushed: sigma (σ(0) [rad/s], with φ(0) = 0) or phi (φ(0) [rad], with σ(0) = 0)"
+        ),
+        real_option!(
+            "horizon",
+            horizon,
+            Kind::above(0.0, 1e5),
+            "s",
+            "A push is survived if the skater does not fall (|φ| = π/2) within this time"
+        ),
+        Decl {
+            key: "max_push",
+            // a push is an initial condition, bounded as every parameter
+            kind: Kind::above(0.0, crate::params::MAX_MAGNITUDE),
+            unset: Some("2 rad/s for sigma, 1 rad for phi"),
+            unit: "rad/s or rad",
+            doc: "Largest push tried (the cap S)",
+            omitted: &[],
+            requires: None,
+            aliases: &[],
+            get: |o| o.max_push.map_or(Value::Unset, Value::Real),
+            set: |o, v| {
+                o.max_push = match v {
+                    Value::Unset => None,
+                    v => Some(real(v)),
+                }
+            },
         },
-    },
-    Decl {
-        key: "horizon",
-        kind: Kind::above(0.0, 1e5),
-        unset: None,
-        unit: "s",
-        doc: "A push is survived if the skater does not fall (|φ| = π/2) within this time",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Real(o.horizon),
-        set: |o, v| o.horizon = real(v),
-    },
-    Decl {
-        key: "max_push",
-        // a push is an initial condition, bounded as every parameter
-        kind: Kind::above(0.0, crate::params::MAX_MAGNITUDE),
-        unset: Some("2 rad/s for sigma, 1 rad for phi"),
-        unit: "rad/s or rad",
-        doc: "Largest push tried (the cap S)",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| o.max_push.map_or(Value::Unset, Value::Real),
-        set: |o, v| {
-            o.max_push = match v {
-                Value::Unset => None,
-                v => Some(real(v)),
-            }
+        count_option!(
+            "coarse",
+            coarse as usize,
+            1,
+            1000,
+            "",
+            "Coarse pushes scanned upwards before bisecting (max_push · k/coarse)"
+        ),
+        count_option!(
+            "refine",
+            refine as usize,
+            0,
+            60,
+            "",
+            "Bisection steps in the first coarse interval that falls"
+        ),
+        real_option!(
+            "rtol",
+            rtol,
+            Kind::open(0.0, 1.0),
+            "",
+            "Relative tolerance of the integrator (1e-5: on a 60 × 60 map every verdict agreed with DOP853 at 1e-9)"
+        ),
+        real_option!("atol", atol, Kind::below(0.0, 1.0), "", ATOL_DOC),
+        choice_option!(
+            "method",
+            method,
+            Method,
+            &["dopri5", "dop853", "radau5", "auto"],
+            "Integrator: dopri5 (fast at the map's tolerance), dop853, radau5 (implicit, for stiff damped trucks) or auto (radau5 when the model is stiff)"
+        ),
+        Decl {
+            omitted: &[
+                Omission { face: Face::Cli, why: LIBRARY_ONLY },
+                Omission { face: Face::Python, why: LIBRARY_ONLY },
+                Omission { face: Face::Distributed, why: LIBRARY_ONLY },
+            ],
+            ..choice_option!(
+                "history",
+                history,
+                HistoryKind,
+                &["straight-line", "constant"],
+                "History on [−τ, 0] of the delayed skater's runs"
+            )
         },
-    },
-    Decl {
-        key: "coarse",
-        kind: Kind::Count { min: 1, max: 1000 },
-        unset: None,
-        unit: "",
-        doc: "Coarse pushes scanned upwards before bisecting (max_push · k/coarse)",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Count(o.coarse as u64),
-        set: |o, v| o.coarse = count(v) as usize,
-    },
-    Decl {
-        key: "refine",
-        kind: Kind::Count { min: 0, max: 60 },
-        unset: None,
-        unit: "",
-        doc: "Bisection steps in the first coarse interval that falls",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Count(o.refine as u64),
-        set: |o, v| o.refine = count(v) as usize,
-    },
-    Decl {
-        key: "rtol",
-        kind: Kind::open(0.0, 1.0),
-        unset: None,
-        unit: "",
-        doc: "Relative tolerance of the integrator (1e-5: on a 60 × 60 map every verdict agreed with DOP853 at 1e-9)",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Real(o.rtol),
-        set: |o, v| o.rtol = real(v),
-    },
-    Decl {
-        key: "atol",
-        kind: Kind::below(0.0, 1.0),
-        unset: None,
-        unit: "",
-        doc: "Absolute tolerance of the integrator (angles in rad)",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Real(o.atol),
-        set: |o, v| o.atol = real(v),
-    },
-    Decl {
-        key: "method",
-        kind: Kind::Choice(&["dopri5", "dop853", "radau5", "auto"]),
-        unset: None,
-        unit: "",
-        doc: "Integrator: dopri5 (fast at the map's tolerance), dop853, radau5 (implicit, for stiff damped trucks) or auto (radau5 when the model is stiff)",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Choice(o.method.name()),
-        set: |o, v| o.method = choice(v, &Method::ALL, Method::name).unwrap_or(o.method),
-    },
-    Decl {
-        key: "history",
-        kind: Kind::Choice(&["straight-line", "constant"]),
-        unset: None,
-        unit: "",
-        doc: "History on [−τ, 0] of the delayed skater's runs",
-        omitted: &[
-            Omission { face: Face::Cli, why: "a safe push is defined from straight running (Appendix E); set it in the library" },
-            Omission { face: Face::Python, why: "a safe push is defined from straight running (Appendix E); set it in the library" },
-            Omission { face: Face::Distributed, why: "a safe push is defined from straight running (Appendix E); set it in the library" },
-        ],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Choice(o.history.name()),
-        set: |o, v| {
-            o.history = choice(v, &HistoryKind::ALL, HistoryKind::name).unwrap_or(o.history)
+        real_option!(
+            "capture",
+            capture,
+            Kind::below(0.0, 0.5),
+            "",
+            "Early stop of a survived run once max(|φ|, |σ|/α_g) has stayed below capture · φ* for τ (φ*: the smallest nontrivial equilibrium tilt), where |Re λ₁| · horizon ≥ 1; 0 runs every survivor to the horizon"
+        ),
+        solution_option!(solution),
+        Decl {
+            get: |o| Value::Flag(!o.warm_start),
+            set: |o, v| o.warm_start = !flag(v),
+            ..flag_option!(
+                "exhaustive",
+                warm_start,
+                "Run the full scan and bisection at every point of a map instead of starting from the left neighbour's bracket (the warm start, ≈ 3× fewer simulations, the same brackets wherever survival is monotone in the push)"
+            )
         },
-    },
-    Decl {
-        key: "capture",
-        kind: Kind::below(0.0, 0.5),
-        unset: None,
-        unit: "",
-        doc: "Early stop of a survived run once max(|φ|, |σ|/α_g) has stayed below capture · φ* for τ (φ*: the smallest nontrivial equilibrium tilt), where |Re λ₁| · horizon ≥ 1; 0 runs every survivor to the horizon",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Real(o.capture),
-        set: |o, v| o.capture = real(v),
-    },
-    Decl {
-        key: "solution",
-        kind: Kind::Choice(&["hale", "pointwise"]),
-        unset: None,
-        unit: "",
-        doc: "Which solution of the neutral delayed skater a push starts: hale (the difference operator continuous, σ jumps at every kτ: the limit of a small truck damper) or pointwise (σ continuous, as the thesis's App. E figures)",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Choice(o.solution.name()),
-        set: |o, v| {
-            o.solution = choice(v, &wobble_ode::SolutionConcept::ALL, wobble_ode::SolutionConcept::name)
-                .unwrap_or(o.solution)
-        },
-    },
-    Decl {
-        key: "exhaustive",
-        kind: Kind::Flag,
-        unset: None,
-        unit: "",
-        doc: "Run the full scan and bisection at every point of a map instead of starting from the left neighbour's bracket (the warm start, ≈ 3× fewer simulations, the same brackets wherever survival is monotone in the push)",
-        omitted: &[],
-        requires: None,
-        aliases: &[],
-        get: |o| Value::Flag(!o.warm_start),
-        set: |o, v| o.warm_start = !flag(v),
-    },
-];
+    ]
+};

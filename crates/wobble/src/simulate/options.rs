@@ -1,7 +1,6 @@
 //! The options of a run and why a run could not be made.
 
 use crate::error::ModelError;
-use wobble_fmt::num;
 use wobble_ode::{Method, SolutionConcept};
 
 /// Options of a simulation: end time, tolerances, method, the fall stop, the memory limit.
@@ -77,56 +76,11 @@ impl Default for SimOptions {
 }
 
 impl SimOptions {
-    /// Check every field; the first one out of range is the error.
+    /// Check every field against its declaration
+    /// ([`SimOptions::declarations`](crate::options::Declared::declarations)); the first
+    /// one out of range is the error.
     pub fn validate(&self) -> Result<(), SimError> {
-        if !(self.t_end.is_finite() && self.t_end > 0.0) {
-            return Err(SimError::invalid(
-                "t_end",
-                num(self.t_end),
-                "the end time must be a finite number > 0 s",
-            ));
-        }
-        if !(self.rtol.is_finite() && (MIN_RTOL..1.0).contains(&self.rtol)) {
-            return Err(SimError::invalid(
-                "rtol",
-                num(self.rtol),
-                format!(
-                    "the relative tolerance must lie in {} ≤ rtol < 1 (e.g. 1e-8)",
-                    num(MIN_RTOL)
-                ),
-            ));
-        }
-        if !(self.atol.is_finite() && (0.0..1.0).contains(&self.atol)) {
-            return Err(SimError::invalid(
-                "atol",
-                num(self.atol),
-                "the absolute tolerance must lie in 0 ≤ atol < 1 (e.g. 1e-10; angles are in rad)",
-            ));
-        }
-        if self.max_stored_steps == 0 {
-            return Err(SimError::invalid(
-                "max_stored_steps",
-                0,
-                "at least 1 stored step",
-            ));
-        }
-        if let Some(st) = &self.settle {
-            if !(st.threshold.is_finite() && st.threshold > 0.0) {
-                return Err(SimError::invalid(
-                    "settle_threshold",
-                    st.threshold,
-                    "the settling threshold must be a finite number > 0 (rad, rad/s)",
-                ));
-            }
-            if !(st.window.is_finite() && st.window > 0.0) {
-                return Err(SimError::invalid(
-                    "settle_window",
-                    st.window,
-                    "the settling window must be a finite number > 0 s",
-                ));
-            }
-        }
-        Ok(())
+        crate::options::check_all(self).map_err(SimError::from)
     }
 
     /// The solver options: method and tolerances, at most `max_stored_steps` stored steps
@@ -165,6 +119,16 @@ pub enum SimError {
     Param(#[from] crate::error::ParamError),
 }
 
+impl From<crate::options::OptionError> for SimError {
+    fn from(e: crate::options::OptionError) -> Self {
+        SimError::InvalidOption {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        }
+    }
+}
+
 impl SimError {
     pub(crate) fn invalid(
         field: &'static str,
@@ -190,98 +154,58 @@ impl crate::options::Declared for SimOptions {
 }
 
 static SIM_OPTIONS: [crate::options::Decl<SimOptions>; 10] = {
-    use crate::options::{choice, count, flag, real, Decl, Face, Kind, Omission, Value};
+    use crate::options::{
+        choice_option, count_option, flag_option, real, real_option, solution_option, Decl, Face,
+        Kind, Omission, Value, ATOL_DOC, RTOL_DOC,
+    };
     const EXPLORER_FIXED: &[Omission] = &[Omission {
         face: Face::Explorer,
         why: "the explorer's runs use the library's settings (its page asks for t_end only)",
     }];
     [
+        real_option!("t_end", t_end, Kind::above(0.0, f64::INFINITY), "s", "End time"),
         Decl {
-            key: "t_end",
-            kind: Kind::above(0.0, f64::INFINITY),
-            unset: None,
-            unit: "s",
-            doc: "End time",
-            omitted: &[],
-            requires: None,
-            aliases: &[],
-            get: |o| Value::Real(o.t_end),
-            set: |o, v| o.t_end = real(v),
+            omitted: EXPLORER_FIXED,
+            ..real_option!("rtol", rtol, Kind::below(MIN_RTOL, 1.0), "", RTOL_DOC)
         },
         Decl {
-            key: "rtol",
-            kind: Kind::below(MIN_RTOL, 1.0),
-            unset: None,
-            unit: "",
-            doc: "Relative tolerance of the integrator",
             omitted: EXPLORER_FIXED,
-            requires: None,
-            aliases: &[],
-            get: |o| Value::Real(o.rtol),
-            set: |o, v| o.rtol = real(v),
+            ..real_option!("atol", atol, Kind::below(0.0, 1.0), "", ATOL_DOC)
         },
         Decl {
-            key: "atol",
-            kind: Kind::below(0.0, 1.0),
-            unset: None,
-            unit: "",
-            doc: "Absolute tolerance of the integrator (angles in rad)",
             omitted: EXPLORER_FIXED,
-            requires: None,
-            aliases: &[],
-            get: |o| Value::Real(o.atol),
-            set: |o, v| o.atol = real(v),
+            ..choice_option!(
+                "method",
+                method,
+                Method,
+                &["auto", "dop853", "dopri5", "radau5"],
+                "Integrator: auto (dop853, or the implicit radau5 when the model is stiff: damped trucks at small c_t, rate s_t/c_t), dop853 (8th order), dopri5, radau5"
+            )
         },
         Decl {
-            key: "method",
-            kind: Kind::Choice(&["auto", "dop853", "dopri5", "radau5"]),
-            unset: None,
-            unit: "",
-            doc: "Integrator: auto (dop853, or the implicit radau5 when the model is stiff: damped trucks at small c_t, rate s_t/c_t), dop853 (8th order), dopri5, radau5",
             omitted: EXPLORER_FIXED,
-            requires: None,
-            aliases: &[],
-            get: |o| Value::Choice(o.method.name()),
-            set: |o, v| o.method = choice(v, &Method::ALL, Method::name).unwrap_or(o.method),
+            ..solution_option!(solution)
         },
         Decl {
-            key: "solution",
-            kind: Kind::Choice(&["hale", "pointwise"]),
-            unset: None,
-            unit: "",
-            doc: "Which solution of the neutral delayed skater a push starts: hale (the difference operator σ + α_V θ_a cos φ sin β continuous, σ jumps at every kτ: the limit of a small truck damper c_t → 0) or pointwise (σ continuous, as the thesis's App. E figures; E.2 falls with it)",
             omitted: EXPLORER_FIXED,
-            requires: None,
-            aliases: &[],
-            get: |o| Value::Choice(o.solution.name()),
-            set: |o, v| {
-                o.solution = choice(v, &SolutionConcept::ALL, SolutionConcept::name).unwrap_or(o.solution)
-            },
-        },
-        Decl {
-            key: "stop_at_fall",
-            kind: Kind::Flag,
-            unset: None,
-            unit: "",
-            doc: "Stop when the skater falls (|φ| = π/2); the thesis calls runs past it unrealistic",
-            omitted: EXPLORER_FIXED,
-            requires: None,
             aliases: &["no_fall_stop"],
-            get: |o| Value::Flag(o.stop_at_fall),
-            set: |o, v| o.stop_at_fall = flag(v),
+            ..flag_option!(
+                "stop_at_fall",
+                stop_at_fall,
+                "Stop when the skater falls (|φ| = π/2); the thesis calls runs past it unrealistic"
+            )
         },
         Decl {
-            key: "max_steps",
-            // the memory bounds it (each face checks what it may allocate)
-            kind: Kind::Count { min: 1, max: u64::MAX },
-            unset: None,
-            unit: "",
-            doc: "Most integration steps stored (a run that needs more is refused up front; about 450 bytes a step)",
             omitted: EXPLORER_FIXED,
-            requires: None,
-            aliases: &[],
-            get: |o| Value::Count(o.max_stored_steps as u64),
-            set: |o, v| o.max_stored_steps = count(v) as usize,
+            // the memory bounds it (each face checks what it may allocate)
+            ..count_option!(
+                "max_steps",
+                max_stored_steps as usize,
+                1,
+                u64::MAX,
+                "",
+                "Most integration steps stored (a run that needs more is refused up front; about 450 bytes a step)"
+            )
         },
         Decl {
             key: "until_settled",
@@ -294,7 +218,7 @@ static SIM_OPTIONS: [crate::options::Decl<SimOptions>; 10] = {
             aliases: &[],
             get: |o| Value::Flag(o.settle.is_some()),
             set: |o, v| {
-                o.settle = if flag(v) {
+                o.settle = if crate::options::flag(v) {
                     Some(o.settle.unwrap_or_default())
                 } else {
                     None

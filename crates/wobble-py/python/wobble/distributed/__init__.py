@@ -344,6 +344,7 @@ def basin(
     return run_plan(client, plan, **_opts(locals()))
 
 
+@declared("amplitude", face="distributed")
 def amplitude(
     client,
     params,
@@ -352,25 +353,20 @@ def amplitude(
     stop: float,
     points: int = 60,
     model: Optional[str] = None,
-    window: float = 10.0,
-    min_time: float = 40.0,
-    max_time: float = 300.0,
-    rel_change: float = 0.01,
-    decay_level: float = 1e-4,
-    kick: float = 1e-3,
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    method: str = "dop853",
     progress: Any = False,
     *,
     checkpoint: Optional[str] = None,
     retries: int = 3,
+    **options: Any,
 ):
     """:func:`wobble.amplitude` on the cluster: the forward and the backward sweep as two
     tasks (each is a continuation, sequential along the axis), put together with the
-    linear crossings; the same ``Amplitude``, bit for bit."""
-    plan = _wobble.AmplitudePlan(params, vary, start, stop, points, model, window, min_time,
-                                 max_time, rel_change, decay_level, kick, rtol, atol, method)
+    linear crossings; the same ``Amplitude``, bit for bit. The sweep's options (declared
+    once in the library):
+
+    {options}
+    """
+    plan = _wobble.AmplitudePlan(params, vary, start, stop, points, model, options)
     return run_plan(client, plan, tile=1, checkpoint=checkpoint, retries=retries,
                     progress=progress)
 
