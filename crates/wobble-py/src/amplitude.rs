@@ -19,6 +19,7 @@ use wobble::sweep::SweepAxis;
 
 /// The sweep's options from `wobble.amplitude`'s (or a plan's) arguments, validated: the
 /// settling options from the declared keywords given (`face`: who was asked).
+#[allow(clippy::too_many_arguments)]
 pub fn amplitude_options(
     params: &PyParams,
     vary: &str,
