@@ -99,6 +99,9 @@ enum Command {
     Ensemble(commands::ensemble::Args),
     /// Interactive stability explorer in the browser: a local web server (127.0.0.1).
     Explore(commands::explore::Args),
+    /// Which analysis takes which model variant (and why not), and which face offers it:
+    /// the table of docs/capabilities.md.
+    Capabilities(commands::capabilities::Args),
 }
 
 /// The error's chain of causes on one line, each cause once: a cause whose text its
@@ -198,6 +201,7 @@ fn main() -> ExitCode {
     }
     let result = match cli.command {
         Command::Params(a) => commands::params::run(a),
+        Command::Capabilities(a) => commands::capabilities::run(a),
         Command::Stability(a) => commands::stability::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Chart(a) => commands::chart::run(a),

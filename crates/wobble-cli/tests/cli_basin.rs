@@ -264,7 +264,7 @@ fn bad_input_is_refused() {
                 "--out",
                 o,
             ],
-            "controlled model",
+            "needs the skater's controller",
         ),
     ];
     for (args, want) in cases {

@@ -494,13 +494,13 @@ fn the_board_analyses_refuse_or_name_a_model_switch() {
         out,
     ]);
     assert!(
-        e.contains("--model delayed-pd") && e.contains("constant-speed"),
+        e.contains("bifurcation: model delayed-pd:") && e.contains("constant-speed"),
         "{e}"
     );
     let e = one_line_error(&["equilibria", "--model", "delayed-pd"]);
-    assert!(e.contains("--model delayed-pd"), "{e}");
+    assert!(e.contains("equilibria: model delayed-pd:"), "{e}");
     let e = one_line_error(&["portrait", "--model", "delayed-pd", "--out", out]);
-    assert!(e.contains("--model delayed-pd"), "{e}");
+    assert!(e.contains("portrait: model delayed-pd:"), "{e}");
     let (code, _, err) = wobble(&["equilibria", "--case", "E.1"]);
     assert_eq!(code, 0);
     assert!(err.contains("note: case E.1 is a delayed-pd case"), "{err}");

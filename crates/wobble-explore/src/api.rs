@@ -444,6 +444,8 @@ pub async fn meta(State(state): State<Arc<AppState>>) -> Response {
         // every analysis's declared options (key, type, default, unit, range, doc, the
         // faces that leave one out): the explorer offers those not omitted for it
         "options": wobble::options::all_json(),
+        // which analysis takes which model variant, and which face offers it
+        "capabilities": wobble::capability::to_json(),
     });
     json_response(&v, None)
 }

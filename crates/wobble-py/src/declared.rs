@@ -109,3 +109,10 @@ fn value_of<T: Declared>(d: &'static Decl<T>, v: &Bound<'_, PyAny>) -> PyResult<
 pub fn declarations_json() -> String {
     wobble::options::all_json().to_string()
 }
+
+/// capabilities_json() -> str: which analysis takes which model variant (true, or the
+/// reason it is refused) and which face offers it (`wobble::capability::to_json`).
+#[pyfunction]
+pub fn capabilities_json() -> String {
+    wobble::capability::to_json().to_string()
+}

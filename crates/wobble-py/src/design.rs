@@ -14,7 +14,6 @@ use wobble::design::{
 use wobble::orbits::{orbit_parameter, skater_normal_form_here, skater_normal_forms, Criticality};
 use wobble::report_json::num;
 use wobble::sweep::SweepAxis;
-use wobble::ModelKind;
 
 fn design_err(e: DesignError) -> PyErr {
     match e {
@@ -24,14 +23,10 @@ fn design_err(e: DesignError) -> PyErr {
     }
 }
 
-fn delayed_pd_only(params: &PyParams, what: &str) -> PyResult<()> {
-    if params.model != ModelKind::DelayedPd {
-        return Err(ParamError::new_err(format!(
-            "model = {}: {what} analyses the delayed PD skater (delayed-pd) only",
-            params.model
-        )));
-    }
-    Ok(())
+/// Refuse a model variant the analysis does not take, in the library's words
+/// ([`wobble::capability::require`]).
+fn require(params: &PyParams, analysis: wobble::capability::Analysis) -> PyResult<()> {
+    wobble::capability::require(analysis, params.model, &params.p).map_err(errors::param)
 }
 
 /// design(params, speeds="0.5:10:50", static_margin=1.0, grid=41, area_grid=120,
@@ -54,7 +49,7 @@ pub fn design<'py>(
     #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(|| {
-        delayed_pd_only(&params, "design")?;
+        require(&params, wobble::capability::Analysis::Design)?;
         let static_margin = check_static_margin(static_margin)?;
         let axis = SweepAxis::parse(&format!("V:{speeds}")).map_err(|e| {
             ParamError::new_err(format!("speeds = {}: {e}", wobble::fmt::echo(speeds)))
@@ -223,7 +218,7 @@ pub fn design_chart(
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyDesignChart> {
     guard(|| {
-        delayed_pd_only(&params, "design_chart")?;
+        require(&params, wobble::capability::Analysis::Design)?;
         // the checks and the options of `wobble design --x --y`, in its order
         let fraction = wobble::design::margin_percent("margin", margin).map_err(errors::param)?;
         let static_margin = check_static_margin(static_margin)?;
@@ -295,7 +290,7 @@ pub fn hopf<'py>(
     #[pyo3(from_py_with = crate::args::scan)] scan: usize,
 ) -> PyResult<Bound<'py, PyList>> {
     guard(|| {
-        delayed_pd_only(&params, "hopf")?;
+        require(&params, wobble::capability::Analysis::Hopf)?;
         let which = orbit_parameter(param).map_err(errors::orbit)?;
         let p = params.p;
         let range = match (lo, hi) {

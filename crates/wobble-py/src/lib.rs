@@ -55,6 +55,7 @@ fn _wobble(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STEADY_NAMES", amplitude::STEADY_NAMES.to_vec())?;
     m.add("DEFAULT_MAX_POINTS", wobble::basin::DEFAULT_MAX_POINTS)?;
     m.add_function(wrap_pyfunction!(declared::declarations_json, m)?)?;
+    m.add_function(wrap_pyfunction!(declared::capabilities_json, m)?)?;
     m.add_function(wrap_pyfunction!(stability::stability, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(grids::sweep, m)?)?;

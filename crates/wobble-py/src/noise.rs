@@ -30,13 +30,16 @@ pub struct EnsembleArgs<'a> {
     pub max_steps: u64,
 }
 
-/// The ensemble's options from the arguments of `wobble.ensemble`, validated.
+/// The ensemble's options from the arguments of `wobble.ensemble` (or of `wobble.fall_map`:
+/// `analysis`, the one whose refusal of a variant is reported), validated.
 pub fn ensemble_options(
     params: &PyParams,
     model: Option<&str>,
     a: EnsembleArgs<'_>,
+    analysis: wobble::capability::Analysis,
 ) -> PyResult<EnsembleOptions> {
     let kind = params.model_or(model)?;
+    wobble::capability::require(analysis, kind, &params.p).map_err(errors::param)?;
     let mut spec = EnsembleOptions::new(
         kind,
         params.p,
@@ -229,6 +232,7 @@ pub fn ensemble(
                 scheme,
                 max_steps,
             },
+            wobble::capability::Analysis::Ensemble,
         )?;
         spec.threads = call::threads(threads)?;
         let n = spec.runs;
@@ -428,7 +432,7 @@ pub fn fall_map_options(
     a: EnsembleArgs<'_>,
 ) -> PyResult<FallMapOptions> {
     let spec = FallMapOptions::new(
-        ensemble_options(params, model, a)?,
+        ensemble_options(params, model, a, wobble::capability::Analysis::FallMap)?,
         axis("x", x)?,
         axis("y", y)?,
     );

@@ -1,7 +1,7 @@
 //! `wobble.equilibria` and `wobble.orbits`.
 
 use crate::convert::{ser_to_py, to_py};
-use crate::errors::{self, guard, ParamError};
+use crate::errors::{self, guard};
 use crate::params::PyParams;
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -31,15 +31,12 @@ pub fn equilibria<'py>(
 ) -> PyResult<Bound<'py, PyList>> {
     guard(|| {
         let kind = match model {
-            Some(m) => match ModelKind::parse(m).map_err(errors::param)? {
-                k @ (ModelKind::ConstantSpeed | ModelKind::SelfBalancing) => k,
-                other => {
-                    return Err(ParamError::new_err(format!(
-                        "model = {other}: equilibria are computed for the self-balancing boards \
-                         only; use model=\"constant-speed\" or model=\"self-balancing\""
-                    )))
-                }
-            },
+            Some(m) => {
+                let k = ModelKind::parse(m).map_err(errors::param)?;
+                wobble::capability::require(wobble::capability::Analysis::Equilibria, k, &params.p)
+                    .map_err(errors::param)?;
+                k
+            }
             None if params.model == ModelKind::SelfBalancing => ModelKind::SelfBalancing,
             None => ModelKind::ConstantSpeed,
         };
@@ -173,13 +170,12 @@ pub fn orbits(
     max_step: f64,
 ) -> PyResult<PyOrbits> {
     guard(|| {
-        if params.model != ModelKind::DelayedPd {
-            return Err(ParamError::new_err(format!(
-                "model = {}: periodic orbits are computed for the delayed PD skater only \
-                 (delayed-pd)",
-                params.model
-            )));
-        }
+        wobble::capability::require(
+            wobble::capability::Analysis::Orbits,
+            params.model,
+            &params.p,
+        )
+        .map_err(errors::param)?;
         let param = wobble::orbits::orbit_parameter(vary).map_err(errors::orbit)?;
         let d = ContinuationOptions::default();
         let opts = d

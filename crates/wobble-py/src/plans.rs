@@ -382,7 +382,12 @@ impl EnsemblePlan {
                 scheme,
                 max_steps,
             };
-            let spec = ensemble_options(&params.borrow(), model, a)?;
+            let spec = ensemble_options(
+                &params.borrow(),
+                model,
+                a,
+                wobble::capability::Analysis::Ensemble,
+            )?;
             let mut items = vec![params.into_any(), noise.into_pyobject(py)?.into_any()];
             items.extend(ensemble_items(py, &a)?);
             items.push(model.into_pyobject(py)?.into_any());
@@ -500,7 +505,12 @@ impl FallMapPlan {
             };
             let spec = if _checked {
                 FallMapOptions::new(
-                    ensemble_options(&params.borrow(), model, a)?,
+                    ensemble_options(
+                        &params.borrow(),
+                        model,
+                        a,
+                        wobble::capability::Analysis::FallMap,
+                    )?,
                     crate::grids::axis("x", &x)?,
                     crate::grids::axis("y", &y)?,
                 )

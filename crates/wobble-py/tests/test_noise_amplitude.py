@@ -74,5 +74,5 @@ def test_amplitude_equals_the_cli(cli, tmp_path):
     # E.4's limit cycle: max |φ| ≈ 0.165 rad at D = 20 (crates/wobble/tests/basin_amplitude.rs)
     assert abs(a.forward["amplitude"][1] - 0.165) < 0.002
     assert a.hysteresis() == []
-    with pytest.raises(wobble.ParamError, match="controlled model"):
+    with pytest.raises(wobble.ParamError, match="amplitude: model rigid: a push or a steady wobble needs the skater's controller"):
         wobble.amplitude(wobble.Params(model="rigid"), vary="V", start=1, stop=2, points=2)

@@ -147,10 +147,6 @@ impl SteadyOptions {
 /// keywords, `run.json`.
 impl crate::options::Declared for SteadyOptions {
     const ANALYSIS: &'static str = "amplitude";
-    const OMITTED: &'static [crate::options::Omission] = &[crate::options::Omission {
-        face: crate::options::Face::Explorer,
-        why: "the explorer draws stability charts and simulations, not amplitude sweeps",
-    }];
 
     fn declarations() -> &'static [crate::options::Decl<Self>] {
         &STEADY_OPTIONS
@@ -332,14 +328,7 @@ pub struct AmplitudeOptions {
 impl AmplitudeOptions {
     /// A sweep with the default settings.
     pub fn new(model: ModelKind, base: Params, axis: SweepAxis) -> Result<Self, BasinError> {
-        match model {
-            ModelKind::Pd | ModelKind::DelayedPd => {}
-            m => {
-                return Err(BasinError::Model {
-                    model: m.name().to_string(),
-                })
-            }
-        }
+        crate::capability::require(crate::capability::Analysis::Amplitude, model, &base)?;
         Ok(AmplitudeOptions {
             model,
             base,

@@ -8,6 +8,10 @@ use wobble_fmt::{echo, exact, num};
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum ParamError {
+    /// An analysis that does not take this model variant
+    /// ([`crate::capability::require`]).
+    #[error(transparent)]
+    Unsupported(#[from] crate::capability::Unsupported),
     /// A number that must be finite is NaN or infinite.
     #[error("{field} = {}: must be a finite number", num(*value))]
     NotFinite {

@@ -47,6 +47,7 @@
 
 pub mod amplitude;
 pub mod basin;
+pub mod capability;
 pub mod cases;
 pub mod design;
 pub mod energy;

@@ -236,9 +236,6 @@ pub trait Declared: Default + Clone + 'static {
     /// and the Python function's name.
     const ANALYSIS: &'static str;
 
-    /// The faces that do not offer the analysis at all, and why.
-    const OMITTED: &'static [Omission] = &[];
-
     /// Every option, in the order the faces list them.
     fn declarations() -> &'static [Decl<Self>];
 }
@@ -273,11 +270,13 @@ impl<T: Declared> Decl<T> {
 
     /// Why face `face` leaves it out (`None`: it offers it).
     pub fn omitted_on(&self, face: Face) -> Option<&'static str> {
-        T::OMITTED
-            .iter()
-            .chain(self.omitted)
-            .find(|o| o.face == face)
-            .map(|o| o.why)
+        // a face that does not offer the analysis at all (the capability table) offers
+        // none of its options
+        if let Some(Err(why)) = crate::capability::Analysis::named(T::ANALYSIS).map(|a| a.on(face))
+        {
+            return Some(why);
+        }
+        self.omitted.iter().find(|o| o.face == face).map(|o| o.why)
     }
 
     /// What is allowed, in words: `"0 < horizon ≤ 100000 s"`, `"one of dopri5, dop853"`.

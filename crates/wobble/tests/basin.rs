@@ -332,7 +332,11 @@ fn bad_input_is_refused_with_clear_errors() {
         .to_string()
         .contains("not an initial condition"));
     let e = BasinOptions::new(ModelKind::SelfBalancing, case("E.1"), x, y).unwrap_err();
-    assert!(e.to_string().contains("controlled model"));
+    assert_eq!(
+        e.to_string(),
+        "basin: model self-balancing: a push or a steady wobble needs the skater's controller; \
+         use model pd or delayed-pd"
+    );
     // options
     let p = case("E.1");
     for o in [

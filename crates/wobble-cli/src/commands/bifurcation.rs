@@ -64,7 +64,9 @@ pub fn run(args: Args) -> Result<()> {
         args.input.model.as_deref(),
         r.model,
         r.case.as_ref(),
+        wobble::capability::Analysis::Bifurcation,
         "the bifurcation diagram is",
+        &r.params,
     )?;
     let p = &r.params;
     let out = crate::input::begin_out(&args.out)?;

@@ -15,7 +15,6 @@ use wobble::design::{
 };
 use wobble::fmt::fixed;
 use wobble::sweep::SweepAxis;
-use wobble::ModelKind;
 use wobble_report::design as out;
 
 #[derive(Debug, clap::Args, serde::Serialize)]
@@ -83,12 +82,7 @@ fn speed_axis(s: &str) -> Result<SweepAxis> {
 
 pub fn run(a: Args) -> Result<()> {
     let r = a.input.resolve()?;
-    if a.input.model.is_some() && r.model != ModelKind::DelayedPd {
-        bail!(
-            "--model {}: `wobble design` analyses the delayed PD skater (delayed-pd) only",
-            r.model
-        );
-    }
+    wobble::capability::require(wobble::capability::Analysis::Design, r.model, &r.params)?;
     let fraction = wobble::design::margin_percent("--margin", a.margin)?;
     let static_margin = wobble::design::static_margin_percent("--static-margin", a.static_margin)?;
     let format = crate::input::table_format(&a.format)?;

@@ -77,6 +77,12 @@ pub struct Args {
 pub fn spec_from(a: &Args) -> Result<(EnsembleOptions, crate::input::Resolved)> {
     let r = a.input.resolve()?;
     r.reject_delay_without_model()?;
+    let analysis = if a.x.is_some() || a.y.is_some() {
+        wobble::capability::Analysis::FallMap
+    } else {
+        wobble::capability::Analysis::Ensemble
+    };
+    wobble::capability::require(analysis, r.model, &r.params)?;
     let mut spec = EnsembleOptions::new(
         r.model,
         r.params,

@@ -8,7 +8,7 @@
 //! equilibria, counted directly) is printed beside it.
 
 use crate::input::ParamArgs;
-use anyhow::{bail, Result};
+use anyhow::Result;
 use wobble::fmt::{fixed, num};
 use wobble::{Groups, ModelKind, SpringLaw};
 use wobble_report::equilibria::{
@@ -25,25 +25,23 @@ pub struct Args {
 }
 
 /// The model whose equilibria are wanted (by `equilibria`, `bifurcation`, `portrait`:
-/// `what`: the result and its verb, "the equilibria are"): `--model` if given (constant-speed or self-balancing only;
-/// any other is refused with the reason), else self-balancing for a self-balancing case,
-/// else constant-speed — and when that is not the case's own model, a note on stderr
-/// says so instead of switching silently.
+/// `analysis`; `what`: the result and its verb, "the equilibria are"): `--model` if given
+/// (a variant the analysis does not take is refused by [`wobble::capability::require`]),
+/// else self-balancing for a self-balancing case, else constant-speed — and when that is
+/// not the case's own model, a note on stderr says so instead of switching silently.
 pub fn equilibrium_model(
     explicit: Option<&str>,
     resolved: ModelKind,
     case: Option<&wobble::cases::Case>,
+    analysis: wobble::capability::Analysis,
     what: &str,
+    p: &wobble::Params,
 ) -> Result<ModelKind> {
     let model = match explicit {
-        Some(_) => match resolved {
-            ModelKind::ConstantSpeed | ModelKind::SelfBalancing => resolved,
-            other => bail!(
-                "--model {other}: {what} of the self-balancing boards only (the equilibria of \
-                 (2.2.9)/(2.1.38); a controlled skater's straight motion is its one equilibrium); \
-                 use --model constant-speed or --model self-balancing"
-            ),
-        },
+        Some(_) => {
+            wobble::capability::require(analysis, resolved, p)?;
+            resolved
+        }
         None => {
             if resolved == ModelKind::SelfBalancing {
                 ModelKind::SelfBalancing
@@ -71,7 +69,9 @@ pub fn run(args: Args) -> Result<()> {
         args.input.model.as_deref(),
         r.model,
         r.case.as_ref(),
+        wobble::capability::Analysis::Equilibria,
         "the equilibria are",
+        &r.params,
     )?;
     let p = &r.params;
     let rows = rows(model, p)?;

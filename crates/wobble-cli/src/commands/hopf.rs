@@ -11,7 +11,6 @@ use wobble::orbits::{
     check_criticality_rows, criticality_map, skater_normal_form_here, skater_normal_forms,
     HopfNormalForm,
 };
-use wobble::ModelKind;
 use wobble_report::hopf::{normal_form_json, write_map, write_points};
 use wobble_report::orbits::criticality_name;
 
@@ -90,12 +89,7 @@ fn print_point(h: &HopfNormalForm) -> Result<()> {
 
 pub fn run(args: Args) -> Result<()> {
     let r = args.input.resolve()?;
-    if r.model != ModelKind::DelayedPd {
-        bail!(
-            "--model {}: the Hopf normal form is computed for the delayed PD skater only (delayed-pd)",
-            r.model
-        );
-    }
+    wobble::capability::require(wobble::capability::Analysis::Hopf, r.model, &r.params)?;
     let param = wobble::orbits::orbit_parameter(&args.param)?;
     if let Some(row_key) = &args.rows_of {
         let (Some(from), Some(to), Some(rf), Some(rt)) =

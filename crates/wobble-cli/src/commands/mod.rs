@@ -3,6 +3,7 @@
 pub mod amplitude;
 pub mod basin;
 pub mod bifurcation;
+pub mod capabilities;
 pub mod chart;
 pub mod design;
 pub mod ensemble;

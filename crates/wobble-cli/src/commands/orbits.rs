@@ -2,13 +2,12 @@
 //! Hopf points in a range — the branch as CSV, a bifurcation diagram and orbit profiles.
 
 use crate::input::ParamArgs;
-use anyhow::{bail, Result};
+use anyhow::Result;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use wobble::fmt::{fixed, num};
 use wobble::orbits::{continue_orbits, ContinuationOptions, OrbitOptions};
-use wobble::ModelKind;
 use wobble_report::orbits::{branch_json, criticality_name, orbit_at, write_outputs};
 
 #[derive(Debug, clap::Args, serde::Serialize)]
@@ -61,12 +60,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let r = args.input.resolve()?;
-    if r.model != ModelKind::DelayedPd {
-        bail!(
-            "--model {}: periodic orbits are computed for the delayed PD skater only (delayed-pd)",
-            r.model
-        );
-    }
+    wobble::capability::require(wobble::capability::Analysis::Orbits, r.model, &r.params)?;
     let param = wobble::orbits::orbit_parameter(&args.param)?;
     let opts = ContinuationOptions::default()
         .orbit(

@@ -76,11 +76,12 @@ pub fn run(a: Args) -> Result<()> {
         }
         None => {
             let r = resolved.insert(a.input.resolve()?);
-            if a.input.model.is_some() && r.model != ModelKind::ConstantSpeed {
-                bail!(
-                    "--model {}: phase portraits are of the planar constant-speed model (2.2.9); use --model constant-speed or leave --model out",
-                    r.model
-                );
+            if a.input.model.is_some() {
+                wobble::capability::require(
+                    wobble::capability::Analysis::Portrait,
+                    r.model,
+                    &r.params,
+                )?;
             }
             if let Some(c) = r
                 .case

@@ -82,6 +82,7 @@ __all__ = [
     "amplitude",
     "ensemble",
     "fall_map",
+    "capabilities",
     "WobbleError",
     "ParamError",
     "SimulationError",
@@ -175,6 +176,16 @@ def _progress(progress: ProgressArg, desc: str, unit: str = "pt"):
     if callable(progress):
         return progress, lambda: None
     raise ParamError(f"progress = {progress!r}: expected True, False or a callable (done, total)")
+
+
+def capabilities() -> Dict[str, Any]:
+    """Which analysis takes which model variant, and which face offers it (the library's one
+    declaration, ``wobble capabilities --json``): ``{analysis: {"variants": {label: True or
+    the reason it is refused}, "faces": {face: {"entry": name} or {"omitted": reason}}}}``.
+    A refused variant raises :class:`ParamError` with ``"ANALYSIS: model M: reason"``."""
+    import json
+
+    return json.loads(_wobble.capabilities_json())
 
 
 def stability(params: Params, model: Optional[str] = None) -> Stability:

@@ -35,7 +35,7 @@ impl BasinOptions {
         x: SweepAxis,
         y: SweepAxis,
     ) -> Result<Self, BasinError> {
-        check_model(model)?;
+        check_model(model, &base)?;
         if x.key.trim_start_matches("initial.") == y.key.trim_start_matches("initial.") {
             return Err(SweepError::SameKey { key: x.key }.into());
         }
@@ -298,7 +298,7 @@ pub fn row_cells(
 
 /// Compute a safe-perturbation map. See the [module documentation](crate::basin).
 pub fn basin_map(spec: &BasinOptions, progress: Progress<'_>) -> Result<BasinMap, BasinError> {
-    check_model(spec.model)?;
+    check_model(spec.model, &spec.base)?;
     spec.validate()?;
     let n = spec.len();
     let nx = spec.x.points;
@@ -352,7 +352,7 @@ pub fn basin_cells(
     spec: &BasinOptions,
     cells: std::ops::Range<usize>,
 ) -> Result<Vec<BasinCell>, BasinError> {
-    check_model(spec.model)?;
+    check_model(spec.model, &spec.base)?;
     spec.push.validate()?;
     if cells.start >= cells.end || cells.end > spec.len() {
         return Err(BasinError::InvalidOption {

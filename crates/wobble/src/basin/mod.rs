@@ -136,14 +136,10 @@ pub enum BasinError {
         /// The largest number of points allowed.
         limit: usize,
     },
-    /// The model has no skater control to push against.
-    #[error(
-        "model `{model}`: safe pushes and amplitudes need a controlled model (pd or delayed-pd)"
-    )]
-    Model {
-        /// The model named.
-        model: String,
-    },
+    /// The analysis does not take the model variant ([`crate::capability::require`]: a
+    /// push needs the skater's control).
+    #[error(transparent)]
+    Unsupported(#[from] crate::capability::Unsupported),
     /// A simulation could not be set up (not a solver failure during the run).
     #[error(transparent)]
     Sim(#[from] SimError),

@@ -209,10 +209,6 @@ impl PushOptions {
 /// arguments, `wobble.basin`'s and `wobble.distributed.basin`'s keywords, `run.json`.
 impl Declared for PushOptions {
     const ANALYSIS: &'static str = "basin";
-    const OMITTED: &'static [Omission] = &[Omission {
-        face: Face::Explorer,
-        why: "the explorer draws stability charts and simulations, not safe-push maps",
-    }];
 
     fn declarations() -> &'static [Decl<Self>] {
         &PUSH_OPTIONS

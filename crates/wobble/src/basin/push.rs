@@ -32,13 +32,9 @@ impl PushOutcome {
     }
 }
 
-pub(super) fn check_model(kind: ModelKind) -> Result<(), BasinError> {
-    match kind {
-        ModelKind::Pd | ModelKind::DelayedPd => Ok(()),
-        m => Err(BasinError::Model {
-            model: m.name().to_string(),
-        }),
-    }
+pub(super) fn check_model(kind: ModelKind, p: &Params) -> Result<(), BasinError> {
+    crate::capability::require(crate::capability::Analysis::Basin, kind, p)?;
+    Ok(())
 }
 
 /// Simulate one push of size `size` at parameters `p` (validated).
@@ -92,7 +88,7 @@ pub fn push_run(
     opts: &PushOptions,
     size: f64,
 ) -> Result<PushRun, BasinError> {
-    check_model(kind)?;
+    check_model(kind, p)?;
     let capture = capture_of(kind, p, opts);
     push_scaled(kind, p, opts, size, capture)
 }

@@ -64,7 +64,7 @@ impl SafePush {
 /// monotonicity check (see the [module documentation](crate::basin)). Linearly unstable points
 /// return [`PushStatus::LinearlyUnstable`] without simulation.
 pub fn safe_push(kind: ModelKind, p: &Params, opts: &PushOptions) -> Result<SafePush, BasinError> {
-    check_model(kind)?;
+    check_model(kind, p)?;
     opts.validate()?;
     let stable = match sweep::evaluate(kind, p, None) {
         Ok((cell, _)) => cell.verdict == Some(Verdict::AsymptoticallyStable),
@@ -82,7 +82,7 @@ pub fn safe_push_simulated(
     p: &Params,
     opts: &PushOptions,
 ) -> Result<SafePush, BasinError> {
-    check_model(kind)?;
+    check_model(kind, p)?;
     opts.validate()?;
     let cap = opts.cap();
     let k_max = opts.coarse;
@@ -233,7 +233,7 @@ pub fn safe_push_from(
     opts: &PushOptions,
     guess: Option<&SafePush>,
 ) -> Result<SafePush, BasinError> {
-    check_model(kind)?;
+    check_model(kind, p)?;
     opts.validate()?;
     let lat = Lattice::new(opts);
     let g = lat.as_ref().zip(guess).and_then(|(l, r)| l.index_of(r));

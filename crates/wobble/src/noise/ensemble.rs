@@ -92,8 +92,12 @@ impl EnsembleOptions {
     pub fn validate(&self) -> Result<(), NoiseError> {
         self.disturbance.validate()?;
         self.params.validate()?;
-        self.params
-            .undamped_only("the noisy runs (difference-operator form of the neutral (3.4.3))")?;
+        crate::capability::require(
+            crate::capability::Analysis::Ensemble,
+            self.model,
+            &self.params,
+        )
+        .map_err(crate::error::ParamError::from)?;
         if self.runs == 0 {
             return Err(NoiseError::bad("runs", 0, "need at least 1 run"));
         }

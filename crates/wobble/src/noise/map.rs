@@ -47,11 +47,22 @@ impl FallMapOptions {
         p.set(&self.x.key, self.x.value(i))?;
         p.set(&self.y.key, self.y.value(j))?;
         p.validate()?;
-        p.undamped_only("the noisy runs (difference-operator form of the neutral (3.4.3))")?;
+        crate::capability::require(
+            crate::capability::Analysis::FallMap,
+            self.ensemble.model,
+            &p,
+        )
+        .map_err(crate::error::ParamError::from)?;
         Ok(p)
     }
     /// Check the settings and the parameters of every cell (before any work).
     pub fn validate(&self) -> Result<(), NoiseError> {
+        crate::capability::require(
+            crate::capability::Analysis::FallMap,
+            self.ensemble.model,
+            &self.ensemble.params,
+        )
+        .map_err(crate::error::ParamError::from)?;
         self.ensemble.validate()?;
         self.ensemble.validate_work(self.len())?;
         // a row of cells runs at once (see fall_map); every cell keeps its fall times

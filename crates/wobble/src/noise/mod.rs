@@ -181,7 +181,8 @@ impl NoisySkater {
     /// The model `kind` at validated parameters with the disturbance.
     pub fn new(kind: ModelKind, p: &Params, disturbance: Disturbance) -> Result<Self, NoiseError> {
         disturbance.validate()?;
-        p.undamped_only("the noisy runs (difference-operator form of the neutral (3.4.3))")?;
+        crate::capability::require(crate::capability::Analysis::Ensemble, kind, p)
+            .map_err(crate::error::ParamError::from)?;
         let delayed = kind.is_delayed() && p.tau > 0.0;
         let model = if kind.is_delayed() && !delayed {
             ModelKind::Pd.build(p)?

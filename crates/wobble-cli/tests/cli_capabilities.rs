@@ -1,0 +1,207 @@
+//! The capability matrix on the command line: every analysis × model variant of the
+//! library's one declaration (`wobble::capability`: `Analysis::ALL` × `Variant::ALL`, not
+//! a list written here) runs a small instance through the `wobble` binary and either works
+//! (exit 0) or is refused with exactly the library's one line (exit 2) — what
+//! `capability::support` says for that cell. docs/capabilities.md is the declaration's
+//! table, and the declared options' faces agree with it.
+//!
+//! Expected values: the declaration's verdict per cell and `capability::require`'s message
+//! (the CLI must add nothing to it but `error: `).
+
+mod common;
+
+use std::path::Path;
+use wobble::capability::{require, support, Analysis, Variant};
+use wobble::options::{Declared, Face};
+use wobble::ModelKind;
+
+/// A small instance of `analysis` for `variant`: its arguments (model and damping are
+/// added by the caller). An analysis added to the declaration without one here fails the
+/// test, so no cell of the matrix goes unrun.
+fn instance(a: Analysis, v: Variant, out: &Path) -> Vec<String> {
+    let out = out.to_str().unwrap();
+    let controlled = matches!(v.model, ModelKind::Pd | ModelKind::DelayedPd);
+    let s: &[&str] = match a {
+        Analysis::Stability => &["stability", "--json"],
+        Analysis::Simulate => &["simulate", "--t-end", "0.5", "--json"],
+        // a chart over two keys the model uses
+        Analysis::Chart if controlled => {
+            &["chart", "--x", "P:0:100:3", "--y", "D:0:50:3", "--out", out]
+        }
+        Analysis::Chart => &[
+            "chart",
+            "--x",
+            "V:1:5:3",
+            "--y",
+            "a:0.1:0.3:3",
+            "--out",
+            out,
+        ],
+        Analysis::Equilibria => &["equilibria", "--json"],
+        Analysis::Portrait => &["portrait", "--resolution", "20", "--out", out],
+        Analysis::Bifurcation => &[
+            "bifurcation",
+            "--vary",
+            "V",
+            "--from",
+            "1",
+            "--to",
+            "2",
+            "--out",
+            out,
+            "--json",
+        ],
+        Analysis::Orbits => &[
+            "orbits",
+            "--continue",
+            "P",
+            "--from",
+            "45",
+            "--to",
+            "65",
+            "--json",
+        ],
+        Analysis::Hopf => &[
+            "hopf", "--param", "P", "--from", "45", "--to", "65", "--json",
+        ],
+        Analysis::Basin => &[
+            "basin",
+            "--x",
+            "V:1:2:2",
+            "--y",
+            "tau:0.1:0.2:2",
+            "--horizon",
+            "2",
+            "--out",
+            out,
+            "--quiet",
+        ],
+        Analysis::Amplitude => &[
+            "amplitude",
+            "--vary",
+            "D",
+            "--from",
+            "19",
+            "--to",
+            "21",
+            "--points",
+            "2",
+            "--window",
+            "1",
+            "--min-time",
+            "1",
+            "--max-time",
+            "2",
+            "--out",
+            out,
+            "--quiet",
+        ],
+        Analysis::Design => &[
+            "design",
+            "--speeds",
+            "1:2:2",
+            "--grid",
+            "5",
+            "--area-grid",
+            "10",
+            "--json",
+        ],
+        Analysis::Ensemble => &[
+            "ensemble", "--noise", "0.1", "--runs", "4", "--t-end", "1", "--json",
+        ],
+        Analysis::FallMap => &[
+            "ensemble",
+            "--noise",
+            "0.1",
+            "--runs",
+            "2",
+            "--t-end",
+            "1",
+            "--x",
+            "V:1:2:2",
+            "--y",
+            "tau:0.1:0.2:2",
+            "--out",
+            out,
+        ],
+        other => panic!("no small instance of {other}: add one to cli_capabilities.rs"),
+    };
+    s.iter().map(|x| x.to_string()).collect()
+}
+
+#[test]
+fn every_analysis_and_variant_works_or_is_refused_in_the_librarys_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cells = 0;
+    for a in Analysis::ALL {
+        assert!(
+            a.on(Face::Cli).is_ok(),
+            "{a}: every analysis is on the command line"
+        );
+        for v in Variant::ALL {
+            let out = dir.path().join(format!("{a}-{}", cells));
+            let mut args = instance(a, v, &out);
+            args.extend(["--case", "E.4", "--model", v.model.name()].map(String::from));
+            let mut p = wobble::cases::get("E.4").unwrap().params;
+            if v.damped {
+                args.extend(["--set", "c_t=1"].map(String::from));
+                p.c_t = 1.0;
+            }
+            let argv: Vec<&str> = args.iter().map(String::as_str).collect();
+            let (code, _, err) = common::wobble(&argv);
+            match support(a, v) {
+                Ok(()) => assert_eq!(code, 0, "{a} × {}: {err}", v.label()),
+                Err(_) => {
+                    let expected = require(a, v.model, &p).unwrap_err().to_string();
+                    assert_eq!(code, 2, "{a} × {}: {err}", v.label());
+                    let last = err.trim_end().lines().last().unwrap_or("");
+                    assert_eq!(last, format!("error: {expected}"), "{a} × {}", v.label());
+                }
+            }
+            cells += 1;
+        }
+    }
+    assert_eq!(cells, Analysis::ALL.len() * Variant::ALL.len());
+    // the count the closing note reports
+    println!("capability matrix, cli face: {cells} cells");
+}
+
+#[test]
+fn docs_capabilities_md_is_the_declarations_table() {
+    let (code, out, err) = common::wobble(&["capabilities", "--markdown"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, wobble::capability::markdown());
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/capabilities.md");
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(
+        text == out,
+        "docs/capabilities.md is out of date: regenerate it with \
+         `wobble capabilities --markdown > docs/capabilities.md`"
+    );
+}
+
+/// Every declared analysis is one of the capability table's, and its options are offered
+/// exactly on the faces that offer the analysis (an option may be left out of more).
+#[test]
+fn declared_options_follow_the_capability_tables_faces() {
+    fn check<T: Declared>() -> usize {
+        let a = Analysis::named(T::ANALYSIS).expect("a declared analysis is in the table");
+        for f in Face::ALL {
+            let offered = T::declarations().iter().any(|d| d.offered_on(f));
+            if a.on(f).is_err() {
+                assert!(
+                    !offered,
+                    "{a}: an option offered on {} without the analysis",
+                    f.name()
+                );
+            } else {
+                assert!(offered, "{a} is on {} but none of its options", f.name());
+            }
+        }
+        T::declarations().len()
+    }
+    let n = check::<wobble::basin::PushOptions>()
+        + check::<wobble::simulate::SimOptions>()
+        + check::<wobble::amplitude::SteadyOptions>();
+    assert_eq!(n, 12 + 10 + 10);
+}
