@@ -160,17 +160,22 @@ pub fn figure(map: &BasinMap, title: &str) -> Result<Figure> {
 
 /// `P = 50 N m, D = 20 N m s, τ = 0.294 s, V = 2 m/s` without the keys in `skip`.
 pub fn fixed_text(p: &wobble::Params, skip: &[&str]) -> String {
-    [
+    let mut fixed = vec![
         ("V", p.V, "V = {} m/s"),
         ("P", p.P, "P = {} N m"),
         ("D", p.D, "D = {} N m s"),
         ("tau", p.tau, "τ = {} s"),
-    ]
-    .iter()
-    .filter(|(k, _, _)| !skip.contains(k))
-    .map(|(_, v, f)| f.replace("{}", &format!("{}", (v * 1e6).round() / 1e6)))
-    .collect::<Vec<_>>()
-    .join(", ")
+    ];
+    // damped trucks are a different board: say so (the thesis's c_t = 0 goes unsaid)
+    if p.c_t != 0.0 {
+        fixed.push(("c_t", p.c_t, "c_t = {} N m s"));
+    }
+    fixed
+        .iter()
+        .filter(|(k, _, _)| !skip.contains(k))
+        .map(|(_, v, f)| f.replace("{}", &format!("{}", (v * 1e6).round() / 1e6)))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The columns of basin.csv, typed, for basin.parquet (same names, same order, same
@@ -308,4 +313,21 @@ pub fn metadata(map: &BasinMap, case: Option<&str>, seconds: f64) -> serde_json:
             "neutral_unstable": "1 where |d̃| ≥ 1 (unstable difference operator)",
         },
     })
+}
+
+#[cfg(test)]
+mod fixed_text_tests {
+    /// The title of a damped board's map names c_t (it read as the thesis's board); an
+    /// undamped one stays as it was.
+    #[test]
+    fn damped_trucks_are_named_in_the_title() {
+        let mut p = wobble::cases::get("E.1").unwrap().params;
+        assert_eq!(
+            super::fixed_text(&p, &["V", "tau"]),
+            format!("P = {} N m, D = {} N m s", p.P, p.D)
+        );
+        p.c_t = 1.5;
+        assert!(super::fixed_text(&p, &["V", "tau"]).ends_with(", c_t = 1.5 N m s"));
+        assert!(!super::fixed_text(&p, &["c_t"]).contains("c_t"));
+    }
 }
