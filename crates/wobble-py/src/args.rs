@@ -98,18 +98,11 @@ named!(
     area_grid: usize,
     scan: usize,
     max_points: usize,
-    runs: usize,
     nodes: usize,
     intervals: usize,
     degree: usize,
     start: usize,
     end: usize,
-    seed: u64,
 );
 
 named_or_none!(threads: usize);
-
-/// `max_steps` of the noise calls (a `u64` there).
-pub fn noise_max_steps(ob: &Bound<'_, PyAny>) -> PyResult<u64> {
-    whole(ob, "max_steps")
-}

@@ -5,6 +5,7 @@
 use crate::call;
 use crate::cols::{self, Cols};
 use crate::convert::ser_to_py;
+use crate::declared::options_from;
 use crate::errors::{self, guard, ParamError};
 use crate::grids::axis;
 use crate::params::PyParams;
@@ -12,22 +13,19 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use wobble::noise::{
-    ensemble_runs, fall_map as lib_fall_map, summarize, Disturbance, Ensemble, EnsembleOptions,
-    FallCell, FallMap, FallMapOptions, Proportion, RunSummary,
+    ensemble_runs, fall_map as lib_fall_map, summarize, Ensemble, EnsembleOptions, FallCell,
+    FallMap, FallMapOptions, Proportion, RunSummary,
 };
-use wobble_ode::Scheme;
+use wobble::options::Face;
 
-/// The options of an ensemble besides the parameters and the model.
+/// The arguments of an ensemble besides the parameters and the model: the intensity q and
+/// the declared options as given (`wobble::noise::EnsembleOptions`'s declarations), for
+/// face `face`.
 #[derive(Clone, Copy)]
-pub struct EnsembleArgs<'a> {
+pub struct EnsembleArgs<'a, 'py> {
     pub noise: f64,
-    pub noise_tau: f64,
-    pub runs: usize,
-    pub t_end: f64,
-    pub seed: u64,
-    pub dt: f64,
-    pub scheme: &'a str,
-    pub max_steps: u64,
+    pub options: Option<&'a Bound<'py, PyDict>>,
+    pub face: Face,
 }
 
 /// The ensemble's options from the arguments of `wobble.ensemble` (or of `wobble.fall_map`:
@@ -35,33 +33,15 @@ pub struct EnsembleArgs<'a> {
 pub fn ensemble_options(
     params: &PyParams,
     model: Option<&str>,
-    a: EnsembleArgs<'_>,
+    a: EnsembleArgs<'_, '_>,
     analysis: wobble::capability::Analysis,
 ) -> PyResult<EnsembleOptions> {
     let kind = params.model_or(model)?;
     wobble::capability::require(analysis, kind, &params.p).map_err(errors::param)?;
-    let mut spec = EnsembleOptions::new(
-        kind,
-        params.p,
-        Disturbance {
-            q: a.noise,
-            tau_noise: a.noise_tau,
-        },
-    );
-    spec.runs = a.runs;
-    spec.t_end = a.t_end;
-    spec.seed = a.seed;
-    spec.h = a.dt;
-    spec.scheme = match a.scheme {
-        "heun" => Scheme::Heun,
-        "euler" => Scheme::EulerMaruyama,
-        s => {
-            return Err(ParamError::new_err(format!(
-                "scheme = {s:?}: allowed are \"heun\" and \"euler\""
-            )))
-        }
-    };
-    spec.max_steps = a.max_steps;
+    let mut spec = options_from::<EnsembleOptions>(a.options, a.face)?;
+    spec.model = kind;
+    spec.params = params.p;
+    spec.disturbance.q = a.noise;
     spec.validate().map_err(errors::noise)?;
     Ok(spec)
 }
@@ -198,24 +178,17 @@ pub fn ensemble_of(spec: &EnsembleOptions, runs: &[RunSummary]) -> PyResult<PyEn
     })
 }
 
-/// ensemble(...) -> Ensemble. See `help(wobble.ensemble)`.
+/// ensemble(params, noise, model=None, threads=None, options=None, progress=None) ->
+/// Ensemble. See `help(wobble.ensemble)`; `options` are the declared keywords.
 #[pyfunction]
-#[pyo3(signature = (params, noise, noise_tau=0.0, runs=1000, t_end=60.0, seed=1, dt=wobble::noise::DEFAULT_STEP,
-    scheme="heun", model=None, threads=None, max_steps=wobble::noise::DEFAULT_MAX_STEPS, progress=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (params, noise, model=None, threads=None, options=None, progress=None))]
 pub fn ensemble(
     py: Python<'_>,
     params: PyRef<'_, PyParams>,
     noise: f64,
-    noise_tau: f64,
-    #[pyo3(from_py_with = crate::args::runs)] runs: usize,
-    t_end: f64,
-    #[pyo3(from_py_with = crate::args::seed)] seed: u64,
-    dt: f64,
-    scheme: &str,
     model: Option<&str>,
     #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
-    #[pyo3(from_py_with = crate::args::noise_max_steps)] max_steps: u64,
+    options: Option<&Bound<'_, PyDict>>,
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyEnsemble> {
     guard(|| {
@@ -224,13 +197,8 @@ pub fn ensemble(
             model,
             EnsembleArgs {
                 noise,
-                noise_tau,
-                runs,
-                t_end,
-                seed,
-                dt,
-                scheme,
-                max_steps,
+                options,
+                face: Face::Python,
             },
             wobble::capability::Analysis::Ensemble,
         )?;
@@ -429,7 +397,7 @@ pub fn fall_map_options(
     x: &Bound<'_, PyAny>,
     y: &Bound<'_, PyAny>,
     model: Option<&str>,
-    a: EnsembleArgs<'_>,
+    a: EnsembleArgs<'_, '_>,
 ) -> PyResult<FallMapOptions> {
     let spec = FallMapOptions::new(
         ensemble_options(params, model, a, wobble::capability::Analysis::FallMap)?,
@@ -440,11 +408,11 @@ pub fn fall_map_options(
     Ok(spec)
 }
 
-/// fall_map(...) -> FallMap. See `help(wobble.fall_map)`.
+/// fall_map(params, noise, x, y, model=None, threads=None, options=None, progress=None)
+/// -> FallMap. See `help(wobble.fall_map)`; `options` are the declared keywords (the
+/// ensemble's).
 #[pyfunction]
-#[pyo3(signature = (params, noise, x, y, noise_tau=0.0, runs=200, t_end=60.0, seed=1,
-    dt=wobble::noise::DEFAULT_STEP, scheme="heun", model=None, threads=None,
-    max_steps=wobble::noise::DEFAULT_MAX_STEPS, progress=None))]
+#[pyo3(signature = (params, noise, x, y, model=None, threads=None, options=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn fall_map(
     py: Python<'_>,
@@ -452,15 +420,9 @@ pub fn fall_map(
     noise: f64,
     x: &Bound<'_, PyAny>,
     y: &Bound<'_, PyAny>,
-    noise_tau: f64,
-    #[pyo3(from_py_with = crate::args::runs)] runs: usize,
-    t_end: f64,
-    #[pyo3(from_py_with = crate::args::seed)] seed: u64,
-    dt: f64,
-    scheme: &str,
     model: Option<&str>,
     #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
-    #[pyo3(from_py_with = crate::args::noise_max_steps)] max_steps: u64,
+    options: Option<&Bound<'_, PyDict>>,
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyFallMap> {
     guard(|| {
@@ -471,13 +433,8 @@ pub fn fall_map(
             model,
             EnsembleArgs {
                 noise,
-                noise_tau,
-                runs,
-                t_end,
-                seed,
-                dt,
-                scheme,
-                max_steps,
+                options,
+                face: Face::Python,
             },
         )?;
         spec.ensemble.threads = call::threads(threads)?;

@@ -332,18 +332,6 @@ impl BasinPlan {
     }
 }
 
-/// The ensemble's constructor arguments after the parameters, for pickling.
-fn ensemble_items<'py>(py: Python<'py>, a: &EnsembleArgs<'_>) -> PyResult<Vec<Bound<'py, PyAny>>> {
-    Ok(vec![
-        a.noise_tau.into_pyobject(py)?.into_any(),
-        a.runs.into_pyobject(py)?.into_any(),
-        a.t_end.into_pyobject(py)?.into_any(),
-        a.seed.into_pyobject(py)?.into_any(),
-        a.dt.into_pyobject(py)?.into_any(),
-        a.scheme.into_pyobject(py)?.into_any(),
-    ])
-}
-
 /// An ensemble in tiles of runs.
 #[pyclass(module = "wobble._wobble", name = "EnsemblePlan", frozen)]
 pub struct EnsemblePlan {
@@ -354,33 +342,19 @@ pub struct EnsemblePlan {
 #[pymethods]
 impl EnsemblePlan {
     #[new]
-    #[pyo3(signature = (params, noise, noise_tau=0.0, runs=1000, t_end=60.0, seed=1,
-        dt=wobble::noise::DEFAULT_STEP, scheme="heun", model=None,
-        max_steps=wobble::noise::DEFAULT_MAX_STEPS))]
-    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (params, noise, model=None, options=None))]
     fn new(
         py: Python<'_>,
         params: Bound<'_, PyParams>,
         noise: f64,
-        noise_tau: f64,
-        #[pyo3(from_py_with = crate::args::runs)] runs: usize,
-        t_end: f64,
-        #[pyo3(from_py_with = crate::args::seed)] seed: u64,
-        dt: f64,
-        scheme: &str,
         model: Option<&str>,
-        #[pyo3(from_py_with = crate::args::noise_max_steps)] max_steps: u64,
+        options: Option<Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         guard(|| {
             let a = EnsembleArgs {
                 noise,
-                noise_tau,
-                runs,
-                t_end,
-                seed,
-                dt,
-                scheme,
-                max_steps,
+                options: options.as_ref(),
+                face: Face::Distributed,
             };
             let spec = ensemble_options(
                 &params.borrow(),
@@ -388,10 +362,15 @@ impl EnsemblePlan {
                 a,
                 wobble::capability::Analysis::Ensemble,
             )?;
-            let mut items = vec![params.into_any(), noise.into_pyobject(py)?.into_any()];
-            items.extend(ensemble_items(py, &a)?);
-            items.push(model.into_pyobject(py)?.into_any());
-            items.push(max_steps.into_pyobject(py)?.into_any());
+            let items = vec![
+                params.into_any(),
+                noise.into_pyobject(py)?.into_any(),
+                model.into_pyobject(py)?.into_any(),
+                match options {
+                    Some(o) => o.into_any(),
+                    None => py.None().into_bound(py),
+                },
+            ];
             Ok(EnsemblePlan {
                 spec,
                 args: args_tuple(py, items)?,
@@ -472,9 +451,7 @@ pub struct FallMapPlan {
 #[pymethods]
 impl FallMapPlan {
     #[new]
-    #[pyo3(signature = (params, noise, x, y, noise_tau=0.0, runs=200, t_end=60.0, seed=1,
-        dt=wobble::noise::DEFAULT_STEP, scheme="heun", model=None,
-        max_steps=wobble::noise::DEFAULT_MAX_STEPS, _checked=false))]
+    #[pyo3(signature = (params, noise, x, y, model=None, options=None, _checked=false))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -482,26 +459,15 @@ impl FallMapPlan {
         noise: f64,
         x: Bound<'_, PyAny>,
         y: Bound<'_, PyAny>,
-        noise_tau: f64,
-        #[pyo3(from_py_with = crate::args::runs)] runs: usize,
-        t_end: f64,
-        #[pyo3(from_py_with = crate::args::seed)] seed: u64,
-        dt: f64,
-        scheme: &str,
         model: Option<&str>,
-        #[pyo3(from_py_with = crate::args::noise_max_steps)] max_steps: u64,
+        options: Option<Bound<'_, PyDict>>,
         _checked: bool,
     ) -> PyResult<Self> {
         guard(|| {
             let a = EnsembleArgs {
                 noise,
-                noise_tau,
-                runs,
-                t_end,
-                seed,
-                dt,
-                scheme,
-                max_steps,
+                options: options.as_ref(),
+                face: Face::Distributed,
             };
             let spec = if _checked {
                 FallMapOptions::new(
@@ -517,11 +483,18 @@ impl FallMapPlan {
             } else {
                 fall_map_options(&params.borrow(), &x, &y, model, a)?
             };
-            let mut items = vec![params.into_any(), noise.into_pyobject(py)?.into_any(), x, y];
-            items.extend(ensemble_items(py, &a)?);
-            items.push(model.into_pyobject(py)?.into_any());
-            items.push(max_steps.into_pyobject(py)?.into_any());
-            items.push(true.into_pyobject(py)?.to_owned().into_any());
+            let items = vec![
+                params.into_any(),
+                noise.into_pyobject(py)?.into_any(),
+                x,
+                y,
+                model.into_pyobject(py)?.into_any(),
+                match options {
+                    Some(o) => o.into_any(),
+                    None => py.None().into_bound(py),
+                },
+                true.into_pyobject(py)?.to_owned().into_any(),
+            ];
             Ok(FallMapPlan {
                 spec,
                 args: args_tuple(py, items)?,

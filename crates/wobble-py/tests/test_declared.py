@@ -49,6 +49,9 @@ def faces_of(cmd):
     out = [("python", getattr(wobble, cmd))]
     if hasattr(wd, cmd):
         out.append(("distributed", getattr(wd, cmd)))
+    if cmd == "ensemble":
+        # the fall map is `wobble ensemble --x --y`: the same declared options
+        out += [("python", wobble.fall_map), ("distributed", wd.fall_map)]
     return out
 
 

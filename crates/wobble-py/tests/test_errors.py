@@ -166,7 +166,7 @@ def test_a_whole_number_argument_out_of_its_type_is_a_param_error_naming_it(call
     msg = one_line_param_error(call)
     # a declared option (wobble::options) says so in the declaration's words, prefixed
     # by its analysis; the other whole-number arguments in src/args.rs's
-    declared = re.match(r"(simulate|basin): " + re.escape(field) + r": expected a whole number", msg)
+    declared = re.match(r"(simulate|basin|ensemble): " + re.escape(field) + r": expected a whole number", msg)
     assert declared or msg.startswith(field + ": must be a whole number from 0 to "), msg
 
 

@@ -560,6 +560,10 @@ pub fn all_json() -> serde_json::Value {
         declarations_json::<crate::simulate::SimOptions>(),
     );
     m.insert(
+        crate::noise::EnsembleOptions::ANALYSIS.into(),
+        declarations_json::<crate::noise::EnsembleOptions>(),
+    );
+    m.insert(
         crate::amplitude::SteadyOptions::ANALYSIS.into(),
         declarations_json::<crate::amplitude::SteadyOptions>(),
     );

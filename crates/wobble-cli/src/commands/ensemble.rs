@@ -4,16 +4,13 @@
 //! parameters instead. Writes `ensemble.csv/.json/.svg/.png` (or `fallmap.*`) with `--out`;
 //! `--json` prints the JSON on stdout.
 
+use crate::declared::Opts;
 use crate::input::ParamArgs;
 use anyhow::{bail, Context, Result};
 use std::path::PathBuf;
 use std::time::Instant;
-use wobble::noise::{
-    ensemble, fall_map, Disturbance, EnsembleOptions, FallMapOptions, DEFAULT_MAX_STEPS,
-    DEFAULT_STEP,
-};
+use wobble::noise::{ensemble, fall_map, EnsembleOptions, FallMapOptions};
 use wobble::sweep::SweepAxis;
-use wobble_ode::Scheme;
 use wobble_report::ensemble as report;
 use wobble_report::output::write_csv_figure_json;
 
@@ -24,30 +21,10 @@ pub struct Args {
     /// Intensity q of the disturbance on σ′ [rad s^-3/2]: σ′ = f(…) + q ξ(t).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub noise: f64,
-    /// Correlation time of an Ornstein–Uhlenbeck disturbance [s] (0: white noise).
-    #[arg(
-        long,
-        value_name = "T",
-        default_value_t = 0.0,
-        allow_hyphen_values = true
-    )]
-    pub noise_tau: f64,
-    /// Number of runs N, each from the parameters' initial conditions (σ(0) = 0.1 rad/s by
-    /// default; --set sigma=0 starts upright at rest) and the straight-line history.
-    #[arg(long, default_value_t = 1000)]
-    pub runs: usize,
-    /// Horizon T [s]: the probability of a fall (|φ| = π/2) within T.
-    #[arg(long, default_value_t = 60.0, allow_hyphen_values = true)]
-    pub t_end: f64,
-    /// Seed of the random streams (run r uses stream r of ChaCha8 seeded with it).
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Requested step [s]; the delayed skater uses τ/⌈τ/dt⌉ so that the lag is a grid point.
-    #[arg(long, default_value_t = DEFAULT_STEP, allow_hyphen_values = true)]
-    pub dt: f64,
-    /// Integrator: heun (strong order 1, weak order 2) or euler (Euler–Maruyama, 1 and 1).
-    #[arg(long, default_value = "heun", value_parser = ["heun", "euler"])]
-    pub scheme: String,
+    /// The runs' options, declared once in the library (`wobble::noise::EnsembleOptions`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub runs: Opts<EnsembleOptions>,
     /// Map mode, horizontal axis: KEY:MIN:MAX:POINTS, e.g. V:1:4:16 (needs --y).
     #[arg(long, value_name = "KEY:MIN:MAX:POINTS", allow_hyphen_values = true)]
     pub x: Option<String>,
@@ -57,9 +34,6 @@ pub struct Args {
     /// Worker threads (default: all cores). The results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Refuse work of more than this many integration steps (runs × t_end/dt × points).
-    #[arg(long, default_value_t = DEFAULT_MAX_STEPS)]
-    pub max_steps: u64,
     /// Refuse work whose results would need more memory than this (e.g. 4G, 512M; default:
     /// half the available memory, at most 2G).
     #[arg(long, value_name = "SIZE", value_parser = crate::input::parse_size)]
@@ -83,25 +57,11 @@ pub fn spec_from(a: &Args) -> Result<(EnsembleOptions, crate::input::Resolved)> 
         wobble::capability::Analysis::Ensemble
     };
     wobble::capability::require(analysis, r.model, &r.params)?;
-    let mut spec = EnsembleOptions::new(
-        r.model,
-        r.params,
-        Disturbance {
-            q: a.noise,
-            tau_noise: a.noise_tau,
-        },
-    );
-    spec.runs = a.runs;
-    spec.t_end = a.t_end;
-    spec.seed = a.seed;
-    spec.h = a.dt;
-    spec.scheme = if a.scheme == "euler" {
-        Scheme::EulerMaruyama
-    } else {
-        Scheme::Heun
-    };
+    let mut spec = a.runs.resolve()?;
+    spec.model = r.model;
+    spec.params = r.params;
+    spec.disturbance.q = a.noise;
     spec.threads = a.threads;
-    spec.max_steps = a.max_steps;
     spec.max_memory = crate::input::max_memory(a.max_memory);
     spec.validate()?;
     Ok((spec, r))

@@ -404,19 +404,15 @@ def amplitude(
         close()
 
 
+@declared("ensemble")
 def ensemble(
     params: Params,
     noise: float,
-    noise_tau: float = 0.0,
-    runs: int = 1000,
-    t_end: float = 60.0,
-    seed: int = 1,
-    dt: float = 0.01,
-    scheme: str = "heun",
     model: Optional[str] = None,
+    *,
     threads: Optional[int] = None,
-    max_steps: int = 20_000_000_000,
     progress: ProgressArg = False,
+    **options: Any,
 ) -> Ensemble:
     """Runs under a random disturbance torque on σ′ (as ``wobble ensemble``): the fall
     probability within ``t_end`` with its Wilson 95 % interval, the survival curve and the
@@ -426,19 +422,16 @@ def ensemble(
     ----------
     noise : float
         Intensity q [rad s^-3/2] of σ′ = f(…) + q ξ(t).
-    noise_tau : float
-        Correlation time [s] of an Ornstein–Uhlenbeck disturbance (0: white noise).
-    runs, t_end, seed
-        N runs of T seconds; run r draws from stream r of ChaCha8 seeded with ``seed``, so
-        the result depends on (seed, runs) only — not on threads or tiling.
-    dt, scheme
-        Requested step [s] (the delayed skater uses τ/⌈τ/dt⌉) and "heun" or "euler".
+    {options}
     threads : int, optional
         Worker threads (default all cores); the result does not depend on it.
-    max_steps : int
-        Refuse work of more steps than this (runs × t_end/dt).
     progress : bool or callable
         As in :func:`sweep`, counting runs.
+
+    Run r draws from stream r of ChaCha8 seeded with ``seed``, so the result depends on
+    (seed, runs) only — not on threads or tiling. The options are declared once in the
+    library (``wobble::noise::EnsembleOptions``): the same keys, defaults and checks as
+    ``wobble ensemble --help``.
 
     Returns
     -------
@@ -448,35 +441,36 @@ def ensemble(
     """
     cb, close = _progress(progress, "ensemble")
     try:
-        return _wobble.ensemble(
-            params, noise, noise_tau, runs, t_end, seed, dt, scheme, model, threads,
-            max_steps, cb,
-        )
+        return _wobble.ensemble(params, noise, model, threads, options, cb)
     finally:
         close()
 
 
+@declared("ensemble")
 def fall_map(
     params: Params,
     noise: float,
     x: Axis,
     y: Axis,
-    noise_tau: float = 0.0,
-    runs: int = 200,
-    t_end: float = 60.0,
-    seed: int = 1,
-    dt: float = 0.01,
-    scheme: str = "heun",
     model: Optional[str] = None,
+    *,
     threads: Optional[int] = None,
-    max_steps: int = 20_000_000_000,
     progress: ProgressArg = False,
+    **options: Any,
 ) -> FallMap:
     """The fall probability within ``t_end`` over two parameters (as ``wobble ensemble
     --x ... --y ...``): an ensemble of ``runs`` at every grid point, all points on the same
     random streams (common random numbers).
 
-    Arguments as :func:`ensemble`, with the axes ``x``, ``y`` as in :func:`sweep`.
+    Parameters
+    ----------
+    noise : float
+        Intensity q [rad s^-3/2], as in :func:`ensemble`.
+    x, y : tuple or str
+        Axes, as in :func:`sweep`.
+    {options}
+    threads, progress
+        As in :func:`ensemble` (progress counts points).
 
     Returns
     -------
@@ -487,10 +481,7 @@ def fall_map(
     """
     cb, close = _progress(progress, "fall map")
     try:
-        return _wobble.fall_map(
-            params, noise, x, y, noise_tau, runs, t_end, seed, dt, scheme, model, threads,
-            max_steps, cb,
-        )
+        return _wobble.fall_map(params, noise, x, y, model, threads, options, cb)
     finally:
         close()
 

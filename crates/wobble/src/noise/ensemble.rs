@@ -61,6 +61,103 @@ pub struct EnsembleOptions {
     pub max_memory: u64,
 }
 
+/// The options' defaults, as the faces offer them: the delayed skater at Table 2.1 with no
+/// disturbance (q = 0). The model, the parameters and the intensity q are the caller's;
+/// the rest is what [`EnsembleOptions::new`] sets.
+impl Default for EnsembleOptions {
+    fn default() -> Self {
+        EnsembleOptions::new(
+            ModelKind::DelayedPd,
+            Params::default(),
+            Disturbance {
+                q: 0.0,
+                tau_noise: 0.0,
+            },
+        )
+    }
+}
+
+/// The options of an ensemble and of a fall-probability map (one set: `wobble ensemble`
+/// is both), declared once ([`crate::options`]): the CLI's arguments, `wobble.ensemble`'s,
+/// `wobble.fall_map`'s and the Dask plans' keywords. The intensity q (`noise`) is an
+/// argument of its own (it has no default); the worker threads and the memory limit are
+/// the faces' (the machine's, not the analysis's).
+impl crate::options::Declared for EnsembleOptions {
+    const ANALYSIS: &'static str = "ensemble";
+
+    fn declarations() -> &'static [crate::options::Decl<Self>] {
+        &ENSEMBLE_OPTIONS
+    }
+}
+
+static ENSEMBLE_OPTIONS: [crate::options::Decl<EnsembleOptions>; 7] = {
+    use crate::options::{count_option, real_option, Decl, Kind, Value};
+    [
+        real_option!(
+            "noise_tau",
+            disturbance.tau_noise,
+            Kind::closed(0.0, crate::params::MAX_MAGNITUDE),
+            "s",
+            "Correlation time of an Ornstein–Uhlenbeck disturbance (0: white noise)"
+        ),
+        count_option!(
+            "runs",
+            runs as usize,
+            1,
+            u64::MAX,
+            "",
+            "Number of runs N, each from the parameters' initial conditions (σ(0) = 0.1 rad/s by default; sigma = 0 starts upright at rest) and the straight-line history"
+        ),
+        real_option!(
+            "t_end",
+            t_end,
+            Kind::above(0.0, f64::INFINITY),
+            "s",
+            "Horizon T: the probability of a fall (|φ| = π/2) within T"
+        ),
+        count_option!(
+            "seed",
+            seed as u64,
+            0,
+            u64::MAX,
+            "",
+            "Seed of the random streams (run r uses stream r of ChaCha8 seeded with it)"
+        ),
+        real_option!(
+            "dt",
+            h,
+            Kind::above(0.0, f64::INFINITY),
+            "s",
+            "Requested step (at most t_end); the delayed skater uses τ/⌈τ/dt⌉ so that the lag is a grid point"
+        ),
+        Decl {
+            key: "scheme",
+            kind: Kind::Choice(&["heun", "euler"]),
+            unset: None,
+            unit: "",
+            doc: "Integrator: heun (strong order 1, weak order 2) or euler (Euler–Maruyama, 1 and 1)",
+            omitted: &[],
+            requires: None,
+            aliases: &[],
+            get: |o| Value::Choice(o.scheme.name()),
+            set: |o, v| {
+                o.scheme = match v {
+                    Value::Choice("euler") => Scheme::EulerMaruyama,
+                    _ => Scheme::Heun,
+                }
+            },
+        },
+        count_option!(
+            "max_steps",
+            max_steps as u64,
+            1,
+            u64::MAX,
+            "",
+            "Refuse work of more than this many integration steps (runs × t_end/dt, times the points of a map)"
+        ),
+    ]
+};
+
 /// Default of [`EnsembleOptions::max_steps`]: 2·10¹⁰ steps, about 80 min of one core.
 pub const DEFAULT_MAX_STEPS: u64 = 20_000_000_000;
 
@@ -88,8 +185,14 @@ impl EnsembleOptions {
         }
     }
 
-    /// Check every setting (before any work).
+    /// Check every setting (before any work): each declared option against its
+    /// declaration, then the rest.
     pub fn validate(&self) -> Result<(), NoiseError> {
+        crate::options::check_all(self).map_err(|e| NoiseError::InvalidOption {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        })?;
         self.disturbance.validate()?;
         self.params.validate()?;
         crate::capability::require(

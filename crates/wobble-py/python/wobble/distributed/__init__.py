@@ -371,57 +371,54 @@ def amplitude(
                     progress=progress)
 
 
+@declared("ensemble", face="distributed")
 def ensemble(
     client,
     params,
     noise: float,
-    noise_tau: float = 0.0,
-    runs: int = 1000,
-    t_end: float = 60.0,
-    seed: int = 1,
-    dt: float = 0.01,
-    scheme: str = "heun",
     model: Optional[str] = None,
-    threads: Optional[int] = 1,
-    max_steps: int = 20_000_000_000,
-    progress: Any = False,
     *,
+    threads: Optional[int] = 1,
+    progress: Any = False,
     tile: Optional[int] = None,
     tile_seconds: float = TILE_SECONDS,
     checkpoint: Optional[str] = None,
     retries: int = 3,
+    **options: Any,
 ):
     """:func:`wobble.ensemble` on the cluster, in tiles of runs (run r depends on (seed,
-    r) only); the same ``Ensemble``, bit for bit. Options: see :mod:`wobble.distributed`."""
-    plan = _wobble.EnsemblePlan(params, noise, noise_tau, runs, t_end, seed, dt, scheme, model,
-                                max_steps)
+    r) only); the same ``Ensemble``, bit for bit. ``threads`` is per tile here (default 1).
+    Cluster options: see :mod:`wobble.distributed`. The runs' options (declared once in the
+    library):
+
+    {options}
+    """
+    plan = _wobble.EnsemblePlan(params, noise, model, options)
     return run_plan(client, plan, **_opts(locals()))
 
 
+@declared("ensemble", face="distributed")
 def fall_map(
     client,
     params,
     noise: float,
     x,
     y,
-    noise_tau: float = 0.0,
-    runs: int = 200,
-    t_end: float = 60.0,
-    seed: int = 1,
-    dt: float = 0.01,
-    scheme: str = "heun",
     model: Optional[str] = None,
-    threads: Optional[int] = 1,
-    max_steps: int = 20_000_000_000,
-    progress: Any = False,
     *,
+    threads: Optional[int] = 1,
+    progress: Any = False,
     tile: Optional[int] = None,
     tile_seconds: float = TILE_SECONDS,
     checkpoint: Optional[str] = None,
     retries: int = 3,
+    **options: Any,
 ):
     """:func:`wobble.fall_map` on the cluster, in tiles of rows; the same ``FallMap``, bit
-    for bit. Options: see :mod:`wobble.distributed`."""
-    plan = _wobble.FallMapPlan(params, noise, x, y, noise_tau, runs, t_end, seed, dt, scheme,
-                               model, max_steps)
+    for bit. Cluster options: see :mod:`wobble.distributed`. The runs' options (declared
+    once in the library):
+
+    {options}
+    """
+    plan = _wobble.FallMapPlan(params, noise, x, y, model, options)
     return run_plan(client, plan, **_opts(locals()))
