@@ -240,167 +240,59 @@ pub async fn params_toml(
 /// One parameter of the page: symbol, unit, slider range and the validation rule.
 struct ParamMeta {
     key: &'static str,
-    symbol: &'static str,
-    unit: &'static str,
     min: f64,
     max: f64,
     step: f64,
     allowed: &'static str,
-    meaning: &'static str,
 }
 
 const fn pm(
     key: &'static str,
-    symbol: &'static str,
-    unit: &'static str,
     (min, max, step): (f64, f64, f64),
     allowed: &'static str,
-    meaning: &'static str,
 ) -> ParamMeta {
     ParamMeta {
         key,
-        symbol,
-        unit,
         min,
         max,
         step,
         allowed,
-        meaning,
     }
 }
 
 /// The sliders' ranges span the thesis's tables (Table 2.1, 3.2, A–E); the number
-/// fields accept anything that [`Params::validate`] accepts.
+/// fields accept anything that [`Params::validate`] accepts. Symbol, unit and meaning are
+/// the library's ([`wobble::params::PARAMETERS`]), not the page's.
 const PARAMS: [ParamMeta; 17] = [
-    pm("V", "V", "m/s", (-4.0, 10.0, 0.01), "any", "speed"),
-    pm(
-        "P",
-        "P",
-        "N m/rad",
-        (-100.0, 1000.0, 0.5),
-        "any",
-        "proportional gain (3.3.1)",
-    ),
-    pm(
-        "D",
-        "D",
-        "N m s/rad",
-        (-100.0, 300.0, 0.1),
-        "any",
-        "derivative gain (3.3.1)",
-    ),
-    pm(
-        "tau",
-        "τ",
-        "s",
-        (0.0, 1.0, 0.001),
-        "τ ≥ 0",
-        "reflex delay (3.4.1)",
-    ),
+    pm("V", (-4.0, 10.0, 0.01), "any"),
+    pm("P", (-100.0, 1000.0, 0.5), "any"),
+    pm("D", (-100.0, 300.0, 0.1), "any"),
+    pm("tau", (0.0, 1.0, 0.001), "τ ≥ 0"),
     pm(
         "s_t",
-        "s_t",
-        "N m/rad",
         (0.0, 1000.0, 1.0),
         "s_t ≥ 0 (> 0 for the controlled models)",
-        "torsional stiffness of the suspension",
     ),
     pm(
         "c_t",
-        "c_t",
-        "N m s",
         (0.0, 20.0, 0.01),
         "c_t ≥ 0 (0 = the thesis; > 0 only for the controlled models)",
-        "torsional damping of the trucks (docs/damping.md)",
     ),
-    pm(
-        "a",
-        "a",
-        "m",
-        (-0.39, 0.39, 0.001),
-        "|a| ≤ l",
-        "eccentricity of the skater",
-    ),
-    pm(
-        "h",
-        "h",
-        "m",
-        (0.3, 1.2, 0.01),
-        "h > 0",
-        "half height of the skater",
-    ),
-    pm(
-        "m",
-        "m",
-        "kg",
-        (20.0, 150.0, 0.5),
-        "m > 0",
-        "mass of the skater",
-    ),
-    pm(
-        "g",
-        "g",
-        "m/s²",
-        (1.0, 20.0, 0.01),
-        "g > 0",
-        "gravitational acceleration",
-    ),
-    pm(
-        "l",
-        "l",
-        "m",
-        (0.2, 0.6, 0.001),
-        "l > 0",
-        "half length of the board",
-    ),
-    pm(
-        "kappa_deg",
-        "κ",
-        "°",
-        (1.0, 89.0, 0.5),
-        "0 < κ < 90°",
-        "kingpin angle",
-    ),
-    pm(
-        "initial.sigma",
-        "σ(0)",
-        "rad/s",
-        (-2.0, 2.0, 0.01),
-        "any",
-        "initial angular velocity of the skater",
-    ),
-    pm(
-        "initial.phi",
-        "φ(0)",
-        "rad",
-        (-1.5, 1.5, 0.01),
-        "any",
-        "initial tilt of the skater",
-    ),
+    pm("a", (-0.39, 0.39, 0.001), "|a| ≤ l"),
+    pm("h", (0.3, 1.2, 0.01), "h > 0"),
+    pm("m", (20.0, 150.0, 0.5), "m > 0"),
+    pm("g", (1.0, 20.0, 0.01), "g > 0"),
+    pm("l", (0.2, 0.6, 0.001), "l > 0"),
+    pm("kappa_deg", (1.0, 89.0, 0.5), "0 < κ < 90°"),
+    pm("initial.sigma", (-2.0, 2.0, 0.01), "any"),
+    pm("initial.phi", (-1.5, 1.5, 0.01), "any"),
     pm(
         "initial.psi",
-        "ψ(0)",
-        "rad",
         (-std::f64::consts::PI, std::f64::consts::PI, 0.01),
         "any",
-        "initial heading of the board",
     ),
-    pm(
-        "initial.X",
-        "X(0)",
-        "m",
-        (-10.0, 10.0, 0.1),
-        "any",
-        "initial position of S",
-    ),
-    pm(
-        "initial.Y",
-        "Y(0)",
-        "m",
-        (-10.0, 10.0, 0.1),
-        "any",
-        "initial position of S",
-    ),
+    pm("initial.X", (-10.0, 10.0, 0.1), "any"),
+    pm("initial.Y", (-10.0, 10.0, 0.1), "any"),
 ];
 
 fn params_object(p: &Params) -> Value {
@@ -418,8 +310,11 @@ pub async fn meta(State(state): State<Arc<AppState>>) -> Response {
     let params: Vec<Value> = PARAMS
         .iter()
         .map(|m| {
-            json!({"key": m.key, "symbol": m.symbol, "unit": m.unit, "min": m.min,
-                   "max": m.max, "step": m.step, "allowed": m.allowed, "meaning": m.meaning,
+            let info = wobble::params::param_info(m.key);
+            json!({"key": m.key, "symbol": info.map_or(m.key, |i| i.symbol),
+                   "unit": info.map_or("", |i| i.unit), "min": m.min,
+                   "max": m.max, "step": m.step, "allowed": m.allowed,
+                   "meaning": info.map_or("", |i| i.description),
                    "default": Params::default().get(m.key).map_or(Value::Null, num)})
         })
         .collect();
@@ -456,4 +351,16 @@ pub async fn not_found() -> ApiError {
         "no such endpoint; see docs/explore.md (/api/stability, /api/chart, /api/simulate, /api/meta, /api/params.toml)"
             .into(),
     )
+}
+
+#[cfg(test)]
+mod param_table_tests {
+    /// Every slider is a parameter of the library's table (its symbol, unit and meaning
+    /// come from there).
+    #[test]
+    fn every_slider_is_a_library_parameter() {
+        for m in super::PARAMS.iter() {
+            assert!(wobble::params::param_info(m.key).is_some(), "{}", m.key);
+        }
+    }
 }
