@@ -11,6 +11,13 @@ pub trait NeutralDdeSystem {
     fn dim(&self) -> usize;
     /// The delay τ (> 0, finite).
     fn delay(&self) -> f64;
+    /// How many leading components of the lag the right-hand side reads: `x_tau[i]`,
+    /// `dx_tau[i]` for `i <` this (at most [`dim`](NeutralDdeSystem::dim), the default).
+    /// After the first breakpoint interval only those are interpolated from the dense
+    /// output; the others are NaN (from the initial history they are its values).
+    fn lag_components(&self) -> usize {
+        self.dim()
+    }
     /// Write `f(t, x, x_tau, dx_tau)` into `dxdt`.
     fn rhs(
         &self,
@@ -95,6 +102,8 @@ struct NeutralRhs<'a, S: ?Sized, H: ?Sized> {
     dx_tau: Vec<f64>,
     concept: SolutionConcept,
     lag_left: Vec<f64>,
+    /// The leading components of the lag the system reads ([`NeutralDdeSystem::lag_components`]).
+    lag_n: usize,
 }
 
 impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> NeutralRhs<'_, S, H> {
@@ -122,7 +131,12 @@ impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> NeutralRhs<'_, S, H> {
             let lo = hist.interval_start[interval - 1];
             let hi = hist.interval_start[interval];
             let i = hist.locate(tl, lo, hi);
-            hist.eval_step(i, tl, Some(&mut self.x_tau), Some(&mut self.dx_tau));
+            let n = self.lag_n;
+            hist.eval_step_first(i, tl, n, Some(&mut self.x_tau), Some(&mut self.dx_tau));
+            if n < self.x_tau.len() {
+                self.x_tau[n..].fill(f64::NAN);
+                self.dx_tau[n..].fill(f64::NAN);
+            }
         }
         Ok(())
     }
@@ -252,6 +266,7 @@ pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
         dx_tau: vec![0.0; dim],
         concept: opts.solution,
         lag_left: vec![0.0; dim],
+        lag_n: system.lag_components().min(dim),
     };
     let rate = system.stiffness_rate();
     drive(&mut rhs, dim, t0, x0, t_end, opts, events, Some(tau), rate)

@@ -472,22 +472,11 @@ impl Stepping for Stepper {
                 }
             }
             // Expand into monomials p_0 + p_1 θ + … (θ ∈ [0, 1]).
-            let mut p = [0.0_f64; 8];
-            p[0] = r[m - 1];
-            for (deg, j) in (0..m - 1).rev().enumerate() {
-                // multiply p by θ (j even) or by 1 − θ (j odd)
-                let mut q = [0.0_f64; 8];
-                for e in 0..=deg {
-                    if j % 2 == 1 {
-                        q[e] += p[e];
-                        q[e + 1] -= p[e];
-                    } else {
-                        q[e + 1] += p[e];
-                    }
-                }
-                q[0] += r[j];
-                p = q;
-            }
+            let p = match m {
+                8 => monomials::<8>(&r),
+                5 => monomials::<5>(&r),
+                _ => monomials_of(&r, m),
+            };
             for (e, pe) in p.iter().enumerate().take(m) {
                 self.dense[comp * m + e] = *pe;
             }
@@ -530,9 +519,9 @@ impl Stepping for Stepper {
             self.eval_row(rhs, hist, interval, scratch, t + th * h, false)?;
             let mut sum = 0.0;
             for comp in 0..d {
-                let mut du = (m - 1) as f64 * self.dense[comp * m + m - 1];
+                let mut du = SMALL_INTS[m - 1] * self.dense[comp * m + m - 1];
                 for j in (1..m - 1).rev() {
-                    du = du * th + j as f64 * self.dense[comp * m + j];
+                    du = du * th + SMALL_INTS[j] * self.dense[comp * m + j];
                 }
                 let defect = du / h - self.k[scratch * d + comp];
                 let sc =
@@ -587,6 +576,40 @@ impl Stepping for Stepper {
         stats.rhs_evals = self.nfev;
     }
 }
+
+/// The monomial coefficients p_0 + p_1 θ + … of Hairer's nested form
+/// r1 + θ(r2 + (1−θ)(r3 + θ(r4 + …))) with `M` terms; [`monomials_of`] with `m` known at
+/// compile time (the same operations, unrolled).
+#[inline]
+fn monomials<const M: usize>(r: &[f64; 8]) -> [f64; 8] {
+    monomials_of(r, M)
+}
+
+/// See [`monomials`].
+#[inline(always)]
+fn monomials_of(r: &[f64; 8], m: usize) -> [f64; 8] {
+    let mut p = [0.0_f64; 8];
+    p[0] = r[m - 1];
+    for (deg, j) in (0..m - 1).rev().enumerate() {
+        // multiply p by θ (j even) or by 1 − θ (j odd)
+        let mut q = [0.0_f64; 8];
+        for e in 0..=deg {
+            if j % 2 == 1 {
+                q[e] += p[e];
+                q[e + 1] -= p[e];
+            } else {
+                q[e + 1] += p[e];
+            }
+        }
+        q[0] += r[j];
+        p = q;
+    }
+    p
+}
+
+/// `j as f64` for the dense degrees (exact), looked up rather than converted inside the
+/// derivative's Horner recurrence.
+const SMALL_INTS: [f64; 9] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
 
 /// Controller constants of Hairer's codes.
 struct Control {

@@ -284,25 +284,33 @@ impl Solution {
         x: Option<&mut [f64]>,
         dx: Option<&mut [f64]>,
     ) {
+        self.eval_step_first(i, t, self.dim, x, dx)
+    }
+
+    /// [`eval_step`](Solution::eval_step) of the first `n ≤ dim` components only (`x`, `dx`
+    /// of length ≥ `n`; the rest untouched).
+    ///
+    /// The Horner recurrences of the components are independent: they run side by side,
+    /// coefficient by coefficient, for the dense degrees of DOP853 and DOPRI5 (each
+    /// component sees exactly the operations of its own recurrence, so the values are the
+    /// same as one component after the other, only the latency chains overlap).
+    #[inline]
+    pub(crate) fn eval_step_first(
+        &self,
+        i: usize,
+        t: f64,
+        n: usize,
+        x: Option<&mut [f64]>,
+        dx: Option<&mut [f64]>,
+    ) {
         let (d, m) = (self.dim, self.ncoef);
         let h = self.seg_h[i];
         let th = (t - self.t[i]) / h;
-        let c = &self.coef[i * m * d..(i + 1) * m * d];
-        if let Some(x) = x {
-            for (xc, cc) in x.iter_mut().zip(c.chunks_exact(m)) {
-                *xc = cc.iter().rev().fold(0.0, |v, &p| v * th + p);
-            }
-        }
-        if let Some(dx) = dx {
-            let inv_h = 1.0 / h;
-            for (dc, cc) in dx.iter_mut().zip(c.chunks_exact(m)) {
-                let v = cc[1..]
-                    .iter()
-                    .enumerate()
-                    .rev()
-                    .fold(0.0, |v, (j, &p)| v * th + (j + 1) as f64 * p);
-                *dc = v * inv_h;
-            }
+        let c = &self.coef[i * m * d..i * m * d + n * m];
+        match m {
+            8 => horner_side_by_side::<8>(c, n, th, h, x, dx),
+            5 => horner_side_by_side::<5>(c, n, th, h, x, dx),
+            _ => horner_one_by_one(c, m, th, h, x, dx),
         }
     }
 
@@ -354,5 +362,108 @@ impl Solution {
             xs.push(x);
         }
         Ok((ts, xs))
+    }
+}
+
+/// Components that [`horner_side_by_side`] evaluates together.
+const LANES: usize = 8;
+
+/// The dense polynomials of `n` components (`M` monomial coefficients each, component by
+/// component in `c`) at θ: values into `x`, derivatives (divided by `h`) into `dx`,
+/// [`LANES`] components at a time, coefficient by coefficient.
+#[inline]
+#[allow(clippy::needless_range_loop)]
+fn horner_side_by_side<const M: usize>(
+    c: &[f64],
+    n: usize,
+    th: f64,
+    h: f64,
+    x: Option<&mut [f64]>,
+    dx: Option<&mut [f64]>,
+) {
+    // (j + 1) as f64, exact, out of the recurrences
+    let weight: [f64; M] = std::array::from_fn(|j| (j + 1) as f64);
+    match (x, dx) {
+        (Some(x), Some(dx)) => {
+            // both recurrences of each component side by side too
+            let inv_h = 1.0 / h;
+            for ((xs, ds), cs) in x[..n]
+                .chunks_mut(LANES)
+                .zip(dx[..n].chunks_mut(LANES))
+                .zip(c.chunks(LANES * M))
+            {
+                let l = xs.len();
+                let mut v = [0.0_f64; LANES];
+                let mut u = [0.0_f64; LANES];
+                for k in 0..l {
+                    v[k] = v[k] * th + cs[k * M + M - 1];
+                }
+                for j in (0..M - 1).rev() {
+                    for k in 0..l {
+                        v[k] = v[k] * th + cs[k * M + j];
+                        u[k] = u[k] * th + weight[j] * cs[k * M + j + 1];
+                    }
+                }
+                xs.copy_from_slice(&v[..l]);
+                for (dk, uk) in ds.iter_mut().zip(u) {
+                    *dk = uk * inv_h;
+                }
+            }
+        }
+        (Some(x), None) => {
+            for (xs, cs) in x[..n].chunks_mut(LANES).zip(c.chunks(LANES * M)) {
+                let l = xs.len();
+                let mut v = [0.0_f64; LANES];
+                for j in (0..M).rev() {
+                    for k in 0..l {
+                        v[k] = v[k] * th + cs[k * M + j];
+                    }
+                }
+                xs.copy_from_slice(&v[..l]);
+            }
+        }
+        (None, Some(dx)) => {
+            let inv_h = 1.0 / h;
+            for (ds, cs) in dx[..n].chunks_mut(LANES).zip(c.chunks(LANES * M)) {
+                let l = ds.len();
+                let mut u = [0.0_f64; LANES];
+                for j in (0..M - 1).rev() {
+                    for k in 0..l {
+                        u[k] = u[k] * th + weight[j] * cs[k * M + j + 1];
+                    }
+                }
+                for (dk, uk) in ds.iter_mut().zip(u) {
+                    *dk = uk * inv_h;
+                }
+            }
+        }
+        (None, None) => {}
+    }
+}
+
+/// [`horner_side_by_side`] for any number `m` of coefficients, one component after the other.
+fn horner_one_by_one(
+    c: &[f64],
+    m: usize,
+    th: f64,
+    h: f64,
+    x: Option<&mut [f64]>,
+    dx: Option<&mut [f64]>,
+) {
+    if let Some(x) = x {
+        for (xc, cc) in x.iter_mut().zip(c.chunks_exact(m)) {
+            *xc = cc.iter().rev().fold(0.0, |v, &p| v * th + p);
+        }
+    }
+    if let Some(dx) = dx {
+        let inv_h = 1.0 / h;
+        for (dc, cc) in dx.iter_mut().zip(c.chunks_exact(m)) {
+            let v = cc[1..]
+                .iter()
+                .enumerate()
+                .rev()
+                .fold(0.0, |v, (j, &p)| v * th + (j + 1) as f64 * p);
+            *dc = v * inv_h;
+        }
     }
 }

@@ -294,6 +294,14 @@ impl EquationsOfMotion for Controlled {
         self.board_rate(0.0).unwrap_or(0.0)
     }
 
+    /// The delayed skater's torque reads σ, φ (and σ′) at t − τ: the first two components.
+    fn lag_components(&self) -> usize {
+        match self.controller {
+            Controller::DelayedPd => 2,
+            _ => self.dim(),
+        }
+    }
+
     fn dim(&self) -> usize {
         if self.board_is_state() {
             6

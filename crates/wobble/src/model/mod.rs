@@ -307,6 +307,11 @@ pub trait EquationsOfMotion {
     fn delay(&self) -> f64 {
         0.0
     }
+    /// How many leading components of the lag ([`Lag`]) [`EquationsOfMotion::rhs`] reads
+    /// (the delay solver interpolates only those): all of them unless a model says fewer.
+    fn lag_components(&self) -> usize {
+        self.dim()
+    }
     /// dx/dt at time t. Delayed models need `lag`; the others ignore it.
     fn rhs(
         &self,
@@ -401,6 +406,9 @@ impl EquationsOfMotion for AnyModel {
     }
     fn delay(&self) -> f64 {
         self.inner().delay()
+    }
+    fn lag_components(&self) -> usize {
+        self.inner().lag_components()
     }
     fn dim(&self) -> usize {
         self.inner().dim()

@@ -35,6 +35,9 @@ impl<M: EquationsOfMotion + ?Sized> NeutralDdeSystem for System<'_, M> {
     fn delay(&self) -> f64 {
         self.0.delay()
     }
+    fn lag_components(&self) -> usize {
+        self.0.lag_components()
+    }
     #[inline]
     fn rhs(
         &self,
