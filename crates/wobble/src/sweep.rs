@@ -1044,6 +1044,46 @@ pub fn evaluate_dimensionless(
     classify_quasi(c, b, k, g, tau_tilde, warm)
 }
 
+/// Whether the dimensionless delayed skater D̃ of [`dimensionless_coefficients`] is
+/// asymptotically stable at (p̃, d̃) for r ≠ 0, τ̃ > 0: no root with Re λ̃ ≥ 0, decided in
+/// closed form.
+///
+/// # Method
+/// D̃(λ) = P(λ) + Q(λ)e^{−λτ̃} with P = λ² − 1, Q = d̃λ² + bλ + p̃, b = r d̃ + p̃/r. A root
+/// at 0 needs p̃ = 1, and p̃ < 1 leaves a real positive root (D̃(0) = p̃ − 1 < 0 < D̃(+∞)),
+/// so stability needs p̃ > 1, and |d̃| < 1 (the difference operator). There the crossing
+/// polynomial W(s) = |P(iω)|² − |Q(iω)|² = (1 − d̃²)s² + (2 + 2p̃d̃ − b²)s + 1 − p̃²
+/// (s = ω²) has W(0) < 0 and a positive leading coefficient: exactly one crossing
+/// frequency ω₁ = √s₁, with |Q| > |P| below it. The argument principle of
+/// [`wobble_spectrum::count_unstable`] then reads π N = π + Arg u + ω₁τ̃ − θ_Q, where θ_Q
+/// is the continuous argument of Q(iω) from 0 (Q(0) = p̃ > 0) to ω₁ and
+/// u = Q(iω₁)e^{−iω₁τ̃}/P(iω₁) on the unit circle, Arg u ≡ θ_Q − π − ω₁τ̃: N = 0 exactly
+/// when θ_Q − ω₁τ̃ ∈ (0, 2π), i.e. θ_Q > ω₁τ̃ (θ_Q < π). Im Q(iω) = bω keeps its sign, so
+/// θ_Q = atan2(bω₁, p̃ − d̃ω₁²). A point on the boundary (a root on the axis) counts as
+/// not stable, as [`wobble_spectrum::RootCount::Marginal`] does. Tested against
+/// [`wobble_spectrum::count_unstable`] point by point (`closed_form_stability_*`).
+pub fn dimensionless_stable(p_tilde: f64, d_tilde: f64, r: f64, tau_tilde: f64) -> bool {
+    let (p, d) = (p_tilde, d_tilde);
+    if !(p > 1.0 && d.abs() < 1.0 && r != 0.0 && r.is_finite() && tau_tilde > 0.0) {
+        return false;
+    }
+    let b = r * d + p / r;
+    if !p.is_finite() || !(b > 0.0) {
+        // θ_Q ≤ 0 when b ≤ 0
+        return false;
+    }
+    let (a2, a1, a0) = (1.0 - d * d, 2.0 + 2.0 * p * d - b * b, 1.0 - p * p);
+    let root = (a1 * a1 - 4.0 * a2 * a0).sqrt();
+    // the positive root of a2 s² + a1 s + a0 (a2 > 0 > a0), without cancellation
+    let s1 = if a1 > 0.0 {
+        -2.0 * a0 / (a1 + root)
+    } else {
+        (root - a1) / (2.0 * a2)
+    };
+    let w = s1.sqrt();
+    (b * w).atan2(p - d * s1) > w * tau_tilde
+}
+
 /// Whether root counting finds stable gains (p̃, d̃) at this r ≠ 0 and τ̃ > 0, and one
 /// such point.
 ///
@@ -1052,25 +1092,29 @@ pub fn evaluate_dimensionless(
 /// the strip |d̃| < 1 (the difference operator), so candidates are sampled there:
 /// `n × n` points of p̃ ∈ (1, 1 + 4 max(1, |r|)] (geometric spacing from the line) and
 /// d̃ ∈ (−1, 1), plus points inside the wedge between the SN line and the Hopf curve at
-/// the curve's start (3.4.25), where a domain that is about to vanish shrinks to. Each candidate is decided by
-/// [`wobble_spectrum::count_unstable`] (exactly zero roots in the closed right half-plane).
-/// A domain smaller than the sampling is missed: the answer is a lower bound of the set
-/// where stable gains exist; the grid refines with `n`.
+/// the curve's start (3.4.25), where a domain that is about to vanish shrinks to. Each
+/// candidate is decided exactly (no root in the closed right half-plane) by the closed form
+/// of [`dimensionless_stable`], which gives the count of
+/// [`wobble_spectrum::count_unstable`] at a fraction of its cost (a square root and an
+/// `atan2`; tested to find the same first stable point on the whole (r, τ̃) grid of
+/// Fig. 3.8). A domain smaller than the sampling is missed: the answer is a lower bound
+/// of the set where stable gains exist; the grid refines with `n`.
 pub fn stable_gains_exist(r: f64, tau_tilde: f64, n: usize) -> Option<(f64, f64)> {
-    use wobble_spectrum::count_unstable;
+    first_stable_sample(r, tau_tilde, n, &|pt, dt| {
+        dimensionless_stable(pt, dt, r, tau_tilde)
+    })
+}
+
+/// The first of the candidates of [`stable_gains_exist`] that `stable` accepts.
+fn first_stable_sample(
+    r: f64,
+    tau_tilde: f64,
+    n: usize,
+    stable: &dyn Fn(f64, f64) -> bool,
+) -> Option<(f64, f64)> {
     if r == 0.0 || tau_tilde.is_nan() || tau_tilde <= 0.0 || !r.is_finite() {
         return None;
     }
-    let stable = |pt: f64, dt: f64| -> bool {
-        if dt.abs() >= 1.0 {
-            return false;
-        }
-        let (c, b, k, g) = dimensionless_coefficients(pt, dt, r);
-        match QuasiPolynomial::second_order(c, b, k, g, tau_tilde) {
-            Ok(d) => matches!(count_unstable(&d), Ok(RootCount::Exact(0))),
-            Err(_) => false,
-        }
-    };
     // Near the start of the Hopf curve the curve leaves (1, d̃_H,0) along a ray (p̃, d̃ are
     // even in ω̃, so the displacement is O(ω̃²) along (p̃'', d̃'')); a domain that is about
     // to vanish is the thin wedge between that ray and the SN line. Sample inside it.
@@ -1196,4 +1240,79 @@ pub fn crossing_count(p_tilde: f64, d_tilde: f64, r: f64) -> Option<usize> {
     wobble_spectrum::crossing_frequencies(&d)
         .ok()
         .map(|w| w.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wobble_spectrum::count_unstable;
+
+    /// Stability by the argument principle of `count_unstable` (the method
+    /// [`dimensionless_stable`] replaces): exactly zero roots in the closed right half-plane.
+    fn counted_stable(pt: f64, dt: f64, r: f64, tt: f64) -> bool {
+        if dt.abs() >= 1.0 {
+            return false;
+        }
+        let (c, b, k, g) = dimensionless_coefficients(pt, dt, r);
+        match QuasiPolynomial::second_order(c, b, k, g, tt) {
+            Ok(d) => matches!(count_unstable(&d), Ok(RootCount::Exact(0))),
+            Err(_) => false,
+        }
+    }
+
+    /// The closed form against the root count at 40 000 points spread over the strip
+    /// (p̃ up to 20, either side of the SN line) and the (r, τ̃) range of Fig. 3.8 and beyond.
+    #[test]
+    fn closed_form_stability_matches_the_root_count() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut stable, mut unstable) = (0, 0);
+        for _ in 0..40_000 {
+            let r = -5.0 + 10.0 * uniform();
+            let tt = 0.01 + 3.0 * uniform();
+            let pt = 0.5 + 19.5 * uniform().powi(2);
+            let dt = -1.0 + 2.0 * uniform();
+            let counted = counted_stable(pt, dt, r, tt);
+            assert_eq!(
+                dimensionless_stable(pt, dt, r, tt),
+                counted,
+                "p̃ = {pt}, d̃ = {dt}, r = {r}, τ̃ = {tt}"
+            );
+            if counted {
+                stable += 1;
+            } else {
+                unstable += 1;
+            }
+        }
+        // both answers are well represented
+        assert!(
+            stable > 1000 && unstable > 1000,
+            "{stable} stable, {unstable} not"
+        );
+    }
+
+    /// On the (r, τ̃) grid of Fig. 3.8 in `wobble reproduce` (150 × 100 cells, 24 × 24
+    /// candidates), the closed form finds the same first stable candidate as root counting,
+    /// cell by cell (so the figure and its numbers are unchanged).
+    #[test]
+    fn closed_form_stability_finds_the_same_stable_gains_on_fig3_8() {
+        let (nr, nt) = (150usize, 100usize);
+        let lin = |a: f64, b: f64, k: usize, n: usize| a + (b - a) * k as f64 / (n - 1) as f64;
+        let mut found = 0;
+        for j in 0..nt {
+            for i in 0..nr {
+                let (r, tt) = (lin(-4.0, 4.0, i, nr), lin(0.02, 2.6, j, nt));
+                let counted =
+                    first_stable_sample(r, tt, 24, &|pt, dt| counted_stable(pt, dt, r, tt));
+                assert_eq!(stable_gains_exist(r, tt, 24), counted, "r = {r}, τ̃ = {tt}");
+                found += counted.is_some() as usize;
+            }
+        }
+        assert!(found > 1000 && found < 14_000, "{found}");
+    }
 }
