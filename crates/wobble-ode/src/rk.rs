@@ -240,7 +240,38 @@ impl Stepper {
     }
 
     /// `ytmp = x + h Σ_j a_ij k_j`.
+    ///
+    /// Each component sums in a register, the terms in the order of j (the same rounding
+    /// as adding stage after stage into `ytmp`, without its store and reload per term).
     fn stage_state(&mut self, x: &[f64], h: f64, i: usize) {
+        let d = self.dim;
+        let row = self.tab.a[i];
+        if row.len() > MAX_STAGES {
+            return self.stage_state_by_stage(x, h, i);
+        }
+        // the nonzero h·a_ij and their stages
+        let mut ha = [0.0_f64; MAX_STAGES];
+        let mut js = [0usize; MAX_STAGES];
+        let mut n = 0;
+        for (j, &a) in row.iter().enumerate() {
+            if a != 0.0 {
+                ha[n] = h * a;
+                js[n] = j;
+                n += 1;
+            }
+        }
+        let k = &self.k;
+        for (comp, (y, &x0)) in self.ytmp.iter_mut().zip(x).enumerate() {
+            let mut v = x0;
+            for (&c, &j) in ha[..n].iter().zip(&js[..n]) {
+                v += c * k[j * d + comp];
+            }
+            *y = v;
+        }
+    }
+
+    /// [`Stepper::stage_state`] stage after stage (any number of stages).
+    fn stage_state_by_stage(&mut self, x: &[f64], h: f64, i: usize) {
         let d = self.dim;
         self.ytmp.copy_from_slice(x);
         for (j, &a) in self.tab.a[i].iter().enumerate() {
@@ -606,6 +637,10 @@ fn monomials_of(r: &[f64; 8], m: usize) -> [f64; 8] {
     }
     p
 }
+
+/// The most stages a tableau row of [`Stepper::stage_state`] sums in registers (DOP853
+/// with its dense-output stages has 16).
+const MAX_STAGES: usize = 16;
 
 /// `j as f64` for the dense degrees (exact), looked up rather than converted inside the
 /// derivative's Horner recurrence.

@@ -1068,7 +1068,7 @@ pub fn dimensionless_stable(p_tilde: f64, d_tilde: f64, r: f64, tau_tilde: f64) 
         return false;
     }
     let b = r * d + p / r;
-    if !p.is_finite() || !(b > 0.0) {
+    if !p.is_finite() || b.is_nan() || b <= 0.0 {
         // θ_Q ≤ 0 when b ≤ 0
         return false;
     }
