@@ -3,7 +3,7 @@
 //! functions the handlers call (length check, [`crate::query::pairs`],
 //! [`crate::query::resolve`], the chart axes and the simulation settings). It is the body
 //! of the cargo-fuzz target `explore_query` (`fuzz/`) and of the corpus replay test
-//! (`tests/fuzz_corpus.rs`): whatever the input, the parser answers with parameters or a
+//! (`tests/all/fuzz_corpus.rs`): whatever the input, the parser answers with parameters or a
 //! 400/413 error with a message of one line and bounded length, never panics, never
 //! loops — and what it accepts is
 //! usable: validated, finite parameters; every key given once, under one spelling; the

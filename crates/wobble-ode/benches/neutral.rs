@@ -1,5 +1,5 @@
 //! Neutral test equation x′ = −2x + 0.5x′(t−1) + x(t−1), x ≡ 1 on [−1, 0], to t = 20.
-//! Exact x(20) = 1.1306393171215404e−6 (derived in tests/neutral.rs). Target: < 1 ms at
+//! Exact x(20) = 1.1306393171215404e−6 (derived in tests/all/neutral.rs). Target: < 1 ms at
 //! relative error ≤ 1e−9.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -87,7 +87,7 @@ impl NeutralDdeSystem for Retarded {
     }
 }
 
-/// Exact x(10) of `Retarded` (checked in tests/neutral.rs).
+/// Exact x(10) of `Retarded` (checked in tests/all/neutral.rs).
 const X10_RETARDED: f64 = 1.053_637_060_218_836_1e-2;
 
 fn bench_retarded(c: &mut Criterion) {

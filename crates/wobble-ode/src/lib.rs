@@ -83,7 +83,7 @@
 //! error estimator built from embedded formulas of orders 5 and 3, FSAL (12 evaluations per
 //! step), and a continuous extension of order 7 that costs 3 more evaluations per accepted
 //! step (always computed, since [`Solution::eval`] must work everywhere). Coefficients of
-//! Hairer's `dop853.f`; `tests/tableau.rs` checks all 200 order conditions up to order 8 and
+//! Hairer's `dop853.f`; `tests/all/tableau.rs` checks all 200 order conditions up to order 8 and
 //! both estimators.
 //!
 //! ## Requirements
@@ -118,7 +118,7 @@
 //! [`Options::beta`] is not used. [`Stats`] counts the Jacobians and LU decompositions.
 //!
 //! **Dense output** is the collocation polynomial (cubic; local error `O(h⁴)`, measured
-//! order 4 in `tests/stiff.rs`). In delay equations it is also the history, and for a stiff
+//! order 4 in `tests/all/stiff.rs`). In delay equations it is also the history, and for a stiff
 //! component the embedded estimate does not see its error (the estimate is filtered by
 //! `1/(hλ)`), so each accepted step is also checked by the *filtered defect*
 //! `((u1/h) I − J)⁻¹ (u′(θ)/h − f(t+θh, u(θ)))` at θ = 0.4, 0.85 (2 evaluations a step): it
@@ -139,7 +139,7 @@
 //! `x′(t−τ)` history is the derivative of the cubic (order 3), with no defect control of its
 //! own.
 //!
-//! ## Measured (`tests/stiff.rs`, `benches/stiff.rs`)
+//! ## Measured (`tests/all/stiff.rs`, `benches/stiff.rs`)
 //! Orders 5 (step ends) and 4 (dense output) on the oscillator, 5 on a retarded DDE;
 //! Prothero–Robinson with λ up to 1e6 in under 80 steps; Van der Pol (ε = 1e-6) and
 //! Robertson against Hairer's test-set references; on Prothero–Robinson at λ = 1e4 (rtol
@@ -197,7 +197,7 @@
 //!   x_{n+1}, …)` exactly. Its local error is `O(h^q)` (q = 7 for DOP853, 4 for DOPRI5), one
 //!   power less than `u` itself; a Hermite interpolant of the nodal derivatives alone would be
 //!   of order 3 and one of higher order would need extra evaluations per step. Measured
-//!   (`tests/neutral.rs`, constant steps): DOP853 gives x′ errors of order 7.3–7.5 and x errors
+//!   (`tests/all/neutral.rs`, constant steps): DOP853 gives x′ errors of order 7.3–7.5 and x errors
 //!   of order 8.2–8.5, DOPRI5 4.2–4.3 and 5.3.
 //! * **Defect control.** Because `u′` *is* the stored `x′`, its accuracy matters as much as
 //!   that of `x` (the neutral term feeds it back undamped but for the factor ∂f/∂x′_τ), while
@@ -208,7 +208,7 @@
 //!   if it exceeds 1; the controller uses the larger of the two measures. This costs 2
 //!   evaluations per step and makes the error tolerance-proportional (without it DOP853 at
 //!   rtol 1e-11 missed the test equation's x(20) by 3e-8 relative; with it the relative
-//!   error stays below 5·rtol for rtol = 1e-8 … 1e-12, see `tests/neutral.rs`).
+//!   error stays below 5·rtol for rtol = 1e-8 … 1e-12, see `tests/all/neutral.rs`).
 //! * **Events and errors** work as for ODEs; non-finite history values are
 //!   [`Error::NonFiniteHistory`] with the lag time.
 //!

@@ -30,7 +30,7 @@
 //!   order 2.0 for additive noise); for delay equations Buckwar, J. Comput. Appl. Math. 125
 //!   (2000) 297–307 (the orders carry over with the lag on the grid).
 //!
-//! Measured in `tests/sde.rs` on a linear SDDE with its exact variance and on an OU process
+//! Measured in `tests/all/sde.rs` on a linear SDDE with its exact variance and on an OU process
 //! with a fine-grid reference on the same Brownian path.
 //!
 //! # Delay and history

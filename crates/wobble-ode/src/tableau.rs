@@ -1,6 +1,6 @@
 //! Butcher tableaux of the two methods, as published by Hairer (`dopri5.f`, `dop853.f`;
 //! Hairer–Nørsett–Wanner I, §II.5 and §II.6). The order conditions of every table are checked
-//! numerically in `tests/tableau.rs` (all rooted trees up to the method's order), so a
+//! numerically in `tests/all/tableau.rs` (all rooted trees up to the method's order), so a
 //! transcription slip cannot hide.
 
 // The digits are kept as published (30 significant figures).

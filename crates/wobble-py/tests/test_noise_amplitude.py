@@ -71,7 +71,7 @@ def test_amplitude_equals_the_cli(cli, tmp_path):
                 assert math.isnan(d[key][i]), (key, i)
             else:
                 assert d[key][i] == float(r[key]), (key, i)
-    # E.4's limit cycle: max |φ| ≈ 0.165 rad at D = 20 (crates/wobble/tests/basin_amplitude.rs)
+    # E.4's limit cycle: max |φ| ≈ 0.165 rad at D = 20 (crates/wobble/tests/all/basin_amplitude.rs)
     assert abs(a.forward["amplitude"][1] - 0.165) < 0.002
     assert a.hysteresis() == []
     with pytest.raises(wobble.ParamError, match="controlled model"):

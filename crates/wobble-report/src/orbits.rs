@@ -56,7 +56,7 @@ pub fn branch_json(b: &OrbitBranch) -> Value {
 fn runs(b: &OrbitBranch) -> Vec<(bool, Vec<(f64, f64)>)> {
     let mut out: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
     // the branch starts on the Hopf point, at zero amplitude; between it and the first
-    // orbit the drawing follows the square-root law A ∝ √|Δparam| (tests/orbits.rs)
+    // orbit the drawing follows the square-root law A ∝ √|Δparam| (tests/all/orbits.rs)
     let mut prev = (b.hopf.value, 0.0);
     if let Some(p1) = b.points.first() {
         let s = p1.stable().unwrap_or(false);

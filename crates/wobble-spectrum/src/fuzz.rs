@@ -1,6 +1,6 @@
 //! Robustness harness: arbitrary bytes as a quasi-polynomial `P(λ) + Q(λ)e^{−λτ}`
 //! through every spectrum routine. The body of the cargo-fuzz target `spectrum`
-//! (`fuzz/`) and of the corpus replay test (`tests/fuzz_corpus.rs`): whatever the
+//! (`fuzz/`) and of the corpus replay test (`tests/all/fuzz_corpus.rs`): whatever the
 //! coefficients, each routine returns `Ok` or a [`crate::SpectrumError`] — it never
 //! panics and never loops (libFuzzer's `-timeout` bounds each input) — and what it returns
 //! is finite where it claims a root.

@@ -8,7 +8,7 @@
 use wobble::simulate::{History, SimProblem, Simulation};
 use wobble::{cases, ModelKind};
 
-/// The run of this example (also checked by `tests/simulation_problem.rs`).
+/// The run of this example (also checked by `tests/all/simulation_problem.rs`).
 pub fn run() -> Result<Simulation, Box<dyn std::error::Error>> {
     let p = cases::get("E.1")?.params;
     let v = p.V;

@@ -34,7 +34,7 @@
 //! `grid × grid` lattice over the box p̃ ∈ [1 + static_margin, 1 + static_margin + 4],
 //! q ∈ [−6, 6] ∩ {|q| < |r|}, then a compass (pattern) search, which needs no gradient,
 //! from each of the best `seeds` lattice local maxima, keeping the best end point.
-//! `tests/design.rs` checks it against a brute-force lattice 10× finer and against the
+//! `tests/all/design.rs` checks it against a brute-force lattice 10× finer and against the
 //! closed form (3.4.28).
 //!
 //! # The stable region's area
@@ -235,7 +235,7 @@ pub struct Maximum {
 /// points that are local maxima (≥ their 8 neighbours) a compass search (steps in the 8
 /// lattice directions, halved when no step improves, down to 10⁻⁹ of the box; every point
 /// clamped into the box); the best end point. Deterministic; used for the gains and
-/// tested on its own (`tests/design.rs`) on a function whose lower peak has the wider basin.
+/// tested on its own (`tests/all/design.rs`) on a function whose lower peak has the wider basin.
 pub fn maximise(
     f: &(dyn Fn(f64, f64) -> f64 + Sync),
     lo: (f64, f64),

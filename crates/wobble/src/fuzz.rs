@@ -1,7 +1,7 @@
 //! Robustness harnesses: arbitrary bytes through the input readers — the TOML parameter
 //! file, `--set KEY=VALUE` values and sweep axes `KEY:MIN:MAX:POINTS`. Each is the body
 //! of a cargo-fuzz target (`fuzz/`) and of the corpus replay test
-//! (`tests/fuzz_corpus.rs`): whatever the input, the reader returns `Ok` or a typed
+//! (`tests/all/fuzz_corpus.rs`): whatever the input, the reader returns `Ok` or a typed
 //! error with a message — it never panics and never loops (libFuzzer's `-timeout` bounds
 //! each input) — and what it accepts is usable: parameters that validate are finite and
 //! survive a round trip through [`Params::to_toml`]; an accepted axis has finite values

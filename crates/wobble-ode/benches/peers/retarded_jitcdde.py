@@ -1,7 +1,7 @@
 """JiTCDDE (Bogacki-Shampine 3(2) with Hermite history, compiled C) on the retarded equation
 x'(t) = -2 x(t) + x(t-1), x = 1 on [-1, 0], the same problem as the `retarded_t10_*` cases of
 benches/neutral.rs. Exact x(10) from the piecewise recursion x(k+s) = a_k + b_k(s) e^{-2s}
-(derived in tests/neutral.rs). Prints error at t = 10, and the median wall time of the
+(derived in tests/all/neutral.rs). Prints error at t = 10, and the median wall time of the
 integration (compilation excluded). Run: python3 retarded_jitcdde.py (needs jitcdde, gcc)."""
 import math
 import time

@@ -4,14 +4,14 @@
 
 use anyhow::{bail, Result};
 
-/// `crates/wobble/tests/linear_stability.rs`.
-const LINEAR_STABILITY: &str = include_str!("../../../wobble/tests/linear_stability.rs");
+/// `crates/wobble/tests/all/linear_stability.rs`.
+const LINEAR_STABILITY: &str = include_str!("../../../wobble/tests/all/linear_stability.rs");
 
 /// The source of a cited test file by its path in the report (`tests/NAME.rs`).
 fn source(path: &str) -> Result<&'static str> {
     match path {
-        "tests/linear_stability.rs" => Ok(LINEAR_STABILITY),
-        _ => bail!("cited test file {path}: not compiled into the report (known: tests/linear_stability.rs)"),
+        "tests/all/linear_stability.rs" => Ok(LINEAR_STABILITY),
+        _ => bail!("cited test file {path}: not compiled into the report (known: tests/all/linear_stability.rs)"),
     }
 }
 
@@ -54,13 +54,13 @@ mod tests {
     #[test]
     fn cites_the_doc_comment_or_fails() {
         let c = cite(
-            "tests/linear_stability.rs",
+            "tests/all/linear_stability.rs",
             "existence_condition_against_root_counting",
         )
         .unwrap();
-        assert!(c.starts_with("tests/linear_stability.rs, existence_condition_against_root_counting: (3.4.28) against root counting"), "{c}");
+        assert!(c.starts_with("tests/all/linear_stability.rs, existence_condition_against_root_counting: (3.4.28) against root counting"), "{c}");
         assert!(!c.contains("#[test]") && !c.contains("///"), "{c}");
-        assert!(cite("tests/linear_stability.rs", "no_such_test").is_err());
+        assert!(cite("tests/all/linear_stability.rs", "no_such_test").is_err());
         assert!(cite("tests/other.rs", "x").is_err());
         assert_eq!(
             doc_of("/// a\n/// b\n#[test]\nfn t() {}", "t").as_deref(),

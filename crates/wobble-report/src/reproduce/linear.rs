@@ -68,7 +68,7 @@ pub fn critical_numbers(_ctx: &Ctx) -> Result<Vec<Section>> {
         title: "critical reflex delay".into(),
         text: vec![format!(
             "τ_c = τ̃_c/α_g = 2/α_g: beyond it no gains P, D stabilise the delayed skater; root counting over the p̃–d̃ plane confirms the bound τ̃ < 1/r + √(2 − 1/r²) ≤ 2 (test {}).",
-            super::cited::cite("tests/linear_stability.rs", "existence_condition_against_root_counting")?
+            super::cited::cite("tests/all/linear_stability.rs", "existence_condition_against_root_counting")?
         )],
         comparisons: vec![Comparison::number("tau_c", "τ_c [s] (3.4.29)", critical::tau_c(&p), 0.588715, 1e-6)],
         ..Default::default()

@@ -58,7 +58,7 @@
 //! `safe`, `fall`, `fall_time`, status and `survivor_above`; only `simulations` (and
 //! `failures`) differ. Where it is not (a fall window below the bracket that the full
 //! search's coarse scan would hit, or one inside the galloped range), the two can
-//! differ; `tests/basin_warm.rs` checks on a 40 × 40 map of E.1 that they agree at every
+//! differ; `tests/all/basin_warm.rs` checks on a 40 × 40 map of E.1 that they agree at every
 //! point but a documented few. A point with no bracketed neighbour (the first of a row,
 //! after a linearly unstable point) runs the full search.
 //!

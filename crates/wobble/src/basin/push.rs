@@ -83,7 +83,7 @@ pub struct PushRun {
 /// |Re λ₁| · horizon < 1 (a linear motion would not even decay by e before the horizon:
 /// close to the stability boundary, where the basin can shrink below any fixed level, as
 /// at a subcritical Hopf edge) there is no early stop. Checked against
-/// runs to the horizon at every point of a 40 × 40 map (`tests/basin_warm.rs`): no bracket
+/// runs to the horizon at every point of a 40 × 40 map (`tests/all/basin_warm.rs`): no bracket
 /// differs there, nor on 50 × 50 and two other maps across the stability boundaries
 /// (docs/performance.md).
 pub fn push_run(

@@ -115,7 +115,7 @@ pub fn existence_margin(r: f64, tau_tilde: f64) -> f64 {
 /// The largest τ̃ for which (3.4.28) holds at a given r: τ̃ = 1/r + √(2 − 1/r²);
 /// it is at most τ̃_c = 2 (at r = 1). Negative r (a skater behind the centre, or V < 0,
 /// the left half of Fig. 3.8) needs r < −1. Root counting confirms this bound for
-/// r ≥ 0.75 and r ≤ −1.2 (tests/linear_stability.rs); for 0 < r < 1 the lower root of
+/// r ≥ 0.75 and r ≤ −1.2 (tests/all/linear_stability.rs); for 0 < r < 1 the lower root of
 /// (3.4.28) is not a bound: stable domains exist at small τ̃ there too.
 pub fn tau_tilde_max(r: f64) -> Critical {
     let q = 2.0 - 1.0 / (r * r);

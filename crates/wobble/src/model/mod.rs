@@ -10,7 +10,7 @@
 //! | [`Controlled`] with [`Controller::Prescribed`] | (3.1.18) with any M_c(t) | (σ, φ, X, Y, ψ) |
 //!
 //! Every closed form here is checked against a first-principles Appell–Gibbs derivation
-//! in [`crate::mechanics`] (tests in `tests/equations_of_motion.rs`).
+//! in [`crate::mechanics`] (tests in `tests/all/equations_of_motion.rs`).
 
 mod controlled;
 mod self_balancing;

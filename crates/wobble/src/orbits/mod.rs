@@ -28,7 +28,7 @@
 //!   show makes collocation for neutral equations delicate (convergence depends on where
 //!   the delayed collocation points fall); the global interpolant has no such jumps;
 //! - the wobble orbits are smooth (analytic right-hand side, |d̃| < 1), so the error falls
-//!   exponentially with N (`tests/orbits.rs` checks the refinement: N = 33 → 65 → 129);
+//!   exponentially with N (`tests/all/orbits.rs` checks the refinement: N = 33 → 65 → 129);
 //! - shooting on a discretised history would put the same derivative-of-an-interpolant
 //!   into the history of a neutral equation, where the difference operator does not smooth
 //!   it, and needs one integration per unknown for its Jacobian.

@@ -1,0 +1,7 @@
+//! Every integration test of `wobble-plot` in one test binary, so the crate and its dependencies
+//! are linked once rather than once per file. Each `tests/all/<name>.rs` is a module
+//! (a file that was `tests/<name>.rs`); a new test file is `tests/all/<name>.rs` plus a
+//! `mod <name>;` line below. One module alone: `cargo test -p wobble-plot --test all -- <name>::`
+//! (or `cargo nextest run -p wobble-plot -E 'test(/^<name>::/)'`).
+
+mod figures;

@@ -1,0 +1,10 @@
+//! Every integration test of `wobble-report` in one test binary, so the crate and its dependencies
+//! are linked once rather than once per file. Each `tests/all/<name>.rs` is a module
+//! (a file that was `tests/<name>.rs`); a new test file is `tests/all/<name>.rs` plus a
+//! `mod <name>;` line below. One module alone: `cargo test -p wobble-report --test all -- <name>::`
+//! (or `cargo nextest run -p wobble-report -E 'test(/^<name>::/)'`).
+
+mod builders;
+mod design;
+mod ensemble;
+mod output_folder;

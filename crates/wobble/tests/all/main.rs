@@ -1,0 +1,37 @@
+//! Every integration test of `wobble` in one test binary, so the crate and its dependencies
+//! are linked once rather than once per file. Each `tests/all/<name>.rs` is a module
+//! (a file that was `tests/<name>.rs`); a new test file is `tests/all/<name>.rs` plus a
+//! `mod <name>;` line below. One module alone: `cargo test -p wobble --test all -- <name>::`
+//! (or `cargo nextest run -p wobble -E 'test(/^<name>::/)'`).
+
+mod common;
+
+mod basin;
+mod basin_amplitude;
+mod basin_warm;
+mod chart_numerics;
+mod damped_trucks;
+mod design;
+mod energy;
+mod entry_points_proptest;
+mod equations_of_motion;
+mod examples;
+mod file;
+mod fuzz_corpus;
+mod linear_stability;
+mod noise;
+mod nonlinear_bendixson;
+mod nonlinear_continuation;
+mod nonlinear_domains;
+mod nonlinear_equilibria;
+mod normal_form;
+mod options;
+mod orbits;
+mod orbits_survey;
+mod params;
+mod simulation;
+mod simulation_problem;
+mod solution_concept;
+mod sweep;
+mod sweep_verdict_only;
+mod tiles;
