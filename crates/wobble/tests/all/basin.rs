@@ -253,16 +253,19 @@ fn diverging_runs_stop_at_the_fall() {
     let mut p = case("E.4");
     p.V = 6.0;
     let o = horizon(1000.0);
-    let t0 = std::time::Instant::now();
+    // (`Fell` is the ending of a run the fall event stopped; one run to the horizon
+    // would be `Survived`)
     match push(DPD, &p, &o, 1.0).unwrap() {
         PushOutcome::Fell { t } => assert!(t < 5.0, "{t}"),
         x => panic!("{x:?}"),
     }
-    // every push above the first coarse one is simulated and falls
+    // every push above the first coarse one is simulated and falls; the bracket's fall
+    // ended at its fall too, far before the 1000 s horizon (checked by the run's end
+    // time, not by the wall clock, so a loaded machine cannot fail it)
     let r = safe_push_simulated(DPD, &p, &o).unwrap();
     assert_eq!(r.status, PushStatus::Bracketed);
     assert!(r.fall <= 0.5);
-    assert!(t0.elapsed().as_secs() < 10);
+    assert!(r.fall_time < 100.0, "{}", r.fall_time);
 }
 
 /// Equilibrium tilt φ*: near the saddle-node (E.2, 0.9 % above P_SN) the nontrivial
