@@ -14,7 +14,8 @@
 #                                            # user takes (release build: slow)
 #
 # Environment: CARGO_TARGET_DIR (default: the workspace's target/), WOBBLE_PY_VENV (default
-# $CARGO_TARGET_DIR/py-venv), PYTHON (default python3). Extra arguments go to pytest.
+# $CARGO_TARGET_DIR/py-venv), PYTHON (default python3), WOBBLE_BIN (the `wobble` binary to
+# compare with; default: build it). Extra arguments go to pytest.
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -45,8 +46,12 @@ fi
 "$py" -c 'import wobble; print("wobble", wobble.__version__, "from", wobble.__file__)'
 
 echo "== the CLI the tests compare with"
-cargo build -q -p wobble-cli
-export WOBBLE_BIN="$CARGO_TARGET_DIR/debug/wobble"
+# WOBBLE_BIN set (scripts/test-all.sh: the binary its Rust tests built and ran): that one;
+# else build it (cargo's dev profile, like the wheel)
+if [ -z "${WOBBLE_BIN:-}" ]; then
+    cargo build -q -p wobble-cli
+    export WOBBLE_BIN="$CARGO_TARGET_DIR/debug/wobble"
+fi
 "$WOBBLE_BIN" --version
 
 echo "== pytest"

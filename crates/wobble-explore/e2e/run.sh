@@ -28,8 +28,12 @@ if [ ! -f node_modules/playwright-core/package.json ] \
     npm ci --no-audit --no-fund
 fi
 
-(cd "$root" && cargo build -p wobble-cli --quiet)
-bin="${CARGO_TARGET_DIR:-$root/target}/debug/wobble"
+# WOBBLE_BIN set (scripts/test-all.sh: the binary its Rust tests built): that one; else build it
+bin="${WOBBLE_BIN:-}"
+if [ -z "$bin" ]; then
+    (cd "$root" && cargo build -p wobble-cli --quiet)
+    bin="${CARGO_TARGET_DIR:-$root/target}/debug/wobble"
+fi
 node browser.mjs "$bin"
 if [ "${1:-}" = "--load" ]; then
     node load.mjs "$bin" "${LOAD_CLIENTS:-50}" "${LOAD_SECONDS:-20}"
