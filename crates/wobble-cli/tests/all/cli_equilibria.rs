@@ -213,7 +213,7 @@ fn one_line_error(args: &[&str], needle: &str) {
 fn bad_input_is_one_line() {
     one_line_error(
         &["equilibria", "--model", "pd"],
-        "use --model constant-speed or --model self-balancing",
+        "equilibria: model pd: the equilibria of (2.1.38)/(2.2.9) are of the self-balancing boards",
     );
     one_line_error(&["equilibria", "--model", "bicycle"], "bicycle");
     one_line_error(&["equilibria", "--set", "V=fast"], "V");
