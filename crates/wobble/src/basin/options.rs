@@ -216,9 +216,7 @@ impl Declared for PushOptions {
 }
 
 static PUSH_OPTIONS: [Decl<PushOptions>; 12] = {
-    use crate::options::{
-        choice_option, count_option, flag_option, real_option, solution_option, ATOL_DOC,
-    };
+    use crate::options::{choice_option, count_option, real_option, solution_option, ATOL_DOC};
     const LIBRARY_ONLY: &str =
         "a safe push is defined from straight running (Appendix E); set it in the library";
     [
@@ -307,14 +305,18 @@ static PUSH_OPTIONS: [Decl<PushOptions>; 12] = {
             "Early stop of a survived run once max(|φ|, |σ|/α_g) has stayed below capture · φ* for τ (φ*: the smallest nontrivial equilibrium tilt), where |Re λ₁| · horizon ≥ 1; 0 runs every survivor to the horizon"
         ),
         solution_option!(solution),
+        // the flag is the warm start's negation, so it is written out, not a flag_option!
         Decl {
+            key: "exhaustive",
+            kind: Kind::Flag,
+            unset: None,
+            unit: "",
+            doc: "Run the full scan and bisection at every point of a map instead of starting from the left neighbour's bracket (the warm start, ≈ 3× fewer simulations, the same brackets wherever survival is monotone in the push)",
+            omitted: &[],
+            requires: None,
+            aliases: &[],
             get: |o| Value::Flag(!o.warm_start),
             set: |o, v| o.warm_start = !flag(v),
-            ..flag_option!(
-                "exhaustive",
-                warm_start,
-                "Run the full scan and bisection at every point of a map instead of starting from the left neighbour's bracket (the warm start, ≈ 3× fewer simulations, the same brackets wherever survival is monotone in the push)"
-            )
         },
     ]
 };
