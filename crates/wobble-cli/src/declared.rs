@@ -83,6 +83,7 @@ fn arg<T: Declared>(d: &'static Decl<T>) -> Arg {
 fn value_name<T: Declared>(d: &Decl<T>) -> &'static str {
     match d.kind {
         Kind::Count { .. } => "N",
+        Kind::Range { .. } => "MIN:MAX:POINTS",
         _ => Box::leak(d.key.to_uppercase().into_boxed_str()),
     }
 }

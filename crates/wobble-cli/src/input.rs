@@ -4,8 +4,6 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use std::path::{Path, PathBuf};
-use wobble::cases::{self, Case};
-use wobble::{ModelKind, Params};
 use wobble_report::output::AtomicDir;
 
 /// Where the parameters come from.
@@ -44,102 +42,42 @@ pub fn opt_path_text<S: serde::Serializer>(p: &Option<PathBuf>, s: S) -> Result<
     }
 }
 
-/// Validated parameters with the model and the case they came from.
-#[derive(Debug, Clone)]
-pub struct Resolved {
-    pub params: Params,
-    pub model: ModelKind,
-    pub case: Option<Case>,
-    /// The keys the user gave explicitly (in the file or with --set).
-    pub explicit: Vec<String>,
-}
-
-impl Resolved {
-    /// The parameters that differ from the case's ([`Case::changes`]).
-    pub fn changes(&self, with_initial: bool) -> Vec<String> {
-        self.case
-            .as_ref()
-            .map_or_else(Vec::new, |c| c.changes(&self.params, with_initial))
-    }
-
-    /// Why the case's stated outcome does not apply here, if it does not
-    /// ([`Case::mismatch`]).
-    pub fn case_mismatch(&self, with_initial: bool) -> Option<String> {
-        self.case
-            .as_ref()?
-            .mismatch(self.model, &self.params, with_initial)
-    }
-
-    /// A title for figures and text: the case and its caption (which states the thesis's
-    /// outcome) only when the run is the case's own; a modified case names its changes
-    /// and the model instead.
-    pub fn title(&self) -> String {
-        match &self.case {
-            Some(c) if self.case_mismatch(true).is_none() => {
-                format!("Case {}: {}", c.name, c.caption)
-            }
-            Some(c) => {
-                let ch = self.changes(true);
-                if ch.is_empty() {
-                    format!("Case {} parameters, {} model", c.name, self.model)
-                } else {
-                    format!(
-                        "Case {} modified ({}), {} model",
-                        c.name,
-                        ch.join(", "),
-                        self.model
-                    )
-                }
-            }
-            None => format!("{} model", self.model),
-        }
-    }
-
-    /// A delay given explicitly to a model without one is an error, not silently ignored.
-    pub fn reject_delay_without_model(&self) -> Result<()> {
-        if !self.model.is_delayed()
-            && self.params.tau != 0.0
-            && self.explicit.iter().any(|k| k == "tau")
-        {
-            anyhow::bail!(
-                "tau = {}: the model `{}` has no delay; use --model delayed-pd, or leave tau out",
-                wobble::fmt::num(self.params.tau),
-                self.model
-            );
-        }
-        Ok(())
-    }
-}
+/// Validated parameters with the model, the case and the keys given: the library's one
+/// resolver's result ([`wobble::resolve`]).
+pub use wobble::resolve::Resolved;
 
 impl ParamArgs {
     /// Apply the sources in order and validate once.
     pub fn resolve(&self) -> Result<Resolved> {
-        let case = match &self.case {
-            Some(name) => Some(cases::get(name)?),
+        use wobble::resolve::{resolve, Given, Source, Sources};
+        let text = match &self.params_file {
+            Some(path) => Some(
+                read_params_file(path)
+                    .with_context(|| format!("cannot read parameter file {}", path.display()))?,
+            ),
             None => None,
         };
-        let mut params = case.as_ref().map(|c| c.params).unwrap_or_default();
-        let mut explicit = Vec::new();
-        if let Some(path) = &self.params_file {
-            let text = read_params_file(path)
-                .with_context(|| format!("cannot read parameter file {}", path.display()))?;
-            explicit.extend(
-                params
-                    .apply_toml(&text)
-                    .with_context(|| format!("{}", path.display()))?,
-            );
+        let mut overrides = Vec::with_capacity(self.set.len());
+        for arg in &self.set {
+            let Some((key, value)) = arg.split_once('=') else {
+                return Err(wobble::ParamError::BadOverride { arg: arg.clone() }.into());
+            };
+            if key.trim().is_empty() || value.trim().is_empty() {
+                return Err(wobble::ParamError::BadOverride { arg: arg.clone() }.into());
+            }
+            overrides.push((key, Given::Text(value)));
         }
-        explicit.extend(params.apply_overrides(&self.set)?);
-        params.validate()?;
-        let model = match &self.model {
-            Some(m) => ModelKind::parse(m)?,
-            None => case.as_ref().map_or(ModelKind::DelayedPd, |c| c.model),
+        let sources = Sources {
+            case: self.case.as_deref(),
+            toml: text.as_deref(),
+            overrides,
+            model: self.model.as_deref(),
         };
-        Ok(Resolved {
-            params,
-            model,
-            case,
-            explicit,
+        resolve(&sources).map_err(|e| match (e.source_kind, &self.params_file) {
+            (Source::Toml, Some(path)) => {
+                anyhow::Error::new(e.error).context(format!("{}", path.display()))
+            }
+            _ => e.error.into(),
         })
     }
 }

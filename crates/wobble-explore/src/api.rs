@@ -110,9 +110,10 @@ pub(crate) fn chart_spec(state: &AppState, r: &Resolved) -> Result<SweepOptions,
             x.points, y.points, lim.max_grid_points
         )));
     }
-    let abscissa = r.switch("abscissa", false)?;
+    // abscissa: the declared chart option (wobble::sweep::ChartSettings)
+    let settings: wobble::sweep::ChartSettings = r.declared()?;
     SweepOptions::new(r.model, r.params, x, y)
-        .map(|s| s.abscissa(abscissa))
+        .map(|s| s.abscissa(settings.abscissa))
         .map_err(|e| ApiError::BadRequest(e.to_string()))
 }
 
@@ -138,13 +139,8 @@ pub(crate) fn sim_settings(
     r: &Resolved,
 ) -> Result<(SimOptions, usize, HistoryKind), ApiError> {
     let lim = &state.limits;
-    // the default and the range are the library's declaration (wobble::options)
-    let t_end_decl = wobble::options::declaration::<SimOptions>("t_end")
-        .ok_or_else(|| ApiError::Internal("simulate has no declared t_end".into()))?;
-    let t_end = r.number("t_end", SimOptions::default().t_end)?;
-    t_end_decl
-        .check(&wobble::options::Value::Real(t_end))
-        .map_err(|e| ApiError::BadRequest(e.to_string()))?;
+    // t_end: the declared simulate option, its default, parsing and range the library's
+    let t_end = r.declared::<SimOptions>()?.t_end;
     if t_end > lim.max_t_end {
         return Err(ApiError::TooLarge(format!(
             "t_end = {t_end} s; the limit is {} s",

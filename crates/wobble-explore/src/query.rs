@@ -5,65 +5,60 @@
 
 use crate::error::ApiError;
 use std::collections::BTreeMap;
-use wobble::cases::{self, Case};
-use wobble::{ModelKind, Params};
 
-/// Validated parameters with the model and the case they came from.
+/// Validated parameters with the model and the case they came from (the library's one
+/// resolver's result, [`wobble::resolve::Resolved`], which it dereferences to) and the
+/// endpoint's own options.
 #[derive(Debug, Clone)]
 pub struct Resolved {
-    /// The parameters.
-    pub params: Params,
-    /// The model (the case's model, else `delayed-pd`, unless `model=` says otherwise).
-    pub model: ModelKind,
-    /// The built-in case, if `case=` was given.
-    pub case: Option<Case>,
-    /// The parameter keys given explicitly.
-    pub explicit: Vec<String>,
+    /// The parameters, model, case and explicit (canonical) keys.
+    pub run: wobble::resolve::Resolved,
     /// The endpoint's own options (the `extra` keys the endpoint accepts), by key.
     pub options: BTreeMap<String, String>,
 }
 
+impl std::ops::Deref for Resolved {
+    type Target = wobble::resolve::Resolved;
+    fn deref(&self) -> &Self::Target {
+        &self.run
+    }
+}
+
 impl Resolved {
-    /// A delay given explicitly to a model without one is an error, as on the command line.
+    /// A delay given explicitly to a model without one is an error, as on the command line
+    /// (the library's rule).
     pub fn reject_delay_without_model(&self) -> Result<(), ApiError> {
-        if !self.model.is_delayed()
-            && self.params.tau != 0.0
-            && self.explicit.iter().any(|k| k == "tau")
-        {
-            return Err(ApiError::BadRequest(format!(
-                "tau = {}: the model `{}` has no delay; use model=delayed-pd, or leave tau out",
-                self.params.tau, self.model
-            )));
-        }
-        Ok(())
+        self.run
+            .reject_delay_without_model()
+            .map_err(|e| ApiError::BadRequest(e.to_string()))
     }
 
-    /// An endpoint option parsed as a number, or `default` when absent.
-    pub fn number(&self, key: &str, default: f64) -> Result<f64, ApiError> {
-        match self.options.get(key) {
-            None => Ok(default),
-            Some(v) => match wobble::params::parse_number(v) {
-                Some(x) if x.is_finite() => Ok(x),
-                _ => Err(ApiError::BadRequest(format!(
-                    "{key} = `{}`: expected a finite number",
-                    wobble::fmt::echo(v)
-                ))),
-            },
+    /// The declared options of analysis `T` (`wobble::options`) the explorer offers, from
+    /// the query: the library's defaults with each option the query gives parsed and
+    /// checked by its declaration (the CLI's and Python's words); an option the explorer
+    /// does not offer is refused with the reason.
+    pub fn declared<T: wobble::options::Declared>(&self) -> Result<T, ApiError> {
+        use wobble::options::{declaration, Face};
+        let mut given = Vec::new();
+        for (key, text) in &self.options {
+            let Some(d) = declaration::<T>(key) else {
+                continue;
+            };
+            if let Some(why) = d.omitted_on(Face::Explorer) {
+                return Err(ApiError::BadRequest(format!(
+                    "{}: {key} is not offered by the explorer: {why}",
+                    T::ANALYSIS
+                )));
+            }
+            let v = d
+                .parse(text)
+                .map_err(|e| ApiError::BadRequest(e.to_string()))?;
+            given.push((d.key, v));
         }
-    }
-
-    /// An endpoint option parsed as a switch (`true`/`false`, `1`/`0`), or `default` when
-    /// absent.
-    pub fn switch(&self, key: &str, default: bool) -> Result<bool, ApiError> {
-        match self.options.get(key).map(String::as_str) {
-            None => Ok(default),
-            Some("true" | "1") => Ok(true),
-            Some("false" | "0") => Ok(false),
-            Some(v) => Err(ApiError::BadRequest(format!(
-                "{key} = `{}`: expected true or false",
-                wobble::fmt::echo(v)
-            ))),
-        }
+        let mut opts = T::default();
+        wobble::options::apply_given(&mut opts, &given)
+            .map_err(|e| ApiError::BadRequest(e.to_string()))?;
+        Ok(opts)
     }
 
     /// An endpoint option parsed as a whole number ≥ 0, or `default` when absent.
@@ -121,20 +116,15 @@ pub fn pairs(raw: Option<&str>) -> Result<Vec<(String, String)>, ApiError> {
 /// (e.g. `x`, `y` for a chart); every other key except `case` and `model` must be a
 /// parameter.
 pub fn resolve(pairs: &[(String, String)], extra: &[&str]) -> Result<Resolved, ApiError> {
+    use wobble::resolve::{Given, Sources};
     let get = |key: &str| {
         pairs
             .iter()
             .find(|(k, _)| k == key)
             .map(|(_, v)| v.as_str())
     };
-    let bad = |e: &dyn std::fmt::Display| ApiError::BadRequest(e.to_string());
-    let case = match get("case") {
-        Some(name) => Some(cases::get(name).map_err(|e| bad(&e))?),
-        None => None,
-    };
-    let mut params = case.as_ref().map(|c| c.params).unwrap_or_default();
-    let mut explicit = Vec::new();
     let mut options = BTreeMap::new();
+    let mut overrides = Vec::new();
     for (k, v) in pairs {
         if k == "case" || k == "model" {
             continue;
@@ -143,27 +133,14 @@ pub fn resolve(pairs: &[(String, String)], extra: &[&str]) -> Result<Resolved, A
             options.insert(k.clone(), v.clone());
             continue;
         }
-        if k.contains('=') {
-            return Err(ApiError::BadRequest(format!(
-                "unknown parameter `{}`",
-                wobble::fmt::echo(k)
-            )));
-        }
-        params
-            .apply_override(&format!("{k}={v}"))
-            .map_err(|e| bad(&e))?;
-        explicit.push(k.clone());
+        overrides.push((k.as_str(), Given::Text(v.as_str())));
     }
-    params.validate().map_err(|e| bad(&e))?;
-    let model = match get("model") {
-        Some(m) => ModelKind::parse(m).map_err(|e| bad(&e))?,
-        None => case.as_ref().map_or(ModelKind::DelayedPd, |c| c.model),
-    };
-    Ok(Resolved {
-        params,
-        model,
-        case,
-        explicit,
-        options,
+    let run = wobble::resolve::resolve(&Sources {
+        case: get("case"),
+        toml: None,
+        overrides,
+        model: get("model"),
     })
+    .map_err(|e| ApiError::BadRequest(e.to_string()))?;
+    Ok(Resolved { run, options })
 }

@@ -94,13 +94,7 @@ macro_rules! named_or_none {
 named!(
     n: usize,
     points: usize,
-    grid: usize,
-    area_grid: usize,
-    scan: usize,
     max_points: usize,
-    nodes: usize,
-    intervals: usize,
-    degree: usize,
     start: usize,
     end: usize,
 );

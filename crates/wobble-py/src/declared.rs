@@ -96,6 +96,22 @@ fn value_of<T: Declared>(d: &'static Decl<T>, v: &Bound<'_, PyAny>) -> PyResult<
             }
             Value::Flag(v.extract::<bool>()?)
         }
+        Kind::Range { .. } => {
+            // "MIN:MAX:POINTS" as on the command line, or a (min, max, points) triple
+            if let Ok(text) = v.extract::<String>() {
+                return d
+                    .parse(&text)
+                    .map_err(|e| ParamError::new_err(e.to_string()));
+            }
+            let triple: (f64, f64, u64) = v
+                .extract()
+                .map_err(|_| wrong("\"MIN:MAX:POINTS\" or a (min, max, points) tuple"))?;
+            Value::Range {
+                min: triple.0,
+                max: triple.1,
+                points: triple.2,
+            }
+        }
     };
     d.check(&value)
         .map_err(|e| ParamError::new_err(e.to_string()))?;

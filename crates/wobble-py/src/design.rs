@@ -2,6 +2,7 @@
 //! the Hopf normal form of the delayed skater (as `wobble hopf`).
 
 use crate::cols::Cols;
+use crate::declared::options_from;
 use crate::errors::{self, guard, AnalysisError, ParamError};
 use crate::params::PyParams;
 use numpy::{PyArray1, PyArray2};
@@ -9,11 +10,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use wobble::design::{
     design_over_speed, highest_speed_chart_with, ChartMethod, ChartOptions, DesignError,
-    DesignOptions, HighestSpeedChart,
+    DesignOptions, DesignSettings, HighestSpeedChart,
 };
+use wobble::options::Face;
 use wobble::orbits::{orbit_parameter, skater_normal_form_here, skater_normal_forms, Criticality};
 use wobble::report_json::num;
-use wobble::sweep::SweepAxis;
 
 fn design_err(e: DesignError) -> PyErr {
     match e {
@@ -29,35 +30,27 @@ fn require(params: &PyParams, analysis: wobble::capability::Analysis) -> PyResul
     wobble::capability::require(analysis, params.model, &params.p).map_err(errors::param)
 }
 
-/// design(params, speeds="0.5:10:50", static_margin=1.0, grid=41, area_grid=120,
-/// threads=None) -> dict of arrays
+/// design(params, threads=None, options=None) -> dict of arrays
 ///
-/// At each speed (MIN:MAX:POINTS [m/s], as `wobble design --speeds`) the gains that
+/// At each speed (the declared option `speeds`, as `wobble design --speeds`) the gains that
 /// maximise the delay margin and the area of the gains stable up to the rider's τ: the
 /// arrays V, P, D, p_tilde, d_tilde, delay_margin [s], margin_ratio, region_area,
 /// region_open, r, P_c, tau_max (NaN where `--json` has null) and evaluations, in the
-/// order of `wobble design --json`'s "speeds". `static_margin` is in % as the CLI's.
+/// order of `wobble design --json`'s "speeds". `options` are the declared keywords
+/// (`wobble::design::DesignSettings`, margins in % as the CLI's).
 #[pyfunction]
-#[pyo3(signature = (params, speeds="0.5:10:50", static_margin=1.0, grid=41, area_grid=120, threads=None))]
+#[pyo3(signature = (params, threads=None, options=None))]
 pub fn design<'py>(
     py: Python<'py>,
     params: PyRef<'py, PyParams>,
-    speeds: &str,
-    static_margin: f64,
-    #[pyo3(from_py_with = crate::args::grid)] grid: usize,
-    #[pyo3(from_py_with = crate::args::area_grid)] area_grid: usize,
     #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
+    options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(|| {
         require(&params, wobble::capability::Analysis::Design)?;
-        let static_margin = check_static_margin(static_margin)?;
-        let axis = SweepAxis::parse(&format!("V:{speeds}")).map_err(|e| {
-            ParamError::new_err(format!("speeds = {}: {e}", wobble::fmt::echo(speeds)))
-        })?;
-        let mut o = DesignOptions::new(params.p, axis).map_err(design_err)?;
-        o.search.grid = grid;
-        o.search.area_grid = area_grid;
-        o.search.static_margin = static_margin;
+        let settings: DesignSettings = options_from(options, Face::Python)?;
+        let mut o = DesignOptions::new(params.p, settings.speed_axis()).map_err(design_err)?;
+        o.search = settings.search();
         o.threads = threads;
         o.validate().map_err(design_err)?;
         let n = o.speeds.points;
@@ -199,35 +192,27 @@ impl PyDesignChart {
     }
 }
 
-/// design_chart(params, x, y, speeds="0.5:10:50", margin=10.0, static_margin=1.0, grid=41,
-/// threads=None, progress=None) -> DesignChart. See `help(wobble.design_chart)`.
+/// design_chart(params, x, y, threads=None, progress=None, options=None) -> DesignChart.
+/// See `help(wobble.design_chart)`; `options` are the declared keywords
+/// (`wobble::design::DesignSettings`).
 #[pyfunction]
-#[pyo3(signature = (params, x, y, speeds="0.5:10:50", margin=10.0, static_margin=1.0, grid=41,
-    threads=None, progress=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (params, x, y, threads=None, progress=None, options=None))]
 pub fn design_chart(
     py: Python<'_>,
     params: PyRef<'_, PyParams>,
     x: &Bound<'_, PyAny>,
     y: &Bound<'_, PyAny>,
-    speeds: &str,
-    margin: f64,
-    static_margin: f64,
-    #[pyo3(from_py_with = crate::args::grid)] grid: usize,
     #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     progress: Option<&Bound<'_, PyAny>>,
+    options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyDesignChart> {
     guard(|| {
         require(&params, wobble::capability::Analysis::Design)?;
         // the checks and the options of `wobble design --x --y`, in its order
-        let fraction = wobble::design::margin_percent("margin", margin).map_err(errors::param)?;
-        let static_margin = check_static_margin(static_margin)?;
-        let speeds_axis = SweepAxis::parse(&format!("V:{speeds}")).map_err(|e| {
-            ParamError::new_err(format!("speeds = {}: {e}", wobble::fmt::echo(speeds)))
-        })?;
+        let settings: DesignSettings = options_from(options, Face::Python)?;
+        let speeds_axis = settings.speed_axis();
         let mut o = DesignOptions::new(params.p, speeds_axis.clone()).map_err(design_err)?;
-        o.search.grid = grid;
-        o.search.static_margin = static_margin;
+        o.search = settings.search();
         o.threads = crate::call::threads(threads)?;
         o.validate().map_err(design_err)?;
         let mut c = ChartOptions::new(
@@ -238,7 +223,7 @@ pub fn design_chart(
             speeds_axis.max,
         )
         .map_err(design_err)?;
-        c.fraction = fraction;
+        c.fraction = settings.fraction();
         c.speed_points = speeds_axis.points;
         c.search = o.search;
         c.threads = o.threads;
@@ -258,11 +243,6 @@ pub fn design_chart(
     })
 }
 
-/// `static_margin` (%) as the fraction of the search options.
-fn check_static_margin(static_margin: f64) -> PyResult<f64> {
-    wobble::design::static_margin_percent("static_margin", static_margin).map_err(errors::param)
-}
-
 fn criticality(c: Criticality) -> &'static str {
     match c {
         Criticality::Supercritical => "supercritical",
@@ -271,26 +251,29 @@ fn criticality(c: Criticality) -> &'static str {
     }
 }
 
-/// hopf(params, param, lo=None, hi=None, scan=41) -> list[dict]
+/// hopf(params, param, lo=None, hi=None, options=None) -> list[dict]
 ///
 /// The Hopf normal form at every Hopf point of the delayed skater for `param` ("P", "D" or
-/// "V") in [lo, hi] (a scan of `scan` samples), or at `params` itself when lo and hi are
+/// "V") in [lo, hi] (a scan of the declared option `scan`'s samples), or at `params` itself when lo and hi are
 /// None (which must then be a Hopf point; undamped only): dicts as `wobble hopf --json`'s
 /// "hopf_points" — parameter, value, omega [rad/s], period [s], crossing_speed, d_tilde,
 /// c1 {re, im}, lyapunov_coefficient ℓ₁ [1/rad²] (< 0 supercritical), criticality, kappa
 /// (Δparam ≈ κ A²), amplitude_law, null_residual.
 #[pyfunction]
-#[pyo3(signature = (params, param, lo=None, hi=None, scan=41))]
+#[pyo3(signature = (params, param, lo=None, hi=None, options=None))]
 pub fn hopf<'py>(
     py: Python<'py>,
     params: PyRef<'py, PyParams>,
     param: &str,
     lo: Option<f64>,
     hi: Option<f64>,
-    #[pyo3(from_py_with = crate::args::scan)] scan: usize,
+    options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyList>> {
     guard(|| {
         require(&params, wobble::capability::Analysis::Hopf)?;
+        let opts: wobble::orbits::HopfOptions =
+            crate::declared::options_from(options, wobble::options::Face::Python)?;
+        let scan = opts.scan;
         let which = orbit_parameter(param).map_err(errors::orbit)?;
         let p = params.p;
         let range = match (lo, hi) {

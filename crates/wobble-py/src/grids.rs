@@ -205,10 +205,11 @@ impl PyGrid {
     }
 }
 
-/// sweep(params, x, y, model=None, progress=None, abscissa=False) -> Grid. See
-/// `help(wobble.sweep)`.
+/// sweep(params, x, y, model=None, progress=None, options=None) -> Grid. See
+/// `help(wobble.sweep)`; `options` are the declared keywords
+/// (`wobble::sweep::ChartSettings`).
 #[pyfunction]
-#[pyo3(signature = (params, x, y, model=None, progress=None, abscissa=false))]
+#[pyo3(signature = (params, x, y, model=None, progress=None, options=None))]
 pub fn sweep(
     py: Python<'_>,
     params: PyRef<'_, PyParams>,
@@ -216,10 +217,10 @@ pub fn sweep(
     y: &Bound<'_, PyAny>,
     model: Option<&str>,
     progress: Option<&Bound<'_, PyAny>>,
-    abscissa: bool,
+    options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyGrid> {
     guard(|| {
-        let spec = sweep_options(&params, model, x, y, abscissa)?;
+        let spec = sweep_options(&params, model, x, y, options, Face::Python)?;
         let total = spec.len();
         let g = call::long(py, progress, total, errors::param, move |ctl| {
             lib_sweep(&spec, &|done, _n| ctl.tick(done))
@@ -228,18 +229,21 @@ pub fn sweep(
     })
 }
 
-/// The sweep's options from `wobble.sweep`'s (and `SweepPlan`'s) arguments.
+/// The sweep's options from `wobble.sweep`'s (and `SweepPlan`'s) arguments: the chart's
+/// declared options from the keywords given (`face`: who was asked).
 pub fn sweep_options(
     params: &PyParams,
     model: Option<&str>,
     x: &Bound<'_, PyAny>,
     y: &Bound<'_, PyAny>,
-    abscissa: bool,
+    options: Option<&Bound<'_, PyDict>>,
+    face: Face,
 ) -> PyResult<SweepOptions> {
+    let settings: wobble::sweep::ChartSettings = options_from(options, face)?;
     let (kind, x, y) = call::grid_axes(params, model, x, y)?;
     Ok(SweepOptions::new(kind, params.p, x, y)
         .map_err(errors::param)?
-        .abscissa(abscissa))
+        .abscissa(settings.abscissa))
 }
 
 /// A safe-perturbation map: the largest push survived for the horizon at each point.

@@ -8,9 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::json;
 use wobble::nonlinear::{constant_speed_equilibria, self_balancing_equilibria};
-use wobble::orbits::{
-    continue_orbits, Continuation, ContinuationOptions, ContinuationParameter, OrbitOptions,
-};
+use wobble::orbits::{continue_orbits, Continuation, ContinuationOptions, ContinuationParameter};
 use wobble::report_json::equilibrium_stability_name;
 use wobble::ModelKind;
 
@@ -151,23 +149,17 @@ impl PyOrbits {
     }
 }
 
-/// orbits(params, vary, start, stop, ...) -> Orbits. See `help(wobble.orbits)`.
+/// orbits(params, vary, start, stop, options=None) -> Orbits. See `help(wobble.orbits)`;
+/// `options` are the declared keywords (`wobble::orbits::ContinuationOptions`).
 #[pyfunction]
-#[pyo3(signature = (params, vary, start, stop, nodes=65, intervals=40, degree=5, scan=41,
-    max_points=200, max_step=0.05))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (params, vary, start, stop, options=None))]
 pub fn orbits(
     py: Python<'_>,
     params: PyRef<'_, PyParams>,
     vary: &str,
     start: f64,
     stop: f64,
-    #[pyo3(from_py_with = crate::args::nodes)] nodes: usize,
-    #[pyo3(from_py_with = crate::args::intervals)] intervals: usize,
-    #[pyo3(from_py_with = crate::args::degree)] degree: usize,
-    #[pyo3(from_py_with = crate::args::scan)] scan: usize,
-    #[pyo3(from_py_with = crate::args::max_points)] max_points: usize,
-    max_step: f64,
+    options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyOrbits> {
     guard(|| {
         wobble::capability::require(
@@ -177,20 +169,8 @@ pub fn orbits(
         )
         .map_err(errors::param)?;
         let param = wobble::orbits::orbit_parameter(vary).map_err(errors::orbit)?;
-        let d = ContinuationOptions::default();
-        let opts = d
-            .clone()
-            .orbit(
-                OrbitOptions::default()
-                    .nodes(nodes)
-                    .floquet_intervals(intervals)
-                    .floquet_degree(degree),
-            )
-            .scan(scan)
-            .max_points(max_points)
-            .max_step(max_step)
-            .initial_step(d.initial_step.min(max_step))
-            .min_step(d.min_step.min(max_step));
+        let opts: ContinuationOptions =
+            crate::declared::options_from(options, wobble::options::Face::Python)?;
         let p = params.p;
         let c = crate::call::long(py, None, 1, errors::orbit, move |_| {
             continue_orbits(&p, param, start, stop, &opts)

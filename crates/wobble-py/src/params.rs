@@ -42,39 +42,21 @@ pub struct PyParams {
     pub explicit: Vec<String>,
 }
 
-/// Apply keyword overrides like `--set KEY=VALUE` (one source: a parameter given under
-/// two names, `sigma=` and `**{"initial.sigma": …}`, is refused as two `--set`s are):
-/// numbers directly, strings (`spring`, angles such as `"pi/3"`) through the CLI's parser.
-fn apply_kwargs(
-    p: &mut Params,
-    kw: Option<&Bound<'_, PyDict>>,
-    explicit: &mut Vec<String>,
-) -> PyResult<()> {
-    let Some(kw) = kw else { return Ok(()) };
-    let mut keys = Vec::with_capacity(kw.len());
-    for k in kw.keys() {
+/// Keyword overrides as the library's resolver takes them ([`wobble::resolve::Given`]):
+/// strings (`spring`, angles such as `"pi/3"`) as text through the CLI's parser, numbers
+/// as they are; a bool, or a non-string `spring`, is refused here with its type.
+fn kwargs(kw: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, Kw)>> {
+    let Some(kw) = kw else { return Ok(Vec::new()) };
+    let mut out = Vec::with_capacity(kw.len());
+    for (k, v) in kw.iter() {
         // `**{1: 2}` cannot reach here (Python requires string keywords), a str subclass can
-        keys.push(k.extract::<String>()?);
-    }
-    wobble::params::check_distinct(&keys).map_err(errors::param)?;
-    for (key, v) in keys.iter().zip(kw.values()) {
-        let key = key.as_str();
-        if key.contains('=') {
-            // `**{"V=3": "4"}` would read as the override `V=3=4`
-            return Err(errors::param(wobble::ParamError::UnknownKey {
-                key: key.to_string(),
-                suggestion: None,
-                line: None,
-            }));
-        }
-        if v.is_instance_of::<PyString>() {
-            let s: String = v.extract()?;
-            p.apply_override(&format!("{key}={s}"))
-                .map_err(errors::param)?;
+        let key: String = k.extract()?;
+        let value = if v.is_instance_of::<PyString>() {
+            Kw::Text(v.extract()?)
         } else if v.is_instance_of::<PyBool>() || key == "spring" {
             return Err(ParamError::new_err(format!(
                 "{}: expected {}, found {}",
-                wobble::fmt::echo(key),
+                wobble::fmt::echo(&key),
                 if key == "spring" {
                     "\"sinh\" or \"linear\""
                 } else {
@@ -83,12 +65,30 @@ fn apply_kwargs(
                 type_name(&v)
             )));
         } else {
-            let x = number(key, &v)?;
-            p.set(key, x).map_err(errors::param)?;
-        }
-        explicit.push(key.to_string());
+            Kw::Number(number(&key, &v)?)
+        };
+        out.push((key, value));
     }
-    Ok(())
+    Ok(out)
+}
+
+/// A keyword's value, owned (the resolver borrows it).
+enum Kw {
+    Text(String),
+    Number(f64),
+}
+
+/// The keywords as the resolver's overrides.
+fn given(kw: &[(String, Kw)]) -> Vec<(&str, wobble::resolve::Given<'_>)> {
+    kw.iter()
+        .map(|(k, v)| {
+            let g = match v {
+                Kw::Text(t) => wobble::resolve::Given::Text(t),
+                Kw::Number(x) => wobble::resolve::Given::Number(*x),
+            };
+            (k.as_str(), g)
+        })
+        .collect()
 }
 
 /// The name of a value's type, for messages.
@@ -154,26 +154,23 @@ impl PyParams {
         toml: Option<(&str, String)>,
         kw: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let case = case.map(cases::get).transpose().map_err(errors::param)?;
-        let mut p = case.as_ref().map(|c| c.params).unwrap_or_default();
-        let mut explicit = Vec::new();
-        if let Some((path, text)) = toml {
-            let keys = p
-                .apply_toml(&text)
-                .map_err(|e| ParamError::new_err(format!("{path}: {e}")))?;
-            explicit.extend(keys);
-        }
-        apply_kwargs(&mut p, kw, &mut explicit)?;
-        p.validate().map_err(errors::param)?;
-        let model = match model {
-            Some(m) => ModelKind::parse(m).map_err(errors::param)?,
-            None => case.as_ref().map_or(ModelKind::DelayedPd, |c| c.model),
-        };
-        Ok(PyParams {
-            p,
+        use wobble::resolve::{resolve, Source, Sources};
+        let kw = kwargs(kw)?;
+        let r = resolve(&Sources {
             case,
+            toml: toml.as_ref().map(|(_, text)| text.as_str()),
+            overrides: given(&kw),
             model,
-            explicit,
+        })
+        .map_err(|e| match (e.source_kind, &toml) {
+            (Source::Toml, Some((path, _))) => ParamError::new_err(format!("{path}: {}", e.error)),
+            _ => errors::param(e.error),
+        })?;
+        Ok(PyParams {
+            p: r.params,
+            case: r.case,
+            model: r.model,
+            explicit: r.explicit,
         })
     }
 
@@ -254,7 +251,10 @@ impl PyParams {
     fn replace(&self, model: Option<&str>, symbols: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         guard(|| {
             let mut out = self.clone();
-            apply_kwargs(&mut out.p, symbols, &mut out.explicit)?;
+            let kw = kwargs(symbols)?;
+            let set = wobble::resolve::apply_overrides(&mut out.p, &given(&kw))
+                .map_err(|e| errors::param(e.error))?;
+            out.explicit.extend(set);
             out.p.validate().map_err(errors::param)?;
             if let Some(m) = model {
                 out.model = ModelKind::parse(m).map_err(errors::param)?;

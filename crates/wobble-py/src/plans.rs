@@ -100,23 +100,33 @@ pub struct SweepPlan {
 #[pymethods]
 impl SweepPlan {
     #[new]
-    #[pyo3(signature = (params, x, y, model=None, abscissa=false))]
+    #[pyo3(signature = (params, x, y, model=None, options=None))]
     fn new(
         py: Python<'_>,
         params: Bound<'_, PyParams>,
         x: Bound<'_, PyAny>,
         y: Bound<'_, PyAny>,
         model: Option<&str>,
-        abscissa: bool,
+        options: Option<Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         guard(|| {
-            let spec = sweep_options(&params.borrow(), model, &x, &y, abscissa)?;
+            let spec = sweep_options(
+                &params.borrow(),
+                model,
+                &x,
+                &y,
+                options.as_ref(),
+                Face::Distributed,
+            )?;
             spec.check_size().map_err(errors::param)?;
             let m = model.into_pyobject(py)?.into_any();
-            let a = abscissa.into_pyobject(py)?.to_owned().into_any();
+            let o = match options {
+                Some(o) => o.into_any(),
+                None => py.None().into_bound(py),
+            };
             Ok(SweepPlan {
                 spec,
-                args: args_tuple(py, vec![params.into_any(), x, y, m, a])?,
+                args: args_tuple(py, vec![params.into_any(), x, y, m, o])?,
             })
         })
     }

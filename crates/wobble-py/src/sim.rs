@@ -350,12 +350,8 @@ pub fn simulate(
     guard(|| {
         let kind = params.model_or(model)?;
         let p = params.p;
-        if !kind.is_delayed() && p.tau != 0.0 && params.explicit.iter().any(|k| k == "tau") {
-            return Err(ParamError::new_err(format!(
-                "tau = {}: the model `{}` has no delay; use model=\"delayed-pd\", or leave tau out",
-                p.tau, kind
-            )));
-        }
+        wobble::resolve::reject_delay_without_model(kind, &p, &params.explicit)
+            .map_err(errors::param)?;
         let opts: SimOptions = options_from(options, Face::Python)?;
         enum H {
             Builtin(HistoryKind, &'static str),

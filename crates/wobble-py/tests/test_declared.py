@@ -44,11 +44,24 @@ def same(py_default, cli_text):
     return str(py_default) == cli_text
 
 
+CAPABILITIES = wobble.capabilities()
+
+
+def function_of(cmd, face):
+    """The function of ``face`` offering analysis ``cmd``, by the entry the capability
+    table names (``wobble.sweep``, ``wobble.distributed.sweep``), or None."""
+    entry = CAPABILITIES[cmd]["faces"][face].get("entry")
+    if entry is None:
+        return None
+    module = {"python": wobble, "distributed": wd}[face]
+    prefix = module.__name__ + "."
+    assert entry.startswith(prefix), entry
+    return getattr(module, entry[len(prefix):])
+
+
 def faces_of(cmd):
     """(face, function) of every Python face offering analysis ``cmd``."""
-    out = [("python", getattr(wobble, cmd))]
-    if hasattr(wd, cmd):
-        out.append(("distributed", getattr(wd, cmd)))
+    out = [(f, fn) for f in ("python", "distributed") if (fn := function_of(cmd, f))]
     if cmd == "ensemble":
         # the fall map is `wobble ensemble --x --y`: the same declared options
         out += [("python", wobble.fall_map), ("distributed", wd.fall_map)]
@@ -109,7 +122,8 @@ def test_api_meta_defaults_equal_help_and_signature(cli, explorer_meta, cmd):
     """The explorer's published defaults (/api/meta) are the CLI's and Python's, read from
     each face."""
     shown = help_defaults(cli, cmd)
-    sig = inspect.signature(getattr(wobble, cmd)).parameters
+    fn = function_of(cmd, "python")
+    sig = inspect.signature(fn).parameters if fn else {}
     meta = {d["key"]: d for d in explorer_meta["options"][cmd]}
     assert meta, cmd
     for key, d in meta.items():

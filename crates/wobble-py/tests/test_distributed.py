@@ -231,7 +231,7 @@ def test_a_killed_driver_restarts_from_its_checkpoint(clients, local_basin, tmp_
         wd.sweep(c, SWEEP_P, **SWEEP, checkpoint=str(ck))
     # a sweep's checkpoint says whether its tiles hold the abscissa
     assert wobble._wobble.SweepPlan(SWEEP_P, **SWEEP).spec()["abscissa"] is False
-    assert wobble._wobble.SweepPlan(SWEEP_P, **SWEEP, abscissa=True).spec()["abscissa"] is True
+    assert wobble._wobble.SweepPlan(SWEEP_P, **SWEEP, options={"abscissa": True}).spec()["abscissa"] is True
     assert isinstance(wd.CheckpointError("x"), wobble.ParamError)
 
 

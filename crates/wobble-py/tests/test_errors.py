@@ -36,6 +36,9 @@ def test_hierarchy():
         (lambda: wobble.simulate(wobble.Params(), rtol=0.0), "rtol = 0"),
         (lambda: wobble.simulate(wobble.Params(), method="euler"), "method"),
         (lambda: wobble.simulate(wobble.Params(tau=0.2), model="pd"), "has no delay"),
+        # an alias is the canonical key to the rule (the library's resolver)
+        (lambda: wobble.simulate(wobble.Params(**{"τ": 0.2}), model="pd"), "has no delay"),
+        (lambda: wobble.simulate(wobble.Params(tau=0.1).replace(**{"τ": 0.2}), model="pd"), "has no delay"),
         (lambda: wobble.sweep(wobble.Params(), x=("P", 0, 100, 10), y=("P", 0, 1, 10)), "both axes"),
         (lambda: wobble.sweep(wobble.Params(), x=("Q", 0, 100, 10), y=("D", 0, 1, 10)), "unknown parameter `Q`"),
         (lambda: wobble.sweep(wobble.Params(), x=("P", 5, 1, 10), y=("D", 0, 1, 10)), "range of P"),
@@ -166,7 +169,7 @@ def test_a_whole_number_argument_out_of_its_type_is_a_param_error_naming_it(call
     msg = one_line_param_error(call)
     # a declared option (wobble::options) says so in the declaration's words, prefixed
     # by its analysis; the other whole-number arguments in src/args.rs's
-    declared = re.match(r"(simulate|basin|ensemble): " + re.escape(field) + r": expected a whole number", msg)
+    declared = re.match(r"(simulate|basin|ensemble|design): " + re.escape(field) + r": expected a whole number", msg)
     assert declared or msg.startswith(field + ": must be a whole number from 0 to "), msg
 
 
@@ -216,9 +219,9 @@ def test_a_value_just_outside_a_bound_is_printed_with_its_digits():
 def test_design_margins_echo_the_value_shortened():
     ok = dict(x="c_t:0:2:3", y="a:0:0.2:3", speeds="0.5:4:3")
     msg = one_line_param_error(lambda: wobble.design_chart(wobble.Params(case="E.1"), margin=1e300, **ok))
-    assert msg == "margin = 1e300: a percentage from 0 to 1000", msg
+    assert msg == "design: margin = 1e300: a finite number with 0 ≤ margin ≤ 1000 %", msg
     msg = one_line_param_error(lambda: wobble.design(wobble.Params(case="E.1"), static_margin=1e300))
-    assert msg == "static_margin = 1e300: a percentage in (0, 100]", msg
+    assert msg == "design: static_margin = 1e300: a finite number with 0 < static_margin ≤ 100 %", msg
 
 
 def test_a_control_character_in_a_value_is_escaped():

@@ -12,6 +12,15 @@ pub enum ParamError {
     /// ([`crate::capability::require`]).
     #[error(transparent)]
     Unsupported(#[from] crate::capability::Unsupported),
+    /// A delay given explicitly to a model without one
+    /// ([`crate::resolve::Resolved::reject_delay_without_model`]).
+    #[error("tau = {}: the model `{model}` has no delay; use the model delayed-pd, or leave tau out", num(*tau))]
+    DelayWithoutModel {
+        /// The delay given.
+        tau: f64,
+        /// The model's name.
+        model: &'static str,
+    },
     /// A number that must be finite is NaN or infinite.
     #[error("{field} = {}: must be a finite number", num(*value))]
     NotFinite {

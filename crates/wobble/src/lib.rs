@@ -65,6 +65,7 @@ pub mod options;
 pub mod orbits;
 pub mod params;
 pub mod report_json;
+pub mod resolve;
 pub mod simulate;
 pub mod sweep;
 

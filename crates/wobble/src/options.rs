@@ -52,6 +52,16 @@ pub enum Kind {
     Choice(&'static [&'static str]),
     /// On or off (a CLI flag that is off unless given).
     Flag,
+    /// Equally spaced values `MIN:MAX:POINTS`: both ends finite in `lo..=hi`, `MIN < MAX`,
+    /// `2 ≤ POINTS ≤ max_points` (an axis of the analysis, e.g. design's speeds).
+    Range {
+        /// The smallest allowed end.
+        lo: f64,
+        /// The largest allowed end.
+        hi: f64,
+        /// The most values.
+        max_points: u64,
+    },
 }
 
 impl Kind {
@@ -100,7 +110,7 @@ impl Kind {
         match self {
             Kind::Real { .. } => "float",
             Kind::Count { .. } => "int",
-            Kind::Choice(_) => "str",
+            Kind::Choice(_) | Kind::Range { .. } => "str",
             Kind::Flag => "bool",
         }
     }
@@ -117,6 +127,15 @@ pub enum Value {
     Choice(&'static str),
     /// On or off.
     Flag(bool),
+    /// `points` equally spaced values from `min` to `max` (a [`Kind::Range`]).
+    Range {
+        /// The first value.
+        min: f64,
+        /// The last value.
+        max: f64,
+        /// How many.
+        points: u64,
+    },
     /// Not given: the option's documented automatic value ([`Decl::unset`]).
     Unset,
 }
@@ -130,6 +149,7 @@ impl fmt::Display for Value {
             Value::Count(n) => write!(f, "{n}"),
             Value::Choice(s) => f.write_str(s),
             Value::Flag(b) => write!(f, "{b}"),
+            Value::Range { min, max, points } => write!(f, "{}:{}:{points}", num(*min), num(*max)),
             Value::Unset => f.write_str("auto"),
         }
     }
@@ -143,6 +163,7 @@ impl Value {
             Value::Count(n) => serde_json::json!(n),
             Value::Choice(s) => serde_json::json!(s),
             Value::Flag(b) => serde_json::json!(b),
+            Value::Range { .. } => serde_json::json!(self.to_string()),
             Value::Unset => serde_json::Value::Null,
         }
     }
@@ -312,6 +333,17 @@ impl<T: Declared> Decl<T> {
             }
             Kind::Choice(names) => format!("one of {}", names.join(", ")),
             Kind::Flag => "true or false".to_string(),
+            Kind::Range { lo, hi, max_points } => {
+                let ends = match (lo == f64::NEG_INFINITY, hi == f64::INFINITY) {
+                    (true, true) => "finite".to_string(),
+                    (false, true) => format!("≥ {}", num(lo)),
+                    (true, false) => format!("≤ {}", num(hi)),
+                    (false, false) => format!("from {} to {}", num(lo), num(hi)),
+                };
+                format!(
+                    "MIN:MAX:POINTS with MIN < MAX, both {ends}{unit}, and 2 ≤ POINTS ≤ {max_points}"
+                )
+            }
         };
         match self.unset {
             Some(meaning) => format!("{core}, or unset ({meaning})"),
@@ -350,6 +382,10 @@ impl<T: Declared> Decl<T> {
             (Kind::Count { min, max }, Value::Count(n)) => (*min..=*max).contains(n),
             (Kind::Choice(names), Value::Choice(s)) => names.contains(s),
             (Kind::Flag, Value::Flag(_)) => true,
+            (Kind::Range { lo, hi, max_points }, Value::Range { min, max, points }) => {
+                let end = |x: f64| x.is_finite() && x >= *lo && x <= *hi;
+                end(*min) && end(*max) && min < max && (2..=*max_points).contains(points)
+            }
             _ => false,
         };
         if ok {
@@ -384,8 +420,20 @@ impl<T: Declared> Decl<T> {
                 "false" | "0" | "no" | "off" => Value::Flag(false),
                 _ => return Err(self.error(text)),
             },
+            Kind::Range { .. } => {
+                let parts: Vec<&str> = t.split(':').map(str::trim).collect();
+                let parsed = match parts[..] {
+                    [a, b, n] => match (a.parse::<f64>(), b.parse::<f64>(), n.parse::<u64>()) {
+                        (Ok(min), Ok(max), Ok(points)) => Some(Value::Range { min, max, points }),
+                        _ => None,
+                    },
+                    _ => None,
+                };
+                parsed.ok_or_else(|| self.error(text))?
+            }
         };
-        self.check(&v)?;
+        // refused in the words given (`1:nan:10`, not the parsed `1:NaN:10`)
+        self.check(&v).map_err(|_| self.error(t))?;
         Ok(v)
     }
 
@@ -423,6 +471,11 @@ impl<T: Declared> Decl<T> {
         if let Kind::Count { min, max } = self.kind {
             o["min"] = serde_json::json!(min);
             o["max"] = serde_json::json!(max);
+        }
+        if let Kind::Range { lo, hi, max_points } = self.kind {
+            o["min"] = serde_json::json!(lo.is_finite().then_some(lo));
+            o["max"] = serde_json::json!(hi.is_finite().then_some(hi));
+            o["max_points"] = serde_json::json!(max_points);
         }
         if let Some(meaning) = self.unset {
             o["unset"] = serde_json::json!(meaning);
@@ -567,6 +620,26 @@ pub fn all_json() -> serde_json::Value {
         crate::amplitude::SteadyOptions::ANALYSIS.into(),
         declarations_json::<crate::amplitude::SteadyOptions>(),
     );
+    m.insert(
+        crate::orbits::ContinuationOptions::ANALYSIS.into(),
+        declarations_json::<crate::orbits::ContinuationOptions>(),
+    );
+    m.insert(
+        crate::orbits::HopfOptions::ANALYSIS.into(),
+        declarations_json::<crate::orbits::HopfOptions>(),
+    );
+    m.insert(
+        crate::sweep::ChartSettings::ANALYSIS.into(),
+        declarations_json::<crate::sweep::ChartSettings>(),
+    );
+    m.insert(
+        crate::nonlinear::PortraitOptions::ANALYSIS.into(),
+        declarations_json::<crate::nonlinear::PortraitOptions>(),
+    );
+    m.insert(
+        crate::design::DesignSettings::ANALYSIS.into(),
+        declarations_json::<crate::design::DesignSettings>(),
+    );
     serde_json::Value::Object(m)
 }
 
@@ -589,6 +662,14 @@ pub fn count(v: &Value) -> u64 {
     match v {
         Value::Count(n) => *n,
         _ => 0,
+    }
+}
+
+/// The value as `(min, max, points)` (for a `Range` option; NaN and 0 otherwise).
+pub fn range(v: &Value) -> (f64, f64, u64) {
+    match v {
+        Value::Range { min, max, points } => (*min, *max, *points),
+        _ => (f64::NAN, f64::NAN, 0),
     }
 }
 

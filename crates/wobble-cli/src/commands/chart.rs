@@ -3,14 +3,15 @@
 //! Writes the figure (SVG + PNG), the grids (CSV + JSON metadata), the curve tables and a
 //! summary with the numbers to compare with the thesis, every file atomically.
 
+use crate::declared::Opts;
 use crate::input::ParamArgs;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
-use wobble::sweep::{SweepAxis, SweepOptions, DEFAULT_MAX_BYTES};
-use wobble_report::charts::{self, ChartOutput, DEFAULT_RESOLUTION, FIGURES};
+use wobble::sweep::{ChartSettings, SweepAxis, SweepOptions, DEFAULT_MAX_BYTES};
+use wobble_report::charts::{self, ChartOutput, FIGURES};
 
 #[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
@@ -31,19 +32,14 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
-    /// Points per axis of a figure's sweeps (speed against detail).
-    #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
-    pub resolution: usize,
+    /// The chart's options, declared once in the library (`wobble::sweep::ChartSettings`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub opts: Opts<ChartSettings>,
     /// Format of the grids (NAME.csv or NAME.parquet; tables under 10000 rows stay CSV): csv (default; any tool) or parquet (typed columns,
     /// compressed; pandas.read_parquet, polars, xarray via pandas).
     #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
     pub format: String,
-    /// Also compute the delayed skater's spectral abscissa (the grid's `abscissa` column) in
-    /// a custom sweep. Without it that column is empty for the delayed model (τ > 0) and
-    /// the sweep costs a root count a point, several times less; the verdicts and root
-    /// counts are the same. The grid's JSON says which columns were computed.
-    #[arg(long)]
-    pub abscissa: bool,
     /// Refuse a custom sweep whose results would need more memory than this (e.g. 4G, 512M;
     /// default: half the available memory, at most 2G).
     #[arg(long, value_name = "SIZE", value_parser = crate::input::parse_size)]
@@ -121,6 +117,7 @@ pub fn run(a: Args) -> Result<()> {
         return Ok(());
     }
     let format = crate::input::table_format(&a.format)?;
+    let settings = a.opts.resolve()?;
     let bar = Bar::new(a.quiet);
     let progress = |stage: &str, done: usize, total: usize| bar.update(stage, done, total);
     let mut resolved = None;
@@ -143,12 +140,12 @@ pub fn run(a: Args) -> Result<()> {
                     FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
                 );
             };
-            let used = charts::resolution_used(name, a.resolution)?;
-            if used != a.resolution {
+            let used = charts::resolution_used(name, settings.resolution)?;
+            if used != settings.resolution {
                 eprintln!(
                     "warning: --resolution {}: {name} draws {used} points per axis (its range); \
                      run.json records resolution_used = {used}",
-                    a.resolution
+                    settings.resolution
                 );
             }
             resolution_used = Some(used);
@@ -168,7 +165,7 @@ pub fn run(a: Args) -> Result<()> {
                 Some(m) => usize::try_from(m).unwrap_or(usize::MAX),
                 None => crate::input::memory_limit(DEFAULT_MAX_BYTES),
             })
-            .abscissa(a.abscissa);
+            .abscissa(settings.abscissa);
             let default = PathBuf::from(charts::sweep_name(&spec));
             let out = crate::input::begin_out(a.out.as_deref().unwrap_or(&default))?;
             (out, charts::sweep_chart(spec, &progress)?)

@@ -4,14 +4,15 @@
 //! parameters, the highest speed up to which the rider keeps a delay margin of at least
 //! --margin % above τ with the best gains, the current board marked.
 
+use crate::declared::Opts;
 use crate::input::ParamArgs;
 use anyhow::{bail, Context, Result};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use wobble::design::{
-    design_over_speed, highest_speed_chart, ChartOptions, DesignOptions, HighestSpeedChart,
-    SpeedDesign,
+    design_over_speed, highest_speed_chart, ChartOptions, DesignOptions, DesignSettings,
+    HighestSpeedChart, SpeedDesign,
 };
 use wobble::fmt::fixed;
 use wobble::sweep::SweepAxis;
@@ -21,22 +22,10 @@ use wobble_report::design as out;
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
-    /// Speeds: MIN:MAX:POINTS [m/s], e.g. 0.5:10:50.
-    #[arg(
-        long,
-        value_name = "MIN:MAX:POINTS",
-        default_value = "0.5:10:50",
-        allow_hyphen_values = true
-    )]
-    pub speeds: String,
-    /// The delay margin asked for, in % above the rider's τ (chart only).
-    #[arg(
-        long,
-        value_name = "PERCENT",
-        default_value_t = 10.0,
-        allow_hyphen_values = true
-    )]
-    pub margin: f64,
+    /// The design's options, declared once in the library (`wobble::design::DesignSettings`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub opts: Opts<DesignSettings>,
     /// Horizontal axis of the highest-speed chart: KEY:MIN:MAX:POINTS, KEY one of
     /// kappa_deg, s_t, a, l, c_t, e.g. a:-0.2:0.2:41. Undamped boards (c_t = 0) use the
     /// exact r-scaling shortcut; with damped trucks (a c_t axis or --set c_t=…) each board
@@ -46,21 +35,6 @@ pub struct Args {
     /// Vertical axis of the highest-speed chart, e.g. s_t:40:400:41.
     #[arg(long, value_name = "KEY:MIN:MAX:POINTS", allow_hyphen_values = true)]
     pub y: Option<String>,
-    /// The gains keep P ≥ (1 + this/100) P_c: the delay margin's supremum lies on the
-    /// saddle-node line P = P_c, where a zero root leaves no static margin.
-    #[arg(
-        long,
-        value_name = "PERCENT",
-        default_value_t = 1.0,
-        allow_hyphen_values = true
-    )]
-    pub static_margin: f64,
-    /// Lattice points per side of the global stage of the gain search.
-    #[arg(long, value_name = "N", default_value_t = 41)]
-    pub grid: usize,
-    /// Lattice points per side that count the stable region.
-    #[arg(long, value_name = "N", default_value_t = 120)]
-    pub area_grid: usize,
     /// Threads (default: all cores).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -76,21 +50,15 @@ pub struct Args {
     pub format: String,
 }
 
-fn speed_axis(s: &str) -> Result<SweepAxis> {
-    SweepAxis::parse(&format!("V:{s}")).with_context(|| format!("--speeds {s}"))
-}
-
 pub fn run(a: Args) -> Result<()> {
     let r = a.input.resolve()?;
     wobble::capability::require(wobble::capability::Analysis::Design, r.model, &r.params)?;
-    let fraction = wobble::design::margin_percent("--margin", a.margin)?;
-    let static_margin = wobble::design::static_margin_percent("--static-margin", a.static_margin)?;
+    let settings = a.opts.resolve()?;
+    let fraction = settings.fraction();
     let format = crate::input::table_format(&a.format)?;
-    let speeds = speed_axis(&a.speeds)?;
+    let speeds = settings.speed_axis();
     let mut o = DesignOptions::new(r.params, speeds.clone())?;
-    o.search.grid = a.grid;
-    o.search.area_grid = a.area_grid;
-    o.search.static_margin = static_margin;
+    o.search = settings.search();
     o.threads = a.threads;
     o.validate()?;
     let chart_opts = match (&a.x, &a.y) {
@@ -124,7 +92,7 @@ pub fn run(a: Args) -> Result<()> {
         "case": r.case.as_ref().map(|c| c.name),
         "base_params": r.params,
         "search": o.search,
-        "margin_percent": a.margin,
+        "margin_percent": settings.margin,
         "elapsed_seconds": secs,
     });
     if a.json {

@@ -2,6 +2,7 @@
 //! coefficient ℓ₁ at each Hopf point (sub- or supercritical, the amplitude law), from the
 //! centre-manifold reduction; with `--rows` a map of sub-/supercritical over a plane.
 
+use crate::declared::Opts;
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
 use serde_json::json;
@@ -9,7 +10,7 @@ use std::path::PathBuf;
 use wobble::fmt::{fixed, num};
 use wobble::orbits::{
     check_criticality_rows, criticality_map, skater_normal_form_here, skater_normal_forms,
-    HopfNormalForm,
+    HopfNormalForm, HopfOptions,
 };
 use wobble_report::hopf::{normal_form_json, write_map, write_points};
 use wobble_report::orbits::criticality_name;
@@ -28,9 +29,11 @@ pub struct Args {
     /// The other end of the range.
     #[arg(long, allow_hyphen_values = true, requires = "from")]
     pub to: Option<f64>,
-    /// Samples of the Hopf-point scan over the range (3–10000).
-    #[arg(long, default_value_t = 41)]
-    pub scan: usize,
+    /// The scan's and the map's options, declared once in the library
+    /// (`wobble::orbits::HopfOptions`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub opts: Opts<HopfOptions>,
     /// Map: the row parameter (any settable key, e.g. tau over --param V, D over --param P);
     /// needs --from/--to, --row-from/--row-to and --out.
     #[arg(long, value_name = "KEY", requires_all = ["row_from", "row_to", "from"])]
@@ -41,9 +44,6 @@ pub struct Args {
     /// Map: last row value.
     #[arg(long, allow_hyphen_values = true)]
     pub row_to: Option<f64>,
-    /// Map: number of rows (2–2000).
-    #[arg(long, default_value_t = 40)]
-    pub rows: usize,
     /// Write hopf.csv (or, with --rows-of, criticality.csv and criticality.svg/.png) here.
     #[arg(long, value_name = "DIR")]
     #[serde(serialize_with = "crate::input::opt_path_text")]
@@ -91,6 +91,7 @@ pub fn run(args: Args) -> Result<()> {
     let r = args.input.resolve()?;
     wobble::capability::require(wobble::capability::Analysis::Hopf, r.model, &r.params)?;
     let param = wobble::orbits::orbit_parameter(&args.param)?;
+    let opts = args.opts.resolve()?;
     if let Some(row_key) = &args.rows_of {
         let (Some(from), Some(to), Some(rf), Some(rt)) =
             (args.from, args.to, args.row_from, args.row_to)
@@ -100,10 +101,10 @@ pub fn run(args: Args) -> Result<()> {
         let Some(out_dir) = args.out.as_deref() else {
             bail!("--rows-of writes a map: give --out DIR");
         };
-        check_criticality_rows(&r.params, param, row_key, rf, rt, args.rows)?;
+        check_criticality_rows(&r.params, param, row_key, rf, rt, opts.rows)?;
         let out = crate::input::begin_out(out_dir)?;
         let m = criticality_map(
-            &r.params, param, from, to, row_key, rf, rt, args.rows, args.scan,
+            &r.params, param, from, to, row_key, rf, rt, opts.rows, opts.scan,
         )?;
         let given = (
             param.value(&r.params),
@@ -153,7 +154,7 @@ pub fn run(args: Args) -> Result<()> {
         return Ok(());
     }
     let points = match (args.from, args.to) {
-        (Some(from), Some(to)) => skater_normal_forms(&r.params, param, from, to, args.scan)?,
+        (Some(from), Some(to)) => skater_normal_forms(&r.params, param, from, to, opts.scan)?,
         _ => vec![skater_normal_form_here(&r.params, param)?],
     };
     let written = match args.out.as_deref() {

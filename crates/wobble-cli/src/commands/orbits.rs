@@ -1,13 +1,14 @@
 //! `wobble orbits`: periodic orbits of the delayed skater continued in P, D or V from the
 //! Hopf points in a range — the branch as CSV, a bifurcation diagram and orbit profiles.
 
+use crate::declared::Opts;
 use crate::input::ParamArgs;
 use anyhow::Result;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use wobble::fmt::{fixed, num};
-use wobble::orbits::{continue_orbits, ContinuationOptions, OrbitOptions};
+use wobble::orbits::{continue_orbits, ContinuationOptions};
 use wobble_report::orbits::{branch_json, criticality_name, orbit_at, write_outputs};
 
 #[derive(Debug, clap::Args, serde::Serialize)]
@@ -23,28 +24,11 @@ pub struct Args {
     /// The other end of the range.
     #[arg(long, allow_hyphen_values = true)]
     pub to: f64,
-    /// Fourier collocation nodes per period (odd, 15–1025).
-    #[arg(long, default_value_t = 65)]
-    pub nodes: usize,
-    /// Intervals of the monodromy collocation (4–400; grows with the period).
-    #[arg(long, default_value_t = 40)]
-    pub intervals: usize,
-    /// Polynomial degree of the monodromy collocation (2–8).
-    #[arg(long, default_value_t = 5)]
-    pub degree: usize,
-    /// Samples of the Hopf-point scan over the range (3–10000).
-    #[arg(long, default_value_t = 41)]
-    pub scan: usize,
-    /// Limit on orbits per branch.
-    #[arg(long, default_value_t = 200)]
-    pub max_points: usize,
-    /// Largest continuation step (rms φ [rad] ⊕ T/T_H ⊕ Δparam/|param_H|), ≤ 1.
-    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
-    pub max_step: f64,
-    /// Refuse a continuation estimated above this many floating-point operations (up to
-    /// --max-points orbits, each a Newton step and the Floquet matrix's factorisation).
-    #[arg(long, value_name = "N", default_value_t = wobble::orbits::DEFAULT_MAX_FLOPS)]
-    pub max_flops: f64,
+    /// The continuation's options, declared once in the library
+    /// (`wobble::orbits::ContinuationOptions`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub opts: Opts<ContinuationOptions>,
     /// Refuse matrices needing more memory than this (e.g. 4G, 512M; default: half the
     /// available memory, at most 2G).
     #[arg(long, value_name = "SIZE", value_parser = crate::input::parse_size)]
@@ -62,24 +46,8 @@ pub fn run(args: Args) -> Result<()> {
     let r = args.input.resolve()?;
     wobble::capability::require(wobble::capability::Analysis::Orbits, r.model, &r.params)?;
     let param = wobble::orbits::orbit_parameter(&args.param)?;
-    let opts = ContinuationOptions::default()
-        .orbit(
-            OrbitOptions::default()
-                .nodes(args.nodes)
-                .floquet_intervals(args.intervals)
-                .floquet_degree(args.degree),
-        )
-        .scan(args.scan)
-        .max_points(args.max_points)
-        .max_step(args.max_step)
-        .initial_step(
-            ContinuationOptions::default()
-                .initial_step
-                .min(args.max_step),
-        )
-        .min_step(ContinuationOptions::default().min_step.min(args.max_step))
-        .max_flops(args.max_flops)
-        .max_memory(crate::input::max_memory(args.max_memory));
+    let mut opts = args.opts.resolve()?;
+    opts.max_memory = crate::input::max_memory(args.max_memory);
     // every setting checked before the output folder is opened and any work starts
     opts.validate()?;
     let out = args

@@ -3,11 +3,13 @@
 //! model at any parameters (`wobble portrait --case C --set a=0 --out DIR`). Writes SVG,
 //! PNG and the CSV data behind each figure, every file atomically.
 
+use crate::declared::Opts;
 use crate::input::ParamArgs;
 use anyhow::{bail, Result};
 use std::path::{Path, PathBuf};
+use wobble::nonlinear::PortraitOptions;
 use wobble::ModelKind;
-use wobble_report::portraits::{self, PortraitOutput, DEFAULT_RESOLUTION, FIGURES};
+use wobble_report::portraits::{self, PortraitOutput, FIGURES};
 
 #[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
@@ -21,9 +23,11 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     #[serde(serialize_with = "crate::input::opt_path_text")]
     pub out: Option<PathBuf>,
-    /// Nodes per axis of the domain map (Fig 2.7) and of the c₂ grid (phase portraits).
-    #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
-    pub resolution: usize,
+    /// The portrait's options, declared once in the library
+    /// (`wobble::nonlinear::PortraitOptions`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub opts: Opts<PortraitOptions>,
     /// List the figures and exit.
     #[arg(long)]
     pub list: bool,
@@ -71,7 +75,7 @@ pub fn run(a: Args) -> Result<()> {
                 );
             }
             let dir = crate::input::begin_out(a.out.as_deref().unwrap_or(name.as_ref()))?;
-            let out = portraits::build_with(name, a.resolution, dir.path())?;
+            let out = portraits::build_with(name, a.opts.resolve()?.resolution, dir.path())?;
             (dir, out)
         }
         None => {
@@ -94,7 +98,7 @@ pub fn run(a: Args) -> Result<()> {
                 );
             }
             let dir = crate::input::begin_out(a.out.as_deref().unwrap_or(Path::new("portrait")))?;
-            let out = portraits::custom(&r.params, a.resolution, dir.path())?;
+            let out = portraits::custom(&r.params, a.opts.resolve()?.resolution, dir.path())?;
             (dir, out)
         }
     };

@@ -68,10 +68,14 @@ fn bad_input_is_refused() {
     let cases: &[(&[&str], &str)] = &[
         (
             &["design", "--speeds", "3:1:10"],
-            "min must be smaller than max",
+            "speeds = 3:1:10: MIN:MAX:POINTS with MIN < MAX",
         ),
-        (&["design", "--speeds", "1:3:1"], "needs at least 2"),
-        (&["design", "--speeds", "1:nan:10"], "finite"),
+        (&["design", "--speeds", "1:3:1"], "2 ≤ POINTS ≤ 10000"),
+        (&["design", "--speeds", "1:nan:10"], "speeds = 1:nan:10"),
+        (
+            &["design", "--speeds", "1:3"],
+            "speeds = 1:3: MIN:MAX:POINTS",
+        ),
         (
             &["design", "--x", "P:0:100:5", "--y", "a:0:0.1:5"],
             "board or stance parameter",
@@ -81,8 +85,8 @@ fn bad_input_is_refused() {
             &["design", "--x", "zz:0:0.1:5", "--y", "a:0:0.1:5"],
             "unknown parameter",
         ),
-        (&["design", "--margin", "nan"], "--margin"),
-        (&["design", "--static-margin", "0"], "--static-margin"),
+        (&["design", "--margin", "nan"], "margin = nan"),
+        (&["design", "--static-margin", "0"], "static_margin = 0"),
         (&["design", "--set", "tau=0"], "τ > 0"),
         (&["design", "--model", "pd"], "delayed-pd"),
     ];

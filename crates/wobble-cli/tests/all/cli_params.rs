@@ -252,15 +252,23 @@ fn a_newline_in_a_value_stays_on_one_line() {
 }
 
 /// Issue 26: `design --margin 1e300` printed 301 digits; the percentages are checked by
-/// the library (wobble::design::margin_percent) and echoed short.
+/// their declarations (wobble::design::DesignSettings) and echoed short.
 #[test]
 fn design_margins_are_echoed_short() {
     let e = error_line(&["design", "--case", "E.1", "--margin", "1e300"]);
-    assert_eq!(e, "error: --margin = 1e300: a percentage from 0 to 1000");
+    assert_eq!(
+        e,
+        "error: design: margin = 1e300: a finite number with 0 ≤ margin ≤ 1000 %"
+    );
     let e = error_line(&["design", "--case", "E.1", "--static-margin", "-1e300"]);
     assert_eq!(
         e,
-        "error: --static-margin = -1e300: a percentage in (0, 100]"
+        "error: design: static_margin = -1e300: a finite number with 0 < static_margin ≤ 100 %"
+    );
+    let e = error_line(&["design", "--case", "E.1", "--speeds", "3:1:5"]);
+    assert_eq!(
+        e,
+        "error: design: speeds = 3:1:5: MIN:MAX:POINTS with MIN < MAX, both from -1e9 to 1e9 m/s, and 2 ≤ POINTS ≤ 10000"
     );
 }
 
@@ -336,10 +344,13 @@ fn chart_resolution_is_refused_or_its_cap_said_and_recorded() {
     let e = error_line(&["chart", "fig3.11", "--resolution", "100000"]);
     assert_eq!(
         e,
-        "error: --resolution 100000: from 10 to 1000 points per axis"
+        "error: chart: resolution = 100000: a whole number with 10 ≤ resolution ≤ 1000"
     );
     let e = error_line(&["chart", "fig3.11", "--resolution", "9"]);
-    assert_eq!(e, "error: --resolution 9: from 10 to 1000 points per axis");
+    assert_eq!(
+        e,
+        "error: chart: resolution = 9: a whole number with 10 ≤ resolution ≤ 1000"
+    );
     // fig3.6 draws 50 to 600 points per axis (charts::RESOLUTION_RANGE): 10 becomes 50,
     // the cheap side of the range, so the test stays quick
     let dir = tempfile::tempdir().unwrap();

@@ -352,7 +352,7 @@ fn bad_input_is_one_line() {
             "--out",
             fresh.to_str().unwrap(),
         ],
-        "--resolution 5",
+        "resolution = 5: a whole number with 20 ≤ resolution ≤ 2000",
     );
     one_line_error(&["portrait", "--set", "s_t=-3", "--out", d], "s_t");
     // nothing was written by the failed runs

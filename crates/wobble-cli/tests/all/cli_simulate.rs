@@ -74,6 +74,10 @@ fn simulate_bad_input() {
             vec!["simulate", "--model", "pd", "--set", "tau=0.2"],
             "has no delay",
         ),
+        (
+            vec!["simulate", "--model", "pd", "--set", "τ=0.2"],
+            "has no delay",
+        ),
         (vec!["simulate", "--model", "pd", "--set", "s_t=0"], "s_t"),
     ] {
         let (code, _, err) = wobble(&args);

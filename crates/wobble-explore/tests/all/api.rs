@@ -395,12 +395,17 @@ async fn bad_input_gets_400_with_the_cli_message() {
         ("/api/chart?x=P:0:10:20&y=P:0:1:20", "both axes"),
         ("/api/chart?x=speed:0:10:20&y=D:0:1:20", "unknown parameter"),
         ("/api/chart?x=a:-1:1:20&y=D:0:1:20", "grid point"),
-        ("/api/chart?abscissa=yes", "expected true or false"),
+        (
+            "/api/chart?abscissa=maybe",
+            "abscissa = maybe: true or false",
+        ),
         ("/api/simulate?t_end=-1", "t_end"),
         ("/api/simulate?t_end=x", "t_end"),
         ("/api/simulate?samples=1", "samples"),
         ("/api/simulate?history=random", "history"),
         ("/api/simulate?model=pd&tau=0.2", "has no delay"),
+        // an alias is the canonical key to the rule (the library's resolver)
+        ("/api/simulate?model=pd&%CF%84=0.2", "has no delay"),
         ("/api/simulate?x=P:0:1:2", "unknown key `x`"),
     ];
     for (uri, needle) in cases {

@@ -267,13 +267,14 @@ def simulate(
     return _wobble.simulate(params, model, history, options)
 
 
+@declared("chart")
 def sweep(
     params: Params,
     x: Axis,
     y: Axis,
     model: Optional[str] = None,
     progress: ProgressArg = False,
-    abscissa: bool = False,
+    **options: Any,
 ) -> Grid:
     """A two-parameter stability chart (as ``wobble chart --model M --x ... --y ...``).
 
@@ -289,13 +290,14 @@ def sweep(
     progress : bool or callable
         True: a progress bar (tqdm in a terminal or Jupyter if installed, else a text bar
         on stderr); a callable is called with (points done, points in total).
-    abscissa : bool
-        Also compute the delayed skater's spectral abscissa at every point (as
-        ``wobble chart --abscissa``; default False, as the CLI and the library). Without
-        it the verdicts and root counts are the same and the sweep costs about half:
-        the root count decides the verdict, the certified rightmost root is skipped, and
-        ``.abscissa`` is NaN except at essentially unstable points (ln|d̃|/τ). The
-        polynomial models always get it (it is free there).
+    {options}
+
+    The chart's options are declared once in the library (``wobble::sweep::ChartSettings``):
+    the same keys, defaults and checks as ``wobble chart --help``. Without ``abscissa`` the
+    verdicts and root counts are the same and the sweep costs about half: the root count
+    decides the verdict, the certified rightmost root is skipped, and ``.abscissa`` is NaN
+    except at essentially unstable points (ln|d̃|/τ). The polynomial models always get it
+    (it is free there).
 
     Returns
     -------
@@ -311,7 +313,7 @@ def sweep(
     """
     cb, close = _progress(progress, "sweep")
     try:
-        return _wobble.sweep(params, x, y, model, cb, abscissa)
+        return _wobble.sweep(params, x, y, model, cb, options)
     finally:
         close()
 
@@ -498,30 +500,31 @@ def equilibria(params: Params, model: Optional[str] = None) -> List[Dict[str, An
     return _wobble.equilibria(params, model)
 
 
+@declared("orbits")
 def orbits(
     params: Params,
     vary: str,
     start: float,
     stop: float,
-    nodes: int = 65,
-    intervals: int = 40,
-    degree: int = 5,
-    scan: int = 41,
-    max_points: int = 200,
-    max_step: float = 0.05,
+    **options: Any,
 ) -> Orbits:
     """Periodic orbits of the delayed skater (as ``wobble orbits --continue VARY --from
     START --to STOP``): the Hopf points in [start, stop] and the branch of orbits born at
     each, continued by Fourier collocation with Floquet multipliers.
 
-    ``vary``: "P" [N m/rad], "D" [N m s/rad] or "V" [m/s]. ``nodes``: collocation nodes
-    per period (odd, 15–1025); ``intervals``, ``degree``: the monodromy collocation;
-    ``scan``: samples of the Hopf-point scan; ``max_points``: orbits per branch;
-    ``max_step``: largest continuation step.
+    Parameters
+    ----------
+    vary : str
+        "P" [N m/rad], "D" [N m s/rad] or "V" [m/s].
+    start, stop : float
+        The range searched for Hopf points; the branches stay inside it.
+    {options}
+
+    The continuation's options are declared once in the library
+    (``wobble::orbits::ContinuationOptions``): the same keys, defaults and checks as
+    ``wobble orbits --help``.
     """
-    return _wobble.orbits(
-        params, vary, start, stop, nodes, intervals, degree, scan, max_points, max_step
-    )
+    return _wobble.orbits(params, vary, start, stop, options)
 
 
 def _simulation_to_pandas(self: Simulation, n: Optional[int] = 2001):
@@ -582,13 +585,11 @@ _attach(Grid, "to_xarray", _grid_to_xarray)
 _attach(Basin, "to_xarray", _basin_to_xarray)
 
 
+@declared("design")
 def design(
     params: Params,
-    speeds: str = "0.5:10:50",
-    static_margin: float = 1.0,
-    grid: int = 41,
-    area_grid: int = 120,
     threads: Optional[int] = None,
+    **options: Any,
 ) -> Dict[str, Any]:
     """Where to stand and which board, over speed (as ``wobble design --speeds SPEEDS``): at
     each speed the gains (P, D) that maximise the delay margin, that margin and the area of
@@ -598,14 +599,14 @@ def design(
     ----------
     params : Params
         The rider and the board (delayed-pd; V, P and D are replaced).
-    speeds : str
-        "MIN:MAX:POINTS" [m/s].
-    static_margin : float
-        The gains keep P ≥ (1 + static_margin/100) P_c, in %.
-    grid, area_grid : int
-        Lattice points per side of the gain search and of the area count.
     threads : int, optional
         Worker threads (default all cores); the numbers do not depend on it.
+    {options}
+
+    The design's options are declared once in the library
+    (``wobble::design::DesignSettings``): the same keys, defaults and checks as
+    ``wobble design --help``; ``margin`` is the highest-speed chart's
+    (:func:`design_chart`), ``speeds`` may also be a ``(min, max, points)`` tuple.
 
     Returns
     -------
@@ -615,19 +616,17 @@ def design(
         (NaN where not defined), evaluations: the rows of ``wobble design --json``'s
         "speeds".
     """
-    return _wobble.design(params, speeds, static_margin, grid, area_grid, threads)
+    return _wobble.design(params, threads, options)
 
 
+@declared("design")
 def design_chart(
     params: Params,
     x: Axis,
     y: Axis,
-    speeds: str = "0.5:10:50",
-    margin: float = 10.0,
-    static_margin: float = 1.0,
-    grid: int = 41,
     threads: Optional[int] = None,
     progress: ProgressArg = False,
+    **options: Any,
 ) -> DesignChart:
     """Which board: over two board or stance parameters, the highest speed up to which the
     rider keeps a delay margin of ``margin`` % above their τ at every speed from the
@@ -643,20 +642,17 @@ def design_chart(
         Axes as in :func:`sweep`, each a board or stance key: kappa_deg [°], s_t
         [N m/rad], a [m], l [m] or c_t [N m s/rad], e.g. ``("a", -0.2, 0.2, 41)`` or
         ``"s_t:40:400:41"``.
-    speeds : str
-        "MIN:MAX:POINTS" [m/s]: the speeds considered, from MIN (at least 0) to MAX; with
-        damped trucks (c_t > 0 in ``params`` or a c_t axis) the POINTS speeds scanned.
-    margin : float
-        The delay margin asked for, in % above τ (0 to 1000; default 10).
-    static_margin : float
-        The gains keep P ≥ (1 + static_margin/100) P_c, in % (default 1).
-    grid : int
-        Lattice points per side of the global stage of the gain search.
     threads : int, optional
         Worker threads (default all cores); the chart does not depend on it.
     progress : bool or callable
         As in :func:`sweep`, counting the values of 1/r scanned (undamped boards) or the
         boards (damped trucks).
+    {options}
+
+    The design's options are declared once in the library
+    (``wobble::design::DesignSettings``), as for :func:`design`: ``speeds`` from MIN (at
+    least 0) to MAX, with damped trucks (c_t > 0 in ``params`` or a c_t axis) the POINTS
+    speeds scanned; ``area_grid`` is the over-speed rows' (:func:`design`).
 
     Returns
     -------
@@ -678,22 +674,31 @@ def design_chart(
     """
     cb, close = _progress(progress, "design chart")
     try:
-        return _wobble.design_chart(params, x, y, speeds, margin, static_margin, grid, threads, cb)
+        return _wobble.design_chart(params, x, y, threads, cb, options)
     finally:
         close()
 
 
+@declared("hopf")
 def hopf(
     params: Params,
     param: str,
     lo: Optional[float] = None,
     hi: Optional[float] = None,
-    scan: int = 41,
+    **options: Any,
 ) -> List[Dict[str, Any]]:
     """The Hopf normal form of the delayed skater (as ``wobble hopf --param PARAM --from LO
     --to HI``): the first Lyapunov coefficient ℓ₁ at every Hopf point in [lo, hi] from the
     centre-manifold reduction (< 0 supercritical, > 0 subcritical), or at ``params`` itself
     when lo and hi are None.
+
+    Parameters
+    ----------
+    param : str
+        "P" [N m/rad], "D" [N m s/rad] or "V" [m/s].
+    lo, hi : float, optional
+        The range searched for Hopf points (both or neither).
+    {options}
 
     Returns
     -------
@@ -703,4 +708,4 @@ def hopf(
         criticality, kappa (Δparam ≈ κ A², A = max |φ| [rad]), amplitude_law,
         null_residual.
     """
-    return _wobble.hopf(params, param, lo, hi, scan)
+    return _wobble.hopf(params, param, lo, hi, options)

@@ -36,11 +36,9 @@ pub const FIGURES: [(&str, &str); 10] = [
     ("fig3.11", "dimensional P–D stability charts of the delayed skater for several V (Tables 2.1, 3.2)"),
 ];
 
-/// Default points per axis of a chart's sweeps.
-pub const DEFAULT_RESOLUTION: usize = 300;
-
-/// The most points per axis any figure draws (`--resolution`).
-pub const MAX_RESOLUTION: usize = 1000;
+/// Default and most points per axis of a figure's sweeps: the library's declaration of
+/// the chart's `resolution` ([`wobble::sweep::ChartSettings`]).
+pub use wobble::sweep::{DEFAULT_RESOLUTION, MAX_RESOLUTION};
 
 /// Points per axis each figure's main sweep draws, least and most: the figure's
 /// resolution is `--resolution` brought into this range ([`resolution_used`]).

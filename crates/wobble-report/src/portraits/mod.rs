@@ -41,8 +41,9 @@ pub const FIGURES: [(&str, &str); 5] = [
     ("figB.2", "phase portraits for a < 0 at the points of Fig 2.8: unstable foci, trajectories, separatrices"),
 ];
 
-/// Default resolution: nodes per axis of the domain map (Fig 2.7) and of the c₂ grid.
-pub const DEFAULT_RESOLUTION: usize = 300;
+/// Default resolution: nodes per axis of the domain map (Fig 2.7) and of the c₂ grid (the
+/// library's declaration, [`wobble::nonlinear::PortraitOptions`]).
+pub const DEFAULT_RESOLUTION: usize = wobble::nonlinear::DEFAULT_PORTRAIT_RESOLUTION;
 /// Resolution of a quick build (the report's quick mode).
 pub const QUICK_RESOLUTION: usize = 120;
 /// |a| of Figs B.1 and B.2 (m).

@@ -79,36 +79,139 @@ pub fn design_over_speed(o: &DesignOptions) -> Result<Vec<SpeedDesign>, DesignEr
     out.into_iter().collect()
 }
 
-/// The delay margin asked for in percent above τ (`wobble design --margin`, Python
-/// `margin=`), 0 to 1000 %, as the fraction [`ChartOptions::fraction`]; `field` names it
-/// in the refusal, which prints the value as given ([`crate::fmt::exact`]: `1e300`, not
-/// 301 digits).
-///
-/// ```
-/// assert_eq!(wobble::design::margin_percent("--margin", 10.0).unwrap(), 0.1);
-/// let e = wobble::design::margin_percent("--margin", 1e300).unwrap_err();
-/// assert_eq!(e.to_string(), "--margin = 1e300: a percentage from 0 to 1000");
-/// ```
-pub fn margin_percent(field: &str, percent: f64) -> Result<f64, ParamError> {
-    if percent.is_finite() && (0.0..=1000.0).contains(&percent) {
-        return Ok(percent / 100.0);
-    }
-    Err(ParamError::OutOfRange {
-        field: field.into(),
-        value: percent,
-        allowed: "a percentage from 0 to 1000".into(),
-    })
+/// The options of a design (`wobble design`, `wobble.design`, `wobble.design_chart`),
+/// declared once ([`crate::options`]): the speeds, the margins in percent and the search's
+/// lattices. [`DesignSettings::search`] and [`DesignSettings::speed_axis`] turn them into
+/// the analysis's own settings; the chart's axes are the chart asked for.
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct DesignSettings {
+    /// The speeds considered: `(min, max, points)` \[m/s\]. Default 0.5 to 10 m/s, 50 speeds.
+    pub speeds: (f64, f64, usize),
+    /// The delay margin the highest-speed chart asks for, in % above τ (0..=1000).
+    /// Default 10.
+    pub margin: f64,
+    /// The gains keep P ≥ (1 + static_margin/100) P_c, in % (0 < · ≤ 100). Default 1.
+    pub static_margin: f64,
+    /// Lattice points per side of the gain search's global stage (5..=2000). Default 41.
+    pub grid: usize,
+    /// Lattice points per side of the stable region's count (10..=2000). Default 120.
+    pub area_grid: usize,
 }
 
-/// The least excess of P over P_c in percent (`--static-margin`, Python
-/// `static_margin=`), in (0, 100], as the fraction [`SearchOptions::static_margin`].
-pub fn static_margin_percent(field: &str, percent: f64) -> Result<f64, ParamError> {
-    if percent.is_finite() && percent > 0.0 && percent <= 100.0 {
-        return Ok(percent / 100.0);
+impl Default for DesignSettings {
+    fn default() -> Self {
+        let search = SearchOptions::default();
+        DesignSettings {
+            speeds: (0.5, 10.0, 50),
+            margin: 10.0,
+            static_margin: 100.0 * search.static_margin,
+            grid: search.grid,
+            area_grid: search.area_grid,
+        }
     }
-    Err(ParamError::OutOfRange {
-        field: field.into(),
-        value: percent,
-        allowed: "a percentage in (0, 100]".into(),
-    })
 }
+
+impl DesignSettings {
+    /// The speed axis (key `V`).
+    pub fn speed_axis(&self) -> SweepAxis {
+        let (min, max, points) = self.speeds;
+        SweepAxis {
+            key: "V".into(),
+            min,
+            max,
+            points,
+        }
+    }
+
+    /// The gain search's settings (the library's default `seeds`).
+    pub fn search(&self) -> SearchOptions {
+        SearchOptions {
+            grid: self.grid,
+            static_margin: self.static_margin / 100.0,
+            area_grid: self.area_grid,
+            ..SearchOptions::default()
+        }
+    }
+
+    /// The margin asked for as a fraction of τ ([`ChartOptions::fraction`]).
+    pub fn fraction(&self) -> f64 {
+        self.margin / 100.0
+    }
+
+    /// Check every option against its declaration.
+    pub fn validate(&self) -> Result<(), DesignError> {
+        crate::options::check_all(self).map_err(|e| DesignError::Option {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        })
+    }
+}
+
+impl crate::options::Declared for DesignSettings {
+    const ANALYSIS: &'static str = "design";
+
+    fn declarations() -> &'static [crate::options::Decl<Self>] {
+        &DESIGN_OPTIONS
+    }
+}
+
+static DESIGN_OPTIONS: [crate::options::Decl<DesignSettings>; 5] = {
+    use crate::options::{count_option, range, real_option, Decl, Kind, Value};
+    [
+        Decl {
+            key: "speeds",
+            kind: Kind::Range {
+                lo: -crate::params::MAX_MAGNITUDE,
+                hi: crate::params::MAX_MAGNITUDE,
+                max_points: 10_000,
+            },
+            unset: None,
+            unit: "m/s",
+            doc: "The speeds: at each the best gains, their delay margin and the stable region; the highest-speed chart considers MIN (at least 0) to MAX and, with damped trucks, scans the POINTS speeds",
+            omitted: &[],
+            requires: None,
+            aliases: &[],
+            get: |o| Value::Range {
+                min: o.speeds.0,
+                max: o.speeds.1,
+                points: o.speeds.2 as u64,
+            },
+            set: |o, v| {
+                let (min, max, points) = range(v);
+                o.speeds = (min, max, points as usize);
+            },
+        },
+        real_option!(
+            "margin",
+            margin,
+            Kind::closed(0.0, 1000.0),
+            "%",
+            "The delay margin the highest-speed chart asks for, above τ (the chart of --x and --y)"
+        ),
+        real_option!(
+            "static_margin",
+            static_margin,
+            Kind::above(0.0, 100.0),
+            "%",
+            "The gains keep P ≥ (1 + static_margin/100) P_c: the least excess of P over the saddle-node gain (3.3.14), where the margin's supremum lies"
+        ),
+        count_option!(
+            "grid",
+            grid as usize,
+            5,
+            2000,
+            "",
+            "Lattice points per side of the global stage of the gain search"
+        ),
+        count_option!(
+            "area_grid",
+            area_grid as usize,
+            10,
+            2000,
+            "",
+            "Lattice points per side that count the stable region"
+        ),
+    ]
+};

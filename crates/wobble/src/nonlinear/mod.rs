@@ -46,7 +46,8 @@ pub use equilibria::{
     EquilibriumType, SelfBalancingEquilibrium, Stability,
 };
 pub use portrait::{
-    c2_grid, graphical_solution, separatrix_seeds, C2Grid, GraphicalSolution, SeparatrixSeed,
+    c2_grid, graphical_solution, separatrix_seeds, C2Grid, GraphicalSolution, PortraitOptions,
+    SeparatrixSeed, DEFAULT_PORTRAIT_RESOLUTION,
 };
 pub use trajectory::{trajectory, Planar, Stops};
 

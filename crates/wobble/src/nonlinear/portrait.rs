@@ -170,3 +170,44 @@ pub fn separatrix_seeds(
     }
     Ok(out)
 }
+
+/// Default nodes per axis of a portrait's grids (the domain map of Fig 2.7, the c₂ grid).
+pub const DEFAULT_PORTRAIT_RESOLUTION: usize = 300;
+
+/// The options of `wobble portrait`, declared once ([`crate::options`]); the figure and the
+/// parameters are the portrait asked for.
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct PortraitOptions {
+    /// Nodes per axis of the domain map (Fig 2.7) and of the c₂ grid (phase portraits),
+    /// 20..=2000. Default [`DEFAULT_PORTRAIT_RESOLUTION`].
+    pub resolution: usize,
+}
+
+impl Default for PortraitOptions {
+    fn default() -> Self {
+        PortraitOptions {
+            resolution: DEFAULT_PORTRAIT_RESOLUTION,
+        }
+    }
+}
+
+impl crate::options::Declared for PortraitOptions {
+    const ANALYSIS: &'static str = "portrait";
+
+    fn declarations() -> &'static [crate::options::Decl<Self>] {
+        &PORTRAIT_OPTIONS
+    }
+}
+
+static PORTRAIT_OPTIONS: [crate::options::Decl<PortraitOptions>; 1] = {
+    use crate::options::count_option;
+    [count_option!(
+        "resolution",
+        resolution as usize,
+        20,
+        2000,
+        "",
+        "Nodes per axis of the domain map (Fig 2.7) and of the c₂ grid (phase portraits)"
+    )]
+};

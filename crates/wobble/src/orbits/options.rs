@@ -163,6 +163,97 @@ pub struct ContinuationOptions {
     pub max_memory: u64,
 }
 
+impl From<crate::options::OptionError> for OrbitError {
+    fn from(e: crate::options::OptionError) -> Self {
+        OrbitError::InvalidOption {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        }
+    }
+}
+
+/// The options of an orbit continuation the faces offer, declared once
+/// ([`crate::options`]): `wobble orbits`'s arguments, `wobble.orbits`'s keywords,
+/// `run.json`. The Newton settings, the first and smallest steps, the period and tail
+/// limits are the library's (set them on the struct); the memory limit is each face's
+/// resource limit (`--max-memory`), as for every analysis that allocates.
+impl crate::options::Declared for ContinuationOptions {
+    const ANALYSIS: &'static str = "orbits";
+
+    fn declarations() -> &'static [crate::options::Decl<Self>] {
+        &CONTINUATION_OPTIONS
+    }
+}
+
+static CONTINUATION_OPTIONS: [crate::options::Decl<ContinuationOptions>; 7] = {
+    use crate::options::{count_option, real, real_option, Decl, Kind};
+    [
+        count_option!(
+            "nodes",
+            orbit.nodes as usize,
+            15,
+            1025,
+            "",
+            "Fourier collocation nodes per period (odd)"
+        ),
+        count_option!(
+            "intervals",
+            orbit.floquet_intervals as usize,
+            4,
+            400,
+            "",
+            "Intervals of the monodromy collocation (the Floquet multipliers; grows with the period)"
+        ),
+        count_option!(
+            "degree",
+            orbit.floquet_degree as usize,
+            2,
+            8,
+            "",
+            "Polynomial degree of the monodromy collocation"
+        ),
+        count_option!(
+            "scan",
+            scan as usize,
+            3,
+            10_000,
+            "",
+            "Samples of the Hopf-point scan over the range"
+        ),
+        count_option!(
+            "max_points",
+            max_points as usize,
+            1,
+            100_000,
+            "",
+            "Limit on orbits per branch"
+        ),
+        Decl {
+            // the first and the smallest step follow a largest step below them
+            set: |o, v| {
+                o.max_step = real(v);
+                o.initial_step = o.initial_step.min(o.max_step);
+                o.min_step = o.min_step.min(o.max_step);
+            },
+            ..real_option!(
+                "max_step",
+                max_step,
+                Kind::above(0.0, 1.0),
+                "",
+                "Largest continuation step (rms φ [rad] ⊕ T/T_H ⊕ Δparam/|param_H|); the first and smallest steps are lowered to it"
+            )
+        },
+        real_option!(
+            "max_flops",
+            max_flops,
+            Kind::above(0.0, f64::INFINITY),
+            "",
+            "Refuse a continuation estimated above this many floating-point operations (up to max_points orbits, each a Newton step and the Floquet matrix's factorisation)"
+        ),
+    ]
+};
+
 /// Default of [`ContinuationOptions::max_flops`]: 10¹³ floating-point operations, tens of
 /// minutes of one core (the default settings' branch estimate is 9·10⁹).
 pub const DEFAULT_MAX_FLOPS: f64 = 1e13;
@@ -190,6 +281,7 @@ impl ContinuationOptions {
     /// Check every setting.
     pub fn validate(&self) -> Result<(), OrbitError> {
         self.orbit.validate()?;
+        crate::options::check_all(self)?;
         if !(3..=10_000).contains(&self.scan) {
             return Err(invalid("scan", self.scan, "3..=10000 samples"));
         }
@@ -282,3 +374,66 @@ impl ContinuationOptions {
         Ok(())
     }
 }
+
+/// The options of the Hopf normal form's scan and of its sub-/supercritical map
+/// (`wobble hopf`, `wobble.hopf`), declared once ([`crate::options`]); the range, the
+/// parameter and the map's row parameter are the question asked, not options.
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct HopfOptions {
+    /// Samples of the Hopf-point scan over the range (3..=10000). Default 41.
+    pub scan: usize,
+    /// Rows of the criticality map (2..=2000). Default 40.
+    pub rows: usize,
+}
+
+impl Default for HopfOptions {
+    fn default() -> Self {
+        HopfOptions { scan: 41, rows: 40 }
+    }
+}
+
+impl HopfOptions {
+    /// Check every option against its declaration.
+    pub fn validate(&self) -> Result<(), OrbitError> {
+        Ok(crate::options::check_all(self)?)
+    }
+}
+
+impl crate::options::Declared for HopfOptions {
+    const ANALYSIS: &'static str = "hopf";
+
+    fn declarations() -> &'static [crate::options::Decl<Self>] {
+        &HOPF_OPTIONS
+    }
+}
+
+static HOPF_OPTIONS: [crate::options::Decl<HopfOptions>; 2] = {
+    use crate::options::{count_option, Decl, Face, Omission};
+    const MAP_ON_CLI: &str =
+        "the criticality map is drawn by the CLI (wobble hopf --rows-of KEY --out DIR); Python returns the Hopf points";
+    [
+        count_option!(
+            "scan",
+            scan as usize,
+            3,
+            10_000,
+            "",
+            "Samples of the Hopf-point scan over the range"
+        ),
+        Decl {
+            omitted: &[Omission {
+                face: Face::Python,
+                why: MAP_ON_CLI,
+            }],
+            ..count_option!(
+                "rows",
+                rows as usize,
+                2,
+                2000,
+                "",
+                "Rows of the criticality map (with rows_of)"
+            )
+        },
+    ]
+};

@@ -127,3 +127,77 @@ impl SweepOptions {
 fn canonical(key: &str) -> &str {
     key.strip_prefix("initial.").unwrap_or(key)
 }
+
+/// Default points per axis of a figure of the thesis (`wobble chart NAME`).
+pub const DEFAULT_RESOLUTION: usize = 300;
+
+/// The most points per axis any figure draws.
+pub const MAX_RESOLUTION: usize = 1000;
+
+/// The options of a stability chart (`wobble chart`, `wobble.sweep`,
+/// `wobble.distributed.sweep`), declared once ([`crate::options`]); the axes, the model and
+/// the base parameters are the chart asked for ([`SweepOptions`]).
+#[derive(derive_setters::Setters, Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct ChartSettings {
+    /// Compute the delayed skater's spectral abscissa too ([`SweepOptions::abscissa`]).
+    /// Default off.
+    pub abscissa: bool,
+    /// Points per axis of a figure of the thesis (10..=[`MAX_RESOLUTION`]; a figure brings
+    /// it into its own range). Default [`DEFAULT_RESOLUTION`].
+    pub resolution: usize,
+}
+
+impl Default for ChartSettings {
+    fn default() -> Self {
+        ChartSettings {
+            abscissa: false,
+            resolution: DEFAULT_RESOLUTION,
+        }
+    }
+}
+
+impl crate::options::Declared for ChartSettings {
+    const ANALYSIS: &'static str = "chart";
+
+    fn declarations() -> &'static [crate::options::Decl<Self>] {
+        &CHART_OPTIONS
+    }
+}
+
+static CHART_OPTIONS: [crate::options::Decl<ChartSettings>; 2] = {
+    use crate::options::{count_option, flag_option, Decl, Face, Omission};
+    const FIGURES_ON_CLI: &str =
+        "the figures of the thesis are drawn by the CLI (wobble chart NAME); a sweep's points are its axes'";
+    [
+        flag_option!(
+            "abscissa",
+            abscissa,
+            "Also compute the delayed skater's spectral abscissa (the grid's abscissa column) in a custom sweep; without it that column is NaN for the delayed model (τ > 0) except where it is essentially unstable, and the sweep costs a root count a point, several times less; the verdicts and root counts are the same"
+        ),
+        Decl {
+            omitted: &[
+                Omission {
+                    face: Face::Python,
+                    why: FIGURES_ON_CLI,
+                },
+                Omission {
+                    face: Face::Distributed,
+                    why: FIGURES_ON_CLI,
+                },
+                Omission {
+                    face: Face::Explorer,
+                    why: FIGURES_ON_CLI,
+                },
+            ],
+            ..count_option!(
+                "resolution",
+                resolution as usize,
+                10,
+                MAX_RESOLUTION as u64,
+                "",
+                "Points per axis of a figure's sweeps (speed against detail)"
+            )
+        },
+    ]
+};

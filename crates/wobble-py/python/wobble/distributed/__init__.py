@@ -294,6 +294,7 @@ def _opts(kw: Dict[str, Any]) -> Dict[str, Any]:
     return {k: kw[k] for k in ("tile", "tile_seconds", "checkpoint", "retries", "progress", "threads")}
 
 
+@declared("chart", face="distributed")
 def sweep(
     client,
     params,
@@ -301,19 +302,22 @@ def sweep(
     y,
     model: Optional[str] = None,
     progress: Any = False,
-    abscissa: bool = False,
     *,
     tile: Optional[int] = None,
     tile_seconds: float = TILE_SECONDS,
     checkpoint: Optional[str] = None,
     retries: int = 3,
     threads: Optional[int] = 1,
+    **options: Any,
 ):
     """:func:`wobble.sweep` on the cluster, in tiles of rows; the same ``Grid``, bit for
-    bit (``abscissa`` as there: off by default). An invalid grid point raises the local
-    call's ``ParamError`` (the first bad point in row-major order). Options: see
-    :mod:`wobble.distributed`."""
-    plan = _wobble.SweepPlan(params, x, y, model, abscissa)
+    bit. An invalid grid point raises the local call's ``ParamError`` (the first bad point
+    in row-major order). Cluster options: see :mod:`wobble.distributed`. The chart's
+    options (declared once in the library):
+
+    {options}
+    """
+    plan = _wobble.SweepPlan(params, x, y, model, options)
     return run_plan(client, plan, **_opts(locals()))
 
 

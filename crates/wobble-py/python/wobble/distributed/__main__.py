@@ -105,9 +105,7 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--max-points", type=int, default=wobble._wobble.DEFAULT_MAX_POINTS)
     s = sub.add_parser("sweep", help="stability chart over two parameters (as `wobble chart --x --y`)")
     _common(s)
-    s.add_argument("--abscissa", action="store_true",
-                   help="also compute the delayed skater's spectral abscissa (as `wobble chart "
-                   "--abscissa`; without it that column is empty but at essentially unstable points)")
+    _declared_arguments(s, "chart")
     return ap
 
 
@@ -167,7 +165,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             plan = wobble._wobble.BasinPlan(p, a.x, a.y, a.model, _declared_values(a, "basin"),
                                             a.max_points)
         else:
-            plan = wobble._wobble.SweepPlan(p, a.x, a.y, a.model, a.abscissa)
+            plan = wobble._wobble.SweepPlan(p, a.x, a.y, a.model, _declared_values(a, "chart"))
         client, cluster = _client(a)
     except (wobble.ParamError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
@@ -181,7 +179,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             lines, name = _basin_csv(r), "basin.csv"
             warnings = list(r.warnings)
         else:
-            r = sweep(client, p, a.x, a.y, a.model, abscissa=a.abscissa, **opts)
+            r = sweep(client, p, a.x, a.y, a.model, **opts, **_declared_values(a, "chart"))
             lines, name = _sweep_csv(r), "sweep.csv"
             warnings = []
         secs = time.monotonic() - t0
