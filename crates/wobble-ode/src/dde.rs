@@ -1,6 +1,6 @@
 //! Neutral delay differential equations with one constant delay, by the method of steps.
 
-use crate::rk::{drive, StageRhs};
+use crate::rk::{drive, Breaks, StageRhs};
 use crate::{Error, Event, Options, RhsError, Solution, SolutionConcept};
 
 /// A neutral delay equation `x′(t) = f(t, x(t), x(t−τ), x′(t−τ))` with constant `τ > 0`.
@@ -269,5 +269,15 @@ pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
         lag_n: system.lag_components().min(dim),
     };
     let rate = system.stiffness_rate();
-    drive(&mut rhs, dim, t0, x0, t_end, opts, events, Some(tau), rate)
+    drive(
+        &mut rhs,
+        dim,
+        t0,
+        x0,
+        t_end,
+        opts,
+        events,
+        Breaks::Uniform(tau),
+        rate,
+    )
 }

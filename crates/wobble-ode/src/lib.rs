@@ -230,6 +230,7 @@
 mod dde;
 mod error;
 mod event;
+mod multi;
 mod ode;
 mod options;
 mod radau;
@@ -241,6 +242,10 @@ mod tableau;
 pub use dde::{solve_neutral, History, NeutralDdeSystem};
 pub use error::{Error, RhsError};
 pub use event::{brent, Direction, Event};
+pub use multi::{
+    multi_delay_breakpoints, solve_multi_delay, Lags, MultiDelaySystem, BREAKPOINT_MERGE_RTOL,
+    DELAY_SEPARATION_RTOL,
+};
 pub use ode::{solve_ode, OdeSystem};
 pub use options::{Method, Options, Settle, SolutionConcept, Tolerance, AUTO_STIFF_THRESHOLD};
 pub use rk::NEGLIGIBLE_BELOW_ATOL;

@@ -95,7 +95,7 @@ pub fn solve_ode<S: OdeSystem + ?Sized>(
         t_end,
         opts,
         events,
-        None,
+        crate::rk::Breaks::None,
         rate,
     )
 }

@@ -673,8 +673,34 @@ fn control(method: Method, beta: f64) -> Control {
     }
 }
 
-/// The adaptive (or fixed-step) integration loop. With `tau = Some(τ)` the steps end on
-/// every breakpoint `t0 + kτ` and `f` is re-evaluated there (right limit of `x′`).
+/// Where the steps of a delay equation must end (its breakpoints), as the driver sees them.
+#[derive(Clone, Copy)]
+pub(crate) enum Breaks<'a> {
+    /// An ODE: no breakpoints.
+    None,
+    /// One delay τ: every `t0 + kτ`, computed as `t0 + k·τ` (the one-delay solver).
+    Uniform(f64),
+    /// Several delays: the breakpoints after `t0` and before `t_end`, increasing (the
+    /// multi-delay solver, [`crate::multi`]).
+    List {
+        /// The breakpoints, `t0 < b_1 < b_2 < … < t_end`.
+        times: &'a [f64],
+        /// Every step is at most this long (the smallest delay): lags stay behind the step.
+        h_cap: f64,
+        /// Whether `t_end` is itself a breakpoint (the run then ends with the right limit).
+        ends_on_breakpoint: bool,
+    },
+}
+
+impl Breaks<'_> {
+    fn is_delay(&self) -> bool {
+        !matches!(self, Breaks::None)
+    }
+}
+
+/// The adaptive (or fixed-step) integration loop. With `breaks` other than
+/// [`Breaks::None`] the steps end on every breakpoint and `f` is re-evaluated there (right
+/// limit of `x′`).
 /// `stiffness` is the system's [stiffness hint](crate::OdeSystem::stiffness_rate), used to
 /// resolve [`Method::Auto`].
 #[allow(clippy::too_many_arguments)]
@@ -686,22 +712,26 @@ pub(crate) fn drive<R: StageRhs>(
     t_end: f64,
     opts: &Options,
     events: &[Event<'_>],
-    tau: Option<f64>,
+    breaks: Breaks<'_>,
     stiffness: f64,
 ) -> Result<Solution, Error> {
     let checked = validate(opts, dim, t0, x0, t_end)?;
-    let scale = tau.unwrap_or((t_end - t0).abs());
+    let scale = match breaks {
+        Breaks::None => (t_end - t0).abs(),
+        Breaks::Uniform(tau) => tau,
+        Breaks::List { h_cap, .. } => h_cap,
+    };
     let method = opts.method.resolve(stiffness, scale);
     let dir = if t_end > t0 { 1.0 } else { -1.0 };
     let mut sol = Solution::new(method, dim, dir, t0, x0);
-    if tau.is_some() {
+    if breaks.is_delay() {
         sol.concept = Some(opts.solution);
     }
     let result = match method.tableau() {
         Some(tab) => {
             let mut st = Stepper::new(method, tab, dim, checked.rtol, checked.atol, opts.beta);
             let r = run(
-                rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, tau,
+                rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, breaks,
             );
             st.record(&mut sol.stats);
             r
@@ -709,7 +739,7 @@ pub(crate) fn drive<R: StageRhs>(
         None => {
             let mut st = Radau::new(dim, &checked.rtol, &checked.atol, opts);
             let r = run(
-                rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, tau,
+                rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, breaks,
             );
             st.record(&mut sol.stats);
             r
@@ -758,12 +788,12 @@ fn run<R: StageRhs, S: Stepping>(
     dir: f64,
     opts: &Options,
     events: &[Event<'_>],
-    tau: Option<f64>,
+    breaks: Breaks<'_>,
 ) -> Result<(), Error> {
     let dim = x0.len();
     let mut interval = 0usize;
-    let stop_of = |k: usize| match tau {
-        Some(tau) => {
+    let stop_of = |k: usize| match breaks {
+        Breaks::Uniform(tau) => {
             let bp = t0 + (k + 1) as f64 * tau;
             if bp < t_end {
                 bp
@@ -771,13 +801,22 @@ fn run<R: StageRhs, S: Stepping>(
                 t_end
             }
         }
-        None => t_end,
+        Breaks::List { times, .. } => match times.get(k) {
+            Some(&bp) if bp < t_end => bp,
+            _ => t_end,
+        },
+        Breaks::None => t_end,
     };
     let mut next_stop = stop_of(0);
     let mut t = t0;
     let mut x = x0.to_vec();
     st.eval_k0(rhs, sol, interval, t, &x)?;
-    let h_max = opts.h_max;
+    // Several delays: no step longer than the smallest delay (method of steps; one delay
+    // needs no cap, its breakpoints are τ apart).
+    let h_max = match breaks {
+        Breaks::List { h_cap, .. } => opts.h_max.min(h_cap),
+        _ => opts.h_max,
+    };
     let mut h = match (opts.fixed_step, opts.h_init) {
         (Some(hf), _) => hf,
         (None, Some(hi)) => hi,
@@ -830,7 +869,7 @@ fn run<R: StageRhs, S: Stepping>(
         attempts += 1;
         let hs = dir * h;
         let fixed = opts.fixed_step.is_some();
-        let err = match attempt(rhs, st, sol, interval, t, &x, hs, fixed, tau.is_some()) {
+        let err = match attempt(rhs, st, sol, interval, t, &x, hs, fixed, breaks.is_delay()) {
             Ok(err) => {
                 non_finite = st.take_non_finite();
                 err
@@ -939,17 +978,24 @@ fn run<R: StageRhs, S: Stepping>(
                     // A run that ends on a breakpoint t0 + kτ (a window of a longer run, to be
                     // continued) ends with the right limit there, so that its continuation
                     // carries Hale's jumps on; its dense output keeps the left limit.
-                    if let Some(tau) = tau {
-                        let k = ((t_end - t0) / tau).round();
-                        if k >= 1.0 && (t0 + k * tau - t_end).abs() <= 1e-12 * tau.max(t_end.abs())
-                        {
-                            let left = x.clone();
-                            if rhs.jump(sol, interval + 1, t, &mut x)? && x != left {
-                                if let Some(component) = x.iter().position(|v| !v.is_finite()) {
-                                    return Err(Error::NonFiniteState { t, component });
-                                }
-                                sol.record_jump(t, left, &x);
+                    let on_breakpoint = match breaks {
+                        Breaks::Uniform(tau) => {
+                            let k = ((t_end - t0) / tau).round();
+                            k >= 1.0
+                                && (t0 + k * tau - t_end).abs() <= 1e-12 * tau.max(t_end.abs())
+                        }
+                        Breaks::List {
+                            ends_on_breakpoint, ..
+                        } => ends_on_breakpoint,
+                        Breaks::None => false,
+                    };
+                    if on_breakpoint {
+                        let left = x.clone();
+                        if rhs.jump(sol, interval + 1, t, &mut x)? && x != left {
+                            if let Some(component) = x.iter().position(|v| !v.is_finite()) {
+                                return Err(Error::NonFiniteState { t, component });
                             }
+                            sol.record_jump(t, left, &x);
                         }
                     }
                     return Ok(());
