@@ -981,8 +981,7 @@ fn run<R: StageRhs, S: Stepping>(
                     let on_breakpoint = match breaks {
                         Breaks::Uniform(tau) => {
                             let k = ((t_end - t0) / tau).round();
-                            k >= 1.0
-                                && (t0 + k * tau - t_end).abs() <= 1e-12 * tau.max(t_end.abs())
+                            k >= 1.0 && (t0 + k * tau - t_end).abs() <= 1e-12 * tau.max(t_end.abs())
                         }
                         Breaks::List {
                             ends_on_breakpoint, ..

@@ -9,6 +9,7 @@ mod common;
 mod append;
 mod errors;
 mod events;
+mod multi_delay;
 mod negligible;
 mod neutral;
 mod non_finite;
