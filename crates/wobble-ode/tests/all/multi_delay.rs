@@ -15,7 +15,10 @@
 //!   u′ = −u(t−1/3) − u(t−1/5), u ≡ 0 before 0, u(0) = 1) and dde23's first example
 //!   (Shampine & Thompson, Appl. Numer. Math. 37 (2001), `ddex1`, from Wille' & Baker:
 //!   y1′ = y1(t−1), y2′ = y1(t−1) + y2(t−0.2), y3′ = y2, history 1). Both are linear with
-//!   constant history, so their reference is [`Exact`].
+//!   constant history, so their reference is [`Exact`]. And the nonlinear infectious-disease
+//!   model of HNW I §II.17 (delays 1 and 10), checked by its exact invariant y1 + y2 + y3.
+//!   (DDETST's own constant-delay problems, A1 and E1/E2 in DelayDiffEq's listing, have one
+//!   delay each.)
 //!
 //! The one-delay path (`solve_neutral`) and this one with m = 1 are compared bit for bit.
 
@@ -504,6 +507,117 @@ fn dde23_first_example() {
         );
         assert!(err < 1e-8, "{method:?}: {err:e}");
     }
+}
+
+/// The infectious-disease model of HNW I (§II.17, Hairer's RETARD example): delays 1 and 10,
+/// y1′ = −y1 y2(t−1) + y2(t−10), y2′ = y1 y2(t−1) − y2, y3′ = y2 − y2(t−10),
+/// history (5, 0.1, 1). Only y2 is lagged (`lag_components` would not cover it: it is the
+/// second component, so all are interpolated).
+struct Infection;
+impl MultiDelaySystem for Infection {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn delays(&self) -> &[f64] {
+        &[1.0, 10.0]
+    }
+    fn is_neutral(&self, _i: usize) -> bool {
+        false
+    }
+    fn rhs(&self, _t: f64, y: &[f64], lags: &Lags<'_>, d: &mut [f64]) -> Result<(), RhsError> {
+        let (y2_1, y2_10) = (lags.x(0)[1], lags.x(1)[1]);
+        d[0] = -y[0] * y2_1 + y2_10;
+        d[1] = y[0] * y2_1 - y[1];
+        d[2] = y[1] - y2_10;
+        Ok(())
+    }
+}
+
+/// The infection model on [k, k+1] (k ≤ 9) as an ODE: blocks j = 0..=k hold y(t − j); block
+/// j's lag y2(t − 1 − j) is block j + 1's y2 (the history's 0.1 for j = k), and y2(t − 10)
+/// is the history's 0.1 throughout t ≤ 10. The method of steps written out by hand, solved by
+/// the ODE solver: a reference that shares no lag look-up with the delay solver.
+struct InfectionChain(usize);
+impl wobble_ode::OdeSystem for InfectionChain {
+    fn dim(&self) -> usize {
+        3 * (self.0 + 1)
+    }
+    fn rhs(&self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), RhsError> {
+        for j in 0..=self.0 {
+            let lag1 = if j < self.0 { y[3 * (j + 1) + 1] } else { 0.1 };
+            let b = 3 * j;
+            d[b] = -y[b] * lag1 + 0.1;
+            d[b + 1] = y[b] * lag1 - y[b + 1];
+            d[b + 2] = y[b + 1] - 0.1;
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn hnw_infection_model_matches_the_method_of_steps_by_hand() {
+    // Reference y(1), …, y(10): InfectionChain phase by phase with DOP853 at rtol 1e-13.
+    let mut at_integers = vec![vec![5.0, 0.1, 1.0]];
+    let ode = Options::new(Method::Dop853, 1e-13, 1e-15);
+    for k in 0..10 {
+        let x0: Vec<f64> = (0..=k).flat_map(|j| at_integers[k - j].clone()).collect();
+        let sol =
+            wobble_ode::solve_ode(&InfectionChain(k), k as f64, &x0, (k + 1) as f64, &ode, &[])
+                .unwrap();
+        at_integers.push(sol.x_final()[..3].to_vec());
+    }
+    // Phase 0 in closed form (both lags in the history): y1 = 1 + 4e^{−t},
+    // y2 = 0.1 + (4/9)(e^{−0.1t} − e^{−t}).
+    let e1 = (-0.1f64).exp();
+    assert!((at_integers[1][0] - (1.0 + 4.0 * e1)).abs() < 1e-13);
+    assert!((at_integers[1][1] - (0.1 + 4.0 / 9.0 * (e1 - (-1.0f64).exp()))).abs() < 1e-13);
+    let hist = |_t: f64, x: &mut [f64], d: &mut [f64]| {
+        x.copy_from_slice(&[5.0, 0.1, 1.0]);
+        d.fill(0.0);
+    };
+    let mut finals = Vec::new();
+    for (method, rtol) in [(Method::Dop853, 1e-11), (Method::Dopri5, 1e-11)] {
+        let opts = Options::new(method, rtol, 1e-13);
+        let sol =
+            solve_multi_delay(&Infection, &hist, 0.0, &[5.0, 0.1, 1.0], 40.0, &opts, &[]).unwrap();
+        let mut worst: f64 = 0.0;
+        let mut y = [0.0; 3];
+        for (k, reference) in at_integers.iter().enumerate().skip(1) {
+            sol.eval(k as f64, &mut y).unwrap();
+            for r in 0..3 {
+                worst = worst.max((y[r] - reference[r]).abs() / reference[r].abs().max(1.0));
+            }
+        }
+        // Breakpoints: k + 10 m with k + m ≤ the order (both delays retarded), so for
+        // DOP853 9 = 9 × 1 is dropped and 10, 11, …, 17, 20, … are kept. All are step ends.
+        let order = if method == Method::Dop853 { 8 } else { 5 };
+        let mut expected = Vec::new();
+        for m in 0..=4 {
+            for k in 0..=(order - m) {
+                let b = (k + 10 * m) as f64;
+                if b > 0.0 && b <= 40.0 && !expected.contains(&b) {
+                    expected.push(b);
+                }
+            }
+        }
+        for b in &expected {
+            assert!(sol.t().contains(b), "{method:?}: breakpoint {b}");
+        }
+        assert!(!expected.contains(&9.0));
+        println!(
+            "infection {method:?}: worst error on y(1..10) {worst:.1e}, y(40) = {:?}, {} steps",
+            sol.x_final(),
+            sol.stats().accepted
+        );
+        assert!(worst < 1e-9, "{method:?}: {worst:e}");
+        finals.push(sol.x_final().to_vec());
+    }
+    // Beyond t = 10 no hand reference: the two methods agree (and y1 + y2 + y3 = 6.1, which
+    // every Runge–Kutta method keeps for any lag values, so it checks only the bookkeeping).
+    for r in 0..3 {
+        assert!((finals[0][r] - finals[1][r]).abs() < 1e-8 * finals[0][r].abs().max(1.0));
+    }
+    assert!((finals[0].iter().sum::<f64>() - 6.1).abs() < 1e-12);
 }
 
 // ---------------------------------------------------------------- breakpoints
