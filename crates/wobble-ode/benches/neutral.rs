@@ -3,7 +3,10 @@
 //! relative error ≤ 1e−9.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use wobble_ode::{solve_neutral, Method, NeutralDdeSystem, Options, RhsError};
+use wobble_ode::{
+    solve_multi_delay, solve_neutral, Lags, Method, MultiDelaySystem, NeutralDdeSystem, Options,
+    RhsError,
+};
 
 struct TestEq;
 impl NeutralDdeSystem for TestEq {
@@ -113,5 +116,92 @@ fn bench_retarded(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench, bench_retarded);
+/// The test equation through the multi-delay path (m = 1, neutral): the same steps, bit for bit.
+struct TestEqMulti;
+impl MultiDelaySystem for TestEqMulti {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delays(&self) -> &[f64] {
+        &[1.0]
+    }
+    fn is_neutral(&self, _i: usize) -> bool {
+        true
+    }
+    fn rhs(&self, _t: f64, x: &[f64], l: &Lags<'_>, d: &mut [f64]) -> Result<(), RhsError> {
+        d[0] = -2.0 * x[0] + 0.5 * l.dx(0)[0] + l.x(0)[0];
+        Ok(())
+    }
+}
+
+/// Two delays, a neutral term at one: x′ = −2x + 0.5x′(t−1) + x(t−1) − 0.5x(t−0.7),
+/// x ≡ 1 on [−1, 0], to t = 20.
+struct TwoDelays;
+impl MultiDelaySystem for TwoDelays {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delays(&self) -> &[f64] {
+        &[1.0, 0.7]
+    }
+    fn is_neutral(&self, i: usize) -> bool {
+        i == 0
+    }
+    fn rhs(&self, _t: f64, x: &[f64], l: &Lags<'_>, d: &mut [f64]) -> Result<(), RhsError> {
+        d[0] = -2.0 * x[0] + 0.5 * l.dx(0)[0] + l.x(0)[0] - 0.5 * l.x(1)[0];
+        Ok(())
+    }
+}
+
+/// Per-step cost of one delay (both paths) against two delays, DOP853 at rtol 1e-9.
+fn bench_multi(c: &mut Criterion) {
+    let opts = Options::new(Method::Dop853, 1e-9, 1e-20);
+    let tight = Options::new(Method::Dop853, 1e-13, 1e-20);
+    let reference = solve_multi_delay(&TwoDelays, &ones, 0.0, &[1.0], 20.0, &tight, &[])
+        .unwrap()
+        .x_final()[0];
+    let one = solve_multi_delay(&TestEqMulti, &ones, 0.0, &[1.0], 20.0, &opts, &[]).unwrap();
+    let two = solve_multi_delay(&TwoDelays, &ones, 0.0, &[1.0], 20.0, &opts, &[]).unwrap();
+    assert!((one.x_final()[0] - X20).abs() / X20 <= 1e-9);
+    for (name, sol, err) in [
+        (
+            "multi_1delay_t20_dop853_rtol1e-9",
+            &one,
+            (one.x_final()[0] - X20).abs() / X20,
+        ),
+        (
+            "multi_2delays_t20_dop853_rtol1e-9",
+            &two,
+            (two.x_final()[0] - reference).abs() / reference.abs(),
+        ),
+    ] {
+        let s = sol.stats();
+        println!(
+            "{name}: rel err {err:.2e} (2 delays: against rtol 1e-13), {} steps, {} rejected, \
+             {} rhs evals",
+            s.accepted, s.rejected, s.rhs_evals
+        );
+    }
+    c.bench_function("multi_1delay_t20_dop853_rtol1e-9", |b| {
+        b.iter(|| {
+            solve_multi_delay(
+                &TestEqMulti,
+                &ones,
+                0.0,
+                black_box(&[1.0]),
+                20.0,
+                &opts,
+                &[],
+            )
+            .unwrap()
+        })
+    });
+    c.bench_function("multi_2delays_t20_dop853_rtol1e-9", |b| {
+        b.iter(|| {
+            solve_multi_delay(&TwoDelays, &ones, 0.0, black_box(&[1.0]), 20.0, &opts, &[]).unwrap()
+        })
+    });
+}
+
+criterion_group!(benches, bench, bench_retarded, bench_multi);
 criterion_main!(benches);

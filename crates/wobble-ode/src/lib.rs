@@ -1,8 +1,8 @@
 //! # wobble-ode
 //!
 //! Adaptive explicit Runge–Kutta integrators and an implicit Radau IIA method for stiff
-//! problems, all with dense output and event location, and a solver for neutral delay
-//! differential equations with one constant delay built on them.
+//! problems, all with dense output and event location, and solvers for neutral delay
+//! differential equations with one or several constant delays built on them.
 //! Domain-agnostic: no I/O, no printing, no panics on user input (every failure is an
 //! [`Error`]).
 //!
@@ -10,6 +10,7 @@
 //! |---|---|
 //! | `x′ = f(t, x)` | [`solve_ode`] with an [`OdeSystem`] |
 //! | `x′ = f(t, x(t), x(t−τ), x′(t−τ))` | [`solve_neutral`] with a [`NeutralDdeSystem`] and a [`History`] |
+//! | `x′ = f(t, x(t), x(t−τ_1…τ_m), x′(t−τ_i) of the neutral delays)` | [`solve_multi_delay`] with a [`MultiDelaySystem`] ([`Lags`]) and a [`History`] |
 //! | `d𝒟(x, x_τ) = f(t, x, x_τ) dt + G dW` (stochastic, fixed step) | [`integrate_sde`] with a [`StochasticSystem`] ([`sde`]) |
 //! | method, tolerances, limits | [`Options`], [`Method`], [`Tolerance`] |
 //! | events `g(t, x) = 0` | [`Event`], [`Direction`] → [`EventHit`] |
@@ -213,10 +214,51 @@
 //!   [`Error::NonFiniteHistory`] with the lag time.
 //!
 //! ## Requirements
-//! One constant delay τ > 0; a neutral term that is a contraction (`‖∂f/∂x′_τ‖ < 1`, else the
+//! One constant delay τ > 0 (several: [`solve_multi_delay`], below); a neutral term that is
+//! a contraction (`‖∂f/∂x′_τ‖ < 1`, else the
 //! problem itself is ill-posed); `t_end > t0`; history values finite on `[t0−τ, t0]`.
 //! [`Options::fixed_step`] steps are shortened to hit breakpoints; with `τ/h` an integer the
 //! steps align with their lags.
+//!
+//! ## Several constant delays
+//! [`solve_multi_delay`] solves `x′(t) = f(t, x(t), x(t−τ_1), …, x(t−τ_m), x′(t−τ_i)…)` where
+//! the system declares which delays carry a neutral term ([`MultiDelaySystem::is_neutral`];
+//! the lagged derivatives of the others are NaN, so reading one is an error, not a silent
+//! loss of order). The method is the one above, with:
+//!
+//! * **Breakpoints** ([`multi_delay_breakpoints`]): every `t0 + Σ k_i τ_i` with at most
+//!   `p` passes through *retarded* delays (`Σ_{i retarded} k_i ≤ p`, `p` the method's order:
+//!   8 for DOP853, 5 for DOPRI5 and Radau5). A jump is smoothed by one order per retarded lag
+//!   it passes, so combinations beyond `p` are smooth enough to step over; through a neutral
+//!   lag it is not smoothed, so every multiple of a neutral delay is kept (with one neutral
+//!   delay: every `t0 + kτ`, as [`solve_neutral`]). Equal delays count once; breakpoints
+//!   within [`BREAKPOINT_MERGE_RTOL`]` · max(τ_max, |t0|, |t_end|)` are one (`3·0.1` and `0.3`);
+//!   their number is bounded by [`Options::max_steps`].
+//! * **Step length.** Every step is at most the smallest delay (and ends on every kept
+//!   breakpoint), so every lag lies in already computed steps: no iteration, as with one
+//!   delay. Longer steps are not offered.
+//! * **Lags.** For each breakpoint interval and delay the solver knows in advance which
+//!   breakpoint intervals the lag window `[b_j − τ_i, b_{j+1} − τ_i]` meets and searches only
+//!   their steps (one binary search and one side-by-side Horner evaluation of the
+//!   [`lag_components`](MultiDelaySystem::lag_components) per delay and stage; no allocation
+//!   per step), so no interpolant is evaluated across a kept breakpoint and the right limit
+//!   is used at a breakpoint.
+//! * **Hale's solution** ([`SolutionConcept::Hale`]): at a breakpoint where some neutral lag
+//!   `t − τ_i` is itself a breakpoint (or `t0`), [`MultiDelaySystem::jump`] gets the left
+//!   and right limits of every lag and returns `x(t⁺)`.
+//! * **One delay.** [`solve_neutral`] is a separate path on the same driver (its breakpoints
+//!   `t0 + k·τ` computed on the fly); a [`MultiDelaySystem`] with one delay declared neutral
+//!   gives the same numbers bit for bit (`tests/all/multi_delay.rs`).
+//! * **Bad input** is [`Error::InvalidOption`] naming `delays` (none, ≤ 0, non-finite,
+//!   distinct delays within [`DELAY_SEPARATION_RTOL`], a smallest delay below
+//!   `1e-9 · max(τ_max, |t0|, |t_end|)`), `breakpoint_depth`, `solution` or `t_end`.
+//!
+//! Measured (`tests/all/multi_delay.rs`): against exact piecewise-polynomial solutions of
+//! two-delay problems (retarded, and neutral at one delay in both concepts), DelayDiffEq.jl's
+//! two-delay problem, dde23's `ddex1` and HNW's infection model (delays 1 and 10), errors
+//! 1e-15…2e-12 at rtol 1e-10; fixed-step orders 7.9 (DOP853) and 4.9 (DOPRI5), which fall to
+//! 2.6 and 3.3 when the sum breakpoints are dropped ([`MultiDelaySystem::breakpoint_depth`]
+//! = 1).
 //!
 //! ## Reference
 //! A. Bellen, M. Zennaro, *Numerical Methods for Delay Differential Equations*, OUP 2003

@@ -368,6 +368,9 @@ struct MultiRhs<'a, S: ?Sized, H: ?Sized> {
     dx_lag: Vec<f64>,
     lag_left: Vec<f64>,
     scratch: Vec<f64>,
+    /// Per delay, the step its lag was last found in: the stages of a step, and the next
+    /// steps, look up lags close to the previous ones.
+    hint: Vec<usize>,
     concept: SolutionConcept,
     lag_n: usize,
 }
@@ -440,7 +443,21 @@ impl<S: MultiDelaySystem + ?Sized, H: History + ?Sized> MultiRhs<'_, S, H> {
                 Some(&h) => h,
                 None => hist.n_steps(),
             };
-            let step = hist.locate(tl, lo, hi);
+            // The step `locate` would find (the last in lo..hi starting at or before tl):
+            // the hint's or its successor's if either is it, else by bisection.
+            let ts = hist.t();
+            // (The run is forward, t_end > t0: `locate`'s t·dir is t.)
+            let is_it =
+                |k: usize| k >= lo && k < hi && ts[k] <= tl && (k + 1 == hi || ts[k + 1] > tl);
+            let h = self.hint[i];
+            let step = if is_it(h) {
+                h
+            } else if is_it(h + 1) {
+                h + 1
+            } else {
+                hist.locate(tl, lo, hi)
+            };
+            self.hint[i] = step;
             let x = &mut self.x_lag[i * d..(i + 1) * d];
             if self.neutral[i] {
                 let dx = &mut self.dx_lag[i * d..(i + 1) * d];
@@ -620,6 +637,7 @@ pub fn solve_multi_delay<S: MultiDelaySystem + ?Sized, H: History + ?Sized>(
         dx_lag: vec![0.0; m * dim],
         lag_left: vec![0.0; m * dim],
         scratch: vec![0.0; dim],
+        hint: vec![0; m],
         concept: opts.solution,
         lag_n: system.lag_components().min(dim),
     };

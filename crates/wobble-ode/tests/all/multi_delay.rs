@@ -761,6 +761,8 @@ struct One {
     q: f64,
     tau: f64,
     delays: [f64; 1],
+    /// τ twice (for [`SplitEqual`]).
+    pair: [f64; 2],
 }
 impl One {
     fn new(lam: f64, p: f64, q: f64, tau: f64) -> Self {
@@ -770,6 +772,7 @@ impl One {
             q,
             tau,
             delays: [tau],
+            pair: [tau, tau],
         }
     }
 }
@@ -888,6 +891,70 @@ fn one_delay_is_bit_identical_to_solve_neutral() {
         }
     }
     assert_eq!(compared, 3 * 2 * 2 * 5 * 2);
+}
+
+/// The test equation with its two terms on two *equal* delays: x′(t−τ) through delay 0
+/// (neutral), x(t−τ) through delay 1 (retarded) — PD with τ_P = τ_D.
+struct SplitEqual<'a>(&'a One);
+impl MultiDelaySystem for SplitEqual<'_> {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delays(&self) -> &[f64] {
+        &self.0.pair
+    }
+    fn is_neutral(&self, i: usize) -> bool {
+        i == 0
+    }
+    fn rhs(&self, _t: f64, x: &[f64], lags: &Lags<'_>, d: &mut [f64]) -> Result<(), RhsError> {
+        d[0] = self.0.lam * x[0] + self.0.p * lags.dx(0)[0] + self.0.q * lags.x(1)[0];
+        Ok(())
+    }
+    fn states_jump(&self) -> bool {
+        true
+    }
+    fn jump(
+        &self,
+        _t: f64,
+        x: &[f64],
+        l: &[f64],
+        r: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), RhsError> {
+        // 𝒟 = x − p x(t−τ): the neutral delay's limits (row 0)
+        out[0] = x[0] + self.0.p * (r[0] - l[0]);
+        Ok(())
+    }
+}
+
+#[test]
+fn equal_delays_split_between_terms_are_bit_identical_to_one_delay() {
+    // Equal delays share their breakpoints (those of the neutral one: every t0 + kτ) and
+    // their lag windows, so splitting the terms over two equal delays changes no bit.
+    let sys = One::new(-2.0, 0.5, 0.3, 1.0);
+    for concept in SolutionConcept::ALL {
+        for mut opts in [
+            Options::new(Method::Dop853, 1e-9, 1e-20),
+            Options::new(Method::Dopri5, 1e-10, 1e-20),
+        ] {
+            opts.solution = concept;
+            let one = solve_neutral(&sys, &constant(1.0), 0.0, &[2.0], 9.5, &opts, &[]).unwrap();
+            let split = solve_multi_delay(
+                &SplitEqual(&sys),
+                &constant(1.0),
+                0.0,
+                &[2.0],
+                9.5,
+                &opts,
+                &[],
+            )
+            .unwrap();
+            assert_eq!(one.t(), split.t());
+            assert_eq!(one.x_final()[0].to_bits(), split.x_final()[0].to_bits());
+            assert_eq!(one.stats(), split.stats());
+            assert_eq!(one.jumps(), split.jumps());
+        }
+    }
 }
 
 // ---------------------------------------------------------------- bad input
