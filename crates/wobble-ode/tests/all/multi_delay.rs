@@ -752,6 +752,49 @@ fn convergence_orders_need_the_sum_breakpoints() {
     }
 }
 
+#[test]
+fn neutral_pair_converges_at_the_method_order_in_both_concepts() {
+    // x′ = −2x(t−1) + 0.5x′(t−0.7), history φ = exp_poly (e^{4t}), x(0) = 2 ≠ φ(0): x′ jumps
+    // at every multiple of 0.7 (never smoothed: all kept) and, in Hale's concept, x too.
+    let sys = Linear::scalar(&[1.0, 0.7], &[-2.0, 0.0], &[0.0, 0.5]);
+    let c = exp_poly();
+    let hist = |t: f64, x: &mut [f64], d: &mut [f64]| {
+        x[0] = peval(&c, t);
+        d[0] = peval(&pder(&c), t);
+    };
+    let t_end = 3.0;
+    // Steps of 2^−k do not align with the lags t − 0.7, so x′(t − 0.7) is the derivative of
+    // the dense output, of order q = 7 (DOP853) and 4 (DOPRI5) — one less than the dense
+    // output itself (crate docs, “Derivative history”): that is the order expected here.
+    // DOP853 is pre-asymptotic at h = 1/4 (4h = 1) and at rounding below 1/16; DOPRI5's
+    // errors below h = 1/32 move with how the stage lags fall inside the history's steps.
+    let dop853: &[f64] = &[0.125, 0.0625];
+    let dopri5: &[f64] = &[0.125, 0.0625, 0.03125];
+    for concept in SolutionConcept::ALL {
+        let hale = concept == SolutionConcept::Hale;
+        let ex = Exact::with_history(&sys, &[exp_poly()], &[2.0], t_end, hale);
+        assert!(ex.residual(&sys, t_end) < 1e-12);
+        for (method, hs, q) in [(Method::Dop853, dop853, 7.0), (Method::Dopri5, dopri5, 4.0)] {
+            let errs: Vec<f64> = hs
+                .iter()
+                .map(|&h| {
+                    let mut opts = Options::fixed(method, h);
+                    opts.solution = concept;
+                    let sol =
+                        solve_multi_delay(&sys, &hist, 0.0, &[2.0], t_end, &opts, &[]).unwrap();
+                    worst_error(&sol, &ex, hale)
+                })
+                .collect();
+            let p = slope(hs, &errs);
+            println!("neutral pair {concept:?} {method:?}: errors {errs:?}, order {p:.2}");
+            assert!(
+                p > q - 0.5 && p < q + 1.5,
+                "{concept:?} {method:?}: order {p}"
+            );
+        }
+    }
+}
+
 // ---------------------------------------------------------------- one delay, bit for bit
 
 /// x′ = λx + p x′(t−τ) + q x(t−τ) through the one-delay trait.
