@@ -22,6 +22,9 @@
 //!
 //! The one-delay path (`solve_neutral`) and this one with m = 1 are compared bit for bit.
 
+// Matrix-vector loops index several arrays; iterators would hide the formulas.
+#![allow(clippy::needless_range_loop)]
+
 use crate::common::slope;
 use wobble_ode::{
     multi_delay_breakpoints, solve_multi_delay, solve_neutral, Error, Lags, Method,
