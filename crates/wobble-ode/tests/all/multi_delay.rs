@@ -450,6 +450,67 @@ fn neutral_pair_both_concepts_match_exact_solutions() {
     }
 }
 
+#[test]
+fn two_neutral_delays_hale_gets_the_limits_of_each_lag() {
+    // x′ = −x(t−1) + 0.3x′(t−1) + 0.4x′(t−0.7), x ≡ 1 before 0, x(0) = 2. Both delays are
+    // neutral, so every combination is a breakpoint, and at e.g. t = 1.7 both lags (1.0 − 1
+    // = 0.7 and 1.7 − 0.7 = 1.0) sit on jump points of Hale's x at once: the jump is
+    // 0.3 (jump at 0.7) + 0.4 (jump at 1.0). Expected values: `Exact` with both lags' jumps.
+    // By hand: Hale's x jumps by 0.4·(2 − 1) = 0.4 at 0.7 and 0.3·(2 − 1) = 0.3 at 1.
+    let sys = Linear::scalar(&[1.0, 0.7], &[-1.0, 0.0], &[0.3, 0.4]);
+    for concept in SolutionConcept::ALL {
+        let hale = concept == SolutionConcept::Hale;
+        // Built past t_end = 3: a breakpoint where Hale's x jumps (its lag 3 − 1 = 2 is a jump
+        // point), and a run that ends on a breakpoint ends with the right limit.
+        let ex = Exact::new(&sys, &[1.0], &[2.0], 3.5, hale);
+        assert!(ex.residual(&sys, 3.5) < 1e-12);
+        let mut opts = Options::new(Method::Dop853, 1e-10, 1e-12);
+        opts.solution = concept;
+        let sol = solve_multi_delay(&sys, &constant(1.0), 0.0, &[2.0], 3.0, &opts, &[]).unwrap();
+        let err = worst_error(&sol, &ex, hale);
+        let size = |t: f64| {
+            sol.jumps()
+                .iter()
+                .find(|j| (j.t - t).abs() < 1e-12)
+                .map_or(0.0, |j| j.right[0] - j.left[0])
+        };
+        println!(
+            "two neutral delays {concept:?}: worst error {err:.2e}, jumps at 0.7, 1, 1.7: {:.6} {:.6} {:.6}",
+            size(0.7),
+            size(1.0),
+            size(1.7)
+        );
+        assert!(err < 1e-9, "{concept:?}: {err:e}");
+        if hale {
+            assert!((size(0.7) - 0.4).abs() < 1e-12);
+            assert!((size(1.0) - 0.3).abs() < 1e-12);
+            assert!((size(1.7) - (0.3 * 0.4 + 0.4 * 0.3)).abs() < 1e-9);
+        } else {
+            assert!(sol.jumps().is_empty());
+        }
+    }
+}
+
+#[test]
+fn terminal_event_in_a_two_delay_equation() {
+    // The retarded pair is x = 1 − 2t on [0, 0.7] (by hand): x = 0 at t = 0.5.
+    let ev = wobble_ode::Event::new(|_t, x: &[f64]| x[0]).terminal();
+    let opts = Options::new(Method::Dop853, 1e-10, 1e-12);
+    let sol = solve_multi_delay(
+        &retarded_pair(),
+        &constant(1.0),
+        0.0,
+        &[1.0],
+        5.0,
+        &opts,
+        &[ev],
+    )
+    .unwrap();
+    let hit = sol.terminal_event().expect("the root at 0.5");
+    assert!((hit.t - 0.5).abs() < 1e-12, "{}", hit.t);
+    assert_eq!(sol.t_final(), hit.t);
+}
+
 // ---------------------------------------------------------------- third-party problems
 
 #[test]
