@@ -254,11 +254,16 @@
 //!   `1e-9 · max(τ_max, |t0|, |t_end|)`), `breakpoint_depth`, `solution` or `t_end`.
 //!
 //! Measured (`tests/all/multi_delay.rs`): against exact piecewise-polynomial solutions of
-//! two-delay problems (retarded, and neutral at one delay in both concepts), DelayDiffEq.jl's
-//! two-delay problem, dde23's `ddex1` and HNW's infection model (delays 1 and 10), errors
-//! 1e-15…2e-12 at rtol 1e-10; fixed-step orders 7.9 (DOP853) and 4.9 (DOPRI5), which fall to
-//! 2.6 and 3.3 when the sum breakpoints are dropped ([`MultiDelaySystem::breakpoint_depth`]
-//! = 1).
+//! two-delay problems (retarded; neutral at one or both delays, in both concepts),
+//! DelayDiffEq.jl's two-delay problem, dde23's `ddex1` and HNW's infection model (delays 1
+//! and 10), errors 1e-15…2e-12 at rtol 1e-10. Fixed-step orders on a retarded pair: 7.9
+//! (DOP853) and 4.9 (DOPRI5), falling to 2.6 and 3.3 when the sum breakpoints are dropped
+//! ([`MultiDelaySystem::breakpoint_depth`] = 1); on a neutral pair with steps not aligned
+//! to the lags, 7.2–7.4 and 4.7–4.9 (the order of the derivative history, one less than the
+//! method's). `benches/neutral.rs` (DOP853, rtol 1e-9, shared machine under load): the
+//! one-delay test equation 4.8 µs per attempted step through [`solve_neutral`], 3.7 µs
+//! through this solver (m = 1), and a two-delay variant (neutral at 1, retarded at 0.7)
+//! 5.3 µs per step (0.31 µs per evaluation against 0.21–0.28).
 //!
 //! ## Reference
 //! A. Bellen, M. Zennaro, *Numerical Methods for Delay Differential Equations*, OUP 2003
