@@ -166,7 +166,7 @@ fn positive_frequencies(w: &[f64]) -> Result<SmallBuf<f64>> {
 /// Continuous-in-ω argument of `iω − z`: branch `(−π/2, π/2)` for `Re z < 0`,
 /// `(π/2, 3π/2)` for `Re z > 0`; both tend to `π/2` as `ω → ∞`.
 #[inline]
-fn arg_c(omega: f64, z: Complex64) -> f64 {
+pub(crate) fn arg_c(omega: f64, z: Complex64) -> f64 {
     let a = (omega - z.im).atan2(-z.re);
     if z.re > 0.0 && a < 0.0 {
         a + 2.0 * PI

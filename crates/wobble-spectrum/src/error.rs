@@ -73,6 +73,18 @@ pub enum SpectrumError {
     /// equation (C ≠ 0); it counts retarded ones.
     #[error("the matrix root count needs a retarded equation (C = 0); this one is neutral")]
     NeutralMatrixCount,
+    /// An input of the several-delay forms ([`crate::MultiQuasiPolynomial`],
+    /// [`crate::SkaterPlant`], [`crate::TwoDelayCrossing`]) is outside its allowed range:
+    /// names the field, the value and what is allowed.
+    #[error("{field} = {} is invalid; allowed: {allowed}", wobble_fmt::num(*.value))]
+    InvalidInput {
+        /// The offending input, e.g. `"delay h_2"` or `"kernel order n"`.
+        field: String,
+        /// Its value (a degree or an order is reported as a number too).
+        value: f64,
+        /// What is allowed, e.g. `"finite and >= 0"`.
+        allowed: String,
+    },
     /// No characteristic root could be located and certified.
     #[error("rightmost root search failed: {0}")]
     RootSearchFailed(&'static str),
@@ -93,5 +105,14 @@ pub(crate) fn check_delay(tau: f64) -> Result<()> {
         Ok(())
     } else {
         Err(SpectrumError::InvalidDelay(tau))
+    }
+}
+
+/// `InvalidInput` with the given field, value and allowed range.
+pub(crate) fn invalid(field: impl Into<String>, value: f64, allowed: impl Into<String>) -> SpectrumError {
+    SpectrumError::InvalidInput {
+        field: field.into(),
+        value,
+        allowed: allowed.into(),
     }
 }

@@ -32,10 +32,14 @@
 
 mod chain;
 mod count;
+mod crossing;
 mod dense;
 mod error;
 pub mod fuzz;
 mod matrix_count;
+mod multi;
+mod multi_count;
+mod multi_rightmost;
 mod neutral;
 mod poly;
 mod pseudospectral;
@@ -47,8 +51,10 @@ pub use count::{
     count_right_of, count_unstable, count_unstable_sampled, crossing_frequencies, RootCount,
     MARGINAL_TOL,
 };
+pub use crossing::{CrossingCurve, CrossingPoint, TwoDelayCrossing};
 pub use error::{Result, SpectrumError};
 pub use matrix_count::count_unstable_matrix;
+pub use multi::{DelayTerm, DifferenceOperator, MultiQuasiPolynomial, SkaterPlant};
 pub use neutral::NeutralDde;
 pub use num_complex::Complex64;
 pub use poly::{Poly, RouthHurwitz};

@@ -3,6 +3,7 @@
 use crate::chain::NeutralChain;
 use crate::dense::EigenWorkspace;
 use crate::error::{Result, SpectrumError};
+use crate::multi::MultiQuasiPolynomial;
 use crate::neutral::NeutralDde;
 use crate::quasi::QuasiPolynomial;
 use num_complex::Complex64;
@@ -232,6 +233,159 @@ impl Pseudospectral {
             (v.norm() / d.scale(l), step)
         });
         Ok(self.finish(roots, d.chain()))
+    }
+
+    /// Characteristic roots of a quasi-polynomial with several delays
+    /// ([`MultiQuasiPolynomial`]), refined on `D(λ)` itself.
+    ///
+    /// # Method
+    /// The companion form `x = (y, y′, …, y⁽ⁿ⁻¹⁾)` of `Σ_j P_j(d/dt) y(t − h_j) = 0` is
+    /// `x′ = A₀x + Σ_j B_j x(t−h_j) + Σ_j C_j x′(t−h_j)` (`B_j`, `C_j` nonzero in the last row
+    /// only: `−p_jk/a_0`, and `−p_jn/a_0` in the last column). The state is collocated on the
+    /// Chebyshev points of `[−h_m, 0]`, `h_m` the longest delay; the lags that fall between
+    /// nodes are interpolated: `u(−h_j) ≈ Σ_k ℓ_k(−h_j) U_k` with the barycentric Lagrange
+    /// basis `ℓ_k` of the nodes, and `u′(−h_j) ≈ Σ_k (ℓ(−h_j)ᵀ D)_k U_k`. The boundary block row
+    /// of the generator is `A₀U₀ + Σ_j B_j u(−h_j) + Σ_j C_j u′(−h_j)`; the others are the
+    /// rows of the differentiation matrix, as for one delay (where `ℓ(−τ)` is the last unit
+    /// vector and the two constructions coincide). Each eigenvalue is Newton-refined on
+    /// `D` with the analytic `D′` and kept if `|D| ≤ newton_tol · scale`.
+    ///
+    /// With no positive delay the eigenvalues of the companion matrix are used.
+    ///
+    /// ## Requirements
+    /// As [`Pseudospectral::spectrum`]: roots with `|Im λ| ≳ N/h_m` are not resolved.
+    ///
+    /// ## Reference
+    /// D. Breda, S. Maset, R. Vermiglio, *Stability of Linear Delay Differential Equations*,
+    /// Springer 2015, §5.2 (several discrete delays, interpolated lags); J.-P. Berrut,
+    /// L. N. Trefethen, *Barycentric Lagrange interpolation*, SIAM Rev. 46 (2004) 501–517.
+    pub fn spectrum_multi(&mut self, d: &MultiQuasiPolynomial) -> Result<Spectrum> {
+        self.discretise_multi(d)?;
+        let opts = self.opts;
+        let roots = refine_all(&self.eig, opts, |l| {
+            let (v, dv) = d.eval_with_derivative(l);
+            let step = if dv == Complex64::new(0.0, 0.0) {
+                None
+            } else {
+                Some(v / dv)
+            };
+            (v.norm() / d.scale(l), step)
+        });
+        Ok(self.finish(roots, d.chain()))
+    }
+
+    fn discretise_multi(&mut self, d: &MultiQuasiPolynomial) -> Result<()> {
+        let n = d.degree();
+        let terms = d.terms();
+        let a0 = terms[0].poly.leading();
+        let hm = d.max_delay();
+        self.eig.clear();
+        // last-row coefficient of component q for term j: −p_jq / a_0
+        let last = |j: usize, q: usize| -terms[j].poly.coeff(q) / a0;
+        if hm == 0.0 {
+            let mut m = vec![0.0; n * n];
+            for r in 0..n {
+                for q in 0..n {
+                    m[r * n + q] = if r + 1 < n {
+                        if q == r + 1 {
+                            1.0
+                        } else {
+                            0.0
+                        }
+                    } else {
+                        last(0, q)
+                    };
+                }
+            }
+            let mut eig = std::mem::take(&mut self.eig);
+            let r = self.workspace(n).eigenvalues(&mut m, &mut eig);
+            self.eig = eig;
+            return r;
+        }
+        let nn = self.opts.nodes;
+        let m = nn + 1;
+        let size = n * m;
+        let s = 2.0 / hm;
+        // barycentric weights of the Chebyshev points of the second kind x_k = cos(kπ/N)
+        let x: Vec<f64> = (0..m).map(|k| (PI * k as f64 / nn as f64).cos()).collect();
+        let bw: Vec<f64> = (0..m)
+            .map(|k| {
+                let e = if k == 0 || k == nn { 0.5 } else { 1.0 };
+                if k % 2 == 0 {
+                    e
+                } else {
+                    -e
+                }
+            })
+            .collect();
+        self.mat.clear();
+        self.mat.resize(size * size, 0.0);
+        // companion part A₀ on node 0
+        for r in 0..n {
+            for q in 0..n {
+                let v = if r + 1 < n {
+                    if q == r + 1 {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                } else {
+                    last(0, q)
+                };
+                self.mat[r * size + q] += v;
+            }
+        }
+        let mut ell = vec![0.0; m];
+        let mut dell = vec![0.0; m];
+        for (j, t) in terms.iter().enumerate().skip(1) {
+            // θ = −h_j ↦ x = 1 − 2h_j/h_m
+            let xj = 1.0 - 2.0 * t.delay / hm;
+            match x.iter().position(|&xk| xk == xj) {
+                Some(k) => {
+                    ell.iter_mut().for_each(|v| *v = 0.0);
+                    ell[k] = 1.0;
+                }
+                None => {
+                    let mut den = 0.0;
+                    for k in 0..m {
+                        ell[k] = bw[k] / (xj - x[k]);
+                        den += ell[k];
+                    }
+                    ell.iter_mut().for_each(|v| *v /= den);
+                }
+            }
+            let neutral = t.poly.degree() == n;
+            if neutral {
+                for (k, dk) in dell.iter_mut().enumerate() {
+                    *dk = s * (0..m).map(|i| ell[i] * self.cheb[i * m + k]).sum::<f64>();
+                }
+            }
+            // only the last component row r = n − 1 of the boundary block
+            let r = n - 1;
+            for k in 0..m {
+                for q in 0..n {
+                    let mut v = last(j, q) * ell[k];
+                    if neutral && q == n - 1 {
+                        v += last(j, n) * dell[k];
+                    }
+                    self.mat[r * size + k * n + q] += v;
+                }
+            }
+        }
+        for j in 1..m {
+            for k in 0..m {
+                let djk = s * self.cheb[j * m + k];
+                for r in 0..n {
+                    self.mat[(j * n + r) * size + k * n + r] = djk;
+                }
+            }
+        }
+        let mut mat = std::mem::take(&mut self.mat);
+        let mut eig = std::mem::take(&mut self.eig);
+        let r = self.workspace(size).eigenvalues(&mut mat, &mut eig);
+        self.mat = mat;
+        self.eig = eig;
+        r
     }
 
     fn finish(&self, roots: Vec<Root>, chain: NeutralChain) -> Spectrum {

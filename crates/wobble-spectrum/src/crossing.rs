@@ -1,0 +1,297 @@
+//! Stability crossing curves of `a_0(λ) + a_1(λ)e^{−λτ_1} + a_2(λ)e^{−λτ_2}` in the
+//! `(τ_1, τ_2)` plane, in closed form (Gu, Niculescu & Chen 2005).
+
+use crate::count::arg_c;
+use crate::error::{invalid, Result};
+use crate::multi::MultiQuasiPolynomial;
+use crate::poly::{horner, Poly};
+use num_complex::Complex64;
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+/// The two-delay characteristic function `a_0(λ) + a_1(λ)e^{−λτ_1} + a_2(λ)e^{−λτ_2}` with
+/// the delays left free, for its stability crossing curves: the `(τ_1, τ_2)` at which a
+/// root sits at `λ = iω` (the delay-plane chart).
+///
+/// # Method
+/// At `λ = iω` (`ω > 0`) divide by `a_0(iω)`: `1 + A_1 e^{−iωτ_1} + A_2 e^{−iωτ_2} = 0`,
+/// `A_k = a_k(iω)/a_0(iω)`. The three complex numbers `1`, `A_1e^{−iωτ_1}`, `A_2e^{−iωτ_2}`
+/// sum to zero, so their moduli `|a_0|, |a_1|, |a_2|` (at `iω`) must form a triangle:
+///
+/// `|a_0| ≤ |a_1| + |a_2|`, `|a_1| ≤ |a_0| + |a_2|`, `|a_2| ≤ |a_0| + |a_1|`.
+///
+/// The frequencies where this holds are the crossing set `Ω`
+/// ([`TwoDelayCrossing::crossing_set`]). For `ω ∈ Ω` the interior angles opposite `|a_2|`
+/// and `|a_1|`, by the law of cosines,
+///
+/// `θ_1 = arccos((|a_0|² + |a_1|² − |a_2|²)/(2|a_0||a_1|))`,
+/// `θ_2 = arccos((|a_0|² + |a_2|² − |a_1|²)/(2|a_0||a_2|))`,
+///
+/// fix the two ways to close the triangle, `arg(A_1e^{−iωτ_1}) = π ∓ θ_1` together with
+/// `arg(A_2e^{−iωτ_2}) = π ± θ_2`, so
+///
+/// `τ_1 = (∠a_1(iω) − ∠a_0(iω) − π ± θ_1 + 2πu)/ω`,
+/// `τ_2 = (∠a_2(iω) − ∠a_0(iω) − π ∓ θ_2 + 2πv)/ω`,  `u, v ∈ ℤ`
+///
+/// (branch `+1` takes the upper signs). The phases `∠a_k(iω)` are taken continuous in `ω`
+/// (`arg lead + Σ arg(iω − z)` over the roots `z` of `a_k`), so each `(branch, u, v)` is a
+/// smooth curve wherever the phases are; `Ω`'s endpoints (degenerate triangles, `θ ∈ {0, π}`)
+/// are where the two branches meet.
+///
+/// ## Reference
+/// K. Gu, S.-I. Niculescu, J. Chen, *On stability crossing curves for general systems
+/// with two delays*, J. Math. Anal. Appl. 311 (2005) 231–253 (Proposition 3.1 and eqs.
+/// (13)–(16) for the triangle condition and the two branches).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TwoDelayCrossing {
+    a: [Poly; 3],
+    roots: [Vec<Complex64>; 3],
+}
+
+/// One point of a crossing curve: at these delays `D(iω) = 0`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrossingPoint {
+    /// The crossing frequency `ω > 0`.
+    pub omega: f64,
+    /// `τ_1` (the delay of `a_1`).
+    pub tau1: f64,
+    /// `τ_2` (the delay of `a_2`).
+    pub tau2: f64,
+}
+
+/// A crossing curve: consecutive samples of one `(branch, u, v)` family inside the box.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrossingCurve {
+    /// `+1` or `−1`: the sign in front of `θ_1` in `τ_1` (see [`TwoDelayCrossing`]).
+    pub branch: i8,
+    /// The `2π` shifts `(u, v)` of `τ_1` and `τ_2`.
+    pub shift: (i64, i64),
+    /// The points, in the order of the given frequencies.
+    pub points: Vec<CrossingPoint>,
+}
+
+/// `p(iω) p(−iω) = |p(iω)|²` as a polynomial in `s = ω²`.
+fn abs2_in_s(p: &Poly) -> Result<Poly> {
+    let c = p.coeffs();
+    let mut out = vec![0.0; c.len()];
+    for (i, &a) in c.iter().enumerate() {
+        for (j, &b) in c.iter().enumerate() {
+            if (i + j) % 2 == 0 {
+                let k = (i + j) / 2;
+                let sign = if (j + k) % 2 == 0 { 1.0 } else { -1.0 };
+                out[k] += sign * a * b;
+            }
+        }
+    }
+    Poly::new(out)
+}
+
+fn sub(a: &Poly, b: &Poly) -> Result<Poly> {
+    let n = a.coeffs().len().max(b.coeffs().len());
+    Poly::new((0..n).map(|k| a.coeff(k) - b.coeff(k)).collect::<Vec<_>>())
+}
+
+impl TwoDelayCrossing {
+    /// The characteristic function `a_0 + a_1e^{−λτ_1} + a_2e^{−λτ_2}` with free delays.
+    ///
+    /// ## Requirements
+    /// All three polynomials nonzero ([`crate::SpectrumError::InvalidInput`] naming the
+    /// zero one otherwise).
+    pub fn new(a0: Poly, a1: Poly, a2: Poly) -> Result<Self> {
+        for (k, p) in [&a0, &a1, &a2].into_iter().enumerate() {
+            if p.is_zero() {
+                return Err(invalid(format!("polynomial a_{k}"), 0.0, "a nonzero polynomial"));
+            }
+        }
+        let roots = [a0.roots()?, a1.roots()?, a2.roots()?];
+        Ok(Self {
+            a: [a0, a1, a2],
+            roots,
+        })
+    }
+
+    /// The same, read off a [`MultiQuasiPolynomial`] with exactly two positive delays;
+    /// also returns them, `(τ_1, τ_2)` ascending.
+    ///
+    /// ## Requirements
+    /// Exactly two delayed terms ([`crate::SpectrumError::InvalidInput`] otherwise).
+    pub fn from_quasi(d: &MultiQuasiPolynomial) -> Result<(Self, (f64, f64))> {
+        let t = d.terms();
+        if t.len() != 3 {
+            return Err(invalid(
+                "number of delayed terms",
+                (t.len() - 1) as f64,
+                "exactly 2 distinct positive delays",
+            ));
+        }
+        let s = Self::new(t[0].poly.clone(), t[1].poly.clone(), t[2].poly.clone())?;
+        Ok((s, (t[1].delay, t[2].delay)))
+    }
+
+    /// `D(iω)` at the given delays (for checking points of the curves).
+    pub fn eval(&self, lambda: Complex64, tau1: f64, tau2: f64) -> Complex64 {
+        horner(self.a[0].coeffs(), lambda)
+            + horner(self.a[1].coeffs(), lambda) * (-lambda * tau1).exp()
+            + horner(self.a[2].coeffs(), lambda) * (-lambda * tau2).exp()
+    }
+
+    /// The crossing set `Ω`: the intervals `[ω_lo, ω_hi]` of `ω > 0` on which the triangle
+    /// condition holds, ascending (`ω_hi = ∞` for an unbounded last interval).
+    ///
+    /// # Method
+    /// The triangle condition is `|cos θ_1| ≤ 1`, i.e.
+    /// `F(ω²) = 4|a_0|²|a_1|² − (|a_0|² + |a_1|² − |a_2|²)² ≥ 0` (Heron: `F` is the product of
+    /// the four sums `±|a_0| ± |a_1| ± |a_2|` with at most one minus), a real polynomial in
+    /// `s = ω²` because each `|a_k(iω)|²` is. Its positive real roots (closed form up to
+    /// degree 2, [`Poly::roots`] above, keeping `|Im s| ≤ 10⁻⁷|s|`) split the half-line; the
+    /// sign of `F` at each piece's midpoint (or of its leading coefficient beyond the last
+    /// root) decides.
+    pub fn crossing_set(&self) -> Result<Vec<(f64, f64)>> {
+        let [m0, m1, m2] = [
+            abs2_in_s(&self.a[0])?,
+            abs2_in_s(&self.a[1])?,
+            abs2_in_s(&self.a[2])?,
+        ];
+        let four = Poly::new([4.0])?;
+        let sum = sub(&add(&m0, &m1)?, &m2)?;
+        let f = sub(&four.mul(&m0).mul(&m1), &sum.mul(&sum))?;
+        if f.is_zero() {
+            return Ok(vec![(0.0, f64::INFINITY)]);
+        }
+        let mut breaks: Vec<f64> = if f.degree() == 0 {
+            Vec::new()
+        } else {
+            f.roots()?
+                .into_iter()
+                .filter(|r| r.re > 0.0 && r.im.abs() <= 1e-7 * r.norm())
+                .map(|r| r.re.sqrt())
+                .collect()
+        };
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup();
+        let mut edges = vec![0.0];
+        edges.extend(breaks);
+        edges.push(f64::INFINITY);
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for w in edges.windows(2) {
+            let inside = if w[1].is_finite() {
+                let mid = 0.5 * (w[0] + w[1]);
+                f.eval(mid * mid) >= 0.0
+            } else {
+                f.leading() > 0.0
+            };
+            if inside {
+                match out.last_mut() {
+                    Some(last) if last.1 == w[0] => last.1 = w[1],
+                    _ => out.push((w[0], w[1])),
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The base phases at `ω` for both branches: `[(ψ_1, ψ_2); 2]` (branch `+1` first) with
+    /// `τ_k = (ψ_k + 2πu_k)/ω`, or `None` if `ω` is outside the crossing set (or a modulus
+    /// vanishes there).
+    pub fn phases(&self, omega: f64) -> Option<[(f64, f64); 2]> {
+        if !(omega.is_finite() && omega > 0.0) {
+            return None;
+        }
+        let iw = Complex64::new(0.0, omega);
+        let r: Vec<f64> = self.a.iter().map(|p| horner(p.coeffs(), iw).norm()).collect();
+        let (r0, r1, r2) = (r[0], r[1], r[2]);
+        if !(r0 > 0.0 && r1 > 0.0 && r2 > 0.0) {
+            return None;
+        }
+        if r0 > r1 + r2 || r1 > r0 + r2 || r2 > r0 + r1 {
+            return None;
+        }
+        let th1 = ((r0 * r0 + r1 * r1 - r2 * r2) / (2.0 * r0 * r1))
+            .clamp(-1.0, 1.0)
+            .acos();
+        let th2 = ((r0 * r0 + r2 * r2 - r1 * r1) / (2.0 * r0 * r2))
+            .clamp(-1.0, 1.0)
+            .acos();
+        let phase = |k: usize| -> f64 {
+            let lead = if self.a[k].leading() < 0.0 { PI } else { 0.0 };
+            lead + self.roots[k].iter().map(|&z| arg_c(omega, z)).sum::<f64>()
+        };
+        let (g1, g2) = (phase(1) - phase(0), phase(2) - phase(0));
+        Some([
+            (g1 - PI + th1, g2 - PI - th2),
+            (g1 - PI - th1, g2 - PI + th2),
+        ])
+    }
+
+    /// The crossing curves through the box `[0, τ_1,max] × [0, τ_2,max]`, sampled at the given
+    /// frequencies (ascending, e.g. a fine grid of each interval of
+    /// [`TwoDelayCrossing::crossing_set`]): every `(branch, u, v)` whose point falls in the
+    /// box, cut into curves where consecutive frequencies both give points of the family.
+    ///
+    /// ## Requirements
+    /// Frequencies finite and `> 0`, strictly ascending; box sides finite and `≥ 0`
+    /// ([`crate::SpectrumError::InvalidInput`] otherwise). Frequencies outside the crossing
+    /// set contribute nothing.
+    pub fn curves(&self, omegas: &[f64], tau1_max: f64, tau2_max: f64) -> Result<Vec<CrossingCurve>> {
+        for (name, v) in [("tau1_max", tau1_max), ("tau2_max", tau2_max)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(invalid(name, v, "finite and >= 0"));
+            }
+        }
+        for (i, &w) in omegas.iter().enumerate() {
+            if !(w.is_finite() && w > 0.0) {
+                return Err(invalid(format!("omega[{i}]"), w, "finite and > 0"));
+            }
+            if i > 0 && w <= omegas[i - 1] {
+                return Err(invalid(
+                    format!("omega[{i}]"),
+                    w,
+                    format!("> omega[{}] = {} (strictly ascending)", i - 1, wobble_fmt::num(omegas[i - 1])),
+                ));
+            }
+        }
+        let mut curves: Vec<CrossingCurve> = Vec::new();
+        // (branch, u, v) -> (curve index, last sample index)
+        let mut open: HashMap<(i8, i64, i64), (usize, usize)> = HashMap::new();
+        let tp = 2.0 * PI;
+        for (i, &w) in omegas.iter().enumerate() {
+            let Some(ph) = self.phases(w) else { continue };
+            for (b, &(p1, p2)) in [1i8, -1].iter().zip(ph.iter()) {
+                let u_lo = (-p1 / tp).ceil() as i64;
+                let u_hi = ((tau1_max * w - p1) / tp).floor() as i64;
+                let v_lo = (-p2 / tp).ceil() as i64;
+                let v_hi = ((tau2_max * w - p2) / tp).floor() as i64;
+                for u in u_lo..=u_hi {
+                    for v in v_lo..=v_hi {
+                        let pt = CrossingPoint {
+                            omega: w,
+                            tau1: (p1 + tp * u as f64) / w,
+                            tau2: (p2 + tp * v as f64) / w,
+                        };
+                        let key = (*b, u, v);
+                        match open.get_mut(&key) {
+                            Some((c, last)) if *last + 1 == i => {
+                                curves[*c].points.push(pt);
+                                *last = i;
+                            }
+                            _ => {
+                                curves.push(CrossingCurve {
+                                    branch: *b,
+                                    shift: (u, v),
+                                    points: vec![pt],
+                                });
+                                open.insert(key, (curves.len() - 1, i));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(curves)
+    }
+}
+
+fn add(a: &Poly, b: &Poly) -> Result<Poly> {
+    let n = a.coeffs().len().max(b.coeffs().len());
+    Poly::new((0..n).map(|k| a.coeff(k) + b.coeff(k)).collect::<Vec<_>>())
+}

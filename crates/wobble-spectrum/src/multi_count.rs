@@ -1,0 +1,228 @@
+//! Root counts of a [`MultiQuasiPolynomial`] by the argument principle on a half-disc that
+//! provably holds every root right of the line — no eigenvalues, no polynomial roots.
+
+use crate::count::{RootCount, MARGINAL_TOL};
+use crate::error::{check_finite, Result, SpectrumError};
+use crate::multi::MultiQuasiPolynomial;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// `Σ|c_k| r^k` and its first two derivatives in `r`.
+#[inline]
+fn abs_horner2(c: &[f64], r: f64) -> (f64, f64, f64) {
+    let (mut a, mut da, mut d2a) = (0.0, 0.0, 0.0);
+    for &x in c.iter().rev() {
+        d2a = d2a * r + 2.0 * da;
+        da = da * r + a;
+        a = a * r + x.abs();
+    }
+    (a, da, d2a)
+}
+
+/// Upper bound on the number of walk steps before the count gives up.
+const MAX_STEPS: usize = 2_000_000;
+
+impl MultiQuasiPolynomial {
+    /// A radius `R` such that every root with `Re λ ≥ σ` has `|λ| < R` (so in particular
+    /// `|Im λ| < R`).
+    ///
+    /// # Method
+    /// For `Re λ ≥ σ`, `|e^{−λh_j}| ≤ w_j = e^{−σh_j}`, so with `a_0` the `λⁿ` coefficient of
+    /// `P_0` and `p_jk` the coefficients of `P_j`,
+    ///
+    /// `|D(λ)| ≥ A|λ|ⁿ − Σ_{k<n} S_k|λ|^k`,  `A = |a_0| − Σ_{j≥1} w_j|p_jn|`,
+    /// `S_k = Σ_j w_j|p_jk|`
+    ///
+    /// (triangle inequality, term by term). If `A > 0` the right side is positive for
+    /// `|λ| > R`, `R` the unique positive root of Cauchy's polynomial `A rⁿ = Σ S_k r^k`
+    /// (unique because `A − Σ S_k r^{k−n}` increases strictly in `r`). So `D(λ) ≠ 0` there:
+    /// every root with `Re λ ≥ σ` lies in `|λ| < R`. `R` is found by Newton's method on that
+    /// increasing concave function from Fujiwara's bound `2 max_k (S_k/A)^{1/(n−k)} ≥ R`,
+    /// enlarged by `10⁻⁹` relative and checked; Fujiwara's bound itself if the check fails.
+    ///
+    /// ## Requirements
+    /// `A > 0`, i.e. `Σ_{j≥1} e^{−σh_j}|p_jn/a_0| < 1`: automatic for a retarded equation,
+    /// for a neutral one true for `σ` right of the strip of its [`crate::DifferenceOperator`]
+    /// when it is strongly stable ([`SpectrumError::UnstableDifferenceOperator`] with that
+    /// sum otherwise).
+    ///
+    /// ## Reference
+    /// A.-L. Cauchy, *Exercices de mathématiques* IV (1829) (the bound by the positive root);
+    /// M. Fujiwara, Tôhoku Math. J. 10 (1916) 167–171.
+    pub fn root_radius(&self, sigma: f64) -> Result<f64> {
+        check_finite("shift sigma", &[sigma])?;
+        let n = self.degree();
+        let terms = self.terms();
+        let a0 = terms[0].poly.leading().abs();
+        let mut neutral = 0.0;
+        let mut s = vec![0.0; n];
+        for t in terms {
+            let w = (-sigma * t.delay).exp();
+            let c = t.poly.coeffs();
+            for (k, sk) in s.iter_mut().enumerate() {
+                *sk += w * c.get(k).map_or(0.0, |x| x.abs());
+            }
+            if t.delay > 0.0 {
+                neutral += w * t.poly.coeff(n).abs();
+            }
+        }
+        let a = a0 - neutral;
+        if !(a > 0.0 && a.is_finite()) || s.iter().any(|x| !x.is_finite()) {
+            return Err(SpectrumError::UnstableDifferenceOperator {
+                ratio: neutral / a0,
+            });
+        }
+        if s.iter().all(|&x| x == 0.0) {
+            return Ok(0.0);
+        }
+        let h = |r: f64| -> (f64, f64) {
+            let mut v = a;
+            let mut dv = 0.0;
+            for (k, &sk) in s.iter().enumerate() {
+                let m = (n - k) as f64;
+                let t = sk * r.powf(-m);
+                v -= t;
+                dv += m * t / r;
+            }
+            (v, dv)
+        };
+        let fujiwara = 2.0
+            * s.iter()
+                .enumerate()
+                .map(|(k, &sk)| (sk / a).powf(1.0 / (n - k) as f64))
+                .fold(0.0, f64::max);
+        let mut r = fujiwara;
+        for _ in 0..100 {
+            let (v, dv) = h(r);
+            let next = r - v / dv;
+            if !(next.is_finite() && next > 0.0) {
+                break;
+            }
+            let done = (next - r).abs() <= 1e-15 * r;
+            r = next;
+            if done {
+                break;
+            }
+        }
+        let r = r * (1.0 + 1e-9);
+        Ok(if r.is_finite() && h(r).0 > 0.0 && r <= fujiwara {
+            r
+        } else {
+            fujiwara
+        })
+    }
+
+    /// Number of roots with `Re λ > 0`, counted with multiplicity
+    /// ([`MultiQuasiPolynomial::count_right_of`] at `σ = 0`).
+    pub fn count_unstable(&self) -> Result<RootCount> {
+        self.count_right_of(0.0)
+    }
+
+    /// Number of roots with `Re λ > σ`, counted with multiplicity, or
+    /// [`RootCount::Marginal`] when a root lies within tolerance of the line `Re λ = σ`.
+    ///
+    /// # Method
+    /// The argument principle on the boundary of the half-disc `{Re λ ≥ σ, |λ − σ| ≤ Ω}`,
+    /// `Ω = 1.01 R + max(−σ, 0)` with `R` of [`MultiQuasiPolynomial::root_radius`]. The
+    /// half-disc holds every root with `Re λ > σ` (they have `|λ| < R`, hence
+    /// `|λ − σ| < R + max(−σ, 0)`), and every point of its arc has `|λ| ≥ Ω − max(−σ,0) > R`,
+    /// where `D = a_0λⁿ(1 + E)` with `|E| < 1` (the bound of `root_radius`). So on the arc the
+    /// argument of `D` is that of `a_0λⁿ` plus a principal value: no sampling is needed
+    /// there, and by conjugate symmetry `2πN` equals the arc's change plus twice the change
+    /// along the segment `σ + iω`, `ω` from `Ω` down to 0. Writing `φ` for the continuous
+    /// argument of `D(σ+iω)/a_0` anchored at `φ(Ω) = n·atan2(Ω, σ) + Arg(D/(a_0λⁿ))`, this gives
+    /// `N = φ(0)/π`.
+    ///
+    /// `φ` is followed from `Ω` to 0 in certified steps: with `M₂` a bound on `|D″|` on the
+    /// step (term by term, `Σ_j e^{−σh_j}(A_j″ + 2h_jA_j′ + h_j²A_j)` where `A_j(r) = Σ|p_jk|r^k`
+    /// at `r = |σ + iω|`, the largest modulus on the rest of the segment), Taylor's theorem
+    /// gives `|D(λ − it) − D(λ)| ≤ t|D′(λ)| + t²M₂/2`. The step `t` making this `0.9|D(λ)|`
+    /// keeps `D` inside the disc of radius `0.9|D(λ)|` about `D(λ)`, so the argument changes
+    /// by less than `π/2` and the principal value of `arg(D_new/D_old)` is the true change.
+    ///
+    /// A point with `|D| ≤` [`MARGINAL_TOL`]` · scale`, or a certified step below `10⁻¹³ Ω`
+    /// (a root so close to the line that the steps stall), reports [`RootCount::Marginal`]
+    /// at that frequency: a root within about `MARGINAL_TOL · scale/|D′|` of the line is not
+    /// counted either way. The arc cannot hold a root (proved above), so the line is the
+    /// only part of the contour where this can happen.
+    ///
+    /// ## Requirements
+    /// The bound of [`MultiQuasiPolynomial::root_radius`] must exist at `σ`
+    /// ([`SpectrumError::UnstableDifferenceOperator`] otherwise); more than 2·10⁶ steps or a
+    /// winding that is not an integer to 10⁻⁶ gives [`SpectrumError::CountFailed`].
+    ///
+    /// ## Reference
+    /// P. Henrici, *Applied and Computational Complex Analysis*, vol. 1, Wiley 1974, §4.6
+    /// (certified argument tracking); G. Stépán, *Retarded Dynamical Systems*, Longman 1989,
+    /// ch. 2 (counting roots of quasi-polynomials along the imaginary axis).
+    pub fn count_right_of(&self, sigma: f64) -> Result<RootCount> {
+        let r = self.root_radius(sigma)?;
+        let mut omega_max = 1.01 * r + (-sigma).max(0.0);
+        if omega_max <= 0.0 {
+            omega_max = 1.0;
+        }
+        let n = self.degree();
+        let terms = self.terms();
+        let a0 = terms[0].poly.leading();
+        let mut weights = [0.0f64; 8];
+        let mut wheap = Vec::new();
+        let w: &mut [f64] = if terms.len() <= 8 {
+            &mut weights[..terms.len()]
+        } else {
+            wheap.resize(terms.len(), 0.0);
+            &mut wheap
+        };
+        for (wj, t) in w.iter_mut().zip(terms) {
+            *wj = (-sigma * t.delay).exp();
+        }
+        // scale and M₂ at λ = σ + iω
+        let bounds = |om: f64| -> (f64, f64) {
+            let rr = sigma.hypot(om);
+            let (mut sc, mut m2) = (0.0, 0.0);
+            for (wj, t) in w.iter().zip(terms) {
+                let (a, da, d2a) = abs_horner2(t.poly.coeffs(), rr);
+                let h = t.delay;
+                sc += wj * a;
+                m2 += wj * (d2a + 2.0 * h * da + h * h * a);
+            }
+            (sc.max(f64::MIN_POSITIVE), m2)
+        };
+        let at = |om: f64| self.eval_with_derivative(Complex64::new(sigma, om));
+
+        let l = Complex64::new(sigma, omega_max);
+        let (mut v, mut dv) = at(omega_max);
+        let mut phi = n as f64 * omega_max.atan2(sigma) + (v / (l.powu(n as u32) * a0)).arg();
+        let mut om = omega_max;
+        let mut steps = 0usize;
+        loop {
+            let (sc, m2) = bounds(om);
+            if v.norm() <= MARGINAL_TOL * sc {
+                return Ok(RootCount::Marginal { omega: om });
+            }
+            if om == 0.0 {
+                break;
+            }
+            let (dn, vn) = (dv.norm(), v.norm());
+            let step = 1.8 * vn / (dn + (dn * dn + 1.8 * m2 * vn).sqrt());
+            if !(step >= 1e-13 * omega_max) {
+                return Ok(RootCount::Marginal { omega: om });
+            }
+            let next = if step >= om { 0.0 } else { om - step };
+            let (v2, dv2) = at(next);
+            phi += (v2 / v).arg();
+            v = v2;
+            dv = dv2;
+            om = next;
+            steps += 1;
+            if steps > MAX_STEPS {
+                return Err(SpectrumError::CountFailed { winding: phi / PI });
+            }
+        }
+        let winding = phi / PI;
+        let nr = winding.round();
+        if (winding - nr).abs() > 1e-6 || nr < -0.5 {
+            return Err(SpectrumError::CountFailed { winding });
+        }
+        Ok(RootCount::Exact(nr as usize))
+    }
+}

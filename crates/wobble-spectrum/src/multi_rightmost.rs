@@ -1,0 +1,146 @@
+//! Certified rightmost root of a [`MultiQuasiPolynomial`]: collocation (or a warm start),
+//! Newton on `D`, and the argument-principle count as the certificate.
+
+use crate::count::RootCount;
+use crate::error::{Result, SpectrumError};
+use crate::multi::MultiQuasiPolynomial;
+use crate::pseudospectral::{newton, snap_real, Pseudospectral, PseudospectralOptions, Root};
+use crate::rightmost::Rightmost;
+use num_complex::Complex64;
+
+const NEWTON_TOL: f64 = 1e-12;
+const NEWTON_ITER: usize = 50;
+
+/// What certifying a candidate rightmost root found.
+enum Certificate {
+    /// No root right of the returned line `Re λ = Re λ* + δ`.
+    Rightmost(f64),
+    /// Some root lies right of `Re λ* + δ`: the candidate is not the rightmost.
+    Missed,
+    /// The candidate lies too close to the neutral chain's strip to be certified.
+    InChain,
+}
+
+impl MultiQuasiPolynomial {
+    fn newton_root(&self, l0: Complex64) -> Option<Root> {
+        let f = |l: Complex64| {
+            let (v, dv) = self.eval_with_derivative(l);
+            let step = if dv == Complex64::new(0.0, 0.0) {
+                None
+            } else {
+                Some(v / dv)
+            };
+            (v.norm() / self.scale(l), step)
+        };
+        newton(l0, NEWTON_TOL, NEWTON_ITER, &f).map(|r| {
+            let mut r = snap_real(r, NEWTON_TOL, NEWTON_ITER, &f);
+            if r.value.im < 0.0 {
+                r.value = r.value.conj();
+            }
+            r
+        })
+    }
+
+    /// `δ = 10⁻⁷(1 + |λ|)`, then `10⁻⁵(1 + |λ|)` if the count is marginal at the first line.
+    fn certify(&self, r: &Root, floor: f64) -> Result<Certificate> {
+        for rel in [1e-7, 1e-5] {
+            let s = r.value.re + rel * (1.0 + r.value.norm());
+            if s <= floor {
+                return Ok(Certificate::InChain);
+            }
+            match self.count_right_of(s)? {
+                RootCount::Exact(0) => return Ok(Certificate::Rightmost(s)),
+                RootCount::Exact(_) => return Ok(Certificate::Missed),
+                RootCount::Marginal { .. } => continue,
+            }
+        }
+        Ok(Certificate::Missed)
+    }
+
+    /// The rightmost characteristic root, certified, and the number of roots with `Re λ > 0`.
+    ///
+    /// # Method
+    /// 1. A warm start (e.g. the previous point of a sweep) is refined by Newton on `D`
+    ///    with the analytic `D′`.
+    /// 2. Otherwise, or if that root is not certified, the generator is collocated
+    ///    ([`Pseudospectral::spectrum_multi`], `N = 24`, then 48 and 96) and its refined
+    ///    roots sorted by real part.
+    /// 3. A candidate `λ*` is accepted only if the independent count
+    ///    ([`MultiQuasiPolynomial::count_right_of`]) finds no root right of
+    ///    `Re λ* + δ`, `δ = 10⁻⁷(1 + |λ*|)` (`10⁻⁵(1 + |λ*|)` if that line is marginal). So the
+    ///    answer is never "a root, but not the rightmost" by more than `δ`.
+    ///
+    /// The unstable count is then free when `Re λ* + δ ≤ 0` (no root right of a line left of
+    /// the axis: `Exact(0)`), and one more count at `σ = 0` otherwise. A warm start that
+    /// certifies costs one Newton run and one count: the fast path of a sweep.
+    ///
+    /// A polynomial (no positive delay) takes its roots from the companion eigenvalues
+    /// through the same path.
+    ///
+    /// ## Requirements
+    /// A strongly stable difference operator (`Σ|a_j/a_0| < 1` over the neutral terms;
+    /// [`SpectrumError::UnstableDifferenceOperator`] otherwise). Roots left of
+    /// `σ_hi + 10⁻⁴(|σ_hi| + 1/h_m)`, `σ_hi` the upper end of the chain's strip
+    /// ([`crate::DifferenceOperator::strip`]), are not separated from the chain: if no
+    /// root lies right of that line, `root` is `None` and `abscissa` the chain's
+    /// ([`MultiQuasiPolynomial::chain`]). If no collocation finds a certifiable root,
+    /// [`SpectrumError::RootSearchFailed`].
+    pub fn rightmost_root(&self, warm_start: Option<Complex64>) -> Result<Rightmost> {
+        let chain = self.chain();
+        if !chain.difference_operator_stable {
+            return Err(SpectrumError::UnstableDifferenceOperator { ratio: chain.ratio });
+        }
+        let sigma_hi = self.difference_operator().strip.1;
+        let floor = if sigma_hi.is_finite() {
+            sigma_hi + 1e-4 * (sigma_hi.abs() + 1.0 / self.max_delay())
+        } else {
+            f64::NEG_INFINITY
+        };
+        let done = |root: Root, line: f64| -> Result<Rightmost> {
+            let unstable = if line <= 0.0 {
+                RootCount::Exact(0)
+            } else {
+                self.count_unstable()?
+            };
+            Ok(Rightmost {
+                root: Some(root),
+                abscissa: root.value.re.max(chain.asymptote),
+                unstable,
+                chain,
+            })
+        };
+        if let Some(w) = warm_start.filter(|w| w.re.is_finite() && w.im.is_finite()) {
+            if let Some(r) = self.newton_root(w) {
+                if let Certificate::Rightmost(line) = self.certify(&r, floor)? {
+                    return done(r, line);
+                }
+            }
+        }
+        for nodes in [24usize, 48, 96] {
+            let mut ps = Pseudospectral::new(PseudospectralOptions::default().nodes(nodes))?;
+            let spec = ps.spectrum_multi(self)?;
+            let Some(top) = spec.rightmost() else {
+                continue;
+            };
+            match self.certify(&top, floor)? {
+                Certificate::Rightmost(line) => return done(top, line),
+                Certificate::InChain => {
+                    // nothing certifiable right of the chain's resolution line, if the count
+                    // agrees that nothing lies there
+                    if self.count_right_of(floor)? == RootCount::Exact(0) {
+                        return Ok(Rightmost {
+                            root: None,
+                            abscissa: chain.asymptote,
+                            unstable: self.count_unstable()?,
+                            chain,
+                        });
+                    }
+                }
+                Certificate::Missed => {}
+            }
+        }
+        Err(SpectrumError::RootSearchFailed(
+            "collocation with up to 96 nodes gave no root certified by the count",
+        ))
+    }
+}
