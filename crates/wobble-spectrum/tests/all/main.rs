@@ -10,6 +10,7 @@ mod count_vs_spectrum;
 mod exact_roots;
 mod fuzz_corpus;
 mod matrix_count;
+mod multi_delay;
 mod neutral_matrix;
 mod poly;
 mod thesis_and_errors;
