@@ -1,10 +1,12 @@
 //! Criterion benchmarks: polynomial roots, Hurwitz, rightmost root and root count of the
-//! thesis's neutral second-order quasi-polynomial (3.4.8) at its realistic point.
+//! thesis's neutral second-order quasi-polynomial (3.4.8) at its realistic point; the same
+//! skater with separate position and velocity delays (τ_P, τ_D) through
+//! `MultiQuasiPolynomial`.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use wobble_spectrum::{
     count_unstable, count_unstable_sampled, rightmost_root, Complex64, Poly, Pseudospectral,
-    PseudospectralOptions, QuasiPolynomial,
+    PseudospectralOptions, QuasiPolynomial, SkaterPlant,
 };
 
 /// Thesis Chapter 3.4 point: α_g² = 9.81/0.85, α_st² = 100/(75·0.85²),
@@ -124,5 +126,80 @@ fn count(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, poly_roots, hurwitz, rightmost, count);
+/// The thesis plant of `thesis`, for the controllers of `MultiQuasiPolynomial`.
+fn plant() -> SkaterPlant {
+    let ast2 = 100.0 / (75.0 * 0.85 * 0.85);
+    let tan63 = 63f64.to_radians().tan();
+    let th_h = (0.85 / 0.3937) * tan63;
+    let th_a = (0.05 / 0.3937) * tan63;
+    let av = 2.0 / 0.85;
+    SkaterPlant {
+        g: 9.81 / 0.85,
+        s: ast2 + av * av * th_h,
+        a: av * th_a,
+    }
+}
+
+/// PD skater with two delays at (p, d) = (0.5, 0.2), τ_P = 0.1, τ_D = 0.294 (issue 27):
+/// rightmost root + unstable count per point, cold (collocation N = 24 + Newton + count
+/// certificate) and warm (Newton + count certificate); the count alone; a 10 × 10 sweep of
+/// the delay plane τ_P ∈ [0.05, 0.32], τ_D ∈ [0.2, 0.335], serpentine, warm-chained.
+fn two_delays(c: &mut Criterion) {
+    let pl = plant();
+    let d = pl.pd_two_delays(0.5, 0.2, 0.1, 0.294).unwrap();
+    let prev = pl
+        .pd_two_delays(0.5, 0.2, 0.105, 0.294)
+        .unwrap()
+        .rightmost_root(None)
+        .unwrap()
+        .root
+        .unwrap()
+        .value;
+    let mut g = c.benchmark_group("two_delay_pd_skater");
+    g.bench_function("rightmost_and_count_cold", |b| {
+        b.iter(|| black_box(&d).rightmost_root(None).unwrap())
+    });
+    g.bench_function("rightmost_and_count_warm_from_sweep_neighbour", |b| {
+        b.iter(|| black_box(&d).rightmost_root(Some(prev)).unwrap())
+    });
+    g.bench_function("count_unstable", |b| {
+        b.iter(|| black_box(&d).count_unstable().unwrap())
+    });
+    let mut ps = Pseudospectral::new(PseudospectralOptions::default().nodes(24)).unwrap();
+    g.bench_function("collocation_all_roots_24", |b| {
+        b.iter(|| ps.spectrum_multi(black_box(&d)).unwrap())
+    });
+    g.finish();
+
+    let grid: Vec<_> = (0..10)
+        .flat_map(|i| {
+            (0..10).map(move |j| {
+                let j = if i % 2 == 0 { j } else { 9 - j };
+                (0.05 + 0.03 * i as f64, 0.2 + 0.015 * j as f64)
+            })
+        })
+        .map(|(tp, td)| pl.pd_two_delays(0.5, 0.2, tp, td).unwrap())
+        .collect();
+    let mut g = c.benchmark_group("two_delay_sweep_100_points");
+    g.bench_function("warm_chained", |b| {
+        b.iter(|| {
+            let mut prev = None;
+            for d in &grid {
+                let r = d.rightmost_root(prev).unwrap();
+                prev = r.root.map(|r| r.value);
+                black_box(r);
+            }
+        })
+    });
+    g.bench_function("cold", |b| {
+        b.iter(|| {
+            for d in &grid {
+                black_box(d.rightmost_root(None).unwrap());
+            }
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, poly_roots, hurwitz, rightmost, count, two_delays);
 criterion_main!(benches);

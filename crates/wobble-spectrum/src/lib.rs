@@ -13,6 +13,20 @@
 //! * [`count_unstable_matrix`]: the same count for a retarded matrix DDE from
 //!   `det Δ(iω)` alone (no scalar reduction, no eigen-solver).
 //! * [`NeutralChain`]: the essential spectrum of the difference operator.
+//! * [`MultiQuasiPolynomial`]: several delays, `D(λ) = Σ_j P_j(λ) e^{−λ h_j}`, with rational
+//!   factors (a gamma-kernel distributed delay) represented by multiplying through by their
+//!   denominator; [`SkaterPlant`] builds the skater with PD control at separate delays
+//!   ([`SkaterPlant::pd_two_delays`]) or through a gamma kernel ([`SkaterPlant::pd_gamma`]).
+//!   Its [`DifferenceOperator`] bounds the neutral chain (strong stability `Σ|c_j| < 1`, the
+//!   vertical strip, the exact abscissa for one or commensurate delays);
+//!   [`MultiQuasiPolynomial::count_right_of`] counts roots by the argument principle on a
+//!   half-disc proved to hold every root right of the line;
+//!   [`Pseudospectral::spectrum_multi`] collocates the generator over the longest delay with
+//!   interpolated lags; [`MultiQuasiPolynomial::rightmost_root`] certifies the rightmost
+//!   root by the count (warm-startable for sweeps).
+//! * [`TwoDelayCrossing`]: the stability crossing curves `(τ_1(ω), τ_2(ω))` of
+//!   `a_0 + a_1e^{−λτ_1} + a_2e^{−λτ_2}` in closed form (Gu–Niculescu–Chen), the delay-plane
+//!   chart.
 //!
 //! No I/O, no printing; every fallible function returns [`SpectrumError`].
 //!
@@ -25,6 +39,29 @@
 //! let root = r.root.expect("a finite rightmost root");
 //! assert!(root.value.re < 0.0 && root.residual <= 1e-12);
 //! assert!(r.chain.difference_operator_stable); // |c| < 1
+//! # Ok::<(), wobble_spectrum::SpectrumError>(())
+//! ```
+//!
+//! Separate position and velocity delays, and the delay plane's crossing curves:
+//!
+//! ```
+//! use wobble_spectrum::{RootCount, SkaterPlant, TwoDelayCrossing};
+//! let plant = SkaterPlant { g: 11.541, s: 25.0, a: 0.585 };
+//! let d = plant.pd_two_delays(0.5, 0.2, 0.1, 0.294)?; // p, d, τ_P, τ_D
+//! let r = d.rightmost_root(None)?;
+//! assert!(r.root.expect("a root").residual <= 1e-12);
+//! assert!(matches!(r.unstable, RootCount::Exact(_)));
+//! let (x, _) = TwoDelayCrossing::from_quasi(&d)?;
+//! let set = x.crossing_set()?; // the ω where a root can sit at iω
+//! let (lo, hi) = set[0];
+//! let omegas: Vec<f64> = (1..100).map(|i| lo + (hi - lo) * i as f64 / 100.0).collect();
+//! for curve in x.curves(&omegas, 1.0, 1.0)? {
+//!     for p in &curve.points {
+//!         let at = plant.pd_two_delays(0.5, 0.2, p.tau1, p.tau2)?;
+//!         let l = wobble_spectrum::Complex64::new(0.0, p.omega);
+//!         assert!(at.eval(l).norm() <= 1e-10 * at.scale(l));
+//!     }
+//! }
 //! # Ok::<(), wobble_spectrum::SpectrumError>(())
 //! ```
 

@@ -4,6 +4,7 @@
 use crate::count::{RootCount, MARGINAL_TOL};
 use crate::error::{check_finite, Result, SpectrumError};
 use crate::multi::MultiQuasiPolynomial;
+use crate::poly::horner_d;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -136,9 +137,15 @@ impl MultiQuasiPolynomial {
     /// `φ` is followed from `Ω` to 0 in certified steps: with `M₂` a bound on `|D″|` on the
     /// step (term by term, `Σ_j e^{−σh_j}(A_j″ + 2h_jA_j′ + h_j²A_j)` where `A_j(r) = Σ|p_jk|r^k`
     /// at `r = |σ + iω|`, the largest modulus on the rest of the segment), Taylor's theorem
-    /// gives `|D(λ − it) − D(λ)| ≤ t|D′(λ)| + t²M₂/2`. The step `t` making this `0.9|D(λ)|`
-    /// keeps `D` inside the disc of radius `0.9|D(λ)|` about `D(λ)`, so the argument changes
-    /// by less than `π/2` and the principal value of `arg(D_new/D_old)` is the true change.
+    /// gives `|D(λ − it′) − D(λ)| ≤ t′|D′(λ)| + t′²M₂/2` for `t′ ≤ t`, and the same bounds the
+    /// length of the image path. The step `t` making this `0.9|D(λ)|` keeps `D` inside the
+    /// disc of radius `0.9|D(λ)|` about `D(λ)`, so the argument changes by less than `π/2`
+    /// and the principal value of `arg(D_new/D_old)` is the true change. A step twice as
+    /// long is tried first and accepted if the path-length bound `L` is below
+    /// `|D_old| + |D_new|`: the path then lies in an ellipse with those foci that excludes 0,
+    /// and the principal value is again the change (accepted only when
+    /// `(|D_old| + |D_new| − L)/2`, a lower bound of `|D|` on the path, exceeds the marginal
+    /// tolerance, so roots near the line are still approached by safe steps).
     ///
     /// A point with `|D| ≤` [`MARGINAL_TOL`]` · scale`, or a certified step below `10⁻¹³ Ω`
     /// (a root so close to the line that the steps stall), reports [`RootCount::Marginal`]
@@ -156,6 +163,13 @@ impl MultiQuasiPolynomial {
     /// (certified argument tracking); G. Stépán, *Retarded Dynamical Systems*, Longman 1989,
     /// ch. 2 (counting roots of quasi-polynomials along the imaginary axis).
     pub fn count_right_of(&self, sigma: f64) -> Result<RootCount> {
+        Ok(self.count_walk(sigma)?.0)
+    }
+
+    /// [`MultiQuasiPolynomial::count_right_of`], and the frequency `ω` of the sample where
+    /// `|D(σ+iω)|/scale` was smallest: a starting point for Newton towards a root near the
+    /// line when the count is not zero.
+    pub(crate) fn count_walk(&self, sigma: f64) -> Result<(RootCount, f64)> {
         let r = self.root_radius(sigma)?;
         let mut omega_max = 1.01 * r + (-sigma).max(0.0);
         if omega_max <= 0.0 {
@@ -175,6 +189,7 @@ impl MultiQuasiPolynomial {
         for (wj, t) in w.iter_mut().zip(terms) {
             *wj = (-sigma * t.delay).exp();
         }
+        let w: &[f64] = w;
         // scale and M₂ at λ = σ + iω
         let bounds = |om: f64| -> (f64, f64) {
             let rr = sigma.hypot(om);
@@ -187,28 +202,71 @@ impl MultiQuasiPolynomial {
             }
             (sc.max(f64::MIN_POSITIVE), m2)
         };
-        let at = |om: f64| self.eval_with_derivative(Complex64::new(sigma, om));
+        // D and D′ at σ + iω: |e^{−λh_j}| = w_j is fixed on the line, only the phase moves
+        let at = |om: f64| -> (Complex64, Complex64) {
+            let l = Complex64::new(sigma, om);
+            let (mut v, mut dv) = horner_d(terms[0].poly.coeffs(), l);
+            for (wj, t) in w.iter().zip(terms).skip(1) {
+                let (p, dp) = horner_d(t.poly.coeffs(), l);
+                let (sn, cs) = (om * t.delay).sin_cos();
+                let e = Complex64::new(wj * cs, -wj * sn);
+                v += p * e;
+                dv += (dp - p * t.delay) * e;
+            }
+            (v, dv)
+        };
 
         let l = Complex64::new(sigma, omega_max);
         let (mut v, mut dv) = at(omega_max);
         let mut phi = n as f64 * omega_max.atan2(sigma) + (v / (l.powu(n as u32) * a0)).arg();
         let mut om = omega_max;
         let mut steps = 0usize;
+        let (mut best, mut best_om) = (f64::INFINITY, omega_max);
         loop {
             let (sc, m2) = bounds(om);
-            if v.norm() <= MARGINAL_TOL * sc {
-                return Ok(RootCount::Marginal { omega: om });
+            let vn = v.norm();
+            if vn <= MARGINAL_TOL * sc {
+                return Ok((RootCount::Marginal { omega: om }, om));
+            }
+            if vn < best * sc {
+                best = vn / sc;
+                best_om = om;
             }
             if om == 0.0 {
                 break;
             }
-            let (dn, vn) = (dv.norm(), v.norm());
-            let step = 1.8 * vn / (dn + (dn * dn + 1.8 * m2 * vn).sqrt());
-            if !(step >= 1e-13 * omega_max) {
-                return Ok(RootCount::Marginal { omega: om });
+            let dn = dv.norm();
+            // the step t with t|D′| + t²M₂/2 = ρ|D|
+            let step_for = |rho: f64| 2.0 * rho * vn / (dn + (dn * dn + 2.0 * rho * m2 * vn).sqrt());
+            let safe = step_for(0.9);
+            if !(safe >= 1e-13 * omega_max) {
+                return Ok((RootCount::Marginal { omega: om }, om));
             }
-            let next = if step >= om { 0.0 } else { om - step };
-            let (v2, dv2) = at(next);
+            // An optimistic step first: the image of the step is a path of length at most
+            // t|D′| + t²M₂/2; if that is below |D_old| + |D_new| the path lies in an ellipse
+            // with foci D_old, D_new that excludes 0, so the principal arg(D_new/D_old) is
+            // its change. Otherwise the safe step (|ΔD| ≤ 0.9|D_old|) needs no check.
+            let bold = step_for(1.8);
+            let mut accepted = None;
+            if bold > safe {
+                let next = if bold >= om { 0.0 } else { om - bold };
+                let t = om - next;
+                let (v2, dv2) = at(next);
+                // |D| ≥ (|D_old| + |D_new| − length)/2 on the path: demand more than the
+                // marginal tolerance, so that a root near the line is still approached by
+                // safe steps and reported marginal
+                if vn + v2.norm() - (t * dn + 0.5 * t * t * m2) > 2.0 * MARGINAL_TOL * sc {
+                    accepted = Some((next, v2, dv2));
+                }
+            }
+            let (next, v2, dv2) = match accepted {
+                Some(a) => a,
+                None => {
+                    let next = if safe >= om { 0.0 } else { om - safe };
+                    let (v2, dv2) = at(next);
+                    (next, v2, dv2)
+                }
+            };
             phi += (v2 / v).arg();
             v = v2;
             dv = dv2;
@@ -223,6 +281,6 @@ impl MultiQuasiPolynomial {
         if (winding - nr).abs() > 1e-6 || nr < -0.5 {
             return Err(SpectrumError::CountFailed { winding });
         }
-        Ok(RootCount::Exact(nr as usize))
+        Ok((RootCount::Exact(nr as usize), best_om))
     }
 }

@@ -15,8 +15,9 @@ const NEWTON_ITER: usize = 50;
 enum Certificate {
     /// No root right of the returned line `Re λ = Re λ* + δ`.
     Rightmost(f64),
-    /// Some root lies right of `Re λ* + δ`: the candidate is not the rightmost.
-    Missed,
+    /// Some root lies right of the line `Re λ = s`: the candidate is not the rightmost;
+    /// `(s, ω)` with `ω` where `|D|` was smallest along that line (a Newton start).
+    Missed(Option<(f64, f64)>),
     /// The candidate lies too close to the neutral chain's strip to be certified.
     InChain,
 }
@@ -48,20 +49,23 @@ impl MultiQuasiPolynomial {
             if s <= floor {
                 return Ok(Certificate::InChain);
             }
-            match self.count_right_of(s)? {
-                RootCount::Exact(0) => return Ok(Certificate::Rightmost(s)),
-                RootCount::Exact(_) => return Ok(Certificate::Missed),
-                RootCount::Marginal { .. } => continue,
+            match self.count_walk(s)? {
+                (RootCount::Exact(0), _) => return Ok(Certificate::Rightmost(s)),
+                (RootCount::Exact(_), om) => return Ok(Certificate::Missed(Some((s, om)))),
+                (RootCount::Marginal { .. }, _) => continue,
             }
         }
-        Ok(Certificate::Missed)
+        Ok(Certificate::Missed(None))
     }
 
     /// The rightmost characteristic root, certified, and the number of roots with `Re λ > 0`.
     ///
     /// # Method
     /// 1. A warm start (e.g. the previous point of a sweep) is refined by Newton on `D`
-    ///    with the analytic `D′`.
+    ///    with the analytic `D′`. If the certificate below fails (a sweep crossing a
+    ///    switch of the rightmost branch), Newton restarts up to three times from the
+    ///    point of the certificate's line where `|D|/scale` was smallest — the root that
+    ///    overtook lies right of that line, usually near that point.
     /// 2. Otherwise, or if that root is not certified, the generator is collocated
     ///    ([`Pseudospectral::spectrum_multi`], `N = 24`, then 48 and 96) and its refined
     ///    roots sorted by real part.
@@ -110,9 +114,20 @@ impl MultiQuasiPolynomial {
             })
         };
         if let Some(w) = warm_start.filter(|w| w.re.is_finite() && w.im.is_finite()) {
-            if let Some(r) = self.newton_root(w) {
-                if let Certificate::Rightmost(line) = self.certify(&r, floor)? {
-                    return done(r, line);
+            let mut start = w;
+            // a sweep crossing a switch of the rightmost branch: the failed certificate's
+            // line points at the root that overtook (Newton from where |D| was smallest
+            // on it), a few times before falling back to collocation
+            for _ in 0..4 {
+                let Some(r) = self.newton_root(start) else {
+                    break;
+                };
+                match self.certify(&r, floor)? {
+                    Certificate::Rightmost(line) => return done(r, line),
+                    Certificate::Missed(Some((s, om))) if r.value.re < s => {
+                        start = Complex64::new(s, om);
+                    }
+                    _ => break,
                 }
             }
         }
@@ -136,7 +151,7 @@ impl MultiQuasiPolynomial {
                         });
                     }
                 }
-                Certificate::Missed => {}
+                Certificate::Missed(_) => {}
             }
         }
         Err(SpectrumError::RootSearchFailed(

@@ -521,3 +521,33 @@ fn bad_input_names_the_field_and_what_is_allowed() {
     let one = MultiQuasiPolynomial::new([(poly(&[1.0, 1.0]), 0.0), (poly(&[0.5]), 1.0)]).unwrap();
     assert!(TwoDelayCrossing::from_quasi(&one).is_err());
 }
+
+/// A warm-chained sweep of the delay plane (serpentine 10 × 10, τ_P ∈ [0.05, 0.32],
+/// τ_D ∈ [0.2, 0.335], the benchmark's grid) gives, at every point, the root and count of a
+/// cold start (collocation): the switches between the real and the oscillatory rightmost
+/// branch (about one per row here) must be caught by the certificate, not by luck.
+#[test]
+fn warm_chained_sweep_equals_cold_starts_across_branch_switches() {
+    let pl = plant();
+    let mut prev = None;
+    let mut kinds = (0, 0);
+    for i in 0..10 {
+        for j in 0..10 {
+            let j = if i % 2 == 0 { j } else { 9 - j };
+            let (tp, td) = (0.05 + 0.03 * i as f64, 0.2 + 0.015 * j as f64);
+            let d = pl.pd_two_delays(0.5, 0.2, tp, td).unwrap();
+            let warm = d.rightmost_root(prev).unwrap();
+            let cold = d.rightmost_root(None).unwrap();
+            let (w, c) = (warm.root.unwrap().value, cold.root.unwrap().value);
+            assert!((w - c).norm() <= 1e-9 * (1.0 + c.norm()), "({tp}, {td}): {w} vs {c}");
+            assert_eq!(warm.unstable, cold.unstable);
+            if c.im == 0.0 {
+                kinds.0 += 1;
+            } else {
+                kinds.1 += 1;
+            }
+            prev = Some(w);
+        }
+    }
+    assert!(kinds.0 > 20 && kinds.1 > 20, "both branches are rightmost somewhere: {kinds:?}");
+}
