@@ -81,7 +81,7 @@ impl MultiQuasiPolynomial {
             let mut dv = 0.0;
             for (k, &sk) in s.iter().enumerate() {
                 let m = (n - k) as f64;
-                let t = sk * r.powf(-m);
+                let t = sk / r.powi(m as i32);
                 v -= t;
                 dv += m * t / r;
             }
@@ -92,18 +92,17 @@ impl MultiQuasiPolynomial {
                 .enumerate()
                 .map(|(k, &sk)| (sk / a).powf(1.0 / (n - k) as f64))
                 .fold(0.0, f64::max);
+        // From Fujiwara's bound the first Newton step lands at or left of R (the function
+        // is increasing and concave); from there the iterates increase monotonically to R,
+        // so stop as soon as they stop increasing.
         let mut r = fujiwara;
-        for _ in 0..100 {
+        for it in 0..60 {
             let (v, dv) = h(r);
             let next = r - v / dv;
-            if !(next.is_finite() && next > 0.0) {
+            if !(next.is_finite() && next > 0.0) || (it > 0 && next <= r) {
                 break;
             }
-            let done = (next - r).abs() <= 1e-15 * r;
             r = next;
-            if done {
-                break;
-            }
         }
         let r = r * (1.0 + 1e-9);
         Ok(if r.is_finite() && h(r).0 > 0.0 && r <= fujiwara {
@@ -163,13 +162,14 @@ impl MultiQuasiPolynomial {
     /// (certified argument tracking); G. Stépán, *Retarded Dynamical Systems*, Longman 1989,
     /// ch. 2 (counting roots of quasi-polynomials along the imaginary axis).
     pub fn count_right_of(&self, sigma: f64) -> Result<RootCount> {
-        Ok(self.count_walk(sigma)?.0)
+        Ok(self.count_walk(sigma, None)?.0)
     }
 
     /// [`MultiQuasiPolynomial::count_right_of`], and the frequency `ω` of the sample where
-    /// `|D(σ+iω)|/scale` was smallest: a starting point for Newton towards a root near the
-    /// line when the count is not zero.
-    pub(crate) fn count_walk(&self, sigma: f64) -> Result<(RootCount, f64)> {
+    /// `|D(σ+iω)|/scale`, deflated by a known root pair `known` (divided by
+    /// `|λ − r||λ − r̄|/(1 + |λ|)²`), was smallest: a starting point for Newton towards
+    /// another root near the line when the count is not zero.
+    pub(crate) fn count_walk(&self, sigma: f64, known: Option<Complex64>) -> Result<(RootCount, f64)> {
         let r = self.root_radius(sigma)?;
         let mut omega_max = 1.01 * r + (-sigma).max(0.0);
         if omega_max <= 0.0 {
@@ -228,8 +228,13 @@ impl MultiQuasiPolynomial {
             if vn <= MARGINAL_TOL * sc {
                 return Ok((RootCount::Marginal { omega: om }, om));
             }
-            if vn < best * sc {
-                best = vn / sc;
+            let mut rel = vn / sc;
+            if let Some(k) = known {
+                let l = Complex64::new(sigma, om);
+                rel *= (1.0 + l.norm()).powi(2) / ((l - k).norm() * (l - k.conj()).norm());
+            }
+            if rel < best {
+                best = rel;
                 best_om = om;
             }
             if om == 0.0 {

@@ -13,8 +13,8 @@ const NEWTON_ITER: usize = 50;
 
 /// What certifying a candidate rightmost root found.
 enum Certificate {
-    /// No root right of the returned line `Re λ = Re λ* + δ`.
-    Rightmost(f64),
+    /// `λ*` is the rightmost root; the unstable count when the certificate implies it.
+    Rightmost(Option<RootCount>),
     /// Some root lies right of the line `Re λ = s`: the candidate is not the rightmost;
     /// `(s, ω)` with `ω` where `|D|` was smallest along that line (a Newton start).
     Missed(Option<(f64, f64)>),
@@ -42,15 +42,71 @@ impl MultiQuasiPolynomial {
         })
     }
 
+    /// Newton on `D(λ)/((λ − k)(λ − k̄))` from `l0`: a root other than the known `k`
+    /// (to be polished on `D` itself).
+    fn newton_deflated(&self, l0: Complex64, k: Complex64) -> Option<Complex64> {
+        let mut l = l0;
+        for _ in 0..40 {
+            let (v, dv) = self.eval_with_derivative(l);
+            let mut q = dv / v;
+            q -= (l - k).inv();
+            if k.im != 0.0 {
+                q -= (l - k.conj()).inv();
+            }
+            let step = q.inv();
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                return None;
+            }
+            l -= step;
+            if step.norm() <= 1e-10 * (1.0 + l.norm()) {
+                break;
+            }
+        }
+        Some(l)
+    }
+
     /// `δ = 10⁻⁷(1 + |λ|)`, then `10⁻⁵(1 + |λ|)` if the count is marginal at the first line.
     fn certify(&self, r: &Root, floor: f64) -> Result<Certificate> {
+        let z = r.value;
+        let size = 1.0 + z.norm();
+        let pair = if z.im == 0.0 { 1 } else { 2 };
+        // The unstable count implied by "the roots right of a line left of 0 are exactly
+        // λ* (and its conjugate)": 0 or `pair`; none if λ* is too close to the axis.
+        let implied = |line: f64| -> Option<RootCount> {
+            if z.re.abs() <= 1e-7 * size || line > 0.0 {
+                None
+            } else if z.re < 0.0 {
+                Some(RootCount::Exact(0))
+            } else {
+                Some(RootCount::Exact(pair))
+            }
+        };
+        // 1. A line well left of λ*: if exactly λ* (and λ̄*) lie right of it, λ* is the
+        //    rightmost. The walk passes λ* at a distance η, so it is short.
+        let eta = 0.1 * (1.0 + z.re.abs());
+        let left = z.re - eta;
+        if left > floor {
+            if let (RootCount::Exact(k), _) = self.count_walk(left, None)? {
+                if k == pair {
+                    return Ok(Certificate::Rightmost(implied(left)));
+                }
+            }
+        }
+        // 2. A line just right of λ*: nothing may lie right of it.
         for rel in [1e-7, 1e-5] {
-            let s = r.value.re + rel * (1.0 + r.value.norm());
+            let s = z.re + rel * size;
             if s <= floor {
                 return Ok(Certificate::InChain);
             }
-            match self.count_walk(s)? {
-                (RootCount::Exact(0), _) => return Ok(Certificate::Rightmost(s)),
+            match self.count_walk(s, Some(z))? {
+                (RootCount::Exact(0), _) => {
+                    let unstable = if s <= 0.0 {
+                        Some(RootCount::Exact(0))
+                    } else {
+                        None
+                    };
+                    return Ok(Certificate::Rightmost(unstable));
+                }
                 (RootCount::Exact(_), om) => return Ok(Certificate::Missed(Some((s, om)))),
                 (RootCount::Marginal { .. }, _) => continue,
             }
@@ -63,20 +119,25 @@ impl MultiQuasiPolynomial {
     /// # Method
     /// 1. A warm start (e.g. the previous point of a sweep) is refined by Newton on `D`
     ///    with the analytic `D′`. If the certificate below fails (a sweep crossing a
-    ///    switch of the rightmost branch), Newton restarts up to three times from the
-    ///    point of the certificate's line where `|D|/scale` was smallest — the root that
-    ///    overtook lies right of that line, usually near that point.
+    ///    switch of the rightmost branch), Newton restarts up to three times: from the
+    ///    point of the certificate's line where `|D|/scale`, deflated by the rejected root,
+    ///    was smallest, on `D/((λ − r)(λ − r̄))` (so it cannot return to `r`), then polished
+    ///    on `D`. The root that overtook lies right of that line, usually near that point.
     /// 2. Otherwise, or if that root is not certified, the generator is collocated
     ///    ([`Pseudospectral::spectrum_multi`], `N = 24`, then 48 and 96) and its refined
     ///    roots sorted by real part.
     /// 3. A candidate `λ*` is accepted only if the independent count
-    ///    ([`MultiQuasiPolynomial::count_right_of`]) finds no root right of
-    ///    `Re λ* + δ`, `δ = 10⁻⁷(1 + |λ*|)` (`10⁻⁵(1 + |λ*|)` if that line is marginal). So the
-    ///    answer is never "a root, but not the rightmost" by more than `δ`.
+    ///    ([`MultiQuasiPolynomial::count_right_of`]) certifies it: either exactly `λ*` (with
+    ///    `λ̄*`: a count of 1 for a real, 2 for a complex root) lies right of the line
+    ///    `Re λ = Re λ* − η`, `η = 0.1(1 + |Re λ*|)` (a short walk: it passes `λ*` at a
+    ///    distance `η`), or, failing that, no root lies right of `Re λ* + δ`,
+    ///    `δ = 10⁻⁷(1 + |λ*|)` (`10⁻⁵(1 + |λ*|)` if that line is marginal). So the answer is
+    ///    never "a root, but not the rightmost" by more than `δ`.
     ///
-    /// The unstable count is then free when `Re λ* + δ ≤ 0` (no root right of a line left of
-    /// the axis: `Exact(0)`), and one more count at `σ = 0` otherwise. A warm start that
-    /// certifies costs one Newton run and one count: the fast path of a sweep.
+    /// The unstable count follows from the certificate when its line is left of the axis
+    /// (the roots right of it are known: `Exact(0)`, or `Exact(1 or 2)` when `Re λ* > 0`),
+    /// otherwise it is one more count at `σ = 0`. A warm start that certifies costs one
+    /// Newton run and one count: the fast path of a sweep.
     ///
     /// A polynomial (no positive delay) takes its roots from the companion eigenvalues
     /// through the same path.
@@ -100,11 +161,10 @@ impl MultiQuasiPolynomial {
         } else {
             f64::NEG_INFINITY
         };
-        let done = |root: Root, line: f64| -> Result<Rightmost> {
-            let unstable = if line <= 0.0 {
-                RootCount::Exact(0)
-            } else {
-                self.count_unstable()?
+        let done = |root: Root, implied: Option<RootCount>| -> Result<Rightmost> {
+            let unstable = match implied {
+                Some(c) => c,
+                None => self.count_unstable()?,
             };
             Ok(Rightmost {
                 root: Some(root),
@@ -123,9 +183,12 @@ impl MultiQuasiPolynomial {
                     break;
                 };
                 match self.certify(&r, floor)? {
-                    Certificate::Rightmost(line) => return done(r, line),
+                    Certificate::Rightmost(u) => return done(r, u),
                     Certificate::Missed(Some((s, om))) if r.value.re < s => {
-                        start = Complex64::new(s, om);
+                        match self.newton_deflated(Complex64::new(s, om), r.value) {
+                            Some(z) => start = z,
+                            None => break,
+                        }
                     }
                     _ => break,
                 }
@@ -138,7 +201,7 @@ impl MultiQuasiPolynomial {
                 continue;
             };
             match self.certify(&top, floor)? {
-                Certificate::Rightmost(line) => return done(top, line),
+                Certificate::Rightmost(u) => return done(top, u),
                 Certificate::InChain => {
                     // nothing certifiable right of the chain's resolution line, if the count
                     // agrees that nothing lies there
