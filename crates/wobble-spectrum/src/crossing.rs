@@ -100,7 +100,11 @@ impl TwoDelayCrossing {
     pub fn new(a0: Poly, a1: Poly, a2: Poly) -> Result<Self> {
         for (k, p) in [&a0, &a1, &a2].into_iter().enumerate() {
             if p.is_zero() {
-                return Err(invalid(format!("polynomial a_{k}"), 0.0, "a nonzero polynomial"));
+                return Err(invalid(
+                    format!("polynomial a_{k}"),
+                    0.0,
+                    "a nonzero polynomial",
+                ));
             }
         }
         let roots = [a0.roots()?, a1.roots()?, a2.roots()?];
@@ -198,7 +202,11 @@ impl TwoDelayCrossing {
             return None;
         }
         let iw = Complex64::new(0.0, omega);
-        let r: Vec<f64> = self.a.iter().map(|p| horner(p.coeffs(), iw).norm()).collect();
+        let r: Vec<f64> = self
+            .a
+            .iter()
+            .map(|p| horner(p.coeffs(), iw).norm())
+            .collect();
         let (r0, r1, r2) = (r[0], r[1], r[2]);
         if !(r0 > 0.0 && r1 > 0.0 && r2 > 0.0) {
             return None;
@@ -232,7 +240,12 @@ impl TwoDelayCrossing {
     /// Frequencies finite and `> 0`, strictly ascending; box sides finite and `≥ 0`
     /// ([`crate::SpectrumError::InvalidInput`] otherwise). Frequencies outside the crossing
     /// set contribute nothing.
-    pub fn curves(&self, omegas: &[f64], tau1_max: f64, tau2_max: f64) -> Result<Vec<CrossingCurve>> {
+    pub fn curves(
+        &self,
+        omegas: &[f64],
+        tau1_max: f64,
+        tau2_max: f64,
+    ) -> Result<Vec<CrossingCurve>> {
         for (name, v) in [("tau1_max", tau1_max), ("tau2_max", tau2_max)] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(invalid(name, v, "finite and >= 0"));
@@ -246,7 +259,11 @@ impl TwoDelayCrossing {
                 return Err(invalid(
                     format!("omega[{i}]"),
                     w,
-                    format!("> omega[{}] = {} (strictly ascending)", i - 1, wobble_fmt::num(omegas[i - 1])),
+                    format!(
+                        "> omega[{}] = {} (strictly ascending)",
+                        i - 1,
+                        wobble_fmt::num(omegas[i - 1])
+                    ),
                 ));
             }
         }

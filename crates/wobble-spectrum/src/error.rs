@@ -109,7 +109,11 @@ pub(crate) fn check_delay(tau: f64) -> Result<()> {
 }
 
 /// `InvalidInput` with the given field, value and allowed range.
-pub(crate) fn invalid(field: impl Into<String>, value: f64, allowed: impl Into<String>) -> SpectrumError {
+pub(crate) fn invalid(
+    field: impl Into<String>,
+    value: f64,
+    allowed: impl Into<String>,
+) -> SpectrumError {
     SpectrumError::InvalidInput {
         field: field.into(),
         value,

@@ -98,7 +98,10 @@ impl MultiQuasiPolynomial {
         for t in &merged[1..] {
             if t.poly.degree() > n {
                 return Err(invalid(
-                    format!("degree of the polynomial at delay {}", wobble_fmt::num(t.delay)),
+                    format!(
+                        "degree of the polynomial at delay {}",
+                        wobble_fmt::num(t.delay)
+                    ),
                     t.poly.degree() as f64,
                     format!("<= deg P_0 = {n} (a higher degree is an advanced equation)"),
                 ));
@@ -153,7 +156,9 @@ impl MultiQuasiPolynomial {
 
     /// True if some delayed polynomial has the full degree `n`.
     pub fn is_neutral(&self) -> bool {
-        self.terms[1..].iter().any(|t| t.poly.degree() == self.degree)
+        self.terms[1..]
+            .iter()
+            .any(|t| t.poly.degree() == self.degree)
     }
 
     /// `D(λ)`.
@@ -310,7 +315,13 @@ impl DifferenceOperator {
             };
         }
         let hi = monotone_root(
-            |s| terms.iter().map(|&(h, c)| c.abs() * (-s * h).exp()).sum::<f64>() - 1.0,
+            |s| {
+                terms
+                    .iter()
+                    .map(|&(h, c)| c.abs() * (-s * h).exp())
+                    .sum::<f64>()
+                    - 1.0
+            },
             false,
         );
         let &(hm, cm) = terms.last().expect("nonempty");
@@ -342,7 +353,10 @@ fn commensurate_abscissa(terms: &[(f64, f64)]) -> Option<f64> {
     let hm = terms.last()?.0;
     for m in 1..=64usize {
         let base = hm / m as f64;
-        let ks: Vec<usize> = terms.iter().map(|t| (t.0 / base).round() as usize).collect();
+        let ks: Vec<usize> = terms
+            .iter()
+            .map(|t| (t.0 / base).round() as usize)
+            .collect();
         let fits = terms
             .iter()
             .zip(&ks)
@@ -394,7 +408,13 @@ impl SkaterPlant {
     /// ## Requirements
     /// Finite coefficients and gains; `τ_P`, `τ_D` finite and `≥ 0`
     /// ([`SpectrumError::InvalidInput`] naming `tau_P` / `tau_D` otherwise).
-    pub fn pd_two_delays(&self, p: f64, d: f64, tau_p: f64, tau_d: f64) -> Result<MultiQuasiPolynomial> {
+    pub fn pd_two_delays(
+        &self,
+        p: f64,
+        d: f64,
+        tau_p: f64,
+        tau_d: f64,
+    ) -> Result<MultiQuasiPolynomial> {
         self.check(&[p, d])?;
         for (name, v) in [("tau_P", tau_p), ("tau_D", tau_d)] {
             if !(v.is_finite() && v >= 0.0) {

@@ -56,7 +56,14 @@ impl MultiQuasiPolynomial {
         let terms = self.terms();
         let a0 = terms[0].poly.leading().abs();
         let mut neutral = 0.0;
-        let mut s = vec![0.0; n];
+        let mut small = [0.0f64; 8];
+        let mut heap = Vec::new();
+        let s: &mut [f64] = if n <= 8 {
+            &mut small[..n]
+        } else {
+            heap.resize(n, 0.0);
+            &mut heap
+        };
         for t in terms {
             let w = (-sigma * t.delay).exp();
             let c = t.poly.coeffs();
@@ -169,7 +176,11 @@ impl MultiQuasiPolynomial {
     /// `|D(σ+iω)|/scale`, deflated by a known root pair `known` (divided by
     /// `|λ − r||λ − r̄|/(1 + |λ|)²`), was smallest: a starting point for Newton towards
     /// another root near the line when the count is not zero.
-    pub(crate) fn count_walk(&self, sigma: f64, known: Option<Complex64>) -> Result<(RootCount, f64)> {
+    pub(crate) fn count_walk(
+        &self,
+        sigma: f64,
+        known: Option<Complex64>,
+    ) -> Result<(RootCount, f64)> {
         let r = self.root_radius(sigma)?;
         let mut omega_max = 1.01 * r + (-sigma).max(0.0);
         if omega_max <= 0.0 {
@@ -222,6 +233,9 @@ impl MultiQuasiPolynomial {
         let mut om = omega_max;
         let mut steps = 0usize;
         let (mut best, mut best_om) = (f64::INFINITY, omega_max);
+        // the optimistic step is tried only while |D| is not falling (approaching a root it
+        // is mostly refused, and each refusal costs an evaluation)
+        let mut rising = true;
         loop {
             let (sc, m2) = bounds(om);
             let vn = v.norm();
@@ -242,9 +256,11 @@ impl MultiQuasiPolynomial {
             }
             let dn = dv.norm();
             // the step t with t|D′| + t²M₂/2 = ρ|D|
-            let step_for = |rho: f64| 2.0 * rho * vn / (dn + (dn * dn + 2.0 * rho * m2 * vn).sqrt());
+            let step_for =
+                |rho: f64| 2.0 * rho * vn / (dn + (dn * dn + 2.0 * rho * m2 * vn).sqrt());
             let safe = step_for(0.9);
-            if !(safe >= 1e-13 * omega_max) {
+            // (a NaN step, from a non-finite D, stops here too)
+            if safe.is_nan() || safe < 1e-13 * omega_max {
                 return Ok((RootCount::Marginal { omega: om }, om));
             }
             // An optimistic step first: the image of the step is a path of length at most
@@ -253,7 +269,7 @@ impl MultiQuasiPolynomial {
             // its change. Otherwise the safe step (|ΔD| ≤ 0.9|D_old|) needs no check.
             let bold = step_for(1.8);
             let mut accepted = None;
-            if bold > safe {
+            if rising && bold > safe {
                 let next = if bold >= om { 0.0 } else { om - bold };
                 let t = om - next;
                 let (v2, dv2) = at(next);
@@ -273,6 +289,7 @@ impl MultiQuasiPolynomial {
                 }
             };
             phi += (v2 / v).arg();
+            rising = v2.norm() >= vn;
             v = v2;
             dv = dv2;
             om = next;

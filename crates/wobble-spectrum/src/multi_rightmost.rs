@@ -48,6 +48,10 @@ impl MultiQuasiPolynomial {
         let mut l = l0;
         for _ in 0..40 {
             let (v, dv) = self.eval_with_derivative(l);
+            if v.norm() <= 1e-15 * self.scale(l) {
+                // at a root to rounding: D′/D would be infinite
+                return Some(l);
+            }
             let mut q = dv / v;
             q -= (l - k).inv();
             if k.im != 0.0 {

@@ -8,8 +8,8 @@ use num_complex::Complex64;
 use proptest::prelude::*;
 use wobble_spectrum::{
     count_unstable, rightmost_root, MultiQuasiPolynomial, NeutralChain, NeutralDde, Poly,
-    Pseudospectral, PseudospectralOptions, QuasiPolynomial, RootCount, SkaterPlant,
-    SpectrumError, TwoDelayCrossing,
+    Pseudospectral, PseudospectralOptions, QuasiPolynomial, RootCount, SkaterPlant, SpectrumError,
+    TwoDelayCrossing,
 };
 
 /// The thesis's plant (Chapter 3.4): g = α_g², s = α_st² + α_V²θ_h, a = α_V θ_a.
@@ -61,7 +61,10 @@ fn equal_delays_reproduce_the_one_delay_skater() {
     assert!((x1 - xm).norm() <= 1e-12, "{x1} vs {xm}");
     assert!((xm - Complex64::new(-0.453_563_937_154_6, 3.216_020_711_219)).norm() < 1e-9);
     assert_eq!(rm.unstable, RootCount::Exact(0));
-    assert_eq!(multi.count_unstable().unwrap(), count_unstable(&one).unwrap());
+    assert_eq!(
+        multi.count_unstable().unwrap(),
+        count_unstable(&one).unwrap()
+    );
     // an unstable point of the same family: counts agree too (2, from the one-delay count)
     let (s, a) = (plant().s, plant().a);
     let one_u = QuasiPolynomial::second_order(a * 0.05, s * 0.05 + a, s, g, tau).unwrap();
@@ -129,7 +132,9 @@ fn two_delay_rightmost_root_by_independent_methods() {
         RootCount::Exact(spec.roots.iter().filter(|x| x.value.re > 0.0).count())
     );
     // warm start from a sweep neighbour gives the same root
-    let warm = d.rightmost_root(Some(r + Complex64::new(0.01, -0.02))).unwrap();
+    let warm = d
+        .rightmost_root(Some(r + Complex64::new(0.01, -0.02)))
+        .unwrap();
     assert!((warm.root.unwrap().value - r).norm() <= 1e-12);
 }
 
@@ -148,7 +153,10 @@ fn crossing_curve_points_are_axis_roots_and_the_count_jumps_by_two() {
     let set = x.crossing_set().unwrap();
     assert!(!set.is_empty());
     let (lo, hi) = set[0];
-    assert!(hi.is_finite(), "|a_0| ~ ω² beats |a_1| + |a_2| at large ω since a d < 1");
+    assert!(
+        hi.is_finite(),
+        "|a_0| ~ ω² beats |a_1| + |a_2| at large ω since a d < 1"
+    );
     // the triangle degenerates at the ends of Ω (θ ∈ {0, π}): the two branches meet there,
     // up to a 2π shift of the labels
     let tp = 2.0 * std::f64::consts::PI;
@@ -176,7 +184,11 @@ fn crossing_curve_points_are_axis_roots_and_the_count_jumps_by_two() {
                 RootCount::Marginal { .. }
             ));
             let eps = 1e-4;
-            let n = |t2: f64| pl.pd_two_delays(p, dg, pt.tau1, t2).unwrap().count_unstable();
+            let n = |t2: f64| {
+                pl.pd_two_delays(p, dg, pt.tau1, t2)
+                    .unwrap()
+                    .count_unstable()
+            };
             let (a, b) = (n(pt.tau2 - eps), n(pt.tau2 + eps));
             if let (Ok(RootCount::Exact(a)), Ok(RootCount::Exact(b))) = (a, b) {
                 assert_eq!(a.abs_diff(b), 2, "{pt:?}: {a} vs {b}");
@@ -196,12 +208,9 @@ fn positive_feedback_two_delays_rightmost_is_the_constructed_real_root() {
     let (b, c, t1, t2): (f64, f64, f64, f64) = (-0.8, -0.5, 1.0, 2f64.sqrt());
     for xs in [-0.3f64, 0.25] {
         let a = -xs - b * (-xs * t1).exp() - c * (-xs * t2).exp();
-        let d = MultiQuasiPolynomial::new([
-            (poly(&[a, 1.0]), 0.0),
-            (poly(&[b]), t1),
-            (poly(&[c]), t2),
-        ])
-        .unwrap();
+        let d =
+            MultiQuasiPolynomial::new([(poly(&[a, 1.0]), 0.0), (poly(&[b]), t1), (poly(&[c]), t2)])
+                .unwrap();
         let r = d.rightmost_root(None).unwrap();
         let root = r.root.unwrap().value;
         assert!((root - Complex64::new(xs, 0.0)).norm() <= 1e-12, "{root}");
@@ -220,12 +229,8 @@ fn constructed_axis_root_lies_on_the_closed_form_crossing_curve() {
     let (w, t1, t2, b): (f64, f64, f64, f64) = (1.3, 0.7, 1.9, 0.6);
     let c = (w - b * (w * t1).sin()) / (w * t2).sin();
     let a = -b * (w * t1).cos() - c * (w * t2).cos();
-    let d = MultiQuasiPolynomial::new([
-        (poly(&[a, 1.0]), 0.0),
-        (poly(&[b]), t1),
-        (poly(&[c]), t2),
-    ])
-    .unwrap();
+    let d = MultiQuasiPolynomial::new([(poly(&[a, 1.0]), 0.0), (poly(&[b]), t1), (poly(&[c]), t2)])
+        .unwrap();
     let l = Complex64::new(0.0, w);
     assert!(d.eval(l).norm() <= 1e-14 * d.scale(l));
     match d.count_unstable().unwrap() {
@@ -317,11 +322,14 @@ fn gamma_order_one_is_the_ode_with_one_extra_state() {
 #[test]
 fn gamma_order_to_infinity_converges_to_the_fixed_delay_at_rate_one_over_n() {
     let (c, b, k, g, tau) = common::thesis_point();
-    let fixed = rightmost_root(&QuasiPolynomial::second_order(c, b, k, g, tau).unwrap(), None)
-        .unwrap()
-        .root
-        .unwrap()
-        .value;
+    let fixed = rightmost_root(
+        &QuasiPolynomial::second_order(c, b, k, g, tau).unwrap(),
+        None,
+    )
+    .unwrap()
+    .root
+    .unwrap()
+    .value;
     let mut errs = Vec::new();
     let mut warm = Some(fixed);
     for n in [8u32, 16, 32, 64] {
@@ -331,7 +339,10 @@ fn gamma_order_to_infinity_converges_to_the_fixed_delay_at_rate_one_over_n() {
         assert!(root.residual <= 1e-12);
         // the same root from collocation (companion eigenvalues, no delay) + Newton
         let top = collocation(&d, 24).rightmost().unwrap().value;
-        assert!((top - root.value).norm() <= 1e-9 * (1.0 + top.norm()), "n = {n}");
+        assert!(
+            (top - root.value).norm() <= 1e-9 * (1.0 + top.norm()),
+            "n = {n}"
+        );
         warm = Some(root.value);
         errs.push((root.value - fixed).norm());
         // smooth kernel: retarded, no neutral chain
@@ -343,8 +354,15 @@ fn gamma_order_to_infinity_converges_to_the_fixed_delay_at_rate_one_over_n() {
         assert!((1.85..2.15).contains(r), "{ratios:?}");
     }
     assert!((ratios[2] - 2.0).abs() < 0.05, "{ratios:?}");
-    let n4 = plant().pd_gamma(0.5, 0.2, tau, 4).unwrap().rightmost_root(None).unwrap();
-    eprintln!("gamma n = 4 rightmost {:?}, unstable {:?}", n4.root, n4.unstable);
+    let n4 = plant()
+        .pd_gamma(0.5, 0.2, tau, 4)
+        .unwrap()
+        .rightmost_root(None)
+        .unwrap();
+    eprintln!(
+        "gamma n = 4 rightmost {:?}, unstable {:?}",
+        n4.root, n4.unstable
+    );
 }
 
 /// The difference operator with two neutral delays h, 2h is a quadratic in z = e^{−λh}:
@@ -466,8 +484,8 @@ fn bad_input_names_the_field_and_what_is_allowed() {
     assert!(msg(e).contains("kernel order"));
     let e = plant().pd_gamma(0.5, 0.2, -1.0, 2).unwrap_err();
     assert!(msg(e).contains("kernel mean"));
-    let e = MultiQuasiPolynomial::new([(poly(&[1.0, 1.0]), 0.0), (poly(&[1.0]), -0.5)])
-        .unwrap_err();
+    let e =
+        MultiQuasiPolynomial::new([(poly(&[1.0, 1.0]), 0.0), (poly(&[1.0]), -0.5)]).unwrap_err();
     assert!(msg(e).contains("delay h of term 1"));
     let e = MultiQuasiPolynomial::new([(poly(&[2.0]), 0.0), (poly(&[1.0]), 0.5)]).unwrap_err();
     assert!(msg(e).contains("P_0"));
@@ -539,7 +557,10 @@ fn warm_chained_sweep_equals_cold_starts_across_branch_switches() {
             let warm = d.rightmost_root(prev).unwrap();
             let cold = d.rightmost_root(None).unwrap();
             let (w, c) = (warm.root.unwrap().value, cold.root.unwrap().value);
-            assert!((w - c).norm() <= 1e-9 * (1.0 + c.norm()), "({tp}, {td}): {w} vs {c}");
+            assert!(
+                (w - c).norm() <= 1e-9 * (1.0 + c.norm()),
+                "({tp}, {td}): {w} vs {c}"
+            );
             assert_eq!(warm.unstable, cold.unstable);
             if c.im == 0.0 {
                 kinds.0 += 1;
@@ -549,5 +570,8 @@ fn warm_chained_sweep_equals_cold_starts_across_branch_switches() {
             prev = Some(w);
         }
     }
-    assert!(kinds.0 > 20 && kinds.1 > 20, "both branches are rightmost somewhere: {kinds:?}");
+    assert!(
+        kinds.0 > 20 && kinds.1 > 20,
+        "both branches are rightmost somewhere: {kinds:?}"
+    );
 }
