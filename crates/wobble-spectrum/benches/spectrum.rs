@@ -6,7 +6,7 @@
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use wobble_spectrum::{
     count_unstable, count_unstable_sampled, rightmost_root, Complex64, Poly, Pseudospectral,
-    PseudospectralOptions, QuasiPolynomial, SkaterPlant,
+    PseudospectralOptions, QuasiPolynomial, SkaterPlant, TwoDelayCrossing,
 };
 
 /// Thesis Chapter 3.4 point: α_g² = 9.81/0.85, α_st² = 100/(75·0.85²),
@@ -201,5 +201,34 @@ fn two_delays(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, poly_roots, hurwitz, rightmost, count, two_delays);
+/// The delay-plane chart's curves: crossing set and 2000 frequencies per interval of it,
+/// both branches, every 2π shift inside [0, 1] × [0, 1] (s).
+fn crossing_curves(c: &mut Criterion) {
+    let pl = plant();
+    let d = pl.pd_two_delays(0.5, 0.2, 0.1, 0.294).unwrap();
+    let (x, _) = TwoDelayCrossing::from_quasi(&d).unwrap();
+    c.bench_function("crossing_curves_skater_2000_omegas", |b| {
+        b.iter(|| {
+            let mut n = 0;
+            for (lo, hi) in x.crossing_set().unwrap() {
+                let hi = hi.min(1e3);
+                let w: Vec<f64> = (1..=2000)
+                    .map(|i| lo + (hi - lo) * i as f64 / 2001.0)
+                    .collect();
+                n += x.curves(&w, 1.0, 1.0).unwrap().len();
+            }
+            black_box(n)
+        })
+    });
+}
+
+criterion_group!(
+    benches,
+    poly_roots,
+    hurwitz,
+    rightmost,
+    count,
+    two_delays,
+    crossing_curves
+);
 criterion_main!(benches);

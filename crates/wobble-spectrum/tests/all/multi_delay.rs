@@ -467,6 +467,30 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    /// The same on the neutral two-delay PD skater (neutral at τ_D, a d ≤ 0.35 so the
+    /// difference operator is strongly stable): gains and delays drawn around the thesis
+    /// point, collocation with 48 nodes (roots right of the axis have |λ| < R ≈ 10 here, so
+    /// |Im λ| · τ_max stays well below N).
+    #[test]
+    fn count_equals_collocation_on_the_neutral_two_delay_skater(
+        p in 0.2f64..1.5, dg in 0.0f64..0.6, tp in 0.0f64..0.4, td in 0.02f64..0.4,
+    ) {
+        let d = plant().pd_two_delays(p, dg, tp, td).unwrap();
+        let spec = collocation(&d, 48);
+        let near = spec.roots.iter().any(|x| x.value.re.abs() < 1e-6 * (1.0 + x.value.norm()));
+        prop_assume!(!near);
+        let n_ps = spec.roots.iter().filter(|x| x.value.re > 0.0).count();
+        prop_assert_eq!(d.count_unstable().unwrap(), RootCount::Exact(n_ps), "{:?}", d);
+        let fast = d.rightmost_root(None).unwrap();
+        prop_assert_eq!(fast.unstable, RootCount::Exact(n_ps));
+        if let (Some(r), Some(top)) = (fast.root, spec.rightmost()) {
+            prop_assert!((r.value.re - top.value.re).abs() <= 1e-8 * (1.0 + top.value.norm()));
+        }
+    }
+}
+
 #[test]
 fn bad_input_names_the_field_and_what_is_allowed() {
     let msg = |e: SpectrumError| e.to_string();
