@@ -2,7 +2,7 @@
 //! provably holds every root right of the line — no eigenvalues, no polynomial roots.
 
 use crate::count::{RootCount, MARGINAL_TOL};
-use crate::error::{check_finite, Result, SpectrumError};
+use crate::error::{check_finite, invalid, Result, SpectrumError};
 use crate::multi::MultiQuasiPolynomial;
 use crate::poly::horner_d;
 use num_complex::Complex64;
@@ -45,7 +45,8 @@ impl MultiQuasiPolynomial {
     /// `A > 0`, i.e. `Σ_{j≥1} e^{−σh_j}|p_jn/a_0| < 1`: automatic for a retarded equation,
     /// for a neutral one true for `σ` right of the strip of its [`crate::DifferenceOperator`]
     /// when it is strongly stable ([`SpectrumError::UnstableDifferenceOperator`] with that
-    /// sum otherwise).
+    /// sum otherwise). `σ` finite ([`SpectrumError::NonFinite`]) and not so far left that
+    /// `e^{−σh_j}` overflows ([`SpectrumError::InvalidInput`] naming `shift sigma`).
     ///
     /// ## Reference
     /// A.-L. Cauchy, *Exercices de mathématiques* IV (1829) (the bound by the positive root);
@@ -74,8 +75,18 @@ impl MultiQuasiPolynomial {
                 neutral += w * t.poly.coeff(n).abs();
             }
         }
+        if !neutral.is_finite() || s.iter().any(|x| !x.is_finite()) {
+            return Err(invalid(
+                "shift sigma",
+                sigma,
+                format!(
+                    "sigma with finite weights e^(-sigma h_j), i.e. sigma > -700/h_max = {}",
+                    wobble_fmt::num(-700.0 / self.max_delay())
+                ),
+            ));
+        }
         let a = a0 - neutral;
-        if !(a > 0.0 && a.is_finite()) || s.iter().any(|x| !x.is_finite()) {
+        if !(a > 0.0) {
             return Err(SpectrumError::UnstableDifferenceOperator {
                 ratio: neutral / a0,
             });
@@ -203,7 +214,7 @@ impl MultiQuasiPolynomial {
         let w: &[f64] = w;
         // scale and M₂ at λ = σ + iω
         let bounds = |om: f64| -> (f64, f64) {
-            let rr = sigma.hypot(om);
+            let rr = (sigma * sigma + om * om).sqrt();
             let (mut sc, mut m2) = (0.0, 0.0);
             for (wj, t) in w.iter().zip(terms) {
                 let (a, da, d2a) = abs_horner2(t.poly.coeffs(), rr);

@@ -551,6 +551,9 @@ fn bad_input_names_the_field_and_what_is_allowed() {
         d.count_right_of(f64::NAN),
         Err(SpectrumError::NonFinite { .. })
     ));
+    let far = MultiQuasiPolynomial::new([(poly(&[1.0, 1.0]), 0.0), (poly(&[0.5]), 1.0)]).unwrap();
+    let m = msg(far.count_right_of(-1e4).unwrap_err());
+    assert!(m.contains("shift sigma"), "{m}");
     // crossing curves
     let e = TwoDelayCrossing::new(poly(&[1.0, 1.0]), Poly::zero(), poly(&[1.0])).unwrap_err();
     assert!(msg(e).contains("a_1"));
