@@ -86,7 +86,7 @@ impl MultiQuasiPolynomial {
             ));
         }
         let a = a0 - neutral;
-        if !(a > 0.0) {
+        if a.is_nan() || a <= 0.0 {
             return Err(SpectrumError::UnstableDifferenceOperator {
                 ratio: neutral / a0,
             });
