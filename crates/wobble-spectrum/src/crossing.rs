@@ -40,8 +40,9 @@ use std::f64::consts::PI;
 ///
 /// ## Reference
 /// K. Gu, S.-I. Niculescu, J. Chen, *On stability crossing curves for general systems
-/// with two delays*, J. Math. Anal. Appl. 311 (2005) 231–253 (Proposition 3.1 and eqs.
-/// (13)–(16) for the triangle condition and the two branches).
+/// with two delays*, J. Math. Anal. Appl. 311 (2005) 231–253 (the crossing set from the
+/// triangle inequalities of the gains, and the two families of delays per frequency; the
+/// derivation above is written out here, not copied).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TwoDelayCrossing {
     a: [Poly; 3],

@@ -246,7 +246,7 @@ impl MultiQuasiPolynomial {
 ///
 /// ## Reference
 /// J. K. Hale, S. M. Verduyn Lunel, *Introduction to Functional Differential Equations*,
-/// Springer 1993, §9.6 (strong stability of difference operators); C. E. Avellar,
+/// Springer 1993, ch. 9 (stability of difference operators, strong stability); C. E. Avellar,
 /// J. K. Hale, *On the zeros of exponential polynomials*, J. Math. Anal. Appl. 73 (1980)
 /// 434–452; W. Michiels, S.-I. Niculescu, *Stability and Stabilization of Time-Delay
 /// Systems*, SIAM 2007, §1.2.

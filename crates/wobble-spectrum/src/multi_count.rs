@@ -49,8 +49,8 @@ impl MultiQuasiPolynomial {
     /// `e^{−σh_j}` overflows ([`SpectrumError::InvalidInput`] naming `shift sigma`).
     ///
     /// ## Reference
-    /// A.-L. Cauchy, *Exercices de mathématiques* IV (1829) (the bound by the positive root);
-    /// M. Fujiwara, Tôhoku Math. J. 10 (1916) 167–171.
+    /// M. Marden, *Geometry of Polynomials*, AMS 1966, ch. VII (Cauchy's bound by the
+    /// positive root, Fujiwara's bound).
     pub fn root_radius(&self, sigma: f64) -> Result<f64> {
         check_finite("shift sigma", &[sigma])?;
         let n = self.degree();

@@ -257,7 +257,7 @@ impl Pseudospectral {
     ///
     /// ## Reference
     /// D. Breda, S. Maset, R. Vermiglio, *Stability of Linear Delay Differential Equations*,
-    /// Springer 2015, §5.2 (several discrete delays, interpolated lags); J.-P. Berrut,
+    /// Springer 2015 (collocation of the generator with several discrete delays); J.-P. Berrut,
     /// L. N. Trefethen, *Barycentric Lagrange interpolation*, SIAM Rev. 46 (2004) 501–517.
     pub fn spectrum_multi(&mut self, d: &MultiQuasiPolynomial) -> Result<Spectrum> {
         self.discretise_multi(d)?;
