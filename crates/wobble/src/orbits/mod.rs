@@ -95,6 +95,7 @@
 
 mod branch;
 mod corrector;
+mod criticality;
 mod error;
 mod field;
 mod floquet;
@@ -104,14 +105,17 @@ mod linalg;
 mod normal_form;
 mod options;
 mod orbit;
+mod skater_normal_form;
 
 pub use branch::*;
 pub use corrector::*;
+pub use criticality::*;
 pub use error::OrbitError;
 pub use hopf::*;
 pub use normal_form::*;
 pub use options::*;
 pub use orbit::*;
+pub use skater_normal_form::*;
 
 #[cfg(test)]
 mod tests {
