@@ -284,6 +284,7 @@ mod radau;
 mod rk;
 pub mod sde;
 mod solution;
+mod stepping;
 mod tableau;
 
 pub use dde::{solve_neutral, History, NeutralDdeSystem};
@@ -295,7 +296,7 @@ pub use multi::{
 };
 pub use ode::{solve_ode, OdeSystem};
 pub use options::{Method, Options, Settle, SolutionConcept, Tolerance, AUTO_STIFF_THRESHOLD};
-pub use rk::NEGLIGIBLE_BELOW_ATOL;
 pub use sde::{integrate_sde, Control, Scheme, SdeRun, StochasticSystem};
 pub use solution::{EventHit, Jump, Solution, Stats};
+pub use stepping::NEGLIGIBLE_BELOW_ATOL;
 pub use tableau::Tableau;

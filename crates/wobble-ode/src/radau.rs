@@ -10,8 +10,8 @@
 // Component loops index several parallel arrays; iterators would hide the formulas.
 #![allow(clippy::needless_range_loop)]
 
-use crate::rk::{check_finite_dx, flush_each, hinit, negligible, StageRhs, Stepping};
 use crate::solution::{Solution, Stats};
+use crate::stepping::{check_finite_dx, flush_each, hinit, negligible, StageRhs, Stepping};
 use crate::{Error, Options};
 
 const SQ6: f64 = 2.449_489_742_783_178;

@@ -91,7 +91,7 @@ impl SweepGrid {
 
 pub use crate::executor::Progress;
 
-/// Run a sweep. See the [module documentation](self) for the method.
+/// Run a sweep. See the [module documentation](crate::sweep) for the method.
 pub fn sweep(spec: &SweepOptions, progress: Progress<'_>) -> Result<SweepGrid, SweepError> {
     let (nx, ny) = (spec.x.points, spec.y.points);
     spec.check_size()?;
