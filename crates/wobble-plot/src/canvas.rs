@@ -137,7 +137,7 @@ impl<DB: DrawingBackend> Surface for Area<'_, DB> {
         // plotters' SVG backend writes font-size = size / 1.24 and dy = 0.76em
         // for a top anchor.
         let col = rgba(c);
-        let mut style = TextStyle::from((FontFamily::Name(crate::text::FONT_FAMILY), size * 1.24))
+        let mut style = TextStyle::from((FontFamily::Name(crate::font::FONT_FAMILY), size * 1.24))
             .color(&col)
             .pos(Pos::new(HPos::Left, VPos::Top));
         if rot270 {
@@ -157,7 +157,7 @@ pub(crate) struct Canvas<'s> {
     /// The box every label drawn now must lie inside (the figure, or the panel's cell
     /// while a panel is drawn), with its name for the error message.
     pub frame: Option<(Rect, &'static str)>,
-    /// Labels whose ink left their frame, one message each (see [`crate::text::draw_text`]).
+    /// Labels whose ink left their frame, one message each (written by the text layout's `draw_text`).
     pub overflows: Vec<String>,
 }
 

@@ -52,6 +52,7 @@ mod canvas;
 mod color;
 mod contour;
 mod figure;
+mod font;
 mod grid;
 mod render;
 mod save;

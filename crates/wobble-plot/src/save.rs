@@ -45,7 +45,7 @@ fn overflow_error(fig: &Figure, labels: Vec<String>) -> Result<(), PlotError> {
 /// title, axis label, tick label or legend entry does not fit inside its frame.
 pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
     validate(fig).map_err(PlotError::Figure)?;
-    let _ = crate::text::font();
+    let _ = crate::font::font();
     let mut out = String::new();
     {
         let backend = SVGBackend::with_string(&mut out, (fig.width, fig.height));
@@ -74,7 +74,7 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
 /// [`PlotError::TextOverflow`] when a label does not fit inside its frame.
 pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     validate(fig).map_err(PlotError::Figure)?;
-    let _ = crate::text::font();
+    let _ = crate::font::font();
     let (w, h) = fig.png_size();
     let ss = supersampling(w, h);
     let (bw, bh) = (w * ss, h * ss);

@@ -14,27 +14,9 @@
 
 use crate::canvas::{Canvas, DrawResult};
 use crate::color::Color;
-use ab_glyph::{point, Font, FontRef, PxScale, ScaleFont};
-use std::sync::OnceLock;
+use ab_glyph::{point, Font, PxScale, ScaleFont};
 
-/// DejaVu Sans (Bitstream Vera licence, see `fonts/LICENSE-DejaVu.txt`).
-pub(crate) static FONT_BYTES: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
-/// Family name used for registration with plotters and in SVG output.
-pub(crate) const FONT_FAMILY: &str = "DejaVu Sans";
-
-/// The embedded font, parsed once. Also registers it with plotters.
-pub(crate) fn font() -> &'static FontRef<'static> {
-    static FONT: OnceLock<FontRef<'static>> = OnceLock::new();
-    FONT.get_or_init(|| {
-        let _ = plotters::style::register_font(
-            FONT_FAMILY,
-            plotters::style::FontStyle::Normal,
-            FONT_BYTES,
-        );
-        // The bytes are compiled in and checked by the tests: parsing cannot fail.
-        FontRef::try_from_slice(FONT_BYTES).expect("embedded DejaVu Sans parses")
-    })
-}
+use crate::font::font;
 
 /// ab_glyph scale for an em size in pixels (CSS-like font size).
 fn px_scale(em: f64) -> PxScale {

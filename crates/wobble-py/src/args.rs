@@ -10,7 +10,8 @@
 
 use crate::errors::ParamError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyInt};
+use pyo3::types::{PyBool, PyInt, PyString, PyTuple};
+use wobble::sweep::SweepAxis;
 
 /// The value's `repr`, shortened, for a message.
 fn shown(ob: &Bound<'_, PyAny>) -> String {
@@ -100,3 +101,25 @@ named!(
 );
 
 named_or_none!(threads: usize);
+
+/// An axis from `("P", 0, 100, 400)` or the CLI's `"P:0:100:400"`.
+pub fn axis(name: &str, a: &Bound<'_, PyAny>) -> PyResult<SweepAxis> {
+    if a.is_instance_of::<PyString>() {
+        let s: String = a.extract()?;
+        return SweepAxis::parse(&s).map_err(|e| ParamError::new_err(format!("{name}: {e}")));
+    }
+    let bad = || {
+        ParamError::new_err(format!(
+            "{name}: expected (KEY, MIN, MAX, POINTS), e.g. (\"P\", 0, 100, 400), or \"P:0:100:400\""
+        ))
+    };
+    let t = a.cast::<PyTuple>().map_err(|_| bad())?;
+    if t.len() != 4 {
+        return Err(bad());
+    }
+    let key: String = t.get_item(0)?.extract().map_err(|_| bad())?;
+    let min: f64 = t.get_item(1)?.extract().map_err(|_| bad())?;
+    let max: f64 = t.get_item(2)?.extract().map_err(|_| bad())?;
+    let points: usize = whole(&t.get_item(3)?, &format!("{name}: POINTS"))?;
+    SweepAxis::new(&key, min, max, points).map_err(|e| ParamError::new_err(format!("{name}: {e}")))
+}

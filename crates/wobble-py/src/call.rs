@@ -5,8 +5,8 @@
 //! `design`) and the tiles of `plans` go through here, so they check and word the same
 //! input the same way.
 
+use crate::args::axis;
 use crate::errors::ParamError;
-use crate::grids::axis;
 use crate::interrupt::{run_watched, Control};
 use crate::params::PyParams;
 use pyo3::prelude::*;

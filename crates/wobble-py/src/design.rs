@@ -217,8 +217,8 @@ pub fn design_chart(
         o.validate().map_err(design_err)?;
         let mut c = ChartOptions::new(
             params.p,
-            crate::grids::axis("x", x)?,
-            crate::grids::axis("y", y)?,
+            crate::args::axis("x", x)?,
+            crate::args::axis("y", y)?,
             speeds_axis.min.max(0.0),
             speeds_axis.max,
         )

@@ -4,12 +4,12 @@
 use crate::call;
 use crate::cols::{self, Cols};
 use crate::declared::options_from;
-use crate::errors::{self, guard, ParamError};
+use crate::errors::{self, guard};
 use crate::interrupt::{Control, Interrupted};
 use crate::params::PyParams;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString, PyTuple};
+use pyo3::types::PyDict;
 use std::sync::atomic::Ordering;
 use wobble::basin::{
     map_warnings, row_cells, BasinCell, BasinError, BasinMap, BasinOptions, PushOptions,
@@ -73,28 +73,6 @@ fn status_code(s: PushStatus) -> i8 {
         // a status this version of the package does not know
         _ => -1,
     }
-}
-
-/// An axis from `("P", 0, 100, 400)` or the CLI's `"P:0:100:400"`.
-pub fn axis(name: &str, a: &Bound<'_, PyAny>) -> PyResult<SweepAxis> {
-    if a.is_instance_of::<PyString>() {
-        let s: String = a.extract()?;
-        return SweepAxis::parse(&s).map_err(|e| ParamError::new_err(format!("{name}: {e}")));
-    }
-    let bad = || {
-        ParamError::new_err(format!(
-            "{name}: expected (KEY, MIN, MAX, POINTS), e.g. (\"P\", 0, 100, 400), or \"P:0:100:400\""
-        ))
-    };
-    let t = a.cast::<PyTuple>().map_err(|_| bad())?;
-    if t.len() != 4 {
-        return Err(bad());
-    }
-    let key: String = t.get_item(0)?.extract().map_err(|_| bad())?;
-    let min: f64 = t.get_item(1)?.extract().map_err(|_| bad())?;
-    let max: f64 = t.get_item(2)?.extract().map_err(|_| bad())?;
-    let points: usize = crate::args::whole(&t.get_item(3)?, &format!("{name}: POINTS"))?;
-    SweepAxis::new(&key, min, max, points).map_err(|e| ParamError::new_err(format!("{name}: {e}")))
 }
 
 fn axis_values<'py>(py: Python<'py>, a: &SweepAxis) -> Bound<'py, PyArray1<f64>> {

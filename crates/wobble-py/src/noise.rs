@@ -2,12 +2,12 @@
 //! stationary variances) and `wobble.fall_map` (the fall probability over two parameters),
 //! as `wobble ensemble` without and with `--x/--y`.
 
+use crate::args::axis;
 use crate::call;
 use crate::cols::{self, Cols};
 use crate::convert::ser_to_py;
 use crate::declared::options_from;
 use crate::errors::{self, guard, ParamError};
-use crate::grids::axis;
 use crate::params::PyParams;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;

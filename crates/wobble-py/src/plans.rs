@@ -487,8 +487,8 @@ impl FallMapPlan {
                         a,
                         wobble::capability::Analysis::FallMap,
                     )?,
-                    crate::grids::axis("x", &x)?,
-                    crate::grids::axis("y", &y)?,
+                    crate::args::axis("x", &x)?,
+                    crate::args::axis("y", &y)?,
                 )
             } else {
                 fall_map_options(&params.borrow(), &x, &y, model, a)?

@@ -1,7 +1,8 @@
 //! The outputs of an amplitude sweep: `amplitude.csv`, the forward/backward figure and the JSON metadata.
 
 use crate::charts::axis_label;
-use crate::output::{csv_num, write_csv_figure_json};
+use crate::columnar::write_csv_figure_json;
+use crate::output::csv_num;
 use anyhow::Result;
 use serde_json::json;
 use std::path::{Path, PathBuf};

@@ -1,8 +1,9 @@
 //! The outputs of a safe-perturbation map: `basin.csv`, the heatmap figure and the JSON metadata.
 
 use crate::charts::axis_label;
+use crate::columnar::write_table_figure_json;
 use crate::columnar::{Column, Table, TableFormat};
-use crate::output::{csv_num, write_table_figure_json};
+use crate::output::csv_num;
 use anyhow::Result;
 use serde_json::json;
 use std::path::{Path, PathBuf};

@@ -3,8 +3,9 @@
 //! stance parameters (`design_chart.*`).
 
 use crate::charts::axis_label;
+use crate::columnar::write_table_figure_json;
 use crate::columnar::{f64_columns, Table, TableFormat};
-use crate::output::{csv_bytes, json_num, write_table_figure_json};
+use crate::output::{csv_bytes, json_num};
 use anyhow::Result;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};

@@ -163,47 +163,6 @@ pub fn save_figure(fig: &wobble_plot::Figure, dir: &Path, stem: &str) -> Result<
         .with_context(|| format!("cannot save the figure {stem}"))
 }
 
-/// Write `STEM.csv`, the figure as `STEM.svg`/`STEM.png` and `STEM.json` (the metadata with
-/// the list of files written) into `dir`, each atomically; returns the files.
-pub fn write_csv_figure_json(
-    dir: &Path,
-    stem: &str,
-    csv: &[u8],
-    fig: &wobble_plot::Figure,
-    meta: Value,
-) -> Result<Vec<PathBuf>> {
-    write_table_figure_json(
-        dir,
-        stem,
-        &crate::columnar::Table::Csv(csv.to_vec()),
-        fig,
-        meta,
-    )
-}
-
-/// Write the table as `STEM.csv` or `STEM.parquet`, the figure as `STEM.svg`/`STEM.png`
-/// and `STEM.json` (the metadata with the list of files written) into `dir`, each
-/// atomically; returns the files.
-pub fn write_table_figure_json(
-    dir: &Path,
-    stem: &str,
-    table: &crate::columnar::Table,
-    fig: &wobble_plot::Figure,
-    mut meta: Value,
-) -> Result<Vec<PathBuf>> {
-    let dir = prepare_dir(dir)?;
-    let mut files = vec![table.write(&dir, stem)?];
-    files.extend(save_figure(fig, &dir, stem)?);
-    let j = dir.join(format!("{stem}.json"));
-    meta["files"] = serde_json::json!(files
-        .iter()
-        .map(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
-        .collect::<Vec<_>>());
-    write_file(&j, serde_json::to_string_pretty(&meta)?.as_bytes())?;
-    files.push(j);
-    Ok(files)
-}
-
 /// The paths of `files` with extension `ext`, relative to `root` (for links in the report).
 pub fn relative(files: &[PathBuf], root: &Path, ext: &str) -> Vec<String> {
     files

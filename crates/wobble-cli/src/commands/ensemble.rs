@@ -11,8 +11,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 use wobble::noise::{ensemble, fall_map, EnsembleOptions, FallMapOptions};
 use wobble::sweep::SweepAxis;
+use wobble_report::columnar::write_csv_figure_json;
 use wobble_report::ensemble as report;
-use wobble_report::output::write_csv_figure_json;
 
 #[derive(Debug, clap::Args, serde::Serialize)]
 pub struct Args {
