@@ -312,6 +312,41 @@ pub fn table_columns(t: &crate::compare::Table) -> Vec<Column> {
         .collect()
 }
 
+/// Write `STEM.csv`, the figure as `STEM.svg`/`STEM.png` and `STEM.json` (the metadata with
+/// the list of files written) into `dir`, each atomically; returns the files.
+pub fn write_csv_figure_json(
+    dir: &Path,
+    stem: &str,
+    csv: &[u8],
+    fig: &wobble_plot::Figure,
+    meta: serde_json::Value,
+) -> Result<Vec<std::path::PathBuf>> {
+    write_table_figure_json(dir, stem, &Table::Csv(csv.to_vec()), fig, meta)
+}
+
+/// Write the table as `STEM.csv` or `STEM.parquet`, the figure as `STEM.svg`/`STEM.png`
+/// and `STEM.json` (the metadata with the list of files written) into `dir`, each
+/// atomically; returns the files.
+pub fn write_table_figure_json(
+    dir: &Path,
+    stem: &str,
+    table: &Table,
+    fig: &wobble_plot::Figure,
+    mut meta: serde_json::Value,
+) -> Result<Vec<std::path::PathBuf>> {
+    let dir = crate::output::prepare_dir(dir)?;
+    let mut files = vec![table.write(&dir, stem)?];
+    files.extend(crate::output::save_figure(fig, &dir, stem)?);
+    let j = dir.join(format!("{stem}.json"));
+    meta["files"] = serde_json::json!(files
+        .iter()
+        .map(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
+        .collect::<Vec<_>>());
+    crate::output::write_file(&j, serde_json::to_string_pretty(&meta)?.as_bytes())?;
+    files.push(j);
+    Ok(files)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -368,39 +403,4 @@ mod tests {
         assert_eq!(c[0], Column::f64("p", vec![0.5, 2.0]));
         assert_eq!(c[1], Column::str("kind", vec!["hopf".into(), "3".into()]));
     }
-}
-
-/// Write `STEM.csv`, the figure as `STEM.svg`/`STEM.png` and `STEM.json` (the metadata with
-/// the list of files written) into `dir`, each atomically; returns the files.
-pub fn write_csv_figure_json(
-    dir: &Path,
-    stem: &str,
-    csv: &[u8],
-    fig: &wobble_plot::Figure,
-    meta: serde_json::Value,
-) -> Result<Vec<std::path::PathBuf>> {
-    write_table_figure_json(dir, stem, &Table::Csv(csv.to_vec()), fig, meta)
-}
-
-/// Write the table as `STEM.csv` or `STEM.parquet`, the figure as `STEM.svg`/`STEM.png`
-/// and `STEM.json` (the metadata with the list of files written) into `dir`, each
-/// atomically; returns the files.
-pub fn write_table_figure_json(
-    dir: &Path,
-    stem: &str,
-    table: &Table,
-    fig: &wobble_plot::Figure,
-    mut meta: serde_json::Value,
-) -> Result<Vec<std::path::PathBuf>> {
-    let dir = crate::output::prepare_dir(dir)?;
-    let mut files = vec![table.write(&dir, stem)?];
-    files.extend(crate::output::save_figure(fig, &dir, stem)?);
-    let j = dir.join(format!("{stem}.json"));
-    meta["files"] = serde_json::json!(files
-        .iter()
-        .map(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
-        .collect::<Vec<_>>());
-    crate::output::write_file(&j, serde_json::to_string_pretty(&meta)?.as_bytes())?;
-    files.push(j);
-    Ok(files)
 }
