@@ -65,6 +65,9 @@ def faces_of(cmd):
     if cmd == "ensemble":
         # the fall map is `wobble ensemble --x --y`: the same declared options
         out += [("python", wobble.fall_map), ("distributed", wd.fall_map)]
+    if cmd == "design":
+        # the highest-speed chart is `wobble design --x --y`: the same declared options
+        out.append(("python", wobble.design_chart))
     return out
 
 

@@ -188,11 +188,7 @@ impl EnsembleOptions {
     /// Check every setting (before any work): each declared option against its
     /// declaration, then the rest.
     pub fn validate(&self) -> Result<(), NoiseError> {
-        crate::options::check_all(self).map_err(|e| NoiseError::InvalidOption {
-            field: e.field,
-            value: e.value,
-            allowed: e.allowed,
-        })?;
+        crate::options::check_all(self)?;
         self.disturbance.validate()?;
         self.params.validate()?;
         crate::capability::require(

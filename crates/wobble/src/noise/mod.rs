@@ -137,6 +137,16 @@ impl From<crate::executor::ExecError> for NoiseError {
     }
 }
 
+impl From<crate::options::OptionError> for NoiseError {
+    fn from(e: crate::options::OptionError) -> Self {
+        NoiseError::InvalidOption {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        }
+    }
+}
+
 impl NoiseError {
     pub(crate) fn bad(field: &'static str, value: impl ToString, allowed: &str) -> Self {
         NoiseError::InvalidOption {
