@@ -366,7 +366,15 @@ impl PyParams {
     ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyAny>,))> {
         let f = py.import("wobble")?.getattr("_params_from_state")?;
         let p = &self.p;
-        let keys: Vec<f64> = KEYS.iter().map(|k| p.get(k).unwrap_or(f64::NAN)).collect();
+        // an unset τ_P, τ_D (following tau) travels as NaN, which no validated value is
+        let keys: Vec<f64> = KEYS
+            .iter()
+            .map(|&k| match k {
+                "tau_P" => p.tau_P.unwrap_or(f64::NAN),
+                "tau_D" => p.tau_D.unwrap_or(f64::NAN),
+                _ => p.get(k).unwrap_or(f64::NAN),
+            })
+            .collect();
         let i = &p.initial;
         let state = (
             self.case.as_ref().map(|c| c.name),
@@ -405,6 +413,9 @@ impl PyParams {
             return Err(ParamError::new_err("Params state: wrong number of values"));
         }
         for (k, v) in KEYS.iter().zip(keys) {
+            if matches!(*k, "tau_P" | "tau_D") && v.is_nan() {
+                continue; // unset: follows tau
+            }
             p.set(k, v).map_err(errors::param)?;
         }
         p.apply_override(&format!("spring={spring}"))

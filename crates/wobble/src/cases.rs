@@ -76,6 +76,9 @@ impl Case {
             .iter()
             .filter(|i| with_initial || !i.key.starts_with("initial."))
             .filter(|i| i.key != "initial.rho" || p.initial.rho != self.params.initial.rho)
+            // an unset reflex delay follows tau: a change of tau is not one of τ_P, τ_D too
+            .filter(|i| i.key != "tau_P" || p.tau_P != self.params.tau_P)
+            .filter(|i| i.key != "tau_D" || p.tau_D != self.params.tau_D)
             .filter_map(|i| {
                 let (now, was) = (p.get(i.key)?, self.params.get(i.key)?);
                 (now != was).then(|| format!("{} = {}", i.key, crate::fmt::num(now)))

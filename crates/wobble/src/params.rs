@@ -141,6 +141,15 @@ pub struct Params {
     pub D: f64,
     /// Reflex delay of the skater \[s\] (3.4.1).
     pub tau: f64,
+    /// The position reflex delay τ_P \[s\] of the PD skater with separate delays,
+    /// m_c = p φ(t − τ_P) + d σ(t − τ_D) (issue 27; (3.4.1) with the one τ split by the
+    /// gain it feeds). `None` (the default): equal to `tau`, [`Params::tau_p`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tau_P: Option<f64>,
+    /// The velocity reflex delay τ_D \[s\] (see `tau_P`). `None` (the default): equal to
+    /// `tau`, [`Params::tau_d`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tau_D: Option<f64>,
     /// Spring law.
     pub spring: SpringLaw,
     /// Initial conditions.
@@ -162,6 +171,8 @@ impl Default for Params {
             P: 50.0,
             D: 20.0,
             tau: 0.294,
+            tau_P: None,
+            tau_D: None,
             spring: SpringLaw::Sinh,
             initial: Initial::default(),
         }
@@ -206,7 +217,7 @@ const fn info(
 
 /// Every numeric parameter: the [`KEYS`] (Table 2.1, Table 3.2, (3.3.1), (3.4.1)), then the
 /// initial conditions [`INITIAL_KEYS`] (as `initial.KEY`).
-pub const PARAMETERS: [ParamInfo; 19] = [
+pub const PARAMETERS: [ParamInfo; 21] = [
     info("h", "h", "m", "half height of the skater"),
     info("m", "m", "kg", "mass of the skater"),
     info("g", "g", "m/s²", "gravitational acceleration"),
@@ -219,6 +230,18 @@ pub const PARAMETERS: [ParamInfo; 19] = [
     info("P", "P", "N m", "proportional gain"),
     info("D", "D", "N m s", "derivative gain"),
     info("tau", "τ", "s", "reflex delay τ"),
+    info(
+        "tau_P",
+        "τ_P",
+        "s",
+        "position reflex delay τ_P (default: τ)",
+    ),
+    info(
+        "tau_D",
+        "τ_D",
+        "s",
+        "velocity reflex delay τ_D (default: τ)",
+    ),
     info("initial.rho", "ρ(0)", "m/s", "initial longitudinal speed"),
     info(
         "initial.sigma",
@@ -284,7 +307,7 @@ pub const MIN_MAGNITUDE: f64 = 1e-12;
 const POSITIVE_KEYS: [&str; 4] = ["h", "m", "g", "l"];
 
 /// The top-level numeric keys, in the order of the thesis's tables.
-pub const KEYS: [&str; 12] = [
+pub const KEYS: [&str; 14] = [
     "h",
     "m",
     "g",
@@ -297,6 +320,8 @@ pub const KEYS: [&str; 12] = [
     "P",
     "D",
     "tau",
+    "tau_P",
+    "tau_D",
 ];
 /// The keys of the `[initial]` table.
 pub const INITIAL_KEYS: [&str; 7] = ["rho", "sigma", "phi", "X", "Y", "psi", "beta"];
@@ -306,6 +331,60 @@ impl Params {
     #[inline]
     pub fn tan_kappa(&self) -> f64 {
         self.kappa_deg.to_radians().tan()
+    }
+
+    /// The position reflex delay τ_P \[s\]: `tau_P`, or `tau` when not given.
+    #[inline]
+    pub fn tau_p(&self) -> f64 {
+        self.tau_P.unwrap_or(self.tau)
+    }
+
+    /// The velocity reflex delay τ_D \[s\]: `tau_D`, or `tau` when not given.
+    #[inline]
+    pub fn tau_d(&self) -> f64 {
+        self.tau_D.unwrap_or(self.tau)
+    }
+
+    /// The two reflex delays (τ_P, τ_D) when either differs from `tau`: the PD skater with
+    /// separate delays, m_c = p φ(t − τ_P) + d σ(t − τ_D). `None` when both equal `tau`
+    /// (unset, or set to `tau`'s value): then every analysis takes the one-delay path of
+    /// (3.4.1)–(3.4.8) unchanged, bit for bit.
+    ///
+    /// ```
+    /// let mut p = wobble::Params::default();
+    /// assert_eq!(p.separate_delays(), None);
+    /// p.set("tau_P", p.tau)?;
+    /// assert_eq!(p.separate_delays(), None); // equal to τ: the one-delay skater
+    /// p.set("τ_P", 0.1)?;
+    /// assert_eq!(p.separate_delays(), Some((0.1, 0.294)));
+    /// # Ok::<(), wobble::Error>(())
+    /// ```
+    pub fn separate_delays(&self) -> Option<(f64, f64)> {
+        let (tp, td) = (self.tau_p(), self.tau_d());
+        (tp != self.tau || td != self.tau).then_some((tp, td))
+    }
+
+    /// Refuse separate reflex delays (τ_P or τ_D ≠ τ, [`Params::separate_delays`]) for an
+    /// analysis derived for the one delay τ of (3.4.1) only (`what`, e.g. "the periodic
+    /// orbits"), never silently analysing τ in their place.
+    pub fn one_delay_only(&self, what: &str) -> Result<(), ParamError> {
+        let Some((tp, td)) = self.separate_delays() else {
+            return Ok(());
+        };
+        let (field, value) = if tp != self.tau {
+            ("tau_P", tp)
+        } else {
+            ("tau_D", td)
+        };
+        Err(ParamError::OutOfRange {
+            field: field.into(),
+            value,
+            allowed: format!(
+                "{what} take one reflex delay τ only: leave tau_P and tau_D unset or equal to \
+                 tau = {} here (stability, charts and simulation take separate delays)",
+                wobble_fmt::num(self.tau)
+            ),
+        })
     }
 
     /// The initial longitudinal speed ρ(0): `initial.rho`, or `V` when not given.
@@ -331,6 +410,8 @@ impl Params {
             Some(self.P),
             Some(self.D),
             Some(self.tau),
+            Some(self.tau_p()),
+            Some(self.tau_d()),
             Some(self.rho0()),
             Some(self.initial.sigma),
             Some(self.initial.phi),
@@ -370,6 +451,8 @@ impl Params {
     pub fn get(&self, key: &str) -> Option<f64> {
         match canonical_key(key) {
             Some("initial.rho") => return Some(self.rho0()),
+            Some("tau_P") => return Some(self.tau_p()),
+            Some("tau_D") => return Some(self.tau_d()),
             Some("initial.beta") => return self.initial.beta,
             _ => {}
         }
@@ -410,6 +493,8 @@ impl Params {
             "P" => |p, v| p.P = v,
             "D" => |p, v| p.D = v,
             "tau" => |p, v| p.tau = v,
+            "tau_P" => |p, v| p.tau_P = Some(v),
+            "tau_D" => |p, v| p.tau_D = Some(v),
             "initial.rho" => |p, v| p.initial.rho = Some(v),
             "initial.sigma" => |p, v| p.initial.sigma = v,
             "initial.phi" => |p, v| p.initial.phi = v,
@@ -685,6 +770,22 @@ impl Params {
                 allowed: "the reflex delay must be ≥ 0".into(),
             });
         }
+        for (field, v) in [("tau_P", self.tau_p()), ("tau_D", self.tau_d())] {
+            if v < 0.0 {
+                return Err(ParamError::OutOfRange {
+                    field: field.into(),
+                    value: v,
+                    allowed: format!(
+                        "the {} reflex delay must be ≥ 0",
+                        if field == "tau_P" {
+                            "position"
+                        } else {
+                            "velocity"
+                        }
+                    ),
+                });
+            }
+        }
         if let Some(beta) = self.initial.beta.filter(|_| self.c_t == 0.0) {
             return Err(ParamError::OutOfRange {
                 field: "initial.beta".into(),
@@ -718,6 +819,11 @@ impl Params {
     pub fn to_toml(&self) -> String {
         let mut s = String::new();
         for key in KEYS {
+            // an unset reflex delay follows tau: not written, so that it still does
+            if (key == "tau_P" && self.tau_P.is_none()) || (key == "tau_D" && self.tau_D.is_none())
+            {
+                continue;
+            }
             s.push_str(&format!("{key} = {:?}\n", self.get(key).unwrap()));
         }
         s.push_str(&format!(

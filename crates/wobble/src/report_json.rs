@@ -73,6 +73,7 @@ pub fn stability_json_compared(
         let tau = match s.characteristic {
             linear::Characteristic::QuasiPolynomial { tau, .. }
             | linear::Characteristic::Retarded { tau, .. } => tau,
+            linear::Characteristic::TwoDelays { tau_d, .. } => tau_d,
             linear::Characteristic::Polynomial { .. } => 0.0,
         };
         let why = if matches!(s.characteristic, linear::Characteristic::Retarded { .. }) {

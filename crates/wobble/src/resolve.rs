@@ -224,6 +224,21 @@ pub fn reject_delay_without_model(
             model: model.name(),
         });
     }
+    if !model.is_delayed() {
+        for (key, v) in [("tau_P", params.tau_P), ("tau_D", params.tau_D)] {
+            if let Some(v) = v.filter(|_| explicit.iter().any(|k| k == key)) {
+                return Err(ParamError::OutOfRange {
+                    field: key.into(),
+                    value: v,
+                    allowed: format!(
+                        "the model `{}` has no reflex delay; use the model delayed-pd, or \
+                         leave {key} out",
+                        model.name()
+                    ),
+                });
+            }
+        }
+    }
     Ok(())
 }
 

@@ -111,6 +111,26 @@ pub fn run(args: Args) -> Result<()> {
                 num(*tau)
             );
         }
+        Characteristic::TwoDelays {
+            g,
+            s,
+            a,
+            p,
+            d,
+            tau_p,
+            tau_d,
+        } => {
+            outln!(
+                "characteristic function (separate delays): λ² {} + ({} {} λ) e^(−λτ_P) + ({} λ {} λ²) e^(−λτ_D), τ_P = {} s, τ_D = {} s",
+                signed(-g),
+                fixed(s * p, 6),
+                signed(a * p),
+                fixed(s * d, 6),
+                signed(a * d),
+                num(*tau_p),
+                num(*tau_d)
+            );
+        }
         other => outln!("characteristic equation: {other:?}"),
     }
     if matches!(s.characteristic, Characteristic::Retarded { .. }) {

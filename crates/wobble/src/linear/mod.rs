@@ -11,6 +11,7 @@ pub mod hopf_branch;
 pub mod jacobian;
 pub mod pd_signs;
 pub mod searches;
+pub mod two_delays;
 
 use crate::groups::Groups;
 use crate::model::ModelKind;
@@ -124,13 +125,35 @@ pub enum Characteristic {
         /// τ \[s\].
         tau: f64,
     },
+    /// The PD skater with separate reflex delays ([`two_delays`]):
+    /// D(λ) = λ² − g + (s + aλ)(p e^{−λτ_P} + d λ e^{−λτ_D}), (3.4.8) at τ_P = τ_D.
+    TwoDelays {
+        /// g = α_g² [1/s²].
+        g: f64,
+        /// s = α_st² + α_V² θ_h [1/s²].
+        s: f64,
+        /// a = α_V θ_a [1/s].
+        a: f64,
+        /// p = P/s_t (3.3.3).
+        p: f64,
+        /// d = D/s_t (3.3.3) \[s\].
+        d: f64,
+        /// τ_P \[s\].
+        #[serde(rename = "tau_P")]
+        tau_p: f64,
+        /// τ_D \[s\].
+        #[serde(rename = "tau_D")]
+        tau_d: f64,
+    },
 }
 
 impl Characteristic {
-    /// The delay of the characteristic equation (0 for a polynomial).
+    /// The delay of the characteristic equation (0 for a polynomial); with separate
+    /// delays τ_D, the delay of the neutral term (of the neutral chain).
     pub fn tau(&self) -> f64 {
         match self {
             Characteristic::Polynomial { .. } => 0.0,
+            Characteristic::TwoDelays { tau_d, .. } => *tau_d,
             Characteristic::QuasiPolynomial { tau, .. } | Characteristic::Retarded { tau, .. } => {
                 *tau
             }
@@ -256,7 +279,7 @@ pub fn characteristic_polynomial(a: &Matrix) -> Vec<f64> {
     c.into_iter().map(|x| x + 0.0).collect()
 }
 
-fn sort_roots(roots: &mut [Complex64]) {
+pub(crate) fn sort_roots(roots: &mut [Complex64]) {
     roots.sort_by(|x, y| {
         y.re.partial_cmp(&x.re)
             .unwrap_or(std::cmp::Ordering::Equal)
@@ -330,6 +353,9 @@ pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityErr
     p.validate()?;
     model.check_params(p)?;
     let critical = critical_values(model, p);
+    if model == ModelKind::DelayedPd && p.separate_delays().is_some() {
+        return two_delays::stability(p, critical);
+    }
     if model == ModelKind::DelayedPd {
         return delayed_stability(p, critical);
     }

@@ -169,7 +169,8 @@ impl ModelKind {
     /// analyses ask it.
     pub fn effective(self, p: &Params) -> ModelKind {
         match self {
-            ModelKind::DelayedPd if p.tau == 0.0 => ModelKind::Pd,
+            // no delay at all (τ = 0, or separate delays both 0)
+            ModelKind::DelayedPd if p.tau_p() == 0.0 && p.tau_d() == 0.0 => ModelKind::Pd,
             k => k,
         }
     }

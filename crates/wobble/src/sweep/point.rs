@@ -24,6 +24,16 @@ pub fn evaluate(
 /// abscissa: for τ > 0 [`classify_quasi_count`] (abscissa NaN except when essentially
 /// unstable), otherwise as [`evaluate`]. Same verdict and count as [`evaluate`].
 pub fn evaluate_verdict(model: ModelKind, p: &Params) -> Result<Cell, StabilityError> {
+    if model.has_delay_at(p) && p.separate_delays().is_some() {
+        // separate reflex delays: the two-delay count is the certificate of the rightmost
+        // root there, no cheaper shortcut
+        return two_delays(p, None).map(|(mut cell, _)| {
+            if cell.verdict != Some(Verdict::EssentiallyUnstable) {
+                cell.abscissa = f64::NAN;
+            }
+            cell
+        });
+    }
     if model.has_delay_at(p) && p.c_t > 0.0 {
         // damped trucks: the retarded (σ, φ, β) function has no shortcut here yet
         return delayed(p, None).map(|(cell, _)| cell);
@@ -63,6 +73,9 @@ fn delayed(
     p: &Params,
     warm: Option<Complex64>,
 ) -> Result<(Cell, Option<Complex64>), StabilityError> {
+    if p.separate_delays().is_some() {
+        return two_delays(p, warm);
+    }
     if p.c_t > 0.0 {
         // damped trucks: the retarded (σ, φ, β) characteristic function
         let d = linear::damped_quasi_polynomial(p)?;
@@ -72,6 +85,53 @@ fn delayed(
     let (c, b, k, g) =
         linear::delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
     classify_quasi(c, b, k, g, p.tau, warm)
+}
+
+/// The PD skater with separate delays τ_P, τ_D
+/// ([`linear::two_delays::two_delay_quasi_polynomial`]): the count and certified rightmost
+/// root of [`wobble_spectrum::MultiQuasiPolynomial::rightmost_root`] (warm-started by
+/// `warm`, the previous point of the row), with D(0) = k − g = s p − α_g² deciding static
+/// instability as for (3.4.8). An unstable difference operator 1 + α_V θ_a d e^{−λτ_D}
+/// (|α_V θ_a d| ≥ 1) is essentially unstable, its abscissa the chain's ln|d̃|/τ_D. If
+/// the certificate fails, the count by the argument principle and the rightmost root of the
+/// collocated generator ([`Pseudospectral::spectrum_multi`]).
+fn two_delays(
+    p: &Params,
+    warm: Option<Complex64>,
+) -> Result<(Cell, Option<Complex64>), StabilityError> {
+    let d = linear::two_delays::two_delay_quasi_polynomial(p)?;
+    let (plant, pp, _) =
+        linear::two_delays::skater_plant(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
+    let d0 = plant.s * pp - plant.g;
+    let chain = d.chain();
+    if !chain.difference_operator_stable {
+        return Ok((
+            Cell {
+                verdict: Some(Verdict::EssentiallyUnstable),
+                abscissa: chain.asymptote,
+                unstable: None,
+            },
+            None,
+        ));
+    }
+    let (unstable, abscissa, root) = match d.rightmost_root(warm) {
+        Ok(r) => (r.unstable, r.abscissa, r.root.map(|x| x.value)),
+        Err(_) => {
+            let count = d.count_unstable()?;
+            let mut ps = Pseudospectral::new(PseudospectralOptions::default())?;
+            let root = ps.spectrum_multi(&d)?.rightmost().map(|r| {
+                let z = r.value;
+                if z.im < 0.0 {
+                    z.conj()
+                } else {
+                    z
+                }
+            });
+            let abscissa = root.map_or(chain.asymptote, |z| z.re.max(chain.asymptote));
+            (count, abscissa, root)
+        }
+    };
+    Ok((cell_of(unstable, abscissa, root, d0), root))
 }
 
 /// Verdict, abscissa and count of a retarded quasi-polynomial D (τ > 0; the damped
