@@ -255,6 +255,19 @@ const DELAYED_ONLY_DESIGN: &str =
     "design maximises the delay margin, so it needs the delayed PD skater; use model delayed-pd";
 const NOISE_UNDAMPED: &str = "the noisy runs (difference-operator form of the neutral (3.4.3)) are derived for the undamped board only: c_t must be 0";
 
+const ONE_DELAY_ONLY: &str = "separate reflex delays (tau_P, tau_D ≠ tau) are taken by stability, chart and simulate only; this analysis is derived for the one delay τ of (3.4.1): leave tau_P and tau_D unset or equal to tau";
+
+/// Whether `analysis` takes the PD skater with separate reflex delays τ_P ≠ τ or τ_D ≠ τ
+/// ([`Params::separate_delays`]): stability and charts (the two-delay characteristic
+/// function, [`crate::linear::two_delays`]) and simulations (several constant delays,
+/// `wobble_ode::solve_multi_delay`). The others are derived for one delay τ and refuse.
+pub fn takes_separate_delays(analysis: Analysis) -> bool {
+    matches!(
+        analysis,
+        Analysis::Stability | Analysis::Chart | Analysis::Simulate
+    )
+}
+
 /// Whether `analysis` takes `variant`: `Err(why)` when it does not.
 pub fn support(analysis: Analysis, variant: Variant) -> Result<(), &'static str> {
     use Analysis::*;
@@ -294,15 +307,33 @@ pub fn support(analysis: Analysis, variant: Variant) -> Result<(), &'static str>
     }
 }
 
-/// Refuse `model` at `p` for `analysis` if it does not take the variant: what every face
+/// Refuse `model` at `p` for `analysis` if it does not take the variant, or takes one
+/// reflex delay only and `p` has separate ones ([`takes_separate_delays`]): what every face
 /// asks before it runs an analysis.
+///
+/// ```
+/// use wobble::capability::{require, Analysis};
+/// use wobble::{ModelKind, Params};
+/// let p = Params { tau_P: Some(0.1), ..Params::default() };
+/// assert!(require(Analysis::Stability, ModelKind::DelayedPd, &p).is_ok());
+/// let e = require(Analysis::Basin, ModelKind::DelayedPd, &p).unwrap_err();
+/// assert!(e.to_string().starts_with("basin: model delayed-pd: separate reflex delays"));
+/// ```
 pub fn require(analysis: Analysis, model: ModelKind, p: &Params) -> Result<(), Unsupported> {
     let variant = Variant::of(model, p);
     support(analysis, variant).map_err(|why| Unsupported {
         analysis,
         variant,
         why,
-    })
+    })?;
+    if model.is_delayed() && p.separate_delays().is_some() && !takes_separate_delays(analysis) {
+        return Err(Unsupported {
+            analysis,
+            variant,
+            why: ONE_DELAY_ONLY,
+        });
+    }
+    Ok(())
 }
 
 /// The capability table as JSON (`/api/meta`, Python's `wobble.capabilities()`): per

@@ -316,6 +316,7 @@ pub fn damped_coefficients(p: &Params) -> Option<(Vec<f64>, Vec<f64>)> {
 
 /// The damped delayed skater's characteristic quasi-polynomial ([`damped_coefficients`]).
 pub fn damped_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, StabilityError> {
+    p.one_delay_only("the damped board's characteristic function")?;
     let (pp, q) = damped_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
     Ok(QuasiPolynomial::new(Poly::new(pp)?, Poly::new(q)?, p.tau)?)
 }
@@ -330,8 +331,11 @@ pub fn characteristic_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, St
     }
 }
 
-/// The characteristic quasi-polynomial (3.4.8) of the delayed skater.
+/// The characteristic quasi-polynomial (3.4.8) of the delayed skater (one delay τ; with
+/// separate reflex delays, [`Params::separate_delays`], refused naming the field: that is
+/// [`two_delays::two_delay_quasi_polynomial`]).
 pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, StabilityError> {
+    p.one_delay_only("the one-delay characteristic function (3.4.8) and the analyses built on it")?;
     let (c, b, k, g) = delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
     Ok(QuasiPolynomial::second_order(c, b, k, g, p.tau)?)
 }

@@ -2,6 +2,7 @@
 
 use super::{Coeffs, EquationsOfMotion, Lag, ModelKind, Outputs};
 use crate::error::ModelError;
+use crate::error::ParamError;
 use crate::params::Params;
 use std::sync::Arc;
 
@@ -130,6 +131,9 @@ pub struct Controlled {
     /// d = D/s_t (3.3.3).
     pub(crate) d: f64,
     pub(crate) tau: f64,
+    /// The separate reflex delays (τ_P, τ_D) of m_c = p φ(t − τ_P) + d σ(t − τ_D) (issue
+    /// 27), both > 0; `None`: the one delay τ of (3.4.1).
+    pub(crate) delays: Option<(f64, f64)>,
     /// ε = c_t/s_t \[s\], the board's relaxation time; 0: the thesis's undamped board.
     pub(crate) eps: f64,
     pub(crate) controller: Controller,
@@ -141,11 +145,39 @@ impl Controlled {
         if params.s_t <= 0.0 {
             return Err(ModelError::NeedsSpring { s_t: params.s_t });
         }
+        let delays = match controller {
+            Controller::DelayedPd => params.separate_delays(),
+            _ => None,
+        };
+        if let Some((tp, td)) = delays {
+            if params.c_t > 0.0 {
+                return Err(ModelError::Param(ParamError::OutOfRange {
+                    field: "c_t".into(),
+                    value: params.c_t,
+                    allowed: "the delayed skater with separate reflex delays (tau_P, tau_D ≠ \
+                              tau) is derived for the undamped board only: c_t must be 0"
+                        .into(),
+                }));
+            }
+            if let Some((field, v)) = [("tau_P", tp), ("tau_D", td)]
+                .into_iter()
+                .find(|&(_, v)| v == 0.0)
+            {
+                return Err(ModelError::Param(ParamError::OutOfRange {
+                    field: field.into(),
+                    value: v,
+                    allowed: "the skater with separate reflex delays needs both tau_P and \
+                              tau_D > 0 (both 0 is the PD skater; one 0 is not simulated yet)"
+                        .into(),
+                }));
+            }
+        }
         Ok(Controlled {
             c: Coeffs::new(params),
             p: params.P / params.s_t,
             d: params.D / params.s_t,
             tau: params.tau,
+            delays,
             eps: params.c_t / params.s_t,
             controller,
         })
@@ -245,6 +277,20 @@ impl Controlled {
                 let lag = lag.ok_or(ModelError::MissingLag)?;
                 (self.p * lag.x[1] + self.d * lag.x[0], None)
             }
+            Controller::DelayedPd if self.delays.is_some() => {
+                // separate delays: the lag holds x(t − τ_P), then x(t − τ_D); ṁ_c =
+                // p σ(t − τ_P) + d σ̇(t − τ_D), the τ_D lag's derivative the neutral term
+                let lag = lag.ok_or(ModelError::MissingLag)?;
+                let n = self.dim();
+                if lag.x.len() < 2 * n || lag.dx.len() < 2 * n {
+                    return Err(ModelError::MissingLag);
+                }
+                let (lp, ld, dld) = (&lag.x[..n], &lag.x[n..], &lag.dx[n..]);
+                (
+                    self.p * lp[1] + self.d * ld[0],
+                    Some(self.p * lp[0] + self.d * dld[0]),
+                )
+            }
             Controller::DelayedPd => {
                 let lag = lag.ok_or(ModelError::MissingLag)?;
                 let (sig_t, phi_t, dsig_t) = (lag.x[0], lag.x[1], lag.dx[0]);
@@ -284,10 +330,15 @@ impl EquationsOfMotion for Controlled {
     }
 
     fn delay(&self) -> f64 {
-        match self.controller {
-            Controller::DelayedPd => self.tau,
+        match (&self.controller, self.delays) {
+            (Controller::DelayedPd, Some((tp, td))) => tp.max(td),
+            (Controller::DelayedPd, None) => self.tau,
             _ => 0.0,
         }
+    }
+
+    fn separate_delays(&self) -> Option<(f64, f64)> {
+        self.delays
     }
 
     fn stiffness_rate(&self) -> f64 {
@@ -432,6 +483,15 @@ impl EquationsOfMotion for Controlled {
         x_right.copy_from_slice(x_left);
         // with damped trucks (c_t > 0) β is a state and the equation retarded: its one
         // solution is continuous, Hale's jump map the identity
+        if let (true, Some(_)) = (self.states_jump() && self.eps == 0.0, self.delays) {
+            // separate delays: β = S⁻¹(p φ(t − τ_P) + d σ(t − τ_D)), lags in blocks of dim;
+            // φ(t − τ_P) is continuous, σ(t − τ_D) jumps at the neutral lag's breakpoints
+            let n = self.dim();
+            let tilt = |l: &[f64]| self.c.spring.tilt(self.p * l[1] + self.d * l[n]).sin();
+            let (sb_l, sb_r) = (tilt(lag_left), tilt(lag_right));
+            x_right[0] += self.c.alpha_V * self.c.theta_a * x_left[1].cos() * (sb_l - sb_r);
+            return;
+        }
         if self.states_jump() && self.eps == 0.0 {
             let tilt = |l: &[f64]| self.c.spring.tilt(self.p * l[1] + self.d * l[0]).sin();
             let (sb_l, sb_r) = (tilt(lag_left), tilt(lag_right));

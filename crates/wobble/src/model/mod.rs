@@ -304,9 +304,18 @@ pub trait EquationsOfMotion {
         x.fill(0.0);
         x[l.phi()] = phi;
     }
-    /// Delay τ \[s\]; 0 for models without delay.
+    /// Delay τ \[s\]; 0 for models without delay (with separate delays the longer one,
+    /// the length of the history).
     fn delay(&self) -> f64 {
         0.0
+    }
+    /// The two lags (τ_P, τ_D) of the PD skater with separate reflex delays
+    /// ([`Params::separate_delays`]); `None` (the default) for one delay or none. With two,
+    /// the [`Lag`] given to [`EquationsOfMotion::rhs`] and [`EquationsOfMotion::outputs`]
+    /// holds two blocks of [`EquationsOfMotion::dim`] components, x(t − τ_P) then
+    /// x(t − τ_D) (and x′ likewise), the layout of [`EquationsOfMotion::jump`]'s lags.
+    fn separate_delays(&self) -> Option<(f64, f64)> {
+        None
     }
     /// How many leading components of the lag ([`Lag`]) [`EquationsOfMotion::rhs`] reads
     /// (the delay solver interpolates only those): all of them unless a model says fewer.
@@ -407,6 +416,9 @@ impl EquationsOfMotion for AnyModel {
     }
     fn delay(&self) -> f64 {
         self.inner().delay()
+    }
+    fn separate_delays(&self) -> Option<(f64, f64)> {
+        self.inner().separate_delays()
     }
     fn lag_components(&self) -> usize {
         self.inner().lag_components()

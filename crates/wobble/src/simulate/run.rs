@@ -248,10 +248,22 @@ impl Simulation {
         self.solution.stats()
     }
 
-    /// The state and its derivative at t − τ for the outputs of the delayed skater.
+    /// The state and its derivative at t − τ for the outputs of the delayed skater (with
+    /// separate delays at t − τ_P, then at t − τ_D, [`EquationsOfMotion::separate_delays`]).
     fn lag_at(&self, t: f64) -> Result<(Vec<f64>, Vec<f64>), SimError> {
+        if let Some((tp, td)) = self.model.separate_delays() {
+            let (mut x, mut dx) = self.lag_point(t - tp)?;
+            let (xd, dxd) = self.lag_point(t - td)?;
+            x.extend(xd);
+            dx.extend(dxd);
+            return Ok((x, dx));
+        }
+        self.lag_point(t - self.model.delay())
+    }
+
+    /// The state and its derivative at `tl` (the run's, or its history's before it).
+    fn lag_point(&self, tl: f64) -> Result<(Vec<f64>, Vec<f64>), SimError> {
         let n = self.solution.dim();
-        let tl = t - self.model.delay();
         let (mut x, mut dx) = (vec![0.0; n], vec![0.0; n]);
         if tl >= self.t_start() {
             self.solution.eval(tl, &mut x)?;

@@ -8,7 +8,7 @@ use super::history::{History, Start};
 use super::options::SimError;
 use super::problem::SimProblem;
 use super::run::{energy_of, Ending, Simulation};
-use super::system::System;
+use super::system::{MultiSystem, System};
 use crate::error::ModelError;
 use crate::groups::Groups;
 use crate::model::{AnyModel, Controlled, Controller, EquationsOfMotion, Lag};
@@ -212,6 +212,19 @@ impl SimProblem {
                 ),
             );
         }
+        if let (true, Some((tp, td))) = (model.is_delayed(), self.params.separate_delays()) {
+            let tau = tp.min(td);
+            if tau > 0.0 {
+                return (
+                    span / tau,
+                    format!(
+                        "the delayed solver stops at every multiple of τ_P and τ_D (the \
+                         shorter, {} s)",
+                        num(tau)
+                    ),
+                );
+            }
+        }
         if model.is_delayed() && self.params.tau > 0.0 {
             let tau = self.params.tau;
             return (
@@ -406,7 +419,22 @@ pub(crate) fn integrate(
                 ));
             }
         }
-        solve_neutral(&System(model), &hist, t0, x0, opts.t_end, &solver, &events)?
+        match model.separate_delays() {
+            // separate reflex delays: several constant delays, neutral at τ_D
+            Some((tp, td)) => wobble_ode::solve_multi_delay(
+                &MultiSystem {
+                    model,
+                    delays: [tp, td],
+                },
+                &hist,
+                t0,
+                x0,
+                opts.t_end,
+                &solver,
+                &events,
+            )?,
+            None => solve_neutral(&System(model), &hist, t0, x0, opts.t_end, &solver, &events)?,
+        }
     } else {
         solve_ode(&System(model), t0, x0, opts.t_end, &solver, &events)?
     };

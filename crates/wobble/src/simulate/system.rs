@@ -3,8 +3,8 @@
 //! x′(t − τ)). Every simulation of the crate integrates through it: [`super::SimProblem`],
 //! the amplitude windows, the chunked basin pushes and the orbit check by simulation.
 
-use crate::model::{EquationsOfMotion, Lag};
-use wobble_ode::{NeutralDdeSystem, OdeSystem, RhsError};
+use crate::model::{EquationsOfMotion, Lag, MAX_DIM};
+use wobble_ode::{Lags, MultiDelaySystem, NeutralDdeSystem, OdeSystem, RhsError};
 
 /// A model as a `wobble_ode` system. As an [`OdeSystem`] the lag is `None`; as a
 /// [`NeutralDdeSystem`] the solver's x(t − τ), x′(t − τ) are passed as the [`Lag`].
@@ -71,6 +71,64 @@ impl<M: EquationsOfMotion + ?Sized> NeutralDdeSystem for System<'_, M> {
         x_right: &mut [f64],
     ) -> Result<(), RhsError> {
         self.0.jump(x_left, lag_left, lag_right, x_right);
+        Ok(())
+    }
+}
+
+/// A model with separate reflex delays ([`EquationsOfMotion::separate_delays`]) as a
+/// `wobble_ode` several-delay system: delays (τ_P, τ_D), neutral at τ_D only (m_c reads
+/// σ̇(t − τ_D) through ṁ_c, but φ(t − τ_P) and σ(t − τ_P), no derivative, at τ_P). The
+/// solver's two lags are handed to the model as one [`Lag`] of two blocks, x(t − τ_P) then
+/// x(t − τ_D), the layout of its Hale jump map ([`EquationsOfMotion::jump`]).
+pub(crate) struct MultiSystem<'a, M: EquationsOfMotion + ?Sized> {
+    pub(crate) model: &'a M,
+    pub(crate) delays: [f64; 2],
+}
+
+impl<M: EquationsOfMotion + ?Sized> MultiDelaySystem for MultiSystem<'_, M> {
+    fn dim(&self) -> usize {
+        self.model.dim()
+    }
+    fn delays(&self) -> &[f64] {
+        &self.delays
+    }
+    fn is_neutral(&self, i: usize) -> bool {
+        i == 1
+    }
+    fn lag_components(&self) -> usize {
+        self.model.lag_components()
+    }
+    fn stiffness_rate(&self) -> f64 {
+        self.model.stiffness_rate()
+    }
+    #[inline]
+    fn rhs(&self, t: f64, x: &[f64], lags: &Lags<'_>, dxdt: &mut [f64]) -> Result<(), RhsError> {
+        let n = self.model.dim();
+        let (mut lx, mut ldx) = ([0.0; 2 * MAX_DIM], [0.0; 2 * MAX_DIM]);
+        for i in 0..2 {
+            lx[i * n..(i + 1) * n].copy_from_slice(lags.x(i));
+            ldx[i * n..(i + 1) * n].copy_from_slice(lags.dx(i));
+        }
+        let lag = Lag {
+            x: &lx[..2 * n],
+            dx: &ldx[..2 * n],
+        };
+        self.model
+            .rhs(t, x, Some(lag), dxdt)
+            .map_err(|e| RhsError::new(e.to_string()))
+    }
+    fn states_jump(&self) -> bool {
+        self.model.states_jump()
+    }
+    fn jump(
+        &self,
+        _t: f64,
+        x_left: &[f64],
+        lag_left: &[f64],
+        lag_right: &[f64],
+        x_right: &mut [f64],
+    ) -> Result<(), RhsError> {
+        self.model.jump(x_left, lag_left, lag_right, x_right);
         Ok(())
     }
 }
