@@ -29,6 +29,7 @@ mod options;
 mod orbits;
 mod orbits_survey;
 mod params;
+mod separate_delays;
 mod simulation;
 mod simulation_problem;
 mod solution_concept;

@@ -1,0 +1,390 @@
+//! The PD skater with separate reflex delays, m_c = p φ(t − τ_P) + d σ(t − τ_D) (issue 27):
+//! parameters, linear stability, the sweep and simulations, each against an independent
+//! derivation (the one-delay (3.4.8), a numerical linearisation of the nonlinear model's
+//! right-hand side, the Gu–Niculescu–Chen crossing curves, the simulated growth rate).
+
+use num_complex::Complex64;
+use wobble::capability::{require, Analysis};
+use wobble::linear::{stability, two_delays, Characteristic, Verdict};
+use wobble::model::{EquationsOfMotion, Lag};
+use wobble::simulate::{simulate, HistoryKind, SimOptions};
+use wobble::sweep::evaluate;
+use wobble::{cases, ModelKind, Params};
+use wobble_spectrum::{Poly, QuasiPolynomial, RootCount, TwoDelayCrossing};
+
+fn e1() -> Params {
+    cases::get("E.1").unwrap().params
+}
+
+fn with_delays(tp: f64, td: f64) -> Params {
+    let mut p = e1();
+    p.set("tau_P", tp).unwrap();
+    p.set("tau_D", td).unwrap();
+    p
+}
+
+/// The linearisation of the nonlinear delayed skater about straight running, by central
+/// differences of its right-hand side σ̇ = f(σ, φ, x(t − τ_P), x(t − τ_D), σ̇(t − τ_D))
+/// (the model's own `rhs`, not the linear code): with φ = e^{λt}, σ = λφ,
+/// D(λ) = λ² − f_σ λ − f_φ − (f_σP λ + f_φP) e^{−λτ_P} − (f_σD λ + f_σ̇D λ²) e^{−λτ_D}.
+/// Returns (f_σ, f_φ, f_σP, f_φP, f_σD, f_φD, f_σ̇D).
+fn linearised(p: &Params) -> [f64; 7] {
+    let model = ModelKind::DelayedPd.build(p).unwrap();
+    let n = model.dim();
+    assert_eq!(model.separate_delays(), p.separate_delays());
+    // slot: (0) x σ, (1) x φ, (2) lag P σ, (3) lag P φ, (4) lag D σ, (5) lag D φ, (6) lag D σ̇
+    let f = |slot: usize, h: f64| {
+        let mut x = vec![0.0; n];
+        let (mut lx, mut ldx) = (vec![0.0; 2 * n], vec![0.0; 2 * n]);
+        match slot {
+            0 => x[0] = h,
+            1 => x[1] = h,
+            2 => lx[0] = h,
+            3 => lx[1] = h,
+            4 => lx[n] = h,
+            5 => lx[n + 1] = h,
+            _ => ldx[n] = h,
+        }
+        let mut dx = vec![0.0; n];
+        model
+            .rhs(0.0, &x, Some(Lag { x: &lx, dx: &ldx }), &mut dx)
+            .unwrap();
+        dx[0]
+    };
+    let h = 1e-6;
+    std::array::from_fn(|s| (f(s, h) - f(s, -h)) / (2.0 * h))
+}
+
+fn d_first_principles(j: &[f64; 7], tp: f64, td: f64, l: Complex64) -> Complex64 {
+    let [fs, fp, fsp, fpp, fsd, fpd, fdd] = *j;
+    l * l
+        - fs * l
+        - fp
+        - (fsp * l + fpp) * (-l * tp).exp()
+        - (fsd * l + fpd + fdd * l * l) * (-l * td).exp()
+}
+
+/// With τ_P = τ_D = τ (set explicitly, or unset) every number of the stability report and
+/// of a sweep cell is the one-delay (3.4.8)'s, bit for bit: the one-delay path is taken.
+#[test]
+fn equal_delays_are_the_one_delay_skater_bit_for_bit() {
+    for name in ["E.1", "E.2", "E.3", "E.4"] {
+        let base = cases::get(name).unwrap().params;
+        let mut same = base;
+        same.set("tau_P", base.tau).unwrap();
+        same.set("tau_D", base.tau).unwrap();
+        assert_eq!(same.separate_delays(), None);
+        let (a, b) = (
+            stability(ModelKind::DelayedPd, &base).unwrap(),
+            stability(ModelKind::DelayedPd, &same).unwrap(),
+        );
+        assert_eq!(a, b, "{name}");
+        assert!(matches!(
+            a.characteristic,
+            Characteristic::QuasiPolynomial { .. }
+        ));
+        let (ca, ra) = evaluate(ModelKind::DelayedPd, &base, None).unwrap();
+        let (cb, rb) = evaluate(ModelKind::DelayedPd, &same, None).unwrap();
+        assert_eq!((ca.verdict, ca.unstable), (cb.verdict, cb.unstable));
+        assert_eq!(ca.abscissa.to_bits(), cb.abscissa.to_bits(), "{name}");
+        assert_eq!(ra, rb);
+    }
+}
+
+/// The two-delay characteristic function at τ_P = τ_D = τ is (3.4.8)
+/// (`QuasiPolynomial::second_order` of `delayed_coefficients`) at any λ, to rounding; and
+/// the two-delay engine (forced by τ = 0.1 ≠ τ_P = τ_D = 0.294) finds the one-delay
+/// engine's verdict, count and rightmost root at τ = 0.294 (to the Newton tolerance 1e-12
+/// relative, so 1e-9 absolute here).
+#[test]
+fn two_delay_function_reduces_to_3_4_8_at_equal_delays() {
+    for name in ["E.1", "E.2", "E.3", "E.4"] {
+        let one = cases::get(name).unwrap().params;
+        let (c, b, k, g) = wobble::linear::delayed_coefficients(&one).unwrap();
+        let q = QuasiPolynomial::second_order(c, b, k, g, one.tau).unwrap();
+        let mut two = one;
+        two.set("tau_P", one.tau).unwrap();
+        two.set("tau_D", one.tau).unwrap();
+        two.tau = 0.1;
+        assert!(two.separate_delays().is_some());
+        let m = two_delays::two_delay_quasi_polynomial(&two).unwrap();
+        for l in [
+            Complex64::new(0.3, 2.0),
+            Complex64::new(-1.0, 7.5),
+            Complex64::new(2.0, 0.0),
+            Complex64::new(-0.2, 40.0),
+        ] {
+            let (x, y) = (q.eval(l), m.eval(l));
+            assert!(
+                (x - y).norm() <= 1e-13 * m.scale(l),
+                "{name} at {l}: {x} vs {y}"
+            );
+        }
+        let (s1, s2) = (
+            stability(ModelKind::DelayedPd, &one).unwrap(),
+            stability(ModelKind::DelayedPd, &two).unwrap(),
+        );
+        assert!(matches!(
+            s2.characteristic,
+            Characteristic::TwoDelays { .. }
+        ));
+        assert_eq!(s1.verdict, s2.verdict, "{name}");
+        assert_eq!(s1.unstable_root_count, s2.unstable_root_count, "{name}");
+        let (r1, r2) = (s1.rightmost_roots[0], s2.rightmost_roots[0]);
+        assert!((r1 - r2).norm() <= 1e-9, "{name}: {r1} vs {r2}");
+    }
+}
+
+/// At distinct delays the reported roots solve D(λ) = 0 for the D read off the nonlinear
+/// model's right-hand side by numerical linearisation (central differences, h = 1e-6:
+/// truncation ~1e-12, rounding ~1e-10 in the coefficients, so 1e-7 relative to the scale
+/// of D), and that D agrees with the library's two-delay function at arbitrary λ.
+#[test]
+fn distinct_delay_roots_solve_the_linearised_nonlinear_model() {
+    for (tp, td) in [(0.1, 0.294), (0.5, 0.1), (0.2, 0.35), (0.294, 0.05)] {
+        let p = with_delays(tp, td);
+        let j = linearised(&p);
+        let m = two_delays::two_delay_quasi_polynomial(&p).unwrap();
+        // the φ(t − τ_D) coefficient is 0: the derivative gain reads σ only
+        assert!(j[5].abs() <= 1e-8, "f_φD = {}", j[5]);
+        for l in [Complex64::new(0.3, 2.0), Complex64::new(-1.0, 7.5)] {
+            let (x, y) = (d_first_principles(&j, tp, td, l), m.eval(l));
+            assert!((x - y).norm() <= 1e-7 * m.scale(l), "({tp}, {td}) at {l}");
+        }
+        let s = stability(ModelKind::DelayedPd, &p).unwrap();
+        assert!(s.rightmost_roots.len() >= 3);
+        for z in &s.rightmost_roots {
+            let v = d_first_principles(&j, tp, td, *z);
+            assert!(
+                v.norm() <= 1e-7 * m.scale(*z),
+                "({tp}, {td}): |D({z})| = {}",
+                v.norm()
+            );
+        }
+        // the count is independent of the roots; both agree on the unstable ones
+        let unstable = s.rightmost_roots.iter().filter(|z| z.re > 0.0).count();
+        assert_eq!(s.unstable_root_count, Some(unstable), "({tp}, {td})");
+    }
+}
+
+/// Across a stability crossing curve of the delay plane (Gu–Niculescu–Chen, computed by
+/// `TwoDelayCrossing` from the *numerically linearised* model's polynomials
+/// a_0 = λ² − f_σλ − f_φ, a_1 = −(f_σP λ + f_φP), a_2 = −(f_σD λ + f_σ̇D λ²)), a pair of
+/// roots crosses the axis: the two-delay count at (τ_P, τ_D ± 0.002) differs by exactly 2,
+/// and the sweep's cell agrees with the stability report on both sides.
+#[test]
+fn the_count_changes_by_two_across_a_crossing_curve() {
+    let j = linearised(&with_delays(0.1, 0.294));
+    let [fs, fp, fsp, fpp, fsd, fpd, fdd] = j;
+    let x = TwoDelayCrossing::new(
+        Poly::new([-fp, -fs, 1.0]).unwrap(),
+        Poly::new([-fpp, -fsp]).unwrap(),
+        Poly::new([-fpd, -fsd, -fdd]).unwrap(),
+    )
+    .unwrap();
+    let set = x.crossing_set().unwrap();
+    let mut checked = 0;
+    for (lo, hi) in set {
+        let hi = hi.min(60.0);
+        if hi <= lo {
+            continue;
+        }
+        let omegas: Vec<f64> = (1..40).map(|i| lo + (hi - lo) * i as f64 / 40.0).collect();
+        for curve in x.curves(&omegas, 0.6, 0.6).unwrap() {
+            for pt in curve.points.iter().step_by(7) {
+                if pt.tau1 < 0.02 || pt.tau2 < 0.02 || pt.tau2 > 0.58 {
+                    continue;
+                }
+                let count = |td: f64| {
+                    let s = stability(ModelKind::DelayedPd, &with_delays(pt.tau1, td)).unwrap();
+                    let (cell, _) =
+                        evaluate(ModelKind::DelayedPd, &with_delays(pt.tau1, td), None).unwrap();
+                    assert_eq!(cell.verdict, Some(s.verdict));
+                    assert_eq!(cell.unstable.map(|n| n as usize), s.unstable_root_count);
+                    s.unstable_root_count.expect("off the axis")
+                };
+                let (below, above) = (count(pt.tau2 - 0.002), count(pt.tau2 + 0.002));
+                assert_eq!(
+                    below.abs_diff(above),
+                    2,
+                    "at τ_P = {}, τ_D = {} (ω = {}): {below} → {above}",
+                    pt.tau1,
+                    pt.tau2,
+                    pt.omega
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 3, "only {checked} crossing points in the box");
+}
+
+/// A stable and an unstable distinct-delay point, simulated (several-delay neutral solver,
+/// Hale's solution) from a small push σ(0) = 1e-4 rad/s: |φ| (its envelope, for a complex
+/// rightmost root) decays or grows at the rate Re λ₁ of the rightmost root of the linear
+/// report, measured between t = 5 s and the end (the next roots, 0.76 and 1.7 1/s further
+/// left, are then below 3% and 0.1% of the rightmost mode: ≲ 0.03/4.5 s in the rate);
+/// nonlinear terms are O(φ²) ≲ 1e-3 relative and the 1 ms samples miss a peak by
+/// < 1e-4, so 10% of |Re λ₁| (+ 0.005 1/s) is allowed (observed: 6e-5 1/s stable,
+/// 0.03 1/s unstable).
+#[test]
+fn simulations_decay_and_grow_as_the_linear_verdict_says() {
+    for (tp, td, stable) in [(0.1, 0.2, true), (0.1, 0.36, false)] {
+        let mut p = with_delays(tp, td);
+        p.initial.sigma = 1e-4;
+        let s = stability(ModelKind::DelayedPd, &p).unwrap();
+        assert_eq!(
+            s.verdict.is_stable(),
+            stable,
+            "({tp}, {td}): {:?}",
+            s.verdict
+        );
+        let (rate, omega) = (s.rightmost_roots[0].re, s.rightmost_roots[0].im.abs());
+        // a complex rightmost root: peaks over one period (|φ| peaks twice in it); a real
+        // one: the value itself
+        let window = if omega > 1e-9 {
+            2.0 * std::f64::consts::PI / omega
+        } else {
+            0.0
+        };
+        let t_end = 12.0;
+        let opts = SimOptions::default().t_end(t_end).rtol(1e-9).atol(1e-12);
+        let sim = simulate(ModelKind::DelayedPd, &p, &opts, HistoryKind::StraightLine).unwrap();
+        assert_eq!(sim.t_final(), t_end, "({tp}, {td}) ended early");
+        let smp = sim.sample(12001).unwrap();
+        let peak = |a: f64| {
+            smp.t
+                .iter()
+                .zip(&smp.phi)
+                .filter(|(t, _)| **t >= a - 1e-3 && **t <= a + window + 1e-3)
+                .map(|(_, f)| f.abs())
+                .fold(0.0, f64::max)
+        };
+        let (a1, a2) = (5.0, t_end - 1.0 - window);
+        let measured = (peak(a2) / peak(a1)).ln() / (a2 - a1);
+        assert!(
+            (measured - rate).abs() <= 0.1 * rate.abs() + 0.005,
+            "({tp}, {td}): measured {measured} 1/s, Re λ₁ = {rate} 1/s"
+        );
+        assert_eq!(measured < 0.0, stable);
+    }
+}
+
+/// Equal delays given explicitly simulate on the one-delay path: the same samples, bit for
+/// bit, as without them.
+#[test]
+fn equal_delays_simulate_bit_for_bit_as_one_delay() {
+    let base = e1();
+    let mut same = base;
+    same.set("tau_P", base.tau).unwrap();
+    same.set("tau_D", base.tau).unwrap();
+    let opts = SimOptions::default().t_end(5.0);
+    let a = simulate(
+        ModelKind::DelayedPd,
+        &base,
+        &opts,
+        HistoryKind::StraightLine,
+    )
+    .unwrap();
+    let b = simulate(
+        ModelKind::DelayedPd,
+        &same,
+        &opts,
+        HistoryKind::StraightLine,
+    )
+    .unwrap();
+    let (sa, sb) = (a.sample(501).unwrap(), b.sample(501).unwrap());
+    assert_eq!(sa.phi, sb.phi);
+    assert_eq!(sa.m_c, sb.m_c);
+}
+
+/// The parameters: keys and symbols, unset = τ, validation naming the field, TOML, the
+/// TOML round trip, a case's changes, and the model rule.
+#[test]
+fn parameters_tau_p_and_tau_d() {
+    let mut p = e1();
+    assert_eq!((p.tau_p(), p.tau_d()), (0.294, 0.294));
+    assert_eq!(p.get("tau_P"), Some(0.294));
+    p.tau = 0.2; // unset delays follow τ
+    assert_eq!((p.get("τ_P"), p.get("τ_D")), (Some(0.2), Some(0.2)));
+    assert_eq!(p.separate_delays(), None);
+    p.apply_override("τ_P=0.1").unwrap();
+    assert_eq!(p.separate_delays(), Some((0.1, 0.2)));
+    let info = wobble::params::param_info("tau_D").unwrap();
+    assert_eq!((info.symbol, info.unit), ("τ_D", "s"));
+    for (arg, msg) in [
+        (
+            "tau_P=-0.1",
+            "tau_P = -0.1: the position reflex delay must be ≥ 0",
+        ),
+        ("tau_D=nan", "tau_D = NaN: must be a finite number"),
+        ("tau_D=inf", "tau_D = inf: must be a finite number"),
+    ] {
+        let mut q = e1();
+        q.apply_override(arg).unwrap();
+        let e = q.validate().unwrap_err().to_string();
+        assert_eq!(e, msg);
+        assert!(!e.contains('\n'));
+    }
+    let mut t = Params::default();
+    t.apply_toml("tau = 0.3\ntau_D = 0.25\n").unwrap();
+    assert_eq!((t.tau_p(), t.tau_d()), (0.3, 0.25));
+    let mut back = Params::default();
+    back.apply_toml(&t.to_toml()).unwrap();
+    assert_eq!(back, t);
+    // unset delays are not written, so they still follow tau after a round trip
+    assert!(!Params::default().to_toml().contains("tau_P"));
+    let case = cases::get("E.1").unwrap();
+    let mut c = case.params;
+    c.set("tau", 0.5).unwrap();
+    assert_eq!(case.changes(&c, true), ["tau = 0.5"]);
+    c.set("tau_P", 0.1).unwrap();
+    assert_eq!(case.changes(&c, true), ["tau = 0.5", "tau_P = 0.1"]);
+}
+
+/// Analyses derived for one delay refuse separate ones in one line naming the analysis;
+/// stability, chart and simulate take them.
+#[test]
+fn one_delay_analyses_refuse_separate_delays() {
+    let p = with_delays(0.1, 0.294);
+    for a in [Analysis::Stability, Analysis::Chart, Analysis::Simulate] {
+        assert!(require(a, ModelKind::DelayedPd, &p).is_ok(), "{a}");
+    }
+    for a in [
+        Analysis::Orbits,
+        Analysis::Hopf,
+        Analysis::Basin,
+        Analysis::Amplitude,
+        Analysis::Design,
+        Analysis::Ensemble,
+        Analysis::FallMap,
+    ] {
+        let e = require(a, ModelKind::DelayedPd, &p)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&format!(
+                "{}: model delayed-pd: separate reflex delays",
+                a.name()
+            )),
+            "{e}"
+        );
+        assert!(!e.contains('\n'));
+    }
+    let e = wobble::linear::delayed_quasi_polynomial(&p)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("tau_P = 0.1: "), "{e}");
+    // damped trucks with separate delays: refused naming c_t
+    let mut damped = p;
+    damped.c_t = 1.0;
+    let e = stability(ModelKind::DelayedPd, &damped)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("c_t = 1: "), "{e}");
+    // the unstable count of the (3.4.8)-free path stays an exact count
+    let s = stability(ModelKind::DelayedPd, &p).unwrap();
+    assert_eq!(s.verdict, Verdict::AsymptoticallyStable);
+    let m = two_delays::two_delay_quasi_polynomial(&p).unwrap();
+    assert_eq!(m.count_unstable().unwrap(), RootCount::Exact(0));
+}
