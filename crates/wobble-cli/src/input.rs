@@ -13,8 +13,10 @@ pub struct ParamArgs {
     #[arg(long, value_name = "NAME")]
     pub case: Option<String>,
     /// A TOML file with parameters (keys h, m, g, l, kappa_deg, a, s_t, c_t, V, P, D, tau,
-    /// spring; initial conditions under [initial]: rho, sigma, phi, X, Y, psi, beta). c_t
-    /// is the truck damping [N m s] (default 0, the thesis); beta = β(0), only with c_t > 0.
+    /// tau_P, tau_D, spring; initial conditions under [initial]: rho, sigma, phi, X, Y, psi,
+    /// beta). c_t is the truck damping [N m s] (default 0, the thesis); beta = β(0), only
+    /// with c_t > 0; tau_P, tau_D are separate position and velocity reflex delays [s]
+    /// (default: tau).
     #[arg(long = "params", value_name = "FILE")]
     #[serde(serialize_with = "crate::input::opt_path_text")]
     pub params_file: Option<PathBuf>,

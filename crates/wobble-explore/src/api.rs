@@ -259,11 +259,15 @@ const fn pm(
 /// The sliders' ranges span the thesis's tables (Table 2.1, 3.2, A–E); the number
 /// fields accept anything that [`Params::validate`] accepts. Symbol, unit and meaning are
 /// the library's ([`wobble::params::PARAMETERS`]), not the page's.
-const PARAMS: [ParamMeta; 17] = [
+const PARAMS: [ParamMeta; 19] = [
     pm("V", (-4.0, 10.0, 0.01), "any"),
     pm("P", (-100.0, 1000.0, 0.5), "any"),
     pm("D", (-100.0, 300.0, 0.1), "any"),
     pm("tau", (0.0, 1.0, 0.001), "τ ≥ 0"),
+    // separate reflex delays (issue 27): sent only when moved off the case's value, so
+    // unmoved they follow τ
+    pm("tau_P", (0.0, 1.0, 0.001), "τ_P ≥ 0 (default: τ)"),
+    pm("tau_D", (0.0, 1.0, 0.001), "τ_D ≥ 0 (default: τ)"),
     pm(
         "s_t",
         (0.0, 1000.0, 1.0),

@@ -428,6 +428,16 @@ pub fn markdown() -> String {
     for (i, r) in reasons.iter().enumerate() {
         s.push_str(&format!("{}. {r}\n", i + 1));
     }
+    let separate: Vec<&str> = Analysis::ALL
+        .iter()
+        .filter(|a| takes_separate_delays(**a))
+        .map(|a| a.name())
+        .collect();
+    s.push_str(&format!(
+        "\nSeparate reflex delays (the delayed-pd skater with `tau_P` or `tau_D` ≠ `tau`, \
+         undamped): taken by {}; every other analysis refuses them: {ONE_DELAY_ONLY}.\n",
+        separate.join(", ")
+    ));
     s.push_str("\nWhy a face leaves an analysis out:\n\n");
     let mut seen: Vec<&'static str> = Vec::new();
     for (_, _, why) in &face_notes {

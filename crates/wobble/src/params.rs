@@ -1,7 +1,8 @@
 //! Parameters of the skater and the board, their sources and their validation.
 //!
 //! One [`Params`] holds every symbol of the thesis (Table 2.1 and the appendix tables):
-//! `h, m, g, l, kappa_deg, a, s_t, c_t, V, P, D, tau`, the spring law, and the initial
+//! `h, m, g, l, kappa_deg, a, s_t, c_t, V, P, D, tau` (and the separate reflex delays
+//! `tau_P`, `tau_D`, by default equal to `tau`), the spring law, and the initial
 //! conditions `rho, sigma, phi, X, Y, psi, beta`. Parameters are validated once, here, at the
 //! edge; every later stage trusts them.
 //!
