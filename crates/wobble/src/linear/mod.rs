@@ -11,6 +11,7 @@ pub mod hopf_branch;
 pub mod jacobian;
 pub mod pd_signs;
 pub mod searches;
+pub mod two_delays;
 
 use crate::groups::Groups;
 use crate::model::ModelKind;
@@ -124,13 +125,35 @@ pub enum Characteristic {
         /// τ \[s\].
         tau: f64,
     },
+    /// The PD skater with separate reflex delays ([`two_delays`]):
+    /// D(λ) = λ² − g + (s + aλ)(p e^{−λτ_P} + d λ e^{−λτ_D}), (3.4.8) at τ_P = τ_D.
+    TwoDelays {
+        /// g = α_g² [1/s²].
+        g: f64,
+        /// s = α_st² + α_V² θ_h [1/s²].
+        s: f64,
+        /// a = α_V θ_a [1/s].
+        a: f64,
+        /// p = P/s_t (3.3.3).
+        p: f64,
+        /// d = D/s_t (3.3.3) \[s\].
+        d: f64,
+        /// τ_P \[s\].
+        #[serde(rename = "tau_P")]
+        tau_p: f64,
+        /// τ_D \[s\].
+        #[serde(rename = "tau_D")]
+        tau_d: f64,
+    },
 }
 
 impl Characteristic {
-    /// The delay of the characteristic equation (0 for a polynomial).
+    /// The delay of the characteristic equation (0 for a polynomial); with separate
+    /// delays τ_D, the delay of the neutral term (of the neutral chain).
     pub fn tau(&self) -> f64 {
         match self {
             Characteristic::Polynomial { .. } => 0.0,
+            Characteristic::TwoDelays { tau_d, .. } => *tau_d,
             Characteristic::QuasiPolynomial { tau, .. } | Characteristic::Retarded { tau, .. } => {
                 *tau
             }
@@ -256,7 +279,7 @@ pub fn characteristic_polynomial(a: &Matrix) -> Vec<f64> {
     c.into_iter().map(|x| x + 0.0).collect()
 }
 
-fn sort_roots(roots: &mut [Complex64]) {
+pub(crate) fn sort_roots(roots: &mut [Complex64]) {
     roots.sort_by(|x, y| {
         y.re.partial_cmp(&x.re)
             .unwrap_or(std::cmp::Ordering::Equal)
@@ -293,6 +316,7 @@ pub fn damped_coefficients(p: &Params) -> Option<(Vec<f64>, Vec<f64>)> {
 
 /// The damped delayed skater's characteristic quasi-polynomial ([`damped_coefficients`]).
 pub fn damped_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, StabilityError> {
+    p.one_delay_only("the damped board's characteristic function")?;
     let (pp, q) = damped_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
     Ok(QuasiPolynomial::new(Poly::new(pp)?, Poly::new(q)?, p.tau)?)
 }
@@ -307,8 +331,11 @@ pub fn characteristic_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, St
     }
 }
 
-/// The characteristic quasi-polynomial (3.4.8) of the delayed skater.
+/// The characteristic quasi-polynomial (3.4.8) of the delayed skater (one delay τ; with
+/// separate reflex delays, [`Params::separate_delays`], refused naming the field: that is
+/// [`two_delays::two_delay_quasi_polynomial`]).
 pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, StabilityError> {
+    p.one_delay_only("the one-delay characteristic function (3.4.8) and the analyses built on it")?;
     let (c, b, k, g) = delayed_coefficients(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
     Ok(QuasiPolynomial::second_order(c, b, k, g, p.tau)?)
 }
@@ -330,6 +357,9 @@ pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityErr
     p.validate()?;
     model.check_params(p)?;
     let critical = critical_values(model, p);
+    if model == ModelKind::DelayedPd && p.separate_delays().is_some() {
+        return two_delays::stability(p, critical);
+    }
     if model == ModelKind::DelayedPd {
         return delayed_stability(p, critical);
     }
