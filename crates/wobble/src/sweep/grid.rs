@@ -195,8 +195,19 @@ fn sweep_row(spec: &SweepOptions, j: usize, row: &mut [Cell]) -> Result<(), Swee
             // the error as params_at words it
             spec.params_at(i, j)?;
         }
+        // separate reflex delays have no cheaper verdict than the certified rightmost
+        // root, so they take the warm start along the row either way (a cold start is
+        // a collocation, ~1 ms); the abscissa is kept only when asked for
+        let separate = spec.model.has_delay_at(&p) && p.separate_delays().is_some();
         let cell = if spec.abscissa {
             evaluate(spec.model, &p, warm)
+        } else if separate {
+            evaluate(spec.model, &p, warm).map(|(mut c, root)| {
+                if c.verdict != Some(Verdict::EssentiallyUnstable) {
+                    c.abscissa = f64::NAN;
+                }
+                (c, root)
+            })
         } else {
             evaluate_verdict(spec.model, &p).map(|c| (c, None))
         };
