@@ -447,7 +447,31 @@ fn delayed_stability(
     // finite roots by the pseudospectral method; the rightmost one certified separately
     let mut ps = Pseudospectral::new(PseudospectralOptions::default())?;
     let spectrum = ps.spectrum_quasi(&d);
-    let mut roots: Vec<Complex64> = match &spectrum {
+    let roots = finite_roots(&spectrum);
+    if !chain.difference_operator_stable {
+        return Ok(essentially_unstable(roots, characteristic, chain, critical));
+    }
+    spectrum?;
+    // The certified rightmost root; next to the saddle-node line its bracketed Newton can
+    // fail to certify, and then the pseudospectral roots (already refined on the exact D)
+    // stand alone, while the count below stays independent of both.
+    let best = rightmost_root(&d, None).ok().and_then(|b| b.root);
+    let count = count_unstable(&d)?;
+    Ok(delayed_report(
+        roots,
+        best.map(|r| r.value),
+        count,
+        false,
+        characteristic,
+        chain,
+        critical,
+    ))
+}
+
+/// The finite characteristic roots of a spectrum computation (none when it failed; the
+/// caller decides whether that failure matters).
+pub(crate) fn finite_roots<E>(spectrum: &Result<wobble_spectrum::Spectrum, E>) -> Vec<Complex64> {
+    match spectrum {
         Ok(s) => s
             .roots
             .iter()
@@ -455,29 +479,49 @@ fn delayed_stability(
             .filter(|z| z.re.is_finite() && z.im.is_finite())
             .collect(),
         Err(_) => Vec::new(),
-    };
-    if !chain.difference_operator_stable {
-        sort_roots(&mut roots);
-        roots.truncate(8);
-        return Ok(Stability {
-            model: ModelKind::DelayedPd,
-            verdict: Verdict::EssentiallyUnstable,
-            rightmost_roots: roots,
-            unstable_root_count: None,
-            hurwitz: None,
-            characteristic,
-            chain: Some(chain),
-            critical,
-        });
     }
-    spectrum?;
-    // The certified rightmost root; next to the saddle-node line its bracketed Newton can
-    // fail to certify, and then the pseudospectral roots (already refined on the exact D)
-    // stand alone, while the count below stays independent of both.
-    let best = rightmost_root(&d, None).ok();
-    if let Some(r) = best.as_ref().and_then(|b| b.root) {
+}
+
+/// The delayed skater's report when its difference operator is unstable: essentially
+/// unstable, the finite roots found listed, no count.
+pub(crate) fn essentially_unstable(
+    mut roots: Vec<Complex64>,
+    characteristic: Characteristic,
+    chain: NeutralChain,
+    critical: Vec<CriticalValue>,
+) -> Stability {
+    sort_roots(&mut roots);
+    roots.truncate(8);
+    Stability {
+        model: ModelKind::DelayedPd,
+        verdict: Verdict::EssentiallyUnstable,
+        rightmost_roots: roots,
+        unstable_root_count: None,
+        hurwitz: None,
+        characteristic,
+        chain: Some(chain),
+        critical,
+    }
+}
+
+/// The delayed skater's report (one delay, (3.4.8), or two, [`two_delays`]) from the
+/// pseudospectral roots, the certified rightmost root `best` (listed first with its
+/// conjugate) and the independent count, which decides: an exact 0 is asymptotically
+/// stable, a marginal count marginally stable unless a listed root lies right of the
+/// axis; an unstable count the list missed is dynamically unstable when the certified
+/// root is complex, unless `real_root_forced` (D(0) < 0, so a real positive root exists).
+pub(crate) fn delayed_report(
+    mut roots: Vec<Complex64>,
+    best: Option<Complex64>,
+    count: RootCount,
+    real_root_forced: bool,
+    characteristic: Characteristic,
+    chain: NeutralChain,
+    critical: Vec<CriticalValue>,
+) -> Stability {
+    if let Some(r) = best {
         // make sure the certified rightmost root (and its conjugate) lead the list
-        for z in [r.value, r.value.conj()] {
+        for z in [r, r.conj()] {
             if !roots
                 .iter()
                 .any(|w| (w - z).norm() <= 1e-8 * (1.0 + z.norm()))
@@ -488,7 +532,6 @@ fn delayed_stability(
     }
     sort_roots(&mut roots);
     roots.truncate(8);
-    let count = count_unstable(&d)?;
     let verdict = match count {
         RootCount::Marginal { .. } => {
             if roots.iter().any(|z| z.re > 0.0 && !on_axis(*z)) {
@@ -503,8 +546,8 @@ fn delayed_stability(
             if v.is_stable() {
                 // the count says unstable but the list missed it: trust the count and
                 // the certified root's type
-                match best.and_then(|b| b.root) {
-                    Some(r) if r.value.im.abs() > AXIS_TOL * (1.0 + r.value.norm()) => {
+                match best {
+                    Some(r) if !real_root_forced && r.im.abs() > AXIS_TOL * (1.0 + r.norm()) => {
                         Verdict::DynamicallyUnstable
                     }
                     _ => Verdict::StaticallyUnstable,
@@ -514,7 +557,7 @@ fn delayed_stability(
             }
         }
     };
-    Ok(Stability {
+    Stability {
         model: ModelKind::DelayedPd,
         verdict,
         rightmost_roots: roots,
@@ -523,7 +566,7 @@ fn delayed_stability(
         characteristic,
         chain: Some(chain),
         critical,
-    })
+    }
 }
 
 /// Every closed-form critical value at these parameters, with the distance of the

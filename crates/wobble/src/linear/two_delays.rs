@@ -17,17 +17,13 @@
 //! τ_P = τ_D = τ. [`wobble_spectrum::SkaterPlant::pd_two_delays`] builds exactly these terms.
 
 use super::{
-    classify, critical::Absent, on_axis, sort_roots, Characteristic, CriticalValue, Stability,
-    StabilityError, Verdict, AXIS_TOL,
+    critical::Absent, delayed_report, essentially_unstable, finite_roots, Characteristic,
+    CriticalValue, Stability, StabilityError,
 };
 use crate::error::ParamError;
 use crate::groups::Groups;
-use crate::model::ModelKind;
 use crate::params::Params;
-use num_complex::Complex64;
-use wobble_spectrum::{
-    MultiQuasiPolynomial, Pseudospectral, PseudospectralOptions, RootCount, SkaterPlant,
-};
+use wobble_spectrum::{MultiQuasiPolynomial, Pseudospectral, PseudospectralOptions, SkaterPlant};
 
 /// The plant of the linearised skater and the dimensionless gains (p, d) = (P, D)/s_t
 /// (3.3.3): g = α_g², s = α_st² + α_V² θ_h, a = α_V θ_a, the same products as
@@ -94,82 +90,24 @@ pub(crate) fn stability(
     let chain = d.chain();
     let mut ps = Pseudospectral::new(PseudospectralOptions::default())?;
     let spectrum = ps.spectrum_multi(&d);
-    let mut roots: Vec<Complex64> = match &spectrum {
-        Ok(s) => s
-            .roots
-            .iter()
-            .map(|r| r.value)
-            .filter(|z| z.re.is_finite() && z.im.is_finite())
-            .collect(),
-        Err(_) => Vec::new(),
-    };
+    let roots = finite_roots(&spectrum);
     if !chain.difference_operator_stable {
-        sort_roots(&mut roots);
-        roots.truncate(8);
-        return Ok(Stability {
-            model: ModelKind::DelayedPd,
-            verdict: Verdict::EssentiallyUnstable,
-            rightmost_roots: roots,
-            unstable_root_count: None,
-            hurwitz: None,
-            characteristic,
-            chain: Some(chain),
-            critical,
-        });
+        return Ok(essentially_unstable(roots, characteristic, chain, critical));
     }
     spectrum?;
     let best = d.rightmost_root(None).ok().and_then(|b| b.root);
-    if let Some(r) = best {
-        for z in [r.value, r.value.conj()] {
-            if !roots
-                .iter()
-                .any(|w| (w - z).norm() <= 1e-8 * (1.0 + z.norm()))
-            {
-                roots.push(z);
-            }
-        }
-    }
-    sort_roots(&mut roots);
-    roots.truncate(8);
     let count = d.count_unstable()?;
-    let verdict = match count {
-        RootCount::Marginal { .. } => {
-            if roots.iter().any(|z| z.re > 0.0 && !on_axis(*z)) {
-                classify(&roots)
-            } else {
-                Verdict::MarginallyStable
-            }
-        }
-        RootCount::Exact(0) => Verdict::AsymptoticallyStable,
-        RootCount::Exact(_) => {
-            let v = classify(&roots);
-            if v.is_stable() {
-                // the count says unstable but the list missed it: trust the count and
-                // the certified root's type (D(0) < 0 forces a real positive root)
-                match best {
-                    Some(r)
-                        if plant.s * pp - plant.g >= 0.0
-                            && r.value.im.abs() > AXIS_TOL * (1.0 + r.value.norm()) =>
-                    {
-                        Verdict::DynamicallyUnstable
-                    }
-                    _ => Verdict::StaticallyUnstable,
-                }
-            } else {
-                v
-            }
-        }
-    };
-    Ok(Stability {
-        model: ModelKind::DelayedPd,
-        verdict,
-        rightmost_roots: roots,
-        unstable_root_count: count.unstable(),
-        hurwitz: None,
+    // D(0) = s p − g < 0 forces a real positive root
+    let real_root_forced = plant.s * pp - plant.g < 0.0;
+    Ok(delayed_report(
+        roots,
+        best.map(|r| r.value),
+        count,
+        real_root_forced,
         characteristic,
-        chain: Some(chain),
+        chain,
         critical,
-    })
+    ))
 }
 
 /// The critical values that hold with separate delays: the static ones (from D(0), which
