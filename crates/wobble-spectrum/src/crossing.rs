@@ -3,7 +3,7 @@
 
 use crate::count::arg_c;
 use crate::error::{invalid, Result};
-use crate::multi::MultiQuasiPolynomial;
+use crate::multi::{MultiQuasiPolynomial, SkaterPlant};
 use crate::poly::{horner, Poly};
 use num_complex::Complex64;
 use std::collections::HashMap;
@@ -309,7 +309,268 @@ impl TwoDelayCrossing {
     }
 }
 
+/// One of the two delays of a [`TwoDelayCrossing`], for a walk along a line of the plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Along {
+    /// `τ_1` moves, `τ_2` is held.
+    Tau1,
+    /// `τ_2` moves, `τ_1` is held.
+    Tau2,
+}
+
+/// Samples of each interval of the crossing set searched by
+/// [`TwoDelayCrossing::crossings_on_line`] for the frequencies of a line (Chebyshev
+/// points, dense at the interval's ends where the curves turn).
+pub const LINE_SAMPLES: usize = 1024;
+
+impl TwoDelayCrossing {
+    /// The point of the curve `(branch, (u, v))` at `ω`, or `None` where `ω` is outside the
+    /// crossing set ([`TwoDelayCrossing::phases`]) or `branch` is not `±1`.
+    pub fn point(&self, branch: i8, shift: (i64, i64), omega: f64) -> Option<CrossingPoint> {
+        let ph = self.phases(omega)?;
+        let (p1, p2) = match branch {
+            1 => ph[0],
+            -1 => ph[1],
+            _ => return None,
+        };
+        let tp = 2.0 * PI;
+        Some(CrossingPoint {
+            omega,
+            tau1: (p1 + tp * shift.0 as f64) / omega,
+            tau2: (p2 + tp * shift.1 as f64) / omega,
+        })
+    }
+
+    /// The crossing direction at a point of a curve: `(Re dλ/dτ_1, Re dλ/dτ_2)` of the root
+    /// `λ = iω` (its conjugate moves alike). A positive entry: the pair moves into the right
+    /// half-plane as that delay grows, so the number of roots with `Re λ > 0` rises by 2
+    /// across the curve in that direction; negative, it falls by 2.
+    ///
+    /// # Method
+    /// Implicit differentiation of `D(λ; τ_1, τ_2) = 0`: `∂D/∂τ_k = −λ a_k(λ) e^{−λτ_k}`,
+    /// `∂D/∂λ = a_0′ + (a_1′ − τ_1 a_1)e^{−λτ_1} + (a_2′ − τ_2 a_2)e^{−λτ_2}`, so
+    /// `dλ/dτ_k = λ a_k(λ) e^{−λτ_k} / ∂D/∂λ`. `NaN` at a multiple root (`∂D/∂λ = 0`).
+    pub fn direction(&self, pt: &CrossingPoint) -> (f64, f64) {
+        let l = Complex64::new(0.0, pt.omega);
+        let ev = |k: usize| self.a[k].eval_with_derivative(l);
+        let ((_, d0), (v1, d1), (v2, d2)) = (ev(0), ev(1), ev(2));
+        let (e1, e2) = ((-l * pt.tau1).exp(), (-l * pt.tau2).exp());
+        let dl = d0 + (d1 - pt.tau1 * v1) * e1 + (d2 - pt.tau2 * v2) * e2;
+        if dl.norm() == 0.0 {
+            return (f64::NAN, f64::NAN);
+        }
+        ((l * v1 * e1 / dl).re, (l * v2 * e2 / dl).re)
+    }
+
+    /// The crossing points on the line where one delay is held at `fixed` and the other,
+    /// `along`, runs over `(from, to]`: where a root sits on the imaginary axis (`ω > 0`;
+    /// `λ = 0` does not move with the delays, `D(0) = a_0(0) + a_1(0) + a_2(0)`), ascending
+    /// in the moving delay.
+    ///
+    /// # Method
+    /// On the line the held delay fixes the frequencies: with `τ_2 = T` held, a point of
+    /// branch `b` has `ωT = ψ_2^b(ω) + 2πv` ([`TwoDelayCrossing::phases`]), a scalar equation
+    /// in `ω` for each `v`. Each interval of the crossing set is sampled at
+    /// [`LINE_SAMPLES`] Chebyshev points; every level `2πv` that `ωT − ψ_2^b(ω)` passes
+    /// between two samples is bisected to the last bit of `ω`, and there
+    /// `τ_1 = (ψ_1^b(ω) + 2πu)/ω` for every `u` that puts it in `(from, to]`. Likewise with
+    /// the roles swapped. A frequency where the line only touches a curve between two
+    /// samples (a double solution) can be missed; such a point does not change the count.
+    ///
+    /// ## Requirements
+    /// `fixed`, `from` finite and `≥ 0`, `to ≥ from` (finite, or `∞` for
+    /// [`TwoDelayCrossing::first_crossing`] only); a bounded crossing set (it is whenever
+    /// the difference operator is stable) ([`crate::SpectrumError::InvalidInput`]
+    /// otherwise).
+    pub fn crossings_on_line(
+        &self,
+        along: Along,
+        fixed: f64,
+        from: f64,
+        to: f64,
+    ) -> Result<Vec<CrossingPoint>> {
+        if !(to.is_finite() && to >= from) {
+            return Err(invalid("to", to, "finite and >= from"));
+        }
+        let mut out = Vec::new();
+        for (w, moving) in self.line_frequencies(along, fixed, from)? {
+            let tp = 2.0 * PI;
+            let mut u = ((from * w - moving) / tp).floor() as i64;
+            loop {
+                let t = (moving + tp * u as f64) / w;
+                if t > to {
+                    break;
+                }
+                if t > from {
+                    out.push(self.on_line(along, fixed, w, t));
+                }
+                u += 1;
+            }
+        }
+        out.sort_by(|x, y| self.moving(along, x).total_cmp(&self.moving(along, y)));
+        Ok(out)
+    }
+
+    /// The first crossing point on the line of [`TwoDelayCrossing::crossings_on_line`]
+    /// beyond `from`: the smallest moving delay `> from` at which a root reaches the
+    /// imaginary axis, or `None` if the line meets no curve (then no root ever crosses
+    /// along it).
+    pub fn first_crossing(
+        &self,
+        along: Along,
+        fixed: f64,
+        from: f64,
+    ) -> Result<Option<CrossingPoint>> {
+        let tp = 2.0 * PI;
+        let mut best: Option<CrossingPoint> = None;
+        for (w, moving) in self.line_frequencies(along, fixed, from)? {
+            // the smallest τ = (moving + 2πu)/ω > from
+            let mut u = ((from * w - moving) / tp).floor() as i64;
+            let mut t = (moving + tp * u as f64) / w;
+            while t <= from {
+                u += 1;
+                t = (moving + tp * u as f64) / w;
+            }
+            if best.is_none_or(|p| t < self.moving(along, &p)) {
+                best = Some(self.on_line(along, fixed, w, t));
+            }
+        }
+        Ok(best)
+    }
+
+    fn moving(&self, along: Along, p: &CrossingPoint) -> f64 {
+        match along {
+            Along::Tau1 => p.tau1,
+            Along::Tau2 => p.tau2,
+        }
+    }
+
+    fn on_line(&self, along: Along, fixed: f64, omega: f64, t: f64) -> CrossingPoint {
+        match along {
+            Along::Tau1 => CrossingPoint {
+                omega,
+                tau1: t,
+                tau2: fixed,
+            },
+            Along::Tau2 => CrossingPoint {
+                omega,
+                tau1: fixed,
+                tau2: t,
+            },
+        }
+    }
+
+    /// The frequencies at which the line (held delay `fixed`) meets a crossing curve, with
+    /// the moving delay's base phase `ψ` there (`τ = (ψ + 2πu)/ω`).
+    fn line_frequencies(&self, along: Along, fixed: f64, from: f64) -> Result<Vec<(f64, f64)>> {
+        for (name, v) in [("fixed delay", fixed), ("from", from)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(invalid(name, v, "finite and >= 0"));
+            }
+        }
+        let set = self.crossing_set()?;
+        if set.last().is_some_and(|i| !i.1.is_finite()) {
+            return Err(invalid(
+                "crossing set",
+                f64::INFINITY,
+                "bounded (a stable difference operator)",
+            ));
+        }
+        // (held, moving) phases of branch b at ω
+        let split = |ph: (f64, f64)| match along {
+            Along::Tau1 => (ph.1, ph.0),
+            Along::Tau2 => (ph.0, ph.1),
+        };
+        let tp = 2.0 * PI;
+        let mut out = Vec::new();
+        for (lo, hi) in set {
+            if hi <= lo {
+                continue;
+            }
+            let n = LINE_SAMPLES;
+            let omegas: Vec<f64> = (0..=n)
+                .map(|k| {
+                    let c = 0.5 * (1.0 - (PI * k as f64 / n as f64).cos());
+                    lo + (hi - lo) * c
+                })
+                .collect();
+            for bi in 0..2 {
+                // h(ω) = ω T − ψ_held(ω): a crossing where h ∈ 2πℤ
+                let h = |w: f64| -> Option<f64> {
+                    let ph = self.phases(w)?;
+                    Some(w * fixed - split(ph[bi]).0)
+                };
+                let mut prev: Option<(f64, f64)> = None;
+                for &w in &omegas {
+                    let Some(hw) = h(w) else {
+                        prev = None;
+                        continue;
+                    };
+                    if let Some((w0, h0)) = prev {
+                        // the levels 2πm in (h0, hw] (rising) or [hw, h0) (falling): a level
+                        // hit at a sample belongs to the pair it ends
+                        let rising = h0 < hw;
+                        let (mut m, last) = if rising {
+                            ((h0 / tp).floor() as i64 + 1, hw)
+                        } else {
+                            ((hw / tp).ceil() as i64, h0)
+                        };
+                        while h0 != hw
+                            && (m as f64 * tp < last || (rising && m as f64 * tp == last))
+                        {
+                            let root = bisect(&h, w0, w, m as f64 * tp, rising);
+                            if let Some(ph) = self.phases(root) {
+                                out.push((root, split(ph[bi]).1));
+                            }
+                            m += 1;
+                        }
+                    }
+                    prev = Some((w, hw));
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The `ω` in `[a, b]` where `h(ω) = level`, bisected to the last bit (`h(a) < level ≤
+/// h(b)` when `rising`, the other way round otherwise).
+fn bisect(h: &dyn Fn(f64) -> Option<f64>, mut a: f64, mut b: f64, level: f64, rising: bool) -> f64 {
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if m <= a || m >= b {
+            break;
+        }
+        match h(m) {
+            Some(v) if (v < level) == rising => a = m,
+            Some(_) => b = m,
+            None => break,
+        }
+    }
+    0.5 * (a + b)
+}
+
 fn add(a: &Poly, b: &Poly) -> Result<Poly> {
     let n = a.coeffs().len().max(b.coeffs().len());
     Poly::new((0..n).map(|k| a.coeff(k) + b.coeff(k)).collect::<Vec<_>>())
+}
+
+impl SkaterPlant {
+    /// The crossing curves of PD control with separate delays
+    /// ([`SkaterPlant::pd_two_delays`]) in the `(τ_P, τ_D)` plane: `τ_1 = τ_P` with
+    /// `a_1 = s p + a p λ`, `τ_2 = τ_D` with `a_2 = s d λ + a d λ²`, `a_0 = λ² − g` (the
+    /// delays in this order whatever their size, unlike [`TwoDelayCrossing::from_quasi`]).
+    ///
+    /// ## Requirements
+    /// Finite coefficients and gains, `p ≠ 0` and `d ≠ 0` (with either gain 0 one delay is
+    /// left and there is no plane) ([`crate::SpectrumError::InvalidInput`] otherwise).
+    pub fn pd_crossing(&self, p: f64, d: f64) -> Result<TwoDelayCrossing> {
+        crate::error::check_finite("skater plant coefficient", &[self.g, self.s, self.a])?;
+        crate::error::check_finite("controller gain", &[p, d])?;
+        TwoDelayCrossing::new(
+            Poly::new([-self.g, 0.0, 1.0])?,
+            Poly::new([self.s * p, self.a * p])?,
+            Poly::new([0.0, self.s * d, self.a * d])?,
+        )
+    }
 }

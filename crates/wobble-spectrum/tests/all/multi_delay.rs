@@ -7,7 +7,7 @@ use faer::Mat;
 use num_complex::Complex64;
 use proptest::prelude::*;
 use wobble_spectrum::{
-    count_unstable, rightmost_root, MultiQuasiPolynomial, NeutralChain, NeutralDde, Poly,
+    count_unstable, rightmost_root, Along, MultiQuasiPolynomial, NeutralChain, NeutralDde, Poly,
     Pseudospectral, PseudospectralOptions, QuasiPolynomial, RootCount, SkaterPlant, SpectrumError,
     TwoDelayCrossing,
 };
@@ -219,6 +219,123 @@ fn positive_feedback_two_delays_rightmost_is_the_constructed_real_root() {
         assert_eq!(d.count_unstable().unwrap(), RootCount::Exact(expect));
         assert_eq!(d.count_right_of(xs - 1e-6).unwrap(), RootCount::Exact(1));
     }
+}
+
+/// The crossing direction (closed form by implicit differentiation) against the root
+/// tracked numerically: Newton on D from iω at τ_k ± h (h = 1e-5, central difference,
+/// error O(h²) ≈ 1e-9 relative); and the count across the curve changes by
+/// 2·sign(Re dλ/dτ_k) (the argument principle, independent of both). On the skater's plane
+/// with `pd_crossing` (τ_1 = τ_P even where τ_P > τ_D).
+#[test]
+fn crossing_direction_matches_the_tracked_root_and_the_count() {
+    let pl = plant();
+    let (p, dg) = (0.5, 0.2);
+    let x = pl.pd_crossing(p, dg).unwrap();
+    let (lo, hi) = x.crossing_set().unwrap()[0];
+    let omegas: Vec<f64> = (1..300)
+        .map(|i| lo + (hi - lo) * i as f64 / 300.0)
+        .collect();
+    let mut checked = 0;
+    let mut signs = [0usize; 2];
+    for c in x.curves(&omegas, 1.5, 1.5).unwrap() {
+        for pt in c.points.iter().step_by(29) {
+            let (dp, dd) = x.direction(pt);
+            for (k, rate) in [(0usize, dp), (1, dd)] {
+                let track = |h: f64| {
+                    let (t1, t2) = if k == 0 {
+                        (pt.tau1 + h, pt.tau2)
+                    } else {
+                        (pt.tau1, pt.tau2 + h)
+                    };
+                    let d = pl.pd_two_delays(p, dg, t1, t2).unwrap();
+                    let mut l = Complex64::new(0.0, pt.omega);
+                    for _ in 0..30 {
+                        let (v, dv) = d.eval_with_derivative(l);
+                        l -= v / dv;
+                    }
+                    (l, d)
+                };
+                let h = 1e-5;
+                let ((up, _), (down, _)) = (track(h), track(-h));
+                let fd = (up.re - down.re) / (2.0 * h);
+                assert!(
+                    (fd - rate).abs() <= 1e-6 * (1.0 + rate.abs()),
+                    "{pt:?} along τ_{}: closed form {rate}, tracked {fd}",
+                    k + 1
+                );
+                let n = |h: f64| track(h).1.count_unstable();
+                if let (Ok(RootCount::Exact(a)), Ok(RootCount::Exact(b))) = (n(-1e-4), n(1e-4)) {
+                    assert_eq!(
+                        b as i64 - a as i64,
+                        2 * rate.signum() as i64,
+                        "{pt:?} τ_{}",
+                        k + 1
+                    );
+                    signs[usize::from(rate > 0.0)] += 1;
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked >= 6, "only {checked} checked");
+    assert!(
+        signs[0] > 0 && signs[1] > 0,
+        "both directions occur: {signs:?}"
+    );
+    assert!(x
+        .direction(&wobble_spectrum::CrossingPoint {
+            omega: 1.0,
+            tau1: 0.1,
+            tau2: 0.2
+        })
+        .0
+        .is_finite());
+    assert!(pl.pd_crossing(0.0, dg).is_err() && pl.pd_crossing(p, f64::NAN).is_err());
+}
+
+/// The crossings on a line of the plane: a constructed axis root (τ_1, τ_2, ω) is found on
+/// the line τ_2 = τ_2 held (and on τ_1 = τ_1 held) to 1e-12, every crossing found solves
+/// D(iω) = 0 (1e-10 relative) at the held delay to the last bits, they ascend, and the
+/// first crossing beyond a point is the first of the list. Independent: the construction.
+#[test]
+fn crossings_on_a_line_find_the_constructed_axis_root() {
+    let (w, t1, t2, b): (f64, f64, f64, f64) = (1.3, 0.7, 1.9, 0.6);
+    let c = (w - b * (w * t1).sin()) / (w * t2).sin();
+    let a = -b * (w * t1).cos() - c * (w * t2).cos();
+    let x = TwoDelayCrossing::new(poly(&[a, 1.0]), poly(&[b]), poly(&[c])).unwrap();
+    for (along, held, moving) in [(Along::Tau1, t2, t1), (Along::Tau2, t1, t2)] {
+        let all = x.crossings_on_line(along, held, 0.0, 60.0).unwrap();
+        let pick = |p: &wobble_spectrum::CrossingPoint| match along {
+            Along::Tau1 => (p.tau1, p.tau2),
+            Along::Tau2 => (p.tau2, p.tau1),
+        };
+        assert!(
+            all.iter()
+                .any(|p| (pick(p).0 - moving).abs() < 1e-12 && (p.omega - w).abs() < 1e-12),
+            "{along:?}: {all:?}"
+        );
+        for p in &all {
+            let l = Complex64::new(0.0, p.omega);
+            let scale = 1.0 + p.omega + b.abs() + c.abs() + a.abs();
+            assert!(x.eval(l, p.tau1, p.tau2).norm() <= 1e-10 * scale, "{p:?}");
+            assert!((pick(p).1 - held).abs() <= 1e-15 * (1.0 + held));
+            assert!(pick(p).0 > 0.0 && pick(p).0 <= 60.0);
+        }
+        assert!(all.windows(2).all(|q| pick(&q[0]).0 <= pick(&q[1]).0));
+        let first = x.first_crossing(along, held, 0.0).unwrap().unwrap();
+        assert_eq!(first, all[0]);
+        // beyond the constructed point: the next one of the list
+        let k = all
+            .iter()
+            .position(|p| (pick(p).0 - moving).abs() < 1e-12)
+            .unwrap();
+        let after = x.first_crossing(along, held, moving + 1e-9).unwrap();
+        assert_eq!(after, Some(all[k + 1]));
+    }
+    assert!(x.crossings_on_line(Along::Tau1, -1.0, 0.0, 1.0).is_err());
+    assert!(x
+        .crossings_on_line(Along::Tau1, 1.0, 0.0, f64::INFINITY)
+        .is_err());
 }
 
 /// An axis root by construction: pick ω, τ_1, τ_2, b; the imaginary part of
