@@ -58,6 +58,18 @@ impl PyStability {
         }
         Ok(d)
     }
+    /// The delayed skater's delay margin along each reflex delay [s] by the delay that grows
+    /// ("tau_P" with tau_D held, "tau_D" with tau_P held); None where absent (why, and the
+    /// crossing that ends each margin: `to_dict()["delay_margins"]`). Empty for the models
+    /// without delay.
+    #[getter]
+    fn delay_margins<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for m in &self.s.delay_margins {
+            d.set_item(m.delay, m.margin.as_ref().ok().copied())?;
+        }
+        Ok(d)
+    }
     /// The document of `wobble stability --json` (equal numbers, equal keys).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_py(

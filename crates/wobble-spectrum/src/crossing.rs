@@ -318,6 +318,10 @@ pub enum Along {
     Tau2,
 }
 
+/// The most crossing frequencies [`TwoDelayCrossing::crossings_on_line`] bisects on one line
+/// (the levels `2πm` its phase equation passes); beyond, the line is refused naming the count.
+pub const MAX_LINE_CROSSINGS: usize = 4096;
+
 /// Samples of each interval of the crossing set searched by
 /// [`TwoDelayCrossing::crossings_on_line`] for the frequencies of a line (Chebyshev
 /// points, dense at the interval's ends where the curves turn).
@@ -380,8 +384,8 @@ impl TwoDelayCrossing {
     /// ## Requirements
     /// `fixed`, `from` finite and `≥ 0`, `to ≥ from` (finite, or `∞` for
     /// [`TwoDelayCrossing::first_crossing`] only); a bounded crossing set (it is whenever
-    /// the difference operator is stable) ([`crate::SpectrumError::InvalidInput`]
-    /// otherwise).
+    /// the difference operator is stable); at most [`MAX_LINE_CROSSINGS`] frequencies on
+    /// the line ([`crate::SpectrumError::InvalidInput`] otherwise).
     pub fn crossings_on_line(
         &self,
         along: Along,
@@ -483,6 +487,7 @@ impl TwoDelayCrossing {
         };
         let tp = 2.0 * PI;
         let mut out = Vec::new();
+        let mut total = 0.0;
         for (lo, hi) in set {
             if hi <= lo {
                 continue;
@@ -500,32 +505,44 @@ impl TwoDelayCrossing {
                     let ph = self.phases(w)?;
                     Some(w * fixed - split(ph[bi]).0)
                 };
-                let mut prev: Option<(f64, f64)> = None;
-                for &w in &omegas {
-                    let Some(hw) = h(w) else {
-                        prev = None;
+                let hs: Vec<Option<f64>> = omegas.iter().map(|&w| h(w)).collect();
+                // the levels passed, counted before any is bisected: a line through a plane
+                // of very many curves (a huge ω range times the held delay) is refused
+                let levels: f64 = hs
+                    .windows(2)
+                    .filter_map(|p| Some(((p[1]? / tp).floor() - (p[0]? / tp).floor()).abs()))
+                    .sum();
+                total += levels;
+                if !(total <= MAX_LINE_CROSSINGS as f64) {
+                    return Err(invalid(
+                        "crossings on the line",
+                        total,
+                        format!(
+                            "at most {MAX_LINE_CROSSINGS} (the crossing set reaches ω = {} rad/s)",
+                            wobble_fmt::num(hi)
+                        ),
+                    ));
+                }
+                for (k, pair) in hs.windows(2).enumerate() {
+                    let (Some(h0), Some(hw)) = (pair[0], pair[1]) else {
                         continue;
                     };
-                    if let Some((w0, h0)) = prev {
-                        // the levels 2πm in (h0, hw] (rising) or [hw, h0) (falling): a level
-                        // hit at a sample belongs to the pair it ends
-                        let rising = h0 < hw;
-                        let (mut m, last) = if rising {
-                            ((h0 / tp).floor() as i64 + 1, hw)
-                        } else {
-                            ((hw / tp).ceil() as i64, h0)
-                        };
-                        while h0 != hw
-                            && (m as f64 * tp < last || (rising && m as f64 * tp == last))
-                        {
-                            let root = bisect(&h, w0, w, m as f64 * tp, rising);
-                            if let Some(ph) = self.phases(root) {
-                                out.push((root, split(ph[bi]).1));
-                            }
-                            m += 1;
+                    let (w0, w) = (omegas[k], omegas[k + 1]);
+                    // the levels 2πm in (h0, hw] (rising) or [hw, h0) (falling): a level
+                    // hit at a sample belongs to the pair it ends
+                    let rising = h0 < hw;
+                    let (mut m, last) = if rising {
+                        ((h0 / tp).floor() as i64 + 1, hw)
+                    } else {
+                        ((hw / tp).ceil() as i64, h0)
+                    };
+                    while h0 != hw && (m as f64 * tp < last || (rising && m as f64 * tp == last)) {
+                        let root = bisect(&h, w0, w, m as f64 * tp, rising);
+                        if let Some(ph) = self.phases(root) {
+                            out.push((root, split(ph[bi]).1));
                         }
+                        m += 1;
                     }
-                    prev = Some((w, hw));
                 }
             }
         }

@@ -88,7 +88,9 @@ pub use count::{
     count_right_of, count_unstable, count_unstable_sampled, crossing_frequencies, RootCount,
     MARGINAL_TOL,
 };
-pub use crossing::{Along, CrossingCurve, CrossingPoint, TwoDelayCrossing, LINE_SAMPLES};
+pub use crossing::{
+    Along, CrossingCurve, CrossingPoint, TwoDelayCrossing, LINE_SAMPLES, MAX_LINE_CROSSINGS,
+};
 pub use error::{Result, SpectrumError};
 pub use matrix_count::count_unstable_matrix;
 pub use multi::{DelayTerm, DifferenceOperator, MultiQuasiPolynomial, SkaterPlant};

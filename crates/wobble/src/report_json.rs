@@ -91,6 +91,9 @@ pub fn stability_json_compared(
         obj.insert("neutral_chain".into(), c);
     }
     obj.insert("critical".into(), critical.into());
+    if !s.delay_margins.is_empty() {
+        obj.insert("delay_margins".into(), delay_margins_json(&s.delay_margins));
+    }
     obj.insert("critical_absent".into(), absent.into());
     obj.insert("distance_to_critical".into(), distance.into());
     if let Some(c) = case {
@@ -106,6 +109,39 @@ pub fn stability_json_compared(
         obj.insert("thesis".into(), t);
     }
     Value::Object(obj)
+}
+
+/// The delay margins of a stability report by the delay that grows: `{"tau_P": {...},
+/// "tau_D": {...}}`, each with the delay held, the margin (null when absent, with
+/// `absent` saying why) and the crossing that ends it (τ, ω, Re dλ/dτ, the counts at
+/// τ ± ε).
+fn delay_margins_json(m: &[linear::two_delays::DelayMargin]) -> Value {
+    let mut out = Map::new();
+    for d in m {
+        let mut e = Map::new();
+        e.insert("held".into(), d.held.into());
+        e.insert("held_value".into(), num(d.held_value));
+        match &d.margin {
+            Ok(v) => {
+                e.insert("margin".into(), num(*v));
+            }
+            Err(why) => {
+                e.insert("margin".into(), Value::Null);
+                e.insert("absent".into(), why.0.clone().into());
+            }
+        }
+        if let Some(c) = &d.crossing {
+            let count = |n: Option<usize>| n.map_or(Value::Null, |n| n.into());
+            e.insert(
+                "crossing".into(),
+                json!({"tau": num(c.tau), "omega": num(c.omega), "re_dlambda_dtau": num(c.re_dlambda),
+                       "step": num(c.step), "count_before": count(c.count_before),
+                       "count_after": count(c.count_after)}),
+            );
+        }
+        out.insert(d.delay.into(), e.into());
+    }
+    out.into()
 }
 
 /// The name of an equilibrium's stability in `wobble equilibria --json` and the Python

@@ -179,5 +179,32 @@ pub fn run(args: Args) -> Result<()> {
             Err(why) => outln!("  {:<16}   absent: {why}", c.key),
         }
     }
+    if !s.delay_margins.is_empty() {
+        outln!("delay margin along each reflex delay (crossing curves; counts at τ ± ε):");
+    }
+    for m in &s.delay_margins {
+        let held = format!("{} = {} s held", m.held, num(m.held_value));
+        match (&m.margin, &m.crossing) {
+            (Ok(v), Some(c)) => {
+                let count = |n: Option<usize>| n.map_or("undefined".to_string(), |n| n.to_string());
+                outln!(
+                    "  {:<6} + {} s ({held}): a root reaches iω, ω = {} rad/s, at {} = {} s, {} (Re dλ/d{} = {}); unstable roots {} → {} (ε = {} s)",
+                    m.delay,
+                    fixed(*v, 6),
+                    fixed(c.omega, 6),
+                    m.delay,
+                    fixed(c.tau, 6),
+                    if c.re_dlambda > 0.0 { "destabilising" } else { "stabilising" },
+                    m.delay,
+                    num(c.re_dlambda),
+                    count(c.count_before),
+                    count(c.count_after),
+                    num(c.step)
+                );
+            }
+            (Err(why), _) => outln!("  {:<6}   absent ({held}): {why}", m.delay),
+            (Ok(v), None) => outln!("  {:<6} + {} s ({held})", m.delay, fixed(*v, 6)),
+        }
+    }
     Ok(())
 }

@@ -205,7 +205,9 @@ def stability(params: Params, model: Optional[str] = None) -> Stability:
         ``.verdict`` (str, as the CLI prints it), ``.rightmost_roots`` (complex128 array,
         λ in 1/s, by decreasing real part), ``.unstable_root_count`` (int or None),
         ``.hurwitz_determinants``, ``.critical`` (dict of critical values, e.g. V_c [m/s],
-        tau_c [s]; None where absent) and ``.to_dict()``, equal to
+        tau_c [s]; None where absent), ``.delay_margins`` (the delayed skater's smallest
+        increase of tau_P with tau_D held and of tau_D with tau_P held at which a root
+        crosses [s]; None where absent) and ``.to_dict()``, equal to
         ``wobble stability --json``.
 
     Raises

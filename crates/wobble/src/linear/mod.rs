@@ -202,6 +202,10 @@ pub struct Stability {
     pub chain: Option<NeutralChain>,
     /// Every closed-form critical value of the thesis at these parameters.
     pub critical: Vec<CriticalValue>,
+    /// The delayed skater's delay margin along each reflex delay (τ_P with τ_D held, then
+    /// τ_D with τ_P held; [`two_delays::delay_margins`]); empty for the models without
+    /// delay.
+    pub delay_margins: Vec<two_delays::DelayMargin>,
 }
 
 /// Roots whose real part is within this (relative) distance of the axis are on it.
@@ -357,11 +361,14 @@ pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityErr
     p.validate()?;
     model.check_params(p)?;
     let critical = critical_values(model, p);
-    if model == ModelKind::DelayedPd && p.separate_delays().is_some() {
-        return two_delays::stability(p, critical);
-    }
     if model == ModelKind::DelayedPd {
-        return delayed_stability(p, critical);
+        let mut s = if p.separate_delays().is_some() {
+            two_delays::stability(p, critical)?
+        } else {
+            delayed_stability(p, critical)?
+        };
+        s.delay_margins = two_delays::delay_margins(p);
+        return Ok(s);
     }
     let (coeffs, roots, hurwitz) = ode_roots(model, p)?;
     let verdict = classify(&roots);
@@ -378,6 +385,7 @@ pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityErr
         },
         chain: None,
         critical,
+        delay_margins: Vec::new(),
     })
 }
 
@@ -501,6 +509,7 @@ pub(crate) fn essentially_unstable(
         characteristic,
         chain: Some(chain),
         critical,
+        delay_margins: Vec::new(),
     }
 }
 
@@ -566,6 +575,7 @@ pub(crate) fn delayed_report(
         characteristic,
         chain: Some(chain),
         critical,
+        delay_margins: Vec::new(),
     }
 }
 

@@ -23,7 +23,11 @@ use super::{
 use crate::error::ParamError;
 use crate::groups::Groups;
 use crate::params::Params;
-use wobble_spectrum::{MultiQuasiPolynomial, Pseudospectral, PseudospectralOptions, SkaterPlant};
+use serde::Serialize;
+use wobble_spectrum::{
+    Along, CrossingPoint, MultiQuasiPolynomial, Pseudospectral, PseudospectralOptions, SkaterPlant,
+    TwoDelayCrossing,
+};
 
 /// The plant of the linearised skater and the dimensionless gains (p, d) = (P, D)/s_t
 /// (3.3.3): g = α_g², s = α_st² + α_V² θ_h, a = α_V θ_a, the same products as
@@ -122,4 +126,349 @@ fn one_delay_only(mut c: CriticalValue) -> CriticalValue {
         c.distance = None;
     }
     c
+}
+
+/// The stability crossing curves of the delay plane (τ_P, τ_D) at `p`'s gains and plant, in
+/// closed form (Gu–Niculescu–Chen, [`wobble_spectrum::TwoDelayCrossing`]): the polynomials
+/// of the module's D(λ), a_0 = λ² − g with a_1 = k + α_V θ_a p λ at τ_P and
+/// a_2 = s d λ + c λ² at τ_D ([`SkaterPlant::pd_crossing`]). The delays of `p` do not enter.
+///
+/// ## Errors
+/// Damped trucks (c_t > 0) and s_t = 0 as [`two_delay_quasi_polynomial`]; P = 0 or D = 0
+/// (one delay is left, there is no plane) naming the gain.
+pub fn crossing(p: &Params) -> Result<TwoDelayCrossing, StabilityError> {
+    undamped(p)?;
+    let (plant, pp, d) = skater_plant(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
+    for (field, value) in [("P", p.P), ("D", p.D)] {
+        if value == 0.0 {
+            return Err(StabilityError::Param(ParamError::OutOfRange {
+                field: field.into(),
+                value,
+                allowed: "≠ 0 for the delay plane: with a gain 0 only one reflex delay enters"
+                    .into(),
+            }));
+        }
+    }
+    Ok(plant.pd_crossing(pp, d)?)
+}
+
+/// One point of a crossing curve of the delay plane: at (τ_P, τ_D) the characteristic
+/// function has the root λ = iω, moving as the delays grow at the rates given.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PlanePoint {
+    /// The crossing frequency ω \[rad/s\].
+    pub omega: f64,
+    /// τ_P \[s\].
+    #[serde(rename = "tau_P")]
+    pub tau_p: f64,
+    /// τ_D \[s\].
+    #[serde(rename = "tau_D")]
+    pub tau_d: f64,
+    /// Re dλ/dτ_P at the root iω \[1/s²\]: > 0, the pair moves right as τ_P grows (two more
+    /// unstable roots across the curve towards larger τ_P).
+    pub re_dlambda_dtau_p: f64,
+    /// Re dλ/dτ_D \[1/s²\], likewise for τ_D.
+    pub re_dlambda_dtau_d: f64,
+}
+
+/// A crossing curve of the delay plane: one (branch, 2π shifts) family of
+/// [`wobble_spectrum::TwoDelayCrossing::curves`], points in the order of ω.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlaneCurve {
+    /// ±1: the sign in front of θ_1 in τ_P ([`wobble_spectrum::TwoDelayCrossing`]).
+    pub branch: i8,
+    /// The 2π shifts (u, v) of τ_P and τ_D.
+    pub shift: (i64, i64),
+    /// The points.
+    pub points: Vec<PlanePoint>,
+}
+
+/// The most curve families (branch and 2π shifts) [`plane_curves`] draws through a box.
+pub const MAX_PLANE_CURVES: usize = 2000;
+
+/// Frequencies per interval of the crossing set with which [`plane_curves`] starts, before
+/// refining where consecutive points lie far apart in the box.
+pub const PLANE_SAMPLES: usize = 2000;
+
+/// The stability crossing curves of the delay plane through the box
+/// [0, τ_P,max] × [0, τ_D,max] ([`crossing`]), each point with its crossing direction
+/// ([`wobble_spectrum::TwoDelayCrossing::direction`]).
+///
+/// # Method
+/// Each interval of the crossing set Ω is sampled at [`PLANE_SAMPLES`] Chebyshev points
+/// (dense at Ω's ends, where the curves of the two branches meet); where two consecutive
+/// points of a curve lie more than 1/500 of the box apart, the midpoint frequency is
+/// inserted (at most 12 halvings), so the polyline follows the closed form closely. With an
+/// unstable difference operator (|α_V θ_a d| ≥ 1) every point of the plane with τ_D > 0 is
+/// essentially unstable and no curve bounds anything: none is returned.
+///
+/// ## Errors
+/// Those of [`crossing`]; box sides not finite or < 0 naming them.
+pub fn plane_curves(
+    p: &Params,
+    tau_p_max: f64,
+    tau_d_max: f64,
+) -> Result<Vec<PlaneCurve>, StabilityError> {
+    let x = crossing(p)?;
+    let (plant, _, d) = skater_plant(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
+    if (plant.a * d).abs() >= 1.0 {
+        return Ok(Vec::new());
+    }
+    let mut omegas = Vec::new();
+    for (lo, hi) in x.crossing_set()? {
+        if !hi.is_finite() || hi <= lo {
+            continue;
+        }
+        let n = PLANE_SAMPLES;
+        omegas.extend((1..n).map(|k| {
+            let c = 0.5 * (1.0 - (std::f64::consts::PI * k as f64 / n as f64).cos());
+            lo + (hi - lo) * c
+        }));
+    }
+    omegas.dedup();
+    // the (branch, u, v) families through the box: ≈ 2 (τ_P,max ω/2π + 1)(τ_D,max ω/2π + 1)
+    // at the highest ω; a box over very many periods is refused, not drawn for minutes
+    let w_hi = omegas.last().copied().unwrap_or(0.0);
+    let per = |t: f64| t * w_hi / (2.0 * std::f64::consts::PI) + 1.0;
+    let families = 2.0 * per(tau_p_max) * per(tau_d_max);
+    if !(families <= MAX_PLANE_CURVES as f64) {
+        return Err(StabilityError::Spectrum(
+            wobble_spectrum::SpectrumError::InvalidInput {
+                field: "crossing curves in the box".into(),
+                value: families,
+                allowed: format!(
+                    "at most {MAX_PLANE_CURVES} (the crossing frequencies reach {} rad/s: a \
+                 smaller delay range)",
+                    crate::fmt::num(w_hi)
+                ),
+            },
+        ));
+    }
+    let curves = x.curves(&omegas, tau_p_max, tau_d_max)?;
+    let (sx, sy) = (tau_p_max.max(1e-12), tau_d_max.max(1e-12));
+    let far = |a: &CrossingPoint, b: &CrossingPoint| {
+        ((a.tau1 - b.tau1) / sx).hypot((a.tau2 - b.tau2) / sy) > 1.0 / 500.0
+    };
+    let plane = |pt: CrossingPoint| {
+        let (dp, dd) = x.direction(&pt);
+        PlanePoint {
+            omega: pt.omega,
+            tau_p: pt.tau1,
+            tau_d: pt.tau2,
+            re_dlambda_dtau_p: dp,
+            re_dlambda_dtau_d: dd,
+        }
+    };
+    Ok(curves
+        .into_iter()
+        .map(|c| {
+            let mut pts: Vec<CrossingPoint> = Vec::with_capacity(c.points.len());
+            for (k, &pt) in c.points.iter().enumerate() {
+                if k > 0 {
+                    refine(&x, &c, pts[pts.len() - 1], pt, 12, &far, &mut pts);
+                }
+                pts.push(pt);
+            }
+            PlaneCurve {
+                branch: c.branch,
+                shift: c.shift,
+                points: pts.into_iter().map(plane).collect(),
+            }
+        })
+        .collect())
+}
+
+/// The points strictly between `a` and `b` of curve `c`, by halving ω while they lie far
+/// apart (`depth` halvings at most), pushed in the order of ω.
+fn refine(
+    x: &TwoDelayCrossing,
+    c: &wobble_spectrum::CrossingCurve,
+    a: CrossingPoint,
+    b: CrossingPoint,
+    depth: u32,
+    far: &dyn Fn(&CrossingPoint, &CrossingPoint) -> bool,
+    out: &mut Vec<CrossingPoint>,
+) {
+    if depth == 0 || !far(&a, &b) {
+        return;
+    }
+    let Some(m) = x.point(c.branch, c.shift, 0.5 * (a.omega + b.omega)) else {
+        return;
+    };
+    refine(x, c, a, m, depth - 1, far, out);
+    out.push(m);
+    refine(x, c, m, b, depth - 1, far, out);
+}
+
+/// The delay margin along one reflex delay: the smallest increase of that delay, the other
+/// held, at which a characteristic root reaches the imaginary axis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DelayMargin {
+    /// The delay that grows (`tau_P` or `tau_D`).
+    pub delay: &'static str,
+    /// The delay held (`tau_D` or `tau_P`).
+    pub held: &'static str,
+    /// The held delay's value \[s\].
+    pub held_value: f64,
+    /// The smallest increase Δ \[s\], or why there is none.
+    #[serde(serialize_with = "ser_margin")]
+    pub margin: Result<f64, Absent>,
+    /// The crossing at the growing delay's present value + Δ.
+    pub crossing: Option<MarginCrossing>,
+}
+
+/// The crossing that ends a [`DelayMargin`], verified by the root count on either side.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MarginCrossing {
+    /// The growing delay at the crossing \[s\].
+    pub tau: f64,
+    /// The crossing frequency ω \[rad/s\] (the root iω).
+    pub omega: f64,
+    /// Re dλ/dτ of the root iω along the growing delay \[1/s²\]: > 0 destabilising (two
+    /// more roots with Re λ > 0 beyond), < 0 stabilising.
+    pub re_dlambda: f64,
+    /// The step ε \[s\] at which the counts are taken, either side of the crossing.
+    pub step: f64,
+    /// Roots with Re λ > 0 at τ − ε (argument principle; `None`: a root on the axis).
+    pub count_before: Option<usize>,
+    /// Roots with Re λ > 0 at τ + ε.
+    pub count_after: Option<usize>,
+}
+
+fn ser_margin<S: serde::Serializer>(v: &Result<f64, Absent>, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Ok(x) => s.serialize_f64(*x),
+        Err(a) => s.serialize_str(&format!("absent: {a}")),
+    }
+}
+
+/// The delay margins of the PD skater along τ_P (τ_D held) and along τ_D (τ_P held) at
+/// `p` (validated), from the crossing curves ([`crossing`],
+/// [`wobble_spectrum::TwoDelayCrossing::first_crossing`]: the first point of a curve on the
+/// line beyond the present delay), each verified by the independent count
+/// ([`MultiQuasiPolynomial::count_unstable`], the argument principle) just before and after
+/// the crossing, at ε = min(10⁻⁴ s, half the margin, half the gap to the next crossing).
+/// With one delay (τ_P = τ_D = τ) the same: one of the two signals delayed further.
+///
+/// Each margin is absent, with the reason, on damped trucks (the two-delay function is
+/// derived for c_t = 0), when the gain of that delay is 0 (it does not enter), with an
+/// unstable difference operator (|α_V θ_a d| ≥ 1: essentially unstable for every delay),
+/// or when no curve meets the line (no root ever crosses along it).
+pub fn delay_margins(p: &Params) -> Vec<DelayMargin> {
+    [Along::Tau1, Along::Tau2]
+        .into_iter()
+        .map(|along| delay_margin_along(p, along))
+        .collect()
+}
+
+fn delay_margin_along(p: &Params, along: Along) -> DelayMargin {
+    let (delay, held, now, held_value) = match along {
+        Along::Tau1 => ("tau_P", "tau_D", p.tau_p(), p.tau_d()),
+        Along::Tau2 => ("tau_D", "tau_P", p.tau_d(), p.tau_p()),
+    };
+    let mut out = DelayMargin {
+        delay,
+        held,
+        held_value,
+        margin: Err(Absent(String::new())),
+        crossing: None,
+    };
+    match margin_crossing(p, along, now, held_value) {
+        Ok(c) => {
+            out.margin = Ok(c.tau - now);
+            out.crossing = Some(c);
+        }
+        Err(why) => out.margin = Err(why),
+    }
+    out
+}
+
+fn margin_crossing(
+    p: &Params,
+    along: Along,
+    now: f64,
+    held: f64,
+) -> Result<MarginCrossing, Absent> {
+    let (own, other) = match along {
+        Along::Tau1 => (("P", p.P), ("D", p.D)),
+        Along::Tau2 => (("D", p.D), ("P", p.P)),
+    };
+    if own.1 == 0.0 {
+        return Err(Absent(format!(
+            "{} = 0: the delay of that gain does not enter",
+            own.0
+        )));
+    }
+    if other.1 == 0.0 {
+        return Err(Absent(format!(
+            "{} = 0: one delayed term is left, no delay plane (the one-delay delay_margin applies)",
+            other.0
+        )));
+    }
+    let x = crossing(p).map_err(|e| Absent(e.to_string()))?;
+    let (plant, _, d) = skater_plant(p).ok_or_else(|| Absent("needs s_t > 0".into()))?;
+    if (plant.a * d).abs() >= 1.0 {
+        return Err(Absent(format!(
+            "|d̃| = |α_V θ_a d| = {} ≥ 1: the difference operator is unstable, essentially \
+             unstable for every τ_D > 0",
+            crate::fmt::num((plant.a * d).abs())
+        )));
+    }
+    let first = x
+        .first_crossing(along, held, now)
+        .map_err(|e| Absent(e.to_string()))?
+        .ok_or_else(|| {
+            Absent(
+                "no crossing curve meets this line: no root crosses the imaginary axis as this \
+                 delay grows"
+                    .into(),
+            )
+        })?;
+    let tau = match along {
+        Along::Tau1 => first.tau1,
+        Along::Tau2 => first.tau2,
+    };
+    let (dp, dd) = x.direction(&first);
+    let re_dlambda = match along {
+        Along::Tau1 => dp,
+        Along::Tau2 => dd,
+    };
+    // ε: inside the margin, and short of the next crossing on the line
+    let mut step = (1e-4f64).min(0.5 * (tau - now));
+    if let Ok(next) = x.crossings_on_line(along, held, tau, tau + 2e-4) {
+        if let Some(n) = next
+            .iter()
+            .map(|c| match along {
+                Along::Tau1 => c.tau1,
+                Along::Tau2 => c.tau2,
+            })
+            .find(|t| *t > tau)
+        {
+            step = step.min(0.5 * (n - tau));
+        }
+    }
+    let count_at = |t: f64| -> Option<usize> {
+        let mut q = *p;
+        let key = match along {
+            Along::Tau1 => "tau_P",
+            Along::Tau2 => "tau_D",
+        };
+        q.set(key, t).ok()?;
+        // both delays explicit, so that a step onto τ_P = τ_D stays on the two-delay path
+        q.set(if key == "tau_P" { "tau_D" } else { "tau_P" }, held)
+            .ok()?;
+        two_delay_quasi_polynomial(&q)
+            .ok()?
+            .count_unstable()
+            .ok()?
+            .unstable()
+    };
+    Ok(MarginCrossing {
+        tau,
+        omega: first.omega,
+        re_dlambda,
+        step,
+        count_before: count_at(tau - step),
+        count_after: count_at(tau + step),
+    })
 }

@@ -544,6 +544,16 @@ fn no_result_is_nan_or_infinite_at_the_ends_of_the_valid_range() {
                 .rightmost_roots
                 .iter()
                 .all(|z| z.re.is_finite() && z.im.is_finite()));
+            // the delay margins along τ_P and τ_D: finite and positive, or absent
+            for m in &s.delay_margins {
+                if let Ok(x) = m.margin {
+                    assert!(
+                        x.is_finite() && x > 0.0,
+                        "{key} = {v}: {} margin {x}",
+                        m.delay
+                    );
+                }
+            }
             if let Some(ch) = &s.chain {
                 assert!(
                     ch.asymptote.is_finite() || linear::chain_asymptote_absent(ch, p.tau).is_some(),

@@ -388,3 +388,176 @@ fn one_delay_analyses_refuse_separate_delays() {
     let m = two_delays::two_delay_quasi_polynomial(&p).unwrap();
     assert_eq!(m.count_unstable().unwrap(), RootCount::Exact(0));
 }
+
+/// The delay-plane chart's crossing curves (`two_delays::plane_curves`, closed form) lie on
+/// the boundary of the map's verdicts: every point has a root at iω (|D(iω)| ≤ 1e-9 of the
+/// scale of D, evaluated by the two-delay characteristic function of the stability report,
+/// not by the crossing code); stepping off a point by ±1e-4 s along the gradient
+/// (Re dλ/dτ_P, Re dλ/dτ_D) changes the independent count (argument principle) by exactly
+/// +2 (a simple pair crossing); and on a 25 × 25 sweep of E.1 over [0, 0.6]², between
+/// every two neighbouring cells of a row (column) the change of the sweep's unstable count
+/// is 2·Σ sign(Re dλ/dτ) over the crossings of the curves between them — no count changes
+/// where no curve passes, and each curve changes it as its direction says.
+#[test]
+fn delay_plane_curves_bound_the_map_as_their_direction_says() {
+    use wobble::sweep::{sweep, SweepAxis, SweepOptions};
+    use wobble_spectrum::Along;
+    let p = e1();
+    let curves = two_delays::plane_curves(&p, 0.6, 0.6).unwrap();
+    assert!(!curves.is_empty());
+    let mut on_curve = 0;
+    for c in &curves {
+        for pt in c.points.iter().step_by(41) {
+            let q = with_delays(pt.tau_p, pt.tau_d);
+            let m = two_delays::two_delay_quasi_polynomial(&q).unwrap();
+            let l = Complex64::new(0.0, pt.omega);
+            assert!(m.eval(l).norm() <= 1e-9 * m.scale(l), "{pt:?}");
+            if pt.tau_p < 0.01 || pt.tau_d < 0.01 {
+                continue;
+            }
+            let (gx, gy) = (pt.re_dlambda_dtau_p, pt.re_dlambda_dtau_d);
+            let n = gx.hypot(gy);
+            let count = |s: f64| {
+                let q = with_delays(pt.tau_p + s * gx / n, pt.tau_d + s * gy / n);
+                two_delays::two_delay_quasi_polynomial(&q)
+                    .unwrap()
+                    .count_unstable()
+                    .unwrap()
+                    .unstable()
+            };
+            let (a, b) = (count(-1e-4), count(1e-4));
+            assert_eq!(
+                b.zip(a).map(|(b, a)| b as i64 - a as i64),
+                Some(2),
+                "{pt:?}"
+            );
+            on_curve += 1;
+        }
+    }
+    assert!(
+        on_curve >= 10,
+        "only {on_curve} curve points stepped across"
+    );
+
+    let n = 25;
+    let spec = SweepOptions::new(
+        ModelKind::DelayedPd,
+        p,
+        SweepAxis::new("tau_P", 0.0, 0.6, n).unwrap(),
+        SweepAxis::new("tau_D", 0.0, 0.6, n).unwrap(),
+    )
+    .unwrap();
+    let g = sweep(&spec, &|_, _| {}).unwrap();
+    let x = two_delays::crossing(&p).unwrap();
+    let (mut changes, mut pairs) = (0, 0);
+    for (along, count) in [(Along::Tau1, n - 1), (Along::Tau2, n - 1)] {
+        for line in 0..n {
+            for k in 0..count {
+                let ((i0, j0), (i1, j1)) = match along {
+                    Along::Tau1 => ((k, line), (k + 1, line)),
+                    Along::Tau2 => ((line, k), (line, k + 1)),
+                };
+                let (held, a, b) = match along {
+                    Along::Tau1 => (spec.y.value(line), spec.x.value(k), spec.x.value(k + 1)),
+                    Along::Tau2 => (spec.x.value(line), spec.y.value(k), spec.y.value(k + 1)),
+                };
+                let (Some(c0), Some(c1)) = (g.cell(i0, j0).unstable, g.cell(i1, j1).unstable)
+                else {
+                    continue;
+                };
+                let pts = x.crossings_on_line(along, held, a, b).unwrap();
+                let predicted: i64 = pts
+                    .iter()
+                    .map(|pt| {
+                        let (dp, dd) = x.direction(pt);
+                        let r = if along == Along::Tau1 { dp } else { dd };
+                        2 * r.signum() as i64
+                    })
+                    .sum();
+                assert_eq!(
+                    c1 as i64 - c0 as i64,
+                    predicted,
+                    "{along:?} held {held}: ({a}, {b}] crossings {pts:?}"
+                );
+                pairs += 1;
+                changes += usize::from(predicted != 0);
+            }
+        }
+    }
+    assert_eq!(pairs, 2 * n * (n - 1), "every cell decided");
+    // the boundary runs from (0, 0.33) over to (0.43, 0): it crosses about 14 rows and 18
+    // columns of the grid (36 pairs on this grid)
+    assert!(changes >= 30, "only {changes} boundary pairs");
+}
+
+/// The delay margin along each delay (from the crossing curves) at E.1 with τ_P = 0.1,
+/// τ_D = 0.294: the count just before the crossing is the report's own count, just after
+/// it differs by 2·sign(Re dλ/dτ); and the margin equals the first change of the
+/// stability report's count found by stepping the delay by 5 ms and bisecting the step to
+/// 1e-8 s (independent of the curves), to 1e-6 s. The JSON of the report carries both
+/// margins; at τ_P = τ_D = τ (one delay) they are there too, and an unset gain leaves its
+/// margin absent with the reason.
+#[test]
+fn delay_margins_along_each_delay_match_the_count_bisected() {
+    for (tp, td) in [(0.1, 0.294), (0.294, 0.294), (0.3, 0.05)] {
+        let p = with_delays(tp, td);
+        let s = stability(ModelKind::DelayedPd, &p).unwrap();
+        assert_eq!(s.delay_margins.len(), 2);
+        for m in &s.delay_margins {
+            let c = m.crossing.expect("a crossing");
+            let margin = *m.margin.as_ref().unwrap();
+            assert!(margin > 0.0);
+            assert_eq!(
+                c.count_before, s.unstable_root_count,
+                "({tp}, {td}) {}",
+                m.delay
+            );
+            let (a, b) = (
+                c.count_before.unwrap() as i64,
+                c.count_after.unwrap() as i64,
+            );
+            assert_eq!(b - a, 2 * c.re_dlambda.signum() as i64);
+            let count_at = |t: f64| {
+                let q = if m.delay == "tau_P" {
+                    with_delays(t, td)
+                } else {
+                    with_delays(tp, t)
+                };
+                stability(ModelKind::DelayedPd, &q)
+                    .unwrap()
+                    .unstable_root_count
+            };
+            let start = if m.delay == "tau_P" { tp } else { td };
+            let n0 = count_at(start);
+            let mut hi = start;
+            while count_at(hi) == n0 {
+                hi += 0.005;
+                assert!(hi < 3.0, "no change along {}", m.delay);
+            }
+            let mut lo = hi - 0.005;
+            while hi - lo > 1e-8 {
+                let mid = 0.5 * (lo + hi);
+                if count_at(mid) == n0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            assert!(
+                (lo - start - margin).abs() <= 1e-6,
+                "({tp}, {td}) along {}: bisected {} vs crossing curves {margin}",
+                m.delay,
+                lo - start
+            );
+        }
+        let js = wobble::report_json::stability_json(&s, None);
+        let want = s.delay_margins[1].margin.clone().unwrap();
+        assert_eq!(js["delay_margins"]["tau_D"]["margin"].as_f64(), Some(want));
+        assert_eq!(js["delay_margins"]["tau_D"]["held"], "tau_P");
+    }
+    let mut p = with_delays(0.1, 0.294);
+    p.D = 0.0;
+    let s = stability(ModelKind::DelayedPd, &p).unwrap();
+    let e = s.delay_margins[1].margin.clone().unwrap_err().to_string();
+    assert!(e.starts_with("D = 0: "), "{e}");
+}
