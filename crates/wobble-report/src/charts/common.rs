@@ -40,28 +40,11 @@ pub struct ChartOutput {
     pub compared: Vec<Comparison>,
 }
 
-/// Axis label of a parameter key, in the thesis's symbols and units.
+/// Axis label of a parameter key, in the thesis's symbols and units: `symbol (unit)` from
+/// the one metadata table [`wobble::params::PARAMETERS`] (`tau_P` reads `τ_P (s)`), the key
+/// itself for a key the table does not hold.
 pub fn axis_label(key: &str) -> String {
-    match key {
-        "h" => "h (m)".into(),
-        "m" => "m (kg)".into(),
-        "g" => "g (m/s^2)".into(),
-        "l" => "l (m)".into(),
-        "kappa_deg" => "κ (°)".into(),
-        "a" => "a (m)".into(),
-        "s_t" => "s_t (N m)".into(),
-        "V" => "V (m/s)".into(),
-        "P" => "P (N m)".into(),
-        "D" => "D (N m s)".into(),
-        "tau" => "τ (s)".into(),
-        "sigma" | "initial.sigma" => "σ(0) (rad/s)".into(),
-        "phi" | "initial.phi" => "φ(0) (rad)".into(),
-        "psi" | "initial.psi" => "ψ(0) (rad)".into(),
-        "rho" | "initial.rho" => "ρ(0) (m/s)".into(),
-        "X" | "initial.X" => "X(0) (m)".into(),
-        "Y" | "initial.Y" => "Y(0) (m)".into(),
-        other => other.to_string(),
-    }
+    wobble::params::param_info(key).map_or_else(|| key.to_string(), |i| i.label())
 }
 
 /// Grey for the stable domain.
@@ -184,6 +167,7 @@ pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<Ch
         .legend(LegendPos::Outside)
         .region(region);
     let mut compared = Vec::new();
+    let mut tables = Vec::new();
     let p = spec.base;
     // overlays for the planes the thesis charts
     match (spec.model, xk, yk) {
@@ -255,13 +239,24 @@ pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<Ch
                 ));
             }
         }
+        (ModelKind::DelayedPd, "tau_P", "tau_D") | (ModelKind::DelayedPd, "tau_D", "tau_P") => {
+            let (lines, table) =
+                delay_plane_overlay(&p, xk == "tau_D", xr, yr, &sweep_name(&spec))?;
+            for l in lines {
+                panel = panel.line(l);
+            }
+            tables.extend(table);
+        }
         _ => {}
     }
+    let symbol = |k: &str| {
+        wobble::params::param_info(k).map_or_else(|| k.to_string(), |i| i.symbol.to_string())
+    };
     let fig = Figure::single(panel).size(1300, 800).title(format!(
         "{} model: stability in the {}–{} plane",
         spec.model.name(),
-        xk,
-        yk
+        symbol(xk),
+        symbol(yk)
     ));
     let name = sweep_name(&spec);
     Ok(ChartOutput {
@@ -275,10 +270,120 @@ pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<Ch
             caption: "the sweep".into(),
             grid: g,
         }],
-        tables: Vec::new(),
+        tables,
         compared,
         name,
     })
+}
+
+/// The delay plane's stability crossing curves (τ_P(ω), τ_D(ω)) in closed form
+/// ([`wobble::linear::two_delays::plane_curves`], Gu–Niculescu–Chen) as lines over the
+/// map, with ticks on the side where the crossing pair has Re λ > 0 (the direction of the
+/// gradient (Re dλ/dτ_P, Re dλ/dτ_D): crossing the curve that way adds two unstable
+/// roots), and as the table `NAME_crossing_curves` (one row per
+/// point: curve, branch, 2π shifts, ω, τ_P, τ_D, Re dλ/dτ_P, Re dλ/dτ_D). `swap`: τ_D on
+/// the x axis. None (no lines, no table) where the plane has no curves at these gains (a
+/// gain 0, damped trucks: the map alone says it).
+pub fn delay_plane_overlay(
+    p: &wobble::Params,
+    swap: bool,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    name: &str,
+) -> Result<(Vec<Line>, Option<Table>)> {
+    let (tp_r, td_r) = if swap { (yr, xr) } else { (xr, yr) };
+    let Ok(curves) = wobble::linear::two_delays::plane_curves(p, tp_r.1.max(0.0), td_r.1.max(0.0))
+    else {
+        return Ok((Vec::new(), None));
+    };
+    let mut table = Table::new(
+        format!("{name}_crossing_curves"),
+        &[
+            "curve",
+            "branch",
+            "u",
+            "v",
+            "omega",
+            "tau_P",
+            "tau_D",
+            "re_dlambda_dtau_P",
+            "re_dlambda_dtau_D",
+        ],
+    );
+    // the curves as one line (NaN between curves), and short ticks towards the side where
+    // the crossing pair has Re λ > 0: the gradient (Re dλ/dτ_P, Re dλ/dτ_D) of its real
+    // part, drawn in the box's own proportions
+    let (sx, sy) = (
+        (xr.1 - xr.0).abs().max(1e-300),
+        (yr.1 - yr.0).abs().max(1e-300),
+    );
+    let (mut pts, mut ticks): (Vec<(f64, f64)>, Vec<(f64, f64)>) = (Vec::new(), Vec::new());
+    let gap = (f64::NAN, f64::NAN);
+    let inside = |x: f64, y: f64| x >= xr.0 && x <= xr.1 && y >= yr.0 && y <= yr.1;
+    for (k, c) in curves.iter().enumerate() {
+        let mut since = f64::INFINITY;
+        let mut prev: Option<(f64, f64)> = None;
+        for pt in &c.points {
+            table.push(vec![
+                (k as f64).into(),
+                f64::from(c.branch).into(),
+                (c.shift.0 as f64).into(),
+                (c.shift.1 as f64).into(),
+                pt.omega.into(),
+                pt.tau_p.into(),
+                pt.tau_d.into(),
+                pt.re_dlambda_dtau_p.into(),
+                pt.re_dlambda_dtau_d.into(),
+            ]);
+            let (x, y, gx, gy) = if swap {
+                (
+                    pt.tau_d,
+                    pt.tau_p,
+                    pt.re_dlambda_dtau_d,
+                    pt.re_dlambda_dtau_p,
+                )
+            } else {
+                (
+                    pt.tau_p,
+                    pt.tau_d,
+                    pt.re_dlambda_dtau_p,
+                    pt.re_dlambda_dtau_d,
+                )
+            };
+            pts.push((x, y));
+            if let Some((px, py)) = prev {
+                since += ((x - px) / sx).hypot((y - py) / sy);
+            }
+            prev = Some((x, y));
+            // a tick every 6% of the box along the curve
+            let (ux, uy) = (gx * sx, gy * sy);
+            let n = ux.hypot(uy);
+            if since >= 0.06 && n.is_finite() && n > 0.0 && inside(x, y) {
+                let len = 0.018;
+                ticks.extend([(x, y), (x + len * sx * ux / n, y + len * sy * uy / n), gap]);
+                since = 0.0;
+            }
+        }
+        pts.push(gap);
+    }
+    let mut lines = Vec::new();
+    let (xs, ys) = clip_polyline(&pts, xr, yr, 0.02);
+    if xs.iter().any(|x| x.is_finite()) {
+        lines.push(
+            Line::new(xs, ys)
+                .color(Color::BLACK)
+                .width(2.5)
+                .label("crossing curve (Gu–Niculescu–Chen)"),
+        );
+        let (tx, ty): (Vec<f64>, Vec<f64>) = ticks.into_iter().unzip();
+        lines.push(
+            Line::new(tx, ty)
+                .color(Color::BLACK)
+                .width(1.5)
+                .label("tick: side where that root pair is unstable"),
+        );
+    }
+    Ok((lines, (!table.rows.is_empty()).then_some(table)))
 }
 
 /// Stable cells grey, unstable ones by their number of unstable roots (light to dark),

@@ -366,3 +366,64 @@ fn shared_domain_map_gives_the_same_figure() {
     let err = build_sharing("fig2.7", n + 1, shared.path(), Some(&map)).unwrap_err();
     assert!(err.to_string().contains("40 × 40"), "{err}");
 }
+
+/// The delay-plane chart: axes in the metadata table's symbols (`τ_P (s)`, `τ_D (s)`,
+/// PARAMETERS in wobble/src/params/keys.rs), the crossing curves and their direction ticks
+/// drawn, and the curves' table equal, point for point, to the library's closed form
+/// (`two_delays::plane_curves` over the chart's box); with τ_D on the x axis the same
+/// table. Gains of 0 leave no plane: no curve, no table.
+#[test]
+fn delay_plane_chart_draws_the_crossing_curves_and_writes_them() {
+    use wobble::sweep::{SweepAxis, SweepOptions};
+    assert_eq!(charts::axis_label("tau_P"), "τ_P (s)");
+    assert_eq!(charts::axis_label("tau_D"), "τ_D (s)");
+    assert_eq!(charts::axis_label("tau"), "τ (s)");
+    assert_eq!(charts::axis_label("M_max"), "M_max");
+    let e1 = wobble::cases::get("E.1").unwrap().params;
+    let chart = |p: wobble::Params, x: &str, y: &str| {
+        let spec = SweepOptions::new(
+            ModelKind::DelayedPd,
+            p,
+            SweepAxis::new(x, 0.0, 0.6, 12).unwrap(),
+            SweepAxis::new(y, 0.0, 0.5, 10).unwrap(),
+        )
+        .unwrap();
+        charts::sweep_chart(spec, QUIET).unwrap()
+    };
+    let out = chart(e1, "tau_P", "tau_D");
+    let panel = &out.figure.panels[0];
+    assert_eq!(panel.x.label, "τ_P (s)");
+    assert_eq!(panel.y.label, "τ_D (s)");
+    assert!(has(&out.figure, 0, "crossing curve (Gu–Niculescu–Chen)"));
+    assert!(has(
+        &out.figure,
+        0,
+        "tick: side where that root pair is unstable"
+    ));
+    let t = out
+        .tables
+        .iter()
+        .find(|t| t.name == "sweep_delayed-pd_tau_P_tau_D_crossing_curves")
+        .expect("the curves' table");
+    let curves = wobble::linear::two_delays::plane_curves(&e1, 0.6, 0.5).unwrap();
+    let points: Vec<_> = curves.iter().flat_map(|c| c.points.iter()).collect();
+    assert_eq!(t.rows.len(), points.len());
+    for (row, pt) in t.rows.iter().zip(&points) {
+        assert_eq!(num(&row[4]), pt.omega);
+        assert_eq!((num(&row[5]), num(&row[6])), (pt.tau_p, pt.tau_d));
+        assert_eq!(num(&row[8]), pt.re_dlambda_dtau_d);
+    }
+    // swapped axes: τ_D horizontal, the box read the other way round
+    let swapped = chart(e1, "tau_D", "tau_P");
+    let t2 = &swapped.tables[0];
+    let curves = wobble::linear::two_delays::plane_curves(&e1, 0.5, 0.6).unwrap();
+    assert_eq!(
+        t2.rows.len(),
+        curves.iter().map(|c| c.points.len()).sum::<usize>()
+    );
+    let mut no_d = e1;
+    no_d.D = 0.0;
+    let none = chart(no_d, "tau_P", "tau_D");
+    assert!(none.tables.is_empty());
+    assert!(!has(&none.figure, 0, "crossing curve (Gu–Niculescu–Chen)"));
+}
