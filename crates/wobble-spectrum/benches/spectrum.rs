@@ -5,7 +5,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use wobble_spectrum::{
-    count_unstable, count_unstable_sampled, rightmost_root, Complex64, Poly, Pseudospectral,
+    count_unstable, count_unstable_sampled, rightmost_root, Along, Complex64, Poly, Pseudospectral,
     PseudospectralOptions, QuasiPolynomial, SkaterPlant, TwoDelayCrossing,
 };
 
@@ -164,6 +164,23 @@ fn two_delays(c: &mut Criterion) {
     });
     g.bench_function("count_unstable", |b| {
         b.iter(|| black_box(&d).count_unstable().unwrap())
+    });
+    // the delay margin's closed form: the first crossing on the line τ_P = 0.1 beyond
+    // τ_D = 0.294 (and along τ_P with τ_D held)
+    let x = pl.pd_crossing(0.5, 0.2).unwrap();
+    g.bench_function("first_crossing_along_tau_D", |b| {
+        b.iter(|| {
+            black_box(&x)
+                .first_crossing(Along::Tau2, 0.1, 0.294)
+                .unwrap()
+        })
+    });
+    g.bench_function("first_crossing_along_tau_P", |b| {
+        b.iter(|| {
+            black_box(&x)
+                .first_crossing(Along::Tau1, 0.294, 0.1)
+                .unwrap()
+        })
     });
     let mut ps = Pseudospectral::new(PseudospectralOptions::default().nodes(24)).unwrap();
     g.bench_function("collocation_all_roots_24", |b| {

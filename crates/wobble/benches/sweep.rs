@@ -3,6 +3,9 @@
 //! the E.1 chart of issue 18 (P ∈ [0, 100], D ∈ [0, 40]) with and without the abscissa
 //! (the sweep target: ≤ 0.45 s for 1000 × 1000 on 2 threads without it).
 //!
+//! The delay-plane chart of issue 27 (300 × 300 over τ_P, τ_D with its crossing curves, ≤ 2 s):
+//! `cargo bench -p wobble --bench sweep -- delay_plane`.
+//!
 //! `cargo bench -p wobble --bench sweep -- --warm-up-time 1 --measurement-time 5 --sample-size 10`
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -57,5 +60,45 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// Issue 27's delay-plane chart: the 300 × 300 sweep of E.1 over τ_P, τ_D ∈ [0, 0.6] s
+/// (the verdict and count at every point, warm-started along each row) and the crossing
+/// curves of the chart in closed form (`two_delays::plane_curves`), together and apart;
+/// and one stability report with separate delays (roots, count, both delay margins).
+/// Target: ≤ 2 s for the chart.
+fn delay_plane(c: &mut Criterion) {
+    use wobble::linear::{stability, two_delays};
+    let e1 = cases::get("E.1").unwrap().params;
+    let spec = SweepOptions::new(
+        ModelKind::DelayedPd,
+        e1,
+        SweepAxis::new("tau_P", 0.0, 0.6, 300).unwrap(),
+        SweepAxis::new("tau_D", 0.0, 0.6, 300).unwrap(),
+    )
+    .unwrap();
+    let mut g = c.benchmark_group("delay_plane");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(5));
+    g.bench_function("e1_tau_P_tau_D_300x300_chart", |b| {
+        b.iter(|| {
+            let grid = sweep(&spec, &|_, _| {}).unwrap();
+            let curves = two_delays::plane_curves(&e1, 0.6, 0.6).unwrap();
+            (grid, curves)
+        })
+    });
+    g.bench_function("e1_crossing_curves_only", |b| {
+        b.iter(|| two_delays::plane_curves(&e1, 0.6, 0.6).unwrap())
+    });
+    let mut p = e1;
+    p.set("tau_P", 0.1).unwrap();
+    g.bench_function("e1_stability_report_with_delay_margins", |b| {
+        b.iter(|| stability(ModelKind::DelayedPd, &p).unwrap())
+    });
+    g.bench_function("e1_delay_margins_only", |b| {
+        b.iter(|| two_delays::delay_margins(&p))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, delay_plane);
 criterion_main!(benches);

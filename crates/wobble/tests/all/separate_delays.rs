@@ -561,3 +561,78 @@ fn delay_margins_along_each_delay_match_the_count_bisected() {
     let e = s.delay_margins[1].margin.clone().unwrap_err().to_string();
     assert!(e.starts_with("D = 0: "), "{e}");
 }
+
+/// The number right after `prefix` in `doc`, and half its last printed digit (the doc's
+/// own rounding).
+fn doc_number(doc: &str, prefix: &str) -> (f64, f64) {
+    let at = doc
+        .find(prefix)
+        .unwrap_or_else(|| panic!("docs/controllers.md no longer says `{prefix}`"))
+        + prefix.len();
+    let text: String = doc[at..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || *c == '.')
+        .collect();
+    let text = text.trim_end_matches('.');
+    let value: f64 = text
+        .parse()
+        .unwrap_or_else(|_| panic!("`{prefix}` is followed by `{text}`, no number"));
+    let decimals = text.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+    (value, 0.5 * 10f64.powi(-decimals))
+}
+
+/// docs/controllers.md's key numbers, re-derived: the critical τ_D at τ_P = 0, 0.13 and
+/// 0.294 s (the delay margin along τ_D from τ_D = 0, the doc's table), the one-delay
+/// margin of E.1 (D-subdivision of (3.4.8)), and the best delay margin of `wobble design` at
+/// 2 m/s for s_t = 50 and 400 N m — each equal to the doc's printed value within its last
+/// digit.
+#[test]
+fn docs_controllers_numbers_are_what_wobble_computes() {
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/controllers.md"
+    ))
+    .unwrap();
+    let close = |what: &str, ours: f64, (doc, half): (f64, f64)| {
+        assert!(
+            (ours - doc).abs() <= half + 1e-12,
+            "{what}: wobble {ours}, docs/controllers.md {doc}"
+        );
+    };
+    for tp in ["0", "0.13", "0.294"] {
+        let s = stability(ModelKind::DelayedPd, &with_delays(tp.parse().unwrap(), 0.0)).unwrap();
+        let m = s.delay_margins[1].margin.clone().unwrap();
+        close(
+            &format!("critical τ_D at τ_P = {tp}"),
+            m,
+            doc_number(&doc, &format!("| {tp} | ")),
+        );
+    }
+    let s = stability(ModelKind::DelayedPd, &e1()).unwrap();
+    let one = s.critical.iter().find(|c| c.key == "delay_margin").unwrap();
+    close(
+        "one-delay margin",
+        one.value.clone().unwrap(),
+        doc_number(&doc, "E.1 loses stability at τ = "),
+    );
+    for (st, prefix) in [
+        (50.0, "| 50 | 12.24 | 0.4396 | "),
+        (400.0, "| 400 | 15.48 | 0.4349 | "),
+    ] {
+        let mut p = Params::default();
+        p.V = 2.0;
+        p.s_t = st;
+        let d = wobble::design::design_at(&p, &wobble::design::SearchOptions::default()).unwrap();
+        close(
+            &format!("best margin at s_t = {st}"),
+            d.delay_margin,
+            doc_number(&doc, prefix),
+        );
+        let r = d.r;
+        let (rdoc, half) = doc_number(&doc, &format!("| {st} | "));
+        assert!(
+            (r - rdoc).abs() <= half + 1e-12,
+            "r at s_t = {st}: {r} vs {rdoc}"
+        );
+    }
+}
