@@ -371,3 +371,62 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
     assert_eq!(code, 2);
     assert!(err.contains("cannot create the output folder"), "{err}");
 }
+
+/// The delay-plane chart: axes labelled with the metadata table's symbols (τ_P (s), not
+/// tau_P), the crossing curves written as `NAME_crossing_curves.csv`, and three of their
+/// points checked through `wobble stability` itself: there the rightmost root sits on the
+/// imaginary axis at the curve's ω (1e-6; the report's roots are Newton-refined on D).
+#[test]
+fn delay_plane_chart_draws_and_writes_the_crossing_curves() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("plane");
+    let (code, _, err) = wobble(&[
+        "chart",
+        "--case",
+        "E.1",
+        "--x",
+        "tau_P:0:0.6:21",
+        "--y",
+        "tau_D:0:0.6:21",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let stem = "sweep_delayed-pd_tau_P_tau_D";
+    let meta = json(&out.join(format!("{stem}_grid.json")));
+    assert_eq!(meta["x"]["label"], "τ_P (s)");
+    assert_eq!(meta["y"]["label"], "τ_D (s)");
+    let csv = std::fs::read_to_string(out.join(format!("{stem}_crossing_curves.csv"))).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "curve,branch,u,v,omega,tau_P,tau_D,re_dlambda_dtau_P,re_dlambda_dtau_D"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() > 100, "{} points", rows.len());
+    for r in rows.iter().step_by(rows.len() / 3).take(3) {
+        let (w, tp, td) = (r[4], r[5], r[6]);
+        let (a, b) = (format!("tau_P={tp}"), format!("tau_D={td}"));
+        let (code, s, err) = wobble(&[
+            "stability",
+            "--case",
+            "E.1",
+            "--set",
+            &a,
+            "--set",
+            &b,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&s).unwrap();
+        let z = &v["rightmost_roots"][0];
+        let (re, im) = (z["re"].as_f64().unwrap(), z["im"].as_f64().unwrap());
+        assert!(
+            re.abs() < 1e-6 && (im.abs() - w).abs() < 1e-6,
+            "{r:?}: {re} {im}"
+        );
+    }
+}
