@@ -513,7 +513,7 @@ impl TwoDelayCrossing {
                     .filter_map(|p| Some(((p[1]? / tp).floor() - (p[0]? / tp).floor()).abs()))
                     .sum();
                 total += levels;
-                if !(total <= MAX_LINE_CROSSINGS as f64) {
+                if total.is_nan() || total > MAX_LINE_CROSSINGS as f64 {
                     return Err(invalid(
                         "crossings on the line",
                         total,

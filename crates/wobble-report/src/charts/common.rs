@@ -317,7 +317,8 @@ pub fn delay_plane_overlay(
         (xr.1 - xr.0).abs().max(1e-300),
         (yr.1 - yr.0).abs().max(1e-300),
     );
-    let (mut pts, mut ticks): (Vec<(f64, f64)>, Vec<(f64, f64)>) = (Vec::new(), Vec::new());
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    let mut ticks: Vec<(f64, f64)> = Vec::new();
     let gap = (f64::NAN, f64::NAN);
     let inside = |x: f64, y: f64| x >= xr.0 && x <= xr.1 && y >= yr.0 && y <= yr.1;
     for (k, c) in curves.iter().enumerate() {

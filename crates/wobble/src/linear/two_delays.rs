@@ -231,7 +231,7 @@ pub fn plane_curves(
     let w_hi = omegas.last().copied().unwrap_or(0.0);
     let per = |t: f64| t * w_hi / (2.0 * std::f64::consts::PI) + 1.0;
     let families = 2.0 * per(tau_p_max) * per(tau_d_max);
-    if !(families <= MAX_PLANE_CURVES as f64) {
+    if families.is_nan() || families > MAX_PLANE_CURVES as f64 {
         return Err(StabilityError::Spectrum(
             wobble_spectrum::SpectrumError::InvalidInput {
                 field: "crossing curves in the box".into(),

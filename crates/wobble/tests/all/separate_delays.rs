@@ -619,9 +619,11 @@ fn docs_controllers_numbers_are_what_wobble_computes() {
         (50.0, "| 50 | 12.24 | 0.4396 | "),
         (400.0, "| 400 | 15.48 | 0.4349 | "),
     ] {
-        let mut p = Params::default();
-        p.V = 2.0;
-        p.s_t = st;
+        let p = Params {
+            V: 2.0,
+            s_t: st,
+            ..Params::default()
+        };
         let d = wobble::design::design_at(&p, &wobble::design::SearchOptions::default()).unwrap();
         close(
             &format!("best margin at s_t = {st}"),
