@@ -248,6 +248,10 @@ pub struct Stability {
     /// distributed delay) and what its limits do to the linear analysis
     /// ([`crate::controller::ControlLaw::limits_note`]). Empty for the thesis's skater.
     pub notes: Vec<String>,
+    /// The delayed skater's delay margin along each reflex delay (τ_P with τ_D held, then
+    /// τ_D with τ_P held; [`two_delays::delay_margins`]); empty for the models without
+    /// delay and for a distributed delay (its kernel has no separate τ_P, τ_D).
+    pub delay_margins: Vec<two_delays::DelayMargin>,
 }
 
 /// Roots whose real part is within this (relative) distance of the axis are on it.
@@ -414,6 +418,9 @@ pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityErr
         if let Some(note) = p.control_law()?.limits_note(p.s_t) {
             s.notes.push(note);
         }
+        if !p.distributed_delay() {
+            s.delay_margins = two_delays::delay_margins(p);
+        }
         return Ok(s);
     }
     let (coeffs, roots, hurwitz) = ode_roots(model, p)?;
@@ -432,6 +439,7 @@ pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityErr
         chain: None,
         critical,
         notes: Vec::new(),
+        delay_margins: Vec::new(),
     })
 }
 
@@ -556,6 +564,7 @@ pub(crate) fn essentially_unstable(
         chain: Some(chain),
         critical,
         notes: Vec::new(),
+        delay_margins: Vec::new(),
     }
 }
 
@@ -622,6 +631,7 @@ pub(crate) fn delayed_report(
         chain: Some(chain),
         critical,
         notes: Vec::new(),
+        delay_margins: Vec::new(),
     }
 }
 
