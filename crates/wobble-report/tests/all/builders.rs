@@ -378,7 +378,8 @@ fn delay_plane_chart_draws_the_crossing_curves_and_writes_them() {
     assert_eq!(charts::axis_label("tau_P"), "τ_P (s)");
     assert_eq!(charts::axis_label("tau_D"), "τ_D (s)");
     assert_eq!(charts::axis_label("tau"), "τ (s)");
-    assert_eq!(charts::axis_label("M_max"), "M_max");
+    // M_max is in the table too (issue 27's torque limit, unit N m)
+    assert_eq!(charts::axis_label("M_max"), "M_max (N m)");
     let e1 = wobble::cases::get("E.1").unwrap().params;
     let chart = |p: wobble::Params, x: &str, y: &str| {
         let spec = SweepOptions::new(
