@@ -30,6 +30,11 @@ impl<T: Declared> Opts<T> {
         wobble::options::apply_given(&mut value, &given)?;
         Ok(value)
     }
+
+    /// Whether the command line gave option `key` (rather than leaving its default).
+    pub fn is_given(&self, key: &str) -> bool {
+        self.given.iter().any(|(d, _)| d.key == key)
+    }
 }
 
 /// The long flag of option `key`: `max_push` → `max-push`; `no-…` for a flag that is on by

@@ -11,7 +11,7 @@ use axum::response::{IntoResponse, Response};
 use serde_json::{json, Value};
 use std::sync::Arc;
 use std::time::Instant;
-use wobble::simulate::{simulate, HistoryKind, SimOptions};
+use wobble::simulate::{simulate, HistoryKind, SimOptions, TrajectoryOptions};
 use wobble::sweep::{SweepAxis, SweepOptions};
 use wobble::{cases, ModelKind, Params};
 
@@ -147,28 +147,17 @@ pub(crate) fn sim_settings(
             lim.max_t_end
         )));
     }
-    let samples = r.count("samples", 1001)?;
-    if samples < 2 {
-        return Err(ApiError::BadRequest(format!(
-            "samples = {samples}: need at least 2"
-        )));
-    }
+    // samples and history: the declared trajectory options (their default, parsing and
+    // range the library's); the explorer caps the samples it sends
+    let trajectory = r.declared::<TrajectoryOptions>()?;
+    let samples = trajectory.samples;
     if samples > lim.max_samples {
         return Err(ApiError::TooLarge(format!(
             "samples = {samples}; the limit is {} samples",
             lim.max_samples
         )));
     }
-    let history = match r.options.get("history").map(String::as_str) {
-        None | Some("straight-line") => HistoryKind::StraightLine,
-        Some("constant") => HistoryKind::Constant,
-        Some(other) => {
-            return Err(ApiError::BadRequest(format!(
-                "history = `{}`: expected straight-line or constant",
-                wobble::fmt::echo(other)
-            )))
-        }
-    };
+    let history = trajectory.history;
     let opts = SimOptions::default()
         .t_end(t_end)
         .max_stored_steps(lim.max_stored_steps);

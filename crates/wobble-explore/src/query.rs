@@ -60,19 +60,6 @@ impl Resolved {
             .map_err(|e| ApiError::BadRequest(e.to_string()))?;
         Ok(opts)
     }
-
-    /// An endpoint option parsed as a whole number ≥ 0, or `default` when absent.
-    pub fn count(&self, key: &str, default: usize) -> Result<usize, ApiError> {
-        match self.options.get(key) {
-            None => Ok(default),
-            Some(v) => v.trim().parse::<usize>().map_err(|_| {
-                ApiError::BadRequest(format!(
-                    "{key} = `{}`: expected a whole number ≥ 0",
-                    wobble::fmt::echo(v)
-                ))
-            }),
-        }
-    }
 }
 
 /// The parameter a query key names: its canonical key for a parameter and its aliases

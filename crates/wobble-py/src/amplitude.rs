@@ -299,11 +299,11 @@ impl PyAmplitude {
     }
 }
 
-/// amplitude(params, vary, start, stop, points=60, model=None, options=None, progress=None)
+/// amplitude(params, vary, start, stop, points=wobble::amplitude::SweepPoints::default().points, model=None, options=None, progress=None)
 /// -> Amplitude. See `help(wobble.amplitude)`; `options` are the declared keywords
 /// (`wobble::amplitude::SteadyOptions`).
 #[pyfunction]
-#[pyo3(signature = (params, vary, start, stop, points=60, model=None, options=None, progress=None))]
+#[pyo3(signature = (params, vary, start, stop, points=wobble::amplitude::SweepPoints::default().points, model=None, options=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn amplitude(
     py: Python<'_>,

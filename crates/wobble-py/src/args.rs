@@ -93,7 +93,6 @@ macro_rules! named_or_none {
 }
 
 named!(
-    n: usize,
     points: usize,
     max_points: usize,
     start: usize,

@@ -529,10 +529,10 @@ pub fn fall_map_plan(
     })
 }
 
-/// AmplitudePlan(params, vary, start, stop, points=60, model=None, options=None) -> Plan:
+/// AmplitudePlan(params, vary, start, stop, points=wobble::amplitude::SweepPoints::default().points, model=None, options=None) -> Plan:
 /// an amplitude sweep in its two directions (each a continuation, so sequential).
 #[pyfunction(name = "AmplitudePlan")]
-#[pyo3(signature = (params, vary, start, stop, points=60, model=None, options=None))]
+#[pyo3(signature = (params, vary, start, stop, points=wobble::amplitude::SweepPoints::default().points, model=None, options=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn amplitude_plan(
     py: Python<'_>,

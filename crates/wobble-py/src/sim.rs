@@ -18,10 +18,10 @@ use pyo3::types::{PyDict, PyString};
 use std::sync::atomic::Ordering;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
-use wobble::options::Face;
+use wobble::options::{apply, declaration, Face, Value};
 use wobble::simulate::{
     simulate as lib_simulate, Direction, Ending, History, HistoryKind, Outcome, SimEvent,
-    SimOptions, SimProblem, Simulation,
+    SimOptions, SimProblem, Simulation, TrajectoryOptions,
 };
 
 /// Where the history of a run with a user history comes from.
@@ -297,22 +297,19 @@ impl PySimulation {
             Ok(crate::convert::array2(py, ts.len(), dim, data)?.into_any())
         })
     }
-    /// sample(n=2001): n uniform samples on [t_start, t_final] of what the thesis plots, as
+    /// sample(n=None): n uniform samples on [t_start, t_final] of what the thesis plots
+    /// (`None`: the declared `samples` of `wobble.options("simulate.trajectory")`, 2001), as
     /// a dict of float64 arrays with the columns of the CLI's trajectory.csv: t [s], phi
     /// [rad], sigma [rad/s], psi [rad], X [m], Y [m], beta [rad] (board tilt), M_c [N m]
     /// (control torque), and rho [m/s], energy_error (A.0.1) for the self-balancing models.
-    #[pyo3(signature = (n=2001))]
+    #[pyo3(signature = (n=None))]
     fn sample<'py>(
         &self,
         py: Python<'py>,
-        #[pyo3(from_py_with = crate::args::n)] n: usize,
+        n: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
-            if !(2..=10_000_000).contains(&n) {
-                return Err(ParamError::new_err(format!(
-                    "n = {n}: must be between 2 and 10000000"
-                )));
-            }
+            let n = samples_of(n)?;
             let c = sample_run(&self.run, n)?;
             let d = PyDict::new(py);
             for (name, col) in c.names.into_iter().zip(c.cols) {
@@ -357,19 +354,27 @@ pub fn simulate(
             Builtin(HistoryKind, &'static str),
             User(Source, &'static str),
         }
+        let builtin = |k: HistoryKind| H::Builtin(k, k.name());
         let h = match history {
-            None => H::Builtin(HistoryKind::StraightLine, "straight-line"),
-            Some(h) if h.is_none() => H::Builtin(HistoryKind::StraightLine, "straight-line"),
-            Some(h) if h.is_instance_of::<PyString>() => match h.extract::<String>()?.as_str() {
-                "straight-line" => H::Builtin(HistoryKind::StraightLine, "straight-line"),
-                "constant" => H::Builtin(HistoryKind::Constant, "constant"),
-                other => {
-                    return Err(ParamError::new_err(format!(
-                        "history = {other:?}: allowed are \"straight-line\", \"constant\", a \
-                         previous Simulation or a callable t -> (x, dx)"
-                    )))
+            None => builtin(TrajectoryOptions::default().history),
+            Some(h) if h.is_none() => builtin(TrajectoryOptions::default().history),
+            Some(h) if h.is_instance_of::<PyString>() => {
+                let text = h.extract::<String>()?;
+                let d = declaration::<TrajectoryOptions>("history").expect("declared");
+                match d.parse(&text) {
+                    Ok(v) => {
+                        let mut t = TrajectoryOptions::default();
+                        apply(&mut t, "history", &v)
+                            .map_err(|e| ParamError::new_err(e.to_string()))?;
+                        builtin(t.history)
+                    }
+                    Err(e) => {
+                        return Err(ParamError::new_err(format!(
+                            "{e}, a previous Simulation or a callable t -> (x, dx)"
+                        )))
+                    }
                 }
-            },
+            }
             Some(h) => {
                 if let Ok(prev) = h.cast::<PySimulation>() {
                     H::User(
@@ -380,8 +385,10 @@ pub fn simulate(
                     H::User(Source::Callable(h.clone().unbind()), "callable")
                 } else {
                     return Err(ParamError::new_err(format!(
-                        "history: expected \"straight-line\", \"constant\", a Simulation or a \
-                         callable, found {}",
+                        "history: expected {}, a Simulation or a callable, found {}",
+                        declaration::<TrajectoryOptions>("history")
+                            .expect("declared")
+                            .allowed(),
                         h.get_type().name()?
                     )));
                 }
@@ -456,4 +463,24 @@ pub fn simulate(
             }
         }
     })
+}
+
+/// The number of samples `n` of `Simulation.sample(n)` (`None`: the declared default),
+/// a whole number ([`crate::args::whole`]) in the range the declaration of `samples`
+/// ([`TrajectoryOptions`]) allows.
+fn samples_of(n: Option<&Bound<'_, PyAny>>) -> PyResult<usize> {
+    let d = declaration::<TrajectoryOptions>("samples").expect("declared");
+    let n: Option<u64> = match n {
+        Some(n) => crate::args::whole_or_none(n, "n")?,
+        None => None,
+    };
+    let Some(n) = n else {
+        return Ok(TrajectoryOptions::default().samples);
+    };
+    d.check(&Value::Count(n)).map_err(|_| {
+        // the declaration names its key, `samples`; this argument is `n`
+        let allowed = d.allowed().replace(d.key, "n");
+        ParamError::new_err(format!("sample: n = {n}: {allowed}"))
+    })?;
+    Ok(n as usize)
 }

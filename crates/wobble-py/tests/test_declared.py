@@ -73,8 +73,10 @@ def faces_of(cmd):
 
 @pytest.mark.parametrize("cmd", sorted(wobble._declared.DECLARATIONS))
 def test_help_defaults_equal_python_signature_defaults(cli, cmd):
-    shown = help_defaults(cli, cmd)
-    for face, f in faces_of(cmd):
+    # a set is an analysis's (`simulate`) or a second set of it (`simulate.trajectory`)
+    analysis = cmd.split(".")[0]
+    shown = help_defaults(cli, analysis)
+    for face, f in faces_of(analysis):
         sig = inspect.signature(f)
         checked = 0
         for name in wobble._declared.defaults(cmd, face):
@@ -124,8 +126,9 @@ def explorer_meta():
 def test_api_meta_defaults_equal_help_and_signature(cli, explorer_meta, cmd):
     """The explorer's published defaults (/api/meta) are the CLI's and Python's, read from
     each face."""
-    shown = help_defaults(cli, cmd)
-    fn = function_of(cmd, "python")
+    analysis = cmd.split(".")[0]
+    shown = help_defaults(cli, analysis)
+    fn = function_of(analysis, "python")
     sig = inspect.signature(fn).parameters if fn else {}
     meta = {d["key"]: d for d in explorer_meta["options"][cmd]}
     assert meta, cmd
@@ -188,3 +191,29 @@ def test_damped_simulation_uses_the_clis_method(cli_json):
         assert math.isclose(v, ref["final_state"][k], rel_tol=1e-12, abs_tol=1e-12), k
     radau = wobble.simulate(wobble.Params(case="E.1", c_t=0.01), t_end=5, method="radau5")
     assert radau.stats["accepted_steps"] == sim.stats["accepted_steps"]
+
+
+def test_samples_default_is_the_clis(cli):
+    """``Simulation.sample()`` and ``to_pandas()`` take the number of samples ``wobble
+    simulate --help`` prints (one declaration, ``wobble::simulate::TrajectoryOptions``),
+    and refuse what the CLI refuses, in the declaration's range."""
+    shown = help_defaults(cli, "simulate")
+    n = int(shown["samples"])
+    sim = wobble.simulate(wobble.Params(case="E.1"), t_end=1.0)
+    assert len(sim.sample()["t"]) == n
+    assert len(sim.sample(None)["t"]) == n
+    assert len(sim.sample(5)["t"]) == 5
+    with pytest.raises(wobble.ParamError, match=r"sample: n = 1: a whole number with 2 ≤ n ≤ 10000000"):
+        sim.sample(1)
+    with pytest.raises(wobble.ParamError, match=r"n = -3"):
+        sim.sample(-3)
+    code, _, err = cli("simulate", "--case", "E.1", "--samples", "1")
+    assert code == 2 and "samples = 1: a whole number with 2 ≤ samples ≤ 10000000" in err, err
+
+
+def test_history_is_refused_in_the_clis_words(cli):
+    """An unknown history name: the declaration's words on both faces."""
+    with pytest.raises(wobble.ParamError, match=r"simulate: history = sideways: one of straight-line, constant"):
+        wobble.simulate(wobble.Params(case="E.1"), history="sideways", t_end=1.0)
+    code, _, err = cli("simulate", "--case", "E.1", "--history", "sideways")
+    assert code == 2 and "straight-line" in err and "constant" in err, err

@@ -153,6 +153,46 @@ impl crate::options::Declared for SteadyOptions {
     }
 }
 
+/// The most values an amplitude sweep takes (each a settled simulation, forward and back).
+pub const MAX_SWEEP_POINTS: usize = 100_000;
+
+/// How many values of the swept parameter an amplitude sweep takes (`--points`, Python's
+/// `points=`), declared once ([`crate::options`]) as a second set of the amplitude
+/// analysis: the parameter and its ends have no default, the number of values has.
+#[derive(derive_setters::Setters, Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct SweepPoints {
+    /// Equally spaced values from the first to the last, 2 ≤ points ≤ [`MAX_SWEEP_POINTS`].
+    pub points: usize,
+}
+
+impl Default for SweepPoints {
+    fn default() -> Self {
+        SweepPoints { points: 60 }
+    }
+}
+
+impl crate::options::Declared for SweepPoints {
+    const ANALYSIS: &'static str = "amplitude";
+    const SET: &'static str = "amplitude.points";
+
+    fn declarations() -> &'static [crate::options::Decl<Self>] {
+        &SWEEP_POINTS
+    }
+}
+
+static SWEEP_POINTS: [crate::options::Decl<SweepPoints>; 1] = {
+    use crate::options::count_option;
+    [count_option!(
+        "points",
+        points as usize,
+        2,
+        MAX_SWEEP_POINTS as u64,
+        "",
+        "Number of values of the swept parameter, from the first to the last"
+    )]
+};
+
 static STEADY_OPTIONS: [crate::options::Decl<SteadyOptions>; 10] = {
     use crate::options::{choice_option, real_option, solution_option, Kind, ATOL_DOC, RTOL_DOC};
     const MAX_TIME: f64 = 1e5;
@@ -360,12 +400,12 @@ impl AmplitudeOptions {
 
     /// Check options and every value before simulating.
     pub fn validate(&self) -> Result<(), BasinError> {
-        if self.axis.points > 100_000 {
+        if self.axis.points > MAX_SWEEP_POINTS {
             return Err(BasinError::TooLarge {
                 nx: self.axis.points,
                 ny: 1,
                 points: self.axis.points as u128,
-                limit: 100_000,
+                limit: MAX_SWEEP_POINTS,
             });
         }
         for i in 0..self.axis.points {

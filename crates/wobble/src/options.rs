@@ -257,6 +257,12 @@ pub trait Declared: Default + Clone + 'static {
     /// and the Python function's name.
     const ANALYSIS: &'static str;
 
+    /// The set's name among all declarations ([`all_json`], Python's
+    /// `wobble._declared.DECLARATIONS`): the analysis's name, or `analysis.part` for a
+    /// second set of the same analysis (a simulation's run options and, apart, the
+    /// history and samples its faces choose: [`crate::simulate::TrajectoryOptions`]).
+    const SET: &'static str = Self::ANALYSIS;
+
     /// Every option, in the order the faces list them.
     fn declarations() -> &'static [Decl<Self>];
 }
@@ -601,45 +607,24 @@ pub fn declarations_json<T: Declared>() -> serde_json::Value {
     serde_json::Value::Array(T::declarations().iter().map(|d| d.to_json()).collect())
 }
 
-/// The declarations of every analysis that has them, by name, as JSON.
+/// The declarations of every declared set, by set name ([`Declared::SET`]), as JSON.
 pub fn all_json() -> serde_json::Value {
+    fn add<T: Declared>(m: &mut serde_json::Map<String, serde_json::Value>) {
+        let previous = m.insert(T::SET.into(), declarations_json::<T>());
+        debug_assert!(previous.is_none(), "two declared sets named {}", T::SET);
+    }
     let mut m = serde_json::Map::new();
-    m.insert(
-        crate::basin::PushOptions::ANALYSIS.into(),
-        declarations_json::<crate::basin::PushOptions>(),
-    );
-    m.insert(
-        crate::simulate::SimOptions::ANALYSIS.into(),
-        declarations_json::<crate::simulate::SimOptions>(),
-    );
-    m.insert(
-        crate::noise::EnsembleOptions::ANALYSIS.into(),
-        declarations_json::<crate::noise::EnsembleOptions>(),
-    );
-    m.insert(
-        crate::amplitude::SteadyOptions::ANALYSIS.into(),
-        declarations_json::<crate::amplitude::SteadyOptions>(),
-    );
-    m.insert(
-        crate::orbits::ContinuationOptions::ANALYSIS.into(),
-        declarations_json::<crate::orbits::ContinuationOptions>(),
-    );
-    m.insert(
-        crate::orbits::HopfOptions::ANALYSIS.into(),
-        declarations_json::<crate::orbits::HopfOptions>(),
-    );
-    m.insert(
-        crate::sweep::ChartSettings::ANALYSIS.into(),
-        declarations_json::<crate::sweep::ChartSettings>(),
-    );
-    m.insert(
-        crate::nonlinear::PortraitOptions::ANALYSIS.into(),
-        declarations_json::<crate::nonlinear::PortraitOptions>(),
-    );
-    m.insert(
-        crate::design::DesignSettings::ANALYSIS.into(),
-        declarations_json::<crate::design::DesignSettings>(),
-    );
+    add::<crate::basin::PushOptions>(&mut m);
+    add::<crate::simulate::SimOptions>(&mut m);
+    add::<crate::simulate::TrajectoryOptions>(&mut m);
+    add::<crate::noise::EnsembleOptions>(&mut m);
+    add::<crate::amplitude::SteadyOptions>(&mut m);
+    add::<crate::amplitude::SweepPoints>(&mut m);
+    add::<crate::orbits::ContinuationOptions>(&mut m);
+    add::<crate::orbits::HopfOptions>(&mut m);
+    add::<crate::sweep::ChartSettings>(&mut m);
+    add::<crate::nonlinear::PortraitOptions>(&mut m);
+    add::<crate::design::DesignSettings>(&mut m);
     serde_json::Value::Object(m)
 }
 

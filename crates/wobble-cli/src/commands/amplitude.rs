@@ -10,7 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
-use wobble::amplitude::{amplitude_sweep, AmplitudeOptions, SteadyOptions};
+use wobble::amplitude::{amplitude_sweep, AmplitudeOptions, SteadyOptions, SweepPoints};
 use wobble::sweep::SweepAxis;
 use wobble_report::amplitude::{crossing_text, metadata, write_outputs};
 use wobble_report::basin::fixed_text;
@@ -28,9 +28,10 @@ pub struct Args {
     /// Last value.
     #[arg(long, allow_hyphen_values = true)]
     pub to: f64,
-    /// Number of values.
-    #[arg(long, default_value_t = 60)]
-    pub points: usize,
+    /// The number of values, declared once in the library (`wobble::amplitude::SweepPoints`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub points: Opts<SweepPoints>,
     /// The sweep's settling and integration options, declared once in the library
     /// (`wobble::amplitude::SteadyOptions`).
     #[command(flatten)]
@@ -48,8 +49,8 @@ pub struct Args {
 /// The sweep's specification from the arguments (checked before any work).
 pub fn spec_from(a: &Args) -> Result<(AmplitudeOptions, crate::input::Resolved)> {
     let r = a.input.resolve()?;
-    let axis =
-        SweepAxis::new(&a.vary, a.from, a.to, a.points).context("--vary/--from/--to/--points")?;
+    let axis = SweepAxis::new(&a.vary, a.from, a.to, a.points.resolve()?.points)
+        .context("--vary/--from/--to/--points")?;
     let mut spec = AmplitudeOptions::new(r.model, r.params, axis)?;
     spec.settle = a.settle.resolve()?;
     spec.validate()?;

@@ -7,7 +7,7 @@ use anyhow::{bail, Result};
 use serde_json::json;
 use std::path::PathBuf;
 use wobble::fmt::{fixed, num};
-use wobble::simulate::{simulate, Ending, HistoryKind, SimOptions, Simulation};
+use wobble::simulate::{simulate, Ending, SimOptions, Simulation, TrajectoryOptions};
 use wobble_report::simulation::{summary, write_outputs_as};
 
 #[derive(Debug, clap::Args, serde::Serialize)]
@@ -18,13 +18,11 @@ pub struct Args {
     #[command(flatten)]
     #[serde(flatten)]
     pub sim: Opts<SimOptions>,
-    /// History of the delayed skater on [−τ, 0]: straight-line (Appendix E, the default) or
-    /// constant. Only for a model with a delay.
-    #[arg(long, value_parser = ["straight-line", "constant"])]
-    pub history: Option<String>,
-    /// Number of uniform samples written to trajectory.csv and drawn.
-    #[arg(long, default_value_t = 2001)]
-    pub samples: usize,
+    /// The history and the samples, declared once in the library
+    /// (`wobble::simulate::TrajectoryOptions`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub trajectory: Opts<TrajectoryOptions>,
     /// Format of the trajectory (trajectory.csv or trajectory.parquet): csv (default; any tool) or parquet (typed columns,
     /// compressed; pandas.read_parquet, polars, xarray via pandas).
     #[arg(long, default_value = "csv", value_parser = ["csv", "parquet"])]
@@ -44,24 +42,28 @@ pub struct Args {
 const BYTES_PER_STEP: usize = 450;
 
 /// Run a simulation with the CLI's settings.
-pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation, SimOptions)> {
+pub fn run_sim(
+    args: &Args,
+) -> Result<(
+    crate::input::Resolved,
+    Simulation,
+    SimOptions,
+    TrajectoryOptions,
+)> {
     let r = args.input.resolve()?;
     r.reject_delay_without_model()?;
-    if args.samples < 2 || args.samples > 10_000_000 {
-        bail!("--samples {}: must be between 2 and 10000000", args.samples);
-    }
-    if let Some(h) = &args.history {
-        if !r.model.effective(&r.params).is_delayed() {
-            let which = if r.model.is_delayed() {
-                format!("the {} model at τ = 0", r.model)
-            } else {
-                format!("the {} model", r.model)
-            };
-            bail!(
-                "--history {h}: {which} has no delay, so there is no history on [−τ, 0] to \
-                 choose; leave --history out, or use --model delayed-pd with τ > 0"
-            );
-        }
+    let trajectory = args.trajectory.resolve()?;
+    if args.trajectory.is_given("history") && !r.model.effective(&r.params).is_delayed() {
+        let which = if r.model.is_delayed() {
+            format!("the {} model at τ = 0", r.model)
+        } else {
+            format!("the {} model", r.model)
+        };
+        bail!(
+            "--history {}: {which} has no delay, so there is no history on [−τ, 0] to \
+             choose; leave --history out, or use --model delayed-pd with τ > 0",
+            trajectory.history.name()
+        );
     }
     let opts = args.sim.resolve()?;
     let memory = crate::input::memory_limit(usize::MAX);
@@ -73,13 +75,8 @@ pub fn run_sim(args: &Args) -> Result<(crate::input::Resolved, Simulation, SimOp
             memory / BYTES_PER_STEP
         );
     }
-    let history = if args.history.as_deref() == Some("constant") {
-        HistoryKind::Constant
-    } else {
-        HistoryKind::StraightLine
-    };
-    let sim = simulate(r.model, &r.params, &opts, history)?;
-    Ok((r, sim, opts))
+    let sim = simulate(r.model, &r.params, &opts, trajectory.history)?;
+    Ok((r, sim, opts, trajectory))
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -88,7 +85,7 @@ pub fn run(args: Args) -> Result<()> {
         .as_deref()
         .map(crate::input::begin_out)
         .transpose()?;
-    let (r, sim, opts) = run_sim(&args)?;
+    let (r, sim, opts, trajectory) = run_sim(&args)?;
     let settle = opts.settle.unwrap_or_default();
     for w in &sim.warnings {
         errln!("warning: {w}");
@@ -97,7 +94,7 @@ pub fn run(args: Args) -> Result<()> {
     let written = match out {
         Some(out) => {
             let format = crate::input::table_format(&args.format)?;
-            let files = write_outputs_as(&sim, args.samples, out.path(), &title, format)?;
+            let files = write_outputs_as(&sim, trajectory.samples, out.path(), &title, format)?;
             crate::input::write_run(out.path(), "simulate", Some(&r), &args)?;
             crate::input::commit(out, &files)?
         }

@@ -202,15 +202,17 @@ fn declared_options_follow_the_capability_tables_faces() {
     }
     let n = check::<wobble::basin::PushOptions>()
         + check::<wobble::simulate::SimOptions>()
+        + check::<wobble::simulate::TrajectoryOptions>()
         + check::<wobble::amplitude::SteadyOptions>()
+        + check::<wobble::amplitude::SweepPoints>()
         + check::<wobble::noise::EnsembleOptions>()
         + check::<wobble::sweep::ChartSettings>()
         + check::<wobble::orbits::ContinuationOptions>()
         + check::<wobble::orbits::HopfOptions>()
         + check::<wobble::design::DesignSettings>()
         + check::<wobble::nonlinear::PortraitOptions>();
-    assert_eq!(n, 12 + 10 + 10 + 7 + 2 + 7 + 2 + 5 + 1);
+    assert_eq!(n, 12 + 10 + 2 + 10 + 1 + 7 + 2 + 7 + 2 + 5 + 1);
     // every declared analysis was checked: the library's list of declarations
     let declared = wobble::options::all_json();
-    assert_eq!(declared.as_object().unwrap().len(), 9, "{declared}");
+    assert_eq!(declared.as_object().unwrap().len(), 11, "{declared}");
 }

@@ -35,7 +35,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _wobble
-from ._declared import declared
+from ._declared import declared, defaults as _declared_defaults
 from ._wobble import (
     Amplitude,
     AnalysisError,
@@ -56,6 +56,13 @@ from ._wobble import (
     STATUS_NAMES,
     VERDICT_NAMES,
 )
+
+#: The history and samples a simulation's faces choose, declared once in the library
+#: (``wobble::simulate::TrajectoryOptions``): the defaults of ``simulate(history=…)`` and
+#: ``Simulation.sample(n)`` / ``to_pandas(n)``.
+_TRAJECTORY = _declared_defaults("simulate.trajectory", None)
+#: The number of values of an amplitude sweep (``wobble::amplitude::SweepPoints``).
+_AMPLITUDE_POINTS = _declared_defaults("amplitude.points")["points"]
 
 __version__: str = _wobble.__version__
 
@@ -224,7 +231,7 @@ def stability(params: Params, model: Optional[str] = None) -> Stability:
 def simulate(
     params: Params,
     model: Optional[str] = None,
-    history: History = "straight-line",
+    history: History = _TRAJECTORY["history"],
     **options: Any,
 ) -> Simulation:
     """Simulate the nonlinear equations of motion from the initial conditions.
@@ -373,7 +380,7 @@ def amplitude(
     vary: str,
     start: float,
     stop: float,
-    points: int = 60,
+    points: int = _AMPLITUDE_POINTS,
     model: Optional[str] = None,
     progress: ProgressArg = False,
     **options: Any,
@@ -529,7 +536,7 @@ def orbits(
     return _wobble.orbits(params, vary, start, stop, options)
 
 
-def _simulation_to_pandas(self: Simulation, n: Optional[int] = 2001):
+def _simulation_to_pandas(self: Simulation, n: Optional[int] = _TRAJECTORY["samples"]):
     """The samples of :meth:`Simulation.sample` (n uniform points, the columns of the CLI's
     trajectory.csv) as a pandas DataFrame indexed by t [s]; with ``n=None`` the accepted
     steps and states instead. Needs pandas."""

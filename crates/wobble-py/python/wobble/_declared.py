@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import inspect
 import json
-from typing import Any, Callable, Dict, List
+from typing import Any, Callable, Dict, List, Optional
 
 from . import _wobble
 
@@ -21,12 +21,14 @@ _TYPES = {"float": float, "int": int, "str": str, "bool": bool}
 DECLARATIONS: Dict[str, List[Dict[str, Any]]] = json.loads(_wobble.declarations_json())
 
 
-def offered(analysis: str, face: str) -> List[Dict[str, Any]]:
-    """The declarations of ``analysis`` that ``face`` ("python", "distributed") offers."""
-    return [d for d in DECLARATIONS[analysis] if face not in d["omitted"]]
+def offered(analysis: str, face: Optional[str]) -> List[Dict[str, Any]]:
+    """The declarations of ``analysis`` that ``face`` ("python", "distributed") offers;
+    with ``face=None`` all of them (the default of an option a face uses otherwise, as
+    ``Simulation.sample(n)`` uses ``simulate.trajectory``'s ``samples``)."""
+    return [d for d in DECLARATIONS[analysis] if face is None or face not in d["omitted"]]
 
 
-def defaults(analysis: str, face: str = "python") -> Dict[str, Any]:
+def defaults(analysis: str, face: Optional[str] = "python") -> Dict[str, Any]:
     """The defaults of ``analysis``'s options, by key (``None``: unset, its automatic value)."""
     return {d["key"]: d["default"] for d in offered(analysis, face)}
 

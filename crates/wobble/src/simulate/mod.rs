@@ -37,7 +37,7 @@ pub(crate) mod window;
 pub(crate) use events::fall_events;
 pub use events::{EventFn, SimEvent};
 pub use history::{History, HistoryFn, HistoryKind, Past};
-pub use options::{SettleOptions, SimError, SimOptions};
+pub use options::{SettleOptions, SimError, SimOptions, TrajectoryOptions, MAX_SAMPLES};
 pub use problem::SimProblem;
 pub use run::{Ending, Outcome, Samples, Simulation};
 pub use solve::check_run_length;

@@ -257,3 +257,66 @@ static SIM_OPTIONS: [crate::options::Decl<SimOptions>; 10] = {
         },
     ]
 };
+
+/// The most uniform samples of a trajectory a face writes or draws (each sample is a row
+/// of eight or ten numbers).
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// What a simulation's faces choose besides the run's own options ([`SimOptions`]): the
+/// history of the delayed skater on [−τ, 0] and how many uniform samples of the trajectory
+/// they write (`trajectory.csv`) or draw. Declared once ([`crate::options`]), as
+/// [`SimOptions`] is: `wobble simulate --history/--samples`, Python's `history=` and
+/// `Simulation.sample(n)`, the explorer's `/api/simulate?history=…&samples=…`.
+#[derive(derive_setters::Setters, Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct TrajectoryOptions {
+    /// The history on [−τ, 0]: the straight line of Appendix E (E.0.1) by default.
+    pub history: super::HistoryKind,
+    /// Uniform samples of [t_start, t_final], 2 ≤ samples ≤ [`MAX_SAMPLES`].
+    pub samples: usize,
+}
+
+impl Default for TrajectoryOptions {
+    fn default() -> Self {
+        TrajectoryOptions {
+            history: super::HistoryKind::StraightLine,
+            samples: 2001,
+        }
+    }
+}
+
+impl crate::options::Declared for TrajectoryOptions {
+    const ANALYSIS: &'static str = "simulate";
+    const SET: &'static str = "simulate.trajectory";
+
+    fn declarations() -> &'static [crate::options::Decl<Self>] {
+        &TRAJECTORY_OPTIONS
+    }
+}
+
+static TRAJECTORY_OPTIONS: [crate::options::Decl<TrajectoryOptions>; 2] = {
+    use crate::options::{choice_option, count_option, Decl, Face, Omission};
+    [
+        choice_option!(
+            "history",
+            history,
+            super::HistoryKind,
+            &["straight-line", "constant"],
+            "History of the delayed skater on [−τ, 0]: straight-line (Appendix E, (E.0.1)) or constant (the initial state held); only for a model with a delay"
+        ),
+        Decl {
+            omitted: &[Omission {
+                face: Face::Python,
+                why: "a Python simulation keeps every step and samples it on demand: Simulation.sample(n) and to_pandas(n), whose n defaults to this option's default and is checked by its range",
+            }],
+            ..count_option!(
+                "samples",
+                samples as usize,
+                2,
+                MAX_SAMPLES as u64,
+                "",
+                "Uniform samples of the trajectory written (trajectory.csv) and drawn"
+            )
+        },
+    ]
+};

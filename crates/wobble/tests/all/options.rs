@@ -65,8 +65,10 @@ macro_rules! for_every_declared {
         let names = [
             $f::<PushOptions>(),
             $f::<SimOptions>(),
+            $f::<wobble::simulate::TrajectoryOptions>(),
             $f::<wobble::noise::EnsembleOptions>(),
             $f::<wobble::amplitude::SteadyOptions>(),
+            $f::<wobble::amplitude::SweepPoints>(),
             $f::<wobble::orbits::ContinuationOptions>(),
             $f::<wobble::orbits::HopfOptions>(),
             $f::<wobble::sweep::ChartSettings>(),
@@ -88,7 +90,7 @@ macro_rules! for_every_declared {
 
 fn defaults_checked<T: Declared>() -> &'static str {
     defaults_are_valid_and_round_trip::<T>();
-    T::ANALYSIS
+    T::SET
 }
 
 #[test]
@@ -200,7 +202,7 @@ fn random_values<T: Declared>() -> &'static str {
             }
         }
     }
-    T::ANALYSIS
+    T::SET
 }
 
 #[test]

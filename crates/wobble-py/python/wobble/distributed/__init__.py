@@ -58,7 +58,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 from .. import ParamError, WobbleError, _wobble
 from .. import _progress as _local_progress
-from .._declared import declared
+from .._declared import declared, defaults as _declared_defaults
 from ._checkpoint import Checkpoint, CheckpointError
 
 __all__ = [
@@ -352,7 +352,7 @@ def amplitude(
     vary: str,
     start: float,
     stop: float,
-    points: int = 60,
+    points: int = _declared_defaults("amplitude.points", "distributed")["points"],
     model: Optional[str] = None,
     progress: Any = False,
     *,
@@ -362,8 +362,9 @@ def amplitude(
 ):
     """:func:`wobble.amplitude` on the cluster: the forward and the backward sweep as two
     tasks (each is a continuation, sequential along the axis), put together with the
-    linear crossings; the same ``Amplitude``, bit for bit. The sweep's options (declared
-    once in the library):
+    linear crossings; the same ``Amplitude``, bit for bit. ``vary`` goes from ``start``
+    to ``stop`` over ``points`` values (default: the declared ``amplitude.points``, as
+    :func:`wobble.amplitude`). The sweep's options (declared once in the library):
 
     {options}
     """
