@@ -209,10 +209,34 @@ fn clap_error(e: clap::Error) -> ExitCode {
         .map(str::trim)
         .take_while(|l| !l.is_empty())
         .collect();
-    let line = first.join(" ");
+    let line = shorten_quoted(&first.join(" "));
     let line = line.strip_prefix("error: ").unwrap_or(&line);
     errln!("error: {} (see --help)", line.trim_end_matches(':'));
     ExitCode::from(2)
+}
+
+/// Clap quotes the value it refuses (`invalid value 'xxx…' for '--method <METHOD>'`) as
+/// given, however long; each quoted piece is echoed as every other message echoes a
+/// user's value ([`wobble::fmt::echo`]: at most 60 characters).
+fn shorten_quoted(line: &str) -> String {
+    let pieces: Vec<&str> = line.split('\'').collect();
+    if pieces.len() < 3 {
+        return line.to_string();
+    }
+    let last = pieces.len() - 1;
+    pieces
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            // odd pieces are inside quotes (an unpaired last quote leaves its tail as is)
+            if i % 2 == 1 && (i < last || last % 2 == 0) {
+                wobble::fmt::echo(p)
+            } else {
+                (*p).to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("'")
 }
 
 fn main() -> ExitCode {

@@ -198,6 +198,27 @@ pub fn echo(s: &str) -> String {
     truncate(s, ECHO_CHARS)
 }
 
+/// A path a user gave, as a message echoes it: control characters escaped and, above
+/// 2 × [`ECHO_CHARS`] characters, its first [`ECHO_CHARS`]/2 and last [`ECHO_CHARS`]
+/// characters around an ellipsis (the end of a path names the file, its start the place).
+///
+/// ```
+/// assert_eq!(wobble_fmt::echo_path("out/a\nb"), "out/a\\nb");
+/// let long = format!("/tmp/{}/fig", "x".repeat(300));
+/// let shown = wobble_fmt::echo_path(&long);
+/// assert!(shown.starts_with("/tmp/xxx") && shown.ends_with("xxx/fig (309 characters)"));
+/// assert_eq!(shown.chars().count(), 30 + 1 + 60 + " (309 characters)".len());
+/// ```
+pub fn echo_path(s: &str) -> String {
+    let n = s.chars().count();
+    if n <= 2 * ECHO_CHARS {
+        return escaped(s.chars());
+    }
+    let head = escaped(s.chars().take(ECHO_CHARS / 2));
+    let tail = escaped(s.chars().skip(n - ECHO_CHARS));
+    format!("{head}…{tail} ({n} characters)")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -221,7 +221,8 @@ pub fn sweep_options(
     let (kind, x, y) = call::grid_axes(params, model, x, y)?;
     Ok(SweepOptions::new(kind, params.p, x, y)
         .map_err(errors::param)?
-        .abscissa(settings.abscissa))
+        .abscissa(settings.abscissa)
+        .max_bytes(usize::try_from(settings.max_memory).unwrap_or(usize::MAX)))
 }
 
 /// A safe-perturbation map: the largest push survived for the horizon at each point.

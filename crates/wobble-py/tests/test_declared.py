@@ -77,8 +77,16 @@ def test_help_defaults_equal_python_signature_defaults(cli, cmd):
     for face, f in faces_of(cmd):
         sig = inspect.signature(f)
         checked = 0
+        decls = {d["key"]: d for d in wobble._declared.offered(cmd, face)}
+        own = 0
         for name in wobble._declared.defaults(cmd, face):
             p = sig.parameters[name]
+            if "cli" in decls[name]["omitted"]:
+                # the CLI has its own form of it (max_memory: --max-memory reads a size,
+                # default from the available memory): in the signature, not in --help's
+                # defaults
+                own += 1
+                continue
             flag = name.replace("_", "-")
             if isinstance(p.default, bool):
                 # a flag: off by default is `--key`, on by default is `--no-key`
@@ -92,7 +100,7 @@ def test_help_defaults_equal_python_signature_defaults(cli, cmd):
                 assert same(p.default, shown[flag]), (cmd, name, p.default, shown[flag])
             checked += 1
         # every declared option the face offers was found in --help
-        assert checked == len(wobble._declared.offered(cmd, face)) > 0, (cmd, face, checked)
+        assert checked + own == len(wobble._declared.offered(cmd, face)) > 0, (cmd, face, checked)
         assert "{options}" not in f.__doc__
         first = wobble._declared.offered(cmd, face)[0]["key"]
         assert first in f.__doc__, (cmd, face)

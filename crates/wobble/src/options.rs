@@ -783,4 +783,47 @@ macro_rules! solution_option {
     };
 }
 
-pub(crate) use {choice_option, count_option, flag_option, real_option, solution_option};
+/// Why the CLI leaves the declared `max_memory` out: its own `--max-memory` reads a size.
+pub const MEMORY_ON_CLI: &str = "the CLI's --max-memory takes a size (4G, 512M) and defaults to half the available memory, at most 2 GiB";
+
+/// The faces that leave `max_memory` out (every face but Python's local call; the CLI has
+/// its own `--max-memory`, a distributed run's tile is bounded by its worker, the
+/// explorer by its own limits).
+pub const MEMORY_OMITTED: &[Omission] = &[
+    Omission {
+        face: Face::Cli,
+        why: MEMORY_ON_CLI,
+    },
+    Omission {
+        face: Face::Distributed,
+        why: "a tile's memory is its worker's (Dask's memory limit)",
+    },
+    Omission {
+        face: Face::Explorer,
+        why: "the explorer bounds its requests by its own limits (points, queue)",
+    },
+];
+
+/// The memory limit of an analysis that estimates its memory before it allocates
+/// ([`crate::executor::memory_over`]), held in a `u64` field `$f` of bytes: one
+/// declaration for every analysis that has one (chart, ensemble and fall map, orbits),
+/// default [`crate::executor::DEFAULT_MAX_MEMORY`].
+macro_rules! memory_option {
+    ($($f:ident).+ as $t:ty) => {
+        $crate::options::Decl {
+            omitted: $crate::options::MEMORY_OMITTED,
+            ..count_option!(
+                "max_memory",
+                $($f).+ as $t,
+                1,
+                u64::MAX,
+                "B",
+                "Refuse work whose results and matrices would need more memory than this, estimated before anything is allocated"
+            )
+        }
+    };
+}
+
+pub(crate) use {
+    choice_option, count_option, flag_option, memory_option, real_option, solution_option,
+};

@@ -39,10 +39,10 @@ pub struct Args {
     #[arg(long, value_name = "KEY", requires_all = ["row_from", "row_to", "from"])]
     pub rows_of: Option<String>,
     /// Map: first row value.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, requires = "rows_of")]
     pub row_from: Option<f64>,
     /// Map: last row value.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, requires = "rows_of")]
     pub row_to: Option<f64>,
     /// Write hopf.csv (or, with --rows-of, criticality.csv and criticality.svg/.png) here.
     #[arg(long, value_name = "DIR")]

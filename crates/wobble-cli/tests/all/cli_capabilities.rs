@@ -209,7 +209,8 @@ fn declared_options_follow_the_capability_tables_faces() {
         + check::<wobble::orbits::HopfOptions>()
         + check::<wobble::design::DesignSettings>()
         + check::<wobble::nonlinear::PortraitOptions>();
-    assert_eq!(n, 12 + 10 + 10 + 7 + 2 + 7 + 2 + 5 + 1);
+    // ensemble, chart and orbits each declare max_memory (Python only: the CLI reads sizes)
+    assert_eq!(n, 12 + 10 + 10 + 8 + 3 + 8 + 2 + 5 + 1);
     // every declared analysis was checked: the library's list of declarations
     let declared = wobble::options::all_json();
     assert_eq!(declared.as_object().unwrap().len(), 9, "{declared}");

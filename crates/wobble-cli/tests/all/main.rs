@@ -25,5 +25,6 @@ mod cli_orbits;
 mod cli_params;
 mod cli_portrait;
 mod cli_reproduce;
+mod cli_round3;
 mod cli_simulate;
 mod cli_stability;

@@ -37,6 +37,12 @@ use std::sync::{Mutex, MutexGuard};
 /// that [`abandon_temporaries`] never removes a folder while it is being swapped in.
 static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
+/// A path as a message shows it: control characters escaped, a long one shortened in
+/// the middle ([`wobble::fmt::echo_path`]), so a refusal stays one readable line.
+fn shown_path(p: &impl AsRef<Path>) -> String {
+    wobble::fmt::echo_path(&p.as_ref().display().to_string())
+}
+
 fn live() -> MutexGuard<'static, Vec<PathBuf>> {
     LIVE.lock().unwrap_or_else(|p| p.into_inner())
 }
@@ -106,7 +112,7 @@ impl AtomicDir {
     /// folder beside it. Refuses (see the module doc) before anything is written.
     pub fn begin(path: &Path) -> Result<Self> {
         let abs = absolute(path)?;
-        let shown = path.display();
+        let shown = shown_path(&path);
         let Some(name) = abs.file_name().map(|n| n.to_string_lossy().into_owned()) else {
             bail!(
                 "output folder {shown} is the root of the file system; choose a folder of its own, e.g. --out ./out"
@@ -117,7 +123,7 @@ impl AtomicDir {
             // a link that resolves is followed by `absolute`; this one does not: the swap at
             // the end would fail after all the work
             let to = std::fs::read_link(&abs)
-                .map(|t| format!(" (to {})", t.display()))
+                .map(|t| format!(" (to {})", shown_path(&t)))
                 .unwrap_or_default();
             let why = match std::fs::metadata(&abs) {
                 #[cfg(unix)]
@@ -153,7 +159,7 @@ impl AtomicDir {
         {
             bail!(
                 "cannot create the output folder {shown}: {} is a file, not a folder",
-                file.display()
+                shown_path(&file)
             );
         }
         std::fs::create_dir_all(&parent)
@@ -169,7 +175,7 @@ impl AtomicDir {
         live().push(tmp.clone());
         let lock = lock(&tmp, false).ok().flatten();
         std::fs::write(tmp.join(WRITING), b"a wobble run is writing this folder\n")
-            .with_context(|| format!("cannot write into {}", tmp.display()))?;
+            .with_context(|| format!("cannot write into {}", shown_path(&tmp)))?;
         Ok(AtomicDir {
             given: path.to_path_buf(),
             final_path: abs,
@@ -209,22 +215,19 @@ impl AtomicDir {
         let _ = std::fs::remove_file(self.tmp.join(WRITING));
         let mut entries = Vec::new();
         walk(&self.tmp, Path::new(""), &mut entries)
-            .with_context(|| format!("cannot list {}", self.tmp.display()))?;
+            .with_context(|| format!("cannot list {}", shown_path(&self.tmp)))?;
         entries.retain(|e| e != RUN_FILE);
         let run = self.tmp.join(RUN_FILE);
         let mut doc = if run.exists() {
             let b = wobble::file::read_small(&run, wobble::file::MAX_INPUT_FILE)
-                .with_context(|| format!("cannot read {}", run.display()))?;
+                .with_context(|| format!("cannot read {}", shown_path(&run)))?;
             serde_json::from_slice(&b)
-                .with_context(|| format!("{RUN_FILE} of {}", self.given.display()))?
+                .with_context(|| format!("{RUN_FILE} of {}", shown_path(&self.given)))?
         } else {
             serde_json::json!({})
         };
         let Some(obj) = doc.as_object_mut() else {
-            bail!(
-                "{RUN_FILE} of {} is not a JSON object",
-                self.given.display()
-            );
+            bail!("{RUN_FILE} of {} is not a JSON object", shown_path(&self.given));
         };
         obj.insert(MANIFEST.into(), serde_json::json!(entries));
         crate::output::write_json(&run, &doc)?;
@@ -239,7 +242,7 @@ impl AtomicDir {
         if !live.contains(&self.tmp) {
             bail!(
                 "the run was interrupted; {} was left as it was",
-                self.given.display()
+                shown_path(&self.given)
             );
         }
         if let Ok(m) = self.final_path.metadata() {
@@ -254,9 +257,8 @@ impl AtomicDir {
             let old = swap_in(&self.tmp, &self.final_path)?;
             let _ = std::fs::remove_dir_all(&old);
         } else {
-            std::fs::rename(&self.tmp, &self.final_path).with_context(|| {
-                format!("cannot move the outputs into {}", self.given.display())
-            })?;
+            std::fs::rename(&self.tmp, &self.final_path)
+                .with_context(|| format!("cannot move the outputs into {}", shown_path(&self.given)))?;
         }
         self.committed = true;
         live.retain(|t| t != &self.tmp);
@@ -289,10 +291,10 @@ fn swap_in(new: &Path, dest: &Path) -> Result<PathBuf> {
         .unwrap_or_default();
     let old = dest.with_file_name(format!(".{name}.old-{}", std::process::id()));
     std::fs::rename(dest, &old)
-        .with_context(|| format!("cannot move the old outputs {} aside", dest.display()))?;
+        .with_context(|| format!("cannot move the old outputs {} aside", shown_path(&dest)))?;
     if let Err(e) = std::fs::rename(new, dest) {
         let _ = std::fs::rename(&old, dest);
-        return Err(e).with_context(|| format!("cannot move the outputs into {}", dest.display()));
+        return Err(e).with_context(|| format!("cannot move the outputs into {}", shown_path(&dest)));
     }
     Ok(old)
 }
@@ -310,14 +312,14 @@ fn check_not_source(given: &Path, abs: &Path) -> Result<()> {
     match first {
         None => bail!(
             "output path {} is the source tree itself; choose e.g. {}/out",
-            given.display(),
-            root.display()
+            shown_path(&given),
+            shown_path(&root)
         ),
         Some(f) if SOURCE_DIRS.contains(&f.as_str()) => bail!(
             "output path {} is inside the source tree ({}/{f}); choose e.g. {}/out",
-            given.display(),
-            root.display(),
-            root.display()
+            shown_path(&given),
+            shown_path(&root),
+            shown_path(&root)
         ),
         _ => Ok(()),
     }
@@ -333,7 +335,7 @@ fn check_not_mount_point(given: &Path, abs: &Path, parent: &Path) -> Result<()> 
                 let kind = virtual_fs(abs).map_or(String::new(), |k| format!(", {k}"));
                 bail!(
                     "output folder {} is a mount point (a file system of its own{kind}); wobble replaces an output folder as a whole, which cannot be done to a mount point: choose a folder of its own elsewhere",
-                    given.display()
+                    shown_path(&given)
                 );
             }
         }
@@ -365,23 +367,23 @@ fn virtual_fs(p: &Path) -> Option<&'static str> {
 /// The temporary folder could not be created in `parent`.
 fn create_error(parent: &Path, given: &Path, e: std::io::Error) -> anyhow::Error {
     let why = match virtual_fs(parent) {
-        Some(k) => format!("{} is on {k}, which cannot hold files", parent.display()),
+        Some(k) => format!("{} is on {k}, which cannot hold files", shown_path(&parent)),
         None => match e.kind() {
-            std::io::ErrorKind::PermissionDenied => format!("{} is not writable", parent.display()),
+            std::io::ErrorKind::PermissionDenied => format!("{} is not writable", shown_path(&parent)),
             _ => e.to_string(),
         },
     };
     anyhow::anyhow!(
         "cannot create a folder in {} (wobble writes the outputs there first, then swaps them into {}): {why}",
-        parent.display(),
-        given.display()
+        shown_path(&parent),
+        shown_path(&given)
     )
 }
 
 /// Refuse a folder holding anything that its manifest does not list.
 fn check_only_wobble_files(given: &Path, abs: &Path) -> Result<()> {
     let read = |e| {
-        anyhow::Error::new(e).context(format!("cannot read the output folder {}", given.display()))
+        anyhow::Error::new(e).context(format!("cannot read the output folder {}", shown_path(&given)))
     };
     let run = abs.join(RUN_FILE);
     let manifest = match std::fs::symlink_metadata(&run) {
@@ -392,7 +394,7 @@ fn check_only_wobble_files(given: &Path, abs: &Path) -> Result<()> {
             &wobble::file::read_small(&run, wobble::file::MAX_INPUT_FILE).map_err(|e| {
                 anyhow::Error::new(e).context(format!(
                     "refusing to replace {}: its {RUN_FILE} cannot be read",
-                    given.display()
+                    shown_path(&given)
                 ))
             })?,
         )),
@@ -414,12 +416,12 @@ fn check_only_wobble_files(given: &Path, abs: &Path) -> Result<()> {
         {
             bail!(
                 "refusing to replace {}: it was written by an older wobble that kept no list of its files (`{MANIFEST}` in {RUN_FILE}), so your own files there cannot be told from wobble's; delete the folder or choose another --out",
-                given.display()
+                shown_path(&given)
             );
         }
         bail!(
             "refusing to replace {}: it is not empty and is not a wobble output folder ({}); wobble replaces an output folder as a whole and never deletes files it did not write: choose another --out",
-            given.display(),
+            shown_path(&given),
             listed(&names)
         );
     };
@@ -434,7 +436,7 @@ fn check_only_wobble_files(given: &Path, abs: &Path) -> Result<()> {
     }
     bail!(
         "refusing to replace {}: it holds files wobble did not write ({}); wobble replaces an output folder as a whole and never deletes files it did not write: move them away or choose another --out",
-        given.display(),
+        shown_path(&given),
         listed(&foreign)
     )
 }
@@ -505,7 +507,7 @@ fn clean_stale(parent: &Path, name: &str, abs: &Path) -> Result<()> {
         match lock(&p, true) {
             Ok(None) if !is_old => bail!(
                 "another wobble run (process {pid}) is writing {}; wait for it to finish, or choose another --out",
-                abs.display()
+                shown_path(&abs)
             ),
             _ => {}
         }
@@ -515,7 +517,7 @@ fn clean_stale(parent: &Path, name: &str, abs: &Path) -> Result<()> {
             std::fs::remove_dir_all(&p).with_context(|| {
                 format!(
                     "cannot remove the stale temporary folder {} of a killed run",
-                    p.display()
+                    shown_path(&p)
                 )
             })?;
         }
@@ -523,14 +525,13 @@ fn clean_stale(parent: &Path, name: &str, abs: &Path) -> Result<()> {
     for old in olds {
         if !abs.exists() {
             // killed between the two renames of a swap: the old outputs go back
-            std::fs::rename(&old, abs).with_context(|| {
-                format!("cannot put {} back to {}", old.display(), abs.display())
-            })?;
+            std::fs::rename(&old, abs)
+                .with_context(|| format!("cannot put {} back to {}", shown_path(&old), shown_path(&abs)))?;
         } else if is_ours(&old) {
             std::fs::remove_dir_all(&old).with_context(|| {
                 format!(
                     "cannot remove the stale folder {} of a killed run",
-                    old.display()
+                    shown_path(&old)
                 )
             })?;
         }

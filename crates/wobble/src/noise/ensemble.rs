@@ -90,8 +90,8 @@ impl crate::options::Declared for EnsembleOptions {
     }
 }
 
-static ENSEMBLE_OPTIONS: [crate::options::Decl<EnsembleOptions>; 7] = {
-    use crate::options::{count_option, real_option, Decl, Kind, Value};
+static ENSEMBLE_OPTIONS: [crate::options::Decl<EnsembleOptions>; 8] = {
+    use crate::options::{count_option, memory_option, real_option, Decl, Kind, Value};
     [
         real_option!(
             "noise_tau",
@@ -155,6 +155,7 @@ static ENSEMBLE_OPTIONS: [crate::options::Decl<EnsembleOptions>; 7] = {
             "",
             "Refuse work of more than this many integration steps (runs × t_end/dt, times the points of a map)"
         ),
+        memory_option!(max_memory as u64),
     ]
 };
 

@@ -186,8 +186,8 @@ impl crate::options::Declared for ContinuationOptions {
     }
 }
 
-static CONTINUATION_OPTIONS: [crate::options::Decl<ContinuationOptions>; 7] = {
-    use crate::options::{count_option, real, real_option, Decl, Kind};
+static CONTINUATION_OPTIONS: [crate::options::Decl<ContinuationOptions>; 8] = {
+    use crate::options::{count_option, memory_option, real, real_option, Decl, Kind};
     [
         count_option!(
             "nodes",
@@ -251,6 +251,7 @@ static CONTINUATION_OPTIONS: [crate::options::Decl<ContinuationOptions>; 7] = {
             "",
             "Refuse a continuation estimated above this many floating-point operations (up to max_points orbits, each a Newton step and the Floquet matrix's factorisation)"
         ),
+        memory_option!(max_memory as u64),
     ]
 };
 

@@ -132,6 +132,9 @@ pub struct ChartSettings {
     /// Points per axis of a figure of the thesis (10..=[`MAX_RESOLUTION`]; a figure brings
     /// it into its own range). Default [`DEFAULT_RESOLUTION`].
     pub resolution: usize,
+    /// Refuse a sweep whose results would need more memory than this \[bytes\]
+    /// ([`SweepOptions::max_bytes`]). Default [`crate::executor::DEFAULT_MAX_MEMORY`].
+    pub max_memory: u64,
 }
 
 impl Default for ChartSettings {
@@ -139,6 +142,7 @@ impl Default for ChartSettings {
         ChartSettings {
             abscissa: false,
             resolution: DEFAULT_RESOLUTION,
+            max_memory: crate::executor::DEFAULT_MAX_MEMORY,
         }
     }
 }
@@ -151,8 +155,8 @@ impl crate::options::Declared for ChartSettings {
     }
 }
 
-static CHART_OPTIONS: [crate::options::Decl<ChartSettings>; 2] = {
-    use crate::options::{count_option, flag_option, Decl, Face, Omission};
+static CHART_OPTIONS: [crate::options::Decl<ChartSettings>; 3] = {
+    use crate::options::{count_option, flag_option, memory_option, Decl, Face, Omission};
     const FIGURES_ON_CLI: &str =
         "the figures of the thesis are drawn by the CLI (wobble chart NAME); a sweep's points are its axes'";
     [
@@ -185,5 +189,6 @@ static CHART_OPTIONS: [crate::options::Decl<ChartSettings>; 2] = {
                 "Points per axis of a figure's sweeps (speed against detail)"
             )
         },
+        memory_option!(max_memory as u64),
     ]
 };
