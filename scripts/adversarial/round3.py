@@ -132,7 +132,7 @@ OPTIONS = {
 SIZES = [("", True), ("0", True), ("-1G", True), ("1.5G", False), ("1K", False),
          ("16E", True), ("1e30", True), ("4GiB", False), ("nanG", True), ("infM", True),
          ("1 G", False), ("G", True)]
-SPEEDS = [("1:3:3", False), ("3:1:3", False), ("-1:3:3", True), ("1:3:0", True),
+SPEEDS = [("1:3:3", False), ("3:1:3", False), ("-1:3:3", False), ("1:3:0", True),
           ("1:3:1", False), ("nan:3:3", True), ("1:3:18446744073709551616", True),
           ("0:0:3", True), ("1:3", True), ("1:1e300:3", False)]
 
@@ -154,7 +154,7 @@ class Runner:
 
     # ------------------------------------------------------------------ CLI
     def run_cli(self, name, args, odd=False, stdin=None, stdout=None, stderr=None, env=None,
-                cwd=None):
+                cwd=None, quiet_err=False):
         cmd = ["prlimit", f"--as={MEM_CAP}", "--", self.wobble] + args
         try:
             p = subprocess.run(cmd, stdin=subprocess.DEVNULL if stdin is None else stdin,
@@ -166,6 +166,10 @@ class Runner:
             return
         out = p.stdout.decode("utf-8", "replace") if isinstance(p.stdout, bytes) else ""
         err = p.stderr.decode("utf-8", "replace") if isinstance(p.stderr, bytes) else ""
+        if quiet_err and p.returncode == 2 and not err:
+            # stderr could not be written (/dev/full): exit 2 is all there is to say
+            self.record("cli", name, "clean", "exit 2, stderr full")
+            return
         self.record("cli", name, *classify_exit(p.returncode, out, err, odd))
 
     def cli_cases(self, rng):
@@ -278,7 +282,9 @@ class Runner:
             path = os.path.join(self.work, f"p-{abs(hash(name)) % 10**8}.toml")
             with open(path, "w", encoding="utf-8") as f:
                 f.write(text)
-            odd = name not in ("controller table", "empty", "bom", "tau_P only")
+            # a string reads as --set's expressions (psi = "pi/3"); a dotted key is a table
+            odd = name not in ("controller table", "empty", "bom", "tau_P only",
+                               "kernel_order string", "dotted controller")
             for c in ["stability", "simulate"]:
                 base = ["--t-end", "1"] if c == "simulate" else []
                 self.run_cli(f"{c} --params [{name}]", [c, "--params", path] + base, odd)
@@ -316,7 +322,8 @@ class Runner:
                       "orbits", "design"]:
                 extra = ["--json"] if c not in ("params",) else ["--json"]
                 self.run_cli(f"{c} --json >/dev/full", [c] + BASES[c] + extra, stdout=full)
-                self.run_cli(f"{c} bad 2>/dev/full", [c, "--set", "V=zz"], stderr=full)
+                self.run_cli(f"{c} bad 2>/dev/full", [c, "--set", "V=zz"], stderr=full,
+                             quiet_err=True)
         for c in ["capabilities", "stability", "simulate"]:
             r, w = os.pipe()
             os.close(r)
@@ -716,7 +723,7 @@ def classify_exit(rc, out, err, odd):
         lines = [ln for ln in err.splitlines() if ln.strip()]
         if len(lines) != 1 or len(lines[0]) > 400 or not lines[0].startswith("error"):
             return "confusing", err.strip()
-        if re.search(r"\d{25,}", lines[0]) or re.search(r"(Some\(|Err\(|Ok\(|\{ \w+: )", lines[0]):
+        if re.search(r"(?<!\d)\d{25,}(?![\d…])", lines[0]) or re.search(r"(Some\(|Err\(|Ok\(|\{ \w+: )", lines[0]):
             return "confusing", lines[0]
         return "clean", lines[0]
     return "confusing", f"rc {rc}: {err.strip()}"

@@ -14,6 +14,7 @@ mod cli_columnar;
 mod cli_controller;
 mod cli_declared;
 mod cli_design;
+mod cli_docs_numbers;
 mod cli_ensemble;
 mod cli_equilibria;
 mod cli_explore;

@@ -227,7 +227,10 @@ impl AtomicDir {
             serde_json::json!({})
         };
         let Some(obj) = doc.as_object_mut() else {
-            bail!("{RUN_FILE} of {} is not a JSON object", shown_path(&self.given));
+            bail!(
+                "{RUN_FILE} of {} is not a JSON object",
+                shown_path(&self.given)
+            );
         };
         obj.insert(MANIFEST.into(), serde_json::json!(entries));
         crate::output::write_json(&run, &doc)?;
@@ -257,8 +260,9 @@ impl AtomicDir {
             let old = swap_in(&self.tmp, &self.final_path)?;
             let _ = std::fs::remove_dir_all(&old);
         } else {
-            std::fs::rename(&self.tmp, &self.final_path)
-                .with_context(|| format!("cannot move the outputs into {}", shown_path(&self.given)))?;
+            std::fs::rename(&self.tmp, &self.final_path).with_context(|| {
+                format!("cannot move the outputs into {}", shown_path(&self.given))
+            })?;
         }
         self.committed = true;
         live.retain(|t| t != &self.tmp);
@@ -294,7 +298,8 @@ fn swap_in(new: &Path, dest: &Path) -> Result<PathBuf> {
         .with_context(|| format!("cannot move the old outputs {} aside", shown_path(&dest)))?;
     if let Err(e) = std::fs::rename(new, dest) {
         let _ = std::fs::rename(&old, dest);
-        return Err(e).with_context(|| format!("cannot move the outputs into {}", shown_path(&dest)));
+        return Err(e)
+            .with_context(|| format!("cannot move the outputs into {}", shown_path(&dest)));
     }
     Ok(old)
 }
@@ -369,7 +374,9 @@ fn create_error(parent: &Path, given: &Path, e: std::io::Error) -> anyhow::Error
     let why = match virtual_fs(parent) {
         Some(k) => format!("{} is on {k}, which cannot hold files", shown_path(&parent)),
         None => match e.kind() {
-            std::io::ErrorKind::PermissionDenied => format!("{} is not writable", shown_path(&parent)),
+            std::io::ErrorKind::PermissionDenied => {
+                format!("{} is not writable", shown_path(&parent))
+            }
             _ => e.to_string(),
         },
     };
@@ -383,7 +390,10 @@ fn create_error(parent: &Path, given: &Path, e: std::io::Error) -> anyhow::Error
 /// Refuse a folder holding anything that its manifest does not list.
 fn check_only_wobble_files(given: &Path, abs: &Path) -> Result<()> {
     let read = |e| {
-        anyhow::Error::new(e).context(format!("cannot read the output folder {}", shown_path(&given)))
+        anyhow::Error::new(e).context(format!(
+            "cannot read the output folder {}",
+            shown_path(&given)
+        ))
     };
     let run = abs.join(RUN_FILE);
     let manifest = match std::fs::symlink_metadata(&run) {
@@ -525,8 +535,13 @@ fn clean_stale(parent: &Path, name: &str, abs: &Path) -> Result<()> {
     for old in olds {
         if !abs.exists() {
             // killed between the two renames of a swap: the old outputs go back
-            std::fs::rename(&old, abs)
-                .with_context(|| format!("cannot put {} back to {}", shown_path(&old), shown_path(&abs)))?;
+            std::fs::rename(&old, abs).with_context(|| {
+                format!(
+                    "cannot put {} back to {}",
+                    shown_path(&old),
+                    shown_path(&abs)
+                )
+            })?;
         } else if is_ours(&old) {
             std::fs::remove_dir_all(&old).with_context(|| {
                 format!(
