@@ -229,7 +229,7 @@ fn shorten_quoted(line: &str) -> String {
         .enumerate()
         .map(|(i, p)| {
             // odd pieces are inside quotes (an unpaired last quote leaves its tail as is)
-            if i % 2 == 1 && (i < last || last % 2 == 0) {
+            if i % 2 == 1 && (i < last || last.is_multiple_of(2)) {
                 wobble::fmt::echo(p)
             } else {
                 (*p).to_string()
