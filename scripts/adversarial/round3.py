@@ -612,7 +612,15 @@ class Runner:
         for tmpl, keys in kw.items():
             for k in keys:
                 for v in pick(rng, ints, 5):
-                    odd = v not in ("0", "np.int64(3)")
+                    # 2**63 fits a u64 limit; 1.5 and True are numbers where a real is
+                    # asked (t_end, rtol) and True is a flag's value (abscissa)
+                    reals = ("t_end", "rtol", "capture", "dt", "max_flops", "max_step",
+                             "margin", "kick")
+                    odd = v in ("-1", "2**64", "'3'", "None", "np.int8(-1)", "float('nan')") \
+                        or (v == "1.5" and k not in reals) \
+                        or (v == "True" and k != "abscissa")
+                    if k == "max_flops" and v == "2**64":
+                        odd = False
                     calls.append((tmpl.format(k=k, v=v), P + "wobble." + tmpl.format(k=k, v=v),
                                   odd))
         for a in ["('P', 0, 90, np.uint64(2**63))", "('P', 0, 90, -1)", "('P', 0, 90)",
