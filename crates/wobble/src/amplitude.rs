@@ -509,12 +509,13 @@ fn settle_at(
 ) -> Result<(AmplitudePoint, Option<Carried>), BasinError> {
     let p = spec.params_at(index)?;
     let so = &spec.settle;
-    let delayed = spec.model.has_delay_at(&p);
     let model = spec
         .model
         .effective(&p)
         .build(&p)
         .map_err(crate::simulate::SimError::from)?;
+    // the gamma kernel's skater is an ODE (its chain of lags): no delay to carry
+    let delayed = spec.model.has_delay_at(&p) && model.delay() > 0.0;
     let mut opts = Options::new(so.method, so.rtol, so.atol);
     opts.max_stored_steps = MAX_STORED_STEPS;
     opts.max_steps = 4 * MAX_STORED_STEPS;
@@ -531,7 +532,11 @@ fn settle_at(
         Ok((c, r)) => (c.verdict, r),
         Err(_) => (None, None),
     };
-    let d_tilde = Groups::new(&p).d_tilde.unwrap_or(f64::NAN);
+    // d̃ is the neutral coefficient of one fixed delay; a distributed one has none
+    let d_tilde = match p.distributed_delay() {
+        true => f64::NAN,
+        false => Groups::new(&p).d_tilde.unwrap_or(f64::NAN),
+    };
     let (mut x0, continued, kicked) = match carried {
         Some(c) => {
             let mut x = c.last.x_final().to_vec();

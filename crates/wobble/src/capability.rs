@@ -255,17 +255,34 @@ const DELAYED_ONLY_DESIGN: &str =
     "design maximises the delay margin, so it needs the delayed PD skater; use model delayed-pd";
 const NOISE_UNDAMPED: &str = "the noisy runs (difference-operator form of the neutral (3.4.3)) are derived for the undamped board only: c_t must be 0";
 
-const ONE_DELAY_ONLY: &str = "separate reflex delays (tau_P, tau_D ≠ tau) are taken by stability, chart and simulate only; this analysis is derived for the one delay τ of (3.4.1): leave tau_P and tau_D unset or equal to tau";
+const ONE_DELAY_ONLY: &str = "separate reflex delays (tau_P, tau_D ≠ tau) are taken by stability, chart and simulate only; the others are derived for the one delay τ of (3.4.1) (design, hopf, orbits), integrate in windows continued from the last one whose breakpoints line up with the multiples of one delay only (basin, amplitude), or step a grid on which one lag is a grid point (ensemble, fall map): leave tau_P and tau_D unset or equal to tau";
 
-const FIXED_DELAY_ONLY: &str = "a distributed reflex delay (kernel gamma or window) is taken by stability, chart and simulate only; this analysis is derived for the fixed delay τ of (3.4.1): leave kernel, kernel_order and window out";
+const FIXED_DELAY_ONLY: &str = "a distributed reflex delay (kernel gamma or window) is taken by stability, chart and simulate, and the gamma kernel also by basin, amplitude, ensemble and fall map; this analysis is derived for the fixed delay τ of (3.4.1): leave kernel, kernel_order and window out";
 
-const UNLIMITED_ONLY: &str = "torque limits (M_max, phi_0) are taken by simulate and basin, and by stability, which says that the linear analysis is unchanged inside them; this analysis integrates or linearises the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
+const ONE_LAG_WINDOW: &str = "the uniform window (kernel window) is a delay equation with the two lags τ ∓ w/2, taken by stability, chart and simulate only: basin and amplitude continue runs through one lag, the noisy runs step a grid with one lag (the gamma kernel, an ODE with n extra states, is taken): use kernel gamma or fixed";
+
+const UNLIMITED_ONLY: &str = "torque limits (M_max, phi_0) are taken by simulate, basin, amplitude, ensemble and fall map, and by stability, which says that the linear analysis is unchanged inside them; this analysis integrates or linearises the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
 
 /// Whether `analysis` takes the PD skater through a distributed reflex delay (a gamma
 /// kernel or a uniform window, [`crate::controller`]): stability and charts (the retarded
-/// characteristic function, [`crate::linear::distributed`]) and simulations (the chain of
-/// lags, or two constant delays). The others are derived for the fixed delay and refuse.
+/// characteristic function, [`crate::linear::distributed`]), simulations (the chain of
+/// lags, or two constant delays), and the analyses made of simulations — basin,
+/// amplitude, ensemble and fall map — for the gamma kernel, whose skater is an ODE with n
+/// extra states (the window's two lags they refuse, [`takes_window_kernel`]). The others
+/// are derived for the fixed delay and refuse.
 pub fn takes_distributed_delay(analysis: Analysis) -> bool {
+    use Analysis::*;
+    matches!(
+        analysis,
+        Stability | Chart | Simulate | Basin | Amplitude | Ensemble | FallMap
+    )
+}
+
+/// Whether `analysis` takes the uniform window kernel, a delay equation with the two lags
+/// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts and simulate. Basin and
+/// amplitude continue their runs window after window through one lag, and the noisy runs
+/// step a grid with one lag, so they take the gamma kernel only.
+pub fn takes_window_kernel(analysis: Analysis) -> bool {
     matches!(
         analysis,
         Analysis::Stability | Analysis::Chart | Analysis::Simulate
@@ -273,13 +290,16 @@ pub fn takes_distributed_delay(analysis: Analysis) -> bool {
 }
 
 /// Whether `analysis` takes the skater's torque limits (M_max, the dead zone φ₀;
-/// [`crate::controller::Limits`]): the simulations of the model itself (simulate, basin)
-/// and stability, whose report says what the limits do to it. The others integrate their
-/// own form of the unlimited law or linearise it without saying so, and refuse.
+/// [`crate::controller::Limits`]): every analysis made of simulations — simulate, basin,
+/// amplitude, and the noisy runs of ensemble and fall map, whose difference operator
+/// z = σ + α_V θ_a cos φ sin β holds for the limited torque too ([`crate::noise`]) — and
+/// stability, whose report says what the limits do to it. The others (chart, design,
+/// hopf, orbits) linearise or expand the unlimited law without saying so, and refuse.
 pub fn takes_limits(analysis: Analysis) -> bool {
+    use Analysis::*;
     matches!(
         analysis,
-        Analysis::Stability | Analysis::Simulate | Analysis::Basin
+        Stability | Simulate | Basin | Amplitude | Ensemble | FallMap
     )
 }
 
@@ -364,6 +384,13 @@ pub fn require(analysis: Analysis, model: ModelKind, p: &Params) -> Result<(), U
             analysis,
             variant,
             why: FIXED_DELAY_ONLY,
+        });
+    }
+    if p.kernel == crate::controller::Kernel::Window && !takes_window_kernel(analysis) {
+        return Err(Unsupported {
+            analysis,
+            variant,
+            why: ONE_LAG_WINDOW,
         });
     }
     if p.has_limits() && !takes_limits(analysis) {
@@ -490,6 +517,11 @@ pub fn markdown() -> String {
         "\nA distributed reflex delay (the delayed-pd skater with `kernel` gamma or window, \
          undamped): taken by {}; every other analysis refuses it: {FIXED_DELAY_ONLY}.\n",
         names(takes_distributed_delay)
+    ));
+    s.push_str(&format!(
+        "\nThe uniform window (`kernel` window) is taken by {} only; the others that take the \
+         gamma kernel refuse it: {ONE_LAG_WINDOW}.\n",
+        names(takes_window_kernel)
     ));
     s.push_str(&format!(
         "\nTorque limits (the delayed-pd skater with `M_max` or `phi_0`, undamped): taken by \

@@ -187,6 +187,8 @@ pub(super) fn push_chunked(
     let model = ModelKind::DelayedPd
         .build(q)
         .map_err(crate::simulate::SimError::from)?;
+    // the gamma kernel's skater is an ODE (its chain of lags): no delay to carry
+    let delayed = model.delay() > 0.0;
     let alpha_g = Groups::new(q).alpha_g;
     let mut o = wobble_ode::Options::new(opts.method, opts.rtol, opts.atol);
     o.max_stored_steps = 200_000;
@@ -227,7 +229,7 @@ pub(super) fn push_chunked(
         // one chunk from `start`: the solution, or the run's end (a fall or a failure)
         let run_chunk =
             |o: &wobble_ode::Options, steps: &mut usize| -> Result<wobble_ode::Solution, PushRun> {
-                let sol = window(&model, true, &start, &x0, q.V, len, o)
+                let sol = window(&model, delayed, &start, &x0, q.V, len, o)
                     .map_err(|_| failed(t, *steps))?;
                 *steps += sol.stats().accepted;
                 match sol.terminal_event() {
@@ -330,16 +332,12 @@ pub fn equilibrium_tilt(kind: ModelKind, p: &Params) -> Option<f64> {
     // the skater's angular acceleration σ̇ at rest tilted by φ (a constant lagged state);
     // on damped trucks the board at rest is in the undamped balance, so φ* is the undamped
     // board's (EquationsOfMotion::rest_state)
-    let accel = |phi: f64| -> f64 {
-        let mut x = [0.0; crate::model::MAX_DIM];
-        model.rest_state(phi, &mut x[..dim]);
-        let z = [0.0; crate::model::MAX_DIM];
-        let mut dx = [0.0; crate::model::MAX_DIM];
-        let lag = delayed.then_some(Lag {
-            x: &x[..dim],
-            dx: &z[..dim],
-        });
-        match model.rhs(0.0, &x[..dim], lag, &mut dx[..dim]) {
+    // (vectors: the gamma kernel's chain makes dim up to 5 + n)
+    let (mut x, z, mut dx) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
+    let mut accel = |phi: f64| -> f64 {
+        model.rest_state(phi, &mut x);
+        let lag = delayed.then_some(Lag { x: &x, dx: &z });
+        match model.rhs(0.0, &x, lag, &mut dx) {
             Ok(()) => dx[layout.sigma()],
             Err(_) => f64::NAN,
         }

@@ -229,6 +229,23 @@ impl EnsembleOptions {
                 ));
             }
         }
+        if let Some(n) = self.gamma_rate() {
+            // the chain of lags, ż_i = (n/τ)(z_{i−1} − z_i), is stepped explicitly too:
+            // with h·n/τ ≥ 2 its discrete modes grow without bound
+            let (h, _) = self.grid();
+            if h * n >= 2.0 {
+                return Err(NoiseError::bad(
+                    "kernel_order",
+                    self.params.kernel_order.unwrap_or(f64::NAN),
+                    &format!(
+                        "the explicit schemes integrate the gamma kernel's chain of lags (rate n/τ = {} 1/s) stably only for dt < 2τ/n = {} s (dt = {} s); use a smaller kernel_order or a smaller dt",
+                        wobble_fmt::num(n),
+                        wobble_fmt::num(2.0 / n),
+                        wobble_fmt::num(h)
+                    ),
+                ));
+            }
+        }
         if self.survival_points < 2 {
             return Err(NoiseError::bad(
                 "survival_points",
@@ -293,13 +310,26 @@ impl EnsembleOptions {
         Ok(())
     }
 
+    /// The gamma kernel's rate n/τ \[1/s\] of each lag of its chain, if the law has one.
+    fn gamma_rate(&self) -> Option<f64> {
+        let law = self.params.control_law().ok()?;
+        match law.delay {
+            crate::controller::Delay::Gamma { tau, order } if self.model.is_delayed() => {
+                Some(order as f64 / tau)
+            }
+            _ => None,
+        }
+    }
+
     /// The step actually taken and the number of steps of a run that does not fall.
     pub fn grid(&self) -> (f64, usize) {
-        let tau = if self.model.is_delayed() {
-            self.params.tau
-        } else {
-            0.0
-        };
+        // the gamma kernel's skater is an ODE: no lag to put on the grid
+        let tau =
+            if self.model.is_delayed() && self.params.kernel != crate::controller::Kernel::Gamma {
+                self.params.tau
+            } else {
+                0.0
+            };
         let (h, _) = grid_step(self.h, tau).unwrap_or((self.h, 0));
         let n = ((self.t_end / h) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
         (h, n)

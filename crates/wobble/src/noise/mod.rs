@@ -51,6 +51,7 @@ pub use ensemble::{
 };
 pub use map::{fall_map, fall_map_cells, FallCell, FallMap, FallMapOptions};
 
+use crate::controller::ControlLaw;
 use crate::error::ModelError;
 use crate::groups::Groups;
 use crate::model::{AnyModel, EquationsOfMotion, Lag, ModelKind};
@@ -170,6 +171,9 @@ struct NeutralPart {
     /// s_t, to turn M_c back into m_c.
     s_t: f64,
     spring: SpringLaw,
+    /// The skater's law when it has limits (M_max, φ₀): the rate of the limited torque
+    /// then has the saturation's and the dead zone's slopes; `None`: the law of (3.4.1).
+    limited: Option<ControlLaw>,
 }
 
 /// A model of the thesis with the disturbance, as a [`StochasticSystem`]: state
@@ -196,15 +200,21 @@ impl NoisySkater {
         disturbance.validate()?;
         crate::capability::require(crate::capability::Analysis::Ensemble, kind, p)
             .map_err(crate::error::ParamError::from)?;
-        let delayed = kind.is_delayed() && p.tau > 0.0;
-        let model = if kind.is_delayed() && !delayed {
+        let model = if kind.is_delayed() && !(p.tau > 0.0) {
             ModelKind::Pd.build(p)?
         } else {
             kind.build(p)?
         };
+        // the gamma kernel's skater is an ODE (its chain of lags, no delay): no lag, no
+        // difference operator
+        let delayed = kind.is_delayed() && p.tau > 0.0 && model.delay() > 0.0;
         let (iphi, isig) = match kind {
             ModelKind::SelfBalancing => (2, 1),
             _ => (1, 0),
+        };
+        let limited = match p.has_limits() {
+            true => Some(p.control_law()?),
+            false => None,
         };
         let neutral = delayed.then(|| {
             let g = Groups::new(p);
@@ -213,6 +223,7 @@ impl NoisySkater {
                 p: p.P / p.s_t,
                 s_t: p.s_t,
                 spring: p.spring,
+                limited,
             }
         });
         Ok(NoisySkater {
@@ -270,7 +281,11 @@ impl NoisySkater {
         }
     }
 
-    /// sin β and (for the drift) cos β · S⁻¹′(m_c) · p with β the board tilt at the lag.
+    /// sin β and (for the drift) cos β · S⁻¹′(m_c) · k with β the board tilt at the lag and
+    /// k = ∂ṁ_c/∂σ(t−τ) the coefficient of σ(t−τ) in the torque's rate: p for the law
+    /// (3.4.1), sat′(u) · p · dz′(φ(t−τ)) with limits (the saturation's slope at the
+    /// unlimited u = p dz(φ) + d σ and the dead zone's; [`ControlLaw::limit`] is linear in
+    /// the rate, so k is the limited rate of a unit p dz′).
     #[inline]
     fn tilt_at_lag(&self, np: &NeutralPart, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
         let n = self.n_model;
@@ -280,7 +295,15 @@ impl NoisySkater {
         };
         let out = self.model.outputs(0.0, &x[..n], Some(lag));
         let (sb, cb) = out.beta.sin_cos();
-        (sb, cb * np.spring.tilt_derivative(out.m_c / np.s_t) * np.p)
+        let k = match &np.limited {
+            None => np.p,
+            Some(law) => {
+                let (sig, phi) = (x_tau[0], x_tau[1]);
+                let u = law.input(phi, sig);
+                law.limit(u, law.p * law.dead_zone(phi).1).1
+            }
+        };
+        (sb, cb * np.spring.tilt_derivative(out.m_c / np.s_t) * k)
     }
 }
 

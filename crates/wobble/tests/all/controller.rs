@@ -665,13 +665,25 @@ fn analyses_refuse_what_they_cannot_take() {
     let mut lim = e1();
     lim.M_max = Some(30.0);
     for a in Analysis::ALL {
+        // the gamma kernel: also the analyses made of simulations (an ODE)
         let takes_kernel = matches!(
             a,
-            Analysis::Stability | Analysis::Chart | Analysis::Simulate
+            Analysis::Stability
+                | Analysis::Chart
+                | Analysis::Simulate
+                | Analysis::Basin
+                | Analysis::Amplitude
+                | Analysis::Ensemble
+                | Analysis::FallMap
         );
         let takes_limits = matches!(
             a,
-            Analysis::Stability | Analysis::Simulate | Analysis::Basin
+            Analysis::Stability
+                | Analysis::Simulate
+                | Analysis::Basin
+                | Analysis::Amplitude
+                | Analysis::Ensemble
+                | Analysis::FallMap
         );
         let variant_ok =
             wobble::capability::support(a, wobble::capability::Variant::undamped(DPD)).is_ok();

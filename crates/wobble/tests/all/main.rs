@@ -20,6 +20,7 @@ mod examples;
 mod executor;
 mod file;
 mod fuzz_corpus;
+mod limits_in_surveys;
 mod linear_stability;
 mod noise;
 mod nonlinear_bendixson;
