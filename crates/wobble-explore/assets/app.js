@@ -76,6 +76,7 @@ function paramQuery(except = []) {
     if (v !== base[p.key]) q.set(p.key, String(v));
   }
   if (S.params.spring !== base.spring) q.set("spring", S.params.spring);
+  for (const k of ["kernel", "saturation"]) if (S.params[k] !== base[k]) q.set(k, S.params[k]);
   return q;
 }
 
@@ -183,6 +184,7 @@ function readUrl() {
     if (q.has(p.key)) { const v = Number(q.get(p.key)); if (Number.isFinite(v)) S.params[p.key] = v; }
   }
   if (q.get("spring") === "linear" || q.get("spring") === "sinh") S.params.spring = q.get("spring");
+  for (const k of ["kernel", "saturation"]) if (S.meta.controller[k].includes(q.get(k))) S.params[k] = q.get(k);
   if (q.get("x")) S.x = q.get("x");
   if (q.get("y")) S.y = q.get("y");
   if (q.get("t_end")) S.tEnd = Number(q.get("t_end")) || 20;
@@ -206,6 +208,13 @@ function buildControls() {
   const spring = el("select", { id: "spring", "aria-label": "spring law" }, el("option", { value: "sinh", text: "s_t sinh β (2.1.30)" }), el("option", { value: "linear", text: "s_t β (linear)" }));
   spring.addEventListener("change", () => { S.params.spring = spring.value; schedule(); });
   box.append(el("div", { class: "param" }, el("label", { text: "spring" }), spring));
+  // the controller picker: the kernel and the saturation, the library's choices (/api/meta)
+  for (const [k, label] of [["kernel", "reflex kernel"], ["saturation", "torque limit"]]) {
+    const sel = el("select", { id: k, "aria-label": label });
+    for (const name of S.meta.controller[k]) sel.append(el("option", { value: name, text: name }));
+    sel.addEventListener("change", () => { S.params[k] = sel.value; schedule(); });
+    box.append(el("div", { class: "param" }, el("label", { text: label }), sel));
+  }
   const cs = $("#case");
   for (const c of S.meta.cases) cs.append(el("option", { value: c.name, text: `${c.name} — ${c.caption}`.slice(0, 70) }));
   cs.addEventListener("change", () => {
@@ -242,6 +251,7 @@ function buildControls() {
     for (const i of ax.querySelectorAll("input")) i.addEventListener("change", onAxis);
   }
   $("#pd-chart").addEventListener("click", pdAroundSn);
+  $("#delay-plane").addEventListener("click", delayPlane);
   $("#simulate").addEventListener("click", () => { S.simulated = true; schedule(); });
   $("#t_end").addEventListener("change", () => { const v = Number($("#t_end").value); if (v > 0) { S.tEnd = v; if (S.simulated) schedule(); } });
   $("#copy-link").addEventListener("click", () => { writeUrl(); navigator.clipboard && navigator.clipboard.writeText(location.href).catch(() => {}); $("#copy-link").textContent = "link copied"; setTimeout(() => ($("#copy-link").textContent = "link"), 1500); });
@@ -265,6 +275,7 @@ function syncControls() {
     inputs[p.key].range.value = v; inputs[p.key].num.value = v;
   }
   $("#spring").value = S.params.spring;
+  $("#kernel").value = S.params.kernel; $("#saturation").value = S.params.saturation;
   $("#case").value = S.caseName;
   $("#model").value = S.model;
   for (const ax of document.querySelectorAll(".axis")) {
@@ -284,6 +295,16 @@ function pdAroundSn() {
   const psn = c && c.P_sn > 0 ? c.P_sn : 45;
   S.x = `P:0:${fmt(2 * psn, 4)}:200`;
   S.y = `D:${fmt(-0.25 * psn, 3)}:${fmt(0.75 * psn, 3)}:200`;
+  syncControls(); schedule();
+}
+
+// The (τ_P, τ_D) delay plane of the separate reflex delays (docs/controllers.md): both
+// axes from 0 to twice the present τ, the one-delay skater on its diagonal.
+function delayPlane() {
+  S.model = "delayed-pd";
+  const top = fmt(Math.max(2 * (S.params.tau || 0.3), 0.1), 3);
+  S.x = `tau_P:0:${top}:150`;
+  S.y = `tau_D:0:${top}:150`;
   syncControls(); schedule();
 }
 

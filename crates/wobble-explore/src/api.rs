@@ -259,7 +259,7 @@ const fn pm(
 /// The sliders' ranges span the thesis's tables (Table 2.1, 3.2, A–E); the number
 /// fields accept anything that [`Params::validate`] accepts. Symbol, unit and meaning are
 /// the library's ([`wobble::params::PARAMETERS`]), not the page's.
-const PARAMS: [ParamMeta; 19] = [
+const PARAMS: [ParamMeta; 23] = [
     pm("V", (-4.0, 10.0, 0.01), "any"),
     pm("P", (-100.0, 1000.0, 0.5), "any"),
     pm("D", (-100.0, 300.0, 0.1), "any"),
@@ -268,6 +268,17 @@ const PARAMS: [ParamMeta; 19] = [
     // unmoved they follow τ
     pm("tau_P", (0.0, 1.0, 0.001), "τ_P ≥ 0 (default: τ)"),
     pm("tau_D", (0.0, 1.0, 0.001), "τ_D ≥ 0 (default: τ)"),
+    // the controller picker (issue 27): the kernel's order and width, the torque limit
+    // and the dead zone, sent only when moved (unset: no kernel, no limit); the kernel
+    // and the saturation are the choices of `controller` below
+    pm(
+        "kernel_order",
+        (1.0, wobble::controller::MAX_KERNEL_ORDER as f64, 1.0),
+        "an integer 1..100 (kernel gamma only)",
+    ),
+    pm("window", (0.0, 1.0, 0.001), "0 < w ≤ 2τ (kernel window only)"),
+    pm("M_max", (0.1, 100.0, 0.1), "M_max > 0 (none: no limit)"),
+    pm("phi_0", (0.0, 0.2, 0.001), "0 ≤ φ₀ below the fall angle (none: no dead zone)"),
     pm(
         "s_t",
         (0.0, 1000.0, 1.0),
@@ -301,6 +312,8 @@ fn params_object(p: &Params) -> Value {
         m.insert(k.into(), p.get(k).map_or(Value::Null, num));
     }
     m.insert("spring".into(), p.spring.name().into());
+    m.insert("kernel".into(), p.kernel.name().into());
+    m.insert("saturation".into(), p.saturation.name().into());
     Value::Object(m)
 }
 
@@ -333,6 +346,11 @@ pub async fn meta(State(state): State<Arc<AppState>>) -> Response {
         "models": models,
         "cases": cases,
         "verdict_codes": crate::chart::VERDICT_CODES,
+        // the controller picker's choices, the library's names
+        "controller": {
+            "kernel": wobble::controller::Kernel::ALL.map(|k| k.name()),
+            "saturation": wobble::controller::Saturation::ALL.map(|k| k.name()),
+        },
         "limits": {"max_axis_points": l.max_axis_points, "max_grid_points": l.max_grid_points,
                    "max_t_end": l.max_t_end, "max_samples": l.max_samples},
         "wobble_version": wobble::sweep::VERSION,
