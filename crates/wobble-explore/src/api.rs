@@ -276,9 +276,17 @@ const PARAMS: [ParamMeta; 23] = [
         (1.0, wobble::controller::MAX_KERNEL_ORDER as f64, 1.0),
         "an integer 1..100 (kernel gamma only)",
     ),
-    pm("window", (0.0, 1.0, 0.001), "0 < w ≤ 2τ (kernel window only)"),
+    pm(
+        "window",
+        (0.0, 1.0, 0.001),
+        "0 < w ≤ 2τ (kernel window only)",
+    ),
     pm("M_max", (0.1, 100.0, 0.1), "M_max > 0 (none: no limit)"),
-    pm("phi_0", (0.0, 0.2, 0.001), "0 ≤ φ₀ below the fall angle (none: no dead zone)"),
+    pm(
+        "phi_0",
+        (0.0, 0.2, 0.001),
+        "0 ≤ φ₀ below the fall angle (none: no dead zone)",
+    ),
     pm(
         "s_t",
         (0.0, 1000.0, 1.0),

@@ -200,7 +200,7 @@ impl NoisySkater {
         disturbance.validate()?;
         crate::capability::require(crate::capability::Analysis::Ensemble, kind, p)
             .map_err(crate::error::ParamError::from)?;
-        let model = if kind.is_delayed() && !(p.tau > 0.0) {
+        let model = if kind.is_delayed() && p.tau <= 0.0 {
             ModelKind::Pd.build(p)?
         } else {
             kind.build(p)?
