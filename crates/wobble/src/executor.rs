@@ -85,13 +85,13 @@ pub const DEFAULT_MAX_MEMORY: u64 = 2 << 30;
 /// assert_eq!(memory_over(1 << 20, 2 << 20), None);
 /// assert_eq!(
 ///     memory_over(3 << 30, 2 << 30).unwrap(),
-///     "needs about 3.0 GiB, more than the limit of 2.0 GiB (raise it with --max-memory)"
+///     "needs about 3.0 GiB, more than the limit of 2.0 GiB (raise it: the CLI's --max-memory, Python's max_memory=)"
 /// );
 /// ```
 pub fn memory_over(bytes: u128, limit: u64) -> Option<String> {
     (bytes > limit as u128).then(|| {
         format!(
-            "needs about {}, more than the limit of {} (raise it with --max-memory)",
+            "needs about {}, more than the limit of {} (raise it: the CLI's --max-memory, Python's max_memory=)",
             crate::sweep::human_bytes(bytes),
             crate::sweep::human_bytes(limit as u128)
         )

@@ -9,8 +9,9 @@ pub struct Args {
     /// Port to listen on (0: any free port).
     #[arg(long, default_value_t = 7171)]
     pub port: u16,
-    /// Address to bind; anything but a loopback address exposes the explorer to the network.
-    #[arg(long, default_value = "127.0.0.1")]
+    /// Address to bind: an IP address or `localhost` (127.0.0.1); anything but a loopback
+    /// address exposes the explorer to the network.
+    #[arg(long, default_value = "127.0.0.1", value_parser = parse_host)]
     pub host: IpAddr,
     /// Open the page in the default browser (xdg-open / open).
     #[arg(long)]
@@ -19,6 +20,19 @@ pub struct Args {
     /// per core.
     #[arg(long, default_value_t = 2)]
     pub workers: usize,
+}
+
+/// `--host`: an IP address, or `localhost` for the IPv4 loopback address (no name is
+/// looked up: the explorer needs no network).
+fn parse_host(text: &str) -> Result<IpAddr, String> {
+    if text.eq_ignore_ascii_case("localhost") {
+        return Ok(IpAddr::V4(std::net::Ipv4Addr::LOCALHOST));
+    }
+    text.parse().map_err(|_| {
+        "expected an IP address (127.0.0.1, ::1, 0.0.0.0) or localhost; host names are not \
+         looked up"
+            .to_string()
+    })
 }
 
 pub fn run(a: Args) -> Result<()> {

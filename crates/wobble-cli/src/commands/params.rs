@@ -27,11 +27,23 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(c) = &r.case {
         outln!("case {}: {} ({})", c.name, c.caption, c.model);
     }
-    outln!("model: {}   spring law: {}", r.model, p.spring.name());
+    outln!(
+        "model: {}   spring law: {}   delay kernel: {}   saturation: {}",
+        r.model,
+        p.spring.name(),
+        p.kernel.name(),
+        p.saturation.name()
+    );
+    // the key column as wide as the longest key (`kernel_order`)
+    let w = PARAMETERS
+        .iter()
+        .map(|i| i.key.trim_start_matches("initial.").chars().count())
+        .max()
+        .unwrap_or(10);
     outln!("\nparameters");
     for info in PARAMETERS.iter().filter(|i| !i.key.starts_with("initial.")) {
         let (k, u, what) = (info.key, info.unit, info.description);
-        outln!("  {k:<10} = {:>12} {u:<6} {what}", fmt(p.get(k)));
+        outln!("  {k:<w$} = {:>12} {u:<6} {what}", fmt(p.get(k)));
     }
     outln!("\ninitial conditions");
     for info in &PARAMETERS {
@@ -41,7 +53,7 @@ pub fn run(args: Args) -> Result<()> {
                 ("beta", None) => "in balance".to_string(),
                 (_, v) => fmt(v),
             };
-            outln!("  {k:<10} = {value:>12} {}", info.unit);
+            outln!("  {k:<w$} = {value:>12} {}", info.unit);
         }
     }
     outln!("\ndimensionless groups");
@@ -61,7 +73,7 @@ pub fn run(args: Args) -> Result<()> {
         ("tau_tilde", "(3.4.14)", "1"),
     ];
     for ((k, v), (_, e, u)) in groups.entries().into_iter().zip(eq) {
-        outln!("  {k:<10} = {:>12} {u:<4} {e}", fmt(v));
+        outln!("  {k:<w$} = {:>12} {u:<4} {e}", fmt(v));
     }
     Ok(())
 }

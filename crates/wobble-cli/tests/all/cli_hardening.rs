@@ -358,7 +358,11 @@ fn ranges_that_make_no_sense_are_refused() {
         &out,
         "--quiet",
     ]);
-    assert!(e.contains("1 points"), "{e}");
+    // the declared count (wobble::amplitude::SweepPoints) refuses it in its own words
+    assert!(
+        e.contains("points = 1") && e.contains("2 ≤ points ≤ 100000"),
+        "{e}"
+    );
     // a wide but sensible window: one pitchfork, at V_c = 1.285776 m/s of (2.1.47b) (the
     // default window's value), with a residual at rounding level
     let out = d("bif2");

@@ -114,7 +114,9 @@ fn random_bad_option_values_on_every_command_are_one_line_refusals() {
     let mut rng = Rng::new(20261223);
     let (mut tried, mut analyses) = (0, 0);
     for (name, decls) in all.as_object().unwrap() {
-        let analysis = Analysis::named(name).unwrap_or_else(|| panic!("{name}: no analysis"));
+        // a set is its analysis's (`simulate`) or a second set of it (`simulate.trajectory`)
+        let analysis = name.split('.').next().and_then(Analysis::named);
+        let analysis = analysis.unwrap_or_else(|| panic!("{name}: no analysis"));
         // the delayed skater runs every analysis that has declared options
         let base = instance(analysis, Variant::undamped(ModelKind::DelayedPd), &out);
         analyses += 1;

@@ -106,7 +106,7 @@ pub enum SweepError {
     /// The result array would not fit the memory limit.
     #[error(
         "a {nx} × {ny} grid ({points} points) needs {} for its results, more than the limit of {}; \
-         use fewer points, or raise the limit (--max-memory)",
+         use fewer points, or raise the limit (the CLI's --max-memory, Python's max_memory=)",
         human_bytes(*bytes), human_bytes(*limit as u128)
     )]
     TooLarge {
