@@ -261,6 +261,57 @@ const FIXED_DELAY_ONLY: &str = "a distributed reflex delay (kernel gamma or wind
 
 const UNLIMITED_ONLY: &str = "torque limits (M_max, phi_0) are taken by simulate and basin, and by stability, which says that the linear analysis is unchanged inside them; this analysis integrates or linearises the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
 
+const BUILTIN_LAW_ONLY: &str = "a user control law (a `wobble::controller::Controller`: a terms law, a Python callable) is taken by stability and simulate only; this analysis is derived for the parameters' PD law (3.4.1): give the law by P, D, tau (tau_P, tau_D, kernel, M_max) instead";
+
+const USER_LAW_DELAYED: &str =
+    "a user control law drives the delayed skater (the plant of (3.4.8)): use model delayed-pd";
+
+const USER_LAW_UNDAMPED: &str =
+    "a user control law is derived for the undamped board only: c_t must be 0";
+
+/// Whether `analysis` takes a user control law ([`crate::controller::Controller`] in place
+/// of the parameters' PD law): stability ([`crate::linear::law::stability_with`]) and
+/// simulate ([`crate::simulate::SimProblem::controller`]). The others are derived for the
+/// parameters' law and refuse.
+pub fn takes_user_law(analysis: Analysis) -> bool {
+    matches!(analysis, Analysis::Stability | Analysis::Simulate)
+}
+
+/// Refuse a user control law for `analysis` of `model` at `p` when the analysis does not
+/// take one ([`takes_user_law`]), the model is not the delayed skater, or the trucks are
+/// damped: what a face asks before it hands a law to an analysis. (The parameters' own law
+/// keys a user law replaces are refused by [`crate::controller::user_law_params`].)
+///
+/// ```
+/// use wobble::capability::{require_user_law, Analysis};
+/// use wobble::{ModelKind, Params};
+/// let p = Params::default();
+/// assert!(require_user_law(Analysis::Stability, ModelKind::DelayedPd, &p).is_ok());
+/// let e = require_user_law(Analysis::Basin, ModelKind::DelayedPd, &p).unwrap_err();
+/// assert!(e.to_string().starts_with("basin: model delayed-pd: a user control law"));
+/// ```
+pub fn require_user_law(
+    analysis: Analysis,
+    model: ModelKind,
+    p: &Params,
+) -> Result<(), Unsupported> {
+    let variant = Variant::of(model, p);
+    let why = if !takes_user_law(analysis) {
+        BUILTIN_LAW_ONLY
+    } else if model != ModelKind::DelayedPd {
+        USER_LAW_DELAYED
+    } else if variant.damped {
+        USER_LAW_UNDAMPED
+    } else {
+        return Ok(());
+    };
+    Err(Unsupported {
+        analysis,
+        variant,
+        why,
+    })
+}
+
 /// Whether `analysis` takes the PD skater through a distributed reflex delay (a gamma
 /// kernel or a uniform window, [`crate::controller`]): stability and charts (the retarded
 /// characteristic function, [`crate::linear::distributed`]) and simulations (the chain of
@@ -495,6 +546,12 @@ pub fn markdown() -> String {
         "\nTorque limits (the delayed-pd skater with `M_max` or `phi_0`, undamped): taken by \
          {}; every other analysis refuses them: {UNLIMITED_ONLY}.\n",
         names(takes_limits)
+    ));
+    s.push_str(&format!(
+        "\nA user control law (`wobble::controller::Controller`: a terms law \
+         m_c = Σ g_k s_k(t − τ_k), a Python callable; the undamped delayed-pd skater only): \
+         taken by {}; every other analysis refuses it: {BUILTIN_LAW_ONLY}.\n",
+        names(takes_user_law)
     ));
     s.push_str("\nWhy a face leaves an analysis out:\n\n");
     let mut seen: Vec<&'static str> = Vec::new();

@@ -195,6 +195,9 @@ pub enum ModelError {
     /// [`crate::ModelKind::check_params`]).
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// A user control law failed ([`crate::controller::Controller`]).
+    #[error(transparent)]
+    Law(#[from] crate::controller::LawError),
     /// A state or control value that is not finite.
     #[error("{what} is not finite at t = {}", num(*t))]
     NotFinite {

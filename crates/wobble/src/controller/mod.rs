@@ -59,6 +59,12 @@
 //! the tilt), so the linear verdict describes the motion once |φ| ≥ φ₀ only —
 //! [`ControlLaw::limits_note`] says so in the stability report.
 
+mod law;
+mod terms;
+
+pub use law::{user_law_params, Controller, LawError, Sensed, SharedController, MAX_LAGS};
+pub use terms::{Signal, Term, TermsLaw, MAX_TERMS, MAX_TERM_DELAY};
+
 use crate::error::ParamError;
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};

@@ -10,6 +10,7 @@ pub mod critical;
 pub mod distributed;
 pub mod hopf_branch;
 pub mod jacobian;
+pub mod law;
 pub mod pd_signs;
 pub mod searches;
 pub mod two_delays;
@@ -171,6 +172,24 @@ pub enum Characteristic {
         #[serde(skip_serializing_if = "Option::is_none")]
         width: Option<f64>,
     },
+    /// The skater with a user control law ([`law`], [`crate::controller::Controller`]):
+    /// D(λ) = λ² − g + (s + aλ) C(λ), C = Σ_k c_k(λ) e^{−λτ_k}.
+    Law {
+        /// g = α_g² [1/s²].
+        g: f64,
+        /// s = α_st² + α_V² θ_h [1/s²].
+        s: f64,
+        /// a = α_V θ_a [1/s].
+        a: f64,
+        /// The law, in words.
+        law: String,
+        /// C's terms: (c_k's coefficients ascending, τ_k \[s\]).
+        terms: Vec<(Vec<f64>, f64)>,
+        /// The longest delay of a neutral term \[s\] (0 when retarded).
+        tau: f64,
+        /// Whether D is neutral (a σ term with a delay).
+        neutral: bool,
+    },
 }
 
 impl Characteristic {
@@ -182,7 +201,8 @@ impl Characteristic {
             Characteristic::TwoDelays { tau_d, .. } => *tau_d,
             Characteristic::QuasiPolynomial { tau, .. }
             | Characteristic::Retarded { tau, .. }
-            | Characteristic::Distributed { tau, .. } => *tau,
+            | Characteristic::Distributed { tau, .. }
+            | Characteristic::Law { tau, .. } => *tau,
         }
     }
 
@@ -193,6 +213,10 @@ impl Characteristic {
             Characteristic::Retarded { .. } => Some(
                 "none: damped trucks (c_t > 0) make the delayed skater retarded, its roots' \
                  real parts go to −∞",
+            ),
+            Characteristic::Law { neutral: false, .. } => Some(
+                "none: the law feeds back no σ through a delay, so D's λ² term is not \
+                 delayed: the equation is retarded, its roots' real parts go to −∞",
             ),
             Characteristic::Distributed { .. } => Some(
                 "none: a distributed delay makes the delayed skater retarded (the kernel \

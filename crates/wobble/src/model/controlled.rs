@@ -1,7 +1,7 @@
 //! The nearly self-balancing board (§2.2) and the controlled board (§3.1–3.4).
 
 use super::{Coeffs, EquationsOfMotion, Lag, ModelKind, Outputs, SeveralDelays};
-use crate::controller::{ControlLaw, Delay};
+use crate::controller::{ControlLaw, Delay, Sensed, SharedController, MAX_LAGS};
 use crate::error::ModelError;
 use crate::error::ParamError;
 use crate::params::Params;
@@ -144,6 +144,18 @@ pub struct Controlled {
     /// Whether the law is the thesis's (one fixed delay or separate ones, no limits): then
     /// the torque is computed by (3.4.1)'s products as written, bit for bit.
     pub(crate) plain: bool,
+    /// A user law ([`crate::controller::Controller`], [`Controlled::with_law`]) that replaces
+    /// the built-in one: its lags (ascending, 0 the present) and which of them the solver
+    /// delays (the positive ones, in `lag` blocks in this order).
+    pub(crate) user: Option<UserLaw>,
+}
+
+/// A user law in the model: the law, its lags and whether each reads σ̇.
+#[derive(Debug, Clone)]
+pub(crate) struct UserLaw {
+    law: SharedController,
+    lags: Vec<f64>,
+    neutral: Vec<bool>,
 }
 
 impl Controlled {
@@ -201,7 +213,166 @@ impl Controlled {
             controller,
             law,
             plain,
+            user: None,
         })
+    }
+
+    /// The delayed skater (3.1.18) with a user law `law` in place of the PD law (3.4.1)
+    /// ([`crate::controller::Controller`]): the torque m_c(t) = F(t, σ(t − τ_k), φ(t − τ_k))
+    /// and its rate from the law, the board as for (3.4.3) (β = S⁻¹(m_c), ν = (dβ/dm) ṁ_c),
+    /// Hale's jump map keeping 𝒟 = σ + α_V θ_a cos φ sin β continuous. The parameters' own
+    /// law (P, D, tau) is not used.
+    ///
+    /// ## Errors
+    /// One line naming the field: s_t ≤ 0; what [`crate::controller::user_law_params`]
+    /// refuses (damped trucks, the built-in law's keys); a law without lags (its torque not
+    /// a function of lagged states), more than [`MAX_LAGS`], a lag negative, not finite,
+    /// unsorted or repeated, two lags closer than the solver separates; a lag 0 at which
+    /// the law reads σ̇ (the torque's rate would read σ̇(t) itself: an implicit equation).
+    pub fn with_law(params: &Params, law: SharedController) -> Result<Self, ModelError> {
+        crate::controller::user_law_params(params)?;
+        let mut m = Controlled::new(params, Controller::DelayedPd)?;
+        let lags = law.lags();
+        let bad = |field: &str, value: f64, allowed: &str| {
+            ModelError::Param(ParamError::OutOfRange {
+                field: field.into(),
+                value,
+                allowed: allowed.into(),
+            })
+        };
+        if lags.is_empty() {
+            return Err(bad(
+                "controller lags",
+                0.0,
+                "at least one lag: this law's torque is not a function of lagged states                  (a built-in distributed delay is simulated from the parameters' kernel)",
+            ));
+        }
+        if lags.len() > MAX_LAGS {
+            return Err(bad(
+                "controller lags",
+                lags.len() as f64,
+                &format!("at most {MAX_LAGS}"),
+            ));
+        }
+        for (k, &l) in lags.iter().enumerate() {
+            if !(l.is_finite() && l >= 0.0) {
+                return Err(bad(&format!("controller lag {k}"), l, "finite and >= 0"));
+            }
+            if k > 0 && l <= lags[k - 1] {
+                return Err(bad(
+                    &format!("controller lag {k}"),
+                    l,
+                    "lags ascending and distinct",
+                ));
+            }
+            if k > 0
+                && lags[k - 1] > 0.0
+                && l - lags[k - 1] <= wobble_ode::DELAY_SEPARATION_RTOL * l
+            {
+                return Err(bad(
+                    &format!("controller lag {k}"),
+                    l,
+                    "more than 1e-9 (relative) from the lag before it: the solver cannot                      tell two so close delays apart (make them equal)",
+                ));
+            }
+        }
+        let neutral: Vec<bool> = (0..lags.len()).map(|i| law.reads_rate(i)).collect();
+        if lags[0] == 0.0 && neutral[0] {
+            return Err(bad(
+                "controller lag 0",
+                0.0,
+                "a law that reads σ without delay makes its torque's rate read σ̇(t) itself                  (an implicit equation, as the PD skater's (3.3.5)): give σ terms a delay > 0                  (φ terms may have delay 0)",
+            ));
+        }
+        m.user = Some(UserLaw { law, lags, neutral });
+        Ok(m)
+    }
+
+    /// The user law, if the model has one ([`Controlled::with_law`]).
+    pub fn user_law(&self) -> Option<&SharedController> {
+        self.user.as_ref().map(|u| &u.law)
+    }
+
+    /// The user law's torque m_c and rate ṁ_c from the state and the lag blocks (one per
+    /// positive lag, in order; lag 0 reads `x`).
+    fn user_torque(
+        &self,
+        u: &UserLaw,
+        t: f64,
+        x: &[f64],
+        lag: Option<Lag<'_>>,
+    ) -> Result<(f64, f64), ModelError> {
+        let sensed = self.user_sensed(u, x, lag.map(|l| (l.x, Some(l.dx))))?;
+        let (m, dm) = u
+            .law
+            .torque_and_rate(t, &sensed[..u.lags.len()])
+            .map_err(ModelError::Law)
+            .and_then(|r| {
+                if r.0.is_finite() && r.1.is_finite() {
+                    Ok(r)
+                } else {
+                    Err(ModelError::NotFinite {
+                        what: format!(
+                            "the controller's torque m_c = {} (rate {})",
+                            crate::fmt::num(r.0),
+                            crate::fmt::num(r.1)
+                        ),
+                        t,
+                    })
+                }
+            })?;
+        Ok((m, dm))
+    }
+
+    /// The states a user law senses: lag 0 from `x`, each positive lag from its block of
+    /// `lag` (values, and derivatives where given and the lag is neutral; NaN otherwise).
+    fn user_sensed(
+        &self,
+        u: &UserLaw,
+        x: &[f64],
+        lag: Option<(&[f64], Option<&[f64]>)>,
+    ) -> Result<[Sensed; MAX_LAGS], ModelError> {
+        let n = self.dim();
+        let mut out = [Sensed {
+            sigma: 0.0,
+            phi: 0.0,
+            sigma_dot: f64::NAN,
+        }; MAX_LAGS];
+        let mut block = 0;
+        for (k, &l) in u.lags.iter().enumerate() {
+            if l == 0.0 {
+                out[k] = Sensed {
+                    sigma: x[0],
+                    phi: x[1],
+                    sigma_dot: f64::NAN,
+                };
+                continue;
+            }
+            let (lx, ldx) = lag.ok_or(ModelError::MissingLag)?;
+            let at = block * n;
+            if lx.len() < at + 2 {
+                return Err(ModelError::MissingLag);
+            }
+            out[k] = Sensed {
+                sigma: lx[at],
+                phi: lx[at + 1],
+                sigma_dot: match ldx {
+                    Some(d) if u.neutral[k] && d.len() > at => d[at],
+                    _ => f64::NAN,
+                },
+            };
+            block += 1;
+        }
+        Ok(out)
+    }
+
+    /// The user law's positive lags, the solver's delays.
+    fn user_delays(u: &UserLaw) -> impl Iterator<Item = (f64, bool)> + '_ {
+        u.lags
+            .iter()
+            .zip(&u.neutral)
+            .filter(|(l, _)| **l > 0.0)
+            .map(|(l, n)| (*l, *n))
     }
 
     /// The skater's control law ([`crate::controller`]).
@@ -405,6 +576,10 @@ impl Controlled {
         lag: Option<Lag<'_>>,
     ) -> Result<(f64, Option<f64>), ModelError> {
         let (sigma, phi) = (x[0], x[1]);
+        if let Some(u) = &self.user {
+            let (m, dm) = self.user_torque(u, t, x, lag)?;
+            return Ok((m, Some(dm)));
+        }
         Ok(match &self.controller {
             Controller::Rigid if self.eps > 0.0 => {
                 // ṁ_c is not needed: β = φ and ν = σ exactly
@@ -497,6 +672,9 @@ impl EquationsOfMotion for Controlled {
     }
 
     fn delay(&self) -> f64 {
+        if let Some(u) = &self.user {
+            return u.lags.last().copied().unwrap_or(0.0);
+        }
         if let Some((_, far)) = self.window_lags() {
             return far;
         }
@@ -515,25 +693,19 @@ impl EquationsOfMotion for Controlled {
     }
 
     fn several_delays(&self) -> Option<SeveralDelays> {
+        if let Some(u) = &self.user {
+            // one positive lag: the one-delay neutral solver, as (3.4.3)
+            let (d, n): (Vec<f64>, Vec<bool>) = Self::user_delays(u).unzip();
+            return (d.len() > 1).then(|| SeveralDelays::new(&d, &n));
+        }
         if let Some((near, far)) = self.window_lags() {
             return Some(match near {
-                Some(near) => SeveralDelays {
-                    delays: [near, far],
-                    count: 2,
-                    neutral: [false, false],
-                },
-                None => SeveralDelays {
-                    delays: [far, far],
-                    count: 1,
-                    neutral: [false, false],
-                },
+                Some(near) => SeveralDelays::new(&[near, far], &[false, false]),
+                None => SeveralDelays::new(&[far], &[false]),
             });
         }
-        self.delays.map(|(tp, td)| SeveralDelays {
-            delays: [tp, td],
-            count: 2,
-            neutral: [false, true],
-        })
+        self.delays
+            .map(|(tp, td)| SeveralDelays::new(&[tp, td], &[false, true]))
     }
 
     fn stiffness_rate(&self) -> f64 {
@@ -684,6 +856,35 @@ impl EquationsOfMotion for Controlled {
                 .map(|(m, _)| m)
                 .unwrap_or(f64::NAN);
             x[5] = self.c.spring.tilt(m);
+        }
+    }
+
+    /// A user law's jump ([`Controlled::with_law`]): 𝒟 = σ + α_V θ_a cos φ sin β continuous
+    /// with β = S⁻¹(m_c) of the law's torque at the lag's left and right limits; the others
+    /// as [`EquationsOfMotion::jump`].
+    fn jump_at(
+        &self,
+        t: f64,
+        x_left: &[f64],
+        lag_left: &[f64],
+        lag_right: &[f64],
+        x_right: &mut [f64],
+    ) {
+        let Some(u) = &self.user else {
+            return self.jump(x_left, lag_left, lag_right, x_right);
+        };
+        x_right.copy_from_slice(x_left);
+        let tilt = |l: &[f64]| -> f64 {
+            let m = self
+                .user_sensed(u, x_left, Some((l, None)))
+                .ok()
+                .and_then(|s| u.law.torque(t, &s[..u.lags.len()]).ok())
+                .unwrap_or(f64::NAN);
+            self.c.spring.tilt(m).sin()
+        };
+        let (sb_l, sb_r) = (tilt(lag_left), tilt(lag_right));
+        if sb_l.is_finite() && sb_r.is_finite() {
+            x_right[0] += self.c.alpha_V * self.c.theta_a * x_left[1].cos() * (sb_l - sb_r);
         }
     }
 

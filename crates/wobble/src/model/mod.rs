@@ -291,14 +291,29 @@ pub const WINDOW_STATE_NAMES: [&str; 6] = ["sigma", "phi", "X", "Y", "psi", "mu"
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SeveralDelays {
     /// The delays; the first `count` are used.
-    pub delays: [f64; 2],
-    /// How many (1 or 2).
+    pub delays: [f64; crate::controller::MAX_LAGS],
+    /// How many (1 to [`crate::controller::MAX_LAGS`]).
     pub count: usize,
     /// Which enter through x′(t − τ_i) (a neutral term).
-    pub neutral: [bool; 2],
+    pub neutral: [bool; crate::controller::MAX_LAGS],
 }
 
 impl SeveralDelays {
+    /// The delays `delays` (at most [`crate::controller::MAX_LAGS`]; more are dropped),
+    /// neutral where `neutral` says so.
+    pub fn new(delays: &[f64], neutral: &[bool]) -> SeveralDelays {
+        let mut s = SeveralDelays {
+            delays: [0.0; crate::controller::MAX_LAGS],
+            count: delays.len().min(crate::controller::MAX_LAGS),
+            neutral: [false; crate::controller::MAX_LAGS],
+        };
+        s.delays[..s.count].copy_from_slice(&delays[..s.count]);
+        for (n, &v) in s.neutral.iter_mut().zip(neutral) {
+            *n = v;
+        }
+        s
+    }
+
     /// The delays used.
     pub fn used(&self) -> &[f64] {
         &self.delays[..self.count]
@@ -416,11 +431,8 @@ pub trait EquationsOfMotion {
     /// The several constant delays the model is integrated with ([`SeveralDelays`]): by
     /// default the separate reflex delays, neutral at τ_D; `None` for one delay or none.
     fn several_delays(&self) -> Option<SeveralDelays> {
-        self.separate_delays().map(|(tp, td)| SeveralDelays {
-            delays: [tp, td],
-            count: 2,
-            neutral: [false, true],
-        })
+        self.separate_delays()
+            .map(|(tp, td)| SeveralDelays::new(&[tp, td], &[false, true]))
     }
     /// How many leading components of the lag ([`Lag`]) [`EquationsOfMotion::rhs`] reads
     /// (the delay solver interpolates only those): all of them unless a model says fewer.
@@ -458,6 +470,19 @@ pub trait EquationsOfMotion {
     fn jump(&self, x_left: &[f64], lag_left: &[f64], lag_right: &[f64], x_right: &mut [f64]) {
         let _ = (lag_left, lag_right);
         x_right.copy_from_slice(x_left);
+    }
+    /// [`EquationsOfMotion::jump`] at the breakpoint t, for a model whose torque depends on
+    /// t itself (a user law, [`crate::controller::Controller`]); the default ignores t.
+    fn jump_at(
+        &self,
+        t: f64,
+        x_left: &[f64],
+        lag_left: &[f64],
+        lag_right: &[f64],
+        x_right: &mut [f64],
+    ) {
+        let _ = t;
+        self.jump(x_left, lag_left, lag_right, x_right);
     }
 }
 
@@ -568,5 +593,16 @@ impl EquationsOfMotion for AnyModel {
     }
     fn jump(&self, x_left: &[f64], lag_left: &[f64], lag_right: &[f64], x_right: &mut [f64]) {
         self.inner().jump(x_left, lag_left, lag_right, x_right)
+    }
+    fn jump_at(
+        &self,
+        t: f64,
+        x_left: &[f64],
+        lag_left: &[f64],
+        lag_right: &[f64],
+        x_right: &mut [f64],
+    ) {
+        self.inner()
+            .jump_at(t, x_left, lag_left, lag_right, x_right)
     }
 }

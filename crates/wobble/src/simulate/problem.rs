@@ -42,6 +42,8 @@ pub struct SimProblem {
     pub(super) x0: Option<Vec<f64>>,
     pub(super) events: Vec<SimEvent>,
     pub(super) t0: f64,
+    /// A user control law in place of the parameters' PD law ([`SimProblem::controller`]).
+    pub(super) law: Option<crate::controller::SharedController>,
 }
 
 impl SimProblem {
@@ -56,7 +58,38 @@ impl SimProblem {
             x0: None,
             events: Vec::new(),
             t0: 0.0,
+            law: None,
         }
+    }
+
+    /// Simulate the delayed skater with the user law `law` in place of the parameters' PD
+    /// law (3.4.1) ([`crate::controller::Controller`],
+    /// [`crate::model::Controlled::with_law`]): the model must be
+    /// [`ModelKind::DelayedPd`], the history is of that skater's state.
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use wobble::controller::{Signal, Term, TermsLaw};
+    /// use wobble::simulate::SimProblem;
+    /// use wobble::{cases, ModelKind};
+    /// let p = cases::get("E.1").unwrap().params;
+    /// // Table E.1's P, D through separate delays, as terms
+    /// let law = TermsLaw::from_torque_gains(&[
+    ///     Term { gain: p.P, signal: Signal::Phi, delay: 0.1 },
+    ///     Term { gain: p.D, signal: Signal::Sigma, delay: 0.2 },
+    /// ], p.s_t)?;
+    /// let sim = SimProblem::new(ModelKind::DelayedPd, &p).t_end(2.0).controller(Arc::new(law)).solve()?;
+    /// assert_eq!(sim.t_final(), 2.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn controller(mut self, law: crate::controller::SharedController) -> Self {
+        self.law = Some(law);
+        self
+    }
+
+    /// The user control law, if any ([`SimProblem::controller`]).
+    pub fn user_law(&self) -> Option<&crate::controller::SharedController> {
+        self.law.as_ref()
     }
 
     /// All options at once.

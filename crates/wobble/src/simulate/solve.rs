@@ -36,8 +36,22 @@ impl SimProblem {
                 "the end time must be finite and after the start time (a finite number of s)",
             ));
         }
-        // the one place that decides which equations run (delayed-pd at τ = 0 is pd)
-        let model = self.kind.effective(&self.params).build(&self.params)?;
+        // the one place that decides which equations run (delayed-pd at τ = 0 is pd; a user
+        // law replaces the PD law of the delayed skater)
+        let model = match &self.law {
+            Some(law) if self.kind == crate::model::ModelKind::DelayedPd => {
+                self.kind.check_params(&self.params)?;
+                AnyModel::Controlled(Controlled::with_law(&self.params, law.clone())?)
+            }
+            Some(_) => {
+                return Err(SimError::invalid(
+                    "model",
+                    self.kind.name(),
+                    "a user control law drives the delayed skater: model delayed-pd",
+                ))
+            }
+            None => self.kind.effective(&self.params).build(&self.params)?,
+        };
         let mut x0 = match (&self.x0, &self.history) {
             (Some(x), _) => x.clone(),
             (None, History::Previous(prev)) => prev.x_final().to_vec(),
@@ -190,6 +204,24 @@ impl SimProblem {
     /// (t_end − t0)|λ|max/7. Returns the estimate and what it comes from.
     pub fn min_steps(&self) -> (f64, String) {
         let span = self.options.t_end - self.t0;
+        if let Some(law) = &self.law {
+            let shortest = law
+                .lags()
+                .into_iter()
+                .filter(|l| *l > 0.0)
+                .fold(f64::INFINITY, f64::min);
+            if shortest.is_finite() {
+                return (
+                    span / shortest,
+                    format!(
+                        "the delayed solver stops at every multiple of the law's lags (the \
+                         shortest, {} s)",
+                        num(shortest)
+                    ),
+                );
+            }
+            return (0.0, "a law without delay".into());
+        }
         let model = self.kind.effective(&self.params);
         if model.board_is_state_at(&self.params) && self.params.s_t > 0.0 {
             // damped trucks: the board relaxes at the rate s_t S′(β)/c_t ≥ s_t/c_t, which
@@ -459,8 +491,30 @@ pub(crate) fn integrate(
     }
     let mut warnings = Vec::new();
     let solution = if model.delay() > 0.0 {
+        if let Some(law) = &problem.law {
+            // the difference operator 1 + Σ_k α_V θ_a g_k e^{−λτ_k} of the law's σ terms
+            // (the λ² coefficients of (s + aλ)C at each delay)
+            let g = Groups::new(p);
+            let a = g.alpha_V * g.theta_a;
+            let sum: f64 = law
+                .quasi_polynomial()
+                .unwrap_or_default()
+                .iter()
+                .filter(|(c, tau)| *tau > 0.0 && c.len() > 1)
+                .map(|(c, _)| (a * c[1]).abs())
+                .sum();
+            if sum >= 1.0 {
+                warnings.push(format!(
+                    "Σ|α_V θ_a g_k| over the law's delayed σ terms = {sum:.4} ≥ 1: the neutral \
+                     difference operator may be unstable, so no decay in this run can be trusted"
+                ));
+            }
+        }
         // a distributed delay makes the equation retarded: no difference operator
-        if let Some(dt) = Groups::new(p).d_tilde.filter(|_| !p.distributed_delay()) {
+        if let Some(dt) = Groups::new(p)
+            .d_tilde
+            .filter(|_| !p.distributed_delay() && problem.law.is_none())
+        {
             if dt.abs() >= 1.0 {
                 warnings.push(format!(
                     "|d̃| = |α_V θ_a d| = {:.4} ≥ 1: the neutral difference operator \

@@ -3,6 +3,7 @@
 //! x′(t − τ)). Every simulation of the crate integrates through it: [`super::SimProblem`],
 //! the amplitude windows, the chunked basin pushes and the orbit check by simulation.
 
+use crate::controller::MAX_LAGS;
 use crate::model::{EquationsOfMotion, Lag, SeveralDelays, MAX_DIM};
 use wobble_ode::{Lags, MultiDelaySystem, NeutralDdeSystem, OdeSystem, RhsError};
 
@@ -64,13 +65,13 @@ impl<M: EquationsOfMotion + ?Sized> NeutralDdeSystem for System<'_, M> {
     }
     fn jump(
         &self,
-        _t: f64,
+        t: f64,
         x_left: &[f64],
         lag_left: &[f64],
         lag_right: &[f64],
         x_right: &mut [f64],
     ) -> Result<(), RhsError> {
-        self.0.jump(x_left, lag_left, lag_right, x_right);
+        self.0.jump_at(t, x_left, lag_left, lag_right, x_right);
         Ok(())
     }
 }
@@ -106,7 +107,7 @@ impl<M: EquationsOfMotion + ?Sized> MultiDelaySystem for MultiSystem<'_, M> {
     fn rhs(&self, t: f64, x: &[f64], lags: &Lags<'_>, dxdt: &mut [f64]) -> Result<(), RhsError> {
         let n = self.model.dim();
         let m = self.delays.count;
-        let (mut lx, mut ldx) = ([0.0; 2 * MAX_DIM], [0.0; 2 * MAX_DIM]);
+        let (mut lx, mut ldx) = ([0.0; MAX_LAGS * MAX_DIM], [0.0; MAX_LAGS * MAX_DIM]);
         for i in 0..m {
             lx[i * n..(i + 1) * n].copy_from_slice(lags.x(i));
             ldx[i * n..(i + 1) * n].copy_from_slice(lags.dx(i));
@@ -124,13 +125,13 @@ impl<M: EquationsOfMotion + ?Sized> MultiDelaySystem for MultiSystem<'_, M> {
     }
     fn jump(
         &self,
-        _t: f64,
+        t: f64,
         x_left: &[f64],
         lag_left: &[f64],
         lag_right: &[f64],
         x_right: &mut [f64],
     ) -> Result<(), RhsError> {
-        self.model.jump(x_left, lag_left, lag_right, x_right);
+        self.model.jump_at(t, x_left, lag_left, lag_right, x_right);
         Ok(())
     }
 }

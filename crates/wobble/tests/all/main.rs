@@ -39,3 +39,4 @@ mod step_counts;
 mod sweep;
 mod sweep_verdict_only;
 mod tiles;
+mod user_law;
