@@ -14,6 +14,7 @@ mod amplitude;
 mod args;
 mod call;
 mod cols;
+mod controller;
 mod convert;
 mod declared;
 mod design;
@@ -40,6 +41,7 @@ fn _wobble(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<params::PyParams>()?;
     m.add_class::<stability::PyStability>()?;
     m.add_class::<sim::PySimulation>()?;
+    m.add_class::<controller::PyController>()?;
     m.add_class::<grids::PyGrid>()?;
     m.add_class::<grids::PyBasin>()?;
     m.add_class::<nonlinear::PyOrbits>()?;

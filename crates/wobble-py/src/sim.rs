@@ -30,6 +30,8 @@ enum Source {
     Callable(Py<PyAny>),
     /// A previous simulation (continuation).
     Previous(Box<Simulation>),
+    /// A built-in history, for a run with a user law.
+    Builtin(HistoryKind),
 }
 
 /// The first error raised by a Python history, kept until the run returns.
@@ -333,26 +335,47 @@ impl PySimulation {
     }
 }
 
-/// simulate(params, model=None, history=None, options=None) -> Simulation
+/// simulate(params, model=None, history=None, options=None, controller=None) -> Simulation
 ///
 /// `options` are the run's keywords, declared once in the library
-/// (`wobble::simulate::SimOptions`). See the Python wrapper's documentation
-/// (`help(wobble.simulate)`).
+/// (`wobble::simulate::SimOptions`). `controller`: a `wobble.Controller` in place of the
+/// parameters' PD law (`SimProblem::controller`); a callable law's first exception is
+/// raised. See the Python wrapper's documentation (`help(wobble.simulate)`).
 #[pyfunction]
-#[pyo3(signature = (params, model=None, history=None, options=None))]
+#[pyo3(signature = (params, model=None, history=None, options=None, controller=None))]
 pub fn simulate(
     py: Python<'_>,
     params: PyRef<'_, PyParams>,
     model: Option<&str>,
     history: Option<&Bound<'_, PyAny>>,
     options: Option<&Bound<'_, PyDict>>,
+    controller: Option<PyRef<'_, crate::controller::PyController>>,
 ) -> PyResult<PySimulation> {
     guard(|| {
         let kind = params.model_or(model)?;
         let p = params.p;
-        wobble::resolve::reject_delay_without_model(kind, &p, &params.explicit)
-            .map_err(errors::param)?;
+        let failure: Failure = Arc::new(Mutex::new(None));
+        let law = match &controller {
+            Some(c) => {
+                wobble::capability::require_user_law(
+                    wobble::capability::Analysis::Simulate,
+                    kind,
+                    &p,
+                )
+                .map_err(errors::param)?;
+                Some(c.law(p.s_t, &failure)?)
+            }
+            None => None,
+        };
+        if law.is_none() {
+            wobble::resolve::reject_delay_without_model(kind, &p, &params.explicit)
+                .map_err(errors::param)?;
+        }
         let opts: SimOptions = options_from(options, Face::Python)?;
+        // the history of a run with a user law covers its longest lag
+        let longest = law
+            .as_ref()
+            .map_or(p.tau, |l| l.lags().last().copied().unwrap_or(0.0));
         enum H {
             Builtin(HistoryKind, &'static str),
             User(Source, &'static str),
@@ -387,6 +410,11 @@ pub fn simulate(
                 }
             }
         };
+        let h = match (h, &law) {
+            // with a user law every run goes through SimProblem (the law is its option)
+            (H::Builtin(hk, name), Some(_)) => H::User(Source::Builtin(hk), name),
+            (h, _) => h,
+        };
         match h {
             H::Builtin(hk, name) => {
                 let sim = run_watched(py, None, 1, move |_ctl| lib_simulate(kind, &p, &opts, hk))?
@@ -397,17 +425,20 @@ pub fn simulate(
                 })
             }
             H::User(source, name) => {
-                if !(kind.is_delayed() && p.tau > 0.0) {
+                if law.is_none() && !(kind.is_delayed() && p.tau > 0.0) {
                     return Err(ParamError::new_err(format!(
                         "history = {name}: a user history applies to the delayed skater with \
                          tau > 0 (model \"delayed-pd\"); this is model `{kind}` with tau = {}",
                         p.tau
                     )));
                 }
-                let failure: Failure = Arc::new(Mutex::new(None));
                 let ctl = Control::default();
-                let problem = SimProblem::new(kind, &p).options(opts);
+                let mut problem = SimProblem::new(kind, &p).options(opts);
+                if let Some(l) = law {
+                    problem = problem.controller(l);
+                }
                 let problem = match source {
+                    Source::Builtin(hk) => problem.history(History::from(hk)),
                     Source::Callable(f) => problem.history(callable_history(
                         f,
                         kind.state_names_at(&p).len(),
@@ -422,11 +453,10 @@ pub fn simulate(
                             )));
                         }
                         let covered = prev.t_final() - prev.t_start();
-                        if covered < p.tau {
+                        if covered < longest {
                             return Err(ParamError::new_err(format!(
                                 "history: the previous simulation covers {covered} s, less \
-                                 than the delay tau = {} s",
-                                p.tau
+                                 than the delay {longest} s"
                             )));
                         }
                         // in absolute time: the new run starts where the previous one ended

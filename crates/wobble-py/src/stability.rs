@@ -93,24 +93,45 @@ impl PyStability {
     }
 }
 
-/// stability(params, model=None) -> Stability
+/// stability(params, model=None, controller=None) -> Stability
 ///
 /// The linear stability of straight-line motion of `model` (default: `params.model`) at
 /// `params`: the verdict, the rightmost characteristic roots [1/s], the number of unstable
 /// roots, the Hurwitz determinants and every critical value — the numbers of
-/// `wobble stability --json`.
+/// `wobble stability --json`. With `controller` (a terms `wobble.Controller`) the delayed
+/// skater with that law (`wobble::linear::law::stability_with`).
 ///
 /// Raises ParamError for invalid input, AnalysisError when the root finder fails.
 #[pyfunction]
-#[pyo3(signature = (params, model=None))]
+#[pyo3(signature = (params, model=None, controller=None))]
 pub fn stability(
     py: Python<'_>,
     params: PyRef<'_, PyParams>,
     model: Option<&str>,
+    controller: Option<PyRef<'_, crate::controller::PyController>>,
 ) -> PyResult<PyStability> {
     guard(|| {
         let kind = params.model_or(model)?;
         let p = params.p;
+        if let Some(c) = controller {
+            wobble::capability::require_user_law(wobble::capability::Analysis::Stability, kind, &p)
+                .map_err(errors::param)?;
+            if c.is_callable() {
+                return Err(errors::ParamError::new_err(
+                    "controller: a Python callable law has no transfer function C(λ); \
+                     stability takes a terms law, Controller(terms=[(gain, signal, delay), ...])",
+                ));
+            }
+            let law = c.law(p.s_t, &Default::default())?;
+            let s = py
+                .detach(|| linear::law::stability_with(&p, &*law))
+                .map_err(errors::stability)?;
+            return Ok(PyStability {
+                s,
+                case: params.case.clone(),
+                not_compared: Some("a user control law, not the case's".into()),
+            });
+        }
         let s = py
             .detach(|| linear::stability(kind, &p))
             .map_err(errors::stability)?;

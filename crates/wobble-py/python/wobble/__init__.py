@@ -40,6 +40,7 @@ from ._wobble import (
     Amplitude,
     AnalysisError,
     Basin,
+    Controller,
     DesignChart,
     Ensemble,
     FallMap,
@@ -63,6 +64,7 @@ __all__ = [
     "Params",
     "Stability",
     "Simulation",
+    "Controller",
     "Grid",
     "Basin",
     "Orbits",
@@ -188,7 +190,9 @@ def capabilities() -> Dict[str, Any]:
     return json.loads(_wobble.capabilities_json())
 
 
-def stability(params: Params, model: Optional[str] = None) -> Stability:
+def stability(
+    params: Params, model: Optional[str] = None, controller: Optional[Controller] = None
+) -> Stability:
     """The linear stability of straight-line motion.
 
     Parameters
@@ -198,6 +202,12 @@ def stability(params: Params, model: Optional[str] = None) -> Stability:
     model : str, optional
         "self-balancing", "constant-speed", "rigid", "pd" or "delayed-pd"; default
         ``params.model``.
+    controller : Controller, optional
+        A terms law ``Controller(terms=[(gain, signal, delay), ...])`` in place of the
+        parameters' PD law (P, D, tau): the delayed, undamped skater with
+        D(λ) = λ² − α_g² + (α_st² + α_V² θ_h + α_V θ_a λ)·C(λ), C = Σ g λ^j e^(−λ delay)
+        (docs/controllers.md, "User laws"). No critical values or delay margins then (they
+        are the PD law's closed forms). A callable law has no C(λ) and is refused.
 
     Returns
     -------
@@ -217,7 +227,7 @@ def stability(params: Params, model: Optional[str] = None) -> Stability:
     AnalysisError
         The characteristic roots could not be computed.
     """
-    return _wobble.stability(params, model)
+    return _wobble.stability(params, model, controller)
 
 
 @declared("simulate")
@@ -225,6 +235,8 @@ def simulate(
     params: Params,
     model: Optional[str] = None,
     history: History = "straight-line",
+    *,
+    controller: Optional[Controller] = None,
     **options: Any,
 ) -> Simulation:
     """Simulate the nonlinear equations of motion from the initial conditions.
@@ -243,6 +255,14 @@ def simulate(
         the continued run), or a callable ``f(t) -> (x, dx)`` returning the state and its
         time derivative, each a sequence in ``state_names`` order, for t in [−τ, 0]; the run
         starts from the initial conditions of ``params``.
+    controller : Controller, optional
+        A user law in place of the parameters' PD law (the delayed, undamped skater):
+        ``Controller(terms=[(gain, "phi" or "sigma", delay), ...])``, M_c = Σ gain ·
+        signal(t − delay), or ``Controller(law=f, lags=[τ1, τ2, ...])`` with
+        ``f(t, phi, sigma) -> M_c`` [N m], ``phi``/``sigma`` tuples of φ, σ at t − τk. The
+        callable's exceptions (and a value that is not a finite number, as ParamError)
+        are raised; it is called about three times per right-hand-side evaluation (its
+        rate by a central difference), docs/controllers.md gives the cost.
     {options}
 
     The run's options are declared once in the library (``wobble::simulate::SimOptions``):
@@ -266,7 +286,7 @@ def simulate(
         one with a built-in history finishes in the background, as the library offers no
         way to stop it yet.
     """
-    return _wobble.simulate(params, model, history, options)
+    return _wobble.simulate(params, model, history, options, controller)
 
 
 @declared("chart")

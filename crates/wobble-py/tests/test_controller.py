@@ -1,0 +1,106 @@
+"""A user control law (issue 27): wobble.Controller with terms or a callable, in stability
+and simulate, against the built-in PD law and the library's numbers; bad input refused."""
+
+import numpy as np
+import pytest
+
+import wobble
+
+
+@pytest.fixture(scope="module")
+def e1():
+    p = wobble.Params(case="E.1")
+    return p
+
+
+def pd_terms(p, tp, td):
+    return wobble.Controller(terms=[(p.P, "phi", tp), (p.D, "sigma", td)])
+
+
+def test_terms_pd_is_the_builtin_law_bit_for_bit(e1):
+    # the same products as (3.4.1) (p = P/s_t by the same division): the runs agree exactly
+    ref = wobble.simulate(e1, t_end=5.0)
+    sim = wobble.simulate(e1, t_end=5.0, controller=pd_terms(e1, e1.tau, e1.tau))
+    np.testing.assert_array_equal(sim.t, ref.t)
+    np.testing.assert_array_equal(sim.y, ref.y)
+    a = wobble.stability(e1)
+    b = wobble.stability(e1, controller=pd_terms(e1, e1.tau, e1.tau))
+    assert a.verdict == b.verdict and a.unstable_root_count == b.unstable_root_count
+    # another root method for one delay ((3.4.8) vs the several-delays collocation)
+    np.testing.assert_allclose(b.rightmost_roots[:4], a.rightmost_roots[:4], rtol=1e-9, atol=1e-9)
+
+
+def test_terms_with_two_delays_are_tau_p_tau_d(e1):
+    # the same quasi-polynomial as the parameters' separate delays: the same report
+    two = e1.replace(tau_P=0.1, tau_D=0.294)
+    a = wobble.stability(two)
+    b = wobble.stability(e1, controller=pd_terms(e1, 0.1, 0.294))
+    np.testing.assert_array_equal(a.rightmost_roots, b.rightmost_roots)
+    assert a.unstable_root_count == b.unstable_root_count == 0
+
+
+def test_callable_law_equals_the_terms_law(e1):
+    # M_c = P φ(t − τ_P) + D σ(t − τ_D) written in Python: its rate is a central difference
+    # (exact for a linear law but for rounding, ~1e-10 relative), so the runs agree to the
+    # integration tolerance, not bit for bit
+    P, D = e1.P, e1.D
+
+    def law(t, phi, sigma):
+        return P * phi[0] + D * sigma[1]
+
+    c = wobble.Controller(law=law, lags=[0.1, 0.294])
+    assert c.lags == [0.1, 0.294]
+    ref = wobble.simulate(e1, t_end=4.0, controller=pd_terms(e1, 0.1, 0.294), rtol=1e-10, atol=1e-12)
+    sim = wobble.simulate(e1, t_end=4.0, controller=c, rtol=1e-10, atol=1e-12)
+    a, b = ref.sample(401), sim.sample(401)
+    np.testing.assert_allclose(b["phi"], a["phi"], atol=1e-8)
+    np.testing.assert_allclose(b["M_c"], a["M_c"], atol=1e-6)
+
+
+def test_callable_exceptions_propagate(e1):
+    class Boom(Exception):
+        pass
+
+    def law(t, phi, sigma):
+        if t > 0.5:
+            raise Boom("at %.3f" % t)
+        return 0.0
+
+    with pytest.raises(Boom):
+        wobble.simulate(e1, t_end=2.0, controller=wobble.Controller(law=law, lags=[0.2]))
+
+    def nan_law(t, phi, sigma):
+        return float("nan") if t > 0.5 else 0.0
+
+    with pytest.raises(wobble.ParamError, match=r"M_c must be a finite number"):
+        wobble.simulate(e1, t_end=2.0, controller=wobble.Controller(law=nan_law, lags=[0.2]))
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(terms=[]), r"^controller = 0: at least one term"),
+        (dict(terms=[(1.0, "psi", 0.1)]), r"^controller term 0 signal = \"psi\""),
+        (dict(terms=[(1.0, "phi", -0.1)]), r"^controller term 0 delay = -0.1"),
+        (dict(terms=[(float("inf"), "phi", 0.1)]), r"^controller term 0 gain = inf"),
+        (dict(terms=[(1.0, "sigma_dot", 0.1)]), r"acceleration feedback makes the skater"),
+        (dict(terms=[(1.0, "phi")]), r"^controller term 0 = \(1.0, 'phi'\)"),
+        (dict(law=lambda t, f, s: 0.0), r"^lags: a callable law needs its lags"),
+        (dict(law=lambda t, f, s: 0.0, lags=[0.2, 0.1]), r"^lags\[1\] = 0.1"),
+        (dict(), r"^controller: give terms"),
+    ],
+)
+def test_bad_controllers_are_refused_in_one_line(kwargs, match):
+    with pytest.raises(wobble.ParamError, match=match) as e:
+        wobble.Controller(**kwargs)
+    assert "\n" not in str(e.value)
+
+
+def test_analyses_that_do_not_take_a_law_refuse(e1):
+    c = wobble.Controller(law=lambda t, f, s: 0.0, lags=[0.2])
+    with pytest.raises(wobble.ParamError, match=r"no transfer function"):
+        wobble.stability(e1, controller=c)
+    with pytest.raises(wobble.ParamError, match=r"^simulate: model pd: a user control law"):
+        wobble.simulate(e1, model="pd", controller=pd_terms(e1, 0.1, 0.2))
+    with pytest.raises(wobble.ParamError, match=r"^tau_P = 0.1: a user control law replaces"):
+        wobble.simulate(e1.replace(tau_P=0.1), controller=pd_terms(e1, 0.1, 0.2))
