@@ -15,8 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::sync::{Arc, Mutex};
 use wobble::controller::{
-    Controller, LawError, Sensed, SharedController, Signal, Term, TermsLaw, MAX_LAGS,
-    MAX_TERMS,
+    Controller, LawError, Sensed, SharedController, Signal, Term, TermsLaw, MAX_LAGS, MAX_TERMS,
 };
 
 /// The first error raised by a Python law, kept until the run returns.
@@ -132,9 +131,7 @@ impl PyController {
                         )));
                     }
                     if k > 0 && l <= lags[k - 1] {
-                        return Err(bad(format!(
-                            "lags[{k}] = {l}: lags ascending and distinct"
-                        )));
+                        return Err(bad(format!("lags[{k}] = {l}: lags ascending and distinct")));
                     }
                 }
                 Ok(PyController {
@@ -145,7 +142,7 @@ impl PyController {
                 })
             }
             (Some(_), Some(_)) => Err(bad(
-                "controller: give terms or law (with lags), not both".into(),
+                "controller: give terms or law (with lags), not both".into()
             )),
             (None, None) => Err(bad(
                 "controller: give terms=[(gain, signal, delay), ...] or law=callable with \
@@ -159,7 +156,11 @@ impl PyController {
     #[getter]
     fn terms(&self) -> Option<Vec<(f64, &'static str, f64)>> {
         match &self.law {
-            Law::Terms(t) => Some(t.iter().map(|t| (t.gain, t.signal.name(), t.delay)).collect()),
+            Law::Terms(t) => Some(
+                t.iter()
+                    .map(|t| (t.gain, t.signal.name(), t.delay))
+                    .collect(),
+            ),
             Law::Callable { .. } => None,
         }
     }

@@ -1,11 +1,17 @@
 //! The skater's own controller through the public API (issue 27, docs/controllers-distributed.md):
 //! the delayed PD law seen through a gamma kernel and a uniform window, its transfer
 //! function C(λ), the critical mean delay of each against the fixed delay, and a run with a
-//! torque limit.
+//! torque limit; then user laws through the `Controller` trait: a three-term linear law
+//! and a nonlinear one (PD with a cubic stiffening).
 //!
 //! `cargo run --release -p wobble --example own_controller`
 
-use wobble::controller::{Kernel, Saturation};
+use num_complex::Complex64;
+use std::sync::Arc;
+use wobble::controller::{
+    Controller, Kernel, LawError, Saturation, Sensed, Signal, Term, TermsLaw,
+};
+use wobble::linear::law::stability_with;
 use wobble::linear::stability;
 use wobble::simulate::{Ending, SimProblem};
 use wobble::{cases, ModelKind, Params};
@@ -116,6 +122,102 @@ pub fn main() -> Result<()> {
                 Ending::Fell { t } => format!("falls at t = {t:.3} s"),
                 e => e.name().to_string(),
             }
+        );
+    }
+    user_laws(&e1)
+}
+
+/// A law of your own: PD through one delay with a cubic stiffening k φ(t − τ)³ — a
+/// nonlinear torque the trait's `torque` gives, its linear part C(λ) = (p + dλ) e^{−λτ}
+/// (the cubic has none) the one the linear analysis sees.
+#[derive(Debug)]
+struct Stiffening {
+    p: f64,
+    d: f64,
+    k: f64,
+    tau: f64,
+}
+
+impl Controller for Stiffening {
+    fn describe(&self) -> String {
+        format!("PD with a cubic stiffening k = {}", self.k)
+    }
+    fn transfer(&self, l: Complex64) -> (Complex64, Complex64) {
+        let e = (-l * self.tau).exp();
+        let g = self.p + self.d * l;
+        (g * e, self.d * e - self.tau * g * e)
+    }
+    fn quasi_polynomial(&self) -> Option<Vec<(Vec<f64>, f64)>> {
+        Some(vec![(vec![self.p, self.d], self.tau)])
+    }
+    fn lags(&self) -> Vec<f64> {
+        vec![self.tau]
+    }
+    fn torque(&self, _t: f64, at: &[Sensed]) -> std::result::Result<f64, LawError> {
+        let s = at[0];
+        Ok(self.p * s.phi + self.d * s.sigma + self.k * s.phi.powi(3))
+    }
+    // the rate is left to the trait's default: a central difference along the lagged motion
+}
+
+/// The user laws of issue 27: a three-term linear law (a slower second position loop on
+/// top of separate delays) through stability and simulate, and the stiffening law above.
+fn user_laws(e1: &Params) -> Result<()> {
+    println!("user laws (E.1's plant, P = 50 N m, D = 20 N m s):");
+    for slow in [0.0, 40.0, 100.0] {
+        let law = TermsLaw::from_torque_gains(
+            &[
+                Term {
+                    gain: e1.P,
+                    signal: Signal::Phi,
+                    delay: 0.12,
+                },
+                Term {
+                    gain: e1.D,
+                    signal: Signal::Sigma,
+                    delay: 0.25,
+                },
+                Term {
+                    gain: slow,
+                    signal: Signal::Phi,
+                    delay: 0.6,
+                },
+            ],
+            e1.s_t,
+        )?;
+        let s = stability_with(e1, &law)?;
+        let mut p = *e1;
+        p.initial.sigma = 0.01;
+        let sim = SimProblem::new(ModelKind::DelayedPd, &p)
+            .t_end(10.0)
+            .controller(Arc::new(law.clone()))
+            .solve()?;
+        println!(
+            "  {}: {}, rightmost root {:.4}, unstable roots {:?}; simulated: {}",
+            law.describe(),
+            s.verdict.name(),
+            s.rightmost_roots[0],
+            s.unstable_root_count,
+            sim.outcome().label()
+        );
+    }
+    let mut p = *e1;
+    p.initial.sigma = 0.5;
+    for k in [0.0, 20.0] {
+        let law = Stiffening {
+            p: e1.P / e1.s_t,
+            d: e1.D / e1.s_t,
+            k,
+            tau: e1.tau,
+        };
+        let sim = SimProblem::new(ModelKind::DelayedPd, &p)
+            .t_end(10.0)
+            .controller(Arc::new(law))
+            .solve()?;
+        println!(
+            "  PD + cubic k = {k}: σ(0) = 0.5 rad/s, max |φ| = {:.4} rad, {}",
+            sim.max_abs_phi(),
+            sim.outcome().label()
         );
     }
     Ok(())

@@ -58,6 +58,14 @@
 //! near φ = 0 (locally p = 0, where D(0) = −α_g² < 0: the skater drifts until he senses
 //! the tilt), so the linear verdict describes the motion once |φ| ≥ φ₀ only —
 //! [`ControlLaw::limits_note`] says so in the stability report.
+//!
+//! # Any law
+//! The [`Controller`] trait (module `law`) is the one definition of a law of the lagged
+//! states: its lags, its torque and rate, and C(λ) (with C as a quasi-polynomial where it
+//! is one); [`ControlLaw`] implements it, [`TermsLaw`] (module `terms`) is the linear law
+//! m_c = Σ g_k s_k(t − τ_k) of issue 27. [`crate::linear::law::stability_with`] and
+//! [`crate::simulate::SimProblem::controller`] take any implementor;
+//! [`crate::capability::takes_user_law`] says which analyses do.
 
 mod law;
 mod terms;
