@@ -363,6 +363,7 @@ pub fn simulate(
                     &p,
                 )
                 .map_err(errors::param)?;
+                wobble::controller::user_law_params(&p).map_err(errors::param)?;
                 Some(c.law(p.s_t, &failure)?)
             }
             None => None,
