@@ -147,7 +147,7 @@ pub struct Controlled {
     /// A user law ([`crate::controller::Controller`], [`Controlled::with_law`]) that replaces
     /// the built-in one: its lags (ascending, 0 the present) and which of them the solver
     /// delays (the positive ones, in `lag` blocks in this order).
-    pub(crate) user: Option<UserLaw>,
+    pub(crate) user: Option<Box<UserLaw>>,
 }
 
 /// A user law in the model: the law, its lags and whether each reads σ̇.
@@ -284,7 +284,7 @@ impl Controlled {
                 "a law that reads σ without delay makes its torque's rate read σ̇(t) itself                  (an implicit equation, as the PD skater's (3.3.5)): give σ terms a delay > 0                  (φ terms may have delay 0)",
             ));
         }
-        m.user = Some(UserLaw { law, lags, neutral });
+        m.user = Some(Box::new(UserLaw { law, lags, neutral }));
         Ok(m)
     }
 
