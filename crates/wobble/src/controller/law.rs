@@ -154,7 +154,7 @@ impl Controller for super::ControlLaw {
         }
     }
 
-    /// [τ], or the distinct ones of τ_P, τ_D ascending; empty for a distributed delay, whose
+    /// \[τ\], or the distinct ones of τ_P, τ_D ascending; empty for a distributed delay, whose
     /// torque is the state of a filter ([`super::ControlLaw::extra_states`]).
     fn lags(&self) -> Vec<f64> {
         match self.delay {
