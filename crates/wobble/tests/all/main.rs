@@ -40,3 +40,4 @@ mod step_counts;
 mod sweep;
 mod sweep_verdict_only;
 mod tiles;
+mod user_law;
