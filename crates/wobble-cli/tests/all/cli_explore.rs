@@ -139,14 +139,25 @@ fn exposed_host_warns() {
 /// exposure warning.
 #[test]
 fn localhost_is_the_loopback_host_and_names_are_refused() {
-    let (code, _, err) = common::wobble(&["explore", "--host", "localhost", "--port", "1", "--workers", "0"]);
+    let (code, _, err) = common::wobble(&[
+        "explore",
+        "--host",
+        "localhost",
+        "--port",
+        "1",
+        "--workers",
+        "0",
+    ]);
     assert_eq!(code, 2, "{err}");
     assert!(!err.contains("not a loopback address"), "{err}");
     assert!(err.contains("--workers 0"), "{err}");
     let (code, _, err) = common::wobble(&["explore", "--host", "example.org", "--port", "1"]);
     assert_eq!(code, 2, "{err}");
     assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
-    assert!(err.contains("example.org") && err.contains("or localhost"), "{err}");
+    assert!(
+        err.contains("example.org") && err.contains("or localhost"),
+        "{err}"
+    );
 }
 
 /// `--workers` beyond 4 per core is refused before binding, on one line naming the limit,
