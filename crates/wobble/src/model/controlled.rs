@@ -84,7 +84,7 @@ pub type TorqueFn = Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync>;
 /// How the skater produces the control torque M_c between himself and the board.
 #[derive(Clone)]
 #[non_exhaustive]
-pub enum Controller {
+pub enum TorqueSource {
     /// Rigid connection β = φ, m_c = S(φ) (3.2.1)–(3.2.2): reproduces (2.2.9).
     Rigid,
     /// PD control M_c = P φ + D φ̇ (3.3.1).
@@ -95,18 +95,18 @@ pub enum Controller {
     Prescribed(TorqueFn),
 }
 
-impl std::fmt::Debug for Controller {
+impl std::fmt::Debug for TorqueSource {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
-            Controller::Rigid => "Rigid",
-            Controller::Pd => "Pd",
-            Controller::DelayedPd => "DelayedPd",
-            Controller::Prescribed(_) => "Prescribed(..)",
+            TorqueSource::Rigid => "Rigid",
+            TorqueSource::Pd => "Pd",
+            TorqueSource::DelayedPd => "DelayedPd",
+            TorqueSource::Prescribed(_) => "Prescribed(..)",
         })
     }
 }
 
-/// The controlled board (3.1.18) with a skater torque given by a [`Controller`].
+/// The controlled board (3.1.18) with a skater torque given by a [`TorqueSource`].
 /// State (σ, φ, X, Y, ψ).
 ///
 /// All controllers share the form σ̇ = F₀(φ, β, m_c) + F₁(φ, β) ν of (3.1.18a), where
@@ -137,7 +137,7 @@ pub struct Controlled {
     pub(crate) delays: Option<(f64, f64)>,
     /// ε = c_t/s_t \[s\], the board's relaxation time; 0: the thesis's undamped board.
     pub(crate) eps: f64,
-    pub(crate) controller: Controller,
+    pub(crate) controller: TorqueSource,
     /// The delayed skater's control law ([`crate::controller`]): its p, d and delay are
     /// those above; with a distributed delay or limits the torque comes from it.
     pub(crate) law: ControlLaw,
@@ -160,12 +160,12 @@ pub(crate) struct UserLaw {
 
 impl Controlled {
     /// The controlled board at validated parameters; needs s_t > 0 (m_c = M_c/s_t).
-    pub fn new(params: &Params, controller: Controller) -> Result<Self, ModelError> {
+    pub fn new(params: &Params, controller: TorqueSource) -> Result<Self, ModelError> {
         if params.s_t <= 0.0 {
             return Err(ModelError::NeedsSpring { s_t: params.s_t });
         }
         let delays = match controller {
-            Controller::DelayedPd => params.separate_delays(),
+            TorqueSource::DelayedPd => params.separate_delays(),
             _ => None,
         };
         if let Some((tp, td)) = delays {
@@ -192,7 +192,7 @@ impl Controlled {
             }
         }
         let law = params.control_law()?;
-        let plain = !matches!(controller, Controller::DelayedPd)
+        let plain = !matches!(controller, TorqueSource::DelayedPd)
             || (!law.is_distributed() && !law.limits.any());
         if !plain && params.c_t > 0.0 {
             return Err(ModelError::Param(ParamError::OutOfRange {
@@ -231,7 +231,7 @@ impl Controlled {
     /// the law reads σ̇ (the torque's rate would read σ̇(t) itself: an implicit equation).
     pub fn with_law(params: &Params, law: SharedController) -> Result<Self, ModelError> {
         crate::controller::user_law_params(params)?;
-        let mut m = Controlled::new(params, Controller::DelayedPd)?;
+        let mut m = Controlled::new(params, TorqueSource::DelayedPd)?;
         let lags = law.lags();
         let bad = |field: &str, value: f64, allowed: &str| {
             ModelError::Param(ParamError::OutOfRange {
@@ -384,7 +384,7 @@ impl Controlled {
     /// chain, the window's torque μ); 0 otherwise.
     fn extra(&self) -> usize {
         match self.controller {
-            Controller::DelayedPd => self.law.extra_states(),
+            TorqueSource::DelayedPd => self.law.extra_states(),
             _ => 0,
         }
     }
@@ -393,7 +393,7 @@ impl Controlled {
     /// where the window starts at the present.
     fn window_lags(&self) -> Option<(Option<f64>, f64)> {
         match (&self.controller, self.law.delay) {
-            (Controller::DelayedPd, Delay::Window { tau, width }) => {
+            (TorqueSource::DelayedPd, Delay::Window { tau, width }) => {
                 let near = tau - 0.5 * width;
                 Some(((near > 0.0).then_some(near), tau + 0.5 * width))
             }
@@ -505,7 +505,7 @@ impl Controlled {
     /// Whether the trucks are damped (c_t > 0) and β is a state (every controller but the
     /// rigid connection, where β = φ).
     pub fn board_is_state(&self) -> bool {
-        self.eps > 0.0 && !matches!(self.controller, Controller::Rigid)
+        self.eps > 0.0 && !matches!(self.controller, TorqueSource::Rigid)
     }
 
     /// The board's relaxation time ε = c_t/s_t \[s\] (0 without damping).
@@ -537,7 +537,7 @@ impl Controlled {
     }
 
     /// The controller.
-    pub fn controller(&self) -> &Controller {
+    pub fn torque_source(&self) -> &TorqueSource {
         &self.controller
     }
 
@@ -581,11 +581,11 @@ impl Controlled {
             return Ok((m, Some(dm)));
         }
         Ok(match &self.controller {
-            Controller::Rigid if self.eps > 0.0 => {
+            TorqueSource::Rigid if self.eps > 0.0 => {
                 // ṁ_c is not needed: β = φ and ν = σ exactly
                 (self.c.spring.torque(phi) + self.eps * sigma, None)
             }
-            Controller::Rigid => {
+            TorqueSource::Rigid => {
                 let m = self.c.spring.torque(phi);
                 // ν = σ exactly; ṁ_c = S′(φ) σ
                 let dm = match self.c.spring {
@@ -594,17 +594,17 @@ impl Controlled {
                 };
                 (m, Some(dm))
             }
-            Controller::Pd => (self.p * phi + self.d * sigma, None),
-            Controller::DelayedPd if self.eps > 0.0 => {
+            TorqueSource::Pd => (self.p * phi + self.d * sigma, None),
+            TorqueSource::DelayedPd if self.eps > 0.0 => {
                 // retarded: ṁ_c (with σ̇(t − τ)) is not needed
                 let lag = lag.ok_or(ModelError::MissingLag)?;
                 (self.p * lag.x[1] + self.d * lag.x[0], None)
             }
-            Controller::DelayedPd if self.extra() > 0 => {
+            TorqueSource::DelayedPd if self.extra() > 0 => {
                 let (m, dm) = self.kernel_torque(x, lag, None)?;
                 (m, Some(dm))
             }
-            Controller::DelayedPd if !self.plain && self.delays.is_some() => {
+            TorqueSource::DelayedPd if !self.plain && self.delays.is_some() => {
                 let lag = lag.ok_or(ModelError::MissingLag)?;
                 let n = self.dim();
                 if lag.x.len() < 2 * n || lag.dx.len() < 2 * n {
@@ -614,12 +614,12 @@ impl Controlled {
                 let (m, dm) = self.limited(lp[1], lp[0], ld[0], dld[0]);
                 (m, Some(dm))
             }
-            Controller::DelayedPd if !self.plain => {
+            TorqueSource::DelayedPd if !self.plain => {
                 let lag = lag.ok_or(ModelError::MissingLag)?;
                 let (m, dm) = self.limited(lag.x[1], lag.x[0], lag.x[0], lag.dx[0]);
                 (m, Some(dm))
             }
-            Controller::DelayedPd if self.delays.is_some() => {
+            TorqueSource::DelayedPd if self.delays.is_some() => {
                 // separate delays: the lag holds x(t − τ_P), then x(t − τ_D); ṁ_c =
                 // p σ(t − τ_P) + d σ̇(t − τ_D), the τ_D lag's derivative the neutral term
                 let lag = lag.ok_or(ModelError::MissingLag)?;
@@ -633,7 +633,7 @@ impl Controlled {
                     Some(self.p * lp[0] + self.d * dld[0]),
                 )
             }
-            Controller::DelayedPd => {
+            TorqueSource::DelayedPd => {
                 let lag = lag.ok_or(ModelError::MissingLag)?;
                 let (sig_t, phi_t, dsig_t) = (lag.x[0], lag.x[1], lag.dx[0]);
                 (
@@ -641,7 +641,7 @@ impl Controlled {
                     Some(self.p * sig_t + self.d * dsig_t),
                 )
             }
-            Controller::Prescribed(f) => {
+            TorqueSource::Prescribed(f) => {
                 let (mc, dmc) = f(t);
                 if !mc.is_finite() || !dmc.is_finite() {
                     return Err(ModelError::NotFinite {
@@ -665,9 +665,9 @@ impl Controlled {
 impl EquationsOfMotion for Controlled {
     fn kind(&self) -> ModelKind {
         match self.controller {
-            Controller::Rigid | Controller::Prescribed(_) => ModelKind::Rigid,
-            Controller::Pd => ModelKind::Pd,
-            Controller::DelayedPd => ModelKind::DelayedPd,
+            TorqueSource::Rigid | TorqueSource::Prescribed(_) => ModelKind::Rigid,
+            TorqueSource::Pd => ModelKind::Pd,
+            TorqueSource::DelayedPd => ModelKind::DelayedPd,
         }
     }
 
@@ -682,8 +682,8 @@ impl EquationsOfMotion for Controlled {
             return 0.0; // the gamma chain: an ODE
         }
         match (&self.controller, self.delays) {
-            (Controller::DelayedPd, Some((tp, td))) => tp.max(td),
-            (Controller::DelayedPd, None) => self.tau,
+            (TorqueSource::DelayedPd, Some((tp, td))) => tp.max(td),
+            (TorqueSource::DelayedPd, None) => self.tau,
             _ => 0.0,
         }
     }
@@ -715,7 +715,7 @@ impl EquationsOfMotion for Controlled {
     /// The delayed skater's torque reads σ, φ (and σ′) at t − τ: the first two components.
     fn lag_components(&self) -> usize {
         match self.controller {
-            Controller::DelayedPd => 2,
+            TorqueSource::DelayedPd => 2,
             _ => self.dim(),
         }
     }
@@ -822,7 +822,7 @@ impl EquationsOfMotion for Controlled {
         if self.board_is_state() {
             let beta = match (i.beta, &self.controller) {
                 (Some(b), _) => b,
-                (None, Controller::DelayedPd) => 0.0, // straight-line history: M_c(0) = 0
+                (None, TorqueSource::DelayedPd) => 0.0, // straight-line history: M_c(0) = 0
                 (None, _) => self.balanced_tilt(0.0, &x, None),
             };
             x.push(beta);
@@ -831,7 +831,7 @@ impl EquationsOfMotion for Controlled {
     }
 
     fn states_jump(&self) -> bool {
-        matches!(self.controller, Controller::DelayedPd)
+        matches!(self.controller, TorqueSource::DelayedPd)
     }
 
     /// At rest the damper is idle (β̇ = 0), so the board's balance M_c = s_t S(β) + c_t β̇

@@ -4,10 +4,10 @@
 //! |---|---|---|
 //! | [`SelfBalancing`] (`self-balancing`) | (2.1.38) with (2.1.37), errata applied | (ρ̃, σ, φ, X, Y, ψ) |
 //! | [`ConstantSpeed`] (`constant-speed`) | (2.2.9), errata applied | (σ, φ, X, Y, ψ) |
-//! | [`Controlled`] with [`Controller::Rigid`] (`rigid`) | (3.1.18) with m_c = S(φ) (3.2.2) | (σ, φ, X, Y, ψ) |
-//! | [`Controlled`] with [`Controller::Pd`] (`pd`) | (3.3.5)–(3.3.7) | (σ, φ, X, Y, ψ) |
-//! | [`Controlled`] with [`Controller::DelayedPd`] (`delayed-pd`) | (3.4.3), neutral | (σ, φ, X, Y, ψ) |
-//! | [`Controlled`] with [`Controller::Prescribed`] | (3.1.18) with any M_c(t) | (σ, φ, X, Y, ψ) |
+//! | [`Controlled`] with [`TorqueSource::Rigid`] (`rigid`) | (3.1.18) with m_c = S(φ) (3.2.2) | (σ, φ, X, Y, ψ) |
+//! | [`Controlled`] with [`TorqueSource::Pd`] (`pd`) | (3.3.5)–(3.3.7) | (σ, φ, X, Y, ψ) |
+//! | [`Controlled`] with [`TorqueSource::DelayedPd`] (`delayed-pd`) | (3.4.3), neutral | (σ, φ, X, Y, ψ) |
+//! | [`Controlled`] with [`TorqueSource::Prescribed`] | (3.1.18) with any M_c(t) | (σ, φ, X, Y, ψ) |
 //!
 //! Every closed form here is checked against a first-principles Appell–Gibbs derivation
 //! in [`crate::mechanics`] (tests in `tests/all/equations_of_motion.rs`).
@@ -15,7 +15,7 @@
 mod controlled;
 mod self_balancing;
 
-pub use controlled::{ConstantSpeed, Controlled, Controller, TorqueFn};
+pub use controlled::{ConstantSpeed, Controlled, TorqueFn, TorqueSource};
 pub use self_balancing::SelfBalancing;
 
 use crate::error::{ModelError, ParamError};
@@ -241,10 +241,10 @@ impl ModelKind {
         Ok(match self {
             ModelKind::SelfBalancing => AnyModel::SelfBalancing(SelfBalancing::new(params)),
             ModelKind::ConstantSpeed => AnyModel::ConstantSpeed(ConstantSpeed::new(params)),
-            ModelKind::Rigid => AnyModel::Controlled(Controlled::new(params, Controller::Rigid)?),
-            ModelKind::Pd => AnyModel::Controlled(Controlled::new(params, Controller::Pd)?),
+            ModelKind::Rigid => AnyModel::Controlled(Controlled::new(params, TorqueSource::Rigid)?),
+            ModelKind::Pd => AnyModel::Controlled(Controlled::new(params, TorqueSource::Pd)?),
             ModelKind::DelayedPd => {
-                AnyModel::Controlled(Controlled::new(params, Controller::DelayedPd)?)
+                AnyModel::Controlled(Controlled::new(params, TorqueSource::DelayedPd)?)
             }
         })
     }

@@ -121,12 +121,12 @@ pub use skater_normal_form::*;
 mod tests {
     use super::field::{Field, FieldValue};
     use super::floquet;
-    use crate::model::{Controlled, Controller, EquationsOfMotion, Lag};
+    use crate::model::{Controlled, EquationsOfMotion, Lag, TorqueSource};
 
     #[test]
     fn field_matches_the_model_rhs_and_its_partials() {
         let p = crate::cases::get("E.4").unwrap().params;
-        let m = Controlled::new(&p, Controller::DelayedPd).unwrap();
+        let m = Controlled::new(&p, TorqueSource::DelayedPd).unwrap();
         let f = Field::new(&m);
         for &(phi, pt, st, sd) in &[(0.1, -0.05, 0.3, 1.2), (-0.7, 0.4, -0.9, -2.0)] {
             let mut dx = [0.0; 5];

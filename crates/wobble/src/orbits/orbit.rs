@@ -4,7 +4,7 @@ use super::error::{invalid, OrbitError};
 use super::field::Field;
 use super::options::OrbitOptions;
 use super::{floquet, fourier};
-use crate::model::{Controlled, Controller};
+use crate::model::{Controlled, TorqueSource};
 use crate::params::Params;
 use crate::simulate::SimError;
 use num_complex::Complex64;
@@ -20,7 +20,7 @@ pub(super) fn field_of(p: &Params) -> Result<Field, OrbitError> {
             "periodic orbits of the delayed skater need a reflex delay τ > 0 s",
         ));
     }
-    let m = Controlled::new(p, Controller::DelayedPd)?;
+    let m = Controlled::new(p, TorqueSource::DelayedPd)?;
     Ok(Field::new(&m))
 }
 

@@ -5,7 +5,7 @@ use super::history::{eval_past, History, Past};
 use super::options::SimError;
 use super::problem::SimProblem;
 use crate::energy;
-use crate::model::{AnyModel, Controller, EquationsOfMotion, Lag, ModelKind};
+use crate::model::{AnyModel, EquationsOfMotion, Lag, ModelKind, TorqueSource};
 use crate::params::Params;
 use wobble_ode::{EventHit, Solution, Stats};
 
@@ -207,7 +207,7 @@ impl Simulation {
         } else {
             0
         };
-        let pd = matches!(&self.model, AnyModel::Controlled(m) if matches!(m.controller(), Controller::Pd));
+        let pd = matches!(&self.model, AnyModel::Controlled(m) if matches!(m.torque_source(), TorqueSource::Pd));
         fall + usize::from(pd)
     }
 

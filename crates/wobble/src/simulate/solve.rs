@@ -11,7 +11,7 @@ use super::run::{energy_of, Ending, Simulation};
 use super::system::{MultiSystem, System};
 use crate::error::ModelError;
 use crate::groups::Groups;
-use crate::model::{AnyModel, Controlled, Controller, EquationsOfMotion, Lag};
+use crate::model::{AnyModel, Controlled, EquationsOfMotion, Lag, TorqueSource};
 use std::f64::consts::FRAC_PI_2;
 use wobble_fmt::num;
 use wobble_ode::{solve_neutral, solve_ode, Method, Solution};
@@ -423,7 +423,7 @@ fn pd_model(model: &AnyModel) -> Option<&Controlled> {
     match model {
         // on damped trucks the PD skater's equation is explicit: no singular surface
         AnyModel::Controlled(m)
-            if matches!(m.controller(), Controller::Pd) && m.board_time_constant() == 0.0 =>
+            if matches!(m.torque_source(), TorqueSource::Pd) && m.board_time_constant() == 0.0 =>
         {
             Some(m)
         }

@@ -11,7 +11,7 @@ use rand::Rng;
 use std::sync::Arc;
 use wobble::linear::{self, jacobian, Verdict};
 use wobble::mechanics::{self, Control};
-use wobble::model::{Controlled, Controller, EquationsOfMotion, Lag};
+use wobble::model::{Controlled, EquationsOfMotion, Lag, TorqueSource};
 use wobble::simulate::SimProblem;
 use wobble::{model, ModelKind, Params};
 use wobble_spectrum::{
@@ -68,9 +68,9 @@ fn c_t_is_a_validated_parameter() {
 fn damped_equations_match_appell_gibbs() {
     let f: model::TorqueFn = Arc::new(|t: f64| (40.0 * (3.0 * t).sin(), 120.0 * (3.0 * t).cos()));
     for (seed, controller) in [
-        (11, Controller::Pd),
-        (12, Controller::DelayedPd),
-        (13, Controller::Prescribed(f)),
+        (11, TorqueSource::Pd),
+        (12, TorqueSource::DelayedPd),
+        (13, TorqueSource::Prescribed(f)),
     ] {
         let mut r = rng(seed);
         let mut worst: f64 = 0.0;
@@ -97,13 +97,13 @@ fn damped_equations_match_appell_gibbs() {
             };
             m.rhs(0.3, &x, Some(lag), &mut dx).unwrap();
             let control = match &controller {
-                Controller::Pd => Control::Pd,
-                Controller::DelayedPd => Control::DelayedPd {
+                TorqueSource::Pd => Control::Pd,
+                TorqueSource::DelayedPd => Control::DelayedPd {
                     sigma_lag: lag_x[0],
                     phi_lag: lag_x[1],
                     sigma_dot_lag: lag_dx[0],
                 },
-                Controller::Prescribed(f) => {
+                TorqueSource::Prescribed(f) => {
                     let (m_c, m_c_dot) = f(0.3);
                     Control::Prescribed { m_c, m_c_dot }
                 }
@@ -128,7 +128,7 @@ fn damped_equations_match_appell_gibbs() {
         let mut p = random_params(&mut r);
         p.c_t = 10f64.powf(r.gen_range(-2.0..1.5));
         let x = random_state5(&mut r);
-        let m = Controlled::new(&p, Controller::Rigid).unwrap();
+        let m = Controlled::new(&p, TorqueSource::Rigid).unwrap();
         assert_eq!(m.dim(), 5);
         let mut dx = [0.0; 5];
         m.rhs(0.0, &x, None, &mut dx).unwrap();
@@ -153,7 +153,7 @@ fn damped_linearisation_and_characteristic_function() {
         let mut p = random_params(&mut r);
         p.c_t = 10f64.powf(r.gen_range(-1.5..1.0));
         p.tau = r.gen_range(0.05..0.8);
-        let m = Controlled::new(&p, Controller::DelayedPd).unwrap();
+        let m = Controlled::new(&p, TorqueSource::DelayedPd).unwrap();
         let (a, b, c) = jacobian::linearise(&m, &p).unwrap();
         let l = jacobian::linearisation_delayed_pd_damped(&p).unwrap();
         let scale = 1.0 + l.j.max_abs().max(l.t0.max_abs());

@@ -10,7 +10,7 @@ use common::*;
 use rand::Rng;
 use std::sync::Arc;
 use wobble::mechanics::{self, Control};
-use wobble::model::{Controlled, Controller, EquationsOfMotion, Lag};
+use wobble::model::{Controlled, EquationsOfMotion, Lag, TorqueSource};
 use wobble::{model, Params};
 
 const N: usize = 1500;
@@ -78,7 +78,7 @@ fn constant_speed_matches_appell_gibbs() {
     worst("constant-speed (2.2.9)", &errs);
 }
 
-fn check_controller(seed: u64, controller: Controller, label: &str) {
+fn check_controller(seed: u64, controller: TorqueSource, label: &str) {
     let mut r = rng(seed);
     let mut errs = Vec::new();
     let mut skipped = 0;
@@ -88,7 +88,7 @@ fn check_controller(seed: u64, controller: Controller, label: &str) {
         let lag_x = random_state5(&mut r);
         let lag_dx = [r.gen_range(-20.0..20.0), lag_x[0], 0.0, 0.0, 0.0];
         let m = Controlled::new(&p, controller.clone()).unwrap();
-        if matches!(controller, Controller::Pd) && m.pd_b(x[1], x[0]).abs() < 1e-3 {
+        if matches!(controller, TorqueSource::Pd) && m.pd_b(x[1], x[0]).abs() < 1e-3 {
             skipped += 1;
             continue;
         }
@@ -99,14 +99,14 @@ fn check_controller(seed: u64, controller: Controller, label: &str) {
         let mut dx = [0.0; 5];
         m.rhs(0.3, &x, Some(lag), &mut dx).unwrap();
         let control = match &controller {
-            Controller::Rigid => Control::Rigid,
-            Controller::Pd => Control::Pd,
-            Controller::DelayedPd => Control::DelayedPd {
+            TorqueSource::Rigid => Control::Rigid,
+            TorqueSource::Pd => Control::Pd,
+            TorqueSource::DelayedPd => Control::DelayedPd {
                 sigma_lag: lag_x[0],
                 phi_lag: lag_x[1],
                 sigma_dot_lag: lag_dx[0],
             },
-            Controller::Prescribed(f) => {
+            TorqueSource::Prescribed(f) => {
                 let (m_c, m_c_dot) = f(0.3);
                 Control::Prescribed { m_c, m_c_dot }
             }
@@ -123,17 +123,17 @@ fn check_controller(seed: u64, controller: Controller, label: &str) {
 
 #[test]
 fn rigid_matches_appell_gibbs() {
-    check_controller(3, Controller::Rigid, "rigid (3.1.18) with (3.2.2)");
+    check_controller(3, TorqueSource::Rigid, "rigid (3.1.18) with (3.2.2)");
 }
 
 #[test]
 fn pd_matches_appell_gibbs() {
-    check_controller(4, Controller::Pd, "pd (3.3.5)-(3.3.7)");
+    check_controller(4, TorqueSource::Pd, "pd (3.3.5)-(3.3.7)");
 }
 
 #[test]
 fn delayed_pd_matches_appell_gibbs() {
-    check_controller(5, Controller::DelayedPd, "delayed-pd (3.4.3)");
+    check_controller(5, TorqueSource::DelayedPd, "delayed-pd (3.4.3)");
 }
 
 #[test]
@@ -141,7 +141,7 @@ fn prescribed_torque_matches_appell_gibbs() {
     let f: model::TorqueFn = Arc::new(|t: f64| (40.0 * (3.0 * t).sin(), 120.0 * (3.0 * t).cos()));
     check_controller(
         6,
-        Controller::Prescribed(f),
+        TorqueSource::Prescribed(f),
         "controlled (3.1.18), prescribed M_c(t)",
     );
 }
@@ -153,7 +153,7 @@ fn rigid_control_reproduces_constant_speed() {
     for _ in 0..N {
         let p = random_params(&mut r);
         let x = random_state5(&mut r);
-        let rigid = Controlled::new(&p, Controller::Rigid).unwrap();
+        let rigid = Controlled::new(&p, TorqueSource::Rigid).unwrap();
         let free = model::ConstantSpeed::new(&p);
         let (mut a, mut b) = ([0.0; 5], [0.0; 5]);
         rigid.rhs(0.0, &x, None, &mut a).unwrap();
@@ -343,7 +343,7 @@ fn pd_singularity_is_an_error_not_nan() {
     let mut p = Params::default();
     let g = wobble::Groups::new(&p);
     p.D = -p.s_t / (g.alpha_V * g.theta_a);
-    let m = Controlled::new(&p, Controller::Pd).unwrap();
+    let m = Controlled::new(&p, TorqueSource::Pd).unwrap();
     let mut dx = [0.0; 5];
     let err = m
         .rhs(0.0, &[0.0, 0.0, 0.0, 0.0, 0.0], None, &mut dx)

@@ -9,7 +9,7 @@ use wobble::cases;
 use wobble::linear::critical::{self, *};
 use wobble::linear::jacobian::*;
 use wobble::linear::{self, characteristic_polynomial, stability, Verdict};
-use wobble::model::{Controlled, Controller};
+use wobble::model::{Controlled, TorqueSource};
 use wobble::{Groups, ModelKind, Params};
 use wobble_spectrum::{count_unstable, Pseudospectral, PseudospectralOptions};
 
@@ -36,11 +36,11 @@ fn closed_form_jacobians_match_numerical_linearisation() {
         let (a, _, _) = linearise(&cs, &p).unwrap();
         let j = jacobian_constant_speed(&p);
         assert!(a.max_diff(&j) < tol(&j), "(2.2.19)");
-        let pd = Controlled::new(&p, Controller::Pd).unwrap();
+        let pd = Controlled::new(&p, TorqueSource::Pd).unwrap();
         let (a, _, _) = linearise(&pd, &p).unwrap();
         let j = jacobian_pd(&p).unwrap();
         assert!(a.max_diff(&j) < tol(&j), "(3.3.10): {a:?} vs {j:?}");
-        let dpd = Controlled::new(&p, Controller::DelayedPd).unwrap();
+        let dpd = Controlled::new(&p, TorqueSource::DelayedPd).unwrap();
         let (a, b, c) = linearise(&dpd, &p).unwrap();
         let l = linearisation_delayed_pd(&p).unwrap();
         assert!(a.max_diff(&l.j) < tol(&l.j), "(3.4.5) J");

@@ -8,7 +8,7 @@ use crate::examples::custom_history_example as custom_history;
 
 use wobble::cases;
 use wobble::executor::map_indexed;
-use wobble::model::{Controlled, Controller, EquationsOfMotion, Lag};
+use wobble::model::{Controlled, EquationsOfMotion, Lag, TorqueSource};
 use wobble::simulate::{
     simulate, Direction, Ending, History, HistoryKind, SimError, SimEvent, SimOptions, SimProblem,
 };
@@ -62,7 +62,7 @@ fn custom_history_matches_an_independent_integration() {
     assert_eq!(sim.ending, Ending::Completed);
     assert_eq!(sim.t_final(), 20.0);
     let p = e1();
-    let raw = Raw(Controlled::new(&p, Controller::DelayedPd).unwrap());
+    let raw = Raw(Controlled::new(&p, TorqueSource::DelayedPd).unwrap());
     let v = p.V;
     let hist = |t: f64, x: &mut [f64], dx: &mut [f64]| {
         let (s, c) = (3.0 * t).sin_cos();
