@@ -161,20 +161,44 @@ pub fn figure(map: &BasinMap, title: &str) -> Result<Figure> {
 
 /// `P = 50 N m, D = 20 N m s, τ = 0.294 s, V = 2 m/s` without the keys in `skip`.
 pub fn fixed_text(p: &wobble::Params, skip: &[&str]) -> String {
-    let mut fixed = vec![
-        ("V", p.V, "V = {} m/s"),
-        ("P", p.P, "P = {} N m"),
-        ("D", p.D, "D = {} N m s"),
-        ("tau", p.tau, "τ = {} s"),
+    let value = |v: f64| format!("{}", (v * 1e6).round() / 1e6);
+    let mut fixed: Vec<(&str, String)> = vec![
+        ("V", format!("V = {} m/s", value(p.V))),
+        ("P", format!("P = {} N m", value(p.P))),
+        ("D", format!("D = {} N m s", value(p.D))),
+        ("tau", format!("τ = {} s", value(p.tau))),
     ];
     // damped trucks are a different board: say so (the thesis's c_t = 0 goes unsaid)
     if p.c_t != 0.0 {
-        fixed.push(("c_t", p.c_t, "c_t = {} N m s"));
+        fixed.push(("c_t", format!("c_t = {} N m s", value(p.c_t))));
+    }
+    // so is a controller other than the thesis's (issue 27): separate delays, a spread
+    // delay, a torque limit, a dead zone — each named with its value
+    if let Some((tp, td)) = p.separate_delays() {
+        fixed.push(("tau_P", format!("τ_P = {} s", value(tp))));
+        fixed.push(("tau_D", format!("τ_D = {} s", value(td))));
+    }
+    match (p.kernel, p.kernel_order, p.window) {
+        (wobble::controller::Kernel::Gamma, Some(n), _) => fixed.push((
+            "kernel_order",
+            format!("gamma kernel of order {}", value(n)),
+        )),
+        (wobble::controller::Kernel::Window, _, Some(w)) => {
+            fixed.push(("window", format!("window of width {} s", value(w))))
+        }
+        _ => {}
+    }
+    if let Some(m) = p.M_max {
+        let how = p.saturation.name();
+        fixed.push(("M_max", format!("M_max = {} N m ({how})", value(m))));
+    }
+    if let Some(phi_0) = p.phi_0 {
+        fixed.push(("phi_0", format!("φ₀ = {} rad", value(phi_0))));
     }
     fixed
-        .iter()
-        .filter(|(k, _, _)| !skip.contains(k))
-        .map(|(_, v, f)| f.replace("{}", &format!("{}", (v * 1e6).round() / 1e6)))
+        .into_iter()
+        .filter(|(k, _)| !skip.contains(k))
+        .map(|(_, text)| text)
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -330,5 +354,13 @@ mod fixed_text_tests {
         p.c_t = 1.5;
         assert!(super::fixed_text(&p, &["V", "tau"]).ends_with(", c_t = 1.5 N m s"));
         assert!(!super::fixed_text(&p, &["c_t"]).contains("c_t"));
+        // a controller other than the thesis's is named with its values (issue 27)
+        let mut q = wobble::Params::default();
+        q.set("M_max", 3.0).unwrap();
+        q.set("tau_D", 0.3).unwrap();
+        let t = super::fixed_text(&q, &["V", "P"]);
+        assert!(t.contains("M_max = 3 N m (hard)"), "{t}");
+        assert!(t.contains("τ_P = 0.294 s, τ_D = 0.3 s"), "{t}");
+        assert!(!super::fixed_text(&q, &["M_max"]).contains("M_max"));
     }
 }
