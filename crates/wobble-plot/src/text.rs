@@ -3,8 +3,11 @@
 //! # Markup
 //! Labels are plain Unicode (Greek letters, `×`, `−`, `≤` … all come from the
 //! embedded DejaVu Sans) plus:
-//! * `_x` / `_{xyz}` — subscript (`s_t`, `M_c`, `E_{err}`, `α_V`);
-//! * `^x` / `^{xyz}` — superscript (`p̃^2`, `10^{−3}`);
+//! * `_x` / `_{xyz}` — subscript (`s_t`, `M_c`, `E_{err}`, `α_V`). Without braces the
+//!   subscript is the whole word of ASCII letters and digits after `_` (`M_max`, `P_SN`,
+//!   `t_end`), or one other character (a Greek letter, `φ_σ`) with its combining accents;
+//!   braces are needed for anything else (`s_{t,c}`, `α_{st}²`);
+//! * `^x` / `^{xyz}` — superscript (`p̃^2`, `10^{−3}`; the same word rule);
 //! * combining accents after a letter: U+0303 tilde (`p̃`, `d̃`, `τ̃`),
 //!   U+0307 dot (`φ̇`), U+0308 diaeresis (`φ̈`), U+0302 hat, U+0304 bar.
 //!   In PNGs the accent is placed over the letter's ink by this crate (the
@@ -75,6 +78,15 @@ fn parse(s: &str) -> Vec<(Level, String)> {
                     j += 1;
                 }
                 i = j + 1;
+            } else if chars[i].is_ascii_alphanumeric() {
+                // a whole word: `M_max`, `P_SN`, `t_end` (a space, a bracket, a comma, a
+                // Greek letter or any other non-ASCII-alphanumeric character ends it)
+                while i < chars.len()
+                    && (chars[i].is_ascii_alphanumeric() || is_combining(chars[i]))
+                {
+                    push(lvl, chars[i], &mut out);
+                    i += 1;
+                }
             } else {
                 push(lvl, chars[i], &mut out);
                 i += 1;
@@ -464,6 +476,115 @@ mod tests {
         );
         assert_eq!(plain_text("a\\_b^2"), "a_b2");
         assert_eq!(plain_text("τ\u{303}_c"), "τ\u{303}c");
+    }
+
+    /// A subscript without braces is the whole ASCII word after `_` (issue 27: `M_max`
+    /// was drawn as M_m ax, the subscript taking one character): the laid-out runs of
+    /// `M_max (N m)` are M at the base size on the baseline, `max` at the script size
+    /// SCRIPT = 0.72 em dropped by SUB_DROP = 0.20 em, and ` (N m)` back on the baseline;
+    /// every glyph of `max` carries the script size and drop, and the word ends at a
+    /// space, a comma, a Greek letter or a superscript digit.
+    #[test]
+    fn a_subscript_without_braces_takes_the_whole_word() {
+        let size = 20.0;
+        let lay = layout("M_max (N m)", size);
+        let runs: Vec<(&str, f64, f64)> = lay
+            .runs
+            .iter()
+            .map(|r| (r.text.as_str(), r.size, r.dy))
+            .collect();
+        assert_eq!(
+            runs,
+            vec![
+                ("M", size, 0.0),
+                ("max", size * SCRIPT, size * SUB_DROP),
+                (" (N m)", size, 0.0)
+            ]
+        );
+        let sub: Vec<&PlacedGlyph> = lay.glyphs[1..4].iter().collect();
+        assert_eq!(sub.iter().map(|g| g.ch).collect::<String>(), "max");
+        for g in &sub {
+            assert!((g.size - 14.4).abs() < 1e-12 && (g.dy - 4.0).abs() < 1e-12);
+        }
+        // the glyphs advance left to right, the subscript's after the M's advance
+        assert!(sub.windows(2).all(|w| w[1].x > w[0].x) && sub[0].x > 0.0);
+        assert_eq!(lay.glyphs[4].ch, ' ');
+        assert_eq!(lay.glyphs[4].dy, 0.0);
+        let levels = |m: &str| -> Vec<(Level, String)> { parse(m) };
+        use Level::*;
+        assert_eq!(
+            levels("P_SN (3.4.11)"),
+            vec![
+                (Normal, "P".into()),
+                (Sub, "SN".into()),
+                (Normal, " (3.4.11)".into())
+            ]
+        );
+        assert_eq!(
+            levels("t_end/2"),
+            vec![
+                (Normal, "t".into()),
+                (Sub, "end".into()),
+                (Normal, "/2".into())
+            ]
+        );
+        // a Greek letter, a comma or a superscript digit ends the word
+        assert_eq!(
+            levels("α_Vθ_a"),
+            vec![
+                (Normal, "α".into()),
+                (Sub, "V".into()),
+                (Normal, "θ".into()),
+                (Sub, "a".into())
+            ]
+        );
+        assert_eq!(
+            levels("x_12,y"),
+            vec![
+                (Normal, "x".into()),
+                (Sub, "12".into()),
+                (Normal, ",y".into())
+            ]
+        );
+        assert_eq!(
+            levels("α_st²"),
+            vec![
+                (Normal, "α".into()),
+                (Sub, "st".into()),
+                (Normal, "²".into())
+            ]
+        );
+        // one non-ASCII character with its accent, as before; braces as before
+        assert_eq!(
+            levels("φ_σ̇x"),
+            vec![
+                (Normal, "φ".into()),
+                (Sub, "σ\u{307}".into()),
+                (Normal, "x".into())
+            ]
+        );
+        assert_eq!(
+            levels("s_{t,c}(V)"),
+            vec![
+                (Normal, "s".into()),
+                (Sub, "t,c".into()),
+                (Normal, "(V)".into())
+            ]
+        );
+        // the same rule for a superscript
+        assert_eq!(
+            levels("10^{−3} e^ab c"),
+            vec![
+                (Normal, "10".into()),
+                (Sup, "−3".into()),
+                (Normal, " e".into()),
+                (Sup, "ab".into()),
+                (Normal, " c".into())
+            ]
+        );
+        // the label's width: the subscript drawn at the script size, narrower than the
+        // same word at the base size
+        assert!(lay.width < text_width("Mmax (N m)", size));
     }
 
     #[test]
