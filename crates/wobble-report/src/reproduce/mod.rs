@@ -6,6 +6,7 @@ mod beyond;
 mod cases;
 mod charts;
 mod cited;
+mod controller;
 mod linear;
 mod portraits;
 pub mod report;
@@ -72,6 +73,11 @@ fn jobs() -> Vec<Job> {
             "Beyond the thesis: the nonlinear speed wobble",
             "safe pushes and wobble amplitudes",
             beyond::basins,
+        ),
+        (
+            "Beyond the thesis: the skater's own controller",
+            "separate delays, a distributed delay and a torque limit",
+            controller::own_controller,
         ),
     ]
 }
@@ -142,11 +148,19 @@ pub const DATA_FORMAT: crate::columnar::TableFormat = crate::columnar::TableForm
 
 /// The documents the report cites, copied into it (`docs/…`) so that every reference
 /// can be followed offline.
-pub const CITED_DOCS: [(&str, &str); 2] = [
+pub const CITED_DOCS: [(&str, &str); 4] = [
     ("docs/ERRATA.md", include_str!("../../../../docs/ERRATA.md")),
     (
         "docs/speed-wobble.md",
         include_str!("../../../../docs/speed-wobble.md"),
+    ),
+    (
+        "docs/controllers-distributed.md",
+        include_str!("../../../../docs/controllers-distributed.md"),
+    ),
+    (
+        "docs/controllers.md",
+        include_str!("../../../../docs/controllers.md"),
     ),
 ];
 

@@ -260,8 +260,7 @@ impl Report {
                         .map(|(w, h)| format!(" width=\"{w}\" height=\"{h}\""))
                         .unwrap_or_default();
                     let what = if s.figures.len() > 1 {
-                        let stem = f.rsplit('/').next().unwrap_or(f).trim_end_matches(".png");
-                        format!("{} — {} ({stem})", s.id, s.title)
+                        format!("{} — {} ({})", s.id, s.title, figure_name(f, &s.figures))
                     } else {
                         format!("{} — {}", s.id, s.title)
                     };
@@ -296,6 +295,21 @@ h1{font-size:1.6em}h2{border-bottom:2px solid #0072B2;padding-bottom:.2em;margin
 table{border-collapse:collapse;margin:.8em 0;font-size:.9em}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left}\
 th{background:#f2f2f2}.ok{color:#007a4d;font-weight:bold}.no{color:#c0392b;font-weight:bold}\
 figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}table{max-width:100%;overflow-x:auto;display:block}.data-links{font-size:.85em;color:#555}figcaption{font-size:.85em;color:#444;margin-top:.3em}.back{font-size:.8em;text-align:right;margin:.2em 0 1.5em}";
+
+/// What tells figure `f` apart from the other `figures` of its section: its file stem
+/// (`fig3.11_V1`), or its folder where another figure has the same stem
+/// (`beyond/basin_v_p_unlimited/basin.png` → `basin_v_p_unlimited`).
+fn figure_name<'a>(f: &'a str, figures: &[String]) -> &'a str {
+    fn stem(f: &str) -> &str {
+        f.rsplit('/').next().unwrap_or(f).trim_end_matches(".png")
+    }
+    let own = stem(f);
+    let shared = figures.iter().filter(|g| stem(g) == own).count() > 1;
+    match (shared, f.rsplit('/').nth(1)) {
+        (true, Some(folder)) => folder,
+        _ => own,
+    }
+}
 
 /// Width and height of a PNG from its header (IHDR), if `path` is one.
 pub fn png_size(path: &std::path::Path) -> Option<(u32, u32)> {
