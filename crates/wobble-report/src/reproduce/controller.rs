@@ -121,7 +121,7 @@ fn delay_plane(ctx: &Ctx, e1: &Params) -> Result<Section> {
         });
     let text = vec![
         format!(
-            "The PD law with separate reflex delays, m_c = P φ(t − τ_P) + D σ(t − τ_D), at Table E.1's gains (V = 2 m/s, P = 50 N m, D = 20 N m s): the unstable root count of D(λ) = λ² − α_g² + (k + a p λ) e^{{−λτ_P}} + (s d λ + a d λ²) e^{{−λτ_D}} (s = α_st² + α_V² θ_h, a = α_V θ_a, k = s p, with p = P/s_t, d = D/s_t of (3.3.3); at τ_P = τ_D it is (3.4.8)) by the argument principle on {nx} × {ny} points (τ_P × τ_D) of the delay plane, and over it the stability crossing curves in closed form (λ = iω gives two real equations for the two delays; Gu, Niculescu & Chen, J. Math. Anal. Appl. 311 (2005)), ticked on the side where the crossing pair is unstable. The diagonal τ_P = τ_D is the thesis's one-delay skater (3.4.8), which loses stability at τ = {} s (D-subdivision of (3.4.8)); the map's boundary lies on the curves (docs/controllers.md)."
+            "The PD law with separate reflex delays, m_c = P φ(t − τ_P) + D σ(t − τ_D), at Table E.1's gains (V = 2 m/s, P = 50 N m, D = 20 N m s): the unstable root count of D(λ) = λ² − α_g² + (k + a p λ) e^(−λτ_P) + (s d λ + a d λ²) e^(−λτ_D) (s = α_st² + α_V² θ_h, a = α_V θ_a, k = s p, with p = P/s_t, d = D/s_t of (3.3.3); at τ_P = τ_D it is (3.4.8)) by the argument principle on {nx} × {ny} points (τ_P × τ_D) of the delay plane, and over it the stability crossing curves in closed form (λ = iω gives two real equations for the two delays; Gu, Niculescu & Chen, J. Math. Anal. Appl. 311 (2005)), ticked on the side where the crossing pair is unstable. The map is coarse in τ_D (its cost is per row, a cold start of the rightmost root in each), the curves are exact. The diagonal τ_P = τ_D is the thesis's one-delay skater (3.4.8), which loses stability at τ = {} s (D-subdivision of (3.4.8)); the map's boundary lies on the curves (docs/controllers.md)."
             , fmt_sig(one, 5)
         ),
         format!(
@@ -238,7 +238,7 @@ fn distributed_delay(e1: &Params) -> Result<Section> {
     let all_longer = found.iter().all(|t| *t > fixed);
     let text = vec![
         format!(
-            "The PD law through a distributed delay of mean τ, C(λ) = (p + dλ) K(λ): a gamma kernel K = (1 + λτ/n)^{{−n}} (spread τ/√n) or a uniform window of width w centred on τ, K = e^{{−λτ}} sinh(λw/2)/(λw/2). Either kernel makes the skater's equation retarded, not neutral: the neutral chain of (3.4.8) disappears (docs/controllers-distributed.md). The critical mean delay τ_c is the smallest τ at which a root reaches the right half-plane, by bisection to 10⁻⁶ s on the argument-principle count of D itself, at Table E.1's gains."
+            "The PD law through a distributed delay of mean τ, C(λ) = (p + dλ) K(λ): a gamma kernel K = (1 + λτ/n)^(−n) (spread τ/√n) or a uniform window of width w centred on τ, K = e^(−λτ) sinh(λw/2)/(λw/2). Either kernel makes the skater's equation retarded, not neutral: the neutral chain of (3.4.8) disappears (docs/controllers-distributed.md). The critical mean delay τ_c is the smallest τ at which a root reaches the right half-plane, by bisection to 10⁻⁶ s on the argument-principle count of D itself, at Table E.1's gains."
         ),
         format!(
             "The fixed delay's τ_c is the D-subdivision delay margin of (3.4.8), {} s, confirmed by the count 0 below and 2 above it (±{:.0e} s). {} the fixed delay is the most dangerous of the same mean, the gamma kernel the least and the more so the wider its spread (order 1 by {:+.0} %); the symmetric window keeps the phase lag ωτ and only lowers the gain, so it helps little. This is the first-order rule of Bernard & Crauste and Kiss & Krauskopf, which for second-order equations like the skater's is no theorem: here it holds.",
@@ -273,8 +273,9 @@ fn torque_limit(ctx: &Ctx, e1: &Params) -> Result<Section> {
         let spec = BasinOptions::new(
             ModelKind::DelayedPd,
             base,
-            SweepAxis::new("V", 1.9, 2.2, nx)?,
-            SweepAxis::new("P", 45.0, 70.0, ny)?,
+            // the box of E.1's stable band (docs/figures/basin_v_p_e1_unlimited.png)
+            SweepAxis::new("V", 1.9, 2.14, nx)?,
+            SweepAxis::new("P", 46.0, 58.0, ny)?,
         )?;
         let t0 = std::time::Instant::now();
         let map = basin_map(&spec, &quiet)?;
