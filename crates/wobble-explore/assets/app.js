@@ -202,14 +202,14 @@ function buildControls() {
     const row = el("div", { class: "param", id: "param-" + p.key.replace(".", "-") }, label, range, num);
     box.append(row);
     inputs[p.key] = { range, num, row };
-    range.addEventListener("input", () => { setParam(p.key, Number(range.value)); num.value = range.value; });
-    num.addEventListener("input", () => { const v = Number(num.value); if (num.value !== "" && Number.isFinite(v)) { setParam(p.key, v); range.value = v; } });
+    range.addEventListener("input", () => { setParam(p.key, Number(range.value)); num.value = range.value; row.classList.remove("unset"); });
+    num.addEventListener("input", () => { const v = Number(num.value); if (num.value !== "" && Number.isFinite(v)) { setParam(p.key, v); range.value = v; row.classList.remove("unset"); } });
   }
   const spring = el("select", { id: "spring", "aria-label": "spring law" }, el("option", { value: "sinh", text: "s_t sinh β (2.1.30)" }), el("option", { value: "linear", text: "s_t β (linear)" }));
   spring.addEventListener("change", () => { S.params.spring = spring.value; schedule(); });
   box.append(el("div", { class: "param" }, el("label", { text: "spring" }), spring));
   // the controller picker: the kernel and the saturation, the library's choices (/api/meta)
-  for (const [k, label] of [["kernel", "reflex kernel"], ["saturation", "torque limit"]]) {
+  for (const [k, label] of [["kernel", "kernel"], ["saturation", "saturation"]]) {
     const sel = el("select", { id: k, "aria-label": label });
     for (const name of S.meta.controller[k]) sel.append(el("option", { value: name, text: name }));
     sel.addEventListener("change", () => { S.params[k] = sel.value; schedule(); });
@@ -269,10 +269,20 @@ function download(blob, name) {
 
 function setParam(key, v) { S.params[key] = v; schedule(); }
 
+// What an unset key means, in the number field's placeholder.
+const UNSET_WORDS = { M_max: "no limit", phi_0: "no zone", kernel_order: "unset", window: "unset" };
+
 function syncControls() {
   for (const p of S.meta.params) {
     const v = S.params[p.key];
-    inputs[p.key].range.value = v; inputs[p.key].num.value = v;
+    // a key without a value (no torque limit, no dead zone, no kernel order or window) is
+    // not sent until moved: the number field says so and the slider is dimmed
+    const unset = v === null || v === undefined;
+    const { range, num, row } = inputs[p.key];
+    num.value = unset ? "" : v;
+    num.placeholder = unset ? (UNSET_WORDS[p.key] || "none") : "";
+    if (!unset) range.value = v;
+    row.classList.toggle("unset", unset);
   }
   $("#spring").value = S.params.spring;
   $("#kernel").value = S.params.kernel; $("#saturation").value = S.params.saturation;
