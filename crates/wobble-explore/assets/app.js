@@ -371,6 +371,9 @@ function drawChart() {
       if (o.kind === "hopf") { const k = Number(o.label.split("k = ")[1]) || 0; stroke = OVERLAY_COLORS.hopf[k % 4]; hopfSeen[k] = true; }
       series.push({ label: o.label, stroke, width: o.kind === "neutral" ? 1 : 2, dash: o.kind === "neutral" ? [4, 4] : undefined, paths: uPlot.paths.linear(), points: { show: false }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] });
     }
+    // uPlot's facet mode needs one data series: a chart without overlays (the delay plane,
+    // any plane the library draws no curve on) gets an empty, hidden one
+    if (c.overlays.length === 0) series.push({ show: false, paths: uPlot.paths.linear(), points: { show: false }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] });
     const opts = Object.assign(chartSize(), {
       mode: 2,
       legend: { show: false },
@@ -418,6 +421,7 @@ function chartData(c) {
     for (const p of o.points) { xs.push(p ? p[0] : null); ys.push(p ? p[1] : null); }
     data.push([xs, ys]);
   }
+  if (c.overlays.length === 0) data.push([[], []]);
   return data;
 }
 
