@@ -240,28 +240,12 @@ fn simulations_decay_and_grow_as_the_linear_verdict_says() {
             s.verdict
         );
         let (rate, omega) = (s.rightmost_roots[0].re, s.rightmost_roots[0].im.abs());
-        // a complex rightmost root: peaks over one period (|φ| peaks twice in it); a real
-        // one: the value itself
-        let window = if omega > 1e-9 {
-            2.0 * std::f64::consts::PI / omega
-        } else {
-            0.0
-        };
         let t_end = 12.0;
         let opts = SimOptions::default().t_end(t_end).rtol(1e-9).atol(1e-12);
         let sim = simulate(ModelKind::DelayedPd, &p, &opts, HistoryKind::StraightLine).unwrap();
         assert_eq!(sim.t_final(), t_end, "({tp}, {td}) ended early");
-        let smp = sim.sample(12001).unwrap();
-        let peak = |a: f64| {
-            smp.t
-                .iter()
-                .zip(&smp.phi)
-                .filter(|(t, _)| **t >= a - 1e-3 && **t <= a + window + 1e-3)
-                .map(|(_, f)| f.abs())
-                .fold(0.0, f64::max)
-        };
-        let (a1, a2) = (5.0, t_end - 1.0 - window);
-        let measured = (peak(a2) / peak(a1)).ln() / (a2 - a1);
+        // |φ|'s growth between 5 s and the end (common::growth_rate)
+        let measured = crate::common::growth_rate(&sim, omega, t_end);
         assert!(
             (measured - rate).abs() <= 0.1 * rate.abs() + 0.005,
             "({tp}, {td}): measured {measured} 1/s, Re λ₁ = {rate} 1/s"

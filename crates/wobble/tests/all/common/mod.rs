@@ -48,3 +48,27 @@ pub fn random_state5(r: &mut StdRng) -> [f64; 5] {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1.0)
 }
+
+/// The growth rate of |φ| a run shows between t = 5 s and t_end − 1 − window: ln of the
+/// ratio of the peaks of |φ| over one window at each end, over their distance, where the
+/// window is one period 2π/ω of the rightmost root (|φ| peaks twice in it) or, for a real
+/// root (ω ≈ 0), the value itself. Compared with Re λ₁ by the tests that check a
+/// stability verdict against simulation (separate delays, user laws).
+pub fn growth_rate(sim: &wobble::simulate::Simulation, omega: f64, t_end: f64) -> f64 {
+    let window = if omega > 1e-9 {
+        2.0 * std::f64::consts::PI / omega
+    } else {
+        0.0
+    };
+    let smp = sim.sample(12001).unwrap();
+    let peak = |a: f64| {
+        smp.t
+            .iter()
+            .zip(&smp.phi)
+            .filter(|(t, _)| **t >= a - 1e-3 && **t <= a + window + 1e-3)
+            .map(|(_, f)| f.abs())
+            .fold(0.0, f64::max)
+    };
+    let (a1, a2) = (5.0, t_end - 1.0 - window);
+    (peak(a2) / peak(a1)).ln() / (a2 - a1)
+}
