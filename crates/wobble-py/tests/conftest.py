@@ -68,6 +68,10 @@ def _keep_the_sigint_handler():
     Slurm example) replaces it with ``sys.exit`` at import time (dask_jobqueue/runner.py),
     which turned every later Ctrl-C test's KeyboardInterrupt into SystemExit."""
     before = signal.getsignal(signal.SIGINT)
+    if before == signal.SIG_IGN:
+        # a run started in the background (`nohup … &`) inherits SIGINT ignored, and Python
+        # then installs no KeyboardInterrupt handler: the Ctrl-C tests need Python's own
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     yield
     if signal.getsignal(signal.SIGINT) is not before:
         signal.signal(signal.SIGINT, before)
