@@ -19,6 +19,7 @@
 //! assert!(support(Analysis::Portrait, Variant::undamped(ModelKind::Pd)).is_err());
 //! ```
 
+use crate::controller::Kernel;
 use crate::model::ModelKind;
 use crate::options::Face;
 use crate::params::Params;
@@ -159,14 +160,123 @@ impl fmt::Display for Analysis {
     }
 }
 
-/// A model variant: the model and whether its trucks are damped (c_t > 0, which makes the
-/// board's tilt β a state of the rigid, PD and delayed skaters; docs/damping.md).
+/// A form of the skater's controller beyond the thesis's PD law through one delay τ
+/// (3.4.1) (issue 27, [`crate::controller`]): the third axis of a [`Variant`]. Each is given
+/// by parameter keys ([`ControllerForm::given_by`]) or, for a user law, by a Python
+/// `wobble.Controller`; which analysis takes which is the one table of this module
+/// ([`takes`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum ControllerForm {
+    /// Separate reflex delays τ_P ≠ τ or τ_D ≠ τ ([`Params::separate_delays`]).
+    SeparateDelays,
+    /// A gamma kernel of mean τ and order n (a distributed delay; an ODE with n extra states).
+    Gamma,
+    /// A uniform window of width w about τ (a distributed delay with the two lags τ ∓ w/2).
+    Window,
+    /// A torque limit M_max (smooth or hard) or a sensory dead zone φ₀.
+    Limits,
+    /// A user law given as terms m_c = Σ g_k s_k(t − τ_k) ([`crate::controller::TermsLaw`]).
+    Terms,
+    /// A user law given as a Python callable of the lagged states (no C(λ)).
+    Callable,
+}
+
+impl ControllerForm {
+    /// Every form, in the order of the capability table's columns.
+    pub const ALL: [ControllerForm; 6] = [
+        ControllerForm::SeparateDelays,
+        ControllerForm::Gamma,
+        ControllerForm::Window,
+        ControllerForm::Limits,
+        ControllerForm::Terms,
+        ControllerForm::Callable,
+    ];
+
+    const fn bit(self) -> u8 {
+        1 << self as u8
+    }
+
+    /// Its name: `separate-delays`, `gamma`, `window`, `limits`, `terms`, `callable`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerForm::SeparateDelays => "separate-delays",
+            ControllerForm::Gamma => "gamma",
+            ControllerForm::Window => "window",
+            ControllerForm::Limits => "limits",
+            ControllerForm::Terms => "terms",
+            ControllerForm::Callable => "callable",
+        }
+    }
+
+    /// How a variant's name says it: `separate delays τ_P, τ_D`, `a gamma kernel`, ….
+    pub fn phrase(self) -> &'static str {
+        match self {
+            ControllerForm::SeparateDelays => "separate delays τ_P, τ_D",
+            ControllerForm::Gamma => "a gamma kernel",
+            ControllerForm::Window => "a window kernel",
+            ControllerForm::Limits => "torque limits",
+            ControllerForm::Terms => "a terms law",
+            ControllerForm::Callable => "a callable law",
+        }
+    }
+
+    /// What selects it: the parameter keys, or the Python object.
+    pub fn given_by(self) -> &'static str {
+        match self {
+            ControllerForm::SeparateDelays => "`tau_P` or `tau_D` ≠ `tau`",
+            ControllerForm::Gamma => "`kernel = \"gamma\"`, `kernel_order`",
+            ControllerForm::Window => "`kernel = \"window\"`, `window`",
+            ControllerForm::Limits => "`M_max` (and `saturation`) or `phi_0`",
+            ControllerForm::Terms => "`wobble.Controller(terms=…)` (Rust: `TermsLaw`)",
+            ControllerForm::Callable => "`wobble.Controller(law=…, lags=…)`",
+        }
+    }
+}
+
+/// The controller forms of a [`Variant`]: none (the thesis's law), or a set of them (a gamma
+/// kernel with torque limits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Forms(u8);
+
+impl Forms {
+    /// The thesis's law: no form beyond it.
+    pub const NONE: Forms = Forms(0);
+
+    /// These forms and `f`.
+    pub const fn with(self, f: ControllerForm) -> Forms {
+        Forms(self.0 | f.bit())
+    }
+
+    /// Whether `f` is one of them.
+    pub const fn contains(self, f: ControllerForm) -> bool {
+        self.0 & f.bit() != 0
+    }
+
+    /// Whether there is none (the thesis's law).
+    pub const fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The forms, in the order of [`ControllerForm::ALL`].
+    pub fn iter(self) -> impl Iterator<Item = ControllerForm> {
+        ControllerForm::ALL
+            .into_iter()
+            .filter(move |f| self.contains(*f))
+    }
+}
+
+/// A model variant: the model, whether its trucks are damped (c_t > 0, which makes the
+/// board's tilt β a state of the rigid, PD and delayed skaters; docs/damping.md), and the
+/// skater's controller forms beyond the thesis's law ([`ControllerForm`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Variant {
     /// The model.
     pub model: ModelKind,
     /// Damped trucks, c_t > 0.
     pub damped: bool,
+    /// The controller's forms beyond the thesis's law (none: the thesis's).
+    pub controller: Forms,
 }
 
 impl Variant {
@@ -184,28 +294,53 @@ impl Variant {
         Variant::damped(ModelKind::DelayedPd),
     ];
 
-    /// The model on undamped trucks (the thesis).
+    /// The model on undamped trucks (the thesis), with the thesis's law.
     pub const fn undamped(model: ModelKind) -> Variant {
         Variant {
             model,
             damped: false,
+            controller: Forms::NONE,
         }
     }
 
-    /// The model on damped trucks.
+    /// The model on damped trucks, with the thesis's law.
     pub const fn damped(model: ModelKind) -> Variant {
         Variant {
             model,
             damped: true,
+            controller: Forms::NONE,
         }
     }
 
-    /// The variant of `model` at parameters `p`.
-    pub fn of(model: ModelKind, p: &Params) -> Variant {
+    /// This variant with the controller form `f` too.
+    pub const fn with(self, f: ControllerForm) -> Variant {
         Variant {
+            controller: self.controller.with(f),
+            ..self
+        }
+    }
+
+    /// The variant of `model` at parameters `p`: damped when c_t > 0; separate delays
+    /// (read for the delayed skater, the one model with a delay), a kernel, torque limits
+    /// as `p` gives them. (A user law is no parameter: [`Variant::with`] it.)
+    pub fn of(model: ModelKind, p: &Params) -> Variant {
+        let mut v = Variant {
             model,
             damped: p.c_t > 0.0,
+            controller: Forms::NONE,
+        };
+        if model.is_delayed() && p.separate_delays().is_some() {
+            v = v.with(ControllerForm::SeparateDelays);
         }
+        match p.kernel {
+            Kernel::Fixed => {}
+            Kernel::Gamma => v = v.with(ControllerForm::Gamma),
+            Kernel::Window => v = v.with(ControllerForm::Window),
+        }
+        if p.has_limits() {
+            v = v.with(ControllerForm::Limits);
+        }
+        v
     }
 
     /// A short label for tables: `delayed-pd`, `delayed-pd, c_t > 0`.
@@ -271,12 +406,56 @@ const USER_LAW_DELAYED: &str =
 const USER_LAW_UNDAMPED: &str =
     "a user control law is derived for the undamped board only: c_t must be 0";
 
+/// A cell of the controller table: the form is taken, or refused with the reason.
+type Cell = Result<(), &'static str>;
+const OK: Cell = Ok(());
+const SEP: Cell = Err(ONE_DELAY_ONLY);
+const FIX: Cell = Err(FIXED_DELAY_ONLY);
+const LAG: Cell = Err(ONE_LAG_WINDOW);
+const LIM: Cell = Err(UNLIMITED_ONLY);
+const LAW: Cell = Err(BUILTIN_LAW_ONLY);
+
+/// Which analysis takes which controller form, declared once: one row per analysis, one
+/// column per [`ControllerForm`] (in the order of [`ControllerForm::ALL`]). A change of
+/// what an analysis takes is one cell here.
+#[rustfmt::skip]
+const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
+    //                         separate gamma window limits terms callable
+    (Analysis::Stability,   [OK,  OK,  OK,  OK,  OK,  OK ]),
+    (Analysis::Simulate,    [OK,  OK,  OK,  OK,  OK,  OK ]),
+    (Analysis::Chart,       [OK,  OK,  OK,  LIM, LAW, LAW]),
+    (Analysis::Equilibria,  [SEP, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Portrait,    [SEP, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Bifurcation, [SEP, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Orbits,      [SEP, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Hopf,        [SEP, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Basin,       [SEP, OK,  LAG, OK,  LAW, LAW]),
+    (Analysis::Amplitude,   [SEP, OK,  LAG, OK,  LAW, LAW]),
+    (Analysis::Design,      [SEP, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Ensemble,    [SEP, OK,  LAG, OK,  LAW, LAW]),
+    (Analysis::FallMap,     [SEP, OK,  LAG, OK,  LAW, LAW]),
+];
+
+/// Whether `analysis` takes the controller form `form` ([`ControllerForm`]): `Err(why)`
+/// when it does not. The one table of the controller axis; [`support`] asks it for each
+/// form of a variant.
+pub fn takes(analysis: Analysis, form: ControllerForm) -> Result<(), &'static str> {
+    let col = ControllerForm::ALL
+        .iter()
+        .position(|f| *f == form)
+        .expect("every form is a column");
+    CONTROLLERS
+        .iter()
+        .find(|(a, _)| *a == analysis)
+        .map_or(Ok(()), |(_, row)| row[col])
+}
+
 /// Whether `analysis` takes a user control law ([`crate::controller::Controller`] in place
 /// of the parameters' PD law): stability ([`crate::linear::law::stability_with`]) and
-/// simulate ([`crate::simulate::SimProblem::controller`]). The others are derived for the
-/// parameters' law and refuse.
+/// simulate ([`crate::simulate::SimProblem::controller`]) — the table's terms column
+/// ([`takes`]). The others are derived for the parameters' law and refuse.
 pub fn takes_user_law(analysis: Analysis) -> bool {
-    matches!(analysis, Analysis::Stability | Analysis::Simulate)
+    takes(analysis, ControllerForm::Terms).is_ok()
 }
 
 /// Refuse a user control law for `analysis` of `model` at `p` when the analysis does not
@@ -298,8 +477,8 @@ pub fn require_user_law(
     p: &Params,
 ) -> Result<(), Unsupported> {
     let variant = Variant::of(model, p);
-    let why = if !takes_user_law(analysis) {
-        BUILTIN_LAW_ONLY
+    let why = if let Err(why) = takes(analysis, ControllerForm::Terms) {
+        why
     } else if model != ModelKind::DelayedPd {
         USER_LAW_DELAYED
     } else if variant.damped {
@@ -319,25 +498,18 @@ pub fn require_user_law(
 /// characteristic function, [`crate::linear::distributed`]), simulations (the chain of
 /// lags, or two constant delays), and the analyses made of simulations — basin,
 /// amplitude, ensemble and fall map — for the gamma kernel, whose skater is an ODE with n
-/// extra states (the window's two lags they refuse, [`takes_window_kernel`]). The others
-/// are derived for the fixed delay and refuse.
+/// extra states (the window's two lags they refuse, [`takes_window_kernel`]). The table's
+/// gamma column ([`takes`]); the others are derived for the fixed delay and refuse.
 pub fn takes_distributed_delay(analysis: Analysis) -> bool {
-    use Analysis::*;
-    matches!(
-        analysis,
-        Stability | Chart | Simulate | Basin | Amplitude | Ensemble | FallMap
-    )
+    takes(analysis, ControllerForm::Gamma).is_ok()
 }
 
 /// Whether `analysis` takes the uniform window kernel, a delay equation with the two lags
 /// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts and simulate. Basin and
 /// amplitude continue their runs window after window through one lag, and the noisy runs
-/// step a grid with one lag, so they take the gamma kernel only.
+/// step a grid with one lag, so they take the gamma kernel only. The table's window column.
 pub fn takes_window_kernel(analysis: Analysis) -> bool {
-    matches!(
-        analysis,
-        Analysis::Stability | Analysis::Chart | Analysis::Simulate
-    )
+    takes(analysis, ControllerForm::Window).is_ok()
 }
 
 /// Whether `analysis` takes the skater's torque limits (M_max, the dead zone φ₀;
@@ -346,27 +518,32 @@ pub fn takes_window_kernel(analysis: Analysis) -> bool {
 /// z = σ + α_V θ_a cos φ sin β holds for the limited torque too ([`crate::noise`]) — and
 /// stability, whose report says what the limits do to it. The others (chart, design,
 /// hopf, orbits) linearise or expand the unlimited law without saying so, and refuse.
+/// The table's limits column.
 pub fn takes_limits(analysis: Analysis) -> bool {
-    use Analysis::*;
-    matches!(
-        analysis,
-        Stability | Simulate | Basin | Amplitude | Ensemble | FallMap
-    )
+    takes(analysis, ControllerForm::Limits).is_ok()
 }
 
 /// Whether `analysis` takes the PD skater with separate reflex delays τ_P ≠ τ or τ_D ≠ τ
 /// ([`Params::separate_delays`]): stability and charts (the two-delay characteristic
 /// function, [`crate::linear::two_delays`]) and simulations (several constant delays,
-/// `wobble_ode::solve_multi_delay`). The others are derived for one delay τ and refuse.
+/// `wobble_ode::solve_multi_delay`). The table's separate-delays column; the others are
+/// derived for one delay τ and refuse.
 pub fn takes_separate_delays(analysis: Analysis) -> bool {
-    matches!(
-        analysis,
-        Analysis::Stability | Analysis::Chart | Analysis::Simulate
-    )
+    takes(analysis, ControllerForm::SeparateDelays).is_ok()
 }
 
-/// Whether `analysis` takes `variant`: `Err(why)` when it does not.
+/// Whether `analysis` takes `variant`'s model and trucks, then each of its controller forms
+/// ([`takes`]): `Err(why)` when it does not.
 pub fn support(analysis: Analysis, variant: Variant) -> Result<(), &'static str> {
+    support_model(analysis, variant)?;
+    variant
+        .controller
+        .iter()
+        .try_for_each(|f| takes(analysis, f))
+}
+
+/// Whether `analysis` takes `variant`'s model and trucks (whatever its controller).
+fn support_model(analysis: Analysis, variant: Variant) -> Result<(), &'static str> {
     use Analysis::*;
     use ModelKind::*;
     let m = variant.model;
@@ -404,9 +581,9 @@ pub fn support(analysis: Analysis, variant: Variant) -> Result<(), &'static str>
     }
 }
 
-/// Refuse `model` at `p` for `analysis` if it does not take the variant, or takes one
-/// reflex delay only and `p` has separate ones ([`takes_separate_delays`]): what every face
-/// asks before it runs an analysis.
+/// Refuse `model` at `p` for `analysis` if it does not take the variant
+/// [`Variant::of`] reads from `p` — its model and trucks, its separate delays, kernel or
+/// torque limits ([`support`]): what every face asks before it runs an analysis.
 ///
 /// ```
 /// use wobble::capability::{require, Analysis};
@@ -422,36 +599,7 @@ pub fn require(analysis: Analysis, model: ModelKind, p: &Params) -> Result<(), U
         analysis,
         variant,
         why,
-    })?;
-    if model.is_delayed() && p.separate_delays().is_some() && !takes_separate_delays(analysis) {
-        return Err(Unsupported {
-            analysis,
-            variant,
-            why: ONE_DELAY_ONLY,
-        });
-    }
-    if p.distributed_delay() && !takes_distributed_delay(analysis) {
-        return Err(Unsupported {
-            analysis,
-            variant,
-            why: FIXED_DELAY_ONLY,
-        });
-    }
-    if p.kernel == crate::controller::Kernel::Window && !takes_window_kernel(analysis) {
-        return Err(Unsupported {
-            analysis,
-            variant,
-            why: ONE_LAG_WINDOW,
-        });
-    }
-    if p.has_limits() && !takes_limits(analysis) {
-        return Err(Unsupported {
-            analysis,
-            variant,
-            why: UNLIMITED_ONLY,
-        });
-    }
-    Ok(())
+    })
 }
 
 /// The capability table as JSON (`/api/meta`, Python's `wobble.capabilities()`): per
@@ -599,4 +747,17 @@ pub fn markdown() -> String {
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The controller table has one row per analysis, in the order of [`Analysis::ALL`], so
+    /// no analysis falls through [`takes`] unanswered.
+    #[test]
+    fn the_controller_table_has_every_analysis_once_in_order() {
+        let rows: Vec<Analysis> = CONTROLLERS.iter().map(|(a, _)| *a).collect();
+        assert_eq!(rows, Analysis::ALL);
+    }
 }
