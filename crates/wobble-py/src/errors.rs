@@ -67,7 +67,8 @@ pub fn param(e: impl Display) -> PyErr {
 /// A simulation error: its options are input, the rest a failed run.
 pub fn sim(e: SimError) -> PyErr {
     match e {
-        SimError::InvalidOption { .. } => param(e),
+        SimError::InvalidOption { .. }
+        | SimError::Param(wobble::error::ParamError::Unsupported(_)) => param(e),
         _ => SimulationError::new_err(e.to_string()),
     }
 }
@@ -75,7 +76,8 @@ pub fn sim(e: SimError) -> PyErr {
 /// A stability error: a missing spring is input, the rest a failed analysis.
 pub fn stability(e: StabilityError) -> PyErr {
     match e {
-        StabilityError::NeedsSpring { .. } => param(e),
+        StabilityError::NeedsSpring { .. }
+        | StabilityError::Param(wobble::error::ParamError::Unsupported(_)) => param(e),
         _ => AnalysisError::new_err(e.to_string()),
     }
 }

@@ -354,10 +354,13 @@ pub fn simulate(
         let failure: Failure = Arc::new(Mutex::new(None));
         let law = match &controller {
             Some(c) => {
-                wobble::capability::require_user_law(
+                wobble::capability::require_variant(
                     wobble::capability::Analysis::Simulate,
-                    kind,
-                    &p,
+                    wobble::capability::Variant::of(kind, &p).with(if c.is_callable() {
+                    wobble::capability::ControllerForm::Callable
+                } else {
+                    wobble::capability::ControllerForm::Terms
+                }),
                 )
                 .map_err(errors::param)?;
                 wobble::controller::user_law_params(&p).map_err(errors::param)?;

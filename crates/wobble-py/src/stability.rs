@@ -114,8 +114,16 @@ pub fn stability(
         let kind = params.model_or(model)?;
         let p = params.p;
         if let Some(c) = controller {
-            wobble::capability::require_user_law(wobble::capability::Analysis::Stability, kind, &p)
-                .map_err(errors::param)?;
+            // the law's form asked of the capability table: a callable has no C(λ)
+            wobble::capability::require_variant(
+                wobble::capability::Analysis::Stability,
+                wobble::capability::Variant::of(kind, &p).with(if c.is_callable() {
+                    wobble::capability::ControllerForm::Callable
+                } else {
+                    wobble::capability::ControllerForm::Terms
+                }),
+            )
+            .map_err(errors::param)?;
             if c.is_callable() {
                 return Err(errors::ParamError::new_err(
                     "controller: a Python callable law has no transfer function C(λ); \

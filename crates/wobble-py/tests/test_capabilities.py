@@ -1,10 +1,11 @@
-"""The capability matrix on the Python faces: every analysis × model variant of the
-library's one declaration (``wobble.capabilities()``, not a list written here) × the
-Python faces that offer it (``wobble``, ``wobble.distributed``, the explorer's API) runs a
-small instance and either works or raises ``ParamError`` (HTTP 400) with exactly the
-library's one line — the line ``wobble CMD`` prints after ``error:``. Where it works,
-stability and simulate give the CLI's numbers for every variant (the same Rust values
-serialised: exact equality).
+"""The capability matrix on the Python faces: every analysis × model variant (model, trucks,
+controller form) of the library's one declaration (``wobble.capabilities()``, not a list
+written here) × the Python faces that can give it (``wobble``, ``wobble.distributed``, the
+explorer's API; a user law only from ``wobble``, as the ``controller=`` of the analyses that
+take one) runs a small instance and either works or raises ``ParamError`` (HTTP 400) with
+exactly the library's one line — the line ``wobble CMD`` prints after ``error:``. Where it
+works, stability and simulate give the CLI's numbers for every variant the CLI can give
+(the same Rust values serialised: exact equality).
 
 Expected values: the declaration's verdict and reason per cell; the CLI's JSON.
 """
@@ -21,28 +22,65 @@ import wobble
 import wobble.distributed as wd
 
 CAPS = wobble.capabilities()
-# the variants as the declaration labels them: "pd", "pd, c_t > 0"
+# the variants as the declaration labels them: "pd", "pd with c_t > 0", "delayed-pd with a
+# gamma kernel" (the model, then what it has beyond the thesis's undamped board and law)
 VARIANTS = list(next(iter(CAPS.values()))["variants"])
+
+# How each part of a label beyond the model is given on the Python faces: parameters (a
+# small example of each: E.4 has tau = 0.294 s, the basin and fall-map instances' tau axis
+# starts at 0.1 s, so the window w = 0.1 s <= 2 tau), or a user law as `controller=` (the
+# thesis's PD law written as terms, and as a callable). A part the declaration adds without
+# an entry here fails test_every_offered_cell_has_an_instance.
+EXTRAS = {
+    "c_t > 0": {"params": {"c_t": 1.0}},
+    "separate delays τ_P, τ_D": {"params": {"tau_P": 0.1}},
+    "a gamma kernel": {"params": {"kernel": "gamma", "kernel_order": 2}},
+    "a window kernel": {"params": {"kernel": "window", "window": 0.1}},
+    "torque limits": {"params": {"M_max": 30.0}},
+    "a terms law": {"controller": lambda p: wobble.Controller(
+        terms=[(p.P, "phi", p.tau), (p.D, "sigma", p.tau)])},
+    "a callable law": {"controller": lambda p: wobble.Controller(
+        law=lambda t, phi, sigma: p.P * phi[0] + p.D * sigma[0], lags=[p.tau])},
+}
 
 
 def split(label):
-    model, _, damped = label.partition(", ")
-    return model, bool(damped)
+    model, _, rest = label.partition(" with ")
+    return model, (rest.split(" and ") if rest else [])
+
+
+def variant_params(label):
+    """The parameter keys of the label's parts (model excluded)."""
+    out = {}
+    for part in split(label)[1]:
+        out.update(EXTRAS[part].get("params", {}))
+    return out
 
 
 def params_of(label):
-    model, damped = split(label)
-    return wobble.Params(case="E.4", model=model, c_t=1.0 if damped else 0.0)
+    return wobble.Params(case="E.4", model=split(label)[0], **variant_params(label))
+
+
+def law_of(label, p):
+    """The `controller=` keyword of a user-law variant ({} for the parameters' law)."""
+    for part in split(label)[1]:
+        if "controller" in EXTRAS[part]:
+            return {"controller": EXTRAS[part]["controller"](p)}
+    return {}
 
 
 def refusal(analysis, label):
-    model, damped = split(label)
-    why = CAPS[analysis]["variants"][label]
-    return f"{analysis}: model {model}{' with c_t > 0' if damped else ''}: {why}"
+    return f"{analysis}: model {label}: {CAPS[analysis]['variants'][label]}"
 
 
 def controlled(label):
     return split(label)[0] in ("pd", "delayed-pd")
+
+
+def on_face(analysis, face):
+    """The variants face `face` can give `analysis` (the declaration's `offered`)."""
+    omitted = CAPS[analysis]["faces"][face]["omitted_variants"]
+    return [v for v in VARIANTS if v not in omitted]
 
 
 def chart_axes(label):
@@ -52,8 +90,8 @@ def chart_axes(label):
 # A small instance of each analysis on each face: f(params, label) -> result. An analysis
 # of the declaration without one here fails test_every_offered_cell_has_an_instance.
 PYTHON = {
-    "stability": lambda p, v: wobble.stability(p),
-    "simulate": lambda p, v: wobble.simulate(p, t_end=0.5),
+    "stability": lambda p, v: wobble.stability(p, **law_of(v, p)),
+    "simulate": lambda p, v: wobble.simulate(p, t_end=0.5, **law_of(v, p)),
     "chart": lambda p, v: wobble.sweep(p, *chart_axes(v)),
     "equilibria": lambda p, v: wobble.equilibria(p, model=split(v)[0]),
     "orbits": lambda p, v: wobble.orbits(p, vary="P", start=45, stop=65),
@@ -79,10 +117,7 @@ DISTRIBUTED = {
 
 
 def query(label, **extra):
-    model, damped = split(label)
-    q = {"case": "E.4", "model": model, **extra}
-    if damped:
-        q["c_t"] = 1
+    q = {"case": "E.4", "model": split(label)[0], **variant_params(label), **extra}
     return "&".join(f"{k}={v}" for k, v in q.items())
 
 
@@ -102,12 +137,24 @@ def test_every_offered_cell_has_an_instance():
     assert set(offered("python")) == set(PYTHON)
     assert set(offered("distributed")) == set(DISTRIBUTED)
     assert set(offered("explorer")) == set(EXPLORER)
-    assert len(VARIANTS) == 8
+    for v in VARIANTS:
+        for part in split(v)[1]:
+            assert part in EXTRAS, f"no example of {part!r} (variant {v!r}): add one to EXTRAS"
+    # a face takes a user law as the `controller=` argument of exactly the analyses it gives
+    # one to (the declaration's `offered`), and of no other
+    import inspect
+    for a, f in PYTHON.items():
+        laws = [v for v in on_face(a, "python") if law_of(v, params_of(v))]
+        fn = getattr(wobble, CAPS[a]["faces"]["python"]["entry"].split(".")[1])
+        assert bool(laws) == ("controller" in inspect.signature(fn).parameters), a
+
+
+CELLS = {"python": 0, "distributed": 0, "explorer": 0}
 
 
 @pytest.mark.parametrize("analysis", sorted(PYTHON))
 def test_python_face(analysis):
-    for v in VARIANTS:
+    for v in on_face(analysis, "python"):
         p = params_of(v)
         if CAPS[analysis]["variants"][v] is True:
             PYTHON[analysis](p, v)
@@ -115,6 +162,7 @@ def test_python_face(analysis):
             with pytest.raises(wobble.ParamError) as e:
                 PYTHON[analysis](p, v)
             assert str(e.value) == refusal(analysis, v), (analysis, v)
+        CELLS["python"] += 1
 
 
 @pytest.fixture(scope="module")
@@ -128,7 +176,7 @@ def client():
 
 @pytest.mark.parametrize("analysis", sorted(DISTRIBUTED))
 def test_distributed_face(client, analysis):
-    for v in VARIANTS:
+    for v in on_face(analysis, "distributed"):
         p = params_of(v)
         if CAPS[analysis]["variants"][v] is True:
             DISTRIBUTED[analysis](client, p, v)
@@ -136,6 +184,7 @@ def test_distributed_face(client, analysis):
             with pytest.raises(wobble.ParamError) as e:
                 DISTRIBUTED[analysis](client, p, v)
             assert str(e.value) == refusal(analysis, v), (analysis, v)
+        CELLS["distributed"] += 1
 
 
 @pytest.fixture(scope="module")
@@ -165,20 +214,26 @@ def get(addr, path):
 
 @pytest.mark.parametrize("analysis", sorted(EXPLORER))
 def test_explorer_face(explorer, analysis):
-    for v in VARIANTS:
+    for v in on_face(analysis, "explorer"):
         status, body = get(explorer, EXPLORER[analysis](v))
         if CAPS[analysis]["variants"][v] is True:
             assert status == 200, (analysis, v, body)
         else:
             assert status == 400 and body["error"] == refusal(analysis, v), (analysis, v, body)
+        CELLS["explorer"] += 1
+
+
+def test_cells_counted():
+    # runs after the face tests (file order): the counts the closing note reports
+    print(f"capability matrix cells run: {CELLS}")
 
 
 def cli_args(label):
-    model, damped = split(label)
-    return ["--case", "E.4", "--model", model] + (["--set", "c_t=1"] if damped else [])
+    sets = [x for k, v in variant_params(label).items() for x in ("--set", f"{k}={v}")]
+    return ["--case", "E.4", "--model", split(label)[0]] + sets
 
 
-@pytest.mark.parametrize("label", VARIANTS)
+@pytest.mark.parametrize("label", on_face("stability", "cli"))
 def test_stability_and_simulate_give_the_clis_numbers_on_every_face(cli_json, explorer, label):
     p = params_of(label)
     ref = cli_json("stability", *cli_args(label))

@@ -98,9 +98,9 @@ def test_bad_controllers_are_refused_in_one_line(kwargs, match):
 
 def test_analyses_that_do_not_take_a_law_refuse(e1):
     c = wobble.Controller(law=lambda t, f, s: 0.0, lags=[0.2])
-    with pytest.raises(wobble.ParamError, match=r"no transfer function"):
+    with pytest.raises(wobble.ParamError, match=r"^stability: model delayed-pd with a callable law: a callable law has no transfer function"):
         wobble.stability(e1, controller=c)
-    with pytest.raises(wobble.ParamError, match=r"^simulate: model pd: a user control law"):
+    with pytest.raises(wobble.ParamError, match=r"^simulate: model pd with a terms law: .* use model delayed-pd$"):
         wobble.simulate(e1, model="pd", controller=pd_terms(e1, 0.1, 0.2))
     with pytest.raises(wobble.ParamError, match=r"^tau_P = 0.1: a user control law replaces"):
         wobble.simulate(e1.replace(tau_P=0.1), controller=pd_terms(e1, 0.1, 0.2))

@@ -221,6 +221,21 @@ impl ControllerForm {
         }
     }
 
+    /// Whether it is a user law (an object handed to the analysis, not parameters).
+    pub fn is_user_law(self) -> bool {
+        matches!(self, ControllerForm::Terms | ControllerForm::Callable)
+    }
+
+    /// Whether face `face` takes this form: the parameter forms on every face (its
+    /// parameters), a user law from Python only (a `wobble.Controller`, the `controller=`
+    /// argument of the analyses that take one, [`offered`]).
+    pub fn on(self, face: Face) -> Result<(), &'static str> {
+        match (self.is_user_law(), face) {
+            (false, _) | (true, Face::Python) => Ok(()),
+            (true, _) => Err(USER_LAW_PYTHON),
+        }
+    }
+
     /// What selects it: the parameter keys, or the Python object.
     pub fn given_by(self) -> &'static str {
         match self {
@@ -280,10 +295,13 @@ pub struct Variant {
 }
 
 impl Variant {
-    /// Every variant there is: the five models, and the three with a board balance (rigid,
-    /// pd, delayed-pd) on damped trucks. (The self-balancing boards have no board torque
-    /// balance for a damper to act on: c_t > 0 there is a parameter error.)
-    pub const ALL: [Variant; 8] = [
+    /// Every variant the capability matrix runs: the five models with the thesis's law, the
+    /// three with a board balance (rigid, pd, delayed-pd) also on damped trucks (the
+    /// self-balancing boards have no board torque balance for a damper to act on: c_t > 0
+    /// there is a parameter error), and the undamped delayed skater with each controller
+    /// form ([`ControllerForm::ALL`]; the forms belong to it, [`support`] refuses them
+    /// elsewhere, and combine as their cells do: a gamma kernel with limits needs both).
+    pub const ALL: [Variant; 14] = [
         Variant::undamped(ModelKind::SelfBalancing),
         Variant::undamped(ModelKind::ConstantSpeed),
         Variant::undamped(ModelKind::Rigid),
@@ -292,6 +310,12 @@ impl Variant {
         Variant::damped(ModelKind::Pd),
         Variant::undamped(ModelKind::DelayedPd),
         Variant::damped(ModelKind::DelayedPd),
+        Variant::undamped(ModelKind::DelayedPd).with(ControllerForm::SeparateDelays),
+        Variant::undamped(ModelKind::DelayedPd).with(ControllerForm::Gamma),
+        Variant::undamped(ModelKind::DelayedPd).with(ControllerForm::Window),
+        Variant::undamped(ModelKind::DelayedPd).with(ControllerForm::Limits),
+        Variant::undamped(ModelKind::DelayedPd).with(ControllerForm::Terms),
+        Variant::undamped(ModelKind::DelayedPd).with(ControllerForm::Callable),
     ];
 
     /// The model on undamped trucks (the thesis), with the thesis's law.
@@ -343,24 +367,28 @@ impl Variant {
         v
     }
 
-    /// A short label for tables: `delayed-pd`, `delayed-pd, c_t > 0`.
+    /// Its label in tables and JSON: the model and what it has beyond the thesis's
+    /// undamped board and law, `delayed-pd`, `pd with c_t > 0`, `delayed-pd with a gamma
+    /// kernel and torque limits` (its [`fmt::Display`] without `model `).
     pub fn label(self) -> String {
+        let mut extras: Vec<&str> = Vec::new();
         if self.damped {
-            format!("{}, c_t > 0", self.model)
-        } else {
+            extras.push("c_t > 0");
+        }
+        extras.extend(self.controller.iter().map(ControllerForm::phrase));
+        if extras.is_empty() {
             self.model.to_string()
+        } else {
+            format!("{} with {}", self.model, extras.join(" and "))
         }
     }
 }
 
 impl fmt::Display for Variant {
-    /// `model delayed-pd`, `model delayed-pd with c_t > 0`.
+    /// `model delayed-pd`, `model delayed-pd with c_t > 0`, `model delayed-pd with a gamma
+    /// kernel`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "model {}", self.model)?;
-        if self.damped {
-            f.write_str(" with c_t > 0")?;
-        }
-        Ok(())
+        write!(f, "model {}", self.label())
     }
 }
 
@@ -390,30 +418,37 @@ const DELAYED_ONLY_DESIGN: &str =
     "design maximises the delay margin, so it needs the delayed PD skater; use model delayed-pd";
 const NOISE_UNDAMPED: &str = "the noisy runs (difference-operator form of the neutral (3.4.3)) are derived for the undamped board only: c_t must be 0";
 
-const ONE_DELAY_ONLY: &str = "separate reflex delays (tau_P, tau_D ≠ tau) are taken by stability, chart and simulate only; the others are derived for the one delay τ of (3.4.1) (design, hopf, orbits), integrate in windows continued from the last one whose breakpoints line up with the multiples of one delay only (basin, amplitude), or step a grid on which one lag is a grid point (ensemble, fall map): leave tau_P and tau_D unset or equal to tau";
-
-const FIXED_DELAY_ONLY: &str = "a distributed reflex delay (kernel gamma or window) is taken by stability, chart and simulate, and the gamma kernel also by basin, amplitude, ensemble and fall map; this analysis is derived for the fixed delay τ of (3.4.1): leave kernel, kernel_order and window out";
-
-const ONE_LAG_WINDOW: &str = "the uniform window (kernel window) is a delay equation with the two lags τ ∓ w/2, taken by stability, chart and simulate only: basin and amplitude continue runs through one lag, the noisy runs step a grid with one lag (the gamma kernel, an ODE with n extra states, is taken): use kernel gamma or fixed";
-
-const UNLIMITED_ONLY: &str = "torque limits (M_max, phi_0) are taken by simulate, basin, amplitude, ensemble and fall map, and by stability, which says that the linear analysis is unchanged inside them; this analysis integrates or linearises the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
-
-const BUILTIN_LAW_ONLY: &str = "a user control law (a `wobble::controller::Controller`: a terms law, a Python callable) is taken by stability and simulate only; this analysis is derived for the parameters' PD law (3.4.1): give the law by P, D, tau (tau_P, tau_D, kernel, M_max) instead";
-
-const USER_LAW_DELAYED: &str =
-    "a user control law drives the delayed skater (the plant of (3.4.8)): use model delayed-pd";
-
-const USER_LAW_UNDAMPED: &str =
-    "a user control law is derived for the undamped board only: c_t must be 0";
+const FORMS_DELAYED: &str = "separate delays, kernels, torque limits and user laws are forms of the delayed skater's controller: use model delayed-pd";
+const FORMS_UNDAMPED: &str =
+    "the controller's forms are derived for the undamped board only: c_t must be 0";
+const ONE_DELAY: &str =
+    "derived for the one delay τ of (3.4.1): leave tau_P and tau_D unset or equal to tau";
+const RUNS_ONE_LAG: &str = "its runs are continued window by window through one lag: leave tau_P and tau_D unset or equal to tau";
+const GRID_ONE_LAG: &str = "the noisy runs step a grid on which the one lag is a grid point: leave tau_P and tau_D unset or equal to tau";
+const FIXED_DELAY: &str =
+    "derived for the fixed delay τ of (3.4.1): leave kernel, kernel_order and window out";
+const RUNS_WINDOW: &str = "its runs are continued through one lag and the window has two (τ ∓ w/2): use kernel gamma or fixed";
+const GRID_WINDOW: &str = "the noisy runs step a grid with one lag and the window has two (τ ∓ w/2): use kernel gamma or fixed";
+const UNLIMITED: &str = "it linearises or expands the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
+const PD_LAW: &str =
+    "derived for the parameters' PD law: give it by P, D and tau (tau_P, tau_D, kernel, M_max)";
+const NO_TRANSFER: &str = "a callable law has no transfer function C(λ): give a terms law, Controller(terms=[(gain, signal, delay), …])";
+const NO_CONTROLLER: &str = "the self-balancing boards have no controller";
+const USER_LAW_PYTHON: &str = "a user law is a Python object (wobble.Controller); this face takes the law from the parameters";
 
 /// A cell of the controller table: the form is taken, or refused with the reason.
 type Cell = Result<(), &'static str>;
 const OK: Cell = Ok(());
-const SEP: Cell = Err(ONE_DELAY_ONLY);
-const FIX: Cell = Err(FIXED_DELAY_ONLY);
-const LAG: Cell = Err(ONE_LAG_WINDOW);
-const LIM: Cell = Err(UNLIMITED_ONLY);
-const LAW: Cell = Err(BUILTIN_LAW_ONLY);
+const ONE: Cell = Err(ONE_DELAY);
+const RUN: Cell = Err(RUNS_ONE_LAG);
+const GRD: Cell = Err(GRID_ONE_LAG);
+const FIX: Cell = Err(FIXED_DELAY);
+const RWN: Cell = Err(RUNS_WINDOW);
+const GWN: Cell = Err(GRID_WINDOW);
+const LIM: Cell = Err(UNLIMITED);
+const LAW: Cell = Err(PD_LAW);
+const C_L: Cell = Err(NO_TRANSFER);
+const NON: Cell = Err(NO_CONTROLLER);
 
 /// Which analysis takes which controller form, declared once: one row per analysis, one
 /// column per [`ControllerForm`] (in the order of [`ControllerForm::ALL`]). A change of
@@ -421,19 +456,19 @@ const LAW: Cell = Err(BUILTIN_LAW_ONLY);
 #[rustfmt::skip]
 const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     //                         separate gamma window limits terms callable
-    (Analysis::Stability,   [OK,  OK,  OK,  OK,  OK,  OK ]),
+    (Analysis::Stability,   [OK,  OK,  OK,  OK,  OK,  C_L]),
     (Analysis::Simulate,    [OK,  OK,  OK,  OK,  OK,  OK ]),
     (Analysis::Chart,       [OK,  OK,  OK,  LIM, LAW, LAW]),
-    (Analysis::Equilibria,  [SEP, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Portrait,    [SEP, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Bifurcation, [SEP, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Orbits,      [SEP, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Hopf,        [SEP, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Basin,       [SEP, OK,  LAG, OK,  LAW, LAW]),
-    (Analysis::Amplitude,   [SEP, OK,  LAG, OK,  LAW, LAW]),
-    (Analysis::Design,      [SEP, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Ensemble,    [SEP, OK,  LAG, OK,  LAW, LAW]),
-    (Analysis::FallMap,     [SEP, OK,  LAG, OK,  LAW, LAW]),
+    (Analysis::Equilibria,  [NON, NON, NON, NON, NON, NON]),
+    (Analysis::Portrait,    [NON, NON, NON, NON, NON, NON]),
+    (Analysis::Bifurcation, [NON, NON, NON, NON, NON, NON]),
+    (Analysis::Orbits,      [ONE, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Hopf,        [ONE, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Basin,       [RUN, OK,  RWN, OK,  LAW, LAW]),
+    (Analysis::Amplitude,   [RUN, OK,  RWN, OK,  LAW, LAW]),
+    (Analysis::Design,      [ONE, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Ensemble,    [GRD, OK,  GWN, OK,  LAW, LAW]),
+    (Analysis::FallMap,     [GRD, OK,  GWN, OK,  LAW, LAW]),
 ];
 
 /// Whether `analysis` takes the controller form `form` ([`ControllerForm`]): `Err(why)`
@@ -451,17 +486,19 @@ pub fn takes(analysis: Analysis, form: ControllerForm) -> Result<(), &'static st
 }
 
 /// Whether `analysis` takes a user control law ([`crate::controller::Controller`] in place
-/// of the parameters' PD law): stability ([`crate::linear::law::stability_with`]) and
-/// simulate ([`crate::simulate::SimProblem::controller`]) — the table's terms column
-/// ([`takes`]). The others are derived for the parameters' law and refuse.
+/// of the parameters' PD law) in some form, a terms law or a callable ([`takes`]):
+/// stability ([`crate::linear::law::stability_with`], terms only) and simulate
+/// ([`crate::simulate::SimProblem::controller`]). A face that takes a user law takes it as
+/// an argument of exactly these analyses ([`offered`]).
 pub fn takes_user_law(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::Terms).is_ok()
+        || takes(analysis, ControllerForm::Callable).is_ok()
 }
 
-/// Refuse a user control law for `analysis` of `model` at `p` when the analysis does not
-/// take one ([`takes_user_law`]), the model is not the delayed skater, or the trucks are
-/// damped: what a face asks before it hands a law to an analysis. (The parameters' own law
-/// keys a user law replaces are refused by [`crate::controller::user_law_params`].)
+/// Refuse a user terms law for `analysis` of `model` at `p` ([`require_variant`] of
+/// [`Variant::of`] with [`ControllerForm::Terms`]): what a face asks before it hands a law
+/// to an analysis. (The parameters' own law keys a user law replaces are refused by
+/// [`crate::controller::user_law_params`].)
 ///
 /// ```
 /// use wobble::capability::{require_user_law, Analysis};
@@ -469,28 +506,14 @@ pub fn takes_user_law(analysis: Analysis) -> bool {
 /// let p = Params::default();
 /// assert!(require_user_law(Analysis::Stability, ModelKind::DelayedPd, &p).is_ok());
 /// let e = require_user_law(Analysis::Basin, ModelKind::DelayedPd, &p).unwrap_err();
-/// assert!(e.to_string().starts_with("basin: model delayed-pd: a user control law"));
+/// assert!(e.to_string().starts_with("basin: model delayed-pd with a terms law: derived for"));
 /// ```
 pub fn require_user_law(
     analysis: Analysis,
     model: ModelKind,
     p: &Params,
 ) -> Result<(), Unsupported> {
-    let variant = Variant::of(model, p);
-    let why = if let Err(why) = takes(analysis, ControllerForm::Terms) {
-        why
-    } else if model != ModelKind::DelayedPd {
-        USER_LAW_DELAYED
-    } else if variant.damped {
-        USER_LAW_UNDAMPED
-    } else {
-        return Ok(());
-    };
-    Err(Unsupported {
-        analysis,
-        variant,
-        why,
-    })
+    require_variant(analysis, Variant::of(model, p).with(ControllerForm::Terms))
 }
 
 /// Whether `analysis` takes the PD skater through a distributed reflex delay (a gamma
@@ -532,10 +555,21 @@ pub fn takes_separate_delays(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::SeparateDelays).is_ok()
 }
 
-/// Whether `analysis` takes `variant`'s model and trucks, then each of its controller forms
-/// ([`takes`]): `Err(why)` when it does not.
+/// Whether `analysis` takes `variant`: its model and trucks, then — the controller's forms
+/// being the undamped delayed skater's — each of its controller forms ([`takes`]).
+/// `Err(why)` when it does not. It answers every variant, also those [`Variant::ALL`] leaves
+/// out (a form on another model or on damped trucks).
 pub fn support(analysis: Analysis, variant: Variant) -> Result<(), &'static str> {
     support_model(analysis, variant)?;
+    if variant.controller.is_empty() {
+        return Ok(());
+    }
+    if variant.model != ModelKind::DelayedPd {
+        return Err(FORMS_DELAYED);
+    }
+    if variant.damped {
+        return Err(FORMS_UNDAMPED);
+    }
     variant
         .controller
         .iter()
@@ -591,10 +625,19 @@ fn support_model(analysis: Analysis, variant: Variant) -> Result<(), &'static st
 /// let p = Params { tau_P: Some(0.1), ..Params::default() };
 /// assert!(require(Analysis::Stability, ModelKind::DelayedPd, &p).is_ok());
 /// let e = require(Analysis::Basin, ModelKind::DelayedPd, &p).unwrap_err();
-/// assert!(e.to_string().starts_with("basin: model delayed-pd: separate reflex delays"));
+/// assert_eq!(
+///     e.to_string(),
+///     "basin: model delayed-pd with separate delays τ_P, τ_D: its runs are continued \
+///      window by window through one lag: leave tau_P and tau_D unset or equal to tau"
+/// );
 /// ```
 pub fn require(analysis: Analysis, model: ModelKind, p: &Params) -> Result<(), Unsupported> {
-    let variant = Variant::of(model, p);
+    require_variant(analysis, Variant::of(model, p))
+}
+
+/// Refuse `variant` for `analysis` ([`support`]) in one line naming both and why: what a
+/// face asks with a variant it builds itself (a user law: [`Variant::with`]).
+pub fn require_variant(analysis: Analysis, variant: Variant) -> Result<(), Unsupported> {
     support(analysis, variant).map_err(|why| Unsupported {
         analysis,
         variant,
@@ -602,8 +645,29 @@ pub fn require(analysis: Analysis, model: ModelKind, p: &Params) -> Result<(), U
     })
 }
 
+/// Whether face `face` can hand `analysis` the variant `variant` at all — so that the
+/// analysis works or refuses it in the library's words ([`support`]): the face offers the
+/// analysis ([`Analysis::on`]) and each controller form ([`ControllerForm::on`]); a user
+/// law, an argument of a call, only to the analyses that take one ([`takes_user_law`]).
+/// Model, trucks and the parameter forms reach every analysis a face offers.
+pub fn offered(analysis: Analysis, variant: Variant, face: Face) -> Result<(), &'static str> {
+    analysis.on(face)?;
+    for f in variant.controller.iter() {
+        f.on(face)?;
+        if f.is_user_law() && !takes_user_law(analysis) {
+            return Err(ARGUMENT_WHERE_TAKEN);
+        }
+    }
+    Ok(())
+}
+
+const ARGUMENT_WHERE_TAKEN: &str =
+    "a user law is an argument of the analyses that take one (stability, simulate)";
+
 /// The capability table as JSON (`/api/meta`, Python's `wobble.capabilities()`): per
-/// analysis, per variant label `true` or the reason, and per face the entry or the reason.
+/// analysis, per variant label ([`Variant::label`], every one of [`Variant::ALL`]) `true` or
+/// the reason, and per face the entry (with the variants it cannot give the analysis and
+/// why, [`offered`]) or the reason the face leaves the analysis out.
 pub fn to_json() -> serde_json::Value {
     let mut out = serde_json::Map::new();
     for a in Analysis::ALL {
@@ -621,7 +685,17 @@ pub fn to_json() -> serde_json::Value {
             .iter()
             .map(|f| {
                 let cell = match a.on(*f) {
-                    Ok(entry) => serde_json::json!({ "entry": entry }),
+                    Ok(entry) => {
+                        let omitted: serde_json::Map<String, serde_json::Value> = Variant::ALL
+                            .iter()
+                            .filter_map(|v| {
+                                offered(a, *v, *f)
+                                    .err()
+                                    .map(|why| (v.label(), serde_json::Value::from(why)))
+                            })
+                            .collect();
+                        serde_json::json!({ "entry": entry, "omitted_variants": omitted })
+                    }
                     Err(why) => serde_json::json!({ "omitted": why }),
                 };
                 (f.name().to_string(), cell)
@@ -635,8 +709,9 @@ pub fn to_json() -> serde_json::Value {
     serde_json::Value::Object(out)
 }
 
-/// `docs/capabilities.md`: rows the analyses, columns the variants (✓, or a numbered
-/// reason) and the faces (the entry, or —).
+/// `docs/capabilities.md`: a table of the model variants with the thesis's law (rows the
+/// analyses, columns the variants — ✓ or a numbered reason — and the faces), a table of the
+/// controller forms of the undamped delayed skater (columns the forms), and the reasons.
 pub fn markdown() -> String {
     let mut reasons: Vec<&'static str> = Vec::new();
     let mut note = |why: &'static str| -> usize {
@@ -648,17 +723,23 @@ pub fn markdown() -> String {
             }
         }
     };
+    let (plain, forms): (Vec<Variant>, Vec<Variant>) = Variant::ALL
+        .into_iter()
+        .partition(|v| v.controller.is_empty());
     let mut s = String::from(
         "# What each analysis supports\n\n\
          Generated from the library's one declaration (`wobble::capability`; regenerate with \
          `wobble capabilities --markdown > docs/capabilities.md`, a test fails when this file is \
-         out of date). Rows: the analyses. Columns: every model variant (✓: it works; a number: \
-         it is refused with that reason, in one line that names the analysis and the variant, \
-         the same from every face — exit 2, `ParamError`, HTTP 400), then every face (the \
-         command, function or endpoint; —: not offered, reason below).\n\n",
+         out of date). ✓: it works; a number: it is refused with that reason, in one line that \
+         names the analysis and the variant, the same from every face — exit 2, `ParamError`, \
+         HTTP 400. The capability-matrix tests run every cell on every face that can give it.\n\n\
+         ## Model variants\n\n\
+         Rows: the analyses. Columns: every model variant with the thesis's PD law through one \
+         delay τ (3.4.1), then every face (the command, function or endpoint; —: not offered, \
+         reason below).\n\n",
     );
     s.push_str("| analysis |");
-    for v in Variant::ALL {
+    for v in &plain {
         s.push_str(&format!(" {} |", v.label()));
     }
     for f in Face::ALL {
@@ -666,15 +747,15 @@ pub fn markdown() -> String {
     }
     s.push('\n');
     s.push_str("|---|");
-    for _ in 0..Variant::ALL.len() + Face::ALL.len() {
+    for _ in 0..plain.len() + Face::ALL.len() {
         s.push_str("---|");
     }
     s.push('\n');
     let mut face_notes: Vec<(Analysis, Face, &'static str)> = Vec::new();
     for a in Analysis::ALL {
         s.push_str(&format!("| {} |", a.name()));
-        for v in Variant::ALL {
-            match support(a, v) {
+        for v in &plain {
+            match support(a, *v) {
                 Ok(()) => s.push_str(" ✓ |"),
                 Err(why) => s.push_str(&format!(" ({}) |", note(why))),
             }
@@ -690,49 +771,71 @@ pub fn markdown() -> String {
         }
         s.push('\n');
     }
+    let base = Variant::undamped(ModelKind::DelayedPd);
+    let elsewhere = support(Analysis::Stability, Variant::undamped(ModelKind::Pd).with(ControllerForm::Gamma))
+        .err()
+        .map_or(0, &mut note);
+    let damped = support(Analysis::Stability, Variant::damped(ModelKind::DelayedPd).with(ControllerForm::Gamma))
+        .err()
+        .map_or(0, &mut note);
+    s.push_str(&format!(
+        "\n## The skater's controller\n\n\
+         Columns: the forms of the controller beyond the thesis's law, each on the undamped \
+         {} skater (on another model every form is refused ({elsewhere}), on damped trucks \
+         ({damped})). Forms combine as their cells do: a gamma kernel with torque limits is \
+         taken where both are.\n\n| analysis |",
+        base.model
+    ));
+    for v in &forms {
+        let f: Vec<&str> = v.controller.iter().map(ControllerForm::phrase).collect();
+        s.push_str(&format!(" {} |", f.join(", ")));
+    }
+    s.push_str("\n|---|");
+    for _ in &forms {
+        s.push_str("---|");
+    }
+    s.push('\n');
+    for a in Analysis::ALL {
+        s.push_str(&format!("| {} |", a.name()));
+        for v in &forms {
+            match support(a, *v) {
+                Ok(()) => s.push_str(" ✓ |"),
+                Err(why) => s.push_str(&format!(" ({}) |", note(why))),
+            }
+        }
+        s.push('\n');
+    }
+    s.push_str("\nThe forms, how they are given, and the faces that take them:\n\n");
+    for f in ControllerForm::ALL {
+        let faces: Vec<String> = Face::ALL
+            .iter()
+            .map(|x| match f.on(*x) {
+                Ok(()) => x.name().to_string(),
+                Err(_) => format!("~~{}~~", x.name()),
+            })
+            .collect();
+        s.push_str(&format!(
+            "- `{}`, {}: {} ({})\n",
+            f.name(),
+            f.phrase(),
+            f.given_by(),
+            faces.join(", ")
+        ));
+    }
+    s.push_str(&format!(
+        "\nA struck-out face does not take the form: {USER_LAW_PYTHON}. A user law is an \
+         argument of the analyses that take one only ({}); elsewhere no face can give it.\n",
+        Analysis::ALL
+            .iter()
+            .filter(|a| takes_user_law(**a))
+            .map(|a| a.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
     s.push_str("\nWhy a variant is refused:\n\n");
     for (i, r) in reasons.iter().enumerate() {
         s.push_str(&format!("{}. {r}\n", i + 1));
     }
-    let separate: Vec<&str> = Analysis::ALL
-        .iter()
-        .filter(|a| takes_separate_delays(**a))
-        .map(|a| a.name())
-        .collect();
-    s.push_str(&format!(
-        "\nSeparate reflex delays (the delayed-pd skater with `tau_P` or `tau_D` ≠ `tau`, \
-         undamped): taken by {}; every other analysis refuses them: {ONE_DELAY_ONLY}.\n",
-        separate.join(", ")
-    ));
-    let names = |f: fn(Analysis) -> bool| -> String {
-        Analysis::ALL
-            .iter()
-            .filter(|a| f(**a))
-            .map(|a| a.name())
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    s.push_str(&format!(
-        "\nA distributed reflex delay (the delayed-pd skater with `kernel` gamma or window, \
-         undamped): taken by {}; every other analysis refuses it: {FIXED_DELAY_ONLY}.\n",
-        names(takes_distributed_delay)
-    ));
-    s.push_str(&format!(
-        "\nThe uniform window (`kernel` window) is taken by {} only; the others that take the \
-         gamma kernel refuse it: {ONE_LAG_WINDOW}.\n",
-        names(takes_window_kernel)
-    ));
-    s.push_str(&format!(
-        "\nTorque limits (the delayed-pd skater with `M_max` or `phi_0`, undamped): taken by \
-         {}; every other analysis refuses them: {UNLIMITED_ONLY}.\n",
-        names(takes_limits)
-    ));
-    s.push_str(&format!(
-        "\nA user control law (`wobble::controller::Controller`: a terms law \
-         m_c = Σ g_k s_k(t − τ_k), a Python callable; the undamped delayed-pd skater only): \
-         taken by {}; every other analysis refuses it: {BUILTIN_LAW_ONLY}.\n",
-        names(takes_user_law)
-    ));
     s.push_str("\nWhy a face leaves an analysis out:\n\n");
     let mut seen: Vec<&'static str> = Vec::new();
     for (_, _, why) in &face_notes {
@@ -759,5 +862,65 @@ mod tests {
     fn the_controller_table_has_every_analysis_once_in_order() {
         let rows: Vec<Analysis> = CONTROLLERS.iter().map(|(a, _)| *a).collect();
         assert_eq!(rows, Analysis::ALL);
+    }
+
+    /// `support` answers every cell of the whole product — every model, trucks and set of
+    /// at most two controller forms — not only [`Variant::ALL`]'s: a form on another model
+    /// than the undamped delayed skater is refused with the one reason, after the model's
+    /// own refusal; two forms are taken where both are; and every reason is one line.
+    #[test]
+    fn support_answers_every_cell_of_the_whole_product() {
+        let mut sets = vec![Forms::NONE];
+        for (i, f) in ControllerForm::ALL.into_iter().enumerate() {
+            sets.push(Forms::NONE.with(f));
+            for g in &ControllerForm::ALL[i + 1..] {
+                sets.push(Forms::NONE.with(f).with(*g));
+            }
+        }
+        let mut cells = 0;
+        for a in Analysis::ALL {
+            for model in ModelKind::ALL {
+                for damped in [false, true] {
+                    for forms in &sets {
+                        let v = Variant {
+                            model,
+                            damped,
+                            controller: *forms,
+                        };
+                        let got = support(a, v);
+                        let plain = support_model(a, v);
+                        if let Err(why) = got {
+                            assert!(!why.contains('\n'));
+                        }
+                        if plain.is_err() {
+                            assert_eq!(got, plain, "{a} × {}", v.label());
+                        } else if forms.is_empty() {
+                            assert_eq!(got, Ok(()));
+                        } else if model != ModelKind::DelayedPd {
+                            assert_eq!(got, Err(FORMS_DELAYED), "{a} × {}", v.label());
+                        } else if damped {
+                            assert_eq!(got, Err(FORMS_UNDAMPED), "{a} × {}", v.label());
+                        } else {
+                            let each: Result<(), &str> = forms.iter().try_for_each(|f| takes(a, f));
+                            assert_eq!(got, each, "{a} × {}", v.label());
+                        }
+                        cells += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(cells, 13 * 5 * 2 * (1 + 6 + 15));
+    }
+
+    /// A variant's label names each part: `pd with c_t > 0`, `delayed-pd with a gamma kernel
+    /// and torque limits`; its Display is `model ` and the label.
+    #[test]
+    fn a_variant_is_named_by_its_parts() {
+        let v = Variant::undamped(ModelKind::DelayedPd)
+            .with(ControllerForm::Limits)
+            .with(ControllerForm::Gamma);
+        assert_eq!(v.label(), "delayed-pd with a gamma kernel and torque limits");
+        assert_eq!(Variant::damped(ModelKind::Pd).label(), "pd with c_t > 0");
+        assert_eq!(v.to_string(), format!("model {}", v.label()));
     }
 }

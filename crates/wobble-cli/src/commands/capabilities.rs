@@ -5,8 +5,9 @@ use anyhow::Result;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Print the table as JSON (per analysis: variants → true or the reason, faces → the
-    /// entry or the reason).
+    /// Print the table as JSON (per analysis: variants — model, trucks, controller form —
+    /// → true or the reason; faces → the entry and the variants the face cannot give, or
+    /// the reason).
     #[arg(long, conflicts_with = "markdown")]
     pub json: bool,
     /// Print docs/capabilities.md (Markdown).

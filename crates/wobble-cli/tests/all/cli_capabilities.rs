@@ -1,8 +1,9 @@
-//! The capability matrix on the command line: every analysis × model variant of the
-//! library's one declaration (`wobble::capability`: `Analysis::ALL` × `Variant::ALL`, not
-//! a list written here) runs a small instance through the `wobble` binary and either works
-//! (exit 0) or is refused with exactly the library's one line (exit 2) — what
-//! `capability::support` says for that cell. docs/capabilities.md is the declaration's
+//! The capability matrix on the command line: every analysis × model variant (model, trucks
+//! and controller form) of the library's one declaration (`wobble::capability`:
+//! `Analysis::ALL` × `Variant::ALL`, not a list written here) that the command line can give
+//! (`capability::offered`: not a user law, a Python object) runs a small instance through
+//! the `wobble` binary and either works (exit 0) or is refused with exactly the library's
+//! one line (exit 2) — what `capability::support` says for that cell. docs/capabilities.md is the declaration's
 //! table, and the declared options' faces agree with it.
 //!
 //! Expected values: the declaration's verdict per cell and `capability::require`'s message
@@ -11,7 +12,7 @@
 use crate::common;
 
 use std::path::Path;
-use wobble::capability::{require, support, Analysis, Variant};
+use wobble::capability::{offered, require, support, Analysis, ControllerForm, Variant};
 use wobble::options::{Declared, Face};
 use wobble::ModelKind;
 
@@ -129,24 +130,64 @@ pub(crate) fn instance(a: Analysis, v: Variant, out: &Path) -> Vec<String> {
     s.iter().map(|x| x.to_string()).collect()
 }
 
+/// The `--set` values that give a controller form on the command line: a small example of
+/// each (E.4 has τ = 0.294 s; the basin and fall-map instances' τ axis starts at 0.1 s, so
+/// the window's w = 0.1 s ≤ 2τ everywhere). A form added to the declaration without one here
+/// fails the test.
+pub(crate) fn form_sets(f: ControllerForm) -> &'static [&'static str] {
+    match f {
+        ControllerForm::SeparateDelays => &["tau_P=0.1"],
+        ControllerForm::Gamma => &["kernel=gamma", "kernel_order=2"],
+        ControllerForm::Window => &["kernel=window", "window=0.1"],
+        ControllerForm::Limits => &["M_max=30"],
+        other => panic!("no --set example of {}: add one to cli_capabilities.rs", other.name()),
+    }
+}
+
+/// The command line's arguments and the parameters for variant `v` of E.4: the model, c_t = 1
+/// on damped trucks, each controller form's `--set` values.
+pub(crate) fn variant_args(v: Variant) -> (Vec<String>, wobble::Params) {
+    let mut args: Vec<String> = ["--case", "E.4", "--model", v.model.name()]
+        .map(String::from)
+        .to_vec();
+    let mut p = wobble::cases::get("E.4").unwrap().params;
+    let mut sets: Vec<&str> = Vec::new();
+    if v.damped {
+        sets.push("c_t=1");
+    }
+    for f in v.controller.iter() {
+        sets.extend(form_sets(f));
+    }
+    for kv in sets {
+        args.extend(["--set".to_string(), kv.to_string()]);
+        p.apply_override(kv).unwrap();
+    }
+    p.validate().unwrap();
+    (args, p)
+}
+
 #[test]
 fn every_analysis_and_variant_works_or_is_refused_in_the_librarys_words() {
     let dir = tempfile::tempdir().unwrap();
-    let mut cells = 0;
+    let (mut cells, mut not_offered) = (0, 0);
     for a in Analysis::ALL {
         assert!(
             a.on(Face::Cli).is_ok(),
             "{a}: every analysis is on the command line"
         );
         for v in Variant::ALL {
+            if offered(a, v, Face::Cli).is_err() {
+                // a user law: a Python object, no argument of the command line
+                assert!(v.controller.iter().any(|f| f.on(Face::Cli).is_err()));
+                not_offered += 1;
+                continue;
+            }
             let out = dir.path().join(format!("{a}-{}", cells));
             let mut args = instance(a, v, &out);
-            args.extend(["--case", "E.4", "--model", v.model.name()].map(String::from));
-            let mut p = wobble::cases::get("E.4").unwrap().params;
-            if v.damped {
-                args.extend(["--set", "c_t=1"].map(String::from));
-                p.c_t = 1.0;
-            }
+            let (vargs, p) = variant_args(v);
+            // the parameters give this variant: the declaration reads them back
+            assert_eq!(Variant::of(v.model, &p), v, "{}", v.label());
+            args.extend(vargs);
             let argv: Vec<&str> = args.iter().map(String::as_str).collect();
             let (code, _, err) = common::wobble(&argv);
             match support(a, v) {
@@ -161,9 +202,12 @@ fn every_analysis_and_variant_works_or_is_refused_in_the_librarys_words() {
             cells += 1;
         }
     }
-    assert_eq!(cells, Analysis::ALL.len() * Variant::ALL.len());
+    assert_eq!(
+        cells + not_offered,
+        Analysis::ALL.len() * Variant::ALL.len()
+    );
     // the count the closing note reports
-    println!("capability matrix, cli face: {cells} cells");
+    println!("capability matrix, cli face: {cells} cells run, {not_offered} not offered");
 }
 
 #[test]

@@ -123,14 +123,14 @@ fn bad_controller_input_exits_2_with_one_line() {
                 "--to",
                 "61",
             ][..],
-            "orbits: model delayed-pd: a distributed reflex delay",
+            "orbits: model delayed-pd with a window kernel: derived for the fixed delay τ",
         ),
         (
             &[
                 "hopf", "--case", "E.4", "--param", "P", "--from", "45", "--to", "65", "--set",
                 "M_max=30",
             ][..],
-            "hopf: model delayed-pd: torque limits",
+            "hopf: model delayed-pd with torque limits: it linearises or expands the unlimited law",
         ),
     ] {
         let out = wobble(args);

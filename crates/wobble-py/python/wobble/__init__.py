@@ -190,8 +190,11 @@ def _progress(progress: ProgressArg, desc: str, unit: str = "pt"):
 def capabilities() -> Dict[str, Any]:
     """Which analysis takes which model variant, and which face offers it (the library's one
     declaration, ``wobble capabilities --json``): ``{analysis: {"variants": {label: True or
-    the reason it is refused}, "faces": {face: {"entry": name} or {"omitted": reason}}}}``.
-    A refused variant raises :class:`ParamError` with ``"ANALYSIS: model M: reason"``."""
+    the reason it is refused}, "faces": {face: {"entry": name, "omitted_variants": {label:
+    why the face cannot give it}} or {"omitted": reason}}}}``. A label is the model and what
+    it has beyond the thesis's undamped board and law (``"pd with c_t > 0"``, ``"delayed-pd
+    with a gamma kernel"``); a refused variant raises :class:`ParamError` with
+    ``"ANALYSIS: model LABEL: reason"``."""
     import json
 
     return json.loads(_wobble.capabilities_json())

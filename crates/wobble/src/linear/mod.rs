@@ -429,6 +429,9 @@ pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, Stability
 /// ```
 pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityError> {
     p.validate()?;
+    // the variant's one-line refusal, the same from every face (crate::capability)
+    crate::capability::require(crate::capability::Analysis::Stability, model, p)
+        .map_err(crate::error::ParamError::from)?;
     model.check_params(p)?;
     let critical = critical_values(model, p);
     if model == ModelKind::DelayedPd {

@@ -50,7 +50,16 @@ impl SimProblem {
                     "a user control law drives the delayed skater: model delayed-pd",
                 ))
             }
-            None => self.kind.effective(&self.params).build(&self.params)?,
+            None => {
+                // the variant's one-line refusal, the same from every face
+                crate::capability::require(
+                    crate::capability::Analysis::Simulate,
+                    self.kind,
+                    &self.params,
+                )
+                .map_err(crate::error::ParamError::from)?;
+                self.kind.effective(&self.params).build(&self.params)?
+            }
         };
         let mut x0 = match (&self.x0, &self.history) {
             (Some(x), _) => x.clone(),

@@ -90,6 +90,10 @@ pub enum SweepError {
     /// An axis or a pair of axes refused ([`crate::grid::AxisError`]).
     #[error(transparent)]
     Axis(#[from] crate::grid::AxisError),
+    /// A chart does not take the model variant of its base or of a corner of its grid
+    /// ([`crate::capability::require`]: torque limits, a user law).
+    #[error(transparent)]
+    Unsupported(#[from] crate::capability::Unsupported),
     /// An axis over a parameter that cannot change the chart: one the model does not
     /// contain, or an initial condition (the linear stability does not depend on it).
     #[error(

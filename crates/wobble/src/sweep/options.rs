@@ -53,6 +53,18 @@ impl SweepOptions {
                 });
             }
         }
+        // the variant of the base and of the grid's corners (an axis over M_max gives torque
+        // limits, one over tau_P separate delays): a chart the declaration refuses, refused
+        for (vx, vy) in [x.min, x.max]
+            .into_iter()
+            .flat_map(|vx| [y.min, y.max].map(|vy| (vx, vy)))
+        {
+            let mut corner = base;
+            if corner.set(&x.key, vx).is_ok() && corner.set(&y.key, vy).is_ok() {
+                crate::capability::require(crate::capability::Analysis::Chart, model, &corner)?;
+            }
+        }
+        crate::capability::require(crate::capability::Analysis::Chart, model, &base)?;
         Ok(Self {
             model,
             base,

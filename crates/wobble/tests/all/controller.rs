@@ -697,7 +697,7 @@ fn analyses_refuse_what_they_cannot_take() {
                 let m = e.to_string();
                 assert!(
                     m.starts_with(&format!(
-                        "{a}: model delayed-pd: a distributed reflex delay"
+                        "{a}: model delayed-pd with a gamma kernel: derived for the fixed delay"
                     )),
                     "{m}"
                 );
@@ -709,7 +709,7 @@ fn analyses_refuse_what_they_cannot_take() {
                 assert!(!takes_limits, "{a}");
                 let m = e.to_string();
                 assert!(
-                    m.starts_with(&format!("{a}: model delayed-pd: torque limits")),
+                    m.starts_with(&format!("{a}: model delayed-pd with torque limits: ")),
                     "{m}"
                 );
             }

@@ -360,13 +360,13 @@ fn what_the_surveys_cannot_take_is_refused_in_one_line() {
     ] {
         let m = require(a, DPD, &w).unwrap_err().to_string();
         assert!(
-            m.starts_with(&format!("{a}: model delayed-pd: the uniform window")),
+            m.starts_with(&format!("{a}: model delayed-pd with a window kernel: ")),
             "{m}"
         );
         assert!(!m.contains('\n'));
         let m = require(a, DPD, &sep).unwrap_err().to_string();
         assert!(
-            m.starts_with(&format!("{a}: model delayed-pd: separate reflex delays")),
+            m.starts_with(&format!("{a}: model delayed-pd with separate delays τ_P, τ_D: ")),
             "{m}"
         );
         assert!(require(a, DPD, &limited(&e1(), 20.0, Saturation::Smooth)).is_ok());

@@ -348,7 +348,7 @@ fn one_delay_analyses_refuse_separate_delays() {
             .to_string();
         assert!(
             e.starts_with(&format!(
-                "{}: model delayed-pd: separate reflex delays",
+                "{}: model delayed-pd with separate delays τ_P, τ_D: ",
                 a.name()
             )),
             "{e}"
@@ -359,13 +359,18 @@ fn one_delay_analyses_refuse_separate_delays() {
         .unwrap_err()
         .to_string();
     assert!(e.starts_with("tau_P = 0.1: "), "{e}");
-    // damped trucks with separate delays: refused naming c_t
+    // damped trucks with separate delays: refused in the capability's one line, naming
+    // c_t > 0 and the delays
     let mut damped = p;
     damped.c_t = 1.0;
     let e = stability(ModelKind::DelayedPd, &damped)
         .unwrap_err()
         .to_string();
-    assert!(e.starts_with("c_t = 1: "), "{e}");
+    assert_eq!(
+        e,
+        "stability: model delayed-pd with c_t > 0 and separate delays τ_P, τ_D: the \
+         controller's forms are derived for the undamped board only: c_t must be 0"
+    );
     // the unstable count of the (3.4.8)-free path stays an exact count
     let s = stability(ModelKind::DelayedPd, &p).unwrap();
     assert_eq!(s.verdict, Verdict::AsymptoticallyStable);

@@ -498,11 +498,11 @@ fn bad_laws_are_refused_in_one_line() {
     );
     one_line(
         &require_user_law(Analysis::Chart, DPD, &p).unwrap_err(),
-        "chart: model delayed-pd: a user control law",
+        "chart: model delayed-pd with a terms law: derived for the parameters' PD law",
     );
     one_line(
         &require_user_law(Analysis::Simulate, ModelKind::Pd, &p).unwrap_err(),
-        "simulate: model pd: a user control law drives the delayed skater",
+        "simulate: model pd with a terms law: separate delays, kernels, torque limits and user laws are forms of the delayed skater's controller",
     );
     // a law whose torque is not finite: the run stops with the time and the value
     #[derive(Debug)]
