@@ -357,10 +357,10 @@ pub fn simulate(
                 wobble::capability::require_variant(
                     wobble::capability::Analysis::Simulate,
                     wobble::capability::Variant::of(kind, &p).with(if c.is_callable() {
-                    wobble::capability::ControllerForm::Callable
-                } else {
-                    wobble::capability::ControllerForm::Terms
-                }),
+                        wobble::capability::ControllerForm::Callable
+                    } else {
+                        wobble::capability::ControllerForm::Terms
+                    }),
                 )
                 .map_err(errors::param)?;
                 wobble::controller::user_law_params(&p).map_err(errors::param)?;

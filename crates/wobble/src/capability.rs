@@ -429,7 +429,8 @@ const FIXED_DELAY: &str =
     "derived for the fixed delay τ of (3.4.1): leave kernel, kernel_order and window out";
 const RUNS_WINDOW: &str = "its runs are continued through one lag and the window has two (τ ∓ w/2): use kernel gamma or fixed";
 const GRID_WINDOW: &str = "the noisy runs step a grid with one lag and the window has two (τ ∓ w/2): use kernel gamma or fixed";
-const UNLIMITED: &str = "it linearises or expands the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
+const UNLIMITED: &str =
+    "it linearises or expands the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
 const PD_LAW: &str =
     "derived for the parameters' PD law: give it by P, D and tau (tau_P, tau_D, kernel, M_max)";
 const NO_TRANSFER: &str = "a callable law has no transfer function C(λ): give a terms law, Controller(terms=[(gain, signal, delay), …])";
@@ -772,12 +773,18 @@ pub fn markdown() -> String {
         s.push('\n');
     }
     let base = Variant::undamped(ModelKind::DelayedPd);
-    let elsewhere = support(Analysis::Stability, Variant::undamped(ModelKind::Pd).with(ControllerForm::Gamma))
-        .err()
-        .map_or(0, &mut note);
-    let damped = support(Analysis::Stability, Variant::damped(ModelKind::DelayedPd).with(ControllerForm::Gamma))
-        .err()
-        .map_or(0, &mut note);
+    let elsewhere = support(
+        Analysis::Stability,
+        Variant::undamped(ModelKind::Pd).with(ControllerForm::Gamma),
+    )
+    .err()
+    .map_or(0, &mut note);
+    let damped = support(
+        Analysis::Stability,
+        Variant::damped(ModelKind::DelayedPd).with(ControllerForm::Gamma),
+    )
+    .err()
+    .map_or(0, &mut note);
     s.push_str(&format!(
         "\n## The skater's controller\n\n\
          Columns: the forms of the controller beyond the thesis's law, each on the undamped \
@@ -919,7 +926,10 @@ mod tests {
         let v = Variant::undamped(ModelKind::DelayedPd)
             .with(ControllerForm::Limits)
             .with(ControllerForm::Gamma);
-        assert_eq!(v.label(), "delayed-pd with a gamma kernel and torque limits");
+        assert_eq!(
+            v.label(),
+            "delayed-pd with a gamma kernel and torque limits"
+        );
         assert_eq!(Variant::damped(ModelKind::Pd).label(), "pd with c_t > 0");
         assert_eq!(v.to_string(), format!("model {}", v.label()));
     }

@@ -140,7 +140,10 @@ pub(crate) fn form_sets(f: ControllerForm) -> &'static [&'static str] {
         ControllerForm::Gamma => &["kernel=gamma", "kernel_order=2"],
         ControllerForm::Window => &["kernel=window", "window=0.1"],
         ControllerForm::Limits => &["M_max=30"],
-        other => panic!("no --set example of {}: add one to cli_capabilities.rs", other.name()),
+        other => panic!(
+            "no --set example of {}: add one to cli_capabilities.rs",
+            other.name()
+        ),
     }
 }
 

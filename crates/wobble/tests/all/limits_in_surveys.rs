@@ -366,7 +366,9 @@ fn what_the_surveys_cannot_take_is_refused_in_one_line() {
         assert!(!m.contains('\n'));
         let m = require(a, DPD, &sep).unwrap_err().to_string();
         assert!(
-            m.starts_with(&format!("{a}: model delayed-pd with separate delays τ_P, τ_D: ")),
+            m.starts_with(&format!(
+                "{a}: model delayed-pd with separate delays τ_P, τ_D: "
+            )),
             "{m}"
         );
         assert!(require(a, DPD, &limited(&e1(), 20.0, Saturation::Smooth)).is_ok());
