@@ -34,6 +34,9 @@ const S = {
 window.__explore = {
   requests: { chart: 0, stability: 0, simulate: 0 }, applied: { chart: 0, stability: 0, simulate: 0 }, errors: 0,
   state: S,
+  // the chart's axis titles and series as uPlot draws them (on its canvas)
+  chartAxes: () => (chartPlot ? chartPlot.axes.map((a) => a.label) : null),
+  chartSeries: () => (chartPlot ? chartPlot.series.slice(1).map((x) => ({ label: x.label, stroke: typeof x.stroke === "function" ? x.stroke(chartPlot, 1) : x.stroke, width: x.width })) : null),
   busy: () => scheduled || [chartCh, stabCh, simCh].some((c) => c.busy),
   // the stable cell nearest the centroid of the stable cells, in values and page pixels
   stableCentre: () => {
@@ -323,7 +326,9 @@ const COLORS = {
   stable0: [199, 233, 192], marginal: [161, 217, 155], u1: [253, 208, 162], u2: [253, 141, 60], u3: [217, 72, 1],
   essential: [188, 189, 220], undecided: [189, 189, 189],
 };
-const OVERLAY_COLORS = { sn: "#000", neutral: "#777", hopf: ["#0b3d91", "#6a1b9a", "#00695c", "#ad1457"], s_t_c: "#000" };
+const OVERLAY_COLORS = { sn: "#000", neutral: "#777", hopf: ["#0b3d91", "#6a1b9a", "#00695c", "#ad1457"], s_t_c: "#000", crossing: "#000", crossing_tick: "#000" };
+// line widths [px] by overlay kind (the CLI figure's for the delay plane's curves and ticks)
+const OVERLAY_WIDTHS = { neutral: 1, crossing: 2.5, crossing_tick: 1.5 };
 
 function cellColor(code, n) {
   if (code === 0) return COLORS.stable0;
@@ -351,14 +356,16 @@ function buildHeat(c) {
 }
 
 let chartPlot = null;
-function chartSize() { const w = $("#chart").clientWidth || 640; return { width: Math.max(420, w), height: Math.max(320, Math.round(w * 0.62)) }; }
+function chartSize() { const w = $("#chart").clientWidth || 640; return { width: Math.max(260, w), height: Math.max(240, Math.round(w * 0.62)) }; }
 
-function symbolOf(key) { const p = S.meta.params.find((p) => p.key === key); return p ? `${p.symbol} [${p.unit}]` : key; }
+// a parameter as the library's metadata writes it on an axis: `τ_P (s)` (/api/meta's label)
+function labelOf(key) { const p = S.meta.params.find((p) => p.key === key); return p ? p.label : key; }
+function symbolOnly(key) { const p = S.meta.params.find((p) => p.key === key); return p ? p.symbol : key; }
 
 function drawChart() {
   const c = S.chart;
   if (!c) return;
-  const keyChanged = !chartPlot || chartPlot.__sig !== `${c.x.key}|${c.y.key}|${c.x.min}|${c.x.max}|${c.y.min}|${c.y.max}|${c.overlays.length}|${c.model}`;
+  const keyChanged = !chartPlot || chartPlot.__sig !== `${c.x.key}|${c.y.key}|${c.x.min}|${c.x.max}|${c.y.min}|${c.y.max}|${chartData(c).length}|${c.model}`;
   if (chartPlot && chartPlot.__data !== c) { heat = buildHeat(c); }
   if (!chartPlot || keyChanged) {
     heat = buildHeat(c);
@@ -366,20 +373,22 @@ function drawChart() {
     const dx = (c.x.max - c.x.min) / Math.max(1, c.x.points - 1), dy = (c.y.max - c.y.min) / Math.max(1, c.y.points - 1);
     const series = [{}];
     const hopfSeen = {};
-    for (const o of c.overlays) {
+    // one series per unbroken piece of an overlay: uPlot's facet mode draws across a null
+    // (the delay plane's ticks were joined into a saw)
+    for (const o of c.overlays) for (const _ of pieces(o)) {
       let stroke = OVERLAY_COLORS[o.kind];
       if (o.kind === "hopf") { const k = Number(o.label.split("k = ")[1]) || 0; stroke = OVERLAY_COLORS.hopf[k % 4]; hopfSeen[k] = true; }
-      series.push({ label: o.label, stroke, width: o.kind === "neutral" ? 1 : 2, dash: o.kind === "neutral" ? [4, 4] : undefined, paths: uPlot.paths.linear(), points: { show: false }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] });
+      series.push({ label: o.label, stroke, width: OVERLAY_WIDTHS[o.kind] || 2, dash: o.kind === "neutral" ? [4, 4] : undefined, paths: uPlot.paths.linear(), points: { show: false }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] });
     }
     // uPlot's facet mode needs one data series: a chart without overlays (the delay plane,
     // any plane the library draws no curve on) gets an empty, hidden one
-    if (c.overlays.length === 0) series.push({ show: false, paths: uPlot.paths.linear(), points: { show: false }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] });
+    if (series.length === 1) series.push({ show: false, paths: uPlot.paths.linear(), points: { show: false }, facets: [{ scale: "x", auto: false }, { scale: "y", auto: false }] });
     const opts = Object.assign(chartSize(), {
       mode: 2,
       legend: { show: false },
       cursor: { drag: { x: false, y: false, setScale: false }, points: { show: false } },
       scales: { x: { time: false, auto: false, range: [c.x.min - dx / 2, c.x.max + dx / 2] }, y: { auto: false, range: [c.y.min - dy / 2, c.y.max + dy / 2] } },
-      axes: [{ label: symbolOf(c.x.key), grid: { stroke: "rgba(0,0,0,0.08)" } }, { label: symbolOf(c.y.key), grid: { stroke: "rgba(0,0,0,0.08)" } }],
+      axes: [{ label: labelOf(c.x.key), grid: { stroke: "rgba(0,0,0,0.08)" } }, { label: labelOf(c.y.key), grid: { stroke: "rgba(0,0,0,0.08)" } }],
       series,
       hooks: {
         drawClear: [(u) => {
@@ -400,7 +409,7 @@ function drawChart() {
       },
     });
     chartPlot = new uPlot(opts, chartData(c), $("#chart"));
-    chartPlot.__sig = `${c.x.key}|${c.y.key}|${c.x.min}|${c.x.max}|${c.y.min}|${c.y.max}|${c.overlays.length}|${c.model}`;
+    chartPlot.__sig = `${c.x.key}|${c.y.key}|${c.x.min}|${c.x.max}|${c.y.min}|${c.y.max}|${chartData(c).length}|${c.model}`;
     chartPlot.over.addEventListener("click", onChartClick);
     renderChartLegend(c);
   } else {
@@ -409,19 +418,28 @@ function drawChart() {
   chartPlot.__chart = c; chartPlot.__data = c;
   chartPlot.redraw(false, false);
   const counts = Object.entries(c.counts).filter(([, n]) => n > 0).map(([k, n]) => `${k} ${n}`).join(", ");
-  $("#chart-title").textContent = `${c.model}: stability in the ${c.x.key}–${c.y.key} plane (${c.x.points} × ${c.y.points})`;
+  $("#chart-title").textContent = `${c.model}: stability in the ${symbolOnly(c.x.key)}–${symbolOnly(c.y.key)} plane (${c.x.points} × ${c.y.points})`;
   $("#chart-status").textContent = counts;
   document.body.dataset.chartVersion = String(window.__explore.applied.chart);
 }
 
+// the pieces of an overlay between its nulls, each [xs, ys]
+function pieces(o) {
+  const out = [];
+  let xs = [], ys = [];
+  for (const p of o.points) {
+    if (p) { xs.push(p[0]); ys.push(p[1]); continue; }
+    if (xs.length) out.push([xs, ys]);
+    xs = []; ys = [];
+  }
+  if (xs.length) out.push([xs, ys]);
+  return out;
+}
+
 function chartData(c) {
   const data = [null];
-  for (const o of c.overlays) {
-    const xs = [], ys = [];
-    for (const p of o.points) { xs.push(p ? p[0] : null); ys.push(p ? p[1] : null); }
-    data.push([xs, ys]);
-  }
-  if (c.overlays.length === 0) data.push([[], []]);
+  for (const o of c.overlays) for (const piece of pieces(o)) data.push(piece);
+  if (data.length === 1) data.push([[], []]);
   return data;
 }
 
@@ -503,7 +521,7 @@ function renderSim() {
   const r = S.sim, s = r.samples, sum = r.summary;
   $("#sim-status").textContent = `${r.model}, ${sum.ending} at t = ${fmt(sum.t_final, 5)} s; max |φ| = ${fmt(sum.max_abs_phi, 4)} rad; ${sum.accepted_steps} steps`;
   document.body.dataset.simEnding = sum.ending;
-  const w = Math.max(360, ($("#plot-phi").clientWidth || 380));
+  const w = Math.max(240, ($("#plot-phi").clientWidth || 380));
   const ts = (id, y, label, stroke, old) => {
     const data = [s.t, y];
     if (old) { old.setData(data); return old; }

@@ -1,6 +1,8 @@
 // End-to-end test of `wobble explore` in headless chromium (Debian's, driven by
 // playwright-core): load the page, drag the V slider, see the chart and the verdict
-// change, click a stable point of the chart, see the simulation; screenshots in out/.
+// change, click a stable point of the chart, see the simulation; the delay plane with its
+// crossing curves and axis titles; no horizontal overflow at 1280 and 400 px; screenshots
+// in out/.
 //
 //   node browser.mjs /path/to/wobble        (run.sh builds the binary and calls this)
 import { chromium } from "playwright-core";
@@ -137,6 +139,62 @@ try {
   await page.screenshot({ path: join(out, "5-bad-input.png") });
 
   assert.ok(problems.every((p) => p.includes("status of 400")), problems.join("\n"));
+  problems.length = 0;
+
+  // 6. the delay plane (τ_P, τ_D): the button, the crossing curves with their direction
+  //    ticks overlaid (the library's plane_curves, as the CLI's figure), the axis titles the
+  //    metadata's labels, not the raw keys
+  await page.goto(url + "?case=E.1");
+  await page.waitForFunction(() => document.body.dataset.chartVersion && !window.__explore.busy());
+  await page.click("#delay-plane");
+  await page.waitForFunction(() => {
+    const c = window.__explore.state.chart;
+    return c && c.x.key === "tau_P" && c.y.key === "tau_D" && !window.__explore.busy();
+  });
+  const plane = await page.evaluate(() => {
+    const c = window.__explore.state.chart;
+    return {
+      kinds: c.overlays.map((o) => o.kind), points: c.overlays.map((o) => o.points.length),
+      pieces: c.overlays.reduce((n, o) => n + o.points.reduce((m, p, i, a) => m + (p && (i === 0 || !a[i - 1]) ? 1 : 0), 0), 0),
+      axes: window.__explore.chartAxes(), series: window.__explore.chartSeries(),
+      title: document.querySelector("#chart-title").textContent,
+      legend: document.querySelector("#chart-legend").textContent,
+    };
+  });
+  log("delay plane:", JSON.stringify({ kinds: [...new Set(plane.kinds)], curves: plane.kinds.filter((k) => k === "crossing").length, axes: plane.axes, title: plane.title }));
+  assert.ok(plane.kinds.filter((k) => k === "crossing").length >= 2, "crossing curves drawn");
+  assert.equal(plane.kinds.filter((k) => k === "crossing_tick").length, 1, "one overlay of ticks");
+  assert.deepEqual(plane.axes, ["τ_P (s)", "τ_D (s)"]);
+  assert.match(plane.title, /τ_P–τ_D plane/);
+  // one series per unbroken piece of an overlay (the ticks each their own: a null between
+  // them does not break a line in uPlot's facet mode)
+  assert.equal(plane.series.length, plane.pieces, "one series per piece of an overlay");
+  assert.ok(plane.pieces >= plane.kinds.length + 4, `the ticks apart: ${plane.pieces} pieces`);
+  assert.ok(plane.legend.includes("crossing curve (Gu–Niculescu–Chen)") && plane.legend.includes("tick: side where that root pair is unstable"));
+  await page.locator("#chart-area .card").first().screenshot({ path: join(out, "6-delay-plane.png") });
+  // the M_max slider's label shows its unit whole (it was clipped)
+  const mmax = await page.evaluate(() => {
+    const l = document.querySelector("#param-M_max label"), u = l.querySelector(".unit");
+    const a = l.getBoundingClientRect(), b = u.getBoundingClientRect();
+    return { text: l.textContent, clipped: l.scrollWidth > l.clientWidth, inside: b.left >= a.left - 0.5 && b.right <= a.right + 0.5 && b.bottom <= a.bottom + 0.5 };
+  });
+  assert.deepEqual(mmax, { text: "M_max [N m]", clipped: false, inside: true }, JSON.stringify(mmax));
+  await page.locator("#params").screenshot({ path: join(out, "7-parameters.png") });
+
+  // 7. no horizontal overflow at 1280 and 400 px, with a chart, the verdict and a
+  //    simulation on the page
+  await page.click("#simulate");
+  await page.waitForFunction(() => document.body.dataset.simVersion && !window.__explore.busy());
+  for (const w of [1280, 400]) {
+    await page.setViewportSize({ width: w, height: 1000 });
+    await page.goto(page.url());
+    await page.waitForFunction(() => document.body.dataset.chartVersion && document.body.dataset.simVersion && !window.__explore.busy());
+    const m = await page.evaluate(() => ({ sw: document.documentElement.scrollWidth, cw: document.documentElement.clientWidth }));
+    log(`${w} px: page ${m.sw} px wide, viewport ${m.cw} px`);
+    assert.ok(m.sw <= m.cw, `horizontal overflow at ${w} px: page ${m.sw} px wide, viewport ${m.cw} px`);
+    await page.screenshot({ path: join(out, `8-width-${w}.png`), fullPage: true });
+  }
+  assert.deepEqual(problems, [], "no console errors in the delay plane and the narrow page");
   log("PASS");
 } finally {
   if (ctx) await ctx.close();

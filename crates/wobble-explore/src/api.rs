@@ -322,6 +322,7 @@ pub async fn meta(State(state): State<Arc<AppState>>) -> Response {
         .map(|m| {
             let info = wobble::params::param_info(m.key);
             json!({"key": m.key, "symbol": info.map_or(m.key, |i| i.symbol),
+                   "label": info.map_or_else(|| m.key.to_string(), |i| i.label()),
                    "unit": info.map_or("", |i| i.unit), "min": m.min,
                    "max": m.max, "step": m.step, "allowed": m.allowed,
                    "meaning": info.map_or("", |i| i.description),

@@ -2,7 +2,9 @@
 //! closed-form boundaries overlaid where they exist: in the P–D plane of the delayed
 //! skater the saddle-node line P = P_SN (3.4.11), the lines |d̃| = 1 of the neutral
 //! difference operator and the Hopf curves (3.4.24); in the V–s_t plane of the
-//! self-balancing boards the critical stiffness s_t,c(V) (2.1.47a).
+//! self-balancing boards the critical stiffness s_t,c(V) (2.1.47a); in the delay plane
+//! (τ_P, τ_D) of the delayed skater the Gu–Niculescu–Chen crossing curves with their
+//! direction ticks.
 
 use crate::json::num;
 use serde_json::{json, Value};
@@ -32,7 +34,7 @@ const HOPF_SAMPLES: usize = 600;
 /// line where it leaves the box.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Overlay {
-    /// What it is: `sn`, `neutral`, `hopf`, `s_t_c`.
+    /// What it is: `sn`, `neutral`, `hopf`, `s_t_c`, `crossing`, `crossing_tick`.
     pub kind: &'static str,
     /// Legend text with the equation number.
     pub label: String,
@@ -147,6 +149,9 @@ pub fn overlays(spec: &SweepOptions) -> Vec<Overlay> {
                 }
             }
         }
+        (ModelKind::DelayedPd, "tau_P", "tau_D") | (ModelKind::DelayedPd, "tau_D", "tau_P") => {
+            out.extend(delay_plane(spec, xk == "tau_D"));
+        }
         (ModelKind::SelfBalancing | ModelKind::ConstantSpeed | ModelKind::Rigid, "V", "s_t") => {
             let n = 400;
             let pts = (0..=n).map(|k| {
@@ -160,6 +165,54 @@ pub fn overlays(spec: &SweepOptions) -> Vec<Overlay> {
             });
         }
         _ => {}
+    }
+    out
+}
+
+/// Direction ticks along the delay plane's crossing curves: one every [`TICK_SPACING`] of the
+/// box along a curve, [`TICK_LENGTH`] of the box long (the CLI figure's; the library's
+/// [`wobble::linear::two_delays::direction_ticks`]).
+pub const TICK_SPACING: f64 = 0.06;
+
+/// The length of a direction tick, a fraction of the box.
+pub const TICK_LENGTH: f64 = 0.018;
+
+/// The delay plane (τ_P, τ_D) of the delayed skater (`swap`: τ_D on the x axis): the
+/// Gu–Niculescu–Chen stability crossing curves in closed form through the box
+/// ([`wobble::linear::two_delays::plane_curves`], as the CLI's figure and its
+/// `NAME_crossing_curves.csv`), one overlay `crossing` per curve, and their direction ticks
+/// (`crossing_tick`, pairs of points broken by `None`) towards the side where the crossing
+/// pair has Re λ > 0. None where the plane has no curves at these gains (a gain 0, damped
+/// trucks, |d̃| ≥ 1: the map alone says it).
+fn delay_plane(spec: &SweepOptions, swap: bool) -> Vec<Overlay> {
+    let (xr, yr) = ((spec.x.min, spec.x.max), (spec.y.min, spec.y.max));
+    let (tp, td) = if swap { (yr, xr) } else { (xr, yr) };
+    let orient = |(a, b): (f64, f64)| if swap { (b, a) } else { (a, b) };
+    let Ok(curves) =
+        wobble::linear::two_delays::plane_curves(&spec.base, tp.1.max(0.0), td.1.max(0.0))
+    else {
+        return Vec::new();
+    };
+    let mut out: Vec<Overlay> = curves
+        .iter()
+        .map(|c| Overlay {
+            kind: "crossing",
+            label: "crossing curve (Gu–Niculescu–Chen)".into(),
+            points: clip(c.points.iter().map(|q| orient((q.tau_p, q.tau_d))), spec),
+        })
+        .filter(|o| !o.points.is_empty())
+        .collect();
+    let ticks: Vec<Option<(f64, f64)>> =
+        wobble::linear::two_delays::direction_ticks(&curves, tp, td, TICK_SPACING, TICK_LENGTH)
+            .into_iter()
+            .flat_map(|(a, b)| [Some(orient(a)), Some(orient(b)), None])
+            .collect();
+    if !ticks.is_empty() {
+        out.push(Overlay {
+            kind: "crossing_tick",
+            label: "tick: side where that root pair is unstable".into(),
+            points: ticks[..ticks.len() - 1].to_vec(),
+        });
     }
     out
 }

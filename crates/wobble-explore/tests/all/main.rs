@@ -5,5 +5,6 @@
 //! (or `cargo nextest run -p wobble-explore -E 'test(/^<name>::/)'`).
 
 mod api;
+mod delay_plane;
 mod fuzz_corpus;
 mod loopback;

@@ -311,19 +311,12 @@ pub fn delay_plane_overlay(
         ],
     );
     // the curves as one line (NaN between curves), and short ticks towards the side where
-    // the crossing pair has Re λ > 0: the gradient (Re dλ/dτ_P, Re dλ/dτ_D) of its real
-    // part, drawn in the box's own proportions
-    let (sx, sy) = (
-        (xr.1 - xr.0).abs().max(1e-300),
-        (yr.1 - yr.0).abs().max(1e-300),
-    );
+    // the crossing pair has Re λ > 0, every 6 % of the box along each curve (the library's
+    // `direction_ticks`, in (τ_P, τ_D): swapped with the axes)
+    let orient = |(a, b): (f64, f64)| if swap { (b, a) } else { (a, b) };
     let mut pts: Vec<(f64, f64)> = Vec::new();
-    let mut ticks: Vec<(f64, f64)> = Vec::new();
     let gap = (f64::NAN, f64::NAN);
-    let inside = |x: f64, y: f64| x >= xr.0 && x <= xr.1 && y >= yr.0 && y <= yr.1;
     for (k, c) in curves.iter().enumerate() {
-        let mut since = f64::INFINITY;
-        let mut prev: Option<(f64, f64)> = None;
         for pt in &c.points {
             table.push(vec![
                 (k as f64).into(),
@@ -336,37 +329,15 @@ pub fn delay_plane_overlay(
                 pt.re_dlambda_dtau_p.into(),
                 pt.re_dlambda_dtau_d.into(),
             ]);
-            let (x, y, gx, gy) = if swap {
-                (
-                    pt.tau_d,
-                    pt.tau_p,
-                    pt.re_dlambda_dtau_d,
-                    pt.re_dlambda_dtau_p,
-                )
-            } else {
-                (
-                    pt.tau_p,
-                    pt.tau_d,
-                    pt.re_dlambda_dtau_p,
-                    pt.re_dlambda_dtau_d,
-                )
-            };
-            pts.push((x, y));
-            if let Some((px, py)) = prev {
-                since += ((x - px) / sx).hypot((y - py) / sy);
-            }
-            prev = Some((x, y));
-            // a tick every 6% of the box along the curve
-            let (ux, uy) = (gx * sx, gy * sy);
-            let n = ux.hypot(uy);
-            if since >= 0.06 && n.is_finite() && n > 0.0 && inside(x, y) {
-                let len = 0.018;
-                ticks.extend([(x, y), (x + len * sx * ux / n, y + len * sy * uy / n), gap]);
-                since = 0.0;
-            }
+            pts.push(orient((pt.tau_p, pt.tau_d)));
         }
         pts.push(gap);
     }
+    let ticks: Vec<(f64, f64)> =
+        wobble::linear::two_delays::direction_ticks(&curves, tp_r, td_r, 0.06, 0.018)
+            .into_iter()
+            .flat_map(|(a, b)| [orient(a), orient(b), gap])
+            .collect();
     let mut lines = Vec::new();
     let (xs, ys) = clip_polyline(&pts, xr, yr, 0.02);
     if xs.iter().any(|x| x.is_finite()) {

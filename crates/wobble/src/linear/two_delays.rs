@@ -300,6 +300,47 @@ fn refine(
     refine(x, c, m, b, depth - 1, far, out);
 }
 
+/// Where along the crossing curves a figure draws their direction ticks: a tick every
+/// `spacing` of the box along each curve (its arclength measured in the box's proportions,
+/// sides τ_P ∈ `tau_p` and τ_D ∈ `tau_d`), of length `len` of the box, from a point of the
+/// curve inside the box towards the side where its crossing pair has Re λ > 0 — the direction
+/// of the gradient (Re dλ/dτ_P, Re dλ/dτ_D) of its real part, drawn in the box's proportions:
+/// crossing the curve that way adds two unstable roots. Each tick is (start, end) in
+/// (τ_P, τ_D) \[s\]. The numbers behind the CLI's and the explorer's delay-plane ticks
+/// (`wobble_report::charts::delay_plane_overlay`, `wobble explore`'s `crossing_tick`).
+pub fn direction_ticks(
+    curves: &[PlaneCurve],
+    tau_p: (f64, f64),
+    tau_d: (f64, f64),
+    spacing: f64,
+    len: f64,
+) -> Vec<((f64, f64), (f64, f64))> {
+    let (sx, sy) = (
+        (tau_p.1 - tau_p.0).abs().max(1e-300),
+        (tau_d.1 - tau_d.0).abs().max(1e-300),
+    );
+    let inside = |x: f64, y: f64| x >= tau_p.0 && x <= tau_p.1 && y >= tau_d.0 && y <= tau_d.1;
+    let mut ticks = Vec::new();
+    for c in curves {
+        let mut since = f64::INFINITY;
+        let mut prev: Option<(f64, f64)> = None;
+        for pt in &c.points {
+            let (x, y) = (pt.tau_p, pt.tau_d);
+            if let Some((px, py)) = prev {
+                since += ((x - px) / sx).hypot((y - py) / sy);
+            }
+            prev = Some((x, y));
+            let (ux, uy) = (pt.re_dlambda_dtau_p * sx, pt.re_dlambda_dtau_d * sy);
+            let n = ux.hypot(uy);
+            if since >= spacing && n.is_finite() && n > 0.0 && inside(x, y) {
+                ticks.push(((x, y), (x + len * sx * ux / n, y + len * sy * uy / n)));
+                since = 0.0;
+            }
+        }
+    }
+    ticks
+}
+
 /// The delay margin along one reflex delay: the smallest increase of that delay, the other
 /// held, at which a characteristic root reaches the imaginary axis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
