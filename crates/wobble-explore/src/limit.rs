@@ -117,8 +117,9 @@ pub struct Limiter {
     queue: usize,
 }
 
-/// Decrements the waiting count when a queued request leaves the queue (also when its
-/// client goes away and the request future is dropped).
+/// Decrements the waiting count when a queued request leaves the queue (also when the
+/// request future is dropped: its connection failed — a client that only shut its side
+/// is answered, `crate::server`).
 struct Waiting<'a>(&'a AtomicUsize);
 
 impl Drop for Waiting<'_> {

@@ -183,7 +183,14 @@ async fn connection(
         }
     });
     let mut builder = hyper::server::conn::http1::Builder::new();
+    // a client may shut its side after its request (shutdown(SHUT_WR): `nc -N`, one-shot
+    // scripts): without half_close hyper takes the end of its stream while an answer is
+    // pending for a client gone, drops the request and closes without an answer. With it
+    // the answer is written, then the connection closes at the read side's end. (A client
+    // that did go away is then noticed when its answer is written, not while its request
+    // waits for a worker: the queue stays bounded either way.)
     builder
+        .half_close(true)
         .timer(TokioTimer::new())
         .header_read_timeout(limits.header_read_timeout)
         .max_headers(limits.max_headers)

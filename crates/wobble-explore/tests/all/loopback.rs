@@ -480,3 +480,60 @@ async fn own_loopback_address_is_a_host() {
     stop_tx.send(()).unwrap();
     server.await.unwrap().unwrap();
 }
+
+/// A client that half-closes its side right after its request (shutdown(SHUT_WR), as
+/// `nc -N` or a one-shot script does) gets its whole answer, then the server closes: a
+/// fast endpoint, a heavy one (computed on a worker while the end of the client's stream
+/// has arrived — what hyper took for a client gone, answering nothing), with and without
+/// `Connection: close`, and two pipelined requests. Expected: status 200 and the body of
+/// the announced length, as for a client that keeps its side open (`http_get`).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_half_closed_client_gets_its_whole_answer() {
+    let (addr, stop, server) = start(Limits::default()).await;
+    let (_, meta) = http_get(addr, "/api/meta").await;
+    let (_, stab) = http_get(addr, "/api/stability?case=E.1").await;
+    for (path, want) in [("/api/meta", &meta), ("/api/stability?case=E.1", &stab)] {
+        for close in ["", "Connection: close\r\n"] {
+            let mut s = TcpStream::connect(addr).await.expect("connect");
+            let req = format!("GET {path} HTTP/1.1\r\nHost: {addr}\r\n{close}\r\n");
+            s.write_all(req.as_bytes()).await.expect("write");
+            s.shutdown().await.expect("half-close");
+            let mut buf = Vec::new();
+            tokio::time::timeout(HANG, s.read_to_end(&mut buf))
+                .await
+                .expect("the server answers and closes")
+                .expect("read");
+            let text = String::from_utf8_lossy(&buf);
+            assert!(
+                text.starts_with("HTTP/1.1 200 "),
+                "{path} {close:?}: {text:?}"
+            );
+            let (_, body) = text.split_once("\r\n\r\n").expect("headers end");
+            assert_eq!(body, want.as_str(), "{path} {close:?}");
+        }
+    }
+    // two requests in one write, then the half-close: both answered, in order
+    let mut s = TcpStream::connect(addr).await.expect("connect");
+    let one = format!("GET /api/stability?case=E.1 HTTP/1.1\r\nHost: {addr}\r\n\r\n");
+    let two = format!("GET /api/meta HTTP/1.1\r\nHost: {addr}\r\n\r\n");
+    s.write_all(format!("{one}{two}").as_bytes()).await.unwrap();
+    s.shutdown().await.unwrap();
+    let mut buf = Vec::new();
+    tokio::time::timeout(HANG, s.read_to_end(&mut buf))
+        .await
+        .expect("the server answers and closes")
+        .expect("read");
+    let text = String::from_utf8_lossy(&buf);
+    assert_eq!(text.matches("HTTP/1.1 200 ").count(), 2, "{text:?}");
+    let (a, b) = (text.find(stab.as_str()), text.rfind(meta.as_str()));
+    assert!(
+        matches!((a, b), (Some(a), Some(b)) if a < b),
+        "both bodies, in order"
+    );
+    let _ = stop.send(());
+    tokio::time::timeout(HANG, server)
+        .await
+        .unwrap()
+        .unwrap()
+        .unwrap();
+}
