@@ -255,7 +255,7 @@ const DELAYED_ONLY_DESIGN: &str =
     "design maximises the delay margin, so it needs the delayed PD skater; use model delayed-pd";
 const NOISE_UNDAMPED: &str = "the noisy runs (difference-operator form of the neutral (3.4.3)) are derived for the undamped board only: c_t must be 0";
 
-const ONE_DELAY_ONLY: &str = "separate reflex delays (tau_P, tau_D ≠ tau) are taken by stability, chart and simulate only; the others are derived for the one delay τ of (3.4.1) (design, hopf, orbits), integrate in windows continued from the last one whose breakpoints line up with the multiples of one delay only (basin, amplitude), or step a grid on which one lag is a grid point (ensemble, fall map): leave tau_P and tau_D unset or equal to tau";
+const ONE_DELAY_ONLY: &str = "separate reflex delays (tau_P, tau_D ≠ tau) are taken by stability, chart, simulate and design (its margin along the ray τ_P/τ_D fixed) only; the others are derived for the one delay τ of (3.4.1) (hopf, orbits), integrate in windows continued from the last one whose breakpoints line up with the multiples of one delay only (basin, amplitude), or step a grid on which one lag is a grid point (ensemble, fall map): leave tau_P and tau_D unset or equal to tau";
 
 const FIXED_DELAY_ONLY: &str = "a distributed reflex delay (kernel gamma or window) is taken by stability, chart and simulate, and the gamma kernel also by basin, amplitude, ensemble and fall map; this analysis is derived for the fixed delay τ of (3.4.1): leave kernel, kernel_order and window out";
 
@@ -263,7 +263,7 @@ const ONE_LAG_WINDOW: &str = "the uniform window (kernel window) is a delay equa
 
 const UNLIMITED_ONLY: &str = "torque limits (M_max, phi_0) are taken by simulate, basin, amplitude, ensemble and fall map, and by stability, which says that the linear analysis is unchanged inside them; this analysis integrates or linearises the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
 
-const BUILTIN_LAW_ONLY: &str = "a user control law (a `wobble::controller::Controller`: a terms law, a Python callable) is taken by stability and simulate only; this analysis is derived for the parameters' PD law (3.4.1): give the law by P, D, tau (tau_P, tau_D, kernel, M_max) instead";
+const BUILTIN_LAW_ONLY: &str = "a user control law (a `wobble::controller::Controller`: a terms law, a Python callable) is taken by stability, simulate, basin and ensemble only; this analysis is derived for the parameters' PD law (3.4.1): give the law by P, D, tau (tau_P, tau_D, kernel, M_max) instead";
 
 const USER_LAW_DELAYED: &str =
     "a user control law drives the delayed skater (the plant of (3.4.8)): use model delayed-pd";
@@ -272,11 +272,13 @@ const USER_LAW_UNDAMPED: &str =
     "a user control law is derived for the undamped board only: c_t must be 0";
 
 /// Whether `analysis` takes a user control law ([`crate::controller::Controller`] in place
-/// of the parameters' PD law): stability ([`crate::linear::law::stability_with`]) and
-/// simulate ([`crate::simulate::SimProblem::controller`]). The others are derived for the
-/// parameters' law and refuse.
+/// of the parameters' PD law): stability ([`crate::linear::law::stability_with`]),
+/// simulate ([`crate::simulate::SimProblem::controller`]), basin
+/// ([`crate::basin::BasinOptions::law`]) and ensemble ([`crate::noise::EnsembleOptions::law`],
+/// a law of one lag). The others are derived for the parameters' law and refuse.
 pub fn takes_user_law(analysis: Analysis) -> bool {
-    matches!(analysis, Analysis::Stability | Analysis::Simulate)
+    use Analysis::*;
+    matches!(analysis, Stability | Simulate | Basin | Ensemble)
 }
 
 /// Refuse a user control law for `analysis` of `model` at `p` when the analysis does not
@@ -356,13 +358,13 @@ pub fn takes_limits(analysis: Analysis) -> bool {
 
 /// Whether `analysis` takes the PD skater with separate reflex delays τ_P ≠ τ or τ_D ≠ τ
 /// ([`Params::separate_delays`]): stability and charts (the two-delay characteristic
-/// function, [`crate::linear::two_delays`]) and simulations (several constant delays,
-/// `wobble_ode::solve_multi_delay`). The others are derived for one delay τ and refuse.
+/// function, [`crate::linear::two_delays`]), simulations (several constant delays,
+/// `wobble_ode::solve_multi_delay`) and design over speed (the margin along the ray
+/// τ_P/τ_D fixed, [`crate::linear::two_delays::ray_margin`]; its highest-speed chart
+/// refuses them). The others are derived for one delay τ and refuse.
 pub fn takes_separate_delays(analysis: Analysis) -> bool {
-    matches!(
-        analysis,
-        Analysis::Stability | Analysis::Chart | Analysis::Simulate
-    )
+    use Analysis::*;
+    matches!(analysis, Stability | Chart | Simulate | Design)
 }
 
 /// Whether `analysis` takes `variant`: `Err(why)` when it does not.

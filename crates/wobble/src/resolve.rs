@@ -144,7 +144,34 @@ impl Resolved {
 }
 
 /// Apply the sources in order and validate once (see the [module documentation](self)).
+/// A TOML document with a terms law (`terms` under `[controller]`,
+/// [`crate::controller::TERMS`]) is refused here, naming where it is taken:
+/// [`resolve_with_terms`] is the resolver of the faces that take it.
 pub fn resolve(s: &Sources<'_>) -> Result<Resolved, ResolveError> {
+    let (r, terms) = resolve_with_terms(s)?;
+    if let Some(t) = terms {
+        return Err(ResolveError {
+            source_kind: Source::Toml,
+            error: ParamError::Choice {
+                field: "controller.terms".into(),
+                value: format!("{} terms", t.len()),
+                allowed: "a terms law in a parameter file is taken by `wobble stability` and \
+                          `wobble simulate` (as their --term); this command takes the \
+                          parameters' PD law (in Python give \
+                          wobble.Controller(terms=[(gain, signal, delay), ...]))"
+                    .into(),
+            },
+        });
+    }
+    Ok(r)
+}
+
+/// [`resolve`], and the terms law of the TOML document if it has one
+/// ([`crate::controller::terms_in_toml`]; gains in N m per unit of the signal), for the
+/// faces that take a user law ([`crate::capability::takes_user_law`]).
+pub fn resolve_with_terms(
+    s: &Sources<'_>,
+) -> Result<(Resolved, Option<Vec<crate::controller::Term>>), ResolveError> {
     let at = |source_kind: Source| move |error: ParamError| ResolveError { source_kind, error };
     let case = s
         .case
@@ -153,8 +180,10 @@ pub fn resolve(s: &Sources<'_>) -> Result<Resolved, ResolveError> {
         .map_err(at(Source::Case))?;
     let mut params = case.as_ref().map(|c| c.params).unwrap_or_default();
     let mut explicit = Vec::new();
+    let mut terms = None;
     if let Some(text) = s.toml {
         explicit.extend(params.apply_toml(text).map_err(at(Source::Toml))?);
+        terms = crate::controller::terms_in_toml(text).map_err(at(Source::Toml))?;
     }
     explicit.extend(apply_overrides(&mut params, &s.overrides)?);
     params.validate().map_err(at(Source::Validation))?;
@@ -162,12 +191,15 @@ pub fn resolve(s: &Sources<'_>) -> Result<Resolved, ResolveError> {
         Some(m) => ModelKind::parse(m).map_err(at(Source::Model))?,
         None => case.as_ref().map_or(ModelKind::DelayedPd, |c| c.model),
     };
-    Ok(Resolved {
-        params,
-        model,
-        case,
-        explicit,
-    })
+    Ok((
+        Resolved {
+            params,
+            model,
+            case,
+            explicit,
+        },
+        terms,
+    ))
 }
 
 /// Apply overrides to `params` in order (each key once under any of its names), without

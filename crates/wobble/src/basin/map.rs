@@ -25,6 +25,15 @@ pub struct BasinOptions {
     /// Worker threads; `None`: rayon's global pool (all cores, or `RAYON_NUM_THREADS`).
     /// The result does not depend on it.
     pub threads: Option<usize>,
+    /// A user control law in place of the parameters' PD law (issue 27; the undamped
+    /// delayed skater, [`crate::capability::require_user_law`]), `None`: the parameters'
+    /// law. Every push is a run with it ([`crate::simulate::SimProblem::controller`]) to the
+    /// horizon (no early capture: its chunks line up with the one delay τ only), and the
+    /// linear verdict is its own ([`crate::linear::law::stability_with`]), of its
+    /// linearisation ([`crate::controller::TermsLaw::linearisation`]) for a law without a
+    /// transfer function of its own (a Python callable). The axes cannot be P, D, tau (the
+    /// law replaces them) nor s_t (the law's torque m_c = M_c/s_t was made at the base's).
+    pub law: Option<crate::controller::LawRef>,
 }
 
 impl BasinOptions {
@@ -46,7 +55,52 @@ impl BasinOptions {
             max_points: DEFAULT_MAX_POINTS,
             max_steps: DEFAULT_MAX_STEPS,
             threads: None,
+            law: None,
         })
+    }
+
+    /// The map with the user law `law` ([`BasinOptions::law`]), checked.
+    ///
+    /// ## Errors
+    /// What [`BasinOptions::check_law`] refuses.
+    pub fn with_law(
+        mut self,
+        law: crate::controller::SharedController,
+    ) -> Result<Self, BasinError> {
+        self.law = Some(law.into());
+        self.check_law()?;
+        Ok(self)
+    }
+
+    /// Refuse a user law the map cannot take: a model other than the undamped delayed
+    /// skater ([`crate::capability::require_user_law`]), the parameters' own law keys
+    /// ([`crate::controller::user_law_params`]), an axis over P, D, tau or s_t, a law
+    /// without a linear verdict ([`crate::controller::TermsLaw::linearisation`]). Nothing
+    /// without a law.
+    pub fn check_law(&self) -> Result<(), BasinError> {
+        let Some(law) = &self.law else {
+            return Ok(());
+        };
+        crate::capability::require_user_law(
+            crate::capability::Analysis::Basin,
+            self.model,
+            &self.base,
+        )?;
+        crate::controller::user_law_params(&self.base).map_err(SimError::from)?;
+        for (name, a) in [("x", &self.x), ("y", &self.y)] {
+            if ["P", "D", "tau", "s_t"].contains(&a.key.as_str()) {
+                return Err(BasinError::InvalidOption {
+                    field: name,
+                    value: a.key.clone(),
+                    allowed: "a map with a user control law cannot vary P, D or tau (the law \
+                              replaces them) nor s_t (its torque m_c = M_c/s_t is made at the \
+                              base's s_t): map over the board, the rider or the speed"
+                        .into(),
+                });
+            }
+        }
+        linear_law(&law.0).map_err(SimError::from)?;
+        Ok(())
     }
 
     /// Number of points.
@@ -104,6 +158,7 @@ impl BasinOptions {
     /// grid point's parameters.
     pub fn validate(&self) -> Result<(), BasinError> {
         self.push.validate()?;
+        self.check_law()?;
         crate::executor::check_threads(self.threads).map_err(|e| BasinError::InvalidOption {
             field: e.field,
             value: e.value,
@@ -136,10 +191,14 @@ impl BasinOptions {
         for j in 0..self.y.points {
             for i in 0..self.x.points {
                 let p = self.params_at(i, j)?;
-                let (run, _) = SimProblem::new(self.model, &p)
+                let mut problem = SimProblem::new(self.model, &p)
                     .t_end(so.t_end)
-                    .method(so.method)
-                    .min_steps();
+                    .method(so.method);
+                if let Some(l) = &self.law {
+                    crate::controller::user_law_params(&p).map_err(SimError::from)?;
+                    problem = problem.controller(l.0.clone());
+                }
+                let (run, _) = problem.min_steps();
                 if run.is_nan() || run > so.max_stored_steps as f64 {
                     // a run that cannot fit its stored steps would count as a fall: refused
                     crate::simulate::check_run_length(
@@ -228,15 +287,24 @@ pub(super) fn cell_after(
     guess: Option<u64>,
 ) -> Result<BasinCell, BasinError> {
     let p = spec.params_at(i, j)?;
-    let (verdict, abscissa) = match sweep::evaluate(spec.model, &p, None) {
-        Ok((c, _)) => (c.verdict, c.abscissa),
-        Err(_) => (None, f64::NAN),
+    let law = spec.law.as_ref().map(|l| &l.0);
+    let (verdict, abscissa, d_tilde, neutral_unstable) = match law {
+        None => {
+            let (verdict, abscissa) = match sweep::evaluate(spec.model, &p, None) {
+                Ok((c, _)) => (c.verdict, c.abscissa),
+                Err(_) => (None, f64::NAN),
+            };
+            let d_tilde = Groups::new(&p).d_tilde.unwrap_or(f64::NAN);
+            (verdict, abscissa, d_tilde, d_tilde.abs() >= 1.0)
+        }
+        Some(l) => law_cell(&p, l),
     };
-    let d_tilde = Groups::new(&p).d_tilde.unwrap_or(f64::NAN);
     let push = if verdict == Some(Verdict::AsymptoticallyStable) {
         match guess {
-            Some(_) if spec.push.warm_start => safe_push_near(spec.model, &p, &spec.push, guess)?,
-            _ => safe_push_simulated(spec.model, &p, &spec.push)?,
+            Some(_) if spec.push.warm_start => {
+                safe_push_near(spec.model, &p, &spec.push, guess, law)?
+            }
+            _ => safe_push_law(spec.model, &p, &spec.push, law)?,
         }
     } else {
         SafePush::unstable()
@@ -246,7 +314,7 @@ pub(super) fn cell_after(
         verdict,
         abscissa,
         d_tilde,
-        neutral_unstable: d_tilde.abs() >= 1.0,
+        neutral_unstable,
     })
 }
 
@@ -352,6 +420,7 @@ pub fn basin_cells(
 ) -> Result<Vec<BasinCell>, BasinError> {
     check_model(spec.model, &spec.base)?;
     spec.push.validate()?;
+    spec.check_law()?;
     if cells.start >= cells.end || cells.end > spec.len() {
         return Err(BasinError::InvalidOption {
             field: "cells",
@@ -385,6 +454,53 @@ pub fn basin_cells(
         out.extend(r?);
     }
     Ok(out)
+}
+
+/// The law whose linear verdict a map with `law` takes: `law` itself when its transfer
+/// function is a quasi-polynomial, else its linearisation about straight running
+/// ([`crate::controller::TermsLaw::linearisation`]: a Python callable).
+pub(super) fn linear_law(
+    law: &crate::controller::SharedController,
+) -> Result<crate::controller::SharedController, crate::error::ParamError> {
+    if law.quasi_polynomial().is_some() {
+        return Ok(law.clone());
+    }
+    Ok(std::sync::Arc::new(
+        crate::controller::TermsLaw::linearisation(&**law)?,
+    ))
+}
+
+/// A point's linear verdict, spectral abscissa, neutral coefficient and whether the
+/// difference operator is unstable, with the user law `law`
+/// ([`crate::linear::law::stability_with`] of [`linear_law`]): d̃ = α_V θ_a Σ_k g_k over
+/// the law's delayed σ terms (d̃ = α_V θ_a d (3.4.14) for the PD law), flagged when the
+/// report finds the difference operator 1 + Σ_k α_V θ_a g_k e^{−λτ_k} unstable.
+fn law_cell(
+    p: &Params,
+    law: &crate::controller::SharedController,
+) -> (Option<Verdict>, f64, f64, bool) {
+    let Ok(lin) = linear_law(law) else {
+        return (None, f64::NAN, f64::NAN, false);
+    };
+    let g = Groups::new(p);
+    let av_ta = g.alpha_V * g.theta_a;
+    let d_sum: f64 = lin
+        .quasi_polynomial()
+        .unwrap_or_default()
+        .iter()
+        .filter(|(c, tau)| *tau > 0.0 && c.len() > 1)
+        .map(|(c, _)| c[1])
+        .sum();
+    let d_tilde = d_sum * av_ta;
+    match crate::linear::law::stability_with(p, &*lin) {
+        Ok(s) => (
+            Some(s.verdict),
+            s.rightmost_roots.first().map_or(f64::NAN, |z| z.re),
+            d_tilde,
+            s.chain.is_some_and(|c| !c.difference_operator_stable),
+        ),
+        Err(_) => (None, f64::NAN, d_tilde, false),
+    }
 }
 
 pub(crate) fn exec_error(e: crate::executor::ExecError) -> BasinError {

@@ -89,9 +89,12 @@ pub fn push_run(
     size: f64,
 ) -> Result<PushRun, BasinError> {
     check_model(kind, p)?;
-    let capture = capture_of(kind, p, opts);
-    push_scaled(kind, p, opts, size, capture)
+    let capture = capture_of(kind, p, opts, None);
+    push_scaled(kind, p, opts, size, capture, None)
 }
+
+/// A user law a map's runs use in place of the parameters' PD law ([`BasinOptions::law`]).
+pub(super) type Law<'a> = Option<&'a crate::controller::SharedController>;
 
 /// The early stop of the survived runs at one point ([`PushOptions::capture`]): the same
 /// for every push there, so computed once per point.
@@ -105,12 +108,19 @@ pub(super) struct Capture {
 }
 
 /// The capture of a point ([`push_run`] says why it is enough), or `None` when runs go to
-/// the horizon (`capture` = 0, a history other than the straight line, no delay). A point
+/// the horizon (`capture` = 0, a history other than the straight line, no delay, a user
+/// law: its chunks would have to line up with the breakpoints of every lag). A point
 /// whose straight-line motion is not asymptotically stable (Re λ₁ ≥ 0 or undecided:
 /// nothing says that a small motion decays) gets an endless window: its runs go to the
 /// horizon too.
-pub(super) fn capture_of(kind: ModelKind, p: &Params, opts: &PushOptions) -> Option<Capture> {
-    let chunked = kind.has_delay_at(p) && opts.history == HistoryKind::StraightLine;
+pub(super) fn capture_of(
+    kind: ModelKind,
+    p: &Params,
+    opts: &PushOptions,
+    law: Law<'_>,
+) -> Option<Capture> {
+    let chunked =
+        kind.has_delay_at(p) && opts.history == HistoryKind::StraightLine && law.is_none();
     if !(chunked && opts.capture > 0.0) {
         return None;
     }
@@ -143,12 +153,22 @@ pub(super) fn push_scaled(
     opts: &PushOptions,
     size: f64,
     capture: Option<Capture>,
+    law: Law<'_>,
 ) -> Result<PushRun, BasinError> {
     let q = opts.perturbation.apply(p, size);
     if let Some(c) = capture {
         return push_chunked(&q, opts, c);
     }
-    match simulate(kind, &q, &opts.sim_options(), opts.history) {
+    let run = match law {
+        // the run simulate() makes, with the law as its controller
+        Some(l) => SimProblem::new(kind, &q)
+            .options(opts.sim_options())
+            .history(opts.history)
+            .controller(l.clone())
+            .solve(),
+        None => simulate(kind, &q, &opts.sim_options(), opts.history),
+    };
+    match run {
         Ok(sim) => {
             let outcome = match sim.ending {
                 // (a push run has no `settle`; a settled run survived)

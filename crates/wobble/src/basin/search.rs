@@ -83,15 +83,26 @@ pub fn safe_push_simulated(
     opts: &PushOptions,
 ) -> Result<SafePush, BasinError> {
     check_model(kind, p)?;
+    safe_push_law(kind, p, opts, None)
+}
+
+/// [`safe_push_simulated`] of the skater with the user law `law` if given
+/// ([`BasinOptions::law`]; the map checked it).
+pub(super) fn safe_push_law(
+    kind: ModelKind,
+    p: &Params,
+    opts: &PushOptions,
+    law: Law<'_>,
+) -> Result<SafePush, BasinError> {
     opts.validate()?;
     let cap = opts.cap();
     let k_max = opts.coarse;
     let coarse = |k: usize| cap * k as f64 / k_max as f64;
     let mut sims = 0u32;
     let mut failures = 0u32;
-    let scale = capture_of(kind, p, opts);
+    let scale = capture_of(kind, p, opts, law);
     let mut run = |s: f64| -> Result<PushOutcome, BasinError> {
-        let o = push_scaled(kind, p, opts, s, scale)?.outcome;
+        let o = push_scaled(kind, p, opts, s, scale, law)?.outcome;
         sims += 1;
         if matches!(o, PushOutcome::Failed { .. }) {
             failures += 1;
@@ -237,7 +248,7 @@ pub fn safe_push_from(
     opts.validate()?;
     let lat = Lattice::new(opts);
     let g = lat.as_ref().zip(guess).and_then(|(l, r)| l.index_of(r));
-    safe_push_near(kind, p, opts, g)
+    safe_push_near(kind, p, opts, g, None)
 }
 
 /// The search of [`safe_push_from`] started at lattice index `guess` (full search without).
@@ -246,12 +257,13 @@ pub(super) fn safe_push_near(
     p: &Params,
     opts: &PushOptions,
     guess: Option<u64>,
+    law: Law<'_>,
 ) -> Result<SafePush, BasinError> {
     let (Some(lat), Some(g)) = (Lattice::new(opts), guess) else {
-        return safe_push_simulated(kind, p, opts);
+        return safe_push_law(kind, p, opts, law);
     };
     let g = g.min(lat.top());
-    let scale = capture_of(kind, p, opts);
+    let scale = capture_of(kind, p, opts, law);
     let mut sims = 0u32;
     let mut failures = 0u32;
     // survival of lattice push c (v(0) = 0 survives without a run), with the fall time
@@ -262,7 +274,7 @@ pub(super) fn safe_push_near(
         let Some(s) = lat.push(c) else {
             return Ok(None);
         };
-        let o = push_scaled(kind, p, opts, s, scale)?.outcome;
+        let o = push_scaled(kind, p, opts, s, scale, law)?.outcome;
         sims += 1;
         Ok(Some(match o {
             PushOutcome::Survived { .. } => (true, f64::NAN),
@@ -329,7 +341,7 @@ pub(super) fn safe_push_near(
         Ok(Some((lo, hi, hi_t)))
     })()?;
     let Some((lo, hi, hi_t)) = bracket else {
-        return safe_push_simulated(kind, p, opts);
+        return safe_push_law(kind, p, opts, law);
     };
     if lo == top {
         return Ok(SafePush {
@@ -344,7 +356,7 @@ pub(super) fn safe_push_near(
     }
     let (safe, fall) = match (lat.push(lo), lat.push(hi)) {
         (Some(a), Some(b)) => (a, b),
-        _ => return safe_push_simulated(kind, p, opts),
+        _ => return safe_push_law(kind, p, opts, law),
     };
     // 3. the coarse pushes above the first coarse push at or above the fall
     let per = 1u64 << lat.refine;
@@ -352,7 +364,7 @@ pub(super) fn safe_push_near(
     let mut survivor_above = None;
     for k in k_fall + 1..=lat.coarse {
         let s = lat.coarse_push(k);
-        let o = push_scaled(kind, p, opts, s, scale)?.outcome;
+        let o = push_scaled(kind, p, opts, s, scale, law)?.outcome;
         sims += 1;
         if matches!(o, PushOutcome::Failed { .. }) {
             failures += 1;

@@ -130,6 +130,30 @@ pub trait Controller: Send + Sync + fmt::Debug {
 /// A law shared by the model, its simulation and the faces.
 pub type SharedController = Arc<dyn Controller>;
 
+/// A user law held by an analysis's options ([`crate::basin::BasinOptions::law`],
+/// [`crate::noise::EnsembleOptions::law`]): two options are equal when they hold the same
+/// law (the same allocation), as a law is code, not data.
+#[derive(Clone)]
+pub struct LawRef(pub SharedController);
+
+impl PartialEq for LawRef {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::addr_eq(Arc::as_ptr(&self.0), Arc::as_ptr(&other.0))
+    }
+}
+
+impl fmt::Debug for LawRef {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "LawRef({})", self.0.describe())
+    }
+}
+
+impl From<SharedController> for LawRef {
+    fn from(law: SharedController) -> Self {
+        LawRef(law)
+    }
+}
+
 /// The most lags a law may read (each is a delay of the simulation's solver).
 pub const MAX_LAGS: usize = 8;
 

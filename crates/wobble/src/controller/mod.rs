@@ -70,8 +70,11 @@
 mod law;
 mod terms;
 
-pub use law::{user_law_params, Controller, LawError, Sensed, SharedController, MAX_LAGS};
-pub use terms::{Signal, Term, TermsLaw, MAX_TERMS, MAX_TERM_DELAY};
+pub use law::{user_law_params, Controller, LawError, LawRef, Sensed, SharedController, MAX_LAGS};
+pub use terms::{
+    terms_in_toml, Signal, Term, TermsDecl, TermsLaw, LINEARISATION_STEP, MAX_TERMS,
+    MAX_TERM_DELAY, TERMS,
+};
 
 use crate::error::ParamError;
 use num_complex::Complex64;

@@ -109,6 +109,10 @@ pub const MAX_TERM_DELAY: f64 = 100.0;
 /// The largest number of terms.
 pub const MAX_TERMS: usize = 32;
 
+/// The step h of [`TermsLaw::linearisation`]'s central differences, 2⁻²⁰ ≈ 9.5·10⁻⁷ (in
+/// rad and rad/s): a power of two, so that a linear law's gains come out exactly.
+pub const LINEARISATION_STEP: f64 = 1.0 / 1_048_576.0;
+
 /// A linear law m_c = Σ_k g_k s_k(t − τ_k) (module docs), validated.
 ///
 /// ```
@@ -224,6 +228,95 @@ impl TermsLaw {
         )
     }
 
+    /// The linearisation of `law` about straight running (every sensed σ, φ zero) at t = 0:
+    /// the terms law Σ_k (∂F/∂φ_k · φ(t − τ_k) + ∂F/∂σ_k · σ(t − τ_k)) over the law's lags,
+    /// each partial by the central difference (F(+h) − F(−h))/2h with
+    /// h = [`LINEARISATION_STEP`] = 2⁻²⁰ in that one input. For a law that is linear in
+    /// the sensed states the partials are its gains as it computes them, bit for bit: h is
+    /// a power of two, so scaling by it commutes with rounding (F(h) = fl(g)·h, also after
+    /// a division M_c/s_t), F(−h) = −F(h), and a term whose input is 0 adds 0 — a Python
+    /// law written as P φ(t − τ) + D σ(t − τ) linearises to p = P/s_t, d = D/s_t; for a
+    /// smooth nonlinear law the error is h²/6 · F‴ ≈ 1.5·10⁻¹³ F‴. A partial that is 0 gives
+    /// no term. What the basin maps and ensembles use for the linear verdict of a law that
+    /// has no transfer function of its own (a Python callable). A law that changes with t
+    /// has no transfer function: its linearisation at t = 0 is what this gives.
+    ///
+    /// ## Errors
+    /// One line naming `controller`: the law's own error; a law without lags; a torque at
+    /// straight running F(0, 0, …) ≠ 0 (straight running is then no equilibrium, so there is
+    /// nothing to linearise about); every partial 0 (a law without feedback).
+    pub fn linearisation(law: &dyn Controller) -> Result<TermsLaw, ParamError> {
+        let refuse = |why: String| ParamError::Choice {
+            field: "controller".into(),
+            value: law.describe(),
+            allowed: why,
+        };
+        let lags = law.lags();
+        if lags.is_empty() || lags.len() > MAX_LAGS {
+            return Err(refuse(format!(
+                "a law of 1 to {MAX_LAGS} lagged states to linearise ({} lags)",
+                lags.len()
+            )));
+        }
+        let zero = Sensed {
+            sigma: 0.0,
+            phi: 0.0,
+            sigma_dot: f64::NAN,
+        };
+        let mut at = [zero; MAX_LAGS];
+        let n = lags.len();
+        let f = |at: &[Sensed]| law.torque(0.0, at).map_err(|e| refuse(e.to_string()));
+        let m0 = f(&at[..n])?;
+        if m0 != 0.0 {
+            return Err(refuse(format!(
+                "a torque of 0 at straight running (every sensed σ, φ zero), so that straight \
+                 running is an equilibrium to linearise about; F(0, 0, …) = {} (m_c = M_c/s_t)",
+                crate::fmt::num(m0)
+            )));
+        }
+        let h = LINEARISATION_STEP;
+        let mut terms = Vec::new();
+        for (k, &delay) in lags.iter().enumerate() {
+            for signal in [Signal::Phi, Signal::Sigma] {
+                let mut slope = |x: f64| -> Result<f64, ParamError> {
+                    at[k] = match signal {
+                        Signal::Phi => Sensed { phi: x, ..zero },
+                        _ => Sensed { sigma: x, ..zero },
+                    };
+                    let v = f(&at[..n]);
+                    at[k] = zero;
+                    v
+                };
+                let (up, down) = (slope(h)?, slope(-h)?);
+                let gain = (up - down) / (2.0 * h);
+                if !gain.is_finite() {
+                    return Err(refuse(format!(
+                        "a law with finite partial derivatives at straight running; \
+                         ∂F/∂{}(t − {} s) = {}",
+                        signal.name(),
+                        crate::fmt::num(delay),
+                        crate::fmt::num(gain)
+                    )));
+                }
+                if gain != 0.0 {
+                    terms.push(Term {
+                        gain,
+                        signal,
+                        delay,
+                    });
+                }
+            }
+        }
+        if terms.is_empty() {
+            return Err(refuse(
+                "a law that feeds back φ or σ: every partial derivative at straight running \
+                 is 0"
+                    .into(),
+            ));
+        }
+        TermsLaw::new(terms)
+    }
+
     /// The terms, in the order given.
     pub fn terms(&self) -> &[Term] {
         &self.terms
@@ -331,4 +424,230 @@ impl Controller for TermsLaw {
         }
         Ok((m, dm))
     }
+}
+
+/// The command line's and the parameter file's form of a terms law, declared once
+/// ([`TERMS`]): the faces take the key, the value's shape and the help from here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TermsDecl {
+    /// The command line's repeated argument (`--term`).
+    pub key: &'static str,
+    /// The array of the parameter file's `[controller]` table (`terms`).
+    pub toml_key: &'static str,
+    /// The shape of one value (`GAIN,SIGNAL,DELAY`).
+    pub value_name: &'static str,
+    /// What it is, for `--help` and the docs.
+    pub doc: &'static str,
+}
+
+/// The terms law's declaration: `--term GAIN,SIGNAL,DELAY` (repeated) and
+/// `[controller] terms = [{ gain = …, signal = "phi", delay = … }, …]`, gains G in N m per
+/// unit of the signal (as P, D), taken by the analyses of
+/// [`crate::capability::takes_user_law`] on the command line: stability and simulate.
+pub const TERMS: TermsDecl = TermsDecl {
+    key: "term",
+    toml_key: "terms",
+    value_name: "GAIN,SIGNAL,DELAY",
+    doc: "One term of a linear control law M_c = Σ GAIN · SIGNAL(t − DELAY) in place of the \
+          parameters' PD law (repeatable, at most 32 terms and 8 distinct delays): SIGNAL phi \
+          (GAIN in N m/rad, as P) or sigma (φ̇, GAIN in N m s/rad, as D), DELAY ≥ 0 s; \
+          `--term 50,phi,0.294 --term 20,sigma,0.294` is Table E.1's PD law. The delayed, \
+          undamped skater; P, D and tau are then not used. A parameter file gives the same \
+          as `terms = [{ gain = 50, signal = \"phi\", delay = 0.294 }, …]` under [controller]; \
+          --term replaces the file's terms",
+};
+
+impl Term {
+    /// Term `k` of the command line's `GAIN,SIGNAL,DELAY` ([`TERMS`]), the gain in N m per
+    /// unit of the signal, checked as [`TermsLaw::new`] checks it.
+    ///
+    /// ```
+    /// use wobble::controller::{Signal, Term};
+    /// let t = Term::parse("50, phi, 0.1", 0).unwrap();
+    /// assert_eq!((t.gain, t.signal, t.delay), (50.0, Signal::Phi, 0.1));
+    /// let e = Term::parse("50,psi,0.1", 1).unwrap_err().to_string();
+    /// assert!(e.starts_with("controller term 1 signal = \"psi\""), "{e}");
+    /// ```
+    ///
+    /// ## Errors
+    /// One line naming `controller term k` (its gain, signal or delay): not three parts, a
+    /// gain or delay that is not a number, an unknown signal, and what [`TermsLaw::new`]
+    /// refuses of one term.
+    pub fn parse(text: &str, k: usize) -> Result<Term, ParamError> {
+        let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+        let [gain, signal, delay] = parts[..] else {
+            return Err(ParamError::Choice {
+                field: format!("controller term {k}"),
+                value: text.to_string(),
+                allowed: format!(
+                    "{}: three parts, e.g. 50,phi,0.1 (SIGNAL phi or sigma, DELAY in s)",
+                    TERMS.value_name
+                ),
+            });
+        };
+        let number = |what: &str, s: &str| {
+            crate::params::parse_number(s).ok_or_else(|| ParamError::Choice {
+                field: format!("controller term {k} {what}"),
+                value: s.to_string(),
+                allowed: "a number".into(),
+            })
+        };
+        let term = Term {
+            gain: number("gain", gain)?,
+            signal: parse_signal(signal, k)?,
+            delay: number("delay", delay)?,
+        };
+        check_one(&term, k)?;
+        Ok(term)
+    }
+}
+
+/// The signal of term `k`, its error naming the term.
+fn parse_signal(s: &str, k: usize) -> Result<Signal, ParamError> {
+    s.parse().map_err(|e: ParamError| match e {
+        ParamError::Choice { value, allowed, .. } => ParamError::Choice {
+            field: format!("controller term {k} signal"),
+            value,
+            allowed,
+        },
+        e => e,
+    })
+}
+
+/// What [`TermsLaw::new`] refuses of term `k` alone (its gain, its delay, its signal).
+fn check_one(term: &Term, k: usize) -> Result<(), ParamError> {
+    match TermsLaw::new(vec![*term]) {
+        Ok(_) => Ok(()),
+        Err(e) => Err(rename_term(e, k)),
+    }
+}
+
+/// An error of a one-term law about "term 0", renamed to term `k`.
+fn rename_term(e: ParamError, k: usize) -> ParamError {
+    let name = |f: String| f.replacen("controller term 0", &format!("controller term {k}"), 1);
+    match e {
+        ParamError::OutOfRange {
+            field,
+            value,
+            allowed,
+        } => ParamError::OutOfRange {
+            field: name(field),
+            value,
+            allowed,
+        },
+        ParamError::Choice {
+            field,
+            value,
+            allowed,
+        } => ParamError::Choice {
+            field: name(field),
+            value,
+            allowed,
+        },
+        e => e,
+    }
+}
+
+/// The terms of a parameter file's `[controller]` table (`terms`, [`TERMS`]), `None` when it
+/// has none: an array of tables `{ gain = G, signal = "phi" | "sigma", delay = τ }`, gains
+/// in N m per unit of the signal. The rest of the file is [`crate::Params::apply_toml`]'s
+/// (which leaves `terms` to this).
+///
+/// ## Errors
+/// One line naming the entry and its line: not an array of tables, a key other than gain,
+/// signal, delay or one of them missing, a value of the wrong type, more than
+/// [`MAX_TERMS`] terms, and what [`Term::parse`] refuses of each.
+pub fn terms_in_toml(text: &str) -> Result<Option<Vec<Term>>, ParamError> {
+    let Ok(table) = text.parse::<toml::Table>() else {
+        // the syntax error is the parameters' reader's to report, with its line
+        return Ok(None);
+    };
+    let Some(list) = table
+        .get("controller")
+        .and_then(|c| c.as_table())
+        .and_then(|c| c.get(TERMS.toml_key))
+    else {
+        return Ok(None);
+    };
+    let line = crate::params::toml_key_line(text, TERMS.toml_key, Some("controller"));
+    let wrong = |field: String, expected: &str, found: &str| ParamError::WrongType {
+        field,
+        expected: expected.into(),
+        found: found.into(),
+        line,
+    };
+    let items = list.as_array().ok_or_else(|| {
+        wrong(
+            "controller.terms".into(),
+            "an array of tables [{ gain = …, signal = \"phi\", delay = … }, …]",
+            list.type_str(),
+        )
+    })?;
+    if items.len() > MAX_TERMS {
+        return Err(ParamError::OutOfRange {
+            field: "controller.terms".into(),
+            value: items.len() as f64,
+            allowed: format!("at most {MAX_TERMS} terms"),
+        });
+    }
+    let mut out = Vec::with_capacity(items.len());
+    for (k, item) in items.iter().enumerate() {
+        let t = item.as_table().ok_or_else(|| {
+            wrong(
+                format!("controller.terms[{k}]"),
+                "a table { gain = …, signal = \"phi\" or \"sigma\", delay = … }",
+                item.type_str(),
+            )
+        })?;
+        if let Some(extra) = t
+            .keys()
+            .find(|k| !["gain", "signal", "delay"].contains(&k.as_str()))
+        {
+            return Err(ParamError::UnknownKey {
+                key: format!("controller.terms[{k}].{extra}"),
+                suggestion: None,
+                line,
+            });
+        }
+        let number = |key: &str| -> Result<f64, ParamError> {
+            let v = t.get(key).ok_or_else(|| {
+                wrong(
+                    format!("controller.terms[{k}].{key}"),
+                    "a number",
+                    "nothing",
+                )
+            })?;
+            v.as_float()
+                .or_else(|| v.as_integer().map(|i| i as f64))
+                .ok_or_else(|| {
+                    wrong(
+                        format!("controller.terms[{k}].{key}"),
+                        "a number",
+                        v.type_str(),
+                    )
+                })
+        };
+        let signal = t.get("signal").ok_or_else(|| {
+            wrong(
+                format!("controller.terms[{k}].signal"),
+                "\"phi\" or \"sigma\"",
+                "nothing",
+            )
+        })?;
+        let signal = signal.as_str().ok_or_else(|| {
+            wrong(
+                format!("controller.terms[{k}].signal"),
+                "\"phi\" or \"sigma\"",
+                signal.type_str(),
+            )
+        })?;
+        let term = Term {
+            gain: number("gain")?,
+            signal: parse_signal(signal, k)?,
+            delay: number("delay")?,
+        };
+        check_one(&term, k)?;
+        out.push(term);
+    }
+    Ok(Some(out))
 }

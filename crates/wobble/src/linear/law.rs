@@ -23,7 +23,7 @@
 
 use super::{delayed_report, essentially_unstable, finite_roots, Characteristic};
 use super::{two_delays::skater_plant, Stability, StabilityError};
-use crate::controller::Controller;
+use crate::controller::{Controller, Signal, Term, TermsLaw};
 use crate::error::ParamError;
 use crate::model::ModelKind;
 use crate::params::Params;
@@ -137,5 +137,78 @@ pub fn stability_with(p: &Params, law: &dyn Controller) -> Result<Stability, Sta
     );
     s.model = ModelKind::DelayedPd;
     s.notes.push(note);
+    Ok(s)
+}
+
+/// The parameters `p` with the PD law that the terms `terms` (gains in N m per unit of
+/// the signal) are, if they are one: one φ term and one σ term, both delays > 0 — P and D
+/// their gains, and tau their delay when it is one, else tau_P and tau_D (tau kept).
+/// `None` for any other law.
+pub fn pd_law_of(p: &Params, terms: &[Term]) -> Option<Params> {
+    let [a, b] = terms else {
+        return None;
+    };
+    let (phi, sigma) = match (a.signal, b.signal) {
+        (Signal::Phi, Signal::Sigma) => (a, b),
+        (Signal::Sigma, Signal::Phi) => (b, a),
+        _ => return None,
+    };
+    if !(phi.delay > 0.0 && sigma.delay > 0.0) {
+        return None;
+    }
+    let mut q = *p;
+    q.P = phi.gain;
+    q.D = sigma.gain;
+    if phi.delay == sigma.delay {
+        q.tau = phi.delay;
+        (q.tau_P, q.tau_D) = (None, None);
+    } else {
+        (q.tau_P, q.tau_D) = (Some(phi.delay), Some(sigma.delay));
+    }
+    q.validate().ok().map(|()| q)
+}
+
+/// The linear stability of the delayed skater at `p` with the terms law `terms` (gains in
+/// N m per unit of the signal, [`TermsLaw::from_torque_gains`]) — what every face reports
+/// for a terms law. A law that is the PD law ([`pd_law_of`]: one φ and one σ term, at one
+/// delay or two) is the parameters' PD law with those gains and delays, and gets its
+/// report bit for bit (closed forms and delay margins included), with a note saying so;
+/// any other law is [`stability_with`].
+///
+/// ```
+/// use wobble::controller::{Signal, Term};
+/// use wobble::linear::law::stability_of_terms;
+/// let p = wobble::cases::get("E.1").unwrap().params;
+/// let t = |gain, signal, delay| Term { gain, signal, delay };
+/// let s = stability_of_terms(&p, &[t(p.P, Signal::Phi, p.tau), t(p.D, Signal::Sigma, p.tau)]).unwrap();
+/// let builtin = wobble::linear::stability(wobble::ModelKind::DelayedPd, &p).unwrap();
+/// assert_eq!(s.rightmost_roots, builtin.rightmost_roots);
+/// ```
+///
+/// ## Errors
+/// Those of [`crate::controller::user_law_params`], [`TermsLaw::from_torque_gains`] and
+/// [`stability_with`] (or [`super::stability`] for the PD law).
+pub fn stability_of_terms(p: &Params, terms: &[Term]) -> Result<Stability, StabilityError> {
+    crate::controller::user_law_params(p)?;
+    let law = TermsLaw::from_torque_gains(terms, p.s_t)?;
+    let Some(q) = pd_law_of(p, terms) else {
+        return stability_with(p, &law);
+    };
+    let mut s = super::stability(ModelKind::DelayedPd, &q)?;
+    s.notes.push(format!(
+        "controller: {}, the PD law (3.4.1) with P = {} N m/rad, D = {} N m s/rad and {}: \
+         reported as the parameters' PD law",
+        law.describe(),
+        crate::fmt::num(q.P),
+        crate::fmt::num(q.D),
+        match (q.tau_P, q.tau_D) {
+            (Some(a), Some(b)) => format!(
+                "τ_P = {} s, τ_D = {} s",
+                crate::fmt::num(a),
+                crate::fmt::num(b)
+            ),
+            _ => format!("τ = {} s", crate::fmt::num(q.tau)),
+        }
+    ));
     Ok(s)
 }

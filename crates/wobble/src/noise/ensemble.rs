@@ -59,6 +59,10 @@ pub struct EnsembleOptions {
     /// \[bytes\] ([`EnsembleOptions::result_bytes`]; default
     /// [`crate::executor::DEFAULT_MAX_MEMORY`]).
     pub max_memory: u64,
+    /// A user control law of one lag in place of the parameters' PD law (issue 27; the
+    /// undamped delayed skater, [`NoisySkater::with_law`]); `None`: the parameters' law.
+    #[serde(skip)]
+    pub law: Option<crate::controller::LawRef>,
 }
 
 /// The options' defaults, as the faces offer them: the delayed skater at Table 2.1 with no
@@ -183,6 +187,16 @@ impl EnsembleOptions {
             threads: None,
             max_steps: DEFAULT_MAX_STEPS,
             max_memory: crate::executor::DEFAULT_MAX_MEMORY,
+            law: None,
+        }
+    }
+
+    /// The noisy skater the runs integrate: the model at the parameters, or the delayed
+    /// skater with the user law ([`EnsembleOptions::law`]).
+    pub fn system(&self) -> Result<NoisySkater, NoiseError> {
+        match &self.law {
+            None => NoisySkater::new(self.model, &self.params, self.disturbance),
+            Some(l) => NoisySkater::with_law(&self.params, l.0.clone(), self.disturbance),
         }
     }
 
@@ -198,6 +212,16 @@ impl EnsembleOptions {
             &self.params,
         )
         .map_err(crate::error::ParamError::from)?;
+        if let Some(l) = &self.law {
+            crate::capability::require_user_law(
+                crate::capability::Analysis::Ensemble,
+                self.model,
+                &self.params,
+            )
+            .map_err(crate::error::ParamError::from)?;
+            crate::controller::user_law_params(&self.params)?;
+            super::one_lag(&*l.0)?;
+        }
         if self.runs == 0 {
             return Err(NoiseError::bad("runs", 0, "need at least 1 run"));
         }
@@ -325,12 +349,16 @@ impl EnsembleOptions {
     /// The step actually taken and the number of steps of a run that does not fall.
     pub fn grid(&self) -> (f64, usize) {
         // the gamma kernel's skater is an ODE: no lag to put on the grid
-        let tau =
-            if self.model.is_delayed() && self.params.kernel != crate::controller::Kernel::Gamma {
+        let tau = match &self.law {
+            // a user law's one lag ([`NoisySkater::with_law`])
+            Some(l) => l.0.lags().first().copied().unwrap_or(0.0),
+            None if self.model.is_delayed()
+                && self.params.kernel != crate::controller::Kernel::Gamma =>
+            {
                 self.params.tau
-            } else {
-                0.0
-            };
+            }
+            None => 0.0,
+        };
         let (h, _) = grid_step(self.h, tau).unwrap_or((self.h, 0));
         let n = ((self.t_end / h) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
         (h, n)
@@ -567,7 +595,7 @@ pub fn ensemble_runs(
             &format!("a non-empty range within 0..{}", spec.runs),
         ));
     }
-    let sys = NoisySkater::new(spec.model, &spec.params, spec.disturbance)?;
+    let sys = spec.system()?;
     let first = runs.start;
     let results = map_indexed(runs.len(), spec.threads, &|r| {
         run_one(&sys, spec, (first + r) as u64)

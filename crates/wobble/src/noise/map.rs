@@ -63,6 +63,15 @@ impl FallMapOptions {
             &self.ensemble.params,
         )
         .map_err(crate::error::ParamError::from)?;
+        if self.ensemble.law.is_some() {
+            // the map's cells are ensembles of the parameters' law
+            crate::capability::require_user_law(
+                crate::capability::Analysis::FallMap,
+                self.ensemble.model,
+                &self.ensemble.params,
+            )
+            .map_err(crate::error::ParamError::from)?;
+        }
         self.ensemble.validate()?;
         self.ensemble.validate_work(self.len())?;
         // a row of cells runs at once (see fall_map); every cell keeps its fall times

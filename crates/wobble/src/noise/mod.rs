@@ -51,7 +51,7 @@ pub use ensemble::{
 };
 pub use map::{fall_map, fall_map_cells, FallCell, FallMap, FallMapOptions};
 
-use crate::controller::ControlLaw;
+use crate::controller::{ControlLaw, Sensed, SharedController};
 use crate::error::ModelError;
 use crate::groups::Groups;
 use crate::model::{AnyModel, EquationsOfMotion, Lag, ModelKind};
@@ -162,7 +162,7 @@ impl NoiseError {
 }
 
 /// The neutral part of the delayed skater: what the difference operator needs.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct NeutralPart {
     /// α_V θ_a.
     av_ta: f64,
@@ -174,6 +174,9 @@ struct NeutralPart {
     /// The skater's law when it has limits (M_max, φ₀): the rate of the limited torque
     /// then has the saturation's and the dead zone's slopes; `None`: the law of (3.4.1).
     limited: Option<ControlLaw>,
+    /// A user law of one lag ([`NoisySkater::with_law`]): the drift's cancelling term then
+    /// takes the law's own rate ṁ_c with σ̇(t − τ) = 0.
+    law: Option<SharedController>,
 }
 
 /// A model of the thesis with the disturbance, as a [`StochasticSystem`]: state
@@ -224,6 +227,7 @@ impl NoisySkater {
                 s_t: p.s_t,
                 spring: p.spring,
                 limited,
+                law: None,
             }
         });
         Ok(NoisySkater {
@@ -235,6 +239,49 @@ impl NoisySkater {
             neutral,
             disturbance,
             tau: if delayed { p.tau } else { 0.0 },
+        })
+    }
+
+    /// The delayed skater at validated parameters `p` with the user law `law` in place of
+    /// the parameters' PD law ([`crate::model::Controlled::with_law`]), with the
+    /// disturbance. The difference operator of the module docs holds for any law of one lag
+    /// τ > 0: z = σ + α_V θ_a cos φ sin β with β = S⁻¹(m_c) a function of the lagged state
+    /// only, and z′ = F₀ − α_V θ_a σ sin φ sin β exactly; the drift cancels the rest of the
+    /// model's F₁ β̇ (its ṁ_c with σ̇(t − τ) = 0) with the law's own rate.
+    ///
+    /// ## Errors
+    /// One line: what [`crate::capability::require_user_law`] and
+    /// [`crate::model::Controlled::with_law`] refuse; a law of other than one lag > 0 (the
+    /// runs step a grid on which the lag is a grid point, and the difference operator is
+    /// that of one delay).
+    pub fn with_law(
+        p: &Params,
+        law: SharedController,
+        disturbance: Disturbance,
+    ) -> Result<Self, NoiseError> {
+        disturbance.validate()?;
+        let kind = ModelKind::DelayedPd;
+        crate::capability::require_user_law(crate::capability::Analysis::Ensemble, kind, p)
+            .map_err(crate::error::ParamError::from)?;
+        let tau = one_lag(&*law)?;
+        let model = AnyModel::Controlled(crate::model::Controlled::with_law(p, law.clone())?);
+        let g = Groups::new(p);
+        Ok(NoisySkater {
+            n_model: model.dim(),
+            model,
+            kind,
+            isig: 0,
+            iphi: 1,
+            neutral: Some(NeutralPart {
+                av_ta: g.alpha_V * g.theta_a,
+                p: f64::NAN,
+                s_t: p.s_t,
+                spring: p.spring,
+                limited: None,
+                law: Some(law),
+            }),
+            disturbance,
+            tau,
         })
     }
 
@@ -287,15 +334,19 @@ impl NoisySkater {
     /// unlimited u = p dz(φ) + d σ and the dead zone's; [`ControlLaw::limit`] is linear in
     /// the rate, so k is the limited rate of a unit p dz′).
     #[inline]
-    fn tilt_at_lag(&self, np: &NeutralPart, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
+    fn tilt_at_lag(&self, np: &NeutralPart, t: f64, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
         let n = self.n_model;
         let lag = Lag {
             x: &x_tau[..n],
             dx: &ZERO_LAG_DX[..n],
         };
-        let out = self.model.outputs(0.0, &x[..n], Some(lag));
+        // a user law's torque may depend on t; the built-in one does not
+        let t = if np.law.is_some() { t } else { 0.0 };
+        let out = self.model.outputs(t, &x[..n], Some(lag));
         let (sb, cb) = out.beta.sin_cos();
         let k = match &np.limited {
+            // a user law's rate is taken in the drift, at its time
+            None if np.law.is_some() => 1.0,
             None => np.p,
             Some(law) => {
                 let (sig, phi) = (x_tau[0], x_tau[1]);
@@ -347,7 +398,21 @@ impl NoisySkater {
                 // rhs gave F₀ + F₁ S⁻¹′(m_c) p σ(t−τ); z′ = F₀ − α_V θ_a σ sin φ sin β
                 let (sb, cb_dt_p) = lag();
                 let (sp, cp) = x[1].sin_cos();
-                dy[0] += np.av_ta * (cp * cb_dt_p * x_tau[0] - x[0] * sp * sb);
+                // the rate the rhs used: p σ(t−τ), or a user law's ṁ_c with σ̇(t−τ) = 0
+                let rate = match &np.law {
+                    None => x_tau[0],
+                    Some(law) => {
+                        let at = [Sensed {
+                            sigma: x_tau[0],
+                            phi: x_tau[1],
+                            sigma_dot: 0.0,
+                        }];
+                        law.torque_and_rate(t, &at)
+                            .map_err(|e| RhsError::new(e.to_string()))?
+                            .1
+                    }
+                };
+                dy[0] += np.av_ta * (cp * cb_dt_p * rate - x[0] * sp * sb);
             }
             None => self
                 .model
@@ -362,9 +427,9 @@ impl NoisySkater {
         Ok(())
     }
 
-    fn lag_terms(&self, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
+    fn lag_terms(&self, t: f64, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
         match &self.neutral {
-            Some(np) => self.tilt_at_lag(np, x, x_tau),
+            Some(np) => self.tilt_at_lag(np, t, x, x_tau),
             None => (0.0, 0.0),
         }
     }
@@ -385,17 +450,17 @@ impl StochasticSystem for NoisySkater {
         self.tau
     }
 
-    fn difference(&self, _t: f64, x: &[f64], x_tau: &[f64], y: &mut [f64]) {
-        self.difference_with(x, || self.lag_terms(x, x_tau), y);
+    fn difference(&self, t: f64, x: &[f64], x_tau: &[f64], y: &mut [f64]) {
+        self.difference_with(x, || self.lag_terms(t, x, x_tau), y);
     }
 
-    fn recover(&self, _t: f64, y: &[f64], x_tau: &[f64], x: &mut [f64]) {
-        self.recover_with(y, || self.lag_terms(y, x_tau), x);
+    fn recover(&self, t: f64, y: &[f64], x_tau: &[f64], x: &mut [f64]) {
+        self.recover_with(y, || self.lag_terms(t, y, x_tau), x);
     }
 
     #[inline]
     fn drift(&self, t: f64, x: &[f64], x_tau: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
-        self.drift_with(t, x, x_tau, || self.lag_terms(x, x_tau), dy)
+        self.drift_with(t, x, x_tau, || self.lag_terms(t, x, x_tau), dy)
     }
 
     fn diffusion(&self, g: &mut [f64]) {
@@ -408,34 +473,51 @@ impl StochasticSystem for NoisySkater {
     }
 }
 
+/// The one lag τ > 0 of a user law the noisy runs take ([`NoisySkater::with_law`]).
+pub(crate) fn one_lag(law: &dyn crate::controller::Controller) -> Result<f64, NoiseError> {
+    match law.lags()[..] {
+        [tau] if tau > 0.0 => Ok(tau),
+        ref lags => Err(NoiseError::InvalidOption {
+            field: "controller",
+            value: format!("{lags:?} s"),
+            allowed: "the noisy runs take a user law of one lag τ > 0 (they step a grid on \
+                      which the lag is a grid point, and z = σ + α_V θ_a cos φ sin β is the \
+                      difference operator of one delay); give a law of one lag"
+                .into(),
+        }),
+    }
+}
+
 /// A [`NoisySkater`] for one run, remembering the lag terms (sin β, cos β S⁻¹′ p) of the
 /// last lag it saw: a Heun step uses the lags x(t_n − τ) and x(t_{n+1} − τ) four times and
 /// the next step starts from the second, so one of five evaluations is computed (the
 /// values are the same bit for bit; only the work changes).
 pub(crate) struct MemoSkater<'a> {
     sys: &'a NoisySkater,
-    memo: std::cell::Cell<([u64; 2], (f64, f64))>,
+    memo: std::cell::Cell<([u64; 3], (f64, f64))>,
 }
 
 impl<'a> MemoSkater<'a> {
     pub(crate) fn new(sys: &'a NoisySkater) -> Self {
         MemoSkater {
             sys,
-            memo: std::cell::Cell::new(([u64::MAX; 2], (f64::NAN, f64::NAN))),
+            memo: std::cell::Cell::new(([u64::MAX; 3], (f64::NAN, f64::NAN))),
         }
     }
 
     #[inline]
-    fn lag_terms(&self, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
-        if self.sys.neutral.is_none() {
+    fn lag_terms(&self, t: f64, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
+        let Some(np) = &self.sys.neutral else {
             return (0.0, 0.0);
-        }
-        let key = [x_tau[0].to_bits(), x_tau[1].to_bits()];
+        };
+        // a user law's torque may depend on t as well
+        let at = if np.law.is_some() { t.to_bits() } else { 0 };
+        let key = [x_tau[0].to_bits(), x_tau[1].to_bits(), at];
         let (k, v) = self.memo.get();
         if k == key {
             return v;
         }
-        let v = self.sys.lag_terms(x, x_tau);
+        let v = self.sys.lag_terms(t, x, x_tau);
         self.memo.set((key, v));
         v
     }
@@ -451,16 +533,17 @@ impl StochasticSystem for MemoSkater<'_> {
     fn delay(&self) -> f64 {
         self.sys.delay()
     }
-    fn difference(&self, _t: f64, x: &[f64], x_tau: &[f64], y: &mut [f64]) {
-        self.sys.difference_with(x, || self.lag_terms(x, x_tau), y);
+    fn difference(&self, t: f64, x: &[f64], x_tau: &[f64], y: &mut [f64]) {
+        self.sys
+            .difference_with(x, || self.lag_terms(t, x, x_tau), y);
     }
-    fn recover(&self, _t: f64, y: &[f64], x_tau: &[f64], x: &mut [f64]) {
-        self.sys.recover_with(y, || self.lag_terms(y, x_tau), x);
+    fn recover(&self, t: f64, y: &[f64], x_tau: &[f64], x: &mut [f64]) {
+        self.sys.recover_with(y, || self.lag_terms(t, y, x_tau), x);
     }
     #[inline]
     fn drift(&self, t: f64, x: &[f64], x_tau: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
         self.sys
-            .drift_with(t, x, x_tau, || self.lag_terms(x, x_tau), dy)
+            .drift_with(t, x, x_tau, || self.lag_terms(t, x, x_tau), dy)
     }
     fn diffusion(&self, g: &mut [f64]) {
         self.sys.diffusion(g)

@@ -21,6 +21,7 @@ pub use keys::{
     canonical_key, check_distinct, nearest_key, param_info, ParamInfo, CONTROLLER_CHOICES,
     CONTROLLER_KEYS, INITIAL_KEYS, KEYS, MAX_MAGNITUDE, MIN_MAGNITUDE, PARAMETERS,
 };
+pub(crate) use toml_file::find_key_line as toml_key_line;
 
 use crate::controller::{ControlLaw, Delay, Kernel, Limits, Saturation, MAX_KERNEL_ORDER};
 use crate::error::ParamError;

@@ -46,6 +46,11 @@ impl Params {
                         line,
                     })?;
                     for (written, v) in inner {
+                        if written == crate::controller::TERMS.toml_key {
+                            // a terms law: read by controller::terms_in_toml, taken or
+                            // refused by the resolver (it is no parameter)
+                            continue;
+                        }
                         let line = find_key_line(text, written, Some("controller"));
                         let choice = CONTROLLER_CHOICES.iter().find(|c| **c == written.as_str());
                         if let Some(&choice) = choice {
@@ -243,7 +248,7 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 }
 
 /// The 1-based line where `key = …` is written (inside `[section]` if given).
-fn find_key_line(text: &str, key: &str, section: Option<&str>) -> Option<usize> {
+pub(crate) fn find_key_line(text: &str, key: &str, section: Option<&str>) -> Option<usize> {
     let mut current: Option<String> = None;
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
