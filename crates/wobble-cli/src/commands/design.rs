@@ -86,7 +86,23 @@ pub fn run(a: Args) -> Result<()> {
     let t_speed = t0.elapsed().as_secs_f64();
     let chart = chart_opts.as_ref().map(highest_speed_chart).transpose()?;
     let secs = t0.elapsed().as_secs_f64();
-    let tau = r.params.tau;
+    // the margin is compared with τ, or with separate delays with τ_D (a τ_D along the ray
+    // τ_P/τ_D fixed: wobble::linear::two_delays::ray_margin)
+    let (tau, rider) = match r.params.separate_delays() {
+        Some((tp, td)) => (
+            td,
+            format!(
+                "rider's τ_P = {} s, τ_D = {} s (margins are τ_D along the ray τ_P/τ_D = {})",
+                fixed(tp, 3),
+                fixed(td, 3),
+                fixed(tp / td, 4)
+            ),
+        ),
+        None => (
+            r.params.tau,
+            format!("rider's τ = {} s", fixed(r.params.tau, 3)),
+        ),
+    };
     let meta = json!({
         "model": "delayed-pd",
         "case": r.case.as_ref().map(|c| c.name),
@@ -102,7 +118,7 @@ pub fn run(a: Args) -> Result<()> {
         }
         outln!("{}", serde_json::to_string_pretty(&j)?);
     } else {
-        print_text(&rows, tau, t_speed)?;
+        print_text(&rows, &rider, t_speed)?;
         if let Some(c) = &chart {
             print_chart(c, secs - t_speed)?;
         }
@@ -137,12 +153,11 @@ pub fn run(a: Args) -> Result<()> {
     Ok(())
 }
 
-fn print_text(rows: &[SpeedDesign], tau: f64, secs: f64) -> Result<()> {
+fn print_text(rows: &[SpeedDesign], rider: &str, secs: f64) -> Result<()> {
     outln!(
-        "best gains for the largest delay margin at {} speeds ({:.2} s); rider's τ = {} s",
+        "best gains for the largest delay margin at {} speeds ({:.2} s); {rider}",
         rows.len(),
         secs,
-        fixed(tau, 3)
     );
     outln!(
         "{:>8} {:>10} {:>10} {:>12} {:>8} {:>14} {:>10}",

@@ -141,6 +141,15 @@ impl ChartOptions {
                 "a design needs the rider's reflex delay τ > 0",
             ));
         }
+        if let Some((tp, _)) = self.base.separate_delays() {
+            return Err(bad(
+                "tau_P",
+                num(tp),
+                "the highest-speed chart is derived for one reflex delay (its target margin \
+                 and its r-scaling are of τ); `wobble design` over speed takes separate \
+                 delays: leave tau_P and tau_D out of the chart",
+            ));
+        }
         if !(2..=10_000).contains(&self.speed_points) {
             return Err(bad(
                 "speed_points",

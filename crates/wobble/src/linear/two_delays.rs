@@ -472,3 +472,140 @@ fn margin_crossing(
         count_after: count_at(tau + step),
     })
 }
+
+/// The largest τ_D [s] [`ray_margin`] looks along its ray (a reflex delay of 100 s is no
+/// rider's: [`crate::controller::MAX_TERM_DELAY`]).
+pub const RAY_MARGIN_MAX: f64 = crate::controller::MAX_TERM_DELAY;
+
+/// The delay margin of the PD skater with separate delays *along the ray* of `p`'s ratio
+/// ρ = τ_P/τ_D: the smallest τ_D (with τ_P = ρ τ_D) at which a characteristic root reaches
+/// the imaginary axis as both delays grow together from 0, starting from the undelayed PD
+/// skater — what `wobble design` maximises with separate delays (docs/controllers.md,
+/// "Design with separate delays"). At ρ = 1 it is the one-delay margin
+/// [`super::delay_margin`] of (3.4.8). Absent, with the reason, as that one (the PD skater
+/// not stable without delay, |d̃| ≥ 1, no root crossing up to [`RAY_MARGIN_MAX`]), on damped
+/// trucks and when P or D is 0 (no delay plane).
+///
+/// # Method
+/// On the ray a root iω (ω > 0) lies on a crossing curve of the delay plane in closed form
+/// ([`crossing`], Gu–Niculescu–Chen): τ_P = (ψ_1(ω) + 2πu)/ω, τ_D = (ψ_2(ω) + 2πv)/ω for a
+/// branch and integers u, v, so τ_P = ρ τ_D reads G_v(ω) = (ρ(ψ_2 + 2πv) − ψ_1)/2π = u. For
+/// each v from the least with τ_D > 0 upward, each interval of the crossing set is sampled
+/// at [`wobble_spectrum::LINE_SAMPLES`] Chebyshev points (the phases continuous in ω on
+/// it), every integer that G_v passes between two samples is bisected to the last bit of
+/// ω, and τ_D = (ψ_2 + 2πv)/ω there; v stops growing once (min ψ_2 + 2πv)/ω_max exceeds the
+/// smallest τ_D found (no larger v can give a smaller one). λ = 0 does not move with the
+/// delays (D(0) = k − g ≠ 0 when the PD skater is stable). A ray that only touches a curve
+/// between two samples can be missed; such a tangency does not change the count.
+/// `tests/all/design_separate.rs` checks it against [`super::delay_margin`] at ρ = 1 and
+/// against the two-delay root count either side of the crossing.
+pub fn ray_margin(p: &Params) -> super::Critical {
+    if p.c_t > 0.0 {
+        return Err(Absent(
+            "separate reflex delays are derived for the undamped board only (c_t = 0)".into(),
+        ));
+    }
+    let g = Groups::new(p);
+    let Some(dt) = g.d_tilde else {
+        return Err(Absent("the delayed skater needs s_t > 0".into()));
+    };
+    if dt.abs() >= 1.0 {
+        return Err(Absent(format!(
+            "|d̃| = {} ≥ 1: the neutral difference operator is unstable for every τ_D > 0",
+            crate::fmt::num(dt.abs())
+        )));
+    }
+    match super::ode_roots(crate::ModelKind::Pd, p).map(|(_, roots, _)| super::classify(&roots)) {
+        Ok(super::Verdict::AsymptoticallyStable) => {}
+        Ok(v) => {
+            return Err(Absent(format!(
+                "the PD skater is already {} without delay",
+                v.name()
+            )))
+        }
+        Err(e) => return Err(Absent(e.to_string())),
+    }
+    let (tp, td) = (p.tau_p(), p.tau_d());
+    if !(tp > 0.0 && td > 0.0) {
+        return Err(Absent("the ray needs τ_P > 0 and τ_D > 0".into()));
+    }
+    let rho = tp / td;
+    let x = crossing(p).map_err(|e| Absent(e.to_string()))?;
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut best = f64::INFINITY;
+    for (lo, hi) in x.crossing_set().map_err(|e| Absent(e.to_string()))? {
+        if !hi.is_finite() || hi <= lo {
+            continue;
+        }
+        let n = wobble_spectrum::LINE_SAMPLES;
+        let ws: Vec<f64> = (1..n)
+            .map(|k| {
+                let c = 0.5 * (1.0 - (std::f64::consts::PI * k as f64 / n as f64).cos());
+                lo + (hi - lo) * c
+            })
+            .collect();
+        let phs: Vec<Option<[(f64, f64); 2]>> = ws.iter().map(|&w| x.phases(w)).collect();
+        for b in 0..2 {
+            let psi2 = |k: usize| phs[k].map(|ph| ph[b].1);
+            let min_psi2 = (0..ws.len()).filter_map(psi2).fold(f64::INFINITY, f64::min);
+            if !min_psi2.is_finite() {
+                continue;
+            }
+            // the least v with τ_D > 0 somewhere on the interval
+            let mut v = (-min_psi2 / two_pi).floor() as i64;
+            loop {
+                let floor_td = (min_psi2 + two_pi * v as f64) / hi;
+                if floor_td > best.min(RAY_MARGIN_MAX) {
+                    break;
+                }
+                let gv = |ph: [(f64, f64); 2]| {
+                    let (p1, p2) = ph[b];
+                    (rho * (p2 + two_pi * v as f64) - p1) / two_pi
+                };
+                for k in 1..ws.len() {
+                    let (Some(pa), Some(pb)) = (phs[k - 1], phs[k]) else {
+                        continue;
+                    };
+                    let (ga, gb) = (gv(pa), gv(pb));
+                    let (g_lo, g_hi) = (ga.min(gb), ga.max(gb));
+                    let mut u = g_lo.ceil();
+                    while u <= g_hi {
+                        // bisect G_v(ω) = u on [ω_{k−1}, ω_k]
+                        let (mut a, mut c) = (ws[k - 1], ws[k]);
+                        let up = gb > ga;
+                        for _ in 0..60 {
+                            let m = 0.5 * (a + c);
+                            if m <= a || m >= c {
+                                break;
+                            }
+                            let Some(pm) = x.phases(m) else { break };
+                            if (gv(pm) < u) == up {
+                                a = m;
+                            } else {
+                                c = m;
+                            }
+                        }
+                        let w = 0.5 * (a + c);
+                        if let Some(pm) = x.phases(w) {
+                            let t2 = (pm[b].1 + two_pi * v as f64) / w;
+                            if t2 > 0.0 && t2 < best {
+                                best = t2;
+                            }
+                        }
+                        u += 1.0;
+                    }
+                }
+                v += 1;
+            }
+        }
+    }
+    if best.is_finite() && best <= RAY_MARGIN_MAX {
+        Ok(best)
+    } else {
+        Err(Absent(format!(
+            "no root crosses the imaginary axis along the ray τ_P/τ_D = {} up to τ_D = {} s",
+            crate::fmt::num(rho),
+            crate::fmt::num(RAY_MARGIN_MAX)
+        )))
+    }
+}

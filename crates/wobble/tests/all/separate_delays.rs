@@ -327,11 +327,17 @@ fn parameters_tau_p_and_tau_d() {
 }
 
 /// Analyses derived for one delay refuse separate ones in one line naming the analysis;
-/// stability, chart and simulate take them.
+/// stability, chart, simulate and design (its margin along the ray τ_P/τ_D,
+/// `tests/all/design_separate.rs`) take them.
 #[test]
 fn one_delay_analyses_refuse_separate_delays() {
     let p = with_delays(0.1, 0.294);
-    for a in [Analysis::Stability, Analysis::Chart, Analysis::Simulate] {
+    for a in [
+        Analysis::Stability,
+        Analysis::Chart,
+        Analysis::Simulate,
+        Analysis::Design,
+    ] {
         assert!(require(a, ModelKind::DelayedPd, &p).is_ok(), "{a}");
     }
     for a in [
@@ -339,7 +345,6 @@ fn one_delay_analyses_refuse_separate_delays() {
         Analysis::Hopf,
         Analysis::Basin,
         Analysis::Amplitude,
-        Analysis::Design,
         Analysis::Ensemble,
         Analysis::FallMap,
     ] {
