@@ -48,10 +48,71 @@ pub fn opt_path_text<S: serde::Serializer>(p: &Option<PathBuf>, s: S) -> Result<
 /// resolver's result ([`wobble::resolve`]).
 pub use wobble::resolve::Resolved;
 
+/// A terms law in place of the parameters' PD law, `--term GAIN,SIGNAL,DELAY` repeated: the
+/// library's one declaration (`wobble::controller::TERMS`) gives the flag, its shape and
+/// its help.
+#[derive(Debug, Clone, Args, serde::Serialize)]
+pub struct TermArgs {
+    #[arg(
+        long = wobble::controller::TERMS.key,
+        value_name = wobble::controller::TERMS.value_name,
+        help = wobble::controller::TERMS.doc
+    )]
+    pub term: Vec<String>,
+}
+
+impl TermArgs {
+    /// The terms law asked for: the `--term`s (they replace a parameter file's), else the
+    /// file's terms (`file`); gains in N m per unit of the signal. Each term refused in one
+    /// line naming it (`controller term K …`).
+    pub fn terms(
+        &self,
+        file: Option<Vec<wobble::controller::Term>>,
+    ) -> Result<Option<Vec<wobble::controller::Term>>> {
+        if self.term.is_empty() {
+            return Ok(file);
+        }
+        if self.term.len() > wobble::controller::MAX_TERMS {
+            return Err(wobble::ParamError::OutOfRange {
+                field: "controller".into(),
+                value: self.term.len() as f64,
+                allowed: format!("at most {} terms", wobble::controller::MAX_TERMS),
+            }
+            .into());
+        }
+        let terms = self
+            .term
+            .iter()
+            .enumerate()
+            .map(|(k, t)| wobble::controller::Term::parse(t, k))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Some(terms))
+    }
+}
+
 impl ParamArgs {
     /// Apply the sources in order and validate once.
     pub fn resolve(&self) -> Result<Resolved> {
-        use wobble::resolve::{resolve, Given, Source, Sources};
+        let (r, terms) = self.resolve_with_terms()?;
+        if terms.is_some() {
+            // the library's one refusal of a file's terms where no law is taken
+            self.resolve_sources(wobble::resolve::resolve)?;
+        }
+        Ok(r)
+    }
+
+    /// [`ParamArgs::resolve`] and the parameter file's terms law, if it has one
+    /// (`wobble::resolve::resolve_with_terms`), for the commands that take a user law.
+    pub fn resolve_with_terms(&self) -> Result<(Resolved, Option<Vec<wobble::controller::Term>>)> {
+        self.resolve_sources(wobble::resolve::resolve_with_terms)
+    }
+
+    /// The sources through the library resolver `how`, its refusals worded for the CLI.
+    fn resolve_sources<T>(
+        &self,
+        how: impl Fn(&wobble::resolve::Sources<'_>) -> Result<T, wobble::resolve::ResolveError>,
+    ) -> Result<T> {
+        use wobble::resolve::{Given, Source, Sources};
         let text = match &self.params_file {
             Some(path) => Some(
                 read_params_file(path)
@@ -75,7 +136,7 @@ impl ParamArgs {
             overrides,
             model: self.model.as_deref(),
         };
-        resolve(&sources).map_err(|e| match (e.source_kind, &self.params_file) {
+        how(&sources).map_err(|e| match (e.source_kind, &self.params_file) {
             (Source::Toml, Some(path)) => {
                 anyhow::Error::new(e.error).context(format!("{}", path.display()))
             }

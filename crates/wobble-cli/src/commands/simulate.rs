@@ -2,7 +2,7 @@
 //! trajectory and the thesis's panels.
 
 use crate::declared::Opts;
-use crate::input::ParamArgs;
+use crate::input::{ParamArgs, TermArgs};
 use anyhow::{bail, Result};
 use serde_json::json;
 use std::path::PathBuf;
@@ -14,6 +14,10 @@ use wobble_report::simulation::{summary, write_outputs_as};
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
+    /// A terms law in place of the parameters' PD law (`wobble::controller::TERMS`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub law: TermArgs,
     /// The run's options, declared once in the library (`wobble::simulate::SimOptions`).
     #[command(flatten)]
     #[serde(flatten)]
@@ -50,8 +54,15 @@ pub fn run_sim(
     SimOptions,
     TrajectoryOptions,
 )> {
-    let r = args.input.resolve()?;
-    r.reject_delay_without_model()?;
+    let (r, file_terms) = args.input.resolve_with_terms()?;
+    let terms = args.law.terms(file_terms)?;
+    let law = match &terms {
+        None => {
+            r.reject_delay_without_model()?;
+            None
+        }
+        Some(t) => Some(terms_law(&r, t, wobble::capability::Analysis::Simulate)?),
+    };
     let trajectory = args.trajectory.resolve()?;
     if args.trajectory.is_given("history") && !r.model.effective(&r.params).is_delayed() {
         let which = if r.model.is_delayed() {
@@ -75,8 +86,32 @@ pub fn run_sim(
             memory / BYTES_PER_STEP
         );
     }
-    let sim = simulate(r.model, &r.params, &opts, trajectory.history)?;
+    let sim = match law {
+        None => simulate(r.model, &r.params, &opts, trajectory.history)?,
+        // the run simulate() makes, with the terms law as its controller
+        Some(l) => wobble::simulate::SimProblem::new(r.model, &r.params)
+            .options(opts.clone())
+            .history(trajectory.history)
+            .controller(std::sync::Arc::new(l))
+            .solve()?,
+    };
     Ok((r, sim, opts, trajectory))
+}
+
+/// The terms law `terms` (gains in N m) at the resolved parameters, for `analysis`: refused
+/// in one line where the analysis, the model or the parameters do not take a user law
+/// (`wobble::capability::require_user_law`, `wobble::controller::user_law_params`).
+pub fn terms_law(
+    r: &crate::input::Resolved,
+    terms: &[wobble::controller::Term],
+    analysis: wobble::capability::Analysis,
+) -> Result<wobble::controller::TermsLaw> {
+    wobble::capability::require_user_law(analysis, r.model, &r.params)?;
+    wobble::controller::user_law_params(&r.params)?;
+    Ok(wobble::controller::TermsLaw::from_torque_gains(
+        terms,
+        r.params.s_t,
+    )?)
 }
 
 pub fn run(args: Args) -> Result<()> {

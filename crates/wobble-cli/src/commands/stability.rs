@@ -1,7 +1,7 @@
 //! `wobble stability`: the verdict on straight-line motion, the rightmost characteristic
 //! roots, the Hurwitz determinants and every critical value.
 
-use crate::input::ParamArgs;
+use crate::input::{ParamArgs, TermArgs};
 use anyhow::Result;
 use wobble::fmt::{fixed, num};
 use wobble::linear::{self, Characteristic};
@@ -11,6 +11,9 @@ use wobble_report::stability::to_json_compared;
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
+    /// A terms law in place of the parameters' PD law (`wobble::controller::TERMS`).
+    #[command(flatten)]
+    pub law: TermArgs,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -32,11 +35,24 @@ fn signed_to(x: f64, decimals: usize) -> String {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let r = args.input.resolve()?;
-    let s = linear::stability(r.model, &r.params)?;
-    // the thesis's verdict of a case is compared only with the case's own model and
-    // parameters (initial conditions do not enter the linear analysis)
-    let mismatch = r.case_mismatch(false);
+    let (r, file_terms) = args.input.resolve_with_terms()?;
+    let (s, mismatch) = match args.law.terms(file_terms)? {
+        // the thesis's verdict of a case is compared only with the case's own model and
+        // parameters (initial conditions do not enter the linear analysis)
+        None => (
+            linear::stability(r.model, &r.params)?,
+            r.case_mismatch(false),
+        ),
+        Some(t) => {
+            super::simulate::terms_law(&r, &t, wobble::capability::Analysis::Stability)?;
+            (
+                linear::law::stability_of_terms(&r.params, &t)?,
+                r.case
+                    .as_ref()
+                    .map(|_| "a user control law, not the case's".to_string()),
+            )
+        }
+    };
     if args.json {
         outln!(
             "{}",

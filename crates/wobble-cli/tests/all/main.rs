@@ -29,3 +29,4 @@ mod cli_reproduce;
 mod cli_round3;
 mod cli_simulate;
 mod cli_stability;
+mod cli_terms;
