@@ -47,6 +47,18 @@ pub fn long<T: Send + 'static, E: Send + 'static>(
     run_watched(py, progress, total, work)?.map_err(err)
 }
 
+/// [`long`] with the control `ctl` made beforehand ([`crate::interrupt::run_watched_by`]).
+pub fn long_by<T: Send + 'static, E: Send + 'static>(
+    py: Python<'_>,
+    progress: Option<&Bound<'_, PyAny>>,
+    total: usize,
+    ctl: Control,
+    err: impl FnOnce(E) -> PyErr,
+    work: impl FnOnce(Control) -> Result<T, E> + Send + 'static,
+) -> PyResult<T> {
+    crate::interrupt::run_watched_by(py, progress, total, ctl, work)?.map_err(err)
+}
+
 /// A tile: `work` with the GIL released on this thread (a Dask task: no watcher, the
 /// worker process handles signals), the library's error through `err`.
 pub fn tile<T: Send, E: Send>(

@@ -357,7 +357,7 @@ impl PyBasin {
 /// (`wobble::basin::PushOptions`'s declarations).
 #[pyfunction]
 #[pyo3(signature = (params, x, y, model=None, options=None, threads=None,
-    max_points=wobble::basin::DEFAULT_MAX_POINTS, progress=None))]
+    max_points=wobble::basin::DEFAULT_MAX_POINTS, progress=None, controller=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn basin(
     py: Python<'_>,
@@ -369,16 +369,34 @@ pub fn basin(
     #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     #[pyo3(from_py_with = crate::args::max_points)] max_points: usize,
     progress: Option<&Bound<'_, PyAny>>,
+    controller: Option<PyRef<'_, crate::controller::PyController>>,
 ) -> PyResult<PyBasin> {
     guard(|| {
         let mut spec = basin_options(&params, x, y, model, options, Face::Python, max_points)?;
         spec.threads = call::threads(threads)?;
+        let ctl = Control::default();
+        let failure: crate::controller::Failure = Default::default();
+        let callable = controller.as_ref().is_some_and(|c| c.is_callable());
+        if let Some(c) = &controller {
+            let (law, threads) =
+                crate::controller::survey_law(c, params.p.s_t, spec.threads, &failure, &ctl)?;
+            spec.threads = threads;
+            spec = spec.with_law(law).map_err(errors::basin)?;
+        }
         spec.validate().map_err(errors::basin)?;
         let total = spec.len();
-        let m = call::long(py, progress, total, errors::basin, move |ctl| {
-            basin_cancellable(spec, &ctl)
-        })?;
-        Ok(PyBasin { m })
+        let m = call::long_by(py, progress, total, ctl, errors::basin, move |ctl| {
+            match callable {
+                // the callable's calls from this one thread, which keeps its thread state
+                true => crate::controller::keeping_thread_state(|| basin_cancellable(spec, &ctl)),
+                false => basin_cancellable(spec, &ctl),
+            }
+        });
+        // the callable's own exception first (the map's runs failed after it)
+        if let Some(e) = failure.lock().unwrap_or_else(|p| p.into_inner()).take() {
+            return Err(e);
+        }
+        Ok(PyBasin { m: m? })
     })
 }
 
@@ -528,6 +546,8 @@ fn basin_cancellable(spec: BasinOptions, ctl: &Control) -> Result<BasinMap, Basi
             .collect()
     };
     let results = match spec.threads {
+        // on this thread (a Python law keeps its thread state here)
+        Some(1) => (0..spec.y.points).map(work).collect(),
         None => go(),
         Some(t) => rayon::ThreadPoolBuilder::new()
             .num_threads(t)

@@ -71,7 +71,18 @@ pub fn run_watched<T: Send + 'static>(
     total: usize,
     work: impl FnOnce(Control) -> T + Send + 'static,
 ) -> PyResult<T> {
-    let ctl = Control::default();
+    run_watched_by(py, progress, total, Control::default(), work)
+}
+
+/// [`run_watched`] with the control `ctl` made beforehand (a Python law that must stop
+/// with the call holds its cancel flag).
+pub fn run_watched_by<T: Send + 'static>(
+    py: Python<'_>,
+    progress: Option<&Bound<'_, PyAny>>,
+    total: usize,
+    ctl: Control,
+    work: impl FnOnce(Control) -> T + Send + 'static,
+) -> PyResult<T> {
     let worker_ctl = ctl.clone();
     let (tx, rx) = mpsc::channel();
     std::thread::Builder::new()

@@ -167,7 +167,9 @@ pub fn runs_of(d: &Bound<'_, PyDict>, n: usize) -> PyResult<Vec<RunSummary>> {
 /// ensemble(params, noise, model=None, threads=None, options=None, progress=None) ->
 /// Ensemble. See `help(wobble.ensemble)`; `options` are the declared keywords.
 #[pyfunction]
-#[pyo3(signature = (params, noise, model=None, threads=None, options=None, progress=None))]
+#[pyo3(signature = (params, noise, model=None, threads=None, options=None, progress=None,
+    controller=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn ensemble(
     py: Python<'_>,
     params: PyRef<'_, PyParams>,
@@ -176,6 +178,7 @@ pub fn ensemble(
     #[pyo3(from_py_with = crate::args::threads)] threads: Option<usize>,
     options: Option<&Bound<'_, PyDict>>,
     progress: Option<&Bound<'_, PyAny>>,
+    controller: Option<PyRef<'_, crate::controller::PyController>>,
 ) -> PyResult<PyEnsemble> {
     guard(|| {
         let mut spec = ensemble_options(
@@ -189,22 +192,44 @@ pub fn ensemble(
             wobble::capability::Analysis::Ensemble,
         )?;
         spec.threads = call::threads(threads)?;
+        let ctl = crate::interrupt::Control::default();
+        let failure: crate::controller::Failure = Default::default();
+        let callable = controller.as_ref().is_some_and(|c| c.is_callable());
+        if let Some(c) = &controller {
+            let (law, threads) =
+                crate::controller::survey_law(c, params.p.s_t, spec.threads, &failure, &ctl)?;
+            spec.threads = threads;
+            spec.law = Some(law.into());
+            spec.validate().map_err(errors::noise)?;
+        }
         let n = spec.runs;
         let s = spec.clone();
         // in chunks of runs, for progress and Ctrl-C between chunks; each run depends on
         // (seed, index) only, so the chunks change nothing
         let chunk = n.div_ceil(50).max(16);
-        let all = call::long(py, progress, n, errors::noise, move |ctl| {
-            let mut all = Vec::with_capacity(n);
-            let mut a = 0;
-            while a < n {
-                let b = (a + chunk).min(n);
-                all.extend(ensemble_runs(&s, a..b)?);
-                ctl.tick(b);
-                a = b;
+        let all = call::long_by(py, progress, n, ctl, errors::noise, move |ctl| {
+            let run = || -> Result<Vec<RunSummary>, wobble::noise::NoiseError> {
+                let mut all = Vec::with_capacity(n);
+                let mut a = 0;
+                while a < n {
+                    let b = (a + chunk).min(n);
+                    all.extend(ensemble_runs(&s, a..b)?);
+                    ctl.tick(b);
+                    a = b;
+                }
+                Ok(all)
+            };
+            match callable {
+                // the callable's calls from this one thread, which keeps its thread state
+                true => crate::controller::keeping_thread_state(run),
+                false => run(),
             }
-            Ok(all)
-        })?;
+        });
+        // the callable's own exception first (the runs failed after it)
+        if let Some(e) = failure.lock().unwrap_or_else(|p| p.into_inner()).take() {
+            return Err(e);
+        }
+        let all = all?;
         Ok(PyEnsemble {
             e: wobble::grid::Tiled::assemble(&spec, all).map_err(errors::noise)?,
         })

@@ -98,8 +98,9 @@ impl PyStability {
 /// The linear stability of straight-line motion of `model` (default: `params.model`) at
 /// `params`: the verdict, the rightmost characteristic roots [1/s], the number of unstable
 /// roots, the Hurwitz determinants and every critical value — the numbers of
-/// `wobble stability --json`. With `controller` (a terms `wobble.Controller`) the delayed
-/// skater with that law (`wobble::linear::law::stability_with`).
+/// `wobble stability --json`. With `controller` (a `wobble.Controller`: terms, or a
+/// callable through its linearisation about straight running) the delayed skater with that
+/// law (`wobble::linear::law::stability_with`).
 ///
 /// Raises ParamError for invalid input, AnalysisError when the root finder fails.
 #[pyfunction]
@@ -116,16 +117,23 @@ pub fn stability(
         if let Some(c) = controller {
             wobble::capability::require_user_law(wobble::capability::Analysis::Stability, kind, &p)
                 .map_err(errors::param)?;
-            if c.is_callable() {
-                return Err(errors::ParamError::new_err(
-                    "controller: a Python callable law has no transfer function C(λ); \
-                     stability takes a terms law, Controller(terms=[(gain, signal, delay), ...])",
-                ));
-            }
             let law = c.law(p.s_t, &Default::default())?;
-            let s = py
-                .detach(|| linear::law::stability_with(&p, &*law))
-                .map_err(errors::stability)?;
+            if law.quasi_polynomial().is_none() {
+                // a callable whose linearisation about straight running failed: why
+                let why = wobble::controller::TermsLaw::linearisation(&*law)
+                    .err()
+                    .map_or_else(|| "no transfer function".to_string(), |e| e.to_string());
+                return Err(errors::ParamError::new_err(format!(
+                    "{why}; stability takes a callable through its linearisation about \
+                     straight running"
+                )));
+            }
+            // a terms law as every face reports it (the PD law's report when it is one)
+            let s = match c.terms_nm() {
+                Some(t) => py.detach(|| linear::law::stability_of_terms(&p, t)),
+                None => py.detach(|| linear::law::stability_with(&p, &*law)),
+            }
+            .map_err(errors::stability)?;
             return Ok(PyStability {
                 s,
                 case: params.case.clone(),

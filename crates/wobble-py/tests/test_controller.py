@@ -96,10 +96,98 @@ def test_bad_controllers_are_refused_in_one_line(kwargs, match):
     assert "\n" not in str(e.value)
 
 
+def test_callable_stability_is_its_linearisation(e1):
+    # a callable linear in φ, σ linearises to its gains bit for bit (central differences of
+    # step 2^-20, a power of two): the same report as the terms law of those gains
+    P, D = e1.P, e1.D
+    c = wobble.Controller(law=lambda t, phi, sigma: P * phi[0] + D * sigma[1], lags=[0.1, 0.294])
+    a = wobble.stability(e1, controller=pd_terms(e1, 0.1, 0.294))
+    b = wobble.stability(e1, controller=c)
+    np.testing.assert_array_equal(a.rightmost_roots, b.rightmost_roots)
+    assert a.unstable_root_count == b.unstable_root_count == 0
+
+
+# a small map of E.1 to a 2 s horizon, to the horizon (capture = 0: what a user law does)
+SMALL = dict(horizon=2.0, capture=0.0, coarse=4, refine=3)
+AXES = (("V", 1.8, 2.6, 3), ("h", 1.6, 1.8, 2))
+
+
+def pd_callable(p, calls=None):
+    P, D = p.P, p.D
+
+    def law(t, phi, sigma):
+        if calls is not None:
+            calls[0] += 1
+        return P * phi[0] + D * sigma[0]
+
+    return wobble.Controller(law=law, lags=[p.tau])
+
+
+def test_callable_basin_is_the_builtin_basin(e1):
+    # the callable P φ(t − τ) + D σ(t − τ): its linearisation is (P, D) exactly, so the
+    # verdicts are the built-in ones and the abscissae agree to 1e-9 (the several-delays
+    # collocation against (3.4.8)'s root finder); its pushes differ from the built-in runs
+    # by its rate's central difference (~1e-10 relative), far below the pushes' lattice
+    # spacing, so the brackets are the built-in ones exactly and the fall times to 1e-6;
+    # the terms law simulates bit for bit, so its brackets and fall times are exact
+    ref = wobble.basin(e1, *AXES, **SMALL)
+    assert np.isfinite(ref.fall_push).any()
+    for c in (pd_callable(e1), pd_terms(e1, e1.tau, e1.tau)):
+        m = wobble.basin(e1, *AXES, controller=c, **SMALL)
+        np.testing.assert_array_equal(m.status, ref.status)
+        np.testing.assert_array_equal(m.safe_push, ref.safe_push)
+        np.testing.assert_array_equal(m.fall_push, ref.fall_push)
+        np.testing.assert_array_equal(m.verdict, ref.verdict)
+        np.testing.assert_array_equal(m.d_tilde, ref.d_tilde)
+        np.testing.assert_allclose(m.abscissa, ref.abscissa, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(m.fall_time, ref.fall_time, rtol=0, atol=1e-6)
+
+
+def test_callable_ensemble_is_the_builtin_ensemble(e1):
+    # the same falls exactly, fall times and variances to 1e-9 (the drift's cancelling
+    # term is rounded differently, and the callable's rate is a central difference)
+    kw = dict(runs=24, t_end=4.0, threads=1)
+    ref = wobble.ensemble(e1, 0.2, **kw)
+    assert 0 < ref.falls < ref.runs
+    e = wobble.ensemble(e1, 0.2, controller=pd_callable(e1), **kw)
+    assert (e.falls, e.failures) == (ref.falls, ref.failures)
+    np.testing.assert_allclose(e.fall_times, ref.fall_times, rtol=1e-9)
+    np.testing.assert_allclose(
+        e.stationary["var_phi"], ref.stationary["var_phi"], rtol=1e-9
+    )
+
+
+def test_callable_surveys_refuse_in_one_line(e1):
+    c = pd_callable(e1)
+    with pytest.raises(wobble.ParamError, match=r"^threads = 2: a Python callable law runs on one thread") as e:
+        wobble.basin(e1, *AXES, controller=c, threads=2, **SMALL)
+    assert "\n" not in str(e.value)
+    with pytest.raises(wobble.ParamError, match=r"^x = P: a map with a user control law cannot vary P"):
+        wobble.basin(e1, ("P", 40, 60, 2), AXES[1], controller=c, **SMALL)
+    two = wobble.Controller(law=lambda t, f, s: 0.0, lags=[0.1, 0.2])
+    with pytest.raises(wobble.ParamError, match=r"the noisy runs take a user law of one lag"):
+        wobble.ensemble(e1, 0.1, controller=two, runs=2)
+    biased = wobble.Controller(law=lambda t, f, s: 1.0 + e1.P * f[0], lags=[0.2])
+    with pytest.raises(wobble.ParamError, match=r"a torque of 0 at straight running"):
+        wobble.basin(e1, *AXES, controller=biased, **SMALL)
+    with pytest.raises(wobble.ParamError, match=r"a torque of 0 at straight running"):
+        wobble.stability(e1, controller=biased)
+
+
+def test_callable_basin_raises_the_callables_exception(e1):
+    class Boom(Exception):
+        pass
+
+    def law(t, phi, sigma):
+        if t > 0.5:
+            raise Boom("at %.3f" % t)
+        return e1.P * phi[0] + e1.D * sigma[0]
+
+    with pytest.raises(Boom):
+        wobble.basin(e1, *AXES, controller=wobble.Controller(law=law, lags=[e1.tau]), **SMALL)
+
+
 def test_analyses_that_do_not_take_a_law_refuse(e1):
-    c = wobble.Controller(law=lambda t, f, s: 0.0, lags=[0.2])
-    with pytest.raises(wobble.ParamError, match=r"no transfer function"):
-        wobble.stability(e1, controller=c)
     with pytest.raises(wobble.ParamError, match=r"^simulate: model pd: a user control law"):
         wobble.simulate(e1, model="pd", controller=pd_terms(e1, 0.1, 0.2))
     with pytest.raises(wobble.ParamError, match=r"^tau_P = 0.1: a user control law replaces"):

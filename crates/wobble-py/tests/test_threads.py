@@ -220,3 +220,31 @@ def test_sweeps_from_two_threads_at_once_give_the_same_grid():
         t.join()
     np.testing.assert_array_equal(out[0].verdict, out[1].verdict)
     np.testing.assert_array_equal(out[0].abscissa, out[1].abscissa)
+
+
+def test_ctrl_c_stops_a_basin_with_a_python_law():
+    # the law runs on the worker thread (one thread: it holds the GIL on every call); its
+    # 200th call sends Ctrl-C, so the map is running then, however fast the machine. The
+    # watcher raises KeyboardInterrupt and sets the cancel flag, after which the law
+    # returns without calling Python and every remaining run ends at its first step: the
+    # worker thread ends (the whole map would take hours; the wait is a hang guard)
+    p = wobble.Params(case="E.1")
+    calls = [0]
+
+    def law(t, phi, sigma):
+        calls[0] += 1
+        if calls[0] == 200:
+            send_ctrl_c()
+        return p.P * phi[0] + p.D * sigma[0]
+
+    before = worker_threads()
+    with pytest.raises(KeyboardInterrupt):
+        wobble.basin(p, x=("V", 0.5, 8, 100), y=("h", 1.5, 2.0, 100),
+                     controller=wobble.Controller(law=law, lags=[p.tau]))
+    assert calls[0] >= 200
+    for _ in range(6000):
+        if not (worker_threads() - before):
+            break
+        time.sleep(0.01)
+    assert not (worker_threads() - before), "the worker still runs after the interrupt"
+    assert wobble.stability(p).verdict

@@ -214,7 +214,10 @@ def stability(
         parameters' PD law (P, D, tau): the delayed, undamped skater with
         D(λ) = λ² − α_g² + (α_st² + α_V² θ_h + α_V θ_a λ)·C(λ), C = Σ g λ^j e^(−λ delay)
         (docs/controllers.md, "User laws"). No critical values or delay margins then (they
-        are the PD law's closed forms). A callable law has no C(λ) and is refused.
+        are the PD law's closed forms). A callable law ``Controller(law=f, lags=[...])``
+        is analysed through its linearisation about straight running at t = 0 (central
+        differences of step 2^-20, exact for a law linear in φ, σ); one whose torque at
+        straight running is not 0 has none and is refused.
 
     Returns
     -------
@@ -357,6 +360,7 @@ def basin(
     threads: Optional[int] = None,
     max_points: int = _wobble.DEFAULT_MAX_POINTS,
     progress: ProgressArg = False,
+    controller: Optional[Controller] = None,
     **options: Any,
 ) -> Basin:
     """A safe-perturbation map (as ``wobble basin``): over a grid of two parameters, the
@@ -376,6 +380,14 @@ def basin(
         Refuse larger grids.
     progress : bool or callable
         As in :func:`sweep`.
+    controller : Controller, optional
+        A user law in place of the parameters' PD law (the delayed, undamped skater; the
+        axes then cannot be P, D, tau or s_t), as in :func:`simulate`. Every push runs to
+        the horizon (no early capture); the linear verdict is the law's own C(λ), a
+        callable's its linearisation about straight running. A terms law runs in Rust on
+        any number of threads; a callable on one (every call holds the GIL; ``threads``
+        > 1 is refused), about three calls per right-hand-side evaluation —
+        docs/python.md, "A Python law in a survey", gives the cost.
 
     The search's options are declared once in the library (``wobble::basin::PushOptions``):
     the same keys, defaults and checks as ``wobble basin --help``.
@@ -389,7 +401,7 @@ def basin(
     """
     cb, close = _progress(progress, "basin")
     try:
-        return _wobble.basin(params, x, y, model, options, threads, max_points, cb)
+        return _wobble.basin(params, x, y, model, options, threads, max_points, cb, controller)
     finally:
         close()
 
@@ -443,6 +455,7 @@ def ensemble(
     *,
     threads: Optional[int] = None,
     progress: ProgressArg = False,
+    controller: Optional[Controller] = None,
     **options: Any,
 ) -> Ensemble:
     """Runs under a random disturbance torque on σ′ (as ``wobble ensemble``): the fall
@@ -458,6 +471,10 @@ def ensemble(
         Worker threads (default all cores); the result does not depend on it.
     progress : bool or callable
         As in :func:`sweep`, counting runs.
+    controller : Controller, optional
+        A user law of one lag in place of the parameters' PD law (the delayed, undamped
+        skater), as in :func:`simulate`: terms at one delay, or a callable with
+        ``lags=[tau]`` (one thread, as in :func:`basin`).
 
     Run r draws from stream r of ChaCha8 seeded with ``seed``, so the result depends on
     (seed, runs) only — not on threads or tiling. The options are declared once in the
@@ -472,7 +489,7 @@ def ensemble(
     """
     cb, close = _progress(progress, "ensemble")
     try:
-        return _wobble.ensemble(params, noise, model, threads, options, cb)
+        return _wobble.ensemble(params, noise, model, threads, options, cb, controller)
     finally:
         close()
 

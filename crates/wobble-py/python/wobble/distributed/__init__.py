@@ -333,6 +333,7 @@ def basin(
     tile_seconds: float = TILE_SECONDS,
     checkpoint: Optional[str] = None,
     retries: int = 3,
+    controller: Any = None,
     **options: Any,
 ):
     """:func:`wobble.basin` on the cluster, in tiles of rows; the same ``Basin``, bit for
@@ -341,8 +342,20 @@ def basin(
 
     {options}
     """
+    _no_user_law(controller)
     plan = _wobble.BasinPlan(params, x, y, model, options, max_points)
     return run_plan(client, plan, **_opts(locals()))
+
+
+def _no_user_law(controller) -> None:
+    """Refuse a user control law in one line: the plans carry the parameters' PD law only."""
+    if controller is not None:
+        raise ParamError(
+            "controller: the distributed plans take the parameters' PD law only (a tile is "
+            "rebuilt from the plan's parameters on each worker, and a Python callable would "
+            "be pickled there and run on one thread under the GIL); run wobble.basin or "
+            "wobble.ensemble with controller= locally"
+        )
 
 
 @declared("amplitude", face="distributed")
@@ -386,6 +399,7 @@ def ensemble(
     tile_seconds: float = TILE_SECONDS,
     checkpoint: Optional[str] = None,
     retries: int = 3,
+    controller: Any = None,
     **options: Any,
 ):
     """:func:`wobble.ensemble` on the cluster, in tiles of runs (run r depends on (seed,
@@ -395,6 +409,7 @@ def ensemble(
 
     {options}
     """
+    _no_user_law(controller)
     plan = _wobble.EnsemblePlan(params, noise, model, options)
     return run_plan(client, plan, **_opts(locals()))
 
