@@ -99,7 +99,15 @@ impl BasinOptions {
                 });
             }
         }
-        linear_law(&law.0).map_err(SimError::from)?;
+        // a law without a linear verdict is bad input (the controller), not a failed run
+        linear_law(&law.0).map_err(|e| match e {
+            crate::error::ParamError::Choice { value, allowed, .. } => BasinError::InvalidOption {
+                field: "controller",
+                value,
+                allowed,
+            },
+            e => SimError::from(e).into(),
+        })?;
         Ok(())
     }
 
