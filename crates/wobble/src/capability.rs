@@ -433,7 +433,6 @@ const UNLIMITED: &str =
     "it linearises or expands the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
 const PD_LAW: &str =
     "derived for the parameters' PD law: give it by P, D and tau (tau_P, tau_D, kernel, M_max)";
-const NO_TRANSFER: &str = "a callable law has no transfer function C(λ): give a terms law, Controller(terms=[(gain, signal, delay), …])";
 const NO_CONTROLLER: &str = "the self-balancing boards have no controller";
 const USER_LAW_PYTHON: &str = "a user law is a Python object (wobble.Controller); this face takes the law from the parameters";
 
@@ -448,7 +447,6 @@ const RWN: Cell = Err(RUNS_WINDOW);
 const GWN: Cell = Err(GRID_WINDOW);
 const LIM: Cell = Err(UNLIMITED);
 const LAW: Cell = Err(PD_LAW);
-const C_L: Cell = Err(NO_TRANSFER);
 const NON: Cell = Err(NO_CONTROLLER);
 
 /// Which analysis takes which controller form, declared once: one row per analysis, one
@@ -457,7 +455,7 @@ const NON: Cell = Err(NO_CONTROLLER);
 #[rustfmt::skip]
 const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     //                         separate gamma window limits terms callable
-    (Analysis::Stability,   [OK,  OK,  OK,  OK,  OK,  C_L]),
+    (Analysis::Stability,   [OK,  OK,  OK,  OK,  OK,  OK ]),
     (Analysis::Simulate,    [OK,  OK,  OK,  OK,  OK,  OK ]),
     (Analysis::Chart,       [OK,  OK,  OK,  LIM, LAW, LAW]),
     (Analysis::Equilibria,  [NON, NON, NON, NON, NON, NON]),
@@ -465,10 +463,10 @@ const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     (Analysis::Bifurcation, [NON, NON, NON, NON, NON, NON]),
     (Analysis::Orbits,      [ONE, FIX, FIX, LIM, LAW, LAW]),
     (Analysis::Hopf,        [ONE, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Basin,       [RUN, OK,  RWN, OK,  LAW, LAW]),
+    (Analysis::Basin,       [RUN, OK,  RWN, OK,  OK,  OK ]),
     (Analysis::Amplitude,   [RUN, OK,  RWN, OK,  LAW, LAW]),
-    (Analysis::Design,      [ONE, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Ensemble,    [GRD, OK,  GWN, OK,  LAW, LAW]),
+    (Analysis::Design,      [OK,  FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Ensemble,    [GRD, OK,  GWN, OK,  OK,  OK ]),
     (Analysis::FallMap,     [GRD, OK,  GWN, OK,  LAW, LAW]),
 ];
 
@@ -488,9 +486,11 @@ pub fn takes(analysis: Analysis, form: ControllerForm) -> Result<(), &'static st
 
 /// Whether `analysis` takes a user control law ([`crate::controller::Controller`] in place
 /// of the parameters' PD law) in some form, a terms law or a callable ([`takes`]):
-/// stability ([`crate::linear::law::stability_with`], terms only) and simulate
-/// ([`crate::simulate::SimProblem::controller`]). A face that takes a user law takes it as
-/// an argument of exactly these analyses ([`offered`]).
+/// stability ([`crate::linear::law::stability_with`]; a callable by its linearisation),
+/// simulate ([`crate::simulate::SimProblem::controller`]), basin
+/// ([`crate::basin::BasinOptions::law`]) and ensemble ([`crate::noise::EnsembleOptions::law`],
+/// a law of one lag). A face that takes a user law takes it as an argument of exactly these
+/// analyses ([`offered`]).
 pub fn takes_user_law(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::Terms).is_ok()
         || takes(analysis, ControllerForm::Callable).is_ok()
@@ -663,7 +663,7 @@ pub fn offered(analysis: Analysis, variant: Variant, face: Face) -> Result<(), &
 }
 
 const ARGUMENT_WHERE_TAKEN: &str =
-    "a user law is an argument of the analyses that take one (stability, simulate)";
+    "a user law is an argument of the analyses that take one (stability, simulate, basin, ensemble)";
 
 /// The capability table as JSON (`/api/meta`, Python's `wobble.capabilities()`): per
 /// analysis, per variant label ([`Variant::label`], every one of [`Variant::ALL`]) `true` or
