@@ -677,14 +677,18 @@ impl Params {
                 );
             }
         }
-        // each kernel's own key, and no key of another kernel
+        // each kernel's own key, and no key of another kernel (the fields read directly:
+        // `get` resolves a key by name, which cost more than the rest of the validation of
+        // a sweep's point)
+        let order = ("kernel_order", self.kernel_order);
+        let window = ("window", self.window);
         let (own, others) = match self.kernel {
-            Kernel::Fixed => (None, ["kernel_order", "window"].as_slice()),
-            Kernel::Gamma => (Some("kernel_order"), ["window"].as_slice()),
-            Kernel::Window => (Some("window"), ["kernel_order"].as_slice()),
+            Kernel::Fixed => (None, [Some(order), Some(window)]),
+            Kernel::Gamma => (Some(order), [Some(window), None]),
+            Kernel::Window => (Some(window), [Some(order), None]),
         };
-        for &field in others {
-            let Some(v) = self.get(field) else { continue };
+        for &(field, value) in others.iter().flatten() {
+            let Some(v) = value else { continue };
             let wants = if field == "window" { "window" } else { "gamma" };
             return bad(
                 field,
@@ -696,7 +700,7 @@ impl Params {
                 ),
             );
         }
-        if let Some(field) = own.filter(|f| self.get(f).is_none()) {
+        if let Some((field, _)) = own.filter(|(_, value)| value.is_none()) {
             return Err(ParamError::Choice {
                 field: "kernel".into(),
                 value: self.kernel.to_string(),
