@@ -97,8 +97,23 @@ fn delay_plane(c: &mut Criterion) {
     g.bench_function("e1_delay_margins_only", |b| {
         b.iter(|| two_delays::delay_margins(&p))
     });
+    // the report at the point alone, what the analyses that look at many points call
+    g.bench_function("e1_local_stability_without_margins", |b| {
+        b.iter(|| wobble::linear::local_stability(ModelKind::DelayedPd, &p).unwrap())
+    });
     g.finish();
 }
 
-criterion_group!(benches, bench, delay_plane);
+/// `Params::validate`, which a sweep calls at every grid point (issue 28: the controller's
+/// keys looked up by name made it cost as much as a root count).
+fn validate(c: &mut Criterion) {
+    let mut g = c.benchmark_group("params");
+    let e1 = wobble::cases::get("E.1").unwrap().params;
+    g.bench_function("validate_e1", |b| {
+        b.iter(|| std::hint::black_box(&e1).validate().unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, delay_plane, validate);
 criterion_main!(benches);

@@ -6,7 +6,7 @@ use super::{Ctx, DATA_FORMAT};
 use crate::simulation::write_outputs_as;
 use anyhow::Result;
 use wobble::cases::{self, Case};
-use wobble::linear::{self, stability};
+use wobble::linear::{self, local_stability};
 use wobble::simulate::{simulate, HistoryKind, SimOptions};
 use wobble::ModelKind;
 use wobble_ode::SolutionConcept;
@@ -57,7 +57,7 @@ fn case_section(ctx: &Ctx, c: &Case) -> Result<Section> {
     let samples = if ctx.quick { 801 } else { 4001 };
     let title = format!("Case {}: {}", c.name, c.caption);
     write_outputs_as(&sim, samples, &dir, &title, DATA_FORMAT)?;
-    let lin = stability(c.model, &c.params)?;
+    let lin = local_stability(c.model, &c.params)?;
     let outcome = sim.outcome();
     let mut cmps = Vec::new();
     let stated = c.stated.map(|s| s.label()).unwrap_or("—");

@@ -159,7 +159,7 @@ fn delay_plane(ctx: &Ctx, e1: &Params) -> Result<Section> {
 fn unstable(p: &Params) -> Result<bool> {
     p.validate()?;
     if p.kernel == Kernel::Fixed {
-        let s = wobble::linear::stability(ModelKind::DelayedPd, p)?;
+        let s = wobble::linear::local_stability(ModelKind::DelayedPd, p)?;
         return Ok(s.unstable_root_count != Some(0));
     }
     let (plant, _, _) = two_delays::skater_plant(p).context("needs s_t > 0")?;

@@ -274,7 +274,8 @@ pub struct Stability {
     pub notes: Vec<String>,
     /// The delayed skater's delay margin along each reflex delay (τ_P with τ_D held, then
     /// τ_D with τ_P held; [`two_delays::delay_margins`]); empty for the models without
-    /// delay and for a distributed delay (its kernel has no separate τ_P, τ_D).
+    /// delay, for a distributed delay (its kernel has no separate τ_P, τ_D) and in
+    /// [`local_stability`]'s report.
     pub delay_margins: Vec<two_delays::DelayMargin>,
 }
 
@@ -414,7 +415,15 @@ pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, Stability
     Ok(QuasiPolynomial::second_order(c, b, k, g, p.tau)?)
 }
 
-/// The linear stability of straight-line motion of `model` at `p` (validated).
+/// The linear stability of straight-line motion of `model` at `p` (validated): the
+/// report the faces print (`wobble stability`, Python's `wobble.stability`, the
+/// explorer's `/api/stability`), [`local_stability`] with the delayed skater's delay
+/// margin along each reflex delay ([`two_delays::delay_margins`], not for a distributed
+/// delay).
+///
+/// The margins are a search along τ_P and τ_D away from `p` (≈ 3.5 ms, as much as the
+/// rest of the report): an analysis that needs only the verdict or the roots at many
+/// points calls [`local_stability`].
 ///
 /// ```
 /// use wobble::linear::{stability, Verdict};
@@ -428,6 +437,19 @@ pub fn delayed_quasi_polynomial(p: &Params) -> Result<QuasiPolynomial, Stability
 /// # Ok::<(), wobble::Error>(())
 /// ```
 pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityError> {
+    let mut s = local_stability(model, p)?;
+    if model == ModelKind::DelayedPd && !p.distributed_delay() {
+        s.delay_margins = two_delays::delay_margins(p);
+    }
+    Ok(s)
+}
+
+/// [`stability`] at the point `p` alone: verdict, roots, count, characteristic equation,
+/// neutral chain, critical values and notes, with `delay_margins` left empty (they
+/// search along the delays away from `p`). What the analyses that look at many points
+/// call (the distributed-delay sweep, the noise's linear variance, the damped skater's
+/// Hopf scan); every other field is the one [`stability`] reports.
+pub fn local_stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityError> {
     p.validate()?;
     model.check_params(p)?;
     let critical = critical_values(model, p);
@@ -441,9 +463,6 @@ pub fn stability(model: ModelKind, p: &Params) -> Result<Stability, StabilityErr
         };
         if let Some(note) = p.control_law()?.limits_note(p.s_t) {
             s.notes.push(note);
-        }
-        if !p.distributed_delay() {
-            s.delay_margins = two_delays::delay_margins(p);
         }
         return Ok(s);
     }

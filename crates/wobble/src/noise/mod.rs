@@ -498,7 +498,7 @@ const GL8: [(f64, f64); 8] = [
 /// ∫_Ω^∞ |H|² ≈ 1/(3(1 − d̃²)Ω³) and ∫_Ω^∞ ω²|H|² ≈ 1/((1 − d̃²)Ω) (white noise).
 pub fn linear_variance(p: &Params, disturbance: Disturbance) -> Option<LinearVariance> {
     let qp = crate::linear::delayed_quasi_polynomial(p).ok()?;
-    let st = crate::linear::stability(ModelKind::DelayedPd, p).ok()?;
+    let st = crate::linear::local_stability(ModelKind::DelayedPd, p).ok()?;
     if !st.verdict.is_stable() {
         return None;
     }

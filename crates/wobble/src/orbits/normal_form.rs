@@ -610,7 +610,7 @@ pub fn damped_normal_form(
 }
 
 /// The damped skater's Hopf points in `param` over [from, to] (`scan` samples of the
-/// rightmost root of the (σ, φ, β) linearisation, [`crate::linear::stability`]; each
+/// rightmost root of the (σ, φ, β) linearisation, [`crate::linear::local_stability`]; each
 /// crossing refined by [`damped_normal_form`]) with ℓ₁ normalised to q_φ = 1, so that it
 /// compares with the neutral skater's; Re λ′ from the refined Hopf point's neighbours.
 pub fn damped_normal_forms(
@@ -624,7 +624,7 @@ pub fn damped_normal_forms(
     check_orbit_parameter(param)?;
     let at = |v: f64| validated_with(param, base, v);
     let root = |v: f64| -> Result<Option<C>, OrbitError> {
-        let s = crate::linear::stability(crate::ModelKind::DelayedPd, &at(v)?)?;
+        let s = crate::linear::local_stability(crate::ModelKind::DelayedPd, &at(v)?)?;
         Ok(s.rightmost_roots.first().copied())
     };
     let mut prev: Option<(f64, C)> = None;

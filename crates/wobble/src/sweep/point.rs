@@ -57,7 +57,7 @@ use crate::linear::{is_real, on_axis};
 /// The skater through a distributed delay ([`linear::distributed`]): the report's verdict,
 /// count and rightmost root.
 fn distributed(p: &Params) -> Result<Cell, StabilityError> {
-    let s = linear::stability(ModelKind::DelayedPd, p)?;
+    let s = linear::local_stability(ModelKind::DelayedPd, p)?;
     Ok(Cell {
         verdict: Some(s.verdict),
         abscissa: s.rightmost_roots.first().map_or(f64::NAN, |z| z.re),

@@ -563,3 +563,38 @@ fn no_result_is_nan_or_infinite_at_the_ends_of_the_valid_range() {
         }
     }
 }
+
+/// `local_stability` is `stability` without the delay margins: at one point of every model
+/// variant the margins' search serves (the delayed skater with one delay, separate delays,
+/// damped trucks) and those it does not (a gamma kernel, the models without delay), every
+/// other field is equal bit for bit, and `stability` adds the two margins exactly where
+/// it always did (both reflex delays of a fixed-delay skater). The expected values are
+/// `stability`'s own: the two functions must not drift apart.
+#[test]
+fn local_stability_is_the_report_without_its_delay_margins() {
+    let e1 = cases::get("E.1").unwrap().params;
+    let mut two = e1;
+    two.set("tau_P", 0.2).unwrap();
+    let mut damped = e1;
+    damped.c_t = 2.0;
+    let mut gamma = e1;
+    gamma.apply_override("kernel=gamma").unwrap();
+    gamma.set("kernel_order", 3.0).unwrap();
+    let points = [
+        (ModelKind::DelayedPd, e1, 2),
+        (ModelKind::DelayedPd, two, 2),
+        (ModelKind::DelayedPd, damped, 2),
+        (ModelKind::DelayedPd, gamma, 0),
+        (ModelKind::Pd, e1, 0),
+        (ModelKind::ConstantSpeed, cases::get("A.1").unwrap().params, 0),
+    ];
+    for (model, p, margins) in points {
+        let full = stability(model, &p).unwrap();
+        let local = linear::local_stability(model, &p).unwrap();
+        assert!(local.delay_margins.is_empty(), "{model}");
+        assert_eq!(full.delay_margins.len(), margins, "{model}");
+        let mut stripped = full.clone();
+        stripped.delay_margins.clear();
+        assert_eq!(stripped, local, "{model} at {p:?}");
+    }
+}
