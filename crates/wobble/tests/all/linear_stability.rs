@@ -586,7 +586,11 @@ fn local_stability_is_the_report_without_its_delay_margins() {
         (ModelKind::DelayedPd, damped, 2),
         (ModelKind::DelayedPd, gamma, 0),
         (ModelKind::Pd, e1, 0),
-        (ModelKind::ConstantSpeed, cases::get("A.1").unwrap().params, 0),
+        (
+            ModelKind::ConstantSpeed,
+            cases::get("A.1").unwrap().params,
+            0,
+        ),
     ];
     for (model, p, margins) in points {
         let full = stability(model, &p).unwrap();
