@@ -620,8 +620,11 @@ fn encode_png_decodes_to_its_pixels_at_every_level() {
         assert_eq!(decode(&bytes), (w, h, rgb.clone()), "level {level}");
         sizes.push(bytes.len());
     }
-    // level 0 stores, so it is the largest; 9 is at most 6's size
-    assert!(sizes[0] > sizes[1] && sizes[3] <= sizes[2], "{sizes:?}");
+    // level 0 stores, so it is the largest; 6 (the figures' level) is smaller than 1
+    // (why it is kept). Level 9 is not always at most 6's size: zlib's lazy matching
+    // at 9 gave 14 093 bytes here against 13 938 at 6, so that is not asserted
+    assert!(sizes[1..].iter().all(|&n| n < sizes[0]), "{sizes:?}");
+    assert!(sizes[2] < sizes[1], "{sizes:?}");
     // the png crate's own encoder (Up filter, default level): the same pixels
     let mut reference = Vec::new();
     {
