@@ -104,6 +104,8 @@ struct NeutralRhs<'a, S: ?Sized, H: ?Sized> {
     lag_left: Vec<f64>,
     /// The leading components of the lag the system reads ([`NeutralDdeSystem::lag_components`]).
     lag_n: usize,
+    /// The step the last lag was found in ([`Solution::locate_near`]).
+    hint: usize,
 }
 
 impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> NeutralRhs<'_, S, H> {
@@ -130,7 +132,8 @@ impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> NeutralRhs<'_, S, H> {
             // steps are searched, so no interpolant is used across a breakpoint.
             let lo = hist.interval_start[interval - 1];
             let hi = hist.interval_start[interval];
-            let i = hist.locate(tl, lo, hi);
+            let i = hist.locate_near(tl, lo, hi, self.hint);
+            self.hint = i;
             let n = self.lag_n;
             hist.eval_step_first(i, tl, n, Some(&mut self.x_tau), Some(&mut self.dx_tau));
             if n < self.x_tau.len() {
@@ -267,6 +270,7 @@ pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
         concept: opts.solution,
         lag_left: vec![0.0; dim],
         lag_n: system.lag_components().min(dim),
+        hint: 0,
     };
     let rate = system.stiffness_rate();
     drive(

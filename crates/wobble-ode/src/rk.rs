@@ -9,16 +9,17 @@ use crate::options::{validate, Options};
 use crate::radau::Radau;
 use crate::solution::{EventHit, Solution, Stats};
 pub(crate) use crate::stepping::{
-    check_finite_dx, flush, flush_each, hinit, negligible, StageRhs, Stepping,
+    check_finite_dx, flush, flush_each, hinit, negligible, Dim, Dyn, Fixed, StageRhs, Stepping,
 };
 use crate::tableau::{Tableau, DP5_D, DP8_D};
 use crate::{Error, Method};
 
-/// Preallocated workspace of one method for one dimension.
-pub(crate) struct Stepper {
+/// Preallocated workspace of one method for one dimension, the dimension `D` known at
+/// compile time or at run time ([`Dim`]).
+pub(crate) struct Stepper<D: Dim> {
     method: Method,
     tab: &'static Tableau,
-    dim: usize,
+    dim: D,
     /// The row stride of `k`: `dim` rounded up to a multiple of [`LANES`] (the padding
     /// stays 0), so that [`combine`] reads whole blocks of components.
     ks: usize,
@@ -52,15 +53,16 @@ pub(crate) struct Stepper {
     last_rejected: bool,
 }
 
-impl Stepper {
+impl<D: Dim> Stepper<D> {
     fn new(
         method: Method,
         tab: &'static Tableau,
-        dim: usize,
+        dim_of: D,
         rtol: Vec<f64>,
         atol: Vec<f64>,
         beta: f64,
     ) -> Self {
+        let dim = dim_of.get();
         let n_method = tab.b.len();
         let fsal = n_method;
         let fsal_in_error = tab.errors.iter().any(|(_, e)| e[fsal] != 0.0);
@@ -68,7 +70,7 @@ impl Stepper {
         Self {
             method,
             tab,
-            dim,
+            dim: dim_of,
             ks,
             n_method,
             fsal,
@@ -109,8 +111,12 @@ impl Stepper {
         t: f64,
         use_ynew: bool,
     ) -> Result<(), Error> {
-        let (d, ks) = (self.dim, self.ks);
-        let y = if use_ynew { &self.ynew } else { &self.ytmp };
+        let (d, ks) = (self.dim.get(), self.ks);
+        let y = if use_ynew {
+            &self.ynew[..d]
+        } else {
+            &self.ytmp[..d]
+        };
         let out = &mut self.k[row * ks..row * ks + d];
         self.nfev += 1;
         rhs.eval(hist, interval, t, y, out)?;
@@ -125,20 +131,23 @@ impl Stepper {
     fn stage_state(&mut self, x: &[f64], h: f64, i: usize) {
         match &self.a_terms[i] {
             // h·a_ij, the nonzero ones, as before
-            Some(t) => combine(&self.k, self.ks, Some(x), h, t, &mut self.ytmp),
+            Some(t) => {
+                let d = self.dim.get();
+                combine(&self.k, self.ks, Some(&x[..d]), h, t, &mut self.ytmp[..d])
+            }
             None => self.stage_state_by_stage(x, h, i),
         }
     }
 
     /// [`Stepper::stage_state`] stage after stage (any number of stages).
     fn stage_state_by_stage(&mut self, x: &[f64], h: f64, i: usize) {
-        let (d, ks) = (self.dim, self.ks);
-        self.ytmp.copy_from_slice(x);
+        let (d, ks) = (self.dim.get(), self.ks);
+        self.ytmp[..d].copy_from_slice(&x[..d]);
         for (j, &a) in self.tab.a[i].iter().enumerate() {
             if a != 0.0 {
                 let ha = h * a;
                 let kj = &self.k[j * ks..j * ks + d];
-                for (y, k) in self.ytmp.iter_mut().zip(kj) {
+                for (y, k) in self.ytmp[..d].iter_mut().zip(kj) {
                     *y += ha * k;
                 }
             }
@@ -146,7 +155,68 @@ impl Stepper {
     }
 }
 
-impl Stepping for Stepper {
+impl<D: Dim> Stepper<D> {
+    /// [`Stepping::defect`] with `m` dense coefficients per component (inlined with `m`
+    /// a constant: the Horner loops unrolled).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn defect_of<R: StageRhs>(
+        &mut self,
+        rhs: &mut R,
+        hist: &Solution,
+        interval: usize,
+        t: f64,
+        x: &[f64],
+        h: f64,
+        m: usize,
+    ) -> Result<Option<f64>, Error> {
+        let d = self.dim.get();
+        let x = &x[..d];
+        let thetas: &[f64] = match self.method {
+            Method::Dopri5 => &[0.15, 0.65],
+            _ => &[0.7, 0.95],
+        };
+        let scratch = self.tab.c.len();
+        let mut worst: f64 = 0.0;
+        for &th in thetas {
+            {
+                let dense = &self.dense[..m * d];
+                let ytmp = &mut self.ytmp[..d];
+                for comp in 0..d {
+                    let c = &dense[comp * m..(comp + 1) * m];
+                    let mut v = c[m - 1];
+                    for j in (0..m - 1).rev() {
+                        v = v * th + c[j];
+                    }
+                    ytmp[comp] = v;
+                }
+            }
+            self.eval_row(rhs, hist, interval, scratch, t + th * h, false)?;
+            let dense = &self.dense[..m * d];
+            let f = &self.k[scratch * self.ks..scratch * self.ks + d];
+            let (atol, rtol, ynew) = (&self.atol[..d], &self.rtol[..d], &self.ynew[..d]);
+            let mut sum = 0.0;
+            for comp in 0..d {
+                let c = &dense[comp * m..(comp + 1) * m];
+                let mut du = SMALL_INTS[m - 1] * c[m - 1];
+                for j in (1..m - 1).rev() {
+                    du = du * th + SMALL_INTS[j] * c[j];
+                }
+                let defect = du / h - f[comp];
+                let sc = atol[comp] + rtol[comp] * x[comp].abs().max(ynew[comp].abs());
+                if sc > 0.0 {
+                    sum += (defect / sc).powi(2);
+                } else if defect != 0.0 {
+                    sum = f64::INFINITY;
+                }
+            }
+            worst = worst.max(h.abs() * (sum / d as f64).sqrt());
+        }
+        Ok(Some(if worst.is_nan() { f64::INFINITY } else { worst }))
+    }
+}
+
+impl<D: Dim> Stepping for Stepper<D> {
     /// `f(t, x)` into the first stage (start of a step, or after a breakpoint).
     fn eval_k0<R: StageRhs>(
         &mut self,
@@ -156,7 +226,8 @@ impl Stepping for Stepper {
         t: f64,
         x: &[f64],
     ) -> Result<(), Error> {
-        self.ytmp.copy_from_slice(x);
+        let d = self.dim.get();
+        self.ytmp[..d].copy_from_slice(&x[..d]);
         self.eval_row(rhs, hist, interval, 0, t, false)
     }
 
@@ -169,7 +240,7 @@ impl Stepping for Stepper {
         dir: f64,
         h_cap: f64,
     ) -> Result<f64, Error> {
-        let (d, ks) = (self.dim, self.ks);
+        let (d, ks) = (self.dim.get(), self.ks);
         let last = self.tab.c.len();
         let (k0, rest) = self.k.split_at_mut(ks);
         let k0 = &mut k0[..d];
@@ -202,20 +273,22 @@ impl Stepping for Stepper {
         x: &[f64],
         h: f64,
     ) -> Result<f64, Error> {
-        let d = self.dim;
+        let d = self.dim.get();
+        let x = &x[..d];
         for i in 1..self.n_method {
             self.stage_state(x, h, i);
             self.eval_row(rhs, hist, interval, i, t + self.tab.c[i] * h, false)?;
         }
         self.stage_state(x, h, self.fsal);
-        self.ynew.copy_from_slice(&self.ytmp);
-        if let Some(component) = self.ynew.iter().position(|v| !v.is_finite()) {
+        let ynew = &mut self.ynew[..d];
+        ynew.copy_from_slice(&self.ytmp[..d]);
+        if let Some(component) = ynew.iter().position(|v| !v.is_finite()) {
             return Err(Error::NonFiniteState {
                 t: t + h,
                 component,
             });
         }
-        flush_each(&mut self.ynew, &self.negligible);
+        flush_each(ynew, &self.negligible[..d]);
         if self.fsal_in_error {
             self.eval_row(rhs, hist, interval, self.fsal, t + h, true)?;
         }
@@ -227,15 +300,17 @@ impl Stepping for Stepper {
             let out = &mut self.err_sums[slot * d..(slot + 1) * d];
             combine(&self.k, self.ks, None, 1.0, t, out);
         }
+        let (atol, rtol, ynew) = (&self.atol[..d], &self.rtol[..d], &self.ynew[..d]);
         let mut sums = [0.0_f64; 2];
-        for comp in 0..d {
-            let sc = self.atol[comp] + self.rtol[comp] * x[comp].abs().max(self.ynew[comp].abs());
-            for slot in 0..errs.len() {
-                let s = self.err_sums[slot * d + comp];
+        for (slot, sum) in sums.iter_mut().enumerate().take(errs.len()) {
+            let e = &self.err_sums[slot * d..(slot + 1) * d];
+            for comp in 0..d {
+                let sc = atol[comp] + rtol[comp] * x[comp].abs().max(ynew[comp].abs());
+                let s = e[comp];
                 if sc > 0.0 {
-                    sums[slot] += (s / sc) * (s / sc);
+                    *sum += (s / sc) * (s / sc);
                 } else if s != 0.0 {
-                    sums[slot] = f64::INFINITY;
+                    *sum = f64::INFINITY;
                 }
             }
         }
@@ -263,7 +338,8 @@ impl Stepping for Stepper {
         x: &[f64],
         h: f64,
     ) -> Result<(), Error> {
-        let d = self.dim;
+        let d = self.dim.get();
+        let x = &x[..d];
         if !self.fsal_in_error {
             self.eval_row(rhs, hist, interval, self.fsal, t + h, true)?;
         }
@@ -283,6 +359,8 @@ impl Stepping for Stepper {
         }
         let k = &self.k;
         let kf = self.fsal * ks;
+        let ynew = &self.ynew[..d];
+        let dense = &mut self.dense[..m * d];
         // LANES components side by side: each lane runs exactly the operations of its own
         // component (the same values as one component after the other)
         for c0 in (0..d).step_by(LANES) {
@@ -292,7 +370,7 @@ impl Stepping for Stepper {
             for l in 0..w {
                 let comp = c0 + l;
                 r[0][l] = x[comp];
-                r[1][l] = self.ynew[comp] - x[comp];
+                r[1][l] = ynew[comp] - x[comp];
                 r[2][l] = h * k[comp] - r[1][l];
                 r[3][l] = r[1][l] - h * k[kf + comp] - r[2][l];
                 match self.method {
@@ -319,12 +397,9 @@ impl Stepping for Stepper {
             for l in 0..w {
                 let comp = c0 + l;
                 for (e, pe) in p.iter().enumerate().take(m) {
-                    self.dense[comp * m + e] = pe[l];
+                    dense[comp * m + e] = pe[l];
                 }
-                flush(
-                    &mut self.dense[comp * m..(comp + 1) * m],
-                    self.negligible[comp],
-                );
+                flush(&mut dense[comp * m..(comp + 1) * m], self.negligible[comp]);
             }
         }
         Ok(())
@@ -342,56 +417,27 @@ impl Stepping for Stepper {
         x: &[f64],
         h: f64,
     ) -> Result<Option<f64>, Error> {
-        let d = self.dim;
-        let m = self.tab.dense_order + 1;
-        let thetas: &[f64] = match self.method {
-            Method::Dopri5 => &[0.15, 0.65],
-            _ => &[0.7, 0.95],
-        };
-        let scratch = self.tab.c.len();
-        let mut worst: f64 = 0.0;
-        for &th in thetas {
-            for comp in 0..d {
-                let mut v = self.dense[comp * m + m - 1];
-                for j in (0..m - 1).rev() {
-                    v = v * th + self.dense[comp * m + j];
-                }
-                self.ytmp[comp] = v;
-            }
-            self.eval_row(rhs, hist, interval, scratch, t + th * h, false)?;
-            let mut sum = 0.0;
-            for comp in 0..d {
-                let mut du = SMALL_INTS[m - 1] * self.dense[comp * m + m - 1];
-                for j in (1..m - 1).rev() {
-                    du = du * th + SMALL_INTS[j] * self.dense[comp * m + j];
-                }
-                let defect = du / h - self.k[scratch * self.ks + comp];
-                let sc =
-                    self.atol[comp] + self.rtol[comp] * x[comp].abs().max(self.ynew[comp].abs());
-                if sc > 0.0 {
-                    sum += (defect / sc).powi(2);
-                } else if defect != 0.0 {
-                    sum = f64::INFINITY;
-                }
-            }
-            worst = worst.max(h.abs() * (sum / d as f64).sqrt());
+        // the dense degree known at compile time for DOP853 and DOPRI5 (the same operations)
+        match self.tab.dense_order + 1 {
+            8 => self.defect_of(rhs, hist, interval, t, x, h, 8),
+            5 => self.defect_of(rhs, hist, interval, t, x, h, 5),
+            m => self.defect_of(rhs, hist, interval, t, x, h, m),
         }
-        Ok(Some(if worst.is_nan() { f64::INFINITY } else { worst }))
     }
 
     /// Make the FSAL stage of the accepted step the first stage of the next one.
     fn advance(&mut self, _h: f64) {
-        let d = self.dim;
+        let d = self.dim.get();
         let (head, tail) = self.k.split_at_mut(self.fsal * self.ks);
         head[..d].copy_from_slice(&tail[..d]);
     }
 
     fn ynew(&self) -> &[f64] {
-        &self.ynew
+        &self.ynew[..self.dim.get()]
     }
 
     fn dense(&self) -> &[f64] {
-        &self.dense
+        &self.dense[..(self.tab.dense_order + 1) * self.dim.get()]
     }
 
     fn h_after_accept(&mut self, h: f64, err: f64, opts: &Options) -> f64 {
@@ -616,12 +662,22 @@ pub(crate) fn drive<R: StageRhs>(
     }
     let result = match method.tableau() {
         Some(tab) => {
-            let mut st = Stepper::new(method, tab, dim, checked.rtol, checked.atol, opts.beta);
-            let r = run(
-                rhs, &mut st, &mut sol, t0, x0, t_end, dir, opts, events, breaks,
-            );
-            st.record(&mut sol.stats);
-            r
+            // the skater models' 5 and 6 states with the dimension known at compile time,
+            // any other at run time
+            let tols = (checked.rtol, checked.atol);
+            let args = Run {
+                t0,
+                t_end,
+                dir,
+                opts,
+                events,
+                breaks,
+            };
+            match dim {
+                5 => explicit(Fixed::<5>, method, tab, tols, rhs, &mut sol, x0, &args),
+                6 => explicit(Fixed::<6>, method, tab, tols, rhs, &mut sol, x0, &args),
+                _ => explicit(Dyn(dim), method, tab, tols, rhs, &mut sol, x0, &args),
+            }
         }
         None => {
             let mut st = Radau::new(dim, &checked.rtol, &checked.atol, opts);
@@ -633,6 +689,37 @@ pub(crate) fn drive<R: StageRhs>(
         }
     };
     result.map(|()| sol)
+}
+
+/// What [`run`] is given besides the stepper, the right-hand side and the state.
+struct Run<'a, 'e> {
+    t0: f64,
+    t_end: f64,
+    dir: f64,
+    opts: &'a Options,
+    events: &'a [Event<'e>],
+    breaks: Breaks<'a>,
+}
+
+/// [`run`] with the explicit [`Stepper`] of dimension `dim` and tolerances `tols`
+/// (rtol, atol per component).
+#[allow(clippy::too_many_arguments)]
+fn explicit<R: StageRhs, D: Dim>(
+    dim: D,
+    method: Method,
+    tab: &'static Tableau,
+    tols: (Vec<f64>, Vec<f64>),
+    rhs: &mut R,
+    sol: &mut Solution,
+    x0: &[f64],
+    r: &Run<'_, '_>,
+) -> Result<(), Error> {
+    let mut st = Stepper::new(method, tab, dim, tols.0, tols.1, r.opts.beta);
+    let result = run(
+        rhs, &mut st, sol, r.t0, x0, r.t_end, r.dir, r.opts, r.events, r.breaks,
+    );
+    st.record(&mut sol.stats);
+    result
 }
 
 /// One attempted step of (signed) size `h` from `(t, x)`: stages and error estimate, then,

@@ -275,6 +275,27 @@ impl Solution {
         a
     }
 
+    /// [`locate`](Solution::locate) from a guess: `guess` or the step after it when that
+    /// holds `t` (the stages of a step, and the next steps, look up lags close to the last
+    /// ones), the binary search otherwise; the same index either way.
+    #[inline]
+    pub(crate) fn locate_near(&self, t: f64, lo: usize, hi: usize, guess: usize) -> usize {
+        let key = t * self.dir;
+        let holds = |i: usize| {
+            i >= lo
+                && i < hi
+                && self.t[i] * self.dir <= key
+                && (i + 1 == hi || self.t[i + 1] * self.dir > key)
+        };
+        if holds(guess) {
+            guess
+        } else if holds(guess + 1) {
+            guess + 1
+        } else {
+            self.locate(t, lo, hi)
+        }
+    }
+
     /// Dense output of step `i` at `t` (value and/or derivative).
     #[inline]
     pub(crate) fn eval_step(
@@ -308,6 +329,8 @@ impl Solution {
         let th = (t - self.t[i]) / h;
         let c = &self.coef[i * m * d..i * m * d + n * m];
         match m {
+            // a delay equation's lag of a few components (the skater's σ, φ)
+            8 if n <= 2 => horner_few::<8>(c, th, h, x, dx),
             8 => horner_side_by_side::<8>(c, n, th, h, x, dx),
             5 => horner_side_by_side::<5>(c, n, th, h, x, dx),
             _ => horner_one_by_one(c, m, th, h, x, dx),
@@ -438,6 +461,39 @@ fn horner_side_by_side<const M: usize>(
             }
         }
         (None, None) => {}
+    }
+}
+
+/// [`horner_side_by_side`] for a few components (`c.len() / M`), one after the other, value
+/// and derivative recurrences in registers: the same operations in the same order for each
+/// component (v and u start at 0, as there), so the same values.
+#[inline]
+fn horner_few<const M: usize>(
+    c: &[f64],
+    th: f64,
+    h: f64,
+    x: Option<&mut [f64]>,
+    dx: Option<&mut [f64]>,
+) {
+    let weight: [f64; M] = std::array::from_fn(|j| (j + 1) as f64);
+    let inv_h = 1.0 / h;
+    let (mut x, mut dx) = (x, dx);
+    for (k, cs) in c.chunks_exact(M).enumerate() {
+        let cs: &[f64; M] = cs.try_into().expect("M coefficients");
+        if let Some(x) = x.as_deref_mut() {
+            let mut v = 0.0_f64;
+            for j in (0..M).rev() {
+                v = v * th + cs[j];
+            }
+            x[k] = v;
+        }
+        if let Some(dx) = dx.as_deref_mut() {
+            let mut u = 0.0_f64;
+            for j in (0..M - 1).rev() {
+                u = u * th + weight[j] * cs[j + 1];
+            }
+            dx[k] = u * inv_h;
+        }
     }
 }
 

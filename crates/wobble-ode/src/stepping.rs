@@ -116,6 +116,38 @@ pub(crate) trait Stepping {
     }
 }
 
+/// The state dimension as a stepper sees it: known at compile time ([`Fixed`]) for the
+/// dimensions of the skater models, so that every loop over the components of the
+/// Runge–Kutta step has a known trip count (unrolled, no bounds checks, the components in
+/// registers), or at run time ([`Dyn`]) for any other. The arithmetic is the same either
+/// way, operation for operation: only the loop code differs.
+pub(crate) trait Dim: Copy {
+    /// The number of components.
+    fn get(self) -> usize;
+}
+
+/// A dimension `N` known at compile time.
+#[derive(Clone, Copy)]
+pub(crate) struct Fixed<const N: usize>;
+
+impl<const N: usize> Dim for Fixed<N> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        N
+    }
+}
+
+/// A dimension known at run time.
+#[derive(Clone, Copy)]
+pub(crate) struct Dyn(pub(crate) usize);
+
+impl Dim for Dyn {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
+    }
+}
+
 /// How far below `atol` a value is negligible: `NEGLIGIBLE_BELOW_ATOL · atol`.
 ///
 /// A decaying solution (σ, φ of a stable skater) would otherwise sink through the

@@ -3,7 +3,11 @@
 //! its accepted steps. Best-of-N rather than criterion's median, so that a machine loaded
 //! by other work still shows the cost of an undisturbed run (issue 28).
 //!
-//! `cargo run --release -p wobble --example step_costs [N]`
+//! `cargo run --release -p wobble --example step_costs [N] [FILTER]`: only the runs whose
+//! name contains FILTER (for instruction counts of one model under
+//! `valgrind --tool=callgrind`: the difference of two N divided by the steps).
+//! Prints the work counters and a checksum of the final states (a change meant to be
+//! exact must leave it equal).
 
 use std::time::Instant;
 use wobble::model::ModelKind;
@@ -26,6 +30,7 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(300);
+    let filter = std::env::args().nth(2).unwrap_or_default();
     let a1 = cases::get("A.1").unwrap();
     let e1 = cases::get("E.1").unwrap();
     let p = e1.params;
@@ -64,29 +69,40 @@ fn main() {
         ),
     ];
     for (name, problem) in runs {
-        let s = problem.solve().unwrap().stats();
+        if !name.contains(filter.as_str()) {
+            continue;
+        }
+        let sim = problem.solve().unwrap();
+        let s = sim.stats();
+        let x = sim.solution.x_final().to_vec();
         let best = best_of(n, || {
             std::hint::black_box(problem.solve().unwrap());
         });
         println!(
-            "{name:42} {:5} steps {:6} rhs  {:7.3} µs/step",
+            "{name:42} {:5} steps {:6} rhs  {:7.3} µs/step  x(t_end) {x:?}",
             s.accepted,
             s.rhs_evals,
             1e6 * best / s.accepted as f64
         );
+    }
+    if !"stochastic: Heun".contains(filter.as_str()) {
+        return;
     }
     let mut q = Params::default();
     q.initial.sigma = 0.0;
     let mut spec = EnsembleOptions::new(ModelKind::DelayedPd, q, Disturbance::white(0.02));
     spec.t_end = 60.0;
     let sys = NoisySkater::new(spec.model, &spec.params, spec.disturbance).unwrap();
-    let steps = run_one(&sys, &spec, 0).unwrap().steps;
+    let one = run_one(&sys, &spec, 0).unwrap();
+    let steps = one.steps;
     let best = best_of(n.div_ceil(10), || {
         std::hint::black_box(run_one(&sys, &spec, 0).unwrap());
     });
     println!(
-        "{:42} {steps:5} steps             {:7.3} µs/step",
+        "{:42} {steps:5} steps             {:7.3} µs/step  fell at {:?}, means {:?}",
         "stochastic: Heun h = τ/30 to 60 s",
-        1e6 * best / steps as f64
+        1e6 * best / steps as f64,
+        one.fell_at,
+        one.means
     );
 }
