@@ -436,7 +436,8 @@ fn root_count_agrees_with_spectrum() {
         if g.d_tilde.unwrap().abs() > 0.95 {
             continue;
         }
-        let s = stability(ModelKind::DelayedPd, &p).unwrap();
+        // the report at the point (its count), without the delay margins it does not test
+        let s = linear::local_stability(ModelKind::DelayedPd, &p).unwrap();
         let Some(count) = s.unstable_root_count else {
             continue;
         };
