@@ -189,7 +189,7 @@ fn bad_terms_are_refused_in_one_line() {
         (&many, "controller = 33: at most 32 terms"),
         (
             &["stability", "--model", "pd", "--term", "50,phi,0.1"],
-            "stability: model pd: a user control law",
+            "stability: model pd with a terms law: ",
         ),
     ];
     for (args, want) in cases {

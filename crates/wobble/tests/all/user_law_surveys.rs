@@ -217,7 +217,11 @@ fn basin_with_a_user_law_refuses_in_one_line() {
         .with_law(law.clone())
         .unwrap_err()
         .to_string();
-    assert!(e.starts_with("basin: model pd: a user control law"), "{e}");
+    // the capability table's one line for a controller form on another model
+    assert!(
+        e.starts_with("basin: model pd with a terms law: ") && e.ends_with("use model delayed-pd"),
+        "{e}"
+    );
     let biased = Opaque {
         bias: 0.01,
         ..opaque_pd(&q)
@@ -298,7 +302,9 @@ fn ensemble_with_a_user_law_refuses_in_one_line() {
     );
     let e = map.validate().unwrap_err().to_string();
     assert!(
-        e.starts_with("fall_map: model delayed-pd: a user control law"),
+        e.starts_with(
+            "fall_map: model delayed-pd with a terms law: derived for the parameters' PD law"
+        ),
         "{e}"
     );
     assert!(!e.contains('\n'));
