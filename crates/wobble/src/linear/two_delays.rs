@@ -514,7 +514,7 @@ fn margin_crossing(
     })
 }
 
-/// The largest τ_D [s] [`ray_margin`] looks along its ray (a reflex delay of 100 s is no
+/// The largest τ_D (s) [`ray_margin`] looks along its ray (a reflex delay of 100 s is no
 /// rider's: [`crate::controller::MAX_TERM_DELAY`]).
 pub const RAY_MARGIN_MAX: f64 = crate::controller::MAX_TERM_DELAY;
 
