@@ -506,8 +506,9 @@ pub fn takes_user_law(analysis: Analysis) -> bool {
 /// use wobble::{ModelKind, Params};
 /// let p = Params::default();
 /// assert!(require_user_law(Analysis::Stability, ModelKind::DelayedPd, &p).is_ok());
-/// let e = require_user_law(Analysis::Basin, ModelKind::DelayedPd, &p).unwrap_err();
-/// assert!(e.to_string().starts_with("basin: model delayed-pd with a terms law: derived for"));
+/// assert!(require_user_law(Analysis::Basin, ModelKind::DelayedPd, &p).is_ok());
+/// let e = require_user_law(Analysis::Orbits, ModelKind::DelayedPd, &p).unwrap_err();
+/// assert!(e.to_string().starts_with("orbits: model delayed-pd with a terms law: derived for"));
 /// ```
 pub fn require_user_law(
     analysis: Analysis,
