@@ -296,18 +296,7 @@ fn the_builtin_law_is_a_controller() {
     for i in 0..2 {
         assert_eq!(law.reads_rate(i), terms.reads_rate(i), "lag {i}");
     }
-    let at = [
-        Sensed {
-            sigma: 0.01,
-            phi: -0.02,
-            sigma_dot: 0.3,
-        },
-        Sensed {
-            sigma: -0.04,
-            phi: 0.05,
-            sigma_dot: -0.7,
-        },
-    ];
+    let at = two_sensed();
     assert_eq!(
         Controller::torque_and_rate(&law, 1.0, &at).unwrap(),
         terms.torque_and_rate(1.0, &at).unwrap()
@@ -344,18 +333,7 @@ fn the_default_rate_is_the_derivative_along_the_motion() {
         term(-0.1, Signal::Sigma, 0.1),
     ])
     .unwrap();
-    let at = [
-        Sensed {
-            sigma: 0.01,
-            phi: -0.02,
-            sigma_dot: 0.3,
-        },
-        Sensed {
-            sigma: -0.04,
-            phi: 0.05,
-            sigma_dot: -0.7,
-        },
-    ];
+    let at = two_sensed();
     let exact = terms.torque_and_rate(2.0, &at).unwrap();
     let diff = TorqueOnly(terms).torque_and_rate(2.0, &at).unwrap();
     assert_eq!(exact.0, diff.0);
@@ -532,4 +510,21 @@ fn bad_laws_are_refused_in_one_line() {
     );
     assert!(e.to_string().contains("is not finite at t = 0.5"), "{e}");
     assert!(!e.to_string().contains('\n'), "{e}");
+}
+
+/// The sensed states at the two lags where the user-law tests compare torques (arbitrary
+/// small values, one of each sign per signal).
+fn two_sensed() -> [Sensed; 2] {
+    [
+        Sensed {
+            sigma: 0.01,
+            phi: -0.02,
+            sigma_dot: 0.3,
+        },
+        Sensed {
+            sigma: -0.04,
+            phi: 0.05,
+            sigma_dot: -0.7,
+        },
+    ]
 }
