@@ -251,7 +251,7 @@ impl Radau {
     }
 
     /// `f(t, tmp)` into `out`; a non-finite value is reported with its component.
-    fn eval<R: StageRhs>(
+    fn eval<R: StageRhs + ?Sized>(
         rhs: &mut R,
         nfev: &mut usize,
         hist: &Solution,
@@ -267,7 +267,7 @@ impl Radau {
 
     /// `∂f/∂x` at `(t, x)`: the system's own if it offers one, else forward differences
     /// with radau5's increments `δ_j = √(ε · max(1e-5, |x_j|))`.
-    fn jacobian<R: StageRhs>(
+    fn jacobian<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -359,7 +359,7 @@ impl Radau {
     }
 
     /// The simplified Newton iteration for the stage increments `z`.
-    fn newton<R: StageRhs>(
+    fn newton<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -462,7 +462,7 @@ impl Radau {
 }
 
 impl Stepping for Radau {
-    fn eval_k0<R: StageRhs>(
+    fn eval_k0<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -473,7 +473,7 @@ impl Stepping for Radau {
         Self::eval(rhs, &mut self.nfev, hist, interval, t, x, &mut self.k0)
     }
 
-    fn initial_step<R: StageRhs>(
+    fn initial_step<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -499,7 +499,7 @@ impl Stepping for Radau {
         )
     }
 
-    fn step<R: StageRhs>(
+    fn step<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -583,7 +583,7 @@ impl Stepping for Radau {
         Ok(if err.is_nan() { f64::INFINITY } else { err })
     }
 
-    fn finish<R: StageRhs>(
+    fn finish<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -627,7 +627,7 @@ impl Stepping for Radau {
     /// the error of `u` itself — the raw defect would be `|λ|` times too large and bring
     /// back the explicit step limit. The embedded estimate alone does not see this error:
     /// for a stiff component it is filtered by the same factor.
-    fn defect<R: StageRhs>(
+    fn defect<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,

@@ -102,7 +102,7 @@ impl<D: Dim> Stepper<D> {
     }
 
     /// Evaluate `f(t, x)` into stage row `row`.
-    fn eval_row<R: StageRhs>(
+    fn eval_row<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -160,7 +160,7 @@ impl<D: Dim> Stepper<D> {
     /// a constant: the Horner loops unrolled).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn defect_of<R: StageRhs>(
+    fn defect_of<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -218,7 +218,7 @@ impl<D: Dim> Stepper<D> {
 
 impl<D: Dim> Stepping for Stepper<D> {
     /// `f(t, x)` into the first stage (start of a step, or after a breakpoint).
-    fn eval_k0<R: StageRhs>(
+    fn eval_k0<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -231,7 +231,7 @@ impl<D: Dim> Stepping for Stepper<D> {
         self.eval_row(rhs, hist, interval, 0, t, false)
     }
 
-    fn initial_step<R: StageRhs>(
+    fn initial_step<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -264,7 +264,7 @@ impl<D: Dim> Stepping for Stepper<D> {
 
     /// Attempt one step of size `h` (signed) from `(t, x)` with `k0 = f(t, x)` already in
     /// place. Leaves the new state in `ynew` and returns the scaled error norm.
-    fn step<R: StageRhs>(
+    fn step<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -329,7 +329,7 @@ impl<D: Dim> Stepping for Stepper<D> {
 
     /// After acceptance: FSAL stage (if not yet done), dense-output stages and the
     /// polynomial coefficients of the continuous extension in `dense`.
-    fn finish<R: StageRhs>(
+    fn finish<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -408,7 +408,7 @@ impl<D: Dim> Stepping for Stepper<D> {
     /// Scaled defect `|h| · ‖u′(θ) − f(t + θh, u(θ))‖` of the continuous extension `u` of the
     /// last accepted step, maximised over the method's sample points θ. Used by the delay
     /// solver, where `u′` is the stored derivative history.
-    fn defect<R: StageRhs>(
+    fn defect<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -636,9 +636,14 @@ impl Breaks<'_> {
 /// limit of `x′`).
 /// `stiffness` is the system's [stiffness hint](crate::OdeSystem::stiffness_rate), used to
 /// resolve [`Method::Auto`].
+///
+/// The right-hand side comes as a trait object: the driver, both steppers and their step
+/// loops are then compiled once in this crate, not once per system type of every caller
+/// (each of wobble-ode's test problems, each of wobble's systems), which was most of the
+/// test build's compile time. The arithmetic is the same; a stage pays one indirect call.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn drive<R: StageRhs>(
-    rhs: &mut R,
+pub(crate) fn drive(
+    rhs: &mut dyn StageRhs,
     dim: usize,
     t0: f64,
     x0: &[f64],
@@ -704,7 +709,7 @@ struct Run<'a, 'e> {
 /// [`run`] with the explicit [`Stepper`] of dimension `dim` and tolerances `tols`
 /// (rtol, atol per component).
 #[allow(clippy::too_many_arguments)]
-fn explicit<R: StageRhs, D: Dim>(
+fn explicit<R: StageRhs + ?Sized, D: Dim>(
     dim: D,
     method: Method,
     tab: &'static Tableau,
@@ -728,7 +733,7 @@ fn explicit<R: StageRhs, D: Dim>(
 /// the stored x′ history, so that is controlled too (residual control). Returns the
 /// scaled error.
 #[allow(clippy::too_many_arguments)]
-fn attempt<R: StageRhs, S: Stepping>(
+fn attempt<R: StageRhs + ?Sized, S: Stepping>(
     rhs: &mut R,
     st: &mut S,
     sol: &Solution,
@@ -752,7 +757,7 @@ fn attempt<R: StageRhs, S: Stepping>(
 }
 
 #[allow(clippy::too_many_arguments)]
-fn run<R: StageRhs, S: Stepping>(
+fn run<R: StageRhs + ?Sized, S: Stepping>(
     rhs: &mut R,
     st: &mut S,
     sol: &mut Solution,

@@ -51,7 +51,7 @@ pub(crate) trait StageRhs {
 /// in [`crate::radau::Radau`]).
 pub(crate) trait Stepping {
     /// `f(t, x)` at the start of a step (or after a breakpoint).
-    fn eval_k0<R: StageRhs>(
+    fn eval_k0<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -60,7 +60,7 @@ pub(crate) trait Stepping {
         x: &[f64],
     ) -> Result<(), Error>;
     /// First step size, after `eval_k0`.
-    fn initial_step<R: StageRhs>(
+    fn initial_step<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -70,7 +70,7 @@ pub(crate) trait Stepping {
         h_cap: f64,
     ) -> Result<f64, Error>;
     /// Attempt a step of (signed) size `h`; new state in `ynew`, returns the scaled error.
-    fn step<R: StageRhs>(
+    fn step<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -80,7 +80,7 @@ pub(crate) trait Stepping {
         h: f64,
     ) -> Result<f64, Error>;
     /// After acceptance: the dense coefficients (and whatever the next step needs).
-    fn finish<R: StageRhs>(
+    fn finish<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -90,7 +90,7 @@ pub(crate) trait Stepping {
         h: f64,
     ) -> Result<(), Error>;
     /// Scaled defect of the continuous extension, if the method controls it.
-    fn defect<R: StageRhs>(
+    fn defect<R: StageRhs + ?Sized>(
         &mut self,
         rhs: &mut R,
         hist: &Solution,
@@ -198,7 +198,7 @@ pub(crate) fn check_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
 /// itself if `f` is not finite at the probe's Euler point. `tmp`, `f1` are scratch of
 /// length `dim`.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn hinit<R: StageRhs>(
+pub(crate) fn hinit<R: StageRhs + ?Sized>(
     rhs: &mut R,
     hist: &Solution,
     t: f64,
