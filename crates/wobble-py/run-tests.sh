@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
 # Build the Python package `wobble` from this checkout and run its pytest suite.
 #
-# Creates (or reuses) a venv, installs maturin, numpy, pytest, pandas, pyarrow, tqdm, the
-# notebook tools (nbclient, ipykernel, matplotlib) and dask[distributed] + dask-jobqueue
-# (tests/test_distributed.py), builds the package, builds the `wobble`
-# CLI the tests compare against, and runs pytest. Idempotent: run it again and it reuses
-# the venv and cargo's build cache.
+# Creates (or reuses) the venv (setup-venv.sh: maturin, numpy, pytest, pandas, pyarrow,
+# the notebook tools, dask), builds the package, builds the `wobble` CLI the tests compare
+# against, and runs pytest. Idempotent: run it again and it reuses the venv and cargo's
+# build cache.
 #
 #   crates/wobble-py/run-tests.sh            # wheel in cargo's dev profile (what `cargo
 #                                            # test` already built: fast)
@@ -22,17 +21,9 @@ here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 venv="${WOBBLE_PY_VENV:-$CARGO_TARGET_DIR/py-venv}"
-python="${PYTHON:-python3}"
 
-echo "== python venv ($venv)"
-if [ ! -x "$venv/bin/python" ]; then
-    "$python" -m venv "$venv"
-fi
+"$here/setup-venv.sh"
 py="$venv/bin/python"
-"$py" --version
-"$py" -m pip install -q --disable-pip-version-check \
-    "maturin>=1.7,<2" numpy pytest pandas pyarrow tqdm nbclient nbformat ipykernel matplotlib \
-    "dask[distributed]" dask-jobqueue
 
 echo "== build and install the package"
 if [ "${WOBBLE_PY_PIP:-0}" = 1 ]; then

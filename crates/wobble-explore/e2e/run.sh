@@ -9,24 +9,8 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../../.." && pwd)"
 
-need_apt=()
-command -v chromium >/dev/null 2>&1 || need_apt+=(chromium)
-command -v node >/dev/null 2>&1 || need_apt+=(nodejs)
-command -v npm >/dev/null 2>&1 || need_apt+=(npm)
-if [ ${#need_apt[@]} -gt 0 ]; then
-    if [ "$(id -u)" -ne 0 ]; then
-        echo "e2e: need ${need_apt[*]} (apt-get install as root)" >&2
-        exit 2
-    fi
-    apt-get update -q
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -q "${need_apt[@]}"
-fi
-
+"$here/setup.sh"
 cd "$here"
-if [ ! -f node_modules/playwright-core/package.json ] \
-    || ! grep -q '"version": "1.66.0"' node_modules/playwright-core/package.json; then
-    npm ci --no-audit --no-fund
-fi
 
 # WOBBLE_BIN set (scripts/test-all.sh: the binary its Rust tests built): that one; else build it
 bin="${WOBBLE_BIN:-}"
