@@ -225,7 +225,8 @@ fn delayed_p_d_plane_changes_only_on_d_curves() {
                 // (1) away from the curves: the full analysis at every 4th cell
                 if i % 4 == 0 && j % 4 == 0 && cell_distance(&grid, xs[i], ys[j], &curves) >= 1.5 {
                     let p = grid.spec.params_at(i, j).unwrap();
-                    let s = linear::stability(ModelKind::DelayedPd, &p).unwrap();
+                    // the report without the delay margins, which this test does not read
+                    let s = linear::local_stability(ModelKind::DelayedPd, &p).unwrap();
                     assert_eq!(s.verdict.is_stable(), c.is_stable(), "V = {V}, ({i},{j})");
                     if s.verdict != Verdict::EssentiallyUnstable {
                         assert_eq!(
