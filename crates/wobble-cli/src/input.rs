@@ -88,6 +88,26 @@ impl TermArgs {
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Some(terms))
     }
+
+    /// The terms law asked for ([`TermArgs::terms`]) at the resolved parameters `r`, for
+    /// `analysis`: `None` without terms; refused in one line where the analysis, the model
+    /// or the parameters do not take a user law (`wobble::capability::require_user_law`,
+    /// `wobble::controller::user_law_params`). The gains as given (N m per unit of the
+    /// signal) and the law (divided by s_t).
+    pub fn law(
+        &self,
+        r: &Resolved,
+        file: Option<Vec<wobble::controller::Term>>,
+        analysis: wobble::capability::Analysis,
+    ) -> Result<Option<(Vec<wobble::controller::Term>, wobble::controller::TermsLaw)>> {
+        let Some(terms) = self.terms(file)? else {
+            return Ok(None);
+        };
+        wobble::capability::require_user_law(analysis, r.model, &r.params)?;
+        wobble::controller::user_law_params(&r.params)?;
+        let law = wobble::controller::TermsLaw::from_torque_gains(&terms, r.params.s_t)?;
+        Ok(Some((terms, law)))
+    }
 }
 
 impl ParamArgs {

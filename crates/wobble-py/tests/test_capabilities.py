@@ -5,7 +5,8 @@ explorer's API; a user law only from ``wobble``, as the ``controller=`` of the a
 take one) runs a small instance and either works or raises ``ParamError`` (HTTP 400) with
 exactly the library's one line — the line ``wobble CMD`` prints after ``error:``. Where it
 works, stability and simulate give the CLI's numbers for every variant the CLI can give
-(the same Rust values serialised: exact equality).
+(the same Rust values serialised: exact equality), a terms law given as ``--term`` there
+and as ``controller=`` here.
 
 Expected values: the declaration's verdict and reason per cell; the CLI's JSON.
 """
@@ -96,11 +97,14 @@ PYTHON = {
     "equilibria": lambda p, v: wobble.equilibria(p, model=split(v)[0]),
     "orbits": lambda p, v: wobble.orbits(p, vary="P", start=45, stop=65),
     "hopf": lambda p, v: wobble.hopf(p, "P", 45, 65),
-    "basin": lambda p, v: wobble.basin(p, x=("V", 1, 2, 2), y=("tau", 0.1, 0.2, 2), horizon=2.0),
+    # a user law replaces P, D and tau: a map with one varies the board (h) instead of tau
+    "basin": lambda p, v: wobble.basin(p, x=("V", 1, 2, 2),
+                                       y=("h", 0.8, 0.9, 2) if law_of(v, p) else ("tau", 0.1, 0.2, 2),
+                                       horizon=2.0, **law_of(v, p)),
     "amplitude": lambda p, v: wobble.amplitude(p, "D", 19.0, 21.0, 2, window=1.0, min_time=1.0,
                                                max_time=2.0),
     "design": lambda p, v: wobble.design(p, speeds="1:2:2", grid=5, area_grid=10),
-    "ensemble": lambda p, v: wobble.ensemble(p, 0.1, runs=4, t_end=1.0),
+    "ensemble": lambda p, v: wobble.ensemble(p, 0.1, runs=4, t_end=1.0, **law_of(v, p)),
     "fall_map": lambda p, v: wobble.fall_map(p, 0.1, ("V", 1, 2, 2), ("tau", 0.1, 0.2, 2), runs=2,
                                              t_end=1.0),
 }
@@ -229,23 +233,33 @@ def test_cells_counted():
 
 
 def cli_args(label):
+    """The command line's arguments of a variant: its parameters as --set, a terms law as
+    --term (the thesis's PD law written as terms, as EXTRAS gives it to Python)."""
     sets = [x for k, v in variant_params(label).items() for x in ("--set", f"{k}={v}")]
-    return ["--case", "E.4", "--model", split(label)[0]] + sets
+    terms = []
+    if "a terms law" in split(label)[1]:
+        p = params_of(label)
+        terms = ["--term", f"{p.P},phi,{p.tau}", "--term", f"{p.D},sigma,{p.tau}"]
+    return ["--case", "E.4", "--model", split(label)[0]] + sets + terms
 
 
 @pytest.mark.parametrize("label", on_face("stability", "cli"))
 def test_stability_and_simulate_give_the_clis_numbers_on_every_face(cli_json, explorer, label):
     p = params_of(label)
+    law = law_of(label, p)
     ref = cli_json("stability", *cli_args(label))
-    assert wobble.stability(p).to_dict() == ref
-    status, body = get(explorer, EXPLORER["stability"](label))
-    assert status == 200 and body == ref
+    assert wobble.stability(p, **law).to_dict() == ref
+    on_page = label in on_face("stability", "explorer")
+    if on_page:
+        status, body = get(explorer, EXPLORER["stability"](label))
+        assert status == 200 and body == ref
     ref = cli_json("simulate", "--t-end", "0.5", *cli_args(label))
-    sim = wobble.simulate(p, t_end=0.5)
+    sim = wobble.simulate(p, t_end=0.5, **law)
     assert sim.stats["accepted_steps"] == ref["accepted_steps"]
     assert dict(zip(sim.state_names, sim.y[-1].tolist())) == ref["final_state"]
-    status, body = get(explorer, EXPLORER["simulate"](label))
-    assert status == 200
-    # the explorer's summary is `simulate --json`'s (one function builds both)
-    assert body["summary"]["final_state"] == ref["final_state"], label
-    assert body["summary"]["accepted_steps"] == ref["accepted_steps"], label
+    if on_page:
+        status, body = get(explorer, EXPLORER["simulate"](label))
+        assert status == 200
+        # the explorer's summary is `simulate --json`'s (one function builds both)
+        assert body["summary"]["final_state"] == ref["final_state"], label
+        assert body["summary"]["accepted_steps"] == ref["accepted_steps"], label

@@ -10,10 +10,11 @@ use wobble::ModelKind;
 use wobble_plot::{Color, Colormap, Contour, Dash, Figure, Grid, Heatmap, LegendPos, Line, Panel};
 
 /// ensemble.json: the ensemble with its settings, the linear-response prediction (3.4.8)
-/// for the delayed skater and notes (no timings, so the same seed gives the same bytes);
-/// `case` is the thesis case the parameters came from, if any.
+/// for the delayed skater with the parameters' law (none with a user law: it is derived
+/// for the PD law of (3.4.8)) and notes (no timings, so the same seed gives the same
+/// bytes); `case` is the thesis case the parameters came from, if any.
 pub fn json(spec: &EnsembleOptions, e: &Ensemble, case: Option<&str>) -> Value {
-    let lin = (spec.model == ModelKind::DelayedPd)
+    let lin = (spec.model == ModelKind::DelayedPd && spec.law.is_none())
         .then(|| linear_variance(&spec.params, spec.disturbance))
         .flatten();
     json!({

@@ -227,24 +227,35 @@ impl ControllerForm {
     }
 
     /// Whether face `face` takes this form: the parameter forms on every face (its
-    /// parameters), a user law from Python only (a `wobble.Controller`, the `controller=`
-    /// argument of the analyses that take one, [`offered`]).
+    /// parameters); a terms law from Python (a `wobble.Controller(terms=…)`) and the
+    /// command line (`--term`, a parameter file's `[controller] terms`:
+    /// [`crate::controller::TERMS`]); a callable from Python only. A user law is an
+    /// argument of the analyses that take one ([`offered`]).
     pub fn on(self, face: Face) -> Result<(), &'static str> {
-        match (self.is_user_law(), face) {
-            (false, _) | (true, Face::Python) => Ok(()),
-            (true, _) => Err(USER_LAW_PYTHON),
+        match (self, face) {
+            (f, _) if !f.is_user_law() => Ok(()),
+            (_, Face::Python) | (ControllerForm::Terms, Face::Cli) => Ok(()),
+            (ControllerForm::Terms, Face::Distributed) => Err(TERMS_PLAN),
+            (ControllerForm::Terms, _) => Err(TERMS_QUERY),
+            _ => Err(CALLABLE_PYTHON),
         }
     }
 
-    /// What selects it: the parameter keys, or the Python object.
-    pub fn given_by(self) -> &'static str {
+    /// What selects it: the parameter keys, the command line's argument, or the Python
+    /// object.
+    pub fn given_by(self) -> String {
+        use crate::controller::TERMS;
         match self {
-            ControllerForm::SeparateDelays => "`tau_P` or `tau_D` ≠ `tau`",
-            ControllerForm::Gamma => "`kernel = \"gamma\"`, `kernel_order`",
-            ControllerForm::Window => "`kernel = \"window\"`, `window`",
-            ControllerForm::Limits => "`M_max` (and `saturation`) or `phi_0`",
-            ControllerForm::Terms => "`wobble.Controller(terms=…)` (Rust: `TermsLaw`)",
-            ControllerForm::Callable => "`wobble.Controller(law=…, lags=…)`",
+            ControllerForm::SeparateDelays => "`tau_P` or `tau_D` ≠ `tau`".into(),
+            ControllerForm::Gamma => "`kernel = \"gamma\"`, `kernel_order`".into(),
+            ControllerForm::Window => "`kernel = \"window\"`, `window`".into(),
+            ControllerForm::Limits => "`M_max` (and `saturation`) or `phi_0`".into(),
+            ControllerForm::Terms => format!(
+                "`--{} {}` (repeated) or a parameter file's `[controller] {}`; \
+                 `wobble.Controller(terms=…)` (Rust: `TermsLaw`)",
+                TERMS.key, TERMS.value_name, TERMS.toml_key
+            ),
+            ControllerForm::Callable => "`wobble.Controller(law=…, lags=…)`".into(),
         }
     }
 }
@@ -434,7 +445,9 @@ const UNLIMITED: &str =
 const PD_LAW: &str =
     "derived for the parameters' PD law: give it by P, D and tau (tau_P, tau_D, kernel, M_max)";
 const NO_CONTROLLER: &str = "the self-balancing boards have no controller";
-const USER_LAW_PYTHON: &str = "a user law is a Python object (wobble.Controller); this face takes the law from the parameters";
+const CALLABLE_PYTHON: &str = "a callable law is a Python function (wobble.Controller(law=…)); this face takes it from no other";
+const TERMS_PLAN: &str = "a plan's tiles are rebuilt from its parameters on each worker, so it takes the parameters' law (give a terms law to the local call, or to the command line's --term)";
+const TERMS_QUERY: &str = "the explorer takes the law from the parameters of its query (give a terms law to the command line's --term or to Python)";
 
 /// A cell of the controller table: the form is taken, or refused with the reason.
 type Cell = Result<(), &'static str>;
@@ -457,13 +470,13 @@ const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     //                         separate gamma window limits terms callable
     (Analysis::Stability,   [OK,  OK,  OK,  OK,  OK,  OK ]),
     (Analysis::Simulate,    [OK,  OK,  OK,  OK,  OK,  OK ]),
-    (Analysis::Chart,       [OK,  OK,  OK,  LIM, LAW, LAW]),
+    (Analysis::Chart,       [OK,  OK,  OK,  OK,  LAW, LAW]),
     (Analysis::Equilibria,  [NON, NON, NON, NON, NON, NON]),
     (Analysis::Portrait,    [NON, NON, NON, NON, NON, NON]),
     (Analysis::Bifurcation, [NON, NON, NON, NON, NON, NON]),
     (Analysis::Orbits,      [ONE, FIX, FIX, LIM, LAW, LAW]),
     (Analysis::Hopf,        [ONE, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Basin,       [RUN, OK,  RWN, OK,  OK,  OK ]),
+    (Analysis::Basin,       [OK,  OK,  RWN, OK,  OK,  OK ]),
     (Analysis::Amplitude,   [RUN, OK,  RWN, OK,  LAW, LAW]),
     (Analysis::Design,      [OK,  FIX, FIX, LIM, LAW, LAW]),
     (Analysis::Ensemble,    [GRD, OK,  GWN, OK,  OK,  OK ]),
@@ -541,18 +554,21 @@ pub fn takes_window_kernel(analysis: Analysis) -> bool {
 /// [`crate::controller::Limits`]): every analysis made of simulations — simulate, basin,
 /// amplitude, and the noisy runs of ensemble and fall map, whose difference operator
 /// z = σ + α_V θ_a cos φ sin β holds for the limited torque too ([`crate::noise`]) — and
-/// stability, whose report says what the limits do to it. The others (chart, design,
-/// hopf, orbits) linearise or expand the unlimited law without saying so, and refuse.
-/// The table's limits column.
+/// the linear analyses that say what the limits do to them: stability (its report's note)
+/// and the chart (the same note, [`crate::sweep::SweepOptions::notes`]; inside the limits
+/// the linearisation is unchanged). The others (design, hopf, orbits) linearise or expand
+/// the unlimited law into results that would not say so, and refuse. The table's limits
+/// column.
 pub fn takes_limits(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::Limits).is_ok()
 }
 
 /// Whether `analysis` takes the PD skater with separate reflex delays τ_P ≠ τ or τ_D ≠ τ
 /// ([`Params::separate_delays`]): stability and charts (the two-delay characteristic
-/// function, [`crate::linear::two_delays`]) and simulations (several constant delays,
-/// `wobble_ode::solve_multi_delay`). The table's separate-delays column; the others are
-/// derived for one delay τ and refuse.
+/// function, [`crate::linear::two_delays`]), simulations (several constant delays,
+/// `wobble_ode::solve_multi_delay`), design (the margin along the ray τ_P/τ_D) and basin
+/// maps (each push a simulation with the two delays, to the horizon). The table's
+/// separate-delays column; the others are derived for one delay τ and refuse.
 pub fn takes_separate_delays(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::SeparateDelays).is_ok()
 }
@@ -626,10 +642,11 @@ fn support_model(analysis: Analysis, variant: Variant) -> Result<(), &'static st
 /// use wobble::{ModelKind, Params};
 /// let p = Params { tau_P: Some(0.1), ..Params::default() };
 /// assert!(require(Analysis::Stability, ModelKind::DelayedPd, &p).is_ok());
-/// let e = require(Analysis::Basin, ModelKind::DelayedPd, &p).unwrap_err();
+/// assert!(require(Analysis::Basin, ModelKind::DelayedPd, &p).is_ok());
+/// let e = require(Analysis::Amplitude, ModelKind::DelayedPd, &p).unwrap_err();
 /// assert_eq!(
 ///     e.to_string(),
-///     "basin: model delayed-pd with separate delays τ_P, τ_D: its runs are continued \
+///     "amplitude: model delayed-pd with separate delays τ_P, τ_D: its runs are continued \
 ///      window by window through one lag: leave tau_P and tau_D unset or equal to tau"
 /// );
 /// ```
@@ -650,7 +667,8 @@ pub fn require_variant(analysis: Analysis, variant: Variant) -> Result<(), Unsup
 /// Whether face `face` can hand `analysis` the variant `variant` at all — so that the
 /// analysis works or refuses it in the library's words ([`support`]): the face offers the
 /// analysis ([`Analysis::on`]) and each controller form ([`ControllerForm::on`]); a user
-/// law, an argument of a call, only to the analyses that take one ([`takes_user_law`]).
+/// law, an argument of a call (Python's `controller=`, the command line's `--term`), only
+/// to the analyses that take one ([`takes_user_law`]).
 /// Model, trucks and the parameter forms reach every analysis a face offers.
 pub fn offered(analysis: Analysis, variant: Variant, face: Face) -> Result<(), &'static str> {
     analysis.on(face)?;
@@ -661,6 +679,30 @@ pub fn offered(analysis: Analysis, variant: Variant, face: Face) -> Result<(), &
         }
     }
     Ok(())
+}
+
+/// The entries of face `face` that take the user law `form` ([`offered`] for
+/// [`Variant`]s of the undamped delayed skater with it): on the command line `wobble
+/// stability`, `wobble simulate`, `wobble basin` and `wobble ensemble` take a terms law
+/// (`--term`, a parameter file's `[controller] terms`); what a refusal of a file's terms
+/// elsewhere names ([`crate::resolve::resolve`]).
+///
+/// ```
+/// use wobble::capability::{user_law_entries, ControllerForm};
+/// use wobble::options::Face;
+/// assert_eq!(
+///     user_law_entries(ControllerForm::Terms, Face::Cli),
+///     ["wobble stability", "wobble simulate", "wobble basin", "wobble ensemble"]
+/// );
+/// assert!(user_law_entries(ControllerForm::Callable, Face::Cli).is_empty());
+/// ```
+pub fn user_law_entries(form: ControllerForm, face: Face) -> Vec<&'static str> {
+    let v = Variant::undamped(ModelKind::DelayedPd).with(form);
+    Analysis::ALL
+        .into_iter()
+        .filter(|a| offered(*a, v, face).is_ok() && support(*a, v).is_ok())
+        .filter_map(|a| a.on(face).ok())
+        .collect()
 }
 
 const ARGUMENT_WHERE_TAKEN: &str =
@@ -830,9 +872,27 @@ pub fn markdown() -> String {
             faces.join(", ")
         ));
     }
+    s.push_str("\nA struck-out face does not take the form:\n\n");
+    let mut why_not: Vec<&'static str> = Vec::new();
+    for f in ControllerForm::ALL {
+        for x in Face::ALL {
+            if let Err(why) = f.on(x) {
+                if !why_not.contains(&why) {
+                    why_not.push(why);
+                    let which: Vec<String> = ControllerForm::ALL
+                        .iter()
+                        .flat_map(|g| Face::ALL.iter().map(move |y| (*g, *y)))
+                        .filter(|(g, y)| g.on(*y) == Err(why))
+                        .map(|(g, y)| format!("{} on {}", g.name(), y.name()))
+                        .collect();
+                    s.push_str(&format!("- {why}: {}.\n", which.join(", ")));
+                }
+            }
+        }
+    }
     s.push_str(&format!(
-        "\nA struck-out face does not take the form: {USER_LAW_PYTHON}. A user law is an \
-         argument of the analyses that take one only ({}); elsewhere no face can give it.\n",
+        "\nA user law is an argument of the analyses that take one only ({}); elsewhere no \
+         face can give it.\n",
         Analysis::ALL
             .iter()
             .filter(|a| takes_user_law(**a))

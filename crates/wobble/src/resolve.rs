@@ -130,6 +130,39 @@ impl Resolved {
         }
     }
 
+    /// [`Resolved::title`] for a run with a user control law `law` in place of the
+    /// parameters' (e.g. [`crate::controller::torque_terms_text`]): never the case's caption,
+    /// whose outcome is of the case's own law — the case's parameters (and their changes),
+    /// the model and the law.
+    ///
+    /// ```
+    /// use wobble::resolve::{resolve, Sources};
+    /// let r = resolve(&Sources { case: Some("E.1"), ..Sources::default() })?;
+    /// assert_eq!(
+    ///     r.title_with_law("M_c = 50 φ(t − 0.1 s)"),
+    ///     "Case E.1 parameters, delayed-pd model, M_c = 50 φ(t − 0.1 s)"
+    /// );
+    /// # Ok::<(), wobble::resolve::ResolveError>(())
+    /// ```
+    pub fn title_with_law(&self, law: &str) -> String {
+        match &self.case {
+            Some(c) => {
+                let ch = self.changes(true);
+                if ch.is_empty() {
+                    format!("Case {} parameters, {} model, {law}", c.name, self.model)
+                } else {
+                    format!(
+                        "Case {} modified ({}), {} model, {law}",
+                        c.name,
+                        ch.join(", "),
+                        self.model
+                    )
+                }
+            }
+            None => format!("{} model, {law}", self.model),
+        }
+    }
+
     /// Whether `key` (any of its names) was given explicitly.
     pub fn given(&self, key: &str) -> bool {
         let key = canonical_key(key).unwrap_or(key);
@@ -155,11 +188,20 @@ pub fn resolve(s: &Sources<'_>) -> Result<Resolved, ResolveError> {
             error: ParamError::Choice {
                 field: "controller.terms".into(),
                 value: format!("{} terms", t.len()),
-                allowed: "a terms law in a parameter file is taken by `wobble stability` and \
-                          `wobble simulate` (as their --term); this command takes the \
-                          parameters' PD law (in Python give \
-                          wobble.Controller(terms=[(gain, signal, delay), ...]))"
-                    .into(),
+                allowed: format!(
+                    "a terms law in a parameter file is taken by {} (as their --{}); this \
+                     command takes the parameters' PD law (in Python give \
+                     wobble.Controller(terms=[(gain, signal, delay), ...]))",
+                    crate::capability::user_law_entries(
+                        crate::capability::ControllerForm::Terms,
+                        crate::options::Face::Cli
+                    )
+                    .iter()
+                    .map(|e| format!("`{e}`"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                    crate::controller::TERMS.key
+                ),
             },
         });
     }

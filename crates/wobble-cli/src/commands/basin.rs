@@ -3,8 +3,8 @@
 //! drawn over it. Writes `basin.csv`, `basin.json` and the figure `basin.svg`/`basin.png`.
 
 use crate::declared::Opts;
-use crate::input::ParamArgs;
 use crate::input::{table_format, write_run};
+use crate::input::{ParamArgs, TermArgs};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -18,6 +18,11 @@ use wobble_report::basin::{fixed_text, metadata, write_outputs_as};
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
+    /// A terms law in place of the parameters' PD law (`wobble::controller::TERMS`): every
+    /// push a run with it to the horizon, its own linear verdict (`BasinOptions::law`).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub law: TermArgs,
     /// Horizontal axis: KEY:MIN:MAX:POINTS, e.g. V:0.5:8:200.
     #[arg(long, value_name = "KEY:MIN:MAX:POINTS", allow_hyphen_values = true)]
     pub x: String,
@@ -51,12 +56,29 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// The map's specification from the arguments (everything checked before any work).
-pub fn spec_from(a: &Args) -> Result<(BasinOptions, crate::input::Resolved)> {
-    let r = a.input.resolve()?;
+/// The map's specification from the arguments (everything checked before any work), and
+/// the terms law's gains as given, if it has one.
+pub fn spec_from(
+    a: &Args,
+) -> Result<(
+    BasinOptions,
+    crate::input::Resolved,
+    Option<Vec<wobble::controller::Term>>,
+)> {
+    let (r, file_terms) = a.input.resolve_with_terms()?;
+    let law = a
+        .law
+        .law(&r, file_terms, wobble::capability::Analysis::Basin)?;
     let x = SweepAxis::parse(&a.x).context("--x")?;
     let y = SweepAxis::parse(&a.y).context("--y")?;
     let mut spec = BasinOptions::new(r.model, r.params, x, y)?;
+    let terms = match law {
+        Some((terms, l)) => {
+            spec = spec.with_law(std::sync::Arc::new(l))?;
+            Some(terms)
+        }
+        None => None,
+    };
     spec.push = a.push.resolve()?;
     spec.max_points = a.max_points;
     spec.max_steps = a.max_steps;
@@ -65,7 +87,7 @@ pub fn spec_from(a: &Args) -> Result<(BasinOptions, crate::input::Resolved)> {
         bail!("--threads 0: need at least 1 thread");
     }
     spec.validate()?;
-    Ok((spec, r))
+    Ok((spec, r, terms))
 }
 
 fn bar(quiet: bool, n: usize) -> ProgressBar {
@@ -84,7 +106,7 @@ fn bar(quiet: bool, n: usize) -> ProgressBar {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let (spec, r) = spec_from(&a)?;
+    let (spec, r, terms) = spec_from(&a)?;
     let out = crate::input::begin_out(&a.out)?;
     let n = spec.len();
     let pb = bar(a.quiet, n);
@@ -95,11 +117,15 @@ pub fn run(a: Args) -> Result<()> {
     for w in &map.warnings {
         errln!("warning: {w}");
     }
-    let title = format!(
+    let mut title = format!(
         "safe push, {} s horizon; {}",
         spec.push.horizon,
         fixed_text(&spec.base, &[&spec.x.key, &spec.y.key])
     );
+    if let Some(t) = &terms {
+        // the law that was run, not the parameters' P, D, tau
+        title.push_str(&format!("; {}", wobble::controller::torque_terms_text(t)));
+    }
     let meta = metadata(&map, r.case.as_ref().map(|c| c.name), secs);
     let files = write_outputs_as(&map, out.path(), &title, meta, table_format(&a.format)?)?;
     write_run(out.path(), "basin", Some(&r), &a)?;

@@ -5,7 +5,7 @@
 //! `--json` prints the JSON on stdout.
 
 use crate::declared::Opts;
-use crate::input::ParamArgs;
+use crate::input::{ParamArgs, TermArgs};
 use anyhow::{bail, Context, Result};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -18,6 +18,11 @@ use wobble_report::ensemble as report;
 pub struct Args {
     #[command(flatten)]
     pub input: ParamArgs,
+    /// A terms law of one delay in place of the parameters' PD law
+    /// (`wobble::controller::TERMS`; `EnsembleOptions::law`; not with --x/--y).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub law: TermArgs,
     /// Intensity q of the disturbance on σ′ [rad s^-3/2]: σ′ = f(…) + q ξ(t).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub noise: f64,
@@ -49,17 +54,24 @@ pub struct Args {
 
 /// The ensemble specification from the arguments (everything checked before any work).
 pub fn spec_from(a: &Args) -> Result<(EnsembleOptions, crate::input::Resolved)> {
-    let r = a.input.resolve()?;
-    r.reject_delay_without_model()?;
+    let (r, file_terms) = a.input.resolve_with_terms()?;
     let analysis = if a.x.is_some() || a.y.is_some() {
         wobble::capability::Analysis::FallMap
     } else {
         wobble::capability::Analysis::Ensemble
     };
+    let law = a.law.law(&r, file_terms, analysis)?;
+    if law.is_none() {
+        r.reject_delay_without_model()?;
+    }
     wobble::capability::require(analysis, r.model, &r.params)?;
     let mut spec = a.runs.resolve()?;
     spec.model = r.model;
     spec.params = r.params;
+    if let Some((_, l)) = law {
+        let shared: wobble::controller::SharedController = std::sync::Arc::new(l);
+        spec.law = Some(shared.into());
+    }
     spec.disturbance.q = a.noise;
     spec.threads = a.threads;
     spec.max_memory = crate::input::max_memory(a.max_memory);

@@ -36,22 +36,22 @@ fn signed_to(x: f64, decimals: usize) -> String {
 
 pub fn run(args: Args) -> Result<()> {
     let (r, file_terms) = args.input.resolve_with_terms()?;
-    let (s, mismatch) = match args.law.terms(file_terms)? {
+    let law = args
+        .law
+        .law(&r, file_terms, wobble::capability::Analysis::Stability)?;
+    let (s, mismatch) = match law {
         // the thesis's verdict of a case is compared only with the case's own model and
         // parameters (initial conditions do not enter the linear analysis)
         None => (
             linear::stability(r.model, &r.params)?,
             r.case_mismatch(false),
         ),
-        Some(t) => {
-            super::simulate::terms_law(&r, &t, wobble::capability::Analysis::Stability)?;
-            (
-                linear::law::stability_of_terms(&r.params, &t)?,
-                r.case
-                    .as_ref()
-                    .map(|_| "a user control law, not the case's".to_string()),
-            )
-        }
+        Some((t, _)) => (
+            linear::law::stability_of_terms(&r.params, &t)?,
+            r.case
+                .as_ref()
+                .map(|_| "a user control law, not the case's".to_string()),
+        ),
     };
     if args.json {
         outln!(

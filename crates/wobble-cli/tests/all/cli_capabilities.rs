@@ -1,18 +1,19 @@
 //! The capability matrix on the command line: every analysis × model variant (model, trucks
 //! and controller form) of the library's one declaration (`wobble::capability`:
 //! `Analysis::ALL` × `Variant::ALL`, not a list written here) that the command line can give
-//! (`capability::offered`: not a user law, a Python object) runs a small instance through
-//! the `wobble` binary and either works (exit 0) or is refused with exactly the library's
-//! one line (exit 2) — what `capability::support` says for that cell. docs/capabilities.md is the declaration's
+//! (`capability::offered`: a terms law as `--term` to the analyses that take one, never a
+//! callable, a Python object) runs a small instance through the `wobble` binary and either
+//! works (exit 0) or is refused with exactly the library's one line (exit 2) — what
+//! `capability::support` says for that cell. docs/capabilities.md is the declaration's
 //! table, and the declared options' faces agree with it.
 //!
-//! Expected values: the declaration's verdict per cell and `capability::require`'s message
-//! (the CLI must add nothing to it but `error: `).
+//! Expected values: the declaration's verdict per cell and `capability::require_variant`'s
+//! message (the CLI must add nothing to it but `error: `).
 
 use crate::common;
 
 use std::path::Path;
-use wobble::capability::{offered, require, support, Analysis, ControllerForm, Variant};
+use wobble::capability::{offered, require_variant, support, Analysis, ControllerForm, Variant};
 use wobble::options::{Declared, Face};
 use wobble::ModelKind;
 
@@ -22,6 +23,8 @@ use wobble::ModelKind;
 pub(crate) fn instance(a: Analysis, v: Variant, out: &Path) -> Vec<String> {
     let out = out.to_str().unwrap();
     let controlled = matches!(v.model, ModelKind::Pd | ModelKind::DelayedPd);
+    // a user law replaces P, D and tau: a map with one varies the board (h) instead of tau
+    let user_law = v.controller.iter().any(ControllerForm::is_user_law);
     let s: &[&str] = match a {
         Analysis::Stability => &["stability", "--json"],
         Analysis::Simulate => &["simulate", "--t-end", "0.5", "--json"],
@@ -64,6 +67,18 @@ pub(crate) fn instance(a: Analysis, v: Variant, out: &Path) -> Vec<String> {
         ],
         Analysis::Hopf => &[
             "hopf", "--param", "P", "--from", "45", "--to", "65", "--json",
+        ],
+        Analysis::Basin if user_law => &[
+            "basin",
+            "--x",
+            "V:1:2:2",
+            "--y",
+            "h:0.8:0.9:2",
+            "--horizon",
+            "2",
+            "--out",
+            out,
+            "--quiet",
         ],
         Analysis::Basin => &[
             "basin",
@@ -132,14 +147,15 @@ pub(crate) fn instance(a: Analysis, v: Variant, out: &Path) -> Vec<String> {
 
 /// The `--set` values that give a controller form on the command line: a small example of
 /// each (E.4 has τ = 0.294 s; the basin and fall-map instances' τ axis starts at 0.1 s, so
-/// the window's w = 0.1 s ≤ 2τ everywhere). A form added to the declaration without one here
-/// fails the test.
+/// the window's w = 0.1 s ≤ 2τ everywhere); none for a user law (an argument,
+/// [`form_args`]). A form added to the declaration without one here fails the test.
 pub(crate) fn form_sets(f: ControllerForm) -> &'static [&'static str] {
     match f {
         ControllerForm::SeparateDelays => &["tau_P=0.1"],
         ControllerForm::Gamma => &["kernel=gamma", "kernel_order=2"],
         ControllerForm::Window => &["kernel=window", "window=0.1"],
         ControllerForm::Limits => &["M_max=30"],
+        ControllerForm::Terms => &[],
         other => panic!(
             "no --set example of {}: add one to cli_capabilities.rs",
             other.name()
@@ -147,8 +163,23 @@ pub(crate) fn form_sets(f: ControllerForm) -> &'static [&'static str] {
     }
 }
 
+/// The arguments that give a user-law form at parameters `p`: a terms law as `--term`, the
+/// parameters' own PD law written as terms (P φ(t − τ), D σ(t − τ), the gains in N m as
+/// P, D), so that the cell runs what the parameters' law runs; none for the other forms.
+pub(crate) fn form_args(f: ControllerForm, p: &wobble::Params) -> Vec<String> {
+    match f {
+        ControllerForm::Terms => vec![
+            "--term".into(),
+            format!("{},phi,{}", p.P, p.tau),
+            "--term".into(),
+            format!("{},sigma,{}", p.D, p.tau),
+        ],
+        _ => Vec::new(),
+    }
+}
+
 /// The command line's arguments and the parameters for variant `v` of E.4: the model, c_t = 1
-/// on damped trucks, each controller form's `--set` values.
+/// on damped trucks, each controller form's `--set` values or arguments.
 pub(crate) fn variant_args(v: Variant) -> (Vec<String>, wobble::Params) {
     let mut args: Vec<String> = ["--case", "E.4", "--model", v.model.name()]
         .map(String::from)
@@ -166,7 +197,19 @@ pub(crate) fn variant_args(v: Variant) -> (Vec<String>, wobble::Params) {
         p.apply_override(kv).unwrap();
     }
     p.validate().unwrap();
+    for f in v.controller.iter() {
+        args.extend(form_args(f, &p));
+    }
     (args, p)
+}
+
+/// The variant the parameters `p` of `model` give, with the user-law forms of `v` (an
+/// argument, not a parameter) added: `v` itself when the arguments give what it names.
+fn variant_given(model: ModelKind, p: &wobble::Params, v: Variant) -> Variant {
+    v.controller
+        .iter()
+        .filter(|f| f.is_user_law())
+        .fold(Variant::of(model, p), Variant::with)
 }
 
 #[test]
@@ -180,23 +223,28 @@ fn every_analysis_and_variant_works_or_is_refused_in_the_librarys_words() {
         );
         for v in Variant::ALL {
             if offered(a, v, Face::Cli).is_err() {
-                // a user law: a Python object, no argument of the command line
-                assert!(v.controller.iter().any(|f| f.on(Face::Cli).is_err()));
+                // a callable law (a Python object), or a user law given to an analysis that
+                // takes none: no argument of the command line carries it there
+                assert!(
+                    v.controller.iter().any(|f| f.is_user_law()),
+                    "{a} × {}",
+                    v.label()
+                );
                 not_offered += 1;
                 continue;
             }
             let out = dir.path().join(format!("{a}-{}", cells));
             let mut args = instance(a, v, &out);
             let (vargs, p) = variant_args(v);
-            // the parameters give this variant: the declaration reads them back
-            assert_eq!(Variant::of(v.model, &p), v, "{}", v.label());
+            // the parameters and arguments give this variant: the declaration reads them back
+            assert_eq!(variant_given(v.model, &p, v), v, "{}", v.label());
             args.extend(vargs);
             let argv: Vec<&str> = args.iter().map(String::as_str).collect();
             let (code, _, err) = common::wobble(&argv);
             match support(a, v) {
                 Ok(()) => assert_eq!(code, 0, "{a} × {}: {err}", v.label()),
                 Err(_) => {
-                    let expected = require(a, v.model, &p).unwrap_err().to_string();
+                    let expected = require_variant(a, v).unwrap_err().to_string();
                     assert_eq!(code, 2, "{a} × {}: {err}", v.label());
                     let last = err.trim_end().lines().last().unwrap_or("");
                     assert_eq!(last, format!("error: {expected}"), "{a} × {}", v.label());

@@ -443,7 +443,8 @@ pub struct TermsDecl {
 /// The terms law's declaration: `--term GAIN,SIGNAL,DELAY` (repeated) and
 /// `[controller] terms = [{ gain = …, signal = "phi", delay = … }, …]`, gains G in N m per
 /// unit of the signal (as P, D), taken by the analyses of
-/// [`crate::capability::takes_user_law`] on the command line: stability and simulate.
+/// [`crate::capability::takes_user_law`] on the command line: stability, simulate, basin
+/// and ensemble ([`crate::capability::user_law_entries`]).
 pub const TERMS: TermsDecl = TermsDecl {
     key: "term",
     toml_key: "terms",
@@ -456,6 +457,44 @@ pub const TERMS: TermsDecl = TermsDecl {
           as `terms = [{ gain = 50, signal = \"phi\", delay = 0.294 }, …]` under [controller]; \
           --term replaces the file's terms",
 };
+
+/// The torque of terms whose gains G are in N m per unit of the signal (as the faces take
+/// them, [`TERMS`]), in the thesis's symbols: `M_c = 50 φ(t − 0.1 s) + 20 σ(t − 0.294 s)`
+/// (a negative gain subtracts; a delay 0 reads `φ(t)`). What a figure's title says a run's
+/// law was.
+///
+/// ```
+/// use wobble::controller::{torque_terms_text, Signal, Term};
+/// let t = |gain, signal, delay| Term { gain, signal, delay };
+/// assert_eq!(
+///     torque_terms_text(&[t(50.0, Signal::Phi, 0.1), t(-2.5, Signal::Sigma, 0.0)]),
+///     "M_c = 50 φ(t − 0.1 s) − 2.5 σ(t)"
+/// );
+/// ```
+pub fn torque_terms_text(terms: &[Term]) -> String {
+    use crate::fmt::num;
+    let mut s = String::from("M_c =");
+    for (k, t) in terms.iter().enumerate() {
+        let sign = match (k, t.gain.is_sign_negative()) {
+            (0, false) => " ",
+            (0, true) => " −",
+            (_, false) => " + ",
+            (_, true) => " − ",
+        };
+        let at = if t.delay == 0.0 {
+            "(t)".to_string()
+        } else {
+            format!("(t − {} s)", num(t.delay))
+        };
+        let symbol = match t.signal {
+            Signal::Phi => "φ",
+            Signal::Sigma => "σ",
+            Signal::SigmaDot => "σ̇",
+        };
+        s.push_str(&format!("{sign}{} {symbol}{at}", num(t.gain.abs())));
+    }
+    s
+}
 
 impl Term {
     /// Term `k` of the command line's `GAIN,SIGNAL,DELAY` ([`TERMS`]), the gain in N m per
