@@ -419,7 +419,7 @@ function drawChart() {
   chartPlot.redraw(false, false);
   const counts = Object.entries(c.counts).filter(([, n]) => n > 0).map(([k, n]) => `${k} ${n}`).join(", ");
   $("#chart-title").textContent = `${c.model}: stability in the ${symbolOnly(c.x.key)}–${symbolOnly(c.y.key)} plane (${c.x.points} × ${c.y.points})`;
-  $("#chart-status").textContent = counts;
+  $("#chart-status").textContent = (c.notes && c.notes.length) ? `${counts} — ${c.notes.join("; ")}` : counts;
   document.body.dataset.chartVersion = String(window.__explore.applied.chart);
 }
 

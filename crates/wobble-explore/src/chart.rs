@@ -233,7 +233,8 @@ pub fn computed(spec: &SweepOptions) -> Value {
 /// overlays, the current point (the base parameters' values of the two keys) and
 /// `computed`, the columns computed (as the CLI's grid JSON: without `abscissa` unless the
 /// request asked for it, when the delayed skater's abscissa is `null` except at
-/// essentially unstable points).
+/// essentially unstable points) and `notes`, what the verdicts mean beyond the linear
+/// analysis ([`SweepGrid::notes`]: torque limits).
 ///
 /// The three cell arrays are written directly (numbers formatted by `ryu`, as serde_json
 /// formats them), which is 5–10 times faster than building a `serde_json::Value` of
@@ -277,6 +278,8 @@ pub fn chart_json(c: &Chart) -> String {
     field(&mut out, "y", &axis(&spec.y));
     field(&mut out, "current", &current);
     field(&mut out, "computed", &computed(spec));
+    // what the verdicts mean beyond the linear analysis (torque limits; empty otherwise)
+    field(&mut out, "notes", &json!(g.notes()));
     field(&mut out, "verdict_codes", &json!(VERDICT_CODES));
     out.push_str("\"verdict\":[");
     for (k, cell) in g.cells.iter().enumerate() {

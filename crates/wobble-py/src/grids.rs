@@ -92,6 +92,14 @@ impl PyGrid {
     fn model(&self) -> &'static str {
         self.g.spec.model.name()
     }
+    /// What the verdicts mean beyond the linear analysis, one line each: with torque limits
+    /// (M_max, phi_0) the stability report's note — limits are nonlinear only, so inside
+    /// them the chart is the unlimited law's (`wobble::sweep::SweepOptions::notes`); empty
+    /// otherwise.
+    #[getter]
+    fn notes(&self) -> Vec<String> {
+        self.g.notes()
+    }
     /// The parameter on the horizontal axis.
     #[getter]
     fn x_key(&self) -> &str {

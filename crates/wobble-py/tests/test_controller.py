@@ -192,3 +192,18 @@ def test_analyses_that_do_not_take_a_law_refuse(e1):
         wobble.simulate(e1, model="pd", controller=pd_terms(e1, 0.1, 0.2))
     with pytest.raises(wobble.ParamError, match=r"^tau_P = 0.1: a user control law replaces"):
         wobble.simulate(e1.replace(tau_P=0.1), controller=pd_terms(e1, 0.1, 0.2))
+
+
+def test_a_chart_with_limits_is_the_unlimited_chart_with_the_reports_note(e1):
+    # the chart is the linear analysis, which a torque limit leaves unchanged inside it
+    # (slope 1 at M_c = 0): the same cells, bit for bit, and the stability report's note
+    # (wobble::sweep::SweepOptions::notes; the CLI and the explorer say the same)
+    x, y = ("P", 40, 70, 7), ("D", 10, 30, 5)
+    plain = wobble.sweep(e1, x, y)
+    lim = e1.replace(M_max=3.0, saturation="smooth")
+    g = wobble.sweep(lim, x, y)
+    np.testing.assert_array_equal(g.verdict, plain.verdict)
+    np.testing.assert_array_equal(g.unstable, plain.unstable)
+    assert plain.notes == []
+    note = wobble.stability(lim).to_dict()["notes"]
+    assert g.notes == note and note[0].startswith("limits are nonlinear only: the torque limit M_max = 3 N m")

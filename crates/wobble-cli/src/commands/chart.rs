@@ -91,6 +91,9 @@ impl Bar {
 
 fn print_summary(out: &ChartOutput, files: &[PathBuf]) -> Result<()> {
     outln!("{}: {}", out.name, out.caption);
+    for n in out.notes() {
+        outln!("  note: {n}");
+    }
     for f in files {
         outln!("  wrote {}", f.display());
     }

@@ -144,3 +144,98 @@ fn bad_controller_input_exits_2_with_one_line() {
         );
     }
 }
+
+/// `wobble chart` with torque limits (issue 27): the chart is the linear analysis, which a
+/// limit leaves unchanged inside it (both saturations have slope 1 at M_c = 0, so the
+/// linearisation of (3.4.1) is the unlimited law's), so the grid is the unlimited chart's
+/// byte for byte; the output says so — the stability report's note, printed and in the
+/// chart's JSON (`wobble::sweep::SweepOptions::notes`); without a limit no note.
+#[test]
+fn the_chart_takes_limits_with_the_stability_reports_note() {
+    let dir = tempfile::tempdir().unwrap();
+    let chart = |name: &str, sets: &[&str]| {
+        let out = dir.path().join(name);
+        let mut args = vec![
+            "chart",
+            "--case",
+            "E.1",
+            "--x",
+            "P:0:100:6",
+            "--y",
+            "D:0:50:5",
+            "--quiet",
+            "--out",
+        ];
+        args.push(out.to_str().unwrap());
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let o = wobble(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (out, String::from_utf8_lossy(&o.stdout).into_owned())
+    };
+    let (plain, plain_text) = chart("plain", &[]);
+    let (limited, text) = chart("limited", &["M_max=3", "saturation=smooth"]);
+    let grid = "sweep_delayed-pd_P_D_grid.csv";
+    assert_eq!(
+        std::fs::read(plain.join(grid)).unwrap(),
+        std::fs::read(limited.join(grid)).unwrap()
+    );
+    let mut p = wobble::cases::get("E.1").unwrap().params;
+    p.apply_overrides(&["M_max=3", "saturation=smooth"])
+        .unwrap();
+    let want = wobble::linear::stability(wobble::ModelKind::DelayedPd, &p)
+        .unwrap()
+        .notes
+        .into_iter()
+        .find(|n| n.starts_with("limits are nonlinear only"))
+        .unwrap();
+    assert!(want.contains("M_max = 3 N m (smooth"), "{want}");
+    assert!(text.contains(&format!("  note: {want}")), "{text}");
+    assert!(!plain_text.contains("note:"), "{plain_text}");
+    let json = |dir: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(
+            &std::fs::read_to_string(dir.join("sweep_delayed-pd_P_D.json")).unwrap(),
+        )
+        .unwrap()
+    };
+    assert_eq!(json(&limited)["notes"], serde_json::json!([want]));
+    assert!(json(&plain).get("notes").is_none());
+    // a chart over the limit itself: legal, constant along it, and said so
+    let out = dir.path().join("mmax");
+    let o = wobble(&[
+        "chart",
+        "--case",
+        "E.1",
+        "--x",
+        "P:40:60:6",
+        "--y",
+        "M_max:1:10:4",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("M_max = 1–10 N m along the y axis"), "{text}");
+    let csv = std::fs::read_to_string(out.join("sweep_delayed-pd_P_M_max_grid.csv")).unwrap();
+    assert!(
+        csv.starts_with("P,M_max,verdict,abscissa,unstable\n"),
+        "{csv}"
+    );
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 24);
+    // row-major, P fastest: every M_max has the first M_max's verdicts and counts along P
+    for (k, r) in rows.iter().enumerate() {
+        let first = &rows[k % 6];
+        assert_eq!((r[0], r[2], r[4]), (first[0], first[2], first[4]), "{r:?}");
+    }
+    assert!(
+        rows.iter().any(|r| r[2] == "asymptotically-stable"),
+        "{csv}"
+    );
+}

@@ -40,6 +40,20 @@ pub struct ChartOutput {
     pub compared: Vec<Comparison>,
 }
 
+impl ChartOutput {
+    /// The notes of its sweeps ([`wobble::sweep::SweepGrid::notes`]: what torque limits do
+    /// to a chart), each once, in order.
+    pub fn notes(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for n in self.grids.iter().flat_map(|g| g.grid.notes()) {
+            if !out.contains(&n) {
+                out.push(n);
+            }
+        }
+        out
+    }
+}
+
 /// Axis label of a parameter key, in the thesis's symbols and units: `symbol (unit)` from
 /// the one metadata table [`wobble::params::PARAMETERS`] (`tau_P` reads `τ_P (s)`), the key
 /// itself for a key the table does not hold.

@@ -243,13 +243,18 @@ pub fn write_as(out: &ChartOutput, dir: &Path, format: TableFormat) -> Result<Ve
         .iter()
         .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
         .collect();
-    let doc = json!({
+    let mut doc = json!({
         "figure": out.name,
         "caption": out.caption,
         "wobble_version": VERSION,
         "files": names,
         "compared": compared,
     });
+    // what the verdicts mean beyond the linear analysis (torque limits), when anything
+    let notes = out.notes();
+    if !notes.is_empty() {
+        doc["notes"] = json!(notes);
+    }
     write_json(&summary, &doc)?;
     files.push(summary);
     Ok(files)

@@ -72,8 +72,8 @@ mod terms;
 
 pub use law::{user_law_params, Controller, LawError, LawRef, Sensed, SharedController, MAX_LAGS};
 pub use terms::{
-    terms_in_toml, Signal, Term, TermsDecl, TermsLaw, LINEARISATION_STEP, MAX_TERMS,
-    MAX_TERM_DELAY, TERMS,
+    terms_in_toml, torque_terms_text, Signal, Term, TermsDecl, TermsLaw, LINEARISATION_STEP,
+    MAX_TERMS, MAX_TERM_DELAY, TERMS,
 };
 
 use crate::error::ParamError;
@@ -373,32 +373,45 @@ impl ControlLaw {
     /// note the stability report carries. `s_t` turns m_max back into N m.
     pub fn limits_note(&self, s_t: f64) -> Option<String> {
         use wobble_fmt::num;
-        if !self.limits.any() {
-            return None;
-        }
-        let mut parts = Vec::new();
-        if let Some(m) = self.limits.m_max {
-            parts.push(format!(
-                "the torque limit M_max = {} N m ({}) has slope 1 at M_c = 0, so the \
-                 linear analysis of straight running is unchanged while |M_c| < M_max",
-                num(m * s_t),
-                match self.limits.saturation {
-                    Saturation::Hard => "hard clip",
-                    Saturation::Smooth => "smooth, M_max tanh(u/M_max)",
-                }
-            ));
-        }
-        if let Some(z) = self.limits.phi_0 {
-            parts.push(format!(
-                "the dead zone φ₀ = {} rad removes the position feedback for |φ| < φ₀ \
-                 (there locally p = 0 and D(0) = −α_g² < 0: the skater drifts until he \
-                 senses the tilt), so the verdict describes the motion with |φ| ≥ φ₀",
-                num(z)
-            ));
-        }
-        Some(format!(
-            "limits are nonlinear only: {}; simulations apply them",
-            parts.join("; ")
-        ))
+        limits_note_of(
+            self.limits.m_max.map(|m| format!("{} N m", num(m * s_t))),
+            self.limits.saturation,
+            self.limits.phi_0.map(|z| format!("{} rad", num(z))),
+        )
     }
+}
+
+/// The note of [`ControlLaw::limits_note`] with the limits' values as text (`"30 N m"`,
+/// or a range, `"1–10 N m along the x axis"`, for a chart over M_max): `None` without a
+/// limit.
+pub fn limits_note_of(
+    m_max: Option<String>,
+    saturation: Saturation,
+    phi_0: Option<String>,
+) -> Option<String> {
+    if m_max.is_none() && phi_0.is_none() {
+        return None;
+    }
+    let mut parts = Vec::new();
+    if let Some(m) = m_max {
+        parts.push(format!(
+            "the torque limit M_max = {m} ({}) has slope 1 at M_c = 0, so the \
+             linear analysis of straight running is unchanged while |M_c| < M_max",
+            match saturation {
+                Saturation::Hard => "hard clip",
+                Saturation::Smooth => "smooth, M_max tanh(u/M_max)",
+            }
+        ));
+    }
+    if let Some(z) = phi_0 {
+        parts.push(format!(
+            "the dead zone φ₀ = {z} removes the position feedback for |φ| < φ₀ \
+             (there locally p = 0 and D(0) = −α_g² < 0: the skater drifts until he \
+             senses the tilt), so the verdict describes the motion with |φ| ≥ φ₀"
+        ));
+    }
+    Some(format!(
+        "limits are nonlinear only: {}; simulations apply them",
+        parts.join("; ")
+    ))
 }

@@ -60,6 +60,12 @@ impl SweepGrid {
         Ok(SweepGrid { spec, cells })
     }
 
+    /// What the verdicts mean beyond the linear analysis ([`SweepOptions::notes`]: torque
+    /// limits).
+    pub fn notes(&self) -> Vec<String> {
+        self.spec.notes()
+    }
+
     /// Points along x.
     pub fn nx(&self) -> usize {
         self.spec.x.points

@@ -75,6 +75,42 @@ impl SweepOptions {
         })
     }
 
+    /// What the chart's verdicts mean beyond the linear analysis, one line each: with torque
+    /// limits (M_max, φ₀ in the base or along an axis) the note of the stability report
+    /// ([`crate::controller::ControlLaw::limits_note`]) — limits are nonlinear only, so
+    /// the chart, the linear analysis of straight running, is the unlimited law's inside
+    /// them (along an M_max or φ₀ axis it does not change) — and nothing otherwise. Every
+    /// face shows it: the CLI prints it and writes it into the chart's JSON, Python's
+    /// `Grid.notes`, the explorer's `notes`.
+    ///
+    /// ```
+    /// use wobble::sweep::{SweepAxis, SweepOptions};
+    /// use wobble::{ModelKind, Params};
+    /// let axis = |s| SweepAxis::parse(s).unwrap();
+    /// let p = Params { M_max: Some(30.0), ..Params::default() };
+    /// let o = SweepOptions::new(ModelKind::DelayedPd, p, axis("P:0:100:3"), axis("D:0:50:3"))?;
+    /// assert!(o.notes()[0].starts_with("limits are nonlinear only: the torque limit M_max = 30 N m"));
+    /// let o = SweepOptions::new(ModelKind::DelayedPd, Params::default(), axis("P:0:100:3"), axis("M_max:1:10:3"))?;
+    /// assert!(o.notes()[0].contains("M_max = 1–10 N m along the y axis"));
+    /// # Ok::<(), wobble::sweep::SweepError>(())
+    /// ```
+    pub fn notes(&self) -> Vec<String> {
+        use crate::fmt::num;
+        let along = |key: &str, unit: &str| {
+            [("x", &self.x), ("y", &self.y)]
+                .into_iter()
+                .find(|(_, a)| crate::params::canonical_key(&a.key).unwrap_or(&a.key) == key)
+                .map(|(name, a)| {
+                    format!("{}–{} {unit} along the {name} axis", num(a.min), num(a.max))
+                })
+        };
+        let m_max = along("M_max", "N m").or(self.base.M_max.map(|m| format!("{} N m", num(m))));
+        let phi_0 = along("phi_0", "rad").or(self.base.phi_0.map(|z| format!("{} rad", num(z))));
+        crate::controller::limits_note_of(m_max, self.base.saturation, phi_0)
+            .into_iter()
+            .collect()
+    }
+
     /// Whether the abscissa column is filled at every decided point: always for the
     /// polynomial models, for the delayed skater when [`SweepOptions::abscissa`] is on.
     pub fn computes_abscissa(&self) -> bool {

@@ -679,6 +679,7 @@ fn analyses_refuse_what_they_cannot_take() {
         let takes_limits = matches!(
             a,
             Analysis::Stability
+                | Analysis::Chart
                 | Analysis::Simulate
                 | Analysis::Basin
                 | Analysis::Amplitude
