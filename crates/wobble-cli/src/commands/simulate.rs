@@ -46,23 +46,14 @@ pub struct Args {
 const BYTES_PER_STEP: usize = 450;
 
 /// Run a simulation with the CLI's settings.
-pub fn run_sim(
-    args: &Args,
-) -> Result<(
-    crate::input::Resolved,
-    Simulation,
-    SimOptions,
-    TrajectoryOptions,
-)> {
+pub fn run_sim(args: &Args) -> Result<Run> {
     let (r, file_terms) = args.input.resolve_with_terms()?;
-    let terms = args.law.terms(file_terms)?;
-    let law = match &terms {
-        None => {
-            r.reject_delay_without_model()?;
-            None
-        }
-        Some(t) => Some(terms_law(&r, t, wobble::capability::Analysis::Simulate)?),
-    };
+    let law = args
+        .law
+        .law(&r, file_terms, wobble::capability::Analysis::Simulate)?;
+    if law.is_none() {
+        r.reject_delay_without_model()?;
+    }
     let trajectory = args.trajectory.resolve()?;
     if args.trajectory.is_given("history") && !r.model.effective(&r.params).is_delayed() {
         let which = if r.model.is_delayed() {
@@ -86,32 +77,42 @@ pub fn run_sim(
             memory / BYTES_PER_STEP
         );
     }
+    // what was run: the case's caption only with the case's own law
+    let title = match &law {
+        None => r.title(),
+        Some((terms, _)) => r.title_with_law(&wobble::controller::torque_terms_text(terms)),
+    };
     let sim = match law {
         None => simulate(r.model, &r.params, &opts, trajectory.history)?,
         // the run simulate() makes, with the terms law as its controller
-        Some(l) => wobble::simulate::SimProblem::new(r.model, &r.params)
+        Some((_, l)) => wobble::simulate::SimProblem::new(r.model, &r.params)
             .options(opts.clone())
             .history(trajectory.history)
             .controller(std::sync::Arc::new(l))
             .solve()?,
     };
-    Ok((r, sim, opts, trajectory))
+    Ok(Run {
+        r,
+        sim,
+        opts,
+        trajectory,
+        title,
+    })
 }
 
-/// The terms law `terms` (gains in N m) at the resolved parameters, for `analysis`: refused
-/// in one line where the analysis, the model or the parameters do not take a user law
-/// (`wobble::capability::require_user_law`, `wobble::controller::user_law_params`).
-pub fn terms_law(
-    r: &crate::input::Resolved,
-    terms: &[wobble::controller::Term],
-    analysis: wobble::capability::Analysis,
-) -> Result<wobble::controller::TermsLaw> {
-    wobble::capability::require_user_law(analysis, r.model, &r.params)?;
-    wobble::controller::user_law_params(&r.params)?;
-    Ok(wobble::controller::TermsLaw::from_torque_gains(
-        terms,
-        r.params.s_t,
-    )?)
+/// A run of `wobble simulate` with what it was made of.
+pub struct Run {
+    /// The parameters.
+    pub r: crate::input::Resolved,
+    /// The simulation.
+    pub sim: Simulation,
+    /// Its options.
+    pub opts: SimOptions,
+    /// The history and samples.
+    pub trajectory: TrajectoryOptions,
+    /// What was run, for the figure and the text ([`crate::input::Resolved::title`], or
+    /// `title_with_law` with a terms law).
+    pub title: String,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -120,12 +121,17 @@ pub fn run(args: Args) -> Result<()> {
         .as_deref()
         .map(crate::input::begin_out)
         .transpose()?;
-    let (r, sim, opts, trajectory) = run_sim(&args)?;
+    let Run {
+        r,
+        sim,
+        opts,
+        trajectory,
+        title,
+    } = run_sim(&args)?;
     let settle = opts.settle.unwrap_or_default();
     for w in &sim.warnings {
         errln!("warning: {w}");
     }
-    let title = r.title();
     let written = match out {
         Some(out) => {
             let format = crate::input::table_format(&args.format)?;
