@@ -342,8 +342,8 @@ fn the_basin_takes_the_gamma_kernel_and_its_limits() {
 }
 
 /// What the surveys cannot take is refused in one line naming the analysis, the model and
-/// what is allowed: the window kernel's two lags, separate delays, a gamma chain too fast
-/// for the explicit step.
+/// what is allowed: the window kernel's two lags, separate delays (but in basin maps,
+/// `tests/all/basin_separate.rs`), a gamma chain too fast for the explicit step.
 #[test]
 fn what_the_surveys_cannot_take_is_refused_in_one_line() {
     let mut w = e1();
@@ -364,13 +364,18 @@ fn what_the_surveys_cannot_take_is_refused_in_one_line() {
             "{m}"
         );
         assert!(!m.contains('\n'));
-        let m = require(a, DPD, &sep).unwrap_err().to_string();
-        assert!(
-            m.starts_with(&format!(
-                "{a}: model delayed-pd with separate delays τ_P, τ_D: "
-            )),
-            "{m}"
-        );
+        match (a, require(a, DPD, &sep)) {
+            (Analysis::Basin, r) => assert!(r.is_ok(), "{r:?}"),
+            (_, r) => {
+                let m = r.unwrap_err().to_string();
+                assert!(
+                    m.starts_with(&format!(
+                        "{a}: model delayed-pd with separate delays τ_P, τ_D: "
+                    )),
+                    "{m}"
+                );
+            }
+        }
         assert!(require(a, DPD, &limited(&e1(), 20.0, Saturation::Smooth)).is_ok());
         assert!(require(a, DPD, &gamma(&e1(), 3)).is_ok());
     }
@@ -382,4 +387,103 @@ fn what_the_surveys_cannot_take_is_refused_in_one_line() {
         "{m}"
     );
     assert!(!m.contains('\n'));
+}
+
+/// max |φ| of samples on [a, b].
+fn max_phi_on(s: &wobble::simulate::Samples, a: f64, b: f64) -> f64 {
+    s.t.iter()
+        .zip(&s.phi)
+        .filter(|(t, _)| (a..=b).contains(*t))
+        .fold(0.0f64, |m, (_, f)| m.max(f.abs()))
+}
+
+/// The chart takes torque limits (issue 27): it is the linear analysis, which a limit leaves
+/// unchanged inside it (hard and smooth saturation have slope 1 at M_c = 0 and a dead zone
+/// acts only below φ₀, so linearising (3.4.1) about straight running gives the unlimited
+/// law), so every cell is the unlimited chart's bit for bit, and `notes` says what the
+/// verdicts mean — the stability report's note. Checked against simulations of the
+/// limited skater (an independent method): at a stable cell a push whose peak torque stays
+/// below M_max decays, at a dynamically unstable one it grows.
+#[test]
+fn the_chart_with_limits_is_the_linear_analysis_with_its_note() {
+    use wobble::sweep::{sweep, SweepOptions};
+    let axis = |s: &str| SweepAxis::parse(s).unwrap();
+    let chart = |p: Params| {
+        let o = SweepOptions::new(DPD, p, axis("P:40:70:7"), axis("D:10:30:5")).unwrap();
+        sweep(&o, &|_, _| {}).unwrap()
+    };
+    let plain = chart(e1());
+    assert!(plain.notes().is_empty());
+    for p in [
+        limited(&e1(), 1.0, Saturation::Hard),
+        limited(&e1(), 1.0, Saturation::Smooth),
+        {
+            let mut q = e1();
+            q.phi_0 = Some(0.01);
+            q.validate().unwrap();
+            q
+        },
+    ] {
+        let g = chart(p);
+        // bit for bit (the abscissa is NaN where not computed: compared by its bits)
+        let bits = |g: &wobble::sweep::SweepGrid| -> Vec<_> {
+            g.cells
+                .iter()
+                .map(|c| (c.verdict, c.unstable, c.abscissa.to_bits()))
+                .collect()
+        };
+        assert_eq!(bits(&g), bits(&plain), "the verdicts, counts and abscissae");
+        let want = wobble::linear::stability(DPD, &p).unwrap().notes;
+        assert_eq!(g.notes(), want, "the stability report's note");
+        assert_eq!(g.notes().len(), 1);
+    }
+    // a push of σ(0) = 0.01 rad/s: E.1's unlimited torque peaks at ≈ 0.52 N m (5.2 N m for
+    // 0.1 rad/s, docs/controllers.md), inside M_max = 1 N m
+    let pushed = |p: &Params| {
+        let mut q = *p;
+        q.set("initial.sigma", 0.01).unwrap();
+        q.validate().unwrap();
+        q
+    };
+    let stable = limited(&e1(), 1.0, Saturation::Smooth);
+    assert!(peak_torque(&pushed(&e1()), 20.0, HistoryKind::StraightLine) < 1.0);
+    assert_eq!(
+        chart(stable).cell(2, 2).verdict_name(), // P = 50, D = 20: E.1 itself
+        "asymptotically-stable"
+    );
+    let s = simulate(
+        DPD,
+        &pushed(&stable),
+        &SimOptions::default().t_end(20.0),
+        HistoryKind::StraightLine,
+    )
+    .unwrap()
+    .sample(4001)
+    .unwrap();
+    let (early, late) = (max_phi_on(&s, 0.0, 2.0), max_phi_on(&s, 18.0, 20.0));
+    assert!(late < 0.5 * early, "decays: {early} → {late}");
+    // E.4 (P = 60, D = 20) is dynamically unstable by the chart; with M_max = 30 N m its
+    // small push grows
+    let mut e4 = cases::get("E.4").unwrap().params;
+    e4.M_max = Some(30.0);
+    e4.validate().unwrap();
+    let o = SweepOptions::new(DPD, e4, axis("P:60:70:2"), axis("D:20:30:2")).unwrap();
+    assert_eq!(
+        sweep(&o, &|_, _| {}).unwrap().cell(0, 0).verdict_name(),
+        "dynamically-unstable"
+    );
+    let s = simulate(
+        DPD,
+        &pushed(&e4),
+        &SimOptions::default().t_end(20.0),
+        HistoryKind::StraightLine,
+    )
+    .unwrap()
+    .sample(4001)
+    .unwrap();
+    let (early, late) = (
+        max_phi_on(&s, 0.0, 2.0),
+        max_phi_on(&s, 2.0, s.t[s.t.len() - 1]),
+    );
+    assert!(late > 2.0 * early, "grows: {early} → {late}");
 }

@@ -8,6 +8,7 @@ mod common;
 
 mod basin;
 mod basin_amplitude;
+mod basin_separate;
 mod basin_warm;
 mod chart_numerics;
 mod controller;

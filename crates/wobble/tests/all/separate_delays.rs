@@ -327,8 +327,8 @@ fn parameters_tau_p_and_tau_d() {
 }
 
 /// Analyses derived for one delay refuse separate ones in one line naming the analysis;
-/// stability, chart, simulate and design (its margin along the ray τ_P/τ_D,
-/// `tests/all/design_separate.rs`) take them.
+/// stability, chart, simulate, design (its margin along the ray τ_P/τ_D,
+/// `tests/all/design_separate.rs`) and basin (`tests/all/basin_separate.rs`) take them.
 #[test]
 fn one_delay_analyses_refuse_separate_delays() {
     let p = with_delays(0.1, 0.294);
@@ -337,13 +337,13 @@ fn one_delay_analyses_refuse_separate_delays() {
         Analysis::Chart,
         Analysis::Simulate,
         Analysis::Design,
+        Analysis::Basin,
     ] {
         assert!(require(a, ModelKind::DelayedPd, &p).is_ok(), "{a}");
     }
     for a in [
         Analysis::Orbits,
         Analysis::Hopf,
-        Analysis::Basin,
         Analysis::Amplitude,
         Analysis::Ensemble,
         Analysis::FallMap,
