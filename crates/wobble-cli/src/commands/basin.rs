@@ -90,6 +90,24 @@ pub fn spec_from(
     Ok((spec, r, terms))
 }
 
+/// The longest title the map's panel holds on one line (≈ 11 px a character of its
+/// 1100 px frame).
+const TITLE_CHARS: usize = 90;
+
+/// The title of a map with a terms law: the horizon, the law and the fixed parameters, as
+/// much of it as one line holds (the law's terms are in run.json in any case).
+fn law_title(horizon: f64, law: &str, fixed: &str) -> String {
+    let head = format!("safe push, {horizon} s horizon");
+    [
+        format!("{head}; {law}; {fixed}"),
+        format!("{head}; {law}"),
+        format!("{head}; a terms law (its terms in run.json)"),
+    ]
+    .into_iter()
+    .find(|t| t.chars().count() <= TITLE_CHARS && !t.ends_with("; "))
+    .unwrap_or(head)
+}
+
 fn bar(quiet: bool, n: usize) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
@@ -117,15 +135,19 @@ pub fn run(a: Args) -> Result<()> {
     for w in &map.warnings {
         errln!("warning: {w}");
     }
-    let mut title = format!(
-        "safe push, {} s horizon; {}",
-        spec.push.horizon,
-        fixed_text(&spec.base, &[&spec.x.key, &spec.y.key])
-    );
-    if let Some(t) = &terms {
-        // the law that was run, not the parameters' P, D, tau
-        title.push_str(&format!("; {}", wobble::controller::torque_terms_text(t)));
-    }
+    let title = match &terms {
+        None => format!(
+            "safe push, {} s horizon; {}",
+            spec.push.horizon,
+            fixed_text(&spec.base, &[&spec.x.key, &spec.y.key])
+        ),
+        // the law that was run, not the parameters' P, D, tau it replaces
+        Some(t) => law_title(
+            spec.push.horizon,
+            &wobble::controller::torque_terms_text(t),
+            &fixed_text(&spec.base, &[&spec.x.key, &spec.y.key, "P", "D", "tau"]),
+        ),
+    };
     let meta = metadata(&map, r.case.as_ref().map(|c| c.name), secs);
     let files = write_outputs_as(&map, out.path(), &title, meta, table_format(&a.format)?)?;
     write_run(out.path(), "basin", Some(&r), &a)?;

@@ -422,7 +422,7 @@ fn basin_with_terms_refuses_an_axis_over_the_laws_keys() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("y = \"tau\": a map with a user control law cannot vary P, D or tau"),
+        err.contains("y = tau: a map with a user control law cannot vary P, D or tau"),
         "{err}"
     );
     assert_eq!(err.trim().lines().count(), 1, "{err}");
