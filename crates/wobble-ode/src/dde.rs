@@ -106,6 +106,10 @@ struct NeutralRhs<'a, S: ?Sized, H: ?Sized> {
     lag_n: usize,
     /// The step the last lag was found in ([`Solution::locate_near`]).
     hint: usize,
+    /// Whether the components of `x_tau`, `dx_tau` from `lag_n` on are NaN already (the
+    /// dense output's look-up writes only the first `lag_n`; the history and the jump map
+    /// write them all).
+    tail_nan: bool,
 }
 
 impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> NeutralRhs<'_, S, H> {
@@ -115,6 +119,7 @@ impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> NeutralRhs<'_, S, H> {
         let tl = t - self.tau;
         if interval == 0 {
             let tl = tl.min(self.t0);
+            self.tail_nan = false;
             self.history.history(tl, &mut self.x_tau, &mut self.dx_tau);
             let bad = self
                 .x_tau
@@ -135,10 +140,25 @@ impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> NeutralRhs<'_, S, H> {
             let i = hist.locate_near(tl, lo, hi, self.hint);
             self.hint = i;
             let n = self.lag_n;
-            hist.eval_step_first(i, tl, n, Some(&mut self.x_tau), Some(&mut self.dx_tau));
-            if n < self.x_tau.len() {
+            // two components (the skater's σ, φ) with DOP853: the look-up unrolled
+            let lead = if n == 2 {
+                hist.eval_lead::<2>(i, tl)
+            } else {
+                None
+            };
+            match lead {
+                Some((x, dx)) => {
+                    self.x_tau[..2].copy_from_slice(&x);
+                    self.dx_tau[..2].copy_from_slice(&dx);
+                }
+                None => {
+                    hist.eval_step_first(i, tl, n, Some(&mut self.x_tau), Some(&mut self.dx_tau))
+                }
+            }
+            if n < self.x_tau.len() && !self.tail_nan {
                 self.x_tau[n..].fill(f64::NAN);
                 self.dx_tau[n..].fill(f64::NAN);
+                self.tail_nan = true;
             }
         }
         Ok(())
@@ -196,6 +216,7 @@ impl<S: NeutralDdeSystem + ?Sized, H: History + ?Sized> StageRhs for NeutralRhs<
         // k − 1 (x0 for k = 1).
         let tl = t - self.tau;
         let first = hist.interval_start[interval - 1];
+        self.tail_nan = false;
         if interval == 1 {
             self.history
                 .history(self.t0, &mut self.lag_left, &mut self.dx_tau);
@@ -271,6 +292,7 @@ pub fn solve_neutral<S: NeutralDdeSystem + ?Sized, H: History + ?Sized>(
         lag_left: vec![0.0; dim],
         lag_n: system.lag_components().min(dim),
         hint: 0,
+        tail_nan: false,
     };
     let rate = system.stiffness_rate();
     drive(

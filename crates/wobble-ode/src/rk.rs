@@ -361,46 +361,37 @@ impl<D: Dim> Stepping for Stepper<D> {
         let kf = self.fsal * ks;
         let ynew = &self.ynew[..d];
         let dense = &mut self.dense[..m * d];
-        // LANES components side by side: each lane runs exactly the operations of its own
-        // component (the same values as one component after the other)
-        for c0 in (0..d).step_by(LANES) {
-            let w = LANES.min(d - c0);
-            // Hairer's nested form x(θ) = r1 + θ(r2 + (1−θ)(r3 + θ(r4 + (1−θ)(r5 + …)))).
-            let mut r = [[0.0_f64; LANES]; 8];
-            for l in 0..w {
-                let comp = c0 + l;
-                r[0][l] = x[comp];
-                r[1][l] = ynew[comp] - x[comp];
-                r[2][l] = h * k[comp] - r[1][l];
-                r[3][l] = r[1][l] - h * k[kf + comp] - r[2][l];
-                match self.method {
-                    Method::Dopri5 => {
-                        let mut s = 0.0;
-                        for (j, &dj) in DP5_D.iter().enumerate() {
-                            s += dj * k[j * ks + comp];
-                        }
-                        r[4][l] = h * s;
+        // Component by component, in registers: Hairer's nested form
+        // x(θ) = r1 + θ(r2 + (1−θ)(r3 + θ(r4 + (1−θ)(r5 + …)))) expanded into monomials
+        // p_0 + p_1 θ + … (θ ∈ [0, 1]) by [`monomials`], the dense degree a constant.
+        for comp in 0..d {
+            let mut r = [0.0_f64; 8];
+            r[0] = x[comp];
+            r[1] = ynew[comp] - x[comp];
+            r[2] = h * k[comp] - r[1];
+            r[3] = r[1] - h * k[kf + comp] - r[2];
+            match self.method {
+                Method::Dopri5 => {
+                    let mut s = 0.0;
+                    for (j, &dj) in DP5_D.iter().enumerate() {
+                        s += dj * k[j * ks + comp];
                     }
-                    _ => {
-                        for row in 0..DP8_D.len() {
-                            r[4 + row][l] = h * self.dense_sums[row * d + comp];
-                        }
+                    r[4] = h * s;
+                }
+                _ => {
+                    for row in 0..DP8_D.len() {
+                        r[4 + row] = h * self.dense_sums[row * d + comp];
                     }
                 }
             }
-            // Expand into monomials p_0 + p_1 θ + … (θ ∈ [0, 1]).
             let p = match m {
                 8 => monomials::<8>(&r),
                 5 => monomials::<5>(&r),
                 _ => monomials_of(&r, m),
             };
-            for l in 0..w {
-                let comp = c0 + l;
-                for (e, pe) in p.iter().enumerate().take(m) {
-                    dense[comp * m + e] = pe[l];
-                }
-                flush(&mut dense[comp * m..(comp + 1) * m], self.negligible[comp]);
-            }
+            let out = &mut dense[comp * m..(comp + 1) * m];
+            out.copy_from_slice(&p[..m]);
+            flush(out, self.negligible[comp]);
         }
         Ok(())
     }
@@ -466,37 +457,38 @@ impl<D: Dim> Stepping for Stepper<D> {
 }
 
 /// The monomial coefficients p_0 + p_1 θ + … of Hairer's nested form
-/// r1 + θ(r2 + (1−θ)(r3 + θ(r4 + …))) with `M` terms, for [`LANES`] components at once
-/// (`r[i][l]`: term i of lane l); [`monomials_of`] with `m` known at compile time (the
-/// same operations, unrolled).
+/// r1 + θ(r2 + (1−θ)(r3 + θ(r4 + …))) with `M` terms (`r[i]`: term i);
+/// [`monomials_of`] with `m` known at compile time (the same operations, unrolled, the
+/// coefficients in registers).
 #[inline]
-fn monomials<const M: usize>(r: &[[f64; LANES]; 8]) -> [[f64; LANES]; 8] {
+fn monomials<const M: usize>(r: &[f64; 8]) -> [f64; 8] {
     monomials_of(r, M)
 }
 
-/// See [`monomials`]. Each lane sees exactly the operations of the expansion of its own
-/// component.
+/// See [`monomials`]: from the innermost term out, p is multiplied by θ (a shift) or by
+/// 1 − θ (p_e − p_{e−1}) and the next term added to p_0, in place from the highest
+/// coefficient down. Each coefficient sees the operations of the expansion into a zeroed
+/// array as before — `0 + p`, `(0 − p_{e−1}) + p_e`, `0 − p` — so the values are the same
+/// bit for bit, zeros' signs included.
 #[inline(always)]
-fn monomials_of(r: &[[f64; LANES]; 8], m: usize) -> [[f64; LANES]; 8] {
-    let mut p = [[0.0_f64; LANES]; 8];
+fn monomials_of(r: &[f64; 8], m: usize) -> [f64; 8] {
+    let mut p = [0.0_f64; 8];
     p[0] = r[m - 1];
     for (deg, j) in (0..m - 1).rev().enumerate() {
-        // multiply p by θ (j even) or by 1 − θ (j odd)
-        let mut q = [[0.0_f64; LANES]; 8];
-        for e in 0..=deg {
-            for l in 0..LANES {
-                if j % 2 == 1 {
-                    q[e][l] += p[e][l];
-                    q[e + 1][l] -= p[e][l];
-                } else {
-                    q[e + 1][l] += p[e][l];
-                }
+        if j % 2 == 1 {
+            // × (1 − θ)
+            p[deg + 1] = 0.0 - p[deg];
+            for e in (1..=deg).rev() {
+                p[e] = (0.0 - p[e - 1]) + p[e];
             }
+            p[0] = (0.0 + p[0]) + r[j];
+        } else {
+            // × θ
+            for e in (0..=deg).rev() {
+                p[e + 1] = 0.0 + p[e];
+            }
+            p[0] = 0.0 + r[j];
         }
-        for l in 0..LANES {
-            q[0][l] += r[j][l];
-        }
-        p = q;
     }
     p
 }
@@ -541,14 +533,32 @@ impl Terms {
 /// `out[i] = x0[i] + Σ_t (scale · c_t) · k[j_t·ks + i]` for every component `i <
 /// out.len()` (`x0` absent: 0), each component's terms added in the order of `t` as
 /// `v += (scale · c_t) · k[…]`, so each value is rounded exactly as one component after
-/// the other (h · a_ij once per term, as before; 1 · c = c exactly); [`LANES`] components
-/// run side by side (independent chains the processor overlaps, and SIMD). `k`'s rows are
-/// `ks` long, `ks` a multiple of [`LANES`].
+/// the other (h · a_ij once per term, as before; 1 · c = c exactly); the components run
+/// side by side (independent chains the processor overlaps, and SIMD): up to 2·[`LANES`]
+/// of them all in one pass over the terms (one row of k read per term), more [`LANES`]
+/// at a time. `k`'s rows are `ks` long, `ks` a multiple of [`LANES`].
 #[inline(always)]
 fn combine(k: &[f64], ks: usize, x0: Option<&[f64]>, scale: f64, t: &Terms, out: &mut [f64]) {
     let d = out.len();
     debug_assert!(ks.is_multiple_of(LANES) && d <= ks);
     let (c, js) = (&t.c[..t.n], &t.j[..t.n]);
+    if d <= 2 * LANES {
+        // a short state (the skater's 5 or 6 components): every component in one pass
+        // over the terms, one row of k a term
+        let mut acc = [0.0_f64; 2 * LANES];
+        if let Some(x0) = x0 {
+            acc[..d].copy_from_slice(&x0[..d]);
+        }
+        for (&ct, &j) in c.iter().zip(js) {
+            let ct = scale * ct;
+            let kr = &k[j * ks..j * ks + d];
+            for l in 0..d {
+                acc[l] += ct * kr[l];
+            }
+        }
+        out.copy_from_slice(&acc[..d]);
+        return;
+    }
     for c0 in (0..d).step_by(LANES) {
         let mut acc = [0.0_f64; LANES];
         if let Some(x0) = x0 {
@@ -657,6 +667,7 @@ pub(crate) fn drive<R: StageRhs>(
     let method = opts.method.resolve(stiffness, scale);
     let dir = if t_end > t0 { 1.0 } else { -1.0 };
     let mut sol = Solution::new(method, dim, dir, t0, x0);
+    sol.reserve(expected_steps(breaks, t0, t_end, opts));
     if breaks.is_delay() {
         sol.concept = Some(opts.solution);
     }
@@ -689,6 +700,25 @@ pub(crate) fn drive<R: StageRhs>(
         }
     };
     result.map(|()| sol)
+}
+
+/// The most steps a run reserves room for up front ([`expected_steps`]); a longer run
+/// grows its vectors as it goes.
+const RESERVED_STEPS_MAX: usize = 4096;
+
+/// How many steps to reserve the solution's room for: a delay equation's steps end on
+/// every breakpoint, so it takes at least one step per breakpoint interval; an ODE at
+/// least a few dozen. At most [`RESERVED_STEPS_MAX`] and the stored-step limit.
+fn expected_steps(breaks: Breaks<'_>, t0: f64, t_end: f64, opts: &Options) -> usize {
+    let by_breaks = match breaks {
+        Breaks::None => 0.0,
+        Breaks::Uniform(tau) => ((t_end - t0).abs() / tau).ceil() + 1.0,
+        Breaks::List { times, .. } => times.len() as f64 + 1.0,
+    };
+    // `as` saturates (a NaN gives 0)
+    (by_breaks.max(64.0) as usize)
+        .min(RESERVED_STEPS_MAX)
+        .min(opts.max_stored_steps)
 }
 
 /// What [`run`] is given besides the stepper, the right-hand side and the state.
@@ -1003,6 +1033,86 @@ fn run<R: StageRhs, S: Stepping>(
         } else {
             sol.stats.rejected += 1;
             h = st.h_after_reject(h, err, opts);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{monomials, monomials_of};
+
+    /// Hairer's nested form r1 + θ(r2 + (1−θ)(r3 + θ(r4 + …))) of `m` terms, evaluated
+    /// as written (from the innermost term out).
+    fn nested(r: &[f64; 8], m: usize, th: f64) -> f64 {
+        let mut v = r[m - 1];
+        for j in (0..m - 1).rev() {
+            let f = if j % 2 == 1 { 1.0 - th } else { th };
+            v = r[j] + f * v;
+        }
+        v
+    }
+
+    /// The expansion as it was before it ran in place (into a zeroed array per factor):
+    /// the reference of the bit-for-bit claim.
+    fn expanded_into_zeros(r: &[f64; 8], m: usize) -> [f64; 8] {
+        let mut p = [0.0_f64; 8];
+        p[0] = r[m - 1];
+        for (deg, j) in (0..m - 1).rev().enumerate() {
+            let mut q = [0.0_f64; 8];
+            for e in 0..=deg {
+                if j % 2 == 1 {
+                    q[e] += p[e];
+                    q[e + 1] -= p[e];
+                } else {
+                    q[e + 1] += p[e];
+                }
+            }
+            q[0] += r[j];
+            p = q;
+        }
+        p
+    }
+
+    fn terms(seed: u64) -> [f64; 8] {
+        // a small LCG: values of both signs over several magnitudes, some ±0
+        let mut s = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        std::array::from_fn(|_| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (s >> 11) as f64 / (1u64 << 53) as f64;
+            match s % 7 {
+                0 => 0.0,
+                1 => -0.0,
+                _ => (u - 0.5) * 10f64.powi((s % 5) as i32 - 2),
+            }
+        })
+    }
+
+    #[test]
+    fn monomials_are_the_nested_form_and_the_former_expansion_bit_for_bit() {
+        for seed in 0..500 {
+            let r = terms(seed);
+            for (m, p) in [(8, monomials::<8>(&r)), (5, monomials::<5>(&r))] {
+                let old = expanded_into_zeros(&r, m);
+                for e in 0..m {
+                    assert_eq!(p[e].to_bits(), old[e].to_bits(), "seed {seed} m {m} e {e}");
+                }
+                assert_eq!(monomials_of(&r, m)[..m], p[..m]);
+                // the polynomial is the nested form: at θ ∈ [0, 1] the two differ by
+                // rounding only, on monomial coefficients at most 2^(m−1) Σ|r| in size
+                let scale: f64 = r.iter().take(m).map(|v| v.abs()).sum();
+                for th in [0.0, 0.15, 0.5, 0.7, 0.95, 1.0] {
+                    let horner = p[..m].iter().rev().fold(0.0, |v, &c| v * th + c);
+                    let want = nested(&r, m, th);
+                    assert!(
+                        (horner - want).abs() <= 1e-13 * scale.max(1e-300),
+                        "seed {seed} m {m} θ {th}: {horner} vs {want}"
+                    );
+                }
+            }
         }
     }
 }

@@ -112,6 +112,15 @@ impl Solution {
         &self.jumps
     }
 
+    /// Room for `steps` more accepted steps, so that a run of about as many steps does
+    /// not copy its growing vectors (a capacity only: nothing of the solution changes).
+    pub(crate) fn reserve(&mut self, steps: usize) {
+        self.seg_h.reserve(steps);
+        self.t.reserve(steps);
+        self.x.reserve(steps * self.dim);
+        self.coef.reserve(steps * self.dim * self.ncoef);
+    }
+
     pub(crate) fn push_step(&mut self, h: f64, coef: &[f64], t_new: f64, x_new: &[f64]) {
         self.seg_h.push(h);
         self.coef.extend_from_slice(coef);
@@ -335,6 +344,44 @@ impl Solution {
             5 => horner_side_by_side::<5>(c, n, th, h, x, dx),
             _ => horner_one_by_one(c, m, th, h, x, dx),
         }
+    }
+
+    /// Value and derivative of the first `N` components of step `i`'s dense output at `t`,
+    /// for DOP853's 8 coefficients (`None` for another method, or `N` > dim): the delay
+    /// solver's look-up of the few components a lag reads (the skater's σ, φ), with the
+    /// trip counts known at compile time. The same operations as
+    /// [`eval_step_first`](Solution::eval_step_first) (its [`horner_few`]), so the same values.
+    #[inline]
+    pub(crate) fn eval_lead<const N: usize>(
+        &self,
+        i: usize,
+        t: f64,
+    ) -> Option<([f64; N], [f64; N])> {
+        const M: usize = 8;
+        if self.ncoef != M || N > self.dim {
+            return None;
+        }
+        let h = self.seg_h[i];
+        let th = (t - self.t[i]) / h;
+        let inv_h = 1.0 / h;
+        let base = i * M * self.dim;
+        let c = &self.coef[base..base + N * M];
+        let weight: [f64; M] = std::array::from_fn(|j| (j + 1) as f64);
+        let (mut x, mut dx) = ([0.0; N], [0.0; N]);
+        for k in 0..N {
+            let cs = &c[k * M..(k + 1) * M];
+            let mut v = 0.0_f64;
+            for j in (0..M).rev() {
+                v = v * th + cs[j];
+            }
+            x[k] = v;
+            let mut u = 0.0_f64;
+            for j in (0..M - 1).rev() {
+                u = u * th + weight[j] * cs[j + 1];
+            }
+            dx[k] = u * inv_h;
+        }
+        Some((x, dx))
     }
 
     /// The time the run stopped because it settled ([`crate::Options::settle`]), if it did.

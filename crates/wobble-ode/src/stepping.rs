@@ -186,11 +186,24 @@ pub(crate) fn flush_each(values: &mut [f64], tiny: &[f64]) {
 }
 
 /// `Err(NonFiniteDerivative)` naming the first NaN or infinite component of `dx = f(t, ·)`.
+/// Inlined into every stage (the stepper's dimension known there): the finite case is
+/// one pass without a branch per component, the error's search out of line.
+#[inline(always)]
 pub(crate) fn check_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
-    match dx.iter().position(|v| !v.is_finite()) {
-        Some(component) => Err(Error::NonFiniteDerivative { t, component }),
-        None => Ok(()),
+    // x − x is 0 for a finite x and NaN for NaN and ±∞, so the sum is finite iff all are
+    let sum = dx.iter().fold(0.0, |s, &v| s + (v - v));
+    if sum == 0.0 {
+        Ok(())
+    } else {
+        non_finite_dx(t, dx)
     }
+}
+
+#[cold]
+#[inline(never)]
+fn non_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
+    let component = dx.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    Err(Error::NonFiniteDerivative { t, component })
 }
 
 /// Hairer's initial step size (`hinit` of dopri5.f / dop853.f) for a method whose error
