@@ -8,11 +8,11 @@ use crate::params::Params;
 use std::sync::Arc;
 
 /// Planar kinematics shared by the constant-speed models: Ẋ, Ẏ, ψ̇ of (2.2.9c–e) and
-/// (3.1.18c–e), with the board tilt β (= φ in §2.2). The erratum of (2.2.9d)/(3.2.3d),
-/// `Ẏ/h = α_V(sin ψ − θ_a sin β cos ψ)`, is applied.
+/// (3.1.18c–e), from `sb` = sin β of the board tilt β (= φ in §2.2; the caller has it
+/// from σ̇'s terms, so it is computed once per right-hand side). The erratum of
+/// (2.2.9d)/(3.2.3d), `Ẏ/h = α_V(sin ψ − θ_a sin β cos ψ)`, is applied.
 #[inline]
-fn planar(c: &Coeffs, beta: f64, psi: f64, dx: &mut [f64]) {
-    let sb = beta.sin();
+fn planar(c: &Coeffs, sb: f64, psi: f64, dx: &mut [f64]) {
     let (sp, cp) = psi.sin_cos();
     dx[2] = c.V * (cp + c.theta_a * sb * sp);
     dx[3] = c.V * (sp - c.theta_a * sb * cp);
@@ -37,8 +37,13 @@ impl ConstantSpeed {
     /// σ̇ of (2.2.9a).
     #[inline]
     pub fn sigma_dot(&self, phi: f64, sigma: f64) -> f64 {
+        self.sigma_dot_at(phi, phi.sin_cos(), sigma)
+    }
+
+    /// [`ConstantSpeed::sigma_dot`] from sin φ and cos φ, `(s, co)`, already at hand.
+    #[inline]
+    fn sigma_dot_at(&self, phi: f64, (s, co): (f64, f64), sigma: f64) -> f64 {
         let c = &self.c;
-        let (s, co) = phi.sin_cos();
         c.alpha_g2 * s - c.alpha_st2 * c.spring.torque(phi)
             + 0.5 * c.alpha_V * c.alpha_V * c.theta_h * (c.theta_h * s * s - 1.0) * 2.0 * s * co
             - c.alpha_V * c.theta_a * co * co * sigma
@@ -59,9 +64,10 @@ impl EquationsOfMotion for ConstantSpeed {
         dx: &mut [f64],
     ) -> Result<(), ModelError> {
         let (sigma, phi, psi) = (x[0], x[1], x[4]);
-        dx[0] = self.sigma_dot(phi, sigma);
+        let sc = phi.sin_cos();
+        dx[0] = self.sigma_dot_at(phi, sc, sigma);
         dx[1] = sigma;
-        planar(&self.c, phi, psi, dx);
+        planar(&self.c, sc.0, psi, dx);
         Ok(())
     }
 
@@ -144,6 +150,10 @@ pub struct Controlled {
     /// Whether the law is the thesis's (one fixed delay or separate ones, no limits): then
     /// the torque is computed by (3.4.1)'s products as written, bit for bit.
     pub(crate) plain: bool,
+    /// Whether the torque is (3.4.1) through the one delay τ on the undamped board, with
+    /// neither limits nor a user law (the thesis's delayed skater, E.1 … E.4): the first
+    /// case [`Controlled::m_c`] tries, before the others' conditions.
+    pub(crate) one_delay_pd: bool,
     /// A user law ([`crate::controller::Controller`], [`Controlled::with_law`]) that replaces
     /// the built-in one: its lags (ascending, 0 the present) and which of them the solver
     /// delays (the positive ones, in `lag` blocks in this order).
@@ -203,6 +213,10 @@ impl Controlled {
                     .into(),
             }));
         }
+        let one_delay_pd = matches!(controller, TorqueSource::DelayedPd)
+            && plain
+            && delays.is_none()
+            && params.c_t == 0.0;
         Ok(Controlled {
             c: Coeffs::new(params),
             p: params.P / params.s_t,
@@ -213,6 +227,7 @@ impl Controlled {
             controller,
             law,
             plain,
+            one_delay_pd,
             user: None,
         })
     }
@@ -285,6 +300,7 @@ impl Controlled {
             ));
         }
         m.user = Some(Box::new(UserLaw { law, lags, neutral }));
+        m.one_delay_pd = false;
         Ok(m)
     }
 
@@ -546,14 +562,13 @@ impl Controlled {
     #[inline]
     fn f0_f1(&self, phi: f64, m_c: f64) -> (f64, f64, f64) {
         let beta = self.c.spring.tilt(m_c);
-        let (f0, f1) = self.f0_f1_at(phi, beta, m_c);
-        (f0, f1, beta)
+        self.f0_f1_at(phi, beta, m_c)
     }
 
     /// F₀ and F₁ of (3.1.18a) at skater tilt φ, board tilt β and control m_c (independent
-    /// of each other on the damped board).
+    /// of each other on the damped board), and sin β (for [`planar`]).
     #[inline]
-    fn f0_f1_at(&self, phi: f64, beta: f64, m_c: f64) -> (f64, f64) {
+    fn f0_f1_at(&self, phi: f64, beta: f64, m_c: f64) -> (f64, f64, f64) {
         let c = &self.c;
         let (sb, cb) = beta.sin_cos();
         let (s, co) = phi.sin_cos();
@@ -563,18 +578,22 @@ impl Controlled {
             + c.alpha_g2 * s
             - c.alpha_st2 * m_c;
         let f1 = -c.alpha_V * c.theta_a * co * cb;
-        (f0, f1)
+        (f0, f1, sb)
     }
 
     /// The dimensionless control torque m_c = M_c/s_t (3.1.14) and its rate (3.1.17)'s
     /// ṁ_c, for the explicit controllers; `None` for the PD controller, whose ṁ_c needs σ̇.
     /// With damped trucks the rigid connection transmits m_c = S(φ) + ε σ.
+    #[inline]
     fn m_c(
         &self,
         t: f64,
         x: &[f64],
         lag: Option<Lag<'_>>,
     ) -> Result<(f64, Option<f64>), ModelError> {
+        if self.one_delay_pd {
+            return self.one_delay_torque(lag);
+        }
         let (sigma, phi) = (x[0], x[1]);
         if let Some(u) = &self.user {
             let (m, dm) = self.user_torque(u, t, x, lag)?;
@@ -633,14 +652,7 @@ impl Controlled {
                     Some(self.p * lp[0] + self.d * dld[0]),
                 )
             }
-            TorqueSource::DelayedPd => {
-                let lag = lag.ok_or(ModelError::MissingLag)?;
-                let (sig_t, phi_t, dsig_t) = (lag.x[0], lag.x[1], lag.dx[0]);
-                (
-                    self.p * phi_t + self.d * sig_t,
-                    Some(self.p * sig_t + self.d * dsig_t),
-                )
-            }
+            TorqueSource::DelayedPd => return self.one_delay_torque(lag),
             TorqueSource::Prescribed(f) => {
                 let (mc, dmc) = f(t);
                 if !mc.is_finite() || !dmc.is_finite() {
@@ -652,6 +664,18 @@ impl Controlled {
                 (mc / self.c.s_t, Some(dmc / self.c.s_t))
             }
         })
+    }
+
+    /// m_c = p φ(t − τ) + d σ(t − τ) (3.4.1) and its rate p σ(t − τ) + d σ̇(t − τ), the
+    /// neutral term.
+    #[inline]
+    fn one_delay_torque(&self, lag: Option<Lag<'_>>) -> Result<(f64, Option<f64>), ModelError> {
+        let lag = lag.ok_or(ModelError::MissingLag)?;
+        let (sig_t, phi_t, dsig_t) = (lag.x[0], lag.x[1], lag.dx[0]);
+        Ok((
+            self.p * phi_t + self.d * sig_t,
+            Some(self.p * sig_t + self.d * dsig_t),
+        ))
     }
 
     /// B(φ, σ) of (3.3.6), the coefficient of σ̇ in the PD skater's implicit equation.
@@ -758,10 +782,10 @@ impl EquationsOfMotion for Controlled {
             } else {
                 (phi, sigma) // rigid: β = φ
             };
-            let (f0, f1) = self.f0_f1_at(phi, beta, m);
+            let (f0, f1, sb) = self.f0_f1_at(phi, beta, m);
             dx[0] = f0 + f1 * nu;
             dx[1] = sigma;
-            planar(&self.c, beta, psi, dx);
+            planar(&self.c, sb, psi, dx);
             if self.board_is_state() {
                 dx[5] = nu;
             }
@@ -770,7 +794,7 @@ impl EquationsOfMotion for Controlled {
         if self.extra() > 0 {
             self.kernel_torque(x, lag, Some(&mut dx[5..]))?;
         }
-        let (f0, f1, beta) = self.f0_f1(phi, m);
+        let (f0, f1, sb) = self.f0_f1(phi, m);
         let dtilt = self.c.spring.tilt_derivative(m);
         dx[0] = match dm {
             // ν = dβ/dm · ṁ_c
@@ -790,7 +814,7 @@ impl EquationsOfMotion for Controlled {
             }
         };
         dx[1] = sigma;
-        planar(&self.c, beta, psi, dx);
+        planar(&self.c, sb, psi, dx);
         Ok(())
     }
 
