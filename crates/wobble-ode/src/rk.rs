@@ -667,7 +667,8 @@ pub(crate) fn drive<R: StageRhs>(
     let method = opts.method.resolve(stiffness, scale);
     let dir = if t_end > t0 { 1.0 } else { -1.0 };
     let mut sol = Solution::new(method, dim, dir, t0, x0);
-    sol.reserve(expected_steps(breaks, t0, t_end, opts));
+    let ncoef = method.dense_degree() + 1;
+    sol.reserve(expected_steps(breaks, t0, t_end, opts, dim, ncoef));
     if breaks.is_delay() {
         sol.concept = Some(opts.solution);
     }
@@ -702,22 +703,31 @@ pub(crate) fn drive<R: StageRhs>(
     result.map(|()| sol)
 }
 
-/// The most steps a run reserves room for up front ([`expected_steps`]); a longer run
+/// The most bytes of steps a run reserves up front ([`expected_steps`]); a longer run
 /// grows its vectors as it goes.
-const RESERVED_STEPS_MAX: usize = 4096;
+const RESERVED_BYTES_MAX: usize = 1 << 20;
 
 /// How many steps to reserve the solution's room for: a delay equation's steps end on
 /// every breakpoint, so it takes at least one step per breakpoint interval; an ODE at
-/// least a few dozen. At most [`RESERVED_STEPS_MAX`] and the stored-step limit.
-fn expected_steps(breaks: Breaks<'_>, t0: f64, t_end: f64, opts: &Options) -> usize {
+/// least a few dozen. At most [`RESERVED_BYTES_MAX`] of storage (a step of dimension
+/// `dim` holds `dim · (ncoef + 1) + 2` numbers) and the stored-step limit.
+fn expected_steps(
+    breaks: Breaks<'_>,
+    t0: f64,
+    t_end: f64,
+    opts: &Options,
+    dim: usize,
+    ncoef: usize,
+) -> usize {
     let by_breaks = match breaks {
         Breaks::None => 0.0,
         Breaks::Uniform(tau) => ((t_end - t0).abs() / tau).ceil() + 1.0,
         Breaks::List { times, .. } => times.len() as f64 + 1.0,
     };
+    let step_bytes = 8 * (dim * (ncoef + 1) + 2);
     // `as` saturates (a NaN gives 0)
     (by_breaks.max(64.0) as usize)
-        .min(RESERVED_STEPS_MAX)
+        .min(RESERVED_BYTES_MAX / step_bytes)
         .min(opts.max_stored_steps)
 }
 

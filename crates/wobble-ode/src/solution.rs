@@ -352,6 +352,7 @@ impl Solution {
     /// trip counts known at compile time. The same operations as
     /// [`eval_step_first`](Solution::eval_step_first) (its [`horner_few`]), so the same values.
     #[inline]
+    #[allow(clippy::needless_range_loop)]
     pub(crate) fn eval_lead<const N: usize>(
         &self,
         i: usize,
