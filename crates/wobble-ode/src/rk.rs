@@ -470,6 +470,8 @@ fn monomials<const M: usize>(r: &[f64; 8]) -> [f64; 8] {
 /// coefficient down. Each coefficient sees the operations of the expansion into a zeroed
 /// array as before — `0 + p`, `(0 − p_{e−1}) + p_e`, `0 − p` — so the values are the same
 /// bit for bit, zeros' signs included.
+// `p_e = (0 − p_{e−1}) + p_e` is written in the former expansion's order on purpose
+#[allow(clippy::assign_op_pattern)]
 #[inline(always)]
 fn monomials_of(r: &[f64; 8], m: usize) -> [f64; 8] {
     let mut p = [0.0_f64; 8];

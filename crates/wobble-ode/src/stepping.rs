@@ -189,6 +189,7 @@ pub(crate) fn flush_each(values: &mut [f64], tiny: &[f64]) {
 /// Inlined into every stage (the stepper's dimension known there): the finite case is
 /// one pass without a branch per component, the error's search out of line.
 #[inline(always)]
+#[allow(clippy::eq_op)] // v − v is the finiteness test
 pub(crate) fn check_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
     // x − x is 0 for a finite x and NaN for NaN and ±∞, so the sum is finite iff all are
     let sum = dx.iter().fold(0.0, |s, &v| s + (v - v));
