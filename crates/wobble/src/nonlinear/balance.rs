@@ -178,6 +178,13 @@ pub fn q_term(theta_h: f64, phi: f64) -> f64 {
     q0(theta_h, s, c)
 }
 
+/// q, q′, q″ of the speed term at sin φ = `s`, cos φ = `c` (the values
+/// [`Balance::combine`] uses).
+#[inline]
+pub(crate) fn speed_terms(th: f64, s: f64, c: f64) -> [f64; 3] {
+    [q0(th, s, c), q1(th, s, c), q2(th, s, c)]
+}
+
 #[inline]
 fn q0(th: f64, s: f64, c: f64) -> f64 {
     th * s * c * (th * s * s - 1.0)

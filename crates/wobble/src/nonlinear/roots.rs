@@ -2,8 +2,10 @@
 //!
 //! # Method
 //! 1. A fixed grid of [`GRID`] cells on [0, π/2]; sin, cos, sinh, cosh at the nodes are
-//!    tabulated once (they do not depend on the parameters), so F, F′, F″ at all nodes cost
-//!    a few multiply-adds each.
+//!    tabulated once (they do not depend on the parameters), and so, per θ_h and spring
+//!    law, are the speed term's q, q′, q″ ([`NodeTerms`]), so F, F′, F″ at all nodes cost
+//!    three multiply-adds each, computed for every node at once (a loop the compiler
+//!    vectorises) before the cells are scanned.
 //! 2. The first cell (0, φ₁] is treated in the reduced variable x = φ² with G = F/sin φ
 //!    (even, smooth, G(0) = F′(0)), split at the extremum of its Taylor polynomial
 //!    c₀ + c₁x + c₂x²; so small roots near a pitchfork, including the pair born at its
@@ -63,6 +65,89 @@ impl Balance {
     }
 }
 
+/// The terms of F, F′, F″ at every node that depend on θ_h and the spring law but not on
+/// the coefficients k_g, k_V, k_s: sin φ, cos φ, S, S′, S″ and q, q′, q″ of the speed term
+/// ([`Balance::combine`]), by column. With them F = k_g s + k_V q − k_s S at a node is the
+/// same expression on the same numbers as [`Balance::combine`], so the same value bit for
+/// bit.
+struct NodeTerms {
+    theta_h: u64,
+    spring: SpringLaw,
+    s: [f64; GRID + 1],
+    c: [f64; GRID + 1],
+    sp: [f64; GRID + 1],
+    dsp: [f64; GRID + 1],
+    d2sp: [f64; GRID + 1],
+    q0: [f64; GRID + 1],
+    q1: [f64; GRID + 1],
+    q2: [f64; GRID + 1],
+}
+
+/// F, F′, F″ at every node, by column.
+type NodeValues = [[f64; GRID + 1]; 3];
+
+impl NodeTerms {
+    fn new(theta_h: f64, spring: SpringLaw) -> Box<Self> {
+        let zero = [0.0; GRID + 1];
+        let mut t = Box::new(NodeTerms {
+            theta_h: theta_h.to_bits(),
+            spring,
+            s: zero,
+            c: zero,
+            sp: zero,
+            dsp: zero,
+            d2sp: zero,
+            q0: zero,
+            q1: zero,
+            q2: zero,
+        });
+        for (i, n) in table().iter().enumerate() {
+            let (sp, dsp, d2sp) = match spring {
+                SpringLaw::Sinh => (n.sh, n.ch, n.sh),
+                SpringLaw::Linear => (n.phi, 1.0, 0.0),
+            };
+            let [q0, q1, q2] = super::balance::speed_terms(theta_h, n.s, n.c);
+            (t.s[i], t.c[i], t.sp[i], t.dsp[i], t.d2sp[i]) = (n.s, n.c, sp, dsp, d2sp);
+            (t.q0[i], t.q1[i], t.q2[i]) = (q0, q1, q2);
+        }
+        t
+    }
+
+    /// F, F′, F″ of `bal` at every node.
+    fn values(&self, bal: &Balance, out: &mut NodeValues) {
+        let (kg, kv, ks) = (bal.k_g, bal.k_v, bal.k_s);
+        let [f, df, d2f] = out;
+        for i in 0..=GRID {
+            // the expressions of Balance::combine, term for term
+            f[i] = kg * self.s[i] + kv * self.q0[i] - ks * self.sp[i];
+            df[i] = kg * self.c[i] + kv * self.q1[i] - ks * self.dsp[i];
+            d2f[i] = -kg * self.s[i] + kv * self.q2[i] - ks * self.d2sp[i];
+        }
+    }
+}
+
+thread_local! {
+    /// The node terms of the last θ_h and spring law on this thread (a domain map asks for
+    /// one θ_h at every point).
+    static TERMS: std::cell::RefCell<Option<std::rc::Rc<NodeTerms>>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// The node terms for θ_h and the spring law of `bal`, from this thread's cache.
+fn node_terms(bal: &Balance) -> std::rc::Rc<NodeTerms> {
+    TERMS.with(|cache| {
+        let mut cache = cache.borrow_mut();
+        match cache.as_ref() {
+            Some(t) if t.theta_h == bal.theta_h.to_bits() && t.spring == bal.spring => t.clone(),
+            _ => {
+                let t: std::rc::Rc<NodeTerms> = NodeTerms::new(bal.theta_h, bal.spring).into();
+                *cache = Some(t.clone());
+                t
+            }
+        }
+    })
+}
+
 /// A root of F on (0, π/2].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Root {
@@ -80,8 +165,13 @@ pub(crate) fn brent(f: impl Fn(f64) -> f64, a: f64, b: f64, fa: f64, fb: f64) ->
 /// Every root of F in (0, π/2], ascending, each once (a tangency with multiplicity 2).
 pub(crate) fn positive_roots(bal: &Balance, out: &mut Vec<Root>) {
     out.clear();
+    first_cell(bal, out);
+    other_cells(bal, out);
+}
+
+/// The roots in the first cell (0, φ₁], in the reduced variable x = φ².
+fn first_cell(bal: &Balance, out: &mut Vec<Root>) {
     let nodes = table();
-    let tol = 64.0 * f64::EPSILON * bal.scale();
     // --- first cell, in x = φ² ---
     // G(x) = F/sin φ is even and smooth; its extremum in x (from the Taylor coefficients,
     // G ≈ c₀ + c₁x + c₂x²) splits the cell into monotone pieces, and the signs of the exact
@@ -129,11 +219,26 @@ pub(crate) fn positive_roots(bal: &Balance, out: &mut Vec<Root>) {
             });
         }
     }
-    // --- the other cells ---
+}
+
+/// The roots in the other cells (φ₁, π/2].
+fn other_cells(bal: &Balance, out: &mut Vec<Root>) {
+    let nodes = table();
+    let tol = 64.0 * f64::EPSILON * bal.scale();
     let f = |p: f64| bal.f(p);
     let df = |p: f64| bal.df(p);
     let d2f = |p: f64| bal.eval(p).d2f;
-    let mut left = bal.at_node(&nodes[1]);
+    // F, F′, F″ at every node first (bit for bit `at_node`), then the cells
+    let terms = node_terms(bal);
+    let mut values: NodeValues = [[0.0; GRID + 1]; 3];
+    terms.values(bal, &mut values);
+    let [fv, dfv, d2fv] = &values;
+    let at = |i: usize| BalanceValue {
+        f: fv[i],
+        df: dfv[i],
+        d2f: d2fv[i],
+    };
+    let mut left = at(1);
     if left.f == 0.0 {
         out.push(Root {
             phi: nodes[1].phi,
@@ -141,19 +246,22 @@ pub(crate) fn positive_roots(bal: &Balance, out: &mut Vec<Root>) {
         });
     }
     for i in 1..GRID {
-        let (a, b) = (nodes[i].phi, nodes[i + 1].phi);
-        let right = bal.at_node(&nodes[i + 1]);
-        cell(a, b, left, right, tol, &f, &df, &d2f, out);
+        let right = at(i + 1);
+        // a cell where none of F, F′, F″ changes sign between its ends has no extremum
+        // to split at and no sign change: `cell` would add nothing, so it is skipped
+        if left.f * right.f < 0.0 || left.df * right.df < 0.0 || left.d2f * right.d2f < 0.0 {
+            cell(nodes[i].phi, nodes[i + 1].phi, left, right, tol, &f, &df, &d2f, out);
+        }
         if right.f == 0.0 {
             out.push(Root {
-                phi: b,
+                phi: nodes[i + 1].phi,
                 multiplicity: if right.df.abs() <= tol { 2 } else { 1 },
             });
         }
         left = right;
     }
     // a root right at π/2 within rounding (the boundary (2.2.31))
-    let last = bal.at_node(&nodes[GRID]);
+    let last = at(GRID);
     if last.f != 0.0
         && last.f.abs() <= tol
         && !matches!(out.last(), Some(r) if r.phi >= FRAC_PI_2 - 1e-12)
@@ -233,5 +341,128 @@ fn cell(
                 multiplicity: 2,
             });
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The loop of `positive_roots` as it was before the node terms: every node through
+    /// `at_node` one by one, `cell` called on every cell.
+    fn positive_roots_by_node(bal: &Balance, out: &mut Vec<Root>) {
+        // the first cell is the same code in both
+        out.clear();
+        first_cell(bal, out);
+        let nodes = table();
+        let tol = 64.0 * f64::EPSILON * bal.scale();
+        let f = |p: f64| bal.f(p);
+        let df = |p: f64| bal.df(p);
+        let d2f = |p: f64| bal.eval(p).d2f;
+        let rest = out;
+        let mut left = bal.at_node(&nodes[1]);
+        if left.f == 0.0 {
+            rest.push(Root {
+                phi: nodes[1].phi,
+                multiplicity: 1,
+            });
+        }
+        for i in 1..GRID {
+            let (a, b) = (nodes[i].phi, nodes[i + 1].phi);
+            let right = bal.at_node(&nodes[i + 1]);
+            cell(a, b, left, right, tol, &f, &df, &d2f, rest);
+            if right.f == 0.0 {
+                rest.push(Root {
+                    phi: b,
+                    multiplicity: if right.df.abs() <= tol { 2 } else { 1 },
+                });
+            }
+            left = right;
+        }
+        let last = bal.at_node(&nodes[GRID]);
+        if last.f != 0.0
+            && last.f.abs() <= tol
+            && !matches!(rest.last(), Some(r) if r.phi >= FRAC_PI_2 - 1e-12)
+        {
+            rest.push(Root {
+                phi: FRAC_PI_2,
+                multiplicity: 1,
+            });
+        }
+    }
+
+    /// The node terms give F, F′, F″ at every node bit for bit as `at_node` does, for both
+    /// spring laws and several θ_h (the cache switching between them).
+    #[test]
+    fn node_terms_are_at_node_bit_for_bit() {
+        let nodes = table();
+        let mut values: NodeValues = [[0.0; GRID + 1]; 3];
+        for spring in [SpringLaw::Sinh, SpringLaw::Linear] {
+            for (theta_h, k_g, k_v, k_s) in [
+                (4.0, 0.9, 0.2, 1.0),
+                (4.23728, 2.7, 0.61, 1.0),
+                (0.3, -1.5, 3.0, 0.25),
+                (4.0, 1.0, 0.0, 1.0),
+            ] {
+                let bal = Balance {
+                    k_g,
+                    k_v,
+                    k_s,
+                    theta_h,
+                    spring,
+                };
+                node_terms(&bal).values(&bal, &mut values);
+                let [f, df, d2f] = &values;
+                for (i, n) in nodes.iter().enumerate() {
+                    let v = bal.at_node(n);
+                    assert_eq!(
+                        (f[i].to_bits(), df[i].to_bits(), d2f[i].to_bits()),
+                        (v.f.to_bits(), v.df.to_bits(), v.d2f.to_bits()),
+                        "node {i}, θ_h = {theta_h}, {spring:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The roots with the cells skipped where nothing changes sign are the roots of the
+    /// cell-by-cell scan, every one bit for bit with its multiplicity: on the grid of
+    /// Fig. 2.7 (ζ_g ∈ [0, 3], ζ_V ∈ [0, 1], θ_h = 4, sinh spring; 61 × 41 points, where
+    /// every domain of Table 2.2 and every boundary (2.2.28)–(2.2.31) occurs), on the
+    /// tangency ζ_g = 1 + 4ζ_V (2.2.28) itself, and with the linear spring.
+    #[test]
+    fn skipping_quiet_cells_finds_every_root_of_the_full_scan() {
+        let (mut fast, mut full) = (Vec::new(), Vec::new());
+        let mut roots = 0;
+        let mut check = |bal: Balance| {
+            positive_roots(&bal, &mut fast);
+            positive_roots_by_node(&bal, &mut full);
+            assert_eq!(fast, full, "{bal:?}");
+            roots += fast.len();
+        };
+        for spring in [SpringLaw::Sinh, SpringLaw::Linear] {
+            for j in 0..=40 {
+                for i in 0..=60 {
+                    let (zg, zv) = (3.0 * i as f64 / 60.0, j as f64 / 40.0);
+                    check(Balance {
+                        k_g: zg,
+                        k_v: zv,
+                        k_s: 1.0,
+                        theta_h: 4.0,
+                        spring,
+                    });
+                    check(Balance {
+                        k_g: 1.0 + 4.0 * zv,
+                        k_v: zv,
+                        k_s: 1.0,
+                        theta_h: 4.0,
+                        spring,
+                    });
+                }
+            }
+        }
+        // the grid has equilibria off the origin in most of its domains: the comparison
+        // is not one of empty lists
+        assert!(roots > 1000, "{roots} roots in all");
     }
 }
