@@ -104,12 +104,17 @@ impl TableFormat {
 /// The Zstandard level of every page (speed against size: 3 is zstd's default).
 const ZSTD_LEVEL: i32 = 3;
 
-/// Whether a column has at most 1/8 as many distinct values as rows (then a dictionary).
+/// Whether a column has at most 1/8 as many distinct values (bit patterns) as rows (then
+/// a dictionary). Counted in one pass, stopping as soon as the count passes the limit (it
+/// only grows): the answer of sorting and counting every value, without the sort.
 fn few_distinct(v: &[f64]) -> bool {
-    let mut bits: Vec<u64> = v.iter().map(|x| x.to_bits()).collect();
-    bits.sort_unstable();
-    bits.dedup();
-    bits.len() * 8 <= v.len()
+    let mut seen = std::collections::HashSet::new();
+    for x in v {
+        if seen.insert(x.to_bits()) && seen.len() * 8 > v.len() {
+            return false;
+        }
+    }
+    true
 }
 
 fn schema(columns: &[Column]) -> Result<Type> {
@@ -132,6 +137,9 @@ fn schema(columns: &[Column]) -> Result<Type> {
         .with_fields(fields)
         .build()?)
 }
+
+/// How many distinct names of a string column share one buffer each (looked up by a scan).
+const NAMES_SHARED: usize = 16;
 
 /// The Parquet bytes of a table written into `w` (one row group).
 pub fn write_parquet_to<W: std::io::Write + Send>(w: W, columns: &[Column]) -> Result<()> {
@@ -180,7 +188,23 @@ pub fn write_parquet_to<W: std::io::Write + Send>(w: W, columns: &[Column]) -> R
                     .write_batch(&vals, Some(&def), None)?;
             }
             Values::Str(v) => {
-                let vals: Vec<ByteArray> = v.iter().map(|s| ByteArray::from(s.as_str())).collect();
+                // one buffer per distinct name (a column holds a handful: verdicts,
+                // status), shared by its rows, instead of a copy per row; past
+                // NAMES_SHARED distinct names each further one is copied
+                let mut names: Vec<(&str, ByteArray)> = Vec::new();
+                let vals: Vec<ByteArray> = v
+                    .iter()
+                    .map(|s| match names.iter().find(|(n, _)| *n == s.as_str()) {
+                        Some((_, b)) => b.clone(),
+                        None => {
+                            let b = ByteArray::from(s.as_str());
+                            if names.len() < NAMES_SHARED {
+                                names.push((s.as_str(), b.clone()));
+                            }
+                            b
+                        }
+                    })
+                    .collect();
                 cw.typed::<ByteArrayType>().write_batch(&vals, None, None)?;
             }
         }
@@ -389,6 +413,55 @@ mod tests {
             .to_string()
             .contains("column b has 0 values"));
         assert!(!bad.exists());
+    }
+
+    /// The one-pass count with its early stop gives the answer of the definition (sort the
+    /// bit patterns, count the distinct ones, compare 8 × that with the rows) on columns
+    /// on either side of the limit and exactly at it, with NaN, −0 and +0 (distinct bit
+    /// patterns) among the values.
+    #[test]
+    fn few_distinct_is_the_sorted_count() {
+        let by_sorting = |v: &[f64]| {
+            let mut bits: Vec<u64> = v.iter().map(|x| x.to_bits()).collect();
+            bits.sort_unstable();
+            bits.dedup();
+            bits.len() * 8 <= v.len()
+        };
+        let mut columns: Vec<Vec<f64>> = vec![Vec::new(), vec![f64::NAN; 9], vec![0.0, -0.0]];
+        for distinct in [1usize, 7, 8, 9, 40] {
+            for n in [64usize, 65, 71, 72, 320] {
+                // an axis: `distinct` values repeated over n rows
+                columns.push((0..n).map(|k| (k % distinct) as f64 * 0.1).collect());
+                // the same with a NaN and a −0 in it
+                let mut v: Vec<f64> = (0..n).map(|k| (k % distinct) as f64).collect();
+                v[0] = f64::NAN;
+                v[n / 2] = -0.0;
+                columns.push(v);
+            }
+        }
+        // all distinct (abscissae): the early stop
+        columns.push((0..1000).map(|k| 1.0 / (k as f64 + 1.0)).collect());
+        let mut both = [0, 0];
+        for v in &columns {
+            let want = by_sorting(v);
+            assert_eq!(few_distinct(v), want, "{} values", v.len());
+            both[usize::from(want)] += 1;
+        }
+        assert!(both[0] > 0 && both[1] > 0, "{both:?}");
+    }
+
+    /// A name column with more distinct names than share a buffer (NAMES_SHARED) round-trips
+    /// name for name, in order.
+    #[test]
+    fn many_distinct_names_round_trip() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("names.parquet");
+        let names: Vec<String> = (0..200)
+            .map(|k| format!("name-{}", (k * 37) % (3 * NAMES_SHARED)))
+            .collect();
+        let cols = vec![Column::str("status", names)];
+        write_parquet(&path, &cols).unwrap();
+        assert_eq!(read_parquet(&path).unwrap(), cols);
     }
 
     /// A table of numbers and words: numeric columns become f64, mixed ones their CSV text.

@@ -22,23 +22,36 @@ fn criticality(c: Criticality) -> &'static str {
 pub fn orbits(ctx: &Ctx) -> Result<Vec<Section>> {
     let e4 = cases::get("E.4")?;
     let opts = ContinuationOptions::default();
-    // the brute-force check: E.4 simulated until it settles
-    let sim = simulate(
-        e4.model,
-        &e4.params,
-        &SimOptions::default().t_end(60.0).rtol(1e-10).atol(1e-12),
-        HistoryKind::StraightLine,
-    )?;
+    let params = [
+        (ContinuationParameter::P, 50.0, 66.0),
+        (ContinuationParameter::V, 1.5, 2.6),
+    ];
+    // the brute-force check (E.4 simulated until it settles) and the two continuations are
+    // independent, each a chain of steps: run side by side, not one after the other
+    let (sim, continued) = wobble::executor::join(
+        || {
+            simulate(
+                e4.model,
+                &e4.params,
+                &SimOptions::default().t_end(60.0).rtol(1e-10).atol(1e-12),
+                HistoryKind::StraightLine,
+            )
+        },
+        || {
+            wobble::executor::map(params.len(), &|k| {
+                let (param, from, to) = params[k];
+                continue_orbits(&e4.params, param, from, to, &opts)
+            })
+        },
+    );
+    let sim = sim?;
     let sim_amp = match sim.outcome() {
         Outcome::LimitCycle { amplitude } => Some(amplitude),
         _ => None,
     };
     let mut out = Vec::new();
-    for (param, from, to) in [
-        (ContinuationParameter::P, 50.0, 66.0),
-        (ContinuationParameter::V, 1.5, 2.6),
-    ] {
-        let c = continue_orbits(&e4.params, param, from, to, &opts)?;
+    for ((param, _, _), c) in params.into_iter().zip(continued) {
+        let c = c?;
         let base = param.value(&e4.params);
         let at = orbit_at(&c, &e4.params, base, &opts.orbit);
         let key = param.key();
@@ -94,19 +107,19 @@ pub fn orbits(ctx: &Ctx) -> Result<Vec<Section>> {
 }
 
 /// Safe-perturbation map over speed and reflex time, and the wobble amplitude of E.4
-/// against V in forward and backward sweeps (brute-force simulation).
+/// against V in forward and backward sweeps (brute-force simulation); the two are
+/// independent, so they run side by side.
 pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
-    use crate::{amplitude, basin};
-    use wobble::amplitude::{amplitude_sweep, AmplitudeOptions};
+    let (push, amplitude) = wobble::executor::join(|| safe_push(ctx), || wobble_amplitude(ctx));
+    Ok(vec![push?, amplitude?])
+}
+
+/// Safe-perturbation map over speed and reflex time (gains of case E.1).
+fn safe_push(ctx: &Ctx) -> Result<Section> {
+    use crate::basin;
     use wobble::basin::{basin_map, BasinOptions};
     use wobble::sweep::SweepAxis;
     let quiet = |_: usize, _: usize| {};
-    let _rel = |p: &std::path::Path| {
-        p.strip_prefix(ctx.dir)
-            .map(|r| r.display().to_string())
-            .unwrap_or_default()
-    };
-    let mut out = Vec::new();
     // safe push over (V, τ), case E.1's gains
     let e1 = cases::get("E.1")?;
     let (nx, ny) = if ctx.quick { (16, 12) } else { (80, 64) };
@@ -128,7 +141,7 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
         meta,
         super::DATA_FORMAT,
     )?;
-    out.push(Section {
+    Ok(Section {
         id: "Beyond: safe push".into(),
         title: "the largest push σ(0) a rider survives for 20 s, over speed V and reflex time τ".into(),
         text: vec![format!(
@@ -137,8 +150,15 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
         figures: relative(&files, ctx.dir, "png"),
         data: relative(&files, ctx.dir, super::DATA_FORMAT.ext()),
         ..Default::default()
-    });
-    // wobble amplitude of E.4 against V, forward and backward
+    })
+}
+
+/// The wobble amplitude of E.4 against V, forward and backward.
+fn wobble_amplitude(ctx: &Ctx) -> Result<Section> {
+    use crate::amplitude;
+    use wobble::amplitude::{amplitude_sweep, AmplitudeOptions};
+    use wobble::sweep::SweepAxis;
+    let quiet = |_: usize, _: usize| {};
     let e4 = cases::get("E.4")?;
     let n = if ctx.quick { 12 } else { 40 };
     let aspec = AmplitudeOptions::new(e4.model, e4.params, SweepAxis::new("V", 1.5, 3.0, n)?)?;
@@ -152,13 +172,12 @@ pub fn basins(ctx: &Ctx) -> Result<Vec<Section>> {
         "wobble amplitude of case E.4 against V (forward and backward)",
         meta,
     )?;
-    out.push(Section {
+    Ok(Section {
         id: "Beyond: wobble amplitude".into(),
         title: "the steady oscillation of φ against V by simulation, forward and backward sweeps".into(),
         text: vec!["Each run continues from the previous run's final state (its last τ seconds as history), so hysteresis would show as a gap between the sweeps. The onset at the Hopf speed is soft (amplitude ∝ √distance, as the orbit continuation finds), the end is hard: a little beyond, the wobble becomes a fall.".into()],
         figures: relative(&files, ctx.dir, "png"),
         data: relative(&files, ctx.dir, "csv"),
         ..Default::default()
-    });
-    Ok(out)
+    })
 }
