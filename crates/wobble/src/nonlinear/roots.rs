@@ -3,9 +3,8 @@
 //! # Method
 //! 1. A fixed grid of [`GRID`] cells on [0, π/2]; sin, cos, sinh, cosh at the nodes are
 //!    tabulated once (they do not depend on the parameters), and so, per θ_h and spring
-//!    law, are the speed term's q, q′, q″ ([`NodeTerms`]), so F, F′, F″ at all nodes cost
-//!    three multiply-adds each, computed for every node at once (a loop the compiler
-//!    vectorises) before the cells are scanned.
+//!    law, are the speed term's q, q′, q″ (`NodeTerms`), so F, F′, F″ at a node cost
+//!    three multiply-adds each.
 //! 2. The first cell (0, φ₁] is treated in the reduced variable x = φ² with G = F/sin φ
 //!    (even, smooth, G(0) = F′(0)), split at the extremum of its Taylor polynomial
 //!    c₀ + c₁x + c₂x²; so small roots near a pitchfork, including the pair born at its
@@ -83,9 +82,6 @@ struct NodeTerms {
     q2: [f64; GRID + 1],
 }
 
-/// F, F′, F″ at every node, by column.
-type NodeValues = [[f64; GRID + 1]; 3];
-
 impl NodeTerms {
     fn new(theta_h: f64, spring: SpringLaw) -> Box<Self> {
         let zero = [0.0; GRID + 1];
@@ -113,15 +109,15 @@ impl NodeTerms {
         t
     }
 
-    /// F, F′, F″ of `bal` at every node.
-    fn values(&self, bal: &Balance, out: &mut NodeValues) {
+    /// F, F′, F″ of `bal` at node `i`: the expressions of [`Balance::combine`], term for
+    /// term.
+    #[inline]
+    fn value(&self, bal: &Balance, i: usize) -> BalanceValue {
         let (kg, kv, ks) = (bal.k_g, bal.k_v, bal.k_s);
-        let [f, df, d2f] = out;
-        for i in 0..=GRID {
-            // the expressions of Balance::combine, term for term
-            f[i] = kg * self.s[i] + kv * self.q0[i] - ks * self.sp[i];
-            df[i] = kg * self.c[i] + kv * self.q1[i] - ks * self.dsp[i];
-            d2f[i] = -kg * self.s[i] + kv * self.q2[i] - ks * self.d2sp[i];
+        BalanceValue {
+            f: kg * self.s[i] + kv * self.q0[i] - ks * self.sp[i],
+            df: kg * self.c[i] + kv * self.q1[i] - ks * self.dsp[i],
+            d2f: -kg * self.s[i] + kv * self.q2[i] - ks * self.d2sp[i],
         }
     }
 }
@@ -228,16 +224,9 @@ fn other_cells(bal: &Balance, out: &mut Vec<Root>) {
     let f = |p: f64| bal.f(p);
     let df = |p: f64| bal.df(p);
     let d2f = |p: f64| bal.eval(p).d2f;
-    // F, F′, F″ at every node first (bit for bit `at_node`), then the cells
+    // F, F′, F″ at the nodes from the node terms (bit for bit `at_node`)
     let terms = node_terms(bal);
-    let mut values: NodeValues = [[0.0; GRID + 1]; 3];
-    terms.values(bal, &mut values);
-    let [fv, dfv, d2fv] = &values;
-    let at = |i: usize| BalanceValue {
-        f: fv[i],
-        df: dfv[i],
-        d2f: d2fv[i],
-    };
+    let at = |i: usize| terms.value(bal, i);
     let mut left = at(1);
     if left.f == 0.0 {
         out.push(Root {
@@ -250,7 +239,17 @@ fn other_cells(bal: &Balance, out: &mut Vec<Root>) {
         // a cell where none of F, F′, F″ changes sign between its ends has no extremum
         // to split at and no sign change: `cell` would add nothing, so it is skipped
         if left.f * right.f < 0.0 || left.df * right.df < 0.0 || left.d2f * right.d2f < 0.0 {
-            cell(nodes[i].phi, nodes[i + 1].phi, left, right, tol, &f, &df, &d2f, out);
+            cell(
+                nodes[i].phi,
+                nodes[i + 1].phi,
+                left,
+                right,
+                tol,
+                &f,
+                &df,
+                &d2f,
+                out,
+            );
         }
         if right.f == 0.0 {
             out.push(Root {
@@ -396,7 +395,7 @@ mod tests {
     #[test]
     fn node_terms_are_at_node_bit_for_bit() {
         let nodes = table();
-        let mut values: NodeValues = [[0.0; GRID + 1]; 3];
+
         for spring in [SpringLaw::Sinh, SpringLaw::Linear] {
             for (theta_h, k_g, k_v, k_s) in [
                 (4.0, 0.9, 0.2, 1.0),
@@ -411,12 +410,11 @@ mod tests {
                     theta_h,
                     spring,
                 };
-                node_terms(&bal).values(&bal, &mut values);
-                let [f, df, d2f] = &values;
+                let terms = node_terms(&bal);
                 for (i, n) in nodes.iter().enumerate() {
-                    let v = bal.at_node(n);
+                    let (v, w) = (bal.at_node(n), terms.value(&bal, i));
                     assert_eq!(
-                        (f[i].to_bits(), df[i].to_bits(), d2f[i].to_bits()),
+                        (w.f.to_bits(), w.df.to_bits(), w.d2f.to_bits()),
                         (v.f.to_bits(), v.df.to_bits(), v.d2f.to_bits()),
                         "node {i}, θ_h = {theta_h}, {spring:?}"
                     );
