@@ -366,6 +366,8 @@ mod tests {
             "y": {"key": "D", "min": -10.0, "max": 250.0, "points": 17},
             "current": {"x": spec.base.P, "y": spec.base.D},
             "computed": ["P", "D", "verdict", "abscissa", "unstable"],
+            // always present in the explorer's chart (empty without torque limits)
+            "notes": g.notes(),
             "verdict_codes": VERDICT_CODES,
             "verdict": g.cells.iter().map(|x| code(x.verdict)).collect::<Vec<_>>(),
             "unstable": g.cells.iter().map(|x| x.unstable).collect::<Vec<_>>(),
