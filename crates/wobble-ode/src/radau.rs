@@ -251,8 +251,8 @@ impl Radau {
     }
 
     /// `f(t, tmp)` into `out`; a non-finite value is reported with its component.
-    fn eval<R: StageRhs + ?Sized>(
-        rhs: &mut R,
+    fn eval(
+        rhs: &mut dyn StageRhs,
         nfev: &mut usize,
         hist: &Solution,
         interval: usize,
@@ -267,9 +267,9 @@ impl Radau {
 
     /// `∂f/∂x` at `(t, x)`: the system's own if it offers one, else forward differences
     /// with radau5's increments `δ_j = √(ε · max(1e-5, |x_j|))`.
-    fn jacobian<R: StageRhs + ?Sized>(
+    fn jacobian(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -359,9 +359,9 @@ impl Radau {
     }
 
     /// The simplified Newton iteration for the stage increments `z`.
-    fn newton<R: StageRhs + ?Sized>(
+    fn newton(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -462,9 +462,9 @@ impl Radau {
 }
 
 impl Stepping for Radau {
-    fn eval_k0<R: StageRhs + ?Sized>(
+    fn eval_k0(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -473,9 +473,9 @@ impl Stepping for Radau {
         Self::eval(rhs, &mut self.nfev, hist, interval, t, x, &mut self.k0)
     }
 
-    fn initial_step<R: StageRhs + ?Sized>(
+    fn initial_step(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         t: f64,
         x: &[f64],
@@ -499,9 +499,9 @@ impl Stepping for Radau {
         )
     }
 
-    fn step<R: StageRhs + ?Sized>(
+    fn step(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -583,9 +583,9 @@ impl Stepping for Radau {
         Ok(if err.is_nan() { f64::INFINITY } else { err })
     }
 
-    fn finish<R: StageRhs + ?Sized>(
+    fn finish(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -627,9 +627,9 @@ impl Stepping for Radau {
     /// the error of `u` itself — the raw defect would be `|λ|` times too large and bring
     /// back the explicit step limit. The embedded estimate alone does not see this error:
     /// for a stiff component it is filtered by the same factor.
-    fn defect<R: StageRhs + ?Sized>(
+    fn defect(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,

@@ -102,9 +102,9 @@ impl<D: Dim> Stepper<D> {
     }
 
     /// Evaluate `f(t, x)` into stage row `row`.
-    fn eval_row<R: StageRhs + ?Sized>(
+    fn eval_row(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         row: usize,
@@ -160,9 +160,9 @@ impl<D: Dim> Stepper<D> {
     /// a constant: the Horner loops unrolled).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn defect_of<R: StageRhs + ?Sized>(
+    fn defect_of(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -218,9 +218,9 @@ impl<D: Dim> Stepper<D> {
 
 impl<D: Dim> Stepping for Stepper<D> {
     /// `f(t, x)` into the first stage (start of a step, or after a breakpoint).
-    fn eval_k0<R: StageRhs + ?Sized>(
+    fn eval_k0(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -231,9 +231,9 @@ impl<D: Dim> Stepping for Stepper<D> {
         self.eval_row(rhs, hist, interval, 0, t, false)
     }
 
-    fn initial_step<R: StageRhs + ?Sized>(
+    fn initial_step(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         t: f64,
         x: &[f64],
@@ -264,9 +264,9 @@ impl<D: Dim> Stepping for Stepper<D> {
 
     /// Attempt one step of size `h` (signed) from `(t, x)` with `k0 = f(t, x)` already in
     /// place. Leaves the new state in `ynew` and returns the scaled error norm.
-    fn step<R: StageRhs + ?Sized>(
+    fn step(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -329,9 +329,9 @@ impl<D: Dim> Stepping for Stepper<D> {
 
     /// After acceptance: FSAL stage (if not yet done), dense-output stages and the
     /// polynomial coefficients of the continuous extension in `dense`.
-    fn finish<R: StageRhs + ?Sized>(
+    fn finish(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -399,9 +399,9 @@ impl<D: Dim> Stepping for Stepper<D> {
     /// Scaled defect `|h| · ‖u′(θ) − f(t + θh, u(θ))‖` of the continuous extension `u` of the
     /// last accepted step, maximised over the method's sample points θ. Used by the delay
     /// solver, where `u′` is the stored derivative history.
-    fn defect<R: StageRhs + ?Sized>(
+    fn defect(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -751,12 +751,12 @@ struct Run<'a, 'e> {
 /// [`run`] with the explicit [`Stepper`] of dimension `dim` and tolerances `tols`
 /// (rtol, atol per component).
 #[allow(clippy::too_many_arguments)]
-fn explicit<R: StageRhs + ?Sized, D: Dim>(
+fn explicit<D: Dim>(
     dim: D,
     method: Method,
     tab: &'static Tableau,
     tols: (Vec<f64>, Vec<f64>),
-    rhs: &mut R,
+    rhs: &mut dyn StageRhs,
     sol: &mut Solution,
     x0: &[f64],
     r: &Run<'_, '_>,
@@ -775,8 +775,8 @@ fn explicit<R: StageRhs + ?Sized, D: Dim>(
 /// the stored x′ history, so that is controlled too (residual control). Returns the
 /// scaled error.
 #[allow(clippy::too_many_arguments)]
-fn attempt<R: StageRhs + ?Sized, S: Stepping>(
-    rhs: &mut R,
+fn attempt<S: Stepping>(
+    rhs: &mut dyn StageRhs,
     st: &mut S,
     sol: &Solution,
     interval: usize,
@@ -799,8 +799,8 @@ fn attempt<R: StageRhs + ?Sized, S: Stepping>(
 }
 
 #[allow(clippy::too_many_arguments)]
-fn run<R: StageRhs + ?Sized, S: Stepping>(
-    rhs: &mut R,
+fn run<S: Stepping>(
+    rhs: &mut dyn StageRhs,
     st: &mut S,
     sol: &mut Solution,
     t0: f64,

@@ -51,18 +51,18 @@ pub(crate) trait StageRhs {
 /// in [`crate::radau::Radau`]).
 pub(crate) trait Stepping {
     /// `f(t, x)` at the start of a step (or after a breakpoint).
-    fn eval_k0<R: StageRhs + ?Sized>(
+    fn eval_k0(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
         x: &[f64],
     ) -> Result<(), Error>;
     /// First step size, after `eval_k0`.
-    fn initial_step<R: StageRhs + ?Sized>(
+    fn initial_step(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         t: f64,
         x: &[f64],
@@ -70,9 +70,9 @@ pub(crate) trait Stepping {
         h_cap: f64,
     ) -> Result<f64, Error>;
     /// Attempt a step of (signed) size `h`; new state in `ynew`, returns the scaled error.
-    fn step<R: StageRhs + ?Sized>(
+    fn step(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -80,9 +80,9 @@ pub(crate) trait Stepping {
         h: f64,
     ) -> Result<f64, Error>;
     /// After acceptance: the dense coefficients (and whatever the next step needs).
-    fn finish<R: StageRhs + ?Sized>(
+    fn finish(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -90,9 +90,9 @@ pub(crate) trait Stepping {
         h: f64,
     ) -> Result<(), Error>;
     /// Scaled defect of the continuous extension, if the method controls it.
-    fn defect<R: StageRhs + ?Sized>(
+    fn defect(
         &mut self,
-        rhs: &mut R,
+        rhs: &mut dyn StageRhs,
         hist: &Solution,
         interval: usize,
         t: f64,
@@ -212,8 +212,8 @@ fn non_finite_dx(t: f64, dx: &[f64]) -> Result<(), Error> {
 /// itself if `f` is not finite at the probe's Euler point. `tmp`, `f1` are scratch of
 /// length `dim`.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn hinit<R: StageRhs + ?Sized>(
-    rhs: &mut R,
+pub(crate) fn hinit(
+    rhs: &mut dyn StageRhs,
     hist: &Solution,
     t: f64,
     x: &[f64],
