@@ -169,10 +169,16 @@ pub fn run(args: Args) -> Result<()> {
         other => outln!("stopped at t = {} s: {other:?}", fixed(sim.t_final(), 6)),
     }
     if let Some(c) = sim.solution_concept() {
-        outln!(
-            "solution: {c} ({} jumps of σ at multiples of τ)",
-            sim.solution.jumps().len()
-        );
+        // the jumps' own times: at multiples of τ, of τ_D with separate delays, of a terms
+        // law's σ delay — whichever lag is neutral
+        let jumps = sim.solution.jumps();
+        let at = match jumps {
+            [] => String::new(),
+            [a] => format!(", at t = {} s", num(a.t)),
+            [a, b] => format!(", at t = {} and {} s", num(a.t), num(b.t)),
+            [a, b, ..] => format!(", at t = {}, {}, … s", num(a.t), num(b.t)),
+        };
+        outln!("solution: {c} ({} jumps of σ{at})", jumps.len());
     }
     outln!("max |φ| = {:.6e} rad", sim.max_abs_phi());
     if let Some(e) = sim.max_energy_error() {
