@@ -201,6 +201,12 @@ fn the_chart_takes_limits_with_the_stability_reports_note() {
     };
     assert_eq!(json(&limited)["notes"], serde_json::json!([want]));
     assert!(json(&plain).get("notes").is_none());
+    // the figure says it in one line above its panel (SweepOptions::limits_label)
+    let svg = |dir: &std::path::Path| {
+        std::fs::read_to_string(dir.join("sweep_delayed-pd_P_D.svg")).unwrap()
+    };
+    assert!(svg(&limited).contains("= 3 N m (smooth): not in this linear chart"));
+    assert!(!svg(&plain).contains("not in this linear chart"));
     // a chart over the limit itself: legal, constant along it, and said so
     let out = dir.path().join("mmax");
     let o = wobble(&[

@@ -263,6 +263,10 @@ pub fn sweep_chart(spec: SweepOptions, progress: ChartProgress<'_>) -> Result<Ch
         }
         _ => {}
     }
+    // torque limits: the figure says so in one line, as the text and JSON say it in full
+    if let Some(label) = spec.limits_label() {
+        panel = panel.title(label);
+    }
     let symbol = |k: &str| {
         wobble::params::param_info(k).map_or_else(|| k.to_string(), |i| i.symbol.to_string())
     };

@@ -92,9 +92,48 @@ impl SweepOptions {
     /// assert!(o.notes()[0].starts_with("limits are nonlinear only: the torque limit M_max = 30 N m"));
     /// let o = SweepOptions::new(ModelKind::DelayedPd, Params::default(), axis("P:0:100:3"), axis("M_max:1:10:3"))?;
     /// assert!(o.notes()[0].contains("M_max = 1–10 N m along the y axis"));
+    /// assert_eq!(o.limits_label().unwrap(), "M_max along the y axis (hard clip): not in this linear chart");
     /// # Ok::<(), wobble::sweep::SweepError>(())
     /// ```
     pub fn notes(&self) -> Vec<String> {
+        let (m_max, phi_0) = self.limits_text();
+        crate::controller::limits_note_of(m_max, self.base.saturation, phi_0)
+            .into_iter()
+            .collect()
+    }
+
+    /// The short form of [`SweepOptions::notes`] for the chart's figure, one line that its
+    /// panel holds: the limits (an axis that sweeps one is named, its range is on the
+    /// axis) and that the linear chart does not see them; `None` without a limit.
+    pub fn limits_label(&self) -> Option<String> {
+        use crate::fmt::num;
+        let on_axis = |key: &str| {
+            [("x", &self.x), ("y", &self.y)]
+                .into_iter()
+                .find(|(_, a)| crate::params::canonical_key(&a.key).unwrap_or(&a.key) == key)
+                .map(|(name, _)| name)
+        };
+        let mut parts = Vec::new();
+        let clip = match self.base.saturation {
+            crate::controller::Saturation::Hard => "hard clip",
+            crate::controller::Saturation::Smooth => "smooth",
+        };
+        match (on_axis("M_max"), self.base.M_max) {
+            (Some(axis), _) => parts.push(format!("M_max along the {axis} axis ({clip})")),
+            (None, Some(m)) => parts.push(format!("M_max = {} N m ({clip})", num(m))),
+            (None, None) => {}
+        }
+        match (on_axis("phi_0"), self.base.phi_0) {
+            (Some(axis), _) => parts.push(format!("φ₀ along the {axis} axis")),
+            (None, Some(z)) => parts.push(format!("φ₀ = {} rad", num(z))),
+            (None, None) => {}
+        }
+        (!parts.is_empty()).then(|| format!("{}: not in this linear chart", parts.join(", ")))
+    }
+
+    /// The torque limit and the dead zone as text: the base's values, or the range along
+    /// the axis that sweeps them.
+    fn limits_text(&self) -> (Option<String>, Option<String>) {
         use crate::fmt::num;
         let along = |key: &str, unit: &str| {
             [("x", &self.x), ("y", &self.y)]
@@ -106,9 +145,7 @@ impl SweepOptions {
         };
         let m_max = along("M_max", "N m").or(self.base.M_max.map(|m| format!("{} N m", num(m))));
         let phi_0 = along("phi_0", "rad").or(self.base.phi_0.map(|z| format!("{} rad", num(z))));
-        crate::controller::limits_note_of(m_max, self.base.saturation, phi_0)
-            .into_iter()
-            .collect()
+        (m_max, phi_0)
     }
 
     /// Whether the abscissa column is filled at every decided point: always for the
