@@ -475,7 +475,7 @@ const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     (Analysis::Portrait,    [NON, NON, NON, NON, NON, NON]),
     (Analysis::Bifurcation, [NON, NON, NON, NON, NON, NON]),
     (Analysis::Orbits,      [ONE, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Hopf,        [ONE, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Hopf,        [OK,  FIX, FIX, LIM, LAW, LAW]),
     (Analysis::Basin,       [OK,  OK,  RWN, OK,  OK,  OK ]),
     (Analysis::Amplitude,   [RUN, OK,  RWN, OK,  LAW, LAW]),
     (Analysis::Design,      [OK,  FIX, FIX, LIM, LAW, LAW]),
@@ -566,9 +566,11 @@ pub fn takes_limits(analysis: Analysis) -> bool {
 /// Whether `analysis` takes the PD skater with separate reflex delays τ_P ≠ τ or τ_D ≠ τ
 /// ([`Params::separate_delays`]): stability and charts (the two-delay characteristic
 /// function, [`crate::linear::two_delays`]), simulations (several constant delays,
-/// `wobble_ode::solve_multi_delay`), design (the margin along the ray τ_P/τ_D) and basin
-/// maps (each push a simulation with the two delays, to the horizon). The table's
-/// separate-delays column; the others are derived for one delay τ and refuse.
+/// `wobble_ode::solve_multi_delay`), design (the margin along the ray τ_P/τ_D), basin
+/// maps (each push a simulation with the two delays, to the horizon) and the Hopf normal
+/// form (the two-delay characteristic function's crossing, the tilt equation's arguments
+/// at the two lags, [`crate::orbits::SkaterTilt`]). The table's separate-delays column;
+/// the others are derived for one delay τ and refuse.
 pub fn takes_separate_delays(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::SeparateDelays).is_ok()
 }

@@ -1,14 +1,68 @@
-//! Hopf points: where the rightmost characteristic pair of (3.4.8) crosses the axis.
+//! Hopf points: where the rightmost characteristic pair of (3.4.8) crosses the axis — or,
+//! with separate reflex delays τ_P ≠ τ_D (issue 27), of the two-delay characteristic
+//! function D(λ) = λ² − α_g² + (k + α_V θ_a p λ) e^{−λτ_P} + (s d λ + c λ²) e^{−λτ_D}
+//! ([`crate::linear::two_delays`]).
 
 use super::error::{invalid, OrbitError};
 use super::options::*;
 use super::orbit::field_of;
+use crate::linear::two_delays::two_delay_quasi_polynomial;
 use crate::linear::{delayed_quasi_polynomial, StabilityError};
 use crate::params::Params;
 use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::PI;
-use wobble_spectrum::{rightmost_root, QuasiPolynomial};
+use wobble_spectrum::{rightmost_root, MultiQuasiPolynomial, QuasiPolynomial};
+
+/// The characteristic function whose rightmost pair a Hopf search tracks: (3.4.8) with one
+/// delay τ, the two-delay function with separate delays ([`Params::separate_delays`]).
+/// The one-delay skater keeps (3.4.8)'s own root finder, so its numbers are those it had.
+pub(crate) enum CharacteristicFunction {
+    /// (3.4.8): P(λ) + Q(λ) e^{−λτ}.
+    OneDelay(QuasiPolynomial),
+    /// The two-delay function of [`crate::linear::two_delays`].
+    TwoDelays(MultiQuasiPolynomial),
+}
+
+impl CharacteristicFunction {
+    /// The skater's characteristic function at `p` (validated, undamped for two delays).
+    pub(crate) fn of(p: &Params) -> Result<Self, OrbitError> {
+        Ok(match p.separate_delays() {
+            None => CharacteristicFunction::OneDelay(delayed_quasi_polynomial(p)?),
+            Some(_) => CharacteristicFunction::TwoDelays(two_delay_quasi_polynomial(p)?),
+        })
+    }
+
+    /// The rightmost root (upper half-plane member of a pair), `None` when every root hugs
+    /// the neutral chain; a Newton start `warm` from a neighbouring parameter value.
+    pub(crate) fn rightmost(
+        &self,
+        warm: Option<Complex64>,
+    ) -> Result<Option<Complex64>, OrbitError> {
+        let r = match self {
+            CharacteristicFunction::OneDelay(q) => rightmost_root(q, warm),
+            CharacteristicFunction::TwoDelays(q) => q.rightmost_root(warm),
+        }
+        .map_err(StabilityError::Spectrum)?;
+        Ok(r.root.map(|r| r.value))
+    }
+
+    /// D(λ) and D′(λ).
+    fn eval_with_derivative(&self, z: Complex64) -> (Complex64, Complex64) {
+        match self {
+            CharacteristicFunction::OneDelay(q) => q.eval_with_derivative(z),
+            CharacteristicFunction::TwoDelays(q) => q.eval_with_derivative(z),
+        }
+    }
+
+    /// |D(λ)| and the size of its terms at λ.
+    fn residual(&self, z: Complex64) -> (f64, f64) {
+        match self {
+            CharacteristicFunction::OneDelay(q) => (q.eval(z).norm(), q.scale(z)),
+            CharacteristicFunction::TwoDelays(q) => (q.eval(z).norm(), q.scale(z)),
+        }
+    }
+}
 
 /// A Hopf point: the rightmost characteristic pair ±iω crosses the axis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -47,7 +101,7 @@ pub(super) fn d_tilde_of(p: &Params) -> f64 {
     g.d_tilde.unwrap_or(f64::NAN)
 }
 
-pub(super) fn newton_root(q: &QuasiPolynomial, mut z: Complex64) -> Option<Complex64> {
+pub(crate) fn newton_root(q: &CharacteristicFunction, mut z: Complex64) -> Option<Complex64> {
     for _ in 0..60 {
         let (v, dv) = q.eval_with_derivative(z);
         if dv.norm() == 0.0 || !v.re.is_finite() {
@@ -59,7 +113,8 @@ pub(super) fn newton_root(q: &QuasiPolynomial, mut z: Complex64) -> Option<Compl
             return Some(z);
         }
     }
-    (q.eval(z).norm() <= 1e-9 * q.scale(z)).then_some(z)
+    let (r, scale) = q.residual(z);
+    (r <= 1e-9 * scale).then_some(z)
 }
 
 /// Where |d̃| ≥ 1 inside [lo, hi] (d̃ is linear in D and in V, independent of P).
@@ -126,9 +181,7 @@ pub fn hopf_points(
     let (lo, hi) = (from.min(to), from.max(to));
     let neutral = neutral_ranges(base, param, lo, hi);
     let in_neutral = |v: f64| neutral.iter().any(|(a, b)| v >= *a && v <= *b);
-    let quasi = |v: f64| -> Result<QuasiPolynomial, OrbitError> {
-        Ok(delayed_quasi_polynomial(&with_parameter(param, base, v)?)?)
-    };
+    let quasi = |v: f64| CharacteristicFunction::of(&with_parameter(param, base, v)?);
     let mut samples = Vec::with_capacity(scan);
     let mut warm = None;
     for i in 0..scan {
@@ -137,8 +190,7 @@ pub fn hopf_points(
             samples.push((v, None));
             continue;
         }
-        let r = rightmost_root(&quasi(v)?, warm).map_err(StabilityError::Spectrum)?;
-        let z = r.root.map(|r| r.value);
+        let z = quasi(v)?.rightmost(warm)?;
         warm = z;
         samples.push((v, z));
     }

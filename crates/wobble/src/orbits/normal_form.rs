@@ -442,18 +442,32 @@ pub fn normal_form<S: HopfSystem>(sys: &S, omega: f64) -> Result<NormalForm, Orb
 /// The delayed skater's tilt equation (3.4.3a–b) as a [`HopfSystem`]: n = 1 (φ),
 /// M(λ) = λ², arguments y = (φ, m, ṁ) with m = p φ(t−τ) + d φ̇(t−τ),
 /// ṁ = p φ̇(t−τ) + d φ̈(t−τ): A(λ) = (1, (p + dλ) e^{−λτ}, λ (p + dλ) e^{−λτ}).
+///
+/// With separate reflex delays (issue 27) the torque is m = p φ(t−τ_P) + d φ̇(t−τ_D) and
+/// ṁ = p φ̇(t−τ_P) + d φ̈(t−τ_D); G(φ, m, ṁ) is the same function (the tilt equation sees
+/// the torque and its rate only), so only the arguments change:
+/// A(λ) = (1, m(λ), λ m(λ)) with m(λ) = p e^{−λτ_P} + dλ e^{−λτ_D} and
+/// m′(λ) = −τ_P p e^{−λτ_P} + d (1 − λτ_D) e^{−λτ_D}. Δ(λ) = λ² − G_φ − (G_m + G_ṁ λ) m(λ)
+/// is then the two-delay characteristic function of [`crate::linear::two_delays`] (up to
+/// the sign of its terms), and the reduction of the module documentation holds as it
+/// stands: it uses only that the linear part maps exponentials to Δ (the neutral term is
+/// d̃ e^{−λτ_D}, stable for |d̃| < 1 as with one delay).
 #[derive(Debug, Clone, Copy)]
 pub struct SkaterTilt {
     field: Field,
+    /// τ_P and τ_D when they differ ([`Params::separate_delays`]); `None`: the one τ.
+    separate: Option<(f64, f64)>,
 }
 
 impl SkaterTilt {
-    /// From validated parameters of the delayed PD skater (τ > 0, s_t > 0).
+    /// From validated parameters of the delayed PD skater (τ > 0, s_t > 0), with separate
+    /// delays τ_P, τ_D where the parameters give them.
     pub fn new(p: &Params) -> Result<Self, OrbitError> {
         p.validate()?;
         p.undamped_only("the Hopf normal form of the neutral skater (use DampedSkater)")?;
         Ok(SkaterTilt {
             field: field_of(p)?,
+            separate: p.separate_delays(),
         })
     }
 }
@@ -469,10 +483,20 @@ impl HopfSystem for SkaterTilt {
         (vec![l * l], vec![2.0 * l])
     }
     fn arguments(&self, l: C) -> (Vec<C>, Vec<C>) {
-        let (p, d, tau) = (self.field.p, self.field.d, self.field.tau);
-        let e = (-l * tau).exp();
-        let m = (p + d * l) * e;
-        let dm = d * e - tau * m;
+        let (p, d) = (self.field.p, self.field.d);
+        let (m, dm) = match self.separate {
+            None => {
+                let tau = self.field.tau;
+                let e = (-l * tau).exp();
+                let m = (p + d * l) * e;
+                (m, d * e - tau * m)
+            }
+            Some((tau_p, tau_d)) => {
+                let (ep, ed) = ((-l * tau_p).exp(), (-l * tau_d).exp());
+                let m = p * ep + d * l * ed;
+                (m, -tau_p * p * ep + d * (1.0 - l * tau_d) * ed)
+            }
+        };
         let md = l * m;
         let dmd = m + l * dm;
         (

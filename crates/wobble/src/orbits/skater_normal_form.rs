@@ -2,16 +2,14 @@
 //! tilt reduction, damped trucks by the full system), over a range and at the given point.
 
 use super::error::{invalid, OrbitError};
-use super::hopf::{d_tilde_of, hopf_points, newton_root, HopfPoint};
+use super::hopf::{d_tilde_of, hopf_points, newton_root, CharacteristicFunction, HopfPoint};
 use super::normal_form::*;
 use super::options::{with_parameter, ContinuationParameter};
 use super::orbit::field_of;
 use super::Criticality;
-use crate::linear::{delayed_quasi_polynomial, StabilityError};
 use crate::params::Params;
 use num_complex::Complex64 as C;
 use serde::Serialize;
-use wobble_spectrum::rightmost_root;
 
 /// The Hopf normal form of the delayed skater at one Hopf point, with the crossing and
 /// the amplitude law.
@@ -131,10 +129,9 @@ pub fn skater_normal_form_here(
         ));
     }
     field_of(base)?;
-    let q = delayed_quasi_polynomial(base)?;
-    let r = rightmost_root(&q, None).map_err(StabilityError::Spectrum)?;
+    let q = CharacteristicFunction::of(base)?;
     let v = param.value(base);
-    let Some(z) = r.root.map(|r| r.value) else {
+    let Some(z) = q.rightmost(None)? else {
         return Err(OrbitError::NoHopf {
             param: param.key(),
             from: v,
@@ -158,7 +155,7 @@ pub fn skater_normal_form_here(
     let h = 1e-6 * v.abs().max(1e-3);
     let track = |x: f64| -> Result<Option<C>, OrbitError> {
         Ok(newton_root(
-            &delayed_quasi_polynomial(&with_parameter(param, base, x)?)?,
+            &CharacteristicFunction::of(&with_parameter(param, base, x)?)?,
             z,
         ))
     };
