@@ -96,7 +96,8 @@ PYTHON = {
     "chart": lambda p, v: wobble.sweep(p, *chart_axes(v)),
     "equilibria": lambda p, v: wobble.equilibria(p, model=split(v)[0]),
     "orbits": lambda p, v: wobble.orbits(p, vary="P", start=45, stop=65),
-    "hopf": lambda p, v: wobble.hopf(p, "P", 45, 65),
+    # 45–70 N m holds one Hopf point of E.4 for each law (gamma n = 2: 65.4 N m)
+    "hopf": lambda p, v: wobble.hopf(p, "P", 45, 70),
     # a user law replaces P, D and tau: a map with one varies the board (h) instead of tau
     "basin": lambda p, v: wobble.basin(p, x=("V", 1, 2, 2),
                                        y=("h", 0.8, 0.9, 2) if law_of(v, p) else ("tau", 0.1, 0.2, 2),

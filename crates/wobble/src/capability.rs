@@ -475,7 +475,7 @@ const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     (Analysis::Portrait,    [NON, NON, NON, NON, NON, NON]),
     (Analysis::Bifurcation, [NON, NON, NON, NON, NON, NON]),
     (Analysis::Orbits,      [ONE, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Hopf,        [OK,  FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Hopf,        [OK,  OK,  OK,  LIM, LAW, LAW]),
     (Analysis::Basin,       [OK,  OK,  RWN, OK,  OK,  OK ]),
     (Analysis::Amplitude,   [RUN, OK,  RWN, OK,  LAW, LAW]),
     (Analysis::Design,      [OK,  FIX, FIX, LIM, LAW, LAW]),
@@ -534,7 +534,8 @@ pub fn require_user_law(
 /// Whether `analysis` takes the PD skater through a distributed reflex delay (a gamma
 /// kernel or a uniform window, [`crate::controller`]): stability and charts (the retarded
 /// characteristic function, [`crate::linear::distributed`]), simulations (the chain of
-/// lags, or two constant delays), and the analyses made of simulations — basin,
+/// lags, or two constant delays), the Hopf normal form (the kernel's transfer function in
+/// [`crate::orbits::SkaterTilt`]), and the analyses made of simulations — basin,
 /// amplitude, ensemble and fall map — for the gamma kernel, whose skater is an ODE with n
 /// extra states (the window's two lags they refuse, [`takes_window_kernel`]). The table's
 /// gamma column ([`takes`]); the others are derived for the fixed delay and refuse.
@@ -543,7 +544,7 @@ pub fn takes_distributed_delay(analysis: Analysis) -> bool {
 }
 
 /// Whether `analysis` takes the uniform window kernel, a delay equation with the two lags
-/// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts and simulate. Basin and
+/// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts, simulate and hopf. Basin and
 /// amplitude continue their runs window after window through one lag, and the noisy runs
 /// step a grid with one lag, so they take the gamma kernel only. The table's window column.
 pub fn takes_window_kernel(analysis: Analysis) -> bool {

@@ -65,8 +65,9 @@ pub(crate) fn instance(a: Analysis, v: Variant, out: &Path) -> Vec<String> {
             "65",
             "--json",
         ],
+        // 45–70 N m holds one Hopf point of E.4 for each law (gamma n = 2: 65.4 N m)
         Analysis::Hopf => &[
-            "hopf", "--param", "P", "--from", "45", "--to", "65", "--json",
+            "hopf", "--param", "P", "--from", "45", "--to", "70", "--json",
         ],
         Analysis::Basin if user_law => &[
             "basin",

@@ -1,32 +1,44 @@
 //! Hopf points: where the rightmost characteristic pair of (3.4.8) crosses the axis — or,
-//! with separate reflex delays τ_P ≠ τ_D (issue 27), of the two-delay characteristic
-//! function D(λ) = λ² − α_g² + (k + α_V θ_a p λ) e^{−λτ_P} + (s d λ + c λ²) e^{−λτ_D}
-//! ([`crate::linear::two_delays`]).
+//! for the skater's other linear laws (issue 27), of the law's own characteristic function
+//! D(λ) = λ² − α_g² + (s + aλ) C(λ): separate reflex delays τ_P ≠ τ_D
+//! ([`crate::linear::two_delays`]) and a distributed delay, a gamma kernel or a uniform
+//! window ([`crate::linear::distributed`]).
 
 use super::error::{invalid, OrbitError};
 use super::options::*;
 use super::orbit::field_of;
-use crate::linear::two_delays::two_delay_quasi_polynomial;
-use crate::linear::{delayed_quasi_polynomial, StabilityError};
+use crate::controller::ControlLaw;
+use crate::linear::two_delays::{skater_plant, two_delay_quasi_polynomial};
+use crate::linear::{delayed_quasi_polynomial, distributed, StabilityError};
 use crate::params::Params;
 use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::PI;
-use wobble_spectrum::{rightmost_root, MultiQuasiPolynomial, QuasiPolynomial};
+use wobble_spectrum::{rightmost_root, MultiQuasiPolynomial, QuasiPolynomial, SkaterPlant};
 
 /// The characteristic function whose rightmost pair a Hopf search tracks: (3.4.8) with one
-/// delay τ, the two-delay function with separate delays ([`Params::separate_delays`]).
-/// The one-delay skater keeps (3.4.8)'s own root finder, so its numbers are those it had.
+/// delay τ, the two-delay function with separate delays ([`Params::separate_delays`]), the
+/// plant and the law's transfer function with a distributed delay. The one-delay skater
+/// keeps (3.4.8)'s own root finder, so its numbers are those it had.
 pub(crate) enum CharacteristicFunction {
     /// (3.4.8): P(λ) + Q(λ) e^{−λτ}.
     OneDelay(QuasiPolynomial),
     /// The two-delay function of [`crate::linear::two_delays`].
     TwoDelays(MultiQuasiPolynomial),
+    /// λ² − g + (s + aλ)(p + dλ)K(λ) with the gamma or window kernel K
+    /// ([`distributed::characteristic`]; roots by [`distributed::roots`]).
+    Distributed(SkaterPlant, ControlLaw),
 }
 
 impl CharacteristicFunction {
-    /// The skater's characteristic function at `p` (validated, undamped for two delays).
+    /// The skater's characteristic function at `p` (validated, undamped for the forms).
     pub(crate) fn of(p: &Params) -> Result<Self, OrbitError> {
+        if p.distributed_delay() {
+            let law = p.control_law()?;
+            let (plant, _, _) =
+                skater_plant(p).ok_or(StabilityError::NeedsSpring { s_t: p.s_t })?;
+            return Ok(CharacteristicFunction::Distributed(plant, law));
+        }
         Ok(match p.separate_delays() {
             None => CharacteristicFunction::OneDelay(delayed_quasi_polynomial(p)?),
             Some(_) => CharacteristicFunction::TwoDelays(two_delay_quasi_polynomial(p)?),
@@ -34,7 +46,8 @@ impl CharacteristicFunction {
     }
 
     /// The rightmost root (upper half-plane member of a pair), `None` when every root hugs
-    /// the neutral chain; a Newton start `warm` from a neighbouring parameter value.
+    /// the neutral chain; a Newton start `warm` from a neighbouring parameter value (the
+    /// distributed delay's roots come from its polynomial or collocation, unwarmed).
     pub(crate) fn rightmost(
         &self,
         warm: Option<Complex64>,
@@ -42,6 +55,12 @@ impl CharacteristicFunction {
         let r = match self {
             CharacteristicFunction::OneDelay(q) => rightmost_root(q, warm),
             CharacteristicFunction::TwoDelays(q) => q.rightmost_root(warm),
+            CharacteristicFunction::Distributed(plant, law) => {
+                let roots = distributed::roots(plant, law)?;
+                return Ok(roots
+                    .first()
+                    .map(|z| if z.im < 0.0 { z.conj() } else { *z }));
+            }
         }
         .map_err(StabilityError::Spectrum)?;
         Ok(r.root.map(|r| r.value))
@@ -52,6 +71,10 @@ impl CharacteristicFunction {
         match self {
             CharacteristicFunction::OneDelay(q) => q.eval_with_derivative(z),
             CharacteristicFunction::TwoDelays(q) => q.eval_with_derivative(z),
+            CharacteristicFunction::Distributed(plant, law) => {
+                let (d, dd, _) = distributed::characteristic(plant, law, z);
+                (d, dd)
+            }
         }
     }
 
@@ -60,6 +83,10 @@ impl CharacteristicFunction {
         match self {
             CharacteristicFunction::OneDelay(q) => (q.eval(z).norm(), q.scale(z)),
             CharacteristicFunction::TwoDelays(q) => (q.eval(z).norm(), q.scale(z)),
+            CharacteristicFunction::Distributed(plant, law) => {
+                let (d, _, scale) = distributed::characteristic(plant, law, z);
+                (d.norm(), scale)
+            }
         }
     }
 }
@@ -96,7 +123,12 @@ pub struct HopfScan {
     pub samples: Vec<(f64, Option<Complex64>)>,
 }
 
+/// The neutral coefficient d̃ = α_V θ_a d of (3.4.14); 0 with a distributed delay, whose
+/// equation is retarded (no neutral term, [`crate::linear::distributed`]).
 pub(super) fn d_tilde_of(p: &Params) -> f64 {
+    if p.distributed_delay() {
+        return 0.0;
+    }
     let g = crate::groups::Groups::new(p);
     g.d_tilde.unwrap_or(f64::NAN)
 }

@@ -61,6 +61,7 @@ use super::options::{check_orbit_parameter, validated_with, ContinuationParamete
 use super::orbit::field_of;
 use super::skater_normal_form::HopfNormalForm;
 use super::Criticality;
+use crate::controller::{ControlLaw, Delay};
 use crate::mechanics::{Dual, Scalar};
 use crate::params::Params;
 use num_complex::Complex64 as C;
@@ -443,31 +444,46 @@ pub fn normal_form<S: HopfSystem>(sys: &S, omega: f64) -> Result<NormalForm, Orb
 /// M(λ) = λ², arguments y = (φ, m, ṁ) with m = p φ(t−τ) + d φ̇(t−τ),
 /// ṁ = p φ̇(t−τ) + d φ̈(t−τ): A(λ) = (1, (p + dλ) e^{−λτ}, λ (p + dλ) e^{−λτ}).
 ///
-/// With separate reflex delays (issue 27) the torque is m = p φ(t−τ_P) + d φ̇(t−τ_D) and
-/// ṁ = p φ̇(t−τ_P) + d φ̈(t−τ_D); G(φ, m, ṁ) is the same function (the tilt equation sees
-/// the torque and its rate only), so only the arguments change:
-/// A(λ) = (1, m(λ), λ m(λ)) with m(λ) = p e^{−λτ_P} + dλ e^{−λτ_D} and
-/// m′(λ) = −τ_P p e^{−λτ_P} + d (1 − λτ_D) e^{−λτ_D}. Δ(λ) = λ² − G_φ − (G_m + G_ṁ λ) m(λ)
-/// is then the two-delay characteristic function of [`crate::linear::two_delays`] (up to
-/// the sign of its terms), and the reduction of the module documentation holds as it
-/// stands: it uses only that the linear part maps exponentials to Δ (the neutral term is
-/// d̃ e^{−λτ_D}, stable for |d̃| < 1 as with one delay).
+/// The skater's other linear laws (issue 27) — separate reflex delays, m = p φ(t−τ_P) +
+/// d φ̇(t−τ_D), or a distributed delay, m = ∫ K(s) (p φ + d φ̇)(t − s) ds with the gamma
+/// or window kernel — feed the same G(φ, m, ṁ) (the tilt equation sees the torque and its
+/// rate only; m is a linear functional of φ's history): only the arguments change, to
+/// A(λ) = (1, C(λ), λ C(λ)) with the law's transfer function C = m̂/φ̂ and its derivative
+/// ([`ControlLaw::transfer`]: p e^{−λτ_P} + dλ e^{−λτ_D}, or (p + dλ) K(λ)). Δ(λ) =
+/// λ² − G_φ − (G_m + G_ṁ λ) C(λ) is then the law's characteristic function (up to the sign
+/// of its terms), and the reduction of the module documentation holds as it stands: it
+/// uses only that the linear part maps exponentials to Δ (for separate delays the neutral
+/// term is d̃ e^{−λτ_D}, stable for |d̃| < 1 as with one delay; a kernel makes it retarded).
 #[derive(Debug, Clone, Copy)]
 pub struct SkaterTilt {
     field: Field,
-    /// τ_P and τ_D when they differ ([`Params::separate_delays`]); `None`: the one τ.
-    separate: Option<(f64, f64)>,
+    /// The law when it is not (3.4.1)'s one fixed delay: its transfer function gives the
+    /// arguments. `None`: the one τ, (p + dλ) e^{−λτ} as written above.
+    law: Option<ControlLaw>,
 }
 
 impl SkaterTilt {
-    /// From validated parameters of the delayed PD skater (τ > 0, s_t > 0), with separate
-    /// delays τ_P, τ_D where the parameters give them.
+    /// From validated parameters of the delayed PD skater (τ > 0, s_t > 0), with the
+    /// parameters' law: one delay, separate delays τ_P, τ_D, or a kernel (no limits: G
+    /// would not be the unlimited one).
     pub fn new(p: &Params) -> Result<Self, OrbitError> {
         p.validate()?;
         p.undamped_only("the Hopf normal form of the neutral skater (use DampedSkater)")?;
+        let law = p.control_law()?;
+        if law.limits.any() {
+            return Err(invalid(
+                "M_max/phi_0",
+                "set",
+                "the normal form expands the unlimited law (3.4.1): leave M_max, saturation and phi_0 out",
+            ));
+        }
+        let law = match law.delay {
+            Delay::Fixed { .. } => None,
+            _ => Some(law),
+        };
         Ok(SkaterTilt {
             field: field_of(p)?,
-            separate: p.separate_delays(),
+            law,
         })
     }
 }
@@ -483,19 +499,14 @@ impl HopfSystem for SkaterTilt {
         (vec![l * l], vec![2.0 * l])
     }
     fn arguments(&self, l: C) -> (Vec<C>, Vec<C>) {
-        let (p, d) = (self.field.p, self.field.d);
-        let (m, dm) = match self.separate {
+        let (m, dm) = match &self.law {
             None => {
-                let tau = self.field.tau;
+                let (p, d, tau) = (self.field.p, self.field.d, self.field.tau);
                 let e = (-l * tau).exp();
                 let m = (p + d * l) * e;
                 (m, d * e - tau * m)
             }
-            Some((tau_p, tau_d)) => {
-                let (ep, ed) = ((-l * tau_p).exp(), (-l * tau_d).exp());
-                let m = p * ep + d * l * ed;
-                (m, -tau_p * p * ep + d * (1.0 - l * tau_d) * ed)
-            }
+            Some(law) => law.transfer(l),
         };
         let md = l * m;
         let dmd = m + l * dm;

@@ -22,7 +22,7 @@ mod examples;
 mod executor;
 mod file;
 mod fuzz_corpus;
-mod hopf_separate;
+mod hopf_laws;
 mod limits_in_surveys;
 mod linear_stability;
 mod noise;

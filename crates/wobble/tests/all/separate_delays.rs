@@ -329,7 +329,7 @@ fn parameters_tau_p_and_tau_d() {
 /// Analyses derived for one delay refuse separate ones in one line naming the analysis;
 /// stability, chart, simulate, design (its margin along the ray τ_P/τ_D,
 /// `tests/all/design_separate.rs`), basin (`tests/all/basin_separate.rs`) and hopf
-/// (`tests/all/hopf_separate.rs`) take them.
+/// (`tests/all/hopf_laws.rs`) take them.
 #[test]
 fn one_delay_analyses_refuse_separate_delays() {
     let p = with_delays(0.1, 0.294);
