@@ -432,8 +432,6 @@ const NOISE_UNDAMPED: &str = "the noisy runs (difference-operator form of the ne
 const FORMS_DELAYED: &str = "separate delays, kernels, torque limits and user laws are forms of the delayed skater's controller: use model delayed-pd";
 const FORMS_UNDAMPED: &str =
     "the controller's forms are derived for the undamped board only: c_t must be 0";
-const ONE_DELAY: &str =
-    "derived for the one delay τ of (3.4.1): leave tau_P and tau_D unset or equal to tau";
 const RUNS_ONE_LAG: &str = "its runs are continued window by window through one lag: leave tau_P and tau_D unset or equal to tau";
 const GRID_ONE_LAG: &str = "the noisy runs step a grid on which the one lag is a grid point: leave tau_P and tau_D unset or equal to tau";
 const FIXED_DELAY: &str =
@@ -452,7 +450,6 @@ const TERMS_QUERY: &str = "the explorer takes the law from the parameters of its
 /// A cell of the controller table: the form is taken, or refused with the reason.
 type Cell = Result<(), &'static str>;
 const OK: Cell = Ok(());
-const ONE: Cell = Err(ONE_DELAY);
 const RUN: Cell = Err(RUNS_ONE_LAG);
 const GRD: Cell = Err(GRID_ONE_LAG);
 const FIX: Cell = Err(FIXED_DELAY);
@@ -474,7 +471,7 @@ const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     (Analysis::Equilibria,  [NON, NON, NON, NON, NON, NON]),
     (Analysis::Portrait,    [NON, NON, NON, NON, NON, NON]),
     (Analysis::Bifurcation, [NON, NON, NON, NON, NON, NON]),
-    (Analysis::Orbits,      [ONE, FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Orbits,      [OK,  FIX, FIX, LIM, LAW, LAW]),
     (Analysis::Hopf,        [OK,  OK,  OK,  LIM, LAW, LAW]),
     (Analysis::Basin,       [OK,  OK,  RWN, OK,  OK,  OK ]),
     (Analysis::Amplitude,   [RUN, OK,  RWN, OK,  LAW, LAW]),

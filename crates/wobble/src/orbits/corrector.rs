@@ -58,7 +58,7 @@ impl Corrector<'_> {
         let n = u.phi.len();
         let free = self.param.is_some();
         let dim = n + 1 + usize::from(free);
-        let k_ref = fourier::Kernels::new(n, u.period, 0.0);
+        let k_ref = fourier::Kernels::new(n, u.period, 0.0, 0.0);
         let g: Vec<f64> = fourier::apply(&k_ref.d1, phase_ref)
             .into_iter()
             .map(|v| v / n as f64)
@@ -126,7 +126,7 @@ impl Corrector<'_> {
             // at round-off level an ill-conditioned Newton matrix can keep
             // steps above the tolerance: accept a step that is still small there
             // round-off of the residual grows with N and with the size of φ̈
-            let k_now = fourier::Kernels::new(n, u.period, 0.0);
+            let k_now = fourier::Kernels::new(n, u.period, 0.0, 0.0);
             let acc = max_abs(&fourier::apply(&k_now.d2, &u.phi));
             let res_floor = 1e-13 * n as f64 * acc.max(1.0);
             let floor = last_res <= res_floor
@@ -187,8 +187,15 @@ pub fn solve_orbit(
             "at least 4 finite samples of φ over a period",
         ));
     }
-    if !(period.is_finite() && period > params.tau) {
-        return Err(invalid("period", period, "a finite period guess > τ"));
+    let longest = params
+        .separate_delays()
+        .map_or(params.tau, |(tp, td)| tp.max(td));
+    if !(period.is_finite() && period > longest) {
+        return Err(invalid(
+            "period",
+            period,
+            "a finite period guess > τ (the longest delay)",
+        ));
     }
     // the guess on the solver's nodes (trigonometric interpolation of the samples)
     let mut samples = guess.to_vec();

@@ -1,8 +1,10 @@
 //! The delayed skater's tilt equation (3.4.3a–b) written as one scalar neutral equation
-//! φ̈ = G(φ, m, ṁ) with m = p φ(t − τ) + d φ̇(t − τ), ṁ = p φ̇(t − τ) + d φ̈(t − τ),
-//! and its partial derivatives for Newton's method and the variational equation.
+//! φ̈ = G(φ, m, ṁ) with m = p φ(t − τ) + d φ̇(t − τ), ṁ = p φ̇(t − τ) + d φ̈(t − τ) —
+//! with separate reflex delays m = p φ(t − τ_P) + d φ̇(t − τ_D), ṁ = p φ̇(t − τ_P) +
+//! d φ̈(t − τ_D) (issue 27) — and its partial derivatives for Newton's method and the
+//! variational equation.
 
-use crate::model::Controlled;
+use crate::model::{Controlled, EquationsOfMotion};
 use crate::params::SpringLaw;
 
 /// G and its partials ∂G/∂φ, ∂G/∂m, ∂G/∂ṁ at one instant.
@@ -30,6 +32,10 @@ pub(crate) struct Field {
     pub d: f64,
     /// τ \[s\].
     pub tau: f64,
+    /// τ_P \[s\]: the lag of the p φ term (τ unless separate delays are set).
+    pub tau_p: f64,
+    /// τ_D \[s\]: the lag of the d φ̇ term (τ unless separate delays are set).
+    pub tau_d: f64,
 }
 
 impl Field {
@@ -46,6 +52,8 @@ impl Field {
             p: m.p,
             d: m.d,
             tau: m.tau,
+            tau_p: m.separate_delays().map_or(m.tau, |(tp, _)| tp),
+            tau_d: m.separate_delays().map_or(m.tau, |(_, td)| td),
         }
     }
 

@@ -1,4 +1,5 @@
-//! Floquet multipliers of a periodic orbit of the delayed skater: piecewise-polynomial
+//! Floquet multipliers of a periodic orbit of the delayed skater (one delay τ, or separate
+//! delays τ_P, τ_D): piecewise-polynomial
 //! collocation of the variational (linearised) neutral equation over one period, which
 //! gives a matrix approximation of the monodromy operator (Engelborghs, Luzyanina, in 't
 //! Hout & Roose 2000, as in DDE-BIFTOOL's `psol` stability).
@@ -98,8 +99,8 @@ pub(crate) fn monodromy(
     intervals: usize,
     degree: usize,
 ) -> Result<RawFloquet, FloquetFailure> {
-    let tau = f.tau;
-    if !(tau < period) {
+    let (tau_p, tau_d) = (f.tau_p, f.tau_d);
+    if !(tau_p.max(tau_d) < period) {
         return Err(FloquetFailure::DelayNotShorter);
     }
     let (l_int, m) = (intervals, degree);
@@ -120,17 +121,40 @@ pub(crate) fn monodromy(
         for (j, &cj) in nodes.iter().enumerate() {
             let t = (i as f64 + cj) * h;
             let phi = fourier::eval(c, period, t, 0);
-            let s = t - tau;
-            let (x0, x1, x2) = (
-                fourier::eval(c, period, s, 0),
-                fourier::eval(c, period, s, 1),
-                fourier::eval(c, period, s, 2),
-            );
-            let v = f.eval(phi, f.p * x0 + f.d * x1, f.p * x1 + f.d * x2);
-            neutral_max = neutral_max.max((v.g_mdot * f.d).abs());
             let row_s = 2 + 2 * (i * m + j);
             let row_p = row_s + 1;
             let (lv, ld) = &basis[j];
+            // the delayed terms: in this period or, before t = 0, in the previous one.
+            // Each is (lag s, the coefficients of δφ, δσ and δσ̇ at s): with one delay τ
+            // δm = p δφ + d δσ, δṁ = p δσ + d δσ̇ at t − τ; with separate delays the p
+            // terms are at t − τ_P and the d terms at t − τ_D.
+            let mut lagged: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(2);
+            let v = if tau_p == tau_d {
+                let s = t - tau_p;
+                let (x0, x1, x2) = (
+                    fourier::eval(c, period, s, 0),
+                    fourier::eval(c, period, s, 1),
+                    fourier::eval(c, period, s, 2),
+                );
+                let v = f.eval(phi, f.p * x0 + f.d * x1, f.p * x1 + f.d * x2);
+                lagged.push((s, v.g_m * f.p, v.g_m * f.d + v.g_mdot * f.p, v.g_mdot * f.d));
+                v
+            } else {
+                let (sp, sd) = (t - tau_p, t - tau_d);
+                let (p0, p1) = (
+                    fourier::eval(c, period, sp, 0),
+                    fourier::eval(c, period, sp, 1),
+                );
+                let (d1, d2) = (
+                    fourier::eval(c, period, sd, 1),
+                    fourier::eval(c, period, sd, 2),
+                );
+                let v = f.eval(phi, f.p * p0 + f.d * d1, f.p * p1 + f.d * d2);
+                lagged.push((sp, v.g_m * f.p, v.g_mdot * f.p, 0.0));
+                lagged.push((sd, 0.0, v.g_m * f.d, v.g_mdot * f.d));
+                v
+            };
+            neutral_max = neutral_max.max((v.g_mdot * f.d).abs());
             for k in 0..=m {
                 let q = i * m + k;
                 a[row_s * n + 2 * q] += ld[k] / h;
@@ -138,22 +162,20 @@ pub(crate) fn monodromy(
                 a[row_p * n + 2 * q + 1] += ld[k] / h;
                 a[row_p * n + 2 * q] -= lv[k];
             }
-            // the delayed terms: in this period or, before t = 0, in the previous one
-            let (target, sl) = if s >= 0.0 {
-                (&mut a, s)
-            } else {
-                (&mut b, s + period)
-            };
-            let i2 = ((sl / h).floor() as usize).min(l_int - 1);
-            let xi = sl / h - i2 as f64;
-            let (lv2, ld2) = lagrange(m, xi);
-            let a_phi = v.g_m * f.p;
-            let a_sig = v.g_m * f.d + v.g_mdot * f.p;
-            let a_sdot = v.g_mdot * f.d;
-            for k in 0..=m {
-                let q = i2 * m + k;
-                target[row_s * n + 2 * q + 1] -= a_phi * lv2[k];
-                target[row_s * n + 2 * q] -= a_sig * lv2[k] + a_sdot * ld2[k] / h;
+            for (s, a_phi, a_sig, a_sdot) in lagged {
+                let (target, sl) = if s >= 0.0 {
+                    (&mut a, s)
+                } else {
+                    (&mut b, s + period)
+                };
+                let i2 = ((sl / h).floor() as usize).min(l_int - 1);
+                let xi = sl / h - i2 as f64;
+                let (lv2, ld2) = lagrange(m, xi);
+                for k in 0..=m {
+                    let q = i2 * m + k;
+                    target[row_s * n + 2 * q + 1] -= a_phi * lv2[k];
+                    target[row_s * n + 2 * q] -= a_sig * lv2[k] + a_sdot * ld2[k] / h;
+                }
             }
         }
     }

@@ -9,15 +9,18 @@ use super::field::Field;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-/// Circulant kernels of the operators at period T and delay τ.
+/// Circulant kernels of the operators at period T and the delays τ_P, τ_D (both τ for
+/// the thesis's one delay).
 #[derive(Debug, Clone)]
 pub(crate) struct Kernels {
     /// φ̇ at the nodes.
     pub d1: Vec<f64>,
     /// φ̈ at the nodes.
     pub d2: Vec<f64>,
-    /// φ(t − τ), φ̇(t − τ), φ̈(t − τ) at the nodes.
-    pub s: [Vec<f64>; 3],
+    /// φ(t − τ_P), φ̇(t − τ_P) at the nodes (the p terms of m and ṁ).
+    pub sp: [Vec<f64>; 2],
+    /// φ̇(t − τ_D), φ̈(t − τ_D) at the nodes (the d terms of m and ṁ).
+    pub sd: [Vec<f64>; 2],
 }
 
 /// Kernel of the operator with Fourier multiplier (ikω)^r e^{−ikωδ} on N nodes.
@@ -44,16 +47,26 @@ fn kernel(n: usize, period: f64, delay: f64, r: u32) -> Vec<f64> {
 }
 
 impl Kernels {
-    pub(crate) fn new(n: usize, period: f64, tau: f64) -> Self {
+    /// The kernels on `n` nodes at period `period`, lags `tau_p` and `tau_d` (equal: the one
+    /// delay, whose φ̇(t − τ) kernel serves both terms).
+    pub(crate) fn new(n: usize, period: f64, tau_p: f64, tau_d: f64) -> Self {
+        let p1 = kernel(n, period, tau_p, 1);
+        let d1 = if tau_d == tau_p {
+            p1.clone()
+        } else {
+            kernel(n, period, tau_d, 1)
+        };
         Kernels {
             d1: kernel(n, period, 0.0, 1),
             d2: kernel(n, period, 0.0, 2),
-            s: [
-                kernel(n, period, tau, 0),
-                kernel(n, period, tau, 1),
-                kernel(n, period, tau, 2),
-            ],
+            sp: [kernel(n, period, tau_p, 0), p1],
+            sd: [d1, kernel(n, period, tau_d, 2)],
         }
+    }
+
+    /// The kernels of the field's lags.
+    pub(crate) fn of(f: &Field, n: usize, period: f64) -> Self {
+        Kernels::new(n, period, f.tau_p, f.tau_d)
     }
 }
 
@@ -73,17 +86,22 @@ pub(crate) fn apply(w: &[f64], x: &[f64]) -> Vec<f64> {
 
 /// The delayed arguments m, ṁ at the nodes.
 pub(crate) fn lags(f: &Field, k: &Kernels, phi: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let s0 = apply(&k.s[0], phi);
-    let s1 = apply(&k.s[1], phi);
-    let s2 = apply(&k.s[2], phi);
-    let m = s0.iter().zip(&s1).map(|(a, b)| f.p * a + f.d * b).collect();
-    let md = s1.iter().zip(&s2).map(|(a, b)| f.p * a + f.d * b).collect();
+    let p0 = apply(&k.sp[0], phi);
+    let p1 = apply(&k.sp[1], phi);
+    let d1 = if f.tau_d == f.tau_p {
+        p1.clone()
+    } else {
+        apply(&k.sd[0], phi)
+    };
+    let d2 = apply(&k.sd[1], phi);
+    let m = p0.iter().zip(&d1).map(|(a, b)| f.p * a + f.d * b).collect();
+    let md = p1.iter().zip(&d2).map(|(a, b)| f.p * a + f.d * b).collect();
     (m, md)
 }
 
 /// The collocation residual φ̈ − G at the nodes.
 pub(crate) fn residual(f: &Field, phi: &[f64], period: f64) -> Vec<f64> {
-    let k = Kernels::new(phi.len(), period, f.tau);
+    let k = Kernels::of(f, phi.len(), period);
     let acc = apply(&k.d2, phi);
     let (m, md) = lags(f, &k, phi);
     (0..phi.len())
@@ -94,15 +112,15 @@ pub(crate) fn residual(f: &Field, phi: &[f64], period: f64) -> Vec<f64> {
 /// ∂(residual)/∂φ, row-major N×N.
 pub(crate) fn jacobian_phi(f: &Field, phi: &[f64], period: f64) -> Vec<f64> {
     let n = phi.len();
-    let k = Kernels::new(n, period, f.tau);
+    let k = Kernels::of(f, n, period);
     let (m, md) = lags(f, &k, phi);
     let mut jac = vec![0.0; n * n];
     for i in 0..n {
         let v = f.eval(phi[i], m[i], md[i]);
         for j in 0..n {
             let l = (i + n - j) % n;
-            let lag = v.g_m * (f.p * k.s[0][l] + f.d * k.s[1][l])
-                + v.g_mdot * (f.p * k.s[1][l] + f.d * k.s[2][l]);
+            let lag = v.g_m * (f.p * k.sp[0][l] + f.d * k.sd[0][l])
+                + v.g_mdot * (f.p * k.sp[1][l] + f.d * k.sd[1][l]);
             jac[i * n + j] = k.d2[l] - lag;
         }
         jac[i * n + i] -= v.g_phi;

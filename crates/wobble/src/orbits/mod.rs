@@ -62,6 +62,11 @@
 //! (τ < T, true for every Hopf point of the thesis's charts: T ≈ 2 s ≫ τ = 0.294 s);
 //! N odd, 15 ≤ N ≤ 1025; 2 ≤ m ≤ 8, 4 ≤ L ≤ 400.
 //!
+//! With separate reflex delays (issue 27), m = p φ(t−τ_P) + d φ̇(t−τ_D) and
+//! ṁ = p φ̇(t−τ_P) + d φ̈(t−τ_D): the collocation takes the p terms at t − τ_P and the d
+//! terms at t − τ_D (two circulant shifts), the variational equation has the lagged terms
+//! at both, the neutral one at τ_D; both delays shorter than the period, τ_D > 0.
+//!
 //! ## Reference
 //!
 //! - K. Engelborghs, T. Luzyanina, K. J. in 't Hout, D. Roose, *Collocation methods for the

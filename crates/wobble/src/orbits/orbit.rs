@@ -20,6 +20,15 @@ pub(super) fn field_of(p: &Params) -> Result<Field, OrbitError> {
             "periodic orbits of the delayed skater need a reflex delay τ > 0 s",
         ));
     }
+    if let Some((_, td)) = p.separate_delays() {
+        if !(td > 0.0) {
+            return Err(invalid(
+                "tau_D",
+                td,
+                "periodic orbits of the delayed skater need a derivative delay τ_D > 0 s",
+            ));
+        }
+    }
     let m = Controlled::new(p, TorqueSource::DelayedPd)?;
     Ok(Field::new(&m))
 }
@@ -181,7 +190,8 @@ impl Orbit {
                 floquet::FloquetFailure::DelayNotShorter => format!(
                     "the delay τ = {} s is not shorter than the period T = {:.6} s \
                      (only τ < T is supported)",
-                    f.tau, self.period
+                    f.tau_p.max(f.tau_d),
+                    self.period
                 ),
                 floquet::FloquetFailure::Singular => "the collocation matrix is singular".into(),
                 floquet::FloquetFailure::Eigen => {

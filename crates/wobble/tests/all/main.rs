@@ -33,6 +33,7 @@ mod nonlinear_equilibria;
 mod normal_form;
 mod options;
 mod orbits;
+mod orbits_separate;
 mod orbits_survey;
 mod params;
 mod separate_delays;

@@ -328,8 +328,8 @@ fn parameters_tau_p_and_tau_d() {
 
 /// Analyses derived for one delay refuse separate ones in one line naming the analysis;
 /// stability, chart, simulate, design (its margin along the ray τ_P/τ_D,
-/// `tests/all/design_separate.rs`), basin (`tests/all/basin_separate.rs`) and hopf
-/// (`tests/all/hopf_laws.rs`) take them.
+/// `tests/all/design_separate.rs`), basin (`tests/all/basin_separate.rs`), hopf
+/// (`tests/all/hopf_laws.rs`) and orbits (`tests/all/orbits_separate.rs`) take them.
 #[test]
 fn one_delay_analyses_refuse_separate_delays() {
     let p = with_delays(0.1, 0.294);
@@ -340,15 +340,11 @@ fn one_delay_analyses_refuse_separate_delays() {
         Analysis::Design,
         Analysis::Basin,
         Analysis::Hopf,
+        Analysis::Orbits,
     ] {
         assert!(require(a, ModelKind::DelayedPd, &p).is_ok(), "{a}");
     }
-    for a in [
-        Analysis::Orbits,
-        Analysis::Amplitude,
-        Analysis::Ensemble,
-        Analysis::FallMap,
-    ] {
+    for a in [Analysis::Amplitude, Analysis::Ensemble, Analysis::FallMap] {
         let e = require(a, ModelKind::DelayedPd, &p)
             .unwrap_err()
             .to_string();
