@@ -213,7 +213,7 @@ pub fn metadata(s: &AmplitudeSweep, case: Option<&str>, seconds: f64) -> serde_j
         "base_params": s.spec.base,
         "axis": s.spec.axis,
         "settle": s.spec.settle,
-        "history": "each run continues from the previous run's final state, with the previous run's last τ seconds (dense output) as its history; the first run and the run after a fall start from the base initial conditions with the straight-line history of Appendix E",
+        "history": "each run continues from the previous run's final state, with the previous run's last τ seconds (dense output; the longest lag's with several, max(τ_P, τ_D) or τ + w/2) as its history; the first run and the run after a fall start from the base initial conditions with the straight-line history of Appendix E",
         "linear_crossings": s.crossings,
         "forward_backward_differ": hyst,
         "elapsed_seconds": seconds,

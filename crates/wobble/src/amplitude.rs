@@ -31,14 +31,24 @@
 //!
 //! **Continuation.** The *forward* sweep visits the values in increasing order, the
 //! *backward* sweep in decreasing order. Each run starts from the previous run's final state
-//! with the previous run's last τ seconds as its initial history (the dense output of the
-//! last window, at the previous parameter value): the rider keeps moving as the parameter
+//! with the previous run's last τ seconds (the longest lag's, with several) as its initial
+//! history (the dense output of the last window, at the previous parameter value): the rider keeps moving as the parameter
 //! changes. If the carried motion has decayed (amplitude below `decay_level`), a kick
 //! [`SteadyOptions::kick`] is added to σ so that an equilibrium that has lost stability is
 //! left; the kick is small against any limit cycle, so a coexisting large cycle is not
 //! reached from it — which is what makes hysteresis visible. The first run of each sweep,
 //! and the run after a fall, start from the base parameters' initial conditions with the
 //! straight-line history of Appendix E.
+//!
+//! **Several lags.** The skater with separate reflex delays τ_P ≠ τ_D (neutral at τ_D only)
+//! and the one with a uniform delay window (its edges τ ∓ w/2, retarded) run as `simulate`
+//! runs them, by `wobble_ode::solve_multi_delay`, window after window, each window's history
+//! the last window (so a window is at least the longest lag). Under Hale's solution a window
+//! ends on a breakpoint of the neutral lag — whole multiples of τ for one delay, of τ_D for
+//! separate ones — so that it ends with the right limit of the jump there and the next window
+//! carries the chain of jumps on; the window's edges are retarded, nothing jumps and the
+//! windows are as given. (The gamma kernel's skater is an ODE with n extra states: its windows
+//! carry the state alone.) A sweep with τ_P = τ_D = τ is the one-delay sweep bit for bit.
 //!
 //! The linear stability changes along the axis ([`linear_crossings`]) are located by
 //! sampling the verdict of [`crate::sweep::evaluate`] and bisecting each change.
@@ -52,7 +62,7 @@
 use crate::basin::BasinError;
 use crate::executor::Progress;
 use crate::linear::Verdict;
-use crate::model::{EquationsOfMotion, ModelKind};
+use crate::model::{AnyModel, EquationsOfMotion, ModelKind};
 use crate::params::Params;
 use crate::simulate::window::{window, Start};
 use crate::sweep::{self, SweepAxis};
@@ -65,7 +75,8 @@ use wobble_ode::{Method, Options, Solution};
 #[derive(derive_setters::Setters, Debug, Clone, PartialEq, Serialize)]
 #[non_exhaustive]
 pub struct SteadyOptions {
-    /// Length of one measuring window \[s\] (default 10; at least τ).
+    /// Length of one measuring window \[s\] (default 10; at least τ, and at least the
+    /// longest lag: max(τ_P, τ_D) with separate delays, τ + w/2 with a delay window).
     pub window: f64,
     /// Shortest integration per value before a verdict \[s\] (default 40).
     pub min_time: f64,
@@ -202,7 +213,7 @@ static STEADY_OPTIONS: [crate::options::Decl<SteadyOptions>; 10] = {
             window,
             Kind::above(0.0, MAX_TIME),
             "s",
-            "Measuring window: the amplitude is max |φ| over one window (at least τ)"
+            "Measuring window: the amplitude is max |φ| over one window (at least the longest lag: τ, max(τ_P, τ_D) or τ + w/2)"
         ),
         real_option!(
             "min_time",
@@ -411,6 +422,26 @@ impl AmplitudeOptions {
         for i in 0..self.axis.points {
             let p = self.params_at(i)?;
             self.settle.validate(p.tau)?;
+            // separate delays or a delay window: each window's history is the window
+            // before, so a window is at least the longest lag
+            let lag = self
+                .model
+                .effective(&p)
+                .build(&p)
+                .map_or(p.tau, |m| m.delay());
+            if lag > p.tau && self.settle.window < lag {
+                return Err(BasinError::InvalidOption {
+                    field: "window",
+                    value: crate::fmt::num(self.settle.window).to_string(),
+                    allowed: format!(
+                        "the window must be at least the longest lag, {} s at {} = {} (each \
+                         window's history is the window before)",
+                        crate::fmt::num(lag),
+                        self.axis.key,
+                        crate::fmt::num(self.axis.value(i))
+                    ),
+                });
+            }
             crate::simulate::check_run_length(
                 self.model,
                 &p,
@@ -540,6 +571,63 @@ struct Carried {
     decayed: bool,
 }
 
+/// The length of the windows of one value: how a run is continued window after window.
+///
+/// Under Hale's solution (the default) the neutral delayed skater's state jumps at the
+/// breakpoints of its neutral lag, t0 + kτ (x − d̃ σ(t − τ) is continuous, x itself is not:
+/// a kick, or a start off the history's end, starts a chain of jumps). A window ending on
+/// such a breakpoint ends with the right limit there (`wobble_ode` applies the jump at a
+/// t_end that is a breakpoint) and keeps the left limit in its dense output, so the next
+/// window, started from the right limit with that dense output as its history, makes the
+/// next jump of the chain at its own t = τ exactly as one long run would. So:
+///
+/// - **one delay τ** (3.4.3): windows of whole multiples of τ, the nearest to
+///   [`SteadyOptions::window`];
+/// - **separate delays τ_P ≠ τ_D**: the jumps run along the neutral lag only — σ̇ is read
+///   at t − τ_D; φ, σ at t − τ_P enter without a derivative, so a jump crossing τ_P only
+///   kinks the motion (Hale's jump map of `solve_multi_delay` acts where a *neutral* lag is a
+///   breakpoint). Windows of whole multiples of τ_D, the nearest to the window but at least
+///   the longer delay (the previous window is the whole history). What is not carried:
+///   the kinks t0 + kτ_D + jτ_P (j ≥ 1) of a window's own breakpoints that lie past its end
+///   are no breakpoints of the next window (whose breakpoints start at its own t0), so its
+///   step-size control steps over them. They come from the chain started at the value's
+///   first window (the start off the history, or the kick), whose k-th link is d̃^k times
+///   the first, and a window of 10 s holds 34 links of τ_D = 0.294 s; the first window has
+///   every breakpoint of the run from its start (checked against one long run at a 10⁴
+///   times tighter tolerance: `tests/all/amplitude_controllers.rs`; at E.4, d̃ = 0.11, the
+///   chain has died out long before the sweep measures, so windows off the τ_D lattice
+///   agree as closely there — the lattice is what keeps the carry exact while a chain is
+///   alive at a window's end: |d̃| near 1, or windows of a few τ_D);
+/// - **a delay window** (its edges τ ∓ w/2, both retarded: a distributed delay has no
+///   difference operator, so nothing jumps): windows of [`SteadyOptions::window`] as given.
+///
+/// Under the pointwise solution nothing jumps and the windows are as given (for one delay
+/// as before).
+fn window_length(model: &AnyModel, delayed: bool, p: &Params, so: &SteadyOptions) -> f64 {
+    if !(delayed && so.solution == wobble_ode::SolutionConcept::Hale) {
+        return so.window;
+    }
+    let Some(delays) = model.several_delays() else {
+        // Hale's solution jumps at every kτ: windows of whole multiples of τ end on a
+        // breakpoint, so each carries the chain of jumps on.
+        return (so.window / p.tau).round().max(1.0) * p.tau;
+    };
+    let used = delays.used();
+    let Some(neutral) = (0..used.len())
+        .filter(|&i| delays.neutral[i])
+        .map(|i| used[i])
+        .reduce(f64::max)
+    else {
+        return so.window;
+    };
+    let longest = model.delay();
+    let mut k = (so.window / neutral).round().max(1.0);
+    if k * neutral < longest {
+        k = (longest / neutral).ceil();
+    }
+    k * neutral
+}
+
 /// Settle at one value. Returns the point and the last window (None after a fall).
 fn settle_at(
     spec: &AmplitudeOptions,
@@ -560,14 +648,7 @@ fn settle_at(
     opts.max_stored_steps = MAX_STORED_STEPS;
     opts.max_steps = 4 * MAX_STORED_STEPS;
     opts.solution = so.solution;
-    // Hale's solution jumps at every kτ: windows of whole multiples of τ end on a
-    // breakpoint, so each carries the chain of jumps on.
-    let win = match so.solution {
-        wobble_ode::SolutionConcept::Hale if delayed => {
-            (so.window / p.tau).round().max(1.0) * p.tau
-        }
-        _ => so.window,
-    };
+    let win = window_length(&model, delayed, &p, so);
     let (verdict, _) = match sweep::evaluate(spec.model, &p, None) {
         Ok((c, r)) => (c.verdict, r),
         Err(_) => (None, None),

@@ -434,11 +434,9 @@ const FORMS_UNDAMPED: &str =
     "the controller's forms are derived for the undamped board only: c_t must be 0";
 const ONE_DELAY: &str =
     "derived for the one delay τ of (3.4.1): leave tau_P and tau_D unset or equal to tau";
-const RUNS_ONE_LAG: &str = "its runs are continued window by window through one lag: leave tau_P and tau_D unset or equal to tau";
 const GRID_ONE_LAG: &str = "the noisy runs step a grid on which the one lag is a grid point: leave tau_P and tau_D unset or equal to tau";
 const FIXED_DELAY: &str =
     "derived for the fixed delay τ of (3.4.1): leave kernel, kernel_order and window out";
-const RUNS_WINDOW: &str = "its runs are continued through one lag and the window has two (τ ∓ w/2): use kernel gamma or fixed";
 const GRID_WINDOW: &str = "the noisy runs step a grid with one lag and the window has two (τ ∓ w/2): use kernel gamma or fixed";
 const UNLIMITED: &str =
     "it linearises or expands the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
@@ -453,10 +451,8 @@ const TERMS_QUERY: &str = "the explorer takes the law from the parameters of its
 type Cell = Result<(), &'static str>;
 const OK: Cell = Ok(());
 const ONE: Cell = Err(ONE_DELAY);
-const RUN: Cell = Err(RUNS_ONE_LAG);
 const GRD: Cell = Err(GRID_ONE_LAG);
 const FIX: Cell = Err(FIXED_DELAY);
-const RWN: Cell = Err(RUNS_WINDOW);
 const GWN: Cell = Err(GRID_WINDOW);
 const LIM: Cell = Err(UNLIMITED);
 const LAW: Cell = Err(PD_LAW);
@@ -476,8 +472,8 @@ const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     (Analysis::Bifurcation, [NON, NON, NON, NON, NON, NON]),
     (Analysis::Orbits,      [ONE, FIX, FIX, LIM, LAW, LAW]),
     (Analysis::Hopf,        [ONE, FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Basin,       [OK,  OK,  RWN, OK,  OK,  OK ]),
-    (Analysis::Amplitude,   [RUN, OK,  RWN, OK,  LAW, LAW]),
+    (Analysis::Basin,       [OK,  OK,  OK,  OK,  OK,  OK ]),
+    (Analysis::Amplitude,   [OK,  OK,  OK,  OK,  LAW, LAW]),
     (Analysis::Design,      [OK,  FIX, FIX, LIM, LAW, LAW]),
     (Analysis::Ensemble,    [GRD, OK,  GWN, OK,  OK,  OK ]),
     (Analysis::FallMap,     [GRD, OK,  GWN, OK,  LAW, LAW]),
@@ -536,16 +532,19 @@ pub fn require_user_law(
 /// characteristic function, [`crate::linear::distributed`]), simulations (the chain of
 /// lags, or two constant delays), and the analyses made of simulations — basin,
 /// amplitude, ensemble and fall map — for the gamma kernel, whose skater is an ODE with n
-/// extra states (the window's two lags they refuse, [`takes_window_kernel`]). The table's
-/// gamma column ([`takes`]); the others are derived for the fixed delay and refuse.
+/// extra states (the window's two lags the noisy runs refuse, [`takes_window_kernel`]).
+/// The table's gamma column ([`takes`]); the others are derived for the fixed delay and
+/// refuse.
 pub fn takes_distributed_delay(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::Gamma).is_ok()
 }
 
 /// Whether `analysis` takes the uniform window kernel, a delay equation with the two lags
-/// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts and simulate. Basin and
-/// amplitude continue their runs window after window through one lag, and the noisy runs
-/// step a grid with one lag, so they take the gamma kernel only. The table's window column.
+/// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts, simulate, and the basin
+/// maps and amplitude sweeps made of its simulations (each push a run to the horizon; the
+/// sweeps' windows continued through both lags, [`crate::amplitude`]). The noisy runs step a
+/// grid with one lag, so ensembles and fall maps take the gamma kernel only. The table's
+/// window column.
 pub fn takes_window_kernel(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::Window).is_ok()
 }
@@ -566,9 +565,11 @@ pub fn takes_limits(analysis: Analysis) -> bool {
 /// Whether `analysis` takes the PD skater with separate reflex delays τ_P ≠ τ or τ_D ≠ τ
 /// ([`Params::separate_delays`]): stability and charts (the two-delay characteristic
 /// function, [`crate::linear::two_delays`]), simulations (several constant delays,
-/// `wobble_ode::solve_multi_delay`), design (the margin along the ray τ_P/τ_D) and basin
-/// maps (each push a simulation with the two delays, to the horizon). The table's
-/// separate-delays column; the others are derived for one delay τ and refuse.
+/// `wobble_ode::solve_multi_delay`), design (the margin along the ray τ_P/τ_D), basin
+/// maps (each push a simulation with the two delays, to the horizon) and amplitude sweeps
+/// (windows of whole multiples of τ_D, the neutral lag, continued as one run,
+/// [`crate::amplitude`]). The table's separate-delays column; the others are derived for
+/// one delay τ and refuse.
 pub fn takes_separate_delays(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::SeparateDelays).is_ok()
 }
@@ -642,12 +643,12 @@ fn support_model(analysis: Analysis, variant: Variant) -> Result<(), &'static st
 /// use wobble::{ModelKind, Params};
 /// let p = Params { tau_P: Some(0.1), ..Params::default() };
 /// assert!(require(Analysis::Stability, ModelKind::DelayedPd, &p).is_ok());
-/// assert!(require(Analysis::Basin, ModelKind::DelayedPd, &p).is_ok());
-/// let e = require(Analysis::Amplitude, ModelKind::DelayedPd, &p).unwrap_err();
+/// assert!(require(Analysis::Amplitude, ModelKind::DelayedPd, &p).is_ok());
+/// let e = require(Analysis::Ensemble, ModelKind::DelayedPd, &p).unwrap_err();
 /// assert_eq!(
 ///     e.to_string(),
-///     "amplitude: model delayed-pd with separate delays τ_P, τ_D: its runs are continued \
-///      window by window through one lag: leave tau_P and tau_D unset or equal to tau"
+///     "ensemble: model delayed-pd with separate delays τ_P, τ_D: the noisy runs step a grid \
+///      on which the one lag is a grid point: leave tau_P and tau_D unset or equal to tau"
 /// );
 /// ```
 pub fn require(analysis: Analysis, model: ModelKind, p: &Params) -> Result<(), Unsupported> {

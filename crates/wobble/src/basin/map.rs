@@ -237,7 +237,8 @@ pub struct BasinCell {
     pub verdict: Option<Verdict>,
     /// Spectral abscissa [1/s] (NaN when undecided).
     pub abscissa: f64,
-    /// The neutral coefficient d̃ = α_V θ_a D/s_t (3.4.14).
+    /// The neutral coefficient d̃ = α_V θ_a D/s_t (3.4.14); NaN for a distributed delay
+    /// (a gamma kernel or a window: a retarded equation, no difference operator).
     pub d_tilde: f64,
     /// |d̃| ≥ 1: the difference operator is unstable (essentially unstable point).
     pub neutral_unstable: bool,
@@ -302,7 +303,13 @@ pub(super) fn cell_after(
                 Ok((c, _)) => (c.verdict, c.abscissa),
                 Err(_) => (None, f64::NAN),
             };
-            let d_tilde = Groups::new(&p).d_tilde.unwrap_or(f64::NAN);
+            // d̃ is the neutral coefficient of one fixed delay; a distributed one (gamma
+            // kernel, window) makes the equation retarded: no difference operator (as the
+            // amplitude sweep's points say)
+            let d_tilde = match p.distributed_delay() {
+                true => f64::NAN,
+                false => Groups::new(&p).d_tilde.unwrap_or(f64::NAN),
+            };
             (verdict, abscissa, d_tilde, d_tilde.abs() >= 1.0)
         }
         Some(l) => law_cell(&p, l),

@@ -109,10 +109,10 @@ pub(super) struct Capture {
 
 /// The capture of a point ([`push_run`] says why it is enough), or `None` when runs go to
 /// the horizon (`capture` = 0, a history other than the straight line, no delay, a user
-/// law or separate delays τ_P ≠ τ_D: the chunks would have to line up with the
-/// breakpoints of every lag, and the window that fixes the future is the longest lag's,
-/// not τ — such a run is [`crate::simulate::simulate`]'s with the two delays, to the
-/// horizon). A point
+/// law, separate delays τ_P ≠ τ_D or a uniform delay window — two lags, τ_P and τ_D or the
+/// window's edges τ ∓ w/2: the chunks would have to line up with the breakpoints of every
+/// lag, and the window that fixes the future is the longest lag's, not τ — such a run is
+/// [`crate::simulate::simulate`]'s with the two delays, to the horizon). A point
 /// whose straight-line motion is not asymptotically stable (Re λ₁ ≥ 0 or undecided:
 /// nothing says that a small motion decays) gets an endless window: its runs go to the
 /// horizon too.
@@ -125,7 +125,8 @@ pub(super) fn capture_of(
     let chunked = kind.has_delay_at(p)
         && opts.history == HistoryKind::StraightLine
         && law.is_none()
-        && p.separate_delays().is_none();
+        && p.separate_delays().is_none()
+        && p.kernel != crate::controller::Kernel::Window;
     if !(chunked && opts.capture > 0.0) {
         return None;
     }

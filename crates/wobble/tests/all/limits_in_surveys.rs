@@ -342,8 +342,9 @@ fn the_basin_takes_the_gamma_kernel_and_its_limits() {
 }
 
 /// What the surveys cannot take is refused in one line naming the analysis, the model and
-/// what is allowed: the window kernel's two lags, separate delays (but in basin maps,
-/// `tests/all/basin_separate.rs`), a gamma chain too fast for the explicit step.
+/// what is allowed: in the noisy runs the window kernel's two lags and separate delays (basin
+/// maps and amplitude sweeps take both: `tests/all/basin_separate.rs`,
+/// `tests/all/amplitude_controllers.rs`), a gamma chain too fast for the explicit step.
 #[test]
 fn what_the_surveys_cannot_take_is_refused_in_one_line() {
     let mut w = e1();
@@ -358,14 +359,21 @@ fn what_the_surveys_cannot_take_is_refused_in_one_line() {
         Analysis::Ensemble,
         Analysis::FallMap,
     ] {
-        let m = require(a, DPD, &w).unwrap_err().to_string();
-        assert!(
-            m.starts_with(&format!("{a}: model delayed-pd with a window kernel: ")),
-            "{m}"
-        );
-        assert!(!m.contains('\n'));
+        let simulated = matches!(a, Analysis::Basin | Analysis::Amplitude);
+        match require(a, DPD, &w) {
+            Ok(()) => assert!(simulated, "{a}"),
+            Err(e) => {
+                assert!(!simulated, "{a}");
+                let m = e.to_string();
+                assert!(
+                    m.starts_with(&format!("{a}: model delayed-pd with a window kernel: ")),
+                    "{m}"
+                );
+                assert!(!m.contains('\n'));
+            }
+        }
         match (a, require(a, DPD, &sep)) {
-            (Analysis::Basin, r) => assert!(r.is_ok(), "{r:?}"),
+            (Analysis::Basin | Analysis::Amplitude, r) => assert!(r.is_ok(), "{r:?}"),
             (_, r) => {
                 let m = r.unwrap_err().to_string();
                 assert!(

@@ -6,6 +6,7 @@
 
 mod common;
 
+mod amplitude_controllers;
 mod basin;
 mod basin_amplitude;
 mod basin_separate;

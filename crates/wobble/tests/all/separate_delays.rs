@@ -328,7 +328,8 @@ fn parameters_tau_p_and_tau_d() {
 
 /// Analyses derived for one delay refuse separate ones in one line naming the analysis;
 /// stability, chart, simulate, design (its margin along the ray τ_P/τ_D,
-/// `tests/all/design_separate.rs`) and basin (`tests/all/basin_separate.rs`) take them.
+/// `tests/all/design_separate.rs`), basin (`tests/all/basin_separate.rs`) and amplitude
+/// (`tests/all/amplitude_controllers.rs`) take them.
 #[test]
 fn one_delay_analyses_refuse_separate_delays() {
     let p = with_delays(0.1, 0.294);
@@ -338,13 +339,13 @@ fn one_delay_analyses_refuse_separate_delays() {
         Analysis::Simulate,
         Analysis::Design,
         Analysis::Basin,
+        Analysis::Amplitude,
     ] {
         assert!(require(a, ModelKind::DelayedPd, &p).is_ok(), "{a}");
     }
     for a in [
         Analysis::Orbits,
         Analysis::Hopf,
-        Analysis::Amplitude,
         Analysis::Ensemble,
         Analysis::FallMap,
     ] {
