@@ -1,6 +1,6 @@
 //! `wobble amplitude`: the amplitude of the steady oscillation of φ against one parameter,
 //! by simulation, in a forward and a backward sweep (each run continuing from the previous
-//! run's state and last τ seconds), with the linear saddle-node/Hopf values drawn as
+//! run's state and its last window as history, through every lag of the controller), with the linear saddle-node/Hopf values drawn as
 //! vertical lines. Writes `amplitude.csv`, `amplitude.json` and `amplitude.svg`/`.png`.
 
 use crate::declared::Opts;

@@ -239,3 +239,117 @@ fn the_chart_takes_limits_with_the_stability_reports_note() {
         "{csv}"
     );
 }
+
+/// `wobble amplitude` with separate delays and with the window kernel, and `wobble basin`
+/// with the window kernel (issue 27: the analyses made of simulations take the controller
+/// `simulate` takes): the CSV the binary writes is, byte for byte, the one the library's
+/// sweep and map give at the same parameters and declared defaults
+/// (`wobble_report::amplitude::csv`, `wobble_report::basin::csv`) — the same numbers, and
+/// numbers there are: an oscillating state with a finite amplitude, a bracketed push.
+#[test]
+fn amplitude_and_basin_take_two_lags_with_the_librarys_numbers() {
+    use wobble::amplitude::{amplitude_sweep, AmplitudeOptions, Steady};
+    use wobble::basin::{basin_map, BasinOptions, PushStatus};
+    use wobble::sweep::SweepAxis;
+    let dir = tempfile::tempdir().unwrap();
+    let e4 = wobble::cases::get("E.4").unwrap().params;
+    for (k, sets) in [
+        &["tau_P=0.2", "tau_D=0.294"][..],
+        &["kernel=window", "window=0.1"][..],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let out = dir.path().join(format!("a{k}"));
+        let mut args = vec![
+            "amplitude",
+            "--case",
+            "E.4",
+            "--vary",
+            "D",
+            "--from",
+            "19",
+            "--to",
+            "21",
+            "--points",
+            "2",
+            "--max-time",
+            "60",
+            "--quiet",
+            "--out",
+        ];
+        args.push(out.to_str().unwrap());
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let o = wobble(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let mut p = e4;
+        for s in sets {
+            p.apply_override(s).unwrap();
+        }
+        let mut spec = AmplitudeOptions::new(
+            wobble::ModelKind::DelayedPd,
+            p,
+            SweepAxis::new("D", 19.0, 21.0, 2).unwrap(),
+        )
+        .unwrap();
+        spec.settle.max_time = 60.0;
+        let s = amplitude_sweep(&spec, &|_, _| {}).unwrap();
+        assert!(
+            s.forward
+                .iter()
+                .any(|p| matches!(p.steady, Steady::Oscillating { amplitude } if amplitude > 0.05)),
+            "{sets:?}: {:?}",
+            s.forward
+        );
+        let csv = std::fs::read(out.join("amplitude.csv")).unwrap();
+        assert_eq!(
+            String::from_utf8(csv).unwrap(),
+            String::from_utf8(wobble_report::amplitude::csv(&s).unwrap()).unwrap(),
+            "{sets:?}"
+        );
+    }
+    let out = dir.path().join("b");
+    let o = wobble(&[
+        "basin",
+        "--case",
+        "E.1",
+        "--x",
+        "V:1.95:2.05:2",
+        "--y",
+        "P:48:52:2",
+        "--horizon",
+        "5",
+        "--set",
+        "kernel=window",
+        "--set",
+        "window=0.1",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut p = wobble::cases::get("E.1").unwrap().params;
+    p.apply_override("kernel=window").unwrap();
+    p.apply_override("window=0.1").unwrap();
+    let axis = |s: &str| SweepAxis::parse(s).unwrap();
+    let mut spec = BasinOptions::new(
+        wobble::ModelKind::DelayedPd,
+        p,
+        axis("V:1.95:2.05:2"),
+        axis("P:48:52:2"),
+    )
+    .unwrap();
+    spec.push.horizon = 5.0;
+    let m = basin_map(&spec, &|_, _| {}).unwrap();
+    assert!(m
+        .cells
+        .iter()
+        .any(|c| c.push.status == PushStatus::Bracketed));
+    let csv = std::fs::read(out.join("basin.csv")).unwrap();
+    assert_eq!(
+        String::from_utf8(csv).unwrap(),
+        String::from_utf8(wobble_report::basin::csv(&m).unwrap()).unwrap()
+    );
+}
