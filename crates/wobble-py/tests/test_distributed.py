@@ -141,6 +141,21 @@ def test_ensemble_fall_map_and_amplitude_equal_the_local_calls(clients):
     a1 = wd.amplitude(c, wobble.Params(case="E.4"), **ak)
     assert a1.to_dict() == a0.to_dict()
     assert a0.forward["state"][1] == "oscillating"
+    # the controller forms of two lags (issue 27): separate delays, the window kernel; a basin
+    # map with the window
+    for sets in ({"tau_P": 0.2, "tau_D": 0.294}, {"kernel": "window", "window": 0.1}):
+        p2 = wobble.Params(case="E.4", **sets)
+        a0 = wobble.amplitude(p2, **ak)
+        a1 = wd.amplitude(c, p2, **ak)
+        assert a1.to_dict() == a0.to_dict(), sets
+        assert "oscillating" in list(a0.forward["state"]), sets
+    pw = wobble.Params(case="E.1", kernel="window", window=0.1)
+    bk = dict(x=("V", 1.95, 2.05, 2), y=("P", 48, 52, 2), horizon=5.0)
+    b0 = wobble.basin(pw, **bk)
+    b1 = wd.basin(c, pw, **bk, tile=1)
+    same_bytes(b1, b0, BASIN_FIELDS)
+    assert "bracketed" in [b0.status_names[int(k)] for k in b0.status.ravel()]
+    assert np.isnan(b0.d_tilde).all(), "a retarded equation has no d̃"
 
 
 def test_a_killed_worker_loses_only_its_tiles(clients, local_basin):

@@ -76,3 +76,28 @@ def test_amplitude_equals_the_cli(cli, tmp_path):
     assert a.hysteresis() == []
     with pytest.raises(wobble.ParamError, match="amplitude: model rigid: a push or a steady wobble needs the skater's controller"):
         wobble.amplitude(wobble.Params(model="rigid"), vary="V", start=1, stop=2, points=2)
+
+
+@pytest.mark.parametrize("sets", [{"tau_P": 0.2, "tau_D": 0.294}, {"kernel": "window", "window": 0.1}])
+def test_amplitude_with_two_lags_equals_the_cli(cli, tmp_path, sets):
+    """Separate delays and the window kernel (issue 27): the sweep's runs are continued
+    through both lags (crates/wobble/tests/all/amplitude_controllers.rs checks them against one
+    long run); Python and the CLI give the same numbers, and E.4 still has its limit cycle."""
+    a = wobble.amplitude(wobble.Params(case="E.4", **sets), vary="D", start=19.0, stop=21.0,
+                         points=2, max_time=60.0)
+    args = [x for k, v in sets.items() for x in ("--set", f"{k}={v}")]
+    code, _, err = cli("amplitude", "--case", "E.4", "--vary", "D", "--from", "19", "--to", "21",
+                       "--points", "2", "--max-time", "60", *args, "--out", str(tmp_path), "--quiet")
+    assert code == 0, err
+    rows = list(csv.DictReader(open(tmp_path / "amplitude.csv")))
+    assert len(rows) == 4
+    for r in rows:
+        d = a.forward if r["direction"] == "forward" else a.backward
+        i = int(r["index"])
+        assert d["state"][i] == r["state"]
+        for key in ("amplitude", "period", "time"):
+            if r[key] == "":
+                assert math.isnan(d[key][i]), (key, i)
+            else:
+                assert d[key][i] == float(r[key]), (key, i)
+    assert "oscillating" in list(a.forward["state"]) and float(np.nanmax(a.forward["amplitude"])) > 0.05
