@@ -118,21 +118,27 @@ pub(super) fn gain_box(sc: &Scales, static_margin: f64) -> Box2 {
 }
 
 /// The delay margin \[s\] at the dimensionless gains (p̃, q): [`crate::linear::delay_margin`]
-/// of `base` with P = p̃ P-unit and D = q D-unit, or with separate reflex delays the margin
+/// of `base` with P = p̃ P-unit and D = q D-unit; with a distributed delay the smallest mean
+/// delay at which a root reaches the axis with the kernel's shape kept
+/// ([`crate::linear::distributed::delay_margin`]); with separate reflex delays the margin
 /// along the ray of the rider's τ_P/τ_D ([`crate::linear::two_delays::ray_margin`], a τ_D);
 /// 0 where it is absent (the PD skater not stable, |d̃| ≥ 1).
 pub(super) fn margin_at(base: &Params, sc: &Scales, pt: f64, q: f64) -> f64 {
     let mut p = *base;
     p.P = pt * sc.p_unit;
     p.D = q * sc.d_unit;
+    if base.distributed_delay() {
+        return crate::linear::distributed::delay_margin(&p).unwrap_or(0.0);
+    }
     match base.separate_delays() {
         Some(_) => crate::linear::two_delays::ray_margin(&p).unwrap_or(0.0),
         None => crate::linear::delay_margin(&p).unwrap_or(0.0),
     }
 }
 
-/// The rider's delay a margin is compared with \[s\]: τ, or with separate reflex delays
-/// τ_D (the margin is then a τ_D along the ray τ_P/τ_D fixed, [`margin_at`]).
+/// The rider's delay a margin is compared with \[s\]: τ (with a distributed delay its
+/// mean; a kernel takes no separate delays), or with separate reflex delays τ_D (the
+/// margin is then a τ_D along the ray τ_P/τ_D fixed, [`margin_at`]).
 pub(super) fn rider_delay(p: &Params) -> f64 {
     match p.separate_delays() {
         Some((_, td)) => td,
@@ -304,12 +310,15 @@ pub struct SpeedDesign {
     pub d_tilde: f64,
     /// The largest delay margin \[s\] (0: no gains stabilise even without delay); with
     /// separate reflex delays the largest τ_D at which a root first reaches the axis along
-    /// the ray τ_P/τ_D of the rider ([`crate::linear::two_delays::ray_margin`]).
+    /// the ray τ_P/τ_D of the rider ([`crate::linear::two_delays::ray_margin`]); with a
+    /// distributed delay the largest mean delay, the kernel's shape kept
+    /// ([`crate::linear::distributed::delay_margin`]).
     pub delay_margin: f64,
-    /// delay_margin/τ (τ_D with separate delays).
+    /// delay_margin/τ (τ_D with separate delays; the mean τ with a kernel).
     pub margin_ratio: f64,
     /// Area of the gains stable at every delay up to the rider's τ (with separate delays:
-    /// at every point of the ray from 0 to the rider's (τ_P, τ_D)) [N m · N m s].
+    /// at every point of the ray from 0 to the rider's (τ_P, τ_D); with a kernel: at every
+    /// mean delay up to the rider's, the kernel's shape kept) [N m · N m s].
     pub region_area: f64,
     /// The region still touched the search box after the box had grown 12 times: the
     /// area is a lower bound.
@@ -320,8 +329,9 @@ pub struct SpeedDesign {
     /// The saddle-node gain P_c (3.3.14) [N m].
     pub P_c: f64,
     /// The largest τ with a stable p̃–d̃ domain from (3.4.28) \[s\], where that bound holds
-    /// (r ≥ 0.75 or r ≤ −1.2, see [`crate::linear::critical::tau_tilde_max`]); NaN elsewhere
-    /// and with separate reflex delays (a one-delay closed form).
+    /// (r ≥ 0.75 or r ≤ −1.2, see [`crate::linear::critical::tau_tilde_max`]); NaN elsewhere,
+    /// with separate reflex delays and with a distributed delay (a closed form of the one
+    /// fixed delay).
     #[serde(serialize_with = "ser_finite")]
     pub tau_max: f64,
     /// Evaluations of the delay margin.
@@ -382,8 +392,8 @@ pub fn design_at(p: &Params, o: &SearchOptions) -> Result<SpeedDesign, DesignErr
     } else {
         f64::INFINITY
     };
-    // (3.4.28) is a closed form of the one-delay (3.4.8)
-    let one_delay = p.separate_delays().is_none();
+    // (3.4.28) is a closed form of the one fixed delay of (3.4.8)
+    let one_delay = p.separate_delays().is_none() && !p.distributed_delay();
     let tau_max = if sc.neutral && one_delay && (r_cf >= 0.75 || r_cf <= -1.2) {
         crate::linear::critical::tau_tilde_max(r_cf)
             .map(|t| t / sc.alpha_g)

@@ -14,6 +14,7 @@ mod chart_numerics;
 mod controller;
 mod damped_trucks;
 mod design;
+mod design_distributed;
 mod design_separate;
 mod energy;
 mod entry_points_proptest;
