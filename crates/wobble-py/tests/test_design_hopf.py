@@ -21,6 +21,15 @@ def _same(a, b):
     [
         ({"case": "E.1", "tau": 0.3}, ["--case", "E.1", "--set", "tau=0.3"]),
         ({"case": "E.1", "tau": 0.3, "c_t": 0.5}, ["--case", "E.1", "--set", "tau=0.3", "--set", "c_t=0.5"]),
+        # a distributed delay (issue 27): the mean-delay margin, the kernel's shape kept
+        (
+            {"case": "E.1", "tau": 0.3, "kernel": "gamma", "kernel_order": 4},
+            ["--case", "E.1", "--set", "tau=0.3", "--set", "kernel=gamma", "--set", "kernel_order=4"],
+        ),
+        (
+            {"case": "E.1", "tau": 0.3, "kernel": "window", "window": 0.1},
+            ["--case", "E.1", "--set", "tau=0.3", "--set", "kernel=window", "--set", "window=0.1"],
+        ),
     ],
 )
 def test_design_equals_cli_json(kw, args, cli_json):

@@ -478,7 +478,7 @@ const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     (Analysis::Hopf,        [ONE, FIX, FIX, LIM, LAW, LAW]),
     (Analysis::Basin,       [OK,  OK,  RWN, OK,  OK,  OK ]),
     (Analysis::Amplitude,   [RUN, OK,  RWN, OK,  LAW, LAW]),
-    (Analysis::Design,      [OK,  FIX, FIX, LIM, LAW, LAW]),
+    (Analysis::Design,      [OK,  OK,  OK,  LIM, LAW, LAW]),
     (Analysis::Ensemble,    [GRD, OK,  GWN, OK,  OK,  OK ]),
     (Analysis::FallMap,     [GRD, OK,  GWN, OK,  LAW, LAW]),
 ];
@@ -533,17 +533,19 @@ pub fn require_user_law(
 
 /// Whether `analysis` takes the PD skater through a distributed reflex delay (a gamma
 /// kernel or a uniform window, [`crate::controller`]): stability and charts (the retarded
-/// characteristic function, [`crate::linear::distributed`]), simulations (the chain of
-/// lags, or two constant delays), and the analyses made of simulations — basin,
-/// amplitude, ensemble and fall map — for the gamma kernel, whose skater is an ODE with n
-/// extra states (the window's two lags they refuse, [`takes_window_kernel`]). The table's
-/// gamma column ([`takes`]); the others are derived for the fixed delay and refuse.
+/// characteristic function, [`crate::linear::distributed`]), design (the mean-delay margin
+/// with the kernel's shape kept, [`crate::linear::distributed::delay_margin`]),
+/// simulations (the chain of lags, or two constant delays), and the analyses made of
+/// simulations — basin, amplitude, ensemble and fall map — for the gamma kernel, whose
+/// skater is an ODE with n extra states (the window's two lags they refuse,
+/// [`takes_window_kernel`]). The table's gamma column ([`takes`]); the others (orbits,
+/// hopf) are derived for the fixed delay and refuse.
 pub fn takes_distributed_delay(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::Gamma).is_ok()
 }
 
 /// Whether `analysis` takes the uniform window kernel, a delay equation with the two lags
-/// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts and simulate. Basin and
+/// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts, design and simulate. Basin and
 /// amplitude continue their runs window after window through one lag, and the noisy runs
 /// step a grid with one lag, so they take the gamma kernel only. The table's window column.
 pub fn takes_window_kernel(analysis: Analysis) -> bool {

@@ -87,9 +87,25 @@ pub fn run(a: Args) -> Result<()> {
     let chart = chart_opts.as_ref().map(highest_speed_chart).transpose()?;
     let secs = t0.elapsed().as_secs_f64();
     // the margin is compared with τ, or with separate delays with τ_D (a τ_D along the ray
-    // τ_P/τ_D fixed: wobble::linear::two_delays::ray_margin)
-    let (tau, rider) = match r.params.separate_delays() {
-        Some((tp, td)) => (
+    // τ_P/τ_D fixed: wobble::linear::two_delays::ray_margin); with a kernel it is a mean
+    // delay, the kernel's shape kept (wobble::linear::distributed::delay_margin)
+    let (tau, rider) = match (r.params.distributed_delay(), r.params.separate_delays()) {
+        (true, _) => (
+            r.params.tau,
+            format!(
+                "rider's mean delay τ = {} s through {} (margins are mean delays, {} kept)",
+                fixed(r.params.tau, 3),
+                kernel_phrase(&r.params),
+                match r.params.kernel {
+                    wobble::controller::Kernel::Window => format!(
+                        "w/τ = {}",
+                        fixed(r.params.window.unwrap_or(0.0) / r.params.tau, 4)
+                    ),
+                    _ => "the order".to_string(),
+                }
+            ),
+        ),
+        (false, Some((tp, td))) => (
             td,
             format!(
                 "rider's τ_P = {} s, τ_D = {} s (margins are τ_D along the ray τ_P/τ_D = {})",
@@ -98,7 +114,7 @@ pub fn run(a: Args) -> Result<()> {
                 fixed(tp / td, 4)
             ),
         ),
-        None => (
+        (false, None) => (
             r.params.tau,
             format!("rider's τ = {} s", fixed(r.params.tau, 3)),
         ),
@@ -151,6 +167,20 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The rider's kernel in words: "a gamma kernel of order n" or "a uniform window of w s".
+fn kernel_phrase(p: &wobble::Params) -> String {
+    match p.kernel {
+        wobble::controller::Kernel::Window => format!(
+            "a uniform window of width {} s",
+            wobble::fmt::num(p.window.unwrap_or(0.0))
+        ),
+        _ => format!(
+            "a gamma kernel of order {}",
+            wobble::fmt::num(p.kernel_order.unwrap_or(1.0))
+        ),
+    }
 }
 
 fn print_text(rows: &[SpeedDesign], rider: &str, secs: f64) -> Result<()> {

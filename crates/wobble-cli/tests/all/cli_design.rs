@@ -129,3 +129,68 @@ fn a_c_t_axis_gives_a_speed_scan_chart() {
     assert_eq!(v["chart"]["method"], "r-scaling", "{}", v["chart"]);
     assert!(v["chart"]["inverse_r_intervals"].is_array());
 }
+
+/// `wobble design` with a distributed delay (issue 27, item 4): the gamma kernel of order 4
+/// and the window of w = 0.1 s on E.1 give the library's `design_at` numbers (the same
+/// f64s, read back from the JSON to within its parser's ulp; the same search through
+/// `linear::distributed::delay_margin`), (3.4.28) as null, a best margin above the fixed delay's (the kernels tested are less dangerous at the same mean,
+/// docs/controllers-distributed.md), and the text names the mean delay and the kernel.
+#[test]
+fn a_kernel_design_is_the_librarys() {
+    let base = wobble::cases::get("E.1").unwrap().params;
+    let mut opts = wobble::design::SearchOptions::default();
+    opts.grid = 11;
+    opts.area_grid = 20;
+    let fixed = wobble::design::design_at(&base, &opts).unwrap();
+    for (sets, text) in [
+        (
+            ["kernel=gamma", "kernel_order=4"],
+            "through a gamma kernel of order 4 (margins are mean delays, the order kept)",
+        ),
+        (
+            ["kernel=window", "window=0.1"],
+            "through a uniform window of width 0.1 s (margins are mean delays, w/τ = 0.3401 kept)",
+        ),
+    ] {
+        let mut args = vec!["design", "--case", "E.1", "--speeds", "2:3:2"];
+        args.extend(["--grid", "11", "--area-grid", "20"]);
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let (code, out, err) = wobble(&args);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains(text), "{out}");
+        args.push("--json");
+        let (code, out, err) = wobble(&args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let mut p = base;
+        for s in sets {
+            p.apply_override(s).unwrap();
+        }
+        // the same f64s: the binary prints them in the shortest round-trip form, which
+        // serde_json's default (not correctly rounded) parser reads back to within an ulp
+        let same = |a: &serde_json::Value, b: f64| {
+            let a = a.as_f64().unwrap();
+            assert!(
+                (a - b).abs() <= 2.0 * f64::EPSILON * b.abs(),
+                "{sets:?}: {a} vs {b}"
+            );
+        };
+        for (i, row) in v["speeds"].as_array().unwrap().iter().enumerate() {
+            p.V = [2.0, 3.0][i];
+            let d = wobble::design::design_at(&p, &opts).unwrap();
+            same(&row["delay_margin"], d.delay_margin);
+            same(&row["P"], d.P);
+            same(&row["D"], d.D);
+            same(&row["region_area"], d.region_area);
+            assert!(row["tau_max"].is_null(), "{row}");
+        }
+        let m = v["speeds"][0]["delay_margin"].as_f64().unwrap();
+        assert!(
+            m > fixed.delay_margin,
+            "{sets:?}: {m} vs fixed {}",
+            fixed.delay_margin
+        );
+    }
+}

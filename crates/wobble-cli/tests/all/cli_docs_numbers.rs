@@ -123,3 +123,76 @@ fn controllers_md_table_of_stiffnesses() {
         "controllers.md: the table of four stiffnesses was not found"
     );
 }
+
+/// docs/controllers-distributed.md, "Design with a distributed delay": every row of the
+/// table of Table E.1's best gains is what `wobble design --case E.1 --speeds 2:3:2` gives at
+/// V = 2 m/s with that kernel (P, D, margin, margin/τ, area, to the printed digits), and its
+/// last column the `delay_margin` of `wobble stability` at E.1's own gains.
+#[test]
+fn controllers_distributed_md_design_table() {
+    let file = "controllers-distributed.md";
+    let text = doc(file);
+    let at = text
+        .find("| reflex delay | best P (N m) |")
+        .unwrap_or_else(|| panic!("{file}: the design table was not found"));
+    let mut rows = 0;
+    for line in text[at..].lines().skip(2) {
+        if !line.starts_with('|') {
+            break;
+        }
+        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        let sets: Vec<String> = match cells[0] {
+            "fixed τ" => vec![],
+            k if k.starts_with("gamma n = ") => vec![
+                "kernel=gamma".into(),
+                format!("kernel_order={}", &k["gamma n = ".len()..]),
+            ],
+            k if k.starts_with("window w = ") => vec![
+                "kernel=window".into(),
+                format!("window={}", k["window w = ".len()..].trim_end_matches(" s")),
+            ],
+            k => panic!("{file}: a row {k:?}"),
+        };
+        let mut args: Vec<&str> = vec!["design", "--json", "--case", "E.1", "--speeds", "2:3:2"];
+        let mut st: Vec<&str> = vec!["--case", "E.1"];
+        for s in &sets {
+            args.extend(["--set", s]);
+            st.extend(["--set", s]);
+        }
+        let (code, out, err) = wobble(&args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let row = &v["speeds"][0];
+        let num = |c: &str| -> (f64, i32) {
+            let c = c.split_whitespace().next().unwrap();
+            let d = c.find('.').map_or(0, |i| (c.len() - i - 1) as i32);
+            (c.parse().unwrap(), d)
+        };
+        for (col, key) in [
+            (1, "P"),
+            (2, "D"),
+            (3, "delay_margin"),
+            (4, "margin_ratio"),
+            (5, "region_area"),
+        ] {
+            let (claimed, decimals) = num(cells[col]);
+            let actual = row[key].as_f64().unwrap();
+            same_printed(
+                claimed,
+                actual,
+                decimals,
+                &format!("{file} {} {key}", cells[0]),
+            );
+        }
+        let (claimed, decimals) = num(cells[6]);
+        let m = stability(&st)["critical"]["delay_margin"].as_f64().unwrap();
+        same_printed(
+            claimed,
+            m,
+            decimals,
+            &format!("{file} {} margin at E.1", cells[0]),
+        );
+        rows += 1;
+    }
+    assert_eq!(rows, 7, "{file}: the design table's rows");
+}

@@ -665,12 +665,14 @@ fn analyses_refuse_what_they_cannot_take() {
     let mut lim = e1();
     lim.M_max = Some(30.0);
     for a in Analysis::ALL {
-        // the gamma kernel: also the analyses made of simulations (an ODE)
+        // the gamma kernel: also design (its mean-delay margin) and the analyses made of
+        // simulations (an ODE)
         let takes_kernel = matches!(
             a,
             Analysis::Stability
                 | Analysis::Chart
                 | Analysis::Simulate
+                | Analysis::Design
                 | Analysis::Basin
                 | Analysis::Amplitude
                 | Analysis::Ensemble
