@@ -316,8 +316,9 @@ pub const KERNEL_MARGIN_SAMPLES: usize = 96;
 /// the PD skater's (K(λ) → 1 on compact sets); roots of size 1/τ solve, to leading order,
 /// λ²(1 + d̃K₁(λτ)) = 0 with K₁ the kernel of unit mean, and |K₁(z)| ≤ 1 for Re z ≥ 0 (a
 /// mean of |e^{−zθ}| ≤ 1), so with |d̃| < 1 none lies in the closed right half-plane.
-/// With |d̃| ≥ 1 they can (for the gamma kernel of order n ≥ 2 with d̃ < −1, always), which
-/// this derivation does not follow: absent there (the design's box keeps |d̃| < 1 anyway).
+/// With |d̃| ≥ 1 they can (the gamma kernel's solve (1 + z)ⁿ = −d̃, z = λτ/n: at order 3
+/// with d̃ > 8 one has Re z > 0), which this derivation does not follow: absent there (the
+/// design's box keeps |d̃| < 1 anyway).
 pub fn delay_margin(p: &Params) -> super::Critical {
     delay_margin_sampled(p, KERNEL_MARGIN_SAMPLES)
 }
