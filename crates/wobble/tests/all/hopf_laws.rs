@@ -298,8 +298,15 @@ fn an_exponential_kernel_makes_the_loss_of_stability_hard() {
 #[test]
 fn docs_kernel_hopf_table_is_what_wobble_computes() {
     let doc = include_str!("../../../../docs/controllers-distributed.md");
+    // the table of the section "The Hopf normal form with a distributed delay" (the
+    // design section's table has rows of the same names)
+    let start = doc
+        .find("## The Hopf normal form with a distributed delay")
+        .expect("the section");
+    let section = &doc[start..];
+    let section = &section[..section[3..].find("\n## ").map_or(section.len(), |e| e + 3)];
     let mut rows = 0;
-    for line in doc.lines().filter(|l| {
+    for line in section.lines().filter(|l| {
         ["| gamma n = ", "| fixed |", "| window w = "]
             .iter()
             .any(|k| l.starts_with(k))
