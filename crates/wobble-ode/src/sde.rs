@@ -49,9 +49,34 @@
 //! Hale's, `y` is integrated on and `x` jumps at every `t0 + kτ`, as Hale's solution of
 //! [`crate::solve_neutral`] does. With `history(t0) = x0` this changes nothing.
 //!
+//! # Further lags, by interpolation
+//!
+//! A system may read its state at further constant lags τ_1 … τ_m
+//! ([`StochasticSystem::other_lags`]); the lag slices then hold `1 + m` blocks of `dim`,
+//! `x(t−τ)` first, then `x(t−τ_e)` in the order given. Only `τ` is put on the grid; the step
+//! is shortened, if need be, so that every τ_e ≥ h ([`grid_step_lags`]), so a lag of a step
+//! never reaches into the step itself. With r = τ_e/h:
+//!
+//! * r an integer to 1e-9 (relative): `x(t_m − τ_e)` is the grid value `x_{m−r}` (no
+//!   interpolation), taken exactly as the grid lag is — from the history for the whole
+//!   step while `t_n − τ_e < t0`, re-based at `t0 + τ_e` for the pointwise solution;
+//! * otherwise, with c = ⌈r⌉ and θ = c − r: `x(t_m − τ_e) = (1 − θ) x_{m−c} + θ x_{m−c+1}`,
+//!   linear interpolation of the stored grid (from the history where `t_m − τ_e < t0`, so
+//!   no interpolation spans the breakpoint t0). Its error is h²/8 · max|x″| on a smooth
+//!   path and, on a component that is C¹ along a path with a Hölder-½ derivative (a
+//!   position whose rate is driven by the noise), O(h^{3/2}) in mean square: within the
+//!   schemes' strong order 1 and deterministic order 2 (Heun). A component driven by the
+//!   noise itself is only Hölder-½, and linear interpolation of it is O(h^{1/2})
+//!   pointwise: a system keeps the scheme's order by reading such components at the grid
+//!   lag τ only (the skater of `wobble::noise` reads only φ at an interpolated lag).
+//!   A breakpoint t0 + τ_e then lies inside a step: the pointwise re-base is not made
+//!   there, and a lag that jumps at t0 costs that step first order.
+//!
 //! # Cost
 //! `k` (or `⌈(t_end − t0)/h⌉`) steps of 1 (EM) or 2 (Heun) drift evaluations and `m`
-//! normal variates each; memory `(k + 1) · dim` numbers per run, independent of `t_end`.
+//! normal variates each (a further lag adds one interpolation of `dim` numbers per stage);
+//! memory `(k + 1) · dim` numbers per run (`(⌈max lag/h⌉ + 1) · dim` with further lags),
+//! independent of `t_end`.
 
 use crate::error::{Error, RhsError};
 use crate::SolutionConcept;
@@ -76,6 +101,13 @@ pub trait StochasticSystem {
     /// The constant delay τ ≥ 0 (0: an ordinary SDE; the lag slices are then `x` itself).
     fn delay(&self) -> f64 {
         0.0
+    }
+    /// Further constant lags τ_e > 0 at which the system reads its state, after the grid
+    /// delay τ (which must then be > 0): their values come by interpolation of the stored
+    /// grid (see the [module documentation](self)) as blocks `1 …` of the lag slices.
+    /// None by default (the lag slices are then one block, `x(t−τ)`).
+    fn other_lags(&self) -> &[f64] {
+        &[]
     }
     /// The difference operator `y = 𝒟(t, x, x_τ)`; identity by default.
     fn difference(&self, _t: f64, x: &[f64], _x_tau: &[f64], y: &mut [f64]) {
@@ -137,6 +169,52 @@ pub fn grid_step(h: f64, tau: f64) -> Option<(f64, usize)> {
     Some((tau / k as f64, k))
 }
 
+/// The step for a requested `h`, the grid delay `tau` and the further lags `others`
+/// ([`StochasticSystem::other_lags`]): [`grid_step`] of `min(h, min others)`, so that τ is a
+/// grid point and every further lag is at least one step (with no further lags,
+/// [`grid_step`] itself). `None` for an invalid `h`, a further lag that is not finite and
+/// > 0, or further lags without a grid delay τ > 0.
+pub fn grid_step_lags(h: f64, tau: f64, others: &[f64]) -> Option<(f64, usize)> {
+    if others.is_empty() {
+        return grid_step(h, tau);
+    }
+    if !(tau > 0.0) || others.iter().any(|l| !(l.is_finite() && *l > 0.0)) {
+        return None;
+    }
+    grid_step(others.iter().copied().fold(h, f64::min), tau)
+}
+
+/// Where a further lag τ_e sits on the grid of step h (module documentation).
+#[derive(Debug, Clone, Copy)]
+enum Offset {
+    /// τ_e = r h, r an integer to 1e-9: the grid value r steps back.
+    Exact(usize),
+    /// Between the grid values c and c − 1 steps back, weight θ = c − τ_e/h on the later.
+    Between { c: usize, theta: f64 },
+}
+
+impl Offset {
+    fn of(lag: f64, h: f64) -> Offset {
+        let r = lag / h;
+        let rr = r.round();
+        if (r - rr).abs() <= 1e-9 * rr.max(1.0) {
+            Offset::Exact(rr as usize)
+        } else {
+            let c = r.ceil();
+            Offset::Between {
+                c: c as usize,
+                theta: c - r,
+            }
+        }
+    }
+    /// The grid values the offset reaches back.
+    fn reach(self) -> usize {
+        match self {
+            Offset::Exact(k) | Offset::Between { c: k, .. } => k,
+        }
+    }
+}
+
 /// The largest τ/h accepted (the ring buffer holds τ/h + 1 states).
 pub const MAX_LAG_SLOTS: usize = 100_000_000;
 
@@ -163,14 +241,14 @@ pub struct SdeRun {
     pub stopped: bool,
 }
 
-/// Integrate `sys` from `t0` (state `x0`, `history` on `[t0 − τ, t0]`) on a fixed grid of
-/// step ≈ `h` (see [`grid_step`]) for `⌈(t_end − t0)/h⌉` steps, so the last grid time is
+/// Integrate `sys` from `t0` (state `x0`, `history` on `[t0 − max lag, t0]`) on a fixed
+/// grid of step ≈ `h` (see [`grid_step_lags`]) for `⌈(t_end − t0)/h⌉` steps, so the last grid time is
 /// the first one ≥ `t_end`. `normals` fills its slice with independent standard normal
 /// variates (one per Wiener process per step); `observe(n, t_n, x_n)` sees every grid
 /// point, from `n = 0`, and may stop the run.
 ///
-/// Errors: invalid `h`, `t_end ≤ t0`, a delay < 0, a non-finite history value, a drift
-/// failure or a non-finite state.
+/// Errors: invalid `h`, `t_end ≤ t0`, a delay < 0, further lags not > 0 or without a
+/// delay > 0, a non-finite history value, a drift failure or a non-finite state.
 #[allow(clippy::too_many_arguments)]
 pub fn integrate_sde<S, H, N, O>(
     sys: &S,
@@ -206,16 +284,26 @@ where
             allowed: "the delay must be a finite number ≥ 0",
         });
     }
-    let (h, k) = grid_step(h, tau).ok_or_else(|| Error::InvalidOption {
+    let others = sys.other_lags();
+    if !others.is_empty() && !(tau > 0.0 && others.iter().all(|l| l.is_finite() && *l > 0.0)) {
+        return Err(Error::InvalidOption {
+            field: "other_lags",
+            value: format!("{others:?} with the delay {tau}"),
+            allowed: "further lags must be finite and > 0, after a grid delay > 0",
+        });
+    }
+    let (h, k) = grid_step_lags(h, tau, others).ok_or_else(|| Error::InvalidOption {
         field: "h",
         value: h.to_string(),
         allowed: "the step must be a finite number > 0",
     })?;
-    if k > MAX_LAG_SLOTS {
+    let offsets: Vec<Offset> = others.iter().map(|&l| Offset::of(l, h)).collect();
+    let reach = offsets.iter().map(|o| o.reach()).fold(k, usize::max);
+    if reach > MAX_LAG_SLOTS {
         return Err(Error::InvalidOption {
             field: "h",
             value: h.to_string(),
-            allowed: "the step is too small for the delay: τ/h must be ≤ 10⁸ (the lag buffer)",
+            allowed: "the step is too small for the delay: τ/h (and every further lag over h) must be ≤ 10⁸ (the lag buffer)",
         });
     }
     if !(t0.is_finite() && t_end.is_finite() && t_end > t0) {
@@ -236,8 +324,17 @@ where
     let mut g = vec![0.0; dim * m];
     sys.diffusion(&mut g);
     let delayed = k > 0;
-    // ring buffer of the last k + 1 states: slot(i) = i mod (k + 1)
-    let slots = k + 1;
+    // ring buffer of the last reach + 1 states (reach = k without further lags):
+    // slot(i) = i mod (reach + 1)
+    let slots = reach + 1;
+    let wide = !offsets.is_empty();
+    // the lag blocks of the stages (a: t_n, b: t_{n+1}) and of the step's end (f)
+    let width = dim * (1 + offsets.len());
+    let (mut lag_a, mut lag_b, mut lag_f) = if wide {
+        (vec![0.0; width], vec![0.0; width], vec![0.0; width])
+    } else {
+        (Vec::new(), Vec::new(), Vec::new())
+    };
     let mut ring = vec![0.0; slots * dim];
     ring[..dim].copy_from_slice(x0);
     let mut hist_a = vec![0.0; dim];
@@ -270,9 +367,48 @@ where
         }
     };
 
+    // the further lag e at grid time t_m: the history while t_m − τ_e < t0 (for the whole
+    // step n while t_n − τ_e < t0 when τ_e is a grid lag, `step` = Some(n)), else the grid
+    let other = |ring: &[f64],
+                 e: usize,
+                 m: usize,
+                 step: Option<usize>,
+                 out: &mut [f64]|
+     -> Result<(), Error> {
+        let from_history = match (offsets[e], step) {
+            (Offset::Exact(ke), Some(n)) => n < ke,
+            (o, _) => m < o.reach(),
+        };
+        if from_history {
+            return eval_history(t0 + m as f64 * h - others[e], out);
+        }
+        match offsets[e] {
+            Offset::Exact(ke) => {
+                let a = ((m - ke) % slots) * dim;
+                out.copy_from_slice(&ring[a..a + dim]);
+            }
+            Offset::Between { c, theta } => {
+                let a = ((m - c) % slots) * dim;
+                let b = ((m + 1 - c) % slots) * dim;
+                for i in 0..dim {
+                    out[i] = (1.0 - theta) * ring[a + i] + theta * ring[b + i];
+                }
+            }
+        }
+        Ok(())
+    };
+
     if delayed {
         eval_history(t0 - tau, &mut hist_a)?;
-        sys.difference(t0, x0, &hist_a, &mut y);
+        if wide {
+            lag_a[..dim].copy_from_slice(&hist_a);
+            for e in 0..offsets.len() {
+                other(&ring, e, 0, None, &mut lag_a[(e + 1) * dim..(e + 2) * dim])?;
+            }
+            sys.difference(t0, x0, &lag_a, &mut y);
+        } else {
+            sys.difference(t0, x0, &hist_a, &mut y);
+        }
     } else {
         sys.difference(t0, x0, x0, &mut y);
     }
@@ -298,6 +434,18 @@ where
             let a = ((n - k) % slots) * dim;
             let b = ((n + 1 - k) % slots) * dim;
             (&ring[a..a + dim], &ring[b..b + dim])
+        };
+        let (lag0, lag1): (&[f64], &[f64]) = if wide {
+            lag_a[..dim].copy_from_slice(lag0);
+            lag_b[..dim].copy_from_slice(lag1);
+            for e in 0..offsets.len() {
+                let block = (e + 1) * dim..(e + 2) * dim;
+                other(&ring, e, n, Some(n), &mut lag_a[block.clone()])?;
+                other(&ring, e, n + 1, Some(n), &mut lag_b[block])?;
+            }
+            (&lag_a, &lag_b)
+        } else {
+            (lag0, lag1)
         };
         let lag0 = if delayed { lag0 } else { &x[..] };
         drift(t, &x, lag0, &mut f0)?;
@@ -338,7 +486,37 @@ where
             });
         }
         // the state at t_{n+1}, recovered with the lag the next step starts from
-        if !delayed {
+        if wide {
+            // the grid lag as below; a further lag on the grid is re-based at its own
+            // breakpoint t0 + τ_e as the grid lag is at t0 + τ
+            if n + 1 < k {
+                lag_f[..dim].copy_from_slice(&hist_b);
+            } else {
+                let a = ((n + 1 - k) % slots) * dim;
+                lag_f[..dim].copy_from_slice(&ring[a..a + dim]);
+            }
+            for e in 0..offsets.len() {
+                other(
+                    &ring,
+                    e,
+                    n + 1,
+                    None,
+                    &mut lag_f[(e + 1) * dim..(e + 2) * dim],
+                )?;
+            }
+            let breakpoint = n + 1 == k
+                || offsets
+                    .iter()
+                    .any(|o| matches!(o, Offset::Exact(ke) if *ke == n + 1));
+            if breakpoint && sys.solution_concept() == SolutionConcept::Pointwise {
+                // keep x continuous: recover with the lags the step ended on, re-base y
+                sys.recover(t1, &y, &lag_b, &mut x);
+                sys.difference(t1, &x, &lag_f, &mut yt);
+                y.copy_from_slice(&yt);
+            } else {
+                sys.recover(t1, &y, &lag_f, &mut x);
+            }
+        } else if !delayed {
             sys.recover(t1, &y, &y, &mut x);
         } else if n + 1 < k {
             sys.recover(t1, &y, &hist_b, &mut x);

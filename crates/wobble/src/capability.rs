@@ -435,11 +435,9 @@ const FORMS_UNDAMPED: &str =
 const ONE_DELAY: &str =
     "derived for the one delay τ of (3.4.1): leave tau_P and tau_D unset or equal to tau";
 const RUNS_ONE_LAG: &str = "its runs are continued window by window through one lag: leave tau_P and tau_D unset or equal to tau";
-const GRID_ONE_LAG: &str = "the noisy runs step a grid on which the one lag is a grid point: leave tau_P and tau_D unset or equal to tau";
 const FIXED_DELAY: &str =
     "derived for the fixed delay τ of (3.4.1): leave kernel, kernel_order and window out";
 const RUNS_WINDOW: &str = "its runs are continued through one lag and the window has two (τ ∓ w/2): use kernel gamma or fixed";
-const GRID_WINDOW: &str = "the noisy runs step a grid with one lag and the window has two (τ ∓ w/2): use kernel gamma or fixed";
 const UNLIMITED: &str =
     "it linearises or expands the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
 const PD_LAW: &str =
@@ -454,10 +452,8 @@ type Cell = Result<(), &'static str>;
 const OK: Cell = Ok(());
 const ONE: Cell = Err(ONE_DELAY);
 const RUN: Cell = Err(RUNS_ONE_LAG);
-const GRD: Cell = Err(GRID_ONE_LAG);
 const FIX: Cell = Err(FIXED_DELAY);
 const RWN: Cell = Err(RUNS_WINDOW);
-const GWN: Cell = Err(GRID_WINDOW);
 const LIM: Cell = Err(UNLIMITED);
 const LAW: Cell = Err(PD_LAW);
 const NON: Cell = Err(NO_CONTROLLER);
@@ -479,8 +475,8 @@ const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     (Analysis::Basin,       [OK,  OK,  RWN, OK,  OK,  OK ]),
     (Analysis::Amplitude,   [RUN, OK,  RWN, OK,  LAW, LAW]),
     (Analysis::Design,      [OK,  FIX, FIX, LIM, LAW, LAW]),
-    (Analysis::Ensemble,    [GRD, OK,  GWN, OK,  OK,  OK ]),
-    (Analysis::FallMap,     [GRD, OK,  GWN, OK,  LAW, LAW]),
+    (Analysis::Ensemble,    [OK,  OK,  OK,  OK,  OK,  OK ]),
+    (Analysis::FallMap,     [OK,  OK,  OK,  OK,  LAW, LAW]),
 ];
 
 /// Whether `analysis` takes the controller form `form` ([`ControllerForm`]): `Err(why)`
@@ -531,21 +527,21 @@ pub fn require_user_law(
     require_variant(analysis, Variant::of(model, p).with(ControllerForm::Terms))
 }
 
-/// Whether `analysis` takes the PD skater through a distributed reflex delay (a gamma
-/// kernel or a uniform window, [`crate::controller`]): stability and charts (the retarded
-/// characteristic function, [`crate::linear::distributed`]), simulations (the chain of
-/// lags, or two constant delays), and the analyses made of simulations — basin,
-/// amplitude, ensemble and fall map — for the gamma kernel, whose skater is an ODE with n
-/// extra states (the window's two lags they refuse, [`takes_window_kernel`]). The table's
-/// gamma column ([`takes`]); the others are derived for the fixed delay and refuse.
+/// Whether `analysis` takes the PD skater through a gamma kernel (a distributed reflex
+/// delay, [`crate::controller`]): stability and charts (the retarded characteristic
+/// function, [`crate::linear::distributed`]), simulations (the chain of lags), and the
+/// analyses made of simulations — basin, amplitude, ensemble and fall map — whose skater
+/// is an ODE with n extra states (the window: [`takes_window_kernel`]). The table's gamma
+/// column ([`takes`]); the others are derived for the fixed delay and refuse.
 pub fn takes_distributed_delay(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::Gamma).is_ok()
 }
 
 /// Whether `analysis` takes the uniform window kernel, a delay equation with the two lags
-/// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts and simulate. Basin and
-/// amplitude continue their runs window after window through one lag, and the noisy runs
-/// step a grid with one lag, so they take the gamma kernel only. The table's window column.
+/// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts, simulate, and the noisy
+/// runs of ensemble and fall map (the far lag on their grid, the near one interpolated,
+/// [`crate::noise`]). Basin and amplitude continue their runs window after window through
+/// one lag, so they take the gamma kernel only. The table's window column.
 pub fn takes_window_kernel(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::Window).is_ok()
 }
@@ -566,9 +562,11 @@ pub fn takes_limits(analysis: Analysis) -> bool {
 /// Whether `analysis` takes the PD skater with separate reflex delays τ_P ≠ τ or τ_D ≠ τ
 /// ([`Params::separate_delays`]): stability and charts (the two-delay characteristic
 /// function, [`crate::linear::two_delays`]), simulations (several constant delays,
-/// `wobble_ode::solve_multi_delay`), design (the margin along the ray τ_P/τ_D) and basin
-/// maps (each push a simulation with the two delays, to the horizon). The table's
-/// separate-delays column; the others are derived for one delay τ and refuse.
+/// `wobble_ode::solve_multi_delay`), design (the margin along the ray τ_P/τ_D), basin
+/// maps (each push a simulation with the two delays, to the horizon) and the noisy runs of
+/// ensemble and fall map (the neutral lag τ_D on their grid, τ_P interpolated,
+/// [`crate::noise`]). The table's separate-delays column; the others are derived for one
+/// delay τ and refuse.
 pub fn takes_separate_delays(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::SeparateDelays).is_ok()
 }

@@ -428,3 +428,112 @@ fn bad_steps_and_end_times_are_errors_not_panics() {
     assert_eq!(k, 42);
     assert!((h * k as f64 - 0.294).abs() < 1e-15);
 }
+
+/// x′ = −x + b₁ x(t − τ₁) + b₂ x(t − τ₂), τ₁ the grid delay, τ₂ a further lag read by
+/// interpolation ([`StochasticSystem::other_lags`]).
+struct TwoLags {
+    b1: f64,
+    tau1: f64,
+    b2: f64,
+    tau2: [f64; 1],
+}
+
+impl StochasticSystem for TwoLags {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delay(&self) -> f64 {
+        self.tau1
+    }
+    fn other_lags(&self) -> &[f64] {
+        &self.tau2
+    }
+    fn drift(&self, _t: f64, x: &[f64], xt: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        // the lag slices hold x(t − τ₁), then x(t − τ₂)
+        dy[0] = -x[0] + self.b1 * xt[0] + self.b2 * xt[1];
+        Ok(())
+    }
+    fn diffusion(&self, g: &mut [f64]) {
+        g[0] = 0.0;
+    }
+}
+
+#[test]
+fn a_further_lag_off_the_grid_keeps_heuns_order_2() {
+    // x ≡ 1 on the history, x(0) = 1, lags 1 and 0.37 (0.37/h = 7.4 … 59.2 steps, or the
+    // grid lag 0.37 and 1/h = 2.7 … 21.6 off it). Method of steps: on [0, 0.37] both lags
+    // read the history, x′ = −x + b₁ + b₂, x = c + (1 − c)e^{−t} with c = b₁ + b₂; on
+    // [0.37, 0.74] x(t − 0.37) = c + (1 − c)e^{−(t − 0.37)} and x(t − 1) = 1, so
+    // x′ + x = b_far + b_near (c + (1 − c) e^{0.37} e^{−t}), whose solution through x(0.37) is
+    // x = A + (C + B t) e^{−t}, A = b_far + b_near c, B = b_near (1 − c) e^{0.37}.
+    let (b_far, b_near) = (0.5, 0.3);
+    let c = b_far + b_near;
+    let s = 0.37f64;
+    let a = b_far + b_near * c;
+    let b = b_near * (1.0 - c) * s.exp();
+    let x_s = c + (1.0 - c) * (-s).exp();
+    let cc = (x_s - a) * s.exp() - b * s;
+    let exact = |t: f64| a + (cc + b * t) * (-t).exp();
+    for (name, sys, t_end, unit) in [
+        (
+            "grid lag 1, other 0.37",
+            TwoLags {
+                b1: b_far,
+                tau1: 1.0,
+                b2: b_near,
+                tau2: [s],
+            },
+            0.7,
+            1.0,
+        ),
+        (
+            "grid lag 0.37, other 1",
+            TwoLags {
+                b1: b_near,
+                tau1: s,
+                b2: b_far,
+                tau2: [1.0],
+            },
+            2.0 * s,
+            s,
+        ),
+    ] {
+        let hs: Vec<f64> = [20.0, 40.0, 80.0, 160.0].iter().map(|k| unit / k).collect();
+        let errs: Vec<f64> = hs
+            .iter()
+            .map(|&h| {
+                let mut last = (f64::NAN, f64::NAN);
+                let run = integrate_sde(
+                    &sys,
+                    Scheme::Heun,
+                    &|_t, x: &mut [f64]| x[0] = 1.0,
+                    0.0,
+                    &[1.0],
+                    t_end,
+                    h,
+                    |z: &mut [f64]| z[0] = 0.0,
+                    |_n, t, x: &[f64]| {
+                        last = (t, x[0]);
+                        Control::Continue
+                    },
+                )
+                .expect("run");
+                assert!((run.h - h).abs() < 1e-15 && (last.0 - t_end).abs() < 1e-12);
+                (last.1 - exact(t_end)).abs()
+            })
+            .collect();
+        let p = slope(&hs, &errs);
+        eprintln!("{name}: order {p:.3}, errors {errs:?}");
+        assert!(
+            (p - 2.0).abs() < 0.15,
+            "{name}: order {p:.3}, errors {errs:?}"
+        );
+        assert!(errs[3] < 1e-6, "{name}: {errs:?}");
+    }
+    // a further lag is at least one step: a lag 0.004 < h = 0.01 shortens the step
+    assert_eq!(
+        wobble_ode::sde::grid_step_lags(0.01, 1.0, &[0.004]).map(|g| g.1),
+        Some(250)
+    );
+    assert_eq!(wobble_ode::sde::grid_step_lags(0.01, 0.0, &[0.5]), None);
+}

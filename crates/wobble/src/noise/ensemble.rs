@@ -18,7 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
-use wobble_ode::sde::grid_step;
+use wobble_ode::sde::grid_step_lags;
 use wobble_ode::{integrate_sde, Control, Scheme};
 
 /// The default requested step \[s\] (the delayed skater uses τ/⌈τ/h⌉).
@@ -132,7 +132,7 @@ static ENSEMBLE_OPTIONS: [crate::options::Decl<EnsembleOptions>; 8] = {
             h,
             Kind::above(0.0, f64::INFINITY),
             "s",
-            "Requested step (at most t_end); the delayed skater uses τ/⌈τ/dt⌉ so that the lag is a grid point"
+            "Requested step (at most t_end); the delayed skater uses τ/⌈τ/dt⌉ so that the lag is a grid point (τ_D, or the window's τ + w/2, with the other lag interpolated)"
         ),
         Decl {
             key: "scheme",
@@ -346,20 +346,17 @@ impl EnsembleOptions {
         }
     }
 
-    /// The step actually taken and the number of steps of a run that does not fall.
+    /// The step actually taken and the number of steps of a run that does not fall: the
+    /// grid lag (τ, τ_D, the window's τ + w/2) a grid point, the step at most every further
+    /// lag (τ_P, τ − w/2; [`grid_step_lags`]); the gamma kernel's skater is an ODE, with
+    /// no lag to put on the grid.
     pub fn grid(&self) -> (f64, usize) {
-        // the gamma kernel's skater is an ODE: no lag to put on the grid
-        let tau = match &self.law {
+        let (tau, others) = match &self.law {
             // a user law's one lag ([`NoisySkater::with_law`])
-            Some(l) => l.0.lags().first().copied().unwrap_or(0.0),
-            None if self.model.is_delayed()
-                && self.params.kernel != crate::controller::Kernel::Gamma =>
-            {
-                self.params.tau
-            }
-            None => 0.0,
+            Some(l) => (l.0.lags().first().copied().unwrap_or(0.0), vec![]),
+            None => super::grid_lags(self.model, &self.params),
         };
-        let (h, _) = grid_step(self.h, tau).unwrap_or((self.h, 0));
+        let (h, _) = grid_step_lags(self.h, tau, &others).unwrap_or((self.h, 0));
         let n = ((self.t_end / h) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
         (h, n)
     }
@@ -397,7 +394,7 @@ pub fn run_one(
     } else {
         0.0
     };
-    let x0 = sys.initial_state(&spec.params, eta0);
+    let x0 = sys.start(&spec.params, spec.history, eta0);
     let history = sys.history(&spec.params, spec.history);
     let (iphi, isig) = (sys.phi_index(), sys.sigma_index());
     let t_half = 0.5 * spec.t_end;

@@ -33,6 +33,54 @@
 //! the term `α_V θ_a cos φ cos β S⁻¹′(m_c) p σ(t−τ)` that cancels the rest of F₁β̇, so the
 //! drift uses the very closed forms the deterministic simulation uses.
 //!
+//! # Separate delays (issue 27)
+//!
+//! With m_c = p φ(t−τ_P) + d σ(t−τ_D) the neutral term of σ′ is d σ′(t−τ_D) inside
+//! ṁ_c = p σ(t−τ_P) + d σ′(t−τ_D): the neutral lag is τ_D. The identity above used nothing
+//! of m_c but that β = S⁻¹(m_c) is a function of t through lagged states only, so
+//!
+//! ```text
+//! z = σ + α_V θ_a cos φ sin β,   β = S⁻¹(p φ(t−τ_P) + d σ(t−τ_D)),
+//! z′ = F₀(φ, β, m_c) − α_V θ_a σ sin φ sin β + q ξ
+//! ```
+//!
+//! holds unchanged: every σ′ at a lag is inside (sin β)′ and is removed, and the drift gains
+//! nothing — the p σ(t−τ_P) of ṁ_c enters only through (p φ(t−τ_P))′, also inside (sin β)′.
+//! The drift is computed as for one delay: the model's right-hand side with σ′(t−τ_D) = 0
+//! (F₀ + F₁ S⁻¹′(m_c) p σ(t−τ_P)), plus α_V θ_a cos φ cos β S⁻¹′(m_c) p σ(t−τ_P), which
+//! cancels the rest of F₁β̇ — so σ(t−τ_P) cancels (to rounding) and only φ(t−τ_P) and
+//! σ(t−τ_D) matter. The neutral lag τ_D is put on the grid (h = τ_D/⌈τ_D/dt⌉, shortened to
+//! at most τ_P, [`wobble_ode::sde::grid_step_lags`]); x(t−τ_P) comes by linear
+//! interpolation of the stored grid ([`wobble_ode::sde`], none when τ_P/h is an integer
+//! to 1e-9). φ is C¹ along a path (φ′ = σ, itself Hölder-½ under the noise), so linear
+//! interpolation errs by O(h²) without noise and O(h^{3/2}) with it: within Heun's
+//! deterministic order 2 and strong order 1 (a higher order would gain nothing; `tests/all/
+//! noise_two_lags.rs` measures both). The σ(t−τ_P) read through the same interpolation is
+//! only Hölder-½, but it cancels. With τ_P = τ_D the interpolation is none and the
+//! arithmetic that of one delay: the same numbers, bit for bit.
+//!
+//! # The window kernel
+//!
+//! The window's torque is the state μ = (1/w) ∫ u over [t − τ − w/2, t − τ + w/2] with
+//! u = p dz(φ) + d σ, μ′ = (u(t−τ+w/2) − u(t−τ−w/2))/w, and m_c = sat(μ) ([`crate::controller`]):
+//! a retarded equation with the two lags τ ∓ w/2, whose μ′ reads σ at both. Because
+//! σ = φ′, the d-part of μ is an exact difference, (d/w) ∫ σ = (d/w)(φ(t−τ+w/2) − φ(t−τ−w/2)),
+//! so with
+//!
+//! ```text
+//! y_μ = μ − (d/w)(φ(t−τ+w/2) − φ(t−τ−w/2)),   y_μ′ = (p/w)(dz(φ(t−τ+w/2)) − dz(φ(t−τ−w/2))),
+//! z   = σ + α_V θ_a cos φ sin β,   β = S⁻¹(sat(μ)),   z′ = F₀ − α_V θ_a σ sin φ sin β + q ξ
+//! ```
+//!
+//! (the identity for z holds for any β = S⁻¹(m_c(t)) with m_c differentiable along the
+//! path) the drift reads φ only at the lags — never σ, whose interpolation would cost the
+//! order — and μ, σ are explicit in y_μ, z and the lagged φ. The far lag τ + w/2 is on the
+//! grid, the near one τ − w/2 interpolated (at w = 2τ it is the present, φ(t) itself). The
+//! drift is the model's right-hand side with σ = 0 at the lags (its μ′ is then y_μ′, less
+//! (d/w) σ(t) at w = 2τ), with z′ made as above from the rate of sat(μ) it used. As for one
+//! delay, the transform integrates the history's torque exactly when φ′ = σ on it (the
+//! straight-line history).
+//!
 //! # Linear response
 //!
 //! Linearised about straight-line motion, (3.4.3) with the disturbance reads
@@ -40,7 +88,9 @@
 //! function (3.4.8) ([`crate::linear::delayed_coefficients`]): the transfer function from
 //! the σ′ forcing to φ is H(iω) = 1/D(iω), to σ it is iω/D(iω), and the stationary
 //! variances are `var φ = q²/2π ∫ |H(iω)|² S(ω) dω` with S = 1 (white) or 1/(1 + ω²τ_n²)
-//! (coloured) — [`linear_variance`], by Gauss–Legendre quadrature.
+//! (coloured) — [`linear_variance`], by Gauss–Legendre quadrature. With separate delays D
+//! is the two-delay function of [`crate::linear::two_delays`], with the window the
+//! retarded one of [`crate::linear::distributed`], D = λ² − α_g² + (s + aλ) C(λ).
 
 mod ensemble;
 mod map;
@@ -51,7 +101,7 @@ pub use ensemble::{
 };
 pub use map::{fall_map, fall_map_cells, FallCell, FallMap, FallMapOptions};
 
-use crate::controller::{ControlLaw, Sensed, SharedController};
+use crate::controller::{ControlLaw, Delay, Sensed, SharedController};
 use crate::error::ModelError;
 use crate::groups::Groups;
 use crate::model::{AnyModel, EquationsOfMotion, Lag, ModelKind};
@@ -161,9 +211,63 @@ impl NoiseError {
     }
 }
 
+/// How the integrator's lag blocks (block 0 the grid lag, then
+/// [`StochasticSystem::other_lags`]) make the model's lag.
+#[derive(Debug, Clone, Copy)]
+enum Layout {
+    /// One lag τ (3.4.1), or a user law of one lag: the model's lag is block 0.
+    One,
+    /// Separate delays: block 0 is x(t − τ_D) (the neutral lag, on the grid), block 1
+    /// x(t − τ_P); the model's lag is [x(t − τ_P), x(t − τ_D)].
+    Separate,
+    /// The window (module docs): block 0 is x(t − τ − w/2) (on the grid), block 1
+    /// x(t − τ + w/2) when `near` (τ > w/2; else the near edge is the present); the model's
+    /// lag [near, far] or [far]. `d_w` = d/w; `law` gives the rate of the limited torque.
+    Window {
+        near: bool,
+        d_w: f64,
+        law: ControlLaw,
+    },
+}
+
+/// The grid lag, the further lags and the layout of the delayed skater at `p` with the
+/// parameters' law (module docs); `None` when the runs have no lag (every other model, the
+/// delayed skater without delay, the gamma kernel's ODE).
+fn lags_of(kind: ModelKind, p: &Params) -> Option<(Layout, f64, Vec<f64>)> {
+    if !kind.is_delayed() || !kind.effective(p).is_delayed() {
+        return None;
+    }
+    let law = p.control_law().ok()?;
+    match law.delay {
+        Delay::Fixed { tau } => (tau > 0.0).then(|| (Layout::One, tau, vec![])),
+        Delay::Separate { tau_p, tau_d } => Some((Layout::Separate, tau_d, vec![tau_p])),
+        Delay::Window { tau, width } => {
+            // the model's window_lags: the near edge a lag when τ − w/2 > 0
+            let near = tau - 0.5 * width;
+            Some((
+                Layout::Window {
+                    near: near > 0.0,
+                    d_w: law.d / width,
+                    law,
+                },
+                tau + 0.5 * width,
+                if near > 0.0 { vec![near] } else { vec![] },
+            ))
+        }
+        Delay::Gamma { .. } => None,
+    }
+}
+
+/// The grid lag and the further lags of the runs at `p` ([`lags_of`]): (0, none) without.
+pub(crate) fn grid_lags(kind: ModelKind, p: &Params) -> (f64, Vec<f64>) {
+    lags_of(kind, p).map_or((0.0, vec![]), |(_, t, o)| (t, o))
+}
+
 /// The neutral part of the delayed skater: what the difference operator needs.
 #[derive(Debug, Clone)]
 struct NeutralPart {
+    /// How the lag blocks make the model's lag.
+    layout: Layout,
     /// α_V θ_a.
     av_ta: f64,
     /// p = P/s_t (3.3.3).
@@ -192,10 +296,13 @@ pub struct NoisySkater {
     iphi: usize,
     neutral: Option<NeutralPart>,
     disturbance: Disturbance,
+    /// The grid lag (τ, τ_D, or the window's τ + w/2); 0: no lag.
     tau: f64,
+    /// The further lags, read by interpolation (τ_P, the window's τ − w/2).
+    others: Vec<f64>,
 }
 
-const ZERO_LAG_DX: [f64; 6] = [0.0; 6];
+const ZERO_LAG_DX: [f64; 2 * crate::model::MAX_DIM] = [0.0; 2 * crate::model::MAX_DIM];
 
 impl NoisySkater {
     /// The model `kind` at validated parameters with the disturbance.
@@ -203,14 +310,16 @@ impl NoisySkater {
         disturbance.validate()?;
         crate::capability::require(crate::capability::Analysis::Ensemble, kind, p)
             .map_err(crate::error::ParamError::from)?;
-        let model = if kind.is_delayed() && p.tau <= 0.0 {
+        // the delayed skater without any delay is the PD skater (ModelKind::effective)
+        let model = if kind.is_delayed() && !kind.effective(p).is_delayed() {
             ModelKind::Pd.build(p)?
         } else {
             kind.build(p)?
         };
         // the gamma kernel's skater is an ODE (its chain of lags, no delay): no lag, no
         // difference operator
-        let delayed = kind.is_delayed() && p.tau > 0.0 && model.delay() > 0.0;
+        let lags = lags_of(kind, p).filter(|_| model.delay() > 0.0);
+        let delayed = lags.is_some();
         let (iphi, isig) = match kind {
             ModelKind::SelfBalancing => (2, 1),
             _ => (1, 0),
@@ -219,9 +328,11 @@ impl NoisySkater {
             true => Some(p.control_law()?),
             false => None,
         };
+        let (layout, tau, others) = lags.unwrap_or((Layout::One, 0.0, vec![]));
         let neutral = delayed.then(|| {
             let g = Groups::new(p);
             NeutralPart {
+                layout,
                 av_ta: g.alpha_V * g.theta_a,
                 p: p.P / p.s_t,
                 s_t: p.s_t,
@@ -238,7 +349,8 @@ impl NoisySkater {
             iphi,
             neutral,
             disturbance,
-            tau: if delayed { p.tau } else { 0.0 },
+            tau,
+            others,
         })
     }
 
@@ -273,6 +385,7 @@ impl NoisySkater {
             isig: 0,
             iphi: 1,
             neutral: Some(NeutralPart {
+                layout: Layout::One,
                 av_ta: g.alpha_V * g.theta_a,
                 p: f64::NAN,
                 s_t: p.s_t,
@@ -282,6 +395,7 @@ impl NoisySkater {
             }),
             disturbance,
             tau,
+            others: vec![],
         })
     }
 
@@ -311,6 +425,30 @@ impl NoisySkater {
         x
     }
 
+    /// The state a run starts from: [`NoisySkater::initial_state`] with a distributed
+    /// delay's states set from the history `kind` as [`crate::simulate::simulate`] sets
+    /// them ([`crate::model::Controlled::start_kernel`]: the gamma chain at rest with the
+    /// history's torque, the window's μ(0) its mean over the window; both 0 for the
+    /// straight-line history, whose torque is 0).
+    pub fn start(&self, p: &Params, kind: HistoryKind, eta0: f64) -> Vec<f64> {
+        let mut x = self.initial_state(p, eta0);
+        if let AnyModel::Controlled(c) = &self.model {
+            let hist = self.history(p, kind);
+            let (n, dim) = (self.n_model, self.dim());
+            c.start_kernel(
+                |t, xs: &mut [f64], dx: &mut [f64]| {
+                    let mut full = vec![0.0; dim];
+                    hist(t, &mut full);
+                    xs.copy_from_slice(&full[..n]);
+                    dx.fill(0.0);
+                },
+                0.0,
+                &mut x[..n],
+            );
+        }
+        x
+    }
+
     /// The history on [−τ, 0] (delayed skater), as [`crate::simulate::simulate`] uses it.
     pub fn history(&self, p: &Params, kind: HistoryKind) -> impl Fn(f64, &mut [f64]) + Sync {
         let x0 = self.initial_state(p, 0.0);
@@ -328,50 +466,119 @@ impl NoisySkater {
         }
     }
 
-    /// sin β and (for the drift) cos β · S⁻¹′(m_c) · k with β the board tilt at the lag and
-    /// k = ∂ṁ_c/∂σ(t−τ) the coefficient of σ(t−τ) in the torque's rate: p for the law
-    /// (3.4.1), sat′(u) · p · dz′(φ(t−τ)) with limits (the saturation's slope at the
-    /// unlimited u = p dz(φ) + d σ and the dead zone's; [`ControlLaw::limit`] is linear in
-    /// the rate, so k is the limited rate of a unit p dz′).
+    /// The model's lag from the integrator's blocks ([`Layout`]), into `buf` where the
+    /// blocks must be reordered; σ at the lags set to 0 when `zero_sigma` (the window's
+    /// drift, module docs).
+    #[inline]
+    fn model_lag<'b>(
+        &self,
+        layout: Layout,
+        x_tau: &'b [f64],
+        buf: &'b mut [f64; 2 * crate::model::MAX_DIM],
+        zero_sigma: bool,
+    ) -> &'b [f64] {
+        let (n, w) = (self.n_model, self.dim());
+        match layout {
+            Layout::One => &x_tau[..n],
+            Layout::Separate | Layout::Window { near: true, .. } => {
+                buf[..n].copy_from_slice(&x_tau[w..w + n]);
+                buf[n..2 * n].copy_from_slice(&x_tau[..n]);
+                if zero_sigma {
+                    buf[0] = 0.0;
+                    buf[n] = 0.0;
+                }
+                &buf[..2 * n]
+            }
+            Layout::Window { near: false, .. } => {
+                buf[..n].copy_from_slice(&x_tau[..n]);
+                if zero_sigma {
+                    buf[0] = 0.0;
+                }
+                &buf[..n]
+            }
+        }
+    }
+
+    /// sin β and (for the drift) cos β · S⁻¹′(m_c) · k with β the board tilt and k the
+    /// coefficient of σ(t−τ) (σ(t−τ_P) with separate delays) in the torque's rate: p for the
+    /// law (3.4.1), sat′(u) · p · dz′(φ(t−τ_P)) with limits (the saturation's slope at the
+    /// unlimited u = p dz(φ(t−τ_P)) + d σ(t−τ_D) and the dead zone's; [`ControlLaw::limit`]
+    /// is linear in the rate, so k is the limited rate of a unit p dz′); 1 for the window
+    /// and a user law, whose rate the drift takes. β is a function of the lags only, but
+    /// for the window of the state μ = x\[5\] (module docs), which `x` must hold.
     #[inline]
     fn tilt_at_lag(&self, np: &NeutralPart, t: f64, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
         let n = self.n_model;
+        let mut buf = [0.0; 2 * crate::model::MAX_DIM];
+        let l = self.model_lag(np.layout, x_tau, &mut buf, false);
         let lag = Lag {
-            x: &x_tau[..n],
-            dx: &ZERO_LAG_DX[..n],
+            x: l,
+            dx: &ZERO_LAG_DX[..l.len()],
         };
         // a user law's torque may depend on t; the built-in one does not
         let t = if np.law.is_some() { t } else { 0.0 };
         let out = self.model.outputs(t, &x[..n], Some(lag));
         let (sb, cb) = out.beta.sin_cos();
-        let k = match &np.limited {
+        let k = match (&np.layout, &np.limited) {
+            (Layout::Window { .. }, _) => 1.0,
             // a user law's rate is taken in the drift, at its time
-            None if np.law.is_some() => 1.0,
-            None => np.p,
-            Some(law) => {
-                let (sig, phi) = (x_tau[0], x_tau[1]);
-                let u = law.input(phi, sig);
+            (_, None) if np.law.is_some() => 1.0,
+            (_, None) => np.p,
+            (layout, Some(law)) => {
+                // φ at τ_P (block 1 with separate delays), σ at τ_D (block 0)
+                let phi = match layout {
+                    Layout::Separate => x_tau[self.dim() + 1],
+                    _ => x_tau[1],
+                };
+                let u = law.input(phi, x_tau[0]);
                 law.limit(u, law.p * law.dead_zone(phi).1).1
             }
         };
         (sb, cb * np.spring.tilt_derivative(out.m_c / np.s_t) * k)
     }
+
+    /// The window's φ(t − τ + w/2) − φ(t − τ − w/2) (the near edge φ(t) itself when `near`
+    /// is false), from the lag blocks and the current φ.
+    #[inline]
+    fn window_phi_span(&self, near: bool, phi: f64, x_tau: &[f64]) -> f64 {
+        let phi_near = if near { x_tau[self.dim() + 1] } else { phi };
+        phi_near - x_tau[1]
+    }
 }
 
 impl NoisySkater {
-    fn difference_with(&self, x: &[f64], lag: impl Fn() -> (f64, f64), y: &mut [f64]) {
+    fn difference_with(
+        &self,
+        x: &[f64],
+        x_tau: &[f64],
+        lag: impl Fn(&[f64]) -> (f64, f64),
+        y: &mut [f64],
+    ) {
         y.copy_from_slice(x);
         if let Some(np) = &self.neutral {
-            let (sb, _) = lag();
+            if let Layout::Window { near, d_w, .. } = np.layout {
+                y[5] = x[5] - d_w * self.window_phi_span(near, x[1], x_tau);
+            }
+            let (sb, _) = lag(x);
             y[0] = x[0] + np.av_ta * x[1].cos() * sb;
         }
     }
 
-    fn recover_with(&self, y: &[f64], lag: impl Fn() -> (f64, f64), x: &mut [f64]) {
+    fn recover_with(
+        &self,
+        y: &[f64],
+        x_tau: &[f64],
+        lag: impl Fn(&[f64]) -> (f64, f64),
+        x: &mut [f64],
+    ) {
         x.copy_from_slice(y);
         if let Some(np) = &self.neutral {
-            // β depends on the lag only, so σ is explicit in z and φ
-            let (sb, _) = lag();
+            if let Layout::Window { near, d_w, .. } = np.layout {
+                // μ first: β depends on it
+                x[5] = y[5] + d_w * self.window_phi_span(near, y[1], x_tau);
+            }
+            // β depends on the lag (and the window's μ) only, so σ is explicit in z and φ
+            let (sb, _) = lag(x);
             x[0] = y[0] - np.av_ta * y[1].cos() * sb;
         }
     }
@@ -382,26 +589,32 @@ impl NoisySkater {
         t: f64,
         x: &[f64],
         x_tau: &[f64],
-        lag: impl Fn() -> (f64, f64),
+        lag: impl Fn(&[f64]) -> (f64, f64),
         dy: &mut [f64],
     ) -> Result<(), RhsError> {
         let n = self.n_model;
         match &self.neutral {
             Some(np) => {
+                let window = matches!(np.layout, Layout::Window { .. });
+                let mut buf = [0.0; 2 * crate::model::MAX_DIM];
+                let lx = self.model_lag(np.layout, x_tau, &mut buf, window);
                 let l = Lag {
-                    x: &x_tau[..n],
-                    dx: &ZERO_LAG_DX[..n],
+                    x: lx,
+                    dx: &ZERO_LAG_DX[..lx.len()],
                 };
                 self.model
                     .rhs(t, &x[..n], Some(l), &mut dy[..n])
                     .map_err(|e| RhsError::new(e.to_string()))?;
-                // rhs gave F₀ + F₁ S⁻¹′(m_c) p σ(t−τ); z′ = F₀ − α_V θ_a σ sin φ sin β
-                let (sb, cb_dt_p) = lag();
+                // rhs gave F₀ + F₁ S⁻¹′(m_c) ṁ_c; z′ = F₀ − α_V θ_a σ sin φ sin β
+                let (sb, cb_dt_p) = lag(x);
                 let (sp, cp) = x[1].sin_cos();
-                // the rate the rhs used: p σ(t−τ), or a user law's ṁ_c with σ̇(t−τ) = 0
-                let rate = match &np.law {
-                    None => x_tau[0],
-                    Some(law) => {
+                // the rate the rhs used: p σ(t−τ) (σ(t−τ_P)), a user law's ṁ_c with
+                // σ̇(t − τ) = 0, or the window's rate of sat(μ) from its μ′
+                let rate = match (&np.layout, &np.law) {
+                    (Layout::Window { law, .. }, _) => law.limit(x[5], dy[5]).1,
+                    (Layout::Separate, _) => x_tau[self.dim()],
+                    (Layout::One, None) => x_tau[0],
+                    (Layout::One, Some(law)) => {
                         let at = [Sensed {
                             sigma: x_tau[0],
                             phi: x_tau[1],
@@ -413,6 +626,13 @@ impl NoisySkater {
                     }
                 };
                 dy[0] += np.av_ta * (cp * cb_dt_p * rate - x[0] * sp * sb);
+                if let Layout::Window {
+                    near: false, d_w, ..
+                } = np.layout
+                {
+                    // the near edge is the present: its d σ(t)/w is not in y_μ′
+                    dy[5] -= d_w * x[0];
+                }
             }
             None => self
                 .model
@@ -450,17 +670,21 @@ impl StochasticSystem for NoisySkater {
         self.tau
     }
 
+    fn other_lags(&self) -> &[f64] {
+        &self.others
+    }
+
     fn difference(&self, t: f64, x: &[f64], x_tau: &[f64], y: &mut [f64]) {
-        self.difference_with(x, || self.lag_terms(t, x, x_tau), y);
+        self.difference_with(x, x_tau, |x| self.lag_terms(t, x, x_tau), y);
     }
 
     fn recover(&self, t: f64, y: &[f64], x_tau: &[f64], x: &mut [f64]) {
-        self.recover_with(y, || self.lag_terms(t, y, x_tau), x);
+        self.recover_with(y, x_tau, |x| self.lag_terms(t, x, x_tau), x);
     }
 
     #[inline]
     fn drift(&self, t: f64, x: &[f64], x_tau: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
-        self.drift_with(t, x, x_tau, || self.lag_terms(t, x, x_tau), dy)
+        self.drift_with(t, x, x_tau, |x| self.lag_terms(t, x, x_tau), dy)
     }
 
     fn diffusion(&self, g: &mut [f64]) {
@@ -491,17 +715,19 @@ pub(crate) fn one_lag(law: &dyn crate::controller::Controller) -> Result<f64, No
 /// A [`NoisySkater`] for one run, remembering the lag terms (sin β, cos β S⁻¹′ p) of the
 /// last lag it saw: a Heun step uses the lags x(t_n − τ) and x(t_{n+1} − τ) four times and
 /// the next step starts from the second, so one of five evaluations is computed (the
-/// values are the same bit for bit; only the work changes).
+/// values are the same bit for bit; only the work changes). The key is what the terms
+/// depend on: σ, φ at τ (one lag), σ at τ_D and φ at τ_P (separate delays), the window's
+/// μ.
 pub(crate) struct MemoSkater<'a> {
     sys: &'a NoisySkater,
-    memo: std::cell::Cell<([u64; 3], (f64, f64))>,
+    memo: std::cell::Cell<([u64; 4], (f64, f64))>,
 }
 
 impl<'a> MemoSkater<'a> {
     pub(crate) fn new(sys: &'a NoisySkater) -> Self {
         MemoSkater {
             sys,
-            memo: std::cell::Cell::new(([u64::MAX; 3], (f64::NAN, f64::NAN))),
+            memo: std::cell::Cell::new(([u64::MAX; 4], (f64::NAN, f64::NAN))),
         }
     }
 
@@ -510,9 +736,20 @@ impl<'a> MemoSkater<'a> {
         let Some(np) = &self.sys.neutral else {
             return (0.0, 0.0);
         };
-        // a user law's torque may depend on t as well
-        let at = if np.law.is_some() { t.to_bits() } else { 0 };
-        let key = [x_tau[0].to_bits(), x_tau[1].to_bits(), at];
+        let key = match np.layout {
+            Layout::One => {
+                // a user law's torque may depend on t as well
+                let at = if np.law.is_some() { t.to_bits() } else { 0 };
+                [x_tau[0].to_bits(), x_tau[1].to_bits(), 0, at]
+            }
+            Layout::Separate => [
+                x_tau[0].to_bits(),
+                x_tau[self.sys.dim() + 1].to_bits(),
+                1,
+                0,
+            ],
+            Layout::Window { .. } => [x[5].to_bits(), 0, 2, 0],
+        };
         let (k, v) = self.memo.get();
         if k == key {
             return v;
@@ -533,17 +770,21 @@ impl StochasticSystem for MemoSkater<'_> {
     fn delay(&self) -> f64 {
         self.sys.delay()
     }
+    fn other_lags(&self) -> &[f64] {
+        self.sys.other_lags()
+    }
     fn difference(&self, t: f64, x: &[f64], x_tau: &[f64], y: &mut [f64]) {
         self.sys
-            .difference_with(x, || self.lag_terms(t, x, x_tau), y);
+            .difference_with(x, x_tau, |x| self.lag_terms(t, x, x_tau), y);
     }
     fn recover(&self, t: f64, y: &[f64], x_tau: &[f64], x: &mut [f64]) {
-        self.sys.recover_with(y, || self.lag_terms(t, y, x_tau), x);
+        self.sys
+            .recover_with(y, x_tau, |x| self.lag_terms(t, x, x_tau), x);
     }
     #[inline]
     fn drift(&self, t: f64, x: &[f64], x_tau: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
         self.sys
-            .drift_with(t, x, x_tau, || self.lag_terms(t, x, x_tau), dy)
+            .drift_with(t, x, x_tau, |x| self.lag_terms(t, x, x_tau), dy)
     }
     fn diffusion(&self, g: &mut [f64]) {
         self.sys.diffusion(g)
@@ -571,23 +812,50 @@ const GL8: [(f64, f64); 8] = [
     (0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
 ];
 
-/// The stationary variances of φ and σ of the linearised delayed skater (3.4.8) driven by
-/// `disturbance` on σ′ (module documentation), `None` when straight-line motion is not
-/// asymptotically stable (no stationary state) or the model has no spring (s_t = 0).
+/// The stationary variances of φ and σ of the linearised delayed skater driven by
+/// `disturbance` on σ′ (module documentation), with D the characteristic function of the
+/// parameters' law: (3.4.8) for one delay, the two-delay function
+/// ([`crate::linear::two_delays::two_delay_quasi_polynomial`]) for separate delays, the
+/// window's D = λ² − α_g² + (s + aλ) C(λ) ([`crate::linear::distributed::characteristic`]).
+/// `None` when straight-line motion is not asymptotically stable (no stationary state), the
+/// model has no spring (s_t = 0), or the delay is a gamma kernel (not derived here).
 ///
 /// Quadrature: composite 8-point Gauss–Legendre on [0, Ω] in panels of width
-/// 0.01 ω clamped to [0.05 α_g, π/(8τ)] (resolving the resonances and e^{−iωτ}); the tail beyond Ω = 400 (α_g + 1/τ) is added from the asymptote
-/// |D(iω)|² → ω⁴ |1 + d̃ e^{−iωτ}|², whose mean over a period is ω⁴ (1 − d̃²), i.e.
-/// ∫_Ω^∞ |H|² ≈ 1/(3(1 − d̃²)Ω³) and ∫_Ω^∞ ω²|H|² ≈ 1/((1 − d̃²)Ω) (white noise).
+/// 0.01 ω clamped to [0.05 α_g, π/(8τ)] (τ the longest lag; resolving the resonances and
+/// e^{−iωτ}); the tail beyond Ω = 400 (α_g + 1/τ) is added from the asymptote
+/// |D(iω)|² → ω⁴ |1 + d̃ e^{−iωτ}|² (τ_D with separate delays), whose reciprocal's mean over
+/// a period is 1/(ω⁴ (1 − d̃²)), i.e. ∫_Ω^∞ |H|² ≈ 1/(3(1 − d̃²)Ω³) and
+/// ∫_Ω^∞ ω²|H|² ≈ 1/((1 − d̃²)Ω) (white noise); the window's D is retarded, |D| → ω²
+/// (d̃ = 0 in these).
 pub fn linear_variance(p: &Params, disturbance: Disturbance) -> Option<LinearVariance> {
-    let qp = crate::linear::delayed_quasi_polynomial(p).ok()?;
+    let law = p.control_law().ok()?;
+    type Eval = Box<dyn Fn(Complex64) -> Complex64>;
+    let (eval, tau, neutral): (Eval, f64, bool) = match law.delay {
+        Delay::Fixed { .. } => {
+            let qp = crate::linear::delayed_quasi_polynomial(p).ok()?;
+            (Box::new(move |l| qp.eval(l)), p.tau, true)
+        }
+        Delay::Separate { tau_p, tau_d } => {
+            let qp = crate::linear::two_delays::two_delay_quasi_polynomial(p).ok()?;
+            (Box::new(move |l| qp.eval(l)), tau_p.max(tau_d), true)
+        }
+        Delay::Window { tau, width } => {
+            let (plant, _, _) = crate::linear::two_delays::skater_plant(p)?;
+            (
+                Box::new(move |l| crate::linear::distributed::characteristic(&plant, &law, l).0),
+                tau + 0.5 * width,
+                false,
+            )
+        }
+        Delay::Gamma { .. } => return None,
+    };
     let st = crate::linear::local_stability(ModelKind::DelayedPd, p).ok()?;
     if !st.verdict.is_stable() {
         return None;
     }
     let g = Groups::new(p);
-    let dt = g.d_tilde?;
-    let tau = p.tau.max(1e-9);
+    let dt = if neutral { g.d_tilde? } else { 0.0 };
+    let tau = tau.max(1e-9);
     let omega = 400.0 * (g.alpha_g + 1.0 / tau);
     let w_min = 0.05 * g.alpha_g;
     let w_max = (std::f64::consts::PI / (8.0 * tau)).max(w_min);
@@ -599,7 +867,7 @@ pub fn linear_variance(p: &Params, disturbance: Disturbance) -> Option<LinearVar
         let (mut p1, mut p2) = (0.0, 0.0);
         for (x, wt) in GL8 {
             let om = a + 0.5 * w * (1.0 + x);
-            let d = qp.eval(Complex64::new(0.0, om));
+            let d = eval(Complex64::new(0.0, om));
             let h2 = 1.0 / d.norm_sqr() / (1.0 + om * om * tn * tn);
             p1 += wt * h2;
             p2 += wt * om * om * h2;

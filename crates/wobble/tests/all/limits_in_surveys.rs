@@ -342,8 +342,9 @@ fn the_basin_takes_the_gamma_kernel_and_its_limits() {
 }
 
 /// What the surveys cannot take is refused in one line naming the analysis, the model and
-/// what is allowed: the window kernel's two lags, separate delays (but in basin maps,
-/// `tests/all/basin_separate.rs`), a gamma chain too fast for the explicit step.
+/// what is allowed: the window kernel's two lags and separate delays in amplitude sweeps
+/// (basin maps take separate delays, `tests/all/basin_separate.rs`; the noisy runs take
+/// both, `tests/all/noise_two_lags.rs`), a gamma chain too fast for the explicit step.
 #[test]
 fn what_the_surveys_cannot_take_is_refused_in_one_line() {
     let mut w = e1();
@@ -358,14 +359,22 @@ fn what_the_surveys_cannot_take_is_refused_in_one_line() {
         Analysis::Ensemble,
         Analysis::FallMap,
     ] {
-        let m = require(a, DPD, &w).unwrap_err().to_string();
-        assert!(
-            m.starts_with(&format!("{a}: model delayed-pd with a window kernel: ")),
-            "{m}"
-        );
-        assert!(!m.contains('\n'));
+        let noisy = matches!(a, Analysis::Ensemble | Analysis::FallMap);
+        match (noisy, require(a, DPD, &w)) {
+            (true, r) => assert!(r.is_ok(), "{a}: {r:?}"),
+            (false, r) => {
+                let m = r.unwrap_err().to_string();
+                assert!(
+                    m.starts_with(&format!("{a}: model delayed-pd with a window kernel: ")),
+                    "{m}"
+                );
+                assert!(!m.contains('\n'));
+            }
+        }
         match (a, require(a, DPD, &sep)) {
-            (Analysis::Basin, r) => assert!(r.is_ok(), "{r:?}"),
+            (Analysis::Basin | Analysis::Ensemble | Analysis::FallMap, r) => {
+                assert!(r.is_ok(), "{a}: {r:?}")
+            }
             (_, r) => {
                 let m = r.unwrap_err().to_string();
                 assert!(

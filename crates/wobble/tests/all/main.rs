@@ -25,6 +25,7 @@ mod fuzz_corpus;
 mod limits_in_surveys;
 mod linear_stability;
 mod noise;
+mod noise_two_lags;
 mod nonlinear_bendixson;
 mod nonlinear_continuation;
 mod nonlinear_domains;

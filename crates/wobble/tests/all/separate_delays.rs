@@ -328,7 +328,8 @@ fn parameters_tau_p_and_tau_d() {
 
 /// Analyses derived for one delay refuse separate ones in one line naming the analysis;
 /// stability, chart, simulate, design (its margin along the ray τ_P/τ_D,
-/// `tests/all/design_separate.rs`) and basin (`tests/all/basin_separate.rs`) take them.
+/// `tests/all/design_separate.rs`), basin (`tests/all/basin_separate.rs`) and the noisy
+/// runs of ensemble and fall map (`tests/all/noise_two_lags.rs`) take them.
 #[test]
 fn one_delay_analyses_refuse_separate_delays() {
     let p = with_delays(0.1, 0.294);
@@ -338,16 +339,12 @@ fn one_delay_analyses_refuse_separate_delays() {
         Analysis::Simulate,
         Analysis::Design,
         Analysis::Basin,
-    ] {
-        assert!(require(a, ModelKind::DelayedPd, &p).is_ok(), "{a}");
-    }
-    for a in [
-        Analysis::Orbits,
-        Analysis::Hopf,
-        Analysis::Amplitude,
         Analysis::Ensemble,
         Analysis::FallMap,
     ] {
+        assert!(require(a, ModelKind::DelayedPd, &p).is_ok(), "{a}");
+    }
+    for a in [Analysis::Orbits, Analysis::Hopf, Analysis::Amplitude] {
         let e = require(a, ModelKind::DelayedPd, &p)
             .unwrap_err()
             .to_string();
