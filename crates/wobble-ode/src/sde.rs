@@ -178,7 +178,7 @@ pub fn grid_step_lags(h: f64, tau: f64, others: &[f64]) -> Option<(f64, usize)> 
     if others.is_empty() {
         return grid_step(h, tau);
     }
-    if !(tau > 0.0) || others.iter().any(|l| !(l.is_finite() && *l > 0.0)) {
+    if !(tau.is_finite() && tau > 0.0) || others.iter().any(|l| !(l.is_finite() && *l > 0.0)) {
         return None;
     }
     grid_step(others.iter().copied().fold(h, f64::min), tau)

@@ -136,6 +136,15 @@ def test_ensemble_fall_map_and_amplitude_equal_the_local_calls(clients):
               "abscissa", "steps"]:
         assert getattr(f1, k).tobytes() == getattr(f0, k).tobytes(), k
 
+    # separate delays and the window kernel (issue 27): the tiles are the local runs too
+    for law in ({"tau_P": 0.1, "tau_D": 0.25}, {"kernel": "window", "window": 0.2}):
+        q = wobble.Params(case="E.1", sigma=0.0, **law)
+        assert wd.ensemble(c, q, **kw, tile=7).to_dict() == wobble.ensemble(q, **kw).to_dict()
+        g0 = wobble.fall_map(q, **fk)
+        g1 = wd.fall_map(c, q, **fk, tile=1)
+        for k in ["fall_probability", "falls", "var_phi", "abscissa", "steps"]:
+            assert getattr(g1, k).tobytes() == getattr(g0, k).tobytes(), (law, k)
+
     ak = dict(vary="D", start=19.0, stop=21.0, points=3, window=5.0, min_time=10.0, max_time=20.0)
     a0 = wobble.amplitude(wobble.Params(case="E.4"), **ak)
     a1 = wd.amplitude(c, wobble.Params(case="E.4"), **ak)

@@ -52,6 +52,27 @@ def test_fall_map_equals_the_cli(cli_json):
     np.testing.assert_array_equal(f.x, [1.5, 2.25, 3.0])
 
 
+@pytest.mark.parametrize("law", [{"tau_P": 0.1, "tau_D": 0.25}, {"kernel": "window", "window": 0.2}])
+def test_ensemble_and_fall_map_with_separate_delays_or_the_window_equal_the_cli(cli_json, law):
+    # issue 27: the noisy runs with the neutral lag tau_D (the window's far edge) on the grid
+    # and the other lag interpolated; the same Rust code from both faces
+    p = wobble.Params(sigma=0.0, **law)
+    sets = [a for k, v in law.items() for a in ("--set", f"{k}={v}")]
+    e = wobble.ensemble(p, noise=0.1, runs=40, t_end=8.0, seed=5)
+    j = cli_json("ensemble", "--noise", "0.1", "--set", "sigma=0", *sets, "--runs", "40",
+                 "--t-end", "8", "--seed", "5")
+    assert (e.runs, e.falls) == (j["runs"], j["falls"])
+    assert e.stationary == j["stationary"] and e.h == j["dt"] and e.steps == j["steps"]
+    assert e.fall_times.tolist() == j["fall_times"]
+    f = wobble.fall_map(p, noise=0.3, x="V:1.5:3:2", y=("D", 18, 22, 2), runs=6, t_end=4.0)
+    jm = cli_json("ensemble", "--noise", "0.3", "--set", "sigma=0", *sets, "--runs", "6",
+                  "--t-end", "4", "--x", "V:1.5:3:2", "--y", "D:18:22:2")
+    for c in jm["cells"]:
+        i, k = c["i"], c["j"]
+        assert f.fall_probability[k, i] == c["fall_probability"]["estimate"]
+        assert f.steps[k, i] == c["steps"] and f.abscissa[k, i] == c["abscissa"]
+
+
 def test_amplitude_equals_the_cli(cli, tmp_path):
     a = wobble.amplitude(wobble.Params(case="E.4"), vary="D", start=19.0, stop=21.0, points=3,
                          window=5.0, min_time=10.0, max_time=20.0)

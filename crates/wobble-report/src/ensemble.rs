@@ -9,9 +9,9 @@ use wobble::noise::{linear_variance, Ensemble, EnsembleOptions, FallMap};
 use wobble::ModelKind;
 use wobble_plot::{Color, Colormap, Contour, Dash, Figure, Grid, Heatmap, LegendPos, Line, Panel};
 
-/// ensemble.json: the ensemble with its settings, the linear-response prediction (3.4.8)
-/// for the delayed skater with the parameters' law (none with a user law: it is derived
-/// for the PD law of (3.4.8)) and notes (no timings, so the same seed gives the same
+/// ensemble.json: the ensemble with its settings, the linear-response prediction for the
+/// delayed skater with the parameters' law ([`linear_variance`]: D of (3.4.8), the
+/// two-delay or the window's D; none with a user law or the gamma kernel) and notes (no timings, so the same seed gives the same
 /// bytes); `case` is the thesis case the parameters came from, if any.
 pub fn json(spec: &EnsembleOptions, e: &Ensemble, case: Option<&str>) -> Value {
     let lin = (spec.model == ModelKind::DelayedPd && spec.law.is_none())
@@ -43,7 +43,7 @@ pub fn json(spec: &EnsembleOptions, e: &Ensemble, case: Option<&str>) -> Value {
         "notes": {
             "fall_probability": "falls within t_end / (runs − failures), Wilson 95 % score interval",
             "stationary": "time averages over [t_end/2, t_end] of the surviving runs, across runs; se by the delta method",
-            "linear_prediction": "q²/2π ∫|1/D(iω)|² S(ω) dω with D of (3.4.8): the small-noise limit",
+            "linear_prediction": "q²/2π ∫|1/D(iω)|² S(ω) dω with D the law's characteristic function ((3.4.8); the two-delay one with separate delays, the window's with the window; none for the gamma kernel): the small-noise limit",
         },
     })
 }

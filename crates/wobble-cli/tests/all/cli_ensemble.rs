@@ -161,3 +161,64 @@ fn bad_input_is_one_line_with_status_2() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
 }
+
+/// `wobble ensemble --set tau_P=… --set tau_D=…` and `--set kernel=window` (issue 27): the
+/// binary's numbers are the library's ensemble at the same settings (the fall count, the
+/// stationary var φ to the last digit JSON keeps), its step the grid of the neutral lag
+/// (τ_D/⌈τ_D/dt⌉), and its linear prediction the library's `linear_variance` with the
+/// two-delay (window) characteristic function. A map over V × τ_D runs too, each cell's
+/// abscissa the two-delay report's.
+#[test]
+fn ensemble_with_separate_delays_or_the_window_is_the_librarys() {
+    use wobble::noise::{ensemble, linear_variance, Disturbance, EnsembleOptions};
+    for (sets, dt) in [
+        (&["tau_P=0.1", "tau_D=0.25"][..], 0.25 / 25.0),
+        (&["kernel=window", "window=0.2"][..], 0.394 / 40.0),
+    ] {
+        let mut args = vec![
+            "ensemble", "--noise", "0.05", "--set", "sigma=0", "--runs", "40", "--t-end", "20",
+            "--seed", "4", "--json",
+        ];
+        let mut p = wobble::Params::default();
+        p.initial.sigma = 0.0;
+        for kv in sets {
+            args.extend(["--set", kv]);
+            p.apply_override(kv).unwrap();
+        }
+        p.validate().unwrap();
+        let v = json_of(&args);
+        let d = Disturbance::white(0.05);
+        let mut spec = EnsembleOptions::new(wobble::ModelKind::DelayedPd, p, d);
+        (spec.runs, spec.t_end, spec.seed) = (40, 20.0, 4);
+        let e = ensemble(&spec).expect("library ensemble");
+        assert!((v["dt"].as_f64().unwrap() - dt).abs() < 1e-15, "{sets:?}: {}", v["dt"]);
+        assert_eq!(e.h, v["dt"].as_f64().unwrap());
+        assert_eq!(v["falls"].as_u64(), Some(e.falls as u64), "{sets:?}");
+        let var = v["stationary"]["var_phi"].as_f64().unwrap();
+        let lib = e.stationary.var_phi.unwrap();
+        assert!((var / lib - 1.0).abs() < 1e-15, "{sets:?}: {var} vs {lib}");
+        let lin = linear_variance(&p, d).expect("stable").var_phi;
+        let got = v["linear_prediction"]["var_phi"].as_f64().unwrap();
+        assert!((got / lin - 1.0).abs() < 1e-15, "{sets:?}: {got} vs {lin}");
+        // (the survivors' variance against the linear one: tests/all/noise_two_lags.rs,
+        // with enough runs to test it)
+        assert!(var > 0.0 && e.stationary.runs == 40 - e.falls, "{sets:?}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("map");
+    let (code, _, err) = wobble(&[
+        "ensemble", "--noise", "0.05", "--runs", "4", "--t-end", "2", "--set", "tau_P=0.1",
+        "--x", "V:1.5:2.5:2", "--y", "tau_D:0.2:0.3:2", "--out", out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let map: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("fallmap.json")).unwrap()).unwrap();
+    let cells = map["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 4, "{map}");
+    for c in cells {
+        // each cell's spectral abscissa is the two-delay report's (finite, the chart's)
+        assert!(c["abscissa"].as_f64().unwrap().is_finite(), "{c}");
+        let pr = c["fall_probability"]["estimate"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&pr), "{c}");
+    }
+}

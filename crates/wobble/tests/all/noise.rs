@@ -507,4 +507,25 @@ fn the_numbers_of_docs_noise_md_are_the_codes() {
     near("3.61e-5 ± 0.07e-5 vs ", var(0.01, 0.25));
     near("var φ 1.778e-4 ± 0.005e-4 vs ", var(0.02, 0.0));
     near("above the linear prediction ", var(0.1, 0.0));
+    // the two-delay and the window's linear response (issue 27, tests/all/noise_two_lags.rs)
+    let with = |sets: &[&str]| {
+        let mut p = e1;
+        p.apply_overrides(sets).unwrap();
+        p.validate().unwrap();
+        linear_variance(&p, Disturbance::white(0.01))
+            .expect("stable")
+            .var_phi
+    };
+    near(
+        "τ_D = 0.294 s: var φ 4.48e-5 ± 0.12e-5 vs ",
+        with(&["tau_P=0.2"]),
+    );
+    near(
+        "τ_D = 0.25 s: 5.55e-5 ± 0.11e-5 vs ",
+        with(&["tau_P=0.35", "tau_D=0.25"]),
+    );
+    near(
+        "window 0.2 s: 4.15e-5 ± 0.07e-5 vs ",
+        with(&["kernel=window", "window=0.2"]),
+    );
 }
