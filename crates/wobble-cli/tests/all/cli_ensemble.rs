@@ -191,8 +191,13 @@ fn ensemble_with_separate_delays_or_the_window_is_the_librarys() {
         let mut spec = EnsembleOptions::new(wobble::ModelKind::DelayedPd, p, d);
         (spec.runs, spec.t_end, spec.seed) = (40, 20.0, 4);
         let e = ensemble(&spec).expect("library ensemble");
-        assert!((v["dt"].as_f64().unwrap() - dt).abs() < 1e-15, "{sets:?}: {}", v["dt"]);
-        assert_eq!(e.h, v["dt"].as_f64().unwrap());
+        assert!(
+            (v["dt"].as_f64().unwrap() - dt).abs() < 1e-15,
+            "{sets:?}: {}",
+            v["dt"]
+        );
+        // (serde_json's default float parser may be 1 ulp off)
+        assert!((e.h / v["dt"].as_f64().unwrap() - 1.0).abs() < 1e-15);
         assert_eq!(v["falls"].as_u64(), Some(e.falls as u64), "{sets:?}");
         let var = v["stationary"]["var_phi"].as_f64().unwrap();
         let lib = e.stationary.var_phi.unwrap();
@@ -207,8 +212,21 @@ fn ensemble_with_separate_delays_or_the_window_is_the_librarys() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("map");
     let (code, _, err) = wobble(&[
-        "ensemble", "--noise", "0.05", "--runs", "4", "--t-end", "2", "--set", "tau_P=0.1",
-        "--x", "V:1.5:2.5:2", "--y", "tau_D:0.2:0.3:2", "--out", out.to_str().unwrap(),
+        "ensemble",
+        "--noise",
+        "0.05",
+        "--runs",
+        "4",
+        "--t-end",
+        "2",
+        "--set",
+        "tau_P=0.1",
+        "--x",
+        "V:1.5:2.5:2",
+        "--y",
+        "tau_D:0.2:0.3:2",
+        "--out",
+        out.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
     let map: serde_json::Value =
