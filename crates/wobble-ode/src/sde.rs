@@ -285,7 +285,9 @@ where
         });
     }
     let others = sys.other_lags();
-    if !others.is_empty() && !(tau > 0.0 && others.iter().all(|l| l.is_finite() && *l > 0.0)) {
+    let lags_ok =
+        others.iter().all(|l| l.is_finite() && *l > 0.0) && (others.is_empty() || tau > 0.0);
+    if !lags_ok {
         return Err(Error::InvalidOption {
             field: "other_lags",
             value: format!("{others:?} with the delay {tau}"),

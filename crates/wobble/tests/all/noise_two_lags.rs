@@ -27,18 +27,22 @@ const DPD: ModelKind = ModelKind::DelayedPd;
 
 /// Table E.1 (V = 2 m/s, P = 50 N m, D = 20 N m s, τ = 0.294 s) with τ_P, τ_D.
 fn separate(tau_p: f64, tau_d: f64) -> Params {
-    let mut p = Params::default();
-    p.tau_P = Some(tau_p);
-    p.tau_D = Some(tau_d);
+    let p = Params {
+        tau_P: Some(tau_p),
+        tau_D: Some(tau_d),
+        ..Params::default()
+    };
     p.validate().unwrap();
     p
 }
 
 /// Table E.1 with the uniform window of width `w` about τ = 0.294 s.
 fn window(w: f64) -> Params {
-    let mut p = Params::default();
-    p.kernel = Kernel::Window;
-    p.window = Some(w);
+    let p = Params {
+        kernel: Kernel::Window,
+        window: Some(w),
+        ..Params::default()
+    };
     p.validate().unwrap();
     p
 }
@@ -381,8 +385,10 @@ fn the_linear_response_of_the_new_laws_meets_the_one_delay_one_in_their_limits()
     // e^{−λτ}(1 + λ²w²/24 + …), so the variances differ by O(w²): a third or less at
     // each halving of w.
     let d = Disturbance::white(0.05);
-    let mut fixed = Params::default();
-    fixed.tau = 0.2;
+    let fixed = Params {
+        tau: 0.2,
+        ..Params::default()
+    };
     let a = linear_variance(&fixed, d).expect("stable");
     let b = linear_variance(&separate(0.2, 0.2), d).expect("stable");
     assert!((b.var_phi / a.var_phi - 1.0).abs() < 1e-9, "{b:?} vs {a:?}");
@@ -405,8 +411,10 @@ fn the_linear_response_of_the_new_laws_meets_the_one_delay_one_in_their_limits()
     }
     assert!(prev < 1e-3, "{prev:e}");
     // the gamma kernel's linear response is not derived here
-    let mut g = Params::default();
-    g.kernel = Kernel::Gamma;
-    g.kernel_order = Some(3.0);
+    let g = Params {
+        kernel: Kernel::Gamma,
+        kernel_order: Some(3.0),
+        ..Params::default()
+    };
     assert!(linear_variance(&g, d).is_none());
 }
