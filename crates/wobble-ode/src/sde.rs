@@ -258,8 +258,8 @@ pub fn integrate_sde<S, H, N, O>(
     x0: &[f64],
     t_end: f64,
     h: f64,
-    mut normals: N,
-    mut observe: O,
+    normals: N,
+    observe: O,
 ) -> Result<SdeRun, Error>
 where
     S: StochasticSystem + ?Sized,
@@ -268,7 +268,6 @@ where
     O: FnMut(usize, f64, &[f64]) -> Control,
 {
     let dim = sys.dim();
-    let m = sys.noise_dim();
     let tau = sys.delay();
     if x0.len() != dim {
         return Err(Error::InvalidOption {
@@ -323,13 +322,50 @@ where
         });
     }
 
+    // two loops from one text: without further lags their branches are compiled out, so
+    // the one-lag runs step exactly as they did before further lags existed
+    let grid = (h, k, tau, reach, n_steps);
+    if offsets.is_empty() {
+        steps::<false, S, H, N, O>(
+            sys, scheme, history, t0, x0, grid, &offsets, normals, observe,
+        )
+    } else {
+        steps::<true, S, H, N, O>(
+            sys, scheme, history, t0, x0, grid, &offsets, normals, observe,
+        )
+    }
+}
+
+/// The stepping of [`integrate_sde`] after its checks, on the grid (h, k, τ, reach, steps);
+/// `WIDE`: the system reads further lags at `offsets`.
+#[allow(clippy::too_many_arguments)]
+fn steps<const WIDE: bool, S, H, N, O>(
+    sys: &S,
+    scheme: Scheme,
+    history: &H,
+    t0: f64,
+    x0: &[f64],
+    (h, k, tau, reach, n_steps): (f64, usize, f64, usize, usize),
+    offsets: &[Offset],
+    mut normals: N,
+    mut observe: O,
+) -> Result<SdeRun, Error>
+where
+    S: StochasticSystem + ?Sized,
+    H: Fn(f64, &mut [f64]) + ?Sized,
+    N: FnMut(&mut [f64]),
+    O: FnMut(usize, f64, &[f64]) -> Control,
+{
+    let dim = sys.dim();
+    let m = sys.noise_dim();
+    let others = sys.other_lags();
     let mut g = vec![0.0; dim * m];
     sys.diffusion(&mut g);
     let delayed = k > 0;
     // ring buffer of the last reach + 1 states (reach = k without further lags):
     // slot(i) = i mod (reach + 1)
     let slots = reach + 1;
-    let wide = !offsets.is_empty();
+    let wide = WIDE;
     // the lag blocks of the stages (a: t_n, b: t_{n+1}) and of the step's end (f)
     let width = dim * (1 + offsets.len());
     let (mut lag_a, mut lag_b, mut lag_f) = if wide {

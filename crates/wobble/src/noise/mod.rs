@@ -509,8 +509,15 @@ impl NoisySkater {
     #[inline]
     fn tilt_at_lag(&self, np: &NeutralPart, t: f64, x: &[f64], x_tau: &[f64]) -> (f64, f64) {
         let n = self.n_model;
-        let mut buf = [0.0; 2 * crate::model::MAX_DIM];
-        let l = self.model_lag(np.layout, x_tau, &mut buf, false);
+        // (the one-delay runs read block 0 in place: no buffer to fill)
+        let mut buf;
+        let l = match np.layout {
+            Layout::One => &x_tau[..n],
+            layout => {
+                buf = [0.0; 2 * crate::model::MAX_DIM];
+                self.model_lag(layout, x_tau, &mut buf, false)
+            }
+        };
         let lag = Lag {
             x: l,
             dx: &ZERO_LAG_DX[..l.len()],
@@ -595,9 +602,15 @@ impl NoisySkater {
         let n = self.n_model;
         match &self.neutral {
             Some(np) => {
-                let window = matches!(np.layout, Layout::Window { .. });
-                let mut buf = [0.0; 2 * crate::model::MAX_DIM];
-                let lx = self.model_lag(np.layout, x_tau, &mut buf, window);
+                let mut buf;
+                let lx = match np.layout {
+                    Layout::One => &x_tau[..n],
+                    layout => {
+                        buf = [0.0; 2 * crate::model::MAX_DIM];
+                        let window = matches!(layout, Layout::Window { .. });
+                        self.model_lag(layout, x_tau, &mut buf, window)
+                    }
+                };
                 let l = Lag {
                     x: lx,
                     dx: &ZERO_LAG_DX[..lx.len()],
