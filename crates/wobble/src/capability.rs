@@ -432,10 +432,8 @@ const NOISE_UNDAMPED: &str = "the noisy runs (difference-operator form of the ne
 const FORMS_DELAYED: &str = "separate delays, kernels, torque limits and user laws are forms of the delayed skater's controller: use model delayed-pd";
 const FORMS_UNDAMPED: &str =
     "the controller's forms are derived for the undamped board only: c_t must be 0";
-const GRID_ONE_LAG: &str = "the noisy runs step a grid on which the one lag is a grid point: leave tau_P and tau_D unset or equal to tau";
 const FIXED_DELAY: &str =
     "derived for the fixed delay τ of (3.4.1): leave kernel, kernel_order and window out";
-const GRID_WINDOW: &str = "the noisy runs step a grid with one lag and the window has two (τ ∓ w/2): use kernel gamma or fixed";
 const UNLIMITED: &str =
     "it linearises or expands the unlimited law (3.4.1): leave M_max, saturation and phi_0 out";
 const PD_LAW: &str =
@@ -448,9 +446,7 @@ const TERMS_QUERY: &str = "the explorer takes the law from the parameters of its
 /// A cell of the controller table: the form is taken, or refused with the reason.
 type Cell = Result<(), &'static str>;
 const OK: Cell = Ok(());
-const GRD: Cell = Err(GRID_ONE_LAG);
 const FIX: Cell = Err(FIXED_DELAY);
-const GWN: Cell = Err(GRID_WINDOW);
 const LIM: Cell = Err(UNLIMITED);
 const LAW: Cell = Err(PD_LAW);
 const NON: Cell = Err(NO_CONTROLLER);
@@ -472,8 +468,8 @@ const CONTROLLERS: [(Analysis, [Cell; 6]); 13] = [
     (Analysis::Basin,       [OK,  OK,  OK,  OK,  OK,  OK ]),
     (Analysis::Amplitude,   [OK,  OK,  OK,  OK,  LAW, LAW]),
     (Analysis::Design,      [OK,  OK,  OK,  LIM, LAW, LAW]),
-    (Analysis::Ensemble,    [GRD, OK,  GWN, OK,  OK,  OK ]),
-    (Analysis::FallMap,     [GRD, OK,  GWN, OK,  LAW, LAW]),
+    (Analysis::Ensemble,    [OK,  OK,  OK,  OK,  OK,  OK ]),
+    (Analysis::FallMap,     [OK,  OK,  OK,  OK,  LAW, LAW]),
 ];
 
 /// Whether `analysis` takes the controller form `form` ([`ControllerForm`]): `Err(why)`
@@ -530,20 +526,19 @@ pub fn require_user_law(
 /// with the kernel's shape kept, [`crate::linear::distributed::delay_margin`]),
 /// simulations (the chain of lags, or two constant delays), the Hopf normal form (the
 /// kernel's transfer function in [`crate::orbits::SkaterTilt`]), and the analyses made of
-/// simulations — basin, amplitude, ensemble and fall map — for the gamma kernel, whose
-/// skater is an ODE with n extra states (the window's two lags the noisy runs refuse,
-/// [`takes_window_kernel`]). The table's gamma column ([`takes`]); the others (orbits)
-/// are derived for the fixed delay and refuse.
+/// simulations — basin, amplitude, ensemble and fall map — whose gamma skater is an ODE
+/// with n extra states (the window: [`takes_window_kernel`]). The table's gamma column
+/// ([`takes`]); the others (orbits) are derived for the fixed delay and refuse.
 pub fn takes_distributed_delay(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::Gamma).is_ok()
 }
 
 /// Whether `analysis` takes the uniform window kernel, a delay equation with the two lags
 /// τ ∓ w/2 (`wobble_ode::solve_multi_delay`): stability, charts, design, simulate, hopf,
-/// and the basin maps and amplitude sweeps made of its simulations (each push a run to the
-/// horizon; the sweeps' windows continued through both lags, [`crate::amplitude`]). The
-/// noisy runs step a grid with one lag, so ensembles and fall maps take the gamma kernel
-/// only. The table's window column.
+/// the basin maps and amplitude sweeps made of its simulations (each push a run to the
+/// horizon; the sweeps' windows continued through both lags, [`crate::amplitude`]) and the
+/// noisy runs of ensemble and fall map (the far lag on their grid, the near one
+/// interpolated, [`crate::noise`]). The table's window column.
 pub fn takes_window_kernel(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::Window).is_ok()
 }
@@ -567,10 +562,12 @@ pub fn takes_limits(analysis: Analysis) -> bool {
 /// `wobble_ode::solve_multi_delay`), design (the margin along the ray τ_P/τ_D), basin
 /// maps (each push a simulation with the two delays, to the horizon), amplitude sweeps
 /// (windows of whole multiples of τ_D, the neutral lag, continued as one run,
-/// [`crate::amplitude`]), the Hopf normal form (the two-delay characteristic function's
-/// crossing, the tilt equation's arguments at the two lags, [`crate::orbits::SkaterTilt`])
-/// and the periodic orbits (the collocation's two shifts, [`crate::orbits`]). The table's
-/// separate-delays column; the others are derived for one delay τ and refuse.
+/// [`crate::amplitude`]), the noisy runs of ensemble and fall map (the neutral lag τ_D on
+/// their grid, τ_P interpolated, [`crate::noise`]), the Hopf normal form (the two-delay
+/// characteristic function's crossing, the tilt equation's arguments at the two lags,
+/// [`crate::orbits::SkaterTilt`]) and the periodic orbits (the collocation's two shifts,
+/// [`crate::orbits`]). The table's separate-delays column; every analysis made for the
+/// delayed skater takes it.
 pub fn takes_separate_delays(analysis: Analysis) -> bool {
     takes(analysis, ControllerForm::SeparateDelays).is_ok()
 }

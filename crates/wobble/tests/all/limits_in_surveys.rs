@@ -341,12 +341,13 @@ fn the_basin_takes_the_gamma_kernel_and_its_limits() {
     assert!(lim.safe < 0.5 * g[1], "{} vs {}", lim.safe, g[1]);
 }
 
-/// What the surveys cannot take is refused in one line naming the analysis, the model and
-/// what is allowed: in the noisy runs the window kernel's two lags and separate delays (basin
-/// maps and amplitude sweeps take both: `tests/all/basin_separate.rs`,
-/// `tests/all/amplitude_controllers.rs`), a gamma chain too fast for the explicit step.
+/// The surveys take every parameter form of the controller — the window kernel's two lags
+/// and separate delays (basin maps and amplitude sweeps: `tests/all/basin_separate.rs`,
+/// `tests/all/amplitude_controllers.rs`; the noisy runs: `tests/all/noise_two_lags.rs`),
+/// torque limits and the gamma kernel — and what they cannot take, a gamma chain too fast
+/// for the explicit step, is refused in one line naming the field.
 #[test]
-fn what_the_surveys_cannot_take_is_refused_in_one_line() {
+fn the_surveys_take_every_form_and_refuse_a_chain_too_fast() {
     let mut w = e1();
     w.apply_override("kernel=window").unwrap();
     w.set("window", 0.1).unwrap();
@@ -359,31 +360,8 @@ fn what_the_surveys_cannot_take_is_refused_in_one_line() {
         Analysis::Ensemble,
         Analysis::FallMap,
     ] {
-        let simulated = matches!(a, Analysis::Basin | Analysis::Amplitude);
-        match require(a, DPD, &w) {
-            Ok(()) => assert!(simulated, "{a}"),
-            Err(e) => {
-                assert!(!simulated, "{a}");
-                let m = e.to_string();
-                assert!(
-                    m.starts_with(&format!("{a}: model delayed-pd with a window kernel: ")),
-                    "{m}"
-                );
-                assert!(!m.contains('\n'));
-            }
-        }
-        match (a, require(a, DPD, &sep)) {
-            (Analysis::Basin | Analysis::Amplitude, r) => assert!(r.is_ok(), "{r:?}"),
-            (_, r) => {
-                let m = r.unwrap_err().to_string();
-                assert!(
-                    m.starts_with(&format!(
-                        "{a}: model delayed-pd with separate delays τ_P, τ_D: "
-                    )),
-                    "{m}"
-                );
-            }
-        }
+        assert!(require(a, DPD, &w).is_ok(), "{a}: window");
+        assert!(require(a, DPD, &sep).is_ok(), "{a}: separate delays");
         assert!(require(a, DPD, &limited(&e1(), 20.0, Saturation::Smooth)).is_ok());
         assert!(require(a, DPD, &gamma(&e1(), 3)).is_ok());
     }

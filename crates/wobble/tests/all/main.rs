@@ -28,6 +28,7 @@ mod hopf_laws;
 mod limits_in_surveys;
 mod linear_stability;
 mod noise;
+mod noise_two_lags;
 mod nonlinear_bendixson;
 mod nonlinear_continuation;
 mod nonlinear_domains;

@@ -326,39 +326,30 @@ fn parameters_tau_p_and_tau_d() {
     assert_eq!(case.changes(&c, true), ["tau = 0.5", "tau_P = 0.1"]);
 }
 
-/// Analyses derived for one delay refuse separate ones in one line naming the analysis;
-/// stability, chart, simulate, design (its margin along the ray τ_P/τ_D,
-/// `tests/all/design_separate.rs`), basin (`tests/all/basin_separate.rs`), amplitude
-/// (`tests/all/amplitude_controllers.rs`), hopf (`tests/all/hopf_laws.rs`) and orbits
-/// (`tests/all/orbits_separate.rs`) take them.
+/// Every analysis of the delayed skater takes separate delays — stability, chart, simulate,
+/// design (its margin along the ray τ_P/τ_D, `tests/all/design_separate.rs`), basin
+/// (`tests/all/basin_separate.rs`), amplitude (`tests/all/amplitude_controllers.rs`), the
+/// noisy runs of ensemble and fall map (`tests/all/noise_two_lags.rs`), hopf
+/// (`tests/all/hopf_laws.rs`) and orbits (`tests/all/orbits_separate.rs`); the one-delay
+/// (3.4.8) itself refuses them, and damped trucks refuse them in one line.
 #[test]
-fn one_delay_analyses_refuse_separate_delays() {
+fn every_analysis_of_the_delayed_skater_takes_separate_delays() {
     let p = with_delays(0.1, 0.294);
-    for a in [
-        Analysis::Stability,
-        Analysis::Chart,
-        Analysis::Simulate,
-        Analysis::Design,
-        Analysis::Basin,
-        Analysis::Amplitude,
-        Analysis::Hopf,
-        Analysis::Orbits,
-    ] {
-        assert!(require(a, ModelKind::DelayedPd, &p).is_ok(), "{a}");
-    }
-    for a in [Analysis::Ensemble, Analysis::FallMap] {
-        let e = require(a, ModelKind::DelayedPd, &p)
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.starts_with(&format!(
-                "{}: model delayed-pd with separate delays τ_P, τ_D: ",
-                a.name()
-            )),
-            "{e}"
+    let mut taken = 0;
+    for a in Analysis::ALL {
+        let of_delayed = wobble::capability::support(
+            a,
+            wobble::capability::Variant::undamped(ModelKind::DelayedPd),
+        )
+        .is_ok();
+        assert_eq!(
+            require(a, ModelKind::DelayedPd, &p).is_ok(),
+            of_delayed,
+            "{a}"
         );
-        assert!(!e.contains('\n'));
+        taken += usize::from(of_delayed);
     }
+    assert_eq!(taken, 10, "the delayed skater's analyses");
     let e = wobble::linear::delayed_quasi_polynomial(&p)
         .unwrap_err()
         .to_string();
