@@ -641,12 +641,14 @@ fn support_model(analysis: Analysis, variant: Variant) -> Result<(), &'static st
 /// use wobble::{ModelKind, Params};
 /// let p = Params { tau_P: Some(0.1), ..Params::default() };
 /// assert!(require(Analysis::Stability, ModelKind::DelayedPd, &p).is_ok());
-/// assert!(require(Analysis::Amplitude, ModelKind::DelayedPd, &p).is_ok());
-/// let e = require(Analysis::Ensemble, ModelKind::DelayedPd, &p).unwrap_err();
+/// assert!(require(Analysis::Ensemble, ModelKind::DelayedPd, &p).is_ok());
+/// let mut g = Params::default();
+/// g.apply_overrides(&["kernel=gamma", "kernel_order=2"]).unwrap();
+/// let e = require(Analysis::Orbits, ModelKind::DelayedPd, &g).unwrap_err();
 /// assert_eq!(
 ///     e.to_string(),
-///     "ensemble: model delayed-pd with separate delays τ_P, τ_D: the noisy runs step a grid \
-///      on which the one lag is a grid point: leave tau_P and tau_D unset or equal to tau"
+///     "orbits: model delayed-pd with a gamma kernel: derived for the fixed delay τ of \
+///      (3.4.1): leave kernel, kernel_order and window out"
 /// );
 /// ```
 pub fn require(analysis: Analysis, model: ModelKind, p: &Params) -> Result<(), Unsupported> {
