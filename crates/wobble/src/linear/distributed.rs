@@ -352,16 +352,7 @@ pub fn delay_margin_sampled(p: &Params, samples: usize) -> super::Critical {
             crate::fmt::num(dt.abs())
         )));
     }
-    match super::ode_roots(crate::ModelKind::Pd, p).map(|(_, roots, _)| super::classify(&roots)) {
-        Ok(super::Verdict::AsymptoticallyStable) => {}
-        Ok(v) => {
-            return Err(Absent(format!(
-                "the PD skater is already {} without delay",
-                v.name()
-            )))
-        }
-        Err(e) => return Err(Absent(e.to_string())),
-    }
+    super::pd_stable_without_delay(p)?;
     let c = Crossing::new(&plant, pp, d).ok_or_else(|| {
         Absent("the crossing polynomial Q of (3.4.17) has no positive root".into())
     })?;

@@ -297,6 +297,20 @@ pub(crate) fn unstable_roots(roots: &[Complex64]) -> impl Iterator<Item = &Compl
     roots.iter().filter(|z| z.re > 0.0 && !on_axis(**z))
 }
 
+/// A delay margin's precondition: the PD skater (3.3.4) must be asymptotically stable
+/// without delay, or no delay margin exists — the reason as the margin's absence (shared by
+/// the separate-delay ray and the kernels' mean-delay margins).
+pub(crate) fn pd_stable_without_delay(p: &Params) -> Result<(), critical::Absent> {
+    match ode_roots(crate::ModelKind::Pd, p).map(|(_, roots, _)| classify(&roots)) {
+        Ok(Verdict::AsymptoticallyStable) => Ok(()),
+        Ok(v) => Err(critical::Absent(format!(
+            "the PD skater is already {} without delay",
+            v.name()
+        ))),
+        Err(e) => Err(critical::Absent(e.to_string())),
+    }
+}
+
 /// The verdict of a set of characteristic roots (the crate's one root classifier): a real
 /// root right of the axis makes the motion statically unstable, a complex pair there
 /// dynamically unstable (§1.2); roots on the axis (within 1e-10 relative) and none right

@@ -556,16 +556,7 @@ pub fn ray_margin(p: &Params) -> super::Critical {
             crate::fmt::num(dt.abs())
         )));
     }
-    match super::ode_roots(crate::ModelKind::Pd, p).map(|(_, roots, _)| super::classify(&roots)) {
-        Ok(super::Verdict::AsymptoticallyStable) => {}
-        Ok(v) => {
-            return Err(Absent(format!(
-                "the PD skater is already {} without delay",
-                v.name()
-            )))
-        }
-        Err(e) => return Err(Absent(e.to_string())),
-    }
+    super::pd_stable_without_delay(p)?;
     let (tp, td) = (p.tau_p(), p.tau_d());
     if !(tp > 0.0 && td > 0.0) {
         return Err(Absent("the ray needs τ_P > 0 and τ_D > 0".into()));
