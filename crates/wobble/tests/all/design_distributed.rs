@@ -302,14 +302,6 @@ fn window_margin_converges_to_the_fixed_delay_at_rate_two() {
     }
 }
 
-fn quick() -> SearchOptions {
-    let mut o = SearchOptions::default();
-    o.grid = 21;
-    o.seeds = 3;
-    o.area_grid = 40;
-    o
-}
-
 /// The design through the same search with a gamma kernel: its best margin falls towards
 /// the fixed-delay design's as n grows (n = 1, 4, 16, 64; the distance at 64 below a third
 /// of that at 16, the rate-1 convergence of the margin), the gains' own margin is the
@@ -318,12 +310,12 @@ fn quick() -> SearchOptions {
 #[test]
 fn design_with_a_gamma_kernel_approaches_the_fixed_delay_design() {
     let base = e1();
-    let fixed = design_at(&base, &quick()).unwrap();
+    let fixed = design_at(&base, &crate::common::quick_search()).unwrap();
     let mut last = f64::INFINITY;
     let mut dist = Vec::new();
     for n in [1, 4, 16, 64] {
         let p = gamma(&base, n);
-        let d = design_at(&p, &quick()).unwrap();
+        let d = design_at(&p, &crate::common::quick_search()).unwrap();
         assert!(d.tau_max.is_nan(), "{d:?}");
         assert!(
             d.delay_margin < last && d.delay_margin > fixed.delay_margin,
@@ -337,7 +329,7 @@ fn design_with_a_gamma_kernel_approaches_the_fixed_delay_design() {
             "{own} vs {d:?}"
         );
         if n == 4 {
-            let o = quick();
+            let o = crate::common::quick_search();
             let g = Groups::new(&p);
             let (p_unit, d_unit) = (d.P_c, p.s_t * g.alpha_g / g.stiffness());
             let ql = (d.r.abs() * (1.0 - 1e-9)).min(6.0);
@@ -485,7 +477,7 @@ fn kernel_chart_r_scaling_agrees_with_the_speed_scan() {
             8.0,
         )
         .unwrap();
-        c.search = quick();
+        c.search = crate::common::quick_search();
         c.r_scan = 41;
         c.speed_points = 12;
         c

@@ -5,7 +5,7 @@
 //! against a brute-force lattice count of the stable area; the chart's refusal.
 #![allow(non_snake_case)]
 
-use wobble::design::{design_at, ChartOptions, SearchOptions};
+use wobble::design::{design_at, ChartOptions};
 use wobble::linear::delay_margin;
 use wobble::linear::two_delays::{ray_margin, two_delay_quasi_polynomial};
 use wobble::sweep::SweepAxis;
@@ -93,14 +93,6 @@ fn ray_margin_is_where_the_two_delay_count_leaves_zero() {
     assert!(checked >= 3, "{checked}");
 }
 
-fn quick() -> SearchOptions {
-    let mut o = SearchOptions::default();
-    o.grid = 21;
-    o.seeds = 3;
-    o.area_grid = 40;
-    o
-}
-
 /// The design with τ_P = τ_D = 0.294 s on the two-delay path gives the one-delay design's
 /// numbers: the best margin to 1e-6 (the same function to 1e-9, the same deterministic
 /// search), the gains to 1e-3 and the stable area to 2 % (cells on the region's edge may
@@ -108,8 +100,12 @@ fn quick() -> SearchOptions {
 #[test]
 fn design_at_equal_delays_is_the_one_delay_design() {
     let base = e1();
-    let a = design_at(&base, &quick()).unwrap();
-    let b = design_at(&two(&base, base.P, base.D, 0.294, 0.294), &quick()).unwrap();
+    let a = design_at(&base, &crate::common::quick_search()).unwrap();
+    let b = design_at(
+        &two(&base, base.P, base.D, 0.294, 0.294),
+        &crate::common::quick_search(),
+    )
+    .unwrap();
     assert!(a.delay_margin > 0.294, "{a:?}");
     assert!(
         (a.delay_margin - b.delay_margin).abs() <= 1e-6 * a.delay_margin,
@@ -132,7 +128,7 @@ fn design_at_equal_delays_is_the_one_delay_design() {
 fn design_with_separate_delays_against_a_brute_force_area() {
     let base = e1();
     let p = two(&base, base.P, base.D, 0.1, 0.294);
-    let d = design_at(&p, &quick()).unwrap();
+    let d = design_at(&p, &crate::common::quick_search()).unwrap();
     assert!(d.delay_margin > 0.294 && d.region_area > 0.0, "{d:?}");
     let g = Groups::new(&p);
     let s = g.stiffness();

@@ -95,19 +95,6 @@ fn noiseless(p: &Params, h: f64, t_end: f64, history: HistoryKind) -> (f64, f64,
     last
 }
 
-/// The observed order of errors `errs` at steps `hs` (least squares on the logs).
-fn order(hs: &[f64], errs: &[f64]) -> f64 {
-    let n = hs.len() as f64;
-    let lx: Vec<f64> = hs.iter().map(|v| v.ln()).collect();
-    let ly: Vec<f64> = errs.iter().map(|v| v.ln()).collect();
-    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
-    lx.iter()
-        .zip(&ly)
-        .map(|(a, b)| (a - mx) * (b - my))
-        .sum::<f64>()
-        / lx.iter().map(|a| (a - mx).powi(2)).sum::<f64>()
-}
-
 /// The noisy runs integrate z = σ + α_V θ_a cos φ sin β with β = S⁻¹(sat(p dz(φ(t−τ)) +
 /// d σ(t−τ))), whose drift subtracts the σ(t−τ) part of ṁ_c with the saturation's slope
 /// (`noise` module docs). Without noise that is the limited skater of the deterministic
@@ -161,7 +148,7 @@ fn without_noise_the_limited_difference_form_is_the_limited_simulation() {
                 (phi - x[1]).abs().max((sig - x[0]).abs() / 5.0)
             })
             .collect();
-        let k = order(&hs, &errs);
+        let k = crate::common::loglog_slope(&hs, &errs);
         eprintln!("{saturation}: order {k:.3}, errors {errs:?}");
         assert!(
             k > min_order && errs[3] < last,
@@ -286,7 +273,7 @@ fn without_noise_the_gamma_kernel_runs_are_the_ode_at_order_2() {
             (phi - x[1]).abs().max((sig - x[0]).abs() / 5.0)
         })
         .collect();
-    let k = order(&hs, &errs);
+    let k = crate::common::loglog_slope(&hs, &errs);
     eprintln!("gamma: order {k:.3}, errors {errs:?}");
     assert!((k - 2.0).abs() < 0.25, "order {k}, errors {errs:?}");
 }

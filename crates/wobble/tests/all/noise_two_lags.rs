@@ -95,19 +95,6 @@ fn run_end(
     (last.1, last.2, run.h)
 }
 
-/// Least-squares slope of ln e over ln h.
-fn slope(hs: &[f64], es: &[f64]) -> f64 {
-    let n = hs.len() as f64;
-    let lx: Vec<f64> = hs.iter().map(|v| v.ln()).collect();
-    let ly: Vec<f64> = es.iter().map(|v| v.ln()).collect();
-    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
-    lx.iter()
-        .zip(&ly)
-        .map(|(a, b)| (a - mx) * (b - my))
-        .sum::<f64>()
-        / lx.iter().map(|a| (a - mx).powi(2)).sum::<f64>()
-}
-
 /// A run's summary as bits, to compare two ensembles exactly (NaN included).
 fn bits(r: &RunSummary) -> (Option<u64>, Option<u64>, usize, [u64; 4], usize) {
     (
@@ -208,7 +195,7 @@ fn convergence(p: &Params, history: HistoryKind, lag: f64) -> (Vec<f64>, f64) {
             err
         })
         .collect();
-    (errs.clone(), slope(&hs, &errs))
+    (errs.clone(), crate::common::loglog_slope(&hs, &errs))
 }
 
 #[test]
@@ -328,7 +315,10 @@ fn with_noise_the_strong_order_is_one_against_a_finer_grid_on_the_same_path() {
             }
         }
         let hs: Vec<f64> = ks.iter().map(|&k| lag / k as f64).collect();
-        let (o_sig, o_phi) = (slope(&hs, &e_sig), slope(&hs, &e_phi));
+        let (o_sig, o_phi) = (
+            crate::common::loglog_slope(&hs, &e_sig),
+            crate::common::loglog_slope(&hs, &e_phi),
+        );
         eprintln!("{name}: strong order σ {o_sig:.3} {e_sig:?}, φ {o_phi:.3} {e_phi:?}");
         assert!(
             (o_sig - 1.0).abs() < 0.25,

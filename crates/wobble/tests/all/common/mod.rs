@@ -72,3 +72,27 @@ pub fn growth_rate(sim: &wobble::simulate::Simulation, omega: f64, t_end: f64) -
     let (a1, a2) = (5.0, t_end - 1.0 - window);
     (peak(a2) / peak(a1)).ln() / (a2 - a1)
 }
+
+/// The observed order of errors `errs` at steps `hs`: the least-squares slope of ln e over
+/// ln h.
+pub fn loglog_slope(hs: &[f64], errs: &[f64]) -> f64 {
+    let n = hs.len() as f64;
+    let lx: Vec<f64> = hs.iter().map(|v| v.ln()).collect();
+    let ly: Vec<f64> = errs.iter().map(|v| v.ln()).collect();
+    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+    lx.iter()
+        .zip(&ly)
+        .map(|(a, b)| (a - mx) * (b - my))
+        .sum::<f64>()
+        / lx.iter().map(|a| (a - mx).powi(2)).sum::<f64>()
+}
+
+/// A small design search (21² lattice, 3 seeds, a 40² area count) for the tests that
+/// compare two designs made the same way.
+pub fn quick_search() -> wobble::design::SearchOptions {
+    let mut o = wobble::design::SearchOptions::default();
+    o.grid = 21;
+    o.seeds = 3;
+    o.area_grid = 40;
+    o
+}
