@@ -128,7 +128,8 @@ pub(crate) fn monodromy(
             // Each is (lag s, the coefficients of δφ, δσ and δσ̇ at s): with one delay τ
             // δm = p δφ + d δσ, δṁ = p δσ + d δσ̇ at t − τ; with separate delays the p
             // terms are at t − τ_P and the d terms at t − τ_D.
-            let mut lagged: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(2);
+            // (at most two: a fixed array, no allocation per collocation point)
+            let mut lagged: [Option<(f64, f64, f64, f64)>; 2] = [None; 2];
             let v = if tau_p == tau_d {
                 let s = t - tau_p;
                 let (x0, x1, x2) = (
@@ -137,7 +138,7 @@ pub(crate) fn monodromy(
                     fourier::eval(c, period, s, 2),
                 );
                 let v = f.eval(phi, f.p * x0 + f.d * x1, f.p * x1 + f.d * x2);
-                lagged.push((s, v.g_m * f.p, v.g_m * f.d + v.g_mdot * f.p, v.g_mdot * f.d));
+                lagged[0] = Some((s, v.g_m * f.p, v.g_m * f.d + v.g_mdot * f.p, v.g_mdot * f.d));
                 v
             } else {
                 let (sp, sd) = (t - tau_p, t - tau_d);
@@ -150,8 +151,8 @@ pub(crate) fn monodromy(
                     fourier::eval(c, period, sd, 2),
                 );
                 let v = f.eval(phi, f.p * p0 + f.d * d1, f.p * p1 + f.d * d2);
-                lagged.push((sp, v.g_m * f.p, v.g_mdot * f.p, 0.0));
-                lagged.push((sd, 0.0, v.g_m * f.d, v.g_mdot * f.d));
+                lagged[0] = Some((sp, v.g_m * f.p, v.g_mdot * f.p, 0.0));
+                lagged[1] = Some((sd, 0.0, v.g_m * f.d, v.g_mdot * f.d));
                 v
             };
             neutral_max = neutral_max.max((v.g_mdot * f.d).abs());
@@ -162,7 +163,7 @@ pub(crate) fn monodromy(
                 a[row_p * n + 2 * q + 1] += ld[k] / h;
                 a[row_p * n + 2 * q] -= lv[k];
             }
-            for (s, a_phi, a_sig, a_sdot) in lagged {
+            for (s, a_phi, a_sig, a_sdot) in lagged.into_iter().flatten() {
                 let (target, sl) = if s >= 0.0 {
                     (&mut a, s)
                 } else {
