@@ -469,14 +469,15 @@ impl SkaterTilt {
     pub fn new(p: &Params) -> Result<Self, OrbitError> {
         p.validate()?;
         p.undamped_only("the Hopf normal form of the neutral skater (use DampedSkater)")?;
+        // what the normal form takes is the capability table's hopf row (no limits: G
+        // would not be the unlimited one), refused in its one line
+        crate::capability::require(
+            crate::capability::Analysis::Hopf,
+            crate::ModelKind::DelayedPd,
+            p,
+        )
+        .map_err(crate::error::ParamError::from)?;
         let law = p.control_law()?;
-        if law.limits.any() {
-            return Err(invalid(
-                "M_max/phi_0",
-                "set",
-                "the normal form expands the unlimited law (3.4.1): leave M_max, saturation and phi_0 out",
-            ));
-        }
         let law = match law.delay {
             Delay::Fixed { .. } => None,
             _ => Some(law),

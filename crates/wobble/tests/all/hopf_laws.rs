@@ -336,3 +336,23 @@ fn docs_kernel_hopf_table_is_what_wobble_computes() {
     }
     assert_eq!(rows, 8, "the table's rows");
 }
+
+/// The library's normal form refuses what the capability table's hopf row refuses — torque
+/// limits (G would not be the unlimited law's) — in the table's one line, also when called
+/// directly rather than through a face.
+#[test]
+fn the_normal_form_refuses_limits_in_the_tables_words() {
+    let mut p = cases::get("E.4").unwrap().params;
+    p.M_max = Some(30.0);
+    let e = skater_normal_forms(&p, ContinuationParameter::P, 45.0, 65.0, 41)
+        .unwrap_err()
+        .to_string();
+    let want = require(Analysis::Hopf, ModelKind::DelayedPd, &p)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains(&want), "{e}");
+    assert!(
+        want.starts_with("hopf: model delayed-pd with torque limits: "),
+        "{want}"
+    );
+}
