@@ -13,7 +13,7 @@ use std::sync::Arc;
 /// (2.2.9d)/(3.2.3d), `Ẏ/h = α_V(sin ψ − θ_a sin β cos ψ)`, is applied.
 #[inline]
 fn planar(c: &Coeffs, sb: f64, psi: f64, dx: &mut [f64]) {
-    let (sp, cp) = psi.sin_cos();
+    let (sp, cp) = super::sin_cos(psi);
     dx[2] = c.V * (cp + c.theta_a * sb * sp);
     dx[3] = c.V * (sp - c.theta_a * sb * cp);
     dx[4] = -c.alpha_V * c.theta_h * sb;
@@ -37,7 +37,7 @@ impl ConstantSpeed {
     /// σ̇ of (2.2.9a).
     #[inline]
     pub fn sigma_dot(&self, phi: f64, sigma: f64) -> f64 {
-        self.sigma_dot_at(phi, phi.sin_cos(), sigma)
+        self.sigma_dot_at(phi, super::sin_cos(phi), sigma)
     }
 
     /// [`ConstantSpeed::sigma_dot`] from sin φ and cos φ, `(s, co)`, already at hand.
@@ -64,7 +64,7 @@ impl EquationsOfMotion for ConstantSpeed {
         dx: &mut [f64],
     ) -> Result<(), ModelError> {
         let (sigma, phi, psi) = (x[0], x[1], x[4]);
-        let sc = phi.sin_cos();
+        let sc = super::sin_cos(phi);
         dx[0] = self.sigma_dot_at(phi, sc, sigma);
         dx[1] = sigma;
         planar(&self.c, sc.0, psi, dx);
@@ -570,8 +570,8 @@ impl Controlled {
     #[inline]
     fn f0_f1_at(&self, phi: f64, beta: f64, m_c: f64) -> (f64, f64, f64) {
         let c = &self.c;
-        let (sb, cb) = beta.sin_cos();
-        let (s, co) = phi.sin_cos();
+        let (sb, cb) = super::sin_cos(beta);
+        let (s, co) = super::sin_cos(phi);
         let av2 = c.alpha_V * c.alpha_V;
         let f0 = -av2 * c.theta_h * co * sb
             + 0.5 * av2 * c.theta_h * c.theta_h * 2.0 * s * co * sb * sb
@@ -904,11 +904,12 @@ impl EquationsOfMotion for Controlled {
                 .ok()
                 .and_then(|s| u.law.torque(t, &s[..u.lags.len()]).ok())
                 .unwrap_or(f64::NAN);
-            self.c.spring.tilt(m).sin()
+            super::sin_cos(self.c.spring.tilt(m)).0
         };
         let (sb_l, sb_r) = (tilt(lag_left), tilt(lag_right));
         if sb_l.is_finite() && sb_r.is_finite() {
-            x_right[0] += self.c.alpha_V * self.c.theta_a * x_left[1].cos() * (sb_l - sb_r);
+            x_right[0] +=
+                self.c.alpha_V * self.c.theta_a * super::sin_cos(x_left[1]).1 * (sb_l - sb_r);
         }
     }
 
@@ -926,10 +927,11 @@ impl EquationsOfMotion for Controlled {
             let off = if self.delays.is_some() { n } else { 0 };
             let tilt = |l: &[f64]| {
                 let u = self.law.input(l[1], l[off]);
-                self.c.spring.tilt(self.law.limit(u, 0.0).0).sin()
+                super::sin_cos(self.c.spring.tilt(self.law.limit(u, 0.0).0)).0
             };
             let (sb_l, sb_r) = (tilt(lag_left), tilt(lag_right));
-            x_right[0] += self.c.alpha_V * self.c.theta_a * x_left[1].cos() * (sb_l - sb_r);
+            x_right[0] +=
+                self.c.alpha_V * self.c.theta_a * super::sin_cos(x_left[1]).1 * (sb_l - sb_r);
             return;
         }
         // with damped trucks (c_t > 0) β is a state and the equation retarded: its one
@@ -938,15 +940,19 @@ impl EquationsOfMotion for Controlled {
             // separate delays: β = S⁻¹(p φ(t − τ_P) + d σ(t − τ_D)), lags in blocks of dim;
             // φ(t − τ_P) is continuous, σ(t − τ_D) jumps at the neutral lag's breakpoints
             let n = self.dim();
-            let tilt = |l: &[f64]| self.c.spring.tilt(self.p * l[1] + self.d * l[n]).sin();
+            let tilt =
+                |l: &[f64]| super::sin_cos(self.c.spring.tilt(self.p * l[1] + self.d * l[n])).0;
             let (sb_l, sb_r) = (tilt(lag_left), tilt(lag_right));
-            x_right[0] += self.c.alpha_V * self.c.theta_a * x_left[1].cos() * (sb_l - sb_r);
+            x_right[0] +=
+                self.c.alpha_V * self.c.theta_a * super::sin_cos(x_left[1]).1 * (sb_l - sb_r);
             return;
         }
         if self.states_jump() && self.eps == 0.0 {
-            let tilt = |l: &[f64]| self.c.spring.tilt(self.p * l[1] + self.d * l[0]).sin();
+            let tilt =
+                |l: &[f64]| super::sin_cos(self.c.spring.tilt(self.p * l[1] + self.d * l[0])).0;
             let (sb_l, sb_r) = (tilt(lag_left), tilt(lag_right));
-            x_right[0] += self.c.alpha_V * self.c.theta_a * x_left[1].cos() * (sb_l - sb_r);
+            x_right[0] +=
+                self.c.alpha_V * self.c.theta_a * super::sin_cos(x_left[1]).1 * (sb_l - sb_r);
         }
     }
 }

@@ -23,6 +23,18 @@ use crate::groups::Groups;
 use crate::params::{Params, SpringLaw};
 use serde::{Deserialize, Serialize};
 
+/// sin x and cos x of the models' angles (φ, β, ψ) in their right-hand sides and jump maps:
+/// the `libm` crate's `sincos` (FreeBSD msun's kernels, error below 1 ulp, the same bits on
+/// every platform and C library) rather than the system's. On this machine glibc's `sincos`
+/// cost ≈ 100 instructions a call, a fifth of the delayed skater's step with three calls per
+/// stage; msun's kernels without range reduction (|x| ≤ π/4, every angle of a board that has
+/// not fallen) about half (docs/performance.md, issue 28). Tested against the system's to
+/// 1 ulp (tests/all/trig.rs).
+#[inline]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
+
 /// The models of the thesis, by their command-line names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

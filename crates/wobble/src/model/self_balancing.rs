@@ -28,7 +28,7 @@ impl SelfBalancing {
     /// B(φ) of (2.1.37b).
     #[inline]
     pub fn b(&self, phi: f64) -> f64 {
-        let s2 = phi.sin().powi(2);
+        let s2 = super::sin_cos(phi).0.powi(2);
         let ta = self.c.theta_a;
         ta * ta * s2 * s2 + (self.c.theta_h * s2 - 1.0).powi(2)
     }
@@ -44,7 +44,7 @@ impl SelfBalancing {
             spring,
             ..
         } = self.c;
-        let (s, co) = phi.sin_cos();
+        let (s, co) = super::sin_cos(phi);
         let s2 = s * s;
         let sin2 = 2.0 * s * co;
         0.5 * ta * sin2 * (alpha_st2 * spring.torque(phi) - alpha_g2 * s)
@@ -64,7 +64,7 @@ impl SelfBalancing {
             spring,
             ..
         } = self.c;
-        let (s, co) = phi.sin_cos();
+        let (s, co) = super::sin_cos(phi);
         0.5 * th * (2.0 * s * co) * (th * s * s - 1.0) * rho * rho - ta * co * co * rho * sigma
             + alpha_g2 * s
             - alpha_st2 * spring.torque(phi)
@@ -91,9 +91,9 @@ impl EquationsOfMotion for SelfBalancing {
             return Err(ModelError::SingularSelfBalancing { phi, b });
         }
         let a_rho = self.a_rho(phi, sigma, rho);
-        let (s, co) = phi.sin_cos();
+        let (s, co) = super::sin_cos(phi);
         let a_sigma = -0.5 * self.c.theta_a * (2.0 * s * co) * a_rho;
-        let (sp, cp) = psi.sin_cos();
+        let (sp, cp) = super::sin_cos(psi);
         let ta = self.c.theta_a;
         dx[0] = a_rho / b;
         dx[1] = self.c_fn(phi, sigma, rho) + a_sigma / b;

@@ -52,11 +52,15 @@ impl SpringLaw {
             SpringLaw::Linear => beta,
         }
     }
-    /// Inverse of [`SpringLaw::torque`]: the tilt β with S(β) = m_c (3.1.16).
+    /// Inverse of [`SpringLaw::torque`]: the tilt β with S(β) = m_c (3.1.16). The sinh
+    /// law's asinh is the `libm` crate's (msun's: log1p of |m| + m²/(1 + √(1 + m²)), no
+    /// hypot; below 1 ulp from the system's, tests/all/trig.rs), as the models' sin and
+    /// cos (`model::sin_cos`): the right-hand side of the delayed skater calls it at every
+    /// stage, and std's hypot-based asinh cost a tenth of the step (issue 28).
     #[inline]
     pub fn tilt(self, m_c: f64) -> f64 {
         match self {
-            SpringLaw::Sinh => m_c.asinh(),
+            SpringLaw::Sinh => libm::asinh(m_c),
             SpringLaw::Linear => m_c,
         }
     }

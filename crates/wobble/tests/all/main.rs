@@ -47,5 +47,6 @@ mod step_counts;
 mod sweep;
 mod sweep_verdict_only;
 mod tiles;
+mod trig;
 mod user_law;
 mod user_law_surveys;

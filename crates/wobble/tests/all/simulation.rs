@@ -395,8 +395,10 @@ fn until_settled_stops_a_decaying_run_and_keeps_its_trajectory() {
 }
 
 /// Sampling ends exactly at t_final: (t_f − t_0)·i/(n − 1) rounds one ulp past t_f for some
-/// (t_f, n) — E.1 at V = 3 m/s falls at t = 1.8844844693848026 s (Hale's solution) and 300 000
-/// samples asked the dense output for a time after the run (found by tests/all/cli_faults.rs).
+/// (t_f, n) — E.1 at V = 3 m/s falls at t ≈ 1.8845 s (Hale's solution) and 300 000 samples
+/// asked the dense output for a time after the run (found by tests/all/cli_faults.rs). The
+/// fall time's last bits move with the arithmetic, so the test looks for an n at which the
+/// rounding bites this t_f (300 000 did for the fall time of the system's sin and cos).
 #[test]
 fn samples_end_exactly_at_the_final_time() {
     let mut p = wobble::cases::get("E.1").unwrap().params;
@@ -407,8 +409,13 @@ fn samples_end_exactly_at_the_final_time() {
         .unwrap();
     let tf = sim.t_final();
     assert!(tf < 2.0, "E.1 at V = 3 falls, at {tf}");
-    // the rounding that bit: tf·299999/299999 ≠ tf for this tf
-    assert_ne!(tf * 299_999.0 / 299_999.0, tf);
-    let s = sim.sample(300_000).unwrap();
-    assert_eq!(*s.t.last().unwrap(), tf);
+    // the rounding that bit: tf·(n − 1)/(n − 1) ≠ tf for this tf
+    let n = (300_000..400_000usize)
+        .find(|&n| {
+            let m = (n - 1) as f64;
+            tf * m / m != tf
+        })
+        .expect("an n in 300 000 … 400 000 at which tf·(n − 1)/(n − 1) ≠ tf");
+    let s = sim.sample(n).unwrap();
+    assert_eq!(*s.t.last().unwrap(), tf, "{n} samples");
 }

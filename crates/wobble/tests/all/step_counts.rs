@@ -2,10 +2,15 @@
 //! JiTCDDE comparison's E.1 problem at eight tolerances), pinned: a change of the solver's
 //! arithmetic that is meant to be exact (issue 28: the step's cost, not its numbers) must
 //! leave every accepted and rejected step and every right-hand-side evaluation where it
-//! was. The expected counts and states are those of the build of main at f4a9a07, before
-//! issue 28's step work (`examples/e1_peer` and the bench's own printout); the states at
-//! t = 20 s agree to 1e-12 relative (rounding of the libm functions may differ between
-//! processors, the counts do not move with it).
+//! was. The counts move with the last bit of any stage value: the step-size sequence of
+//! these runs is that sensitive (one ulp added to σ(0) of the E.1 problem below moved its
+//! 91 steps at rtol 1e-4 to 102, 107, 102, 101, 116 for one to five ulps, its 209 at 1e-8
+//! to 187 … 199), so a pin holds an arithmetic exactly, not to a tolerance. Pinned at
+//! f4a9a07 (before issue 28's step work), re-pinned once when the models' sin, cos and
+//! asinh became the `libm` crate's (within an ulp of the system's, tests/all/trig.rs;
+//! docs/performance.md, "Issue 28, fifth stop"): the counts are those that build's
+//! `examples/e1_peer` and `examples/step_costs` print; the states at t = 20 s moved by
+//! less than 1e-14 relative.
 
 use wobble::model::ModelKind;
 use wobble::noise::{run_one, Disturbance, EnsembleOptions, NoisySkater};
@@ -35,27 +40,27 @@ fn close(a: f64, b: f64) -> bool {
 
 /// E.1 from the smooth history, DOP853 at rtol 1e-3 … 1e-10: (accepted, rejected, rhs
 /// evaluations) and the error |ΔX(20)| against the rtol 1e-13 run, as examples/e1_peer
-/// printed them before.
+/// printed them (see the module's comment).
 #[test]
 fn e1_smooth_history_keeps_its_steps_at_every_tolerance() {
     let expected: [(usize, usize, usize, f64); 8] = [
-        (72, 0, 1294, 8.990196675995321e-08),
-        (91, 0, 1617, 1.7454515699455442e-07),
-        (121, 0, 2127, 5.253482981970592e-08),
-        (131, 0, 2297, 1.9713631616014027e-08),
-        (169, 0, 2943, 3.981156737609126e-09),
-        (209, 0, 3623, 6.278355613176245e-11),
-        (251, 0, 4337, 8.053291367104976e-11),
-        (301, 0, 5187, 1.5432988220709376e-11),
+        (72, 0, 1294, 8.990201649794471e-08),
+        (102, 0, 1804, 1.3697406586743455e-07),
+        (119, 0, 2093, 5.267187930257933e-08),
+        (133, 0, 2331, 1.9743758628010255e-08),
+        (163, 0, 2841, 2.363464091104106e-09),
+        (196, 0, 3402, 1.0630429869706859e-10),
+        (247, 0, 4269, 1.404600880050566e-10),
+        (312, 0, 5374, 2.589217729109805e-11),
     ];
     let reference = e1_smooth(1e-13).solve().unwrap();
     let xr = reference.solution.x_final().to_vec();
     let x20 = [
-        2.9199253440758935e-06,
-        5.001176085223489e-06,
-        39.23483487868681,
-        -7.704960895189137,
-        -0.20037285425463539,
+        2.919925344082566e-06,
+        5.00117608521703e-06,
+        39.234834878686875,
+        -7.704960895188779,
+        -0.20037285425462484,
     ];
     for (got, want) in xr.iter().zip(x20) {
         assert!(close(*got, want), "reference state {xr:?}");
@@ -102,12 +107,12 @@ fn the_step_bench_simulations_keep_their_steps() {
         (
             "E.1 to 20 s",
             SimProblem::new(e1.model, &e1.params).t_end(20.0),
-            209,
+            202,
         ),
         (
             "E.1 with c_t = 2 to 20 s",
             SimProblem::new(e1.model, &damped).t_end(20.0),
-            1043,
+            1042,
         ),
     ];
     for (name, problem, steps) in runs {
