@@ -23,13 +23,14 @@ use crate::groups::Groups;
 use crate::params::{Params, SpringLaw};
 use serde::{Deserialize, Serialize};
 
-/// sin x and cos x of the models' angles (φ, β, ψ) in their right-hand sides and jump maps:
+/// sin x and cos x of the models' angles (φ, β, ψ) in their right-hand sides, jump maps and
+/// the noisy runs' drift and difference operator:
 /// the `libm` crate's `sincos` (FreeBSD msun's kernels, error below 1 ulp, the same bits on
 /// every platform and C library) rather than the system's. On this machine glibc's `sincos`
-/// cost ≈ 100 instructions a call, a fifth of the delayed skater's step with three calls per
-/// stage; msun's kernels without range reduction (|x| ≤ π/4, every angle of a board that has
-/// not fallen) about half (docs/performance.md, issue 28). Tested against the system's to
-/// 1 ulp (tests/all/trig.rs).
+/// took ≈ 100 instructions a call, with a save and restore of the rounding mode, a fifth of
+/// the delayed skater's step (three calls a stage); msun's takes ≈ 64 and none
+/// (docs/performance.md, "Issue 28, fifth stop"). Tested against the system's to 1 ulp
+/// (tests/all/trig.rs).
 #[inline]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     libm::sincos(x)

@@ -525,7 +525,7 @@ impl NoisySkater {
         // a user law's torque may depend on t; the built-in one does not
         let t = if np.law.is_some() { t } else { 0.0 };
         let out = self.model.outputs(t, &x[..n], Some(lag));
-        let (sb, cb) = out.beta.sin_cos();
+        let (sb, cb) = crate::model::sin_cos(out.beta);
         let k = match (&np.layout, &np.limited) {
             (Layout::Window { .. }, _) => 1.0,
             // a user law's rate is taken in the drift, at its time
@@ -567,7 +567,7 @@ impl NoisySkater {
                 y[5] = x[5] - d_w * self.window_phi_span(near, x[1], x_tau);
             }
             let (sb, _) = lag(x);
-            y[0] = x[0] + np.av_ta * x[1].cos() * sb;
+            y[0] = x[0] + np.av_ta * crate::model::sin_cos(x[1]).1 * sb;
         }
     }
 
@@ -586,7 +586,7 @@ impl NoisySkater {
             }
             // β depends on the lag (and the window's μ) only, so σ is explicit in z and φ
             let (sb, _) = lag(x);
-            x[0] = y[0] - np.av_ta * y[1].cos() * sb;
+            x[0] = y[0] - np.av_ta * crate::model::sin_cos(y[1]).1 * sb;
         }
     }
 
@@ -620,7 +620,7 @@ impl NoisySkater {
                     .map_err(|e| RhsError::new(e.to_string()))?;
                 // rhs gave F₀ + F₁ S⁻¹′(m_c) ṁ_c; z′ = F₀ − α_V θ_a σ sin φ sin β
                 let (sb, cb_dt_p) = lag(x);
-                let (sp, cp) = x[1].sin_cos();
+                let (sp, cp) = crate::model::sin_cos(x[1]);
                 // the rate the rhs used: p σ(t−τ) (σ(t−τ_P)), a user law's ṁ_c with
                 // σ̇(t − τ) = 0, or the window's rate of sat(μ) from its μ′
                 let rate = match (&np.layout, &np.law) {
