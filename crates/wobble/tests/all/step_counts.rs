@@ -9,8 +9,9 @@
 //! f4a9a07 (before issue 28's step work), re-pinned once when the models' sin, cos and
 //! asinh became the `libm` crate's (within an ulp of the system's, tests/all/trig.rs;
 //! docs/performance.md, "Issue 28, fifth stop"): the counts are those that build's
-//! `examples/e1_peer` and `examples/step_costs` print; the states at t = 20 s moved by
-//! less than 1e-14 relative.
+//! `examples/e1_peer` and `examples/step_costs` print; the reference state at t = 20 s
+//! (rtol 1e-13) moved by at most 4e-13 absolute (X by 2e-15 relative; σ and φ, a few 1e-6,
+//! by 7e-18).
 
 use wobble::model::ModelKind;
 use wobble::noise::{run_one, Disturbance, EnsembleOptions, NoisySkater};
