@@ -24,15 +24,14 @@ use crate::params::{Params, SpringLaw};
 use serde::{Deserialize, Serialize};
 
 /// sin x and cos x of the models' angles (φ, β, ψ) in their right-hand sides, jump maps and
-/// the noisy runs' drift and difference operator:
-/// the `libm` crate's `sincos` (FreeBSD msun's kernels, error below 1 ulp, the same bits on
-/// every platform and C library) rather than the system's. On this machine glibc's `sincos`
-/// took ≈ 100 instructions a call, with a save and restore of the rounding mode, a fifth of
-/// the delayed skater's step (three calls a stage); msun's takes ≈ 64 and none
-/// (docs/performance.md, "Issue 28, fifth stop"). Tested against the system's to 1 ulp
-/// (tests/all/trig.rs).
+/// the noisy runs' drift and difference operator: the `libm` crate's `sincos` (FreeBSD
+/// msun's kernels; within 1 ulp of the system's C library, tests/all/trig.rs) rather than
+/// the system's, which cost a fifth of the delayed skater's step (docs/performance.md,
+/// "Issue 28, fifth stop"). msun's functions give the same bits on every platform; the
+/// models' other functions (the spring's sinh and cosh, exp) are still the system's. Public
+/// so that a user's own right-hand side or law can use the same function.
 #[inline]
-pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+pub fn sin_cos(x: f64) -> (f64, f64) {
     libm::sincos(x)
 }
 

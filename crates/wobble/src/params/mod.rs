@@ -54,9 +54,10 @@ impl SpringLaw {
     }
     /// Inverse of [`SpringLaw::torque`]: the tilt β with S(β) = m_c (3.1.16). The sinh
     /// law's asinh is the `libm` crate's (msun's: log1p of |m| + m²/(1 + √(1 + m²)), no
-    /// hypot; below 1 ulp from the system's, tests/all/trig.rs), as the models' sin and
-    /// cos (`model::sin_cos`): the right-hand side of the delayed skater calls it at every
-    /// stage, and std's hypot-based asinh cost a tenth of the step (issue 28).
+    /// hypot; within 1 ulp of the exact value and 2 of std's, tests/all/trig.rs), as the
+    /// models' sin and cos ([`crate::model::sin_cos`]): the delayed skater's right-hand side
+    /// calls it at every stage, and std's hypot-based asinh took 7 % of the step's
+    /// instructions (issue 28).
     #[inline]
     pub fn tilt(self, m_c: f64) -> f64 {
         match self {

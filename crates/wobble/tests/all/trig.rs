@@ -1,10 +1,11 @@
-//! The models' trigonometry (issue 28): their sin and cos are the `libm` crate's `sincos`
-//! (msun's kernels) and the sinh spring's tilt S⁻¹(m) = asinh m is `libm::asinh`, in place
+//! The models' trigonometry (issue 28): their sin and cos (`model::sin_cos`) are the `libm`
+//! crate's `sincos` (msun's kernels) and the sinh spring's tilt S⁻¹(m) = asinh m is `libm::asinh`, in place
 //! of the system's C library. Checked against the system's functions (glibc on this
 //! machine, an independent implementation, correctly rounded in practice) to one unit in
 //! the last place, the tilt against mpmath's asinh at 50 digits to one, and both against
 //! the identities sin² + cos² = 1 and sinh(asinh m) = m.
 
+use wobble::model::sin_cos;
 use wobble::params::SpringLaw;
 
 /// The distance of two finite doubles in units in the last place (0: the same bits).
@@ -25,7 +26,7 @@ fn grid(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
 }
 
 #[test]
-fn sincos_within_one_ulp_of_the_system_library() {
+fn model_sin_cos_within_one_ulp_of_the_system_library() {
     // |x| ≤ π/4: the kernels alone (every angle of a board that has not fallen); then the
     // range reduction up to |x| = 40 (a heading ψ after many turns)
     let pi4 = std::f64::consts::FRAC_PI_4;
@@ -33,7 +34,7 @@ fn sincos_within_one_ulp_of_the_system_library() {
     let xs = grid(-pi4, pi4, 200_001).chain(grid(-40.0, 40.0, 200_001));
     let tiny = [0.0, -0.0, 1e-300, -1e-300, 1e-9, -1e-9, 3e-8, pi4, -pi4];
     for x in xs.chain(tiny) {
-        let (s, c) = libm::sincos(x);
+        let (s, c) = sin_cos(x);
         let (s0, c0) = x.sin_cos();
         let u = ulps(s, s0).max(ulps(c, c0));
         if u > worst.0 {
@@ -51,9 +52,12 @@ fn sincos_within_one_ulp_of_the_system_library() {
         worst.0,
         worst.1
     );
+    // the sign of a zero is kept, as by the system's (ulps() does not tell ±0 apart)
+    let (s, c) = sin_cos(-0.0);
+    assert_eq!((s.to_bits(), c), ((-0.0f64).to_bits(), 1.0));
     // the non-finite arguments give NaN, as the system's
     for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-        let (s, c) = libm::sincos(x);
+        let (s, c) = sin_cos(x);
         assert!(s.is_nan() && c.is_nan(), "sincos({x}) = ({s}, {c})");
     }
 }
@@ -90,7 +94,8 @@ fn sinh_spring_tilt_within_one_ulp_of_the_exact_asinh() {
         worst.0,
         worst.1
     );
-    // against the correctly rounded value: mpmath's asinh at 50 digits, rounded to double
+    // against the correctly rounded value: mpmath's asinh of the double m at 50 digits,
+    // rounded to double (mpmath 1.3: `float(mpmath.asinh(mpmath.mpf(m)))`, mp.dps = 50)
     let exact: [(f64, f64); 31] = [
         (-2.7339, -1.73076125215614),
         (-1e+300, -691.4686750787737),
