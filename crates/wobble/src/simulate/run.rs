@@ -301,7 +301,7 @@ impl Simulation {
         let mut x = vec![0.0; self.solution.dim()];
         for i in 0..n {
             // (tf − t0)·i/(n − 1) can round one ulp past tf at i = n − 1 (a 300 000-sample run
-            // falling at t = 1.8844844693848026 did): the last sample is tf itself
+            // of E.1 at V = 3 m/s falling at t ≈ 1.8845 s did): the last sample is tf itself
             let t = if i + 1 == n {
                 tf
             } else {
