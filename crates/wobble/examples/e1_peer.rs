@@ -6,6 +6,12 @@
 //! |ΔX| at 20 s and the best of `N` (default 200) in-process wall times of the solve.
 //!
 //! `cargo run --release -p wobble --example e1_peer [N]`
+//!
+//! `… --example e1_peer sensitivity` prints instead how the step counts move with the last
+//! bit of the initial state: σ(0) = 0.15 plus 0 … 5 ulps at rtol 1e-4, 1e-7, 1e-8, 1e-10.
+//! A change of arithmetic that moves any stage value by an ulp moves these counts as much
+//! (tests/all/step_counts.rs pins them for an exact arithmetic; docs/performance.md, issue
+//! 28, fifth stop).
 
 use std::time::Instant;
 use wobble::simulate::{History, Method, SimProblem};
@@ -26,7 +32,28 @@ fn problem(rtol: f64, atol: f64) -> SimProblem {
         .method(Method::Dop853)
 }
 
+/// The accepted steps of the problem with σ(0) = 0.15 + 0 … 5 ulps, at four tolerances.
+fn sensitivity() {
+    for k in [4, 7, 8, 10] {
+        let rtol = 10f64.powi(-k);
+        let steps: Vec<usize> = (0..6u64)
+            .map(|ulp| {
+                let sigma0 = f64::from_bits(0.15f64.to_bits() + ulp);
+                let run = problem(rtol, rtol * 1e-2)
+                    .initial_state([sigma0, 0.0, 0.0, 0.0, 0.0])
+                    .solve()
+                    .unwrap();
+                run.stats().accepted
+            })
+            .collect();
+        println!("rtol 1e-{k}: accepted steps with σ(0) = 0.15 + 0 … 5 ulp: {steps:?}");
+    }
+}
+
 fn main() {
+    if std::env::args().nth(1).as_deref() == Some("sensitivity") {
+        return sensitivity();
+    }
     let n: usize = std::env::args()
         .nth(1)
         .and_then(|a| a.parse().ok())

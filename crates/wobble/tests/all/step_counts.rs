@@ -5,10 +5,10 @@
 //! was. The counts move with the last bit of any stage value: the step-size sequence of
 //! these runs is that sensitive (with the system's sin and cos, one ulp added to σ(0) of the
 //! E.1 problem below moved its 91 steps at rtol 1e-4 to 102, 107, 102, 101, 116 for one to
-//! five ulps, its 209 at 1e-8 to 186 … 199; `examples/step_sensitivity` prints these counts),
-//! so a pin holds an arithmetic exactly, not to a tolerance. Pinned at f4a9a07 (before issue
-//! 28's step work), re-pinned once when the models' sin, cos and asinh became the `libm`
-//! crate's (within an ulp of the system's, tests/all/trig.rs; docs/performance.md, "Issue
+//! five ulps, its 209 at 1e-8 to 186 … 199; `examples/e1_peer sensitivity` prints these
+//! counts), so a pin holds an arithmetic exactly, not to a tolerance. Pinned at f4a9a07
+//! (before issue 28's step work), re-pinned once when the models' sin, cos and asinh became
+//! the `libm` crate's (within an ulp of the system's, tests/all/trig.rs; docs/performance.md, "Issue
 //! 28, fifth stop"): the counts are those that build's `examples/e1_peer` and
 //! `examples/step_costs` print; the reference state at t = 20 s (rtol 1e-13) moved by at
 //! most 4e-13 absolute (X by 2e-15 relative; σ and φ, a few 1e-6, by 7e-18).
